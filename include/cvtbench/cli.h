@@ -1,0 +1,38 @@
+/*
+ * Front-end plumbing shared by the subcommands: the dispatch table's row
+ * type, the subcommand entry points, and helpers for messages and exit
+ * status. Only front ends include this; the core never prints.
+ */
+#ifndef CVTBENCH_CLI_H
+#define CVTBENCH_CLI_H
+
+#include "cvtbench/error.h"
+#include "cvtbench/params.h"
+
+enum { CVT_EXIT_OK = 0, CVT_EXIT_RUNTIME = 1, CVT_EXIT_USAGE = 2 };
+
+struct cvt_subcommand {
+	const char *name;
+	int (*fn)(int argc, char **argv);
+	const char *help;
+};
+
+/* `cvtbench` with no arguments (the workbench, or the default run). */
+int cvt_cli_default(int argc, char **argv);
+int cvt_cli_run(int argc, char **argv);
+int cvt_cli_geometry(int argc, char **argv);
+int cvt_cli_params(int argc, char **argv);
+/* CLI-ENTRY-POINTS: helpers declare theirs above this line */
+
+/* Prints "cvtbench: MESSAGE\n" to stderr and returns status. */
+int cvt_cli_fail(int status, const struct cvt_error *err);
+int cvt_cli_failf(int status, const char *fmt, ...) CVT_PRINTF(2, 3);
+
+/*
+ * Parses "FROM:TO:STEP" (STEP > 0, FROM <= TO) into a count of points that
+ * includes TO when it lies on the grid (within 1e-9 of a step).
+ */
+int cvt_parse_range(const char *text, double *from, double *to, double *step,
+		    long *count, struct cvt_error *err);
+
+#endif

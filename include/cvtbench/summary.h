@@ -1,0 +1,46 @@
+/*
+ * Run summary (MODEL.md section 8): peaks on a fixed 1 ms grid of the
+ * continuous solution (independent of the CSV interval), final values, energy
+ * residual and solver work. One table of keys drives `--summary` output and
+ * sweep metrics.
+ */
+#ifndef CVTBENCH_SUMMARY_H
+#define CVTBENCH_SUMMARY_H
+
+#include <stddef.h>
+#include "cvtbench/sim.h"
+
+#define CVT_SUMMARY_GRID 1e-3
+
+struct cvt_summary {
+	double peak_torque, t_peak_torque;
+	double peak_twist, t_peak_twist;
+	double final_speed_kmh, final_primary_rpm, final_torque;
+	double distance;
+	double energy_residual;
+	long steps, rhs_evals;
+	long samples;
+};
+
+struct cvt_summary_key {
+	const char *name;
+	const char *unit;
+	const char *help;
+	int is_count;        /* print as an integer */
+	double (*get)(const struct cvt_summary *s);
+};
+
+void cvt_summary_init(struct cvt_summary *s);
+/* Registers the 1 ms sampler on sim; s must outlive the run. */
+int cvt_summary_attach(struct cvt_summary *s, struct cvt_sim *sim,
+		       struct cvt_error *err);
+/* Takes final values, residual and work counts from sim at its current time. */
+void cvt_summary_finish(struct cvt_summary *s, struct cvt_sim *sim);
+
+const struct cvt_summary_key *cvt_summary_keys(size_t *n);
+const struct cvt_summary_key *cvt_summary_find(const char *name);
+
+/* "key=value\n" for every key into buf (%.10g; counts as integers). */
+size_t cvt_summary_format(const struct cvt_summary *s, char *buf, size_t size);
+
+#endif

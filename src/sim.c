@@ -1,0 +1,549 @@
+/*
+ * CVODE driver. One solver segment runs between two restarts; inside a
+ * segment the right-hand side is analytic (the model's locked modes, the
+ * schedule's current line). Segments end at
+ *   - stop times: the schedule's next kink, the player's next command
+ *     (cvt_sim_set_next_stop) and, with stop_exactly, the advance target;
+ *   - roots: T_s = 0 (efficiency switch, dissipative mode only), wf = w_idle
+ *     (power engine), x = the bump edges around x (irregular road);
+ *   - commands: any set/ratio at the current time.
+ * Each root has a direction (rootdir) so only the crossing that leaves the
+ * current mode fires: a root sitting at the restart point cannot re-fire.
+ *
+ * Method: Adams-Moulton with fixed-point iteration. The drive line is not
+ * stiff at the study's parameters (fastest mode ~ 22 rad/s, damping ratio
+ * ~ 0.05), so no Jacobian or linear solve is needed.
+ */
+#include "cvtbench/sim.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
+
+enum root_kind { ROOT_SHAFT_TORQUE, ROOT_IDLE, ROOT_BUMP_BELOW, ROOT_BUMP_ABOVE };
+#define MAX_ROOTS 4
+
+/* Steps allowed per call of cvt_sim_advance before it gives up: generous for
+ * a day-long run, small enough that a runaway corner fails in seconds. */
+#define STEP_BUDGET_BASE 200000L
+#define STEP_BUDGET_PER_SECOND 50000.0
+
+struct sampler {
+	double every;
+	long k;              /* index of the next sample */
+	int with_geometry;
+	cvt_sample_fn fn;
+	void *ctx;
+};
+
+struct cvt_sim {
+	SUNContext sunctx;
+	void *cvode;
+	N_Vector y, atol;
+	SUNNonlinearSolver nls;
+
+	struct cvt_model model;
+	double t;             /* complete up to here */
+	double t_seg;         /* start of the current segment */
+	double tn;            /* solver time, >= t unless a restart is pending */
+	double next_stop;     /* from the player */
+	double tstop_set;     /* the stop time CVODE has now (NAN if none) */
+	int restart_pending;  /* restart at t from ycur before the next step */
+	int started;          /* a step has been taken: initial state is fixed */
+	double ycur[CVT_NY];
+
+	double stored0;       /* stored energy at t = 0 */
+	double param_work;    /* stored-energy jumps from parameter changes */
+	long steps_before, rhs_before; /* work of finished segments */
+
+	int nroots;
+	enum root_kind roots[MAX_ROOTS];
+	int rootdir[MAX_ROOTS];
+	double edge_below, edge_above; /* bump edges around x */
+
+	struct sampler samplers[CVT_SIM_MAX_SAMPLERS];
+	int nsamplers;
+	char solver_msg[256];
+};
+
+static double time_tol(double t)
+{
+	return 1e-12 * (fabs(t) > 1 ? fabs(t) : 1);
+}
+
+static int rhs_cb(sunrealtype t, N_Vector y, N_Vector ydot, void *user)
+{
+	const struct cvt_sim *sim = user;
+	return cvt_model_rhs(&sim->model, t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
+}
+
+static int roots_cb(sunrealtype t, N_Vector yv, sunrealtype *g, void *user)
+{
+	const struct cvt_sim *sim = user;
+	const double *y = N_VGetArrayPointer(yv);
+	for (int k = 0; k < sim->nroots; k++) {
+		switch (sim->roots[k]) {
+		case ROOT_SHAFT_TORQUE:
+			g[k] = cvt_model_shaft_torque(&sim->model, t, y);
+			break;
+		case ROOT_IDLE:
+			g[k] = y[CVT_Y_WF] - sim->model.p.w_idle;
+			break;
+		case ROOT_BUMP_BELOW:
+			g[k] = y[CVT_Y_X] - sim->edge_below;
+			break;
+		case ROOT_BUMP_ABOVE:
+			g[k] = y[CVT_Y_X] - sim->edge_above;
+			break;
+		}
+	}
+	return 0;
+}
+
+/* CVODE reports through this instead of printing: the core does no I/O. */
+static void error_cb(int code, const char *module, const char *function, char *msg, void *user)
+{
+	struct cvt_sim *sim = user;
+	(void)module;
+	if (code < 0)
+		snprintf(sim->solver_msg, sizeof sim->solver_msg, "%s: %s", function, msg);
+}
+
+static int solver_error(struct cvt_sim *sim, int flag, const char *call, struct cvt_error *err)
+{
+	char *name = CVodeGetReturnFlagName(flag);
+	cvt_error_set(err, "solver failed at t = %.9g s: %s returned %s%s%s", sim->tn, call,
+		      name ? name : "an error", sim->solver_msg[0] ? " — " : "", sim->solver_msg);
+	free(name);
+	return -1;
+}
+
+#define CHECK(sim, call, err) \
+	do { \
+		int flag_ = (call); \
+		if (flag_ < 0) \
+			return solver_error((sim), flag_, #call, (err)); \
+	} while (0)
+
+/* Which roots this segment needs, with the direction that leaves the mode. */
+static void plan_roots(struct cvt_sim *sim)
+{
+	const struct cvt_model *m = &sim->model;
+	const struct cvt_params *p = &m->p;
+	int n = 0;
+	if (p->eta_mode == CVT_ETA_DISSIPATIVE && p->eta < 1) {
+		sim->roots[n] = ROOT_SHAFT_TORQUE;
+		sim->rootdir[n++] = m->modes.power_back ? 1 : -1;
+	}
+	if (p->engine == CVT_ENGINE_POWER) {
+		sim->roots[n] = ROOT_IDLE;
+		sim->rootdir[n++] = m->modes.below_idle ? 1 : -1;
+	}
+	if (p->load == CVT_LOAD_IRREGULAR) {
+		const struct cvt_bump_cursor *b = &m->modes.bump;
+		if (m->modes.in_bump) {
+			sim->edge_below = b->xj;
+			sim->edge_above = b->xj + CVT_BUMP_LENGTH;
+		} else {
+			sim->edge_below = b->j > 0 ? b->xj + CVT_BUMP_LENGTH : -INFINITY;
+			sim->edge_above = cvt_bump_next_start(b);
+		}
+		if (isfinite(sim->edge_below)) {
+			sim->roots[n] = ROOT_BUMP_BELOW;
+			sim->rootdir[n++] = -1;
+		}
+		sim->roots[n] = ROOT_BUMP_ABOVE;
+		sim->rootdir[n++] = 1;
+	}
+	sim->nroots = n;
+}
+
+static void set_tolerances(struct cvt_sim *sim)
+{
+	/* absolute floors scaled to each component's typical size */
+	static const double scale[CVT_NY] = { 1e-2, 1, 1, 1, 1, 1, 1, 1, 1, 1 };
+	double *atol = N_VGetArrayPointer(sim->atol);
+	for (int k = 0; k < CVT_NY; k++)
+		atol[k] = sim->model.p.rtol * scale[k];
+}
+
+static void count_work(struct cvt_sim *sim)
+{
+	long nst = 0, nfe = 0;
+	if (!sim->cvode)
+		return;
+	CVodeGetNumSteps(sim->cvode, &nst);
+	CVodeGetNumRhsEvals(sim->cvode, &nfe);
+	sim->steps_before += nst;
+	sim->rhs_before += nfe;
+}
+
+/* Starts a new segment at sim->t from sim->ycur. */
+static int restart(struct cvt_sim *sim, struct cvt_error *err)
+{
+	double *y = N_VGetArrayPointer(sim->y);
+	memcpy(y, sim->ycur, sizeof sim->ycur);
+	plan_roots(sim);
+	set_tolerances(sim);
+	if (!sim->cvode) {
+		sim->cvode = CVodeCreate(CV_ADAMS, sim->sunctx);
+		if (!sim->cvode)
+			return cvt_error_set(err, "solver failed: out of memory");
+		CHECK(sim, CVodeSetErrHandlerFn(sim->cvode, error_cb, sim), err);
+		CHECK(sim, CVodeInit(sim->cvode, rhs_cb, sim->t, sim->y), err);
+		CHECK(sim, CVodeSetUserData(sim->cvode, sim), err);
+		sim->nls = SUNNonlinSol_FixedPoint(sim->y, 0, sim->sunctx);
+		if (!sim->nls)
+			return cvt_error_set(err, "solver failed: out of memory");
+		CHECK(sim, CVodeSetNonlinearSolver(sim->cvode, sim->nls), err);
+		CHECK(sim, CVodeSetMaxNumSteps(sim->cvode, -1), err);
+		CHECK(sim, CVodeSetNoInactiveRootWarn(sim->cvode), err);
+	} else {
+		count_work(sim);
+		CHECK(sim, CVodeReInit(sim->cvode, sim->t, sim->y), err);
+	}
+	CHECK(sim, CVodeSVtolerances(sim->cvode, sim->model.p.rtol, sim->atol), err);
+	CHECK(sim, CVodeRootInit(sim->cvode, sim->nroots, sim->nroots ? roots_cb : NULL), err);
+	if (sim->nroots)
+		CHECK(sim, CVodeSetRootDirection(sim->cvode, sim->rootdir), err);
+	sim->tstop_set = NAN;
+	sim->t_seg = sim->tn = sim->t;
+	sim->restart_pending = 0;
+	return 0;
+}
+
+int cvt_sim_create(struct cvt_sim **out, const struct cvt_params *p, struct cvt_error *err)
+{
+	*out = NULL;
+	if (cvt_params_validate(p, err))
+		return -1;
+	struct cvt_sim *sim = calloc(1, sizeof *sim);
+	if (!sim)
+		return cvt_error_set(err, "out of memory");
+	if (SUNContext_Create(NULL, &sim->sunctx)) {
+		free(sim);
+		return cvt_error_set(err, "solver failed: cannot create a SUNDIALS context");
+	}
+	sim->y = N_VNew_Serial(CVT_NY, sim->sunctx);
+	sim->atol = N_VNew_Serial(CVT_NY, sim->sunctx);
+	if (!sim->y || !sim->atol) {
+		cvt_sim_free(sim);
+		return cvt_error_set(err, "out of memory");
+	}
+	cvt_model_init(&sim->model, p);
+	cvt_model_initial_state(&sim->model, sim->ycur);
+	sim->stored0 = cvt_model_stored_energy(&sim->model, sim->ycur);
+	sim->next_stop = INFINITY;
+	sim->restart_pending = 1;
+	*out = sim;
+	return 0;
+}
+
+void cvt_sim_free(struct cvt_sim *sim)
+{
+	if (!sim)
+		return;
+	if (sim->cvode)
+		CVodeFree(&sim->cvode);
+	if (sim->nls)
+		SUNNonlinSolFree(sim->nls);
+	if (sim->y)
+		N_VDestroy(sim->y);
+	if (sim->atol)
+		N_VDestroy(sim->atol);
+	SUNContext_Free(&sim->sunctx);
+	free(sim);
+}
+
+int cvt_sim_add_sampler(struct cvt_sim *sim, double every, int with_geometry,
+			cvt_sample_fn fn, void *ctx, struct cvt_error *err)
+{
+	if (!(every > 0) || !isfinite(every))
+		return cvt_error_set(err, "sample interval %g must be a positive number of seconds", every);
+	if (sim->nsamplers == CVT_SIM_MAX_SAMPLERS)
+		return cvt_error_set(err, "too many samplers");
+	struct sampler *s = &sim->samplers[sim->nsamplers++];
+	s->every = every;
+	s->k = (long)ceil(sim->t / every - 1e-9);
+	if (s->k < 0)
+		s->k = 0;
+	s->with_geometry = with_geometry;
+	s->fn = fn;
+	s->ctx = ctx;
+	return 0;
+}
+
+double cvt_sim_time(const struct cvt_sim *sim) { return sim->t; }
+const struct cvt_params *cvt_sim_params(const struct cvt_sim *sim) { return &sim->model.p; }
+const struct cvt_model *cvt_sim_model(const struct cvt_sim *sim) { return &sim->model; }
+void cvt_sim_set_next_stop(struct cvt_sim *sim, double t) { sim->next_stop = t; }
+
+/* The state at time t, which lies in the segment's last step (or is t). */
+static void state_at(struct cvt_sim *sim, double t, double *y)
+{
+	if (sim->restart_pending || t == sim->tn) {
+		memcpy(y, sim->restart_pending ? sim->ycur : N_VGetArrayPointer(sim->y),
+		       CVT_NY * sizeof *y);
+		return;
+	}
+	N_Vector tmp = N_VMake_Serial(CVT_NY, y, sim->sunctx);
+	if (t < sim->t_seg)
+		t = sim->t_seg;
+	if (tmp) {
+		CVodeGetDky(sim->cvode, t, 0, tmp);
+		N_VDestroy(tmp);
+	}
+}
+
+/* Delivers every sample before `limit` (or at it, when inclusive). */
+static void emit_samples(struct cvt_sim *sim, double limit, int inclusive)
+{
+	double tol = time_tol(limit);
+	for (int k = 0; k < sim->nsamplers; k++) {
+		struct sampler *s = &sim->samplers[k];
+		for (;;) {
+			double ts = (double)s->k * s->every;
+			if (inclusive ? ts > limit + tol : ts >= limit - tol)
+				break;
+			double y[CVT_NY];
+			struct cvt_point pt;
+			double te = ts < sim->t_seg ? sim->t_seg : ts > sim->tn ? sim->tn : ts;
+			state_at(sim, te, y);
+			cvt_model_point(&sim->model, te, y, s->with_geometry, &pt);
+			pt.t = ts;
+			s->fn(s->ctx, &pt);
+			s->k++;
+		}
+	}
+}
+
+/* The segment ended on a root: switch the mode it belongs to. */
+static void apply_roots(struct cvt_sim *sim)
+{
+	int found[MAX_ROOTS] = { 0 };
+	struct cvt_modes *md = &sim->model.modes;
+	CVodeGetRootInfo(sim->cvode, found);
+	for (int k = 0; k < sim->nroots; k++) {
+		if (!found[k])
+			continue;
+		switch (sim->roots[k]) {
+		case ROOT_SHAFT_TORQUE:
+			md->power_back = found[k] < 0;
+			break;
+		case ROOT_IDLE:
+			md->below_idle = found[k] < 0;
+			break;
+		case ROOT_BUMP_ABOVE:
+			if (md->in_bump) {
+				md->in_bump = 0;
+			} else {
+				cvt_bump_cursor_forward(&md->bump);
+				md->in_bump = 1;
+			}
+			break;
+		case ROOT_BUMP_BELOW:
+			if (md->in_bump) {
+				md->in_bump = 0;
+				cvt_bump_cursor_back(&md->bump);
+			} else {
+				md->in_bump = 1;
+			}
+			break;
+		}
+	}
+}
+
+int cvt_sim_advance(struct cvt_sim *sim, double target, int stop_exactly, struct cvt_error *err)
+{
+	if (!(target >= sim->t - time_tol(sim->t)) || !isfinite(target))
+		return cvt_error_set(err, "cannot advance from t = %g s to %g s", sim->t, target);
+	if (!sim->restart_pending && stop_exactly && sim->tn > target) {
+		/* the solver ran ahead (a frame without stop): restart at target */
+		emit_samples(sim, target, 0);
+		state_at(sim, target, sim->ycur);
+		sim->t = target;
+		sim->restart_pending = 1;
+		return 0;
+	}
+	if (sim->restart_pending && restart(sim, err))
+		return -1;
+	long budget = STEP_BUDGET_BASE + (long)(STEP_BUDGET_PER_SECOND * (target - sim->t));
+	long steps = 0;
+	double *y = N_VGetArrayPointer(sim->y);
+	for (;;) {
+		emit_samples(sim, sim->tn < target ? sim->tn : target, 0);
+		if (stop_exactly ? sim->tn == target : sim->tn >= target)
+			break;
+		double ahead = sim->tn + time_tol(sim->tn);
+		double kink = cvt_schedule_kink(&sim->model.sched);
+		double tstop = kink > ahead ? kink : INFINITY;
+		if (sim->next_stop > ahead && sim->next_stop < tstop)
+			tstop = sim->next_stop;
+		if (stop_exactly && target < tstop)
+			tstop = target;
+		if (isfinite(tstop) && tstop != sim->tstop_set) {
+			CHECK(sim, CVodeSetStopTime(sim->cvode, tstop), err);
+			sim->tstop_set = tstop;
+		}
+		if (++steps > budget)
+			return cvt_error_set(err, "solver failed at t = %.9g s: more than %ld steps "
+					     "to reach t = %g s (the parameters make the system too stiff)",
+					     sim->tn, budget, target);
+		double tret;
+		sim->solver_msg[0] = '\0';
+		int flag = CVode(sim->cvode, sim->t_seg + 1.0, sim->y, &tret, CV_ONE_STEP);
+		if (flag < 0)
+			return solver_error(sim, flag, "CVode", err);
+		sim->started = 1;
+		sim->tn = tret;
+		for (int k = 0; k < CVT_NY; k++)
+			if (!isfinite(y[k]))
+				return cvt_error_set(err, "solver failed at t = %.9g s: the state is not finite", tret);
+		if (flag == CV_TSTOP_RETURN)
+			sim->tstop_set = NAN; /* CVODE clears it once reached */
+		int at_kink = flag == CV_TSTOP_RETURN && tret >= kink - time_tol(kink);
+		if (flag == CV_ROOT_RETURN || at_kink) {
+			/* a switch of the right-hand side: new segment from here */
+			emit_samples(sim, tret < target ? tret : target, 0);
+			if (flag == CV_ROOT_RETURN)
+				apply_roots(sim);
+			struct cvt_schedule *sc = &sim->model.sched;
+			if (at_kink) /* the ratio has arrived: hold it exactly */
+				cvt_schedule_init(sc, tret, sc->target, sc->rate, sc->kind, sc->target);
+			memcpy(sim->ycur, y, sizeof sim->ycur);
+			sim->t = tret;
+			if (restart(sim, err))
+				return -1;
+		}
+	}
+	sim->t = target;
+	return 0;
+}
+
+void cvt_sim_flush(struct cvt_sim *sim)
+{
+	emit_samples(sim, sim->t, 1);
+}
+
+/* The state at the current time becomes the start of a new segment. */
+static void begin_change(struct cvt_sim *sim)
+{
+	if (!sim->restart_pending) {
+		state_at(sim, sim->t, sim->ycur);
+		sim->restart_pending = 1;
+	}
+}
+
+int cvt_sim_set(struct cvt_sim *sim, const struct cvt_param_info *pi, double value,
+		struct cvt_error *err)
+{
+	struct cvt_params next = sim->model.p;
+	if (cvt_param_set(&next, pi, value, err) || cvt_params_validate(&next, err))
+		return -1;
+	begin_change(sim);
+	struct cvt_model *m = &sim->model;
+	double stored_before = cvt_model_stored_energy(m, sim->ycur);
+	struct cvt_params prev = m->p;
+	m->p = next;
+	cvt_model_refresh(m);
+	if (next.rate != prev.rate)
+		cvt_schedule_set_rate(&m->sched, sim->t, next.rate);
+	if ((m->sched.kind == CVT_TARGET_MAX && next.ratio_max != prev.ratio_max) ||
+	    (m->sched.kind == CVT_TARGET_MIN && next.ratio_min != prev.ratio_min))
+		cvt_schedule_retarget(&m->sched, sim->t, m->sched.kind,
+				      m->sched.kind == CVT_TARGET_MAX ? next.ratio_max : next.ratio_min);
+	if (!sim->started && sim->t == 0) {
+		/* nothing has run yet: the initial state follows the parameters */
+		enum cvt_target kind = m->sched.kind;
+		double target = kind == CVT_TARGET_MAX ? next.ratio_max :
+				kind == CVT_TARGET_MIN ? next.ratio_min : m->sched.target;
+		cvt_schedule_init(&m->sched, 0, next.ratio0, next.rate, kind,
+				  kind == CVT_TARGET_VALUE && target == prev.ratio0 ? next.ratio0 : target);
+		cvt_model_initial_state(m, sim->ycur);
+		sim->stored0 = cvt_model_stored_energy(m, sim->ycur);
+		sim->param_work = 0;
+	} else {
+		cvt_model_lock_modes(m, sim->t, sim->ycur);
+		sim->param_work += cvt_model_stored_energy(m, sim->ycur) - stored_before;
+	}
+	return 0;
+}
+
+int cvt_sim_ratio(struct cvt_sim *sim, enum cvt_ratio_command cmd, double value,
+		  struct cvt_error *err)
+{
+	struct cvt_model *m = &sim->model;
+	const struct cvt_param_info *range = cvt_param_find("ratio_max");
+	enum cvt_target kind = CVT_TARGET_VALUE;
+	double target = value;
+	switch (cmd) {
+	case CVT_ACCELERATE:
+		kind = CVT_TARGET_MAX;
+		target = m->p.ratio_max;
+		break;
+	case CVT_DECELERATE:
+		kind = CVT_TARGET_MIN;
+		target = m->p.ratio_min;
+		break;
+	case CVT_HOLD:
+		target = cvt_schedule_ratio(&m->sched, sim->t);
+		break;
+	case CVT_RATIO: {
+		struct cvt_geometry g;
+		if (!(value >= range->min && value <= range->max))
+			return cvt_error_set(err, "ratio %.10g is out of range: allowed [%g, %g]",
+					     value, range->min, range->max);
+		if (cvt_geometry_solve(m->p.a, m->p.L, value, &g, err))
+			return -1;
+		break;
+	}
+	}
+	begin_change(sim);
+	cvt_schedule_retarget(&m->sched, sim->t, kind, target);
+	return 0;
+}
+
+void cvt_sim_point(struct cvt_sim *sim, struct cvt_point *pt)
+{
+	double y[CVT_NY];
+	state_at(sim, sim->t, y);
+	cvt_model_point(&sim->model, sim->t, y, 1, pt);
+}
+
+long cvt_sim_steps(const struct cvt_sim *sim)
+{
+	long nst = 0;
+	if (sim->cvode)
+		CVodeGetNumSteps(sim->cvode, &nst);
+	return sim->steps_before + nst;
+}
+
+long cvt_sim_rhs_evals(const struct cvt_sim *sim)
+{
+	long nfe = 0;
+	if (sim->cvode)
+		CVodeGetNumRhsEvals(sim->cvode, &nfe);
+	return sim->rhs_before + nfe;
+}
+
+double cvt_sim_energy_residual(struct cvt_sim *sim)
+{
+	double y[CVT_NY];
+	state_at(sim, sim->t, y);
+	double e_engine = y[CVT_Y_E_ENGINE];
+	double d_stored = cvt_model_stored_energy(&sim->model, y) - sim->stored0 - sim->param_work;
+	double losses = y[CVT_Y_L_FLYWHEEL] + y[CVT_Y_L_CVT] + y[CVT_Y_L_DAMPER] + y[CVT_Y_L_DRAG] +
+			y[CVT_Y_W_ROAD];
+	double scale = fabs(e_engine);
+	if (fabs(d_stored) > scale)
+		scale = fabs(d_stored);
+	if (scale < 1)
+		scale = 1;
+	return fabs(e_engine - d_stored - losses) / scale;
+}

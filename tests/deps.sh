@@ -1,0 +1,30 @@
+#!/bin/sh
+# Checks for the build's Debian packages and installs only what is missing.
+# Probes headers and pkg-config names rather than dpkg, so a machine with the
+# libraries built by hand is left alone.
+missing=""
+probe_header() { # header package
+	printf '#include <%s>\n' "$1" | ${CC:-cc} -E -x c - >/dev/null 2>&1 || missing="$missing $2"
+}
+probe_cmd() { # command package
+	command -v "$1" >/dev/null 2>&1 || missing="$missing $2"
+}
+probe_cmd pkg-config pkg-config
+probe_header cvode/cvode.h libsundials-dev
+probe_header ncurses.h libncurses-dev
+probe_header readline/readline.h libreadline-dev
+probe_header fftw3.h libfftw3-dev
+printf '#include <stdarg.h>\n#include <stddef.h>\n#include <setjmp.h>\n#include <stdint.h>\n#include <cmocka.h>\n' |
+	${CC:-cc} -E -x c - >/dev/null 2>&1 || missing="$missing libcmocka-dev"
+probe_cmd tmux tmux
+probe_cmd gnuplot gnuplot-nox
+probe_cmd mandoc mandoc
+[ -z "$missing" ] && exit 0
+echo "deps: installing missing packages:$missing"
+sudo=""
+[ "$(id -u)" -ne 0 ] && sudo=sudo
+export DEBIAN_FRONTEND=noninteractive
+$sudo apt-get update -q >/dev/null && $sudo apt-get install -y -q $missing >/dev/null || {
+	echo "deps: could not install:$missing (install them, then run make again)" >&2
+	exit 1
+}

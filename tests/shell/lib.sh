@@ -1,0 +1,38 @@
+# Shared helpers for shell tests: source it, then call check/ok/not_ok.
+# Each check prints "ok - NAME" or "not ok - NAME" (counted by tests/run.sh).
+set -u
+: "${CVTBENCH:?run through make test}"
+TMP=$(mktemp -d "${TMPDIR:-/tmp}/cvtbench-test.XXXXXX")
+trap 'rm -rf "$TMP"' EXIT
+cd "$CVT_TOP" || exit 1
+
+ok() { echo "ok - $*"; }
+not_ok() { echo "not ok - $*"; }
+
+# check NAME COMMAND...: passes when COMMAND exits 0.
+check() {
+	name=$1; shift
+	if "$@"; then ok "$name"; else not_ok "$name"; fi
+}
+
+# expect_status NAME STATUS COMMAND...: runs COMMAND, output in $TMP/out, $TMP/err.
+expect_status() {
+	name=$1; want=$2; shift 2
+	"$@" >"$TMP/out" 2>"$TMP/err"
+	got=$?
+	if [ "$got" -eq "$want" ]; then ok "$name"; else
+		not_ok "$name (exit $got, expected $want)"; sed 's/^/#   /' "$TMP/err" | head -5
+	fi
+}
+
+# expect_text NAME FILE TEXT: FILE contains TEXT literally.
+expect_text() {
+	if grep -qF -- "$3" "$2"; then ok "$1"; else
+		not_ok "$1 (no '$3' in $2)"; sed 's/^/#   /' "$2" | head -5
+	fi
+}
+
+# expect_same NAME FILE1 FILE2: byte-identical.
+expect_same() {
+	if cmp -s "$2" "$3"; then ok "$1"; else not_ok "$1 ($2 and $3 differ)"; diff "$2" "$3" | head -10 | sed 's/^/#   /'; fi
+}
