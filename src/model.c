@@ -167,3 +167,20 @@ double cvt_model_stored_energy(const struct cvt_model *m, const double y[CVT_NY]
 	double wf = y[CVT_Y_WF], wv = y[CVT_Y_WV], e = y[CVT_Y_TWIST];
 	return 0.5 * (p->Jf * wf * wf + p->Jv * wv * wv + p->kt * e * e);
 }
+
+void cvt_model_point_light(const struct cvt_model *m, double t, const double y[CVT_NY],
+			   struct cvt_point *pt)
+{
+	const struct cvt_params *p = &m->p;
+	pt->t = t;
+	memcpy(pt->y, y, sizeof pt->y);
+	pt->ratio = cvt_schedule_ratio(&m->sched, t);
+	pt->ratio_rate = cvt_schedule_ratio_rate(&m->sched, t);
+	pt->twist_rate = pt->ratio * y[CVT_Y_WF] - y[CVT_Y_WV];
+	pt->T_s = p->kt * y[CVT_Y_TWIST] + p->ct * pt->twist_rate;
+	pt->v = p->rw * y[CVT_Y_WV];
+	pt->T_p = pt->ratio * pt->T_s *
+		  (p->eta_mode == CVT_ETA_DISSIPATIVE && m->modes.power_back ? p->eta : 1 / p->eta);
+	pt->T_e = pt->T_bf = pt->T_ex = pt->T_drag = pt->m_road = NAN;
+	pt->has_geometry = 0;
+}

@@ -28,6 +28,7 @@
 
 enum root_kind { ROOT_SHAFT_TORQUE, ROOT_IDLE, ROOT_BUMP_BELOW, ROOT_BUMP_ABOVE };
 #define MAX_ROOTS 4
+#define CVT_MAX_ORDER 12 /* Adams */
 
 /* Steps allowed per call of cvt_sim_advance before it gives up: generous for
  * a day-long run, small enough that a runaway corner fails in seconds. */
@@ -37,7 +38,7 @@ enum root_kind { ROOT_SHAFT_TORQUE, ROOT_IDLE, ROOT_BUMP_BELOW, ROOT_BUMP_ABOVE 
 struct sampler {
 	double every;
 	long k;              /* index of the next sample */
-	int with_geometry;
+	unsigned flags;
 	cvt_sample_fn fn;
 	void *ctx;
 };
@@ -45,7 +46,7 @@ struct sampler {
 struct cvt_sim {
 	SUNContext sunctx;
 	void *cvode;
-	N_Vector y, atol;
+	N_Vector y;
 	SUNNonlinearSolver nls;
 
 	struct cvt_model model;
@@ -55,6 +56,10 @@ struct cvt_sim {
 	double next_stop;     /* from the player */
 	double tstop_set;     /* the stop time CVODE has now (NAN if none) */
 	int restart_pending;  /* restart at t from ycur before the next step */
+	int switch_pending;   /* the solver stopped at a root or kink at tn that
+			       * a later advance has not reached yet */
+	int switch_roots[MAX_ROOTS];
+	int switch_at_kink;
 	int started;          /* a step has been taken: initial state is fixed */
 	double ycur[CVT_NY];
 
@@ -66,6 +71,13 @@ struct cvt_sim {
 	enum root_kind roots[MAX_ROOTS];
 	int rootdir[MAX_ROOTS];
 	double edge_below, edge_above; /* bump edges around x */
+
+	/* the last step's interpolant as a Taylor polynomial about tn:
+	 * y(t) = sum_k taylor[k] (t - tn)^k, built once per step on demand */
+	N_Vector dky;
+	double taylor[CVT_MAX_ORDER + 1][CVT_NY];
+	int taylor_q;
+	int taylor_ready;
 
 	struct sampler samplers[CVT_SIM_MAX_SAMPLERS];
 	int nsamplers;
@@ -164,13 +176,25 @@ static void plan_roots(struct cvt_sim *sim)
 	sim->nroots = n;
 }
 
-static void set_tolerances(struct cvt_sim *sim)
+/*
+ * Error weights: w_i = 1 / (rtol (rel_i |y_i| + abs_i)). The twist rate is the
+ * small difference i wf - wv of two large speeds, so the speeds get a relative
+ * weight REL_SPEED times rtol: otherwise their allowed error, integrated,
+ * dominates the twist (the analytic spring limit shows it). The ledger and the
+ * distance feed nothing back and take plain rtol.
+ */
+#define REL_SPEED 0.01
+static const double weight_rel[CVT_NY] = { 1, REL_SPEED, REL_SPEED, 1, 1, 1, 1, 1, 1, 1 };
+static const double weight_abs[CVT_NY] = { 1e-2, 1e-2, 1e-2, 1, 1, 1, 1, 1, 1, 1 };
+
+static int weights_cb(N_Vector yv, N_Vector wv, void *user)
 {
-	/* absolute floors scaled to each component's typical size */
-	static const double scale[CVT_NY] = { 1e-2, 1, 1, 1, 1, 1, 1, 1, 1, 1 };
-	double *atol = N_VGetArrayPointer(sim->atol);
+	const struct cvt_sim *sim = user;
+	const double *y = N_VGetArrayPointer(yv);
+	double *w = N_VGetArrayPointer(wv), rtol = sim->model.p.rtol;
 	for (int k = 0; k < CVT_NY; k++)
-		atol[k] = sim->model.p.rtol * scale[k];
+		w[k] = 1 / (rtol * (weight_rel[k] * fabs(y[k]) + weight_abs[k]));
+	return 0;
 }
 
 static void count_work(struct cvt_sim *sim)
@@ -190,7 +214,6 @@ static int restart(struct cvt_sim *sim, struct cvt_error *err)
 	double *y = N_VGetArrayPointer(sim->y);
 	memcpy(y, sim->ycur, sizeof sim->ycur);
 	plan_roots(sim);
-	set_tolerances(sim);
 	if (!sim->cvode) {
 		sim->cvode = CVodeCreate(CV_ADAMS, sim->sunctx);
 		if (!sim->cvode)
@@ -208,12 +231,13 @@ static int restart(struct cvt_sim *sim, struct cvt_error *err)
 		count_work(sim);
 		CHECK(sim, CVodeReInit(sim->cvode, sim->t, sim->y), err);
 	}
-	CHECK(sim, CVodeSVtolerances(sim->cvode, sim->model.p.rtol, sim->atol), err);
+	CHECK(sim, CVodeWFtolerances(sim->cvode, weights_cb), err);
 	CHECK(sim, CVodeRootInit(sim->cvode, sim->nroots, sim->nroots ? roots_cb : NULL), err);
 	if (sim->nroots)
 		CHECK(sim, CVodeSetRootDirection(sim->cvode, sim->rootdir), err);
 	sim->tstop_set = NAN;
 	sim->t_seg = sim->tn = sim->t;
+	sim->taylor_ready = 0;
 	sim->restart_pending = 0;
 	return 0;
 }
@@ -231,8 +255,8 @@ int cvt_sim_create(struct cvt_sim **out, const struct cvt_params *p, struct cvt_
 		return cvt_error_set(err, "solver failed: cannot create a SUNDIALS context");
 	}
 	sim->y = N_VNew_Serial(CVT_NY, sim->sunctx);
-	sim->atol = N_VNew_Serial(CVT_NY, sim->sunctx);
-	if (!sim->y || !sim->atol) {
+	sim->dky = N_VNew_Serial(CVT_NY, sim->sunctx);
+	if (!sim->y || !sim->dky) {
 		cvt_sim_free(sim);
 		return cvt_error_set(err, "out of memory");
 	}
@@ -255,13 +279,13 @@ void cvt_sim_free(struct cvt_sim *sim)
 		SUNNonlinSolFree(sim->nls);
 	if (sim->y)
 		N_VDestroy(sim->y);
-	if (sim->atol)
-		N_VDestroy(sim->atol);
+	if (sim->dky)
+		N_VDestroy(sim->dky);
 	SUNContext_Free(&sim->sunctx);
 	free(sim);
 }
 
-int cvt_sim_add_sampler(struct cvt_sim *sim, double every, int with_geometry,
+int cvt_sim_add_sampler(struct cvt_sim *sim, double every, unsigned flags,
 			cvt_sample_fn fn, void *ctx, struct cvt_error *err)
 {
 	if (!(every > 0) || !isfinite(every))
@@ -273,7 +297,7 @@ int cvt_sim_add_sampler(struct cvt_sim *sim, double every, int with_geometry,
 	s->k = (long)ceil(sim->t / every - 1e-9);
 	if (s->k < 0)
 		s->k = 0;
-	s->with_geometry = with_geometry;
+	s->flags = flags;
 	s->fn = fn;
 	s->ctx = ctx;
 	return 0;
@@ -284,6 +308,28 @@ const struct cvt_params *cvt_sim_params(const struct cvt_sim *sim) { return &sim
 const struct cvt_model *cvt_sim_model(const struct cvt_sim *sim) { return &sim->model; }
 void cvt_sim_set_next_stop(struct cvt_sim *sim, double t) { sim->next_stop = t; }
 
+/* Builds the Taylor form of the last step's interpolant (CVODE's Nordsieck
+ * polynomial, exactly): one CVodeGetDky per derivative order per step
+ * instead of one per sample. */
+static void build_taylor(struct cvt_sim *sim)
+{
+	int q = 1;
+	CVodeGetLastOrder(sim->cvode, &q);
+	if (q > CVT_MAX_ORDER)
+		q = CVT_MAX_ORDER;
+	double factorial = 1;
+	const double *d = N_VGetArrayPointer(sim->dky);
+	for (int k = 0; k <= q; k++) {
+		if (k > 0)
+			factorial *= k;
+		CVodeGetDky(sim->cvode, sim->tn, k, sim->dky);
+		for (int j = 0; j < CVT_NY; j++)
+			sim->taylor[k][j] = d[j] / factorial;
+	}
+	sim->taylor_q = q;
+	sim->taylor_ready = 1;
+}
+
 /* The state at time t, which lies in the segment's last step (or is t). */
 static void state_at(struct cvt_sim *sim, double t, double *y)
 {
@@ -292,12 +338,17 @@ static void state_at(struct cvt_sim *sim, double t, double *y)
 		       CVT_NY * sizeof *y);
 		return;
 	}
-	N_Vector tmp = N_VMake_Serial(CVT_NY, y, sim->sunctx);
 	if (t < sim->t_seg)
 		t = sim->t_seg;
-	if (tmp) {
-		CVodeGetDky(sim->cvode, t, 0, tmp);
-		N_VDestroy(tmp);
+	if (!sim->taylor_ready)
+		build_taylor(sim);
+	double s = t - sim->tn;
+	int q = sim->taylor_q;
+	for (int j = 0; j < CVT_NY; j++) {
+		double v = sim->taylor[q][j];
+		for (int k = q - 1; k >= 0; k--)
+			v = v * s + sim->taylor[k][j];
+		y[j] = v;
 	}
 }
 
@@ -315,7 +366,10 @@ static void emit_samples(struct cvt_sim *sim, double limit, int inclusive)
 			struct cvt_point pt;
 			double te = ts < sim->t_seg ? sim->t_seg : ts > sim->tn ? sim->tn : ts;
 			state_at(sim, te, y);
-			cvt_model_point(&sim->model, te, y, s->with_geometry, &pt);
+			if (s->flags & CVT_SAMPLE_LIGHT)
+				cvt_model_point_light(&sim->model, te, y, &pt);
+			else
+				cvt_model_point(&sim->model, te, y, (s->flags & CVT_SAMPLE_GEOMETRY) != 0, &pt);
 			pt.t = ts;
 			s->fn(s->ctx, &pt);
 			s->k++;
@@ -326,9 +380,8 @@ static void emit_samples(struct cvt_sim *sim, double limit, int inclusive)
 /* The segment ended on a root: switch the mode it belongs to. */
 static void apply_roots(struct cvt_sim *sim)
 {
-	int found[MAX_ROOTS] = { 0 };
+	const int *found = sim->switch_roots;
 	struct cvt_modes *md = &sim->model.modes;
-	CVodeGetRootInfo(sim->cvode, found);
 	for (int k = 0; k < sim->nroots; k++) {
 		if (!found[k])
 			continue;
@@ -359,15 +412,31 @@ static void apply_roots(struct cvt_sim *sim)
 	}
 }
 
+/* Switches the modes at the pending root or kink and starts a new segment there. */
+static int take_switch(struct cvt_sim *sim, struct cvt_error *err)
+{
+	sim->switch_pending = 0;
+	apply_roots(sim);
+	struct cvt_schedule *sc = &sim->model.sched;
+	if (sim->switch_at_kink) /* the ratio has arrived: hold it exactly */
+		cvt_schedule_init(sc, sim->tn, sc->target, sc->rate, sc->kind, sc->target);
+	memcpy(sim->ycur, N_VGetArrayPointer(sim->y), sizeof sim->ycur);
+	sim->t = sim->tn;
+	return restart(sim, err);
+}
+
 int cvt_sim_advance(struct cvt_sim *sim, double target, int stop_exactly, struct cvt_error *err)
 {
 	if (!(target >= sim->t - time_tol(sim->t)) || !isfinite(target))
 		return cvt_error_set(err, "cannot advance from t = %g s to %g s", sim->t, target);
 	if (!sim->restart_pending && stop_exactly && sim->tn > target) {
-		/* the solver ran ahead (a frame without stop): restart at target */
+		/* the solver ran ahead (a frame without stop): restart at target,
+		 * from the last step's interpolant; a switch beyond it will be
+		 * found again */
 		emit_samples(sim, target, 0);
 		state_at(sim, target, sim->ycur);
 		sim->t = target;
+		sim->switch_pending = 0;
 		sim->restart_pending = 1;
 		return 0;
 	}
@@ -378,6 +447,13 @@ int cvt_sim_advance(struct cvt_sim *sim, double target, int stop_exactly, struct
 	double *y = N_VGetArrayPointer(sim->y);
 	for (;;) {
 		emit_samples(sim, sim->tn < target ? sim->tn : target, 0);
+		if (sim->switch_pending) {
+			if (target < sim->tn)
+				break;
+			if (take_switch(sim, err))
+				return -1;
+			continue;
+		}
 		if (stop_exactly ? sim->tn == target : sim->tn >= target)
 			break;
 		double ahead = sim->tn + time_tol(sim->tn);
@@ -402,27 +478,22 @@ int cvt_sim_advance(struct cvt_sim *sim, double target, int stop_exactly, struct
 			return solver_error(sim, flag, "CVode", err);
 		sim->started = 1;
 		sim->tn = tret;
+		sim->taylor_ready = 0;
 		for (int k = 0; k < CVT_NY; k++)
 			if (!isfinite(y[k]))
 				return cvt_error_set(err, "solver failed at t = %.9g s: the state is not finite", tret);
 		if (flag == CV_TSTOP_RETURN)
 			sim->tstop_set = NAN; /* CVODE clears it once reached */
-		int at_kink = flag == CV_TSTOP_RETURN && tret >= kink - time_tol(kink);
-		if (flag == CV_ROOT_RETURN || at_kink) {
-			/* a switch of the right-hand side: new segment from here */
-			emit_samples(sim, tret < target ? tret : target, 0);
-			if (flag == CV_ROOT_RETURN)
-				apply_roots(sim);
-			struct cvt_schedule *sc = &sim->model.sched;
-			if (at_kink) /* the ratio has arrived: hold it exactly */
-				cvt_schedule_init(sc, tret, sc->target, sc->rate, sc->kind, sc->target);
-			memcpy(sim->ycur, y, sizeof sim->ycur);
-			sim->t = tret;
-			if (restart(sim, err))
-				return -1;
-		}
+		sim->switch_at_kink = flag == CV_TSTOP_RETURN && tret >= kink - time_tol(kink);
+		memset(sim->switch_roots, 0, sizeof sim->switch_roots);
+		if (flag == CV_ROOT_RETURN)
+			CVodeGetRootInfo(sim->cvode, sim->switch_roots);
+		/* a switch of the right-hand side: a new segment starts there, once
+		 * every sample before it has come from this segment's interpolant */
+		sim->switch_pending = flag == CV_ROOT_RETURN || sim->switch_at_kink;
 	}
-	sim->t = target;
+	if (target > sim->t)
+		sim->t = target;
 	return 0;
 }
 
@@ -434,6 +505,12 @@ void cvt_sim_flush(struct cvt_sim *sim)
 /* The state at the current time becomes the start of a new segment. */
 static void begin_change(struct cvt_sim *sim)
 {
+	if (sim->switch_pending && sim->t == sim->tn) {
+		/* a command exactly at a switch: take the switch's modes first */
+		sim->switch_pending = 0;
+		apply_roots(sim);
+	}
+	sim->switch_pending = 0;
 	if (!sim->restart_pending) {
 		state_at(sim, sim->t, sim->ycur);
 		sim->restart_pending = 1;

@@ -99,6 +99,10 @@ int cvt_model_rhs(const struct cvt_model *m, double t, const double y[CVT_NY],
 void cvt_model_point(const struct cvt_model *m, double t, const double y[CVT_NY],
 		     int with_geometry, struct cvt_point *pt);
 
+/* The fields of CVT_SAMPLE_LIGHT only (see sim.h); the others are NAN. */
+void cvt_model_point_light(const struct cvt_model *m, double t, const double y[CVT_NY],
+			   struct cvt_point *pt);
+
 /* Wheel-shaft torque T_s for the state (the efficiency switch's root). */
 double cvt_model_shaft_torque(const struct cvt_model *m, double t,
 			      const double y[CVT_NY]);

@@ -34,11 +34,17 @@ int cvt_sim_create(struct cvt_sim **out, const struct cvt_params *p,
 		   struct cvt_error *err);
 void cvt_sim_free(struct cvt_sim *sim);
 
+/* Sampler flags. */
+#define CVT_SAMPLE_GEOMETRY 1u /* fill geom, rp_dot, rs_dot, vax_* (a root solve) */
+#define CVT_SAMPLE_LIGHT    2u /* only t, y, ratio, ratio_rate, twist_rate, T_s, T_p, v;
+				* the rest is NAN: for 1 ms grids (summary, metrics) */
+
 /*
- * Delivers a sample at every t = k * every (k = 0, 1, ...) from now on,
- * with geometry when with_geometry. Fails on a bad interval or too many.
+ * Delivers a sample at every t = k * every (k = 0, 1, ...) from now on.
+ * flags: CVT_SAMPLE_* (0: every field but geometry). Fails on a bad
+ * interval or too many samplers.
  */
-int cvt_sim_add_sampler(struct cvt_sim *sim, double every, int with_geometry,
+int cvt_sim_add_sampler(struct cvt_sim *sim, double every, unsigned flags,
 			cvt_sample_fn fn, void *ctx, struct cvt_error *err);
 
 double cvt_sim_time(const struct cvt_sim *sim);

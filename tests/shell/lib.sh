@@ -11,17 +11,17 @@ not_ok() { echo "not ok - $*"; }
 
 # check NAME COMMAND...: passes when COMMAND exits 0.
 check() {
-	name=$1; shift
-	if "$@"; then ok "$name"; else not_ok "$name"; fi
+	_lib_name=$1; shift
+	if "$@"; then ok "$_lib_name"; else not_ok "$_lib_name"; fi
 }
 
 # expect_status NAME STATUS COMMAND...: runs COMMAND, output in $TMP/out, $TMP/err.
 expect_status() {
-	name=$1; want=$2; shift 2
+	_lib_name=$1; _lib_want=$2; shift 2
 	"$@" >"$TMP/out" 2>"$TMP/err"
-	got=$?
-	if [ "$got" -eq "$want" ]; then ok "$name"; else
-		not_ok "$name (exit $got, expected $want)"; sed 's/^/#   /' "$TMP/err" | head -5
+	_lib_got=$?
+	if [ "$_lib_got" -eq "$_lib_want" ]; then ok "$_lib_name"; else
+		not_ok "$_lib_name (exit $_lib_got, expected $_lib_want)"; sed 's/^/#   /' "$TMP/err" | head -5
 	fi
 }
 

@@ -1,0 +1,95 @@
+# cvtbench run / geometry / params from the command line: output format,
+# bad input (exit 2, clear message, nothing written), runtime failure.
+. tests/shell/lib.sh
+
+want_header="t,ratio,ratio_rate,delta_deg,rp,rs,rp_dot,rs_dot,vax_p,vax_s,n_p_rpm,n_s_rpm,v_kmh,dist,twist,twist_rate,torque,torque_p,torque_e,torque_load,power_e,power_wheel"
+$CVTBENCH run --csv "$TMP/run.csv" >/dev/null
+check "csv header is exactly MODEL.md section 8" test "$(head -1 "$TMP/run.csv")" = "$want_header"
+check "csv has one row per 0.01 s from 0 to 21 inclusive" test "$(wc -l <"$TMP/run.csv")" -eq 2102
+check "csv last row is t=21" test "$(tail -1 "$TMP/run.csv" | cut -d, -f1)" = 21
+check "csv rows have 22 fields" test "$(awk -F, 'NF != 22' "$TMP/run.csv" | wc -l)" -eq 0
+
+$CVTBENCH run --summary >"$TMP/sum"
+keys=$(cut -d= -f1 "$TMP/sum" | head -11 | tr '\n' ' ')
+check "summary keys in MODEL.md order" test "$keys" = "peak_torque t_peak_torque peak_twist t_peak_twist final_speed_kmh final_primary_rpm final_torque distance energy_residual steps rhs_evals "
+resid=$(sed -n 's/^energy_residual=//p' "$TMP/sum")
+check "default energy residual below 1e-6 ($resid)" awk -v r="$resid" 'BEGIN { exit !(r < 1e-6) }'
+
+# the summary never depends on --every
+$CVTBENCH run --summary --csv /dev/null --every 0.05 | head -9 >"$TMP/sum05"
+$CVTBENCH run --summary --csv /dev/null --every 0.001 | head -9 >"$TMP/sum001"
+expect_same "summary independent of --every" "$TMP/sum05" "$TMP/sum001"
+
+# common sample times agree between --every 0.001 and 0.05
+$CVTBENCH run --csv "$TMP/a.csv" --every 0.001
+$CVTBENCH run --csv "$TMP/b.csv" --every 0.05
+awk -F, 'NR == FNR { if (FNR > 1 && (FNR - 2) % 50 == 0) row[(FNR - 2) / 50] = $0; next }
+	FNR > 1 { n = split(row[FNR - 2], a, ","); for (k = 1; k <= NF; k++) {
+		d = a[k] - $k; if (d < 0) d = -d; s = ($k < 0 ? -$k : $k); if (d > 1e-9 * (1 + s)) bad++ } }
+	END { exit bad > 0 }' "$TMP/a.csv" "$TMP/b.csv"
+check "--every 0.001 and 0.05 agree at common times" test $? -eq 0
+
+$CVTBENCH run --set load=rough --csv "$TMP/r1.csv"
+$CVTBENCH run --set load=rough --csv "$TMP/r2.csv"
+expect_same "same parameters, byte-identical csv" "$TMP/r1.csv" "$TMP/r2.csv"
+
+$CVTBENCH run --csv - --every 1 --set t_end=2 >"$TMP/stdout.csv"
+check "csv to stdout" test "$(wc -l <"$TMP/stdout.csv")" -eq 4
+
+# every parameter: default inside its range, and every kind of bad value refused
+$CVTBENCH params >"$TMP/params"
+check "params lists every parameter" test "$(tail -n +2 "$TMP/params" | wc -l)" -eq 33
+tail -n +2 "$TMP/params" | while read -r name def unit range rest; do
+	case "$range" in
+	[\[\(]*)
+		lo=$(echo "$range" | sed 's/^[[(]\([^,]*\),.*/\1/')
+		hi=$(echo "$rest" | sed 's/^ *\([^]]*\)\].*/\1/')
+		below=$(awk -v v="$lo" 'BEGIN { printf "%.10g", v - (v == 0 ? 1 : (v < 0 ? -v : v)) }')
+		above=$(awk -v v="$hi" 'BEGIN { printf "%.10g", v * 2 + 1 }')
+		for bad in "$below" "$above"; do
+			expect_status "$name=$bad refused" 2 $CVTBENCH run --set "$name=$bad" --csv "$TMP/never.csv"
+			expect_text "$name=$bad message names range" "$TMP/err" "$name = $bad is out of range: allowed"
+		done
+		expect_status "$name=nan refused" 2 $CVTBENCH run --set "$name=nan" --csv "$TMP/never.csv"
+		expect_text "$name=nan message" "$TMP/err" "invalid value 'nan' for $name: not a finite number"
+		expect_status "$name=abc refused" 2 $CVTBENCH run --set "$name=abc" --csv "$TMP/never.csv"
+		expect_text "$name=abc message" "$TMP/err" "invalid value 'abc' for $name: not a number"
+		;;
+	*)
+		expect_status "$name=bogus refused" 2 $CVTBENCH run --set "$name=bogus" --csv "$TMP/never.csv"
+		expect_text "$name=bogus message lists words" "$TMP/err" "unknown $name 'bogus' (expected"
+		;;
+	esac
+done
+check "no csv written by refused runs" test ! -e "$TMP/never.csv"
+
+expect_status "unknown parameter refused" 2 $CVTBENCH run --set rat=0.2
+expect_text "unknown parameter suggests" "$TMP/err" "unknown parameter 'rat' (did you mean 'rate'?)"
+expect_status "inf refused" 2 $CVTBENCH run --set ct=inf
+expect_text "inf message" "$TMP/err" "invalid value 'inf' for ct: not a finite number"
+expect_status "cross-parameter constraint" 2 $CVTBENCH run --set ratio_min=0.5 --set ratio_max=0.4
+expect_text "cross-parameter message" "$TMP/err" "ratio_min = 0.5 exceeds ratio_max = 0.4"
+expect_status "unwritable csv path" 2 $CVTBENCH run --csv "$TMP/missing/dir/out.csv"
+expect_text "unwritable path message" "$TMP/err" "cannot write '$TMP/missing/dir/out.csv': No such file or directory"
+expect_status "bad --every" 2 $CVTBENCH run --every 0 --csv "$TMP/never.csv"
+expect_status "unknown option" 2 $CVTBENCH run --frobnicate
+expect_status "unknown command suggests" 2 $CVTBENCH rn
+expect_text "unknown command message" "$TMP/err" "unknown command 'rn' (did you mean 'run'?)"
+expect_status "write failure is a runtime error" 1 $CVTBENCH run --csv /dev/full
+expect_text "write failure names path and reason" "$TMP/err" "cannot write '/dev/full': No space left on device"
+check "no temporary files left" test -z "$(ls -A "$TMP" | grep '^\.')"
+
+expect_status "--help" 0 $CVTBENCH --help
+expect_text "--help lists run" "$TMP/out" "run"
+expect_status "--version" 0 $CVTBENCH --version
+expect_text "--version" "$TMP/out" "cvtbench $(cat VERSION)"
+
+# geometry
+$CVTBENCH geometry >"$TMP/geo"
+check "geometry header" test "$(head -1 "$TMP/geo")" = "ratio,delta_deg,rp,rs,wrap_p_deg,wrap_s_deg,drp_dratio,drs_dratio"
+check "geometry default 0.1:1:0.05 has 19 rows" test "$(tail -n +2 "$TMP/geo" | wc -l)" -eq 19
+row=$(sed -n 2p "$TMP/geo")
+check "geometry i=0.1 reference (delta 17.64 deg, rp 9.26 mm)" awk -F, -v r="$row" 'BEGIN { split(r, a, ","); exit !(a[2] > 17.635 && a[2] < 17.645 && a[3] > 0.009255 && a[3] < 0.009265) }'
+check "geometry i=1 rp = rs = 54.97 mm" awk -F, 'END { exit !($3 == $4 && $3 > 0.054965 && $3 < 0.054975) }' "$TMP/geo"
+expect_status "geometry bad range" 2 $CVTBENCH geometry --ratio 1:0.1:0.1
+expect_status "geometry impossible ratio" 2 $CVTBENCH geometry --ratio 0:1:0.1

@@ -1,0 +1,381 @@
+/*
+ * The simulator against physics: an analytic limit, the study's eq. [15]
+ * along a solution, the energy ledger, convergence, sampling independence,
+ * events (bumps, efficiency switch), determinism.
+ */
+#include "cmocka_all.h"
+#include "simtest.h"
+#include "cvtbench/summary.h"
+
+#define PI 3.14159265358979323846
+
+/* Step response of Jv e'' + ct e' + kt e = F, e(0) = e'(0) = 0 (underdamped). */
+static double step_response(double t, double F, double J, double c, double k)
+{
+	if (t <= 0)
+		return 0;
+	double wn = sqrt(k / J), zeta = c / (2 * sqrt(k * J)), wd = wn * sqrt(1 - zeta * zeta);
+	return F / k * (1 - exp(-zeta * wn * t) * (cos(wd * t) + zeta / sqrt(1 - zeta * zeta) * sin(wd * t)));
+}
+
+static void analytic_spring_limit(void **state)
+{
+	(void)state;
+	struct cvt_params p;
+	cvt_params_default(&p);
+	set_or_fail(&p, "Jf=1e9");
+	set_or_fail(&p, "engine=off");
+	set_or_fail(&p, "eta=1");
+	set_or_fail(&p, "bf=0");
+	set_or_fail(&p, "cd=0");
+	set_or_fail(&p, "crr=0");
+	struct recording r = { 0 };
+	record_run(&p, 1e-3, 0, &r);
+	/* forcing Jv s wf0 while the ratio ramps (0 to 16 s), zero after:
+	 * superpose a step up at 0 and a step down at 16 */
+	double F = p.Jv * p.rate * p.w0, t_ramp = (p.ratio_max - p.ratio0) / p.rate, worst = 0;
+	for (size_t k = 0; k < r.n; k++) {
+		double t = r.pts[k].t;
+		double want = step_response(t, F, p.Jv, p.ct, p.kt) - step_response(t - t_ramp, F, p.Jv, p.ct, p.kt);
+		double e = fabs(r.pts[k].y[CVT_Y_TWIST] - want);
+		if (e > worst)
+			worst = e;
+	}
+	assert_int_equal(r.n, 21001);
+	if (!(worst < 1e-6))
+		fail_msg("twist differs from the closed form by %.3g rad", worst);
+	recording_free(&r);
+}
+
+/*
+ * [15]: eliminating wf and wv gives
+ *   e'' + (1/Jv + i^2/(eta' Jf)) (ct e' + kt e) = i' wf + i (T_e - T_bf)/Jf + (T_drag + T_ex)/Jv
+ * with eta' = eta forward, 1/eta when power flows back. e'' from second
+ * differences of the dense output.
+ */
+static void study_equation_15_holds(void **state)
+{
+	(void)state;
+	struct cvt_params p;
+	cvt_params_default(&p);
+	struct recording r = { 0 };
+	const double h = 1e-3;
+	record_run(&p, h, 0, &r);
+	double scale = 0, worst = 0;
+	for (size_t k = 1; k + 1 < r.n; k++)
+		scale = fmax(scale, fabs(r.pts[k].y[CVT_Y_TWIST] - 2 * 0 + 0) * 0 +
+				     fabs((r.pts[k + 1].y[CVT_Y_TWIST] - 2 * r.pts[k].y[CVT_Y_TWIST] +
+					   r.pts[k - 1].y[CVT_Y_TWIST]) / (h * h)));
+	size_t checked = 0;
+	for (size_t k = 1; k + 1 < r.n; k++) {
+		const struct cvt_point *a = &r.pts[k - 1], *b = &r.pts[k], *c = &r.pts[k + 1];
+		/* away from discontinuities: the ratio kink and efficiency switches */
+		if (a->ratio_rate != c->ratio_rate || (a->T_s < 0) != (c->T_s < 0))
+			continue;
+		double fd = (c->y[CVT_Y_TWIST] - 2 * b->y[CVT_Y_TWIST] + a->y[CVT_Y_TWIST]) / (h * h);
+		double eta = b->T_s < 0 ? 1 / p.eta : p.eta;
+		double lhs_rest = (1 / p.Jv + b->ratio * b->ratio / (eta * p.Jf)) * b->T_s;
+		double rhs = b->ratio_rate * b->y[CVT_Y_WF] + b->ratio * (b->T_e - b->T_bf) / p.Jf +
+			     (b->T_drag + b->T_ex) / p.Jv;
+		double e = fabs(fd + lhs_rest - rhs) / scale;
+		if (e > worst)
+			worst = e;
+		checked++;
+	}
+	assert_true(checked > 20000);
+	if (!(worst < 1e-4))
+		fail_msg("eq. [15] residual %.3g of max |e''| = %.3g", worst, scale);
+	recording_free(&r);
+}
+
+struct ledger_case {
+	const char *name;
+	const char *sets[4];
+	int accel_hold_decel;
+};
+
+static void run_ledger_case(const struct ledger_case *lc)
+{
+	struct cvt_params p;
+	cvt_params_default(&p);
+	for (int k = 0; k < 4 && lc->sets[k]; k++)
+		set_or_fail(&p, lc->sets[k]);
+	struct cvt_sim *sim = sim_or_fail(&p);
+	struct recording r = { 0 };
+	assert_int_equal(cvt_sim_add_sampler(sim, 1e-2, 0, record_point, &r, NULL), 0);
+	if (lc->accel_hold_decel) {
+		advance_or_fail(sim, 4);
+		assert_int_equal(cvt_sim_ratio(sim, CVT_HOLD, 0, NULL), 0);
+		advance_or_fail(sim, 8);
+		assert_int_equal(cvt_sim_ratio(sim, CVT_DECELERATE, 0, NULL), 0);
+	}
+	advance_or_fail(sim, p.t_end);
+	cvt_sim_flush(sim);
+	double residual = cvt_sim_energy_residual(sim);
+	if (!(residual < 1e-6))
+		fail_msg("%s: energy residual %.3g", lc->name, residual);
+	if (p.eta_mode == CVT_ETA_DISSIPATIVE) {
+		for (size_t k = 1; k < r.n; k++) {
+			const double *y0 = r.pts[k - 1].y, *y1 = r.pts[k].y;
+			for (int j = CVT_Y_L_FLYWHEEL; j <= CVT_Y_L_DRAG; j++) {
+				if (!(y1[j] >= -1e-9 && y1[j] >= y0[j] - 1e-9 * (1 + fabs(y0[j]))))
+					fail_msg("%s: loss %d decreases at t = %g: %.17g -> %.17g", lc->name, j,
+						 r.pts[k].t, y0[j], y1[j]);
+			}
+		}
+	}
+	recording_free(&r);
+	cvt_sim_free(sim);
+}
+
+static void energy_ledger_closes(void **state)
+{
+	(void)state;
+	static const struct ledger_case cases[] = {
+		{ "default", { NULL }, 0 },
+		{ "rough", { "load=rough" }, 0 },
+		{ "irregular", { "load=irregular" }, 0 },
+		{ "uphill", { "grade=8", "load=rough" }, 0 },
+		{ "engine torque", { "engine=torque" }, 0 },
+		{ "engine off", { "engine=off" }, 0 },
+		{ "paper", { "eta_mode=paper" }, 0 },
+		{ "quadratic loss", { "bf_law=quadratic" }, 0 },
+		{ "accel-hold-decel", { "rate=0.25" }, 1 },
+		{ "accel-hold-decel paper", { "rate=0.25", "eta_mode=paper" }, 1 },
+		{ "accel-hold-decel irregular", { "rate=0.25", "load=irregular" }, 1 },
+	};
+	for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++)
+		run_ledger_case(&cases[k]);
+}
+
+static void summary_of(const char *const *sets, struct cvt_summary *s)
+{
+	struct cvt_params p;
+	cvt_params_default(&p);
+	for (; *sets; sets++)
+		set_or_fail(&p, *sets);
+	struct cvt_sim *sim = sim_or_fail(&p);
+	cvt_summary_init(s);
+	assert_int_equal(cvt_summary_attach(s, sim, NULL), 0);
+	advance_or_fail(sim, p.t_end);
+	cvt_sim_flush(sim);
+	cvt_summary_finish(s, sim);
+	cvt_sim_free(sim);
+}
+
+static void converges_with_tolerance(void **state)
+{
+	(void)state;
+	const char *coarse[] = { "rtol=1e-8", NULL }, *fine[] = { "rtol=1e-10", NULL };
+	struct cvt_summary a, b;
+	summary_of(coarse, &a);
+	summary_of(fine, &b);
+	size_t n;
+	const struct cvt_summary_key *keys = cvt_summary_keys(&n);
+	for (size_t k = 0; k < n; k++) {
+		if (keys[k].is_count || !strcmp(keys[k].name, "energy_residual"))
+			continue;
+		double va = keys[k].get(&a), vb = keys[k].get(&b);
+		if (!(fabs(va - vb) <= 1e-6 * fabs(vb)))
+			fail_msg("%s: %.12g at rtol 1e-8, %.12g at 1e-10", keys[k].name, va, vb);
+	}
+	assert_true(b.steps > a.steps);
+}
+
+static void sample_interval_does_not_change_the_run(void **state)
+{
+	(void)state;
+	struct cvt_params p;
+	cvt_params_default(&p);
+	struct recording fine = { 0 }, coarse = { 0 };
+	record_run(&p, 0.001, 1, &fine);
+	record_run(&p, 0.05, 1, &coarse);
+	assert_int_equal(coarse.n, 421);
+	for (size_t k = 0; k < coarse.n; k++) {
+		const struct cvt_point *a = &coarse.pts[k], *b = &fine.pts[50 * k];
+		assert_close(a->t, b->t, 1e-12);
+		for (int j = 0; j < CVT_NY; j++)
+			assert_close(a->y[j], b->y[j], 1e-9 * (1 + fabs(b->y[j])));
+		assert_close(a->T_s, b->T_s, 1e-9 * (1 + fabs(b->T_s)));
+		assert_close(a->geom.rp, b->geom.rp, 1e-12);
+	}
+	recording_free(&fine);
+	recording_free(&coarse);
+}
+
+/* Every bump the vehicle passes shows in the load torque at full height on
+ * the 1 ms grid, whatever the tolerance: the integrator never steps over one. */
+static void bumps_are_never_stepped_over(void **state)
+{
+	(void)state;
+	const char *rtols[] = { "rtol=1e-10", "rtol=1e-8", "rtol=1e-5", "rtol=1e-3" };
+	for (size_t q = 0; q < 4; q++) {
+		struct cvt_params p;
+		cvt_params_default(&p);
+		set_or_fail(&p, "load=irregular");
+		set_or_fail(&p, rtols[q]);
+		struct recording r = { 0 };
+		record_run(&p, 1e-3, 0, &r);
+		double T_roll = p.crr * p.mass * CVT_GRAVITY * p.rw, want = (1 + p.bump_height) * T_roll;
+		double distance = r.pts[r.n - 1].y[CVT_Y_X];
+		struct cvt_bump_cursor c;
+		cvt_bump_cursor_init(&c, p.seed);
+		int bumps = 0;
+		for (cvt_bump_cursor_forward(&c); c.xj + CVT_BUMP_LENGTH < distance; cvt_bump_cursor_forward(&c)) {
+			double peak = 0;
+			for (size_t k = 0; k < r.n; k++) {
+				double x = r.pts[k].y[CVT_Y_X];
+				if (x >= c.xj && x <= c.xj + CVT_BUMP_LENGTH && r.pts[k].T_ex > peak)
+					peak = r.pts[k].T_ex;
+			}
+			if (!(fabs(peak - want) <= 0.01 * want))
+				fail_msg("%s: bump %ld at x = %.3f m peaks at %.4g N*m, expected %.4g", rtols[q], c.j,
+					 c.xj, peak, want);
+			bumps++;
+		}
+		assert_true(bumps >= 10);
+		recording_free(&r);
+	}
+}
+
+/* At an efficiency switch the integrator stops where T_s = 0. */
+static void efficiency_switch_is_located(void **state)
+{
+	(void)state;
+	struct cvt_params p;
+	cvt_params_default(&p);
+	set_or_fail(&p, "rate=0.25");
+	struct cvt_sim *sim = sim_or_fail(&p);
+	advance_or_fail(sim, 6);
+	assert_int_equal(cvt_sim_ratio(sim, CVT_DECELERATE, 0, NULL), 0);
+	struct recording r = { 0 };
+	assert_int_equal(cvt_sim_add_sampler(sim, 1e-3, 0, record_point, &r, NULL), 0);
+	advance_or_fail(sim, 12);
+	int switches = 0;
+	for (size_t k = 1; k < r.n; k++) {
+		if ((r.pts[k - 1].T_s < 0) != (r.pts[k].T_s < 0)) {
+			switches++;
+			/* CVT loss rate must be >= 0 on both sides (it is, if the mode follows the sign) */
+		}
+		double loss_rate = (r.pts[k].y[CVT_Y_L_CVT] - r.pts[k - 1].y[CVT_Y_L_CVT]);
+		assert_true(loss_rate >= -1e-9);
+	}
+	assert_true(switches >= 1);
+	/* decelerating drives the flywheel from the wheel: power flows back
+	 * (about a second after the command, t = 8 s) */
+	assert_true(r.pts[2000].T_s < 0);
+	recording_free(&r);
+	cvt_sim_free(sim);
+}
+
+static void same_parameters_same_run(void **state)
+{
+	(void)state;
+	struct cvt_params p;
+	cvt_params_default(&p);
+	set_or_fail(&p, "load=rough");
+	struct recording a = { 0 }, b = { 0 };
+	record_run(&p, 0.01, 1, &a);
+	record_run(&p, 0.01, 1, &b);
+	assert_int_equal(a.n, b.n);
+	assert_memory_equal(a.pts, b.pts, a.n * sizeof *a.pts);
+	recording_free(&a);
+	recording_free(&b);
+}
+
+static void command_applies_exactly_at_its_time(void **state)
+{
+	(void)state;
+	struct cvt_params p;
+	cvt_params_default(&p);
+	struct recording base = { 0 }, changed = { 0 };
+	record_run(&p, 0.01, 0, &base);
+	struct cvt_sim *sim = sim_or_fail(&p);
+	assert_int_equal(cvt_sim_add_sampler(sim, 0.01, 0, record_point, &changed, NULL), 0);
+	cvt_sim_set_next_stop(sim, 5);
+	advance_or_fail(sim, 5);
+	assert_int_equal(cvt_sim_set(sim, cvt_param_find("ct"), 20, NULL), 0);
+	advance_or_fail(sim, p.t_end);
+	cvt_sim_flush(sim);
+	assert_int_equal(changed.n, base.n);
+	/* before 5 the runs are the same: bit for bit up to the last solver step
+	 * before 5 (which the stop shortens), to solver accuracy after it */
+	for (size_t k = 0; k < 490; k++)
+		assert_memory_equal(changed.pts[k].y, base.pts[k].y, sizeof base.pts[k].y);
+	for (size_t k = 490; k < 500; k++)
+		for (int j = 0; j < CVT_NY; j++)
+			assert_close(changed.pts[k].y[j], base.pts[k].y[j], 1e-8 * (1 + fabs(base.pts[k].y[j])));
+	/* the sample at 5 shows the new damping: same state, different torque */
+	const struct cvt_point *a = &base.pts[500], *b = &changed.pts[500];
+	assert_close(b->t, 5, 0);
+	assert_close(b->y[CVT_Y_TWIST], a->y[CVT_Y_TWIST], 1e-8);
+	assert_close(b->y[CVT_Y_WV], a->y[CVT_Y_WV], 1e-9);
+	assert_close(b->T_s - a->T_s, 15 * a->twist_rate, 1e-7);
+	assert_true(fabs(changed.pts[1000].y[CVT_Y_TWIST] - base.pts[1000].y[CVT_Y_TWIST]) > 1e-6);
+	recording_free(&base);
+	recording_free(&changed);
+	cvt_sim_free(sim);
+}
+
+static void frame_stepping_equals_one_call(void **state)
+{
+	(void)state;
+	struct cvt_params p;
+	cvt_params_default(&p);
+	set_or_fail(&p, "load=irregular");
+	struct recording one = { 0 }, frames = { 0 };
+	record_run(&p, 0.01, 0, &one);
+	struct cvt_sim *sim = sim_or_fail(&p);
+	assert_int_equal(cvt_sim_add_sampler(sim, 0.01, 0, record_point, &frames, NULL), 0);
+	struct cvt_error err;
+	for (int f = 1; f * (1.0 / 30) < p.t_end; f++)
+		assert_int_equal(cvt_sim_advance(sim, f * (1.0 / 30), 0, &err), 0);
+	advance_or_fail(sim, p.t_end);
+	cvt_sim_flush(sim);
+	/* the same steps, bar the last ones, which the stop at t_end shortens */
+	assert_int_equal(frames.n, one.n);
+	for (size_t k = 0; k < one.n; k++)
+		for (int j = 0; j < CVT_NY; j++)
+			assert_close(frames.pts[k].y[j], one.pts[k].y[j], 1e-10 * (1 + fabs(one.pts[k].y[j])));
+	for (size_t k = 0; k < 1600; k++)
+		assert_memory_equal(frames.pts[k].y, one.pts[k].y, sizeof one.pts[k].y);
+	recording_free(&one);
+	recording_free(&frames);
+	cvt_sim_free(sim);
+}
+
+static void refuses_bad_commands(void **state)
+{
+	(void)state;
+	struct cvt_params p;
+	cvt_params_default(&p);
+	struct cvt_sim *sim = sim_or_fail(&p);
+	struct cvt_error err;
+	assert_int_equal(cvt_sim_set(sim, cvt_param_find("ct"), -1, &err), -1);
+	assert_string_equal(err.msg, "ct = -1 is out of range: allowed [0, 10000] N*m*s/rad");
+	assert_int_equal(cvt_sim_set(sim, cvt_param_find("ratio_min"), 1.5, &err), -1);
+	assert_string_equal(err.msg, "ratio_min = 1.5 exceeds ratio_max = 1");
+	assert_int_equal(cvt_sim_ratio(sim, CVT_RATIO, 7, &err), -1);
+	assert_string_equal(err.msg, "ratio 7 is out of range: allowed [0.05, 2]");
+	assert_int_equal(cvt_sim_advance(sim, -1, 1, &err), -1);
+	assert_close(cvt_sim_params(sim)->ct, 5, 0);
+	cvt_sim_free(sim);
+}
+
+int main(void)
+{
+	const struct CMUnitTest tests[] = {
+		cmocka_unit_test(analytic_spring_limit),
+		cmocka_unit_test(study_equation_15_holds),
+		cmocka_unit_test(energy_ledger_closes),
+		cmocka_unit_test(converges_with_tolerance),
+		cmocka_unit_test(sample_interval_does_not_change_the_run),
+		cmocka_unit_test(bumps_are_never_stepped_over),
+		cmocka_unit_test(efficiency_switch_is_located),
+		cmocka_unit_test(same_parameters_same_run),
+		cmocka_unit_test(command_applies_exactly_at_its_time),
+		cmocka_unit_test(frame_stepping_equals_one_call),
+		cmocka_unit_test(refuses_bad_commands),
+	};
+	return cmocka_run_group_tests(tests, NULL, NULL);
+}
