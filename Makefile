@@ -66,8 +66,11 @@ asan: deps
 	$(MAKE) test BUILD=build-asan OPT='-O1 -g -fno-omit-frame-pointer' \
 		SAN='-fsanitize=address,undefined -fno-sanitize-recover=all'
 
-bench: all
+bench: all $(BUILD)/bench_run
 	@BUILD=$(BUILD) ./tests/bench.sh
+
+$(BUILD)/bench_run: tests/bench/bench_run.c $(BUILD)/libcvtbench.a
+	$(CC) $(CPPFLAGS) $(ALL_CFLAGS) -o $@ $< $(BUILD)/libcvtbench.a $(LDFLAGS) $(LDLIBS)
 
 install: all
 	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/man/man1 $(DESTDIR)$(PREFIX)/share/man/man5

@@ -19,6 +19,22 @@ static void print_text(void)
 	}
 }
 
+/* Prints text as roff input lines of at most 78 bytes, broken at blanks. */
+static void print_wrapped(const char *text)
+{
+	const char *line = text;
+	while (strlen(line) > 78) {
+		const char *cut = line + 78;
+		while (cut > line && *cut != ' ')
+			cut--;
+		if (cut == line)
+			break;
+		printf("%.*s\n", (int)(cut - line), line);
+		line = cut + 1;
+	}
+	printf("%s\n", line);
+}
+
 /* roff rows for the PARAMETERS section of cvtbench(1); a test keeps the man
  * page equal to this output, so the table stays the one source */
 static void print_man(void)
@@ -26,14 +42,16 @@ static void print_man(void)
 	size_t n;
 	const struct cvt_param_info *t = cvt_param_table(&n);
 	for (size_t k = 0; k < n; k++) {
-		char def[64], range[128];
+		char def[64], range[128], text[512];
 		cvt_param_format(&t[k], t[k].def, def, sizeof def);
 		cvt_param_format_range(&t[k], range, sizeof range);
-		printf(".TP\n.BR %s \" = %s\"\n%s", t[k].name, def, t[k].help);
+		printf(".TP\n.BR %s \" = %s\"\n", t[k].name, def);
 		if (t[k].kind == CVT_PARAM_WORD)
-			printf("; one of %s.\n", range);
+			snprintf(text, sizeof text, "%s; one of %s.", t[k].help, range);
 		else
-			printf("; %s in %s.\n", strcmp(t[k].unit, "-") ? t[k].unit : "dimensionless", range);
+			snprintf(text, sizeof text, "%s; %s in %s.", t[k].help,
+				 strcmp(t[k].unit, "-") ? t[k].unit : "dimensionless", range);
+		print_wrapped(text);
 	}
 }
 

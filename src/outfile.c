@@ -122,7 +122,9 @@ int cvt_outfile_commit(struct cvt_outfile *o, struct cvt_error *err)
 		return 0;
 	}
 	int failed = 0, saved = 0;
-	if (fflush(o->fp) || ferror(o->fp) || fsync(fileno(o->fp))) {
+	/* fsync before rename so a crash cannot leave a renamed empty file;
+	 * devices and FIFOs (no temporary) cannot be synced */
+	if (fflush(o->fp) || ferror(o->fp) || (o->tmp && fsync(fileno(o->fp)))) {
 		failed = 1;
 		saved = errno ? errno : EIO;
 	}

@@ -1,0 +1,23 @@
+# Documentation: man pages lint clean, the parameter table in cvtbench(1)
+# is the one the program has, README opens with the two commands.
+. tests/shell/lib.sh
+
+for page in man/*.[0-9]; do
+	if command -v mandoc >/dev/null 2>&1; then
+		mandoc -T lint "$page" >"$TMP/lint" 2>&1
+		check "mandoc -T lint $page is clean" test ! -s "$TMP/lint"
+		sed 's/^/#   /' "$TMP/lint" | head -5
+	fi
+	groff -man -t -ww -z "$page" >"$TMP/groff" 2>&1
+	check "groff -ww $page is clean" test ! -s "$TMP/groff"
+done
+
+$CVTBENCH params --man >"$TMP/params.roff"
+sed -n '/^\.\\" BEGIN params/,/^\.\\" END params/p' man/cvtbench.1 | sed '1d;$d' >"$TMP/params.man"
+expect_same "man page parameter table equals 'cvtbench params --man'" "$TMP/params.roff" "$TMP/params.man"
+
+check "README opens with make run" sh -c "head -20 README.md | grep -q 'make run'"
+check "README opens with make test" sh -c "head -20 README.md | grep -q 'make test'"
+for name in $($CVTBENCH params | tail -n +2 | cut -d' ' -f1); do
+	check "man page documents $name" grep -q "^\.BR $name " man/cvtbench.1
+done
