@@ -10,6 +10,11 @@
  * Each root has a direction (rootdir) so only the crossing that leaves the
  * current mode fires: a root sitting at the restart point cannot re-fire.
  *
+ * Solver coordinates: the model's state with the wheel speed wv replaced by
+ * the twist rate u = eps' = i wf - wv (same equations). The twist is the
+ * integral of u, a small difference of two large speeds; controlling u's
+ * error directly keeps the twist accurate without tightening the speeds.
+ *
  * Method: Adams-Moulton with fixed-point iteration. The drive line is not
  * stiff at the study's parameters (fastest mode ~ 22 rad/s, damping ratio
  * ~ 0.05), so no Jacobian or linear solve is needed.
@@ -56,6 +61,7 @@ struct cvt_sim {
 	double next_stop;     /* from the player */
 	double tstop_set;     /* the stop time CVODE has now (NAN if none) */
 	int restart_pending;  /* restart at t from ycur before the next step */
+	double segment_slope; /* di/dt inside the current segment */
 	int switch_pending;   /* the solver stopped at a root or kink at tn that
 			       * a later advance has not reached yet */
 	int switch_roots[MAX_ROOTS];
@@ -89,20 +95,43 @@ static double time_tol(double t)
 	return 1e-12 * (fabs(t) > 1 ? fabs(t) : 1);
 }
 
-static int rhs_cb(sunrealtype t, N_Vector y, N_Vector ydot, void *user)
+#define Z_TWIST_RATE CVT_Y_WV /* the slot of wv holds u in solver coordinates */
+
+static void to_model(const struct cvt_sim *sim, double t, const double *z, double *y)
 {
-	const struct cvt_sim *sim = user;
-	return cvt_model_rhs(&sim->model, t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
+	memcpy(y, z, CVT_NY * sizeof *y);
+	y[CVT_Y_WV] = cvt_schedule_ratio(&sim->model.sched, t) * z[CVT_Y_WF] - z[Z_TWIST_RATE];
 }
 
-static int roots_cb(sunrealtype t, N_Vector yv, sunrealtype *g, void *user)
+static void to_solver(const struct cvt_sim *sim, double t, const double *y, double *z)
+{
+	memcpy(z, y, CVT_NY * sizeof *z);
+	z[Z_TWIST_RATE] = cvt_schedule_ratio(&sim->model.sched, t) * y[CVT_Y_WF] - y[CVT_Y_WV];
+}
+
+static int rhs_cb(sunrealtype t, N_Vector zv, N_Vector zdot, void *user)
 {
 	const struct cvt_sim *sim = user;
-	const double *y = N_VGetArrayPointer(yv);
+	double y[CVT_NY];
+	double *dz = N_VGetArrayPointer(zdot);
+	to_model(sim, t, N_VGetArrayPointer(zv), y);
+	int bad = cvt_model_rhs(&sim->model, t, y, dz);
+	/* u' = i' wf + i wf' - wv', with the segment's own slope i' (at the
+	 * segment's end the schedule has already turned the corner) */
+	double i = cvt_schedule_ratio(&sim->model.sched, t);
+	dz[Z_TWIST_RATE] = sim->segment_slope * y[CVT_Y_WF] + i * dz[CVT_Y_WF] - dz[CVT_Y_WV];
+	return bad;
+}
+
+static int roots_cb(sunrealtype t, N_Vector zv, sunrealtype *g, void *user)
+{
+	const struct cvt_sim *sim = user;
+	const double *y = N_VGetArrayPointer(zv);
+	(void)t;
 	for (int k = 0; k < sim->nroots; k++) {
 		switch (sim->roots[k]) {
 		case ROOT_SHAFT_TORQUE:
-			g[k] = cvt_model_shaft_torque(&sim->model, t, y);
+			g[k] = sim->model.p.kt * y[CVT_Y_TWIST] + sim->model.p.ct * y[Z_TWIST_RATE];
 			break;
 		case ROOT_IDLE:
 			g[k] = y[CVT_Y_WF] - sim->model.p.w_idle;
@@ -177,16 +206,14 @@ static void plan_roots(struct cvt_sim *sim)
 }
 
 /*
- * Error weights: w_i = 1 / (rtol (rel_i |y_i| + abs_i)). The twist rate is the
- * small difference i wf - wv of two large speeds, so the speeds get a relative
- * weight REL_SPEED times rtol: otherwise their allowed error, integrated,
- * dominates the twist (the analytic spring limit shows it). The ledger and the
- * distance feed nothing back and take plain rtol.
+ * Error weights w_i = 1 / (rtol (|z_i| + abs_i)) in solver coordinates
+ * (twist, wf, u, x, ledger). The floors are each component's small-signal
+ * size: 0.01 rad of twist, 1 rad/s of speed, 0.1 rad/s of twist rate, 1 m,
+ * 1 J. With u controlled directly the analytic spring limit is met to
+ * 7e-8 rad at the default rtol.
  */
-#define REL_SPEED 0.01
-static const double weight_rel[CVT_NY] = { 1, REL_SPEED, REL_SPEED, 1, 1, 1, 1, 1, 1, 1 };
-static const double weight_abs[CVT_NY] = { 1e-2, 1e-2, 1e-2, 1, 1, 1, 1, 1, 1, 1 };
-
+static const double weight_rel[CVT_NY] = { 1, 1, 1, 1, 1, 1, 1, 1, 1, 1 };
+static const double weight_abs[CVT_NY] = { 1e-2, 1, 1e-1, 1, 1, 1, 1, 1, 1, 1 };
 static int weights_cb(N_Vector yv, N_Vector wv, void *user)
 {
 	const struct cvt_sim *sim = user;
@@ -211,8 +238,8 @@ static void count_work(struct cvt_sim *sim)
 /* Starts a new segment at sim->t from sim->ycur. */
 static int restart(struct cvt_sim *sim, struct cvt_error *err)
 {
-	double *y = N_VGetArrayPointer(sim->y);
-	memcpy(y, sim->ycur, sizeof sim->ycur);
+	to_solver(sim, sim->t, sim->ycur, N_VGetArrayPointer(sim->y));
+	sim->segment_slope = cvt_schedule_ratio_rate(&sim->model.sched, sim->t);
 	plan_roots(sim);
 	if (!sim->cvode) {
 		sim->cvode = CVodeCreate(CV_ADAMS, sim->sunctx);
@@ -257,6 +284,13 @@ int cvt_sim_create(struct cvt_sim **out, const struct cvt_params *p, struct cvt_
 	sim->y = N_VNew_Serial(CVT_NY, sim->sunctx);
 	sim->dky = N_VNew_Serial(CVT_NY, sim->sunctx);
 	if (!sim->y || !sim->dky) {
+		cvt_sim_free(sim);
+		return cvt_error_set(err, "out of memory");
+	}
+	/* fused vector kernels: without them CVODE's and CVodeGetDky's linear
+	 * combinations fall back to chains of N_VLinearSum calls, the largest
+	 * single cost of a run; CVODE's own vectors are clones and inherit it */
+	if (N_VEnableFusedOps_Serial(sim->y, SUNTRUE) || N_VEnableFusedOps_Serial(sim->dky, SUNTRUE)) {
 		cvt_sim_free(sim);
 		return cvt_error_set(err, "out of memory");
 	}
@@ -330,26 +364,38 @@ static void build_taylor(struct cvt_sim *sim)
 	sim->taylor_ready = 1;
 }
 
-/* The state at time t, which lies in the segment's last step (or is t). */
-static void state_at(struct cvt_sim *sim, double t, double *y)
+/* The state at time t, which lies in the segment's last step (or is t);
+ * the first n components (CVT_NY, or 4 for the mechanical state alone). */
+static void state_at_n(struct cvt_sim *sim, double t, double *y, int n)
 {
-	if (sim->restart_pending || t == sim->tn) {
-		memcpy(y, sim->restart_pending ? sim->ycur : N_VGetArrayPointer(sim->y),
-		       CVT_NY * sizeof *y);
+	if (sim->restart_pending) {
+		memcpy(y, sim->ycur, CVT_NY * sizeof *y);
+		return;
+	}
+	if (t == sim->tn) {
+		to_model(sim, t, N_VGetArrayPointer(sim->y), y);
 		return;
 	}
 	if (t < sim->t_seg)
 		t = sim->t_seg;
 	if (!sim->taylor_ready)
 		build_taylor(sim);
-	double s = t - sim->tn;
+	double s = t - sim->tn, z[CVT_NY];
 	int q = sim->taylor_q;
-	for (int j = 0; j < CVT_NY; j++) {
+	for (int j = n; j < CVT_NY; j++)
+		z[j] = NAN;
+	for (int j = 0; j < n; j++) {
 		double v = sim->taylor[q][j];
 		for (int k = q - 1; k >= 0; k--)
 			v = v * s + sim->taylor[k][j];
-		y[j] = v;
+		z[j] = v;
 	}
+	to_model(sim, t, z, y);
+}
+
+static void state_at(struct cvt_sim *sim, double t, double *y)
+{
+	state_at_n(sim, t, y, CVT_NY);
 }
 
 /* Delivers every sample before `limit` (or at it, when inclusive). */
@@ -365,8 +411,9 @@ static void emit_samples(struct cvt_sim *sim, double limit, int inclusive)
 			double y[CVT_NY];
 			struct cvt_point pt;
 			double te = ts < sim->t_seg ? sim->t_seg : ts > sim->tn ? sim->tn : ts;
-			state_at(sim, te, y);
-			if (s->flags & CVT_SAMPLE_LIGHT)
+			int light = (s->flags & CVT_SAMPLE_LIGHT) != 0;
+			state_at_n(sim, te, y, light ? CVT_Y_X + 1 : CVT_NY);
+			if (light)
 				cvt_model_point_light(&sim->model, te, y, &pt);
 			else
 				cvt_model_point(&sim->model, te, y, (s->flags & CVT_SAMPLE_GEOMETRY) != 0, &pt);
@@ -420,7 +467,7 @@ static int take_switch(struct cvt_sim *sim, struct cvt_error *err)
 	struct cvt_schedule *sc = &sim->model.sched;
 	if (sim->switch_at_kink) /* the ratio has arrived: hold it exactly */
 		cvt_schedule_init(sc, sim->tn, sc->target, sc->rate, sc->kind, sc->target);
-	memcpy(sim->ycur, N_VGetArrayPointer(sim->y), sizeof sim->ycur);
+	to_model(sim, sim->tn, N_VGetArrayPointer(sim->y), sim->ycur);
 	sim->t = sim->tn;
 	return restart(sim, err);
 }

@@ -36,8 +36,9 @@ void cvt_sim_free(struct cvt_sim *sim);
 
 /* Sampler flags. */
 #define CVT_SAMPLE_GEOMETRY 1u /* fill geom, rp_dot, rs_dot, vax_* (a root solve) */
-#define CVT_SAMPLE_LIGHT    2u /* only t, y, ratio, ratio_rate, twist_rate, T_s, T_p, v;
-				* the rest is NAN: for 1 ms grids (summary, metrics) */
+#define CVT_SAMPLE_LIGHT    2u /* only t, the mechanical state y[0..CVT_Y_X], ratio,
+				* ratio_rate, twist_rate, T_s, T_p, v; the rest (the
+				* ledger too) is NAN: for 1 ms grids (summary, metrics) */
 
 /*
  * Delivers a sample at every t = k * every (k = 0, 1, ...) from now on.

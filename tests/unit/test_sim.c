@@ -42,6 +42,7 @@ static void analytic_spring_limit(void **state)
 			worst = e;
 	}
 	assert_int_equal(r.n, 21001);
+	print_message("analytic limit: max twist error %.3g rad\n", worst);
 	if (!(worst < 1e-6))
 		fail_msg("twist differs from the closed form by %.3g rad", worst);
 	recording_free(&r);
@@ -61,28 +62,36 @@ static void study_equation_15_holds(void **state)
 	struct recording r = { 0 };
 	const double h = 1e-3;
 	record_run(&p, h, 0, &r);
-	double scale = 0, worst = 0;
-	for (size_t k = 1; k + 1 < r.n; k++)
-		scale = fmax(scale, fabs(r.pts[k].y[CVT_Y_TWIST] - 2 * 0 + 0) * 0 +
-				     fabs((r.pts[k + 1].y[CVT_Y_TWIST] - 2 * r.pts[k].y[CVT_Y_TWIST] +
-					   r.pts[k - 1].y[CVT_Y_TWIST]) / (h * h)));
+	/* e'' by the fourth-order central difference with spacing 2h: its
+	 * truncation error (~(2h)^4) is far below the tolerance, and the spacing
+	 * keeps the dense output's own noise, amplified by 1/(2h)^2, small */
+#define EPS(k) (r.pts[k].y[CVT_Y_TWIST])
+#define D2(k) ((-EPS(k - 4) + 16 * EPS(k - 2) - 30 * EPS(k) + 16 * EPS(k + 2) - EPS(k + 4)) / (48 * h * h))
+	double scale = 0, worst = 0, t_worst = 0;
+	for (size_t k = 4; k + 4 < r.n; k++)
+		scale = fmax(scale, fabs(D2(k)));
 	size_t checked = 0;
-	for (size_t k = 1; k + 1 < r.n; k++) {
-		const struct cvt_point *a = &r.pts[k - 1], *b = &r.pts[k], *c = &r.pts[k + 1];
+	for (size_t k = 4; k + 4 < r.n; k++) {
+		const struct cvt_point *a = &r.pts[k - 4], *b = &r.pts[k], *c = &r.pts[k + 4];
 		/* away from discontinuities: the ratio kink and efficiency switches */
 		if (a->ratio_rate != c->ratio_rate || (a->T_s < 0) != (c->T_s < 0))
 			continue;
-		double fd = (c->y[CVT_Y_TWIST] - 2 * b->y[CVT_Y_TWIST] + a->y[CVT_Y_TWIST]) / (h * h);
 		double eta = b->T_s < 0 ? 1 / p.eta : p.eta;
 		double lhs_rest = (1 / p.Jv + b->ratio * b->ratio / (eta * p.Jf)) * b->T_s;
 		double rhs = b->ratio_rate * b->y[CVT_Y_WF] + b->ratio * (b->T_e - b->T_bf) / p.Jf +
 			     (b->T_drag + b->T_ex) / p.Jv;
-		double e = fabs(fd + lhs_rest - rhs) / scale;
-		if (e > worst)
+		double e = fabs(D2(k) + lhs_rest - rhs) / scale;
+		if (e > worst) {
 			worst = e;
+			t_worst = b->t;
+		}
 		checked++;
 	}
+#undef D2
+#undef EPS
 	assert_true(checked > 20000);
+	print_message("eq. [15]: worst residual %.3g of max |e''| (at t = %g s) over %zu points\n", worst,
+		      t_worst, checked);
 	if (!(worst < 1e-4))
 		fail_msg("eq. [15] residual %.3g of max |e''| = %.3g", worst, scale);
 	recording_free(&r);
