@@ -287,7 +287,11 @@ static void same_parameters_same_run(void **state)
 	record_run(&p, 0.01, 1, &a);
 	record_run(&p, 0.01, 1, &b);
 	assert_int_equal(a.n, b.n);
-	assert_memory_equal(a.pts, b.pts, a.n * sizeof *a.pts);
+	for (size_t k = 0; k < a.n; k++) {
+		assert_memory_equal(a.pts[k].y, b.pts[k].y, sizeof a.pts[k].y);
+		assert_memory_equal(&a.pts[k].T_ex, &b.pts[k].T_ex, sizeof a.pts[k].T_ex);
+		assert_memory_equal(&a.pts[k].geom, &b.pts[k].geom, sizeof a.pts[k].geom);
+	}
 	recording_free(&a);
 	recording_free(&b);
 }
