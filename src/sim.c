@@ -3,7 +3,8 @@
  * segment the right-hand side is analytic (the model's locked modes, the
  * schedule's current line). Segments end at
  *   - stop times: the schedule's next kink, the player's next command
- *     (cvt_sim_set_next_stop) and, with stop_exactly, the advance target;
+ *     (cvt_sim_set_next_stop), t_end and, with stop_exactly, the advance
+ *     target;
  *   - roots: T_s = 0 (efficiency switch, dissipative mode only), wf = w_idle
  *     (power engine), x = the bump edges around x (irregular road);
  *   - commands: any set/ratio at the current time.
@@ -38,6 +39,7 @@ enum root_kind { ROOT_SHAFT_TORQUE, ROOT_IDLE, ROOT_BUMP_BELOW, ROOT_BUMP_ABOVE 
 /* Steps allowed per call of cvt_sim_advance before it gives up: generous for
  * a day-long run, small enough that a runaway corner fails in seconds. */
 #define STEP_BUDGET_BASE 200000L
+#define INITIAL_STEP 1e-6 /* s */
 #define STEP_BUDGET_PER_SECOND 50000.0
 
 struct sampler {
@@ -259,6 +261,12 @@ static int restart(struct cvt_sim *sim, struct cvt_error *err)
 		CHECK(sim, CVodeReInit(sim->cvode, sim->t, sim->y), err);
 	}
 	CHECK(sim, CVodeWFtolerances(sim->cvode, weights_cb), err);
+	/* CVODE would size the first step from the stop time when one is set, so
+	 * a run that knows its next command (a replay) would step differently
+	 * from one that does not (the live workbench); a fixed first step makes
+	 * the step sequence independent of stops. Growth from it costs a few
+	 * steps per restart. */
+	CHECK(sim, CVodeSetInitStep(sim->cvode, INITIAL_STEP), err);
 	CHECK(sim, CVodeRootInit(sim->cvode, sim->nroots, sim->nroots ? roots_cb : NULL), err);
 	if (sim->nroots)
 		CHECK(sim, CVodeSetRootDirection(sim->cvode, sim->rootdir), err);
@@ -508,6 +516,10 @@ int cvt_sim_advance(struct cvt_sim *sim, double target, int stop_exactly, struct
 		double tstop = kink > ahead ? kink : INFINITY;
 		if (sim->next_stop > ahead && sim->next_stop < tstop)
 			tstop = sim->next_stop;
+		/* t_end too, so a run advanced in frames (the workbench, which
+		 * goes on past it) takes the same steps as a headless one */
+		if (sim->model.p.t_end > ahead && sim->model.p.t_end < tstop)
+			tstop = sim->model.p.t_end;
 		if (stop_exactly && target < tstop)
 			tstop = target;
 		if (isfinite(tstop) && tstop != sim->tstop_set) {

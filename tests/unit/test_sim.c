@@ -345,12 +345,9 @@ static void frame_stepping_equals_one_call(void **state)
 		assert_int_equal(cvt_sim_advance(sim, f * (1.0 / 30), 0, &err), 0);
 	advance_or_fail(sim, p.t_end);
 	cvt_sim_flush(sim);
-	/* the same steps, bar the last ones, which the stop at t_end shortens */
+	/* the same steps, so the same samples bit for bit */
 	assert_int_equal(frames.n, one.n);
 	for (size_t k = 0; k < one.n; k++)
-		for (int j = 0; j < CVT_NY; j++)
-			assert_close(frames.pts[k].y[j], one.pts[k].y[j], 1e-10 * (1 + fabs(one.pts[k].y[j])));
-	for (size_t k = 0; k < 1600; k++)
 		assert_memory_equal(frames.pts[k].y, one.pts[k].y, sizeof one.pts[k].y);
 	recording_free(&one);
 	recording_free(&frames);
