@@ -1,0 +1,320 @@
+/*
+ * Composes the workbench screen into t->grid (no curses here):
+ *
+ *   row 0         header: scenario, time, speed, real-time factor, state
+ *   rows 1..k     status: parameters, then the current values
+ *   rows k+1..    charts of the current layout
+ *   row h-2       message line (errors in the language's words)
+ *   row h-1       the prompt, or a reminder of the main keys
+ *
+ * The help overlay and the "terminal too small" notice draw over it.
+ */
+#include "tui_impl.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+static int utf8_len(const char *s)
+{
+	int n = 0;
+	for (; *s; s++)
+		n += ((unsigned char)*s & 0xc0) != 0x80;
+	return n;
+}
+
+static void centered(struct cvt_grid *g, int y, const char *text, int color, unsigned attr)
+{
+	int len = utf8_len(text);
+	int x = (g->w - len) / 2;
+	cvt_grid_text(g, x < 0 ? 0 : x, y, g->w, text, color, attr);
+}
+
+static void too_small(struct cvt_tui *t)
+{
+	struct cvt_grid *g = &t->grid;
+	char line[128];
+	int y = g->h / 2 - 1;
+	snprintf(line, sizeof line, "terminal too small: %dx%d", g->w, g->h);
+	centered(g, y < 0 ? 0 : y, line, CVT_COLOR_ERROR, CVT_ATTR_BOLD);
+	snprintf(line, sizeof line, "the workbench needs %dx%d", TUI_MIN_W, TUI_MIN_H);
+	centered(g, y + 1, line, CVT_COLOR_DEFAULT, 0);
+	centered(g, y + 2, "q quits", CVT_COLOR_DEFAULT, 0);
+}
+
+/* ---- header and status ---- */
+
+static void header(struct cvt_tui *t)
+{
+	struct cvt_grid *g = &t->grid;
+	cvt_grid_fill(g, 0, 0, g->w, 1, ' ', CVT_COLOR_DEFAULT, CVT_ATTR_REVERSE);
+	char buf[512];
+	const char *state = t->failed ? "FAILED" : t->paused ? "PAUSED" : "RUNNING";
+	snprintf(buf, sizeof buf, " cvtbench  %s  t %.2f s  speed %gx  rtf %.2f  %s%s",
+		 t->scenario_label, cvt_sim_time(t->sim), t->speed, t->rtf, state,
+		 t->recording ? "  REC" : "");
+	int used = cvt_grid_text(g, 0, 0, g->w, buf, CVT_COLOR_DEFAULT, CVT_ATTR_REVERSE | CVT_ATTR_BOLD);
+	const char *hint = "? help ";
+	int hl = (int)strlen(hint);
+	if (used + 2 + hl <= g->w)
+		cvt_grid_text(g, g->w - hl, 0, hl, hint, CVT_COLOR_DEFAULT, CVT_ATTR_REVERSE);
+}
+
+struct flow {
+	struct cvt_grid *g;
+	int x, y;
+};
+
+/* "label value" items flowed over rows, three blanks apart. */
+static void item(struct flow *f, const char *label, const char *value)
+{
+	int need = (int)strlen(label) + 1 + utf8_len(value);
+	if (f->x > 1 && f->x + 3 + need > f->g->w) {
+		f->y++;
+		f->x = 1;
+	} else if (f->x > 1) {
+		f->x += 3;
+	}
+	f->x += cvt_grid_text(f->g, f->x, f->y, -1, label, CVT_COLOR_LABEL, 0);
+	f->x++;
+	f->x += cvt_grid_text(f->g, f->x, f->y, -1, value, CVT_COLOR_VALUE, CVT_ATTR_BOLD);
+}
+
+static int status(struct cvt_tui *t)
+{
+	const struct cvt_params *p = cvt_sim_params(t->sim);
+	const struct cvt_model *m = cvt_sim_model(t->sim);
+	struct cvt_point pt;
+	cvt_sim_point(t->sim, &pt);
+	const char *arrow = t->braille ? "\xe2\x86\x92" : "->";
+	struct flow f = { &t->grid, 1, 1 };
+	char v[96];
+	snprintf(v, sizeof v, "%.4g 1/s", p->rate);
+	item(&f, "rate", v);
+	snprintf(v, sizeof v, "%.3f %s %.3f", pt.ratio, arrow, m->sched.target);
+	item(&f, "ratio", v);
+	item(&f, "load", cvt_param_word(p, cvt_param_find("load")));
+	snprintf(v, sizeof v, "%g", p->ct);
+	item(&f, "ct", v);
+	snprintf(v, sizeof v, "%g", p->kt);
+	item(&f, "kt", v);
+	snprintf(v, sizeof v, "%g", p->eta);
+	item(&f, "eta", v);
+	item(&f, "engine", cvt_param_word(p, cvt_param_find("engine")));
+	f.y++;
+	f.x = 1;
+	const struct cvt_channel_info *ch = t->chans;
+	snprintf(v, sizeof v, "%.1f km/h", ch[t->ch_v].get(&pt));
+	item(&f, "v", v);
+	snprintf(v, sizeof v, "%.0f rpm", ch[t->ch_np].get(&pt));
+	item(&f, "n_p", v);
+	snprintf(v, sizeof v, "%.1f N*m", ch[t->ch_torque].get(&pt));
+	item(&f, "T_s", v);
+	snprintf(v, sizeof v, "%.4f rad", ch[t->ch_twist].get(&pt));
+	item(&f, "twist", v);
+	return f.y + 1;
+}
+
+/* ---- charts ---- */
+
+static void charts(struct cvt_tui *t, int y0, int area_h)
+{
+	struct cvt_grid *g = &t->grid;
+	const struct tui_layout *l = &t->layouts[t->layout];
+	int n = l->ncharts;
+	if (n < 1 || area_h < 1)
+		return;
+	int cols = (n >= 4 && g->w >= 100) ? 2 : 1;
+	int rows = (n + cols - 1) / cols;
+	int cw = (g->w - (cols - 1) * 2) / cols;
+	int rh = area_h / rows;
+	for (int k = 0; k < n; k++) {
+		const struct tui_chart_spec *s = &l->charts[k];
+		int r = k / cols, c = k % cols;
+		int x = c * (cw + 2), y = y0 + r * rh;
+		int h = r == rows - 1 ? area_h - r * rh : rh;
+		int w = c == cols - 1 ? g->w - x : cw;
+		struct cvt_chart chart = {
+			.src = &t->hist, .t_end = cvt_sim_time(t->sim), .window = t->window,
+			.braille = t->braille, .scale = CVT_SCALE_AUTO,
+		};
+		char title[128];
+		const struct cvt_channel_info *first = &t->chans[s->ch[0]];
+		snprintf(title, sizeof title, "%s", s->title);
+		chart.title = title;
+		chart.unit = strcmp(first->display_unit, "-") ? first->display_unit : NULL;
+		chart.nlines = s->nlines;
+		for (int j = 0; j < s->nlines; j++) {
+			const struct cvt_channel_info *ci = &t->chans[s->ch[j]];
+			chart.lines[j] = (struct cvt_chart_line){ ci->name, (size_t)s->ch[j], ci->display_scale };
+		}
+		if (t->fixed) {
+			/* sticky: the range grows to hold what was seen, never shrinks */
+			double lo, hi, step;
+			cvt_chart_y_range(&chart, h - 2 > 1 ? h - 2 : 1, &lo, &hi, &step);
+			if (isnan(t->fixed_lo[k]) || lo < t->fixed_lo[k])
+				t->fixed_lo[k] = lo;
+			if (isnan(t->fixed_hi[k]) || hi > t->fixed_hi[k])
+				t->fixed_hi[k] = hi;
+			chart.scale = CVT_SCALE_FIXED;
+			chart.y_min = t->fixed_lo[k];
+			chart.y_max = t->fixed_hi[k];
+		}
+		cvt_chart_render(g, x, y, w, h, &chart, NULL);
+	}
+}
+
+/* ---- bottom rows ---- */
+
+static void bottom(struct cvt_tui *t)
+{
+	struct cvt_grid *g = &t->grid;
+	if (t->message[0])
+		cvt_grid_text(g, 0, g->h - 2, g->w, t->message,
+			      t->message_error ? CVT_COLOR_ERROR : CVT_COLOR_OK,
+			      t->message_error ? CVT_ATTR_BOLD : 0);
+	if (t->prompt) {
+		const char *text = tui_prompt_text();
+		int cursor = tui_prompt_cursor_chars();
+		int avail = g->w - 2;
+		int start = cursor > avail ? cursor - avail : 0;
+		cvt_grid_put(g, 0, g->h - 1, ':', CVT_COLOR_HIGHLIGHT, CVT_ATTR_BOLD);
+		/* skip `start` characters */
+		const char *s = text;
+		for (int k = 0; k < start && *s; k++) {
+			s++;
+			while (((unsigned char)*s & 0xc0) == 0x80)
+				s++;
+		}
+		cvt_grid_text(g, 1, g->h - 1, g->w - 1, s, CVT_COLOR_DEFAULT, 0);
+		return;
+	}
+	cvt_grid_text(g, 0, g->h - 1, g->w,
+		      "q quit  space pause  n step  r restart  <> speed  c layout  s scale  "
+		      "b braille  R record  : prompt  ? help",
+		      CVT_COLOR_LABEL, CVT_ATTR_DIM);
+}
+
+int tui_cursor_x(const struct cvt_tui *t)
+{
+	if (!t->prompt)
+		return -1;
+	int cursor = tui_prompt_cursor_chars();
+	int avail = t->grid.w - 2;
+	int start = cursor > avail ? cursor - avail : 0;
+	return 1 + cursor - start;
+}
+
+/* ---- help overlay ---- */
+
+static void box(struct cvt_grid *g, int x, int y, int w, int h, int unicode)
+{
+	uint32_t hz = unicode ? 0x2500 : '-', vt = unicode ? 0x2502 : '|';
+	uint32_t tl = unicode ? 0x250c : '+', tr = unicode ? 0x2510 : '+';
+	uint32_t bl = unicode ? 0x2514 : '+', br = unicode ? 0x2518 : '+';
+	cvt_grid_fill(g, x, y, w, h, ' ', CVT_COLOR_DEFAULT, 0);
+	for (int c = x + 1; c < x + w - 1; c++) {
+		cvt_grid_put(g, c, y, hz, CVT_COLOR_TITLE, 0);
+		cvt_grid_put(g, c, y + h - 1, hz, CVT_COLOR_TITLE, 0);
+	}
+	for (int r = y + 1; r < y + h - 1; r++) {
+		cvt_grid_put(g, x, r, vt, CVT_COLOR_TITLE, 0);
+		cvt_grid_put(g, x + w - 1, r, vt, CVT_COLOR_TITLE, 0);
+	}
+	cvt_grid_put(g, x, y, tl, CVT_COLOR_TITLE, 0);
+	cvt_grid_put(g, x + w - 1, y, tr, CVT_COLOR_TITLE, 0);
+	cvt_grid_put(g, x, y + h - 1, bl, CVT_COLOR_TITLE, 0);
+	cvt_grid_put(g, x + w - 1, y + h - 1, br, CVT_COLOR_TITLE, 0);
+}
+
+static const char *const help_tail[] = {
+	"",
+	"The prompt runs any command of cvtbench-scenario(5): set NAME VALUE",
+	"(VALUE may be +X -X *X /X), accelerate, decelerate, hold, ratio X,",
+	"load WORD, at T COMMAND, bind KEY COMMAND, chart CHANNEL..., window T,",
+	"layout next|N, speed X, help TOPIC, save FILE, csv FILE, quit.",
+	"Tab completes, Up/Down recall history, Esc closes the prompt.",
+	NULL,
+};
+
+static void help_overlay(struct cvt_tui *t)
+{
+	struct cvt_grid *g = &t->grid;
+	int bw = g->w - 4 < 76 ? g->w - 4 : 76;
+	int bh = g->h - 2;
+	int x = (g->w - bw) / 2, y = 1;
+	int unicode = t->braille;
+	int inner = bw - 4;
+	if (t->help_text[0]) {
+		/* one topic: its text, wrapped at the box */
+		int lines = 1;
+		for (const char *s = t->help_text; *s; s++)
+			lines += *s == '\n';
+		bh = lines + 5 < bh ? lines + 5 : bh;
+		box(g, x, y, bw, bh, unicode);
+		cvt_grid_text(g, x + 2, y, inner, " help ", CVT_COLOR_TITLE, CVT_ATTR_BOLD);
+		int row = y + 2;
+		const char *s = t->help_text;
+		while (*s && row < y + bh - 2) {
+			const char *e = strchr(s, '\n');
+			size_t len = e ? (size_t)(e - s) : strlen(s);
+			char line[1024];
+			snprintf(line, sizeof line, "%.*s", (int)len, s);
+			const char *p = line;
+			while (row < y + bh - 2) {
+				int used = cvt_grid_text(g, x + 2, row++, inner, p, CVT_COLOR_DEFAULT, 0);
+				if ((int)utf8_len(p) <= used)
+					break;
+				for (int k = 0; k < used && *p; k++) {
+					p++;
+					while (((unsigned char)*p & 0xc0) == 0x80)
+						p++;
+				}
+			}
+			s += len + (e ? 1 : 0);
+		}
+		cvt_grid_text(g, x + 2, y + bh - 1, inner, " any key closes ", CVT_COLOR_TITLE, 0);
+		return;
+	}
+	box(g, x, y, bw, bh, unicode);
+	cvt_grid_text(g, x + 2, y, inner, " keys ", CVT_COLOR_TITLE, CVT_ATTR_BOLD);
+	int tail = 0;
+	while (help_tail[tail])
+		tail++;
+	int rows = bh - 3 - tail;
+	if (rows < 1) {
+		rows = bh - 3;
+		tail = 0;
+	}
+	int colw = inner / 2;
+	int keys[CVT_KEY_LIMIT];
+	int nkeys = tui_help_keys(t, keys, CVT_KEY_LIMIT);
+	for (int n = 0; n < nkeys && n < 2 * rows; n++) {
+		int key = keys[n];
+		const char *cmd = tui_binding(t, key);
+		int col = n / rows, row = n % rows;
+		char name[32], line[256];
+		cvt_key_name(key, name, sizeof name);
+		snprintf(line, sizeof line, "%-9s %s", name, cmd);
+		cvt_grid_text(g, x + 2 + col * colw, y + 1 + row, colw - 1, line, CVT_COLOR_DEFAULT, 0);
+	}
+	for (int k = 0; k < tail; k++)
+		cvt_grid_text(g, x + 2, y + 1 + rows + k, inner, help_tail[k], CVT_COLOR_LABEL, 0);
+	cvt_grid_text(g, x + 2, y + bh - 1, inner, " any key closes ", CVT_COLOR_TITLE, 0);
+}
+
+void tui_draw(struct cvt_tui *t)
+{
+	struct cvt_grid *g = &t->grid;
+	cvt_grid_clear(g);
+	if (g->w < TUI_MIN_W || g->h < TUI_MIN_H) {
+		too_small(t);
+		return;
+	}
+	header(t);
+	int y = status(t);
+	charts(t, y, g->h - 2 - y);
+	bottom(t);
+	if (t->help)
+		help_overlay(t);
+}

@@ -1,0 +1,410 @@
+/*
+ * The prompt: GNU readline through its callback interface, in the curses
+ * workbench and in headless mode alike (one line editor, one code path).
+ *
+ * Readline never touches the terminal or the screen here: it reads bytes
+ * from our queue (rl_getc_function, rl_input_available_hook), its terminal
+ * preparation is a no-op, its output stream is /dev/null, and its redisplay
+ * function only marks the screen dirty; tui_draw.c draws rl_line_buffer on
+ * the bottom row. Signals stay ours (rl_catch_signals = rl_catch_sigwinch =
+ * 0) and readline leaves LINES/COLUMNS alone (rl_change_environment = 0).
+ *
+ * Keys arrive as the workbench's key codes and are turned into the bytes a
+ * terminal would send (<Up> is ESC [ A), so readline's own bindings do the
+ * editing and the history. Esc closes the prompt.
+ *
+ * History: $XDG_STATE_HOME/cvtbench/history (default ~/.local/state/...),
+ * mode 0600, one line appended per command.
+ */
+#include "tui_impl.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <readline/readline.h>
+#include <readline/history.h>
+
+#define HISTORY_MAX 1000
+
+static struct cvt_tui *g_tui;
+static unsigned char inq[256];
+static size_t inq_head, inq_len;
+static FILE *null_out, *null_in;
+static char history_path[4096];
+static int history_ok;
+
+static int q_getc(FILE *fp)
+{
+	(void)fp;
+	if (!inq_len)
+		return EOF;   /* never asked for more than was queued */
+	int c = inq[inq_head];
+	inq_head = (inq_head + 1) % sizeof inq;
+	inq_len--;
+	return c;
+}
+
+static int q_available(void)
+{
+	return inq_len > 0;
+}
+
+static void q_push(const char *bytes, size_t n)
+{
+	for (size_t k = 0; k < n && inq_len < sizeof inq; k++) {
+		inq[(inq_head + inq_len) % sizeof inq] = (unsigned char)bytes[k];
+		inq_len++;
+	}
+}
+
+static void redisplay(void)
+{
+	if (g_tui)
+		g_tui->dirty = 1;
+}
+
+static void prep_term(int meta)
+{
+	(void)meta;
+}
+
+static void deprep_term(void)
+{
+}
+
+/* ---- history file ---- */
+
+static int mkdirs(char *path)
+{
+	for (char *p = path + 1; *p; p++) {
+		if (*p != '/')
+			continue;
+		*p = '\0';
+		int rc = mkdir(path, 0700);
+		*p = '/';
+		if (rc && errno != EEXIST)
+			return -1;
+	}
+	return 0;
+}
+
+static void history_setup(void)
+{
+	const char *x = getenv("XDG_STATE_HOME"), *home = getenv("HOME");
+	if (x && *x)
+		snprintf(history_path, sizeof history_path, "%s/cvtbench/history", x);
+	else if (home && *home)
+		snprintf(history_path, sizeof history_path, "%s/.local/state/cvtbench/history", home);
+	else
+		return;
+	if (mkdirs(history_path))
+		return;
+	int fd = open(history_path, O_WRONLY | O_CREAT | O_APPEND, 0600);
+	if (fd < 0)
+		return;
+	fchmod(fd, 0600);
+	close(fd);
+	history_ok = 1;
+	read_history(history_path);
+}
+
+static void history_remember(const char *line)
+{
+	HIST_ENTRY *last = history_length > 0 ? history_get(history_base + history_length - 1) : NULL;
+	if (last && !strcmp(last->line, line))
+		return;
+	add_history(line);
+	if (history_ok) {
+		append_history(1, history_path);
+		history_truncate_file(history_path, HISTORY_MAX);
+	}
+}
+
+/* ---- completion ---- */
+
+static const char *cand[512];
+static int ncand;
+static int files_wanted;
+
+static void cand_add(const char *s)
+{
+	if (s && ncand < (int)(sizeof cand / sizeof cand[0]))
+		cand[ncand++] = s;
+}
+
+static void cand_list(const char *const *v)
+{
+	for (; v && *v; v++)
+		cand_add(*v);
+}
+
+static char *generator(const char *text, int state)
+{
+	static int idx;
+	static size_t len;
+	if (!state) {
+		idx = 0;
+		len = strlen(text);
+	}
+	while (idx < ncand) {
+		const char *s = cand[idx++];
+		if (!strncmp(s, text, len))
+			return strdup(s);
+	}
+	return NULL;
+}
+
+static const char *const switch_words[] = { "on", "off", "toggle", NULL };
+static const char *const scale_words[] = { "auto", "fixed", "toggle", NULL };
+static const char *const layout_words[] = { "next", "1", "2", "3", NULL };
+
+/* Fills cand for the word after `nw` complete words; -1: complete file names. */
+static int candidates(char words[][64], int nw)
+{
+	ncand = 0;
+	if (nw >= 2 && !strcmp(words[0], "at")) {
+		for (int k = 2; k < nw; k++)
+			memcpy(words[k - 2], words[k], 64);
+		nw -= 2;
+	}
+	if (nw == 0) {
+		cand_list(cvt_command_names());
+		return 0;
+	}
+	const char *cmd = words[0];
+	if (!strcmp(cmd, "set")) {
+		if (nw == 1) {
+			size_t n;
+			const struct cvt_param_info *tab = cvt_param_table(&n);
+			for (size_t k = 0; k < n; k++)
+				cand_add(tab[k].name);
+		} else if (nw == 2) {
+			const struct cvt_param_info *pi = cvt_param_find(words[1]);
+			if (pi && pi->kind == CVT_PARAM_WORD)
+				cand_list(pi->words);
+		}
+	} else if (!strcmp(cmd, "load") && nw == 1) {
+		cand_list(cvt_param_find("load")->words);
+	} else if (!strcmp(cmd, "chart")) {
+		cand_list(cvt_channel_names());
+	} else if (!strcmp(cmd, "help") && nw == 1) {
+		cand_list(cvt_command_names());
+		size_t n;
+		const struct cvt_param_info *tab = cvt_param_table(&n);
+		for (size_t k = 0; k < n; k++)
+			cand_add(tab[k].name);
+	} else if (!strcmp(cmd, "scale") && nw == 1) {
+		cand_list(scale_words);
+	} else if ((!strcmp(cmd, "braille") || !strcmp(cmd, "record") || !strcmp(cmd, "pause")) && nw == 1) {
+		cand_list(switch_words);
+	} else if (!strcmp(cmd, "layout") && nw == 1) {
+		cand_list(layout_words);
+	} else if (!strcmp(cmd, "bind") && nw >= 2) {
+		return candidates(words + 2, nw - 2);
+	} else if (!strcmp(cmd, "save") || !strcmp(cmd, "csv") || !strcmp(cmd, "include")) {
+		return -1;
+	}
+	return 0;
+}
+
+char **tui_complete(const char *line, int start, int end)
+{
+	char words[16][64];
+	int nw = 0;
+	const char *s = line, *stop = line + start;
+	while (s < stop && nw < 16) {
+		while (s < stop && (*s == ' ' || *s == '\t'))
+			s++;
+		if (s >= stop)
+			break;
+		const char *w = s;
+		while (s < stop && *s != ' ' && *s != '\t')
+			s++;
+		snprintf(words[nw++], sizeof words[0], "%.*s", (int)(s - w), w);
+	}
+	char text[256];
+	snprintf(text, sizeof text, "%.*s", end - start, line + start);
+	files_wanted = candidates(words, nw) < 0;
+	if (files_wanted)
+		return NULL;
+	return rl_completion_matches(text, generator);
+}
+
+static char **attempt(const char *text, int start, int end)
+{
+	(void)text;
+	char **m = tui_complete(rl_line_buffer, start, end);
+	/* readline's file-name completion only where a path goes */
+	rl_attempted_completion_over = !files_wanted;
+	return m;
+}
+
+static void show_matches(char **matches, int n, int maxlen)
+{
+	(void)maxlen;
+	if (!g_tui)
+		return;
+	char buf[TUI_MSG_MAX];
+	size_t used = (size_t)snprintf(buf, sizeof buf, "completions:");
+	for (int k = 1; k <= n && used < sizeof buf - 1; k++)
+		used += (size_t)snprintf(buf + used, sizeof buf - used, " %s", matches[k]);
+	tui_message(g_tui, 0, "%s", buf);
+}
+
+/* ---- the line ---- */
+
+static void on_line(char *line)
+{
+	struct cvt_tui *t = g_tui;
+	rl_callback_handler_remove();
+	if (t)
+		t->prompt = 0;
+	if (!line)
+		return;
+	if (t) {
+		t->dirty = 1;
+		const char *s = line;
+		while (*s == ' ' || *s == '\t')
+			s++;
+		if (*s) {
+			history_remember(line);
+			tui_run_line(t, line);
+		}
+	}
+	free(line);
+}
+
+int tui_prompt_setup(struct cvt_tui *t, struct cvt_error *err)
+{
+	g_tui = t;
+	if (t->headless)
+		setenv("INPUTRC", "/dev/null", 1); /* the same editor on every machine */
+	null_out = fopen("/dev/null", "w");
+	null_in = fopen("/dev/null", "r");
+	if (!null_out || !null_in)
+		return cvt_error_set(err, "cannot open /dev/null: %s", strerror(errno));
+	rl_readline_name = "cvtbench";
+	rl_instream = null_in;
+	rl_outstream = null_out;
+	rl_catch_signals = 0;
+	rl_catch_sigwinch = 0;
+	rl_change_environment = 0;
+	rl_getc_function = q_getc;
+	rl_input_available_hook = q_available;
+	rl_redisplay_function = redisplay;
+	rl_prep_term_function = prep_term;
+	rl_deprep_term_function = deprep_term;
+	rl_attempted_completion_function = attempt;
+	rl_completion_display_matches_hook = show_matches;
+	rl_completer_word_break_characters = " \t";
+	rl_initialize();
+	rl_variable_bind("bell-style", "none");
+	rl_variable_bind("show-all-if-ambiguous", "on");
+	rl_variable_bind("horizontal-scroll-mode", "on");
+	if (t->headless)
+		rl_variable_bind("editing-mode", "emacs");
+	using_history();
+	stifle_history(HISTORY_MAX);
+	history_setup();
+	return 0;
+}
+
+void tui_prompt_teardown(void)
+{
+	if (g_tui && g_tui->prompt)
+		rl_callback_handler_remove();
+	g_tui = NULL;
+	if (null_out)
+		fclose(null_out);
+	if (null_in)
+		fclose(null_in);
+	null_out = null_in = NULL;
+	rl_instream = rl_outstream = NULL;
+}
+
+void tui_prompt_open(struct cvt_tui *t)
+{
+	if (t->prompt)
+		return;
+	g_tui = t;
+	inq_len = 0;
+	t->prompt = 1;
+	t->dirty = 1;
+	rl_callback_handler_install("", on_line);
+}
+
+void tui_prompt_close(struct cvt_tui *t)
+{
+	if (!t->prompt)
+		return;
+	rl_replace_line("", 0);
+	rl_point = rl_end = 0;
+	rl_callback_sigcleanup();
+	rl_callback_handler_remove();
+	inq_len = 0;
+	t->prompt = 0;
+	t->dirty = 1;
+}
+
+/* The bytes a terminal sends for a key. */
+static size_t key_bytes(int key, char *buf)
+{
+	if (key & TUI_KEY_CHAR)
+		return (size_t)cvt_utf8_encode((uint32_t)(key & 0xffffff), buf);
+	switch (key) {
+	case CVT_KEY_UP: memcpy(buf, "\033[A", 3); return 3;
+	case CVT_KEY_DOWN: memcpy(buf, "\033[B", 3); return 3;
+	case CVT_KEY_RIGHT: memcpy(buf, "\033[C", 3); return 3;
+	case CVT_KEY_LEFT: memcpy(buf, "\033[D", 3); return 3;
+	case CVT_KEY_HOME: memcpy(buf, "\033[H", 3); return 3;
+	case CVT_KEY_END: memcpy(buf, "\033[F", 3); return 3;
+	case CVT_KEY_DELETE: memcpy(buf, "\033[3~", 4); return 4;
+	case CVT_KEY_ENTER: buf[0] = '\r'; return 1;
+	case CVT_KEY_TAB: buf[0] = '\t'; return 1;
+	case CVT_KEY_BACKSPACE: buf[0] = 0x7f; return 1;
+	default:
+		if (key >= 1 && key < 0x7f) {
+			buf[0] = (char)key;
+			return 1;
+		}
+		return 0;
+	}
+}
+
+void tui_prompt_key(struct cvt_tui *t, int key)
+{
+	if (key == CVT_KEY_ESC) {
+		tui_prompt_close(t);
+		return;
+	}
+	char buf[8];
+	size_t n = key_bytes(key, buf);
+	if (!n)
+		return;
+	g_tui = t;
+	q_push(buf, n);
+	while (inq_len && t->prompt)
+		rl_callback_read_char();
+	inq_len = 0;
+	t->dirty = 1;
+}
+
+const char *tui_prompt_text(void)
+{
+	return rl_line_buffer ? rl_line_buffer : "";
+}
+
+int tui_prompt_cursor_chars(void)
+{
+	if (!rl_line_buffer)
+		return 0;
+	int n = 0;
+	for (int k = 0; k < rl_point && rl_line_buffer[k]; k++)
+		n += ((unsigned char)rl_line_buffer[k] & 0xc0) != 0x80;
+	return n;
+}

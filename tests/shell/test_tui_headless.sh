@@ -1,0 +1,326 @@
+# The workbench in scripted headless mode: golden screens, keys, the prompt,
+# playback, save/csv/record, and the simulation against `cvtbench run`.
+# Golden screens live in tests/golden/tui-*.txt; CVT_UPDATE_GOLDEN=1
+# rewrites them (review the diff before committing).
+. tests/shell/lib.sh
+
+export LC_ALL=C.UTF-8 XDG_STATE_HOME="$TMP/state" XDG_CONFIG_HOME="$TMP/config"
+unset NO_COLOR
+tui() { "$CVTBENCH" tui --headless "$@"; }
+
+golden() { # NAME FILE
+	if [ "${CVT_UPDATE_GOLDEN:-}" = 1 ]; then
+		cp "$2" "tests/golden/$1"
+		ok "golden $1 (updated)"
+	else
+		expect_same "golden $1" "tests/golden/$1" "$2"
+	fi
+}
+
+# row N (1-based) of a dump
+row() { sed -n "$1p" "$2"; }
+# the status line that holds NAME
+status_has() { # NAME FILE TEXT
+	if sed -n '1,4p' "$2" | grep -qF -- "$3"; then ok "$1"; else
+		not_ok "$1 (no '$3' in the status)"; sed -n '1,4p' "$2" | sed 's/^/#   /'
+	fi
+}
+
+# ---- golden screens ----
+tui --keys '<Wait:2>' --dump "$TMP/default" 2>"$TMP/err"
+golden tui-default-100x32.txt "$TMP/default"
+check "default screen has 32 rows" test "$(wc -l <"$TMP/default")" -eq 32
+status_has "status shows t = 2 s" "$TMP/default" "t 2.00 s"
+for title in "velocity v_kmh (km/h)" "wheel torque T_s (N*m)" "pulley radii (mm)"; do
+	expect_text "default layout shows '$title'" "$TMP/default" "$title"
+done
+expect_text "pulley chart has a legend" "$TMP/default" "rp  "
+expect_text "time axis labelled" "$TMP/default" "20s"
+check "braille dots in a UTF-8 locale" grep -q "$(printf '\342\240')" "$TMP/default"
+for item in "speed 1x" "rtf 1.00" RUNNING "default case" "rate 0.05625 1/s" "load smooth" \
+	"ct 5" "kt 320" "eta 0.75" "engine power" "km/h" "rpm" "N*m" "twist"; do
+	status_has "status shows '$item'" "$TMP/default" "$item"
+done
+
+tui --ascii --keys '<Wait:2>' --dump "$TMP/ascii"
+golden tui-ascii-100x32.txt "$TMP/ascii"
+check "--ascii screen is pure ASCII" test "$(LC_ALL=C grep -c '[^ -~]' "$TMP/ascii")" -eq 0
+tui --keys 'b<Wait:2>' --dump "$TMP/b"
+expect_same "b toggles braille to ASCII" "$TMP/ascii" "$TMP/b"
+
+tui --keys '<Wait:1><Up><Up>2]]<Wait:1>' --dump "$TMP/keys"
+golden tui-keys-100x32.txt "$TMP/keys"
+status_has "Up Up: rate *1.25 twice" "$TMP/keys" "rate 0.08789 1/s"
+status_has "2: rough load" "$TMP/keys" "load rough"
+status_has "] ]: ct 7" "$TMP/keys" "ct 7"
+sed -n '/wheel torque/,/pulley/p' "$TMP/default" >"$TMP/torque.smooth"
+sed -n '/wheel torque/,/pulley/p' "$TMP/keys" >"$TMP/torque.keys"
+check "torque chart differs from the smooth run" test "$(cat "$TMP/torque.smooth")" != "$(cat "$TMP/torque.keys")"
+
+tui --keys '<Wait:1>:set ct 12<Enter><Wait:1>' --dump "$TMP/prompt"
+golden tui-prompt-100x32.txt "$TMP/prompt"
+status_has ":set ct 12 takes effect" "$TMP/prompt" "ct 12"
+
+tui --keys '<Wait:1>:set ct 1' --dump "$TMP/typing"
+check "the prompt line shows what is typed" test "$(row 32 "$TMP/typing")" = ":set ct 1"
+
+tui --keys '<Wait:1>:set ct =-1<Enter><Wait:1>' --dump "$TMP/perr"
+golden tui-prompt-error-100x32.txt "$TMP/perr"
+printf 'set ct =-1\n' >"$TMP/bad.scn"
+$CVTBENCH run "$TMP/bad.scn" 2>"$TMP/bad.err" >/dev/null
+want=$(sed 's/^.*: error: //' "$TMP/bad.err")
+check "prompt error in the words of headless errors ($want)" test "$(row 31 "$TMP/perr")" = "$want"
+status_has "nothing changes on an error" "$TMP/perr" "ct 5 "
+tui --keys ':set ct -10<Enter><Wait:0.1>' --dump "$TMP/rel"
+expect_text "relative value out of range is refused" "$TMP/rel" "ct = -5 is out of range"
+tui --keys ':set rat 3<Enter>' --dump "$TMP/typo"
+expect_text "unknown parameter suggests" "$TMP/typo" "unknown parameter 'rat' (did you mean 'rate'?)"
+
+tui --keys '<Wait:1>?' --dump "$TMP/help"
+golden tui-help-100x32.txt "$TMP/help"
+expect_text "help lists the Up key" "$TMP/help" "<Up>      set rate *1.25"
+expect_text "help lists q" "$TMP/help" "q         quit"
+tui --keys '?x<Wait:0.1>' --dump "$TMP/help2"
+check "any key closes help" test "$(grep -c 'any key closes' "$TMP/help2")" -eq 0
+tui --keys ':help kt<Enter>' --dump "$TMP/helpkt"
+expect_text "help TOPIC shows a parameter" "$TMP/helpkt" "kt = 320 N*m/rad"
+
+tui --size 50x15 --keys '<Wait:1>' --dump "$TMP/small"
+golden tui-small-50x15.txt "$TMP/small"
+expect_text "too small says so" "$TMP/small" "terminal too small: 50x15"
+tui --keys '<Resize:50x15><Wait:1><Resize:100x32>' --dump "$TMP/back"
+expect_text "resizing back restores the layout" "$TMP/back" "pulley radii (mm)"
+tui --keys '<Resize:80x24><Wait:1>' --dump "$TMP/r80"
+check "resize to 80x24 relays out" test "$(wc -l <"$TMP/r80")" -eq 24
+expect_text "80x24 still shows the torque chart" "$TMP/r80" "wheel torque"
+
+tui --keys 'c<Wait:1>' --dump "$TMP/l2"
+golden tui-layout2-100x32.txt "$TMP/l2"
+for title in "spring twist (rad)" "speed ratio" "belt angle delta_deg (deg)" "primary speed n_p_rpm (rpm)"; do
+	expect_text "layout 2 shows '$title'" "$TMP/l2" "$title"
+done
+tui --keys 'cc<Wait:1>' --dump "$TMP/l3"
+for title in "power (kW)" "road load T_ex (N*m)" "axial sheave speeds (mm/s)"; do
+	expect_text "layout 3 shows '$title'" "$TMP/l3" "$title"
+done
+tui --keys 'ccc<Wait:1>' --dump "$TMP/l4"
+expect_text "c cycles back to the first layout" "$TMP/l4" "pulley radii (mm)"
+tui --keys ':chart twist power_wheel<Enter><Wait:1>' --dump "$TMP/chart"
+expect_text "chart CHANNEL... shows those channels" "$TMP/chart" "power_wheel (kW)"
+expect_text "chart CHANNEL... first chart" "$TMP/chart" "twist (rad)"
+tui --keys ':layout 9<Enter>' --dump "$TMP/l9"
+expect_text "layout N checks N" "$TMP/l9" "there is no layout 9"
+
+# ---- time ----
+tui --keys '>><Wait:1>' --dump "$TMP/fast"
+status_has "> > doubles the speed twice" "$TMP/fast" "speed 4x"
+status_has "4x speed: 1 s of wall time is 4 s" "$TMP/fast" "t 4.00 s"
+tui --keys '<lt><lt><lt><lt><Wait:0.1>' --dump "$TMP/slow"
+expect_text "speed below 0.1 is refused" "$TMP/slow" "speed"
+status_has "slowest speed kept at 0.125" "$TMP/slow" "speed 0.125x"
+tui --keys '<Wait:1><Space><Wait:2>' --dump "$TMP/pause"
+status_has "space pauses" "$TMP/pause" "PAUSED"
+status_has "paused time stands still" "$TMP/pause" "t 1.00 s"
+tui --keys '<Wait:1><Space>nnn' --dump "$TMP/step"
+status_has "n steps one frame" "$TMP/step" "t 1.10 s"
+tui --keys '<Wait:1>]r<Wait:0.5>' --dump "$TMP/restart"
+status_has "r restarts from t = 0" "$TMP/restart" "t 0.50 s"
+status_has "restart keeps the current parameters" "$TMP/restart" "ct 6"
+tui --keys ':at 1 set ct 20<Enter><Wait:0.9>' --dump "$TMP/at1"
+tui --keys ':at 1 set ct 20<Enter><Wait:1.1>' --dump "$TMP/at2"
+status_has "at T COMMAND waits for T" "$TMP/at1" "ct 5"
+expect_text "at T COMMAND says what it queued" "$TMP/at1" "at 1 s: set ct 20"
+status_has "at T COMMAND runs at T" "$TMP/at2" "ct 20"
+
+tui --keys 's<Wait:2>' --dump "$TMP/fixed"
+expect_text "s: fixed scale" "$TMP/fixed" "fixed scale (keeps zero)"
+check "fixed scale shows zero on the velocity axis" sh -c "sed -n '/velocity/,/0s/p' '$TMP/fixed' | grep -q '^ *0┤'"
+
+tui --keys ':window 5<Enter><Wait:8>' --dump "$TMP/win"
+check "window 5 slides the time axis to 3..8 s" sh -c "grep -q '^ *3s .* 8s\$' '$TMP/win'"
+tui --frame-step 0.5 --keys ':window 100<Enter>:speed 50<Enter><Wait:3>' --dump "$TMP/win100"
+check "window 100 keeps 100 s of history in the same ring buffer" sh -c "grep -q ' 60s .* 140s\$' '$TMP/win100'"
+tui --frame-step 0.5 --keys ':window 100<Enter>:speed 50<Enter><Wait:3>:csv '"$TMP"'/w100.csv<Enter>' --dump /dev/null
+check "csv of a 100 s window spans it (50 to 150 s)" awk -F, 'NR == 2 { a = $1 } END { exit !(a >= 50 && a < 50.05 && $1 > 149.9) }' "$TMP/w100.csv"
+
+# every default key does what the help says
+tui --keys '<Wait:1>h<Wait:0.5>' --dump "$TMP/hold"
+check "h holds the ratio (target = current)" sh -c "sed -n 2p '$TMP/hold' | grep -q 'ratio \([0-9.]*\) → \1 '"
+tui --keys '<Wait:1>d<Wait:0.1>' --dump "$TMP/dec"
+status_has "d: decelerate (target ratio_min)" "$TMP/dec" "→ 0.100"
+tui --keys '<Wait:1>da<Wait:0.1>' --dump "$TMP/acc"
+status_has "a: accelerate (target ratio_max)" "$TMP/acc" "→ 1.000"
+tui --keys '3<Wait:0.1>' --dump "$TMP/k3"
+status_has "3: irregular load" "$TMP/k3" "load irregular"
+tui --keys '31<Wait:0.1>' --dump "$TMP/k1"
+status_has "1: smooth load" "$TMP/k1" "load smooth"
+tui --keys '[<Wait:0.1>' --dump "$TMP/kb"
+status_has "[: ct 4" "$TMP/kb" "ct 4 "
+tui --keys '}}<Wait:0.1>' --dump "$TMP/kt"
+status_has "} }: kt *1.1 twice" "$TMP/kt" "kt 387.2 "
+tui --keys '{<Wait:0.1>' --dump "$TMP/kt2"
+status_has "{: kt /1.1" "$TMP/kt2" "kt 290.909 "
+tui --keys '<Down><Wait:0.1>' --dump "$TMP/down"
+status_has "Down: rate /1.25" "$TMP/down" "rate 0.045 1/s"
+
+printf '# a key script\n<Wait:1>2\n]]\n# comment lines are skipped\n<Wait:1>\n' >"$TMP/script"
+tui --script "$TMP/script" --dump "$TMP/scripted"
+tui --keys '<Wait:1>2]]<Wait:1>' --dump "$TMP/inline"
+expect_same "--script FILE is the same as --keys" "$TMP/inline" "$TMP/scripted"
+
+# ---- keys, bindings, init file, completion, history ----
+tui --keys ':bind x set ct 15<Enter>x<Wait:0.1>' --dump "$TMP/bind"
+status_has "bind KEY COMMAND rebinds" "$TMP/bind" "ct 15"
+tui --keys 'Z' --dump "$TMP/unbound"
+expect_text "unbound key says so" "$TMP/unbound" "key Z is not bound"
+mkdir -p "$TMP/config/cvtbench"
+printf '# my keys\nbind x set kt 400\nset ct 9\n' >"$TMP/config/cvtbench/init.scn"
+tui --keys 'x<Wait:0.1>' --dump "$TMP/init"
+status_has "init.scn binds keys" "$TMP/init" "kt 400"
+status_has "init.scn sets parameters" "$TMP/init" "ct 9"
+tui --no-init --keys 'x<Wait:0.1>' --dump "$TMP/noinit"
+status_has "--no-init skips it" "$TMP/noinit" "ct 5 "
+printf 'bind x set bogus 1\n' >"$TMP/config/cvtbench/init.scn"
+tui --keys '' --dump "$TMP/badinit"
+expect_text "a bad init file is reported, not fatal" "$TMP/badinit" "init file ignored"
+rm -f "$TMP/config/cvtbench/init.scn"
+
+tui --keys ':set c<Tab>' --dump "$TMP/tab"
+expect_text "Tab lists parameter completions" "$TMP/tab" "completions: cd crr ct"
+tui --keys ':set engi<Tab>o<Tab>' --dump "$TMP/tab2"
+check "Tab completes parameter and word" test "$(row 32 "$TMP/tab2")" = ":set engine off"
+tui --keys ':acc<Tab>' --dump "$TMP/tab3"
+check "Tab completes commands" test "$(row 32 "$TMP/tab3")" = ":accelerate"
+tui --keys ':chart v_<Tab>' --dump "$TMP/tab4"
+check "Tab completes channels" test "$(row 32 "$TMP/tab4")" = ":chart v_kmh"
+
+rm -rf "$TMP/state"
+tui --keys ':set ct 11<Enter>' --dump /dev/null
+tui --keys ':<Up>' --dump "$TMP/hist"
+check "history across sessions (Up recalls)" test "$(row 32 "$TMP/hist")" = ":set ct 11"
+check "history file is mode 600" test "$(stat -c %a "$TMP/state/cvtbench/history")" = 600
+tui --keys ':set ct 1<Left><Left><BackSpace>k<End>3<Esc>' --dump "$TMP/edit"
+check "Esc closes the prompt" test "$(row 32 "$TMP/edit" | cut -c1)" != ":"
+tui --keys ':set ct 1<Left><Left><BackSpace>k<End>3' --dump "$TMP/edit2"
+check "readline editing: Left, Backspace, End" test "$(row 32 "$TMP/edit2")" = ":set ck 13"
+
+# ---- simulation against cvtbench run ----
+tui --keys '<Wait:3>:csv '"$TMP"'/tui.csv<Enter>' --dump /dev/null
+$CVTBENCH run --csv "$TMP/run.csv"
+check "csv FILE writes the window (300 samples)" test "$(wc -l <"$TMP/tui.csv")" -eq 301
+check "csv header is run's" test "$(head -1 "$TMP/tui.csv")" = "$(head -1 "$TMP/run.csv")"
+same_rows() { # A B: every row of A is a row of B (same t, same values)
+	awk -F, 'NR == FNR { row[$1] = $0; next } FNR > 1 { n++; if (row[$1] != $0) bad++ }
+		END { exit !(n > 0 && bad == 0) }' "$2" "$1"
+}
+check "TUI history equals cvtbench run at the same times" same_rows "$TMP/tui.csv" "$TMP/run.csv"
+# the status numbers at t = 2 against the CSV row at t = 2
+v=$(awk -F, '$1 == 2 { printf "%.1f km/h", $13 }' "$TMP/run.csv")
+np=$(awk -F, '$1 == 2 { printf "%.0f rpm", $11 }' "$TMP/run.csv")
+ts=$(awk -F, '$1 == 2 { printf "%.1f N*m", $17 }' "$TMP/run.csv")
+status_has "status velocity equals run's ($v)" "$TMP/default" "v $v"
+status_has "status primary speed equals run's ($np)" "$TMP/default" "n_p $np"
+status_has "status torque equals run's ($ts)" "$TMP/default" "T_s $ts"
+
+cat >"$TMP/play.scn" <<'EOF'
+# playback: these fire at their times in the workbench too
+at 0.5 set ct 20
+at 1 load irregular
+at 1.5 ratio 0.4
+at 2.2 set rate *2
+EOF
+tui "$TMP/play.scn" --keys '<Wait:3>:csv '"$TMP"'/play.csv<Enter>' --dump "$TMP/play"
+$CVTBENCH run "$TMP/play.scn" --csv "$TMP/play-run.csv"
+check "scenario playback equals cvtbench run" same_rows "$TMP/play.csv" "$TMP/play-run.csv"
+status_has "scenario name in the status" "$TMP/play" "play.scn"
+status_has "played commands took effect" "$TMP/play" "load irregular"
+tui scenarios/live-changes.scn --frame-step 0.05 --keys '>><Wait:3>:csv '"$TMP"'/live.csv<Enter>' --dump /dev/null
+$CVTBENCH run scenarios/live-changes.scn --csv "$TMP/live-run.csv"
+check "live-changes.scn at 4x with 20 frames/s equals cvtbench run" same_rows "$TMP/live.csv" "$TMP/live-run.csv"
+
+# save FILE: commands given while running replay exactly
+tui --keys '<Wait:0.5><Up>2<Wait:0.5>]]<Wait:0.4>3:set kt *1.5<Enter><Wait:0.6>:save '"$TMP"'/saved.scn<Enter>:csv '"$TMP"'/saved-tui.csv<Enter>' --dump /dev/null
+$CVTBENCH check "$TMP/saved.scn" >/dev/null 2>&1
+check "save FILE writes a valid scenario" test $? -eq 0
+check "saved scenario uses %.17g times" grep -q '^at 0\.5[0-9]* set rate =0.0703125$' "$TMP/saved.scn"
+$CVTBENCH run "$TMP/saved.scn" --csv "$TMP/saved-run.csv"
+close_rows() { # A B TOL: rows of A match B's at the same t within TOL relative
+	awk -F, -v tol="$3" 'NR == FNR { row[$1] = $0; next }
+		FNR > 1 { n++; if (!($1 in row)) { bad++; next } m = split(row[$1], a, ",")
+			for (k = 1; k <= NF; k++) { d = a[k] - $k; if (d < 0) d = -d; s = $k < 0 ? -$k : $k
+				if (d > tol * (1 + s)) bad++ } }
+		END { exit !(n > 0 && bad == 0) }' "$2" "$1"
+}
+# commands typed while running apply at the next frame time, exactly where the
+# replay stops: bit for bit
+check "saved scenario reproduces the run exactly" close_rows "$TMP/saved-tui.csv" "$TMP/saved-run.csv" 0
+# a command typed while paused applies at the pause time, which the solver had
+# already stepped past: it starts from the interpolated state there, the
+# replay from a stop, so the two agree to solver accuracy
+tui --keys '<Wait:0.5><Space>:set ct 15<Enter>]<Space><Wait:0.5>:save '"$TMP"'/saved2.scn<Enter>:csv '"$TMP"'/saved2-tui.csv<Enter>' --dump /dev/null
+$CVTBENCH run "$TMP/saved2.scn" --csv "$TMP/saved2-run.csv"
+check "commands while paused replay too (1e-5 relative)" close_rows "$TMP/saved2-tui.csv" "$TMP/saved2-run.csv" 1e-5
+check "paused commands saved at the pause time" test "$(awk '$1 == "at" && $2 > 0.4999 && $2 < 0.5001 && /set ct =1[56]$/' "$TMP/saved2.scn" | wc -l)" -eq 2
+check "saved run ends where the workbench was" test "$(tail -1 "$TMP/saved-run.csv" | cut -d, -f1)" = 2
+
+# ---- recording and quitting ----
+mkdir "$TMP/rec"
+(cd "$TMP/rec" && tui --keys '<Wait:0.5>R<Wait:1>R<Wait:0.2>' --dump ../rec.dump)
+rec=$(ls "$TMP/rec"/cvtbench-*.csv 2>/dev/null | head -1)
+check "R records to a timestamped CSV" test -n "$rec"
+check "recording has run's header" test "$(head -1 "$rec")" = "$(head -1 "$TMP/run.csv")"
+check "recording has every sample of 1 s" test "$(($(wc -l <"$rec") - 1))" -eq 100
+check "recorded samples equal cvtbench run" same_rows "$rec" "$TMP/run.csv"
+expect_text "stopping the recording reports it" "$TMP/rec.dump" "recorded 100 samples to cvtbench-"
+check "no temporary files left" test "$(ls -a "$TMP/rec" | grep -c '^\.cvtbench\|tmp')" -eq 0
+mkdir "$TMP/rec3"
+(cd "$TMP/rec3" && tui --keys 'R<Wait:0.5>r<Wait:0.3>R' --dump ../rec3.dump)
+check "restart while recording starts a second file" test "$(ls "$TMP/rec3"/cvtbench-*.csv | wc -l)" -eq 2
+check "each recording is one run (t restarts in the second)" sh -c "for f in '$TMP/rec3'/cvtbench-*.csv; do sed -n 2p \$f | cut -d, -f1; done | sort -u | tr '\n' ' ' | grep -qx '0 '"
+mkdir "$TMP/rec2"
+(cd "$TMP/rec2" && tui --keys 'R<Wait:0.5>qn<Wait:0.1>' --dump ../q.dump)
+status_has "q then n keeps running" "$TMP/q.dump" "REC"
+(cd "$TMP/rec2" && rm -f cvtbench-*.csv && tui --keys 'R<Wait:0.5>q' --dump ../q2.dump)
+expect_text "q asks while recording" "$TMP/q2.dump" "quit anyway? (y/n)"
+(cd "$TMP/rec2" && rm -f cvtbench-*.csv && tui --keys 'R<Wait:0.5>qy<Wait:1>' --dump ../q3.dump)
+check "q y quits (exit 0)" test $? -eq 0
+status_has "q y quits at once" "$TMP/q3.dump" "t 0.50 s"
+check "recording committed on quit" test "$(cat "$TMP/rec2"/cvtbench-*.csv | wc -l)" -eq 51
+
+# ---- dumps, options, errors ----
+tui --dump-every 30 --keys '<Wait:2>' --dump "$TMP/every"
+check "--dump-every 30 over 60 frames: 2 + final" test "$(grep -c '^--- frame' "$TMP/every")" -eq 3
+check "frames dumped at t = 1 and 2" test "$(grep '^--- frame' "$TMP/every" | head -2 | tr '\n' ' ')" = "--- frame 30 t=1.000 --- frame 60 t=2.000 "
+LC_ALL=C tui --keys 'b<Wait:0.5>' --dump "$TMP/c"
+expect_text "braille needs UTF-8" "$TMP/c" "braille needs a UTF-8 locale"
+check "C locale draws ASCII" test "$(LC_ALL=C grep -c '[^ -~]' "$TMP/c")" -eq 0
+
+expect_status "tui without a terminal exits 2" 2 "$CVTBENCH" tui </dev/null
+expect_text "no terminal points to cvtbench run" "$TMP/err" "cvtbench run"
+expect_status "cvtbench alone without a terminal exits 2" 2 "$CVTBENCH" </dev/null
+expect_text "no-argument error points to cvtbench run" "$TMP/err" "cvtbench run"
+expect_status "--keys needs --headless" 2 "$CVTBENCH" tui --keys x
+expect_status "bad key name" 2 "$CVTBENCH" tui --headless --keys '<Upp>'
+expect_text "bad key name suggests" "$TMP/err" "did you mean '<Up>'"
+expect_status "bad --size" 2 "$CVTBENCH" tui --headless --size 10
+expect_status "bad scenario exits 2" 2 "$CVTBENCH" tui --headless "$TMP/bad.scn"
+expect_text "bad scenario error is gcc style" "$TMP/err" "bad.scn:1:8: error: ct = -1 is out of range"
+expect_status "missing scenario exits 2" 2 "$CVTBENCH" tui --headless "$TMP/nope.scn"
+expect_status "tui --help" 0 "$CVTBENCH" tui --help
+expect_text "tui --help lists --headless" "$TMP/out" "--headless"
+
+# ---- memory does not grow with run time ----
+sanitized=no
+case "${CVT_BUILD:-}" in *asan*) sanitized=yes ;; esac
+if command -v ldd >/dev/null 2>&1 && ldd "$CVTBENCH" 2>/dev/null | grep -q 'libasan\|libtsan'; then sanitized=yes; fi
+if [ "$sanitized" = yes ]; then
+	ok "memory bound # skip: sanitizer build"
+elif [ -x /usr/bin/time ]; then
+	/usr/bin/time -f %M -o "$TMP/m1" "$CVTBENCH" tui --headless --frame-step 1 --keys '>>>>>>>>>><Wait:2>' --dump /dev/null
+	/usr/bin/time -f %M -o "$TMP/m2" "$CVTBENCH" tui --headless --frame-step 1 --keys '>>>>>>>>>><Wait:40>' --dump /dev/null
+	m1=$(tail -1 "$TMP/m1"); m2=$(tail -1 "$TMP/m2")
+	check "peak RSS after 20480 s of simulated time <= 8 MB ($m2 kB)" test "$m2" -le 8192
+	check "RSS does not grow with run time ($m1 kB at 1024 s, $m2 kB at 20480 s)" test $((m2 - m1)) -le 256
+else
+	ok "memory bound # skip: no /usr/bin/time"
+fi

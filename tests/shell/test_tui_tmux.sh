@@ -1,0 +1,168 @@
+# The workbench in a real terminal: tmux on a private socket (-L), so the
+# user's tmux is never touched. Polls capture-pane with a bounded number of
+# retries instead of trusting fixed sleeps. Skips only when tmux is missing.
+. tests/shell/lib.sh
+
+if ! command -v tmux >/dev/null 2>&1; then
+	ok "workbench under tmux # skip: tmux not installed"
+	exit 0
+fi
+export LC_ALL=C.UTF-8 XDG_STATE_HOME="$TMP/state" XDG_CONFIG_HOME="$TMP/config"
+unset NO_COLOR
+# one private server per session (a new server on a socket whose old server
+# is still exiting can fail to start)
+nsess=0
+SOCK="cvtbench-test-$$-0"
+tm() { tmux -L "$SOCK" -f /dev/null "$@"; }
+cleanup() {
+	k=0
+	while [ $k -le $nsess ]; do
+		tmux -L "cvtbench-test-$$-$k" kill-server >/dev/null 2>&1
+		k=$((k + 1))
+	done
+	rm -rf "$TMP"
+}
+trap cleanup EXIT
+
+# The pane runs this: the workbench, then its exit status and whether the
+# terminal settings are what they were before.
+cat >"$TMP/pane.sh" <<EOF
+before=\$(stty -g)
+"$CVTBENCH" "\$@"
+echo "\$?" >"$TMP/exit.tmp"
+after=\$(stty -g)
+if [ "\$before" = "\$after" ]; then echo same; else echo changed; fi >"$TMP/stty"
+mv "$TMP/exit.tmp" "$TMP/exit"
+echo "PANE-DONE"
+sleep 600
+EOF
+
+# wait_screen TEXT: polls the pane (up to ~10 s) until it shows TEXT.
+wait_screen() {
+	n=0
+	while [ $n -lt 100 ]; do
+		tm capture-pane -p >"$TMP/screen" 2>/dev/null
+		grep -qF -- "$1" "$TMP/screen" && return 0
+		sleep 0.1
+		n=$((n + 1))
+	done
+	sed 's/^/#   /' "$TMP/screen" | head -12
+	return 1
+}
+# characters (not bytes) of the widest line
+widest() {
+	max=0
+	while IFS= read -r line; do
+		w=$(printf '%s' "$line" | wc -m)
+		[ "$w" -gt "$max" ] && max=$w
+	done <"$1"
+	echo "$max"
+}
+# wait_width W: polls until no line of the pane is wider than W and the
+# pane is W wide.
+wait_width() {
+	n=0
+	while [ $n -lt 100 ]; do
+		tm capture-pane -p >"$TMP/screen" 2>/dev/null
+		if [ "$(tm display-message -p '#{pane_width}')" = "$1" ] &&
+		   [ "$(widest "$TMP/screen")" -le "$1" ]; then
+			return 0
+		fi
+		sleep 0.1
+		n=$((n + 1))
+	done
+	return 1
+}
+# wait_file FILE: polls until FILE exists (up to ~10 s).
+wait_file() {
+	n=0
+	while [ $n -lt 100 ] && [ ! -e "$1" ]; do
+		sleep 0.1
+		n=$((n + 1))
+	done
+	[ -e "$1" ]
+}
+# the cvtbench process in the pane (a child of the pane's shell)
+tui_pid() {
+	pane=$(tm list-panes -F '#{pane_pid}' 2>/dev/null | head -1)
+	[ -n "$pane" ] && pgrep -P "$pane" | head -1
+}
+start() { # ARGS...
+	rm -f "$TMP/exit" "$TMP/stty"
+	tm kill-server >/dev/null 2>&1
+	nsess=$((nsess + 1))
+	SOCK="cvtbench-test-$$-$nsess"
+	tm new-session -d -x 120 -y 40 -c "$TMP/cwd" sh "$TMP/pane.sh" "$@"
+}
+
+mkdir -p "$TMP/cwd"
+start
+check "starts with the three charts at 120x40" wait_screen "pulley radii (mm)"
+for label in "velocity v_kmh (km/h)" "wheel torque T_s (N*m)" "20s" "RUNNING"; do
+	check "screen shows '$label'" grep -qF -- "$label" "$TMP/screen"
+done
+check "status line is 120 wide" test "$(head -1 "$TMP/screen" | wc -c)" -ge 110
+
+esc=$(printf '\033')
+tm capture-pane -e -p >"$TMP/colors"
+check "charts in colour when the terminal has them" grep -q "${esc}\[3[1-7]m" "$TMP/colors"
+
+tm send-keys 2
+check "2 switches to rough load" wait_screen "load rough"
+tm send-keys ']'
+check "] raises ct to 6" wait_screen "ct 6 "
+tm send-keys ':set rate 0.25' Enter
+check ":set rate 0.25 takes effect" wait_screen "rate 0.25 1/s"
+tm send-keys ':set ct =-1' Enter
+check "a bad command shows its error" wait_screen "ct = -1 is out of range"
+
+tm resize-window -x 80 -y 24
+check "resize to 80x24 relays out to the new width" wait_width 80
+check "80x24 still shows the torque chart" wait_screen "wheel torque"
+tm resize-window -x 50 -y 15
+check "50x15 says the terminal is too small" wait_screen "terminal too small: 50x15"
+tm resize-window -x 120 -y 40
+check "back to 120x40 shows the charts again" wait_screen "pulley radii (mm)"
+
+tm send-keys '?'
+check "? shows the help overlay" wait_screen "set rate *1.25"
+tm send-keys x
+tm send-keys q
+check "q quits" wait_file "$TMP/exit"
+check "q exits with status 0" test "$(cat "$TMP/exit" 2>/dev/null)" = 0
+check "terminal settings restored after q" test "$(cat "$TMP/stty" 2>/dev/null)" = same
+check "the shell's screen is back after q" wait_screen "PANE-DONE"
+check "no chart left on the screen after q" sh -c "! grep -q 'pulley radii' '$TMP/screen'"
+
+for sig in TERM:15 INT:2 HUP:1; do
+	num=${sig#*:}
+	sig=${sig%:*}
+	start
+	wait_screen "pulley radii (mm)" >/dev/null
+	rm -f "$TMP/cwd"/cvtbench-*.csv
+	tm send-keys R
+	wait_screen "REC" >/dev/null
+	pid=$(tui_pid)
+	if [ -n "$pid" ]; then kill -s "$sig" "$pid"; fi
+	check "SIG$sig: the workbench exits" wait_file "$TMP/exit"
+	check "SIG$sig: exit status 128+$num" test "$(cat "$TMP/exit" 2>/dev/null)" = $((128 + num))
+	check "SIG$sig: terminal settings restored" test "$(cat "$TMP/stty" 2>/dev/null)" = same
+	check "SIG$sig: the shell's screen is back" wait_screen "PANE-DONE"
+	rec=$(ls "$TMP/cwd"/cvtbench-*.csv 2>/dev/null | head -1)
+	check "SIG$sig: the recording is committed" test -n "$rec" -a "$(wc -l <"${rec:-/dev/null}")" -gt 1
+	check "SIG$sig: no temporary file left" test "$(ls -a "$TMP/cwd" | grep -c '^\.cvtbench')" -eq 0
+done
+
+for how in "NO_COLOR=1" "--no-color"; do
+	if [ "$how" = NO_COLOR=1 ]; then
+		NO_COLOR=1 start tui --ascii
+	else
+		start tui --no-color --ascii
+	fi
+	check "tui --ascii ($how) runs" wait_screen "pulley radii (mm)"
+	check "ASCII mode draws no braille ($how)" sh -c "! grep -q '$(printf '\342\240')' '$TMP/screen'"
+	tm capture-pane -e -p >"$TMP/colors"
+	check "$how: no colours" sh -c "! grep -q '${esc}\[3[1-7]m' '$TMP/colors'"
+	tm send-keys q
+	check "q quits ($how)" wait_file "$TMP/exit"
+done
