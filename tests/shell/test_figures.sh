@@ -1,0 +1,28 @@
+# make figures: the study's whole figure set, each a real PNG. Written to a
+# scratch folder (FIG_DIR) so the committed figures/ stay as they are.
+. tests/shell/lib.sh
+
+if ! command -v gnuplot >/dev/null 2>&1; then
+	not_ok "make figures needs gnuplot (make deps installs gnuplot-nox)"
+	exit 0
+fi
+build=${CVT_BUILD:-$CVT_TOP/build}
+make -s --no-print-directory figures BUILD="$build" FIG_DIR="$TMP/fig" >"$TMP/out" 2>"$TMP/err"
+st=$?
+check "make figures succeeds" test $st -eq 0
+[ $st -eq 0 ] || sed 's/^/#   /' "$TMP/err" | tail -5
+
+for f in ratio delta-vs-ratio radii radius-rates axial-speeds primary-rpm velocity torque \
+	peak-twist-vs-rate twist road-load wheel-torque-loads accel-decel-velocity twist-spectrum; do
+	p="$TMP/fig/$f.png"
+	if [ -f "$p" ] && [ "$(od -An -tx1 -N8 "$p" | tr -d ' \n')" = 89504e470d0a1a0a ] &&
+		[ "$(wc -c < "$p")" -gt 10000 ]; then
+		ok "figure $f.png: PNG, $(wc -c < "$p") bytes"
+	else
+		not_ok "figure $f.png missing, not a PNG or too small"
+	fi
+done
+check "exactly the 14 figures" test "$(ls "$TMP/fig" | wc -l)" -eq 14
+# the damping sweep behind peak-twist-vs-rate: 45 rates for each damping
+check "peak-twist sweep data: 45 rates per damping" \
+	test "$(cat "$build"/figure-data/ct-*.csv | grep -vc '^ct,')" -eq 180
