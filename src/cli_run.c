@@ -14,6 +14,8 @@
 #include "cvtbench/channels.h"
 #include "cvtbench/cli.h"
 #include "cvtbench/outfile.h"
+#include "cvtbench/plot.h"
+#include "cvtbench/scenario.h"
 #include "cvtbench/sim.h"
 #include "cvtbench/summary.h"
 
@@ -54,11 +56,14 @@ static void usage(FILE *out)
 	fprintf(out,
 		"usage: cvtbench run [SCENARIO] [--set NAME=VALUE]... [--csv FILE|-] [--every DT] [--summary]\n"
 		"Runs the study's default case (or SCENARIO) headless.\n"
+		"  SCENARIO          a scenario file, cvtbench-scenario(5); '-' reads stdin\n"
 		"  --set NAME=VALUE  set a parameter (see 'cvtbench params'); repeatable\n"
 		"  --csv FILE|-      write every channel as CSV, one row per sample\n"
 		"  --every DT        sample interval in s for --csv (default 0.01)\n"
 		"  --summary         print the summary keys, one key=value a line\n"
-		"Without --csv or --summary, --summary is implied.\n");
+		"  --chart CH[,CH]   print a text chart of each channel after the run\n"
+		"  --size WxH        size of each chart in cells (default 100x20)\n"
+		"Without --csv, --summary or --chart, --summary is implied.\n");
 }
 
 int cvt_cli_run(int argc, char **argv)
@@ -68,12 +73,15 @@ int cvt_cli_run(int argc, char **argv)
 		{ "csv", required_argument, NULL, 'c' },
 		{ "every", required_argument, NULL, 'e' },
 		{ "summary", no_argument, NULL, 'S' },
+		{ "chart", required_argument, NULL, 'C' },
+		{ "size", required_argument, NULL, 'Z' },
 		{ "help", no_argument, NULL, 'h' },
 		{ NULL, 0, NULL, 0 },
 	};
 	const char *sets[MAX_SETS];
 	int nsets = 0, want_summary = 0;
 	const char *csv_path = NULL, *every_text = NULL;
+	const char *chart_list = NULL, *chart_size = NULL;
 	struct cvt_error err;
 	int c;
 	opterr = 0;
@@ -94,6 +102,12 @@ int cvt_cli_run(int argc, char **argv)
 		case 'S':
 			want_summary = 1;
 			break;
+		case 'C':
+			chart_list = optarg;
+			break;
+		case 'Z':
+			chart_size = optarg;
+			break;
 		case 'h':
 			usage(stdout);
 			return 0;
@@ -104,16 +118,22 @@ int cvt_cli_run(int argc, char **argv)
 					     argv[optind - 1]);
 		}
 	}
+	const char *scenario_path = optind < argc ? argv[optind++] : NULL;
 	if (optind < argc)
-		return cvt_cli_failf(2, "run: unexpected argument '%s' (scenario files come with 'cvtbench run SCENARIO')",
+		return cvt_cli_failf(2, "run: unexpected argument '%s' (one scenario at a time)",
 				     argv[optind]);
-	if (!csv_path)
+	if (!csv_path && !chart_list)
 		want_summary = 1;
+	struct cvt_text_chart chart = { 0 };
+	if (chart_size && !chart_list)
+		return cvt_cli_failf(2, "run: --size goes with --chart");
+	if (chart_list && cvt_text_chart_init(&chart, chart_list, chart_size, &err))
+		return cvt_cli_fail(2, &err);
 
 	struct cvt_params p;
 	cvt_params_default(&p);
 	int bad = 0;
-	for (int k = 0; k < nsets; k++) {
+	for (int k = 0; !scenario_path && k < nsets; k++) {
 		if (cvt_param_assign(&p, sets[k], &err)) {
 			cvt_cli_failf(2, "--set %s: %s", sets[k], err.msg);
 			bad = 1;
@@ -126,16 +146,37 @@ int cvt_cli_run(int argc, char **argv)
 	double every = 0.01;
 	if (every_text && (cvt_parse_number(every_text, &every) || !(every >= 1e-6 && every <= 1e6)))
 		return cvt_cli_failf(2, "--every '%s' must be a number of seconds in [1e-06, 1e+06]", every_text);
+	/* a scenario: its time-0 commands, then the --set overrides, give p */
+	struct cvt_scenario scenario = { 0 };
+	if (scenario_path) {
+		struct cvt_diags diags = { 0 };
+		cvt_scenario_load_file(&scenario, scenario_path, &diags);
+		cvt_scenario_validate(&scenario, NULL, sets, (size_t)nsets, &p, &diags);
+		int invalid = diags.n || diags.truncated;
+		cvt_diags_sort(&diags);
+		cvt_cli_print_diags(&diags);
+		cvt_diags_free(&diags);
+		if (invalid) {
+			cvt_scenario_free(&scenario);
+			return 2;
+		}
+	}
 
 	struct cvt_sim *sim;
-	if (cvt_sim_create(&sim, &p, &err))
+	if (cvt_sim_create(&sim, &p, &err)) {
+		cvt_scenario_free(&scenario);
 		return cvt_cli_fail(2, &err);
+	}
 	struct cvt_summary summary;
 	cvt_summary_init(&summary);
 	struct cvt_outfile out = { 0 };
 	struct csv_sink sink = { 0 };
 	int status = 0;
 	if (want_summary && cvt_summary_attach(&summary, sim, &err)) {
+		status = cvt_cli_fail(1, &err);
+		goto done;
+	}
+	if (chart_list && cvt_text_chart_attach(&chart, sim, p.t_end, &err)) {
 		status = cvt_cli_fail(1, &err);
 		goto done;
 	}
@@ -153,13 +194,17 @@ int cvt_cli_run(int argc, char **argv)
 			goto done;
 		}
 	}
-	if (cvt_sim_advance(sim, p.t_end, 1, &err)) {
+	struct cvt_player player;
+	if (scenario_path ? cvt_player_start(&player, &scenario, sim, NULL, NULL, &err) ||
+			    cvt_player_run(&player, &err)
+			  : cvt_sim_advance(sim, p.t_end, 1, &err)) {
 		if (csv_path)
 			cvt_outfile_abort(&out);
 		status = cvt_cli_fail(1, &err);
 		goto done;
 	}
-	cvt_sim_flush(sim);
+	if (!scenario_path)
+		cvt_sim_flush(sim);
 	if (csv_path && cvt_outfile_commit(&out, &err)) {
 		status = cvt_cli_fail(1, &err);
 		goto done;
@@ -172,19 +217,18 @@ int cvt_cli_run(int argc, char **argv)
 		if (fflush(stdout) || ferror(stdout))
 			status = cvt_cli_failf(1, "cannot write standard output");
 	}
+	if (chart_list) {
+		char *text = cvt_text_chart_render(&chart, cvt_sim_time(sim), &err);
+		if (!text)
+			status = cvt_cli_fail(1, &err);
+		else if (fputs(text, stdout) < 0 || fflush(stdout))
+			status = cvt_cli_failf(1, "cannot write standard output");
+		free(text);
+	}
 done:
+	cvt_summary_release(&summary);
+	cvt_text_chart_free(&chart);
 	cvt_sim_free(sim);
+	cvt_scenario_free(&scenario);
 	return status;
-}
-
-/*
- * `cvtbench` with no arguments, until the workbench links in its own
- * (stronger) definition: the study's default case, headless, with summary.
- */
-__attribute__((weak)) int cvt_cli_default(int argc, char **argv)
-{
-	char *args[] = { "run", "--summary", NULL };
-	(void)argc;
-	(void)argv;
-	return cvt_cli_run(2, args);
 }

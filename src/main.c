@@ -13,6 +13,11 @@ static const struct cvt_subcommand subcommands[] = {
 	{ "run", cvt_cli_run, "run a scenario or the default case headless" },
 	{ "geometry", cvt_cli_geometry, "print belt geometry against ratio as CSV" },
 	{ "params", cvt_cli_params, "list every parameter with default, unit and range" },
+	{ "check", cvt_cli_check, "parse and validate scenario files without running them" },
+	{ "sweep", cvt_cli_sweep, "run a parameter sweep, one CSV row per point" },
+	{ "spectrum", cvt_cli_spectrum, "print the amplitude spectrum of a channel as CSV" },
+	{ "tui", cvt_cli_tui, "open the live workbench (the default with no command)" },
+	{ "plot", cvt_cli_plot, "draw channels of runs or CSV columns with gnuplot" },
 	/* SUBCOMMANDS: helpers add one row each above this line */
 };
 

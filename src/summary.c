@@ -10,6 +10,57 @@ void cvt_summary_init(struct cvt_summary *s)
 {
 	memset(s, 0, sizeof *s);
 	s->peak_torque = s->peak_twist = -INFINITY;
+	s->min_twist = INFINITY;
+	s->peak_power_wheel = -INFINITY;
+	cvt_pos_integral_init(&s->recovered);
+	cvt_ramp_tracker_init(&s->ramp);
+	cvt_history_init(&s->torque_hist, 0, CVT_SUMMARY_GRID, 0);
+	cvt_history_init(&s->twist_hist, 0, CVT_SUMMARY_GRID, 0);
+}
+
+/* The analysis keys' share of a 1 ms sample. */
+static void analysis_sample(struct cvt_summary *s, const struct cvt_point *pt)
+{
+	double twist = pt->y[CVT_Y_TWIST];
+	if (twist < s->min_twist)
+		s->min_twist = twist;
+	double pw = pt->T_s * pt->y[CVT_Y_WV];
+	if (pw > s->peak_power_wheel)
+		s->peak_power_wheel = pw;
+	cvt_pos_integral_add(&s->recovered, pt->t, -pt->T_p * pt->y[CVT_Y_WF]);
+	cvt_ramp_tracker_add(&s->ramp, pt->t, pt->ratio, pt->ratio_rate);
+	if (!s->no_history) {
+		if (s->samples == 0) {
+			cvt_history_init(&s->torque_hist, pt->t, CVT_SUMMARY_GRID, 0);
+			cvt_history_init(&s->twist_hist, pt->t, CVT_SUMMARY_GRID, 0);
+		}
+		cvt_history_push(&s->torque_hist, pt->T_s);
+		cvt_history_push(&s->twist_hist, twist);
+	}
+}
+
+void cvt_summary_release(struct cvt_summary *s)
+{
+	cvt_history_free(&s->torque_hist);
+	cvt_history_free(&s->twist_hist);
+}
+
+/* settle_time and osc_freq_hz from the histories (NaN when not kept). */
+static void analysis_finish(struct cvt_summary *s)
+{
+	s->t_ramp_end = cvt_ramp_end(&s->ramp);
+	s->energy_recovered = s->recovered.sum;
+	s->settle_time = s->osc_freq_hz = NAN;
+	const struct cvt_history *th = &s->torque_hist, *eh = &s->twist_hist;
+	if (!s->no_history && !th->failed && !eh->failed && th->n > 0) {
+		s->settle_time = cvt_settle_time(th->v, th->n, cvt_history_time(th, 0),
+						 cvt_history_step(th), s->peak_torque,
+						 s->final_torque, 0.05);
+		double f;
+		if (cvt_oscillation_frequency(eh->v, eh->n, cvt_history_step(eh), &f, NULL) == 0)
+			s->osc_freq_hz = f;
+	}
+	cvt_summary_release(s);
 }
 
 static void on_sample(void *ctx, const struct cvt_point *pt)
@@ -23,12 +74,13 @@ static void on_sample(void *ctx, const struct cvt_point *pt)
 		s->peak_twist = pt->y[CVT_Y_TWIST];
 		s->t_peak_twist = pt->t;
 	}
+	analysis_sample(s, pt);
 	s->samples++;
 }
 
 int cvt_summary_attach(struct cvt_summary *s, struct cvt_sim *sim, struct cvt_error *err)
 {
-	return cvt_sim_add_sampler(sim, CVT_SUMMARY_GRID, 0, on_sample, s, err);
+	return cvt_sim_add_sampler(sim, CVT_SUMMARY_GRID, CVT_SAMPLE_LIGHT, on_sample, s, err);
 }
 
 void cvt_summary_finish(struct cvt_summary *s, struct cvt_sim *sim)
@@ -42,6 +94,10 @@ void cvt_summary_finish(struct cvt_summary *s, struct cvt_sim *sim)
 	s->energy_residual = cvt_sim_energy_residual(sim);
 	s->steps = cvt_sim_steps(sim);
 	s->rhs_evals = cvt_sim_rhs_evals(sim);
+	s->energy_engine = pt.y[CVT_Y_E_ENGINE];
+	s->loss_cvt = pt.y[CVT_Y_L_CVT];
+	s->loss_damper = pt.y[CVT_Y_L_DAMPER];
+	analysis_finish(s);
 }
 
 #define KEY(n, u, h, field) { #n, u, h, 0, get_##field }
@@ -58,6 +114,15 @@ GETTER(distance)
 GETTER(energy_residual)
 GETTER(steps)
 GETTER(rhs_evals)
+GETTER(min_twist)
+GETTER(peak_power_wheel)
+GETTER(t_ramp_end)
+GETTER(settle_time)
+GETTER(osc_freq_hz)
+GETTER(energy_engine)
+GETTER(energy_recovered)
+GETTER(loss_cvt)
+GETTER(loss_damper)
 
 /* MODEL.md section 8's keys, in its order. */
 static const struct cvt_summary_key keys[] = {
@@ -72,6 +137,16 @@ static const struct cvt_summary_key keys[] = {
 	KEY(energy_residual, "-", "relative error of the energy balance", energy_residual),
 	{ "steps", "-", "CVODE steps over all restarts", 1, get_steps },
 	{ "rhs_evals", "-", "right-hand-side evaluations", 1, get_rhs_evals },
+	/* analysis keys (man/cvtbench.1 METRICS) */
+	KEY(min_twist, "rad", "smallest twist on the 1 ms grid", min_twist),
+	KEY(peak_power_wheel, "W", "largest wheel power T_s wv on the 1 ms grid", peak_power_wheel),
+	KEY(t_ramp_end, "s", "end of the last ratio ramp (nan: still moving at the end)", t_ramp_end),
+	KEY(settle_time, "s", "last time |T_s - final_torque| exceeds 5 % of |peak_torque - final_torque|", settle_time),
+	KEY(osc_freq_hz, "Hz", "dominant frequency of twist after its first peak (spectrum of its rate)", osc_freq_hz),
+	KEY(energy_engine, "J", "engine work", energy_engine),
+	KEY(energy_recovered, "J", "energy into the flywheel while the wheel drives it", energy_recovered),
+	KEY(loss_cvt, "J", "energy lost in the CVT", loss_cvt),
+	KEY(loss_damper, "J", "energy lost in the torsional damper", loss_damper),
 };
 
 #define NKEYS (sizeof keys / sizeof keys[0])

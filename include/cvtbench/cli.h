@@ -22,17 +22,18 @@ int cvt_cli_default(int argc, char **argv);
 int cvt_cli_run(int argc, char **argv);
 int cvt_cli_geometry(int argc, char **argv);
 int cvt_cli_params(int argc, char **argv);
+int cvt_cli_check(int argc, char **argv);
+struct cvt_diags;
+/* Prints scenario diagnostics to stderr, one line each (src/cli_check.c). */
+void cvt_cli_print_diags(const struct cvt_diags *d);
+int cvt_cli_sweep(int argc, char **argv);
+int cvt_cli_spectrum(int argc, char **argv);
+int cvt_cli_tui(int argc, char **argv);
+int cvt_cli_plot(int argc, char **argv);
 /* CLI-ENTRY-POINTS: helpers declare theirs above this line */
 
 /* Prints "cvtbench: MESSAGE\n" to stderr and returns status. */
 int cvt_cli_fail(int status, const struct cvt_error *err);
 int cvt_cli_failf(int status, const char *fmt, ...) CVT_PRINTF(2, 3);
-
-/*
- * Parses "FROM:TO:STEP" (STEP > 0, FROM <= TO) into a count of points that
- * includes TO when it lies on the grid (within 1e-9 of a step).
- */
-int cvt_parse_range(const char *text, double *from, double *to, double *step,
-		    long *count, struct cvt_error *err);
 
 #endif

@@ -114,6 +114,13 @@ void cvt_param_format(const struct cvt_param_info *pi, double value,
 /* Range as text: "[0, 1e+05]" or "(0, 1]", or the word list "smooth|rough". */
 void cvt_param_format_range(const struct cvt_param_info *pi, char *buf, size_t size);
 
+/*
+ * Parses "FROM:TO:STEP" (STEP > 0, FROM <= TO) into a count of points that
+ * includes TO when it lies on the grid (within 1e-9 of a step).
+ */
+int cvt_parse_range(const char *text, double *from, double *to, double *step,
+				    long *count, struct cvt_error *err);
+
 /* Parses a whole number of C syntax ("0.25", "2e3") strictly: no junk, finite. */
 int cvt_parse_number(const char *text, double *out);
 
