@@ -22,11 +22,16 @@ void cvt_model_init(struct cvt_model *m, const struct cvt_params *p)
 	cvt_bump_cursor_init(&m->modes.bump, p->seed);
 }
 
+double cvt_model_rough_multiplier(const struct cvt_model *m, double x)
+{
+	return 1 + m->p.rough_amp * cvt_road_rough_noise(x, m->p.seed);
+}
+
 static double road_multiplier(const struct cvt_model *m, double x)
 {
 	switch (m->p.load) {
 	case CVT_LOAD_ROUGH:
-		return 1 + m->p.rough_amp * cvt_road_rough_noise(x, m->p.seed);
+		return m->modes.road_floor ? 0 : cvt_model_rough_multiplier(m, x);
 	case CVT_LOAD_IRREGULAR:
 		if (!m->modes.in_bump)
 			return 1;
@@ -108,6 +113,13 @@ void cvt_model_lock_modes(struct cvt_model *m, double t, const double y[CVT_NY])
 		m->modes.power_back = T_s < 0;
 	if (m->p.engine == CVT_ENGINE_POWER && y[CVT_Y_WF] != m->p.w_idle)
 		m->modes.below_idle = y[CVT_Y_WF] < m->p.w_idle;
+	if (m->p.load == CVT_LOAD_ROUGH && m->p.rough_clip) {
+		double mr = cvt_model_rough_multiplier(m, y[CVT_Y_X]);
+		if (mr != 0)
+			m->modes.road_floor = mr < 0;
+	} else {
+		m->modes.road_floor = 0;
+	}
 	if (m->p.load == CVT_LOAD_IRREGULAR) {
 		double x = y[CVT_Y_X];
 		if (m->modes.bump.seed != m->p.seed)

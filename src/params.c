@@ -15,6 +15,7 @@ static const char *const eta_mode_words[] = { "dissipative", "paper", NULL };
 static const char *const bf_law_words[] = { "linear", "quadratic", NULL };
 static const char *const engine_words[] = { "power", "torque", "off", NULL };
 static const char *const load_words[] = { "smooth", "rough", "irregular", NULL };
+static const char *const off_on_words[] = { "off", "on", NULL };
 
 #define REAL(n, field, unit, si, d, lo, hi, fl, h) \
 	{ n, CVT_PARAM_REAL, unit, si, d, lo, hi, fl, NULL, offsetof(struct cvt_params, field), h }
@@ -53,6 +54,10 @@ static const struct cvt_param_info table[] = {
 	WORD("load", load, load_words, CVT_LOAD_SMOOTH, 3,
 	     "road load case: smooth (1), rough (2), irregular (3)"),
 	REAL("rough_amp", rough_amp, "-", 1, 0.5, 0, 5, 0, "rough road: amplitude of the rolling-resistance modulation"),
+	/* MODEL.md's 1 + rough_amp n(x) dips below zero (n reaches -3.9): the
+	 * road would push the scooter. on floors it at zero, off is literal. */
+	WORD("rough_clip", rough_clip, off_on_words, 1, 2,
+	     "rough road: on floors the multiplier at 0 (rolling resistance never pushes); off follows MODEL.md literally"),
 	REAL("bump_height", bump_height, "-", 1, 8, 0, 100, 0, "irregular road: bump peak as a multiple of rolling resistance"),
 	REAL("seed", seed, "-", 1, 0, 0, 1e9, CVT_PARAM_INTEGER, "road seed: same seed, same road"),
 	REAL("a", a, "m", 1, 0.275, 0.01, 10, 0, "pulley centre distance"),

@@ -6,7 +6,8 @@
  *     (cvt_sim_set_next_stop), t_end and, with stop_exactly, the advance
  *     target;
  *   - roots: T_s = 0 (efficiency switch, dissipative mode only), wf = w_idle
- *     (power engine), x = the bump edges around x (irregular road);
+ *     (power engine), x = the bump edges around x (irregular road),
+ *     1 + rough_amp n(x) = 0 (the rough road's floor, rough_clip on);
  *   - commands: any set/ratio at the current time.
  * Each root has a direction (rootdir) so only the crossing that leaves the
  * current mode fires: a root sitting at the restart point cannot re-fire.
@@ -32,8 +33,8 @@
 #include <sundials/sundials_context.h>
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
-enum root_kind { ROOT_SHAFT_TORQUE, ROOT_IDLE, ROOT_BUMP_BELOW, ROOT_BUMP_ABOVE };
-#define MAX_ROOTS 4
+enum root_kind { ROOT_SHAFT_TORQUE, ROOT_IDLE, ROOT_BUMP_BELOW, ROOT_BUMP_ABOVE, ROOT_ROAD_FLOOR };
+#define MAX_ROOTS 5
 #define CVT_MAX_ORDER 12 /* Adams */
 
 /* Steps allowed per call of cvt_sim_advance before it gives up: generous for
@@ -144,6 +145,9 @@ static int roots_cb(sunrealtype t, N_Vector zv, sunrealtype *g, void *user)
 		case ROOT_BUMP_ABOVE:
 			g[k] = y[CVT_Y_X] - sim->edge_above;
 			break;
+		case ROOT_ROAD_FLOOR:
+			g[k] = cvt_model_rough_multiplier(&sim->model, y[CVT_Y_X]);
+			break;
 		}
 	}
 	return 0;
@@ -187,6 +191,10 @@ static void plan_roots(struct cvt_sim *sim)
 	if (p->engine == CVT_ENGINE_POWER) {
 		sim->roots[n] = ROOT_IDLE;
 		sim->rootdir[n++] = m->modes.below_idle ? 1 : -1;
+	}
+	if (p->load == CVT_LOAD_ROUGH && p->rough_clip) {
+		sim->roots[n] = ROOT_ROAD_FLOOR;
+		sim->rootdir[n++] = m->modes.road_floor ? 1 : -1;
 	}
 	if (p->load == CVT_LOAD_IRREGULAR) {
 		const struct cvt_bump_cursor *b = &m->modes.bump;
@@ -454,6 +462,9 @@ static void apply_roots(struct cvt_sim *sim)
 				cvt_bump_cursor_forward(&md->bump);
 				md->in_bump = 1;
 			}
+			break;
+		case ROOT_ROAD_FLOOR:
+			md->road_floor = found[k] < 0;
 			break;
 		case ROOT_BUMP_BELOW:
 			if (md->in_bump) {

@@ -11,7 +11,8 @@
  *   x'    = rw wv
  *
  * Every place where the right-hand side is not smooth (efficiency switch at
- * T_s = 0, engine idle governor, bump edges, ratio kinks) is a *mode*: the
+ * T_s = 0, engine idle governor, bump edges, the rough road's floor at zero,
+ * ratio kinks) is a *mode*: the
  * right-hand side uses the mode locked at the start of a solver segment and
  * extends smoothly past the switch, and the simulator finds the switch by
  * root finding and restarts there ("discontinuity locking"). That keeps each
@@ -44,6 +45,7 @@ struct cvt_modes {
 	int power_back;   /* T_s < 0: power flows from wheel to flywheel */
 	int below_idle;   /* engine=power and wf < w_idle */
 	int in_bump;      /* irregular road: x inside bump `bump.j` */
+	int road_floor;   /* rough road, rough_clip on: 1 + A n(x) < 0, m_road = 0 */
 	struct cvt_bump_cursor bump; /* the last bump starting at or before x */
 };
 
@@ -102,6 +104,9 @@ void cvt_model_point(const struct cvt_model *m, double t, const double y[CVT_NY]
 /* The fields of CVT_SAMPLE_LIGHT only (see sim.h); the others are NAN. */
 void cvt_model_point_light(const struct cvt_model *m, double t, const double y[CVT_NY],
 			   struct cvt_point *pt);
+
+/* 1 + rough_amp n(x): the rough road's multiplier before its floor (a root). */
+double cvt_model_rough_multiplier(const struct cvt_model *m, double x);
 
 /* Wheel-shaft torque T_s for the state (the efficiency switch's root). */
 double cvt_model_shaft_torque(const struct cvt_model *m, double t,

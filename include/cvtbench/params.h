@@ -31,7 +31,9 @@ struct cvt_params {
 	double mass, rw, cd, rho, area, crr;
 	double grade;              /* rise over run (0.05 for 5 %) */
 	int load;
-	double rough_amp, bump_height, seed;
+	double rough_amp;
+	int rough_clip;            /* 1: rolling resistance never negative */
+	double bump_height, seed;
 	double a, L, alpha;        /* alpha in rad */
 	double rate, ratio0, ratio_min, ratio_max;
 	double t_end, rtol;

@@ -36,7 +36,8 @@ void cvt_bump_cursor_seek(struct cvt_bump_cursor *c, double x);
 void cvt_bump_cursor_forward(struct cvt_bump_cursor *c);
 void cvt_bump_cursor_back(struct cvt_bump_cursor *c);
 
-/* m_road(x) for a load case (enum cvt_load), computed from scratch. */
+/* m_road(x) for a load case (enum cvt_load) by MODEL.md's formulas, computed
+ * from scratch; the model floors the rough case at zero (rough_clip). */
 double cvt_road_multiplier(int load, double x, double rough_amp,
 			   double bump_height, double seed);
 

@@ -143,6 +143,8 @@ static void energy_ledger_closes(void **state)
 	static const struct ledger_case cases[] = {
 		{ "default", { NULL }, 0 },
 		{ "rough", { "load=rough" }, 0 },
+		{ "rough, floor at zero", { "load=rough", "rough_amp=2" }, 0 },
+		{ "rough, literal", { "load=rough", "rough_amp=2", "rough_clip=off" }, 0 },
 		{ "irregular", { "load=irregular" }, 0 },
 		{ "uphill", { "grade=8", "load=rough" }, 0 },
 		{ "engine torque", { "engine=torque" }, 0 },
@@ -243,6 +245,42 @@ static void bumps_are_never_stepped_over(void **state)
 			bumps++;
 		}
 		assert_true(bumps >= 10);
+		recording_free(&r);
+	}
+}
+
+/* The rough road's rolling resistance never pushes the scooter (rough_clip
+ * on): the multiplier is floored at zero, and the floor's edges are located.
+ * MODEL.md's literal formula (rough_clip off) does go negative. */
+static void rough_road_floor(void **state)
+{
+	(void)state;
+	for (int clip = 1; clip >= 0; clip--) {
+		struct cvt_params p;
+		cvt_params_default(&p);
+		set_or_fail(&p, "load=rough");
+		set_or_fail(&p, "rough_amp=1");
+		set_or_fail(&p, clip ? "rough_clip=on" : "rough_clip=off");
+		struct recording r = { 0 };
+		record_run(&p, 1e-3, 0, &r);
+		double lowest = INFINITY;
+		size_t floored = 0;
+		for (size_t k = 0; k < r.n; k++) {
+			double want = 1 + cvt_road_rough_noise(r.pts[k].y[CVT_Y_X], p.seed);
+			if (clip && want < 0)
+				want = 0;
+			/* samples within 1e-9 of a floor edge may sit on either side */
+			if (fabs(r.pts[k].m_road - want) > 1e-9 && fabs(want) > 1e-6)
+				fail_msg("t = %g: m_road %.17g, expected %.17g", r.pts[k].t, r.pts[k].m_road, want);
+			lowest = fmin(lowest, r.pts[k].m_road);
+			floored += r.pts[k].m_road == 0;
+		}
+		if (clip) {
+			assert_true(lowest == 0);
+			assert_true(floored > 100);
+		} else {
+			assert_true(lowest < -0.5);
+		}
 		recording_free(&r);
 	}
 }
@@ -381,6 +419,7 @@ int main(void)
 		cmocka_unit_test(converges_with_tolerance),
 		cmocka_unit_test(sample_interval_does_not_change_the_run),
 		cmocka_unit_test(bumps_are_never_stepped_over),
+		cmocka_unit_test(rough_road_floor),
 		cmocka_unit_test(efficiency_switch_is_located),
 		cmocka_unit_test(same_parameters_same_run),
 		cmocka_unit_test(command_applies_exactly_at_its_time),
