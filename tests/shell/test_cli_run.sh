@@ -94,3 +94,11 @@ check "geometry i=0.1 reference (delta 17.64 deg, rp 9.26 mm)" awk -F, -v r="$ro
 check "geometry i=1 rp = rs = 54.97 mm" awk -F, 'END { exit !($3 == $4 && $3 > 0.054965 && $3 < 0.054975) }' "$TMP/geo"
 expect_status "geometry bad range" 2 $CVTBENCH geometry --ratio 1:0.1:0.1
 expect_status "geometry impossible ratio" 2 $CVTBENCH geometry --ratio 0:1:0.1
+
+# a solver failure: a clear message naming the time and the reason, exit 1,
+# no csv (a stiff corner: a tiny flywheel on a very stiff shaft)
+expect_status "solver failure is a runtime error" 1 $CVTBENCH run --set Jf=1e-4 --set kt=1e6 --csv "$TMP/stiff.csv"
+expect_text "solver failure names the time" "$TMP/err" "cvtbench: solver failed at t = "
+expect_text "solver failure names the reason" "$TMP/err" "steps to reach t = 21 s"
+check "solver failure leaves no csv" test ! -e "$TMP/stiff.csv"
+check "solver failure leaves no temporary" test -z "$(ls -A "$TMP" | grep '^\.stiff')"
