@@ -340,9 +340,10 @@ int cvt_speed_check(double speed, struct cvt_error *err)
 	return 0;
 }
 
+/* At parse time the parameters are not known yet: the widest range any
+ * ratio_min..ratio_max can have. */
 static int check_ratio_range(double ratio, struct cvt_error *err)
 {
-	/* the sim's range and wording (cvt_sim_ratio) */
 	const struct cvt_param_info *range = cvt_param_find("ratio_max");
 	if (!(ratio >= range->min && ratio <= range->max))
 		return cvt_error_set(err, "ratio %.10g is out of range: allowed [%g, %g]",
@@ -352,10 +353,7 @@ static int check_ratio_range(double ratio, struct cvt_error *err)
 
 int cvt_command_check_ratio(double ratio, const struct cvt_params *p, struct cvt_error *err)
 {
-	struct cvt_geometry g;
-	if (check_ratio_range(ratio, err))
-		return -1;
-	return cvt_geometry_solve(p->a, p->L, ratio, &g, err);
+	return cvt_params_check_ratio(p, ratio, err);
 }
 
 /* ---- parser ---- */
@@ -1008,7 +1006,8 @@ static int exec_model(const struct cvt_exec *ex, const struct cvt_command *c, st
 		if (ex->params_partial)
 			return cvt_param_set(ex->params, c->param, v, err);
 		struct cvt_params next = *ex->params;
-		if (cvt_param_set(&next, c->param, v, err) || cvt_params_validate(&next, err))
+		if (cvt_param_set(&next, c->param, v, err) ||
+		    (ex->running ? cvt_params_validate_running(&next, err) : cvt_params_validate(&next, err)))
 			return -1;
 		*ex->params = next;
 		return 0;

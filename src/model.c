@@ -108,9 +108,11 @@ double cvt_model_shaft_torque(const struct cvt_model *m, double t, const double 
 
 void cvt_model_lock_modes(struct cvt_model *m, double t, const double y[CVT_NY])
 {
-	double T_s = cvt_model_shaft_torque(m, t, y);
-	if (T_s != 0)
-		m->modes.power_back = T_s < 0;
+	/* the power's direction, not T_s's sign: with the flywheel turning
+	 * backwards (a roll-back) positive T_s carries power to the flywheel */
+	double power = cvt_model_shaft_torque(m, t, y) * y[CVT_Y_WF];
+	if (power != 0)
+		m->modes.power_back = power < 0;
 	if (m->p.engine == CVT_ENGINE_POWER && y[CVT_Y_WF] != m->p.w_idle)
 		m->modes.below_idle = y[CVT_Y_WF] < m->p.w_idle;
 	if (m->p.load == CVT_LOAD_ROUGH && m->p.rough_clip) {
@@ -164,6 +166,7 @@ void cvt_model_point(const struct cvt_model *m, double t, const double y[CVT_NY]
 	pt->T_drag = q.T_drag;
 	pt->m_road = q.m_road;
 	pt->has_geometry = 0;
+	pt->geom.delta = pt->geom.rp = pt->geom.rs = pt->rp_dot = pt->rs_dot = pt->vax_p = pt->vax_s = NAN;
 	if (with_geometry && cvt_geometry_solve(m->p.a, m->p.L, q.i, &pt->geom, NULL) == 0) {
 		pt->has_geometry = 1;
 		cvt_geometry_rates(&pt->geom, pt->ratio_rate, &pt->rp_dot, &pt->rs_dot);

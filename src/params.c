@@ -314,14 +314,14 @@ int cvt_param_assign(struct cvt_params *p, const char *assignment, struct cvt_er
 	return 0;
 }
 
-int cvt_params_validate(const struct cvt_params *p, struct cvt_error *err)
+static int validate(const struct cvt_params *p, int at_start, struct cvt_error *err)
 {
 	for (size_t k = 0; k < NPARAMS; k++)
 		if (cvt_param_check(&table[k], cvt_param_get(p, &table[k]), err))
 			return -1;
 	if (p->ratio_min > p->ratio_max)
 		return cvt_error_set(err, "ratio_min = %g exceeds ratio_max = %g", p->ratio_min, p->ratio_max);
-	if (p->ratio0 < p->ratio_min || p->ratio0 > p->ratio_max)
+	if (at_start && (p->ratio0 < p->ratio_min || p->ratio0 > p->ratio_max))
 		return cvt_error_set(err, "ratio0 = %g is outside [ratio_min, ratio_max] = [%g, %g]",
 				     p->ratio0, p->ratio_min, p->ratio_max);
 	if (!(p->L > 2 * p->a))
@@ -334,6 +334,24 @@ int cvt_params_validate(const struct cvt_params *p, struct cvt_error *err)
 	    cvt_geometry_solve(p->a, p->L, p->ratio_max, &g, &why))
 		return cvt_error_set(err, "no belt geometry for ratios %g..%g with a = %g m, L = %g m: %s",
 				     p->ratio_min, p->ratio_max, p->a, p->L, why.msg);
+	return 0;
+}
+
+int cvt_params_validate(const struct cvt_params *p, struct cvt_error *err)
+{
+	return validate(p, 1, err);
+}
+
+int cvt_params_validate_running(const struct cvt_params *p, struct cvt_error *err)
+{
+	return validate(p, 0, err);
+}
+
+int cvt_params_check_ratio(const struct cvt_params *p, double ratio, struct cvt_error *err)
+{
+	if (!(ratio >= p->ratio_min && ratio <= p->ratio_max))
+		return cvt_error_set(err, "ratio %.10g is out of range: allowed [ratio_min, ratio_max] = [%g, %g]",
+				     ratio, p->ratio_min, p->ratio_max);
 	return 0;
 }
 

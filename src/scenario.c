@@ -6,12 +6,14 @@
 #include "cvtbench/sim.h"
 
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 /* ---- diagnostics ---- */
 
@@ -346,10 +348,28 @@ static int load_path_inner(struct loader *ld, const char *path, const char *from
 				return -1;
 			}
 		}
-		fp = fopen(path, "rb");
-		if (!fp) {
+		/* open without blocking (a FIFO swapped in after the stat would
+		 * block a plain open forever), then check that what was opened is
+		 * the regular file that was checked */
+		int fd = open(path, O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
+		if (fd < 0) {
 			lerr(ld, from_file, from_line, from_col, "cannot %s '%s': %s", verb, path,
 			     reason(errno, rbuf, sizeof rbuf));
+			return -1;
+		}
+		struct stat fst;
+		if (fstat(fd, &fst) || !S_ISREG(fst.st_mode) || fst.st_dev != st.st_dev ||
+		    fst.st_ino != st.st_ino) {
+			close(fd);
+			lerr(ld, from_file, from_line, from_col, "cannot %s '%s': not a regular file", verb, path);
+			return -1;
+		}
+		int fl = fcntl(fd, F_GETFL);
+		if (fl < 0 || fcntl(fd, F_SETFL, fl & ~O_NONBLOCK) < 0 || !(fp = fdopen(fd, "rb"))) {
+			int e = errno;
+			close(fd);
+			lerr(ld, from_file, from_line, from_col, "cannot %s '%s': %s", verb, path,
+			     reason(e, rbuf, sizeof rbuf));
 			return -1;
 		}
 	}
@@ -562,6 +582,7 @@ int cvt_scenario_validate(const struct cvt_scenario *sc, const struct cvt_params
 	}
 	/* the timed commands, in time order, against what they will meet */
 	ex.params_partial = !start_ok;
+	ex.running = 1;
 	for (; k < sc->n; k++) {
 		const struct cvt_command *c = &sc->cmds[k];
 		if (c->at > p.t_end && !sc->end_broken) {

@@ -5,7 +5,8 @@
  *   - stop times: the schedule's next kink, the player's next command
  *     (cvt_sim_set_next_stop), t_end and, with stop_exactly, the advance
  *     target;
- *   - roots: T_s = 0 (efficiency switch, dissipative mode only), wf = w_idle
+ *   - roots: T_s wf = 0 (power reverses: efficiency switch, dissipative
+ *     mode only), wf = w_idle
  *     (power engine), x = the bump edges around x (irregular road),
  *     1 + rough_amp n(x) = 0 (the rough road's floor, rough_clip on);
  *   - commands: any set/ratio at the current time.
@@ -33,7 +34,7 @@
 #include <sundials/sundials_context.h>
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
-enum root_kind { ROOT_SHAFT_TORQUE, ROOT_IDLE, ROOT_BUMP_BELOW, ROOT_BUMP_ABOVE, ROOT_ROAD_FLOOR };
+enum root_kind { ROOT_POWER_DIRECTION, ROOT_IDLE, ROOT_BUMP_BELOW, ROOT_BUMP_ABOVE, ROOT_ROAD_FLOOR };
 #define MAX_ROOTS 5
 #define CVT_MAX_ORDER 12 /* Adams */
 
@@ -133,8 +134,9 @@ static int roots_cb(sunrealtype t, N_Vector zv, sunrealtype *g, void *user)
 	(void)t;
 	for (int k = 0; k < sim->nroots; k++) {
 		switch (sim->roots[k]) {
-		case ROOT_SHAFT_TORQUE:
-			g[k] = sim->model.p.kt * y[CVT_Y_TWIST] + sim->model.p.ct * y[Z_TWIST_RATE];
+		case ROOT_POWER_DIRECTION: /* T_s wf: the power through the CVT */
+			g[k] = (sim->model.p.kt * y[CVT_Y_TWIST] + sim->model.p.ct * y[Z_TWIST_RATE]) *
+			       y[CVT_Y_WF];
 			break;
 		case ROOT_IDLE:
 			g[k] = y[CVT_Y_WF] - sim->model.p.w_idle;
@@ -185,7 +187,7 @@ static void plan_roots(struct cvt_sim *sim)
 	const struct cvt_params *p = &m->p;
 	int n = 0;
 	if (p->eta_mode == CVT_ETA_DISSIPATIVE && p->eta < 1) {
-		sim->roots[n] = ROOT_SHAFT_TORQUE;
+		sim->roots[n] = ROOT_POWER_DIRECTION;
 		sim->rootdir[n++] = m->modes.power_back ? 1 : -1;
 	}
 	if (p->engine == CVT_ENGINE_POWER) {
@@ -449,7 +451,7 @@ static void apply_roots(struct cvt_sim *sim)
 		if (!found[k])
 			continue;
 		switch (sim->roots[k]) {
-		case ROOT_SHAFT_TORQUE:
+		case ROOT_POWER_DIRECTION:
 			md->power_back = found[k] < 0;
 			break;
 		case ROOT_IDLE:
@@ -591,8 +593,20 @@ int cvt_sim_set(struct cvt_sim *sim, const struct cvt_param_info *pi, double val
 		struct cvt_error *err)
 {
 	struct cvt_params next = sim->model.p;
-	if (cvt_param_set(&next, pi, value, err) || cvt_params_validate(&next, err))
+	int at_start = !sim->started && sim->t == 0;
+	if (cvt_param_set(&next, pi, value, err) ||
+	    (at_start ? cvt_params_validate(&next, err) : cvt_params_validate_running(&next, err)))
 		return -1;
+	if (!at_start && (next.a != sim->model.p.a || next.L != sim->model.p.L)) {
+		/* the ratio may lie outside a range narrowed earlier */
+		struct cvt_geometry g;
+		double now = cvt_schedule_ratio(&sim->model.sched, sim->t);
+		if (cvt_geometry_solve(next.a, next.L, now, &g, err))
+			return cvt_error_prefix(err, "%s = %g", pi->name, value);
+	}
+	if (sim->model.sched.kind == CVT_TARGET_VALUE &&
+	    cvt_params_check_ratio(&next, sim->model.sched.target, err))
+		return cvt_error_prefix(err, "%s = %g leaves the ratio target outside the range", pi->name, value);
 	begin_change(sim);
 	struct cvt_model *m = &sim->model;
 	double stored_before = cvt_model_stored_energy(m, sim->ycur);
@@ -626,7 +640,6 @@ int cvt_sim_ratio(struct cvt_sim *sim, enum cvt_ratio_command cmd, double value,
 		  struct cvt_error *err)
 {
 	struct cvt_model *m = &sim->model;
-	const struct cvt_param_info *range = cvt_param_find("ratio_max");
 	enum cvt_target kind = CVT_TARGET_VALUE;
 	double target = value;
 	switch (cmd) {
@@ -641,15 +654,10 @@ int cvt_sim_ratio(struct cvt_sim *sim, enum cvt_ratio_command cmd, double value,
 	case CVT_HOLD:
 		target = cvt_schedule_ratio(&m->sched, sim->t);
 		break;
-	case CVT_RATIO: {
-		struct cvt_geometry g;
-		if (!(value >= range->min && value <= range->max))
-			return cvt_error_set(err, "ratio %.10g is out of range: allowed [%g, %g]",
-					     value, range->min, range->max);
-		if (cvt_geometry_solve(m->p.a, m->p.L, value, &g, err))
+	case CVT_RATIO:
+		if (cvt_params_check_ratio(&m->p, value, err))
 			return -1;
 		break;
-	}
 	}
 	begin_change(sim);
 	cvt_schedule_retarget(&m->sched, sim->t, kind, target);

@@ -256,6 +256,8 @@ struct cvt_exec {
 	struct cvt_params *params;           /* or, with sim NULL, on these */
 	int params_partial;                  /* with params: check ranges only
 						(the caller validates the set later) */
+	int running;                         /* with params: a change after t = 0
+						(ratio0 no longer constrained) */
 	const struct cvt_command_ops *ops;   /* NULL: no front end */
 	void *ctx;
 };

@@ -4,8 +4,9 @@
  *
  *   eps'  = i wf - wv                                   [11]
  *   T_s   = kt eps + ct eps'                            [5]
- *   T_p   = i T_s / eta   (T_s >= 0)                    [8]
- *         = i T_s * eta   (T_s <  0, eta_mode dissipative; note A)
+ *   T_p   = i T_s / eta   (T_s wf >= 0: power to the wheel)     [8]
+ *         = i T_s * eta   (T_s wf <  0, eta_mode dissipative; note A;
+ *                          MODEL.md tests T_s alone, the same while wf > 0)
  *   Jf wf' = T_e(wf) - T_bf(wf) - T_p                   [1] [9]
  *   Jv wv' = T_s - b_v wv |wv| - T_ex                   [10]
  *   x'    = rw wv
@@ -42,7 +43,7 @@ enum cvt_state_index {
 
 /* The locked modes of the current segment. */
 struct cvt_modes {
-	int power_back;   /* T_s < 0: power flows from wheel to flywheel */
+	int power_back;   /* T_s wf < 0: power flows from wheel to flywheel */
 	int below_idle;   /* engine=power and wf < w_idle */
 	int in_bump;      /* irregular road: x inside bump `bump.j` */
 	int road_floor;   /* rough road, rough_clip on: 1 + A n(x) < 0, m_road = 0 */

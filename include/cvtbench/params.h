@@ -109,6 +109,15 @@ int cvt_param_assign(struct cvt_params *p, const char *assignment,
  */
 int cvt_params_validate(const struct cvt_params *p, struct cvt_error *err);
 
+/* The same for a change after t = 0, where ratio0 no longer matters. */
+int cvt_params_validate_running(const struct cvt_params *p, struct cvt_error *err);
+
+/*
+ * A ratio the schedule may be sent to (`ratio X`): within
+ * [ratio_min, ratio_max], where cvt_params_validate guarantees a geometry.
+ */
+int cvt_params_check_ratio(const struct cvt_params *p, double ratio, struct cvt_error *err);
+
 /* Formats a user-unit value as the table shows it ("%g", or the word). */
 void cvt_param_format(const struct cvt_param_info *pi, double value,
 		      char *buf, size_t size);

@@ -491,9 +491,11 @@ static void test_exec(void **state)
 	/* parse errors come back without a position */
 	assert_int_equal(cvt_command_run_line(&ex, "set rat 1", &err), -1);
 	assert_string_equal(err.msg, "unknown parameter 'rat' (did you mean 'rate'?)");
-	/* geometry is checked against the current parameters */
+	/* a ratio target must lie in the current [ratio_min, ratio_max] */
 	assert_int_equal(cvt_command_run_line(&ex, "set L 0.6", &err), 0);
-	assert_int_equal(cvt_command_run_line(&ex, "ratio 2", &err), 0);
+	assert_int_equal(cvt_command_run_line(&ex, "ratio 2", &err), -1);
+	assert_string_equal(err.msg, "ratio 2 is out of range: allowed [ratio_min, ratio_max] = [0.1, 1]");
+	assert_int_equal(cvt_command_run_line(&ex, "ratio 0.7", &err), 0);
 	struct cvt_exec none = { 0 };
 	assert_int_equal(cvt_command_run_line(&none, "hold", &err), -1);
 	assert_string_equal(err.msg, "no simulation to apply 'hold' to");

@@ -138,8 +138,11 @@ static void test_validation(void **state)
 	assert_string_equal(check("set ratio0 0.05\nset ratio_max 0.9\n", NULL, 0),
 			    "t.scn:2:15: error: ratio0 = 0.05 is outside [ratio_min, ratio_max] = [0.1, 0.9]\n");
 	/* mid-run, a change must keep the whole set valid */
-	assert_string_equal(check("at 2 set ratio_min 0.3\n", NULL, 0),
-			    "t.scn:1:20: error: ratio0 = 0.1 is outside [ratio_min, ratio_max] = [0.3, 1]\n");
+	/* after t = 0, ratio0 no longer constrains the range */
+	assert_string_equal(check("at 2 set ratio_min 0.3\n", NULL, 0), "");
+	/* a ratio target must lie within the range at its time */
+	assert_string_equal(check("at 2 set ratio_max 0.5\nat 3 ratio 0.7\n", NULL, 0),
+			    "t.scn:2:12: error: ratio 0.7 is out of range: allowed [ratio_min, ratio_max] = [0.1, 0.5]\n");
 	/* times against the end, wherever `end` is written */
 	assert_string_equal(check("at 25 hold\nend 30\n", NULL, 0), "");
 	assert_string_equal(check("at 25 hold\nat 21 hold\nend 20\n", NULL, 0),

@@ -149,6 +149,9 @@ static void energy_ledger_closes(void **state)
 		{ "uphill", { "grade=8", "load=rough" }, 0 },
 		{ "engine torque", { "engine=torque" }, 0 },
 		{ "engine off", { "engine=off" }, 0 },
+		/* rolls back down a 40 % grade: the flywheel turns backwards, and
+		 * the CVT must still lose energy (power direction, not T_s's sign) */
+		{ "roll-back", { "engine=off", "grade=40", "t_end=30" }, 0 },
 		{ "paper", { "eta_mode=paper" }, 0 },
 		{ "quadratic loss", { "bf_law=quadratic" }, 0 },
 		{ "accel-hold-decel", { "rate=0.25" }, 1 },
@@ -404,9 +407,19 @@ static void refuses_bad_commands(void **state)
 	assert_int_equal(cvt_sim_set(sim, cvt_param_find("ratio_min"), 1.5, &err), -1);
 	assert_string_equal(err.msg, "ratio_min = 1.5 exceeds ratio_max = 1");
 	assert_int_equal(cvt_sim_ratio(sim, CVT_RATIO, 7, &err), -1);
-	assert_string_equal(err.msg, "ratio 7 is out of range: allowed [0.05, 2]");
+	assert_string_equal(err.msg, "ratio 7 is out of range: allowed [ratio_min, ratio_max] = [0.1, 1]");
+	assert_int_equal(cvt_sim_ratio(sim, CVT_RATIO, 1.5, &err), -1);
+	/* after t = 0, ratio0 no longer constrains the range */
+	advance_or_fail(sim, 1);
+	assert_int_equal(cvt_sim_set(sim, cvt_param_find("ratio_min"), 0.5, &err), 0);
+	/* a fixed target must stay inside a narrowed range */
+	assert_int_equal(cvt_sim_ratio(sim, CVT_RATIO, 0.6, &err), 0);
+	assert_int_equal(cvt_sim_set(sim, cvt_param_find("ratio_min"), 0.7, &err), -1);
+	assert_string_equal(err.msg, "ratio_min = 0.7 leaves the ratio target outside the range: "
+				     "ratio 0.6 is out of range: allowed [ratio_min, ratio_max] = [0.7, 1]");
 	assert_int_equal(cvt_sim_advance(sim, -1, 1, &err), -1);
 	assert_close(cvt_sim_params(sim)->ct, 5, 0);
+	assert_close(cvt_sim_params(sim)->ratio_min, 0.5, 0);
 	cvt_sim_free(sim);
 }
 
