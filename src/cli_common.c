@@ -1,5 +1,6 @@
 #include "cvtbench/cli.h"
 
+#include <errno.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
@@ -19,4 +20,12 @@ int cvt_cli_failf(int status, const char *fmt, ...)
 	va_end(ap);
 	fputc('\n', stderr);
 	return status;
+}
+
+int cvt_cli_flush_stdout(void)
+{
+	errno = 0;
+	if (fflush(stdout) == 0 && !ferror(stdout))
+		return 0;
+	return cvt_cli_failf(1, "cannot write standard output: %s", strerror(errno ? errno : EIO));
 }

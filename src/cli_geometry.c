@@ -1,6 +1,5 @@
 /* cvtbench geometry: belt geometry against ratio, as CSV. */
 #include <getopt.h>
-#include <math.h>
 #include <stdio.h>
 
 #include "cvtbench/cli.h"
@@ -51,17 +50,16 @@ int cvt_cli_geometry(int argc, char **argv)
 	/* check every point first: bad input writes nothing */
 	for (long k = 0; k < n; k++) {
 		struct cvt_geometry g;
-		if (cvt_geometry_solve(p.a, p.L, from + (double)k * step, &g, &err))
+		if (cvt_geometry_solve(p.a, p.L, cvt_range_value(from, step, k), &g, &err))
 			return cvt_cli_fail(2, &err);
 	}
 	printf("ratio,delta_deg,rp,rs,wrap_p_deg,wrap_s_deg,drp_dratio,drs_dratio\n");
 	for (long k = 0; k < n; k++) {
 		struct cvt_geometry g;
-		cvt_geometry_solve(p.a, p.L, from + (double)k * step, &g, &err);
+		cvt_geometry_solve(p.a, p.L, cvt_range_value(from, step, k), &g, &err);
 		printf("%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g\n", g.ratio, g.delta * 180 / PI,
 		       g.rp, g.rs, g.wrap_p * 180 / PI, g.wrap_s * 180 / PI, g.drp_dratio, g.drs_dratio);
 	}
-	if (fflush(stdout) || ferror(stdout))
-		return cvt_cli_failf(1, "cannot write standard output");
+	return cvt_cli_flush_stdout();
 	return 0;
 }

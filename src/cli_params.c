@@ -86,5 +86,5 @@ int cvt_cli_params(int argc, char **argv)
 		print_man();
 	else
 		print_text();
-	return 0;
+	return cvt_cli_flush_stdout();
 }

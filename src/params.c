@@ -379,3 +379,10 @@ int cvt_parse_range(const char *text, double *from, double *to, double *step, lo
 	*count = (long)n;
 	return 0;
 }
+
+double cvt_range_value(double from, double step, long k)
+{
+	char buf[64];
+	snprintf(buf, sizeof buf, "%.12g", from + (double)k * step);
+	return strtod(buf, NULL);
+}

@@ -92,7 +92,21 @@ struct cvt_sim {
 	struct sampler samplers[CVT_SIM_MAX_SAMPLERS];
 	int nsamplers;
 	char solver_msg[256];
+	/* a CVODE call made where no error can be returned (sampling, work
+	 * counters) failed: cvt_sim_advance reports it */
+	int deferred_flag;
+	const char *deferred_call;
 };
+
+/* Records the first failure of a call that cannot report it itself. */
+static int defer(struct cvt_sim *sim, int flag, const char *call)
+{
+	if (flag < 0 && !sim->deferred_flag) {
+		sim->deferred_flag = flag;
+		sim->deferred_call = call;
+	}
+	return flag;
+}
 
 static double time_tol(double t)
 {
@@ -241,8 +255,8 @@ static void count_work(struct cvt_sim *sim)
 	long nst = 0, nfe = 0;
 	if (!sim->cvode)
 		return;
-	CVodeGetNumSteps(sim->cvode, &nst);
-	CVodeGetNumRhsEvals(sim->cvode, &nfe);
+	defer(sim, CVodeGetNumSteps(sim->cvode, &nst), "CVodeGetNumSteps");
+	defer(sim, CVodeGetNumRhsEvals(sim->cvode, &nfe), "CVodeGetNumRhsEvals");
 	sim->steps_before += nst;
 	sim->rhs_before += nfe;
 }
@@ -366,7 +380,7 @@ void cvt_sim_set_next_stop(struct cvt_sim *sim, double t) { sim->next_stop = t; 
 static void build_taylor(struct cvt_sim *sim)
 {
 	int q = 1;
-	CVodeGetLastOrder(sim->cvode, &q);
+	defer(sim, CVodeGetLastOrder(sim->cvode, &q), "CVodeGetLastOrder");
 	if (q > CVT_MAX_ORDER)
 		q = CVT_MAX_ORDER;
 	double factorial = 1;
@@ -374,7 +388,8 @@ static void build_taylor(struct cvt_sim *sim)
 	for (int k = 0; k <= q; k++) {
 		if (k > 0)
 			factorial *= k;
-		CVodeGetDky(sim->cvode, sim->tn, k, sim->dky);
+		if (defer(sim, CVodeGetDky(sim->cvode, sim->tn, k, sim->dky), "CVodeGetDky") < 0)
+			N_VConst(NAN, sim->dky);
 		for (int j = 0; j < CVT_NY; j++)
 			sim->taylor[k][j] = d[j] / factorial;
 	}
@@ -515,6 +530,8 @@ int cvt_sim_advance(struct cvt_sim *sim, double target, int stop_exactly, struct
 	double *y = N_VGetArrayPointer(sim->y);
 	for (;;) {
 		emit_samples(sim, sim->tn < target ? sim->tn : target, 0);
+		if (sim->deferred_flag)
+			return solver_error(sim, sim->deferred_flag, sim->deferred_call, err);
 		if (sim->switch_pending) {
 			if (target < sim->tn)
 				break;
@@ -559,7 +576,7 @@ int cvt_sim_advance(struct cvt_sim *sim, double target, int stop_exactly, struct
 		sim->switch_at_kink = flag == CV_TSTOP_RETURN && tret >= kink - time_tol(kink);
 		memset(sim->switch_roots, 0, sizeof sim->switch_roots);
 		if (flag == CV_ROOT_RETURN)
-			CVodeGetRootInfo(sim->cvode, sim->switch_roots);
+			CHECK(sim, CVodeGetRootInfo(sim->cvode, sim->switch_roots), err);
 		/* a switch of the right-hand side: a new segment starts there, once
 		 * every sample before it has come from this segment's interpolant */
 		sim->switch_pending = flag == CV_ROOT_RETURN || sim->switch_at_kink;
@@ -674,16 +691,16 @@ void cvt_sim_point(struct cvt_sim *sim, struct cvt_point *pt)
 long cvt_sim_steps(const struct cvt_sim *sim)
 {
 	long nst = 0;
-	if (sim->cvode)
-		CVodeGetNumSteps(sim->cvode, &nst);
+	if (sim->cvode && CVodeGetNumSteps(sim->cvode, &nst) < 0)
+		nst = 0;
 	return sim->steps_before + nst;
 }
 
 long cvt_sim_rhs_evals(const struct cvt_sim *sim)
 {
 	long nfe = 0;
-	if (sim->cvode)
-		CVodeGetNumRhsEvals(sim->cvode, &nfe);
+	if (sim->cvode && CVodeGetNumRhsEvals(sim->cvode, &nfe) < 0)
+		nfe = 0;
 	return sim->rhs_before + nfe;
 }
 

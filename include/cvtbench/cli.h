@@ -32,6 +32,10 @@ int cvt_cli_tui(int argc, char **argv);
 int cvt_cli_plot(int argc, char **argv);
 /* CLI-ENTRY-POINTS: helpers declare theirs above this line */
 
+/* Flushes stdout; on failure prints "cannot write standard output: REASON"
+ * and returns 1, else 0. Every command that prints ends with it. */
+int cvt_cli_flush_stdout(void);
+
 /* Prints "cvtbench: MESSAGE\n" to stderr and returns status. */
 int cvt_cli_fail(int status, const struct cvt_error *err);
 int cvt_cli_failf(int status, const char *fmt, ...) CVT_PRINTF(2, 3);

@@ -132,6 +132,10 @@ void cvt_param_format_range(const struct cvt_param_info *pi, char *buf, size_t s
 int cvt_parse_range(const char *text, double *from, double *to, double *step,
 				    long *count, struct cvt_error *err);
 
+/* Point k of such a range: from + k step rounded to 12 significant digits,
+ * so 0.1:1:0.3 ends at exactly 1 rather than 1.0000000000000002. */
+double cvt_range_value(double from, double step, long k);
+
 /* Parses a whole number of C syntax ("0.25", "2e3") strictly: no junk, finite. */
 int cvt_parse_number(const char *text, double *out);
 

@@ -31,6 +31,7 @@ static double cpu_ms(void)
 
 static int child(char *const argv[], double *cpu, long *rss_kb)
 {
+	fflush(stdout); /* or the child's copy of the buffer prints it again */
 	pid_t pid = fork();
 	if (pid == 0) {
 		freopen("/dev/null", "w", stdout);
