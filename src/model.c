@@ -199,3 +199,11 @@ void cvt_model_point_light(const struct cvt_model *m, double t, const double y[C
 	pt->T_e = pt->T_bf = pt->T_ex = pt->T_drag = pt->m_road = NAN;
 	pt->has_geometry = 0;
 }
+
+double cvt_model_damping_rate(const struct cvt_model *m, double ratio_now)
+{
+	const struct cvt_params *p = &m->p;
+	double i = p->ratio_max > ratio_now ? p->ratio_max : ratio_now;
+	double inv_J = 1 / p->Jv + i * i / (p->eta * p->Jf);
+	return p->ct * inv_J;
+}

@@ -20,7 +20,10 @@
  *
  * Method: Adams-Moulton with fixed-point iteration. The drive line is not
  * stiff at the study's parameters (fastest mode ~ 22 rad/s, damping ratio
- * ~ 0.05), so no Jacobian or linear solve is needed.
+ * ~ 0.05), so no Jacobian or linear solve is needed. Where the shaft's
+ * damping rate ct/J_eff exceeds STIFF_RATE (a tiny flywheel or vehicle, a
+ * huge damper) the segment runs with BDF and Newton iteration on a dense
+ * difference-quotient Jacobian instead; the choice is made at each restart.
  */
 #include "cvtbench/sim.h"
 
@@ -32,6 +35,8 @@
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
 enum root_kind { ROOT_POWER_DIRECTION, ROOT_IDLE, ROOT_BUMP_BELOW, ROOT_BUMP_ABOVE, ROOT_ROAD_FLOOR };
@@ -42,6 +47,7 @@ enum root_kind { ROOT_POWER_DIRECTION, ROOT_IDLE, ROOT_BUMP_BELOW, ROOT_BUMP_ABO
  * a day-long run, small enough that a runaway corner fails in seconds. */
 #define STEP_BUDGET_BASE 200000L
 #define INITIAL_STEP 1e-6 /* s */
+#define STIFF_RATE 2000.0  /* 1/s: above it, BDF (the default case: ~10) */
 #define STEP_BUDGET_PER_SECOND 50000.0
 
 struct sampler {
@@ -56,7 +62,10 @@ struct cvt_sim {
 	SUNContext sunctx;
 	void *cvode;
 	N_Vector y;
-	SUNNonlinearSolver nls;
+	SUNNonlinearSolver nls;   /* Adams: fixed point */
+	SUNMatrix jac;            /* BDF: Newton on a dense Jacobian */
+	SUNLinearSolver ls;
+	int lmm;                  /* CV_ADAMS or CV_BDF */
 
 	struct cvt_model model;
 	double t;             /* complete up to here */
@@ -261,23 +270,53 @@ static void count_work(struct cvt_sim *sim)
 	sim->rhs_before += nfe;
 }
 
+static void free_solver(struct cvt_sim *sim)
+{
+	if (sim->cvode)
+		CVodeFree(&sim->cvode);
+	if (sim->nls)
+		SUNNonlinSolFree(sim->nls);
+	if (sim->ls)
+		SUNLinSolFree(sim->ls);
+	if (sim->jac)
+		SUNMatDestroy(sim->jac);
+	sim->nls = NULL;
+	sim->ls = NULL;
+	sim->jac = NULL;
+}
+
 /* Starts a new segment at sim->t from sim->ycur. */
 static int restart(struct cvt_sim *sim, struct cvt_error *err)
 {
 	to_solver(sim, sim->t, sim->ycur, N_VGetArrayPointer(sim->y));
 	sim->segment_slope = cvt_schedule_ratio_rate(&sim->model.sched, sim->t);
 	plan_roots(sim);
+	double ratio_now = cvt_schedule_ratio(&sim->model.sched, sim->t);
+	int lmm = cvt_model_damping_rate(&sim->model, ratio_now) > STIFF_RATE ? CV_BDF : CV_ADAMS;
+	if (sim->cvode && lmm != sim->lmm) {
+		count_work(sim);
+		free_solver(sim);
+	}
 	if (!sim->cvode) {
-		sim->cvode = CVodeCreate(CV_ADAMS, sim->sunctx);
+		sim->lmm = lmm;
+		sim->cvode = CVodeCreate(lmm, sim->sunctx);
 		if (!sim->cvode)
 			return cvt_error_set(err, "solver failed: out of memory");
 		CHECK(sim, CVodeSetErrHandlerFn(sim->cvode, error_cb, sim), err);
 		CHECK(sim, CVodeInit(sim->cvode, rhs_cb, sim->t, sim->y), err);
 		CHECK(sim, CVodeSetUserData(sim->cvode, sim), err);
-		sim->nls = SUNNonlinSol_FixedPoint(sim->y, 0, sim->sunctx);
-		if (!sim->nls)
-			return cvt_error_set(err, "solver failed: out of memory");
-		CHECK(sim, CVodeSetNonlinearSolver(sim->cvode, sim->nls), err);
+		if (lmm == CV_ADAMS) {
+			sim->nls = SUNNonlinSol_FixedPoint(sim->y, 0, sim->sunctx);
+			if (!sim->nls)
+				return cvt_error_set(err, "solver failed: out of memory");
+			CHECK(sim, CVodeSetNonlinearSolver(sim->cvode, sim->nls), err);
+		} else {
+			sim->jac = SUNDenseMatrix(CVT_NY, CVT_NY, sim->sunctx);
+			sim->ls = sim->jac ? SUNLinSol_Dense(sim->y, sim->jac, sim->sunctx) : NULL;
+			if (!sim->ls)
+				return cvt_error_set(err, "solver failed: out of memory");
+			CHECK(sim, CVodeSetLinearSolver(sim->cvode, sim->ls, sim->jac), err);
+		}
 		CHECK(sim, CVodeSetMaxNumSteps(sim->cvode, -1), err);
 		CHECK(sim, CVodeSetNoInactiveRootWarn(sim->cvode), err);
 	} else {
@@ -339,10 +378,7 @@ void cvt_sim_free(struct cvt_sim *sim)
 {
 	if (!sim)
 		return;
-	if (sim->cvode)
-		CVodeFree(&sim->cvode);
-	if (sim->nls)
-		SUNNonlinSolFree(sim->nls);
+	free_solver(sim);
 	if (sim->y)
 		N_VDestroy(sim->y);
 	if (sim->dky)
@@ -558,7 +594,7 @@ int cvt_sim_advance(struct cvt_sim *sim, double target, int stop_exactly, struct
 		}
 		if (++steps > budget)
 			return cvt_error_set(err, "solver failed at t = %.9g s: more than %ld steps "
-					     "to reach t = %g s (the parameters make the system too stiff)",
+					     "to reach t = %g s (a mode too fast to follow with these parameters)",
 					     sim->tn, budget, target);
 		double tret;
 		sim->solver_msg[0] = '\0';

@@ -113,6 +113,14 @@ double cvt_model_rough_multiplier(const struct cvt_model *m, double x);
 double cvt_model_shaft_torque(const struct cvt_model *m, double t,
 			      const double y[CVT_NY]);
 
+/*
+ * The damping rate ct / J_eff (1/s) of the shaft mode, J_eff the inertia
+ * the spring sees between the wheel and the flywheel reflected through the
+ * CVT (1/J_eff = 1/Jv + i^2 / (eta Jf)) at the largest ratio the run can
+ * reach: a large value means a stiff system.
+ */
+double cvt_model_damping_rate(const struct cvt_model *m, double ratio_now);
+
 /* Stored energy 1/2 Jf wf^2 + 1/2 Jv wv^2 + 1/2 kt eps^2 with m's parameters. */
 double cvt_model_stored_energy(const struct cvt_model *m, const double y[CVT_NY]);
 

@@ -96,9 +96,16 @@ expect_status "geometry bad range" 2 $CVTBENCH geometry --ratio 1:0.1:0.1
 expect_status "geometry impossible ratio" 2 $CVTBENCH geometry --ratio 0:1:0.1
 
 # a solver failure: a clear message naming the time and the reason, exit 1,
-# no csv (a stiff corner: a tiny flywheel on a very stiff shaft)
-expect_status "solver failure is a runtime error" 1 $CVTBENCH run --set Jf=1e-4 --set kt=1e6 --csv "$TMP/stiff.csv"
+# no csv (an undamped 5 kHz shaft mode on a tiny vehicle: the step budget
+# runs out)
+expect_status "solver failure is a runtime error" 1 $CVTBENCH run --set Jv=1e-3 --set kt=1e6 --set ct=0 \
+	--set t_end=8 --csv "$TMP/stiff.csv"
 expect_text "solver failure names the time" "$TMP/err" "cvtbench: solver failed at t = "
-expect_text "solver failure names the reason" "$TMP/err" "steps to reach t = 21 s"
+expect_text "solver failure names the reason" "$TMP/err" "steps to reach t = 8 s (a mode too fast to follow"
+# stiff corners run: BDF takes over where the shaft's damping is fast
+$CVTBENCH run --set ct=10000 >"$TMP/stiff-sum"
+check "a huge damper runs (BDF)" grep -q '^steps=[0-9]\{1,4\}$' "$TMP/stiff-sum"
+resid=$(sed -n 's/^energy_residual=//p' "$TMP/stiff-sum")
+check "a huge damper closes the energy balance ($resid)" awk -v r="$resid" 'BEGIN { exit !(r < 1e-6) }'
 check "solver failure leaves no csv" test ! -e "$TMP/stiff.csv"
 check "solver failure leaves no temporary" test -z "$(ls -A "$TMP" | grep '^\.stiff')"

@@ -395,6 +395,28 @@ static void frame_stepping_equals_one_call(void **state)
 	cvt_sim_free(sim);
 }
 
+/* A huge damper mid-run switches the segment to BDF and back: the run goes
+ * on at a modest cost and the energy balance still closes. */
+static void stiff_segment_switches_method(void **state)
+{
+	(void)state;
+	struct cvt_params p;
+	cvt_params_default(&p);
+	struct cvt_sim *sim = sim_or_fail(&p);
+	const struct cvt_param_info *ct = cvt_param_find("ct");
+	advance_or_fail(sim, 5);
+	assert_int_equal(cvt_sim_set(sim, ct, 1e4, NULL), 0);
+	advance_or_fail(sim, 10);
+	long stiff_steps = cvt_sim_steps(sim);
+	assert_int_equal(cvt_sim_set(sim, ct, 5, NULL), 0);
+	advance_or_fail(sim, p.t_end);
+	double residual = cvt_sim_energy_residual(sim);
+	print_message("ct 5 -> 1e4 -> 5: %ld steps, energy residual %.3g\n", cvt_sim_steps(sim), residual);
+	assert_true(stiff_steps < 20000); /* Adams would need ~100000 for those 5 s */
+	assert_true(residual < 1e-6);
+	cvt_sim_free(sim);
+}
+
 static void refuses_bad_commands(void **state)
 {
 	(void)state;
@@ -437,6 +459,7 @@ int main(void)
 		cmocka_unit_test(same_parameters_same_run),
 		cmocka_unit_test(command_applies_exactly_at_its_time),
 		cmocka_unit_test(frame_stepping_equals_one_call),
+		cmocka_unit_test(stiff_segment_switches_method),
 		cmocka_unit_test(refuses_bad_commands),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
