@@ -21,3 +21,17 @@ check "README opens with make test" sh -c "head -20 README.md | grep -q 'make te
 for name in $($CVTBENCH params | tail -n +2 | cut -d' ' -f1); do
 	check "man page documents $name" grep -q "^\.BR $name " man/cvtbench.1
 done
+
+# README's worked examples print what the program prints
+readme_block() { # the indented lines after "    $ COMMAND", up to a blank line
+	awk -v cmd="    \$ $1" '$0 == cmd { on = 1; next } on && /^$/ { exit } on { sub(/^    /, ""); print }' README.md
+}
+for cmd in "cvtbench run --summary" "cvtbench run --csv - --every 5 | cut -d, -f1,2,5,6,11,13,15,17"; do
+	readme_block "$cmd" >"$TMP/readme-out"
+	(cd "$TMP" && PATH="$(dirname "$CVTBENCH"):$PATH" sh -c "$cmd") >"$TMP/real-out"
+	check "README example is current: $cmd" test -s "$TMP/readme-out"
+	expect_same "README example output: $cmd" "$TMP/readme-out" "$TMP/real-out"
+done
+sweep_row=$($CVTBENCH sweep --vary ct=5 --vary rate=0.06 --metric peak_twist --set t_end=6 --jobs 1 | tail -1)
+expect_text "README sweep example row is current" README.md "$sweep_row"
+expect_text "man page sweep example row is current" man/cvtbench.1 "$sweep_row"
