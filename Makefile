@@ -97,6 +97,19 @@ fuzz: deps
 	cd build-fuzz && ./fuzz_scenario -runs=$(FUZZ_RUNS) -max_total_time=$(FUZZ_TIME) \
 		-max_len=8192 -print_final_stats=1 corpus ../tests/fuzz/corpus ../scenarios
 
+# Long runs (issue 6, tests/soak.sh): a simulated day headless, the parameter
+# corners at full scale, a long fuzz run (SOAK_FUZZ_RUNS, at most
+# SOAK_FUZZ_TIME seconds; 0 runs skips it), then every tests/soak-*.sh.
+# SOAK_PARTS picks some of them. About half an hour on 2 cores; prints the
+# figures.
+SOAK_FUZZ_RUNS ?= 1000000
+SOAK_FUZZ_TIME ?= 3600
+SOAK_PARTS ?= day corners fuzz scripts
+.PHONY: soak
+soak: all
+	@BUILD=$(BUILD) MAKE='$(MAKE)' SOAK_FUZZ_RUNS=$(SOAK_FUZZ_RUNS) SOAK_FUZZ_TIME=$(SOAK_FUZZ_TIME) \
+		SOAK_PARTS='$(SOAK_PARTS)' ./tests/soak.sh
+
 clean:
 	rm -rf build build-asan
 

@@ -6,8 +6,11 @@
  * unit (channels.h), a summary key's or a parameter's unit.
  *
  * With -o FILE.png|.svg gnuplot's output goes to a temporary file renamed
- * into place when gnuplot succeeded; without -o a text plot (gnuplot's dumb
- * terminal) goes to stdout. Without gnuplot on PATH: exit 1, nothing runs.
+ * into place when gnuplot succeeded and its output ends as a whole PNG or
+ * SVG does; without -o a text plot (gnuplot's dumb terminal) goes to
+ * stdout. Without gnuplot on PATH: exit 1, nothing runs. Exit 2 when -o
+ * cannot be created, 1 when writing it fails; SIGINT/SIGTERM/SIGHUP remove
+ * the temporary (cvt_outfile_catch_signals).
  */
 #include <errno.h>
 #include <getopt.h>
@@ -16,6 +19,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include "cvtbench/channels.h"
 #include "cvtbench/cli.h"
@@ -336,6 +340,57 @@ static int load_scenario(struct table *t, const char *path, const char *const *s
 	return 0;
 }
 
+/*
+ * gnuplot exits 0 even when its writes failed (a full disk, a file-size
+ * limit): the figure must end as its format ends -- PNG with the IEND
+ * chunk, SVG with </svg> -- or it is not committed.
+ */
+static int figure_check(FILE *fp, enum cvt_plot_format f, const char *path, struct cvt_error *err)
+{
+	static const unsigned char iend[12] = { 0, 0, 0, 0, 'I', 'E', 'N', 'D', 0xae, 0x42, 0x60, 0x82 };
+	struct stat st;
+	unsigned char tail[64];
+	int fd = fileno(fp);
+	if (fstat(fd, &st))
+		return cvt_error_set(err, "cannot write '%s': %s", path, strerror(errno));
+	if (st.st_size == 0)
+		return cvt_error_set(err, "gnuplot wrote nothing for '%s'", path);
+	size_t n = st.st_size < (off_t)sizeof tail ? (size_t)st.st_size : sizeof tail;
+	ssize_t got = pread(fd, tail, n, st.st_size - (off_t)n);
+	if (got != (ssize_t)n)
+		return cvt_error_set(err, "cannot write '%s': %s", path,
+				     got < 0 ? strerror(errno) : "short read");
+	int whole = 0;
+	if (f == CVT_PLOT_PNG)
+		whole = n >= sizeof iend && !memcmp(tail + n - sizeof iend, iend, sizeof iend);
+	else if (f == CVT_PLOT_SVG)
+		for (size_t k = 0; k + 6 <= n && !whole; k++)
+			whole = !memcmp(tail + k, "</svg>", 6);
+	else
+		whole = 1;
+	if (!whole)
+		return cvt_error_set(err, "cannot write '%s': gnuplot's output is incomplete (%lld bytes; "
+				     "a full disk or a file-size limit?)", path, (long long)st.st_size);
+	return 0;
+}
+
+/* The scratch file into a device or FIFO target. */
+static int copy_stage(FILE *from, FILE *to, const char *path, struct cvt_error *err)
+{
+	char buf[8192];
+	size_t n;
+	rewind(from);
+	errno = 0;
+	while ((n = fread(buf, 1, sizeof buf, from)) > 0)
+		if (fwrite(buf, 1, n, to) != n)
+			return cvt_error_set(err, "cannot write '%s': %s", path, strerror(errno ? errno : EIO));
+	if (ferror(from))
+		return cvt_error_set(err, "cannot write '%s': scratch file: %s", path, strerror(errno ? errno : EIO));
+	if (fflush(to))
+		return cvt_error_set(err, "cannot write '%s': %s", path, strerror(errno ? errno : EIO));
+	return 0;
+}
+
 int cvt_cli_plot(int argc, char **argv)
 {
 	static const struct option opts[] = {
@@ -548,6 +603,7 @@ int cvt_cli_plot(int argc, char **argv)
 		goto out;
 	}
 	if (output) {
+		cvt_outfile_catch_signals("plot", output);
 		struct cvt_outfile of;
 		if (cvt_outfile_open(&of, output, &err)) {
 			free(script);
@@ -555,18 +611,26 @@ int cvt_cli_plot(int argc, char **argv)
 			goto out;
 		}
 		fflush(of.fp);
-		if (cvt_plot_run(script, len, fileno(of.fp), &err)) {
+		/* gnuplot writes a regular file (our temporary; for a device or
+		 * FIFO target a scratch file, copied over by us), so that its
+		 * output can be checked whole and a write error is ours to see */
+		FILE *stage = of.tmp ? of.fp : tmpfile();
+		int own_stage = stage && stage != of.fp;
+		if (!stage) {
+			cvt_outfile_abort(&of);
+			status = cvt_cli_failf(1, "cannot write '%s': no scratch file: %s", output, strerror(errno));
+		} else if (cvt_plot_run(script, len, fileno(stage), &err)) {
 			cvt_outfile_abort(&of);
 			status = cvt_cli_fail(1, &err);
-		} else {
-			struct stat st;
-			if (fstat(fileno(of.fp), &st) == 0 && S_ISREG(st.st_mode) && st.st_size == 0) {
-				cvt_outfile_abort(&of);
-				status = cvt_cli_failf(1, "gnuplot wrote nothing for '%s'", output);
-			} else if (cvt_outfile_commit(&of, &err)) {
-				status = cvt_cli_fail(1, &err);
-			}
+		} else if (figure_check(stage, pl.format, output, &err) ||
+			   (own_stage && copy_stage(stage, of.fp, output, &err))) {
+			cvt_outfile_abort(&of);
+			status = cvt_cli_fail(1, &err);
+		} else if (cvt_outfile_commit(&of, &err)) {
+			status = cvt_cli_fail(1, &err);
 		}
+		if (own_stage)
+			fclose(stage);
 	} else if (cvt_plot_run(script, len, 1, &err)) {
 		status = cvt_cli_fail(1, &err);
 	}

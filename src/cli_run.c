@@ -4,7 +4,16 @@
  * Everything is parsed and validated before the run starts, and the CSV goes
  * to a temporary file renamed into place at the end: bad input or a failed
  * run leaves no file behind.
+ *
+ * Exit status: 2 when the CSV cannot even be created (missing or unwritable
+ * folder: nothing ran), 1 when writing it fails during or at the end of the
+ * run (a full disk, /dev/full, a file-size limit): the run stops at the next
+ * 100 s of simulated time, the temporary is removed and an existing target is
+ * left as it was. SIGINT, SIGTERM and SIGHUP during a CSV run remove the
+ * temporary and end the process by the same signal (exit status 130, 143,
+ * 129 to the shell): cvt_outfile_catch_signals.
  */
+#include <errno.h>
 #include <getopt.h>
 #include <math.h>
 #include <stdio.h>
@@ -23,6 +32,7 @@
 
 struct csv_sink {
 	FILE *fp;
+	int error;       /* errno of the first failed write, 0 if none */
 	const struct cvt_channel_info *channels;
 	size_t nchannels;
 };
@@ -41,7 +51,8 @@ static void csv_row(void *ctx, const struct cvt_point *pt)
 			used += (size_t)n;
 	}
 	row[used++] = '\n';
-	fwrite(row, 1, used, sink->fp);
+	if (fwrite(row, 1, used, sink->fp) != used && !sink->error)
+		sink->error = errno ? errno : EIO;
 }
 
 static void csv_header(struct csv_sink *sink)
@@ -49,6 +60,21 @@ static void csv_header(struct csv_sink *sink)
 	for (size_t k = 0; k < sink->nchannels; k++)
 		fprintf(sink->fp, "%s%s", k ? "," : "", sink->channels[k].name);
 	fputc('\n', sink->fp);
+}
+
+/* How far a run goes between checks of the CSV stream: a write failure
+ * stops a long run early. Runs up to this long advance in one call, as
+ * before (the solver's step budget is per call). */
+#define CHECK_EVERY 100.0 /* s simulated */
+
+static int csv_failed(const struct csv_sink *sink, const char *path, struct cvt_error *err)
+{
+	if (!sink->fp || (!sink->error && !ferror(sink->fp)))
+		return 0;
+	const char *why = strerror(sink->error ? sink->error : EIO);
+	if (!strcmp(path, "-"))
+		return cvt_error_set(err, "cannot write standard output: %s", why);
+	return cvt_error_set(err, "cannot write '%s': %s", path, why);
 }
 
 static void usage(FILE *out)
@@ -181,6 +207,8 @@ int cvt_cli_run(int argc, char **argv)
 		goto done;
 	}
 	if (csv_path) {
+		if (strcmp(csv_path, "-"))
+			cvt_outfile_catch_signals("run", csv_path);
 		if (cvt_outfile_open(&out, csv_path, &err)) {
 			status = cvt_cli_fail(2, &err);
 			goto done;
@@ -195,9 +223,16 @@ int cvt_cli_run(int argc, char **argv)
 		}
 	}
 	struct cvt_player player;
-	if (scenario_path ? cvt_player_start(&player, &scenario, sim, NULL, NULL, &err) ||
-			    cvt_player_run(&player, &err)
-			  : cvt_sim_advance(sim, p.t_end, 1, &err)) {
+	int failed = scenario_path && cvt_player_start(&player, &scenario, sim, NULL, NULL, &err);
+	/* without stop_exactly, intermediate targets do not change the steps */
+	for (double t = CHECK_EVERY; !failed && t < p.t_end; t += CHECK_EVERY) {
+		failed = (scenario_path ? cvt_player_advance(&player, t, 0, &err)
+					: cvt_sim_advance(sim, t, 0, &err)) ||
+			 csv_failed(&sink, csv_path, &err);
+	}
+	if (!failed)
+		failed = scenario_path ? cvt_player_run(&player, &err) : cvt_sim_advance(sim, p.t_end, 1, &err);
+	if (failed) {
 		if (csv_path)
 			cvt_outfile_abort(&out);
 		status = cvt_cli_fail(1, &err);
@@ -205,6 +240,11 @@ int cvt_cli_run(int argc, char **argv)
 	}
 	if (!scenario_path)
 		cvt_sim_flush(sim);
+	if (csv_path && csv_failed(&sink, csv_path, &err)) {
+		cvt_outfile_abort(&out);
+		status = cvt_cli_fail(1, &err);
+		goto done;
+	}
 	if (csv_path && cvt_outfile_commit(&out, &err)) {
 		status = cvt_cli_fail(1, &err);
 		goto done;
@@ -213,16 +253,17 @@ int cvt_cli_run(int argc, char **argv)
 		char text[4096];
 		cvt_summary_finish(&summary, sim);
 		cvt_summary_format(&summary, text, sizeof text);
+		errno = 0;
 		fputs(text, stdout);
 		if (fflush(stdout) || ferror(stdout))
-			status = cvt_cli_failf(1, "cannot write standard output");
+			status = cvt_cli_failf(1, "cannot write standard output: %s", strerror(errno ? errno : EIO));
 	}
 	if (chart_list) {
 		char *text = cvt_text_chart_render(&chart, cvt_sim_time(sim), &err);
 		if (!text)
 			status = cvt_cli_fail(1, &err);
-		else if (fputs(text, stdout) < 0 || fflush(stdout))
-			status = cvt_cli_failf(1, "cannot write standard output");
+		else if ((errno = 0, fputs(text, stdout) < 0) || fflush(stdout))
+			status = cvt_cli_failf(1, "cannot write standard output: %s", strerror(errno ? errno : EIO));
 		free(text);
 	}
 done:

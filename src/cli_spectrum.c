@@ -4,6 +4,7 @@
  * window, a unit sine gives 1). Samples are taken every DT (default 1 ms)
  * from the solver's dense output.
  */
+#include <errno.h>
 #include <getopt.h>
 #include <math.h>
 #include <stdio.h>
@@ -162,13 +163,14 @@ int cvt_cli_spectrum(int argc, char **argv)
 		status = cvt_cli_fail(1, &err);
 		goto out_samples;
 	}
+	errno = 0;
 	printf("freq_hz,amplitude\n");
 	for (size_t k = 0; k < sp.nbins; k++)
 		printf("%.10g,%.10g\n", (double)k * sp.df, sp.amp[k]);
 	cvt_spectrum_free(&sp);
 	status = 0;
 	if (fflush(stdout) || ferror(stdout))
-		status = cvt_cli_failf(1, "cannot write standard output");
+		status = cvt_cli_failf(1, "spectrum: cannot write standard output: %s", strerror(errno ? errno : EIO));
 out_samples:
 	cvt_samples_free(&smp);
 out_case:

@@ -6,9 +6,11 @@
  * Bad input (unknown parameter or metric, malformed value, bad --jobs or
  * --shard, a scenario with errors) exits 2 before any point runs. A point
  * that fails gets a row with its message in `error` and empty metrics; the
- * sweep goes on and exits 1. SIGINT stops the workers and exits 130 after
- * the rows already complete.
+ * sweep goes on and exits 1. SIGINT, SIGTERM or SIGHUP stop the workers;
+ * the rows already complete are kept and the sweep ends by that signal
+ * (130, 143, 129 to the shell).
  */
+#include <errno.h>
 #include <getopt.h>
 #include <signal.h>
 #include <stdio.h>
@@ -32,14 +34,15 @@ struct sweep_ctx {
 	int need_history;
 	long rows;
 	int write_failed;
+	int write_errno;
 };
 
+/* The signal that stops the sweep (SIGINT, SIGTERM, SIGHUP), 0 if none. */
 static volatile sig_atomic_t interrupted;
 
-static void on_sigint(int sig)
+static void on_signal(int sig)
 {
-	(void)sig;
-	interrupted = 1;
+	interrupted = sig;
 }
 
 static void usage(FILE *out)
@@ -55,7 +58,9 @@ static void usage(FILE *out)
 		"  --set NAME=VALUE           a parameter for every point; repeatable\n"
 		"  --jobs N                   worker processes (default: the number of cores)\n"
 		"  --shard K/N                only points p with p mod N = K-1 (1 <= K <= N)\n"
-		"Exit status: 0, 1 when some points failed, 2 for bad input, 130 if interrupted.\n");
+		"Exit status: 0, 1 when some points failed, 2 for bad input; SIGINT, SIGTERM\n"
+		"or SIGHUP stop the workers, keep the rows complete, and end the sweep by\n"
+		"that signal (130, 143, 129).\n");
 }
 
 /* "KEY[,KEY...]" into ctx->metrics; unknown keys are bad input. */
@@ -159,6 +164,7 @@ static int row_fn(void *ctx, const struct cvt_sweep_result *r)
 	x->rows++;
 	if (ferror(stdout)) {
 		x->write_failed = 1;
+		x->write_errno = errno;
 		return 1;
 	}
 	return 0;
@@ -282,12 +288,17 @@ int cvt_cli_sweep(int argc, char **argv)
 
 	/* the handler first: once anything is printed, SIGINT stops cleanly
 	 * (also when started in the background, where SIGINT comes ignored) */
-	struct sigaction sa, old_int;
+	struct sigaction sa, old_int, old_term, old_hup;
 	memset(&sa, 0, sizeof sa);
-	sa.sa_handler = on_sigint;
+	sa.sa_handler = on_signal;
+	sa.sa_flags = SA_RESETHAND; /* a second signal ends the sweep at once */
 	sigemptyset(&sa.sa_mask);
 	interrupted = 0;
 	sigaction(SIGINT, &sa, &old_int);
+	sigaction(SIGTERM, &sa, &old_term);
+	sigaction(SIGHUP, NULL, &old_hup);
+	if (old_hup.sa_handler != SIG_IGN) /* nohup: stays ignored */
+		sigaction(SIGHUP, &sa, NULL);
 	for (size_t a = 0; a < x.naxes; a++)
 		printf("%s,", x.axes[a].param->name);
 	for (size_t m = 0; m < x.nmetrics; m++)
@@ -301,8 +312,12 @@ int cvt_cli_sweep(int argc, char **argv)
 	};
 	int rc = cvt_sweep_execute(&run, &err);
 	sigaction(SIGINT, &old_int, NULL);
+	sigaction(SIGTERM, &old_term, NULL);
+	sigaction(SIGHUP, &old_hup, NULL);
+	errno = 0;
 	if (fflush(stdout) || ferror(stdout) || x.write_failed) {
-		status = cvt_cli_failf(1, "sweep: cannot write standard output");
+		int e = x.write_errno ? x.write_errno : errno ? errno : EIO;
+		status = cvt_cli_failf(1, "sweep: cannot write standard output: %s", strerror(e));
 		goto out;
 	}
 	long total = cvt_sweep_shard_size(count, shard_k, shard_n);
@@ -314,7 +329,12 @@ int cvt_cli_sweep(int argc, char **argv)
 		status = cvt_cli_failf(1, "sweep: some points failed (see the error column)");
 		break;
 	case CVT_SWEEP_STOPPED:
-		status = cvt_cli_failf(130, "sweep: interrupted after %ld of %ld points", x.rows, total);
+		if (interrupted)
+			status = cvt_cli_failf(128 + interrupted, "sweep: interrupted after %ld of %ld points (%s)",
+					       x.rows, total, interrupted == SIGINT ? "SIGINT" :
+					       interrupted == SIGTERM ? "SIGTERM" : "SIGHUP");
+		else
+			status = cvt_cli_failf(1, "sweep: stopped after %ld of %ld points", x.rows, total);
 		break;
 	default:
 		status = cvt_cli_fail(1, &err);
@@ -325,5 +345,11 @@ out:
 		cvt_case_free(&x.cs);
 	for (size_t a = 0; a < x.naxes; a++)
 		cvt_sweep_axis_free(&x.axes[a]);
+	if (status > 128 && interrupted) {
+		/* end by the signal itself, so a calling shell loop stops too */
+		fflush(NULL);
+		signal(interrupted, SIG_DFL);
+		raise(interrupted);
+	}
 	return status;
 }
