@@ -169,21 +169,32 @@ void cvt_grid_fill(struct cvt_grid *g, int x, int y, int w, int h, uint32_t ch,
 			cvt_grid_put(g, c, r, ch, color, attr);
 }
 
+size_t cvt_grid_row_text(const struct cvt_grid *g, int y, char *buf)
+{
+	size_t n = 0;
+	if (y < 0 || y >= g->h) {
+		buf[0] = '\0';
+		return 0;
+	}
+	int last = g->w - 1;
+	while (last >= 0 && cvt_grid_cell_const(g, last, y)->ch == ' ')
+		last--;
+	for (int x = 0; x <= last; x++)
+		n += (size_t)cvt_utf8_encode(cvt_grid_cell_const(g, x, y)->ch, buf + n);
+	buf[n++] = '\n';
+	buf[n] = '\0';
+	return n;
+}
+
 char *cvt_grid_to_text(const struct cvt_grid *g)
 {
-	size_t size = (size_t)g->w * (size_t)g->h * 4 + (size_t)g->h + 1;
+	size_t size = (size_t)g->w * (size_t)g->h * 4 + (size_t)g->h + 2;
 	char *out = malloc(size);
 	if (!out)
 		return NULL;
 	size_t n = 0;
-	for (int y = 0; y < g->h; y++) {
-		int last = g->w - 1;
-		while (last >= 0 && cvt_grid_cell_const(g, last, y)->ch == ' ')
-			last--;
-		for (int x = 0; x <= last; x++)
-			n += (size_t)cvt_utf8_encode(cvt_grid_cell_const(g, x, y)->ch, out + n);
-		out[n++] = '\n';
-	}
+	for (int y = 0; y < g->h; y++)
+		n += cvt_grid_row_text(g, y, out + n);
 	out[n] = '\0';
 	return out;
 }

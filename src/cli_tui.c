@@ -16,21 +16,25 @@ static void usage(FILE *out)
 {
 	fprintf(out,
 		"usage: cvtbench tui [SCENARIO] [--set NAME=VALUE]... [--no-color] [--ascii] [--no-init]\n"
+		"                    [--record-dir DIR]\n"
 		"       cvtbench tui --headless [SCENARIO] [--size WxH] [--keys KEYS] [--script FILE]\n"
-		"                    [--dump FILE] [--dump-every N] [--frame-step DT]\n"
+		"                    [--dump FILE] [--dump-every N] [--frame-step DT] [--report FILE]\n"
 		"Opens the live workbench on the default case (or plays SCENARIO).\n"
 		"  --set NAME=VALUE  set a parameter (see 'cvtbench params'); repeatable\n"
 		"  --no-color        no colours (also when NO_COLOR is set)\n"
 		"  --ascii           ASCII charts even in a UTF-8 locale\n"
 		"  --no-init         do not run $XDG_CONFIG_HOME/cvtbench/init.scn\n"
+		"  --record-dir DIR  write recordings (key R) into DIR (default: here)\n"
 		"  --headless        no terminal: virtual clock, scripted keys, screen dump\n"
 		"  --size WxH        headless screen size (default 100x32)\n"
 		"  --keys KEYS       keys to press: characters, <Up>, <Enter>, <Esc>, <lt>,\n"
-		"                    <Wait:SECONDS>, <Resize:WxH>\n"
+		"                    <Wait:SECONDS>, <Resize:WxH>, <Mark>\n"
 		"  --script FILE     more keys from FILE (line ends ignored, # comments)\n"
 		"  --dump FILE       write the final screen as text to FILE (default -)\n"
 		"  --dump-every N    also write the screen every N frames\n"
 		"  --frame-step DT   virtual seconds per frame (default 1/30)\n"
+		"  --report FILE     after the run write time, energy residual, solver work,\n"
+		"                    non-finite samples and memory (at <Mark> and the end)\n"
 		"Keys and commands: press ? in the workbench, or see man cvtbench.\n");
 }
 
@@ -55,6 +59,8 @@ int cvt_cli_tui(int argc, char **argv)
 		{ "dump", required_argument, NULL, 'd' },
 		{ "dump-every", required_argument, NULL, 'e' },
 		{ "frame-step", required_argument, NULL, 'f' },
+		{ "report", required_argument, NULL, 'P' },
+		{ "record-dir", required_argument, NULL, 'D' },
 		{ "help", no_argument, NULL, 'h' },
 		{ NULL, 0, NULL, 0 },
 	};
@@ -82,6 +88,14 @@ int cvt_cli_tui(int argc, char **argv)
 				return cvt_cli_failf(2, "--size '%s' must be WIDTHxHEIGHT, like 100x32", optarg);
 			break;
 		case 'k': headless_opt = "--keys"; o.keys = optarg; break;
+		case 'P': headless_opt = "--report"; o.report = optarg; break;
+		case 'D':
+			if (!*optarg)
+				return cvt_cli_failf(2, "--record-dir needs a folder");
+			if (strlen(optarg) >= 4096)
+				return cvt_cli_failf(2, "--record-dir is longer than 4095 bytes");
+			o.record_dir = optarg;
+			break;
 		case 'S': headless_opt = "--script"; o.script = optarg; break;
 		case 'd': headless_opt = "--dump"; o.dump = optarg; break;
 		case 'e':

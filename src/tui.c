@@ -31,6 +31,10 @@ void tui_message(struct cvt_tui *t, int error, const char *fmt, ...)
 	va_start(ap, fmt);
 	vsnprintf(t->message, sizeof t->message, fmt, ap);
 	va_end(ap);
+	/* one line: a newline or escape in a file name shows as '?' */
+	for (char *p = t->message; *p; p++)
+		if ((unsigned char)*p < 0x20 || *p == 0x7f)
+			*p = '?';
 	t->message_error = error;
 	t->dirty = 1;
 }
@@ -58,16 +62,39 @@ static void csv_row(FILE *fp, const double *row, size_t n)
 	fwrite(buf, 1, used, fp);
 }
 
+/*
+ * A recording whose writes fail (disk full, file too large, I/O error) stops
+ * at once: its temporary is removed, so the target never holds part of a
+ * run, and the message line says where and why.
+ */
+static void record_failed(struct cvt_tui *t, int errnum)
+{
+	cvt_outfile_abort(&t->rec);
+	t->recording = 0;
+	t->confirm_quit = 0;
+	tui_message(t, 1, "recording stopped, nothing kept: cannot write '%s': %s",
+		    t->rec_path, strerror(errnum ? errnum : EIO));
+}
+
 static void sample_cb(void *ctx, const struct cvt_point *pt)
 {
 	struct cvt_tui *t = ctx;
 	double row[64];
 	size_t n = t->nch < 64 ? t->nch : 64;
-	for (size_t k = 0; k < n; k++)
+	for (size_t k = 0; k < n; k++) {
 		row[k] = t->chans[k].get(pt);
+		if (!isfinite(row[k]))
+			t->nonfinite++;
+	}
+	t->samples++;
 	cvt_series_push(&t->hist, row);
 	if (t->recording) {
+		errno = 0;
 		csv_row(t->rec.fp, row, n);
+		if (ferror(t->rec.fp)) {
+			record_failed(t, errno);
+			return;
+		}
 		t->rec_rows++;
 	}
 }
@@ -91,16 +118,23 @@ static int record_start(struct cvt_tui *t, struct cvt_error *err)
 	time_t now = time(NULL);
 	struct tm tm;
 	localtime_r(&now, &tm);
-	char stamp[64];
+	char stamp[32];
 	strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", &tm);
 	/* a second recording within the same second gets its own name */
-	snprintf(t->rec_path, sizeof t->rec_path, "cvtbench-%s.csv", stamp);
+	const char *dir = t->rec_dir, *sep = *dir && dir[strlen(dir) - 1] != '/' ? "/" : "";
+	snprintf(t->rec_path, sizeof t->rec_path, "%s%scvtbench-%s.csv", dir, sep, stamp);
 	for (int k = 2; k < 100 && access(t->rec_path, F_OK) == 0; k++)
-		snprintf(t->rec_path, sizeof t->rec_path, "cvtbench-%s-%d.csv", stamp, k);
+		snprintf(t->rec_path, sizeof t->rec_path, "%s%scvtbench-%s-%d.csv", dir, sep, stamp, k);
 	memset(&t->rec, 0, sizeof t->rec);
 	if (cvt_outfile_open(&t->rec, t->rec_path, err))
 		return -1;
+	errno = 0;
 	csv_header(t->rec.fp, t->chans, t->nch);
+	if (ferror(t->rec.fp)) {
+		int e = errno ? errno : EIO;
+		cvt_outfile_abort(&t->rec);
+		return cvt_error_set(err, "cannot write '%s': %s", t->rec_path, strerror(e));
+	}
 	t->recording = 1;
 	t->rec_rows = 0;
 	return 0;
@@ -396,6 +430,7 @@ static int op_pause(void *ctx, enum cvt_switch sw, struct cvt_error *err)
 
 static void advance(struct cvt_tui *t, double target, int exact);
 static void run_queue(struct cvt_tui *t);
+static void drop_played(struct cvt_tui *t);
 
 /* One frame of simulated time, now; pauses first when running. */
 static int op_step(void *ctx, struct cvt_error *err)
@@ -430,6 +465,7 @@ static int op_restart(void *ctx, struct cvt_error *err)
 	/* the scenario has been played: what is left of it is dropped */
 	t->player.ex.sim = sim;
 	t->player.next = t->sc.n;
+	drop_played(t);
 	cvt_sim_set_next_stop(sim, INFINITY);
 	t->start = p;
 	t->failed = 0;
@@ -574,9 +610,26 @@ static int op_csv(void *ctx, const char *path, struct cvt_error *err)
 	return 0;
 }
 
+/* Forgets the scenario commands already played: what stays queued is what
+ * is still to come, so `at` commands typed for hours use no more memory. */
+static void drop_played(struct cvt_tui *t)
+{
+	struct cvt_scenario *sc = &t->sc;
+	size_t k = t->player.next;
+	if (k == 0 || k > sc->n)
+		return;
+	for (size_t j = 0; j < k; j++)
+		cvt_command_clear(&sc->cmds[j]);
+	memmove(sc->cmds, sc->cmds + k, (sc->n - k) * sizeof *sc->cmds);
+	sc->n -= k;
+	sc->n_start = sc->n_start > k ? sc->n_start - k : 0;
+	t->player.next = 0;
+}
+
 static int op_schedule(void *ctx, const struct cvt_command *c, struct cvt_error *err)
 {
 	struct cvt_tui *t = ctx;
+	drop_played(t);
 	double now = cvt_sim_time(t->sim);
 	if (!(c->at >= now))
 		return cvt_error_set(err, "'at %g' is in the past (t = %.3f s)", c->at, now);
@@ -863,6 +916,7 @@ int tui_init(struct cvt_tui *t, const struct cvt_tui_options *o, int width, int 
 {
 	memset(t, 0, sizeof *t);
 	t->headless = o->headless;
+	snprintf(t->rec_dir, sizeof t->rec_dir, "%s", o->record_dir ? o->record_dir : "");
 	t->frame_dt = o->frame_dt > 0 ? o->frame_dt : 1.0 / TUI_FPS;
 	t->speed = 1;
 	t->window = 20;

@@ -18,7 +18,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-enum tok_kind { TOK_KEY, TOK_WAIT, TOK_RESIZE };
+enum tok_kind { TOK_KEY, TOK_WAIT, TOK_RESIZE, TOK_MARK };
 
 struct tok {
 	enum tok_kind kind;
@@ -95,6 +95,8 @@ static int parse_keys(const char *s, double frame_dt, struct toks *ts, struct cv
 						return cvt_error_set(err, "bad wait '%s' (seconds, like <Wait:2>)", name);
 					t.kind = TOK_WAIT;
 					t.frames = (long)floor(secs / frame_dt + 0.5);
+				} else if (!strcmp(name, "<Mark>")) {
+					t.kind = TOK_MARK;
 				} else if (!strncmp(name, "<Resize:", 8)) {
 					if (sscanf(name + 8, "%dx%d%c", &t.w, &t.h, &junk) != 3 || junk != '>' ||
 					    t.w < 1 || t.h < 1 || t.w > 1000 || t.h > 1000)
@@ -168,17 +170,100 @@ static char *read_script(const char *path, struct cvt_error *err)
 	return out;
 }
 
+/* One row buffer for every dump (no allocation per frame). */
+static char *row_buf;
+static size_t row_cap;
+
 static void dump(struct cvt_tui *t, FILE *fp, int with_header)
 {
 	tui_draw(t);
 	t->dirty = 0;
 	if (with_header)
 		fprintf(fp, "--- frame %ld t=%.3f\n", t->frame, cvt_sim_time(t->sim));
-	char *text = cvt_grid_to_text(&t->grid);
-	if (text) {
-		fputs(text, fp);
-		free(text);
+	size_t need = CVT_GRID_ROW_BYTES(t->grid.w);
+	if (need > row_cap) {
+		char *b = realloc(row_buf, need);
+		if (!b)
+			return;
+		row_buf = b;
+		row_cap = need;
 	}
+	for (int y = 0; y < t->grid.h; y++) {
+		size_t n = cvt_grid_row_text(&t->grid, y, row_buf);
+		fwrite(row_buf, 1, n, fp);
+	}
+}
+
+/*
+ * A line "KEY: N kB" of /proc/self/status (Linux): VmRSS resident memory,
+ * RssAnon the part that is the process's own data (heap, stacks; not the
+ * code pages of libraries, which grow as more of them is used), VmHWM the
+ * peak. -1 when unknown.
+ */
+static long status_kb(const char *key)
+{
+	FILE *fp = fopen("/proc/self/status", "r");
+	if (!fp)
+		return -1;
+	char line[256];
+	size_t len = strlen(key);
+	long kb = -1;
+	while (fgets(line, sizeof line, fp)) {
+		if (!strncmp(line, key, len) && line[len] == ':') {
+			if (sscanf(line + len + 1, "%ld", &kb) != 1)
+				kb = -1;
+			break;
+		}
+	}
+	fclose(fp);
+	return kb;
+}
+
+struct mark {
+	long rss_kb;          /* -1: no <Mark> */
+	long anon_kb;
+	double t;
+	long frame;
+};
+
+/*
+ * --report FILE: how the run ended, one key=value a line (%.10g), for tests
+ * and soak runs: time, work, energy balance, non-finite samples, memory.
+ */
+static int write_report(struct cvt_tui *t, const char *path, size_t nkeys, size_t done,
+			const struct mark *m, struct cvt_error *err)
+{
+	struct cvt_outfile out = { 0 };
+	if (cvt_outfile_open(&out, path, err))
+		return -1;
+	FILE *fp = out.fp;
+	struct cvt_point pt;
+	cvt_sim_point(t->sim, &pt);
+	long long bad_now = 0;
+	for (size_t k = 0; k < t->nch; k++)
+		bad_now += !isfinite(t->chans[k].get(&pt));
+	fprintf(fp, "t=%.10g\n", cvt_sim_time(t->sim));
+	fprintf(fp, "frames=%ld\n", t->frame);
+	fprintf(fp, "keys=%zu\n", nkeys);
+	fprintf(fp, "keys_done=%zu\n", done);
+	fprintf(fp, "speed=%.10g\n", t->speed);
+	fprintf(fp, "failed=%d\n", t->failed);
+	fprintf(fp, "energy_residual=%.10g\n", cvt_sim_energy_residual(t->sim));
+	fprintf(fp, "steps=%ld\n", cvt_sim_steps(t->sim));
+	fprintf(fp, "rhs_evals=%ld\n", cvt_sim_rhs_evals(t->sim));
+	fprintf(fp, "samples=%lld\n", t->samples);
+	fprintf(fp, "nonfinite=%lld\n", t->nonfinite + bad_now);
+	fprintf(fp, "history_rows=%zu\n", cvt_series_count(&t->hist));
+	fprintf(fp, "history_bytes=%zu\n", cvt_series_bytes(&t->hist));
+	fprintf(fp, "recording=%d\n", t->recording);
+	fprintf(fp, "mark_t=%.10g\n", m->rss_kb >= 0 ? m->t : -1.0);
+	fprintf(fp, "mark_frame=%ld\n", m->rss_kb >= 0 ? m->frame : -1L);
+	fprintf(fp, "rss_kb_mark=%ld\n", m->rss_kb);
+	fprintf(fp, "rss_kb_end=%ld\n", status_kb("VmRSS"));
+	fprintf(fp, "rss_kb_peak=%ld\n", status_kb("VmHWM"));
+	fprintf(fp, "anon_kb_mark=%ld\n", m->rss_kb >= 0 ? m->anon_kb : -1L);
+	fprintf(fp, "anon_kb_end=%ld\n", status_kb("RssAnon"));
+	return cvt_outfile_commit(&out, err);
 }
 
 int tui_run_headless(const struct cvt_tui_options *o)
@@ -224,6 +309,7 @@ int tui_run_headless(const struct cvt_tui_options *o)
 	}
 	size_t pos = 0;
 	long wait = 0;
+	struct mark mark = { -1, -1, 0, 0 };
 	for (;;) {
 		if (wait == 0) {
 			while (pos < ts.n && !t.quit) {
@@ -232,7 +318,12 @@ int tui_run_headless(const struct cvt_tui_options *o)
 					wait = k->frames;
 					break;
 				}
-				if (k->kind == TOK_RESIZE)
+				if (k->kind == TOK_MARK) {
+					mark.rss_kb = status_kb("VmRSS");
+					mark.anon_kb = status_kb("RssAnon");
+					mark.t = cvt_sim_time(t.sim);
+					mark.frame = t.frame;
+				} else if (k->kind == TOK_RESIZE)
 					tui_resize(&t, k->w, k->h);
 				else
 					tui_key(&t, k->key);
@@ -255,10 +346,15 @@ int tui_run_headless(const struct cvt_tui_options *o)
 	}
 	dump(&t, out.fp, o->dump_every > 0);
 	tui_prompt_teardown();
+	if (o->report && write_report(&t, o->report, ts.n, pos, &mark, &err))
+		status = cvt_cli_fail(1, &err);
 	tui_finish_recording(&t);
 	if (cvt_outfile_commit(&out, &err))
 		status = cvt_cli_fail(1, &err);
 	tui_free(&t);
 	free(ts.v);
+	free(row_buf);
+	row_buf = NULL;
+	row_cap = 0;
 	return status;
 }

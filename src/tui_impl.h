@@ -112,8 +112,13 @@ struct cvt_tui {
 	/* recording */
 	struct cvt_outfile rec;
 	int recording;
-	char rec_path[256];
+	char rec_dir[4096];       /* "" : the working folder */
+	char rec_path[4096 + 128];
 	long rec_rows;
+
+	/* health of the run (the headless report) */
+	long long samples;        /* samples taken, over restarts */
+	long long nonfinite;      /* NaN or inf values among them */
 
 	/* what `save` writes */
 	struct tui_logged *log;

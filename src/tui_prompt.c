@@ -306,6 +306,24 @@ int tui_prompt_setup(struct cvt_tui *t, struct cvt_error *err)
 	rl_variable_bind("bell-style", "none");
 	rl_variable_bind("show-all-if-ambiguous", "on");
 	rl_variable_bind("horizontal-scroll-mode", "on");
+	/*
+	 * In the callback interface, readline 8.2 crashes (a NULL key-sequence
+	 * context) when a prefix key (C-x) ends an incremental search (C-r,
+	 * C-s) and is then run as the start of a key sequence. Making C-x a
+	 * search terminator ends the search without running it; ESC and C-j
+	 * are readline's own defaults. Found by the key storm
+	 * (tests/shell/test_tui_storm.sh), pinned in test_tui_headless.sh.
+	 */
+	rl_variable_bind("isearch-terminators", "\\C-x\\C-[\\C-j");
+	/*
+	 * Keys reach readline as UTF-8 (tui_prompt_key encodes them), in any
+	 * locale: bytes >= 0x80 are text, never Meta. With convert-meta on (the
+	 * C locale's default) they would be Meta keys, and Meta-C-j would switch
+	 * to vi mode, where readline 8.2 leaks its kill-ring copies.
+	 */
+	rl_variable_bind("convert-meta", "off");
+	rl_variable_bind("input-meta", "on");
+	rl_variable_bind("output-meta", "on");
 	if (t->headless)
 		rl_variable_bind("editing-mode", "emacs");
 	using_history();

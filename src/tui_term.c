@@ -270,8 +270,12 @@ static int run_terminal(const struct cvt_tui_options *o)
 	screen = newterm(NULL, stdout, stdin);
 	if (!screen) {
 		tui_free(&t);
-		fprintf(stderr, "cvtbench: cannot use the terminal (TERM='%s'); "
-				"for a run without one use 'cvtbench run'\n", term ? term : "");
+		if (!term || !*term)
+			fprintf(stderr, "cvtbench: cannot use the terminal: TERM is not set; "
+					"for a run without one use 'cvtbench run'\n");
+		else
+			fprintf(stderr, "cvtbench: cannot use the terminal: TERM '%s' is unknown "
+					"(no terminfo entry); for a run without one use 'cvtbench run'\n", term);
 		return 1;
 	}
 	curses_on = 1;

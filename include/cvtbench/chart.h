@@ -88,6 +88,13 @@ void cvt_grid_fill(struct cvt_grid *g, int x, int y, int w, int h, uint32_t ch,
  * line ending in '\n'. Returns a malloc'ed string (NULL on no memory).
  */
 char *cvt_grid_to_text(const struct cvt_grid *g);
+/*
+ * Row y of the grid the same way (trailing blanks removed, '\n' at the end,
+ * then a NUL) into buf, which must hold CVT_GRID_ROW_BYTES(g->w) bytes.
+ * Returns the length without the NUL (0 when y is outside the grid).
+ */
+#define CVT_GRID_ROW_BYTES(w) ((size_t)(w) * 4 + 2)
+size_t cvt_grid_row_text(const struct cvt_grid *g, int y, char *buf);
 /* Encodes one code point as UTF-8 into buf (>= 5 bytes); returns the length. */
 int cvt_utf8_encode(uint32_t cp, char *buf);
 

@@ -10,7 +10,8 @@
  * notation: characters stand for themselves; <Name> is a key of the
  * language (<Up>, <Enter>, <Esc>, <Tab>, <Space>, <C-x>, ...); <lt> is '<';
  * <Wait:T> lets T wall-clock seconds pass (frames run); <Resize:WxH>
- * changes the screen size.
+ * changes the screen size; <Mark> notes the memory in use and the time
+ * there for the report (--report).
  *
  * Only front ends include this. Exit status as the CLI's: 0, 1 runtime,
  * 2 bad input.
@@ -27,6 +28,7 @@ struct cvt_tui_options {
 	int no_color;              /* --no-color (NO_COLOR is checked too) */
 	int no_init;               /* skip $XDG_CONFIG_HOME/cvtbench/init.scn */
 	int ascii;                 /* start in ASCII mode even with UTF-8 */
+	const char *record_dir;    /* folder of recordings (NULL: the working folder) */
 	/* headless */
 	int headless;
 	int width, height;
@@ -35,6 +37,7 @@ struct cvt_tui_options {
 	const char *dump;          /* screen dump file ("-": stdout) */
 	int dump_every;            /* also dump every N frames (0: only at the end) */
 	double frame_dt;           /* virtual seconds per frame (0: 1/30) */
+	const char *report;        /* key=value lines after the run (NULL: none) */
 };
 
 /* Runs the workbench; returns the exit status. Prints its own errors. */

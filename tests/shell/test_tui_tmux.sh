@@ -27,6 +27,7 @@ trap cleanup EXIT
 # The pane runs this: the workbench, then its exit status and whether the
 # terminal settings are what they were before.
 cat >"$TMP/pane.sh" <<EOF
+trap : INT   # like an interactive shell: Ctrl-C goes to the program, the shell stays
 before=\$(stty -g)
 "$CVTBENCH" "\$@"
 echo "\$?" >"$TMP/exit.tmp"
@@ -88,11 +89,23 @@ tui_pid() {
 	[ -n "$pane" ] && pgrep -P "$pane" | head -1
 }
 start() { # ARGS...
+	start_env -- "$@"
+}
+# start_env [ENV-ARGUMENT...] -- ARGS...: the pane runs under env ENV-ARGUMENTS
+# (TERM=dumb, -u TERM, ...)
+start_env() {
 	rm -f "$TMP/exit" "$TMP/stty"
 	tm kill-server >/dev/null 2>&1
 	nsess=$((nsess + 1))
 	SOCK="cvtbench-test-$$-$nsess"
-	tm new-session -d -x 120 -y 40 -c "$TMP/cwd" sh "$TMP/pane.sh" "$@"
+	_env=""
+	while [ $# -gt 0 ] && [ "$1" != -- ]; do
+		_env="$_env $1"
+		shift
+	done
+	[ $# -gt 0 ] && shift
+	# shellcheck disable=SC2086
+	tm new-session -d -x 120 -y 40 -c "$TMP/cwd" env $_env sh "$TMP/pane.sh" "$@"
 }
 
 mkdir -p "$TMP/cwd"
@@ -166,3 +179,91 @@ for how in "NO_COLOR=1" "--no-color"; do
 	tm send-keys q
 	check "q quits ($how)" wait_file "$TMP/exit"
 done
+
+# ---- signals while the prompt is open, and Ctrl-C from the keyboard ----
+start
+wait_screen "pulley radii (mm)" >/dev/null
+rm -f "$TMP/cwd"/cvtbench-*.csv
+tm send-keys R
+wait_screen "REC" >/dev/null
+tm send-keys ':set ct 1'
+wait_screen ":set ct 1" >/dev/null
+pid=$(tui_pid)
+if [ -n "$pid" ]; then kill -s TERM "$pid"; fi
+check "SIGTERM with the prompt open: the workbench exits" wait_file "$TMP/exit"
+check "SIGTERM with the prompt open: exit status 143" test "$(cat "$TMP/exit" 2>/dev/null)" = 143
+check "SIGTERM with the prompt open: terminal settings restored" test "$(cat "$TMP/stty" 2>/dev/null)" = same
+check "SIGTERM with the prompt open: the shell's screen is back" wait_screen "PANE-DONE"
+rec=$(ls "$TMP/cwd"/cvtbench-*.csv 2>/dev/null | head -1)
+check "SIGTERM with the prompt open: the recording is committed" test -n "$rec"
+whole_rows() { # every row of a recording has every column and ends in a newline
+	n=$(head -1 "$1" | awk -F, '{ print NF }')
+	awk -F, -v n="$n" 'NF != n { bad = 1 } END { exit bad || NR < 2 }' "$1" &&
+		test "$(tail -c 1 "$1" | od -An -c | tr -d ' ')" = '\n'
+}
+check "SIGTERM with the prompt open: the recording has whole rows only" whole_rows "${rec:-/dev/null}"
+
+start
+wait_screen "pulley radii (mm)" >/dev/null
+tm send-keys C-c
+check "Ctrl-C: the workbench exits" wait_file "$TMP/exit"
+check "Ctrl-C: exit status 130 (SIGINT)" test "$(cat "$TMP/exit" 2>/dev/null)" = 130
+check "Ctrl-C: terminal settings restored" test "$(cat "$TMP/stty" 2>/dev/null)" = same
+check "Ctrl-C: the shell's screen is back" wait_screen "PANE-DONE"
+
+# ---- terminals: dumb, unknown, none, no colours, 1x1 and 300x100 ----
+start_env TERM=dumb -- tui
+check "TERM=dumb: a clear message" wait_screen "terminal 'dumb' cannot move the cursor"
+wait_file "$TMP/exit"
+check "TERM=dumb: exit status 1" test "$(cat "$TMP/exit" 2>/dev/null)" = 1
+check "TERM=dumb: terminal settings unchanged" test "$(cat "$TMP/stty" 2>/dev/null)" = same
+check "TERM=dumb: points to cvtbench run" grep -qF "cvtbench run" "$TMP/screen"
+
+start_env TERM=cvtbench-no-such-term -- tui
+check "unknown TERM: a clear message" wait_screen "TERM 'cvtbench-no-such-term' is unknown"
+wait_file "$TMP/exit"
+check "unknown TERM: exit status 1" test "$(cat "$TMP/exit" 2>/dev/null)" = 1
+check "unknown TERM: terminal settings unchanged" test "$(cat "$TMP/stty" 2>/dev/null)" = same
+
+start_env -u TERM -- tui
+check "TERM unset: a clear message" wait_screen "TERM is not set"
+wait_file "$TMP/exit"
+check "TERM unset: exit status 1" test "$(cat "$TMP/exit" 2>/dev/null)" = 1
+
+if infocmp vt100 >/dev/null 2>&1; then
+	start_env TERM=vt100 -- tui --ascii
+	check "TERM=vt100 (no colours): a working screen" wait_screen "pulley radii (mm)"
+	tm capture-pane -e -p >"$TMP/colors"
+	check "TERM=vt100: no colour escapes" sh -c "! grep -q '${esc}\[3[1-7]m' '$TMP/colors'"
+	tm send-keys ']'
+	check "TERM=vt100: keys work" wait_screen "ct 6 "
+	tm send-keys q
+	check "TERM=vt100: q quits" wait_file "$TMP/exit"
+	check "TERM=vt100: exit status 0" test "$(cat "$TMP/exit" 2>/dev/null)" = 0
+	check "TERM=vt100: terminal settings restored" test "$(cat "$TMP/stty" 2>/dev/null)" = same
+else
+	ok "TERM=vt100 # skip: no vt100 terminfo entry"
+fi
+
+start
+wait_screen "pulley radii (mm)" >/dev/null
+tm resize-window -x 1 -y 1
+n=0
+while [ $n -lt 50 ] && [ "$(tm display-message -p '#{pane_width}x#{pane_height}')" != 1x1 ]; do
+	sleep 0.1
+	n=$((n + 1))
+done
+check "tmux window at 1x1" test "$(tm display-message -p '#{pane_width}x#{pane_height}')" = 1x1
+sleep 0.5
+tm send-keys ']'
+sleep 0.3
+check "1x1: the workbench is still running" test -n "$(tui_pid)"
+tm resize-window -x 300 -y 100
+check "300x100: relays out to the full width" wait_width 300
+check "300x100: the charts are back" wait_screen "pulley radii (mm)"
+check "300x100: the key pressed at 1x1 took effect" grep -qF "ct 6 " "$TMP/screen"
+check "300x100: the status line spans the width" test "$(head -1 "$TMP/screen" | wc -m)" -ge 290
+tm send-keys q
+check "after 1x1 and 300x100: q quits" wait_file "$TMP/exit"
+check "after 1x1 and 300x100: exit status 0" test "$(cat "$TMP/exit" 2>/dev/null)" = 0
+check "after 1x1 and 300x100: terminal settings restored" test "$(cat "$TMP/stty" 2>/dev/null)" = same
