@@ -111,7 +111,7 @@ soak: all
 		SOAK_PARTS='$(SOAK_PARTS)' ./tests/soak.sh
 
 clean:
-	rm -rf build build-asan
+	rm -rf build build-asan build-fuzz
 
 -include $(LIB_OBJ:.o=.d) $(MAIN_OBJ:.o=.d) $(UNIT_BIN:=.d)
 
