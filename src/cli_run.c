@@ -33,6 +33,7 @@
 struct csv_sink {
 	FILE *fp;
 	int error;       /* errno of the first failed write, 0 if none */
+	double last_t;   /* time of the last row, -1 before the first */
 	const struct cvt_channel_info *channels;
 	size_t nchannels;
 };
@@ -53,6 +54,7 @@ static void csv_row(void *ctx, const struct cvt_point *pt)
 	row[used++] = '\n';
 	if (fwrite(row, 1, used, sink->fp) != used && !sink->error)
 		sink->error = errno ? errno : EIO;
+	sink->last_t = pt->t;
 }
 
 static void csv_header(struct csv_sink *sink)
@@ -87,6 +89,7 @@ static void usage(FILE *out)
 		"  --csv FILE|-      write every channel as CSV, one row per sample\n"
 		"  --every DT        sample interval in s for --csv (default 0.01)\n"
 		"  --summary         print the summary keys, one key=value a line\n"
+		"                    (to stderr when the CSV goes to stdout)\n"
 		"  --chart CH[,CH]   print a text chart of each channel after the run\n"
 		"  --size WxH        size of each chart in cells (default 100x20)\n"
 		"Without --csv, --summary or --chart, --summary is implied.\n");
@@ -214,6 +217,7 @@ int cvt_cli_run(int argc, char **argv)
 			goto done;
 		}
 		sink.fp = out.fp;
+		sink.last_t = -1;
 		sink.channels = cvt_channel_table(&sink.nchannels);
 		csv_header(&sink);
 		if (cvt_sim_add_sampler(sim, every, 1, csv_row, &sink, &err)) {
@@ -240,6 +244,12 @@ int cvt_cli_run(int argc, char **argv)
 	}
 	if (!scenario_path)
 		cvt_sim_flush(sim);
+	if (csv_path && sink.last_t < p.t_end) {
+		/* t_end off the --every grid: the last row is the end state anyway */
+		struct cvt_point end;
+		cvt_sim_point(sim, &end);
+		csv_row(&sink, &end);
+	}
 	if (csv_path && csv_failed(&sink, csv_path, &err)) {
 		cvt_outfile_abort(&out);
 		status = cvt_cli_fail(1, &err);
@@ -253,10 +263,14 @@ int cvt_cli_run(int argc, char **argv)
 		char text[4096];
 		cvt_summary_finish(&summary, sim);
 		cvt_summary_format(&summary, text, sizeof text);
+		/* with the CSV on stdout the summary goes to stderr, so the CSV
+		 * stays parseable */
+		FILE *to = csv_path && !strcmp(csv_path, "-") ? stderr : stdout;
 		errno = 0;
-		fputs(text, stdout);
-		if (fflush(stdout) || ferror(stdout))
-			status = cvt_cli_failf(1, "cannot write standard output: %s", strerror(errno ? errno : EIO));
+		fputs(text, to);
+		if (fflush(to) || ferror(to))
+			status = cvt_cli_failf(1, "cannot write %s: %s", to == stdout ? "standard output" : "standard error",
+					       strerror(errno ? errno : EIO));
 	}
 	if (chart_list) {
 		char *text = cvt_text_chart_render(&chart, cvt_sim_time(sim), &err);

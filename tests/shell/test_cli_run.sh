@@ -109,3 +109,13 @@ resid=$(sed -n 's/^energy_residual=//p' "$TMP/stiff-sum")
 check "a huge damper closes the energy balance ($resid)" awk -v r="$resid" 'BEGIN { exit !(r < 1e-6) }'
 check "solver failure leaves no csv" test ! -e "$TMP/stiff.csv"
 check "solver failure leaves no temporary" test -z "$(ls -A "$TMP" | grep '^\.stiff')"
+
+# t_end off the --every grid: the last row is still the end state
+$CVTBENCH run --csv "$TMP/off.csv" --set t_end=1 --every 0.3
+check "off-grid t_end: rows 0, 0.3, 0.6, 0.9, 1" test "$(tail -n +2 "$TMP/off.csv" | cut -d, -f1 | tr '\n' ' ')" = "0 0.3 0.6 0.9 1 "
+$CVTBENCH run --set t_end=1 --summary >"$TMP/off.sum"
+check "off-grid last row is the summary's end state" test "$(tail -1 "$TMP/off.csv" | cut -d, -f13)" = "$(sed -n 's/^final_speed_kmh=//p' "$TMP/off.sum")"
+# --csv - with --summary: the CSV stays parseable, the summary goes to stderr
+$CVTBENCH run --csv - --every 10 --summary >"$TMP/mixed.csv" 2>"$TMP/mixed.err"
+check "--csv - --summary: stdout is only CSV" test "$(awk -F, 'NF != 22' "$TMP/mixed.csv" | wc -l)" -eq 0
+check "--csv - --summary: summary on stderr" grep -q '^peak_torque=' "$TMP/mixed.err"
