@@ -205,6 +205,10 @@ static void load_text(struct loader *ld, const char *file, const char *dir,
 {
 	int line = 0;
 	size_t pos = 0;
+	/* a UTF-8 byte-order mark (some editors write one) is not text; columns
+	 * count from after it, as the editor shows them */
+	if (len >= 3 && !memcmp(text, "\xEF\xBB\xBF", 3))
+		pos = 3;
 	while (pos < len) {
 		line++;
 		const char *start = text + pos;

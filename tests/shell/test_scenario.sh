@@ -136,3 +136,10 @@ fi
 printf 'pause\n' | $B check - 2>"$TMP/err"
 expect_text "check reads stdin" "$TMP/err" "<stdin>:1:1: error: 'pause' works only in the workbench"
 expect_status "check without files is a usage error" 2 $B check
+
+# a UTF-8 byte-order mark at the start is skipped, columns count after it
+printf '\357\273\277set ct 6\n' >"$TMP/bom.scn"
+expect_status "a BOM is accepted" 0 $CVTBENCH check "$TMP/bom.scn"
+printf '\357\273\277set ctt 6\n' >"$TMP/bom2.scn"
+expect_status "errors after a BOM still reported" 2 $CVTBENCH check "$TMP/bom2.scn"
+expect_text "columns count after the BOM" "$TMP/err" "bom2.scn:1:5: error: unknown parameter 'ctt' (did you mean 'ct'?)"
