@@ -16,6 +16,8 @@
 #include "cvtbench/spectrum.h"
 #include "cvtbench/sweep.h"
 
+#define MIN_SAMPLES 8
+
 #define MAX_SETS 256
 
 static void usage(FILE *out)
@@ -153,9 +155,12 @@ int cvt_cli_spectrum(int argc, char **argv)
 		if (t >= t0 - tol && t <= t1 + tol)
 			smp.v[n++] = smp.v[2 * k + 1];
 	}
-	if (n < 2) {
-		cvt_cli_failf(2, "spectrum: [%g, %g] holds %zu samples at --every %g; it needs 2 or more",
-			      t0, t1, n, every);
+	/* fewer samples than this give a window that is mostly its own edges:
+	 * no spectrum worth printing */
+	if (n < MIN_SAMPLES) {
+		cvt_cli_failf(2, "spectrum: [%g, %g] holds %zu samples at --every %g; it needs "
+			      "%d or more",
+			      t0, t1, n, every, MIN_SAMPLES);
 		goto out_samples;
 	}
 	struct cvt_spectrum sp;

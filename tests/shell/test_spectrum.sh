@@ -54,3 +54,7 @@ $CVTBENCH spectrum --channel twst 2>"$TMP/err"
 expect_text "unknown channel suggests" "$TMP/err" "(did you mean 'twist'?)"
 $CVTBENCH spectrum --to 30 2>"$TMP/err"
 expect_text "--to past the end names t_end" "$TMP/err" "t_end = 21 s"
+
+# too few samples for a spectrum: refused, not a meaningless two-bin answer
+expect_status "spectrum of 2 samples refused" 2 $CVTBENCH spectrum --from 1 --to 1.001
+expect_text "spectrum message names the count" "$TMP/err" "holds 2 samples at --every 0.001; it needs 8 or more"
