@@ -63,6 +63,26 @@ static long table_col(const struct table *t, const char *name)
 	return -1;
 }
 
+/* "INPUT has no column 'X' (did you mean 'Y'?)" or with the column list. */
+static int no_column(const struct table *t, const char *path, const char *name)
+{
+	const char *names[64 + 1];
+	size_t n = t->ncol < 64 ? t->ncol : 64;
+	char list[512] = "";
+	size_t used = 0;
+	for (size_t k = 0; k < n; k++) {
+		names[k] = t->names[k];
+		int w = snprintf(list + used, sizeof list - used, "%s%s", k ? ", " : "", t->names[k]);
+		if (w > 0 && (size_t)w < sizeof list - used)
+			used += (size_t)w;
+	}
+	names[n] = NULL;
+	const char *close = cvt_suggest(name, names);
+	if (close)
+		return cvt_cli_failf(2, "'%s' has no column '%s' (did you mean '%s'?)", path, name, close);
+	return cvt_cli_failf(2, "'%s' has no column '%s' (it has: %s)", path, name, list);
+}
+
 /* Unit and scale of a column by its name: channel, summary key, parameter. */
 static const char *unit_of(const char *name, double *scale)
 {
@@ -537,7 +557,7 @@ int cvt_cli_plot(int argc, char **argv)
 		struct table *t = &tables[i];
 		long xc = table_col(t, vs);
 		if (xc < 0) {
-			status = cvt_cli_failf(2, "'%s' has no column '%s'", t->label, vs);
+			status = no_column(t, ninputs ? argv[optind + i] : t->label, vs);
 			goto out;
 		}
 		double xs;
@@ -545,7 +565,7 @@ int cvt_cli_plot(int argc, char **argv)
 		for (size_t k = 0; k < nch; k++) {
 			long yc = table_col(t, channels[k]);
 			if (yc < 0) {
-				status = cvt_cli_failf(2, "'%s' has no column '%s'", t->label, channels[k]);
+				status = no_column(t, ninputs ? argv[optind + i] : t->label, channels[k]);
 				goto out;
 			}
 			double ys;

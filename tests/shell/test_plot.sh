@@ -79,3 +79,11 @@ for args in "--set t_end=1" "--channel twst" "--channel twist -o x.pdf" "--chann
 done
 $CVTBENCH plot --channel twst 2>"$TMP/err"
 expect_text "unknown channel suggests" "$TMP/err" "(did you mean 'twist'?)"
+
+# a missing CSV column: the full path, and the closest name or the list
+$CVTBENCH sweep --vary rate=0.1,0.2 --metric peak_twist --set t_end=2 --jobs 1 >"$TMP/sw1.csv"
+expect_status "missing column refused" 2 $CVTBENCH plot "$TMP/sw1.csv" --channel peak_twist --vs ratee -o "$TMP/nc.png"
+expect_text "missing column suggests" "$TMP/err" "'$TMP/sw1.csv' has no column 'ratee' (did you mean 'rate'?)"
+expect_status "unknown column refused" 2 $CVTBENCH plot "$TMP/sw1.csv" --channel zzz --vs rate -o "$TMP/nc.png"
+expect_text "unknown column lists the columns" "$TMP/err" "has no column 'zzz' (it has: rate, peak_twist, error)"
+check "no figure written" test ! -e "$TMP/nc.png"
