@@ -44,6 +44,19 @@ static double road_multiplier(const struct cvt_model *m, double x)
 	}
 }
 
+static double engine_torque(const struct cvt_model *m, double wf)
+{
+	const struct cvt_params *p = &m->p;
+	switch (p->engine) {
+	case CVT_ENGINE_POWER:
+		return p->Pmax / (m->modes.below_idle ? p->w_idle : wf);
+	case CVT_ENGINE_TORQUE:
+		return p->Tmax;
+	default:
+		return 0;
+	}
+}
+
 /* The torques of section 1 at one instant, under the locked modes. */
 struct torques {
 	double i, eps_dot, T_s, T_p, T_e, T_bf, T_drag, T_ex, m_road;
@@ -61,17 +74,10 @@ static void torques(const struct cvt_model *m, double t, const double y[CVT_NY],
 		q->T_p = q->i * q->T_s * p->eta;
 	else
 		q->T_p = q->i * q->T_s / p->eta;
-	switch (p->engine) {
-	case CVT_ENGINE_POWER:
-		q->T_e = p->Pmax / (m->modes.below_idle ? p->w_idle : wf);
-		break;
-	case CVT_ENGINE_TORQUE:
-		q->T_e = p->Tmax;
-		break;
-	default:
-		q->T_e = 0;
-	}
+	q->T_e = engine_torque(m, wf);
 	q->T_bf = p->bf * wf * (p->bf_law == CVT_BF_QUADRATIC ? fabs(wf) : 1);
+	if (m->modes.stalled) /* held: the CVT passes what holds the flywheel */
+		q->T_p = q->T_e - q->T_bf;
 	q->T_drag = m->b_v * wv * fabs(wv);
 	q->m_road = road_multiplier(m, y[CVT_Y_X]);
 	q->T_ex = m->T_roll * q->m_road * tanh(p->rw * wv / CVT_V_EPS) + m->T_grade;
@@ -85,7 +91,7 @@ int cvt_model_rhs(const struct cvt_model *m, double t, const double y[CVT_NY],
 	torques(m, t, y, &q);
 	double wf = y[CVT_Y_WF], wv = y[CVT_Y_WV];
 	dy[CVT_Y_TWIST] = q.eps_dot;
-	dy[CVT_Y_WF] = (q.T_e - q.T_bf - q.T_p) / p->Jf;
+	dy[CVT_Y_WF] = m->modes.stalled ? 0 : (q.T_e - q.T_bf - q.T_p) / p->Jf;
 	dy[CVT_Y_WV] = (q.T_s - q.T_drag - q.T_ex) / p->Jv;
 	dy[CVT_Y_X] = p->rw * wv;
 	dy[CVT_Y_E_ENGINE] = q.T_e * wf;
@@ -113,6 +119,13 @@ void cvt_model_lock_modes(struct cvt_model *m, double t, const double y[CVT_NY])
 	double power = cvt_model_shaft_torque(m, t, y) * y[CVT_Y_WF];
 	if (power != 0)
 		m->modes.power_back = power < 0;
+	if (y[CVT_Y_WF] == 0) {
+		double above, below;
+		cvt_model_stall_balance(m, t, y, &above, &below);
+		m->modes.stalled = above < 0 && below > 0;
+	} else {
+		m->modes.stalled = 0;
+	}
 	if (m->p.engine == CVT_ENGINE_POWER && y[CVT_Y_WF] != m->p.w_idle)
 		m->modes.below_idle = y[CVT_Y_WF] < m->p.w_idle;
 	if (m->p.load == CVT_LOAD_ROUGH && m->p.rough_clip) {
@@ -194,8 +207,11 @@ void cvt_model_point_light(const struct cvt_model *m, double t, const double y[C
 	pt->twist_rate = pt->ratio * y[CVT_Y_WF] - y[CVT_Y_WV];
 	pt->T_s = p->kt * y[CVT_Y_TWIST] + p->ct * pt->twist_rate;
 	pt->v = p->rw * y[CVT_Y_WV];
-	pt->T_p = pt->ratio * pt->T_s *
-		  (p->eta_mode == CVT_ETA_DISSIPATIVE && m->modes.power_back ? p->eta : 1 / p->eta);
+	if (m->modes.stalled)
+		pt->T_p = engine_torque(m, y[CVT_Y_WF]) - p->bf * y[CVT_Y_WF];
+	else
+		pt->T_p = pt->ratio * pt->T_s *
+			  (p->eta_mode == CVT_ETA_DISSIPATIVE && m->modes.power_back ? p->eta : 1 / p->eta);
 	pt->T_e = pt->T_bf = pt->T_ex = pt->T_drag = pt->m_road = NAN;
 	pt->has_geometry = 0;
 }
@@ -206,4 +222,19 @@ double cvt_model_damping_rate(const struct cvt_model *m, double ratio_now)
 	double i = p->ratio_max > ratio_now ? p->ratio_max : ratio_now;
 	double inv_J = 1 / p->Jv + i * i / (p->eta * p->Jf);
 	return p->ct * inv_J;
+}
+
+void cvt_model_stall_balance(const struct cvt_model *m, double t, const double y[CVT_NY],
+			     double *above, double *below)
+{
+	const struct cvt_params *p = &m->p;
+	double i = cvt_schedule_ratio(&m->sched, t);
+	double T_s = p->kt * y[CVT_Y_TWIST] + p->ct * (i * 0 - y[CVT_Y_WV]);
+	/* at rest the power engine is below its idle speed; T_bf(0) = 0 */
+	double T_e = p->engine == CVT_ENGINE_POWER ? p->Pmax / p->w_idle :
+		     p->engine == CVT_ENGINE_TORQUE ? p->Tmax : 0;
+	double forward = i * T_s / p->eta, back = p->eta_mode == CVT_ETA_DISSIPATIVE ? i * T_s * p->eta : forward;
+	/* just above zero speed power flows to the wheel iff T_s >= 0 */
+	*above = T_e - (T_s >= 0 ? forward : back);
+	*below = T_e - (T_s >= 0 ? back : forward);
 }

@@ -39,8 +39,9 @@
 #include <sunmatrix/sunmatrix_dense.h>
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
-enum root_kind { ROOT_POWER_DIRECTION, ROOT_IDLE, ROOT_BUMP_BELOW, ROOT_BUMP_ABOVE, ROOT_ROAD_FLOOR };
-#define MAX_ROOTS 5
+enum root_kind { ROOT_POWER_DIRECTION, ROOT_IDLE, ROOT_BUMP_BELOW, ROOT_BUMP_ABOVE, ROOT_ROAD_FLOOR,
+		 ROOT_STALL_ABOVE, ROOT_STALL_BELOW };
+#define MAX_ROOTS 6
 #define CVT_MAX_ORDER 12 /* Adams */
 
 /* Steps allowed per call of cvt_sim_advance before it gives up: generous for
@@ -51,6 +52,9 @@ enum root_kind { ROOT_POWER_DIRECTION, ROOT_IDLE, ROOT_BUMP_BELOW, ROOT_BUMP_ABO
  * default 12 (1418 against 1652 for the default case, 25 % fewer
  * instructions) and costs the same on rough ones */
 #define ADAMS_MAX_ORDER 6
+ /* |wf| below which a power reversal counts as wf crossing zero (the root
+  * is located far closer; T_s crossing zero leaves wf large) */
+#define STALL_SPEED 1e-6 /* rad/s */
 #define STIFF_RATE 2000.0  /* 1/s: above it, BDF (the default case: ~10) */
 #define STEP_BUDGET_PER_SECOND 50000.0
 
@@ -177,6 +181,14 @@ static int roots_cb(sunrealtype t, N_Vector zv, sunrealtype *g, void *user)
 		case ROOT_ROAD_FLOOR:
 			g[k] = cvt_model_rough_multiplier(&sim->model, y[CVT_Y_X]);
 			break;
+		case ROOT_STALL_ABOVE:
+		case ROOT_STALL_BELOW: {
+			double ym[CVT_NY], above, below;
+			to_model(sim, t, y, ym);
+			cvt_model_stall_balance(&sim->model, t, ym, &above, &below);
+			g[k] = sim->roots[k] == ROOT_STALL_ABOVE ? above : below;
+			break;
+		}
 		}
 	}
 	return 0;
@@ -213,7 +225,13 @@ static void plan_roots(struct cvt_sim *sim)
 	const struct cvt_model *m = &sim->model;
 	const struct cvt_params *p = &m->p;
 	int n = 0;
-	if (p->eta_mode == CVT_ETA_DISSIPATIVE && p->eta < 1) {
+	if (m->modes.stalled) {
+		/* held at wf = 0 until one side's balance lets it go */
+		sim->roots[n] = ROOT_STALL_ABOVE;
+		sim->rootdir[n++] = 1;
+		sim->roots[n] = ROOT_STALL_BELOW;
+		sim->rootdir[n++] = -1;
+	} else if (p->eta_mode == CVT_ETA_DISSIPATIVE && p->eta < 1) {
 		sim->roots[n] = ROOT_POWER_DIRECTION;
 		sim->rootdir[n++] = m->modes.power_back ? 1 : -1;
 	}
@@ -499,6 +517,26 @@ static void emit_samples(struct cvt_sim *sim, double limit, int inclusive)
 	}
 }
 
+/*
+ * The power reversed because wf reached zero (not T_s): if the balances on
+ * both sides push wf back to zero, the flywheel stalls there. Otherwise the
+ * solver would chatter between the two modes.
+ */
+static void stall_if_held(struct cvt_sim *sim)
+{
+	double *y = sim->ycur;
+	double T_s = cvt_model_shaft_torque(&sim->model, sim->tn, y);
+	if (!(fabs(y[CVT_Y_WF]) < STALL_SPEED) || T_s == 0)
+		return;
+	double above, below, wf = y[CVT_Y_WF];
+	y[CVT_Y_WF] = 0;
+	cvt_model_stall_balance(&sim->model, sim->tn, y, &above, &below);
+	if (above < 0 && below > 0)
+		sim->model.modes.stalled = 1;
+	else
+		y[CVT_Y_WF] = wf;
+}
+
 /* The segment ended on a root: switch the mode it belongs to. */
 static void apply_roots(struct cvt_sim *sim)
 {
@@ -510,6 +548,15 @@ static void apply_roots(struct cvt_sim *sim)
 		switch (sim->roots[k]) {
 		case ROOT_POWER_DIRECTION:
 			md->power_back = found[k] < 0;
+			stall_if_held(sim);
+			break;
+		case ROOT_STALL_ABOVE: /* the engine wins: turns forward */
+			md->stalled = 0;
+			md->power_back = cvt_model_shaft_torque(&sim->model, sim->tn, sim->ycur) < 0;
+			break;
+		case ROOT_STALL_BELOW: /* the load wins: turns backward */
+			md->stalled = 0;
+			md->power_back = cvt_model_shaft_torque(&sim->model, sim->tn, sim->ycur) >= 0;
 			break;
 		case ROOT_IDLE:
 			md->below_idle = found[k] < 0;
@@ -541,11 +588,11 @@ static void apply_roots(struct cvt_sim *sim)
 static int take_switch(struct cvt_sim *sim, struct cvt_error *err)
 {
 	sim->switch_pending = 0;
-	apply_roots(sim);
+	to_model(sim, sim->tn, N_VGetArrayPointer(sim->y), sim->ycur);
+	apply_roots(sim); /* may adjust ycur (a stall sets wf = 0 exactly) */
 	struct cvt_schedule *sc = &sim->model.sched;
 	if (sim->switch_at_kink) /* the ratio has arrived: hold it exactly */
 		cvt_schedule_init(sc, sim->tn, sc->target, sc->rate, sc->kind, sc->target);
-	to_model(sim, sim->tn, N_VGetArrayPointer(sim->y), sim->ycur);
 	sim->t = sim->tn;
 	return restart(sim, err);
 }
@@ -636,9 +683,11 @@ void cvt_sim_flush(struct cvt_sim *sim)
 /* The state at the current time becomes the start of a new segment. */
 static void begin_change(struct cvt_sim *sim)
 {
-	if (sim->switch_pending && sim->t == sim->tn) {
+	if (sim->switch_pending && sim->t == sim->tn && !sim->restart_pending) {
 		/* a command exactly at a switch: take the switch's modes first */
 		sim->switch_pending = 0;
+		state_at(sim, sim->t, sim->ycur);
+		sim->restart_pending = 1;
 		apply_roots(sim);
 	}
 	sim->switch_pending = 0;

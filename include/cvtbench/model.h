@@ -47,6 +47,8 @@ struct cvt_modes {
 	int below_idle;   /* engine=power and wf < w_idle */
 	int in_bump;      /* irregular road: x inside bump `bump.j` */
 	int road_floor;   /* rough road, rough_clip on: 1 + A n(x) < 0, m_road = 0 */
+	int stalled;      /* wf held at 0: the CVT's losses hold the flywheel
+			   * (dissipative mode; see cvt_model_stall_balance) */
 	struct cvt_bump_cursor bump; /* the last bump starting at or before x */
 };
 
@@ -120,6 +122,16 @@ double cvt_model_shaft_torque(const struct cvt_model *m, double t,
  * reach: a large value means a stiff system.
  */
 double cvt_model_damping_rate(const struct cvt_model *m, double ratio_now);
+
+/*
+ * The flywheel's torque balance T_e - T_bf - T_p at wf = 0, just above zero
+ * speed (*above: the CVT in the mode that wf > 0 would put it in) and just
+ * below (*below). In dissipative mode T_p depends on the power's direction,
+ * so the two differ; when *above < 0 < *below both push wf back to zero and
+ * the flywheel stalls there (a sliding mode, like static friction).
+ */
+void cvt_model_stall_balance(const struct cvt_model *m, double t, const double y[CVT_NY],
+			     double *above, double *below);
 
 /* Stored energy 1/2 Jf wf^2 + 1/2 Jv wv^2 + 1/2 kt eps^2 with m's parameters. */
 double cvt_model_stored_energy(const struct cvt_model *m, const double y[CVT_NY]);

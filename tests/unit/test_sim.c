@@ -152,6 +152,9 @@ static void energy_ledger_closes(void **state)
 		/* rolls back down a 40 % grade: the flywheel turns backwards, and
 		 * the CVT must still lose energy (power direction, not T_s's sign) */
 		{ "roll-back", { "engine=off", "grade=40", "t_end=30" }, 0 },
+		/* the flywheel stalls (held at zero by the CVT's losses) */
+		{ "stall, heavy flywheel loss", { "bf=10" }, 0 },
+		{ "stall then roll-back, steep grade", { "grade=50" }, 0 },
 		{ "paper", { "eta_mode=paper" }, 0 },
 		{ "quadratic loss", { "bf_law=quadratic" }, 0 },
 		{ "accel-hold-decel", { "rate=0.25" }, 1 },
@@ -286,6 +289,37 @@ static void rough_road_floor(void **state)
 		}
 		recording_free(&r);
 	}
+}
+
+/*
+ * With a flywheel loss this large the load brings the flywheel to rest while
+ * the engine's stall torque lies between what the CVT asks in its two power
+ * directions: the flywheel is held at exactly zero (a sliding mode), the CVT
+ * passing T_p = T_e inside [i T_s eta, i T_s / eta], until the balance lets
+ * it go.
+ */
+static void flywheel_stalls(void **state)
+{
+	(void)state;
+	struct cvt_params p;
+	cvt_params_default(&p);
+	set_or_fail(&p, "bf=10");
+	struct recording r = { 0 };
+	record_run(&p, 1e-3, 0, &r);
+	size_t held = 0;
+	for (size_t k = 0; k < r.n; k++) {
+		const struct cvt_point *pt = &r.pts[k];
+		if (pt->y[CVT_Y_WF] != 0)
+			continue;
+		held++;
+		double lo = pt->ratio * pt->T_s * p.eta, hi = pt->ratio * pt->T_s / p.eta;
+		if (!(pt->T_p >= fmin(lo, hi) - 1e-9 && pt->T_p <= fmax(lo, hi) + 1e-9))
+			fail_msg("t = %g: held with T_p = %g outside [%g, %g]", pt->t, pt->T_p, lo, hi);
+		assert_close(pt->T_p, p.Pmax / p.w_idle, 1e-9);
+	}
+	print_message("flywheel held at rest for %zu ms\n", held);
+	assert_true(held > 20);
+	recording_free(&r);
 }
 
 /* At an efficiency switch the integrator stops where T_s = 0. */
@@ -455,6 +489,7 @@ int main(void)
 		cmocka_unit_test(sample_interval_does_not_change_the_run),
 		cmocka_unit_test(bumps_are_never_stepped_over),
 		cmocka_unit_test(rough_road_floor),
+		cmocka_unit_test(flywheel_stalls),
 		cmocka_unit_test(efficiency_switch_is_located),
 		cmocka_unit_test(same_parameters_same_run),
 		cmocka_unit_test(command_applies_exactly_at_its_time),
