@@ -39,11 +39,11 @@ int main(int argc, char **argv)
 	const char *name = argv[1];
 	if (!strcmp(name, "--help") || !strcmp(name, "-h") || !strcmp(name, "help")) {
 		usage(stdout);
-		return 0;
+		return cvt_cli_flush_stdout();
 	}
 	if (!strcmp(name, "--version")) {
 		printf("cvtbench %s\n", CVT_VERSION);
-		return 0;
+		return cvt_cli_flush_stdout();
 	}
 	for (size_t k = 0; k < NSUB; k++)
 		if (!strcmp(subcommands[k].name, name))
