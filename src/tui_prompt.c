@@ -37,6 +37,7 @@ static size_t inq_head, inq_len;
 static FILE *null_out, *null_in;
 static char history_path[4096];
 static int history_ok;
+static int closing;   /* tui_prompt_close is ending the line: run nothing */
 
 static int q_getc(FILE *fp)
 {
@@ -266,7 +267,7 @@ static void on_line(char *line)
 		t->prompt = 0;
 	if (!line)
 		return;
-	if (t) {
+	if (t && !closing) {
 		t->dirty = 1;
 		const char *s = line;
 		while (*s == ' ' || *s == '\t')
@@ -322,6 +323,13 @@ int tui_prompt_setup(struct cvt_tui *t, struct cvt_error *err)
 	 * to vi mode, where readline 8.2 leaks its kill-ring copies.
 	 */
 	rl_variable_bind("convert-meta", "off");
+	/*
+	 * A recalled history line that was edited keeps its undo list in the
+	 * history entry; readline 8.2 drops (leaks) it when the stifled history
+	 * discards that entry. Reverting the edits when a line ends frees them
+	 * (tui_prompt_close ends lines that way too).
+	 */
+	rl_variable_bind("revert-all-at-newline", "on");
 	rl_variable_bind("input-meta", "on");
 	rl_variable_bind("output-meta", "on");
 	if (t->headless)
@@ -335,7 +343,7 @@ int tui_prompt_setup(struct cvt_tui *t, struct cvt_error *err)
 void tui_prompt_teardown(void)
 {
 	if (g_tui && g_tui->prompt)
-		rl_callback_handler_remove();
+		tui_prompt_close(g_tui);
 	g_tui = NULL;
 	if (null_out)
 		fclose(null_out);
@@ -360,12 +368,28 @@ void tui_prompt_close(struct cvt_tui *t)
 {
 	if (!t->prompt)
 		return;
-	rl_replace_line("", 0);
-	rl_point = rl_end = 0;
-	rl_callback_sigcleanup();
-	rl_callback_handler_remove();
+	/*
+	 * End the line the way Enter does, so readline reverts edited history
+	 * lines and frees its undo lists, but run nothing. A pending key
+	 * sequence, search or numeric argument may take a newline or two first.
+	 */
+	g_tui = t;
+	closing = 1;
+	for (int k = 0; k < 4 && t->prompt; k++) {
+		inq_len = 0;
+		q_push("\r", 1);
+		while (inq_len && t->prompt)
+			rl_callback_read_char();
+	}
+	closing = 0;
+	if (t->prompt) {
+		rl_replace_line("", 0);
+		rl_point = rl_end = 0;
+		rl_callback_sigcleanup();
+		rl_callback_handler_remove();
+		t->prompt = 0;
+	}
 	inq_len = 0;
-	t->prompt = 0;
 	t->dirty = 1;
 }
 

@@ -5,9 +5,9 @@
  * way out:
  *   - q / quit, and errors after curses started: endwin in the normal path;
  *   - exit() from anywhere: an atexit handler;
- *   - SIGINT, SIGTERM, SIGHUP: the handler only sets a flag; the main loop,
- *     which never blocks longer than 200 ms, sees it and leaves through the
- *     normal path (recording committed, history written).
+ *   - SIGINT, SIGTERM, SIGHUP, SIGQUIT: the handler only sets a flag; the
+ *     main loop, which never blocks longer than 200 ms, sees it and leaves
+ *     through the normal path (recording committed, history written).
  * ncurses keeps its own SIGWINCH handler and reports resizes as KEY_RESIZE.
  *
  * CPU: the loop blocks in wget_wch's timeout between frames (<= 30 frames/s
@@ -61,6 +61,7 @@ static void install_signals(void)
 	sigaction(SIGINT, &sa, NULL);
 	sigaction(SIGTERM, &sa, NULL);
 	sigaction(SIGHUP, &sa, NULL);
+	sigaction(SIGQUIT, &sa, NULL);   /* Ctrl-\ must not leave the terminal raw */
 	signal(SIGPIPE, SIG_IGN);
 }
 

@@ -5,7 +5,7 @@
 #  1. the key storm of tests/shell/test_tui_storm.sh with 100,000 keys (and
 #     10,000 in the C locale), under ASan+UBSan when build-asan/cvtbench
 #     exists (`make asan` builds it; CVT_SOAK_ASAN=DIR names another tree),
-#     else on $BUILD's binary;
+#     and on $BUILD's binary;
 #  2. one simulated day in the headless workbench at 1000x (2 frames of
 #     120 s each per accelerate/decelerate cycle, 60 cycles, rough load for
 #     one of them): memory bounded (the history is a ring buffer), the energy
@@ -24,20 +24,25 @@ out=$TMP/soak.out
 : >"$out"
 
 # ---- 1. key storm, 100,000 keys ----
-# CVT_SOAK_ASAN=DIR: the sanitizer build tree to use (default build-asan)
+# CVT_SOAK_ASAN=DIR: the sanitizer build tree to use (default build-asan).
+# Under ASan the storm looks for crashes and sanitizer reports; the plain
+# build's run is the one whose memory figures mean something (ASan keeps
+# freed blocks in a quarantine).
+storm() { # BINARY BUILD-DIR
+	echo "# key storm: ${CVT_SOAK_STORM_KEYS:-100000} keys with $1"
+	_start=$(date +%s)
+	CVTBENCH=$1 CVT_BUILD=$2 CVT_STORM_KEYS=${CVT_SOAK_STORM_KEYS:-100000} \
+		CVT_STORM_SEED=${CVT_SOAK_STORM_SEED:-1} CVT_STORM_TIMEOUT=3000 \
+		sh "$CVT_TOP/tests/shell/test_tui_storm.sh" | tee -a "$out"
+	echo "# key storm took $(($(date +%s) - _start)) s"
+}
 asan_build=${CVT_SOAK_ASAN:-$CVT_TOP/build-asan}
-storm_bin=$CVTBENCH storm_build=$CVT_BUILD
 if [ -x "$asan_build/cvtbench" ]; then
-	storm_bin=$asan_build/cvtbench storm_build=$asan_build
+	storm "$asan_build/cvtbench" "$asan_build"
 else
-	echo "# no $asan_build/cvtbench (make asan builds it): the storm runs without sanitizers"
+	echo "# no $asan_build/cvtbench (make asan builds it): the storm runs without sanitizers only"
 fi
-echo "# key storm: 100000 keys with $storm_bin"
-start=$(date +%s)
-CVTBENCH=$storm_bin CVT_BUILD=$storm_build CVT_STORM_KEYS=${CVT_SOAK_STORM_KEYS:-100000} \
-	CVT_STORM_SEED=${CVT_SOAK_STORM_SEED:-1} CVT_STORM_TIMEOUT=3000 \
-	sh "$CVT_TOP/tests/shell/test_tui_storm.sh" | tee -a "$out"
-echo "# key storm took $(($(date +%s) - start)) s"
+storm "$CVTBENCH" "$CVT_BUILD"
 
 # ---- 2. one simulated day at 1000x ----
 keys=':speed 1000<Enter>'

@@ -199,6 +199,17 @@ tui --keys ':set ct 11<Enter>' --dump /dev/null
 tui --keys ':<Up>' --dump "$TMP/hist"
 check "history across sessions (Up recalls)" test "$(row 32 "$TMP/hist")" = ":set ct 11"
 check "history file is mode 600" test "$(stat -c %a "$TMP/state/cvtbench/history")" = 600
+# readline 8.2's callback interface crashed when a prefix key (C-x) ended an
+# incremental search (found by the key storm): now C-x just ends the search
+expect_status "C-r search ended by C-x does not crash" 0 "$CVTBENCH" tui --headless \
+	--keys ':abc<C-r><C-x>a<C-s><C-x>u<Enter>' --dump /dev/null
+tui --keys ':set ct 11<Enter>]<Wait:0.1>:<C-r>ct 1<C-x><Enter><Wait:0.1>' --dump "$TMP/isearch"
+status_has "C-r finds the last command, C-x ends the search, Enter runs it" "$TMP/isearch" "ct 11"
+# in the C locale too, characters beyond ASCII are text at the prompt, not
+# Meta keys (U+010A is the bytes c4 8a: Meta-D, then Meta-C-j, which would
+# switch readline to vi mode)
+LC_ALL=C tui --keys "$(printf ':abc\304\212x')" --dump "$TMP/meta"
+check "C locale: U+010A is typed as text at the prompt" test "$(row 32 "$TMP/meta")" = "$(printf ':abc\304\212x')"
 tui --keys ':set ct 1<Left><Left><BackSpace>k<End>3<Esc>' --dump "$TMP/edit"
 check "Esc closes the prompt" test "$(row 32 "$TMP/edit" | cut -c1)" != ":"
 tui --keys ':set ct 1<Left><Left><BackSpace>k<End>3' --dump "$TMP/edit2"

@@ -25,9 +25,16 @@ mkdir -p "$logs"
 sanitized=no
 case "${CVT_BUILD:-}" in *asan*) sanitized=yes ;; esac
 if ldd "$CVTBENCH" 2>/dev/null | grep -q 'libasan\|libubsan'; then sanitized=yes; fi
-# resident memory may grow this much from the mark to the end (kB): the
-# sanitizer's quarantine holds freed blocks for a while
-if [ "$sanitized" = yes ]; then grow=${CVT_STORM_GROW_KB:-65536}; else grow=${CVT_STORM_GROW_KB:-2048}; fi
+# private memory may grow this much from the mark to the end (kB). ASan
+# keeps freed blocks in a quarantine (256 MB by default) to catch late uses:
+# capped at 16 MB here, so that a growing heap still shows
+if [ "$sanitized" = yes ]; then
+	grow=${CVT_STORM_GROW_KB:-131072}
+	ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}quarantine_size_mb=16"
+	export ASAN_OPTIONS
+else
+	grow=${CVT_STORM_GROW_KB:-2048}
+fi
 
 params=$("$CVTBENCH" params | awk 'NR > 1 { print $1 }' | tr '\n' ' ')
 chans=$("$CVTBENCH" run --set t_end=0.01 --csv - 2>/dev/null | head -1 | tr ',' ' ')

@@ -147,7 +147,7 @@ check "terminal settings restored after q" test "$(cat "$TMP/stty" 2>/dev/null)"
 check "the shell's screen is back after q" wait_screen "PANE-DONE"
 check "no chart left on the screen after q" sh -c "! grep -q 'pulley radii' '$TMP/screen'"
 
-for sig in TERM:15 INT:2 HUP:1; do
+for sig in TERM:15 INT:2 HUP:1 QUIT:3; do
 	num=${sig#*:}
 	sig=${sig%:*}
 	start

@@ -29,7 +29,8 @@ vg() { # NAME ARGS...: runs cvtbench under memcheck, log in $TMP/vg.log
 	(cd "$TMP/cwd" && valgrind -q --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite \
 		--log-file="$TMP/vg.log" "$CVTBENCH" "$@" >"$TMP/vg.out" 2>"$TMP/vg.err")
 	_rc=$?
-	_lost=$(sed -n 's/.*definitely lost: \([0-9,]*\) bytes.*/\1/p' "$TMP/vg.log" | tr -d , | head -1)
+	_lost=$(sed -n 's/.* \([0-9,]*\) bytes in [0-9,]* blocks are definitely lost.*/\1/p' "$TMP/vg.log" |
+		tr -d , | awk '{ n += $1 } END { print n + 0 }')
 	_errs=$(grep -c 'Invalid\|uninitialised\|Mismatched\|overlap' "$TMP/vg.log")
 	if [ "$_rc" -eq 0 ] && [ "${_lost:-0}" -eq 0 ] && [ "$_errs" -eq 0 ]; then
 		ok "valgrind $_name: 0 errors, 0 bytes definitely lost"
@@ -53,3 +54,16 @@ LC_ALL=C awk -v seed=7 -v n=1500 -v step=0.002 -v params="$params" -v chans="$ch
 	-f tests/shell/tui-storm.awk >"$TMP/storm.keys"
 vg "tui --headless with 1500 storm keys" tui --headless --no-init --frame-step 0.002 --dump-every 1 \
 	--script "$TMP/storm.keys" --dump /dev/null
+
+# readline leak pinned: an edited history line dropped later by the
+# 1000-line history (its undo list)
+k=':set ct 1<Enter>:<Up>x<Down><Esc>'
+i=0
+while [ $i -lt 1003 ]; do
+	k="$k:h$i<Enter>"
+	i=$((i + 1))
+done
+printf '%s\n' "$k" >"$TMP/hist.keys"
+rm -rf "$TMP/state"
+vg "an edited history line dropped by the 1000-line history" tui --headless --no-init \
+	--script "$TMP/hist.keys" --dump /dev/null

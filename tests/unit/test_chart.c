@@ -403,6 +403,38 @@ static void test_grid_text(void **state)
 	free(txt);
 }
 
+/* One row as text (what headless dumps write) equals that row of the whole text. */
+static void test_grid_row_text(void **state)
+{
+	(void)state;
+	struct cvt_grid g;
+	assert_int_equal(cvt_grid_init(&g, 5, 3, NULL), 0);
+	cvt_grid_text(&g, 1, 0, -1, "\xe2\x86\x92x", 0, 0);
+	cvt_grid_put(&g, 4, 2, '#', 0, 0);
+	char buf[CVT_GRID_ROW_BYTES(5)];
+	assert_int_equal(cvt_grid_row_text(&g, 0, buf), 6);
+	assert_string_equal(buf, " \xe2\x86\x92x\n");   /* trailing blanks removed */
+	assert_int_equal(cvt_grid_row_text(&g, 1, buf), 1);
+	assert_string_equal(buf, "\n");
+	assert_int_equal(cvt_grid_row_text(&g, 2, buf), 6);
+	assert_string_equal(buf, "    #\n");
+	assert_int_equal(cvt_grid_row_text(&g, 3, buf), 0);   /* outside */
+	assert_int_equal(cvt_grid_row_text(&g, -1, buf), 0);
+	char *txt = cvt_grid_to_text(&g);
+	assert_non_null(txt);
+	assert_string_equal(txt, " \xe2\x86\x92x\n\n    #\n");
+	free(txt);
+	/* a full row of 4-byte characters fits the documented size */
+	struct cvt_grid w;
+	assert_int_equal(cvt_grid_init(&w, 3, 1, NULL), 0);
+	for (int x = 0; x < 3; x++)
+		cvt_grid_put(&w, x, 0, 0x1f600, 0, 0);
+	char big[CVT_GRID_ROW_BYTES(3)];
+	assert_int_equal(cvt_grid_row_text(&w, 0, big), 13);
+	cvt_grid_free(&w);
+	cvt_grid_free(&g);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -418,6 +450,7 @@ int main(void)
 		cmocka_unit_test(test_sliding_window),
 		cmocka_unit_test(test_too_small_gets_title_only),
 		cmocka_unit_test(test_grid_text),
+		cmocka_unit_test(test_grid_row_text),
 	};
 	return cmocka_run_group_tests(tests, setup, teardown);
 }
