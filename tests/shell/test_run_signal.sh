@@ -55,6 +55,10 @@ check "ignored SIGHUP: the run completes" test $? -eq 0 -a "$(wc -l <"$TMP/nohup
 
 # sweep and SIGTERM (SIGINT: test_sweep_signal.sh): the workers stop, the
 # rows complete so far stay whole, exit status 143
+# empty them first: the wait below must not see an older file before the
+# (slow-starting, under ASan) sweep truncates it
+: >"$TMP/sw.csv"
+: >"$TMP/sw.err"
 $CVTBENCH sweep --vary seed=0:19999:1 --set t_end=1 --metric peak_twist --jobs 2 >"$TMP/sw.csv" 2>"$TMP/sw.err" &
 pid=$!
 n=0
