@@ -47,30 +47,41 @@ static int child(char *const argv[], double *cpu, long *rss_kb)
 	return WIFEXITED(status) && WEXITSTATUS(status) == 0 ? 0 : -1;
 }
 
+/* Median CPU ms of RUNS default runs; with_metrics adds the analysis keys'
+ * histories and spectrum (settle_time, osc_freq_hz) to the summary. */
+static double median_run(const struct cvt_params *p, int with_metrics, struct cvt_summary *s)
+{
+	double t[RUNS];
+	for (int r = 0; r < RUNS; r++) {
+		double t0 = cpu_ms();
+		struct cvt_sim *sim;
+		if (cvt_sim_create(&sim, p, NULL))
+			exit(1);
+		cvt_summary_init(s);
+		s->no_history = !with_metrics;
+		cvt_summary_attach(s, sim, NULL);
+		if (cvt_sim_advance(sim, p->t_end, 1, NULL))
+			exit(1);
+		cvt_sim_flush(sim);
+		cvt_summary_finish(s, sim);
+		cvt_sim_free(sim);
+		t[r] = cpu_ms() - t0;
+	}
+	qsort(t, RUNS, sizeof t[0], cmp);
+	return t[RUNS / 2];
+}
+
 int main(int argc, char **argv)
 {
 	const char *bin = argc > 1 ? argv[1] : "build/cvtbench";
 	struct cvt_params p;
 	struct cvt_summary s;
-	double t[RUNS];
 	cvt_params_default(&p);
-	for (int r = 0; r < RUNS; r++) {
-		double t0 = cpu_ms();
-		struct cvt_sim *sim;
-		if (cvt_sim_create(&sim, &p, NULL))
-			return 1;
-		cvt_summary_init(&s);
-		cvt_summary_attach(&s, sim, NULL);
-		if (cvt_sim_advance(sim, p.t_end, 1, NULL))
-			return 1;
-		cvt_sim_flush(sim);
-		cvt_summary_finish(&s, sim);
-		cvt_sim_free(sim);
-		t[r] = cpu_ms() - t0;
-	}
-	qsort(t, RUNS, sizeof t[0], cmp);
-	printf("default run, summary only, in process: median %.3f ms CPU (min %.3f, %d runs; target <= 0.75 ms)\n",
-	       t[RUNS / 2], t[0], RUNS);
+	double keys8 = median_run(&p, 0, &s);
+	double all = median_run(&p, 1, &s);
+	printf("default run, MODEL.md summary keys, in process: median %.3f ms CPU (%d runs; target <= 0.75 ms)\n",
+	       keys8, RUNS);
+	printf("default run, all summary keys (with the analysis metrics): median %.3f ms CPU\n", all);
 	printf("CVODE steps %ld, rhs evaluations %ld, energy residual %.2g\n", s.steps, s.rhs_evals,
 	       s.energy_residual);
 	double cpu;
