@@ -24,7 +24,8 @@ int cvt_cli_failf(int status, const char *fmt, ...)
 
 int cvt_cli_flush_stdout(void)
 {
-	errno = 0;
+	/* errno is left alone: an earlier write's failure (ENOSPC) is the reason
+	 * when this last flush has nothing left to fail on */
 	if (fflush(stdout) == 0 && !ferror(stdout))
 		return 0;
 	return cvt_cli_failf(1, "cannot write standard output: %s", strerror(errno ? errno : EIO));

@@ -276,8 +276,8 @@ int cvt_cli_run(int argc, char **argv)
 		char *text = cvt_text_chart_render(&chart, cvt_sim_time(sim), &err);
 		if (!text)
 			status = cvt_cli_fail(1, &err);
-		else if ((errno = 0, fputs(text, stdout) < 0) || fflush(stdout))
-			status = cvt_cli_failf(1, "cannot write standard output: %s", strerror(errno ? errno : EIO));
+		else if ((errno = 0, fputs(text, stdout)), cvt_cli_flush_stdout())
+			status = 1;
 		free(text);
 	}
 done:

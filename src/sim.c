@@ -269,7 +269,6 @@ static void plan_roots(struct cvt_sim *sim)
  * 1 J. With u controlled directly the analytic spring limit is met to
  * 7e-8 rad at the default rtol.
  */
-static const double weight_rel[CVT_NY] = { 1, 1, 1, 1, 1, 1, 1, 1, 1, 1 };
 static const double weight_abs[CVT_NY] = { 1e-2, 1, 1e-1, 1, 1, 1, 1, 1, 1, 1 };
 static int weights_cb(N_Vector yv, N_Vector wv, void *user)
 {
@@ -277,7 +276,7 @@ static int weights_cb(N_Vector yv, N_Vector wv, void *user)
 	const double *y = N_VGetArrayPointer(yv);
 	double *w = N_VGetArrayPointer(wv), rtol = sim->model.p.rtol;
 	for (int k = 0; k < CVT_NY; k++)
-		w[k] = 1 / (rtol * (weight_rel[k] * fabs(y[k]) + weight_abs[k]));
+		w[k] = 1 / (rtol * (fabs(y[k]) + weight_abs[k]));
 	return 0;
 }
 
