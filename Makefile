@@ -1,8 +1,12 @@
 # cvtbench — see README.md. `make run` and `make test` are all a newcomer needs.
 #
-# Sources are discovered: every src/*.c but main.c goes into build/libcvtbench.a,
-# every tests/unit/test_*.c becomes a cmocka binary, every tests/shell/*.sh a
-# shell test. Adding a module or a test needs no change here.
+# Sources are discovered by layer (README, Layout): src/core/*.c builds
+# build/libcvtcore.a, which links only SUNDIALS and libm; every other
+# src/LAYER/*.c but src/cli/main.c goes into build/libcvtbench.a. Each
+# tests/unit/core/test_*.c links libcvtcore.a alone (so the core cannot come to
+# depend on curses, readline or process code without the build failing), every
+# other tests/unit/test_*.c links both; every tests/shell/*.sh is a shell test.
+# Adding a module or a test needs no change here.
 
 PREFIX ?= /usr/local
 DESTDIR ?=
@@ -23,11 +27,20 @@ LDLIBS = $(LDLIBS_FRONT) $(LDLIBS_CORE)
 VERSION := $(shell cat VERSION 2>/dev/null || echo 0.0.0)
 CPPFLAGS += -DCVT_VERSION='"$(VERSION)"'
 
-LIB_SRC := $(filter-out src/main.c,$(wildcard src/*.c))
-LIB_OBJ := $(LIB_SRC:src/%.c=$(BUILD)/obj/%.o)
-MAIN_OBJ := $(BUILD)/obj/main.o
+LAYERS := core lang analysis render process tui cli
+CORE_SRC := $(wildcard src/core/*.c)
+CORE_OBJ := $(CORE_SRC:src/%.c=$(BUILD)/obj/%.o)
+FRONT_SRC := $(filter-out src/cli/main.c,$(wildcard $(patsubst %,src/%/*.c,$(filter-out core,$(LAYERS)))))
+FRONT_OBJ := $(FRONT_SRC:src/%.c=$(BUILD)/obj/%.o)
+LIB_SRC := $(CORE_SRC) $(FRONT_SRC)
+LIB_OBJ := $(CORE_OBJ) $(FRONT_OBJ)
+MAIN_OBJ := $(BUILD)/obj/cli/main.o
+CORE_LIB := $(BUILD)/libcvtcore.a
+FRONT_LIB := $(BUILD)/libcvtbench.a
+UNIT_CORE_SRC := $(wildcard tests/unit/core/test_*.c)
+UNIT_CORE_BIN := $(UNIT_CORE_SRC:tests/unit/core/%.c=$(BUILD)/tests/%)
 UNIT_SRC := $(wildcard tests/unit/test_*.c)
-UNIT_BIN := $(UNIT_SRC:tests/unit/%.c=$(BUILD)/tests/%)
+UNIT_BIN := $(UNIT_SRC:tests/unit/%.c=$(BUILD)/tests/%) $(UNIT_CORE_BIN)
 BIN := $(BUILD)/cvtbench
 
 .PHONY: all deps run test asan bench install uninstall clean check-build
@@ -39,19 +52,26 @@ all: deps $(BIN)
 deps:
 	@./tests/deps.sh
 
-$(BUILD)/obj/%.o: src/%.c | $(BUILD)/obj
+$(BUILD)/obj/%.o: src/%.c
+	@mkdir -p $(@D)
 	$(CC) $(CPPFLAGS) $(ALL_CFLAGS) $(SAN) -c -o $@ $<
 
-$(BUILD)/libcvtbench.a: $(LIB_OBJ)
+$(CORE_LIB): $(CORE_OBJ)
 	$(AR) rcs $@ $^
 
-$(BIN): $(MAIN_OBJ) $(BUILD)/libcvtbench.a
+$(FRONT_LIB): $(FRONT_OBJ)
+	$(AR) rcs $@ $^
+
+$(BIN): $(MAIN_OBJ) $(FRONT_LIB) $(CORE_LIB)
 	$(CC) $(ALL_CFLAGS) $(SAN) -o $@ $^ $(LDFLAGS) $(LDLIBS)
 
-$(BUILD)/tests/%: tests/unit/%.c $(BUILD)/libcvtbench.a | $(BUILD)/tests
-	$(CC) $(CPPFLAGS) $(ALL_CFLAGS) $(SAN) -o $@ $< $(BUILD)/libcvtbench.a $(LDFLAGS) -lcmocka $(LDLIBS)
+$(BUILD)/tests/%: tests/unit/core/%.c $(CORE_LIB) | $(BUILD)/tests
+	$(CC) $(CPPFLAGS) -Itests/unit $(ALL_CFLAGS) $(SAN) -o $@ $< $(CORE_LIB) $(LDFLAGS) -lcmocka $(LDLIBS_CORE)
 
-$(BUILD)/obj $(BUILD)/tests:
+$(BUILD)/tests/%: tests/unit/%.c $(FRONT_LIB) $(CORE_LIB) | $(BUILD)/tests
+	$(CC) $(CPPFLAGS) $(ALL_CFLAGS) $(SAN) -o $@ $< $(FRONT_LIB) $(CORE_LIB) $(LDFLAGS) -lcmocka $(LDLIBS)
+
+$(BUILD)/tests:
 	mkdir -p $@
 
 run: all
@@ -69,8 +89,8 @@ asan: deps
 bench: all $(BUILD)/bench_run
 	@BUILD=$(BUILD) ./tests/bench.sh
 
-$(BUILD)/bench_run: tests/bench/bench_run.c $(BUILD)/libcvtbench.a
-	$(CC) $(CPPFLAGS) $(ALL_CFLAGS) -o $@ $< $(BUILD)/libcvtbench.a $(LDFLAGS) $(LDLIBS)
+$(BUILD)/bench_run: tests/bench/bench_run.c $(FRONT_LIB) $(CORE_LIB)
+	$(CC) $(CPPFLAGS) $(ALL_CFLAGS) -o $@ $< $(FRONT_LIB) $(CORE_LIB) $(LDFLAGS) $(LDLIBS)
 
 install: all
 	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/man/man1 $(DESTDIR)$(PREFIX)/share/man/man5

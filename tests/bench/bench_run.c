@@ -12,7 +12,7 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "cvtbench/summary.h"
+#include "cvtbench/analysis/summary.h"
 
 #define RUNS 41
 

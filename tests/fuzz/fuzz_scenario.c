@@ -19,8 +19,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cvtbench/command.h"
-#include "cvtbench/scenario.h"
+#include "cvtbench/lang/command.h"
+#include "cvtbench/lang/scenario.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 

@@ -38,7 +38,7 @@ check "csv to stdout" test "$(wc -l <"$TMP/stdout.csv")" -eq 4
 
 # every parameter: default inside its range, and every kind of bad value refused
 $CVTBENCH params >"$TMP/params"
-nrows=$(grep -c '^	REAL(\|^	WORD(' src/params.c)
+nrows=$(grep -c '^	REAL(\|^	WORD(' src/core/params.c)
 check "params lists every row of the table ($nrows)" test "$(tail -n +2 "$TMP/params" | wc -l)" -eq "$nrows"
 tail -n +2 "$TMP/params" | while read -r name def unit range rest; do
 	case "$range" in

@@ -4,7 +4,7 @@
 . tests/shell/lib.sh
 
 F=build-fuzz/fuzz_scenario
-if [ ! -x "$F" ] || [ src/command.c -nt "$F" ] || [ src/scenario.c -nt "$F" ] ||
+if [ ! -x "$F" ] || [ src/lang/command.c -nt "$F" ] || [ src/lang/scenario.c -nt "$F" ] ||
 	[ tests/fuzz/fuzz_scenario.c -nt "$F" ]; then
 	ok "fuzz # SKIP harness not built or stale (make fuzz)"
 	exit 0

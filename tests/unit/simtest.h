@@ -3,7 +3,7 @@
 #define CVT_TEST_SIMTEST_H
 #include <stdlib.h>
 #include <string.h>
-#include "cvtbench/sim.h"
+#include "cvtbench/core/sim.h"
 
 struct recording {
 	struct cvt_point *pts;

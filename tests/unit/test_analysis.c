@@ -13,7 +13,7 @@
 #include <math.h>
 #include <stdlib.h>
 
-#include "cvtbench/analysis.h"
+#include "cvtbench/analysis/analysis.h"
 
 #define PI 3.14159265358979323846
 

@@ -12,7 +12,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cvtbench/chart.h"
+#include "cvtbench/render/chart.h"
 
 #define W 60
 #define H 14

@@ -6,7 +6,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "cvtbench/command.h"
+#include "cvtbench/lang/command.h"
 
 static struct cvt_command parse_ok(const char *line, enum cvt_origin origin)
 {

@@ -10,8 +10,8 @@
 
 #include <dirent.h>
 
-#include "cvtbench/scenario.h"
-#include "cvtbench/sim.h"
+#include "cvtbench/lang/scenario.h"
+#include "cvtbench/core/sim.h"
 
 /* the fuzz harness, replayed over its corpus below */
 #include "../fuzz/fuzz_scenario.c"

@@ -5,7 +5,7 @@
  */
 #include "cmocka_all.h"
 #include "simtest.h"
-#include "cvtbench/summary.h"
+#include "cvtbench/analysis/summary.h"
 
 #define PI 3.14159265358979323846
 

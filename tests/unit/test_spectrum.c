@@ -12,7 +12,7 @@
 #include <math.h>
 #include <stdlib.h>
 
-#include "cvtbench/spectrum.h"
+#include "cvtbench/analysis/spectrum.h"
 
 #define PI 3.14159265358979323846
 

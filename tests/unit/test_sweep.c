@@ -17,7 +17,7 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "cvtbench/sweep.h"
+#include "cvtbench/analysis/sweep.h"
 
 static void test_axis_list_and_range(void **state)
 {

@@ -1,0 +1,29 @@
+/*
+ * The one channel table (MODEL.md section 8). Each row: name, SI unit (CSV),
+ * display unit and scale (charts, TUI), help, and how to compute it from a
+ * struct cvt_point. It drives CSV columns, chart names, --channel and
+ * completion: adding a channel is adding one row.
+ */
+#ifndef CVTBENCH_CHANNELS_H
+#define CVTBENCH_CHANNELS_H
+
+#include <stddef.h>
+#include "cvtbench/core/model.h"
+
+struct cvt_channel_info {
+	const char *name;
+	const char *unit;          /* of the value get() returns (CSV) */
+	const char *display_unit;  /* charts: value * display_scale */
+	double display_scale;
+	int needs_geometry;        /* point must have been made with geometry */
+	const char *help;
+	double (*get)(const struct cvt_point *pt);
+};
+
+const struct cvt_channel_info *cvt_channel_table(size_t *n);
+/* Index in the table or -1. */
+int cvt_channel_find(const char *name);
+/* NULL-terminated list of channel names (for suggestions, completion). */
+const char *const *cvt_channel_names(void);
+
+#endif

@@ -1,0 +1,37 @@
+/*
+ * Belt and pulley geometry (MODEL.md section 4). Pure functions, outputs only:
+ * the dynamics never needs the radii.
+ *
+ *   (pi - 2 delta) rp + (pi + 2 delta) rs + 2 a cos delta = L      [18]
+ *   rs - rp = a sin delta,  rp = i rs                               [19] [20]
+ */
+#ifndef CVTBENCH_GEOMETRY_H
+#define CVTBENCH_GEOMETRY_H
+
+#include "cvtbench/core/error.h"
+
+struct cvt_geometry {
+	double ratio;
+	double delta;            /* belt inclination, rad */
+	double rp, rs;           /* pitch radii, m */
+	double wrap_p, wrap_s;   /* wrap angles pi -/+ 2 delta, rad */
+	double drs_dratio;       /* d rs / d i, m */
+	double drp_dratio;       /* d rp / d i, m */
+};
+
+/*
+ * Solves [18]-[20] for the given ratio with a safeguarded Newton iteration on
+ * rs (the belt length is monotone in rs). Fails, leaving g untouched, when no
+ * geometry exists (L <= 2a, ratio <= 0, or the belt cannot reach).
+ */
+int cvt_geometry_solve(double a, double L, double ratio,
+		       struct cvt_geometry *g, struct cvt_error *err);
+
+/* Left side of [18] for the given radii (delta from [19]): the belt length. */
+double cvt_geometry_belt_length(double a, double rp, double rs);
+
+/* Radius rates [34], [36] for a ratio rate di/dt. */
+void cvt_geometry_rates(const struct cvt_geometry *g, double ratio_rate,
+			double *rp_dot, double *rs_dot);
+
+#endif

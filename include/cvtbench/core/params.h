@@ -1,0 +1,142 @@
+/*
+ * The one parameter table (MODEL.md section 6).
+ *
+ * Each row names a field of struct cvt_params, its unit at the edges, the
+ * factor from that unit to SI, default, allowed range and help text. The
+ * table drives validation, `set`, completion, `cvtbench params` and the man
+ * page: adding a parameter is adding one row (and the field).
+ *
+ * Values cross the API in *user units* (rpm, deg, %) and are stored in SI.
+ */
+#ifndef CVTBENCH_PARAMS_H
+#define CVTBENCH_PARAMS_H
+
+#include <stddef.h>
+#include "cvtbench/core/error.h"
+
+enum cvt_eta_mode { CVT_ETA_DISSIPATIVE, CVT_ETA_PAPER };
+enum cvt_bf_law { CVT_BF_LINEAR, CVT_BF_QUADRATIC };
+enum cvt_engine { CVT_ENGINE_POWER, CVT_ENGINE_TORQUE, CVT_ENGINE_OFF };
+enum cvt_load { CVT_LOAD_SMOOTH, CVT_LOAD_ROUGH, CVT_LOAD_IRREGULAR };
+
+/* All SI. Word-valued parameters are ints holding the enum above. */
+struct cvt_params {
+	double Jf, Jv, kt, ct, eta;
+	int eta_mode;
+	double bf;
+	int bf_law;
+	int engine;
+	double Pmax, Tmax, w_idle; /* w_idle in rad/s */
+	double w0;                 /* initial primary speed, rad/s */
+	double mass, rw, cd, rho, area, crr;
+	double grade;              /* rise over run (0.05 for 5 %) */
+	int load;
+	double rough_amp;
+	int rough_clip;            /* 1: rolling resistance never negative */
+	double bump_height, seed;
+	double a, L, alpha;        /* alpha in rad */
+	double rate, ratio0, ratio_min, ratio_max;
+	double t_end, rtol;
+};
+
+enum cvt_param_kind { CVT_PARAM_REAL, CVT_PARAM_WORD };
+
+/* flags */
+#define CVT_PARAM_OPEN_MIN 1u  /* range excludes min: (min, max] */
+#define CVT_PARAM_INTEGER  2u  /* value must be a whole number */
+
+struct cvt_param_info {
+	const char *name;
+	enum cvt_param_kind kind;
+	const char *unit;     /* user unit, ASCII ("N*m*s/rad", "rpm", "-") */
+	double to_si;         /* SI value = user value * to_si (0 for words) */
+	double def, min, max; /* user units; for words: default index, 0, nwords-1 */
+	unsigned flags;
+	const char *const *words; /* NULL-terminated, words only */
+	size_t offset;        /* of the double or int in struct cvt_params */
+	const char *help;
+};
+
+/* The table, in the order of MODEL.md section 6; *n receives its length. */
+const struct cvt_param_info *cvt_param_table(size_t *n);
+
+/* Exact, case-sensitive lookup; NULL when there is no such parameter. */
+const struct cvt_param_info *cvt_param_find(const char *name);
+
+/*
+ * The closest known name by edit distance when it is close enough to be a
+ * plausible typo, else NULL. Used for "did you mean" in every front end.
+ * `names` is a NULL-terminated list; cvt_param_suggest uses the table.
+ */
+const char *cvt_suggest(const char *word, const char *const *names);
+const char *cvt_param_suggest(const char *name);
+
+/* Fills p with every row's default. */
+void cvt_params_default(struct cvt_params *p);
+
+/* Current value in user units (for words: the index). */
+double cvt_param_get(const struct cvt_params *p, const struct cvt_param_info *pi);
+
+/* The word of a word-valued parameter's current value. */
+const char *cvt_param_word(const struct cvt_params *p, const struct cvt_param_info *pi);
+
+/*
+ * Parses text as a value for pi in user units: a number in C syntax for
+ * reals, one of the words for words. Fails on malformed text, NaN/inf,
+ * trailing junk, an unknown word. Does not check the range.
+ */
+int cvt_param_parse(const struct cvt_param_info *pi, const char *text,
+		    double *value, struct cvt_error *err);
+
+/* Checks a user-unit value against the row's range and integrality. */
+int cvt_param_check(const struct cvt_param_info *pi, double value,
+		    struct cvt_error *err);
+
+/*
+ * Checks then stores a user-unit value; p is unchanged on failure. Does not
+ * check cross-parameter constraints (see cvt_params_validate).
+ */
+int cvt_param_set(struct cvt_params *p, const struct cvt_param_info *pi,
+		  double value, struct cvt_error *err);
+
+/* Parses "NAME=VALUE" and sets it (the --set option). */
+int cvt_param_assign(struct cvt_params *p, const char *assignment,
+		     struct cvt_error *err);
+
+/*
+ * Every row in range plus the constraints between parameters
+ * (ratio_min <= ratio_max, ratio0 within them, belt geometry exists).
+ */
+int cvt_params_validate(const struct cvt_params *p, struct cvt_error *err);
+
+/* The same for a change after t = 0, where ratio0 no longer matters. */
+int cvt_params_validate_running(const struct cvt_params *p, struct cvt_error *err);
+
+/*
+ * A ratio the schedule may be sent to (`ratio X`): within
+ * [ratio_min, ratio_max], where cvt_params_validate guarantees a geometry.
+ */
+int cvt_params_check_ratio(const struct cvt_params *p, double ratio, struct cvt_error *err);
+
+/* Formats a user-unit value as the table shows it ("%g", or the word). */
+void cvt_param_format(const struct cvt_param_info *pi, double value,
+		      char *buf, size_t size);
+
+/* Range as text: "[0, 1e+05]" or "(0, 1]", or the word list "smooth|rough". */
+void cvt_param_format_range(const struct cvt_param_info *pi, char *buf, size_t size);
+
+/*
+ * Parses "FROM:TO:STEP" (STEP > 0, FROM <= TO) into a count of points that
+ * includes TO when it lies on the grid (within 1e-9 of a step).
+ */
+int cvt_parse_range(const char *text, double *from, double *to, double *step,
+				    long *count, struct cvt_error *err);
+
+/* Point k of such a range: from + k step rounded to 12 significant digits,
+ * so 0.1:1:0.3 ends at exactly 1 rather than 1.0000000000000002. */
+double cvt_range_value(double from, double step, long k);
+
+/* Parses a whole number of C syntax ("0.25", "2e3") strictly: no junk, finite. */
+int cvt_parse_number(const char *text, double *out);
+
+#endif

@@ -1,0 +1,98 @@
+/*
+ * The simulator: CVODE over the model, with samplers, events and restarts.
+ *
+ * Time model. cvt_sim_time() is the time up to which the run is complete:
+ * every sample strictly before it has been delivered, and commands (set,
+ * ratio) apply exactly at it. Samples are taken from the solver's dense
+ * output at exact multiples of each sampler's interval, so the interval never
+ * changes the trajectory. A sample at exactly a command's time shows the
+ * values after the command.
+ *
+ * The integrator stops exactly at every discontinuity: ratio kinks and
+ * requested stops (stop time), the efficiency switch at T_s = 0, the engine
+ * idle governor and bump edges (root finding), and restarts there.
+ *
+ * Ownership: the sim owns its CVODE memory and a copy of the parameters;
+ * sampler contexts belong to the caller and must outlive the sim.
+ * Failure: every function returning int returns 0 or -1 with err filled.
+ * After a solver failure the sim stays at the time of failure.
+ */
+#ifndef CVTBENCH_SIM_H
+#define CVTBENCH_SIM_H
+
+#include "cvtbench/core/model.h"
+#include "cvtbench/core/error.h"
+
+struct cvt_sim;
+
+typedef void (*cvt_sample_fn)(void *ctx, const struct cvt_point *pt);
+
+#define CVT_SIM_MAX_SAMPLERS 8
+
+/* Validates p and sets up the initial state at t = 0. */
+int cvt_sim_create(struct cvt_sim **out, const struct cvt_params *p,
+		   struct cvt_error *err);
+void cvt_sim_free(struct cvt_sim *sim);
+
+/* Sampler flags. */
+#define CVT_SAMPLE_GEOMETRY 1u /* fill geom, rp_dot, rs_dot, vax_* (a root solve) */
+#define CVT_SAMPLE_LIGHT    2u /* only t, the mechanical state y[0..CVT_Y_X], ratio,
+				* ratio_rate, twist_rate, T_s, T_p, v; the rest (the
+				* ledger too) is NAN: for 1 ms grids (summary, metrics) */
+
+/*
+ * Delivers a sample at every t = k * every (k = 0, 1, ...) from now on.
+ * flags: CVT_SAMPLE_* (0: every field but geometry). Fails on a bad
+ * interval or too many samplers.
+ */
+int cvt_sim_add_sampler(struct cvt_sim *sim, double every, unsigned flags,
+			cvt_sample_fn fn, void *ctx, struct cvt_error *err);
+
+double cvt_sim_time(const struct cvt_sim *sim);
+const struct cvt_params *cvt_sim_params(const struct cvt_sim *sim);
+const struct cvt_model *cvt_sim_model(const struct cvt_sim *sim);
+
+/*
+ * Integrates to time t (>= cvt_sim_time) delivering every sample before t.
+ * With stop_exactly the solver lands on t (use it when a command follows);
+ * without, it may step past t and interpolate (the live TUI's frames), so the
+ * step sequence is the same as if t had not been asked for.
+ */
+int cvt_sim_advance(struct cvt_sim *sim, double t, int stop_exactly,
+		    struct cvt_error *err);
+
+/*
+ * A time the solver must land on exactly even when advancing without
+ * stop_exactly (INFINITY: none). Players set it to their next command's time
+ * so that a run advanced frame by frame takes the same steps as a run
+ * advanced command to command: live and headless trajectories are identical.
+ */
+void cvt_sim_set_next_stop(struct cvt_sim *sim, double t);
+
+/* Delivers the samples at exactly the current time (the end of a run). */
+void cvt_sim_flush(struct cvt_sim *sim);
+
+/* Sets a parameter (user units) at the current time; validated, restarts. */
+int cvt_sim_set(struct cvt_sim *sim, const struct cvt_param_info *pi,
+		double value, struct cvt_error *err);
+
+enum cvt_ratio_command { CVT_ACCELERATE, CVT_DECELERATE, CVT_HOLD, CVT_RATIO };
+/* Ratio command at the current time; value only for CVT_RATIO. */
+int cvt_sim_ratio(struct cvt_sim *sim, enum cvt_ratio_command cmd, double value,
+		  struct cvt_error *err);
+
+/* The state at the current time, with geometry. */
+void cvt_sim_point(struct cvt_sim *sim, struct cvt_point *pt);
+
+/* Solver work so far (over all restarts). */
+long cvt_sim_steps(const struct cvt_sim *sim);
+long cvt_sim_rhs_evals(const struct cvt_sim *sim);
+
+/*
+ * Relative error of the energy balance of MODEL.md section 7 at the current
+ * time: |imbalance| / max(E_e, |dKE|, 1 J). Stored-energy jumps caused by
+ * parameter changes mid-run (kt, Jf, Jv) count as work done on the system.
+ */
+double cvt_sim_energy_residual(struct cvt_sim *sim);
+
+#endif

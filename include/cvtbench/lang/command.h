@@ -1,0 +1,283 @@
+/*
+ * The one command language (man cvtbench-scenario(5)): scenario files, the
+ * workbench prompt and key bindings all go through cvt_command_parse and
+ * cvt_command_exec. There is no other parser and no other executor.
+ *
+ *   set NAME VALUE       VALUE absolute, or relative: +X -X *X /X; =X is
+ *                        absolute too (write `=-3` for a negative value)
+ *   accelerate | decelerate | hold | ratio X
+ *   load smooth|rough|irregular     end T     include FILE
+ *   at T COMMAND         run COMMAND at simulation time T
+ *   bind KEY COMMAND...  chart CHANNEL...  window T  layout next|N
+ *   scale auto|fixed|toggle  braille on|off|toggle  speed X|*X|/X
+ *   pause [on|off|toggle]  resume  step  restart  record on|off|toggle
+ *   prompt  help [TOPIC]  quit  save FILE  csv FILE
+ *
+ * Lexical rules: words are separated by blanks (space, tab, CR, VT, FF); a
+ * `#` at the start of a word starts a comment; a word may be double-quoted
+ * ("my file.scn", with \" and \\ escapes). Columns are 1-based byte offsets.
+ *
+ * Scope. Every row of the command table says where the command may appear:
+ *   - model commands (set, accelerate, decelerate, hold, ratio, load, end,
+ *     at) run everywhere; `include` only in files;
+ *   - display commands (bind, chart, window, layout, scale, braille, speed)
+ *     are accepted in files too, so a scenario or the workbench's init file
+ *     can set up its view; headless runs ignore them; they cannot be timed;
+ *   - live commands (pause, resume, step, restart, record, prompt, help,
+ *     quit, save, csv) work only in the workbench (prompt and keys); in a
+ *     file they are the error "'pause' works only in the workbench".
+ * Timing: only set, accelerate, decelerate, hold, ratio and load can follow
+ * `at`, and `set t_end` cannot (the run length is fixed when a run starts).
+ *
+ * Memory: a parsed struct cvt_command owns one heap block holding its string
+ * arguments; release it with cvt_command_clear. Copying the struct by value
+ * moves that ownership (arrays of commands may be sorted by value).
+ */
+#ifndef CVTBENCH_COMMAND_H
+#define CVTBENCH_COMMAND_H
+
+#include <stddef.h>
+#include "cvtbench/core/error.h"
+#include "cvtbench/core/params.h"
+
+struct cvt_sim;
+
+#define CVT_LINE_MAX 4096         /* bytes of one line, without its end */
+#define CVT_COMMAND_MAX_ARGS 16   /* string arguments of one command */
+#define CVT_SPEED_MIN 0.1         /* workbench speed factor range */
+#define CVT_SPEED_MAX 1000.0
+#define CVT_WINDOW_MAX 3600.0     /* chart window, s */
+
+enum cvt_command_kind {
+	/* model commands */
+	CVT_CMD_SET, CVT_CMD_ACCELERATE, CVT_CMD_DECELERATE, CVT_CMD_HOLD,
+	CVT_CMD_RATIO, CVT_CMD_LOAD, CVT_CMD_END, CVT_CMD_INCLUDE,
+	/* display commands */
+	CVT_CMD_BIND, CVT_CMD_CHART, CVT_CMD_WINDOW, CVT_CMD_LAYOUT,
+	CVT_CMD_SCALE, CVT_CMD_BRAILLE, CVT_CMD_SPEED,
+	/* live commands */
+	CVT_CMD_PAUSE, CVT_CMD_RESUME, CVT_CMD_STEP, CVT_CMD_RESTART,
+	CVT_CMD_RECORD, CVT_CMD_PROMPT, CVT_CMD_HELP, CVT_CMD_QUIT,
+	CVT_CMD_SAVE, CVT_CMD_CSV,
+	CVT_CMD_COUNT
+};
+
+/* How a number applies to the current value: =X (or X), +X, -X, *X, /X. */
+enum cvt_set_op { CVT_OP_ABS, CVT_OP_ADD, CVT_OP_SUB, CVT_OP_MUL, CVT_OP_DIV };
+
+/* on|off|toggle; for `scale`, ON is auto and OFF is fixed. */
+enum cvt_switch { CVT_SWITCH_ON, CVT_SWITCH_OFF, CVT_SWITCH_TOGGLE };
+
+/* Where a line comes from: decides which commands are allowed. */
+enum cvt_origin {
+	CVT_ORIGIN_FILE,    /* scenario file, init file, stdin */
+	CVT_ORIGIN_PROMPT,  /* the workbench prompt and key bindings */
+};
+
+/* scope flags of a table row */
+#define CVT_SCOPE_FILE   1u   /* allowed in files */
+#define CVT_SCOPE_PROMPT 2u   /* allowed at the prompt and in bindings */
+#define CVT_SCOPE_TIMED  4u   /* may follow `at` */
+#define CVT_SCOPE_FRONT  8u   /* executed by the front end (ops), not the sim */
+
+/* Key codes of `bind`: printable ASCII (including ' ') is itself, Ctrl-A..Z
+ * is 1..26 (<C-a>), named keys are CVT_KEY_NAMED + k in this order. */
+#define CVT_KEY_NAMED 0x100
+enum cvt_named_key {
+	CVT_KEY_UP = CVT_KEY_NAMED, CVT_KEY_DOWN, CVT_KEY_LEFT, CVT_KEY_RIGHT,
+	CVT_KEY_ENTER, CVT_KEY_TAB, CVT_KEY_ESC, CVT_KEY_BACKSPACE,
+	CVT_KEY_HOME, CVT_KEY_END, CVT_KEY_PAGEUP, CVT_KEY_PAGEDOWN,
+	CVT_KEY_INSERT, CVT_KEY_DELETE,
+	CVT_KEY_F1, CVT_KEY_F2, CVT_KEY_F3, CVT_KEY_F4, CVT_KEY_F5, CVT_KEY_F6,
+	CVT_KEY_F7, CVT_KEY_F8, CVT_KEY_F9, CVT_KEY_F10, CVT_KEY_F11, CVT_KEY_F12,
+	CVT_KEY_LIMIT
+};
+
+struct cvt_command {
+	enum cvt_command_kind kind;
+	/* set, load, end: the parameter row (load and end use `load`, `t_end`) */
+	const struct cvt_param_info *param;
+	enum cvt_set_op op;       /* set, speed */
+	double value;             /* set/load/end (user units; word index),
+				     ratio, window, speed; layout: 0 = next, else N */
+	enum cvt_switch sw;       /* scale, braille, record, pause (resume: OFF) */
+	int key;                  /* bind: key code (see above) */
+	int timed;                /* has `at` */
+	double at;                /* the `at` time, s (0 when not timed) */
+	/*
+	 * String arguments, pointing into `strings`:
+	 *   include/save/csv: argv[0] the path as written (unquoted);
+	 *   chart: the channel names; help: argv[0] topic (argc 0: none);
+	 *   bind: argv[0] the canonical key name ("<Up>", "a"), argv[1] the
+	 *   bound command's text exactly as written.
+	 */
+	int argc;
+	const char *argv[CVT_COMMAND_MAX_ARGS];
+	char *strings;            /* owned block, NULL when argc == 0 */
+	/* source: file (not owned, NULL outside files), line and column of the
+	 * command word (of `at` for timed commands), 1-based */
+	const char *file;
+	int line, col;
+	int arg_col;              /* column of the value (set, load, end, ratio)
+				     or path (include), 0 if none */
+	int time_col;             /* column of the `at` time, 0 if untimed */
+};
+
+/* A row of the command table: adding a command is adding a row (and its
+ * kind, and a case in the executor when it does something new). */
+enum cvt_args_spec {
+	CVT_ARGS_NONE,        /* no arguments */
+	CVT_ARGS_SET,         /* NAME VALUE */
+	CVT_ARGS_NUMBER,      /* one number (ratio, end, window) */
+	CVT_ARGS_WORD,        /* one of `words` (load, scale, braille, record) */
+	CVT_ARGS_OPT_WORD,    /* optional one of `words` (pause) */
+	CVT_ARGS_LAYOUT,      /* next | N */
+	CVT_ARGS_SPEED,       /* X | *X | /X */
+	CVT_ARGS_PATH,        /* one path */
+	CVT_ARGS_CHANNELS,    /* one or more channel names */
+	CVT_ARGS_TOPIC,       /* optional word */
+	CVT_ARGS_BIND,        /* KEY COMMAND... */
+};
+
+struct cvt_command_info {
+	const char *name;
+	enum cvt_command_kind kind;
+	enum cvt_args_spec args;
+	const char *const *words;   /* CVT_ARGS_WORD, CVT_ARGS_OPT_WORD */
+	unsigned scope;             /* CVT_SCOPE_* */
+	const char *usage;          /* "set NAME VALUE" */
+	const char *help;           /* one line */
+};
+
+/* The table, in the man page's order; *n receives its length. */
+const struct cvt_command_info *cvt_command_table(size_t *n);
+/* Exact lookup; NULL when there is no such command. */
+const struct cvt_command_info *cvt_command_find(const char *name);
+const struct cvt_command_info *cvt_command_info_of(enum cvt_command_kind kind);
+/* NULL-terminated list of command names (completion, suggestions), incl. "at". */
+const char *const *cvt_command_names(void);
+
+/*
+ * Parses one line. Returns 1 for a blank or comment-only line (c untouched),
+ * 0 with c filled (release with cvt_command_clear), or -1 with err filled
+ * and *col (may be NULL) the 1-based column of the offending word. The
+ * line ends at NUL or a newline. Absolute values are range-checked here;
+ * relative values can only be checked against a current value (at run time,
+ * or by the scenario validator). Messages match `--set`'s.
+ */
+int cvt_command_parse(const char *line, enum cvt_origin origin,
+		      struct cvt_command *c, int *col, struct cvt_error *err);
+
+/* Frees c's strings and zeroes it; safe on a zeroed struct. */
+void cvt_command_clear(struct cvt_command *c);
+/* Deep copy (dst gets its own strings). Returns -1 when out of memory. */
+int cvt_command_copy(struct cvt_command *dst, const struct cvt_command *src);
+
+/*
+ * The canonical text of c (what `save` writes): parsing it gives the same
+ * command. Returns the length it needs (like snprintf).
+ */
+size_t cvt_command_format(const struct cvt_command *c, char *buf, size_t size);
+
+/* Applies op to a current value: ABS gives value, ADD cur + value, ... */
+double cvt_set_op_apply(enum cvt_set_op op, double current, double value);
+
+/*
+ * The value `set`/`load`/`end` gives its parameter when run against the
+ * current parameters p: relative ops apply to p's value, and the result is
+ * range-checked (cvt_param_check's message). Cross-parameter constraints are
+ * not checked here (cvt_params_validate).
+ */
+int cvt_command_resolve(const struct cvt_command *c, const struct cvt_params *p,
+			double *value, struct cvt_error *err);
+
+/* Checks a `ratio X` target against p's belt geometry (the sim's message). */
+int cvt_command_check_ratio(double ratio, const struct cvt_params *p,
+			    struct cvt_error *err);
+
+/* Checks a speed factor against [CVT_SPEED_MIN, CVT_SPEED_MAX]. */
+int cvt_speed_check(double speed, struct cvt_error *err);
+
+/* Key names: parse "a", "<Up>", "<C-x>", "<Space>", "<Hash>"; name a code. */
+int cvt_key_parse(const char *text, int *key, struct cvt_error *err);
+/* Canonical name into buf ("a", "<Up>", "<C-x>", "<Space>"). */
+void cvt_key_name(int key, char *buf, size_t size);
+
+/*
+ * What the front end (the workbench) does for display and live commands.
+ * Every callback gets ctx, returns 0 or -1 with err filled (in the language's
+ * style: lowercase, values quoted '...', no full stop), and must leave
+ * everything unchanged when it fails. A NULL callback means "not available
+ * here": the executor fails with "'NAME' is not available here".
+ */
+struct cvt_command_ops {
+	/* bind KEY COMMAND: `command` is already parsed and valid (prompt
+	 * origin); the front end stores a copy and runs it through
+	 * cvt_command_parse + cvt_command_exec when the key is pressed. */
+	int (*bind)(void *ctx, int key, const char *command, struct cvt_error *err);
+	/* chart CH...: names are valid channel names (cvt_channel_find >= 0);
+	 * shows a layout of one chart per channel in this order. */
+	int (*chart)(void *ctx, int n, const char *const *channels, struct cvt_error *err);
+	/* window T: chart time window, 0 < T <= CVT_WINDOW_MAX seconds. */
+	int (*window)(void *ctx, double seconds, struct cvt_error *err);
+	/* layout: index 0 = next layout (cycling), N >= 1 = layout N (fail
+	 * when there is no layout N). */
+	int (*layout)(void *ctx, int index, struct cvt_error *err);
+	/* scale: ON = autoscale, OFF = fixed scale keeping zero visible. */
+	int (*scale)(void *ctx, enum cvt_switch sw, struct cvt_error *err);
+	int (*braille)(void *ctx, enum cvt_switch sw, struct cvt_error *err);
+	/* speed: new = cvt_set_op_apply(op, current, value), refused unless
+	 * cvt_speed_check(new) passes (use its message). */
+	int (*speed)(void *ctx, enum cvt_set_op op, double value, struct cvt_error *err);
+	/* pause: ON pauses, OFF resumes (`resume`), TOGGLE toggles. */
+	int (*pause)(void *ctx, enum cvt_switch sw, struct cvt_error *err);
+	int (*step)(void *ctx, struct cvt_error *err);      /* one frame while paused */
+	int (*restart)(void *ctx, struct cvt_error *err);   /* t = 0, current parameters */
+	int (*record)(void *ctx, enum cvt_switch sw, struct cvt_error *err);
+	int (*prompt)(void *ctx, struct cvt_error *err);    /* open the prompt */
+	/* help: topic NULL for the overview, else a command or parameter name
+	 * (cvt_command_find / cvt_param_find; cvt_command_help_text helps). */
+	int (*help)(void *ctx, const char *topic, struct cvt_error *err);
+	int (*quit)(void *ctx, struct cvt_error *err);
+	int (*save)(void *ctx, const char *path, struct cvt_error *err);
+	int (*csv)(void *ctx, const char *path, struct cvt_error *err);
+	/* at T COMMAND typed at the prompt: queue c (copy it with
+	 * cvt_command_copy) to run when simulation time reaches c->at; NULL:
+	 * "'at' works only in scenario files". */
+	int (*schedule)(void *ctx, const struct cvt_command *c, struct cvt_error *err);
+	/* Called after a model command changed the sim (status redraw, the
+	 * history `save` writes). May be NULL. */
+	void (*changed)(void *ctx, const struct cvt_command *c);
+};
+
+/* What the executor acts on. */
+struct cvt_exec {
+	struct cvt_sim *sim;                 /* model commands act on the sim; */
+	struct cvt_params *params;           /* or, with sim NULL, on these */
+	int params_partial;                  /* with params: check ranges only
+						(the caller validates the set later) */
+	int running;                         /* with params: a change after t = 0
+						(ratio0 no longer constrained) */
+	const struct cvt_command_ops *ops;   /* NULL: no front end */
+	void *ctx;
+};
+
+/*
+ * Runs one parsed command now. Model commands go to ex->sim (cvt_sim_set,
+ * cvt_sim_ratio) or ex->params; front-end commands to ex->ops. On failure
+ * nothing changes. `include` cannot be executed (the scenario loader
+ * expands it); a timed command goes to ops->schedule.
+ */
+int cvt_command_exec(const struct cvt_exec *ex, const struct cvt_command *c,
+		     struct cvt_error *err);
+
+/* Parses and runs one line from the prompt (origin PROMPT); a blank line is
+ * a no-op. The error message has no position (the prompt shows its own). */
+int cvt_command_run_line(const struct cvt_exec *ex, const char *line,
+			 struct cvt_error *err);
+
+/* "usage: set NAME VALUE\nHELP" for a command name, or a parameter's row
+ * ("NAME = DEFAULT UNIT, allowed RANGE: HELP"); -1 when neither exists. */
+int cvt_command_help_text(const char *topic, char *buf, size_t size);
+
+#endif

@@ -1,0 +1,105 @@
+/*
+ * Figures through gnuplot. The script is built in memory from numbers we
+ * format and strings we quote, then piped to a `gnuplot` found on PATH,
+ * started without a shell (fork + execv). No file name ever reaches
+ * gnuplot: the image goes to gnuplot's standard output, which the caller
+ * connects to its output file (outfile.h: temp + rename) or to stdout.
+ *
+ * Quoting. Every caller string (title, axis labels, legend entries: often
+ * file names) becomes a gnuplot single-quoted string: a quote is doubled,
+ * control characters (newline, CR, tab, ...) and DEL become '?', and text
+ * is cut at CVT_PLOT_TEXT_MAX bytes. Inside single quotes gnuplot does no
+ * backquote substitution, no macro (@) expansion and no backslash escapes,
+ * and every string is marked noenhanced, so names holding quotes,
+ * backticks, `system(`, `$(`, `@var` or newlines print as written and run
+ * nothing.
+ */
+#ifndef CVTBENCH_PLOT_H
+#define CVTBENCH_PLOT_H
+
+#include <stddef.h>
+#include "cvtbench/core/error.h"
+#include "cvtbench/core/series.h"
+#include "cvtbench/core/sim.h"
+
+#define CVT_PLOT_TEXT_MAX 200
+
+enum cvt_plot_format { CVT_PLOT_DUMB, CVT_PLOT_PNG, CVT_PLOT_SVG };
+
+/* From a file name: ".png" or ".svg" (case-insensitive); else fails. */
+int cvt_plot_format_for(const char *path, enum cvt_plot_format *f,
+			struct cvt_error *err);
+
+/*
+ * One curve: n points (x[k * stride], y[k * stride]). Non-finite values
+ * are written as NaN, which gnuplot leaves out (a gap in the line).
+ */
+struct cvt_plot_curve {
+	const char *title;        /* legend; NULL: none */
+	const double *x, *y;
+	size_t n, stride;
+};
+
+struct cvt_plot {
+	enum cvt_plot_format format;
+	int width, height;        /* pixels (png, svg) or characters (dumb); 0: default */
+	const char *title, *xlabel, *ylabel;   /* may be NULL */
+	int has_xrange, has_yrange;
+	double xmin, xmax, ymin, ymax;
+	const struct cvt_plot_curve *curves;
+	size_t ncurves;
+};
+
+/*
+ * Writes text as a quoted gnuplot string (with its quotes) into buf and
+ * returns the length it needs, like snprintf.
+ */
+size_t cvt_plot_quote(const char *text, char *buf, size_t size);
+
+/* The whole gnuplot script with its inline data; malloc'ed, *len its length.
+ * NULL (err filled) when out of memory or with no curves. */
+char *cvt_plot_script(const struct cvt_plot *pl, size_t *len, struct cvt_error *err);
+
+/* Looks for an executable `gnuplot` in $PATH; 0 with its path in buf. */
+int cvt_plot_find_gnuplot(char *buf, size_t size);
+
+/*
+ * Runs gnuplot with script on its standard input and out_fd as its standard
+ * output (its stderr is ours). Fails with "gnuplot not found on PATH ..."
+ * when there is none, or when it cannot be started or exits non-zero.
+ */
+int cvt_plot_run(const char *script, size_t len, int out_fd, struct cvt_error *err);
+
+/*
+ * Headless text charts (`run --chart CH[,CH...] [--size WxH]`): the
+ * workbench's chart renderer (chart.h) over the whole run, one chart per
+ * channel stacked top to bottom, each W x H cells, ASCII, as text. The
+ * history holds every channel (column = channel index, as the workbench's)
+ * sampled every max(0.01 s, t_end / 20000): bounded whatever t_end is.
+ */
+#define CVT_TEXT_CHART_MAX 8
+
+struct cvt_text_chart {
+	int ch[CVT_TEXT_CHART_MAX];
+	int n;
+	int width, height;         /* of each chart; default 100 x 20 */
+	struct cvt_series hist;
+	size_t nch;                /* channels in the table */
+};
+
+/*
+ * Parses the channel list and "WxH" (size NULL: the default) into tc.
+ * Fails (tc empty) on an unknown channel (suggesting the closest), `t`,
+ * more than CVT_TEXT_CHART_MAX channels or a bad size.
+ */
+int cvt_text_chart_init(struct cvt_text_chart *tc, const char *channels,
+			const char *size, struct cvt_error *err);
+/* Allocates the history for a run of t_end s and registers its sampler. */
+int cvt_text_chart_attach(struct cvt_text_chart *tc, struct cvt_sim *sim,
+			  double t_end, struct cvt_error *err);
+/* The charts of [0, t_end] as UTF-8 text, malloc'ed; NULL when out of memory. */
+char *cvt_text_chart_render(const struct cvt_text_chart *tc, double t_end,
+			    struct cvt_error *err);
+void cvt_text_chart_free(struct cvt_text_chart *tc);
+
+#endif

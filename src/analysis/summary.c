@@ -1,0 +1,182 @@
+#include "cvtbench/analysis/summary.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#define PI 3.14159265358979323846
+
+void cvt_summary_init(struct cvt_summary *s)
+{
+	memset(s, 0, sizeof *s);
+	s->peak_torque = s->peak_twist = -INFINITY;
+	s->min_twist = INFINITY;
+	s->peak_power_wheel = -INFINITY;
+	cvt_pos_integral_init(&s->recovered);
+	cvt_ramp_tracker_init(&s->ramp);
+	cvt_history_init(&s->torque_hist, 0, CVT_SUMMARY_GRID, 0);
+	cvt_history_init(&s->twist_hist, 0, CVT_SUMMARY_GRID, 0);
+}
+
+/* The analysis keys' share of a 1 ms sample. */
+static void analysis_sample(struct cvt_summary *s, const struct cvt_point *pt)
+{
+	double twist = pt->y[CVT_Y_TWIST];
+	if (twist < s->min_twist)
+		s->min_twist = twist;
+	double pw = pt->T_s * pt->y[CVT_Y_WV];
+	if (pw > s->peak_power_wheel)
+		s->peak_power_wheel = pw;
+	cvt_pos_integral_add(&s->recovered, pt->t, -pt->T_p * pt->y[CVT_Y_WF]);
+	cvt_ramp_tracker_add(&s->ramp, pt->t, pt->ratio, pt->ratio_rate);
+	if (!s->no_history) {
+		if (s->samples == 0) {
+			cvt_history_init(&s->torque_hist, pt->t, CVT_SUMMARY_GRID, 0);
+			cvt_history_init(&s->twist_hist, pt->t, CVT_SUMMARY_GRID, 0);
+		}
+		cvt_history_push(&s->torque_hist, pt->T_s);
+		cvt_history_push(&s->twist_hist, twist);
+	}
+}
+
+void cvt_summary_release(struct cvt_summary *s)
+{
+	cvt_history_free(&s->torque_hist);
+	cvt_history_free(&s->twist_hist);
+}
+
+/* settle_time and osc_freq_hz from the histories (NaN when not kept). */
+static void analysis_finish(struct cvt_summary *s)
+{
+	s->t_ramp_end = cvt_ramp_end(&s->ramp);
+	s->energy_recovered = s->recovered.sum;
+	s->settle_time = s->osc_freq_hz = NAN;
+	const struct cvt_history *th = &s->torque_hist, *eh = &s->twist_hist;
+	if (!s->no_history && !th->failed && !eh->failed && th->n > 0) {
+		s->settle_time = cvt_settle_time(th->v, th->n, cvt_history_time(th, 0),
+						 cvt_history_step(th), s->peak_torque,
+						 s->final_torque, 0.05);
+		double f;
+		if (cvt_oscillation_frequency(eh->v, eh->n, cvt_history_step(eh), &f, NULL) == 0)
+			s->osc_freq_hz = f;
+	}
+	cvt_summary_release(s);
+}
+
+static void on_sample(void *ctx, const struct cvt_point *pt)
+{
+	struct cvt_summary *s = ctx;
+	if (pt->T_s > s->peak_torque) {
+		s->peak_torque = pt->T_s;
+		s->t_peak_torque = pt->t;
+	}
+	if (pt->y[CVT_Y_TWIST] > s->peak_twist) {
+		s->peak_twist = pt->y[CVT_Y_TWIST];
+		s->t_peak_twist = pt->t;
+	}
+	analysis_sample(s, pt);
+	s->samples++;
+}
+
+int cvt_summary_attach(struct cvt_summary *s, struct cvt_sim *sim, struct cvt_error *err)
+{
+	return cvt_sim_add_sampler(sim, CVT_SUMMARY_GRID, CVT_SAMPLE_LIGHT, on_sample, s, err);
+}
+
+void cvt_summary_finish(struct cvt_summary *s, struct cvt_sim *sim)
+{
+	struct cvt_point pt;
+	cvt_sim_point(sim, &pt);
+	s->final_speed_kmh = pt.v * 3.6;
+	s->final_primary_rpm = pt.y[CVT_Y_WF] * 60 / (2 * PI);
+	s->final_torque = pt.T_s;
+	s->distance = pt.y[CVT_Y_X];
+	s->energy_residual = cvt_sim_energy_residual(sim);
+	s->steps = cvt_sim_steps(sim);
+	s->rhs_evals = cvt_sim_rhs_evals(sim);
+	s->energy_engine = pt.y[CVT_Y_E_ENGINE];
+	s->loss_cvt = pt.y[CVT_Y_L_CVT];
+	s->loss_damper = pt.y[CVT_Y_L_DAMPER];
+	analysis_finish(s);
+}
+
+#define KEY(n, u, h, field) { #n, u, h, 0, get_##field }
+#define GETTER(field) \
+	static double get_##field(const struct cvt_summary *s) { return (double)s->field; }
+GETTER(peak_torque)
+GETTER(t_peak_torque)
+GETTER(peak_twist)
+GETTER(t_peak_twist)
+GETTER(final_speed_kmh)
+GETTER(final_primary_rpm)
+GETTER(final_torque)
+GETTER(distance)
+GETTER(energy_residual)
+GETTER(steps)
+GETTER(rhs_evals)
+GETTER(min_twist)
+GETTER(peak_power_wheel)
+GETTER(t_ramp_end)
+GETTER(settle_time)
+GETTER(osc_freq_hz)
+GETTER(energy_engine)
+GETTER(energy_recovered)
+GETTER(loss_cvt)
+GETTER(loss_damper)
+
+/* MODEL.md section 8's keys, in its order. */
+static const struct cvt_summary_key keys[] = {
+	KEY(peak_torque, "N*m", "largest wheel-shaft torque T_s on the 1 ms grid", peak_torque),
+	KEY(t_peak_torque, "s", "time of peak_torque (first, if repeated)", t_peak_torque),
+	KEY(peak_twist, "rad", "largest twist on the 1 ms grid", peak_twist),
+	KEY(t_peak_twist, "s", "time of peak_twist", t_peak_twist),
+	KEY(final_speed_kmh, "km/h", "vehicle velocity at the end", final_speed_kmh),
+	KEY(final_primary_rpm, "rpm", "primary speed at the end", final_primary_rpm),
+	KEY(final_torque, "N*m", "T_s at the end", final_torque),
+	KEY(distance, "m", "distance travelled", distance),
+	KEY(energy_residual, "-", "relative error of the energy balance", energy_residual),
+	{ "steps", "-", "CVODE steps over all restarts", 1, get_steps },
+	{ "rhs_evals", "-", "right-hand-side evaluations", 1, get_rhs_evals },
+	/* analysis keys (man/cvtbench.1 METRICS) */
+	KEY(min_twist, "rad", "smallest twist on the 1 ms grid", min_twist),
+	KEY(peak_power_wheel, "W", "largest wheel power T_s wv on the 1 ms grid", peak_power_wheel),
+	KEY(t_ramp_end, "s", "end of the last ratio ramp (nan: still moving at the end)", t_ramp_end),
+	KEY(settle_time, "s", "last time |T_s - final_torque| exceeds 5 % of |peak_torque - final_torque|", settle_time),
+	KEY(osc_freq_hz, "Hz", "dominant frequency of twist after its first peak (spectrum of its rate)", osc_freq_hz),
+	KEY(energy_engine, "J", "engine work", energy_engine),
+	KEY(energy_recovered, "J", "energy into the flywheel while the wheel drives it", energy_recovered),
+	KEY(loss_cvt, "J", "energy lost in the CVT", loss_cvt),
+	KEY(loss_damper, "J", "energy lost in the torsional damper", loss_damper),
+};
+
+#define NKEYS (sizeof keys / sizeof keys[0])
+
+const struct cvt_summary_key *cvt_summary_keys(size_t *n)
+{
+	if (n)
+		*n = NKEYS;
+	return keys;
+}
+
+const struct cvt_summary_key *cvt_summary_find(const char *name)
+{
+	for (size_t k = 0; k < NKEYS; k++)
+		if (!strcmp(keys[k].name, name))
+			return &keys[k];
+	return NULL;
+}
+
+size_t cvt_summary_format(const struct cvt_summary *s, char *buf, size_t size)
+{
+	size_t used = 0;
+	for (size_t k = 0; k < NKEYS; k++) {
+		double v = keys[k].get(s);
+		int n = keys[k].is_count ? snprintf(buf + used, size > used ? size - used : 0,
+						    "%s=%ld\n", keys[k].name, (long)v)
+					 : snprintf(buf + used, size > used ? size - used : 0,
+						    "%s=%.10g\n", keys[k].name, v);
+		if (n > 0)
+			used += (size_t)n;
+	}
+	return used;
+}

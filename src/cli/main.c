@@ -1,0 +1,61 @@
+/*
+ * cvtbench: the command-line front end. Dispatches to one function per
+ * subcommand; each lives in src/cli/cli_NAME.c and takes (argc, argv) with
+ * argv[0] the subcommand name. Exit status: 0 ok, 1 runtime failure,
+ * 2 bad input.
+ */
+#include <stdio.h>
+#include <string.h>
+
+#include "cvtbench/cli/cli.h"
+
+static const struct cvt_subcommand subcommands[] = {
+	{ "run", cvt_cli_run, "run a scenario or the default case headless" },
+	{ "geometry", cvt_cli_geometry, "print belt geometry against ratio as CSV" },
+	{ "params", cvt_cli_params, "list every parameter with default, unit and range" },
+	{ "check", cvt_cli_check, "parse and validate scenario files without running them" },
+	{ "sweep", cvt_cli_sweep, "run a parameter sweep, one CSV row per point" },
+	{ "spectrum", cvt_cli_spectrum, "print the amplitude spectrum of a channel as CSV" },
+	{ "tui", cvt_cli_tui, "open the live workbench (the default with no command)" },
+	{ "plot", cvt_cli_plot, "draw channels of runs or CSV columns with gnuplot" },
+	/* SUBCOMMANDS: helpers add one row each above this line */
+};
+
+#define NSUB (sizeof subcommands / sizeof subcommands[0])
+
+static void usage(FILE *out)
+{
+	fprintf(out, "usage: cvtbench [COMMAND] [ARGS]\n"
+		     "       cvtbench --help | --version\n\ncommands:\n");
+	for (size_t k = 0; k < NSUB; k++)
+		fprintf(out, "  %-10s %s\n", subcommands[k].name, subcommands[k].help);
+	fprintf(out, "\n'cvtbench COMMAND --help' describes one command; man cvtbench for the rest.\n");
+}
+
+int main(int argc, char **argv)
+{
+	if (argc < 2)
+		return cvt_cli_default(argc, argv);
+	const char *name = argv[1];
+	if (!strcmp(name, "--help") || !strcmp(name, "-h") || !strcmp(name, "help")) {
+		usage(stdout);
+		return cvt_cli_flush_stdout();
+	}
+	if (!strcmp(name, "--version")) {
+		printf("cvtbench %s\n", CVT_VERSION);
+		return cvt_cli_flush_stdout();
+	}
+	for (size_t k = 0; k < NSUB; k++)
+		if (!strcmp(subcommands[k].name, name))
+			return subcommands[k].fn(argc - 1, argv + 1);
+	const char *names[NSUB + 1];
+	for (size_t k = 0; k < NSUB; k++)
+		names[k] = subcommands[k].name;
+	names[NSUB] = NULL;
+	const char *close = cvt_suggest(name, names);
+	if (close)
+		fprintf(stderr, "cvtbench: unknown command '%s' (did you mean '%s'?)\n", name, close);
+	else
+		fprintf(stderr, "cvtbench: unknown command '%s' (see 'cvtbench --help')\n", name);
+	return 2;
+}

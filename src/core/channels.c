@@ -1,0 +1,82 @@
+#include "cvtbench/core/channels.h"
+
+#include <math.h>
+#include <string.h>
+
+#define PI 3.14159265358979323846
+#define TO_RPM (60.0 / (2 * PI))
+
+static double ch_t(const struct cvt_point *p) { return p->t; }
+static double ch_ratio(const struct cvt_point *p) { return p->ratio; }
+static double ch_ratio_rate(const struct cvt_point *p) { return p->ratio_rate; }
+static double ch_delta(const struct cvt_point *p) { return p->geom.delta * 180 / PI; }
+static double ch_rp(const struct cvt_point *p) { return p->geom.rp; }
+static double ch_rs(const struct cvt_point *p) { return p->geom.rs; }
+static double ch_rp_dot(const struct cvt_point *p) { return p->rp_dot; }
+static double ch_rs_dot(const struct cvt_point *p) { return p->rs_dot; }
+static double ch_vax_p(const struct cvt_point *p) { return p->vax_p; }
+static double ch_vax_s(const struct cvt_point *p) { return p->vax_s; }
+static double ch_n_p(const struct cvt_point *p) { return p->y[CVT_Y_WF] * TO_RPM; }
+static double ch_n_s(const struct cvt_point *p) { return p->ratio * p->y[CVT_Y_WF] * TO_RPM; }
+static double ch_v(const struct cvt_point *p) { return p->v * 3.6; }
+static double ch_dist(const struct cvt_point *p) { return p->y[CVT_Y_X]; }
+static double ch_twist(const struct cvt_point *p) { return p->y[CVT_Y_TWIST]; }
+static double ch_twist_rate(const struct cvt_point *p) { return p->twist_rate; }
+static double ch_torque(const struct cvt_point *p) { return p->T_s; }
+static double ch_torque_p(const struct cvt_point *p) { return p->T_p; }
+static double ch_torque_e(const struct cvt_point *p) { return p->T_e; }
+static double ch_torque_load(const struct cvt_point *p) { return p->T_ex; }
+static double ch_power_e(const struct cvt_point *p) { return p->T_e * p->y[CVT_Y_WF]; }
+static double ch_power_wheel(const struct cvt_point *p) { return p->T_s * p->y[CVT_Y_WV]; }
+
+/* Order is MODEL.md section 8's: it is the CSV column order. */
+static const struct cvt_channel_info table[] = {
+	{ "t", "s", "s", 1, 0, "simulation time", ch_t },
+	{ "ratio", "-", "-", 1, 0, "speed ratio i = ws/wp = rp/rs", ch_ratio },
+	{ "ratio_rate", "1/s", "1/s", 1, 0, "di/dt", ch_ratio_rate },
+	{ "delta_deg", "deg", "deg", 1, 1, "belt inclination to the centre line", ch_delta },
+	{ "rp", "m", "mm", 1e3, 1, "primary pulley pitch radius", ch_rp },
+	{ "rs", "m", "mm", 1e3, 1, "secondary pulley pitch radius", ch_rs },
+	{ "rp_dot", "m/s", "mm/s", 1e3, 1, "primary radius rate [36]", ch_rp_dot },
+	{ "rs_dot", "m/s", "mm/s", 1e3, 1, "secondary radius rate [34]", ch_rs_dot },
+	{ "vax_p", "m/s", "mm/s", 1e3, 1, "primary axial sheave speed 2 rp_dot tan(alpha)", ch_vax_p },
+	{ "vax_s", "m/s", "mm/s", 1e3, 1, "secondary axial sheave speed 2 rs_dot tan(alpha)", ch_vax_s },
+	{ "n_p_rpm", "rpm", "rpm", 1, 0, "primary (flywheel) speed", ch_n_p },
+	{ "n_s_rpm", "rpm", "rpm", 1, 0, "secondary pulley speed i*wp", ch_n_s },
+	{ "v_kmh", "km/h", "km/h", 1, 0, "vehicle velocity rw*wv", ch_v },
+	{ "dist", "m", "m", 1, 0, "distance travelled", ch_dist },
+	{ "twist", "rad", "rad", 1, 0, "torsion spring twist eps", ch_twist },
+	{ "twist_rate", "rad/s", "rad/s", 1, 0, "twist rate eps' = i wf - wv", ch_twist_rate },
+	{ "torque", "N*m", "N*m", 1, 0, "wheel-shaft torque T_s = kt eps + ct eps'", ch_torque },
+	{ "torque_p", "N*m", "N*m", 1, 0, "torque on the primary pulley T_p", ch_torque_p },
+	{ "torque_e", "N*m", "N*m", 1, 0, "engine torque T_e", ch_torque_e },
+	{ "torque_load", "N*m", "N*m", 1, 0, "road load torque on the wheel T_ex", ch_torque_load },
+	{ "power_e", "W", "kW", 1e-3, 0, "engine power T_e wf", ch_power_e },
+	{ "power_wheel", "W", "kW", 1e-3, 0, "power into the wheel T_s wv", ch_power_wheel },
+};
+
+#define NCHANNELS (sizeof table / sizeof table[0])
+
+const struct cvt_channel_info *cvt_channel_table(size_t *n)
+{
+	if (n)
+		*n = NCHANNELS;
+	return table;
+}
+
+int cvt_channel_find(const char *name)
+{
+	for (size_t k = 0; k < NCHANNELS; k++)
+		if (!strcmp(table[k].name, name))
+			return (int)k;
+	return -1;
+}
+
+const char *const *cvt_channel_names(void)
+{
+	static const char *names[NCHANNELS + 1];
+	if (!names[0])
+		for (size_t k = 0; k < NCHANNELS; k++)
+			names[k] = table[k].name;
+	return names;
+}

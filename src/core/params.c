@@ -1,0 +1,388 @@
+#include "cvtbench/core/params.h"
+#include "cvtbench/core/geometry.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define PI 3.14159265358979323846
+#define RPM (2.0 * PI / 60.0)
+#define DEG (PI / 180.0)
+
+static const char *const eta_mode_words[] = { "dissipative", "paper", NULL };
+static const char *const bf_law_words[] = { "linear", "quadratic", NULL };
+static const char *const engine_words[] = { "power", "torque", "off", NULL };
+static const char *const load_words[] = { "smooth", "rough", "irregular", NULL };
+static const char *const off_on_words[] = { "off", "on", NULL };
+
+#define REAL(n, field, unit, si, d, lo, hi, fl, h) \
+	{ n, CVT_PARAM_REAL, unit, si, d, lo, hi, fl, NULL, offsetof(struct cvt_params, field), h }
+#define WORD(n, field, words, d, nw, h) \
+	{ n, CVT_PARAM_WORD, "", 0, d, 0, (nw) - 1, CVT_PARAM_INTEGER, words, offsetof(struct cvt_params, field), h }
+
+/*
+ * Ranges are what the model and the solver can take, not what is typical:
+ * the inertias span the analytic limit (Jf = 1e9), the run length a day and
+ * more. The ratio range keeps both pulley radii well away from zero.
+ */
+static const struct cvt_param_info table[] = {
+	REAL("Jf", Jf, "kg*m^2", 1, 0.7, 1e-4, 1e12, 0, "flywheel + primary pulley inertia"),
+	REAL("Jv", Jv, "kg*m^2", 1, 7.5, 1e-3, 1e6, 0, "vehicle inertia reflected to the wheel"),
+	REAL("kt", kt, "N*m/rad", 1, 320, 1, 1e6, 0, "torsional stiffness, secondary pulley to wheel"),
+	REAL("ct", ct, "N*m*s/rad", 1, 5, 0, 1e4, 0, "torsional damping (study: 5..20)"),
+	REAL("eta", eta, "-", 1, 0.75, 0, 1, CVT_PARAM_OPEN_MIN, "CVT efficiency"),
+	WORD("eta_mode", eta_mode, eta_mode_words, CVT_ETA_DISSIPATIVE, 2,
+	     "dissipative: the CVT always loses (1-eta) of the power; paper: eq. [8] literally"),
+	REAL("bf", bf, "N*m*s/rad", 1, 0.001, 0, 10, 0, "flywheel loss coefficient"),
+	WORD("bf_law", bf_law, bf_law_words, CVT_BF_LINEAR, 2,
+	     "flywheel loss law: linear bf*wf [1] or quadratic bf*wf*|wf| [9]"),
+	WORD("engine", engine, engine_words, CVT_ENGINE_POWER, 3,
+	     "engine: constant power, constant torque, or off"),
+	REAL("Pmax", Pmax, "W", 1, 2200, 0, 1e6, 0, "engine power (engine=power)"),
+	REAL("Tmax", Tmax, "N*m", 1, 11, 0, 1e4, 0, "engine torque (engine=torque)"),
+	REAL("n_idle", w_idle, "rpm", RPM, 500, 10, 20000, 0, "speed below which the power engine's torque stops rising"),
+	REAL("n0", w0, "rpm", RPM, 2000, 0, 20000, 0, "initial primary speed"),
+	REAL("mass", mass, "kg", 1, 225, 1, 1e5, 0, "scooter + rider mass"),
+	REAL("rw", rw, "m", 1, 0.175, 0.01, 2, 0, "wheel radius"),
+	REAL("cd", cd, "-", 1, 0.26, 0, 5, 0, "drag coefficient"),
+	REAL("rho", rho, "kg/m^3", 1, 1.2, 0, 10, 0, "air density"),
+	REAL("area", area, "m^2", 1, 0.6, 0, 20, 0, "frontal area"),
+	REAL("crr", crr, "-", 1, 0.015, 0, 1, 0, "rolling resistance coefficient"),
+	REAL("grade", grade, "%", 0.01, 0, -50, 50, 0, "road grade, rise over run (positive uphill)"),
+	WORD("load", load, load_words, CVT_LOAD_SMOOTH, 3,
+	     "road load case: smooth (1), rough (2), irregular (3)"),
+	REAL("rough_amp", rough_amp, "-", 1, 0.5, 0, 5, 0, "rough road: amplitude of the rolling-resistance modulation"),
+	/* MODEL.md's 1 + rough_amp n(x) dips below zero (n reaches -3.9): the
+	 * road would push the scooter. on floors it at zero, off is literal. */
+	WORD("rough_clip", rough_clip, off_on_words, 1, 2,
+	     "rough road: on floors the multiplier at 0 (rolling resistance never pushes); off follows MODEL.md literally"),
+	REAL("bump_height", bump_height, "-", 1, 8, 0, 100, 0, "irregular road: bump peak as a multiple of rolling resistance"),
+	REAL("seed", seed, "-", 1, 0, 0, 1e9, CVT_PARAM_INTEGER, "road seed: same seed, same road"),
+	REAL("a", a, "m", 1, 0.275, 0.01, 10, 0, "pulley centre distance"),
+	REAL("L", L, "m", 1, 0.8954, 0.02, 50, 0, "belt pitch length"),
+	REAL("alpha", alpha, "deg", DEG, 11, 1, 45, 0, "half angle of the pulley groove"),
+	REAL("rate", rate, "1/s", 1, 0.05625, 1e-6, 100, 0, "rate of speed ratio: |di/dt| while the ratio moves"),
+	REAL("ratio0", ratio0, "-", 1, 0.1, 0.05, 2, 0, "initial speed ratio i = rp/rs"),
+	REAL("ratio_min", ratio_min, "-", 1, 0.1, 0.05, 2, 0, "target of decelerate"),
+	REAL("ratio_max", ratio_max, "-", 1, 1.0, 0.05, 2, 0, "target of accelerate"),
+	REAL("t_end", t_end, "s", 1, 21, 0, 1e7, CVT_PARAM_OPEN_MIN, "run length (headless runs)"),
+	REAL("rtol", rtol, "-", 1, 1e-8, 1e-12, 1e-3, 0, "integrator relative tolerance"),
+};
+
+#define NPARAMS (sizeof table / sizeof table[0])
+
+const struct cvt_param_info *cvt_param_table(size_t *n)
+{
+	if (n)
+		*n = NPARAMS;
+	return table;
+}
+
+const struct cvt_param_info *cvt_param_find(const char *name)
+{
+	for (size_t k = 0; k < NPARAMS; k++)
+		if (!strcmp(table[k].name, name))
+			return &table[k];
+	return NULL;
+}
+
+/* Damerau-style distance (adjacent swaps cost 1), case-insensitive. */
+static size_t edit_distance(const char *a, const char *b)
+{
+	size_t la = strlen(a), lb = strlen(b);
+	if (la > 63 || lb > 63)
+		return (size_t)-1;
+	size_t d[64][64];
+	for (size_t i = 0; i <= la; i++)
+		d[i][0] = i;
+	for (size_t j = 0; j <= lb; j++)
+		d[0][j] = j;
+	for (size_t i = 1; i <= la; i++) {
+		for (size_t j = 1; j <= lb; j++) {
+			int ca = a[i - 1] | 0x20, cb = b[j - 1] | 0x20;
+			size_t best = d[i - 1][j - 1] + (ca != cb);
+			if (d[i - 1][j] + 1 < best)
+				best = d[i - 1][j] + 1;
+			if (d[i][j - 1] + 1 < best)
+				best = d[i][j - 1] + 1;
+			if (i > 1 && j > 1 && ca == (b[j - 2] | 0x20) && (a[i - 2] | 0x20) == cb &&
+			    d[i - 2][j - 2] + 1 < best)
+				best = d[i - 2][j - 2] + 1;
+			d[i][j] = best;
+		}
+	}
+	return d[la][lb];
+}
+
+const char *cvt_suggest(const char *word, const char *const *names)
+{
+	const char *best = NULL;
+	size_t best_d = (size_t)-1, len = strlen(word);
+	for (; *names; names++) {
+		size_t d = edit_distance(word, *names);
+		/* a prefix of a longer name ("rat" for "ratio0") is a likely typo too */
+		if (d > 0 && len >= 2 && !strncmp(*names, word, len) && d > 1)
+			d = 1 + (d > 3);
+		if (d < best_d) {
+			best_d = d;
+			best = *names;
+		}
+	}
+	/* allow one edit for short words, up to a third of the word for long ones */
+	size_t limit = len <= 4 ? 1 : (len + 2) / 3;
+	return best_d <= limit ? best : NULL;
+}
+
+const char *cvt_param_suggest(const char *name)
+{
+	static const char *names[NPARAMS + 1];
+	if (!names[0])
+		for (size_t k = 0; k < NPARAMS; k++)
+			names[k] = table[k].name;
+	return cvt_suggest(name, names);
+}
+
+static double *real_field(struct cvt_params *p, const struct cvt_param_info *pi)
+{
+	return (double *)((char *)p + pi->offset);
+}
+
+static int *word_field(struct cvt_params *p, const struct cvt_param_info *pi)
+{
+	return (int *)((char *)p + pi->offset);
+}
+
+void cvt_params_default(struct cvt_params *p)
+{
+	memset(p, 0, sizeof *p);
+	for (size_t k = 0; k < NPARAMS; k++) {
+		if (table[k].kind == CVT_PARAM_WORD)
+			*word_field(p, &table[k]) = (int)table[k].def;
+		else
+			*real_field(p, &table[k]) = table[k].def * table[k].to_si;
+	}
+}
+
+double cvt_param_get(const struct cvt_params *p, const struct cvt_param_info *pi)
+{
+	struct cvt_params *q = (struct cvt_params *)p;
+	if (pi->kind == CVT_PARAM_WORD)
+		return *word_field(q, pi);
+	return *real_field(q, pi) / pi->to_si;
+}
+
+const char *cvt_param_word(const struct cvt_params *p, const struct cvt_param_info *pi)
+{
+	if (pi->kind != CVT_PARAM_WORD)
+		return NULL;
+	return pi->words[*word_field((struct cvt_params *)p, pi)];
+}
+
+int cvt_parse_number(const char *text, double *out)
+{
+	char *end;
+	if (!*text || strchr(" \t\n\r\f\v", *text))
+		return -1;
+	errno = 0;
+	double v = strtod(text, &end);
+	if (end == text || *end || !isfinite(v))
+		return -1;
+	/* strtod takes "nan", "inf" and hex floats; only decimal C syntax is meant */
+	for (const char *c = text; c < end; c++)
+		if (*c == 'x' || *c == 'X' || *c == 'n' || *c == 'N' || *c == 'i' || *c == 'I')
+			return -1;
+	*out = v;
+	return 0;
+}
+
+static void word_list(const struct cvt_param_info *pi, const char *sep_last,
+		      char *buf, size_t size)
+{
+	size_t used = 0;
+	buf[0] = '\0';
+	for (size_t k = 0; pi->words[k] && used < size; k++) {
+		const char *sep = k == 0 ? "" : pi->words[k + 1] ? ", " : sep_last;
+		int n = snprintf(buf + used, size - used, "%s%s", sep, pi->words[k]);
+		if (n < 0)
+			break;
+		used += (size_t)n;
+	}
+}
+
+int cvt_param_parse(const struct cvt_param_info *pi, const char *text,
+		    double *value, struct cvt_error *err)
+{
+	if (pi->kind == CVT_PARAM_WORD) {
+		for (size_t k = 0; pi->words[k]; k++) {
+			if (!strcmp(pi->words[k], text)) {
+				*value = (double)k;
+				return 0;
+			}
+		}
+		char list[256];
+		word_list(pi, " or ", list, sizeof list);
+		return cvt_error_set(err, "unknown %s '%s' (expected %s)", pi->name, text, list);
+	}
+	double v;
+	if (cvt_parse_number(text, &v) == 0) {
+		*value = v;
+		return 0;
+	}
+	char *end;
+	double any = strtod(text, &end);
+	if (end != text && !*end && !isfinite(any))
+		return cvt_error_set(err, "invalid value '%s' for %s: not a finite number", text, pi->name);
+	return cvt_error_set(err, "invalid value '%s' for %s: not a number", text, pi->name);
+}
+
+void cvt_param_format(const struct cvt_param_info *pi, double value, char *buf, size_t size)
+{
+	if (pi->kind == CVT_PARAM_WORD) {
+		int k = (int)value;
+		snprintf(buf, size, "%s", k >= 0 && k <= (int)pi->max ? pi->words[k] : "?");
+	} else {
+		snprintf(buf, size, "%.10g", value);
+	}
+}
+
+void cvt_param_format_range(const struct cvt_param_info *pi, char *buf, size_t size)
+{
+	if (pi->kind == CVT_PARAM_WORD) {
+		word_list(pi, ", ", buf, size);
+		return;
+	}
+	snprintf(buf, size, "%c%g, %g]", pi->flags & CVT_PARAM_OPEN_MIN ? '(' : '[', pi->min, pi->max);
+}
+
+int cvt_param_check(const struct cvt_param_info *pi, double value, struct cvt_error *err)
+{
+	char range[256], shown[64];
+	int below = (pi->flags & CVT_PARAM_OPEN_MIN) ? !(value > pi->min) : !(value >= pi->min);
+	cvt_param_format_range(pi, range, sizeof range);
+	snprintf(shown, sizeof shown, "%.10g", value);
+	if (!isfinite(value))
+		return cvt_error_set(err, "invalid value '%s' for %s: not a finite number", shown, pi->name);
+	if (pi->kind == CVT_PARAM_WORD) {
+		if (value != floor(value) || value < 0 || value > pi->max)
+			return cvt_error_set(err, "invalid %s index %s (expected one of %s)", pi->name, shown, range);
+		return 0;
+	}
+	if (below || !(value <= pi->max)) {
+		return cvt_error_set(err, "%s = %s is out of range: allowed %s%s%s", pi->name, shown, range,
+				     strcmp(pi->unit, "-") ? " " : "", strcmp(pi->unit, "-") ? pi->unit : "");
+	}
+	if ((pi->flags & CVT_PARAM_INTEGER) && value != floor(value))
+		return cvt_error_set(err, "%s = %s must be a whole number", pi->name, shown);
+	return 0;
+}
+
+int cvt_param_set(struct cvt_params *p, const struct cvt_param_info *pi, double value,
+		  struct cvt_error *err)
+{
+	if (cvt_param_check(pi, value, err))
+		return -1;
+	if (pi->kind == CVT_PARAM_WORD)
+		*word_field(p, pi) = (int)value;
+	else
+		*real_field(p, pi) = value * pi->to_si;
+	return 0;
+}
+
+int cvt_param_assign(struct cvt_params *p, const char *assignment, struct cvt_error *err)
+{
+	const char *eq = strchr(assignment, '=');
+	char name[64];
+	if (!eq || eq == assignment)
+		return cvt_error_set(err, "expected NAME=VALUE, got '%s'", assignment);
+	size_t len = (size_t)(eq - assignment);
+	if (len >= sizeof name)
+		return cvt_error_set(err, "unknown parameter '%.*s'", (int)len, assignment);
+	memcpy(name, assignment, len);
+	name[len] = '\0';
+	const struct cvt_param_info *pi = cvt_param_find(name);
+	if (!pi) {
+		const char *s = cvt_param_suggest(name);
+		if (s)
+			return cvt_error_set(err, "unknown parameter '%s' (did you mean '%s'?)", name, s);
+		return cvt_error_set(err, "unknown parameter '%s' (see 'cvtbench params')", name);
+	}
+	double v;
+	if (cvt_param_parse(pi, eq + 1, &v, err) || cvt_param_set(p, pi, v, err))
+		return -1;
+	return 0;
+}
+
+static int validate(const struct cvt_params *p, int at_start, struct cvt_error *err)
+{
+	for (size_t k = 0; k < NPARAMS; k++)
+		if (cvt_param_check(&table[k], cvt_param_get(p, &table[k]), err))
+			return -1;
+	if (p->ratio_min > p->ratio_max)
+		return cvt_error_set(err, "ratio_min = %g exceeds ratio_max = %g", p->ratio_min, p->ratio_max);
+	if (at_start && (p->ratio0 < p->ratio_min || p->ratio0 > p->ratio_max))
+		return cvt_error_set(err, "ratio0 = %g is outside [ratio_min, ratio_max] = [%g, %g]",
+				     p->ratio0, p->ratio_min, p->ratio_max);
+	if (!(p->L > 2 * p->a))
+		return cvt_error_set(err, "belt length L = %g m must exceed twice the centre distance a = %g m",
+				     p->L, p->a);
+	/* the length is monotone in the ratio's reach: checking the ends suffices */
+	struct cvt_geometry g;
+	struct cvt_error why;
+	if (cvt_geometry_solve(p->a, p->L, p->ratio_min, &g, &why) ||
+	    cvt_geometry_solve(p->a, p->L, p->ratio_max, &g, &why))
+		return cvt_error_set(err, "no belt geometry for ratios %g..%g with a = %g m, L = %g m: %s",
+				     p->ratio_min, p->ratio_max, p->a, p->L, why.msg);
+	return 0;
+}
+
+int cvt_params_validate(const struct cvt_params *p, struct cvt_error *err)
+{
+	return validate(p, 1, err);
+}
+
+int cvt_params_validate_running(const struct cvt_params *p, struct cvt_error *err)
+{
+	return validate(p, 0, err);
+}
+
+int cvt_params_check_ratio(const struct cvt_params *p, double ratio, struct cvt_error *err)
+{
+	if (!(ratio >= p->ratio_min && ratio <= p->ratio_max))
+		return cvt_error_set(err, "ratio %.10g is out of range: allowed [ratio_min, ratio_max] = [%g, %g]",
+				     ratio, p->ratio_min, p->ratio_max);
+	return 0;
+}
+
+int cvt_parse_range(const char *text, double *from, double *to, double *step, long *count,
+		    struct cvt_error *err)
+{
+	char buf[256];
+	if (strlen(text) >= sizeof buf)
+		return cvt_error_set(err, "range '%.40s...' is too long", text);
+	strcpy(buf, text);
+	char *a = buf, *b = strchr(a, ':'), *c = b ? strchr(b + 1, ':') : NULL;
+	if (!b || !c)
+		return cvt_error_set(err, "range '%s' must be FROM:TO:STEP", text);
+	*b++ = '\0';
+	*c++ = '\0';
+	if (cvt_parse_number(a, from) || cvt_parse_number(b, to) || cvt_parse_number(c, step))
+		return cvt_error_set(err, "range '%s' must be FROM:TO:STEP with finite numbers", text);
+	if (!(*step > 0))
+		return cvt_error_set(err, "range '%s': STEP must be positive", text);
+	if (*from > *to)
+		return cvt_error_set(err, "range '%s': FROM must not exceed TO", text);
+	double n = floor((*to - *from) / *step + 1e-9) + 1;
+	if (n > 1e7)
+		return cvt_error_set(err, "range '%s' has more than 10000000 points", text);
+	*count = (long)n;
+	return 0;
+}
+
+double cvt_range_value(double from, double step, long k)
+{
+	char buf[64];
+	snprintf(buf, sizeof buf, "%.12g", from + (double)k * step);
+	return strtod(buf, NULL);
+}

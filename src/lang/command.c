@@ -1,0 +1,1114 @@
+/*
+ * The command language: one table, one parser, one executor (command.h).
+ *
+ * A line is lexed into words (blanks separate, `#` at a word's start begins
+ * a comment, "..." quotes), then the first word (after an optional `at T`)
+ * picks a row of the table and the row's argument spec decides how the rest
+ * is read. Parse errors carry the column of the word at fault.
+ */
+#include "cvtbench/lang/command.h"
+#include "cvtbench/core/channels.h"
+#include "cvtbench/core/geometry.h"
+#include "cvtbench/core/sim.h"
+
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+
+static const char *const switch_words[] = { "on", "off", "toggle", NULL };
+static const char *const scale_words[] = { "auto", "fixed", "toggle", NULL };
+
+#define MODEL (CVT_SCOPE_FILE | CVT_SCOPE_PROMPT | CVT_SCOPE_TIMED)
+#define SETUP (CVT_SCOPE_FILE | CVT_SCOPE_PROMPT)
+#define VIEW (CVT_SCOPE_FILE | CVT_SCOPE_PROMPT | CVT_SCOPE_FRONT)
+#define LIVE (CVT_SCOPE_PROMPT | CVT_SCOPE_FRONT)
+
+static const struct cvt_command_info table[] = {
+	{ "set", CVT_CMD_SET, CVT_ARGS_SET, NULL, MODEL, "set NAME VALUE",
+	  "set a parameter; VALUE may be relative: +X, -X, *X, /X (=X is absolute)" },
+	{ "accelerate", CVT_CMD_ACCELERATE, CVT_ARGS_NONE, NULL, MODEL, "accelerate",
+	  "move the ratio toward ratio_max at the ratio rate" },
+	{ "decelerate", CVT_CMD_DECELERATE, CVT_ARGS_NONE, NULL, MODEL, "decelerate",
+	  "move the ratio toward ratio_min at the ratio rate" },
+	{ "hold", CVT_CMD_HOLD, CVT_ARGS_NONE, NULL, MODEL, "hold",
+	  "keep the ratio where it is" },
+	{ "ratio", CVT_CMD_RATIO, CVT_ARGS_NUMBER, NULL, MODEL, "ratio X",
+	  "move the ratio toward X at the ratio rate" },
+	{ "load", CVT_CMD_LOAD, CVT_ARGS_WORD, NULL, MODEL, "load smooth|rough|irregular",
+	  "road load case (same as set load)" },
+	{ "end", CVT_CMD_END, CVT_ARGS_NUMBER, NULL, SETUP, "end T",
+	  "run length in seconds (same as set t_end)" },
+	{ "include", CVT_CMD_INCLUDE, CVT_ARGS_PATH, NULL, CVT_SCOPE_FILE, "include FILE",
+	  "read another scenario here (path relative to this file)" },
+	{ "bind", CVT_CMD_BIND, CVT_ARGS_BIND, NULL, VIEW, "bind KEY COMMAND...",
+	  "make KEY run COMMAND (KEY: a character, <Up>, <C-x>, <F1>, ...)" },
+	{ "chart", CVT_CMD_CHART, CVT_ARGS_CHANNELS, NULL, VIEW, "chart CHANNEL...",
+	  "show one chart per channel" },
+	{ "window", CVT_CMD_WINDOW, CVT_ARGS_NUMBER, NULL, VIEW, "window T",
+	  "chart time window in seconds" },
+	{ "layout", CVT_CMD_LAYOUT, CVT_ARGS_LAYOUT, NULL, VIEW, "layout next|N",
+	  "next chart layout, or layout N" },
+	{ "scale", CVT_CMD_SCALE, CVT_ARGS_WORD, scale_words, VIEW, "scale auto|fixed|toggle",
+	  "autoscale the charts, or a fixed scale that keeps zero visible" },
+	{ "braille", CVT_CMD_BRAILLE, CVT_ARGS_WORD, switch_words, VIEW, "braille on|off|toggle",
+	  "draw charts with braille dots (UTF-8) or ASCII" },
+	{ "speed", CVT_CMD_SPEED, CVT_ARGS_SPEED, NULL, VIEW, "speed X|*X|/X",
+	  "simulated seconds per wall-clock second (0.1 to 1000)" },
+	{ "pause", CVT_CMD_PAUSE, CVT_ARGS_OPT_WORD, switch_words, LIVE, "pause [on|off|toggle]",
+	  "stop simulation time (toggle: pause or resume)" },
+	{ "resume", CVT_CMD_RESUME, CVT_ARGS_NONE, NULL, LIVE, "resume",
+	  "let simulation time run again" },
+	{ "step", CVT_CMD_STEP, CVT_ARGS_NONE, NULL, LIVE, "step",
+	  "advance one frame while paused" },
+	{ "restart", CVT_CMD_RESTART, CVT_ARGS_NONE, NULL, LIVE, "restart",
+	  "start again from t = 0 with the current parameters" },
+	{ "record", CVT_CMD_RECORD, CVT_ARGS_WORD, switch_words, LIVE, "record on|off|toggle",
+	  "record every sample to a timestamped CSV file" },
+	{ "prompt", CVT_CMD_PROMPT, CVT_ARGS_NONE, NULL, LIVE, "prompt",
+	  "open the command prompt" },
+	{ "help", CVT_CMD_HELP, CVT_ARGS_TOPIC, NULL, LIVE, "help [COMMAND|PARAMETER]",
+	  "show the keys and commands, or help on one command or parameter" },
+	{ "quit", CVT_CMD_QUIT, CVT_ARGS_NONE, NULL, LIVE, "quit",
+	  "leave the workbench" },
+	{ "save", CVT_CMD_SAVE, CVT_ARGS_PATH, NULL, LIVE, "save FILE",
+	  "write a scenario that reproduces this run" },
+	{ "csv", CVT_CMD_CSV, CVT_ARGS_PATH, NULL, LIVE, "csv FILE",
+	  "write the history in the chart window as CSV" },
+};
+
+#define NCOMMANDS (sizeof table / sizeof table[0])
+
+const struct cvt_command_info *cvt_command_table(size_t *n)
+{
+	if (n)
+		*n = NCOMMANDS;
+	return table;
+}
+
+const struct cvt_command_info *cvt_command_find(const char *name)
+{
+	for (size_t k = 0; k < NCOMMANDS; k++)
+		if (!strcmp(table[k].name, name))
+			return &table[k];
+	return NULL;
+}
+
+const struct cvt_command_info *cvt_command_info_of(enum cvt_command_kind kind)
+{
+	for (size_t k = 0; k < NCOMMANDS; k++)
+		if (table[k].kind == kind)
+			return &table[k];
+	return NULL;
+}
+
+const char *const *cvt_command_names(void)
+{
+	static const char *names[NCOMMANDS + 2];
+	if (!names[0]) {
+		for (size_t k = 0; k < NCOMMANDS; k++)
+			names[k] = table[k].name;
+		names[NCOMMANDS] = "at";
+	}
+	return names;
+}
+
+/* ---- keys ---- */
+
+static const char *const key_names[] = {
+	"Up", "Down", "Left", "Right", "Enter", "Tab", "Esc", "Backspace",
+	"Home", "End", "PageUp", "PageDown", "Insert", "Delete",
+	"F1", "F2", "F3", "F4", "F5", "F6", "F7", "F8", "F9", "F10", "F11", "F12",
+};
+#define NKEYNAMES (sizeof key_names / sizeof key_names[0])
+
+int cvt_key_parse(const char *text, int *key, struct cvt_error *err)
+{
+	size_t len = strlen(text);
+	if (len == 1 && (unsigned char)text[0] >= 0x20 && (unsigned char)text[0] < 0x7f) {
+		*key = (unsigned char)text[0];
+		return 0;
+	}
+	if (len < 3 || text[0] != '<' || text[len - 1] != '>')
+		return cvt_error_set(err, "invalid key '%s' (a single character or a name like <Up>)", text);
+	char name[32];
+	if (len - 2 >= sizeof name)
+		return cvt_error_set(err, "unknown key '%s'", text);
+	memcpy(name, text + 1, len - 2);
+	name[len - 2] = '\0';
+	for (size_t k = 0; k < NKEYNAMES; k++) {
+		if (!strcasecmp(name, key_names[k])) {
+			*key = CVT_KEY_NAMED + (int)k;
+			return 0;
+		}
+	}
+	if (!strcasecmp(name, "Space")) {
+		*key = ' ';
+		return 0;
+	}
+	if (!strcasecmp(name, "Hash")) {
+		*key = '#';
+		return 0;
+	}
+	if ((name[0] == 'C' || name[0] == 'c') && name[1] == '-' && name[2] && !name[3]) {
+		int ch = name[2] | 0x20;
+		if (ch >= 'a' && ch <= 'z') {
+			*key = ch - 'a' + 1;
+			return 0;
+		}
+	}
+	const char *all[NKEYNAMES + 4];
+	char bracketed[NKEYNAMES + 3][16];
+	size_t n = 0;
+	for (size_t k = 0; k < NKEYNAMES; k++) {
+		snprintf(bracketed[n], sizeof bracketed[n], "<%s>", key_names[k]);
+		all[n] = bracketed[n];
+		n++;
+	}
+	all[n++] = "<Space>";
+	all[n++] = "<Hash>";
+	all[n] = NULL;
+	const char *close = cvt_suggest(text, all);
+	if (close)
+		return cvt_error_set(err, "unknown key '%s' (did you mean '%s'?)", text, close);
+	return cvt_error_set(err, "unknown key '%s'", text);
+}
+
+void cvt_key_name(int key, char *buf, size_t size)
+{
+	if (key == ' ')
+		snprintf(buf, size, "<Space>");
+	else if (key == '#')
+		snprintf(buf, size, "<Hash>");
+	else if (key > 0x20 && key < 0x7f)
+		snprintf(buf, size, "%c", key);
+	else if (key >= 1 && key <= 26)
+		snprintf(buf, size, "<C-%c>", 'a' + key - 1);
+	else if (key >= CVT_KEY_NAMED && key < CVT_KEY_LIMIT)
+		snprintf(buf, size, "<%s>", key_names[key - CVT_KEY_NAMED]);
+	else
+		snprintf(buf, size, "<?>");
+}
+
+/* ---- lexer ---- */
+
+#define MAX_TOKENS (CVT_COMMAND_MAX_ARGS + 4)
+
+struct token {
+	const char *text;   /* unquoted, NUL-terminated, in the lexer's buffer */
+	int col;            /* 1-based */
+	const char *raw, *raw_end; /* the word as written */
+};
+
+struct lexed {
+	char *buf;
+	int n;              /* tokens found (may exceed MAX_TOKENS: not stored) */
+	struct token t[MAX_TOKENS];
+};
+
+static int is_blank(int ch)
+{
+	return ch == ' ' || ch == '\t' || ch == '\r' || ch == '\v' || ch == '\f';
+}
+
+static int is_end(int ch)
+{
+	return ch == '\0' || ch == '\n';
+}
+
+static int bad_char(int ch)
+{
+	return (ch < 0x20 && !is_blank(ch)) || ch == 0x7f;
+}
+
+static int lex(const char *line, struct lexed *lx, int *col, struct cvt_error *err)
+{
+	size_t len = 0;
+	while (!is_end(line[len]))
+		len++;
+	lx->n = 0;
+	lx->buf = malloc(len + 1);
+	if (!lx->buf)
+		return cvt_error_set(err, "out of memory");
+	char *out = lx->buf;
+	const char *p = line;
+	for (;;) {
+		while (is_blank((unsigned char)*p))
+			p++;
+		if (is_end(*p) || *p == '#')
+			break;
+		struct token tok = { out, (int)(p - line) + 1, p, NULL };
+		if (*p == '"') {
+			p++;
+			for (;;) {
+				unsigned char ch = (unsigned char)*p;
+				if (is_end(ch)) {
+					*col = tok.col;
+					return cvt_error_set(err, "unterminated quote");
+				}
+				if (bad_char(ch)) {
+					*col = (int)(p - line) + 1;
+					return cvt_error_set(err, "invalid character 0x%02x", ch);
+				}
+				if (ch == '"') {
+					p++;
+					break;
+				}
+				if (ch == '\\' && (p[1] == '"' || p[1] == '\\'))
+					p++;
+				*out++ = *p++;
+			}
+			if (!is_end(*p) && !is_blank((unsigned char)*p)) {
+				*col = (int)(p - line) + 1;
+				return cvt_error_set(err, "expected a blank after the closing quote");
+			}
+		} else {
+			while (!is_end(*p) && !is_blank((unsigned char)*p)) {
+				if (bad_char((unsigned char)*p)) {
+					*col = (int)(p - line) + 1;
+					return cvt_error_set(err, "invalid character 0x%02x", (unsigned char)*p);
+				}
+				if (*p == '"') {
+					*col = (int)(p - line) + 1;
+					return cvt_error_set(err, "unexpected quote inside a word");
+				}
+				*out++ = *p++;
+			}
+		}
+		*out++ = '\0';
+		tok.raw_end = p;
+		if (lx->n < MAX_TOKENS)
+			lx->t[lx->n] = tok;
+		lx->n++;
+	}
+	return 0;
+}
+
+/* ---- numbers and messages ---- */
+
+static int number_error(struct cvt_error *err, const char *what, const char *text)
+{
+	char *end;
+	double any = strtod(text, &end);
+	if (end != text && !*end && !isfinite(any))
+		return cvt_error_set(err, "invalid %s '%s': not a finite number", what, text);
+	return cvt_error_set(err, "invalid %s '%s': not a number", what, text);
+}
+
+/* Same wording as cvt_param_parse, for a value written with an operator. */
+static int value_error(struct cvt_error *err, const struct cvt_param_info *pi,
+		       const char *token, const char *number)
+{
+	char *end;
+	double any = strtod(number, &end);
+	if (end != number && !*end && !isfinite(any))
+		return cvt_error_set(err, "invalid value '%s' for %s: not a finite number", token, pi->name);
+	return cvt_error_set(err, "invalid value '%s' for %s: not a number", token, pi->name);
+}
+
+static int op_of(char ch, enum cvt_set_op *op)
+{
+	switch (ch) {
+	case '=': *op = CVT_OP_ABS; return 1;
+	case '+': *op = CVT_OP_ADD; return 1;
+	case '-': *op = CVT_OP_SUB; return 1;
+	case '*': *op = CVT_OP_MUL; return 1;
+	case '/': *op = CVT_OP_DIV; return 1;
+	default: return 0;
+	}
+}
+
+double cvt_set_op_apply(enum cvt_set_op op, double current, double value)
+{
+	switch (op) {
+	case CVT_OP_ADD: return current + value;
+	case CVT_OP_SUB: return current - value;
+	case CVT_OP_MUL: return current * value;
+	case CVT_OP_DIV: return current / value;
+	case CVT_OP_ABS: break;
+	}
+	return value;
+}
+
+int cvt_speed_check(double speed, struct cvt_error *err)
+{
+	if (!(speed >= CVT_SPEED_MIN && speed <= CVT_SPEED_MAX))
+		return cvt_error_set(err, "speed %.10g is out of range: allowed [%g, %g]",
+				     speed, CVT_SPEED_MIN, CVT_SPEED_MAX);
+	return 0;
+}
+
+/* At parse time the parameters are not known yet: the widest range any
+ * ratio_min..ratio_max can have. */
+static int check_ratio_range(double ratio, struct cvt_error *err)
+{
+	const struct cvt_param_info *range = cvt_param_find("ratio_max");
+	if (!(ratio >= range->min && ratio <= range->max))
+		return cvt_error_set(err, "ratio %.10g is out of range: allowed [%g, %g]",
+				     ratio, range->min, range->max);
+	return 0;
+}
+
+int cvt_command_check_ratio(double ratio, const struct cvt_params *p, struct cvt_error *err)
+{
+	return cvt_params_check_ratio(p, ratio, err);
+}
+
+/* ---- parser ---- */
+
+struct parse {
+	const struct lexed *lx;
+	int i;                      /* index of the command word */
+	const struct cvt_command_info *info;
+	struct cvt_command *c;
+	int *col;
+	struct cvt_error *err;
+};
+
+static int fail_at(struct parse *ps, int tok, const char *fmt, ...) CVT_PRINTF(3, 4);
+
+static int fail_at(struct parse *ps, int tok, const char *fmt, ...)
+{
+	if (ps->col)
+		*ps->col = ps->lx->t[tok].col;
+	if (ps->err) {
+		va_list ap;
+		va_start(ap, fmt);
+		vsnprintf(ps->err->msg, sizeof ps->err->msg, fmt, ap);
+		va_end(ap);
+	}
+	return -1;
+}
+
+/* err already filled: just record the column */
+static int fail_col(struct parse *ps, int tok)
+{
+	if (ps->col)
+		*ps->col = ps->lx->t[tok].col;
+	return -1;
+}
+
+static int nargs(const struct parse *ps)
+{
+	return ps->lx->n - ps->i - 1;
+}
+
+static const char *arg(const struct parse *ps, int k)
+{
+	return ps->lx->t[ps->i + 1 + k].text;
+}
+
+static int missing(struct parse *ps)
+{
+	return fail_at(ps, ps->i, "missing argument to '%s' (usage: %s)", ps->info->name, ps->info->usage);
+}
+
+/* Requires between lo and hi arguments. */
+static int want_args(struct parse *ps, int lo, int hi)
+{
+	int n = nargs(ps);
+	if (n < lo)
+		return missing(ps);
+	if (n > hi) {
+		int extra = ps->i + 1 + hi;
+		if (extra >= MAX_TOKENS)
+			return fail_at(ps, ps->i, "too many arguments to '%s' (usage: %s)",
+				       ps->info->name, ps->info->usage);
+		return fail_at(ps, extra, "unexpected argument '%s' to '%s' (usage: %s)",
+			       ps->lx->t[extra].text, ps->info->name, ps->info->usage);
+	}
+	return 0;
+}
+
+static int add_strings(struct cvt_command *c, int n, const char *const *s)
+{
+	size_t total = 0;
+	for (int k = 0; k < n; k++)
+		total += strlen(s[k]) + 1;
+	free(c->strings);
+	c->strings = NULL;
+	c->argc = 0;
+	if (n == 0)
+		return 0;
+	char *block = malloc(total);
+	if (!block)
+		return -1;
+	char *p = block;
+	for (int k = 0; k < n; k++) {
+		size_t len = strlen(s[k]) + 1;
+		memcpy(p, s[k], len);
+		c->argv[k] = p;
+		p += len;
+	}
+	c->strings = block;
+	c->argc = n;
+	return 0;
+}
+
+static int unknown_param(struct parse *ps, int tok, const char *name)
+{
+	const char *s = cvt_param_suggest(name);
+	if (s)
+		return fail_at(ps, tok, "unknown parameter '%s' (did you mean '%s'?)", name, s);
+	return fail_at(ps, tok, "unknown parameter '%s' (see 'cvtbench params')", name);
+}
+
+static int parse_set(struct parse *ps)
+{
+	struct cvt_command *c = ps->c;
+	if (want_args(ps, 2, 2))
+		return -1;
+	int tn = ps->i + 1, tv = ps->i + 2;
+	const char *name = arg(ps, 0), *text = arg(ps, 1);
+	const struct cvt_param_info *pi = cvt_param_find(name);
+	if (!pi)
+		return unknown_param(ps, tn, name);
+	c->param = pi;
+	c->op = CVT_OP_ABS;
+	c->arg_col = ps->lx->t[tv].col;
+	if (c->timed && !strcmp(pi->name, "t_end"))
+		return fail_at(ps, tn, "'set t_end' cannot follow 'at': the run length is fixed when the run starts");
+	if (pi->kind == CVT_PARAM_WORD) {
+		if (text[0] == '=')
+			text++;
+		if (cvt_param_parse(pi, text, &c->value, ps->err))
+			return fail_col(ps, tv);
+		return 0;
+	}
+	const char *number = text;
+	if (op_of(text[0], &c->op))
+		number = text + 1;
+	double v;
+	if (number == text) {
+		if (cvt_param_parse(pi, text, &v, ps->err))
+			return fail_col(ps, tv);
+	} else if (cvt_parse_number(number, &v)) {
+		return value_error(ps->err, pi, text, number), fail_col(ps, tv);
+	}
+	if (c->op == CVT_OP_DIV && v == 0)
+		return fail_at(ps, tv, "invalid value '%s' for %s: division by zero", text, pi->name);
+	c->value = v;
+	if (c->op == CVT_OP_ABS && cvt_param_check(pi, v, ps->err))
+		return fail_col(ps, tv);
+	return 0;
+}
+
+static int parse_number_arg(struct parse *ps)
+{
+	struct cvt_command *c = ps->c;
+	if (want_args(ps, 1, 1))
+		return -1;
+	int tv = ps->i + 1;
+	const char *text = arg(ps, 0);
+	c->arg_col = ps->lx->t[tv].col;
+	switch (c->kind) {
+	case CVT_CMD_END:
+		c->param = cvt_param_find("t_end");
+		if (cvt_param_parse(c->param, text, &c->value, ps->err) ||
+		    cvt_param_check(c->param, c->value, ps->err))
+			return fail_col(ps, tv);
+		return 0;
+	case CVT_CMD_RATIO:
+		if (cvt_parse_number(text, &c->value))
+			return number_error(ps->err, "ratio", text), fail_col(ps, tv);
+		if (check_ratio_range(c->value, ps->err))
+			return fail_col(ps, tv);
+		return 0;
+	default: /* window */
+		if (cvt_parse_number(text, &c->value))
+			return number_error(ps->err, "window", text), fail_col(ps, tv);
+		if (!(c->value > 0 && c->value <= CVT_WINDOW_MAX))
+			return fail_at(ps, tv, "window %.10g is out of range: allowed (0, %g] s",
+				       c->value, CVT_WINDOW_MAX);
+		return 0;
+	}
+}
+
+static void word_list(const char *const *words, char *buf, size_t size)
+{
+	size_t used = 0;
+	buf[0] = '\0';
+	for (size_t k = 0; words[k] && used < size; k++) {
+		const char *sep = k == 0 ? "" : words[k + 1] ? ", " : " or ";
+		int n = snprintf(buf + used, size - used, "%s%s", sep, words[k]);
+		if (n < 0)
+			break;
+		used += (size_t)n;
+	}
+}
+
+static int parse_word(struct parse *ps, int optional)
+{
+	struct cvt_command *c = ps->c;
+	if (want_args(ps, optional ? 0 : 1, 1))
+		return -1;
+	if (c->kind == CVT_CMD_LOAD) {
+		c->param = cvt_param_find("load");
+		c->arg_col = ps->lx->t[ps->i + 1].col;
+		if (cvt_param_parse(c->param, arg(ps, 0), &c->value, ps->err))
+			return fail_col(ps, ps->i + 1);
+		return 0;
+	}
+	if (nargs(ps) == 0) {
+		c->sw = CVT_SWITCH_ON;
+		return 0;
+	}
+	const char *const *words = ps->info->words;
+	for (int k = 0; words[k]; k++) {
+		if (!strcmp(words[k], arg(ps, 0))) {
+			c->sw = (enum cvt_switch)k;
+			return 0;
+		}
+	}
+	char list[128];
+	word_list(words, list, sizeof list);
+	return fail_at(ps, ps->i + 1, "invalid argument '%s' to '%s' (expected %s)",
+		       arg(ps, 0), ps->info->name, list);
+}
+
+static int parse_layout(struct parse *ps)
+{
+	if (want_args(ps, 1, 1))
+		return -1;
+	const char *text = arg(ps, 0);
+	double v;
+	if (!strcmp(text, "next")) {
+		ps->c->value = 0;
+		return 0;
+	}
+	if (cvt_parse_number(text, &v) || v < 1 || v > 99 || v != floor(v))
+		return fail_at(ps, ps->i + 1, "invalid layout '%s' (expected next or a number from 1 to 99)", text);
+	ps->c->value = v;
+	return 0;
+}
+
+static int parse_speed(struct parse *ps)
+{
+	struct cvt_command *c = ps->c;
+	if (want_args(ps, 1, 1))
+		return -1;
+	int tv = ps->i + 1;
+	const char *text = arg(ps, 0), *number = text;
+	c->op = CVT_OP_ABS;
+	if (text[0] == '*' || text[0] == '/' || text[0] == '=') {
+		op_of(text[0], &c->op);
+		number++;
+	} else if (text[0] == '+' || (text[0] == '-' && text[1])) {
+		return fail_at(ps, tv, "invalid speed '%s' (expected X, *X or /X)", text);
+	}
+	if (cvt_parse_number(number, &c->value))
+		return number_error(ps->err, "speed", text), fail_col(ps, tv);
+	if (c->op == CVT_OP_ABS) {
+		if (cvt_speed_check(c->value, ps->err))
+			return fail_col(ps, tv);
+	} else if (!(c->value > 0)) {
+		return fail_at(ps, tv, "invalid speed '%s': the factor must be positive", text);
+	}
+	return 0;
+}
+
+static int parse_path(struct parse *ps)
+{
+	if (want_args(ps, 1, 1))
+		return -1;
+	const char *path = arg(ps, 0);
+	ps->c->arg_col = ps->lx->t[ps->i + 1].col;
+	if (!*path)
+		return fail_at(ps, ps->i + 1, "empty file name");
+	if (add_strings(ps->c, 1, &path))
+		return fail_at(ps, ps->i, "out of memory");
+	return 0;
+}
+
+static int parse_channels(struct parse *ps)
+{
+	int n = nargs(ps);
+	if (n < 1)
+		return missing(ps);
+	if (n > CVT_COMMAND_MAX_ARGS)
+		return fail_at(ps, ps->i, "too many channels for 'chart' (at most %d)", CVT_COMMAND_MAX_ARGS);
+	const char *names[CVT_COMMAND_MAX_ARGS];
+	for (int k = 0; k < n; k++) {
+		names[k] = arg(ps, k);
+		if (cvt_channel_find(names[k]) < 0) {
+			const char *s = cvt_suggest(names[k], cvt_channel_names());
+			if (s)
+				return fail_at(ps, ps->i + 1 + k, "unknown channel '%s' (did you mean '%s'?)",
+					       names[k], s);
+			return fail_at(ps, ps->i + 1 + k, "unknown channel '%s' (see 'man cvtbench')", names[k]);
+		}
+	}
+	if (add_strings(ps->c, n, names))
+		return fail_at(ps, ps->i, "out of memory");
+	return 0;
+}
+
+static int parse_topic(struct parse *ps)
+{
+	if (want_args(ps, 0, 1))
+		return -1;
+	if (nargs(ps) == 0)
+		return 0;
+	const char *topic = arg(ps, 0);
+	if (!cvt_command_find(topic) && !cvt_param_find(topic) && strcmp(topic, "at")) {
+		const char *s = cvt_suggest(topic, cvt_command_names());
+		if (!s)
+			s = cvt_param_suggest(topic);
+		if (s)
+			return fail_at(ps, ps->i + 1, "no help on '%s' (did you mean '%s'?)", topic, s);
+		return fail_at(ps, ps->i + 1, "no help on '%s' (not a command or parameter)", topic);
+	}
+	if (add_strings(ps->c, 1, &topic))
+		return fail_at(ps, ps->i, "out of memory");
+	return 0;
+}
+
+static int parse_bind(struct parse *ps)
+{
+	struct cvt_command *c = ps->c;
+	if (nargs(ps) < 2)
+		return missing(ps);
+	int tk = ps->i + 1, tc = ps->i + 2;
+	if (cvt_key_parse(arg(ps, 0), &c->key, ps->err))
+		return fail_col(ps, tk);
+	/* the bound command: raw text from its first word to the last word */
+	int last = (ps->lx->n < MAX_TOKENS ? ps->lx->n : MAX_TOKENS) - 1;
+	const char *raw = ps->lx->t[tc].raw;
+	const char *raw_end = ps->lx->t[last].raw_end;
+	if (ps->lx->n > MAX_TOKENS) {
+		/* more words than stored: take the rest of the line */
+		raw_end = raw;
+		while (!is_end(*raw_end))
+			raw_end++;
+	}
+	size_t len = (size_t)(raw_end - raw);
+	char *text = malloc(len + 1);
+	if (!text)
+		return fail_at(ps, ps->i, "out of memory");
+	memcpy(text, raw, len);
+	text[len] = '\0';
+	struct cvt_command inner = { 0 };
+	int icol = 1;
+	int rc = cvt_command_parse(text, CVT_ORIGIN_PROMPT, &inner, &icol, ps->err);
+	if (rc == 0 && (inner.kind == CVT_CMD_BIND || inner.timed)) {
+		cvt_error_set(ps->err, "'%s' cannot be bound to a key", inner.timed ? "at" : "bind");
+		rc = -1;
+		icol = 1;
+	}
+	cvt_command_clear(&inner);
+	if (rc) {
+		free(text);
+		if (ps->col)
+			*ps->col = ps->lx->t[tc].col + icol - 1;
+		return -1;
+	}
+	char keyname[16];
+	cvt_key_name(c->key, keyname, sizeof keyname);
+	const char *s[2] = { keyname, text };
+	rc = add_strings(c, 2, s);
+	free(text);
+	if (rc)
+		return fail_at(ps, ps->i, "out of memory");
+	return 0;
+}
+
+int cvt_command_parse(const char *line, enum cvt_origin origin, struct cvt_command *out,
+		      int *col, struct cvt_error *err)
+{
+	struct lexed lx;
+	int dummy_col;
+	if (!col)
+		col = &dummy_col;
+	*col = 1;
+	if (lex(line, &lx, col, err)) {
+		free(lx.buf);
+		return -1;
+	}
+	if (lx.n == 0) {
+		free(lx.buf);
+		return 1;
+	}
+	struct cvt_command c = { 0 };
+	struct parse ps = { &lx, 0, NULL, &c, col, err };
+	int rc = -1;
+	c.line = 1;
+	c.col = lx.t[0].col;
+	if (!strcmp(lx.t[0].text, "at")) {
+		if (lx.n == 1) {
+			fail_at(&ps, 0, "missing time and command after 'at' (usage: at T COMMAND)");
+			goto out;
+		}
+		const char *t = lx.t[1].text;
+		if (cvt_parse_number(t, &c.at)) {
+			number_error(err, "time", t);
+			fail_col(&ps, 1);
+			goto out;
+		}
+		if (c.at < 0) {
+			fail_at(&ps, 1, "invalid time '%s': must not be negative", t);
+			goto out;
+		}
+		if (lx.n < 3) {
+			fail_at(&ps, 0, "missing command after 'at %s' (usage: at T COMMAND)", t);
+			goto out;
+		}
+		if (!strcmp(lx.t[2].text, "at")) {
+			fail_at(&ps, 2, "'at' cannot follow 'at'");
+			goto out;
+		}
+		c.timed = 1;
+		c.time_col = lx.t[1].col;
+		ps.i = 2;
+	}
+	const char *name = lx.t[ps.i].text;
+	ps.info = cvt_command_find(name);
+	if (!ps.info) {
+		const char *s = cvt_suggest(name, cvt_command_names());
+		if (cvt_param_find(name))
+			fail_at(&ps, ps.i, "unknown command '%s' (did you mean 'set %s'?)", name, name);
+		else if (s)
+			fail_at(&ps, ps.i, "unknown command '%s' (did you mean '%s'?)", name, s);
+		else
+			fail_at(&ps, ps.i, "unknown command '%s'", name);
+		goto out;
+	}
+	c.kind = ps.info->kind;
+	if (origin == CVT_ORIGIN_FILE && !(ps.info->scope & CVT_SCOPE_FILE)) {
+		fail_at(&ps, ps.i, "'%s' works only in the workbench", name);
+		goto out;
+	}
+	if (origin == CVT_ORIGIN_PROMPT && !(ps.info->scope & CVT_SCOPE_PROMPT)) {
+		fail_at(&ps, ps.i, "'%s' works only in scenario files", name);
+		goto out;
+	}
+	if (c.timed && !(ps.info->scope & CVT_SCOPE_TIMED)) {
+		if (c.kind == CVT_CMD_END)
+			fail_at(&ps, ps.i, "'end' cannot follow 'at': the run length is fixed when the run starts");
+		else
+			fail_at(&ps, ps.i, "'%s' cannot follow 'at'", name);
+		goto out;
+	}
+	switch (ps.info->args) {
+	case CVT_ARGS_NONE:
+		rc = want_args(&ps, 0, 0);
+		if (c.kind == CVT_CMD_RESUME)
+			c.sw = CVT_SWITCH_OFF;
+		break;
+	case CVT_ARGS_SET: rc = parse_set(&ps); break;
+	case CVT_ARGS_NUMBER: rc = parse_number_arg(&ps); break;
+	case CVT_ARGS_WORD: rc = parse_word(&ps, 0); break;
+	case CVT_ARGS_OPT_WORD: rc = parse_word(&ps, 1); break;
+	case CVT_ARGS_LAYOUT: rc = parse_layout(&ps); break;
+	case CVT_ARGS_SPEED: rc = parse_speed(&ps); break;
+	case CVT_ARGS_PATH: rc = parse_path(&ps); break;
+	case CVT_ARGS_CHANNELS: rc = parse_channels(&ps); break;
+	case CVT_ARGS_TOPIC: rc = parse_topic(&ps); break;
+	case CVT_ARGS_BIND: rc = parse_bind(&ps); break;
+	}
+out:
+	free(lx.buf);
+	if (rc) {
+		cvt_command_clear(&c);
+		return -1;
+	}
+	*out = c;
+	return 0;
+}
+
+void cvt_command_clear(struct cvt_command *c)
+{
+	free(c->strings);
+	memset(c, 0, sizeof *c);
+}
+
+int cvt_command_copy(struct cvt_command *dst, const struct cvt_command *src)
+{
+	struct cvt_command c = *src;
+	c.strings = NULL;
+	c.argc = 0;
+	if (add_strings(&c, src->argc, src->argv))
+		return -1;
+	*dst = c;
+	return 0;
+}
+
+/* ---- formatting ---- */
+
+struct sbuf {
+	char *buf;
+	size_t size, len;
+};
+
+static void put(struct sbuf *b, const char *fmt, ...) CVT_PRINTF(2, 3);
+static void put(struct sbuf *b, const char *fmt, ...)
+{
+	va_list ap;
+	va_start(ap, fmt);
+	char *dst = b->len < b->size ? b->buf + b->len : NULL;
+	size_t room = b->len < b->size ? b->size - b->len : 0;
+	int n = vsnprintf(dst, room, fmt, ap);
+	va_end(ap);
+	if (n > 0)
+		b->len += (size_t)n;
+}
+
+/* The shortest %g that reads back as exactly v. */
+static void put_number(struct sbuf *b, double v)
+{
+	char tmp[40];
+	/* no exponent for whole parts that %g would print in full anyway */
+	int first = 1;
+	if (fabs(v) >= 1 && fabs(v) < 1e15)
+		first = (int)floor(log10(fabs(v))) + 1;
+	for (int prec = first; prec <= 17; prec++) {
+		snprintf(tmp, sizeof tmp, "%.*g", prec, v);
+		if (strtod(tmp, NULL) == v)
+			break;
+	}
+	put(b, "%s", tmp);
+}
+
+static void put_word(struct sbuf *b, const char *s)
+{
+	int quote = !*s || *s == '#';
+	for (const char *p = s; *p; p++)
+		if (is_blank((unsigned char)*p) || *p == '"' || *p == '\\')
+			quote = 1;
+	if (!quote) {
+		put(b, "%s", s);
+		return;
+	}
+	put(b, "\"");
+	for (const char *p = s; *p; p++)
+		put(b, "%s%c", *p == '"' || *p == '\\' ? "\\" : "", *p);
+	put(b, "\"");
+}
+
+static const char op_chars[] = { '=', '+', '-', '*', '/' };
+
+size_t cvt_command_format(const struct cvt_command *c, char *buf, size_t size)
+{
+	struct sbuf b = { buf, size, 0 };
+	const struct cvt_command_info *info = cvt_command_info_of(c->kind);
+	if (size)
+		buf[0] = '\0';
+	if (!info)
+		return 0;
+	if (c->timed) {
+		put(&b, "at ");
+		put_number(&b, c->at);
+		put(&b, " ");
+	}
+	put(&b, "%s", info->name);
+	switch (c->kind) {
+	case CVT_CMD_SET:
+		put(&b, " %s ", c->param->name);
+		if (c->param->kind == CVT_PARAM_WORD) {
+			put(&b, "%s", c->param->words[(int)c->value]);
+			break;
+		}
+		if (c->op != CVT_OP_ABS || c->value < 0 || (c->value == 0 && signbit(c->value)))
+			put(&b, "%c", op_chars[c->op]);
+		put_number(&b, c->value);
+		break;
+	case CVT_CMD_LOAD:
+		put(&b, " %s", c->param->words[(int)c->value]);
+		break;
+	case CVT_CMD_END:
+	case CVT_CMD_RATIO:
+	case CVT_CMD_WINDOW:
+		put(&b, " ");
+		put_number(&b, c->value);
+		break;
+	case CVT_CMD_LAYOUT:
+		if (c->value == 0)
+			put(&b, " next");
+		else
+			put(&b, " %d", (int)c->value);
+		break;
+	case CVT_CMD_SCALE:
+		put(&b, " %s", scale_words[c->sw]);
+		break;
+	case CVT_CMD_BRAILLE:
+	case CVT_CMD_RECORD:
+		put(&b, " %s", switch_words[c->sw]);
+		break;
+	case CVT_CMD_PAUSE:
+		if (c->sw != CVT_SWITCH_ON)
+			put(&b, " %s", switch_words[c->sw]);
+		break;
+	case CVT_CMD_SPEED:
+		put(&b, " ");
+		if (c->op != CVT_OP_ABS)
+			put(&b, "%c", op_chars[c->op]);
+		put_number(&b, c->value);
+		break;
+	case CVT_CMD_BIND:
+		put(&b, " %s %s", c->argv[0], c->argv[1]);
+		break;
+	case CVT_CMD_INCLUDE:
+	case CVT_CMD_SAVE:
+	case CVT_CMD_CSV:
+	case CVT_CMD_CHART:
+	case CVT_CMD_HELP:
+		for (int k = 0; k < c->argc; k++) {
+			put(&b, " ");
+			put_word(&b, c->argv[k]);
+		}
+		break;
+	default:
+		break;
+	}
+	return b.len;
+}
+
+/* ---- executor ---- */
+
+int cvt_command_resolve(const struct cvt_command *c, const struct cvt_params *p, double *value,
+			struct cvt_error *err)
+{
+	const struct cvt_param_info *pi = c->param;
+	double v = c->value;
+	if (pi->kind == CVT_PARAM_REAL && c->op != CVT_OP_ABS)
+		v = cvt_set_op_apply(c->op, cvt_param_get(p, pi), c->value);
+	if (cvt_param_check(pi, v, err))
+		return -1;
+	*value = v;
+	return 0;
+}
+
+static int not_here(const struct cvt_command *c, struct cvt_error *err)
+{
+	const struct cvt_command_info *info = cvt_command_info_of(c->kind);
+	return cvt_error_set(err, "'%s' is not available here", info ? info->name : "?");
+}
+
+static int exec_model(const struct cvt_exec *ex, const struct cvt_command *c, struct cvt_error *err)
+{
+	static const enum cvt_ratio_command ratio_cmd[] = {
+		[CVT_CMD_ACCELERATE] = CVT_ACCELERATE, [CVT_CMD_DECELERATE] = CVT_DECELERATE,
+		[CVT_CMD_HOLD] = CVT_HOLD, [CVT_CMD_RATIO] = CVT_RATIO,
+	};
+	double v;
+	switch (c->kind) {
+	case CVT_CMD_SET:
+	case CVT_CMD_LOAD:
+	case CVT_CMD_END:
+		if (ex->sim) {
+			if (cvt_command_resolve(c, cvt_sim_params(ex->sim), &v, err))
+				return -1;
+			return cvt_sim_set(ex->sim, c->param, v, err);
+		}
+		if (cvt_command_resolve(c, ex->params, &v, err))
+			return -1;
+		if (ex->params_partial)
+			return cvt_param_set(ex->params, c->param, v, err);
+		struct cvt_params next = *ex->params;
+		if (cvt_param_set(&next, c->param, v, err) ||
+		    (ex->running ? cvt_params_validate_running(&next, err) : cvt_params_validate(&next, err)))
+			return -1;
+		*ex->params = next;
+		return 0;
+	case CVT_CMD_ACCELERATE:
+	case CVT_CMD_DECELERATE:
+	case CVT_CMD_HOLD:
+	case CVT_CMD_RATIO:
+		if (ex->sim)
+			return cvt_sim_ratio(ex->sim, ratio_cmd[c->kind], c->value, err);
+		if (c->kind == CVT_CMD_RATIO)
+			return cvt_command_check_ratio(c->value, ex->params, err);
+		return 0;
+	default:
+		return cvt_error_set(err, "internal error: not a model command");
+	}
+}
+
+static int exec_front(const struct cvt_exec *ex, const struct cvt_command *c, struct cvt_error *err)
+{
+	const struct cvt_command_ops *o = ex->ops;
+	void *x = ex->ctx;
+	if (!o)
+		return not_here(c, err);
+#define CALL(fn, ...) (o->fn ? o->fn(__VA_ARGS__) : not_here(c, err))
+	switch (c->kind) {
+	case CVT_CMD_BIND: return CALL(bind, x, c->key, c->argv[1], err);
+	case CVT_CMD_CHART: return CALL(chart, x, c->argc, c->argv, err);
+	case CVT_CMD_WINDOW: return CALL(window, x, c->value, err);
+	case CVT_CMD_LAYOUT: return CALL(layout, x, (int)c->value, err);
+	case CVT_CMD_SCALE: return CALL(scale, x, c->sw, err);
+	case CVT_CMD_BRAILLE: return CALL(braille, x, c->sw, err);
+	case CVT_CMD_SPEED: return CALL(speed, x, c->op, c->value, err);
+	case CVT_CMD_PAUSE:
+	case CVT_CMD_RESUME: return CALL(pause, x, c->sw, err);
+	case CVT_CMD_STEP: return CALL(step, x, err);
+	case CVT_CMD_RESTART: return CALL(restart, x, err);
+	case CVT_CMD_RECORD: return CALL(record, x, c->sw, err);
+	case CVT_CMD_PROMPT: return CALL(prompt, x, err);
+	case CVT_CMD_HELP: return CALL(help, x, c->argc ? c->argv[0] : NULL, err);
+	case CVT_CMD_QUIT: return CALL(quit, x, err);
+	case CVT_CMD_SAVE: return CALL(save, x, c->argv[0], err);
+	case CVT_CMD_CSV: return CALL(csv, x, c->argv[0], err);
+	default: return cvt_error_set(err, "internal error: not a front-end command");
+	}
+#undef CALL
+}
+
+int cvt_command_exec(const struct cvt_exec *ex, const struct cvt_command *c, struct cvt_error *err)
+{
+	const struct cvt_command_info *info = cvt_command_info_of(c->kind);
+	if (!info)
+		return cvt_error_set(err, "internal error: unknown command kind %d", (int)c->kind);
+	if (c->timed) {
+		if (ex->ops && ex->ops->schedule)
+			return ex->ops->schedule(ex->ctx, c, err);
+		return cvt_error_set(err, "'at' works only in scenario files");
+	}
+	if (c->kind == CVT_CMD_INCLUDE)
+		return cvt_error_set(err, "'include' works only in scenario files");
+	if (info->scope & CVT_SCOPE_FRONT)
+		return exec_front(ex, c, err);
+	if (!ex->sim && !ex->params)
+		return cvt_error_set(err, "no simulation to apply '%s' to", info->name);
+	if (exec_model(ex, c, err))
+		return -1;
+	if (ex->ops && ex->ops->changed)
+		ex->ops->changed(ex->ctx, c);
+	return 0;
+}
+
+int cvt_command_run_line(const struct cvt_exec *ex, const char *line, struct cvt_error *err)
+{
+	struct cvt_command c;
+	int rc = cvt_command_parse(line, CVT_ORIGIN_PROMPT, &c, NULL, err);
+	if (rc)
+		return rc > 0 ? 0 : -1;
+	rc = cvt_command_exec(ex, &c, err);
+	cvt_command_clear(&c);
+	return rc;
+}
+
+int cvt_command_help_text(const char *topic, char *buf, size_t size)
+{
+	const struct cvt_command_info *info = cvt_command_find(topic);
+	if (info) {
+		snprintf(buf, size, "usage: %s\n%s", info->usage, info->help);
+		return 0;
+	}
+	if (!strcmp(topic, "at")) {
+		snprintf(buf, size, "usage: at T COMMAND\nrun COMMAND when simulation time reaches T seconds");
+		return 0;
+	}
+	const struct cvt_param_info *pi = cvt_param_find(topic);
+	if (pi) {
+		char def[64], range[256];
+		cvt_param_format(pi, pi->def, def, sizeof def);
+		cvt_param_format_range(pi, range, sizeof range);
+		snprintf(buf, size, "%s = %s%s%s, allowed %s: %s", pi->name, def,
+			 *pi->unit && strcmp(pi->unit, "-") ? " " : "",
+			 strcmp(pi->unit, "-") ? pi->unit : "", range, pi->help);
+		return 0;
+	}
+	return -1;
+}

@@ -1,0 +1,689 @@
+/*
+ * Scenario files: loading (with includes), validation and playing
+ * (scenario.h). The only I/O here is reading scenario files; nothing prints.
+ */
+#include "cvtbench/lang/scenario.h"
+#include "cvtbench/core/sim.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+/* ---- diagnostics ---- */
+
+void cvt_diags_free(struct cvt_diags *d)
+{
+	free(d->v);
+	memset(d, 0, sizeof *d);
+}
+
+static void diag_add(struct cvt_diags *d, const char *file, int line, int col,
+		     const char *fmt, ...) CVT_PRINTF(5, 6);
+static void diag_add(struct cvt_diags *d, const char *file, int line, int col,
+		     const char *fmt, ...)
+{
+	if (d->n >= CVT_DIAGS_MAX) {
+		d->truncated = 1;
+		return;
+	}
+	if (d->n == d->cap) {
+		size_t cap = d->cap ? 2 * d->cap : 16;
+		struct cvt_diag *v = realloc(d->v, cap * sizeof *v);
+		if (!v) {
+			d->truncated = 1;
+			return;
+		}
+		d->v = v;
+		d->cap = cap;
+	}
+	struct cvt_diag *g = &d->v[d->n++];
+	g->file = file;
+	g->line = line;
+	g->col = col;
+	va_list ap;
+	va_start(ap, fmt);
+	vsnprintf(g->msg, sizeof g->msg, fmt, ap);
+	va_end(ap);
+}
+
+size_t cvt_diag_format(const struct cvt_diag *g, char *buf, size_t size)
+{
+	int n;
+	if (!g->file)
+		n = snprintf(buf, size, "%s", g->msg);
+	else if (g->line <= 0)
+		n = snprintf(buf, size, "%s: error: %s", g->file, g->msg);
+	else if (g->col <= 0)
+		n = snprintf(buf, size, "%s:%d: error: %s", g->file, g->line, g->msg);
+	else
+		n = snprintf(buf, size, "%s:%d:%d: error: %s", g->file, g->line, g->col, g->msg);
+	return n < 0 ? 0 : (size_t)n;
+}
+
+struct diag_key {
+	size_t file_rank, seq;
+	int line, col;
+};
+
+static int diag_key_cmp(const void *a, const void *b)
+{
+	const struct diag_key *x = a, *y = b;
+	if (x->file_rank != y->file_rank)
+		return x->file_rank < y->file_rank ? -1 : 1;
+	if (x->line != y->line)
+		return x->line < y->line ? -1 : 1;
+	if (x->col != y->col)
+		return x->col < y->col ? -1 : 1;
+	return x->seq < y->seq ? -1 : x->seq > y->seq;
+}
+
+void cvt_diags_sort(struct cvt_diags *d)
+{
+	if (d->n < 2)
+		return;
+	struct diag_key *keys = malloc(d->n * sizeof *keys);
+	struct cvt_diag *sorted = malloc(d->n * sizeof *sorted);
+	if (!keys || !sorted) {
+		free(keys);
+		free(sorted);
+		return;
+	}
+	for (size_t k = 0; k < d->n; k++) {
+		size_t rank = k;
+		for (size_t j = 0; j < k; j++) {
+			if (d->v[j].file == d->v[k].file) {
+				rank = keys[j].file_rank;
+				break;
+			}
+		}
+		keys[k] = (struct diag_key){ rank, k, d->v[k].line, d->v[k].col };
+	}
+	qsort(keys, d->n, sizeof *keys, diag_key_cmp);
+	for (size_t k = 0; k < d->n; k++)
+		sorted[k] = d->v[keys[k].seq];
+	memcpy(d->v, sorted, d->n * sizeof *sorted);
+	free(keys);
+	free(sorted);
+}
+
+/* ---- loading ---- */
+
+struct frame {
+	dev_t dev;
+	ino_t ino;
+	const char *name;
+};
+
+struct loader {
+	struct cvt_scenario *sc;
+	struct cvt_diags *d;
+	unsigned flags;
+	struct frame stack[CVT_INCLUDE_DEPTH + 2];
+	int depth;
+	struct cvt_command *v;     /* expanded file order */
+	size_t n, cap;
+	size_t errors;             /* diags this load added */
+};
+
+static void lerr(struct loader *ld, const char *file, int line, int col,
+		 const char *fmt, ...) CVT_PRINTF(5, 6);
+static void lerr(struct loader *ld, const char *file, int line, int col, const char *fmt, ...)
+{
+	char msg[CVT_ERROR_MAX];
+	va_list ap;
+	va_start(ap, fmt);
+	vsnprintf(msg, sizeof msg, fmt, ap);
+	va_end(ap);
+	diag_add(ld->d, file, line, col, "%s", msg);
+	ld->errors++;
+}
+
+static const char *intern(struct cvt_scenario *sc, const char *name)
+{
+	for (size_t k = 0; k < sc->nfiles; k++)
+		if (!strcmp(sc->files[k], name))
+			return sc->files[k];
+	char **files = realloc(sc->files, (sc->nfiles + 1) * sizeof *files);
+	if (!files)
+		return "?";
+	sc->files = files;
+	char *copy = strdup(name);
+	if (!copy)
+		return "?";
+	sc->files[sc->nfiles++] = copy;
+	return copy;
+}
+
+/* strerror, first letter lowercase (messages are lowercase). */
+static const char *reason(int errnum, char *buf, size_t size)
+{
+	snprintf(buf, size, "%s", strerror(errnum));
+	if (buf[0] >= 'A' && buf[0] <= 'Z' && !(buf[1] >= 'A' && buf[1] <= 'Z'))
+		buf[0] = (char)(buf[0] - 'A' + 'a');
+	return buf;
+}
+
+/* Folder part of a path ("" when none), into buf. */
+static void dir_of(const char *path, char *buf, size_t size)
+{
+	const char *slash = strrchr(path, '/');
+	if (!slash) {
+		snprintf(buf, size, "%s", "");
+		return;
+	}
+	size_t len = (size_t)(slash - path);
+	if (len == 0)
+		len = 1;  /* "/x" -> "/" */
+	snprintf(buf, size, "%.*s", (int)len, path);
+}
+
+static int push_command(struct loader *ld, const struct cvt_command *c)
+{
+	if (ld->n == ld->cap) {
+		size_t cap = ld->cap ? 2 * ld->cap : 64;
+		struct cvt_command *v = realloc(ld->v, cap * sizeof *v);
+		if (!v)
+			return -1;
+		ld->v = v;
+		ld->cap = cap;
+	}
+	ld->v[ld->n++] = *c;
+	return 0;
+}
+
+static void load_path(struct loader *ld, const char *path, const char *from_file,
+		      int from_line, int from_col);
+
+static void load_text(struct loader *ld, const char *file, const char *dir,
+		      const char *text, size_t len)
+{
+	int line = 0;
+	size_t pos = 0;
+	/* a UTF-8 byte-order mark (some editors write one) is not text; columns
+	 * count from after it, as the editor shows them */
+	if (len >= 3 && !memcmp(text, "\xEF\xBB\xBF", 3))
+		pos = 3;
+	while (pos < len) {
+		line++;
+		const char *start = text + pos;
+		const char *nl = memchr(start, '\n', len - pos);
+		size_t llen = nl ? (size_t)(nl - start) : len - pos;
+		pos += llen + (nl != NULL);
+		const char *nul = memchr(start, '\0', llen);
+		if (nul) {
+			lerr(ld, file, line, (int)(nul - start) + 1, "not a text file (NUL byte)");
+			return;
+		}
+		size_t content = llen;
+		if (content && start[content - 1] == '\r')
+			content--;
+		if (content > CVT_LINE_MAX) {
+			lerr(ld, file, line, CVT_LINE_MAX + 1, "line is longer than %d bytes", CVT_LINE_MAX);
+			continue;
+		}
+		struct cvt_command c;
+		struct cvt_error err;
+		int col = 1;
+		int rc = cvt_command_parse(start, CVT_ORIGIN_FILE, &c, &col, &err);
+		if (rc > 0)
+			continue;
+		if (rc < 0) {
+			/* a failed end/t_end makes "beyond the end" checks meaningless */
+			if (!strncmp(err.msg, "invalid value", 13) && strstr(err.msg, "for t_end"))
+				ld->sc->end_broken = 1;
+			if (strstr(err.msg, "t_end ="))
+				ld->sc->end_broken = 1;
+			lerr(ld, file, line, col, "%s", err.msg);
+			if (ld->d->truncated)
+				return;
+			continue;
+		}
+		c.file = file;
+		c.line = line;
+		if (c.kind == CVT_CMD_INCLUDE) {
+			char resolved[4096 + 1024];
+			const char *p = c.argv[0];
+			if (ld->flags & CVT_SCENARIO_NO_INCLUDE)
+				lerr(ld, file, line, c.col, "'include' is not allowed here");
+			else if (p[0] == '/' || !*dir)
+				load_path(ld, p, file, line, c.arg_col);
+			else if ((size_t)snprintf(resolved, sizeof resolved, "%s/%s", dir, p) >= sizeof resolved)
+				lerr(ld, file, line, c.arg_col, "include path '%s' is too long", p);
+			else
+				load_path(ld, resolved, file, line, c.arg_col);
+			cvt_command_clear(&c);
+			continue;
+		}
+		if (push_command(ld, &c)) {
+			lerr(ld, file, line, c.col, "out of memory");
+			cvt_command_clear(&c);
+			return;
+		}
+	}
+}
+
+/* Reads a whole stream; NULL with *why set on failure. */
+static char *slurp(FILE *fp, size_t *len, const char **why, char *buf, size_t size)
+{
+	size_t cap = 4096, n = 0;
+	char *text = malloc(cap + 1);
+	if (!text) {
+		*why = "out of memory";
+		return NULL;
+	}
+	for (;;) {
+		if (n == cap) {
+			if (cap >= (size_t)CVT_SCENARIO_MAX_BYTES) {
+				free(text);
+				*why = "larger than 16 MiB";
+				return NULL;
+			}
+			cap *= 2;
+			char *t = realloc(text, cap + 1);
+			if (!t) {
+				free(text);
+				*why = "out of memory";
+				return NULL;
+			}
+			text = t;
+		}
+		size_t got = fread(text + n, 1, cap - n, fp);
+		n += got;
+		if (got == 0) {
+			if (ferror(fp)) {
+				*why = reason(errno ? errno : EIO, buf, size);
+				free(text);
+				return NULL;
+			}
+			break;
+		}
+	}
+	text[n] = '\0';
+	*len = n;
+	return text;
+}
+
+static int load_path_inner(struct loader *ld, const char *path, const char *from_file,
+		      int from_line, int from_col)
+{
+	const char *verb = from_file ? "include" : "read";
+	char rbuf[256];
+	const char *name = intern(ld->sc, path);
+	if (ld->depth >= CVT_INCLUDE_DEPTH) {
+		lerr(ld, from_file, from_line, from_col, "includes nested more than %d deep",
+		     CVT_INCLUDE_DEPTH);
+		return -1;
+	}
+	int is_stdin = !from_file && !strcmp(path, "-");
+	FILE *fp;
+	struct stat st;
+	if (is_stdin) {
+		name = intern(ld->sc, "<stdin>");
+		fp = stdin;
+		if (fstat(fileno(stdin), &st))
+			memset(&st, 0, sizeof st);
+	} else {
+		if (stat(path, &st)) {
+			lerr(ld, from_file, from_line, from_col, "cannot %s '%s': %s", verb, path,
+			     reason(errno, rbuf, sizeof rbuf));
+			return -1;
+		}
+		if (!S_ISREG(st.st_mode)) {
+			lerr(ld, from_file, from_line, from_col, "cannot %s '%s': not a regular file", verb, path);
+			return -1;
+		}
+		for (int k = 0; k < ld->depth; k++) {
+			if (ld->stack[k].dev == st.st_dev && ld->stack[k].ino == st.st_ino) {
+				char chain[CVT_ERROR_MAX];
+				size_t used = 0;
+				chain[0] = '\0';
+				for (int j = k; j < ld->depth && used < sizeof chain; j++) {
+					int w = snprintf(chain + used, sizeof chain - used, "'%s' -> ", ld->stack[j].name);
+					if (w > 0)
+						used += (size_t)w;
+				}
+				lerr(ld, from_file, from_line, from_col, "include cycle: %s'%s'", chain, path);
+				return -1;
+			}
+		}
+		/* open without blocking (a FIFO swapped in after the stat would
+		 * block a plain open forever), then check that what was opened is
+		 * the regular file that was checked */
+		int fd = open(path, O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
+		if (fd < 0) {
+			lerr(ld, from_file, from_line, from_col, "cannot %s '%s': %s", verb, path,
+			     reason(errno, rbuf, sizeof rbuf));
+			return -1;
+		}
+		struct stat fst;
+		if (fstat(fd, &fst) || !S_ISREG(fst.st_mode) || fst.st_dev != st.st_dev ||
+		    fst.st_ino != st.st_ino) {
+			close(fd);
+			lerr(ld, from_file, from_line, from_col, "cannot %s '%s': not a regular file", verb, path);
+			return -1;
+		}
+		int fl = fcntl(fd, F_GETFL);
+		if (fl < 0 || fcntl(fd, F_SETFL, fl & ~O_NONBLOCK) < 0 || !(fp = fdopen(fd, "rb"))) {
+			int e = errno;
+			close(fd);
+			lerr(ld, from_file, from_line, from_col, "cannot %s '%s': %s", verb, path,
+			     reason(e, rbuf, sizeof rbuf));
+			return -1;
+		}
+	}
+	size_t len = 0;
+	const char *why = NULL;
+	char *text = slurp(fp, &len, &why, rbuf, sizeof rbuf);
+	if (!is_stdin)
+		fclose(fp);
+	if (!text) {
+		lerr(ld, from_file, from_line, from_col, "cannot %s '%s': %s", verb,
+		     is_stdin ? "-" : path, why);
+		return -1;
+	}
+	char dir[4096];
+	dir_of(is_stdin ? "" : path, dir, sizeof dir);
+	ld->stack[ld->depth].dev = st.st_dev;
+	ld->stack[ld->depth].ino = is_stdin ? 0 : st.st_ino;
+	ld->stack[ld->depth].name = name;
+	if (is_stdin)
+		ld->stack[ld->depth].dev = (dev_t)-1;
+	ld->depth++;
+	load_text(ld, name, dir, text, len);
+	ld->depth--;
+	free(text);
+	return 0;
+}
+
+static void load_path(struct loader *ld, const char *path, const char *from_file,
+		      int from_line, int from_col)
+{
+	/* an include that could not be read may have held the `end` */
+	if (load_path_inner(ld, path, from_file, from_line, from_col) && from_file)
+		ld->sc->end_broken = 1;
+}
+
+struct order {
+	double at;
+	size_t idx;
+};
+
+static int order_cmp(const void *a, const void *b)
+{
+	const struct order *x = a, *y = b;
+	if (x->at != y->at)
+		return x->at < y->at ? -1 : 1;
+	return x->idx < y->idx ? -1 : x->idx > y->idx;
+}
+
+/* Moves the loader's commands into sc in playing order. */
+static int finish(struct loader *ld)
+{
+	struct cvt_scenario *sc = ld->sc;
+	struct order *ord = ld->n ? malloc(ld->n * sizeof *ord) : NULL;
+	struct cvt_command *cmds = ld->n ? malloc(ld->n * sizeof *cmds) : NULL;
+	if (ld->n && (!ord || !cmds)) {
+		free(ord);
+		free(cmds);
+		for (size_t k = 0; k < ld->n; k++)
+			cvt_command_clear(&ld->v[k]);
+		free(ld->v);
+		lerr(ld, sc->name, 0, 0, "out of memory");
+		return -1;
+	}
+	size_t m = 0;
+	for (size_t k = 0; k < ld->n; k++)
+		if (!ld->v[k].timed)
+			cmds[m++] = ld->v[k];
+	size_t nt = 0;
+	for (size_t k = 0; k < ld->n; k++)
+		if (ld->v[k].timed)
+			ord[nt++] = (struct order){ ld->v[k].at, k };
+	if (nt)
+		qsort(ord, nt, sizeof *ord, order_cmp);
+	for (size_t k = 0; k < nt; k++)
+		cmds[m++] = ld->v[ord[k].idx];
+	free(ord);
+	free(ld->v);
+	sc->cmds = cmds;
+	sc->n = m;
+	sc->n_start = 0;
+	while (sc->n_start < m && (!cmds[sc->n_start].timed || cmds[sc->n_start].at == 0))
+		sc->n_start++;
+	return 0;
+}
+
+static int load_common(struct cvt_scenario *sc, const char *name, struct cvt_diags *d,
+		       struct loader *ld, unsigned flags)
+{
+	memset(sc, 0, sizeof *sc);
+	memset(ld, 0, sizeof *ld);
+	ld->sc = sc;
+	ld->d = d;
+	ld->flags = flags;
+	sc->name = strdup(!strcmp(name, "-") ? "<stdin>" : name);
+	return sc->name ? 0 : -1;
+}
+
+int cvt_scenario_load_file(struct cvt_scenario *sc, const char *path, struct cvt_diags *d)
+{
+	struct loader ld;
+	if (load_common(sc, path, d, &ld, 0)) {
+		diag_add(d, NULL, 0, 0, "out of memory");
+		return -1;
+	}
+	load_path(&ld, path, NULL, 0, 0);
+	finish(&ld);
+	return ld.errors ? -1 : 0;
+}
+
+int cvt_scenario_load_string(struct cvt_scenario *sc, const char *name, const char *text,
+			     size_t len, const char *dir, unsigned flags, struct cvt_diags *d)
+{
+	struct loader ld;
+	if (load_common(sc, name, d, &ld, flags)) {
+		diag_add(d, NULL, 0, 0, "out of memory");
+		return -1;
+	}
+	ld.stack[0].dev = (dev_t)-1;
+	ld.stack[0].name = intern(sc, name);
+	ld.depth = 1;
+	load_text(&ld, ld.stack[0].name, dir ? dir : "", text, len);
+	finish(&ld);
+	return ld.errors ? -1 : 0;
+}
+
+void cvt_scenario_free(struct cvt_scenario *sc)
+{
+	for (size_t k = 0; k < sc->n; k++)
+		cvt_command_clear(&sc->cmds[k]);
+	free(sc->cmds);
+	for (size_t k = 0; k < sc->nfiles; k++)
+		free(sc->files[k]);
+	free(sc->files);
+	free(sc->name);
+	memset(sc, 0, sizeof *sc);
+}
+
+/* ---- validation ---- */
+
+static int is_param_command(const struct cvt_command *c)
+{
+	return c->kind == CVT_CMD_SET || c->kind == CVT_CMD_LOAD || c->kind == CVT_CMD_END;
+}
+
+static int is_front(const struct cvt_command *c)
+{
+	const struct cvt_command_info *info = cvt_command_info_of(c->kind);
+	return info && (info->scope & CVT_SCOPE_FRONT);
+}
+
+/* Parameters tied together by cvt_params_validate's cross checks. */
+static int is_cross(const struct cvt_param_info *pi)
+{
+	static const char *const names[] = { "ratio0", "ratio_min", "ratio_max", "a", "L", NULL };
+	for (int k = 0; names[k]; k++)
+		if (!strcmp(pi->name, names[k]))
+			return 1;
+	return 0;
+}
+
+static void cmd_diag(struct cvt_diags *d, const struct cvt_command *c, int col, const char *msg)
+{
+	diag_add(d, c->file, c->line, col > 0 ? col : c->col, "%s", msg);
+}
+
+int cvt_scenario_validate(const struct cvt_scenario *sc, const struct cvt_params *base,
+			  const char *const *overrides, size_t noverrides,
+			  struct cvt_params *initial, struct cvt_diags *d)
+{
+	size_t before = d->n + (size_t)d->truncated;
+	struct cvt_params p;
+	struct cvt_error err;
+	if (base)
+		p = *base;
+	else
+		cvt_params_default(&p);
+	struct cvt_exec ex = { .params = &p, .params_partial = 1 };
+	const struct cvt_command *last_cross = NULL;
+	size_t k;
+	/* the time-0 block: ranges as each applies, constraints at its end */
+	for (k = 0; k < sc->n_start; k++) {
+		const struct cvt_command *c = &sc->cmds[k];
+		if (!is_param_command(c))
+			continue;
+		struct cvt_command now = *c;
+		now.timed = 0;
+		if (cvt_command_exec(&ex, &now, &err))
+			cmd_diag(d, c, c->arg_col, err.msg);
+		else if (is_cross(c->param))
+			last_cross = c;
+	}
+	for (size_t j = 0; j < noverrides; j++)
+		if (cvt_param_assign(&p, overrides[j], &err))
+			diag_add(d, NULL, 0, 0, "--set %s: %s", overrides[j], err.msg);
+	int start_ok = 1;
+	if (cvt_params_validate(&p, &err)) {
+		start_ok = 0;
+		if (last_cross)
+			cmd_diag(d, last_cross, last_cross->arg_col, err.msg);
+		else
+			diag_add(d, sc->name, 0, 0, "%s", err.msg);
+	}
+	if (initial)
+		*initial = p;
+	for (k = 0; k < sc->n_start; k++) {
+		const struct cvt_command *c = &sc->cmds[k];
+		if (c->kind == CVT_CMD_RATIO && start_ok &&
+		    cvt_command_check_ratio(c->value, &p, &err))
+			cmd_diag(d, c, c->arg_col, err.msg);
+	}
+	/* the timed commands, in time order, against what they will meet */
+	ex.params_partial = !start_ok;
+	ex.running = 1;
+	for (; k < sc->n; k++) {
+		const struct cvt_command *c = &sc->cmds[k];
+		if (c->at > p.t_end && !sc->end_broken) {
+			char msg[CVT_ERROR_MAX];
+			snprintf(msg, sizeof msg, "time %.10g is after the end of the run (t_end = %.10g s)",
+				 c->at, p.t_end);
+			cmd_diag(d, c, c->time_col, msg);
+			continue;
+		}
+		if (is_front(c))
+			continue;
+		struct cvt_command now = *c;
+		now.timed = 0;
+		if (cvt_command_exec(&ex, &now, &err))
+			cmd_diag(d, c, c->arg_col, err.msg);
+	}
+	return d->n + (size_t)d->truncated > before ? -1 : 0;
+}
+
+/* ---- player ---- */
+
+static int run_one(struct cvt_player *pl, const struct cvt_command *c, struct cvt_error *err)
+{
+	struct cvt_command now = *c;
+	now.timed = 0;
+	if (cvt_command_exec(&pl->ex, &now, err)) {
+		if (c->file)
+			cvt_error_prefix(err, "%s:%d:%d", c->file, c->line, c->col);
+		return -1;
+	}
+	return 0;
+}
+
+int cvt_player_start(struct cvt_player *pl, const struct cvt_scenario *sc, struct cvt_sim *sim,
+		     const struct cvt_command_ops *ops, void *ctx, struct cvt_error *err)
+{
+	memset(pl, 0, sizeof *pl);
+	pl->sc = sc;
+	pl->ex.sim = sim;
+	pl->ex.ops = ops;
+	pl->ex.ctx = ctx;
+	int rc = 0;
+	for (pl->next = 0; pl->next < sc->n_start; pl->next++) {
+		const struct cvt_command *c = &sc->cmds[pl->next];
+		if (is_param_command(c))
+			continue;
+		if (is_front(c) && !ops)
+			continue;
+		if (run_one(pl, c, err))
+			rc = -1;
+	}
+	cvt_sim_set_next_stop(sim, cvt_player_next_time(pl));
+	return rc;
+}
+
+double cvt_player_next_time(const struct cvt_player *pl)
+{
+	if (pl->next >= pl->sc->n)
+		return INFINITY;
+	return pl->sc->cmds[pl->next].at;
+}
+
+int cvt_player_apply_due(struct cvt_player *pl, struct cvt_error *err)
+{
+	int rc = 0;
+	double now = cvt_sim_time(pl->ex.sim);
+	while (pl->next < pl->sc->n && pl->sc->cmds[pl->next].at <= now) {
+		const struct cvt_command *c = &pl->sc->cmds[pl->next++];
+		if (is_front(c) && !pl->ex.ops)
+			continue;
+		if (run_one(pl, c, rc ? NULL : err))
+			rc = -1;
+	}
+	cvt_sim_set_next_stop(pl->ex.sim, cvt_player_next_time(pl));
+	return rc;
+}
+
+int cvt_player_advance(struct cvt_player *pl, double t, int stop_exactly, struct cvt_error *err)
+{
+	struct cvt_sim *sim = pl->ex.sim;
+	int rc = 0;
+	while (cvt_player_next_time(pl) <= t) {
+		double tc = cvt_player_next_time(pl);
+		if (tc > cvt_sim_time(sim) && cvt_sim_advance(sim, tc, 1, err))
+			return -1;
+		if (cvt_player_apply_due(pl, rc ? NULL : err))
+			rc = -1;
+	}
+	if (t > cvt_sim_time(sim) && cvt_sim_advance(sim, t, stop_exactly, err))
+		return -1;
+	return rc;
+}
+
+int cvt_player_run(struct cvt_player *pl, struct cvt_error *err)
+{
+	if (cvt_player_advance(pl, cvt_sim_params(pl->ex.sim)->t_end, 1, err))
+		return -1;
+	cvt_sim_flush(pl->ex.sim);
+	return 0;
+}

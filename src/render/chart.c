@@ -1,0 +1,567 @@
+/*
+ * The chart renderer and the cell grid it draws into (see chart.h). Pure:
+ * no curses, no files, no globals.
+ */
+#include "cvtbench/render/chart.h"
+
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* ---- grid ---- */
+
+static void blank(struct cvt_cell *c)
+{
+	c->ch = ' ';
+	c->color = CVT_COLOR_DEFAULT;
+	c->attr = 0;
+}
+
+int cvt_grid_init(struct cvt_grid *g, int w, int h, struct cvt_error *err)
+{
+	g->w = g->h = 0;
+	g->cells = NULL;
+	return cvt_grid_resize(g, w, h, err);
+}
+
+void cvt_grid_free(struct cvt_grid *g)
+{
+	free(g->cells);
+	g->cells = NULL;
+	g->w = g->h = 0;
+}
+
+int cvt_grid_resize(struct cvt_grid *g, int w, int h, struct cvt_error *err)
+{
+	if (w < 1 || h < 1 || w > 10000 || h > 10000)
+		return cvt_error_set(err, "bad screen size %dx%d", w, h);
+	struct cvt_cell *cells = malloc((size_t)w * (size_t)h * sizeof *cells);
+	if (!cells)
+		return cvt_error_set(err, "out of memory for a %dx%d screen", w, h);
+	free(g->cells);
+	g->cells = cells;
+	g->w = w;
+	g->h = h;
+	cvt_grid_clear(g);
+	return 0;
+}
+
+void cvt_grid_clear(struct cvt_grid *g)
+{
+	for (long k = 0; k < (long)g->w * g->h; k++)
+		blank(&g->cells[k]);
+}
+
+struct cvt_cell *cvt_grid_cell(struct cvt_grid *g, int x, int y)
+{
+	if (x < 0 || y < 0 || x >= g->w || y >= g->h)
+		return NULL;
+	return &g->cells[(size_t)y * (size_t)g->w + (size_t)x];
+}
+
+const struct cvt_cell *cvt_grid_cell_const(const struct cvt_grid *g, int x, int y)
+{
+	if (x < 0 || y < 0 || x >= g->w || y >= g->h)
+		return NULL;
+	return &g->cells[(size_t)y * (size_t)g->w + (size_t)x];
+}
+
+void cvt_grid_put(struct cvt_grid *g, int x, int y, uint32_t ch, int color, unsigned attr)
+{
+	struct cvt_cell *c = cvt_grid_cell(g, x, y);
+	if (!c)
+		return;
+	c->ch = ch;
+	c->color = (unsigned char)color;
+	c->attr = (unsigned char)attr;
+}
+
+/* Decodes one UTF-8 sequence; returns bytes used (>= 1), '?' when invalid. */
+static int utf8_decode(const char *s, uint32_t *cp)
+{
+	const unsigned char *u = (const unsigned char *)s;
+	int n;
+	uint32_t v;
+	if (u[0] < 0x80) {
+		*cp = u[0];
+		return 1;
+	} else if ((u[0] & 0xe0) == 0xc0) {
+		n = 2;
+		v = u[0] & 0x1f;
+	} else if ((u[0] & 0xf0) == 0xe0) {
+		n = 3;
+		v = u[0] & 0x0f;
+	} else if ((u[0] & 0xf8) == 0xf0) {
+		n = 4;
+		v = u[0] & 0x07;
+	} else {
+		*cp = '?';
+		return 1;
+	}
+	for (int k = 1; k < n; k++) {
+		if ((u[k] & 0xc0) != 0x80) {
+			*cp = '?';
+			return 1;
+		}
+		v = (v << 6) | (u[k] & 0x3f);
+	}
+	*cp = v;
+	return n;
+}
+
+int cvt_utf8_encode(uint32_t cp, char *buf)
+{
+	if (cp < 0x80) {
+		buf[0] = (char)cp;
+		return 1;
+	} else if (cp < 0x800) {
+		buf[0] = (char)(0xc0 | (cp >> 6));
+		buf[1] = (char)(0x80 | (cp & 0x3f));
+		return 2;
+	} else if (cp < 0x10000) {
+		buf[0] = (char)(0xe0 | (cp >> 12));
+		buf[1] = (char)(0x80 | ((cp >> 6) & 0x3f));
+		buf[2] = (char)(0x80 | (cp & 0x3f));
+		return 3;
+	}
+	buf[0] = (char)(0xf0 | ((cp >> 18) & 0x07));
+	buf[1] = (char)(0x80 | ((cp >> 12) & 0x3f));
+	buf[2] = (char)(0x80 | ((cp >> 6) & 0x3f));
+	buf[3] = (char)(0x80 | (cp & 0x3f));
+	return 4;
+}
+
+int cvt_grid_text(struct cvt_grid *g, int x, int y, int maxw, const char *text,
+		  int color, unsigned attr)
+{
+	if (maxw < 0)
+		maxw = g->w - x;
+	int used = 0;
+	while (*text && *text != '\n' && used < maxw) {
+		uint32_t cp;
+		text += utf8_decode(text, &cp);
+		if (cp < 0x20 || cp == 0x7f)
+			cp = '?';
+		cvt_grid_put(g, x + used, y, cp, color, attr);
+		used++;
+	}
+	return used;
+}
+
+int cvt_grid_printf(struct cvt_grid *g, int x, int y, int maxw, int color,
+		    unsigned attr, const char *fmt, ...)
+{
+	char buf[1024];
+	va_list ap;
+	va_start(ap, fmt);
+	vsnprintf(buf, sizeof buf, fmt, ap);
+	va_end(ap);
+	return cvt_grid_text(g, x, y, maxw, buf, color, attr);
+}
+
+void cvt_grid_fill(struct cvt_grid *g, int x, int y, int w, int h, uint32_t ch,
+		   int color, unsigned attr)
+{
+	for (int r = y; r < y + h; r++)
+		for (int c = x; c < x + w; c++)
+			cvt_grid_put(g, c, r, ch, color, attr);
+}
+
+size_t cvt_grid_row_text(const struct cvt_grid *g, int y, char *buf)
+{
+	size_t n = 0;
+	if (y < 0 || y >= g->h) {
+		buf[0] = '\0';
+		return 0;
+	}
+	int last = g->w - 1;
+	while (last >= 0 && cvt_grid_cell_const(g, last, y)->ch == ' ')
+		last--;
+	for (int x = 0; x <= last; x++)
+		n += (size_t)cvt_utf8_encode(cvt_grid_cell_const(g, x, y)->ch, buf + n);
+	buf[n++] = '\n';
+	buf[n] = '\0';
+	return n;
+}
+
+char *cvt_grid_to_text(const struct cvt_grid *g)
+{
+	size_t size = (size_t)g->w * (size_t)g->h * 4 + (size_t)g->h + 2;
+	char *out = malloc(size);
+	if (!out)
+		return NULL;
+	size_t n = 0;
+	for (int y = 0; y < g->h; y++)
+		n += cvt_grid_row_text(g, y, out + n);
+	out[n] = '\0';
+	return out;
+}
+
+/* ---- ticks and ranges ---- */
+
+double cvt_chart_nice_step(double lo, double hi, int target)
+{
+	if (target < 1)
+		target = 1;
+	double span = hi - lo;
+	if (!(span > 0) || !isfinite(span))
+		return 1;
+	double raw = span / target;
+	double mag = pow(10, floor(log10(raw)));
+	double f = raw / mag;
+	double nice = f <= 1.0 + 1e-9 ? 1 : f <= 2.0 + 1e-9 ? 2 : f <= 5.0 + 1e-9 ? 5 : 10;
+	return nice * mag;
+}
+
+int cvt_chart_format_tick(double value, double step, char *buf, size_t size)
+{
+	if (fabs(value) < fabs(step) * 1e-6)
+		value = 0;
+	double a = fabs(value);
+	if (a >= 1e6 || (a > 0 && a < 1e-4) || !(step > 0))
+		return snprintf(buf, size, "%.3g", value);
+	int d = 0;
+	double p = step;
+	while (d < 6 && fabs(p - floor(p + 0.5)) > 1e-6 * p) {
+		p *= 10;
+		d++;
+	}
+	return snprintf(buf, size, "%.*f", d, value);
+}
+
+void cvt_chart_t_range(const struct cvt_chart *c, double *t_lo, double *t_hi)
+{
+	double w = c->window > 0 ? c->window : 20;
+	double end = isfinite(c->t_end) ? c->t_end : 0;
+	if (end <= w) {
+		*t_lo = 0;
+		*t_hi = w;
+	} else {
+		*t_lo = end - w;
+		*t_hi = end;
+	}
+}
+
+static void data_range(const struct cvt_chart *c, double t_lo, double t_hi,
+		       double *lo, double *hi)
+{
+	*lo = INFINITY;
+	*hi = -INFINITY;
+	if (!c->src)
+		return;
+	size_t n = cvt_series_count(c->src);
+	for (size_t k = cvt_series_lower_bound(c->src, t_lo); k < n; k++) {
+		const double *row = cvt_series_row(c->src, k);
+		if (row[0] > t_hi)
+			break;
+		for (int l = 0; l < c->nlines; l++) {
+			if (c->lines[l].col >= c->src->ncol)
+				continue;
+			double v = row[c->lines[l].col] * c->lines[l].scale;
+			if (!isfinite(v))
+				continue;
+			if (v < *lo)
+				*lo = v;
+			if (v > *hi)
+				*hi = v;
+		}
+	}
+}
+
+static int tick_target(int rows)
+{
+	int t = rows / 3;
+	if (t < 1)
+		t = 1;
+	if (t > 8)
+		t = 8;
+	return t;
+}
+
+void cvt_chart_y_range(const struct cvt_chart *c, int rows, double *lo, double *hi,
+		       double *step)
+{
+	double l, h;
+	if (c->scale == CVT_SCALE_FIXED) {
+		l = isfinite(c->y_min) ? fmin(c->y_min, 0) : 0;
+		h = isfinite(c->y_max) ? fmax(c->y_max, 0) : 0;
+		if (!(h > l))
+			h = l + 1;
+	} else {
+		double t_lo, t_hi;
+		cvt_chart_t_range(c, &t_lo, &t_hi);
+		data_range(c, t_lo, t_hi, &l, &h);
+		if (!(l <= h)) {
+			l = 0;
+			h = 1;
+		}
+		double mag = fmax(fabs(l), fabs(h));
+		if (h - l <= 1e-9 * mag || h - l < 1e-12) {
+			double pad = mag > 0 ? mag * 0.05 : 1;
+			l -= pad;
+			h += pad;
+		}
+	}
+	double s = cvt_chart_nice_step(l, h, tick_target(rows));
+	double nl = floor(l / s + 1e-9) * s;
+	double nh = ceil(h / s - 1e-9) * s;
+	if (!(nh > nl))
+		nh = nl + s;
+	*lo = nl;
+	*hi = nh;
+	*step = s;
+}
+
+/* ---- plotting ---- */
+
+static const char ascii_glyphs[CVT_CHART_MAX_LINES] = { '*', '+', 'o', 'x' };
+static const unsigned char braille_bits[2][4] = {
+	{ 0x01, 0x02, 0x04, 0x40 },
+	{ 0x08, 0x10, 0x20, 0x80 },
+};
+
+struct plot {
+	struct cvt_grid *g;
+	int px, py, pw, ph;   /* plot area in cells */
+	int sx, sy;           /* dots per cell */
+	long DX, DY;          /* plot area in dots */
+	double lo, hi;        /* y range */
+	int braille;
+	long points;
+};
+
+/* Dot row (0 = top) of value v, unclamped. */
+static double dot_row(const struct plot *p, double v)
+{
+	return (double)(p->DY - 1) - (v - p->lo) / (p->hi - p->lo) * (double)(p->DY - 1);
+}
+
+static void set_dot(struct plot *p, long dx, long dy, int line)
+{
+	int cx = p->px + (int)(dx / p->sx), cy = p->py + (int)(dy / p->sy);
+	struct cvt_cell *cell = cvt_grid_cell(p->g, cx, cy);
+	if (!cell)
+		return;
+	int color = CVT_COLOR_LINE1 + line;
+	if (p->braille) {
+		uint32_t bits = (cell->ch >= 0x2800 && cell->ch <= 0x28ff) ? cell->ch - 0x2800 : 0;
+		uint32_t bit = braille_bits[dx % 2][dy % 4];
+		if (!(bits & bit))
+			p->points++;
+		cell->ch = 0x2800 + (bits | bit);
+	} else {
+		if (cell->ch != (uint32_t)ascii_glyphs[line])
+			p->points++;
+		cell->ch = (uint32_t)ascii_glyphs[line];
+	}
+	cell->color = (unsigned char)color;
+	cell->attr = 0;
+}
+
+/* Vertical span of values [a, b] at dot column dx, clipped to the plot. */
+static void span(struct plot *p, long dx, double a, double b, int line)
+{
+	double r1 = dot_row(p, fmax(a, b)), r2 = dot_row(p, fmin(a, b));
+	long top = lround(r1), bot = lround(r2);
+	if (bot < 0 || top > p->DY - 1)
+		return;
+	if (top < 0)
+		top = 0;
+	if (bot > p->DY - 1)
+		bot = p->DY - 1;
+	for (long dy = top; dy <= bot; dy++)
+		set_dot(p, dx, dy, line);
+}
+
+static void plot_line(struct plot *p, const struct cvt_chart *c, int line,
+		      double t_lo, double t_hi, long *clipped)
+{
+	const struct cvt_chart_line *ln = &c->lines[line];
+	const struct cvt_series *s = c->src;
+	if (!s || ln->col >= s->ncol)
+		return;
+	double dt = (t_hi - t_lo) / (double)p->DX;
+	double prev = NAN;             /* last value of the previous slice */
+	long col = -1;                 /* current slice */
+	double cmin = 0, cmax = 0, last = NAN;
+	int have = 0;
+	size_t n = cvt_series_count(s);
+	for (size_t k = cvt_series_lower_bound(s, t_lo); k <= n; k++) {
+		const double *row = k < n ? cvt_series_row(s, k) : NULL;
+		int end = !row || row[0] > t_hi;
+		double v = end ? NAN : row[ln->col] * ln->scale;
+		long dx = -1;
+		if (!end) {
+			dx = (long)floor((row[0] - t_lo) / dt + 1e-9);
+			if (dx >= p->DX)
+				dx = p->DX - 1;
+			if (dx < 0)
+				dx = 0;
+		}
+		/* flush the slice when it ends or a gap starts */
+		if (have && (end || dx != col || !isfinite(v))) {
+			double a = cmin, b = cmax;
+			if (isfinite(prev)) {
+				a = fmin(a, prev);
+				b = fmax(b, prev);
+			}
+			span(p, col, a, b, line);
+			prev = last;
+			have = 0;
+		}
+		if (end)
+			break;
+		if (!isfinite(v)) {
+			prev = NAN;
+			continue;
+		}
+		if (v < p->lo || v > p->hi)
+			(*clipped)++;
+		if (!have) {
+			col = dx;
+			cmin = cmax = v;
+			have = 1;
+		} else {
+			cmin = fmin(cmin, v);
+			cmax = fmax(cmax, v);
+		}
+		last = v;
+	}
+}
+
+void cvt_chart_render(struct cvt_grid *g, int x, int y, int w, int h,
+		      const struct cvt_chart *c, struct cvt_chart_info *info)
+{
+	struct cvt_chart_info dummy;
+	if (!info)
+		info = &dummy;
+	memset(info, 0, sizeof *info);
+	info->data_lo = info->data_hi = NAN;
+	if (w < 1 || h < 1)
+		return;
+	int nlines = c->nlines < 0 ? 0 : c->nlines > CVT_CHART_MAX_LINES ? CVT_CHART_MAX_LINES : c->nlines;
+
+	/* title and legend */
+	char title[256];
+	if (c->unit && *c->unit)
+		snprintf(title, sizeof title, "%s (%s)", c->title ? c->title : "", c->unit);
+	else
+		snprintf(title, sizeof title, "%s", c->title ? c->title : "");
+	int tw = cvt_grid_text(g, x, y, w, title, CVT_COLOR_TITLE, CVT_ATTR_BOLD);
+	if (nlines > 1) {
+		int lw = 0;
+		for (int l = 0; l < nlines; l++)
+			lw += 2 + (int)strlen(c->lines[l].name ? c->lines[l].name : "") + (l ? 2 : 0);
+		if (tw + 2 + lw <= w) {
+			int lx = x + w - lw;
+			for (int l = 0; l < nlines; l++) {
+				if (l)
+					lx += 2;
+				uint32_t mark = c->braille ? 0x28ff : (uint32_t)ascii_glyphs[l];
+				cvt_grid_put(g, lx, y, mark, CVT_COLOR_LINE1 + l, 0);
+				lx += 2;
+				lx += cvt_grid_text(g, lx, y, -1, c->lines[l].name ? c->lines[l].name : "",
+						    CVT_COLOR_LINE1 + l, 0);
+			}
+		}
+	}
+	if (w < CVT_CHART_MIN_W || h < CVT_CHART_MIN_H)
+		return;
+
+	int ph = h - 2;
+	double lo, hi, step;
+	cvt_chart_y_range(c, ph, &lo, &hi, &step);
+	double t_lo, t_hi;
+	cvt_chart_t_range(c, &t_lo, &t_hi);
+	data_range(c, t_lo, t_hi, &info->data_lo, &info->data_hi);
+	if (!(info->data_lo <= info->data_hi))
+		info->data_lo = info->data_hi = NAN;
+
+	/* y tick labels decide the axis position */
+	char labels[64][24];
+	double tvals[64];
+	int nt = 0;
+	long k0 = (long)ceil(lo / step - 1e-9), k1 = (long)floor(hi / step + 1e-9);
+	int lw = 1;
+	for (long k = k0; k <= k1 && nt < 64; k++) {
+		tvals[nt] = (double)k * step;
+		int len = cvt_chart_format_tick(tvals[nt], step, labels[nt], sizeof labels[nt]);
+		if (len > lw)
+			lw = len;
+		nt++;
+	}
+	if (lw > w / 3)
+		lw = w / 3;
+
+	struct plot p = {
+		.g = g, .px = x + lw + 1, .py = y + 1, .pw = w - lw - 1, .ph = ph,
+		.sx = c->braille ? 2 : 1, .sy = c->braille ? 4 : 1,
+		.lo = lo, .hi = hi, .braille = c->braille,
+	};
+	p.DX = (long)p.pw * p.sx;
+	p.DY = (long)p.ph * p.sy;
+
+	/* axis and its tick labels */
+	uint32_t vbar = c->braille ? 0x2502 : '|', vtick = c->braille ? 0x2524 : '+';
+	for (int r = 0; r < ph; r++)
+		cvt_grid_put(g, x + lw, p.py + r, vbar, CVT_COLOR_AXIS, 0);
+	int last_row = -1;
+	int labelled = 0;
+	for (int k = nt - 1; k >= 0; k--) {
+		long dr = lround(dot_row(&p, tvals[k]));
+		if (dr < 0 || dr > p.DY - 1)
+			continue;
+		int row = (int)(dr / p.sy);
+		if (row == last_row)
+			continue;
+		last_row = row;
+		int len = (int)strlen(labels[k]);
+		int lx = x + lw - len;
+		if (lx < x)
+			lx = x;
+		cvt_grid_text(g, lx, p.py + row, lw, labels[k], CVT_COLOR_LABEL, 0);
+		cvt_grid_put(g, x + lw, p.py + row, vtick, CVT_COLOR_AXIS, 0);
+		labelled++;
+	}
+
+	/* time labels */
+	double ts = cvt_chart_nice_step(t_lo, t_hi, p.pw / 10 > 1 ? p.pw / 10 : 1);
+	int free_from = x;
+	for (long k = (long)ceil(t_lo / ts - 1e-9); (double)k * ts <= t_hi + 1e-9 * ts; k++) {
+		double tv = (double)k * ts;
+		char lab[32];
+		int len = cvt_chart_format_tick(tv, ts, lab, sizeof lab - 1);
+		lab[len++] = 's';
+		lab[len] = '\0';
+		long dx = (long)floor((tv - t_lo) / (t_hi - t_lo) * (double)p.DX);
+		if (dx > p.DX - 1)
+			dx = p.DX - 1;
+		int cx = p.px + (int)(dx / p.sx);
+		int lx = cx - (len - 1) / 2;
+		if (lx + len > x + w)
+			lx = x + w - len;
+		if (lx < free_from)
+			continue;
+		cvt_grid_text(g, lx, y + h - 1, len, lab, CVT_COLOR_LABEL, 0);
+		free_from = lx + len + 1;
+	}
+
+	long clipped = 0;
+	for (int l = 0; l < nlines; l++)
+		plot_line(&p, c, l, t_lo, t_hi, &clipped);
+
+	info->y_lo = lo;
+	info->y_hi = hi;
+	info->t_lo = t_lo;
+	info->t_hi = t_hi;
+	info->tick_step = step;
+	info->nticks = labelled;
+	info->plot_x = p.px;
+	info->plot_y = p.py;
+	info->plot_w = p.pw;
+	info->plot_h = p.ph;
+	info->points = p.points;
+	info->clipped = clipped;
+}

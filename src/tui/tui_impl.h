@@ -1,0 +1,175 @@
+/*
+ * The workbench's insides, shared by the src/tui sources only (the public face is
+ * include/cvtbench/tui/tui.h). One struct cvt_tui holds everything; the same
+ * code runs under curses and headless: the only difference is where keys
+ * come from, what the clock is and where the composed grid goes.
+ *
+ *   tui.c          state, command callbacks, frames (simulation time), keys
+ *   tui_draw.c     the screen: status, charts, message, prompt, help overlay
+ *   tui_prompt.c   readline through its callback interface (both modes)
+ *   tui_term.c     curses: start, copy the grid, read keys, signals, restore
+ *   tui_headless.c scripted keys, virtual clock, screen dumps
+ */
+#ifndef CVTBENCH_TUI_IMPL_H
+#define CVTBENCH_TUI_IMPL_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "cvtbench/core/channels.h"
+#include "cvtbench/render/chart.h"
+#include "cvtbench/lang/command.h"
+#include "cvtbench/process/outfile.h"
+#include "cvtbench/lang/scenario.h"
+#include "cvtbench/core/series.h"
+#include "cvtbench/core/sim.h"
+#include "cvtbench/tui/tui.h"
+
+#define TUI_MIN_W 60
+#define TUI_MIN_H 20
+#define TUI_FPS 30
+#define TUI_SAMPLE_DT 0.01          /* history and recording sample interval, s */
+#define TUI_HISTORY_ROWS 4096       /* ring buffer rows (all channels each) */
+#define TUI_MAX_CHARTS 8
+#define TUI_MAX_LAYOUTS 6
+#define TUI_MSG_MAX 1024
+
+/*
+ * Input events: the language's key codes (command.h: printable ASCII,
+ * Ctrl 1..26, CVT_KEY_NAMED + k) and, for other characters, TUI_KEY_CHAR
+ * | code point. TUI_KEY_RESIZE reports a new terminal size.
+ */
+#define TUI_KEY_CHAR 0x1000000
+#define TUI_KEY_RESIZE 0x2000000
+
+struct tui_chart_spec {
+	const char *title;
+	int nlines;
+	int ch[CVT_CHART_MAX_LINES];    /* channel indices */
+};
+
+struct tui_layout {
+	char name[32];
+	int ncharts;
+	struct tui_chart_spec charts[TUI_MAX_CHARTS];
+};
+
+struct tui_logged {
+	double t;
+	char *text;        /* canonical command text, absolute values */
+};
+
+struct cvt_tui {
+	/* configuration */
+	int headless;
+	int color;                /* colours wanted (curses decides if it can) */
+	int utf8;                 /* the locale is UTF-8: braille possible */
+	double frame_dt;          /* wall seconds of one frame (virtual in headless) */
+	char scenario_label[256];
+
+	/* model */
+	struct cvt_params start;  /* parameters at t = 0 of the current run */
+	struct cvt_sim *sim;
+	struct cvt_scenario sc;   /* playback (empty without a scenario) */
+	struct cvt_player player;
+	struct cvt_command_ops ops;
+	struct cvt_exec ex;       /* sim + ops, for keys and the prompt */
+	struct cvt_command *queue;/* model commands waiting for the next frame */
+	size_t nqueue, capqueue;
+	int failed;               /* the solver failed: time stands still */
+
+	/* history */
+	const struct cvt_channel_info *chans;
+	size_t nch;
+	int ch_t, ch_v, ch_np, ch_torque, ch_twist, ch_ratio;
+	struct cvt_series hist;
+	double window;
+
+	/* time */
+	double speed;
+	int paused;
+	double rtf;               /* measured simulated s per wall s */
+	double rtf_sim, rtf_wall; /* accumulators of the current measurement */
+	long frame;
+
+	/* view */
+	struct tui_layout layouts[TUI_MAX_LAYOUTS];
+	int nlayouts, layout;
+	int fixed;                /* fixed scale keeping zero (sticky per chart) */
+	double fixed_lo[TUI_MAX_CHARTS], fixed_hi[TUI_MAX_CHARTS];
+	int braille;
+
+	/* input */
+	char *bind[CVT_KEY_LIMIT];
+	int help;                 /* overlay shown */
+	char help_text[2048];     /* `help TOPIC`: the topic's text, else "" */
+	int prompt;               /* prompt open */
+	char message[TUI_MSG_MAX];
+	int message_error;
+	int confirm_quit;         /* asked "quit while recording?" */
+	int quit;
+
+	/* recording */
+	struct cvt_outfile rec;
+	int recording;
+	char rec_dir[4096];       /* "" : the working folder */
+	char rec_path[4096 + 128];
+	long rec_rows;
+
+	/* health of the run (the headless report) */
+	long long samples;        /* samples taken, over restarts */
+	long long nonfinite;      /* NaN or inf values among them */
+
+	/* what `save` writes */
+	struct tui_logged *log;
+	size_t nlog, caplog;
+
+	/* screen */
+	struct cvt_grid grid;
+	int dirty;
+};
+
+/* tui.c */
+int tui_init(struct cvt_tui *t, const struct cvt_tui_options *o, int width, int height,
+	     struct cvt_error *err);
+void tui_free(struct cvt_tui *t);
+/* One frame: advances simulation time by wall_dt * speed (unless paused)
+ * and applies the commands waiting for it. */
+void tui_frame(struct cvt_tui *t, double wall_dt);
+/* Applies waiting commands now (paused: the prompt and keys act at once). */
+void tui_apply_queue(struct cvt_tui *t);
+/* One input event. */
+void tui_key(struct cvt_tui *t, int key);
+/* Runs a command line from the prompt or a key binding. */
+void tui_run_line(struct cvt_tui *t, const char *line);
+int tui_resize(struct cvt_tui *t, int w, int h);
+void tui_message(struct cvt_tui *t, int error, const char *fmt, ...) CVT_PRINTF(3, 4);
+/* Commits a running recording (at exit). */
+void tui_finish_recording(struct cvt_tui *t);
+/* Bound keys in help order (defaults first); returns how many. */
+int tui_help_keys(const struct cvt_tui *t, int *keys, int max);
+/* Bound command of a key or NULL. */
+const char *tui_binding(const struct cvt_tui *t, int key);
+
+/* tui_headless.c: scripted keys, virtual clock, screen dumps */
+int tui_run_headless(const struct cvt_tui_options *o);
+
+/* tui_draw.c */
+void tui_draw(struct cvt_tui *t);
+/* Column of the prompt cursor on the last row (-1 when closed). */
+int tui_cursor_x(const struct cvt_tui *t);
+
+/* tui_prompt.c: readline, one instance per process */
+int tui_prompt_setup(struct cvt_tui *t, struct cvt_error *err);
+void tui_prompt_teardown(void);
+void tui_prompt_open(struct cvt_tui *t);
+void tui_prompt_close(struct cvt_tui *t);
+/* Feeds one key to readline (prompt open). */
+void tui_prompt_key(struct cvt_tui *t, int key);
+/* The line being edited and the cursor (characters before it). */
+const char *tui_prompt_text(void);
+int tui_prompt_cursor_chars(void);
+/* Completion candidates for the word at the end of `line` (tests, readline). */
+char **tui_complete(const char *line, int start, int end);
+
+#endif
