@@ -1,0 +1,96 @@
+/*
+ * One SUNDIALS solver behind one small interface: the simulator (sim.c)
+ * drives segments of an ODE y' = f(t, y) between restarts and never calls
+ * SUNDIALS itself. Two methods:
+ *
+ *   CVT_METHOD_ERK8  ARKODE ERKStep with an 8th-order embedded explicit
+ *                    Runge-Kutta pair (non-stiff segments: the default);
+ *   CVT_METHOD_BDF   CVODE BDF with Newton iteration on a dense
+ *                    difference-quotient Jacobian (stiff segments).
+ *
+ * A segment starts at (t0, y0) with a method, error weights and a set of
+ * event functions g_k(t, y) with directions; it ends where the caller
+ * restarts. Inside a segment the caller takes one step at a time, never
+ * past a stop time, and reads the solution anywhere inside the last step
+ * from the method's continuous extension.
+ *
+ * Accuracy contract of cvt_integrator_state_at: within the last step, the
+ * value differs from what a step ending exactly at t would give by at most
+ * ~1e-7 relative to max(|value|, the component's absolute floor) at the
+ * default tolerances; it never changes the trajectory (stepping does not
+ * depend on where the solution is read).
+ *
+ * Ownership: the integrator owns its SUNDIALS memory; `user` belongs to the
+ * caller and must outlive the integrator. Failure: functions returning int
+ * return 0 or -1 with err filled in words (the time, what failed and the
+ * likely cause; never a SUNDIALS flag name alone). After a failure the
+ * integrator stays at the last good step.
+ */
+#ifndef CVTBENCH_INTEGRATOR_H
+#define CVTBENCH_INTEGRATOR_H
+
+#include "cvtbench/core/error.h"
+
+enum cvt_method { CVT_METHOD_ERK8, CVT_METHOD_BDF };
+
+/* y' = f(t, y); returns 0, > 0 for a recoverable failure (the step is
+ * retried smaller), < 0 for an unrecoverable one. */
+typedef int (*cvt_rhs_fn)(double t, const double *y, double *dy, void *user);
+/* Event values g[0..nroots-1] at (t, y); returns 0 or < 0 on failure. */
+typedef int (*cvt_roots_fn)(double t, const double *y, double *g, void *user);
+
+struct cvt_integrator;
+
+/* n: the state size (fixed for the integrator's life). */
+int cvt_integrator_create(struct cvt_integrator **out, int n, cvt_rhs_fn rhs, void *user,
+			  struct cvt_error *err);
+void cvt_integrator_free(struct cvt_integrator *it);
+
+/*
+ * Starts a segment at (t0, y0[n]). Error weight of component k:
+ * 1 / (rtol (|y_k| + abs_floor[k])). nroots event functions with
+ * directions dir[k] (+1 rising only, -1 falling only, 0 both); an event
+ * exactly at t0 does not fire. The first step is the same whatever stop
+ * time follows, so stops never change the step sequence.
+ */
+int cvt_integrator_start(struct cvt_integrator *it, enum cvt_method method, double t0,
+			 const double *y0, double rtol, const double *abs_floor, int nroots,
+			 cvt_roots_fn roots, const int *dir, struct cvt_error *err);
+
+enum cvt_step_result {
+	CVT_STEP_OK,     /* an ordinary step */
+	CVT_STEP_TSTOP,  /* landed exactly on tstop */
+	CVT_STEP_ROOT    /* stopped at an event: see found[] */
+};
+
+/*
+ * One step from the current time, landing exactly on tstop if the step
+ * would pass it (tstop = INFINITY: none). On CVT_STEP_ROOT, found[k] is
+ * +1/-1 for each event k that crossed (rising/falling), 0 otherwise, and
+ * the step ends at the crossing. Returns the result (>= 0) or -1.
+ */
+int cvt_integrator_step(struct cvt_integrator *it, double tstop, int *found,
+			struct cvt_error *err);
+
+/* Time and state at the end of the last step (after start: t0, y0). */
+double cvt_integrator_time(const struct cvt_integrator *it);
+const double *cvt_integrator_state(const struct cvt_integrator *it);
+/* Start of the last step, and the state there. */
+double cvt_integrator_step_start(const struct cvt_integrator *it);
+const double *cvt_integrator_start_state(const struct cvt_integrator *it);
+/* f(t, y) at the start and at the end of the last step (for cheap bounds
+ * over a step, e.g. screening sample grids for peaks). */
+const double *cvt_integrator_start_derivative(const struct cvt_integrator *it);
+const double *cvt_integrator_derivative(const struct cvt_integrator *it);
+
+/*
+ * The first ncomp components of the solution at t inside the last step
+ * [step_start, time] from the continuous extension (t is clamped to it).
+ */
+void cvt_integrator_state_at(struct cvt_integrator *it, double t, double *y, int ncomp);
+
+/* Work so far over all segments. */
+long cvt_integrator_steps(const struct cvt_integrator *it);
+long cvt_integrator_rhs_evals(const struct cvt_integrator *it);
+
+#endif
