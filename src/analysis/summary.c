@@ -94,9 +94,9 @@ void cvt_summary_finish(struct cvt_summary *s, struct cvt_sim *sim)
 	s->energy_residual = cvt_sim_energy_residual(sim);
 	s->steps = cvt_sim_steps(sim);
 	s->rhs_evals = cvt_sim_rhs_evals(sim);
-	s->energy_engine = pt.y[CVT_Y_E_ENGINE];
-	s->loss_cvt = pt.y[CVT_Y_L_CVT];
-	s->loss_damper = pt.y[CVT_Y_L_DAMPER];
+	s->energy_engine = pt.ledger[CVT_L_ENGINE];
+	s->loss_cvt = pt.ledger[CVT_L_CVT];
+	s->loss_damper = pt.ledger[CVT_L_DAMPER];
 	analysis_finish(s);
 }
 

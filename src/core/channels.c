@@ -29,7 +29,7 @@ static double ch_torque_load(const struct cvt_point *p) { return p->T_ex; }
 static double ch_power_e(const struct cvt_point *p) { return p->T_e * p->y[CVT_Y_WF]; }
 static double ch_power_wheel(const struct cvt_point *p) { return p->T_s * p->y[CVT_Y_WV]; }
 
-/* Order is MODEL.md section 8's: it is the CSV column order. */
+/* Order is doc/MODEL.md section 8's: it is the CSV column order. */
 static const struct cvt_channel_info table[] = {
 	{ "t", "s", "s", 1, 0, "simulation time", ch_t },
 	{ "ratio", "-", "-", 1, 0, "speed ratio i = ws/wp = rp/rs", ch_ratio },

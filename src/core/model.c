@@ -1,9 +1,56 @@
+/*
+ * The model as a list of components: layout, the three passes of the
+ * right-hand side, events, stops, the ledger. Knows the study's components
+ * only to list them first (their slots are model.h's constants).
+ */
 #include "cvtbench/core/model.h"
+#include "cvtbench/core/components.h"
 
 #include <math.h>
 #include <string.h>
 
-#define PI 3.14159265358979323846
+/* ---- one formula per quantity ---- */
+
+double cvt_shaft_torque(const struct cvt_params *p, double eps, double eps_dot)
+{
+	return p->kt * eps + p->ct * eps_dot;
+}
+
+double cvt_primary_torque(const struct cvt_params *p, double i, double T_s, int power_back)
+{
+	if (p->eta_mode == CVT_ETA_DISSIPATIVE && power_back)
+		return i * T_s * p->eta;
+	return i * T_s / p->eta;
+}
+
+double cvt_engine_torque(const struct cvt_params *p, double wf, int below_idle)
+{
+	switch (p->engine) {
+	case CVT_ENGINE_POWER:
+		return p->Pmax / (below_idle ? p->w_idle : wf);
+	case CVT_ENGINE_TORQUE:
+		return p->Tmax;
+	default:
+		return 0;
+	}
+}
+
+double cvt_flywheel_loss_torque(const struct cvt_params *p, double wf)
+{
+	return p->bf * wf * (p->bf_law == CVT_BF_QUADRATIC ? fabs(wf) : 1);
+}
+
+double cvt_road_load(const struct cvt_model *m, double m_road, double wv)
+{
+	return m->T_roll * m_road * tanh(m->p.rw * wv / CVT_V_EPS) + m->T_grade;
+}
+
+double cvt_drag_torque(const struct cvt_model *m, double wv)
+{
+	return m->b_v * wv * fabs(wv);
+}
+
+/* ---- building ---- */
 
 void cvt_model_refresh(struct cvt_model *m)
 {
@@ -13,164 +60,229 @@ void cvt_model_refresh(struct cvt_model *m)
 	m->T_grade = p->mass * CVT_GRAVITY * sin(atan(p->grade)) * p->rw;
 }
 
-void cvt_model_init(struct cvt_model *m, const struct cvt_params *p)
+/* The study's components in model order after the ratio law (which comes
+ * first: the others read i): the spring before the CVT (T_p needs T_s), the
+ * flywheel after the CVT and the engine (its balance needs both). */
+static const struct cvt_component *const study[] = {
+	&cvt_comp_spring, &cvt_comp_cvt, &cvt_comp_engine,
+	&cvt_comp_flywheel, &cvt_comp_vehicle,
+};
+
+static int add_component(struct cvt_model *m, const struct cvt_component *c, struct cvt_error *err)
+{
+	if (c->present && !c->present(&m->p))
+		return 0;
+	if (m->ncomp == CVT_MAX_COMPONENTS)
+		return cvt_error_set(err, "model: more than %d components", CVT_MAX_COMPONENTS);
+	if (m->nmotion + c->nstates > CVT_MAX_MOTION)
+		return cvt_error_set(err, "model: component %s needs more than %d states in all", c->name,
+				     CVT_MAX_MOTION);
+	if (m->nledger + c->nledger > CVT_MAX_LEDGER)
+		return cvt_error_set(err, "model: component %s needs more than %d ledger terms in all",
+				     c->name, CVT_MAX_LEDGER);
+	if (m->nevents_declared + c->nevents > CVT_MAX_EVENTS)
+		return cvt_error_set(err, "model: component %s needs more than %d events in all", c->name,
+				     CVT_MAX_EVENTS);
+	struct cvt_slots *s = &m->slots[m->ncomp];
+	s->y = m->nmotion;
+	s->ledger = m->nledger;
+	s->event = m->nevents_declared;
+	m->comp[m->ncomp++] = c;
+	m->nmotion += c->nstates;
+	m->nledger += c->nledger;
+	m->nevents_declared += c->nevents;
+	return 0;
+}
+
+int cvt_model_init_with(struct cvt_model *m, const struct cvt_params *p,
+			const struct cvt_component *const *extra, int nextra, struct cvt_error *err)
 {
 	memset(m, 0, sizeof *m);
 	m->p = *p;
 	cvt_model_refresh(m);
+	m->law = &cvt_ratio_schedule;
 	cvt_schedule_init(&m->sched, 0, p->ratio0, p->rate, CVT_TARGET_MAX, p->ratio_max);
 	cvt_bump_cursor_init(&m->modes.bump, p->seed);
-}
-
-double cvt_model_rough_multiplier(const struct cvt_model *m, double x)
-{
-	return 1 + m->p.rough_amp * cvt_road_rough_noise(x, m->p.seed);
-}
-
-static double road_multiplier(const struct cvt_model *m, double x)
-{
-	switch (m->p.load) {
-	case CVT_LOAD_ROUGH:
-		return m->modes.road_floor ? 0 : cvt_model_rough_multiplier(m, x);
-	case CVT_LOAD_IRREGULAR:
-		if (!m->modes.in_bump)
-			return 1;
-		/* the raised cosine continued past the bump's edges: smooth within
-		 * the segment, the edge itself is a root the simulator stops at */
-		return 1 + m->p.bump_height * 0.5 *
-			(1 - cos(2 * PI * (x - m->modes.bump.xj) / CVT_BUMP_LENGTH));
-	default:
-		return 1;
+	if (add_component(m, m->law->component, err))
+		return -1;
+	for (int k = 0; k < CVT_COUNT(study); k++)
+		if (add_component(m, study[k], err))
+			return -1;
+	for (int k = 0; k < nextra; k++)
+		if (add_component(m, extra[k], err))
+			return -1;
+	m->ny = m->nmotion + m->nledger;
+	for (int k = 0; k < m->ncomp; k++) {
+		const struct cvt_component *c = m->comp[k];
+		for (int j = 0; j < c->nstates; j++)
+			m->abs_floor[m->slots[k].y + j] = c->states[j].abs_floor;
+		for (int j = 0; j < c->nledger; j++)
+			m->abs_floor[m->nmotion + m->slots[k].ledger + j] = 1; /* J */
 	}
+	return 0;
 }
 
-static double engine_torque(const struct cvt_model *m, double wf)
+void cvt_model_init(struct cvt_model *m, const struct cvt_params *p)
 {
-	const struct cvt_params *p = &m->p;
-	switch (p->engine) {
-	case CVT_ENGINE_POWER:
-		return p->Pmax / (m->modes.below_idle ? p->w_idle : wf);
-	case CVT_ENGINE_TORQUE:
-		return p->Tmax;
-	default:
-		return 0;
-	}
+	/* the study's components always fit the limits */
+	(void)cvt_model_init_with(m, p, NULL, 0, NULL);
 }
 
-/* The torques of section 1 at one instant, under the locked modes. */
-struct torques {
-	double i, eps_dot, T_s, T_p, T_e, T_bf, T_drag, T_ex, m_road;
-};
-
-static void torques(const struct cvt_model *m, double t, const double y[CVT_NY],
-		    struct torques *q)
+void cvt_model_lock_modes(struct cvt_model *m, double t, const double *y)
 {
-	const struct cvt_params *p = &m->p;
-	double wf = y[CVT_Y_WF], wv = y[CVT_Y_WV];
-	q->i = cvt_schedule_ratio(&m->sched, t);
-	q->eps_dot = q->i * wf - wv;
-	q->T_s = p->kt * y[CVT_Y_TWIST] + p->ct * q->eps_dot;
-	if (p->eta_mode == CVT_ETA_DISSIPATIVE && m->modes.power_back)
-		q->T_p = q->i * q->T_s * p->eta;
-	else
-		q->T_p = q->i * q->T_s / p->eta;
-	q->T_e = engine_torque(m, wf);
-	q->T_bf = p->bf * wf * (p->bf_law == CVT_BF_QUADRATIC ? fabs(wf) : 1);
-	if (m->modes.stalled) /* held: the CVT passes what holds the flywheel */
-		q->T_p = q->T_e - q->T_bf;
-	q->T_drag = m->b_v * wv * fabs(wv);
-	q->m_road = road_multiplier(m, y[CVT_Y_X]);
-	q->T_ex = m->T_roll * q->m_road * tanh(p->rw * wv / CVT_V_EPS) + m->T_grade;
+	for (int k = 0; k < m->ncomp; k++)
+		if (m->comp[k]->lock)
+			m->comp[k]->lock(m, &m->slots[k], t, y);
 }
 
-int cvt_model_rhs(const struct cvt_model *m, double t, const double y[CVT_NY],
-		  double dy[CVT_NY])
+void cvt_model_initial_state(struct cvt_model *m, double *y)
 {
-	const struct cvt_params *p = &m->p;
-	struct torques q;
-	torques(m, t, y, &q);
-	double wf = y[CVT_Y_WF], wv = y[CVT_Y_WV];
-	dy[CVT_Y_TWIST] = q.eps_dot;
-	dy[CVT_Y_WF] = m->modes.stalled ? 0 : (q.T_e - q.T_bf - q.T_p) / p->Jf;
-	dy[CVT_Y_WV] = (q.T_s - q.T_drag - q.T_ex) / p->Jv;
-	dy[CVT_Y_X] = p->rw * wv;
-	dy[CVT_Y_E_ENGINE] = q.T_e * wf;
-	dy[CVT_Y_L_FLYWHEEL] = q.T_bf * wf;
-	dy[CVT_Y_L_CVT] = wf * (q.T_p - q.i * q.T_s);
-	dy[CVT_Y_L_DAMPER] = p->ct * q.eps_dot * q.eps_dot;
-	dy[CVT_Y_L_DRAG] = q.T_drag * wv;
-	dy[CVT_Y_W_ROAD] = q.T_ex * wv;
-	for (int k = 0; k < CVT_NY; k++)
+	memset(y, 0, (size_t)m->ny * sizeof y[0]);
+	for (int k = 0; k < m->ncomp; k++)
+		if (m->comp[k]->init)
+			m->comp[k]->init(m, &m->slots[k], y);
+	cvt_model_lock_modes(m, 0, y);
+	struct cvt_quantities q;
+	cvt_model_quantities(m, 0, y, &q);
+	for (int k = 0; k < m->ncomp; k++)
+		if (m->comp[k]->preload)
+			m->comp[k]->preload(m, &m->slots[k], &q, y);
+	cvt_model_lock_modes(m, 0, y);
+}
+
+/* ---- the right-hand side ---- */
+
+void cvt_model_quantities(const struct cvt_model *m, double t, const double *y,
+			  struct cvt_quantities *q)
+{
+	q->t = t;
+	for (int k = 0; k < m->ncomp; k++)
+		if (m->comp[k]->kinematics)
+			m->comp[k]->kinematics(m, &m->slots[k], t, y, q);
+	for (int k = 0; k < m->ncomp; k++)
+		if (m->comp[k]->dynamics)
+			m->comp[k]->dynamics(m, &m->slots[k], q);
+}
+
+int cvt_model_rhs(const struct cvt_model *m, double t, const double *y, double *dy)
+{
+	struct cvt_quantities q;
+	cvt_model_quantities(m, t, y, &q);
+	double *dl = dy + m->nmotion;
+	for (int k = 0; k < m->ncomp; k++)
+		if (m->comp[k]->derivs)
+			m->comp[k]->derivs(m, &m->slots[k], &q, dy, dl);
+	for (int k = 0; k < m->ny; k++)
 		if (!isfinite(dy[k]))
 			return 1;
 	return 0;
 }
 
-double cvt_model_shaft_torque(const struct cvt_model *m, double t, const double y[CVT_NY])
+/* ---- events and stops ---- */
+
+int cvt_model_begin_segment(struct cvt_model *m, double t, const double *y)
 {
-	double i = cvt_schedule_ratio(&m->sched, t);
-	return m->p.kt * y[CVT_Y_TWIST] + m->p.ct * (i * y[CVT_Y_WF] - y[CVT_Y_WV]);
+	int n = 0;
+	for (int k = 0; k < m->ncomp; k++) {
+		const struct cvt_component *c = m->comp[k];
+		int dir[CVT_MAX_EVENTS];
+		for (int j = 0; j < c->nevents; j++)
+			dir[j] = CVT_EVENT_OFF;
+		if (c->begin_segment)
+			c->begin_segment(m, &m->slots[k], t, y, dir);
+		/* n never exceeds nevents_declared <= CVT_MAX_EVENTS (add_component) */
+		for (int j = 0; j < c->nevents; j++) {
+			if (dir[j] == CVT_EVENT_OFF)
+				continue;
+			m->event_id[n] = m->slots[k].event + j;
+			m->event_dir[n] = dir[j];
+			m->event_comp[n] = (unsigned char)k;
+			m->event_local[n] = (unsigned char)j;
+			n++;
+		}
+	}
+	m->nevents = n;
+	return n;
 }
 
-void cvt_model_lock_modes(struct cvt_model *m, double t, const double y[CVT_NY])
+void cvt_model_event_values(const struct cvt_model *m, double t, const double *y, double *g)
 {
-	/* the power's direction, not T_s's sign: with the flywheel turning
-	 * backwards (a roll-back) positive T_s carries power to the flywheel */
-	double power = cvt_model_shaft_torque(m, t, y) * y[CVT_Y_WF];
-	if (power != 0)
-		m->modes.power_back = power < 0;
-	if (y[CVT_Y_WF] == 0) {
-		double above, below;
-		cvt_model_stall_balance(m, t, y, &above, &below);
-		m->modes.stalled = above < 0 && below > 0;
-	} else {
-		m->modes.stalled = 0;
-	}
-	if (m->p.engine == CVT_ENGINE_POWER && y[CVT_Y_WF] != m->p.w_idle)
-		m->modes.below_idle = y[CVT_Y_WF] < m->p.w_idle;
-	if (m->p.load == CVT_LOAD_ROUGH && m->p.rough_clip) {
-		double mr = cvt_model_rough_multiplier(m, y[CVT_Y_X]);
-		if (mr != 0)
-			m->modes.road_floor = mr < 0;
-	} else {
-		m->modes.road_floor = 0;
-	}
-	if (m->p.load == CVT_LOAD_IRREGULAR) {
-		double x = y[CVT_Y_X];
-		if (m->modes.bump.seed != m->p.seed)
-			cvt_bump_cursor_init(&m->modes.bump, m->p.seed);
-		cvt_bump_cursor_seek(&m->modes.bump, x);
-		m->modes.in_bump = m->modes.bump.j > 0 && x - m->modes.bump.xj < CVT_BUMP_LENGTH;
-	} else {
-		m->modes.in_bump = 0;
+	for (int k = 0; k < m->nevents; k++) {
+		int c = m->event_comp[k];
+		g[k] = m->comp[c]->events[m->event_local[k]].value(m, &m->slots[c], t, y);
 	}
 }
 
-void cvt_model_initial_state(struct cvt_model *m, double y[CVT_NY])
+void cvt_model_apply_events(struct cvt_model *m, double t, double *y, const int *found)
 {
-	const struct cvt_params *p = &m->p;
-	memset(y, 0, CVT_NY * sizeof y[0]);
-	y[CVT_Y_WF] = p->w0;
-	y[CVT_Y_WV] = p->ratio0 * p->w0;
-	cvt_model_lock_modes(m, 0, y);
-	/* spring preloaded for the road load and drag at t = 0 */
-	struct torques q;
-	torques(m, 0, y, &q);
-	y[CVT_Y_TWIST] = (q.T_ex + q.T_drag) / p->kt;
-	cvt_model_lock_modes(m, 0, y);
+	for (int k = 0; k < m->nevents; k++) {
+		int c = m->event_comp[k];
+		if (found[k] && m->comp[c]->act)
+			m->comp[c]->act(m, &m->slots[c], m->event_local[k], found[k], t, y);
+	}
 }
 
-void cvt_model_point(const struct cvt_model *m, double t, const double y[CVT_NY],
+double cvt_model_next_stop(const struct cvt_model *m, double t)
+{
+	double next = INFINITY;
+	for (int k = 0; k < m->ncomp; k++) {
+		if (!m->comp[k]->next_stop)
+			continue;
+		double s = m->comp[k]->next_stop(m, t);
+		if (s > t && s < next)
+			next = s;
+	}
+	return next;
+}
+
+int cvt_model_take_stops(struct cvt_model *m, double t, double tol, double *y)
+{
+	int taken = 0;
+	for (int k = 0; k < m->ncomp; k++) {
+		const struct cvt_component *c = m->comp[k];
+		if (c->next_stop && c->at_stop && c->next_stop(m, t - tol) <= t + tol) {
+			c->at_stop(m, t, y);
+			taken++;
+		}
+	}
+	return taken;
+}
+
+double cvt_model_stiffness(const struct cvt_model *m, double t, const double *y)
+{
+	double rate = 0;
+	for (int k = 0; k < m->ncomp; k++) {
+		if (!m->comp[k]->stiffness)
+			continue;
+		double r = m->comp[k]->stiffness(m, t, y);
+		if (r > rate)
+			rate = r;
+	}
+	return rate;
+}
+
+/* ---- reading ---- */
+
+void cvt_model_point(const struct cvt_model *m, double t, const double *y, int with_ledger,
 		     int with_geometry, struct cvt_point *pt)
 {
-	struct torques q;
-	torques(m, t, y, &q);
+	struct cvt_quantities q;
+	cvt_model_quantities(m, t, y, &q);
+	memset(pt->y, 0, sizeof pt->y);
 	pt->t = t;
-	memcpy(pt->y, y, sizeof pt->y);
+	pt->y[CVT_Y_TWIST] = q.eps;
+	pt->y[CVT_Y_WF] = q.wf;
+	pt->y[CVT_Y_WV] = q.wv;
+	pt->y[CVT_Y_X] = q.x;
+	/* extra components' states follow the study's unchanged */
+	for (int k = CVT_NZ_STUDY; k < m->nmotion; k++)
+		pt->y[k] = y[k];
+	for (int k = 0; k < CVT_MAX_LEDGER; k++)
+		pt->ledger[k] = !with_ledger ? NAN : k < m->nledger ? y[m->nmotion + k] : 0;
 	pt->ratio = q.i;
-	pt->ratio_rate = cvt_schedule_ratio_rate(&m->sched, t);
+	pt->ratio_rate = q.di;
 	pt->twist_rate = q.eps_dot;
-	pt->v = m->p.rw * y[CVT_Y_WV];
+	pt->v = q.v;
 	pt->T_s = q.T_s;
 	pt->T_p = q.T_p;
 	pt->T_e = q.T_e;
@@ -189,52 +301,77 @@ void cvt_model_point(const struct cvt_model *m, double t, const double y[CVT_NY]
 	}
 }
 
-double cvt_model_stored_energy(const struct cvt_model *m, const double y[CVT_NY])
+double cvt_model_ratio(const struct cvt_model *m, double t, const double *y)
 {
-	const struct cvt_params *p = &m->p;
-	double wf = y[CVT_Y_WF], wv = y[CVT_Y_WV], e = y[CVT_Y_TWIST];
-	return 0.5 * (p->Jf * wf * wf + p->Jv * wv * wv + p->kt * e * e);
+	return m->law->ratio(m, t, y);
 }
 
-void cvt_model_point_light(const struct cvt_model *m, double t, const double y[CVT_NY],
-			   struct cvt_point *pt)
+double cvt_model_ratio_rate(const struct cvt_model *m, double t, const double *y)
 {
-	const struct cvt_params *p = &m->p;
-	pt->t = t;
-	memcpy(pt->y, y, sizeof pt->y);
-	pt->ratio = cvt_schedule_ratio(&m->sched, t);
-	pt->ratio_rate = cvt_schedule_ratio_rate(&m->sched, t);
-	pt->twist_rate = pt->ratio * y[CVT_Y_WF] - y[CVT_Y_WV];
-	pt->T_s = p->kt * y[CVT_Y_TWIST] + p->ct * pt->twist_rate;
-	pt->v = p->rw * y[CVT_Y_WV];
-	if (m->modes.stalled)
-		pt->T_p = engine_torque(m, y[CVT_Y_WF]) - p->bf * y[CVT_Y_WF];
+	return m->law->rate(m, t, y);
+}
+
+double cvt_model_ratio_target(const struct cvt_model *m, double t)
+{
+	return m->law->target ? m->law->target(m, t) : NAN;
+}
+
+double cvt_model_stored_energy(const struct cvt_model *m, double t, const double *y)
+{
+	struct cvt_quantities q;
+	cvt_model_quantities(m, t, y, &q);
+	double e = 0;
+	for (int k = 0; k < m->ncomp; k++)
+		if (m->comp[k]->stored)
+			e += m->comp[k]->stored(m, &q);
+	return e;
+}
+
+double cvt_model_ledger_balance(const struct cvt_model *m, const double *y, double *sources)
+{
+	double balance = 0, in = 0;
+	for (int k = 0; k < m->ncomp; k++) {
+		const struct cvt_component *c = m->comp[k];
+		for (int j = 0; j < c->nledger; j++) {
+			double v = y[m->nmotion + m->slots[k].ledger + j];
+			if (c->ledger[j].kind == CVT_LEDGER_SOURCE) {
+				balance += v;
+				in += v;
+			} else {
+				balance -= v;
+			}
+		}
+	}
+	if (sources)
+		*sources = in;
+	return balance;
+}
+
+/* ---- commands and parameters ---- */
+
+int cvt_model_ratio_command(struct cvt_model *m, double t, const double *y,
+			    enum cvt_ratio_command cmd, double value, struct cvt_error *err)
+{
+	return m->law->command(m, t, y, cmd, value, err);
+}
+
+int cvt_model_check_params(const struct cvt_model *m, const struct cvt_params *next, double t,
+			   const double *y, int at_start, const char *what, struct cvt_error *err)
+{
+	return m->law->check ? m->law->check(m, next, t, y, at_start, what, err) : 0;
+}
+
+void cvt_model_set_params(struct cvt_model *m, const struct cvt_params *next, double t, double *y,
+			  int at_start)
+{
+	struct cvt_params prev = m->p;
+	m->p = *next;
+	cvt_model_refresh(m);
+	for (int k = 0; k < m->ncomp; k++)
+		if (m->comp[k]->params_changed)
+			m->comp[k]->params_changed(m, &prev, t, at_start);
+	if (at_start)
+		cvt_model_initial_state(m, y);
 	else
-		pt->T_p = pt->ratio * pt->T_s *
-			  (p->eta_mode == CVT_ETA_DISSIPATIVE && m->modes.power_back ? p->eta : 1 / p->eta);
-	pt->T_e = pt->T_bf = pt->T_ex = pt->T_drag = pt->m_road = NAN;
-	pt->has_geometry = 0;
-}
-
-double cvt_model_damping_rate(const struct cvt_model *m, double ratio_now)
-{
-	const struct cvt_params *p = &m->p;
-	double i = p->ratio_max > ratio_now ? p->ratio_max : ratio_now;
-	double inv_J = 1 / p->Jv + i * i / (p->eta * p->Jf);
-	return p->ct * inv_J;
-}
-
-void cvt_model_stall_balance(const struct cvt_model *m, double t, const double y[CVT_NY],
-			     double *above, double *below)
-{
-	const struct cvt_params *p = &m->p;
-	double i = cvt_schedule_ratio(&m->sched, t);
-	double T_s = p->kt * y[CVT_Y_TWIST] + p->ct * (i * 0 - y[CVT_Y_WV]);
-	/* at rest the power engine is below its idle speed; T_bf(0) = 0 */
-	double T_e = p->engine == CVT_ENGINE_POWER ? p->Pmax / p->w_idle :
-		     p->engine == CVT_ENGINE_TORQUE ? p->Tmax : 0;
-	double forward = i * T_s / p->eta, back = p->eta_mode == CVT_ETA_DISSIPATIVE ? i * T_s * p->eta : forward;
-	/* just above zero speed power flows to the wheel iff T_s >= 0 */
-	*above = T_e - (T_s >= 0 ? forward : back);
-	*below = T_e - (T_s >= 0 ? back : forward);
+		cvt_model_lock_modes(m, t, y);
 }

@@ -54,7 +54,7 @@ static const struct cvt_param_info table[] = {
 	WORD("load", load, load_words, CVT_LOAD_SMOOTH, 3,
 	     "road load case: smooth (1), rough (2), irregular (3)"),
 	REAL("rough_amp", rough_amp, "-", 1, 0.5, 0, 5, 0, "rough road: amplitude of the rolling-resistance modulation"),
-	/* MODEL.md's 1 + rough_amp n(x) dips below zero (n reaches -3.9): the
+	/* doc/MODEL.md's 1 + rough_amp n(x) dips below zero (n reaches -3.9): the
 	 * road would push the scooter. on floors it at zero, off is literal. */
 	WORD("rough_clip", rough_clip, off_on_words, 1, 2,
 	     "rough road: on floors the multiplier at 0 (rolling resistance never pushes); off follows MODEL.md literally"),

@@ -1,29 +1,25 @@
 /*
  * CVODE driver. One solver segment runs between two restarts; inside a
- * segment the right-hand side is analytic (the model's locked modes, the
- * schedule's current line). Segments end at
- *   - stop times: the schedule's next kink, the player's next command
- *     (cvt_sim_set_next_stop), t_end and, with stop_exactly, the advance
- *     target;
- *   - roots: T_s wf = 0 (power reverses: efficiency switch, dissipative
- *     mode only), wf = w_idle
- *     (power engine), x = the bump edges around x (irregular road),
- *     1 + rough_amp n(x) = 0 (the rough road's floor, rough_clip on);
+ * segment the right-hand side is analytic (the model's locked modes). The
+ * driver knows no component: it asks the model for the state size, the
+ * tolerance floors, the events of the segment with their directions, the
+ * next hard stop and the method (stiffness), and tells it where an event or
+ * a stop was reached. Segments end at
+ *   - stop times: the model's next hard stop (a ratio kink), the player's
+ *     next command (cvt_sim_set_next_stop), t_end and, with stop_exactly,
+ *     the advance target;
+ *   - events found by root finding (the model's components own them);
  *   - commands: any set/ratio at the current time.
- * Each root has a direction (rootdir) so only the crossing that leaves the
- * current mode fires: a root sitting at the restart point cannot re-fire.
- *
- * Solver coordinates: the model's state with the wheel speed wv replaced by
- * the twist rate u = eps' = i wf - wv (same equations). The twist is the
- * integral of u, a small difference of two large speeds; controlling u's
- * error directly keeps the twist accurate without tightening the speeds.
+ * Each event has a direction, so only the crossing that leaves the current
+ * mode fires: an event sitting at the restart point cannot re-fire.
  *
  * Method: Adams-Moulton with fixed-point iteration. The drive line is not
  * stiff at the study's parameters (fastest mode ~ 22 rad/s, damping ratio
- * ~ 0.05), so no Jacobian or linear solve is needed. Where the shaft's
- * damping rate ct/J_eff exceeds STIFF_RATE (a tiny flywheel or vehicle, a
- * huge damper) the segment runs with BDF and Newton iteration on a dense
- * difference-quotient Jacobian instead; the choice is made at each restart.
+ * ~ 0.05), so no Jacobian or linear solve is needed. Where the model's
+ * stiffness rate (the shaft's damping rate ct/J_eff) exceeds STIFF_RATE (a
+ * tiny flywheel or vehicle, a huge damper) the segment runs with BDF and
+ * Newton iteration on a dense difference-quotient Jacobian instead; the
+ * choice is made at each restart.
  */
 #include "cvtbench/core/sim.h"
 
@@ -39,9 +35,6 @@
 #include <sunmatrix/sunmatrix_dense.h>
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
-enum root_kind { ROOT_POWER_DIRECTION, ROOT_IDLE, ROOT_BUMP_BELOW, ROOT_BUMP_ABOVE, ROOT_ROAD_FLOOR,
-		 ROOT_STALL_ABOVE, ROOT_STALL_BELOW };
-#define MAX_ROOTS 6
 #define CVT_MAX_ORDER 12 /* Adams */
 
 /* Steps allowed per call of cvt_sim_advance before it gives up: generous for
@@ -52,9 +45,6 @@ enum root_kind { ROOT_POWER_DIRECTION, ROOT_IDLE, ROOT_BUMP_BELOW, ROOT_BUMP_ABO
  * default 12 (1418 against 1652 for the default case, 25 % fewer
  * instructions) and costs the same on rough ones */
 #define ADAMS_MAX_ORDER 6
- /* |wf| below which a power reversal counts as wf crossing zero (the root
-  * is located far closer; T_s crossing zero leaves wf large) */
-#define STALL_SPEED 1e-6 /* rad/s */
 #define STIFF_RATE 2000.0  /* 1/s: above it, BDF (the default case: ~10) */
 #define STEP_BUDGET_PER_SECOND 50000.0
 
@@ -82,27 +72,24 @@ struct cvt_sim {
 	double next_stop;     /* from the player */
 	double tstop_set;     /* the stop time CVODE has now (NAN if none) */
 	int restart_pending;  /* restart at t from ycur before the next step */
-	double segment_slope; /* di/dt inside the current segment */
-	int switch_pending;   /* the solver stopped at a root or kink at tn that
-			       * a later advance has not reached yet */
-	int switch_roots[MAX_ROOTS];
-	int switch_at_kink;
+	int switch_pending;   /* the solver stopped at an event or a model stop
+			       * at tn that a later advance has not reached yet */
+	int switch_events[CVT_MAX_EVENTS];
+	int switch_at_stop;
 	int started;          /* a step has been taken: initial state is fixed */
-	double ycur[CVT_NY];
+	int ny;               /* the model's state size */
+	double ycur[CVT_MAX_STATES];
 
 	double stored0;       /* stored energy at t = 0 */
 	double param_work;    /* stored-energy jumps from parameter changes */
 	long steps_before, rhs_before; /* work of finished segments */
 
 	int nroots;
-	enum root_kind roots[MAX_ROOTS];
-	int rootdir[MAX_ROOTS];
-	double edge_below, edge_above; /* bump edges around x */
 
 	/* the last step's interpolant as a Taylor polynomial about tn:
 	 * y(t) = sum_k taylor[k] (t - tn)^k, built once per step on demand */
 	N_Vector dky;
-	double taylor[CVT_MAX_ORDER + 1][CVT_NY];
+	double taylor[CVT_MAX_ORDER + 1][CVT_MAX_STATES];
 	int taylor_q;
 	int taylor_ready;
 
@@ -130,67 +117,16 @@ static double time_tol(double t)
 	return 1e-12 * (fabs(t) > 1 ? fabs(t) : 1);
 }
 
-#define Z_TWIST_RATE CVT_Y_WV /* the slot of wv holds u in solver coordinates */
-
-static void to_model(const struct cvt_sim *sim, double t, const double *z, double *y)
-{
-	memcpy(y, z, CVT_NY * sizeof *y);
-	y[CVT_Y_WV] = cvt_schedule_ratio(&sim->model.sched, t) * z[CVT_Y_WF] - z[Z_TWIST_RATE];
-}
-
-static void to_solver(const struct cvt_sim *sim, double t, const double *y, double *z)
-{
-	memcpy(z, y, CVT_NY * sizeof *z);
-	z[Z_TWIST_RATE] = cvt_schedule_ratio(&sim->model.sched, t) * y[CVT_Y_WF] - y[CVT_Y_WV];
-}
-
-static int rhs_cb(sunrealtype t, N_Vector zv, N_Vector zdot, void *user)
+static int rhs_cb(sunrealtype t, N_Vector yv, N_Vector ydot, void *user)
 {
 	const struct cvt_sim *sim = user;
-	double y[CVT_NY];
-	double *dz = N_VGetArrayPointer(zdot);
-	to_model(sim, t, N_VGetArrayPointer(zv), y);
-	int bad = cvt_model_rhs(&sim->model, t, y, dz);
-	/* u' = i' wf + i wf' - wv', with the segment's own slope i' (at the
-	 * segment's end the schedule has already turned the corner) */
-	double i = cvt_schedule_ratio(&sim->model.sched, t);
-	dz[Z_TWIST_RATE] = sim->segment_slope * y[CVT_Y_WF] + i * dz[CVT_Y_WF] - dz[CVT_Y_WV];
-	return bad;
+	return cvt_model_rhs(&sim->model, t, N_VGetArrayPointer(yv), N_VGetArrayPointer(ydot));
 }
 
-static int roots_cb(sunrealtype t, N_Vector zv, sunrealtype *g, void *user)
+static int roots_cb(sunrealtype t, N_Vector yv, sunrealtype *g, void *user)
 {
 	const struct cvt_sim *sim = user;
-	const double *y = N_VGetArrayPointer(zv);
-	(void)t;
-	for (int k = 0; k < sim->nroots; k++) {
-		switch (sim->roots[k]) {
-		case ROOT_POWER_DIRECTION: /* T_s wf: the power through the CVT */
-			g[k] = (sim->model.p.kt * y[CVT_Y_TWIST] + sim->model.p.ct * y[Z_TWIST_RATE]) *
-			       y[CVT_Y_WF];
-			break;
-		case ROOT_IDLE:
-			g[k] = y[CVT_Y_WF] - sim->model.p.w_idle;
-			break;
-		case ROOT_BUMP_BELOW:
-			g[k] = y[CVT_Y_X] - sim->edge_below;
-			break;
-		case ROOT_BUMP_ABOVE:
-			g[k] = y[CVT_Y_X] - sim->edge_above;
-			break;
-		case ROOT_ROAD_FLOOR:
-			g[k] = cvt_model_rough_multiplier(&sim->model, y[CVT_Y_X]);
-			break;
-		case ROOT_STALL_ABOVE:
-		case ROOT_STALL_BELOW: {
-			double ym[CVT_NY], above, below;
-			to_model(sim, t, y, ym);
-			cvt_model_stall_balance(&sim->model, t, ym, &above, &below);
-			g[k] = sim->roots[k] == ROOT_STALL_ABOVE ? above : below;
-			break;
-		}
-		}
-	}
+	cvt_model_event_values(&sim->model, t, N_VGetArrayPointer(yv), g);
 	return 0;
 }
 
@@ -219,64 +155,15 @@ static int solver_error(struct cvt_sim *sim, int flag, const char *call, struct 
 			return solver_error((sim), flag_, #call, (err)); \
 	} while (0)
 
-/* Which roots this segment needs, with the direction that leaves the mode. */
-static void plan_roots(struct cvt_sim *sim)
-{
-	const struct cvt_model *m = &sim->model;
-	const struct cvt_params *p = &m->p;
-	int n = 0;
-	if (m->modes.stalled) {
-		/* held at wf = 0 until one side's balance lets it go */
-		sim->roots[n] = ROOT_STALL_ABOVE;
-		sim->rootdir[n++] = 1;
-		sim->roots[n] = ROOT_STALL_BELOW;
-		sim->rootdir[n++] = -1;
-	} else if (p->eta_mode == CVT_ETA_DISSIPATIVE && p->eta < 1) {
-		sim->roots[n] = ROOT_POWER_DIRECTION;
-		sim->rootdir[n++] = m->modes.power_back ? 1 : -1;
-	}
-	if (p->engine == CVT_ENGINE_POWER) {
-		sim->roots[n] = ROOT_IDLE;
-		sim->rootdir[n++] = m->modes.below_idle ? 1 : -1;
-	}
-	if (p->load == CVT_LOAD_ROUGH && p->rough_clip) {
-		sim->roots[n] = ROOT_ROAD_FLOOR;
-		sim->rootdir[n++] = m->modes.road_floor ? 1 : -1;
-	}
-	if (p->load == CVT_LOAD_IRREGULAR) {
-		const struct cvt_bump_cursor *b = &m->modes.bump;
-		if (m->modes.in_bump) {
-			sim->edge_below = b->xj;
-			sim->edge_above = b->xj + CVT_BUMP_LENGTH;
-		} else {
-			sim->edge_below = b->j > 0 ? b->xj + CVT_BUMP_LENGTH : -INFINITY;
-			sim->edge_above = cvt_bump_next_start(b);
-		}
-		if (isfinite(sim->edge_below)) {
-			sim->roots[n] = ROOT_BUMP_BELOW;
-			sim->rootdir[n++] = -1;
-		}
-		sim->roots[n] = ROOT_BUMP_ABOVE;
-		sim->rootdir[n++] = 1;
-	}
-	sim->nroots = n;
-}
-
-/*
- * Error weights w_i = 1 / (rtol (|z_i| + abs_i)) in solver coordinates
- * (twist, wf, u, x, ledger). The floors are each component's small-signal
- * size: 0.01 rad of twist, 1 rad/s of speed, 0.1 rad/s of twist rate, 1 m,
- * 1 J. With u controlled directly the analytic spring limit is met to
- * 7e-8 rad at the default rtol.
- */
-static const double weight_abs[CVT_NY] = { 1e-2, 1, 1e-1, 1, 1, 1, 1, 1, 1, 1 };
+/* Error weights w_i = 1 / (rtol (|y_i| + floor_i)), the floors the
+ * components declare. */
 static int weights_cb(N_Vector yv, N_Vector wv, void *user)
 {
 	const struct cvt_sim *sim = user;
 	const double *y = N_VGetArrayPointer(yv);
 	double *w = N_VGetArrayPointer(wv), rtol = sim->model.p.rtol;
-	for (int k = 0; k < CVT_NY; k++)
-		w[k] = 1 / (rtol * (fabs(y[k]) + weight_abs[k]));
+	for (int k = 0; k < sim->ny; k++)
+		w[k] = 1 / (rtol * (fabs(y[k]) + sim->model.abs_floor[k]));
 	return 0;
 }
 
@@ -309,11 +196,9 @@ static void free_solver(struct cvt_sim *sim)
 /* Starts a new segment at sim->t from sim->ycur. */
 static int restart(struct cvt_sim *sim, struct cvt_error *err)
 {
-	to_solver(sim, sim->t, sim->ycur, N_VGetArrayPointer(sim->y));
-	sim->segment_slope = cvt_schedule_ratio_rate(&sim->model.sched, sim->t);
-	plan_roots(sim);
-	double ratio_now = cvt_schedule_ratio(&sim->model.sched, sim->t);
-	int lmm = cvt_model_damping_rate(&sim->model, ratio_now) > STIFF_RATE ? CV_BDF : CV_ADAMS;
+	memcpy(N_VGetArrayPointer(sim->y), sim->ycur, (size_t)sim->ny * sizeof sim->ycur[0]);
+	sim->nroots = cvt_model_begin_segment(&sim->model, sim->t, sim->ycur);
+	int lmm = cvt_model_stiffness(&sim->model, sim->t, sim->ycur) > STIFF_RATE ? CV_BDF : CV_ADAMS;
 	if (sim->cvode && lmm != sim->lmm) {
 		count_work(sim);
 		free_solver(sim);
@@ -332,7 +217,7 @@ static int restart(struct cvt_sim *sim, struct cvt_error *err)
 				return cvt_error_set(err, "solver failed: out of memory");
 			CHECK(sim, CVodeSetNonlinearSolver(sim->cvode, sim->nls), err);
 		} else {
-			sim->jac = SUNDenseMatrix(CVT_NY, CVT_NY, sim->sunctx);
+			sim->jac = SUNDenseMatrix(sim->ny, sim->ny, sim->sunctx);
 			sim->ls = sim->jac ? SUNLinSol_Dense(sim->y, sim->jac, sim->sunctx) : NULL;
 			if (!sim->ls)
 				return cvt_error_set(err, "solver failed: out of memory");
@@ -355,7 +240,7 @@ static int restart(struct cvt_sim *sim, struct cvt_error *err)
 	CHECK(sim, CVodeSetInitStep(sim->cvode, INITIAL_STEP), err);
 	CHECK(sim, CVodeRootInit(sim->cvode, sim->nroots, sim->nroots ? roots_cb : NULL), err);
 	if (sim->nroots)
-		CHECK(sim, CVodeSetRootDirection(sim->cvode, sim->rootdir), err);
+		CHECK(sim, CVodeSetRootDirection(sim->cvode, sim->model.event_dir), err);
 	sim->tstop_set = NAN;
 	sim->t_seg = sim->tn = sim->t;
 	sim->taylor_ready = 0;
@@ -365,18 +250,29 @@ static int restart(struct cvt_sim *sim, struct cvt_error *err)
 
 int cvt_sim_create(struct cvt_sim **out, const struct cvt_params *p, struct cvt_error *err)
 {
+	return cvt_sim_create_with(out, p, NULL, 0, err);
+}
+
+int cvt_sim_create_with(struct cvt_sim **out, const struct cvt_params *p,
+			const struct cvt_component *const *extra, int nextra, struct cvt_error *err)
+{
 	*out = NULL;
 	if (cvt_params_validate(p, err))
 		return -1;
 	struct cvt_sim *sim = calloc(1, sizeof *sim);
 	if (!sim)
 		return cvt_error_set(err, "out of memory");
+	if (cvt_model_init_with(&sim->model, p, extra, nextra, err)) {
+		free(sim);
+		return -1;
+	}
+	sim->ny = sim->model.ny;
 	if (SUNContext_Create(NULL, &sim->sunctx)) {
 		free(sim);
 		return cvt_error_set(err, "solver failed: cannot create a SUNDIALS context");
 	}
-	sim->y = N_VNew_Serial(CVT_NY, sim->sunctx);
-	sim->dky = N_VNew_Serial(CVT_NY, sim->sunctx);
+	sim->y = N_VNew_Serial(sim->ny, sim->sunctx);
+	sim->dky = N_VNew_Serial(sim->ny, sim->sunctx);
 	if (!sim->y || !sim->dky) {
 		cvt_sim_free(sim);
 		return cvt_error_set(err, "out of memory");
@@ -388,9 +284,8 @@ int cvt_sim_create(struct cvt_sim **out, const struct cvt_params *p, struct cvt_
 		cvt_sim_free(sim);
 		return cvt_error_set(err, "out of memory");
 	}
-	cvt_model_init(&sim->model, p);
 	cvt_model_initial_state(&sim->model, sim->ycur);
-	sim->stored0 = cvt_model_stored_energy(&sim->model, sim->ycur);
+	sim->stored0 = cvt_model_stored_energy(&sim->model, 0, sim->ycur);
 	sim->next_stop = INFINITY;
 	sim->restart_pending = 1;
 	*out = sim;
@@ -449,7 +344,7 @@ static void build_taylor(struct cvt_sim *sim)
 			factorial *= k;
 		if (defer(sim, CVodeGetDky(sim->cvode, sim->tn, k, sim->dky), "CVodeGetDky") < 0)
 			N_VConst(NAN, sim->dky);
-		for (int j = 0; j < CVT_NY; j++)
+		for (int j = 0; j < sim->ny; j++)
 			sim->taylor[k][j] = d[j] / factorial;
 	}
 	sim->taylor_q = q;
@@ -457,37 +352,36 @@ static void build_taylor(struct cvt_sim *sim)
 }
 
 /* The state at time t, which lies in the segment's last step (or is t);
- * the first n components (CVT_NY, or 4 for the mechanical state alone). */
+ * the first n components (ny, or nmotion without the ledger). */
 static void state_at_n(struct cvt_sim *sim, double t, double *y, int n)
 {
 	if (sim->restart_pending) {
-		memcpy(y, sim->ycur, CVT_NY * sizeof *y);
+		memcpy(y, sim->ycur, (size_t)sim->ny * sizeof *y);
 		return;
 	}
 	if (t == sim->tn) {
-		to_model(sim, t, N_VGetArrayPointer(sim->y), y);
+		memcpy(y, N_VGetArrayPointer(sim->y), (size_t)sim->ny * sizeof *y);
 		return;
 	}
 	if (t < sim->t_seg)
 		t = sim->t_seg;
 	if (!sim->taylor_ready)
 		build_taylor(sim);
-	double s = t - sim->tn, z[CVT_NY];
+	double s = t - sim->tn;
 	int q = sim->taylor_q;
-	for (int j = n; j < CVT_NY; j++)
-		z[j] = NAN;
+	for (int j = n; j < sim->ny; j++)
+		y[j] = NAN;
 	for (int j = 0; j < n; j++) {
 		double v = sim->taylor[q][j];
 		for (int k = q - 1; k >= 0; k--)
 			v = v * s + sim->taylor[k][j];
-		z[j] = v;
+		y[j] = v;
 	}
-	to_model(sim, t, z, y);
 }
 
 static void state_at(struct cvt_sim *sim, double t, double *y)
 {
-	state_at_n(sim, t, y, CVT_NY);
+	state_at_n(sim, t, y, sim->ny);
 }
 
 /* Delivers every sample before `limit` (or at it, when inclusive). */
@@ -500,15 +394,12 @@ static void emit_samples(struct cvt_sim *sim, double limit, int inclusive)
 			double ts = (double)s->k * s->every;
 			if (inclusive ? ts > limit + tol : ts >= limit - tol)
 				break;
-			double y[CVT_NY];
+			double y[CVT_MAX_STATES];
 			struct cvt_point pt;
 			double te = ts < sim->t_seg ? sim->t_seg : ts > sim->tn ? sim->tn : ts;
 			int light = (s->flags & CVT_SAMPLE_LIGHT) != 0;
-			state_at_n(sim, te, y, light ? CVT_Y_X + 1 : CVT_NY);
-			if (light)
-				cvt_model_point_light(&sim->model, te, y, &pt);
-			else
-				cvt_model_point(&sim->model, te, y, (s->flags & CVT_SAMPLE_GEOMETRY) != 0, &pt);
+			state_at_n(sim, te, y, light ? sim->model.nmotion : sim->ny);
+			cvt_model_point(&sim->model, te, y, !light, (s->flags & CVT_SAMPLE_GEOMETRY) != 0, &pt);
 			pt.t = ts;
 			s->fn(s->ctx, &pt);
 			s->k++;
@@ -516,83 +407,22 @@ static void emit_samples(struct cvt_sim *sim, double limit, int inclusive)
 	}
 }
 
-/*
- * The power reversed because wf reached zero (not T_s): if the balances on
- * both sides push wf back to zero, the flywheel stalls there. Otherwise the
- * solver would chatter between the two modes.
- */
-static void stall_if_held(struct cvt_sim *sim)
+/* The segment ended at an event or a stop: the model switches its modes. */
+static void apply_switch(struct cvt_sim *sim)
 {
-	double *y = sim->ycur;
-	double T_s = cvt_model_shaft_torque(&sim->model, sim->tn, y);
-	if (!(fabs(y[CVT_Y_WF]) < STALL_SPEED) || T_s == 0)
-		return;
-	double above, below, wf = y[CVT_Y_WF];
-	y[CVT_Y_WF] = 0;
-	cvt_model_stall_balance(&sim->model, sim->tn, y, &above, &below);
-	if (above < 0 && below > 0)
-		sim->model.modes.stalled = 1;
-	else
-		y[CVT_Y_WF] = wf;
+	if (sim->nroots)
+		cvt_model_apply_events(&sim->model, sim->t, sim->ycur, sim->switch_events);
+	if (sim->switch_at_stop)
+		cvt_model_take_stops(&sim->model, sim->t, time_tol(sim->t), sim->ycur);
 }
 
-/* The segment ended on a root: switch the mode it belongs to. */
-static void apply_roots(struct cvt_sim *sim)
-{
-	const int *found = sim->switch_roots;
-	struct cvt_modes *md = &sim->model.modes;
-	for (int k = 0; k < sim->nroots; k++) {
-		if (!found[k])
-			continue;
-		switch (sim->roots[k]) {
-		case ROOT_POWER_DIRECTION:
-			md->power_back = found[k] < 0;
-			stall_if_held(sim);
-			break;
-		case ROOT_STALL_ABOVE: /* the engine wins: turns forward */
-			md->stalled = 0;
-			md->power_back = cvt_model_shaft_torque(&sim->model, sim->tn, sim->ycur) < 0;
-			break;
-		case ROOT_STALL_BELOW: /* the load wins: turns backward */
-			md->stalled = 0;
-			md->power_back = cvt_model_shaft_torque(&sim->model, sim->tn, sim->ycur) >= 0;
-			break;
-		case ROOT_IDLE:
-			md->below_idle = found[k] < 0;
-			break;
-		case ROOT_BUMP_ABOVE:
-			if (md->in_bump) {
-				md->in_bump = 0;
-			} else {
-				cvt_bump_cursor_forward(&md->bump);
-				md->in_bump = 1;
-			}
-			break;
-		case ROOT_ROAD_FLOOR:
-			md->road_floor = found[k] < 0;
-			break;
-		case ROOT_BUMP_BELOW:
-			if (md->in_bump) {
-				md->in_bump = 0;
-				cvt_bump_cursor_back(&md->bump);
-			} else {
-				md->in_bump = 1;
-			}
-			break;
-		}
-	}
-}
-
-/* Switches the modes at the pending root or kink and starts a new segment there. */
+/* Switches the modes at the pending event or stop and starts a new segment there. */
 static int take_switch(struct cvt_sim *sim, struct cvt_error *err)
 {
 	sim->switch_pending = 0;
-	to_model(sim, sim->tn, N_VGetArrayPointer(sim->y), sim->ycur);
-	apply_roots(sim); /* may adjust ycur (a stall sets wf = 0 exactly) */
-	struct cvt_schedule *sc = &sim->model.sched;
-	if (sim->switch_at_kink) /* the ratio has arrived: hold it exactly */
-		cvt_schedule_init(sc, sim->tn, sc->target, sc->rate, sc->kind, sc->target);
+	memcpy(sim->ycur, N_VGetArrayPointer(sim->y), (size_t)sim->ny * sizeof sim->ycur[0]);
 	sim->t = sim->tn;
+	apply_switch(sim); /* may adjust ycur (a stall sets wf = 0 exactly) */
 	return restart(sim, err);
 }
 
@@ -630,8 +460,8 @@ int cvt_sim_advance(struct cvt_sim *sim, double target, int stop_exactly, struct
 		if (stop_exactly ? sim->tn == target : sim->tn >= target)
 			break;
 		double ahead = sim->tn + time_tol(sim->tn);
-		double kink = cvt_schedule_kink(&sim->model.sched);
-		double tstop = kink > ahead ? kink : INFINITY;
+		double model_stop = cvt_model_next_stop(&sim->model, ahead);
+		double tstop = model_stop;
 		if (sim->next_stop > ahead && sim->next_stop < tstop)
 			tstop = sim->next_stop;
 		/* t_end too, so a run advanced in frames (the workbench, which
@@ -656,18 +486,18 @@ int cvt_sim_advance(struct cvt_sim *sim, double target, int stop_exactly, struct
 		sim->started = 1;
 		sim->tn = tret;
 		sim->taylor_ready = 0;
-		for (int k = 0; k < CVT_NY; k++)
+		for (int k = 0; k < sim->ny; k++)
 			if (!isfinite(y[k]))
 				return cvt_error_set(err, "solver failed at t = %.9g s: the state is not finite", tret);
 		if (flag == CV_TSTOP_RETURN)
 			sim->tstop_set = NAN; /* CVODE clears it once reached */
-		sim->switch_at_kink = flag == CV_TSTOP_RETURN && tret >= kink - time_tol(kink);
-		memset(sim->switch_roots, 0, sizeof sim->switch_roots);
+		sim->switch_at_stop = flag == CV_TSTOP_RETURN && tret >= model_stop - time_tol(model_stop);
+		memset(sim->switch_events, 0, sizeof sim->switch_events);
 		if (flag == CV_ROOT_RETURN)
-			CHECK(sim, CVodeGetRootInfo(sim->cvode, sim->switch_roots), err);
+			CHECK(sim, CVodeGetRootInfo(sim->cvode, sim->switch_events), err);
 		/* a switch of the right-hand side: a new segment starts there, once
 		 * every sample before it has come from this segment's interpolant */
-		sim->switch_pending = flag == CV_ROOT_RETURN || sim->switch_at_kink;
+		sim->switch_pending = flag == CV_ROOT_RETURN || sim->switch_at_stop;
 	}
 	if (target > sim->t)
 		sim->t = target;
@@ -687,7 +517,7 @@ static void begin_change(struct cvt_sim *sim)
 		sim->switch_pending = 0;
 		state_at(sim, sim->t, sim->ycur);
 		sim->restart_pending = 1;
-		apply_roots(sim);
+		apply_switch(sim);
 	}
 	sim->switch_pending = 0;
 	if (!sim->restart_pending) {
@@ -704,41 +534,22 @@ int cvt_sim_set(struct cvt_sim *sim, const struct cvt_param_info *pi, double val
 	if (cvt_param_set(&next, pi, value, err) ||
 	    (at_start ? cvt_params_validate(&next, err) : cvt_params_validate_running(&next, err)))
 		return -1;
-	if (!at_start && (next.a != sim->model.p.a || next.L != sim->model.p.L)) {
-		/* the ratio may lie outside a range narrowed earlier */
-		struct cvt_geometry g;
-		double now = cvt_schedule_ratio(&sim->model.sched, sim->t);
-		if (cvt_geometry_solve(next.a, next.L, now, &g, err))
-			return cvt_error_prefix(err, "%s = %g", pi->name, value);
-	}
-	if (sim->model.sched.kind == CVT_TARGET_VALUE &&
-	    cvt_params_check_ratio(&next, sim->model.sched.target, err))
-		return cvt_error_prefix(err, "%s = %g leaves the ratio target outside the range", pi->name, value);
+	char what[96];
+	snprintf(what, sizeof what, "%s = %g", pi->name, value);
+	double y[CVT_MAX_STATES];
+	state_at(sim, sim->t, y);
+	if (cvt_model_check_params(&sim->model, &next, sim->t, y, at_start, what, err))
+		return -1;
 	begin_change(sim);
 	struct cvt_model *m = &sim->model;
-	double stored_before = cvt_model_stored_energy(m, sim->ycur);
-	struct cvt_params prev = m->p;
-	m->p = next;
-	cvt_model_refresh(m);
-	if (next.rate != prev.rate)
-		cvt_schedule_set_rate(&m->sched, sim->t, next.rate);
-	if ((m->sched.kind == CVT_TARGET_MAX && next.ratio_max != prev.ratio_max) ||
-	    (m->sched.kind == CVT_TARGET_MIN && next.ratio_min != prev.ratio_min))
-		cvt_schedule_retarget(&m->sched, sim->t, m->sched.kind,
-				      m->sched.kind == CVT_TARGET_MAX ? next.ratio_max : next.ratio_min);
-	if (!sim->started && sim->t == 0) {
+	double stored_before = cvt_model_stored_energy(m, sim->t, sim->ycur);
+	cvt_model_set_params(m, &next, sim->t, sim->ycur, at_start);
+	if (at_start) {
 		/* nothing has run yet: the initial state follows the parameters */
-		enum cvt_target kind = m->sched.kind;
-		double target = kind == CVT_TARGET_MAX ? next.ratio_max :
-				kind == CVT_TARGET_MIN ? next.ratio_min : m->sched.target;
-		cvt_schedule_init(&m->sched, 0, next.ratio0, next.rate, kind,
-				  kind == CVT_TARGET_VALUE && target == prev.ratio0 ? next.ratio0 : target);
-		cvt_model_initial_state(m, sim->ycur);
-		sim->stored0 = cvt_model_stored_energy(m, sim->ycur);
+		sim->stored0 = cvt_model_stored_energy(m, 0, sim->ycur);
 		sim->param_work = 0;
 	} else {
-		cvt_model_lock_modes(m, sim->t, sim->ycur);
-		sim->param_work += cvt_model_stored_energy(m, sim->ycur) - stored_before;
+		sim->param_work += cvt_model_stored_energy(m, sim->t, sim->ycur) - stored_before;
 	}
 	return 0;
 }
@@ -746,36 +557,26 @@ int cvt_sim_set(struct cvt_sim *sim, const struct cvt_param_info *pi, double val
 int cvt_sim_ratio(struct cvt_sim *sim, enum cvt_ratio_command cmd, double value,
 		  struct cvt_error *err)
 {
-	struct cvt_model *m = &sim->model;
-	enum cvt_target kind = CVT_TARGET_VALUE;
-	double target = value;
-	switch (cmd) {
-	case CVT_ACCELERATE:
-		kind = CVT_TARGET_MAX;
-		target = m->p.ratio_max;
-		break;
-	case CVT_DECELERATE:
-		kind = CVT_TARGET_MIN;
-		target = m->p.ratio_min;
-		break;
-	case CVT_HOLD:
-		target = cvt_schedule_ratio(&m->sched, sim->t);
-		break;
-	case CVT_RATIO:
-		if (cvt_params_check_ratio(&m->p, value, err))
-			return -1;
-		break;
-	}
+	/* refused commands leave the run as it was: try on a copy first */
+	double y[CVT_MAX_STATES];
+	state_at(sim, sim->t, y);
+	struct cvt_model trial = sim->model;
+	if (cvt_model_ratio_command(&trial, sim->t, y, cmd, value, err))
+		return -1;
 	begin_change(sim);
-	cvt_schedule_retarget(&m->sched, sim->t, kind, target);
-	return 0;
+	return cvt_model_ratio_command(&sim->model, sim->t, sim->ycur, cmd, value, err);
+}
+
+double cvt_sim_ratio_target(const struct cvt_sim *sim)
+{
+	return cvt_model_ratio_target(&sim->model, sim->t);
 }
 
 void cvt_sim_point(struct cvt_sim *sim, struct cvt_point *pt)
 {
-	double y[CVT_NY];
+	double y[CVT_MAX_STATES];
 	state_at(sim, sim->t, y);
-	cvt_model_point(&sim->model, sim->t, y, 1, pt);
+	cvt_model_point(&sim->model, sim->t, y, 1, 1, pt);
 }
 
 long cvt_sim_steps(const struct cvt_sim *sim)
@@ -796,16 +597,14 @@ long cvt_sim_rhs_evals(const struct cvt_sim *sim)
 
 double cvt_sim_energy_residual(struct cvt_sim *sim)
 {
-	double y[CVT_NY];
+	double y[CVT_MAX_STATES], sources;
 	state_at(sim, sim->t, y);
-	double e_engine = y[CVT_Y_E_ENGINE];
-	double d_stored = cvt_model_stored_energy(&sim->model, y) - sim->stored0 - sim->param_work;
-	double losses = y[CVT_Y_L_FLYWHEEL] + y[CVT_Y_L_CVT] + y[CVT_Y_L_DAMPER] + y[CVT_Y_L_DRAG] +
-			y[CVT_Y_W_ROAD];
-	double scale = fabs(e_engine);
+	double balance = cvt_model_ledger_balance(&sim->model, y, &sources);
+	double d_stored = cvt_model_stored_energy(&sim->model, sim->t, y) - sim->stored0 - sim->param_work;
+	double scale = fabs(sources);
 	if (fabs(d_stored) > scale)
 		scale = fabs(d_stored);
 	if (scale < 1)
 		scale = 1;
-	return fabs(e_engine - d_stored - losses) / scale;
+	return fabs(balance - d_stored) / scale;
 }

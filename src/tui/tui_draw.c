@@ -83,7 +83,6 @@ static void item(struct flow *f, const char *label, const char *value)
 static int status(struct cvt_tui *t)
 {
 	const struct cvt_params *p = cvt_sim_params(t->sim);
-	const struct cvt_model *m = cvt_sim_model(t->sim);
 	struct cvt_point pt;
 	cvt_sim_point(t->sim, &pt);
 	const char *arrow = t->braille ? "\xe2\x86\x92" : "->";
@@ -91,7 +90,7 @@ static int status(struct cvt_tui *t)
 	char v[96];
 	snprintf(v, sizeof v, "%.4g 1/s", p->rate);
 	item(&f, "rate", v);
-	snprintf(v, sizeof v, "%.3f %s %.3f", pt.ratio, arrow, m->sched.target);
+	snprintf(v, sizeof v, "%.3f %s %.3f", pt.ratio, arrow, cvt_sim_ratio_target(t->sim));
 	item(&f, "ratio", v);
 	item(&f, "load", cvt_param_word(p, cvt_param_find("load")));
 	snprintf(v, sizeof v, "%g", p->ct);

@@ -342,12 +342,13 @@ static void test_player(void **state)
 	double worst = 0;
 	for (size_t k = 0; k < a.n; k++) {
 		assert_true(a.pt[k].t == b.pt[k].t);
-		for (int j = 0; j < CVT_NY; j++) {
+		for (int j = 0; j < CVT_NY_STUDY; j++) {
 			double e = fabs(a.pt[k].y[j] - b.pt[k].y[j]) / (fabs(a.pt[k].y[j]) + 1e-3);
 			if (e > worst)
 				worst = e;
 		}
-		if (memcmp(a.pt[k].y, b.pt[k].y, sizeof a.pt[k].y))
+		if (memcmp(a.pt[k].y, b.pt[k].y, sizeof a.pt[k].y) ||
+		    memcmp(a.pt[k].ledger, b.pt[k].ledger, sizeof a.pt[k].ledger))
 			fail_msg("sample %zu (t = %g) differs: twist %.17g vs %.17g", k, a.pt[k].t,
 				 a.pt[k].y[CVT_Y_TWIST], b.pt[k].y[CVT_Y_TWIST]);
 	}

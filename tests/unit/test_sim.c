@@ -125,8 +125,10 @@ static void run_ledger_case(const struct ledger_case *lc)
 		fail_msg("%s: energy residual %.3g", lc->name, residual);
 	if (p.eta_mode == CVT_ETA_DISSIPATIVE) {
 		for (size_t k = 1; k < r.n; k++) {
-			const double *y0 = r.pts[k - 1].y, *y1 = r.pts[k].y;
-			for (int j = CVT_Y_L_FLYWHEEL; j <= CVT_Y_L_DRAG; j++) {
+			const double *y0 = r.pts[k - 1].ledger, *y1 = r.pts[k].ledger;
+			static const int losses[] = { CVT_L_FLYWHEEL, CVT_L_CVT, CVT_L_DAMPER, CVT_L_DRAG };
+			for (int q = 0; q < 4; q++) {
+				int j = losses[q];
 				if (!(y1[j] >= -1e-9 && y1[j] >= y0[j] - 1e-9 * (1 + fabs(y0[j]))))
 					fail_msg("%s: loss %d decreases at t = %g: %.17g -> %.17g", lc->name, j,
 						 r.pts[k].t, y0[j], y1[j]);
@@ -211,8 +213,10 @@ static void sample_interval_does_not_change_the_run(void **state)
 	for (size_t k = 0; k < coarse.n; k++) {
 		const struct cvt_point *a = &coarse.pts[k], *b = &fine.pts[50 * k];
 		assert_close(a->t, b->t, 1e-12);
-		for (int j = 0; j < CVT_NY; j++)
+		for (int j = 0; j < CVT_NY_STUDY; j++)
 			assert_close(a->y[j], b->y[j], 1e-9 * (1 + fabs(b->y[j])));
+		for (int j = 0; j < CVT_NL_STUDY; j++)
+			assert_close(a->ledger[j], b->ledger[j], 1e-9 * (1 + fabs(b->ledger[j])));
 		assert_close(a->T_s, b->T_s, 1e-9 * (1 + fabs(b->T_s)));
 		assert_close(a->geom.rp, b->geom.rp, 1e-12);
 	}
@@ -341,7 +345,7 @@ static void efficiency_switch_is_located(void **state)
 			switches++;
 			/* CVT loss rate must be >= 0 on both sides (it is, if the mode follows the sign) */
 		}
-		double loss_rate = (r.pts[k].y[CVT_Y_L_CVT] - r.pts[k - 1].y[CVT_Y_L_CVT]);
+		double loss_rate = (r.pts[k].ledger[CVT_L_CVT] - r.pts[k - 1].ledger[CVT_L_CVT]);
 		assert_true(loss_rate >= -1e-9);
 	}
 	assert_true(switches >= 1);
@@ -388,11 +392,17 @@ static void command_applies_exactly_at_its_time(void **state)
 	assert_int_equal(changed.n, base.n);
 	/* before 5 the runs are the same: bit for bit up to the last solver step
 	 * before 5 (which the stop shortens), to solver accuracy after it */
-	for (size_t k = 0; k < 490; k++)
+	for (size_t k = 0; k < 490; k++) {
 		assert_memory_equal(changed.pts[k].y, base.pts[k].y, sizeof base.pts[k].y);
-	for (size_t k = 490; k < 500; k++)
-		for (int j = 0; j < CVT_NY; j++)
+		assert_memory_equal(changed.pts[k].ledger, base.pts[k].ledger, sizeof base.pts[k].ledger);
+	}
+	for (size_t k = 490; k < 500; k++) {
+		for (int j = 0; j < CVT_NY_STUDY; j++)
 			assert_close(changed.pts[k].y[j], base.pts[k].y[j], 1e-8 * (1 + fabs(base.pts[k].y[j])));
+		for (int j = 0; j < CVT_NL_STUDY; j++)
+			assert_close(changed.pts[k].ledger[j], base.pts[k].ledger[j],
+				     1e-8 * (1 + fabs(base.pts[k].ledger[j])));
+	}
 	/* the sample at 5 shows the new damping: same state, different torque */
 	const struct cvt_point *a = &base.pts[500], *b = &changed.pts[500];
 	assert_close(b->t, 5, 0);

@@ -1,5 +1,5 @@
 /*
- * Belt and pulley geometry (MODEL.md section 4). Pure functions, outputs only:
+ * Belt and pulley geometry (doc/MODEL.md section 4). Pure functions, outputs only:
  * the dynamics never needs the radii.
  *
  *   (pi - 2 delta) rp + (pi + 2 delta) rs + 2 a cos delta = L      [18]

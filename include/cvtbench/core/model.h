@@ -1,71 +1,160 @@
 /*
- * The drive-line model (MODEL.md sections 1, 2, 5, 7): right-hand side,
- * initial state, derived quantities and the energy ledger. No I/O, no solver.
+ * The drive-line model (doc/MODEL.md sections 1, 2, 5, 7) as a list of
+ * components (component.h): right-hand side, initial state, events, stops,
+ * derived quantities and the energy ledger. No I/O, no solver.
  *
  *   eps'  = i wf - wv                                   [11]
  *   T_s   = kt eps + ct eps'                            [5]
  *   T_p   = i T_s / eta   (T_s wf >= 0: power to the wheel)     [8]
  *         = i T_s * eta   (T_s wf <  0, eta_mode dissipative; note A;
- *                          MODEL.md tests T_s alone, the same while wf > 0)
+ *                          doc/MODEL.md tests T_s alone, the same while wf > 0)
  *   Jf wf' = T_e(wf) - T_bf(wf) - T_p                   [1] [9]
  *   Jv wv' = T_s - b_v wv |wv| - T_ex                   [10]
  *   x'    = rw wv
  *
+ * Components, in model order: the ratio law (schedule), the torsion
+ * spring/damper, the CVT (T_p and its efficiency direction), the engine,
+ * the flywheel (with its stall mode) and the vehicle with the road. Extra
+ * components (cvt_model_init_with) follow them.
+ *
  * Every place where the right-hand side is not smooth (efficiency switch at
  * T_s = 0, engine idle governor, bump edges, the rough road's floor at zero,
- * ratio kinks) is a *mode*: the
- * right-hand side uses the mode locked at the start of a solver segment and
- * extends smoothly past the switch, and the simulator finds the switch by
- * root finding and restarts there ("discontinuity locking"). That keeps each
- * segment analytic, so the integrator never steps over a switch.
+ * ratio kinks) is a *mode* of the component it belongs to: the right-hand
+ * side uses the mode locked at the start of a solver segment and extends
+ * smoothly past the switch, and the simulator finds the switch as an event
+ * or a stop time and restarts there ("discontinuity locking"). That keeps
+ * each segment analytic, so the integrator never steps over a switch.
+ *
+ * Solver coordinates: the spring's states are the twist eps and the twist
+ * rate u = eps' = i wf - wv (the wheel speed is derived: wv = i wf - u). The
+ * twist is the integral of u, a small difference of two large speeds;
+ * controlling u's error directly keeps the twist accurate without
+ * tightening the speeds. struct cvt_point shows the physical state.
  */
 #ifndef CVTBENCH_MODEL_H
 #define CVTBENCH_MODEL_H
 
+#include "cvtbench/core/component.h"
 #include "cvtbench/core/params.h"
 #include "cvtbench/core/schedule.h"
 #include "cvtbench/core/road.h"
 #include "cvtbench/core/geometry.h"
 
+#define CVT_MAX_COMPONENTS 12
+#define CVT_MAX_MOTION 8   /* states of one model, ledger terms excluded */
+#define CVT_MAX_LEDGER 10
+#define CVT_MAX_STATES (CVT_MAX_MOTION + CVT_MAX_LEDGER)
+#define CVT_MAX_EVENTS 12  /* declared by one model's components */
+
+/* The physical state in struct cvt_point (the study's components, always
+ * present; extra components' states follow, in model order). */
 enum cvt_state_index {
 	CVT_Y_TWIST,      /* eps, rad */
 	CVT_Y_WF,         /* flywheel = primary speed, rad/s */
 	CVT_Y_WV,         /* wheel speed, rad/s */
 	CVT_Y_X,          /* distance, m */
-	CVT_Y_E_ENGINE,   /* int T_e wf, J */
-	CVT_Y_L_FLYWHEEL, /* int T_bf wf, J */
-	CVT_Y_L_CVT,      /* int wf (T_p - i T_s), J */
-	CVT_Y_L_DAMPER,   /* int ct eps'^2, J */
-	CVT_Y_L_DRAG,     /* int b_v |wv|^3, J */
-	CVT_Y_W_ROAD,     /* int T_ex wv, J */
-	CVT_NY
+	CVT_NY_STUDY
 };
 
-/* The locked modes of the current segment. */
+/* The study's ledger terms, in model order (struct cvt_point.ledger). */
+enum cvt_ledger_index {
+	CVT_L_DAMPER,     /* int ct eps'^2, J */
+	CVT_L_CVT,        /* int wf (T_p - i T_s), J */
+	CVT_L_ENGINE,     /* int T_e wf, J */
+	CVT_L_FLYWHEEL,   /* int T_bf wf, J */
+	CVT_L_DRAG,       /* int b_v |wv|^3, J */
+	CVT_L_ROAD,       /* int T_ex wv, J */
+	CVT_NL_STUDY
+};
+
+/* The locked modes of the current segment, by component. */
 struct cvt_modes {
-	int power_back;   /* T_s wf < 0: power flows from wheel to flywheel */
+	double ratio_slope; /* ratio law: di/dt of the segment's line */
+	int power_back;   /* CVT: T_s wf < 0, power flows from wheel to flywheel */
 	int below_idle;   /* engine=power and wf < w_idle */
+	int stalled;      /* flywheel held at 0: the CVT's losses hold it
+			   * (dissipative mode; see cvt_model_stall_balance) */
 	int in_bump;      /* irregular road: x inside bump `bump.j` */
 	int road_floor;   /* rough road, rough_clip on: 1 + A n(x) < 0, m_road = 0 */
-	int stalled;      /* wf held at 0: the CVT's losses hold the flywheel
-			   * (dissipative mode; see cvt_model_stall_balance) */
 	struct cvt_bump_cursor bump; /* the last bump starting at or before x */
+	double edge_below, edge_above; /* bump edges around x this segment */
 };
+
+/* The quantities of one instant: the three component passes fill them. */
+struct cvt_quantities {
+	double t;
+	double i, di;               /* ratio law */
+	double eps, eps_dot, wv;    /* spring: twist, rate, wheel speed */
+	double wf;                  /* flywheel */
+	double x, v;                /* vehicle: distance, speed rw wv */
+	double T_s, T_p, T_e, T_bf, T_drag, T_ex, m_road;
+	double dwf, dwv;            /* accelerations */
+};
+
+/* The study's solver coordinates (its components come first). */
+enum cvt_solver_index {
+	CVT_Z_TWIST,      /* spring: eps, rad */
+	CVT_Z_TWIST_RATE, /* spring: u = eps' = i wf - wv, rad/s */
+	CVT_Z_WF,         /* flywheel: wf, rad/s */
+	CVT_Z_X,          /* vehicle: x, m */
+	CVT_NZ_STUDY
+};
+
+struct cvt_model;
+
+enum cvt_ratio_command { CVT_ACCELERATE, CVT_DECELERATE, CVT_HOLD, CVT_RATIO };
+
+/*
+ * A ratio law: i, di/dt and the next kink as functions of (model, t, y).
+ * It is a component too (its states, events, stops); the schedule has no
+ * state, a forces law would own i as a state. target: the ratio the law is
+ * heading for (NAN: none); command: accelerate, decelerate, hold, ratio X
+ * (a law that has no targets refuses them with a message); check: whether
+ * parameters `next` leave the law a valid state at (t, y) (at_start:
+ * nothing has run yet; what names the change in the message).
+ */
+struct cvt_ratio_law {
+	const struct cvt_component *component;
+	double (*ratio)(const struct cvt_model *m, double t, const double *y);
+	double (*rate)(const struct cvt_model *m, double t, const double *y);
+	double (*next_kink)(const struct cvt_model *m, double t);
+	double (*target)(const struct cvt_model *m, double t);
+	int (*command)(struct cvt_model *m, double t, const double *y,
+		       enum cvt_ratio_command cmd, double value, struct cvt_error *err);
+	int (*check)(const struct cvt_model *m, const struct cvt_params *next, double t,
+		     const double *y, int at_start, const char *what, struct cvt_error *err);
+};
+
+extern const struct cvt_ratio_law cvt_ratio_schedule;
 
 struct cvt_model {
 	struct cvt_params p;        /* the model's own copy */
-	struct cvt_schedule sched;
+	struct cvt_schedule sched;  /* the schedule law's line */
 	struct cvt_modes modes;
 	/* derived constants, refreshed by cvt_model_refresh */
 	double b_v;                 /* 1/2 rho cd A rw^3 */
 	double T_roll;              /* crr m g rw */
 	double T_grade;             /* m g sin(atan(grade)) rw */
+
+	/* the components present in this run and their slots */
+	const struct cvt_ratio_law *law;
+	int ncomp;
+	const struct cvt_component *comp[CVT_MAX_COMPONENTS];
+	struct cvt_slots slots[CVT_MAX_COMPONENTS];
+	int ny, nmotion, nledger, nevents_declared;
+	double abs_floor[CVT_MAX_STATES];
+	/* events watched in the current segment (cvt_model_begin_segment) */
+	int nevents;
+	int event_id[CVT_MAX_EVENTS];     /* declared index */
+	int event_dir[CVT_MAX_EVENTS];
+	unsigned char event_comp[CVT_MAX_EVENTS], event_local[CVT_MAX_EVENTS];
 };
 
 /* Everything the channels, the summary and the tests read at one instant. */
 struct cvt_point {
 	double t;
-	double y[CVT_NY];
+	double y[CVT_MAX_MOTION];   /* physical state: CVT_Y_*, then extra components' */
+	double ledger[CVT_MAX_LEDGER]; /* CVT_L_*, then extra components' */
 	double ratio, ratio_rate;
 	double twist_rate;          /* eps' */
 	double v;                   /* vehicle speed rw wv, m/s */
@@ -79,41 +168,90 @@ struct cvt_point {
 #define CVT_GRAVITY 9.80665
 #define CVT_V_EPS 0.1          /* m/s, rolling resistance smoothing */
 
-/* Copies p, refreshes constants, starts the schedule: accelerate at t = 0. */
+/* ---- one formula per quantity (used by every component and event) ---- */
+
+/* Wheel-shaft torque T_s = kt eps + ct eps' [5]. */
+double cvt_shaft_torque(const struct cvt_params *p, double eps, double eps_dot);
+/* Torque on the primary T_p for shaft torque T_s at ratio i; power_back:
+ * power flows from the wheel (efficiency direction, note A). */
+double cvt_primary_torque(const struct cvt_params *p, double i, double T_s, int power_back);
+/* Engine torque T_e at wf; below_idle: the power engine's idle governor. */
+double cvt_engine_torque(const struct cvt_params *p, double wf, int below_idle);
+/* Flywheel loss torque T_bf(wf). */
+double cvt_flywheel_loss_torque(const struct cvt_params *p, double wf);
+/* Road load T_ex for multiplier m_road at wheel speed wv. */
+double cvt_road_load(const struct cvt_model *m, double m_road, double wv);
+/* Aerodynamic drag torque b_v wv |wv|. */
+double cvt_drag_torque(const struct cvt_model *m, double wv);
+
+/* ---- building ---- */
+
+/* The study's model: copies p, refreshes constants, starts the schedule
+ * (accelerate at t = 0). */
 void cvt_model_init(struct cvt_model *m, const struct cvt_params *p);
+/*
+ * The study's model plus extra components after it (extra may be NULL when
+ * nextra is 0). Fails when the components need more states, ledger terms,
+ * events or components than the CVT_MAX_* limits.
+ */
+int cvt_model_init_with(struct cvt_model *m, const struct cvt_params *p,
+			const struct cvt_component *const *extra, int nextra,
+			struct cvt_error *err);
 
 /* Recomputes the derived constants after m->p changed. */
 void cvt_model_refresh(struct cvt_model *m);
 
-/* Initial state of MODEL.md section 5 (ledger zero); locks the modes. */
-void cvt_model_initial_state(struct cvt_model *m, double y[CVT_NY]);
+/* Initial state of section 5 (ledger zero), m->ny entries; locks the modes. */
+void cvt_model_initial_state(struct cvt_model *m, double *y);
 
 /*
  * Chooses every mode from the state at time t (a start, or after a parameter
- * change): the sign of T_s, wf against the idle speed, the bump under x.
- * A quantity exactly at its switch keeps the current mode. Switches found by
- * root finding are applied by the simulator, which knows the direction.
+ * change). A quantity exactly at its switch keeps the current mode.
  */
-void cvt_model_lock_modes(struct cvt_model *m, double t, const double y[CVT_NY]);
+void cvt_model_lock_modes(struct cvt_model *m, double t, const double *y);
+
+/* ---- what the integrator driver asks ---- */
 
 /* dy/dt under the locked modes. Returns 0, or 1 if a value is not finite. */
-int cvt_model_rhs(const struct cvt_model *m, double t, const double y[CVT_NY],
-		  double dy[CVT_NY]);
+int cvt_model_rhs(const struct cvt_model *m, double t, const double *y, double *dy);
 
-/* Derived quantities; geometry (a root solve) only when with_geometry. */
-void cvt_model_point(const struct cvt_model *m, double t, const double y[CVT_NY],
-		     int with_geometry, struct cvt_point *pt);
+/* A solver segment starts at (t, y): every component locks what the segment
+ * keeps fixed and plans its events; returns how many are watched (their
+ * directions in m->event_dir). */
+int cvt_model_begin_segment(struct cvt_model *m, double t, const double *y);
+/* Values of the watched events. */
+void cvt_model_event_values(const struct cvt_model *m, double t, const double *y, double *g);
+/* The crossings found[k] (+1/-1/0 per watched event) happened at (t, y):
+ * each owner acts (may change modes and y). */
+void cvt_model_apply_events(struct cvt_model *m, double t, double *y, const int *found);
+/* The first hard stop later than t over all components (INFINITY: none). */
+double cvt_model_next_stop(const struct cvt_model *m, double t);
+/* Landed on time t: runs at_stop of every component whose stop is at t
+ * (within tol); returns how many did. */
+int cvt_model_take_stops(struct cvt_model *m, double t, double tol, double *y);
+/* The largest stiffness rate (1/s) of the components at (t, y). */
+double cvt_model_stiffness(const struct cvt_model *m, double t, const double *y);
 
-/* The fields of CVT_SAMPLE_LIGHT only (see sim.h); the others are NAN. */
-void cvt_model_point_light(const struct cvt_model *m, double t, const double y[CVT_NY],
-			   struct cvt_point *pt);
+/* ---- reading ---- */
+
+/* Fills the quantities at (t, y) (the three passes, no derivatives). */
+void cvt_model_quantities(const struct cvt_model *m, double t, const double *y,
+			  struct cvt_quantities *q);
+/*
+ * Derived quantities; geometry (a root solve) only when with_geometry. y
+ * may hold only the motion states (ledger NULL-like: with_ledger 0 fills
+ * pt->ledger with NAN).
+ */
+void cvt_model_point(const struct cvt_model *m, double t, const double *y,
+		     int with_ledger, int with_geometry, struct cvt_point *pt);
+
+/* The ratio law's i, di/dt and target (NAN: none) at (t, y). */
+double cvt_model_ratio(const struct cvt_model *m, double t, const double *y);
+double cvt_model_ratio_rate(const struct cvt_model *m, double t, const double *y);
+double cvt_model_ratio_target(const struct cvt_model *m, double t);
 
 /* 1 + rough_amp n(x): the rough road's multiplier before its floor (a root). */
 double cvt_model_rough_multiplier(const struct cvt_model *m, double x);
-
-/* Wheel-shaft torque T_s for the state (the efficiency switch's root). */
-double cvt_model_shaft_torque(const struct cvt_model *m, double t,
-			      const double y[CVT_NY]);
 
 /*
  * The damping rate ct / J_eff (1/s) of the shaft mode, J_eff the inertia
@@ -126,14 +264,30 @@ double cvt_model_damping_rate(const struct cvt_model *m, double ratio_now);
 /*
  * The flywheel's torque balance T_e - T_bf - T_p at wf = 0, just above zero
  * speed (*above: the CVT in the mode that wf > 0 would put it in) and just
- * below (*below). In dissipative mode T_p depends on the power's direction,
- * so the two differ; when *above < 0 < *below both push wf back to zero and
- * the flywheel stalls there (a sliding mode, like static friction).
+ * below (*below), for the state (t, y) with its wf taken as 0. In
+ * dissipative mode T_p depends on the power's direction, so the two differ;
+ * when *above < 0 < *below both push wf back to zero and the flywheel stalls
+ * there (a sliding mode, like static friction).
  */
-void cvt_model_stall_balance(const struct cvt_model *m, double t, const double y[CVT_NY],
+void cvt_model_stall_balance(const struct cvt_model *m, double t, const double *y,
 			     double *above, double *below);
 
-/* Stored energy 1/2 Jf wf^2 + 1/2 Jv wv^2 + 1/2 kt eps^2 with m's parameters. */
-double cvt_model_stored_energy(const struct cvt_model *m, const double y[CVT_NY]);
+/* Stored energy of every component (1/2 Jf wf^2 + 1/2 Jv wv^2 + 1/2 kt eps^2). */
+double cvt_model_stored_energy(const struct cvt_model *m, double t, const double *y);
+/* Sources minus losses minus work out of the ledger block of y, and the
+ * largest magnitude among sources (for the residual's scale). */
+double cvt_model_ledger_balance(const struct cvt_model *m, const double *y, double *sources);
+
+/* A ratio command at (t, y), by the ratio law. */
+int cvt_model_ratio_command(struct cvt_model *m, double t, const double *y,
+			    enum cvt_ratio_command cmd, double value, struct cvt_error *err);
+/* Whether parameters next are acceptable at (t, y) (the ratio law's check;
+ * what, e.g. "ct = 5", starts the message). */
+int cvt_model_check_params(const struct cvt_model *m, const struct cvt_params *next, double t,
+			   const double *y, int at_start, const char *what, struct cvt_error *err);
+/* Installs next at time t; every component responds. at_start: nothing has
+ * run, so y becomes the new initial state. */
+void cvt_model_set_params(struct cvt_model *m, const struct cvt_params *next, double t, double *y,
+			  int at_start);
 
 #endif

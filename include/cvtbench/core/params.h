@@ -1,5 +1,5 @@
 /*
- * The one parameter table (MODEL.md section 6).
+ * The one parameter table (doc/MODEL.md section 6).
  *
  * Each row names a field of struct cvt_params, its unit at the edges, the
  * factor from that unit to SI, default, allowed range and help text. The
@@ -57,7 +57,7 @@ struct cvt_param_info {
 	const char *help;
 };
 
-/* The table, in the order of MODEL.md section 6; *n receives its length. */
+/* The table, in the order of doc/MODEL.md section 6; *n receives its length. */
 const struct cvt_param_info *cvt_param_table(size_t *n);
 
 /* Exact, case-sensitive lookup; NULL when there is no such parameter. */

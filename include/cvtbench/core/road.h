@@ -1,5 +1,5 @@
 /*
- * Road load (MODEL.md section 2): the multiplier m_road(x) on rolling
+ * Road load (doc/MODEL.md section 2): the multiplier m_road(x) on rolling
  * resistance for the rough and irregular cases, and the bump edges the
  * integrator must stop at. Deterministic: same seed, same road everywhere.
  */
@@ -36,7 +36,7 @@ void cvt_bump_cursor_seek(struct cvt_bump_cursor *c, double x);
 void cvt_bump_cursor_forward(struct cvt_bump_cursor *c);
 void cvt_bump_cursor_back(struct cvt_bump_cursor *c);
 
-/* m_road(x) for a load case (enum cvt_load) by MODEL.md's formulas, computed
+/* m_road(x) for a load case (enum cvt_load) by doc/MODEL.md's formulas, computed
  * from scratch; the model floors the rough case at zero (rough_clip). */
 double cvt_road_multiplier(int load, double x, double rough_amp,
 			   double bump_height, double seed);

@@ -1,5 +1,5 @@
 /*
- * Ratio schedule (MODEL.md section 3): i moves linearly at rate s toward a
+ * Ratio schedule (doc/MODEL.md section 3): i moves linearly at rate s toward a
  * target and stays there. Every change re-anchors the line at the current
  * time, so i(t) is continuous; the kinks are where the integrator must stop.
  */

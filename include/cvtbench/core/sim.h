@@ -8,9 +8,11 @@
  * changes the trajectory. A sample at exactly a command's time shows the
  * values after the command.
  *
- * The integrator stops exactly at every discontinuity: ratio kinks and
- * requested stops (stop time), the efficiency switch at T_s = 0, the engine
- * idle governor and bump edges (root finding), and restarts there.
+ * The integrator stops exactly at every discontinuity: the model's hard
+ * stops (ratio kinks) and requested stops (stop times), the model's events
+ * (root finding: the efficiency switch at T_s = 0, the engine idle
+ * governor, bump edges, ...), and restarts there. The simulator knows no
+ * component; the model (model.h) answers its questions.
  *
  * Ownership: the sim owns its CVODE memory and a copy of the parameters;
  * sampler contexts belong to the caller and must outlive the sim.
@@ -29,16 +31,20 @@ typedef void (*cvt_sample_fn)(void *ctx, const struct cvt_point *pt);
 
 #define CVT_SIM_MAX_SAMPLERS 8
 
-/* Validates p and sets up the initial state at t = 0. */
+/* Validates p and sets up the study's model at its initial state, t = 0. */
 int cvt_sim_create(struct cvt_sim **out, const struct cvt_params *p,
 		   struct cvt_error *err);
+/* The same with extra components after the study's (cvt_model_init_with);
+ * the components must outlive the sim. */
+int cvt_sim_create_with(struct cvt_sim **out, const struct cvt_params *p,
+			const struct cvt_component *const *extra, int nextra,
+			struct cvt_error *err);
 void cvt_sim_free(struct cvt_sim *sim);
 
 /* Sampler flags. */
 #define CVT_SAMPLE_GEOMETRY 1u /* fill geom, rp_dot, rs_dot, vax_* (a root solve) */
-#define CVT_SAMPLE_LIGHT    2u /* only t, the mechanical state y[0..CVT_Y_X], ratio,
-				* ratio_rate, twist_rate, T_s, T_p, v; the rest (the
-				* ledger too) is NAN: for 1 ms grids (summary, metrics) */
+#define CVT_SAMPLE_LIGHT    2u /* without the ledger (NAN): interpolates the motion
+				* states only, for 1 ms grids (summary, metrics) */
 
 /*
  * Delivers a sample at every t = k * every (k = 0, 1, ...) from now on.
@@ -76,10 +82,12 @@ void cvt_sim_flush(struct cvt_sim *sim);
 int cvt_sim_set(struct cvt_sim *sim, const struct cvt_param_info *pi,
 		double value, struct cvt_error *err);
 
-enum cvt_ratio_command { CVT_ACCELERATE, CVT_DECELERATE, CVT_HOLD, CVT_RATIO };
-/* Ratio command at the current time; value only for CVT_RATIO. */
+/* Ratio command (model.h) at the current time, by the ratio law; value only
+ * for CVT_RATIO. A refused command leaves the run unchanged. */
 int cvt_sim_ratio(struct cvt_sim *sim, enum cvt_ratio_command cmd, double value,
 		  struct cvt_error *err);
+/* The ratio the law is heading for at the current time (NAN: none). */
+double cvt_sim_ratio_target(const struct cvt_sim *sim);
 
 /* The state at the current time, with geometry. */
 void cvt_sim_point(struct cvt_sim *sim, struct cvt_point *pt);
@@ -89,7 +97,7 @@ long cvt_sim_steps(const struct cvt_sim *sim);
 long cvt_sim_rhs_evals(const struct cvt_sim *sim);
 
 /*
- * Relative error of the energy balance of MODEL.md section 7 at the current
+ * Relative error of the energy balance of doc/MODEL.md section 7 at the current
  * time: |imbalance| / max(E_e, |dKE|, 1 J). Stored-energy jumps caused by
  * parameter changes mid-run (kt, Jf, Jv) count as work done on the system.
  */

@@ -1,0 +1,128 @@
+/*
+ * A model component: the unit of physics (doc/MODEL.md; ARCHITECTURE.md).
+ *
+ * A component declares, in static tables checked at compile time,
+ *   - its states: name, unit, absolute-tolerance floor (solver coordinates);
+ *   - its terms of the energy ledger: name and kind (source, loss, work);
+ *   - its events: name and value g(t, y), a function of solver coordinates;
+ * and gives functions for its share of the model:
+ *   - present: whether this configuration uses it at all;
+ *   - init / lock: its part of the initial state, and its modes chosen from
+ *     a state (a start, a parameter change);
+ *   - begin_segment: what a solver segment keeps fixed, and the direction
+ *     of each of its events in it (CVT_EVENT_OFF: not watched); act: what
+ *     happens at a crossing;
+ *   - next_stop / at_stop: its hard stop times and what happens there;
+ *   - kinematics, dynamics, derivs: its share of the right-hand side, in
+ *     three passes over all components in model order (see below);
+ *   - stored: its stored energy; stiffness: a rate (1/s) that makes the
+ *     segment stiff; params_changed: its response to `set`.
+ * Any function may be NULL (nothing to do).
+ *
+ * The three passes fill one struct cvt_quantities (model.h): kinematics
+ * publishes speeds and positions from the states (the ratio law first: the
+ * others read i), dynamics computes torques and accelerations (in model
+ * order, each reading what earlier components wrote), derivs writes the
+ * component's entries of dy and its ledger rates. The right-hand side, the
+ * samples, the summary and the events all read quantities through these
+ * passes and the formula functions of model.h, so each quantity has one
+ * formula.
+ *
+ * Layout: the model lays out the states of its present components in model
+ * order, then their ledger terms in the same order; a component finds its
+ * entries at its struct cvt_slots. A component that a configuration does
+ * not use (present returns 0) is left out of that run's vector: no states,
+ * no ledger terms, no events. The study's components are always present and
+ * come first, so their slots are the constants of model.h.
+ */
+#ifndef CVTBENCH_COMPONENT_H
+#define CVTBENCH_COMPONENT_H
+
+#include "cvtbench/core/error.h"
+
+struct cvt_model;
+struct cvt_params;
+struct cvt_quantities;
+
+#define CVT_COUNT(a) ((int)(sizeof(a) / sizeof((a)[0])))
+
+struct cvt_state_decl {
+	const char *name;
+	const char *unit;
+	double abs_floor;   /* error weight 1 / (rtol (|y| + abs_floor)) */
+};
+
+enum cvt_ledger_kind {
+	CVT_LEDGER_SOURCE, /* work put in (engine) */
+	CVT_LEDGER_LOSS,   /* dissipated; >= 0 in dissipative mode */
+	CVT_LEDGER_WORK    /* work done on the surroundings (road) */
+};
+
+struct cvt_ledger_decl {
+	const char *name;
+	enum cvt_ledger_kind kind;
+};
+
+/* Where a component's entries lie in the model. */
+struct cvt_slots {
+	int y;       /* first state in the state vector */
+	int ledger;  /* first ledger term (index into the ledger block) */
+	int event;   /* first event in the model's event list */
+};
+
+struct cvt_event_decl {
+	const char *name;
+	double (*value)(const struct cvt_model *m, const struct cvt_slots *s, double t,
+			const double *y);
+};
+
+/* begin_segment(): a direction, or not watched in this segment. */
+#define CVT_EVENT_OFF 2
+
+struct cvt_component {
+	const char *name;
+	const struct cvt_state_decl *states;
+	int nstates;
+	const struct cvt_ledger_decl *ledger;
+	int nledger;
+	const struct cvt_event_decl *events;
+	int nevents;
+
+	int (*present)(const struct cvt_params *p);
+	/* its entries of the initial state (y is zero on entry), then, once the
+	 * modes are locked, a correction from the quantities there (the spring's
+	 * preload) */
+	void (*init)(struct cvt_model *m, const struct cvt_slots *s, double *y);
+	void (*preload)(struct cvt_model *m, const struct cvt_slots *s,
+			const struct cvt_quantities *q, double *y);
+	void (*lock)(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y);
+	/* a solver segment starts at (t, y): lock what the segment keeps fixed
+	 * and give dir[k] for each declared event k: +1 rising, -1 falling, 0
+	 * both, or CVT_EVENT_OFF (dir[] is preset to it) */
+	void (*begin_segment)(struct cvt_model *m, const struct cvt_slots *s, double t,
+			      const double *y, int *dir);
+	/* event k crossed (found = +1 rising, -1 falling) at (t, y); may set y */
+	void (*act)(struct cvt_model *m, const struct cvt_slots *s, int k, int found, double t,
+		    double *y);
+	/* first hard stop later than t (INFINITY: none); at_stop runs when the
+	 * integrator lands on it */
+	double (*next_stop)(const struct cvt_model *m, double t);
+	void (*at_stop)(struct cvt_model *m, double t, double *y);
+
+	void (*kinematics)(const struct cvt_model *m, const struct cvt_slots *s, double t,
+			   const double *y, struct cvt_quantities *q);
+	void (*dynamics)(const struct cvt_model *m, const struct cvt_slots *s,
+			 struct cvt_quantities *q);
+	/* dy: the whole state vector's derivative; dl: the ledger block's */
+	void (*derivs)(const struct cvt_model *m, const struct cvt_slots *s,
+		       const struct cvt_quantities *q, double *dy, double *dl);
+
+	double (*stored)(const struct cvt_model *m, const struct cvt_quantities *q);
+	double (*stiffness)(const struct cvt_model *m, double t, const double *y);
+	/* m->p has just changed from prev at time t; at_start: nothing has run
+	 * yet, so the initial state will follow the new parameters */
+	void (*params_changed)(struct cvt_model *m, const struct cvt_params *prev, double t,
+			       int at_start);
+};
+
+#endif

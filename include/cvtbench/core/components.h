@@ -1,0 +1,26 @@
+/*
+ * The study's components (src/core/comp_*.c), in the order model.c lists
+ * them, and what they offer each other. A new component is a new file with
+ * a `const struct cvt_component` and, if the study's model should carry it,
+ * a line in model.c's list.
+ */
+#ifndef CVTBENCH_COMPONENTS_H
+#define CVTBENCH_COMPONENTS_H
+
+#include "cvtbench/core/model.h"
+
+extern const struct cvt_component cvt_comp_schedule; /* ratio law: schedule */
+extern const struct cvt_component cvt_comp_spring;   /* torsion spring/damper */
+extern const struct cvt_component cvt_comp_cvt;      /* T_p, efficiency direction */
+extern const struct cvt_component cvt_comp_engine;
+extern const struct cvt_component cvt_comp_flywheel; /* and its stall mode */
+extern const struct cvt_component cvt_comp_vehicle;  /* and the road */
+
+/*
+ * The flywheel's check after the CVT's power reversed: if wf (solver state
+ * y at t) is within STALL_SPEED of zero and the balances on both sides push
+ * it back, the flywheel stalls: wf becomes exactly 0 (the wheel speed kept).
+ */
+void cvt_flywheel_stall_if_held(struct cvt_model *m, double t, double *y);
+
+#endif

@@ -1,0 +1,155 @@
+/*
+ * Ratio law: the schedule (doc/MODEL.md section 3). No state: i(t) is the
+ * schedule's line; its kinks are hard stops, where the line is re-anchored
+ * to hold the target exactly. Within a segment the rate is the slope locked
+ * at the segment's start, so the segment stays analytic up to its end.
+ */
+#include "cvtbench/core/components.h"
+
+#include <math.h>
+
+static double ratio(const struct cvt_model *m, double t, const double *y)
+{
+	(void)y;
+	return cvt_schedule_ratio(&m->sched, t);
+}
+
+static double rate(const struct cvt_model *m, double t, const double *y)
+{
+	(void)t;
+	(void)y;
+	return m->modes.ratio_slope;
+}
+
+static double next_kink(const struct cvt_model *m, double t)
+{
+	(void)t;
+	return cvt_schedule_kink(&m->sched);
+}
+
+static double target(const struct cvt_model *m, double t)
+{
+	(void)t;
+	return m->sched.target;
+}
+
+static void lock_slope(struct cvt_model *m, double t)
+{
+	m->modes.ratio_slope = cvt_schedule_ratio_rate(&m->sched, t);
+}
+
+static void lock(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y)
+{
+	(void)s;
+	(void)y;
+	lock_slope(m, t);
+}
+
+static void begin_segment(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y,
+			  int *dir)
+{
+	(void)s;
+	(void)y;
+	(void)dir;
+	lock_slope(m, t);
+}
+
+static void at_stop(struct cvt_model *m, double t, double *y)
+{
+	(void)y;
+	struct cvt_schedule *sc = &m->sched;
+	/* the ratio has arrived: hold it exactly */
+	cvt_schedule_init(sc, t, sc->target, sc->rate, sc->kind, sc->target);
+	lock_slope(m, t);
+}
+
+static void kinematics(const struct cvt_model *m, const struct cvt_slots *s, double t,
+		       const double *y, struct cvt_quantities *q)
+{
+	(void)s;
+	q->i = ratio(m, t, y);
+	q->di = m->modes.ratio_slope;
+}
+
+static void params_changed(struct cvt_model *m, const struct cvt_params *prev, double t, int at_start)
+{
+	const struct cvt_params *next = &m->p;
+	struct cvt_schedule *sc = &m->sched;
+	if (next->rate != prev->rate)
+		cvt_schedule_set_rate(sc, t, next->rate);
+	if ((sc->kind == CVT_TARGET_MAX && next->ratio_max != prev->ratio_max) ||
+	    (sc->kind == CVT_TARGET_MIN && next->ratio_min != prev->ratio_min))
+		cvt_schedule_retarget(sc, t, sc->kind,
+				      sc->kind == CVT_TARGET_MAX ? next->ratio_max : next->ratio_min);
+	if (at_start) {
+		/* the schedule starts again from the new ratio0 */
+		enum cvt_target kind = sc->kind;
+		double tg = kind == CVT_TARGET_MAX ? next->ratio_max :
+			    kind == CVT_TARGET_MIN ? next->ratio_min : sc->target;
+		cvt_schedule_init(sc, 0, next->ratio0, next->rate, kind,
+				  kind == CVT_TARGET_VALUE && tg == prev->ratio0 ? next->ratio0 : tg);
+	}
+	lock_slope(m, t);
+}
+
+static int command(struct cvt_model *m, double t, const double *y, enum cvt_ratio_command cmd,
+		   double value, struct cvt_error *err)
+{
+	(void)y;
+	enum cvt_target kind = CVT_TARGET_VALUE;
+	double tg = value;
+	switch (cmd) {
+	case CVT_ACCELERATE:
+		kind = CVT_TARGET_MAX;
+		tg = m->p.ratio_max;
+		break;
+	case CVT_DECELERATE:
+		kind = CVT_TARGET_MIN;
+		tg = m->p.ratio_min;
+		break;
+	case CVT_HOLD:
+		tg = cvt_schedule_ratio(&m->sched, t);
+		break;
+	case CVT_RATIO:
+		if (cvt_params_check_ratio(&m->p, value, err))
+			return -1;
+		break;
+	}
+	cvt_schedule_retarget(&m->sched, t, kind, tg);
+	lock_slope(m, t);
+	return 0;
+}
+
+static int check(const struct cvt_model *m, const struct cvt_params *next, double t, const double *y,
+		 int at_start, const char *what, struct cvt_error *err)
+{
+	if (!at_start && (next->a != m->p.a || next->L != m->p.L)) {
+		/* the ratio may lie outside a range narrowed earlier */
+		struct cvt_geometry g;
+		if (cvt_geometry_solve(next->a, next->L, ratio(m, t, y), &g, err))
+			return cvt_error_prefix(err, "%s", what);
+	}
+	if (m->sched.kind == CVT_TARGET_VALUE && cvt_params_check_ratio(next, m->sched.target, err))
+		return cvt_error_prefix(err, "%s leaves the ratio target outside the range", what);
+	return 0;
+}
+
+const struct cvt_component cvt_comp_schedule = {
+	.name = "schedule",
+	.lock = lock,
+	.begin_segment = begin_segment,
+	.next_stop = next_kink,
+	.at_stop = at_stop,
+	.kinematics = kinematics,
+	.params_changed = params_changed,
+};
+
+const struct cvt_ratio_law cvt_ratio_schedule = {
+	.component = &cvt_comp_schedule,
+	.ratio = ratio,
+	.rate = rate,
+	.next_kink = next_kink,
+	.target = target,
+	.command = command,
+	.check = check,
+};

@@ -1,0 +1,90 @@
+/*
+ * Torsion spring/damper between the secondary and the wheel (doc/MODEL.md
+ * section 1, [5], [11]). Its solver coordinates are the twist eps and the
+ * twist rate u = eps' = i wf - wv; the wheel speed is derived from them
+ * (model.h), so the spring publishes wv.
+ */
+#include "cvtbench/core/components.h"
+
+enum { TWIST, TWIST_RATE, NSTATES };
+/* Floors: the small-signal size of each, 0.01 rad of twist and 0.1 rad/s
+ * of twist rate: with u controlled directly the analytic spring limit is
+ * met to 7e-8 rad at the default rtol. */
+static const struct cvt_state_decl states[] = {
+	[TWIST] = { "twist", "rad", 1e-2 },
+	[TWIST_RATE] = { "twist_rate", "rad/s", 1e-1 },
+};
+_Static_assert(CVT_COUNT(states) == NSTATES, "one declaration per state");
+
+enum { DAMPER, NLEDGER };
+static const struct cvt_ledger_decl ledger[] = {
+	[DAMPER] = { "damper loss", CVT_LEDGER_LOSS },
+};
+_Static_assert(CVT_COUNT(ledger) == NLEDGER, "one declaration per ledger term");
+
+static void preload(struct cvt_model *m, const struct cvt_slots *s, const struct cvt_quantities *q,
+		    double *y)
+{
+	(void)s;
+	/* preloaded for the road load and drag at t = 0 */
+	y[CVT_Z_TWIST] = (q->T_ex + q->T_drag) / m->p.kt;
+}
+
+static void kinematics(const struct cvt_model *m, const struct cvt_slots *s, double t,
+		       const double *y, struct cvt_quantities *q)
+{
+	(void)m;
+	(void)s;
+	(void)t;
+	q->eps = y[CVT_Z_TWIST];
+	q->eps_dot = y[CVT_Z_TWIST_RATE];
+}
+
+static void dynamics(const struct cvt_model *m, const struct cvt_slots *s, struct cvt_quantities *q)
+{
+	(void)s;
+	q->wv = q->i * q->wf - q->eps_dot;
+	q->T_s = cvt_shaft_torque(&m->p, q->eps, q->eps_dot);
+}
+
+static void derivs(const struct cvt_model *m, const struct cvt_slots *s,
+		   const struct cvt_quantities *q, double *dy, double *dl)
+{
+	(void)s;
+	dy[CVT_Z_TWIST] = q->eps_dot;
+	/* u' = i' wf + i wf' - wv', with the segment's own slope i' */
+	dy[CVT_Z_TWIST_RATE] = q->di * q->wf + q->i * q->dwf - q->dwv;
+	dl[CVT_L_DAMPER] = m->p.ct * q->eps_dot * q->eps_dot;
+}
+
+static double stored(const struct cvt_model *m, const struct cvt_quantities *q)
+{
+	return 0.5 * m->p.kt * q->eps * q->eps;
+}
+
+static double stiffness(const struct cvt_model *m, double t, const double *y)
+{
+	return cvt_model_damping_rate(m, cvt_model_ratio(m, t, y));
+}
+
+double cvt_model_damping_rate(const struct cvt_model *m, double ratio_now)
+{
+	const struct cvt_params *p = &m->p;
+	double i = p->ratio_max > ratio_now ? p->ratio_max : ratio_now;
+	double inv_J = 1 / p->Jv + i * i / (p->eta * p->Jf);
+	return p->ct * inv_J;
+}
+
+const struct cvt_component cvt_comp_spring = {
+	.name = "spring",
+	.states = states,
+	.nstates = NSTATES,
+	.ledger = ledger,
+	.nledger = NLEDGER,
+	.preload = preload,
+	.kinematics = kinematics,
+	.dynamics = dynamics,
+	.derivs = derivs,
+	.stored = stored,
+	.stiffness = stiffness,
+};

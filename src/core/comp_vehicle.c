@@ -1,0 +1,204 @@
+/*
+ * Vehicle and road (doc/MODEL.md sections 1, 2): wheel inertia, drag and
+ * road load. Modes of the road: the bump under x (irregular road; its edges
+ * are events) and the rough road's floor at zero (rough_clip; its edges are
+ * events).
+ */
+#include "cvtbench/core/components.h"
+
+#include <math.h>
+
+#define PI 3.14159265358979323846
+
+enum { X, NSTATES };
+static const struct cvt_state_decl states[] = {
+	[X] = { "x", "m", 1 },
+};
+_Static_assert(CVT_COUNT(states) == NSTATES, "one declaration per state");
+
+enum { DRAG, ROAD, NLEDGER };
+static const struct cvt_ledger_decl ledger[] = {
+	[DRAG] = { "drag loss", CVT_LEDGER_LOSS },
+	[ROAD] = { "road work", CVT_LEDGER_WORK },
+};
+_Static_assert(CVT_COUNT(ledger) == NLEDGER, "one declaration per ledger term");
+
+double cvt_model_rough_multiplier(const struct cvt_model *m, double x)
+{
+	return 1 + m->p.rough_amp * cvt_road_rough_noise(x, m->p.seed);
+}
+
+static double road_multiplier(const struct cvt_model *m, double x)
+{
+	switch (m->p.load) {
+	case CVT_LOAD_ROUGH:
+		return m->modes.road_floor ? 0 : cvt_model_rough_multiplier(m, x);
+	case CVT_LOAD_IRREGULAR:
+		if (!m->modes.in_bump)
+			return 1;
+		/* the raised cosine continued past the bump's edges: smooth within
+		 * the segment, the edge itself is an event the simulator stops at */
+		return 1 + m->p.bump_height * 0.5 *
+			(1 - cos(2 * PI * (x - m->modes.bump.xj) / CVT_BUMP_LENGTH));
+	default:
+		return 1;
+	}
+}
+
+static double road_floor(const struct cvt_model *m, const struct cvt_slots *s, double t,
+			 const double *y)
+{
+	(void)s;
+	(void)t;
+	return cvt_model_rough_multiplier(m, y[CVT_Z_X]);
+}
+
+static double bump_below(const struct cvt_model *m, const struct cvt_slots *s, double t,
+			 const double *y)
+{
+	(void)s;
+	(void)t;
+	return y[CVT_Z_X] - m->modes.edge_below;
+}
+
+static double bump_above(const struct cvt_model *m, const struct cvt_slots *s, double t,
+			 const double *y)
+{
+	(void)s;
+	(void)t;
+	return y[CVT_Z_X] - m->modes.edge_above;
+}
+
+enum { ROAD_FLOOR, BUMP_BELOW, BUMP_ABOVE, NEVENTS };
+static const struct cvt_event_decl events[] = {
+	[ROAD_FLOOR] = { "rough road floor", road_floor },
+	[BUMP_BELOW] = { "bump edge behind", bump_below },
+	[BUMP_ABOVE] = { "bump edge ahead", bump_above },
+};
+_Static_assert(CVT_COUNT(events) == NEVENTS, "one declaration per event");
+
+static void lock(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y)
+{
+	(void)s;
+	(void)t;
+	struct cvt_modes *md = &m->modes;
+	if (m->p.load == CVT_LOAD_ROUGH && m->p.rough_clip) {
+		double mr = cvt_model_rough_multiplier(m, y[CVT_Z_X]);
+		if (mr != 0)
+			md->road_floor = mr < 0;
+	} else {
+		md->road_floor = 0;
+	}
+	if (m->p.load == CVT_LOAD_IRREGULAR) {
+		double x = y[CVT_Z_X];
+		if (md->bump.seed != m->p.seed)
+			cvt_bump_cursor_init(&md->bump, m->p.seed);
+		cvt_bump_cursor_seek(&md->bump, x);
+		md->in_bump = md->bump.j > 0 && x - md->bump.xj < CVT_BUMP_LENGTH;
+	} else {
+		md->in_bump = 0;
+	}
+}
+
+static void begin_segment(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y,
+			  int *dir)
+{
+	(void)s;
+	(void)t;
+	(void)y;
+	struct cvt_modes *md = &m->modes;
+	if (m->p.load == CVT_LOAD_ROUGH && m->p.rough_clip)
+		dir[ROAD_FLOOR] = md->road_floor ? 1 : -1;
+	if (m->p.load == CVT_LOAD_IRREGULAR) {
+		const struct cvt_bump_cursor *b = &md->bump;
+		if (md->in_bump) {
+			md->edge_below = b->xj;
+			md->edge_above = b->xj + CVT_BUMP_LENGTH;
+		} else {
+			md->edge_below = b->j > 0 ? b->xj + CVT_BUMP_LENGTH : -INFINITY;
+			md->edge_above = cvt_bump_next_start(b);
+		}
+		if (isfinite(md->edge_below))
+			dir[BUMP_BELOW] = -1;
+		dir[BUMP_ABOVE] = 1;
+	}
+}
+
+static void act(struct cvt_model *m, const struct cvt_slots *s, int k, int found, double t, double *y)
+{
+	(void)s;
+	(void)t;
+	(void)y;
+	struct cvt_modes *md = &m->modes;
+	switch (k) {
+	case ROAD_FLOOR:
+		md->road_floor = found < 0;
+		break;
+	case BUMP_ABOVE:
+		if (md->in_bump) {
+			md->in_bump = 0;
+		} else {
+			cvt_bump_cursor_forward(&md->bump);
+			md->in_bump = 1;
+		}
+		break;
+	case BUMP_BELOW:
+		if (md->in_bump) {
+			md->in_bump = 0;
+			cvt_bump_cursor_back(&md->bump);
+		} else {
+			md->in_bump = 1;
+		}
+		break;
+	}
+}
+
+static void kinematics(const struct cvt_model *m, const struct cvt_slots *s, double t,
+		       const double *y, struct cvt_quantities *q)
+{
+	(void)m;
+	(void)s;
+	(void)t;
+	q->x = y[CVT_Z_X];
+}
+
+static void dynamics(const struct cvt_model *m, const struct cvt_slots *s, struct cvt_quantities *q)
+{
+	(void)s;
+	q->v = m->p.rw * q->wv;
+	q->T_drag = cvt_drag_torque(m, q->wv);
+	q->m_road = road_multiplier(m, q->x);
+	q->T_ex = cvt_road_load(m, q->m_road, q->wv);
+	q->dwv = (q->T_s - q->T_drag - q->T_ex) / m->p.Jv;
+}
+
+static void derivs(const struct cvt_model *m, const struct cvt_slots *s,
+		   const struct cvt_quantities *q, double *dy, double *dl)
+{
+	(void)m;
+	dy[CVT_Z_X] = q->v;
+	dl[s->ledger + DRAG] = q->T_drag * q->wv;
+	dl[s->ledger + ROAD] = q->T_ex * q->wv;
+}
+
+static double stored(const struct cvt_model *m, const struct cvt_quantities *q)
+{
+	return 0.5 * m->p.Jv * q->wv * q->wv;
+}
+
+const struct cvt_component cvt_comp_vehicle = {
+	.name = "vehicle",
+	.states = states,
+	.nstates = NSTATES,
+	.ledger = ledger,
+	.nledger = NLEDGER,
+	.events = events,
+	.nevents = NEVENTS,
+	.lock = lock,
+	.begin_segment = begin_segment,
+	.act = act,
+	.kinematics = kinematics,
+	.dynamics = dynamics,
+	.derivs = derivs,
+	.stored = stored,
+};

@@ -1,0 +1,176 @@
+/*
+ * The component interface: the study's layout, the limits, and a toy
+ * component (one state, one event) added to the study's model without any
+ * change to the simulator: its state is integrated, its event located and
+ * acted on, and the study's physics carries on as before.
+ */
+#include "cmocka_all.h"
+#include "simtest.h"
+#include "cvtbench/core/components.h"
+
+#include <math.h>
+
+static void study_layout(void **state)
+{
+	(void)state;
+	struct cvt_params p;
+	cvt_params_default(&p);
+	struct cvt_model m;
+	cvt_model_init(&m, &p);
+	assert_int_equal(m.nmotion, CVT_NZ_STUDY);
+	assert_int_equal(m.nledger, CVT_NL_STUDY);
+	assert_int_equal(m.ny, CVT_NZ_STUDY + CVT_NL_STUDY);
+	/* the solver coordinates model.h names, in the components' order */
+	static const char *const names[] = { [CVT_Z_TWIST] = "twist", [CVT_Z_TWIST_RATE] = "twist_rate",
+					     [CVT_Z_WF] = "wf", [CVT_Z_X] = "x" };
+	static const char *const terms[] = { [CVT_L_DAMPER] = "damper loss", [CVT_L_CVT] = "CVT loss",
+					     [CVT_L_ENGINE] = "engine work", [CVT_L_FLYWHEEL] = "flywheel loss",
+					     [CVT_L_DRAG] = "drag loss", [CVT_L_ROAD] = "road work" };
+	int seen = 0, seen_ledger = 0;
+	for (int k = 0; k < m.ncomp; k++) {
+		const struct cvt_component *c = m.comp[k];
+		for (int j = 0; j < c->nstates; j++, seen++) {
+			assert_int_equal(m.slots[k].y + j, seen);
+			assert_string_equal(c->states[j].name, names[seen]);
+			assert_true(m.abs_floor[seen] > 0);
+		}
+		for (int j = 0; j < c->nledger; j++, seen_ledger++) {
+			assert_int_equal(m.slots[k].ledger + j, seen_ledger);
+			assert_string_equal(c->ledger[j].name, terms[seen_ledger]);
+		}
+	}
+	assert_int_equal(seen, CVT_NZ_STUDY);
+	assert_int_equal(seen_ledger, CVT_NL_STUDY);
+	assert_ptr_equal(m.comp[0], cvt_ratio_schedule.component);
+}
+
+/* ---- the toy: z' = +1 until z reaches 1/2 (an event), then z' = -1 ---- */
+
+static int toy_falling;   /* the toy's mode */
+static int toy_crossings;
+
+static double toy_half(const struct cvt_model *m, const struct cvt_slots *s, double t, const double *y)
+{
+	(void)m;
+	(void)t;
+	return y[s->y] - 0.5;
+}
+
+static const struct cvt_state_decl toy_states[] = { { "z", "-", 1 } };
+static const struct cvt_event_decl toy_events[] = { { "z = 1/2", toy_half } };
+
+static void toy_init(struct cvt_model *m, const struct cvt_slots *s, double *y)
+{
+	(void)m;
+	y[s->y] = 0;
+	toy_falling = 0;
+	toy_crossings = 0;
+}
+
+static void toy_begin(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y, int *dir)
+{
+	(void)m;
+	(void)s;
+	(void)t;
+	(void)y;
+	if (!toy_falling)
+		dir[0] = 1;
+}
+
+static void toy_act(struct cvt_model *m, const struct cvt_slots *s, int k, int found, double t, double *y)
+{
+	(void)m;
+	(void)s;
+	(void)k;
+	(void)y;
+	assert_int_equal(found, 1);
+	assert_true(fabs(t - 0.5) < 1e-9);
+	toy_falling = 1;
+	toy_crossings++;
+}
+
+static void toy_derivs(const struct cvt_model *m, const struct cvt_slots *s,
+		       const struct cvt_quantities *q, double *dy, double *dl)
+{
+	(void)m;
+	(void)q;
+	(void)dl;
+	dy[s->y] = toy_falling ? -1 : 1;
+}
+
+static const struct cvt_component toy = {
+	.name = "toy",
+	.states = toy_states,
+	.nstates = CVT_COUNT(toy_states),
+	.events = toy_events,
+	.nevents = CVT_COUNT(toy_events),
+	.init = toy_init,
+	.begin_segment = toy_begin,
+	.act = toy_act,
+	.derivs = toy_derivs,
+};
+
+static void toy_component_needs_no_driver_change(void **state)
+{
+	(void)state;
+	struct cvt_params p;
+	cvt_params_default(&p);
+	set_or_fail(&p, "t_end=2");
+	const struct cvt_component *extra[] = { &toy };
+	struct cvt_sim *sim = NULL;
+	struct cvt_error err;
+	if (cvt_sim_create_with(&sim, &p, extra, 1, &err))
+		fail_msg("cvt_sim_create_with: %s", err.msg);
+	assert_int_equal(cvt_sim_model(sim)->nmotion, CVT_NZ_STUDY + 1);
+	struct recording with = { 0 }, without = { 0 };
+	assert_int_equal(cvt_sim_add_sampler(sim, 1e-3, 0, record_point, &with, NULL), 0);
+	advance_or_fail(sim, p.t_end);
+	cvt_sim_flush(sim);
+	assert_int_equal(toy_crossings, 1);
+	record_run(&p, 1e-3, 0, &without);
+	assert_int_equal(with.n, without.n);
+	double worst = 0;
+	for (size_t k = 0; k < with.n; k++) {
+		double t = with.pts[k].t, want = t <= 0.5 ? t : 1 - t;
+		/* the toy's state follows the study's in the point */
+		double e = fabs(with.pts[k].y[CVT_NY_STUDY] - want);
+		if (e > worst)
+			worst = e;
+		/* the study's physics does not notice the toy */
+		assert_close(with.pts[k].T_s, without.pts[k].T_s, 1e-6 * (1 + fabs(without.pts[k].T_s)));
+		assert_close(with.pts[k].y[CVT_Y_WF], without.pts[k].y[CVT_Y_WF], 1e-6 * without.pts[k].y[CVT_Y_WF]);
+	}
+	print_message("toy state: worst error %.3g against the closed form\n", worst);
+	assert_true(worst < 1e-9);
+	assert_true(cvt_sim_energy_residual(sim) < 1e-6);
+	recording_free(&with);
+	recording_free(&without);
+	cvt_sim_free(sim);
+}
+
+static void limits_are_checked(void **state)
+{
+	(void)state;
+	struct cvt_params p;
+	cvt_params_default(&p);
+	const struct cvt_component *extra[CVT_MAX_EVENTS];
+	for (int k = 0; k < CVT_MAX_EVENTS; k++)
+		extra[k] = &toy;
+	struct cvt_model m;
+	struct cvt_error err;
+	assert_int_equal(cvt_model_init_with(&m, &p, extra, CVT_MAX_EVENTS, &err), -1);
+	assert_non_null(strstr(err.msg, "component toy needs more than"));
+	struct cvt_sim *sim;
+	assert_int_equal(cvt_sim_create_with(&sim, &p, extra, CVT_MAX_EVENTS, &err), -1);
+	assert_null(sim);
+}
+
+int main(void)
+{
+	const struct CMUnitTest tests[] = {
+		cmocka_unit_test(study_layout),
+		cmocka_unit_test(toy_component_needs_no_driver_change),
+		cmocka_unit_test(limits_are_checked),
+	};
+	return cmocka_run_group_tests(tests, NULL, NULL);
+}
