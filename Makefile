@@ -20,7 +20,7 @@ CFLAGS ?=
 CPPFLAGS += -Iinclude $(shell pkg-config --cflags ncursesw 2>/dev/null)
 ALL_CFLAGS = $(CSTD) $(WARN) $(OPT) $(CFLAGS) -MMD -MP
 SAN ?=
-LDLIBS_CORE = -lsundials_cvode -lm
+LDLIBS_CORE = -lsundials_arkode -lsundials_cvode -lm
 LDLIBS_FRONT = $(shell pkg-config --libs ncursesw 2>/dev/null || echo -lncursesw) -lreadline -lfftw3
 LDLIBS = $(LDLIBS_FRONT) $(LDLIBS_CORE)
 

@@ -48,7 +48,9 @@ void cvt_integrator_free(struct cvt_integrator *it);
 
 /*
  * Starts a segment at (t0, y0[n]). Error weight of component k:
- * 1 / (rtol (|y_k| + abs_floor[k])). nroots event functions with
+ * 1 / (tol (|y_k| + abs_floor[k])), tol = rtol for BDF and
+ * cvt_integrator_erk_tolerance(rtol) for ERK8 (whose error estimator is of
+ * lower order than its solution: see integrator.c). nroots event functions with
  * directions dir[k] (+1 rising only, -1 falling only, 0 both); an event
  * exactly at t0 does not fire. The first step is the same whatever stop
  * time follows, so stops never change the step sequence.
@@ -67,7 +69,9 @@ enum cvt_step_result {
  * One step from the current time, landing exactly on tstop if the step
  * would pass it (tstop = INFINITY: none). On CVT_STEP_ROOT, found[k] is
  * +1/-1 for each event k that crossed (rising/falling), 0 otherwise, and
- * the step ends at the crossing. Returns the result (>= 0) or -1.
+ * the step ends at the crossing (an event exactly at tstop is reported as
+ * CVT_STEP_ROOT; the time then equals tstop). Stepping on without a new
+ * start continues from the crossing. Returns the result (>= 0) or -1.
  */
 int cvt_integrator_step(struct cvt_integrator *it, double tstop, int *found,
 			struct cvt_error *err);
@@ -89,7 +93,12 @@ const double *cvt_integrator_derivative(const struct cvt_integrator *it);
  */
 void cvt_integrator_state_at(struct cvt_integrator *it, double t, double *y, int ncomp);
 
-/* Work so far over all segments. */
+/* The tolerance ERK8 uses for the caller's rtol. */
+double cvt_integrator_erk_tolerance(double rtol);
+
+/* Work so far over all segments; rhs_evals counts the solvers'
+ * evaluations and those made here (continuous extension, event refinement,
+ * derivatives). */
 long cvt_integrator_steps(const struct cvt_integrator *it);
 long cvt_integrator_rhs_evals(const struct cvt_integrator *it);
 

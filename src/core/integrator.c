@@ -1,0 +1,974 @@
+/*
+ * The integrator behind include/cvtbench/core/integrator.h.
+ *
+ * ERK8: ARKODE ERKStep takes the steps with DOP853 (erk_dop853.h) given as
+ * a user Butcher table of 13 stages: the 12 of the 8th-order step and a
+ * 13th at c = 1 whose row is b, i.e. the new solution. SUNDIALS 6.4.1's
+ * ERKStep takes the last stage's derivative as f at the end of the step
+ * whenever that stage sits at c = 1, without checking that its row is b;
+ * with a table where it is not (DOP853's 12 stages alone, Fehlberg 13_7_8)
+ * the next step starts from a wrong derivative. The 13th stage makes the
+ * assumption true and costs nothing: its derivative is the next step's
+ * first stage.
+ *
+ * Dense output (state_at) and event location do not use ARKODE's Hermite
+ * interpolant (degree <= 5, not accurate enough at these step sizes): for a
+ * step in which the solution is read, the step's stages are computed again
+ * from (t_{n-1}, y_{n-1}, h) with the same table (ERKStep does not expose
+ * them), plus DOP853's three dense-output stages, and the 7th-order
+ * continuous extension is evaluated. Only steps that are read pay for it.
+ *
+ * Events (ERK8): the event functions are evaluated at every step's end; a
+ * sign change in a watched direction is located on the continuous extension
+ * and then refined by re-stepping from (t_{n-1}, y_{n-1}) to the root
+ * (secant iteration on the events' values at the ends of those steps), so
+ * the step ends at the root with the accuracy of a step ending there. The
+ * integrator then resets ERKStep to that point (ERKStepReset keeps the step
+ * size and the counters). As with CVODE, a double crossing inside one step
+ * is not seen.
+ *
+ * BDF: CVODE BDF with Newton iteration on a dense difference-quotient
+ * Jacobian, its own root finding, and the Taylor form of its Nordsieck
+ * interpolant for state_at (exactly CVODE's interpolant, built once a step).
+ *
+ * Tolerances: BDF uses the weights of the header with rtol as given. ERK8
+ * uses cvt_integrator_erk_tolerance(rtol) instead of rtol: the pair's error
+ * estimator is of order 5, so it overestimates the 8th-order solution's
+ * error by orders of magnitude at these step sizes.
+ */
+#include "cvtbench/core/integrator.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <arkode/arkode_erkstep.h>
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include "erk_dop853.h"
+
+#define INITIAL_STEP 1e-6 /* s: the first step of every segment, whatever stop follows */
+#define BDF_MAX_ORDER 5
+#define TAYLOR_MAX (BDF_MAX_ORDER + 1)
+#define ROOT_ITERATIONS 60     /* on the continuous extension (Illinois) */
+#define RESTEP_ITERATIONS 4    /* secant steps on re-stepped solutions */
+
+enum { NS = CVT_DOP853_STAGES, NS_FSAL = CVT_DOP853_STAGES_FSAL, NS_DENSE = CVT_DOP853_STAGES_DENSE };
+
+struct cvt_integrator {
+	int n;
+	cvt_rhs_fn rhs;
+	void *user;
+	SUNContext sunctx;
+	N_Vector yv;             /* the solvers' output vector */
+
+	void *erk;               /* ARKODE ERKStep memory (created on first use) */
+	ARKodeButcherTable table;
+	void *cvode;             /* CVODE memory (created on first use) */
+	SUNMatrix jac;
+	SUNLinearSolver ls;
+	enum cvt_method method;  /* of the current segment */
+	int started;             /* a segment is running */
+
+	double rtol, tol;        /* the caller's rtol; the one the method uses */
+	double *abs_floor;
+
+	int nroots, roots_cap;
+	cvt_roots_fn roots;
+	int *dir;
+	int *ref;                /* ERK: sign of g_k the next crossing leaves (0: not yet known) */
+	double *g;               /* scratch for event values */
+	double *g2;
+
+	double t_prev, t;        /* the last step [t_prev, t] */
+	double *y_prev, *y;      /* states there */
+	double *f_prev, *f;      /* derivatives there, when *_ok */
+	int f_prev_ok, f_ok;
+	double tstop_set;        /* the stop time the solver holds (NAN: none) */
+	int resync;              /* ERK: ERKStep's own state is not (t, y) */
+
+	double *stage[NS_DENSE]; /* ERK: the last step's stages, when dense_ok */
+	double *dense[7];        /* ERK: coefficients of the continuous extension */
+	int dense_ok;
+	double *restage[NS];     /* ERK: stages of a re-step (root refinement) */
+	double *ywork, *ywork2;
+
+	double *taylor_heap;      /* BDF: Taylor coefficients [order][component] of the last step */
+	int taylor_q, taylor_ok;
+
+	long steps_before, rhs_before; /* work of solvers since freed or reinitialised */
+	long own_evals;          /* evaluations made here (dense output, roots, derivatives) */
+	double rhs_fail_t;       /* where the right-hand side last failed */
+	int deferred;            /* an evaluation where no error can be returned failed */
+	double deferred_t;
+	char solver_msg[256];
+};
+
+/* ---------------------------------------------------------------- errors */
+
+static void error_handler(int code, const char *module, const char *function, char *msg, void *user)
+{
+	struct cvt_integrator *it = user;
+	(void)module;
+	if (code < 0)
+		snprintf(it->solver_msg, sizeof it->solver_msg, "%s: %s", function, msg);
+}
+
+/* A SUNDIALS failure in words: what failed at which time, the likely cause
+ * and SUNDIALS' own message; no flag names. */
+static int solver_failed(struct cvt_integrator *it, int flag, double t, struct cvt_error *err)
+{
+	const char *what;
+	/* CVODE's and ARKODE's flags share their values for these failures */
+	switch (flag) {
+	case CV_TOO_MUCH_WORK:
+		what = "took too many steps without reaching the next stop (a mode too fast to follow "
+		       "with these parameters)";
+		break;
+	case CV_TOO_MUCH_ACC:
+		what = "was asked for more accuracy than the machine's precision allows (rtol too small)";
+		break;
+	case CV_ERR_FAILURE:
+		what = "could not keep the error below the tolerance: the step size fell below the "
+		       "machine's resolution (a mode too fast or a discontinuity not located; try a "
+		       "larger rtol or check the parameters)";
+		break;
+	case CV_CONV_FAILURE:
+		what = "could not solve the implicit step equations: the Newton iteration failed to "
+		       "converge even at the smallest step (a discontinuity not located, or a mode "
+		       "too stiff; check the parameters)";
+		break;
+	case CV_LSETUP_FAIL:
+	case CV_LSOLVE_FAIL:
+		what = "could not solve the Newton iteration's linear system (a singular Jacobian: "
+		       "check the parameters)";
+		break;
+	case CV_RHSFUNC_FAIL:
+	case CV_UNREC_RHSFUNC_ERR:
+		what = "stopped because the model's equations could not be evaluated";
+		break;
+	case CV_FIRST_RHSFUNC_ERR:
+		what = "could not evaluate the model's equations at the start of the segment";
+		break;
+	case CV_REPTD_RHSFUNC_ERR:
+		what = "kept failing to evaluate the model's equations even with smaller steps";
+		break;
+	case CV_RTFUNC_FAIL:
+		what = "stopped because the event functions could not be evaluated";
+		break;
+	case CV_MEM_FAIL:
+		what = "ran out of memory";
+		break;
+	case CV_TOO_CLOSE:
+		what = "was asked to stop too close to the current time";
+		break;
+	case CV_ILL_INPUT:
+		what = "was given an invalid input (a bad tolerance, stop time or state)";
+		break;
+	default:
+		what = "failed";
+		break;
+	}
+	const char *sep = it->solver_msg[0] ? "; SUNDIALS: " : "";
+	if (flag == CV_RHSFUNC_FAIL || flag == CV_UNREC_RHSFUNC_ERR || flag == CV_REPTD_RHSFUNC_ERR ||
+	    flag == CV_FIRST_RHSFUNC_ERR)
+		return cvt_error_set(err, "the solver %s at t = %.9g s (the last good step ends at t = %.9g s%s%s)",
+				     what, it->rhs_fail_t, t, sep, it->solver_msg);
+	return cvt_error_set(err, "the solver %s at t = %.9g s%s%s%s", what, t,
+			     it->solver_msg[0] ? " (SUNDIALS: " : "", it->solver_msg, it->solver_msg[0] ? ")" : "");
+}
+
+#define CHECK(it, call, err) \
+	do { \
+		int flag_ = (call); \
+		if (flag_ < 0) \
+			return solver_failed((it), flag_, (it)->t, (err)); \
+	} while (0)
+
+/* ------------------------------------------------------------ callbacks */
+
+static int erk_rhs(sunrealtype t, N_Vector yv, N_Vector dyv, void *user)
+{
+	struct cvt_integrator *it = user;
+	int bad = it->rhs(t, N_VGetArrayPointer(yv), N_VGetArrayPointer(dyv), it->user);
+	if (bad)
+		it->rhs_fail_t = t;
+	return bad;
+}
+
+static int cvode_roots(sunrealtype t, N_Vector yv, sunrealtype *g, void *user)
+{
+	const struct cvt_integrator *it = user;
+	return it->roots(t, N_VGetArrayPointer(yv), g, it->user);
+}
+
+static int weights(N_Vector yv, N_Vector wv, void *user)
+{
+	const struct cvt_integrator *it = user;
+	const double *y = N_VGetArrayPointer(yv);
+	double *w = N_VGetArrayPointer(wv);
+	for (int k = 0; k < it->n; k++)
+		w[k] = 1 / (it->tol * (fabs(y[k]) + it->abs_floor[k]));
+	return 0;
+}
+
+/* An evaluation of f made here (not by a solver). */
+static int own_rhs(struct cvt_integrator *it, double t, const double *y, double *dy)
+{
+	it->own_evals++;
+	int bad = it->rhs(t, y, dy, it->user);
+	if (bad)
+		it->rhs_fail_t = t;
+	if (bad && !it->deferred) {
+		it->deferred = 1;
+		it->deferred_t = t;
+	}
+	return bad;
+}
+
+/* TODO(measure): calibrated on the oscillator and the default case. */
+double cvt_integrator_erk_tolerance(double rtol)
+{
+	return pow(rtol, 2.0 / 3.0);
+}
+
+/* ------------------------------------------------------ create and free */
+
+static double *alloc_doubles(size_t count)
+{
+	return calloc(count ? count : 1, sizeof(double));
+}
+
+int cvt_integrator_create(struct cvt_integrator **out, int n, cvt_rhs_fn rhs, void *user,
+			  struct cvt_error *err)
+{
+	*out = NULL;
+	if (n < 1 || !rhs)
+		return cvt_error_set(err, "integrator needs a state of at least one component and a right-hand side");
+	struct cvt_integrator *it = calloc(1, sizeof *it);
+	if (!it)
+		return cvt_error_set(err, "out of memory");
+	it->n = n;
+	it->rhs = rhs;
+	it->user = user;
+	it->tstop_set = NAN;
+	if (SUNContext_Create(NULL, &it->sunctx)) {
+		free(it);
+		return cvt_error_set(err, "solver failed: cannot create a SUNDIALS context");
+	}
+	/* one block for every per-component array */
+	size_t blocks = 6 + NS_DENSE + 7 + NS + 2 + (size_t)(TAYLOR_MAX + 1);
+	double *mem = alloc_doubles(blocks * (size_t)n);
+	it->yv = N_VNew_Serial(n, it->sunctx);
+	if (!mem || !it->yv) {
+		free(mem);
+		cvt_integrator_free(it);
+		return cvt_error_set(err, "out of memory");
+	}
+	double *p = mem;
+	it->abs_floor = p, p += n;
+	it->y_prev = p, p += n;
+	it->y = p, p += n;
+	it->f_prev = p, p += n;
+	it->f = p, p += n;
+	it->ywork = p, p += n;
+	for (int k = 0; k < NS_DENSE; k++)
+		it->stage[k] = p, p += n;
+	for (int k = 0; k < 7; k++)
+		it->dense[k] = p, p += n;
+	for (int k = 0; k < NS; k++)
+		it->restage[k] = p, p += n;
+	it->ywork2 = p, p += n;
+	p += n; /* spare */
+	it->taylor_heap = p;
+	if (N_VEnableFusedOps_Serial(it->yv, SUNTRUE)) {
+		free(mem);
+		it->abs_floor = NULL;
+		cvt_integrator_free(it);
+		return cvt_error_set(err, "out of memory");
+	}
+	*out = it;
+	return 0;
+}
+
+static void count_erk(struct cvt_integrator *it)
+{
+	long nst = 0, nfe = 0;
+	if (!it->erk)
+		return;
+	if (ERKStepGetNumSteps(it->erk, &nst) == 0)
+		it->steps_before += nst;
+	if (ERKStepGetNumRhsEvals(it->erk, &nfe) == 0)
+		it->rhs_before += nfe;
+}
+
+static void count_cvode(struct cvt_integrator *it)
+{
+	long nst = 0, nfe = 0, nfels = 0;
+	if (!it->cvode)
+		return;
+	if (CVodeGetNumSteps(it->cvode, &nst) == 0)
+		it->steps_before += nst;
+	if (CVodeGetNumRhsEvals(it->cvode, &nfe) == 0)
+		it->rhs_before += nfe;
+	if (CVodeGetNumLinRhsEvals(it->cvode, &nfels) == 0)
+		it->rhs_before += nfels;
+}
+
+void cvt_integrator_free(struct cvt_integrator *it)
+{
+	if (!it)
+		return;
+	if (it->erk)
+		ERKStepFree(&it->erk);
+	if (it->table)
+		ARKodeButcherTable_Free(it->table);
+	if (it->cvode)
+		CVodeFree(&it->cvode);
+	if (it->ls)
+		SUNLinSolFree(it->ls);
+	if (it->jac)
+		SUNMatDestroy(it->jac);
+	if (it->yv)
+		N_VDestroy(it->yv);
+	free(it->abs_floor); /* the start of the per-component block */
+	free(it->dir);
+	free(it->ref);
+	free(it->g);
+	free(it->g2);
+	SUNContext_Free(&it->sunctx);
+	free(it);
+}
+
+/* --------------------------------------------------------------- start */
+
+static int make_table(struct cvt_integrator *it, struct cvt_error *err)
+{
+	double A[NS_FSAL * NS_FSAL], b[NS_FSAL], d[NS_FSAL], c[NS_FSAL];
+	memset(A, 0, sizeof A);
+	for (int i = 0; i < NS_FSAL; i++) {
+		c[i] = cvt_dop853_c[i];
+		for (int j = 0; j < i; j++)
+			A[i * NS_FSAL + j] = cvt_dop853_a[i][j];
+	}
+	for (int j = 0; j < NS_FSAL; j++) {
+		b[j] = cvt_dop853_a[NS][j];
+		d[j] = j < NS ? b[j] - cvt_dop853_e5[j] : 0;
+	}
+	it->table = ARKodeButcherTable_Create(NS_FSAL, 8, 5, c, A, b, d);
+	if (!it->table)
+		return cvt_error_set(err, "solver failed: out of memory");
+	return 0;
+}
+
+static int start_erk(struct cvt_integrator *it, double t0, struct cvt_error *err)
+{
+	if (!it->erk) {
+		if (!it->table && make_table(it, err))
+			return -1;
+		it->erk = ERKStepCreate(erk_rhs, t0, it->yv, it->sunctx);
+		if (!it->erk)
+			return cvt_error_set(err, "solver failed: out of memory");
+		CHECK(it, ERKStepSetErrHandlerFn(it->erk, error_handler, it), err);
+		CHECK(it, ERKStepSetUserData(it->erk, it), err);
+		CHECK(it, ERKStepSetTable(it->erk, it->table), err);
+		CHECK(it, ERKStepSetMaxNumSteps(it->erk, -1), err);
+	} else {
+		count_erk(it);
+		CHECK(it, ERKStepReInit(it->erk, erk_rhs, t0, it->yv), err);
+	}
+	CHECK(it, ERKStepWFtolerances(it->erk, weights), err);
+	CHECK(it, ERKStepSetInitStep(it->erk, INITIAL_STEP), err);
+	return 0;
+}
+
+static int start_bdf(struct cvt_integrator *it, double t0, struct cvt_error *err)
+{
+	if (!it->cvode) {
+		it->cvode = CVodeCreate(CV_BDF, it->sunctx);
+		if (!it->cvode)
+			return cvt_error_set(err, "solver failed: out of memory");
+		CHECK(it, CVodeSetErrHandlerFn(it->cvode, error_handler, it), err);
+		CHECK(it, CVodeInit(it->cvode, erk_rhs, t0, it->yv), err);
+		CHECK(it, CVodeSetUserData(it->cvode, it), err);
+		it->jac = SUNDenseMatrix(it->n, it->n, it->sunctx);
+		it->ls = it->jac ? SUNLinSol_Dense(it->yv, it->jac, it->sunctx) : NULL;
+		if (!it->ls)
+			return cvt_error_set(err, "solver failed: out of memory");
+		CHECK(it, CVodeSetLinearSolver(it->cvode, it->ls, it->jac), err);
+		CHECK(it, CVodeSetMaxNumSteps(it->cvode, -1), err);
+		CHECK(it, CVodeSetNoInactiveRootWarn(it->cvode), err);
+		CHECK(it, CVodeSetMaxOrd(it->cvode, BDF_MAX_ORDER), err);
+	} else {
+		count_cvode(it);
+		CHECK(it, CVodeReInit(it->cvode, t0, it->yv), err);
+	}
+	CHECK(it, CVodeWFtolerances(it->cvode, weights), err);
+	/* CVODE would size the first step from the stop time when one is set:
+	 * a fixed first step keeps the step sequence independent of stops */
+	CHECK(it, CVodeSetInitStep(it->cvode, INITIAL_STEP), err);
+	CHECK(it, CVodeRootInit(it->cvode, it->nroots, it->nroots ? cvode_roots : NULL), err);
+	if (it->nroots)
+		CHECK(it, CVodeSetRootDirection(it->cvode, it->dir), err);
+	return 0;
+}
+
+static int sign_of(double v)
+{
+	return v > 0 ? 1 : v < 0 ? -1 : 0;
+}
+
+int cvt_integrator_start(struct cvt_integrator *it, enum cvt_method method, double t0,
+			 const double *y0, double rtol, const double *abs_floor, int nroots,
+			 cvt_roots_fn roots, const int *dir, struct cvt_error *err)
+{
+	int n = it->n;
+	if (!(rtol > 0) || !isfinite(t0) || nroots < 0 || (nroots && (!roots || !dir)))
+		return cvt_error_set(err, "integrator: bad segment (rtol %g, %d events)", rtol, nroots);
+	for (int k = 0; k < n; k++)
+		if (!isfinite(y0[k]) || !(abs_floor[k] >= 0))
+			return cvt_error_set(err, "the state is not finite at t = %.9g s (component %d)", t0, k);
+	if (nroots > it->roots_cap) {
+		int *nd = realloc(it->dir, (size_t)nroots * sizeof *nd);
+		if (nd)
+			it->dir = nd;
+		int *nr = realloc(it->ref, (size_t)nroots * sizeof *nr);
+		if (nr)
+			it->ref = nr;
+		double *ng = realloc(it->g, (size_t)nroots * sizeof *ng);
+		if (ng)
+			it->g = ng;
+		double *ng2 = realloc(it->g2, (size_t)nroots * sizeof *ng2);
+		if (ng2)
+			it->g2 = ng2;
+		if (!nd || !nr || !ng || !ng2)
+			return cvt_error_set(err, "out of memory");
+		it->roots_cap = nroots;
+	}
+	if (it->started && it->method != method) {
+		/* the other solver's work stays counted */
+		if (it->method == CVT_METHOD_ERK8) {
+			count_erk(it);
+			ERKStepFree(&it->erk);
+		} else {
+			count_cvode(it);
+			CVodeFree(&it->cvode);
+			SUNLinSolFree(it->ls);
+			SUNMatDestroy(it->jac);
+			it->ls = NULL;
+			it->jac = NULL;
+		}
+	}
+	it->method = method;
+	it->rtol = rtol;
+	it->tol = method == CVT_METHOD_ERK8 ? cvt_integrator_erk_tolerance(rtol) : rtol;
+	memcpy(it->abs_floor, abs_floor, (size_t)n * sizeof *abs_floor);
+	it->nroots = nroots;
+	it->roots = roots;
+	if (nroots)
+		memcpy(it->dir, dir, (size_t)nroots * sizeof *dir);
+	it->t_prev = it->t = t0;
+	memcpy(it->y, y0, (size_t)n * sizeof *y0);
+	memcpy(it->y_prev, y0, (size_t)n * sizeof *y0);
+	memcpy(N_VGetArrayPointer(it->yv), y0, (size_t)n * sizeof *y0);
+	it->f_ok = it->f_prev_ok = 0;
+	it->dense_ok = 0;
+	it->taylor_ok = 0;
+	it->tstop_set = NAN;
+	it->resync = 0;
+	it->deferred = 0;
+	it->solver_msg[0] = '\0';
+	it->started = 1;
+	if (method == CVT_METHOD_ERK8) {
+		if (start_erk(it, t0, err))
+			return -1;
+		if (nroots) {
+			/* an event sitting at t0 (g = 0) does not fire: its reference
+			 * sign is the first nonzero value after t0 */
+			if (it->roots(t0, y0, it->g, it->user) < 0)
+				return cvt_error_set(err, "the event functions could not be evaluated at t = %.9g s", t0);
+			for (int k = 0; k < nroots; k++)
+				it->ref[k] = sign_of(it->g[k]);
+		}
+		return 0;
+	}
+	return start_bdf(it, t0, err);
+}
+
+/* --------------------------------------------------------- ERK helpers */
+
+/* f at the start and at the end of the last step, computed on demand. */
+static const double *f_start(struct cvt_integrator *it)
+{
+	if (!it->f_prev_ok) {
+		own_rhs(it, it->t_prev, it->y_prev, it->f_prev);
+		it->f_prev_ok = 1;
+	}
+	return it->f_prev;
+}
+
+static const double *f_end(struct cvt_integrator *it)
+{
+	if (!it->f_ok) {
+		own_rhs(it, it->t, it->y, it->f);
+		it->f_ok = 1;
+	}
+	return it->f;
+}
+
+/* z = y0 + h sum_{j < s} a[s][j] k_j */
+static void stage_state(const struct cvt_integrator *it, int s, const double *y0, double h,
+			double *const *k, double *z)
+{
+	const double *a = cvt_dop853_a[s];
+	for (int m = 0; m < it->n; m++) {
+		double acc = 0;
+		for (int j = 0; j < s; j++)
+			acc += a[j] * k[j][m];
+		z[m] = y0[m] + h * acc;
+	}
+}
+
+/* Stages 1..11 of a step of length h from (t_prev, y_prev), k[0] = f there;
+ * the new solution into ynew (if not NULL). */
+static void erk_stages(struct cvt_integrator *it, double h, double *const *k, double *ynew)
+{
+	for (int s = 1; s < NS; s++) {
+		stage_state(it, s, it->y_prev, h, k, it->ywork);
+		own_rhs(it, it->t_prev + cvt_dop853_c[s] * h, it->ywork, k[s]);
+	}
+	if (ynew)
+		stage_state(it, NS, it->y_prev, h, k, ynew); /* row 12 is b */
+}
+
+/* DOP853's continuous extension of the last step. */
+static void build_dense(struct cvt_integrator *it)
+{
+	int n = it->n;
+	double h = it->t - it->t_prev;
+	double **k = it->stage;
+	memcpy(k[0], f_start(it), (size_t)n * sizeof **k);
+	erk_stages(it, h, k, NULL);
+	memcpy(k[NS], f_end(it), (size_t)n * sizeof **k);
+	for (int s = NS_FSAL; s < NS_DENSE; s++) {
+		stage_state(it, s, it->y_prev, h, k, it->ywork);
+		own_rhs(it, it->t_prev + cvt_dop853_c[s] * h, it->ywork, k[s]);
+	}
+	for (int m = 0; m < n; m++) {
+		double dy = it->y[m] - it->y_prev[m];
+		double f0 = k[0][m], f1 = k[NS][m];
+		it->dense[0][m] = dy;
+		it->dense[1][m] = h * f0 - dy;
+		it->dense[2][m] = 2 * dy - h * (f1 + f0);
+		for (int r = 0; r < CVT_DOP853_DENSE_ROWS; r++) {
+			double acc = 0;
+			for (int s = 0; s < NS_DENSE; s++)
+				acc += cvt_dop853_d[r][s] * k[s][m];
+			it->dense[3 + r][m] = h * acc;
+		}
+	}
+	it->dense_ok = 1;
+}
+
+static void dense_eval(struct cvt_integrator *it, double t, double *y, int ncomp)
+{
+	if (!it->dense_ok)
+		build_dense(it);
+	double h = it->t - it->t_prev;
+	double x = h > 0 ? (t - it->t_prev) / h : 1, x1 = 1 - x;
+	for (int m = 0; m < ncomp; m++) {
+		/* y_prev + x (d0 + x1 (d1 + x (d2 + x1 (d3 + x (d4 + x1 (d5 + x d6)))))) */
+		double v = 0;
+		for (int r = 6; r >= 0; r--) {
+			v += it->dense[r][m];
+			v *= (6 - r) % 2 == 0 ? x : x1;
+		}
+		y[m] = it->y_prev[m] + v;
+	}
+}
+
+/* The events' values at t on the continuous extension (into g). */
+static int events_dense(struct cvt_integrator *it, double t, double *g)
+{
+	dense_eval(it, t, it->ywork2, it->n);
+	return it->roots(t, it->ywork2, g, it->user);
+}
+
+/* Root of event k in (a, b] on the continuous extension, ga = g_k(a) and gb
+ * = g_k(b) of opposite signs (or gb = 0): Illinois. */
+static double locate_dense(struct cvt_integrator *it, int k, double a, double ga, double b, double gb)
+{
+	int side = 0;
+	double tol = 4e-16 * (fabs(b) > 1 ? fabs(b) : 1);
+	for (int i = 0; i < ROOT_ITERATIONS && b - a > tol && gb != 0; i++) {
+		double m = b - gb * (b - a) / (gb - ga);
+		if (!(m > a && m < b))
+			m = 0.5 * (a + b);
+		if (events_dense(it, m, it->g2) < 0)
+			return b;
+		double gm = it->g2[k];
+		if (sign_of(gm) == sign_of(ga) && gm != 0) {
+			a = m, ga = gm;
+			if (side == -1)
+				gb *= 0.5;
+			side = -1;
+		} else {
+			b = m, gb = gm;
+			if (side == 1)
+				ga *= 0.5;
+			side = 1;
+		}
+	}
+	return b;
+}
+
+/* The state at t from a step from (t_prev, y_prev) ending exactly at t. */
+static void restep(struct cvt_integrator *it, double t, double *ynew)
+{
+	memcpy(it->restage[0], f_start(it), (size_t)it->n * sizeof(double));
+	erk_stages(it, t - it->t_prev, it->restage, ynew);
+}
+
+/* The watched crossings of the last step: found[k] = +1/-1; returns how
+ * many. g holds the events at the step's end. */
+static int watched_crossings(const struct cvt_integrator *it, const double *g, int *found)
+{
+	int count = 0;
+	for (int k = 0; k < it->nroots; k++) {
+		int s = sign_of(g[k]), r = it->ref[k];
+		found[k] = 0;
+		if (r == 0 || s == r)
+			continue;
+		int d = r < 0 ? 1 : -1;
+		if (it->dir[k] == 0 || it->dir[k] == d) {
+			found[k] = d;
+			count++;
+		}
+	}
+	return count;
+}
+
+/* After a step without a watched crossing: the reference signs follow g. */
+static void follow_signs(struct cvt_integrator *it, const double *g)
+{
+	for (int k = 0; k < it->nroots; k++)
+		if (g[k] != 0)
+			it->ref[k] = sign_of(g[k]);
+}
+
+/*
+ * The last step crossed events: end it at the first crossing. Located on
+ * the continuous extension, then refined by secant iteration on the
+ * events' values at the ends of steps from (t_prev, y_prev), so the state
+ * at the root is a step's, not the interpolant's.
+ */
+static int end_at_root(struct cvt_integrator *it, int *found, struct cvt_error *err)
+{
+	int n = it->n, nr = it->nroots, first = -1;
+	double *g_end = it->g, t_root = it->t;
+	double g_start[nr > 0 ? nr : 1];
+	if (it->roots(it->t_prev, it->y_prev, g_start, it->user) < 0)
+		return cvt_error_set(err, "the event functions could not be evaluated at t = %.9g s", it->t_prev);
+	double t_found[nr > 0 ? nr : 1];
+	for (int k = 0; k < nr; k++) {
+		t_found[k] = INFINITY;
+		if (!found[k])
+			continue;
+		/* at t_prev g_k had the reference sign (or sat at zero) */
+		double ga = g_start[k];
+		if (sign_of(ga) != it->ref[k])
+			ga = it->ref[k] * fmax(fabs(ga), 1e-300);
+		t_found[k] = locate_dense(it, k, it->t_prev, ga, it->t, g_end[k]);
+		if (t_found[k] < t_root || first < 0) {
+			t_root = t_found[k];
+			first = k;
+		}
+	}
+	double tol = 1e-14 * (fabs(t_root) > 1 ? fabs(t_root) : 1);
+	if (t_root < it->t) {
+		/* secant on G(t) = g_first(t, step to t) */
+		double ta = t_root, tb = t_root, Ga = NAN, Gb;
+		double *y = it->ywork2;
+		restep(it, tb, y);
+		if (it->roots(tb, y, it->g2, it->user) < 0)
+			return cvt_error_set(err, "the event functions could not be evaluated at t = %.9g s", tb);
+		Gb = it->g2[first];
+		for (int i = 0; i < RESTEP_ITERATIONS && Gb != 0; i++) {
+			double slope;
+			if (isnan(Ga)) {
+				/* the slope of g along the continuous extension */
+				double dt = 1e-7 * (it->t - it->t_prev);
+				double g1[nr], g0[nr];
+				events_dense(it, tb + dt, g1);
+				events_dense(it, tb - dt, g0);
+				slope = (g1[first] - g0[first]) / (2 * dt);
+			} else {
+				slope = (Gb - Ga) / (tb - ta);
+			}
+			if (!(slope != 0) || !isfinite(slope))
+				break;
+			double tn = tb - Gb / slope;
+			if (tn <= it->t_prev)
+				tn = 0.5 * (it->t_prev + tb);
+			if (tn > it->t)
+				tn = it->t;
+			double step = fabs(tn - tb);
+			ta = tb, Ga = Gb, tb = tn;
+			restep(it, tb, y);
+			if (it->roots(tb, y, it->g2, it->user) < 0)
+				return cvt_error_set(err, "the event functions could not be evaluated at t = %.9g s", tb);
+			Gb = it->g2[first];
+			if (step <= tol)
+				break;
+		}
+		t_root = tb;
+		memcpy(it->y, y, (size_t)n * sizeof *y);
+		memcpy(g_end, it->g2, (size_t)nr * sizeof *g_end);
+		it->t = t_root;
+		it->f_ok = 0;
+		it->dense_ok = 0;
+		it->resync = 1;
+	}
+	/* the events that fire here: the first, and any other watched one
+	 * that has crossed by the root (or was located there) */
+	for (int k = 0; k < nr; k++) {
+		if (!found[k])
+			continue;
+		int crossed = k == first || t_found[k] <= t_root + tol ||
+			      (g_end[k] != 0 && sign_of(g_end[k]) != it->ref[k]);
+		if (!crossed)
+			found[k] = 0;
+	}
+	for (int k = 0; k < nr; k++) {
+		if (found[k])
+			it->ref[k] = found[k];
+		else if (g_end[k] != 0)
+			it->ref[k] = sign_of(g_end[k]);
+	}
+	return CVT_STEP_ROOT;
+}
+
+typedef int (*set_stop_fn)(void *mem, sunrealtype tstop);
+
+/* Gives the solver the stop time if it changed (none: out of reach, as
+ * neither solver here can clear one). */
+static int set_stop(struct cvt_integrator *it, void *mem, set_stop_fn set, double tstop,
+		    struct cvt_error *err)
+{
+	if (isfinite(tstop) && tstop != it->tstop_set) {
+		if (!(tstop > it->t))
+			return cvt_error_set(err, "integrator: stop time %.17g s is not after t = %.17g s", tstop, it->t);
+		CHECK(it, set(mem, tstop), err);
+		it->tstop_set = tstop;
+	} else if (!isfinite(tstop) && !isnan(it->tstop_set)) {
+		CHECK(it, set(mem, 1e300), err);
+		it->tstop_set = NAN;
+	}
+	return 0;
+}
+
+/* The solver's step to tret (its output in yv) becomes the last step. */
+static int accept_step(struct cvt_integrator *it, double tret, struct cvt_error *err)
+{
+	int n = it->n;
+	const double *yv = N_VGetArrayPointer(it->yv);
+	for (int k = 0; k < n; k++)
+		if (!isfinite(yv[k]))
+			return cvt_error_set(err, "the solver failed at t = %.9g s: the state is not finite "
+					     "(a mode too fast to follow; check the parameters)", tret);
+	double *swap = it->y_prev;
+	it->y_prev = it->y, it->y = swap;
+	swap = it->f_prev;
+	it->f_prev = it->f, it->f = swap;
+	it->f_prev_ok = it->f_ok;
+	it->f_ok = 0;
+	it->t_prev = it->t;
+	it->t = tret;
+	memcpy(it->y, yv, (size_t)n * sizeof *yv);
+	it->dense_ok = 0;
+	it->taylor_ok = 0;
+	return 0;
+}
+
+static int erk_step(struct cvt_integrator *it, double tstop, int *found, struct cvt_error *err)
+{
+	if (it->resync) {
+		memcpy(N_VGetArrayPointer(it->yv), it->y, (size_t)it->n * sizeof *it->y);
+		CHECK(it, ERKStepReset(it->erk, it->t, it->yv), err);
+		it->tstop_set = NAN;
+		it->resync = 0;
+	}
+	if (set_stop(it, it->erk, ERKStepSetStopTime, tstop, err))
+		return -1;
+	double tret;
+	int flag = ERKStepEvolve(it->erk, it->t + 1.0, it->yv, &tret, ARK_ONE_STEP);
+	if (flag < 0)
+		return solver_failed(it, flag, it->t, err);
+	if (accept_step(it, tret, err))
+		return -1;
+	int result = CVT_STEP_OK;
+	if (flag == ARK_TSTOP_RETURN) {
+		/* ARKODE ends the step a few roundoffs short of tstop and returns
+		 * its interpolant there; continue from exactly (tstop, y) */
+		it->t = tstop;
+		it->tstop_set = NAN;
+		it->resync = 1;
+		result = CVT_STEP_TSTOP;
+	}
+	if (it->nroots) {
+		if (it->roots(it->t, it->y, it->g, it->user) < 0)
+			return cvt_error_set(err, "the event functions could not be evaluated at t = %.9g s", it->t);
+		if (watched_crossings(it, it->g, found))
+			return end_at_root(it, found, err);
+		follow_signs(it, it->g);
+	}
+	return result;
+}
+
+/* ----------------------------------------------------------------- BDF */
+
+static int bdf_step(struct cvt_integrator *it, double tstop, int *found, struct cvt_error *err)
+{
+	if (set_stop(it, it->cvode, CVodeSetStopTime, tstop, err))
+		return -1;
+	double tret;
+	int flag = CVode(it->cvode, it->t + 1.0, it->yv, &tret, CV_ONE_STEP);
+	if (flag < 0)
+		return solver_failed(it, flag, it->t, err);
+	if (accept_step(it, tret, err))
+		return -1;
+	if (flag == CV_TSTOP_RETURN) {
+		it->t = tstop;
+		it->tstop_set = NAN; /* CVODE clears it once reached */
+		return CVT_STEP_TSTOP;
+	}
+	if (flag == CV_ROOT_RETURN) {
+		CHECK(it, CVodeGetRootInfo(it->cvode, found), err);
+		return CVT_STEP_ROOT;
+	}
+	return CVT_STEP_OK;
+}
+
+/* The Taylor form of CVODE's interpolant about tn: one CVodeGetDky per
+ * derivative order a step instead of one per reading. */
+static void build_taylor(struct cvt_integrator *it)
+{
+	int q = 1;
+	if (CVodeGetLastOrder(it->cvode, &q) < 0 || q > TAYLOR_MAX)
+		q = q > TAYLOR_MAX ? TAYLOR_MAX : 1;
+	sunrealtype tn = it->t;
+	CVodeGetCurrentTime(it->cvode, &tn);
+	N_Vector dky = N_VClone(it->yv);
+	double factorial = 1;
+	for (int k = 0; k <= q; k++) {
+		if (k > 0)
+			factorial *= k;
+		if (!dky || CVodeGetDky(it->cvode, tn, k, dky) < 0) {
+			for (int m = 0; m < it->n; m++)
+				it->taylor_heap[k * it->n + m] = NAN;
+			continue;
+		}
+		const double *d = N_VGetArrayPointer(dky);
+		for (int m = 0; m < it->n; m++)
+			it->taylor_heap[k * it->n + m] = d[m] / factorial;
+	}
+	if (dky)
+		N_VDestroy(dky);
+	it->taylor_q = q;
+	it->taylor_ok = 1;
+}
+
+/* ---------------------------------------------------------- the rest */
+
+int cvt_integrator_step(struct cvt_integrator *it, double tstop, int *found, struct cvt_error *err)
+{
+	if (!it->started)
+		return cvt_error_set(err, "integrator: step before start");
+	if (it->nroots)
+		memset(found, 0, (size_t)it->nroots * sizeof *found);
+	it->solver_msg[0] = '\0';
+	int r = it->method == CVT_METHOD_ERK8 ? erk_step(it, tstop, found, err) :
+		bdf_step(it, tstop, found, err);
+	if (r >= 0 && it->deferred) {
+		/* an evaluation for the continuous extension, an event or a
+		 * derivative failed since the last step */
+		it->deferred = 0;
+		return cvt_error_set(err, "the model's equations could not be evaluated at t = %.9g s "
+				     "(while reading the solution inside the last step)", it->deferred_t);
+	}
+	return r;
+}
+
+double cvt_integrator_time(const struct cvt_integrator *it) { return it->t; }
+const double *cvt_integrator_state(const struct cvt_integrator *it) { return it->y; }
+double cvt_integrator_step_start(const struct cvt_integrator *it) { return it->t_prev; }
+const double *cvt_integrator_start_state(const struct cvt_integrator *it) { return it->y_prev; }
+
+const double *cvt_integrator_start_derivative(const struct cvt_integrator *it)
+{
+	return f_start((struct cvt_integrator *)it);
+}
+
+const double *cvt_integrator_derivative(const struct cvt_integrator *it)
+{
+	return f_end((struct cvt_integrator *)it);
+}
+
+void cvt_integrator_state_at(struct cvt_integrator *it, double t, double *y, int ncomp)
+{
+	if (ncomp > it->n)
+		ncomp = it->n;
+	if (t >= it->t || it->t == it->t_prev) {
+		memcpy(y, it->y, (size_t)ncomp * sizeof *y);
+		return;
+	}
+	if (t <= it->t_prev) {
+		memcpy(y, it->y_prev, (size_t)ncomp * sizeof *y);
+		return;
+	}
+	if (it->method == CVT_METHOD_ERK8) {
+		dense_eval(it, t, y, ncomp);
+		return;
+	}
+	if (!it->taylor_ok)
+		build_taylor(it);
+	sunrealtype tn = it->t;
+	CVodeGetCurrentTime(it->cvode, &tn);
+	double s = t - tn;
+	int q = it->taylor_q, n = it->n;
+	for (int m = 0; m < ncomp; m++) {
+		double v = it->taylor_heap[q * n + m];
+		for (int k = q - 1; k >= 0; k--)
+			v = v * s + it->taylor_heap[k * n + m];
+		y[m] = v;
+	}
+}
+
+long cvt_integrator_steps(const struct cvt_integrator *it)
+{
+	long nst = 0;
+	if (it->erk && ERKStepGetNumSteps(it->erk, &nst) < 0)
+		nst = 0;
+	if (it->cvode && CVodeGetNumSteps(it->cvode, &nst) < 0)
+		nst = 0;
+	return it->steps_before + nst;
+}
+
+long cvt_integrator_rhs_evals(const struct cvt_integrator *it)
+{
+	long nfe = 0, nfels = 0;
+	if (it->erk && ERKStepGetNumRhsEvals(it->erk, &nfe) < 0)
+		nfe = 0;
+	if (it->cvode) {
+		if (CVodeGetNumRhsEvals(it->cvode, &nfe) < 0)
+			nfe = 0;
+		if (CVodeGetNumLinRhsEvals(it->cvode, &nfels) < 0)
+			nfels = 0;
+	}
+	return it->rhs_before + nfe + nfels + it->own_evals;
+}
