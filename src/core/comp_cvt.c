@@ -2,7 +2,7 @@
  * The CVT's torque and loss (doc/MODEL.md section 1, [8], note A): T_p from
  * T_s through the efficiency in the direction the power flows. In
  * dissipative mode the direction is a mode; its switch, where T_s wf
- * crosses zero, is an event.
+ * crosses zero, is two events (T_s = 0, wf = 0).
  */
 #include "cvtbench/core/components.h"
 
@@ -14,25 +14,56 @@ static const struct cvt_ledger_decl ledger[] = {
 };
 _Static_assert(CVT_COUNT(ledger) == NLEDGER, "one declaration per ledger term");
 
-/* T_s wf: the power through the CVT */
-static double power(const struct cvt_model *m, const struct cvt_slots *s, double t, const double *y)
+static double shaft_torque(const struct cvt_model *m, const double *y)
+{
+	return cvt_shaft_torque(&m->p, y[CVT_Z_TWIST], y[CVT_Z_TWIST_RATE]);
+}
+
+/*
+ * The power T_s wf changes sign where either factor does. Watching the two
+ * factors rather than their product keeps a step in which both cross (the
+ * flywheel coming to rest) from hiding the switch: the product would have
+ * the same sign at both ends of the step.
+ */
+static double torque_sign(const struct cvt_model *m, const struct cvt_slots *s, double t, const double *y)
 {
 	(void)s;
 	(void)t;
-	return cvt_shaft_torque(&m->p, y[CVT_Z_TWIST], y[CVT_Z_TWIST_RATE]) * y[CVT_Z_WF];
+	return shaft_torque(m, y);
 }
 
-enum { POWER_DIRECTION, NEVENTS };
+static double speed_sign(const struct cvt_model *m, const struct cvt_slots *s, double t, const double *y)
+{
+	(void)m;
+	(void)s;
+	(void)t;
+	return y[CVT_Z_WF];
+}
+
+enum { TORQUE_SIGN, SPEED_SIGN, NEVENTS };
 static const struct cvt_event_decl events[] = {
-	[POWER_DIRECTION] = { "power direction", power },
+	[TORQUE_SIGN] = { "power direction: T_s = 0", torque_sign },
+	[SPEED_SIGN] = { "power direction: wf = 0", speed_sign },
 };
 _Static_assert(CVT_COUNT(events) == NEVENTS, "one declaration per event");
 
+/* sizes that make T_s and wf comparable: the twist's and wf's tolerance
+ * floors */
+#define TORQUE_FLOOR 1e-2 /* rad of twist */
+#define SPEED_FLOOR 1.0   /* rad/s */
+
+static int sign(double v)
+{
+	return (v > 0) - (v < 0);
+}
+
 static void lock(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y)
 {
+	(void)s;
+	(void)t;
 	/* the power's direction, not T_s's sign: with the flywheel turning
 	 * backwards (a roll-back) positive T_s carries power to the flywheel */
-	double pw = power(m, s, t, y);
+	double pw = shaft_torque(m, y) * y[CVT_Z_WF];
 	if (pw != 0)
 		m->modes.power_back = pw < 0;
 }
@@ -42,17 +73,31 @@ static void begin_segment(struct cvt_model *m, const struct cvt_slots *s, double
 {
 	(void)s;
 	(void)t;
-	(void)y;
 	/* a stalled flywheel watches its own balance instead */
-	if (!m->modes.stalled && m->p.eta_mode == CVT_ETA_DISSIPATIVE && m->p.eta < 1)
-		dir[POWER_DIRECTION] = m->modes.power_back ? 1 : -1;
+	if (m->modes.stalled || m->p.eta_mode != CVT_ETA_DISSIPATIVE || !(m->p.eta < 1))
+		return;
+	/* a restart at one factor's crossing finds it within rounding of zero,
+	 * on either side: the factor farther from zero (each against its
+	 * tolerance floor's size) keeps its sign, the mode gives the other's */
+	int back = m->modes.power_back ? -1 : 1;
+	double T_s = shaft_torque(m, y), wf = y[CVT_Z_WF];
+	int torque, speed;
+	if (fabs(T_s) / (m->p.kt * TORQUE_FLOOR) >= fabs(wf) / SPEED_FLOOR) {
+		torque = T_s >= 0 ? 1 : -1;
+		speed = back * torque;
+	} else {
+		speed = wf >= 0 ? 1 : -1;
+		torque = back * speed;
+	}
+	dir[TORQUE_SIGN] = -torque;
+	dir[SPEED_SIGN] = -speed;
 }
 
 static void act(struct cvt_model *m, const struct cvt_slots *s, int k, int found, double t, double *y)
 {
 	(void)s;
-	(void)k;
-	m->modes.power_back = found < 0;
+	int other = k == TORQUE_SIGN ? sign(y[CVT_Z_WF]) : sign(shaft_torque(m, y));
+	m->modes.power_back = found * other < 0;
 	cvt_flywheel_stall_if_held(m, t, y);
 }
 

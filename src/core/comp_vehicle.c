@@ -153,6 +153,38 @@ static void act(struct cvt_model *m, const struct cvt_slots *s, int k, int found
 	}
 }
 
+/*
+ * The integrator looks at events where steps end, and the right-hand side
+ * (which extends each mode smoothly past the floor) does not care whether
+ * 1 + A n(x) crosses zero: a step could carry x over a hump that rises
+ * above zero and falls back, or a dip below it. With g, g' the multiplier
+ * and its slope at x and c >= |g''| (cvt_road_rough_curvature_bound), g
+ * cannot reach zero before x has moved
+ *     s* = (sign(g) g' + sqrt(g'^2 + 2 c |g|)) / c,
+ * the step's limit (a safe-side Newton step: it closes in on a real
+ * crossing in a few steps). Within FLOOR_MISS of zero the limit stays at
+ * the travel that could hide a hump that high.
+ */
+#define FLOOR_MISS 1e-8
+#define FLOOR_SAFETY 0.9 /* the speed changes a little within a step */
+
+static double max_step(const struct cvt_model *m, double t, const double *y)
+{
+	if (m->p.load != CVT_LOAD_ROUGH || !m->p.rough_clip || m->p.rough_amp == 0)
+		return INFINITY;
+	double wv = cvt_model_ratio(m, t, y) * y[CVT_Z_WF] - y[CVT_Z_TWIST_RATE];
+	double v = fabs(m->p.rw * wv);
+	if (!(v > 0))
+		return INFINITY;
+	double x = y[CVT_Z_X], A = m->p.rough_amp;
+	double g = cvt_model_rough_multiplier(m, x);
+	double slope = (wv >= 0 ? 1 : -1) * A * cvt_road_rough_noise_slope(x, m->p.seed);
+	double c = A * cvt_road_rough_curvature_bound();
+	double mag = fmax(fabs(g), FLOOR_MISS);
+	double reach = ((g >= 0 ? slope : -slope) + sqrt(slope * slope + 2 * c * mag)) / c;
+	return FLOOR_SAFETY * reach / v;
+}
+
 static void kinematics(const struct cvt_model *m, const struct cvt_slots *s, double t,
 		       const double *y, struct cvt_quantities *q)
 {
@@ -200,5 +232,6 @@ const struct cvt_component cvt_comp_vehicle = {
 	.kinematics = kinematics,
 	.dynamics = dynamics,
 	.derivs = derivs,
+	.max_step = max_step,
 	.stored = stored,
 };

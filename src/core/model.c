@@ -248,6 +248,19 @@ int cvt_model_take_stops(struct cvt_model *m, double t, double tol, double *y)
 	return taken;
 }
 
+double cvt_model_max_step(const struct cvt_model *m, double t, const double *y)
+{
+	double h = INFINITY;
+	for (int k = 0; k < m->ncomp; k++) {
+		if (!m->comp[k]->max_step)
+			continue;
+		double hk = m->comp[k]->max_step(m, t, y);
+		if (hk < h)
+			h = hk;
+	}
+	return h;
+}
+
 double cvt_model_stiffness(const struct cvt_model *m, double t, const double *y)
 {
 	double rate = 0;

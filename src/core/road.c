@@ -11,13 +11,42 @@ static double frac(double v)
 	return v - floor(v);
 }
 
+/* lambda_k = 10 m * 0.05^((k - 1)/(N - 1)), 10 m down to 0.5 m */
+static double wavelength(int k)
+{
+	return 10.0 * pow(0.05, (double)(k - 1) / (CVT_ROUGH_WAVES - 1));
+}
+
+static double phase(int k, double seed)
+{
+	return 2 * PI * frac((k + seed) * GOLDEN_FRAC);
+}
+
+double cvt_road_rough_noise_slope(double x, double seed)
+{
+	double sum = 0;
+	for (int k = 1; k <= CVT_ROUGH_WAVES; k++) {
+		double w = 2 * PI / wavelength(k);
+		sum += w * cos(w * x + phase(k, seed));
+	}
+	return sqrt(2.0 / CVT_ROUGH_WAVES) * sum;
+}
+
+double cvt_road_rough_curvature_bound(void)
+{
+	double sum = 0;
+	for (int k = 1; k <= CVT_ROUGH_WAVES; k++) {
+		double w = 2 * PI / wavelength(k);
+		sum += w * w;
+	}
+	return sqrt(2.0 / CVT_ROUGH_WAVES) * sum;
+}
+
 double cvt_road_rough_noise(double x, double seed)
 {
 	double sum = 0;
 	for (int k = 1; k <= CVT_ROUGH_WAVES; k++) {
-		double lambda = 10.0 * pow(0.05, (double)(k - 1) / (CVT_ROUGH_WAVES - 1));
-		double phase = 2 * PI * frac((k + seed) * GOLDEN_FRAC);
-		sum += sin(2 * PI * x / lambda + phase);
+		sum += sin(2 * PI * x / wavelength(k) + phase(k, seed));
 	}
 	return sqrt(2.0 / CVT_ROUGH_WAVES) * sum;
 }

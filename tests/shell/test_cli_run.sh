@@ -96,10 +96,10 @@ expect_status "geometry bad range" 2 $CVTBENCH geometry --ratio 1:0.1:0.1
 expect_status "geometry impossible ratio" 2 $CVTBENCH geometry --ratio 0:1:0.1
 
 # a solver failure: a clear message naming the time and the reason, exit 1,
-# no csv (an undamped 5 kHz shaft mode on a tiny vehicle: the step budget
-# runs out)
+# no csv (an undamped 160 kHz shaft mode on a tiny vehicle and flywheel
+# behind a CVT that loses 99 %: the step budget runs out)
 expect_status "solver failure is a runtime error" 1 $CVTBENCH run --set Jv=1e-3 --set kt=1e6 --set ct=0 \
-	--set t_end=8 --csv "$TMP/stiff.csv"
+	--set Jf=1e-4 --set eta=0.01 --set t_end=8 --csv "$TMP/stiff.csv"
 expect_text "solver failure names the time" "$TMP/err" "cvtbench: solver failed at t = "
 expect_text "solver failure names the reason" "$TMP/err" "steps to reach t = 8 s (a mode too fast to follow"
 # stiff corners run: BDF takes over where the shaft's damping is fast

@@ -13,6 +13,7 @@
  *     of each of its events in it (CVT_EVENT_OFF: not watched); act: what
  *     happens at a crossing;
  *   - next_stop / at_stop: its hard stop times and what happens there;
+ *     max_step: how often its events must be looked at;
  *   - kinematics, dynamics, derivs: its share of the right-hand side, in
  *     three passes over all components in model order (see below);
  *   - stored: its stored energy; stiffness: a rate (1/s) that makes the
@@ -117,6 +118,10 @@ struct cvt_component {
 	void (*derivs)(const struct cvt_model *m, const struct cvt_slots *s,
 		       const struct cvt_quantities *q, double *dy, double *dl);
 
+	/* the longest step after (t, y) over which the integrator may look at
+	 * its events only at the ends (INFINITY: any): an event function that
+	 * the right-hand side does not see can cross zero twice in one step */
+	double (*max_step)(const struct cvt_model *m, double t, const double *y);
 	double (*stored)(const struct cvt_model *m, const struct cvt_quantities *q);
 	double (*stiffness)(const struct cvt_model *m, double t, const double *y);
 	/* m->p has just changed from prev at time t; at_start: nothing has run

@@ -229,6 +229,8 @@ double cvt_model_next_stop(const struct cvt_model *m, double t);
 /* Landed on time t: runs at_stop of every component whose stop is at t
  * (within tol); returns how many did. */
 int cvt_model_take_stops(struct cvt_model *m, double t, double tol, double *y);
+/* The shortest max_step of the components after (t, y) (INFINITY: none). */
+double cvt_model_max_step(const struct cvt_model *m, double t, const double *y);
 /* The largest stiffness rate (1/s) of the components at (t, y). */
 double cvt_model_stiffness(const struct cvt_model *m, double t, const double *y);
 

@@ -14,6 +14,10 @@
 /* n(x): the unit-RMS sum of sines of the rough road. */
 double cvt_road_rough_noise(double x, double seed);
 
+/* dn/dx (1/m), and a bound on |d2n/dx2|: sqrt(2/N) sum (2 pi / lambda_k)^2. */
+double cvt_road_rough_noise_slope(double x, double seed);
+double cvt_road_rough_curvature_bound(void);
+
 /* b(u) = (1 - cos(2 pi u / l)) / 2 on [0, l], else 0. */
 double cvt_road_bump_shape(double u);
 
