@@ -86,11 +86,15 @@ asan: deps
 	$(MAKE) test BUILD=build-asan OPT='-O1 -g -fno-omit-frame-pointer' \
 		SAN='-fsanitize=address,undefined -fno-sanitize-recover=all'
 
-bench: all $(BUILD)/bench_run
+bench: all $(BUILD)/bench_run $(BUILD)/bench_integrator
 	@BUILD=$(BUILD) ./tests/bench.sh
 
 $(BUILD)/bench_run: tests/bench/bench_run.c $(FRONT_LIB) $(CORE_LIB)
 	$(CC) $(CPPFLAGS) $(ALL_CFLAGS) -o $@ $< $(FRONT_LIB) $(CORE_LIB) $(LDFLAGS) $(LDLIBS)
+
+# The integrator alone, run by hand (tests/bench/bench_integrator.c).
+$(BUILD)/bench_integrator: tests/bench/bench_integrator.c $(CORE_LIB)
+	$(CC) $(CPPFLAGS) $(ALL_CFLAGS) -o $@ $< $(CORE_LIB) $(LDFLAGS) $(LDLIBS_CORE)
 
 install: all
 	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/man/man1 $(DESTDIR)$(PREFIX)/share/man/man5

@@ -51,12 +51,18 @@
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include "erk_dop853.h"
+#include "erk_nvector.h"
 
 #define INITIAL_STEP 1e-6 /* s: the first step of every segment, whatever stop follows */
 #define BDF_MAX_ORDER 5
 #define TAYLOR_MAX (BDF_MAX_ORDER + 1)
 #define ROOT_ITERATIONS 60     /* on the continuous extension (Illinois) */
 #define RESTEP_ITERATIONS 4    /* secant steps on re-stepped solutions */
+#define RING 16                /* >= the stages of a step */
+#define MAX_SUB 6              /* pieces of the refined extension */
+/* what state_at aims at, relative to max(|y|, floor): a quarter of the
+ * contract's 1e-7, as the check is made at one point of the step */
+#define DENSE_TARGET 2.5e-8
 
 enum { NS = CVT_DOP853_STAGES, NS_FSAL = CVT_DOP853_STAGES_FSAL, NS_DENSE = CVT_DOP853_STAGES_DENSE };
 
@@ -65,7 +71,9 @@ struct cvt_integrator {
 	cvt_rhs_fn rhs;
 	void *user;
 	SUNContext sunctx;
-	N_Vector yv;             /* the solvers' output vector */
+	N_Vector yv;             /* CVODE's output vector (serial: its dense solver needs one) */
+	N_Vector ev;             /* ERKStep's (erk_nvector.h) */
+	N_Vector dky;            /* CVODE's interpolant's derivatives */
 
 	void *erk;               /* ARKODE ERKStep memory (created on first use) */
 	ARKodeButcherTable table;
@@ -93,12 +101,21 @@ struct cvt_integrator {
 	int resync;              /* ERK: ERKStep's own state is not (t, y) */
 
 	double *stage[NS_DENSE]; /* ERK: the last step's stages, when dense_ok */
-	double *dense[7];        /* ERK: coefficients of the continuous extension */
+	double *dense;           /* ERK: coefficients of the continuous extension, [component][7] */
+	double *ring[RING];      /* ERK: the derivatives of ERKStep's last evaluations, */
+	double ring_t[RING];     /* their times, */
+	int ring_pos;            /* and where the next one goes */
+	int stages_ok;           /* stage[1..12] hold the last step's stages (from the ring) */
 	int dense_ok;
 	double *restage[NS];     /* ERK: stages of a re-step (root refinement) */
+	double *substage[NS_DENSE]; /* ERK: stages of a piece of the refined extension */
+	double *sub_y0[MAX_SUB + 1]; /* ERK: the pieces' start values (and the midpoint) */
+	double *sub_dense[MAX_SUB]; /* ERK: the pieces' extensions */
+	int pieces, refined_ok;  /* ERK: refine() has run for the last step */
 	double *ywork, *ywork2;
 
 	double *taylor_heap;      /* BDF: Taylor coefficients [order][component] of the last step */
+	double taylor_tn;        /* BDF: CVODE's tn, the Taylor expansion's centre */
 	int taylor_q, taylor_ok;
 
 	long steps_before, rhs_before; /* work of solvers since freed or reinitialised */
@@ -195,9 +212,16 @@ static int solver_failed(struct cvt_integrator *it, int flag, double t, struct c
 static int erk_rhs(sunrealtype t, N_Vector yv, N_Vector dyv, void *user)
 {
 	struct cvt_integrator *it = user;
-	int bad = it->rhs(t, N_VGetArrayPointer(yv), N_VGetArrayPointer(dyv), it->user);
+	double *dy = N_VGetArrayPointer(dyv);
+	int bad = it->rhs(t, N_VGetArrayPointer(yv), dy, it->user);
 	if (bad)
 		it->rhs_fail_t = t;
+	if (it->method == CVT_METHOD_ERK8) {
+		/* kept for the continuous extension: see take_stages */
+		memcpy(it->ring[it->ring_pos], dy, (size_t)it->n * sizeof *dy);
+		it->ring_t[it->ring_pos] = t;
+		it->ring_pos = (it->ring_pos + 1) % RING;
+	}
 	return bad;
 }
 
@@ -262,10 +286,13 @@ int cvt_integrator_create(struct cvt_integrator **out, int n, cvt_rhs_fn rhs, vo
 		return cvt_error_set(err, "solver failed: cannot create a SUNDIALS context");
 	}
 	/* one block for every per-component array */
-	size_t blocks = 6 + NS_DENSE + 7 + NS + 2 + (size_t)(TAYLOR_MAX + 1);
+	size_t blocks = 6 + NS_DENSE + 7 + RING + NS + 2 + (size_t)(TAYLOR_MAX + 1) + NS_DENSE +
+			(MAX_SUB + 1) + 7 * MAX_SUB;
 	double *mem = alloc_doubles(blocks * (size_t)n);
 	it->yv = N_VNew_Serial(n, it->sunctx);
-	if (!mem || !it->yv) {
+	it->ev = cvt_nvector_new(n, it->sunctx);
+	it->dky = N_VNew_Serial(n, it->sunctx);
+	if (!mem || !it->yv || !it->ev || !it->dky) {
 		free(mem);
 		cvt_integrator_free(it);
 		return cvt_error_set(err, "out of memory");
@@ -279,11 +306,18 @@ int cvt_integrator_create(struct cvt_integrator **out, int n, cvt_rhs_fn rhs, vo
 	it->ywork = p, p += n;
 	for (int k = 0; k < NS_DENSE; k++)
 		it->stage[k] = p, p += n;
-	for (int k = 0; k < 7; k++)
-		it->dense[k] = p, p += n;
+	it->dense = p, p += 7 * n;
+	for (int k = 0; k < RING; k++)
+		it->ring[k] = p, p += n;
 	for (int k = 0; k < NS; k++)
 		it->restage[k] = p, p += n;
 	it->ywork2 = p, p += n;
+	for (int k = 0; k < NS_DENSE; k++)
+		it->substage[k] = p, p += n;
+	for (int k = 0; k <= MAX_SUB; k++)
+		it->sub_y0[k] = p, p += n;
+	for (int k = 0; k < MAX_SUB; k++)
+		it->sub_dense[k] = p, p += 7 * n;
 	p += n; /* spare */
 	it->taylor_heap = p;
 	if (N_VEnableFusedOps_Serial(it->yv, SUNTRUE)) {
@@ -336,6 +370,10 @@ void cvt_integrator_free(struct cvt_integrator *it)
 		SUNMatDestroy(it->jac);
 	if (it->yv)
 		N_VDestroy(it->yv);
+	if (it->ev)
+		N_VDestroy(it->ev);
+	if (it->dky)
+		N_VDestroy(it->dky);
 	free(it->abs_floor); /* the start of the per-component block */
 	free(it->dir);
 	free(it->ref);
@@ -371,7 +409,7 @@ static int start_erk(struct cvt_integrator *it, double t0, struct cvt_error *err
 	if (!it->erk) {
 		if (!it->table && make_table(it, err))
 			return -1;
-		it->erk = ERKStepCreate(erk_rhs, t0, it->yv, it->sunctx);
+		it->erk = ERKStepCreate(erk_rhs, t0, it->ev, it->sunctx);
 		if (!it->erk)
 			return cvt_error_set(err, "solver failed: out of memory");
 		CHECK(it, ERKStepSetErrHandlerFn(it->erk, error_handler, it), err);
@@ -380,7 +418,7 @@ static int start_erk(struct cvt_integrator *it, double t0, struct cvt_error *err
 		CHECK(it, ERKStepSetMaxNumSteps(it->erk, -1), err);
 	} else {
 		count_erk(it);
-		CHECK(it, ERKStepReInit(it->erk, erk_rhs, t0, it->yv), err);
+		CHECK(it, ERKStepReInit(it->erk, erk_rhs, t0, it->ev), err);
 	}
 	CHECK(it, ERKStepWFtolerances(it->erk, weights), err);
 	CHECK(it, ERKStepSetInitStep(it->erk, INITIAL_STEP), err);
@@ -475,9 +513,11 @@ int cvt_integrator_start(struct cvt_integrator *it, enum cvt_method method, doub
 	it->t_prev = it->t = t0;
 	memcpy(it->y, y0, (size_t)n * sizeof *y0);
 	memcpy(it->y_prev, y0, (size_t)n * sizeof *y0);
-	memcpy(N_VGetArrayPointer(it->yv), y0, (size_t)n * sizeof *y0);
+	memcpy(N_VGetArrayPointer(method == CVT_METHOD_ERK8 ? it->ev : it->yv), y0, (size_t)n * sizeof *y0);
 	it->f_ok = it->f_prev_ok = 0;
 	it->dense_ok = 0;
+	it->refined_ok = 0;
+	it->stages_ok = 0;
 	it->taylor_ok = 0;
 	it->tstop_set = NAN;
 	it->resync = 0;
@@ -534,62 +574,103 @@ static void stage_state(const struct cvt_integrator *it, int s, const double *y0
 	}
 }
 
-/* Stages 1..11 of a step of length h from (t_prev, y_prev), k[0] = f there;
- * the new solution into ynew (if not NULL). */
-static void erk_stages(struct cvt_integrator *it, double h, double *const *k, double *ynew)
+/* Stages 1..11 of a step of length h from (t0, y0), k[0] = f there; the
+ * new solution into ynew (if not NULL). */
+static void stages_from(struct cvt_integrator *it, double t0, const double *y0, double h,
+			double *const *k, double *ynew)
 {
 	for (int s = 1; s < NS; s++) {
-		stage_state(it, s, it->y_prev, h, k, it->ywork);
-		own_rhs(it, it->t_prev + cvt_dop853_c[s] * h, it->ywork, k[s]);
+		stage_state(it, s, y0, h, k, it->ywork);
+		own_rhs(it, t0 + cvt_dop853_c[s] * h, it->ywork, k[s]);
 	}
 	if (ynew)
-		stage_state(it, NS, it->y_prev, h, k, ynew); /* row 12 is b */
+		stage_state(it, NS, y0, h, k, ynew); /* row 12 is b */
 }
 
-/* DOP853's continuous extension of the last step. */
-static void build_dense(struct cvt_integrator *it)
+/*
+ * ERKStep evaluates stages 1..12 of a step in order, the accepted attempt's
+ * last, so the ring's last 12 entries are the step's stages if their times
+ * are t_prev + c_s h; then the continuous extension costs only its three
+ * own stages. Anything else (a future ERKStep that orders its work
+ * differently) finds the times wrong and the stages are computed again.
+ */
+static void take_stages(struct cvt_integrator *it, double h)
 {
-	int n = it->n;
-	double h = it->t - it->t_prev;
-	double **k = it->stage;
-	memcpy(k[0], f_start(it), (size_t)n * sizeof **k);
-	erk_stages(it, h, k, NULL);
-	memcpy(k[NS], f_end(it), (size_t)n * sizeof **k);
-	for (int s = NS_FSAL; s < NS_DENSE; s++) {
-		stage_state(it, s, it->y_prev, h, k, it->ywork);
-		own_rhs(it, it->t_prev + cvt_dop853_c[s] * h, it->ywork, k[s]);
+	double tol = 1e-13 * (fabs(it->t_prev) + fabs(h));
+	it->stages_ok = 0;
+	for (int s = NS; s >= 1; s--) {
+		int idx = ((it->ring_pos - 1 - (NS - s)) % RING + RING) % RING;
+		if (!(fabs(it->ring_t[idx] - (it->t_prev + cvt_dop853_c[s] * h)) <= tol))
+			return;
 	}
-	for (int m = 0; m < n; m++) {
-		double dy = it->y[m] - it->y_prev[m];
+	for (int s = 1; s <= NS; s++) {
+		int idx = ((it->ring_pos - 1 - (NS - s)) % RING + RING) % RING;
+		memcpy(it->stage[s], it->ring[idx], (size_t)it->n * sizeof(double));
+	}
+	/* stage 12 is f at the new solution */
+	memcpy(it->f, it->stage[NS], (size_t)it->n * sizeof(double));
+	it->f_ok = 1;
+	it->stages_ok = 1;
+}
+
+/*
+ * DOP853's continuous extension of the step (t0, y0) -> (t0 + h, y1) with
+ * k[0..12] known: its three own stages, then the coefficients d[7 m + r]
+ * of component m.
+ */
+static void dense_coefficients(struct cvt_integrator *it, double t0, const double *y0, double h,
+			       const double *y1, double *const *k, double *d)
+{
+	for (int s = NS_FSAL; s < NS_DENSE; s++) {
+		stage_state(it, s, y0, h, k, it->ywork);
+		own_rhs(it, t0 + cvt_dop853_c[s] * h, it->ywork, k[s]);
+	}
+	for (int m = 0; m < it->n; m++, d += 7) {
+		double dy = y1[m] - y0[m];
 		double f0 = k[0][m], f1 = k[NS][m];
-		it->dense[0][m] = dy;
-		it->dense[1][m] = h * f0 - dy;
-		it->dense[2][m] = 2 * dy - h * (f1 + f0);
+		d[0] = dy;
+		d[1] = h * f0 - dy;
+		d[2] = 2 * dy - h * (f1 + f0);
 		for (int r = 0; r < CVT_DOP853_DENSE_ROWS; r++) {
 			double acc = 0;
 			for (int s = 0; s < NS_DENSE; s++)
 				acc += cvt_dop853_d[r][s] * k[s][m];
-			it->dense[3 + r][m] = h * acc;
+			d[3 + r] = h * acc;
 		}
 	}
-	it->dense_ok = 1;
 }
 
+/* The continuous extension at x = (t - t0) / h in [0, 1]. */
+static void dense_poly(const double *d, const double *y0, double x, double *y, int ncomp)
+{
+	double x1 = 1 - x;
+	for (int m = 0; m < ncomp; m++, d += 7) {
+		/* y0 + x (d0 + x1 (d1 + x (d2 + x1 (d3 + x (d4 + x1 (d5 + x d6)))))) */
+		double v = d[5] + x * d[6];
+		v = d[4] + x1 * v;
+		v = d[3] + x * v;
+		v = d[2] + x1 * v;
+		v = d[1] + x * v;
+		v = d[0] + x1 * v;
+		y[m] = y0[m] + x * v;
+	}
+}
+
+/* The last step's own continuous extension. */
 static void dense_eval(struct cvt_integrator *it, double t, double *y, int ncomp)
 {
-	if (!it->dense_ok)
-		build_dense(it);
 	double h = it->t - it->t_prev;
-	double x = h > 0 ? (t - it->t_prev) / h : 1, x1 = 1 - x;
-	for (int m = 0; m < ncomp; m++) {
-		/* y_prev + x (d0 + x1 (d1 + x (d2 + x1 (d3 + x (d4 + x1 (d5 + x d6)))))) */
-		double v = 0;
-		for (int r = 6; r >= 0; r--) {
-			v += it->dense[r][m];
-			v *= (6 - r) % 2 == 0 ? x : x1;
+	if (!it->dense_ok) {
+		double **k = it->stage;
+		memcpy(k[0], f_start(it), (size_t)it->n * sizeof **k);
+		if (!it->stages_ok) {
+			stages_from(it, it->t_prev, it->y_prev, h, k, NULL);
+			memcpy(k[NS], f_end(it), (size_t)it->n * sizeof **k);
 		}
-		y[m] = it->y_prev[m] + v;
+		dense_coefficients(it, it->t_prev, it->y_prev, h, it->y, k, it->dense);
+		it->dense_ok = 1;
 	}
+	dense_poly(it->dense, it->y_prev, h > 0 ? (t - it->t_prev) / h : 1, y, ncomp);
 }
 
 /* The events' values at t on the continuous extension (into g). */
@@ -631,7 +712,80 @@ static double locate_dense(struct cvt_integrator *it, int k, double a, double ga
 static void restep(struct cvt_integrator *it, double t, double *ynew)
 {
 	memcpy(it->restage[0], f_start(it), (size_t)it->n * sizeof(double));
-	erk_stages(it, t - it->t_prev, it->restage, ynew);
+	stages_from(it, it->t_prev, it->y_prev, t - it->t_prev, it->restage, ynew);
+}
+
+/*
+ * The accurate extension behind state_at. DOP853's own continuous
+ * extension (order 7) misses the drive line's shaft mode by ~1e-5 of the
+ * twist rate's floor at the default tolerance (the steps are ~2.8 rad of
+ * that mode long: ERK8's accuracy on the solution does not need more), so
+ * each step that is read is checked once: a step ending exactly at its
+ * midpoint against the extension there. Where they differ by more than
+ * DENSE_TARGET (relative to max(|y|, floor)), the step is cut into m equal
+ * pieces whose ends are steps ending exactly there and whose own DOP853
+ * extensions are m^8 times more accurate; m from the measured difference.
+ */
+static void refine(struct cvt_integrator *it)
+{
+	int n = it->n;
+	double h = it->t - it->t_prev, tm = it->t_prev + 0.5 * h;
+	double *ymid = it->sub_y0[MAX_SUB], *yd = it->ywork2;
+	restep(it, tm, ymid);
+	dense_eval(it, tm, yd, n);
+	double worst = 0;
+	for (int m = 0; m < n; m++) {
+		double e = fabs(yd[m] - ymid[m]) / fmax(fabs(ymid[m]), it->abs_floor[m]);
+		if (e > worst)
+			worst = e;
+	}
+	int pieces = 1;
+	if (worst > DENSE_TARGET) {
+		pieces = (int)ceil(pow(worst / DENSE_TARGET, 1.0 / 8));
+		pieces = pieces < 2 ? 2 : pieces > MAX_SUB ? MAX_SUB : pieces;
+	}
+	it->pieces = pieces;
+	it->refined_ok = 1;
+	if (pieces == 1)
+		return;
+	/* the pieces' ends: steps from (t_prev, y_prev) ending exactly there */
+	memcpy(it->sub_y0[0], it->y_prev, (size_t)n * sizeof *ymid);
+	for (int j = 1; j < pieces; j++) {
+		double tj = it->t_prev + h * j / pieces;
+		if (2 * j == pieces)
+			memcpy(it->sub_y0[j], ymid, (size_t)n * sizeof *ymid);
+		else
+			restep(it, tj, it->sub_y0[j]);
+	}
+	double **k = it->substage;
+	for (int j = 0; j < pieces; j++) {
+		double t0 = it->t_prev + h * j / pieces;
+		double t1 = j + 1 < pieces ? it->t_prev + h * (j + 1) / pieces : it->t;
+		const double *y0 = it->sub_y0[j], *y1 = j + 1 < pieces ? it->sub_y0[j + 1] : it->y;
+		if (j == 0)
+			memcpy(k[0], f_start(it), (size_t)n * sizeof **k);
+		else
+			own_rhs(it, t0, y0, k[0]);
+		stages_from(it, t0, y0, t1 - t0, k, it->ywork2);
+		own_rhs(it, t1, it->ywork2, k[NS]);
+		dense_coefficients(it, t0, y0, t1 - t0, y1, k, it->sub_dense[j]);
+	}
+}
+
+static void refined_eval(struct cvt_integrator *it, double t, double *y, int ncomp)
+{
+	if (!it->refined_ok)
+		refine(it);
+	if (it->pieces == 1) {
+		dense_eval(it, t, y, ncomp);
+		return;
+	}
+	double h = it->t - it->t_prev;
+	int j = (int)floor((t - it->t_prev) / h * it->pieces);
+	j = j < 0 ? 0 : j >= it->pieces ? it->pieces - 1 : j;
+	double t0 = it->t_prev + h * j / it->pieces;
+	double t1 = j + 1 < it->pieces ? it->t_prev + h * (j + 1) / it->pieces : it->t;
+	dense_poly(it->sub_dense[j], it->sub_y0[j], (t - t0) / (t1 - t0), y, ncomp);
 }
 
 /* The watched crossings of the last step: found[k] = +1/-1; returns how
@@ -732,6 +886,8 @@ static int end_at_root(struct cvt_integrator *it, int *found, struct cvt_error *
 		it->t = t_root;
 		it->f_ok = 0;
 		it->dense_ok = 0;
+		it->refined_ok = 0;
+		it->stages_ok = 0;
 		it->resync = 1;
 	}
 	/* the events that fire here: the first, and any other watched one
@@ -772,11 +928,11 @@ static int set_stop(struct cvt_integrator *it, void *mem, set_stop_fn set, doubl
 	return 0;
 }
 
-/* The solver's step to tret (its output in yv) becomes the last step. */
-static int accept_step(struct cvt_integrator *it, double tret, struct cvt_error *err)
+/* The solver's step to tret (its output in out) becomes the last step. */
+static int accept_step(struct cvt_integrator *it, N_Vector out, double tret, struct cvt_error *err)
 {
 	int n = it->n;
-	const double *yv = N_VGetArrayPointer(it->yv);
+	const double *yv = N_VGetArrayPointer(out);
 	for (int k = 0; k < n; k++)
 		if (!isfinite(yv[k]))
 			return cvt_error_set(err, "the solver failed at t = %.9g s: the state is not finite "
@@ -791,6 +947,7 @@ static int accept_step(struct cvt_integrator *it, double tret, struct cvt_error 
 	it->t = tret;
 	memcpy(it->y, yv, (size_t)n * sizeof *yv);
 	it->dense_ok = 0;
+	it->refined_ok = 0;
 	it->taylor_ok = 0;
 	return 0;
 }
@@ -798,19 +955,24 @@ static int accept_step(struct cvt_integrator *it, double tret, struct cvt_error 
 static int erk_step(struct cvt_integrator *it, double tstop, int *found, struct cvt_error *err)
 {
 	if (it->resync) {
-		memcpy(N_VGetArrayPointer(it->yv), it->y, (size_t)it->n * sizeof *it->y);
-		CHECK(it, ERKStepReset(it->erk, it->t, it->yv), err);
+		memcpy(N_VGetArrayPointer(it->ev), it->y, (size_t)it->n * sizeof *it->y);
+		CHECK(it, ERKStepReset(it->erk, it->t, it->ev), err);
 		it->tstop_set = NAN;
 		it->resync = 0;
 	}
 	if (set_stop(it, it->erk, ERKStepSetStopTime, tstop, err))
 		return -1;
 	double tret;
-	int flag = ERKStepEvolve(it->erk, it->t + 1.0, it->yv, &tret, ARK_ONE_STEP);
+	int flag = ERKStepEvolve(it->erk, it->t + 1.0, it->ev, &tret, ARK_ONE_STEP);
 	if (flag < 0)
 		return solver_failed(it, flag, it->t, err);
-	if (accept_step(it, tret, err))
+	if (accept_step(it, it->ev, tret, err))
 		return -1;
+	double h_last = 0;
+	if (ERKStepGetLastStep(it->erk, &h_last) == 0)
+		take_stages(it, h_last);
+	else
+		it->stages_ok = 0;
 	int result = CVT_STEP_OK;
 	if (flag == ARK_TSTOP_RETURN) {
 		/* ARKODE ends the step a few roundoffs short of tstop and returns
@@ -840,7 +1002,7 @@ static int bdf_step(struct cvt_integrator *it, double tstop, int *found, struct 
 	int flag = CVode(it->cvode, it->t + 1.0, it->yv, &tret, CV_ONE_STEP);
 	if (flag < 0)
 		return solver_failed(it, flag, it->t, err);
-	if (accept_step(it, tret, err))
+	if (accept_step(it, it->yv, tret, err))
 		return -1;
 	if (flag == CV_TSTOP_RETURN) {
 		it->t = tstop;
@@ -863,7 +1025,8 @@ static void build_taylor(struct cvt_integrator *it)
 		q = q > TAYLOR_MAX ? TAYLOR_MAX : 1;
 	sunrealtype tn = it->t;
 	CVodeGetCurrentTime(it->cvode, &tn);
-	N_Vector dky = N_VClone(it->yv);
+	it->taylor_tn = tn;
+	N_Vector dky = it->dky;
 	double factorial = 1;
 	for (int k = 0; k <= q; k++) {
 		if (k > 0)
@@ -877,8 +1040,6 @@ static void build_taylor(struct cvt_integrator *it)
 		for (int m = 0; m < it->n; m++)
 			it->taylor_heap[k * it->n + m] = d[m] / factorial;
 	}
-	if (dky)
-		N_VDestroy(dky);
 	it->taylor_q = q;
 	it->taylor_ok = 1;
 }
@@ -919,7 +1080,9 @@ const double *cvt_integrator_derivative(const struct cvt_integrator *it)
 	return f_end((struct cvt_integrator *)it);
 }
 
-void cvt_integrator_state_at(struct cvt_integrator *it, double t, double *y, int ncomp)
+enum reading { READ_ACCURATE, READ_FAST, READ_EXACT };
+
+static void read_state(struct cvt_integrator *it, double t, double *y, int ncomp, enum reading how)
 {
 	if (ncomp > it->n)
 		ncomp = it->n;
@@ -932,14 +1095,19 @@ void cvt_integrator_state_at(struct cvt_integrator *it, double t, double *y, int
 		return;
 	}
 	if (it->method == CVT_METHOD_ERK8) {
-		dense_eval(it, t, y, ncomp);
+		if (how == READ_FAST) {
+			dense_eval(it, t, y, ncomp);
+		} else if (how == READ_EXACT) {
+			restep(it, t, it->ywork2);
+			memcpy(y, it->ywork2, (size_t)ncomp * sizeof *y);
+		} else {
+			refined_eval(it, t, y, ncomp);
+		}
 		return;
 	}
 	if (!it->taylor_ok)
 		build_taylor(it);
-	sunrealtype tn = it->t;
-	CVodeGetCurrentTime(it->cvode, &tn);
-	double s = t - tn;
+	double s = t - it->taylor_tn;
 	int q = it->taylor_q, n = it->n;
 	for (int m = 0; m < ncomp; m++) {
 		double v = it->taylor_heap[q * n + m];
@@ -947,6 +1115,21 @@ void cvt_integrator_state_at(struct cvt_integrator *it, double t, double *y, int
 			v = v * s + it->taylor_heap[k * n + m];
 		y[m] = v;
 	}
+}
+
+void cvt_integrator_state_at(struct cvt_integrator *it, double t, double *y, int ncomp)
+{
+	read_state(it, t, y, ncomp, READ_ACCURATE);
+}
+
+void cvt_integrator_state_fast(struct cvt_integrator *it, double t, double *y, int ncomp)
+{
+	read_state(it, t, y, ncomp, READ_FAST);
+}
+
+void cvt_integrator_state_exact(struct cvt_integrator *it, double t, double *y, int ncomp)
+{
+	read_state(it, t, y, ncomp, READ_EXACT);
 }
 
 long cvt_integrator_steps(const struct cvt_integrator *it)

@@ -89,9 +89,29 @@ const double *cvt_integrator_derivative(const struct cvt_integrator *it);
 
 /*
  * The first ncomp components of the solution at t inside the last step
- * [step_start, time] from the continuous extension (t is clamped to it).
+ * [step_start, time] from the continuous extension (t is clamped to it),
+ * to the accuracy contract above. ERK8: the first reading in a step checks
+ * the method's own extension against a step ending at the step's midpoint
+ * and, where it is not accurate enough, builds a finer one (see
+ * integrator.c; ~12 to ~80 evaluations once per step read, then cheap).
  */
 void cvt_integrator_state_at(struct cvt_integrator *it, double t, double *y, int ncomp);
+
+/*
+ * The same from the method's own continuous extension alone, for screening
+ * (e.g. a sample grid for candidate peaks): ERK8 costs 3 evaluations once
+ * per step read, then ~30 instructions a component; its error is larger
+ * than state_at's (measured: ~1e-5 relative to the floor on the drive
+ * line's fastest mode at the default rtol). BDF: the same as state_at.
+ */
+void cvt_integrator_state_fast(struct cvt_integrator *it, double t, double *y, int ncomp);
+
+/*
+ * The state at t inside the last step from a step from step_start ending
+ * exactly at t: what a run stopped at t gives, to rounding (ERK8, ~11
+ * evaluations a call). BDF: the same as state_at.
+ */
+void cvt_integrator_state_exact(struct cvt_integrator *it, double t, double *y, int ncomp);
 
 /* The tolerance ERK8 uses for the caller's rtol. */
 double cvt_integrator_erk_tolerance(double rtol);

@@ -1,0 +1,287 @@
+/* The small N_Vector: see erk_nvector.h. */
+#include "erk_nvector.h"
+
+#include <math.h>
+#include <stdlib.h>
+
+/* Values are stored padded to a multiple of LANES so that the linear
+ * combinations (most of ERKStep's work) run as fixed-width blocks; the
+ * padding holds whatever linear operations make of zeros and is never
+ * read by a norm, a minimum or the caller. */
+#define LANES 4
+
+struct content {
+	sunindextype n, padded;
+	double data[]; /* padded values, the first n meaningful */
+};
+
+static struct content *content_of(N_Vector v) { return v->content; }
+static double *data_of(N_Vector v) { return content_of(v)->data; }
+static sunindextype length_of(N_Vector v) { return content_of(v)->n; }
+static sunindextype padded_of(N_Vector v) { return content_of(v)->padded; }
+
+static N_Vector_ID get_id(N_Vector v)
+{
+	(void)v;
+	return SUNDIALS_NVEC_CUSTOM;
+}
+
+static N_Vector make(sunindextype n, SUNContext sunctx, N_Vector ops_from);
+
+static N_Vector clone(N_Vector w) { return make(length_of(w), w->sunctx, w); }
+
+static void destroy(N_Vector v)
+{
+	if (!v)
+		return;
+	free(v->content);
+	v->content = NULL;
+	N_VFreeEmpty(v);
+}
+
+static void space(N_Vector v, sunindextype *lrw, sunindextype *liw)
+{
+	*lrw = length_of(v);
+	*liw = 1;
+}
+
+static realtype *get_array(N_Vector v) { return data_of(v); }
+static sunindextype get_length(N_Vector v) { return length_of(v); }
+
+static void linear_sum(realtype a, N_Vector x, realtype b, N_Vector y, N_Vector z)
+{
+	const double *xd = data_of(x), *yd = data_of(y);
+	double *zd = data_of(z);
+	for (sunindextype i = 0, n = length_of(z); i < n; i++)
+		zd[i] = a * xd[i] + b * yd[i];
+}
+
+static void constant(realtype c, N_Vector z)
+{
+	double *zd = data_of(z);
+	for (sunindextype i = 0, n = length_of(z); i < n; i++)
+		zd[i] = c;
+}
+
+static void prod(N_Vector x, N_Vector y, N_Vector z)
+{
+	const double *xd = data_of(x), *yd = data_of(y);
+	double *zd = data_of(z);
+	for (sunindextype i = 0, n = length_of(z); i < n; i++)
+		zd[i] = xd[i] * yd[i];
+}
+
+static void divide(N_Vector x, N_Vector y, N_Vector z)
+{
+	const double *xd = data_of(x), *yd = data_of(y);
+	double *zd = data_of(z);
+	for (sunindextype i = 0, n = length_of(z); i < n; i++)
+		zd[i] = xd[i] / yd[i];
+}
+
+static void scale(realtype c, N_Vector x, N_Vector z)
+{
+	const double *xd = data_of(x);
+	double *zd = data_of(z);
+	for (sunindextype i = 0, n = length_of(z); i < n; i++)
+		zd[i] = c * xd[i];
+}
+
+static void absolute(N_Vector x, N_Vector z)
+{
+	const double *xd = data_of(x);
+	double *zd = data_of(z);
+	for (sunindextype i = 0, n = length_of(z); i < n; i++)
+		zd[i] = fabs(xd[i]);
+}
+
+static void inverse(N_Vector x, N_Vector z)
+{
+	const double *xd = data_of(x);
+	double *zd = data_of(z);
+	for (sunindextype i = 0, n = length_of(z); i < n; i++)
+		zd[i] = 1 / xd[i];
+}
+
+static void add_const(N_Vector x, realtype b, N_Vector z)
+{
+	const double *xd = data_of(x);
+	double *zd = data_of(z);
+	for (sunindextype i = 0, n = length_of(z); i < n; i++)
+		zd[i] = xd[i] + b;
+}
+
+static realtype dot(N_Vector x, N_Vector y)
+{
+	const double *xd = data_of(x), *yd = data_of(y);
+	double s = 0;
+	for (sunindextype i = 0, n = length_of(x); i < n; i++)
+		s += xd[i] * yd[i];
+	return s;
+}
+
+static realtype max_norm(N_Vector x)
+{
+	const double *xd = data_of(x);
+	double m = 0;
+	for (sunindextype i = 0, n = length_of(x); i < n; i++)
+		if (fabs(xd[i]) > m)
+			m = fabs(xd[i]);
+	return m;
+}
+
+static realtype wsqrsum(N_Vector x, N_Vector w)
+{
+	const double *xd = data_of(x), *wd = data_of(w);
+	double s = 0;
+	for (sunindextype i = 0, n = length_of(x); i < n; i++)
+		s += (xd[i] * wd[i]) * (xd[i] * wd[i]);
+	return s;
+}
+
+static realtype wrms_norm(N_Vector x, N_Vector w)
+{
+	return sqrt(wsqrsum(x, w) / (double)length_of(x));
+}
+
+static realtype wrms_norm_mask(N_Vector x, N_Vector w, N_Vector id)
+{
+	const double *xd = data_of(x), *wd = data_of(w), *idd = data_of(id);
+	double s = 0;
+	for (sunindextype i = 0, n = length_of(x); i < n; i++)
+		if (idd[i] > 0)
+			s += (xd[i] * wd[i]) * (xd[i] * wd[i]);
+	return sqrt(s / (double)length_of(x));
+}
+
+static realtype minimum(N_Vector x)
+{
+	const double *xd = data_of(x);
+	double m = INFINITY;
+	for (sunindextype i = 0, n = length_of(x); i < n; i++)
+		if (xd[i] < m)
+			m = xd[i];
+	return m;
+}
+
+static void compare(realtype c, N_Vector x, N_Vector z)
+{
+	const double *xd = data_of(x);
+	double *zd = data_of(z);
+	for (sunindextype i = 0, n = length_of(z); i < n; i++)
+		zd[i] = fabs(xd[i]) >= c ? 1 : 0;
+}
+
+static booleantype inv_test(N_Vector x, N_Vector z)
+{
+	const double *xd = data_of(x);
+	double *zd = data_of(z);
+	booleantype ok = SUNTRUE;
+	for (sunindextype i = 0, n = length_of(z); i < n; i++) {
+		if (xd[i] == 0)
+			ok = SUNFALSE;
+		else
+			zd[i] = 1 / xd[i];
+	}
+	return ok;
+}
+
+/* z = sum_k c[k] X[k] (z may be one of the X), LANES components at a time
+ * in registers. */
+static int linear_combination(int nvec, realtype *c, N_Vector *X, N_Vector z)
+{
+	enum { MAX_GATHERED = 32 };
+	if (nvec > MAX_GATHERED) {
+		/* not from ERKStep with the tables here */
+		linear_combination(MAX_GATHERED, c, X, z);
+		for (int k = MAX_GATHERED; k < nvec; k++)
+			linear_sum(1, z, c[k], X[k], z);
+		return 0;
+	}
+	const double *x[MAX_GATHERED];
+	for (int k = 0; k < nvec; k++)
+		x[k] = data_of(X[k]);
+	double *zd = data_of(z);
+	for (sunindextype i = 0, n = padded_of(z); i < n; i += LANES) {
+		double acc[LANES];
+		for (int l = 0; l < LANES; l++)
+			acc[l] = c[0] * x[0][i + l];
+		for (int k = 1; k < nvec; k++)
+			for (int l = 0; l < LANES; l++)
+				acc[l] += c[k] * x[k][i + l];
+		for (int l = 0; l < LANES; l++)
+			zd[i + l] = acc[l];
+	}
+	return 0;
+}
+
+/* Z[k] = a[k] x + Y[k] */
+static int scale_add_multi(int nvec, realtype *a, N_Vector x, N_Vector *Y, N_Vector *Z)
+{
+	const double *xd = data_of(x);
+	for (int k = 0; k < nvec; k++) {
+		const double *yd = data_of(Y[k]);
+		double *zd = data_of(Z[k]);
+		for (sunindextype i = 0, n = length_of(x); i < n; i++)
+			zd[i] = a[k] * xd[i] + yd[i];
+	}
+	return 0;
+}
+
+static N_Vector make(sunindextype n, SUNContext sunctx, N_Vector ops_from)
+{
+	N_Vector v = N_VNewEmpty(sunctx);
+	if (!v)
+		return NULL;
+	if (ops_from) {
+		if (N_VCopyOps(ops_from, v)) {
+			N_VFreeEmpty(v);
+			return NULL;
+		}
+	} else {
+		struct _generic_N_Vector_Ops *o = v->ops;
+		o->nvgetvectorid = get_id;
+		o->nvclone = clone;
+		o->nvdestroy = destroy;
+		o->nvspace = space;
+		o->nvgetarraypointer = get_array;
+		o->nvgetlength = get_length;
+		o->nvlinearsum = linear_sum;
+		o->nvconst = constant;
+		o->nvprod = prod;
+		o->nvdiv = divide;
+		o->nvscale = scale;
+		o->nvabs = absolute;
+		o->nvinv = inverse;
+		o->nvaddconst = add_const;
+		o->nvdotprod = dot;
+		o->nvmaxnorm = max_norm;
+		o->nvwrmsnorm = wrms_norm;
+		o->nvwrmsnormmask = wrms_norm_mask;
+		o->nvmin = minimum;
+		o->nvcompare = compare;
+		o->nvinvtest = inv_test;
+		o->nvlinearcombination = linear_combination;
+		o->nvscaleaddmulti = scale_add_multi;
+		o->nvdotprodlocal = dot;
+		o->nvmaxnormlocal = max_norm;
+		o->nvminlocal = minimum;
+		o->nvwsqrsumlocal = wsqrsum;
+		o->nvinvtestlocal = inv_test;
+	}
+	sunindextype padded = (n + LANES - 1) / LANES * LANES;
+	struct content *c = calloc(1, sizeof *c + (size_t)padded * sizeof(double));
+	if (!c) {
+		N_VFreeEmpty(v);
+		return NULL;
+	}
+	c->n = n;
+	c->padded = padded;
+	v->content = c;
+	return v;
+}
+
+N_Vector cvt_nvector_new(int n, SUNContext sunctx)
+{
+	return make(n, sunctx, NULL);
+}
