@@ -1,7 +1,19 @@
 #!/bin/sh
-# make bench: prints the speed figures; asserts nothing (shared, noisy machines).
+# make bench: prints the speed figures of issue 9; asserts nothing (shared,
+# noisy machines). bench_run: the default run in process and the binary's
+# process figures; callgrind (when valgrind is installed): instructions of
+# one default summary run (bench_once only, start-up excluded); then every
+# tests/bench-*.sh (the sweep).
 BUILD=${BUILD:-build}
 "$BUILD/bench_run" "$BUILD/cvtbench" || exit 1
+if command -v valgrind >/dev/null 2>&1; then
+	out=$(mktemp "${TMPDIR:-/tmp}/cvtbench-callgrind.XXXXXX")
+	if valgrind --tool=callgrind --callgrind-out-file="$out" --toggle-collect=bench_once \
+		"$BUILD/bench_run" --once >/dev/null 2>&1; then
+		awk '/^(summary|totals):/ { printf "default run, doc/MODEL.md summary keys: %.2fM instructions (callgrind)\n", $2 / 1e6; exit }' "$out"
+	fi
+	rm -f "$out"
+fi
 for extra in tests/bench-*.sh; do
 	[ -f "$extra" ] && BUILD=$BUILD sh "$extra"
 done

@@ -1,4 +1,5 @@
 #include "cvtbench/analysis/summary.h"
+#include "cvtbench/core/channels.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -66,20 +67,22 @@ static void analysis_finish(struct cvt_summary *s)
 static void on_sample(void *ctx, const struct cvt_point *pt)
 {
 	struct cvt_summary *s = ctx;
-	if (pt->T_s > s->peak_torque) {
-		s->peak_torque = pt->T_s;
-		s->t_peak_torque = pt->t;
-	}
-	if (pt->y[CVT_Y_TWIST] > s->peak_twist) {
-		s->peak_twist = pt->y[CVT_Y_TWIST];
-		s->t_peak_twist = pt->t;
-	}
 	analysis_sample(s, pt);
 	s->samples++;
 }
 
+static cvt_peak_fn channel(const char *name)
+{
+	return cvt_channel_table(NULL)[cvt_channel_find(name)].get;
+}
+
 int cvt_summary_attach(struct cvt_summary *s, struct cvt_sim *sim, struct cvt_error *err)
 {
+	if (cvt_sim_add_peak(sim, CVT_SUMMARY_GRID, channel("torque"), &s->torque_peak, err) ||
+	    cvt_sim_add_peak(sim, CVT_SUMMARY_GRID, channel("twist"), &s->twist_peak, err))
+		return -1;
+	if (s->keys_only)
+		return 0;
 	return cvt_sim_add_sampler(sim, CVT_SUMMARY_GRID, CVT_SAMPLE_LIGHT, on_sample, s, err);
 }
 
@@ -97,6 +100,16 @@ void cvt_summary_finish(struct cvt_summary *s, struct cvt_sim *sim)
 	s->energy_engine = pt.ledger[CVT_L_ENGINE];
 	s->loss_cvt = pt.ledger[CVT_L_CVT];
 	s->loss_damper = pt.ledger[CVT_L_DAMPER];
+	s->peak_torque = s->torque_peak.value;
+	s->t_peak_torque = s->torque_peak.t;
+	s->peak_twist = s->twist_peak.value;
+	s->t_peak_twist = s->twist_peak.t;
+	if (s->keys_only) {
+		s->min_twist = s->peak_power_wheel = s->t_ramp_end = s->settle_time = s->osc_freq_hz = NAN;
+		s->energy_recovered = NAN;
+		cvt_summary_release(s);
+		return;
+	}
 	analysis_finish(s);
 }
 

@@ -114,6 +114,12 @@ int cvt_model_init_with(struct cvt_model *m, const struct cvt_params *p,
 	m->ny = m->nmotion + m->nledger;
 	for (int k = 0; k < m->ncomp; k++) {
 		const struct cvt_component *c = m->comp[k];
+		if (c->kinematics)
+			m->kin[m->nkin++] = (unsigned char)k;
+		if (c->dynamics)
+			m->dyn[m->ndyn++] = (unsigned char)k;
+		if (c->derivs)
+			m->der[m->nder++] = (unsigned char)k;
 		for (int j = 0; j < c->nstates; j++)
 			m->abs_floor[m->slots[k].y + j] = c->states[j].abs_floor;
 		for (int j = 0; j < c->nledger; j++)
@@ -156,12 +162,10 @@ void cvt_model_quantities(const struct cvt_model *m, double t, const double *y,
 			  struct cvt_quantities *q)
 {
 	q->t = t;
-	for (int k = 0; k < m->ncomp; k++)
-		if (m->comp[k]->kinematics)
-			m->comp[k]->kinematics(m, &m->slots[k], t, y, q);
-	for (int k = 0; k < m->ncomp; k++)
-		if (m->comp[k]->dynamics)
-			m->comp[k]->dynamics(m, &m->slots[k], q);
+	for (int k = 0; k < m->nkin; k++)
+		m->comp[m->kin[k]]->kinematics(m, &m->slots[m->kin[k]], t, y, q);
+	for (int k = 0; k < m->ndyn; k++)
+		m->comp[m->dyn[k]]->dynamics(m, &m->slots[m->dyn[k]], q);
 }
 
 int cvt_model_rhs(const struct cvt_model *m, double t, const double *y, double *dy)
@@ -169,13 +173,13 @@ int cvt_model_rhs(const struct cvt_model *m, double t, const double *y, double *
 	struct cvt_quantities q;
 	cvt_model_quantities(m, t, y, &q);
 	double *dl = dy + m->nmotion;
-	for (int k = 0; k < m->ncomp; k++)
-		if (m->comp[k]->derivs)
-			m->comp[k]->derivs(m, &m->slots[k], &q, dy, dl);
+	for (int k = 0; k < m->nder; k++)
+		m->comp[m->der[k]]->derivs(m, &m->slots[m->der[k]], &q, dy, dl);
+	/* 0 * v is NAN exactly when v is not finite: one test for all */
+	double probe = 0;
 	for (int k = 0; k < m->ny; k++)
-		if (!isfinite(dy[k]))
-			return 1;
-	return 0;
+		probe += 0 * dy[k];
+	return probe == 0 ? 0 : 1;
 }
 
 /* ---- events and stops ---- */

@@ -34,12 +34,27 @@
 #define STEP_BUDGET_PER_SECOND 50000.0
 #define STIFF_RATE 2000.0  /* 1/s: above it, BDF (the default case: ~10) */
 
+/* A peak tracker's screen of the current step (see screen_step). */
+struct screen {
+	double ta, tb;        /* the step it belongs to */
+	long segment;         /* and its segment (sim->segments) */
+	double gb, db;        /* value and rate at tb, for the next step's ta */
+	int usable;           /* a step with a usable bound */
+	double h, c[4];       /* cubic in s = (t - ta) / h */
+	double hi;            /* the cubic's maximum on the step */
+	double crude;         /* margin before the midpoint check */
+	double margin;        /* after it (NAN: not checked yet) */
+};
+
 struct sampler {
 	double every;
 	long k;              /* index of the next sample */
 	unsigned flags;
-	cvt_sample_fn fn;
+	cvt_sample_fn fn;    /* a sampler, or */
 	void *ctx;
+	cvt_peak_fn get;     /* a peak tracker */
+	struct cvt_peak *peak;
+	struct screen scr;
 };
 
 struct cvt_sim {
@@ -57,6 +72,7 @@ struct cvt_sim {
 	int switch_at_stop;
 	int started;          /* a step has been taken: initial state is fixed */
 	int nroots;
+	long segments;        /* segments started so far */
 	double ycur[CVT_MAX_STATES];
 
 	double stored0;       /* stored energy at t = 0 */
@@ -105,6 +121,7 @@ static int restart(struct cvt_sim *sim, struct cvt_error *err)
 		return solver_error(sim, err);
 	sim->t_seg = sim->tn = sim->t;
 	sim->restart_pending = 0;
+	sim->segments++;
 	return 0;
 }
 
@@ -165,6 +182,21 @@ int cvt_sim_add_sampler(struct cvt_sim *sim, double every, unsigned flags,
 	return 0;
 }
 
+int cvt_sim_add_peak(struct cvt_sim *sim, double every, cvt_peak_fn get, struct cvt_peak *out,
+		     struct cvt_error *err)
+{
+	if (cvt_sim_add_sampler(sim, every, CVT_SAMPLE_LIGHT, NULL, NULL, err))
+		return -1;
+	struct sampler *s = &sim->samplers[sim->nsamplers - 1];
+	s->get = get;
+	s->peak = out;
+	s->scr.ta = s->scr.tb = NAN;
+	out->value = -INFINITY;
+	out->t = NAN;
+	out->exact = out->screened = 0;
+	return 0;
+}
+
 double cvt_sim_time(const struct cvt_sim *sim) { return sim->t; }
 const struct cvt_params *cvt_sim_params(const struct cvt_sim *sim) { return &sim->model.p; }
 const struct cvt_model *cvt_sim_model(const struct cvt_sim *sim) { return &sim->model; }
@@ -193,12 +225,176 @@ static void state_at(struct cvt_sim *sim, double t, double *y)
 	state_at_n(sim, t, y, sim->ny);
 }
 
+/* The value of a peak tracker's quantity at (t, y). */
+static double peak_value(const struct cvt_sim *sim, const struct sampler *s, double t, const double *y)
+{
+	struct cvt_point pt;
+	cvt_model_point(&sim->model, t, y, 0, 0, &pt);
+	return s->get(&pt);
+}
+
+/* d/dt of the quantity g along the solution at (t, y), y' = f: a forward
+ * difference along the flow (g smooth within a segment; a relative error
+ * of ~1e-6 is plenty for a screen). */
+static double peak_rate(const struct cvt_sim *sim, const struct sampler *s, double t, const double *y,
+			const double *f, double g, double h)
+{
+	double yp[CVT_MAX_STATES], d = 1e-6 * h;
+	for (int k = 0; k < sim->model.nmotion; k++)
+		yp[k] = y[k] + d * f[k];
+	return (peak_value(sim, s, t + d, yp) - g) / d;
+}
+
+static double cubic(const double *c, double u)
+{
+	return ((c[3] * u + c[2]) * u + c[1]) * u + c[0];
+}
+
+/*
+ * Prepares a tracker's screen of the last step [ta, tb]: the cubic H
+ * through the quantity's values and rates at both ends, and its maximum
+ * and range there. Its error on a smooth quantity is (w h)^4 / 384 of the
+ * amplitude for a mode of frequency w, under 1/4 of H's range on the step
+ * for w h < 3 (the integrator keeps w h well below that), so the crude
+ * margin is a quarter of the range; where that does not rule the step out,
+ * the error is measured at the midpoint against the integrator's own
+ * continuous extension and the margin becomes 4 times it plus that
+ * extension's error.
+ */
+static void screen_step(struct cvt_sim *sim, struct sampler *s)
+{
+	struct screen *sc = &s->scr;
+	double prev_tb = sc->tb;
+	sc->ta = cvt_integrator_step_start(sim->it);
+	sc->tb = sim->tn;
+	sc->h = sc->tb - sc->ta;
+	sc->usable = sc->h > 0 && !sim->restart_pending;
+	if (!sc->usable) {
+		sc->segment = -1;
+		return;
+	}
+	int ta_was_tb = prev_tb == sc->ta;
+	const double *yb = cvt_integrator_state(sim->it);
+	double ga, da;
+	if (sc->segment == sim->segments && ta_was_tb) {
+		/* the previous step's end, in the same segment */
+		ga = sc->gb;
+		da = sc->db;
+	} else {
+		const double *ya = cvt_integrator_start_state(sim->it);
+		ga = peak_value(sim, s, sc->ta, ya);
+		da = peak_rate(sim, s, sc->ta, ya, cvt_integrator_start_derivative(sim->it), ga, sc->h);
+	}
+	double gb = peak_value(sim, s, sc->tb, yb);
+	double db = peak_rate(sim, s, sc->tb, yb, cvt_integrator_derivative(sim->it), gb, sc->h);
+	sc->segment = sim->segments;
+	sc->gb = gb;
+	sc->db = db;
+	da *= sc->h;
+	db *= sc->h;
+	/* Hermite basis in s = (t - ta) / h */
+	sc->c[0] = ga;
+	sc->c[1] = da;
+	sc->c[2] = 3 * (gb - ga) - 2 * da - db;
+	sc->c[3] = 2 * (ga - gb) + da + db;
+	double hi = fmax(ga, gb), lo = fmin(ga, gb);
+	/* H'(u) = c1 + 2 c2 u + 3 c3 u^2: its roots inside (0, 1) */
+	double qa = 3 * sc->c[3], qb = 2 * sc->c[2], qc = sc->c[1];
+	double roots[2];
+	int nr = 0;
+	if (qa != 0) {
+		double disc = qb * qb - 4 * qa * qc;
+		if (disc >= 0) {
+			double r = sqrt(disc);
+			roots[nr++] = (-qb - r) / (2 * qa);
+			roots[nr++] = (-qb + r) / (2 * qa);
+		}
+	} else if (qb != 0) {
+		roots[nr++] = -qc / qb;
+	}
+	for (int k = 0; k < nr; k++) {
+		if (roots[k] > 0 && roots[k] < 1) {
+			double v = cubic(sc->c, roots[k]);
+			hi = fmax(hi, v);
+			lo = fmin(lo, v);
+		}
+	}
+	if (!isfinite(hi) || !isfinite(lo)) {
+		sc->usable = 0;
+		return;
+	}
+	sc->hi = hi;
+	sc->crude = 0.25 * (hi - lo) + 1e-9 * fmax(fabs(hi), fabs(lo));
+	sc->margin = NAN;
+}
+
+/* The margin after the midpoint check (once per step). */
+static double screen_margin(struct cvt_sim *sim, struct sampler *s)
+{
+	struct screen *sc = &s->scr;
+	if (isnan(sc->margin)) {
+		double y[CVT_MAX_STATES], tm = sc->ta + 0.5 * sc->h;
+		cvt_integrator_state_fast(sim->it, tm, y, sim->model.nmotion);
+		double g = peak_value(sim, s, tm, y), scale = fmax(fabs(g), fabs(sc->c[0]));
+		/* the extension's own error: ~1e-5 of the floors at the default
+		 * rtol (integrator.h); 1e-4 of the value covers it */
+		sc->margin = 4 * fabs(cubic(sc->c, 0.5) - g) + 1e-4 * scale + 1e-12;
+		if (!isfinite(sc->margin))
+			sc->usable = 0;
+	}
+	return sc->margin;
+}
+
+/* The screen of the last step, made once per step. */
+static struct screen *screen_of_step(struct cvt_sim *sim, struct sampler *s)
+{
+	struct screen *sc = &s->scr;
+	if (sc->tb != sim->tn || sc->ta != cvt_integrator_step_start(sim->it) || sc->segment != sim->segments)
+		screen_step(sim, s);
+	return sc;
+}
+
+/* Whether the whole step is ruled out for a new peak. */
+static int step_ruled_out(struct cvt_sim *sim, struct sampler *s)
+{
+	struct screen *sc = screen_of_step(sim, s);
+	return sc->usable && s->peak->value > -INFINITY && sc->hi + sc->crude < s->peak->value;
+}
+
+/* Whether the tracker's grid point at te may hold a new peak. */
+static int may_peak(struct cvt_sim *sim, struct sampler *s, double te)
+{
+	struct screen *sc = screen_of_step(sim, s);
+	double peak = s->peak->value;
+	if (!sc->usable || !(peak > -INFINITY))
+		return 1;
+	if (sc->hi + sc->crude < peak)
+		return 0;
+	double margin = screen_margin(sim, s);
+	if (!sc->usable)
+		return 1;
+	return cubic(sc->c, (te - sc->ta) / sc->h) + margin >= peak;
+}
+
 /* Delivers every sample before `limit` (or at it, when inclusive). */
 static void emit_samples(struct cvt_sim *sim, double limit, int inclusive)
 {
 	double tol = time_tol(limit);
 	for (int k = 0; k < sim->nsamplers; k++) {
 		struct sampler *s = &sim->samplers[k];
+		if (s->peak && !inclusive && !sim->restart_pending) {
+			/* the grid points before limit all lie in the last step:
+			 * when it cannot hold a new peak, pass them at once */
+			long first = s->k, end = (long)ceil((limit - tol) / s->every);
+			while ((double)end * s->every < limit - tol)
+				end++;
+			while (end > first && (double)(end - 1) * s->every >= limit - tol)
+				end--;
+			if (end > first && step_ruled_out(sim, s)) {
+				s->peak->screened += end - first;
+				s->k = end;
+			}
+		}
 		for (;;) {
 			double ts = (double)s->k * s->every;
 			if (inclusive ? ts > limit + tol : ts >= limit - tol)
@@ -207,11 +403,24 @@ static void emit_samples(struct cvt_sim *sim, double limit, int inclusive)
 			struct cvt_point pt;
 			double te = ts < sim->t_seg ? sim->t_seg : ts > sim->tn ? sim->tn : ts;
 			int light = (s->flags & CVT_SAMPLE_LIGHT) != 0;
+			s->k++;
+			if (s->peak && !may_peak(sim, s, te)) {
+				s->peak->screened++;
+				continue;
+			}
 			state_at_n(sim, te, y, light ? sim->model.nmotion : sim->ny);
 			cvt_model_point(&sim->model, te, y, !light, (s->flags & CVT_SAMPLE_GEOMETRY) != 0, &pt);
 			pt.t = ts;
-			s->fn(s->ctx, &pt);
-			s->k++;
+			if (s->peak) {
+				double v = s->get(&pt);
+				s->peak->exact++;
+				if (v > s->peak->value) {
+					s->peak->value = v;
+					s->peak->t = ts;
+				}
+			} else {
+				s->fn(s->ctx, &pt);
+			}
 		}
 	}
 }

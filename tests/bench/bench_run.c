@@ -1,18 +1,26 @@
 /*
- * make bench: figures for the default 21 s run. Prints, never asserts.
- *   - CPU time per run, summary only, in process: median of RUNS runs
- *   - CPU time and peak RSS of the real binary (wait4 rusage):
- *     `run --summary` and `run --csv /dev/null --every 0.001`
- *   - CVODE steps and right-hand-side evaluations
+ * make bench: the issue-9 figures for the default 21 s run. Prints, never
+ * asserts. Medians of RUNS runs, CPU time unless marked wall:
+ *   - in process: the study's summary keys alone (keys_only: screened peak
+ *     trackers, no 1 ms sampler), then with the analysis metrics; steps,
+ *     right-hand-side evaluations, grid points evaluated exactly;
+ *   - the binary (wait4 rusage): `run --summary` against /bin/true, its
+ *     peak RSS, and `run --csv /dev/null --every 0.001` against formatting
+ *     the same numbers alone (in process, %.10g as cli_run.c does).
+ * `bench_run --once` makes one summary run in bench_once() (for callgrind's
+ * --toggle-collect, tests/bench.sh).
  */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
 
 #include "cvtbench/analysis/summary.h"
+#include "cvtbench/core/channels.h"
 
 #define RUNS 41
 
@@ -20,6 +28,12 @@ static int cmp(const void *a, const void *b)
 {
 	double x = *(const double *)a, y = *(const double *)b;
 	return (x > y) - (x < y);
+}
+
+static double median(double *t, int n)
+{
+	qsort(t, (size_t)n, sizeof t[0], cmp);
+	return t[n / 2];
 }
 
 static double cpu_ms(void)
@@ -34,7 +48,8 @@ static int child(char *const argv[], double *cpu, long *rss_kb)
 	fflush(stdout); /* or the child's copy of the buffer prints it again */
 	pid_t pid = fork();
 	if (pid == 0) {
-		freopen("/dev/null", "w", stdout);
+		if (!freopen("/dev/null", "w", stdout))
+			_exit(127);
 		execv(argv[0], argv);
 		_exit(127);
 	}
@@ -47,50 +62,142 @@ static int child(char *const argv[], double *cpu, long *rss_kb)
 	return WIFEXITED(status) && WEXITSTATUS(status) == 0 ? 0 : -1;
 }
 
-/* Median CPU ms of RUNS default runs; with_metrics adds the analysis keys'
- * histories and spectrum (settle_time, osc_freq_hz) to the summary. */
-static double median_run(const struct cvt_params *p, int with_metrics, struct cvt_summary *s)
+/* Median CPU ms and the largest peak RSS of RUNS runs of argv (-1: failed). */
+static double median_child(char *const argv[], long *rss_kb)
+{
+	double t[RUNS];
+	*rss_kb = 0;
+	for (int r = 0; r < RUNS; r++) {
+		long rss;
+		if (child(argv, &t[r], &rss))
+			return -1;
+		if (rss > *rss_kb)
+			*rss_kb = rss;
+	}
+	return median(t, RUNS);
+}
+
+/* One default run with the summary (metrics: the analysis keys too). */
+void bench_once(const struct cvt_params *p, int metrics, struct cvt_summary *s);
+void bench_once(const struct cvt_params *p, int metrics, struct cvt_summary *s)
+{
+	struct cvt_sim *sim;
+	if (cvt_sim_create(&sim, p, NULL))
+		exit(1);
+	cvt_summary_init(s);
+	s->keys_only = !metrics;
+	if (cvt_summary_attach(s, sim, NULL) || cvt_sim_advance(sim, p->t_end, 1, NULL))
+		exit(1);
+	cvt_sim_flush(sim);
+	cvt_summary_finish(s, sim);
+	cvt_sim_free(sim);
+}
+
+static double median_run(const struct cvt_params *p, int metrics, struct cvt_summary *s)
 {
 	double t[RUNS];
 	for (int r = 0; r < RUNS; r++) {
 		double t0 = cpu_ms();
-		struct cvt_sim *sim;
-		if (cvt_sim_create(&sim, p, NULL))
-			exit(1);
-		cvt_summary_init(s);
-		s->no_history = !with_metrics;
-		cvt_summary_attach(s, sim, NULL);
-		if (cvt_sim_advance(sim, p->t_end, 1, NULL))
-			exit(1);
-		cvt_sim_flush(sim);
-		cvt_summary_finish(s, sim);
-		cvt_sim_free(sim);
+		bench_once(p, metrics, s);
 		t[r] = cpu_ms() - t0;
 	}
-	qsort(t, RUNS, sizeof t[0], cmp);
-	return t[RUNS / 2];
+	return median(t, RUNS);
+}
+
+/* The CSV's numbers: every channel of every 1 ms sample. */
+struct table {
+	double *v;
+	size_t rows, cols, cap;
+};
+
+static void keep_row(void *ctx, const struct cvt_point *pt)
+{
+	struct table *tb = ctx;
+	size_t n;
+	const struct cvt_channel_info *ch = cvt_channel_table(&n);
+	if (tb->rows == tb->cap) {
+		tb->cap = tb->cap ? 2 * tb->cap : 4096;
+		tb->v = realloc(tb->v, tb->cap * n * sizeof *tb->v);
+		if (!tb->v)
+			exit(1);
+	}
+	for (size_t k = 0; k < n; k++)
+		tb->v[tb->rows * n + k] = ch[k].get(pt);
+	tb->cols = n;
+	tb->rows++;
+}
+
+/* Median CPU ms of formatting the table as cli_run.c's rows into /dev/null. */
+static double median_format(const struct table *tb)
+{
+	FILE *fp = fopen("/dev/null", "w");
+	if (!fp)
+		return -1;
+	double t[RUNS];
+	for (int r = 0; r < RUNS; r++) {
+		double t0 = cpu_ms();
+		for (size_t i = 0; i < tb->rows; i++) {
+			char row[1024];
+			size_t used = 0;
+			for (size_t k = 0; k < tb->cols; k++) {
+				int n = snprintf(row + used, sizeof row - used, "%s%.10g", k ? "," : "",
+						 tb->v[i * tb->cols + k]);
+				if (n > 0 && (size_t)n < sizeof row - used)
+					used += (size_t)n;
+			}
+			row[used++] = '\n';
+			fwrite(row, 1, used, fp);
+		}
+		fflush(fp);
+		t[r] = cpu_ms() - t0;
+	}
+	fclose(fp);
+	return median(t, RUNS);
 }
 
 int main(int argc, char **argv)
 {
-	const char *bin = argc > 1 ? argv[1] : "build/cvtbench";
 	struct cvt_params p;
 	struct cvt_summary s;
 	cvt_params_default(&p);
-	double keys8 = median_run(&p, 0, &s);
+	if (argc > 1 && !strcmp(argv[1], "--once")) {
+		bench_once(&p, 0, &s);
+		return 0;
+	}
+	const char *bin = argc > 1 ? argv[1] : "build/cvtbench";
+	double keys = median_run(&p, 0, &s);
+	printf("default run, doc/MODEL.md summary keys, in process: median %.3f ms CPU (%d runs; target <= 0.4 ms)\n",
+	       keys, RUNS);
+	printf("  steps %ld, rhs evaluations %ld, energy residual %.2g; grid points evaluated exactly: "
+	       "%ld + %ld of 2 x %ld\n", s.steps, s.rhs_evals, s.energy_residual, s.torque_peak.exact,
+	       s.twist_peak.exact, s.torque_peak.exact + s.torque_peak.screened);
 	double all = median_run(&p, 1, &s);
-	printf("default run, MODEL.md summary keys, in process: median %.3f ms CPU (%d runs; target <= 0.75 ms)\n",
-	       keys8, RUNS);
-	printf("default run, all summary keys (with the analysis metrics): median %.3f ms CPU\n", all);
-	printf("CVODE steps %ld, rhs evaluations %ld, energy residual %.2g\n", s.steps, s.rhs_evals,
-	       s.energy_residual);
-	double cpu;
-	long rss;
+	printf("default run, all summary keys (with the analysis metrics): median %.3f ms CPU, %ld rhs evaluations\n",
+	       all, s.rhs_evals);
+
+	long rss, rss_true;
+	char *truth[] = { "/bin/true", NULL };
 	char *summary[] = { (char *)bin, "run", "--summary", NULL };
 	char *csv[] = { (char *)bin, "run", "--csv", "/dev/null", "--every", "0.001", NULL };
-	if (child(summary, &cpu, &rss) == 0)
-		printf("cvtbench run --summary: %.1f ms CPU, peak RSS %ld kB (target <= 4096 kB)\n", cpu, rss);
-	if (child(csv, &cpu, &rss) == 0)
-		printf("cvtbench run --csv /dev/null --every 0.001: %.1f ms CPU, peak RSS %ld kB\n", cpu, rss);
+	double c_true = median_child(truth, &rss_true);
+	double c_summary = median_child(summary, &rss);
+	if (c_true >= 0 && c_summary >= 0)
+		printf("cvtbench run --summary: %.2f ms CPU, /bin/true %.2f ms: %.2f ms more (target <= 1.5 ms); "
+		       "peak RSS %ld kB (target <= 4096 kB)\n", c_summary, c_true, c_summary - c_true, rss);
+
+	struct table tb = { 0 };
+	struct cvt_sim *sim;
+	if (cvt_sim_create(&sim, &p, NULL) || cvt_sim_add_sampler(sim, 1e-3, 1, keep_row, &tb, NULL) ||
+	    cvt_sim_advance(sim, p.t_end, 1, NULL))
+		return 1;
+	cvt_sim_flush(sim);
+	cvt_sim_free(sim);
+	double c_format = median_format(&tb);
+	double c_csv = median_child(csv, &rss);
+	if (c_csv >= 0 && c_format > 0)
+		printf("cvtbench run --csv /dev/null --every 0.001: %.2f ms CPU; formatting its %zu x %zu numbers "
+		       "alone %.2f ms: %.2fx (target <= 1.3x; %.2fx without /bin/true's %.2f ms)\n", c_csv,
+		       tb.rows, tb.cols, c_format, c_csv / c_format, (c_csv - c_true) / c_format, c_true);
+	free(tb.v);
 	return 0;
 }

@@ -30,6 +30,11 @@ struct cvt_summary {
 	double min_twist, peak_power_wheel, t_ramp_end, settle_time, osc_freq_hz;
 	double energy_engine, energy_recovered, loss_cvt, loss_damper;
 	int no_history;
+	/* 1 between init and attach: only doc/MODEL.md's keys; no 1 ms sampler
+	 * runs and the analysis keys are NaN (the peaks come from screened
+	 * peak trackers, cvt_sim_add_peak, in either case) */
+	int keys_only;
+	struct cvt_peak torque_peak, twist_peak;
 	struct cvt_pos_integral recovered;   /* of max(0, -T_p wf) */
 	struct cvt_ramp_tracker ramp;
 	struct cvt_history torque_hist, twist_hist;

@@ -143,6 +143,10 @@ struct cvt_model {
 	struct cvt_slots slots[CVT_MAX_COMPONENTS];
 	int ny, nmotion, nledger, nevents_declared;
 	double abs_floor[CVT_MAX_STATES];
+	/* the right-hand side's passes: the components that take part, in
+	 * model order (indices into comp[]) */
+	int nkin, ndyn, nder;
+	unsigned char kin[CVT_MAX_COMPONENTS], dyn[CVT_MAX_COMPONENTS], der[CVT_MAX_COMPONENTS];
 	/* events watched in the current segment (cvt_model_begin_segment) */
 	int nevents;
 	int event_id[CVT_MAX_EVENTS];     /* declared index */

@@ -54,6 +54,26 @@ void cvt_sim_free(struct cvt_sim *sim);
 int cvt_sim_add_sampler(struct cvt_sim *sim, double every, unsigned flags,
 			cvt_sample_fn fn, void *ctx, struct cvt_error *err);
 
+/*
+ * The largest value of get(point) on the grid t = k * every from now on,
+ * exactly as a sampler on that grid (flags CVT_SAMPLE_LIGHT) would find it
+ * (the first grid time where it is reached, its value bit for bit), but
+ * without evaluating every grid point: each step's grid points are screened
+ * with a cheap bound (a cubic through the step's end values and rates, its
+ * error measured at the step's midpoint) and only the points that could
+ * hold a new peak are evaluated exactly. get must be a smooth function of
+ * the point within a segment (a channel's value). *out is reset here and
+ * must outlive the run; out->value is -INFINITY until the first sample.
+ */
+struct cvt_peak {
+	double value, t;
+	long exact;      /* grid points evaluated exactly */
+	long screened;   /* grid points the bound ruled out */
+};
+typedef double (*cvt_peak_fn)(const struct cvt_point *pt);
+int cvt_sim_add_peak(struct cvt_sim *sim, double every, cvt_peak_fn get, struct cvt_peak *out,
+		     struct cvt_error *err);
+
 double cvt_sim_time(const struct cvt_sim *sim);
 const struct cvt_params *cvt_sim_params(const struct cvt_sim *sim);
 const struct cvt_model *cvt_sim_model(const struct cvt_sim *sim);
