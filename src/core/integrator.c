@@ -11,30 +11,69 @@
  * assumption true and costs nothing: its derivative is the next step's
  * first stage.
  *
- * Dense output (state_at) and event location do not use ARKODE's Hermite
- * interpolant (degree <= 5, not accurate enough at these step sizes): for a
- * step in which the solution is read, the step's stages are computed again
- * from (t_{n-1}, y_{n-1}, h) with the same table (ERKStep does not expose
- * them), plus DOP853's three dense-output stages, and the 7th-order
- * continuous extension is evaluated. Only steps that are read pay for it.
+ * Measured on the study's default case (21 s, 10 states, rtol 1e-8, a
+ * throwaway driver of model.c through this interface; error = worst
+ * component at t_end relative to max(|y|, floor) against ERK8 at rtol
+ * 1e-14; instructions by callgrind for the whole process, of which ~0.7M
+ * are start-up):
+ *   DOP853 + the 13th stage  228 steps  2902 rhs  4.5e-9   6.1M instructions
+ *   DOP853, 12 stages        848 steps 10119 rhs  3.1e-6   (the bug above)
+ *   Fehlberg 13_7_8 + stage  203 steps  2701 rhs  1.0e-6   (tol as mapped here;
+ *                            290 steps  3806 rhs  9.7e-9   at rtol 1e-10)
+ *   Fehlberg 13_7_8          478 steps  6586 rhs  1.2e-6
+ *   CVODE BDF (for scale)   1986 steps  2604 rhs  1.5e-6
+ * DOP853 is the cheapest for the accuracy and has a 7th-order continuous
+ * extension of its own; Verner's 8(7) pair was not tried. ARKODE's other
+ * step-size controllers took as many or more steps for the same error.
+ * NVECTOR_SERIAL's linear combinations were 62% of a run's instructions
+ * (12.6M in all); the small vector of erk_nvector.c brings the run to 6.1M.
  *
- * Events (ERK8): the event functions are evaluated at every step's end; a
- * sign change in a watched direction is located on the continuous extension
- * and then refined by re-stepping from (t_{n-1}, y_{n-1}) to the root
- * (secant iteration on the events' values at the ends of those steps), so
- * the step ends at the root with the accuracy of a step ending there. The
- * integrator then resets ERKStep to that point (ERKStepReset keeps the step
- * size and the counters). As with CVODE, a double crossing inside one step
- * is not seen.
+ * Tolerance: BDF uses rtol as given. ERK8 uses tol = rtol^(2/3)
+ * (cvt_integrator_erk_tolerance): the pair's error estimator is of order
+ * 5, so it overestimates the 8th-order solution's error by orders of
+ * magnitude at these step sizes; with this map the global error stays near
+ * rtol (default case: 2.2e-7 at rtol 1e-7, 4.5e-9 at 1e-8, 8e-10 at 1e-10).
+ *
+ * The step's stages: ERKStep does not expose them, but it evaluates them
+ * through erk_rhs in order, so the last twelve evaluations of an accepted
+ * step are its stages 1..12 (checked by their times: take_stages), and a
+ * continuous extension costs only DOP853's three extra stages. Steps that
+ * are not read pay nothing.
+ *
+ * Readings (default case, 1-ms samples: rhs evaluations and instructions
+ * of the whole run, against 2902 and 6.1M without readings):
+ *   state_fast  DOP853's own extension: 3592 rhs, 12.2M. Its error against
+ *               the true solution is ~7x that of a stopped run on the twist
+ *               (7.9e-7 against 1.1e-7 of max(|twist|, 0.01)).
+ *   state_at    refined where needed (refine): 11721 rhs, 22.7M. Its error
+ *               against the true solution is that of a run stopped there
+ *               (twist 1.1e-7, twist rate 2.1e-6 against 2.0e-6 of its
+ *               0.1 rad/s floor). It differs from such a run by up to ~1e-6
+ *               of that floor because a stop can change which step ends
+ *               there (a clipped step may pass the error test where the
+ *               full one was rejected): the difference of two equally good
+ *               solutions, i.e. the local error the tolerance allows.
+ *   state_exact a step ending exactly at t: ~11 rhs a call; equal to a
+ *               stopped run whenever that run's last step starts where
+ *               this one's does.
+ *
+ * Events (ERK8): the event functions are evaluated at every step's end and
+ * at screen_points times inside it on the continuous extension; a sign
+ * change in a watched direction is located on the extension (Illinois) and
+ * refined by secant iteration on steps from (t_{n-1}, y_{n-1}) ending at
+ * the trial roots, so the step ends at the root with the accuracy of a
+ * step ending there (oscillator: event times within 1e-9 s of the exact
+ * crossings at rtol 1e-9). The integrator then resets ERKStep to that
+ * point (ERKStepReset keeps the step size and the counters). Screening
+ * costs 710 rhs and 2.4M instructions on the default case (two events).
  *
  * BDF: CVODE BDF with Newton iteration on a dense difference-quotient
  * Jacobian, its own root finding, and the Taylor form of its Nordsieck
- * interpolant for state_at (exactly CVODE's interpolant, built once a step).
+ * interpolant for the readings (exactly CVODE's interpolant, built once a
+ * step). Stepping on after a root restarts CVODE there.
  *
- * Tolerances: BDF uses the weights of the header with rtol as given. ERK8
- * uses cvt_integrator_erk_tolerance(rtol) instead of rtol: the pair's error
- * estimator is of order 5, so it overestimates the 8th-order solution's
- * error by orders of magnitude at these step sizes.
+ * Failures come back in words (solver_failed) with SUNDIALS' own message,
+ * which the error handlers route here instead of to stderr.
  */
 #include "cvtbench/core/integrator.h"
 
@@ -59,6 +98,8 @@
 #define ROOT_ITERATIONS 60     /* on the continuous extension (Illinois) */
 #define RESTEP_ITERATIONS 4    /* secant steps on re-stepped solutions */
 #define RING 16                /* >= the stages of a step */
+#define SCREEN_POINTS 4        /* default points inside a step for crossings that come back */
+#define SCREEN_MAX 16
 #define MAX_SUB 6              /* pieces of the refined extension */
 /* what state_at aims at, relative to max(|y|, floor): a quarter of the
  * contract's 1e-7, as the check is made at one point of the step */
@@ -87,11 +128,15 @@ struct cvt_integrator {
 	double *abs_floor;
 
 	int nroots, roots_cap;
+	int screen_points;       /* ERK: event screening inside a step */
 	cvt_roots_fn roots;
 	int *dir;
 	int *ref;                /* ERK: sign of g_k the next crossing leaves (0: not yet known) */
-	double *g;               /* scratch for event values */
-	double *g2;
+	double *g;               /* event values: at the step's end, */
+	double *g2;              /* a trial point's, */
+	double *t_found;         /* each crossing's time in the step, */
+	double *g_ahead, *g_behind; /* either side of a point (a slope), */
+	double *br_a, *br_ga, *br_b, *br_gb; /* and each crossing's bracket */
 
 	double t_prev, t;        /* the last step [t_prev, t] */
 	double *y_prev, *y;      /* states there */
@@ -255,7 +300,6 @@ static int own_rhs(struct cvt_integrator *it, double t, const double *y, double 
 	return bad;
 }
 
-/* TODO(measure): calibrated on the oscillator and the default case. */
 double cvt_integrator_erk_tolerance(double rtol)
 {
 	return pow(rtol, 2.0 / 3.0);
@@ -281,6 +325,7 @@ int cvt_integrator_create(struct cvt_integrator **out, int n, cvt_rhs_fn rhs, vo
 	it->rhs = rhs;
 	it->user = user;
 	it->tstop_set = NAN;
+	it->screen_points = SCREEN_POINTS;
 	if (SUNContext_Create(NULL, &it->sunctx)) {
 		free(it);
 		return cvt_error_set(err, "solver failed: cannot create a SUNDIALS context");
@@ -377,8 +422,7 @@ void cvt_integrator_free(struct cvt_integrator *it)
 	free(it->abs_floor); /* the start of the per-component block */
 	free(it->dir);
 	free(it->ref);
-	free(it->g);
-	free(it->g2);
+	free(it->g); /* the block of every per-event array but dir and ref */
 	SUNContext_Free(&it->sunctx);
 	free(it);
 }
@@ -478,13 +522,14 @@ int cvt_integrator_start(struct cvt_integrator *it, enum cvt_method method, doub
 		int *nr = realloc(it->ref, (size_t)nroots * sizeof *nr);
 		if (nr)
 			it->ref = nr;
-		double *ng = realloc(it->g, (size_t)nroots * sizeof *ng);
-		if (ng)
-			it->g = ng;
-		double *ng2 = realloc(it->g2, (size_t)nroots * sizeof *ng2);
-		if (ng2)
-			it->g2 = ng2;
-		if (!nd || !nr || !ng || !ng2)
+		double *ng = realloc(it->g, 9 * (size_t)nroots * sizeof *ng);
+		if (ng) {
+			double **slots[] = { &it->g, &it->g2, &it->t_found, &it->g_ahead, &it->g_behind,
+					     &it->br_a, &it->br_ga, &it->br_b, &it->br_gb };
+			for (size_t k = 0; k < sizeof slots / sizeof slots[0]; k++)
+				*slots[k] = ng + k * (size_t)nroots;
+		}
+		if (!nd || !nr || !ng)
 			return cvt_error_set(err, "out of memory");
 		it->roots_cap = nroots;
 	}
@@ -788,21 +833,61 @@ static void refined_eval(struct cvt_integrator *it, double t, double *y, int nco
 	dense_poly(it->sub_dense[j], it->sub_y0[j], (t - t0) / (t1 - t0), y, ncomp);
 }
 
-/* The watched crossings of the last step: found[k] = +1/-1; returns how
- * many. g holds the events at the step's end. */
-static int watched_crossings(const struct cvt_integrator *it, const double *g, int *found)
+/*
+ * The watched crossings of the last step: found[k] = +1/-1 and a bracket
+ * (br_a, br_b] of the first one; returns how many. The events are screened
+ * at screen_points equally spaced times inside the step on the continuous extension as well as
+ * at its end (it->g), so that a pair of crossings inside one step (an
+ * oscillating torque passing zero and back) is not missed; a crossing in
+ * an unwatched direction only moves the reference sign on.
+ */
+static int find_crossings(struct cvt_integrator *it, int *found, struct cvt_error *err)
 {
-	int count = 0;
-	for (int k = 0; k < it->nroots; k++) {
-		int s = sign_of(g[k]), r = it->ref[k];
+	int nr = it->nroots, count = 0;
+	double ta = it->t_prev;
+	if (it->roots(it->t_prev, it->y_prev, it->g2, it->user) < 0)
+		return cvt_error_set(err, "the event functions could not be evaluated at t = %.9g s", it->t_prev);
+	for (int k = 0; k < nr; k++) {
 		found[k] = 0;
-		if (r == 0 || s == r)
-			continue;
-		int d = r < 0 ? 1 : -1;
-		if (it->dir[k] == 0 || it->dir[k] == d) {
-			found[k] = d;
-			count++;
+		it->br_ga[k] = it->g2[k];
+		it->t_found[k] = it->ref[k]; /* the running sign */
+	}
+	int points = it->screen_points;
+	for (int j = 1; j <= points + 1 && count == 0; j++) {
+		double tb = j <= points ? it->t_prev + (it->t - it->t_prev) * j / (points + 1) : it->t;
+		const double *g = it->g;
+		if (j <= points) {
+			if (events_dense(it, tb, it->g_ahead) < 0)
+				return cvt_error_set(err, "the event functions could not be evaluated at t = %.9g s", tb);
+			g = it->g_ahead;
 		}
+		for (int k = 0; k < nr; k++) {
+			int r = (int)it->t_found[k], s = sign_of(g[k]);
+			if (s != 0 && s != r) {
+				int d = r < 0 ? 1 : -1;
+				if (r != 0 && (it->dir[k] == 0 || it->dir[k] == d)) {
+					found[k] = d;
+					it->br_a[k] = ta;
+					it->br_b[k] = tb;
+					it->br_gb[k] = g[k];
+					count++;
+				}
+				it->t_found[k] = s;
+			} else if (s == 0 && r != 0) {
+				/* landing exactly on zero counts as crossing */
+				int d = r < 0 ? 1 : -1;
+				if (it->dir[k] == 0 || it->dir[k] == d) {
+					found[k] = d;
+					it->br_a[k] = ta;
+					it->br_b[k] = tb;
+					it->br_gb[k] = 0;
+					count++;
+				}
+			}
+			if (!found[k])
+				it->br_ga[k] = g[k];
+		}
+		ta = tb;
 	}
 	return count;
 }
@@ -825,19 +910,16 @@ static int end_at_root(struct cvt_integrator *it, int *found, struct cvt_error *
 {
 	int n = it->n, nr = it->nroots, first = -1;
 	double *g_end = it->g, t_root = it->t;
-	double g_start[nr > 0 ? nr : 1];
-	if (it->roots(it->t_prev, it->y_prev, g_start, it->user) < 0)
-		return cvt_error_set(err, "the event functions could not be evaluated at t = %.9g s", it->t_prev);
-	double t_found[nr > 0 ? nr : 1];
+	double *t_found = it->t_found;
 	for (int k = 0; k < nr; k++) {
 		t_found[k] = INFINITY;
 		if (!found[k])
 			continue;
-		/* at t_prev g_k had the reference sign (or sat at zero) */
-		double ga = g_start[k];
-		if (sign_of(ga) != it->ref[k])
-			ga = it->ref[k] * fmax(fabs(ga), 1e-300);
-		t_found[k] = locate_dense(it, k, it->t_prev, ga, it->t, g_end[k]);
+		/* at br_a g_k had the side the crossing leaves (or sat at zero) */
+		double ga = it->br_ga[k];
+		if (sign_of(ga) != -found[k])
+			ga = -found[k] * fmax(fabs(ga), 1e-300);
+		t_found[k] = locate_dense(it, k, it->br_a[k], ga, it->br_b[k], it->br_gb[k]);
 		if (t_found[k] < t_root || first < 0) {
 			t_root = t_found[k];
 			first = k;
@@ -857,10 +939,9 @@ static int end_at_root(struct cvt_integrator *it, int *found, struct cvt_error *
 			if (isnan(Ga)) {
 				/* the slope of g along the continuous extension */
 				double dt = 1e-7 * (it->t - it->t_prev);
-				double g1[nr], g0[nr];
-				events_dense(it, tb + dt, g1);
-				events_dense(it, tb - dt, g0);
-				slope = (g1[first] - g0[first]) / (2 * dt);
+				events_dense(it, tb + dt, it->g_ahead);
+				events_dense(it, tb - dt, it->g_behind);
+				slope = (it->g_ahead[first] - it->g_behind[first]) / (2 * dt);
 			} else {
 				slope = (Gb - Ga) / (tb - ta);
 			}
@@ -985,7 +1066,10 @@ static int erk_step(struct cvt_integrator *it, double tstop, int *found, struct 
 	if (it->nroots) {
 		if (it->roots(it->t, it->y, it->g, it->user) < 0)
 			return cvt_error_set(err, "the event functions could not be evaluated at t = %.9g s", it->t);
-		if (watched_crossings(it, it->g, found))
+		int crossings = find_crossings(it, found, err);
+		if (crossings < 0)
+			return -1;
+		if (crossings)
 			return end_at_root(it, found, err);
 		follow_signs(it, it->g);
 	}
@@ -996,6 +1080,21 @@ static int erk_step(struct cvt_integrator *it, double tstop, int *found, struct 
 
 static int bdf_step(struct cvt_integrator *it, double tstop, int *found, struct cvt_error *err)
 {
+	if (it->resync) {
+		/* stepping on from a root: CVODE would look for the root again
+		 * right there (and may fail with "root found at and very near t");
+		 * a restart at the root with the last step size does not */
+		sunrealtype h = INITIAL_STEP;
+		CVodeGetLastStep(it->cvode, &h);
+		count_cvode(it);
+		memcpy(N_VGetArrayPointer(it->yv), it->y, (size_t)it->n * sizeof *it->y);
+		CHECK(it, CVodeReInit(it->cvode, it->t, it->yv), err);
+		CHECK(it, CVodeSetInitStep(it->cvode, h), err);
+		CHECK(it, CVodeRootInit(it->cvode, it->nroots, cvode_roots), err);
+		CHECK(it, CVodeSetRootDirection(it->cvode, it->dir), err);
+		it->tstop_set = NAN;
+		it->resync = 0;
+	}
 	if (set_stop(it, it->cvode, CVodeSetStopTime, tstop, err))
 		return -1;
 	double tret;
@@ -1011,6 +1110,7 @@ static int bdf_step(struct cvt_integrator *it, double tstop, int *found, struct 
 	}
 	if (flag == CV_ROOT_RETURN) {
 		CHECK(it, CVodeGetRootInfo(it->cvode, found), err);
+		it->resync = 1;
 		return CVT_STEP_ROOT;
 	}
 	return CVT_STEP_OK;
@@ -1063,6 +1163,11 @@ int cvt_integrator_step(struct cvt_integrator *it, double tstop, int *found, str
 				     "(while reading the solution inside the last step)", it->deferred_t);
 	}
 	return r;
+}
+
+void cvt_integrator_set_screening(struct cvt_integrator *it, int points)
+{
+	it->screen_points = points < 0 ? 0 : points > SCREEN_MAX ? SCREEN_MAX : points;
 }
 
 double cvt_integrator_time(const struct cvt_integrator *it) { return it->t; }

@@ -18,7 +18,12 @@
  * value differs from what a step ending exactly at t would give by at most
  * ~1e-7 relative to max(|value|, the component's absolute floor) at the
  * default tolerances; it never changes the trajectory (stepping does not
- * depend on where the solution is read).
+ * depend on where the solution is read). Measured (integrator.c): ERK8's
+ * state_at is as close to the true solution as a run stopped at t; it
+ * differs from such a run by up to the local error the tolerance allows
+ * (~1e-6 of the floor on the drive line's twist rate) where the stop
+ * changes which step ends at t. cvt_integrator_state_exact gives the step
+ * ending exactly at t itself.
  *
  * Ownership: the integrator owns its SUNDIALS memory; `user` belongs to the
  * caller and must outlive the integrator. Failure: functions returning int
@@ -58,6 +63,18 @@ void cvt_integrator_free(struct cvt_integrator *it);
 int cvt_integrator_start(struct cvt_integrator *it, enum cvt_method method, double t0,
 			 const double *y0, double rtol, const double *abs_floor, int nroots,
 			 cvt_roots_fn roots, const int *dir, struct cvt_error *err);
+
+/*
+ * ERK8 looks for event crossings not only at each step's end but also at
+ * `points` equally spaced times inside it (default 4, at most 16) on the
+ * continuous extension, so that an event function that crosses zero and
+ * comes back within one step (steps are long: ~2.8 rad of the drive
+ * line's shaft mode) is still seen. It costs ~3 evaluations and ~10k
+ * instructions a step while any event is set; a caller whose events are
+ * all monotone within a step may pass 0. BDF: CVODE's own root finding
+ * (step ends only; its steps are short).
+ */
+void cvt_integrator_set_screening(struct cvt_integrator *it, int points);
 
 enum cvt_step_result {
 	CVT_STEP_OK,     /* an ordinary step */

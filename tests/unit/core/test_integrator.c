@@ -179,6 +179,42 @@ static void state_at_agrees_with_a_step_ending_there(void **state)
 	}
 }
 
+/* state_exact is the step a stopped run takes (when that run's last step
+ * starts where the free run's does: a stop can also spare a rejected
+ * attempt and start the last step earlier); state_fast is close to it. */
+static void exact_and_fast_readings(void **state)
+{
+	(void)state;
+	int compared = 0;
+	for (double ts = 0.123; ts < 3; ts += 0.217) {
+		struct cvt_integrator *free_run = make(2, oscillator, NULL), *stopped = make(2, oscillator, NULL);
+		start_oscillator(free_run, CVT_METHOD_ERK8, 1e-8, 0, NULL, NULL);
+		start_oscillator(stopped, CVT_METHOD_ERK8, 1e-8, 0, NULL, NULL);
+		while (cvt_integrator_time(free_run) < ts)
+			step(free_run, INFINITY, NULL);
+		while (step(stopped, ts, NULL) != CVT_STEP_TSTOP)
+			;
+		double exact[2], fast[2];
+		cvt_integrator_state_exact(free_run, ts, exact, 2);
+		cvt_integrator_state_fast(free_run, ts, fast, 2);
+		const double *want = cvt_integrator_state(stopped);
+		for (int c = 0; c < 2; c++) {
+			double scale = fmax(fabs(want[c]), floors2[c]);
+			if (cvt_integrator_step_start(stopped) == cvt_integrator_step_start(free_run)) {
+				assert_close(exact[c], want[c], 1e-13 * scale);
+				compared++;
+			}
+			assert_close(fast[c], exact[c], 1e-6 * scale);
+			/* both near the exact solution */
+			double truth = c == 0 ? cos(OMEGA * ts) : -OMEGA * sin(OMEGA * ts);
+			assert_close(exact[c], truth, 1e-7 * fmax(fabs(truth), OMEGA * c + 1 - c));
+		}
+		cvt_integrator_free(free_run);
+		cvt_integrator_free(stopped);
+	}
+	assert_true(compared >= 10);
+}
+
 static void reading_never_changes_the_trajectory(void **state)
 {
 	(void)state;
@@ -192,6 +228,8 @@ static void reading_never_changes_the_trajectory(void **state)
 			double y[2], t0 = cvt_integrator_step_start(b), t = cvt_integrator_time(b);
 			for (int j = 1; j < 4; j++)
 				cvt_integrator_state_at(b, t0 + (t - t0) * j / 4, y, 2);
+			cvt_integrator_state_fast(b, 0.5 * (t0 + t), y, 2);
+			cvt_integrator_state_exact(b, 0.5 * (t0 + t), y, 2);
 			(void)cvt_integrator_derivative(b);
 			assert_true(cvt_integrator_time(a) == cvt_integrator_time(b));
 			assert_memory_equal(cvt_integrator_state(a), cvt_integrator_state(b), 2 * sizeof(double));
@@ -290,6 +328,44 @@ static void events_at_exact_times_with_directions(void **state)
 	}
 }
 
+static int near_the_peaks(double t, const double *y, double *g, void *user)
+{
+	(void)t;
+	(void)user;
+	g[0] = y[0] - 0.999;
+	return 0;
+}
+
+/* cos(OMEGA t) stays above 0.999 for 2 acos(0.999) / OMEGA = 9 ms around
+ * each peak, less than a step: both crossings are found all the same. */
+static void crossings_inside_one_step_are_found(void **state)
+{
+	(void)state;
+	const int dir = 0;
+	for (size_t k = 0; k < 2; k++) {
+		struct cvt_integrator *it = make(2, oscillator, NULL);
+		start_oscillator(it, both[k], 1e-8, 1, near_the_peaks, &dir);
+		int found, n = 0;
+		double longest = 0;
+		while (cvt_integrator_time(it) < 2) {
+			int r = step(it, 2, &found);
+			longest = fmax(longest, cvt_integrator_time(it) - cvt_integrator_step_start(it));
+			if (r != CVT_STEP_ROOT)
+				continue;
+			double t = cvt_integrator_time(it), a = acos(0.999);
+			double m = round(OMEGA * t / (2 * PI));
+			double want = (2 * PI * m + (found < 0 ? a : -a)) / OMEGA;
+			assert_close(t, want, both[k] == CVT_METHOD_ERK8 ? 1e-9 : 1e-6);
+			n++;
+		}
+		/* the first falling one near t0, then a pair around each peak */
+		assert_int_equal(n, 7);
+		if (both[k] == CVT_METHOD_ERK8)
+			assert_true(longest > 2 * acos(0.999) / OMEGA);
+		cvt_integrator_free(it);
+	}
+}
+
 static void stiff_decay_with_bdf_in_few_steps(void **state)
 {
 	(void)state;
@@ -363,9 +439,11 @@ int main(void)
 		cmocka_unit_test(error_falls_as_tolerance_tightens),
 		cmocka_unit_test(decay_matches_exact_solution),
 		cmocka_unit_test(state_at_agrees_with_a_step_ending_there),
+		cmocka_unit_test(exact_and_fast_readings),
 		cmocka_unit_test(reading_never_changes_the_trajectory),
 		cmocka_unit_test(tstop_is_landed_exactly),
 		cmocka_unit_test(events_at_exact_times_with_directions),
+		cmocka_unit_test(crossings_inside_one_step_are_found),
 		cmocka_unit_test(stiff_decay_with_bdf_in_few_steps),
 		cmocka_unit_test(failure_is_reported_in_words),
 		cmocka_unit_test(restart_repeats_the_step_sequence),
