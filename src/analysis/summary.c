@@ -148,7 +148,7 @@ static const struct cvt_summary_key keys[] = {
 	KEY(final_torque, "N*m", "T_s at the end", final_torque),
 	KEY(distance, "m", "distance travelled", distance),
 	KEY(energy_residual, "-", "relative error of the energy balance", energy_residual),
-	{ "steps", "-", "CVODE steps over all restarts", 1, get_steps },
+	{ "steps", "-", "integrator steps over all restarts", 1, get_steps },
 	{ "rhs_evals", "-", "right-hand-side evaluations", 1, get_rhs_evals },
 	/* analysis keys (man/cvtbench.1 METRICS) */
 	KEY(min_twist, "rad", "smallest twist on the 1 ms grid", min_twist),

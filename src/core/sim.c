@@ -450,10 +450,11 @@ int cvt_sim_advance(struct cvt_sim *sim, double target, int stop_exactly, struct
 		return cvt_error_set(err, "cannot advance from t = %g s to %g s", sim->t, target);
 	if (!sim->restart_pending && stop_exactly && sim->tn > target) {
 		/* the integrator ran ahead (a frame without stop): restart at
-		 * target, from the last step's continuous extension; a switch
-		 * beyond it will be found again */
+		 * target from a step ending exactly there, as a run that stopped
+		 * at target (a replay) has; a switch beyond it will be found
+		 * again */
 		emit_samples(sim, target, 0);
-		state_at(sim, target, sim->ycur);
+		cvt_integrator_state_exact(sim->it, target, sim->ycur, sim->ny);
 		sim->t = target;
 		sim->switch_pending = 0;
 		sim->restart_pending = 1;
