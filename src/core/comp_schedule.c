@@ -8,10 +8,15 @@
 
 #include <math.h>
 
+/* The segment's line: past the kink too, so that a step that runs past it
+ * (stops never shorten steps, sim.c) sees an analytic right-hand side; the
+ * kink's stop re-anchors the schedule at the target. */
 static double ratio(const struct cvt_model *m, double t, const double *y)
 {
 	(void)y;
-	return cvt_schedule_ratio(&m->sched, t);
+	const struct cvt_schedule *sc = &m->sched;
+	double slope = m->modes.ratio_slope;
+	return slope == 0 ? cvt_schedule_ratio(sc, t) : sc->i0 + slope * (t - sc->t0);
 }
 
 static double rate(const struct cvt_model *m, double t, const double *y)

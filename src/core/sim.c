@@ -5,9 +5,10 @@
  * it asks the model for the state size, the tolerance floors, the events of
  * the segment with their directions, the next hard stop and the stiffness,
  * and tells it where an event or a stop was reached. Segments end at
- *   - stop times: the model's next hard stop (a ratio kink), the player's
- *     next command (cvt_sim_set_next_stop), t_end and, with stop_exactly,
- *     the advance target;
+ *   - stops: the model's next hard stop (a ratio kink) and, with
+ *     stop_exactly, the advance target (a command's time) — reached by
+ *     stepping past and restarting from a step ending exactly there (see
+ *     cvt_sim_advance);
  *   - events located by the integrator (the model's components own them);
  *   - commands: any set/ratio at the current time.
  * Each event has a direction, so only the crossing that leaves the current
@@ -69,7 +70,6 @@ struct cvt_sim {
 	int switch_pending;   /* the integrator stopped at an event or a model
 			       * stop at tn that a later advance has not reached */
 	int switch_events[CVT_MAX_EVENTS];
-	int switch_at_stop;
 	int started;          /* a step has been taken: initial state is fixed */
 	int nroots;
 	long segments;        /* segments started so far */
@@ -223,6 +223,16 @@ static void state_at_n(struct cvt_sim *sim, double t, double *y, int n)
 static void state_at(struct cvt_sim *sim, double t, double *y)
 {
 	state_at_n(sim, t, y, sim->ny);
+}
+
+/* The state at t <= tn as a step from the last step's start ending exactly
+ * at t (at tn: the step's end itself). */
+static void exact_state(struct cvt_sim *sim, double t, double *y)
+{
+	if (t == sim->tn)
+		memcpy(y, cvt_integrator_state(sim->it), (size_t)sim->ny * sizeof *y);
+	else
+		cvt_integrator_state_exact(sim->it, t, y, sim->ny);
 }
 
 /* The value of a peak tracker's quantity at (t, y). */
@@ -408,7 +418,12 @@ static void emit_samples(struct cvt_sim *sim, double limit, int inclusive)
 				s->peak->screened++;
 				continue;
 			}
-			state_at_n(sim, te, y, light ? sim->model.nmotion : sim->ny);
+			if (te != sim->tn && !sim->restart_pending && fabs(te - sim->model.p.t_end) <= tol)
+				/* where a headless run ends: as it does, from a step
+				 * ending there (the workbench runs on past it) */
+				exact_state(sim, te, y);
+			else
+				state_at_n(sim, te, y, light ? sim->model.nmotion : sim->ny);
 			cvt_model_point(&sim->model, te, y, !light, (s->flags & CVT_SAMPLE_GEOMETRY) != 0, &pt);
 			pt.t = ts;
 			if (s->peak) {
@@ -425,72 +440,77 @@ static void emit_samples(struct cvt_sim *sim, double limit, int inclusive)
 	}
 }
 
-/* The segment ended at an event or a stop: the model switches its modes. */
-static void apply_switch(struct cvt_sim *sim)
+/* The segment ended at an event: the model switches its modes. */
+static void apply_events(struct cvt_sim *sim)
 {
 	if (sim->nroots)
 		cvt_model_apply_events(&sim->model, sim->t, sim->ycur, sim->switch_events);
-	if (sim->switch_at_stop)
-		cvt_model_take_stops(&sim->model, sim->t, time_tol(sim->t), sim->ycur);
 }
 
-/* Switches the modes at the pending event or stop and starts a new segment there. */
+/* Switches the modes at the pending event and starts a new segment there. */
 static int take_switch(struct cvt_sim *sim, struct cvt_error *err)
 {
 	sim->switch_pending = 0;
 	memcpy(sim->ycur, cvt_integrator_state(sim->it), (size_t)sim->ny * sizeof sim->ycur[0]);
 	sim->t = sim->tn;
-	apply_switch(sim); /* may adjust ycur (a stall sets wf = 0 exactly) */
+	apply_events(sim); /* may adjust ycur (a stall sets wf = 0 exactly) */
 	return restart(sim, err);
 }
 
+/*
+ * Stops never shorten a step. Where the integrator has passed a stop (the
+ * model's hard stop, the advance target with stop_exactly), the run goes on
+ * from a step ending exactly there, recomputed from the last step's start:
+ * the steps before a stop are those of a run that knows nothing of it, so
+ * a run advanced frame by frame, a replay of commands typed live and a
+ * headless run take the same steps and reach the same states bit for bit.
+ */
 int cvt_sim_advance(struct cvt_sim *sim, double target, int stop_exactly, struct cvt_error *err)
 {
 	if (!(target >= sim->t - time_tol(sim->t)) || !isfinite(target))
 		return cvt_error_set(err, "cannot advance from t = %g s to %g s", sim->t, target);
-	if (!sim->restart_pending && stop_exactly && sim->tn > target) {
-		/* the integrator ran ahead (a frame without stop): restart at
-		 * target from a step ending exactly there, as a run that stopped
-		 * at target (a replay) has; a switch beyond it will be found
-		 * again */
-		emit_samples(sim, target, 0);
-		cvt_integrator_state_exact(sim->it, target, sim->ycur, sim->ny);
-		sim->t = target;
-		sim->switch_pending = 0;
-		sim->restart_pending = 1;
-		return 0;
-	}
 	if (sim->restart_pending && restart(sim, err))
 		return -1;
 	long budget = STEP_BUDGET_BASE + (long)(STEP_BUDGET_PER_SECOND * (target - sim->t));
 	long steps = 0;
 	for (;;) {
-		emit_samples(sim, sim->tn < target ? sim->tn : target, 0);
-		if (sim->switch_pending) {
-			if (target < sim->tn)
-				break;
+		double model_stop = cvt_model_next_stop(&sim->model, sim->t_seg + time_tol(sim->t_seg));
+		double limit = sim->tn < target ? sim->tn : target;
+		emit_samples(sim, model_stop < limit ? model_stop : limit, 0);
+		if (model_stop <= sim->tn && model_stop <= target) {
+			/* passed (or reached) a hard stop: the new segment starts
+			 * there; an event found beyond it will be found again */
+			int at_event = sim->switch_pending && sim->tn == model_stop;
+			exact_state(sim, model_stop, sim->ycur);
+			sim->t = model_stop;
+			sim->switch_pending = 0;
+			if (at_event)
+				apply_events(sim);
+			cvt_model_take_stops(&sim->model, sim->t, time_tol(sim->t), sim->ycur);
+			if (restart(sim, err))
+				return -1;
+			continue;
+		}
+		if (sim->switch_pending && target >= sim->tn) {
 			if (take_switch(sim, err))
 				return -1;
 			continue;
 		}
-		if (stop_exactly ? sim->tn == target : sim->tn >= target)
+		if (sim->tn >= target) {
+			if (stop_exactly && sim->tn > target) {
+				/* a switch beyond target will be found again */
+				exact_state(sim, target, sim->ycur);
+				sim->t = target;
+				sim->switch_pending = 0;
+				sim->restart_pending = 1;
+				return 0;
+			}
 			break;
-		double ahead = sim->tn + time_tol(sim->tn);
-		double model_stop = cvt_model_next_stop(&sim->model, ahead);
-		double tstop = model_stop;
-		if (sim->next_stop > ahead && sim->next_stop < tstop)
-			tstop = sim->next_stop;
-		/* t_end too, so a run advanced in frames (the workbench, which
-		 * goes on past it) takes the same steps as a headless one */
-		if (sim->model.p.t_end > ahead && sim->model.p.t_end < tstop)
-			tstop = sim->model.p.t_end;
-		if (stop_exactly && target < tstop)
-			tstop = target;
+		}
 		/* where the model's events need it, a shorter step (deterministic:
 		 * a function of the state, so frames and replays agree) */
 		double h_max = cvt_model_max_step(&sim->model, sim->tn, cvt_integrator_state(sim->it));
-		if (sim->tn + h_max < tstop)
-			tstop = sim->tn + h_max;
+		double tstop = sim->tn + h_max > sim->tn ? sim->tn + h_max : INFINITY;
 		if (++steps > budget)
 			return cvt_error_set(err, "solver failed at t = %.9g s: more than %ld steps "
 					     "to reach t = %g s (a mode too fast to follow with these parameters)",
@@ -505,14 +525,12 @@ int cvt_sim_advance(struct cvt_sim *sim, double target, int stop_exactly, struct
 		for (int k = 0; k < sim->ny; k++)
 			if (!isfinite(y[k]))
 				return cvt_error_set(err, "solver failed at t = %.9g s: the state is not finite", sim->tn);
-		sim->switch_at_stop = (r == CVT_STEP_TSTOP || r == CVT_STEP_ROOT) &&
-				      sim->tn >= model_stop - time_tol(model_stop);
 		memset(sim->switch_events, 0, sizeof sim->switch_events);
 		if (r == CVT_STEP_ROOT)
 			memcpy(sim->switch_events, found, (size_t)sim->nroots * sizeof found[0]);
 		/* a switch of the right-hand side: a new segment starts there, once
 		 * every sample before it has come from this segment's steps */
-		sim->switch_pending = r == CVT_STEP_ROOT || sim->switch_at_stop;
+		sim->switch_pending = r == CVT_STEP_ROOT;
 	}
 	if (target > sim->t)
 		sim->t = target;
@@ -530,13 +548,13 @@ static void begin_change(struct cvt_sim *sim)
 	if (sim->switch_pending && sim->t == sim->tn && !sim->restart_pending) {
 		/* a command exactly at a switch: take the switch's modes first */
 		sim->switch_pending = 0;
-		state_at(sim, sim->t, sim->ycur);
+		exact_state(sim, sim->t, sim->ycur);
 		sim->restart_pending = 1;
-		apply_switch(sim);
+		apply_events(sim);
 	}
 	sim->switch_pending = 0;
 	if (!sim->restart_pending) {
-		state_at(sim, sim->t, sim->ycur);
+		exact_state(sim, sim->t, sim->ycur);
 		sim->restart_pending = 1;
 	}
 }

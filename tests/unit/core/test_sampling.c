@@ -17,7 +17,14 @@ static void configure(struct cvt_params *p, const char *const *sets)
 		set_or_fail(p, *sets);
 }
 
-/* Samples every 1 ms against runs stopped exactly at their times. */
+/*
+ * Samples every 1 ms against runs stopped exactly at their times, every
+ * channel to 1e-7 of max(|value|, the channel's scale). A channel's scale
+ * is the largest value over the run of the channels in its unit: the road
+ * load is judged against the run's torques, not its own size (near
+ * standstill its tanh turns a wheel-speed error of 1e-7 rad/s, 1e-7 of the
+ * state's floor, into 2e-7 of the road load's own largest value).
+ */
 static void samples_match_exact_stops(void **state)
 {
 	(void)state;
@@ -31,11 +38,15 @@ static void samples_match_exact_stops(void **state)
 		configure(&p, cases[c]);
 		struct recording r = { 0 };
 		record_run(&p, 1e-3, 1, &r);
-		double scale[64] = { 0 };
+		double own[64] = { 0 }, scale[64] = { 0 };
 		assert_true(nch <= 64);
 		for (size_t k = 0; k < r.n; k++)
 			for (size_t j = 0; j < nch; j++)
-				scale[j] = fmax(scale[j], fabs(ch[j].get(&r.pts[k])));
+				own[j] = fmax(own[j], fabs(ch[j].get(&r.pts[k])));
+		for (size_t j = 0; j < nch; j++)
+			for (size_t i = 0; i < nch; i++)
+				if (!strcmp(ch[i].unit, ch[j].unit))
+					scale[j] = fmax(scale[j], own[i]);
 		double worst = 0;
 		const char *worst_channel = "";
 		/* 40 grid times spread over the run, off any step end */
