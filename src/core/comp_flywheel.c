@@ -16,7 +16,7 @@
 
 enum { WF, NSTATES };
 static const struct cvt_state_decl states[] = {
-	[WF] = { "wf", "rad/s", 1 },
+	[WF] = { "wf", "rad/s", 1, CVT_Q(wf) },
 };
 _Static_assert(CVT_COUNT(states) == NSTATES, "one declaration per state");
 
@@ -126,15 +126,6 @@ static void act(struct cvt_model *m, const struct cvt_slots *s, int k, int found
 		m->modes.power_back = T_s >= 0;
 }
 
-static void kinematics(const struct cvt_model *m, const struct cvt_slots *s, double t,
-		       const double *y, struct cvt_quantities *q)
-{
-	(void)m;
-	(void)s;
-	(void)t;
-	q->wf = y[CVT_Z_WF];
-}
-
 static void dynamics(const struct cvt_model *m, const struct cvt_slots *s, struct cvt_quantities *q)
 {
 	(void)s;
@@ -172,7 +163,6 @@ const struct cvt_component cvt_comp_flywheel = {
 	.lock = lock,
 	.begin_segment = begin_segment,
 	.act = act,
-	.kinematics = kinematics,
 	.dynamics = dynamics,
 	.derivs = derivs,
 	.stored = stored,

@@ -11,8 +11,8 @@ enum { TWIST, TWIST_RATE, NSTATES };
  * of twist rate: with u controlled directly the analytic spring limit is
  * met to 7e-8 rad at the default rtol. */
 static const struct cvt_state_decl states[] = {
-	[TWIST] = { "twist", "rad", 1e-2 },
-	[TWIST_RATE] = { "twist_rate", "rad/s", 1e-1 },
+	[TWIST] = { "twist", "rad", 1e-2, CVT_Q(eps) },
+	[TWIST_RATE] = { "twist_rate", "rad/s", 1e-1, CVT_Q(eps_dot) },
 };
 _Static_assert(CVT_COUNT(states) == NSTATES, "one declaration per state");
 
@@ -28,16 +28,6 @@ static void preload(struct cvt_model *m, const struct cvt_slots *s, const struct
 	(void)s;
 	/* preloaded for the road load and drag at t = 0 */
 	y[CVT_Z_TWIST] = (q->T_ex + q->T_drag) / m->p.kt;
-}
-
-static void kinematics(const struct cvt_model *m, const struct cvt_slots *s, double t,
-		       const double *y, struct cvt_quantities *q)
-{
-	(void)m;
-	(void)s;
-	(void)t;
-	q->eps = y[CVT_Z_TWIST];
-	q->eps_dot = y[CVT_Z_TWIST_RATE];
 }
 
 static void dynamics(const struct cvt_model *m, const struct cvt_slots *s, struct cvt_quantities *q)
@@ -82,7 +72,6 @@ const struct cvt_component cvt_comp_spring = {
 	.ledger = ledger,
 	.nledger = NLEDGER,
 	.preload = preload,
-	.kinematics = kinematics,
 	.dynamics = dynamics,
 	.derivs = derivs,
 	.stored = stored,

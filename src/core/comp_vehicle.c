@@ -12,7 +12,7 @@
 
 enum { X, NSTATES };
 static const struct cvt_state_decl states[] = {
-	[X] = { "x", "m", 1 },
+	[X] = { "x", "m", 1, CVT_Q(x) },
 };
 _Static_assert(CVT_COUNT(states) == NSTATES, "one declaration per state");
 
@@ -185,15 +185,6 @@ static double max_step(const struct cvt_model *m, double t, const double *y)
 	return FLOOR_SAFETY * reach / v;
 }
 
-static void kinematics(const struct cvt_model *m, const struct cvt_slots *s, double t,
-		       const double *y, struct cvt_quantities *q)
-{
-	(void)m;
-	(void)s;
-	(void)t;
-	q->x = y[CVT_Z_X];
-}
-
 static void dynamics(const struct cvt_model *m, const struct cvt_slots *s, struct cvt_quantities *q)
 {
 	(void)s;
@@ -229,7 +220,6 @@ const struct cvt_component cvt_comp_vehicle = {
 	.lock = lock,
 	.begin_segment = begin_segment,
 	.act = act,
-	.kinematics = kinematics,
 	.dynamics = dynamics,
 	.derivs = derivs,
 	.max_step = max_step,

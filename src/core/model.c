@@ -11,35 +11,6 @@
 
 /* ---- one formula per quantity ---- */
 
-double cvt_shaft_torque(const struct cvt_params *p, double eps, double eps_dot)
-{
-	return p->kt * eps + p->ct * eps_dot;
-}
-
-double cvt_primary_torque(const struct cvt_params *p, double i, double T_s, int power_back)
-{
-	if (p->eta_mode == CVT_ETA_DISSIPATIVE && power_back)
-		return i * T_s * p->eta;
-	return i * T_s / p->eta;
-}
-
-double cvt_engine_torque(const struct cvt_params *p, double wf, int below_idle)
-{
-	switch (p->engine) {
-	case CVT_ENGINE_POWER:
-		return p->Pmax / (below_idle ? p->w_idle : wf);
-	case CVT_ENGINE_TORQUE:
-		return p->Tmax;
-	default:
-		return 0;
-	}
-}
-
-double cvt_flywheel_loss_torque(const struct cvt_params *p, double wf)
-{
-	return p->bf * wf * (p->bf_law == CVT_BF_QUADRATIC ? fabs(wf) : 1);
-}
-
 double cvt_road_load(const struct cvt_model *m, double m_road, double wv)
 {
 	return m->T_roll * m_road * tanh(m->p.rw * wv / CVT_V_EPS) + m->T_grade;
@@ -120,8 +91,13 @@ int cvt_model_init_with(struct cvt_model *m, const struct cvt_params *p,
 			m->dyn[m->ndyn++] = (unsigned char)k;
 		if (c->derivs)
 			m->der[m->nder++] = (unsigned char)k;
-		for (int j = 0; j < c->nstates; j++)
+		for (int j = 0; j < c->nstates; j++) {
 			m->abs_floor[m->slots[k].y + j] = c->states[j].abs_floor;
+			if (c->states[j].quantity) {
+				m->pub_y[m->npub] = (unsigned char)(m->slots[k].y + j);
+				m->pub_q[m->npub++] = (unsigned short)(c->states[j].quantity - 1);
+			}
+		}
 		for (int j = 0; j < c->nledger; j++)
 			m->abs_floor[m->nmotion + m->slots[k].ledger + j] = 1; /* J */
 	}
@@ -162,6 +138,8 @@ void cvt_model_quantities(const struct cvt_model *m, double t, const double *y,
 			  struct cvt_quantities *q)
 {
 	q->t = t;
+	for (int k = 0; k < m->npub; k++)
+		memcpy((char *)q + m->pub_q[k], &y[m->pub_y[k]], sizeof(double));
 	for (int k = 0; k < m->nkin; k++)
 		m->comp[m->kin[k]]->kinematics(m, &m->slots[m->kin[k]], t, y, q);
 	for (int k = 0; k < m->ndyn; k++)

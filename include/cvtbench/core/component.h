@@ -20,8 +20,9 @@
  *     segment stiff; params_changed: its response to `set`.
  * Any function may be NULL (nothing to do).
  *
- * The three passes fill one struct cvt_quantities (model.h): kinematics
- * publishes speeds and positions from the states (the ratio law first: the
+ * The three passes fill one struct cvt_quantities (model.h): states that
+ * name a quantity are copied into it first, then kinematics publishes
+ * speeds and positions derived from the states (the ratio law first: the
  * others read i), dynamics computes torques and accelerations (in model
  * order, each reading what earlier components wrote), derivs writes the
  * component's entries of dy and its ledger rates. The right-hand side, the
@@ -51,6 +52,9 @@ struct cvt_state_decl {
 	const char *name;
 	const char *unit;
 	double abs_floor;   /* error weight 1 / (rtol (|y| + abs_floor)) */
+	/* CVT_Q(field): the model copies the state into that field of struct
+	 * cvt_quantities before the kinematics pass (0: it does not) */
+	int quantity;
 };
 
 enum cvt_ledger_kind {

@@ -34,6 +34,8 @@
 #ifndef CVTBENCH_MODEL_H
 #define CVTBENCH_MODEL_H
 
+#include <stddef.h>
+
 #include "cvtbench/core/component.h"
 #include "cvtbench/core/params.h"
 #include "cvtbench/core/schedule.h"
@@ -100,6 +102,9 @@ enum cvt_solver_index {
 	CVT_NZ_STUDY
 };
 
+/* A state's quantity (struct cvt_state_decl.quantity). */
+#define CVT_Q(field) ((int)offsetof(struct cvt_quantities, field) + 1)
+
 struct cvt_model;
 
 enum cvt_ratio_command { CVT_ACCELERATE, CVT_DECELERATE, CVT_HOLD, CVT_RATIO };
@@ -145,7 +150,9 @@ struct cvt_model {
 	double abs_floor[CVT_MAX_STATES];
 	/* the right-hand side's passes: the components that take part, in
 	 * model order (indices into comp[]) */
-	int nkin, ndyn, nder;
+	int npub, nkin, ndyn, nder;
+	unsigned char pub_y[CVT_MAX_MOTION];
+	unsigned short pub_q[CVT_MAX_MOTION]; /* byte offsets in struct cvt_quantities */
 	unsigned char kin[CVT_MAX_COMPONENTS], dyn[CVT_MAX_COMPONENTS], der[CVT_MAX_COMPONENTS];
 	/* events watched in the current segment (cvt_model_begin_segment) */
 	int nevents;
@@ -174,15 +181,43 @@ struct cvt_point {
 
 /* ---- one formula per quantity (used by every component and event) ---- */
 
+#include <math.h>
+
 /* Wheel-shaft torque T_s = kt eps + ct eps' [5]. */
-double cvt_shaft_torque(const struct cvt_params *p, double eps, double eps_dot);
+static inline double cvt_shaft_torque(const struct cvt_params *p, double eps, double eps_dot)
+{
+	return p->kt * eps + p->ct * eps_dot;
+}
+
 /* Torque on the primary T_p for shaft torque T_s at ratio i; power_back:
  * power flows from the wheel (efficiency direction, note A). */
-double cvt_primary_torque(const struct cvt_params *p, double i, double T_s, int power_back);
+static inline double cvt_primary_torque(const struct cvt_params *p, double i, double T_s, int power_back)
+{
+	if (p->eta_mode == CVT_ETA_DISSIPATIVE && power_back)
+		return i * T_s * p->eta;
+	return i * T_s / p->eta;
+}
+
 /* Engine torque T_e at wf; below_idle: the power engine's idle governor. */
-double cvt_engine_torque(const struct cvt_params *p, double wf, int below_idle);
+static inline double cvt_engine_torque(const struct cvt_params *p, double wf, int below_idle)
+{
+	switch (p->engine) {
+	case CVT_ENGINE_POWER:
+		return p->Pmax / (below_idle ? p->w_idle : wf);
+	case CVT_ENGINE_TORQUE:
+		return p->Tmax;
+	default:
+		return 0;
+	}
+}
+
 /* Flywheel loss torque T_bf(wf). */
-double cvt_flywheel_loss_torque(const struct cvt_params *p, double wf);
+static inline double cvt_flywheel_loss_torque(const struct cvt_params *p, double wf)
+{
+	return p->bf * wf * (p->bf_law == CVT_BF_QUADRATIC ? fabs(wf) : 1);
+}
+
+struct cvt_model;
 /* Road load T_ex for multiplier m_road at wheel speed wv. */
 double cvt_road_load(const struct cvt_model *m, double m_road, double wv);
 /* Aerodynamic drag torque b_v wv |wv|. */

@@ -56,7 +56,7 @@ static double toy_half(const struct cvt_model *m, const struct cvt_slots *s, dou
 	return y[s->y] - 0.5;
 }
 
-static const struct cvt_state_decl toy_states[] = { { "z", "-", 1 } };
+static const struct cvt_state_decl toy_states[] = { { .name = "z", .unit = "-", .abs_floor = 1 } };
 static const struct cvt_event_decl toy_events[] = { { "z = 1/2", toy_half } };
 
 static void toy_init(struct cvt_model *m, const struct cvt_slots *s, double *y)
