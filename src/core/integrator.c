@@ -1014,6 +1014,12 @@ static int accept_step(struct cvt_integrator *it, N_Vector out, double tret, str
 {
 	int n = it->n;
 	const double *yv = N_VGetArrayPointer(out);
+	if (!(tret > it->t))
+		/* CVODE goes on with steps that no longer move t (a right-hand
+		 * side that keeps failing in a recoverable way drives h down) */
+		return cvt_error_set(err, "the solver made no progress at t = %.9g s: the step size fell below "
+				     "the machine's resolution (the model's equations keep failing there, or a "
+				     "mode too fast to follow; check the parameters)", it->t);
 	for (int k = 0; k < n; k++)
 		if (!isfinite(yv[k]))
 			return cvt_error_set(err, "the solver failed at t = %.9g s: the state is not finite "

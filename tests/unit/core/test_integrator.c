@@ -413,6 +413,36 @@ static void failure_is_reported_in_words(void **state)
 	}
 }
 
+static int recoverable_failure_after_half_a_second(double t, const double *y, double *dy, void *user)
+{
+	(void)user;
+	if (t > 0.5)
+		return 1;
+	dy[0] = -y[0];
+	return 0;
+}
+
+/* A right-hand side that keeps failing "recoverably" ends in an error, not
+ * in steps that no longer move t. */
+static void repeated_recoverable_failure_stops(void **state)
+{
+	(void)state;
+	const double y0 = 1, fl = 1e-6;
+	for (size_t k = 0; k < 2; k++) {
+		struct cvt_integrator *it = make(1, recoverable_failure_after_half_a_second, NULL);
+		struct cvt_error err;
+		assert_int_equal(cvt_integrator_start(it, both[k], 0, &y0, 1e-8, &fl, 0, NULL, NULL, &err), 0);
+		int r = 0;
+		for (long i = 0; r >= 0 && i < 100000; i++)
+			r = cvt_integrator_step(it, 5, NULL, &err);
+		assert_int_equal(r, -1);
+		assert_non_null(strstr(err.msg, "t = 0."));
+		assert_null(strstr(err.msg, "ARK_"));
+		assert_null(strstr(err.msg, "CV_"));
+		cvt_integrator_free(it);
+	}
+}
+
 /* A new segment from the same state repeats the same steps. */
 static void restart_repeats_the_step_sequence(void **state)
 {
@@ -446,6 +476,7 @@ int main(void)
 		cmocka_unit_test(crossings_inside_one_step_are_found),
 		cmocka_unit_test(stiff_decay_with_bdf_in_few_steps),
 		cmocka_unit_test(failure_is_reported_in_words),
+		cmocka_unit_test(repeated_recoverable_failure_stops),
 		cmocka_unit_test(restart_repeats_the_step_sequence),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
