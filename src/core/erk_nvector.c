@@ -3,6 +3,7 @@
 
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 /* Values are stored padded to a multiple of LANES so that the linear
  * combinations (most of ERKStep's work) run as fixed-width blocks; the
@@ -12,7 +13,7 @@
 
 struct content {
 	sunindextype n, padded;
-	double data[]; /* padded values, the first n meaningful */
+	double *data; /* padded values, the first n meaningful */
 };
 
 static struct content *content_of(N_Vector v) { return v->content; }
@@ -32,11 +33,7 @@ static N_Vector clone(N_Vector w) { return make(length_of(w), w->sunctx, w); }
 
 static void destroy(N_Vector v)
 {
-	if (!v)
-		return;
-	free(v->content);
-	v->content = NULL;
-	N_VFreeEmpty(v);
+	free(v); /* the whole block (make): v is its first member */
 }
 
 static void space(N_Vector v, sunindextype *lrw, sunindextype *liw)
@@ -228,57 +225,68 @@ static int scale_add_multi(int nvec, realtype *a, N_Vector x, N_Vector *Y, N_Vec
 	return 0;
 }
 
+/* The vector, its operations and its values in one allocation: ERKStep
+ * clones ~25 vectors a segment set-up, and N_VNewEmpty + N_VCopyOps cost
+ * two allocations and ~150 stores each. Freed by destroy alone (nothing
+ * here makes an empty clone that SUNDIALS would free with N_VFreeEmpty). */
+struct block {
+	struct _generic_N_Vector v;
+	struct _generic_N_Vector_Ops ops;
+	struct content c;
+	/* the values follow */
+};
+
+static void set_ops(struct _generic_N_Vector_Ops *o)
+{
+	memset(o, 0, sizeof *o);
+	o->nvgetvectorid = get_id;
+	o->nvclone = clone;
+	o->nvdestroy = destroy;
+	o->nvspace = space;
+	o->nvgetarraypointer = get_array;
+	o->nvgetlength = get_length;
+	o->nvlinearsum = linear_sum;
+	o->nvconst = constant;
+	o->nvprod = prod;
+	o->nvdiv = divide;
+	o->nvscale = scale;
+	o->nvabs = absolute;
+	o->nvinv = inverse;
+	o->nvaddconst = add_const;
+	o->nvdotprod = dot;
+	o->nvmaxnorm = max_norm;
+	o->nvwrmsnorm = wrms_norm;
+	o->nvwrmsnormmask = wrms_norm_mask;
+	o->nvmin = minimum;
+	o->nvcompare = compare;
+	o->nvinvtest = inv_test;
+	o->nvlinearcombination = linear_combination;
+	o->nvscaleaddmulti = scale_add_multi;
+	o->nvdotprodlocal = dot;
+	o->nvmaxnormlocal = max_norm;
+	o->nvminlocal = minimum;
+	o->nvwsqrsumlocal = wsqrsum;
+	o->nvinvtestlocal = inv_test;
+}
+
 static N_Vector make(sunindextype n, SUNContext sunctx, N_Vector ops_from)
 {
-	N_Vector v = N_VNewEmpty(sunctx);
-	if (!v)
-		return NULL;
-	if (ops_from) {
-		if (N_VCopyOps(ops_from, v)) {
-			N_VFreeEmpty(v);
-			return NULL;
-		}
-	} else {
-		struct _generic_N_Vector_Ops *o = v->ops;
-		o->nvgetvectorid = get_id;
-		o->nvclone = clone;
-		o->nvdestroy = destroy;
-		o->nvspace = space;
-		o->nvgetarraypointer = get_array;
-		o->nvgetlength = get_length;
-		o->nvlinearsum = linear_sum;
-		o->nvconst = constant;
-		o->nvprod = prod;
-		o->nvdiv = divide;
-		o->nvscale = scale;
-		o->nvabs = absolute;
-		o->nvinv = inverse;
-		o->nvaddconst = add_const;
-		o->nvdotprod = dot;
-		o->nvmaxnorm = max_norm;
-		o->nvwrmsnorm = wrms_norm;
-		o->nvwrmsnormmask = wrms_norm_mask;
-		o->nvmin = minimum;
-		o->nvcompare = compare;
-		o->nvinvtest = inv_test;
-		o->nvlinearcombination = linear_combination;
-		o->nvscaleaddmulti = scale_add_multi;
-		o->nvdotprodlocal = dot;
-		o->nvmaxnormlocal = max_norm;
-		o->nvminlocal = minimum;
-		o->nvwsqrsumlocal = wsqrsum;
-		o->nvinvtestlocal = inv_test;
-	}
 	sunindextype padded = (n + LANES - 1) / LANES * LANES;
-	struct content *c = calloc(1, sizeof *c + (size_t)padded * sizeof(double));
-	if (!c) {
-		N_VFreeEmpty(v);
+	struct block *b = malloc(sizeof *b + (size_t)padded * sizeof(double));
+	if (!b)
 		return NULL;
-	}
-	c->n = n;
-	c->padded = padded;
-	v->content = c;
-	return v;
+	if (ops_from)
+		b->ops = *ops_from->ops;
+	else
+		set_ops(&b->ops);
+	b->c.n = n;
+	b->c.padded = padded;
+	b->c.data = (double *)(b + 1);
+	memset(b->c.data, 0, (size_t)padded * sizeof(double));
+	b->v.content = &b->c;
+	b->v.ops = &b->ops;
+	b->v.sunctx = sunctx;
+	return &b->v;
 }
 
 N_Vector cvt_nvector_new(int n, SUNContext sunctx)

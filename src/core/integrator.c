@@ -65,7 +65,7 @@
  * step ending there (oscillator: event times within 1e-9 s of the exact
  * crossings at rtol 1e-9). The integrator then resets ERKStep to that
  * point (ERKStepReset keeps the step size and the counters). Screening
- * costs 710 rhs and 2.4M instructions on the default case (two events).
+ * costs 710 rhs and 2.2M instructions on the default case (two events).
  *
  * BDF: CVODE BDF with Newton iteration on a dense difference-quotient
  * Jacobian, its own root finding, and the Taylor form of its Nordsieck
@@ -158,6 +158,7 @@ struct cvt_integrator {
 	double *sub_dense[MAX_SUB]; /* ERK: the pieces' extensions */
 	int pieces, refined_ok;  /* ERK: refine() has run for the last step */
 	double *ywork, *ywork2;
+	double *dense_rows[CVT_DOP853_DENSE_ROWS]; /* scratch of dense_coefficients */
 
 	double *taylor_heap;      /* BDF: Taylor coefficients [order][component] of the last step */
 	double taylor_tn;        /* BDF: CVODE's tn, the Taylor expansion's centre */
@@ -332,7 +333,7 @@ int cvt_integrator_create(struct cvt_integrator **out, int n, cvt_rhs_fn rhs, vo
 	}
 	/* one block for every per-component array */
 	size_t blocks = 6 + NS_DENSE + 7 + RING + NS + 2 + (size_t)(TAYLOR_MAX + 1) + NS_DENSE +
-			(MAX_SUB + 1) + 7 * MAX_SUB;
+			(MAX_SUB + 1) + 7 * MAX_SUB + CVT_DOP853_DENSE_ROWS;
 	double *mem = alloc_doubles(blocks * (size_t)n);
 	it->yv = N_VNew_Serial(n, it->sunctx);
 	it->ev = cvt_nvector_new(n, it->sunctx);
@@ -363,6 +364,8 @@ int cvt_integrator_create(struct cvt_integrator **out, int n, cvt_rhs_fn rhs, vo
 		it->sub_y0[k] = p, p += n;
 	for (int k = 0; k < MAX_SUB; k++)
 		it->sub_dense[k] = p, p += 7 * n;
+	for (int k = 0; k < CVT_DOP853_DENSE_ROWS; k++)
+		it->dense_rows[k] = p, p += n;
 	p += n; /* spare */
 	it->taylor_heap = p;
 	if (N_VEnableFusedOps_Serial(it->yv, SUNTRUE)) {
@@ -611,12 +614,19 @@ static void stage_state(const struct cvt_integrator *it, int s, const double *y0
 			double *const *k, double *z)
 {
 	const double *a = cvt_dop853_a[s];
-	for (int m = 0; m < it->n; m++) {
-		double acc = 0;
-		for (int j = 0; j < s; j++)
-			acc += a[j] * k[j][m];
-		z[m] = y0[m] + h * acc;
+	int n = it->n;
+	for (int m = 0; m < n; m++)
+		z[m] = 0;
+	for (int j = 0; j < s; j++) {
+		if (a[j] == 0) /* DOP853 is a third zeros */
+			continue;
+		const double *restrict kj = k[j];
+		double *restrict zz = z, aj = a[j];
+		for (int m = 0; m < n; m++)
+			zz[m] += aj * kj[m];
 	}
+	for (int m = 0; m < n; m++)
+		z[m] = y0[m] + h * z[m];
 }
 
 /* Stages 1..11 of a step of length h from (t0, y0), k[0] = f there; the
@@ -670,18 +680,28 @@ static void dense_coefficients(struct cvt_integrator *it, double t0, const doubl
 		stage_state(it, s, y0, h, k, it->ywork);
 		own_rhs(it, t0 + cvt_dop853_c[s] * h, it->ywork, k[s]);
 	}
-	for (int m = 0; m < it->n; m++, d += 7) {
+	int n = it->n;
+	for (int r = 0; r < CVT_DOP853_DENSE_ROWS; r++) {
+		double *restrict acc = it->dense_rows[r];
+		for (int m = 0; m < n; m++)
+			acc[m] = 0;
+		for (int s = 0; s < NS_DENSE; s++) {
+			double c = cvt_dop853_d[r][s];
+			if (c == 0)
+				continue;
+			const double *restrict ks = k[s];
+			for (int m = 0; m < n; m++)
+				acc[m] += c * ks[m];
+		}
+	}
+	for (int m = 0; m < n; m++, d += 7) {
 		double dy = y1[m] - y0[m];
 		double f0 = k[0][m], f1 = k[NS][m];
 		d[0] = dy;
 		d[1] = h * f0 - dy;
 		d[2] = 2 * dy - h * (f1 + f0);
-		for (int r = 0; r < CVT_DOP853_DENSE_ROWS; r++) {
-			double acc = 0;
-			for (int s = 0; s < NS_DENSE; s++)
-				acc += cvt_dop853_d[r][s] * k[s][m];
-			d[3 + r] = h * acc;
-		}
+		for (int r = 0; r < CVT_DOP853_DENSE_ROWS; r++)
+			d[3 + r] = h * it->dense_rows[r][m];
 	}
 }
 
