@@ -364,26 +364,98 @@ static struct screen *screen_of_step(struct cvt_sim *sim, struct sampler *s)
 	return sc;
 }
 
-/* Whether the whole step is ruled out for a new peak. */
-static int step_ruled_out(struct cvt_sim *sim, struct sampler *s)
+/* The time a grid time ts is read at: inside the segment's last step. */
+static double read_time(const struct cvt_sim *sim, double ts)
 {
-	struct screen *sc = screen_of_step(sim, s);
-	return sc->usable && s->peak->value > -INFINITY && sc->hi + sc->crude < s->peak->value;
+	return ts < sim->t_seg ? sim->t_seg : ts > sim->tn ? sim->tn : ts;
 }
 
-/* Whether the tracker's grid point at te may hold a new peak. */
-static int may_peak(struct cvt_sim *sim, struct sampler *s, double te)
+/* The point at grid time ts, as a sampler with flags gets it. */
+static void sample_point(struct cvt_sim *sim, double ts, unsigned flags, double tol, struct cvt_point *pt)
+{
+	double y[CVT_MAX_STATES], te = read_time(sim, ts);
+	int light = (flags & CVT_SAMPLE_LIGHT) != 0;
+	if (te != sim->tn && !sim->restart_pending && fabs(te - sim->model.p.t_end) <= tol)
+		/* where a headless run ends: as it does, from a step ending
+		 * there (the workbench runs on past it) */
+		exact_state(sim, te, y);
+	else
+		state_at_n(sim, te, y, light ? sim->model.nmotion : sim->ny);
+	cvt_model_point(&sim->model, te, y, !light, (flags & CVT_SAMPLE_GEOMETRY) != 0, pt);
+	pt->t = ts;
+}
+
+/* A tracker's exact value at grid point k; best, best_t: the largest so
+ * far and its (first) time. */
+static void peak_exact(struct cvt_sim *sim, struct sampler *s, long k, double tol, double *best,
+		       double *best_t)
+{
+	struct cvt_point pt;
+	double ts = (double)k * s->every;
+	sample_point(sim, ts, s->flags, tol, &pt);
+	double v = s->get(&pt);
+	s->peak->exact++;
+	if (v > *best || (v == *best && ts < *best_t)) {
+		*best = v;
+		*best_t = ts;
+	}
+}
+
+/*
+ * A tracker's grid points [first, end), all in the last step, once its
+ * peak is known: only the largest value matters, so the candidate with the
+ * largest bound goes first, and the others only where the bound reaches
+ * what it found. The result is the sampler's: the largest value, at the
+ * first time it is reached.
+ */
+static void track_batch(struct cvt_sim *sim, struct sampler *s, long first, long end, double tol)
 {
 	struct screen *sc = screen_of_step(sim, s);
-	double peak = s->peak->value;
-	if (!sc->usable || !(peak > -INFINITY))
-		return 1;
-	if (sc->hi + sc->crude < peak)
-		return 0;
-	double margin = screen_margin(sim, s);
-	if (!sc->usable)
-		return 1;
-	return cubic(sc->c, (te - sc->ta) / sc->h) + margin >= peak;
+	struct cvt_peak *pk = s->peak;
+	double margin = sc->hi + sc->crude < pk->value ? INFINITY : screen_margin(sim, s);
+	if (margin == INFINITY || !sc->usable) {
+		if (sc->usable) {
+			pk->screened += end - first;
+			return;
+		}
+		double best = pk->value, best_t = pk->t;
+		for (long k = first; k < end; k++)
+			peak_exact(sim, s, k, tol, &best, &best_t);
+		if (best > pk->value) {
+			pk->value = best;
+			pk->t = best_t;
+		}
+		return;
+	}
+	long top = -1;
+	double top_bound = -INFINITY;
+	for (long k = first; k < end; k++) {
+		double b = cubic(sc->c, (read_time(sim, (double)k * s->every) - sc->ta) / sc->h) + margin;
+		if (b >= pk->value && b > top_bound) {
+			top = k;
+			top_bound = b;
+		}
+	}
+	if (top < 0) {
+		pk->screened += end - first;
+		return;
+	}
+	double best = -INFINITY, best_t = INFINITY;
+	peak_exact(sim, s, top, tol, &best, &best_t);
+	double bar = best > pk->value ? best : pk->value;
+	for (long k = first; k < end; k++) {
+		if (k == top)
+			continue;
+		double b = cubic(sc->c, (read_time(sim, (double)k * s->every) - sc->ta) / sc->h) + margin;
+		if (b >= bar)
+			peak_exact(sim, s, k, tol, &best, &best_t);
+		else
+			pk->screened++;
+	}
+	if (best > pk->value) {
+		pk->value = best;
+		pk->t = best_t;
+	}
 }
 
 /* Delivers every sample before `limit` (or at it, when inclusive). */
@@ -392,50 +464,43 @@ static void emit_samples(struct cvt_sim *sim, double limit, int inclusive)
 	double tol = time_tol(limit);
 	for (int k = 0; k < sim->nsamplers; k++) {
 		struct sampler *s = &sim->samplers[k];
-		if (s->peak && !inclusive && !sim->restart_pending) {
-			/* the grid points before limit all lie in the last step:
-			 * when it cannot hold a new peak, pass them at once */
+		if (s->peak && !sim->restart_pending && s->peak->value > -INFINITY) {
+			/* the grid points up to limit all lie in the last step */
 			long first = s->k, end = (long)ceil((limit - tol) / s->every);
-			while ((double)end * s->every < limit - tol)
-				end++;
-			while (end > first && (double)(end - 1) * s->every >= limit - tol)
-				end--;
-			if (end > first && step_ruled_out(sim, s)) {
-				s->peak->screened += end - first;
-				s->k = end;
+			if (inclusive) {
+				while ((double)end * s->every <= limit + tol)
+					end++;
+				while (end > first && (double)(end - 1) * s->every > limit + tol)
+					end--;
+			} else {
+				while ((double)end * s->every < limit - tol)
+					end++;
+				while (end > first && (double)(end - 1) * s->every >= limit - tol)
+					end--;
 			}
+			if (end > first)
+				track_batch(sim, s, first, end, tol);
+			if (end > s->k)
+				s->k = end;
+			continue;
 		}
 		for (;;) {
 			double ts = (double)s->k * s->every;
 			if (inclusive ? ts > limit + tol : ts >= limit - tol)
 				break;
-			double y[CVT_MAX_STATES];
-			struct cvt_point pt;
-			double te = ts < sim->t_seg ? sim->t_seg : ts > sim->tn ? sim->tn : ts;
-			int light = (s->flags & CVT_SAMPLE_LIGHT) != 0;
-			s->k++;
-			if (s->peak && !may_peak(sim, s, te)) {
-				s->peak->screened++;
-				continue;
-			}
-			if (te != sim->tn && !sim->restart_pending && fabs(te - sim->model.p.t_end) <= tol)
-				/* where a headless run ends: as it does, from a step
-				 * ending there (the workbench runs on past it) */
-				exact_state(sim, te, y);
-			else
-				state_at_n(sim, te, y, light ? sim->model.nmotion : sim->ny);
-			cvt_model_point(&sim->model, te, y, !light, (s->flags & CVT_SAMPLE_GEOMETRY) != 0, &pt);
-			pt.t = ts;
 			if (s->peak) {
-				double v = s->get(&pt);
-				s->peak->exact++;
-				if (v > s->peak->value) {
-					s->peak->value = v;
-					s->peak->t = ts;
+				double best = s->peak->value, best_t = s->peak->t;
+				peak_exact(sim, s, s->k, tol, &best, &best_t);
+				if (best > s->peak->value) {
+					s->peak->value = best;
+					s->peak->t = best_t;
 				}
 			} else {
+				struct cvt_point pt;
+				sample_point(sim, ts, s->flags, tol, &pt);
 				s->fn(s->ctx, &pt);
 			}
+			s->k++;
 		}
 	}
 }

@@ -61,7 +61,8 @@ int cvt_sim_add_sampler(struct cvt_sim *sim, double every, unsigned flags,
  * without evaluating every grid point: each step's grid points are screened
  * with a cheap bound (a cubic through the step's end values and rates, its
  * error measured at the step's midpoint) and only the points that could
- * hold a new peak are evaluated exactly. get must be a smooth function of
+ * hold the step's largest value above the peak so far are evaluated
+ * exactly (the one with the largest bound first). get must be a smooth function of
  * the point within a segment (a channel's value). *out is reset here and
  * must outlive the run; out->value is -INFINITY until the first sample.
  */
