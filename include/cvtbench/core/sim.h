@@ -81,18 +81,20 @@ const struct cvt_model *cvt_sim_model(const struct cvt_sim *sim);
 
 /*
  * Integrates to time t (>= cvt_sim_time) delivering every sample before t.
- * With stop_exactly the solver lands on t (use it when a command follows);
- * without, it may step past t and interpolate (the live TUI's frames), so the
- * step sequence is the same as if t had not been asked for.
+ * No stop ever shortens a step: the integrator steps past t either way, so
+ * the step sequence is the same as if t had not been asked for. With
+ * stop_exactly the state at t is then that of a step ending exactly at t
+ * (use it when a command follows: a frame-by-frame run, a replay and a
+ * headless run reach the same state bit for bit); without, the run is
+ * complete up to t and the integrator stays ahead (the live TUI's frames).
  */
 int cvt_sim_advance(struct cvt_sim *sim, double t, int stop_exactly,
 		    struct cvt_error *err);
 
 /*
- * A time the solver must land on exactly even when advancing without
- * stop_exactly (INFINITY: none). Players set it to their next command's time
- * so that a run advanced frame by frame takes the same steps as a run
- * advanced command to command: live and headless trajectories are identical.
+ * The player's next command time (INFINITY: none). Since stops no longer
+ * shorten steps (cvt_sim_advance) it changes nothing; kept so that players
+ * need not change.
  */
 void cvt_sim_set_next_stop(struct cvt_sim *sim, double t);
 
