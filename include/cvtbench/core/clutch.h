@@ -1,0 +1,130 @@
+/*
+ * Centrifugal clutch on the secondary shaft (VARIATOR.md section 1), with
+ * its stick/slip logic as pure functions. SI inside (rad/s, N, m, N*m).
+ *
+ * Shoes (n_sh of mass m_sh, centre of gravity at r_cg, held in by springs of
+ * force F_sh at the engagement position) on the secondary (speed w_2 = i w_f)
+ * rub a drum of radius R_d on the bell (speed w_b, inertia J_b):
+ *   F_n   = max(0, m_sh r_cg w_2^2 - F_sh)         per shoe
+ *   T_cc  = n_sh mu_c R_d F_n s                    capacity
+ *   w_2,e = sqrt(F_sh/(m_sh r_cg))                 first torque
+ * s is the self-energising factor of leading shoes (VARIATOR.md leaves it
+ * out; its calibration note asks for 1 .. 1.5): the friction moment about a
+ * leading shoe's pivot presses it on, s = 1/(1 - q) in the drive direction
+ * (w_2 > w_b). The same shoe trails when the bell overruns (w_b > w_2, engine
+ * braking): s' = 1/(1 + q) with q = 1 - 1/s. s = 1 is a floating shoe.
+ *
+ * Slipping (w_2 != w_b): T_c = T_cc sign(w_2 - w_b) (capacity of that
+ * direction); the secondary delivers T_2 = T_c.
+ *
+ * Locked (w_b = w_2), the clutch carries T_req, derived from the slipping
+ * equations with w_b = w_2 = i w_f held for all t:
+ *   flywheel   J_f w_f' = A - e i T_2,         A = T_e - T_bf
+ *   bell       J_b w_b' = T_2 - T_s/N_fd
+ *   constraint w_b' = i w_f' + i' w_f
+ * where e = 1/eta when power flows to the wheel (T_2 >= 0), e = eta when it
+ * flows back (MODEL.md note A; eta_mode = paper: e = 1/eta always). With
+ * B = T_s/N_fd + J_b i' w_f (the load on the bell plus the torque that keeps
+ * it on the constraint while the ratio moves):
+ *   (J_f + e i^2 J_b) w_f' = A - e i B
+ *   T_req = B + J_b i w_f' = (J_f B + J_b i A)/(J_f + e i^2 J_b)
+ * The bell's inertia reaches the flywheel as e i^2 J_b: through the CVT,
+ * with the efficiency of the power's direction. The sign of T_req is the
+ * sign of J_f B + J_b i A whatever e is (the denominator is positive), so the
+ * direction, and with it e, is decided without iteration; J_f B + J_b i A is
+ * also the event value of the power-direction switch while locked.
+ *
+ * In the forces law i' depends on T_2 (torque cam, tau_2), so T_req solves
+ * T = T_req(i'(T)): cvt_clutch_locked_solve iterates that scalar equation.
+ *
+ * Events: lock when w_2 - w_b crosses 0 (slipping) and |T_req| <= T_cc
+ * there; unlock when T_req leaves [-T_cc', T_cc] (locked). Engagement: the
+ * corner of max(0, ...) at w_2 = w_2,e.
+ */
+#ifndef CVTBENCH_CLUTCH_H
+#define CVTBENCH_CLUTCH_H
+
+#include "cvtbench/core/error.h"
+
+struct cvt_clutch_spec {
+	int n_shoes;
+	double m_shoe;        /* kg, each */
+	double r_shoe;        /* m, centre of gravity of a shoe */
+	double F_shoe;        /* N, spring force per shoe at the engagement position */
+	double mu;            /* lining friction */
+	double R_drum;        /* m */
+	double J_bell;        /* kg*m^2 */
+	double self_energise; /* s >= 1, drive direction */
+};
+
+/* Checks the spec; the message names the quantity and its range. */
+int cvt_clutch_check(const struct cvt_clutch_spec *c, struct cvt_error *err);
+
+/* Per-shoe normal force, and the capacity in the drive (dir >= 0) or
+ * overrun (dir < 0) direction, at secondary speed w_2. */
+double cvt_clutch_shoe_force(const struct cvt_clutch_spec *c, double w_2);
+double cvt_clutch_capacity(const struct cvt_clutch_spec *c, double w_2, int dir);
+
+/* w_2,e, and the spring force that puts it at a given speed. */
+double cvt_clutch_engage_speed(const struct cvt_clutch_spec *c);
+double cvt_clutch_spring_for(const struct cvt_clutch_spec *c, double w_2e);
+
+/* Slipping torque T_cc(dir) sign(w_2 - w_b); 0 when w_2 = w_b. */
+double cvt_clutch_slip_torque(const struct cvt_clutch_spec *c, double w_2, double w_b);
+
+/* The drive line at one instant, as the locked equations need it. */
+struct cvt_clutch_line {
+	double J_f;      /* flywheel (+ primary, + secondary reflected) */
+	double A;        /* T_e - T_bf, N*m */
+	double T_load;   /* T_s / N_fd, N*m on the bell */
+	double i, w_f;
+	double eta;
+	int eta_paper;   /* 1: e = 1/eta in both directions */
+};
+
+struct cvt_clutch_locked {
+	double T_req;    /* N*m through the clutch */
+	double dw_f;     /* w_f' */
+	double e;        /* 1/eta or eta, the one used */
+	double direction;/* J_f B + J_b i A: sign of T_req, smooth */
+};
+
+/* T_req and w_f' for a given ratio rate i'. */
+void cvt_clutch_locked_eval(const struct cvt_clutch_spec *c, const struct cvt_clutch_line *l,
+			    double i_dot, struct cvt_clutch_locked *out);
+
+/*
+ * The forces law's fixed point: i_dot(T_2, ctx) gives i' for a trial
+ * secondary torque; returns 0 with out filled when |T - T_req(i'(T))| <=
+ * tol (N*m) within 50 secant steps, else -1 with the last iterate in out.
+ */
+int cvt_clutch_locked_solve(const struct cvt_clutch_spec *c, const struct cvt_clutch_line *l,
+			    double (*i_dot)(double T_2, void *ctx), void *ctx, double tol,
+			    struct cvt_clutch_locked *out);
+
+enum cvt_clutch_mode { CVT_CLUTCH_SLIPPING, CVT_CLUTCH_LOCKED };
+
+/*
+ * Event values:
+ *   ENGAGE  w_2 - w_2,e (corner of the shoe force, clutch state 0 <-> 1)
+ *   LOCK    slipping: w_2 - w_b (lock if |T_req| <= T_cc there, else the
+ *           slip reverses); locked: 1
+ *   UNLOCK  locked: min(T_cc - T_req, T_cc' + T_req) falls through 0;
+ *           slipping: 1
+ * cvt_clutch_mode_after decides the mode at a restart.
+ */
+enum cvt_clutch_event { CVT_CLUTCH_EV_ENGAGE, CVT_CLUTCH_EV_LOCK, CVT_CLUTCH_EV_UNLOCK,
+			CVT_CLUTCH_EV_N };
+
+void cvt_clutch_events(const struct cvt_clutch_spec *c, enum cvt_clutch_mode mode,
+		       double w_2, double w_b, double T_req, double g[CVT_CLUTCH_EV_N]);
+
+/* Locked when the speeds match (within tol rad/s) and T_req fits the
+ * capacity of its direction; slipping otherwise. */
+enum cvt_clutch_mode cvt_clutch_mode_after(const struct cvt_clutch_spec *c, double w_2,
+					   double w_b, double T_req, double tol);
+
+/* Clutch state channel: 0 open (no capacity), 1 slipping, 2 locked. */
+int cvt_clutch_state(const struct cvt_clutch_spec *c, enum cvt_clutch_mode mode, double w_2);
+
+#endif

@@ -1,0 +1,144 @@
+/*
+ * The mechanical variator (VARIATOR.md section 3): rollers on a ramp in the
+ * primary, contra spring and torque cam in the secondary, belt statics and
+ * Ide's shift law. Pure functions of an explicit spec, SI inside (m, rad,
+ * kg, N, N/m, N*m); the geometry is MODEL.md section 4 (cvt_geometry_solve).
+ *
+ * Sheave travel from the position at ratio_min:
+ *   x_p = 2 tan(alpha) (r_p - r_p,min),   x_s = 2 tan(alpha) (r_s,max - r_s)
+ * Ramp (angle phi between the roller's path and the radial plane, so
+ * dr_r/dx = cot phi):
+ *   phi(x) = phi_0 + k clamp(x, 0, x_max),   k = (phi_1 - phi_0)/x_max
+ *   r_r(x) = r_r0 + ln(sin phi(x)/sin phi_0)/k          0 <= x <= x_max
+ *          = r_r0 + x cot phi_0                          k = 0
+ *   and beyond the ramp's ends the path is straight at the end angle:
+ *   r_r(x) = r_r(x_max) + (x - x_max) cot phi_1 for x > x_max (VARIATOR.md's
+ *   formula with min(x, x_max) inside phi would freeze r_r there, which
+ *   contradicts dr_r/dx = cot phi_1), r_r0 + x cot phi_0 for x < 0.
+ * Forces:
+ *   F_p  = N_r m_r w_f^2 r_r(x_p) cot phi(x_p) - (F_p0 + k_p x_p)
+ *   F_s  = F_s0 + k_s x_s + kappa max(T_2, 0)/(r_cam tan theta_cam)
+ *   F_p* = Q F_s,  Q = (gamma_1/gamma_2)(1 + c_Q tau_2),  tau_2 = |T_2|/T_cap,2
+ *   T_cap,1 = 2 mu_b F_1 r_p / cos alpha,  T_cap,2 = 2 mu_b F_s r_s / cos alpha
+ *   belt_use = max(|T_p|/T_cap,1, |T_2|/T_cap,2)
+ * Shift law (Ide):
+ *   i' = k_shift |w_f| (F_p - F_p*)/max(F_p*, 1 N),   0 on a stop while the
+ *   imbalance pushes into it.
+ * Roller mass that would hold a (scheduled) ratio:
+ *   m_r,eq = (F_p* + F_p0 + k_p x_p)/(N_r w_f^2 r_r cot phi)
+ */
+#ifndef CVTBENCH_VARIATOR_H
+#define CVTBENCH_VARIATOR_H
+
+#include "cvtbench/core/error.h"
+#include "cvtbench/core/geometry.h"
+
+struct cvt_variator_spec {
+	double a, L, alpha;          /* centre distance m, belt length m, groove half angle rad */
+	double ratio_min, ratio_max;
+	int n_rollers;
+	double m_roller;             /* kg, each */
+	double r_roller0;            /* m, roller radius with the sheaves wide apart */
+	double phi_0, phi_1;         /* rad, ramp angle at both ends */
+	double ramp_travel;          /* m, x_max */
+	double F_p0, k_p;            /* primary spring: N, N/m */
+	double F_s0, k_s;            /* contra spring: N, N/m */
+	double r_cam, theta_cam;     /* torque cam: m, rad */
+	double kappa;                /* share of torque on the movable half */
+	double c_q;                  /* torque term of the thrust ratio */
+	double k_shift;              /* shift-rate gain, 1/rad */
+	double mu_belt;              /* belt-sheave friction */
+};
+
+/* A spec with its reference geometry solved once. */
+struct cvt_variator {
+	struct cvt_variator_spec s;
+	double rp_min, rs_max;       /* m, radii at ratio_min */
+	double k_ramp;               /* rad/m */
+};
+
+/*
+ * Checks the spec (positive masses, lengths and angles, 0 < phi < 90 deg,
+ * ratio_min < ratio_max, geometry at both ends) and solves the geometry at
+ * ratio_min. Fails with a message naming the quantity; v untouched.
+ */
+int cvt_variator_init(struct cvt_variator *v, const struct cvt_variator_spec *s,
+		      struct cvt_error *err);
+
+/* Sheave travels from the radii of a solved geometry. */
+double cvt_variator_xp(const struct cvt_variator *v, double rp);
+double cvt_variator_xs(const struct cvt_variator *v, double rs);
+
+/* Ramp angle phi(x), roller radius r_r(x) and their use in F_p. */
+double cvt_ramp_angle(const struct cvt_variator *v, double x);
+double cvt_ramp_radius(const struct cvt_variator *v, double x);
+
+/* Centrifugal roller thrust minus the primary spring at speed w_f, travel x_p. */
+double cvt_primary_force(const struct cvt_variator *v, double w_f, double x_p);
+
+/* Contra spring plus torque cam at travel x_s with secondary torque T_2. */
+double cvt_secondary_force(const struct cvt_variator *v, double x_s, double T_2);
+
+/* Belt capacities for axial force F on the pulley of radius r. */
+double cvt_belt_capacity(const struct cvt_variator *v, double F, double r);
+
+/* Everything at one instant (the samples, the right-hand side, the events). */
+struct cvt_variator_state {
+	struct cvt_geometry g;
+	double x_p, x_s;             /* m */
+	double phi, r_roller;        /* rad, m at x_p */
+	double F_p, F_s;             /* N */
+	double T_cap2, tau2, Q;
+	double F_p_target;           /* F_p* */
+	double T_cap1;               /* from F_1 (F_p in the forces law, F_p* otherwise) */
+	double belt_use;
+	double m_roller_eq;          /* kg; 0 when w_f = 0 */
+};
+
+/*
+ * Evaluates the variator at ratio i, primary speed w_f, secondary torque T_2
+ * and primary torque T_p. forces_law selects F_1 = F_p (1) or F_1 = F_p* (0,
+ * the schedule law's diagnostics). Fails only when the geometry does not
+ * exist at i.
+ */
+int cvt_variator_eval(const struct cvt_variator *v, double i, double w_f, double T_2,
+		      double T_p, int forces_law, struct cvt_variator_state *st,
+		      struct cvt_error *err);
+
+/* Where the ratio sits: free, or held on a stop. */
+enum cvt_ratio_stop { CVT_STOP_NONE, CVT_STOP_MIN, CVT_STOP_MAX };
+
+/* Ide's law, 0 on a stop. */
+double cvt_shift_rate(const struct cvt_variator *v, enum cvt_ratio_stop stop, double w_f,
+		      double F_p, double F_p_target);
+
+/*
+ * The stop a state belongs to (at the start and after every event):
+ * on a stop when i is at (or past) it and the imbalance pushes into it.
+ */
+enum cvt_ratio_stop cvt_ratio_stop_of(const struct cvt_variator *v, double i, double F_p,
+				      double F_p_target);
+
+/*
+ * Event values of the forces law (smooth; the action is a restart with
+ * the stop re-decided by cvt_ratio_stop_of, and i clamped onto the stop
+ * when reached):
+ *   STOP_MIN  free: i - ratio_min, falls through 0 when the low stop is
+ *             reached; on it: F_p - F_p*, rises through 0 when the ratio
+ *             leaves it; on the other stop: 1
+ *   STOP_MAX  free: ratio_max - i; on it: F_p* - F_p; on the other stop: 1
+ *   CAM       T_2: the corner of max(T_2, 0) in the torque cam (1 when
+ *             kappa = 0)
+ */
+enum cvt_variator_event {
+	CVT_VARIATOR_EV_STOP_MIN,
+	CVT_VARIATOR_EV_STOP_MAX,
+	CVT_VARIATOR_EV_CAM,
+	CVT_VARIATOR_EV_N
+};
+
+void cvt_variator_events(const struct cvt_variator *v, enum cvt_ratio_stop stop, double i,
+			 double F_p, double F_p_target, double T_2,
+			 double g[CVT_VARIATOR_EV_N]);
+
+#endif

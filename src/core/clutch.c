@@ -1,0 +1,127 @@
+#include "cvtbench/core/clutch.h"
+
+#include <math.h>
+
+int cvt_clutch_check(const struct cvt_clutch_spec *c, struct cvt_error *err)
+{
+	if (c->n_shoes < 1)
+		return cvt_error_set(err, "clutch needs at least one shoe, got %d", c->n_shoes);
+	if (!(c->m_shoe > 0) || !(c->r_shoe > 0) || !(c->R_drum > 0))
+		return cvt_error_set(err, "clutch shoe mass, shoe radius and drum radius must be positive");
+	if (!(c->r_shoe < c->R_drum))
+		return cvt_error_set(err, "shoe radius %g mm must lie inside the drum (%g mm)",
+				     c->r_shoe * 1e3, c->R_drum * 1e3);
+	if (!(c->F_shoe >= 0) || !(c->mu > 0) || !(c->J_bell > 0))
+		return cvt_error_set(err, "clutch spring force >= 0, lining friction and bell inertia > 0");
+	if (!(c->self_energise >= 1 && c->self_energise <= 2))
+		return cvt_error_set(err, "self-energising factor %g must lie in [1, 2]", c->self_energise);
+	return 0;
+}
+
+double cvt_clutch_shoe_force(const struct cvt_clutch_spec *c, double w_2)
+{
+	return fmax(0, c->m_shoe * c->r_shoe * w_2 * w_2 - c->F_shoe);
+}
+
+/* Leading shoe: s = 1/(1 - q); the same shoe trailing: 1/(1 + q). */
+static double energising(const struct cvt_clutch_spec *c, int dir)
+{
+	if (dir >= 0)
+		return c->self_energise;
+	double q = 1 - 1 / c->self_energise;
+	return 1 / (1 + q);
+}
+
+double cvt_clutch_capacity(const struct cvt_clutch_spec *c, double w_2, int dir)
+{
+	return c->n_shoes * c->mu * c->R_drum * cvt_clutch_shoe_force(c, w_2) * energising(c, dir);
+}
+
+double cvt_clutch_engage_speed(const struct cvt_clutch_spec *c)
+{
+	return sqrt(c->F_shoe / (c->m_shoe * c->r_shoe));
+}
+
+double cvt_clutch_spring_for(const struct cvt_clutch_spec *c, double w_2e)
+{
+	return c->m_shoe * c->r_shoe * w_2e * w_2e;
+}
+
+double cvt_clutch_slip_torque(const struct cvt_clutch_spec *c, double w_2, double w_b)
+{
+	double slip = w_2 - w_b;
+	if (slip == 0)
+		return 0;
+	int dir = slip > 0 ? 1 : -1;
+	return dir * cvt_clutch_capacity(c, w_2, dir);
+}
+
+void cvt_clutch_locked_eval(const struct cvt_clutch_spec *c, const struct cvt_clutch_line *l,
+			    double i_dot, struct cvt_clutch_locked *out)
+{
+	double Jb = c->J_bell, i = l->i;
+	double B = l->T_load + Jb * i_dot * l->w_f;
+	double direction = l->J_f * B + Jb * i * l->A;
+	double e = (direction >= 0 || l->eta_paper) ? 1 / l->eta : l->eta;
+	double J = l->J_f + e * i * i * Jb;
+	out->direction = direction;
+	out->e = e;
+	out->T_req = direction / J;
+	out->dw_f = (l->A - e * i * B) / J;
+}
+
+int cvt_clutch_locked_solve(const struct cvt_clutch_spec *c, const struct cvt_clutch_line *l,
+			    double (*i_dot)(double T_2, void *ctx), void *ctx, double tol,
+			    struct cvt_clutch_locked *out)
+{
+	/* h(T) = T_req(i'(T)) - T; h' = dT_req/dT - 1 < 0 in practice (the loop
+	 * gain J_f J_b w_f di'/dT / J is below 1), so the secant converges. */
+	struct cvt_clutch_locked r0, r1;
+	cvt_clutch_locked_eval(c, l, i_dot(l->T_load, ctx), &r0);
+	double T0 = l->T_load, h0 = r0.T_req - T0;
+	double T1 = r0.T_req;
+	for (int it = 0; it < 50; it++) {
+		cvt_clutch_locked_eval(c, l, i_dot(T1, ctx), &r1);
+		double h1 = r1.T_req - T1;
+		if (fabs(h1) <= tol) {
+			*out = r1;
+			return 0;
+		}
+		double T2 = h1 != h0 ? T1 - h1 * (T1 - T0) / (h1 - h0) : r1.T_req;
+		T0 = T1;
+		h0 = h1;
+		T1 = T2;
+	}
+	*out = r1;
+	return -1;
+}
+
+void cvt_clutch_events(const struct cvt_clutch_spec *c, enum cvt_clutch_mode mode,
+		       double w_2, double w_b, double T_req, double g[CVT_CLUTCH_EV_N])
+{
+	g[CVT_CLUTCH_EV_ENGAGE] = w_2 - cvt_clutch_engage_speed(c);
+	if (mode == CVT_CLUTCH_LOCKED) {
+		g[CVT_CLUTCH_EV_LOCK] = 1;
+		g[CVT_CLUTCH_EV_UNLOCK] = fmin(cvt_clutch_capacity(c, w_2, 1) - T_req,
+					       cvt_clutch_capacity(c, w_2, -1) + T_req);
+	} else {
+		g[CVT_CLUTCH_EV_LOCK] = w_2 - w_b;
+		g[CVT_CLUTCH_EV_UNLOCK] = 1;
+	}
+}
+
+enum cvt_clutch_mode cvt_clutch_mode_after(const struct cvt_clutch_spec *c, double w_2,
+					   double w_b, double T_req, double tol)
+{
+	if (fabs(w_2 - w_b) > tol)
+		return CVT_CLUTCH_SLIPPING;
+	double cap = cvt_clutch_capacity(c, w_2, T_req >= 0 ? 1 : -1);
+	return fabs(T_req) <= cap ? CVT_CLUTCH_LOCKED : CVT_CLUTCH_SLIPPING;
+}
+
+int cvt_clutch_state(const struct cvt_clutch_spec *c, enum cvt_clutch_mode mode, double w_2)
+{
+	if (mode == CVT_CLUTCH_LOCKED)
+		return 2;
+	return cvt_clutch_shoe_force(c, w_2) > 0 ? 1 : 0;
+}

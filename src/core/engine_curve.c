@@ -1,0 +1,220 @@
+#include "cvtbench/core/engine_curve.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define PI 3.14159265358979323846
+#define RPM (PI / 30)
+
+/* Fritsch & Carlson (1980): start from the mean of the neighbouring secants
+ * (0 at a local extremum), then scale each interval's pair of tangents into
+ * the circle alpha^2 + beta^2 <= 9, which makes the cubic monotone there. The
+ * end tangents are the end secants (so two points, or collinear points, give
+ * the straight line exactly). */
+static void fritsch_carlson(struct cvt_engine_curve *c)
+{
+	int n = c->n;
+	double d[CVT_ENGINE_CURVE_MAX];
+	for (int k = 0; k + 1 < n; k++)
+		d[k] = (c->T[k + 1] - c->T[k]) / (c->w[k + 1] - c->w[k]);
+	c->slope[0] = d[0];
+	c->slope[n - 1] = d[n - 2];
+	for (int k = 1; k + 1 < n; k++)
+		c->slope[k] = d[k - 1] * d[k] > 0 ? 0.5 * (d[k - 1] + d[k]) : 0;
+	for (int k = 0; k + 1 < n; k++) {
+		if (d[k] == 0) {
+			c->slope[k] = c->slope[k + 1] = 0;
+			continue;
+		}
+		double alpha = c->slope[k] / d[k], beta = c->slope[k + 1] / d[k];
+		double r2 = alpha * alpha + beta * beta;
+		if (r2 > 9) {
+			double tau = 3 / sqrt(r2);
+			c->slope[k] = tau * alpha * d[k];
+			c->slope[k + 1] = tau * beta * d[k];
+		}
+	}
+}
+
+int cvt_engine_curve_init(struct cvt_engine_curve *c, const double *w, const double *T,
+			  int n, double w_band, struct cvt_error *err)
+{
+	if (n < 2)
+		return cvt_error_set(err, "engine_curve needs at least 2 points, got %d", n);
+	if (n > CVT_ENGINE_CURVE_MAX)
+		return cvt_error_set(err, "engine_curve takes at most %d points, got %d",
+				     CVT_ENGINE_CURVE_MAX, n);
+	if (!(w_band > 0) || !isfinite(w_band))
+		return cvt_error_set(err, "rev-limiter band %g rpm must be positive", w_band / RPM);
+	for (int k = 0; k < n; k++) {
+		if (!isfinite(w[k]) || !isfinite(T[k]))
+			return cvt_error_set(err, "engine_curve point %d: values must be finite", k + 1);
+		if (w[k] < 0)
+			return cvt_error_set(err, "engine_curve point %d: speed %g rpm must not be negative",
+					     k + 1, w[k] / RPM);
+		if (T[k] < 0)
+			return cvt_error_set(err, "engine_curve point %d: torque %g N*m must not be negative",
+					     k + 1, T[k]);
+		if (k > 0 && !(w[k] > w[k - 1]))
+			return cvt_error_set(err,
+					     "engine_curve point %d: speed %g rpm must be above the previous point's %g rpm",
+					     k + 1, w[k] / RPM, w[k - 1] / RPM);
+	}
+	struct cvt_engine_curve out;
+	out.n = n;
+	out.w_band = w_band;
+	memcpy(out.w, w, (size_t)n * sizeof *w);
+	memcpy(out.T, T, (size_t)n * sizeof *T);
+	fritsch_carlson(&out);
+	*c = out;
+	return 0;
+}
+
+/* strtod with the whole token consumed; C syntax only (no nan, inf, hex). */
+static int read_number(const char *s, size_t len, double *v)
+{
+	char buf[64];
+	if (len == 0 || len >= sizeof buf)
+		return -1;
+	memcpy(buf, s, len);
+	buf[len] = '\0';
+	for (size_t k = 0; k < len; k++)
+		if (!(isdigit((unsigned char)buf[k]) || strchr("+-.eE", buf[k])))
+			return -1;
+	char *end;
+	errno = 0;
+	*v = strtod(buf, &end);
+	return *end == '\0' && errno == 0 && isfinite(*v) ? 0 : -1;
+}
+
+int cvt_engine_curve_parse_point(const char *token, double *w, double *T,
+				 struct cvt_error *err)
+{
+	const char *colon = strchr(token, ':');
+	if (!colon || strchr(colon + 1, ':'))
+		return cvt_error_set(err, "'%s' is not RPM:NM (one colon between speed and torque)", token);
+	double rpm, nm;
+	size_t lrpm = (size_t)(colon - token);
+	if (read_number(token, lrpm, &rpm) != 0)
+		return cvt_error_set(err, "speed '%.*s' is not a number", (int)lrpm, token);
+	if (read_number(colon + 1, strlen(colon + 1), &nm) != 0)
+		return cvt_error_set(err, "torque '%s' is not a number", colon + 1);
+	if (rpm < 0)
+		return cvt_error_set(err, "speed %g rpm must not be negative", rpm);
+	if (nm < 0)
+		return cvt_error_set(err, "torque %g N*m must not be negative", nm);
+	*w = rpm * RPM;
+	*T = nm;
+	return 0;
+}
+
+int cvt_engine_curve_parse(const char *text, double w_band, struct cvt_engine_curve *c,
+			   struct cvt_error *err)
+{
+	double w[CVT_ENGINE_CURVE_MAX], T[CVT_ENGINE_CURVE_MAX];
+	int n = 0;
+	const char *p = text;
+	for (;;) {
+		while (*p == ' ' || *p == '\t')
+			p++;
+		if (*p == '\0')
+			break;
+		size_t len = strcspn(p, " \t");
+		char tok[128];
+		int col = (int)(p - text) + 1;
+		if (len >= sizeof tok)
+			return cvt_error_set(err, "point %d (column %d): token too long", n + 1, col);
+		memcpy(tok, p, len);
+		tok[len] = '\0';
+		if (n == CVT_ENGINE_CURVE_MAX)
+			return cvt_error_set(err, "point %d '%s' (column %d): engine_curve takes at most %d points",
+					     n + 1, tok, col, CVT_ENGINE_CURVE_MAX);
+		struct cvt_error perr;
+		if (cvt_engine_curve_parse_point(tok, &w[n], &T[n], &perr) != 0)
+			return cvt_error_set(err, "point %d '%s' (column %d): %s", n + 1, tok, col, perr.msg);
+		if (n > 0 && !(w[n] > w[n - 1]))
+			return cvt_error_set(err,
+					     "point %d '%s' (column %d): rpm must be strictly above the previous point's %g",
+					     n + 1, tok, col, w[n - 1] / RPM);
+		n++;
+		p += len;
+	}
+	return cvt_engine_curve_init(c, w, T, n, w_band, err);
+}
+
+/* Interval k with w[k] <= w < w[k+1] (w inside the knots). */
+static int interval(const struct cvt_engine_curve *c, double w)
+{
+	int lo = 0, hi = c->n - 1;
+	while (hi - lo > 1) {
+		int mid = (lo + hi) / 2;
+		if (w >= c->w[mid])
+			lo = mid;
+		else
+			hi = mid;
+	}
+	return lo;
+}
+
+double cvt_engine_curve_torque(const struct cvt_engine_curve *c, double w)
+{
+	int n = c->n;
+	if (!(w > c->w[0]))
+		return c->T[0];
+	if (w >= c->w[n - 1]) {
+		double u = (w - c->w[n - 1]) / c->w_band;
+		return u >= 1 ? 0 : c->T[n - 1] * (1 - u);
+	}
+	int k = interval(c, w);
+	double h = c->w[k + 1] - c->w[k], t = (w - c->w[k]) / h;
+	double t2 = t * t, t3 = t2 * t;
+	return (2 * t3 - 3 * t2 + 1) * c->T[k] + (t3 - 2 * t2 + t) * h * c->slope[k] +
+	       (-2 * t3 + 3 * t2) * c->T[k + 1] + (t3 - t2) * h * c->slope[k + 1];
+}
+
+double cvt_engine_curve_dtorque(const struct cvt_engine_curve *c, double w)
+{
+	int n = c->n;
+	if (!(w > c->w[0]))
+		return 0;
+	if (w >= c->w[n - 1])
+		return w - c->w[n - 1] >= c->w_band ? 0 : -c->T[n - 1] / c->w_band;
+	int k = interval(c, w);
+	double h = c->w[k + 1] - c->w[k], t = (w - c->w[k]) / h;
+	double t2 = t * t;
+	return ((6 * t2 - 6 * t) * (c->T[k] - c->T[k + 1])) / h +
+	       (3 * t2 - 4 * t + 1) * c->slope[k] + (3 * t2 - 2 * t) * c->slope[k + 1];
+}
+
+double cvt_governor_throttle(const struct cvt_throttle_spec *t, double w)
+{
+	double g = t->k_gov * (t->w_idle - w) / t->w_idle;
+	return g < 0 ? 0 : g > 1 ? 1 : g;
+}
+
+double cvt_throttle_effective(const struct cvt_throttle_spec *t, double w)
+{
+	return fmax(t->throttle, cvt_governor_throttle(t, w));
+}
+
+double cvt_engine_curve_output(const struct cvt_engine_curve *c,
+			       const struct cvt_throttle_spec *t, double w)
+{
+	return cvt_throttle_effective(t, w) * cvt_engine_curve_torque(c, w);
+}
+
+void cvt_engine_events(const struct cvt_engine_curve *c, const struct cvt_throttle_spec *t,
+		       double w, double g[CVT_ENGINE_EV_N])
+{
+	int governed = t->k_gov > 0;
+	g[CVT_ENGINE_EV_IDLE] = governed ? w - t->w_idle : 1;
+	g[CVT_ENGINE_EV_GOV_FULL] = t->k_gov > 1 ? w - t->w_idle * (1 - 1 / t->k_gov) : 1;
+	g[CVT_ENGINE_EV_GOV_CROSS] =
+		governed ? t->throttle - t->k_gov * (t->w_idle - w) / t->w_idle : 1;
+	g[CVT_ENGINE_EV_CURVE_LOW] = w - c->w[0];
+	g[CVT_ENGINE_EV_LIMIT_ON] = w - c->w[c->n - 1];
+	g[CVT_ENGINE_EV_LIMIT_OFF] = w - (c->w[c->n - 1] + c->w_band);
+}

@@ -1,0 +1,166 @@
+#include "cvtbench/core/variator.h"
+
+#include <math.h>
+
+#define PI 3.14159265358979323846
+
+int cvt_variator_init(struct cvt_variator *v, const struct cvt_variator_spec *s,
+		      struct cvt_error *err)
+{
+	if (!(s->alpha > 0 && s->alpha < PI / 2))
+		return cvt_error_set(err, "groove half angle %g deg must lie in (0, 90)", s->alpha * 180 / PI);
+	if (!(s->ratio_min > 0 && s->ratio_min < s->ratio_max))
+		return cvt_error_set(err, "ratio range %g .. %g must be positive and increasing",
+				     s->ratio_min, s->ratio_max);
+	if (s->n_rollers < 1 || !(s->m_roller > 0))
+		return cvt_error_set(err, "rollers: %d of %g g, need at least one of positive mass",
+				     s->n_rollers, s->m_roller * 1e3);
+	if (!(s->r_roller0 > 0) || !(s->ramp_travel > 0))
+		return cvt_error_set(err, "roller radius %g mm and ramp travel %g mm must be positive",
+				     s->r_roller0 * 1e3, s->ramp_travel * 1e3);
+	if (!(s->phi_0 > 0 && s->phi_0 < PI / 2 && s->phi_1 > 0 && s->phi_1 < PI / 2))
+		return cvt_error_set(err, "ramp angles %g, %g deg must lie in (0, 90)",
+				     s->phi_0 * 180 / PI, s->phi_1 * 180 / PI);
+	if (s->kappa != 0 && !(s->r_cam > 0 && s->theta_cam > 0 && s->theta_cam < PI / 2))
+		return cvt_error_set(err, "torque cam needs a positive radius and a helix angle in (0, 90) deg");
+	struct cvt_geometry lo, hi;
+	if (cvt_geometry_solve(s->a, s->L, s->ratio_min, &lo, err) != 0 ||
+	    cvt_geometry_solve(s->a, s->L, s->ratio_max, &hi, err) != 0)
+		return -1;
+	v->s = *s;
+	v->rp_min = lo.rp;
+	v->rs_max = lo.rs;
+	v->k_ramp = (s->phi_1 - s->phi_0) / s->ramp_travel;
+	return 0;
+}
+
+double cvt_variator_xp(const struct cvt_variator *v, double rp)
+{
+	return 2 * tan(v->s.alpha) * (rp - v->rp_min);
+}
+
+double cvt_variator_xs(const struct cvt_variator *v, double rs)
+{
+	return 2 * tan(v->s.alpha) * (v->rs_max - rs);
+}
+
+double cvt_ramp_angle(const struct cvt_variator *v, double x)
+{
+	double on_ramp = x < 0 ? 0 : x > v->s.ramp_travel ? v->s.ramp_travel : x;
+	return v->s.phi_0 + v->k_ramp * on_ramp;
+}
+
+/* ln(sin phi / sin phi_0)/k, and its k -> 0 limit x cot phi_0 (the series
+ * x cot phi_0 - x^2 k / (2 sin^2 phi_0) + ... is what log1p keeps accurate). */
+static double ramp_rise(const struct cvt_variator *v, double x)
+{
+	double k = v->k_ramp, phi0 = v->s.phi_0;
+	if (k == 0)
+		return x / tan(phi0);
+	/* sin(phi0 + k x)/sin(phi0) - 1 = cos(kx) - 1 + sin(kx) cot(phi0) */
+	double kx = k * x;
+	double rel = -2 * sin(kx / 2) * sin(kx / 2) + sin(kx) / tan(phi0);
+	return log1p(rel) / k;
+}
+
+double cvt_ramp_radius(const struct cvt_variator *v, double x)
+{
+	double xmax = v->s.ramp_travel, r0 = v->s.r_roller0;
+	if (x < 0)
+		return r0 + x / tan(v->s.phi_0);
+	if (x > xmax)
+		return r0 + ramp_rise(v, xmax) + (x - xmax) / tan(v->s.phi_1);
+	return r0 + ramp_rise(v, x);
+}
+
+/* Centrifugal thrust per unit roller mass and w^2: r_r cot phi. */
+static double roller_lever(const struct cvt_variator *v, double x_p)
+{
+	return cvt_ramp_radius(v, x_p) / tan(cvt_ramp_angle(v, x_p));
+}
+
+static double primary_spring(const struct cvt_variator *v, double x_p)
+{
+	return v->s.F_p0 + v->s.k_p * x_p;
+}
+
+double cvt_primary_force(const struct cvt_variator *v, double w_f, double x_p)
+{
+	return v->s.n_rollers * v->s.m_roller * w_f * w_f * roller_lever(v, x_p) -
+	       primary_spring(v, x_p);
+}
+
+double cvt_secondary_force(const struct cvt_variator *v, double x_s, double T_2)
+{
+	double cam = v->s.kappa == 0 ? 0 :
+		v->s.kappa * fmax(T_2, 0) / (v->s.r_cam * tan(v->s.theta_cam));
+	return v->s.F_s0 + v->s.k_s * x_s + cam;
+}
+
+double cvt_belt_capacity(const struct cvt_variator *v, double F, double r)
+{
+	return 2 * v->s.mu_belt * F * r / cos(v->s.alpha);
+}
+
+int cvt_variator_eval(const struct cvt_variator *v, double i, double w_f, double T_2,
+		      double T_p, int forces_law, struct cvt_variator_state *st,
+		      struct cvt_error *err)
+{
+	if (cvt_geometry_solve(v->s.a, v->s.L, i, &st->g, err) != 0)
+		return -1;
+	st->x_p = cvt_variator_xp(v, st->g.rp);
+	st->x_s = cvt_variator_xs(v, st->g.rs);
+	st->phi = cvt_ramp_angle(v, st->x_p);
+	st->r_roller = cvt_ramp_radius(v, st->x_p);
+	st->F_p = cvt_primary_force(v, w_f, st->x_p);
+	st->F_s = cvt_secondary_force(v, st->x_s, T_2);
+	st->T_cap2 = cvt_belt_capacity(v, st->F_s, st->g.rs);
+	st->tau2 = st->T_cap2 > 0 ? fabs(T_2) / st->T_cap2 : 0;
+	st->Q = st->g.wrap_p / st->g.wrap_s * (1 + v->s.c_q * st->tau2);
+	st->F_p_target = st->Q * st->F_s;
+	st->T_cap1 = cvt_belt_capacity(v, forces_law ? st->F_p : st->F_p_target, st->g.rp);
+	double use1 = st->T_cap1 > 0 ? fabs(T_p) / st->T_cap1 : (T_p != 0 ? INFINITY : 0);
+	st->belt_use = fmax(use1, st->tau2);
+	double lever = v->s.n_rollers * w_f * w_f * st->r_roller / tan(st->phi);
+	st->m_roller_eq = lever > 0 ? (st->F_p_target + primary_spring(v, st->x_p)) / lever : 0;
+	return 0;
+}
+
+double cvt_shift_rate(const struct cvt_variator *v, enum cvt_ratio_stop stop, double w_f,
+		      double F_p, double F_p_target)
+{
+	if (stop != CVT_STOP_NONE)
+		return 0;
+	return v->s.k_shift * fabs(w_f) * (F_p - F_p_target) / fmax(F_p_target, 1.0);
+}
+
+enum cvt_ratio_stop cvt_ratio_stop_of(const struct cvt_variator *v, double i, double F_p,
+				      double F_p_target)
+{
+	if (i <= v->s.ratio_min && F_p <= F_p_target)
+		return CVT_STOP_MIN;
+	if (i >= v->s.ratio_max && F_p >= F_p_target)
+		return CVT_STOP_MAX;
+	return CVT_STOP_NONE;
+}
+
+void cvt_variator_events(const struct cvt_variator *v, enum cvt_ratio_stop stop, double i,
+			 double F_p, double F_p_target, double T_2,
+			 double g[CVT_VARIATOR_EV_N])
+{
+	switch (stop) {
+	case CVT_STOP_MIN:
+		g[CVT_VARIATOR_EV_STOP_MIN] = F_p - F_p_target;
+		g[CVT_VARIATOR_EV_STOP_MAX] = 1;
+		break;
+	case CVT_STOP_MAX:
+		g[CVT_VARIATOR_EV_STOP_MIN] = 1;
+		g[CVT_VARIATOR_EV_STOP_MAX] = F_p_target - F_p;
+		break;
+	default:
+		g[CVT_VARIATOR_EV_STOP_MIN] = i - v->s.ratio_min;
+		g[CVT_VARIATOR_EV_STOP_MAX] = v->s.ratio_max - i;
+		break;
+	}
+	g[CVT_VARIATOR_EV_CAM] = v->s.kappa == 0 ? 1 : T_2;
+}
