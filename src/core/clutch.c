@@ -47,13 +47,14 @@ double cvt_clutch_spring_for(const struct cvt_clutch_spec *c, double w_2e)
 	return c->m_shoe * c->r_shoe * w_2e * w_2e;
 }
 
-double cvt_clutch_slip_torque(const struct cvt_clutch_spec *c, double w_2, double w_b)
+double cvt_clutch_slip_torque(const struct cvt_clutch_spec *c, double w_2, int dir)
 {
-	double slip = w_2 - w_b;
-	if (slip == 0)
-		return 0;
-	int dir = slip > 0 ? 1 : -1;
 	return dir * cvt_clutch_capacity(c, w_2, dir);
+}
+
+int cvt_clutch_mode_dir(enum cvt_clutch_mode mode)
+{
+	return mode == CVT_CLUTCH_SLIP_FWD ? 1 : mode == CVT_CLUTCH_SLIP_BACK ? -1 : 0;
 }
 
 void cvt_clutch_locked_eval(const struct cvt_clutch_spec *c, const struct cvt_clutch_line *l,
@@ -105,7 +106,7 @@ void cvt_clutch_events(const struct cvt_clutch_spec *c, enum cvt_clutch_mode mod
 		g[CVT_CLUTCH_EV_UNLOCK] = fmin(cvt_clutch_capacity(c, w_2, 1) - T_req,
 					       cvt_clutch_capacity(c, w_2, -1) + T_req);
 	} else {
-		g[CVT_CLUTCH_EV_LOCK] = w_2 - w_b;
+		g[CVT_CLUTCH_EV_LOCK] = cvt_clutch_mode_dir(mode) * (w_2 - w_b);
 		g[CVT_CLUTCH_EV_UNLOCK] = 1;
 	}
 }
@@ -114,9 +115,11 @@ enum cvt_clutch_mode cvt_clutch_mode_after(const struct cvt_clutch_spec *c, doub
 					   double w_b, double T_req, double tol)
 {
 	if (fabs(w_2 - w_b) > tol)
-		return CVT_CLUTCH_SLIPPING;
-	double cap = cvt_clutch_capacity(c, w_2, T_req >= 0 ? 1 : -1);
-	return fabs(T_req) <= cap ? CVT_CLUTCH_LOCKED : CVT_CLUTCH_SLIPPING;
+		return w_2 > w_b ? CVT_CLUTCH_SLIP_FWD : CVT_CLUTCH_SLIP_BACK;
+	int dir = T_req >= 0 ? 1 : -1;
+	if (fabs(T_req) <= cvt_clutch_capacity(c, w_2, dir))
+		return CVT_CLUTCH_LOCKED;
+	return dir > 0 ? CVT_CLUTCH_SLIP_FWD : CVT_CLUTCH_SLIP_BACK;
 }
 
 int cvt_clutch_state(const struct cvt_clutch_spec *c, enum cvt_clutch_mode mode, double w_2)

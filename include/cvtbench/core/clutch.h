@@ -69,8 +69,14 @@ double cvt_clutch_capacity(const struct cvt_clutch_spec *c, double w_2, int dir)
 double cvt_clutch_engage_speed(const struct cvt_clutch_spec *c);
 double cvt_clutch_spring_for(const struct cvt_clutch_spec *c, double w_2e);
 
-/* Slipping torque T_cc(dir) sign(w_2 - w_b); 0 when w_2 = w_b. */
-double cvt_clutch_slip_torque(const struct cvt_clutch_spec *c, double w_2, double w_b);
+/*
+ * Slipping torque dir T_cc(dir), dir = +1 while w_2 > w_b, -1 while w_b > w_2.
+ * The direction is part of the mode, frozen between events, not sign(w_2 -
+ * w_b) evaluated in the right-hand side: a step that crosses w_2 = w_b would
+ * otherwise average the two signs and step over the lock (a fixed-step
+ * prototype did exactly that: a sliding mode that never locked).
+ */
+double cvt_clutch_slip_torque(const struct cvt_clutch_spec *c, double w_2, int dir);
 
 /* The drive line at one instant, as the locked equations need it. */
 struct cvt_clutch_line {
@@ -102,13 +108,19 @@ int cvt_clutch_locked_solve(const struct cvt_clutch_spec *c, const struct cvt_cl
 			    double (*i_dot)(double T_2, void *ctx), void *ctx, double tol,
 			    struct cvt_clutch_locked *out);
 
-enum cvt_clutch_mode { CVT_CLUTCH_SLIPPING, CVT_CLUTCH_LOCKED };
+/* Slipping forward (w_2 > w_b: drive, and the open clutch at standstill),
+ * slipping backward (the bell overruns), locked. */
+enum cvt_clutch_mode { CVT_CLUTCH_SLIP_FWD, CVT_CLUTCH_SLIP_BACK, CVT_CLUTCH_LOCKED };
+
+/* The direction of a slipping mode (+1, -1; 0 when locked). */
+int cvt_clutch_mode_dir(enum cvt_clutch_mode mode);
 
 /*
  * Event values:
  *   ENGAGE  w_2 - w_2,e (corner of the shoe force, clutch state 0 <-> 1)
- *   LOCK    slipping: w_2 - w_b (lock if |T_req| <= T_cc there, else the
- *           slip reverses); locked: 1
+ *   LOCK    slipping forward: w_2 - w_b, backward: w_b - w_2, falling
+ *           through 0 (lock if T_req fits there, else the slip reverses);
+ *           locked: 1
  *   UNLOCK  locked: min(T_cc - T_req, T_cc' + T_req) falls through 0;
  *           slipping: 1
  * cvt_clutch_mode_after decides the mode at a restart.
@@ -119,8 +131,10 @@ enum cvt_clutch_event { CVT_CLUTCH_EV_ENGAGE, CVT_CLUTCH_EV_LOCK, CVT_CLUTCH_EV_
 void cvt_clutch_events(const struct cvt_clutch_spec *c, enum cvt_clutch_mode mode,
 		       double w_2, double w_b, double T_req, double g[CVT_CLUTCH_EV_N]);
 
-/* Locked when the speeds match (within tol rad/s) and T_req fits the
- * capacity of its direction; slipping otherwise. */
+/* The mode at a restart: slipping in the direction of w_2 - w_b when the
+ * speeds differ by more than tol rad/s; when they match, locked if T_req
+ * fits the capacity of its direction, else slipping the way T_req pushes
+ * (T_req > T_cc: the secondary runs ahead). */
 enum cvt_clutch_mode cvt_clutch_mode_after(const struct cvt_clutch_spec *c, double w_2,
 					   double w_b, double T_req, double tol);
 

@@ -1,0 +1,188 @@
+/* Centrifugal clutch (VARIATOR.md section 1): shoe force, capacity,
+ * engagement, self-energising, and the locked equations. */
+#include "cmocka_all.h"
+#include <string.h>
+#include "cvtbench/core/clutch.h"
+
+#define PI 3.14159265358979323846
+#define RPM (PI / 30)
+
+/* VARIATOR.md's typical clutch, spring for first torque at 3500 engine rpm
+ * at ratio_min = 0.385 (VARIATOR.md's reference geometry). */
+static struct cvt_clutch_spec typical(void)
+{
+	struct cvt_clutch_spec c = { .n_shoes = 3, .m_shoe = 0.060, .r_shoe = 0.045, .mu = 0.35,
+				     .R_drum = 0.055, .J_bell = 0.01, .self_energise = 1 };
+	c.F_shoe = cvt_clutch_spring_for(&c, 3500 * RPM * (0.020 / 0.052));
+	return c;
+}
+
+static void engagement_and_capacity(void **state)
+{
+	(void)state;
+	struct cvt_clutch_spec c = typical();
+	double we = cvt_clutch_engage_speed(&c);
+	assert_close(we, 3500 * RPM * (0.020 / 0.052), 1e-9);
+	assert_close(c.F_shoe, 0.060 * 0.045 * we * we, 1e-12);
+	/* no torque up to the engagement speed, then n mu R (m r w^2 - F) */
+	assert_close(cvt_clutch_capacity(&c, 0, 1), 0, 0);
+	assert_close(cvt_clutch_capacity(&c, 0.999 * we, 1), 0, 0);
+	assert_close(cvt_clutch_shoe_force(&c, we), 0, 1e-12);
+	double w = 3000 * RPM;
+	double want = 3 * 0.35 * 0.055 * (0.060 * 0.045 * w * w - c.F_shoe);
+	assert_close(cvt_clutch_capacity(&c, w, 1), want, 1e-12);
+	/* VARIATOR.md's calibration note: about 12 N*m at 3000 clutch rpm */
+	assert_close(want, 12, 0.5);
+	/* and it is far from the ~23 N*m the secondary carries at ratio_min
+	 * (eta 0.88 * 10 N*m / 0.385): a fixed ratio would need ~10000 engine rpm */
+	double need = 0.88 * 10 / 0.385, w2 = sqrt((need / (3 * 0.35 * 0.055) + c.F_shoe) / (0.060 * 0.045));
+	assert_close(cvt_clutch_capacity(&c, w2, 1), need, 1e-9);
+	assert_true(w2 / 0.385 / RPM > 9000);
+}
+
+static void self_energising_leads_forward_and_trails_backward(void **state)
+{
+	(void)state;
+	struct cvt_clutch_spec c = typical();
+	double w = 4000 * RPM, plain = cvt_clutch_capacity(&c, w, 1);
+	assert_close(cvt_clutch_capacity(&c, w, -1), plain, 1e-12);  /* s = 1: symmetric */
+	c.self_energise = 1.25;                                        /* q = 0.2 */
+	assert_close(cvt_clutch_capacity(&c, w, 1), 1.25 * plain, 1e-12);
+	assert_close(cvt_clutch_capacity(&c, w, -1), plain / 1.2, 1e-12);
+	assert_close(cvt_clutch_slip_torque(&c, w, 1), 1.25 * plain, 1e-12);
+	assert_close(cvt_clutch_slip_torque(&c, w, -1), -plain / 1.2, 1e-12);
+}
+
+static struct cvt_clutch_line line(double A, double T_load)
+{
+	struct cvt_clutch_line l = { .J_f = 0.005, .A = A, .T_load = T_load, .i = 0.7,
+				     .w_f = 650, .eta = 0.85, .eta_paper = 0 };
+	return l;
+}
+
+/* The locked solution satisfies both slipping equations with w_b = i w_f. */
+static void check_locked(const struct cvt_clutch_spec *c, const struct cvt_clutch_line *l,
+			 double i_dot, const struct cvt_clutch_locked *r)
+{
+	double e = r->T_req >= 0 ? 1 / l->eta : l->eta;
+	assert_close(r->e, e, 0);
+	assert_close(l->J_f * r->dw_f, l->A - e * l->i * r->T_req, 1e-12);
+	double dw_b = l->i * r->dw_f + i_dot * l->w_f;
+	assert_close(c->J_bell * dw_b, r->T_req - l->T_load, 1e-12);
+	assert_true(r->direction * r->T_req >= 0);
+}
+
+static void locked_equations_follow_from_the_slipping_ones(void **state)
+{
+	(void)state;
+	struct cvt_clutch_spec c = typical();
+	struct cvt_clutch_locked r;
+	/* drive: engine pulls, the ratio moves */
+	struct cvt_clutch_line l = line(9.5, 12);
+	cvt_clutch_locked_eval(&c, &l, 0.3, &r);
+	check_locked(&c, &l, 0.3, &r);
+	assert_true(r.T_req > 0);
+	/* the closed form of the header comment */
+	double B = 12 + 0.01 * 0.3 * 650;
+	assert_close(r.T_req, (0.005 * B + 0.01 * 0.7 * 9.5) / (0.005 + 0.7 * 0.7 * 0.01 / 0.85), 1e-12);
+	/* overrun: the wheel drives back through the CVT, e = eta */
+	l = line(-1.0, -20);
+	cvt_clutch_locked_eval(&c, &l, -0.2, &r);
+	check_locked(&c, &l, -0.2, &r);
+	assert_true(r.T_req < 0);
+	/* paper mode divides by eta in both directions */
+	l.eta_paper = 1;
+	cvt_clutch_locked_eval(&c, &l, -0.2, &r);
+	assert_close(r.e, 1 / 0.85, 0);
+	/* no bell inertia: the clutch carries the load, the flywheel the rest */
+	struct cvt_clutch_spec light = c;
+	light.J_bell = 0;
+	l = line(9.5, 12);
+	cvt_clutch_locked_eval(&light, &l, 0.3, &r);
+	assert_close(r.T_req, 12, 1e-12);
+}
+
+/* i' from a torque cam: it falls as the secondary torque rises */
+static double cam_rate(double T_2, void *ctx)
+{
+	(void)ctx;
+	return 0.8 - 0.05 * T_2;
+}
+
+static void locked_solve_finds_the_forces_law_fixed_point(void **state)
+{
+	(void)state;
+	struct cvt_clutch_spec c = typical();
+	struct cvt_clutch_line l = line(9.5, 12);
+	struct cvt_clutch_locked r;
+	assert_int_equal(cvt_clutch_locked_solve(&c, &l, cam_rate, NULL, 1e-12, &r), 0);
+	double i_dot = cam_rate(r.T_req, NULL);
+	check_locked(&c, &l, i_dot, &r);
+	struct cvt_clutch_locked again;
+	cvt_clutch_locked_eval(&c, &l, i_dot, &again);
+	assert_close(again.T_req, r.T_req, 1e-11);
+}
+
+static void modes_and_events(void **state)
+{
+	(void)state;
+	struct cvt_clutch_spec c = typical();
+	c.self_energise = 1.25;
+	double we = cvt_clutch_engage_speed(&c), w = 3 * we;
+	double cap = cvt_clutch_capacity(&c, w, 1), back = cvt_clutch_capacity(&c, w, -1);
+	double tol = 1e-9;
+	assert_int_equal(cvt_clutch_mode_after(&c, w, 0, 5, tol), CVT_CLUTCH_SLIP_FWD);
+	assert_int_equal(cvt_clutch_mode_after(&c, w, w + 1, 5, tol), CVT_CLUTCH_SLIP_BACK);
+	assert_int_equal(cvt_clutch_mode_after(&c, w, w, 0.99 * cap, tol), CVT_CLUTCH_LOCKED);
+	assert_int_equal(cvt_clutch_mode_after(&c, w, w, 1.01 * cap, tol), CVT_CLUTCH_SLIP_FWD);
+	assert_int_equal(cvt_clutch_mode_after(&c, w, w, -0.99 * back, tol), CVT_CLUTCH_LOCKED);
+	assert_int_equal(cvt_clutch_mode_after(&c, w, w, -1.01 * back, tol), CVT_CLUTCH_SLIP_BACK);
+	/* below engagement there is no capacity: any torque unlocks */
+	assert_int_equal(cvt_clutch_mode_after(&c, 0.5 * we, 0.5 * we, 0.1, tol), CVT_CLUTCH_SLIP_FWD);
+
+	double g[CVT_CLUTCH_EV_N];
+	cvt_clutch_events(&c, CVT_CLUTCH_SLIP_FWD, w, w - 2, 0, g);
+	assert_close(g[CVT_CLUTCH_EV_ENGAGE], w - we, 1e-12);
+	assert_close(g[CVT_CLUTCH_EV_LOCK], 2, 1e-12);
+	assert_close(g[CVT_CLUTCH_EV_UNLOCK], 1, 0);
+	cvt_clutch_events(&c, CVT_CLUTCH_SLIP_BACK, w, w + 3, 0, g);
+	assert_close(g[CVT_CLUTCH_EV_LOCK], 3, 1e-12);  /* falls through 0 in both directions */
+	cvt_clutch_events(&c, CVT_CLUTCH_LOCKED, w, w, cap - 1, g);
+	assert_close(g[CVT_CLUTCH_EV_UNLOCK], 1, 1e-12);
+	cvt_clutch_events(&c, CVT_CLUTCH_LOCKED, w, w, -back + 0.5, g);
+	assert_close(g[CVT_CLUTCH_EV_UNLOCK], 0.5, 1e-12);
+	assert_close(g[CVT_CLUTCH_EV_LOCK], 1, 0);
+
+	assert_int_equal(cvt_clutch_state(&c, CVT_CLUTCH_SLIP_FWD, 0.5 * we), 0);
+	assert_int_equal(cvt_clutch_state(&c, CVT_CLUTCH_SLIP_FWD, w), 1);
+	assert_int_equal(cvt_clutch_state(&c, CVT_CLUTCH_LOCKED, w), 2);
+	assert_int_equal(cvt_clutch_mode_dir(CVT_CLUTCH_LOCKED), 0);
+}
+
+static void refuses_bad_specs(void **state)
+{
+	(void)state;
+	struct cvt_error err;
+	struct cvt_clutch_spec c = typical();
+	assert_int_equal(cvt_clutch_check(&c, &err), 0);
+	c.r_shoe = 0.06;
+	assert_int_equal(cvt_clutch_check(&c, &err), -1);
+	assert_non_null(strstr(err.msg, "inside the drum"));
+	c = typical();
+	c.self_energise = 0.9;
+	assert_int_equal(cvt_clutch_check(&c, &err), -1);
+	assert_non_null(strstr(err.msg, "self-energising"));
+}
+
+int main(void)
+{
+	const struct CMUnitTest tests[] = {
+		cmocka_unit_test(engagement_and_capacity),
+		cmocka_unit_test(self_energising_leads_forward_and_trails_backward),
+		cmocka_unit_test(locked_equations_follow_from_the_slipping_ones),
+		cmocka_unit_test(locked_solve_finds_the_forces_law_fixed_point),
+		cmocka_unit_test(modes_and_events),
+		cmocka_unit_test(refuses_bad_specs),
+	};
+	return cmocka_run_group_tests(tests, NULL, NULL);
+}
