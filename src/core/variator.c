@@ -113,6 +113,15 @@ int cvt_variator_eval(const struct cvt_variator *v, double i, double w_f, double
 	st->phi = cvt_ramp_angle(v, st->x_p);
 	st->r_roller = cvt_ramp_radius(v, st->x_p);
 	st->F_p = cvt_primary_force(v, w_f, st->x_p);
+	double lever = v->s.n_rollers * w_f * w_f * st->r_roller / tan(st->phi);
+	cvt_variator_retorque(v, st, T_2, T_p, forces_law);
+	st->m_roller_eq = lever > 0 ? (st->F_p_target + primary_spring(v, st->x_p)) / lever : 0;
+	return 0;
+}
+
+void cvt_variator_retorque(const struct cvt_variator *v, struct cvt_variator_state *st,
+			   double T_2, double T_p, int forces_law)
+{
 	st->F_s = cvt_secondary_force(v, st->x_s, T_2);
 	st->T_cap2 = cvt_belt_capacity(v, st->F_s, st->g.rs);
 	st->tau2 = st->T_cap2 > 0 ? fabs(T_2) / st->T_cap2 : 0;
@@ -121,9 +130,6 @@ int cvt_variator_eval(const struct cvt_variator *v, double i, double w_f, double
 	st->T_cap1 = cvt_belt_capacity(v, forces_law ? st->F_p : st->F_p_target, st->g.rp);
 	double use1 = st->T_cap1 > 0 ? fabs(T_p) / st->T_cap1 : (T_p != 0 ? INFINITY : 0);
 	st->belt_use = fmax(use1, st->tau2);
-	double lever = v->s.n_rollers * w_f * w_f * st->r_roller / tan(st->phi);
-	st->m_roller_eq = lever > 0 ? (st->F_p_target + primary_spring(v, st->x_p)) / lever : 0;
-	return 0;
 }
 
 double cvt_shift_rate(const struct cvt_variator *v, enum cvt_ratio_stop stop, double w_f,

@@ -105,6 +105,15 @@ int cvt_variator_eval(const struct cvt_variator *v, double i, double w_f, double
 		      double T_p, int forces_law, struct cvt_variator_state *st,
 		      struct cvt_error *err);
 
+/*
+ * Re-evaluates only what depends on the torques (F_s, T_cap,2, tau_2, Q,
+ * F_p*, T_cap,1, belt_use) on a state cvt_variator_eval filled at the same
+ * ratio and speed; m_roller_eq is left as it was. The geometry is not solved
+ * again: this is the cheap i'(T_2) the locked clutch's fixed point iterates.
+ */
+void cvt_variator_retorque(const struct cvt_variator *v, struct cvt_variator_state *st,
+			   double T_2, double T_p, int forces_law);
+
 /* Where the ratio sits: free, or held on a stop. */
 enum cvt_ratio_stop { CVT_STOP_NONE, CVT_STOP_MIN, CVT_STOP_MAX };
 

@@ -162,6 +162,13 @@ static void forces_and_belt_capacity_match_the_formulas(void **state)
 	double cap1 = 2 * 0.4 * Fp * g.rp / cos(14 * DEG);
 	assert_close(st.T_cap1, cap1, 1e-10);
 	assert_close(st.belt_use, fmax(14 / cap1, 15 / cap2), 1e-14);
+	/* re-evaluating at another torque gives what a full evaluation gives */
+	struct cvt_variator_state full, re = st;
+	cvt_variator_eval(&v, i, w, 25, 20, 1, &full, NULL);
+	cvt_variator_retorque(&v, &re, 25, 20, 1);
+	assert_close(re.F_s, full.F_s, 0);
+	assert_close(re.F_p_target, full.F_p_target, 0);
+	assert_close(re.belt_use, full.belt_use, 0);
 	/* schedule law: F_1 = F_p*, and m_r,eq holds the ratio: put it in and
 	 * F_p = F_p* comes out */
 	assert_int_equal(cvt_variator_eval(&v, i, w, T2, Tp, 0, &st, NULL), 0);
