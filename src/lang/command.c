@@ -20,11 +20,13 @@
 
 static const char *const switch_words[] = { "on", "off", "toggle", NULL };
 static const char *const scale_words[] = { "auto", "fixed", "toggle", NULL };
+static const char *const cursor_words[] = { "left", "right", "off", NULL };
 
 #define MODEL (CVT_SCOPE_FILE | CVT_SCOPE_PROMPT | CVT_SCOPE_TIMED)
 #define SETUP (CVT_SCOPE_FILE | CVT_SCOPE_PROMPT)
 #define VIEW (CVT_SCOPE_FILE | CVT_SCOPE_PROMPT | CVT_SCOPE_FRONT)
 #define LIVE (CVT_SCOPE_PROMPT | CVT_SCOPE_FRONT)
+#define LOOK (LIVE | CVT_SCOPE_VIEW)
 
 static const struct cvt_command_info table[] = {
 	{ "set", CVT_CMD_SET, CVT_ARGS_SET, NULL, MODEL, "set NAME VALUE",
@@ -67,11 +69,21 @@ static const struct cvt_command_info table[] = {
 	  "start again from t = 0 with the current parameters" },
 	{ "record", CVT_CMD_RECORD, CVT_ARGS_WORD, switch_words, LIVE, "record on|off|toggle",
 	  "record every sample to a timestamped CSV file" },
-	{ "prompt", CVT_CMD_PROMPT, CVT_ARGS_NONE, NULL, LIVE, "prompt",
+	{ "replay", CVT_CMD_REPLAY, CVT_ARGS_NONE, NULL, LIVE, "replay",
+	  "start the loaded scenario again from t = 0, with its events" },
+	{ "marks", CVT_CMD_MARKS, CVT_ARGS_WORD, switch_words, VIEW, "marks on|off|toggle",
+	  "mark on the charts the times at which commands took effect" },
+	{ "cursor", CVT_CMD_CURSOR, CVT_ARGS_WORD, cursor_words, LIVE, "cursor left|right|off",
+	  "move a time cursor over the charts; the panel reads the values there" },
+	{ "show", CVT_CMD_SHOW, CVT_ARGS_PARAMS, NULL, LOOK, "show [PARAMETER...]",
+	  "current value, default, unit and range (no name: the changed parameters)" },
+	{ "log", CVT_CMD_LOG, CVT_ARGS_NONE, NULL, LOOK, "log",
+	  "show the event log: scenario events and commands with their times" },
+	{ "prompt", CVT_CMD_PROMPT, CVT_ARGS_NONE, NULL, LOOK, "prompt",
 	  "open the command prompt" },
-	{ "help", CVT_CMD_HELP, CVT_ARGS_TOPIC, NULL, LIVE, "help [COMMAND|PARAMETER]",
+	{ "help", CVT_CMD_HELP, CVT_ARGS_TOPIC, NULL, LOOK, "help [COMMAND|PARAMETER]",
 	  "show the keys and commands, or help on one command or parameter" },
-	{ "quit", CVT_CMD_QUIT, CVT_ARGS_NONE, NULL, LIVE, "quit",
+	{ "quit", CVT_CMD_QUIT, CVT_ARGS_NONE, NULL, LOOK, "quit",
 	  "leave the workbench" },
 	{ "save", CVT_CMD_SAVE, CVT_ARGS_PATH, NULL, LIVE, "save FILE",
 	  "write a scenario that reproduces this run" },
@@ -360,6 +372,7 @@ int cvt_command_check_ratio(double ratio, const struct cvt_params *p, struct cvt
 
 struct parse {
 	const struct lexed *lx;
+	enum cvt_origin origin;
 	int i;                      /* index of the command word */
 	const struct cvt_command_info *info;
 	struct cvt_command *c;
@@ -455,9 +468,16 @@ static int unknown_param(struct parse *ps, int tok, const char *name)
 	return fail_at(ps, tok, "unknown parameter '%s' (see 'cvtbench params')", name);
 }
 
+static int parse_params(struct parse *ps);
+
 static int parse_set(struct parse *ps)
 {
 	struct cvt_command *c = ps->c;
+	/* `set NAME` alone at the prompt asks for the value: it is `show NAME` */
+	if (nargs(ps) == 1 && ps->origin == CVT_ORIGIN_PROMPT && !c->timed) {
+		c->kind = CVT_CMD_SHOW;
+		return parse_params(ps);
+	}
 	if (want_args(ps, 2, 2))
 		return -1;
 	int tn = ps->i + 1, tv = ps->i + 2;
@@ -575,11 +595,14 @@ static int parse_layout(struct parse *ps)
 	const char *text = arg(ps, 0);
 	double v;
 	if (!strcmp(text, "next")) {
+		ps->c->sw = CVT_SWITCH_TOGGLE;
 		ps->c->value = 0;
 		return 0;
 	}
-	if (cvt_parse_number(text, &v) || v < 1 || v > 99 || v != floor(v))
-		return fail_at(ps, ps->i + 1, "invalid layout '%s' (expected next or a number from 1 to 99)", text);
+	/* which numbers exist is the front end's to say (one message for all) */
+	if (cvt_parse_number(text, &v) || fabs(v) > 1e6 || v != floor(v))
+		return fail_at(ps, ps->i + 1, "invalid layout '%s' (expected next or a layout number)", text);
+	ps->c->sw = CVT_SWITCH_ON;
 	ps->c->value = v;
 	return 0;
 }
@@ -665,6 +688,22 @@ static int parse_topic(struct parse *ps)
 	return 0;
 }
 
+static int parse_params(struct parse *ps)
+{
+	int n = nargs(ps);
+	if (n > CVT_COMMAND_MAX_ARGS)
+		return fail_at(ps, ps->i, "too many parameters for 'show' (at most %d)", CVT_COMMAND_MAX_ARGS);
+	const char *names[CVT_COMMAND_MAX_ARGS];
+	for (int k = 0; k < n; k++) {
+		names[k] = arg(ps, k);
+		if (!cvt_param_find(names[k]))
+			return unknown_param(ps, ps->i + 1 + k, names[k]);
+	}
+	if (add_strings(ps->c, n, names))
+		return fail_at(ps, ps->i, "out of memory");
+	return 0;
+}
+
 static int parse_bind(struct parse *ps)
 {
 	struct cvt_command *c = ps->c;
@@ -731,7 +770,7 @@ int cvt_command_parse(const char *line, enum cvt_origin origin, struct cvt_comma
 		return 1;
 	}
 	struct cvt_command c = { 0 };
-	struct parse ps = { &lx, 0, NULL, &c, col, err };
+	struct parse ps = { &lx, origin, 0, NULL, &c, col, err };
 	int rc = -1;
 	c.line = 1;
 	c.col = lx.t[0].col;
@@ -806,6 +845,7 @@ int cvt_command_parse(const char *line, enum cvt_origin origin, struct cvt_comma
 	case CVT_ARGS_CHANNELS: rc = parse_channels(&ps); break;
 	case CVT_ARGS_TOPIC: rc = parse_topic(&ps); break;
 	case CVT_ARGS_BIND: rc = parse_bind(&ps); break;
+	case CVT_ARGS_PARAMS: rc = parse_params(&ps); break;
 	}
 out:
 	free(lx.buf);
@@ -923,7 +963,7 @@ size_t cvt_command_format(const struct cvt_command *c, char *buf, size_t size)
 		put_number(&b, c->value);
 		break;
 	case CVT_CMD_LAYOUT:
-		if (c->value == 0)
+		if (c->sw == CVT_SWITCH_TOGGLE)
 			put(&b, " next");
 		else
 			put(&b, " %d", (int)c->value);
@@ -933,7 +973,11 @@ size_t cvt_command_format(const struct cvt_command *c, char *buf, size_t size)
 		break;
 	case CVT_CMD_BRAILLE:
 	case CVT_CMD_RECORD:
+	case CVT_CMD_MARKS:
 		put(&b, " %s", switch_words[c->sw]);
+		break;
+	case CVT_CMD_CURSOR:
+		put(&b, " %s", cursor_words[c->sw]);
 		break;
 	case CVT_CMD_PAUSE:
 		if (c->sw != CVT_SWITCH_ON)
@@ -953,6 +997,7 @@ size_t cvt_command_format(const struct cvt_command *c, char *buf, size_t size)
 	case CVT_CMD_CSV:
 	case CVT_CMD_CHART:
 	case CVT_CMD_HELP:
+	case CVT_CMD_SHOW:
 		for (int k = 0; k < c->argc; k++) {
 			put(&b, " ");
 			put_word(&b, c->argv[k]);
@@ -1036,7 +1081,7 @@ static int exec_front(const struct cvt_exec *ex, const struct cvt_command *c, st
 	case CVT_CMD_BIND: return CALL(bind, x, c->key, c->argv[1], err);
 	case CVT_CMD_CHART: return CALL(chart, x, c->argc, c->argv, err);
 	case CVT_CMD_WINDOW: return CALL(window, x, c->value, err);
-	case CVT_CMD_LAYOUT: return CALL(layout, x, (int)c->value, err);
+	case CVT_CMD_LAYOUT: return CALL(layout, x, c->sw == CVT_SWITCH_TOGGLE, (int)c->value, err);
 	case CVT_CMD_SCALE: return CALL(scale, x, c->sw, err);
 	case CVT_CMD_BRAILLE: return CALL(braille, x, c->sw, err);
 	case CVT_CMD_SPEED: return CALL(speed, x, c->op, c->value, err);
@@ -1050,6 +1095,11 @@ static int exec_front(const struct cvt_exec *ex, const struct cvt_command *c, st
 	case CVT_CMD_QUIT: return CALL(quit, x, err);
 	case CVT_CMD_SAVE: return CALL(save, x, c->argv[0], err);
 	case CVT_CMD_CSV: return CALL(csv, x, c->argv[0], err);
+	case CVT_CMD_REPLAY: return CALL(replay, x, err);
+	case CVT_CMD_MARKS: return CALL(marks, x, c->sw, err);
+	case CVT_CMD_CURSOR: return CALL(cursor, x, (int)c->sw, err);
+	case CVT_CMD_SHOW: return CALL(show, x, c->argc, c->argv, err);
+	case CVT_CMD_LOG: return CALL(log, x, err);
 	default: return cvt_error_set(err, "internal error: not a front-end command");
 	}
 #undef CALL
@@ -1089,7 +1139,26 @@ int cvt_command_run_line(const struct cvt_exec *ex, const char *line, struct cvt
 	return rc;
 }
 
-int cvt_command_help_text(const char *topic, char *buf, size_t size)
+int cvt_command_describe_param(const struct cvt_param_info *pi, const struct cvt_params *p,
+				char *buf, size_t size)
+{
+	char def[64], cur[64], range[256];
+	const char *unit = strcmp(pi->unit, "-") ? pi->unit : "";
+	const char *sp = *unit ? " " : "";
+	cvt_param_format(pi, pi->def, def, sizeof def);
+	cvt_param_format_range(pi, range, sizeof range);
+	if (!p)
+		return snprintf(buf, size, "%s = %s%s%s, allowed %s", pi->name, def, sp, unit, range);
+	double v = cvt_param_get(p, pi);
+	cvt_param_format(pi, v, cur, sizeof cur);
+	if (v == pi->def)
+		return snprintf(buf, size, "%s = %s%s%s (the default), allowed %s", pi->name, cur, sp,
+				unit, range);
+	return snprintf(buf, size, "%s = %s%s%s (default %s), allowed %s", pi->name, cur, sp, unit,
+			def, range);
+}
+
+int cvt_command_help_text(const char *topic, const struct cvt_params *p, char *buf, size_t size)
 {
 	const struct cvt_command_info *info = cvt_command_find(topic);
 	if (info) {
@@ -1102,12 +1171,9 @@ int cvt_command_help_text(const char *topic, char *buf, size_t size)
 	}
 	const struct cvt_param_info *pi = cvt_param_find(topic);
 	if (pi) {
-		char def[64], range[256];
-		cvt_param_format(pi, pi->def, def, sizeof def);
-		cvt_param_format_range(pi, range, sizeof range);
-		snprintf(buf, size, "%s = %s%s%s, allowed %s: %s", pi->name, def,
-			 *pi->unit && strcmp(pi->unit, "-") ? " " : "",
-			 strcmp(pi->unit, "-") ? pi->unit : "", range, pi->help);
+		char row[512];
+		cvt_command_describe_param(pi, p, row, sizeof row);
+		snprintf(buf, size, "%s: %s", row, pi->help);
 		return 0;
 	}
 	return -1;

@@ -314,9 +314,44 @@ void cvt_chart_y_range(const struct cvt_chart *c, int rows, double *lo, double *
 	*step = s;
 }
 
+/* ---- y ticks ---- */
+
+struct ticks {
+	char labels[64][24];
+	double vals[64];
+	int n;
+};
+
+/* The tick values and labels of [lo, hi]; returns the widest label's length. */
+static int make_ticks(double lo, double hi, double step, struct ticks *tk)
+{
+	long k0 = (long)ceil(lo / step - 1e-9), k1 = (long)floor(hi / step + 1e-9);
+	int lw = 1;
+	tk->n = 0;
+	for (long k = k0; k <= k1 && tk->n < 64; k++) {
+		tk->vals[tk->n] = (double)k * step;
+		int len = cvt_chart_format_tick(tk->vals[tk->n], step, tk->labels[tk->n],
+						sizeof tk->labels[tk->n]);
+		if (len > lw)
+			lw = len;
+		tk->n++;
+	}
+	return lw;
+}
+
+int cvt_chart_label_width(const struct cvt_chart *c, int h)
+{
+	double lo, hi, step;
+	struct ticks tk;
+	cvt_chart_y_range(c, h - 2 > 1 ? h - 2 : 1, &lo, &hi, &step);
+	return make_ticks(lo, hi, step, &tk);
+}
+
 /* ---- plotting ---- */
 
 static const char ascii_glyphs[CVT_CHART_MAX_LINES] = { '*', '+', 'o', 'x' };
+/* Dot columns drawn out of every 4 (bit k: column k mod 4), per line style. */
+static const unsigned char style_mask[CVT_CHART_MAX_LINES] = { 0xf, 0x3, 0x1, 0x5 };
 static const unsigned char braille_bits[2][4] = {
 	{ 0x01, 0x02, 0x04, 0x40 },
 	{ 0x08, 0x10, 0x20, 0x80 },
@@ -329,6 +364,7 @@ struct plot {
 	long DX, DY;          /* plot area in dots */
 	double lo, hi;        /* y range */
 	int braille;
+	int styled;
 	long points;
 };
 
@@ -363,6 +399,8 @@ static void set_dot(struct plot *p, long dx, long dy, int line)
 /* Vertical span of values [a, b] at dot column dx, clipped to the plot. */
 static void span(struct plot *p, long dx, double a, double b, int line)
 {
+	if (p->styled && p->braille && !(style_mask[line] & (1u << (dx % 4))))
+		return;
 	double r1 = dot_row(p, fmax(a, b)), r2 = dot_row(p, fmin(a, b));
 	long top = lround(r1), bot = lround(r2);
 	if (bot < 0 || top > p->DY - 1)
@@ -431,6 +469,37 @@ static void plot_line(struct plot *p, const struct cvt_chart *c, int line,
 	}
 }
 
+/* Plot column of time tv, or -1 outside [t_lo, t_hi]. */
+static int time_column(const struct plot *p, double tv, double t_lo, double t_hi)
+{
+	if (!(tv >= t_lo && tv <= t_hi) || !(t_hi > t_lo))
+		return -1;
+	long dx = (long)floor((tv - t_lo) / (t_hi - t_lo) * (double)p->DX + 1e-9);
+	if (dx > p->DX - 1)
+		dx = p->DX - 1;
+	return (int)(dx / p->sx);
+}
+
+/* A mark (empty cells only) or the cursor (every cell) at time tv. */
+static void vertical(struct plot *p, double tv, double t_lo, double t_hi, int cursor)
+{
+	int col = time_column(p, tv, t_lo, t_hi);
+	if (col < 0)
+		return;
+	uint32_t glyph = cursor ? (p->braille ? 0x2502 : '|') : (p->braille ? 0x250a : ':');
+	for (int r = 0; r < p->ph; r++) {
+		struct cvt_cell *cell = cvt_grid_cell(p->g, p->px + col, p->py + r);
+		if (!cell)
+			continue;
+		if (cell->ch == ' ' || (cursor && cell->ch == 0x250a) || (cursor && cell->ch == ':'))
+			cvt_grid_put(p->g, p->px + col, p->py + r, glyph,
+				     cursor ? CVT_COLOR_HIGHLIGHT : CVT_COLOR_AXIS,
+				     cursor ? CVT_ATTR_BOLD : CVT_ATTR_DIM);
+		else if (cursor)
+			cell->attr |= CVT_ATTR_REVERSE;
+	}
+}
+
 void cvt_chart_render(struct cvt_grid *g, int x, int y, int w, int h,
 		      const struct cvt_chart *c, struct cvt_chart_info *info)
 {
@@ -451,17 +520,28 @@ void cvt_chart_render(struct cvt_grid *g, int x, int y, int w, int h,
 		snprintf(title, sizeof title, "%s", c->title ? c->title : "");
 	int tw = cvt_grid_text(g, x, y, w, title, CVT_COLOR_TITLE, CVT_ATTR_BOLD);
 	if (nlines > 1) {
+		/* a styled braille legend draws two cells of each line's dash pattern */
+		int sample = c->styled && c->braille ? 2 : 1;
 		int lw = 0;
 		for (int l = 0; l < nlines; l++)
-			lw += 2 + (int)strlen(c->lines[l].name ? c->lines[l].name : "") + (l ? 2 : 0);
+			lw += sample + 1 + (int)strlen(c->lines[l].name ? c->lines[l].name : "") + (l ? 2 : 0);
 		if (tw + 2 + lw <= w) {
 			int lx = x + w - lw;
 			for (int l = 0; l < nlines; l++) {
 				if (l)
 					lx += 2;
-				uint32_t mark = c->braille ? 0x28ff : (uint32_t)ascii_glyphs[l];
-				cvt_grid_put(g, lx, y, mark, CVT_COLOR_LINE1 + l, 0);
-				lx += 2;
+				for (int k = 0; k < sample; k++) {
+					uint32_t mark = c->braille ? 0x28ff : (uint32_t)ascii_glyphs[l];
+					if (sample > 1) {
+						/* dots 3 and 6: a line through the middle of the cell */
+						unsigned m = style_mask[l] >> (2 * k);
+						mark = 0x2800 + ((m & 1) ? 0x04 : 0) + ((m & 2) ? 0x20 : 0);
+						if (mark == 0x2800)
+							mark = ' ';
+					}
+					cvt_grid_put(g, lx + k, y, mark, CVT_COLOR_LINE1 + l, 0);
+				}
+				lx += sample + 1;
 				lx += cvt_grid_text(g, lx, y, -1, c->lines[l].name ? c->lines[l].name : "",
 						    CVT_COLOR_LINE1 + l, 0);
 			}
@@ -480,25 +560,20 @@ void cvt_chart_render(struct cvt_grid *g, int x, int y, int w, int h,
 		info->data_lo = info->data_hi = NAN;
 
 	/* y tick labels decide the axis position */
-	char labels[64][24];
-	double tvals[64];
-	int nt = 0;
-	long k0 = (long)ceil(lo / step - 1e-9), k1 = (long)floor(hi / step + 1e-9);
-	int lw = 1;
-	for (long k = k0; k <= k1 && nt < 64; k++) {
-		tvals[nt] = (double)k * step;
-		int len = cvt_chart_format_tick(tvals[nt], step, labels[nt], sizeof labels[nt]);
-		if (len > lw)
-			lw = len;
-		nt++;
-	}
+	struct ticks tk;
+	int lw = make_ticks(lo, hi, step, &tk);
+	if (c->label_w > lw)
+		lw = c->label_w;
 	if (lw > w / 3)
 		lw = w / 3;
+	int nt = tk.n;
+	char (*labels)[24] = tk.labels;
+	double *tvals = tk.vals;
 
 	struct plot p = {
 		.g = g, .px = x + lw + 1, .py = y + 1, .pw = w - lw - 1, .ph = ph,
 		.sx = c->braille ? 2 : 1, .sy = c->braille ? 4 : 1,
-		.lo = lo, .hi = hi, .braille = c->braille,
+		.lo = lo, .hi = hi, .braille = c->braille, .styled = c->styled,
 	};
 	p.DX = (long)p.pw * p.sx;
 	p.DY = (long)p.ph * p.sy;
@@ -551,6 +626,10 @@ void cvt_chart_render(struct cvt_grid *g, int x, int y, int w, int h,
 	long clipped = 0;
 	for (int l = 0; l < nlines; l++)
 		plot_line(&p, c, l, t_lo, t_hi, &clipped);
+	for (int k = 0; c->marks && k < c->nmarks; k++)
+		vertical(&p, c->marks[k], t_lo, t_hi, 0);
+	if (c->has_cursor && isfinite(c->cursor_t))
+		vertical(&p, c->cursor_t, t_lo, t_hi, 1);
 
 	info->y_lo = lo;
 	info->y_hi = hi;

@@ -23,20 +23,107 @@
 #include <time.h>
 #include <unistd.h>
 
-/* ---- messages ---- */
+/* ---- messages and the event log ---- */
+
+static void post_v(struct cvt_tui *t, enum tui_severity sev, const char *fmt, va_list ap)
+{
+	vsnprintf(t->message, sizeof t->message, fmt, ap);
+	/* one line: a newline or escape in a file name shows as '?' */
+	for (char *p = t->message; *p; p++)
+		if ((unsigned char)*p < 0x20 || *p == 0x7f)
+			*p = '?';
+	t->message_sev = sev;
+	t->message_error = sev == TUI_ERROR;
+	t->message_t = t->sim ? cvt_sim_time(t->sim) : 0;
+	t->dirty = 1;
+}
+
+void tui_post(struct cvt_tui *t, enum tui_severity sev, const char *fmt, ...)
+{
+	va_list ap;
+	va_start(ap, fmt);
+	post_v(t, sev, fmt, ap);
+	va_end(ap);
+}
 
 void tui_message(struct cvt_tui *t, int error, const char *fmt, ...)
 {
 	va_list ap;
 	va_start(ap, fmt);
-	vsnprintf(t->message, sizeof t->message, fmt, ap);
+	post_v(t, error ? TUI_ERROR : TUI_INFO, fmt, ap);
 	va_end(ap);
-	/* one line: a newline or escape in a file name shows as '?' */
-	for (char *p = t->message; *p; p++)
-		if ((unsigned char)*p < 0x20 || *p == 0x7f)
-			*p = '?';
-	t->message_error = error;
-	t->dirty = 1;
+}
+
+static void events_clear(struct cvt_tui *t)
+{
+	for (size_t k = 0; k < t->nevents; k++)
+		free(t->events[k].text);
+	t->nevents = 0;
+	t->nmarks = t->mark_next = 0;
+	t->log_scroll = 0;
+}
+
+static void event_add(struct cvt_tui *t, double when, const char *source, int mark, const char *text)
+{
+	if (t->nevents == TUI_EVENTS_MAX) {
+		free(t->events[0].text);
+		memmove(t->events, t->events + 1, (t->nevents - 1) * sizeof *t->events);
+		t->nevents--;
+	}
+	if (t->nevents == t->capevents) {
+		size_t cap = t->capevents ? 2 * t->capevents : 64;
+		struct tui_event *v = realloc(t->events, cap * sizeof *v);
+		if (!v)
+			return;
+		t->events = v;
+		t->capevents = cap;
+	}
+	char *copy = strdup(text);
+	if (!copy)
+		return;
+	struct tui_event *e = &t->events[t->nevents++];
+	e->t = when;
+	snprintf(e->source, sizeof e->source, "%s", source);
+	e->text = copy;
+	e->mark = mark;
+	if (mark) {
+		t->mark_t[t->mark_next] = when;
+		t->mark_next = (t->mark_next + 1) % TUI_MARKS_MAX;
+		if (t->nmarks < TUI_MARKS_MAX)
+			t->nmarks++;
+	}
+}
+
+void tui_event(struct cvt_tui *t, const char *source, int mark, const char *fmt, ...)
+{
+	va_list ap;
+	va_start(ap, fmt);
+	post_v(t, TUI_INFO, fmt, ap);
+	va_end(ap);
+	event_add(t, t->message_t, source, mark, t->message);
+}
+
+double tui_frame_step(const struct cvt_tui *t)
+{
+	return t->frame_dt * t->speed;
+}
+
+/* The source label of what is running now: a key, the prompt or the scenario. */
+static const char *source_now(struct cvt_tui *t)
+{
+	if (t->applying)
+		return t->applying;
+	return "scenario";
+}
+
+static const char *source_of_key(int key, char *buf, size_t size)
+{
+	if (key < 0)
+		return "prompt";
+	char name[16];
+	cvt_key_name(key, name, sizeof name);
+	snprintf(buf, size, "key %s", name);
+	return buf;
 }
 
 /* ---- history and recording ---- */
@@ -258,10 +345,13 @@ static const struct {
 	{ "[", "set ct -1" },           { "]", "set ct +1" },
 	{ "{", "set kt /1.1" },         { "}", "set kt *1.1" },
 	{ "<Space>", "pause toggle" },  { "n", "step" },
-	{ "r", "restart" },
+	{ "r", "restart" },             { "p", "replay" },
 	{ "<", "speed /2" },            { ">", "speed *2" },
 	{ "c", "layout next" },         { "s", "scale toggle" },
 	{ "b", "braille toggle" },      { "R", "record toggle" },
+	{ "<Left>", "cursor left" },    { "<Right>", "cursor right" },
+	{ "x", "cursor off" },          { "m", "marks toggle" },
+	{ "l", "log" },
 	{ ":", "prompt" },              { "?", "help" },
 	{ "q", "quit" },
 };
@@ -345,7 +435,12 @@ static int op_chart(void *ctx, int n, const char *const *names, struct cvt_error
 	}
 	t->layout = idx;
 	reset_fixed(t);
-	t->dirty = 1;
+	char list[512];
+	size_t used = 0;
+	list[0] = '\0';
+	for (int k = 0; k < n && used < sizeof list; k++)
+		used += (size_t)snprintf(list + used, sizeof list - used, "%s%s", k ? ", " : "", names[k]);
+	tui_message(t, 0, "layout %d: %s", idx + 1, list);
 	return 0;
 }
 
@@ -358,15 +453,16 @@ static int op_window(void *ctx, double seconds, struct cvt_error *err)
 	double span = TUI_SAMPLE_DT * (double)(TUI_HISTORY_ROWS - 64);
 	unsigned k = (unsigned)ceil(seconds / span);
 	cvt_series_set_decimation(&t->hist, k < 1 ? 1 : k);
+	double old = t->window;
 	t->window = seconds;
-	t->dirty = 1;
+	tui_message(t, 0, "window %g -> %g s", old, seconds);
 	return 0;
 }
 
-static int op_layout(void *ctx, int index, struct cvt_error *err)
+static int op_layout(void *ctx, int next, int index, struct cvt_error *err)
 {
 	struct cvt_tui *t = ctx;
-	if (index == 0) {
+	if (next) {
 		t->layout = (t->layout + 1) % t->nlayouts;
 	} else {
 		if (index < 1 || index > t->nlayouts)
@@ -403,7 +499,7 @@ static int op_braille(void *ctx, enum cvt_switch sw, struct cvt_error *err)
 	if (on && !t->utf8)
 		return cvt_error_set(err, "braille needs a UTF-8 locale (LANG=C.UTF-8, for one)");
 	t->braille = on;
-	t->dirty = 1;
+	tui_message(t, 0, "%s", on ? "braille charts" : "ASCII charts");
 	return 0;
 }
 
@@ -413,8 +509,9 @@ static int op_speed(void *ctx, enum cvt_set_op op, double value, struct cvt_erro
 	double s = cvt_set_op_apply(op, t->speed, value);
 	if (cvt_speed_check(s, err))
 		return -1;
+	double old = t->speed;
 	t->speed = s;
-	t->dirty = 1;
+	tui_message(t, 0, "speed %gx -> %gx (a frame is %.4g s)", old, s, tui_frame_step(t));
 	return 0;
 }
 
@@ -424,7 +521,11 @@ static int op_pause(void *ctx, enum cvt_switch sw, struct cvt_error *err)
 	struct cvt_tui *t = ctx;
 	t->paused = flip(sw, t->paused);
 	t->rtf_sim = t->rtf_wall = 0;
-	t->dirty = 1;
+	if (t->paused)
+		tui_message(t, 0, "paused at t = %.3f s (n steps one frame, %.4g s)",
+			    cvt_sim_time(t->sim), tui_frame_step(t));
+	else
+		tui_message(t, 0, "running from t = %.3f s", cvt_sim_time(t->sim));
 	return 0;
 }
 
@@ -439,9 +540,15 @@ static int op_step(void *ctx, struct cvt_error *err)
 	if (t->failed)
 		return cvt_error_set(err, "the solver failed: change a parameter and press r to restart");
 	t->paused = 1;
-	advance(t, cvt_sim_time(t->sim) + t->frame_dt * t->speed, t->nqueue > 0);
+	double before = cvt_sim_time(t->sim);
+	const char *src = t->applying;
+	t->applying = NULL;   /* scenario events in this frame are the scenario's */
+	advance(t, before + tui_frame_step(t), t->nqueue > 0);
 	run_queue(t);
-	t->dirty = 1;
+	t->applying = src;
+	if (!t->message_error)
+		tui_message(t, 0, "one frame: %.4g s, t = %.3f s", cvt_sim_time(t->sim) - before,
+			    cvt_sim_time(t->sim));
 	return 0;
 }
 
@@ -452,38 +559,200 @@ static void clear_queue(struct cvt_tui *t)
 	t->nqueue = 0;
 }
 
-static int op_restart(void *ctx, struct cvt_error *err)
+/* A copy of the loaded scenario's commands (their file names stay owned by
+ * t->orig), for the player to consume. */
+static int copy_scenario(struct cvt_scenario *dst, const struct cvt_scenario *src)
 {
-	struct cvt_tui *t = ctx;
-	struct cvt_params p = *cvt_sim_params(t->sim);
-	struct cvt_sim *sim;
-	if (make_sim(t, &p, &sim, err))
+	memset(dst, 0, sizeof *dst);
+	if (!src->n)
+		return 0;
+	dst->cmds = calloc(src->n, sizeof *dst->cmds);
+	if (!dst->cmds)
 		return -1;
+	for (size_t k = 0; k < src->n; k++) {
+		if (cvt_command_copy(&dst->cmds[k], &src->cmds[k])) {
+			cvt_scenario_free(dst);
+			return -1;
+		}
+		dst->n++;
+	}
+	dst->n_start = src->n_start;
+	return 0;
+}
+
+/*
+ * A new run from t = 0 with parameters p: the scenario `sc` plays (replay)
+ * or, with sc NULL, nothing more does (restart). Returns the number of
+ * scenario events dropped by a restart, or -1 with err filled.
+ */
+static long start_run(struct cvt_tui *t, const struct cvt_params *p, int replay, struct cvt_error *err)
+{
+	struct cvt_sim *sim;
+	struct cvt_scenario fresh = { 0 };
+	if (replay && copy_scenario(&fresh, &t->orig))
+		return cvt_error_set(err, "out of memory");
+	if (make_sim(t, p, &sim, err)) {
+		cvt_scenario_free(&fresh);
+		return -1;
+	}
+	/* what the scenario (and `at` from the prompt) still had to play */
+	long dropped = (long)(t->sc.n - (t->player.next < t->sc.n ? t->player.next : t->sc.n));
 	cvt_sim_free(t->sim);
 	t->sim = sim;
 	t->ex.sim = sim;
-	/* the scenario has been played: what is left of it is dropped */
-	t->player.ex.sim = sim;
-	t->player.next = t->sc.n;
-	drop_played(t);
-	cvt_sim_set_next_stop(sim, INFINITY);
-	t->start = p;
 	t->failed = 0;
 	cvt_series_clear(&t->hist);
 	clear_queue(t);
 	log_clear(t);
+	events_clear(t);
 	reset_fixed(t);
 	t->rtf_sim = t->rtf_wall = 0;
-	/* a recording is one run: the restarted run goes to a new file */
+	t->start = *p;
+	t->shown = *p;
+	t->t_end_logged = 0;
+	t->cursor = 0;
+	if (replay) {
+		cvt_scenario_free(&t->sc);
+		t->sc = fresh;
+		struct cvt_error perr;
+		if (cvt_player_start(&t->player, &t->sc, t->sim, &t->ops, t, &perr))
+			tui_message(t, 1, "%s", perr.msg);
+	} else {
+		t->player.ex.sim = sim;
+		t->player.next = t->sc.n;
+		drop_played(t);
+		cvt_sim_set_next_stop(sim, INFINITY);
+	}
+	/* a recording is one run: the new run goes to a new file */
 	if (t->recording) {
-		char old[sizeof t->rec_path];
-		snprintf(old, sizeof old, "%s", t->rec_path);
 		if (record_stop(t, err) || record_start(t, err))
 			return -1;
-		tui_message(t, 0, "restarted at t = 0; recorded %s, now recording to %s", old, t->rec_path);
+	}
+	return dropped;
+}
+
+static int op_restart(void *ctx, struct cvt_error *err)
+{
+	struct cvt_tui *t = ctx;
+	struct cvt_params p = *cvt_sim_params(t->sim);
+	char old[sizeof t->rec_path];
+	snprintf(old, sizeof old, "%s", t->rec_path);
+	int was_recording = t->recording;
+	long dropped = start_run(t, &p, 0, err);
+	if (dropped < 0)
+		return -1;
+	char rec[sizeof t->rec_path * 2 + 64] = "";
+	if (was_recording)
+		snprintf(rec, sizeof rec, "; recorded %s, now recording to %s", old, t->rec_path);
+	if (dropped > 0)
+		tui_event(t, "run", 1, "restarted at t = 0 with the current parameters; the scenario's "
+			  "%ld remaining events are dropped (p replays it)%s", dropped, rec);
+	else
+		tui_event(t, "run", 1, "restarted at t = 0 with the current parameters%s", rec);
+	return 0;
+}
+
+static int op_replay(void *ctx, struct cvt_error *err)
+{
+	struct cvt_tui *t = ctx;
+	if (!t->has_scenario)
+		return cvt_error_set(err, "no scenario is loaded (start with 'cvtbench tui FILE'); r restarts");
+	char old[sizeof t->rec_path];
+	snprintf(old, sizeof old, "%s", t->rec_path);
+	int was_recording = t->recording;
+	size_t events = t->orig.n - t->orig.n_start;
+	if (start_run(t, &t->initial, 1, err) < 0)
+		return -1;
+	char rec[sizeof t->rec_path * 2 + 64] = "";
+	if (was_recording)
+		snprintf(rec, sizeof rec, "; recorded %s, now recording to %s", old, t->rec_path);
+	tui_event(t, "run", 1, "replaying %s from t = 0 (%zu timed events)%s", t->scenario_label,
+		  events, rec);
+	return 0;
+}
+
+static int op_marks(void *ctx, enum cvt_switch sw, struct cvt_error *err)
+{
+	(void)err;
+	struct cvt_tui *t = ctx;
+	t->marks = flip(sw, t->marks);
+	tui_message(t, 0, "event marks %s", t->marks ? "on (a dotted line where a command took effect)" : "off");
+	return 0;
+}
+
+static int op_cursor(void *ctx, int move, struct cvt_error *err)
+{
+	(void)err;
+	struct cvt_tui *t = ctx;
+	if (move == 2) {
+		t->cursor = 0;
+		tui_message(t, 0, "cursor off");
 		return 0;
 	}
-	tui_message(t, 0, "restarted at t = 0 with the current parameters");
+	struct cvt_chart c = { .window = t->window, .t_end = cvt_sim_time(t->sim) };
+	double lo, hi;
+	cvt_chart_t_range(&c, &lo, &hi);
+	double step = t->window / 50;
+	if (!t->cursor) {
+		double now = cvt_sim_time(t->sim);
+		t->cursor_t = move == 0 ? now - step : lo + step;
+	} else {
+		t->cursor_t += move == 0 ? -step : step;
+	}
+	t->cursor = 1;
+	if (t->cursor_t < lo)
+		t->cursor_t = lo;
+	if (t->cursor_t > hi)
+		t->cursor_t = hi;
+	tui_message(t, 0, "cursor at t = %.3f s (<Left> <Right> move it, x hides it)", t->cursor_t);
+	return 0;
+}
+
+/* The text of `show`: one line per parameter. */
+static void show_lines(struct cvt_tui *t, int n, const char *const *names, char *buf, size_t size)
+{
+	const struct cvt_params *p = cvt_sim_params(t->sim);
+	size_t used = 0, np;
+	const struct cvt_param_info *tab = cvt_param_table(&np);
+	buf[0] = '\0';
+	for (size_t k = 0; k < (n ? (size_t)n : np) && used < size; k++) {
+		const struct cvt_param_info *pi = n ? cvt_param_find(names[k]) : &tab[k];
+		if (!pi || (!n && cvt_param_get(p, pi) == pi->def))
+			continue;
+		char row[512];
+		cvt_command_describe_param(pi, p, row, sizeof row);
+		used += (size_t)snprintf(buf + used, size - used, "%s%s", used ? "\n" : "", row);
+	}
+}
+
+static int op_show(void *ctx, int n, const char *const *names, struct cvt_error *err)
+{
+	(void)err;
+	struct cvt_tui *t = ctx;
+	char text[sizeof t->show_text];
+	show_lines(t, n, names, text, sizeof text);
+	if (n == 1) {
+		tui_message(t, 0, "%s", text);
+		return 0;
+	}
+	if (!text[0]) {
+		tui_message(t, 0, "every parameter has its default value (show NAME... shows any)");
+		return 0;
+	}
+	snprintf(t->show_text, sizeof t->show_text, "%s", text);
+	t->help_text[0] = '\0';
+	t->help = 1;
+	t->dirty = 1;
+	return 0;
+}
+
+static int op_log(void *ctx, struct cvt_error *err)
+{
+	(void)err;
+	struct cvt_tui *t = ctx;
+	t->log_open = 1;
+	t->log_scroll = 0;
+	t->dirty = 1;
 	return 0;
 }
 
@@ -518,7 +787,9 @@ static int op_help(void *ctx, const char *topic, struct cvt_error *err)
 {
 	struct cvt_tui *t = ctx;
 	t->help_text[0] = '\0';
-	if (topic && cvt_command_help_text(topic, t->help_text, sizeof t->help_text)) {
+	t->show_text[0] = '\0';
+	if (topic && cvt_command_help_text(topic, cvt_sim_params(t->sim), t->help_text,
+					   sizeof t->help_text)) {
 		t->help_text[0] = '\0';
 		return cvt_error_set(err, "no help for '%s' (a command or parameter name)", topic);
 	}
@@ -533,7 +804,7 @@ static int op_quit(void *ctx, struct cvt_error *err)
 	struct cvt_tui *t = ctx;
 	if (t->recording && !t->confirm_quit) {
 		t->confirm_quit = 1;
-		tui_message(t, 1, "a recording to %s is running: quit anyway? (y/n)", t->rec_path);
+		tui_post(t, TUI_WARN, "a recording to %s is running: quit anyway? (y/n)", t->rec_path);
 		return 0;
 	}
 	t->quit = 1;
@@ -597,16 +868,23 @@ static int op_csv(void *ctx, const char *path, struct cvt_error *err)
 		return -1;
 	csv_header(o.fp, t->chans, t->nch);
 	size_t n = cvt_series_count(&t->hist), rows = 0;
+	double first = NAN, last = NAN;
 	for (size_t k = cvt_series_lower_bound(&t->hist, lo); k < n; k++) {
 		const double *row = cvt_series_row(&t->hist, k);
 		if (row[0] > hi)
 			break;
 		csv_row(o.fp, row, t->nch);
+		if (!rows)
+			first = row[0];
+		last = row[0];
 		rows++;
 	}
 	if (cvt_outfile_commit(&o, err))
 		return -1;
-	tui_message(t, 0, "wrote %s (%zu samples, t = %g to %g s)", path, rows, lo, hi);
+	if (rows)
+		tui_message(t, 0, "wrote %s (%zu samples, t = %.10g to %.10g s)", path, rows, first, last);
+	else
+		tui_message(t, 0, "wrote %s (no samples yet: the header only)", path);
 	return 0;
 }
 
@@ -653,17 +931,66 @@ static int op_schedule(void *ctx, const struct cvt_command *c, struct cvt_error 
 	struct cvt_command plain = *c;
 	plain.timed = 0;
 	cvt_command_format(&plain, text, sizeof text);
-	tui_message(t, 0, "at %g s: %s", c->at, text);
+	tui_message(t, 0, "at %g s: %s (queued)", c->at, text);
 	return 0;
+}
+
+/* What a model command changed, in words: "ct 5 -> 12 N*m*s/rad". */
+static void describe_change(struct cvt_tui *t, const struct cvt_command *c, char *buf, size_t size)
+{
+	const struct cvt_params *p = cvt_sim_params(t->sim);
+	if ((c->kind == CVT_CMD_SET || c->kind == CVT_CMD_LOAD || c->kind == CVT_CMD_END) && c->param) {
+		const struct cvt_param_info *pi = c->param;
+		double was = cvt_param_get(&t->shown, pi), now = cvt_param_get(p, pi);
+		if (pi->kind == CVT_PARAM_WORD) {
+			snprintf(buf, size, "%s %s -> %s", pi->name, cvt_param_word(&t->shown, pi),
+				 cvt_param_word(p, pi));
+			return;
+		}
+		const char *unit = strcmp(pi->unit, "-") ? pi->unit : "";
+		snprintf(buf, size, "%s %.6g -> %.6g%s%s%s", pi->name, was, now, *unit ? " " : "", unit,
+			 was == now ? " (unchanged)" : "");
+		return;
+	}
+	struct cvt_point pt;
+	cvt_sim_point(t->sim, &pt);
+	switch (c->kind) {
+	case CVT_CMD_ACCELERATE:
+		snprintf(buf, size, "accelerate: ratio %.3f toward ratio_max %g at %.4g 1/s", pt.ratio,
+			 p->ratio_max, p->rate);
+		break;
+	case CVT_CMD_DECELERATE:
+		snprintf(buf, size, "decelerate: ratio %.3f toward ratio_min %g at %.4g 1/s", pt.ratio,
+			 p->ratio_min, p->rate);
+		break;
+	case CVT_CMD_HOLD:
+		snprintf(buf, size, "hold: ratio stays at %.3f", pt.ratio);
+		break;
+	case CVT_CMD_RATIO:
+		snprintf(buf, size, "ratio %.3f toward %g at %.4g 1/s", pt.ratio, c->value, p->rate);
+		break;
+	default:
+		cvt_command_format(c, buf, size);
+		break;
+	}
 }
 
 static void op_changed(void *ctx, const struct cvt_command *c)
 {
 	struct cvt_tui *t = ctx;
-	char text[1024];
+	char text[1024], said[1024];
 	format_applied(t, c, text, sizeof text);
 	log_add(t, cvt_sim_time(t->sim), text);
-	t->dirty = 1;
+	describe_change(t, c, said, sizeof said);
+	t->shown = *cvt_sim_params(t->sim);
+	const char *src = source_now(t);
+	if (!strcmp(src, "scenario")) {
+		/* the log has its own time and source columns */
+		tui_post(t, TUI_INFO, "scenario at %.3f s: %s", cvt_sim_time(t->sim), said);
+		event_add(t, t->message_t, src, 1, said);
+	} else {
+		tui_event(t, src, 1, "%s", said);
+	}
 }
 
 /* ---- commands from keys and the prompt ---- */
@@ -683,11 +1010,20 @@ void tui_run_line(struct cvt_tui *t, const char *line)
 	if (c.timed || !info || (info->scope & CVT_SCOPE_FRONT)) {
 		/* these act on the run as it stands: earlier commands first */
 		if (c.kind == CVT_CMD_RESTART || c.kind == CVT_CMD_SAVE || c.kind == CVT_CMD_CSV ||
-		    c.kind == CVT_CMD_STEP)
+		    c.kind == CVT_CMD_STEP || c.kind == CVT_CMD_REPLAY ||
+		    (info && (info->scope & CVT_SCOPE_VIEW) && c.kind != CVT_CMD_QUIT))
 			tui_apply_queue(t);
 		t->message[0] = '\0';
+		char srcbuf[24];
+		const char *src = source_of_key(t->source_key, srcbuf, sizeof srcbuf);
+		snprintf(t->applying_buf, sizeof t->applying_buf, "%s", src);
+		t->applying = t->applying_buf;
 		if (cvt_command_exec(&t->ex, &c, &err))
 			tui_message(t, 1, "%s", err.msg);
+		else if (info && !(info->scope & CVT_SCOPE_VIEW) && t->message[0] &&
+			 c.kind != CVT_CMD_RESTART && c.kind != CVT_CMD_REPLAY && !t->confirm_quit)
+			event_add(t, cvt_sim_time(t->sim), src, 0, t->message);
+		t->applying = NULL;
 		cvt_command_clear(&c);
 		t->dirty = 1;
 		return;
@@ -696,14 +1032,19 @@ void tui_run_line(struct cvt_tui *t, const char *line)
 	if (t->nqueue == t->capqueue) {
 		size_t cap = t->capqueue ? 2 * t->capqueue : 16;
 		struct cvt_command *v = realloc(t->queue, cap * sizeof *v);
-		if (!v) {
+		int *src = v ? realloc(t->queue_src, cap * sizeof *src) : NULL;
+		if (!v || !src) {
+			if (v)
+				t->queue = v;
 			cvt_command_clear(&c);
 			tui_message(t, 1, "out of memory");
 			return;
 		}
 		t->queue = v;
+		t->queue_src = src;
 		t->capqueue = cap;
 	}
+	t->queue_src[t->nqueue] = t->source_key;
 	t->queue[t->nqueue++] = c;
 	if (t->paused || t->failed)
 		tui_apply_queue(t);
@@ -713,10 +1054,14 @@ static void run_queue(struct cvt_tui *t)
 {
 	struct cvt_error err;
 	for (size_t k = 0; k < t->nqueue; k++) {
+		t->applying = source_of_key(t->queue_src[k], t->applying_buf, sizeof t->applying_buf);
+		if (t->applying != t->applying_buf) {
+			snprintf(t->applying_buf, sizeof t->applying_buf, "%s", t->applying);
+			t->applying = t->applying_buf;
+		}
 		if (cvt_command_exec(&t->ex, &t->queue[k], &err))
 			tui_message(t, 1, "%s", err.msg);
-		else if (!t->message_error || k == 0)
-			t->message[0] = '\0';
+		t->applying = NULL;
 		cvt_command_clear(&t->queue[k]);
 	}
 	t->nqueue = 0;
@@ -761,6 +1106,16 @@ void tui_frame(struct cvt_tui *t, double wall_dt)
 		run_queue(t);
 		t->dirty = 1;
 	}
+	double end = cvt_sim_params(t->sim)->t_end;
+	if (!t->t_end_logged && cvt_sim_time(t->sim) >= end) {
+		t->t_end_logged = 1;
+		char msg[TUI_MSG_MAX];
+		int keep = t->message_error;
+		snprintf(msg, sizeof msg, "%s", t->message);
+		tui_event(t, "run", 1, "passed t_end = %g s: the run goes on until you stop it", end);
+		if (keep)   /* an error stays on the message line; the log has the event */
+			tui_message(t, 1, "%s", msg);
+	}
 	/* real-time factor over about half a second of wall time */
 	if (!t->paused) {
 		t->rtf_sim += cvt_sim_time(t->sim) - before;
@@ -795,11 +1150,32 @@ void tui_key(struct cvt_tui *t, int key)
 	}
 	if (t->help) {
 		t->help = 0;
+		t->show_text[0] = '\0';
+		return;
+	}
+	if (t->log_open) {
+		int page = t->grid.h - 6 > 1 ? t->grid.h - 6 : 1;
+		int most = (int)t->nevents - 1 > 0 ? (int)t->nevents - 1 : 0;
+		switch (key) {
+		case CVT_KEY_UP: t->log_scroll++; break;
+		case CVT_KEY_DOWN: t->log_scroll--; break;
+		case CVT_KEY_PAGEUP: t->log_scroll += page; break;
+		case CVT_KEY_PAGEDOWN: t->log_scroll -= page; break;
+		case CVT_KEY_HOME: t->log_scroll = most; break;
+		case CVT_KEY_END: t->log_scroll = 0; break;
+		default: t->log_open = 0; return;
+		}
+		if (t->log_scroll > most)
+			t->log_scroll = most;
+		if (t->log_scroll < 0)
+			t->log_scroll = 0;
 		return;
 	}
 	const char *cmd = tui_binding(t, key);
 	if (cmd) {
+		t->source_key = key;
 		tui_run_line(t, cmd);
+		t->source_key = -1;
 		return;
 	}
 	char name[32];
@@ -903,6 +1279,11 @@ static void setup_ops(struct cvt_tui *t)
 	o->quit = op_quit;
 	o->save = op_save;
 	o->csv = op_csv;
+	o->replay = op_replay;
+	o->marks = op_marks;
+	o->cursor = op_cursor;
+	o->show = op_show;
+	o->log = op_log;
 	o->schedule = op_schedule;
 	o->changed = op_changed;
 }
@@ -920,6 +1301,10 @@ int tui_init(struct cvt_tui *t, const struct cvt_tui_options *o, int width, int 
 	t->frame_dt = o->frame_dt > 0 ? o->frame_dt : 1.0 / TUI_FPS;
 	t->speed = 1;
 	t->window = 20;
+	t->source_key = -1;
+	t->marks = 1;
+	const char *nc = getenv("NO_COLOR");
+	t->color = !o->no_color && !(nc && *nc);
 	t->chans = cvt_channel_table(&t->nch);
 	t->ch_t = cvt_channel_find("t");
 	t->ch_v = cvt_channel_find("v_kmh");
@@ -973,6 +1358,16 @@ int tui_init(struct cvt_tui *t, const struct cvt_tui_options *o, int width, int 
 		return 2;
 	}
 	t->start = p;
+	t->initial = p;
+	t->shown = p;
+	t->has_scenario = o->scenario != NULL;
+	/* t->orig keeps the scenario as loaded (it owns the file names), for
+	 * replay; the player consumes a copy */
+	t->orig = t->sc;
+	if (copy_scenario(&t->sc, &t->orig)) {
+		fprintf(stderr, "cvtbench: out of memory\n");
+		return 1;
+	}
 	t->ex = (struct cvt_exec){ .sim = t->sim, .ops = &t->ops, .ctx = t };
 	if (cvt_player_start(&t->player, &t->sc, t->sim, &t->ops, t, err))
 		tui_message(t, 1, "%s", err->msg);
@@ -985,8 +1380,12 @@ void tui_free(struct cvt_tui *t)
 	tui_finish_recording(t);
 	clear_queue(t);
 	free(t->queue);
+	free(t->queue_src);
 	log_clear(t);
 	free(t->log);
+	events_clear(t);
+	free(t->events);
+	cvt_scenario_free(&t->orig);
 	for (int k = 0; k < CVT_KEY_LIMIT; k++)
 		free(t->bind[k]);
 	if (t->sim)

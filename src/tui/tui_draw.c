@@ -49,7 +49,13 @@ static void header(struct cvt_tui *t)
 	struct cvt_grid *g = &t->grid;
 	cvt_grid_fill(g, 0, 0, g->w, 1, ' ', CVT_COLOR_DEFAULT, CVT_ATTR_REVERSE);
 	char buf[512];
-	const char *state = t->failed ? "FAILED" : t->paused ? "PAUSED" : "RUNNING";
+	char state[64];
+	if (t->failed)
+		snprintf(state, sizeof state, "FAILED");
+	else if (t->paused)
+		snprintf(state, sizeof state, "PAUSED (n: %.4g s)", tui_frame_step(t));
+	else
+		snprintf(state, sizeof state, "RUNNING");
 	snprintf(buf, sizeof buf, " cvtbench  %s  t %.2f s  speed %gx  rtf %.2f  %s%s",
 		 t->scenario_label, cvt_sim_time(t->sim), t->speed, t->rtf, state,
 		 t->recording ? "  REC" : "");
@@ -78,6 +84,65 @@ static void item(struct flow *f, const char *label, const char *value)
 	f->x += cvt_grid_text(f->g, f->x, f->y, -1, label, CVT_COLOR_LABEL, 0);
 	f->x++;
 	f->x += cvt_grid_text(f->g, f->x, f->y, -1, value, CVT_COLOR_VALUE, CVT_ATTR_BOLD);
+}
+
+/* The value of column ch at the sample nearest time tv (NAN when none). */
+static double value_at(const struct cvt_series *s, size_t ch, double tv)
+{
+	size_t n = cvt_series_count(s);
+	if (!n)
+		return NAN;
+	size_t k = cvt_series_lower_bound(s, tv);
+	if (k >= n)
+		k = n - 1;
+	if (k > 0 && fabs(cvt_series_row(s, k - 1)[0] - tv) < fabs(cvt_series_row(s, k)[0] - tv))
+		k--;
+	return cvt_series_row(s, k)[ch];
+}
+
+/* The cursor readout: every charted channel at the cursor, with its min and
+ * max over the window, in display units. */
+static void readout(struct cvt_tui *t, struct flow *f)
+{
+	const struct tui_layout *l = &t->layouts[t->layout];
+	struct cvt_chart c = { .window = t->window, .t_end = cvt_sim_time(t->sim) };
+	double lo, hi;
+	cvt_chart_t_range(&c, &lo, &hi);
+	char v[160];
+	f->y++;
+	f->x = 1;
+	snprintf(v, sizeof v, "t = %.3f s", t->cursor_t);
+	item(f, "cursor", v);
+	int seen[64] = { 0 };
+	for (int k = 0; k < l->ncharts; k++) {
+		for (int j = 0; j < l->charts[k].nlines; j++) {
+			int ch = l->charts[k].ch[j];
+			if (ch < 0 || ch >= 64 || seen[ch])
+				continue;
+			seen[ch] = 1;
+			const struct cvt_channel_info *ci = &t->chans[ch];
+			double mn = INFINITY, mx = -INFINITY;
+			size_t n = cvt_series_count(&t->hist);
+			for (size_t r = cvt_series_lower_bound(&t->hist, lo); r < n; r++) {
+				const double *row = cvt_series_row(&t->hist, r);
+				if (row[0] > hi)
+					break;
+				double x = row[ch];
+				if (isfinite(x)) {
+					mn = fmin(mn, x);
+					mx = fmax(mx, x);
+				}
+			}
+			double sc = ci->display_scale, at = value_at(&t->hist, (size_t)ch, t->cursor_t);
+			const char *unit = strcmp(ci->display_unit, "-") ? ci->display_unit : "";
+			if (mn <= mx)
+				snprintf(v, sizeof v, "%.4g%s%s [%.4g, %.4g]", at * sc, *unit ? " " : "", unit,
+					 mn * sc, mx * sc);
+			else
+				snprintf(v, sizeof v, "-");
+			item(f, ci->name, v);
+		}
+	}
 }
 
 static int status(struct cvt_tui *t)
@@ -112,6 +177,8 @@ static int status(struct cvt_tui *t)
 	item(&f, "T_s", v);
 	snprintf(v, sizeof v, "%.4f rad", ch[t->ch_twist].get(&pt));
 	item(&f, "twist", v);
+	if (t->cursor)
+		readout(t, &f);
 	return f.y + 1;
 }
 
@@ -128,6 +195,13 @@ static void charts(struct cvt_tui *t, int y0, int area_h)
 	int rows = (n + cols - 1) / cols;
 	int cw = (g->w - (cols - 1) * 2) / cols;
 	int rh = area_h / rows;
+	/* the charts of a column share one left margin: their time axes line up */
+	int label_w[2] = { 0, 0 };
+	double marks[TUI_MARKS_MAX];
+	int nmarks = t->marks ? t->nmarks : 0;
+	for (int k = 0; k < nmarks; k++)
+		marks[k] = t->mark_t[k];
+	for (int pass = 0; pass < 2; pass++)
 	for (int k = 0; k < n; k++) {
 		const struct tui_chart_spec *s = &l->charts[k];
 		int r = k / cols, c = k % cols;
@@ -136,7 +210,9 @@ static void charts(struct cvt_tui *t, int y0, int area_h)
 		int w = c == cols - 1 ? g->w - x : cw;
 		struct cvt_chart chart = {
 			.src = &t->hist, .t_end = cvt_sim_time(t->sim), .window = t->window,
-			.braille = t->braille, .scale = CVT_SCALE_AUTO,
+			.braille = t->braille, .scale = CVT_SCALE_AUTO, .styled = !t->color,
+			.label_w = label_w[c], .marks = marks, .nmarks = nmarks,
+			.has_cursor = t->cursor, .cursor_t = t->cursor_t,
 		};
 		char title[128];
 		const struct cvt_channel_info *first = &t->chans[s->ch[0]];
@@ -152,13 +228,21 @@ static void charts(struct cvt_tui *t, int y0, int area_h)
 			/* sticky: the range grows to hold what was seen, never shrinks */
 			double lo, hi, step;
 			cvt_chart_y_range(&chart, h - 2 > 1 ? h - 2 : 1, &lo, &hi, &step);
-			if (isnan(t->fixed_lo[k]) || lo < t->fixed_lo[k])
-				t->fixed_lo[k] = lo;
-			if (isnan(t->fixed_hi[k]) || hi > t->fixed_hi[k])
-				t->fixed_hi[k] = hi;
+			if (pass == 0) {
+				if (isnan(t->fixed_lo[k]) || lo < t->fixed_lo[k])
+					t->fixed_lo[k] = lo;
+				if (isnan(t->fixed_hi[k]) || hi > t->fixed_hi[k])
+					t->fixed_hi[k] = hi;
+			}
 			chart.scale = CVT_SCALE_FIXED;
 			chart.y_min = t->fixed_lo[k];
 			chart.y_max = t->fixed_hi[k];
+		}
+		if (pass == 0) {
+			int lw = cvt_chart_label_width(&chart, h);
+			if (lw > label_w[c])
+				label_w[c] = lw;
+			continue;
 		}
 		cvt_chart_render(g, x, y, w, h, &chart, NULL);
 	}
@@ -169,10 +253,15 @@ static void charts(struct cvt_tui *t, int y0, int area_h)
 static void bottom(struct cvt_tui *t)
 {
 	struct cvt_grid *g = &t->grid;
-	if (t->message[0])
-		cvt_grid_text(g, 0, g->h - 2, g->w, t->message,
-			      t->message_error ? CVT_COLOR_ERROR : CVT_COLOR_OK,
-			      t->message_error ? CVT_ATTR_BOLD : 0);
+	if (t->message[0]) {
+		static const int color[] = {
+			[TUI_INFO] = CVT_COLOR_OK, [TUI_WARN] = CVT_COLOR_HIGHLIGHT,
+			[TUI_ERROR] = CVT_COLOR_ERROR, [TUI_HINT] = CVT_COLOR_LABEL,
+		};
+		enum tui_severity sev = t->message_sev;
+		cvt_grid_text(g, 0, g->h - 2, g->w, t->message, color[sev],
+			      sev == TUI_ERROR || sev == TUI_WARN ? CVT_ATTR_BOLD : 0);
+	}
 	if (t->prompt) {
 		const char *text = tui_prompt_text();
 		int cursor = tui_prompt_cursor_chars();
@@ -229,11 +318,11 @@ static void box(struct cvt_grid *g, int x, int y, int w, int h, int unicode)
 
 static const char *const help_tail[] = {
 	"",
-	"The prompt runs any command of cvtbench-scenario(5): set NAME VALUE",
-	"(VALUE may be +X -X *X /X), accelerate, decelerate, hold, ratio X,",
+	"The prompt runs any command of cvtbench-scenario(5): set NAME VALUE (VALUE",
+	"may be +X -X *X /X), show [NAME...], accelerate, decelerate, hold, ratio X,",
 	"load WORD, at T COMMAND, bind KEY COMMAND, chart CHANNEL..., window T,",
-	"layout next|N, speed X, help TOPIC, save FILE, csv FILE, quit.",
-	"Tab completes, Up/Down recall history, Esc closes the prompt.",
+	"layout next|N, speed X, marks, cursor, log, replay, help TOPIC, save FILE,",
+	"csv FILE, quit. Tab completes, Up/Down recall history, Esc closes it.",
 	NULL,
 };
 
@@ -245,34 +334,17 @@ static void help_overlay(struct cvt_tui *t)
 	int x = (g->w - bw) / 2, y = 1;
 	int unicode = t->braille;
 	int inner = bw - 4;
-	if (t->help_text[0]) {
-		/* one topic: its text, wrapped at the box */
-		int lines = 1;
-		for (const char *s = t->help_text; *s; s++)
-			lines += *s == '\n';
-		bh = lines + 5 < bh ? lines + 5 : bh;
+	const char *topic = t->help_text[0] ? t->help_text : t->show_text[0] ? t->show_text : NULL;
+	if (topic) {
+		/* one topic (or `show`): its text, wrapped at word boundaries */
+		static char lines[64][256];
+		int n = tui_wrap(topic, inner, lines, 64);
+		bh = n + 4 < bh ? n + 4 : bh;
 		box(g, x, y, bw, bh, unicode);
-		cvt_grid_text(g, x + 2, y, inner, " help ", CVT_COLOR_TITLE, CVT_ATTR_BOLD);
-		int row = y + 2;
-		const char *s = t->help_text;
-		while (*s && row < y + bh - 2) {
-			const char *e = strchr(s, '\n');
-			size_t len = e ? (size_t)(e - s) : strlen(s);
-			char line[1024];
-			snprintf(line, sizeof line, "%.*s", (int)len, s);
-			const char *p = line;
-			while (row < y + bh - 2) {
-				int used = cvt_grid_text(g, x + 2, row++, inner, p, CVT_COLOR_DEFAULT, 0);
-				if ((int)utf8_len(p) <= used)
-					break;
-				for (int k = 0; k < used && *p; k++) {
-					p++;
-					while (((unsigned char)*p & 0xc0) == 0x80)
-						p++;
-				}
-			}
-			s += len + (e ? 1 : 0);
-		}
+		cvt_grid_text(g, x + 2, y, inner, t->help_text[0] ? " help " : " show ",
+			      CVT_COLOR_TITLE, CVT_ATTR_BOLD);
+		for (int k = 0; k < n && y + 2 + k < y + bh - 1; k++)
+			cvt_grid_text(g, x + 2, y + 2 + k, inner, lines[k], CVT_COLOR_DEFAULT, 0);
 		cvt_grid_text(g, x + 2, y + bh - 1, inner, " any key closes ", CVT_COLOR_TITLE, 0);
 		return;
 	}
@@ -303,6 +375,93 @@ static void help_overlay(struct cvt_tui *t)
 	cvt_grid_text(g, x + 2, y + bh - 1, inner, " any key closes ", CVT_COLOR_TITLE, 0);
 }
 
+/* ---- event log overlay ---- */
+
+static void log_overlay(struct cvt_tui *t)
+{
+	struct cvt_grid *g = &t->grid;
+	int bw = g->w - 4, bh = g->h - 2;
+	int x = 2, y = 1, inner = bw - 4;
+	box(g, x, y, bw, bh, t->braille);
+	char title[96];
+	snprintf(title, sizeof title, " event log: %zu entries ", t->nevents);
+	cvt_grid_text(g, x + 2, y, inner, title, CVT_COLOR_TITLE, CVT_ATTR_BOLD);
+	int rows = bh - 2;
+	if (!t->nevents) {
+		cvt_grid_text(g, x + 2, y + 1, inner, "nothing has happened yet", CVT_COLOR_LABEL, 0);
+	} else {
+		/* the newest at the bottom; scrolling goes back in time */
+		long last = (long)t->nevents - 1 - t->log_scroll;
+		long first = last - rows + 1;
+		if (first < 0)
+			first = 0;
+		for (long k = first; k <= last; k++) {
+			const struct tui_event *e = &t->events[k];
+			char head[64];
+			snprintf(head, sizeof head, "%10.3f s  %-10s ", e->t, e->source);
+			int hw = (int)strlen(head);
+			int row = y + 1 + (int)(k - first);
+			cvt_grid_text(g, x + 2, row, inner, head, CVT_COLOR_LABEL, 0);
+			if (hw < inner)
+				cvt_grid_text(g, x + 2 + hw, row, inner - hw, e->text,
+					      e->mark ? CVT_COLOR_VALUE : CVT_COLOR_DEFAULT, 0);
+		}
+	}
+	cvt_grid_text(g, x + 2, y + bh - 1, inner,
+		      " Up/Down PgUp/PgDn Home/End scroll, any other key closes ", CVT_COLOR_TITLE, 0);
+}
+
+/* ---- word wrap ---- */
+
+int tui_wrap(const char *text, int width, char (*lines)[256], int max)
+{
+	int n = 0;
+	if (width < 1)
+		width = 1;
+	if (width > 255)
+		width = 255;
+	const char *s = text;
+	while (*s && n < max) {
+		/* one source line */
+		const char *e = strchr(s, '\n');
+		const char *end = e ? e : s + strlen(s);
+		for (;;) {
+			while (s < end && *s == ' ')
+				s++;
+			/* the longest run of whole words within width characters */
+			const char *p = s, *cut = NULL;
+			int cols = 0;
+			while (p < end && cols < width) {
+				p++;
+				while (p < end && ((unsigned char)*p & 0xc0) == 0x80)
+					p++;
+				cols++;
+				if (p == end || *p == ' ')
+					cut = p;
+			}
+			if (p == end)
+				cut = end;
+			else if (!cut)
+				cut = p;     /* a word longer than the line: break it */
+			size_t len = (size_t)(cut - s);
+			if (len > 255)
+				len = 255;
+			memcpy(lines[n], s, len);
+			lines[n][len] = '\0';
+			n++;
+			s = cut;
+			while (s < end && *s == ' ')
+				s++;
+			if (s >= end || n >= max)
+				break;
+		}
+		s = e ? e + 1 : end;
+		if (e && !*s && n < max)
+			break;
+	}
+	return n;
+}
+
 void tui_draw(struct cvt_tui *t)
 {
 	struct cvt_grid *g = &t->grid;
@@ -317,4 +476,6 @@ void tui_draw(struct cvt_tui *t)
 	bottom(t);
 	if (t->help)
 		help_overlay(t);
+	else if (t->log_open)
+		log_overlay(t);
 }

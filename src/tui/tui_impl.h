@@ -54,6 +54,25 @@ struct tui_layout {
 	struct tui_chart_spec charts[TUI_MAX_CHARTS];
 };
 
+/*
+ * The message line is one piece: every answer, warning and error goes
+ * through tui_post with a severity, and is stamped with the simulation time
+ * it was posted at. A HINT (completion lists) is transient: closing the
+ * prompt clears it.
+ */
+enum tui_severity { TUI_INFO, TUI_WARN, TUI_ERROR, TUI_HINT };
+
+/* One entry of the event log: what took effect, when, and from where. */
+struct tui_event {
+	double t;          /* simulation time */
+	char source[24];   /* "scenario", "key ]", "prompt", "run" */
+	char *text;        /* what changed, as the message line said it */
+	int mark;          /* drawn as a mark on the charts (model events) */
+};
+
+#define TUI_EVENTS_MAX 5000  /* the oldest entries go first */
+#define TUI_MARKS_MAX 256    /* marks drawn: the latest ones */
+
 struct tui_logged {
 	double t;
 	char *text;        /* canonical command text, absolute values */
@@ -105,7 +124,33 @@ struct cvt_tui {
 	char help_text[2048];     /* `help TOPIC`: the topic's text, else "" */
 	int prompt;               /* prompt open */
 	char message[TUI_MSG_MAX];
-	int message_error;
+	int message_error;        /* message_sev == TUI_ERROR */
+	enum tui_severity message_sev;
+	double message_t;         /* simulation time it was posted at */
+	int source_key;           /* key whose command is running, -1: the prompt */
+	int *queue_src;           /* source_key of each queued command */
+	const char *applying;     /* source of the model command being applied;
+				     NULL: the scenario player */
+	char applying_buf[24];
+	struct cvt_params shown;  /* parameters as last reported (old -> new) */
+
+	/* event log, marks, cursor */
+	struct tui_event *events;
+	size_t nevents, capevents;
+	int log_open;             /* the log overlay is shown */
+	int log_scroll;           /* entries scrolled back from the newest */
+	int marks;                /* event marks on the charts */
+	double mark_t[TUI_MARKS_MAX];
+	int nmarks, mark_next;    /* ring of the latest marked events */
+	int cursor;               /* time cursor shown */
+	double cursor_t;
+	int t_end_logged;         /* passing t_end has been logged */
+	char show_text[2048];     /* `show NAME...` overlay text, "" when none */
+
+	/* replay: the scenario as loaded and the parameters it starts with */
+	struct cvt_scenario orig;
+	struct cvt_params initial;
+	int has_scenario;
 	int confirm_quit;         /* asked "quit while recording?" */
 	int quit;
 
@@ -143,7 +188,18 @@ void tui_key(struct cvt_tui *t, int key);
 /* Runs a command line from the prompt or a key binding. */
 void tui_run_line(struct cvt_tui *t, const char *line);
 int tui_resize(struct cvt_tui *t, int w, int h);
+/* Posts a message (replacing the last one), stamped with the sim time. */
+void tui_post(struct cvt_tui *t, enum tui_severity sev, const char *fmt, ...) CVT_PRINTF(3, 4);
+/* tui_post with TUI_ERROR (error != 0) or TUI_INFO. */
 void tui_message(struct cvt_tui *t, int error, const char *fmt, ...) CVT_PRINTF(3, 4);
+/* Logs an event at the current sim time from `source` and posts it (INFO). */
+void tui_event(struct cvt_tui *t, const char *source, int mark, const char *fmt, ...)
+	CVT_PRINTF(4, 5);
+/* Frame step: simulated seconds one frame (and `step`) advances. */
+double tui_frame_step(const struct cvt_tui *t);
+/* Word-wraps text (newlines kept) at width columns into at most max lines;
+ * each line is copied into lines[k] (size bytes). Returns the line count. */
+int tui_wrap(const char *text, int width, char (*lines)[256], int max);
 /* Commits a running recording (at exit). */
 void tui_finish_recording(struct cvt_tui *t);
 /* Bound keys in help order (defaults first); returns how many. */

@@ -250,11 +250,22 @@ static void show_matches(char **matches, int n, int maxlen)
 	(void)maxlen;
 	if (!g_tui)
 		return;
+	/* as many as the message line holds, then how many more there are */
 	char buf[TUI_MSG_MAX];
+	int width = g_tui->grid.w;
 	size_t used = (size_t)snprintf(buf, sizeof buf, "completions:");
-	for (int k = 1; k <= n && used < sizeof buf - 1; k++)
+	int k = 1;
+	for (; k <= n; k++) {
+		size_t len = strlen(matches[k]);
+		char more[32];
+		int nmore = k < n ? snprintf(more, sizeof more, " +%d more", n - k) : 0;
+		if (used + 1 + len + (size_t)nmore > (size_t)width || used + 1 + len >= sizeof buf - 32)
+			break;
 		used += (size_t)snprintf(buf + used, sizeof buf - used, " %s", matches[k]);
-	tui_message(g_tui, 0, "%s", buf);
+	}
+	if (k <= n)
+		snprintf(buf + used, sizeof buf - used, " +%d more", n - k + 1);
+	tui_post(g_tui, TUI_HINT, "%s", buf);
 }
 
 /* ---- the line ---- */
@@ -422,6 +433,8 @@ void tui_prompt_key(struct cvt_tui *t, int key)
 {
 	if (key == CVT_KEY_ESC) {
 		tui_prompt_close(t);
+		if (t->message_sev == TUI_HINT)
+			t->message[0] = '\0';   /* a completion list belongs to the prompt */
 		return;
 	}
 	char buf[8];

@@ -11,7 +11,8 @@
  *   bind KEY COMMAND...  chart CHANNEL...  window T  layout next|N
  *   scale auto|fixed|toggle  braille on|off|toggle  speed X|*X|/X
  *   pause [on|off|toggle]  resume  step  restart  record on|off|toggle
- *   prompt  help [TOPIC]  quit  save FILE  csv FILE
+ *   prompt  help [TOPIC]  quit  save FILE  csv FILE  replay
+ *   marks on|off|toggle  cursor left|right|off  show [NAME...]  log
  *
  * Lexical rules: words are separated by blanks (space, tab, CR, VT, FF); a
  * `#` at the start of a word starts a comment; a word may be double-quoted
@@ -20,11 +21,12 @@
  * Scope. Every row of the command table says where the command may appear:
  *   - model commands (set, accelerate, decelerate, hold, ratio, load, end,
  *     at) run everywhere; `include` only in files;
- *   - display commands (bind, chart, window, layout, scale, braille, speed)
+ *   - display commands (bind, chart, window, layout, scale, braille, speed,
+ *     marks)
  *     are accepted in files too, so a scenario or the workbench's init file
  *     can set up its view; headless runs ignore them; they cannot be timed;
  *   - live commands (pause, resume, step, restart, record, prompt, help,
- *     quit, save, csv) work only in the workbench (prompt and keys); in a
+ *     quit, save, csv, replay, cursor, show, log) work only in the workbench (prompt and keys); in a
  *     file they are the error "'pause' works only in the workbench".
  * Timing: only set, accelerate, decelerate, hold, ratio and load can follow
  * `at`, and `set t_end` cannot (the run length is fixed when a run starts).
@@ -58,7 +60,8 @@ enum cvt_command_kind {
 	/* live commands */
 	CVT_CMD_PAUSE, CVT_CMD_RESUME, CVT_CMD_STEP, CVT_CMD_RESTART,
 	CVT_CMD_RECORD, CVT_CMD_PROMPT, CVT_CMD_HELP, CVT_CMD_QUIT,
-	CVT_CMD_SAVE, CVT_CMD_CSV,
+	CVT_CMD_SAVE, CVT_CMD_CSV, CVT_CMD_REPLAY, CVT_CMD_MARKS, CVT_CMD_CURSOR,
+	CVT_CMD_SHOW, CVT_CMD_LOG,
 	CVT_CMD_COUNT
 };
 
@@ -79,6 +82,8 @@ enum cvt_origin {
 #define CVT_SCOPE_PROMPT 2u   /* allowed at the prompt and in bindings */
 #define CVT_SCOPE_TIMED  4u   /* may follow `at` */
 #define CVT_SCOPE_FRONT  8u   /* executed by the front end (ops), not the sim */
+#define CVT_SCOPE_VIEW  16u   /* only looks or leaves (show, help, log, prompt,
+				 quit): answers with a view, changes no state */
 
 /* Key codes of `bind`: printable ASCII (including ' ') is itself, Ctrl-A..Z
  * is 1..26 (<C-a>), named keys are CVT_KEY_NAMED + k in this order. */
@@ -137,6 +142,7 @@ enum cvt_args_spec {
 	CVT_ARGS_CHANNELS,    /* one or more channel names */
 	CVT_ARGS_TOPIC,       /* optional word */
 	CVT_ARGS_BIND,        /* KEY COMMAND... */
+	CVT_ARGS_PARAMS,      /* zero or more parameter names (show) */
 };
 
 struct cvt_command_info {
@@ -220,9 +226,9 @@ struct cvt_command_ops {
 	int (*chart)(void *ctx, int n, const char *const *channels, struct cvt_error *err);
 	/* window T: chart time window, 0 < T <= CVT_WINDOW_MAX seconds. */
 	int (*window)(void *ctx, double seconds, struct cvt_error *err);
-	/* layout: index 0 = next layout (cycling), N >= 1 = layout N (fail
-	 * when there is no layout N). */
-	int (*layout)(void *ctx, int index, struct cvt_error *err);
+	/* layout: next = 1 for the next layout (cycling), else layout N
+	 * (fail when there is none, naming the layouts there are). */
+	int (*layout)(void *ctx, int next, int index, struct cvt_error *err);
 	/* scale: ON = autoscale, OFF = fixed scale keeping zero visible. */
 	int (*scale)(void *ctx, enum cvt_switch sw, struct cvt_error *err);
 	int (*braille)(void *ctx, enum cvt_switch sw, struct cvt_error *err);
@@ -241,6 +247,16 @@ struct cvt_command_ops {
 	int (*quit)(void *ctx, struct cvt_error *err);
 	int (*save)(void *ctx, const char *path, struct cvt_error *err);
 	int (*csv)(void *ctx, const char *path, struct cvt_error *err);
+	/* replay: the loaded scenario again from t = 0 with its events. */
+	int (*replay)(void *ctx, struct cvt_error *err);
+	/* marks: event markers on the charts. */
+	int (*marks)(void *ctx, enum cvt_switch sw, struct cvt_error *err);
+	/* cursor: 0 left, 1 right, 2 off (the order of the words). */
+	int (*cursor)(void *ctx, int move, struct cvt_error *err);
+	/* show NAME...: names are valid parameter names; n = 0: the changed ones. */
+	int (*show)(void *ctx, int n, const char *const *names, struct cvt_error *err);
+	/* log: open the event log. */
+	int (*log)(void *ctx, struct cvt_error *err);
 	/* at T COMMAND typed at the prompt: queue c (copy it with
 	 * cvt_command_copy) to run when simulation time reaches c->at; NULL:
 	 * "'at' works only in scenario files". */
@@ -276,8 +292,17 @@ int cvt_command_exec(const struct cvt_exec *ex, const struct cvt_command *c,
 int cvt_command_run_line(const struct cvt_exec *ex, const char *line,
 			 struct cvt_error *err);
 
+/*
+ * One parameter as the prompt shows it: with p, "NAME = VALUE UNIT (default
+ * D), allowed RANGE" ("(the default)" when it is); with p NULL, "NAME =
+ * DEFAULT UNIT, allowed RANGE". Returns the length it needs (like snprintf).
+ */
+int cvt_command_describe_param(const struct cvt_param_info *pi, const struct cvt_params *p,
+			       char *buf, size_t size);
+
 /* "usage: set NAME VALUE\nHELP" for a command name, or a parameter's row
- * ("NAME = DEFAULT UNIT, allowed RANGE: HELP"); -1 when neither exists. */
-int cvt_command_help_text(const char *topic, char *buf, size_t size);
+ * (cvt_command_describe_param, then ": HELP"; p as there); -1 when neither
+ * exists. */
+int cvt_command_help_text(const char *topic, const struct cvt_params *p, char *buf, size_t size);
 
 #endif

@@ -18,6 +18,10 @@
  * drawn and break the line. Values outside the y range are clipped to the
  * plot area (nothing is drawn over the title or the axes).
  *
+ * Event marks and the cursor are vertical lines at given times: a mark only
+ * in empty plot cells (it never hides data), the cursor over the whole
+ * height (the data cells it crosses are shown in reverse video).
+ *
  * Y range: CVT_SCALE_AUTO spans the visible data, widened to round tick
  * values; CVT_SCALE_FIXED uses the given limits widened to include zero.
  */
@@ -119,6 +123,18 @@ struct cvt_chart {
 	enum cvt_chart_scale scale;
 	double y_min, y_max;  /* CVT_SCALE_FIXED: limits before adding zero */
 	int braille;          /* 2 x 4 dots per cell; else one glyph per cell */
+	/* Line styles for a screen without colour: in braille, line 1 is solid,
+	 * line 2 dashed, line 3 dotted, line 4 sparse-dotted, and the legend
+	 * draws each style; ASCII lines have their own glyphs anyway. */
+	int styled;
+	int label_w;          /* at least this many columns of y labels (0: as
+				 needed), so stacked charts share a time axis */
+	const double *marks;  /* times to mark with a thin vertical line where
+				 the plot is empty (events); NULL: none */
+	int nmarks;
+	double cursor_t;      /* time of the cursor line, NAN: none (0 is a time:
+				 set NAN explicitly) */
+	int has_cursor;       /* cursor_t is meant (a zeroed chart has none) */
 };
 
 /* What the renderer used (tests and the TUI's sticky fixed scale read it). */
@@ -143,6 +159,12 @@ struct cvt_chart_info {
  */
 void cvt_chart_render(struct cvt_grid *g, int x, int y, int w, int h,
 		      const struct cvt_chart *c, struct cvt_chart_info *info);
+
+/*
+ * Columns of y tick labels chart c needs in a rectangle h rows high (the
+ * renderer uses the larger of this and c->label_w, at most w / 3).
+ */
+int cvt_chart_label_width(const struct cvt_chart *c, int h);
 
 /*
  * Round tick spacing (1, 2 or 5 times a power of ten) for about `target`
