@@ -645,8 +645,8 @@ static int op_restart(void *ctx, struct cvt_error *err)
 	if (was_recording)
 		snprintf(rec, sizeof rec, "; recorded %s, now recording to %s", old, t->rec_path);
 	if (dropped > 0)
-		tui_event(t, "run", 1, "restarted at t = 0 with the current parameters; the scenario's "
-			  "%ld remaining events are dropped (p replays it)%s", dropped, rec);
+		tui_event(t, "run", 1, "restarted at t = 0, current parameters; %ld scenario events "
+			  "dropped (p replays it)%s", dropped, rec);
 	else
 		tui_event(t, "run", 1, "restarted at t = 0 with the current parameters%s", rec);
 	return 0;
@@ -741,6 +741,7 @@ static int op_show(void *ctx, int n, const char *const *names, struct cvt_error 
 	}
 	snprintf(t->show_text, sizeof t->show_text, "%s", text);
 	t->help_text[0] = '\0';
+
 	t->help = 1;
 	t->dirty = 1;
 	return 0;
@@ -1007,11 +1008,17 @@ void tui_run_line(struct cvt_tui *t, const char *line)
 	if (rc > 0)
 		return;
 	const struct cvt_command_info *info = cvt_command_info_of(c.kind);
+	if ((c.kind == CVT_CMD_SHOW || c.kind == CVT_CMD_HELP) && t->nqueue) {
+		/* it reads what the waiting commands change: after them, at the frame */
+		snprintf(t->view_line, sizeof t->view_line, "%s", line);
+		t->view_pending = 1;
+		cvt_command_clear(&c);
+		return;
+	}
 	if (c.timed || !info || (info->scope & CVT_SCOPE_FRONT)) {
 		/* these act on the run as it stands: earlier commands first */
 		if (c.kind == CVT_CMD_RESTART || c.kind == CVT_CMD_SAVE || c.kind == CVT_CMD_CSV ||
-		    c.kind == CVT_CMD_STEP || c.kind == CVT_CMD_REPLAY ||
-		    (info && (info->scope & CVT_SCOPE_VIEW) && c.kind != CVT_CMD_QUIT))
+		    c.kind == CVT_CMD_STEP || c.kind == CVT_CMD_REPLAY)
 			tui_apply_queue(t);
 		t->message[0] = '\0';
 		char srcbuf[24];
@@ -1065,6 +1072,12 @@ static void run_queue(struct cvt_tui *t)
 		cvt_command_clear(&t->queue[k]);
 	}
 	t->nqueue = 0;
+	if (t->view_pending) {
+		/* a help or show typed after a change shows the value now in force */
+		t->view_pending = 0;
+		if (cvt_command_run_line(&t->ex, t->view_line, &err))
+			tui_message(t, 1, "%s", err.msg);
+	}
 	t->dirty = 1;
 }
 

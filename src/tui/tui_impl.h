@@ -146,6 +146,8 @@ struct cvt_tui {
 	double cursor_t;
 	int t_end_logged;         /* passing t_end has been logged */
 	char show_text[2048];     /* `show NAME...` overlay text, "" when none */
+	char view_line[CVT_LINE_MAX + 1]; /* help or show waiting for the queue */
+	int view_pending;
 
 	/* replay: the scenario as loaded and the parameters it starts with */
 	struct cvt_scenario orig;

@@ -46,7 +46,9 @@ tui --ascii --keys '<Wait:2>' --dump "$TMP/ascii"
 golden tui-ascii-100x32.txt "$TMP/ascii"
 check "--ascii screen is pure ASCII" test "$(LC_ALL=C grep -c '[^ -~]' "$TMP/ascii")" -eq 0
 tui --keys 'b<Wait:2>' --dump "$TMP/b"
-expect_same "b toggles braille to ASCII" "$TMP/ascii" "$TMP/b"
+expect_text "b says what it did" "$TMP/b" "ASCII charts"
+sed 31d "$TMP/b" >"$TMP/b.charts"; sed 31d "$TMP/ascii" >"$TMP/ascii.charts"
+expect_same "b toggles braille to ASCII" "$TMP/ascii.charts" "$TMP/b.charts"
 
 tui --keys '<Wait:1><Up><Up>2]]<Wait:1>' --dump "$TMP/keys"
 golden tui-keys-100x32.txt "$TMP/keys"
@@ -110,6 +112,88 @@ expect_text "chart CHANNEL... shows those channels" "$TMP/chart" "power_wheel (k
 expect_text "chart CHANNEL... first chart" "$TMP/chart" "twist (rad)"
 tui --keys ':layout 9<Enter>' --dump "$TMP/l9"
 expect_text "layout N checks N" "$TMP/l9" "there is no layout 9"
+
+# ---- the workbench says what it did (issue 12) ----
+# stacked charts share one left margin, so their time axes line up
+for size in 80x24 140x45 200x60; do
+	tui --size "$size" --keys '<Wait:2>' --dump "$TMP/axes-$size"
+	golden "tui-axes-$size.txt" "$TMP/axes-$size"
+	n=$(grep -c '0s ' "$TMP/axes-$size")
+	cols=$(grep '^ *0s ' "$TMP/axes-$size" | awk '{ print index($0, "0s") }' | sort -u | wc -l)
+	check "$size: $n time axes, all starting in one column" test "$n" -ge 3 -a "$cols" -eq 1
+done
+tui --size 140x45 --keys 'c<Wait:2>' --dump "$TMP/axes-l2"
+check "layout 2 at 140x45: the two columns each align" test \
+	"$(grep '0s ' "$TMP/axes-l2" | awk '{ print index($0, "0s") }' | sort -u | wc -l)" -eq 1
+# without colour, each line of a chart has its own style, in the legend too
+tui --no-color --keys '<Wait:2>' --dump "$TMP/nocolor"
+golden tui-nocolor-100x32.txt "$TMP/nocolor"
+legend=$(grep 'pulley radii' "$TMP/nocolor")
+rp=$(printf '%s\n' "$legend" | sed 's/.*  \(..\) rp .*/\1/'); rs=$(printf '%s\n' "$legend" | sed 's/.* \(..\) rs$/\1/')
+check "--no-color: rp and rs have different legend glyphs ('$rp' '$rs')" test "$rp" != "$rs"
+tui --no-color --ascii --keys '<Wait:2>' --dump "$TMP/nocolor-ascii"
+expect_text "--no-color --ascii: rp and rs legends differ" "$TMP/nocolor-ascii" "* rp  + rs"
+# show and help give the current value beside the default
+tui --keys '<Wait:1>:set ct 12<Enter>:set grade =3<Enter>:show<Enter>' --dump "$TMP/show"
+golden tui-show-100x32.txt "$TMP/show"
+expect_text "show lists changed parameters with their defaults" "$TMP/show" "grade = 3 % (default 0), allowed [-50, 50]"
+tui --keys '<Wait:1>:set ct 12<Enter>:help ct<Enter>' --dump "$TMP/helpct"
+expect_text "help NAME shows the current value" "$TMP/helpct" "ct = 12 N*m*s/rad (default 5)"
+tui --keys ':set grade<Enter>' --dump "$TMP/setalone"
+check "set NAME alone shows the value" test "$(row 31 "$TMP/setalone")" = "grade = 0 % (the default), allowed [-50, 50]"
+tui --keys ':set ct 12<Enter><Wait:0.1>' --dump "$TMP/said"
+check ":set answers with old -> new" test "$(row 31 "$TMP/said")" = "ct 5 -> 12 N*m*s/rad"
+tui --keys '<Up><Wait:0.1>' --dump "$TMP/said"
+check "Up answers" test "$(row 31 "$TMP/said")" = "rate 0.05625 -> 0.0703125 1/s"
+tui --keys ':window 60<Enter>' --dump "$TMP/said"
+check ":window answers" test "$(row 31 "$TMP/said")" = "window 20 -> 60 s"
+tui --keys ':layout -1<Enter>' --dump "$TMP/lm"
+tui --keys ':layout 99<Enter>' --dump "$TMP/l99"
+check "layout -1 and 99 name the same range" test "$(row 31 "$TMP/lm" | sed 's/.*(//')" = "$(row 31 "$TMP/l99" | sed 's/.*(//')"
+tui --keys '<Wait:1><Space>n' --dump "$TMP/frame"
+check "n says the frame's length" test "$(row 31 "$TMP/frame")" = "one frame: 0.03333 s, t = 1.033 s"
+status_has "paused: the frame step is in the status line" "$TMP/frame" "PAUSED (n: 0.03333 s)"
+# the event log, with scenario events, keys and t_end
+tui scenarios/live-changes.scn --frame-step 0.1 --keys '<Wait:1>>>>]<Wait:4>l' --dump "$TMP/log"
+golden tui-log-100x32.txt "$TMP/log"
+expect_text "log: a scenario event with its time" "$TMP/log" "5.000 s  scenario   load smooth -> rough"
+expect_text "log: a key with its source" "$TMP/log" "key ]      ct 5 -> 6 N*m*s/rad"
+expect_text "log: passing t_end" "$TMP/log" "passed t_end = 21 s"
+tui scenarios/live-changes.scn --frame-step 0.1 --keys '<Wait:1>:log<Enter><PageUp>' --dump "$TMP/log2"
+expect_text ":log opens the log" "$TMP/log2" "event log:"
+tui scenarios/live-changes.scn --keys '<Wait:5.1>' --dump "$TMP/ev"
+check "a scenario event shows on the message line" test "$(row 31 "$TMP/ev")" = "scenario at 5.000 s: load smooth -> rough"
+# event marks where commands took effect; m hides them
+tui --keys '<Wait:1>]<Wait:1>' --dump "$TMP/marks"
+golden tui-marks-100x32.txt "$TMP/marks"
+check "a mark at t = 1 s in every chart" test "$(grep -c '┊' "$TMP/marks")" -ge 6
+tui --keys '<Wait:1>]<Wait:1>m' --dump "$TMP/nomarks"
+check "m hides the marks" test "$(grep -c '┊' "$TMP/nomarks")" -eq 0
+# the cursor and its readout
+tui --keys '<Wait:3><Left><Left><Left>' --dump "$TMP/cursor"
+golden tui-cursor-100x32.txt "$TMP/cursor"
+expect_text "cursor readout: the time" "$TMP/cursor" "cursor t = 1.800 s"
+v18=$(awk -F, '$1 == 1.8 { printf "%.4g km/h", $13 }' "$TMP/cursor-run.csv" 2>/dev/null)
+$CVTBENCH run --csv "$TMP/cursor-run.csv"
+v18=$(awk -F, '$1 == 1.8 { printf "%.4g km/h", $13 }' "$TMP/cursor-run.csv")
+expect_text "cursor readout: v_kmh at 1.8 s is run's ($v18)" "$TMP/cursor" "v_kmh $v18 ["
+tui --keys '<Wait:3><Left>x' --dump "$TMP/nocursor"
+check "x hides the cursor" test "$(grep -c 'cursor t =' "$TMP/nocursor")" -eq 0
+# r says what it drops, p replays the scenario from the start
+tui scenarios/live-changes.scn --keys '<Wait:1>r' --dump "$TMP/r"
+expect_text "r says the scenario's events are dropped" "$TMP/r" "scenario events dropped (p replays it)"
+tui scenarios/live-changes.scn --keys '<Wait:1>r<Wait:1>p<Wait:5.1>' --dump "$TMP/p"
+status_has "p replays: the event at 5 s fires again" "$TMP/p" "load rough"
+status_has "p replays from t = 0" "$TMP/p" "t 5.10 s"
+tui --keys 'p' --dump "$TMP/p0"
+expect_text "p without a scenario says so" "$TMP/p0" "no scenario is loaded"
+# completion lists say how many more; Esc leaves no stale list
+tui --size 60x20 --keys ':chart <Tab><Tab>' --dump "$TMP/more"
+expect_text "a long completion list says +N more" "$TMP/more" " more"
+tui --keys ':chart <Tab><Tab><Esc>' --dump "$TMP/esc"
+check "Esc clears the completion list" test "$(grep -c 'completions:' "$TMP/esc")" -eq 0
+tui --size 60x20 --keys ':help rate<Enter>' --dump "$TMP/wrap"
+check "help wraps at word boundaries" sh -c "! grep -q 'rat$' '$TMP/wrap' && grep -q 'rate = 0.05625' '$TMP/wrap'"
 
 # ---- time ----
 tui --keys '>><Wait:1>' --dump "$TMP/fast"
