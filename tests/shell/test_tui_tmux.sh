@@ -166,6 +166,43 @@ for sig in TERM:15 INT:2 HUP:1 QUIT:3; do
 	check "SIG$sig: no temporary file left" test "$(ls -a "$TMP/cwd" | grep -c '^\.cvtbench')" -eq 0
 done
 
+# ---- replay and the cursor in a real terminal ----
+cat >"$TMP/replay.scn" <<'EOF2'
+# an event 1.5 s in: p must bring it back after r dropped it
+at 1.5 set ct 17
+EOF2
+start tui "$TMP/replay.scn"
+check "replay: the scenario's event fires" wait_screen "ct 17 "
+tm send-keys r
+check "r says the scenario's events are dropped or done" wait_screen "restarted at t = 0"
+tm send-keys ':set ct 3' Enter
+check "replay: a change after r" wait_screen "ct 3 "
+tm send-keys p
+check "p says it replays the scenario" wait_screen "replaying replay.scn from t = 0"
+check "p starts again from the scenario's parameters" wait_screen "ct 5 "
+check "p plays the event again at 1.5 s" wait_screen "ct 17 "
+tm send-keys Space
+check "paused: the frame step in the status line" wait_screen "PAUSED (n: "
+tm send-keys Left Left
+check "<Left> shows the cursor readout" wait_screen "cursor t = "
+check "the readout names the charted channels" grep -qF "v_kmh " "$TMP/screen"
+cur1=$(grep -o 'cursor t = [0-9.]*' "$TMP/screen")
+tm send-keys Left
+n=0
+while [ $n -lt 50 ]; do
+	tm capture-pane -p >"$TMP/screen"
+	cur2=$(grep -o 'cursor t = [0-9.]*' "$TMP/screen")
+	[ "$cur2" != "$cur1" ] && break
+	sleep 0.1
+	n=$((n + 1))
+done
+check "<Left> moves the cursor back in time ($cur1, then $cur2)" \
+	awk -v a="${cur1##* }" -v b="${cur2##* }" 'BEGIN { exit !(b + 0 < a + 0) }'
+tm send-keys x
+check "x hides the cursor" wait_screen "cursor off"
+tm send-keys q
+check "q quits after replay" wait_file "$TMP/exit"
+
 for how in "NO_COLOR=1" "--no-color"; do
 	if [ "$how" = NO_COLOR=1 ]; then
 		NO_COLOR=1 start tui --ascii
