@@ -435,6 +435,83 @@ static void test_grid_row_text(void **state)
 	cvt_grid_free(&g);
 }
 
+/* label_w moves the axis: two charts with it equal share one time axis */
+static void test_label_width_aligns(void **state)
+{
+	(void)state;
+	fill(20, ramp, NULL);
+	struct cvt_chart c = chart1();
+	int lw = cvt_chart_label_width(&c, H);
+	assert_int_equal(lw, 2);   /* "50" */
+	struct cvt_chart_info a, b;
+	cvt_grid_clear(&G);
+	cvt_chart_render(&G, 0, 0, W, H, &c, &a);
+	c.label_w = 5;
+	cvt_grid_clear(&G);
+	cvt_chart_render(&G, 0, 0, W, H, &c, &b);
+	assert_int_equal(a.plot_x, lw + 1);
+	assert_int_equal(b.plot_x, 5 + 1);
+	assert_int_equal(b.plot_w, W - 6);
+}
+
+/* Without colour, braille lines have styles: line 2 is dashed (half its dot
+ * columns), and the legend samples differ. */
+static void test_styled_lines(void **state)
+{
+	(void)state;
+	fill(20, one, neg);
+	struct cvt_chart c = chart1();
+	c.lines[1] = (struct cvt_chart_line){ "w", 2, 1.0 };
+	c.nlines = 2;
+	c.braille = 1;
+	c.styled = 1;
+	struct cvt_chart_info info;
+	cvt_grid_clear(&G);
+	cvt_chart_render(&G, 0, 0, W, H, &c, &info);
+	long solid = 0, dashed = 0;
+	for (int x = info.plot_x; x < info.plot_x + info.plot_w; x++) {
+		for (int y = info.plot_y; y < info.plot_y + info.plot_h; y++) {
+			uint32_t ch = cvt_grid_cell_const(&G, x, y)->ch;
+			if (ch > 0x2800 && ch <= 0x28ff)
+				*(y < info.plot_y + info.plot_h / 2 ? &solid : &dashed) += 1;
+		}
+	}
+	assert_int_equal(solid, info.plot_w);
+	assert_true(dashed >= info.plot_w / 2 - 1 && dashed <= info.plot_w / 2 + 1);
+	const char *legend = row_text(0);
+	assert_non_null(strstr(legend, "\xe2\xa0\xa4\xe2\xa0\xa4 v"));   /* solid */
+	assert_non_null(strstr(legend, "\xe2\xa0\xa4  w"));               /* dashed */
+}
+
+/* A mark never hides data; the cursor crosses the whole plot. */
+static void test_marks_and_cursor(void **state)
+{
+	(void)state;
+	fill(20, one, NULL);
+	struct cvt_chart c = chart1();
+	double marks[1] = { 10 };
+	c.marks = marks;
+	c.nmarks = 1;
+	c.has_cursor = 1;
+	c.cursor_t = 5;
+	struct cvt_chart_info info;
+	cvt_grid_clear(&G);
+	cvt_chart_render(&G, 0, 0, W, H, &c, &info);
+	int mx = info.plot_x + (int)(10.0 / 20 * info.plot_w), cx = info.plot_x + (int)(5.0 / 20 * info.plot_w);
+	int marks_drawn = 0, data_kept = 0, cursor = 0, reversed = 0;
+	for (int y = info.plot_y; y < info.plot_y + info.plot_h; y++) {
+		const struct cvt_cell *m = cvt_grid_cell_const(&G, mx, y), *k = cvt_grid_cell_const(&G, cx, y);
+		marks_drawn += m->ch == ':';
+		data_kept += is_plotted(m->ch);
+		cursor += k->ch == '|';
+		reversed += is_plotted(k->ch) && (k->attr & CVT_ATTR_REVERSE);
+	}
+	assert_int_equal(data_kept, 1);
+	assert_int_equal(marks_drawn, info.plot_h - 1);
+	assert_int_equal(cursor, info.plot_h - 1);
+	assert_int_equal(reversed, 1);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -451,6 +528,9 @@ int main(void)
 		cmocka_unit_test(test_too_small_gets_title_only),
 		cmocka_unit_test(test_grid_text),
 		cmocka_unit_test(test_grid_row_text),
+		cmocka_unit_test(test_label_width_aligns),
+		cmocka_unit_test(test_styled_lines),
+		cmocka_unit_test(test_marks_and_cursor),
 	};
 	return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -127,10 +127,27 @@ static void test_workbench_commands(void **state)
 	assert_close(c.value, 20, 0);
 	cvt_command_clear(&c);
 	c = parse_ok("layout next", CVT_ORIGIN_FILE);
-	assert_close(c.value, 0, 0);
+	assert_int_equal(c.sw, CVT_SWITCH_TOGGLE);
 	cvt_command_clear(&c);
 	c = parse_ok("layout 3", CVT_ORIGIN_FILE);
 	assert_close(c.value, 3, 0);
+	assert_int_equal(c.sw, CVT_SWITCH_ON);
+	cvt_command_clear(&c);
+	/* which layouts exist is the workbench's to say: -1 and 99 parse */
+	c = parse_ok("layout -1", CVT_ORIGIN_PROMPT);
+	assert_close(c.value, -1, 0);
+	cvt_command_clear(&c);
+	/* `set NAME` alone at the prompt asks for the value */
+	c = parse_ok("set grade", CVT_ORIGIN_PROMPT);
+	assert_int_equal(c.kind, CVT_CMD_SHOW);
+	assert_int_equal(c.argc, 1);
+	assert_string_equal(c.argv[0], "grade");
+	cvt_command_clear(&c);
+	c = parse_ok("show", CVT_ORIGIN_PROMPT);
+	assert_int_equal(c.argc, 0);
+	cvt_command_clear(&c);
+	c = parse_ok("marks off", CVT_ORIGIN_FILE);
+	assert_int_equal(c.sw, CVT_SWITCH_OFF);
 	cvt_command_clear(&c);
 	c = parse_ok("scale fixed", CVT_ORIGIN_FILE);
 	assert_int_equal(c.sw, CVT_SWITCH_OFF);
@@ -278,8 +295,13 @@ static const struct bad bad_lines[] = {
 	{ "window 0", CVT_ORIGIN_FILE, 8, "window 0 is out of range: allowed (0, 3600] s" },
 	{ "window 1e5", CVT_ORIGIN_FILE, 8, "window 100000 is out of range: allowed (0, 3600] s" },
 	{ "window x", CVT_ORIGIN_FILE, 8, "invalid window 'x': not a number" },
-	{ "layout 0", CVT_ORIGIN_FILE, 8, "invalid layout '0' (expected next or a number from 1 to 99)" },
-	{ "layout prev", CVT_ORIGIN_FILE, 8, "invalid layout 'prev' (expected next or a number from 1 to 99)" },
+	{ "layout 1.5", CVT_ORIGIN_FILE, 8, "invalid layout '1.5' (expected next or a layout number)" },
+	{ "layout prev", CVT_ORIGIN_FILE, 8, "invalid layout 'prev' (expected next or a layout number)" },
+	{ "set ct", CVT_ORIGIN_FILE, 1, "missing argument to 'set' (usage: set NAME VALUE)" },
+	{ "show ctt", CVT_ORIGIN_PROMPT, 6, "unknown parameter 'ctt' (did you mean 'ct'?)" },
+	{ "show ct", CVT_ORIGIN_FILE, 1, "'show' works only in the workbench" },
+	{ "replay", CVT_ORIGIN_FILE, 1, "'replay' works only in the workbench" },
+	{ "cursor up", CVT_ORIGIN_PROMPT, 8, "invalid argument 'up' to 'cursor' (expected left, right or off)" },
 	{ "scale big", CVT_ORIGIN_FILE, 7, "invalid argument 'big' to 'scale' (expected auto, fixed or toggle)" },
 	{ "braille yes", CVT_ORIGIN_PROMPT, 9, "invalid argument 'yes' to 'braille' (expected on, off or toggle)" },
 	{ "record", CVT_ORIGIN_PROMPT, 1, "missing argument to 'record' (usage: record on|off|toggle)" },
@@ -322,6 +344,7 @@ static void test_format_round_trip(void **state)
 		"layout next", "layout 2", "scale fixed", "braille on", "speed /2", "speed 10",
 		"pause", "pause toggle", "resume", "step", "restart", "record off", "prompt", "help",
 		"help rate", "quit", "save x.scn", "csv \"q\\\"uote.csv\"", "set kt 1000000", "set bf 0.001", "at 1e-05 hold",
+		"replay", "marks toggle", "cursor left", "cursor off", "show", "show ct grade", "log",
 	};
 	for (size_t k = 0; k < sizeof lines / sizeof lines[0]; k++) {
 		struct cvt_command a = parse_ok(lines[k], k == 14 ? CVT_ORIGIN_FILE : CVT_ORIGIN_PROMPT);
@@ -511,12 +534,20 @@ static void test_table_and_help(void **state)
 	for (size_t k = 0; k < n; k++) {
 		assert_ptr_equal(cvt_command_find(t[k].name), &t[k]);
 		assert_ptr_equal(cvt_command_info_of(t[k].kind), &t[k]);
-		assert_int_equal(cvt_command_help_text(t[k].name, buf, sizeof buf), 0);
+		assert_int_equal(cvt_command_help_text(t[k].name, NULL, buf, sizeof buf), 0);
 		assert_non_null(strstr(buf, t[k].usage));
 	}
-	assert_int_equal(cvt_command_help_text("ct", buf, sizeof buf), 0);
+	assert_int_equal(cvt_command_help_text("ct", NULL, buf, sizeof buf), 0);
 	assert_string_equal(buf, "ct = 5 N*m*s/rad, allowed [0, 10000]: torsional damping (study: 5..20)");
-	assert_int_equal(cvt_command_help_text("nonsense", buf, sizeof buf), -1);
+	/* with parameters: the current value beside the default */
+	struct cvt_params p;
+	cvt_params_default(&p);
+	assert_int_equal(cvt_command_help_text("ct", &p, buf, sizeof buf), 0);
+	assert_string_equal(buf, "ct = 5 N*m*s/rad (the default), allowed [0, 10000]: torsional damping (study: 5..20)");
+	p.ct = 12;
+	assert_int_equal(cvt_command_help_text("ct", &p, buf, sizeof buf), 0);
+	assert_string_equal(buf, "ct = 12 N*m*s/rad (default 5), allowed [0, 10000]: torsional damping (study: 5..20)");
+	assert_int_equal(cvt_command_help_text("nonsense", &p, buf, sizeof buf), -1);
 	const char *const *names = cvt_command_names();
 	size_t count = 0;
 	while (names[count])
