@@ -644,11 +644,17 @@ static int op_restart(void *ctx, struct cvt_error *err)
 	char rec[sizeof t->rec_path * 2 + 64] = "";
 	if (was_recording)
 		snprintf(rec, sizeof rec, "; recorded %s, now recording to %s", old, t->rec_path);
-	if (dropped > 0)
+	if (dropped > 0) {
+		t->scenario_dropped = 1;
 		tui_event(t, "run", 1, "restarted at t = 0, current parameters; %ld scenario events "
 			  "dropped (p replays it)%s", dropped, rec);
-	else
+	} else if (t->has_scenario) {
+		t->scenario_dropped = 1;
+		tui_event(t, "run", 1, "restarted at t = 0 with the current parameters, without the "
+			  "scenario (p replays it)%s", rec);
+	} else {
 		tui_event(t, "run", 1, "restarted at t = 0 with the current parameters%s", rec);
+	}
 	return 0;
 }
 
@@ -663,6 +669,7 @@ static int op_replay(void *ctx, struct cvt_error *err)
 	size_t events = t->orig.n - t->orig.n_start;
 	if (start_run(t, &t->initial, 1, err) < 0)
 		return -1;
+	t->scenario_dropped = 0;
 	char rec[sizeof t->rec_path * 2 + 64] = "";
 	if (was_recording)
 		snprintf(rec, sizeof rec, "; recorded %s, now recording to %s", old, t->rec_path);
@@ -1118,6 +1125,14 @@ void tui_frame(struct cvt_tui *t, double wall_dt)
 			advance(t, before + dt, t->nqueue > 0);
 		run_queue(t);
 		t->dirty = 1;
+	}
+	if (t->cursor) {
+		/* the cursor stays inside the window as it slides */
+		struct cvt_chart c = { .window = t->window, .t_end = cvt_sim_time(t->sim) };
+		double lo, hi;
+		cvt_chart_t_range(&c, &lo, &hi);
+		if (t->cursor_t < lo)
+			t->cursor_t = lo;
 	}
 	double end = cvt_sim_params(t->sim)->t_end;
 	if (!t->t_end_logged && cvt_sim_time(t->sim) >= end) {

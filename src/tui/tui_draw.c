@@ -56,9 +56,9 @@ static void header(struct cvt_tui *t)
 		snprintf(state, sizeof state, "PAUSED (n: %.4g s)", tui_frame_step(t));
 	else
 		snprintf(state, sizeof state, "RUNNING");
-	snprintf(buf, sizeof buf, " cvtbench  %s  t %.2f s  speed %gx  rtf %.2f  %s%s",
-		 t->scenario_label, cvt_sim_time(t->sim), t->speed, t->rtf, state,
-		 t->recording ? "  REC" : "");
+	snprintf(buf, sizeof buf, " cvtbench  %s%s  t %.2f s  speed %gx  rtf %.2f  %s%s",
+		 t->scenario_label, t->scenario_dropped ? " (rest dropped)" : "",
+		 cvt_sim_time(t->sim), t->speed, t->rtf, state, t->recording ? "  REC" : "");
 	int used = cvt_grid_text(g, 0, 0, g->w, buf, CVT_COLOR_DEFAULT, CVT_ATTR_REVERSE | CVT_ATTR_BOLD);
 	const char *hint = "? help ";
 	int hl = (int)strlen(hint);
@@ -166,6 +166,25 @@ static int status(struct cvt_tui *t)
 	snprintf(v, sizeof v, "%g", p->eta);
 	item(&f, "eta", v);
 	item(&f, "engine", cvt_param_word(p, cvt_param_find("engine")));
+	/* any other parameter set away from its default is shown too */
+	size_t np;
+	const struct cvt_param_info *tab = cvt_param_table(&np);
+	for (size_t k = 0; k < np; k++) {
+		static const char *const shown[] = { "rate", "load", "ct", "kt", "eta", "engine", NULL };
+		const struct cvt_param_info *pi = &tab[k];
+		int always = 0;
+		for (int j = 0; shown[j]; j++)
+			always |= !strcmp(pi->name, shown[j]);
+		double val = cvt_param_get(p, pi);
+		if (always || val == pi->def)
+			continue;
+		if (pi->kind == CVT_PARAM_WORD)
+			snprintf(v, sizeof v, "%s", cvt_param_word(p, pi));
+		else
+			snprintf(v, sizeof v, "%g%s%s", val, strcmp(pi->unit, "-") ? " " : "",
+				 strcmp(pi->unit, "-") ? pi->unit : "");
+		item(&f, pi->name, v);
+	}
 	f.y++;
 	f.x = 1;
 	const struct cvt_channel_info *ch = t->chans;

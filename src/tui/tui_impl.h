@@ -153,6 +153,7 @@ struct cvt_tui {
 	struct cvt_scenario orig;
 	struct cvt_params initial;
 	int has_scenario;
+	int scenario_dropped;     /* a restart dropped the rest of it */
 	int confirm_quit;         /* asked "quit while recording?" */
 	int quit;
 
