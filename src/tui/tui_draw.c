@@ -396,6 +396,7 @@ static void help_overlay(struct cvt_tui *t)
 
 /* ---- event log overlay ---- */
 
+/* Draws the log; clamps t->log_scroll to what can be scrolled. */
 static void log_overlay(struct cvt_tui *t)
 {
 	struct cvt_grid *g = &t->grid;
@@ -409,20 +410,43 @@ static void log_overlay(struct cvt_tui *t)
 	if (!t->nevents) {
 		cvt_grid_text(g, x + 2, y + 1, inner, "nothing has happened yet", CVT_COLOR_LABEL, 0);
 	} else {
-		/* the newest at the bottom; scrolling goes back in time */
+		/* the newest at the bottom, long entries wrapped under their text;
+		 * scrolling goes back in time one entry at a time */
+		static char lines[8][256];
 		long last = (long)t->nevents - 1 - t->log_scroll;
-		long first = last - rows + 1;
-		if (first < 0)
-			first = 0;
+		long first = last;
+		int used = 0;
+		for (; first >= 0; first--) {
+			int n = tui_wrap(t->events[first].text, inner - 25, lines, 8);
+			if (used + n > rows)
+				break;
+			used += n;
+		}
+		first++;
+		/* at the oldest entry: fill the box down to the newest that fits */
+		while (first == 0 && last + 1 < (long)t->nevents) {
+			int n = tui_wrap(t->events[last + 1].text, inner - 25, lines, 8);
+			if (used + n > rows)
+				break;
+			used += n;
+			last++;
+		}
+		t->log_scroll = (int)((long)t->nevents - 1 - last);
+		if (t->log_scroll > 0) {
+			char more[64];
+			snprintf(more, sizeof more, " %d newer below ", t->log_scroll);
+			cvt_grid_text(g, x + bw - 2 - (int)strlen(more), y, (int)strlen(more), more,
+				      CVT_COLOR_TITLE, 0);
+		}
+		int row = y + 1;
 		for (long k = first; k <= last; k++) {
 			const struct tui_event *e = &t->events[k];
 			char head[64];
 			snprintf(head, sizeof head, "%10.3f s  %-10s ", e->t, e->source);
-			int hw = (int)strlen(head);
-			int row = y + 1 + (int)(k - first);
 			cvt_grid_text(g, x + 2, row, inner, head, CVT_COLOR_LABEL, 0);
-			if (hw < inner)
-				cvt_grid_text(g, x + 2 + hw, row, inner - hw, e->text,
+			int n = tui_wrap(e->text, inner - 25, lines, 8);
+			for (int j = 0; j < n; j++)
+				cvt_grid_text(g, x + 2 + 25, row++, inner - 25, lines[j],
 					      e->mark ? CVT_COLOR_VALUE : CVT_COLOR_DEFAULT, 0);
 		}
 	}

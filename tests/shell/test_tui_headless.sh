@@ -115,9 +115,24 @@ expect_text "layout N checks N" "$TMP/l9" "there is no layout 9"
 
 # ---- the workbench says what it did (issue 12) ----
 # stacked charts share one left margin, so their time axes line up
+# golden screens of what this shows, at three terminal sizes
+keys_show='<Wait:1>:set ct 12<Enter>:set grade =3<Enter>:show<Enter>'
+keys_log='<Wait:1>>>>]<Wait:4>l'
+keys_marks='<Wait:1>]<Wait:1>'
+keys_cursor='<Wait:3><Left><Left><Left>'
 for size in 80x24 140x45 200x60; do
 	tui --size "$size" --keys '<Wait:2>' --dump "$TMP/axes-$size"
 	golden "tui-axes-$size.txt" "$TMP/axes-$size"
+	tui --size "$size" --no-color --keys '<Wait:2>' --dump "$TMP/nocolor-$size"
+	golden "tui-nocolor-$size.txt" "$TMP/nocolor-$size"
+	tui --size "$size" --keys "$keys_show" --dump "$TMP/show-$size"
+	golden "tui-show-$size.txt" "$TMP/show-$size"
+	tui --size "$size" scenarios/live-changes.scn --frame-step 0.1 --keys "$keys_log" --dump "$TMP/log-$size"
+	golden "tui-log-$size.txt" "$TMP/log-$size"
+	tui --size "$size" --keys "$keys_marks" --dump "$TMP/marks-$size"
+	golden "tui-marks-$size.txt" "$TMP/marks-$size"
+	tui --size "$size" --keys "$keys_cursor" --dump "$TMP/cursor-$size"
+	golden "tui-cursor-$size.txt" "$TMP/cursor-$size"
 	n=$(grep -c '0s ' "$TMP/axes-$size")
 	cols=$(grep '^ *0s ' "$TMP/axes-$size" | awk '{ print index($0, "0s") }' | sort -u | wc -l)
 	check "$size: $n time axes, all starting in one column" test "$n" -ge 3 -a "$cols" -eq 1
@@ -127,15 +142,13 @@ check "layout 2 at 140x45: the two columns each align" test \
 	"$(grep '0s ' "$TMP/axes-l2" | awk '{ print index($0, "0s") }' | sort -u | wc -l)" -eq 1
 # without colour, each line of a chart has its own style, in the legend too
 tui --no-color --keys '<Wait:2>' --dump "$TMP/nocolor"
-golden tui-nocolor-100x32.txt "$TMP/nocolor"
 legend=$(grep 'pulley radii' "$TMP/nocolor")
 rp=$(printf '%s\n' "$legend" | sed 's/.*  \(..\) rp .*/\1/'); rs=$(printf '%s\n' "$legend" | sed 's/.* \(..\) rs$/\1/')
 check "--no-color: rp and rs have different legend glyphs ('$rp' '$rs')" test "$rp" != "$rs"
 tui --no-color --ascii --keys '<Wait:2>' --dump "$TMP/nocolor-ascii"
 expect_text "--no-color --ascii: rp and rs legends differ" "$TMP/nocolor-ascii" "* rp  + rs"
 # show and help give the current value beside the default
-tui --keys '<Wait:1>:set ct 12<Enter>:set grade =3<Enter>:show<Enter>' --dump "$TMP/show"
-golden tui-show-100x32.txt "$TMP/show"
+tui --keys "$keys_show" --dump "$TMP/show"
 expect_text "show lists changed parameters with their defaults" "$TMP/show" "grade = 3 % (default 0), allowed [-50, 50]"
 tui --keys '<Wait:1>:set ct 12<Enter>:help ct<Enter>' --dump "$TMP/helpct"
 expect_text "help NAME shows the current value" "$TMP/helpct" "ct = 12 N*m*s/rad (default 5)"
@@ -156,8 +169,7 @@ tui --keys '<Wait:1><Space>n' --dump "$TMP/frame"
 check "n says the frame's length" test "$(row 31 "$TMP/frame")" = "one frame: 0.03333 s, t = 1.033 s"
 status_has "paused: the frame step is in the status line" "$TMP/frame" "PAUSED (n: 0.03333 s)"
 # the event log, with scenario events, keys and t_end
-tui scenarios/live-changes.scn --frame-step 0.1 --keys '<Wait:1>>>>]<Wait:4>l' --dump "$TMP/log"
-golden tui-log-100x32.txt "$TMP/log"
+tui scenarios/live-changes.scn --frame-step 0.1 --keys "$keys_log" --dump "$TMP/log"
 expect_text "log: a scenario event with its time" "$TMP/log" "5.000 s  scenario   load smooth -> rough"
 expect_text "log: a key with its source" "$TMP/log" "key ]      ct 5 -> 6 N*m*s/rad"
 expect_text "log: passing t_end" "$TMP/log" "passed t_end = 21 s"
@@ -166,16 +178,13 @@ expect_text ":log opens the log" "$TMP/log2" "event log:"
 tui scenarios/live-changes.scn --keys '<Wait:5.1>' --dump "$TMP/ev"
 check "a scenario event shows on the message line" test "$(row 31 "$TMP/ev")" = "scenario at 5.000 s: load smooth -> rough"
 # event marks where commands took effect; m hides them
-tui --keys '<Wait:1>]<Wait:1>' --dump "$TMP/marks"
-golden tui-marks-100x32.txt "$TMP/marks"
+tui --keys "$keys_marks" --dump "$TMP/marks"
 check "a mark at t = 1 s in every chart" test "$(grep -c '┊' "$TMP/marks")" -ge 6
 tui --keys '<Wait:1>]<Wait:1>m' --dump "$TMP/nomarks"
 check "m hides the marks" test "$(grep -c '┊' "$TMP/nomarks")" -eq 0
 # the cursor and its readout
-tui --keys '<Wait:3><Left><Left><Left>' --dump "$TMP/cursor"
-golden tui-cursor-100x32.txt "$TMP/cursor"
+tui --keys "$keys_cursor" --dump "$TMP/cursor"
 expect_text "cursor readout: the time" "$TMP/cursor" "cursor t = 1.800 s"
-v18=$(awk -F, '$1 == 1.8 { printf "%.4g km/h", $13 }' "$TMP/cursor-run.csv" 2>/dev/null)
 $CVTBENCH run --csv "$TMP/cursor-run.csv"
 v18=$(awk -F, '$1 == 1.8 { printf "%.4g km/h", $13 }' "$TMP/cursor-run.csv")
 expect_text "cursor readout: v_kmh at 1.8 s is run's ($v18)" "$TMP/cursor" "v_kmh $v18 ["
