@@ -604,7 +604,9 @@ static long start_run(struct cvt_tui *t, const struct cvt_params *p, int replay,
 	cvt_series_clear(&t->hist);
 	clear_queue(t);
 	log_clear(t);
-	events_clear(t);
+	/* the event log keeps the earlier runs (each starts with its restart
+	 * entry); the marks belong to the run on the charts */
+	t->nmarks = t->mark_next = 0;
 	reset_fixed(t);
 	t->rtf_sim = t->rtf_wall = 0;
 	t->start = *p;

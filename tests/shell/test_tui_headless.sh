@@ -197,6 +197,9 @@ status_has "after r the header says the scenario's rest is dropped" "$TMP/r" "li
 tui scenarios/live-changes.scn --keys '<Wait:1>r<Wait:1>p<Wait:5.1>' --dump "$TMP/p"
 status_has "p replays: the event at 5 s fires again" "$TMP/p" "load rough"
 status_has "p replays from t = 0" "$TMP/p" "t 5.10 s"
+tui scenarios/live-changes.scn --keys '<Wait:5.1>rl' --dump "$TMP/rlog"
+expect_text "the log keeps the run before r" "$TMP/rlog" "scenario   load smooth -> rough"
+expect_text "the log has the restart" "$TMP/rlog" "run        restarted at t = 0"
 tui --keys 'p' --dump "$TMP/p0"
 expect_text "p without a scenario says so" "$TMP/p0" "no scenario is loaded"
 # completion lists say how many more; Esc leaves no stale list
