@@ -73,7 +73,7 @@ static const struct cvt_command_info table[] = {
 	  "start the loaded scenario again from t = 0, with its events" },
 	{ "marks", CVT_CMD_MARKS, CVT_ARGS_WORD, switch_words, VIEW, "marks on|off|toggle",
 	  "mark on the charts the times at which commands took effect" },
-	{ "cursor", CVT_CMD_CURSOR, CVT_ARGS_WORD, cursor_words, LIVE, "cursor left|right|off",
+	{ "cursor", CVT_CMD_CURSOR, CVT_ARGS_WORD, cursor_words, LOOK, "cursor left|right|off",
 	  "move a time cursor over the charts; the panel reads the values there" },
 	{ "show", CVT_CMD_SHOW, CVT_ARGS_PARAMS, NULL, LOOK, "show [PARAMETER...]",
 	  "current value, default, unit and range (no name: the changed parameters)" },

@@ -188,6 +188,8 @@ expect_text "cursor readout: the time" "$TMP/cursor" "cursor t = 1.800 s"
 $CVTBENCH run --csv "$TMP/cursor-run.csv"
 v18=$(awk -F, '$1 == 1.8 { printf "%.4g km/h", $13 }' "$TMP/cursor-run.csv")
 expect_text "cursor readout: v_kmh at 1.8 s is run's ($v18)" "$TMP/cursor" "v_kmh $v18 ["
+tui --keys '<Wait:1>]<Wait:0.1><Left><Left>l' --dump "$TMP/cursorlog"
+check "cursor moves only look: they stay out of the event log" sh -c "grep -q 'ct 5 -> 6' '$TMP/cursorlog' && ! grep -q 'cursor at' '$TMP/cursorlog'"
 tui --keys '<Wait:3><Left>x' --dump "$TMP/nocursor"
 check "x hides the cursor" test "$(grep -c 'cursor t =' "$TMP/nocursor")" -eq 0
 # r says what it drops, p replays the scenario from the start
