@@ -322,7 +322,7 @@ static int run_terminal(const struct cvt_tui_options *o)
 
 int cvt_tui_main(const struct cvt_tui_options *o)
 {
-	setlocale(LC_ALL, "");
+	setlocale(LC_CTYPE, "");
 	if (o->headless)
 		return tui_run_headless(o);
 	return run_terminal(o);
