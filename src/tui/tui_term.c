@@ -322,6 +322,12 @@ static int run_terminal(const struct cvt_tui_options *o)
 
 int cvt_tui_main(const struct cvt_tui_options *o)
 {
+	/*
+	 * Only the character type follows the user (UTF-8 text, braille).
+	 * Numbers in and out stay C-locale: LC_NUMERIC of a decimal-comma
+	 * locale would make strtod refuse "0.7" in scenarios and keys, and
+	 * printf write "0,05625" into CSV files and saved scenarios.
+	 */
 	setlocale(LC_CTYPE, "");
 	if (o->headless)
 		return tui_run_headless(o);
