@@ -20,6 +20,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -37,6 +38,16 @@ void tui_message(struct cvt_tui *t, int error, const char *fmt, ...)
 			*p = '?';
 	t->message_error = error;
 	t->dirty = 1;
+}
+
+void tui_startup_note(struct cvt_tui *t, const char *text)
+{
+	char before[TUI_MSG_MAX];
+	snprintf(before, sizeof before, "%s", t->message);
+	if (before[0])
+		tui_message(t, 1, "%s; %s", before, text);
+	else
+		tui_message(t, 1, "%s", text);
 }
 
 /* ---- history and recording ---- */
@@ -831,53 +842,98 @@ static void print_diags(const struct cvt_diags *d)
 	}
 }
 
-static const char *config_path(char *buf, size_t size)
+/* Fills buf with the init file's path; returns NULL when there is none. A
+ * relative XDG_CONFIG_HOME is invalid (XDG base directory spec): ignored,
+ * and *note says so. */
+static const char *config_path(char *buf, size_t size, const char **note)
 {
 	const char *x = getenv("XDG_CONFIG_HOME");
 	const char *home = getenv("HOME");
-	if (x && *x)
+	*note = NULL;
+	if (x && *x && *x != '/')
+		*note = "XDG_CONFIG_HOME is not an absolute path: ignored";
+	if (x && *x == '/')
 		snprintf(buf, size, "%s/cvtbench/init.scn", x);
-	else if (home && *home)
+	else if (home && *home == '/')
 		snprintf(buf, size, "%s/.config/cvtbench/init.scn", home);
 	else
 		return NULL;
 	return buf;
 }
 
+static void init_note(struct cvt_tui *t, const char *fmt, ...) CVT_PRINTF(2, 3);
+static void init_note(struct cvt_tui *t, const char *fmt, ...)
+{
+	char msg[TUI_MSG_MAX];
+	va_list ap;
+	va_start(ap, fmt);
+	vsnprintf(msg, sizeof msg, fmt, ap);
+	va_end(ap);
+	tui_startup_note(t, msg);
+}
+
+/* Commands the init file holds but the start cannot use: timed ones (the
+ * init file is not played) and those that steer the ratio. */
+static int init_ignores(const struct cvt_command *c)
+{
+	if (c->timed && c->at > 0)
+		return 1;
+	return c->kind == CVT_CMD_ACCELERATE || c->kind == CVT_CMD_DECELERATE ||
+	       c->kind == CVT_CMD_HOLD || c->kind == CVT_CMD_RATIO;
+}
+
 /*
  * The init file: its time-0 settings make the base parameters, its display
  * commands (bind, chart, ...) set up the view. Errors are shown, not fatal:
- * a broken init file must not lock the user out of the workbench.
+ * a broken init file must not lock the user out of the workbench. What it
+ * cannot use (`at 1 set ct 12`, `accelerate`) is named on the message line.
+ * Only a regular file is read (the scenario loader's rule): a FIFO there
+ * would block the start forever.
  */
 static void load_init(struct cvt_tui *t, struct cvt_params *base)
 {
 	char path[4096];
-	if (!config_path(path, sizeof path))
+	const char *note;
+	const char *found = config_path(path, sizeof path, &note);
+	if (note)
+		tui_startup_note(t, note);
+	struct stat st;
+	if (!found || (stat(path, &st) && errno == ENOENT))
 		return;
-	FILE *fp = fopen(path, "r");
-	if (!fp)
-		return;
-	fclose(fp);
 	struct cvt_scenario sc = { 0 };
 	struct cvt_diags d = { 0 };
 	struct cvt_params p;
 	if (cvt_scenario_load_file(&sc, path, &d) == 0 &&
 	    cvt_scenario_validate(&sc, NULL, NULL, 0, &p, &d) == 0) {
 		*base = p;
+		size_t ignored = 0, first = 0;
 		for (size_t k = 0; k < sc.n; k++) {
+			if (init_ignores(&sc.cmds[k]) && !ignored++)
+				first = k;
 			const struct cvt_command_info *info = cvt_command_info_of(sc.cmds[k].kind);
 			if (!info || !(info->scope & CVT_SCOPE_FRONT) || sc.cmds[k].timed)
 				continue;
 			struct cvt_error err;
 			struct cvt_exec ex = { .ops = &t->ops, .ctx = t };
 			if (cvt_command_exec(&ex, &sc.cmds[k], &err))
-				tui_message(t, 1, "%s:%d:%d: error: %s", path, sc.cmds[k].line,
-					    sc.cmds[k].col, err.msg);
+				init_note(t, "%s:%d:%d: error: %s", path, sc.cmds[k].line, sc.cmds[k].col,
+					  err.msg);
+		}
+		if (ignored) {
+			const struct cvt_command *c = &sc.cmds[first];
+			char text[256];
+			cvt_command_format(c, text, sizeof text);
+			char more[48] = "";
+			if (ignored > 1)
+				snprintf(more, sizeof more, " (and %zu more)", ignored - 1);
+			init_note(t, "%s:%d:%d: '%s' ignored%s: the init file only sets the start;"
+				  " a scenario plays commands like it", c->file ? c->file : path, c->line,
+				  c->col, text, more);
 		}
 	} else if (d.n) {
 		char line[CVT_ERROR_MAX + 512];
 		cvt_diag_format(&d.v[0], line, sizeof line);
-		tui_message(t, 1, "init file ignored: %s", line);
+		init_note(t, "init file ignored: %s", line);
 	}
 	cvt_scenario_free(&sc);
 	cvt_diags_free(&d);

@@ -11,6 +11,7 @@
  */
 #include "tui_impl.h"
 #include "cvtbench/cli/cli.h"
+#include "cvtbench/process/regfile.h"
 
 #include <errno.h>
 #include <math.h>
@@ -130,14 +131,13 @@ static int parse_keys(const char *s, double frame_dt, struct toks *ts, struct cv
 	return 0;
 }
 
-/* A script file: key notation, line ends ignored, lines starting with # skipped. */
+/* A script file: key notation, line ends ignored, lines starting with # skipped.
+ * Only a regular file (a FIFO would block, a folder read as empty). */
 static char *read_script(const char *path, struct cvt_error *err)
 {
-	FILE *fp = fopen(path, "r");
-	if (!fp) {
-		cvt_error_set(err, "cannot read '%s': %s", path, strerror(errno));
+	FILE *fp = cvt_regfile_fopen(path, err);
+	if (!fp)
 		return NULL;
-	}
 	size_t cap = 4096, n = 0;
 	char *out = malloc(cap);
 	char line[8192];
@@ -161,9 +161,15 @@ static char *read_script(const char *path, struct cvt_error *err)
 		memcpy(out + n, line, len);
 		n += len;
 	}
+	int read_failed = ferror(fp), e = errno;
 	fclose(fp);
 	if (!out) {
 		cvt_error_set(err, "out of memory");
+		return NULL;
+	}
+	if (read_failed) {
+		free(out);
+		cvt_error_set(err, "cannot read '%s': %s", path, strerror(e ? e : EIO));
 		return NULL;
 	}
 	out[n] = '\0';

@@ -144,6 +144,9 @@ void tui_key(struct cvt_tui *t, int key);
 void tui_run_line(struct cvt_tui *t, const char *line);
 int tui_resize(struct cvt_tui *t, int w, int h);
 void tui_message(struct cvt_tui *t, int error, const char *fmt, ...) CVT_PRINTF(3, 4);
+/* A warning at start (init file, history location): after "; " when the
+ * message line already holds one, so each start-up problem is seen once. */
+void tui_startup_note(struct cvt_tui *t, const char *text);
 /* Commits a running recording (at exit). */
 void tui_finish_recording(struct cvt_tui *t);
 /* Bound keys in help order (defaults first); returns how many. */

@@ -14,9 +14,10 @@
  * editing and the history. Esc closes the prompt.
  *
  * History: $XDG_STATE_HOME/cvtbench/history (default ~/.local/state/...),
- * mode 0600, one line appended per command.
+ * mode 0600, one line appended per command; see the history file section.
  */
 #include "tui_impl.h"
+#include "cvtbench/process/regfile.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -80,38 +81,167 @@ static void deprep_term(void)
 
 /* ---- history file ---- */
 
+/*
+ * The file is ours to read and append (readline's read_history would block
+ * on a FIFO, and its truncation renamed a 0600 temporary over a link's
+ * target): regular files only (cvt_regfile_open), one line per command
+ * appended, and when it reaches 2 * HISTORY_MAX lines it is rewritten with
+ * the last HISTORY_MAX through cvt_outfile (atomically, through a link onto
+ * its target, keeping the target's mode). A history file of our own is
+ * kept mode 0600; one reached through a symbolic link keeps its mode (the
+ * link's owner chose where it points).
+ */
+
+static int history_lines;   /* lines in the file as far as we know */
+
+/* Creates the folders of PATH (a file path) mode 0700. */
 static int mkdirs(char *path)
 {
 	for (char *p = path + 1; *p; p++) {
 		if (*p != '/')
 			continue;
 		*p = '\0';
+		struct stat st;
 		int rc = mkdir(path, 0700);
+		if (rc && errno == EEXIST && stat(path, &st) == 0 && !S_ISDIR(st.st_mode)) {
+			rc = -1;
+			errno = ENOTDIR;
+		} else if (rc && errno == EEXIST) {
+			rc = 0;
+		}
 		*p = '/';
-		if (rc && errno != EEXIST)
+		if (rc)
 			return -1;
 	}
 	return 0;
 }
 
-static void history_setup(void)
+/* Fills history_path; returns NULL or why there is no history location.
+ * A relative XDG_STATE_HOME is invalid (XDG base directory spec): ignored. */
+static const char *history_location(char *note, size_t size)
 {
 	const char *x = getenv("XDG_STATE_HOME"), *home = getenv("HOME");
-	if (x && *x)
+	const char *sep = "";
+	note[0] = '\0';
+	if (x && *x && *x != '/') {
+		snprintf(note, size, "XDG_STATE_HOME '%s' is not an absolute path: ignored", x);
+		sep = "; ";
+	} else if (x && *x) {
 		snprintf(history_path, sizeof history_path, "%s/cvtbench/history", x);
-	else if (home && *home)
+		return NULL;
+	}
+	if (home && *home == '/') {
 		snprintf(history_path, sizeof history_path, "%s/.local/state/cvtbench/history", home);
-	else
+		return NULL;
+	}
+	size_t used = strlen(note);
+	snprintf(note + used, size - used, "%sno history kept: %s", sep,
+		 home && *home ? "HOME is not an absolute path" :
+		 *sep ? "HOME is not set" : "neither XDG_STATE_HOME nor HOME is set");
+	return note;
+}
+
+static void history_load(void)
+{
+	struct cvt_error err;
+	FILE *fp = cvt_regfile_fopen(history_path, &err);
+	if (!fp)
 		return;
+	char *line = NULL;
+	size_t cap = 0;
+	ssize_t n;
+	history_lines = 0;
+	while ((n = getline(&line, &cap, fp)) >= 0) {
+		history_lines++;
+		while (n > 0 && (line[n - 1] == '\n' || line[n - 1] == '\r'))
+			line[--n] = '\0';
+		if (n > 0)
+			add_history(line);
+	}
+	free(line);
+	fclose(fp);
+}
+
+/* Returns NULL, or the message saying why no history is kept. */
+static const char *history_setup(char *note, size_t size)
+{
+	history_ok = 0;
+	history_lines = 0;
+	if (history_location(note, size))
+		return note;
+	size_t used = strlen(note);
+	const char *sep = used ? "; " : "";
+	const char *why = NULL;
+	int fd = -1;
 	if (mkdirs(history_path))
-		return;
-	int fd = open(history_path, O_WRONLY | O_CREAT | O_APPEND, 0600);
-	if (fd < 0)
-		return;
-	fchmod(fd, 0600);
+		why = strerror(errno);
+	else
+		fd = cvt_regfile_open(history_path, O_WRONLY | O_APPEND | O_CREAT, 0600, NULL, &why);
+	if (fd < 0) {
+		/* a long path is cut on the message line */
+		if (snprintf(note + used, size - used, "%sno history kept: cannot use '%s': %s",
+			     sep, history_path, why) < 0)
+			note[used] = '\0';
+		return note;
+	}
+	struct stat lst;
+	if (lstat(history_path, &lst) == 0 && !S_ISLNK(lst.st_mode))
+		fchmod(fd, 0600);
 	close(fd);
 	history_ok = 1;
-	read_history(history_path);
+	history_load();
+	return note[0] ? note : NULL;
+}
+
+/* The last HISTORY_MAX lines of the history list, written over the file. */
+static void history_trim(void)
+{
+	struct cvt_outfile o;
+	struct cvt_error err;
+	if (cvt_outfile_open(&o, history_path, &err)) {
+		if (g_tui)
+			tui_message(g_tui, 1, "history not trimmed: %s", err.msg);
+		return;
+	}
+	int written = 0;
+	for (int k = history_length > HISTORY_MAX ? history_length - HISTORY_MAX : 0; k < history_length; k++) {
+		HIST_ENTRY *e = history_get(history_base + k);
+		if (e) {
+			fprintf(o.fp, "%s\n", e->line);
+			written++;
+		}
+	}
+	if (cvt_outfile_commit(&o, &err)) {
+		if (g_tui)
+			tui_message(g_tui, 1, "history not trimmed: %s", err.msg);
+		return;
+	}
+	history_lines = written;
+}
+
+static void history_append(const char *line)
+{
+	const char *why;
+	int fd = cvt_regfile_open(history_path, O_WRONLY | O_APPEND | O_CREAT, 0600, NULL, &why);
+	if (fd < 0) {
+		history_ok = 0;
+		if (g_tui)
+			tui_message(g_tui, 1, "history no longer kept: cannot use '%s': %s", history_path, why);
+		return;
+	}
+	size_t len = strlen(line);
+	char *buf = malloc(len + 1);
+	if (buf) {
+		memcpy(buf, line, len);
+		buf[len] = '\n';
+		/* one write: a line appended whole even with two workbenches open */
+		if (write(fd, buf, len + 1) == (ssize_t)(len + 1))
+			history_lines++;
+		free(buf);
+	}
+	close(fd);
+	if (history_lines >= 2 * HISTORY_MAX)
+		history_trim();
 }
 
 static void history_remember(const char *line)
@@ -120,10 +250,8 @@ static void history_remember(const char *line)
 	if (last && !strcmp(last->line, line))
 		return;
 	add_history(line);
-	if (history_ok) {
-		append_history(1, history_path);
-		history_truncate_file(history_path, HISTORY_MAX);
-	}
+	if (history_ok)
+		history_append(line);
 }
 
 /* ---- completion ---- */
@@ -336,7 +464,9 @@ int tui_prompt_setup(struct cvt_tui *t, struct cvt_error *err)
 		rl_variable_bind("editing-mode", "emacs");
 	using_history();
 	stifle_history(HISTORY_MAX);
-	history_setup();
+	char note[TUI_MSG_MAX];
+	if (history_setup(note, sizeof note))
+		tui_startup_note(t, note);
 	return 0;
 }
 
