@@ -101,9 +101,76 @@ static void release(struct cvt_outfile *o)
 		temp_used[o->slot] = 0;
 	o->slot = -1;
 	free(o->path);
+	free(o->dest);
 	free(o->tmp);
-	o->path = o->tmp = NULL;
+	o->path = o->dest = o->tmp = NULL;
 	o->fp = NULL;
+}
+
+#define MAX_LINK_HOPS 40 /* the kernel's own limit (ELOOP) */
+
+/*
+ * Where a write through PATH lands: symbolic links followed (a relative
+ * target is taken from the link's folder), so the new content replaces the
+ * link's target and the link stays. A dangling link gives the path it
+ * points to (the file is created there, as `>` in a shell does). Returns a
+ * malloc'ed path, or NULL with errno.
+ */
+static char *follow_links(const char *path)
+{
+	char *cur = strdup(path);
+	char buf[TEMP_PATH_MAX];
+	for (int hops = 0; cur; hops++) {
+		struct stat st;
+		if (lstat(cur, &st) || !S_ISLNK(st.st_mode))
+			return cur;
+		ssize_t n = hops < MAX_LINK_HOPS ? readlink(cur, buf, sizeof buf - 1) : -1;
+		int e = hops == MAX_LINK_HOPS ? ELOOP : n < 0 ? errno : ENAMETOOLONG;
+		if (n < 0 || (size_t)n >= sizeof buf - 1) {
+			free(cur);
+			errno = e;
+			return NULL;
+		}
+		buf[n] = '\0';
+		const char *slash = strrchr(cur, '/');
+		size_t dir_len = buf[0] == '/' || !slash ? 0 : (size_t)(slash - cur + 1);
+		char *next = malloc(dir_len + (size_t)n + 1);
+		if (next) {
+			memcpy(next, cur, dir_len);
+			memcpy(next + dir_len, buf, (size_t)n + 1);
+		}
+		free(cur);
+		cur = next;
+	}
+	errno = ENOMEM;
+	return NULL;
+}
+
+/* A device or FIFO: written directly (renaming over it would replace the
+ * device). Opened without blocking: a FIFO nobody reads fails at once
+ * (ENXIO) instead of hanging; writes then block as usual. */
+static int open_special(struct cvt_outfile *o, const char *path, const char *dest,
+			struct cvt_error *err)
+{
+	int fd = open(dest, O_WRONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
+	if (fd < 0) {
+		if (errno == ENXIO)
+			return cvt_error_set(err, "cannot write '%s': no process is reading this FIFO", path);
+		return cvt_error_set(err, "cannot write '%s': %s", path, strerror(errno));
+	}
+	int fl = fcntl(fd, F_GETFL);
+	if (fl < 0 || fcntl(fd, F_SETFL, fl & ~O_NONBLOCK) < 0 || !(o->fp = fdopen(fd, "w"))) {
+		int e = errno;
+		close(fd);
+		return cvt_error_set(err, "cannot write '%s': %s", path, strerror(e));
+	}
+	o->path = strdup(path);
+	if (!o->path) {
+		fclose(o->fp);
+		o->fp = NULL;
+		return cvt_error_set(err, "cannot write '%s': out of memory", path);
+	}
+	return 0;
 }
 
 int cvt_outfile_open(struct cvt_outfile *o, const char *path, struct cvt_error *err)
@@ -116,36 +183,54 @@ int cvt_outfile_open(struct cvt_outfile *o, const char *path, struct cvt_error *
 	}
 	if (!*path)
 		return cvt_error_set(err, "cannot write '': %s", strerror(ENOENT));
+	char *dest = follow_links(path);
+	if (!dest)
+		return cvt_error_set(err, "cannot write '%s': %s", path, strerror(errno));
 	struct stat st;
-	int exists = stat(path, &st) == 0;
+	int exists = stat(dest, &st) == 0;
 	if (exists && !S_ISREG(st.st_mode)) {
-		/* a device or FIFO (/dev/null, /dev/full, a pipe): write it directly;
-		 * renaming over it would replace the device */
-		if (S_ISDIR(st.st_mode))
-			return cvt_error_set(err, "cannot write '%s': %s", path, strerror(EISDIR));
-		o->fp = fopen(path, "w");
-		if (!o->fp)
-			return cvt_error_set(err, "cannot write '%s': %s", path, strerror(errno));
-		o->path = strdup(path);
-		if (!o->path) {
-			fclose(o->fp);
-			o->fp = NULL;
-			return cvt_error_set(err, "cannot write '%s': out of memory", path);
-		}
-		return 0;
+		int rc = S_ISDIR(st.st_mode)
+			? cvt_error_set(err, "cannot write '%s': %s", path, strerror(EISDIR))
+			: open_special(o, path, dest, err);
+		free(dest);
+		return rc;
 	}
-	size_t len = strlen(path);
+	/* the temporary goes beside the target (rename is atomic only within
+	 * one file system): ".NAME.XXXXXX", or ".cvtbench.XXXXXX" when that
+	 * would not fit the folder's name limit (NAME is up to 255 bytes) */
+	const char *slash = strrchr(dest, '/');
+	size_t dir_len = slash ? (size_t)(slash - dest + 1) : 0;
+	const char *name = dest + dir_len;
+	long name_max = 255;
+	if (dir_len) {
+		char c = dest[dir_len];
+		dest[dir_len] = '\0';
+		long m = pathconf(dest, _PC_NAME_MAX);
+		dest[dir_len] = c;
+		if (m > 0)
+			name_max = m;
+	} else {
+		long m = pathconf(".", _PC_NAME_MAX);
+		if (m > 0)
+			name_max = m;
+	}
+	size_t name_len = strlen(name);
+	if (name_len > (size_t)name_max) {
+		/* the rename would fail after the whole run: say it now */
+		free(dest);
+		return cvt_error_set(err, "cannot write '%s': %s", path, strerror(ENAMETOOLONG));
+	}
+	int short_name = name_len + 8 > (size_t)name_max;
+	size_t tmp_size = dir_len + (short_name ? 0 : name_len) + 32;
 	o->path = strdup(path);
-	o->tmp = malloc(len + 16);
+	o->dest = dest;
+	o->tmp = malloc(tmp_size);
 	if (!o->path || !o->tmp) {
 		release(o);
 		return cvt_error_set(err, "cannot write '%s': out of memory", path);
 	}
-	/* a hidden name in the same folder: ".NAME.tmpXXXXXX" */
-	const char *slash = strrchr(path, '/');
-	size_t dir_len = slash ? (size_t)(slash - path + 1) : 0;
-	memcpy(o->tmp, path, dir_len);
-	snprintf(o->tmp + dir_len, len + 16 - dir_len, ".%s.XXXXXX", path + dir_len);
+	memcpy(o->tmp, dest, dir_len);
+	snprintf(o->tmp + dir_len, tmp_size - dir_len, ".%s.XXXXXX", short_name ? "cvtbench" : name);
 	sigset_t all, old;
 	sigfillset(&all);
 	sigprocmask(SIG_BLOCK, &all, &old);
@@ -233,12 +318,12 @@ int cvt_outfile_commit(struct cvt_outfile *o, struct cvt_error *err)
 		saved = errno;
 	}
 	o->fp = NULL;
-	if (!failed && o->tmp && rename(o->tmp, o->path)) {
+	if (!failed && o->tmp && rename(o->tmp, o->dest)) {
 		failed = 1;
 		saved = errno;
 	}
 	if (!failed && o->tmp)
-		sync_folder(o->path);
+		sync_folder(o->dest);
 	if (failed) {
 		if (o->tmp)
 			unlink(o->tmp);

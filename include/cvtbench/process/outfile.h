@@ -21,14 +21,22 @@
 
 struct cvt_outfile {
 	FILE *fp;
-	char *path;      /* target; NULL for stdout */
-	char *tmp;       /* temporary; NULL for stdout */
+	char *path;      /* the name given, for messages; NULL for stdout */
+	char *dest;      /* what the temporary is renamed onto: path with its
+	                  * symbolic links followed; NULL without a temporary */
+	char *tmp;       /* temporary; NULL for stdout, a device or a FIFO */
 	int slot;        /* registry slot, -1 if none */
 };
 
 /* Fails with "cannot write 'PATH': REASON" if the folder is missing or
  * unwritable, PATH is a folder or empty. A device or FIFO (/dev/null) is
- * written directly (no temporary); an existing target keeps its mode. */
+ * written directly (no temporary); a FIFO that no process reads fails at
+ * once ("no process is reading this FIFO") instead of blocking. A symbolic
+ * link is written through: the temporary goes beside the link's final
+ * target and is renamed onto it, so the link stays and its target gets the
+ * new content (a dangling link's target is created). An existing target
+ * keeps its mode. The temporary is ".NAME.XXXXXX", or ".cvtbench.XXXXXX"
+ * when that would not fit the folder's name limit. */
 int cvt_outfile_open(struct cvt_outfile *o, const char *path, struct cvt_error *err);
 /* Flushes, fsyncs, closes, renames and fsyncs the folder; on any failure
  * removes the temporary. */
