@@ -12,6 +12,7 @@
  * `cvtbench run` plays the same way.
  */
 #include "tui_impl.h"
+#include "cvtbench/core/numfmt.h"
 
 #include <errno.h>
 #include <langinfo.h>
@@ -201,7 +202,7 @@ static void format_applied(const struct cvt_tui *t, const struct cvt_command *c,
 		if (c->param->kind == CVT_PARAM_WORD)
 			snprintf(buf, size, "set %s %s", c->param->name, cvt_param_word(p, c->param));
 		else
-			snprintf(buf, size, "set %s =%.17g", c->param->name, v);
+			snprintf(buf, size, "set %s =%s", c->param->name, cvt_num(v).s);
 		return;
 	}
 	struct cvt_command plain = *c;
@@ -554,7 +555,7 @@ static int op_quit(void *ctx, struct cvt_error *err)
 static int write_scenario(struct cvt_tui *t, FILE *fp)
 {
 	double now = cvt_sim_time(t->sim);
-	fprintf(fp, "# written by the cvtbench workbench at t = %.17g s\n", now);
+	fprintf(fp, "# written by the cvtbench workbench at t = %s s\n", cvt_num(now).s);
 	fprintf(fp, "# 'cvtbench run FILE' plays this run again: the parameters it started\n");
 	fprintf(fp, "# with, then every command at the time it took effect.\n");
 	size_t n;
@@ -569,17 +570,17 @@ static int write_scenario(struct cvt_tui *t, FILE *fp)
 		if (pi->kind == CVT_PARAM_WORD)
 			fprintf(fp, "set %s %s\n", pi->name, cvt_param_word(&t->start, pi));
 		else
-			fprintf(fp, "set %s =%.17g\n", pi->name, v);
+			fprintf(fp, "set %s =%s\n", pi->name, cvt_num(v).s);
 	}
 	if (now > 0)
-		fprintf(fp, "end %.17g\n", now);
+		fprintf(fp, "end %s\n", cvt_num(now).s);
 	else
-		fprintf(fp, "end %.17g\n", t->start.t_end);
+		fprintf(fp, "end %s\n", cvt_num(t->start.t_end).s);
 	for (size_t k = 0; k < t->nlog; k++) {
 		if (t->log[k].t == 0)
 			fprintf(fp, "%s\n", t->log[k].text);
 		else
-			fprintf(fp, "at %.17g %s\n", t->log[k].t, t->log[k].text);
+			fprintf(fp, "at %s %s\n", cvt_num(t->log[k].t).s, t->log[k].text);
 	}
 	return ferror(fp) ? -1 : 0;
 }

@@ -109,3 +109,12 @@ ln -s recs "$TMP/reclink"
 tui --record-dir "$TMP/reclink" --keys 'R<Wait:0.2>R' --dump /dev/null
 check "a recording into a linked folder lands in the folder" test "$(ls "$TMP/recs" | grep -c '^cvtbench-.*\.csv$')" -eq 1
 check "... and the link stays" test -L "$TMP/reclink"
+
+# ---- save writes each number in the shortest form that reads back exactly ----
+tui --keys '<Wait:0.5><Up><Wait:0.5>:save '"$TMP"'/short.scn<Enter>:csv '"$TMP"'/short-tui.csv<Enter>' --dump /dev/null
+check ":save writes 16/30 s as 0.5333333333333333 (not %.17g's 0.53333333333333333)" \
+	grep -q '^at 0\.5333333333333333 set rate =0\.0703125$' "$TMP/short.scn"
+"$CVTBENCH" run "$TMP/short.scn" --csv "$TMP/short-run.csv" --every 0.01
+n=$(wc -l <"$TMP/short-tui.csv")
+head -n "$n" "$TMP/short-run.csv" >"$TMP/short-run-head.csv"
+expect_same "... and the saved scenario replays the run: the same rows" "$TMP/short-run-head.csv" "$TMP/short-tui.csv"
