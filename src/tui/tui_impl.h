@@ -203,6 +203,9 @@ double tui_frame_step(const struct cvt_tui *t);
 /* Word-wraps text (newlines kept) at width columns into at most max lines;
  * each line is copied into lines[k] (size bytes). Returns the line count. */
 int tui_wrap(const char *text, int width, char (*lines)[256], int max);
+/* A warning at start (init file, history location): after "; " when the
+ * message line already holds one, so each start-up problem is seen once. */
+void tui_startup_note(struct cvt_tui *t, const char *text);
 /* Commits a running recording (at exit). */
 void tui_finish_recording(struct cvt_tui *t);
 /* Bound keys in help order (defaults first); returns how many. */
