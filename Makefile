@@ -92,15 +92,28 @@ bench: all $(BUILD)/bench_run
 $(BUILD)/bench_run: tests/bench/bench_run.c $(FRONT_LIB) $(CORE_LIB)
 	$(CC) $(CPPFLAGS) $(ALL_CFLAGS) -o $@ $< $(FRONT_LIB) $(CORE_LIB) $(LDFLAGS) $(LDLIBS)
 
-install: all
+DATADIR = $(PREFIX)/share/cvtbench/scenarios
+SCENARIOS = $(patsubst scenarios/%,%,$(shell find scenarios -name '*.scn' -type f | LC_ALL=C sort))
+BASH_COMPDIR = $(PREFIX)/share/bash-completion/completions
+COMPLETION = $(BUILD)/completion/cvtbench
+
+# Installs the binary, the man pages, the shipped scenarios (on the search
+# path as PREFIX/share/cvtbench/scenarios) and the bash completion.
+install: all $(COMPLETION)
 	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/man/man1 $(DESTDIR)$(PREFIX)/share/man/man5
 	install -m 755 $(BIN) $(DESTDIR)$(PREFIX)/bin/cvtbench
 	install -m 644 man/cvtbench.1 $(DESTDIR)$(PREFIX)/share/man/man1/
 	install -m 644 man/cvtbench-scenario.5 $(DESTDIR)$(PREFIX)/share/man/man5/
+	for f in $(SCENARIOS); do \
+		install -D -m 644 scenarios/$$f $(DESTDIR)$(DATADIR)/$$f || exit 1; \
+	done
+	install -D -m 644 $(COMPLETION) $(DESTDIR)$(BASH_COMPDIR)/cvtbench
 
 uninstall:
 	rm -f $(DESTDIR)$(PREFIX)/bin/cvtbench $(DESTDIR)$(PREFIX)/share/man/man1/cvtbench.1 \
-		$(DESTDIR)$(PREFIX)/share/man/man5/cvtbench-scenario.5
+		$(DESTDIR)$(PREFIX)/share/man/man5/cvtbench-scenario.5 $(DESTDIR)$(BASH_COMPDIR)/cvtbench
+	rm -rf $(DESTDIR)$(DATADIR)
+	-rmdir $(DESTDIR)$(PREFIX)/share/cvtbench 2>/dev/null
 
 # Fuzzes the command language with libFuzzer (clang): `make fuzz`, a bounded
 # run of FUZZ_RUNS inputs (or FUZZ_TIME seconds), seeded with tests/fuzz/corpus
@@ -169,3 +182,23 @@ figures: all
 	$(BIN) spectrum scenarios/accel-decel.scn --channel twist > $(FIG_DATA)/acceleration-deceleration.csv
 	$(FIG_PLOT) $(FIG_DATA)/acceleration.csv $(FIG_DATA)/acceleration-deceleration.csv \
 		--channel amplitude --vs freq_hz --xrange 0:6 --title 'Twist spectrum, amplitude in rad (Hann window)' -o $(FIG_DIR)/twist-spectrum.png
+
+# ---- install, shell completion, Debian package (issue 14) ----
+# The install prefix's scenario folder is compiled into the search path
+# (src/lang/searchpath.c); the stamp rebuilds it when PREFIX changes.
+$(BUILD)/obj/lang/searchpath.o: CPPFLAGS += -DCVT_DATADIR='"$(DATADIR)"'
+$(BUILD)/obj/lang/searchpath.o: $(BUILD)/prefix.stamp
+$(BUILD)/prefix.stamp: FORCE
+	@mkdir -p $(@D)
+	@echo '$(PREFIX)' | cmp -s - $@ || echo '$(PREFIX)' > $@
+.PHONY: FORCE
+FORCE:
+
+# bash completion, generated from the built program's tables (see
+# completion/gen-completion.sh); part of every build.
+.PHONY: completion
+all: $(COMPLETION)
+completion: $(COMPLETION)
+$(COMPLETION): $(BIN) completion/gen-completion.sh completion/cvtbench.bash
+	@mkdir -p $(@D)
+	sh completion/gen-completion.sh $(BIN) > $@.tmp && mv $@.tmp $@

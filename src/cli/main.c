@@ -18,6 +18,7 @@ static const struct cvt_subcommand subcommands[] = {
 	{ "spectrum", cvt_cli_spectrum, "print the amplitude spectrum of a channel as CSV" },
 	{ "tui", cvt_cli_tui, "open the live workbench (the default with no command)" },
 	{ "plot", cvt_cli_plot, "draw channels of runs or CSV columns with gnuplot" },
+	{ "scenarios", cvt_cli_scenarios, "list the scenarios on the search path" },
 	/* SUBCOMMANDS: helpers add one row each above this line */
 };
 

@@ -3,6 +3,7 @@
  * (scenario.h). The only I/O here is reading scenario files; nothing prints.
  */
 #include "cvtbench/lang/scenario.h"
+#include "cvtbench/lang/searchpath.h"
 #include "cvtbench/core/sim.h"
 
 #include <errno.h>
@@ -199,6 +200,8 @@ static int push_command(struct loader *ld, const struct cvt_command *c)
 
 static void load_path(struct loader *ld, const char *path, const char *from_file,
 		      int from_line, int from_col);
+static void load_named(struct loader *ld, const char *name, const char *first,
+		       const char *from_file, int from_line, int from_col);
 
 static void load_text(struct loader *ld, const char *file, const char *dir,
 		      const char *text, size_t len)
@@ -252,11 +255,11 @@ static void load_text(struct loader *ld, const char *file, const char *dir,
 			if (ld->flags & CVT_SCENARIO_NO_INCLUDE)
 				lerr(ld, file, line, c.col, "'include' is not allowed here");
 			else if (p[0] == '/' || !*dir)
-				load_path(ld, p, file, line, c.arg_col);
+				load_named(ld, p, p, file, line, c.arg_col);
 			else if ((size_t)snprintf(resolved, sizeof resolved, "%s/%s", dir, p) >= sizeof resolved)
 				lerr(ld, file, line, c.arg_col, "include path '%s' is too long", p);
 			else
-				load_path(ld, resolved, file, line, c.arg_col);
+				load_named(ld, p, resolved, file, line, c.arg_col);
 			cvt_command_clear(&c);
 			continue;
 		}
@@ -409,6 +412,25 @@ static void load_path(struct loader *ld, const char *path, const char *from_file
 		ld->sc->end_broken = 1;
 }
 
+/* `first` (name beside the including file, or as given) when it exists,
+ * else name on the search path (searchpath.h); the error lists every folder
+ * looked in. */
+static void load_named(struct loader *ld, const char *name, const char *first,
+		       const char *from_file, int from_line, int from_col)
+{
+	char path[4096 + 1024], searched[CVT_ERROR_MAX];
+	int rc = cvt_search_resolve(name, first, path, sizeof path, searched, sizeof searched);
+	if (rc == 1) {
+		lerr(ld, from_file, from_line, from_col,
+		     "cannot %s '%s': no such file or directory (searched %s)",
+		     from_file ? "include" : "read", name, searched);
+		if (from_file)
+			ld->sc->end_broken = 1;
+		return;
+	}
+	load_path(ld, rc ? first : path, from_file, from_line, from_col);
+}
+
 struct order {
 	double at;
 	size_t idx;
@@ -478,7 +500,7 @@ int cvt_scenario_load_file(struct cvt_scenario *sc, const char *path, struct cvt
 		diag_add(d, NULL, 0, 0, "out of memory");
 		return -1;
 	}
-	load_path(&ld, path, NULL, 0, 0);
+	load_named(&ld, path, path, NULL, 0, 0);
 	finish(&ld);
 	return ld.errors ? -1 : 0;
 }

@@ -104,7 +104,9 @@ static void test_file_errors(void **state)
 	assert_string_equal(check(longline, NULL, 0), "");
 	free(longline);
 
-	assert_string_equal(check("include x.scn\n", NULL, 0) + 0, "t.scn:1:9: error: cannot include 'x.scn': no such file or directory\n");
+	/* the search path's folders follow (tests/shell/test_searchpath.sh) */
+	static const char missing[] = "t.scn:1:9: error: cannot include 'x.scn': no such file or directory (searched ., ";
+	assert_memory_equal(check("include x.scn\n", NULL, 0), missing, sizeof missing - 1);
 	memset(&d, 0, sizeof d);
 	assert_int_equal(cvt_scenario_load_string(&sc, "f", "include a\n", 10, NULL, CVT_SCENARIO_NO_INCLUDE, &d), -1);
 	assert_string_equal(diag_text(&d), "f:1:1: error: 'include' is not allowed here\n");
