@@ -20,6 +20,7 @@
 #include "cvtbench/cli/cli.h"
 #include "cvtbench/analysis/summary.h"
 #include "cvtbench/analysis/sweep.h"
+#include "cvtbench/analysis/sweep_merge.h"
 
 #define MAX_SETS 256
 
@@ -57,7 +58,10 @@ static void usage(FILE *out)
 		"  --metric KEY[,KEY...]      summary keys to report (default: all of them)\n"
 		"  --set NAME=VALUE           a parameter for every point; repeatable\n"
 		"  --jobs N                   worker processes (default: the number of cores)\n"
-		"  --shard K/N                only points p with p mod N = K-1 (1 <= K <= N)\n"
+		"  --shard K/N                only points p with p mod N = K-1 (1 <= K <= N);\n"
+		"                             the CSV opens with '# cvtbench sweep shard K/N of T points'\n"
+		"       cvtbench sweep --merge FILE...\n"
+		"                             join the shards' CSV into the whole sweep, point order\n"
 		"Exit status: 0, 1 when some points failed, 2 for bad input; SIGINT, SIGTERM\n"
 		"or SIGHUP stop the workers, keep the rows complete, and end the sweep by\n"
 		"that signal (130, 143, 129).\n");
@@ -181,11 +185,15 @@ int cvt_cli_sweep(int argc, char **argv)
 		{ "help", no_argument, NULL, 'h' },
 		{ NULL, 0, NULL, 0 },
 	};
+	for (int k = 1; k < argc && strcmp(argv[k], "--"); k++)
+		if (!strcmp(argv[k], "--merge"))
+			return cvt_cli_sweep_merge(argc, argv);
 	static struct sweep_ctx x;
 	memset(&x, 0, sizeof x);
 	struct cvt_error err;
 	int jobs = cvt_sweep_default_jobs();
 	long shard_k = 1, shard_n = 1;
+	int sharded = 0;
 	int status = 2, c;
 	int loaded = 0;
 	opterr = 0;
@@ -242,6 +250,7 @@ int cvt_cli_sweep(int argc, char **argv)
 				cvt_cli_fail(2, &err);
 				goto out;
 			}
+			sharded = 1;
 			break;
 		case 'h':
 			usage(stdout);
@@ -299,6 +308,11 @@ int cvt_cli_sweep(int argc, char **argv)
 	sigaction(SIGHUP, NULL, &old_hup);
 	if (old_hup.sa_handler != SIG_IGN) /* nohup: stays ignored */
 		sigaction(SIGHUP, &sa, NULL);
+	if (sharded) { /* says which points this part holds, for --merge */
+		char line[128];
+		cvt_sweep_shard_comment(line, sizeof line, shard_k, shard_n, count);
+		fputs(line, stdout);
+	}
 	for (size_t a = 0; a < x.naxes; a++)
 		printf("%s,", x.axes[a].param->name);
 	for (size_t m = 0; m < x.nmetrics; m++)

@@ -27,6 +27,8 @@ struct cvt_diags;
 /* Prints scenario diagnostics to stderr, one line each (src/cli/cli_check.c). */
 void cvt_cli_print_diags(const struct cvt_diags *d);
 int cvt_cli_sweep(int argc, char **argv);
+/* sweep --merge SHARD...: argv as cvt_cli_sweep's (src/cli/cli_sweep_merge.c). */
+int cvt_cli_sweep_merge(int argc, char **argv);
 int cvt_cli_spectrum(int argc, char **argv);
 int cvt_cli_tui(int argc, char **argv);
 int cvt_cli_plot(int argc, char **argv);
