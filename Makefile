@@ -99,7 +99,9 @@ COMPLETION = $(BUILD)/completion/cvtbench
 
 # Installs the binary, the man pages, the shipped scenarios (on the search
 # path as PREFIX/share/cvtbench/scenarios) and the bash completion.
-install: all $(COMPLETION)
+# DEPS= skips the package check (the Debian build: debian/rules).
+DEPS ?= deps
+install: $(DEPS) $(BIN) $(COMPLETION)
 	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/man/man1 $(DESTDIR)$(PREFIX)/share/man/man5
 	install -m 755 $(BIN) $(DESTDIR)$(PREFIX)/bin/cvtbench
 	install -m 644 man/cvtbench.1 $(DESTDIR)$(PREFIX)/share/man/man1/
@@ -202,3 +204,29 @@ completion: $(COMPLETION)
 $(COMPLETION): $(BIN) completion/gen-completion.sh completion/cvtbench.bash
 	@mkdir -p $(@D)
 	sh completion/gen-completion.sh $(BIN) > $@.tmp && mv $@.tmp $@
+
+# The Debian package (debian/): dpkg-buildpackage writes beside the source
+# folder, so `make deb` builds from a copy in DEB_DIR and leaves the .deb
+# there; then lintian (LINTIAN= skips it) must report no errors.
+# `make deb-test` extracts the .deb into a temporary root and runs the
+# extracted binary on an installed scenario (tests/deb-test.sh).
+DEB_DIR ?= $(BUILD)/deb
+DEB_ARCH := $(shell dpkg --print-architecture 2>/dev/null || echo amd64)
+DEB = $(DEB_DIR)/cvtbench_$(VERSION)_$(DEB_ARCH).deb
+LINTIAN ?= lintian
+DEB_JOBS ?= auto
+.PHONY: deb deb-test
+deb:
+	@v=$$(dpkg-parsechangelog -S Version); [ "$$v" = "$(VERSION)" ] || \
+		{ echo "deb: debian/changelog is at $$v, VERSION at $(VERSION)" >&2; exit 1; }
+	rm -rf $(DEB_DIR)/cvtbench-$(VERSION)
+	mkdir -p $(DEB_DIR)/cvtbench-$(VERSION)
+	tar -cf - --exclude='./build*' --exclude=./.git --exclude=./debian/cvtbench \
+		--exclude=./debian/.debhelper . | tar -xf - -C $(DEB_DIR)/cvtbench-$(VERSION)
+	cd $(DEB_DIR)/cvtbench-$(VERSION) && dpkg-buildpackage -us -uc -b -J$(DEB_JOBS)
+	if [ -n "$(LINTIAN)" ]; then \
+		$(LINTIAN) --fail-on error $(DEB_DIR)/cvtbench_$(VERSION)_$(DEB_ARCH).changes; fi
+	@echo "deb: $(DEB)"
+
+deb-test: deb $(BIN)
+	sh tests/deb-test.sh $(DEB) $(BIN)

@@ -76,10 +76,13 @@ pfx=$TMP/prefix
 mkdir -p "$pfx/share/cvtbench/scenarios"
 bad "$pfx/share/cvtbench/scenarios" only-prefix.scn
 bad "$pfx/share/cvtbench/scenarios" everywhere.scn
-ldlibs=$(make -s --no-print-directory BUILD="$CVT_BUILD" --eval '_print_ldlibs: ; @echo $(LDLIBS)' _print_ldlibs 2>/dev/null)
-if cc -std=c11 -D_POSIX_C_SOURCE=200809L -Iinclude -DCVT_DATADIR="\"$pfx/share/cvtbench/scenarios\"" \
-	-c -o "$TMP/searchpath.o" src/lang/searchpath.c &&
-	cc -o "$TMP/cvtbench-prefix" "$CVT_BUILD/obj/cli/main.o" "$TMP/searchpath.o" \
+# the suite's make flags (asan's SAN) come through MAKEFLAGS
+san=$(make -s --no-print-directory BUILD="$CVT_BUILD" --eval '_print_san: ; @echo $(SAN)' _print_san 2>/dev/null)
+ldlibs=$(make -s --no-print-directory BUILD="$CVT_BUILD" --eval '_print_ldlibs: ; @echo $(LDFLAGS) $(LDLIBS)' _print_ldlibs 2>/dev/null)
+# shellcheck disable=SC2086
+if cc -std=c11 -D_POSIX_C_SOURCE=200809L -Iinclude $san -DCVT_DATADIR="\"$pfx/share/cvtbench/scenarios\"" \
+	-c -o "$TMP/searchpath.o" src/lang/searchpath.c 2>"$TMP/link-err" &&
+	cc $san -o "$TMP/cvtbench-prefix" "$CVT_BUILD/obj/cli/main.o" "$TMP/searchpath.o" \
 		"$CVT_BUILD/libcvtbench.a" "$CVT_BUILD/libcvtcore.a" $ldlibs 2>"$TMP/link-err"; then
 	BP=$TMP/cvtbench-prefix
 	got=$(cd "$TMP/work" && env HOME="$H" XDG_DATA_DIRS="$S2" "$BP" check only-prefix.scn 2>&1 | sed -n 's/:2:8: error: .*//p')

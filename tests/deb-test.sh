@@ -1,0 +1,59 @@
+#!/bin/sh
+# The .deb round trip (make deb-test; tests/shell/test_install_deb.sh):
+# extracts the package with dpkg -x into a temporary root and runs the
+# extracted binary, with the search path pointed at the extracted share
+# folder, on an installed scenario. Prints "ok - ..." / "not ok - ...";
+# exits 1 when any check fails.
+#   tests/deb-test.sh PACKAGE.deb [SOURCE-TREE-BINARY]
+set -u
+deb=${1:?usage: deb-test.sh PACKAGE.deb [BIN]}
+ref=${2:-}
+root=$(mktemp -d "${TMPDIR:-/tmp}/cvtbench-deb.XXXXXX")
+trap 'rm -rf "$root"' EXIT
+failed=0
+ok() { echo "ok - $*"; }
+not_ok() { echo "not ok - $*"; failed=1; }
+check() { _n=$1; shift; if "$@"; then ok "$_n"; else not_ok "$_n"; fi; }
+
+check "dpkg -x extracts the package" dpkg -x "$deb" "$root/x"
+x=$root/x
+bin=$x/usr/bin/cvtbench
+mkdir -p "$root/home" "$root/work"
+# only the extracted tree: no CVTBENCH_PATH, XDG data from the package
+run() { (cd "$root/work" && env -u CVTBENCH_PATH -u XDG_DATA_HOME HOME="$root/home" \
+	XDG_DATA_DIRS="$x/usr/share" "$bin" "$@"); }
+
+for f in usr/bin/cvtbench usr/share/man/man1/cvtbench.1.gz usr/share/man/man5/cvtbench-scenario.5.gz \
+	usr/share/bash-completion/completions/cvtbench usr/share/doc/cvtbench/copyright \
+	usr/share/doc/cvtbench/changelog.gz usr/share/cvtbench/scenarios/default.scn \
+	usr/share/cvtbench/scenarios/ratio-rates/rate-0.25.scn; do
+	check "the package holds /$f" test -f "$x/$f"
+done
+check "the package holds README.md as documentation" \
+	sh -c "ls '$x/usr/share/doc/cvtbench/' | grep -q '^README.md'"
+check "every shipped scenario is installed" \
+	test "$(find "$x/usr/share/cvtbench/scenarios" -name '*.scn' | wc -l)" = "$(find scenarios -name '*.scn' | wc -l)"
+check "the extracted binary runs" sh -c "'$bin' --version >/dev/null"
+run scenarios --path >"$root/path"
+check "the search path has the extracted share folder" grep -q "^$x/usr/share/cvtbench/scenarios	XDG_DATA_DIRS" "$root/path"
+check "the compiled-in prefix folder is /usr/share/cvtbench/scenarios" \
+	sh -c "tail -n 1 '$root/path' | grep -q '^/usr/share/cvtbench/scenarios'"
+run scenarios --names >"$root/names"
+check "cvtbench scenarios lists the installed scenarios" grep -qx "ratio-rates/rate-0.25.scn" "$root/names"
+run run ratio-rates/rate-0.25.scn --summary >"$root/summary" 2>"$root/err"
+check "an installed scenario runs by name from another folder" grep -q '^final_speed_kmh=' "$root/summary"
+sed 's/^/#   /' "$root/err" | head -3
+if [ -n "$ref" ] && [ -x "$ref" ]; then
+	"$ref" run scenarios/ratio-rates/rate-0.25.scn --summary >"$root/ref-summary"
+	check "... with the summary of the source tree's build" cmp -s "$root/summary" "$root/ref-summary"
+fi
+printf 'include loads/rough.scn\nset ct 15\nend 3\n' >"$root/work/mine.scn"
+run run mine.scn --summary >"$root/mine" 2>"$root/err"
+check "include NAME finds the installed scenario" grep -q '^final_speed_kmh=' "$root/mine"
+check "the installed completion is valid bash" bash -n "$x/usr/share/bash-completion/completions/cvtbench"
+got=$(PATH="$x/usr/bin:$PATH" bash -c '. "$1"; COMP_WORDS=(cvtbench run --set rat); COMP_CWORD=3; _cvtbench; echo "${COMPREPLY[*]}"' sh \
+	"$x/usr/share/bash-completion/completions/cvtbench")
+check "the installed completion completes (--set rat: $got)" test "$got" = "rate= ratio0= ratio_min= ratio_max="
+dpkg-deb -f "$deb" Depends >"$root/depends"
+check "the package depends on the SUNDIALS library it links" grep -q 'libsundials-cvode' "$root/depends"
+exit $failed
