@@ -421,9 +421,12 @@ static void load_named(struct loader *ld, const char *name, const char *first,
 	char path[4096 + 1024], searched[CVT_ERROR_MAX];
 	int rc = cvt_search_resolve(name, first, path, sizeof path, searched, sizeof searched);
 	if (rc == 1) {
+		char also[CVT_ERROR_MAX / 2] = "";
+		if (strcmp(name, first))
+			snprintf(also, sizeof also, "'%s' ", name);
 		lerr(ld, from_file, from_line, from_col,
-		     "cannot %s '%s': no such file or directory (searched %s)",
-		     from_file ? "include" : "read", name, searched);
+		     "cannot %s '%s': no such file or directory, nor %son the search path (%s)",
+		     from_file ? "include" : "read", first, also, searched);
 		if (from_file)
 			ld->sc->end_broken = 1;
 		return;

@@ -107,15 +107,8 @@ int cvt_search_resolve(const char *name, const char *first, char *out, size_t si
 	snprintf(out, size, "%s", first);
 	if (!cvt_search_name_searchable(name) || exists(first))
 		return 0;
-	if (searched && ssize) {
+	if (searched && ssize)
 		searched[0] = '\0';
-		size_t nl = strlen(name), fl = strlen(first);
-		/* the folder `first` stands in: what precedes "/NAME" */
-		if (fl > nl + 1 && !strcmp(first + fl - nl, name) && first[fl - nl - 1] == '/')
-			append(searched, ssize, first, fl - nl - 1);
-		else
-			append(searched, ssize, ".", 1);
-	}
 	struct cvt_search_path sp;
 	cvt_search_path_init(&sp);
 	int rc = 1;

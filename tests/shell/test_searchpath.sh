@@ -100,15 +100,15 @@ check "the build's prefix folder is PREFIX/share/cvtbench/scenarios" \
 # --- errors list every place searched ---
 (cd "$TMP/work" && env_all "$B" run nowhere.scn) >"$TMP/out" 2>"$TMP/err"
 check "a name found nowhere: exit 2" test $? -eq 2
-expect_text "the error names the name" "$TMP/err" "cvtbench: cannot read 'nowhere.scn': no such file or directory (searched ., $P1, $P2, $XH/cvtbench/scenarios, $S1/cvtbench/scenarios, $S2/cvtbench/scenarios,"
+expect_text "the error names the name and every folder searched" "$TMP/err" "cvtbench: cannot read 'nowhere.scn': no such file or directory, nor on the search path ($P1, $P2, $XH/cvtbench/scenarios, $S1/cvtbench/scenarios, $S2/cvtbench/scenarios,"
 check "... and ends with the install prefix's folder" \
 	grep -q "/share/cvtbench/scenarios)\$" "$TMP/err"
 check "nothing on standard output" test ! -s "$TMP/out"
 mkdir -p "$TMP/work/lib"
 printf 'include missing.scn\n' >"$TMP/work/lib/top.scn"
 (cd "$TMP/work" && env_all "$B" check lib/top.scn) >"$TMP/out" 2>"$TMP/err"
-expect_text "a missing include lists the including file's folder first" "$TMP/err" \
-	"lib/top.scn:1:9: error: cannot include 'missing.scn': no such file or directory (searched lib, $P1, $P2,"
+expect_text "a missing include names the path beside its file, then the name on the path" "$TMP/err" \
+	"lib/top.scn:1:9: error: cannot include 'lib/missing.scn': no such file or directory, nor 'missing.scn' on the search path ($P1, $P2,"
 
 # --- include: beside the including file first, then the search path ---
 mkdir -p "$P1/vehicles"

@@ -105,7 +105,7 @@ static void test_file_errors(void **state)
 	free(longline);
 
 	/* the search path's folders follow (tests/shell/test_searchpath.sh) */
-	static const char missing[] = "t.scn:1:9: error: cannot include 'x.scn': no such file or directory (searched ., ";
+	static const char missing[] = "t.scn:1:9: error: cannot include 'x.scn': no such file or directory, nor on the search path (";
 	assert_memory_equal(check("include x.scn\n", NULL, 0), missing, sizeof missing - 1);
 	memset(&d, 0, sizeof d);
 	assert_int_equal(cvt_scenario_load_string(&sc, "f", "include a\n", 10, NULL, CVT_SCENARIO_NO_INCLUDE, &d), -1);

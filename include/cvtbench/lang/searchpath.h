@@ -60,8 +60,8 @@ int cvt_search_name_searchable(const char *name);
  * any file type, so the regular-file rule still reports it), or when name is
  * not searchable, it is the answer. Otherwise the first folder of the search
  * path that holds name. Returns 0 with the path in out; 1 when nothing exists
- * (out = first, and `searched`, when not NULL, lists every place looked in:
- * "FOLDER, FOLDER, ..."); -1 when a path does not fit in out.
+ * (out = first, and `searched`, when not NULL, lists the folders of the
+ * search path looked in: "FOLDER, FOLDER, ..."); -1 when a path does not fit in out.
  */
 int cvt_search_resolve(const char *name, const char *first, char *out, size_t size,
 		       char *searched, size_t ssize);
