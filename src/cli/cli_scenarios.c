@@ -55,10 +55,12 @@ static int name_cmp(const void *a, const void *b)
 	return strcmp(*(const char *const *)a, *(const char *const *)b);
 }
 
-static void print_names(const struct cvt_search_entry *e, size_t n)
+static int print_names(const struct cvt_search_entry *e, size_t n)
 {
 	const char **names = n ? malloc(n * sizeof *names) : NULL;
 	size_t m = 0;
+	if (n && !names)
+		return -1;
 	for (size_t k = 0; k < n; k++)
 		if (!e[k].hidden)
 			names[m++] = e[k].name;
@@ -67,6 +69,7 @@ static void print_names(const struct cvt_search_entry *e, size_t n)
 	for (size_t k = 0; k < m; k++)
 		printf("%s\n", names[k]);
 	free(names);
+	return 0;
 }
 
 static void print_table(const struct cvt_search_path *sp, const struct cvt_search_entry *e, size_t n)
@@ -117,7 +120,8 @@ int cvt_cli_scenarios(int argc, char **argv)
 	struct cvt_search_path sp;
 	struct cvt_search_entry *e = NULL;
 	size_t n = 0;
-	if (cvt_search_path_init(&sp) || (mode != 'p' && cvt_search_path_list(&sp, &e, &n))) {
+	if (cvt_search_path_init(&sp) || (mode != 'p' && cvt_search_path_list(&sp, &e, &n)) ||
+	    (mode == 'n' && print_names(e, n))) {
 		cvt_search_entries_free(e, n);
 		cvt_search_path_free(&sp);
 		return cvt_cli_failf(1, "scenarios: out of memory");
@@ -125,10 +129,10 @@ int cvt_cli_scenarios(int argc, char **argv)
 	if (mode == 'p')
 		for (size_t k = 0; k < sp.n; k++)
 			printf("%s\t%s\n", sp.dirs[k].path, sp.dirs[k].origin);
-	else if (mode == 'n')
-		print_names(e, n);
-	else
+	else if (mode != 'n')
 		print_table(&sp, e, n);
+	if (!mode && !n)
+		fprintf(stderr, "cvtbench: no scenarios on the search path (see 'cvtbench scenarios --path')\n");
 	cvt_search_entries_free(e, n);
 	cvt_search_path_free(&sp);
 	return cvt_cli_flush_stdout();

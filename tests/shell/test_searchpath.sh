@@ -139,6 +139,13 @@ expect_text "an include cycle through the search path is found" "$TMP/err" "incl
 bad "$P2" only-p1.scn
 env_all "$B" scenarios >"$TMP/list" 2>"$TMP/err"
 check "scenarios: exit 0" test $? -eq 0
+pf=$(cat "$CVT_BUILD/prefix.stamp" 2>/dev/null)/share/cvtbench/scenarios
+if [ -z "$(find "$pf" -name '*.scn' 2>/dev/null | head -n 1)" ]; then
+	env HOME="$TMP/none" XDG_DATA_DIRS="$TMP/none" "$B" scenarios >"$TMP/none.out" 2>"$TMP/none.err"
+	expect_text "scenarios: none found says so" "$TMP/none.err" "no scenarios on the search path"
+else
+	ok "# skip: scenarios: none found ($pf is installed)"
+fi
 check "scenarios: a header line" grep -q '^name  *folder  *description$' "$TMP/list"
 check "scenarios: name, folder, first comment line" \
 	grep -q "^only-xh.scn  *$XH/cvtbench/scenarios  *only-xh.scn in $XH/cvtbench/scenarios\$" "$TMP/list"
