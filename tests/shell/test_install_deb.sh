@@ -9,7 +9,7 @@ if ! command -v dpkg-buildpackage >/dev/null 2>&1 || ! command -v dh >/dev/null 
 	exit 0
 fi
 # a make of its own: not the suite's flags (asan) or jobserver
-env -u MAKEFLAGS -u MFLAGS -u MAKELEVEL DEB_BUILD_OPTIONS=noautodbgsym \
+env -u MAKEFLAGS -u MFLAGS -u MAKELEVEL -u BUILD DEB_BUILD_OPTIONS=noautodbgsym \
 	make -s deb DEB_DIR="$TMP/deb" LINTIAN= >"$TMP/deb.log" 2>&1
 rc=$?
 check "make deb builds the package" test "$rc" -eq 0
