@@ -65,3 +65,45 @@ expect_has "the sweep's --merge takes files" "tests" cvtbench sweep --merge test
 expect_comp "global options" "--help --version" cvtbench --
 check "complete -F _cvtbench cvtbench is registered" \
 	bash -c ". '$comp'; complete -p cvtbench | grep -q '_cvtbench cvtbench'"
+
+# The same in a real interactive bash under tmux: readline's own word breaks
+# at "=" and ":" (the probes above fake COMP_WORDS)
+if command -v tmux >/dev/null 2>&1; then
+	cat >"$TMP/rc" <<RC
+PS1='$ '
+PATH="$(dirname "$CVTBENCH"):\$PATH"
+export CVTBENCH_PATH="$TMP/scn" XDG_DATA_DIRS="$TMP/none"
+. "$comp"
+RC
+	sock=$TMP/tmux.sock
+	tmux -S "$sock" new-session -d -s c -x 150 -y 20 \
+		"env -i HOME='$TMP/home' TERM=xterm bash --rcfile '$TMP/rc' --noprofile -i"
+	# screen_has TEXT: waits (up to ~20 s) until the pane shows TEXT
+	screen_has() {
+		_k=0
+		while [ $_k -lt 200 ]; do
+			tmux -S "$sock" capture-pane -t c -p >"$TMP/screen"
+			grep -qF -- "$1" "$TMP/screen" && return 0
+			sleep 0.1
+			_k=$((_k + 1))
+		done
+		return 1
+	}
+	screen_has '$' || not_ok "readline: bash did not start under tmux"
+	# each line: type it, Tab, then comment it out and run it, so the
+	# screen keeps what completion made of it (keys queue in order)
+	for line in 'cvtbench run --set eta_mode=p' 'cvtbench plot --channel v_kmh,twist_r' \
+		'cvtbench sweep --vary load=smooth,ir' 'cvtbench run --set=load=ro' 'cvtbench run ratio-rates/r'; do
+		tmux -S "$sock" send-keys -t c "$line" Tab C-a '# ' Enter
+	done
+	tmux -S "$sock" send-keys -t c 'echo done-''probing' Enter
+	screen_has 'done-probing'
+	tmux -S "$sock" kill-server
+	expect_text "readline: --set eta_mode=p<Tab>" "$TMP/screen" '$ # cvtbench run --set eta_mode=paper'
+	expect_text "readline: a channel list item" "$TMP/screen" '$ # cvtbench plot --channel v_kmh,twist_rate'
+	expect_text "readline: a word list item after NAME=" "$TMP/screen" '$ # cvtbench sweep --vary load=smooth,irregular'
+	expect_text "readline: --set=NAME=word" "$TMP/screen" '$ # cvtbench run --set=load=rough'
+	expect_text "readline: a scenario name" "$TMP/screen" '$ # cvtbench run ratio-rates/rate-9.scn'
+else
+	ok "# skip: no tmux for the interactive probes"
+fi
