@@ -96,15 +96,30 @@ $(BUILD)/bench_run: tests/bench/bench_run.c $(FRONT_LIB) $(CORE_LIB)
 $(BUILD)/bench_integrator: tests/bench/bench_integrator.c $(CORE_LIB)
 	$(CC) $(CPPFLAGS) $(ALL_CFLAGS) -o $@ $< $(CORE_LIB) $(LDFLAGS) $(LDLIBS_CORE)
 
-install: all
+DATADIR = $(PREFIX)/share/cvtbench/scenarios
+SCENARIOS = $(patsubst scenarios/%,%,$(shell find scenarios -name '*.scn' -type f | LC_ALL=C sort))
+BASH_COMPDIR = $(PREFIX)/share/bash-completion/completions
+COMPLETION = $(BUILD)/completion/cvtbench
+
+# Installs the binary, the man pages, the shipped scenarios (on the search
+# path as PREFIX/share/cvtbench/scenarios) and the bash completion.
+# DEPS= skips the package check (the Debian build: debian/rules).
+DEPS ?= deps
+install: $(DEPS) $(BIN) $(COMPLETION)
 	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/man/man1 $(DESTDIR)$(PREFIX)/share/man/man5
 	install -m 755 $(BIN) $(DESTDIR)$(PREFIX)/bin/cvtbench
 	install -m 644 man/cvtbench.1 $(DESTDIR)$(PREFIX)/share/man/man1/
 	install -m 644 man/cvtbench-scenario.5 $(DESTDIR)$(PREFIX)/share/man/man5/
+	for f in $(SCENARIOS); do \
+		install -D -m 644 scenarios/$$f $(DESTDIR)$(DATADIR)/$$f || exit 1; \
+	done
+	install -D -m 644 $(COMPLETION) $(DESTDIR)$(BASH_COMPDIR)/cvtbench
 
 uninstall:
 	rm -f $(DESTDIR)$(PREFIX)/bin/cvtbench $(DESTDIR)$(PREFIX)/share/man/man1/cvtbench.1 \
-		$(DESTDIR)$(PREFIX)/share/man/man5/cvtbench-scenario.5
+		$(DESTDIR)$(PREFIX)/share/man/man5/cvtbench-scenario.5 $(DESTDIR)$(BASH_COMPDIR)/cvtbench
+	rm -rf $(DESTDIR)$(DATADIR)
+	-rmdir $(DESTDIR)$(PREFIX)/share/cvtbench 2>/dev/null
 
 # Fuzzes the command language with libFuzzer (clang): `make fuzz`, a bounded
 # run of FUZZ_RUNS inputs (or FUZZ_TIME seconds), seeded with tests/fuzz/corpus
@@ -173,3 +188,49 @@ figures: all
 	$(BIN) spectrum scenarios/accel-decel.scn --channel twist > $(FIG_DATA)/acceleration-deceleration.csv
 	$(FIG_PLOT) $(FIG_DATA)/acceleration.csv $(FIG_DATA)/acceleration-deceleration.csv \
 		--channel amplitude --vs freq_hz --xrange 0:6 --title 'Twist spectrum, amplitude in rad (Hann window)' -o $(FIG_DIR)/twist-spectrum.png
+
+# ---- install, shell completion, Debian package (issue 14) ----
+# The install prefix's scenario folder is compiled into the search path
+# (src/lang/searchpath.c); the stamp rebuilds it when PREFIX changes.
+$(BUILD)/obj/lang/searchpath.o: CPPFLAGS += -DCVT_DATADIR='"$(DATADIR)"'
+$(BUILD)/obj/lang/searchpath.o: $(BUILD)/prefix.stamp
+$(BUILD)/prefix.stamp: FORCE
+	@mkdir -p $(@D)
+	@echo '$(PREFIX)' | cmp -s - $@ || echo '$(PREFIX)' > $@
+.PHONY: FORCE
+FORCE:
+
+# bash completion, generated from the built program's tables (see
+# completion/gen-completion.sh); part of every build.
+.PHONY: completion
+all: $(COMPLETION)
+completion: $(COMPLETION)
+$(COMPLETION): $(BIN) completion/gen-completion.sh completion/cvtbench.bash
+	@mkdir -p $(@D)
+	sh completion/gen-completion.sh $(BIN) > $@.tmp && mv $@.tmp $@
+
+# The Debian package (debian/): dpkg-buildpackage writes beside the source
+# folder, so `make deb` builds from a copy in DEB_DIR and leaves the .deb
+# there; then lintian (LINTIAN= skips it) must report no errors.
+# `make deb-test` extracts the .deb into a temporary root and runs the
+# extracted binary on an installed scenario (tests/deb-test.sh).
+DEB_DIR ?= $(BUILD)/deb
+DEB_ARCH := $(shell dpkg --print-architecture 2>/dev/null || echo amd64)
+DEB = $(DEB_DIR)/cvtbench_$(VERSION)_$(DEB_ARCH).deb
+LINTIAN ?= lintian
+DEB_JOBS ?= auto
+.PHONY: deb deb-test
+deb:
+	@v=$$(dpkg-parsechangelog -S Version); [ "$$v" = "$(VERSION)" ] || \
+		{ echo "deb: debian/changelog is at $$v, VERSION at $(VERSION)" >&2; exit 1; }
+	rm -rf $(DEB_DIR)/cvtbench-$(VERSION)
+	mkdir -p $(DEB_DIR)/cvtbench-$(VERSION)
+	tar -cf - --exclude='./build*' --exclude=./.git --exclude=./debian/cvtbench \
+		--exclude=./debian/.debhelper . | tar -xf - -C $(DEB_DIR)/cvtbench-$(VERSION)
+	cd $(DEB_DIR)/cvtbench-$(VERSION) && dpkg-buildpackage -us -uc -b -J$(DEB_JOBS)
+	if [ -n "$(LINTIAN)" ]; then \
+		$(LINTIAN) --fail-on error $(DEB_DIR)/cvtbench_$(VERSION)_$(DEB_ARCH).changes; fi
+	@echo "deb: $(DEB)"
+
+deb-test: deb $(BIN)
+	sh tests/deb-test.sh $(DEB) $(BIN)

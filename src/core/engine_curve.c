@@ -17,7 +17,9 @@
 static void fritsch_carlson(struct cvt_engine_curve *c)
 {
 	int n = c->n;
-	double d[CVT_ENGINE_CURVE_MAX];
+	double d[CVT_ENGINE_CURVE_MAX] = { 0 };
+	if (n < 2)
+		return;
 	for (int k = 0; k + 1 < n; k++)
 		d[k] = (c->T[k + 1] - c->T[k]) / (c->w[k + 1] - c->w[k]);
 	c->slope[0] = d[0];
