@@ -64,8 +64,11 @@
  * the trial roots, so the step ends at the root with the accuracy of a
  * step ending there (oscillator: event times within 1e-9 s of the exact
  * crossings at rtol 1e-9). The integrator then resets ERKStep to that
- * point (ERKStepReset keeps the step size and the counters). Screening
- * costs 710 rhs and 2.2M instructions on the default case (two events).
+ * point (ERKStepReset keeps the step size and the counters). A cubic
+ * Hermite prescreen (needs_screening) skips the interior points on steps
+ * where no event can turn back: on the default case (two events) the
+ * screening cost 710 rhs and 2.2M instructions without it, 11 steps of
+ * 231 are screened with it (9.04M -> 6.96M instructions for the run).
  *
  * BDF: CVODE BDF with Newton iteration on a dense difference-quotient
  * Jacobian, its own root finding, and the Taylor form of its Nordsieck
@@ -137,6 +140,11 @@ struct cvt_integrator {
 	double *t_found;         /* each crossing's time in the step, */
 	double *g_ahead, *g_behind; /* either side of a point (a slope), */
 	double *br_a, *br_ga, *br_b, *br_gb; /* and each crossing's bracket */
+	double *slope_end;       /* ERK: g_k'(t) at the last step's end (slope_t), */
+	double *slope_start;     /* at its start, */
+	double *g3_prev;         /* and the previous step's Hermite g_k''' (prescreen) */
+	double slope_t, h_hist;  /* where slope_end is valid; the previous step's length */
+	int slope_ok, hist_ok;
 
 	double t_prev, t;        /* the last step [t_prev, t] */
 	double *y_prev, *y;      /* states there */
@@ -525,10 +533,11 @@ int cvt_integrator_start(struct cvt_integrator *it, enum cvt_method method, doub
 		int *nr = realloc(it->ref, (size_t)nroots * sizeof *nr);
 		if (nr)
 			it->ref = nr;
-		double *ng = realloc(it->g, 9 * (size_t)nroots * sizeof *ng);
+		double *ng = realloc(it->g, 12 * (size_t)nroots * sizeof *ng);
 		if (ng) {
 			double **slots[] = { &it->g, &it->g2, &it->t_found, &it->g_ahead, &it->g_behind,
-					     &it->br_a, &it->br_ga, &it->br_b, &it->br_gb };
+					     &it->br_a, &it->br_ga, &it->br_b, &it->br_gb, &it->slope_end,
+					     &it->slope_start, &it->g3_prev };
 			for (size_t k = 0; k < sizeof slots / sizeof slots[0]; k++)
 				*slots[k] = ng + k * (size_t)nroots;
 		}
@@ -569,6 +578,7 @@ int cvt_integrator_start(struct cvt_integrator *it, enum cvt_method method, doub
 	it->taylor_ok = 0;
 	it->tstop_set = NAN;
 	it->resync = 0;
+	it->slope_ok = it->hist_ok = 0;
 	it->deferred = 0;
 	it->solver_msg[0] = '\0';
 	it->started = 1;
@@ -853,6 +863,117 @@ static void refined_eval(struct cvt_integrator *it, double t, double *y, int nco
 	dense_poly(it->sub_dense[j], it->sub_y0[j], (t - t0) / (t1 - t0), y, ncomp);
 }
 
+/* g'(t) along the solution through (t, y) with y' = f, by a central
+ * difference over +-delta (the event functions are cheap next to f). */
+static int event_slopes(struct cvt_integrator *it, double t, const double *y, const double *f,
+			double delta, double *slope)
+{
+	double *z = it->ywork;
+	for (int m = 0; m < it->n; m++)
+		z[m] = y[m] + delta * f[m];
+	if (it->roots(t + delta, z, it->g_ahead, it->user) < 0)
+		return -1;
+	for (int m = 0; m < it->n; m++)
+		z[m] = y[m] - delta * f[m];
+	if (it->roots(t - delta, z, it->g_behind, it->user) < 0)
+		return -1;
+	for (int k = 0; k < it->nroots; k++)
+		slope[k] = (it->g_ahead[k] - it->g_behind[k]) / (2 * delta);
+	return 0;
+}
+
+void cvt_hermite_cubic(double g0, double d0, double g1, double d1, double c[4], double *lo,
+		       double *hi)
+{
+	c[0] = g0;
+	c[1] = d0;
+	c[2] = 3 * (g1 - g0) - 2 * d0 - d1;
+	c[3] = 2 * (g0 - g1) + d0 + d1;
+	*lo = fmin(g0, g1);
+	*hi = fmax(g0, g1);
+	/* p'(x) = c1 + 2 c2 x + 3 c3 x^2: its roots inside (0, 1) */
+	double qa = 3 * c[3], qb = 2 * c[2], qc = c[1];
+	double xs[2];
+	int nx = 0;
+	if (qa != 0) {
+		double disc = qb * qb - 4 * qa * qc;
+		if (disc >= 0) {
+			double r = sqrt(disc);
+			xs[nx++] = (-qb - r) / (2 * qa);
+			xs[nx++] = (-qb + r) / (2 * qa);
+		}
+	} else if (qb != 0) {
+		xs[nx++] = -qc / qb;
+	}
+	for (int k = 0; k < nx; k++) {
+		if (xs[k] > 0 && xs[k] < 1) {
+			double x = xs[k], v = ((c[3] * x + c[2]) * x + c[1]) * x + c[0];
+			*hi = fmax(*hi, v);
+			*lo = fmin(*lo, v);
+		}
+	}
+}
+
+/*
+ * Whether the last step needs the screening points: a watched event may
+ * have crossed inside it. Where every watched event keeps its sign at
+ * both ends and the cubic Hermite through the events' values and slopes
+ * at the ends stays farther from zero than PRESCREEN_MARGIN of its
+ * variation over the step and PRESCREEN_SAFETY times its error estimated
+ * from the change of its third derivative since the last step, no event
+ * can turn back inside the step and the continuous extension is not
+ * needed. g at the step's start is in it->g2, at its end in it->g. The
+ * slopes cost four evaluations of the event functions a step, none of f
+ * (f at both ends are ERKStep's stages); the first step of a segment,
+ * without a history, is always screened.
+ */
+#define PRESCREEN_MARGIN 0.25
+#define PRESCREEN_SAFETY 8.0
+static int needs_screening(struct cvt_integrator *it)
+{
+	double h = it->t - it->t_prev;
+	if (!(h > 0))
+		return 1;
+	double delta = 1e-4 * h;
+	int nr = it->nroots;
+	if (!(it->slope_ok && it->slope_t == it->t_prev)) {
+		if (event_slopes(it, it->t_prev, it->y_prev, f_start(it), delta, it->slope_start))
+			return 1;
+	} else {
+		memcpy(it->slope_start, it->slope_end, (size_t)nr * sizeof *it->slope_start);
+	}
+	it->slope_ok = 0;
+	if (event_slopes(it, it->t, it->y, f_end(it), delta, it->slope_end))
+		return 1;
+	it->slope_ok = 1;
+	it->slope_t = it->t;
+	int need = !it->hist_ok;
+	for (int k = 0; k < nr; k++) {
+		double g0 = it->g2[k], g1 = it->g[k];
+		double d0 = h * it->slope_start[k], d1 = h * it->slope_end[k];
+		double g3 = 6 * (2 * (g0 - g1) + d0 + d1) / (h * h * h);
+		double g4 = it->hist_ok ? fabs(g3 - it->g3_prev[k]) / (0.5 * (h + it->h_hist)) : INFINITY;
+		it->g3_prev[k] = g3;
+		int r = it->ref[k];
+		if (need || r == 0)
+			continue;
+		if (sign_of(g1) != r) {
+			need = 1;
+			continue;
+		}
+		double variation = fabs(g1 - g0) + 0.5 * (fabs(d0) + fabs(d1));
+		double h4 = h * h * h * h;
+		double margin = fmax(PRESCREEN_MARGIN * variation, PRESCREEN_SAFETY * h4 / 384 * g4);
+		double c[4], lo, hi;
+		cvt_hermite_cubic(g0, d0, g1, d1, c, &lo, &hi);
+		if (!((r > 0 ? lo : -hi) > margin))
+			need = 1;
+	}
+	it->h_hist = h;
+	it->hist_ok = 1;
+	return need;
+}
+
 /*
  * The watched crossings of the last step: found[k] = +1/-1 and a bracket
  * (br_a, br_b] of the first one; returns how many. The events are screened
@@ -873,6 +994,8 @@ static int find_crossings(struct cvt_integrator *it, int *found, struct cvt_erro
 		it->t_found[k] = it->ref[k]; /* the running sign */
 	}
 	int points = it->screen_points;
+	if (points > 0 && !needs_screening(it))
+		points = 0;
 	for (int j = 1; j <= points + 1 && count == 0; j++) {
 		double tb = j <= points ? it->t_prev + (it->t - it->t_prev) * j / (points + 1) : it->t;
 		const double *g = it->g;

@@ -302,33 +302,8 @@ static void screen_step(struct cvt_sim *sim, struct sampler *s)
 	sc->db = db;
 	da *= sc->h;
 	db *= sc->h;
-	/* Hermite basis in s = (t - ta) / h */
-	sc->c[0] = ga;
-	sc->c[1] = da;
-	sc->c[2] = 3 * (gb - ga) - 2 * da - db;
-	sc->c[3] = 2 * (ga - gb) + da + db;
-	double hi = fmax(ga, gb), lo = fmin(ga, gb);
-	/* H'(u) = c1 + 2 c2 u + 3 c3 u^2: its roots inside (0, 1) */
-	double qa = 3 * sc->c[3], qb = 2 * sc->c[2], qc = sc->c[1];
-	double roots[2];
-	int nr = 0;
-	if (qa != 0) {
-		double disc = qb * qb - 4 * qa * qc;
-		if (disc >= 0) {
-			double r = sqrt(disc);
-			roots[nr++] = (-qb - r) / (2 * qa);
-			roots[nr++] = (-qb + r) / (2 * qa);
-		}
-	} else if (qb != 0) {
-		roots[nr++] = -qc / qb;
-	}
-	for (int k = 0; k < nr; k++) {
-		if (roots[k] > 0 && roots[k] < 1) {
-			double v = cubic(sc->c, roots[k]);
-			hi = fmax(hi, v);
-			lo = fmin(lo, v);
-		}
-	}
+	double hi, lo;
+	cvt_hermite_cubic(ga, da, gb, db, sc->c, &lo, &hi);
 	if (!isfinite(hi) || !isfinite(lo)) {
 		sc->usable = 0;
 		return;

@@ -69,12 +69,22 @@ int cvt_integrator_start(struct cvt_integrator *it, enum cvt_method method, doub
  * `points` equally spaced times inside it (default 4, at most 16) on the
  * continuous extension, so that an event function that crosses zero and
  * comes back within one step (steps are long: ~2.8 rad of the drive
- * line's shaft mode) is still seen. It costs ~3 evaluations and ~10k
- * instructions a step while any event is set; a caller whose events are
- * all monotone within a step may pass 0. BDF: CVODE's own root finding
+ * line's shaft mode) is still seen. A step is screened only where a cubic
+ * Hermite through the events' values and slopes at its ends comes near
+ * zero (or a history to estimate its error is missing: a segment's first
+ * step); a screened step costs ~3 evaluations and ~10k instructions, an
+ * unscreened one four evaluations of the event functions. A caller whose
+ * events are all monotone within a step may pass 0. BDF: CVODE's own root finding
  * (step ends only; its steps are short).
  */
 void cvt_integrator_set_screening(struct cvt_integrator *it, int points);
+
+/* The cubic Hermite p(x) = c0 + c1 x + c2 x^2 + c3 x^3 on [0, 1] through
+ * p(0) = g0, p'(0) = d0, p(1) = g1, p'(1) = d1, and its range there
+ * [lo, hi]. The integrator's event prescreen and the peak trackers'
+ * screens bound a function over a step with it. */
+void cvt_hermite_cubic(double g0, double d0, double g1, double d1, double c[4], double *lo,
+		       double *hi);
 
 enum cvt_step_result {
 	CVT_STEP_OK,     /* an ordinary step */
