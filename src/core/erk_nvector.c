@@ -185,6 +185,28 @@ static booleantype inv_test(N_Vector x, N_Vector z)
 
 /* z = sum_k c[k] X[k] (z may be one of the X), LANES components at a time
  * in registers. */
+/* z = sum_k cx[k] x[k] over `width` values kept in registers: with width a
+ * constant after inlining, each term is a few loads, multiplies and adds
+ * with no loop overhead (the model's vectors are a few blocks long). */
+static inline void combine_fixed(int width, int used, const double *cx, const double *const *x,
+				 double *zd)
+{
+	double acc[4 * LANES];
+#pragma GCC unroll 16
+	for (int l = 0; l < width; l++)
+		acc[l] = cx[0] * x[0][l];
+	for (int k = 1; k < used; k++) {
+		const double *xk = x[k];
+		double ck = cx[k];
+#pragma GCC unroll 16
+		for (int l = 0; l < width; l++)
+			acc[l] += ck * xk[l];
+	}
+#pragma GCC unroll 16
+	for (int l = 0; l < width; l++)
+		zd[l] = acc[l];
+}
+
 static int linear_combination(int nvec, realtype *c, N_Vector *X, N_Vector z)
 {
 	enum { MAX_GATHERED = 32 };
@@ -195,17 +217,46 @@ static int linear_combination(int nvec, realtype *c, N_Vector *X, N_Vector z)
 			linear_sum(1, z, c[k], X[k], z);
 		return 0;
 	}
+	/* ERKStep passes every coefficient of a row of the table, and a third
+	 * of DOP853's are zero: only the others are gathered */
 	const double *x[MAX_GATHERED];
-	for (int k = 0; k < nvec; k++)
-		x[k] = data_of(X[k]);
+	double cx[MAX_GATHERED];
+	int used = 0;
+	for (int k = 0; k < nvec; k++) {
+		if (c[k] == 0)
+			continue;
+		cx[used] = c[k];
+		x[used++] = data_of(X[k]);
+	}
 	double *zd = data_of(z);
+	if (used == 0) {
+		for (sunindextype i = 0, n = padded_of(z); i < n; i++)
+			zd[i] = 0;
+		return 0;
+	}
+	switch (padded_of(z)) {
+	case LANES:
+		combine_fixed(LANES, used, cx, x, zd);
+		return 0;
+	case 2 * LANES:
+		combine_fixed(2 * LANES, used, cx, x, zd);
+		return 0;
+	case 3 * LANES:
+		combine_fixed(3 * LANES, used, cx, x, zd);
+		return 0;
+	case 4 * LANES:
+		combine_fixed(4 * LANES, used, cx, x, zd);
+		return 0;
+	default:
+		break;
+	}
 	for (sunindextype i = 0, n = padded_of(z); i < n; i += LANES) {
 		double acc[LANES];
 		for (int l = 0; l < LANES; l++)
-			acc[l] = c[0] * x[0][i + l];
-		for (int k = 1; k < nvec; k++)
+			acc[l] = cx[0] * x[0][i + l];
+		for (int k = 1; k < used; k++)
 			for (int l = 0; l < LANES; l++)
-				acc[l] += c[k] * x[k][i + l];
+				acc[l] += cx[k] * x[k][i + l];
 		for (int l = 0; l < LANES; l++)
 			zd[i + l] = acc[l];
 	}
