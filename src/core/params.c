@@ -260,6 +260,11 @@ int cvt_param_check(const struct cvt_param_info *pi, double value, struct cvt_er
 {
 	char range[256], shown[64];
 	int below = (pi->flags & CVT_PARAM_OPEN_MIN) ? !(value > pi->min) : !(value >= pi->min);
+	int good = isfinite(value) &&
+		   (pi->kind == CVT_PARAM_WORD ? value == floor(value) && value >= 0 && value <= pi->max :
+		    !below && value <= pi->max && (!(pi->flags & CVT_PARAM_INTEGER) || value == floor(value)));
+	if (good) /* every run validates every parameter: the messages are made only for a failure */
+		return 0;
 	cvt_param_format_range(pi, range, sizeof range);
 	snprintf(shown, sizeof shown, "%.10g", value);
 	if (!isfinite(value))
