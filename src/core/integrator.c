@@ -153,9 +153,10 @@ struct cvt_integrator {
 	double tstop_set;        /* the stop time the solver holds (NAN: none) */
 	int resync;              /* ERK: ERKStep's own state is not (t, y) */
 
-	double *stage[NS_DENSE]; /* ERK: the last step's stages, when dense_ok */
+	double *stage[NS_DENSE]; /* ERK: the last step's stages, when dense_ok: stage_own's or */
+	double *stage_own[NS_DENSE]; /* (1..12, stages_ok) ERKStep's own vectors (take_stages) */
 	double *dense;           /* ERK: coefficients of the continuous extension, [component][7] */
-	double *ring[RING];      /* ERK: the derivatives of ERKStep's last evaluations, */
+	double *ring[RING];      /* ERK: where ERKStep's last evaluations wrote their derivatives, */
 	double ring_t[RING];     /* their times, */
 	int ring_pos;            /* and where the next one goes */
 	int stages_ok;           /* stage[1..12] hold the last step's stages (from the ring) */
@@ -272,7 +273,7 @@ static int erk_rhs(sunrealtype t, N_Vector yv, N_Vector dyv, void *user)
 		it->rhs_fail_t = t;
 	if (it->method == CVT_METHOD_ERK8) {
 		/* kept for the continuous extension: see take_stages */
-		memcpy(it->ring[it->ring_pos], dy, (size_t)it->n * sizeof *dy);
+		it->ring[it->ring_pos] = dy;
 		it->ring_t[it->ring_pos] = t;
 		it->ring_pos = (it->ring_pos + 1) % RING;
 	}
@@ -340,7 +341,7 @@ int cvt_integrator_create(struct cvt_integrator **out, int n, cvt_rhs_fn rhs, vo
 		return cvt_error_set(err, "solver failed: cannot create a SUNDIALS context");
 	}
 	/* one block for every per-component array */
-	size_t blocks = 6 + NS_DENSE + 7 + RING + NS + 2 + (size_t)(TAYLOR_MAX + 1) + NS_DENSE +
+	size_t blocks = 6 + NS_DENSE + 7 + NS + 2 + (size_t)(TAYLOR_MAX + 1) + NS_DENSE +
 			(MAX_SUB + 1) + 7 * MAX_SUB + CVT_DOP853_DENSE_ROWS;
 	double *mem = alloc_doubles(blocks * (size_t)n);
 	it->yv = N_VNew_Serial(n, it->sunctx);
@@ -359,10 +360,8 @@ int cvt_integrator_create(struct cvt_integrator **out, int n, cvt_rhs_fn rhs, vo
 	it->f = p, p += n;
 	it->ywork = p, p += n;
 	for (int k = 0; k < NS_DENSE; k++)
-		it->stage[k] = p, p += n;
+		it->stage[k] = it->stage_own[k] = p, p += n;
 	it->dense = p, p += 7 * n;
-	for (int k = 0; k < RING; k++)
-		it->ring[k] = p, p += n;
 	for (int k = 0; k < NS; k++)
 		it->restage[k] = p, p += n;
 	it->ywork2 = p, p += n;
@@ -654,24 +653,26 @@ static void stages_from(struct cvt_integrator *it, double t0, const double *y0, 
 
 /*
  * ERKStep evaluates stages 1..12 of a step in order, the accepted attempt's
- * last, so the ring's last 12 entries are the step's stages if their times
- * are t_prev + c_s h; then the continuous extension costs only its three
- * own stages. Anything else (a future ERKStep that orders its work
- * differently) finds the times wrong and the stages are computed again.
+ * last, each into its own vector F[s], which it leaves alone until its
+ * next step; so the ring's last 12 entries are the step's stages if their
+ * times are t_prev + c_s h, and stage[1..12] point at them (no copy):
+ * then the continuous extension costs only its three own stages. Anything
+ * else (a future ERKStep that orders its work differently) finds the times
+ * wrong and the stages are computed again into stage_own.
  */
 static void take_stages(struct cvt_integrator *it, double h)
 {
 	double tol = 1e-13 * (fabs(it->t_prev) + fabs(h));
 	it->stages_ok = 0;
+	for (int s = 1; s <= NS; s++)
+		it->stage[s] = it->stage_own[s];
 	for (int s = NS; s >= 1; s--) {
 		int idx = ((it->ring_pos - 1 - (NS - s)) % RING + RING) % RING;
 		if (!(fabs(it->ring_t[idx] - (it->t_prev + cvt_dop853_c[s] * h)) <= tol))
 			return;
 	}
-	for (int s = 1; s <= NS; s++) {
-		int idx = ((it->ring_pos - 1 - (NS - s)) % RING + RING) % RING;
-		memcpy(it->stage[s], it->ring[idx], (size_t)it->n * sizeof(double));
-	}
+	for (int s = 1; s <= NS; s++)
+		it->stage[s] = it->ring[((it->ring_pos - 1 - (NS - s)) % RING + RING) % RING];
 	/* stage 12 is f at the new solution */
 	memcpy(it->f, it->stage[NS], (size_t)it->n * sizeof(double));
 	it->f_ok = 1;
@@ -739,6 +740,8 @@ static void dense_eval(struct cvt_integrator *it, double t, double *y, int ncomp
 		double **k = it->stage;
 		memcpy(k[0], f_start(it), (size_t)it->n * sizeof **k);
 		if (!it->stages_ok) {
+			for (int s = 1; s <= NS; s++)
+				k[s] = it->stage_own[s];
 			stages_from(it, it->t_prev, it->y_prev, h, k, NULL);
 			memcpy(k[NS], f_end(it), (size_t)it->n * sizeof **k);
 		}
@@ -1193,6 +1196,7 @@ static int erk_step(struct cvt_integrator *it, double tstop, int *found, struct 
 	if (set_stop(it, it->erk, ERKStepSetStopTime, tstop, err))
 		return -1;
 	double tret;
+	it->stages_ok = 0; /* stage[] may point into ERKStep's vectors */
 	int flag = ERKStepEvolve(it->erk, it->t + 1.0, it->ev, &tret, ARK_ONE_STEP);
 	if (flag < 0)
 		return solver_failed(it, flag, it->t, err);
