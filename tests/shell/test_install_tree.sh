@@ -17,7 +17,12 @@ for f in bin/cvtbench share/man/man1/cvtbench.1 share/man/man5/cvtbench-scenario
 done
 check "installs every scenario" \
 	test "$(cd "$p/share/cvtbench/scenarios" && find . -name '*.scn' | sort)" = "$(cd scenarios && find . -name '*.scn' | sort)"
-check "the installed scenarios are the shipped ones" diff -r scenarios "$p/share/cvtbench/scenarios"
+same_scenarios() {
+	(cd scenarios && find . -name '*.scn' | sort) | while read -r f; do
+		cmp -s "scenarios/$f" "$p/share/cvtbench/scenarios/$f" || { echo "differs: $f"; return 1; }
+	done
+}
+check "the installed scenarios are the shipped ones" same_scenarios
 check "the binary is executable, the data is not" \
 	sh -c "test -x '$p/bin/cvtbench' && test ! -x '$p/share/cvtbench/scenarios/default.scn'"
 expect_same "the installed completion is the build's" "$CVT_BUILD/completion/cvtbench" "$p/share/bash-completion/completions/cvtbench"
