@@ -1,10 +1,9 @@
 #include "cvtbench/analysis/summary.h"
+#include "cvtbench/core/channels.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
-
-#define PI 3.14159265358979323846
 
 void cvt_summary_init(struct cvt_summary *s)
 {
@@ -16,6 +15,7 @@ void cvt_summary_init(struct cvt_summary *s)
 	cvt_ramp_tracker_init(&s->ramp);
 	cvt_history_init(&s->torque_hist, 0, CVT_SUMMARY_GRID, 0);
 	cvt_history_init(&s->twist_hist, 0, CVT_SUMMARY_GRID, 0);
+	s->analysis = 1;
 }
 
 /* The analysis keys' share of a 1 ms sample. */
@@ -48,6 +48,13 @@ void cvt_summary_release(struct cvt_summary *s)
 /* settle_time and osc_freq_hz from the histories (NaN when not kept). */
 static void analysis_finish(struct cvt_summary *s)
 {
+	if (!s->analysis) {
+		s->min_twist = s->peak_power_wheel = s->t_ramp_end = NAN;
+		s->energy_recovered = s->energy_engine = s->loss_cvt = s->loss_damper = NAN;
+		s->settle_time = s->osc_freq_hz = NAN;
+		cvt_summary_release(s);
+		return;
+	}
 	s->t_ramp_end = cvt_ramp_end(&s->ramp);
 	s->energy_recovered = s->recovered.sum;
 	s->settle_time = s->osc_freq_hz = NAN;
@@ -74,7 +81,8 @@ static void on_sample(void *ctx, const struct cvt_point *pt)
 		s->peak_twist = pt->y[CVT_Y_TWIST];
 		s->t_peak_twist = pt->t;
 	}
-	analysis_sample(s, pt);
+	if (s->analysis)
+		analysis_sample(s, pt);
 	s->samples++;
 }
 
@@ -83,14 +91,21 @@ int cvt_summary_attach(struct cvt_summary *s, struct cvt_sim *sim, struct cvt_er
 	return cvt_sim_add_sampler(sim, CVT_SUMMARY_GRID, CVT_SAMPLE_LIGHT, on_sample, s, err);
 }
 
+/* A channel's value at pt, in the channel's unit (channels.h converts). */
+static double channel_value(const char *name, const struct cvt_point *pt)
+{
+	int k = cvt_channel_find(name);
+	return k < 0 ? NAN : cvt_channel_table(NULL)[k].get(pt);
+}
+
 void cvt_summary_finish(struct cvt_summary *s, struct cvt_sim *sim)
 {
 	struct cvt_point pt;
 	cvt_sim_point(sim, &pt);
-	s->final_speed_kmh = pt.v * 3.6;
-	s->final_primary_rpm = pt.y[CVT_Y_WF] * 60 / (2 * PI);
-	s->final_torque = pt.T_s;
-	s->distance = pt.y[CVT_Y_X];
+	s->final_speed_kmh = channel_value("v_kmh", &pt);
+	s->final_primary_rpm = channel_value("n_p_rpm", &pt);
+	s->final_torque = channel_value("torque", &pt);
+	s->distance = channel_value("dist", &pt);
 	s->energy_residual = cvt_sim_energy_residual(sim);
 	s->steps = cvt_sim_steps(sim);
 	s->rhs_evals = cvt_sim_rhs_evals(sim);
@@ -100,7 +115,10 @@ void cvt_summary_finish(struct cvt_summary *s, struct cvt_sim *sim)
 	analysis_finish(s);
 }
 
-#define KEY(n, u, h, field) { #n, u, h, 0, get_##field }
+#define KEY(n, u, h, ch, fl) { #n, u, h, 0, get_##n, fl, ch }
+#define STUDY 0u
+#define ANALYSIS CVT_KEY_ANALYSIS
+#define HISTORY (CVT_KEY_ANALYSIS | CVT_KEY_HISTORY)
 #define GETTER(field) \
 	static double get_##field(const struct cvt_summary *s) { return (double)s->field; }
 GETTER(peak_torque)
@@ -124,30 +142,32 @@ GETTER(energy_recovered)
 GETTER(loss_cvt)
 GETTER(loss_damper)
 
-/* MODEL.md section 8's keys, in its order. */
+/* doc/MODEL.md's keys in its order, then the analysis keys. */
 static const struct cvt_summary_key keys[] = {
-	KEY(peak_torque, "N*m", "largest wheel-shaft torque T_s on the 1 ms grid", peak_torque),
-	KEY(t_peak_torque, "s", "time of peak_torque (first, if repeated)", t_peak_torque),
-	KEY(peak_twist, "rad", "largest twist on the 1 ms grid", peak_twist),
-	KEY(t_peak_twist, "s", "time of peak_twist", t_peak_twist),
-	KEY(final_speed_kmh, "km/h", "vehicle velocity at the end", final_speed_kmh),
-	KEY(final_primary_rpm, "rpm", "primary speed at the end", final_primary_rpm),
-	KEY(final_torque, "N*m", "T_s at the end", final_torque),
-	KEY(distance, "m", "distance travelled", distance),
-	KEY(energy_residual, "-", "relative error of the energy balance", energy_residual),
-	{ "steps", "-", "CVODE steps over all restarts", 1, get_steps },
-	{ "rhs_evals", "-", "right-hand-side evaluations", 1, get_rhs_evals },
-	/* analysis keys (man/cvtbench.1 METRICS) */
-	KEY(min_twist, "rad", "smallest twist on the 1 ms grid", min_twist),
-	KEY(peak_power_wheel, "W", "largest wheel power T_s wv on the 1 ms grid", peak_power_wheel),
-	KEY(t_ramp_end, "s", "end of the last ratio ramp (nan: still moving at the end)", t_ramp_end),
-	KEY(settle_time, "s", "last time |T_s - final_torque| exceeds 5 % of |peak_torque - final_torque|", settle_time),
-	KEY(osc_freq_hz, "Hz", "dominant frequency of twist after its first peak (spectrum of its rate)", osc_freq_hz),
-	KEY(energy_engine, "J", "engine work", energy_engine),
-	KEY(energy_recovered, "J", "energy into the flywheel while the wheel drives it", energy_recovered),
-	KEY(loss_cvt, "J", "energy lost in the CVT", loss_cvt),
-	KEY(loss_damper, "J", "energy lost in the torsional damper", loss_damper),
+	KEY(peak_torque, "N*m", "largest wheel-shaft torque T_s on the 1 ms grid", "torque", STUDY),
+	KEY(t_peak_torque, "s", "time of peak_torque (first, if repeated)", NULL, STUDY),
+	KEY(peak_twist, "rad", "largest twist on the 1 ms grid", "twist", STUDY),
+	KEY(t_peak_twist, "s", "time of peak_twist", NULL, STUDY),
+	KEY(final_speed_kmh, "km/h", "vehicle velocity at the end", "v_kmh", STUDY),
+	KEY(final_primary_rpm, "rpm", "primary speed at the end", "n_p_rpm", STUDY),
+	KEY(final_torque, "N*m", "T_s at the end", "torque", STUDY),
+	KEY(distance, "m", "distance travelled", "dist", STUDY),
+	KEY(energy_residual, "-", "relative error of the energy balance", NULL, STUDY),
+	{ "steps", "-", "solver steps over all restarts", 1, get_steps, STUDY, NULL },
+	{ "rhs_evals", "-", "right-hand-side evaluations", 1, get_rhs_evals, STUDY, NULL },
+	/* analysis keys (man/cvtbench.1 METRICS): computed when asked */
+	KEY(min_twist, "rad", "smallest twist on the 1 ms grid", "twist", ANALYSIS),
+	KEY(peak_power_wheel, "W", "largest wheel power T_s wv on the 1 ms grid", "power_wheel", ANALYSIS),
+	KEY(t_ramp_end, "s", "end of the last ratio ramp (nan: still moving at the end)", NULL, ANALYSIS),
+	KEY(settle_time, "s", "last time |T_s - final_torque| exceeds 5 % of |peak_torque - final_torque|", NULL, HISTORY),
+	KEY(osc_freq_hz, "Hz", "dominant frequency of twist after its first peak (spectrum of its rate)", NULL, HISTORY),
+	KEY(energy_engine, "J", "engine work", NULL, ANALYSIS),
+	KEY(energy_recovered, "J", "energy into the flywheel while the wheel drives it", NULL, ANALYSIS),
+	KEY(loss_cvt, "J", "energy lost in the CVT", NULL, ANALYSIS),
+	KEY(loss_damper, "J", "energy lost in the torsional damper", NULL, ANALYSIS),
 };
+
+_Static_assert(CVT_SUMMARY_STUDY_KEYS == 11, "doc/MODEL.md lists the study's eleven keys");
 
 #define NKEYS (sizeof keys / sizeof keys[0])
 
@@ -166,17 +186,41 @@ const struct cvt_summary_key *cvt_summary_find(const char *name)
 	return NULL;
 }
 
-size_t cvt_summary_format(const struct cvt_summary *s, char *buf, size_t size)
+int cvt_summary_format_value(const struct cvt_summary_key *key, double v, char *buf, size_t size)
+{
+	if (key->is_count)
+		return snprintf(buf, size, "%ld", (long)v);
+	return snprintf(buf, size, "%.10g", v);
+}
+
+size_t cvt_summary_format_keys(const struct cvt_summary *s, const struct cvt_summary_key *const *ks,
+			       size_t n, char *buf, size_t size)
 {
 	size_t used = 0;
-	for (size_t k = 0; k < NKEYS; k++) {
-		double v = keys[k].get(s);
-		int n = keys[k].is_count ? snprintf(buf + used, size > used ? size - used : 0,
-						    "%s=%ld\n", keys[k].name, (long)v)
-					 : snprintf(buf + used, size > used ? size - used : 0,
-						    "%s=%.10g\n", keys[k].name, v);
-		if (n > 0)
-			used += (size_t)n;
+	for (size_t k = 0; k < n; k++) {
+		char value[64];
+		cvt_summary_format_value(ks[k], ks[k]->get(s), value, sizeof value);
+		int w = snprintf(buf + used, size > used ? size - used : 0, "%s=%s\n", ks[k]->name, value);
+		if (w > 0)
+			used += (size_t)w;
 	}
 	return used;
+}
+
+size_t cvt_summary_format(const struct cvt_summary *s, char *buf, size_t size)
+{
+	const struct cvt_summary_key *all[NKEYS];
+	for (size_t k = 0; k < NKEYS; k++)
+		all[k] = &keys[k];
+	return cvt_summary_format_keys(s, all, NKEYS, buf, size);
+}
+
+void cvt_summary_select(struct cvt_summary *s, const struct cvt_summary_key *const *ks, size_t n)
+{
+	s->analysis = 0;
+	s->no_history = 1;
+	for (size_t k = 0; k < n; k++) {
+		s->analysis |= (ks[k]->flags & CVT_KEY_ANALYSIS) != 0;
+		s->no_history &= !(ks[k]->flags & CVT_KEY_HISTORY);
+	}
 }

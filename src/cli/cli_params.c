@@ -1,9 +1,9 @@
 /* cvtbench params: the parameter table, as text or as the man page's rows. */
-#include <getopt.h>
 #include <stdio.h>
 #include <string.h>
 
 #include "cvtbench/cli/cli.h"
+#include "cvtbench/cli/options.h"
 
 static void print_text(void)
 {
@@ -57,31 +57,23 @@ static void print_man(void)
 
 int cvt_cli_params(int argc, char **argv)
 {
-	static const struct option opts[] = {
-		{ "man", no_argument, NULL, 'm' },
-		{ "help", no_argument, NULL, 'h' },
-		{ NULL, 0, NULL, 0 },
+	static int man;
+	man = 0;
+	static const struct cvt_opt opts[] = {
+		{ "man", 0, CVT_OPT_FLAG, NULL, "the roff rows of the man page's PARAMETERS section", &man, NULL },
+		CVT_OPT_END,
 	};
-	int man = 0, c;
-	opterr = 0;
-	optind = 1;
-	while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
-		switch (c) {
-		case 'm':
-			man = 1;
-			break;
-		case 'h':
-			printf("usage: cvtbench params [--man]\n"
-			       "Lists every parameter: name, default, unit, allowed range, meaning.\n"
-			       "Values are in the units shown; set them with --set NAME=VALUE.\n");
-			return 0;
-		default:
-			return cvt_cli_failf(2, "params: unknown option '%s' (see 'cvtbench params --help')",
-					     argv[optind - 1]);
-		}
-	}
-	if (optind < argc)
-		return cvt_cli_failf(2, "params: unexpected argument '%s'", argv[optind]);
+	static const struct cvt_command_spec spec = {
+		.name = "params",
+		.synopsis = "[--man]",
+		.about = "Lists every parameter: name, default, unit, allowed range, meaning.\n"
+			 "Values are in the units shown; set them with --set NAME=VALUE.",
+		.max_operands = 0,
+	};
+	struct cvt_operands args;
+	int status = cvt_options_parse(&spec, opts, argc, argv, &args);
+	if (status != CVT_OPTIONS_GO)
+		return status;
 	if (man)
 		print_man();
 	else

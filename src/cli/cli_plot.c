@@ -13,22 +13,20 @@
  * the temporary (cvt_outfile_catch_signals).
  */
 #include <errno.h>
-#include <getopt.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
-#include "cvtbench/core/channels.h"
+#include "cvtbench/analysis/summary.h"
 #include "cvtbench/cli/cli.h"
+#include "cvtbench/cli/options.h"
+#include "cvtbench/core/channels.h"
+#include "cvtbench/lang/names.h"
+#include "cvtbench/process/case.h"
 #include "cvtbench/process/outfile.h"
 #include "cvtbench/process/plot.h"
-#include "cvtbench/analysis/summary.h"
-#include "cvtbench/analysis/sweep.h"
 
-#define MAX_SETS 256
 #define MAX_INPUTS 32
 #define MAX_CHANNELS 8
 #define CSV_MAX_BYTES (256L << 20)
@@ -39,6 +37,8 @@ struct table {
 	char **names;
 	size_t ncol, n;
 	double *v;
+	struct cvt_case cs;       /* scenario inputs: the case */
+	int is_case;
 	struct cvt_samples smp;   /* scenario inputs: the storage behind v */
 	char *text;               /* CSV inputs: the file, names point into it */
 };
@@ -51,6 +51,8 @@ static void table_free(struct table *t)
 	} else {
 		cvt_samples_free(&t->smp);
 	}
+	if (t->is_case)
+		cvt_case_free(&t->cs);
 	free(t->names);
 	memset(t, 0, sizeof *t);
 }
@@ -77,10 +79,12 @@ static int no_column(const struct table *t, const char *path, const char *name)
 			used += (size_t)w;
 	}
 	names[n] = NULL;
-	const char *close = cvt_suggest(name, names);
-	if (close)
-		return cvt_cli_failf(2, "'%s' has no column '%s' (did you mean '%s'?)", path, name, close);
-	return cvt_cli_failf(2, "'%s' has no column '%s' (it has: %s)", path, name, list);
+	char lead[CVT_ERROR_MAX / 2], hint[sizeof list + 16];
+	snprintf(lead, sizeof lead, "'%s' has no column", path);
+	snprintf(hint, sizeof hint, "it has: %s", list);
+	struct cvt_error err;
+	cvt_error_unknown_as(&err, lead, name, names, hint);
+	return cvt_cli_fail(CVT_EXIT_USAGE, &err);
 }
 
 /* Unit and scale of a column by its name: channel, summary key, parameter. */
@@ -180,19 +184,19 @@ static int read_csv(struct table *t, const char *path)
 {
 	FILE *fp = fopen(path, "r");
 	if (!fp)
-		return cvt_cli_failf(2, "cannot read '%s': %s", path, strerror(errno));
+		return cvt_cli_failf(CVT_EXIT_USAGE, "cannot read '%s': %s", path, strerror(errno));
 	size_t cap = 65536, len = 0;
 	char *text = malloc(cap);
 	for (;;) {
 		if (!text) {
 			fclose(fp);
-			return cvt_cli_failf(1, "'%s': out of memory", path);
+			return cvt_cli_failf(CVT_EXIT_RUNTIME, "'%s': out of memory", path);
 		}
 		if (len + 1 >= cap) {
 			if (cap >= (size_t)CSV_MAX_BYTES) {
 				free(text);
 				fclose(fp);
-				return cvt_cli_failf(2, "'%s' is larger than %ld MB", path, CSV_MAX_BYTES >> 20);
+				return cvt_cli_failf(CVT_EXIT_USAGE, "'%s' is larger than %ld MB", path, CSV_MAX_BYTES >> 20);
 			}
 			char *bigger = realloc(text, cap * 2);
 			if (!bigger)
@@ -210,23 +214,23 @@ static int read_csv(struct table *t, const char *path)
 	fclose(fp);
 	if (bad) {
 		free(text);
-		return cvt_cli_failf(2, "cannot read '%s'", path);
+		return cvt_cli_failf(CVT_EXIT_USAGE, "cannot read '%s'", path);
 	}
 	text[len] = '\0';
 	if (memchr(text, '\0', len)) {
 		free(text);
-		return cvt_cli_failf(2, "'%s' is not a text file", path);
+		return cvt_cli_failf(CVT_EXIT_USAGE, "'%s' is not a text file", path);
 	}
 	t->text = text;
 	/* lines */
 	char *save = NULL, *line = strtok_r(text, "\n", &save);
 	if (!line)
-		return cvt_cli_failf(2, "'%s' is empty (a CSV file needs a header line)", path);
+		return cvt_cli_failf(CVT_EXIT_USAGE, "'%s' is empty (a CSV file needs a header line)", path);
 	line[strcspn(line, "\r")] = '\0';
 	size_t ncol = split_csv(line, NULL, 0);
 	t->names = malloc(ncol * sizeof *t->names);
 	if (!t->names)
-		return cvt_cli_failf(1, "'%s': out of memory", path);
+		return cvt_cli_failf(CVT_EXIT_RUNTIME, "'%s': out of memory", path);
 	split_csv(line, t->names, ncol);
 	t->ncol = ncol;
 	size_t rows_cap = 1024;
@@ -234,7 +238,7 @@ static int read_csv(struct table *t, const char *path)
 	char **fields = malloc(ncol * sizeof *fields);
 	if (!t->v || !fields) {
 		free(fields);
-		return cvt_cli_failf(1, "'%s': out of memory", path);
+		return cvt_cli_failf(CVT_EXIT_RUNTIME, "'%s': out of memory", path);
 	}
 	while ((line = strtok_r(NULL, "\n", &save))) {
 		line[strcspn(line, "\r")] = '\0';
@@ -244,7 +248,7 @@ static int read_csv(struct table *t, const char *path)
 			double *v = realloc(t->v, 2 * rows_cap * ncol * sizeof *v);
 			if (!v) {
 				free(fields);
-				return cvt_cli_failf(1, "'%s': out of memory", path);
+				return cvt_cli_failf(CVT_EXIT_RUNTIME, "'%s': out of memory", path);
 			}
 			t->v = v;
 			rows_cap *= 2;
@@ -266,21 +270,28 @@ static int read_csv(struct table *t, const char *path)
 	return 0;
 }
 
-static void usage(FILE *out)
-{
-	fprintf(out,
-		"usage: cvtbench plot [INPUT...] --channel CH[,CH...]... [--vs CH] [-o FILE.png|.svg]\n"
-		"                     [--title TEXT] [--xrange LO:HI] [--yrange LO:HI] [--size WxH]\n"
-		"                     [--set NAME=VALUE]... [--every DT]\n"
-		"Draws one figure with gnuplot: one curve per INPUT and channel against --vs\n"
-		"(default t). An INPUT is a scenario (run headless; none: the default case) or\n"
-		"a FILE.csv (columns by header name: sweep, spectrum or run --csv output).\n"
-		"Without -o, a text plot goes to standard output.\n"
-		"  --every DT   sample interval of scenario runs in s (default 0.01)\n"
-		"  --size WxH   pixels (default 900x560), characters without -o (100x30)\n");
-}
+struct plot {
+	struct cvt_sets sets;
+	const char *channels[MAX_CHANNELS];
+	size_t nch;
+	const char *vs, *output;
+	double every;
+	struct cvt_plot pl;
+	/* the columns a scenario run needs: --vs and the channels, once each */
+	const char *need[MAX_CHANNELS + 1];
+	int need_idx[MAX_CHANNELS + 1];
+	size_t nneed;
+	struct table tables[MAX_INPUTS];
+	int ninputs, nt;
+	char **inputs;
+	struct cvt_plot_curve *curves;
+	double **owned;           /* scaled copies, one per curve (or NULL) */
+	char (*titles)[256];
+	size_t ncurves;
+};
 
-static int parse_pair(const char *opt, const char *text, char sep, double *a, double *b)
+static int parse_pair(const char *opt, const char *text, char sep, double *a, double *b,
+		      struct cvt_error *err)
 {
 	char buf[128];
 	const char *mid = strchr(text, sep);
@@ -292,18 +303,59 @@ static int parse_pair(const char *opt, const char *text, char sep, double *a, do
 		goto bad;
 	return 0;
 bad:
-	return cvt_cli_failf(2, "%s '%s' must be LO%cHI with LO < HI", opt, text, sep);
+	return cvt_error_set(err, "%s '%s' must be LO%cHI with LO < HI", opt, text, sep);
 }
 
-static int add_channels(const char **list, size_t *n, char *text)
+static int set_xrange(void *ctx, const char *text, struct cvt_error *err)
 {
-	char *save = NULL;
-	for (char *tok = strtok_r(text, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
-		if (*n == MAX_CHANNELS)
-			return cvt_cli_failf(2, "--channel: more than %d channels", MAX_CHANNELS);
-		list[(*n)++] = tok;
-	}
+	struct cvt_plot *pl = ctx;
+	pl->has_xrange = 1;
+	return parse_pair("--xrange", text, ':', &pl->xmin, &pl->xmax, err);
+}
+
+static int set_yrange(void *ctx, const char *text, struct cvt_error *err)
+{
+	struct cvt_plot *pl = ctx;
+	pl->has_yrange = 1;
+	return parse_pair("--yrange", text, ':', &pl->ymin, &pl->ymax, err);
+}
+
+static int set_size(void *ctx, const char *text, struct cvt_error *err)
+{
+	struct cvt_plot *pl = ctx;
+	char *end;
+	long lw = strtol(text, &end, 10), lh = 0;
+	if (*end == 'x')
+		lh = strtol(end + 1, &end, 10);
+	if (*end || lw < 10 || lw > 10000 || lh < 5 || lh > 10000)
+		return cvt_error_set(err, "--size '%s' must be WxH (10 <= W <= 10000, 5 <= H <= 10000)", text);
+	pl->width = (int)lw;
+	pl->height = (int)lh;
 	return 0;
+}
+
+static int add_channels(void *ctx, const char *text, struct cvt_error *err)
+{
+	struct plot *x = ctx;
+	const char *item = text;
+	for (;;) {
+		const char *end = strchr(item, ',');
+		size_t len = end ? (size_t)(end - item) : strlen(item);
+		if (len) {
+			if (x->nch == MAX_CHANNELS)
+				return cvt_error_set(err, "--channel: more than %d channels", MAX_CHANNELS);
+			/* the names live as long as argv; a copy ends each one */
+			char *name = malloc(len + 1);
+			if (!name)
+				return cvt_error_set(err, "out of memory");
+			memcpy(name, item, len);
+			name[len] = '\0';
+			x->channels[x->nch++] = name;
+		}
+		if (!end)
+			return 0;
+		item = end + 1;
+	}
 }
 
 static int is_csv(const char *path)
@@ -314,271 +366,121 @@ static int is_csv(const char *path)
 
 static int unknown_channel(const char *name, const char *input)
 {
-	const char *close = cvt_suggest(name, cvt_channel_names());
-	if (close)
-		return cvt_cli_failf(2, "%s: unknown channel '%s' (did you mean '%s'?)", input, name, close);
-	return cvt_cli_failf(2, "%s: unknown channel '%s'", input, name);
-}
-
-/* Runs a scenario input, sampling the needed channels. */
-static int load_scenario(struct table *t, const char *path, const char *const *sets,
-			 size_t nsets, double every, const char *const *names, size_t nnames)
-{
-	static int idx[MAX_CHANNELS + 1];
-	for (size_t k = 0; k < nnames; k++) {
-		idx[k] = cvt_channel_find(names[k]);
-		if (idx[k] < 0)
-			return unknown_channel(names[k], path ? path : "plot");
-	}
-	struct cvt_case cs;
-	struct cvt_diags d = { 0 };
-	int bad = cvt_case_load(&cs, path, &d) || cvt_case_check(&cs, sets, nsets, NULL, &d);
-	if (bad) {
-		cvt_diags_sort(&d);
-		cvt_cli_print_diags(&d);
-		cvt_diags_free(&d);
-		cvt_case_free(&cs);
-		return 2;
-	}
-	cvt_diags_free(&d);
-	snprintf(t->label, sizeof t->label, "%s", cs.label);
 	struct cvt_error err;
-	int rc = cvt_case_collect(&cs, sets, nsets, every, idx, nnames, &t->smp, &err);
-	cvt_case_free(&cs);
-	if (rc)
-		return cvt_cli_fail(rc, &err);
-	/* columns: t, then the names */
-	t->ncol = nnames + 1;
-	t->names = malloc(t->ncol * sizeof *t->names);
-	if (!t->names)
-		return cvt_cli_failf(1, "out of memory");
-	t->names[0] = "t";
-	for (size_t k = 0; k < nnames; k++)
-		t->names[k + 1] = (char *)names[k];
-	t->n = t->smp.n;
-	t->v = t->smp.v;
-	return 0;
+	cvt_error_unknown(&err, input, "channel", name, cvt_channel_names(), NULL);
+	return cvt_cli_fail(CVT_EXIT_USAGE, &err);
 }
 
-/*
- * gnuplot exits 0 even when its writes failed (a full disk, a file-size
- * limit): the figure must end as its format ends -- PNG with the IEND
- * chunk, SVG with </svg> -- or it is not committed.
- */
-static int figure_check(FILE *fp, enum cvt_plot_format f, const char *path, struct cvt_error *err)
+static int check_options(struct plot *x)
 {
-	static const unsigned char iend[12] = { 0, 0, 0, 0, 'I', 'E', 'N', 'D', 0xae, 0x42, 0x60, 0x82 };
-	struct stat st;
-	unsigned char tail[64];
-	int fd = fileno(fp);
-	if (fstat(fd, &st))
-		return cvt_error_set(err, "cannot write '%s': %s", path, strerror(errno));
-	if (st.st_size == 0)
-		return cvt_error_set(err, "gnuplot wrote nothing for '%s'", path);
-	size_t n = st.st_size < (off_t)sizeof tail ? (size_t)st.st_size : sizeof tail;
-	ssize_t got = pread(fd, tail, n, st.st_size - (off_t)n);
-	if (got != (ssize_t)n)
-		return cvt_error_set(err, "cannot write '%s': %s", path,
-				     got < 0 ? strerror(errno) : "short read");
-	int whole = 0;
-	if (f == CVT_PLOT_PNG)
-		whole = n >= sizeof iend && !memcmp(tail + n - sizeof iend, iend, sizeof iend);
-	else if (f == CVT_PLOT_SVG)
-		for (size_t k = 0; k + 6 <= n && !whole; k++)
-			whole = !memcmp(tail + k, "</svg>", 6);
-	else
-		whole = 1;
-	if (!whole)
-		return cvt_error_set(err, "cannot write '%s': gnuplot's output is incomplete (%lld bytes; "
-				     "a full disk or a file-size limit?)", path, (long long)st.st_size);
-	return 0;
-}
-
-/* The scratch file into a device or FIFO target. */
-static int copy_stage(FILE *from, FILE *to, const char *path, struct cvt_error *err)
-{
-	char buf[8192];
-	size_t n;
-	rewind(from);
-	errno = 0;
-	while ((n = fread(buf, 1, sizeof buf, from)) > 0)
-		if (fwrite(buf, 1, n, to) != n)
-			return cvt_error_set(err, "cannot write '%s': %s", path, strerror(errno ? errno : EIO));
-	if (ferror(from))
-		return cvt_error_set(err, "cannot write '%s': scratch file: %s", path, strerror(errno ? errno : EIO));
-	if (fflush(to))
-		return cvt_error_set(err, "cannot write '%s': %s", path, strerror(errno ? errno : EIO));
-	return 0;
-}
-
-int cvt_cli_plot(int argc, char **argv)
-{
-	static const struct option opts[] = {
-		{ "channel", required_argument, NULL, 'c' },
-		{ "vs", required_argument, NULL, 'x' },
-		{ "output", required_argument, NULL, 'o' },
-		{ "title", required_argument, NULL, 'T' },
-		{ "xrange", required_argument, NULL, 'X' },
-		{ "yrange", required_argument, NULL, 'Y' },
-		{ "size", required_argument, NULL, 'S' },
-		{ "set", required_argument, NULL, 's' },
-		{ "every", required_argument, NULL, 'e' },
-		{ "help", no_argument, NULL, 'h' },
-		{ NULL, 0, NULL, 0 },
-	};
-	const char *channels[MAX_CHANNELS];
-	size_t nch = 0;
-	const char *sets[MAX_SETS];
-	size_t nsets = 0;
-	const char *vs = "t", *output = NULL;
-	struct cvt_plot pl;
-	memset(&pl, 0, sizeof pl);
-	pl.format = CVT_PLOT_DUMB;
-	double every = 0.01;
 	struct cvt_error err;
-	int c;
-	opterr = 0;
-	optind = 1;
-	while ((c = getopt_long(argc, argv, "ho:", opts, NULL)) != -1) {
-		switch (c) {
-		case 'c':
-			if (add_channels(channels, &nch, optarg))
-				return 2;
-			break;
-		case 'x':
-			vs = optarg;
-			break;
-		case 'o':
-			output = optarg;
-			break;
-		case 'T':
-			pl.title = optarg;
-			break;
-		case 'X':
-			if (parse_pair("--xrange", optarg, ':', &pl.xmin, &pl.xmax))
-				return 2;
-			pl.has_xrange = 1;
-			break;
-		case 'Y':
-			if (parse_pair("--yrange", optarg, ':', &pl.ymin, &pl.ymax))
-				return 2;
-			pl.has_yrange = 1;
-			break;
-		case 'S': {
-			char *end;
-			long lw = strtol(optarg, &end, 10), lh = 0;
-			if (*end == 'x')
-				lh = strtol(end + 1, &end, 10);
-			if (*end || lw < 10 || lw > 10000 || lh < 5 || lh > 10000)
-				return cvt_cli_failf(2, "--size '%s' must be WxH (10 <= W <= 10000, 5 <= H <= 10000)", optarg);
-			pl.width = (int)lw;
-			pl.height = (int)lh;
-			break;
-		}
-		case 's':
-			if (nsets == MAX_SETS)
-				return cvt_cli_failf(2, "plot: more than %d --set options", MAX_SETS);
-			sets[nsets++] = optarg;
-			break;
-		case 'e':
-			if (cvt_parse_number(optarg, &every) || !(every >= 1e-6 && every <= 1e6))
-				return cvt_cli_failf(2, "--every '%s' must be a number of seconds in [1e-06, 1e+06]", optarg);
-			break;
-		case 'h':
-			usage(stdout);
-			return 0;
-		case ':':
-			return cvt_cli_failf(2, "plot: option '%s' needs a value", argv[optind - 1]);
-		default:
-			return cvt_cli_failf(2, "plot: unknown option '%s' (see 'cvtbench plot --help')",
-					     argv[optind - 1]);
-		}
-	}
-	if (nch == 0)
-		return cvt_cli_failf(2, "plot: say what to draw with --channel CH (see 'cvtbench plot --help')");
-	if (output && cvt_plot_format_for(output, &pl.format, &err))
-		return cvt_cli_fail(2, &err);
-	int ninputs = argc - optind;
-	if (ninputs > MAX_INPUTS)
-		return cvt_cli_failf(2, "plot: more than %d inputs", MAX_INPUTS);
-	char exe[4096];
-	if (cvt_plot_find_gnuplot(exe, sizeof exe))
-		return cvt_cli_failf(1, "plot: gnuplot not found on PATH (install gnuplot, e.g. 'apt-get install gnuplot-nox')");
-
-	/* the columns a scenario run needs: --vs and the channels, once each */
-	const char *need[MAX_CHANNELS + 1];
-	size_t nneed = 0;
-	if (strcmp(vs, "t"))
-		need[nneed++] = vs;
-	for (size_t k = 0; k < nch; k++) {
-		int dup = !strcmp(channels[k], "t");
-		for (size_t j = 0; j < nneed; j++)
-			dup |= !strcmp(need[j], channels[k]);
+	if (x->nch == 0)
+		return cvt_cli_failf(CVT_EXIT_USAGE, "plot: say what to draw with --channel CH (see 'cvtbench plot --help')");
+	if (x->output && cvt_plot_format_for(x->output, &x->pl.format, &err))
+		return cvt_cli_fail(CVT_EXIT_USAGE, &err);
+	if (x->ninputs > MAX_INPUTS)
+		return cvt_cli_failf(CVT_EXIT_USAGE, "plot: more than %d inputs", MAX_INPUTS);
+	if (strcmp(x->vs, "t"))
+		x->need[x->nneed++] = x->vs;
+	for (size_t k = 0; k < x->nch; k++) {
+		int dup = !strcmp(x->channels[k], "t");
+		for (size_t j = 0; j < x->nneed; j++)
+			dup |= !strcmp(x->need[j], x->channels[k]);
 		if (!dup)
-			need[nneed++] = channels[k];
+			x->need[x->nneed++] = x->channels[k];
 	}
-	if (strcmp(vs, "t") && cvt_channel_find(vs) < 0 && ninputs == 0)
-		return unknown_channel(vs, "--vs");
+	if (strcmp(x->vs, "t") && cvt_channel_find(x->vs) < 0 && x->ninputs == 0)
+		return unknown_channel(x->vs, "--vs");
+	return CVT_EXIT_OK;
+}
 
-	static struct table tables[MAX_INPUTS];
-	int nt = ninputs ? ninputs : 1;
-	memset(tables, 0, sizeof tables);
-	int status = 0;
-	struct cvt_plot_curve *curves = NULL;
-	double **owned = NULL;      /* scaled copies, one per curve (or NULL) */
-	char (*titles)[256] = NULL;
-	for (int i = 0; i < nt && !status; i++) {
-		const char *path = ninputs ? argv[optind + i] : NULL;
-		struct table *t = &tables[i];
+/* Reads the CSV inputs and prepares the scenario inputs' cases; every
+ * input is checked before anything runs. */
+static int prepare_inputs(struct plot *x)
+{
+	for (int i = 0; i < x->nt; i++) {
+		const char *path = x->ninputs ? x->inputs[i] : NULL;
+		struct table *t = &x->tables[i];
 		if (path && is_csv(path)) {
-			status = read_csv(t, path);
+			int status = read_csv(t, path);
 			if (status)
-				break;
+				return status;
 			const char *base = strrchr(path, '/');
 			base = base ? base + 1 : path;
 			snprintf(t->label, sizeof t->label, "%.*s", (int)(strlen(base) - 4), base);
-		} else {
-			status = load_scenario(t, path, sets, nsets, every, need, nneed);
+			continue;
 		}
+		for (size_t k = 0; k < x->nneed; k++) {
+			x->need_idx[k] = cvt_channel_find(x->need[k]);
+			if (x->need_idx[k] < 0)
+				return unknown_channel(x->need[k], path ? path : "plot");
+		}
+		t->is_case = 1;
+		int status = cvt_cli_prepare(&t->cs, path, NULL, &x->sets, 0);
+		if (status)
+			return status;
+		snprintf(t->label, sizeof t->label, "%s", t->cs.label);
 	}
-	if (status)
-		goto out;
+	return CVT_EXIT_OK;
+}
 
-	size_t ncurves = (size_t)nt * nch;
-	curves = calloc(ncurves, sizeof *curves);
-	owned = calloc(ncurves, sizeof *owned);
-	titles = calloc(ncurves, sizeof *titles);
-	if (!curves || !owned || !titles) {
-		status = cvt_cli_failf(1, "out of memory");
-		goto out;
+/* Runs the scenario inputs, sampling the needed channels. */
+static int run_inputs(struct plot *x)
+{
+	for (int i = 0; i < x->nt; i++) {
+		struct table *t = &x->tables[i];
+		if (!t->is_case)
+			continue;
+		struct cvt_error err;
+		int rc = cvt_case_collect(&t->cs, x->sets.v, x->sets.n, x->every, x->need_idx, x->nneed,
+					  &t->smp, &err);
+		if (rc)
+			return cvt_cli_fail(cvt_cli_case_status(rc), &err);
+		/* columns: t, then the names */
+		t->ncol = x->nneed + 1;
+		t->names = malloc(t->ncol * sizeof *t->names);
+		if (!t->names)
+			return cvt_cli_failf(CVT_EXIT_RUNTIME, "out of memory");
+		t->names[0] = "t";
+		for (size_t k = 0; k < x->nneed; k++)
+			t->names[k + 1] = (char *)x->need[k];
+		t->n = t->smp.n;
+		t->v = t->smp.v;
 	}
-	size_t kc = 0;
-	for (int i = 0; i < nt; i++) {
-		struct table *t = &tables[i];
-		long xc = table_col(t, vs);
-		if (xc < 0) {
-			status = no_column(t, ninputs ? argv[optind + i] : t->label, vs);
-			goto out;
-		}
+	return CVT_EXIT_OK;
+}
+
+/* One curve per input and channel, in display units. */
+static int make_curves(struct plot *x)
+{
+	size_t ncurves = (size_t)x->nt * x->nch;
+	x->curves = calloc(ncurves, sizeof *x->curves);
+	x->owned = calloc(ncurves, sizeof *x->owned);
+	x->titles = calloc(ncurves, sizeof *x->titles);
+	if (!x->curves || !x->owned || !x->titles)
+		return cvt_cli_failf(CVT_EXIT_RUNTIME, "out of memory");
+	for (int i = 0; i < x->nt; i++) {
+		struct table *t = &x->tables[i];
+		const char *name = x->ninputs ? x->inputs[i] : t->label;
+		long xc = table_col(t, x->vs);
+		if (xc < 0)
+			return no_column(t, name, x->vs);
 		double xs;
-		unit_of(vs, &xs);
-		for (size_t k = 0; k < nch; k++) {
-			long yc = table_col(t, channels[k]);
-			if (yc < 0) {
-				status = no_column(t, ninputs ? argv[optind + i] : t->label, channels[k]);
-				goto out;
-			}
+		unit_of(x->vs, &xs);
+		for (size_t k = 0; k < x->nch; k++) {
+			long yc = table_col(t, x->channels[k]);
+			if (yc < 0)
+				return no_column(t, name, x->channels[k]);
 			double ys;
-			unit_of(channels[k], &ys);
-			struct cvt_plot_curve *cv = &curves[kc];
+			unit_of(x->channels[k], &ys);
+			size_t kc = x->ncurves++;
+			struct cvt_plot_curve *cv = &x->curves[kc];
 			if (ys != 1 || xs != 1) {
 				/* display units (mm, kW): a scaled copy of the two columns */
 				double *sc = malloc((2 * t->n + 1) * sizeof *sc);
-				if (!sc) {
-					status = cvt_cli_failf(1, "out of memory");
-					goto out;
-				}
-				owned[kc] = sc;
+				if (!sc)
+					return cvt_cli_failf(CVT_EXIT_RUNTIME, "out of memory");
+				x->owned[kc] = sc;
 				for (size_t r = 0; r < t->n; r++) {
 					sc[2 * r] = t->v[r * t->ncol + (size_t)xc] * xs;
 					sc[2 * r + 1] = t->v[r * t->ncol + (size_t)yc] * ys;
@@ -592,77 +494,115 @@ int cvt_cli_plot(int argc, char **argv)
 				cv->stride = t->ncol;
 			}
 			cv->n = t->n;
-			if (nt > 1 && nch > 1)
-				snprintf(titles[kc], sizeof titles[kc], "%.127s %.100s", t->label, channels[k]);
-			else if (nt > 1 || nch == 1)
-				snprintf(titles[kc], sizeof titles[kc], "%.127s", t->label);
+			if (x->nt > 1 && x->nch > 1)
+				snprintf(x->titles[kc], sizeof x->titles[kc], "%.127s %.100s", t->label, x->channels[k]);
+			else if (x->nt > 1 || x->nch == 1)
+				snprintf(x->titles[kc], sizeof x->titles[kc], "%.127s", t->label);
 			else
-				snprintf(titles[kc], sizeof titles[kc], "%.200s", channels[k]);
-			cv->title = titles[kc];
-			kc++;
+				snprintf(x->titles[kc], sizeof x->titles[kc], "%.200s", x->channels[k]);
+			cv->title = x->titles[kc];
 		}
 	}
-	pl.curves = curves;
-	pl.ncurves = kc;
-	char xlabel[256], ylabel[512];
-	axis_label(xlabel, sizeof xlabel, &vs, 1);
-	axis_label(ylabel, sizeof ylabel, channels, nch);
-	pl.xlabel = xlabel;
-	pl.ylabel = ylabel;
+	return CVT_EXIT_OK;
+}
 
+static int draw(struct plot *x)
+{
+	struct cvt_error err;
+	char xlabel[256], ylabel[512];
+	x->pl.curves = x->curves;
+	x->pl.ncurves = x->ncurves;
+	axis_label(xlabel, sizeof xlabel, &x->vs, 1);
+	axis_label(ylabel, sizeof ylabel, x->channels, x->nch);
+	x->pl.xlabel = xlabel;
+	x->pl.ylabel = ylabel;
 	size_t len;
-	char *script = cvt_plot_script(&pl, &len, &err);
-	if (!script) {
-		status = cvt_cli_fail(1, &err);
-		goto out;
-	}
+	char *script = cvt_plot_script(&x->pl, &len, &err);
+	if (!script)
+		return cvt_cli_fail(CVT_EXIT_RUNTIME, &err);
+	int status = CVT_EXIT_OK, not_created;
 	if (getenv("CVTBENCH_PLOT_SCRIPT")) {
 		/* for tests and debugging: the script instead of the figure */
 		fwrite(script, 1, len, stdout);
-		free(script);
-		goto out;
-	}
-	if (output) {
-		cvt_outfile_catch_signals("plot", output);
-		struct cvt_outfile of;
-		if (cvt_outfile_open(&of, output, &err)) {
-			free(script);
-			status = cvt_cli_fail(2, &err);
-			goto out;
-		}
-		fflush(of.fp);
-		/* gnuplot writes a regular file (our temporary; for a device or
-		 * FIFO target a scratch file, copied over by us), so that its
-		 * output can be checked whole and a write error is ours to see */
-		FILE *stage = of.tmp ? of.fp : tmpfile();
-		int own_stage = stage && stage != of.fp;
-		if (!stage) {
-			cvt_outfile_abort(&of);
-			status = cvt_cli_failf(1, "cannot write '%s': no scratch file: %s", output, strerror(errno));
-		} else if (cvt_plot_run(script, len, fileno(stage), &err)) {
-			cvt_outfile_abort(&of);
-			status = cvt_cli_fail(1, &err);
-		} else if (figure_check(stage, pl.format, output, &err) ||
-			   (own_stage && copy_stage(stage, of.fp, output, &err))) {
-			cvt_outfile_abort(&of);
-			status = cvt_cli_fail(1, &err);
-		} else if (cvt_outfile_commit(&of, &err)) {
-			status = cvt_cli_fail(1, &err);
-		}
-		if (own_stage)
-			fclose(stage);
+	} else if (x->output) {
+		cvt_outfile_catch_signals("plot", x->output);
+		if (cvt_plot_write(script, len, x->pl.format, x->output, &not_created, &err))
+			status = cvt_cli_fail(not_created ? CVT_EXIT_USAGE : CVT_EXIT_RUNTIME, &err);
 	} else if (cvt_plot_run(script, len, 1, &err)) {
-		status = cvt_cli_fail(1, &err);
+		status = cvt_cli_fail(CVT_EXIT_RUNTIME, &err);
 	}
 	free(script);
-out:
-	if (owned)
-		for (size_t k = 0; k < ncurves; k++)
-			free(owned[k]);
-	free(owned);
-	free(curves);
-	free(titles);
-	for (int i = 0; i < nt; i++)
-		table_free(&tables[i]);
+	return status;
+}
+
+static void plot_free(struct plot *x)
+{
+	if (x->owned)
+		for (size_t k = 0; k < x->ncurves; k++)
+			free(x->owned[k]);
+	free(x->owned);
+	free(x->curves);
+	free(x->titles);
+	for (int i = 0; i < x->nt; i++)
+		table_free(&x->tables[i]);
+	for (size_t k = 0; k < x->nch; k++)
+		free((char *)x->channels[k]);
+}
+
+static const struct cvt_command_spec spec = {
+	.name = "plot",
+	.synopsis = "[INPUT...] --channel CH[,CH...]... [--vs CH] [-o FILE.png|.svg]\n"
+		    "[--title TEXT] [--xrange LO:HI] [--yrange LO:HI] [--size WxH]\n"
+		    "[--set NAME=VALUE]... [--every DT]",
+	.about = "Draws one figure with gnuplot: one curve per INPUT and channel against --vs\n"
+		 "(default t). An INPUT is a scenario (run headless; none: the default case) or\n"
+		 "a FILE.csv (columns by header name: sweep, spectrum or run --csv output).\n"
+		 "Without -o, a text plot goes to standard output.",
+	.operand = "input",
+	.max_operands = -1,
+};
+
+int cvt_cli_plot(int argc, char **argv)
+{
+	static struct plot x;
+	memset(&x, 0, sizeof x);
+	x.vs = "t";
+	x.every = 0.01;
+	x.pl.format = CVT_PLOT_DUMB;
+	const struct cvt_opt opts[] = {
+		{ "channel", 0, CVT_OPT_CALL, "CH[,CH...]", "channels or CSV columns to draw; repeatable", &x, add_channels },
+		{ "vs", 0, CVT_OPT_STRING, "CH", "the x axis (default t)", &x.vs, NULL },
+		{ "output", 'o', CVT_OPT_STRING, "FILE", "a .png or .svg figure (default: text on stdout)", &x.output, NULL },
+		{ "title", 0, CVT_OPT_STRING, "TEXT", "the figure's title", &x.pl.title, NULL },
+		{ "xrange", 0, CVT_OPT_CALL, "LO:HI", "x axis range", &x.pl, set_xrange },
+		{ "yrange", 0, CVT_OPT_CALL, "LO:HI", "y axis range", &x.pl, set_yrange },
+		{ "size", 0, CVT_OPT_CALL, "WxH", "pixels (default 900x560), characters without -o (100x30)", &x.pl, set_size },
+		{ "set", 0, CVT_OPT_SET, "NAME=VALUE", "a parameter of every scenario input; repeatable", &x.sets, NULL },
+		{ "every", 0, CVT_OPT_EVERY, "DT", "sample interval of scenario runs in s (default 0.01)", &x.every, NULL },
+		CVT_OPT_END,
+	};
+	struct cvt_operands args;
+	int status = cvt_options_parse(&spec, opts, argc, argv, &args);
+	if (status != CVT_OPTIONS_GO) {
+		plot_free(&x);
+		return status;
+	}
+	x.inputs = args.v;
+	x.ninputs = args.n;
+	x.nt = args.n > MAX_INPUTS ? 0 : args.n ? args.n : 1;
+	char exe[4096];
+	status = check_options(&x);
+	if (!status)
+		status = prepare_inputs(&x);
+	if (!status && cvt_plot_find_gnuplot(exe, sizeof exe))
+		status = cvt_cli_failf(CVT_EXIT_RUNTIME, "plot: gnuplot not found on PATH (install gnuplot, "
+				       "e.g. 'apt-get install gnuplot-nox')");
+	if (!status)
+		status = run_inputs(&x);
+	if (!status)
+		status = make_curves(&x);
+	if (!status)
+		status = draw(&x);
+	plot_free(&x);
 	return status;
 }

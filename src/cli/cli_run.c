@@ -1,5 +1,5 @@
 /*
- * cvtbench run: one headless run, CSV and/or summary.
+ * cvtbench run: one headless run, CSV and/or summary and/or text charts.
  *
  * Everything is parsed and validated before the run starts, and the CSV goes
  * to a temporary file renamed into place at the end: bad input or a failed
@@ -14,276 +14,205 @@
  * 129 to the shell): cvt_outfile_catch_signals.
  */
 #include <errno.h>
-#include <getopt.h>
-#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "cvtbench/core/channels.h"
-#include "cvtbench/cli/cli.h"
-#include "cvtbench/process/outfile.h"
-#include "cvtbench/process/plot.h"
-#include "cvtbench/lang/scenario.h"
-#include "cvtbench/core/sim.h"
 #include "cvtbench/analysis/summary.h"
-
-#define MAX_SETS 256
-
-struct csv_sink {
-	FILE *fp;
-	int error;       /* errno of the first failed write, 0 if none */
-	double last_t;   /* time of the last row, -1 before the first */
-	const struct cvt_channel_info *channels;
-	size_t nchannels;
-};
-
-/* One row of every channel; %.10g round-trips the checks, and is the slow
- * part of a CSV run, so rows are built in a buffer and written once. */
-static void csv_row(void *ctx, const struct cvt_point *pt)
-{
-	struct csv_sink *sink = ctx;
-	char row[1024];
-	size_t used = 0;
-	for (size_t k = 0; k < sink->nchannels; k++) {
-		int n = snprintf(row + used, sizeof row - used, "%s%.10g", k ? "," : "",
-				 sink->channels[k].get(pt));
-		if (n > 0 && (size_t)n < sizeof row - used)
-			used += (size_t)n;
-	}
-	row[used++] = '\n';
-	if (fwrite(row, 1, used, sink->fp) != used && !sink->error)
-		sink->error = errno ? errno : EIO;
-	sink->last_t = pt->t;
-}
-
-static void csv_header(struct csv_sink *sink)
-{
-	for (size_t k = 0; k < sink->nchannels; k++)
-		fprintf(sink->fp, "%s%s", k ? "," : "", sink->channels[k].name);
-	fputc('\n', sink->fp);
-}
+#include "cvtbench/cli/cli.h"
+#include "cvtbench/cli/options.h"
+#include "cvtbench/cli/summary_keys.h"
+#include "cvtbench/core/channels.h"
+#include "cvtbench/core/sim.h"
+#include "cvtbench/process/case.h"
+#include "cvtbench/process/csv.h"
+#include "cvtbench/process/outfile.h"
+#include "cvtbench/render/text_chart.h"
 
 /* How far a run goes between checks of the CSV stream: a write failure
  * stops a long run early. Runs up to this long advance in one call, as
  * before (the solver's step budget is per call). */
 #define CHECK_EVERY 100.0 /* s simulated */
 
-static int csv_failed(const struct csv_sink *sink, const char *path, struct cvt_error *err)
-{
-	if (!sink->fp || (!sink->error && !ferror(sink->fp)))
-		return 0;
-	const char *why = strerror(sink->error ? sink->error : EIO);
-	if (!strcmp(path, "-"))
-		return cvt_error_set(err, "cannot write standard output: %s", why);
-	return cvt_error_set(err, "cannot write '%s': %s", path, why);
-}
-
-static void usage(FILE *out)
-{
-	fprintf(out,
-		"usage: cvtbench run [SCENARIO] [--set NAME=VALUE]... [--csv FILE|-] [--every DT] [--summary]\n"
-		"Runs the study's default case (or SCENARIO) headless.\n"
-		"  SCENARIO          a scenario file, cvtbench-scenario(5); '-' reads stdin\n"
-		"  --set NAME=VALUE  set a parameter (see 'cvtbench params'); repeatable\n"
-		"  --csv FILE|-      write every channel as CSV, one row per sample\n"
-		"  --every DT        sample interval in s for --csv (default 0.01)\n"
-		"  --summary         print the summary keys, one key=value a line\n"
-		"                    (to stderr when the CSV goes to stdout)\n"
-		"  --chart CH[,CH]   print a text chart of each channel after the run\n"
-		"  --size WxH        size of each chart in cells (default 100x20)\n"
-		"Without --csv, --summary or --chart, --summary is implied.\n");
-}
-
-int cvt_cli_run(int argc, char **argv)
-{
-	static const struct option opts[] = {
-		{ "set", required_argument, NULL, 's' },
-		{ "csv", required_argument, NULL, 'c' },
-		{ "every", required_argument, NULL, 'e' },
-		{ "summary", no_argument, NULL, 'S' },
-		{ "chart", required_argument, NULL, 'C' },
-		{ "size", required_argument, NULL, 'Z' },
-		{ "help", no_argument, NULL, 'h' },
-		{ NULL, 0, NULL, 0 },
-	};
-	const char *sets[MAX_SETS];
-	int nsets = 0, want_summary = 0;
-	const char *csv_path = NULL, *every_text = NULL;
-	const char *chart_list = NULL, *chart_size = NULL;
-	struct cvt_error err;
-	int c;
-	opterr = 0;
-	optind = 1;
-	while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
-		switch (c) {
-		case 's':
-			if (nsets == MAX_SETS)
-				return cvt_cli_failf(2, "run: more than %d --set options", MAX_SETS);
-			sets[nsets++] = optarg;
-			break;
-		case 'c':
-			csv_path = optarg;
-			break;
-		case 'e':
-			every_text = optarg;
-			break;
-		case 'S':
-			want_summary = 1;
-			break;
-		case 'C':
-			chart_list = optarg;
-			break;
-		case 'Z':
-			chart_size = optarg;
-			break;
-		case 'h':
-			usage(stdout);
-			return 0;
-		case ':':
-			return cvt_cli_failf(2, "run: option '%s' needs a value", argv[optind - 1]);
-		default:
-			return cvt_cli_failf(2, "run: unknown option '%s' (see 'cvtbench run --help')",
-					     argv[optind - 1]);
-		}
-	}
-	const char *scenario_path = optind < argc ? argv[optind++] : NULL;
-	if (optind < argc)
-		return cvt_cli_failf(2, "run: unexpected argument '%s' (one scenario at a time)",
-				     argv[optind]);
-	if (!csv_path && !chart_list)
-		want_summary = 1;
-	struct cvt_text_chart chart = { 0 };
-	if (chart_size && !chart_list)
-		return cvt_cli_failf(2, "run: --size goes with --chart");
-	if (chart_list && cvt_text_chart_init(&chart, chart_list, chart_size, &err))
-		return cvt_cli_fail(2, &err);
-
-	struct cvt_params p;
-	cvt_params_default(&p);
-	int bad = 0;
-	for (int k = 0; !scenario_path && k < nsets; k++) {
-		if (cvt_param_assign(&p, sets[k], &err)) {
-			cvt_cli_failf(2, "--set %s: %s", sets[k], err.msg);
-			bad = 1;
-		}
-	}
-	if (bad)
-		return 2;
-	if (cvt_params_validate(&p, &err))
-		return cvt_cli_fail(2, &err);
-	double every = 0.01;
-	if (every_text && (cvt_parse_number(every_text, &every) || !(every >= 1e-6 && every <= 1e6)))
-		return cvt_cli_failf(2, "--every '%s' must be a number of seconds in [1e-06, 1e+06]", every_text);
-	/* a scenario: its time-0 commands, then the --set overrides, give p */
-	struct cvt_scenario scenario = { 0 };
-	if (scenario_path) {
-		struct cvt_diags diags = { 0 };
-		cvt_scenario_load_file(&scenario, scenario_path, &diags);
-		cvt_scenario_validate(&scenario, NULL, sets, (size_t)nsets, &p, &diags);
-		int invalid = diags.n || diags.truncated;
-		cvt_diags_sort(&diags);
-		cvt_cli_print_diags(&diags);
-		cvt_diags_free(&diags);
-		if (invalid) {
-			cvt_scenario_free(&scenario);
-			return 2;
-		}
-	}
-
+struct run {
+	struct cvt_sets sets;
+	const char *csv_path, *chart_list, *chart_size;
+	double every;
+	struct cvt_key_list keys;   /* --summary[=all], --metric */
+	struct cvt_text_chart chart;
+	struct cvt_case cs;
 	struct cvt_sim *sim;
-	if (cvt_sim_create(&sim, &p, &err)) {
-		cvt_scenario_free(&scenario);
-		return cvt_cli_fail(2, &err);
-	}
 	struct cvt_summary summary;
-	cvt_summary_init(&summary);
-	struct cvt_outfile out = { 0 };
-	struct csv_sink sink = { 0 };
-	int status = 0;
-	if (want_summary && cvt_summary_attach(&summary, sim, &err)) {
-		status = cvt_cli_fail(1, &err);
-		goto done;
+	struct cvt_outfile out;
+	struct cvt_csv row;
+	const struct cvt_channel_info *channels;
+	size_t nchannels;
+	int csv_errno;              /* of the first failed CSV write */
+	double last_t;              /* time of the last CSV row */
+};
+
+static void csv_row(void *ctx, const struct cvt_point *pt)
+{
+	struct run *r = ctx;
+	int e = cvt_csv_write_point(&r->row, r->out.fp, pt, r->channels, r->nchannels);
+	if (e && !r->csv_errno)
+		r->csv_errno = e;
+	r->last_t = pt->t;
+}
+
+static int csv_failed(const struct run *r, struct cvt_error *err)
+{
+	if (!r->csv_path || (!r->csv_errno && !ferror(r->out.fp)))
+		return 0;
+	const char *why = strerror(r->csv_errno ? r->csv_errno : EIO);
+	if (!strcmp(r->csv_path, "-"))
+		return cvt_error_set(err, "cannot write standard output: %s", why);
+	return cvt_error_set(err, "cannot write '%s': %s", r->csv_path, why);
+}
+
+/* Options that need each other, the chart's channels. */
+static int check_options(struct run *r)
+{
+	struct cvt_error err;
+	if (!r->csv_path && !r->chart_list && !r->keys.n)
+		cvt_key_list_summary(&r->keys, NULL, NULL);
+	if (r->chart_size && !r->chart_list)
+		return cvt_cli_failf(CVT_EXIT_USAGE, "run: --size goes with --chart");
+	if (r->chart_list && cvt_text_chart_init(&r->chart, r->chart_list, r->chart_size, &err))
+		return cvt_cli_fail(CVT_EXIT_USAGE, &err);
+	return CVT_EXIT_OK;
+}
+
+/* The sim with its samplers: summary, chart, CSV. */
+static int attach(struct run *r)
+{
+	struct cvt_error err;
+	if (cvt_case_make_sim(&r->cs, &r->sim, &err))
+		return cvt_cli_fail(CVT_EXIT_USAGE, &err);
+	if (r->keys.n) {
+		cvt_summary_select(&r->summary, r->keys.v, r->keys.n);
+		if (cvt_summary_attach(&r->summary, r->sim, &err))
+			return cvt_cli_fail(CVT_EXIT_RUNTIME, &err);
 	}
-	if (chart_list && cvt_text_chart_attach(&chart, sim, p.t_end, &err)) {
-		status = cvt_cli_fail(1, &err);
-		goto done;
+	if (r->chart_list && cvt_text_chart_attach(&r->chart, r->sim, r->cs.start.t_end, &err))
+		return cvt_cli_fail(CVT_EXIT_RUNTIME, &err);
+	if (!r->csv_path)
+		return CVT_EXIT_OK;
+	if (strcmp(r->csv_path, "-"))
+		cvt_outfile_catch_signals("run", r->csv_path);
+	if (cvt_outfile_open(&r->out, r->csv_path, &err))
+		return cvt_cli_fail(CVT_EXIT_USAGE, &err);
+	r->channels = cvt_channel_table(&r->nchannels);
+	r->last_t = -1;
+	r->csv_errno = cvt_csv_write_header(r->out.fp, r->channels, r->nchannels);
+	if (cvt_sim_add_sampler(r->sim, r->every, 1, csv_row, r, &err)) {
+		cvt_outfile_abort(&r->out);
+		return cvt_cli_fail(CVT_EXIT_USAGE, &err);
 	}
-	if (csv_path) {
-		if (strcmp(csv_path, "-"))
-			cvt_outfile_catch_signals("run", csv_path);
-		if (cvt_outfile_open(&out, csv_path, &err)) {
-			status = cvt_cli_fail(2, &err);
-			goto done;
-		}
-		sink.fp = out.fp;
-		sink.last_t = -1;
-		sink.channels = cvt_channel_table(&sink.nchannels);
-		csv_header(&sink);
-		if (cvt_sim_add_sampler(sim, every, 1, csv_row, &sink, &err)) {
-			cvt_outfile_abort(&out);
-			status = cvt_cli_fail(2, &err);
-			goto done;
-		}
-	}
+	return CVT_EXIT_OK;
+}
+
+static int simulate(struct run *r)
+{
+	struct cvt_error err;
 	struct cvt_player player;
-	int failed = scenario_path && cvt_player_start(&player, &scenario, sim, NULL, NULL, &err);
+	double t_end = r->cs.start.t_end;
+	int failed = cvt_player_start(&player, &r->cs.sc, r->sim, NULL, NULL, &err);
 	/* without stop_exactly, intermediate targets do not change the steps */
-	for (double t = CHECK_EVERY; !failed && t < p.t_end; t += CHECK_EVERY) {
-		failed = (scenario_path ? cvt_player_advance(&player, t, 0, &err)
-					: cvt_sim_advance(sim, t, 0, &err)) ||
-			 csv_failed(&sink, csv_path, &err);
-	}
+	for (double t = CHECK_EVERY; !failed && t < t_end; t += CHECK_EVERY)
+		failed = cvt_player_advance(&player, t, 0, &err) || csv_failed(r, &err);
 	if (!failed)
-		failed = scenario_path ? cvt_player_run(&player, &err) : cvt_sim_advance(sim, p.t_end, 1, &err);
-	if (failed) {
-		if (csv_path)
-			cvt_outfile_abort(&out);
-		status = cvt_cli_fail(1, &err);
-		goto done;
-	}
-	if (!scenario_path)
-		cvt_sim_flush(sim);
-	if (csv_path && sink.last_t < p.t_end) {
+		failed = cvt_player_run(&player, &err);
+	if (!failed && r->csv_path && r->last_t < t_end) {
 		/* t_end off the --every grid: the last row is the end state anyway */
 		struct cvt_point end;
-		cvt_sim_point(sim, &end);
-		csv_row(&sink, &end);
+		cvt_sim_point(r->sim, &end);
+		csv_row(r, &end);
 	}
-	if (csv_path && csv_failed(&sink, csv_path, &err)) {
-		cvt_outfile_abort(&out);
-		status = cvt_cli_fail(1, &err);
-		goto done;
-	}
-	if (csv_path && cvt_outfile_commit(&out, &err)) {
-		status = cvt_cli_fail(1, &err);
-		goto done;
-	}
-	if (want_summary) {
+	if (!failed)
+		failed = csv_failed(r, &err);
+	if (failed && r->csv_path)
+		cvt_outfile_abort(&r->out);
+	else if (!failed && r->csv_path)
+		failed = cvt_outfile_commit(&r->out, &err);
+	return failed ? cvt_cli_fail(CVT_EXIT_RUNTIME, &err) : CVT_EXIT_OK;
+}
+
+static int report(struct run *r)
+{
+	struct cvt_error err;
+	int status = CVT_EXIT_OK;
+	if (r->keys.n) {
 		char text[4096];
-		cvt_summary_finish(&summary, sim);
-		cvt_summary_format(&summary, text, sizeof text);
+		cvt_summary_finish(&r->summary, r->sim);
+		cvt_summary_format_keys(&r->summary, r->keys.v, r->keys.n, text, sizeof text);
 		/* with the CSV on stdout the summary goes to stderr, so the CSV
 		 * stays parseable */
-		FILE *to = csv_path && !strcmp(csv_path, "-") ? stderr : stdout;
+		FILE *to = r->csv_path && !strcmp(r->csv_path, "-") ? stderr : stdout;
 		errno = 0;
 		fputs(text, to);
 		if (fflush(to) || ferror(to))
-			status = cvt_cli_failf(1, "cannot write %s: %s", to == stdout ? "standard output" : "standard error",
+			status = cvt_cli_failf(CVT_EXIT_RUNTIME, "cannot write %s: %s",
+					       to == stdout ? "standard output" : "standard error",
 					       strerror(errno ? errno : EIO));
 	}
-	if (chart_list) {
-		char *text = cvt_text_chart_render(&chart, cvt_sim_time(sim), &err);
+	if (r->chart_list) {
+		char *text = cvt_text_chart_render(&r->chart, cvt_sim_time(r->sim), &err);
 		if (!text)
-			status = cvt_cli_fail(1, &err);
+			status = cvt_cli_fail(CVT_EXIT_RUNTIME, &err);
 		else if ((errno = 0, fputs(text, stdout)), cvt_cli_flush_stdout())
-			status = 1;
+			status = CVT_EXIT_RUNTIME;
 		free(text);
 	}
-done:
-	cvt_summary_release(&summary);
-	cvt_text_chart_free(&chart);
-	cvt_sim_free(sim);
-	cvt_scenario_free(&scenario);
+	return status;
+}
+
+static const struct cvt_command_spec spec = {
+	.name = "run",
+	.synopsis = "[SCENARIO] [--set NAME=VALUE]... [--csv FILE|-] [--every DT]\n"
+		    "[--summary[=all]] [--metric KEY,...] [--chart CH[,CH]] [--size WxH]",
+	.about = "Runs the study's default case (or SCENARIO, a cvtbench-scenario(5) file;\n"
+		 "'-' reads stdin) headless.",
+	.notes = "Without --csv, --summary, --metric or --chart, --summary is implied.",
+	.operand = "scenario",
+	.max_operands = 1,
+};
+
+int cvt_cli_run(int argc, char **argv)
+{
+	static struct run r;
+	memset(&r, 0, sizeof r);
+	r.every = 0.01;
+	cvt_summary_init(&r.summary);
+	const struct cvt_opt opts[] = {
+		{ "set", 0, CVT_OPT_SET, "NAME=VALUE", "set a parameter (see 'cvtbench params'); repeatable", &r.sets, NULL },
+		{ "csv", 0, CVT_OPT_STRING, "FILE|-", "write every channel as CSV, one row per sample", &r.csv_path, NULL },
+		{ "every", 0, CVT_OPT_EVERY, "DT", "sample interval in s for --csv (default 0.01)", &r.every, NULL },
+		{ "summary", 0, CVT_OPT_MAYBE, "all", "print the study's summary keys, one key=value a line\n"
+		  "(=all: the analysis metrics too; to stderr when the CSV goes to stdout)", &r.keys, cvt_key_list_summary },
+		{ "metric", 0, CVT_OPT_CALL, "KEY[,KEY...]", "print these summary keys (analysis metrics included)", &r.keys, cvt_key_list_add },
+		{ "chart", 0, CVT_OPT_STRING, "CH[,CH]", "print a text chart of each channel after the run", &r.chart_list, NULL },
+		{ "size", 0, CVT_OPT_STRING, "WxH", "size of each chart in cells (default 100x20)", &r.chart_size, NULL },
+		CVT_OPT_END,
+	};
+	struct cvt_operands args;
+	int status = cvt_options_parse(&spec, opts, argc, argv, &args);
+	if (status != CVT_OPTIONS_GO)
+		return status;
+	status = check_options(&r);
+	if (!status)
+		status = cvt_cli_prepare(&r.cs, args.n ? args.v[0] : NULL, NULL, &r.sets, 0);
+	if (!status)
+		status = attach(&r);
+	if (!status)
+		status = simulate(&r);
+	if (!status)
+		status = report(&r);
+	cvt_summary_release(&r.summary);
+	cvt_text_chart_free(&r.chart);
+	cvt_csv_free(&r.row);
+	if (r.sim)
+		cvt_sim_free(r.sim);
+	cvt_case_free(&r.cs);
 	return status;
 }

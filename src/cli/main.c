@@ -1,13 +1,16 @@
 /*
  * cvtbench: the command-line front end. Dispatches to one function per
  * subcommand; each lives in src/cli/cli_NAME.c and takes (argc, argv) with
- * argv[0] the subcommand name. Exit status: 0 ok, 1 runtime failure,
- * 2 bad input.
+ * argv[0] the subcommand name. Without a subcommand the words go to the
+ * workbench: `cvtbench`, `cvtbench --ascii`, `cvtbench FILE.scn`. Exit
+ * status: CVT_EXIT_* (cli.h).
  */
 #include <stdio.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "cvtbench/cli/cli.h"
+#include "cvtbench/lang/names.h"
 
 static const struct cvt_subcommand subcommands[] = {
 	{ "run", cvt_cli_run, "run a scenario or the default case headless" },
@@ -26,10 +29,19 @@ static const struct cvt_subcommand subcommands[] = {
 static void usage(FILE *out)
 {
 	fprintf(out, "usage: cvtbench [COMMAND] [ARGS]\n"
+		     "       cvtbench [WORKBENCH OPTIONS] [SCENARIO]   (see 'cvtbench tui --help')\n"
 		     "       cvtbench --help | --version\n\ncommands:\n");
 	for (size_t k = 0; k < NSUB; k++)
 		fprintf(out, "  %-10s %s\n", subcommands[k].name, subcommands[k].help);
 	fprintf(out, "\n'cvtbench COMMAND --help' describes one command; man cvtbench for the rest.\n");
+}
+
+/* A first word that is no command but names a scenario for the workbench:
+ * an option, '-', a file that exists, or a .scn name. */
+static int is_workbench_word(const char *word)
+{
+	size_t n = strlen(word);
+	return word[0] == '-' || access(word, F_OK) == 0 || (n > 4 && !strcmp(word + n - 4, ".scn"));
 }
 
 int main(int argc, char **argv)
@@ -48,14 +60,13 @@ int main(int argc, char **argv)
 	for (size_t k = 0; k < NSUB; k++)
 		if (!strcmp(subcommands[k].name, name))
 			return subcommands[k].fn(argc - 1, argv + 1);
+	if (is_workbench_word(name))
+		return cvt_cli_default(argc, argv);
 	const char *names[NSUB + 1];
 	for (size_t k = 0; k < NSUB; k++)
 		names[k] = subcommands[k].name;
 	names[NSUB] = NULL;
-	const char *close = cvt_suggest(name, names);
-	if (close)
-		fprintf(stderr, "cvtbench: unknown command '%s' (did you mean '%s'?)\n", name, close);
-	else
-		fprintf(stderr, "cvtbench: unknown command '%s' (see 'cvtbench --help')\n", name);
-	return 2;
+	struct cvt_error err;
+	cvt_error_unknown(&err, NULL, "command", name, names, "see 'cvtbench --help'");
+	return cvt_cli_fail(CVT_EXIT_USAGE, &err);
 }

@@ -524,16 +524,6 @@ static int is_front(const struct cvt_command *c)
 	return info && (info->scope & CVT_SCOPE_FRONT);
 }
 
-/* Parameters tied together by cvt_params_validate's cross checks. */
-static int is_cross(const struct cvt_param_info *pi)
-{
-	static const char *const names[] = { "ratio0", "ratio_min", "ratio_max", "a", "L", NULL };
-	for (int k = 0; names[k]; k++)
-		if (!strcmp(pi->name, names[k]))
-			return 1;
-	return 0;
-}
-
 static void cmd_diag(struct cvt_diags *d, const struct cvt_command *c, int col, const char *msg)
 {
 	diag_add(d, c->file, c->line, col > 0 ? col : c->col, "%s", msg);
@@ -542,6 +532,13 @@ static void cmd_diag(struct cvt_diags *d, const struct cvt_command *c, int col, 
 int cvt_scenario_validate(const struct cvt_scenario *sc, const struct cvt_params *base,
 			  const char *const *overrides, size_t noverrides,
 			  struct cvt_params *initial, struct cvt_diags *d)
+{
+	return cvt_scenario_validate_flags(sc, base, overrides, noverrides, 0, initial, d);
+}
+
+int cvt_scenario_validate_flags(const struct cvt_scenario *sc, const struct cvt_params *base,
+				const char *const *overrides, size_t noverrides, unsigned flags,
+				struct cvt_params *initial, struct cvt_diags *d)
 {
 	size_t before = d->n + (size_t)d->truncated;
 	struct cvt_params p;
@@ -562,7 +559,7 @@ int cvt_scenario_validate(const struct cvt_scenario *sc, const struct cvt_params
 		now.timed = 0;
 		if (cvt_command_exec(&ex, &now, &err))
 			cmd_diag(d, c, c->arg_col, err.msg);
-		else if (is_cross(c->param))
+		else if (c->param && (c->param->flags & CVT_PARAM_CROSS))
 			last_cross = c;
 	}
 	for (size_t j = 0; j < noverrides; j++)
@@ -571,7 +568,9 @@ int cvt_scenario_validate(const struct cvt_scenario *sc, const struct cvt_params
 	int start_ok = 1;
 	if (cvt_params_validate(&p, &err)) {
 		start_ok = 0;
-		if (last_cross)
+		if (flags & CVT_VALIDATE_NO_START_CROSS)
+			/* the sweep's points check them */;
+		else if (last_cross)
 			cmd_diag(d, last_cross, last_cross->arg_col, err.msg);
 		else
 			diag_add(d, sc->name, 0, 0, "%s", err.msg);

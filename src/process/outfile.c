@@ -1,4 +1,5 @@
 #include "cvtbench/process/outfile.h"
+#include "cvtbench/process/signals.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -66,7 +67,9 @@ static void on_fatal_signal(int sig)
 		say(signal_what);
 		say(": ");
 	}
-	say(sig == SIGINT ? "interrupted (SIGINT)" : sig == SIGTERM ? "interrupted (SIGTERM)" : "interrupted (SIGHUP)");
+	say("interrupted (");
+	say(cvt_signal_name(sig));
+	say(")");
 	if (signal_path && removed) { /* not after the commit */
 		say("; '");
 		say(signal_path);
@@ -81,17 +84,7 @@ void cvt_outfile_catch_signals(const char *what, const char *path)
 {
 	signal_what = what;
 	signal_path = path;
-	struct sigaction sa, old;
-	memset(&sa, 0, sizeof sa);
-	sa.sa_handler = on_fatal_signal;
-	sigemptyset(&sa.sa_mask);
-	sigaddset(&sa.sa_mask, SIGINT);
-	sigaddset(&sa.sa_mask, SIGTERM);
-	sigaddset(&sa.sa_mask, SIGHUP);
-	sigaction(SIGINT, &sa, NULL);
-	sigaction(SIGTERM, &sa, NULL);
-	if (sigaction(SIGHUP, NULL, &old) == 0 && old.sa_handler != SIG_IGN)
-		sigaction(SIGHUP, &sa, NULL);
+	cvt_signals_catch(NULL, on_fatal_signal, CVT_SIGNALS_BLOCK);
 	signal(SIGXFSZ, SIG_IGN);
 }
 

@@ -1,6 +1,6 @@
 #include "cvtbench/process/plot.h"
+#include "cvtbench/process/outfile.h"
 #include "cvtbench/core/channels.h"
-#include "cvtbench/render/chart.h"
 
 #include <errno.h>
 #include <math.h>
@@ -288,109 +288,84 @@ int cvt_plot_run(const char *script, size_t len, int out_fd, struct cvt_error *e
 	return 0;
 }
 
-/* ---- headless text charts ---- */
-
-int cvt_text_chart_init(struct cvt_text_chart *tc, const char *channels,
-			const char *size, struct cvt_error *err)
+/*
+ * gnuplot exits 0 even when its writes failed (a full disk, a file-size
+ * limit): the figure must end as its format ends -- PNG with the IEND
+ * chunk, SVG with </svg> -- or it is not committed.
+ */
+static int figure_check(FILE *fp, enum cvt_plot_format f, const char *path, struct cvt_error *err)
 {
-	memset(tc, 0, sizeof *tc);
-	tc->width = 100;
-	tc->height = 20;
-	cvt_channel_table(&tc->nch);
-	const char *item = channels;
-	for (;;) {
-		const char *end = strchr(item, ',');
-		size_t len = end ? (size_t)(end - item) : strlen(item);
-		char name[64];
-		if (len == 0 || len >= sizeof name)
-			return cvt_error_set(err, "--chart '%s' must be CHANNEL[,CHANNEL...]", channels);
-		memcpy(name, item, len);
-		name[len] = '\0';
-		int ch = cvt_channel_find(name);
-		if (ch < 0) {
-			const char *close = cvt_suggest(name, cvt_channel_names());
-			if (close)
-				return cvt_error_set(err, "--chart: unknown channel '%s' (did you mean '%s'?)", name, close);
-			return cvt_error_set(err, "--chart: unknown channel '%s'", name);
-		}
-		if (ch == 0)
-			return cvt_error_set(err, "--chart: 't' is the time axis, not a channel to draw");
-		if (tc->n == CVT_TEXT_CHART_MAX)
-			return cvt_error_set(err, "--chart: more than %d channels", CVT_TEXT_CHART_MAX);
-		tc->ch[tc->n++] = ch;
-		if (!end)
-			break;
-		item = end + 1;
-	}
-	if (size) {
-		char *e;
-		long w = strtol(size, &e, 10), h = -1;
-		if (*e == 'x')
-			h = strtol(e + 1, &e, 10);
-		if (*e || w < CVT_CHART_MIN_W || w > 1000 || h < CVT_CHART_MIN_H || h > 1000)
-			return cvt_error_set(err, "--size '%s' must be WxH with %d <= W <= 1000, %d <= H <= 1000",
-					     size, CVT_CHART_MIN_W, CVT_CHART_MIN_H);
-		tc->width = (int)w;
-		tc->height = (int)h;
-	}
+	static const unsigned char iend[12] = { 0, 0, 0, 0, 'I', 'E', 'N', 'D', 0xae, 0x42, 0x60, 0x82 };
+	struct stat st;
+	unsigned char tail[64];
+	int fd = fileno(fp);
+	if (fstat(fd, &st))
+		return cvt_error_set(err, "cannot write '%s': %s", path, strerror(errno));
+	if (st.st_size == 0)
+		return cvt_error_set(err, "gnuplot wrote nothing for '%s'", path);
+	size_t n = st.st_size < (off_t)sizeof tail ? (size_t)st.st_size : sizeof tail;
+	ssize_t got = pread(fd, tail, n, st.st_size - (off_t)n);
+	if (got != (ssize_t)n)
+		return cvt_error_set(err, "cannot write '%s': %s", path,
+				     got < 0 ? strerror(errno) : "short read");
+	int whole = 0;
+	if (f == CVT_PLOT_PNG)
+		whole = n >= sizeof iend && !memcmp(tail + n - sizeof iend, iend, sizeof iend);
+	else if (f == CVT_PLOT_SVG)
+		for (size_t k = 0; k + 6 <= n && !whole; k++)
+			whole = !memcmp(tail + k, "</svg>", 6);
+	else
+		whole = 1;
+	if (!whole)
+		return cvt_error_set(err, "cannot write '%s': gnuplot's output is incomplete (%lld bytes; "
+				     "a full disk or a file-size limit?)", path, (long long)st.st_size);
 	return 0;
 }
 
-static void text_chart_sample(void *ctx, const struct cvt_point *pt)
+/* The scratch file into a device or FIFO target. */
+static int copy_stage(FILE *from, FILE *to, const char *path, struct cvt_error *err)
 {
-	struct cvt_text_chart *tc = ctx;
-	const struct cvt_channel_info *tab = cvt_channel_table(NULL);
-	double row[64];
-	size_t n = tc->nch < 64 ? tc->nch : 64;
-	for (size_t k = 0; k < n; k++)
-		row[k] = tab[k].get(pt);
-	cvt_series_push(&tc->hist, row);
+	char buf[8192];
+	size_t n;
+	rewind(from);
+	errno = 0;
+	while ((n = fread(buf, 1, sizeof buf, from)) > 0)
+		if (fwrite(buf, 1, n, to) != n)
+			return cvt_error_set(err, "cannot write '%s': %s", path, strerror(errno ? errno : EIO));
+	if (ferror(from))
+		return cvt_error_set(err, "cannot write '%s': scratch file: %s", path, strerror(errno ? errno : EIO));
+	if (fflush(to))
+		return cvt_error_set(err, "cannot write '%s': %s", path, strerror(errno ? errno : EIO));
+	return 0;
 }
 
-int cvt_text_chart_attach(struct cvt_text_chart *tc, struct cvt_sim *sim,
-			  double t_end, struct cvt_error *err)
+int cvt_plot_write(const char *script, size_t len, enum cvt_plot_format format,
+		   const char *path, int *not_created, struct cvt_error *err)
 {
-	double every = t_end / 20000 > 0.01 ? t_end / 20000 : 0.01;
-	size_t rows = (size_t)(t_end / every) + 2;
-	size_t ncol = tc->nch < 64 ? tc->nch : 64;
-	if (cvt_series_init(&tc->hist, rows, ncol, err))
+	*not_created = 0;
+	struct cvt_outfile of;
+	if (cvt_outfile_open(&of, path, err)) {
+		*not_created = 1;
 		return -1;
-	const struct cvt_channel_info *tab = cvt_channel_table(NULL);
-	int geometry = 0;
-	for (int k = 0; k < tc->n; k++)
-		geometry |= tab[tc->ch[k]].needs_geometry;
-	return cvt_sim_add_sampler(sim, every, geometry, text_chart_sample, tc, err);
-}
-
-char *cvt_text_chart_render(const struct cvt_text_chart *tc, double t_end,
-			    struct cvt_error *err)
-{
-	struct cvt_grid g;
-	if (cvt_grid_init(&g, tc->width, tc->height * tc->n, err))
-		return NULL;
-	const struct cvt_channel_info *tab = cvt_channel_table(NULL);
-	for (int k = 0; k < tc->n; k++) {
-		const struct cvt_channel_info *ci = &tab[tc->ch[k]];
-		struct cvt_chart c = {
-			.title = ci->name,
-			.unit = strcmp(ci->display_unit, "-") ? ci->display_unit : NULL,
-			.src = &tc->hist,
-			.nlines = 1,
-			.t_end = t_end,
-			.window = t_end > 0 ? t_end : 1,
-			.scale = CVT_SCALE_AUTO,
-		};
-		c.lines[0] = (struct cvt_chart_line){ ci->name, (size_t)tc->ch[k], ci->display_scale };
-		cvt_chart_render(&g, 0, k * tc->height, tc->width, tc->height, &c, NULL);
 	}
-	char *text = cvt_grid_to_text(&g);
-	cvt_grid_free(&g);
-	if (!text)
-		cvt_error_set(err, "out of memory for the chart");
-	return text;
-}
-
-void cvt_text_chart_free(struct cvt_text_chart *tc)
-{
-	cvt_series_free(&tc->hist);
+	fflush(of.fp);
+	/* gnuplot writes a regular file (our temporary; for a device or FIFO
+	 * target a scratch file, copied over by us), so that its output can be
+	 * checked whole and a write error is ours to see */
+	FILE *stage = of.tmp ? of.fp : tmpfile();
+	int own_stage = stage && stage != of.fp;
+	int rc = 0;
+	if (!stage)
+		rc = cvt_error_set(err, "cannot write '%s': no scratch file: %s", path, strerror(errno));
+	else if (cvt_plot_run(script, len, fileno(stage), err) ||
+		 figure_check(stage, format, path, err) ||
+		 (own_stage && copy_stage(stage, of.fp, path, err)))
+		rc = -1;
+	if (rc)
+		cvt_outfile_abort(&of);
+	else
+		rc = cvt_outfile_commit(&of, err);
+	if (own_stage)
+		fclose(stage);
+	return rc;
 }

@@ -12,6 +12,8 @@
  * `cvtbench run` plays the same way.
  */
 #include "tui_impl.h"
+#include "cvtbench/process/case.h"
+#include "cvtbench/process/diagnostics.h"
 
 #include <errno.h>
 #include <langinfo.h>
@@ -41,27 +43,6 @@ void tui_message(struct cvt_tui *t, int error, const char *fmt, ...)
 
 /* ---- history and recording ---- */
 
-static void csv_header(FILE *fp, const struct cvt_channel_info *ch, size_t n)
-{
-	for (size_t k = 0; k < n; k++)
-		fprintf(fp, "%s%s", k ? "," : "", ch[k].name);
-	fputc('\n', fp);
-}
-
-/* The same row format as `cvtbench run --csv` (%.10g). */
-static void csv_row(FILE *fp, const double *row, size_t n)
-{
-	char buf[2048];
-	size_t used = 0;
-	for (size_t k = 0; k < n; k++) {
-		int m = snprintf(buf + used, sizeof buf - used, "%s%.10g", k ? "," : "", row[k]);
-		if (m > 0 && (size_t)m < sizeof buf - used)
-			used += (size_t)m;
-	}
-	buf[used++] = '\n';
-	fwrite(buf, 1, used, fp);
-}
-
 /*
  * A recording whose writes fail (disk full, file too large, I/O error) stops
  * at once: its temporary is removed, so the target never holds part of a
@@ -79,9 +60,8 @@ static void record_failed(struct cvt_tui *t, int errnum)
 static void sample_cb(void *ctx, const struct cvt_point *pt)
 {
 	struct cvt_tui *t = ctx;
-	double row[64];
-	size_t n = t->nch < 64 ? t->nch : 64;
-	for (size_t k = 0; k < n; k++) {
+	double *row = t->sample_row;
+	for (size_t k = 0; k < t->nch; k++) {
 		row[k] = t->chans[k].get(pt);
 		if (!isfinite(row[k]))
 			t->nonfinite++;
@@ -89,10 +69,9 @@ static void sample_cb(void *ctx, const struct cvt_point *pt)
 	t->samples++;
 	cvt_series_push(&t->hist, row);
 	if (t->recording) {
-		errno = 0;
-		csv_row(t->rec.fp, row, n);
-		if (ferror(t->rec.fp)) {
-			record_failed(t, errno);
+		int e = cvt_csv_write(&t->csv, t->rec.fp, row, t->nch);
+		if (e) {
+			record_failed(t, e);
 			return;
 		}
 		t->rec_rows++;
@@ -128,10 +107,8 @@ static int record_start(struct cvt_tui *t, struct cvt_error *err)
 	memset(&t->rec, 0, sizeof t->rec);
 	if (cvt_outfile_open(&t->rec, t->rec_path, err))
 		return -1;
-	errno = 0;
-	csv_header(t->rec.fp, t->chans, t->nch);
-	if (ferror(t->rec.fp)) {
-		int e = errno ? errno : EIO;
+	int e = cvt_csv_write_header(t->rec.fp, t->chans, t->nch);
+	if (e) {
 		cvt_outfile_abort(&t->rec);
 		return cvt_error_set(err, "cannot write '%s': %s", t->rec_path, strerror(e));
 	}
@@ -595,13 +572,13 @@ static int op_csv(void *ctx, const char *path, struct cvt_error *err)
 	struct cvt_outfile o = { 0 };
 	if (cvt_outfile_open(&o, path, err))
 		return -1;
-	csv_header(o.fp, t->chans, t->nch);
+	cvt_csv_write_header(o.fp, t->chans, t->nch);
 	size_t n = cvt_series_count(&t->hist), rows = 0;
 	for (size_t k = cvt_series_lower_bound(&t->hist, lo); k < n; k++) {
 		const double *row = cvt_series_row(&t->hist, k);
 		if (row[0] > hi)
 			break;
-		csv_row(o.fp, row, t->nch);
+		cvt_csv_write(&t->csv, o.fp, row, t->nch); /* a failed write shows in the commit */
 		rows++;
 	}
 	if (cvt_outfile_commit(&o, err))
@@ -822,15 +799,6 @@ int tui_resize(struct cvt_tui *t, int w, int h)
 
 /* ---- start and end ---- */
 
-static void print_diags(const struct cvt_diags *d)
-{
-	char line[CVT_ERROR_MAX + 512];
-	for (size_t k = 0; k < d->n; k++) {
-		cvt_diag_format(&d->v[k], line, sizeof line);
-		fprintf(stderr, "%s\n", line);
-	}
-}
-
 static const char *config_path(char *buf, size_t size)
 {
 	const char *x = getenv("XDG_CONFIG_HOME");
@@ -908,8 +876,8 @@ static void setup_ops(struct cvt_tui *t)
 }
 
 /*
- * Returns 0, or the exit status (2 bad input, 1 runtime) after printing the
- * errors to stderr.
+ * Returns 0, or the exit status (2 bad input, 1 runtime) with err filled;
+ * the case's diagnostics are printed here already (err->msg then empty).
  */
 int tui_init(struct cvt_tui *t, const struct cvt_tui_options *o, int width, int height,
 	     struct cvt_error *err)
@@ -942,36 +910,40 @@ int tui_init(struct cvt_tui *t, const struct cvt_tui_options *o, int width, int 
 		return 1;
 	if (cvt_series_init(&t->hist, TUI_HISTORY_ROWS, t->nch, err))
 		return 1;
+	t->sample_row = malloc(t->nch * sizeof *t->sample_row);
+	if (!t->sample_row) {
+		cvt_error_set(err, "out of memory");
+		return 1;
+	}
 
 	struct cvt_params base;
 	cvt_params_default(&base);
 	if (!o->no_init)
 		load_init(t, &base);
 
+	/* the scenario and --set over the init file's parameters */
+	struct cvt_case start;
 	struct cvt_diags d = { 0 };
-	int rc;
-	if (o->scenario) {
-		rc = cvt_scenario_load_file(&t->sc, o->scenario, &d);
-		const char *slash = strrchr(o->scenario, '/');
-		snprintf(t->scenario_label, sizeof t->scenario_label, "%s", slash ? slash + 1 : o->scenario);
-	} else {
-		rc = cvt_scenario_load_string(&t->sc, "default", "", 0, NULL, 0, &d);
-		snprintf(t->scenario_label, sizeof t->scenario_label, "default case");
-	}
-	struct cvt_params p;
-	if (rc == 0)
-		rc = cvt_scenario_validate(&t->sc, &base, (const char *const *)o->sets,
-					   (size_t)(o->nsets > 0 ? o->nsets : 0), &p, &d);
-	if (rc || d.n) {
-		print_diags(&d);
+	int bad = cvt_case_prepare(&start, o->scenario, &base, o->sets, (size_t)(o->nsets > 0 ? o->nsets : 0),
+				   0, &d);
+	if (bad) {
+		cvt_diags_print(&d, stderr);
 		cvt_diags_free(&d);
+		cvt_case_free(&start);
+		err->msg[0] = '\0'; /* printed */
 		return 2;
 	}
 	cvt_diags_free(&d);
-	if (make_sim(t, &p, &t->sim, err)) {
-		fprintf(stderr, "cvtbench: %s\n", err->msg);
-		return 2;
+	if (o->scenario) {
+		const char *slash = strrchr(o->scenario, '/');
+		snprintf(t->scenario_label, sizeof t->scenario_label, "%s", slash ? slash + 1 : o->scenario);
+	} else {
+		snprintf(t->scenario_label, sizeof t->scenario_label, "default case");
 	}
+	t->sc = start.sc; /* the workbench owns the scenario from here */
+	struct cvt_params p = start.start;
+	if (make_sim(t, &p, &t->sim, err))
+		return 2;
 	t->start = p;
 	t->ex = (struct cvt_exec){ .sim = t->sim, .ops = &t->ops, .ctx = t };
 	if (cvt_player_start(&t->player, &t->sc, t->sim, &t->ops, t, err))
@@ -994,5 +966,7 @@ void tui_free(struct cvt_tui *t)
 	cvt_scenario_free(&t->sc);
 	cvt_series_free(&t->hist);
 	cvt_grid_free(&t->grid);
+	cvt_csv_free(&t->csv);
+	free(t->sample_row);
 	memset(t, 0, sizeof *t);
 }

@@ -290,6 +290,8 @@ int tui_run_headless(const struct cvt_tui_options *o)
 	int w = o->width > 0 ? o->width : 100, h = o->height > 0 ? o->height : 32;
 	int rc = tui_init(&t, o, w, h, &err);
 	if (rc) {
+		if (err.msg[0])
+			fprintf(stderr, "cvtbench: %s\n", err.msg);
 		tui_free(&t);
 		free(ts.v);
 		return rc;

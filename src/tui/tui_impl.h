@@ -19,6 +19,7 @@
 #include "cvtbench/core/channels.h"
 #include "cvtbench/render/chart.h"
 #include "cvtbench/lang/command.h"
+#include "cvtbench/process/csv.h"
 #include "cvtbench/process/outfile.h"
 #include "cvtbench/lang/scenario.h"
 #include "cvtbench/core/series.h"
@@ -83,6 +84,8 @@ struct cvt_tui {
 	size_t nch;
 	int ch_t, ch_v, ch_np, ch_torque, ch_twist, ch_ratio;
 	struct cvt_series hist;
+	double *sample_row;       /* one sample of every channel */
+	struct cvt_csv csv;       /* rows of `csv` and recordings */
 	double window;
 
 	/* time */

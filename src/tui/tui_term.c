@@ -261,6 +261,8 @@ static int run_terminal(const struct cvt_tui_options *o)
 	struct cvt_error err;
 	int rc = tui_init(&t, o, 80, 24, &err);
 	if (rc) {
+		if (err.msg[0])
+			fprintf(stderr, "cvtbench: %s\n", err.msg);
 		tui_free(&t);
 		return rc;
 	}

@@ -86,7 +86,7 @@ expect_status "check takes several files" 0 $B check scenarios/default.scn scena
 peak() { $B run "$@" --summary | sed -n 's/^peak_torque=//p'; }
 if awk -v a="$(peak scenarios/ratio-rates/rate-0.25.scn)" -v b="$(peak scenarios/ratio-rates/rate-0.056.scn)" 'BEGIN { exit !(a > 2 * b) }'; then
 	ok "rate 0.25 peaks at more than twice the torque of rate 0.056"; else not_ok "rate peaks"; fi
-rec=$($B run scenarios/accel-decel.scn --summary | sed -n 's/^energy_recovered=//p')
+rec=$($B run scenarios/accel-decel.scn --summary=all | sed -n 's/^energy_recovered=//p')
 if [ -n "$rec" ] && awk -v r="$rec" 'BEGIN { exit !(r > 1000) }'; then ok "accel-decel regenerates into the flywheel ($rec J)"; else not_ok "accel-decel recovered '$rec'"; fi
 
 # --- a bad file runs nothing and writes nothing ---

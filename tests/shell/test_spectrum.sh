@@ -20,7 +20,7 @@ for case in "320 7.5 1" "320 7.5 5" "1000 7.5 2" "320 3 1"; do
 done
 
 # the summary's osc_freq_hz (interpolated peak) matches fd to 0.01 %
-$CVTBENCH run $spring --set ct=5 --set t_end=15 --summary >"$TMP/sum"
+$CVTBENCH run $spring --set ct=5 --set t_end=15 --summary=all >"$TMP/sum"
 got=$(sed -n 's/^osc_freq_hz=//p' "$TMP/sum")
 want=$(fd 320 7.5 5)
 check "osc_freq_hz $got matches fd $want to 0.01 %" \

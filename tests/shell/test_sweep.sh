@@ -25,14 +25,14 @@ check "jobs 1, 2, 4 all succeed" test "$s1$s2$s4" = "000"
 expect_same "jobs 2 gives the rows of jobs 1" "$TMP/j1.csv" "$TMP/j2.csv"
 expect_same "jobs 4 gives the rows of jobs 1" "$TMP/j1.csv" "$TMP/j4.csv"
 check "default metrics are the summary keys in order" \
-	test "$(head -n 1 "$TMP/j1.csv")" = "ct,rate,$($CVTBENCH run --set t_end=0.1 --summary | cut -d= -f1 | paste -sd,),error"
+	test "$(head -n 1 "$TMP/j1.csv")" = "ct,rate,$($CVTBENCH run --set t_end=0.1 --summary=all | cut -d= -f1 | paste -sd,),error"
 
 # Each row equals `cvtbench run --summary` of that point.
 : >"$TMP/expect.csv"
 head -n 1 "$TMP/j1.csv" >"$TMP/expect.csv"
 for ct in 5 20; do
 	for rate in 0.1 0.3 0.5; do
-		vals=$($CVTBENCH run --set t_end=2 --set ct=$ct --set rate=$rate --summary | cut -d= -f2 | paste -sd,)
+		vals=$($CVTBENCH run --set t_end=2 --set ct=$ct --set rate=$rate --summary=all | cut -d= -f2 | paste -sd,)
 		echo "$ct,$rate,$vals," >>"$TMP/expect.csv"
 	done
 done
@@ -61,7 +61,7 @@ expect_text "stderr says points failed" "$TMP/err" "some points failed"
 
 # A scenario as the base of a sweep: rows equal run SCENARIO --set.
 $CVTBENCH sweep scenarios/accel-decel.scn --vary ct=5,20 --metric energy_recovered,t_ramp_end >"$TMP/scn.csv"
-$CVTBENCH run scenarios/accel-decel.scn --set ct=20 --summary >"$TMP/scn.sum"
+$CVTBENCH run scenarios/accel-decel.scn --set ct=20 --summary=all >"$TMP/scn.sum"
 er=$(sed -n 's/^energy_recovered=//p' "$TMP/scn.sum")
 tr=$(sed -n 's/^t_ramp_end=//p' "$TMP/scn.sum")
 check "scenario sweep row equals run SCENARIO --set" test "$(sed -n 3p "$TMP/scn.csv")" = "20,$er,$tr,"

@@ -7,7 +7,7 @@
 val() { sed -n "s/^$1=//p" "$2"; }
 near() { awk -v a="$1" -v b="$2" -v tol="$3" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(d <= tol) }'; }
 
-$CVTBENCH run --summary >"$TMP/def"
+$CVTBENCH run --summary=all >"$TMP/def"
 check "analysis keys follow MODEL.md's, in order" test "$(cut -d= -f1 "$TMP/def" | paste -sd' ')" = \
 	"peak_torque t_peak_torque peak_twist t_peak_twist final_speed_kmh final_primary_rpm final_torque distance energy_residual steps rhs_evals min_twist peak_power_wheel t_ramp_end settle_time osc_freq_hz energy_engine energy_recovered loss_cvt loss_damper"
 # constant power above idle: E_e = Pmax t_end = 2200 W * 21 s
@@ -21,13 +21,13 @@ check "peak_power_wheel at most the engine's power plus the flywheel's" \
 	awk -v p="$(val peak_power_wheel "$TMP/def")" 'BEGIN { exit !(p > 0 && p < 1e5) }'
 
 # still ramping at the end: nan; ratio already at its target: 0
-$CVTBENCH run --set t_end=5 --summary >"$TMP/short"
+$CVTBENCH run --set t_end=5 --summary=all >"$TMP/short"
 check "t_ramp_end is nan while still ramping" test "$(val t_ramp_end "$TMP/short")" = nan
-$CVTBENCH run --set ratio0=1 --set t_end=2 --summary >"$TMP/top"
+$CVTBENCH run --set ratio0=1 --set t_end=2 --summary=all >"$TMP/top"
 check "t_ramp_end is 0 when the ratio never moves" test "$(val t_ramp_end "$TMP/top")" = 0
 
 # accelerate, hold, decelerate: the wheel drives the flywheel while the ratio falls
-$CVTBENCH run scenarios/accel-decel.scn --summary >"$TMP/ad"
+$CVTBENCH run scenarios/accel-decel.scn --summary=all >"$TMP/ad"
 check "accel-decel: t_ramp_end = 8 + 0.9 / 0.25 = 11.6" near "$(val t_ramp_end "$TMP/ad")" 11.6 1e-9
 check "accel-decel: energy recovered (> 1 kJ)" awk -v e="$(val energy_recovered "$TMP/ad")" 'BEGIN { exit !(e > 1000) }'
 check "accel-decel: torque goes negative" awk -v t="$(val min_twist "$TMP/ad")" 'BEGIN { exit !(t < 0) }'
@@ -39,12 +39,12 @@ check "accel-decel: recovered below the vehicle's kinetic energy at 70 km/h" \
 # engine off and no other loss, the damper takes what the motion lost
 spring="--set Jf=1e9 --set engine=off --set eta=1 --set bf=0 --set cd=0 --set crr=0 --set t_end=10"
 # shellcheck disable=SC2086
-$CVTBENCH run $spring --summary >"$TMP/spring"
+$CVTBENCH run $spring --summary=all >"$TMP/spring"
 check "spring: loss_cvt = 0 at eta = 1" near "$(val loss_cvt "$TMP/spring")" 0 1e-6
 check "spring: energy_engine = 0 with the engine off" test "$(val energy_engine "$TMP/spring")" = 0
 check "spring: the damper dissipates (> 0)" awk -v e="$(val loss_damper "$TMP/spring")" 'BEGIN { exit !(e > 0) }'
 # shellcheck disable=SC2086
-$CVTBENCH run $spring --set ct=0 --summary >"$TMP/undamped"
+$CVTBENCH run $spring --set ct=0 --summary=all >"$TMP/undamped"
 check "spring: no damping, no damper loss" near "$(val loss_damper "$TMP/undamped")" 0 1e-9
 # undamped: fd = sqrt(kt / Jv) / 2 pi
 check "spring: undamped osc_freq_hz = sqrt(kt/Jv)/2pi" \

@@ -18,6 +18,7 @@
 #include <unistd.h>
 
 #include "cvtbench/analysis/sweep.h"
+#include "cvtbench/process/pool.h"
 
 static void test_axis_list_and_range(void **state)
 {
@@ -155,7 +156,7 @@ static int point_fn(void *ctx, long p, double *m, struct cvt_error *err)
 	return 0;
 }
 
-static int row_fn(void *ctx, const struct cvt_sweep_result *r)
+static int row_fn(void *ctx, const struct cvt_pool_result *r)
 {
 	struct collect *c = ctx;
 	assert_true(c->n < NPTS);
@@ -176,22 +177,22 @@ static int execute(struct collect *c, long count, long k, long n, int jobs)
 {
 	memset(c->points, 0, sizeof c->points);
 	c->n = 0;
-	struct cvt_sweep_run run = {
+	struct cvt_pool run = {
 		.count = count, .shard_k = k, .shard_n = n, .nmetrics = 2, .jobs = jobs,
 		.point = point_fn, .point_ctx = NULL, .row = row_fn, .row_ctx = c,
 		.stop = c->flag,
 	};
 	struct cvt_error err;
-	return cvt_sweep_execute(&run, &err);
+	return cvt_pool_run(&run, &err);
 }
 
 static void test_pool_same_for_any_jobs(void **state)
 {
 	(void)state;
 	static struct collect one, two, four;
-	assert_int_equal(execute(&one, 250, 1, 1, 1), CVT_SWEEP_FAILED_POINTS);
-	assert_int_equal(execute(&two, 250, 1, 1, 2), CVT_SWEEP_FAILED_POINTS);
-	assert_int_equal(execute(&four, 250, 1, 1, 4), CVT_SWEEP_FAILED_POINTS);
+	assert_int_equal(execute(&one, 250, 1, 1, 1), CVT_POOL_FAILED_POINTS);
+	assert_int_equal(execute(&two, 250, 1, 1, 2), CVT_POOL_FAILED_POINTS);
+	assert_int_equal(execute(&four, 250, 1, 1, 4), CVT_POOL_FAILED_POINTS);
 	assert_int_equal(one.n, 250);
 	assert_int_equal(two.n, 250);
 	assert_int_equal(four.n, 250);
@@ -220,9 +221,9 @@ static void test_pool_all_ok(void **state)
 {
 	(void)state;
 	static struct collect c;
-	assert_int_equal(execute(&c, 3, 1, 1, 2), CVT_SWEEP_OK); /* 0 1 2: none fails */
+	assert_int_equal(execute(&c, 3, 1, 1, 2), CVT_POOL_OK); /* 0 1 2: none fails */
 	assert_int_equal(c.n, 3);
-	assert_int_equal(execute(&c, 0, 1, 1, 2), CVT_SWEEP_OK); /* empty */
+	assert_int_equal(execute(&c, 0, 1, 1, 2), CVT_POOL_OK); /* empty */
 	assert_int_equal(c.n, 0);
 }
 
@@ -230,7 +231,7 @@ static void test_pool_shards(void **state)
 {
 	(void)state;
 	static struct collect whole, part;
-	assert_int_equal(execute(&whole, 100, 1, 1, 2), CVT_SWEEP_FAILED_POINTS);
+	assert_int_equal(execute(&whole, 100, 1, 1, 2), CVT_POOL_FAILED_POINTS);
 	int seen[100] = { 0 };
 	for (long k = 1; k <= 3; k++) {
 		execute(&part, 100, k, 3, 2);
@@ -254,7 +255,7 @@ static void test_pool_worker_dies(void **state)
 	crash_at = 11;
 	int st = execute(&c, 40, 1, 1, 2);
 	crash_at = -1;
-	assert_int_equal(st, CVT_SWEEP_FAILED_POINTS);
+	assert_int_equal(st, CVT_POOL_FAILED_POINTS);
 	assert_int_equal(c.n, 40);
 	assert_false(c.ok[11]);
 	assert_non_null(strstr(c.err[11], "worker died: signal 9"));
@@ -269,13 +270,13 @@ static void test_pool_stops(void **state)
 	volatile sig_atomic_t flag = 0;
 	c.stop_after = 5;
 	c.flag = &flag;                 /* the "SIGINT handler" sets it after 5 rows */
-	assert_int_equal(execute(&c, 200, 1, 1, 2), CVT_SWEEP_STOPPED);
+	assert_int_equal(execute(&c, 200, 1, 1, 2), CVT_POOL_STOPPED);
 	assert_true(c.n >= 5 && c.n < 200);
 	flag = 0;
-	assert_int_equal(execute(&c, 200, 1, 1, 1), CVT_SWEEP_STOPPED);
+	assert_int_equal(execute(&c, 200, 1, 1, 1), CVT_POOL_STOPPED);
 	assert_int_equal(c.n, 5);
 	c.flag = NULL;                  /* the row function asks to stop */
-	assert_int_equal(execute(&c, 200, 1, 1, 2), CVT_SWEEP_STOPPED);
+	assert_int_equal(execute(&c, 200, 1, 1, 2), CVT_POOL_STOPPED);
 	assert_int_equal(c.n, 5);
 	c.stop_after = 0;
 }

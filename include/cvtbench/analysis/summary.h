@@ -1,8 +1,17 @@
 /*
- * Run summary (MODEL.md section 8): peaks on a fixed 1 ms grid of the
- * continuous solution (independent of the CSV interval), final values, energy
- * residual and solver work. One table of keys drives `--summary` output and
- * sweep metrics.
+ * Run summary (doc/MODEL.md, Summary): peaks on a fixed 1 ms grid of the
+ * continuous solution (independent of the CSV interval), final values of
+ * channels (in the channel's own unit: channels.h converts, not this file),
+ * energy residual and solver work. One table of keys drives `--summary`
+ * output, sweep metrics, plot's axis units and the man page's METRICS.
+ *
+ * What is computed. The study's keys (the first CVT_SUMMARY_STUDY_KEYS)
+ * cost a few comparisons a sample. The analysis keys (CVT_KEY_ANALYSIS)
+ * are computed only when s->analysis is set, and settle_time and
+ * osc_freq_hz (CVT_KEY_HISTORY: a 1 ms history and a spectrum) only when
+ * s->no_history is 0 as well. cvt_summary_init sets both for everything;
+ * cvt_summary_select narrows them to a list of keys. A key not computed
+ * reads as NaN.
  */
 #ifndef CVTBENCH_SUMMARY_H
 #define CVTBENCH_SUMMARY_H
@@ -30,10 +39,17 @@ struct cvt_summary {
 	double min_twist, peak_power_wheel, t_ramp_end, settle_time, osc_freq_hz;
 	double energy_engine, energy_recovered, loss_cvt, loss_damper;
 	int no_history;
+	int analysis;        /* compute the CVT_KEY_ANALYSIS keys (init: 1) */
 	struct cvt_pos_integral recovered;   /* of max(0, -T_p wf) */
 	struct cvt_ramp_tracker ramp;
 	struct cvt_history torque_hist, twist_hist;
 };
+
+/* key flags */
+#define CVT_KEY_ANALYSIS 1u  /* not one of the study's keys: computed on request */
+#define CVT_KEY_HISTORY  2u  /* needs the 1 ms histories (and a spectrum) */
+
+#define CVT_SUMMARY_STUDY_KEYS 11
 
 struct cvt_summary_key {
 	const char *name;
@@ -41,9 +57,14 @@ struct cvt_summary_key {
 	const char *help;
 	int is_count;        /* print as an integer */
 	double (*get)(const struct cvt_summary *s);
+	unsigned flags;
+	const char *channel; /* the channel it reduces (its unit is the key's), or NULL */
 };
 
 void cvt_summary_init(struct cvt_summary *s);
+/* Computes only what the n keys need (call between init and attach). */
+void cvt_summary_select(struct cvt_summary *s, const struct cvt_summary_key *const *keys,
+			size_t n);
 /* Registers the 1 ms sampler on sim; s must outlive the run. */
 int cvt_summary_attach(struct cvt_summary *s, struct cvt_sim *sim,
 		       struct cvt_error *err);
@@ -60,5 +81,10 @@ const struct cvt_summary_key *cvt_summary_find(const char *name);
 
 /* "key=value\n" for every key into buf (%.10g; counts as integers). */
 size_t cvt_summary_format(const struct cvt_summary *s, char *buf, size_t size);
+/* The same for the n keys given. */
+size_t cvt_summary_format_keys(const struct cvt_summary *s, const struct cvt_summary_key *const *keys,
+			       size_t n, char *buf, size_t size);
+/* One key's value as the summary prints it ("%ld" or "%.10g", C locale). */
+int cvt_summary_format_value(const struct cvt_summary_key *key, double v, char *buf, size_t size);
 
 #endif

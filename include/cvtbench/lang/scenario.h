@@ -104,6 +104,17 @@ int cvt_scenario_validate(const struct cvt_scenario *sc, const struct cvt_params
 			  const char *const *overrides, size_t noverrides,
 			  struct cvt_params *initial, struct cvt_diags *d);
 
+/* validate flags */
+#define CVT_VALIDATE_NO_START_CROSS 1u  /* do not check the cross-parameter
+					   constraints of the start (a sweep whose
+					   axes vary such a parameter checks them
+					   at each point) */
+
+/* cvt_scenario_validate with flags. */
+int cvt_scenario_validate_flags(const struct cvt_scenario *sc, const struct cvt_params *base,
+				const char *const *overrides, size_t noverrides, unsigned flags,
+				struct cvt_params *initial, struct cvt_diags *d);
+
 /* Plays a scenario on a sim, command by command at their exact times. */
 struct cvt_player {
 	const struct cvt_scenario *sc;

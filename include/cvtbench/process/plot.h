@@ -19,8 +19,6 @@
 
 #include <stddef.h>
 #include "cvtbench/core/error.h"
-#include "cvtbench/core/series.h"
-#include "cvtbench/core/sim.h"
 
 #define CVT_PLOT_TEXT_MAX 200
 
@@ -71,35 +69,14 @@ int cvt_plot_find_gnuplot(char *buf, size_t size);
 int cvt_plot_run(const char *script, size_t len, int out_fd, struct cvt_error *err);
 
 /*
- * Headless text charts (`run --chart CH[,CH...] [--size WxH]`): the
- * workbench's chart renderer (chart.h) over the whole run, one chart per
- * channel stacked top to bottom, each W x H cells, ASCII, as text. The
- * history holds every channel (column = channel index, as the workbench's)
- * sampled every max(0.01 s, t_end / 20000): bounded whatever t_end is.
+ * Runs gnuplot with the script into the file at path (outfile.h: a
+ * temporary renamed into place) and commits it only when gnuplot succeeded
+ * and the figure ends as its format ends (PNG's IEND chunk, </svg>):
+ * gnuplot exits 0 even when its own writes fail. A device or FIFO target
+ * gets a checked scratch file's copy. Returns 0, or -1 with err filled and
+ * *not_created set when the output could not even be created (nothing ran).
  */
-#define CVT_TEXT_CHART_MAX 8
-
-struct cvt_text_chart {
-	int ch[CVT_TEXT_CHART_MAX];
-	int n;
-	int width, height;         /* of each chart; default 100 x 20 */
-	struct cvt_series hist;
-	size_t nch;                /* channels in the table */
-};
-
-/*
- * Parses the channel list and "WxH" (size NULL: the default) into tc.
- * Fails (tc empty) on an unknown channel (suggesting the closest), `t`,
- * more than CVT_TEXT_CHART_MAX channels or a bad size.
- */
-int cvt_text_chart_init(struct cvt_text_chart *tc, const char *channels,
-			const char *size, struct cvt_error *err);
-/* Allocates the history for a run of t_end s and registers its sampler. */
-int cvt_text_chart_attach(struct cvt_text_chart *tc, struct cvt_sim *sim,
-			  double t_end, struct cvt_error *err);
-/* The charts of [0, t_end] as UTF-8 text, malloc'ed; NULL when out of memory. */
-char *cvt_text_chart_render(const struct cvt_text_chart *tc, double t_end,
-			    struct cvt_error *err);
-void cvt_text_chart_free(struct cvt_text_chart *tc);
+int cvt_plot_write(const char *script, size_t len, enum cvt_plot_format format,
+		   const char *path, int *not_created, struct cvt_error *err);
 
 #endif

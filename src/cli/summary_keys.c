@@ -1,0 +1,59 @@
+#include "cvtbench/cli/summary_keys.h"
+#include "cvtbench/lang/names.h"
+
+#include <string.h>
+
+static int add(struct cvt_key_list *l, const struct cvt_summary_key *k, struct cvt_error *err)
+{
+	for (size_t j = 0; j < l->n; j++)
+		if (l->v[j] == k)
+			return 0;
+	if (l->n == CVT_POOL_MAX_METRICS)
+		return cvt_error_set(err, "--metric: more than %d keys", CVT_POOL_MAX_METRICS);
+	l->v[l->n++] = k;
+	return 0;
+}
+
+int cvt_key_list_summary(void *list, const char *value, struct cvt_error *err)
+{
+	size_t n;
+	const struct cvt_summary_key *keys = cvt_summary_keys(&n);
+	if (value && strcmp(value, "all"))
+		return cvt_error_set(err, "--summary='%s': the only value is 'all' (every key, the "
+				     "analysis metrics too)", value);
+	size_t upto = value ? n : CVT_SUMMARY_STUDY_KEYS;
+	for (size_t k = 0; k < upto; k++)
+		if (add(list, &keys[k], err))
+			return -1;
+	return 0;
+}
+
+int cvt_key_list_add(void *list, const char *text, struct cvt_error *err)
+{
+	size_t nkeys;
+	const struct cvt_summary_key *keys = cvt_summary_keys(&nkeys);
+	const char *names[CVT_POOL_MAX_METRICS + 1];
+	size_t m = nkeys < CVT_POOL_MAX_METRICS ? nkeys : CVT_POOL_MAX_METRICS;
+	for (size_t j = 0; j < m; j++)
+		names[j] = keys[j].name;
+	names[m] = NULL;
+	const char *item = text;
+	for (;;) {
+		const char *end = strchr(item, ',');
+		size_t len = end ? (size_t)(end - item) : strlen(item);
+		char name[64];
+		if (len == 0 || len >= sizeof name)
+			return cvt_error_set(err, "--metric '%s': empty or overlong key", text);
+		memcpy(name, item, len);
+		name[len] = '\0';
+		const struct cvt_summary_key *k = cvt_summary_find(name);
+		if (!k)
+			return cvt_error_unknown(err, "--metric", "key", name, names,
+						 "the keys are those of 'cvtbench run --summary=all'");
+		if (add(list, k, err))
+			return -1;
+		if (!end)
+			return 0;
+		item = end + 1;
+	}
+}

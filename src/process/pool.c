@@ -1,0 +1,332 @@
+/*
+ * The pool of worker processes (pool.h).
+ */
+#include "cvtbench/process/pool.h"
+#include "cvtbench/analysis/sweep.h" /* shards */
+
+#include <errno.h>
+#include <poll.h>
+#include <signal.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/types.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+int cvt_pool_default_jobs(void)
+{
+	long n = sysconf(_SC_NPROCESSORS_ONLN);
+	return n < 1 ? 1 : (n > 1024 ? 1024 : (int)n);
+}
+
+/* ---- running -------------------------------------------------------- */
+
+static void run_point(const struct cvt_pool *run, long p, struct cvt_pool_result *r)
+{
+	struct cvt_error e;
+	memset(r, 0, sizeof *r);
+	r->point = p;
+	e.msg[0] = '\0';
+	if (run->point(run->point_ctx, p, r->metrics, &e) == 0) {
+		r->ok = 1;
+	} else {
+		r->ok = 0;
+		snprintf(r->error, sizeof r->error, "%s", e.msg[0] ? e.msg : "failed");
+	}
+}
+
+static int is_stopped(const struct cvt_pool *run)
+{
+	return run->stop && *run->stop;
+}
+
+static int serial(const struct cvt_pool *run)
+{
+	int failed = 0;
+	for (long p = run->shard_k - 1; p < run->count; p += run->shard_n) {
+		if (is_stopped(run))
+			return CVT_POOL_STOPPED;
+		struct cvt_pool_result r;
+		run_point(run, p, &r);
+		failed |= !r.ok;
+		if (run->row(run->row_ctx, &r))
+			return CVT_POOL_STOPPED;
+	}
+	return is_stopped(run) ? CVT_POOL_STOPPED : failed ? CVT_POOL_FAILED_POINTS : CVT_POOL_OK;
+}
+
+/* What a worker sends back: the point's shard position and its result. */
+struct record {
+	int64_t q;
+	struct cvt_pool_result r;
+};
+
+struct worker {
+	pid_t pid;
+	int cmd, res;       /* parent's ends: write points, read records */
+	long busy;          /* shard position in flight, -1 when idle */
+	size_t got;         /* bytes of the record read so far */
+	struct record rec;
+};
+
+static int write_all(int fd, const void *buf, size_t n)
+{
+	const char *p = buf;
+	while (n > 0) {
+		ssize_t w = write(fd, p, n);
+		if (w < 0) {
+			if (errno == EINTR)
+				continue;
+			return -1;
+		}
+		p += w;
+		n -= (size_t)w;
+	}
+	return 0;
+}
+
+static int read_all(int fd, void *buf, size_t n)
+{
+	char *p = buf;
+	while (n > 0) {
+		ssize_t r = read(fd, p, n);
+		if (r < 0 && errno == EINTR)
+			continue;
+		if (r <= 0)
+			return -1;
+		p += r;
+		n -= (size_t)r;
+	}
+	return 0;
+}
+
+/* The worker's life: point numbers in, records out, until EOF. */
+static void worker_main(const struct cvt_pool *run, int cmd, int res)
+{
+	signal(SIGINT, SIG_DFL);
+	signal(SIGTERM, SIG_DFL);
+	signal(SIGPIPE, SIG_DFL);
+	int64_t q;
+	while (read_all(cmd, &q, sizeof q) == 0) {
+		struct record rec;
+		memset(&rec, 0, sizeof rec);
+		rec.q = q;
+		run_point(run, run->shard_k - 1 + (long)q * run->shard_n, &rec.r);
+		if (write_all(res, &rec, sizeof rec))
+			break;
+	}
+	_exit(0);
+}
+
+static int spawn(const struct cvt_pool *run, struct worker *w,
+		 struct worker *all, int nall, struct cvt_error *err)
+{
+	int to[2], from[2];
+	if (pipe(to))
+		return cvt_error_set(err, "sweep: cannot create a pipe: %s", strerror(errno));
+	if (pipe(from)) {
+		close(to[0]);
+		close(to[1]);
+		return cvt_error_set(err, "sweep: cannot create a pipe: %s", strerror(errno));
+	}
+	fflush(NULL);
+	pid_t pid = fork();
+	if (pid < 0) {
+		int e = errno;
+		close(to[0]);
+		close(to[1]);
+		close(from[0]);
+		close(from[1]);
+		return cvt_error_set(err, "sweep: cannot start a worker: %s", strerror(e));
+	}
+	if (pid == 0) {
+		close(to[1]);
+		close(from[0]);
+		for (int k = 0; k < nall; k++) /* other workers' pipes: not ours */
+			if (all[k].pid > 0) {
+				close(all[k].cmd);
+				close(all[k].res);
+			}
+		worker_main(run, to[0], from[1]);
+	}
+	close(to[0]);
+	close(from[1]);
+	w->pid = pid;
+	w->cmd = to[1];
+	w->res = from[0];
+	w->busy = -1;
+	w->got = 0;
+	return 0;
+}
+
+/* Closes a worker's pipes and reaps it; describes how it ended. Returns
+ * the signal that killed it, or 0. */
+static int reap(struct worker *w, char *why, size_t size)
+{
+	close(w->cmd);
+	close(w->res);
+	int st = 0;
+	while (waitpid(w->pid, &st, 0) < 0 && errno == EINTR)
+		;
+	if (why) {
+		if (WIFSIGNALED(st))
+			snprintf(why, size, "worker died: signal %d (%s)", WTERMSIG(st), strsignal(WTERMSIG(st)));
+		else
+			snprintf(why, size, "worker died: exit status %d", WEXITSTATUS(st));
+	}
+	w->pid = -1;
+	return WIFSIGNALED(st) ? WTERMSIG(st) : 0;
+}
+
+static void stop_all(struct worker *ws, int n)
+{
+	for (int k = 0; k < n; k++)
+		if (ws[k].pid > 0)
+			kill(ws[k].pid, SIGTERM);
+	for (int k = 0; k < n; k++)
+		if (ws[k].pid > 0)
+			reap(&ws[k], NULL, 0);
+}
+
+struct ring {
+	struct cvt_pool_result *slot;
+	unsigned char *full;
+	long size;
+};
+
+static int pool(const struct cvt_pool *run, long m, int jobs, struct cvt_error *err)
+{
+	struct worker *ws = calloc((size_t)jobs, sizeof *ws);
+	struct pollfd *pfd = calloc((size_t)jobs, sizeof *pfd);
+	struct ring ring = { 0 };
+	ring.size = (long)jobs * CVT_POOL_WINDOW;
+	if (ring.size > m)
+		ring.size = m;
+	ring.slot = calloc((size_t)ring.size, sizeof *ring.slot);
+	ring.full = calloc((size_t)ring.size, 1);
+	int status = CVT_POOL_OK, failed = 0;
+	if (!ws || !pfd || !ring.slot || !ring.full) {
+		status = cvt_error_set(err, "sweep: out of memory");
+		goto out;
+	}
+	for (int k = 0; k < jobs; k++)
+		ws[k].pid = -1;
+	void (*old_pipe)(int) = signal(SIGPIPE, SIG_IGN);
+	for (int k = 0; k < jobs; k++) {
+		if (spawn(run, &ws[k], ws, jobs, err)) {
+			status = CVT_POOL_ERROR;
+			goto stop;
+		}
+	}
+
+	long next = 0, delivered = 0;
+	while (delivered < m) {
+		if (is_stopped(run)) {
+			status = CVT_POOL_STOPPED;
+			goto stop;
+		}
+		/* hand out points to idle workers, within the window */
+		for (int k = 0; k < jobs; k++) {
+			if (ws[k].busy >= 0 || next >= m || next >= delivered + ring.size)
+				continue;
+			int64_t q = next;
+			if (write_all(ws[k].cmd, &q, sizeof q) == 0) {
+				ws[k].busy = next++;
+				ws[k].got = 0;
+			}
+			/* a failed write means the worker is gone: poll sees EOF */
+		}
+		int np = 0;
+		for (int k = 0; k < jobs; k++) {
+			pfd[k].fd = ws[k].busy >= 0 ? ws[k].res : -1;
+			pfd[k].events = POLLIN;
+			pfd[k].revents = 0;
+			np += ws[k].busy >= 0;
+		}
+		if (np == 0) {
+			status = cvt_error_set(err, "sweep: no worker is running");
+			goto stop;
+		}
+		if (poll(pfd, (nfds_t)jobs, -1) < 0) {
+			if (errno == EINTR)
+				continue;
+			status = cvt_error_set(err, "sweep: poll failed: %s", strerror(errno));
+			goto stop;
+		}
+		for (int k = 0; k < jobs; k++) {
+			struct worker *w = &ws[k];
+			if (w->busy < 0 || !(pfd[k].revents & (POLLIN | POLLHUP | POLLERR)))
+				continue;
+			ssize_t r = read(w->res, (char *)&w->rec + w->got, sizeof w->rec - w->got);
+			if (r < 0 && errno == EINTR)
+				continue;
+			long q = w->busy;
+			struct cvt_pool_result *slot = &ring.slot[q % ring.size];
+			if (r <= 0) {
+				/* died mid-point: record it, replace the worker */
+				memset(slot, 0, sizeof *slot);
+				slot->point = run->shard_k - 1 + q * run->shard_n;
+				if (reap(w, slot->error, sizeof slot->error) == SIGINT) {
+					/* Ctrl-C reached the workers first: the sweep
+					 * is stopping, this point did not fail */
+					status = CVT_POOL_STOPPED;
+					goto stop;
+				}
+				ring.full[q % ring.size] = 1;
+				if (!is_stopped(run) && spawn(run, w, ws, jobs, err)) {
+					status = CVT_POOL_ERROR;
+					goto stop;
+				}
+				continue;
+			}
+			w->got += (size_t)r;
+			if (w->got < sizeof w->rec)
+				continue;
+			*slot = w->rec.r;
+			ring.full[q % ring.size] = 1;
+			w->busy = -1;
+		}
+		/* deliver what is complete, in order */
+		while (delivered < m && ring.full[delivered % ring.size]) {
+			struct cvt_pool_result *r = &ring.slot[delivered % ring.size];
+			failed |= !r->ok;
+			ring.full[delivered % ring.size] = 0;
+			delivered++;
+			if (run->row(run->row_ctx, r)) {
+				status = CVT_POOL_STOPPED;
+				goto stop;
+			}
+		}
+	}
+	status = failed ? CVT_POOL_FAILED_POINTS : CVT_POOL_OK;
+	/* normal end: closing the command pipes lets the workers exit */
+	for (int k = 0; k < jobs; k++)
+		if (ws[k].pid > 0)
+			reap(&ws[k], NULL, 0);
+stop:
+	stop_all(ws, jobs);
+	signal(SIGPIPE, old_pipe);
+out:
+	free(ws);
+	free(pfd);
+	free(ring.slot);
+	free(ring.full);
+	return status;
+}
+
+int cvt_pool_run(const struct cvt_pool *run, struct cvt_error *err)
+{
+	if (run->nmetrics > CVT_POOL_MAX_METRICS)
+		return cvt_error_set(err, "sweep: more than %d metrics", CVT_POOL_MAX_METRICS);
+	if (run->shard_n < 1 || run->shard_k < 1 || run->shard_k > run->shard_n)
+		return cvt_error_set(err, "sweep: bad shard %ld/%ld", run->shard_k, run->shard_n);
+	long m = cvt_sweep_shard_size(run->count, run->shard_k, run->shard_n);
+	int jobs = run->jobs;
+	if (jobs > m)
+		jobs = (int)m;
+	if (jobs <= 1)
+		return serial(run);
+	return pool(run, m, jobs, err);
+}
