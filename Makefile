@@ -43,14 +43,19 @@ UNIT_SRC := $(wildcard tests/unit/test_*.c)
 UNIT_BIN := $(UNIT_SRC:tests/unit/%.c=$(BUILD)/tests/%) $(UNIT_CORE_BIN)
 BIN := $(BUILD)/cvtbench
 
-.PHONY: all deps run test asan bench install uninstall clean check-build
+.PHONY: all deps test-deps run test build-tests asan bench install uninstall clean
 
-all: deps $(BIN)
+# Builds only; `make deps` installs what the build needs.
+all: $(BIN)
 
-# Installs the Debian packages the build needs, but only when something is
-# missing; a machine that has them is never touched.
+# Install the Debian packages the build (deps) or the tests (test-deps:
+# cmocka, tmux, gnuplot, mandoc) need, but only when something is missing; a
+# machine that has them is never touched.
 deps:
-	@./tests/deps.sh
+	@./tests/deps.sh build
+
+test-deps:
+	@./tests/deps.sh test
 
 $(BUILD)/obj/%.o: src/%.c
 	@mkdir -p $(@D)
@@ -74,19 +79,29 @@ $(BUILD)/tests/%: tests/unit/%.c $(FRONT_LIB) $(CORE_LIB) | $(BUILD)/tests
 $(BUILD)/tests:
 	mkdir -p $@
 
-run: all
+# run and test install what they need first, then build in a second make,
+# which reads the freshly installed pkg-config files.
+run: deps
+	@$(MAKE) --no-print-directory $(BIN)
 	$(BIN) tui scenarios/default.scn
 
-test: all $(UNIT_BIN)
-	@BUILD=$(BUILD) ./tests/run.sh
+# `make test T=NAME` runs one test (a unit test binary or a shell test, by
+# its name: test_summary, test_cli_run).
+T ?=
+test: deps test-deps
+	@$(MAKE) --no-print-directory build-tests
+	@BUILD=$(BUILD) T='$(T)' ./tests/run.sh
+
+# The program and every unit test binary.
+build-tests: $(BIN) $(UNIT_BIN)
 
 # The whole suite again under AddressSanitizer + UndefinedBehaviorSanitizer,
 # in a build tree of its own.
-asan: deps
+asan: deps test-deps
 	$(MAKE) test BUILD=build-asan OPT='-O1 -g -fno-omit-frame-pointer' \
 		SAN='-fsanitize=address,undefined -fno-sanitize-recover=all'
 
-bench: all $(BUILD)/bench_run
+bench: $(BIN) $(BUILD)/bench_run
 	@BUILD=$(BUILD) ./tests/bench.sh
 
 $(BUILD)/bench_run: tests/bench/bench_run.c $(FRONT_LIB) $(CORE_LIB)
@@ -110,7 +125,7 @@ FUZZ_RUNS ?= 20000
 FUZZ_TIME ?= 120
 FUZZ_SAN = -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all
 .PHONY: fuzz
-fuzz: deps
+fuzz: deps test-deps
 	mkdir -p build-fuzz/corpus
 	$(FUZZ_CC) $(CPPFLAGS) $(CSTD) -O1 -g $(FUZZ_SAN) -o build-fuzz/fuzz_scenario \
 		tests/fuzz/fuzz_scenario.c $(LIB_SRC) $(LDLIBS)
@@ -126,7 +141,8 @@ SOAK_FUZZ_RUNS ?= 1000000
 SOAK_FUZZ_TIME ?= 3600
 SOAK_PARTS ?= day corners fuzz scripts
 .PHONY: soak
-soak: all
+soak: deps test-deps
+	@$(MAKE) --no-print-directory build-tests
 	@BUILD=$(BUILD) MAKE='$(MAKE)' SOAK_FUZZ_RUNS=$(SOAK_FUZZ_RUNS) SOAK_FUZZ_TIME=$(SOAK_FUZZ_TIME) \
 		SOAK_PARTS='$(SOAK_PARTS)' ./tests/soak.sh
 
@@ -145,7 +161,7 @@ FIG_RATES = $(sort $(wildcard scenarios/ratio-rates/*.scn))
 FIG_LOADS = scenarios/loads/smooth.scn scenarios/loads/rough.scn scenarios/loads/irregular.scn
 FIG_PLOT = $(BIN) plot
 .PHONY: figures
-figures: all
+figures: $(BIN)
 	@mkdir -p $(FIG_DIR) $(FIG_DATA)
 	$(FIG_PLOT) scenarios/default.scn --channel ratio --title 'Speed ratio' -o $(FIG_DIR)/ratio.png
 	$(FIG_PLOT) scenarios/default.scn --channel delta_deg --vs ratio --title 'Belt inclination against speed ratio' -o $(FIG_DIR)/delta-vs-ratio.png

@@ -1,7 +1,10 @@
 #!/bin/sh
-# Checks for the build's Debian packages and installs only what is missing.
-# Probes headers and pkg-config names rather than dpkg, so a machine with the
-# libraries built by hand is left alone.
+# Checks for Debian packages and installs only what is missing: `deps.sh
+# build` (the default) what the build needs, `deps.sh test` what the tests
+# need (cmocka, tmux, gnuplot, mandoc). Probes headers, pkg-config and
+# commands rather than dpkg, so a machine with the libraries built by hand
+# is left alone.
+what=${1:-build}
 missing=""
 probe_header() { # header package
 	printf '#include <%s>\n' "$1" | ${CC:-cc} -E -x c - >/dev/null 2>&1 || missing="$missing $2"
@@ -9,16 +12,26 @@ probe_header() { # header package
 probe_cmd() { # command package
 	command -v "$1" >/dev/null 2>&1 || missing="$missing $2"
 }
-probe_cmd pkg-config pkg-config
-probe_header cvode/cvode.h libsundials-dev
-probe_header ncurses.h libncurses-dev
-probe_header readline/readline.h libreadline-dev
-probe_header fftw3.h libfftw3-dev
-printf '#include <stdarg.h>\n#include <stddef.h>\n#include <setjmp.h>\n#include <stdint.h>\n#include <cmocka.h>\n' |
-	${CC:-cc} -E -x c - >/dev/null 2>&1 || missing="$missing libcmocka-dev"
-probe_cmd tmux tmux
-probe_cmd gnuplot gnuplot-nox
-probe_cmd mandoc mandoc
+case "$what" in
+build)
+	probe_cmd pkg-config pkg-config
+	probe_header cvode/cvode.h libsundials-dev
+	probe_header ncurses.h libncurses-dev
+	probe_header readline/readline.h libreadline-dev
+	probe_header fftw3.h libfftw3-dev
+	;;
+test)
+	printf '#include <stdarg.h>\n#include <stddef.h>\n#include <setjmp.h>\n#include <stdint.h>\n#include <cmocka.h>\n' |
+		${CC:-cc} -E -x c - >/dev/null 2>&1 || missing="$missing libcmocka-dev"
+	probe_cmd tmux tmux
+	probe_cmd gnuplot gnuplot-nox
+	probe_cmd mandoc mandoc
+	;;
+*)
+	echo "usage: deps.sh build|test" >&2
+	exit 2
+	;;
+esac
 [ -z "$missing" ] && exit 0
 echo "deps: installing missing packages:$missing"
 sudo=""

@@ -2,13 +2,16 @@
 # Runs every unit test binary and every shell test; prints one closing line
 # "N passed, N failed". Unit tests count cmocka's cases; shell tests count
 # their "ok"/"not ok" lines (tests/shell/lib.sh). A binary or script that
-# dies without reporting counts as one failure.
+# dies without reporting counts as one failure. T=NAME runs only the test
+# of that name (test_summary, test_cli_run), unit or shell.
 BUILD=${BUILD:-build}
+T=${T:-}
 export CVTBENCH="$PWD/$BUILD/cvtbench" CVT_TOP="$PWD" CVT_BUILD="$PWD/$BUILD"
 log_dir="$BUILD/test-logs"
 mkdir -p "$log_dir"
 passed=0
 failed=0
+ran=0
 failed_names=""
 
 count_unit() { # log -> sets p f
@@ -19,6 +22,8 @@ count_unit() { # log -> sets p f
 
 run_one() { # name kind command...
 	name=$1; kind=$2; shift 2
+	[ -n "$T" ] && [ "$name" != "$T" ] && return
+	ran=$((ran + 1))
 	log="$log_dir/$name.log"
 	"$@" >"$log" 2>&1
 	rc=$?
@@ -49,6 +54,10 @@ for sh in tests/shell/test_*.sh; do
 	[ -f "$sh" ] || continue
 	run_one "$(basename "$sh" .sh)" shell sh "$sh"
 done
+if [ -n "$T" ] && [ "$ran" -eq 0 ]; then
+	echo "no test named '$T' (unit tests: $BUILD/tests/test_*, shell tests: tests/shell/test_*.sh)"
+	failed=1
+fi
 [ -n "$failed_names" ] && echo "failed:$failed_names"
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

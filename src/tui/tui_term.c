@@ -15,6 +15,7 @@
  * curses only for cells that differ from what is on the screen.
  */
 #include "tui_impl.h"
+#include "cvtbench/process/signals.h"
 
 #include <curses.h>
 #include <errno.h>
@@ -54,14 +55,8 @@ static double now_s(void)
 
 static void install_signals(void)
 {
-	struct sigaction sa;
-	memset(&sa, 0, sizeof sa);
-	sa.sa_handler = on_signal;
-	sigemptyset(&sa.sa_mask);
-	sigaction(SIGINT, &sa, NULL);
-	sigaction(SIGTERM, &sa, NULL);
-	sigaction(SIGHUP, &sa, NULL);
-	sigaction(SIGQUIT, &sa, NULL);   /* Ctrl-\ must not leave the terminal raw */
+	/* Ctrl-\ must not leave the terminal raw: SIGQUIT too */
+	cvt_signals_catch(NULL, on_signal, CVT_SIGNALS_QUIT);
 	signal(SIGPIPE, SIG_IGN);
 }
 

@@ -9,9 +9,12 @@
 #include <unistd.h>
 
 #include <dirent.h>
+#include <fcntl.h>
 
 #include "cvtbench/lang/scenario.h"
 #include "cvtbench/core/sim.h"
+
+static char empty_dir[64];
 
 /* the fuzz harness, replayed over its corpus below */
 #include "../fuzz/fuzz_scenario.c"
@@ -19,7 +22,15 @@
 static int load(struct cvt_scenario *sc, struct cvt_diags *d, const char *text)
 {
 	memset(d, 0, sizeof *d);
-	return cvt_scenario_load_string(sc, "t.scn", text, strlen(text), NULL, 0, d);
+	/* includes of a string resolve in the working folder: load in a
+	 * private empty one, so a user's x.scn in the checkout changes nothing */
+	int here = open(".", O_RDONLY | O_DIRECTORY);
+	assert_true(here >= 0);
+	assert_int_equal(chdir(empty_dir), 0);
+	int rc = cvt_scenario_load_string(sc, "t.scn", text, strlen(text), NULL, 0, d);
+	assert_int_equal(fchdir(here), 0);
+	close(here);
+	return rc;
 }
 
 /* All diagnostics, one formatted line each, into buf. */
@@ -445,5 +456,10 @@ int main(void)
 		cmocka_unit_test(test_player_errors),
 		cmocka_unit_test(test_fuzz_corpus),
 	};
-	return cmocka_run_group_tests(tests, NULL, NULL);
+	snprintf(empty_dir, sizeof empty_dir, "/tmp/cvt-scn-empty-XXXXXX");
+	if (!mkdtemp(empty_dir))
+		return 1;
+	int failed = cmocka_run_group_tests(tests, NULL, NULL);
+	rmdir(empty_dir);
+	return failed;
 }
