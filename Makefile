@@ -21,8 +21,16 @@ CPPFLAGS += -Iinclude $(shell pkg-config --cflags ncursesw 2>/dev/null)
 ALL_CFLAGS = $(CSTD) $(WARN) $(OPT) $(CFLAGS) -MMD -MP
 SAN ?=
 LDLIBS_CORE = -lsundials_cvode -lm
-LDLIBS_FRONT = $(shell pkg-config --libs ncursesw 2>/dev/null || echo -lncursesw) -lreadline -lfftw3
+LDLIBS_FRONT = -lreadline $(shell pkg-config --libs ncursesw 2>/dev/null || echo -lncursesw -ltinfo) -lfftw3
 LDLIBS = $(LDLIBS_FRONT) $(LDLIBS_CORE)
+# The program links ncurses, readline, FFTW and SUNDIALS from their static
+# archives (libc and libm stay shared): loading those shared libraries cost
+# every `cvtbench run` ~3.5 ms of CPU, `--version` now costs what /bin/true
+# does (README, Tests and speed). Debian's archives are not position
+# independent, hence -no-pie (else the linker warns of text relocations).
+# The tests link them shared.
+LDLIBS_BIN = -Wl,-Bstatic $(LDLIBS_FRONT) $(filter-out -lm,$(LDLIBS_CORE)) -Wl,-Bdynamic -lm
+LDFLAGS_BIN = -no-pie
 
 VERSION := $(shell cat VERSION 2>/dev/null || echo 0.0.0)
 CPPFLAGS += -DCVT_VERSION='"$(VERSION)"'
@@ -68,7 +76,7 @@ $(FRONT_LIB): $(FRONT_OBJ)
 	$(AR) rcs $@ $^
 
 $(BIN): $(MAIN_OBJ) $(FRONT_LIB) $(CORE_LIB)
-	$(CC) $(ALL_CFLAGS) $(SAN) -o $@ $^ $(LDFLAGS) $(LDLIBS)
+	$(CC) $(ALL_CFLAGS) $(SAN) $(LDFLAGS_BIN) -o $@ $^ $(LDFLAGS) $(LDLIBS_BIN)
 
 $(BUILD)/tests/%: tests/unit/core/%.c $(CORE_LIB) | $(BUILD)/tests
 	$(CC) $(CPPFLAGS) -Itests/unit $(ALL_CFLAGS) $(SAN) -o $@ $< $(CORE_LIB) $(LDFLAGS) -lcmocka $(LDLIBS_CORE)

@@ -1,4 +1,5 @@
 #include "cvtbench/analysis/spectrum.h"
+#include "cvtbench/core/constants.h"
 
 #include <fftw3.h>
 #include <limits.h>
@@ -6,7 +7,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define PI 3.14159265358979323846
 
 int cvt_window_parse(const char *text, enum cvt_window *w, struct cvt_error *err)
 {
@@ -57,7 +57,7 @@ static double prepare(const double *x, size_t n, enum cvt_window w, double *in)
 			in[j] = x[j] - mean;
 		return (double)n;
 	}
-	double th = 2.0 * PI / (double)n, ct = cos(th), st = sin(th);
+	double th = 2.0 * CVT_PI / (double)n, ct = cos(th), st = sin(th);
 	double c = 1, s = 0, sum = 0;
 	for (size_t j = 0; j < n; j++) {
 		if ((j & 255) == 0) {
@@ -72,6 +72,48 @@ static double prepare(const double *x, size_t n, enum cvt_window w, double *in)
 		c = c2;
 	}
 	return sum;
+}
+
+/*
+ * The plan and its arrays for the last transform length, kept for the
+ * process: planning is the costly part of a spectrum (~9 ms for 32768
+ * points the first time), and a sweep's points or repeated spectra use one
+ * length. Made on the first spectrum only, replaced when the length
+ * changes.
+ */
+struct plan {
+	size_t nfft;
+	double *in;
+	fftw_complex *X;
+	fftw_plan plan;
+};
+
+static struct plan cached;
+
+static void plan_drop(struct plan *p)
+{
+	if (p->plan)
+		fftw_destroy_plan(p->plan);
+	fftw_free(p->in);
+	fftw_free(p->X);
+	memset(p, 0, sizeof *p);
+}
+
+static struct plan *plan_for(size_t nfft)
+{
+	if (cached.plan && cached.nfft == nfft)
+		return &cached;
+	plan_drop(&cached);
+	cached.in = fftw_alloc_real(nfft);
+	cached.X = fftw_alloc_complex(nfft / 2 + 1);
+	if (cached.in && cached.X)
+		cached.plan = fftw_plan_dft_r2c_1d((int)nfft, cached.in, cached.X, FFTW_ESTIMATE);
+	if (!cached.plan) {
+		plan_drop(&cached);
+		return NULL;
+	}
+	cached.nfft = nfft;
+	return &cached;
 }
 
 int cvt_spectrum_compute(const double *x, size_t n, double dt, enum cvt_window w,
@@ -91,29 +133,20 @@ int cvt_spectrum_compute(const double *x, size_t n, double dt, enum cvt_window w
 			return cvt_error_set(err, "sample %zu is not finite", j);
 
 	size_t nb = nfft / 2 + 1;
-	double *in = fftw_alloc_real(nfft);
-	fftw_complex *X = fftw_alloc_complex(nb);
 	double *amp = malloc(nb * sizeof *amp);
-	fftw_plan plan = NULL;
-	if (in && X && amp)
-		plan = fftw_plan_dft_r2c_1d((int)nfft, in, X, FFTW_ESTIMATE);
-	if (!plan) {
-		fftw_free(in);
-		fftw_free(X);
+	struct plan *pl = amp ? plan_for(nfft) : NULL;
+	if (!pl) {
 		free(amp);
 		return cvt_error_set(err, "out of memory for a %zu-point spectrum", nfft);
 	}
-	double sumw = prepare(x, n, w, in);
+	double sumw = prepare(x, n, w, pl->in);
 	for (size_t j = n; j < nfft; j++)
-		in[j] = 0;
-	fftw_execute(plan);
+		pl->in[j] = 0;
+	fftw_execute(pl->plan);
 	for (size_t k = 0; k < nb; k++) {
 		double c = (k == 0 || (nfft % 2 == 0 && k == nfft / 2)) ? 1.0 : 2.0;
-		amp[k] = c * hypot(X[k][0], X[k][1]) / sumw;
+		amp[k] = c * hypot(pl->X[k][0], pl->X[k][1]) / sumw;
 	}
-	fftw_destroy_plan(plan);
-	fftw_free(in);
-	fftw_free(X);
 	out->amp = amp;
 	out->nbins = nb;
 	out->nfft = nfft;

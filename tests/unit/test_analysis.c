@@ -15,7 +15,7 @@
 
 #include "cvtbench/analysis/analysis.h"
 
-#define PI 3.14159265358979323846
+#include "cvtbench/core/constants.h"
 
 static void test_history_exact_when_short(void **state)
 {
@@ -93,15 +93,15 @@ static void test_settle_time_oscillation(void **state)
 	double dt = 1e-3, *y = malloc(n * sizeof *y);
 	for (size_t i = 0; i < n; i++) {
 		double t = (double)i * dt;
-		y[i] = 3.0 + 2.0 * exp(-0.5 * t) * cos(2 * PI * t);
+		y[i] = 3.0 + 2.0 * exp(-0.5 * t) * cos(2 * CVT_PI * t);
 	}
 	double ts = cvt_settle_time(y, n, 0, dt, 5.0, 3.0, 0.05);
 	/* the answer: the last t with |2 e^{-t/2} cos(2 pi t)| = 0.1 */
-	double g = fabs(2.0 * exp(-0.5 * ts) * cos(2 * PI * ts));
+	double g = fabs(2.0 * exp(-0.5 * ts) * cos(2 * CVT_PI * ts));
 	assert_true(fabs(g - 0.1) < 1e-6);
 	assert_true(ts > 5.0 && ts < 6.0); /* e^{-t/2} = 0.05 at t = 6.0 */
 	for (double t = ts + 0.001; t < 20; t += 0.001)
-		assert_true(fabs(2.0 * exp(-0.5 * t) * cos(2 * PI * t)) <= 0.1 + 1e-9);
+		assert_true(fabs(2.0 * exp(-0.5 * t) * cos(2 * CVT_PI * t)) <= 0.1 + 1e-9);
 	free(y);
 }
 
@@ -119,14 +119,14 @@ static void test_first_peak(void **state)
 	(void)state;
 	/* underdamped step response 1 - e^{-zwt}(cos wd t + ...) peaks at pi / wd */
 	size_t n = 5000;
-	double dt = 1e-3, w = 2 * PI * 1.5, z = 0.1, wd = w * sqrt(1 - z * z);
+	double dt = 1e-3, w = 2 * CVT_PI * 1.5, z = 0.1, wd = w * sqrt(1 - z * z);
 	double *y = malloc(n * sizeof *y);
 	for (size_t i = 0; i < n; i++) {
 		double t = (double)i * dt;
 		y[i] = 1 - exp(-z * w * t) * (cos(wd * t) + z / sqrt(1 - z * z) * sin(wd * t));
 	}
 	size_t i = cvt_first_peak(y, n);
-	assert_true(fabs((double)i * dt - PI / wd) <= dt);
+	assert_true(fabs((double)i * dt - CVT_PI / wd) <= dt);
 	double mono[4] = { 1, 2, 3, 4 };
 	assert_int_equal(cvt_first_peak(mono, 4), 4);
 	double plateau[5] = { 0, 1, 1, 0.5, 2 }; /* first of a flat top */
@@ -146,7 +146,7 @@ static void test_dominant_frequency(void **state)
 	double dt = 1e-3, f = 1.0382, *y = malloc(n * sizeof *y);
 	for (size_t i = 0; i < n; i++) {
 		double t = (double)i * dt;
-		y[i] = 0.5 + 0.01 * t + 0.2 * exp(-0.2 * t) * cos(2 * PI * f * t + 0.3);
+		y[i] = 0.5 + 0.01 * t + 0.2 * exp(-0.2 * t) * cos(2 * CVT_PI * f * t + 0.3);
 	}
 	double got;
 	assert_int_equal(cvt_dominant_frequency(y, n, dt, &got, NULL), 0);
@@ -167,7 +167,7 @@ static void test_positive_integral_sine(void **state)
 	size_t n = 30001;
 	double *t = malloc(n * sizeof *t), *f = malloc(n * sizeof *f);
 	for (size_t k = 0; k < n; k++) {
-		t[k] = (double)k * (6 * PI / (double)(n - 1));
+		t[k] = (double)k * (6 * CVT_PI / (double)(n - 1));
 		f[k] = sin(t[k]);
 	}
 	assert_true(fabs(cvt_positive_integral(t, f, n) - 6.0) < 1e-6); /* 3 periods */

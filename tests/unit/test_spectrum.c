@@ -14,7 +14,7 @@
 
 #include "cvtbench/analysis/spectrum.h"
 
-#define PI 3.14159265358979323846
+#include "cvtbench/core/constants.h"
 
 static double *sines(size_t n, double dt, double offset, int m,
 		     const double *amp, const double *freq, const double *phase)
@@ -25,7 +25,7 @@ static double *sines(size_t n, double dt, double offset, int m,
 		double t = (double)j * dt;
 		x[j] = offset;
 		for (int k = 0; k < m; k++)
-			x[j] += amp[k] * sin(2 * PI * freq[k] * t + phase[k]);
+			x[j] += amp[k] * sin(2 * CVT_PI * freq[k] * t + phase[k]);
 	}
 	return x;
 }
@@ -97,8 +97,8 @@ static void test_window_effect(void **state)
 	assert_int_equal(cvt_spectrum_compute(x, 1000, 1e-3, CVT_WINDOW_HANN, 0, &hann, NULL), 0);
 	assert_true(rect.amp[30] > 0.005 && rect.amp[30] < 0.03);
 	assert_true(hann.amp[30] < 1e-4);
-	assert_true(fabs(rect.amp[10] - 2 / PI) < 0.03); /* the image adds 1.5 % */
-	assert_true(fabs(hann.amp[10] - (2 / PI) / 0.75) < 0.01);
+	assert_true(fabs(rect.amp[10] - 2 / CVT_PI) < 0.03); /* the image adds 1.5 % */
+	assert_true(fabs(hann.amp[10] - (2 / CVT_PI) / 0.75) < 0.01);
 	/* the interpolated peak of the Hann spectrum lands near 10.5 Hz */
 	assert_true(fabs(cvt_spectrum_peak(&hann, NULL) - 10.5) < 0.02);
 	cvt_spectrum_free(&rect);

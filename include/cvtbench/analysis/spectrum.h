@@ -13,6 +13,8 @@
  *
  * Thread safety: FFTW's planner is not thread-safe; call these from one
  * thread at a time (the sweep runs its points in separate processes).
+ * The FFTW plan (and its arrays) for the last transform length is kept for
+ * the process, made on the first spectrum: a process plans once.
  */
 #ifndef CVTBENCH_SPECTRUM_H
 #define CVTBENCH_SPECTRUM_H
