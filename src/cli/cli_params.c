@@ -1,9 +1,16 @@
-/* cvtbench params: the parameter table, as text or as the man page's rows. */
+/*
+ * cvtbench params: the parameter table, as text or as the man page's rows;
+ * with --channels the channel table, with --metrics the summary keys. The
+ * man page's PARAMETERS, CHANNELS and METRICS lists are this output
+ * (--man), kept equal by test_docs.
+ */
 #include <stdio.h>
 #include <string.h>
 
 #include "cvtbench/cli/cli.h"
 #include "cvtbench/cli/options.h"
+#include "cvtbench/analysis/summary.h"
+#include "cvtbench/core/channels.h"
 
 static void print_text(void)
 {
@@ -55,17 +62,67 @@ static void print_man(void)
 	}
 }
 
+/* A unit as the man page writes it. */
+static const char *man_unit(const char *unit)
+{
+	return strcmp(unit, "-") ? unit : "\\-";
+}
+
+static void print_channels(int man)
+{
+	size_t n;
+	const struct cvt_channel_info *t = cvt_channel_table(&n);
+	if (man)
+		printf(".TS\nl l l.\n");
+	else
+		printf("%-12s %-6s %-8s %s\n", "name", "unit", "charts", "meaning");
+	for (size_t k = 0; k < n; k++) {
+		int scaled = strcmp(t[k].unit, t[k].display_unit) != 0;
+		if (man && scaled)
+			printf("%s\t%s\t%s (charts: %s)\n", t[k].name, man_unit(t[k].unit), t[k].help, t[k].display_unit);
+		else if (man)
+			printf("%s\t%s\t%s\n", t[k].name, man_unit(t[k].unit), t[k].help);
+		else
+			printf("%-12s %-6s %-8s %s\n", t[k].name, t[k].unit, t[k].display_unit, t[k].help);
+	}
+	if (man)
+		printf(".TE\n");
+}
+
+/* The analysis keys (the study's are the SUMMARY section's). */
+static void print_metrics(int man)
+{
+	size_t n;
+	const struct cvt_summary_key *t = cvt_summary_keys(&n);
+	if (man)
+		printf(".TS\nl l l.\n");
+	else
+		printf("%-18s %-5s %-8s %s\n", "name", "unit", "kind", "meaning");
+	for (size_t k = 0; k < n; k++) {
+		const char *kind = !(t[k].flags & CVT_KEY_ANALYSIS) ? "study"
+				   : t[k].flags & CVT_KEY_HISTORY ? "history" : "analysis";
+		if (man && (t[k].flags & CVT_KEY_ANALYSIS))
+			printf("%s\t%s\t%s\n", t[k].name, man_unit(t[k].unit), t[k].help);
+		else if (!man)
+			printf("%-18s %-5s %-8s %s\n", t[k].name, t[k].unit, kind, t[k].help);
+	}
+	if (man)
+		printf(".TE\n");
+}
+
 int cvt_cli_params(int argc, char **argv)
 {
-	static int man;
-	man = 0;
+	static int man, channels, metrics;
+	man = channels = metrics = 0;
 	static const struct cvt_opt opts[] = {
-		{ "man", 0, CVT_OPT_FLAG, NULL, "the roff rows of the man page's PARAMETERS section", &man, NULL },
+		{ "man", 0, CVT_OPT_FLAG, NULL, "the roff rows of the man page's section", &man, NULL },
+		{ "channels", 0, CVT_OPT_FLAG, NULL, "the channels (CSV columns) instead", &channels, NULL },
+		{ "metrics", 0, CVT_OPT_FLAG, NULL, "the summary keys instead (--man: the analysis metrics)", &metrics, NULL },
 		CVT_OPT_END,
 	};
 	static const struct cvt_command_spec spec = {
 		.name = "params",
-		.synopsis = "[--man]",
+		.synopsis = "[--channels|--metrics] [--man]",
 		.about = "Lists every parameter: name, default, unit, allowed range, meaning.\n"
 			 "Values are in the units shown; set them with --set NAME=VALUE.",
 		.max_operands = 0,
@@ -74,7 +131,13 @@ int cvt_cli_params(int argc, char **argv)
 	int status = cvt_options_parse(&spec, opts, argc, argv, &args);
 	if (status != CVT_OPTIONS_GO)
 		return status;
-	if (man)
+	if (channels && metrics)
+		return cvt_cli_failf(CVT_EXIT_USAGE, "params: --channels or --metrics, not both");
+	if (channels)
+		print_channels(man);
+	else if (metrics)
+		print_metrics(man);
+	else if (man)
 		print_man();
 	else
 		print_text();

@@ -79,7 +79,7 @@ int main(int argc, char **argv)
 	cvt_params_default(&p);
 	double keys8 = median_run(&p, 0, &s);
 	double all = median_run(&p, 1, &s);
-	printf("default run, MODEL.md summary keys, in process: median %.3f ms CPU (%d runs; target <= 0.75 ms)\n",
+	printf("default run, doc/MODEL.md summary keys, in process: median %.3f ms CPU (%d runs; target <= 0.75 ms)\n",
 	       keys8, RUNS);
 	printf("default run, all summary keys (with the analysis metrics): median %.3f ms CPU\n", all);
 	printf("CVODE steps %ld, rhs evaluations %ld, energy residual %.2g\n", s.steps, s.rhs_evals,

@@ -2,16 +2,18 @@
 # bad input (exit 2, clear message, nothing written), runtime failure.
 . tests/shell/lib.sh
 
-want_header="t,ratio,ratio_rate,delta_deg,rp,rs,rp_dot,rs_dot,vax_p,vax_s,n_p_rpm,n_s_rpm,v_kmh,dist,twist,twist_rate,torque,torque_p,torque_e,torque_load,power_e,power_wheel"
+# the header and field count come from the channel table (cvtbench params --channels)
+want_header=$($CVTBENCH params --channels | tail -n +2 | cut -d' ' -f1 | paste -sd,)
+nfields=$($CVTBENCH params --channels | tail -n +2 | wc -l)
 $CVTBENCH run --csv "$TMP/run.csv" >/dev/null
-check "csv header is exactly MODEL.md section 8" test "$(head -1 "$TMP/run.csv")" = "$want_header"
+check "csv header is exactly the channel table" test "$(head -1 "$TMP/run.csv")" = "$want_header"
 check "csv has one row per 0.01 s from 0 to 21 inclusive" test "$(wc -l <"$TMP/run.csv")" -eq 2102
 check "csv last row is t=21" test "$(tail -1 "$TMP/run.csv" | cut -d, -f1)" = 21
-check "csv rows have 22 fields" test "$(awk -F, 'NF != 22' "$TMP/run.csv" | wc -l)" -eq 0
+check "csv rows have one field per channel ($nfields)" test "$(awk -F, -v n="$nfields" 'NF != n' "$TMP/run.csv" | wc -l)" -eq 0
 
 $CVTBENCH run --summary >"$TMP/sum"
 keys=$(cut -d= -f1 "$TMP/sum" | head -11 | tr '\n' ' ')
-check "summary keys in MODEL.md order" test "$keys" = "peak_torque t_peak_torque peak_twist t_peak_twist final_speed_kmh final_primary_rpm final_torque distance energy_residual steps rhs_evals "
+check "summary keys in doc/MODEL.md order" test "$keys" = "peak_torque t_peak_torque peak_twist t_peak_twist final_speed_kmh final_primary_rpm final_torque distance energy_residual steps rhs_evals "
 resid=$(sed -n 's/^energy_residual=//p' "$TMP/sum")
 check "default energy residual below 1e-6 ($resid)" awk -v r="$resid" 'BEGIN { exit !(r < 1e-6) }'
 
@@ -114,8 +116,9 @@ check "solver failure leaves no temporary" test -z "$(ls -A "$TMP" | grep '^\.st
 $CVTBENCH run --csv "$TMP/off.csv" --set t_end=1 --every 0.3
 check "off-grid t_end: rows 0, 0.3, 0.6, 0.9, 1" test "$(tail -n +2 "$TMP/off.csv" | cut -d, -f1 | tr '\n' ' ')" = "0 0.3 0.6 0.9 1 "
 $CVTBENCH run --set t_end=1 --summary >"$TMP/off.sum"
-check "off-grid last row is the summary's end state" test "$(tail -1 "$TMP/off.csv" | cut -d, -f13)" = "$(sed -n 's/^final_speed_kmh=//p' "$TMP/off.sum")"
+v_col=$(echo "$want_header" | tr , '\n' | grep -nx v_kmh | cut -d: -f1)
+check "off-grid last row is the summary's end state" test "$(tail -1 "$TMP/off.csv" | cut -d, -f"$v_col")" = "$(sed -n 's/^final_speed_kmh=//p' "$TMP/off.sum")"
 # --csv - with --summary: the CSV stays parseable, the summary goes to stderr
 $CVTBENCH run --csv - --every 10 --summary >"$TMP/mixed.csv" 2>"$TMP/mixed.err"
-check "--csv - --summary: stdout is only CSV" test "$(awk -F, 'NF != 22' "$TMP/mixed.csv" | wc -l)" -eq 0
+check "--csv - --summary: stdout is only CSV" test "$(awk -F, -v n="$nfields" 'NF != n' "$TMP/mixed.csv" | wc -l)" -eq 0
 check "--csv - --summary: summary on stderr" grep -q '^peak_torque=' "$TMP/mixed.err"

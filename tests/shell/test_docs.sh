@@ -15,6 +15,13 @@ done
 $CVTBENCH params --man >"$TMP/params.roff"
 sed -n '/^\.\\" BEGIN params/,/^\.\\" END params/p' man/cvtbench.1 | sed '1d;$d' >"$TMP/params.man"
 expect_same "man page parameter table equals 'cvtbench params --man'" "$TMP/params.roff" "$TMP/params.man"
+# the CHANNELS and METRICS lists are the tables' too
+for table in channels metrics; do
+	$CVTBENCH params --$table --man >"$TMP/$table.roff"
+	sed -n "/^\.\\\\\" BEGIN $table/,/^\.\\\\\" END $table/p" man/cvtbench.1 | sed '1d;$d' >"$TMP/$table.man"
+	check "man page $table list is not empty" test -s "$TMP/$table.man"
+	expect_same "man page $table list equals 'cvtbench params --$table --man'" "$TMP/$table.roff" "$TMP/$table.man"
+done
 
 check "README opens with make run" sh -c "head -20 README.md | grep -q 'make run'"
 check "README opens with make test" sh -c "head -20 README.md | grep -q 'make test'"

@@ -257,7 +257,8 @@ static void bumps_are_never_stepped_over(void **state)
 
 /* The rough road's rolling resistance never pushes the scooter (rough_clip
  * on): the multiplier is floored at zero, and the floor's edges are located.
- * MODEL.md's literal formula (rough_clip off) does go negative. */
+ * The study's literal formula (rough_clip off, doc/MODEL.md section 9) does
+ * go negative. */
 static void rough_road_floor(void **state)
 {
 	(void)state;

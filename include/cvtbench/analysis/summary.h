@@ -1,5 +1,5 @@
 /*
- * Run summary (doc/MODEL.md, Summary): peaks on a fixed 1 ms grid of the
+ * Run summary (doc/MODEL.md, section 7): peaks on a fixed 1 ms grid of the
  * continuous solution (independent of the CSV interval), final values of
  * channels (in the channel's own unit: channels.h converts, not this file),
  * energy residual and solver work. One table of keys drives `--summary`
@@ -31,7 +31,7 @@ struct cvt_summary {
 	long steps, rhs_evals;
 	long samples;
 	/*
-	 * Analysis keys (issue 5, man/cvtbench.1 METRICS), after MODEL.md's.
+	 * Analysis keys (issue 5, man/cvtbench.1 METRICS), after doc/MODEL.md's eleven.
 	 * settle_time and osc_freq_hz need the run's torque and twist on the
 	 * 1 ms grid (a bounded cvt_history, about 16 bytes per ms up to 524 s);
 	 * set no_history = 1 between init and attach to skip them (NaN).
