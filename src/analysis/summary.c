@@ -200,7 +200,8 @@ size_t cvt_summary_format_keys(const struct cvt_summary *s, const struct cvt_sum
 	for (size_t k = 0; k < n; k++) {
 		char value[64];
 		cvt_summary_format_value(ks[k], ks[k]->get(s), value, sizeof value);
-		int w = snprintf(buf + used, size > used ? size - used : 0, "%s=%s\n", ks[k]->name, value);
+		int w = used < size ? snprintf(buf + used, size - used, "%s=%s\n", ks[k]->name, value)
+				    : snprintf(NULL, 0, "%s=%s\n", ks[k]->name, value);
 		if (w > 0)
 			used += (size_t)w;
 	}

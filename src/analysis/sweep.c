@@ -2,6 +2,7 @@
  * Sweep axes (sweep.h): --vary values, the product of the axes, shards.
  */
 #include "cvtbench/analysis/sweep.h"
+#include "cvtbench/lang/names.h"
 #include "cvtbench/core/params.h" /* cvt_parse_range: the one FROM:TO:STEP grid */
 
 #include <errno.h>
@@ -60,9 +61,9 @@ int cvt_sweep_axis_parse(struct cvt_sweep_axis *ax, const char *text,
 	const struct cvt_param_info *pi = cvt_param_find(name);
 	if (!pi) {
 		const char *close = cvt_param_suggest(name);
-		if (close)
-			return cvt_error_set(err, "--vary: unknown parameter '%s' (did you mean '%s'?)", name, close);
-		return cvt_error_set(err, "--vary: unknown parameter '%s' (see 'cvtbench params')", name);
+		const char *names[2] = { close, NULL };
+		return cvt_error_unknown(err, "--vary", "parameter", name, close ? names : NULL,
+					 "see 'cvtbench params'");
 	}
 	const char *list = eq + 1;
 	if (!*list)

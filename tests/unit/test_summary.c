@@ -1,0 +1,152 @@
+/*
+ * The summary (summary.h): the key table's facts (the study's eleven keys
+ * first, flags, units equal to the channels they reduce), values of a run
+ * against the channels and against closed forms (a constant-power engine
+ * above idle does P t of work), what is computed only when asked, and the
+ * format.
+ */
+#include "cmocka_all.h"
+
+#include <stdio.h>
+#include <string.h>
+
+#include "cvtbench/analysis/summary.h"
+#include "cvtbench/core/channels.h"
+#include "cvtbench/core/sim.h"
+
+static const char *const study[] = { "peak_torque", "t_peak_torque", "peak_twist", "t_peak_twist",
+				     "final_speed_kmh", "final_primary_rpm", "final_torque", "distance",
+				     "energy_residual", "steps", "rhs_evals" };
+
+static void test_table(void **state)
+{
+	(void)state;
+	size_t n;
+	const struct cvt_summary_key *k = cvt_summary_keys(&n);
+	assert_int_equal(n, 20);
+	for (size_t j = 0; j < CVT_SUMMARY_STUDY_KEYS; j++) {
+		assert_string_equal(k[j].name, study[j]);
+		assert_int_equal(k[j].flags & CVT_KEY_ANALYSIS, 0);
+	}
+	for (size_t j = CVT_SUMMARY_STUDY_KEYS; j < n; j++) {
+		assert_true(k[j].flags & CVT_KEY_ANALYSIS);
+		int history = !strcmp(k[j].name, "settle_time") || !strcmp(k[j].name, "osc_freq_hz");
+		assert_int_equal(!!(k[j].flags & CVT_KEY_HISTORY), history);
+	}
+	for (size_t j = 0; j < n; j++) {
+		assert_ptr_equal(cvt_summary_find(k[j].name), &k[j]);
+		if (!k[j].channel)
+			continue;
+		int ch = cvt_channel_find(k[j].channel);
+		assert_true(ch >= 0);
+		/* a key in its channel's unit: one unit conversion, the channel's */
+		assert_string_equal(k[j].unit, cvt_channel_table(NULL)[ch].unit);
+	}
+	assert_null(cvt_summary_find("peak"));
+}
+
+static double channel_at(const struct cvt_point *pt, const char *name)
+{
+	return cvt_channel_table(NULL)[cvt_channel_find(name)].get(pt);
+}
+
+/* A run of t_end seconds with the keys given (NULL: all). */
+static void run(struct cvt_summary *s, double t_end, const char *key, struct cvt_point *end)
+{
+	struct cvt_params p;
+	cvt_params_default(&p);
+	p.t_end = t_end;
+	struct cvt_sim *sim;
+	struct cvt_error err;
+	assert_int_equal(cvt_sim_create(&sim, &p, &err), 0);
+	cvt_summary_init(s);
+	if (key) {
+		const struct cvt_summary_key *k = cvt_summary_find(key);
+		cvt_summary_select(s, &k, 1);
+	}
+	assert_int_equal(cvt_summary_attach(s, sim, &err), 0);
+	assert_int_equal(cvt_sim_advance(sim, t_end, 1, &err), 0);
+	cvt_sim_flush(sim);
+	cvt_sim_point(sim, end);
+	cvt_summary_finish(s, sim);
+	cvt_sim_free(sim);
+}
+
+static void test_values(void **state)
+{
+	(void)state;
+	struct cvt_summary s;
+	struct cvt_point end;
+	run(&s, 3, NULL, &end);
+	/* final values are the channels at the end */
+	assert_true(s.final_speed_kmh == channel_at(&end, "v_kmh"));
+	assert_true(s.final_primary_rpm == channel_at(&end, "n_p_rpm"));
+	assert_true(s.final_torque == channel_at(&end, "torque"));
+	assert_true(s.distance == channel_at(&end, "dist"));
+	assert_close(s.final_primary_rpm, end.y[CVT_Y_WF] * 60 / (2 * 3.14159265358979323846), 1e-9);
+	/* peaks on the 1 ms grid: a grid time, and no smaller than the end */
+	assert_close(s.t_peak_torque * 1000, floor(s.t_peak_torque * 1000 + 0.5), 1e-6);
+	assert_true(s.peak_torque >= s.final_torque);
+	assert_true(s.peak_twist >= s.min_twist);
+	assert_int_equal(s.samples, 3001);
+	/* the power engine stays above idle: its work is P t exactly */
+	assert_close(s.energy_engine, 2200.0 * 3, 1e-6 * 2200 * 3);
+	assert_true(s.loss_cvt > 0 && s.loss_damper > 0);
+	assert_true(s.energy_residual < 1e-6);
+	assert_true(s.osc_freq_hz > 1 && s.osc_freq_hz < 2); /* the drive line's ~1.5 Hz mode */
+}
+
+static void test_only_when_asked(void **state)
+{
+	(void)state;
+	struct cvt_summary all, study_only, no_hist;
+	struct cvt_point end;
+	run(&all, 2, NULL, &end);
+	run(&study_only, 2, "peak_twist", &end);
+	run(&no_hist, 2, "loss_cvt", &end);
+	/* the study's keys do not depend on what else is computed */
+	assert_true(study_only.peak_twist == all.peak_twist);
+	assert_true(study_only.t_peak_torque == all.t_peak_torque);
+	assert_true(study_only.energy_residual == all.energy_residual);
+	assert_true(isnan(study_only.min_twist) && isnan(study_only.loss_cvt));
+	assert_true(isnan(study_only.settle_time) && isnan(study_only.osc_freq_hz));
+	/* analysis keys without the histories */
+	assert_true(no_hist.loss_cvt == all.loss_cvt);
+	assert_true(no_hist.min_twist == all.min_twist);
+	assert_true(isnan(no_hist.settle_time) && isnan(no_hist.osc_freq_hz));
+	assert_false(isnan(all.settle_time));
+}
+
+static void test_format(void **state)
+{
+	(void)state;
+	struct cvt_summary s;
+	cvt_summary_init(&s);
+	s.peak_torque = 161.0205998;
+	s.steps = 1418;
+	s.final_torque = -0.0;
+	const struct cvt_summary_key *k[3] = { cvt_summary_find("peak_torque"), cvt_summary_find("steps"),
+					       cvt_summary_find("final_torque") };
+	char buf[256];
+	size_t n = cvt_summary_format_keys(&s, k, 3, buf, sizeof buf);
+	assert_string_equal(buf, "peak_torque=161.0205998\nsteps=1418\nfinal_torque=-0\n");
+	assert_int_equal(n, strlen(buf));
+	/* a short buffer: the length it needs, like snprintf */
+	char small[8];
+	assert_int_equal(cvt_summary_format_keys(&s, k, 3, small, sizeof small), n);
+	char all[4096];
+	size_t nall = cvt_summary_format(&s, all, sizeof all);
+	assert_int_equal(nall, strlen(all));
+	assert_non_null(strstr(all, "rhs_evals=0\nmin_twist="));
+}
+
+int main(void)
+{
+	const struct CMUnitTest tests[] = {
+		cmocka_unit_test(test_table),
+		cmocka_unit_test(test_values),
+		cmocka_unit_test(test_only_when_asked),
+		cmocka_unit_test(test_format),
+	};
+	return cmocka_run_group_tests(tests, NULL, NULL);
+}
