@@ -12,6 +12,7 @@
  * `cvtbench run` plays the same way.
  */
 #include "tui_impl.h"
+#include "cvtbench/cli/cli.h" /* exit statuses */
 #include "cvtbench/process/case.h"
 #include "cvtbench/process/diagnostics.h"
 
@@ -907,13 +908,13 @@ int tui_init(struct cvt_tui *t, const struct cvt_tui_options *o, int width, int 
 			set_binding(t, key, default_bindings[k].command);
 	}
 	if (cvt_grid_init(&t->grid, width, height, err))
-		return 1;
+		return CVT_EXIT_RUNTIME;
 	if (cvt_series_init(&t->hist, TUI_HISTORY_ROWS, t->nch, err))
-		return 1;
+		return CVT_EXIT_RUNTIME;
 	t->sample_row = malloc(t->nch * sizeof *t->sample_row);
 	if (!t->sample_row) {
 		cvt_error_set(err, "out of memory");
-		return 1;
+		return CVT_EXIT_RUNTIME;
 	}
 
 	struct cvt_params base;
@@ -931,7 +932,7 @@ int tui_init(struct cvt_tui *t, const struct cvt_tui_options *o, int width, int 
 		cvt_diags_free(&d);
 		cvt_case_free(&start);
 		err->msg[0] = '\0'; /* printed */
-		return 2;
+		return CVT_EXIT_USAGE;
 	}
 	cvt_diags_free(&d);
 	if (o->scenario) {
@@ -943,7 +944,7 @@ int tui_init(struct cvt_tui *t, const struct cvt_tui_options *o, int width, int 
 	t->sc = start.sc; /* the workbench owns the scenario from here */
 	struct cvt_params p = start.start;
 	if (make_sim(t, &p, &t->sim, err))
-		return 2;
+		return CVT_EXIT_USAGE;
 	t->start = p;
 	t->ex = (struct cvt_exec){ .sim = t->sim, .ops = &t->ops, .ctx = t };
 	if (cvt_player_start(&t->player, &t->sc, t->sim, &t->ops, t, err))
