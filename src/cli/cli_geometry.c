@@ -5,6 +5,7 @@
 #include "cvtbench/cli/options.h"
 #include "cvtbench/core/constants.h"
 #include "cvtbench/core/geometry.h"
+#include "cvtbench/process/csv.h"
 
 static int set_param(void *ctx, const char *text, struct cvt_error *err)
 {
@@ -25,12 +26,16 @@ static int print(const struct cvt_params *p, const char *range)
 			return cvt_cli_fail(CVT_EXIT_USAGE, &err);
 	}
 	printf("ratio,delta_deg,rp,rs,wrap_p_deg,wrap_s_deg,drp_dratio,drs_dratio\n");
+	struct cvt_csv row = { 0 };
 	for (long k = 0; k < n; k++) {
 		struct cvt_geometry g;
 		cvt_geometry_solve(p->a, p->L, cvt_range_value(from, step, k), &g, &err);
-		printf("%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g\n", g.ratio, g.delta * 180 / CVT_PI,
-		       g.rp, g.rs, g.wrap_p * 180 / CVT_PI, g.wrap_s * 180 / CVT_PI, g.drp_dratio, g.drs_dratio);
+		double v[8] = { g.ratio, g.delta * 180 / CVT_PI, g.rp, g.rs, g.wrap_p * 180 / CVT_PI,
+				g.wrap_s * 180 / CVT_PI, g.drp_dratio, g.drs_dratio };
+		if (cvt_csv_write(&row, stdout, v, 8))
+			break; /* the flush below reports it */
 	}
+	cvt_csv_free(&row);
 	return cvt_cli_flush_stdout();
 }
 

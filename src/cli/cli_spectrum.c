@@ -15,6 +15,7 @@
 #include "cvtbench/core/channels.h"
 #include "cvtbench/lang/names.h"
 #include "cvtbench/process/case.h"
+#include "cvtbench/process/csv.h"
 
 /* Fewer samples give a window that is mostly its own edges. */
 #define MIN_SAMPLES 8
@@ -103,9 +104,14 @@ static int report(const struct spectrum *x, size_t n)
 		return cvt_cli_fail(CVT_EXIT_RUNTIME, &err);
 	errno = 0;
 	printf("freq_hz,amplitude\n");
-	for (size_t k = 0; k < sp.nbins; k++)
-		printf("%.10g,%.10g\n", (double)k * sp.df, sp.amp[k]);
+	struct cvt_csv row = { 0 };
+	int e = 0;
+	for (size_t k = 0; k < sp.nbins && !e; k++)
+		e = cvt_csv_write(&row, stdout, (double[2]){ (double)k * sp.df, sp.amp[k] }, 2);
+	cvt_csv_free(&row);
 	cvt_spectrum_free(&sp);
+	if (e)
+		errno = e;
 	if (fflush(stdout) || ferror(stdout))
 		return cvt_cli_failf(CVT_EXIT_RUNTIME, "spectrum: cannot write standard output: %s",
 				     strerror(errno ? errno : EIO));

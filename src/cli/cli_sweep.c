@@ -21,6 +21,7 @@
 #include "cvtbench/cli/options.h"
 #include "cvtbench/cli/summary_keys.h"
 #include "cvtbench/process/case.h"
+#include "cvtbench/process/csv.h"
 #include "cvtbench/process/pool.h"
 #include "cvtbench/process/signals.h"
 
@@ -128,7 +129,10 @@ static int row_fn(void *ctx, const struct cvt_pool_result *r)
 			fputc(',', stdout);
 		if (!r->ok)
 			continue;
-		cvt_summary_format_value(x->metrics.v[m], r->metrics[m], buf, sizeof buf);
+		if (x->metrics.v[m]->is_count)
+			cvt_summary_format_value(x->metrics.v[m], r->metrics[m], buf, sizeof buf);
+		else
+			cvt_csv_number(r->metrics[m], buf);
 		fputs(buf, stdout);
 	}
 	if (x->naxes || x->metrics.n)

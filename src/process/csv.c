@@ -6,7 +6,7 @@
 #include <string.h>
 
 /* A number in %.10g takes at most 17 bytes ("-1.234567891e-308"). */
-#define FIELD_MAX 32
+#define FIELD_MAX CVT_CSV_NUMBER_MAX
 
 void cvt_csv_init(struct cvt_csv *c)
 {
@@ -45,6 +45,26 @@ static locale_t c_numeric(void)
 	return loc;
 }
 
+/* The field itself; the caller has chosen the locale. */
+static size_t number(double v, char *buf)
+{
+	if (v == 0) { /* also -0: "-0" reads as a different number to some tools */
+		buf[0] = '0';
+		buf[1] = '\0';
+		return 1;
+	}
+	return (size_t)snprintf(buf, FIELD_MAX, "%.10g", v);
+}
+
+size_t cvt_csv_number(double v, char *buf)
+{
+	locale_t loc = c_numeric(), old = loc ? uselocale(loc) : (locale_t)0;
+	size_t n = number(v, buf);
+	if (loc)
+		uselocale(old);
+	return n;
+}
+
 int cvt_csv_format(struct cvt_csv *c, const double *v, size_t n)
 {
 	c->len = 0;
@@ -57,10 +77,7 @@ int cvt_csv_format(struct cvt_csv *c, const double *v, size_t n)
 		}
 		if (k)
 			c->buf[c->len++] = ',';
-		if (v[k] == 0) /* also -0: "-0" reads as a different number to some tools */
-			c->buf[c->len++] = '0';
-		else
-			c->len += (size_t)snprintf(c->buf + c->len, FIELD_MAX, "%.10g", v[k]);
+		c->len += number(v[k], c->buf + c->len);
 	}
 	if (loc)
 		uselocale(old);

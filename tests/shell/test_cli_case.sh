@@ -69,3 +69,10 @@ expect_status "cvtbench FILE.scn is the workbench" 2 $CVTBENCH "$TMP/bad.scn" --
 expect_same "cvtbench FILE.scn: the same messages" "$TMP/want" "$TMP/err"
 expect_status "cvtbench --frobnicate" 2 $CVTBENCH --frobnicate
 expect_text "cvtbench --frobnicate: the workbench's options" "$TMP/err" "unknown option '--frobnicate'"
+
+# no CSV holds -0 (the ratio's rates are -0 at the end of a ramp)
+$CVTBENCH run --csv "$TMP/z.csv" --every 0.5 >/dev/null
+check "run --csv writes no -0" sh -c "! grep -qE '(^|,)-0(,|\$)' '$TMP/z.csv'"
+check "run --csv writes 0 where the rate stops" grep -q '^21,1,0,0,' "$TMP/z.csv"
+$CVTBENCH sweep --vary ct=5 --set t_end=1 --jobs 1 >"$TMP/z-sweep.csv"
+check "sweep writes no -0" sh -c "! grep -qE '(^|,)-0(,|\$)' '$TMP/z-sweep.csv'"

@@ -20,6 +20,11 @@ struct cvt_csv {
 	size_t nvalues;
 };
 
+/* One number as a CSV field ("%.10g", C locale, "0" for -0) into buf,
+ * which holds CVT_CSV_NUMBER_MAX bytes; returns its length. */
+#define CVT_CSV_NUMBER_MAX 32
+size_t cvt_csv_number(double v, char *buf);
+
 /* Zero-initialise, or call this. */
 void cvt_csv_init(struct cvt_csv *c);
 void cvt_csv_free(struct cvt_csv *c);
