@@ -52,7 +52,7 @@ day() ( # a subshell: its variables and trap stay its own
 	# the samples of VmHWM every 0.2 s show whether it stays flat
 	timer=""
 	[ -x /usr/bin/time ] && timer="/usr/bin/time -f %M -o $tmp/maxrss"
-	$timer "$CVTBENCH" run --set t_end=86400 --csv "$tmp/day.csv" --every 10 --summary >"$tmp/sum" 2>"$tmp/err" &
+	$timer "$CVTBENCH" run --set t_end=86400 --csv "$tmp/day.csv" --every 10 --summary=all >"$tmp/sum" 2>"$tmp/err" &
 	pid=$!
 	sleep 0.1
 	cpid=$pid
