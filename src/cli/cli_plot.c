@@ -24,12 +24,12 @@
 #include "cvtbench/core/channels.h"
 #include "cvtbench/lang/names.h"
 #include "cvtbench/process/case.h"
+#include "cvtbench/process/csv_read.h"
 #include "cvtbench/process/outfile.h"
 #include "cvtbench/process/plot.h"
 
 #define MAX_INPUTS 32
 #define MAX_CHANNELS 8
-#define CSV_MAX_BYTES (256L << 20)
 
 /* One input's data: ncol named columns, n rows, row-major. */
 struct table {
@@ -40,20 +40,18 @@ struct table {
 	struct cvt_case cs;       /* scenario inputs: the case */
 	int is_case;
 	struct cvt_samples smp;   /* scenario inputs: the storage behind v */
-	char *text;               /* CSV inputs: the file, names point into it */
+	struct cvt_csv_table csv; /* CSV inputs: the storage behind names and v */
 };
 
 static void table_free(struct table *t)
 {
-	if (t->text) {
-		free(t->v);
-		free(t->text);
-	} else {
+	if (t->is_case) {
 		cvt_samples_free(&t->smp);
-	}
-	if (t->is_case)
 		cvt_case_free(&t->cs);
-	free(t->names);
+		free(t->names);
+	} else {
+		cvt_csv_table_free(&t->csv);
+	}
 	memset(t, 0, sizeof *t);
 }
 
@@ -131,143 +129,6 @@ static void axis_label(char *buf, size_t size, const char *const *names, size_t 
 	}
 	if (same && unit && strcmp(unit, "-"))
 		snprintf(buf + used, size - used, " (%s)", unit);
-}
-
-/*
- * Splits one CSV line in place (quotes: "..." with "" inside) into at most
- * max fields; returns the number of fields. With fields NULL it only counts
- * and leaves the line as it is.
- */
-static size_t split_csv(char *line, char **fields, size_t max)
-{
-	size_t n = 0;
-	int write = fields != NULL;
-	char *p = line;
-	for (;;) {
-		char *start = p, *out = p;
-		if (*p == '"') {
-			p++;
-			while (*p) {
-				if (*p == '"' && p[1] == '"') {
-					if (write)
-						*out++ = '"';
-					p += 2;
-				} else if (*p == '"') {
-					p++;
-					break;
-				} else if (write) {
-					*out++ = *p++;
-				} else {
-					p++;
-				}
-			}
-			while (*p && *p != ',')
-				p++;
-		} else {
-			while (*p && *p != ',')
-				p++;
-			out = p;
-		}
-		char sep = *p;
-		if (write)
-			*out = '\0';
-		if (write && n < max)
-			fields[n] = start;
-		n++;
-		if (sep != ',')
-			return n;
-		p++;
-	}
-}
-
-static int read_csv(struct table *t, const char *path)
-{
-	FILE *fp = fopen(path, "r");
-	if (!fp)
-		return cvt_cli_failf(CVT_EXIT_USAGE, "cannot read '%s': %s", path, strerror(errno));
-	size_t cap = 65536, len = 0;
-	char *text = malloc(cap);
-	for (;;) {
-		if (!text) {
-			fclose(fp);
-			return cvt_cli_failf(CVT_EXIT_RUNTIME, "'%s': out of memory", path);
-		}
-		if (len + 1 >= cap) {
-			if (cap >= (size_t)CSV_MAX_BYTES) {
-				free(text);
-				fclose(fp);
-				return cvt_cli_failf(CVT_EXIT_USAGE, "'%s' is larger than %ld MB", path, CSV_MAX_BYTES >> 20);
-			}
-			char *bigger = realloc(text, cap * 2);
-			if (!bigger)
-				free(text);
-			text = bigger;
-			cap *= 2;
-			continue;
-		}
-		size_t got = fread(text + len, 1, cap - 1 - len, fp);
-		len += got;
-		if (got == 0)
-			break;
-	}
-	int bad = ferror(fp);
-	fclose(fp);
-	if (bad) {
-		free(text);
-		return cvt_cli_failf(CVT_EXIT_USAGE, "cannot read '%s'", path);
-	}
-	text[len] = '\0';
-	if (memchr(text, '\0', len)) {
-		free(text);
-		return cvt_cli_failf(CVT_EXIT_USAGE, "'%s' is not a text file", path);
-	}
-	t->text = text;
-	/* lines */
-	char *save = NULL, *line = strtok_r(text, "\n", &save);
-	if (!line)
-		return cvt_cli_failf(CVT_EXIT_USAGE, "'%s' is empty (a CSV file needs a header line)", path);
-	line[strcspn(line, "\r")] = '\0';
-	size_t ncol = split_csv(line, NULL, 0);
-	t->names = malloc(ncol * sizeof *t->names);
-	if (!t->names)
-		return cvt_cli_failf(CVT_EXIT_RUNTIME, "'%s': out of memory", path);
-	split_csv(line, t->names, ncol);
-	t->ncol = ncol;
-	size_t rows_cap = 1024;
-	t->v = malloc(rows_cap * ncol * sizeof *t->v);
-	char **fields = malloc(ncol * sizeof *fields);
-	if (!t->v || !fields) {
-		free(fields);
-		return cvt_cli_failf(CVT_EXIT_RUNTIME, "'%s': out of memory", path);
-	}
-	while ((line = strtok_r(NULL, "\n", &save))) {
-		line[strcspn(line, "\r")] = '\0';
-		if (!*line)
-			continue;
-		if (t->n == rows_cap) {
-			double *v = realloc(t->v, 2 * rows_cap * ncol * sizeof *v);
-			if (!v) {
-				free(fields);
-				return cvt_cli_failf(CVT_EXIT_RUNTIME, "'%s': out of memory", path);
-			}
-			t->v = v;
-			rows_cap *= 2;
-		}
-		size_t nf = split_csv(line, fields, ncol);
-		double *row = t->v + t->n * ncol;
-		for (size_t k = 0; k < ncol; k++) {
-			row[k] = NAN;
-			if (k < nf) {
-				char *end;
-				double x = strtod(fields[k], &end);
-				if (end != fields[k] && !*end)
-					row[k] = x;
-			}
-		}
-		t->n++;
-	}
-	free(fields);
-	return 0;
 }
 
 struct plot {
@@ -402,9 +263,14 @@ static int prepare_inputs(struct plot *x)
 		const char *path = x->ninputs ? x->inputs[i] : NULL;
 		struct table *t = &x->tables[i];
 		if (path && is_csv(path)) {
-			int status = read_csv(t, path);
-			if (status)
-				return status;
+			struct cvt_error err;
+			int rc = cvt_csv_read(&t->csv, path, &err);
+			if (rc)
+				return cvt_cli_fail(rc == CVT_CSV_READ_BAD ? CVT_EXIT_USAGE : CVT_EXIT_RUNTIME, &err);
+			t->names = t->csv.names;
+			t->ncol = t->csv.ncol;
+			t->n = t->csv.n;
+			t->v = t->csv.v;
 			const char *base = strrchr(path, '/');
 			base = base ? base + 1 : path;
 			snprintf(t->label, sizeof t->label, "%.*s", (int)(strlen(base) - 4), base);

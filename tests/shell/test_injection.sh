@@ -1,6 +1,6 @@
 # Injection and special files (issue 6): nothing from a CSV column name, an
 # output file name, a scenario file name or a title reaches a shell or
-# gnuplot unquoted (test_plot.sh covers scenario names and titles; here:
+# gnuplot unquoted (test_cli_plot.sh covers scenario names and titles; here:
 # CSV column names and -o names); `include` and the scenario argument refuse
 # what is not a regular file (FIFOs, devices, folders) without opening it,
 # so nothing blocks.

@@ -11,6 +11,8 @@
 #include <string.h>
 
 #include "cvtbench/process/csv.h"
+#include "cvtbench/process/csv_read.h"
+#include <unistd.h>
 
 static const char *row(struct cvt_csv *c, const double *v, size_t n)
 {
@@ -28,9 +30,9 @@ static void test_numbers(void **state)
 	struct cvt_csv c = { 0 };
 	double v[] = { 0, -0.0, 1.0 / 3, -2.5e-300, 1e21, 17.28086729 };
 	assert_string_equal(row(&c, v, 6), "0,0,0.3333333333,-2.5e-300,1e+21,17.28086729\n");
-	/* %.10g reads back within a relative 5e-11 */
+	/* %.10g reads back within 5e-10 relative (half a unit in the 10th digit) */
 	double third = strtod("0.3333333333", NULL);
-	assert_close(third, 1.0 / 3, 5e-11);
+	assert_close(third, 1.0 / 3, 5e-10 / 3);
 	assert_string_equal(row(&c, v, 0), "\n");
 	cvt_csv_free(&c);
 }
@@ -79,6 +81,43 @@ static void test_write_errors(void **state)
 	cvt_csv_free(&c);
 }
 
+/* What the writer writes the reader reads back: columns by name, %.10g
+ * within 5e-10 relative, quoted names, CRLF, empty lines, junk cells as NaN. */
+static void test_read_back(void **state)
+{
+	(void)state;
+	char path[] = "/tmp/cvt-csv-XXXXXX";
+	int fd = mkstemp(path);
+	assert_true(fd >= 0);
+	FILE *fp = fdopen(fd, "w");
+	fputs("t,\"a,b\",err\r\n", fp);
+	struct cvt_csv c = { 0 };
+	for (int k = 0; k < 3; k++)
+		assert_int_equal(cvt_csv_write(&c, fp, (double[3]){ k * 0.5, 1.0 / 3 - k, 0 }, 3), 0);
+	fputs("\n9,x,\n", fp);
+	fclose(fp);
+	cvt_csv_free(&c);
+	struct cvt_csv_table t;
+	struct cvt_error err;
+	assert_int_equal(cvt_csv_read(&t, path, &err), 0);
+	assert_int_equal(t.ncol, 3);
+	assert_int_equal(t.n, 4);
+	assert_int_equal(cvt_csv_table_col(&t, "a,b"), 1);
+	assert_int_equal(cvt_csv_table_col(&t, "err"), 2);
+	assert_int_equal(cvt_csv_table_col(&t, "zz"), -1);
+	for (int k = 0; k < 3; k++) {
+		assert_close(t.v[k * 3], k * 0.5, 0);
+		assert_close(t.v[k * 3 + 1], 1.0 / 3 - k, 5e-10 * fabs(1.0 / 3 - k));
+	}
+	assert_close(t.v[9], 9, 0);
+	assert_true(isnan(t.v[10]) && isnan(t.v[11]));
+	cvt_csv_table_free(&t);
+	unlink(path);
+	assert_int_equal(cvt_csv_read(&t, path, &err), CVT_CSV_READ_BAD);
+	assert_non_null(strstr(err.msg, "cannot read '/tmp/cvt-csv-"));
+	cvt_csv_table_free(&t);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -86,6 +125,7 @@ int main(void)
 		cmocka_unit_test(test_locale),
 		cmocka_unit_test(test_wide_rows),
 		cmocka_unit_test(test_write_errors),
+		cmocka_unit_test(test_read_back),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }
