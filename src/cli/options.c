@@ -177,13 +177,14 @@ int cvt_options_parse(const struct cvt_command_spec *spec, const struct cvt_opt 
 	return CVT_OPTIONS_GO;
 }
 
-/* Prints text with every "\n" followed by indent spaces. */
+/* Prints text with every "\n" followed by indent spaces; a line of its own
+ * "cvtbench ..." (a second form of the command) lines up under "usage: ". */
 static void put_indented(FILE *out, const char *text, int indent)
 {
 	for (const char *c = text; *c; c++) {
 		fputc(*c, out);
 		if (*c == '\n')
-			fprintf(out, "%*s", indent, "");
+			fprintf(out, "%*s", strncmp(c + 1, "cvtbench ", 9) ? indent : 7, "");
 	}
 }
 
