@@ -5,8 +5,23 @@
 #include <stdio.h>
 #include <string.h>
 
+/* The channels the keys reduce: their formulas and units are the channel
+ * table's, read once. */
+typedef double (*channel_fn)(const struct cvt_point *pt);
+static channel_fn ch_torque, ch_twist, ch_power_wheel;
+
+static channel_fn channel_get(const char *name)
+{
+	return cvt_channel_table(NULL)[cvt_channel_find(name)].get;
+}
+
 void cvt_summary_init(struct cvt_summary *s)
 {
+	if (!ch_torque) {
+		ch_twist = channel_get("twist");
+		ch_power_wheel = channel_get("power_wheel");
+		ch_torque = channel_get("torque");
+	}
 	memset(s, 0, sizeof *s);
 	s->peak_torque = s->peak_twist = -INFINITY;
 	s->min_twist = INFINITY;
@@ -21,10 +36,10 @@ void cvt_summary_init(struct cvt_summary *s)
 /* The analysis keys' share of a 1 ms sample. */
 static void analysis_sample(struct cvt_summary *s, const struct cvt_point *pt)
 {
-	double twist = pt->y[CVT_Y_TWIST];
+	double twist = ch_twist(pt);
 	if (twist < s->min_twist)
 		s->min_twist = twist;
-	double pw = pt->T_s * pt->y[CVT_Y_WV];
+	double pw = ch_power_wheel(pt);
 	if (pw > s->peak_power_wheel)
 		s->peak_power_wheel = pw;
 	cvt_pos_integral_add(&s->recovered, pt->t, -pt->T_p * pt->y[CVT_Y_WF]);
@@ -34,7 +49,7 @@ static void analysis_sample(struct cvt_summary *s, const struct cvt_point *pt)
 			cvt_history_init(&s->torque_hist, pt->t, CVT_SUMMARY_GRID, 0);
 			cvt_history_init(&s->twist_hist, pt->t, CVT_SUMMARY_GRID, 0);
 		}
-		cvt_history_push(&s->torque_hist, pt->T_s);
+		cvt_history_push(&s->torque_hist, ch_torque(pt));
 		cvt_history_push(&s->twist_hist, twist);
 	}
 }
@@ -73,12 +88,13 @@ static void analysis_finish(struct cvt_summary *s)
 static void on_sample(void *ctx, const struct cvt_point *pt)
 {
 	struct cvt_summary *s = ctx;
-	if (pt->T_s > s->peak_torque) {
-		s->peak_torque = pt->T_s;
+	double torque = ch_torque(pt), twist = ch_twist(pt);
+	if (torque > s->peak_torque) {
+		s->peak_torque = torque;
 		s->t_peak_torque = pt->t;
 	}
-	if (pt->y[CVT_Y_TWIST] > s->peak_twist) {
-		s->peak_twist = pt->y[CVT_Y_TWIST];
+	if (twist > s->peak_twist) {
+		s->peak_twist = twist;
 		s->t_peak_twist = pt->t;
 	}
 	if (s->analysis)
@@ -91,21 +107,16 @@ int cvt_summary_attach(struct cvt_summary *s, struct cvt_sim *sim, struct cvt_er
 	return cvt_sim_add_sampler(sim, CVT_SUMMARY_GRID, CVT_SAMPLE_LIGHT, on_sample, s, err);
 }
 
-/* A channel's value at pt, in the channel's unit (channels.h converts). */
-static double channel_value(const char *name, const struct cvt_point *pt)
-{
-	int k = cvt_channel_find(name);
-	return k < 0 ? NAN : cvt_channel_table(NULL)[k].get(pt);
-}
 
 void cvt_summary_finish(struct cvt_summary *s, struct cvt_sim *sim)
 {
 	struct cvt_point pt;
 	cvt_sim_point(sim, &pt);
-	s->final_speed_kmh = channel_value("v_kmh", &pt);
-	s->final_primary_rpm = channel_value("n_p_rpm", &pt);
-	s->final_torque = channel_value("torque", &pt);
-	s->distance = channel_value("dist", &pt);
+	/* final values in the channels' own units (channels.h converts) */
+	s->final_speed_kmh = channel_get("v_kmh")(&pt);
+	s->final_primary_rpm = channel_get("n_p_rpm")(&pt);
+	s->final_torque = ch_torque(&pt);
+	s->distance = channel_get("dist")(&pt);
 	s->energy_residual = cvt_sim_energy_residual(sim);
 	s->steps = cvt_sim_steps(sim);
 	s->rhs_evals = cvt_sim_rhs_evals(sim);
