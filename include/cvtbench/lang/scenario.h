@@ -10,10 +10,11 @@
  * settings, then the caller's overrides (`--set`), give the parameters the
  * sim is created with (cvt_scenario_validate's `initial`).
  *
- * Life cycle:
+ * Life cycle (front ends do the first three through cvt_case_prepare,
+ * process/case.h, and print with cvt_diags_print, process/diagnostics.h):
  *   cvt_scenario_load_file(&sc, path, &diags)         parse, expand includes
  *   cvt_scenario_validate(&sc, NULL, sets, n, &p, &diags)   check everything
- *   if diags.n: print each cvt_diag_format line, exit 2, nothing ran
+ *   if diags.n: print them (sorted), exit 2, nothing ran
  *   cvt_sim_create(&sim, &p, ...); add samplers
  *   cvt_player_start(&pl, &sc, sim, NULL, NULL, &err)
  *   cvt_player_run(&pl, &err)                 (headless: to t_end, flush)
