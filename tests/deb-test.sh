@@ -55,5 +55,17 @@ got=$(PATH="$x/usr/bin:$PATH" bash -c '. "$1"; COMP_WORDS=(cvtbench run --set ra
 	"$x/usr/share/bash-completion/completions/cvtbench")
 check "the installed completion completes (--set rat: $got)" test "$got" = "rate= ratio0= ratio_min= ratio_max="
 dpkg-deb -f "$deb" Depends >"$root/depends"
-check "the package depends on the SUNDIALS library it links" grep -q 'libsundials-cvode' "$root/depends"
+# every shared library the binary needs (ncurses, readline, FFTW and
+# SUNDIALS are linked from their static archives) comes from a package the
+# .deb depends on
+deps_cover_needed() {
+	objdump -p "$x/usr/bin/cvtbench" | awk '$1 == "NEEDED" { print $2 }' >"$root/needed"
+	test -s "$root/needed" || return 1
+	while read -r lib; do
+		path=$(ldconfig -p | awk -v l="$lib" '$1 == l { print $NF; exit }')
+		pkg=$(dpkg -S "$path" 2>/dev/null | head -n 1 | cut -d: -f1)
+		[ -n "$pkg" ] && grep -q "$pkg" "$root/depends" || { echo "#   $lib ($pkg) not in Depends"; return 1; }
+	done <"$root/needed"
+}
+check "the package depends on every shared library the binary needs" deps_cover_needed
 exit $failed
