@@ -77,8 +77,8 @@ mkdir -p "$pfx/share/cvtbench/scenarios"
 bad "$pfx/share/cvtbench/scenarios" only-prefix.scn
 bad "$pfx/share/cvtbench/scenarios" everywhere.scn
 # the suite's make flags (asan's SAN) come through MAKEFLAGS
-san=$(make -s --no-print-directory BUILD="$CVT_BUILD" --eval '_print_san: ; @echo $(SAN)' _print_san 2>/dev/null)
-ldlibs=$(make -s --no-print-directory BUILD="$CVT_BUILD" --eval '_print_ldlibs: ; @echo $(LDFLAGS) $(LDLIBS)' _print_ldlibs 2>/dev/null)
+san=$(make -s --no-print-directory BUILD="$CVT_BUILD" --eval '_print_san: ; @echo $(SAN)' _print_san 2>/dev/null | grep -v '^make')
+ldlibs=$(make -s --no-print-directory BUILD="$CVT_BUILD" --eval '_print_ldlibs: ; @echo $(LDFLAGS) $(LDLIBS)' _print_ldlibs 2>/dev/null | grep -v '^make')
 # shellcheck disable=SC2086
 if cc -std=c11 -D_POSIX_C_SOURCE=200809L -Iinclude $san -DCVT_DATADIR="\"$pfx/share/cvtbench/scenarios\"" \
 	-c -o "$TMP/searchpath.o" src/lang/searchpath.c 2>"$TMP/link-err" &&
