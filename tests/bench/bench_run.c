@@ -85,7 +85,7 @@ void bench_once(const struct cvt_params *p, int metrics, struct cvt_summary *s)
 	if (cvt_sim_create(&sim, p, NULL))
 		exit(1);
 	cvt_summary_init(s);
-	s->keys_only = !metrics;
+	s->analysis = metrics;
 	if (cvt_summary_attach(s, sim, NULL) || cvt_sim_advance(sim, p->t_end, 1, NULL))
 		exit(1);
 	cvt_sim_flush(sim);

@@ -10,10 +10,11 @@
  * settings, then the caller's overrides (`--set`), give the parameters the
  * sim is created with (cvt_scenario_validate's `initial`).
  *
- * Life cycle:
+ * Life cycle (front ends do the first three through cvt_case_prepare,
+ * process/case.h, and print with cvt_diags_print, process/diagnostics.h):
  *   cvt_scenario_load_file(&sc, path, &diags)         parse, expand includes
  *   cvt_scenario_validate(&sc, NULL, sets, n, &p, &diags)   check everything
- *   if diags.n: print each cvt_diag_format line, exit 2, nothing ran
+ *   if diags.n: print them (sorted), exit 2, nothing ran
  *   cvt_sim_create(&sim, &p, ...); add samplers
  *   cvt_player_start(&pl, &sc, sim, NULL, NULL, &err)
  *   cvt_player_run(&pl, &err)                 (headless: to t_end, flush)
@@ -103,6 +104,17 @@ void cvt_scenario_free(struct cvt_scenario *sc);
 int cvt_scenario_validate(const struct cvt_scenario *sc, const struct cvt_params *base,
 			  const char *const *overrides, size_t noverrides,
 			  struct cvt_params *initial, struct cvt_diags *d);
+
+/* validate flags */
+#define CVT_VALIDATE_NO_START_CROSS 1u  /* do not check the cross-parameter
+					   constraints of the start (a sweep whose
+					   axes vary such a parameter checks them
+					   at each point) */
+
+/* cvt_scenario_validate with flags. */
+int cvt_scenario_validate_flags(const struct cvt_scenario *sc, const struct cvt_params *base,
+				const char *const *overrides, size_t noverrides, unsigned flags,
+				struct cvt_params *initial, struct cvt_diags *d);
 
 /* Plays a scenario on a sim, command by command at their exact times. */
 struct cvt_player {
