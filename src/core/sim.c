@@ -73,6 +73,14 @@ struct cvt_sim {
 	int started;          /* a step has been taken: initial state is fixed */
 	int nroots;
 	long segments;        /* segments started so far */
+	/* the points peak_value made during this emit_samples: the trackers of
+	 * one step ask for the same ones (both ends, and the points of their
+	 * slopes) */
+	struct point_memo {
+		double t, y[CVT_MAX_MOTION];
+		struct cvt_point pt;
+	} memo[4];
+	int nmemo;
 	double ycur[CVT_MAX_STATES];
 
 	double stored0;       /* stored energy at t = 0 */
@@ -236,17 +244,23 @@ static void exact_state(struct cvt_sim *sim, double t, double *y)
 }
 
 /* The value of a peak tracker's quantity at (t, y). */
-static double peak_value(const struct cvt_sim *sim, const struct sampler *s, double t, const double *y)
+static double peak_value(struct cvt_sim *sim, const struct sampler *s, double t, const double *y)
 {
-	struct cvt_point pt;
-	cvt_model_point(&sim->model, t, y, 0, 0, &pt);
-	return s->get(&pt);
+	size_t bytes = (size_t)sim->model.nmotion * sizeof *y; /* all a point without ledger reads */
+	for (int k = 0; k < sim->nmemo; k++)
+		if (sim->memo[k].t == t && !memcmp(sim->memo[k].y, y, bytes))
+			return s->get(&sim->memo[k].pt);
+	struct point_memo *mk = &sim->memo[sim->nmemo < 4 ? sim->nmemo++ : 3];
+	mk->t = t;
+	memcpy(mk->y, y, bytes);
+	cvt_model_point(&sim->model, t, y, 0, 0, &mk->pt);
+	return s->get(&mk->pt);
 }
 
 /* d/dt of the quantity g along the solution at (t, y), y' = f: a forward
  * difference along the flow (g smooth within a segment; a relative error
  * of ~1e-6 is plenty for a screen). */
-static double peak_rate(const struct cvt_sim *sim, const struct sampler *s, double t, const double *y,
+static double peak_rate(struct cvt_sim *sim, const struct sampler *s, double t, const double *y,
 			const double *f, double g, double h)
 {
 	double yp[CVT_MAX_STATES], d = 1e-6 * h;
@@ -437,6 +451,7 @@ static void track_batch(struct cvt_sim *sim, struct sampler *s, long first, long
 static void emit_samples(struct cvt_sim *sim, double limit, int inclusive)
 {
 	double tol = time_tol(limit);
+	sim->nmemo = 0;
 	for (int k = 0; k < sim->nsamplers; k++) {
 		struct sampler *s = &sim->samplers[k];
 		if (s->peak && !sim->restart_pending && s->peak->value > -INFINITY) {
