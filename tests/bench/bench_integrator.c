@@ -120,9 +120,35 @@ static int by_value(const void *a, const void *b)
 	return (x > y) - (x < y);
 }
 
-int main(void)
+/* One drive-line run, ERK8, no reading: the floor of ERKStep with a flat
+ * right-hand side (callgrind's --toggle-collect, tests/bench.sh). */
+void bench_floor_once(struct result *r);
+void bench_floor_once(struct result *r)
+{
+	run(&problems[1], CVT_METHOD_ERK8, 1e-8, NONE, r);
+}
+
+int main(int argc, char **argv)
 {
 	static const char *method_names[] = { "ERK8", "BDF" };
+	if (argc > 1 && (!strcmp(argv[1], "--once") || !strcmp(argv[1], "--floor"))) {
+		/* --floor: the median CPU of the run above, for make bench */
+		struct result r;
+		double times[4 * RUNS];
+		int runs = strcmp(argv[1], "--once") ? 4 * RUNS : 1;
+		/* through a pointer, so that the call stays a call callgrind can see */
+		void (*volatile once)(struct result *) = bench_floor_once;
+		for (int i = 0; i < runs; i++) {
+			once(&r);
+			times[i] = r.cpu_ms;
+		}
+		qsort(times, (size_t)runs, sizeof *times, by_value);
+		if (runs > 1)
+			printf("ERKStep floor (bench_integrator's drive line: 10 states, flat right-hand side, no events, "
+			       "no readings): %ld steps, %ld rhs, median %.3f ms CPU (%d runs)\n", r.steps, r.evals,
+			       times[runs / 2], runs);
+		return 0;
+	}
 	static const char *reading_names[] = { "no reading", "state_at every 1 ms", "state_fast every 1 ms" };
 	printf("%-10s %-5s %-22s %6s %7s %10s %9s\n", "problem", "method", "reading", "steps", "rhs", "error", "cpu ms");
 	for (size_t q = 0; q < sizeof problems / sizeof problems[0]; q++) {
