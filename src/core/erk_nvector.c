@@ -11,12 +11,7 @@
  * read by a norm, a minimum or the caller. */
 #define LANES 4
 
-struct content {
-	sunindextype n, padded;
-	double *data; /* padded values, the first n meaningful */
-};
-
-static struct content *content_of(N_Vector v) { return v->content; }
+static struct cvt_nvector_content *content_of(N_Vector v) { return v->content; }
 static double *data_of(N_Vector v) { return content_of(v)->data; }
 static sunindextype length_of(N_Vector v) { return content_of(v)->n; }
 static sunindextype padded_of(N_Vector v) { return content_of(v)->padded; }
@@ -283,7 +278,7 @@ static int scale_add_multi(int nvec, realtype *a, N_Vector x, N_Vector *Y, N_Vec
 struct block {
 	struct _generic_N_Vector v;
 	struct _generic_N_Vector_Ops ops;
-	struct content c;
+	struct cvt_nvector_content c;
 	/* the values follow */
 };
 

@@ -13,4 +13,18 @@
 /* A vector of n values (zero), or NULL when out of memory. */
 N_Vector cvt_nvector_new(int n, SUNContext sunctx);
 
+/* Its content; data holds padded values, the first n meaningful. */
+struct cvt_nvector_content {
+	sunindextype n, padded;
+	double *data;
+};
+
+/* The values of a vector made by cvt_nvector_new: what N_VGetArrayPointer
+ * gives, without its two calls (the right-hand side's glue asks twice an
+ * evaluation). */
+static inline double *cvt_nvector_data(N_Vector v)
+{
+	return ((struct cvt_nvector_content *)v->content)->data;
+}
+
 #endif

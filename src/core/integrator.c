@@ -264,19 +264,28 @@ static int solver_failed(struct cvt_integrator *it, int flag, double t, struct c
 
 /* ------------------------------------------------------------ callbacks */
 
+/* ERKStep's right-hand side: its vectors are erk_nvector.h's */
 static int erk_rhs(sunrealtype t, N_Vector yv, N_Vector dyv, void *user)
 {
 	struct cvt_integrator *it = user;
-	double *dy = N_VGetArrayPointer(dyv);
-	int bad = it->rhs(t, N_VGetArrayPointer(yv), dy, it->user);
+	double *dy = cvt_nvector_data(dyv);
+	int bad = it->rhs(t, cvt_nvector_data(yv), dy, it->user);
 	if (bad)
 		it->rhs_fail_t = t;
-	if (it->method == CVT_METHOD_ERK8) {
-		/* kept for the continuous extension: see take_stages */
-		it->ring[it->ring_pos] = dy;
-		it->ring_t[it->ring_pos] = t;
-		it->ring_pos = (it->ring_pos + 1) % RING;
-	}
+	/* kept for the continuous extension: see take_stages */
+	it->ring[it->ring_pos] = dy;
+	it->ring_t[it->ring_pos] = t;
+	it->ring_pos = (it->ring_pos + 1) % RING;
+	return bad;
+}
+
+/* CVODE's: serial vectors */
+static int bdf_rhs(sunrealtype t, N_Vector yv, N_Vector dyv, void *user)
+{
+	struct cvt_integrator *it = user;
+	int bad = it->rhs(t, N_VGetArrayPointer(yv), N_VGetArrayPointer(dyv), it->user);
+	if (bad)
+		it->rhs_fail_t = t;
 	return bad;
 }
 
@@ -486,7 +495,7 @@ static int start_bdf(struct cvt_integrator *it, double t0, struct cvt_error *err
 		if (!it->cvode)
 			return cvt_error_set(err, "solver failed: out of memory");
 		CHECK(it, CVodeSetErrHandlerFn(it->cvode, error_handler, it), err);
-		CHECK(it, CVodeInit(it->cvode, erk_rhs, t0, it->yv), err);
+		CHECK(it, CVodeInit(it->cvode, bdf_rhs, t0, it->yv), err);
 		CHECK(it, CVodeSetUserData(it->cvode, it), err);
 		it->jac = SUNDenseMatrix(it->n, it->n, it->sunctx);
 		it->ls = it->jac ? SUNLinSol_Dense(it->yv, it->jac, it->sunctx) : NULL;
