@@ -366,6 +366,40 @@ static void crossings_inside_one_step_are_found(void **state)
 	}
 }
 
+static int far_from_zero(double t, const double *y, double *g, void *user)
+{
+	(void)t;
+	(void)user;
+	g[0] = y[0] - 1.5; /* the amplitude is 1 */
+	return 0;
+}
+
+/* An event that cannot turn back inside a step costs no evaluations of f
+ * there (the prescreen, integrator.c: needs_screening), but in the
+ * segment's first step, which has no history yet: its start's f and the
+ * three stages of the continuous extension; and f where the last step
+ * lands on the stop (the events' slope there). The steps are the same as
+ * without the event. */
+static void events_far_from_zero_cost_no_evaluations(void **state)
+{
+	(void)state;
+	const int dir = 0;
+	long evals[2], steps[2];
+	for (int with = 0; with < 2; with++) {
+		struct cvt_integrator *it = make(2, oscillator, NULL);
+		start_oscillator(it, CVT_METHOD_ERK8, 1e-8, with, with ? far_from_zero : NULL, with ? &dir : NULL);
+		int found;
+		while (cvt_integrator_time(it) < 2)
+			assert_int_not_equal(step(it, 2, &found), CVT_STEP_ROOT);
+		evals[with] = cvt_integrator_rhs_evals(it);
+		steps[with] = cvt_integrator_steps(it);
+		cvt_integrator_free(it);
+	}
+	assert_int_equal(steps[1], steps[0]);
+	assert_true(steps[0] > 20);
+	assert_true(evals[1] - evals[0] <= 5);
+}
+
 static void stiff_decay_with_bdf_in_few_steps(void **state)
 {
 	(void)state;
@@ -474,6 +508,7 @@ int main(void)
 		cmocka_unit_test(tstop_is_landed_exactly),
 		cmocka_unit_test(events_at_exact_times_with_directions),
 		cmocka_unit_test(crossings_inside_one_step_are_found),
+		cmocka_unit_test(events_far_from_zero_cost_no_evaluations),
 		cmocka_unit_test(stiff_decay_with_bdf_in_few_steps),
 		cmocka_unit_test(failure_is_reported_in_words),
 		cmocka_unit_test(repeated_recoverable_failure_stops),
