@@ -11,8 +11,21 @@
  * read by a norm, a minimum or the caller. */
 #define LANES 4
 
+/* The vector, its operations and its values in one allocation: ERKStep
+ * clones ~25 vectors a segment set-up, and N_VNewEmpty + N_VCopyOps cost
+ * two allocations and ~150 stores each. Freed by destroy alone (nothing
+ * here makes an empty clone that SUNDIALS would free with N_VFreeEmpty). */
+struct block {
+	struct _generic_N_Vector v;
+	struct _generic_N_Vector_Ops ops;
+	struct cvt_nvector_content c;
+	/* the values follow */
+};
+
 static struct cvt_nvector_content *content_of(N_Vector v) { return v->content; }
-static double *data_of(N_Vector v) { return content_of(v)->data; }
+/* the values right after the block of v (make), not through two loads:
+ * ERKStep's linear combinations gather a dozen vectors a call */
+static double *data_of(N_Vector v) { return (double *)((struct block *)v + 1); }
 static sunindextype length_of(N_Vector v) { return content_of(v)->n; }
 static sunindextype padded_of(N_Vector v) { return content_of(v)->padded; }
 
@@ -270,17 +283,6 @@ static int scale_add_multi(int nvec, realtype *a, N_Vector x, N_Vector *Y, N_Vec
 	}
 	return 0;
 }
-
-/* The vector, its operations and its values in one allocation: ERKStep
- * clones ~25 vectors a segment set-up, and N_VNewEmpty + N_VCopyOps cost
- * two allocations and ~150 stores each. Freed by destroy alone (nothing
- * here makes an empty clone that SUNDIALS would free with N_VFreeEmpty). */
-struct block {
-	struct _generic_N_Vector v;
-	struct _generic_N_Vector_Ops ops;
-	struct cvt_nvector_content c;
-	/* the values follow */
-};
 
 static void set_ops(struct _generic_N_Vector_Ops *o)
 {
