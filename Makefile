@@ -100,8 +100,8 @@ test: deps test-deps
 	@$(MAKE) --no-print-directory build-tests
 	@BUILD=$(BUILD) T='$(T)' ./tests/run.sh
 
-# The program and every unit test binary.
-build-tests: $(BIN) $(UNIT_BIN)
+# The program, its completion and every unit test binary.
+build-tests: $(BIN) $(COMPLETION) $(UNIT_BIN)
 
 # The whole suite again under AddressSanitizer + UndefinedBehaviorSanitizer,
 # in a build tree of its own.

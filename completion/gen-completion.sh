@@ -2,8 +2,8 @@
 # Writes cvtbench's bash completion to standard output: tables asked of the
 # built binary (subcommands from --help, each subcommand's options and what
 # their values are from its --help, parameter names and word values from
-# `params --man`, channels from the CSV header of a run, metrics from
-# --summary), then the completion functions of completion/cvtbench.bash.
+# `params --man`, channels and metrics from
+# params --channels and --metrics), then the completion functions of completion/cvtbench.bash.
 # Scenario names are not tables: the function asks `cvtbench scenarios
 # --names` each time, so new files on the search path complete at once.
 #
@@ -18,8 +18,10 @@ words() { tr '\n' ' ' | sed 's/ *$//'; }
 subcommands=$("$bin" --help | awk '/^commands:/ { on = 1; next } on && /^  [a-z]/ { print $1 } on && /^$/ { on = 0 }' | words)
 [ -n "$subcommands" ] || { echo "gen-completion: no subcommands from '$bin --help'" >&2; exit 1; }
 params=$("$bin" params --man | awk '/^\.BR / { print $2 }' | words)
-channels=$("$bin" run --csv - --every 1 --set t_end=1 | head -n 1 | tr ',' ' ')
-metrics=$("$bin" run --summary --set t_end=1 | cut -d= -f1 | words)
+# the tables themselves: a run's CSV header or summary shows only what that
+# run has (the study's keys, not the analysis metrics or a clutch's channels)
+channels=$("$bin" params --channels | awk 'NR > 1 { print $1 }' | words)
+metrics=$("$bin" params --metrics | awk 'NR > 1 { print $1 }' | words)
 
 cat <<EOF
 # bash completion for cvtbench $("$bin" --version | cut -d' ' -f2) -*- shell-script -*-
