@@ -101,7 +101,7 @@ test: deps test-deps
 	@BUILD=$(BUILD) T='$(T)' ./tests/run.sh
 
 # The program, its completion and every unit test binary.
-build-tests: $(BIN) $(COMPLETION) $(UNIT_BIN)
+build-tests: $(BIN) $(UNIT_BIN)
 
 # The whole suite again under AddressSanitizer + UndefinedBehaviorSanitizer,
 # in a build tree of its own.
@@ -227,7 +227,7 @@ FORCE:
 # bash completion, generated from the built program's tables (see
 # completion/gen-completion.sh); part of every build.
 .PHONY: completion
-all: $(COMPLETION)
+all build-tests: $(COMPLETION)
 completion: $(COMPLETION)
 $(COMPLETION): $(BIN) completion/gen-completion.sh completion/cvtbench.bash
 	@mkdir -p $(@D)
