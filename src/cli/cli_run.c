@@ -149,6 +149,10 @@ static int report(struct run *r)
 		/* with the CSV on stdout the summary goes to stderr, so the CSV
 		 * stays parseable */
 		FILE *to = r->csv_path && !strcmp(r->csv_path, "-") ? stderr : stdout;
+		if (r->cs.start.eta_mode == CVT_ETA_PAPER || cvt_sim_params(r->sim)->eta_mode == CVT_ETA_PAPER)
+			fputs("cvtbench: note: eta_mode = paper divides by eta whichever way the power flows "
+			      "(eq. [8]): the CVT creates energy when it flows back, and loss_cvt can be negative\n",
+			      stderr);
 		errno = 0;
 		fputs(text, to);
 		if (fflush(to) || ferror(to))

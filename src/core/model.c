@@ -342,6 +342,28 @@ double cvt_model_ledger_balance(const struct cvt_model *m, const double *y, doub
 	return balance;
 }
 
+const char *cvt_model_negative_loss(const struct cvt_model *m, const double *y, double *value)
+{
+	if (m->p.eta_mode != CVT_ETA_DISSIPATIVE)
+		return NULL; /* paper: [8] makes the CVT create energy by design */
+	double in;
+	cvt_model_ledger_balance(m, y, &in);
+	/* far beyond what the ledger's own error (rtol against 1 J + the
+	 * work put in) can explain */
+	double tol = 100 * m->p.rtol * (1 + fabs(in));
+	for (int k = 0; k < m->ncomp; k++) {
+		const struct cvt_component *c = m->comp[k];
+		for (int j = 0; j < c->nledger; j++) {
+			double v = y[m->nmotion + m->slots[k].ledger + j];
+			if (c->ledger[j].kind == CVT_LEDGER_LOSS && v < -tol) {
+				*value = v;
+				return c->ledger[j].name;
+			}
+		}
+	}
+	return NULL;
+}
+
 /* ---- commands and parameters ---- */
 
 int cvt_model_ratio_command(struct cvt_model *m, double t, const double *y,

@@ -1,5 +1,6 @@
 #include "cvtbench/core/params.h"
 #include "cvtbench/core/geometry.h"
+#include "cvtbench/core/numfmt.h"
 
 #include <errno.h>
 #include <math.h>
@@ -28,11 +29,11 @@ static const char *const off_on_words[] = { "off", "on", NULL };
  * more. The ratio range keeps both pulley radii well away from zero.
  */
 static const struct cvt_param_info table[] = {
-	REAL("Jf", Jf, "kg*m^2", 1, 0.7, 1e-4, 1e12, 0, "flywheel + primary pulley inertia"),
+	REAL("Jf", Jf, "kg*m^2", 1, 0.7, 1e-4, 1e9, 0, "flywheel + primary pulley inertia"),
 	REAL("Jv", Jv, "kg*m^2", 1, 7.5, 1e-3, 1e6, 0, "vehicle inertia reflected to the wheel"),
 	REAL("kt", kt, "N*m/rad", 1, 320, 1, 1e6, 0, "torsional stiffness, secondary pulley to wheel"),
 	REAL("ct", ct, "N*m*s/rad", 1, 5, 0, 1e4, 0, "torsional damping (study: 5..20)"),
-	REAL("eta", eta, "-", 1, 0.75, 0, 1, CVT_PARAM_OPEN_MIN, "CVT efficiency"),
+	REAL("eta", eta, "-", 1, 0.75, 1e-6, 1, 0, "CVT efficiency"),
 	WORD("eta_mode", eta_mode, eta_mode_words, CVT_ETA_DISSIPATIVE, 2,
 	     "dissipative: the CVT always loses (1-eta) of the power; paper: eq. [8] literally"),
 	REAL("bf", bf, "N*m*s/rad", 1, 0.001, 0, 10, 0, "flywheel loss coefficient"),
@@ -67,7 +68,7 @@ static const struct cvt_param_info table[] = {
 	REAL("ratio0", ratio0, "-", 1, 0.1, 0.05, 2, CVT_PARAM_CROSS, "initial speed ratio i = rp/rs"),
 	REAL("ratio_min", ratio_min, "-", 1, 0.1, 0.05, 2, CVT_PARAM_CROSS, "target of decelerate"),
 	REAL("ratio_max", ratio_max, "-", 1, 1.0, 0.05, 2, CVT_PARAM_CROSS, "target of accelerate"),
-	REAL("t_end", t_end, "s", 1, 21, 0, 1e7, CVT_PARAM_OPEN_MIN, "run length (headless runs)"),
+	REAL("t_end", t_end, "s", 1, 21, 1e-6, 1e7, 0, "run length (headless runs)"),
 	REAL("rtol", rtol, "-", 1, 1e-8, 1e-12, 1e-3, 0, "integrator relative tolerance"),
 };
 
@@ -261,7 +262,7 @@ int cvt_param_check(const struct cvt_param_info *pi, double value, struct cvt_er
 	char range[256], shown[64];
 	int below = (pi->flags & CVT_PARAM_OPEN_MIN) ? !(value > pi->min) : !(value >= pi->min);
 	cvt_param_format_range(pi, range, sizeof range);
-	snprintf(shown, sizeof shown, "%.10g", value);
+	cvt_num_format(value, shown, sizeof shown);
 	if (!isfinite(value))
 		return cvt_error_set(err, "invalid value '%s' for %s: not a finite number", shown, pi->name);
 	if (pi->kind == CVT_PARAM_WORD) {
@@ -320,20 +321,22 @@ static int validate(const struct cvt_params *p, int at_start, struct cvt_error *
 		if (cvt_param_check(&table[k], cvt_param_get(p, &table[k]), err))
 			return -1;
 	if (p->ratio_min > p->ratio_max)
-		return cvt_error_set(err, "ratio_min = %g exceeds ratio_max = %g", p->ratio_min, p->ratio_max);
+		return cvt_error_set(err, "ratio_min = %s exceeds ratio_max = %s", cvt_num(p->ratio_min).s,
+				     cvt_num(p->ratio_max).s);
 	if (at_start && (p->ratio0 < p->ratio_min || p->ratio0 > p->ratio_max))
-		return cvt_error_set(err, "ratio0 = %g is outside [ratio_min, ratio_max] = [%g, %g]",
-				     p->ratio0, p->ratio_min, p->ratio_max);
+		return cvt_error_set(err, "ratio0 = %s is outside [ratio_min, ratio_max] = [%s, %s]",
+				     cvt_num(p->ratio0).s, cvt_num(p->ratio_min).s, cvt_num(p->ratio_max).s);
 	if (!(p->L > 2 * p->a))
-		return cvt_error_set(err, "belt length L = %g m must exceed twice the centre distance a = %g m",
-				     p->L, p->a);
+		return cvt_error_set(err, "belt length L = %s m must exceed twice the centre distance a = %s m",
+				     cvt_num(p->L).s, cvt_num(p->a).s);
 	/* the length is monotone in the ratio's reach: checking the ends suffices */
 	struct cvt_geometry g;
 	struct cvt_error why;
 	if (cvt_geometry_solve(p->a, p->L, p->ratio_min, &g, &why) ||
 	    cvt_geometry_solve(p->a, p->L, p->ratio_max, &g, &why))
-		return cvt_error_set(err, "no belt geometry for ratios %g..%g with a = %g m, L = %g m: %s",
-				     p->ratio_min, p->ratio_max, p->a, p->L, why.msg);
+		return cvt_error_set(err, "no belt geometry for ratios %s..%s with a = %s m, L = %s m: %s",
+				     cvt_num(p->ratio_min).s, cvt_num(p->ratio_max).s, cvt_num(p->a).s,
+				     cvt_num(p->L).s, why.msg);
 	return 0;
 }
 
@@ -350,8 +353,8 @@ int cvt_params_validate_running(const struct cvt_params *p, struct cvt_error *er
 int cvt_params_check_ratio(const struct cvt_params *p, double ratio, struct cvt_error *err)
 {
 	if (!(ratio >= p->ratio_min && ratio <= p->ratio_max))
-		return cvt_error_set(err, "ratio %.10g is out of range: allowed [ratio_min, ratio_max] = [%g, %g]",
-				     ratio, p->ratio_min, p->ratio_max);
+		return cvt_error_set(err, "ratio %s is out of range: allowed [ratio_min, ratio_max] = [%s, %s]",
+				     cvt_num(ratio).s, cvt_num(p->ratio_min).s, cvt_num(p->ratio_max).s);
 	return 0;
 }
 

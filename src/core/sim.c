@@ -23,7 +23,9 @@
  */
 #include "cvtbench/core/sim.h"
 #include "cvtbench/core/integrator.h"
+#include "cvtbench/core/numfmt.h"
 
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -497,6 +499,11 @@ static void emit_samples(struct cvt_sim *sim, double limit, int inclusive)
 				}
 			} else {
 				struct cvt_point pt;
+				/* a grid time that is the end in all but rounding
+				 * (0.3 * 3 for t_end 0.9) is the end: one row there,
+				 * at its exact time */
+				if (inclusive && fabs(ts - limit) <= tol)
+					ts = limit;
 				sample_point(sim, ts, s->flags, tol, &pt);
 				s->fn(s->ctx, &pt);
 			}
@@ -590,6 +597,11 @@ int cvt_sim_advance(struct cvt_sim *sim, double target, int stop_exactly, struct
 		for (int k = 0; k < sim->ny; k++)
 			if (!isfinite(y[k]))
 				return cvt_error_set(err, "solver failed at t = %.9g s: the state is not finite", sim->tn);
+		double loss;
+		const char *negative = cvt_model_negative_loss(&sim->model, y, &loss);
+		if (negative)
+			return cvt_error_set(err, "energy check failed at t = %.9g s: the %s is negative (%s J): "
+					     "the model created energy", sim->tn, negative, cvt_num(loss).s);
 		memset(sim->switch_events, 0, sizeof sim->switch_events);
 		if (r == CVT_STEP_ROOT)
 			memcpy(sim->switch_events, found, (size_t)sim->nroots * sizeof found[0]);
@@ -692,11 +704,20 @@ double cvt_sim_energy_residual(struct cvt_sim *sim)
 	double y[CVT_MAX_STATES], sources;
 	state_at(sim, sim->t, y);
 	double balance = cvt_model_ledger_balance(&sim->model, y, &sources);
-	double d_stored = cvt_model_stored_energy(&sim->model, sim->t, y) - sim->stored0 - sim->param_work;
+	double stored = cvt_model_stored_energy(&sim->model, sim->t, y);
+	double d_stored = stored - sim->stored0 - sim->param_work;
 	double scale = fabs(sources);
 	if (fabs(d_stored) > scale)
 		scale = fabs(d_stored);
 	if (scale < 1)
 		scale = 1;
-	return fabs(balance - d_stored) / scale;
+	/* Each step rounds every state to the nearest double, which moves a
+	 * stored energy E by up to DBL_EPSILON E: a 1e9 kg*m^2 flywheel holds
+	 * 2e13 J, and its rounding alone reaches the energy that flows. What
+	 * that bound (and the final subtraction) covers is not the
+	 * integration's error (doc/MODEL.md section 6). */
+	double held = stored > sim->stored0 + fabs(sim->param_work) ? stored : sim->stored0 + fabs(sim->param_work);
+	double rounding = DBL_EPSILON * (double)(cvt_integrator_steps(sim->it) + 2) * held;
+	double excess = fabs(balance - d_stored) - rounding;
+	return excess > 0 ? excess / scale : 0;
 }

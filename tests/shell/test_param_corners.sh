@@ -6,7 +6,8 @@
 #
 # Each corner either runs to the end -- every CSV field and every summary
 # value finite (t_ramp_end may be nan: the ratio is still moving at the end,
-# man cvtbench METRICS) -- or fails cleanly and writes no CSV: exit 1 with
+# man cvtbench METRICS), the energy residual below 1e-6 (below rtol at the
+# rtol corner) -- or fails cleanly and writes no CSV: exit 1 with
 # "solver failed at t = ..." (the solver's step budget bounds the work), or
 # exit 2 with a message naming the parameter (a value the belt geometry or
 # the ratio range refuses with the other parameters at their defaults).
@@ -78,6 +79,12 @@ while read -r name values; do
 				not_ok "corner $label: $bad non-finite CSV fields, $badsum non-finite summary values, $rows rows"
 				grep -Ev "=$num" "$TMP/sum" | head -3 | sed 's/^/#   /'
 			fi
+			# the energy balance closes at every corner: to 1e-6, or to
+			# rtol itself where the corner is the loosest tolerance
+			resid=$(sed -n 's/^energy_residual=//p' "$TMP/sum")
+			limit=$(awk -v n="$name" -v v="$v" 'BEGIN { print (n == "rtol" && v > 1e-6 ? v : 1e-6) }')
+			check "corner $label: energy residual $resid < $limit" \
+				awk -v r="$resid" -v l="$limit" 'BEGIN { exit !(r != "" && r + 0 < l + 0) }'
 			echo "# corner $label: ran, steps=$(sed -n 's/^steps=//p' "$TMP/sum")" \
 				"energy_residual=$(sed -n 's/^energy_residual=//p' "$TMP/sum") ${secs}s"
 			;;

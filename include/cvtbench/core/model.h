@@ -319,6 +319,10 @@ double cvt_model_stored_energy(const struct cvt_model *m, double t, const double
  * largest magnitude among sources (for the residual's scale). */
 double cvt_model_ledger_balance(const struct cvt_model *m, const double *y, double *sources);
 
+/* In dissipative mode every loss is >= 0: the name of the first loss term
+ * of y's ledger that is clearly negative (its value in *value), or NULL. */
+const char *cvt_model_negative_loss(const struct cvt_model *m, const double *y, double *value);
+
 /* A ratio command at (t, y), by the ratio law. */
 int cvt_model_ratio_command(struct cvt_model *m, double t, const double *y,
 			    enum cvt_ratio_command cmd, double value, struct cvt_error *err);
