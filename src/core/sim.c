@@ -645,7 +645,7 @@ int cvt_sim_set(struct cvt_sim *sim, const struct cvt_param_info *pi, double val
 	    (at_start ? cvt_params_validate(&next, err) : cvt_params_validate_running(&next, err)))
 		return -1;
 	char what[96];
-	snprintf(what, sizeof what, "%s = %g", pi->name, value);
+	snprintf(what, sizeof what, "%s = %s", pi->name, cvt_num(value).s);
 	double y[CVT_MAX_STATES];
 	state_at(sim, sim->t, y);
 	if (cvt_model_check_params(&sim->model, &next, sim->t, y, at_start, what, err))

@@ -1030,12 +1030,19 @@ static int not_here(const struct cvt_command *c, struct cvt_error *err)
 	return cvt_error_set(err, "'%s' is not available here", info ? info->name : "?");
 }
 
+int cvt_command_ratio_kind(const struct cvt_command *c)
+{
+	switch (c->kind) {
+	case CVT_CMD_ACCELERATE: return CVT_ACCELERATE;
+	case CVT_CMD_DECELERATE: return CVT_DECELERATE;
+	case CVT_CMD_HOLD: return CVT_HOLD;
+	case CVT_CMD_RATIO: return CVT_RATIO;
+	default: return -1;
+	}
+}
+
 static int exec_model(const struct cvt_exec *ex, const struct cvt_command *c, struct cvt_error *err)
 {
-	static const enum cvt_ratio_command ratio_cmd[] = {
-		[CVT_CMD_ACCELERATE] = CVT_ACCELERATE, [CVT_CMD_DECELERATE] = CVT_DECELERATE,
-		[CVT_CMD_HOLD] = CVT_HOLD, [CVT_CMD_RATIO] = CVT_RATIO,
-	};
 	double v;
 	switch (c->kind) {
 	case CVT_CMD_SET:
@@ -1061,7 +1068,7 @@ static int exec_model(const struct cvt_exec *ex, const struct cvt_command *c, st
 	case CVT_CMD_HOLD:
 	case CVT_CMD_RATIO:
 		if (ex->sim)
-			return cvt_sim_ratio(ex->sim, ratio_cmd[c->kind], c->value, err);
+			return cvt_sim_ratio(ex->sim, (enum cvt_ratio_command)cvt_command_ratio_kind(c), c->value, err);
 		if (c->kind == CVT_CMD_RATIO)
 			return cvt_command_check_ratio(c->value, ex->params, err);
 		return 0;

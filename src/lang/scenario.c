@@ -5,6 +5,8 @@
 #include "cvtbench/lang/scenario.h"
 #include "cvtbench/lang/searchpath.h"
 #include "cvtbench/core/sim.h"
+#include "cvtbench/core/model.h"
+#include "cvtbench/core/numfmt.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -554,6 +556,66 @@ static void cmd_diag(struct cvt_diags *d, const struct cvt_command *c, int col, 
 	diag_add(d, c->file, c->line, col > 0 ? col : c->col, "%s", msg);
 }
 
+/*
+ * The ratio law's history, followed without integrating: the schedule's
+ * i(t) and target depend on the commands and parameters alone, so every
+ * conflict a run would meet at a command (a target left outside a range
+ * narrowed later, a geometry change the current ratio cannot take) is
+ * found here, with the command's position. Other laws (whose ratio is a
+ * state) are checked when they run.
+ */
+struct shadow {
+	int on;
+	struct cvt_model m;
+	double y[CVT_MAX_STATES];
+};
+
+static void shadow_start(struct shadow *sh, const struct cvt_params *p)
+{
+	sh->on = 0;
+	if (!p)
+		return;
+	cvt_model_init(&sh->m, p);
+	if (sh->m.law != &cvt_ratio_schedule)
+		return;
+	cvt_model_initial_state(&sh->m, sh->y);
+	sh->on = 1;
+}
+
+/* The schedule as it is at t (past a kink the ratio holds its target). */
+static void shadow_at(struct shadow *sh, double t)
+{
+	cvt_model_lock_modes(&sh->m, t, sh->y);
+}
+
+static int shadow_ratio(struct shadow *sh, const struct cvt_command *c, double t, struct cvt_error *err)
+{
+	int kind = cvt_command_ratio_kind(c);
+	if (!sh->on || kind < 0)
+		return 0;
+	shadow_at(sh, t);
+	return cvt_model_ratio_command(&sh->m, t, sh->y, (enum cvt_ratio_command)kind, c->value, err);
+}
+
+/* A parameter change from prev to next at the command's time, as the sim
+ * takes it (cvt_sim_set). */
+static int shadow_set(struct shadow *sh, const struct cvt_command *c, const struct cvt_params *prev,
+		      const struct cvt_params *next, struct cvt_error *err)
+{
+	if (!sh->on || !c->param)
+		return 0;
+	shadow_at(sh, c->at);
+	double v;
+	if (cvt_command_resolve(c, prev, &v, err))
+		return -1;
+	char what[96];
+	snprintf(what, sizeof what, "%s = %s", c->param->name, cvt_num(v).s);
+	if (cvt_model_check_params(&sh->m, next, c->at, sh->y, 0, what, err))
+		return -1;
+	cvt_model_set_params(&sh->m, next, c->at, sh->y, 0);
+	return 0;
+}
+
 int cvt_scenario_validate(const struct cvt_scenario *sc, const struct cvt_params *base,
 			  const char *const *overrides, size_t noverrides,
 			  struct cvt_params *initial, struct cvt_diags *d)
@@ -602,10 +664,14 @@ int cvt_scenario_validate_flags(const struct cvt_scenario *sc, const struct cvt_
 	}
 	if (initial)
 		*initial = p;
+	struct shadow sh;
+	shadow_start(&sh, start_ok ? &p : NULL);
 	for (k = 0; k < sc->n_start; k++) {
 		const struct cvt_command *c = &sc->cmds[k];
 		if (c->kind == CVT_CMD_RATIO && start_ok &&
 		    cvt_command_check_ratio(c->value, &p, &err))
+			cmd_diag(d, c, c->arg_col, err.msg);
+		else if (shadow_ratio(&sh, c, 0, &err))
 			cmd_diag(d, c, c->arg_col, err.msg);
 	}
 	/* the timed commands, in time order, against what they will meet */
@@ -615,8 +681,8 @@ int cvt_scenario_validate_flags(const struct cvt_scenario *sc, const struct cvt_
 		const struct cvt_command *c = &sc->cmds[k];
 		if (c->at > p.t_end && !sc->end_broken) {
 			char msg[CVT_ERROR_MAX];
-			snprintf(msg, sizeof msg, "time %.10g is after the end of the run (t_end = %.10g s)",
-				 c->at, p.t_end);
+			snprintf(msg, sizeof msg, "time %s is after the end of the run (t_end = %s s)",
+				 cvt_num(c->at).s, cvt_num(p.t_end).s);
 			cmd_diag(d, c, c->time_col, msg);
 			continue;
 		}
@@ -624,8 +690,12 @@ int cvt_scenario_validate_flags(const struct cvt_scenario *sc, const struct cvt_
 			continue;
 		struct cvt_command now = *c;
 		now.timed = 0;
-		if (cvt_command_exec(&ex, &now, &err))
+		struct cvt_params prev = p;
+		if (cvt_command_exec(&ex, &now, &err) ||
+		    (is_param_command(c) ? shadow_set(&sh, c, &prev, &p, &err) : shadow_ratio(&sh, c, c->at, &err))) {
 			cmd_diag(d, c, c->arg_col, err.msg);
+			p = prev; /* refused: the run goes on without it */
+		}
 	}
 	return d->n + (size_t)d->truncated > before ? -1 : 0;
 }
@@ -638,7 +708,7 @@ static int run_one(struct cvt_player *pl, const struct cvt_command *c, struct cv
 	now.timed = 0;
 	if (cvt_command_exec(&pl->ex, &now, err)) {
 		if (c->file)
-			cvt_error_prefix(err, "%s:%d:%d", c->file, c->line, c->col);
+			cvt_error_prefix(err, "%s:%d:%d: error", c->file, c->line, c->col);
 		return -1;
 	}
 	return 0;

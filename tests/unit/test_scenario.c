@@ -398,7 +398,7 @@ static void test_player_errors(void **state)
 	assert_int_equal(cvt_player_start(&pl, &sc, sim, NULL, NULL, &err), 0);
 	assert_close(cvt_player_next_time(&pl), 0.5, 0);
 	assert_int_equal(cvt_player_advance(&pl, 0.55, 0, &err), -1);
-	assert_string_equal(err.msg, "t.scn:2:1: ct = -5 is out of range: allowed [0, 10000] N*m*s/rad");
+	assert_string_equal(err.msg, "t.scn:2:1: error: ct = -5 is out of range: allowed [0, 10000] N*m*s/rad");
 	assert_close(cvt_sim_params(sim)->ct, 5, 0);
 	assert_int_equal(cvt_player_advance(&pl, 0.7, 0, &err), 0);
 	assert_close(cvt_sim_params(sim)->ct, 8, 0);

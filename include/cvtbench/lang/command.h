@@ -197,6 +197,10 @@ double cvt_set_op_apply(enum cvt_set_op op, double current, double value);
 int cvt_command_resolve(const struct cvt_command *c, const struct cvt_params *p,
 			double *value, struct cvt_error *err);
 
+/* The ratio law's command (enum cvt_ratio_command, core/model.h) that c
+ * gives: accelerate, decelerate, hold, ratio X; -1 for any other command. */
+int cvt_command_ratio_kind(const struct cvt_command *c);
+
 /* Checks a `ratio X` target against p's belt geometry (the sim's message). */
 int cvt_command_check_ratio(double ratio, const struct cvt_params *p,
 			    struct cvt_error *err);
