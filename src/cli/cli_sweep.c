@@ -14,6 +14,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
 
 #include "cvtbench/analysis/summary.h"
 #include "cvtbench/analysis/sweep.h"
@@ -34,6 +35,8 @@ struct sweep {
 	size_t naxes;
 	struct cvt_key_list metrics;
 	int jobs;
+	long count;                /* points in the whole sweep */
+	int header_done;
 	long shard_k, shard_n;
 	int sharded;                /* --shard given: the CSV says which points it holds */
 	long rows;
@@ -151,8 +154,10 @@ static int row_fn(void *ctx, const struct cvt_pool_result *r)
 	return 0;
 }
 
-static void header(const struct sweep *x, long count)
+static void header(struct sweep *x, long count)
 {
+	if (x->header_done)
+		return;
 	if (x->sharded) { /* says which points this part holds, for --merge */
 		char line[128];
 		cvt_sweep_shard_comment(line, sizeof line, x->shard_k, x->shard_n, count);
@@ -163,6 +168,14 @@ static void header(const struct sweep *x, long count)
 	for (size_t m = 0; m < x->metrics.n; m++)
 		printf("%s,", x->metrics.v[m]->name);
 	printf("error\n");
+	x->header_done = 1;
+}
+
+/* The pool is up: the CSV may start. */
+static void on_ready(void *ctx)
+{
+	struct sweep *x = ctx;
+	header(x, x->count);
 }
 
 /* Runs the points; the signal handler is in place before anything prints,
@@ -172,12 +185,22 @@ static int execute(struct sweep *x, long count, struct cvt_error *err)
 	struct cvt_signals saved;
 	interrupted = 0;
 	cvt_signals_catch(&saved, on_signal, CVT_SIGNALS_ONCE);
-	header(x, count);
+	x->count = count;
+	int room = cvt_pool_fd_capacity();
+	long points = cvt_sweep_shard_size(count, x->shard_k, x->shard_n);
+	if (x->jobs > room && points > room) {
+		struct rlimit rl;
+		getrlimit(RLIMIT_NOFILE, &rl);
+		fprintf(stderr, "cvtbench: sweep: %d worker%s, not %d: the limit of %llu open files "
+			"(ulimit -n) leaves room for no more\n", room, room == 1 ? "" : "s", x->jobs,
+			(unsigned long long)rl.rlim_cur);
+		x->jobs = room;
+	}
 	struct cvt_pool run = {
 		.count = count, .shard_k = x->shard_k, .shard_n = x->shard_n,
 		.nmetrics = x->metrics.n, .jobs = x->jobs,
 		.point = point_fn, .point_ctx = x, .row = row_fn, .row_ctx = x,
-		.stop = &interrupted,
+		.ready = on_ready, .stop = &interrupted,
 	};
 	int rc = cvt_pool_run(&run, err);
 	cvt_signals_restore(&saved);

@@ -5,12 +5,14 @@
 #include "cvtbench/analysis/sweep.h" /* shards */
 
 #include <errno.h>
+#include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
 #include <sys/types.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -19,6 +21,26 @@ int cvt_pool_default_jobs(void)
 {
 	long n = sysconf(_SC_NPROCESSORS_ONLN);
 	return n < 1 ? 1 : (n > 1024 ? 1024 : (int)n);
+}
+
+/* descriptors kept free for the parent beside the pipes */
+#define FD_SPARE 8
+/* beyond this many free descriptors every allowed --jobs fits */
+#define FD_ENOUGH (2 * 1024 + FD_SPARE + 64)
+
+int cvt_pool_fd_capacity(void)
+{
+	struct rlimit rl;
+	long limit = FD_ENOUGH;
+	if (getrlimit(RLIMIT_NOFILE, &rl) == 0 && rl.rlim_cur != RLIM_INFINITY &&
+	    rl.rlim_cur < (rlim_t)FD_ENOUGH)
+		limit = (long)rl.rlim_cur;
+	long free_fds = 0;
+	for (long fd = 0; fd < limit; fd++)
+		if (fcntl((int)fd, F_GETFD) < 0 && errno == EBADF)
+			free_fds++;
+	long n = (free_fds - FD_SPARE) / 2;
+	return n < 1 ? 1 : n > 1024 ? 1024 : (int)n;
 }
 
 /* ---- running -------------------------------------------------------- */
@@ -45,6 +67,8 @@ static int is_stopped(const struct cvt_pool *run)
 static int serial(const struct cvt_pool *run)
 {
 	int failed = 0;
+	if (run->ready)
+		run->ready(run->row_ctx);
 	for (long p = run->shard_k - 1; p < run->count; p += run->shard_n) {
 		if (is_stopped(run))
 			return CVT_POOL_STOPPED;
@@ -220,6 +244,8 @@ static int pool(const struct cvt_pool *run, long m, int jobs, struct cvt_error *
 			goto stop;
 		}
 	}
+	if (run->ready)
+		run->ready(run->row_ctx);
 
 	long next = 0, delivered = 0;
 	while (delivered < m) {
@@ -323,9 +349,11 @@ int cvt_pool_run(const struct cvt_pool *run, struct cvt_error *err)
 	if (run->shard_n < 1 || run->shard_k < 1 || run->shard_k > run->shard_n)
 		return cvt_error_set(err, "sweep: bad shard %ld/%ld", run->shard_k, run->shard_n);
 	long m = cvt_sweep_shard_size(run->count, run->shard_k, run->shard_n);
-	int jobs = run->jobs;
+	int jobs = run->jobs, room = cvt_pool_fd_capacity();
 	if (jobs > m)
 		jobs = (int)m;
+	if (jobs > room)
+		jobs = room;
 	if (jobs <= 1)
 		return serial(run);
 	return pool(run, m, jobs, err);

@@ -54,6 +54,9 @@ struct cvt_pool {
 	void *point_ctx;
 	cvt_pool_row_fn row;
 	void *row_ctx;
+	/* called once the workers are up, before the first row (may be NULL):
+	 * a failure to start them leaves nothing half-printed */
+	void (*ready)(void *row_ctx);
 	volatile sig_atomic_t *stop;  /* may be NULL */
 };
 
@@ -64,11 +67,17 @@ enum { CVT_POOL_OK = 0, CVT_POOL_FAILED_POINTS = 1, CVT_POOL_STOPPED = 2,
  * Runs the shard's points. Returns CVT_POOL_OK when every point succeeded,
  * CVT_POOL_FAILED_POINTS when some gave errors, CVT_POOL_STOPPED when
  * interrupted (by *stop or the row function), CVT_POOL_ERROR (err filled)
- * when the pool itself could not run (fork or pipe failed).
+ * when the pool itself could not run (fork or pipe failed). jobs is also
+ * capped at cvt_pool_fd_capacity() (the caller says so, if it wants).
  */
 int cvt_pool_run(const struct cvt_pool *run, struct cvt_error *err);
 
 /* The number of online processors (at least 1). */
 int cvt_pool_default_jobs(void);
+
+/* How many workers the descriptor limit (RLIMIT_NOFILE) leaves room for:
+ * two pipe ends each, beside the descriptors open now and a few spare. At
+ * least 1 (one job runs in this process and needs no pipe). */
+int cvt_pool_fd_capacity(void);
 
 #endif
