@@ -166,7 +166,7 @@ fuzz: deps test-deps
 # figures.
 SOAK_FUZZ_RUNS ?= 1000000
 SOAK_FUZZ_TIME ?= 3600
-SOAK_PARTS ?= day corners fuzz scripts
+SOAK_PARTS ?= day corners pairs fuzz scripts
 .PHONY: soak
 soak: deps test-deps
 	@$(MAKE) --no-print-directory build-tests

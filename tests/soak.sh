@@ -4,7 +4,8 @@
 #      residual < 1e-6, no NaN or inf in the CSV or the summary, peak RSS
 #      bounded and flat over the second half of the run;
 #   2. the parameter corners at full scale (tests/shell/test_param_corners.sh
-#      with CVT_CORNERS=full: default t_end, the t_end row at 1e7 s);
+#      with CVT_CORNERS=full: default t_end, the t_end row at 1e7 s), and
+#      every pair of corners (test_rel2_pair_corners.sh with CVT_PAIRS=all);
 #   3. a long fuzz run of the command language under ASan + UBSan
 #      (make fuzz FUZZ_RUNS=$SOAK_FUZZ_RUNS FUZZ_TIME=$SOAK_FUZZ_TIME);
 #   4. every tests/soak-*.sh (the workbench's key storm, its day run, ...).
@@ -12,12 +13,12 @@
 # $BUILD/soak-logs/. One closing line "N passed, N failed"; exit 1 on any
 # failure. Takes about half an hour on 2 cores (the fuzz run and the 1e7 s
 # corner are most of it); SOAK_FUZZ_RUNS=0 skips the fuzz run, and
-# SOAK_PARTS="day corners fuzz scripts" (the default) picks parts.
+# SOAK_PARTS="day corners pairs fuzz scripts" (the default) picks parts.
 BUILD=${BUILD:-build}
 MAKE=${MAKE:-make}
 SOAK_FUZZ_RUNS=${SOAK_FUZZ_RUNS:-1000000}
 SOAK_FUZZ_TIME=${SOAK_FUZZ_TIME:-3600}
-SOAK_PARTS=${SOAK_PARTS:-day corners fuzz scripts}
+SOAK_PARTS=${SOAK_PARTS:-day corners pairs fuzz scripts}
 want() { case " $SOAK_PARTS " in *" $1 "*) return 0 ;; esac; return 1; }
 export CVTBENCH="$PWD/$BUILD/cvtbench" CVT_TOP="$PWD" CVT_BUILD="$PWD/$BUILD"
 log_dir="$BUILD/soak-logs"
@@ -109,6 +110,8 @@ want day && part day-run day
 
 # ---- 2. parameter corners at full scale
 want corners && part param-corners env CVT_CORNERS=full sh tests/shell/test_param_corners.sh
+# every pair of corners, not make test's sample of 300
+want pairs && part pair-corners env CVT_PAIRS=all sh tests/shell/test_rel2_pair_corners.sh
 
 # ---- 3. a long fuzz run
 fuzz() (

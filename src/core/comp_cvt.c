@@ -60,12 +60,21 @@ static int sign(double v)
 static void lock(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y)
 {
 	(void)s;
-	(void)t;
 	/* the power's direction, not T_s's sign: with the flywheel turning
 	 * backwards (a roll-back) positive T_s carries power to the flywheel */
-	double pw = shaft_torque(m, y) * y[CVT_Z_WF];
-	if (pw != 0)
+	double T_s = shaft_torque(m, y), wf = y[CVT_Z_WF], pw = T_s * wf;
+	if (pw != 0) {
 		m->modes.power_back = pw < 0;
+	} else if (wf == 0 && T_s != 0) {
+		/* at rest (n0 = 0) the power's sign is the one wf is about to
+		 * give it: a root at the start cannot fire to correct it */
+		double above, below;
+		cvt_model_stall_balance(m, t, y, &above, &below);
+		if (above > 0)
+			m->modes.power_back = T_s < 0;
+		else if (below < 0)
+			m->modes.power_back = T_s > 0;
+	}
 }
 
 static void begin_segment(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y,

@@ -22,28 +22,8 @@
 full=${CVT_CORNERS:-}
 if [ "$full" = full ]; then cpu=3600; else cpu=120; fi
 
-# name lo hi kind, one line per parameter; kind open/closed/word
-$CVTBENCH params | tail -n +2 | while read -r name def unit range rest; do
-	case "$range" in
-	'['*|'('*)
-		lo=$(echo "$range" | sed 's/^[[(]\([^,]*\),.*/\1/')
-		hi=$(echo "$rest" | sed 's/^ *\([^]]*\)\].*/\1/')
-		case "$range" in
-		'('*) # just above an open minimum
-			lo=$(awk -v v="$lo" -v h="$hi" 'BEGIN {
-				if (v == 0) printf "%.10g", 1e-6 * (h < 1 ? h : 1)
-				else printf "%.10g", v + 1e-6 * (v < 0 ? -v : v) }') ;;
-		esac
-		echo "$name $lo $hi"
-		;;
-	*) # words: "a, b, c" -- the range column and the rest up to the help text
-		echo "$range $rest" | awk -v n="$name" '{ printf "%s", n
-			for (i = 1; i <= NF; i++) { w = $i; last = (w !~ /,$/); sub(/,$/, "", w)
-				printf " %s", w; if (last) break }
-			printf "\n" }'
-		;;
-	esac
-done >"$TMP/corners"
+. tests/shell/corner_list.sh
+corner_list >"$TMP/corners"
 check "the parameter table gives corners" test "$(wc -l <"$TMP/corners")" -ge 30
 
 num='^-?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][-+]?[0-9]+)?$'

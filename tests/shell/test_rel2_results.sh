@@ -23,6 +23,15 @@ for extra in "" "--set kt=1e6 --set ct=10000"; do
 		fi
 	done
 done
+# from rest (n0 = 0) the power's first direction is the one the flywheel
+# takes: downhill the wheel drives it, and the CVT lost nothing less than 0
+for extra in "--set grade=-50" "--set grade=-50 --set engine=off" "--set grade=50"; do
+	# shellcheck disable=SC2086
+	$CVTBENCH run --set n0=0 $extra --summary=all >"$TMP/s" 2>"$TMP/err"
+	rc=$?
+	l=$(val loss_cvt "$TMP/s")
+	check "n0=0 $extra: exit 0, loss_cvt $l >= 0" awk -v rc=$rc -v l="$l" 'BEGIN { exit !(rc == 0 && l != "" && l + 0 >= 0) }'
+done
 $CVTBENCH run --set eta_mode=paper --summary >"$TMP/s" 2>"$TMP/err"
 expect_text "paper mode: the summary says the CVT creates energy" "$TMP/err" "eta_mode = paper divides by eta"
 $CVTBENCH run --summary >"$TMP/s" 2>"$TMP/err"
