@@ -1,5 +1,6 @@
 #include "cvtbench/analysis/spectrum.h"
 #include "cvtbench/core/constants.h"
+#include "cvtbench/core/numfmt.h"
 
 #include <fftw3.h>
 #include <limits.h>
@@ -123,7 +124,7 @@ int cvt_spectrum_compute(const double *x, size_t n, double dt, enum cvt_window w
 	if (n < 2)
 		return cvt_error_set(err, "a spectrum needs at least 2 samples (got %zu)", n);
 	if (!(dt > 0) || !isfinite(dt))
-		return cvt_error_set(err, "sample interval '%g' must be positive", dt);
+		return cvt_error_set(err, "sample interval '%s' must be positive", cvt_num(dt).s);
 	if (nfft == 0)
 		nfft = n;
 	if (nfft < n || nfft > (size_t)INT_MAX)

@@ -149,6 +149,8 @@ struct plot {
 	double **owned;           /* scaled copies, one per curve (or NULL) */
 	char (*titles)[256];
 	size_t ncurves;
+	struct cvt_plot_curve *shown; /* the curves with a point to draw */
+	size_t nshown;
 };
 
 static int parse_pair(const char *opt, const char *text, char sep, double *a, double *b,
@@ -298,7 +300,7 @@ static int run_inputs(struct plot *x)
 		if (!t->is_case)
 			continue;
 		struct cvt_error err;
-		int rc = cvt_case_collect(&t->cs, x->sets.v, x->sets.n, x->every, x->need_idx, x->nneed,
+		int rc = cvt_case_collect(&t->cs, x->sets.v, x->sets.n, x->every, CVT_COLLECT_END, x->need_idx, x->nneed,
 					  &t->smp, &err);
 		if (rc)
 			return cvt_cli_fail(cvt_cli_case_status(rc), &err);
@@ -372,12 +374,54 @@ static int make_curves(struct plot *x)
 	return CVT_EXIT_OK;
 }
 
+static size_t finite_points(const struct cvt_plot_curve *cv)
+{
+	size_t n = 0;
+	for (size_t r = 0; r < cv->n; r++)
+		n += isfinite(cv->x[r * cv->stride]) && isfinite(cv->y[r * cv->stride]);
+	return n;
+}
+
+/*
+ * gnuplot fails on a figure without a point ("x range is invalid") and
+ * warns about each empty curve: a curve without a finite point is left out
+ * with a word naming its input, and a figure left without any is refused.
+ */
+static int keep_drawable(struct plot *x)
+{
+	x->shown = calloc(x->ncurves ? x->ncurves : 1, sizeof *x->shown);
+	if (!x->shown)
+		return cvt_cli_failf(CVT_EXIT_RUNTIME, "out of memory");
+	for (size_t kc = 0; kc < x->ncurves; kc++)
+		if (finite_points(&x->curves[kc]))
+			x->shown[x->nshown++] = x->curves[kc];
+	size_t kc = 0;
+	for (int i = 0; i < x->nt; i++) {
+		const struct table *t = &x->tables[i];
+		const char *name = x->ninputs ? x->inputs[i] : t->label;
+		for (size_t k = 0; k < x->nch; k++, kc++) {
+			if (finite_points(&x->curves[kc]))
+				continue;
+			char why[CVT_ERROR_MAX / 2];
+			if (t->n == 0)
+				snprintf(why, sizeof why, "'%s' has no rows", name);
+			else
+				snprintf(why, sizeof why, "'%s' has no finite value of %s against %s", name,
+					 x->channels[k], x->vs);
+			if (x->nshown == 0)
+				return cvt_cli_failf(CVT_EXIT_USAGE, "plot: nothing to draw: %s", why);
+			fprintf(stderr, "cvtbench: plot: %s: its curve is left out\n", why);
+		}
+	}
+	return CVT_EXIT_OK;
+}
+
 static int draw(struct plot *x)
 {
 	struct cvt_error err;
 	char xlabel[256], ylabel[512];
-	x->pl.curves = x->curves;
-	x->pl.ncurves = x->ncurves;
+	x->pl.curves = x->shown;
+	x->pl.ncurves = x->nshown;
 	axis_label(xlabel, sizeof xlabel, &x->vs, 1);
 	axis_label(ylabel, sizeof ylabel, x->channels, x->nch);
 	x->pl.xlabel = xlabel;
@@ -408,6 +452,7 @@ static void plot_free(struct plot *x)
 			free(x->owned[k]);
 	free(x->owned);
 	free(x->curves);
+	free(x->shown);
 	free(x->titles);
 	for (int i = 0; i < x->nt; i++)
 		table_free(&x->tables[i]);
@@ -467,6 +512,8 @@ int cvt_cli_plot(int argc, char **argv)
 		status = run_inputs(&x);
 	if (!status)
 		status = make_curves(&x);
+	if (!status)
+		status = keep_drawable(&x);
 	if (!status)
 		status = draw(&x);
 	plot_free(&x);

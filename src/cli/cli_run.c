@@ -162,10 +162,19 @@ static int report(struct run *r)
 	}
 	if (r->chart_list) {
 		char *text = cvt_text_chart_render(&r->chart, cvt_sim_time(r->sim), &err);
-		if (!text)
+		/* like the summary: a CSV on stdout stays parseable */
+		int to_stderr = r->csv_path && !strcmp(r->csv_path, "-");
+		if (!text) {
 			status = cvt_cli_fail(CVT_EXIT_RUNTIME, &err);
-		else if ((errno = 0, fputs(text, stdout)), cvt_cli_flush_stdout())
+		} else if (to_stderr) {
+			errno = 0;
+			fputs(text, stderr);
+			if (fflush(stderr) || ferror(stderr))
+				status = cvt_cli_failf(CVT_EXIT_RUNTIME, "cannot write standard error: %s",
+						       strerror(errno ? errno : EIO));
+		} else if ((errno = 0, fputs(text, stdout)), cvt_cli_flush_stdout()) {
 			status = CVT_EXIT_RUNTIME;
+		}
 		free(text);
 	}
 	return status;

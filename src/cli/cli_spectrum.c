@@ -13,6 +13,7 @@
 #include "cvtbench/cli/cli.h"
 #include "cvtbench/cli/options.h"
 #include "cvtbench/core/channels.h"
+#include "cvtbench/core/numfmt.h"
 #include "cvtbench/lang/names.h"
 #include "cvtbench/process/case.h"
 #include "cvtbench/process/csv.h"
@@ -69,9 +70,11 @@ static int check_interval(struct spectrum *x)
 	if (isnan(x->t1))
 		x->t1 = t_end;
 	if (x->t1 > t_end * (1 + 1e-12))
-		return cvt_cli_failf(CVT_EXIT_USAGE, "--to '%g' is after the end of the run (t_end = %g s)", x->t1, t_end);
+		return cvt_cli_failf(CVT_EXIT_USAGE, "--to '%s' is after the end of the run (t_end = %s s)",
+				     cvt_num(x->t1).s, cvt_num(t_end).s);
 	if (!(x->t0 < x->t1))
-		return cvt_cli_failf(CVT_EXIT_USAGE, "--from '%g' must be before --to '%g'", x->t0, x->t1);
+		return cvt_cli_failf(CVT_EXIT_USAGE, "--from '%s' must be before --to '%s'", cvt_num(x->t0).s,
+				     cvt_num(x->t1).s);
 	return CVT_EXIT_OK;
 }
 
@@ -80,7 +83,7 @@ static int check_interval(struct spectrum *x)
 static int sample(struct spectrum *x, size_t *n)
 {
 	struct cvt_error err;
-	int rc = cvt_case_collect(&x->cs, x->sets.v, x->sets.n, x->every, &x->channel, 1, &x->smp, &err);
+	int rc = cvt_case_collect(&x->cs, x->sets.v, x->sets.n, x->every, 0, &x->channel, 1, &x->smp, &err);
 	if (rc)
 		return cvt_cli_fail(cvt_cli_case_status(rc), &err);
 	double tol = 1e-9 * x->every;
@@ -91,8 +94,9 @@ static int sample(struct spectrum *x, size_t *n)
 			x->smp.v[(*n)++] = x->smp.v[2 * k + 1];
 	}
 	if (*n < MIN_SAMPLES)
-		return cvt_cli_failf(CVT_EXIT_USAGE, "spectrum: [%g, %g] holds %zu samples at --every %g; it needs "
-				     "%d or more", x->t0, x->t1, *n, x->every, MIN_SAMPLES);
+		return cvt_cli_failf(CVT_EXIT_USAGE, "spectrum: [%s, %s] holds %zu samples at --every %s; it needs "
+				     "%d or more", cvt_num(x->t0).s, cvt_num(x->t1).s, *n, cvt_num(x->every).s,
+				     MIN_SAMPLES);
 	return CVT_EXIT_OK;
 }
 

@@ -170,7 +170,7 @@ int cvt_sim_add_sampler(struct cvt_sim *sim, double every, unsigned flags,
 			cvt_sample_fn fn, void *ctx, struct cvt_error *err)
 {
 	if (!(every > 0) || !isfinite(every))
-		return cvt_error_set(err, "sample interval %g must be a positive number of seconds", every);
+		return cvt_error_set(err, "sample interval %s must be a positive number of seconds", cvt_num(every).s);
 	if (sim->nsamplers == CVT_SIM_MAX_SAMPLERS)
 		return cvt_error_set(err, "too many samplers");
 	struct sampler *s = &sim->samplers[sim->nsamplers++];
@@ -540,7 +540,7 @@ static int take_switch(struct cvt_sim *sim, struct cvt_error *err)
 int cvt_sim_advance(struct cvt_sim *sim, double target, int stop_exactly, struct cvt_error *err)
 {
 	if (!(target >= sim->t - time_tol(sim->t)) || !isfinite(target))
-		return cvt_error_set(err, "cannot advance from t = %g s to %g s", sim->t, target);
+		return cvt_error_set(err, "cannot advance from t = %s s to %s s", cvt_num(sim->t).s, cvt_num(target).s);
 	if (sim->restart_pending && restart(sim, err))
 		return -1;
 	long budget = STEP_BUDGET_BASE + (long)(STEP_BUDGET_PER_SECOND * (target - sim->t));

@@ -9,6 +9,7 @@
 #include "cvtbench/lang/command.h"
 #include "cvtbench/core/channels.h"
 #include "cvtbench/core/geometry.h"
+#include "cvtbench/core/numfmt.h"
 #include "cvtbench/core/sim.h"
 
 #include <math.h>
@@ -344,11 +345,25 @@ double cvt_set_op_apply(enum cvt_set_op op, double current, double value)
 	return value;
 }
 
+int cvt_set_op_result(enum cvt_set_op op, double current, double value, const char *what,
+		      double *out, struct cvt_error *err)
+{
+	static const char sign[] = { [CVT_OP_ADD] = '+', [CVT_OP_SUB] = '-', [CVT_OP_MUL] = '*',
+				     [CVT_OP_DIV] = '/' };
+	double v = cvt_set_op_apply(op, current, value);
+	if (op != CVT_OP_ABS && !isfinite(v) && isfinite(current))
+		return cvt_error_set(err, "%s %c%s: %s %c %s overflows (no number is that large)", what,
+				     sign[op], cvt_num(value).s, cvt_num(current).s, sign[op],
+				     cvt_num(value).s);
+	*out = v;
+	return 0;
+}
+
 int cvt_speed_check(double speed, struct cvt_error *err)
 {
 	if (!(speed >= CVT_SPEED_MIN && speed <= CVT_SPEED_MAX))
-		return cvt_error_set(err, "speed %.10g is out of range: allowed [%g, %g]",
-				     speed, CVT_SPEED_MIN, CVT_SPEED_MAX);
+		return cvt_error_set(err, "speed %s is out of range: allowed [%g, %g]",
+				     cvt_num(speed).s, CVT_SPEED_MIN, CVT_SPEED_MAX);
 	return 0;
 }
 
@@ -358,8 +373,8 @@ static int check_ratio_range(double ratio, struct cvt_error *err)
 {
 	const struct cvt_param_info *range = cvt_param_find("ratio_max");
 	if (!(ratio >= range->min && ratio <= range->max))
-		return cvt_error_set(err, "ratio %.10g is out of range: allowed [%g, %g]",
-				     ratio, range->min, range->max);
+		return cvt_error_set(err, "ratio %s is out of range: allowed [%g, %g]",
+				     cvt_num(ratio).s, range->min, range->max);
 	return 0;
 }
 
@@ -540,8 +555,8 @@ static int parse_number_arg(struct parse *ps)
 		if (cvt_parse_number(text, &c->value))
 			return number_error(ps->err, "window", text), fail_col(ps, tv);
 		if (!(c->value > 0 && c->value <= CVT_WINDOW_MAX))
-			return fail_at(ps, tv, "window %.10g is out of range: allowed (0, %g] s",
-				       c->value, CVT_WINDOW_MAX);
+			return fail_at(ps, tv, "window %s is out of range: allowed (0, %g] s",
+				       cvt_num(c->value).s, CVT_WINDOW_MAX);
 		return 0;
 	}
 }
@@ -1016,8 +1031,9 @@ int cvt_command_resolve(const struct cvt_command *c, const struct cvt_params *p,
 {
 	const struct cvt_param_info *pi = c->param;
 	double v = c->value;
-	if (pi->kind == CVT_PARAM_REAL && c->op != CVT_OP_ABS)
-		v = cvt_set_op_apply(c->op, cvt_param_get(p, pi), c->value);
+	if (pi->kind == CVT_PARAM_REAL && c->op != CVT_OP_ABS &&
+	    cvt_set_op_result(c->op, cvt_param_get(p, pi), c->value, pi->name, &v, err))
+		return -1;
 	if (cvt_param_check(pi, v, err))
 		return -1;
 	*value = v;

@@ -26,6 +26,48 @@ void cvt_diags_free(struct cvt_diags *d)
 	memset(d, 0, sizeof *d);
 }
 
+/* The length of the valid UTF-8 sequence at s (1 to 4), or 0. */
+static int utf8_len(const unsigned char *s)
+{
+	unsigned c = s[0];
+	int n = c < 0x80 ? 1 : c >= 0xC2 && c <= 0xDF ? 2 : c >= 0xE0 && c <= 0xEF ? 3 :
+		c >= 0xF0 && c <= 0xF4 ? 4 : 0;
+	/* the second byte's range excludes overlong forms, surrogates and
+	 * code points above U+10FFFF */
+	unsigned lo = c == 0xE0 ? 0xA0 : c == 0xF0 ? 0x90 : 0x80;
+	unsigned hi = c == 0xED ? 0x9F : c == 0xF4 ? 0x8F : 0xBF;
+	for (int k = 1; k < n; k++) {
+		unsigned b = s[k];
+		if (k == 1 ? b < lo || b > hi : (b & 0xC0) != 0x80)
+			return 0;
+	}
+	return n;
+}
+
+/*
+ * A message quotes the file's own text (an unknown name, a bad value): bytes
+ * that are not UTF-8, and control characters, are written \xHH so that a
+ * terminal shows what the file holds and nothing else.
+ */
+static void escape_text(char *msg, size_t size)
+{
+	char out[CVT_ERROR_MAX];
+	size_t o = 0;
+	const unsigned char *p = (const unsigned char *)msg;
+	while (*p && o + 5 < sizeof out) {
+		int n = *p < 0x20 || *p == 0x7F ? 0 : utf8_len(p);
+		if (n) {
+			memcpy(out + o, p, (size_t)n);
+			o += (size_t)n;
+			p += n;
+		} else {
+			o += (size_t)snprintf(out + o, sizeof out - o, "\\x%02X", *p++);
+		}
+	}
+	out[o] = '\0';
+	snprintf(msg, size, "%s", out);
+}
+
 static void diag_add(struct cvt_diags *d, const char *file, int line, int col,
 		     const char *fmt, ...) CVT_PRINTF(5, 6);
 static void diag_add(struct cvt_diags *d, const char *file, int line, int col,
@@ -53,6 +95,7 @@ static void diag_add(struct cvt_diags *d, const char *file, int line, int col,
 	va_start(ap, fmt);
 	vsnprintf(g->msg, sizeof g->msg, fmt, ap);
 	va_end(ap);
+	escape_text(g->msg, sizeof g->msg);
 }
 
 size_t cvt_diag_format(const struct cvt_diag *g, char *buf, size_t size)

@@ -4,6 +4,7 @@
 #include "cvtbench/process/case.h"
 #include "cvtbench/core/channels.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -104,6 +105,16 @@ int cvt_case_run(const struct cvt_case *c, const char *const *overrides, size_t 
 	if (rc == CVT_CASE_OK && (cvt_player_start(&pl, &c->sc, sim, NULL, NULL, err) ||
 				  cvt_player_run(&pl, err)))
 		rc = CVT_CASE_FAILED;
+	for (size_t k = 0; k < nsamplers && rc == CVT_CASE_OK; k++) {
+		const struct cvt_case_sampler *sm = &samplers[k];
+		double t_end = cvt_sim_time(sim), on_grid = round(t_end / sm->every) * sm->every;
+		/* on the grid the sampler's last row is t_end itself (sim.c) */
+		if (sm->end_row && fabs(on_grid - t_end) > 1e-12 * (t_end > 1 ? t_end : 1)) {
+			struct cvt_point end;
+			cvt_sim_point(sim, &end);
+			sm->fn(sm->ctx, &end);
+		}
+	}
 	if (s) {
 		if (rc == CVT_CASE_OK)
 			cvt_summary_finish(s, sim);
@@ -146,7 +157,7 @@ static void collect_sample(void *ctx, const struct cvt_point *pt)
 }
 
 int cvt_case_collect(const struct cvt_case *c, const char *const *overrides, size_t n,
-		     double every, const int *channels, size_t nch,
+		     double every, unsigned flags, const int *channels, size_t nch,
 		     struct cvt_samples *out, struct cvt_error *err)
 {
 	memset(out, 0, sizeof *out);
@@ -156,7 +167,7 @@ int cvt_case_collect(const struct cvt_case *c, const char *const *overrides, siz
 	int geom = 0;
 	for (size_t k = 0; k < nch; k++)
 		geom |= tab[channels[k]].needs_geometry;
-	struct cvt_case_sampler sm = { every, geom, collect_sample, out };
+	struct cvt_case_sampler sm = { every, geom, collect_sample, out, (flags & CVT_COLLECT_END) != 0 };
 	int rc = cvt_case_run(c, overrides, n, &sm, 1, NULL, err);
 	if (rc == CVT_CASE_OK && out->failed) {
 		cvt_error_set(err, "out of memory for %zu samples", out->n);

@@ -117,6 +117,10 @@ int cvt_csv_read(struct cvt_csv_table *t, const char *path, struct cvt_error *er
 		return refuse(err, "'%s' is not a text file", path);
 	}
 	t->text = text;
+	/* a UTF-8 byte-order mark (spreadsheets write one) is not part of the
+	 * first column's name */
+	if (!strncmp(text, "\xEF\xBB\xBF", 3))
+		text += 3;
 	/* lines */
 	char *save = NULL, *line = strtok_r(text, "\n", &save);
 	if (!line)

@@ -438,7 +438,7 @@ static int op_window(void *ctx, double seconds, struct cvt_error *err)
 {
 	struct cvt_tui *t = ctx;
 	if (!(seconds > 0 && seconds <= CVT_WINDOW_MAX))
-		return cvt_error_set(err, "window '%g' must be in (0, %g] seconds", seconds, CVT_WINDOW_MAX);
+		return cvt_error_set(err, "window '%s' must be in (0, %g] seconds", cvt_num(seconds).s, CVT_WINDOW_MAX);
 	/* keep the window within the ring buffer: thin the history */
 	double span = TUI_SAMPLE_DT * (double)(TUI_HISTORY_ROWS - 64);
 	unsigned k = (unsigned)ceil(seconds / span);
@@ -496,8 +496,8 @@ static int op_braille(void *ctx, enum cvt_switch sw, struct cvt_error *err)
 static int op_speed(void *ctx, enum cvt_set_op op, double value, struct cvt_error *err)
 {
 	struct cvt_tui *t = ctx;
-	double s = cvt_set_op_apply(op, t->speed, value);
-	if (cvt_speed_check(s, err))
+	double s;
+	if (cvt_set_op_result(op, t->speed, value, "speed", &s, err) || cvt_speed_check(s, err))
 		return -1;
 	double old = t->speed;
 	t->speed = s;
@@ -910,7 +910,7 @@ static int op_schedule(void *ctx, const struct cvt_command *c, struct cvt_error 
 	drop_played(t);
 	double now = cvt_sim_time(t->sim);
 	if (!(c->at >= now))
-		return cvt_error_set(err, "'at %g' is in the past (t = %.3f s)", c->at, now);
+		return cvt_error_set(err, "'at %s' is in the past (t = %s s)", cvt_num(c->at).s, cvt_num(now).s);
 	struct cvt_scenario *sc = &t->sc;
 	struct cvt_command *v = realloc(sc->cmds, (sc->n + 1) * sizeof *v);
 	if (!v)

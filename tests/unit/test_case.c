@@ -128,7 +128,7 @@ static void test_runs(void **state)
 	/* samples: rows of t and the channels, every `every` */
 	int ch[1] = { 0 };
 	struct cvt_samples smp;
-	assert_int_equal(cvt_case_collect(&c, NULL, 0, 0.25, ch, 1, &smp, &err), CVT_CASE_OK);
+	assert_int_equal(cvt_case_collect(&c, NULL, 0, 0.25, 0, ch, 1, &smp, &err), CVT_CASE_OK);
 	assert_int_equal(smp.n, 5);
 	assert_close(smp.v[2 * 4], 1.0, 1e-12);
 	assert_close(smp.v[2 * 4 + 1], 1.0, 1e-12); /* channel 0 is t */

@@ -187,6 +187,10 @@ size_t cvt_command_format(const struct cvt_command *c, char *buf, size_t size);
 
 /* Applies op to a current value: ABS gives value, ADD cur + value, ... */
 double cvt_set_op_apply(enum cvt_set_op op, double current, double value);
+/* The same into *out, or an error naming `what` when a finite current
+ * value gives a result that overflows ("ct *1e308: 5 * 1e+308 overflows"). */
+int cvt_set_op_result(enum cvt_set_op op, double current, double value, const char *what,
+		      double *out, struct cvt_error *err);
 
 /*
  * The value `set`/`load`/`end` gives its parameter when run against the

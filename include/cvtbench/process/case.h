@@ -54,6 +54,7 @@ struct cvt_case_sampler {
 	int with_geometry;
 	cvt_sample_fn fn;
 	void *ctx;
+	int end_row;  /* also the end state, when t_end is off the every grid */
 };
 
 /* cvt_case_run's results. */
@@ -85,13 +86,18 @@ struct cvt_samples {
 
 void cvt_samples_free(struct cvt_samples *s);
 
+/* collect flags */
+#define CVT_COLLECT_END 1u  /* a last row at t_end when it is off the grid (a
+			       curve that ends where the run ends; not for a
+			       spectrum, whose rows must be evenly spaced) */
+
 /*
  * cvt_case_run with one sampler collecting the given channels every
  * `every` seconds into out (initialised here; free it on every path).
  * Returns as cvt_case_run.
  */
 int cvt_case_collect(const struct cvt_case *c, const char *const *overrides, size_t n,
-		     double every, const int *channels, size_t nch,
+		     double every, unsigned flags, const int *channels, size_t nch,
 		     struct cvt_samples *out, struct cvt_error *err);
 
 #endif
