@@ -118,8 +118,11 @@ void cvt_summary_finish(struct cvt_summary *s, struct cvt_sim *sim)
 	s->steps = cvt_sim_steps(sim);
 	s->rhs_evals = cvt_sim_rhs_evals(sim);
 	s->energy_engine = pt.ledger[CVT_L_ENGINE];
-	s->loss_cvt = pt.ledger[CVT_L_CVT];
-	s->loss_damper = pt.ledger[CVT_L_DAMPER];
+	/* in dissipative mode every step checked that no loss is below its
+	 * rounding (sim.c): what is left below zero is rounding, and reads 0 */
+	int dissipative = cvt_sim_params(sim)->eta_mode == CVT_ETA_DISSIPATIVE;
+	s->loss_cvt = dissipative && pt.ledger[CVT_L_CVT] < 0 ? 0 : pt.ledger[CVT_L_CVT];
+	s->loss_damper = pt.ledger[CVT_L_DAMPER] < 0 ? 0 : pt.ledger[CVT_L_DAMPER];
 	s->peak_torque = s->torque_peak.value;
 	s->t_peak_torque = s->torque_peak.t;
 	s->peak_twist = s->twist_peak.value;

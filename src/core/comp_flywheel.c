@@ -117,8 +117,16 @@ static void act(struct cvt_model *m, const struct cvt_slots *s, int k, int found
 {
 	(void)s;
 	(void)found;
-	(void)t;
 	double T_s = cvt_shaft_torque(&m->p, y[CVT_Z_TWIST], y[CVT_Z_TWIST_RATE]);
+	/* A root of the solver's interpolant over a long stalled step need not
+	 * be one of the balance (eta = 1e-6 scales it by 1e6): where the
+	 * balance still holds the flywheel, it stays held. */
+	double above, below;
+	cvt_model_stall_balance(m, t, y, &above, &below);
+	double slack = 1e-6 * (fabs(cvt_engine_torque(&m->p, 0, 1)) +
+			       fabs(cvt_model_ratio(m, t, y) * T_s / m->p.eta));
+	if (k == STALL_ABOVE ? above < -slack : below > slack)
+		return;
 	m->modes.stalled = 0;
 	if (k == STALL_ABOVE) /* the engine wins: turns forward */
 		m->modes.power_back = T_s < 0;

@@ -32,6 +32,16 @@ for extra in "--set grade=-50" "--set grade=-50 --set engine=off" "--set grade=5
 	l=$(val loss_cvt "$TMP/s")
 	check "n0=0 $extra: exit 0, loss_cvt $l >= 0" awk -v rc=$rc -v l="$l" 'BEGIN { exit !(rc == 0 && l != "" && l + 0 >= 0) }'
 done
+# the pairs that all-pairs found: a spurious release of the stall at
+# eta = 1e-6 without damping, and a rounding-sized negative CVT loss of a
+# 1e9 flywheel at rest (a loss within its rounding of zero reads 0)
+for extra in "--set ct=0 --set eta=1e-6 --set t_end=2" "--set Jf=1e9 --set n0=0 --set t_end=2"; do
+	# shellcheck disable=SC2086
+	$CVTBENCH run $extra --summary=all >"$TMP/s" 2>"$TMP/err"
+	rc=$?
+	l=$(val loss_cvt "$TMP/s")
+	check "$extra: exit 0, loss_cvt $l >= 0" awk -v rc=$rc -v l="$l" 'BEGIN { exit !(rc == 0 && l != "" && l + 0 >= 0) }'
+done
 $CVTBENCH run --set eta_mode=paper --summary >"$TMP/s" 2>"$TMP/err"
 expect_text "paper mode: the summary says the CVT creates energy" "$TMP/err" "eta_mode = paper divides by eta"
 $CVTBENCH run --summary >"$TMP/s" 2>"$TMP/err"
