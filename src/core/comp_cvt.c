@@ -51,6 +51,8 @@ _Static_assert(CVT_COUNT(events) == NEVENTS, "one declaration per event");
  * floors */
 #define TORQUE_FLOOR 1e-2 /* rad of twist */
 #define SPEED_FLOOR 1.0   /* rad/s */
+/* of those sizes, far above the rounding a root leaves at a restart */
+#define SURE 1e-6
 
 static int sign(double v)
 {
@@ -88,8 +90,16 @@ static void begin_segment(struct cvt_model *m, const struct cvt_slots *s, double
 	/* a restart at one factor's crossing finds it within rounding of zero,
 	 * on either side: the factor farther from zero (each against its
 	 * tolerance floor's size) keeps its sign, the mode gives the other's */
-	int back = m->modes.power_back ? -1 : 1;
 	double T_s = shaft_torque(m, y), wf = y[CVT_Z_WF];
+	/* both factors clearly away from zero and the mode against their
+	 * product: a switch taken where both were near zero at once (a flywheel
+	 * just about resting at eta = 1e-6) gave the wrong direction, and no
+	 * root would correct it. The product decides. */
+	double pw = T_s * wf;
+	if (fabs(T_s) > SURE * m->p.kt * TORQUE_FLOOR && fabs(wf) > SURE * SPEED_FLOOR &&
+	    (pw < 0) != m->modes.power_back)
+		m->modes.power_back = pw < 0;
+	int back = m->modes.power_back ? -1 : 1;
 	int torque, speed;
 	if (fabs(T_s) / (m->p.kt * TORQUE_FLOOR) >= fabs(wf) / SPEED_FLOOR) {
 		torque = T_s >= 0 ? 1 : -1;

@@ -42,6 +42,17 @@ for extra in "--set ct=0 --set eta=1e-6 --set t_end=2" "--set Jf=1e9 --set n0=0 
 	l=$(val loss_cvt "$TMP/s")
 	check "$extra: exit 0, loss_cvt $l >= 0" awk -v rc=$rc -v l="$l" 'BEGIN { exit !(rc == 0 && l != "" && l + 0 >= 0) }'
 done
+# without damping the flywheel comes to rest and leaves it again many times
+# at eta = 1e-5: a switch taken where both factors were near zero at once
+# once left the direction wrong for seconds (loss_cvt fell by 18 kJ)
+$CVTBENCH run --set ct=0 --set eta=1e-5 --summary=all >"$TMP/s" 2>"$TMP/err"
+rc=$?
+l=$(val loss_cvt "$TMP/s")
+check "ct=0 eta=1e-5 to t_end: exit 0, loss_cvt $l >= 0" awk -v rc=$rc -v l="$l" 'BEGIN { exit !(rc == 0 && l != "" && l + 0 >= 0) }'
+$CVTBENCH run --set ct=0 --set eta=1e-6 --summary=all >"$TMP/s" 2>"$TMP/err"
+rc=$?
+check "ct=0 eta=1e-6 to t_end: runs, or fails in the solver, never creating energy" \
+	sh -c "[ $rc -eq 0 ] || { [ $rc -eq 1 ] && grep -q '^cvtbench: solver failed at t = ' '$TMP/err'; }"
 $CVTBENCH run --set eta_mode=paper --summary >"$TMP/s" 2>"$TMP/err"
 expect_text "paper mode: the summary says the CVT creates energy" "$TMP/err" "eta_mode = paper divides by eta"
 $CVTBENCH run --summary >"$TMP/s" 2>"$TMP/err"
