@@ -149,6 +149,10 @@ static int report(struct run *r)
 		/* with the CSV on stdout the summary goes to stderr, so the CSV
 		 * stays parseable */
 		FILE *to = r->csv_path && !strcmp(r->csv_path, "-") ? stderr : stdout;
+		if (r->cs.start.eta_mode == CVT_ETA_PAPER || cvt_sim_params(r->sim)->eta_mode == CVT_ETA_PAPER)
+			fputs("cvtbench: note: eta_mode = paper divides by eta whichever way the power flows "
+			      "(eq. [8]): the CVT creates energy when it flows back, and loss_cvt can be negative\n",
+			      stderr);
 		errno = 0;
 		fputs(text, to);
 		if (fflush(to) || ferror(to))
@@ -158,10 +162,19 @@ static int report(struct run *r)
 	}
 	if (r->chart_list) {
 		char *text = cvt_text_chart_render(&r->chart, cvt_sim_time(r->sim), &err);
-		if (!text)
+		/* like the summary: a CSV on stdout stays parseable */
+		int to_stderr = r->csv_path && !strcmp(r->csv_path, "-");
+		if (!text) {
 			status = cvt_cli_fail(CVT_EXIT_RUNTIME, &err);
-		else if ((errno = 0, fputs(text, stdout)), cvt_cli_flush_stdout())
+		} else if (to_stderr) {
+			errno = 0;
+			fputs(text, stderr);
+			if (fflush(stderr) || ferror(stderr))
+				status = cvt_cli_failf(CVT_EXIT_RUNTIME, "cannot write standard error: %s",
+						       strerror(errno ? errno : EIO));
+		} else if ((errno = 0, fputs(text, stdout)), cvt_cli_flush_stdout()) {
 			status = CVT_EXIT_RUNTIME;
+		}
 		free(text);
 	}
 	return status;

@@ -187,6 +187,10 @@ size_t cvt_command_format(const struct cvt_command *c, char *buf, size_t size);
 
 /* Applies op to a current value: ABS gives value, ADD cur + value, ... */
 double cvt_set_op_apply(enum cvt_set_op op, double current, double value);
+/* The same into *out, or an error naming `what` when a finite current
+ * value gives a result that overflows ("ct *1e308: 5 * 1e+308 overflows"). */
+int cvt_set_op_result(enum cvt_set_op op, double current, double value, const char *what,
+		      double *out, struct cvt_error *err);
 
 /*
  * The value `set`/`load`/`end` gives its parameter when run against the
@@ -196,6 +200,10 @@ double cvt_set_op_apply(enum cvt_set_op op, double current, double value);
  */
 int cvt_command_resolve(const struct cvt_command *c, const struct cvt_params *p,
 			double *value, struct cvt_error *err);
+
+/* The ratio law's command (enum cvt_ratio_command, core/model.h) that c
+ * gives: accelerate, decelerate, hold, ratio X; -1 for any other command. */
+int cvt_command_ratio_kind(const struct cvt_command *c);
 
 /* Checks a `ratio X` target against p's belt geometry (the sim's message). */
 int cvt_command_check_ratio(double ratio, const struct cvt_params *p,
