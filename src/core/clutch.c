@@ -63,7 +63,8 @@ void cvt_clutch_locked_eval(const struct cvt_clutch_spec *c, const struct cvt_cl
 	double Jb = c->J_bell, i = l->i;
 	double B = l->T_load + Jb * i_dot * l->w_f;
 	double direction = l->J_f * B + Jb * i * l->A;
-	double e = (direction >= 0 || l->eta_paper) ? 1 / l->eta : l->eta;
+	int forward = l->e_mode ? l->e_mode > 0 : direction >= 0;
+	double e = (forward || l->eta_paper) ? 1 / l->eta : l->eta;
 	double J = l->J_f + e * i * i * Jb;
 	out->direction = direction;
 	out->e = e;

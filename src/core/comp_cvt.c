@@ -18,6 +18,7 @@ static double shaft_torque(const struct cvt_model *m, const double *y)
 {
 	return cvt_shaft_torque(&m->p, y[CVT_Z_TWIST], y[CVT_Z_TWIST_RATE]);
 }
+/* Without a clutch T_2 = T_s / final_drive has T_s's sign: the events watch T_s. */
 
 /*
  * The power T_s wf changes sign where either factor does. Watching the two
@@ -61,6 +62,8 @@ static void lock(struct cvt_model *m, const struct cvt_slots *s, double t, const
 {
 	(void)s;
 	(void)t;
+	if (m->p.clutch) /* the clutch owns the power's direction */
+		return;
 	/* the power's direction, not T_s's sign: with the flywheel turning
 	 * backwards (a roll-back) positive T_s carries power to the flywheel */
 	double pw = shaft_torque(m, y) * y[CVT_Z_WF];
@@ -73,8 +76,9 @@ static void begin_segment(struct cvt_model *m, const struct cvt_slots *s, double
 {
 	(void)s;
 	(void)t;
-	/* a stalled flywheel watches its own balance instead */
-	if (m->modes.stalled || m->p.eta_mode != CVT_ETA_DISSIPATIVE || !(m->p.eta < 1))
+	/* a stalled flywheel watches its own balance instead; the clutch owns
+	 * the power's direction when there is one */
+	if (m->p.clutch || m->modes.stalled || m->p.eta_mode != CVT_ETA_DISSIPATIVE || !(m->p.eta < 1))
 		return;
 	/* a restart at one factor's crossing finds it within rounding of zero,
 	 * on either side: the factor farther from zero (each against its
@@ -104,7 +108,8 @@ static void act(struct cvt_model *m, const struct cvt_slots *s, int k, int found
 static void dynamics(const struct cvt_model *m, const struct cvt_slots *s, struct cvt_quantities *q)
 {
 	(void)s;
-	q->T_p = cvt_primary_torque(&m->p, q->i, q->T_s, m->modes.power_back);
+	cvt_model_secondary_torque(m, q);
+	q->T_p = cvt_primary_torque(&m->p, q->i, q->T_2, m->modes.power_back);
 }
 
 static void derivs(const struct cvt_model *m, const struct cvt_slots *s,
@@ -112,7 +117,7 @@ static void derivs(const struct cvt_model *m, const struct cvt_slots *s,
 {
 	(void)m;
 	(void)dy;
-	dl[s->ledger + LOSS] = q->wf * (q->T_p - q->i * q->T_s);
+	dl[s->ledger + LOSS] = q->wf * (q->T_p - q->i * q->T_2);
 }
 
 const struct cvt_component cvt_comp_cvt = {

@@ -51,9 +51,14 @@ static void act(struct cvt_model *m, const struct cvt_slots *s, int k, int found
 	m->modes.below_idle = found < 0;
 }
 
-static void dynamics(const struct cvt_model *m, const struct cvt_slots *s, struct cvt_quantities *q)
+/* T_e is a function of wf alone: known before the dynamics (the locked
+ * clutch's torque needs it) */
+static void kinematics(const struct cvt_model *m, const struct cvt_slots *s, double t,
+		       const double *y, struct cvt_quantities *q)
 {
 	(void)s;
+	(void)t;
+	(void)y;
 	q->T_e = cvt_engine_torque(&m->p, q->wf, m->modes.below_idle);
 }
 
@@ -74,6 +79,84 @@ const struct cvt_component cvt_comp_engine = {
 	.lock = lock,
 	.begin_segment = begin_segment,
 	.act = act,
-	.dynamics = dynamics,
+	.kinematics = kinematics,
 	.derivs = derivs,
+};
+
+/* ---- engine = curve: the corners of T_e(wf) (engine_curve.h), restart
+ * only: the formulas are continuous, their slopes are not ---- */
+
+static int curve_present(const struct cvt_params *p)
+{
+	return p->engine == CVT_ENGINE_CURVE;
+}
+
+static double corner(const struct cvt_model *m, const double *y, int k)
+{
+	const struct cvt_params *p = &m->p;
+	struct cvt_throttle_spec th = { p->throttle, p->w_idle, p->k_gov };
+	double g[CVT_ENGINE_EV_N];
+	cvt_engine_events(&p->curve, &th, y[CVT_Z_WF], g);
+	return g[k];
+}
+
+#define CORNER(name, k) \
+	static double name(const struct cvt_model *m, const struct cvt_slots *s, double t, const double *y) \
+	{ \
+		(void)s; \
+		(void)t; \
+		return corner(m, y, k); \
+	}
+CORNER(corner_idle, CVT_ENGINE_EV_IDLE)
+CORNER(corner_gov_full, CVT_ENGINE_EV_GOV_FULL)
+CORNER(corner_gov_cross, CVT_ENGINE_EV_GOV_CROSS)
+CORNER(corner_curve_low, CVT_ENGINE_EV_CURVE_LOW)
+CORNER(corner_limit_on, CVT_ENGINE_EV_LIMIT_ON)
+CORNER(corner_limit_off, CVT_ENGINE_EV_LIMIT_OFF)
+
+static const struct cvt_event_decl corners[] = {
+	[CVT_ENGINE_EV_IDLE] = { "governor: idle", corner_idle },
+	[CVT_ENGINE_EV_GOV_FULL] = { "governor: full", corner_gov_full },
+	[CVT_ENGINE_EV_GOV_CROSS] = { "governor: throttle", corner_gov_cross },
+	[CVT_ENGINE_EV_CURVE_LOW] = { "curve: first point", corner_curve_low },
+	[CVT_ENGINE_EV_LIMIT_ON] = { "limiter: on", corner_limit_on },
+	[CVT_ENGINE_EV_LIMIT_OFF] = { "limiter: cut", corner_limit_off },
+};
+_Static_assert(CVT_COUNT(corners) == CVT_ENGINE_EV_N, "one declaration per corner");
+
+static void curve_lock(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y)
+{
+	m->modes.engine_sides = cvt_event_sides(m, s, corners, CVT_ENGINE_EV_N, t, y);
+}
+
+static void curve_begin(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y,
+			int *dir)
+{
+	(void)s;
+	(void)t;
+	(void)y;
+	for (int k = 0; k < CVT_ENGINE_EV_N; k++)
+		dir[k] = (m->modes.engine_sides >> k) & 1 ? -1 : 1;
+}
+
+static void curve_act(struct cvt_model *m, const struct cvt_slots *s, int k, int found, double t,
+		      double *y)
+{
+	(void)s;
+	(void)t;
+	(void)y;
+	if (found > 0)
+		m->modes.engine_sides |= 1 << k;
+	else
+		m->modes.engine_sides &= ~(1 << k);
+}
+
+const struct cvt_component cvt_comp_engine_corners = {
+	.name = "engine corners",
+	.events = corners,
+	.nevents = CVT_ENGINE_EV_N,
+	.present = curve_present,
+	.lock = curve_lock,
+	.begin_segment = curve_begin,
+	.act = curve_act,
 };

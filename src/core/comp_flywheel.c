@@ -32,8 +32,8 @@ void cvt_model_stall_balance(const struct cvt_model *m, double t, const double *
 	const struct cvt_params *p = &m->p;
 	double i = cvt_model_ratio(m, t, y);
 	/* wf taken as 0 with the wheel speed kept: eps' = 0 - wv */
-	double wv = i * y[CVT_Z_WF] - y[CVT_Z_TWIST_RATE];
-	double T_s = cvt_shaft_torque(p, y[CVT_Z_TWIST], i * 0 - wv);
+	double wv = i * y[CVT_Z_WF] / p->final_drive - y[CVT_Z_TWIST_RATE];
+	double T_s = cvt_shaft_torque(p, y[CVT_Z_TWIST], i * 0 - wv) / p->final_drive;
 	/* at rest the power engine is below its idle speed; T_bf(0) = 0 */
 	double T_e = cvt_engine_torque(p, 0, 1);
 	double forward = cvt_primary_torque(p, i, T_s, 0), back = cvt_primary_torque(p, i, T_s, 1);
@@ -77,7 +77,7 @@ void cvt_flywheel_stall_if_held(struct cvt_model *m, double t, double *y)
 	if (above < 0 && below > 0) {
 		m->modes.stalled = 1;
 		/* wf becomes exactly 0, the wheel speed i wf - u stays */
-		y[CVT_Z_TWIST_RATE] -= cvt_model_ratio(m, t, y) * y[CVT_Z_WF];
+		y[CVT_Z_TWIST_RATE] -= cvt_model_ratio(m, t, y) * y[CVT_Z_WF] / m->p.final_drive;
 		y[CVT_Z_WF] = 0;
 	}
 }
@@ -85,7 +85,7 @@ void cvt_flywheel_stall_if_held(struct cvt_model *m, double t, double *y)
 static void init(struct cvt_model *m, const struct cvt_slots *s, double *y)
 {
 	(void)s;
-	y[CVT_Z_WF] = m->p.w0;
+	y[CVT_Z_WF] = m->p.start == CVT_START_STANDSTILL ? m->p.w_idle : m->p.w0;
 }
 
 static void lock(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y)
@@ -126,10 +126,19 @@ static void act(struct cvt_model *m, const struct cvt_slots *s, int k, int found
 		m->modes.power_back = T_s >= 0;
 }
 
+/* T_bf is a function of wf alone: known before the dynamics */
+static void kinematics(const struct cvt_model *m, const struct cvt_slots *s, double t,
+		       const double *y, struct cvt_quantities *q)
+{
+	(void)s;
+	(void)t;
+	(void)y;
+	q->T_bf = cvt_flywheel_loss_torque(&m->p, q->wf);
+}
+
 static void dynamics(const struct cvt_model *m, const struct cvt_slots *s, struct cvt_quantities *q)
 {
 	(void)s;
-	q->T_bf = cvt_flywheel_loss_torque(&m->p, q->wf);
 	if (m->modes.stalled) { /* held: the CVT passes what holds the flywheel */
 		q->T_p = q->T_e - q->T_bf;
 		q->dwf = 0;
@@ -163,6 +172,7 @@ const struct cvt_component cvt_comp_flywheel = {
 	.lock = lock,
 	.begin_segment = begin_segment,
 	.act = act,
+	.kinematics = kinematics,
 	.dynamics = dynamics,
 	.derivs = derivs,
 	.stored = stored,

@@ -74,6 +74,7 @@ static void kinematics(const struct cvt_model *m, const struct cvt_slots *s, dou
 	(void)s;
 	q->i = ratio(m, t, y);
 	q->di = m->modes.ratio_slope;
+	q->has_var = 0;
 }
 
 static void params_changed(struct cvt_model *m, const struct cvt_params *prev, double t, int at_start)

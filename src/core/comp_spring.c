@@ -26,14 +26,17 @@ static void preload(struct cvt_model *m, const struct cvt_slots *s, const struct
 		    double *y)
 {
 	(void)s;
-	/* preloaded for the road load and drag at t = 0 */
-	y[CVT_Z_TWIST] = (q->T_ex + q->T_drag) / m->p.kt;
+	/* preloaded for the road load and drag at t = 0; a standstill start is
+	 * at rest with the spring relaxed (VARIATOR.md section 1) */
+	if (m->p.start != CVT_START_STANDSTILL)
+		y[CVT_Z_TWIST] = (q->T_ex + q->T_drag) / m->p.kt;
 }
 
 static void dynamics(const struct cvt_model *m, const struct cvt_slots *s, struct cvt_quantities *q)
 {
 	(void)s;
-	q->wv = q->i * q->wf - q->eps_dot;
+	/* the spring's input turns at the final drive's output */
+	q->wv = cvt_output_speed(&m->p, &m->modes, q) / m->p.final_drive - q->eps_dot;
 	q->T_s = cvt_shaft_torque(&m->p, q->eps, q->eps_dot);
 }
 
@@ -42,8 +45,10 @@ static void derivs(const struct cvt_model *m, const struct cvt_slots *s,
 {
 	(void)s;
 	dy[CVT_Z_TWIST] = q->eps_dot;
-	/* u' = i' wf + i wf' - wv', with the segment's own slope i' */
-	dy[CVT_Z_TWIST_RATE] = q->di * q->wf + q->i * q->dwf - q->dwv;
+	/* u' = (i' wf + i wf')/N - wv', with the segment's own slope i' (the
+	 * bell's acceleration while a clutch slips) */
+	double dw_out = m->p.clutch ? q->dwb : q->di * q->wf + q->i * q->dwf;
+	dy[CVT_Z_TWIST_RATE] = dw_out / m->p.final_drive - q->dwv;
 	dl[CVT_L_DAMPER] = m->p.ct * q->eps_dot * q->eps_dot;
 }
 
@@ -61,7 +66,12 @@ double cvt_model_damping_rate(const struct cvt_model *m, double ratio_now)
 {
 	const struct cvt_params *p = &m->p;
 	double i = p->ratio_max > ratio_now ? p->ratio_max : ratio_now;
-	double inv_J = 1 / p->Jv + i * i / (p->eta * p->Jf);
+	/* the spring's input side: the flywheel through the CVT and the final
+	 * drive, or the bell alone while a clutch slips (the lighter one) */
+	double input = i * i / (p->eta * p->Jf);
+	if (p->clutch && 1 / p->J_bell > input)
+		input = 1 / p->J_bell;
+	double inv_J = 1 / p->Jv + input / (p->final_drive * p->final_drive);
 	return p->ct * inv_J;
 }
 

@@ -172,7 +172,9 @@ static double max_step(const struct cvt_model *m, double t, const double *y)
 {
 	if (m->p.load != CVT_LOAD_ROUGH || !m->p.rough_clip || m->p.rough_amp == 0)
 		return INFINITY;
-	double wv = cvt_model_ratio(m, t, y) * y[CVT_Z_WF] - y[CVT_Z_TWIST_RATE];
+	struct cvt_quantities q;
+	cvt_model_quantities(m, t, y, &q);
+	double wv = q.wv;
 	double v = fabs(m->p.rw * wv);
 	if (!(v > 0))
 		return INFINITY;

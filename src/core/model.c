@@ -29,6 +29,14 @@ void cvt_model_refresh(struct cvt_model *m)
 	m->b_v = 0.5 * p->rho * p->cd * p->area * p->rw * p->rw * p->rw;
 	m->T_roll = p->crr * p->mass * CVT_GRAVITY * p->rw;
 	m->T_grade = p->mass * CVT_GRAVITY * sin(atan(p->grade)) * p->rw;
+	m->p.curve.w_band = p->w_cut_band;
+	if (p->ratio_law == CVT_LAW_FORCES || p->belt_check) {
+		struct cvt_variator_spec vs;
+		cvt_params_variator_spec(p, &vs);
+		/* validated parameters always give a variator */
+		(void)cvt_variator_init(&m->var, &vs, NULL);
+	}
+	cvt_params_clutch_spec(p, &m->clutch);
 }
 
 /* The study's components in model order after the ratio law (which comes
@@ -37,6 +45,12 @@ void cvt_model_refresh(struct cvt_model *m)
 static const struct cvt_component *const study[] = {
 	&cvt_comp_spring, &cvt_comp_cvt, &cvt_comp_engine,
 	&cvt_comp_flywheel, &cvt_comp_vehicle,
+};
+
+/* The mechanical CVT's components that a configuration may add after the
+ * study's (each decides with its present()). */
+static const struct cvt_component *const mechanical[] = {
+	&cvt_comp_engine_corners, &cvt_comp_clutch,
 };
 
 static int add_component(struct cvt_model *m, const struct cvt_component *c, struct cvt_error *err)
@@ -54,10 +68,6 @@ static int add_component(struct cvt_model *m, const struct cvt_component *c, str
 	if (m->nevents_declared + c->nevents > CVT_MAX_EVENTS)
 		return cvt_error_set(err, "model: component %s needs more than %d events in all", c->name,
 				     CVT_MAX_EVENTS);
-	struct cvt_slots *s = &m->slots[m->ncomp];
-	s->y = m->nmotion;
-	s->ledger = m->nledger;
-	s->event = m->nevents_declared;
 	m->comp[m->ncomp++] = c;
 	m->nmotion += c->nstates;
 	m->nledger += c->nledger;
@@ -71,7 +81,7 @@ int cvt_model_init_with(struct cvt_model *m, const struct cvt_params *p,
 	memset(m, 0, sizeof *m);
 	m->p = *p;
 	cvt_model_refresh(m);
-	m->law = &cvt_ratio_schedule;
+	m->law = p->ratio_law == CVT_LAW_FORCES ? &cvt_ratio_forces : &cvt_ratio_schedule;
 	cvt_schedule_init(&m->sched, 0, p->ratio0, p->rate, CVT_TARGET_MAX, p->ratio_max);
 	cvt_bump_cursor_init(&m->modes.bump, p->seed);
 	if (add_component(m, m->law->component, err))
@@ -79,9 +89,25 @@ int cvt_model_init_with(struct cvt_model *m, const struct cvt_params *p,
 	for (int k = 0; k < CVT_COUNT(study); k++)
 		if (add_component(m, study[k], err))
 			return -1;
+	for (int k = 0; k < CVT_COUNT(mechanical); k++)
+		if (add_component(m, mechanical[k], err))
+			return -1;
 	for (int k = 0; k < nextra; k++)
 		if (add_component(m, extra[k], err))
 			return -1;
+	/* Slots: the study's components first, so their entries are model.h's
+	 * constants whatever else the run has; the ratio law (first in the
+	 * passes: the others read i) lays out its entries after them. */
+	int ny = 0, nl = 0, ne = 0;
+	for (int n = 1; n <= m->ncomp; n++) {
+		int k = n % m->ncomp;
+		m->slots[k].y = ny;
+		m->slots[k].ledger = nl;
+		m->slots[k].event = ne;
+		ny += m->comp[k]->nstates;
+		nl += m->comp[k]->nledger;
+		ne += m->comp[k]->nevents;
+	}
 	m->ny = m->nmotion + m->nledger;
 	for (int k = 0; k < m->ncomp; k++) {
 		const struct cvt_component *c = m->comp[k];
@@ -287,6 +313,22 @@ void cvt_model_point(const struct cvt_model *m, double t, const double *y, int w
 	pt->m_road = q.m_road;
 	pt->has_geometry = 0;
 	pt->geom.delta = pt->geom.rp = pt->geom.rs = pt->rp_dot = pt->rs_dot = pt->vax_p = pt->vax_s = NAN;
+	pt->throttle = m->p.engine == CVT_ENGINE_CURVE ? m->p.throttle : NAN;
+	pt->T_2 = q.T_2;
+	pt->T_cc = m->p.clutch ? q.T_cc : NAN;
+	pt->wb = m->p.clutch ? cvt_output_speed(&m->p, &m->modes, &q) : NAN;
+	pt->clutch_state = m->p.clutch ?
+		cvt_clutch_state(&m->clutch, (enum cvt_clutch_mode)m->modes.clutch_mode, q.i * q.wf) : -1;
+	pt->has_var = 0;
+	if (q.has_var || m->p.belt_check) {
+		pt->var = q.var;
+		if (!q.has_var)
+			pt->has_var = cvt_variator_eval(&m->var, q.i, q.wf, q.T_2, q.T_p, 0, &pt->var, NULL) == 0;
+		else {
+			cvt_variator_retorque(&m->var, &pt->var, q.T_2, q.T_p, 1);
+			pt->has_var = 1;
+		}
+	}
 	if (with_geometry && cvt_geometry_solve(m->p.a, m->p.L, q.i, &pt->geom, NULL) == 0) {
 		pt->has_geometry = 1;
 		cvt_geometry_rates(&pt->geom, pt->ratio_rate, &pt->rp_dot, &pt->rs_dot);

@@ -13,7 +13,9 @@
 
 static const char *const eta_mode_words[] = { "dissipative", "paper", NULL };
 static const char *const bf_law_words[] = { "linear", "quadratic", NULL };
-static const char *const engine_words[] = { "power", "torque", "off", NULL };
+static const char *const engine_words[] = { "power", "torque", "off", "curve", NULL };
+static const char *const ratio_law_words[] = { "schedule", "forces", NULL };
+static const char *const start_words[] = { "rolling", "standstill", NULL };
 static const char *const load_words[] = { "smooth", "rough", "irregular", NULL };
 static const char *const off_on_words[] = { "off", "on", NULL };
 
@@ -38,11 +40,11 @@ static const struct cvt_param_info table[] = {
 	REAL("bf", bf, "N*m*s/rad", 1, 0.001, 0, 10, 0, "flywheel loss coefficient"),
 	WORD("bf_law", bf_law, bf_law_words, CVT_BF_LINEAR, 2,
 	     "flywheel loss law: linear bf*wf [1] or quadratic bf*wf*|wf| [9]"),
-	WORD("engine", engine, engine_words, CVT_ENGINE_POWER, 3,
-	     "engine: constant power, constant torque, or off"),
+	WORD("engine", engine, engine_words, CVT_ENGINE_POWER, 4,
+	     "engine: constant power, constant torque, off, or the full-load curve of engine_curve with a throttle"),
 	REAL("Pmax", Pmax, "W", 1, 2200, 0, 1e6, 0, "engine power (engine=power)"),
 	REAL("Tmax", Tmax, "N*m", 1, 11, 0, 1e4, 0, "engine torque (engine=torque)"),
-	REAL("n_idle", w_idle, "rpm", RPM, 500, 10, 20000, 0, "speed below which the power engine's torque stops rising"),
+	REAL("n_idle", w_idle, "rpm", RPM, 500, 10, 20000, 0, "speed below which the power engine's torque stops rising; the curve engine's governed idle"),
 	REAL("n0", w0, "rpm", RPM, 2000, 0, 20000, 0, "initial primary speed"),
 	REAL("mass", mass, "kg", 1, 225, 1, 1e5, 0, "scooter + rider mass"),
 	REAL("rw", rw, "m", 1, 0.175, 0.01, 2, 0, "wheel radius"),
@@ -69,6 +71,41 @@ static const struct cvt_param_info table[] = {
 	REAL("ratio_max", ratio_max, "-", 1, 1.0, 0.05, 2, 0, "target of accelerate"),
 	REAL("t_end", t_end, "s", 1, 21, 0, 1e7, CVT_PARAM_OPEN_MIN, "run length (headless runs)"),
 	REAL("rtol", rtol, "-", 1, 1e-8, 1e-12, 1e-3, 0, "integrator relative tolerance"),
+	/* the mechanical CVT (VARIATOR.md, doc/VARIATOR-calibration.md) */
+	WORD("ratio_law", ratio_law, ratio_law_words, CVT_LAW_SCHEDULE, 2,
+	     "schedule: the ratio follows commands at `rate`; forces: rollers, contra spring and torque cam move it"),
+	REAL("final_drive", final_drive, "-", 1, 1, 0.1, 100, 0, "reduction from the secondary (clutch bell) to the wheel"),
+	WORD("start", start, start_words, CVT_START_ROLLING, 2,
+	     "rolling: locked drive line at n0; standstill: at rest, engine at idle, clutch open (needs clutch on)"),
+	REAL("throttle", throttle, "-", 1, 1, 0, 1, 0, "throttle (engine=curve): torque = max(throttle, governor) * full-load curve"),
+	REAL("n_cut_band", w_cut_band, "rpm", RPM, 200, 0, 5000, CVT_PARAM_OPEN_MIN, "rev limiter: torque falls to 0 over this band above the curve's last point"),
+	REAL("k_gov", k_gov, "-", 1, 5, 0, 100, 0, "idle governor gain: governor throttle k_gov (n_idle - n)/n_idle in [0, 1] (0: none)"),
+	REAL("n_rollers", n_rollers, "-", 1, 6, 1, 24, CVT_PARAM_INTEGER, "rollers in the primary"),
+	REAL("m_roller", m_roller, "g", 1e-3, 13, 0, 1000, CVT_PARAM_OPEN_MIN, "mass of each roller"),
+	REAL("r_roller0", r_roller0, "mm", 1e-3, 30, 0, 500, CVT_PARAM_OPEN_MIN, "roller radius with the primary sheaves wide apart (ratio_min)"),
+	REAL("phi_0", phi_0, "deg", DEG, 35, 1, 89, 0, "ramp angle at the start of the ramp (to the radial plane)"),
+	REAL("phi_1", phi_1, "deg", DEG, 55, 1, 89, 0, "ramp angle at the end of the ramp"),
+	REAL("ramp_travel", ramp_travel, "mm", 1e-3, 0, 0, 500, 0, "length of the roller ramp in sheave travel; 0: the primary's full travel x_p(ratio_max)"),
+	REAL("F_p0", F_p0, "N", 1, 0, 0, 1e5, 0, "primary spring preload (kart/Baja; 0 on a scooter)"),
+	REAL("k_p", k_p, "N/mm", 1e3, 0, 0, 1e4, 0, "primary spring rate"),
+	REAL("F_s0", F_s0, "N", 1, 600, 0, 1e5, 0, "contra spring preload at ratio_min"),
+	REAL("k_s", k_s, "N/mm", 1e3, 15, 0, 1e4, 0, "contra spring rate"),
+	REAL("r_cam", r_cam, "mm", 1e-3, 30, 0, 500, CVT_PARAM_OPEN_MIN, "torque cam radius"),
+	REAL("theta_cam", theta_cam, "deg", DEG, 40, 1, 89, 0, "torque cam helix angle"),
+	REAL("kappa", kappa, "-", 1, 0.5, 0, 1, 0, "share of the secondary torque on the cam's movable half (0: no cam)"),
+	REAL("c_q", c_q, "-", 1, 0, 0, 10, 0, "torque term of the belt thrust ratio Q"),
+	REAL("k_shift", k_shift, "1/rad", 1, 0.01, 0, 100, CVT_PARAM_OPEN_MIN, "shift-rate gain: di/dt = k_shift |w_f| (F_p - F_p*)/max(F_p*, 1 N)"),
+	REAL("mu_belt", mu_belt, "-", 1, 0.4, 0, 2, CVT_PARAM_OPEN_MIN, "belt-sheave friction (belt torque capacity)"),
+	WORD("clutch", clutch, off_on_words, 0, 2, "centrifugal clutch between the secondary and the final drive"),
+	REAL("n_shoes", n_shoes, "-", 1, 3, 1, 12, CVT_PARAM_INTEGER, "clutch shoes"),
+	REAL("m_shoe", m_shoe, "g", 1e-3, 90, 0, 5000, CVT_PARAM_OPEN_MIN, "mass of each shoe"),
+	REAL("r_shoe", r_shoe, "mm", 1e-3, 45, 0, 500, CVT_PARAM_OPEN_MIN, "radius of a shoe's centre of gravity (inside R_drum)"),
+	REAL("F_shoe", F_shoe, "N", 1, 80.5, 0, 1e5, 0, "shoe spring force per shoe: first torque at sqrt(F_shoe/(m_shoe r_shoe))"),
+	REAL("mu_clutch", mu_clutch, "-", 1, 0.4, 0, 2, CVT_PARAM_OPEN_MIN, "clutch lining friction"),
+	REAL("R_drum", R_drum, "mm", 1e-3, 62.5, 0, 500, CVT_PARAM_OPEN_MIN, "clutch drum radius"),
+	REAL("J_bell", J_bell, "kg*m^2", 1, 0.004, 1e-6, 10, 0, "clutch bell inertia"),
+	REAL("self_energise", self_energise, "-", 1, 1.3, 1, 2, 0, "leading-shoe factor in drive; 1/(1 + (1 - 1/s)) on overrun (1: floating shoes)"),
+	WORD("belt_check", belt_check, off_on_words, 0, 2, "belt capacity and roller-mass diagnostics in the schedule law"),
 };
 
 #define NPARAMS (sizeof table / sizeof table[0])
@@ -314,6 +351,109 @@ int cvt_param_assign(struct cvt_params *p, const char *assignment, struct cvt_er
 	return 0;
 }
 
+void cvt_params_variator_spec(const struct cvt_params *p, struct cvt_variator_spec *s)
+{
+	memset(s, 0, sizeof *s);
+	s->a = p->a;
+	s->L = p->L;
+	s->alpha = p->alpha;
+	s->ratio_min = p->ratio_min;
+	s->ratio_max = p->ratio_max;
+	s->n_rollers = (int)p->n_rollers;
+	s->m_roller = p->m_roller;
+	s->r_roller0 = p->r_roller0;
+	s->phi_0 = p->phi_0;
+	s->phi_1 = p->phi_1;
+	s->ramp_travel = p->ramp_travel;
+	if (!(s->ramp_travel > 0)) {
+		struct cvt_geometry lo, hi;
+		if (cvt_geometry_solve(p->a, p->L, p->ratio_min, &lo, NULL) == 0 &&
+		    cvt_geometry_solve(p->a, p->L, p->ratio_max, &hi, NULL) == 0)
+			s->ramp_travel = 2 * tan(p->alpha) * (hi.rp - lo.rp);
+	}
+	s->F_p0 = p->F_p0;
+	s->k_p = p->k_p;
+	s->F_s0 = p->F_s0;
+	s->k_s = p->k_s;
+	s->r_cam = p->r_cam;
+	s->theta_cam = p->theta_cam;
+	s->kappa = p->kappa;
+	s->c_q = p->c_q;
+	s->k_shift = p->k_shift;
+	s->mu_belt = p->mu_belt;
+}
+
+void cvt_params_clutch_spec(const struct cvt_params *p, struct cvt_clutch_spec *c)
+{
+	c->n_shoes = (int)p->n_shoes;
+	c->m_shoe = p->m_shoe;
+	c->r_shoe = p->r_shoe;
+	c->F_shoe = p->F_shoe;
+	c->mu = p->mu_clutch;
+	c->R_drum = p->R_drum;
+	c->J_bell = p->J_bell;
+	c->self_energise = p->self_energise;
+}
+
+void cvt_params_throttle_spec(const struct cvt_params *p, struct cvt_throttle_spec *t)
+{
+	t->throttle = p->throttle;
+	t->w_idle = p->w_idle;
+	t->k_gov = p->k_gov;
+}
+
+int cvt_params_set_curve(struct cvt_params *p, const double *rpm, const double *nm, int n,
+			 struct cvt_error *err)
+{
+	double w[CVT_ENGINE_CURVE_MAX];
+	struct cvt_engine_curve c;
+	for (int k = 0; k < n && k < CVT_ENGINE_CURVE_MAX; k++)
+		w[k] = rpm[k] * RPM;
+	if (cvt_engine_curve_init(&c, w, nm, n, p->w_cut_band, err))
+		return -1;
+	p->curve = c;
+	memcpy(p->curve_rpm, rpm, (size_t)n * sizeof *rpm);
+	memcpy(p->curve_nm, nm, (size_t)n * sizeof *nm);
+	return 0;
+}
+
+int cvt_param_is_structural(const struct cvt_param_info *pi)
+{
+	static const char *const names[] = { "ratio_law", "clutch", "start" };
+	for (size_t k = 0; k < sizeof names / sizeof names[0]; k++)
+		if (!strcmp(pi->name, names[k]))
+			return 1;
+	return 0;
+}
+
+/* The mechanical CVT's cross-constraints (VARIATOR.md). */
+static int validate_variator(const struct cvt_params *p, struct cvt_error *err)
+{
+	if (p->start == CVT_START_STANDSTILL && !p->clutch)
+		return cvt_error_set(err, "start = standstill needs clutch = on (without a clutch the "
+				     "drive line would take the engine's speed at once)");
+	if (p->engine == CVT_ENGINE_CURVE && p->curve.n < 2)
+		return cvt_error_set(err, "engine = curve needs a full-load curve: give it with "
+				     "`engine_curve RPM:NM RPM:NM ...`");
+	if (p->engine != CVT_ENGINE_CURVE && p->curve.n > 0)
+		return cvt_error_set(err, "engine_curve is given but engine = %s: the curve needs "
+				     "`set engine curve`", cvt_param_word(p, cvt_param_find("engine")));
+	if (p->clutch) {
+		struct cvt_clutch_spec c;
+		cvt_params_clutch_spec(p, &c);
+		if (cvt_clutch_check(&c, err))
+			return cvt_error_prefix(err, "clutch");
+	}
+	if (p->ratio_law == CVT_LAW_FORCES || p->belt_check) {
+		struct cvt_variator_spec vs;
+		struct cvt_variator v;
+		cvt_params_variator_spec(p, &vs);
+		if (cvt_variator_init(&v, &vs, err))
+			return cvt_error_prefix(err, "variator");
+	}
+	return 0;
+}
+
 static int validate(const struct cvt_params *p, int at_start, struct cvt_error *err)
 {
 	for (size_t k = 0; k < NPARAMS; k++)
@@ -334,7 +474,7 @@ static int validate(const struct cvt_params *p, int at_start, struct cvt_error *
 	    cvt_geometry_solve(p->a, p->L, p->ratio_max, &g, &why))
 		return cvt_error_set(err, "no belt geometry for ratios %g..%g with a = %g m, L = %g m: %s",
 				     p->ratio_min, p->ratio_max, p->a, p->L, why.msg);
-	return 0;
+	return validate_variator(p, err);
 }
 
 int cvt_params_validate(const struct cvt_params *p, struct cvt_error *err)

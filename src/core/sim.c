@@ -624,24 +624,55 @@ static void begin_change(struct cvt_sim *sim)
 	}
 }
 
-int cvt_sim_set(struct cvt_sim *sim, const struct cvt_param_info *pi, double value,
-		struct cvt_error *err)
+/* Whether next needs other components than the model has. */
+static int structure_changes(const struct cvt_params *now, const struct cvt_params *next)
 {
-	struct cvt_params next = sim->model.p;
-	int at_start = !sim->started && sim->t == 0;
-	if (cvt_param_set(&next, pi, value, err) ||
-	    (at_start ? cvt_params_validate(&next, err) : cvt_params_validate_running(&next, err)))
+	return now->ratio_law != next->ratio_law || now->clutch != next->clutch ||
+	       (now->engine == CVT_ENGINE_CURVE) != (next->engine == CVT_ENGINE_CURVE);
+}
+
+/* Before anything has run: a model with the components next needs. */
+static int rebuild(struct cvt_sim *sim, const struct cvt_params *next, struct cvt_error *err)
+{
+	struct cvt_model m;
+	if (cvt_model_init_with(&m, next, NULL, 0, err))
 		return -1;
-	char what[96];
-	snprintf(what, sizeof what, "%s = %g", pi->name, value);
+	struct cvt_integrator *it;
+	if (cvt_integrator_create(&it, m.ny, rhs_cb, sim, err))
+		return -1;
+	cvt_integrator_free(sim->it);
+	sim->it = it;
+	sim->model = m;
+	sim->ny = m.ny;
+	cvt_model_initial_state(&sim->model, sim->ycur);
+	sim->stored0 = cvt_model_stored_energy(&sim->model, 0, sim->ycur);
+	sim->param_work = 0;
+	sim->switch_pending = 0;
+	sim->restart_pending = 1;
+	return 0;
+}
+
+int cvt_sim_set_params(struct cvt_sim *sim, const struct cvt_params *next, const char *what,
+		       struct cvt_error *err)
+{
+	int at_start = !sim->started && sim->t == 0;
+	if (at_start ? cvt_params_validate(next, err) : cvt_params_validate_running(next, err))
+		return -1;
+	if (structure_changes(&sim->model.p, next) || next->start != sim->model.p.start) {
+		if (!at_start)
+			return cvt_error_set(err, "%s: cannot change after the run has started (it decides "
+					     "the model's parts); set it before the run, or restart", what);
+		if (structure_changes(&sim->model.p, next))
+			return rebuild(sim, next, err);
+	}
 	double y[CVT_MAX_STATES];
 	state_at(sim, sim->t, y);
-	if (cvt_model_check_params(&sim->model, &next, sim->t, y, at_start, what, err))
+	if (cvt_model_check_params(&sim->model, next, sim->t, y, at_start, what, err))
 		return -1;
 	begin_change(sim);
 	struct cvt_model *m = &sim->model;
 	double stored_before = cvt_model_stored_energy(m, sim->t, sim->ycur);
-	cvt_model_set_params(m, &next, sim->t, sim->ycur, at_start);
+	cvt_model_set_params(m, next, sim->t, sim->ycur, at_start);
 	if (at_start) {
 		/* nothing has run yet: the initial state follows the parameters */
 		sim->stored0 = cvt_model_stored_energy(m, 0, sim->ycur);
@@ -650,6 +681,19 @@ int cvt_sim_set(struct cvt_sim *sim, const struct cvt_param_info *pi, double val
 		sim->param_work += cvt_model_stored_energy(m, sim->t, sim->ycur) - stored_before;
 	}
 	return 0;
+}
+
+int cvt_sim_set(struct cvt_sim *sim, const struct cvt_param_info *pi, double value,
+		struct cvt_error *err)
+{
+	struct cvt_params next = sim->model.p;
+	if (cvt_param_set(&next, pi, value, err))
+		return -1;
+	char what[96];
+	snprintf(what, sizeof what, "%s = %g", pi->name, value);
+	if (pi->kind == CVT_PARAM_WORD)
+		snprintf(what, sizeof what, "%s = %s", pi->name, cvt_param_word(&next, pi));
+	return cvt_sim_set_params(sim, &next, what, err);
 }
 
 int cvt_sim_ratio(struct cvt_sim *sim, enum cvt_ratio_command cmd, double value,

@@ -41,6 +41,8 @@ static const struct cvt_command_info table[] = {
 	  "move the ratio toward X at the ratio rate" },
 	{ "load", CVT_CMD_LOAD, CVT_ARGS_WORD, NULL, MODEL, "load smooth|rough|irregular",
 	  "road load case (same as set load)" },
+	{ "engine_curve", CVT_CMD_ENGINE_CURVE, CVT_ARGS_POINTS, NULL, MODEL, "engine_curve RPM:NM RPM:NM...",
+	  "full-load torque curve of engine = curve (monotone cubic through the points)" },
 	{ "end", CVT_CMD_END, CVT_ARGS_NUMBER, NULL, SETUP, "end T",
 	  "run length in seconds (same as set t_end)" },
 	{ "include", CVT_CMD_INCLUDE, CVT_ARGS_PATH, NULL, CVT_SCOPE_FILE, "include FILE",
@@ -668,6 +670,34 @@ static int parse_channels(struct parse *ps)
 	return 0;
 }
 
+static int parse_points(struct parse *ps)
+{
+	int n = nargs(ps);
+	if (n < 2)
+		return fail_at(ps, ps->i, "'engine_curve' needs at least 2 points RPM:NM");
+	if (n > CVT_COMMAND_MAX_ARGS)
+		return fail_at(ps, ps->i, "too many points for 'engine_curve' (at most %d)", CVT_COMMAND_MAX_ARGS);
+	const char *words[CVT_COMMAND_MAX_ARGS];
+	double rpm[CVT_COMMAND_MAX_ARGS], nm[CVT_COMMAND_MAX_ARGS];
+	for (int k = 0; k < n; k++) {
+		struct cvt_error why;
+		double w;
+		words[k] = arg(ps, k);
+		if (cvt_engine_curve_parse_point(words[k], &w, &nm[k], &why))
+			return fail_at(ps, ps->i + 1 + k, "point %d '%s': %s", k + 1, words[k], why.msg);
+		rpm[k] = w * 60 / (2 * 3.14159265358979323846);
+	}
+	/* the order and the signs, checked where the points are */
+	struct cvt_params scratch;
+	struct cvt_error why;
+	cvt_params_default(&scratch);
+	if (cvt_params_set_curve(&scratch, rpm, nm, n, &why))
+		return fail_at(ps, ps->i + 1, "%s", why.msg);
+	if (add_strings(ps->c, n, words))
+		return fail_at(ps, ps->i, "out of memory");
+	return 0;
+}
+
 static int parse_topic(struct parse *ps)
 {
 	if (want_args(ps, 0, 1))
@@ -846,6 +876,7 @@ int cvt_command_parse(const char *line, enum cvt_origin origin, struct cvt_comma
 	case CVT_ARGS_TOPIC: rc = parse_topic(&ps); break;
 	case CVT_ARGS_BIND: rc = parse_bind(&ps); break;
 	case CVT_ARGS_PARAMS: rc = parse_params(&ps); break;
+	case CVT_ARGS_POINTS: rc = parse_points(&ps); break;
 	}
 out:
 	free(lx.buf);
@@ -995,6 +1026,7 @@ size_t cvt_command_format(const struct cvt_command *c, char *buf, size_t size)
 	case CVT_CMD_INCLUDE:
 	case CVT_CMD_SAVE:
 	case CVT_CMD_CSV:
+	case CVT_CMD_ENGINE_CURVE:
 	case CVT_CMD_CHART:
 	case CVT_CMD_HELP:
 	case CVT_CMD_SHOW:
@@ -1030,6 +1062,26 @@ static int not_here(const struct cvt_command *c, struct cvt_error *err)
 	return cvt_error_set(err, "'%s' is not available here", info ? info->name : "?");
 }
 
+int cvt_command_curve_points(const struct cvt_command *c, double *rpm, double *nm,
+			     struct cvt_error *err)
+{
+	for (int k = 0; k < c->argc; k++) {
+		double w;
+		if (cvt_engine_curve_parse_point(c->argv[k], &w, &nm[k], err))
+			return -1;
+		/* the rpm as written (what `save` writes back), not w converted back */
+		char head[64];
+		size_t len = strcspn(c->argv[k], ":");
+		rpm[k] = w * 60 / (2 * 3.14159265358979323846);
+		if (len < sizeof head) {
+			memcpy(head, c->argv[k], len);
+			head[len] = '\0';
+			(void)cvt_parse_number(head, &rpm[k]);
+		}
+	}
+	return 0;
+}
+
 static int exec_model(const struct cvt_exec *ex, const struct cvt_command *c, struct cvt_error *err)
 {
 	static const enum cvt_ratio_command ratio_cmd[] = {
@@ -1056,6 +1108,21 @@ static int exec_model(const struct cvt_exec *ex, const struct cvt_command *c, st
 			return -1;
 		*ex->params = next;
 		return 0;
+	case CVT_CMD_ENGINE_CURVE: {
+		double rpm[CVT_COMMAND_MAX_ARGS], nm[CVT_COMMAND_MAX_ARGS];
+		if (cvt_command_curve_points(c, rpm, nm, err))
+			return -1;
+		struct cvt_params curved = ex->sim ? *cvt_sim_params(ex->sim) : *ex->params;
+		if (cvt_params_set_curve(&curved, rpm, nm, c->argc, err))
+			return -1;
+		if (ex->sim)
+			return cvt_sim_set_params(ex->sim, &curved, "engine_curve", err);
+		if (!ex->params_partial &&
+		    (ex->running ? cvt_params_validate_running(&curved, err) : cvt_params_validate(&curved, err)))
+			return -1;
+		*ex->params = curved;
+		return 0;
+	}
 	case CVT_CMD_ACCELERATE:
 	case CVT_CMD_DECELERATE:
 	case CVT_CMD_HOLD:

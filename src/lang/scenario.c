@@ -540,7 +540,8 @@ void cvt_scenario_free(struct cvt_scenario *sc)
 
 static int is_param_command(const struct cvt_command *c)
 {
-	return c->kind == CVT_CMD_SET || c->kind == CVT_CMD_LOAD || c->kind == CVT_CMD_END;
+	return c->kind == CVT_CMD_SET || c->kind == CVT_CMD_LOAD || c->kind == CVT_CMD_END ||
+	       c->kind == CVT_CMD_ENGINE_CURVE;
 }
 
 static int is_front(const struct cvt_command *c)
@@ -587,7 +588,7 @@ int cvt_scenario_validate(const struct cvt_scenario *sc, const struct cvt_params
 		now.timed = 0;
 		if (cvt_command_exec(&ex, &now, &err))
 			cmd_diag(d, c, c->arg_col, err.msg);
-		else if (is_cross(c->param))
+		else if (c->param && is_cross(c->param))
 			last_cross = c;
 	}
 	for (size_t j = 0; j < noverrides; j++)

@@ -86,6 +86,9 @@ struct cvt_clutch_line {
 	double i, w_f;
 	double eta;
 	int eta_paper;   /* 1: e = 1/eta in both directions */
+	/* +1: e = 1/eta, -1: e = eta, 0: by the sign of T_req (a model locks
+	 * the power's direction for a segment and finds its switch as an event) */
+	int e_mode;
 };
 
 struct cvt_clutch_locked {

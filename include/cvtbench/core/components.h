@@ -15,6 +15,23 @@ extern const struct cvt_component cvt_comp_cvt;      /* T_p, efficiency directio
 extern const struct cvt_component cvt_comp_engine;
 extern const struct cvt_component cvt_comp_flywheel; /* and its stall mode */
 extern const struct cvt_component cvt_comp_vehicle;  /* and the road */
+/* the mechanical CVT (VARIATOR.md), present only where a configuration uses them */
+extern const struct cvt_component cvt_comp_forces;   /* ratio law: forces */
+extern const struct cvt_component cvt_comp_engine_corners; /* engine = curve */
+extern const struct cvt_component cvt_comp_clutch;   /* centrifugal clutch */
+
+/*
+ * T_2, the torque the secondary delivers (T_s / final_drive without a
+ * clutch; the slipping clutch's torque; the locked clutch's T_req, which in
+ * the forces law solves the loop with the shift rate), q->T_cc, and q->di
+ * where the ratio law's rate depends on it. The CVT's dynamics calls it.
+ */
+void cvt_model_secondary_torque(const struct cvt_model *m, struct cvt_quantities *q);
+
+/* Side of each event of a component (bit k: event k's value > 0), for
+ * restart-only events: watched in the direction that leaves the side. */
+int cvt_event_sides(const struct cvt_model *m, const struct cvt_slots *s,
+		    const struct cvt_event_decl *events, int nevents, double t, const double *y);
 
 /*
  * The flywheel's check after the CVT's power reversed: if wf (solver state

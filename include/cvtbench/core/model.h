@@ -46,7 +46,7 @@
 #define CVT_MAX_MOTION 8   /* states of one model, ledger terms excluded */
 #define CVT_MAX_LEDGER 10
 #define CVT_MAX_STATES (CVT_MAX_MOTION + CVT_MAX_LEDGER)
-#define CVT_MAX_EVENTS 12  /* declared by one model's components */
+#define CVT_MAX_EVENTS 24  /* declared by one model's components */
 
 /* The physical state in struct cvt_point (the study's components, always
  * present; extra components' states follow, in model order). */
@@ -80,6 +80,9 @@ struct cvt_modes {
 	int road_floor;   /* rough road, rough_clip on: 1 + A n(x) < 0, m_road = 0 */
 	struct cvt_bump_cursor bump; /* the last bump starting at or before x */
 	double edge_below, edge_above; /* bump edges around x this segment */
+	int clutch_mode;  /* enum cvt_clutch_mode (clutch on) */
+	int ratio_stop;   /* enum cvt_ratio_stop (forces law) */
+	int engine_sides, clutch_sides, cam_side; /* restart-only events' sides */
 };
 
 /* The quantities of one instant: the three component passes fill them. */
@@ -91,6 +94,13 @@ struct cvt_quantities {
 	double x, v;                /* vehicle: distance, speed rw wv */
 	double T_s, T_p, T_e, T_bf, T_drag, T_ex, m_road;
 	double dwf, dwv;            /* accelerations */
+	/* the mechanical CVT (VARIATOR.md): the bell's state, the torque the
+	 * secondary delivers T_2 (T_s / final_drive without a clutch), the
+	 * clutch's capacity in its slip direction and, locked, the smooth
+	 * value whose sign is the power's direction; the bell's acceleration */
+	double wb, T_2, T_cc, lock_direction, dwb;
+	int has_var;                /* var is filled (forces law, belt_check) */
+	struct cvt_variator_state var;
 };
 
 /* The study's solver coordinates (its components come first). */
@@ -128,9 +138,13 @@ struct cvt_ratio_law {
 		       enum cvt_ratio_command cmd, double value, struct cvt_error *err);
 	int (*check)(const struct cvt_model *m, const struct cvt_params *next, double t,
 		     const double *y, int at_start, const char *what, struct cvt_error *err);
+	/* once T_2 is known (the CVT's dynamics): q->di where it depends on the
+	 * torques (the forces law; NULL: di came with i) */
+	void (*shift)(const struct cvt_model *m, struct cvt_quantities *q);
 };
 
 extern const struct cvt_ratio_law cvt_ratio_schedule;
+extern const struct cvt_ratio_law cvt_ratio_forces;
 
 struct cvt_model {
 	struct cvt_params p;        /* the model's own copy */
@@ -140,6 +154,10 @@ struct cvt_model {
 	double b_v;                 /* 1/2 rho cd A rw^3 */
 	double T_roll;              /* crr m g rw */
 	double T_grade;             /* m g sin(atan(grade)) rw */
+
+	/* the mechanical CVT's parts (refreshed with the parameters) */
+	struct cvt_variator var;
+	struct cvt_clutch_spec clutch;
 
 	/* the components present in this run and their slots */
 	const struct cvt_ratio_law *law;
@@ -174,6 +192,12 @@ struct cvt_point {
 	int has_geometry;           /* the fields below are valid */
 	struct cvt_geometry geom;
 	double rp_dot, rs_dot, vax_p, vax_s;
+	/* the mechanical CVT (NAN where the run has no such part) */
+	double throttle;            /* the throttle command */
+	double T_2, T_cc, wb;       /* clutch torque, capacity, bell speed */
+	int clutch_state;           /* 0 open, 1 slipping, 2 locked; -1 no clutch */
+	int has_var;
+	struct cvt_variator_state var;
 };
 
 #define CVT_GRAVITY 9.80665
@@ -206,6 +230,10 @@ static inline double cvt_engine_torque(const struct cvt_params *p, double wf, in
 		return p->Pmax / (below_idle ? p->w_idle : wf);
 	case CVT_ENGINE_TORQUE:
 		return p->Tmax;
+	case CVT_ENGINE_CURVE: {
+		struct cvt_throttle_spec th = { p->throttle, p->w_idle, p->k_gov };
+		return cvt_engine_curve_output(&p->curve, &th, wf);
+	}
 	default:
 		return 0;
 	}
@@ -215,6 +243,14 @@ static inline double cvt_engine_torque(const struct cvt_params *p, double wf, in
 static inline double cvt_flywheel_loss_torque(const struct cvt_params *p, double wf)
 {
 	return p->bf * wf * (p->bf_law == CVT_BF_QUADRATIC ? fabs(wf) : 1);
+}
+
+/* The speed at the final drive's input: the bell's while the clutch slips,
+ * else the secondary's i wf. */
+static inline double cvt_output_speed(const struct cvt_params *p, const struct cvt_modes *md,
+				      const struct cvt_quantities *q)
+{
+	return p->clutch && md->clutch_mode != CVT_CLUTCH_LOCKED ? q->wb : q->i * q->wf;
 }
 
 struct cvt_model;

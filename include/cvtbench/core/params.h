@@ -13,10 +13,15 @@
 
 #include <stddef.h>
 #include "cvtbench/core/error.h"
+#include "cvtbench/core/engine_curve.h"
+#include "cvtbench/core/variator.h"
+#include "cvtbench/core/clutch.h"
 
 enum cvt_eta_mode { CVT_ETA_DISSIPATIVE, CVT_ETA_PAPER };
 enum cvt_bf_law { CVT_BF_LINEAR, CVT_BF_QUADRATIC };
-enum cvt_engine { CVT_ENGINE_POWER, CVT_ENGINE_TORQUE, CVT_ENGINE_OFF };
+enum cvt_engine { CVT_ENGINE_POWER, CVT_ENGINE_TORQUE, CVT_ENGINE_OFF, CVT_ENGINE_CURVE };
+enum cvt_ratio_law_kind { CVT_LAW_SCHEDULE, CVT_LAW_FORCES };
+enum cvt_start { CVT_START_ROLLING, CVT_START_STANDSTILL };
 enum cvt_load { CVT_LOAD_SMOOTH, CVT_LOAD_ROUGH, CVT_LOAD_IRREGULAR };
 
 /* All SI. Word-valued parameters are ints holding the enum above. */
@@ -37,6 +42,21 @@ struct cvt_params {
 	double a, L, alpha;        /* alpha in rad */
 	double rate, ratio0, ratio_min, ratio_max;
 	double t_end, rtol;
+	/* the mechanical CVT (VARIATOR.md); the defaults leave the study as it is */
+	int ratio_law;             /* enum cvt_ratio_law_kind */
+	double final_drive;
+	int start;                 /* enum cvt_start */
+	double throttle, w_cut_band, k_gov;
+	double n_rollers, m_roller, r_roller0, phi_0, phi_1, ramp_travel;
+	double F_p0, k_p, F_s0, k_s, r_cam, theta_cam, kappa, c_q, k_shift, mu_belt;
+	int clutch;
+	double n_shoes, m_shoe, r_shoe, F_shoe, mu_clutch, R_drum, J_bell, self_energise;
+	int belt_check;
+	/* `engine_curve RPM:NM ...` (n = 0: none given): the points as given
+	 * (what `save` writes back), and the curve built from them in SI (its
+	 * band is n_cut_band) */
+	double curve_rpm[CVT_ENGINE_CURVE_MAX], curve_nm[CVT_ENGINE_CURVE_MAX];
+	struct cvt_engine_curve curve;
 };
 
 enum cvt_param_kind { CVT_PARAM_REAL, CVT_PARAM_WORD };
@@ -108,6 +128,24 @@ int cvt_param_assign(struct cvt_params *p, const char *assignment,
  * (ratio_min <= ratio_max, ratio0 within them, belt geometry exists).
  */
 int cvt_params_validate(const struct cvt_params *p, struct cvt_error *err);
+
+/* The mechanical CVT's parts as the pure modules take them (SI); the ramp's
+ * travel 0 becomes the primary's full travel x_p(ratio_max). */
+void cvt_params_variator_spec(const struct cvt_params *p, struct cvt_variator_spec *s);
+void cvt_params_clutch_spec(const struct cvt_params *p, struct cvt_clutch_spec *c);
+void cvt_params_throttle_spec(const struct cvt_params *p, struct cvt_throttle_spec *t);
+
+/*
+ * Parameters that decide which components a run has (ratio_law, clutch,
+ * start, engine curve on or off, belt_check): a change after the run
+ * started is refused (the state vector's layout is fixed at the start).
+ */
+int cvt_param_is_structural(const struct cvt_param_info *pi);
+
+/* Installs the full-load curve from n points (rpm, N*m) as `engine_curve`
+ * gives them; p is unchanged on failure (the message names the point). */
+int cvt_params_set_curve(struct cvt_params *p, const double *rpm, const double *nm, int n,
+			 struct cvt_error *err);
 
 /* The same for a change after t = 0, where ratio0 no longer matters. */
 int cvt_params_validate_running(const struct cvt_params *p, struct cvt_error *err);

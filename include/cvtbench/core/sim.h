@@ -105,6 +105,15 @@ void cvt_sim_flush(struct cvt_sim *sim);
 int cvt_sim_set(struct cvt_sim *sim, const struct cvt_param_info *pi,
 		double value, struct cvt_error *err);
 
+/*
+ * Installs parameters next (the engine curve, several at once) at the
+ * current time; validated, restarts. what names the change in messages.
+ * Parameters that decide the model's components (cvt_param_is_structural,
+ * the engine curve on or off) may change only before anything has run.
+ */
+int cvt_sim_set_params(struct cvt_sim *sim, const struct cvt_params *next, const char *what,
+		       struct cvt_error *err);
+
 /* Ratio command (model.h) at the current time, by the ratio law; value only
  * for CVT_RATIO. A refused command leaves the run unchanged. */
 int cvt_sim_ratio(struct cvt_sim *sim, enum cvt_ratio_command cmd, double value,

@@ -45,7 +45,7 @@
 struct cvt_sim;
 
 #define CVT_LINE_MAX 4096         /* bytes of one line, without its end */
-#define CVT_COMMAND_MAX_ARGS 16   /* string arguments of one command */
+#define CVT_COMMAND_MAX_ARGS 32   /* string arguments of one command */
 #define CVT_SPEED_MIN 0.1         /* workbench speed factor range */
 #define CVT_SPEED_MAX 1000.0
 #define CVT_WINDOW_MAX 3600.0     /* chart window, s */
@@ -53,7 +53,7 @@ struct cvt_sim;
 enum cvt_command_kind {
 	/* model commands */
 	CVT_CMD_SET, CVT_CMD_ACCELERATE, CVT_CMD_DECELERATE, CVT_CMD_HOLD,
-	CVT_CMD_RATIO, CVT_CMD_LOAD, CVT_CMD_END, CVT_CMD_INCLUDE,
+	CVT_CMD_RATIO, CVT_CMD_LOAD, CVT_CMD_END, CVT_CMD_INCLUDE, CVT_CMD_ENGINE_CURVE,
 	/* display commands */
 	CVT_CMD_BIND, CVT_CMD_CHART, CVT_CMD_WINDOW, CVT_CMD_LAYOUT,
 	CVT_CMD_SCALE, CVT_CMD_BRAILLE, CVT_CMD_SPEED,
@@ -143,6 +143,7 @@ enum cvt_args_spec {
 	CVT_ARGS_TOPIC,       /* optional word */
 	CVT_ARGS_BIND,        /* KEY COMMAND... */
 	CVT_ARGS_PARAMS,      /* zero or more parameter names (show) */
+	CVT_ARGS_POINTS,      /* one or more RPM:NM points (engine_curve) */
 };
 
 struct cvt_command_info {
@@ -304,5 +305,9 @@ int cvt_command_describe_param(const struct cvt_param_info *pi, const struct cvt
  * (cvt_command_describe_param, then ": HELP"; p as there); -1 when neither
  * exists. */
 int cvt_command_help_text(const char *topic, const struct cvt_params *p, char *buf, size_t size);
+
+/* The points of an `engine_curve` command: rpm as written, N*m. */
+int cvt_command_curve_points(const struct cvt_command *c, double *rpm, double *nm,
+			     struct cvt_error *err);
 
 #endif

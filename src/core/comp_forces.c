@@ -1,0 +1,235 @@
+/*
+ * Ratio law: the forces (VARIATOR.md section 3). The ratio is a state moved
+ * by Ide's shift law from the rollers' thrust F_p and the thrust F_p* that
+ * the contra spring and the torque cam ask (variator.h). Its modes: the
+ * stop it sits on (reaching and leaving a stop are events; i is clamped
+ * onto a stop it reached) and the side of the torque cam's corner
+ * max(T_2, 0) (a restart-only event). There are no ratio targets: the
+ * throttle drives the shift, so ratio commands and `rate` are refused.
+ */
+#include "cvtbench/core/components.h"
+
+#include <math.h>
+
+enum { RATIO, NSTATES };
+static const struct cvt_state_decl states[] = {
+	[RATIO] = { "ratio", "-", 1e-2, CVT_Q(i) },
+};
+_Static_assert(CVT_COUNT(states) == NSTATES, "one declaration per state");
+
+static int present(const struct cvt_params *p)
+{
+	return p->ratio_law == CVT_LAW_FORCES;
+}
+
+static double ratio(const struct cvt_model *m, double t, const double *y)
+{
+	(void)t;
+	return y[m->slots[0].y + RATIO];
+}
+
+static double rate(const struct cvt_model *m, double t, const double *y)
+{
+	struct cvt_quantities q;
+	cvt_model_quantities(m, t, y, &q);
+	return q.di;
+}
+
+static void shift(const struct cvt_model *m, struct cvt_quantities *q)
+{
+	if (!q->has_var) {
+		q->di = NAN; /* no geometry at this ratio: the solver backs off */
+		return;
+	}
+	cvt_variator_retorque(&m->var, &q->var, q->T_2, 0, 1);
+	q->di = cvt_shift_rate(&m->var, (enum cvt_ratio_stop)m->modes.ratio_stop, q->wf, q->var.F_p,
+			       q->var.F_p_target);
+}
+
+static void kinematics(const struct cvt_model *m, const struct cvt_slots *s, double t,
+		       const double *y, struct cvt_quantities *q)
+{
+	(void)s;
+	(void)t;
+	(void)y;
+	/* the torque terms follow once T_2 is known (shift) */
+	q->has_var = cvt_variator_eval(&m->var, q->i, q->wf, 0, 0, 1, &q->var, NULL) == 0;
+	q->di = 0;
+}
+
+static void derivs(const struct cvt_model *m, const struct cvt_slots *s,
+		   const struct cvt_quantities *q, double *dy, double *dl)
+{
+	(void)m;
+	(void)dl;
+	dy[s->y + RATIO] = q->di;
+}
+
+/* The variator's event values at (t, y) under the current modes. */
+static void values(const struct cvt_model *m, double t, const double *y, double g[CVT_VARIATOR_EV_N])
+{
+	struct cvt_quantities q;
+	cvt_model_quantities(m, t, y, &q);
+	cvt_variator_events(&m->var, (enum cvt_ratio_stop)m->modes.ratio_stop, q.i, q.var.F_p,
+			    q.var.F_p_target, q.T_2, g);
+}
+
+static double stop_min(const struct cvt_model *m, const struct cvt_slots *s, double t, const double *y)
+{
+	if (m->modes.ratio_stop == CVT_STOP_NONE) /* cheap: the distance to the stop */
+		return y[s->y + RATIO] - m->p.ratio_min;
+	double g[CVT_VARIATOR_EV_N];
+	values(m, t, y, g);
+	return g[CVT_VARIATOR_EV_STOP_MIN];
+}
+
+static double stop_max(const struct cvt_model *m, const struct cvt_slots *s, double t, const double *y)
+{
+	if (m->modes.ratio_stop == CVT_STOP_NONE)
+		return m->p.ratio_max - y[s->y + RATIO];
+	double g[CVT_VARIATOR_EV_N];
+	values(m, t, y, g);
+	return g[CVT_VARIATOR_EV_STOP_MAX];
+}
+
+static double cam(const struct cvt_model *m, const struct cvt_slots *s, double t, const double *y)
+{
+	(void)s;
+	double g[CVT_VARIATOR_EV_N];
+	values(m, t, y, g);
+	return g[CVT_VARIATOR_EV_CAM];
+}
+
+enum { STOP_MIN, STOP_MAX, CAM, NEVENTS };
+static const struct cvt_event_decl events[] = {
+	[STOP_MIN] = { "ratio: low stop", stop_min },
+	[STOP_MAX] = { "ratio: high stop", stop_max },
+	[CAM] = { "torque cam: T_2 = 0", cam },
+};
+_Static_assert(CVT_COUNT(events) == NEVENTS, "one declaration per event");
+
+static void init(struct cvt_model *m, const struct cvt_slots *s, double *y)
+{
+	y[s->y + RATIO] = m->p.start == CVT_START_STANDSTILL ? m->p.ratio_min : m->p.ratio0;
+}
+
+/* The stop the state belongs to, decided from the free imbalance. */
+static void decide_stop(struct cvt_model *m, double t, const double *y)
+{
+	m->modes.ratio_stop = CVT_STOP_NONE;
+	struct cvt_quantities q;
+	cvt_model_quantities(m, t, y, &q);
+	if (q.has_var)
+		m->modes.ratio_stop = cvt_ratio_stop_of(&m->var, q.i, q.var.F_p, q.var.F_p_target);
+	m->modes.cam_side = q.T_2 > 0;
+}
+
+static void lock(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y)
+{
+	(void)s;
+	decide_stop(m, t, y);
+}
+
+/* The cam's corner matters only where T_2 can change sign: without a clutch
+ * or with it locked (slipping, T_2 has the slip's sign). */
+static int cam_watched(const struct cvt_model *m)
+{
+	return m->p.kappa > 0 && (!m->p.clutch || m->modes.clutch_mode == CVT_CLUTCH_LOCKED);
+}
+
+static void begin_segment(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y,
+			  int *dir)
+{
+	(void)s;
+	decide_stop(m, t, y);
+	switch (m->modes.ratio_stop) {
+	case CVT_STOP_MIN:
+		dir[STOP_MIN] = 1;
+		break;
+	case CVT_STOP_MAX:
+		dir[STOP_MAX] = 1;
+		break;
+	default:
+		dir[STOP_MIN] = -1;
+		dir[STOP_MAX] = -1;
+		break;
+	}
+	if (cam_watched(m))
+		dir[CAM] = m->modes.cam_side ? -1 : 1;
+}
+
+static void act(struct cvt_model *m, const struct cvt_slots *s, int k, int found, double t, double *y)
+{
+	if (k == CAM) {
+		m->modes.cam_side = found > 0;
+		return;
+	}
+	/* a stop reached: the ratio sits exactly on it; a stop left: free */
+	decide_stop(m, t, y);
+	if (m->modes.ratio_stop == CVT_STOP_MIN)
+		y[s->y + RATIO] = m->p.ratio_min;
+	else if (m->modes.ratio_stop == CVT_STOP_MAX)
+		y[s->y + RATIO] = m->p.ratio_max;
+	else if (found < 0) /* reached, but the imbalance already pulls it off */
+		y[s->y + RATIO] = k == STOP_MIN ? m->p.ratio_min : m->p.ratio_max;
+}
+
+/* Ide's law relaxes with the rate k_shift |wf| S, S = -d[(F_p - F_p*)/F_p*]/di
+ * about 1 (doc/VARIATOR-calibration.md): twice that is a safe bound. */
+static double stiffness(const struct cvt_model *m, double t, const double *y)
+{
+	(void)t;
+	return 2 * m->p.k_shift * fabs(y[CVT_Z_WF]);
+}
+
+static int command(struct cvt_model *m, double t, const double *y, enum cvt_ratio_command cmd,
+		   double value, struct cvt_error *err)
+{
+	(void)m;
+	(void)t;
+	(void)y;
+	(void)value;
+	static const char *const names[] = { [CVT_ACCELERATE] = "accelerate", [CVT_DECELERATE] = "decelerate",
+					     [CVT_HOLD] = "hold", [CVT_RATIO] = "ratio" };
+	return cvt_error_set(err, "'%s' does not apply with ratio_law = forces: the rollers, the contra "
+			     "spring and the torque cam set the ratio (change the throttle instead)",
+			     names[cmd]);
+}
+
+static int check(const struct cvt_model *m, const struct cvt_params *next, double t, const double *y,
+		 int at_start, const char *what, struct cvt_error *err)
+{
+	(void)t;
+	(void)y;
+	(void)at_start;
+	if (next->rate != m->p.rate)
+		return cvt_error_set(err, "%s: rate does not apply with ratio_law = forces: the rollers, the "
+				     "contra spring and the torque cam set the ratio (change the throttle instead)",
+				     what);
+	return 0;
+}
+
+const struct cvt_component cvt_comp_forces = {
+	.name = "forces",
+	.states = states,
+	.nstates = NSTATES,
+	.events = events,
+	.nevents = NEVENTS,
+	.present = present,
+	.init = init,
+	.lock = lock,
+	.begin_segment = begin_segment,
+	.act = act,
+	.kinematics = kinematics,
+	.derivs = derivs,
+	.stiffness = stiffness,
+};
+
+const struct cvt_ratio_law cvt_ratio_forces = {
+	.component = &cvt_comp_forces,
+	.ratio = ratio,
+	.rate = rate,
+	.command = command,
+	.check = check,
+	.shift = shift,
+};
