@@ -34,7 +34,7 @@ struct csv_sink {
 	FILE *fp;
 	int error;       /* errno of the first failed write, 0 if none */
 	double last_t;   /* time of the last row, -1 before the first */
-	const struct cvt_channel_info *channels;
+	const struct cvt_channel_info *channels[64]; /* the run's (cvt_channels_for) */
 	size_t nchannels;
 };
 
@@ -47,7 +47,7 @@ static void csv_row(void *ctx, const struct cvt_point *pt)
 	size_t used = 0;
 	for (size_t k = 0; k < sink->nchannels; k++) {
 		int n = snprintf(row + used, sizeof row - used, "%s%.10g", k ? "," : "",
-				 sink->channels[k].get(pt));
+				 sink->channels[k]->get(pt));
 		if (n > 0 && (size_t)n < sizeof row - used)
 			used += (size_t)n;
 	}
@@ -60,7 +60,7 @@ static void csv_row(void *ctx, const struct cvt_point *pt)
 static void csv_header(struct csv_sink *sink)
 {
 	for (size_t k = 0; k < sink->nchannels; k++)
-		fprintf(sink->fp, "%s%s", k ? "," : "", sink->channels[k].name);
+		fprintf(sink->fp, "%s%s", k ? "," : "", sink->channels[k]->name);
 	fputc('\n', sink->fp);
 }
 
@@ -218,7 +218,7 @@ int cvt_cli_run(int argc, char **argv)
 		}
 		sink.fp = out.fp;
 		sink.last_t = -1;
-		sink.channels = cvt_channel_table(&sink.nchannels);
+		sink.nchannels = cvt_channels_for(cvt_sim_params(sim), sink.channels, 64);
 		csv_header(&sink);
 		if (cvt_sim_add_sampler(sim, every, 1, csv_row, &sink, &err)) {
 			cvt_outfile_abort(&out);

@@ -18,11 +18,17 @@ struct cvt_channel_info {
 	int needs_geometry;        /* point must have been made with geometry */
 	const char *help;
 	double (*get)(const struct cvt_point *pt);
+	/* whether a run with these parameters has it (NULL: every run): the
+	 * mechanical CVT's channels only where the run has that part */
+	int (*applies)(const struct cvt_params *p);
 };
 
 const struct cvt_channel_info *cvt_channel_table(size_t *n);
 /* Index in the table or -1. */
 int cvt_channel_find(const char *name);
+/* The channels a run with parameters p has, in table order, into out (at
+ * most max); returns how many. */
+size_t cvt_channels_for(const struct cvt_params *p, const struct cvt_channel_info **out, size_t max);
 /* NULL-terminated list of channel names (for suggestions, completion). */
 const char *const *cvt_channel_names(void);
 
