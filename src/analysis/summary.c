@@ -17,6 +17,44 @@ void cvt_summary_init(struct cvt_summary *s)
 	cvt_ramp_tracker_init(&s->ramp);
 	cvt_history_init(&s->torque_hist, 0, CVT_SUMMARY_GRID, 0);
 	cvt_history_init(&s->twist_hist, 0, CVT_SUMMARY_GRID, 0);
+	s->engage_rpm = s->t_lockup = s->t_0_50 = s->t_100m = NAN;
+	s->top_speed_kmh = s->belt_use_max = -INFINITY;
+	s->prev_state = -1;
+}
+
+/* The first time a rising quantity reaches level between two samples. */
+static double crossing(double t0, double v0, double t1, double v1, double level)
+{
+	return v1 == v0 ? t1 : t0 + (level - v0) / (v1 - v0) * (t1 - t0);
+}
+
+/* The mechanical CVT's keys' share of a 1 ms sample. */
+static void mechanical_sample(struct cvt_summary *s, const struct cvt_point *pt)
+{
+	double kmh = pt->v * 3.6, x = pt->y[CVT_Y_X], rpm = pt->y[CVT_Y_WF] * 60 / (2 * PI);
+	if (kmh > s->top_speed_kmh)
+		s->top_speed_kmh = kmh;
+	if (s->samples > 0 && isnan(s->t_0_50) && kmh >= 50)
+		s->t_0_50 = crossing(s->prev_t, s->prev_v, pt->t, kmh, 50);
+	if (s->samples > 0 && isnan(s->t_100m) && x >= 100)
+		s->t_100m = crossing(s->prev_t, s->prev_x, pt->t, x, 100);
+	if (pt->clutch_state >= 1 && isnan(s->engage_rpm))
+		s->engage_rpm = rpm;
+	if (pt->clutch_state == 2 && s->prev_state != 2 && isnan(s->t_lockup))
+		s->t_lockup = pt->t;
+	if (pt->has_var) {
+		if (pt->var.belt_use > s->belt_use_max)
+			s->belt_use_max = pt->var.belt_use;
+		/* off both stops (the stops hold the ratio exactly) */
+		if (pt->ratio > s->ratio_min && pt->ratio < s->ratio_max) {
+			s->shift_rpm_sum += rpm;
+			s->shift_samples++;
+		}
+	}
+	s->prev_t = pt->t;
+	s->prev_v = kmh;
+	s->prev_x = x;
+	s->prev_state = pt->clutch_state;
 }
 
 /* The analysis keys' share of a 1 ms sample. */
@@ -68,6 +106,7 @@ static void on_sample(void *ctx, const struct cvt_point *pt)
 {
 	struct cvt_summary *s = ctx;
 	analysis_sample(s, pt);
+	mechanical_sample(s, pt);
 	s->samples++;
 }
 
@@ -81,6 +120,11 @@ int cvt_summary_attach(struct cvt_summary *s, struct cvt_sim *sim, struct cvt_er
 	if (cvt_sim_add_peak(sim, CVT_SUMMARY_GRID, channel("torque"), &s->torque_peak, err) ||
 	    cvt_sim_add_peak(sim, CVT_SUMMARY_GRID, channel("twist"), &s->twist_peak, err))
 		return -1;
+	const struct cvt_params *p = cvt_sim_params(sim);
+	s->mechanical = p->clutch || p->ratio_law == CVT_LAW_FORCES || p->engine == CVT_ENGINE_CURVE ||
+			p->belt_check;
+	s->ratio_min = p->ratio_min;
+	s->ratio_max = p->ratio_max;
 	if (s->keys_only)
 		return 0;
 	return cvt_sim_add_sampler(sim, CVT_SUMMARY_GRID, CVT_SAMPLE_LIGHT, on_sample, s, err);
@@ -107,13 +151,19 @@ void cvt_summary_finish(struct cvt_summary *s, struct cvt_sim *sim)
 	if (s->keys_only) {
 		s->min_twist = s->peak_power_wheel = s->t_ramp_end = s->settle_time = s->osc_freq_hz = NAN;
 		s->energy_recovered = NAN;
+		s->top_speed_kmh = s->shift_rpm_mean = s->belt_use_max = NAN;
 		cvt_summary_release(s);
 		return;
 	}
+	s->shift_rpm_mean = s->shift_samples ? s->shift_rpm_sum / (double)s->shift_samples : NAN;
+	if (s->top_speed_kmh == -INFINITY)
+		s->top_speed_kmh = NAN;
+	if (s->belt_use_max == -INFINITY)
+		s->belt_use_max = NAN;
 	analysis_finish(s);
 }
 
-#define KEY(n, u, h, field) { #n, u, h, 0, get_##field }
+#define KEY(n, u, h, field) { #n, u, h, 0, 0, get_##field }
 #define GETTER(field) \
 	static double get_##field(const struct cvt_summary *s) { return (double)s->field; }
 GETTER(peak_torque)
@@ -136,6 +186,14 @@ GETTER(energy_engine)
 GETTER(energy_recovered)
 GETTER(loss_cvt)
 GETTER(loss_damper)
+GETTER(engage_rpm)
+GETTER(t_lockup)
+GETTER(shift_rpm_mean)
+GETTER(top_speed_kmh)
+GETTER(t_0_50)
+GETTER(t_100m)
+GETTER(belt_use_max)
+#define MKEY(n, u, h) { #n, u, h, 0, 1, get_##n }
 
 /* MODEL.md section 8's keys, in its order. */
 static const struct cvt_summary_key keys[] = {
@@ -148,8 +206,8 @@ static const struct cvt_summary_key keys[] = {
 	KEY(final_torque, "N*m", "T_s at the end", final_torque),
 	KEY(distance, "m", "distance travelled", distance),
 	KEY(energy_residual, "-", "relative error of the energy balance", energy_residual),
-	{ "steps", "-", "integrator steps over all restarts", 1, get_steps },
-	{ "rhs_evals", "-", "right-hand-side evaluations", 1, get_rhs_evals },
+	{ "steps", "-", "integrator steps over all restarts", 1, 0, get_steps },
+	{ "rhs_evals", "-", "right-hand-side evaluations", 1, 0, get_rhs_evals },
 	/* analysis keys (man/cvtbench.1 METRICS) */
 	KEY(min_twist, "rad", "smallest twist on the 1 ms grid", min_twist),
 	KEY(peak_power_wheel, "W", "largest wheel power T_s wv on the 1 ms grid", peak_power_wheel),
@@ -160,6 +218,14 @@ static const struct cvt_summary_key keys[] = {
 	KEY(energy_recovered, "J", "energy into the flywheel while the wheel drives it", energy_recovered),
 	KEY(loss_cvt, "J", "energy lost in the CVT", loss_cvt),
 	KEY(loss_damper, "J", "energy lost in the torsional damper", loss_damper),
+	/* the mechanical CVT (VARIATOR.md section 5; nan: never reached) */
+	MKEY(engage_rpm, "rpm", "engine rpm when the clutch first carries torque"),
+	MKEY(t_lockup, "s", "first time the clutch locks"),
+	MKEY(shift_rpm_mean, "rpm", "mean engine rpm while the ratio is off both stops (forces law)"),
+	MKEY(top_speed_kmh, "km/h", "largest vehicle speed on the 1 ms grid"),
+	MKEY(t_0_50, "s", "time from the start to 50 km/h"),
+	MKEY(t_100m, "s", "time from the start to 100 m"),
+	MKEY(belt_use_max, "-", "largest belt use (> 1: the belt slips)"),
 };
 
 #define NKEYS (sizeof keys / sizeof keys[0])
@@ -183,6 +249,8 @@ size_t cvt_summary_format(const struct cvt_summary *s, char *buf, size_t size)
 {
 	size_t used = 0;
 	for (size_t k = 0; k < NKEYS; k++) {
+		if (keys[k].mechanical && !s->mechanical)
+			continue;
 		double v = keys[k].get(s);
 		int n = keys[k].is_count ? snprintf(buf + used, size > used ? size - used : 0,
 						    "%s=%ld\n", keys[k].name, (long)v)

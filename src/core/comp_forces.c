@@ -113,22 +113,31 @@ static void init(struct cvt_model *m, const struct cvt_slots *s, double *y)
 	y[s->y + RATIO] = m->p.start == CVT_START_STANDSTILL ? m->p.ratio_min : m->p.ratio0;
 }
 
-/* The stop the state belongs to, decided from the free imbalance. */
-static void decide_stop(struct cvt_model *m, double t, const double *y)
+/* Free imbalance (F_p - F_p*)/F_p* at (t, y), and T_2. */
+static double imbalance(struct cvt_model *m, double t, const double *y, double *T_2)
 {
+	int stop = m->modes.ratio_stop;
 	m->modes.ratio_stop = CVT_STOP_NONE;
 	struct cvt_quantities q;
 	cvt_model_quantities(m, t, y, &q);
-	if (q.has_var)
-		m->modes.ratio_stop = cvt_ratio_stop_of(&m->var, q.i, q.var.F_p, q.var.F_p_target);
-	m->modes.cam_side = q.T_2 > 0;
+	m->modes.ratio_stop = stop;
+	*T_2 = q.T_2;
+	return q.has_var ? (q.var.F_p - q.var.F_p_target) / fmax(q.var.F_p_target, 1) : 0;
 }
 
+/* The stop of a state from scratch (a start, a parameter change). */
 static void lock(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y)
 {
-	(void)s;
-	decide_stop(m, t, y);
+	double T_2, d = imbalance(m, t, y, &T_2), i = y[s->y + RATIO];
+	m->modes.ratio_stop = i <= m->p.ratio_min && d <= 0 ? CVT_STOP_MIN :
+			      i >= m->p.ratio_max && d >= 0 ? CVT_STOP_MAX : CVT_STOP_NONE;
+	m->modes.cam_side = T_2 > 0;
 }
+
+/* Within this of zero the imbalance at a restart counts as the event's own
+ * root (it decided the mode); beyond it, a jump elsewhere (the clutch
+ * locking moves F_p*) lets the ratio off its stop. */
+#define STOP_MARGIN 1e-9
 
 /* The cam's corner matters only where T_2 can change sign: without a clutch
  * or with it locked (slipping, T_2 has the slip's sign). */
@@ -140,8 +149,11 @@ static int cam_watched(const struct cvt_model *m)
 static void begin_segment(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y,
 			  int *dir)
 {
+	double T_2, d = imbalance(m, t, y, &T_2);
+	if ((m->modes.ratio_stop == CVT_STOP_MIN && d > STOP_MARGIN) ||
+	    (m->modes.ratio_stop == CVT_STOP_MAX && d < -STOP_MARGIN))
+		m->modes.ratio_stop = CVT_STOP_NONE;
 	(void)s;
-	decide_stop(m, t, y);
 	switch (m->modes.ratio_stop) {
 	case CVT_STOP_MIN:
 		dir[STOP_MIN] = 1;
@@ -160,18 +172,19 @@ static void begin_segment(struct cvt_model *m, const struct cvt_slots *s, double
 
 static void act(struct cvt_model *m, const struct cvt_slots *s, int k, int found, double t, double *y)
 {
+	(void)t;
+	(void)found;
 	if (k == CAM) {
 		m->modes.cam_side = found > 0;
 		return;
 	}
-	/* a stop reached: the ratio sits exactly on it; a stop left: free */
-	decide_stop(m, t, y);
-	if (m->modes.ratio_stop == CVT_STOP_MIN)
-		y[s->y + RATIO] = m->p.ratio_min;
-	else if (m->modes.ratio_stop == CVT_STOP_MAX)
-		y[s->y + RATIO] = m->p.ratio_max;
-	else if (found < 0) /* reached, but the imbalance already pulls it off */
-		y[s->y + RATIO] = k == STOP_MIN ? m->p.ratio_min : m->p.ratio_max;
+	if (m->modes.ratio_stop != CVT_STOP_NONE) { /* the imbalance lets it go */
+		m->modes.ratio_stop = CVT_STOP_NONE;
+		return;
+	}
+	/* a stop reached: the ratio sits exactly on it */
+	m->modes.ratio_stop = k == STOP_MIN ? CVT_STOP_MIN : CVT_STOP_MAX;
+	y[s->y + RATIO] = k == STOP_MIN ? m->p.ratio_min : m->p.ratio_max;
 }
 
 /* Ide's law relaxes with the rate k_shift |wf| S, S = -d[(F_p - F_p*)/F_p*]/di

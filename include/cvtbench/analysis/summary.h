@@ -30,6 +30,19 @@ struct cvt_summary {
 	double min_twist, peak_power_wheel, t_ramp_end, settle_time, osc_freq_hz;
 	double energy_engine, energy_recovered, loss_cvt, loss_damper;
 	int no_history;
+	/*
+	 * The mechanical CVT's keys (VARIATOR.md section 5), from the 1 ms
+	 * samples; NaN when never reached (as t_ramp_end). `mechanical` (set by
+	 * attach: the run has a clutch, the forces law, an engine curve or
+	 * belt_check) decides whether the formatted summary lists them.
+	 */
+	double engage_rpm, t_lockup, shift_rpm_mean, top_speed_kmh, t_0_50, t_100m, belt_use_max;
+	int mechanical;
+	double shift_rpm_sum;
+	long shift_samples;
+	double prev_t, prev_v, prev_x;
+	int prev_state;
+	double ratio_min, ratio_max;
 	/* 1 between init and attach: only doc/MODEL.md's keys; no 1 ms sampler
 	 * runs and the analysis keys are NaN (the peaks come from screened
 	 * peak trackers, cvt_sim_add_peak, in either case) */
@@ -45,6 +58,7 @@ struct cvt_summary_key {
 	const char *unit;
 	const char *help;
 	int is_count;        /* print as an integer */
+	int mechanical;      /* listed only for runs with the mechanical CVT */
 	double (*get)(const struct cvt_summary *s);
 };
 

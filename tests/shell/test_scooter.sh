@@ -1,0 +1,57 @@
+# The 125 cc scooter preset (scenarios/vehicles/scooter-125.scn) against
+# issue 11's behaviour targets at full throttle from standstill: ranges,
+# not the calibration's exact numbers (doc/VARIATOR-calibration.md).
+. tests/shell/lib.sh
+
+val() { sed -n "s/^$1=//p" "$2"; }
+within() { awk -v v="$1" -v lo="$2" -v hi="$3" 'BEGIN { exit !(v + 0 == v && v >= lo && v <= hi) }'; }
+
+preset="$CVT_TOP/scenarios/vehicles/scooter-125.scn"
+$CVTBENCH run "$preset" >"$TMP/sum"
+check "clutch engagement at 3000-4000 engine rpm ($(val engage_rpm "$TMP/sum"))" \
+	within "$(val engage_rpm "$TMP/sum")" 3000 4000
+check "top speed 90-110 km/h on the flat ($(val top_speed_kmh "$TMP/sum"))" \
+	within "$(val top_speed_kmh "$TMP/sum")" 90 110
+check "0-50 km/h in 3-6 s ($(val t_0_50 "$TMP/sum"))" within "$(val t_0_50 "$TMP/sum")" 3 6
+check "the clutch locks during the launch ($(val t_lockup "$TMP/sum") s)" within "$(val t_lockup "$TMP/sum")" 0.1 10
+check "the belt never slips (belt_use_max $(val belt_use_max "$TMP/sum"))" within "$(val belt_use_max "$TMP/sum")" 0 1
+check "energy residual <= 1e-8 ($(val energy_residual "$TMP/sum"))" within "$(val energy_residual "$TMP/sum")" 0 1e-8
+
+# the shift: engine rpm between 20 and 60 km/h in a band <= 1500 rpm inside 5500-7500
+$CVTBENCH run "$preset" --csv "$TMP/run.csv" --every 0.01 >/dev/null
+band=$(awk -F, 'NR == 1 { for (k = 1; k <= NF; k++) col[$k] = k; next }
+	$col["v_kmh"] >= 20 && $col["v_kmh"] <= 60 {
+		n = $col["n_p_rpm"]; if (!seen || n < lo) lo = n; if (!seen || n > hi) hi = n; seen = 1 }
+	END { printf "%.0f %.0f\n", lo, hi }' "$TMP/run.csv")
+lo=${band% *}
+hi=${band#* }
+check "shift band 20-60 km/h $lo-$hi rpm lies in 5500-7500" test "$lo" -ge 5500 -a "$hi" -le 7500
+check "shift band 20-60 km/h no wider than 1500 rpm ($((hi - lo)))" test $((hi - lo)) -le 1500
+
+# stick/slip: one lock, no unlock in the launch (no chattering)
+locks=$(awk -F, 'NR == 1 { for (k = 1; k <= NF; k++) if ($k == "clutch_state") c = k; next }
+	{ if (NR > 2 && $c == 2 && prev != 2) l++; if (NR > 2 && $c != 2 && prev == 2) u++; prev = $c }
+	END { printf "%d %d\n", l, u }' "$TMP/run.csv")
+check "one lock and no unlock in the launch ($locks)" test "$locks" = "1 0"
+
+# throttle closed at standstill: the engine idles, the scooter stays
+$CVTBENCH run "$preset" --set throttle=0 --set t_end=10 >"$TMP/idle"
+check "throttle 0: the scooter stays (distance $(val distance "$TMP/idle"))" test "$(val distance "$TMP/idle")" = 0
+check "throttle 0: the engine near n_idle 1700 ($(val final_primary_rpm "$TMP/idle"))" \
+	within "$(val final_primary_rpm "$TMP/idle")" 1680 1700
+
+# a sweep over roller mass answers "which rollers?" in one command
+$CVTBENCH sweep "$preset" --vary m_roller=8,10,13 --metric t_0_50,shift_rpm_mean --jobs 1 >"$TMP/sweep.csv"
+check "sweep over m_roller gives t_0_50 and shift_rpm_mean" \
+	awk -F, 'NR == 1 { ok = ($1 == "m_roller" && $2 == "t_0_50" && $3 == "shift_rpm_mean") }
+		NR > 1 { n++; if (NR > 2 && !($3 < prev)) ok = 0; prev = $3 } END { exit !(ok && n == 3) }' "$TMP/sweep.csv"
+
+# refusals with a reason
+$CVTBENCH run "$preset" --set t_end=1 --set clutch=off >/dev/null 2>"$TMP/err"
+check "standstill without a clutch is refused" grep -q "needs clutch = on" "$TMP/err"
+printf 'engine_curve 1000:5 2000:6\nend 1\n' >"$TMP/nocurve.scn"
+$CVTBENCH run "$TMP/nocurve.scn" >/dev/null 2>"$TMP/err2"
+check "engine_curve without engine curve says so" grep -q "set engine curve" "$TMP/err2"
+{ grep -v '^end' "$preset"; echo "at 1 accelerate"; echo "end 2"; } >"$TMP/acc.scn"
+$CVTBENCH run "$TMP/acc.scn" >/dev/null 2>"$TMP/err3"
+check "accelerate is refused in the forces law" grep -q "does not apply with ratio_law = forces" "$TMP/err3"
