@@ -53,7 +53,7 @@ check "include NAME finds the installed scenario" grep -q '^final_speed_kmh=' "$
 check "the installed completion is valid bash" bash -n "$x/usr/share/bash-completion/completions/cvtbench"
 got=$(PATH="$x/usr/bin:$PATH" bash -c '. "$1"; COMP_WORDS=(cvtbench run --set rat); COMP_CWORD=3; _cvtbench; echo "${COMPREPLY[*]}"' sh \
 	"$x/usr/share/bash-completion/completions/cvtbench")
-check "the installed completion completes (--set rat: $got)" test "$got" = "rate= ratio0= ratio_min= ratio_max="
+check "the installed completion completes (--set rat: $got)" test "$got" = "rate= ratio0= ratio_min= ratio_max= ratio_law="
 dpkg-deb -f "$deb" Depends >"$root/depends"
 check "the package depends on the SUNDIALS library it links" grep -q 'libsundials-cvode' "$root/depends"
 exit $failed

@@ -273,8 +273,11 @@ int cvt_cli_sweep(int argc, char **argv)
 	if (x.nmetrics == 0) {
 		size_t nkeys;
 		const struct cvt_summary_key *keys = cvt_summary_keys(&nkeys);
+		/* the mechanical CVT's keys by name (--metric), like the summary
+		 * lists them only for runs that have the parts */
 		for (size_t k = 0; k < nkeys && x.nmetrics < CVT_SWEEP_MAX_METRICS; k++)
-			x.metrics[x.nmetrics++] = &keys[k];
+			if (!keys[k].mechanical)
+				x.metrics[x.nmetrics++] = &keys[k];
 	}
 	for (size_t m = 0; m < x.nmetrics; m++)
 		if (!strcmp(x.metrics[m]->name, "settle_time") || !strcmp(x.metrics[m]->name, "osc_freq_hz"))

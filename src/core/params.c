@@ -73,7 +73,7 @@ static const struct cvt_param_info table[] = {
 	REAL("rtol", rtol, "-", 1, 1e-8, 1e-12, 1e-3, 0, "integrator relative tolerance"),
 	/* the mechanical CVT (VARIATOR.md, doc/VARIATOR-calibration.md) */
 	WORD("ratio_law", ratio_law, ratio_law_words, CVT_LAW_SCHEDULE, 2,
-	     "schedule: the ratio follows commands at `rate`; forces: rollers, contra spring and torque cam move it"),
+	     "schedule: the ratio follows commands at the rate; forces: rollers, contra spring and torque cam move it"),
 	REAL("final_drive", final_drive, "-", 1, 1, 0.1, 100, 0, "reduction from the secondary (clutch bell) to the wheel"),
 	WORD("start", start, start_words, CVT_START_ROLLING, 2,
 	     "rolling: locked drive line at n0; standstill: at rest, engine at idle, clutch open (needs clutch on)"),
@@ -427,7 +427,7 @@ int cvt_param_is_structural(const struct cvt_param_info *pi)
 }
 
 /* The mechanical CVT's cross-constraints (VARIATOR.md). */
-static int validate_variator(const struct cvt_params *p, struct cvt_error *err)
+static int validate_variator(const struct cvt_params *p, int at_start, struct cvt_error *err)
 {
 	if (p->start == CVT_START_STANDSTILL && !p->clutch)
 		return cvt_error_set(err, "start = standstill needs clutch = on (without a clutch the "
@@ -435,7 +435,9 @@ static int validate_variator(const struct cvt_params *p, struct cvt_error *err)
 	if (p->engine == CVT_ENGINE_CURVE && p->curve.n < 2)
 		return cvt_error_set(err, "engine = curve needs a full-load curve: give it with "
 				     "`engine_curve RPM:NM RPM:NM ...`");
-	if (p->engine != CVT_ENGINE_CURVE && p->curve.n > 0)
+	/* at the start, a curve nothing uses is a mistake worth naming; later
+	 * (a curve typed at the prompt of a running workbench) it waits */
+	if (at_start && p->engine != CVT_ENGINE_CURVE && p->curve.n > 0)
 		return cvt_error_set(err, "engine_curve is given but engine = %s: the curve needs "
 				     "`set engine curve`", cvt_param_word(p, cvt_param_find("engine")));
 	if (p->clutch) {
@@ -474,7 +476,7 @@ static int validate(const struct cvt_params *p, int at_start, struct cvt_error *
 	    cvt_geometry_solve(p->a, p->L, p->ratio_max, &g, &why))
 		return cvt_error_set(err, "no belt geometry for ratios %g..%g with a = %g m, L = %g m: %s",
 				     p->ratio_min, p->ratio_max, p->a, p->L, why.msg);
-	return validate_variator(p, err);
+	return validate_variator(p, at_start, err);
 }
 
 int cvt_params_validate(const struct cvt_params *p, struct cvt_error *err)

@@ -22,6 +22,8 @@ static const char *const switch_words[] = { "on", "off", "toggle", NULL };
 static const char *const scale_words[] = { "auto", "fixed", "toggle", NULL };
 static const char *const cursor_words[] = { "left", "right", "off", NULL };
 
+#define CHART_MAX_CHANNELS 16
+
 #define MODEL (CVT_SCOPE_FILE | CVT_SCOPE_PROMPT | CVT_SCOPE_TIMED)
 #define SETUP (CVT_SCOPE_FILE | CVT_SCOPE_PROMPT)
 #define VIEW (CVT_SCOPE_FILE | CVT_SCOPE_PROMPT | CVT_SCOPE_FRONT)
@@ -652,8 +654,8 @@ static int parse_channels(struct parse *ps)
 	int n = nargs(ps);
 	if (n < 1)
 		return missing(ps);
-	if (n > CVT_COMMAND_MAX_ARGS)
-		return fail_at(ps, ps->i, "too many channels for 'chart' (at most %d)", CVT_COMMAND_MAX_ARGS);
+	if (n > CHART_MAX_CHANNELS)
+		return fail_at(ps, ps->i, "too many channels for 'chart' (at most %d)", CHART_MAX_CHANNELS);
 	const char *names[CVT_COMMAND_MAX_ARGS];
 	for (int k = 0; k < n; k++) {
 		names[k] = arg(ps, k);

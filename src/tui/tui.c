@@ -140,20 +140,33 @@ void tui_startup_note(struct cvt_tui *t, const char *text)
 
 /* ---- history and recording ---- */
 
-static void csv_header(FILE *fp, const struct cvt_channel_info *ch, size_t n)
+/* The columns of `cvtbench run --csv`: the channels the run has. */
+static int csv_has(const struct cvt_channel_info *ch, const struct cvt_params *p)
 {
+	return !ch->applies || ch->applies(p);
+}
+
+static void csv_header(FILE *fp, const struct cvt_channel_info *ch, size_t n, const struct cvt_params *p)
+{
+	int first = 1;
 	for (size_t k = 0; k < n; k++)
-		fprintf(fp, "%s%s", k ? "," : "", ch[k].name);
+		if (csv_has(&ch[k], p)) {
+			fprintf(fp, "%s%s", first ? "" : ",", ch[k].name);
+			first = 0;
+		}
 	fputc('\n', fp);
 }
 
 /* The same row format as `cvtbench run --csv` (%.10g). */
-static void csv_row(FILE *fp, const double *row, size_t n)
+static void csv_row(FILE *fp, const double *row, size_t n, const struct cvt_channel_info *ch,
+		    const struct cvt_params *p)
 {
 	char buf[2048];
 	size_t used = 0;
 	for (size_t k = 0; k < n; k++) {
-		int m = snprintf(buf + used, sizeof buf - used, "%s%.10g", k ? "," : "", row[k]);
+		if (!csv_has(&ch[k], p))
+			continue;
+		int m = snprintf(buf + used, sizeof buf - used, "%s%.10g", used ? "," : "", row[k]);
 		if (m > 0 && (size_t)m < sizeof buf - used)
 			used += (size_t)m;
 	}
@@ -182,14 +195,14 @@ static void sample_cb(void *ctx, const struct cvt_point *pt)
 	size_t n = t->nch < 64 ? t->nch : 64;
 	for (size_t k = 0; k < n; k++) {
 		row[k] = t->chans[k].get(pt);
-		if (!isfinite(row[k]))
+		if (!isfinite(row[k]) && csv_has(&t->chans[k], cvt_sim_params(t->sim)))
 			t->nonfinite++;
 	}
 	t->samples++;
 	cvt_series_push(&t->hist, row);
 	if (t->recording) {
 		errno = 0;
-		csv_row(t->rec.fp, row, n);
+		csv_row(t->rec.fp, row, n, t->chans, cvt_sim_params(t->sim));
 		if (ferror(t->rec.fp)) {
 			record_failed(t, errno);
 			return;
@@ -228,7 +241,7 @@ static int record_start(struct cvt_tui *t, struct cvt_error *err)
 	if (cvt_outfile_open(&t->rec, t->rec_path, err))
 		return -1;
 	errno = 0;
-	csv_header(t->rec.fp, t->chans, t->nch);
+	csv_header(t->rec.fp, t->chans, t->nch, cvt_sim_params(t->sim));
 	if (ferror(t->rec.fp)) {
 		int e = errno ? errno : EIO;
 		cvt_outfile_abort(&t->rec);
@@ -843,6 +856,12 @@ static int write_scenario(struct cvt_tui *t, FILE *fp)
 	const struct cvt_param_info *tab = cvt_param_table(&n);
 	struct cvt_params def;
 	cvt_params_default(&def);
+	if (t->start.curve.n > 0 && t->start.engine == CVT_ENGINE_CURVE) { /* the points as given, so the curve is the same bit for bit */
+		fprintf(fp, "engine_curve");
+		for (int k = 0; k < t->start.curve.n; k++)
+			fprintf(fp, " %s:%s", cvt_num(t->start.curve_rpm[k]).s, cvt_num(t->start.curve_nm[k]).s);
+		fprintf(fp, "\n");
+	}
 	for (size_t k = 0; k < n; k++) {
 		const struct cvt_param_info *pi = &tab[k];
 		double v = cvt_param_get(&t->start, pi);
@@ -888,14 +907,14 @@ static int op_csv(void *ctx, const char *path, struct cvt_error *err)
 	struct cvt_outfile o = { 0 };
 	if (cvt_outfile_open(&o, path, err))
 		return -1;
-	csv_header(o.fp, t->chans, t->nch);
+	csv_header(o.fp, t->chans, t->nch, cvt_sim_params(t->sim));
 	size_t n = cvt_series_count(&t->hist), rows = 0;
 	double first = NAN, last = NAN;
 	for (size_t k = cvt_series_lower_bound(&t->hist, lo); k < n; k++) {
 		const double *row = cvt_series_row(&t->hist, k);
 		if (row[0] > hi)
 			break;
-		csv_row(o.fp, row, t->nch);
+		csv_row(o.fp, row, t->nch, t->chans, cvt_sim_params(t->sim));
 		if (!rows)
 			first = row[0];
 		last = row[0];

@@ -39,7 +39,7 @@ expect_has() {
 }
 
 expect_comp "run --set r<Tab>: every parameter starting with r, NAME=" \
-	"rate= ratio0= ratio_max= ratio_min= rho= rough_amp= rough_clip= rtol= rw=" cvtbench run --set r
+	"r_cam= r_roller0= r_shoe= ramp_travel= rate= ratio0= ratio_law= ratio_max= ratio_min= rho= rough_amp= rough_clip= rtol= rw=" cvtbench run --set r
 expect_comp "plot --channel tw<Tab>: twist, twist_rate" "twist twist_rate" cvtbench plot --channel tw
 expect_comp "spectrum --channel tw<Tab>: twist, twist_rate" "twist twist_rate" cvtbench spectrum --channel tw
 expect_comp "a channel list completes its last item" "v_kmh,twist v_kmh,twist_rate" cvtbench plot --channel v_kmh,tw

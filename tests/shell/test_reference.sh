@@ -20,7 +20,10 @@
 #     interpolated between bins, moves by the samples' relative error times
 #     the spectrum's condition (~10), measured below 1e-8;
 #   - energy_residual <= 1e-8 on every run;
+#   - t_0_50 and t_100m (interpolated between 1 ms samples) to 1e-5 s;
 #   - steps and rhs_evals are reported, not compared.
+# The preset scenarios/vehicles/scooter-125.scn (issue 11) has no old-core
+# run: its reference is today's core at rtol 1e-11.
 . "$CVT_TOP/tests/shell/lib.sh"
 
 REF=tests/reference/summary-rtol1e-11.txt
@@ -37,7 +40,11 @@ for scn in $scenarios; do
 	grep "^$scn " "$REF" | cut -d' ' -f2 >"$TMP/ref"
 	# key ref now -> one line a key
 	awk -F= 'NR == FNR { ref[$1] = $2; next } { print $1, ref[$1], $2 }' "$TMP/ref" "$TMP/now" >"$TMP/pairs"
-	result=$(awk '
+	# the forces law (its stops and clutch events located to the root
+	# finder's tolerance) agrees to 1e-6, event times to 1e-6 s
+	loose=0
+	case $scn in scenarios/vehicles/*) loose=1 ;; esac
+	result=$(awk -v loose=$loose '
 		function abs(v) { return v < 0 ? -v : v }
 		function scale(k) {
 			if (k ~ /torque/ && k != "t_peak_torque") return abs(v["peak_torque"])
@@ -53,11 +60,14 @@ for scn in $scenarios; do
 				if (k == "steps" || k == "rhs_evals") continue
 				if (k == "energy_residual") { if (!(b + 0 <= 1e-8)) bad = bad " " k "=" b; continue }
 				if (a == "nan" || b == "nan" || a == "" || b == "") { if (a != b) bad = bad " " k "=" b "(ref " a ")"; continue }
+				if (k == "t_0_50" || k == "t_100m") { if (abs(a - b) > 1e-5) bad = bad " " k "=" b "(ref " a ")"; continue }
+				if (loose && k == "t_ramp_end") { if (abs(a - b) > 1e-6) bad = bad " " k "=" b "(ref " a ")"; continue }
 				if (k ~ /^t_/) { if (a + 0 != b + 0) bad = bad " " k "=" b "(ref " a ")"; continue }
 				d = abs(a - b)
 				if (k == "settle_time") { if (d > 1e-5) bad = bad " " k "=" b "(ref " a ")"; continue }
 				s = abs(a); if (scale(k) > s) s = scale(k)
 				tol = k == "osc_freq_hz" ? 1e-6 : 1e-7
+				if (loose) tol *= 10
 				e = s > 0 ? d / s : d
 				if (e > worst) { worst = e; wkey = k }
 				if (e > tol) bad = bad " " k "=" b "(ref " a ", " e ")"

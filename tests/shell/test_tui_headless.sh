@@ -287,7 +287,7 @@ expect_text "a bad init file is reported, not fatal" "$TMP/badinit" "init file i
 rm -f "$TMP/config/cvtbench/init.scn"
 
 tui --keys ':set c<Tab>' --dump "$TMP/tab"
-expect_text "Tab lists parameter completions" "$TMP/tab" "completions: cd crr ct"
+expect_text "Tab lists parameter completions" "$TMP/tab" "completions: c_q cd clutch crr ct"
 tui --keys ':set engi<Tab>o<Tab>' --dump "$TMP/tab2"
 check "Tab completes parameter and word" test "$(row 32 "$TMP/tab2")" = ":set engine off"
 tui --keys ':acc<Tab>' --dump "$TMP/tab3"

@@ -192,7 +192,8 @@ static void converges_with_tolerance(void **state)
 	size_t n;
 	const struct cvt_summary_key *keys = cvt_summary_keys(&n);
 	for (size_t k = 0; k < n; k++) {
-		if (keys[k].is_count || !strcmp(keys[k].name, "energy_residual"))
+		if (keys[k].is_count || !strcmp(keys[k].name, "energy_residual") ||
+		    (keys[k].mechanical && !a.mechanical))
 			continue;
 		double va = keys[k].get(&a), vb = keys[k].get(&b);
 		if (!(fabs(va - vb) <= 1e-6 * fabs(vb)))
