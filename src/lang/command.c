@@ -659,6 +659,9 @@ static int parse_channels(struct parse *ps)
 	const char *names[CVT_COMMAND_MAX_ARGS];
 	for (int k = 0; k < n; k++) {
 		names[k] = arg(ps, k);
+		/* chart Y... vs X: an X-Y chart */
+		if (k == n - 2 && k > 0 && !strcmp(names[k], "vs"))
+			continue;
 		if (cvt_channel_find(names[k]) < 0) {
 			const char *s = cvt_suggest(names[k], cvt_channel_names());
 			if (s)

@@ -290,8 +290,9 @@ void cvt_chart_y_range(const struct cvt_chart *c, int rows, double *lo, double *
 		if (!(h > l))
 			h = l + 1;
 	} else {
-		double t_lo, t_hi;
-		cvt_chart_t_range(c, &t_lo, &t_hi);
+		double t_lo = -INFINITY, t_hi = INFINITY; /* X-Y: every sample kept */
+		if (!c->xy)
+			cvt_chart_t_range(c, &t_lo, &t_hi);
 		data_range(c, t_lo, t_hi, &l, &h);
 		if (!(l <= h)) {
 			l = 0;
@@ -500,6 +501,182 @@ static void vertical(struct plot *p, double tv, double t_lo, double t_hi, int cu
 	}
 }
 
+/* ---- X-Y charts ---- */
+
+/* Range of column col (scaled) over the samples in [t_lo, t_hi]. */
+static void column_range(const struct cvt_series *s, size_t col, double scale, double t_lo,
+			 double t_hi, double *lo, double *hi)
+{
+	*lo = INFINITY;
+	*hi = -INFINITY;
+	if (!s || col >= s->ncol)
+		return;
+	size_t n = cvt_series_count(s);
+	for (size_t k = cvt_series_lower_bound(s, t_lo); k < n; k++) {
+		const double *row = cvt_series_row(s, k);
+		if (row[0] > t_hi)
+			break;
+		double v = row[col] * scale;
+		if (isfinite(v)) {
+			*lo = fmin(*lo, v);
+			*hi = fmax(*hi, v);
+		}
+	}
+}
+
+struct xaxis {
+	double lo, hi;
+	long DX;
+};
+
+static double dot_col(const struct xaxis *a, double v)
+{
+	return (v - a->lo) / (a->hi - a->lo) * (double)(a->DX - 1);
+}
+
+/* A dot for (xv, yv) when it lies in the plot. */
+static void xy_dot(struct plot *p, const struct xaxis *a, double xv, double yv, int line)
+{
+	long dx = lround(dot_col(a, xv)), dy = lround(dot_row(p, yv));
+	if (dx < 0 || dx > p->DX - 1 || dy < 0 || dy > p->DY - 1)
+		return;
+	set_dot(p, dx, dy, line);
+}
+
+/* A segment between two points, as dots a dot apart. */
+static void xy_segment(struct plot *p, const struct xaxis *a, double x0, double y0, double x1,
+		       double y1, int line)
+{
+	double ddx = fabs(dot_col(a, x1) - dot_col(a, x0)), ddy = fabs(dot_row(p, y1) - dot_row(p, y0));
+	long n = (long)ceil(fmax(ddx, ddy));
+	if (n > 4 * (p->DX + p->DY))
+		n = 4 * (p->DX + p->DY);
+	for (long k = 0; k <= n; k++) {
+		double u = n ? (double)k / (double)n : 0;
+		xy_dot(p, a, x0 + u * (x1 - x0), y0 + u * (y1 - y0), line);
+	}
+}
+
+static void render_xy(struct cvt_grid *g, int x, int y, int w, int h, const struct cvt_chart *c,
+		      int lw, struct ticks *tk, double lo, double hi, double step,
+		      struct cvt_chart_info *info)
+{
+	int ph = h - 2;
+	struct plot p = {
+		.g = g, .px = x + lw + 1, .py = y + 1, .pw = w - lw - 1, .ph = ph,
+		.sx = c->braille ? 2 : 1, .sy = c->braille ? 4 : 1,
+		.lo = lo, .hi = hi, .braille = c->braille, .styled = c->styled,
+	};
+	p.DX = (long)p.pw * p.sx;
+	p.DY = (long)p.ph * p.sy;
+	double t_lo = -INFINITY, t_hi = INFINITY; /* every sample kept */
+	struct xaxis a;
+	column_range(c->src, c->x.col, c->x.scale, t_lo, t_hi, &a.lo, &a.hi);
+	if (!(a.lo <= a.hi)) {
+		a.lo = 0;
+		a.hi = 1;
+	}
+	a.lo = fmin(a.lo, 0);
+	double xs = cvt_chart_nice_step(a.lo, a.hi, p.pw / 10 > 1 ? p.pw / 10 : 1);
+	a.lo = floor(a.lo / xs + 1e-9) * xs;
+	a.hi = ceil(a.hi / xs - 1e-9) * xs;
+	if (!(a.hi > a.lo))
+		a.hi = a.lo + xs;
+	a.DX = p.DX;
+
+	uint32_t vbar = c->braille ? 0x2502 : '|', vtick = c->braille ? 0x2524 : '+';
+	for (int r = 0; r < ph; r++)
+		cvt_grid_put(g, x + lw, p.py + r, vbar, CVT_COLOR_AXIS, 0);
+	int last_row = -1, labelled = 0;
+	for (int k = tk->n - 1; k >= 0; k--) {
+		long dr = lround(dot_row(&p, tk->vals[k]));
+		if (dr < 0 || dr > p.DY - 1)
+			continue;
+		int row = (int)(dr / p.sy);
+		if (row == last_row)
+			continue;
+		last_row = row;
+		int len = (int)strlen(tk->labels[k]);
+		int lx = x + lw - len;
+		cvt_grid_text(g, lx < x ? x : lx, p.py + row, lw, tk->labels[k], CVT_COLOR_LABEL, 0);
+		cvt_grid_put(g, x + lw, p.py + row, vtick, CVT_COLOR_AXIS, 0);
+		labelled++;
+	}
+	/* x labels, the last with the unit */
+	int free_from = x;
+	for (long k = (long)ceil(a.lo / xs - 1e-9); (double)k * xs <= a.hi + 1e-9 * xs; k++) {
+		double xv = (double)k * xs;
+		char lab[48];
+		int len = cvt_chart_format_tick(xv, xs, lab, sizeof lab - 16);
+		if ((double)(k + 1) * xs > a.hi + 1e-9 * xs && c->x_unit)
+			len += snprintf(lab + len, sizeof lab - (size_t)len, " %s", c->x_unit);
+		int cx = p.px + (int)(lround(dot_col(&a, xv)) / p.sx);
+		int lx = cx - (len - 1) / 2;
+		if (lx + len > x + w)
+			lx = x + w - len;
+		if (lx < free_from)
+			continue;
+		cvt_grid_text(g, lx, y + h - 1, len, lab, CVT_COLOR_LABEL, 0);
+		free_from = lx + len + 1;
+	}
+	/* guides first: the data draws over them */
+	struct plot guide = p;
+	for (int k = 0; k < c->nguides && k < CVT_CHART_MAX_GUIDES; k++) {
+		const struct cvt_chart_guide *gd = &c->guides[k];
+		for (long dx = 0; dx < p.DX; dx += 2) {
+			double xv = a.lo + (double)dx / (double)(p.DX - 1) * (a.hi - a.lo);
+			double yv = gd->slope * xv + gd->offset;
+			long dy = lround(dot_row(&guide, yv));
+			if (dy < 0 || dy > p.DY - 1)
+				continue;
+			int cx = p.px + (int)(dx / p.sx), cy = p.py + (int)(dy / p.sy);
+			struct cvt_cell *cell = cvt_grid_cell(g, cx, cy);
+			if (cell && cell->ch == ' ')
+				cvt_grid_put(g, cx, cy, c->braille ? 0x00b7 : '.', CVT_COLOR_AXIS, CVT_ATTR_DIM);
+		}
+	}
+	long clipped = 0;
+	const struct cvt_series *s = c->src;
+	int nlines = c->nlines > CVT_CHART_MAX_LINES ? CVT_CHART_MAX_LINES : c->nlines;
+	for (int l = 0; s && l < nlines; l++) {
+		const struct cvt_chart_line *ln = &c->lines[l];
+		if (ln->col >= s->ncol || c->x.col >= s->ncol)
+			continue;
+		double px0 = NAN, py0 = NAN;
+		size_t n = cvt_series_count(s);
+		for (size_t k = cvt_series_lower_bound(s, t_lo); k < n; k++) {
+			const double *row = cvt_series_row(s, k);
+			if (row[0] > t_hi)
+				break;
+			double xv = row[c->x.col] * c->x.scale, yv = row[ln->col] * ln->scale;
+			if (!isfinite(xv) || !isfinite(yv)) {
+				px0 = py0 = NAN;
+				continue;
+			}
+			if (yv < lo || yv > hi)
+				clipped++;
+			if (isfinite(px0))
+				xy_segment(&p, &a, px0, py0, xv, yv, l);
+			else
+				xy_dot(&p, &a, xv, yv, l);
+			px0 = xv;
+			py0 = yv;
+		}
+	}
+	info->y_lo = lo;
+	info->y_hi = hi;
+	info->t_lo = a.lo;
+	info->t_hi = a.hi;
+	info->tick_step = step;
+	info->nticks = labelled;
+	info->plot_x = p.px;
+	info->plot_y = p.py;
+	info->plot_w = p.pw;
+	info->plot_h = p.ph;
+	info->points = p.points;
+	info->clipped = clipped;
+}
+
 void cvt_chart_render(struct cvt_grid *g, int x, int y, int w, int h,
 		      const struct cvt_chart *c, struct cvt_chart_info *info)
 {
@@ -566,6 +743,10 @@ void cvt_chart_render(struct cvt_grid *g, int x, int y, int w, int h,
 		lw = c->label_w;
 	if (lw > w / 3)
 		lw = w / 3;
+	if (c->xy) {
+		render_xy(g, x, y, w, h, c, lw, &tk, lo, hi, step, info);
+		return;
+	}
 	int nt = tk.n;
 	char (*labels)[24] = tk.labels;
 	double *tvals = tk.vals;

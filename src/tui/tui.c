@@ -328,26 +328,33 @@ static void default_layouts(struct cvt_tui *t)
 {
 #define CH(name) cvt_channel_find(name)
 	struct tui_chart_spec drive[] = {
-		{ "velocity v_kmh", 1, { CH("v_kmh") } },
-		{ "wheel torque T_s", 1, { CH("torque") } },
-		{ "pulley radii", 2, { CH("rp"), CH("rs") } },
+		{ "velocity v_kmh", 1, { CH("v_kmh") }, 0, 0 },
+		{ "wheel torque T_s", 1, { CH("torque") }, 0, 0 },
+		{ "pulley radii", 2, { CH("rp"), CH("rs") }, 0, 0 },
 	};
 	struct tui_chart_spec spring[] = {
-		{ "spring twist", 1, { CH("twist") } },
-		{ "speed ratio", 1, { CH("ratio") } },
-		{ "belt angle delta_deg", 1, { CH("delta_deg") } },
-		{ "primary speed n_p_rpm", 1, { CH("n_p_rpm") } },
+		{ "spring twist", 1, { CH("twist") }, 0, 0 },
+		{ "speed ratio", 1, { CH("ratio") }, 0, 0 },
+		{ "belt angle delta_deg", 1, { CH("delta_deg") }, 0, 0 },
+		{ "primary speed n_p_rpm", 1, { CH("n_p_rpm") }, 0, 0 },
 	};
 	struct tui_chart_spec power[] = {
-		{ "power", 2, { CH("power_e"), CH("power_wheel") } },
-		{ "road load T_ex", 1, { CH("torque_load") } },
-		{ "axial sheave speeds", 2, { CH("vax_p"), CH("vax_s") } },
+		{ "power", 2, { CH("power_e"), CH("power_wheel") }, 0, 0 },
+		{ "road load T_ex", 1, { CH("torque_load") }, 0, 0 },
+		{ "axial sheave speeds", 2, { CH("vax_p"), CH("vax_s") }, 0, 0 },
+	};
+	/* engine rpm against speed, with the ratio stops' lines and the clutch's
+	 * engagement: the picture tuners read a CVT change off */
+	struct tui_chart_spec shift[] = {
+		{ "shift curve n_p_rpm vs v_kmh", 1, { CH("n_p_rpm") }, CH("v_kmh"), 1 },
+		{ "speed ratio", 1, { CH("ratio") }, 0, 0 },
 	};
 #undef CH
 	t->nlayouts = 0;
 	add_layout(t, "drive line", 3, drive);
 	add_layout(t, "spring and ratio", 4, spring);
 	add_layout(t, "power and load", 3, power);
+	add_layout(t, "shift curve", 2, shift);
 	t->layout = 0;
 }
 
@@ -438,11 +445,30 @@ static int op_chart(void *ctx, int n, const char *const *names, struct cvt_error
 	if (n < 1 || n > TUI_MAX_CHARTS)
 		return cvt_error_set(err, "'chart' takes 1 to %d channels", TUI_MAX_CHARTS);
 	struct tui_chart_spec c[TUI_MAX_CHARTS];
-	for (int k = 0; k < n; k++) {
+	int vs = n >= 3 && !strcmp(names[n - 2], "vs");
+	if (vs) {
+		/* chart Y... vs X: one X-Y chart */
+		if (n - 2 > CVT_CHART_MAX_LINES)
+			return cvt_error_set(err, "'chart Y... vs X' takes 1 to %d channels before vs",
+					     CVT_CHART_MAX_LINES);
+		int xc = cvt_channel_find(names[n - 1]);
+		if (xc < 0)
+			return cvt_error_set(err, "unknown channel '%s'", names[n - 1]);
+		c[0] = (struct tui_chart_spec){ t->chans[xc].name, n - 2, { 0 }, xc, 0 };
+		for (int k = 0; k < n - 2; k++) {
+			int ch = cvt_channel_find(names[k]);
+			if (ch < 0)
+				return cvt_error_set(err, "unknown channel '%s'", names[k]);
+			c[0].ch[k] = ch;
+		}
+		c[0].title = t->chans[c[0].ch[0]].name;
+		n = 1;
+	}
+	for (int k = 0; !vs && k < n; k++) {
 		int ch = cvt_channel_find(names[k]);
 		if (ch < 0)
 			return cvt_error_set(err, "unknown channel '%s'", names[k]);
-		c[k] = (struct tui_chart_spec){ t->chans[ch].name, 1, { ch } };
+		c[k] = (struct tui_chart_spec){ t->chans[ch].name, 1, { ch }, 0, 0 };
 	}
 	int idx = -1;
 	for (int k = 0; k < t->nlayouts; k++)
@@ -463,8 +489,10 @@ static int op_chart(void *ctx, int n, const char *const *names, struct cvt_error
 	char list[512];
 	size_t used = 0;
 	list[0] = '\0';
-	for (int k = 0; k < n && used < sizeof list; k++)
-		used += (size_t)snprintf(list + used, sizeof list - used, "%s%s", k ? ", " : "", names[k]);
+	int nn = vs ? c[0].nlines + 2 : n;
+	for (int k = 0; k < nn && used < sizeof list; k++)
+		used += (size_t)snprintf(list + used, sizeof list - used, "%s%s", k && strcmp(names[k], "vs") &&
+					 (k < 1 || strcmp(names[k - 1], "vs")) ? ", " : k ? " " : "", names[k]);
 	tui_message(t, 0, "layout %d: %s", idx + 1, list);
 	return 0;
 }
@@ -610,6 +638,25 @@ static int copy_scenario(struct cvt_scenario *dst, const struct cvt_scenario *sr
  * or, with sc NULL, nothing more does (restart). Returns the number of
  * scenario events dropped by a restart, or -1 with err filled.
  */
+/* The throttle keys, where the engine has one (engine = curve, often set
+ * by the scenario's first commands): bound once the run has it. */
+static void throttle_keys(struct cvt_tui *t)
+{
+	static const struct {
+		const char *key, *command;
+	} throttle_bindings[] = {
+		{ "+", "set throttle +0.1" }, { "-", "set throttle -0.1" },
+		{ "0", "set throttle 0" },    { "9", "set throttle 1" },
+	};
+	if (!t->sim || cvt_sim_params(t->sim)->engine != CVT_ENGINE_CURVE)
+		return;
+	for (size_t k = 0; k < sizeof throttle_bindings / sizeof throttle_bindings[0]; k++) {
+		int key;
+		if (cvt_key_parse(throttle_bindings[k].key, &key, NULL) == 0 && !t->bind[key])
+			set_binding(t, key, throttle_bindings[k].command);
+	}
+}
+
 static long start_run(struct cvt_tui *t, const struct cvt_params *p, int replay, struct cvt_error *err)
 {
 	struct cvt_sim *sim;
@@ -625,6 +672,8 @@ static long start_run(struct cvt_tui *t, const struct cvt_params *p, int replay,
 	cvt_sim_free(t->sim);
 	t->sim = sim;
 	t->ex.sim = sim;
+	throttle_keys(t);
+
 	t->failed = 0;
 	cvt_series_clear(&t->hist);
 	clear_queue(t);
@@ -644,6 +693,7 @@ static long start_run(struct cvt_tui *t, const struct cvt_params *p, int replay,
 		struct cvt_error perr;
 		if (cvt_player_start(&t->player, &t->sc, t->sim, &t->ops, t, &perr))
 			tui_message(t, 1, "%s", perr.msg);
+		throttle_keys(t);
 	} else {
 		t->player.ex.sim = sim;
 		t->player.next = t->sc.n;
@@ -1477,6 +1527,7 @@ int tui_init(struct cvt_tui *t, const struct cvt_tui_options *o, int width, int 
 	t->ex = (struct cvt_exec){ .sim = t->sim, .ops = &t->ops, .ctx = t };
 	if (cvt_player_start(&t->player, &t->sc, t->sim, &t->ops, t, err))
 		tui_message(t, 1, "%s", err->msg);
+	throttle_keys(t);
 	t->dirty = 1;
 	return 0;
 }

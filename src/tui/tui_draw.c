@@ -153,10 +153,16 @@ static int status(struct cvt_tui *t)
 	const char *arrow = t->braille ? "\xe2\x86\x92" : "->";
 	struct flow f = { &t->grid, 1, 1 };
 	char v[96];
-	snprintf(v, sizeof v, "%.4g 1/s", p->rate);
-	item(&f, "rate", v);
-	snprintf(v, sizeof v, "%.3f %s %.3f", pt.ratio, arrow, cvt_sim_ratio_target(t->sim));
-	item(&f, "ratio", v);
+	if (p->ratio_law == CVT_LAW_FORCES) {
+		/* no rate, no target: the forces move the ratio */
+		snprintf(v, sizeof v, "%.3f (forces)", pt.ratio);
+		item(&f, "ratio", v);
+	} else {
+		snprintf(v, sizeof v, "%.4g 1/s", p->rate);
+		item(&f, "rate", v);
+		snprintf(v, sizeof v, "%.3f %s %.3f", pt.ratio, arrow, cvt_sim_ratio_target(t->sim));
+		item(&f, "ratio", v);
+	}
 	item(&f, "load", cvt_param_word(p, cvt_param_find("load")));
 	snprintf(v, sizeof v, "%g", p->ct);
 	item(&f, "ct", v);
@@ -169,7 +175,8 @@ static int status(struct cvt_tui *t)
 	size_t np;
 	const struct cvt_param_info *tab = cvt_param_table(&np);
 	for (size_t k = 0; k < np; k++) {
-		static const char *const shown[] = { "rate", "load", "ct", "kt", "eta", "engine", NULL };
+		static const char *const shown[] = { "rate", "load", "ct", "kt", "eta", "engine",
+						     "throttle", NULL };
 		const struct cvt_param_info *pi = &tab[k];
 		int always = 0;
 		for (int j = 0; shown[j]; j++)
@@ -195,12 +202,61 @@ static int status(struct cvt_tui *t)
 	item(&f, "T_s", v);
 	snprintf(v, sizeof v, "%.4f rad", ch[t->ch_twist].get(&pt));
 	item(&f, "twist", v);
+	/* the mechanical CVT's parts, where the run has them */
+	if (p->engine == CVT_ENGINE_CURVE) {
+		snprintf(v, sizeof v, "%.0f %%", 100 * p->throttle);
+		item(&f, "throttle", v);
+	}
+	if (p->clutch) {
+		static const char *const state[] = { "open", "slipping", "locked" };
+		snprintf(v, sizeof v, "%s %.1f/%.1f N*m", pt.clutch_state >= 0 && pt.clutch_state <= 2 ?
+			 state[pt.clutch_state] : "?", pt.T_2, pt.T_cc);
+		item(&f, "clutch", v);
+	}
+	if (pt.has_var) {
+		snprintf(v, sizeof v, "%.0f/%.0f N", pt.var.F_p, pt.var.F_p_target);
+		item(&f, "F_p/F_p*", v);
+		snprintf(v, sizeof v, "%.0f N", pt.var.F_s);
+		item(&f, "F_s", v);
+		snprintf(v, sizeof v, "%.2f%s", pt.var.belt_use, pt.var.belt_use > 1 ? " BELT SLIPS" : "");
+		int need = 9 + (int)strlen(v);
+		if (f.x > 1 && f.x + 3 + need > f.g->w) {
+			f.y++;
+			f.x = 1;
+		} else if (f.x > 1) {
+			f.x += 3;
+		}
+		f.x += cvt_grid_text(f.g, f.x, f.y, -1, "belt_use", CVT_COLOR_LABEL, 0) + 1;
+		/* a visible warning while the belt would slip */
+		f.x += cvt_grid_text(f.g, f.x, f.y, -1, v, pt.var.belt_use > 1 ? CVT_COLOR_ERROR : CVT_COLOR_VALUE,
+				     CVT_ATTR_BOLD | (pt.var.belt_use > 1 ? CVT_ATTR_REVERSE : 0));
+	}
 	if (t->cursor)
 		readout(t, &f);
 	return f.y + 1;
 }
 
 /* ---- charts ---- */
+
+/*
+ * The shift curve's guides, in its units (engine rpm against km/h): the
+ * engine speed at the low and the high ratio for a vehicle speed,
+ * n = v / (3.6 rw) * final_drive / i * 60 / (2 pi), and with a clutch the
+ * engine speed of its engagement at the low ratio.
+ */
+static void shift_guides(const struct cvt_params *p, struct cvt_chart *c)
+{
+	double per_kmh = p->final_drive / (3.6 * p->rw) * 60 / (2 * 3.14159265358979323846);
+	c->guides[0] = (struct cvt_chart_guide){ per_kmh / p->ratio_min, 0 };
+	c->guides[1] = (struct cvt_chart_guide){ per_kmh / p->ratio_max, 0 };
+	c->nguides = 2;
+	if (p->clutch) {
+		struct cvt_clutch_spec cl;
+		cvt_params_clutch_spec(p, &cl);
+		c->guides[c->nguides++] = (struct cvt_chart_guide){
+			0, cvt_clutch_engage_speed(&cl) / p->ratio_min * 60 / (2 * 3.14159265358979323846) };
+	}
+}
 
 static void charts(struct cvt_tui *t, int y0, int area_h)
 {
@@ -241,6 +297,16 @@ static void charts(struct cvt_tui *t, int y0, int area_h)
 		for (int j = 0; j < s->nlines; j++) {
 			const struct cvt_channel_info *ci = &t->chans[s->ch[j]];
 			chart.lines[j] = (struct cvt_chart_line){ ci->name, (size_t)s->ch[j], ci->display_scale };
+		}
+		if (s->x_ch > 0) {
+			const struct cvt_channel_info *xi = &t->chans[s->x_ch];
+			chart.xy = 1;
+			chart.x = (struct cvt_chart_line){ xi->name, (size_t)s->x_ch, xi->display_scale };
+			chart.x_unit = strcmp(xi->display_unit, "-") ? xi->display_unit : NULL;
+			chart.has_cursor = 0;
+			chart.nmarks = 0;
+			if (s->shift_guides)
+				shift_guides(cvt_sim_params(t->sim), &chart);
 		}
 		if (t->fixed) {
 			/* sticky: the range grows to hold what was seen, never shrinks */

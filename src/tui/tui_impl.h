@@ -46,6 +46,8 @@ struct tui_chart_spec {
 	const char *title;
 	int nlines;
 	int ch[CVT_CHART_MAX_LINES];    /* channel indices */
+	int x_ch;                       /* X-Y chart against this channel (0: time) */
+	int shift_guides;               /* the shift curve's ratio lines and engagement */
 };
 
 struct tui_layout {

@@ -105,8 +105,30 @@ tui --keys 'cc<Wait:1>' --dump "$TMP/l3"
 for title in "power (kW)" "road load T_ex (N*m)" "axial sheave speeds (mm/s)"; do
 	expect_text "layout 3 shows '$title'" "$TMP/l3" "$title"
 done
-tui --keys 'ccc<Wait:1>' --dump "$TMP/l4"
+tui --keys 'cccc<Wait:1>' --dump "$TMP/l4"
 expect_text "c cycles back to the first layout" "$TMP/l4" "pulley radii (mm)"
+
+# ---- the mechanical CVT (issue 11): shift curve, throttle, clutch, belt ----
+scooter=scenarios/vehicles/scooter-125.scn
+for size in 100x32 140x45; do
+	tui --size "$size" "$scooter" --keys '<Wait:20>ccc' --dump "$TMP/shift-$size"
+	golden "tui-shift-$size.txt" "$TMP/shift-$size"
+done
+expect_text "layout 4 is the shift curve" "$TMP/shift-100x32" "shift curve n_p_rpm vs v_kmh (rpm)"
+expect_text "the shift curve's x axis is the speed" "$TMP/shift-100x32" "km/h"
+tui "$scooter" --keys '<Wait:3>' --dump "$TMP/sc"
+expect_text "status: throttle readout" "$TMP/sc" "throttle 100 %"
+expect_text "status: the clutch's state and torques" "$TMP/sc" "clutch locked"
+expect_text "status: the forces" "$TMP/sc" "F_p/F_p*"
+tui "$scooter" --keys '<Wait:1>--<Wait:1>' --dump "$TMP/thr"
+expect_text "- lowers the throttle" "$TMP/thr" "throttle 80 %"
+tui "$scooter" --keys '<Wait:1><Up>' --dump "$TMP/up"
+expect_text "rate keys are refused in the forces law, with the reason" "$TMP/up" "does not apply with ratio_law = forces"
+tui "$scooter" --keys '<Wait:1>:set mu_belt 0.05<Enter><Wait:1>' --dump "$TMP/belt"
+expect_text "belt_use > 1 shows a warning" "$TMP/belt" "BELT SLIPS"
+tui --keys '<Wait:2>:chart n_p_rpm vs v_kmh<Enter><Wait:1>' --dump "$TMP/xy"
+expect_text "chart Y vs X draws an X-Y chart" "$TMP/xy" "km/h"
+expect_text "chart Y vs X says what it shows" "$TMP/xy" "n_p_rpm vs v_kmh"
 tui --keys ':chart twist power_wheel<Enter><Wait:1>' --dump "$TMP/chart"
 expect_text "chart CHANNEL... shows those channels" "$TMP/chart" "power_wheel (kW)"
 expect_text "chart CHANNEL... first chart" "$TMP/chart" "twist (rad)"

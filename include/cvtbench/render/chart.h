@@ -112,6 +112,14 @@ struct cvt_chart_line {
 	double scale;         /* plotted value = stored value * scale */
 };
 
+/* A straight guide line y = slope x + offset of an X-Y chart (drawn dimmed
+ * where the plot is empty): the shift curve's ratio lines and engagement. */
+struct cvt_chart_guide {
+	double slope, offset;
+};
+
+#define CVT_CHART_MAX_GUIDES 4
+
 struct cvt_chart {
 	const char *title;
 	const char *unit;     /* shown as "(unit)" after the title; NULL: none */
@@ -135,6 +143,14 @@ struct cvt_chart {
 	double cursor_t;      /* time of the cursor line, NAN: none (0 is a time:
 				 set NAN explicitly) */
 	int has_cursor;       /* cursor_t is meant (a zeroed chart has none) */
+	/* X-Y chart: the lines against column x.col (x.scale, x.name labels the
+	 * axis with x_unit) instead of time, over the samples of the window;
+	 * with guide lines. Marks and cursor do not apply. */
+	int xy;
+	struct cvt_chart_line x;
+	const char *x_unit;
+	struct cvt_chart_guide guides[CVT_CHART_MAX_GUIDES];
+	int nguides;
 };
 
 /* What the renderer used (tests and the TUI's sticky fixed scale read it). */
