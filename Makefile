@@ -163,6 +163,7 @@ FIG_DATA = $(BUILD)/figure-data
 FIG_RATES = $(sort $(wildcard scenarios/ratio-rates/*.scn))
 FIG_LOADS = scenarios/loads/smooth.scn scenarios/loads/rough.scn scenarios/loads/irregular.scn
 FIG_PLOT = $(BIN) plot
+FIG_SCOOTER = scenarios/vehicles/scooter-125.scn
 .PHONY: figures
 figures: all
 	@mkdir -p $(FIG_DIR) $(FIG_DATA)
@@ -188,6 +189,17 @@ figures: all
 	$(BIN) spectrum scenarios/accel-decel.scn --channel twist > $(FIG_DATA)/acceleration-deceleration.csv
 	$(FIG_PLOT) $(FIG_DATA)/acceleration.csv $(FIG_DATA)/acceleration-deceleration.csv \
 		--channel amplitude --vs freq_hz --xrange 0:6 --title 'Twist spectrum, amplitude in rad (Hann window)' -o $(FIG_DIR)/twist-spectrum.png
+	for m in 8 10 13; do \
+		$(BIN) run $(FIG_SCOOTER) --set m_roller=$$m --csv $(FIG_DATA)/rollers-$${m}g.csv --every 0.01 \
+			> /dev/null || exit 1; \
+	done
+	$(FIG_PLOT) $(FIG_DATA)/rollers-8g.csv $(FIG_DATA)/rollers-10g.csv $(FIG_DATA)/rollers-13g.csv \
+		--channel n_p_rpm --vs v_kmh --title 'Shift curve of the 125 cc scooter, three roller masses' -o $(FIG_DIR)/shift-curve-rollers.png
+	$(BIN) sweep $(FIG_SCOOTER) --vary m_roller=7:15:0.5 --metric t_0_50,shift_rpm_mean > $(FIG_DATA)/rollers.csv
+	$(FIG_PLOT) $(FIG_DATA)/rollers.csv --channel t_0_50 --vs m_roller \
+		--title '0-50 km/h time against roller mass (125 cc scooter)' -o $(FIG_DIR)/t-0-50-vs-roller.png
+	$(FIG_PLOT) $(FIG_DATA)/rollers.csv --channel shift_rpm_mean --vs m_roller \
+		--title 'Mean shift rpm against roller mass (125 cc scooter)' -o $(FIG_DIR)/shift-rpm-vs-roller.png
 
 # ---- install, shell completion, Debian package (issue 14) ----
 # The install prefix's scenario folder is compiled into the search path

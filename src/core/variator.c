@@ -31,17 +31,22 @@ int cvt_variator_init(struct cvt_variator *v, const struct cvt_variator_spec *s,
 	v->rp_min = lo.rp;
 	v->rs_max = lo.rs;
 	v->k_ramp = (s->phi_1 - s->phi_0) / s->ramp_travel;
+	v->tan_alpha = tan(s->alpha);
+	v->cos_alpha = cos(s->alpha);
+	v->tan_cam = tan(s->theta_cam);
+	v->tan_phi_0 = tan(s->phi_0);
+	v->tan_phi_1 = tan(s->phi_1);
 	return 0;
 }
 
 double cvt_variator_xp(const struct cvt_variator *v, double rp)
 {
-	return 2 * tan(v->s.alpha) * (rp - v->rp_min);
+	return 2 * v->tan_alpha * (rp - v->rp_min);
 }
 
 double cvt_variator_xs(const struct cvt_variator *v, double rs)
 {
-	return 2 * tan(v->s.alpha) * (v->rs_max - rs);
+	return 2 * v->tan_alpha * (v->rs_max - rs);
 }
 
 double cvt_ramp_angle(const struct cvt_variator *v, double x)
@@ -54,12 +59,12 @@ double cvt_ramp_angle(const struct cvt_variator *v, double x)
  * x cot phi_0 - x^2 k / (2 sin^2 phi_0) + ... is what log1p keeps accurate). */
 static double ramp_rise(const struct cvt_variator *v, double x)
 {
-	double k = v->k_ramp, phi0 = v->s.phi_0;
+	double k = v->k_ramp;
 	if (k == 0)
-		return x / tan(phi0);
+		return x / v->tan_phi_0;
 	/* sin(phi0 + k x)/sin(phi0) - 1 = cos(kx) - 1 + sin(kx) cot(phi0) */
 	double kx = k * x;
-	double rel = -2 * sin(kx / 2) * sin(kx / 2) + sin(kx) / tan(phi0);
+	double rel = -2 * sin(kx / 2) * sin(kx / 2) + sin(kx) / v->tan_phi_0;
 	return log1p(rel) / k;
 }
 
@@ -67,9 +72,9 @@ double cvt_ramp_radius(const struct cvt_variator *v, double x)
 {
 	double xmax = v->s.ramp_travel, r0 = v->s.r_roller0;
 	if (x < 0)
-		return r0 + x / tan(v->s.phi_0);
+		return r0 + x / v->tan_phi_0;
 	if (x > xmax)
-		return r0 + ramp_rise(v, xmax) + (x - xmax) / tan(v->s.phi_1);
+		return r0 + ramp_rise(v, xmax) + (x - xmax) / v->tan_phi_1;
 	return r0 + ramp_rise(v, x);
 }
 
@@ -93,13 +98,13 @@ double cvt_primary_force(const struct cvt_variator *v, double w_f, double x_p)
 double cvt_secondary_force(const struct cvt_variator *v, double x_s, double T_2)
 {
 	double cam = v->s.kappa == 0 ? 0 :
-		v->s.kappa * fmax(T_2, 0) / (v->s.r_cam * tan(v->s.theta_cam));
+		v->s.kappa * fmax(T_2, 0) / (v->s.r_cam * v->tan_cam);
 	return v->s.F_s0 + v->s.k_s * x_s + cam;
 }
 
 double cvt_belt_capacity(const struct cvt_variator *v, double F, double r)
 {
-	return 2 * v->s.mu_belt * F * r / cos(v->s.alpha);
+	return 2 * v->s.mu_belt * F * r / v->cos_alpha;
 }
 
 int cvt_variator_eval(const struct cvt_variator *v, double i, double w_f, double T_2,
@@ -112,8 +117,11 @@ int cvt_variator_eval(const struct cvt_variator *v, double i, double w_f, double
 	st->x_s = cvt_variator_xs(v, st->g.rs);
 	st->phi = cvt_ramp_angle(v, st->x_p);
 	st->r_roller = cvt_ramp_radius(v, st->x_p);
-	st->F_p = cvt_primary_force(v, w_f, st->x_p);
-	double lever = v->s.n_rollers * w_f * w_f * st->r_roller / tan(st->phi);
+	double tan_phi = tan(st->phi);
+	/* F_p of cvt_primary_force, with the ramp evaluated once */
+	st->F_p = v->s.n_rollers * v->s.m_roller * w_f * w_f * (st->r_roller / tan_phi) -
+		  (v->s.F_p0 + v->s.k_p * st->x_p);
+	double lever = v->s.n_rollers * w_f * w_f * st->r_roller / tan_phi;
 	cvt_variator_retorque(v, st, T_2, T_p, forces_law);
 	st->m_roller_eq = lever > 0 ? (st->F_p_target + primary_spring(v, st->x_p)) / lever : 0;
 	return 0;

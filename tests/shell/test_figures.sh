@@ -13,7 +13,8 @@ check "make figures succeeds" test $st -eq 0
 [ $st -eq 0 ] || sed 's/^/#   /' "$TMP/err" | tail -5
 
 for f in ratio delta-vs-ratio radii radius-rates axial-speeds primary-rpm velocity torque \
-	peak-twist-vs-rate twist road-load wheel-torque-loads accel-decel-velocity twist-spectrum; do
+	peak-twist-vs-rate twist road-load wheel-torque-loads accel-decel-velocity twist-spectrum \
+	shift-curve-rollers t-0-50-vs-roller shift-rpm-vs-roller; do
 	p="$TMP/fig/$f.png"
 	if [ -f "$p" ] && [ "$(od -An -tx1 -N8 "$p" | tr -d ' \n')" = 89504e470d0a1a0a ] &&
 		[ "$(wc -c < "$p")" -gt 10000 ]; then
@@ -22,7 +23,10 @@ for f in ratio delta-vs-ratio radii radius-rates axial-speeds primary-rpm veloci
 		not_ok "figure $f.png missing, not a PNG or too small"
 	fi
 done
-check "exactly the 14 figures" test "$(ls "$TMP/fig" | wc -l)" -eq 14
+check "exactly the 17 figures" test "$(ls "$TMP/fig" | wc -l)" -eq 17
 # the damping sweep behind peak-twist-vs-rate: 45 rates for each damping
 check "peak-twist sweep data: 45 rates per damping" \
 	test "$(cat "$build"/figure-data/ct-*.csv | grep -vc '^ct,')" -eq 180
+# the roller sweep behind the scooter's figures: 17 masses, 0-50 slower with heavier rollers
+check "roller sweep: 17 masses, t_0_50 rises from 8 to 14 g" awk -F, '
+	NR > 1 { m[$1] = $2; n++ } END { exit !(n == 17 && m[14] > m[8]) }' "$build/figure-data/rollers.csv"

@@ -55,6 +55,8 @@ struct cvt_variator {
 	struct cvt_variator_spec s;
 	double rp_min, rs_max;       /* m, radii at ratio_min */
 	double k_ramp;               /* rad/m */
+	/* the constant angles' functions, once (the right-hand side's hot path) */
+	double tan_alpha, cos_alpha, tan_cam, tan_phi_0, tan_phi_1;
 };
 
 /*
