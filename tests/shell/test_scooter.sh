@@ -55,3 +55,11 @@ check "engine_curve without engine curve says so" grep -q "set engine curve" "$T
 { grep -v '^end' "$preset"; echo "at 1 accelerate"; echo "end 2"; } >"$TMP/acc.scn"
 $CVTBENCH run "$TMP/acc.scn" >/dev/null 2>"$TMP/err3"
 check "accelerate is refused in the forces law" grep -q "does not apply with ratio_law = forces" "$TMP/err3"
+
+# save writes everything back (the engine curve too): the saved run replays bit for bit
+LC_ALL=C.UTF-8 XDG_STATE_HOME="$TMP/state" XDG_CONFIG_HOME="$TMP/config" $CVTBENCH tui --headless "$preset" \
+	--keys "<Wait:2>-<Wait:1>:save $TMP/saved.scn<Enter>:csv $TMP/live.csv<Enter>" --dump /dev/null
+check "the saved scenario holds the engine curve" grep -q '^engine_curve 1500:6 2500:7.2' "$TMP/saved.scn"
+$CVTBENCH run "$TMP/saved.scn" --csv "$TMP/replay.csv" --every 0.01 >/dev/null
+head -n "$(wc -l <"$TMP/live.csv")" "$TMP/replay.csv" >"$TMP/replay-head.csv"
+expect_same "the saved launch (throttle changed live) replays bit for bit" "$TMP/live.csv" "$TMP/replay-head.csv"
