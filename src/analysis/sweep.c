@@ -541,6 +541,14 @@ int cvt_case_run(const struct cvt_case *c, const char *const *overrides, size_t 
 		return 2;
 	}
 	cvt_diags_free(&d);
+	for (size_t k = 0; p.ratio_law == CVT_LAW_FORCES && k < n; k++)
+		if (!strncmp(overrides[k], "rate=", 5)) {
+			cvt_error_set(err, "rate does not apply with ratio_law = forces: the rollers, the contra "
+				      "spring and the torque cam set the ratio (vary the throttle instead)");
+			if (s)
+				cvt_summary_release(s);
+			return 2;
+		}
 	struct cvt_sim *sim;
 	if (cvt_sim_create(&sim, &p, err)) {
 		if (s)

@@ -171,9 +171,9 @@ static void answers_say_old_and_new(void **state)
 	tui_run_line(&t, "layout 2");
 	assert_string_equal(t.message, "layout 2: spring and ratio");
 	tui_run_line(&t, "layout 99");
-	assert_string_equal(t.message, "there is no layout 99 (layouts 1 to 3)");
+	assert_string_equal(t.message, "there is no layout 99 (layouts 1 to 4)");
 	tui_run_line(&t, "layout -1");
-	assert_string_equal(t.message, "there is no layout -1 (layouts 1 to 3)");
+	assert_string_equal(t.message, "there is no layout -1 (layouts 1 to 4)");
 	tui_run_line(&t, "window 60");
 	assert_string_equal(t.message, "window 20 -> 60 s");
 	/* the scenario event at 0.5 s is logged with its time and source */
