@@ -64,8 +64,11 @@
  * the trial roots, so the step ends at the root with the accuracy of a
  * step ending there (oscillator: event times within 1e-9 s of the exact
  * crossings at rtol 1e-9). The integrator then resets ERKStep to that
- * point (ERKStepReset keeps the step size and the counters). Screening
- * costs 710 rhs and 2.2M instructions on the default case (two events).
+ * point (ERKStepReset keeps the step size and the counters). A cubic
+ * Hermite prescreen (needs_screening) skips the interior points on steps
+ * where no event can turn back: on the default case (two events) the
+ * screening cost 710 rhs and 2.2M instructions without it, 11 steps of
+ * 231 are screened with it (9.04M -> 6.96M instructions for the run).
  *
  * BDF: CVODE BDF with Newton iteration on a dense difference-quotient
  * Jacobian, its own root finding, and the Taylor form of its Nordsieck
@@ -137,6 +140,11 @@ struct cvt_integrator {
 	double *t_found;         /* each crossing's time in the step, */
 	double *g_ahead, *g_behind; /* either side of a point (a slope), */
 	double *br_a, *br_ga, *br_b, *br_gb; /* and each crossing's bracket */
+	double *slope_end;       /* ERK: g_k'(t) at the last step's end (slope_t), */
+	double *slope_start;     /* at its start, */
+	double *g3_prev;         /* and the previous step's Hermite g_k''' (prescreen) */
+	double slope_t, h_hist;  /* where slope_end is valid; the previous step's length */
+	int slope_ok, hist_ok;
 
 	double t_prev, t;        /* the last step [t_prev, t] */
 	double *y_prev, *y;      /* states there */
@@ -145,9 +153,10 @@ struct cvt_integrator {
 	double tstop_set;        /* the stop time the solver holds (NAN: none) */
 	int resync;              /* ERK: ERKStep's own state is not (t, y) */
 
-	double *stage[NS_DENSE]; /* ERK: the last step's stages, when dense_ok */
+	double *stage[NS_DENSE]; /* ERK: the last step's stages, when dense_ok: stage_own's or */
+	double *stage_own[NS_DENSE]; /* (1..12, stages_ok) ERKStep's own vectors (take_stages) */
 	double *dense;           /* ERK: coefficients of the continuous extension, [component][7] */
-	double *ring[RING];      /* ERK: the derivatives of ERKStep's last evaluations, */
+	double *ring[RING];      /* ERK: where ERKStep's last evaluations wrote their derivatives, */
 	double ring_t[RING];     /* their times, */
 	int ring_pos;            /* and where the next one goes */
 	int stages_ok;           /* stage[1..12] hold the last step's stages (from the ring) */
@@ -255,19 +264,28 @@ static int solver_failed(struct cvt_integrator *it, int flag, double t, struct c
 
 /* ------------------------------------------------------------ callbacks */
 
+/* ERKStep's right-hand side: its vectors are erk_nvector.h's */
 static int erk_rhs(sunrealtype t, N_Vector yv, N_Vector dyv, void *user)
 {
 	struct cvt_integrator *it = user;
-	double *dy = N_VGetArrayPointer(dyv);
-	int bad = it->rhs(t, N_VGetArrayPointer(yv), dy, it->user);
+	double *dy = cvt_nvector_data(dyv);
+	int bad = it->rhs(t, cvt_nvector_data(yv), dy, it->user);
 	if (bad)
 		it->rhs_fail_t = t;
-	if (it->method == CVT_METHOD_ERK8) {
-		/* kept for the continuous extension: see take_stages */
-		memcpy(it->ring[it->ring_pos], dy, (size_t)it->n * sizeof *dy);
-		it->ring_t[it->ring_pos] = t;
-		it->ring_pos = (it->ring_pos + 1) % RING;
-	}
+	/* kept for the continuous extension: see take_stages */
+	it->ring[it->ring_pos] = dy;
+	it->ring_t[it->ring_pos] = t;
+	it->ring_pos = (it->ring_pos + 1) % RING;
+	return bad;
+}
+
+/* CVODE's: serial vectors */
+static int bdf_rhs(sunrealtype t, N_Vector yv, N_Vector dyv, void *user)
+{
+	struct cvt_integrator *it = user;
+	int bad = it->rhs(t, N_VGetArrayPointer(yv), N_VGetArrayPointer(dyv), it->user);
+	if (bad)
+		it->rhs_fail_t = t;
 	return bad;
 }
 
@@ -332,7 +350,7 @@ int cvt_integrator_create(struct cvt_integrator **out, int n, cvt_rhs_fn rhs, vo
 		return cvt_error_set(err, "solver failed: cannot create a SUNDIALS context");
 	}
 	/* one block for every per-component array */
-	size_t blocks = 6 + NS_DENSE + 7 + RING + NS + 2 + (size_t)(TAYLOR_MAX + 1) + NS_DENSE +
+	size_t blocks = 6 + NS_DENSE + 7 + NS + 2 + (size_t)(TAYLOR_MAX + 1) + NS_DENSE +
 			(MAX_SUB + 1) + 7 * MAX_SUB + CVT_DOP853_DENSE_ROWS;
 	double *mem = alloc_doubles(blocks * (size_t)n);
 	it->yv = N_VNew_Serial(n, it->sunctx);
@@ -351,10 +369,8 @@ int cvt_integrator_create(struct cvt_integrator **out, int n, cvt_rhs_fn rhs, vo
 	it->f = p, p += n;
 	it->ywork = p, p += n;
 	for (int k = 0; k < NS_DENSE; k++)
-		it->stage[k] = p, p += n;
+		it->stage[k] = it->stage_own[k] = p, p += n;
 	it->dense = p, p += 7 * n;
-	for (int k = 0; k < RING; k++)
-		it->ring[k] = p, p += n;
 	for (int k = 0; k < NS; k++)
 		it->restage[k] = p, p += n;
 	it->ywork2 = p, p += n;
@@ -479,7 +495,7 @@ static int start_bdf(struct cvt_integrator *it, double t0, struct cvt_error *err
 		if (!it->cvode)
 			return cvt_error_set(err, "solver failed: out of memory");
 		CHECK(it, CVodeSetErrHandlerFn(it->cvode, error_handler, it), err);
-		CHECK(it, CVodeInit(it->cvode, erk_rhs, t0, it->yv), err);
+		CHECK(it, CVodeInit(it->cvode, bdf_rhs, t0, it->yv), err);
 		CHECK(it, CVodeSetUserData(it->cvode, it), err);
 		it->jac = SUNDenseMatrix(it->n, it->n, it->sunctx);
 		it->ls = it->jac ? SUNLinSol_Dense(it->yv, it->jac, it->sunctx) : NULL;
@@ -525,10 +541,11 @@ int cvt_integrator_start(struct cvt_integrator *it, enum cvt_method method, doub
 		int *nr = realloc(it->ref, (size_t)nroots * sizeof *nr);
 		if (nr)
 			it->ref = nr;
-		double *ng = realloc(it->g, 9 * (size_t)nroots * sizeof *ng);
+		double *ng = realloc(it->g, 12 * (size_t)nroots * sizeof *ng);
 		if (ng) {
 			double **slots[] = { &it->g, &it->g2, &it->t_found, &it->g_ahead, &it->g_behind,
-					     &it->br_a, &it->br_ga, &it->br_b, &it->br_gb };
+					     &it->br_a, &it->br_ga, &it->br_b, &it->br_gb, &it->slope_end,
+					     &it->slope_start, &it->g3_prev };
 			for (size_t k = 0; k < sizeof slots / sizeof slots[0]; k++)
 				*slots[k] = ng + k * (size_t)nroots;
 		}
@@ -569,6 +586,7 @@ int cvt_integrator_start(struct cvt_integrator *it, enum cvt_method method, doub
 	it->taylor_ok = 0;
 	it->tstop_set = NAN;
 	it->resync = 0;
+	it->slope_ok = it->hist_ok = 0;
 	it->deferred = 0;
 	it->solver_msg[0] = '\0';
 	it->started = 1;
@@ -644,24 +662,26 @@ static void stages_from(struct cvt_integrator *it, double t0, const double *y0, 
 
 /*
  * ERKStep evaluates stages 1..12 of a step in order, the accepted attempt's
- * last, so the ring's last 12 entries are the step's stages if their times
- * are t_prev + c_s h; then the continuous extension costs only its three
- * own stages. Anything else (a future ERKStep that orders its work
- * differently) finds the times wrong and the stages are computed again.
+ * last, each into its own vector F[s], which it leaves alone until its
+ * next step; so the ring's last 12 entries are the step's stages if their
+ * times are t_prev + c_s h, and stage[1..12] point at them (no copy):
+ * then the continuous extension costs only its three own stages. Anything
+ * else (a future ERKStep that orders its work differently) finds the times
+ * wrong and the stages are computed again into stage_own.
  */
 static void take_stages(struct cvt_integrator *it, double h)
 {
 	double tol = 1e-13 * (fabs(it->t_prev) + fabs(h));
 	it->stages_ok = 0;
+	for (int s = 1; s <= NS; s++)
+		it->stage[s] = it->stage_own[s];
 	for (int s = NS; s >= 1; s--) {
 		int idx = ((it->ring_pos - 1 - (NS - s)) % RING + RING) % RING;
 		if (!(fabs(it->ring_t[idx] - (it->t_prev + cvt_dop853_c[s] * h)) <= tol))
 			return;
 	}
-	for (int s = 1; s <= NS; s++) {
-		int idx = ((it->ring_pos - 1 - (NS - s)) % RING + RING) % RING;
-		memcpy(it->stage[s], it->ring[idx], (size_t)it->n * sizeof(double));
-	}
+	for (int s = 1; s <= NS; s++)
+		it->stage[s] = it->ring[((it->ring_pos - 1 - (NS - s)) % RING + RING) % RING];
 	/* stage 12 is f at the new solution */
 	memcpy(it->f, it->stage[NS], (size_t)it->n * sizeof(double));
 	it->f_ok = 1;
@@ -729,6 +749,8 @@ static void dense_eval(struct cvt_integrator *it, double t, double *y, int ncomp
 		double **k = it->stage;
 		memcpy(k[0], f_start(it), (size_t)it->n * sizeof **k);
 		if (!it->stages_ok) {
+			for (int s = 1; s <= NS; s++)
+				k[s] = it->stage_own[s];
 			stages_from(it, it->t_prev, it->y_prev, h, k, NULL);
 			memcpy(k[NS], f_end(it), (size_t)it->n * sizeof **k);
 		}
@@ -853,6 +875,117 @@ static void refined_eval(struct cvt_integrator *it, double t, double *y, int nco
 	dense_poly(it->sub_dense[j], it->sub_y0[j], (t - t0) / (t1 - t0), y, ncomp);
 }
 
+/* g'(t) along the solution through (t, y) with y' = f, by a central
+ * difference over +-delta (the event functions are cheap next to f). */
+static int event_slopes(struct cvt_integrator *it, double t, const double *y, const double *f,
+			double delta, double *slope)
+{
+	double *z = it->ywork;
+	for (int m = 0; m < it->n; m++)
+		z[m] = y[m] + delta * f[m];
+	if (it->roots(t + delta, z, it->g_ahead, it->user) < 0)
+		return -1;
+	for (int m = 0; m < it->n; m++)
+		z[m] = y[m] - delta * f[m];
+	if (it->roots(t - delta, z, it->g_behind, it->user) < 0)
+		return -1;
+	for (int k = 0; k < it->nroots; k++)
+		slope[k] = (it->g_ahead[k] - it->g_behind[k]) / (2 * delta);
+	return 0;
+}
+
+void cvt_hermite_cubic(double g0, double d0, double g1, double d1, double c[4], double *lo,
+		       double *hi)
+{
+	c[0] = g0;
+	c[1] = d0;
+	c[2] = 3 * (g1 - g0) - 2 * d0 - d1;
+	c[3] = 2 * (g0 - g1) + d0 + d1;
+	*lo = fmin(g0, g1);
+	*hi = fmax(g0, g1);
+	/* p'(x) = c1 + 2 c2 x + 3 c3 x^2: its roots inside (0, 1) */
+	double qa = 3 * c[3], qb = 2 * c[2], qc = c[1];
+	double xs[2];
+	int nx = 0;
+	if (qa != 0) {
+		double disc = qb * qb - 4 * qa * qc;
+		if (disc >= 0) {
+			double r = sqrt(disc);
+			xs[nx++] = (-qb - r) / (2 * qa);
+			xs[nx++] = (-qb + r) / (2 * qa);
+		}
+	} else if (qb != 0) {
+		xs[nx++] = -qc / qb;
+	}
+	for (int k = 0; k < nx; k++) {
+		if (xs[k] > 0 && xs[k] < 1) {
+			double x = xs[k], v = ((c[3] * x + c[2]) * x + c[1]) * x + c[0];
+			*hi = fmax(*hi, v);
+			*lo = fmin(*lo, v);
+		}
+	}
+}
+
+/*
+ * Whether the last step needs the screening points: a watched event may
+ * have crossed inside it. Where every watched event keeps its sign at
+ * both ends and the cubic Hermite through the events' values and slopes
+ * at the ends stays farther from zero than PRESCREEN_MARGIN of its
+ * variation over the step and PRESCREEN_SAFETY times its error estimated
+ * from the change of its third derivative since the last step, no event
+ * can turn back inside the step and the continuous extension is not
+ * needed. g at the step's start is in it->g2, at its end in it->g. The
+ * slopes cost four evaluations of the event functions a step, none of f
+ * (f at both ends are ERKStep's stages); the first step of a segment,
+ * without a history, is always screened.
+ */
+#define PRESCREEN_MARGIN 0.25
+#define PRESCREEN_SAFETY 8.0
+static int needs_screening(struct cvt_integrator *it)
+{
+	double h = it->t - it->t_prev;
+	if (!(h > 0))
+		return 1;
+	double delta = 1e-4 * h;
+	int nr = it->nroots;
+	if (!(it->slope_ok && it->slope_t == it->t_prev)) {
+		if (event_slopes(it, it->t_prev, it->y_prev, f_start(it), delta, it->slope_start))
+			return 1;
+	} else {
+		memcpy(it->slope_start, it->slope_end, (size_t)nr * sizeof *it->slope_start);
+	}
+	it->slope_ok = 0;
+	if (event_slopes(it, it->t, it->y, f_end(it), delta, it->slope_end))
+		return 1;
+	it->slope_ok = 1;
+	it->slope_t = it->t;
+	int need = !it->hist_ok;
+	for (int k = 0; k < nr; k++) {
+		double g0 = it->g2[k], g1 = it->g[k];
+		double d0 = h * it->slope_start[k], d1 = h * it->slope_end[k];
+		double g3 = 6 * (2 * (g0 - g1) + d0 + d1) / (h * h * h);
+		double g4 = it->hist_ok ? fabs(g3 - it->g3_prev[k]) / (0.5 * (h + it->h_hist)) : INFINITY;
+		it->g3_prev[k] = g3;
+		int r = it->ref[k];
+		if (need || r == 0)
+			continue;
+		if (sign_of(g1) != r) {
+			need = 1;
+			continue;
+		}
+		double variation = fabs(g1 - g0) + 0.5 * (fabs(d0) + fabs(d1));
+		double h4 = h * h * h * h;
+		double margin = fmax(PRESCREEN_MARGIN * variation, PRESCREEN_SAFETY * h4 / 384 * g4);
+		double c[4], lo, hi;
+		cvt_hermite_cubic(g0, d0, g1, d1, c, &lo, &hi);
+		if (!((r > 0 ? lo : -hi) > margin))
+			need = 1;
+	}
+	it->h_hist = h;
+	it->hist_ok = 1;
+	return need;
+}
+
 /*
  * The watched crossings of the last step: found[k] = +1/-1 and a bracket
  * (br_a, br_b] of the first one; returns how many. The events are screened
@@ -873,6 +1006,8 @@ static int find_crossings(struct cvt_integrator *it, int *found, struct cvt_erro
 		it->t_found[k] = it->ref[k]; /* the running sign */
 	}
 	int points = it->screen_points;
+	if (points > 0 && !needs_screening(it))
+		points = 0;
 	for (int j = 1; j <= points + 1 && count == 0; j++) {
 		double tb = j <= points ? it->t_prev + (it->t - it->t_prev) * j / (points + 1) : it->t;
 		const double *g = it->g;
@@ -1070,6 +1205,7 @@ static int erk_step(struct cvt_integrator *it, double tstop, int *found, struct 
 	if (set_stop(it, it->erk, ERKStepSetStopTime, tstop, err))
 		return -1;
 	double tret;
+	it->stages_ok = 0; /* stage[] may point into ERKStep's vectors */
 	int flag = ERKStepEvolve(it->erk, it->t + 1.0, it->ev, &tret, ARK_ONE_STEP);
 	if (flag < 0)
 		return solver_failed(it, flag, it->t, err);

@@ -62,13 +62,13 @@ static const struct cvt_param_info table[] = {
 	     "rough road: on floors the multiplier at 0 (rolling resistance never pushes); off follows MODEL.md literally"),
 	REAL("bump_height", bump_height, "-", 1, 8, 0, 100, 0, "irregular road: bump peak as a multiple of rolling resistance"),
 	REAL("seed", seed, "-", 1, 0, 0, 1e9, CVT_PARAM_INTEGER, "road seed: same seed, same road"),
-	REAL("a", a, "m", 1, 0.275, 0.01, 10, 0, "pulley centre distance"),
-	REAL("L", L, "m", 1, 0.8954, 0.02, 50, 0, "belt pitch length"),
+	REAL("a", a, "m", 1, 0.275, 0.01, 10, CVT_PARAM_CROSS, "pulley centre distance"),
+	REAL("L", L, "m", 1, 0.8954, 0.02, 50, CVT_PARAM_CROSS, "belt pitch length"),
 	REAL("alpha", alpha, "deg", DEG, 11, 1, 45, 0, "half angle of the pulley groove"),
 	REAL("rate", rate, "1/s", 1, 0.05625, 1e-6, 100, 0, "rate of speed ratio: |di/dt| while the ratio moves"),
-	REAL("ratio0", ratio0, "-", 1, 0.1, 0.05, 2, 0, "initial speed ratio i = rp/rs"),
-	REAL("ratio_min", ratio_min, "-", 1, 0.1, 0.05, 2, 0, "target of decelerate"),
-	REAL("ratio_max", ratio_max, "-", 1, 1.0, 0.05, 2, 0, "target of accelerate"),
+	REAL("ratio0", ratio0, "-", 1, 0.1, 0.05, 2, CVT_PARAM_CROSS, "initial speed ratio i = rp/rs"),
+	REAL("ratio_min", ratio_min, "-", 1, 0.1, 0.05, 2, CVT_PARAM_CROSS, "target of decelerate"),
+	REAL("ratio_max", ratio_max, "-", 1, 1.0, 0.05, 2, CVT_PARAM_CROSS, "target of accelerate"),
 	REAL("t_end", t_end, "s", 1, 21, 0, 1e7, CVT_PARAM_OPEN_MIN, "run length (headless runs)"),
 	REAL("rtol", rtol, "-", 1, 1e-8, 1e-12, 1e-3, 0, "integrator relative tolerance"),
 	/* the mechanical CVT (VARIATOR.md, doc/VARIATOR-calibration.md) */
@@ -297,6 +297,11 @@ int cvt_param_check(const struct cvt_param_info *pi, double value, struct cvt_er
 {
 	char range[256], shown[64];
 	int below = (pi->flags & CVT_PARAM_OPEN_MIN) ? !(value > pi->min) : !(value >= pi->min);
+	int good = isfinite(value) &&
+		   (pi->kind == CVT_PARAM_WORD ? value == floor(value) && value >= 0 && value <= pi->max :
+		    !below && value <= pi->max && (!(pi->flags & CVT_PARAM_INTEGER) || value == floor(value)));
+	if (good) /* every run validates every parameter: the messages are made only for a failure */
+		return 0;
 	cvt_param_format_range(pi, range, sizeof range);
 	snprintf(shown, sizeof shown, "%.10g", value);
 	if (!isfinite(value))

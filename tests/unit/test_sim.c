@@ -193,7 +193,7 @@ static void converges_with_tolerance(void **state)
 	const struct cvt_summary_key *keys = cvt_summary_keys(&n);
 	for (size_t k = 0; k < n; k++) {
 		if (keys[k].is_count || !strcmp(keys[k].name, "energy_residual") ||
-		    (keys[k].mechanical && !a.mechanical))
+		    ((keys[k].flags & CVT_KEY_MECHANICAL) && !a.mechanical))
 			continue;
 		double va = keys[k].get(&a), vb = keys[k].get(&b);
 		if (!(fabs(va - vb) <= 1e-6 * fabs(vb)))
@@ -262,7 +262,8 @@ static void bumps_are_never_stepped_over(void **state)
 
 /* The rough road's rolling resistance never pushes the scooter (rough_clip
  * on): the multiplier is floored at zero, and the floor's edges are located.
- * MODEL.md's literal formula (rough_clip off) does go negative. */
+ * The study's literal formula (rough_clip off, doc/MODEL.md section 9) does
+ * go negative. */
 static void rough_road_floor(void **state)
 {
 	(void)state;
