@@ -1,5 +1,6 @@
 #include "cvtbench/analysis/summary.h"
 #include "cvtbench/core/channels.h"
+#include "cvtbench/core/constants.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -31,6 +32,44 @@ void cvt_summary_init(struct cvt_summary *s)
 	cvt_history_init(&s->torque_hist, 0, CVT_SUMMARY_GRID, 0);
 	cvt_history_init(&s->twist_hist, 0, CVT_SUMMARY_GRID, 0);
 	s->analysis = 1;
+	s->engage_rpm = s->t_lockup = s->t_0_50 = s->t_100m = NAN;
+	s->top_speed_kmh = s->belt_use_max = -INFINITY;
+	s->prev_state = -1;
+}
+
+/* The first time a rising quantity reaches level between two samples. */
+static double crossing(double t0, double v0, double t1, double v1, double level)
+{
+	return v1 == v0 ? t1 : t0 + (level - v0) / (v1 - v0) * (t1 - t0);
+}
+
+/* The mechanical CVT's keys' share of a 1 ms sample. */
+static void mechanical_sample(struct cvt_summary *s, const struct cvt_point *pt)
+{
+	double kmh = pt->v * 3.6, x = pt->y[CVT_Y_X], rpm = pt->y[CVT_Y_WF] * 60 / (2 * CVT_PI);
+	if (kmh > s->top_speed_kmh)
+		s->top_speed_kmh = kmh;
+	if (s->samples > 0 && isnan(s->t_0_50) && kmh >= 50)
+		s->t_0_50 = crossing(s->prev_t, s->prev_v, pt->t, kmh, 50);
+	if (s->samples > 0 && isnan(s->t_100m) && x >= 100)
+		s->t_100m = crossing(s->prev_t, s->prev_x, pt->t, x, 100);
+	if (pt->clutch_state >= 1 && isnan(s->engage_rpm))
+		s->engage_rpm = rpm;
+	if (pt->clutch_state == 2 && s->prev_state != 2 && isnan(s->t_lockup))
+		s->t_lockup = pt->t;
+	if (pt->has_var) {
+		if (pt->var.belt_use > s->belt_use_max)
+			s->belt_use_max = pt->var.belt_use;
+		/* off both stops (the stops hold the ratio exactly) */
+		if (pt->ratio > s->ratio_min && pt->ratio < s->ratio_max) {
+			s->shift_rpm_sum += rpm;
+			s->shift_samples++;
+		}
+	}
+	s->prev_t = pt->t;
+	s->prev_v = kmh;
+	s->prev_x = x;
+	s->prev_state = pt->clutch_state;
 }
 
 /* The analysis keys' share of a 1 ms sample. */
@@ -58,6 +97,22 @@ void cvt_summary_release(struct cvt_summary *s)
 {
 	cvt_history_free(&s->torque_hist);
 	cvt_history_free(&s->twist_hist);
+}
+
+/* The mechanical keys' means and extremes (NaN when the run lacks the part
+ * or never got there). */
+static void mechanical_finish(struct cvt_summary *s)
+{
+	if (!s->mechanical) {
+		s->engage_rpm = s->t_lockup = s->t_0_50 = s->t_100m = NAN;
+		s->top_speed_kmh = s->shift_rpm_mean = s->belt_use_max = NAN;
+		return;
+	}
+	s->shift_rpm_mean = s->shift_samples ? s->shift_rpm_sum / (double)s->shift_samples : NAN;
+	if (s->top_speed_kmh == -INFINITY)
+		s->top_speed_kmh = NAN;
+	if (s->belt_use_max == -INFINITY)
+		s->belt_use_max = NAN;
 }
 
 /* settle_time and osc_freq_hz from the histories (NaN when not kept). */
@@ -89,8 +144,11 @@ static void on_sample(void *ctx, const struct cvt_point *pt)
 {
 	struct cvt_summary *s = ctx;
 	/* the peaks come from the screened peak trackers (cvt_sim_add_peak):
-	 * this 1 ms sampler runs only for the analysis keys */
-	analysis_sample(s, pt);
+	 * this 1 ms sampler runs only for the analysis and mechanical keys */
+	if (s->analysis)
+		analysis_sample(s, pt);
+	if (s->mechanical)
+		mechanical_sample(s, pt);
 	s->samples++;
 }
 
@@ -99,7 +157,12 @@ int cvt_summary_attach(struct cvt_summary *s, struct cvt_sim *sim, struct cvt_er
 	if (cvt_sim_add_peak(sim, CVT_SUMMARY_GRID, ch_torque, &s->torque_peak, err) ||
 	    cvt_sim_add_peak(sim, CVT_SUMMARY_GRID, ch_twist, &s->twist_peak, err))
 		return -1;
-	if (!s->analysis)
+	const struct cvt_params *p = cvt_sim_params(sim);
+	s->mechanical = p->clutch || p->ratio_law == CVT_LAW_FORCES || p->engine == CVT_ENGINE_CURVE ||
+			p->belt_check;
+	s->ratio_min = p->ratio_min;
+	s->ratio_max = p->ratio_max;
+	if (!s->analysis && !s->mechanical)
 		return 0;
 	return cvt_sim_add_sampler(sim, CVT_SUMMARY_GRID, CVT_SAMPLE_LIGHT, on_sample, s, err);
 }
@@ -127,6 +190,7 @@ void cvt_summary_finish(struct cvt_summary *s, struct cvt_sim *sim)
 	s->t_peak_torque = s->torque_peak.t;
 	s->peak_twist = s->twist_peak.value;
 	s->t_peak_twist = s->twist_peak.t;
+	mechanical_finish(s);
 	analysis_finish(s);
 }
 
@@ -134,6 +198,7 @@ void cvt_summary_finish(struct cvt_summary *s, struct cvt_sim *sim)
 #define STUDY 0u
 #define ANALYSIS CVT_KEY_ANALYSIS
 #define HISTORY (CVT_KEY_ANALYSIS | CVT_KEY_HISTORY)
+#define MECHANICAL CVT_KEY_MECHANICAL
 #define GETTER(field) \
 	static double get_##field(const struct cvt_summary *s) { return (double)s->field; }
 GETTER(peak_torque)
@@ -156,6 +221,13 @@ GETTER(energy_engine)
 GETTER(energy_recovered)
 GETTER(loss_cvt)
 GETTER(loss_damper)
+GETTER(engage_rpm)
+GETTER(t_lockup)
+GETTER(shift_rpm_mean)
+GETTER(top_speed_kmh)
+GETTER(t_0_50)
+GETTER(t_100m)
+GETTER(belt_use_max)
 
 /* doc/MODEL.md's keys in its order, then the analysis keys. */
 static const struct cvt_summary_key keys[] = {
@@ -180,6 +252,14 @@ static const struct cvt_summary_key keys[] = {
 	KEY(energy_recovered, "J", "energy into the flywheel while the wheel drives it", NULL, ANALYSIS),
 	KEY(loss_cvt, "J", "energy lost in the CVT", NULL, ANALYSIS),
 	KEY(loss_damper, "J", "energy lost in the torsional damper", NULL, ANALYSIS),
+	/* the mechanical CVT (VARIATOR.md section 5; nan: never reached) */
+	KEY(engage_rpm, "rpm", "engine rpm when the clutch first carries torque", NULL, MECHANICAL),
+	KEY(t_lockup, "s", "first time the clutch locks", NULL, MECHANICAL),
+	KEY(shift_rpm_mean, "rpm", "mean engine rpm while the ratio is off both stops (forces law)", NULL, MECHANICAL),
+	KEY(top_speed_kmh, "km/h", "largest vehicle speed on the 1 ms grid", "v_kmh", MECHANICAL),
+	KEY(t_0_50, "s", "time from the start to 50 km/h", NULL, MECHANICAL),
+	KEY(t_100m, "s", "time from the start to 100 m", NULL, MECHANICAL),
+	KEY(belt_use_max, "-", "largest belt use (> 1: the belt slips)", NULL, MECHANICAL),
 };
 
 _Static_assert(CVT_SUMMARY_STUDY_KEYS == 11, "doc/MODEL.md lists the study's eleven keys");
@@ -213,6 +293,8 @@ size_t cvt_summary_format_keys(const struct cvt_summary *s, const struct cvt_sum
 {
 	size_t used = 0;
 	for (size_t k = 0; k < n; k++) {
+		if ((ks[k]->flags & CVT_KEY_MECHANICAL) && !s->mechanical)
+			continue;
 		char value[64];
 		cvt_summary_format_value(ks[k], ks[k]->get(s), value, sizeof value);
 		int w = used < size ? snprintf(buf + used, size - used, "%s=%s\n", ks[k]->name, value)

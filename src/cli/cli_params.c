@@ -89,7 +89,8 @@ static void print_channels(int man)
 		printf(".TE\n");
 }
 
-/* The analysis keys (the study's are the SUMMARY section's). */
+/* The analysis keys (the study's and the mechanical CVT's are the SUMMARY
+ * section's). */
 static void print_metrics(int man)
 {
 	size_t n;
@@ -97,14 +98,15 @@ static void print_metrics(int man)
 	if (man)
 		printf(".TS\nl l l.\n");
 	else
-		printf("%-18s %-5s %-8s %s\n", "name", "unit", "kind", "meaning");
+		printf("%-18s %-5s %-10s %s\n", "name", "unit", "kind", "meaning");
 	for (size_t k = 0; k < n; k++) {
-		const char *kind = !(t[k].flags & CVT_KEY_ANALYSIS) ? "study"
+		const char *kind = t[k].flags & CVT_KEY_MECHANICAL ? "mechanical"
+				   : !(t[k].flags & CVT_KEY_ANALYSIS) ? "study"
 				   : t[k].flags & CVT_KEY_HISTORY ? "history" : "analysis";
 		if (man && (t[k].flags & CVT_KEY_ANALYSIS))
 			printf("%s\t%s\t%s\n", t[k].name, man_unit(t[k].unit), t[k].help);
 		else if (!man)
-			printf("%-18s %-5s %-8s %s\n", t[k].name, t[k].unit, kind, t[k].help);
+			printf("%-18s %-5s %-10s %s\n", t[k].name, t[k].unit, kind, t[k].help);
 	}
 	if (man)
 		printf(".TE\n");

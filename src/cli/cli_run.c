@@ -45,7 +45,7 @@ struct run {
 	struct cvt_summary summary;
 	struct cvt_outfile out;
 	struct cvt_csv row;
-	const struct cvt_channel_info *channels;
+	struct cvt_channel_info *channels; /* the run's (cvt_channels_for), in table order */
 	size_t nchannels;
 	int csv_errno;              /* of the first failed CSV write */
 	double last_t;              /* time of the last CSV row */
@@ -83,6 +83,25 @@ static int check_options(struct run *r)
 	return CVT_EXIT_OK;
 }
 
+/* The CSV's columns: the channels this run has (the mechanical CVT's only
+ * where it has that part). */
+static int csv_columns(struct run *r)
+{
+	size_t ntable;
+	cvt_channel_table(&ntable);
+	const struct cvt_channel_info **has = malloc(ntable * sizeof *has);
+	r->channels = malloc(ntable * sizeof *r->channels);
+	if (!has || !r->channels) {
+		free(has);
+		return -1;
+	}
+	r->nchannels = cvt_channels_for(cvt_sim_params(r->sim), has, ntable);
+	for (size_t k = 0; k < r->nchannels; k++)
+		r->channels[k] = *has[k];
+	free(has);
+	return 0;
+}
+
 /* The sim with its samplers: summary, chart, CSV. */
 static int attach(struct run *r)
 {
@@ -98,11 +117,12 @@ static int attach(struct run *r)
 		return cvt_cli_fail(CVT_EXIT_RUNTIME, &err);
 	if (!r->csv_path)
 		return CVT_EXIT_OK;
+	if (csv_columns(r))
+		return cvt_cli_failf(CVT_EXIT_RUNTIME, "run: out of memory");
 	if (strcmp(r->csv_path, "-"))
 		cvt_outfile_catch_signals("run", r->csv_path);
 	if (cvt_outfile_open(&r->out, r->csv_path, &err))
 		return cvt_cli_fail(CVT_EXIT_USAGE, &err);
-	r->channels = cvt_channel_table(&r->nchannels);
 	r->last_t = -1;
 	r->csv_errno = cvt_csv_write_header(r->out.fp, r->channels, r->nchannels);
 	if (cvt_sim_add_sampler(r->sim, r->every, 1, csv_row, r, &err)) {
@@ -224,6 +244,7 @@ int cvt_cli_run(int argc, char **argv)
 	cvt_summary_release(&r.summary);
 	cvt_text_chart_free(&r.chart);
 	cvt_csv_free(&r.row);
+	free(r.channels);
 	if (r.sim)
 		cvt_sim_free(r.sim);
 	cvt_case_free(&r.cs);

@@ -82,6 +82,17 @@ static int set_shard(void *ctx, const char *text, struct cvt_error *err)
 	return cvt_sweep_shard_parse(text, &x->shard_k, &x->shard_n, err);
 }
 
+/* Every key but the mechanical CVT's: those are asked for by name (--metric),
+ * as the summary lists them only for runs that have the parts. */
+static void default_metrics(struct cvt_key_list *l)
+{
+	size_t n;
+	const struct cvt_summary_key *keys = cvt_summary_keys(&n);
+	for (size_t k = 0; k < n && l->n < CVT_POOL_MAX_METRICS; k++)
+		if (!(keys[k].flags & CVT_KEY_MECHANICAL))
+			l->v[l->n++] = &keys[k];
+}
+
 static int point_fn(void *ctx, long p, double *metrics, struct cvt_error *err)
 {
 	struct sweep *x = ctx;
@@ -282,7 +293,7 @@ int cvt_cli_sweep(int argc, char **argv)
 	int status = cvt_options_parse(&spec, opts, argc, argv, &args);
 	if (status == CVT_OPTIONS_GO) {
 		if (x.metrics.n == 0)
-			cvt_key_list_summary(&x.metrics, "all", NULL);
+			default_metrics(&x.metrics);
 		long count = cvt_sweep_count(x.axes, x.naxes);
 		status = count == 0 ? cvt_cli_failf(CVT_EXIT_USAGE, "sweep: more than %ld points", CVT_SWEEP_MAX_POINTS)
 				    : prepare(&x, args.n ? args.v[0] : NULL);

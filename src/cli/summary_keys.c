@@ -21,9 +21,10 @@ int cvt_key_list_summary(void *list, const char *value, struct cvt_error *err)
 	if (value && strcmp(value, "all"))
 		return cvt_error_set(err, "--summary='%s': the only value is 'all' (every key, the "
 				     "analysis metrics too)", value);
-	size_t upto = value ? n : CVT_SUMMARY_STUDY_KEYS;
-	for (size_t k = 0; k < upto; k++)
-		if (add(list, &keys[k], err))
+	/* the study's keys, and the mechanical CVT's (listed for runs that have it) */
+	for (size_t k = 0; k < n; k++)
+		if ((value || k < CVT_SUMMARY_STUDY_KEYS || (keys[k].flags & CVT_KEY_MECHANICAL)) &&
+		    add(list, &keys[k], err))
 			return -1;
 	return 0;
 }

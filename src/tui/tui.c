@@ -143,6 +143,38 @@ void tui_startup_note(struct cvt_tui *t, const char *text)
 
 /* ---- history and recording ---- */
 
+/* The columns of `cvtbench run --csv`: the channels the run has. */
+static int csv_has(const struct cvt_channel_info *ch, const struct cvt_params *p)
+{
+	return !ch->applies || ch->applies(p);
+}
+
+/* The header of the run's columns (the one CSV writer, csv.h). */
+static int csv_header(FILE *fp, const struct cvt_tui *t)
+{
+	struct cvt_channel_info *cols = malloc(t->nch * sizeof *cols);
+	if (!cols)
+		return ENOMEM;
+	size_t n = 0;
+	for (size_t k = 0; k < t->nch; k++)
+		if (csv_has(&t->chans[k], cvt_sim_params(t->sim)))
+			cols[n++] = t->chans[k];
+	int e = cvt_csv_write_header(fp, cols, n);
+	free(cols);
+	return e;
+}
+
+/* One history row, the run's columns only, as `cvtbench run --csv` writes it. */
+static int csv_row(struct cvt_tui *t, FILE *fp, const double *row)
+{
+	double *v = t->sample_row + t->nch;
+	size_t n = 0;
+	for (size_t k = 0; k < t->nch; k++)
+		if (csv_has(&t->chans[k], cvt_sim_params(t->sim)))
+			v[n++] = row[k];
+	return cvt_csv_write(&t->csv, fp, v, n);
+}
+
 /*
  * A recording whose writes fail (disk full, file too large, I/O error) stops
  * at once: its temporary is removed, so the target never holds part of a
@@ -163,13 +195,13 @@ static void sample_cb(void *ctx, const struct cvt_point *pt)
 	double *row = t->sample_row;
 	for (size_t k = 0; k < t->nch; k++) {
 		row[k] = t->chans[k].get(pt);
-		if (!isfinite(row[k]))
+		if (!isfinite(row[k]) && csv_has(&t->chans[k], cvt_sim_params(t->sim)))
 			t->nonfinite++;
 	}
 	t->samples++;
 	cvt_series_push(&t->hist, row);
 	if (t->recording) {
-		int e = cvt_csv_write(&t->csv, t->rec.fp, row, t->nch);
+		int e = csv_row(t, t->rec.fp, row);
 		if (e) {
 			record_failed(t, e);
 			return;
@@ -207,7 +239,7 @@ static int record_start(struct cvt_tui *t, struct cvt_error *err)
 	memset(&t->rec, 0, sizeof t->rec);
 	if (cvt_outfile_open(&t->rec, t->rec_path, err))
 		return -1;
-	int e = cvt_csv_write_header(t->rec.fp, t->chans, t->nch);
+	int e = csv_header(t->rec.fp, t);
 	if (e) {
 		cvt_outfile_abort(&t->rec);
 		return cvt_error_set(err, "cannot write '%s': %s", t->rec_path, strerror(e));
@@ -293,26 +325,33 @@ static void default_layouts(struct cvt_tui *t)
 {
 #define CH(name) cvt_channel_find(name)
 	struct tui_chart_spec drive[] = {
-		{ "velocity v_kmh", 1, { CH("v_kmh") } },
-		{ "wheel torque T_s", 1, { CH("torque") } },
-		{ "pulley radii", 2, { CH("rp"), CH("rs") } },
+		{ "velocity v_kmh", 1, { CH("v_kmh") }, 0, 0 },
+		{ "wheel torque T_s", 1, { CH("torque") }, 0, 0 },
+		{ "pulley radii", 2, { CH("rp"), CH("rs") }, 0, 0 },
 	};
 	struct tui_chart_spec spring[] = {
-		{ "spring twist", 1, { CH("twist") } },
-		{ "speed ratio", 1, { CH("ratio") } },
-		{ "belt angle delta_deg", 1, { CH("delta_deg") } },
-		{ "primary speed n_p_rpm", 1, { CH("n_p_rpm") } },
+		{ "spring twist", 1, { CH("twist") }, 0, 0 },
+		{ "speed ratio", 1, { CH("ratio") }, 0, 0 },
+		{ "belt angle delta_deg", 1, { CH("delta_deg") }, 0, 0 },
+		{ "primary speed n_p_rpm", 1, { CH("n_p_rpm") }, 0, 0 },
 	};
 	struct tui_chart_spec power[] = {
-		{ "power", 2, { CH("power_e"), CH("power_wheel") } },
-		{ "road load T_ex", 1, { CH("torque_load") } },
-		{ "axial sheave speeds", 2, { CH("vax_p"), CH("vax_s") } },
+		{ "power", 2, { CH("power_e"), CH("power_wheel") }, 0, 0 },
+		{ "road load T_ex", 1, { CH("torque_load") }, 0, 0 },
+		{ "axial sheave speeds", 2, { CH("vax_p"), CH("vax_s") }, 0, 0 },
+	};
+	/* engine rpm against speed, with the ratio stops' lines and the clutch's
+	 * engagement: the picture tuners read a CVT change off */
+	struct tui_chart_spec shift[] = {
+		{ "shift curve n_p_rpm vs v_kmh", 1, { CH("n_p_rpm") }, CH("v_kmh"), 1 },
+		{ "speed ratio", 1, { CH("ratio") }, 0, 0 },
 	};
 #undef CH
 	t->nlayouts = 0;
 	add_layout(t, "drive line", 3, drive);
 	add_layout(t, "spring and ratio", 4, spring);
 	add_layout(t, "power and load", 3, power);
+	add_layout(t, "shift curve", 2, shift);
 	t->layout = 0;
 }
 
@@ -403,11 +442,30 @@ static int op_chart(void *ctx, int n, const char *const *names, struct cvt_error
 	if (n < 1 || n > TUI_MAX_CHARTS)
 		return cvt_error_set(err, "'chart' takes 1 to %d channels", TUI_MAX_CHARTS);
 	struct tui_chart_spec c[TUI_MAX_CHARTS];
-	for (int k = 0; k < n; k++) {
+	int vs = n >= 3 && !strcmp(names[n - 2], "vs");
+	if (vs) {
+		/* chart Y... vs X: one X-Y chart */
+		if (n - 2 > CVT_CHART_MAX_LINES)
+			return cvt_error_set(err, "'chart Y... vs X' takes 1 to %d channels before vs",
+					     CVT_CHART_MAX_LINES);
+		int xc = cvt_channel_find(names[n - 1]);
+		if (xc < 0)
+			return cvt_error_set(err, "unknown channel '%s'", names[n - 1]);
+		c[0] = (struct tui_chart_spec){ t->chans[xc].name, n - 2, { 0 }, xc, 0 };
+		for (int k = 0; k < n - 2; k++) {
+			int ch = cvt_channel_find(names[k]);
+			if (ch < 0)
+				return cvt_error_set(err, "unknown channel '%s'", names[k]);
+			c[0].ch[k] = ch;
+		}
+		c[0].title = t->chans[c[0].ch[0]].name;
+		n = 1;
+	}
+	for (int k = 0; !vs && k < n; k++) {
 		int ch = cvt_channel_find(names[k]);
 		if (ch < 0)
 			return cvt_error_set(err, "unknown channel '%s'", names[k]);
-		c[k] = (struct tui_chart_spec){ t->chans[ch].name, 1, { ch } };
+		c[k] = (struct tui_chart_spec){ t->chans[ch].name, 1, { ch }, 0, 0 };
 	}
 	int idx = -1;
 	for (int k = 0; k < t->nlayouts; k++)
@@ -428,8 +486,10 @@ static int op_chart(void *ctx, int n, const char *const *names, struct cvt_error
 	char list[512];
 	size_t used = 0;
 	list[0] = '\0';
-	for (int k = 0; k < n && used < sizeof list; k++)
-		used += (size_t)snprintf(list + used, sizeof list - used, "%s%s", k ? ", " : "", names[k]);
+	int nn = vs ? c[0].nlines + 2 : n;
+	for (int k = 0; k < nn && used < sizeof list; k++)
+		used += (size_t)snprintf(list + used, sizeof list - used, "%s%s", k && strcmp(names[k], "vs") &&
+					 (k < 1 || strcmp(names[k - 1], "vs")) ? ", " : k ? " " : "", names[k]);
 	tui_message(t, 0, "layout %d: %s", idx + 1, list);
 	return 0;
 }
@@ -575,6 +635,25 @@ static int copy_scenario(struct cvt_scenario *dst, const struct cvt_scenario *sr
  * or, with sc NULL, nothing more does (restart). Returns the number of
  * scenario events dropped by a restart, or -1 with err filled.
  */
+/* The throttle keys, where the engine has one (engine = curve, often set
+ * by the scenario's first commands): bound once the run has it. */
+static void throttle_keys(struct cvt_tui *t)
+{
+	static const struct {
+		const char *key, *command;
+	} throttle_bindings[] = {
+		{ "+", "set throttle +0.1" }, { "-", "set throttle -0.1" },
+		{ "0", "set throttle 0" },    { "9", "set throttle 1" },
+	};
+	if (!t->sim || cvt_sim_params(t->sim)->engine != CVT_ENGINE_CURVE)
+		return;
+	for (size_t k = 0; k < sizeof throttle_bindings / sizeof throttle_bindings[0]; k++) {
+		int key;
+		if (cvt_key_parse(throttle_bindings[k].key, &key, NULL) == 0 && !t->bind[key])
+			set_binding(t, key, throttle_bindings[k].command);
+	}
+}
+
 static long start_run(struct cvt_tui *t, const struct cvt_params *p, int replay, struct cvt_error *err)
 {
 	struct cvt_sim *sim;
@@ -590,6 +669,8 @@ static long start_run(struct cvt_tui *t, const struct cvt_params *p, int replay,
 	cvt_sim_free(t->sim);
 	t->sim = sim;
 	t->ex.sim = sim;
+	throttle_keys(t);
+
 	t->failed = 0;
 	cvt_series_clear(&t->hist);
 	clear_queue(t);
@@ -609,6 +690,7 @@ static long start_run(struct cvt_tui *t, const struct cvt_params *p, int replay,
 		struct cvt_error perr;
 		if (cvt_player_start(&t->player, &t->sc, t->sim, &t->ops, t, &perr))
 			tui_message(t, 1, "%s", perr.msg);
+		throttle_keys(t);
 	} else {
 		t->player.ex.sim = sim;
 		t->player.next = t->sc.n;
@@ -821,6 +903,12 @@ static int write_scenario(struct cvt_tui *t, FILE *fp)
 	const struct cvt_param_info *tab = cvt_param_table(&n);
 	struct cvt_params def;
 	cvt_params_default(&def);
+	if (t->start.curve.n > 0 && t->start.engine == CVT_ENGINE_CURVE) { /* the points as given, so the curve is the same bit for bit */
+		fprintf(fp, "engine_curve");
+		for (int k = 0; k < t->start.curve.n; k++)
+			fprintf(fp, " %s:%s", cvt_num(t->start.curve_rpm[k]).s, cvt_num(t->start.curve_nm[k]).s);
+		fprintf(fp, "\n");
+	}
 	for (size_t k = 0; k < n; k++) {
 		const struct cvt_param_info *pi = &tab[k];
 		double v = cvt_param_get(&t->start, pi);
@@ -866,14 +954,14 @@ static int op_csv(void *ctx, const char *path, struct cvt_error *err)
 	struct cvt_outfile o = { 0 };
 	if (cvt_outfile_open(&o, path, err))
 		return -1;
-	cvt_csv_write_header(o.fp, t->chans, t->nch);
+	csv_header(o.fp, t);
 	size_t n = cvt_series_count(&t->hist), rows = 0;
 	double first = NAN, last = NAN;
 	for (size_t k = cvt_series_lower_bound(&t->hist, lo); k < n; k++) {
 		const double *row = cvt_series_row(&t->hist, k);
 		if (row[0] > hi)
 			break;
-		cvt_csv_write(&t->csv, o.fp, row, t->nch); /* a failed write shows in the commit */
+		csv_row(t, o.fp, row); /* a failed write shows in the commit */
 		if (!rows)
 			first = row[0];
 		last = row[0];
@@ -1383,7 +1471,7 @@ int tui_init(struct cvt_tui *t, const struct cvt_tui_options *o, int width, int 
 		return CVT_EXIT_RUNTIME;
 	if (cvt_series_init(&t->hist, TUI_HISTORY_ROWS, t->nch, err))
 		return CVT_EXIT_RUNTIME;
-	t->sample_row = malloc(t->nch * sizeof *t->sample_row);
+	t->sample_row = malloc(2 * t->nch * sizeof *t->sample_row);
 	if (!t->sample_row) {
 		cvt_error_set(err, "out of memory");
 		return CVT_EXIT_RUNTIME;
@@ -1431,6 +1519,7 @@ int tui_init(struct cvt_tui *t, const struct cvt_tui_options *o, int width, int 
 	t->ex = (struct cvt_exec){ .sim = t->sim, .ops = &t->ops, .ctx = t };
 	if (cvt_player_start(&t->player, &t->sc, t->sim, &t->ops, t, err))
 		tui_message(t, 1, "%s", err->msg);
+	throttle_keys(t);
 	t->dirty = 1;
 	return 0;
 }

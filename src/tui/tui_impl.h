@@ -47,6 +47,8 @@ struct tui_chart_spec {
 	const char *title;
 	int nlines;
 	int ch[CVT_CHART_MAX_LINES];    /* channel indices */
+	int x_ch;                       /* X-Y chart against this channel (0: time) */
+	int shift_guides;               /* the shift curve's ratio lines and engagement */
 };
 
 struct tui_layout {
@@ -103,7 +105,7 @@ struct cvt_tui {
 	size_t nch;
 	int ch_t, ch_v, ch_np, ch_torque, ch_twist, ch_ratio;
 	struct cvt_series hist;
-	double *sample_row;       /* one sample of every channel */
+	double *sample_row;       /* one sample of every channel, then its CSV columns */
 	struct cvt_csv csv;       /* rows of `csv` and recordings */
 	double window;
 

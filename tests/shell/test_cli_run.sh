@@ -2,9 +2,13 @@
 # bad input (exit 2, clear message, nothing written), runtime failure.
 . tests/shell/lib.sh
 
-# the header and field count come from the channel table (cvtbench params --channels)
-want_header=$($CVTBENCH params --channels | tail -n +2 | cut -d' ' -f1 | paste -sd,)
-nfields=$($CVTBENCH params --channels | tail -n +2 | wc -l)
+# the header and field count come from the channel table (cvtbench params --channels):
+# its rows before the mechanical CVT's, which only runs with those parts have (issue 11)
+$CVTBENCH params --channels | tail -n +2 | sed '/^throttle /,$d' | cut -d' ' -f1 >"$TMP/study-channels"
+want_header=$(paste -sd, "$TMP/study-channels")
+nfields=$(wc -l <"$TMP/study-channels")
+check "the study's channels are doc/MODEL.md section 8's" test "$want_header" = \
+	"t,ratio,ratio_rate,delta_deg,rp,rs,rp_dot,rs_dot,vax_p,vax_s,n_p_rpm,n_s_rpm,v_kmh,dist,twist,twist_rate,torque,torque_p,torque_e,torque_load,power_e,power_wheel"
 $CVTBENCH run --csv "$TMP/run.csv" >/dev/null
 check "csv header is exactly the channel table" test "$(head -1 "$TMP/run.csv")" = "$want_header"
 check "csv has one row per 0.01 s from 0 to 21 inclusive" test "$(wc -l <"$TMP/run.csv")" -eq 2102

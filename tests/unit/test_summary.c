@@ -23,13 +23,16 @@ static void test_table(void **state)
 	(void)state;
 	size_t n;
 	const struct cvt_summary_key *k = cvt_summary_keys(&n);
-	assert_int_equal(n, 20);
+	assert_int_equal(n, 27);
 	for (size_t j = 0; j < CVT_SUMMARY_STUDY_KEYS; j++) {
 		assert_string_equal(k[j].name, study[j]);
-		assert_int_equal(k[j].flags & CVT_KEY_ANALYSIS, 0);
+		assert_int_equal(k[j].flags & (CVT_KEY_ANALYSIS | CVT_KEY_MECHANICAL), 0);
 	}
 	for (size_t j = CVT_SUMMARY_STUDY_KEYS; j < n; j++) {
-		assert_true(k[j].flags & CVT_KEY_ANALYSIS);
+		/* the analysis keys, then the mechanical CVT's seven */
+		int mechanical = j >= n - 7;
+		assert_int_equal(!!(k[j].flags & CVT_KEY_MECHANICAL), mechanical);
+		assert_int_equal(!!(k[j].flags & CVT_KEY_ANALYSIS), !mechanical);
 		int history = !strcmp(k[j].name, "settle_time") || !strcmp(k[j].name, "osc_freq_hz");
 		assert_int_equal(!!(k[j].flags & CVT_KEY_HISTORY), history);
 	}

@@ -11,7 +11,8 @@
  * osc_freq_hz (CVT_KEY_HISTORY: a 1 ms history and a spectrum) only when
  * s->no_history is 0 as well. cvt_summary_init sets both for everything;
  * cvt_summary_select narrows them to a list of keys. A key not computed
- * reads as NaN.
+ * reads as NaN. The mechanical CVT's keys (CVT_KEY_MECHANICAL) are
+ * computed for every run that has the part, and only listed for those.
  */
 #ifndef CVTBENCH_SUMMARY_H
 #define CVTBENCH_SUMMARY_H
@@ -40,8 +41,23 @@ struct cvt_summary {
 	double energy_engine, energy_recovered, loss_cvt, loss_damper;
 	int no_history;
 	int analysis;        /* compute the CVT_KEY_ANALYSIS keys (init: 1); without
-			      * them no 1 ms sampler runs: the peaks always come
-			      * from screened peak trackers (cvt_sim_add_peak) */
+			      * them the 1 ms sampler runs only for the mechanical
+			      * keys: the peaks always come from screened peak
+			      * trackers (cvt_sim_add_peak) */
+	/*
+	 * The mechanical CVT's keys (CVT_KEY_MECHANICAL, VARIATOR.md section 5),
+	 * from the 1 ms samples; NaN when never reached (as t_ramp_end).
+	 * `mechanical` (set by attach: the run has a clutch, the forces law, an
+	 * engine curve or belt_check) runs the sampler for them whatever
+	 * `analysis` says, and decides whether the formatted summary lists them.
+	 */
+	double engage_rpm, t_lockup, shift_rpm_mean, top_speed_kmh, t_0_50, t_100m, belt_use_max;
+	int mechanical;
+	double shift_rpm_sum;
+	long shift_samples;
+	double prev_t, prev_v, prev_x;
+	int prev_state;
+	double ratio_min, ratio_max;
 	struct cvt_peak torque_peak, twist_peak;
 	struct cvt_pos_integral recovered;   /* of max(0, -T_p wf) */
 	struct cvt_ramp_tracker ramp;
@@ -51,6 +67,7 @@ struct cvt_summary {
 /* key flags */
 #define CVT_KEY_ANALYSIS 1u  /* not one of the study's keys: computed on request */
 #define CVT_KEY_HISTORY  2u  /* needs the 1 ms histories (and a spectrum) */
+#define CVT_KEY_MECHANICAL 4u /* the mechanical CVT's: listed only for runs that have it */
 
 #define CVT_SUMMARY_STUDY_KEYS 11
 
@@ -82,9 +99,10 @@ void cvt_summary_release(struct cvt_summary *s);
 const struct cvt_summary_key *cvt_summary_keys(size_t *n);
 const struct cvt_summary_key *cvt_summary_find(const char *name);
 
-/* "key=value\n" for every key into buf (%.10g; counts as integers). */
+/* "key=value\n" for every key into buf (%.10g; counts as integers); the
+ * CVT_KEY_MECHANICAL keys only for runs with the mechanical CVT. */
 size_t cvt_summary_format(const struct cvt_summary *s, char *buf, size_t size);
-/* The same for the n keys given. */
+/* The same for the n keys given (the mechanical ones as above). */
 size_t cvt_summary_format_keys(const struct cvt_summary *s, const struct cvt_summary_key *const *keys,
 			       size_t n, char *buf, size_t size);
 /* One key's value as the summary prints it ("%ld" or "%.10g", C locale). */
