@@ -2,6 +2,11 @@
 # test_param_corners.sh and test_rel2_pair_corners.sh): one line per
 # parameter, "NAME V1 V2 ...": a number row's minimum and maximum (just
 # above an open minimum), a word row's words. Writes to standard output.
+# The summary keys documented as nan when their event never happens (the
+# ratio still moving at the end; a clutch that never engages or locks, a
+# speed or distance never reached, a ratio never off its stops).
+NAN_KEYS='t_ramp_end|engage_rpm|t_lockup|shift_rpm_mean|t_0_50|t_100m|belt_use_max'
+
 corner_list() {
 	$CVTBENCH params | tail -n +2 | while read -r name def unit range rest; do
 		case "$range" in

@@ -3,6 +3,7 @@
 # "not ok - ..." line and one "# pair ..." figure line. Needs CVTBENCH,
 # PAIR_DIR (a private folder), PAIR_CPU (CPU seconds) and PAIR_SETS (the
 # settings before the pair, e.g. "--set t_end=2").
+. tests/shell/corner_list.sh
 a=$1 b=$2
 an=${a%%=*} bn=${b%%=*}
 d=$PAIR_DIR/$$
@@ -21,7 +22,7 @@ if grep -Eq '(^|[^A-Za-z])(CV|ARK|SUN)[A-Z]*_[A-Z_]+' "$d/err"; then why="a solv
 case $rc in
 0)
 	bad=$(tail -n +2 "$d/c.csv" | tr ',' '\n' | grep -Evc "$num")
-	badsum=$(grep -v '^t_ramp_end=nan$' "$d/sum" | cut -d= -f2 | grep -Evc "$num")
+	badsum=$(grep -Ev "^($NAN_KEYS)=nan\$" "$d/sum" | cut -d= -f2 | grep -Evc "$num")
 	rows=$(($(wc -l <"$d/c.csv") - 1))
 	[ "$bad" -eq 0 ] && [ "$badsum" -eq 0 ] && [ "$rows" -ge 1 ] ||
 		why="$bad non-finite CSV fields, $badsum non-finite summary values, $rows rows"

@@ -51,7 +51,7 @@ while read -r name values; do
 		case $rc in
 		0)
 			bad=$(tail -n +2 "$TMP/c.csv" | tr ',' '\n' | grep -Evc "$num")
-			badsum=$(grep -Ev '^(t_ramp_end|engage_rpm|t_lockup|shift_rpm_mean|t_0_50|t_100m|belt_use_max)=nan$' "$TMP/sum" | cut -d= -f2 | grep -Evc "$num")
+			badsum=$(grep -Ev "^($NAN_KEYS)=nan\$" "$TMP/sum" | cut -d= -f2 | grep -Evc "$num")
 			rows=$(($(wc -l <"$TMP/c.csv") - 1))
 			if [ "$bad" -eq 0 ] && [ "$badsum" -eq 0 ] && [ "$rows" -ge 1 ]; then
 				ok "corner $label runs to the end, all finite"
