@@ -258,7 +258,7 @@ int cvt_cli_sweep(int argc, char **argv)
 	const struct cvt_opt opts[] = {
 		{ "vary", 0, CVT_OPT_CALL, "NAME=V1,V2,...", "values of a parameter (words for word parameters);\n"
 		  "NAME=FROM:TO:STEP: a grid, TO included when on it", &x, add_axis },
-		{ "metric", 0, CVT_OPT_CALL, "KEY[,KEY...]", "summary keys to report (default: all of them)", &x.metrics, cvt_key_list_add },
+		{ "metric", 0, CVT_OPT_CALL, "KEY[,KEY...]", "summary keys to report (default: all but the mechanical CVT's)", &x.metrics, cvt_key_list_add },
 		{ "set", 0, CVT_OPT_SET, "NAME=VALUE", "a parameter for every point; repeatable", &x.sets, NULL },
 		{ "jobs", 'j', CVT_OPT_CALL, "N", "worker processes (default: the number of cores)", &x, set_jobs },
 		{ "shard", 0, CVT_OPT_CALL, "K/N", "only points p with p mod N = K-1 (1 <= K <= N);\n"
