@@ -290,8 +290,6 @@ size_t cvt_summary_format_keys(const struct cvt_summary *s, const struct cvt_sum
 {
 	size_t used = 0;
 	for (size_t k = 0; k < n; k++) {
-		if ((ks[k]->flags & CVT_KEY_MECHANICAL) && !s->mechanical)
-			continue;
 		char value[64];
 		cvt_summary_format_value(ks[k], ks[k]->get(s), value, sizeof value);
 		int w = used < size ? snprintf(buf + used, size - used, "%s=%s\n", ks[k]->name, value)
@@ -305,9 +303,11 @@ size_t cvt_summary_format_keys(const struct cvt_summary *s, const struct cvt_sum
 size_t cvt_summary_format(const struct cvt_summary *s, char *buf, size_t size)
 {
 	const struct cvt_summary_key *all[NKEYS];
+	size_t n = 0;
 	for (size_t k = 0; k < NKEYS; k++)
-		all[k] = &keys[k];
-	return cvt_summary_format_keys(s, all, NKEYS, buf, size);
+		if (!(keys[k].flags & CVT_KEY_MECHANICAL) || s->mechanical)
+			all[n++] = &keys[k];
+	return cvt_summary_format_keys(s, all, n, buf, size);
 }
 
 void cvt_summary_select(struct cvt_summary *s, const struct cvt_summary_key *const *ks, size_t n)

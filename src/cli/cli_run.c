@@ -165,7 +165,9 @@ static int report(struct run *r)
 	if (r->keys.n) {
 		char text[4096];
 		cvt_summary_finish(&r->summary, r->sim);
-		cvt_summary_format_keys(&r->summary, r->keys.v, r->keys.n, text, sizeof text);
+		const struct cvt_summary_key *shown[CVT_POOL_MAX_METRICS];
+		size_t n = cvt_key_list_shown(&r->keys, &r->summary, shown);
+		cvt_summary_format_keys(&r->summary, shown, n, text, sizeof text);
 		/* with the CSV on stdout the summary goes to stderr, so the CSV
 		 * stays parseable */
 		FILE *to = r->csv_path && !strcmp(r->csv_path, "-") ? stderr : stdout;
@@ -208,8 +210,9 @@ int cvt_cli_run(int argc, char **argv)
 		{ "set", 0, CVT_OPT_SET, "NAME=VALUE", "set a parameter (see 'cvtbench params'); repeatable", &r.sets, NULL },
 		{ "csv", 0, CVT_OPT_STRING, "FILE|-", "write every channel as CSV, one row per sample", &r.csv_path, NULL },
 		{ "every", 0, CVT_OPT_EVERY, "DT", "sample interval in s for --csv (default 0.01)", &r.every, NULL },
-		{ "summary", 0, CVT_OPT_MAYBE, "all", "print the study's summary keys, one key=value a line\n"
-		  "(=all: the analysis metrics too; to stderr when the CSV goes to stdout)", &r.keys, cvt_key_list_summary },
+		{ "summary", 0, CVT_OPT_MAYBE, "all", "print the study's summary keys (the mechanical CVT's too\n"
+		  "for runs with it), one key=value a line (=all: the analysis\n"
+		  "metrics too; to stderr when the CSV goes to stdout)", &r.keys, cvt_key_list_summary },
 		{ "metric", 0, CVT_OPT_CALL, "KEY[,KEY...]", "print these summary keys (analysis metrics included)", &r.keys, cvt_key_list_add },
 		{ "chart", 0, CVT_OPT_STRING, "CH[,CH]", "print a text chart of each channel after the run", &r.chart_list, NULL },
 		{ "size", 0, CVT_OPT_STRING, "WxH", "size of each chart in cells (default 100x20)", &r.chart_size, NULL },

@@ -3,15 +3,29 @@
 
 #include <string.h>
 
-static int add(struct cvt_key_list *l, const struct cvt_summary_key *k, struct cvt_error *err)
+static int add(struct cvt_key_list *l, const struct cvt_summary_key *k, int implied,
+	       struct cvt_error *err)
 {
 	for (size_t j = 0; j < l->n; j++)
-		if (l->v[j] == k)
+		if (l->v[j] == k) {
+			l->implied[j] &= (unsigned char)implied;
 			return 0;
+		}
 	if (l->n == CVT_POOL_MAX_METRICS)
 		return cvt_error_set(err, "--metric: more than %d keys", CVT_POOL_MAX_METRICS);
+	l->implied[l->n] = (unsigned char)implied;
 	l->v[l->n++] = k;
 	return 0;
+}
+
+size_t cvt_key_list_shown(const struct cvt_key_list *l, const struct cvt_summary *s,
+			  const struct cvt_summary_key **out)
+{
+	size_t n = 0;
+	for (size_t j = 0; j < l->n; j++)
+		if (!(l->implied[j] && (l->v[j]->flags & CVT_KEY_MECHANICAL) && !s->mechanical))
+			out[n++] = l->v[j];
+	return n;
 }
 
 int cvt_key_list_summary(void *list, const char *value, struct cvt_error *err)
@@ -24,7 +38,7 @@ int cvt_key_list_summary(void *list, const char *value, struct cvt_error *err)
 	/* the study's keys, and the mechanical CVT's (listed for runs that have it) */
 	for (size_t k = 0; k < n; k++)
 		if ((value || k < CVT_SUMMARY_STUDY_KEYS || (keys[k].flags & CVT_KEY_MECHANICAL)) &&
-		    add(list, &keys[k], err))
+		    add(list, &keys[k], 1, err))
 			return -1;
 	return 0;
 }
@@ -51,7 +65,7 @@ int cvt_key_list_add(void *list, const char *text, struct cvt_error *err)
 		if (!k)
 			return cvt_error_unknown(err, "--metric", "key", name, names,
 						 "the keys are those of 'cvtbench run --summary=all'");
-		if (add(list, k, err))
+		if (add(list, k, 0, err))
 			return -1;
 		if (!end)
 			return 0;

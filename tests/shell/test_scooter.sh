@@ -17,6 +17,11 @@ check "the clutch locks during the launch ($(val t_lockup "$TMP/sum") s)" within
 check "the belt never slips (belt_use_max $(val belt_use_max "$TMP/sum"))" within "$(val belt_use_max "$TMP/sum")" 0 1
 check "energy residual <= 1e-8 ($(val energy_residual "$TMP/sum"))" within "$(val energy_residual "$TMP/sum")" 0 1e-8
 
+# the study's summary lists no mechanical key; one named with --metric shows (nan: no clutch)
+$CVTBENCH run --summary=all >"$TMP/study"
+check "the study's summary lists no mechanical key" test -z "$(val engage_rpm "$TMP/study")"
+check "--metric engage_rpm on the study prints nan" test "$($CVTBENCH run --metric engage_rpm)" = "engage_rpm=nan"
+
 # the shift: engine rpm between 20 and 60 km/h in a band <= 1500 rpm inside 5500-7500
 $CVTBENCH run "$preset" --csv "$TMP/run.csv" --every 0.01 >/dev/null
 band=$(awk -F, 'NR == 1 { for (k = 1; k <= NF; k++) col[$k] = k; next }

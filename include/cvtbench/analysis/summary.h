@@ -102,7 +102,7 @@ const struct cvt_summary_key *cvt_summary_find(const char *name);
 /* "key=value\n" for every key into buf (%.10g; counts as integers); the
  * CVT_KEY_MECHANICAL keys only for runs with the mechanical CVT. */
 size_t cvt_summary_format(const struct cvt_summary *s, char *buf, size_t size);
-/* The same for the n keys given (the mechanical ones as above). */
+/* The same for the n keys given, each of them. */
 size_t cvt_summary_format_keys(const struct cvt_summary *s, const struct cvt_summary_key *const *keys,
 			       size_t n, char *buf, size_t size);
 /* One key's value as the summary prints it ("%ld" or "%.10g", C locale). */
