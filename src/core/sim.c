@@ -370,6 +370,12 @@ static void sample_point(struct cvt_sim *sim, double ts, unsigned flags, double 
 		/* where a headless run ends: as it does, from a step ending
 		 * there (the workbench runs on past it) */
 		exact_state(sim, te, y);
+	else if (light && !sim->restart_pending && te != sim->tn)
+		/* light samplers (the summary's 1 ms grid) read the method's own
+		 * 7th-order extension: 3 extra evaluations a step instead of the
+		 * refined reading's ~40 (the scooter's launch: 35153 -> 8895 rhs
+		 * evaluations); test_reference holds at its tolerances */
+		cvt_integrator_state_fast(sim->it, te, y, sim->model.nmotion);
 	else
 		state_at_n(sim, te, y, light ? sim->model.nmotion : sim->ny);
 	cvt_model_point(&sim->model, te, y, !light, (flags & CVT_SAMPLE_GEOMETRY) != 0, pt);
