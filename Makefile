@@ -28,9 +28,16 @@ LDLIBS = $(LDLIBS_FRONT) $(LDLIBS_CORE)
 # every `cvtbench run` ~3.5 ms of CPU, `--version` now costs what /bin/true
 # does (README, Tests and speed). Debian's archives are not position
 # independent, hence -no-pie (else the linker warns of text relocations).
-# The tests link them shared.
+# The tests link them shared, and so does the Debian package (STATIC_LIBS=no
+# in debian/rules: Debian wants shared libraries, not embedded copies).
+STATIC_LIBS ?= yes
+ifeq ($(STATIC_LIBS),yes)
 LDLIBS_BIN = -Wl,-Bstatic $(LDLIBS_FRONT) $(filter-out -lm,$(LDLIBS_CORE)) -Wl,-Bdynamic -lm
 LDFLAGS_BIN = -no-pie
+else
+LDLIBS_BIN = $(LDLIBS)
+LDFLAGS_BIN =
+endif
 
 VERSION := $(shell cat VERSION 2>/dev/null || echo 0.0.0)
 CPPFLAGS += -DCVT_VERSION='"$(VERSION)"'

@@ -63,7 +63,11 @@ deps_cover_needed() {
 	test -s "$root/needed" || return 1
 	while read -r lib; do
 		path=$(ldconfig -p | awk -v l="$lib" '$1 == l { print $NF; exit }')
-		pkg=$(dpkg -S "$path" 2>/dev/null | head -n 1 | cut -d: -f1)
+		pkg=""
+		# merged /usr: dpkg knows a library under one of its two names
+		for f in "$path" "$(readlink -f "$path")" "/usr$path" "${path#/usr}"; do
+			[ -n "$pkg" ] || pkg=$(dpkg -S "$f" 2>/dev/null | head -n 1 | cut -d: -f1)
+		done
 		[ -n "$pkg" ] && grep -q "$pkg" "$root/depends" || { echo "#   $lib ($pkg) not in Depends"; return 1; }
 	done <"$root/needed"
 }
