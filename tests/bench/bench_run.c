@@ -108,13 +108,14 @@ static double median_run(const struct cvt_params *p, int metrics, struct cvt_sum
 struct table {
 	double *v;
 	size_t rows, cols, cap;
+	const struct cvt_channel_info *ch[128]; /* the run's own CSV columns */
+	size_t nch;
 };
 
 static void keep_row(void *ctx, const struct cvt_point *pt)
 {
 	struct table *tb = ctx;
-	size_t n;
-	const struct cvt_channel_info *ch = cvt_channel_table(&n);
+	size_t n = tb->nch;
 	if (tb->rows == tb->cap) {
 		tb->cap = tb->cap ? 2 * tb->cap : 4096;
 		tb->v = realloc(tb->v, tb->cap * n * sizeof *tb->v);
@@ -122,7 +123,7 @@ static void keep_row(void *ctx, const struct cvt_point *pt)
 			exit(1);
 	}
 	for (size_t k = 0; k < n; k++)
-		tb->v[tb->rows * n + k] = ch[k].get(pt);
+		tb->v[tb->rows * n + k] = tb->ch[k]->get(pt);
 	tb->cols = n;
 	tb->rows++;
 }
@@ -187,6 +188,9 @@ int main(int argc, char **argv)
 
 	struct table tb = { 0 };
 	struct cvt_sim *sim;
+	/* the columns `run --csv` writes for this run (the study's 22), not the
+	 * whole channel table */
+	tb.nch = cvt_channels_for(&p, tb.ch, sizeof tb.ch / sizeof tb.ch[0]);
 	if (cvt_sim_create(&sim, &p, NULL) || cvt_sim_add_sampler(sim, 1e-3, 1, keep_row, &tb, NULL) ||
 	    cvt_sim_advance(sim, p.t_end, 1, NULL))
 		return 1;
