@@ -369,6 +369,25 @@ struct plot {
 	long points;
 };
 
+/* What a render drew, for the caller (cursor readouts, axis alignment). */
+static void report(struct cvt_chart_info *info, const struct plot *p, double lo, double hi,
+		   double x_lo, double x_hi, double step, int labelled, long clipped)
+{
+	info->y_lo = lo;
+	info->y_hi = hi;
+	info->t_lo = x_lo;
+	info->t_hi = x_hi;
+	info->tick_step = step;
+	info->nticks = labelled;
+	info->plot_x = p->px;
+	info->plot_y = p->py;
+	info->plot_w = p->pw;
+	info->plot_h = p->ph;
+	info->points = p->points;
+	info->clipped = clipped;
+}
+
+
 /* Dot row (0 = top) of value v, unclamped. */
 static double dot_row(const struct plot *p, double v)
 {
@@ -663,18 +682,7 @@ static void render_xy(struct cvt_grid *g, int x, int y, int w, int h, const stru
 			py0 = yv;
 		}
 	}
-	info->y_lo = lo;
-	info->y_hi = hi;
-	info->t_lo = a.lo;
-	info->t_hi = a.hi;
-	info->tick_step = step;
-	info->nticks = labelled;
-	info->plot_x = p.px;
-	info->plot_y = p.py;
-	info->plot_w = p.pw;
-	info->plot_h = p.ph;
-	info->points = p.points;
-	info->clipped = clipped;
+	report(info, &p, lo, hi, a.lo, a.hi, step, labelled, clipped);
 }
 
 void cvt_chart_render(struct cvt_grid *g, int x, int y, int w, int h,
@@ -812,16 +820,5 @@ void cvt_chart_render(struct cvt_grid *g, int x, int y, int w, int h,
 	if (c->has_cursor && isfinite(c->cursor_t))
 		vertical(&p, c->cursor_t, t_lo, t_hi, 1);
 
-	info->y_lo = lo;
-	info->y_hi = hi;
-	info->t_lo = t_lo;
-	info->t_hi = t_hi;
-	info->tick_step = step;
-	info->nticks = labelled;
-	info->plot_x = p.px;
-	info->plot_y = p.py;
-	info->plot_w = p.pw;
-	info->plot_h = p.ph;
-	info->points = p.points;
-	info->clipped = clipped;
+	report(info, &p, lo, hi, t_lo, t_hi, step, labelled, clipped);
 }
