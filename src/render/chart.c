@@ -369,6 +369,20 @@ struct plot {
 	long points;
 };
 
+/* The plot area right of a label column lw wide, below the title row. */
+static struct plot plot_area(struct cvt_grid *g, int x, int y, int w, int lw, int ph,
+			     const struct cvt_chart *c, double lo, double hi)
+{
+	struct plot p = {
+		.g = g, .px = x + lw + 1, .py = y + 1, .pw = w - lw - 1, .ph = ph,
+		.sx = c->braille ? 2 : 1, .sy = c->braille ? 4 : 1,
+		.lo = lo, .hi = hi, .braille = c->braille, .styled = c->styled,
+	};
+	p.DX = (long)p.pw * p.sx;
+	p.DY = (long)p.ph * p.sy;
+	return p;
+}
+
 /* What a render drew, for the caller (cursor readouts, axis alignment). */
 static void report(struct cvt_chart_info *info, const struct plot *p, double lo, double hi,
 		   double x_lo, double x_hi, double step, int labelled, long clipped)
@@ -581,13 +595,7 @@ static void render_xy(struct cvt_grid *g, int x, int y, int w, int h, const stru
 		      struct cvt_chart_info *info)
 {
 	int ph = h - 2;
-	struct plot p = {
-		.g = g, .px = x + lw + 1, .py = y + 1, .pw = w - lw - 1, .ph = ph,
-		.sx = c->braille ? 2 : 1, .sy = c->braille ? 4 : 1,
-		.lo = lo, .hi = hi, .braille = c->braille, .styled = c->styled,
-	};
-	p.DX = (long)p.pw * p.sx;
-	p.DY = (long)p.ph * p.sy;
+	struct plot p = plot_area(g, x, y, w, lw, ph, c, lo, hi);
 	double t_lo = -INFINITY, t_hi = INFINITY; /* every sample kept */
 	struct xaxis a;
 	column_range(c->src, c->x.col, c->x.scale, t_lo, t_hi, &a.lo, &a.hi);
@@ -759,13 +767,7 @@ void cvt_chart_render(struct cvt_grid *g, int x, int y, int w, int h,
 	char (*labels)[24] = tk.labels;
 	double *tvals = tk.vals;
 
-	struct plot p = {
-		.g = g, .px = x + lw + 1, .py = y + 1, .pw = w - lw - 1, .ph = ph,
-		.sx = c->braille ? 2 : 1, .sy = c->braille ? 4 : 1,
-		.lo = lo, .hi = hi, .braille = c->braille, .styled = c->styled,
-	};
-	p.DX = (long)p.pw * p.sx;
-	p.DY = (long)p.ph * p.sy;
+	struct plot p = plot_area(g, x, y, w, lw, ph, c, lo, hi);
 
 	/* axis and its tick labels */
 	uint32_t vbar = c->braille ? 0x2502 : '|', vtick = c->braille ? 0x2524 : '+';
