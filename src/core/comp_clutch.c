@@ -54,7 +54,7 @@ void cvt_model_secondary_torque(const struct cvt_model *m, struct cvt_quantities
 	q->T_cc = 0;
 	q->lock_direction = NAN;
 	if (!p->clutch) {
-		q->T_2 = q->T_s / p->final_drive;
+		q->T_2 = q->T_s * m->inv_final_drive;
 		if (m->law->shift)
 			m->law->shift(m, q);
 		return;

@@ -132,7 +132,7 @@ static void dynamics(const struct cvt_model *m, const struct cvt_slots *s, struc
 {
 	(void)s;
 	cvt_model_secondary_torque(m, q);
-	q->T_p = cvt_primary_torque(&m->p, q->i, q->T_2, m->modes.power_back);
+	q->T_p = cvt_primary_torque(m, q->i, q->T_2, m->modes.power_back);
 }
 
 static void derivs(const struct cvt_model *m, const struct cvt_slots *s,

@@ -36,7 +36,7 @@ void cvt_model_stall_balance(const struct cvt_model *m, double t, const double *
 	double T_s = cvt_shaft_torque(p, y[CVT_Z_TWIST], i * 0 - wv) / p->final_drive;
 	/* at rest the power engine is below its idle speed; T_bf(0) = 0 */
 	double T_e = cvt_engine_torque(p, 0, 1);
-	double forward = cvt_primary_torque(p, i, T_s, 0), back = cvt_primary_torque(p, i, T_s, 1);
+	double forward = cvt_primary_torque(m, i, T_s, 0), back = cvt_primary_torque(m, i, T_s, 1);
 	/* just above zero speed power flows to the wheel iff T_s >= 0 */
 	*above = T_e - (T_s >= 0 ? forward : back);
 	*below = T_e - (T_s >= 0 ? back : forward);
@@ -153,7 +153,7 @@ static void dynamics(const struct cvt_model *m, const struct cvt_slots *s, struc
 		q->T_p = q->T_e - q->T_bf;
 		q->dwf = 0;
 	} else {
-		q->dwf = (q->T_e - q->T_bf - q->T_p) / m->p.Jf;
+		q->dwf = (q->T_e - q->T_bf - q->T_p) * m->inv_Jf;
 	}
 }
 

@@ -36,7 +36,7 @@ static void dynamics(const struct cvt_model *m, const struct cvt_slots *s, struc
 {
 	(void)s;
 	/* the spring's input turns at the final drive's output */
-	q->wv = cvt_wheel_speed(&m->p, &m->modes, q);
+	q->wv = cvt_wheel_speed(m, q);
 	q->T_s = cvt_shaft_torque(&m->p, q->eps, q->eps_dot);
 }
 
@@ -48,7 +48,7 @@ static void derivs(const struct cvt_model *m, const struct cvt_slots *s,
 	/* u' = (i' wf + i wf')/N - wv', with the segment's own slope i' (the
 	 * bell's acceleration while a clutch slips) */
 	double dw_out = m->p.clutch ? q->dwb : q->di * q->wf + q->i * q->dwf;
-	dy[CVT_Z_TWIST_RATE] = dw_out / m->p.final_drive - q->dwv;
+	dy[CVT_Z_TWIST_RATE] = dw_out * m->inv_final_drive - q->dwv;
 	dl[CVT_L_DAMPER] = m->p.ct * q->eps_dot * q->eps_dot;
 }
 

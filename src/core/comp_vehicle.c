@@ -197,7 +197,7 @@ static void dynamics(const struct cvt_model *m, const struct cvt_slots *s, struc
 	q->T_drag = cvt_drag_torque(m, q->wv);
 	q->m_road = road_multiplier(m, q->x);
 	q->T_ex = cvt_road_load(m, q->m_road, q->wv);
-	q->dwv = (q->T_s - q->T_drag - q->T_ex) / m->p.Jv;
+	q->dwv = (q->T_s - q->T_drag - q->T_ex) * m->inv_Jv;
 }
 
 static void derivs(const struct cvt_model *m, const struct cvt_slots *s,

@@ -13,7 +13,7 @@
 
 double cvt_road_load(const struct cvt_model *m, double m_road, double wv)
 {
-	return m->T_roll * m_road * tanh(m->p.rw * wv / CVT_V_EPS) + m->T_grade;
+	return m->T_roll * m_road * tanh(m->road_gain * wv) + m->T_grade;
 }
 
 double cvt_drag_torque(const struct cvt_model *m, double wv)
@@ -29,6 +29,11 @@ void cvt_model_refresh(struct cvt_model *m)
 	m->b_v = 0.5 * p->rho * p->cd * p->area * p->rw * p->rw * p->rw;
 	m->T_roll = p->crr * p->mass * CVT_GRAVITY * p->rw;
 	m->T_grade = p->mass * CVT_GRAVITY * sin(atan(p->grade)) * p->rw;
+	m->inv_final_drive = 1 / p->final_drive;
+	m->inv_eta = 1 / p->eta;
+	m->inv_Jf = 1 / p->Jf;
+	m->inv_Jv = 1 / p->Jv;
+	m->road_gain = p->rw / CVT_V_EPS;
 	m->p.curve.w_band = p->w_cut_band;
 	if (p->ratio_law == CVT_LAW_FORCES || p->belt_check) {
 		struct cvt_variator_spec vs;
@@ -193,17 +198,12 @@ int cvt_model_rhs(const struct cvt_model *m, double t, const double *y, double *
 	double *dl = dy + m->nmotion;
 	for (int k = 0; k < m->nder; k++)
 		m->der_fn[k](m, &m->slots[m->der[k]], &q, dy, dl);
-	/* 0 * v is NAN exactly when v is not finite: one test for all (two
-	 * sums: half the dependent additions) */
-	double probe = 0, probe2 = 0;
-	int k = 0;
-	for (; k + 1 < m->ny; k += 2) {
-		probe += 0 * dy[k];
-		probe2 += 0 * dy[k + 1];
-	}
-	if (k < m->ny)
-		probe += 0 * dy[k];
-	return probe + probe2 == 0 ? 0 : 1;
+	/* one scalar test a value: a packed probe would read the derivatives
+	 * just stored one at a time in pairs, and wait on each pair's stores */
+	for (int k = 0; k < m->ny; k++)
+		if (!isfinite(dy[k]))
+			return 1;
+	return 0;
 }
 
 /* ---- events and stops ---- */
@@ -384,7 +384,7 @@ void cvt_model_motion_point(const struct cvt_model *m, double t, const double *y
 	struct cvt_quantities q;
 	publish(m, t, y, &q);
 	q.i = cvt_model_ratio(m, t, y);
-	q.wv = cvt_wheel_speed(&m->p, &m->modes, &q);
+	q.wv = cvt_wheel_speed(m, &q);
 	q.v = cvt_vehicle_speed(&m->p, q.wv);
 	point_motion(m, t, y, &q, pt);
 	for (int k = 0; k < CVT_MAX_LEDGER; k++)

@@ -154,6 +154,11 @@ struct cvt_model {
 	double b_v;                 /* 1/2 rho cd A rw^3 */
 	double T_roll;              /* crr m g rw */
 	double T_grade;             /* m g sin(atan(grade)) rw */
+	/* reciprocals: the right-hand side's chain from the state to the
+	 * flywheel's and the twist's rates would otherwise be four dependent
+	 * divisions long, each many times a multiplication's latency */
+	double inv_final_drive, inv_eta, inv_Jf, inv_Jv;
+	double road_gain;           /* rw / CVT_V_EPS: the road load's tanh argument per wv */
 
 	/* the mechanical CVT's parts (refreshed with the parameters) */
 	struct cvt_variator var;
@@ -245,11 +250,11 @@ static inline double cvt_shaft_torque(const struct cvt_params *p, double eps, do
 
 /* Torque on the primary T_p for shaft torque T_s at ratio i; power_back:
  * power flows from the wheel (efficiency direction, note A). */
-static inline double cvt_primary_torque(const struct cvt_params *p, double i, double T_s, int power_back)
+static inline double cvt_primary_torque(const struct cvt_model *m, double i, double T_s, int power_back)
 {
-	if (p->eta_mode == CVT_ETA_DISSIPATIVE && power_back)
-		return i * T_s * p->eta;
-	return i * T_s / p->eta;
+	if (m->p.eta_mode == CVT_ETA_DISSIPATIVE && power_back)
+		return i * T_s * m->p.eta;
+	return i * T_s * m->inv_eta;
 }
 
 /* Engine torque T_e at wf; below_idle: the power engine's idle governor. */
@@ -285,10 +290,9 @@ static inline double cvt_output_speed(const struct cvt_params *p, const struct c
 }
 
 /* The wheel speed: the final drive's output less the spring's twist rate. */
-static inline double cvt_wheel_speed(const struct cvt_params *p, const struct cvt_modes *md,
-				     const struct cvt_quantities *q)
+static inline double cvt_wheel_speed(const struct cvt_model *m, const struct cvt_quantities *q)
 {
-	return cvt_output_speed(p, md, q) / p->final_drive - q->eps_dot;
+	return cvt_output_speed(&m->p, &m->modes, q) * m->inv_final_drive - q->eps_dot;
 }
 
 /* The vehicle speed rw wv, m/s. */
