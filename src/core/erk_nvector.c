@@ -225,6 +225,23 @@ static int linear_combination(int nvec, realtype *c, N_Vector *X, N_Vector z)
 			linear_sum(1, z, c[k], X[k], z);
 		return 0;
 	}
+	if (padded_of(z) == LANES) {
+		/* one block: every term in two registers' worth of work, the
+		 * zeros too (a test a term costs more than the term) */
+		const double *x0 = data_of(X[0]);
+		double a0 = c[0] * x0[0], a1 = c[0] * x0[1], a2 = c[0] * x0[2], a3 = c[0] * x0[3];
+		for (int k = 1; k < nvec; k++) {
+			const double *xk = data_of(X[k]);
+			double ck = c[k];
+			a0 += ck * xk[0];
+			a1 += ck * xk[1];
+			a2 += ck * xk[2];
+			a3 += ck * xk[3];
+		}
+		double *zd = data_of(z);
+		zd[0] = a0, zd[1] = a1, zd[2] = a2, zd[3] = a3;
+		return 0;
+	}
 	/* ERKStep passes every coefficient of a row of the table, and a third
 	 * of DOP853's are zero: only the others are gathered */
 	const double *x[MAX_GATHERED];

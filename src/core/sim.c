@@ -158,7 +158,7 @@ int cvt_sim_create_with(struct cvt_sim **out, const struct cvt_params *p,
 		return -1;
 	}
 	sim->ny = sim->model.ny;
-	if (cvt_integrator_create(&sim->it, sim->ny, rhs_cb, sim, err)) {
+	if (cvt_integrator_create(&sim->it, sim->ny, sim->model.nledger, rhs_cb, sim, err)) {
 		free(sim);
 		return -1;
 	}
@@ -720,7 +720,7 @@ static int rebuild(struct cvt_sim *sim, const struct cvt_params *next, struct cv
 	if (cvt_model_init_with(&m, next, NULL, 0, err))
 		return -1;
 	struct cvt_integrator *it;
-	if (cvt_integrator_create(&it, m.ny, rhs_cb, sim, err))
+	if (cvt_integrator_create(&it, m.ny, m.nledger, rhs_cb, sim, err))
 		return -1;
 	cvt_integrator_free(sim->it);
 	sim->it = it;

@@ -88,7 +88,7 @@ static void run(const struct problem *p, enum cvt_method m, double rtol, enum re
 	struct cvt_integrator *it;
 	struct cvt_error err;
 	double start = cpu_ms(), sink = 0;
-	if (cvt_integrator_create(&it, p->n, p->rhs, NULL, &err) ||
+	if (cvt_integrator_create(&it, p->n, 0, p->rhs, NULL, &err) ||
 	    cvt_integrator_start(it, m, 0, p->y0, rtol, p->floor, 0, NULL, NULL, &err)) {
 		fprintf(stderr, "bench_integrator: %s\n", err.msg);
 		exit(1);

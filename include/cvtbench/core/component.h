@@ -32,7 +32,9 @@
  *
  * Layout: the model lays out the states of its present components in model
  * order, then their ledger terms in the same order; a component finds its
- * entries at its struct cvt_slots. A component that a configuration does
+ * entries at its struct cvt_slots. Ledger terms are integrals only: no pass
+ * reads them (the integrator keeps them out of ERKStep's vectors as
+ * quadratures, integrator.h). A component that a configuration does
  * not use (present returns 0) is left out of that run's vector: no states,
  * no ledger terms, no events. The study's components are always present and
  * come first, so their slots are the constants of model.h.

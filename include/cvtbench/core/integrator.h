@@ -46,8 +46,16 @@ typedef int (*cvt_roots_fn)(double t, const double *y, double *g, void *user);
 
 struct cvt_integrator;
 
-/* n: the state size (fixed for the integrator's life). */
-int cvt_integrator_create(struct cvt_integrator **out, int n, cvt_rhs_fn rhs, void *user,
+/*
+ * n: the state size (fixed for the integrator's life). The last nquad
+ * (0 <= nquad < n) components are quadratures, integrals of the others
+ * that f never reads (the energy ledger): ERK8 keeps them out of ERKStep's
+ * vectors and out of its error test, and integrates them with each step's
+ * own weights (the formula it applies to the rest), so its linear
+ * combinations and norms run over n - nquad components; BDF treats them
+ * as states.
+ */
+int cvt_integrator_create(struct cvt_integrator **out, int n, int nquad, cvt_rhs_fn rhs, void *user,
 			  struct cvt_error *err);
 void cvt_integrator_free(struct cvt_integrator *it);
 

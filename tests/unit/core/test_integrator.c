@@ -47,7 +47,7 @@ static struct cvt_integrator *make(int n, cvt_rhs_fn rhs, void *user)
 {
 	struct cvt_integrator *it;
 	struct cvt_error err;
-	if (cvt_integrator_create(&it, n, rhs, user, &err))
+	if (cvt_integrator_create(&it, n, 0, rhs, user, &err))
 		fail_msg("%s", err.msg);
 	return it;
 }
@@ -259,6 +259,82 @@ static void tstop_is_landed_exactly(void **state)
 		}
 		cvt_integrator_free(it);
 	}
+}
+
+/* The oscillator and two integrals of it that f never reads: q0 = int y0^2
+ * = t/2 + sin(2 OMEGA t) / (4 OMEGA), q1 = int y0 y1 = (cos^2(OMEGA t) - 1) / 2. */
+static int oscillator_quadratures(double t, const double *y, double *dy, void *user)
+{
+	oscillator(t, y, dy, user);
+	dy[2] = y[0] * y[0];
+	dy[3] = y[0] * y[1];
+	return 0;
+}
+
+static int half_crossing(double t, const double *y, double *g, void *user)
+{
+	(void)t;
+	(void)user;
+	g[0] = y[0] - 0.5;
+	return 0;
+}
+
+/* Quadratures ride along with each step (ERK8: outside ERKStep) through
+ * stops, event roots and readings inside steps, and agree with the same
+ * components integrated as states. */
+static void quadratures_match_their_integrals(void **state)
+{
+	(void)state;
+	const double floors4[4] = { 1e-3, 1e-2, 1, 1 };
+	const double stops[] = { 0.37, 1.1, 2.0 };
+	for (size_t k = 0; k < 2; k++) {
+		for (int nquad = 0; nquad <= 2; nquad += 2) {
+			struct cvt_integrator *it;
+			struct cvt_error err;
+			if (cvt_integrator_create(&it, 4, nquad, oscillator_quadratures, NULL, &err))
+				fail_msg("%s", err.msg);
+			const double y0[4] = { 1, 0, 0, 0 };
+			const int dir[1] = { 0 };
+			if (cvt_integrator_start(it, both[k], 0, y0, 1e-9, floors4, 1, half_crossing, dir, &err))
+				fail_msg("%s", err.msg);
+			int roots = 0, found[1];
+			double worst = 0, worst_inside = 0;
+			for (size_t s = 0; s < 3; s++) {
+				int r;
+				do {
+					r = step(it, stops[s], found);
+					roots += r == CVT_STEP_ROOT;
+					double t = cvt_integrator_time(it), t0 = cvt_integrator_step_start(it);
+					const double *y = cvt_integrator_state(it);
+					double c = cos(OMEGA * t);
+					worst = fmax(worst, fabs(y[2] - (t / 2 + sin(2 * OMEGA * t) / (4 * OMEGA))));
+					worst = fmax(worst, fabs(y[3] - (c * c - 1) / 2));
+					double tm = 0.5 * (t0 + t), ym[4];
+					cvt_integrator_state_at(it, tm, ym, 4);
+					worst_inside = fmax(worst_inside,
+							    fabs(ym[2] - (tm / 2 + sin(2 * OMEGA * tm) / (4 * OMEGA))));
+				} while (r != CVT_STEP_TSTOP);
+				assert_true(cvt_integrator_time(it) == stops[s]);
+			}
+			/* cos(OMEGA t) = 0.5 seven times by t = 2 */
+			assert_int_equal(roots, 7);
+			double tol = both[k] == CVT_METHOD_ERK8 ? 1e-8 : 1e-5;
+			assert_true(worst < tol);
+			assert_true(worst_inside < tol);
+			cvt_integrator_free(it);
+		}
+	}
+}
+
+static void quadratures_leave_a_state_to_solve(void **state)
+{
+	(void)state;
+	struct cvt_integrator *it = NULL;
+	struct cvt_error err;
+	assert_int_equal(cvt_integrator_create(&it, 2, 2, oscillator, NULL, &err), -1);
+	assert_null(it);
+	assert_non_null(strstr(err.msg, "2 quadratures of 2 components"));
+	assert_int_equal(cvt_integrator_create(&it, 2, -1, oscillator, NULL, &err), -1);
 }
 
 /* g0 = y0 - 0.5 (cos crosses 0.5), g1 = y1 (the velocity: zero at t0). */
@@ -534,6 +610,8 @@ int main(void)
 		cmocka_unit_test(exact_and_fast_readings),
 		cmocka_unit_test(reading_never_changes_the_trajectory),
 		cmocka_unit_test(tstop_is_landed_exactly),
+		cmocka_unit_test(quadratures_match_their_integrals),
+		cmocka_unit_test(quadratures_leave_a_state_to_solve),
 		cmocka_unit_test(events_at_exact_times_with_directions),
 		cmocka_unit_test(crossings_inside_one_step_are_found),
 		cmocka_unit_test(events_far_from_zero_cost_no_evaluations),
