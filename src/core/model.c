@@ -389,7 +389,9 @@ void cvt_model_motion_point(const struct cvt_model *m, double t, const double *y
 	point_motion(m, t, y, &q, pt);
 	for (int k = 0; k < CVT_MAX_LEDGER; k++)
 		pt->ledger[k] = NAN;
-	pt->ratio_rate = pt->T_s = pt->T_p = pt->T_e = pt->T_bf = pt->T_ex = pt->T_drag = NAN;
+	/* the spring's torque is a formula of the state alone */
+	pt->T_s = cvt_shaft_torque(&m->p, q.eps, q.eps_dot);
+	pt->ratio_rate = pt->T_p = pt->T_e = pt->T_bf = pt->T_ex = pt->T_drag = NAN;
 	pt->m_road = pt->T_2 = pt->T_cc = NAN;
 }
 

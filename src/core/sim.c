@@ -81,11 +81,12 @@ struct cvt_sim {
 	long segments;        /* segments started so far */
 	/* the points peak_value made during this emit_samples: the trackers of
 	 * one step ask for the same ones (both ends, and the points of their
-	 * slopes) */
+	 * slopes), as motion points first */
 	struct point_memo {
 		double t, y[CVT_MAX_MOTION];
+		int motion;       /* cvt_model_motion_point's, else cvt_model_point's */
 		struct cvt_point pt;
-	} memo[4];
+	} memo[8];
 	int nmemo;
 	double ycur[CVT_MAX_STATES];
 
@@ -268,18 +269,33 @@ static void exact_state(struct cvt_sim *sim, double t, double *y)
 		cvt_integrator_state_exact(sim->it, t, y, sim->ny);
 }
 
-/* The value of a peak tracker's quantity at (t, y). */
-static double peak_value(struct cvt_sim *sim, const struct sampler *s, double t, const double *y)
+/* The point at (t, y) of the kind asked, made once per emit_samples. */
+static const struct cvt_point *memo_point(struct cvt_sim *sim, double t, const double *y, int motion)
 {
+	enum { SLOTS = sizeof sim->memo / sizeof sim->memo[0] };
 	size_t bytes = (size_t)sim->model.nmotion * sizeof *y; /* all a point without ledger reads */
 	for (int k = 0; k < sim->nmemo; k++)
-		if (sim->memo[k].t == t && !memcmp(sim->memo[k].y, y, bytes))
-			return s->get(&sim->memo[k].pt);
-	struct point_memo *mk = &sim->memo[sim->nmemo < 4 ? sim->nmemo++ : 3];
+		if (sim->memo[k].t == t && sim->memo[k].motion == motion && !memcmp(sim->memo[k].y, y, bytes))
+			return &sim->memo[k].pt;
+	struct point_memo *mk = &sim->memo[sim->nmemo < SLOTS ? sim->nmemo++ : SLOTS - 1];
 	mk->t = t;
+	mk->motion = motion;
 	memcpy(mk->y, y, bytes);
-	cvt_model_point(&sim->model, t, y, 0, 0, &mk->pt);
-	return s->get(&mk->pt);
+	if (motion)
+		cvt_model_motion_point(&sim->model, t, y, &mk->pt);
+	else
+		cvt_model_point(&sim->model, t, y, 0, 0, &mk->pt);
+	return &mk->pt;
+}
+
+/* The value of a peak tracker's quantity at (t, y): from the motion point
+ * where it holds the quantity (a state, a speed, T_s: the same formulas as
+ * the full point's, so the same value at a fraction of the cost), else
+ * from the full point (the motion point leaves the rest NAN). */
+static double peak_value(struct cvt_sim *sim, const struct sampler *s, double t, const double *y)
+{
+	double v = s->get(memo_point(sim, t, y, 1));
+	return isnan(v) ? s->get(memo_point(sim, t, y, 0)) : v;
 }
 
 /* d/dt of the quantity g along the solution at (t, y), y' = f: a forward

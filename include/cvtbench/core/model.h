@@ -371,9 +371,10 @@ void cvt_model_point(const struct cvt_model *m, double t, const double *y,
 		     int with_ledger, int with_geometry, struct cvt_point *pt);
 /*
  * The part of a point that the states give without the dynamics: t, y,
- * ratio, v, wb, clutch_state, throttle, twist_rate (as cvt_model_point has
- * them, bit for bit); every torque, the ledger, the geometry and the
- * variator are NAN (has_var 0). For 1 ms grids of speeds and modes.
+ * ratio, v, wb, clutch_state, throttle, twist_rate and T_s (as
+ * cvt_model_point has them, bit for bit); every other torque, the ledger,
+ * the geometry and the variator are NAN (has_var 0). For 1 ms grids of
+ * speeds and modes, and the peak trackers' screens.
  */
 void cvt_model_motion_point(const struct cvt_model *m, double t, const double *y,
 			    struct cvt_point *pt);
