@@ -35,9 +35,9 @@ static N_Vector_ID get_id(N_Vector v)
 	return SUNDIALS_NVEC_CUSTOM;
 }
 
-static N_Vector make(sunindextype n, SUNContext sunctx, N_Vector ops_from);
+static N_Vector make(sunindextype n, sunindextype capacity, SUNContext sunctx, N_Vector ops_from);
 
-static N_Vector clone(N_Vector w) { return make(length_of(w), w->sunctx, w); }
+static N_Vector clone(N_Vector w) { return make(length_of(w), content_of(w)->capacity, w->sunctx, w); }
 
 static void destroy(N_Vector v)
 {
@@ -334,10 +334,11 @@ static void set_ops(struct _generic_N_Vector_Ops *o)
 	o->nvinvtestlocal = inv_test;
 }
 
-static N_Vector make(sunindextype n, SUNContext sunctx, N_Vector ops_from)
+static N_Vector make(sunindextype n, sunindextype capacity, SUNContext sunctx, N_Vector ops_from)
 {
 	sunindextype padded = (n + LANES - 1) / LANES * LANES;
-	struct block *b = malloc(sizeof *b + (size_t)padded * sizeof(double));
+	sunindextype room = capacity > padded ? capacity : padded;
+	struct block *b = malloc(sizeof *b + (size_t)room * sizeof(double));
 	if (!b)
 		return NULL;
 	if (ops_from)
@@ -346,15 +347,16 @@ static N_Vector make(sunindextype n, SUNContext sunctx, N_Vector ops_from)
 		set_ops(&b->ops);
 	b->c.n = n;
 	b->c.padded = padded;
+	b->c.capacity = capacity;
 	b->c.data = (double *)(b + 1);
-	memset(b->c.data, 0, (size_t)padded * sizeof(double));
+	memset(b->c.data, 0, (size_t)room * sizeof(double));
 	b->v.content = &b->c;
 	b->v.ops = &b->ops;
 	b->v.sunctx = sunctx;
 	return &b->v;
 }
 
-N_Vector cvt_nvector_new(int n, SUNContext sunctx)
+N_Vector cvt_nvector_new(int n, int capacity, SUNContext sunctx)
 {
-	return make(n, sunctx, NULL);
+	return make(n, capacity, sunctx, NULL);
 }

@@ -10,12 +10,19 @@
 
 #include <sundials/sundials_nvector.h>
 
-/* A vector of n values (zero), or NULL when out of memory. */
-N_Vector cvt_nvector_new(int n, SUNContext sunctx);
+/*
+ * A vector of n values (zero) with room for capacity >= n (its clones
+ * too), or NULL when out of memory. The operations see n values; the
+ * room past them is the caller's (the integrator's quadratures: the
+ * right-hand side writes whole derivatives into ERKStep's vectors). The
+ * linear combinations may also write the values past n up to the next
+ * multiple of four (content.padded).
+ */
+N_Vector cvt_nvector_new(int n, int capacity, SUNContext sunctx);
 
-/* Its content; data holds padded values, the first n meaningful. */
+/* Its content; data holds max(padded, capacity) values, the first n meaningful. */
 struct cvt_nvector_content {
-	sunindextype n, padded;
+	sunindextype n, padded, capacity;
 	double *data;
 };
 

@@ -171,8 +171,7 @@ struct cvt_integrator {
 	double *stage[NS_DENSE]; /* ERK: the last step's stages, when dense_ok: stage_own's or */
 	double *stage_own[NS_DENSE]; /* (1..12, stages_ok) the ring's entries (take_stages) */
 	double *dense;           /* ERK: coefficients of the continuous extension, [component][7] */
-	double *erk_y;           /* ERK: the state erk_rhs hands f (ERKStep's part, then the quadratures') */
-	double *ring[RING];      /* ERK: ERKStep's last evaluations' whole derivatives, */
+	double *ring[RING];      /* ERK: where ERKStep's last evaluations wrote their whole derivatives, */
 	double ring_t[RING];     /* their times, */
 	int ring_pos;            /* and where the next one goes */
 	int stages_ok;           /* stage[1..12] hold the last step's stages (from the ring) */
@@ -280,25 +279,18 @@ static int solver_failed(struct cvt_integrator *it, int flag, double t, struct c
 
 /* ------------------------------------------------------------ callbacks */
 
-/* ERKStep's right-hand side: its vectors are erk_nvector.h's and hold the
- * first nsolve components; f reads no quadrature, whose values in erk_y
- * stay those of the segment's start. The whole derivative goes to the ring
- * (kept for the quadratures and the continuous extension: take_stages). */
+/* ERKStep's right-hand side: its vectors are erk_nvector.h's, of nsolve
+ * values with room for all n. f reads no quadrature (whatever the room
+ * past nsolve holds in y) and writes the whole derivative into dy, where
+ * ERKStep sees its part and the ring keeps the rest (take_stages). */
 static int erk_rhs(sunrealtype t, N_Vector yv, N_Vector dyv, void *user)
 {
 	struct cvt_integrator *it = user;
-	double *restrict dy = it->ring[it->ring_pos], *restrict y = it->erk_y;
-	double *restrict dys = cvt_nvector_data(dyv);
-	const double *restrict ys = cvt_nvector_data(yv);
-	int ns = it->nsolve;
-	/* a few values: a loop, not a call to memcpy */
-	for (int m = 0; m < ns; m++)
-		y[m] = ys[m];
-	int bad = it->rhs(t, y, dy, it->user);
+	double *dy = cvt_nvector_data(dyv);
+	int bad = it->rhs(t, cvt_nvector_data(yv), dy, it->user);
 	if (bad)
 		it->rhs_fail_t = t;
-	for (int m = 0; m < ns; m++)
-		dys[m] = dy[m];
+	it->ring[it->ring_pos] = dy;
 	it->ring_t[it->ring_pos] = t;
 	it->ring_pos = (it->ring_pos + 1) % RING;
 	return bad;
@@ -387,10 +379,10 @@ int cvt_integrator_create(struct cvt_integrator **out, int n, int nquad, cvt_rhs
 	}
 	/* one block for every per-component array */
 	size_t blocks = 6 + NS_DENSE + 7 + NS + 2 + (size_t)(TAYLOR_MAX + 1) + NS_DENSE +
-			(MAX_SUB + 1) + 7 * MAX_SUB + CVT_DOP853_DENSE_ROWS + RING + 1;
+			(MAX_SUB + 1) + 7 * MAX_SUB + CVT_DOP853_DENSE_ROWS;
 	double *mem = alloc_doubles(blocks * (size_t)n);
 	it->yv = N_VNew_Serial(n, it->sunctx);
-	it->ev = cvt_nvector_new(it->nsolve, it->sunctx);
+	it->ev = cvt_nvector_new(it->nsolve, n, it->sunctx);
 	it->dky = N_VNew_Serial(n, it->sunctx);
 	if (!mem || !it->yv || !it->ev || !it->dky) {
 		free(mem);
@@ -418,9 +410,6 @@ int cvt_integrator_create(struct cvt_integrator **out, int n, int nquad, cvt_rhs
 		it->sub_dense[k] = p, p += 7 * n;
 	for (int k = 0; k < CVT_DOP853_DENSE_ROWS; k++)
 		it->dense_rows[k] = p, p += n;
-	for (int k = 0; k < RING; k++)
-		it->ring[k] = p, p += n;
-	it->erk_y = p, p += n;
 	p += n; /* spare */
 	it->taylor_heap = p;
 	if (N_VEnableFusedOps_Serial(it->yv, SUNTRUE)) {
@@ -618,8 +607,7 @@ int cvt_integrator_start(struct cvt_integrator *it, enum cvt_method method, doub
 	memcpy(it->y, y0, (size_t)n * sizeof *y0);
 	memcpy(it->y_prev, y0, (size_t)n * sizeof *y0);
 	if (method == CVT_METHOD_ERK8) {
-		memcpy(N_VGetArrayPointer(it->ev), y0, (size_t)it->nsolve * sizeof *y0);
-		memcpy(it->erk_y, y0, (size_t)n * sizeof *y0);
+		memcpy(N_VGetArrayPointer(it->ev), y0, (size_t)n * sizeof *y0); /* it has the room */
 	} else {
 		memcpy(N_VGetArrayPointer(it->yv), y0, (size_t)n * sizeof *y0);
 	}
@@ -706,11 +694,12 @@ static void stages_from(struct cvt_integrator *it, double t0, const double *y0, 
 
 /*
  * ERKStep evaluates stages 1..12 of a step in order, the accepted attempt's
- * last, each through erk_rhs, which keeps the whole derivative (the
- * quadratures' too) in the ring; so the ring's last 12 entries are the
- * step's stages if their times are t_prev + c_s h, and stage[1..12] point
- * at them (no copy) until the next step: then the quadratures need no
- * evaluation and the continuous extension only its three own stages.
+ * last, each into its own vector F[s] (whose room past nsolve holds the
+ * quadratures' rates: erk_rhs), which it leaves alone until its next step;
+ * so the ring's last 12 entries are the step's stages if their times are
+ * t_prev + c_s h, and stage[1..12] point at them (no copy): then the
+ * quadratures need no evaluation and the continuous extension only its
+ * three own stages.
  * Anything else (a future ERKStep that orders its work differently) finds
  * the times wrong and the stages are computed again into stage_own.
  */
