@@ -27,12 +27,6 @@ static double length_error_at(double a, double L, double i, double rs, double *s
 	return (PI - 2 * *delta) * i * rs + (PI + 2 * *delta) * rs + 2 * a * *cos_delta - L;
 }
 
-static double length_error(double a, double L, double i, double rs, double *slope)
-{
-	double delta, cos_delta;
-	return length_error_at(a, L, i, rs, slope, &delta, &cos_delta);
-}
-
 /*
  * The safeguarded Newton iteration on rs from rs0 (NAN: a guess from the
  * circle of the same length). From a table's guess, within 1e-9 of the
@@ -54,7 +48,11 @@ static int solve_from(double a, double L, double i, double rs0, struct cvt_geome
 		/* rs is bracketed by 0 (length 2a < L) and the radius at which the
 		 * belt would stand perpendicular to the centre line (|delta| = pi/2) */
 		double lo = 0, hi = a / fabs(1 - i), slope;
-		if (length_error(a, L, i, hi, &slope) <= 0)
+		/* the length there in closed form: delta = +-pi/2, cos delta = 0
+		 * (the same as length_error's, without its asin and cos: this
+		 * check is half the trigonometry of a solve from a table's guess) */
+		double length_hi = i < 1 ? 2 * PI * hi : 2 * PI * i * hi;
+		if (length_hi - L <= 0)
 			return cvt_error_set(err, "no belt geometry at ratio %g: the belt cannot reach both pulleys", i);
 		int tabled = !isnan(rs0);
 		double settled = tabled ? 1e-9 : 1e-16;
