@@ -909,22 +909,21 @@ static void refined_eval(struct cvt_integrator *it, double t, double *y, int nco
 	dense_poly(it->sub_dense[j], it->sub_y0[j], (t - t0) / (t1 - t0), y, ncomp);
 }
 
-/* g'(t) along the solution through (t, y) with y' = f, by a central
- * difference over +-delta (the event functions are cheap next to f). */
+/* g'(t) along the solution through (t, y) with y' = f and g(t, y) = g_here,
+ * by a forward difference over delta: one evaluation of the event
+ * functions, which can cost a right-hand side's work (the forces law's
+ * events read the torques). Its error, delta/2 g'', is far inside the
+ * prescreen's margins for delta ~ 1e-6 of the step. */
 static int event_slopes(struct cvt_integrator *it, double t, const double *y, const double *f,
-			double delta, double *slope)
+			const double *g_here, double delta, double *slope)
 {
 	double *z = it->ywork;
 	for (int m = 0; m < it->n; m++)
 		z[m] = y[m] + delta * f[m];
 	if (it->roots(t + delta, z, it->g_ahead, it->user) < 0)
 		return -1;
-	for (int m = 0; m < it->n; m++)
-		z[m] = y[m] - delta * f[m];
-	if (it->roots(t - delta, z, it->g_behind, it->user) < 0)
-		return -1;
 	for (int k = 0; k < it->nroots; k++)
-		slope[k] = (it->g_ahead[k] - it->g_behind[k]) / (2 * delta);
+		slope[k] = (it->g_ahead[k] - g_here[k]) / delta;
 	return 0;
 }
 
@@ -986,9 +985,10 @@ void cvt_hermite_cubic(double g0, double d0, double g1, double d1, double c[4], 
  * from the change of its third derivative since the last step, no event
  * can turn back inside the step and the continuous extension is not
  * needed. g at the step's start is in it->g2, at its end in it->g. The
- * slopes cost four evaluations of the event functions a step, none of f
- * (f at both ends are ERKStep's stages); the first step of a segment,
- * without a history, is always screened.
+ * slopes cost one evaluation of the event functions a step (the start's
+ * slope is the last step's end's), none of f (f at both ends are
+ * ERKStep's stages); the first step of a segment, without a history, is
+ * always screened.
  */
 #define PRESCREEN_MARGIN 0.25
 #define PRESCREEN_SAFETY 8.0
@@ -997,16 +997,16 @@ static int needs_screening(struct cvt_integrator *it)
 	double h = it->t - it->t_prev;
 	if (!(h > 0))
 		return 1;
-	double delta = 1e-4 * h;
+	double delta = 1e-6 * h;
 	int nr = it->nroots;
 	if (!(it->slope_ok && it->slope_t == it->t_prev)) {
-		if (event_slopes(it, it->t_prev, it->y_prev, f_start(it), delta, it->slope_start))
+		if (event_slopes(it, it->t_prev, it->y_prev, f_start(it), it->g2, delta, it->slope_start))
 			return 1;
 	} else {
 		memcpy(it->slope_start, it->slope_end, (size_t)nr * sizeof *it->slope_start);
 	}
 	it->slope_ok = 0;
-	if (event_slopes(it, it->t, it->y, f_end(it), delta, it->slope_end))
+	if (event_slopes(it, it->t, it->y, f_end(it), it->g, delta, it->slope_end))
 		return 1;
 	it->slope_ok = 1;
 	it->slope_t = it->t;

@@ -81,7 +81,7 @@ int cvt_integrator_start(struct cvt_integrator *it, enum cvt_method method, doub
  * Hermite through the events' values and slopes at its ends comes near
  * zero (or a history to estimate its error is missing: a segment's first
  * step); a screened step costs ~3 evaluations and ~10k instructions, an
- * unscreened one four evaluations of the event functions. A caller whose
+ * unscreened one two evaluations of the event functions. A caller whose
  * events are all monotone within a step may pass 0. BDF: CVODE's own root finding
  * (step ends only; its steps are short).
  */
