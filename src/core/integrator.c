@@ -935,9 +935,9 @@ static int critical_points(const double c[4], double xs[2])
 	if (qa != 0) {
 		double disc = qb * qb - 4 * qa * qc;
 		if (disc >= 0) {
-			double r = sqrt(disc);
-			xs[nx++] = (-qb - r) / (2 * qa);
-			xs[nx++] = (-qb + r) / (2 * qa);
+			double r = sqrt(disc), inv = 0.5 / qa;
+			xs[nx++] = (-qb - r) * inv;
+			xs[nx++] = (-qb + r) * inv;
 		}
 	} else if (qb != 0) {
 		xs[nx++] = -qc / qb;
@@ -1011,11 +1011,14 @@ static int needs_screening(struct cvt_integrator *it)
 	it->slope_ok = 1;
 	it->slope_t = it->t;
 	int need = !it->hist_ok;
+	/* the step's factors, once: divisions are slow next to the rest */
+	double inv_h3 = 1 / (h * h * h), inv_hmean = 1 / (0.5 * (h + it->h_hist));
+	double error_factor = PRESCREEN_SAFETY * (h * h * h * h) / 384;
 	for (int k = 0; k < nr; k++) {
 		double g0 = it->g2[k], g1 = it->g[k];
 		double d0 = h * it->slope_start[k], d1 = h * it->slope_end[k];
-		double g3 = 6 * (2 * (g0 - g1) + d0 + d1) / (h * h * h);
-		double g4 = it->hist_ok ? fabs(g3 - it->g3_prev[k]) / (0.5 * (h + it->h_hist)) : INFINITY;
+		double g3 = 6 * (2 * (g0 - g1) + d0 + d1) * inv_h3;
+		double g4 = it->hist_ok ? fabs(g3 - it->g3_prev[k]) * inv_hmean : INFINITY;
 		it->g3_prev[k] = g3;
 		int r = it->ref[k];
 		if (need || r == 0)
@@ -1025,8 +1028,14 @@ static int needs_screening(struct cvt_integrator *it)
 			continue;
 		}
 		double variation = fabs(g1 - g0) + 0.5 * (fabs(d0) + fabs(d1));
-		double h4 = h * h * h * h;
-		double margin = fmax(PRESCREEN_MARGIN * variation, PRESCREEN_SAFETY * h4 / 384 * g4);
+		double margin = fmax(PRESCREEN_MARGIN * variation, error_factor * g4);
+		/* The cubic is the chord plus x (1 - x) ((1 - x)(d0 - dg) - x (d1 -
+		 * dg)), dg = g1 - g0, so it stays within a quarter of max(|d0 - dg|,
+		 * |d1 - dg|) of the chord's ends: where that alone keeps it clear of
+		 * the margin (most steps), its extremes are not needed. */
+		double dg = g1 - g0, bulge = 0.25 * fmax(fabs(d0 - dg), fabs(d1 - dg));
+		if ((r > 0 ? fmin(g0, g1) - bulge : -(fmax(g0, g1) + bulge)) > margin)
+			continue;
 		double c[4], lo, hi;
 		cvt_hermite_cubic(g0, d0, g1, d1, c, &lo, &hi);
 		if (!((r > 0 ? lo : -hi) > margin))

@@ -5,7 +5,8 @@
  *   oscillator  y'' = -(10 rad/s)^2 y, 21 s;
  *   drive line  a two-inertia shaft with a spring-damper, a slowly rising
  *               drive torque and quadratic drag, plus six ledger integrals
- *               (10 states, the size of the study's model), 21 s.
+ *               (10 states, the size of the study's model; the integrals
+ *               are quadratures, as the model's ledger is), 21 s.
  * For each method: steps, right-hand-side evaluations, the error at the end
  * against a run at rtol 1e-13, and the median CPU time of 21 runs, without
  * reading the solution and with a reading every millisecond through
@@ -58,14 +59,14 @@ static int drive_line(double t, const double *y, double *dy, void *user)
 
 struct problem {
 	const char *name;
-	int n;
+	int n, nquad;
 	cvt_rhs_fn rhs;
 	double y0[NMAX], floor[NMAX];
 };
 
 static const struct problem problems[] = {
-	{ "oscillator", 2, oscillator, { 1, 0 }, { 1e-3, 1e-2 } },
-	{ "drive line", 10, drive_line, { 0, 200, 0, 0, 0, 0, 0, 0, 0, 0 },
+	{ "oscillator", 2, 0, oscillator, { 1, 0 }, { 1e-3, 1e-2 } },
+	{ "drive line", 10, 6, drive_line, { 0, 200, 0, 0, 0, 0, 0, 0, 0, 0 },
 	  { 1e-2, 1, 1e-1, 1, 1, 1, 1, 1, 1, 1 } },
 };
 
@@ -88,7 +89,7 @@ static void run(const struct problem *p, enum cvt_method m, double rtol, enum re
 	struct cvt_integrator *it;
 	struct cvt_error err;
 	double start = cpu_ms(), sink = 0;
-	if (cvt_integrator_create(&it, p->n, 0, p->rhs, NULL, &err) ||
+	if (cvt_integrator_create(&it, p->n, p->nquad, p->rhs, NULL, &err) ||
 	    cvt_integrator_start(it, m, 0, p->y0, rtol, p->floor, 0, NULL, NULL, &err)) {
 		fprintf(stderr, "bench_integrator: %s\n", err.msg);
 		exit(1);
@@ -144,7 +145,7 @@ int main(int argc, char **argv)
 		}
 		qsort(times, (size_t)runs, sizeof *times, by_value);
 		if (runs > 1)
-			printf("ERKStep floor (bench_integrator's drive line: 10 states, flat right-hand side, no events, "
+			printf("ERKStep floor (bench_integrator's drive line: 4 states and 6 quadratures, flat right-hand side, no events, "
 			       "no readings): %ld steps, %ld rhs, median %.3f ms CPU (%d runs)\n", r.steps, r.evals,
 			       times[runs / 2], runs);
 		return 0;
