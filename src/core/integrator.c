@@ -126,6 +126,7 @@ enum { NS = CVT_DOP853_STAGES, NS_FSAL = CVT_DOP853_STAGES_FSAL, NS_DENSE = CVT_
 struct cvt_integrator {
 	int n;
 	int nsolve;              /* the leading components ERKStep integrates; the rest are quadratures */
+	int weighted[NS], nweighted; /* the stages with a weight in b (DOP853's has four zeros) */
 	double quad_norm_scale;  /* sqrt(nsolve / n): see weights */
 	cvt_rhs_fn rhs;
 	void *user;
@@ -369,6 +370,9 @@ int cvt_integrator_create(struct cvt_integrator **out, int n, int nquad, cvt_rhs
 	it->n = n;
 	it->nsolve = n - nquad;
 	it->quad_norm_scale = sqrt((double)it->nsolve / n);
+	for (int s = 0; s < NS; s++)
+		if (cvt_dop853_a[NS][s] != 0)
+			it->weighted[it->nweighted++] = s;
 	it->rhs = rhs;
 	it->user = user;
 	it->tstop_set = NAN;
@@ -775,19 +779,28 @@ static void dense_poly(const double *d, const double *y0, double x, double *y, i
 	}
 }
 
+/* The last step's stages k[0..12] over h, k[0] = f at its start: the
+ * ring's where take_stages found them, else computed again into stage_own. */
+static double **step_stages(struct cvt_integrator *it, double h)
+{
+	double **k = it->stage;
+	size_t bytes = (size_t)it->n * sizeof **k;
+	memcpy(k[0], f_start(it), bytes);
+	if (!it->stages_ok) {
+		for (int s = 1; s <= NS; s++)
+			k[s] = it->stage_own[s];
+		stages_from(it, it->t_prev, it->y_prev, h, k, NULL);
+		memcpy(k[NS], f_end(it), bytes);
+	}
+	return k;
+}
+
 /* The last step's own continuous extension. */
 static void dense_eval(struct cvt_integrator *it, double t, double *y, int ncomp)
 {
 	double h = it->t - it->t_prev;
 	if (!it->dense_ok) {
-		double **k = it->stage;
-		memcpy(k[0], f_start(it), (size_t)it->n * sizeof **k);
-		if (!it->stages_ok) {
-			for (int s = 1; s <= NS; s++)
-				k[s] = it->stage_own[s];
-			stages_from(it, it->t_prev, it->y_prev, h, k, NULL);
-			memcpy(k[NS], f_end(it), (size_t)it->n * sizeof **k);
-		}
+		double **k = step_stages(it, h);
 		dense_coefficients(it, it->t_prev, it->y_prev, h, it->y, k, it->dense);
 		it->dense_ok = 1;
 	}
@@ -1269,40 +1282,29 @@ static int accept_step(struct cvt_integrator *it, N_Vector out, int n, double tr
 static int step_quadratures(struct cvt_integrator *it, double h, struct cvt_error *err)
 {
 	int n = it->n;
-	double **k = it->stage;
+	const double *k0 = NULL;
 	if (!it->f_prev_ok && it->stages_ok) {
-		/* after a restart: ERKStep's evaluation at the step's start */
+		/* after a restart: ERKStep's own evaluation at the step's start,
+		 * the ring's entry before stage 1. Only its quadratures' part is
+		 * that: at the step's end ERKStep copies the end's f over its own
+		 * part (first same as last), so f_start must not take it. */
 		int idx = ((it->ring_pos - 1 - NS) % RING + RING) % RING;
-		if (it->ring_t[idx] == it->t_prev) {
-			memcpy(it->f_prev, it->ring[idx], (size_t)n * sizeof(double));
-			it->f_prev_ok = 1;
-		}
+		if (it->ring_t[idx] == it->t_prev)
+			k0 = it->ring[idx];
 	}
-	const double *k0 = f_start(it);
-	if (!it->stages_ok) {
-		for (int s = 1; s <= NS; s++)
-			k[s] = it->stage_own[s];
-		k[0] = it->stage_own[0];
-		memcpy(k[0], k0, (size_t)n * sizeof(double));
-		stages_from(it, it->t_prev, it->y_prev, h, k, NULL);
-		memcpy(k[NS], f_end(it), (size_t)n * sizeof(double));
+	double *const *k = it->stage;
+	if (!k0) {
+		k = step_stages(it, h);
 		k0 = k[0];
 	}
-	/* the stages with a weight (DOP853's b has four zeros) */
-	const double *b = cvt_dop853_a[NS], *kw[NS];
-	double bw[NS];
-	int nw = 0;
-	for (int s = 0; s < NS; s++)
-		if (b[s] != 0) {
-			bw[nw] = b[s];
-			kw[nw++] = s == 0 ? k0 : k[s];
-		}
 	const double *kend = k[NS];
 	double beyond = it->t - (it->t_prev + h);
 	for (int m = it->nsolve; m < n; m++) {
 		double sum = 0;
-		for (int j = 0; j < nw; j++)
-			sum += bw[j] * kw[j][m];
+		for (int j = 0; j < it->nweighted; j++) {
+			int s = it->weighted[j];
+			sum += cvt_dop853_a[NS][s] * (s == 0 ? k0 : k[s])[m];
+		}
 		it->y[m] = it->y_prev[m] + h * sum + beyond * kend[m];
 		if (!isfinite(it->y[m]))
 			return not_finite(it->t, err);

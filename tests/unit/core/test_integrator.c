@@ -313,6 +313,16 @@ static void quadratures_match_their_integrals(void **state)
 					cvt_integrator_state_at(it, tm, ym, 4);
 					worst_inside = fmax(worst_inside,
 							    fabs(ym[2] - (tm / 2 + sin(2 * OMEGA * tm) / (4 * OMEGA))));
+					/* the solved components there too */
+					worst_inside = fmax(worst_inside, fabs(ym[0] - cos(OMEGA * tm)));
+					/* f at the step's start, which the readings build on, is f
+					 * there, after a restart too (ERKStep overwrites its own
+					 * copy of it at the step's end) */
+					double f0[4];
+					oscillator_quadratures(t0, cvt_integrator_start_state(it), f0, NULL);
+					const double *fs = cvt_integrator_start_derivative(it);
+					for (int m = 0; m < 4; m++)
+						assert_true(fs[m] == f0[m]);
 				} while (r != CVT_STEP_TSTOP);
 				assert_true(cvt_integrator_time(it) == stops[s]);
 			}
