@@ -62,6 +62,8 @@ struct sampler {
 	cvt_gate_fn gate;    /* asked once a step whether its samples are wanted */
 	double gate_tn;      /* the step end it was last asked at */
 	int gate_open;       /* and its answer */
+	const double *times; /* cvt_sim_add_times: these instead of the grid */
+	long ntimes;
 };
 
 struct cvt_sim {
@@ -195,6 +197,30 @@ int cvt_sim_add_sampler(struct cvt_sim *sim, double every, unsigned flags,
 	s->fn = fn;
 	s->ctx = ctx;
 	return 0;
+}
+
+int cvt_sim_add_times(struct cvt_sim *sim, const double *times, size_t n, unsigned flags,
+		      cvt_sample_fn fn, void *ctx, struct cvt_error *err)
+{
+	for (size_t k = 1; k < n; k++)
+		if (!(times[k] >= times[k - 1]))
+			return cvt_error_set(err, "sample times must not decrease");
+	if (cvt_sim_add_sampler(sim, 1, flags, fn, ctx, err))
+		return -1;
+	struct sampler *s = &sim->samplers[sim->nsamplers - 1];
+	s->times = times;
+	s->ntimes = (long)n;
+	for (s->k = 0; s->k < s->ntimes && times[s->k] < sim->t - time_tol(sim->t); s->k++)
+		;
+	return 0;
+}
+
+/* A plain sampler's k-th time (past the last of a list: never). */
+static double sample_time(const struct sampler *s, long k)
+{
+	if (s->times)
+		return k < s->ntimes ? s->times[k] : INFINITY;
+	return (double)k * s->every;
 }
 
 int cvt_sim_gate_sampler(struct cvt_sim *sim, cvt_gate_fn gate, struct cvt_error *err)
@@ -567,13 +593,13 @@ static void emit_samples(struct cvt_sim *sim, double limit, int inclusive)
 		}
 		if (s->gate && !gate_open(sim, s, tol)) {
 			/* not wanted: the grid moves on unread */
-			while (inclusive ? (double)s->k * s->every <= limit + tol
-					 : (double)s->k * s->every < limit - tol)
+			while (inclusive ? sample_time(s, s->k) <= limit + tol
+					 : sample_time(s, s->k) < limit - tol)
 				s->k++;
 			continue;
 		}
 		for (;;) {
-			double ts = (double)s->k * s->every;
+			double ts = sample_time(s, s->k);
 			if (inclusive ? ts > limit + tol : ts >= limit - tol)
 				break;
 			if (s->peak) {

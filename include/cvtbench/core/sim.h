@@ -57,6 +57,15 @@ int cvt_sim_add_sampler(struct cvt_sim *sim, double every, unsigned flags,
 			cvt_sample_fn fn, void *ctx, struct cvt_error *err);
 
 /*
+ * A sampler at the given times instead of a grid (n of them, not
+ * decreasing, owned by the caller and outliving the run; those before now
+ * are skipped): a measured log's own times, read from the dense output as
+ * a grid sampler's points are.
+ */
+int cvt_sim_add_times(struct cvt_sim *sim, const double *times, size_t n, unsigned flags,
+		      cvt_sample_fn fn, void *ctx, struct cvt_error *err);
+
+/*
  * Gates the sampler added last: at each step, before its grid points in
  * that step are delivered, gate(ctx, end) is asked once with the motion
  * point (cvt_model_motion_point) at the step's end, a copy of the state
