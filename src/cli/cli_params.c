@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "cvtbench/cli/cli.h"
+#include "cvtbench/process/logscore.h"
 #include "cvtbench/cli/options.h"
 #include "cvtbench/analysis/summary.h"
 #include "cvtbench/core/channels.h"
@@ -107,6 +108,14 @@ static void print_metrics(int man)
 			printf("%s\t%s\t%s\n", t[k].name, man_unit(t[k].unit), t[k].help);
 		else if (!man)
 			printf("%-18s %-5s %-10s %s\n", t[k].name, t[k].unit, kind, t[k].help);
+	}
+	/* run --log's keys: a family a row (CH: each measured channel) */
+	const struct cvt_log_key_family *f = cvt_log_key_families(&n);
+	for (size_t k = 0; k < n; k++) {
+		if (man)
+			printf("%s\t%s\t%s\n", f[k].name, man_unit(f[k].unit), f[k].help);
+		else
+			printf("%-18s %-5s %-10s %s\n", f[k].name, f[k].unit, "log", f[k].help);
 	}
 	if (man)
 		printf(".TE\n");

@@ -14,18 +14,21 @@
  * 129 to the shell): cvt_outfile_catch_signals.
  */
 #include <errno.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "cvtbench/analysis/summary.h"
 #include "cvtbench/cli/cli.h"
+#include "cvtbench/cli/log_options.h"
 #include "cvtbench/cli/options.h"
 #include "cvtbench/cli/summary_keys.h"
 #include "cvtbench/core/channels.h"
 #include "cvtbench/core/sim.h"
 #include "cvtbench/process/case.h"
 #include "cvtbench/process/csv.h"
+#include "cvtbench/process/logscore.h"
 #include "cvtbench/process/outfile.h"
 #include "cvtbench/render/text_chart.h"
 
@@ -49,12 +52,48 @@ struct run {
 	size_t nchannels;
 	int csv_errno;              /* of the first failed CSV write */
 	double last_t;              /* time of the last CSV row */
+	struct cvt_cli_log log;     /* --log */
+	struct cvt_log_score score;
+	double near[CVT_LOG_MAX_CHANNELS]; /* the CSV's log.NAME columns: cvt_log_near */
+	double *values;             /* a CSV row with them */
 };
+
+/* A CSV row: the channels, then the log's channels resampled (empty where
+ * the log has no sample near). */
+static int log_row(struct run *r, const struct cvt_point *pt)
+{
+	const struct cvt_log *log = &r->log.log;
+	for (size_t k = 0; k < r->nchannels; k++)
+		r->values[k] = r->channels[k].get(pt);
+	if (cvt_csv_format(&r->row, r->values, r->nchannels))
+		return ENOMEM;
+	r->row.len--; /* its newline */
+	for (size_t k = 0; k < log->nch; k++) {
+		char cell[CVT_CSV_NUMBER_MAX + 1] = ",";
+		double v = cvt_log_value_at(log, &log->ch[k], pt->t, r->near[k]);
+		size_t n = 1 + (isnan(v) ? 0 : cvt_csv_number(v, cell + 1));
+		if (r->row.len + n + 1 > r->row.cap) {
+			char *b = realloc(r->row.buf, 2 * (r->row.len + n + 1));
+			if (!b)
+				return ENOMEM;
+			r->row.buf = b;
+			r->row.cap = 2 * (r->row.len + n + 1);
+		}
+		memcpy(r->row.buf + r->row.len, cell, n);
+		r->row.len += n;
+	}
+	r->row.buf[r->row.len++] = '\n';
+	errno = 0;
+	if (fwrite(r->row.buf, 1, r->row.len, r->out.fp) != r->row.len || ferror(r->out.fp))
+		return errno ? errno : EIO;
+	return 0;
+}
 
 static void csv_row(void *ctx, const struct cvt_point *pt)
 {
 	struct run *r = ctx;
-	int e = cvt_csv_write_point(&r->row, r->out.fp, pt, r->channels, r->nchannels);
+	int e = r->log.loaded ? log_row(r, pt)
+		: cvt_csv_write_point(&r->row, r->out.fp, pt, r->channels, r->nchannels);
 	if (e && !r->csv_errno)
 		r->csv_errno = e;
 	r->last_t = pt->t;
@@ -102,12 +141,32 @@ static int csv_columns(struct run *r)
 	return 0;
 }
 
+/* The header with the log's columns, log.NAME. */
+static int log_header(struct run *r)
+{
+	const struct cvt_log *log = &r->log.log;
+	r->values = malloc((r->nchannels + 1) * sizeof *r->values);
+	if (!r->values)
+		return ENOMEM;
+	errno = 0;
+	for (size_t k = 0; k < r->nchannels; k++)
+		fprintf(r->out.fp, "%s%s", k ? "," : "", r->channels[k].name);
+	for (size_t k = 0; k < log->nch; k++) {
+		r->near[k] = cvt_log_near(log, &log->ch[k]);
+		fprintf(r->out.fp, ",log.%s", log->ch[k].name);
+	}
+	fputc('\n', r->out.fp);
+	return ferror(r->out.fp) ? (errno ? errno : EIO) : 0;
+}
+
 /* The sim with its samplers: summary, chart, CSV. */
 static int attach(struct run *r)
 {
 	struct cvt_error err;
 	if (cvt_case_make_sim(&r->cs, &r->sim, &err))
 		return cvt_cli_fail(CVT_EXIT_USAGE, &err);
+	if (r->log.loaded && cvt_log_score_attach(&r->score, &r->log.log, r->sim, r->cs.start.t_end, &err))
+		return cvt_cli_fail(CVT_EXIT_RUNTIME, &err);
 	if (r->keys.n) {
 		cvt_summary_select(&r->summary, r->keys.v, r->keys.n);
 		if (cvt_summary_attach(&r->summary, r->sim, &err))
@@ -124,7 +183,8 @@ static int attach(struct run *r)
 	if (cvt_outfile_open(&r->out, r->csv_path, &err))
 		return cvt_cli_fail(CVT_EXIT_USAGE, &err);
 	r->last_t = -1;
-	r->csv_errno = cvt_csv_write_header(r->out.fp, r->channels, r->nchannels);
+	r->csv_errno = r->log.loaded ? log_header(r)
+		       : cvt_csv_write_header(r->out.fp, r->channels, r->nchannels);
 	if (cvt_sim_add_sampler(r->sim, r->every, 1, csv_row, r, &err)) {
 		cvt_outfile_abort(&r->out);
 		return cvt_cli_fail(CVT_EXIT_USAGE, &err);
@@ -175,6 +235,11 @@ static int report(struct run *r)
 			fputs("cvtbench: note: eta_mode = paper divides by eta whichever way the power flows "
 			      "(eq. [8]): the CVT creates energy when it flows back, and loss_cvt can be negative\n",
 			      stderr);
+		if (r->log.loaded) {
+			size_t used = strlen(text);
+			cvt_log_score_finish(&r->score);
+			cvt_log_score_format(&r->score, text + used, sizeof text - used);
+		}
 		errno = 0;
 		fputs(text, to);
 		if (fflush(to) || ferror(to))
@@ -205,10 +270,13 @@ static int report(struct run *r)
 static const struct cvt_command_spec spec = {
 	.name = "run",
 	.synopsis = "[SCENARIO] [--set NAME=VALUE]... [--csv FILE|-] [--every DT]\n"
-		    "[--summary[=all]] [--metric KEY,...] [--chart CH[,CH]] [--size WxH]",
+		    "[--summary[=all]] [--metric KEY,...] [--chart CH[,CH]] [--size WxH]\n"
+		    "[--log FILE [--map CH=COLUMN[:UNIT],...] [--log-offset T|--align launch]]",
 	.about = "Runs the study's default case (or SCENARIO, a cvtbench-scenario(5) file;\n"
 		 "'-' reads stdin) headless.",
-	.notes = "Without --csv, --summary, --metric or --chart, --summary is implied.",
+	.notes = "Without --csv, --summary, --metric or --chart, --summary is implied.\n"
+		 "With --log the summary adds log_rms_CH and log_max_CH per measured channel and\n"
+		 "log_shift_* (model minus measured), and --csv adds log.CH columns.",
 	.operand = "scenario",
 	.max_operands = 1,
 };
@@ -229,6 +297,7 @@ int cvt_cli_run(int argc, char **argv)
 		{ "metric", 0, CVT_OPT_CALL, "KEY[,KEY...]", "print these summary keys (analysis metrics included)", &r.keys, cvt_key_list_add },
 		{ "chart", 0, CVT_OPT_STRING, "CH[,CH]", "print a text chart of each channel after the run", &r.chart_list, NULL },
 		{ "size", 0, CVT_OPT_STRING, "WxH", "size of each chart in cells (default 100x20)", &r.chart_size, NULL },
+		CVT_CLI_LOG_OPTIONS(r.log),
 		CVT_OPT_END,
 	};
 	struct cvt_operands args;
@@ -239,12 +308,17 @@ int cvt_cli_run(int argc, char **argv)
 	if (!status)
 		status = cvt_cli_prepare(&r.cs, args.n ? args.v[0] : NULL, NULL, &r.sets, 0);
 	if (!status)
+		status = cvt_cli_log_load(&r.log, &r.cs, &r.sets);
+	if (!status)
 		status = attach(&r);
 	if (!status)
 		status = simulate(&r);
 	if (!status)
 		status = report(&r);
 	cvt_summary_release(&r.summary);
+	cvt_log_score_free(&r.score);
+	cvt_cli_log_free(&r.log);
+	free(r.values);
 	cvt_text_chart_free(&r.chart);
 	cvt_csv_free(&r.row);
 	free(r.channels);

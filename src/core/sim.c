@@ -426,15 +426,33 @@ static double read_time(const struct cvt_sim *sim, double ts)
 	return ts < sim->t_seg ? sim->t_seg : ts > sim->tn ? sim->tn : ts;
 }
 
+/* The motion states at t inside the last step from the cubic through the
+ * step's end values and rates, no evaluation (CVT_SAMPLE_CUBIC; doc/MODEL.md
+ * "Scoring against a measured log"). */
+static void hermite_state(struct cvt_sim *sim, double t, double *y)
+{
+	double ta = cvt_integrator_step_start(sim->it), h = sim->tn - ta;
+	const double *ya = cvt_integrator_start_state(sim->it), *yb = cvt_integrator_state(sim->it);
+	const double *fa = cvt_integrator_start_derivative(sim->it), *fb = cvt_integrator_derivative(sim->it);
+	double u = h > 0 ? (t - ta) / h : 1, u2 = u * u, u3 = u2 * u;
+	double h00 = 2 * u3 - 3 * u2 + 1, h10 = u3 - 2 * u2 + u, h01 = -2 * u3 + 3 * u2, h11 = u3 - u2;
+	for (int j = 0; j < sim->model.nmotion; j++)
+		y[j] = h00 * ya[j] + h10 * h * fa[j] + h01 * yb[j] + h11 * h * fb[j];
+	for (int j = sim->model.nmotion; j < sim->ny; j++)
+		y[j] = NAN;
+}
+
 /* The point at grid time ts, as a sampler with flags gets it. */
 static void sample_point(struct cvt_sim *sim, double ts, unsigned flags, double tol, struct cvt_point *pt)
 {
 	double y[CVT_MAX_STATES], te = read_time(sim, ts);
-	int light = (flags & (CVT_SAMPLE_LIGHT | CVT_SAMPLE_MOTION)) != 0;
+	int light = (flags & (CVT_SAMPLE_LIGHT | CVT_SAMPLE_MOTION | CVT_SAMPLE_CUBIC)) != 0;
 	if (te != sim->tn && !sim->restart_pending && fabs(te - sim->model.p.t_end) <= tol)
 		/* where a headless run ends: as it does, from a step ending
 		 * there (the workbench runs on past it) */
 		exact_state(sim, te, y);
+	else if ((flags & CVT_SAMPLE_CUBIC) && !sim->restart_pending && te != sim->tn)
+		hermite_state(sim, te, y);
 	else if (light && !sim->restart_pending && te != sim->tn)
 		/* light samplers (the summary's 1 ms grid) read the method's own
 		 * 7th-order extension: 3 extra evaluations a step instead of the

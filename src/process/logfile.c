@@ -472,10 +472,60 @@ static int header(struct reader *r, int racecapture)
 	return 0;
 }
 
+/*
+ * A plain decimal ("-123.456", "1e-3") without strtod when its digits
+ * fit a double exactly and the power of ten is exact (<= 1e22): one
+ * correctly rounded multiplication or division, so the value is strtod's
+ * bit for bit at a tenth of its cost (glibc's strtod was half of reading
+ * a 100 Hz log). -1: not such a number (the caller asks strtod).
+ */
+static int fast_number(const char *c, const char *end, double *v)
+{
+	static const double p10[] = { 1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11,
+				      1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22 };
+	if (c == end)
+		return -1;
+	int neg = *c == '-';
+	if (*c == '-' || *c == '+')
+		c++;
+	unsigned long long m = 0;
+	int digits = 0, exp10 = 0;
+	for (; c < end && (unsigned)(*c - '0') < 10; c++, digits++)
+		m = m * 10 + (unsigned)(*c - '0');
+	if (c < end && *c == '.')
+		for (c++; c < end && (unsigned)(*c - '0') < 10; c++, digits++, exp10--)
+			m = m * 10 + (unsigned)(*c - '0');
+	if (!digits || digits > 15)
+		return -1;
+	if (c < end && (*c == 'e' || *c == 'E')) {
+		c++;
+		int eneg = c < end && *c == '-', e = 0, ed = 0;
+		if (c < end && (*c == '-' || *c == '+'))
+			c++;
+		for (; c < end && (unsigned)(*c - '0') < 10 && ed < 4; c++, ed++)
+			e = e * 10 + (*c - '0');
+		if (!ed)
+			return -1;
+		exp10 += eneg ? -e : e;
+	}
+	if (c != end || exp10 < -22 || exp10 > 22)
+		return -1;
+	double x = (double)m;
+	x = exp10 < 0 ? x / p10[-exp10] : x * p10[exp10];
+	*v = neg ? -x : x;
+	return 0;
+}
+
 /* A cell as a number: NAN when empty; a decimal comma where cells are
  * separated by semicolons or tabs. */
 static int number(const struct reader *r, char *cell, double *v)
 {
+	if (!*cell) {
+		*v = NAN;
+		return 0;
+	}
+	if (!fast_number(cell, cell + strlen(cell), v))
+		return 0;
 	trim(cell);
 	if (!*cell) {
 		*v = NAN;
@@ -491,14 +541,9 @@ static int number(const struct reader *r, char *cell, double *v)
 	return -1;
 }
 
-static int data_row(struct reader *r)
+static int grow_rows(struct reader *r)
 {
 	struct cvt_log *log = r->log;
-	if (r->ncell > r->ncols) {
-		char n[24];
-		snprintf(n, sizeof n, "%zu", r->ncols);
-		return fail_at(r, r->ncols, "a cell beyond the header's %s columns%s%s", n, "", "");
-	}
 	if (log->n == r->cap_rows) {
 		size_t cap = r->cap_rows ? 2 * r->cap_rows : 1024;
 		double *t = realloc(log->t, cap * sizeof *t);
@@ -515,6 +560,66 @@ static int data_row(struct reader *r)
 			return r->failed = 1, cvt_error_set(r->err, "out of memory");
 		r->cap_rows = cap;
 	}
+	return 0;
+}
+
+/*
+ * A data line without quotes read in place: its cells plain numbers or
+ * empty, no more of them than columns. 1: not such a line (the caller
+ * reads it the general way, which finds what is wrong with it).
+ */
+static int plain_data(struct reader *r, const char *line, size_t n)
+{
+	struct cvt_log *log = r->log;
+	if (grow_rows(r))
+		return -1;
+	size_t row = log->n;
+	for (size_t k = 0; k < log->nch; k++)
+		log->ch[k].v[row] = NAN;
+	const char *end = line + n, *c = line;
+	double t = NAN;
+	for (size_t k = 0;; k++) {
+		const char *d = memchr(c, r->delim, (size_t)(end - c));
+		const char *e = d ? d : end;
+		if (k >= r->ncols)
+			return 1;
+		const struct column *col = &r->cols[k];
+		if (col->target != -1) {
+			while (c < e && (*c == ' ' || *c == '\t'))
+				c++;
+			const char *b = e;
+			while (b > c && (b[-1] == ' ' || b[-1] == '\t'))
+				b--;
+			double v = NAN;
+			if (b > c && fast_number(c, b, &v))
+				return 1;
+			if (col->target == -2)
+				t = v * col->scale;
+			else
+				log->ch[col->target].v[row] = v * col->scale;
+		}
+		if (!d)
+			break;
+		c = d + 1;
+	}
+	if (isnan(t) || (row && t < log->t[row - 1]))
+		return 1;
+	log->t[row] = t;
+	r->prev_line = r->line;
+	log->n++;
+	return 0;
+}
+
+static int data_row(struct reader *r)
+{
+	struct cvt_log *log = r->log;
+	if (r->ncell > r->ncols) {
+		char n[24];
+		snprintf(n, sizeof n, "%zu", r->ncols);
+		return fail_at(r, r->ncols, "a cell beyond the header's %s columns%s%s", n, "", "");
+	}
+	if (grow_rows(r))
+		return -1;
 	size_t row = log->n;
 	for (size_t k = 0; k < log->nch; k++)
 		log->ch[k].v[row] = NAN;
@@ -628,6 +733,27 @@ static char detect_delim(const char *line, size_t n)
 	return ',';
 }
 
+/* A line without quotes, split as libcsv splits it. */
+static void split_plain(struct reader *r, const char *line, size_t n)
+{
+	const char *end = line + n, *c = line;
+	int (*space)(unsigned char) = r->delim == '\t' ? is_space_only : is_space_tab;
+	for (;;) {
+		const char *d = memchr(c, r->delim, (size_t)(end - c));
+		const char *e = d ? d : end;
+		while (c < e && space((unsigned char)*c))
+			c++;
+		const char *b = e;
+		while (b > c && space((unsigned char)b[-1]))
+			b--;
+		on_cell((void *)c, (size_t)(b - c), r);
+		if (!d)
+			break;
+		c = d + 1;
+	}
+	on_row('\n', r);
+}
+
 static int feed(struct reader *r, struct csv_parser *p, const char *text, size_t len, long first_line)
 {
 	r->line = first_line;
@@ -638,7 +764,15 @@ static int feed(struct reader *r, struct csv_parser *p, const char *text, size_t
 		r->line_len = n;
 		while (r->line_len && (r->line_text[r->line_len - 1] == '\n' || r->line_text[r->line_len - 1] == '\r'))
 			r->line_len--;
-		if (csv_parse(p, text + at, n, on_cell, on_row, r) != n && !r->failed) {
+		if (p->pstate == 0 && !memchr(text + at, '"', n)) {
+			/* no quote and no field open from a line before: libcsv
+			 * would split at each separator and trim the spaces; so
+			 * does this at a sixth of its cost (callgrind, 3000 rows:
+			 * 5.3M instructions in csv_parse, the run 36.7M) */
+			if (r->line_len && !(r->header_done && r->line_text[0] != '#' &&
+					     !plain_data(r, r->line_text, r->line_len)))
+				split_plain(r, r->line_text, r->line_len);
+		} else if (csv_parse(p, text + at, n, on_cell, on_row, r) != n && !r->failed) {
 			r->failed = 1;
 			return cvt_error_set(r->err, "%s:%ld: %s", r->log->path, r->line, csv_strerror(csv_error(p)));
 		}
@@ -835,16 +969,9 @@ double cvt_log_value_at(const struct cvt_log *log, const struct cvt_log_channel 
 	return ch->v[a] + u * (ch->v[b] - ch->v[a]);
 }
 
-double cvt_log_launch(const struct cvt_log *log, const char **what)
+double cvt_log_crossing(const struct cvt_log *log, const char *name, double level)
 {
-	const struct cvt_log_channel *ch = cvt_log_find(log, "throttle");
-	double level = 0.05;
-	*what = "throttle";
-	if (!ch) {
-		ch = cvt_log_find(log, "v_kmh");
-		level = 0.5;
-		*what = "speed";
-	}
+	const struct cvt_log_channel *ch = cvt_log_find(log, name);
 	if (!ch)
 		return NAN;
 	long prev = -1;
@@ -852,7 +979,7 @@ double cvt_log_launch(const struct cvt_log *log, const char **what)
 		if (isnan(ch->v[k]))
 			continue;
 		if (ch->v[k] > level) {
-			if (prev < 0 || ch->v[prev] > level)
+			if (prev < 0)
 				return log->t[k];
 			double u = (level - ch->v[prev]) / (ch->v[k] - ch->v[prev]);
 			return log->t[prev] + u * (log->t[k] - log->t[prev]);
@@ -860,4 +987,10 @@ double cvt_log_launch(const struct cvt_log *log, const char **what)
 		prev = (long)k;
 	}
 	return NAN;
+}
+
+double cvt_log_launch(const struct cvt_log *log, const char **what)
+{
+	*what = cvt_log_find(log, "throttle") ? "throttle" : "v_kmh";
+	return cvt_log_crossing(log, *what, CVT_LOG_LAUNCH_LEVEL(*what));
 }

@@ -117,7 +117,7 @@ static void test_wheel_and_throttle(void **state)
 	/* without a throttle the speed leaving 0.5 km/h */
 	assert_int_equal(parse(&log, "t,v_kmh\n5,0\n6,1\n", NULL, &err), 0);
 	assert_close(cvt_log_launch(&log, &what), 5.5, 1e-12);
-	assert_string_equal(what, "speed");
+	assert_string_equal(what, "v_kmh");
 	cvt_log_free(&log);
 }
 

@@ -47,6 +47,9 @@ void cvt_sim_free(struct cvt_sim *sim);
 				* states only, for 1 ms grids (summary, metrics) */
 #define CVT_SAMPLE_MOTION   4u /* as LIGHT, and only the fields of
 				* cvt_model_motion_point (speeds, modes) */
+#define CVT_SAMPLE_CUBIC    8u /* as LIGHT, the states from the cubic through
+				* the step's end values and rates: no
+				* evaluation at all (a measured log's times) */
 
 /*
  * Delivers a sample at every t = k * every (k = 0, 1, ...) from now on.

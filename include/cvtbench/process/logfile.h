@@ -32,6 +32,7 @@
 #define CVTBENCH_LOGFILE_H
 
 #include <stddef.h>
+#include <string.h>
 #include "cvtbench/core/error.h"
 
 #define CVT_LOG_MAX_CHANNELS 16
@@ -78,12 +79,18 @@ const struct cvt_log_channel *cvt_log_find(const struct cvt_log *log, const char
 double cvt_log_value_at(const struct cvt_log *log, const struct cvt_log_channel *ch, double t,
 			double near);
 
+/* The log's time (its own clock) where channel name first goes above
+ * level, linear between the samples around it; NAN: never, or no such
+ * channel. */
+double cvt_log_crossing(const struct cvt_log *log, const char *name, double level);
+
 /*
  * The log's launch time (its own clock): the throttle's opening (first
  * value above 5 %) where the log has a throttle, else the measured speed
- * first leaving 0.5 km/h (linear between the samples). NAN: neither.
- * *what says which ("throttle" or "speed").
+ * first leaving 0.5 km/h. NAN: neither. *what is the channel ("throttle"
+ * or "v_kmh"); CVT_LOG_LAUNCH_LEVEL(what) its level.
  */
+#define CVT_LOG_LAUNCH_LEVEL(what) (strcmp((what), "throttle") ? 0.5 : 0.05)
 double cvt_log_launch(const struct cvt_log *log, const char **what);
 
 #endif

@@ -1,0 +1,62 @@
+/*
+ * Scoring a run against a measured log (logfile.h): the model read at the
+ * log's own times (cvt_sim_add_times: the integrator's dense output, not a
+ * grid), model minus measured per channel, and the shift curve (engine rpm
+ * against vehicle speed). doc/MODEL.md "Scoring against a measured log".
+ *
+ * Keys (cvt_log_key_families, one row per family for `params --metrics`):
+ *   log_rms_CH, log_max_CH   rms and largest |model - measured| of channel
+ *                            CH over the rows in the run's time
+ *   log_shift_rms_rpm,       rms and mean of model minus measured engine
+ *   log_shift_bias_rpm       rpm at the measured speed, over the rows where
+ *                            the measured speed rises (up to its smoothed
+ *                            peak) and the model's shift curve is there
+ *                            (its clutch locked, where it has one)
+ *   log_shift_from_kmh, log_shift_to_kmh   the measured speeds they span
+ * nan where the log lacks what a key needs.
+ */
+#ifndef CVTBENCH_LOGSCORE_H
+#define CVTBENCH_LOGSCORE_H
+
+#include <stddef.h>
+#include "cvtbench/core/sim.h"
+#include "cvtbench/process/logfile.h"
+
+struct cvt_log_score {
+	const struct cvt_log *log;
+	double *times;        /* model times of the rows in [0, t_end] */
+	size_t first, n, got; /* rows first .. first + n - 1; samples got */
+	double *model;        /* got x nch model values, row-major */
+	double *model_n, *model_v;
+	unsigned char *locked;
+	int has_clutch;
+	int has[CVT_LOG_MAX_CHANNELS]; /* the run has the channel */
+	double (*get[CVT_LOG_MAX_CHANNELS])(const struct cvt_point *pt);
+	double (*get_n)(const struct cvt_point *pt), (*get_v)(const struct cvt_point *pt);
+	double rms[CVT_LOG_MAX_CHANNELS], max[CVT_LOG_MAX_CHANNELS];
+	double shift_rms, shift_bias, shift_from, shift_to;
+	size_t shift_rows;
+};
+
+struct cvt_log_key_family {
+	const char *name, *unit, *help;
+};
+const struct cvt_log_key_family *cvt_log_key_families(size_t *n);
+
+/* Reads the model at the log's rows in [0, t_end] (log->offset applied)
+ * from sim, which has not run yet; s and log must outlive the run. */
+int cvt_log_score_attach(struct cvt_log_score *s, const struct cvt_log *log, struct cvt_sim *sim,
+			 double t_end, struct cvt_error *err);
+/* The keys, after the run. */
+void cvt_log_score_finish(struct cvt_log_score *s);
+/* "key=value\n" for each key (%.10g; nan) into buf; returns the length. */
+size_t cvt_log_score_format(const struct cvt_log_score *s, char *buf, size_t size);
+/* The value of key NAME (nan: none such, or not computed); 0 if it exists. */
+int cvt_log_score_get(const struct cvt_log_score *s, const char *name, double *v);
+void cvt_log_score_free(struct cvt_log_score *s);
+
+/* The channel-independent nearness for resampling ch (logfile.h's
+ * cvt_log_value_at): 1.5 of its mean spacing. */
+double cvt_log_near(const struct cvt_log *log, const struct cvt_log_channel *ch);
+
+#endif

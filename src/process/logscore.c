@@ -1,0 +1,282 @@
+/*
+ * Scoring a run against a measured log (logscore.h), doc/MODEL.md
+ * "Scoring against a measured log".
+ */
+#include "cvtbench/process/logscore.h"
+#include "cvtbench/core/channels.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static const struct cvt_log_key_family families[] = {
+	{ "log_rms_CH", "CH's", "rms of model minus measured channel CH (run --log)" },
+	{ "log_max_CH", "CH's", "largest |model - measured| of channel CH (run --log)" },
+	{ "log_shift_rms_rpm", "rpm", "rms of model minus measured rpm at the measured speed" },
+	{ "log_shift_bias_rpm", "rpm", "mean of the same (< 0: the model shifts lower)" },
+	{ "log_shift_from_kmh", "km/h", "lowest measured speed of the shift-curve rows" },
+	{ "log_shift_to_kmh", "km/h", "highest measured speed of the shift-curve rows" },
+};
+
+const struct cvt_log_key_family *cvt_log_key_families(size_t *n)
+{
+	*n = sizeof families / sizeof families[0];
+	return families;
+}
+
+double cvt_log_near(const struct cvt_log *log, const struct cvt_log_channel *ch)
+{
+	double first = NAN, last = NAN;
+	for (size_t k = 0; k < log->n; k++)
+		if (!isnan(ch->v[k])) {
+			if (isnan(first))
+				first = log->t[k];
+			last = log->t[k];
+		}
+	if (ch->count < 2 || !(last > first))
+		return 0;
+	return 1.5 * (last - first) / (double)(ch->count - 1);
+}
+
+static void sample(void *ctx, const struct cvt_point *pt)
+{
+	struct cvt_log_score *s = ctx;
+	if (s->got >= s->n)
+		return;
+	const struct cvt_log *log = s->log;
+	double *row = s->model + s->got * (log->nch ? log->nch : 1);
+	for (size_t k = 0; k < log->nch; k++)
+		row[k] = s->has[k] ? s->get[k](pt) : NAN;
+	s->model_n[s->got] = s->get_n(pt);
+	s->model_v[s->got] = s->get_v(pt);
+	s->locked[s->got] = !s->has_clutch || pt->clutch_state == 2;
+	s->got++;
+}
+
+int cvt_log_score_attach(struct cvt_log_score *s, const struct cvt_log *log, struct cvt_sim *sim,
+			 double t_end, struct cvt_error *err)
+{
+	memset(s, 0, sizeof *s);
+	s->log = log;
+	s->shift_rms = s->shift_bias = s->shift_from = s->shift_to = NAN;
+	const struct cvt_channel_info *table = cvt_channel_table(NULL);
+	const struct cvt_params *p = cvt_sim_params(sim);
+	for (size_t k = 0; k < log->nch; k++) {
+		const struct cvt_channel_info *ci = &table[log->ch[k].channel];
+		s->has[k] = !ci->applies || ci->applies(p);
+		s->get[k] = ci->get;
+		s->rms[k] = s->max[k] = NAN;
+	}
+	s->get_n = table[cvt_channel_find("n_p_rpm")].get;
+	s->get_v = table[cvt_channel_find("v_kmh")].get;
+	const struct cvt_channel_info *cs = &table[cvt_channel_find("clutch_state")];
+	s->has_clutch = !cs->applies || cs->applies(p);
+	size_t a = 0;
+	while (a < log->n && log->t[a] - log->offset < 0)
+		a++;
+	size_t b = a;
+	while (b < log->n && log->t[b] - log->offset <= t_end)
+		b++;
+	s->first = a;
+	s->n = b - a;
+	size_t m = s->n ? s->n : 1;
+	s->times = malloc(m * sizeof *s->times);
+	s->model = malloc(m * (log->nch ? log->nch : 1) * sizeof *s->model);
+	s->model_n = malloc(m * sizeof *s->model_n);
+	s->model_v = malloc(m * sizeof *s->model_v);
+	s->locked = malloc(m);
+	if (!s->times || !s->model || !s->model_n || !s->model_v || !s->locked) {
+		cvt_log_score_free(s);
+		return cvt_error_set(err, "--log: out of memory");
+	}
+	for (size_t k = 0; k < s->n; k++)
+		s->times[k] = log->t[a + k] - log->offset;
+	if (!s->n)
+		return 0;
+	/* speeds and modes come from the motion point bit for bit, at a
+	 * fraction of a full point's cost */
+	static const char *const motion[] = { "n_p_rpm", "n_s_rpm", "v_kmh", "n_bell_rpm", "throttle",
+					      "clutch_state", "ratio", "twist_rate", "torque", NULL };
+	unsigned flags = CVT_SAMPLE_MOTION | CVT_SAMPLE_CUBIC;
+	for (size_t k = 0; k < log->nch; k++) {
+		size_t j = 0;
+		while (motion[j] && strcmp(motion[j], log->ch[k].name))
+			j++;
+		if (!motion[j])
+			flags = CVT_SAMPLE_LIGHT;
+	}
+	return cvt_sim_add_times(sim, s->times, s->n, flags, sample, s, err);
+}
+
+/* The model's engine rpm at speed v on its shift curve: the samples in
+ * time order that are locked and faster than every one before (the rising
+ * part), linear between them; NAN outside. */
+static double curve_at(const double *cv, const double *cn, size_t n, double v)
+{
+	if (n < 2 || !(v >= cv[0] && v <= cv[n - 1]))
+		return NAN;
+	size_t lo = 0, hi = n - 1;
+	while (hi - lo > 1) {
+		size_t mid = lo + (hi - lo) / 2;
+		if (cv[mid] <= v)
+			lo = mid;
+		else
+			hi = mid;
+	}
+	double u = (v - cv[lo]) / (cv[hi] - cv[lo]);
+	return cn[lo] + u * (cn[hi] - cn[lo]);
+}
+
+/* The measured speed's peak time: of its mean over +-0.25 s. */
+static double speed_peak_time(const struct cvt_log *log, const struct cvt_log_channel *v)
+{
+	double best = -INFINITY, t_best = NAN;
+	size_t lo = 0, hi = 0, cnt = 0;
+	double sum = 0;
+	for (size_t k = 0; k < log->n; k++) {
+		if (isnan(v->v[k]))
+			continue;
+		while (hi < log->n && log->t[hi] <= log->t[k] + 0.25) {
+			if (!isnan(v->v[hi]))
+				sum += v->v[hi], cnt++;
+			hi++;
+		}
+		while (log->t[lo] < log->t[k] - 0.25) {
+			if (!isnan(v->v[lo]))
+				sum -= v->v[lo], cnt--;
+			lo++;
+		}
+		double mean = sum / (double)cnt;
+		if (mean > best) {
+			best = mean;
+			t_best = log->t[k];
+		}
+	}
+	return t_best;
+}
+
+static void shift_curve(struct cvt_log_score *s)
+{
+	const struct cvt_log *log = s->log;
+	const struct cvt_log_channel *n = cvt_log_find(log, "n_p_rpm"), *v = cvt_log_find(log, "v_kmh");
+	if (!n || !v || !s->got)
+		return;
+	double *cv = malloc(s->got * sizeof *cv), *cn = malloc(s->got * sizeof *cn);
+	if (!cv || !cn) {
+		free(cv);
+		free(cn);
+		return;
+	}
+	size_t m = 0;
+	for (size_t k = 0; k < s->got; k++)
+		if (s->locked[k] && (m == 0 || s->model_v[k] > cv[m - 1])) {
+			cv[m] = s->model_v[k];
+			cn[m] = s->model_n[k];
+			m++;
+		}
+	double t_peak = speed_peak_time(log, v), near = cvt_log_near(log, v);
+	double sum = 0, sum2 = 0, lo = INFINITY, hi = -INFINITY;
+	size_t rows = 0;
+	for (size_t k = 0; k < s->got; k++) {
+		size_t j = s->first + k;
+		if (isnan(n->v[j]) || log->t[j] > t_peak)
+			continue;
+		double vm = isnan(v->v[j]) ? cvt_log_value_at(log, v, s->times[k], near) : v->v[j];
+		double model = curve_at(cv, cn, m, vm);
+		if (isnan(model))
+			continue;
+		double d = model - n->v[j];
+		sum += d;
+		sum2 += d * d;
+		lo = vm < lo ? vm : lo;
+		hi = vm > hi ? vm : hi;
+		rows++;
+	}
+	free(cv);
+	free(cn);
+	if (!rows)
+		return;
+	s->shift_rows = rows;
+	s->shift_bias = sum / (double)rows;
+	s->shift_rms = sqrt(sum2 / (double)rows);
+	s->shift_from = lo;
+	s->shift_to = hi;
+}
+
+void cvt_log_score_finish(struct cvt_log_score *s)
+{
+	const struct cvt_log *log = s->log;
+	for (size_t c = 0; c < log->nch; c++) {
+		if (!s->has[c])
+			continue;
+		double sum2 = 0, mx = 0;
+		size_t cnt = 0;
+		for (size_t k = 0; k < s->got; k++) {
+			double meas = log->ch[c].v[s->first + k];
+			if (isnan(meas))
+				continue;
+			double d = s->model[k * log->nch + c] - meas;
+			sum2 += d * d;
+			mx = fabs(d) > mx ? fabs(d) : mx;
+			cnt++;
+		}
+		if (cnt) {
+			s->rms[c] = sqrt(sum2 / (double)cnt);
+			s->max[c] = mx;
+		}
+	}
+	shift_curve(s);
+}
+
+size_t cvt_log_score_format(const struct cvt_log_score *s, char *buf, size_t size)
+{
+	size_t used = 0;
+#define PUT(...) \
+	do { \
+		int w_ = snprintf(buf + used, used < size ? size - used : 0, __VA_ARGS__); \
+		if (w_ > 0) \
+			used += (size_t)w_; \
+	} while (0)
+	for (size_t c = 0; c < s->log->nch; c++) {
+		PUT("log_rms_%s=%.10g\n", s->log->ch[c].name, s->rms[c]);
+		PUT("log_max_%s=%.10g\n", s->log->ch[c].name, s->max[c]);
+	}
+	PUT("log_shift_rms_rpm=%.10g\n", s->shift_rms);
+	PUT("log_shift_bias_rpm=%.10g\n", s->shift_bias);
+	PUT("log_shift_from_kmh=%.10g\n", s->shift_from);
+	PUT("log_shift_to_kmh=%.10g\n", s->shift_to);
+#undef PUT
+	return used;
+}
+
+int cvt_log_score_get(const struct cvt_log_score *s, const char *name, double *v)
+{
+	*v = NAN;
+	for (size_t c = 0; c < s->log->nch; c++) {
+		if (!strncmp(name, "log_rms_", 8) && !strcmp(name + 8, s->log->ch[c].name))
+			return *v = s->rms[c], 0;
+		if (!strncmp(name, "log_max_", 8) && !strcmp(name + 8, s->log->ch[c].name))
+			return *v = s->max[c], 0;
+	}
+	if (!strcmp(name, "log_shift_rms_rpm"))
+		return *v = s->shift_rms, 0;
+	if (!strcmp(name, "log_shift_bias_rpm"))
+		return *v = s->shift_bias, 0;
+	if (!strcmp(name, "log_shift_from_kmh"))
+		return *v = s->shift_from, 0;
+	if (!strcmp(name, "log_shift_to_kmh"))
+		return *v = s->shift_to, 0;
+	return -1;
+}
+
+void cvt_log_score_free(struct cvt_log_score *s)
+{
+	free(s->times);
+	free(s->model);
+	free(s->model_n);
+	free(s->model_v);
+	free(s->locked);
+	s->times = s->model = s->model_n = s->model_v = NULL;
+	s->locked = NULL;
+}

@@ -1,0 +1,112 @@
+# run --log: a log made from the model itself scores at the rounding level
+# in every form; noise of known sigma comes back as its sigma; lighter
+# rollers give the bias a direct difference of the two shift curves gives;
+# bad logs are exit 2 with nothing written (doc/MODEL.md "Scoring against
+# a measured log").
+. tests/shell/lib.sh
+
+val() { sed -n "s/^$1=//p" "$2"; }
+within() { awk -v v="$1" -v lo="$2" -v hi="$3" 'BEGIN { exit !(v + 0 == v && v >= lo && v <= hi) }'; }
+near() { awk -v v="$1" -v w="$2" -v rel="$3" 'BEGIN { d = v - w; if (d < 0) d = -d; a = w < 0 ? -w : w; exit !(v + 0 == v && d <= rel * a) }'; }
+mklog() { "$CVT_TOP/scripts/make-log.sh" --cvtbench "$CVTBENCH" "$@"; }
+
+sc="$CVT_TOP/scenarios/vehicles/scooter-125.scn"
+
+# every form, with a time offset: units converted, headers renamed and
+# quoted, RaceCapture's header with speed at half the rate, BOM, CRLF
+for form in plain units semicolon tab racecapture; do
+	mklog --form "$form" --offset 12.25 "$sc" >"$TMP/$form.csv"
+	$CVTBENCH run "$sc" --log "$TMP/$form.csv" --metric steps >"$TMP/$form.out" 2>"$TMP/$form.err"
+	check "$form: offset 12.25 s said" grep -q "offset 12.25 s (the log's first time)" "$TMP/$form.err"
+	check "$form: log_rms_n_p_rpm at the rounding level ($(val log_rms_n_p_rpm "$TMP/$form.out"))" \
+		within "$(val log_rms_n_p_rpm "$TMP/$form.out")" 0 0.002
+	check "$form: log_max_n_p_rpm small ($(val log_max_n_p_rpm "$TMP/$form.out"))" \
+		within "$(val log_max_n_p_rpm "$TMP/$form.out")" 0 0.02
+	check "$form: log_rms_v_kmh at the rounding level ($(val log_rms_v_kmh "$TMP/$form.out"))" \
+		within "$(val log_rms_v_kmh "$TMP/$form.out")" 0 1e-5
+	check "$form: log_shift_rms_rpm at the rounding level ($(val log_shift_rms_rpm "$TMP/$form.out"))" \
+		within "$(val log_shift_rms_rpm "$TMP/$form.out")" 0 0.01
+	check "$form: the shift curve spans the locked launch ($(val log_shift_from_kmh "$TMP/$form.out")-$(val log_shift_to_kmh "$TMP/$form.out") km/h)" \
+		sh -c "$(printf 'awk -v a=%s -v b=%s "BEGIN { exit !(a > 5 && a < 40 && b > 90) }"' \
+			"$(val log_shift_from_kmh "$TMP/$form.out")" "$(val log_shift_to_kmh "$TMP/$form.out")")"
+done
+check "racecapture: the TPS column in % is the throttle" grep -q "'TPS' -> log.throttle (% converted)" "$TMP/racecapture.err"
+check "racecapture: log_rms_throttle 0" test "$(val log_rms_throttle "$TMP/racecapture.out")" = 0
+check "units: the mph column converted" grep -q "'GPS Speed \[mph\]' -> log.v_kmh (mph converted)" "$TMP/units.err"
+
+# --log-offset and --align launch find the same alignment
+$CVTBENCH run "$sc" --log "$TMP/plain.csv" --log-offset 12.25 --metric steps >"$TMP/off.out" 2>"$TMP/off.err"
+check "--log-offset 12.25 gives the default's scores" cmp -s "$TMP/off.out" "$TMP/plain.out"
+$CVTBENCH run "$sc" --log "$TMP/plain.csv" --align launch --metric steps >"$TMP/al.out" 2>"$TMP/al.err"
+off=$(sed -n 's/.*offset \([^ ]*\) s (--align launch.*/\1/p' "$TMP/al.err")
+check "--align launch finds the offset within 1 ms ($off)" within "$off" 12.249 12.251
+
+# Gaussian rpm noise of sigma: the rms comes back within 10 %
+mklog --noise-rpm 50 --seed 7 "$sc" >"$TMP/noisy.csv"
+$CVTBENCH run "$sc" --log "$TMP/noisy.csv" --metric steps >"$TMP/noisy.out" 2>/dev/null
+check "rpm noise 50: log_rms_n_p_rpm within 10 % ($(val log_rms_n_p_rpm "$TMP/noisy.out"))" \
+	near "$(val log_rms_n_p_rpm "$TMP/noisy.out")" 50 0.1
+check "rpm noise 50: log_shift_rms_rpm within 10 % ($(val log_shift_rms_rpm "$TMP/noisy.out"))" \
+	near "$(val log_shift_rms_rpm "$TMP/noisy.out")" 50 0.1
+check "rpm noise 50: log_rms_v_kmh still at the rounding level" within "$(val log_rms_v_kmh "$TMP/noisy.out")" 0 1e-5
+
+# speed noise sigma_v too: the shift curve's rms against
+# sqrt(sigma^2 + <(dn/dv)^2> sigma_v^2), dn/dv from the model's own curve
+mklog --noise-rpm 30 --noise-kmh 0.5 --seed 11 "$sc" >"$TMP/noisy2.csv"
+$CVTBENCH run "$sc" --log "$TMP/noisy2.csv" --metric steps >"$TMP/noisy2.out" 2>/dev/null
+$CVTBENCH run "$sc" --csv "$TMP/model.csv" --every 0.01 >/dev/null
+want=$(awk -F, -v s=30 -v sv=0.5 'NR == 1 { for (k = 1; k <= NF; k++) c[$k] = k; next }
+	{ n[NR] = $c["n_p_rpm"]; v[NR] = $c["v_kmh"]; lk[NR] = $c["clutch_state"] == 2; last = NR }
+	END { for (k = 3; k < last; k++) if (lk[k - 1] && lk[k + 1] && v[k + 1] > v[k - 1] + 1e-9) {
+		d = (n[k + 1] - n[k - 1]) / (v[k + 1] - v[k - 1]); sum += d * d; m++ }
+	      printf "%.6g\n", sqrt(s * s + sum / m * sv * sv) }' "$TMP/model.csv")
+check "speed noise 0.5 km/h: log_shift_rms_rpm $(val log_shift_rms_rpm "$TMP/noisy2.out") within 10 % of $want" \
+	near "$(val log_shift_rms_rpm "$TMP/noisy2.out")" "$want" 0.1
+
+# lighter rollers shift higher: a negative bias, the size of a direct
+# difference of the two runs' shift curves (the scenario's on a 1 ms grid)
+mklog --set m_roller=8 "$sc" >"$TMP/light.csv"
+$CVTBENCH run "$sc" --log "$TMP/light.csv" --metric steps >"$TMP/light.out" 2>/dev/null
+$CVTBENCH run "$sc" --csv "$TMP/fine.csv" --every 0.001 >/dev/null
+$CVTBENCH run "$sc" --set m_roller=8 --csv "$TMP/light-model.csv" --every 0.01 >/dev/null
+direct=$(awk -F, 'FNR == 1 { file++; for (k = 1; k <= NF; k++) c[$k] = k; next }
+	file == 1 { if ($c["clutch_state"] == 2 && (!m || $c["v_kmh"] > cv[m])) { m++; cv[m] = $c["v_kmh"]; cn[m] = $c["n_p_rpm"] } next }
+	{ v = $c["v_kmh"]; if (v > vmax) { vmax = v } rows[++r] = v; rn[r] = $c["n_p_rpm"]; rt[r] = $c["t"] }
+	END { for (j = 1; j <= r; j++) { v = rows[j]; if (v < cv[1] || v > cv[m]) continue
+		lo = 1; hi = m; while (hi - lo > 1) { mid = int((lo + hi) / 2); if (cv[mid] <= v) lo = mid; else hi = mid }
+		model = cn[lo] + (v - cv[lo]) / (cv[hi] - cv[lo]) * (cn[hi] - cn[lo]); sum += model - rn[j]; k++ }
+	      printf "%.6g\n", sum / k }' "$TMP/fine.csv" "$TMP/light-model.csv")
+bias=$(val log_shift_bias_rpm "$TMP/light.out")
+check "lighter rollers: log_shift_bias_rpm negative ($bias)" within "$bias" -100000 -1
+check "lighter rollers: log_shift_bias_rpm $bias within 2 % of the direct difference $direct" near "$bias" "$direct" 0.02
+
+# run --csv --log: the log's channels on the output grid, empty where the
+# log has no sample near (the scenario's run is longer than a cut log)
+head -1001 "$TMP/plain.csv" >"$TMP/cut.csv"
+$CVTBENCH run "$sc" --log "$TMP/cut.csv" --csv "$TMP/out.csv" --every 0.5 >/dev/null 2>&1
+check "--csv --log: header ends with log.n_p_rpm,log.v_kmh" sh -c "head -1 '$TMP/out.csv' | grep -q ',log.n_p_rpm,log.v_kmh\$'"
+check "--csv --log: the log's rpm at t = 5 s equals the model's" \
+	sh -c "awk -F, 'NR > 1 && \$1 == 5 { d = \$11 - \$(NF - 1); exit !(d < 0.01 && d > -0.01) }' '$TMP/out.csv'"
+check "--csv --log: empty cells past the log's end" sh -c "awk -F, 'NR > 1 && \$1 == 20 { exit !(\$NF == \"\" && \$(NF - 1) == \"\") }' '$TMP/out.csv'"
+
+# bad logs: exit 2, the message, nothing run or written
+printf 'time,rpm\n0,100\n0.1,abc\n' >"$TMP/bad1.csv"
+expect_status "bad cell: exit 2" 2 $CVTBENCH run "$sc" --log "$TMP/bad1.csv" --csv "$TMP/never.csv"
+expect_text "bad cell: file:line:col" "$TMP/err" "bad1.csv:3:5: 'abc' in column 'rpm' is not a number"
+check "bad cell: no CSV written" test ! -e "$TMP/never.csv"
+printf 'time,rpm\n0,100\n0.2,100\n0.1,100\n' >"$TMP/bad2.csv"
+expect_status "time backwards: exit 2" 2 $CVTBENCH run "$sc" --log "$TMP/bad2.csv"
+expect_text "time backwards: names its line" "$TMP/err" "bad2.csv:4:1: time 0.1 s goes backwards (line 3 has 0.2 s)"
+check "time backwards: no summary printed" test ! -s "$TMP/out"
+printf 'time,engine_rpm,speed\n0,100,1\n' >"$TMP/cols.csv"
+expect_status "unknown column: exit 2" 2 $CVTBENCH run "$sc" --log "$TMP/cols.csv" --map v_kmh=gps
+expect_text "unknown column lists the columns" "$TMP/err" "has no column 'gps' (it has: time, engine_rpm, speed)"
+expect_status "unknown channel: exit 2" 2 $CVTBENCH run "$sc" --log "$TMP/cols.csv" --map v_kmhh=speed
+expect_text "unknown channel: did you mean" "$TMP/err" "--map: unknown channel 'v_kmhh' (did you mean 'v_kmh'?)"
+printf 'time,rpm\n' >"$TMP/empty.csv"
+expect_status "no rows: exit 2" 2 $CVTBENCH run "$sc" --log "$TMP/empty.csv"
+expect_text "no rows: says so" "$TMP/err" "no usable rows"
+expect_status "--map without --log: exit 2" 2 $CVTBENCH run "$sc" --map v_kmh=speed
+expect_text "--map without --log: says so" "$TMP/err" "--map goes with --log"
+expect_status "missing log: exit 2" 2 $CVTBENCH run "$sc" --log "$TMP/none.csv"
+expect_text "missing log: cannot open" "$TMP/err" "cannot open '$TMP/none.csv'"
