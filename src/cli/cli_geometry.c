@@ -2,6 +2,7 @@
 #include <stdio.h>
 
 #include "cvtbench/cli/cli.h"
+#include "cvtbench/lang/override.h"
 #include "cvtbench/cli/options.h"
 #include "cvtbench/core/constants.h"
 #include "cvtbench/core/geometry.h"
@@ -9,7 +10,7 @@
 
 static int set_param(void *ctx, const char *text, struct cvt_error *err)
 {
-	return cvt_param_assign(ctx, text, err);
+	return cvt_override_apply(ctx, text, err);
 }
 
 static int print(const struct cvt_params *p, const char *range)

@@ -3,6 +3,7 @@
  * (scenario.h). The only I/O here is reading scenario files; nothing prints.
  */
 #include "cvtbench/lang/scenario.h"
+#include "cvtbench/lang/override.h"
 #include "cvtbench/lang/searchpath.h"
 #include "cvtbench/core/sim.h"
 #include "cvtbench/core/model.h"
@@ -694,7 +695,7 @@ int cvt_scenario_validate_flags(const struct cvt_scenario *sc, const struct cvt_
 			last_cross = c;
 	}
 	for (size_t j = 0; j < noverrides; j++)
-		if (cvt_param_assign(&p, overrides[j], &err))
+		if (cvt_override_apply(&p, overrides[j], &err))
 			diag_add(d, NULL, 0, 0, "--set %s: %s", overrides[j], err.msg);
 	int start_ok = 1;
 	if (cvt_params_validate(&p, &err)) {

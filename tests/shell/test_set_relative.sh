@@ -1,0 +1,60 @@
+# --set's relative values: NAME=*X, NAME=/X, NAME+=X, NAME-=X act on the
+# value after the scenario's own t = 0 commands, through the scenario
+# language's path (same results bit for bit, same range rules and
+# messages); NAME=+X and NAME=-X stay plain numbers.
+. tests/shell/lib.sh
+
+sc="$CVT_TOP/scenarios/vehicles/scooter-125.scn"   # k_s 15, m_roller 10
+run() { $CVTBENCH run "$sc" --summary=all "$@"; }
+
+run --set k_s=16.5 >"$TMP/abs"
+for rel in 'k_s=*1.1' 'k_s+=1.5' 'k_s=/0.9090909090909091'; do
+	run --set "$rel" >"$TMP/rel"
+	check "--set $rel equals --set k_s=16.5 bit for bit" cmp -s "$TMP/rel" "$TMP/abs"
+done
+run --set k_s=13.5 >"$TMP/abs2"
+run --set k_s-=1.5 >"$TMP/rel2"
+check "--set k_s-=1.5 equals --set k_s=13.5" cmp -s "$TMP/rel2" "$TMP/abs2"
+check "relative values change the run" sh -c "! cmp -s '$TMP/abs' '$TMP/abs2'"
+
+# a scenario file's own relative command gives the same
+printf 'include %s\nset k_s *1.1\n' "$sc" >"$TMP/scaled.scn"
+$CVTBENCH run "$TMP/scaled.scn" --summary=all >"$TMP/file"
+check "scenario 'set k_s *1.1' equals --set k_s=*1.1" cmp -s "$TMP/file" "$TMP/abs"
+
+# applied after the scenario's commands: relative to its 15, not the default
+run --set k_s=*2 >"$TMP/x2"
+run --set k_s=30 >"$TMP/abs30"
+check "--set k_s=*2 scales the scenario's value (15 -> 30)" cmp -s "$TMP/x2" "$TMP/abs30"
+# in order: *2 then +=1 is 31
+run --set k_s=*2 --set k_s+=1 >"$TMP/x2p1"
+run --set k_s=31 >"$TMP/abs31"
+check "--set k_s=*2 --set k_s+=1 is 31" cmp -s "$TMP/x2p1" "$TMP/abs31"
+
+# NAME=+X and NAME=-X are numbers, as before
+run --set k_s=+3 >"$TMP/plus"
+run --set k_s=3 >"$TMP/three"
+check "--set k_s=+3 is the number 3" cmp -s "$TMP/plus" "$TMP/three"
+expect_status "--set k_s=-3 is the number -3: refused" 2 run --set k_s=-3
+expect_text "--set k_s=-3: the range message" "$TMP/err" "k_s = -3 is out of range: allowed [0, 10000] N/mm"
+
+# the scenario language's range rules and messages
+expect_status "--set k_s=*-1: exit 2" 2 run --set 'k_s=*-1'
+expect_text "--set k_s=*-1: out of range" "$TMP/err" "--set k_s=*-1: k_s = -15 is out of range"
+expect_status "--set k_s=*x: exit 2" 2 run --set 'k_s=*x'
+expect_text "--set k_s=*x: not a number" "$TMP/err" "--set k_s=*x: invalid value '*x' for k_s: not a number"
+expect_status "--set k_ss=*2: exit 2" 2 run --set 'k_ss=*2'
+expect_text "--set k_ss=*2: did you mean" "$TMP/err" "unknown parameter 'k_ss' (did you mean 'k_s'?)"
+# a relative throttle stops at its range's end, as in scenario files
+run --set throttle=0 >"$TMP/th0"
+run --set throttle-=2 >"$TMP/thm"
+check "--set throttle-=2 stops at 0" cmp -s "$TMP/thm" "$TMP/th0"
+
+# the same path for sweep --set, check --set and geometry --set
+$CVTBENCH sweep "$sc" --set 'k_s=*1.1' --vary m_roller=10 --metric t_0_50 >"$TMP/sw-rel"
+$CVTBENCH sweep "$sc" --set k_s=16.5 --vary m_roller=10 --metric t_0_50 >"$TMP/sw-abs"
+check "sweep --set k_s=*1.1 equals --set k_s=16.5" cmp -s "$TMP/sw-rel" "$TMP/sw-abs"
+expect_status "check --set k_s=*-1: exit 2" 2 $CVTBENCH check --set 'k_s=*-1' "$sc"
+$CVTBENCH geometry --set 'a=*2' >"$TMP/g-rel"
+$CVTBENCH geometry --set a=0.55 >"$TMP/g-abs"
+check "geometry --set a=*2 equals a=0.55" cmp -s "$TMP/g-rel" "$TMP/g-abs"
