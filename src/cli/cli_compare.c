@@ -290,7 +290,7 @@ static int overlay(struct compare *x)
 	struct cvt_plot_curve curves[MAX_RUNS];
 	for (size_t k = 0; k < x->nruns; k++) {
 		struct one_run *r = &x->runs[k];
-		curves[k] = (struct cvt_plot_curve){ r->label, r->xy, r->xy + 1, r->n, 2 };
+		curves[k] = (struct cvt_plot_curve){ .title = r->label, .x = r->xy, .y = r->xy + 1, .n = r->n, .stride = 2 };
 	}
 	const struct cvt_channel_info *t = cvt_channel_table(NULL);
 	char xl[128], yl[128];

@@ -20,12 +20,14 @@
 
 #include "cvtbench/analysis/summary.h"
 #include "cvtbench/cli/cli.h"
+#include "cvtbench/cli/log_options.h"
 #include "cvtbench/cli/options.h"
 #include "cvtbench/core/channels.h"
 #include "cvtbench/lang/names.h"
 #include "cvtbench/process/case.h"
 #include "cvtbench/process/csv_read.h"
 #include "cvtbench/process/outfile.h"
+#include "cvtbench/process/logscore.h"
 #include "cvtbench/process/plot.h"
 
 #define MAX_INPUTS 32
@@ -89,6 +91,8 @@ static int no_column(const struct table *t, const char *path, const char *name)
 static const char *unit_of(const char *name, double *scale)
 {
 	*scale = 1;
+	if (!strncmp(name, "log.", 4))
+		name += 4;
 	int ch = cvt_channel_find(name);
 	if (ch >= 0) {
 		const struct cvt_channel_info *info = &cvt_channel_table(NULL)[ch];
@@ -151,6 +155,15 @@ struct plot {
 	size_t ncurves;
 	struct cvt_plot_curve *shown; /* the curves with a point to draw */
 	size_t nshown;
+	struct cvt_cli_log log;   /* --log: its channels as points */
+	const char *log_only[MAX_CHANNELS]; /* --channel log.CH: the log's alone */
+	size_t nlog_only;
+	struct cvt_case log_case; /* the log's case when no input is a scenario */
+	int has_log_case;
+	struct cvt_plot_curve log_curves[2 * MAX_CHANNELS];
+	double *log_xy[2 * MAX_CHANNELS];
+	char log_titles[2 * MAX_CHANNELS][128];
+	size_t nlog;
 };
 
 static int parse_pair(const char *opt, const char *text, char sep, double *a, double *b,
@@ -205,7 +218,8 @@ static int add_channels(void *ctx, const char *text, struct cvt_error *err)
 		const char *end = strchr(item, ',');
 		size_t len = end ? (size_t)(end - item) : strlen(item);
 		if (len) {
-			if (x->nch == MAX_CHANNELS)
+			int measured = len > 4 && !strncmp(item, "log.", 4);
+			if (measured ? x->nlog_only == MAX_CHANNELS : x->nch == MAX_CHANNELS)
 				return cvt_error_set(err, "--channel: more than %d channels", MAX_CHANNELS);
 			/* the names live as long as argv; a copy ends each one */
 			char *name = malloc(len + 1);
@@ -213,7 +227,10 @@ static int add_channels(void *ctx, const char *text, struct cvt_error *err)
 				return cvt_error_set(err, "out of memory");
 			memcpy(name, item, len);
 			name[len] = '\0';
-			x->channels[x->nch++] = name;
+			if (measured)
+				x->log_only[x->nlog_only++] = name;
+			else
+				x->channels[x->nch++] = name;
 		}
 		if (!end)
 			return 0;
@@ -237,8 +254,10 @@ static int unknown_channel(const char *name, const char *input)
 static int check_options(struct plot *x)
 {
 	struct cvt_error err;
-	if (x->nch == 0)
+	if (x->nch == 0 && x->nlog_only == 0)
 		return cvt_cli_failf(CVT_EXIT_USAGE, "plot: say what to draw with --channel CH (see 'cvtbench plot --help')");
+	if (x->nlog_only && !x->log.path)
+		return cvt_cli_failf(CVT_EXIT_USAGE, "plot: --channel %s: a measured channel needs --log FILE", x->log_only[0]);
 	if (x->output && cvt_plot_format_for(x->output, &x->pl.format, &err))
 		return cvt_cli_fail(CVT_EXIT_USAGE, &err);
 	if (x->ninputs > MAX_INPUTS)
@@ -416,6 +435,102 @@ static int keep_drawable(struct plot *x)
 	return CVT_EXIT_OK;
 }
 
+/* Reads --log for the first scenario input (its wheel radius, its launch),
+ * else for the default case. */
+static int load_log(struct plot *x)
+{
+	if (!x->log.path)
+		return cvt_cli_log_load(&x->log, NULL, &x->sets);
+	const struct cvt_case *c = NULL;
+	for (int i = 0; i < x->nt && !c; i++)
+		if (x->tables[i].is_case)
+			c = &x->tables[i].cs;
+	if (!c) {
+		x->has_log_case = 1;
+		int status = cvt_cli_prepare(&x->log_case, NULL, NULL, &x->sets, 0);
+		if (status)
+			return status;
+		c = &x->log_case;
+	}
+	int status = cvt_cli_log_load(&x->log, c, &x->sets);
+	if (status)
+		return status;
+	for (size_t k = 0; k < x->nlog_only; k++)
+		if (!cvt_log_find(&x->log.log, x->log_only[k])) {
+			const char *names[CVT_LOG_MAX_CHANNELS + 1];
+			char shown[CVT_LOG_MAX_CHANNELS][40];
+			for (size_t j = 0; j < x->log.log.nch; j++) {
+				snprintf(shown[j], sizeof shown[j], "log.%s", x->log.log.ch[j].name);
+				names[j] = shown[j];
+			}
+			names[x->log.log.nch] = NULL;
+			struct cvt_error err;
+			char lead[CVT_ERROR_MAX / 2];
+			snprintf(lead, sizeof lead, "'%.200s' has no channel", x->log.log.path);
+			cvt_error_unknown_as(&err, lead, x->log_only[k], names, NULL);
+			return cvt_cli_fail(CVT_EXIT_USAGE, &err);
+		}
+	return CVT_EXIT_OK;
+}
+
+/* The log's points of channel y against --vs (t: the model's time of each
+ * row; a channel: the log's, linear between its samples where the row has
+ * none), in display units. */
+static int log_curve(struct plot *x, const struct cvt_log_channel *y)
+{
+	const struct cvt_log *log = &x->log.log;
+	const struct cvt_log_channel *xc = strcmp(x->vs, "t") ? cvt_log_find(log, x->vs) : NULL;
+	if (strcmp(x->vs, "t") && !xc)
+		return CVT_EXIT_OK; /* the log has no such x: nothing of it to draw */
+	if (x->nlog == 2 * MAX_CHANNELS)
+		return CVT_EXIT_OK;
+	double *xy = malloc((2 * log->n + 1) * sizeof *xy);
+	if (!xy)
+		return cvt_cli_failf(CVT_EXIT_RUNTIME, "out of memory");
+	const struct cvt_channel_info *t = cvt_channel_table(NULL);
+	double ys = t[y->channel].display_scale, xs = xc ? t[xc->channel].display_scale : 1;
+	double near = xc ? cvt_log_near(log, xc) : 0;
+	for (size_t r = 0; r < log->n; r++) {
+		double tm = log->t[r] - log->offset;
+		double xv = !xc ? tm : !isnan(xc->v[r]) ? xc->v[r] : cvt_log_value_at(log, xc, tm, near);
+		xy[2 * r] = xv * xs;
+		xy[2 * r + 1] = y->v[r] * ys;
+	}
+	size_t k = x->nlog++;
+	x->log_xy[k] = xy;
+	snprintf(x->log_titles[k], sizeof x->log_titles[k], "log.%s", y->name);
+	x->log_curves[k] = (struct cvt_plot_curve){ .title = x->log_titles[k], .x = xy, .y = xy + 1,
+						    .n = log->n, .stride = 2, .points = 1 };
+	return CVT_EXIT_OK;
+}
+
+/* The measured points: of each drawn channel the log has, and the log.CH
+ * channels; appended to the curves shown. */
+static int add_log_curves(struct plot *x)
+{
+	if (!x->log.loaded)
+		return CVT_EXIT_OK;
+	const struct cvt_log *log = &x->log.log;
+	for (size_t k = 0; k < x->nch + x->nlog_only; k++) {
+		const char *name = k < x->nch ? x->channels[k] : x->log_only[k - x->nch];
+		const struct cvt_log_channel *y = cvt_log_find(log, name);
+		int status = y ? log_curve(x, y) : CVT_EXIT_OK;
+		if (status)
+			return status;
+	}
+	struct cvt_plot_curve *more = realloc(x->shown, (x->nshown + x->nlog + 1) * sizeof *more);
+	if (!more)
+		return cvt_cli_failf(CVT_EXIT_RUNTIME, "out of memory");
+	x->shown = more;
+	for (size_t k = 0; k < x->nlog; k++)
+		if (finite_points(&x->log_curves[k]))
+			x->shown[x->nshown++] = x->log_curves[k];
+	if (!x->nshown)
+		return cvt_cli_failf(CVT_EXIT_USAGE, "plot: nothing to draw: '%s' has no finite value of the "
+				     "channels against %s", log->path, x->vs);
+	return CVT_EXIT_OK;
+}
+
 static int draw(struct plot *x)
 {
 	struct cvt_error err;
@@ -423,7 +538,14 @@ static int draw(struct plot *x)
 	x->pl.curves = x->shown;
 	x->pl.ncurves = x->nshown;
 	axis_label(xlabel, sizeof xlabel, &x->vs, 1);
-	axis_label(ylabel, sizeof ylabel, x->channels, x->nch);
+	/* the y axis names the log's channels too (log.CH: CH's unit) */
+	const char *ynames[2 * MAX_CHANNELS];
+	size_t ny = 0;
+	for (size_t k = 0; k < x->nch; k++)
+		ynames[ny++] = x->channels[k];
+	for (size_t k = 0; k < x->nlog_only; k++)
+		ynames[ny++] = x->log_only[k];
+	axis_label(ylabel, sizeof ylabel, ynames, ny);
 	x->pl.xlabel = xlabel;
 	x->pl.ylabel = ylabel;
 	size_t len;
@@ -458,17 +580,26 @@ static void plot_free(struct plot *x)
 		table_free(&x->tables[i]);
 	for (size_t k = 0; k < x->nch; k++)
 		free((char *)x->channels[k]);
+	for (size_t k = 0; k < x->nlog_only; k++)
+		free((char *)x->log_only[k]);
+	for (size_t k = 0; k < x->nlog; k++)
+		free(x->log_xy[k]);
+	cvt_cli_log_free(&x->log);
+	if (x->has_log_case)
+		cvt_case_free(&x->log_case);
 }
 
 static const struct cvt_command_spec spec = {
 	.name = "plot",
 	.synopsis = "[INPUT...] --channel CH[,CH...]... [--vs CH] [-o FILE.png|.svg]\n"
 		    "[--title TEXT] [--xrange LO:HI] [--yrange LO:HI] [--size WxH]\n"
-		    "[--set NAME=VALUE]... [--every DT]",
+		    "[--set NAME=VALUE]... [--every DT]\n"
+		    "[--log FILE [--map CH=COLUMN[:UNIT],...] [--log-offset T|--align launch]]",
 	.about = "Draws one figure with gnuplot: one curve per INPUT and channel against --vs\n"
 		 "(default t). An INPUT is a scenario (run headless; none: the default case) or\n"
 		 "a FILE.csv (columns by header name: sweep, spectrum or run --csv output).\n"
-		 "Without -o, a text plot goes to standard output.",
+		 "Without -o, a text plot goes to standard output. With --log, the log's\n"
+		 "channels are drawn as points beside the lines (--channel log.CH: the log's alone).",
 	.operand = "input",
 	.max_operands = -1,
 };
@@ -490,6 +621,7 @@ int cvt_cli_plot(int argc, char **argv)
 		{ "size", 0, CVT_OPT_CALL, "WxH", "pixels (default 900x560), characters without -o (100x30)", &x.pl, set_size },
 		{ "set", 0, CVT_OPT_SET, "NAME=VALUE", "a parameter of every scenario input; repeatable", &x.sets, NULL },
 		{ "every", 0, CVT_OPT_EVERY, "DT", "sample interval of scenario runs in s (default 0.01)", &x.every, NULL },
+		CVT_CLI_LOG_OPTIONS(x.log),
 		CVT_OPT_END,
 	};
 	struct cvt_operands args;
@@ -505,6 +637,8 @@ int cvt_cli_plot(int argc, char **argv)
 	status = check_options(&x);
 	if (!status)
 		status = prepare_inputs(&x);
+	if (!status)
+		status = load_log(&x);
 	if (!status && cvt_plot_find_gnuplot(exe, sizeof exe))
 		status = cvt_cli_failf(CVT_EXIT_RUNTIME, "plot: gnuplot not found on PATH (install gnuplot, "
 				       "e.g. 'apt-get install gnuplot-nox')");
@@ -514,6 +648,8 @@ int cvt_cli_plot(int argc, char **argv)
 		status = make_curves(&x);
 	if (!status)
 		status = keep_drawable(&x);
+	if (!status)
+		status = add_log_curves(&x);
 	if (!status)
 		status = draw(&x);
 	plot_free(&x);

@@ -175,8 +175,13 @@ char *cvt_plot_script(const struct cvt_plot *pl, size_t *len, struct cvt_error *
 	}
 	sb_printf(&b, "plot ");
 	for (size_t k = 0; k < pl->ncurves; k++) {
-		sb_printf(&b, "%s'-' using 1:2 with lines lw %s", k ? ", \\\n     " : "",
-			  pl->format == CVT_PLOT_DUMB ? "1" : "1.5");
+		if (pl->curves[k].points)
+			/* measured points: their own glyph beside the lines */
+			sb_printf(&b, "%s'-' using 1:2 with points pt %s ps %s", k ? ", \\\n     " : "",
+				  pl->format == CVT_PLOT_DUMB ? "'o'" : "7", pl->format == CVT_PLOT_DUMB ? "1" : "0.4");
+		else
+			sb_printf(&b, "%s'-' using 1:2 with lines lw %s", k ? ", \\\n     " : "",
+				  pl->format == CVT_PLOT_DUMB ? "1" : "1.5");
 		if (pl->curves[k].title) {
 			sb_printf(&b, " title ");
 			sb_quoted(&b, pl->curves[k].title);

@@ -36,6 +36,7 @@ struct cvt_plot_curve {
 	const char *title;        /* legend; NULL: none */
 	const double *x, *y;
 	size_t n, stride;
+	int points;               /* drawn as points (a measured log), not a line */
 };
 
 struct cvt_plot {
