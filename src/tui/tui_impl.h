@@ -5,6 +5,7 @@
  * come from, what the clock is and where the composed grid goes.
  *
  *   tui.c          state, command callbacks, frames (simulation time), keys
+ *   tui_log.c      the message line, the event log, the log `save` writes
  *   tui_draw.c     the screen: status, charts, message, prompt, help overlay
  *   tui_prompt.c   readline through its callback interface (both modes)
  *   tui_term.c     curses: start, copy the grid, read keys, signals, restore
@@ -196,13 +197,6 @@ void tui_key(struct cvt_tui *t, int key);
 /* Runs a command line from the prompt or a key binding. */
 void tui_run_line(struct cvt_tui *t, const char *line);
 int tui_resize(struct cvt_tui *t, int w, int h);
-/* Posts a message (replacing the last one), stamped with the sim time. */
-void tui_post(struct cvt_tui *t, enum tui_severity sev, const char *fmt, ...) CVT_PRINTF(3, 4);
-/* tui_post with TUI_ERROR (error != 0) or TUI_INFO. */
-void tui_message(struct cvt_tui *t, int error, const char *fmt, ...) CVT_PRINTF(3, 4);
-/* Logs an event at the current sim time from `source` and posts it (INFO). */
-void tui_event(struct cvt_tui *t, const char *source, int mark, const char *fmt, ...)
-	CVT_PRINTF(4, 5);
 /* Frame step: simulated seconds one frame (and `step`) advances. */
 double tui_frame_step(const struct cvt_tui *t);
 /* Word-wraps text (newlines kept) at width columns into at most max lines;
@@ -217,6 +211,22 @@ void tui_finish_recording(struct cvt_tui *t);
 int tui_help_keys(const struct cvt_tui *t, int *keys, int max);
 /* Bound command of a key or NULL. */
 const char *tui_binding(const struct cvt_tui *t, int key);
+
+/* tui_log.c: the message line and the two logs */
+/* Posts a message (replacing the last one), stamped with the sim time. */
+void tui_post(struct cvt_tui *t, enum tui_severity sev, const char *fmt, ...) CVT_PRINTF(3, 4);
+/* tui_post with TUI_ERROR (error != 0) or TUI_INFO. */
+void tui_message(struct cvt_tui *t, int error, const char *fmt, ...) CVT_PRINTF(3, 4);
+/* Logs an event at the current sim time from `source` and posts it (INFO). */
+void tui_event(struct cvt_tui *t, const char *source, int mark, const char *fmt, ...)
+	CVT_PRINTF(4, 5);
+void events_clear(struct cvt_tui *t);
+void event_add(struct cvt_tui *t, double when, const char *source, int mark, const char *text);
+void log_clear(struct cvt_tui *t);
+void log_add(struct cvt_tui *t, double when, const char *text);
+/* The command as it took effect: parameters with their absolute new value. */
+void format_applied(const struct cvt_tui *t, const struct cvt_command *c,
+		    char *buf, size_t size);
 
 /* tui_headless.c: scripted keys, virtual clock, screen dumps */
 int tui_run_headless(const struct cvt_tui_options *o);

@@ -1,0 +1,136 @@
+/*
+ * The message line and the workbench's two logs (see tui_impl.h): the event
+ * log (what took effect, when and from where; marks on the charts) and the
+ * log `save` writes (each command as it took effect).
+ */
+#include "tui_impl.h"
+#include "cvtbench/core/numfmt.h"
+
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* ---- messages and the event log ---- */
+
+static void post_v(struct cvt_tui *t, enum tui_severity sev, const char *fmt, va_list ap)
+{
+	vsnprintf(t->message, sizeof t->message, fmt, ap);
+	/* one line: a newline or escape in a file name shows as '?' */
+	for (char *p = t->message; *p; p++)
+		if ((unsigned char)*p < 0x20 || *p == 0x7f)
+			*p = '?';
+	t->message_sev = sev;
+	t->message_error = sev == TUI_ERROR;
+	t->message_t = t->sim ? cvt_sim_time(t->sim) : 0;
+	t->dirty = 1;
+}
+
+void tui_post(struct cvt_tui *t, enum tui_severity sev, const char *fmt, ...)
+{
+	va_list ap;
+	va_start(ap, fmt);
+	post_v(t, sev, fmt, ap);
+	va_end(ap);
+}
+
+void tui_message(struct cvt_tui *t, int error, const char *fmt, ...)
+{
+	va_list ap;
+	va_start(ap, fmt);
+	post_v(t, error ? TUI_ERROR : TUI_INFO, fmt, ap);
+	va_end(ap);
+}
+
+void events_clear(struct cvt_tui *t)
+{
+	for (size_t k = 0; k < t->nevents; k++)
+		free(t->events[k].text);
+	t->nevents = 0;
+	t->nmarks = t->mark_next = 0;
+	t->log_scroll = 0;
+}
+
+void event_add(struct cvt_tui *t, double when, const char *source, int mark, const char *text)
+{
+	if (t->nevents == TUI_EVENTS_MAX) {
+		free(t->events[0].text);
+		memmove(t->events, t->events + 1, (t->nevents - 1) * sizeof *t->events);
+		t->nevents--;
+	}
+	if (t->nevents == t->capevents) {
+		size_t cap = t->capevents ? 2 * t->capevents : 64;
+		struct tui_event *v = realloc(t->events, cap * sizeof *v);
+		if (!v)
+			return;
+		t->events = v;
+		t->capevents = cap;
+	}
+	char *copy = strdup(text);
+	if (!copy)
+		return;
+	struct tui_event *e = &t->events[t->nevents++];
+	e->t = when;
+	snprintf(e->source, sizeof e->source, "%s", source);
+	e->text = copy;
+	e->mark = mark;
+	if (mark) {
+		t->mark_t[t->mark_next] = when;
+		t->mark_next = (t->mark_next + 1) % TUI_MARKS_MAX;
+		if (t->nmarks < TUI_MARKS_MAX)
+			t->nmarks++;
+	}
+}
+
+void tui_event(struct cvt_tui *t, const char *source, int mark, const char *fmt, ...)
+{
+	va_list ap;
+	va_start(ap, fmt);
+	post_v(t, TUI_INFO, fmt, ap);
+	va_end(ap);
+	event_add(t, t->message_t, source, mark, t->message);
+}
+
+/* ---- the log `save` writes ---- */
+
+void log_clear(struct cvt_tui *t)
+{
+	for (size_t k = 0; k < t->nlog; k++)
+		free(t->log[k].text);
+	t->nlog = 0;
+}
+
+void log_add(struct cvt_tui *t, double when, const char *text)
+{
+	if (t->nlog == t->caplog) {
+		size_t cap = t->caplog ? 2 * t->caplog : 64;
+		struct tui_logged *v = realloc(t->log, cap * sizeof *v);
+		if (!v)
+			return;
+		t->log = v;
+		t->caplog = cap;
+	}
+	char *copy = strdup(text);
+	if (!copy)
+		return;
+	t->log[t->nlog++] = (struct tui_logged){ when, copy };
+}
+
+/* The command as it took effect: parameters with their absolute new value. */
+void format_applied(const struct cvt_tui *t, const struct cvt_command *c,
+			   char *buf, size_t size)
+{
+	if ((c->kind == CVT_CMD_SET || c->kind == CVT_CMD_LOAD || c->kind == CVT_CMD_END) && c->param) {
+		const struct cvt_params *p = cvt_sim_params(t->sim);
+		double v = cvt_param_get(p, c->param);
+		if (c->param->kind == CVT_PARAM_WORD)
+			snprintf(buf, size, "set %s %s", c->param->name, cvt_param_word(p, c->param));
+		else
+			snprintf(buf, size, "set %s =%s", c->param->name, cvt_num(v).s);
+		return;
+	}
+	struct cvt_command plain = *c;
+	plain.timed = 0;
+	plain.at = 0;
+	cvt_command_format(&plain, buf, size);
+}
