@@ -25,8 +25,6 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
-#include <time.h>
-#include <unistd.h>
 
 double tui_frame_step(const struct cvt_tui *t)
 {
@@ -59,129 +57,6 @@ void tui_startup_note(struct cvt_tui *t, const char *text)
 		tui_message(t, 1, "%s; %s", before, text);
 	else
 		tui_message(t, 1, "%s", text);
-}
-
-/* ---- history and recording ---- */
-
-/* The columns of `cvtbench run --csv`: the channels the run has. */
-static int csv_has(const struct cvt_channel_info *ch, const struct cvt_params *p)
-{
-	return !ch->applies || ch->applies(p);
-}
-
-/* The header of the run's columns (the one CSV writer, csv.h). */
-static int csv_header(FILE *fp, const struct cvt_tui *t)
-{
-	struct cvt_channel_info *cols = malloc(t->nch * sizeof *cols);
-	if (!cols)
-		return ENOMEM;
-	size_t n = 0;
-	for (size_t k = 0; k < t->nch; k++)
-		if (csv_has(&t->chans[k], cvt_sim_params(t->sim)))
-			cols[n++] = t->chans[k];
-	int e = cvt_csv_write_header(fp, cols, n);
-	free(cols);
-	return e;
-}
-
-/* One history row, the run's columns only, as `cvtbench run --csv` writes it. */
-static int csv_row(struct cvt_tui *t, FILE *fp, const double *row)
-{
-	double *v = t->sample_row + t->nch;
-	size_t n = 0;
-	for (size_t k = 0; k < t->nch; k++)
-		if (csv_has(&t->chans[k], cvt_sim_params(t->sim)))
-			v[n++] = row[k];
-	return cvt_csv_write(&t->csv, fp, v, n);
-}
-
-/*
- * A recording whose writes fail (disk full, file too large, I/O error) stops
- * at once: its temporary is removed, so the target never holds part of a
- * run, and the message line says where and why.
- */
-static void record_failed(struct cvt_tui *t, int errnum)
-{
-	cvt_outfile_abort(&t->rec);
-	t->recording = 0;
-	t->confirm_quit = 0;
-	tui_message(t, 1, "recording stopped, nothing kept: cannot write '%s': %s",
-		    t->rec_path, strerror(errnum ? errnum : EIO));
-}
-
-static void sample_cb(void *ctx, const struct cvt_point *pt)
-{
-	struct cvt_tui *t = ctx;
-	double *row = t->sample_row;
-	for (size_t k = 0; k < t->nch; k++) {
-		row[k] = t->chans[k].get(pt);
-		if (!isfinite(row[k]) && csv_has(&t->chans[k], cvt_sim_params(t->sim)))
-			t->nonfinite++;
-	}
-	t->samples++;
-	cvt_series_push(&t->hist, row);
-	if (t->recording) {
-		int e = csv_row(t, t->rec.fp, row);
-		if (e) {
-			record_failed(t, e);
-			return;
-		}
-		t->rec_rows++;
-	}
-}
-
-static int make_sim(struct cvt_tui *t, const struct cvt_params *p, struct cvt_sim **out,
-		    struct cvt_error *err)
-{
-	struct cvt_sim *sim;
-	if (cvt_sim_create(&sim, p, err))
-		return -1;
-	if (cvt_sim_add_sampler(sim, TUI_SAMPLE_DT, 1, sample_cb, t, err)) {
-		cvt_sim_free(sim);
-		return -1;
-	}
-	*out = sim;
-	return 0;
-}
-
-static int record_start(struct cvt_tui *t, struct cvt_error *err)
-{
-	time_t now = time(NULL);
-	struct tm tm;
-	localtime_r(&now, &tm);
-	char stamp[32];
-	strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", &tm);
-	/* a second recording within the same second gets its own name */
-	const char *dir = t->rec_dir, *sep = *dir && dir[strlen(dir) - 1] != '/' ? "/" : "";
-	snprintf(t->rec_path, sizeof t->rec_path, "%s%scvtbench-%s.csv", dir, sep, stamp);
-	for (int k = 2; k < 100 && access(t->rec_path, F_OK) == 0; k++)
-		snprintf(t->rec_path, sizeof t->rec_path, "%s%scvtbench-%s-%d.csv", dir, sep, stamp, k);
-	memset(&t->rec, 0, sizeof t->rec);
-	if (cvt_outfile_open(&t->rec, t->rec_path, err))
-		return -1;
-	int e = csv_header(t->rec.fp, t);
-	if (e) {
-		cvt_outfile_abort(&t->rec);
-		return cvt_error_set(err, "cannot write '%s': %s", t->rec_path, strerror(e));
-	}
-	t->recording = 1;
-	t->rec_rows = 0;
-	return 0;
-}
-
-static int record_stop(struct cvt_tui *t, struct cvt_error *err)
-{
-	if (!t->recording)
-		return 0;
-	t->recording = 0;
-	return cvt_outfile_commit(&t->rec, err);
-}
-
-void tui_finish_recording(struct cvt_tui *t)
-{
-	struct cvt_error err;
-	if (t->recording && record_stop(t, &err))
-		fprintf(stderr, "cvtbench: %s\n", err.msg);
 }
 
 /* ---- layouts ---- */

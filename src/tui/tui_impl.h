@@ -6,6 +6,7 @@
  *
  *   tui.c          state, command callbacks, frames (simulation time), keys
  *   tui_log.c      the message line, the event log, the log `save` writes
+ *   tui_record.c   the history's sampler, recording, the run's CSV columns
  *   tui_draw.c     the screen: status, charts, message, prompt, help overlay
  *   tui_prompt.c   readline through its callback interface (both modes)
  *   tui_term.c     curses: start, copy the grid, read keys, signals, restore
@@ -205,8 +206,6 @@ int tui_wrap(const char *text, int width, char (*lines)[256], int max);
 /* A warning at start (init file, history location): after "; " when the
  * message line already holds one, so each start-up problem is seen once. */
 void tui_startup_note(struct cvt_tui *t, const char *text);
-/* Commits a running recording (at exit). */
-void tui_finish_recording(struct cvt_tui *t);
 /* Bound keys in help order (defaults first); returns how many. */
 int tui_help_keys(const struct cvt_tui *t, int *keys, int max);
 /* Bound command of a key or NULL. */
@@ -227,6 +226,19 @@ void log_add(struct cvt_tui *t, double when, const char *text);
 /* The command as it took effect: parameters with their absolute new value. */
 void format_applied(const struct cvt_tui *t, const struct cvt_command *c,
 		    char *buf, size_t size);
+
+/* tui_record.c: the history's sampler and recording */
+/* The header of the run's columns (the one CSV writer, csv.h). */
+int csv_header(FILE *fp, const struct cvt_tui *t);
+/* One history row, the run's columns only, as `cvtbench run --csv` writes it. */
+int csv_row(struct cvt_tui *t, FILE *fp, const double *row);
+/* A sim with p whose samples go to the history (and a running recording). */
+int make_sim(struct cvt_tui *t, const struct cvt_params *p, struct cvt_sim **out,
+	     struct cvt_error *err);
+int record_start(struct cvt_tui *t, struct cvt_error *err);
+int record_stop(struct cvt_tui *t, struct cvt_error *err);
+/* Commits a running recording (at exit). */
+void tui_finish_recording(struct cvt_tui *t);
 
 /* tui_headless.c: scripted keys, virtual clock, screen dumps */
 int tui_run_headless(const struct cvt_tui_options *o);
