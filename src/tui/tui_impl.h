@@ -7,6 +7,7 @@
  *   tui.c          state, command callbacks, frames (simulation time), keys
  *   tui_log.c      the message line, the event log, the log `save` writes
  *   tui_record.c   the history's sampler, recording, the run's CSV columns
+ *   tui_layout.c   the chart layouts and their fixed scales
  *   tui_draw.c     the screen: status, charts, message, prompt, help overlay
  *   tui_prompt.c   readline through its callback interface (both modes)
  *   tui_term.c     curses: start, copy the grid, read keys, signals, restore
@@ -239,6 +240,13 @@ int record_start(struct cvt_tui *t, struct cvt_error *err);
 int record_stop(struct cvt_tui *t, struct cvt_error *err);
 /* Commits a running recording (at exit). */
 void tui_finish_recording(struct cvt_tui *t);
+
+/* tui_layout.c: the chart layouts */
+void add_layout(struct cvt_tui *t, const char *name, int n, const struct tui_chart_spec *c);
+/* The built-in layouts; the first is shown. */
+void default_layouts(struct cvt_tui *t);
+/* Forgets the fixed scales (a new layout, run or `scale`). */
+void reset_fixed(struct cvt_tui *t);
 
 /* tui_headless.c: scripted keys, virtual clock, screen dumps */
 int tui_run_headless(const struct cvt_tui_options *o);
