@@ -4,7 +4,8 @@
  * code runs under curses and headless: the only difference is where keys
  * come from, what the clock is and where the composed grid goes.
  *
- *   tui.c          state, command callbacks, frames (simulation time), keys
+ *   tui.c          state, frames (simulation time), keys, start and end
+ *   tui_ops.c      the command callbacks
  *   tui_log.c      the message line, the event log, the log `save` writes
  *   tui_record.c   the history's sampler, recording, the run's CSV columns
  *   tui_layout.c   the chart layouts and their fixed scales
@@ -211,6 +212,24 @@ void tui_startup_note(struct cvt_tui *t, const char *text);
 int tui_help_keys(const struct cvt_tui *t, int *keys, int max);
 /* Bound command of a key or NULL. */
 const char *tui_binding(const struct cvt_tui *t, int key);
+int set_binding(struct cvt_tui *t, int key, const char *command);
+/* Advances the sim to `target` through the player; a solver failure stops time. */
+void advance(struct cvt_tui *t, double target, int exact);
+/* Runs the queued model commands, then a help or show waiting for them. */
+void run_queue(struct cvt_tui *t);
+
+/* tui_ops.c: the command callbacks */
+/* Fills t->ops with the workbench's callbacks. */
+void setup_ops(struct cvt_tui *t);
+void clear_queue(struct cvt_tui *t);
+/* A copy of the loaded scenario's commands (their file names stay owned by
+ * the source), for the player to consume. */
+int copy_scenario(struct cvt_scenario *dst, const struct cvt_scenario *src);
+/* The throttle keys, where the engine has one: bound once the run has it. */
+void throttle_keys(struct cvt_tui *t);
+/* A command that changes nothing (a throttle key at its end stop): said on
+ * the message line; returns 1 then, else 0. */
+int said_at_limit(struct cvt_tui *t, const struct cvt_command *c, const struct cvt_params *before);
 
 /* tui_log.c: the message line and the two logs */
 /* Posts a message (replacing the last one), stamped with the sim time. */
