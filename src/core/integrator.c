@@ -106,96 +106,16 @@
 
 #include "erk_dop853.h"
 #include "erk_nvector.h"
+#include "integrator_impl.h"
 
 #define BDF_TOL_FACTOR 0.1 /* see Tolerance above */
-#define INITIAL_STEP 1e-6 /* s: the first step of every segment, whatever stop follows */
-#define BDF_MAX_ORDER 5
-#define TAYLOR_MAX (BDF_MAX_ORDER + 1)
 #define ROOT_ITERATIONS 60     /* on the continuous extension (Illinois) */
 #define RESTEP_ITERATIONS 4    /* secant steps on re-stepped solutions */
-#define RING 16                /* >= the stages of a step */
 #define SCREEN_POINTS 4        /* default points inside a step for crossings that come back */
 #define SCREEN_MAX 16
-#define MAX_SUB 6              /* pieces of the refined extension */
 /* what state_at aims at, relative to max(|y|, floor): a quarter of the
  * contract's 1e-7, as the check is made at one point of the step */
 #define DENSE_TARGET 2.5e-8
-
-enum { NS = CVT_DOP853_STAGES, NS_FSAL = CVT_DOP853_STAGES_FSAL, NS_DENSE = CVT_DOP853_STAGES_DENSE };
-
-struct cvt_integrator {
-	int n;
-	int nsolve;              /* the leading components ERKStep integrates; the rest are quadratures */
-	int weighted[NS], nweighted; /* the stages with a weight in b (DOP853's has four zeros) */
-	double quad_norm_scale;  /* sqrt(nsolve / n): see weights */
-	cvt_rhs_fn rhs;
-	void *user;
-	SUNContext sunctx;
-	N_Vector yv;             /* CVODE's output vector (serial: its dense solver needs one) */
-	N_Vector ev;             /* ERKStep's (erk_nvector.h) */
-	N_Vector dky;            /* CVODE's interpolant's derivatives */
-
-	void *erk;               /* ARKODE ERKStep memory (created on first use) */
-	ARKodeButcherTable table;
-	void *cvode;             /* CVODE memory (created on first use) */
-	SUNMatrix jac;
-	SUNLinearSolver ls;
-	enum cvt_method method;  /* of the current segment */
-	int started;             /* a segment is running */
-
-	double rtol, tol;        /* the caller's rtol; the one the method uses */
-	double *abs_floor;
-
-	int nroots, roots_cap;
-	int screen_points;       /* ERK: event screening inside a step */
-	cvt_roots_fn roots;
-	int *dir;
-	int *ref;                /* ERK: sign of g_k the next crossing leaves (0: not yet known) */
-	double *g;               /* event values: at the step's end, */
-	double *g2;              /* a trial point's, */
-	double *t_found;         /* each crossing's time in the step, */
-	double *g_ahead, *g_behind; /* either side of a point (a slope), */
-	double *br_a, *br_ga, *br_b, *br_gb; /* and each crossing's bracket */
-	double *slope_end;       /* ERK: g_k'(t) at the last step's end (slope_t), */
-	double *slope_start;     /* at its start, */
-	double *g3_prev;         /* and the previous step's Hermite g_k''' (prescreen) */
-	double slope_t, h_hist;  /* where slope_end is valid; the previous step's length */
-	int slope_ok, hist_ok;
-
-	double t_prev, t;        /* the last step [t_prev, t] */
-	double *y_prev, *y;      /* states there */
-	double *f_prev, *f;      /* derivatives there, when *_ok */
-	int f_prev_ok, f_ok;
-	double tstop_set;        /* the stop time the solver holds (NAN: none) */
-	int resync;              /* ERK: ERKStep's own state is not (t, y) */
-
-	double *stage[NS_DENSE]; /* ERK: the last step's stages, when dense_ok: stage_own's or */
-	double *stage_own[NS_DENSE]; /* (1..12, stages_ok) the ring's entries (take_stages) */
-	double *dense;           /* ERK: coefficients of the continuous extension, [component][7] */
-	double *ring[RING];      /* ERK: where ERKStep's last evaluations wrote their whole derivatives, */
-	double ring_t[RING];     /* their times, */
-	int ring_pos;            /* and where the next one goes */
-	int stages_ok;           /* stage[1..12] hold the last step's stages (from the ring) */
-	int dense_ok;
-	double *restage[NS];     /* ERK: stages of a re-step (root refinement) */
-	double *substage[NS_DENSE]; /* ERK: stages of a piece of the refined extension */
-	double *sub_y0[MAX_SUB + 1]; /* ERK: the pieces' start values (and the midpoint) */
-	double *sub_dense[MAX_SUB]; /* ERK: the pieces' extensions */
-	int pieces, refined_ok;  /* ERK: refine() has run for the last step */
-	double *ywork, *ywork2;
-	double *dense_rows[CVT_DOP853_DENSE_ROWS]; /* scratch of dense_coefficients */
-
-	double *taylor_heap;      /* BDF: Taylor coefficients [order][component] of the last step */
-	double taylor_tn;        /* BDF: CVODE's tn, the Taylor expansion's centre */
-	int taylor_q, taylor_ok;
-
-	long steps_before, rhs_before; /* work of solvers since freed or reinitialised */
-	long own_evals;          /* evaluations made here (dense output, roots, derivatives) */
-	double rhs_fail_t;       /* where the right-hand side last failed */
-	int deferred;            /* an evaluation where no error can be returned failed */
-	double deferred_t;
-	char solver_msg[256];
-};
 
 /* ---------------------------------------------------------------- errors */
 
