@@ -102,4 +102,36 @@ struct cvt_integrator {
 	char solver_msg[256];
 };
 
+/* integrator.c */
+void error_handler(int code, const char *module, const char *function, char *msg, void *user);
+/* A SUNDIALS failure in words: what failed at which time, the likely cause
+ * and SUNDIALS' own message; no flag names. */
+int solver_failed(struct cvt_integrator *it, int flag, double t, struct cvt_error *err);
+#define CHECK(it, call, err) \
+	do { \
+		int flag_ = (call); \
+		if (flag_ < 0) \
+			return solver_failed((it), flag_, (it)->t, (err)); \
+	} while (0)
+
+/* The error weights of both solvers (the tolerance with the floors). */
+int weights(N_Vector yv, N_Vector wv, void *user);
+/* Adds a freed or reinitialised CVODE's work to the counts. */
+void count_cvode(struct cvt_integrator *it);
+typedef int (*set_stop_fn)(void *mem, sunrealtype tstop);
+
+/* Gives the solver the stop time if it changed (none: out of reach, as
+ * neither solver here can clear one). */
+int set_stop(struct cvt_integrator *it, void *mem, set_stop_fn set, double tstop,
+	     struct cvt_error *err);
+/* The solver's step to tret (its output, the first n components, in out)
+ * becomes the last step. */
+int accept_step(struct cvt_integrator *it, N_Vector out, int n, double tret, struct cvt_error *err);
+
+/* integrator_bdf.c */
+int start_bdf(struct cvt_integrator *it, double t0, struct cvt_error *err);
+int bdf_step(struct cvt_integrator *it, double tstop, int *found, struct cvt_error *err);
+/* The Taylor form of CVODE's interpolant about tn (the readings). */
+void build_taylor(struct cvt_integrator *it);
+
 #endif
