@@ -69,19 +69,6 @@
  *               stopped run whenever that run's last step starts where
  *               this one's does.
  *
- * Events (ERK8): the event functions are evaluated at every step's end and
- * at screen_points times inside it on the continuous extension; a sign
- * change in a watched direction is located on the extension (Illinois) and
- * refined by secant iteration on steps from (t_{n-1}, y_{n-1}) ending at
- * the trial roots, so the step ends at the root with the accuracy of a
- * step ending there (oscillator: event times within 1e-9 s of the exact
- * crossings at rtol 1e-9). The integrator then resets ERKStep to that
- * point (ERKStepReset keeps the step size and the counters). A cubic
- * Hermite prescreen (needs_screening) skips the interior points on steps
- * where no event can turn back: on the default case (two events) the
- * screening cost 710 rhs and 2.2M instructions without it, 11 steps of
- * 231 are screened with it (9.04M -> 6.96M instructions for the run).
- *
  * Failures come back in words (solver_failed) with SUNDIALS' own message,
  * which the error handlers route here instead of to stderr.
  */
@@ -104,8 +91,6 @@
 #include "integrator_impl.h"
 
 #define BDF_TOL_FACTOR 0.1 /* see Tolerance above */
-#define ROOT_ITERATIONS 60     /* on the continuous extension (Illinois) */
-#define RESTEP_ITERATIONS 4    /* secant steps on re-stepped solutions */
 #define SCREEN_POINTS 4        /* default points inside a step for crossings that come back */
 #define SCREEN_MAX 16
 /* what state_at aims at, relative to max(|y|, floor): a quarter of the
@@ -412,11 +397,6 @@ static int start_erk(struct cvt_integrator *it, double t0, struct cvt_error *err
 	return 0;
 }
 
-static int sign_of(double v)
-{
-	return v > 0 ? 1 : v < 0 ? -1 : 0;
-}
-
 int cvt_integrator_start(struct cvt_integrator *it, enum cvt_method method, double t0,
 			 const double *y0, double rtol, const double *abs_floor, int nroots,
 			 cvt_roots_fn roots, const int *dir, struct cvt_error *err)
@@ -506,7 +486,7 @@ int cvt_integrator_start(struct cvt_integrator *it, enum cvt_method method, doub
 /* --------------------------------------------------------- ERK helpers */
 
 /* f at the start and at the end of the last step, computed on demand. */
-static const double *f_start(struct cvt_integrator *it)
+const double *f_start(struct cvt_integrator *it)
 {
 	if (!it->f_prev_ok) {
 		own_rhs(it, it->t_prev, it->y_prev, it->f_prev);
@@ -515,7 +495,7 @@ static const double *f_start(struct cvt_integrator *it)
 	return it->f_prev;
 }
 
-static const double *f_end(struct cvt_integrator *it)
+const double *f_end(struct cvt_integrator *it)
 {
 	if (!it->f_ok) {
 		own_rhs(it, it->t, it->y, it->f);
@@ -657,7 +637,7 @@ static double **step_stages(struct cvt_integrator *it, double h)
 }
 
 /* The last step's own continuous extension. */
-static void dense_eval(struct cvt_integrator *it, double t, double *y, int ncomp)
+void dense_eval(struct cvt_integrator *it, double t, double *y, int ncomp)
 {
 	double h = it->t - it->t_prev;
 	if (!it->dense_ok) {
@@ -668,43 +648,8 @@ static void dense_eval(struct cvt_integrator *it, double t, double *y, int ncomp
 	dense_poly(it->dense, it->y_prev, h > 0 ? (t - it->t_prev) / h : 1, y, ncomp);
 }
 
-/* The events' values at t on the continuous extension (into g). */
-static int events_dense(struct cvt_integrator *it, double t, double *g)
-{
-	dense_eval(it, t, it->ywork2, it->n);
-	return it->roots(t, it->ywork2, g, it->user);
-}
-
-/* Root of event k in (a, b] on the continuous extension, ga = g_k(a) and gb
- * = g_k(b) of opposite signs (or gb = 0): Illinois. */
-static double locate_dense(struct cvt_integrator *it, int k, double a, double ga, double b, double gb)
-{
-	int side = 0;
-	double tol = 4e-16 * (fabs(b) > 1 ? fabs(b) : 1);
-	for (int i = 0; i < ROOT_ITERATIONS && b - a > tol && gb != 0; i++) {
-		double m = b - gb * (b - a) / (gb - ga);
-		if (!(m > a && m < b))
-			m = 0.5 * (a + b);
-		if (events_dense(it, m, it->g2) < 0)
-			return b;
-		double gm = it->g2[k];
-		if (sign_of(gm) == sign_of(ga) && gm != 0) {
-			a = m, ga = gm;
-			if (side == -1)
-				gb *= 0.5;
-			side = -1;
-		} else {
-			b = m, gb = gm;
-			if (side == 1)
-				ga *= 0.5;
-			side = 1;
-		}
-	}
-	return b;
-}
-
 /* The state at t from a step from (t_prev, y_prev) ending exactly at t. */
-static void restep(struct cvt_integrator *it, double t, double *ynew)
+void restep(struct cvt_integrator *it, double t, double *ynew)
 {
 	memcpy(it->restage[0], f_start(it), (size_t)it->n * sizeof(double));
 	stages_from(it, it->t_prev, it->y_prev, t - it->t_prev, it->restage, ynew);
@@ -781,302 +726,6 @@ static void refined_eval(struct cvt_integrator *it, double t, double *y, int nco
 	double t0 = it->t_prev + h * j / it->pieces;
 	double t1 = j + 1 < it->pieces ? it->t_prev + h * (j + 1) / it->pieces : it->t;
 	dense_poly(it->sub_dense[j], it->sub_y0[j], (t - t0) / (t1 - t0), y, ncomp);
-}
-
-/* g'(t) along the solution through (t, y) with y' = f and g(t, y) = g_here,
- * by a forward difference over delta: one evaluation of the event
- * functions, which can cost a right-hand side's work (the forces law's
- * events read the torques). Its error, delta/2 g'', is far inside the
- * prescreen's margins for delta ~ 1e-6 of the step. */
-static int event_slopes(struct cvt_integrator *it, double t, const double *y, const double *f,
-			const double *g_here, double delta, double *slope)
-{
-	double *z = it->ywork;
-	for (int m = 0; m < it->n; m++)
-		z[m] = y[m] + delta * f[m];
-	if (it->roots(t + delta, z, it->g_ahead, it->user) < 0)
-		return -1;
-	for (int k = 0; k < it->nroots; k++)
-		slope[k] = (it->g_ahead[k] - g_here[k]) / delta;
-	return 0;
-}
-
-/* The roots of p'(x) = c1 + 2 c2 x + 3 c3 x^2 of p = c0 + c1 x + c2 x^2 + c3 x^3. */
-static int critical_points(const double c[4], double xs[2])
-{
-	double qa = 3 * c[3], qb = 2 * c[2], qc = c[1];
-	int nx = 0;
-	if (qa != 0) {
-		double disc = qb * qb - 4 * qa * qc;
-		if (disc >= 0) {
-			double r = sqrt(disc), inv = 0.5 / qa;
-			xs[nx++] = (-qb - r) * inv;
-			xs[nx++] = (-qb + r) * inv;
-		}
-	} else if (qb != 0) {
-		xs[nx++] = -qc / qb;
-	}
-	return nx;
-}
-
-double cvt_cubic_max(const double c[4], double u1)
-{
-	double end = ((c[3] * u1 + c[2]) * u1 + c[1]) * u1 + c[0];
-	double best = fmax(c[0], end), xs[2];
-	int nx = critical_points(c, xs);
-	for (int k = 0; k < nx; k++)
-		if (xs[k] > 0 && xs[k] < u1)
-			best = fmax(best, ((c[3] * xs[k] + c[2]) * xs[k] + c[1]) * xs[k] + c[0]);
-	return best;
-}
-
-void cvt_hermite_cubic(double g0, double d0, double g1, double d1, double c[4], double *lo,
-		       double *hi)
-{
-	c[0] = g0;
-	c[1] = d0;
-	c[2] = 3 * (g1 - g0) - 2 * d0 - d1;
-	c[3] = 2 * (g0 - g1) + d0 + d1;
-	*lo = fmin(g0, g1);
-	*hi = fmax(g0, g1);
-	double xs[2];
-	int nx = critical_points(c, xs);
-	for (int k = 0; k < nx; k++) {
-		if (xs[k] > 0 && xs[k] < 1) {
-			double x = xs[k], v = ((c[3] * x + c[2]) * x + c[1]) * x + c[0];
-			*hi = fmax(*hi, v);
-			*lo = fmin(*lo, v);
-		}
-	}
-}
-
-/*
- * Whether the last step needs the screening points: a watched event may
- * have crossed inside it. Where every watched event keeps its sign at
- * both ends and the cubic Hermite through the events' values and slopes
- * at the ends stays farther from zero than PRESCREEN_MARGIN of its
- * variation over the step and PRESCREEN_SAFETY times its error estimated
- * from the change of its third derivative since the last step, no event
- * can turn back inside the step and the continuous extension is not
- * needed. g at the step's start is in it->g2, at its end in it->g. The
- * slopes cost one evaluation of the event functions a step (the start's
- * slope is the last step's end's), none of f (f at both ends are
- * ERKStep's stages); the first step of a segment, without a history, is
- * always screened.
- */
-#define PRESCREEN_MARGIN 0.25
-#define PRESCREEN_SAFETY 8.0
-static int needs_screening(struct cvt_integrator *it)
-{
-	double h = it->t - it->t_prev;
-	if (!(h > 0))
-		return 1;
-	double delta = 1e-6 * h;
-	int nr = it->nroots;
-	if (!(it->slope_ok && it->slope_t == it->t_prev)) {
-		if (event_slopes(it, it->t_prev, it->y_prev, f_start(it), it->g2, delta, it->slope_start))
-			return 1;
-	} else {
-		memcpy(it->slope_start, it->slope_end, (size_t)nr * sizeof *it->slope_start);
-	}
-	it->slope_ok = 0;
-	if (event_slopes(it, it->t, it->y, f_end(it), it->g, delta, it->slope_end))
-		return 1;
-	it->slope_ok = 1;
-	it->slope_t = it->t;
-	int need = !it->hist_ok;
-	/* the step's factors, once: divisions are slow next to the rest */
-	double inv_h3 = 1 / (h * h * h), inv_hmean = 1 / (0.5 * (h + it->h_hist));
-	double error_factor = PRESCREEN_SAFETY * (h * h * h * h) / 384;
-	for (int k = 0; k < nr; k++) {
-		double g0 = it->g2[k], g1 = it->g[k];
-		double d0 = h * it->slope_start[k], d1 = h * it->slope_end[k];
-		double g3 = 6 * (2 * (g0 - g1) + d0 + d1) * inv_h3;
-		double g4 = it->hist_ok ? fabs(g3 - it->g3_prev[k]) * inv_hmean : INFINITY;
-		it->g3_prev[k] = g3;
-		int r = it->ref[k];
-		if (need || r == 0)
-			continue;
-		if (sign_of(g1) != r) {
-			need = 1;
-			continue;
-		}
-		double variation = fabs(g1 - g0) + 0.5 * (fabs(d0) + fabs(d1));
-		double margin = fmax(PRESCREEN_MARGIN * variation, error_factor * g4);
-		/* The cubic is the chord plus x (1 - x) ((1 - x)(d0 - dg) - x (d1 -
-		 * dg)), dg = g1 - g0, so it stays within a quarter of max(|d0 - dg|,
-		 * |d1 - dg|) of the chord's ends: where that alone keeps it clear of
-		 * the margin (most steps), its extremes are not needed. */
-		double dg = g1 - g0, bulge = 0.25 * fmax(fabs(d0 - dg), fabs(d1 - dg));
-		if ((r > 0 ? fmin(g0, g1) - bulge : -(fmax(g0, g1) + bulge)) > margin)
-			continue;
-		double c[4], lo, hi;
-		cvt_hermite_cubic(g0, d0, g1, d1, c, &lo, &hi);
-		if (!((r > 0 ? lo : -hi) > margin))
-			need = 1;
-	}
-	it->h_hist = h;
-	it->hist_ok = 1;
-	return need;
-}
-
-/*
- * The watched crossings of the last step: found[k] = +1/-1 and a bracket
- * (br_a, br_b] of the first one; returns how many. The events are screened
- * at screen_points equally spaced times inside the step on the continuous extension as well as
- * at its end (it->g), so that a pair of crossings inside one step (an
- * oscillating torque passing zero and back) is not missed; a crossing in
- * an unwatched direction only moves the reference sign on.
- */
-static int find_crossings(struct cvt_integrator *it, int *found, struct cvt_error *err)
-{
-	int nr = it->nroots, count = 0;
-	double ta = it->t_prev;
-	if (it->roots(it->t_prev, it->y_prev, it->g2, it->user) < 0)
-		return cvt_error_set(err, "the event functions could not be evaluated at t = %.9g s", it->t_prev);
-	for (int k = 0; k < nr; k++) {
-		found[k] = 0;
-		it->br_ga[k] = it->g2[k];
-		it->t_found[k] = it->ref[k]; /* the running sign */
-	}
-	int points = it->screen_points;
-	if (points > 0 && !needs_screening(it))
-		points = 0;
-	for (int j = 1; j <= points + 1 && count == 0; j++) {
-		double tb = j <= points ? it->t_prev + (it->t - it->t_prev) * j / (points + 1) : it->t;
-		const double *g = it->g;
-		if (j <= points) {
-			if (events_dense(it, tb, it->g_ahead) < 0)
-				return cvt_error_set(err, "the event functions could not be evaluated at t = %.9g s", tb);
-			g = it->g_ahead;
-		}
-		for (int k = 0; k < nr; k++) {
-			int r = (int)it->t_found[k], s = sign_of(g[k]);
-			if (s != 0 && s != r) {
-				int d = r < 0 ? 1 : -1;
-				if (r != 0 && (it->dir[k] == 0 || it->dir[k] == d)) {
-					found[k] = d;
-					it->br_a[k] = ta;
-					it->br_b[k] = tb;
-					it->br_gb[k] = g[k];
-					count++;
-				}
-				it->t_found[k] = s;
-			} else if (s == 0 && r != 0) {
-				/* landing exactly on zero counts as crossing */
-				int d = r < 0 ? 1 : -1;
-				if (it->dir[k] == 0 || it->dir[k] == d) {
-					found[k] = d;
-					it->br_a[k] = ta;
-					it->br_b[k] = tb;
-					it->br_gb[k] = 0;
-					count++;
-				}
-			}
-			if (!found[k])
-				it->br_ga[k] = g[k];
-		}
-		ta = tb;
-	}
-	return count;
-}
-
-/* After a step without a watched crossing: the reference signs follow g. */
-static void follow_signs(struct cvt_integrator *it, const double *g)
-{
-	for (int k = 0; k < it->nroots; k++)
-		if (g[k] != 0)
-			it->ref[k] = sign_of(g[k]);
-}
-
-/*
- * The last step crossed events: end it at the first crossing. Located on
- * the continuous extension, then refined by secant iteration on the
- * events' values at the ends of steps from (t_prev, y_prev), so the state
- * at the root is a step's, not the interpolant's.
- */
-static int end_at_root(struct cvt_integrator *it, int *found, struct cvt_error *err)
-{
-	int n = it->n, nr = it->nroots, first = -1;
-	double *g_end = it->g, t_root = it->t;
-	double *t_found = it->t_found;
-	for (int k = 0; k < nr; k++) {
-		t_found[k] = INFINITY;
-		if (!found[k])
-			continue;
-		/* at br_a g_k had the side the crossing leaves (or sat at zero) */
-		double ga = it->br_ga[k];
-		if (sign_of(ga) != -found[k])
-			ga = -found[k] * fmax(fabs(ga), 1e-300);
-		t_found[k] = locate_dense(it, k, it->br_a[k], ga, it->br_b[k], it->br_gb[k]);
-		if (t_found[k] < t_root || first < 0) {
-			t_root = t_found[k];
-			first = k;
-		}
-	}
-	double tol = 1e-14 * (fabs(t_root) > 1 ? fabs(t_root) : 1);
-	if (t_root < it->t) {
-		/* secant on G(t) = g_first(t, step to t) */
-		double ta = t_root, tb = t_root, Ga = NAN, Gb;
-		double *y = it->ywork2;
-		restep(it, tb, y);
-		if (it->roots(tb, y, it->g2, it->user) < 0)
-			return cvt_error_set(err, "the event functions could not be evaluated at t = %.9g s", tb);
-		Gb = it->g2[first];
-		for (int i = 0; i < RESTEP_ITERATIONS && Gb != 0; i++) {
-			double slope;
-			if (isnan(Ga)) {
-				/* the slope of g along the continuous extension */
-				double dt = 1e-7 * (it->t - it->t_prev);
-				events_dense(it, tb + dt, it->g_ahead);
-				events_dense(it, tb - dt, it->g_behind);
-				slope = (it->g_ahead[first] - it->g_behind[first]) / (2 * dt);
-			} else {
-				slope = (Gb - Ga) / (tb - ta);
-			}
-			if (!(slope != 0) || !isfinite(slope))
-				break;
-			double tn = tb - Gb / slope;
-			if (tn <= it->t_prev)
-				tn = 0.5 * (it->t_prev + tb);
-			if (tn > it->t)
-				tn = it->t;
-			double step = fabs(tn - tb);
-			ta = tb, Ga = Gb, tb = tn;
-			restep(it, tb, y);
-			if (it->roots(tb, y, it->g2, it->user) < 0)
-				return cvt_error_set(err, "the event functions could not be evaluated at t = %.9g s", tb);
-			Gb = it->g2[first];
-			if (step <= tol)
-				break;
-		}
-		t_root = tb;
-		memcpy(it->y, y, (size_t)n * sizeof *y);
-		memcpy(g_end, it->g2, (size_t)nr * sizeof *g_end);
-		it->t = t_root;
-		it->f_ok = 0;
-		it->dense_ok = 0;
-		it->refined_ok = 0;
-		it->stages_ok = 0;
-		it->resync = 1;
-	}
-	/* the events that fire here: the first, and any other watched one
-	 * that has crossed by the root (or was located there) */
-	for (int k = 0; k < nr; k++) {
-		if (!found[k])
-			continue;
-		int crossed = k == first || t_found[k] <= t_root + tol ||
-			      (g_end[k] != 0 && sign_of(g_end[k]) != it->ref[k]);
-		if (!crossed)
-			found[k] = 0;
-	}
-	for (int k = 0; k < nr; k++) {
-		if (found[k])
-			it->ref[k] = found[k];
-		else if (g_end[k] != 0)
-			it->ref[k] = sign_of(g_end[k]);
-	}
-	return CVT_STEP_ROOT;
 }
 
 /* Gives the solver the stop time if it changed (none: out of reach, as

@@ -28,6 +28,12 @@
 
 enum { NS = CVT_DOP853_STAGES, NS_FSAL = CVT_DOP853_STAGES_FSAL, NS_DENSE = CVT_DOP853_STAGES_DENSE };
 
+/* inline: the events' loops call it for every event at every point */
+static inline int sign_of(double v)
+{
+	return v > 0 ? 1 : v < 0 ? -1 : 0;
+}
+
 struct cvt_integrator {
 	int n;
 	int nsolve;              /* the leading components ERKStep integrates; the rest are quadratures */
@@ -127,6 +133,23 @@ int set_stop(struct cvt_integrator *it, void *mem, set_stop_fn set, double tstop
 /* The solver's step to tret (its output, the first n components, in out)
  * becomes the last step. */
 int accept_step(struct cvt_integrator *it, N_Vector out, int n, double tret, struct cvt_error *err);
+
+/* f at the start and at the end of the last step, computed on demand. */
+const double *f_start(struct cvt_integrator *it);
+const double *f_end(struct cvt_integrator *it);
+/* The last step's own continuous extension. */
+void dense_eval(struct cvt_integrator *it, double t, double *y, int ncomp);
+/* The state at t from a step from (t_prev, y_prev) ending exactly at t. */
+void restep(struct cvt_integrator *it, double t, double *ynew);
+
+/* integrator_events.c */
+/* The watched crossings of the last step: found[k] = +1/-1 and a bracket
+ * of the first one; returns how many, or -1 with err filled. */
+int find_crossings(struct cvt_integrator *it, int *found, struct cvt_error *err);
+/* After a step without a watched crossing: the reference signs follow g. */
+void follow_signs(struct cvt_integrator *it, const double *g);
+/* Ends the last step at its first crossing. */
+int end_at_root(struct cvt_integrator *it, int *found, struct cvt_error *err);
 
 /* integrator_bdf.c */
 int start_bdf(struct cvt_integrator *it, double t0, struct cvt_error *err);

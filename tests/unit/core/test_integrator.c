@@ -461,7 +461,7 @@ static int far_from_zero(double t, const double *y, double *g, void *user)
 }
 
 /* An event that cannot turn back inside a step costs no evaluations of f
- * there (the prescreen, integrator.c: needs_screening), but in the
+ * there (the prescreen, integrator_events.c: needs_screening), but in the
  * segment's first step, which has no history yet: its start's f and the
  * three stages of the continuous extension; and f where the last step
  * lands on the stop (the events' slope there). The steps are the same as
