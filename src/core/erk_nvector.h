@@ -3,7 +3,7 @@
  * allocation holding a fixed length and its values, and the operations
  * ERKStep uses written as plain loops. NVECTOR_SERIAL's fused linear
  * combination was most of an ERK run's instructions at these sizes (see
- * integrator.c for the measurements).
+ * integrator_erk.c for the measurements).
  */
 #ifndef CVTBENCH_ERK_NVECTOR_H
 #define CVTBENCH_ERK_NVECTOR_H

@@ -113,6 +113,7 @@ void error_handler(int code, const char *module, const char *function, char *msg
 /* A SUNDIALS failure in words: what failed at which time, the likely cause
  * and SUNDIALS' own message; no flag names. */
 int solver_failed(struct cvt_integrator *it, int flag, double t, struct cvt_error *err);
+/* Returns a SUNDIALS call's failure in words. */
 #define CHECK(it, call, err) \
 	do { \
 		int flag_ = (call); \
@@ -122,10 +123,12 @@ int solver_failed(struct cvt_integrator *it, int flag, double t, struct cvt_erro
 
 /* The error weights of both solvers (the tolerance with the floors). */
 int weights(N_Vector yv, N_Vector wv, void *user);
-/* Adds a freed or reinitialised CVODE's work to the counts. */
+/* Adds a freed or reinitialised solver's work to the counts. */
+void count_erk(struct cvt_integrator *it);
 void count_cvode(struct cvt_integrator *it);
+/* A state that is not finite at tret, in words. */
+int not_finite(double tret, struct cvt_error *err);
 typedef int (*set_stop_fn)(void *mem, sunrealtype tstop);
-
 /* Gives the solver the stop time if it changed (none: out of reach, as
  * neither solver here can clear one). */
 int set_stop(struct cvt_integrator *it, void *mem, set_stop_fn set, double tstop,
@@ -134,6 +137,9 @@ int set_stop(struct cvt_integrator *it, void *mem, set_stop_fn set, double tstop
  * becomes the last step. */
 int accept_step(struct cvt_integrator *it, N_Vector out, int n, double tret, struct cvt_error *err);
 
+/* integrator_erk.c */
+int start_erk(struct cvt_integrator *it, double t0, struct cvt_error *err);
+int erk_step(struct cvt_integrator *it, double tstop, int *found, struct cvt_error *err);
 /* f at the start and at the end of the last step, computed on demand. */
 const double *f_start(struct cvt_integrator *it);
 const double *f_end(struct cvt_integrator *it);
@@ -141,6 +147,9 @@ const double *f_end(struct cvt_integrator *it);
 void dense_eval(struct cvt_integrator *it, double t, double *y, int ncomp);
 /* The state at t from a step from (t_prev, y_prev) ending exactly at t. */
 void restep(struct cvt_integrator *it, double t, double *ynew);
+/* The extension behind state_at: refined where DOP853's own is not
+ * accurate enough (refine). */
+void refined_eval(struct cvt_integrator *it, double t, double *y, int ncomp);
 
 /* integrator_events.c */
 /* The watched crossings of the last step: found[k] = +1/-1 and a bracket

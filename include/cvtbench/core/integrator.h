@@ -130,7 +130,7 @@ const double *cvt_integrator_derivative(const struct cvt_integrator *it);
  * to the accuracy contract above. ERK8: the first reading in a step checks
  * the method's own extension against a step ending at the step's midpoint
  * and, where it is not accurate enough, builds a finer one (see
- * integrator.c; ~12 to ~80 evaluations once per step read, then cheap).
+ * integrator_erk.c: refine; ~12 to ~80 evaluations once per step read, then cheap).
  */
 void cvt_integrator_state_at(struct cvt_integrator *it, double t, double *y, int ncomp);
 
