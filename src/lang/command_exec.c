@@ -1,0 +1,231 @@
+/*
+ * The command language's executor (command.h): a parsed command applied to
+ * the parameters, a running sim or the front end's callbacks.
+ */
+#include "cvtbench/lang/command.h"
+#include "cvtbench/core/sim.h"
+
+#include <string.h>
+
+/* ---- executor ---- */
+
+/* A relative change of a control with end stops (the throttle). */
+static int saturates(const struct cvt_command *c)
+{
+	return c->kind == CVT_CMD_SET && c->param && c->param->kind == CVT_PARAM_REAL &&
+	       (c->param->flags & CVT_PARAM_SATURATES) && c->op != CVT_OP_ABS;
+}
+
+/* The end a saturating change reaches, or v inside the range. Landing
+ * within rounding of an end is that end: ten presses of +0.1 from 0 give
+ * 0.9999999999999999, which is full throttle. */
+static double saturate(const struct cvt_param_info *pi, double v, int *at_end)
+{
+	double snap = 1e-9 * (pi->max - pi->min);
+	*at_end = 1;
+	if (v >= pi->max - snap)
+		return pi->max;
+	if (v <= pi->min + snap)
+		return pi->min;
+	*at_end = 0;
+	return v;
+}
+
+int cvt_command_resolve(const struct cvt_command *c, const struct cvt_params *p, double *value,
+			struct cvt_error *err)
+{
+	const struct cvt_param_info *pi = c->param;
+	double v = c->value;
+	if (pi->kind == CVT_PARAM_REAL && c->op != CVT_OP_ABS &&
+	    cvt_set_op_result(c->op, cvt_param_get(p, pi), c->value, pi->name, &v, err))
+		return -1;
+	int at_end;
+	if (saturates(c))
+		v = saturate(pi, v, &at_end);
+	if (cvt_param_check(pi, v, err))
+		return -1;
+	*value = v;
+	return 0;
+}
+
+int cvt_command_at_limit(const struct cvt_command *c, const struct cvt_params *p)
+{
+	if (!saturates(c))
+		return 0;
+	double v;
+	int at_end;
+	struct cvt_error ignored;
+	if (cvt_set_op_result(c->op, cvt_param_get(p, c->param), c->value, c->param->name, &v, &ignored))
+		return 0;
+	saturate(c->param, v, &at_end);
+	return at_end;
+}
+
+int cvt_command_changes_nothing(const struct cvt_command *c, const struct cvt_params *p)
+{
+	double v;
+	struct cvt_error ignored;
+	return cvt_command_at_limit(c, p) && !cvt_command_resolve(c, p, &v, &ignored) &&
+	       v == cvt_param_get(p, c->param);
+}
+
+static int not_here(const struct cvt_command *c, struct cvt_error *err)
+{
+	const struct cvt_command_info *info = cvt_command_info_of(c->kind);
+	return cvt_error_set(err, "'%s' is not available here", info ? info->name : "?");
+}
+
+int cvt_command_ratio_kind(const struct cvt_command *c)
+{
+	switch (c->kind) {
+	case CVT_CMD_ACCELERATE: return CVT_ACCELERATE;
+	case CVT_CMD_DECELERATE: return CVT_DECELERATE;
+	case CVT_CMD_HOLD: return CVT_HOLD;
+	case CVT_CMD_RATIO: return CVT_RATIO;
+	default: return -1;
+	}
+}
+
+int cvt_command_curve_points(const struct cvt_command *c, double *rpm, double *nm,
+			     struct cvt_error *err)
+{
+	for (int k = 0; k < c->argc; k++) {
+		double w;
+		if (cvt_engine_curve_parse_point(c->argv[k], &w, &nm[k], err))
+			return -1;
+		/* the rpm as written (what `save` writes back), not w converted back */
+		char head[64];
+		size_t len = strcspn(c->argv[k], ":");
+		rpm[k] = w * 60 / (2 * 3.14159265358979323846);
+		if (len < sizeof head) {
+			memcpy(head, c->argv[k], len);
+			head[len] = '\0';
+			(void)cvt_parse_number(head, &rpm[k]);
+		}
+	}
+	return 0;
+}
+
+static int exec_model(const struct cvt_exec *ex, const struct cvt_command *c, struct cvt_error *err)
+{
+	double v;
+	switch (c->kind) {
+	case CVT_CMD_SET:
+	case CVT_CMD_LOAD:
+	case CVT_CMD_END:
+		if (ex->sim) {
+			if (cvt_command_resolve(c, cvt_sim_params(ex->sim), &v, err))
+				return -1;
+			if (cvt_command_changes_nothing(c, cvt_sim_params(ex->sim)))
+				return 0;
+			return cvt_sim_set(ex->sim, c->param, v, err);
+		}
+		if (cvt_command_resolve(c, ex->params, &v, err))
+			return -1;
+		if (cvt_command_changes_nothing(c, ex->params))
+			return 0;
+		if (ex->params_partial)
+			return cvt_param_set(ex->params, c->param, v, err);
+		struct cvt_params next = *ex->params;
+		if (cvt_param_set(&next, c->param, v, err) ||
+		    (ex->running ? cvt_params_validate_running(&next, err) : cvt_params_validate(&next, err)))
+			return -1;
+		*ex->params = next;
+		return 0;
+	case CVT_CMD_ENGINE_CURVE: {
+		double rpm[CVT_COMMAND_MAX_ARGS], nm[CVT_COMMAND_MAX_ARGS];
+		if (cvt_command_curve_points(c, rpm, nm, err))
+			return -1;
+		struct cvt_params curved = ex->sim ? *cvt_sim_params(ex->sim) : *ex->params;
+		if (cvt_params_set_curve(&curved, rpm, nm, c->argc, err))
+			return -1;
+		if (ex->sim)
+			return cvt_sim_set_params(ex->sim, &curved, "engine_curve", err);
+		if (!ex->params_partial &&
+		    (ex->running ? cvt_params_validate_running(&curved, err) : cvt_params_validate(&curved, err)))
+			return -1;
+		*ex->params = curved;
+		return 0;
+	}
+	case CVT_CMD_ACCELERATE:
+	case CVT_CMD_DECELERATE:
+	case CVT_CMD_HOLD:
+	case CVT_CMD_RATIO:
+		if (ex->sim)
+			return cvt_sim_ratio(ex->sim, (enum cvt_ratio_command)cvt_command_ratio_kind(c), c->value, err);
+		if (c->kind == CVT_CMD_RATIO)
+			return cvt_command_check_ratio(c->value, ex->params, err);
+		return 0;
+	default:
+		return cvt_error_set(err, "internal error: not a model command");
+	}
+}
+
+static int exec_front(const struct cvt_exec *ex, const struct cvt_command *c, struct cvt_error *err)
+{
+	const struct cvt_command_ops *o = ex->ops;
+	void *x = ex->ctx;
+	if (!o)
+		return not_here(c, err);
+#define CALL(fn, ...) (o->fn ? o->fn(__VA_ARGS__) : not_here(c, err))
+	switch (c->kind) {
+	case CVT_CMD_BIND: return CALL(bind, x, c->key, c->argv[1], err);
+	case CVT_CMD_CHART: return CALL(chart, x, c->argc, c->argv, err);
+	case CVT_CMD_WINDOW: return CALL(window, x, c->value, err);
+	case CVT_CMD_LAYOUT: return CALL(layout, x, c->sw == CVT_SWITCH_TOGGLE, (int)c->value, err);
+	case CVT_CMD_SCALE: return CALL(scale, x, c->sw, err);
+	case CVT_CMD_BRAILLE: return CALL(braille, x, c->sw, err);
+	case CVT_CMD_SPEED: return CALL(speed, x, c->op, c->value, err);
+	case CVT_CMD_PAUSE:
+	case CVT_CMD_RESUME: return CALL(pause, x, c->sw, err);
+	case CVT_CMD_STEP: return CALL(step, x, err);
+	case CVT_CMD_RESTART: return CALL(restart, x, err);
+	case CVT_CMD_RECORD: return CALL(record, x, c->sw, err);
+	case CVT_CMD_PROMPT: return CALL(prompt, x, err);
+	case CVT_CMD_HELP: return CALL(help, x, c->argc ? c->argv[0] : NULL, err);
+	case CVT_CMD_QUIT: return CALL(quit, x, err);
+	case CVT_CMD_SAVE: return CALL(save, x, c->argv[0], err);
+	case CVT_CMD_CSV: return CALL(csv, x, c->argv[0], err);
+	case CVT_CMD_REPLAY: return CALL(replay, x, err);
+	case CVT_CMD_MARKS: return CALL(marks, x, c->sw, err);
+	case CVT_CMD_CURSOR: return CALL(cursor, x, (int)c->sw, err);
+	case CVT_CMD_SHOW: return CALL(show, x, c->argc, c->argv, err);
+	case CVT_CMD_LOG: return CALL(log, x, err);
+	default: return cvt_error_set(err, "internal error: not a front-end command");
+	}
+#undef CALL
+}
+
+int cvt_command_exec(const struct cvt_exec *ex, const struct cvt_command *c, struct cvt_error *err)
+{
+	const struct cvt_command_info *info = cvt_command_info_of(c->kind);
+	if (!info)
+		return cvt_error_set(err, "internal error: unknown command kind %d", (int)c->kind);
+	if (c->timed) {
+		if (ex->ops && ex->ops->schedule)
+			return ex->ops->schedule(ex->ctx, c, err);
+		return cvt_error_set(err, "'at' works only in scenario files");
+	}
+	if (c->kind == CVT_CMD_INCLUDE)
+		return cvt_error_set(err, "'include' works only in scenario files");
+	if (info->scope & CVT_SCOPE_FRONT)
+		return exec_front(ex, c, err);
+	if (!ex->sim && !ex->params)
+		return cvt_error_set(err, "no simulation to apply '%s' to", info->name);
+	if (exec_model(ex, c, err))
+		return -1;
+	if (ex->ops && ex->ops->changed)
+		ex->ops->changed(ex->ctx, c);
+	return 0;
+}
+
+int cvt_command_run_line(const struct cvt_exec *ex, const char *line, struct cvt_error *err)
+{
+	struct cvt_command c;
+	int rc = cvt_command_parse(line, CVT_ORIGIN_PROMPT, &c, NULL, err);
+	if (rc)
+		return rc > 0 ? 0 : -1;
+	rc = cvt_command_exec(ex, &c, err);
+	cvt_command_clear(&c);
+	return rc;
+}
