@@ -4,8 +4,8 @@
 . tests/shell/lib.sh
 
 F=build-fuzz/fuzz_scenario
-if [ ! -x "$F" ] || [ src/lang/command.c -nt "$F" ] || [ src/lang/scenario.c -nt "$F" ] ||
-	[ tests/fuzz/fuzz_scenario.c -nt "$F" ]; then
+if [ ! -x "$F" ] || [ src/lang/command.c -nt "$F" ] || [ src/lang/command_parse.c -nt "$F" ] ||
+	[ src/lang/scenario.c -nt "$F" ] || [ tests/fuzz/fuzz_scenario.c -nt "$F" ]; then
 	ok "fuzz # SKIP harness not built or stale (make fuzz)"
 	exit 0
 fi

@@ -1,0 +1,737 @@
+/*
+ * The command language's lexer and parser (command.h).
+ *
+ * A line is lexed into words (blanks separate, `#` at a word's start begins
+ * a comment, "..." quotes), then the first word (after an optional `at T`)
+ * picks a row of the table and the row's argument spec decides how the rest
+ * is read. Parse errors carry the column of the word at fault.
+ */
+#include "cvtbench/lang/command.h"
+#include "cvtbench/core/channels.h"
+#include "cvtbench/core/geometry.h"
+#include "cvtbench/core/numfmt.h"
+#include "command_impl.h"
+
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define CHART_MAX_CHANNELS 16
+
+/* ---- lexer ---- */
+
+#define MAX_TOKENS (CVT_COMMAND_MAX_ARGS + 4)
+
+struct token {
+	const char *text;   /* unquoted, NUL-terminated, in the lexer's buffer */
+	int col;            /* 1-based */
+	const char *raw, *raw_end; /* the word as written */
+};
+
+struct lexed {
+	char *buf;
+	int n;              /* tokens found (may exceed MAX_TOKENS: not stored) */
+	struct token t[MAX_TOKENS];
+};
+
+int is_blank(int ch)
+{
+	return ch == ' ' || ch == '\t' || ch == '\r' || ch == '\v' || ch == '\f';
+}
+
+static int is_end(int ch)
+{
+	return ch == '\0' || ch == '\n';
+}
+
+static int bad_char(int ch)
+{
+	return (ch < 0x20 && !is_blank(ch)) || ch == 0x7f;
+}
+
+static int lex(const char *line, struct lexed *lx, int *col, struct cvt_error *err)
+{
+	size_t len = 0;
+	while (!is_end(line[len]))
+		len++;
+	lx->n = 0;
+	lx->buf = malloc(len + 1);
+	if (!lx->buf)
+		return cvt_error_set(err, "out of memory");
+	char *out = lx->buf;
+	const char *p = line;
+	for (;;) {
+		while (is_blank((unsigned char)*p))
+			p++;
+		if (is_end(*p) || *p == '#')
+			break;
+		struct token tok = { out, (int)(p - line) + 1, p, NULL };
+		if (*p == '"') {
+			p++;
+			for (;;) {
+				unsigned char ch = (unsigned char)*p;
+				if (is_end(ch)) {
+					*col = tok.col;
+					return cvt_error_set(err, "unterminated quote");
+				}
+				if (bad_char(ch)) {
+					*col = (int)(p - line) + 1;
+					return cvt_error_set(err, "invalid character 0x%02x", ch);
+				}
+				if (ch == '"') {
+					p++;
+					break;
+				}
+				if (ch == '\\' && (p[1] == '"' || p[1] == '\\'))
+					p++;
+				*out++ = *p++;
+			}
+			if (!is_end(*p) && !is_blank((unsigned char)*p)) {
+				*col = (int)(p - line) + 1;
+				return cvt_error_set(err, "expected a blank after the closing quote");
+			}
+		} else {
+			while (!is_end(*p) && !is_blank((unsigned char)*p)) {
+				if (bad_char((unsigned char)*p)) {
+					*col = (int)(p - line) + 1;
+					return cvt_error_set(err, "invalid character 0x%02x", (unsigned char)*p);
+				}
+				if (*p == '"') {
+					*col = (int)(p - line) + 1;
+					return cvt_error_set(err, "unexpected quote inside a word");
+				}
+				*out++ = *p++;
+			}
+		}
+		*out++ = '\0';
+		tok.raw_end = p;
+		if (lx->n < MAX_TOKENS)
+			lx->t[lx->n] = tok;
+		lx->n++;
+	}
+	return 0;
+}
+
+/* ---- numbers and messages ---- */
+
+static int number_error(struct cvt_error *err, const char *what, const char *text)
+{
+	char *end;
+	double any = strtod(text, &end);
+	if (end != text && !*end && !isfinite(any))
+		return cvt_error_set(err, "invalid %s '%s': not a finite number", what, text);
+	return cvt_error_set(err, "invalid %s '%s': not a number", what, text);
+}
+
+/* Same wording as cvt_param_parse, for a value written with an operator. */
+static int value_error(struct cvt_error *err, const struct cvt_param_info *pi,
+		       const char *token, const char *number)
+{
+	char *end;
+	double any = strtod(number, &end);
+	if (end != number && !*end && !isfinite(any))
+		return cvt_error_set(err, "invalid value '%s' for %s: not a finite number", token, pi->name);
+	return cvt_error_set(err, "invalid value '%s' for %s: not a number", token, pi->name);
+}
+
+static int op_of(char ch, enum cvt_set_op *op)
+{
+	switch (ch) {
+	case '=': *op = CVT_OP_ABS; return 1;
+	case '+': *op = CVT_OP_ADD; return 1;
+	case '-': *op = CVT_OP_SUB; return 1;
+	case '*': *op = CVT_OP_MUL; return 1;
+	case '/': *op = CVT_OP_DIV; return 1;
+	default: return 0;
+	}
+}
+
+double cvt_set_op_apply(enum cvt_set_op op, double current, double value)
+{
+	switch (op) {
+	case CVT_OP_ADD: return current + value;
+	case CVT_OP_SUB: return current - value;
+	case CVT_OP_MUL: return current * value;
+	case CVT_OP_DIV: return current / value;
+	case CVT_OP_ABS: break;
+	}
+	return value;
+}
+
+int cvt_set_op_result(enum cvt_set_op op, double current, double value, const char *what,
+		      double *out, struct cvt_error *err)
+{
+	static const char sign[] = { [CVT_OP_ADD] = '+', [CVT_OP_SUB] = '-', [CVT_OP_MUL] = '*',
+				     [CVT_OP_DIV] = '/' };
+	double v = cvt_set_op_apply(op, current, value);
+	if (op != CVT_OP_ABS && !isfinite(v) && isfinite(current))
+		return cvt_error_set(err, "%s %c%s: %s %c %s overflows (no number is that large)", what,
+				     sign[op], cvt_num(value).s, cvt_num(current).s, sign[op],
+				     cvt_num(value).s);
+	*out = v;
+	return 0;
+}
+
+int cvt_speed_check(double speed, struct cvt_error *err)
+{
+	if (!(speed >= CVT_SPEED_MIN && speed <= CVT_SPEED_MAX))
+		return cvt_error_set(err, "speed %s is out of range: allowed [%g, %g]",
+				     cvt_num(speed).s, CVT_SPEED_MIN, CVT_SPEED_MAX);
+	return 0;
+}
+
+/* At parse time the parameters are not known yet: the widest range any
+ * ratio_min..ratio_max can have. */
+static int check_ratio_range(double ratio, struct cvt_error *err)
+{
+	const struct cvt_param_info *range = cvt_param_find("ratio_max");
+	if (!(ratio >= range->min && ratio <= range->max))
+		return cvt_error_set(err, "ratio %s is out of range: allowed [%g, %g]",
+				     cvt_num(ratio).s, range->min, range->max);
+	return 0;
+}
+
+int cvt_command_check_ratio(double ratio, const struct cvt_params *p, struct cvt_error *err)
+{
+	return cvt_params_check_ratio(p, ratio, err);
+}
+
+/* ---- parser ---- */
+
+struct parse {
+	const struct lexed *lx;
+	enum cvt_origin origin;
+	int i;                      /* index of the command word */
+	const struct cvt_command_info *info;
+	struct cvt_command *c;
+	int *col;
+	struct cvt_error *err;
+};
+
+static int fail_at(struct parse *ps, int tok, const char *fmt, ...) CVT_PRINTF(3, 4);
+
+static int fail_at(struct parse *ps, int tok, const char *fmt, ...)
+{
+	if (ps->col)
+		*ps->col = ps->lx->t[tok].col;
+	if (ps->err) {
+		va_list ap;
+		va_start(ap, fmt);
+		vsnprintf(ps->err->msg, sizeof ps->err->msg, fmt, ap);
+		va_end(ap);
+	}
+	return -1;
+}
+
+/* err already filled: just record the column */
+static int fail_col(struct parse *ps, int tok)
+{
+	if (ps->col)
+		*ps->col = ps->lx->t[tok].col;
+	return -1;
+}
+
+static int nargs(const struct parse *ps)
+{
+	return ps->lx->n - ps->i - 1;
+}
+
+static const char *arg(const struct parse *ps, int k)
+{
+	return ps->lx->t[ps->i + 1 + k].text;
+}
+
+static int missing(struct parse *ps)
+{
+	return fail_at(ps, ps->i, "missing argument to '%s' (usage: %s)", ps->info->name, ps->info->usage);
+}
+
+/* Requires between lo and hi arguments. */
+static int want_args(struct parse *ps, int lo, int hi)
+{
+	int n = nargs(ps);
+	if (n < lo)
+		return missing(ps);
+	if (n > hi) {
+		int extra = ps->i + 1 + hi;
+		if (extra >= MAX_TOKENS)
+			return fail_at(ps, ps->i, "too many arguments to '%s' (usage: %s)",
+				       ps->info->name, ps->info->usage);
+		return fail_at(ps, extra, "unexpected argument '%s' to '%s' (usage: %s)",
+			       ps->lx->t[extra].text, ps->info->name, ps->info->usage);
+	}
+	return 0;
+}
+
+static int add_strings(struct cvt_command *c, int n, const char *const *s)
+{
+	size_t total = 0;
+	for (int k = 0; k < n; k++)
+		total += strlen(s[k]) + 1;
+	free(c->strings);
+	c->strings = NULL;
+	c->argc = 0;
+	if (n == 0)
+		return 0;
+	char *block = malloc(total);
+	if (!block)
+		return -1;
+	char *p = block;
+	for (int k = 0; k < n; k++) {
+		size_t len = strlen(s[k]) + 1;
+		memcpy(p, s[k], len);
+		c->argv[k] = p;
+		p += len;
+	}
+	c->strings = block;
+	c->argc = n;
+	return 0;
+}
+
+static int unknown_param(struct parse *ps, int tok, const char *name)
+{
+	const char *s = cvt_param_suggest(name);
+	if (s)
+		return fail_at(ps, tok, "unknown parameter '%s' (did you mean '%s'?)", name, s);
+	return fail_at(ps, tok, "unknown parameter '%s' (see 'cvtbench params')", name);
+}
+
+static int parse_params(struct parse *ps);
+
+static int parse_set(struct parse *ps)
+{
+	struct cvt_command *c = ps->c;
+	/* `set NAME` alone at the prompt asks for the value: it is `show NAME` */
+	if (nargs(ps) == 1 && ps->origin == CVT_ORIGIN_PROMPT && !c->timed) {
+		c->kind = CVT_CMD_SHOW;
+		return parse_params(ps);
+	}
+	if (want_args(ps, 2, 2))
+		return -1;
+	int tn = ps->i + 1, tv = ps->i + 2;
+	const char *name = arg(ps, 0), *text = arg(ps, 1);
+	const struct cvt_param_info *pi = cvt_param_find(name);
+	if (!pi)
+		return unknown_param(ps, tn, name);
+	c->param = pi;
+	c->op = CVT_OP_ABS;
+	c->arg_col = ps->lx->t[tv].col;
+	if (c->timed && !strcmp(pi->name, "t_end"))
+		return fail_at(ps, tn, "'set t_end' cannot follow 'at': the run length is fixed when the run starts");
+	if (pi->kind == CVT_PARAM_WORD) {
+		if (text[0] == '=')
+			text++;
+		if (cvt_param_parse(pi, text, &c->value, ps->err))
+			return fail_col(ps, tv);
+		return 0;
+	}
+	const char *number = text;
+	if (op_of(text[0], &c->op))
+		number = text + 1;
+	double v;
+	if (number == text) {
+		if (cvt_param_parse(pi, text, &v, ps->err))
+			return fail_col(ps, tv);
+	} else if (cvt_parse_number(number, &v)) {
+		return value_error(ps->err, pi, text, number), fail_col(ps, tv);
+	}
+	if (c->op == CVT_OP_DIV && v == 0)
+		return fail_at(ps, tv, "invalid value '%s' for %s: division by zero", text, pi->name);
+	c->value = v;
+	if (c->op == CVT_OP_ABS && cvt_param_check(pi, v, ps->err))
+		return fail_col(ps, tv);
+	return 0;
+}
+
+static int parse_number_arg(struct parse *ps)
+{
+	struct cvt_command *c = ps->c;
+	if (want_args(ps, 1, 1))
+		return -1;
+	int tv = ps->i + 1;
+	const char *text = arg(ps, 0);
+	c->arg_col = ps->lx->t[tv].col;
+	switch (c->kind) {
+	case CVT_CMD_END:
+		c->param = cvt_param_find("t_end");
+		if (cvt_param_parse(c->param, text, &c->value, ps->err) ||
+		    cvt_param_check(c->param, c->value, ps->err))
+			return fail_col(ps, tv);
+		return 0;
+	case CVT_CMD_RATIO:
+		if (cvt_parse_number(text, &c->value))
+			return number_error(ps->err, "ratio", text), fail_col(ps, tv);
+		if (check_ratio_range(c->value, ps->err))
+			return fail_col(ps, tv);
+		return 0;
+	default: /* window */
+		if (cvt_parse_number(text, &c->value))
+			return number_error(ps->err, "window", text), fail_col(ps, tv);
+		if (!(c->value > 0 && c->value <= CVT_WINDOW_MAX))
+			return fail_at(ps, tv, "window %s is out of range: allowed (0, %g] s",
+				       cvt_num(c->value).s, CVT_WINDOW_MAX);
+		return 0;
+	}
+}
+
+static void word_list(const char *const *words, char *buf, size_t size)
+{
+	size_t used = 0;
+	buf[0] = '\0';
+	for (size_t k = 0; words[k] && used < size; k++) {
+		const char *sep = k == 0 ? "" : words[k + 1] ? ", " : " or ";
+		int n = snprintf(buf + used, size - used, "%s%s", sep, words[k]);
+		if (n < 0)
+			break;
+		used += (size_t)n;
+	}
+}
+
+static int parse_word(struct parse *ps, int optional)
+{
+	struct cvt_command *c = ps->c;
+	if (want_args(ps, optional ? 0 : 1, 1))
+		return -1;
+	if (c->kind == CVT_CMD_LOAD) {
+		c->param = cvt_param_find("load");
+		c->arg_col = ps->lx->t[ps->i + 1].col;
+		if (cvt_param_parse(c->param, arg(ps, 0), &c->value, ps->err))
+			return fail_col(ps, ps->i + 1);
+		return 0;
+	}
+	if (nargs(ps) == 0) {
+		c->sw = CVT_SWITCH_ON;
+		return 0;
+	}
+	const char *const *words = ps->info->words;
+	for (int k = 0; words[k]; k++) {
+		if (!strcmp(words[k], arg(ps, 0))) {
+			c->sw = (enum cvt_switch)k;
+			return 0;
+		}
+	}
+	char list[128];
+	word_list(words, list, sizeof list);
+	return fail_at(ps, ps->i + 1, "invalid argument '%s' to '%s' (expected %s)",
+		       arg(ps, 0), ps->info->name, list);
+}
+
+static int parse_layout(struct parse *ps)
+{
+	if (want_args(ps, 1, 1))
+		return -1;
+	const char *text = arg(ps, 0);
+	double v;
+	if (!strcmp(text, "next")) {
+		ps->c->sw = CVT_SWITCH_TOGGLE;
+		ps->c->value = 0;
+		return 0;
+	}
+	/* which numbers exist is the front end's to say (one message for all) */
+	if (cvt_parse_number(text, &v) || fabs(v) > 1e6 || v != floor(v))
+		return fail_at(ps, ps->i + 1, "invalid layout '%s' (expected next or a layout number)", text);
+	ps->c->sw = CVT_SWITCH_ON;
+	ps->c->value = v;
+	return 0;
+}
+
+static int parse_speed(struct parse *ps)
+{
+	struct cvt_command *c = ps->c;
+	if (want_args(ps, 1, 1))
+		return -1;
+	int tv = ps->i + 1;
+	const char *text = arg(ps, 0), *number = text;
+	c->op = CVT_OP_ABS;
+	if (text[0] == '*' || text[0] == '/' || text[0] == '=') {
+		op_of(text[0], &c->op);
+		number++;
+	} else if (text[0] == '+' || (text[0] == '-' && text[1])) {
+		return fail_at(ps, tv, "invalid speed '%s' (expected X, *X or /X)", text);
+	}
+	if (cvt_parse_number(number, &c->value))
+		return number_error(ps->err, "speed", text), fail_col(ps, tv);
+	if (c->op == CVT_OP_ABS) {
+		if (cvt_speed_check(c->value, ps->err))
+			return fail_col(ps, tv);
+	} else if (!(c->value > 0)) {
+		return fail_at(ps, tv, "invalid speed '%s': the factor must be positive", text);
+	}
+	return 0;
+}
+
+static int parse_path(struct parse *ps)
+{
+	if (want_args(ps, 1, 1))
+		return -1;
+	const char *path = arg(ps, 0);
+	ps->c->arg_col = ps->lx->t[ps->i + 1].col;
+	if (!*path)
+		return fail_at(ps, ps->i + 1, "empty file name");
+	if (add_strings(ps->c, 1, &path))
+		return fail_at(ps, ps->i, "out of memory");
+	return 0;
+}
+
+static int parse_channels(struct parse *ps)
+{
+	int n = nargs(ps);
+	if (n < 1)
+		return missing(ps);
+	if (n > CHART_MAX_CHANNELS)
+		return fail_at(ps, ps->i, "too many channels for 'chart' (at most %d)", CHART_MAX_CHANNELS);
+	const char *names[CVT_COMMAND_MAX_ARGS];
+	for (int k = 0; k < n; k++) {
+		names[k] = arg(ps, k);
+		/* chart Y... vs X: an X-Y chart */
+		if (k == n - 2 && k > 0 && !strcmp(names[k], "vs"))
+			continue;
+		if (cvt_channel_find(names[k]) < 0) {
+			const char *s = cvt_suggest(names[k], cvt_channel_names());
+			if (s)
+				return fail_at(ps, ps->i + 1 + k, "unknown channel '%s' (did you mean '%s'?)",
+					       names[k], s);
+			return fail_at(ps, ps->i + 1 + k, "unknown channel '%s' (see 'man cvtbench')", names[k]);
+		}
+	}
+	if (add_strings(ps->c, n, names))
+		return fail_at(ps, ps->i, "out of memory");
+	return 0;
+}
+
+static int parse_points(struct parse *ps)
+{
+	int n = nargs(ps);
+	if (n < 2)
+		return fail_at(ps, ps->i, "'engine_curve' needs at least 2 points RPM:NM");
+	if (n > CVT_COMMAND_MAX_ARGS)
+		return fail_at(ps, ps->i, "too many points for 'engine_curve' (at most %d)", CVT_COMMAND_MAX_ARGS);
+	const char *words[CVT_COMMAND_MAX_ARGS];
+	double rpm[CVT_COMMAND_MAX_ARGS], nm[CVT_COMMAND_MAX_ARGS];
+	for (int k = 0; k < n; k++) {
+		struct cvt_error why;
+		double w;
+		words[k] = arg(ps, k);
+		if (cvt_engine_curve_parse_point(words[k], &w, &nm[k], &why))
+			return fail_at(ps, ps->i + 1 + k, "point %d '%s': %s", k + 1, words[k], why.msg);
+		rpm[k] = w * 60 / (2 * 3.14159265358979323846);
+	}
+	/* the order and the signs, checked where the points are */
+	struct cvt_params scratch;
+	struct cvt_error why;
+	cvt_params_default(&scratch);
+	if (cvt_params_set_curve(&scratch, rpm, nm, n, &why))
+		return fail_at(ps, ps->i + 1, "%s", why.msg);
+	if (add_strings(ps->c, n, words))
+		return fail_at(ps, ps->i, "out of memory");
+	return 0;
+}
+
+static int parse_topic(struct parse *ps)
+{
+	if (want_args(ps, 0, 1))
+		return -1;
+	if (nargs(ps) == 0)
+		return 0;
+	const char *topic = arg(ps, 0);
+	if (!cvt_command_find(topic) && !cvt_param_find(topic) && strcmp(topic, "at")) {
+		const char *s = cvt_suggest(topic, cvt_command_names());
+		if (!s)
+			s = cvt_param_suggest(topic);
+		if (s)
+			return fail_at(ps, ps->i + 1, "no help on '%s' (did you mean '%s'?)", topic, s);
+		return fail_at(ps, ps->i + 1, "no help on '%s' (not a command or parameter)", topic);
+	}
+	if (add_strings(ps->c, 1, &topic))
+		return fail_at(ps, ps->i, "out of memory");
+	return 0;
+}
+
+static int parse_params(struct parse *ps)
+{
+	int n = nargs(ps);
+	if (n > CVT_COMMAND_MAX_ARGS)
+		return fail_at(ps, ps->i, "too many parameters for 'show' (at most %d)", CVT_COMMAND_MAX_ARGS);
+	const char *names[CVT_COMMAND_MAX_ARGS];
+	for (int k = 0; k < n; k++) {
+		names[k] = arg(ps, k);
+		if (!cvt_param_find(names[k]))
+			return unknown_param(ps, ps->i + 1 + k, names[k]);
+	}
+	if (add_strings(ps->c, n, names))
+		return fail_at(ps, ps->i, "out of memory");
+	return 0;
+}
+
+static int parse_bind(struct parse *ps)
+{
+	struct cvt_command *c = ps->c;
+	if (nargs(ps) < 2)
+		return missing(ps);
+	int tk = ps->i + 1, tc = ps->i + 2;
+	if (cvt_key_parse(arg(ps, 0), &c->key, ps->err))
+		return fail_col(ps, tk);
+	/* the bound command: raw text from its first word to the last word */
+	int last = (ps->lx->n < MAX_TOKENS ? ps->lx->n : MAX_TOKENS) - 1;
+	const char *raw = ps->lx->t[tc].raw;
+	const char *raw_end = ps->lx->t[last].raw_end;
+	if (ps->lx->n > MAX_TOKENS) {
+		/* more words than stored: take the rest of the line */
+		raw_end = raw;
+		while (!is_end(*raw_end))
+			raw_end++;
+	}
+	size_t len = (size_t)(raw_end - raw);
+	char *text = malloc(len + 1);
+	if (!text)
+		return fail_at(ps, ps->i, "out of memory");
+	memcpy(text, raw, len);
+	text[len] = '\0';
+	struct cvt_command inner = { 0 };
+	int icol = 1;
+	int rc = cvt_command_parse(text, CVT_ORIGIN_PROMPT, &inner, &icol, ps->err);
+	if (rc == 0 && (inner.kind == CVT_CMD_BIND || inner.timed)) {
+		cvt_error_set(ps->err, "'%s' cannot be bound to a key", inner.timed ? "at" : "bind");
+		rc = -1;
+		icol = 1;
+	}
+	cvt_command_clear(&inner);
+	if (rc) {
+		free(text);
+		if (ps->col)
+			*ps->col = ps->lx->t[tc].col + icol - 1;
+		return -1;
+	}
+	char keyname[16];
+	cvt_key_name(c->key, keyname, sizeof keyname);
+	const char *s[2] = { keyname, text };
+	rc = add_strings(c, 2, s);
+	free(text);
+	if (rc)
+		return fail_at(ps, ps->i, "out of memory");
+	return 0;
+}
+
+int cvt_command_parse(const char *line, enum cvt_origin origin, struct cvt_command *out,
+		      int *col, struct cvt_error *err)
+{
+	struct lexed lx;
+	int dummy_col;
+	if (!col)
+		col = &dummy_col;
+	*col = 1;
+	if (lex(line, &lx, col, err)) {
+		free(lx.buf);
+		return -1;
+	}
+	if (lx.n == 0) {
+		free(lx.buf);
+		return 1;
+	}
+	struct cvt_command c = { 0 };
+	struct parse ps = { &lx, origin, 0, NULL, &c, col, err };
+	int rc = -1;
+	c.line = 1;
+	c.col = lx.t[0].col;
+	if (!strcmp(lx.t[0].text, "at")) {
+		if (lx.n == 1) {
+			fail_at(&ps, 0, "missing time and command after 'at' (usage: at T COMMAND)");
+			goto out;
+		}
+		const char *t = lx.t[1].text;
+		if (cvt_parse_number(t, &c.at)) {
+			number_error(err, "time", t);
+			fail_col(&ps, 1);
+			goto out;
+		}
+		if (c.at < 0) {
+			fail_at(&ps, 1, "invalid time '%s': must not be negative", t);
+			goto out;
+		}
+		if (lx.n < 3) {
+			fail_at(&ps, 0, "missing command after 'at %s' (usage: at T COMMAND)", t);
+			goto out;
+		}
+		if (!strcmp(lx.t[2].text, "at")) {
+			fail_at(&ps, 2, "'at' cannot follow 'at'");
+			goto out;
+		}
+		c.timed = 1;
+		c.time_col = lx.t[1].col;
+		ps.i = 2;
+	}
+	const char *name = lx.t[ps.i].text;
+	ps.info = cvt_command_find(name);
+	if (!ps.info) {
+		const char *s = cvt_suggest(name, cvt_command_names());
+		if (cvt_param_find(name))
+			fail_at(&ps, ps.i, "unknown command '%s' (did you mean 'set %s'?)", name, name);
+		else if (s)
+			fail_at(&ps, ps.i, "unknown command '%s' (did you mean '%s'?)", name, s);
+		else
+			fail_at(&ps, ps.i, "unknown command '%s'", name);
+		goto out;
+	}
+	c.kind = ps.info->kind;
+	if (origin == CVT_ORIGIN_FILE && !(ps.info->scope & CVT_SCOPE_FILE)) {
+		fail_at(&ps, ps.i, "'%s' works only in the workbench", name);
+		goto out;
+	}
+	if (origin == CVT_ORIGIN_PROMPT && !(ps.info->scope & CVT_SCOPE_PROMPT)) {
+		fail_at(&ps, ps.i, "'%s' works only in scenario files", name);
+		goto out;
+	}
+	if (c.timed && !(ps.info->scope & CVT_SCOPE_TIMED)) {
+		if (c.kind == CVT_CMD_END)
+			fail_at(&ps, ps.i, "'end' cannot follow 'at': the run length is fixed when the run starts");
+		else
+			fail_at(&ps, ps.i, "'%s' cannot follow 'at'", name);
+		goto out;
+	}
+	switch (ps.info->args) {
+	case CVT_ARGS_NONE:
+		rc = want_args(&ps, 0, 0);
+		if (c.kind == CVT_CMD_RESUME)
+			c.sw = CVT_SWITCH_OFF;
+		break;
+	case CVT_ARGS_SET: rc = parse_set(&ps); break;
+	case CVT_ARGS_NUMBER: rc = parse_number_arg(&ps); break;
+	case CVT_ARGS_WORD: rc = parse_word(&ps, 0); break;
+	case CVT_ARGS_OPT_WORD: rc = parse_word(&ps, 1); break;
+	case CVT_ARGS_LAYOUT: rc = parse_layout(&ps); break;
+	case CVT_ARGS_SPEED: rc = parse_speed(&ps); break;
+	case CVT_ARGS_PATH: rc = parse_path(&ps); break;
+	case CVT_ARGS_CHANNELS: rc = parse_channels(&ps); break;
+	case CVT_ARGS_TOPIC: rc = parse_topic(&ps); break;
+	case CVT_ARGS_BIND: rc = parse_bind(&ps); break;
+	case CVT_ARGS_PARAMS: rc = parse_params(&ps); break;
+	case CVT_ARGS_POINTS: rc = parse_points(&ps); break;
+	}
+out:
+	free(lx.buf);
+	if (rc) {
+		cvt_command_clear(&c);
+		return -1;
+	}
+	*out = c;
+	return 0;
+}
+
+void cvt_command_clear(struct cvt_command *c)
+{
+	free(c->strings);
+	memset(c, 0, sizeof *c);
+}
+
+int cvt_command_copy(struct cvt_command *dst, const struct cvt_command *src)
+{
+	struct cvt_command c = *src;
+	c.strings = NULL;
+	c.argc = 0;
+	if (add_strings(&c, src->argc, src->argv))
+		return -1;
+	*dst = c;
+	return 0;
+}
