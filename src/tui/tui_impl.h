@@ -6,6 +6,7 @@
  *
  *   tui.c          state, frames (simulation time), keys, start and end
  *   tui_ops.c      the command callbacks
+ *   tui_run.c      the runs: restart, replay, step, commands queued by `at`
  *   tui_log.c      the message line, the event log, the log `save` writes
  *   tui_record.c   the history's sampler, recording, the run's CSV columns
  *   tui_layout.c   the chart layouts and their fixed scales
@@ -221,15 +222,22 @@ void run_queue(struct cvt_tui *t);
 /* tui_ops.c: the command callbacks */
 /* Fills t->ops with the workbench's callbacks. */
 void setup_ops(struct cvt_tui *t);
+/* A command that changes nothing (a throttle key at its end stop): said on
+ * the message line; returns 1 then, else 0. */
+int said_at_limit(struct cvt_tui *t, const struct cvt_command *c, const struct cvt_params *before);
+
+/* tui_run.c: the runs */
+/* The callbacks of step, restart, replay and `at`. */
+int op_step(void *ctx, struct cvt_error *err);
+int op_restart(void *ctx, struct cvt_error *err);
+int op_replay(void *ctx, struct cvt_error *err);
+int op_schedule(void *ctx, const struct cvt_command *c, struct cvt_error *err);
 void clear_queue(struct cvt_tui *t);
 /* A copy of the loaded scenario's commands (their file names stay owned by
  * the source), for the player to consume. */
 int copy_scenario(struct cvt_scenario *dst, const struct cvt_scenario *src);
 /* The throttle keys, where the engine has one: bound once the run has it. */
 void throttle_keys(struct cvt_tui *t);
-/* A command that changes nothing (a throttle key at its end stop): said on
- * the message line; returns 1 then, else 0. */
-int said_at_limit(struct cvt_tui *t, const struct cvt_command *c, const struct cvt_params *before);
 
 /* tui_log.c: the message line and the two logs */
 /* Posts a message (replacing the last one), stamped with the sim time. */
