@@ -576,31 +576,55 @@ static int plain_data(struct reader *r, const char *line, size_t n)
 	size_t row = log->n;
 	for (size_t k = 0; k < log->nch; k++)
 		log->ch[k].v[row] = NAN;
+	static const double p10[] = { 1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11,
+				      1e12, 1e13, 1e14, 1e15 };
 	const char *end = line + n, *c = line;
+	const char delim = r->delim;
 	double t = NAN;
+	/* one pass: each cell's digits read as they are passed (fast_number's
+	 * rule: at most 15 digits, no exponent here; anything else goes the
+	 * general way) */
 	for (size_t k = 0;; k++) {
-		const char *d = memchr(c, r->delim, (size_t)(end - c));
-		const char *e = d ? d : end;
 		if (k >= r->ncols)
 			return 1;
 		const struct column *col = &r->cols[k];
-		if (col->target != -1) {
-			while (c < e && (*c == ' ' || *c == '\t'))
-				c++;
-			const char *b = e;
-			while (b > c && (b[-1] == ' ' || b[-1] == '\t'))
-				b--;
-			double v = NAN;
-			if (b > c && fast_number(c, b, &v))
-				return 1;
-			if (col->target == -2)
-				t = v * col->scale;
-			else
-				log->ch[col->target].v[row] = v * col->scale;
+		if (col->target == -1) {
+			const char *d = memchr(c, delim, (size_t)(end - c));
+			if (!d)
+				break;
+			c = d + 1;
+			continue;
 		}
-		if (!d)
+		while (c < end && *c != delim && (*c == ' ' || *c == '\t'))
+			c++;
+		double v = NAN;
+		if (c < end && *c != delim) {
+			int neg = *c == '-';
+			c += *c == '-' || *c == '+';
+			unsigned long long m = 0;
+			int digits = 0, frac = 0;
+			for (; c < end && (unsigned)(*c - '0') < 10; c++, digits++)
+				m = m * 10 + (unsigned)(*c - '0');
+			if (c < end && *c == '.')
+				for (c++; c < end && (unsigned)(*c - '0') < 10; c++, digits++, frac++)
+					m = m * 10 + (unsigned)(*c - '0');
+			if (!digits || digits > 15)
+				return 1;
+			while (c < end && *c != delim && (*c == ' ' || *c == '\t'))
+				c++;
+			if (c < end && *c != delim)
+				return 1;
+			v = frac ? (double)m / p10[frac] : (double)m;
+			if (neg)
+				v = -v;
+		}
+		if (col->target == -2)
+			t = v * col->scale;
+		else
+			log->ch[col->target].v[row] = v * col->scale;
+		if (c >= end)
 			break;
-		c = d + 1;
+		c++;
 	}
 	if (isnan(t) || (row && t < log->t[row - 1]))
 		return 1;
