@@ -111,21 +111,20 @@ int cvt_log_score_attach(struct cvt_log_score *s, const struct cvt_log *log, str
 
 /* The model's engine rpm at speed v on its shift curve: the samples in
  * time order that are locked and faster than every one before (the rising
- * part), linear between them; NAN outside. */
-static double curve_at(const double *cv, const double *cn, size_t n, double v)
+ * part), linear between them; NAN outside. *at: where the last search
+ * ended (the measured speed mostly rises: a walk from there is short). */
+static double curve_at(const double *cv, const double *cn, size_t n, double v, size_t *at)
 {
 	if (n < 2 || !(v >= cv[0] && v <= cv[n - 1]))
 		return NAN;
-	size_t lo = 0, hi = n - 1;
-	while (hi - lo > 1) {
-		size_t mid = lo + (hi - lo) / 2;
-		if (cv[mid] <= v)
-			lo = mid;
-		else
-			hi = mid;
-	}
-	double u = (v - cv[lo]) / (cv[hi] - cv[lo]);
-	return cn[lo] + u * (cn[hi] - cn[lo]);
+	size_t lo = *at < n - 1 ? *at : n - 2;
+	while (lo > 0 && cv[lo] > v)
+		lo--;
+	while (lo + 2 < n && cv[lo + 1] <= v)
+		lo++;
+	*at = lo;
+	double u = (v - cv[lo]) / (cv[lo + 1] - cv[lo]);
+	return cn[lo] + u * (cn[lo + 1] - cn[lo]);
 }
 
 /* The measured speed's peak time: of its mean over +-0.25 s. */
@@ -177,13 +176,13 @@ static void shift_curve(struct cvt_log_score *s)
 		}
 	double t_peak = speed_peak_time(log, v), near = cvt_log_near(log, v);
 	double sum = 0, sum2 = 0, lo = INFINITY, hi = -INFINITY;
-	size_t rows = 0;
+	size_t rows = 0, at = 0;
 	for (size_t k = 0; k < s->got; k++) {
 		size_t j = s->first + k;
 		if (isnan(n->v[j]) || log->t[j] > t_peak)
 			continue;
 		double vm = isnan(v->v[j]) ? cvt_log_value_at(log, v, s->times[k], near) : v->v[j];
-		double model = curve_at(cv, cn, m, vm);
+		double model = curve_at(cv, cn, m, vm, &at);
 		if (isnan(model))
 			continue;
 		double d = model - n->v[j];
