@@ -4,9 +4,10 @@
  * values allowed: override.h); --set applies to every run. One table, a
  * row per summary key with its unit, a column per run and, for every run
  * after the first, its difference to the first (absolute and %). Each run
- * is the one `run` makes with the same overrides (cvt_case_run), so the
- * numbers are the separate runs' summaries exactly; one run per setup
- * whatever is asked (the overlay's samples come from the same run).
+ * is the one `run` makes with the same overrides (the same sim, the same
+ * player), so the numbers are the separate runs' summaries exactly; one
+ * run per setup whatever is asked (the overlay's samples and the log's
+ * scores come from the same run).
  *
  * Every case is prepared, and every output checked, before anything runs:
  * bad input is exit 2 with nothing written.
@@ -19,11 +20,13 @@
 
 #include "cvtbench/analysis/summary.h"
 #include "cvtbench/cli/cli.h"
+#include "cvtbench/cli/log_options.h"
 #include "cvtbench/cli/options.h"
 #include "cvtbench/cli/summary_keys.h"
 #include "cvtbench/core/channels.h"
 #include "cvtbench/lang/names.h"
 #include "cvtbench/process/case.h"
+#include "cvtbench/process/logscore.h"
 #include "cvtbench/process/outfile.h"
 #include "cvtbench/process/plot.h"
 
@@ -47,6 +50,16 @@ struct one_run {
 	size_t n, cap;
 	int oom;
 	int xch, ych;
+	double last_t;              /* of the last overlay sample */
+	struct cvt_log_score score; /* --log */
+};
+
+/* A row of the table: a summary key's or a log key's values. */
+struct row {
+	char name[64];
+	const char *unit;
+	int is_count;
+	double v[MAX_RUNS];
 };
 
 struct compare {
@@ -56,6 +69,9 @@ struct compare {
 	const char *csv_path, *output, *channel, *vs;
 	struct one_run runs[MAX_RUNS];
 	size_t nruns;
+	struct cvt_cli_log log;
+	struct row rows[CVT_POOL_MAX_METRICS + 2 * CVT_LOG_MAX_CHANNELS + 4];
+	size_t nrows;
 };
 
 static int add_with(void *ctx, const char *value, struct cvt_error *err)
@@ -85,6 +101,7 @@ static void sample(void *ctx, const struct cvt_point *pt)
 		r->cap = cap;
 	}
 	const struct cvt_channel_info *t = cvt_channel_table(NULL);
+	r->last_t = pt->t;
 	r->xy[2 * r->n] = t[r->xch].get(pt) * t[r->xch].display_scale;
 	r->xy[2 * r->n + 1] = t[r->ych].get(pt) * t[r->ych].display_scale;
 	r->n++;
@@ -147,6 +164,38 @@ static int plan(struct compare *x, const struct cvt_operands *args)
 	return status;
 }
 
+/* One setup, as `run` runs it (cvt_case_make_sim, the player to t_end):
+ * the summary, the overlay's samples and the log's scores from one run. */
+static int run_one(struct compare *x, struct one_run *r, struct cvt_error *err)
+{
+	struct cvt_sim *sim;
+	if (cvt_case_make_sim(&r->cs, &sim, err))
+		return CVT_EXIT_USAGE;
+	int status = CVT_EXIT_RUNTIME;
+	const struct cvt_channel_info *t = cvt_channel_table(NULL);
+	cvt_summary_select(&r->s, x->keys.v, x->keys.n);
+	r->last_t = -1;
+	unsigned flags = x->output && (t[r->xch].needs_geometry || t[r->ych].needs_geometry) ? CVT_SAMPLE_GEOMETRY : 0;
+	struct cvt_player pl;
+	if ((x->output && cvt_sim_add_sampler(sim, 0.01, flags, sample, r, err)) ||
+	    (x->log.loaded && cvt_log_score_attach(&r->score, &x->log.log, sim, r->cs.start.t_end, err)) ||
+	    cvt_summary_attach(&r->s, sim, err) ||
+	    cvt_player_start(&pl, &r->cs.sc, sim, NULL, NULL, err) || cvt_player_run(&pl, err))
+		goto out;
+	if (x->output && r->last_t < cvt_sim_time(sim)) {
+		struct cvt_point end;
+		cvt_sim_point(sim, &end);
+		sample(r, &end);
+	}
+	cvt_summary_finish(&r->s, sim);
+	if (x->log.loaded)
+		cvt_log_score_finish(&r->score);
+	status = CVT_EXIT_OK;
+out:
+	cvt_sim_free(sim);
+	return status;
+}
+
 static int run_all(struct compare *x)
 {
 	int xch = -1, ych = -1;
@@ -159,15 +208,9 @@ static int run_all(struct compare *x)
 		struct cvt_error err;
 		r->xch = xch;
 		r->ych = ych;
-		const struct cvt_channel_info *t = cvt_channel_table(NULL);
-		struct cvt_case_sampler sm = {
-			.every = 0.01, .fn = sample, .ctx = r, .end_row = 1,
-			.with_geometry = x->output && (t[xch].needs_geometry || t[ych].needs_geometry),
-		};
-		cvt_summary_select(&r->s, x->keys.v, x->keys.n);
-		int rc = cvt_case_run(&r->cs, r->sets, r->nsets, x->output ? &sm : NULL, x->output ? 1 : 0, &r->s, &err);
-		if (rc)
-			return cvt_cli_failf(cvt_cli_case_status(rc), "compare: %s: %s", r->label, err.msg);
+		int status = run_one(x, r, &err);
+		if (status)
+			return cvt_cli_failf(status, "compare: %s: %s", r->label, err.msg);
 		if (r->oom)
 			return cvt_cli_failf(CVT_EXIT_RUNTIME, "compare: out of memory");
 	}
@@ -193,7 +236,51 @@ static size_t shown_keys(const struct compare *x, const struct cvt_summary_key *
 	return n;
 }
 
-static void diff_text(const struct cvt_summary_key *key, double a, double b, char *abs, size_t asz,
+/* The table's rows: the keys shown, then with --log the log's keys. */
+static void make_rows(struct compare *x)
+{
+	const struct cvt_summary_key *keys[CVT_POOL_MAX_METRICS];
+	size_t n = shown_keys(x, keys);
+	for (size_t j = 0; j < n; j++) {
+		struct row *w = &x->rows[x->nrows++];
+		snprintf(w->name, sizeof w->name, "%s", keys[j]->name);
+		w->unit = keys[j]->unit;
+		w->is_count = keys[j]->is_count;
+		for (size_t k = 0; k < x->nruns; k++)
+			w->v[k] = keys[j]->get(&x->runs[k].s);
+	}
+	if (!x->log.loaded)
+		return;
+	const struct cvt_log *log = &x->log.log;
+	const struct cvt_channel_info *t = cvt_channel_table(NULL);
+	static const char *const shift[] = { "log_shift_rms_rpm", "rpm", "log_shift_bias_rpm", "rpm",
+					     "log_shift_from_kmh", "km/h", "log_shift_to_kmh", "km/h" };
+	for (size_t c = 0; c < 2 * log->nch + 4; c++) {
+		struct row *w = &x->rows[x->nrows++];
+		if (c < 2 * log->nch) {
+			char ch[sizeof log->ch[0].name];
+			memcpy(ch, log->ch[c / 2].name, sizeof ch);
+			snprintf(w->name, sizeof w->name, "log_%s_%s", c % 2 ? "max" : "rms", ch);
+			w->unit = t[log->ch[c / 2].channel].unit;
+		} else {
+			snprintf(w->name, sizeof w->name, "%s", shift[2 * (c - 2 * log->nch)]);
+			w->unit = shift[2 * (c - 2 * log->nch) + 1];
+		}
+		w->is_count = 0;
+		for (size_t k = 0; k < x->nruns; k++)
+			cvt_log_score_get(&x->runs[k].score, w->name, &w->v[k]);
+	}
+}
+
+static void format_value(const struct row *w, double v, char *buf, size_t size)
+{
+	if (w->is_count)
+		snprintf(buf, size, "%ld", (long)v);
+	else
+		snprintf(buf, size, "%.10g", v);
+}
+
+static void diff_text(const struct row *key, double a, double b, char *abs, size_t asz,
 		      char *pct, size_t psz)
 {
 	double d = b - a;
@@ -209,7 +296,7 @@ static void diff_text(const struct cvt_summary_key *key, double a, double b, cha
 		snprintf(pct, psz, "nan");
 }
 
-static void write_csv(const struct compare *x, const struct cvt_summary_key *const *keys, size_t n, FILE *fp)
+static void write_csv(const struct compare *x, FILE *fp)
 {
 	fputs("key,unit", fp);
 	for (size_t k = 0; k < x->nruns; k++) {
@@ -233,16 +320,17 @@ static void write_csv(const struct compare *x, const struct cvt_summary_key *con
 		}
 	}
 	fputc('\n', fp);
-	for (size_t j = 0; j < n; j++) {
-		fprintf(fp, "%s,%s", keys[j]->name, keys[j]->unit);
-		double a = keys[j]->get(&x->runs[0].s);
+	for (size_t j = 0; j < x->nrows; j++) {
+		const struct row *w = &x->rows[j];
+		fprintf(fp, "%s,%s", w->name, w->unit);
+		double a = w->v[0];
 		for (size_t k = 0; k < x->nruns; k++) {
 			char v[64], abs[64], pct[64];
-			double b = keys[j]->get(&x->runs[k].s);
-			cvt_summary_format_value(keys[j], b, v, sizeof v);
+			double b = w->v[k];
+			format_value(w, b, v, sizeof v);
 			fprintf(fp, ",%s", v);
 			if (k) {
-				diff_text(keys[j], a, b, abs, sizeof abs, pct, sizeof pct);
+				diff_text(w, a, b, abs, sizeof abs, pct, sizeof pct);
 				pct[strlen(pct) - (pct[strlen(pct) - 1] == '%')] = '\0';
 				fprintf(fp, ",%s,%s", abs, pct);
 			}
@@ -251,7 +339,7 @@ static void write_csv(const struct compare *x, const struct cvt_summary_key *con
 	}
 }
 
-static void write_table(const struct compare *x, const struct cvt_summary_key *const *keys, size_t n, FILE *fp)
+static void write_table(const struct compare *x, FILE *fp)
 {
 	int w = 12;
 	for (size_t k = 0; k < x->nruns; k++)
@@ -264,16 +352,17 @@ static void write_table(const struct compare *x, const struct cvt_summary_key *c
 			fprintf(fp, "  %12s  %8s", "diff", "%");
 	}
 	fputc('\n', fp);
-	for (size_t j = 0; j < n; j++) {
-		fprintf(fp, "%-18s %-5s", keys[j]->name, keys[j]->unit);
-		double a = keys[j]->get(&x->runs[0].s);
+	for (size_t j = 0; j < x->nrows; j++) {
+		const struct row *rw = &x->rows[j];
+		fprintf(fp, "%-18s %-5s", rw->name, rw->unit);
+		double a = rw->v[0];
 		for (size_t k = 0; k < x->nruns; k++) {
 			char v[64], abs[64], pct[64];
-			double b = keys[j]->get(&x->runs[k].s);
-			cvt_summary_format_value(keys[j], b, v, sizeof v);
+			double b = rw->v[k];
+			format_value(rw, b, v, sizeof v);
 			fprintf(fp, "  %*s", w, v);
 			if (k) {
-				diff_text(keys[j], a, b, abs, sizeof abs, pct, sizeof pct);
+				diff_text(rw, a, b, abs, sizeof abs, pct, sizeof pct);
 				fprintf(fp, "  %12s  %8s", abs, pct);
 			}
 		}
@@ -318,9 +407,8 @@ static int overlay(struct compare *x)
 
 static int report(struct compare *x)
 {
-	const struct cvt_summary_key *keys[CVT_POOL_MAX_METRICS];
-	size_t n = shown_keys(x, keys);
 	int status = CVT_EXIT_OK;
+	make_rows(x);
 	if (x->csv_path) {
 		struct cvt_outfile out;
 		struct cvt_error err;
@@ -328,7 +416,7 @@ static int report(struct compare *x)
 			cvt_outfile_catch_signals("compare", x->csv_path);
 		if (cvt_outfile_open(&out, x->csv_path, &err))
 			return cvt_cli_fail(CVT_EXIT_USAGE, &err);
-		write_csv(x, keys, n, out.fp);
+		write_csv(x, out.fp);
 		if (ferror(out.fp)) {
 			cvt_outfile_abort(&out);
 			return cvt_cli_failf(CVT_EXIT_RUNTIME, "cannot write '%s': %s", x->csv_path, strerror(errno ? errno : EIO));
@@ -337,7 +425,7 @@ static int report(struct compare *x)
 			return cvt_cli_fail(CVT_EXIT_RUNTIME, &err);
 	}
 	if (!x->csv_path || strcmp(x->csv_path, "-")) {
-		write_table(x, keys, n, stdout);
+		write_table(x, stdout);
 		status = cvt_cli_flush_stdout();
 	}
 	if (!status && x->output)
@@ -349,12 +437,14 @@ static const struct cvt_command_spec spec = {
 	.name = "compare",
 	.synopsis = "SCENARIO SCENARIO [SCENARIO...] [--set NAME=VALUE]... [--metric KEY,...]\n"
 		    "cvtbench compare SCENARIO --with NAME=VALUE[,NAME=VALUE...]... [options]\n"
-		    "[--csv FILE|-] [-o FILE.png|.svg [--channel CH] [--vs CH]]",
+		    "[--csv FILE|-] [-o FILE.png|.svg [--channel CH] [--vs CH]]\n"
+		    "[--log FILE [--map CH=COLUMN[:UNIT],...] [--log-offset T|--align launch]]",
 	.about = "Runs setups side by side: a column per run (each scenario, then the first with each\n"
 		 "--with), a row per summary key with its unit, and each run's difference to\n"
 		 "the first, absolute and in %.",
-	.notes = "The numbers are those 'cvtbench run' prints for each setup. Values in --set and\n"
-		 "--with may be relative: NAME=*X, NAME=/X, NAME+=X, NAME-=X.",
+	.notes = "The numbers are those 'cvtbench run' prints for each setup (with --log its\n"
+		 "log_* keys too: each setup against the log). Values in --set and --with may be\n"
+		 "relative: NAME=*X, NAME=/X, NAME+=X, NAME-=X.",
 	.operand = "scenario",
 	.max_operands = MAX_RUNS,
 };
@@ -372,6 +462,7 @@ int cvt_cli_compare(int argc, char **argv)
 		{ "output", 'o', CVT_OPT_STRING, "FILE", "overlay the runs' curves into FILE.png or FILE.svg", &x.output, NULL },
 		{ "channel", 0, CVT_OPT_STRING, "CH", "the overlay's channel (default n_p_rpm)", &x.channel, NULL },
 		{ "vs", 0, CVT_OPT_STRING, "CH", "against this channel (default v_kmh: the shift curve)", &x.vs, NULL },
+		CVT_CLI_LOG_OPTIONS(x.log),
 		CVT_OPT_END,
 	};
 	struct cvt_operands args;
@@ -396,15 +487,19 @@ int cvt_cli_compare(int argc, char **argv)
 		cvt_key_list_summary(&x.keys, NULL, NULL);
 	status = plan(&x, &args);
 	if (!status)
+		status = cvt_cli_log_load(&x.log, &x.runs[0].cs, &x.sets);
+	if (!status)
 		status = run_all(&x);
 	if (!status)
 		status = report(&x);
 	for (size_t k = 0; k < x.nruns; k++) {
 		struct one_run *r = &x.runs[k];
 		cvt_summary_release(&r->s);
+		cvt_log_score_free(&r->score);
 		cvt_case_free(&r->cs);
 		free(r->with_copy);
 		free(r->xy);
 	}
+	cvt_cli_log_free(&x.log);
 	return status;
 }

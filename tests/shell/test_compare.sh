@@ -52,6 +52,16 @@ CVTBENCH_PLOT_SCRIPT=1 $CVTBENCH compare "$sc" --with m_roller=8 -o "$TMP/x.svg"
 	>/dev/null 2>"$TMP/script"
 check "compare --channel ratio --vs t: the axes" sh -c "grep -q \"ratio \\[-\\]\" '$TMP/script' && grep -q \"t \\[s\\]\" '$TMP/script'"
 
+# --log: each setup scored against the log, as run --log scores it; the
+# setup that made the log scores at the noise
+"$CVT_TOP/scripts/make-log.sh" --cvtbench "$CVTBENCH" --set m_roller=8 --noise-rpm 40 --seed 5 "$sc" >"$TMP/log8.csv"
+$CVTBENCH compare "$sc" --with m_roller=8 --log "$TMP/log8.csv" --metric t_0_50 --csv - >"$TMP/log.csv" 2>/dev/null
+$CVTBENCH run "$sc" --set m_roller=8 --log "$TMP/log8.csv" --metric t_0_50 >"$TMP/run8" 2>/dev/null
+col 4 "$TMP/log.csv" >"$TMP/l8"
+check "compare --log: the --with column is run --log's, log keys included" cmp -s "$TMP/l8" "$TMP/run8"
+check "compare --log: the setup that made the log scores at its noise" \
+	awk -F, '$1 == "log_rms_n_p_rpm" { exit !($4 > 36 && $4 < 44 && $3 > 400) }' "$TMP/log.csv"
+
 # bad input: exit 2, nothing written
 expect_status "compare with one run: exit 2" 2 $CVTBENCH compare "$sc" --csv "$TMP/never.csv"
 expect_text "compare with one run: says so" "$TMP/err" "compare: two runs at least"
