@@ -56,7 +56,35 @@ struct run {
 	struct cvt_log_score score;
 	double near[CVT_LOG_MAX_CHANNELS]; /* the CSV's log.NAME columns: cvt_log_near */
 	double *values;             /* a CSV row with them */
+	struct chart_log {          /* --chart log.CH: the log's channel CH */
+		const struct cvt_log *log;
+		const struct cvt_log_channel *ch;
+		double near;
+	} chart_log[CVT_TEXT_CHART_MAX];
 };
+
+static double chart_log_value(void *ctx, double t)
+{
+	const struct chart_log *c = ctx;
+	return cvt_log_value_at(c->log, c->ch, t, c->near);
+}
+
+/* The chart's measured channels, log.CH, bound to the log's. */
+static int bind_chart_log(struct run *r)
+{
+	for (int x = 0; r->chart_list && x < r->chart.nextra; x++) {
+		const char *name = r->chart.extra[x].name;
+		if (!r->log.loaded)
+			return cvt_cli_failf(CVT_EXIT_USAGE, "--chart %s: a measured channel needs --log FILE", name);
+		const struct cvt_log_channel *ch = cvt_log_find(&r->log.log, name);
+		if (!ch)
+			return cvt_cli_failf(CVT_EXIT_USAGE, "--chart %s: '%s' has no such channel", name,
+					     r->log.log.path);
+		r->chart_log[x] = (struct chart_log){ &r->log.log, ch, cvt_log_near(&r->log.log, ch) };
+		cvt_text_chart_bind(&r->chart, name, chart_log_value, &r->chart_log[x]);
+	}
+	return CVT_EXIT_OK;
+}
 
 /* A CSV row: the channels, then the log's channels resampled (empty where
  * the log has no sample near). */
@@ -295,7 +323,8 @@ int cvt_cli_run(int argc, char **argv)
 		  "for runs with it), one key=value a line (=all: the analysis\n"
 		  "metrics too; to stderr when the CSV goes to stdout)", &r.keys, cvt_key_list_summary },
 		{ "metric", 0, CVT_OPT_CALL, "KEY[,KEY...]", "print these summary keys (analysis metrics included)", &r.keys, cvt_key_list_add },
-		{ "chart", 0, CVT_OPT_STRING, "CH[,CH]", "print a text chart of each channel after the run", &r.chart_list, NULL },
+		{ "chart", 0, CVT_OPT_STRING, "CH[,CH]", "print a text chart of each channel after the run\n"
+		  "(log.CH with --log: the log's, beside CH's line)", &r.chart_list, NULL },
 		{ "size", 0, CVT_OPT_STRING, "WxH", "size of each chart in cells (default 100x20)", &r.chart_size, NULL },
 		CVT_CLI_LOG_OPTIONS(r.log),
 		CVT_OPT_END,
@@ -309,6 +338,8 @@ int cvt_cli_run(int argc, char **argv)
 		status = cvt_cli_prepare(&r.cs, args.n ? args.v[0] : NULL, NULL, &r.sets, 0);
 	if (!status)
 		status = cvt_cli_log_load(&r.log, &r.cs, &r.sets);
+	if (!status)
+		status = bind_chart_log(&r);
 	if (!status)
 		status = attach(&r);
 	if (!status)

@@ -89,6 +89,17 @@ check "--csv --log: the log's rpm at t = 5 s equals the model's" \
 	sh -c "awk -F, 'NR > 1 && \$1 == 5 { d = \$11 - \$(NF - 1); exit !(d < 0.01 && d > -0.01) }' '$TMP/out.csv'"
 check "--csv --log: empty cells past the log's end" sh -c "awk -F, 'NR > 1 && \$1 == 20 { exit !(\$NF == \"\" && \$(NF - 1) == \"\") }' '$TMP/out.csv'"
 
+# --chart log.CH: the log's line beside the model's, with a legend entry
+$CVTBENCH run "$sc" --log "$TMP/plain.csv" --chart n_p_rpm,log.n_p_rpm --size 60x12 >"$TMP/chart" 2>/dev/null
+check "--chart n_p_rpm,log.n_p_rpm: one chart, both in the legend" \
+	sh -c "grep -c '^n_p_rpm (rpm)' '$TMP/chart' | grep -qx 1 && grep -q 'log.n_p_rpm' '$TMP/chart'"
+$CVTBENCH run "$sc" --log "$TMP/plain.csv" --chart log.v_kmh --size 60x12 >"$TMP/chart2" 2>/dev/null
+check "--chart log.v_kmh alone: its own chart" grep -q '^log.v_kmh (km/h)' "$TMP/chart2"
+expect_status "--chart log.x without --log: exit 2" 2 $CVTBENCH run "$sc" --chart log.n_p_rpm
+expect_text "--chart log.x without --log: says so" "$TMP/err" "--chart log.n_p_rpm: a measured channel needs --log FILE"
+expect_status "--chart log.n_s_rpm the log lacks: exit 2" 2 $CVTBENCH run "$sc" --log "$TMP/plain.csv" --chart log.n_s_rpm
+expect_text "--chart log.n_s_rpm the log lacks: says so" "$TMP/err" "has no such channel"
+
 # bad logs: exit 2, the message, nothing run or written
 printf 'time,rpm\n0,100\n0.1,abc\n' >"$TMP/bad1.csv"
 expect_status "bad cell: exit 2" 2 $CVTBENCH run "$sc" --log "$TMP/bad1.csv" --csv "$TMP/never.csv"

@@ -15,9 +15,23 @@
  */
 #define CVT_TEXT_CHART_MAX 8
 
+/* A measured channel ("log.NAME" in the list): its value at a time from
+ * the front end that knows the log (NAN: no sample near). */
+typedef double (*cvt_text_chart_value_fn)(void *ctx, double t);
+
+struct cvt_text_chart_extra {
+	char name[64];             /* "log.n_p_rpm" */
+	int chart;                 /* the chart it is drawn in, a second line */
+	int channel;               /* the channel it measures (its unit, scale) */
+	cvt_text_chart_value_fn fn;
+	void *ctx;
+};
+
 struct cvt_text_chart {
 	int ch[CVT_TEXT_CHART_MAX];
 	int n;
+	struct cvt_text_chart_extra extra[CVT_TEXT_CHART_MAX];
+	int nextra;
 	int width, height;         /* of each chart; default 100 x 20 */
 	struct cvt_series hist;
 	size_t nch;                /* channels in the table */
@@ -27,10 +41,16 @@ struct cvt_text_chart {
 /*
  * Parses the channel list and "WxH" (size NULL: the default) into tc.
  * Fails (tc empty) on an unknown channel (suggesting the closest), `t`,
- * more than CVT_TEXT_CHART_MAX channels or a bad size.
+ * more than CVT_TEXT_CHART_MAX channels or a bad size. "log.NAME" is a
+ * measured channel: a second line in NAME's chart when NAME is listed,
+ * else a chart of its own; the front end binds its fn before attaching
+ * (cvt_text_chart_bind).
  */
 int cvt_text_chart_init(struct cvt_text_chart *tc, const char *channels,
 			const char *size, struct cvt_error *err);
+/* Binds measured channel `name` ("log.NAME") to fn; -1: not in the list. */
+int cvt_text_chart_bind(struct cvt_text_chart *tc, const char *name, cvt_text_chart_value_fn fn,
+			void *ctx);
 /* Allocates the history for a run of t_end s and registers its sampler. */
 int cvt_text_chart_attach(struct cvt_text_chart *tc, struct cvt_sim *sim,
 			  double t_end, struct cvt_error *err);
