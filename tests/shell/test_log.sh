@@ -89,6 +89,16 @@ check "--csv --log: the log's rpm at t = 5 s equals the model's" \
 	sh -c "awk -F, 'NR > 1 && \$1 == 5 { d = \$11 - \$(NF - 1); exit !(d < 0.01 && d > -0.01) }' '$TMP/out.csv'"
 check "--csv --log: empty cells past the log's end" sh -c "awk -F, 'NR > 1 && \$1 == 20 { exit !(\$NF == \"\" && \$(NF - 1) == \"\") }' '$TMP/out.csv'"
 
+# nan where the log lacks what a key needs: no speed, no shift curve
+awk -F, '{ print $1 "," $2 }' "$TMP/plain.csv" >"$TMP/rpm-only.csv"
+$CVTBENCH run "$sc" --log "$TMP/rpm-only.csv" --metric steps >"$TMP/rpm-only.out" 2>/dev/null
+check "a log without speed: log_shift_bias_rpm nan" test "$(val log_shift_bias_rpm "$TMP/rpm-only.out")" = nan
+check "a log without speed: log_rms_n_p_rpm still scored" within "$(val log_rms_n_p_rpm "$TMP/rpm-only.out")" 0 0.002
+check "a log without speed: no log_rms_v_kmh key" test -z "$(val log_rms_v_kmh "$TMP/rpm-only.out")"
+# a log entirely after the run: every key nan
+$CVTBENCH run "$sc" --log "$TMP/plain.csv" --log-offset -100 --metric steps >"$TMP/late.out" 2>/dev/null
+check "a log outside the run's time: log_rms_n_p_rpm nan" test "$(val log_rms_n_p_rpm "$TMP/late.out")" = nan
+
 # --chart log.CH: the log's line beside the model's, with a legend entry
 $CVTBENCH run "$sc" --log "$TMP/plain.csv" --chart n_p_rpm,log.n_p_rpm --size 60x12 >"$TMP/chart" 2>/dev/null
 check "--chart n_p_rpm,log.n_p_rpm: one chart, both in the legend" \
