@@ -376,21 +376,43 @@ static int overlay(struct compare *x)
 	struct cvt_plot pl = { 0 };
 	if (cvt_plot_format_for(x->output, &pl.format, &err))
 		return cvt_cli_fail(CVT_EXIT_USAGE, &err);
-	struct cvt_plot_curve curves[MAX_RUNS];
+	struct cvt_plot_curve curves[MAX_RUNS + 1];
 	for (size_t k = 0; k < x->nruns; k++) {
 		struct one_run *r = &x->runs[k];
 		curves[k] = (struct cvt_plot_curve){ .title = r->label, .x = r->xy, .y = r->xy + 1, .n = r->n, .stride = 2 };
 	}
 	const struct cvt_channel_info *t = cvt_channel_table(NULL);
+	/* with --log the measured points beside the runs' lines */
+	double *lxy = NULL;
+	size_t ncurves = x->nruns;
+	const struct cvt_log *log = &x->log.log;
+	const struct cvt_log_channel *ly = x->log.loaded ? cvt_log_find(log, t[x->runs[0].ych].name) : NULL;
+	const struct cvt_log_channel *lx = ly && strcmp(t[x->runs[0].xch].name, "t")
+					   ? cvt_log_find(log, t[x->runs[0].xch].name) : NULL;
+	if (ly && (lx || !strcmp(t[x->runs[0].xch].name, "t"))) {
+		lxy = malloc((2 * log->n + 1) * sizeof *lxy);
+		if (!lxy)
+			return cvt_cli_failf(CVT_EXIT_RUNTIME, "compare: out of memory");
+		double near = lx ? cvt_log_near(log, lx) : 0;
+		for (size_t r = 0; r < log->n; r++) {
+			double tm = log->t[r] - log->offset;
+			double xv = !lx ? tm : !isnan(lx->v[r]) ? lx->v[r] : cvt_log_value_at(log, lx, tm, near);
+			lxy[2 * r] = xv * (lx ? t[lx->channel].display_scale : 1);
+			lxy[2 * r + 1] = ly->v[r] * t[ly->channel].display_scale;
+		}
+		curves[ncurves++] = (struct cvt_plot_curve){ .title = "log", .x = lxy, .y = lxy + 1, .n = log->n,
+							     .stride = 2, .points = 1 };
+	}
 	char xl[128], yl[128];
 	snprintf(xl, sizeof xl, "%s [%s]", t[x->runs[0].xch].name, t[x->runs[0].xch].display_unit);
 	snprintf(yl, sizeof yl, "%s [%s]", t[x->runs[0].ych].name, t[x->runs[0].ych].display_unit);
 	pl.xlabel = xl;
 	pl.ylabel = yl;
 	pl.curves = curves;
-	pl.ncurves = x->nruns;
+	pl.ncurves = ncurves;
 	size_t len;
 	char *script = cvt_plot_script(&pl, &len, &err);
+	free(lxy);
 	if (!script)
 		return cvt_cli_fail(CVT_EXIT_RUNTIME, &err);
 	int status = CVT_EXIT_OK, not_created;

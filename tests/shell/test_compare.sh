@@ -62,6 +62,10 @@ check "compare --log: the --with column is run --log's, log keys included" cmp -
 check "compare --log: the setup that made the log scores at its noise" \
 	awk -F, '$1 == "log_rms_n_p_rpm" { exit !($4 > 36 && $4 < 44 && $3 > 400) }' "$TMP/log.csv"
 
+CVTBENCH_PLOT_SCRIPT=1 $CVTBENCH compare "$sc" --with m_roller=8 --log "$TMP/log8.csv" -o "$TMP/x.svg" \
+	>/dev/null 2>"$TMP/script-log"
+check "compare -o --log: the log's points beside the lines" grep -q "with points.*'log'" "$TMP/script-log"
+
 # bad input: exit 2, nothing written
 expect_status "compare with one run: exit 2" 2 $CVTBENCH compare "$sc" --csv "$TMP/never.csv"
 expect_text "compare with one run: says so" "$TMP/err" "compare: two runs at least"
