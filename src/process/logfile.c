@@ -840,6 +840,16 @@ int cvt_log_parse(struct cvt_log *log, const char *path, const char *text, size_
 		text += 3;
 		len -= 3;
 	}
+	/* lines ended by CR alone (old Mac files): read as LF, libcsv's view */
+	char *lf = NULL;
+	if (!memchr(text, '\n', len) && memchr(text, '\r', len)) {
+		lf = malloc(len ? len : 1);
+		if (!lf)
+			return cvt_error_set(err, "'%s': out of memory", path);
+		for (size_t k = 0; k < len; k++)
+			lf[k] = text[k] == '\r' ? '\n' : text[k];
+		text = lf;
+	}
 	/* the header line: its separator, and whether it is RaceCapture's */
 	const char *nl = memchr(text, '\n', len);
 	size_t hl = nl ? (size_t)(nl - text) : len;
@@ -848,8 +858,10 @@ int cvt_log_parse(struct cvt_log *log, const char *path, const char *text, size_
 	for (size_t k = 0; k + 2 < hl && !racecapture; k++)
 		racecapture = text[k] == '"' && text[k + 1] == '|' && text[k + 2] == '"';
 	struct csv_parser p;
-	if (csv_init(&p, CSV_APPEND_NULL))
+	if (csv_init(&p, CSV_APPEND_NULL)) {
+		free(lf);
 		return cvt_error_set(err, "out of memory");
+	}
 	csv_set_delim(&p, (unsigned char)r.delim);
 	csv_set_space_func(&p, r.delim == '\t' ? is_space_only : is_space_tab);
 	long first_line = 1;
@@ -859,6 +871,7 @@ int cvt_log_parse(struct cvt_log *log, const char *path, const char *text, size_
 		struct csv_parser hp;
 		if (csv_init(&hp, CSV_APPEND_NULL)) {
 			csv_free(&p);
+			free(lf);
 			return cvt_error_set(err, "out of memory");
 		}
 		csv_set_delim(&hp, (unsigned char)r.delim);
@@ -897,6 +910,7 @@ int cvt_log_parse(struct cvt_log *log, const char *path, const char *text, size_
 	free(r.buf);
 	free(r.cell);
 	free(r.cols);
+	free(lf);
 	if (rc)
 		return -1;
 	log->offset = log->t[0];

@@ -49,6 +49,8 @@ static void test_forms(void **state)
 		"t;n_p_rpm;v_kmh\n10;3000;20\n10,5;4000;30\n",  /* a decimal comma */
 		"# logger 1.2\ntime,rpm,speed\n\n10,3000,20\n10.5,4000,30",  /* no last newline */
 		"timestamp [us],engine_rpm,speed\n10000000,50 ,20\n10500000,66.66666666666667,30\n",
+		"time,rpm,speed\r10,3000,20\r10.5,4000,30\r",  /* CR alone */
+		"time,\"rpm\",speed\n10,\"3000\",20\n10.5,\"4000\",30\n",  /* quoted cells */
 	};
 	for (size_t k = 0; k < sizeof forms / sizeof forms[0]; k++) {
 		struct cvt_log log;
