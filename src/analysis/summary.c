@@ -260,7 +260,7 @@ GETTER(t_0_50)
 GETTER(t_100m)
 GETTER(belt_use_max)
 
-/* doc/MODEL.md's keys in its order, then the analysis keys. */
+/* doc/MODEL.md "Outputs"'s keys in its order, then the analysis keys. */
 static const struct cvt_summary_key keys[] = {
 	KEY(peak_torque, "N*m", "largest wheel-shaft torque T_s on the 1 ms grid", "torque", STUDY),
 	KEY(t_peak_torque, "s", "time of peak_torque (first, if repeated)", NULL, STUDY),
@@ -283,7 +283,8 @@ static const struct cvt_summary_key keys[] = {
 	KEY(energy_recovered, "J", "energy into the flywheel while the wheel drives it", NULL, ANALYSIS),
 	KEY(loss_cvt, "J", "energy lost in the CVT", NULL, ANALYSIS),
 	KEY(loss_damper, "J", "energy lost in the torsional damper", NULL, ANALYSIS),
-	/* the mechanical CVT (VARIATOR.md section 5; nan: never reached) */
+	/* the mechanical CVT (doc/MODEL.md "Mechanical CVT channels and summary
+	 * keys"; nan: never reached) */
 	KEY(engage_rpm, "rpm", "engine rpm when the clutch first carries torque", NULL, MECHANICAL),
 	KEY(t_lockup, "s", "first time the clutch locks", NULL, MECHANICAL),
 	KEY(shift_rpm_mean, "rpm", "time average of the engine rpm while the ratio is off both stops (forces law)", NULL, MECHANICAL),

@@ -49,7 +49,7 @@ static int with_variator(const struct cvt_params *p) { return p->ratio_law == CV
 static int with_belt_check(const struct cvt_params *p) { return p->ratio_law == CVT_LAW_SCHEDULE && p->belt_check; }
 static int with_clutch(const struct cvt_params *p) { return p->clutch; }
 
-/* Order is doc/MODEL.md section 8's: it is the CSV column order. */
+/* Order is doc/MODEL.md "Outputs"'s: it is the CSV column order. */
 static const struct cvt_channel_info table[] = {
 	{ "t", "s", "s", 1, 0, "simulation time", ch_t, NULL },
 	{ "ratio", "-", "-", 1, 0, "speed ratio i = ws/wp = rp/rs", ch_ratio, NULL },
@@ -73,7 +73,7 @@ static const struct cvt_channel_info table[] = {
 	{ "torque_load", "N*m", "N*m", 1, 0, "road load torque on the wheel T_ex", ch_torque_load, NULL },
 	{ "power_e", "W", "kW", 1e-3, 0, "engine power T_e wf", ch_power_e, NULL },
 	{ "power_wheel", "W", "kW", 1e-3, 0, "power into the wheel T_s wv", ch_power_wheel, NULL },
-	/* the mechanical CVT (VARIATOR.md section 5) */
+	/* the mechanical CVT (doc/MODEL.md "Mechanical CVT channels and summary keys") */
 	{ "throttle", "-", "-", 1, 0, "throttle command (engine = curve)", ch_throttle, with_curve },
 	{ "F_p", "N", "N", 1, 0, "roller thrust on the primary minus its spring", ch_F_p, with_variator },
 	{ "F_p_target", "N", "N", 1, 0, "primary thrust F_p* = Q F_s that holds the ratio", ch_F_p_target, with_variator },

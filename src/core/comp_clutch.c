@@ -1,6 +1,6 @@
 /*
- * The final drive and the centrifugal clutch (VARIATOR.md section 1,
- * clutch.h). The clutch's state is the bell's speed wb; its modes are
+ * The final drive and the centrifugal clutch (doc/MODEL.md "Final drive and
+ * clutch", clutch.h). The clutch's state is the bell's speed wb; its modes are
  * slipping forward, slipping back and locked (the slip direction is a
  * mode, frozen between events), and while locked the power's direction
  * through the CVT (the sign of J_f B + J_b i A, an event). Its events:

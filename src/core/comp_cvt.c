@@ -1,5 +1,6 @@
 /*
- * The CVT's torque and loss (doc/MODEL.md section 1, [8], note A): T_p from
+ * The CVT's torque and loss (doc/MODEL.md "The CVT's efficiency and its
+ * direction", [8]): T_p from
  * T_s through the efficiency in the direction the power flows. In
  * dissipative mode the direction is a mode; its switch, where T_s wf
  * crosses zero, is two events (T_s = 0, wf = 0).

@@ -1,5 +1,6 @@
 /*
- * Engine (doc/MODEL.md section 1): constant power above the idle speed,
+ * Engine (doc/MODEL.md "Engine, flywheel and road"; the curve's corners:
+ * "Engine curve and throttle"): constant power above the idle speed,
  * constant torque, or off. The power engine's idle governor is a mode; its
  * switch at wf = w_idle is an event.
  */

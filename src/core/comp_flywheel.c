@@ -1,5 +1,6 @@
 /*
- * Flywheel + primary (doc/MODEL.md section 1, [1], [9]) and its stall mode:
+ * Flywheel + primary (doc/MODEL.md "State and equations", [1], [9]) and its
+ * stall mode ("Engine, flywheel and road"):
  * when the power through the CVT reverses with the flywheel at rest and the
  * engine's torque lies between what the CVT asks in its two power
  * directions, both sides push wf back to zero and the flywheel is held

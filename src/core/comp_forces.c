@@ -1,5 +1,5 @@
 /*
- * Ratio law: the forces (VARIATOR.md section 3). The ratio is a state moved
+ * Ratio law: the forces (doc/MODEL.md "The variator's forces law"). The ratio is a state moved
  * by Ide's shift law from the rollers' thrust F_p and the thrust F_p* that
  * the contra spring and the torque cam ask (variator.h). Its modes: the
  * stop it sits on (reaching and leaving a stop are events; i is clamped

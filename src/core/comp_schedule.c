@@ -1,5 +1,5 @@
 /*
- * Ratio law: the schedule (doc/MODEL.md section 3). No state: i(t) is the
+ * Ratio law: the schedule (doc/MODEL.md "Ratio schedule and belt geometry"). No state: i(t) is the
  * schedule's line; its kinks are hard stops, where the line is re-anchored
  * to hold the target exactly. Within a segment the rate is the slope locked
  * at the segment's start, so the segment stays analytic up to its end.

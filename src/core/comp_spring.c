@@ -1,6 +1,6 @@
 /*
  * Torsion spring/damper between the secondary and the wheel (doc/MODEL.md
- * section 1, [5], [11]). Its solver coordinates are the twist eps and the
+ * "State and equations", [5], [11]; "Final drive and clutch"). Its solver coordinates are the twist eps and the
  * twist rate u = eps' = i wf - wv; the wheel speed is derived from them
  * (model.h), so the spring publishes wv.
  */
@@ -27,7 +27,7 @@ static void preload(struct cvt_model *m, const struct cvt_slots *s, const struct
 {
 	(void)s;
 	/* preloaded for the road load and drag at t = 0; a standstill start is
-	 * at rest with the spring relaxed (VARIATOR.md section 1) */
+	 * at rest with the spring relaxed (doc/MODEL.md "Final drive and clutch") */
 	if (m->p.start != CVT_START_STANDSTILL)
 		y[CVT_Z_TWIST] = (q->T_ex + q->T_drag) / m->p.kt;
 }

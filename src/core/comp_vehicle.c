@@ -1,5 +1,6 @@
 /*
- * Vehicle and road (doc/MODEL.md sections 1, 2): wheel inertia, drag and
+ * Vehicle and road (doc/MODEL.md "State and equations", "Engine, flywheel
+ * and road"): wheel inertia, drag and
  * road load. Modes of the road: the bump under x (irregular road; its edges
  * are events) and the rough road's floor at zero (rough_clip; its edges are
  * events).

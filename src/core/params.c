@@ -57,10 +57,10 @@ static const struct cvt_param_info table[] = {
 	WORD("load", load, load_words, CVT_LOAD_SMOOTH, 3,
 	     "road load case: smooth (1), rough (2), irregular (3)"),
 	REAL("rough_amp", rough_amp, "-", 1, 0.5, 0, 5, 0, "rough road: amplitude of the rolling-resistance modulation"),
-	/* doc/MODEL.md's 1 + rough_amp n(x) dips below zero (n reaches -3.9): the
+	/* 1 + rough_amp n(x) (doc/MODEL.md "Engine, flywheel and road") dips below zero (n reaches -3.9): the
 	 * road would push the scooter. on floors it at zero, off is literal. */
 	WORD("rough_clip", rough_clip, off_on_words, 1, 2,
-	     "rough road: on floors the multiplier at 0 (rolling resistance never pushes); off follows MODEL.md literally"),
+	     "rough road: on floors the multiplier at 0 (rolling resistance never pushes); off follows the study literally"),
 	REAL("bump_height", bump_height, "-", 1, 8, 0, 100, 0, "irregular road: bump peak as a multiple of rolling resistance"),
 	REAL("seed", seed, "-", 1, 0, 0, 1e9, CVT_PARAM_INTEGER, "road seed: same seed, same road"),
 	REAL("a", a, "m", 1, 0.275, 0.01, 10, CVT_PARAM_CROSS, "pulley centre distance"),
@@ -72,7 +72,8 @@ static const struct cvt_param_info table[] = {
 	REAL("ratio_max", ratio_max, "-", 1, 1.0, 0.05, 2, CVT_PARAM_CROSS, "target of accelerate"),
 	REAL("t_end", t_end, "s", 1, 21, 1e-6, 1e7, 0, "run length (headless runs)"),
 	REAL("rtol", rtol, "-", 1, 1e-8, 1e-12, 1e-3, 0, "integrator relative tolerance"),
-	/* the mechanical CVT (VARIATOR.md, doc/VARIATOR-calibration.md) */
+	/* the mechanical CVT (doc/MODEL.md "Mechanical CVT parameters",
+	 * doc/VARIATOR-calibration.md) */
 	WORD("ratio_law", ratio_law, ratio_law_words, CVT_LAW_SCHEDULE, 2,
 	     "schedule: the ratio follows commands at the rate; forces: rollers, contra spring and torque cam move it"),
 	REAL("final_drive", final_drive, "-", 1, 1, 0.1, 100, 0, "reduction from the secondary (clutch bell) to the wheel"),
@@ -437,7 +438,7 @@ int cvt_params_mechanical(const struct cvt_params *p)
 	return p->clutch || p->ratio_law == CVT_LAW_FORCES || p->engine == CVT_ENGINE_CURVE || p->belt_check;
 }
 
-/* The mechanical CVT's cross-constraints (VARIATOR.md). */
+/* The mechanical CVT's cross-constraints (doc/MODEL.md "Mechanical CVT parameters"). */
 static int validate_variator(const struct cvt_params *p, int at_start, struct cvt_error *err)
 {
 	if (p->start == CVT_START_STANDSTILL && !p->clutch)

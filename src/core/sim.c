@@ -845,7 +845,7 @@ double cvt_sim_energy_residual(struct cvt_sim *sim)
 	 * stored energy E by up to DBL_EPSILON E: a 1e9 kg*m^2 flywheel holds
 	 * 2e13 J, and its rounding alone reaches the energy that flows. What
 	 * that bound (and the final subtraction) covers is not the
-	 * integration's error (doc/MODEL.md section 6). */
+	 * integration's error (doc/MODEL.md "Energy ledger"). */
 	double held = stored > sim->stored0 + fabs(sim->param_work) ? stored : sim->stored0 + fabs(sim->param_work);
 	double rounding = DBL_EPSILON * (double)(cvt_integrator_steps(sim->it) + 2) * held;
 	double excess = fabs(balance - d_stored) - rounding;

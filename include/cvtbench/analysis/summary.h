@@ -1,5 +1,5 @@
 /*
- * Run summary (doc/MODEL.md, section 7): peaks on a fixed 1 ms grid of the
+ * Run summary (doc/MODEL.md "Outputs"): peaks on a fixed 1 ms grid of the
  * continuous solution (independent of the CSV interval), final values of
  * channels (in the channel's own unit: channels.h converts, not this file),
  * energy residual and solver work. One table of keys drives `--summary`
@@ -45,7 +45,8 @@ struct cvt_summary {
 			      * keys: the peaks always come from screened peak
 			      * trackers (cvt_sim_add_peak) */
 	/*
-	 * The mechanical CVT's keys (CVT_KEY_MECHANICAL, VARIATOR.md section 5),
+	 * The mechanical CVT's keys (CVT_KEY_MECHANICAL, doc/MODEL.md "Mechanical
+	 * CVT channels and summary keys"),
 	 * from the 1 ms samples of speeds and modes, read only in the steps where
 	 * a first-time key can be found (top_speed_kmh and belt_use_max from
 	 * screened trackers on that grid, shift_rpm_mean the time average the

@@ -1,5 +1,6 @@
 /*
- * The one channel table (doc/MODEL.md section 8). Each row: name, SI unit (CSV),
+ * The one channel table (doc/MODEL.md "Outputs", "Mechanical CVT channels
+ * and summary keys"). Each row: name, SI unit (CSV),
  * display unit and scale (charts, TUI), help, and how to compute it from a
  * struct cvt_point. It drives CSV columns, chart names, --channel and
  * completion: adding a channel is adding one row.

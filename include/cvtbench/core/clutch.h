@@ -1,6 +1,6 @@
 /*
- * Centrifugal clutch on the secondary shaft (VARIATOR.md section 1), with
- * its stick/slip logic as pure functions. SI inside (rad/s, N, m, N*m).
+ * Centrifugal clutch on the secondary shaft (doc/MODEL.md "Final drive and
+ * clutch"), with its stick/slip logic as pure functions. SI inside (rad/s, N, m, N*m).
  *
  * Shoes (n_sh of mass m_sh, centre of gravity at r_cg, held in by springs of
  * force F_sh at the engagement position) on the secondary (speed w_2 = i w_f)
@@ -8,8 +8,8 @@
  *   F_n   = max(0, m_sh r_cg w_2^2 - F_sh)         per shoe
  *   T_cc  = n_sh mu_c R_d F_n s                    capacity
  *   w_2,e = sqrt(F_sh/(m_sh r_cg))                 first torque
- * s is the self-energising factor of leading shoes (VARIATOR.md leaves it
- * out; its calibration note asks for 1 .. 1.5): the friction moment about a
+ * s is the self-energising factor of leading shoes (the first specification
+ * left it out; its calibration note asked for 1 .. 1.5): the friction moment about a
  * leading shoe's pivot presses it on, s = 1/(1 - q) in the drive direction
  * (w_2 > w_b). The same shoe trails when the bell overruns (w_b > w_2, engine
  * braking): s' = 1/(1 + q) with q = 1 - 1/s. s = 1 is a floating shoe.
@@ -23,7 +23,8 @@
  *   bell       J_b w_b' = T_2 - T_s/N_fd
  *   constraint w_b' = i w_f' + i' w_f
  * where e = 1/eta when power flows to the wheel (T_2 >= 0), e = eta when it
- * flows back (MODEL.md note A; eta_mode = paper: e = 1/eta always). With
+ * flows back (doc/MODEL.md "The CVT's efficiency and its direction";
+ * eta_mode = paper: e = 1/eta always). With
  * B = T_s/N_fd + J_b i' w_f (the load on the bell plus the torque that keeps
  * it on the constraint while the ratio moves):
  *   (J_f + e i^2 J_b) w_f' = A - e i B

@@ -1,5 +1,5 @@
 /*
- * A model component: the unit of physics (doc/MODEL.md; ARCHITECTURE.md).
+ * A model component: the unit of physics (doc/ARCHITECTURE.md "Components").
  *
  * A component declares, in static tables checked at compile time,
  *   - its states: name, unit, absolute-tolerance floor (solver coordinates);

@@ -15,7 +15,8 @@ extern const struct cvt_component cvt_comp_cvt;      /* T_p, efficiency directio
 extern const struct cvt_component cvt_comp_engine;
 extern const struct cvt_component cvt_comp_flywheel; /* and its stall mode */
 extern const struct cvt_component cvt_comp_vehicle;  /* and the road */
-/* the mechanical CVT (VARIATOR.md), present only where a configuration uses them */
+/* the mechanical CVT (doc/MODEL.md "The mechanical CVT"), present only
+ * where a configuration uses them */
 extern const struct cvt_component cvt_comp_forces;   /* ratio law: forces */
 extern const struct cvt_component cvt_comp_engine_corners; /* engine = curve */
 extern const struct cvt_component cvt_comp_clutch;   /* centrifugal clutch */

@@ -1,7 +1,7 @@
 /*
  * Engine with a full-load torque curve, a throttle, an idle governor and a
- * rev limiter (VARIATOR.md section 2). Pure functions, SI inside (rad/s,
- * N*m); rpm only in the parser, which reads the scenario's
+ * rev limiter (doc/MODEL.md "Engine curve and throttle"). Pure functions,
+ * SI inside (rad/s, N*m); rpm only in the parser, which reads the scenario's
  * `engine_curve RPM:NM ...` points.
  *
  *   T_wot(w)  monotone piecewise cubic through the points (Fritsch-Carlson

@@ -1,6 +1,7 @@
 /*
- * Belt and pulley geometry (doc/MODEL.md section 4). Pure functions, outputs only:
- * the dynamics never needs the radii.
+ * Belt and pulley geometry (doc/MODEL.md "Ratio schedule and belt
+ * geometry"). Pure functions, outputs only: the dynamics never needs the
+ * radii.
  *
  *   (pi - 2 delta) rp + (pi + 2 delta) rs + 2 a cos delta = L      [18]
  *   rs - rp = a sin delta,  rp = i rs                               [19] [20]

@@ -1,13 +1,14 @@
 /*
- * The drive-line model (doc/MODEL.md sections 1, 2, 5, 7) as a list of
- * components (component.h): right-hand side, initial state, events, stops,
- * derived quantities and the energy ledger. No I/O, no solver.
+ * The drive-line model (doc/MODEL.md "State and equations" and the sections
+ * after it) as a list of components (component.h): right-hand side,
+ * initial state, events, stops, derived quantities and the energy ledger. No I/O, no solver.
  *
  *   eps'  = i wf - wv                                   [11]
  *   T_s   = kt eps + ct eps'                            [5]
  *   T_p   = i T_s / eta   (T_s wf >= 0: power to the wheel)     [8]
- *         = i T_s * eta   (T_s wf <  0, eta_mode dissipative; note A;
- *                          doc/MODEL.md tests T_s alone, the same while wf > 0)
+ *         = i T_s * eta   (T_s wf <  0, eta_mode dissipative: doc/MODEL.md
+ *                          "The CVT's efficiency and its direction"; the
+ *                          study tests T_s alone, the same while wf > 0)
  *   Jf wf' = T_e(wf) - T_bf(wf) - T_p                   [1] [9]
  *   Jv wv' = T_s - b_v wv |wv| - T_ex                   [10]
  *   x'    = rw wv
@@ -94,8 +95,8 @@ struct cvt_quantities {
 	double x, v;                /* vehicle: distance, speed rw wv */
 	double T_s, T_p, T_e, T_bf, T_drag, T_ex, m_road;
 	double dwf, dwv;            /* accelerations */
-	/* the mechanical CVT (VARIATOR.md): the bell's state, the torque the
-	 * secondary delivers T_2 (T_s / final_drive without a clutch), the
+	/* the mechanical CVT (doc/MODEL.md "Final drive and clutch"): the
+	 * bell's state, the torque the secondary delivers T_2 (T_s / final_drive without a clutch), the
 	 * clutch's capacity in its slip direction and, locked, the smooth
 	 * value whose sign is the power's direction; the bell's acceleration */
 	double wb, T_2, T_cc, lock_direction, dwb;
@@ -249,7 +250,8 @@ static inline double cvt_shaft_torque(const struct cvt_params *p, double eps, do
 }
 
 /* Torque on the primary T_p for shaft torque T_s at ratio i; power_back:
- * power flows from the wheel (efficiency direction, note A). */
+ * power flows from the wheel (doc/MODEL.md "The CVT's efficiency and its
+ * direction"). */
 static inline double cvt_primary_torque(const struct cvt_model *m, double i, double T_s, int power_back)
 {
 	if (m->p.eta_mode == CVT_ETA_DISSIPATIVE && power_back)
@@ -324,7 +326,8 @@ int cvt_model_init_with(struct cvt_model *m, const struct cvt_params *p,
 /* Recomputes the derived constants after m->p changed. */
 void cvt_model_refresh(struct cvt_model *m);
 
-/* Initial state of section 5 (ledger zero), m->ny entries; locks the modes. */
+/* Initial state of doc/MODEL.md "Initial state, events and restarts" (ledger
+ * zero), m->ny entries; locks the modes. */
 void cvt_model_initial_state(struct cvt_model *m, double *y);
 
 /*

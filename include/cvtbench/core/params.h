@@ -1,5 +1,6 @@
 /*
- * The one parameter table (doc/MODEL.md section 6).
+ * The one parameter table (doc/MODEL.md "Parameters", "Mechanical CVT
+ * parameters").
  *
  * Each row names a field of struct cvt_params, its unit at the edges, the
  * factor from that unit to SI, default, allowed range and help text. The
@@ -42,7 +43,8 @@ struct cvt_params {
 	double a, L, alpha;        /* alpha in rad */
 	double rate, ratio0, ratio_min, ratio_max;
 	double t_end, rtol;
-	/* the mechanical CVT (VARIATOR.md); the defaults leave the study as it is */
+	/* the mechanical CVT (doc/MODEL.md "The mechanical CVT"); the defaults
+	 * leave the study as it is */
 	int ratio_law;             /* enum cvt_ratio_law_kind */
 	double final_drive;
 	int start;                 /* enum cvt_start */
@@ -80,7 +82,7 @@ struct cvt_param_info {
 	const char *help;
 };
 
-/* The table, in the order of doc/MODEL.md section 6; *n receives its length. */
+/* The table, in the order of doc/MODEL.md "Parameters"; *n receives its length. */
 const struct cvt_param_info *cvt_param_table(size_t *n);
 
 /* Exact, case-sensitive lookup; NULL when there is no such parameter. */

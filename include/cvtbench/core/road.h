@@ -1,6 +1,6 @@
 /*
- * Road load (doc/MODEL.md section 2): the multiplier m_road(x) on rolling
- * resistance for the rough and irregular cases, and the bump edges the
+ * Road load (doc/MODEL.md "Engine, flywheel and road"): the multiplier
+ * m_road(x) on rolling resistance for the rough and irregular cases, and the bump edges the
  * integrator must stop at. Deterministic: same seed, same road everywhere.
  */
 #ifndef CVTBENCH_ROAD_H

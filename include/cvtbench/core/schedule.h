@@ -1,6 +1,6 @@
 /*
- * Ratio schedule (doc/MODEL.md section 3): i moves linearly at rate s toward a
- * target and stays there. Every change re-anchors the line at the current
+ * Ratio schedule (doc/MODEL.md "Ratio schedule and belt geometry"): i
+ * moves linearly at rate s toward a target and stays there. Every change re-anchors the line at the current
  * time, so i(t) is continuous; the kinks are where the integrator must stop.
  */
 #ifndef CVTBENCH_SCHEDULE_H

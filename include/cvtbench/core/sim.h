@@ -1,5 +1,7 @@
 /*
- * The simulator: CVODE over the model, with samplers, events and restarts.
+ * The simulator: the integrator (integrator.h: ARKODE's explicit 8th-order
+ * pair, CVODE's BDF where a segment is stiff) over the model, with samplers,
+ * events and restarts.
  *
  * Time model. cvt_sim_time() is the time up to which the run is complete:
  * every sample strictly before it has been delivered, and commands (set,
@@ -14,8 +16,9 @@
  * governor, bump edges, ...), and restarts there. The simulator knows no
  * component; the model (model.h) answers its questions.
  *
- * Ownership: the sim owns its CVODE memory and a copy of the parameters;
- * sampler contexts belong to the caller and must outlive the sim.
+ * Ownership: the sim owns its integrator (and with it the SUNDIALS memory)
+ * and a copy of the parameters; sampler contexts belong to the caller and
+ * must outlive the sim.
  * Failure: every function returning int returns 0 or -1 with err filled.
  * After a solver failure the sim stays at the time of failure.
  */
@@ -152,9 +155,11 @@ long cvt_sim_steps(const struct cvt_sim *sim);
 long cvt_sim_rhs_evals(const struct cvt_sim *sim);
 
 /*
- * Relative error of the energy balance of doc/MODEL.md section 7 at the current
- * time: |imbalance| / max(E_e, |dKE|, 1 J). Stored-energy jumps caused by
- * parameter changes mid-run (kt, Jf, Jv) count as work done on the system.
+ * Relative error of the energy balance of doc/MODEL.md "Energy ledger" at
+ * the current time: max(0, |imbalance| - R) / max(E_e, |d stored|, 1 J), R
+ * the bound of what rounding alone moves the stored energies. Stored-energy
+ * jumps caused by parameter changes mid-run (kt, Jf, Jv) count as work done
+ * on the system.
  */
 double cvt_sim_energy_residual(struct cvt_sim *sim);
 

@@ -1,8 +1,9 @@
 /*
- * The mechanical variator (VARIATOR.md section 3): rollers on a ramp in the
+ * The mechanical variator (doc/MODEL.md "The variator's forces law"): rollers on a ramp in the
  * primary, contra spring and torque cam in the secondary, belt statics and
  * Ide's shift law. Pure functions of an explicit spec, SI inside (m, rad,
- * kg, N, N/m, N*m); the geometry is MODEL.md section 4 (cvt_geometry_solve).
+ * kg, N, N/m, N*m); the geometry is doc/MODEL.md "Ratio schedule and belt
+ * geometry" (cvt_geometry_solve).
  *
  * Sheave travel from the position at ratio_min:
  *   x_p = 2 tan(alpha) (r_p - r_p,min),   x_s = 2 tan(alpha) (r_s,max - r_s)
@@ -12,9 +13,9 @@
  *   r_r(x) = r_r0 + ln(sin phi(x)/sin phi_0)/k          0 <= x <= x_max
  *          = r_r0 + x cot phi_0                          k = 0
  *   and beyond the ramp's ends the path is straight at the end angle:
- *   r_r(x) = r_r(x_max) + (x - x_max) cot phi_1 for x > x_max (VARIATOR.md's
- *   formula with min(x, x_max) inside phi would freeze r_r there, which
- *   contradicts dr_r/dx = cot phi_1), r_r0 + x cot phi_0 for x < 0.
+ *   r_r(x) = r_r(x_max) + (x - x_max) cot phi_1 for x > x_max (the first
+ *   specification's formula, with min(x, x_max) inside phi, froze r_r
+ *   there, which contradicts dr_r/dx = cot phi_1), r_r0 + x cot phi_0 for x < 0.
  * Forces:
  *   F_p  = N_r m_r w_f^2 r_r(x_p) cot phi(x_p) - (F_p0 + k_p x_p)
  *   F_s  = F_s0 + k_s x_s + kappa max(T_2, 0)/(r_cam tan theta_cam)
