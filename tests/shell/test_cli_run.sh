@@ -7,7 +7,7 @@
 $CVTBENCH params --channels | tail -n +2 | sed '/^throttle /,$d' | cut -d' ' -f1 >"$TMP/study-channels"
 want_header=$(paste -sd, "$TMP/study-channels")
 nfields=$(wc -l <"$TMP/study-channels")
-check "the study's channels are doc/MODEL.md section 8's" test "$want_header" = \
+check "the study's channels are the ones doc/MODEL.md lists" test "$want_header" = \
 	"t,ratio,ratio_rate,delta_deg,rp,rs,rp_dot,rs_dot,vax_p,vax_s,n_p_rpm,n_s_rpm,v_kmh,dist,twist,twist_rate,torque,torque_p,torque_e,torque_load,power_e,power_wheel"
 $CVTBENCH run --csv "$TMP/run.csv" >/dev/null
 check "csv header is exactly the channel table" test "$(head -1 "$TMP/run.csv")" = "$want_header"

@@ -1,5 +1,5 @@
 # The analysis summary keys on runs whose answers are known: after the
-# section 8 keys, in order; engine work of a constant-power engine; ramp
+# doc/MODEL.md "Outputs" keys, in order; engine work of a constant-power engine; ramp
 # ends; energy recovered only when the wheel drives the flywheel; no CVT
 # loss at eta = 1; the analytic spring's loss budget.
 . tests/shell/lib.sh

@@ -262,7 +262,7 @@ static void bumps_are_never_stepped_over(void **state)
 
 /* The rough road's rolling resistance never pushes the scooter (rough_clip
  * on): the multiplier is floored at zero, and the floor's edges are located.
- * The study's literal formula (rough_clip off, doc/MODEL.md section 9) does
+ * The study's literal formula (rough_clip off, doc/MODEL.md "Departures from the study, and why") does
  * go negative. */
 static void rough_road_floor(void **state)
 {

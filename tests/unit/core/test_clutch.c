@@ -1,4 +1,4 @@
-/* Centrifugal clutch (VARIATOR.md section 1): shoe force, capacity,
+/* Centrifugal clutch (doc/MODEL.md "Final drive and clutch"): shoe force, capacity,
  * engagement, self-energising, and the locked equations. */
 #include "cmocka_all.h"
 #include <string.h>
@@ -7,8 +7,9 @@
 #define PI 3.14159265358979323846
 #define RPM (PI / 30)
 
-/* VARIATOR.md's typical clutch, spring for first torque at 3500 engine rpm
- * at ratio_min = 0.385 (VARIATOR.md's reference geometry). */
+/* The first specification's typical clutch, spring for first torque at 3500 engine rpm
+ * at ratio_min = 0.385 (doc/MODEL.md "The variator's forces law"'s
+ * reference point). */
 static struct cvt_clutch_spec typical(void)
 {
 	struct cvt_clutch_spec c = { .n_shoes = 3, .m_shoe = 0.060, .r_shoe = 0.045, .mu = 0.35,
@@ -31,7 +32,8 @@ static void engagement_and_capacity(void **state)
 	double w = 3000 * RPM;
 	double want = 3 * 0.35 * 0.055 * (0.060 * 0.045 * w * w - c.F_shoe);
 	assert_close(cvt_clutch_capacity(&c, w, 1), want, 1e-12);
-	/* VARIATOR.md's calibration note: about 12 N*m at 3000 clutch rpm */
+	/* doc/VARIATOR-calibration.md "The typical clutch and the calibrated
+	 * one": about 12 N*m at 3000 clutch rpm */
 	assert_close(want, 12, 0.5);
 	/* and it is far from the ~23 N*m the secondary carries at ratio_min
 	 * (eta 0.88 * 10 N*m / 0.385): a fixed ratio would need ~10000 engine rpm */

@@ -1,4 +1,4 @@
-/* Engine curve (VARIATOR.md section 2): Fritsch-Carlson interpolation,
+/* Engine curve (doc/MODEL.md "Engine curve and throttle"): Fritsch-Carlson interpolation,
  * limiter, governor, corners as events, and the RPM:NM parser. */
 #include "cmocka_all.h"
 #include <string.h>

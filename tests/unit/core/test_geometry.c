@@ -1,4 +1,4 @@
-/* Belt geometry: MODEL.md section 4 reference values and identities. */
+/* Belt geometry: doc/MODEL.md "Ratio schedule and belt geometry" reference values and identities. */
 #include "cmocka_all.h"
 #include <string.h>
 #include "cvtbench/core/geometry.h"

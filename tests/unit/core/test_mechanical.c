@@ -1,5 +1,5 @@
 /*
- * The mechanical CVT in the model (VARIATOR.md, issue 11): the channels
+ * The mechanical CVT in the model (doc/MODEL.md "The mechanical CVT"): the channels
  * against the formulas evaluated here from the sampled state and the
  * parameters, the quasi-static shift law, its scalings, the clutch's
  * engagement and stick/slip events, the idle at standstill and the energy
@@ -53,9 +53,9 @@ static double rel(double a, double b)
 	return fabs(a - b) / fmax(fabs(b), 1e-300);
 }
 
-/* ---- the channels against VARIATOR.md's formulas, evaluated here ---- */
+/* ---- the channels against doc/MODEL.md's formulas, evaluated here ---- */
 
-/* r_r(x) of VARIATOR.md section 3 on the ramp (0 <= x <= x_max). */
+/* r_r(x) of doc/MODEL.md "The variator's forces law" on the ramp (0 <= x <= x_max). */
 static double ramp_radius(const struct cvt_params *p, double x)
 {
 	double k = (p->phi_1 - p->phi_0) / p->ramp_travel;

@@ -1,4 +1,4 @@
-/* Road load: section 2 formulas written out independently here. */
+/* Road load: doc/MODEL.md "Engine, flywheel and road" formulas written out independently here. */
 #include "cmocka_all.h"
 #include "cvtbench/core/params.h"
 #include "cvtbench/core/road.h"

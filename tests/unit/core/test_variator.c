@@ -1,4 +1,4 @@
-/* Variator (VARIATOR.md section 3): ramp, forces, the reference point, its
+/* Variator (doc/MODEL.md "The variator's forces law"): ramp, forces, the reference point, its
  * stability, the roller-mass scaling, belt capacity and the shift law. */
 #include "cmocka_all.h"
 #include <string.h>
@@ -8,7 +8,7 @@
 #define DEG (PI / 180)
 #define RPM (PI / 30)
 
-/* VARIATOR.md's reference point: L from r_p = 20 mm, r_s = 52 mm at
+/* The reference point of doc/MODEL.md "The variator's forces law": L from r_p = 20 mm, r_s = 52 mm at
  * ratio_min, ramp_travel = x_p(1.3), springs only. */
 static struct cvt_variator reference(double m_roller, double kappa)
 {
@@ -47,7 +47,7 @@ static void reference_point_of_variator_md(void **state)
 	assert_close(v.s.ramp_travel * 1e3, 10.7, 0.05);
 	assert_close(v.rp_min, 0.020, 1e-12);
 	assert_close(v.rs_max, 0.052, 1e-12);
-	/* VARIATOR.md: about 3650 rpm at ratio_min, 5700 rpm at 1.3; the
+	/* the first specification: about 3650 rpm at ratio_min, 5700 rpm at 1.3; the
 	 * independent evaluation gives 3651.5 and 5700.2 */
 	assert_close(equilibrium_speed(&v, v.s.ratio_min, 0) / RPM, 3650, 5);
 	assert_close(equilibrium_speed(&v, 1.3, 0) / RPM, 5700, 5);
@@ -119,7 +119,7 @@ static void roller_radius_is_the_integral_of_cot_phi(void **state)
 				       integrate_cot(&v, xmax) + (x - xmax) / tan(55 * DEG));
 		assert_close(cvt_ramp_radius(&v, x), want, 1e-12);
 	}
-	/* VARIATOR.md's closed form on the ramp */
+	/* doc/MODEL.md's closed form on the ramp */
 	double k = v.k_ramp;
 	assert_close(cvt_ramp_radius(&v, 0.006),
 		     0.030 + log(sin(35 * DEG + k * 0.006) / sin(35 * DEG)) / k, 1e-15);
