@@ -42,3 +42,62 @@ done
 sweep_row=$($CVTBENCH sweep --vary ct=5 --vary rate=0.06 --metric peak_twist --set t_end=6 --jobs 1 | tail -1)
 expect_text "README sweep example row is current" README.md "$sweep_row"
 expect_text "man page sweep example row is current" man/cvtbench.1 "$sweep_row"
+
+# ---- references to documents ----
+# Every reference to a document in the project's files is doc/X.md, the
+# file exists, and a quoted heading after it (doc/MODEL.md "Energy ledger")
+# is one of that file's headings without its leading number. Bare names of
+# the docs (VARIATOR.md, MODEL.md), ../shared and "section N" citations are
+# refused: numbers move when a section is added, names do not.
+doc_files() { # ROOT: the files whose references must resolve
+	(cd "$1" && find src include scenarios man completion debian tests doc README.md \
+		-type f ! -path 'tests/golden/*' ! -name test_docs.sh 2>/dev/null | sort) |
+	while read -r f; do grep -Iq . "$1/$f" 2>/dev/null && echo "$f"; done
+}
+doc_refs() { # ROOT: prints one line per bad reference; fails if any
+	(cd "$1" && for d in doc/*.md; do
+		sed -n 's/^#\{1,6\}[ 	]\{1,\}//p' "$d" | sed 's/^[0-9]\{1,\}\.[ 	]\{1,\}//; s/[ 	]*$//' |
+			sed "s|^|H	$d	|"
+	done
+	doc_files . | while read -r f; do echo "F	$f"; done) >"$TMP/doc-index"
+	(cd "$1" && awk -F'	' '
+		FNR == NR { if ($1 == "H") head[$2 "\t" $3] = 1; else if ($1 == "F") files[++nf] = $2
+			    if ($1 == "H") doc[$2] = 1; next }
+		END {
+			for (k = 1; k <= nf; k++) scan(files[k])
+			exit bad > 0
+		}
+		function report(f, pos, msg) { print f ":" line_of(pos) ": " msg; bad++ }
+		function line_of(pos,   l) { for (l = nl; l > 1 && start[l] > pos; l--) ; return l }
+		function scan(f,   s, line, rest, pos, ref, after, q, h, tok) {
+			s = ""; nl = 0
+			while ((getline line < f) > 0) {
+				start[++nl] = length(s) + 1
+				sub(/^[ \t]*(\/\*+|\*+\/?|\/\/+|#+|\.\\"|;+)?[ \t]*/, "", line)
+				s = s line " "
+			}
+			close(f)
+			# every NAME.md: doc/NAME.md of an existing doc, or README.md
+			rest = s; pos = 0
+			while (match(rest, /[A-Za-z0-9_.\/-]*\.md/)) {
+				tok = substr(rest, RSTART, RLENGTH); pos += RSTART; after = substr(rest, RSTART + RLENGTH)
+				rest = after; pos += RLENGTH - 1
+				if (tok == "README.md" || tok ~ /\/README\.md$/) continue
+				if (tok !~ /^doc\/[^\/]+$/) { report(f, pos, "bare or outside reference " tok " (cite doc/NAME.md \"Heading\")"); continue }
+				if (!(tok in doc)) { report(f, pos, tok " does not exist"); continue }
+				if (after !~ /^ *\(?"/) continue
+				q = index(after, "\""); h = substr(after, q + 1); q = index(h, "\"")
+				if (q == 0) { report(f, pos, tok ": unterminated heading"); continue }
+				h = substr(h, 1, q - 1); gsub(/[ \t]+/, " ", h); sub(/^ /, "", h); sub(/ $/, "", h)
+				if (!((tok "\t" h) in head)) report(f, pos, tok " has no heading \"" h "\"")
+			}
+			rest = s; pos = 0
+			while (match(rest, /\.\.\/shared|[Ss]ections? [0-9]+|[Nn]ote A([^A-Za-z]|$)/)) {
+				report(f, pos + RSTART, "\"" substr(rest, RSTART, RLENGTH) "\": cite a doc by path and heading name")
+				pos += RSTART + RLENGTH - 1; rest = substr(rest, RSTART + RLENGTH)
+			}
+		}' "$TMP/doc-index")
+}
+doc_refs . >"$TMP/refs"
+check "every doc reference resolves to a file and a heading" test ! -s "$TMP/refs"
+sed 's/^/#   /' "$TMP/refs" | head -20
