@@ -101,3 +101,70 @@ doc_refs() { # ROOT: prints one line per bad reference; fails if any
 doc_refs . >"$TMP/refs"
 check "every doc reference resolves to a file and a heading" test ! -s "$TMP/refs"
 sed 's/^/#   /' "$TMP/refs" | head -20
+
+# no doc has two sections of one name: a citation names exactly one
+for d in doc/*.md; do
+	sed -n 's/^#\{1,6\}[ 	]\{1,\}//p' "$d" | sed 's/^[0-9]\{1,\}\.[ 	]\{1,\}//' | sort | uniq -d >"$TMP/dup"
+	check "$d: every heading is unique" test ! -s "$TMP/dup"
+	sed 's/^/#   /' "$TMP/dup"
+done
+
+# The checker itself, on a copy of the tree: clean as the tree is, and
+# each planted bad reference is caught on its line. A heading split over
+# comment lines still resolves; one cited with its number does not.
+mkdir "$TMP/tree"
+cp -R src include scenarios man completion debian tests doc README.md "$TMP/tree/"
+check "doc reference check: a copy of the tree is clean" doc_refs "$TMP/tree"
+printf '/* doc/MODEL.md "Energy\n * ledger" and doc/ARCHITECTURE.md "Components" */\n' >>"$TMP/tree/src/core/road.c"
+check "doc reference check: a heading split over comment lines resolves" doc_refs "$TMP/tree"
+plant() { # NAME FILE TEXT EXPECT: TEXT appended to FILE is reported as EXPECT
+	cp "$TMP/tree/$2" "$TMP/plant-saved"
+	n=$(($(wc -l <"$TMP/tree/$2") + 1))
+	printf '%s\n' "$3" >>"$TMP/tree/$2"
+	if doc_refs "$TMP/tree" >"$TMP/plant-out"; then
+		not_ok "doc reference check catches $1 (it passed)"
+	else
+		expect_text "doc reference check catches $1 on its line" "$TMP/plant-out" "$2:$n: $4"
+	fi
+	cp "$TMP/plant-saved" "$TMP/tree/$2"
+}
+plant "a missing heading" src/core/road.c '/* doc/MODEL.md "Energy budget" */' 'doc/MODEL.md has no heading "Energy budget"'
+plant "a heading cited with its number" include/cvtbench/core/road.h '/* doc/MODEL.md "6. Energy ledger" */' 'doc/MODEL.md has no heading "6. Energy ledger"'
+plant "a missing doc" scenarios/default.scn '# doc/VARIATOR.md' 'doc/VARIATOR.md does not exist'
+plant "a bare doc name" include/cvtbench/core/sim.h '/* VARIATOR.md section 3 */' 'bare or outside reference VARIATOR.md'
+plant "a reference outside the repository" README.md 'see ../shared/ARCHITECTURE.md' '"../shared"'
+plant "a section number" man/cvtbench.1 'the ledger (doc/MODEL.md section 6)' '"section 6"'
+plant "a missing heading in a test" tests/shell/test_cli_run.sh '# doc/VARIATOR-calibration.md "The 50 cc scooter"' 'doc/VARIATOR-calibration.md has no heading "The 50 cc scooter"'
+
+# doc/MODEL.md's tables are the program's: every parameter row's default
+# and unit, every channel's and summary key's unit; every parameter has a
+# row, every channel and key is named
+$CVTBENCH params | tail -n +2 | awk '{ print "P", $1, $2, $3 }' >"$TMP/prog"
+$CVTBENCH params --channels | tail -n +2 | awk '{ print "C", $1, $2 }' >>"$TMP/prog"
+$CVTBENCH params --metrics | tail -n +2 | awk '{ print "K", $1, $2 }' >>"$TMP/prog"
+awk -F'|' '
+	function trim(s) { gsub(/^[ \t`]+|[ \t`]+$/, "", s); return s }
+	/^\|/ {
+		a = trim($2); b = trim($3); c = trim($4)
+		if (!hdr) { hdr = 1; kind = a == "name" && b == "default" ? "P" : a == "channel" ? "C" : a == "key" ? "K" : ""; next }
+		if (a ~ /^-+$/ || kind == "") next
+		if (kind == "P") print "P", a, b, c
+		else print kind, a, b
+		next
+	}
+	{ hdr = 0 }' doc/MODEL.md >"$TMP/doc-rows"
+awk 'FNR == NR { prog[$1 " " $2] = $0; next }
+	!(($1 " " $2) in prog) { print "doc/MODEL.md: no such " ($1 == "P" ? "parameter" : $1 == "C" ? "channel" : "summary key") " " $2; next }
+	prog[$1 " " $2] != $0 { print "doc/MODEL.md: \"" $0 "\", the program: \"" prog[$1 " " $2] "\"" }' \
+	"$TMP/prog" "$TMP/doc-rows" >"$TMP/table-diff"
+check "doc/MODEL.md's parameter, channel and key rows are the program's" test ! -s "$TMP/table-diff"
+sed 's/^/#   /' "$TMP/table-diff" | head -10
+for p in $(awk '$1 == "P" { print $2 }' "$TMP/prog"); do
+	awk -v p="$p" '$1 == "P" && $2 == p { f = 1 } END { exit !f }' "$TMP/doc-rows" ||
+		echo "no row for parameter $p"
+done >"$TMP/missing"
+for w in $(awk '$1 != "P" { print $2 }' "$TMP/prog"); do
+	grep -qw -- "$w" doc/MODEL.md || echo "$w is not named"
+done >>"$TMP/missing"
+check "doc/MODEL.md has a row for every parameter and names every channel and key" test ! -s "$TMP/missing"
+sed 's/^/#   /' "$TMP/missing" | head -10
