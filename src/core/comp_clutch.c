@@ -77,7 +77,7 @@ void cvt_model_secondary_torque(const struct cvt_model *m, struct cvt_quantities
 	struct cvt_clutch_locked r;
 	if (m->law->shift) {
 		struct shift_ctx ctx = { m, q };
-		/* converges in ~4 evaluations (doc/VARIATOR-calibration.md); a
+		/* converges in ~4 evaluations (doc/MODEL.md "Final drive and clutch"); a
 		 * failure leaves the last iterate, whose error the ledger shows */
 		(void)cvt_clutch_locked_solve(&m->clutch, &l, shift_at, &ctx,
 					      LOCK_TOL * (1 + fabs(l.T_load)), &r);

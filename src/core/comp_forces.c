@@ -196,7 +196,7 @@ static void act(struct cvt_model *m, const struct cvt_slots *s, int k, int found
 }
 
 /* Ide's law relaxes with the rate k_shift |wf| S, S = -d[(F_p - F_p*)/F_p*]/di
- * about 1 (doc/VARIATOR-calibration.md): twice that is a safe bound. */
+ * about 1 (doc/MODEL.md "The variator's forces law"): twice that is a safe bound. */
 static double stiffness(const struct cvt_model *m, double t, const double *y)
 {
 	(void)t;
