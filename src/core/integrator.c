@@ -1,33 +1,6 @@
 /*
  * The integrator behind include/cvtbench/core/integrator.h.
  *
- * ERK8: ARKODE ERKStep takes the steps with DOP853 (erk_dop853.h) given as
- * a user Butcher table of 13 stages: the 12 of the 8th-order step and a
- * 13th at c = 1 whose row is b, i.e. the new solution. SUNDIALS 6.4.1's
- * ERKStep takes the last stage's derivative as f at the end of the step
- * whenever that stage sits at c = 1, without checking that its row is b;
- * with a table where it is not (DOP853's 12 stages alone, Fehlberg 13_7_8)
- * the next step starts from a wrong derivative. The 13th stage makes the
- * assumption true and costs nothing: its derivative is the next step's
- * first stage.
- *
- * Measured on the study's default case (21 s, 10 states, rtol 1e-8, a
- * throwaway driver of model.c through this interface; error = worst
- * component at t_end relative to max(|y|, floor) against ERK8 at rtol
- * 1e-14; instructions by callgrind for the whole process, of which ~0.7M
- * are start-up):
- *   DOP853 + the 13th stage  228 steps  2902 rhs  4.5e-9   6.1M instructions
- *   DOP853, 12 stages        848 steps 10119 rhs  3.1e-6   (the bug above)
- *   Fehlberg 13_7_8 + stage  203 steps  2701 rhs  1.0e-6   (tol as mapped here;
- *                            290 steps  3806 rhs  9.7e-9   at rtol 1e-10)
- *   Fehlberg 13_7_8          478 steps  6586 rhs  1.2e-6
- *   CVODE BDF (for scale)   1986 steps  2604 rhs  1.5e-6
- * DOP853 is the cheapest for the accuracy and has a 7th-order continuous
- * extension of its own; Verner's 8(7) pair was not tried. ARKODE's other
- * step-size controllers took as many or more steps for the same error.
- * NVECTOR_SERIAL's linear combinations were 62% of a run's instructions
- * (12.6M in all); the small vector of erk_nvector.c brings the run to 6.1M.
- *
  * Tolerance: BDF uses rtol / 10 (BDF_TOL_FACTOR): at rtol itself its
  * global error left the energy ledger of a stiff shift law (k_shift = 3,
  * test_mechanical) open by 3.7e-8, at rtol / 10 by 4.4e-9, for ~30 % more
@@ -36,21 +9,6 @@
  * 5, so it overestimates the 8th-order solution's error by orders of
  * magnitude at these step sizes; with this map the global error stays near
  * rtol (default case: 2.2e-7 at rtol 1e-7, 4.5e-9 at 1e-8, 8e-10 at 1e-10).
- *
- * The step's stages: ERKStep does not expose them, but it evaluates them
- * through erk_rhs in order, so the last twelve evaluations of an accepted
- * step are its stages 1..12 (checked by their times: take_stages), and a
- * continuous extension costs only DOP853's three extra stages. Steps that
- * are not read pay nothing.
- *
- * Quadratures (the energy ledger: integrals f never reads) stay out of
- * ERKStep's vectors: each accepted step adds h sum_s b_s k_s of its own
- * stages (step_quadratures), which is what ERKStep would have computed for
- * them, and their errors stay out of the error test (weights). On the
- * default case (4 states and 6 ledger terms) ERKStep's linear combinations
- * shrink from three blocks of four values to one, and the run takes 219
- * steps instead of 231 with the same accuracy against the reference table
- * (worst key 6.2e-10 against 5.6e-10; energy residual 4.1e-12).
  *
  * Readings (default case, 1-ms samples: rhs evaluations and instructions
  * of the whole run, against 2902 and 6.1M without readings):
@@ -68,24 +26,6 @@
  *   state_exact a step ending exactly at t: ~11 rhs a call; equal to a
  *               stopped run whenever that run's last step starts where
  *               this one's does.
- *
- * Events (ERK8): the event functions are evaluated at every step's end and
- * at screen_points times inside it on the continuous extension; a sign
- * change in a watched direction is located on the extension (Illinois) and
- * refined by secant iteration on steps from (t_{n-1}, y_{n-1}) ending at
- * the trial roots, so the step ends at the root with the accuracy of a
- * step ending there (oscillator: event times within 1e-9 s of the exact
- * crossings at rtol 1e-9). The integrator then resets ERKStep to that
- * point (ERKStepReset keeps the step size and the counters). A cubic
- * Hermite prescreen (needs_screening) skips the interior points on steps
- * where no event can turn back: on the default case (two events) the
- * screening cost 710 rhs and 2.2M instructions without it, 11 steps of
- * 231 are screened with it (9.04M -> 6.96M instructions for the run).
- *
- * BDF: CVODE BDF with Newton iteration on a dense difference-quotient
- * Jacobian, its own root finding, and the Taylor form of its Nordsieck
- * interpolant for the readings (exactly CVODE's interpolant, built once a
- * step). Stepping on after a root restarts CVODE there.
  *
  * Failures come back in words (solver_failed) with SUNDIALS' own message,
  * which the error handlers route here instead of to stderr.
@@ -106,100 +46,15 @@
 
 #include "erk_dop853.h"
 #include "erk_nvector.h"
+#include "integrator_impl.h"
 
 #define BDF_TOL_FACTOR 0.1 /* see Tolerance above */
-#define INITIAL_STEP 1e-6 /* s: the first step of every segment, whatever stop follows */
-#define BDF_MAX_ORDER 5
-#define TAYLOR_MAX (BDF_MAX_ORDER + 1)
-#define ROOT_ITERATIONS 60     /* on the continuous extension (Illinois) */
-#define RESTEP_ITERATIONS 4    /* secant steps on re-stepped solutions */
-#define RING 16                /* >= the stages of a step */
 #define SCREEN_POINTS 4        /* default points inside a step for crossings that come back */
 #define SCREEN_MAX 16
-#define MAX_SUB 6              /* pieces of the refined extension */
-/* what state_at aims at, relative to max(|y|, floor): a quarter of the
- * contract's 1e-7, as the check is made at one point of the step */
-#define DENSE_TARGET 2.5e-8
-
-enum { NS = CVT_DOP853_STAGES, NS_FSAL = CVT_DOP853_STAGES_FSAL, NS_DENSE = CVT_DOP853_STAGES_DENSE };
-
-struct cvt_integrator {
-	int n;
-	int nsolve;              /* the leading components ERKStep integrates; the rest are quadratures */
-	int weighted[NS], nweighted; /* the stages with a weight in b (DOP853's has four zeros) */
-	double quad_norm_scale;  /* sqrt(nsolve / n): see weights */
-	cvt_rhs_fn rhs;
-	void *user;
-	SUNContext sunctx;
-	N_Vector yv;             /* CVODE's output vector (serial: its dense solver needs one) */
-	N_Vector ev;             /* ERKStep's (erk_nvector.h) */
-	N_Vector dky;            /* CVODE's interpolant's derivatives */
-
-	void *erk;               /* ARKODE ERKStep memory (created on first use) */
-	ARKodeButcherTable table;
-	void *cvode;             /* CVODE memory (created on first use) */
-	SUNMatrix jac;
-	SUNLinearSolver ls;
-	enum cvt_method method;  /* of the current segment */
-	int started;             /* a segment is running */
-
-	double rtol, tol;        /* the caller's rtol; the one the method uses */
-	double *abs_floor;
-
-	int nroots, roots_cap;
-	int screen_points;       /* ERK: event screening inside a step */
-	cvt_roots_fn roots;
-	int *dir;
-	int *ref;                /* ERK: sign of g_k the next crossing leaves (0: not yet known) */
-	double *g;               /* event values: at the step's end, */
-	double *g2;              /* a trial point's, */
-	double *t_found;         /* each crossing's time in the step, */
-	double *g_ahead, *g_behind; /* either side of a point (a slope), */
-	double *br_a, *br_ga, *br_b, *br_gb; /* and each crossing's bracket */
-	double *slope_end;       /* ERK: g_k'(t) at the last step's end (slope_t), */
-	double *slope_start;     /* at its start, */
-	double *g3_prev;         /* and the previous step's Hermite g_k''' (prescreen) */
-	double slope_t, h_hist;  /* where slope_end is valid; the previous step's length */
-	int slope_ok, hist_ok;
-
-	double t_prev, t;        /* the last step [t_prev, t] */
-	double *y_prev, *y;      /* states there */
-	double *f_prev, *f;      /* derivatives there, when *_ok */
-	int f_prev_ok, f_ok;
-	double tstop_set;        /* the stop time the solver holds (NAN: none) */
-	int resync;              /* ERK: ERKStep's own state is not (t, y) */
-
-	double *stage[NS_DENSE]; /* ERK: the last step's stages, when dense_ok: stage_own's or */
-	double *stage_own[NS_DENSE]; /* (1..12, stages_ok) the ring's entries (take_stages) */
-	double *dense;           /* ERK: coefficients of the continuous extension, [component][7] */
-	double *ring[RING];      /* ERK: where ERKStep's last evaluations wrote their whole derivatives, */
-	double ring_t[RING];     /* their times, */
-	int ring_pos;            /* and where the next one goes */
-	int stages_ok;           /* stage[1..12] hold the last step's stages (from the ring) */
-	int dense_ok;
-	double *restage[NS];     /* ERK: stages of a re-step (root refinement) */
-	double *substage[NS_DENSE]; /* ERK: stages of a piece of the refined extension */
-	double *sub_y0[MAX_SUB + 1]; /* ERK: the pieces' start values (and the midpoint) */
-	double *sub_dense[MAX_SUB]; /* ERK: the pieces' extensions */
-	int pieces, refined_ok;  /* ERK: refine() has run for the last step */
-	double *ywork, *ywork2;
-	double *dense_rows[CVT_DOP853_DENSE_ROWS]; /* scratch of dense_coefficients */
-
-	double *taylor_heap;      /* BDF: Taylor coefficients [order][component] of the last step */
-	double taylor_tn;        /* BDF: CVODE's tn, the Taylor expansion's centre */
-	int taylor_q, taylor_ok;
-
-	long steps_before, rhs_before; /* work of solvers since freed or reinitialised */
-	long own_evals;          /* evaluations made here (dense output, roots, derivatives) */
-	double rhs_fail_t;       /* where the right-hand side last failed */
-	int deferred;            /* an evaluation where no error can be returned failed */
-	double deferred_t;
-	char solver_msg[256];
-};
 
 /* ---------------------------------------------------------------- errors */
 
-static void error_handler(int code, const char *module, const char *function, char *msg, void *user)
+void error_handler(int code, const char *module, const char *function, char *msg, void *user)
 {
 	struct cvt_integrator *it = user;
 	(void)module;
@@ -209,7 +64,7 @@ static void error_handler(int code, const char *module, const char *function, ch
 
 /* A SUNDIALS failure in words: what failed at which time, the likely cause
  * and SUNDIALS' own message; no flag names. */
-static int solver_failed(struct cvt_integrator *it, int flag, double t, struct cvt_error *err)
+int solver_failed(struct cvt_integrator *it, int flag, double t, struct cvt_error *err)
 {
 	const char *what;
 	/* CVODE's and ARKODE's flags share their values for these failures */
@@ -271,49 +126,9 @@ static int solver_failed(struct cvt_integrator *it, int flag, double t, struct c
 			     it->solver_msg[0] ? " (SUNDIALS: " : "", it->solver_msg, it->solver_msg[0] ? ")" : "");
 }
 
-#define CHECK(it, call, err) \
-	do { \
-		int flag_ = (call); \
-		if (flag_ < 0) \
-			return solver_failed((it), flag_, (it)->t, (err)); \
-	} while (0)
-
 /* ------------------------------------------------------------ callbacks */
 
-/* ERKStep's right-hand side: its vectors are erk_nvector.h's, of nsolve
- * values with room for all n. f reads no quadrature (whatever the room
- * past nsolve holds in y) and writes the whole derivative into dy, where
- * ERKStep sees its part and the ring keeps the rest (take_stages). */
-static int erk_rhs(sunrealtype t, N_Vector yv, N_Vector dyv, void *user)
-{
-	struct cvt_integrator *it = user;
-	double *dy = cvt_nvector_data(dyv);
-	int bad = it->rhs(t, cvt_nvector_data(yv), dy, it->user);
-	if (bad)
-		it->rhs_fail_t = t;
-	it->ring[it->ring_pos] = dy;
-	it->ring_t[it->ring_pos] = t;
-	it->ring_pos = (it->ring_pos + 1) % RING;
-	return bad;
-}
-
-/* CVODE's: serial vectors */
-static int bdf_rhs(sunrealtype t, N_Vector yv, N_Vector dyv, void *user)
-{
-	struct cvt_integrator *it = user;
-	int bad = it->rhs(t, N_VGetArrayPointer(yv), N_VGetArrayPointer(dyv), it->user);
-	if (bad)
-		it->rhs_fail_t = t;
-	return bad;
-}
-
-static int cvode_roots(sunrealtype t, N_Vector yv, sunrealtype *g, void *user)
-{
-	const struct cvt_integrator *it = user;
-	return it->roots(t, N_VGetArrayPointer(yv), g, it->user);
-}
-
-static int weights(N_Vector yv, N_Vector wv, void *user)
+int weights(N_Vector yv, N_Vector wv, void *user)
 {
 	const struct cvt_integrator *it = user;
 	const double *y = N_VGetArrayPointer(yv);
@@ -327,20 +142,6 @@ static int weights(N_Vector yv, N_Vector wv, void *user)
 	for (int k = 0; k < n; k++)
 		w[k] = scale / (it->tol * (fabs(y[k]) + it->abs_floor[k]));
 	return 0;
-}
-
-/* An evaluation of f made here (not by a solver). */
-static int own_rhs(struct cvt_integrator *it, double t, const double *y, double *dy)
-{
-	it->own_evals++;
-	int bad = it->rhs(t, y, dy, it->user);
-	if (bad)
-		it->rhs_fail_t = t;
-	if (bad && !it->deferred) {
-		it->deferred = 1;
-		it->deferred_t = t;
-	}
-	return bad;
 }
 
 double cvt_integrator_erk_tolerance(double rtol)
@@ -426,7 +227,7 @@ int cvt_integrator_create(struct cvt_integrator **out, int n, int nquad, cvt_rhs
 	return 0;
 }
 
-static void count_erk(struct cvt_integrator *it)
+void count_erk(struct cvt_integrator *it)
 {
 	long nst = 0, nfe = 0;
 	if (!it->erk)
@@ -437,7 +238,7 @@ static void count_erk(struct cvt_integrator *it)
 		it->rhs_before += nfe;
 }
 
-static void count_cvode(struct cvt_integrator *it)
+void count_cvode(struct cvt_integrator *it)
 {
 	long nst = 0, nfe = 0, nfels = 0;
 	if (!it->cvode)
@@ -479,82 +280,6 @@ void cvt_integrator_free(struct cvt_integrator *it)
 }
 
 /* --------------------------------------------------------------- start */
-
-static int make_table(struct cvt_integrator *it, struct cvt_error *err)
-{
-	double A[NS_FSAL * NS_FSAL], b[NS_FSAL], d[NS_FSAL], c[NS_FSAL];
-	memset(A, 0, sizeof A);
-	for (int i = 0; i < NS_FSAL; i++) {
-		c[i] = cvt_dop853_c[i];
-		for (int j = 0; j < i; j++)
-			A[i * NS_FSAL + j] = cvt_dop853_a[i][j];
-	}
-	for (int j = 0; j < NS_FSAL; j++) {
-		b[j] = cvt_dop853_a[NS][j];
-		d[j] = j < NS ? b[j] - cvt_dop853_e5[j] : 0;
-	}
-	it->table = ARKodeButcherTable_Create(NS_FSAL, 8, 5, c, A, b, d);
-	if (!it->table)
-		return cvt_error_set(err, "solver failed: out of memory");
-	return 0;
-}
-
-static int start_erk(struct cvt_integrator *it, double t0, struct cvt_error *err)
-{
-	if (!it->erk) {
-		if (!it->table && make_table(it, err))
-			return -1;
-		it->erk = ERKStepCreate(erk_rhs, t0, it->ev, it->sunctx);
-		if (!it->erk)
-			return cvt_error_set(err, "solver failed: out of memory");
-		CHECK(it, ERKStepSetErrHandlerFn(it->erk, error_handler, it), err);
-		CHECK(it, ERKStepSetUserData(it->erk, it), err);
-		CHECK(it, ERKStepSetTable(it->erk, it->table), err);
-		CHECK(it, ERKStepSetMaxNumSteps(it->erk, -1), err);
-	} else {
-		count_erk(it);
-		CHECK(it, ERKStepReInit(it->erk, erk_rhs, t0, it->ev), err);
-	}
-	CHECK(it, ERKStepWFtolerances(it->erk, weights), err);
-	CHECK(it, ERKStepSetInitStep(it->erk, INITIAL_STEP), err);
-	return 0;
-}
-
-static int start_bdf(struct cvt_integrator *it, double t0, struct cvt_error *err)
-{
-	if (!it->cvode) {
-		it->cvode = CVodeCreate(CV_BDF, it->sunctx);
-		if (!it->cvode)
-			return cvt_error_set(err, "solver failed: out of memory");
-		CHECK(it, CVodeSetErrHandlerFn(it->cvode, error_handler, it), err);
-		CHECK(it, CVodeInit(it->cvode, bdf_rhs, t0, it->yv), err);
-		CHECK(it, CVodeSetUserData(it->cvode, it), err);
-		it->jac = SUNDenseMatrix(it->n, it->n, it->sunctx);
-		it->ls = it->jac ? SUNLinSol_Dense(it->yv, it->jac, it->sunctx) : NULL;
-		if (!it->ls)
-			return cvt_error_set(err, "solver failed: out of memory");
-		CHECK(it, CVodeSetLinearSolver(it->cvode, it->ls, it->jac), err);
-		CHECK(it, CVodeSetMaxNumSteps(it->cvode, -1), err);
-		CHECK(it, CVodeSetNoInactiveRootWarn(it->cvode), err);
-		CHECK(it, CVodeSetMaxOrd(it->cvode, BDF_MAX_ORDER), err);
-	} else {
-		count_cvode(it);
-		CHECK(it, CVodeReInit(it->cvode, t0, it->yv), err);
-	}
-	CHECK(it, CVodeWFtolerances(it->cvode, weights), err);
-	/* CVODE would size the first step from the stop time when one is set:
-	 * a fixed first step keeps the step sequence independent of stops */
-	CHECK(it, CVodeSetInitStep(it->cvode, INITIAL_STEP), err);
-	CHECK(it, CVodeRootInit(it->cvode, it->nroots, it->nroots ? cvode_roots : NULL), err);
-	if (it->nroots)
-		CHECK(it, CVodeSetRootDirection(it->cvode, it->dir), err);
-	return 0;
-}
-
-static int sign_of(double v)
-{
-	return v > 0 ? 1 : v < 0 ? -1 : 0;
-}
 
 int cvt_integrator_start(struct cvt_integrator *it, enum cvt_method method, double t0,
 			 const double *y0, double rtol, const double *abs_floor, int nroots,
@@ -642,587 +367,9 @@ int cvt_integrator_start(struct cvt_integrator *it, enum cvt_method method, doub
 	return start_bdf(it, t0, err);
 }
 
-/* --------------------------------------------------------- ERK helpers */
-
-/* f at the start and at the end of the last step, computed on demand. */
-static const double *f_start(struct cvt_integrator *it)
-{
-	if (!it->f_prev_ok) {
-		own_rhs(it, it->t_prev, it->y_prev, it->f_prev);
-		it->f_prev_ok = 1;
-	}
-	return it->f_prev;
-}
-
-static const double *f_end(struct cvt_integrator *it)
-{
-	if (!it->f_ok) {
-		own_rhs(it, it->t, it->y, it->f);
-		it->f_ok = 1;
-	}
-	return it->f;
-}
-
-/* z = y0 + h sum_{j < s} a[s][j] k_j */
-static void stage_state(const struct cvt_integrator *it, int s, const double *y0, double h,
-			double *const *k, double *z)
-{
-	const double *a = cvt_dop853_a[s];
-	int n = it->n;
-	for (int m = 0; m < n; m++)
-		z[m] = 0;
-	for (int j = 0; j < s; j++) {
-		if (a[j] == 0) /* DOP853 is a third zeros */
-			continue;
-		const double *restrict kj = k[j];
-		double *restrict zz = z, aj = a[j];
-		for (int m = 0; m < n; m++)
-			zz[m] += aj * kj[m];
-	}
-	for (int m = 0; m < n; m++)
-		z[m] = y0[m] + h * z[m];
-}
-
-/* Stages 1..11 of a step of length h from (t0, y0), k[0] = f there; the
- * new solution into ynew (if not NULL). */
-static void stages_from(struct cvt_integrator *it, double t0, const double *y0, double h,
-			double *const *k, double *ynew)
-{
-	for (int s = 1; s < NS; s++) {
-		stage_state(it, s, y0, h, k, it->ywork);
-		own_rhs(it, t0 + cvt_dop853_c[s] * h, it->ywork, k[s]);
-	}
-	if (ynew)
-		stage_state(it, NS, y0, h, k, ynew); /* row 12 is b */
-}
-
-/*
- * ERKStep evaluates stages 1..12 of a step in order, the accepted attempt's
- * last, each into its own vector F[s] (whose room past nsolve holds the
- * quadratures' rates: erk_rhs), which it leaves alone until its next step;
- * so the ring's last 12 entries are the step's stages if their times are
- * t_prev + c_s h, and stage[1..12] point at them (no copy): then the
- * quadratures need no evaluation and the continuous extension only its
- * three own stages.
- * Anything else (a future ERKStep that orders its work differently) finds
- * the times wrong and the stages are computed again into stage_own.
- */
-static void take_stages(struct cvt_integrator *it, double h)
-{
-	double tol = 1e-13 * (fabs(it->t_prev) + fabs(h));
-	it->stages_ok = 0;
-	for (int s = 1; s <= NS; s++)
-		it->stage[s] = it->stage_own[s];
-	for (int s = NS; s >= 1; s--) {
-		int idx = ((it->ring_pos - 1 - (NS - s)) % RING + RING) % RING;
-		if (!(fabs(it->ring_t[idx] - (it->t_prev + cvt_dop853_c[s] * h)) <= tol))
-			return;
-	}
-	for (int s = 1; s <= NS; s++)
-		it->stage[s] = it->ring[((it->ring_pos - 1 - (NS - s)) % RING + RING) % RING];
-	/* stage 12 is f at the new solution */
-	memcpy(it->f, it->stage[NS], (size_t)it->n * sizeof(double));
-	it->f_ok = 1;
-	it->stages_ok = 1;
-}
-
-/*
- * DOP853's continuous extension of the step (t0, y0) -> (t0 + h, y1) with
- * k[0..12] known: its three own stages, then the coefficients d[7 m + r]
- * of component m.
- */
-static void dense_coefficients(struct cvt_integrator *it, double t0, const double *y0, double h,
-			       const double *y1, double *const *k, double *d)
-{
-	for (int s = NS_FSAL; s < NS_DENSE; s++) {
-		stage_state(it, s, y0, h, k, it->ywork);
-		own_rhs(it, t0 + cvt_dop853_c[s] * h, it->ywork, k[s]);
-	}
-	int n = it->n;
-	for (int r = 0; r < CVT_DOP853_DENSE_ROWS; r++) {
-		double *restrict acc = it->dense_rows[r];
-		for (int m = 0; m < n; m++)
-			acc[m] = 0;
-		for (int s = 0; s < NS_DENSE; s++) {
-			double c = cvt_dop853_d[r][s];
-			if (c == 0)
-				continue;
-			const double *restrict ks = k[s];
-			for (int m = 0; m < n; m++)
-				acc[m] += c * ks[m];
-		}
-	}
-	for (int m = 0; m < n; m++, d += 7) {
-		double dy = y1[m] - y0[m];
-		double f0 = k[0][m], f1 = k[NS][m];
-		d[0] = dy;
-		d[1] = h * f0 - dy;
-		d[2] = 2 * dy - h * (f1 + f0);
-		for (int r = 0; r < CVT_DOP853_DENSE_ROWS; r++)
-			d[3 + r] = h * it->dense_rows[r][m];
-	}
-}
-
-/* The continuous extension at x = (t - t0) / h in [0, 1]. */
-static void dense_poly(const double *d, const double *y0, double x, double *y, int ncomp)
-{
-	double x1 = 1 - x;
-	for (int m = 0; m < ncomp; m++, d += 7) {
-		/* y0 + x (d0 + x1 (d1 + x (d2 + x1 (d3 + x (d4 + x1 (d5 + x d6)))))) */
-		double v = d[5] + x * d[6];
-		v = d[4] + x1 * v;
-		v = d[3] + x * v;
-		v = d[2] + x1 * v;
-		v = d[1] + x * v;
-		v = d[0] + x1 * v;
-		y[m] = y0[m] + x * v;
-	}
-}
-
-/* The last step's stages k[0..12] over h, k[0] = f at its start: the
- * ring's where take_stages found them, else computed again into stage_own. */
-static double **step_stages(struct cvt_integrator *it, double h)
-{
-	double **k = it->stage;
-	size_t bytes = (size_t)it->n * sizeof **k;
-	memcpy(k[0], f_start(it), bytes);
-	if (!it->stages_ok) {
-		for (int s = 1; s <= NS; s++)
-			k[s] = it->stage_own[s];
-		stages_from(it, it->t_prev, it->y_prev, h, k, NULL);
-		memcpy(k[NS], f_end(it), bytes);
-	}
-	return k;
-}
-
-/* The last step's own continuous extension. */
-static void dense_eval(struct cvt_integrator *it, double t, double *y, int ncomp)
-{
-	double h = it->t - it->t_prev;
-	if (!it->dense_ok) {
-		double **k = step_stages(it, h);
-		dense_coefficients(it, it->t_prev, it->y_prev, h, it->y, k, it->dense);
-		it->dense_ok = 1;
-	}
-	dense_poly(it->dense, it->y_prev, h > 0 ? (t - it->t_prev) / h : 1, y, ncomp);
-}
-
-/* The events' values at t on the continuous extension (into g). */
-static int events_dense(struct cvt_integrator *it, double t, double *g)
-{
-	dense_eval(it, t, it->ywork2, it->n);
-	return it->roots(t, it->ywork2, g, it->user);
-}
-
-/* Root of event k in (a, b] on the continuous extension, ga = g_k(a) and gb
- * = g_k(b) of opposite signs (or gb = 0): Illinois. */
-static double locate_dense(struct cvt_integrator *it, int k, double a, double ga, double b, double gb)
-{
-	int side = 0;
-	double tol = 4e-16 * (fabs(b) > 1 ? fabs(b) : 1);
-	for (int i = 0; i < ROOT_ITERATIONS && b - a > tol && gb != 0; i++) {
-		double m = b - gb * (b - a) / (gb - ga);
-		if (!(m > a && m < b))
-			m = 0.5 * (a + b);
-		if (events_dense(it, m, it->g2) < 0)
-			return b;
-		double gm = it->g2[k];
-		if (sign_of(gm) == sign_of(ga) && gm != 0) {
-			a = m, ga = gm;
-			if (side == -1)
-				gb *= 0.5;
-			side = -1;
-		} else {
-			b = m, gb = gm;
-			if (side == 1)
-				ga *= 0.5;
-			side = 1;
-		}
-	}
-	return b;
-}
-
-/* The state at t from a step from (t_prev, y_prev) ending exactly at t. */
-static void restep(struct cvt_integrator *it, double t, double *ynew)
-{
-	memcpy(it->restage[0], f_start(it), (size_t)it->n * sizeof(double));
-	stages_from(it, it->t_prev, it->y_prev, t - it->t_prev, it->restage, ynew);
-}
-
-/*
- * The accurate extension behind state_at. DOP853's own continuous
- * extension (order 7) misses the drive line's shaft mode by ~1e-5 of the
- * twist rate's floor at the default tolerance (the steps are ~2.8 rad of
- * that mode long: ERK8's accuracy on the solution does not need more), so
- * each step that is read is checked once: a step ending exactly at its
- * midpoint against the extension there. Where they differ by more than
- * DENSE_TARGET (relative to max(|y|, floor)), the step is cut into m equal
- * pieces whose ends are steps ending exactly there and whose own DOP853
- * extensions are m^8 times more accurate; m from the measured difference.
- */
-static void refine(struct cvt_integrator *it)
-{
-	int n = it->n;
-	double h = it->t - it->t_prev, tm = it->t_prev + 0.5 * h;
-	double *ymid = it->sub_y0[MAX_SUB], *yd = it->ywork2;
-	restep(it, tm, ymid);
-	dense_eval(it, tm, yd, n);
-	double worst = 0;
-	for (int m = 0; m < n; m++) {
-		double e = fabs(yd[m] - ymid[m]) / fmax(fabs(ymid[m]), it->abs_floor[m]);
-		if (e > worst)
-			worst = e;
-	}
-	int pieces = 1;
-	if (worst > DENSE_TARGET) {
-		pieces = (int)ceil(pow(worst / DENSE_TARGET, 1.0 / 8));
-		pieces = pieces < 2 ? 2 : pieces > MAX_SUB ? MAX_SUB : pieces;
-	}
-	it->pieces = pieces;
-	it->refined_ok = 1;
-	if (pieces == 1)
-		return;
-	/* the pieces' ends: steps from (t_prev, y_prev) ending exactly there */
-	memcpy(it->sub_y0[0], it->y_prev, (size_t)n * sizeof *ymid);
-	for (int j = 1; j < pieces; j++) {
-		double tj = it->t_prev + h * j / pieces;
-		if (2 * j == pieces)
-			memcpy(it->sub_y0[j], ymid, (size_t)n * sizeof *ymid);
-		else
-			restep(it, tj, it->sub_y0[j]);
-	}
-	double **k = it->substage;
-	for (int j = 0; j < pieces; j++) {
-		double t0 = it->t_prev + h * j / pieces;
-		double t1 = j + 1 < pieces ? it->t_prev + h * (j + 1) / pieces : it->t;
-		const double *y0 = it->sub_y0[j], *y1 = j + 1 < pieces ? it->sub_y0[j + 1] : it->y;
-		if (j == 0)
-			memcpy(k[0], f_start(it), (size_t)n * sizeof **k);
-		else
-			own_rhs(it, t0, y0, k[0]);
-		stages_from(it, t0, y0, t1 - t0, k, it->ywork2);
-		own_rhs(it, t1, it->ywork2, k[NS]);
-		dense_coefficients(it, t0, y0, t1 - t0, y1, k, it->sub_dense[j]);
-	}
-}
-
-static void refined_eval(struct cvt_integrator *it, double t, double *y, int ncomp)
-{
-	if (!it->refined_ok)
-		refine(it);
-	if (it->pieces == 1) {
-		dense_eval(it, t, y, ncomp);
-		return;
-	}
-	double h = it->t - it->t_prev;
-	int j = (int)floor((t - it->t_prev) / h * it->pieces);
-	j = j < 0 ? 0 : j >= it->pieces ? it->pieces - 1 : j;
-	double t0 = it->t_prev + h * j / it->pieces;
-	double t1 = j + 1 < it->pieces ? it->t_prev + h * (j + 1) / it->pieces : it->t;
-	dense_poly(it->sub_dense[j], it->sub_y0[j], (t - t0) / (t1 - t0), y, ncomp);
-}
-
-/* g'(t) along the solution through (t, y) with y' = f and g(t, y) = g_here,
- * by a forward difference over delta: one evaluation of the event
- * functions, which can cost a right-hand side's work (the forces law's
- * events read the torques). Its error, delta/2 g'', is far inside the
- * prescreen's margins for delta ~ 1e-6 of the step. */
-static int event_slopes(struct cvt_integrator *it, double t, const double *y, const double *f,
-			const double *g_here, double delta, double *slope)
-{
-	double *z = it->ywork;
-	for (int m = 0; m < it->n; m++)
-		z[m] = y[m] + delta * f[m];
-	if (it->roots(t + delta, z, it->g_ahead, it->user) < 0)
-		return -1;
-	for (int k = 0; k < it->nroots; k++)
-		slope[k] = (it->g_ahead[k] - g_here[k]) / delta;
-	return 0;
-}
-
-/* The roots of p'(x) = c1 + 2 c2 x + 3 c3 x^2 of p = c0 + c1 x + c2 x^2 + c3 x^3. */
-static int critical_points(const double c[4], double xs[2])
-{
-	double qa = 3 * c[3], qb = 2 * c[2], qc = c[1];
-	int nx = 0;
-	if (qa != 0) {
-		double disc = qb * qb - 4 * qa * qc;
-		if (disc >= 0) {
-			double r = sqrt(disc), inv = 0.5 / qa;
-			xs[nx++] = (-qb - r) * inv;
-			xs[nx++] = (-qb + r) * inv;
-		}
-	} else if (qb != 0) {
-		xs[nx++] = -qc / qb;
-	}
-	return nx;
-}
-
-double cvt_cubic_max(const double c[4], double u1)
-{
-	double end = ((c[3] * u1 + c[2]) * u1 + c[1]) * u1 + c[0];
-	double best = fmax(c[0], end), xs[2];
-	int nx = critical_points(c, xs);
-	for (int k = 0; k < nx; k++)
-		if (xs[k] > 0 && xs[k] < u1)
-			best = fmax(best, ((c[3] * xs[k] + c[2]) * xs[k] + c[1]) * xs[k] + c[0]);
-	return best;
-}
-
-void cvt_hermite_cubic(double g0, double d0, double g1, double d1, double c[4], double *lo,
-		       double *hi)
-{
-	c[0] = g0;
-	c[1] = d0;
-	c[2] = 3 * (g1 - g0) - 2 * d0 - d1;
-	c[3] = 2 * (g0 - g1) + d0 + d1;
-	*lo = fmin(g0, g1);
-	*hi = fmax(g0, g1);
-	double xs[2];
-	int nx = critical_points(c, xs);
-	for (int k = 0; k < nx; k++) {
-		if (xs[k] > 0 && xs[k] < 1) {
-			double x = xs[k], v = ((c[3] * x + c[2]) * x + c[1]) * x + c[0];
-			*hi = fmax(*hi, v);
-			*lo = fmin(*lo, v);
-		}
-	}
-}
-
-/*
- * Whether the last step needs the screening points: a watched event may
- * have crossed inside it. Where every watched event keeps its sign at
- * both ends and the cubic Hermite through the events' values and slopes
- * at the ends stays farther from zero than PRESCREEN_MARGIN of its
- * variation over the step and PRESCREEN_SAFETY times its error estimated
- * from the change of its third derivative since the last step, no event
- * can turn back inside the step and the continuous extension is not
- * needed. g at the step's start is in it->g2, at its end in it->g. The
- * slopes cost one evaluation of the event functions a step (the start's
- * slope is the last step's end's), none of f (f at both ends are
- * ERKStep's stages); the first step of a segment, without a history, is
- * always screened.
- */
-#define PRESCREEN_MARGIN 0.25
-#define PRESCREEN_SAFETY 8.0
-static int needs_screening(struct cvt_integrator *it)
-{
-	double h = it->t - it->t_prev;
-	if (!(h > 0))
-		return 1;
-	double delta = 1e-6 * h;
-	int nr = it->nroots;
-	if (!(it->slope_ok && it->slope_t == it->t_prev)) {
-		if (event_slopes(it, it->t_prev, it->y_prev, f_start(it), it->g2, delta, it->slope_start))
-			return 1;
-	} else {
-		memcpy(it->slope_start, it->slope_end, (size_t)nr * sizeof *it->slope_start);
-	}
-	it->slope_ok = 0;
-	if (event_slopes(it, it->t, it->y, f_end(it), it->g, delta, it->slope_end))
-		return 1;
-	it->slope_ok = 1;
-	it->slope_t = it->t;
-	int need = !it->hist_ok;
-	/* the step's factors, once: divisions are slow next to the rest */
-	double inv_h3 = 1 / (h * h * h), inv_hmean = 1 / (0.5 * (h + it->h_hist));
-	double error_factor = PRESCREEN_SAFETY * (h * h * h * h) / 384;
-	for (int k = 0; k < nr; k++) {
-		double g0 = it->g2[k], g1 = it->g[k];
-		double d0 = h * it->slope_start[k], d1 = h * it->slope_end[k];
-		double g3 = 6 * (2 * (g0 - g1) + d0 + d1) * inv_h3;
-		double g4 = it->hist_ok ? fabs(g3 - it->g3_prev[k]) * inv_hmean : INFINITY;
-		it->g3_prev[k] = g3;
-		int r = it->ref[k];
-		if (need || r == 0)
-			continue;
-		if (sign_of(g1) != r) {
-			need = 1;
-			continue;
-		}
-		double variation = fabs(g1 - g0) + 0.5 * (fabs(d0) + fabs(d1));
-		double margin = fmax(PRESCREEN_MARGIN * variation, error_factor * g4);
-		/* The cubic is the chord plus x (1 - x) ((1 - x)(d0 - dg) - x (d1 -
-		 * dg)), dg = g1 - g0, so it stays within a quarter of max(|d0 - dg|,
-		 * |d1 - dg|) of the chord's ends: where that alone keeps it clear of
-		 * the margin (most steps), its extremes are not needed. */
-		double dg = g1 - g0, bulge = 0.25 * fmax(fabs(d0 - dg), fabs(d1 - dg));
-		if ((r > 0 ? fmin(g0, g1) - bulge : -(fmax(g0, g1) + bulge)) > margin)
-			continue;
-		double c[4], lo, hi;
-		cvt_hermite_cubic(g0, d0, g1, d1, c, &lo, &hi);
-		if (!((r > 0 ? lo : -hi) > margin))
-			need = 1;
-	}
-	it->h_hist = h;
-	it->hist_ok = 1;
-	return need;
-}
-
-/*
- * The watched crossings of the last step: found[k] = +1/-1 and a bracket
- * (br_a, br_b] of the first one; returns how many. The events are screened
- * at screen_points equally spaced times inside the step on the continuous extension as well as
- * at its end (it->g), so that a pair of crossings inside one step (an
- * oscillating torque passing zero and back) is not missed; a crossing in
- * an unwatched direction only moves the reference sign on.
- */
-static int find_crossings(struct cvt_integrator *it, int *found, struct cvt_error *err)
-{
-	int nr = it->nroots, count = 0;
-	double ta = it->t_prev;
-	if (it->roots(it->t_prev, it->y_prev, it->g2, it->user) < 0)
-		return cvt_error_set(err, "the event functions could not be evaluated at t = %.9g s", it->t_prev);
-	for (int k = 0; k < nr; k++) {
-		found[k] = 0;
-		it->br_ga[k] = it->g2[k];
-		it->t_found[k] = it->ref[k]; /* the running sign */
-	}
-	int points = it->screen_points;
-	if (points > 0 && !needs_screening(it))
-		points = 0;
-	for (int j = 1; j <= points + 1 && count == 0; j++) {
-		double tb = j <= points ? it->t_prev + (it->t - it->t_prev) * j / (points + 1) : it->t;
-		const double *g = it->g;
-		if (j <= points) {
-			if (events_dense(it, tb, it->g_ahead) < 0)
-				return cvt_error_set(err, "the event functions could not be evaluated at t = %.9g s", tb);
-			g = it->g_ahead;
-		}
-		for (int k = 0; k < nr; k++) {
-			int r = (int)it->t_found[k], s = sign_of(g[k]);
-			if (s != 0 && s != r) {
-				int d = r < 0 ? 1 : -1;
-				if (r != 0 && (it->dir[k] == 0 || it->dir[k] == d)) {
-					found[k] = d;
-					it->br_a[k] = ta;
-					it->br_b[k] = tb;
-					it->br_gb[k] = g[k];
-					count++;
-				}
-				it->t_found[k] = s;
-			} else if (s == 0 && r != 0) {
-				/* landing exactly on zero counts as crossing */
-				int d = r < 0 ? 1 : -1;
-				if (it->dir[k] == 0 || it->dir[k] == d) {
-					found[k] = d;
-					it->br_a[k] = ta;
-					it->br_b[k] = tb;
-					it->br_gb[k] = 0;
-					count++;
-				}
-			}
-			if (!found[k])
-				it->br_ga[k] = g[k];
-		}
-		ta = tb;
-	}
-	return count;
-}
-
-/* After a step without a watched crossing: the reference signs follow g. */
-static void follow_signs(struct cvt_integrator *it, const double *g)
-{
-	for (int k = 0; k < it->nroots; k++)
-		if (g[k] != 0)
-			it->ref[k] = sign_of(g[k]);
-}
-
-/*
- * The last step crossed events: end it at the first crossing. Located on
- * the continuous extension, then refined by secant iteration on the
- * events' values at the ends of steps from (t_prev, y_prev), so the state
- * at the root is a step's, not the interpolant's.
- */
-static int end_at_root(struct cvt_integrator *it, int *found, struct cvt_error *err)
-{
-	int n = it->n, nr = it->nroots, first = -1;
-	double *g_end = it->g, t_root = it->t;
-	double *t_found = it->t_found;
-	for (int k = 0; k < nr; k++) {
-		t_found[k] = INFINITY;
-		if (!found[k])
-			continue;
-		/* at br_a g_k had the side the crossing leaves (or sat at zero) */
-		double ga = it->br_ga[k];
-		if (sign_of(ga) != -found[k])
-			ga = -found[k] * fmax(fabs(ga), 1e-300);
-		t_found[k] = locate_dense(it, k, it->br_a[k], ga, it->br_b[k], it->br_gb[k]);
-		if (t_found[k] < t_root || first < 0) {
-			t_root = t_found[k];
-			first = k;
-		}
-	}
-	double tol = 1e-14 * (fabs(t_root) > 1 ? fabs(t_root) : 1);
-	if (t_root < it->t) {
-		/* secant on G(t) = g_first(t, step to t) */
-		double ta = t_root, tb = t_root, Ga = NAN, Gb;
-		double *y = it->ywork2;
-		restep(it, tb, y);
-		if (it->roots(tb, y, it->g2, it->user) < 0)
-			return cvt_error_set(err, "the event functions could not be evaluated at t = %.9g s", tb);
-		Gb = it->g2[first];
-		for (int i = 0; i < RESTEP_ITERATIONS && Gb != 0; i++) {
-			double slope;
-			if (isnan(Ga)) {
-				/* the slope of g along the continuous extension */
-				double dt = 1e-7 * (it->t - it->t_prev);
-				events_dense(it, tb + dt, it->g_ahead);
-				events_dense(it, tb - dt, it->g_behind);
-				slope = (it->g_ahead[first] - it->g_behind[first]) / (2 * dt);
-			} else {
-				slope = (Gb - Ga) / (tb - ta);
-			}
-			if (!(slope != 0) || !isfinite(slope))
-				break;
-			double tn = tb - Gb / slope;
-			if (tn <= it->t_prev)
-				tn = 0.5 * (it->t_prev + tb);
-			if (tn > it->t)
-				tn = it->t;
-			double step = fabs(tn - tb);
-			ta = tb, Ga = Gb, tb = tn;
-			restep(it, tb, y);
-			if (it->roots(tb, y, it->g2, it->user) < 0)
-				return cvt_error_set(err, "the event functions could not be evaluated at t = %.9g s", tb);
-			Gb = it->g2[first];
-			if (step <= tol)
-				break;
-		}
-		t_root = tb;
-		memcpy(it->y, y, (size_t)n * sizeof *y);
-		memcpy(g_end, it->g2, (size_t)nr * sizeof *g_end);
-		it->t = t_root;
-		it->f_ok = 0;
-		it->dense_ok = 0;
-		it->refined_ok = 0;
-		it->stages_ok = 0;
-		it->resync = 1;
-	}
-	/* the events that fire here: the first, and any other watched one
-	 * that has crossed by the root (or was located there) */
-	for (int k = 0; k < nr; k++) {
-		if (!found[k])
-			continue;
-		int crossed = k == first || t_found[k] <= t_root + tol ||
-			      (g_end[k] != 0 && sign_of(g_end[k]) != it->ref[k]);
-		if (!crossed)
-			found[k] = 0;
-	}
-	for (int k = 0; k < nr; k++) {
-		if (found[k])
-			it->ref[k] = found[k];
-		else if (g_end[k] != 0)
-			it->ref[k] = sign_of(g_end[k]);
-	}
-	return CVT_STEP_ROOT;
-}
-
-typedef int (*set_stop_fn)(void *mem, sunrealtype tstop);
-
 /* Gives the solver the stop time if it changed (none: out of reach, as
  * neither solver here can clear one). */
-static int set_stop(struct cvt_integrator *it, void *mem, set_stop_fn set, double tstop,
+int set_stop(struct cvt_integrator *it, void *mem, set_stop_fn set, double tstop,
 		    struct cvt_error *err)
 {
 	if (isfinite(tstop) && tstop != it->tstop_set) {
@@ -1237,7 +384,7 @@ static int set_stop(struct cvt_integrator *it, void *mem, set_stop_fn set, doubl
 	return 0;
 }
 
-static int not_finite(double tret, struct cvt_error *err)
+int not_finite(double tret, struct cvt_error *err)
 {
 	return cvt_error_set(err, "the solver failed at t = %.9g s: the state is not finite "
 			     "(a mode too fast to follow; check the parameters)", tret);
@@ -1245,7 +392,7 @@ static int not_finite(double tret, struct cvt_error *err)
 
 /* The solver's step to tret (its output, the first n components, in out)
  * becomes the last step. */
-static int accept_step(struct cvt_integrator *it, N_Vector out, int n, double tret, struct cvt_error *err)
+int accept_step(struct cvt_integrator *it, N_Vector out, int n, double tret, struct cvt_error *err)
 {
 	const double *yv = N_VGetArrayPointer(out);
 	if (!(tret > it->t))
@@ -1270,160 +417,6 @@ static int accept_step(struct cvt_integrator *it, N_Vector out, int n, double tr
 	it->refined_ok = 0;
 	it->taylor_ok = 0;
 	return 0;
-}
-
-/*
- * The quadratures over the last step, ERKStep's own formula for its
- * components applied to the rest: y_q(t_prev + h) = y_q(t_prev) +
- * h sum_s b_s k_s, from the step's stages (computed again where the ring
- * does not hold them). At a stop ERKStep's step ends a few roundoffs short
- * of it: the end's rate carries the quadratures there.
- */
-static int step_quadratures(struct cvt_integrator *it, double h, struct cvt_error *err)
-{
-	int n = it->n;
-	const double *k0 = NULL;
-	if (!it->f_prev_ok && it->stages_ok) {
-		/* after a restart: ERKStep's own evaluation at the step's start,
-		 * the ring's entry before stage 1. Only its quadratures' part is
-		 * that: at the step's end ERKStep copies the end's f over its own
-		 * part (first same as last), so f_start must not take it. */
-		int idx = ((it->ring_pos - 1 - NS) % RING + RING) % RING;
-		if (it->ring_t[idx] == it->t_prev)
-			k0 = it->ring[idx];
-	}
-	double *const *k = it->stage;
-	if (!k0) {
-		k = step_stages(it, h);
-		k0 = k[0];
-	}
-	const double *kend = k[NS];
-	double beyond = it->t - (it->t_prev + h);
-	for (int m = it->nsolve; m < n; m++) {
-		double sum = 0;
-		for (int j = 0; j < it->nweighted; j++) {
-			int s = it->weighted[j];
-			sum += cvt_dop853_a[NS][s] * (s == 0 ? k0 : k[s])[m];
-		}
-		it->y[m] = it->y_prev[m] + h * sum + beyond * kend[m];
-		if (!isfinite(it->y[m]))
-			return not_finite(it->t, err);
-	}
-	return 0;
-}
-
-static int erk_step(struct cvt_integrator *it, double tstop, int *found, struct cvt_error *err)
-{
-	if (it->resync) {
-		memcpy(N_VGetArrayPointer(it->ev), it->y, (size_t)it->nsolve * sizeof *it->y);
-		CHECK(it, ERKStepReset(it->erk, it->t, it->ev), err);
-		it->tstop_set = NAN;
-		it->resync = 0;
-	}
-	if (set_stop(it, it->erk, ERKStepSetStopTime, tstop, err))
-		return -1;
-	double tret;
-	it->stages_ok = 0; /* stage[] may point into the ring, which the step overwrites */
-	int flag = ERKStepEvolve(it->erk, it->t + 1.0, it->ev, &tret, ARK_ONE_STEP);
-	if (flag < 0)
-		return solver_failed(it, flag, it->t, err);
-	if (accept_step(it, it->ev, it->nsolve, tret, err))
-		return -1;
-	double h_last = it->t - it->t_prev;
-	if (ERKStepGetLastStep(it->erk, &h_last) == 0)
-		take_stages(it, h_last);
-	else
-		it->stages_ok = 0;
-	int result = CVT_STEP_OK;
-	if (flag == ARK_TSTOP_RETURN) {
-		/* ARKODE ends the step a few roundoffs short of tstop and returns
-		 * its interpolant there; continue from exactly (tstop, y) */
-		it->t = tstop;
-		it->tstop_set = NAN;
-		it->resync = 1;
-		result = CVT_STEP_TSTOP;
-	}
-	if (it->nsolve < it->n && step_quadratures(it, h_last, err))
-		return -1;
-	if (it->nroots) {
-		if (it->roots(it->t, it->y, it->g, it->user) < 0)
-			return cvt_error_set(err, "the event functions could not be evaluated at t = %.9g s", it->t);
-		int crossings = find_crossings(it, found, err);
-		if (crossings < 0)
-			return -1;
-		if (crossings)
-			return end_at_root(it, found, err);
-		follow_signs(it, it->g);
-	}
-	return result;
-}
-
-/* ----------------------------------------------------------------- BDF */
-
-static int bdf_step(struct cvt_integrator *it, double tstop, int *found, struct cvt_error *err)
-{
-	if (it->resync) {
-		/* stepping on from a root: CVODE would look for the root again
-		 * right there (and may fail with "root found at and very near t");
-		 * a restart at the root with the last step size does not */
-		sunrealtype h = INITIAL_STEP;
-		CVodeGetLastStep(it->cvode, &h);
-		count_cvode(it);
-		memcpy(N_VGetArrayPointer(it->yv), it->y, (size_t)it->n * sizeof *it->y);
-		CHECK(it, CVodeReInit(it->cvode, it->t, it->yv), err);
-		CHECK(it, CVodeSetInitStep(it->cvode, h), err);
-		CHECK(it, CVodeRootInit(it->cvode, it->nroots, cvode_roots), err);
-		CHECK(it, CVodeSetRootDirection(it->cvode, it->dir), err);
-		it->tstop_set = NAN;
-		it->resync = 0;
-	}
-	if (set_stop(it, it->cvode, CVodeSetStopTime, tstop, err))
-		return -1;
-	double tret;
-	int flag = CVode(it->cvode, it->t + 1.0, it->yv, &tret, CV_ONE_STEP);
-	if (flag < 0)
-		return solver_failed(it, flag, it->t, err);
-	if (accept_step(it, it->yv, it->n, tret, err))
-		return -1;
-	if (flag == CV_TSTOP_RETURN) {
-		it->t = tstop;
-		it->tstop_set = NAN; /* CVODE clears it once reached */
-		return CVT_STEP_TSTOP;
-	}
-	if (flag == CV_ROOT_RETURN) {
-		CHECK(it, CVodeGetRootInfo(it->cvode, found), err);
-		it->resync = 1;
-		return CVT_STEP_ROOT;
-	}
-	return CVT_STEP_OK;
-}
-
-/* The Taylor form of CVODE's interpolant about tn: one CVodeGetDky per
- * derivative order a step instead of one per reading. */
-static void build_taylor(struct cvt_integrator *it)
-{
-	int q = 1;
-	if (CVodeGetLastOrder(it->cvode, &q) < 0 || q > TAYLOR_MAX)
-		q = q > TAYLOR_MAX ? TAYLOR_MAX : 1;
-	sunrealtype tn = it->t;
-	CVodeGetCurrentTime(it->cvode, &tn);
-	it->taylor_tn = tn;
-	N_Vector dky = it->dky;
-	double factorial = 1;
-	for (int k = 0; k <= q; k++) {
-		if (k > 0)
-			factorial *= k;
-		if (!dky || CVodeGetDky(it->cvode, tn, k, dky) < 0) {
-			for (int m = 0; m < it->n; m++)
-				it->taylor_heap[k * it->n + m] = NAN;
-			continue;
-		}
-		const double *d = N_VGetArrayPointer(dky);
-		for (int m = 0; m < it->n; m++)
-			it->taylor_heap[k * it->n + m] = d[m] / factorial;
-	}
-	it->taylor_q = q;
-	it->taylor_ok = 1;
 }
 
 /* ---------------------------------------------------------- the rest */

@@ -4,7 +4,12 @@
  * code runs under curses and headless: the only difference is where keys
  * come from, what the clock is and where the composed grid goes.
  *
- *   tui.c          state, command callbacks, frames (simulation time), keys
+ *   tui.c          state, frames (simulation time), keys, start and end
+ *   tui_ops.c      the command callbacks
+ *   tui_run.c      the runs: restart, replay, step, commands queued by `at`
+ *   tui_log.c      the message line, the event log, the log `save` writes
+ *   tui_record.c   the history's sampler, recording, the run's CSV columns
+ *   tui_layout.c   the chart layouts and their fixed scales
  *   tui_draw.c     the screen: status, charts, message, prompt, help overlay
  *   tui_prompt.c   readline through its callback interface (both modes)
  *   tui_term.c     curses: start, copy the grid, read keys, signals, restore
@@ -196,13 +201,6 @@ void tui_key(struct cvt_tui *t, int key);
 /* Runs a command line from the prompt or a key binding. */
 void tui_run_line(struct cvt_tui *t, const char *line);
 int tui_resize(struct cvt_tui *t, int w, int h);
-/* Posts a message (replacing the last one), stamped with the sim time. */
-void tui_post(struct cvt_tui *t, enum tui_severity sev, const char *fmt, ...) CVT_PRINTF(3, 4);
-/* tui_post with TUI_ERROR (error != 0) or TUI_INFO. */
-void tui_message(struct cvt_tui *t, int error, const char *fmt, ...) CVT_PRINTF(3, 4);
-/* Logs an event at the current sim time from `source` and posts it (INFO). */
-void tui_event(struct cvt_tui *t, const char *source, int mark, const char *fmt, ...)
-	CVT_PRINTF(4, 5);
 /* Frame step: simulated seconds one frame (and `step`) advances. */
 double tui_frame_step(const struct cvt_tui *t);
 /* Word-wraps text (newlines kept) at width columns into at most max lines;
@@ -211,12 +209,71 @@ int tui_wrap(const char *text, int width, char (*lines)[256], int max);
 /* A warning at start (init file, history location): after "; " when the
  * message line already holds one, so each start-up problem is seen once. */
 void tui_startup_note(struct cvt_tui *t, const char *text);
-/* Commits a running recording (at exit). */
-void tui_finish_recording(struct cvt_tui *t);
 /* Bound keys in help order (defaults first); returns how many. */
 int tui_help_keys(const struct cvt_tui *t, int *keys, int max);
 /* Bound command of a key or NULL. */
 const char *tui_binding(const struct cvt_tui *t, int key);
+int set_binding(struct cvt_tui *t, int key, const char *command);
+/* Advances the sim to `target` through the player; a solver failure stops time. */
+void advance(struct cvt_tui *t, double target, int exact);
+/* Runs the queued model commands, then a help or show waiting for them. */
+void run_queue(struct cvt_tui *t);
+
+/* tui_ops.c: the command callbacks */
+/* Fills t->ops with the workbench's callbacks. */
+void setup_ops(struct cvt_tui *t);
+/* A command that changes nothing (a throttle key at its end stop): said on
+ * the message line; returns 1 then, else 0. */
+int said_at_limit(struct cvt_tui *t, const struct cvt_command *c, const struct cvt_params *before);
+
+/* tui_run.c: the runs */
+/* The callbacks of step, restart, replay and `at`. */
+int op_step(void *ctx, struct cvt_error *err);
+int op_restart(void *ctx, struct cvt_error *err);
+int op_replay(void *ctx, struct cvt_error *err);
+int op_schedule(void *ctx, const struct cvt_command *c, struct cvt_error *err);
+void clear_queue(struct cvt_tui *t);
+/* A copy of the loaded scenario's commands (their file names stay owned by
+ * the source), for the player to consume. */
+int copy_scenario(struct cvt_scenario *dst, const struct cvt_scenario *src);
+/* The throttle keys, where the engine has one: bound once the run has it. */
+void throttle_keys(struct cvt_tui *t);
+
+/* tui_log.c: the message line and the two logs */
+/* Posts a message (replacing the last one), stamped with the sim time. */
+void tui_post(struct cvt_tui *t, enum tui_severity sev, const char *fmt, ...) CVT_PRINTF(3, 4);
+/* tui_post with TUI_ERROR (error != 0) or TUI_INFO. */
+void tui_message(struct cvt_tui *t, int error, const char *fmt, ...) CVT_PRINTF(3, 4);
+/* Logs an event at the current sim time from `source` and posts it (INFO). */
+void tui_event(struct cvt_tui *t, const char *source, int mark, const char *fmt, ...)
+	CVT_PRINTF(4, 5);
+void events_clear(struct cvt_tui *t);
+void event_add(struct cvt_tui *t, double when, const char *source, int mark, const char *text);
+void log_clear(struct cvt_tui *t);
+void log_add(struct cvt_tui *t, double when, const char *text);
+/* The command as it took effect: parameters with their absolute new value. */
+void format_applied(const struct cvt_tui *t, const struct cvt_command *c,
+		    char *buf, size_t size);
+
+/* tui_record.c: the history's sampler and recording */
+/* The header of the run's columns (the one CSV writer, csv.h). */
+int csv_header(FILE *fp, const struct cvt_tui *t);
+/* One history row, the run's columns only, as `cvtbench run --csv` writes it. */
+int csv_row(struct cvt_tui *t, FILE *fp, const double *row);
+/* A sim with p whose samples go to the history (and a running recording). */
+int make_sim(struct cvt_tui *t, const struct cvt_params *p, struct cvt_sim **out,
+	     struct cvt_error *err);
+int record_start(struct cvt_tui *t, struct cvt_error *err);
+int record_stop(struct cvt_tui *t, struct cvt_error *err);
+/* Commits a running recording (at exit). */
+void tui_finish_recording(struct cvt_tui *t);
+
+/* tui_layout.c: the chart layouts */
+void add_layout(struct cvt_tui *t, const char *name, int n, const struct tui_chart_spec *c);
+/* The built-in layouts; the first is shown. */
+void default_layouts(struct cvt_tui *t);
+/* Forgets the fixed scales (a new layout, run or `scale`). */
+void reset_fixed(struct cvt_tui *t);
 
 /* tui_headless.c: scripted keys, virtual clock, screen dumps */
 int tui_run_headless(const struct cvt_tui_options *o);
