@@ -1,5 +1,5 @@
 /*
- * Ratio law: the forces (VARIATOR.md section 3). The ratio is a state moved
+ * Ratio law: the forces (doc/MODEL.md "The variator's forces law"). The ratio is a state moved
  * by Ide's shift law from the rollers' thrust F_p and the thrust F_p* that
  * the contra spring and the torque cam ask (variator.h). Its modes: the
  * stop it sits on (reaching and leaving a stop are events; i is clamped
@@ -196,7 +196,7 @@ static void act(struct cvt_model *m, const struct cvt_slots *s, int k, int found
 }
 
 /* Ide's law relaxes with the rate k_shift |wf| S, S = -d[(F_p - F_p*)/F_p*]/di
- * about 1 (doc/VARIATOR-calibration.md): twice that is a safe bound. */
+ * about 1 (doc/MODEL.md "The variator's forces law"): twice that is a safe bound. */
 static double stiffness(const struct cvt_model *m, double t, const double *y)
 {
 	(void)t;
