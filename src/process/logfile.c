@@ -602,12 +602,17 @@ static int plain_data(struct reader *r, const char *line, size_t n)
 			int neg = *c == '-';
 			c += *c == '-' || *c == '+';
 			unsigned long long m = 0;
-			int digits = 0, frac = 0;
-			for (; c < end && (unsigned)(*c - '0') < 10; c++, digits++)
+			const char *d0 = c;
+			for (; c < end && (unsigned)(*c - '0') < 10; c++)
 				m = m * 10 + (unsigned)(*c - '0');
-			if (c < end && *c == '.')
-				for (c++; c < end && (unsigned)(*c - '0') < 10; c++, digits++, frac++)
+			long digits = c - d0, frac = 0;
+			if (c < end && *c == '.') {
+				const char *f0 = ++c;
+				for (; c < end && (unsigned)(*c - '0') < 10; c++)
 					m = m * 10 + (unsigned)(*c - '0');
+				frac = c - f0;
+				digits += frac;
+			}
 			if (!digits || digits > 15)
 				return 1;
 			while (c < end && *c != delim && (*c == ' ' || *c == '\t'))

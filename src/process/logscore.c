@@ -48,8 +48,9 @@ static void sample(void *ctx, const struct cvt_point *pt)
 	double *row = s->model + s->got * (log->nch ? log->nch : 1);
 	for (size_t k = 0; k < log->nch; k++)
 		row[k] = s->has[k] ? s->get[k](pt) : NAN;
-	s->model_n[s->got] = s->get_n(pt);
-	s->model_v[s->got] = s->get_v(pt);
+	/* the shift curve's: the log's own columns where it has them */
+	s->model_n[s->got] = s->col_n >= 0 ? row[s->col_n] : s->get_n(pt);
+	s->model_v[s->got] = s->col_v >= 0 ? row[s->col_v] : s->get_v(pt);
 	s->locked[s->got] = !s->has_clutch || pt->clutch_state == 2;
 	s->got++;
 }
@@ -67,6 +68,13 @@ int cvt_log_score_attach(struct cvt_log_score *s, const struct cvt_log *log, str
 		s->has[k] = !ci->applies || ci->applies(p);
 		s->get[k] = ci->get;
 		s->rms[k] = s->max[k] = NAN;
+	}
+	s->col_n = s->col_v = -1;
+	for (size_t k = 0; k < log->nch; k++) {
+		if (!strcmp(log->ch[k].name, "n_p_rpm"))
+			s->col_n = (int)k;
+		if (!strcmp(log->ch[k].name, "v_kmh"))
+			s->col_v = (int)k;
 	}
 	s->get_n = table[cvt_channel_find("n_p_rpm")].get;
 	s->get_v = table[cvt_channel_find("v_kmh")].get;

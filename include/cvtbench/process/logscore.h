@@ -33,6 +33,7 @@ struct cvt_log_score {
 	int has[CVT_LOG_MAX_CHANNELS]; /* the run has the channel */
 	double (*get[CVT_LOG_MAX_CHANNELS])(const struct cvt_point *pt);
 	double (*get_n)(const struct cvt_point *pt), (*get_v)(const struct cvt_point *pt);
+	int col_n, col_v;     /* the log's n_p_rpm and v_kmh columns (-1: none) */
 	double rms[CVT_LOG_MAX_CHANNELS], max[CVT_LOG_MAX_CHANNELS];
 	double shift_rms, shift_bias, shift_from, shift_to;
 	size_t shift_rows;
