@@ -66,7 +66,7 @@ struct run {
 static double chart_log_value(void *ctx, double t)
 {
 	const struct chart_log *c = ctx;
-	return cvt_log_value_at(c->log, c->ch, t, c->near);
+	return cvt_log_sample_near(c->log, c->ch, t, c->near);
 }
 
 /* The chart's measured channels, log.CH, bound to the log's. */
@@ -80,7 +80,8 @@ static int bind_chart_log(struct run *r)
 		if (!ch)
 			return cvt_cli_failf(CVT_EXIT_USAGE, "--chart %s: '%s' has no such channel", name,
 					     r->log.log.path);
-		r->chart_log[x] = (struct chart_log){ &r->log.log, ch, cvt_log_near(&r->log.log, ch) };
+		/* the log's own samples, each at the chart's sample nearest it */
+		r->chart_log[x] = (struct chart_log){ &r->log.log, ch, 0.5 * cvt_text_chart_every(r->cs.start.t_end) };
 		cvt_text_chart_bind(&r->chart, name, chart_log_value, &r->chart_log[x]);
 	}
 	return CVT_EXIT_OK;

@@ -1012,6 +1012,21 @@ double cvt_log_value_at(const struct cvt_log *log, const struct cvt_log_channel 
 	return ch->v[a] + u * (ch->v[b] - ch->v[a]);
 }
 
+double cvt_log_sample_near(const struct cvt_log *log, const struct cvt_log_channel *ch, double t,
+			   double tol)
+{
+	double tl = t + log->offset, best = NAN, dist = INFINITY;
+	long i = row_at(log, tl - tol);
+	for (long k = i < 0 ? 0 : i; k < (long)log->n && log->t[k] <= tl + tol; k++) {
+		double d = fabs(log->t[k] - tl);
+		if (!isnan(ch->v[k]) && d <= tol && d < dist) {
+			best = ch->v[k];
+			dist = d;
+		}
+	}
+	return best;
+}
+
 double cvt_log_crossing(const struct cvt_log *log, const char *name, double level)
 {
 	const struct cvt_log_channel *ch = cvt_log_find(log, name);

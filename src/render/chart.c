@@ -491,6 +491,13 @@ static void plot_line(struct plot *p, const struct cvt_chart *c, int line,
 		}
 		if (v < p->lo || v > p->hi)
 			(*clipped)++;
+		if (c->points & (1u << line)) {
+			/* measured: the sample's own dot, nothing joined */
+			long dy = lround(dot_row(p, v));
+			if (dy >= 0 && dy <= p->DY - 1)
+				set_dot(p, dx, dy, line);
+			continue;
+		}
 		if (!have) {
 			col = dx;
 			cmin = cmax = v;
@@ -690,7 +697,7 @@ static void render_xy(struct cvt_grid *g, int x, int y, int w, int h, const stru
 			}
 			if (yv < lo || yv > hi)
 				clipped++;
-			if (isfinite(px0))
+			if (isfinite(px0) && !(c->points & (1u << l)))
 				xy_segment(&p, &a, px0, py0, xv, yv, l);
 			else
 				xy_dot(&p, &a, xv, yv, l);

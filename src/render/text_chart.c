@@ -104,10 +104,15 @@ static void text_chart_sample(void *ctx, const struct cvt_point *pt)
 	cvt_series_push(&tc->hist, tc->row);
 }
 
+double cvt_text_chart_every(double t_end)
+{
+	return t_end / 20000 > 0.01 ? t_end / 20000 : 0.01;
+}
+
 int cvt_text_chart_attach(struct cvt_text_chart *tc, struct cvt_sim *sim,
 			  double t_end, struct cvt_error *err)
 {
-	double every = t_end / 20000 > 0.01 ? t_end / 20000 : 0.01;
+	double every = cvt_text_chart_every(t_end);
 	size_t rows = (size_t)(t_end / every) + 2;
 	size_t ncol = tc->nch + (size_t)tc->nextra;
 	tc->row = malloc(ncol * sizeof *tc->row);
@@ -151,6 +156,8 @@ char *cvt_text_chart_render(const struct cvt_text_chart *tc, double t_end,
 			if (tc->extra[x].chart == k && c.nlines < CVT_CHART_MAX_LINES)
 				c.lines[c.nlines++] = (struct cvt_chart_line){ tc->extra[x].name, tc->nch + (size_t)x,
 									       ci->display_scale };
+		for (int l = alone >= 0 ? 0 : 1; l < c.nlines; l++)
+			c.points |= 1u << l;
 		cvt_chart_render(&g, 0, k * tc->height, tc->width, tc->height, &c, NULL);
 	}
 	char *text = cvt_grid_to_text(&g);

@@ -105,6 +105,11 @@ check "--chart n_p_rpm,log.n_p_rpm: one chart, both in the legend" \
 	sh -c "grep -c '^n_p_rpm (rpm)' '$TMP/chart' | grep -qx 1 && grep -q 'log.n_p_rpm' '$TMP/chart'"
 $CVTBENCH run "$sc" --log "$TMP/plain.csv" --chart log.v_kmh --size 60x12 >"$TMP/chart2" 2>/dev/null
 check "--chart log.v_kmh alone: its own chart" grep -q '^log.v_kmh (km/h)' "$TMP/chart2"
+# points, never joined: a log at 2 Hz leaves columns empty between its samples
+"$CVT_TOP/scripts/make-log.sh" --cvtbench "$CVTBENCH" --every 0.5 "$sc" >"$TMP/sparse.csv"
+$CVTBENCH run "$sc" --log "$TMP/sparse.csv" --chart log.v_kmh --size 120x12 >"$TMP/chart3" 2>/dev/null
+cells=$(awk 'NR > 1 && NR < 12 { n += gsub(/\*/, "") } END { print n }' "$TMP/chart3")
+check "--chart log.CH: the log's own points (61 at 2 Hz, $cells cells)" within "$cells" 30 70
 expect_status "--chart log.x without --log: exit 2" 2 $CVTBENCH run "$sc" --chart log.n_p_rpm
 expect_text "--chart log.x without --log: says so" "$TMP/err" "--chart log.n_p_rpm: a measured channel needs --log FILE"
 expect_status "--chart log.n_s_rpm the log lacks: exit 2" 2 $CVTBENCH run "$sc" --log "$TMP/plain.csv" --chart log.n_s_rpm

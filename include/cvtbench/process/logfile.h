@@ -84,6 +84,11 @@ double cvt_log_value_at(const struct cvt_log *log, const struct cvt_log_channel 
  * channel. */
 double cvt_log_crossing(const struct cvt_log *log, const char *name, double level);
 
+/* The value of ch's sample nearest model time t within tol seconds (NAN:
+ * none): the log's own points, for drawing them as points. */
+double cvt_log_sample_near(const struct cvt_log *log, const struct cvt_log_channel *ch, double t,
+			   double tol);
+
 /*
  * The log's launch time (its own clock): the throttle's opening (first
  * value above 5 %) where the log has a throttle, else the measured speed

@@ -147,6 +147,8 @@ struct cvt_chart {
 	 * axis with x_unit) instead of time, over the samples of the window;
 	 * with guide lines. Marks and cursor do not apply. */
 	int xy;
+	unsigned points;      /* bit l: line l is a dot per sample, never joined
+				 (a measured log beside the model's lines) */
 	struct cvt_chart_line x;
 	const char *x_unit;
 	struct cvt_chart_guide guides[CVT_CHART_MAX_GUIDES];

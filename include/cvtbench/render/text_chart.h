@@ -51,6 +51,8 @@ int cvt_text_chart_init(struct cvt_text_chart *tc, const char *channels,
 /* Binds measured channel `name` ("log.NAME") to fn; -1: not in the list. */
 int cvt_text_chart_bind(struct cvt_text_chart *tc, const char *name, cvt_text_chart_value_fn fn,
 			void *ctx);
+/* The history's sample interval for a run of t_end s. */
+double cvt_text_chart_every(double t_end);
 /* Allocates the history for a run of t_end s and registers its sampler. */
 int cvt_text_chart_attach(struct cvt_text_chart *tc, struct cvt_sim *sim,
 			  double t_end, struct cvt_error *err);
