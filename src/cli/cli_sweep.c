@@ -22,6 +22,7 @@
 #include "cvtbench/cli/cli.h"
 #include "cvtbench/cli/options.h"
 #include "cvtbench/cli/summary_keys.h"
+#include "cvtbench/lang/command.h"
 #include "cvtbench/process/case.h"
 #include "cvtbench/process/csv.h"
 #include "cvtbench/process/pool.h"
@@ -33,6 +34,7 @@ struct sweep {
 	const char *point_sets[CVT_MAX_SETS + CVT_SWEEP_MAX_AXES];
 	struct cvt_sweep_axis axes[CVT_SWEEP_MAX_AXES];
 	size_t naxes;
+	const char *relative[CVT_SWEEP_MAX_AXES]; /* a list with *X or /X items, read after prepare */
 	struct cvt_key_list metrics;
 	int jobs;
 	long count;                /* points in the whole sweep */
@@ -51,14 +53,48 @@ static void on_signal(int sig)
 	interrupted = sig;
 }
 
+/* A list with an item *X or /X: relative to the case's value, so read
+ * once the case is prepared (resolve_relative); +X and -X are numbers. */
+static int is_relative_list(const char *text)
+{
+	const char *list = strchr(text, '=');
+	if (!list)
+		return 0;
+	for (const char *c = list; c; c = strchr(c + 1, ','))
+		if (c[1] == '*' || c[1] == '/')
+			return 1;
+	return 0;
+}
+
 static int add_axis(void *ctx, const char *text, struct cvt_error *err)
 {
 	struct sweep *x = ctx;
 	if (x->naxes == CVT_SWEEP_MAX_AXES)
 		return cvt_error_set(err, "sweep: more than %d --vary axes", CVT_SWEEP_MAX_AXES);
 	struct cvt_sweep_axis *ax = &x->axes[x->naxes];
-	if (cvt_sweep_axis_parse(ax, text, err))
+	if (is_relative_list(text)) {
+		/* the name now (its flags, a second --vary of it); the values later */
+		char name[64];
+		size_t len = (size_t)(strchr(text, '=') - text);
+		snprintf(name, sizeof name, "%.*s", (int)(len < sizeof name ? len : sizeof name - 1), text);
+		char probe[96];
+		snprintf(probe, sizeof probe, "%s=0", name);
+		struct cvt_sweep_axis tmp;
+		if (cvt_sweep_axis_parse(&tmp, probe, err) && !cvt_param_find(name))
+			return -1;
+		cvt_sweep_axis_free(&tmp);
+		const struct cvt_param_info *pi = cvt_param_find(name);
+		if (pi->kind != CVT_PARAM_REAL)
+			return cvt_error_set(err, "--vary %s: relative values (*X, /X) need a number parameter", name);
+		memset(ax, 0, sizeof *ax);
+		ax->param = pi;
+		ax->n = 1;
+		for (const char *c = text; (c = strchr(c, ',')); c++)
+			ax->n++;
+		x->relative[x->naxes] = text;
+	} else if (cvt_sweep_axis_parse(ax, text, err)) {
 		return -1;
+	}
 	x->naxes++;
 	for (size_t a = 0; a + 1 < x->naxes; a++)
 		if (x->axes[a].param == ax->param)
@@ -272,6 +308,51 @@ static int report(const struct sweep *x, int rc, long count, const struct cvt_er
 
 /* The case with the --set options; a varied cross-constrained parameter
  * leaves the start's constraints to each point. */
+/* The relative lists as absolute values: each *X or /X item applied to the
+ * value after the scenario's t = 0 commands and --set (as --set k_s=*X
+ * would), then read as any list (its range checks, its messages); the CSV
+ * and the shards name points by these values. */
+static int resolve_relative(struct sweep *x)
+{
+	for (size_t a = 0; a < x->naxes; a++) {
+		if (!x->relative[a])
+			continue;
+		const struct cvt_param_info *pi = x->axes[a].param;
+		double base = cvt_param_get(&x->cs.start, pi);
+		char text[4096];
+		int used = snprintf(text, sizeof text, "%s=", pi->name);
+		const char *item = strchr(x->relative[a], '=') + 1;
+		for (size_t k = 0; item; k++) {
+			const char *end = strchr(item, ',');
+			char buf[128];
+			snprintf(buf, sizeof buf, "%.*s", (int)(end ? (size_t)(end - item) : strlen(item)), item);
+			double v, f;
+			struct cvt_error err;
+			if (buf[0] == '*' || buf[0] == '/') {
+				char what[160];
+				snprintf(what, sizeof what, "%s %s", pi->name, buf);
+				if (cvt_parse_number(buf + 1, &f))
+					return cvt_cli_failf(CVT_EXIT_USAGE, "--vary %s: invalid value '%s': not a number",
+							     pi->name, buf);
+				if (cvt_set_op_result(buf[0] == '*' ? CVT_OP_MUL : CVT_OP_DIV, base, f, what, &v, &err))
+					return cvt_cli_failf(CVT_EXIT_USAGE, "--vary %s", err.msg);
+				char num[64];
+				cvt_sweep_format_value(pi, v, num, sizeof num);
+				used += snprintf(text + used, sizeof text - (size_t)used, "%s%s", k ? "," : "", num);
+			} else {
+				used += snprintf(text + used, sizeof text - (size_t)used, "%s%s", k ? "," : "", buf);
+			}
+			if (used >= (int)sizeof text)
+				return cvt_cli_failf(CVT_EXIT_USAGE, "--vary %s: too long a list", pi->name);
+			item = end ? end + 1 : NULL;
+		}
+		struct cvt_error err;
+		if (cvt_sweep_axis_parse(&x->axes[a], text, &err))
+			return cvt_cli_fail(CVT_EXIT_USAGE, &err);
+	}
+	return CVT_EXIT_OK;
+}
+
 static int prepare(struct sweep *x, const char *path)
 {
 	unsigned flags = 0;
@@ -280,7 +361,7 @@ static int prepare(struct sweep *x, const char *path)
 			flags |= CVT_CASE_VARIED_CROSS;
 	int status = cvt_cli_prepare(&x->cs, path, NULL, &x->sets, flags);
 	memcpy(x->point_sets, x->sets.v, x->sets.n * sizeof *x->sets.v);
-	return status;
+	return status ? status : resolve_relative(x);
 }
 
 static const struct cvt_command_spec spec = {
@@ -308,8 +389,9 @@ int cvt_cli_sweep(int argc, char **argv)
 	x.jobs = cvt_pool_default_jobs();
 	x.shard_k = x.shard_n = 1;
 	const struct cvt_opt opts[] = {
-		{ "vary", 0, CVT_OPT_CALL, "NAME=V1,V2,...", "values of a parameter (words for word parameters);\n"
-		  "NAME=FROM:TO:STEP: a grid, TO included when on it", &x, add_axis },
+		{ "vary", 0, CVT_OPT_CALL, "NAME=V1,V2,...", "values of a parameter (words for word parameters;\n"
+		  "*X, /X: the case's value scaled); NAME=FROM:TO:STEP:\n"
+		  "a grid, TO included when on it", &x, add_axis },
 		{ "metric", 0, CVT_OPT_CALL, "KEY[,KEY...]", "summary keys to report (default: all; the mechanical\n"
 		  "CVT's only when some point has a clutch, the forces law,\n"
 		  "the engine curve or belt_check: nan at points without)", &x.metrics, cvt_key_list_add },

@@ -58,3 +58,15 @@ expect_status "check --set k_s=*-1: exit 2" 2 $CVTBENCH check --set 'k_s=*-1' "$
 $CVTBENCH geometry --set 'a=*2' >"$TMP/g-rel"
 $CVTBENCH geometry --set a=0.55 >"$TMP/g-abs"
 check "geometry --set a=*2 equals a=0.55" cmp -s "$TMP/g-rel" "$TMP/g-abs"
+
+# sweep --vary lists take *X and /X, resolved against the case's value
+$CVTBENCH sweep "$sc" --vary 'k_s=*0.9,15,*1.1' --metric t_0_50 -j1 >"$TMP/vr"
+$CVTBENCH sweep "$sc" --vary k_s=13.5,15,16.5 --metric t_0_50 -j1 >"$TMP/va"
+check "sweep --vary k_s=*0.9,15,*1.1 is k_s=13.5,15,16.5" cmp -s "$TMP/vr" "$TMP/va"
+$CVTBENCH sweep "$sc" --set k_s=10 --vary 'k_s=*2,/2' --metric t_0_50 -j1 >"$TMP/vs"
+check "sweep --vary k_s=*2,/2 after --set k_s=10: 20 and 5" \
+	sh -c "cut -d, -f1 '$TMP/vs' | tr '\n' ' ' | grep -qx 'k_s 20 5 '"
+expect_status "sweep --vary k_s=*-1: exit 2" 2 $CVTBENCH sweep "$sc" --vary 'k_s=*-1'
+expect_text "sweep --vary k_s=*-1: the range message" "$TMP/err" "--vary k_s: k_s = -15 is out of range"
+expect_status "sweep --vary eta_mode=*2: exit 2" 2 $CVTBENCH sweep "$sc" --vary 'eta_mode=*2'
+expect_text "sweep --vary eta_mode=*2: a number parameter" "$TMP/err" "relative values (*X, /X) need a number parameter"
