@@ -21,15 +21,8 @@ size_t cvt_grow_capacity(size_t alloc, size_t need, size_t size)
 	return cap < need ? need : cap;
 }
 
-int cvt_grow(void *pp, size_t *alloc, size_t need, size_t size)
+static int resize(void *pp, size_t *alloc, size_t cap, size_t size)
 {
-	if (need <= *alloc)
-		return 0;
-	if (!size)
-		return EINVAL;
-	size_t cap = cvt_grow_capacity(*alloc, need, size);
-	if (!cap)
-		return EOVERFLOW;
 	/* pp is the address of some T *: read and write it as bytes, as object
 	 * pointers share void *'s representation on every POSIX system */
 	void *p;
@@ -40,4 +33,23 @@ int cvt_grow(void *pp, size_t *alloc, size_t need, size_t size)
 	memcpy(pp, &q, sizeof q);
 	*alloc = cap;
 	return 0;
+}
+
+int cvt_grow(void *pp, size_t *alloc, size_t need, size_t size)
+{
+	if (need <= *alloc)
+		return 0;
+	if (!size)
+		return EINVAL;
+	size_t cap = cvt_grow_capacity(*alloc, need, size);
+	return cap ? resize(pp, alloc, cap, size) : EOVERFLOW;
+}
+
+int cvt_grow_exact(void *pp, size_t *alloc, size_t need, size_t size)
+{
+	if (need <= *alloc)
+		return 0;
+	if (!size)
+		return EINVAL;
+	return need <= SIZE_MAX / size ? resize(pp, alloc, need, size) : EOVERFLOW;
 }

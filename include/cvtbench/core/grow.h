@@ -27,8 +27,13 @@ size_t cvt_grow_capacity(size_t alloc, size_t need, size_t size);
  * for size 0. */
 int cvt_grow(void *pp, size_t *alloc, size_t need, size_t size);
 
+/* cvt_grow to exactly need elements (no headroom): for a block sized once
+ * to a known count, or a capacity the caller bounds itself. */
+int cvt_grow_exact(void *pp, size_t *alloc, size_t need, size_t size);
+
 /* cvt_grow for an array p of pointer type: CVT_GROW(&s->v, &s->cap, s->n + 1)
  * (the element size is the pointed-to type's, so it cannot be mistyped). */
 #define CVT_GROW(pp, alloc, need) cvt_grow((pp), (alloc), (need), sizeof **(pp))
+#define CVT_GROW_EXACT(pp, alloc, need) cvt_grow_exact((pp), (alloc), (need), sizeof **(pp))
 
 #endif

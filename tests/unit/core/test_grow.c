@@ -78,6 +78,27 @@ static void test_overflow_is_refused_at_the_boundary(void **state)
 	assert_ptr_equal(v, before);
 	assert_int_equal(alloc, had);
 	assert_int_equal(v[0], 7);
+	assert_int_equal(CVT_GROW_EXACT(&v, &alloc, SIZE_MAX / sizeof *v + 1), EOVERFLOW);
+	assert_ptr_equal(v, before);
+	assert_int_equal(alloc, had);
+	free(v);
+}
+
+static void test_exact_growth(void **state)
+{
+	(void)state;
+	short *v = NULL;
+	size_t alloc = 0;
+	assert_int_equal(CVT_GROW_EXACT(&v, &alloc, 5), 0);
+	assert_int_equal(alloc, 5);
+	for (int k = 0; k < 5; k++)
+		v[k] = (short)(k * k);
+	assert_int_equal(CVT_GROW_EXACT(&v, &alloc, 3), 0);
+	assert_int_equal(alloc, 5);
+	assert_int_equal(CVT_GROW_EXACT(&v, &alloc, 6), 0);
+	assert_int_equal(alloc, 6);
+	for (int k = 0; k < 5; k++)
+		assert_int_equal(v[k], k * k);
 	free(v);
 }
 
@@ -92,6 +113,7 @@ static void test_zero_sizes(void **state)
 	assert_int_equal(alloc, 0);
 	/* zero-byte elements are a caller's mistake, not a zero-byte realloc */
 	assert_int_equal(cvt_grow(&p, &alloc, 4, 0), EINVAL);
+	assert_int_equal(cvt_grow_exact(&p, &alloc, 4, 0), EINVAL);
 	assert_null(p);
 	assert_int_equal(alloc, 0);
 	assert_int_equal(cvt_grow_capacity(0, 4, 0), 0);
@@ -103,6 +125,7 @@ int main(void)
 		cmocka_unit_test(test_growth_is_geometric),
 		cmocka_unit_test(test_contents_are_kept),
 		cmocka_unit_test(test_overflow_is_refused_at_the_boundary),
+		cmocka_unit_test(test_exact_growth),
 		cmocka_unit_test(test_zero_sizes),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
