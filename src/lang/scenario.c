@@ -5,6 +5,7 @@
 #include "cvtbench/lang/scenario.h"
 #include "cvtbench/lang/searchpath.h"
 #include "cvtbench/core/sim.h"
+#include "cvtbench/core/grow.h"
 #include "cvtbench/core/model.h"
 #include "cvtbench/core/numfmt.h"
 
@@ -77,15 +78,9 @@ static void diag_add(struct cvt_diags *d, const char *file, int line, int col,
 		d->truncated = 1;
 		return;
 	}
-	if (d->n == d->cap) {
-		size_t cap = d->cap ? 2 * d->cap : 16;
-		struct cvt_diag *v = realloc(d->v, cap * sizeof *v);
-		if (!v) {
-			d->truncated = 1;
-			return;
-		}
-		d->v = v;
-		d->cap = cap;
+	if (CVT_GROW(&d->v, &d->cap, d->n + 1)) {
+		d->truncated = 1;
+		return;
 	}
 	struct cvt_diag *g = &d->v[d->n++];
 	g->file = file;
@@ -231,14 +226,8 @@ static void dir_of(const char *path, char *buf, size_t size)
 
 static int push_command(struct loader *ld, const struct cvt_command *c)
 {
-	if (ld->n == ld->cap) {
-		size_t cap = ld->cap ? 2 * ld->cap : 64;
-		struct cvt_command *v = realloc(ld->v, cap * sizeof *v);
-		if (!v)
-			return -1;
-		ld->v = v;
-		ld->cap = cap;
-	}
+	if (CVT_GROW(&ld->v, &ld->cap, ld->n + 1))
+		return -1;
 	ld->v[ld->n++] = *c;
 	return 0;
 }
@@ -319,29 +308,23 @@ static void load_text(struct loader *ld, const char *file, const char *dir,
 /* Reads a whole stream; NULL with *why set on failure. */
 static char *slurp(FILE *fp, size_t *len, const char **why, char *buf, size_t size)
 {
-	size_t cap = 4096, n = 0;
-	char *text = malloc(cap + 1);
-	if (!text) {
-		*why = "out of memory";
-		return NULL;
-	}
+	const size_t most = (size_t)CVT_SCENARIO_MAX_BYTES;
+	size_t cap = 0, n = 0;
+	char *text = NULL;
 	for (;;) {
-		if (n == cap) {
-			if (cap >= (size_t)CVT_SCENARIO_MAX_BYTES) {
-				free(text);
-				*why = "larger than 16 MiB";
-				return NULL;
-			}
-			cap *= 2;
-			char *t = realloc(text, cap + 1);
-			if (!t) {
-				free(text);
-				*why = "out of memory";
-				return NULL;
-			}
-			text = t;
+		if (n == most) {
+			free(text);
+			*why = "larger than 16 MiB";
+			return NULL;
 		}
-		size_t got = fread(text + n, 1, cap - n, fp);
+		/* room for 4 KiB more and the terminating NUL */
+		if (CVT_GROW(&text, &cap, n + 4096 + 1)) {
+			free(text);
+			*why = "out of memory";
+			return NULL;
+		}
+		size_t room = cap - 1 - n;
+		size_t got = fread(text + n, 1, room < most - n ? room : most - n, fp);
 		n += got;
 		if (got == 0) {
 			if (ferror(fp)) {

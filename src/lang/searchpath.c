@@ -1,5 +1,6 @@
 /* The scenario search path (searchpath.h). */
 #include "cvtbench/lang/searchpath.h"
+#include "cvtbench/core/grow.h"
 
 #include <errno.h>
 #include <stdio.h>
@@ -139,15 +140,9 @@ struct entry_list {
 
 static void push_entry(struct entry_list *l, const char *name, size_t dir)
 {
-	if (l->n == l->cap) {
-		size_t cap = l->cap ? 2 * l->cap : 32;
-		struct cvt_search_entry *v = realloc(l->v, cap * sizeof *v);
-		if (!v) {
-			l->failed = 1;
-			return;
-		}
-		l->v = v;
-		l->cap = cap;
+	if (CVT_GROW(&l->v, &l->cap, l->n + 1)) {
+		l->failed = 1;
+		return;
 	}
 	char *copy = strdup(name);
 	if (!copy) {
