@@ -1,5 +1,6 @@
 #include "cvtbench/analysis/analysis.h"
 #include "cvtbench/analysis/spectrum.h"
+#include "cvtbench/core/grow.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -33,16 +34,14 @@ static void halve(struct cvt_history *hs)
 static void append(struct cvt_history *hs, double value)
 {
 	if (hs->n == hs->cap) {
-		size_t cap = hs->cap ? 2 * hs->cap : 4096;
+		/* never more than max: cvt_history_push halves at max */
+		size_t cap = cvt_grow_capacity(hs->cap, hs->n + 1, sizeof *hs->v);
 		if (cap > hs->max)
 			cap = hs->max;
-		double *v = realloc(hs->v, cap * sizeof *v);
-		if (!v) {
+		if (!cap || CVT_GROW_EXACT(&hs->v, &hs->cap, cap)) {
 			hs->failed = 1;
 			return;
 		}
-		hs->v = v;
-		hs->cap = cap;
 	}
 	hs->v[hs->n++] = value;
 }

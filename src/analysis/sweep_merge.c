@@ -1,6 +1,7 @@
 /* Joining a sweep's shards (sweep_merge.h). */
 #include "cvtbench/analysis/sweep_merge.h"
 #include "cvtbench/analysis/sweep.h"
+#include "cvtbench/core/grow.h"
 
 #include <errno.h>
 #include <stdlib.h>
@@ -41,28 +42,26 @@ static int read_whole(const char *path, char **text, size_t *len, struct cvt_err
 	FILE *fp = fopen(path, "rb");
 	if (!fp)
 		return cvt_error_set(err, "--merge: cannot read '%s': %s", path, strerror(errno));
-	size_t cap = 1 << 16, n = 0;
-	char *buf = malloc(cap);
-	while (buf) {
+	size_t cap = 0, n = 0;
+	char *buf = NULL;
+	int no_memory = 0;
+	/* until a short read: 64 KiB more each time at least */
+	for (;;) {
+		if (CVT_GROW(&buf, &cap, n + (1 << 16))) {
+			no_memory = 1;
+			break;
+		}
 		n += fread(buf + n, 1, cap - n, fp);
 		if (n < cap)
 			break;
-		char *bigger = realloc(buf, 2 * cap);
-		if (!bigger) {
-			free(buf);
-			buf = NULL;
-			break;
-		}
-		buf = bigger;
-		cap *= 2;
 	}
-	int bad = !buf || ferror(fp);
+	int bad = no_memory || ferror(fp);
 	int e = errno;
 	fclose(fp);
 	if (bad) {
 		free(buf);
 		return cvt_error_set(err, "--merge: cannot read '%s': %s", path,
-				     buf ? strerror(e ? e : EIO) : "out of memory");
+				     no_memory ? "out of memory" : strerror(e ? e : EIO));
 	}
 	*text = buf;
 	*len = n;
@@ -85,14 +84,8 @@ static long count_fields(const char *s, size_t len)
 
 static int push_row(struct rows *r, struct row row)
 {
-	if (r->n == r->cap) {
-		size_t cap = r->cap ? 2 * r->cap : 1024;
-		struct row *v = realloc(r->v, cap * sizeof *v);
-		if (!v)
-			return -1;
-		r->v = v;
-		r->cap = cap;
-	}
+	if (CVT_GROW(&r->v, &r->cap, r->n + 1))
+		return -1;
 	r->v[r->n++] = row;
 	return 0;
 }
