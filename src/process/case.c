@@ -3,6 +3,7 @@
  */
 #include "cvtbench/process/case.h"
 #include "cvtbench/core/channels.h"
+#include "cvtbench/core/grow.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -155,15 +156,10 @@ static void collect_sample(void *ctx, const struct cvt_point *pt)
 	if (s->failed)
 		return;
 	size_t w = s->nch + 1;
-	if (s->n == s->cap) {
-		size_t cap = s->cap ? 2 * s->cap : 1024;
-		double *v = realloc(s->v, cap * w * sizeof *v);
-		if (!v) {
-			s->failed = 1;
-			return;
-		}
-		s->v = v;
-		s->cap = cap;
+	/* rows of w values */
+	if (cvt_grow(&s->v, &s->cap, s->n + 1, w * sizeof *s->v)) {
+		s->failed = 1;
+		return;
 	}
 	const struct cvt_channel_info *tab = cvt_channel_table(NULL);
 	double *row = s->v + s->n * w;

@@ -1,4 +1,5 @@
 #include "cvtbench/process/csv.h"
+#include "cvtbench/core/grow.h"
 
 #include <errno.h>
 #include <locale.h>
@@ -22,17 +23,7 @@ void cvt_csv_free(struct cvt_csv *c)
 
 static int reserve(struct cvt_csv *c, size_t more)
 {
-	if (c->len + more <= c->cap)
-		return 0;
-	size_t cap = c->cap ? c->cap : 256;
-	while (cap < c->len + more)
-		cap *= 2;
-	char *b = realloc(c->buf, cap);
-	if (!b)
-		return -1;
-	c->buf = b;
-	c->cap = cap;
-	return 0;
+	return CVT_GROW(&c->buf, &c->cap, c->len + more) ? -1 : 0;
 }
 
 /* The C locale for numbers, whatever setlocale(LC_ALL, "") chose (the
@@ -106,13 +97,8 @@ int cvt_csv_write(struct cvt_csv *c, FILE *fp, const double *v, size_t n)
 int cvt_csv_write_point(struct cvt_csv *c, FILE *fp, const struct cvt_point *pt,
 			const struct cvt_channel_info *channels, size_t n)
 {
-	if (n > c->nvalues) {
-		double *v = realloc(c->values, n * sizeof *v);
-		if (!v)
-			return ENOMEM;
-		c->values = v;
-		c->nvalues = n;
-	}
+	if (CVT_GROW_EXACT(&c->values, &c->nvalues, n))
+		return ENOMEM;
 	for (size_t k = 0; k < n; k++)
 		c->values[k] = channels[k].get(pt);
 	return cvt_csv_write(c, fp, c->values, n);

@@ -2,6 +2,7 @@
  * CSV files read whole (csv_read.h).
  */
 #include "cvtbench/process/csv_read.h"
+#include "cvtbench/core/grow.h"
 
 #include <errno.h>
 #include <math.h>
@@ -80,27 +81,24 @@ int cvt_csv_read(struct cvt_csv_table *t, const char *path, struct cvt_error *er
 	FILE *fp = fopen(path, "r");
 	if (!fp)
 		return refuse(err, "cannot read '%s': %s", path, strerror(errno));
-	size_t cap = 65536, len = 0;
-	char *text = malloc(cap);
+	/* a file of CVT_CSV_READ_MAX_BYTES - 1 bytes or more is refused */
+	const size_t most = (size_t)CVT_CSV_READ_MAX_BYTES;
+	size_t cap = 0, len = 0;
+	char *text = NULL;
 	for (;;) {
-		if (!text) {
+		if (len + 1 >= most) {
+			free(text);
+			fclose(fp);
+			return refuse(err, "'%s' is larger than %ld MB", path, CVT_CSV_READ_MAX_BYTES >> 20);
+		}
+		/* room for 64 KiB more and the NUL */
+		if (CVT_GROW(&text, &cap, len + 65536 + 1)) {
+			free(text);
 			fclose(fp);
 			return no_memory(err, path);
 		}
-		if (len + 1 >= cap) {
-			if (cap >= (size_t)CVT_CSV_READ_MAX_BYTES) {
-				free(text);
-				fclose(fp);
-				return refuse(err, "'%s' is larger than %ld MB", path, CVT_CSV_READ_MAX_BYTES >> 20);
-			}
-			char *bigger = realloc(text, cap * 2);
-			if (!bigger)
-				free(text);
-			text = bigger;
-			cap *= 2;
-			continue;
-		}
-		size_t got = fread(text + len, 1, cap - 1 - len, fp);
+		size_t room = cap - 1 - len;
+		size_t got = fread(text + len, 1, room < most - 1 - len ? room : most - 1 - len, fp);
 		len += got;
 		if (got == 0)
 			break;
@@ -132,10 +130,10 @@ int cvt_csv_read(struct cvt_csv_table *t, const char *path, struct cvt_error *er
 		return no_memory(err, path);
 	split_csv(line, t->names, ncol);
 	t->ncol = ncol;
-	size_t rows_cap = 1024;
-	t->v = malloc(rows_cap * ncol * sizeof *t->v);
+	/* rows of ncol values; t->v is a block even without a row */
+	size_t rows_cap = 0;
 	char **fields = malloc(ncol * sizeof *fields);
-	if (!t->v || !fields) {
+	if (!fields || cvt_grow(&t->v, &rows_cap, 1, ncol * sizeof *t->v)) {
 		free(fields);
 		return no_memory(err, path);
 	}
@@ -143,14 +141,9 @@ int cvt_csv_read(struct cvt_csv_table *t, const char *path, struct cvt_error *er
 		line[strcspn(line, "\r")] = '\0';
 		if (!*line)
 			continue;
-		if (t->n == rows_cap) {
-			double *v = realloc(t->v, 2 * rows_cap * ncol * sizeof *v);
-			if (!v) {
-				free(fields);
-				return no_memory(err, path);
-			}
-			t->v = v;
-			rows_cap *= 2;
+		if (cvt_grow(&t->v, &rows_cap, t->n + 1, ncol * sizeof *t->v)) {
+			free(fields);
+			return no_memory(err, path);
 		}
 		size_t nf = split_csv(line, fields, ncol);
 		double *row = t->v + t->n * ncol;
