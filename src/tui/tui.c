@@ -12,6 +12,7 @@
  * `cvtbench run` plays the same way.
  */
 #include "tui_impl.h"
+#include "cvtbench/core/grow.h"
 #include "cvtbench/cli/cli.h" /* exit statuses */
 #include "cvtbench/process/case.h"
 #include "cvtbench/process/diagnostics.h"
@@ -158,21 +159,15 @@ void tui_run_line(struct cvt_tui *t, const char *line)
 		cvt_command_clear(&c);
 		return;
 	}
-	if (t->nqueue == t->capqueue) {
-		size_t cap = t->capqueue ? 2 * t->capqueue : 16;
-		struct cvt_command *v = realloc(t->queue, cap * sizeof *v);
-		int *src = v ? realloc(t->queue_src, cap * sizeof *src) : NULL;
-		if (!v || !src) {
-			if (v)
-				t->queue = v;
-			cvt_command_clear(&c);
-			tui_message(t, 1, "out of memory");
-			return;
-		}
-		t->queue = v;
-		t->queue_src = src;
-		t->capqueue = cap;
+	/* two arrays, one capacity: it grows once both have */
+	size_t cap = t->capqueue, cap_src = t->capqueue;
+	if (CVT_GROW(&t->queue, &cap, t->nqueue + 1) ||
+	    CVT_GROW_EXACT(&t->queue_src, &cap_src, cap)) {
+		cvt_command_clear(&c);
+		tui_message(t, 1, "out of memory");
+		return;
 	}
+	t->capqueue = cap;
 	t->queue_src[t->nqueue] = t->source_key;
 	t->queue[t->nqueue++] = c;
 	if (t->paused || t->failed)

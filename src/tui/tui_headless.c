@@ -10,6 +10,7 @@
  * are still waiting for a frame, then the screen is dumped.
  */
 #include "tui_impl.h"
+#include "cvtbench/core/grow.h"
 #include "cvtbench/cli/cli.h"
 #include "cvtbench/process/regfile.h"
 
@@ -35,14 +36,8 @@ struct toks {
 
 static int push(struct toks *ts, struct tok t)
 {
-	if (ts->n == ts->cap) {
-		size_t cap = ts->cap ? 2 * ts->cap : 64;
-		struct tok *v = realloc(ts->v, cap * sizeof *v);
-		if (!v)
-			return -1;
-		ts->v = v;
-		ts->cap = cap;
-	}
+	if (CVT_GROW(&ts->v, &ts->cap, ts->n + 1))
+		return -1;
 	ts->v[ts->n++] = t;
 	return 0;
 }
@@ -138,32 +133,27 @@ static char *read_script(const char *path, struct cvt_error *err)
 	FILE *fp = cvt_regfile_fopen(path, err);
 	if (!fp)
 		return NULL;
-	size_t cap = 4096, n = 0;
-	char *out = malloc(cap);
+	size_t cap = 0, n = 0;
+	char *out = NULL;
+	int no_memory = CVT_GROW(&out, &cap, 1) != 0;
 	char line[8192];
-	while (out && fgets(line, sizeof line, fp)) {
+	while (!no_memory && fgets(line, sizeof line, fp)) {
 		if (line[0] == '#')
 			continue;
 		size_t len = strlen(line);
 		while (len && (line[len - 1] == '\n' || line[len - 1] == '\r'))
 			line[--len] = '\0';
-		if (n + len + 1 > cap) {
-			while (n + len + 1 > cap)
-				cap *= 2;
-			char *v = realloc(out, cap);
-			if (!v) {
-				free(out);
-				out = NULL;
-				break;
-			}
-			out = v;
+		if (CVT_GROW(&out, &cap, n + len + 1)) {
+			no_memory = 1;
+			break;
 		}
 		memcpy(out + n, line, len);
 		n += len;
 	}
 	int read_failed = ferror(fp), e = errno;
 	fclose(fp);
-	if (!out) {
+	if (no_memory) {
+		free(out);
 		cvt_error_set(err, "out of memory");
 		return NULL;
 	}
@@ -186,14 +176,8 @@ static void dump(struct cvt_tui *t, FILE *fp, int with_header)
 	t->dirty = 0;
 	if (with_header)
 		fprintf(fp, "--- frame %ld t=%.3f\n", t->frame, cvt_sim_time(t->sim));
-	size_t need = CVT_GRID_ROW_BYTES(t->grid.w);
-	if (need > row_cap) {
-		char *b = realloc(row_buf, need);
-		if (!b)
-			return;
-		row_buf = b;
-		row_cap = need;
-	}
+	if (CVT_GROW_EXACT(&row_buf, &row_cap, CVT_GRID_ROW_BYTES(t->grid.w)))
+		return;
 	for (int y = 0; y < t->grid.h; y++) {
 		size_t n = cvt_grid_row_text(&t->grid, y, row_buf);
 		fwrite(row_buf, 1, n, fp);

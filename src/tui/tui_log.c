@@ -4,6 +4,7 @@
  * log `save` writes (each command as it took effect).
  */
 #include "tui_impl.h"
+#include "cvtbench/core/grow.h"
 #include "cvtbench/core/numfmt.h"
 
 #include <stdarg.h>
@@ -58,14 +59,8 @@ void event_add(struct cvt_tui *t, double when, const char *source, int mark, con
 		memmove(t->events, t->events + 1, (t->nevents - 1) * sizeof *t->events);
 		t->nevents--;
 	}
-	if (t->nevents == t->capevents) {
-		size_t cap = t->capevents ? 2 * t->capevents : 64;
-		struct tui_event *v = realloc(t->events, cap * sizeof *v);
-		if (!v)
-			return;
-		t->events = v;
-		t->capevents = cap;
-	}
+	if (CVT_GROW(&t->events, &t->capevents, t->nevents + 1))
+		return;
 	char *copy = strdup(text);
 	if (!copy)
 		return;
@@ -102,14 +97,8 @@ void log_clear(struct cvt_tui *t)
 
 void log_add(struct cvt_tui *t, double when, const char *text)
 {
-	if (t->nlog == t->caplog) {
-		size_t cap = t->caplog ? 2 * t->caplog : 64;
-		struct tui_logged *v = realloc(t->log, cap * sizeof *v);
-		if (!v)
-			return;
-		t->log = v;
-		t->caplog = cap;
-	}
+	if (CVT_GROW(&t->log, &t->caplog, t->nlog + 1))
+		return;
 	char *copy = strdup(text);
 	if (!copy)
 		return;
