@@ -4,6 +4,7 @@
  */
 #include "cvtbench/cli/options.h"
 #include "cvtbench/cli/cli.h"
+#include "cvtbench/core/grow.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -103,14 +104,9 @@ int cvt_options_parse(const struct cvt_command_spec *spec, const struct cvt_opt 
 		      int argc, char **argv, struct cvt_operands *operands)
 {
 	static char **v;
-	static int cap;
-	if (argc > cap) {
-		char **bigger = realloc(v, (size_t)argc * sizeof *bigger);
-		if (!bigger)
-			return cvt_cli_failf(CVT_EXIT_RUNTIME, "out of memory");
-		v = bigger;
-		cap = argc;
-	}
+	static size_t cap;
+	if (CVT_GROW_EXACT(&v, &cap, (size_t)argc))
+		return cvt_cli_failf(CVT_EXIT_RUNTIME, "out of memory");
 	operands->v = v;
 	operands->n = 0;
 	int only_operands = 0;
