@@ -1,11 +1,11 @@
 #include "cvtbench/process/plot.h"
 #include "cvtbench/process/outfile.h"
 #include "cvtbench/core/channels.h"
+#include "cvtbench/core/strbuf.h"
 
 #include <errno.h>
 #include <math.h>
 #include <signal.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -29,121 +29,68 @@ int cvt_plot_format_for(const char *path, enum cvt_plot_format *f, struct cvt_er
 	return cvt_error_set(err, "output '%s' must end in .png or .svg", path);
 }
 
-size_t cvt_plot_quote(const char *text, char *buf, size_t size)
+static void add_quoted(struct cvt_strbuf *b, const char *text)
 {
-	size_t used = 0;
-#define PUT(ch) do { if (used + 1 < size) buf[used] = (ch); used++; } while (0)
-	PUT('\'');
+	cvt_strbuf_addch(b, '\'');
 	size_t k = 0;
 	for (const unsigned char *c = (const unsigned char *)text;
 	     *c && (k < CVT_PLOT_TEXT_MAX || (*c & 0xc0) == 0x80); c++, k++) {
 		/* (a cut never splits a UTF-8 sequence) */
-		if (*c == '\'') {
-			PUT('\'');
-			PUT('\'');
-		} else if (*c < 0x20 || *c == 0x7f) {
-			PUT('?');
-		} else {
-			PUT((char)*c);
-		}
+		if (*c == '\'')
+			cvt_strbuf_adds(b, "''");
+		else if (*c < 0x20 || *c == 0x7f)
+			cvt_strbuf_addch(b, '?');
+		else
+			cvt_strbuf_addch(b, (char)*c);
 	}
-	PUT('\'');
-#undef PUT
-	if (size)
-		buf[used < size ? used : size - 1] = '\0';
-	return used;
+	cvt_strbuf_addch(b, '\'');
 }
 
-/* A growing string; `failed` once memory ran out. */
-struct sbuf {
-	char *s;
-	size_t len, cap;
-	int failed;
-};
-
-static void sb_reserve(struct sbuf *b, size_t more)
+size_t cvt_plot_quote(const char *text, char *buf, size_t size)
 {
-	if (b->failed || b->len + more + 1 <= b->cap)
-		return;
-	size_t cap = b->cap ? b->cap : 4096;
-	while (cap < b->len + more + 1)
-		cap *= 2;
-	char *s = realloc(b->s, cap);
-	if (!s) {
-		b->failed = 1;
-		return;
-	}
-	b->s = s;
-	b->cap = cap;
+	struct cvt_strbuf b;
+	cvt_strbuf_init_fixed(&b, buf, size);
+	add_quoted(&b, text);
+	return b.len;
 }
 
-static void sb_printf(struct sbuf *b, const char *fmt, ...) CVT_PRINTF(2, 3);
-static void sb_printf(struct sbuf *b, const char *fmt, ...)
-{
-	va_list ap;
-	va_start(ap, fmt);
-	int n = vsnprintf(NULL, 0, fmt, ap);
-	va_end(ap);
-	if (n < 0) {
-		b->failed = 1;
-		return;
-	}
-	sb_reserve(b, (size_t)n);
-	if (b->failed)
-		return;
-	va_start(ap, fmt);
-	vsnprintf(b->s + b->len, b->cap - b->len, fmt, ap);
-	va_end(ap);
-	b->len += (size_t)n;
-}
-
-static void sb_quoted(struct sbuf *b, const char *text)
-{
-	size_t n = cvt_plot_quote(text, NULL, 0);
-	sb_reserve(b, n);
-	if (b->failed)
-		return;
-	cvt_plot_quote(text, b->s + b->len, b->cap - b->len);
-	b->len += n;
-}
-
-static void sb_number(struct sbuf *b, double v)
+static void add_number(struct cvt_strbuf *b, double v)
 {
 	if (isfinite(v))
-		sb_printf(b, "%.10g", v);
+		cvt_strbuf_addf(b, "%.10g", v);
 	else
-		sb_printf(b, "NaN");
+		cvt_strbuf_adds(b, "NaN");
 }
 
-static void terminal(struct sbuf *b, const struct cvt_plot *pl)
+static void terminal(struct cvt_strbuf *b, const struct cvt_plot *pl)
 {
 	int w = pl->width, h = pl->height;
 	switch (pl->format) {
 	case CVT_PLOT_DUMB:
-		sb_printf(b, "set terminal dumb size %d,%d noenhanced\n", w ? w : 100, h ? h : 30);
+		cvt_strbuf_addf(b, "set terminal dumb size %d,%d noenhanced\n", w ? w : 100, h ? h : 30);
 		break;
 	case CVT_PLOT_PNG:
 		/* pngcairo draws anti-aliased lines; the plain png terminal is the fallback */
-		sb_printf(b, "if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) {\n"
-			     "  set terminal pngcairo size %d,%d noenhanced font ',10'\n"
-			     "} else {\n"
-			     "  set terminal png size %d,%d noenhanced\n"
-			     "}\n", w ? w : 900, h ? h : 560, w ? w : 900, h ? h : 560);
+		cvt_strbuf_addf(b, "if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) {\n"
+				   "  set terminal pngcairo size %d,%d noenhanced font ',10'\n"
+				   "} else {\n"
+				   "  set terminal png size %d,%d noenhanced\n"
+				   "}\n", w ? w : 900, h ? h : 560, w ? w : 900, h ? h : 560);
 		break;
 	case CVT_PLOT_SVG:
-		sb_printf(b, "set terminal svg size %d,%d noenhanced font 'sans,12'\n",
-			  w ? w : 900, h ? h : 560);
+		cvt_strbuf_addf(b, "set terminal svg size %d,%d noenhanced font 'sans,12'\n",
+				w ? w : 900, h ? h : 560);
 		break;
 	}
 }
 
-static void label(struct sbuf *b, const char *what, const char *text)
+static void label(struct cvt_strbuf *b, const char *what, const char *text)
 {
 	if (!text)
 		return;
-	sb_printf(b, "set %s ", what);
-	sb_quoted(b, text);
-	sb_printf(b, " noenhanced\n");
+	cvt_strbuf_addf(b, "set %s ", what);
+	add_quoted(b, text);
+	cvt_strbuf_adds(b, " noenhanced\n");
 }
 
 char *cvt_plot_script(const struct cvt_plot *pl, size_t *len, struct cvt_error *err)
@@ -152,58 +99,55 @@ char *cvt_plot_script(const struct cvt_plot *pl, size_t *len, struct cvt_error *
 		cvt_error_set(err, "nothing to plot");
 		return NULL;
 	}
-	struct sbuf b = { 0 };
-	sb_printf(&b, "# cvtbench plot\nset encoding utf8\n");
+	struct cvt_strbuf b = CVT_STRBUF_INIT;
+	cvt_strbuf_adds(&b, "# cvtbench plot\nset encoding utf8\n");
 	terminal(&b, pl);
 	label(&b, "title", pl->title);
 	label(&b, "xlabel", pl->xlabel);
 	label(&b, "ylabel", pl->ylabel);
-	sb_printf(&b, "set grid\nset key outside right top noenhanced\nset datafile missing 'NaN'\nset autoscale xfix\n");
+	cvt_strbuf_adds(&b, "set grid\nset key outside right top noenhanced\nset datafile missing 'NaN'\nset autoscale xfix\n");
 	if (pl->has_xrange) {
-		sb_printf(&b, "set xrange [");
-		sb_number(&b, pl->xmin);
-		sb_printf(&b, ":");
-		sb_number(&b, pl->xmax);
-		sb_printf(&b, "]\n");
+		cvt_strbuf_adds(&b, "set xrange [");
+		add_number(&b, pl->xmin);
+		cvt_strbuf_adds(&b, ":");
+		add_number(&b, pl->xmax);
+		cvt_strbuf_adds(&b, "]\n");
 	}
 	if (pl->has_yrange) {
-		sb_printf(&b, "set yrange [");
-		sb_number(&b, pl->ymin);
-		sb_printf(&b, ":");
-		sb_number(&b, pl->ymax);
-		sb_printf(&b, "]\n");
+		cvt_strbuf_adds(&b, "set yrange [");
+		add_number(&b, pl->ymin);
+		cvt_strbuf_adds(&b, ":");
+		add_number(&b, pl->ymax);
+		cvt_strbuf_adds(&b, "]\n");
 	}
-	sb_printf(&b, "plot ");
+	cvt_strbuf_adds(&b, "plot ");
 	for (size_t k = 0; k < pl->ncurves; k++) {
-		sb_printf(&b, "%s'-' using 1:2 with lines lw %s", k ? ", \\\n     " : "",
-			  pl->format == CVT_PLOT_DUMB ? "1" : "1.5");
+		cvt_strbuf_addf(&b, "%s'-' using 1:2 with lines lw %s", k ? ", \\\n     " : "",
+				pl->format == CVT_PLOT_DUMB ? "1" : "1.5");
 		if (pl->curves[k].title) {
-			sb_printf(&b, " title ");
-			sb_quoted(&b, pl->curves[k].title);
-			sb_printf(&b, " noenhanced");
+			cvt_strbuf_adds(&b, " title ");
+			add_quoted(&b, pl->curves[k].title);
+			cvt_strbuf_adds(&b, " noenhanced");
 		} else {
-			sb_printf(&b, " notitle");
+			cvt_strbuf_adds(&b, " notitle");
 		}
 	}
-	sb_printf(&b, "\n");
+	cvt_strbuf_adds(&b, "\n");
 	for (size_t k = 0; k < pl->ncurves; k++) {
 		const struct cvt_plot_curve *c = &pl->curves[k];
 		size_t st = c->stride ? c->stride : 1;
 		for (size_t i = 0; i < c->n; i++) {
-			sb_number(&b, c->x[i * st]);
-			sb_printf(&b, " ");
-			sb_number(&b, c->y[i * st]);
-			sb_printf(&b, "\n");
+			add_number(&b, c->x[i * st]);
+			cvt_strbuf_adds(&b, " ");
+			add_number(&b, c->y[i * st]);
+			cvt_strbuf_adds(&b, "\n");
 		}
-		sb_printf(&b, "e\n");
+		cvt_strbuf_adds(&b, "e\n");
 	}
-	if (b.failed) {
-		free(b.s);
+	char *script = cvt_strbuf_detach(&b, len);
+	if (!script)
 		cvt_error_set(err, "out of memory for the gnuplot script");
-		return NULL;
-	}
-	*len = b.len;
-	return b.s;
+	return script;
 }
 
 int cvt_plot_find_gnuplot(char *buf, size_t size)
