@@ -2,10 +2,10 @@
  * The command language: one table, one parser, one executor (command.h).
  */
 #include "cvtbench/lang/command.h"
+#include "cvtbench/core/strbuf.h"
 #include "command_impl.h"
 
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -123,26 +123,8 @@ const char *const *cvt_command_names(void)
 
 /* ---- formatting ---- */
 
-struct sbuf {
-	char *buf;
-	size_t size, len;
-};
-
-static void put(struct sbuf *b, const char *fmt, ...) CVT_PRINTF(2, 3);
-static void put(struct sbuf *b, const char *fmt, ...)
-{
-	va_list ap;
-	va_start(ap, fmt);
-	char *dst = b->len < b->size ? b->buf + b->len : NULL;
-	size_t room = b->len < b->size ? b->size - b->len : 0;
-	int n = vsnprintf(dst, room, fmt, ap);
-	va_end(ap);
-	if (n > 0)
-		b->len += (size_t)n;
-}
-
 /* The shortest %g that reads back as exactly v. */
-static void put_number(struct sbuf *b, double v)
+static void put_number(struct cvt_strbuf *b, double v)
 {
 	char tmp[40];
 	/* no exponent for whole parts that %g would print in full anyway */
@@ -154,90 +136,92 @@ static void put_number(struct sbuf *b, double v)
 		if (strtod(tmp, NULL) == v)
 			break;
 	}
-	put(b, "%s", tmp);
+	cvt_strbuf_adds(b, tmp);
 }
 
-static void put_word(struct sbuf *b, const char *s)
+static void put_word(struct cvt_strbuf *b, const char *s)
 {
 	int quote = !*s || *s == '#';
 	for (const char *p = s; *p; p++)
 		if (is_blank((unsigned char)*p) || *p == '"' || *p == '\\')
 			quote = 1;
 	if (!quote) {
-		put(b, "%s", s);
+		cvt_strbuf_adds(b, s);
 		return;
 	}
-	put(b, "\"");
-	for (const char *p = s; *p; p++)
-		put(b, "%s%c", *p == '"' || *p == '\\' ? "\\" : "", *p);
-	put(b, "\"");
+	cvt_strbuf_addch(b, '"');
+	for (const char *p = s; *p; p++) {
+		if (*p == '"' || *p == '\\')
+			cvt_strbuf_addch(b, '\\');
+		cvt_strbuf_addch(b, *p);
+	}
+	cvt_strbuf_addch(b, '"');
 }
 
 static const char op_chars[] = { '=', '+', '-', '*', '/' };
 
 size_t cvt_command_format(const struct cvt_command *c, char *buf, size_t size)
 {
-	struct sbuf b = { buf, size, 0 };
+	struct cvt_strbuf b;
+	cvt_strbuf_init_fixed(&b, buf, size);
 	const struct cvt_command_info *info = cvt_command_info_of(c->kind);
-	if (size)
-		buf[0] = '\0';
 	if (!info)
 		return 0;
 	if (c->timed) {
-		put(&b, "at ");
+		cvt_strbuf_adds(&b, "at ");
 		put_number(&b, c->at);
-		put(&b, " ");
+		cvt_strbuf_adds(&b, " ");
 	}
-	put(&b, "%s", info->name);
+	cvt_strbuf_adds(&b, info->name);
 	switch (c->kind) {
 	case CVT_CMD_SET:
-		put(&b, " %s ", c->param->name);
+		cvt_strbuf_addf(&b, " %s ", c->param->name);
 		if (c->param->kind == CVT_PARAM_WORD) {
-			put(&b, "%s", c->param->words[(int)c->value]);
+			cvt_strbuf_adds(&b, c->param->words[(int)c->value]);
 			break;
 		}
 		if (c->op != CVT_OP_ABS || c->value < 0 || (c->value == 0 && signbit(c->value)))
-			put(&b, "%c", op_chars[c->op]);
+			cvt_strbuf_addch(&b, op_chars[c->op]);
 		put_number(&b, c->value);
 		break;
 	case CVT_CMD_LOAD:
-		put(&b, " %s", c->param->words[(int)c->value]);
+		cvt_strbuf_addf(&b, " %s", c->param->words[(int)c->value]);
 		break;
 	case CVT_CMD_END:
 	case CVT_CMD_RATIO:
 	case CVT_CMD_WINDOW:
-		put(&b, " ");
+		cvt_strbuf_adds(&b, " ");
 		put_number(&b, c->value);
 		break;
 	case CVT_CMD_LAYOUT:
 		if (c->sw == CVT_SWITCH_TOGGLE)
-			put(&b, " next");
+			cvt_strbuf_adds(&b, " next");
 		else
-			put(&b, " %d", (int)c->value);
+			cvt_strbuf_addf(&b, " %d", (int)c->value);
 		break;
 	case CVT_CMD_SCALE:
-		put(&b, " %s", scale_words[c->sw]);
+		cvt_strbuf_addf(&b, " %s", scale_words[c->sw]);
 		break;
 	case CVT_CMD_BRAILLE:
 	case CVT_CMD_RECORD:
 	case CVT_CMD_MARKS:
-		put(&b, " %s", switch_words[c->sw]);
+		cvt_strbuf_addf(&b, " %s", switch_words[c->sw]);
 		break;
 	case CVT_CMD_CURSOR:
-		put(&b, " %s", cursor_words[c->sw]);
+		cvt_strbuf_addf(&b, " %s", cursor_words[c->sw]);
 		break;
 	case CVT_CMD_PAUSE:
 		if (c->sw != CVT_SWITCH_ON)
-			put(&b, " %s", switch_words[c->sw]);
+			cvt_strbuf_addf(&b, " %s", switch_words[c->sw]);
 		break;
 	case CVT_CMD_SPEED:
-		put(&b, " ");
+		cvt_strbuf_adds(&b, " ");
 		if (c->op != CVT_OP_ABS)
-			put(&b, "%c", op_chars[c->op]);
+			cvt_strbuf_addch(&b, op_chars[c->op]);
 		put_number(&b, c->value);
 		break;
 	case CVT_CMD_BIND:
-		put(&b, " %s %s", c->argv[0], c->argv[1]);
+		cvt_strbuf_addf(&b, " %s %s", c->argv[0], c->argv[1]);
 		break;
 	case CVT_CMD_INCLUDE:
 	case CVT_CMD_SAVE:
@@ -247,7 +231,7 @@ size_t cvt_command_format(const struct cvt_command *c, char *buf, size_t size)
 	case CVT_CMD_HELP:
 	case CVT_CMD_SHOW:
 		for (int k = 0; k < c->argc; k++) {
-			put(&b, " ");
+			cvt_strbuf_adds(&b, " ");
 			put_word(&b, c->argv[k]);
 		}
 		break;
