@@ -27,8 +27,8 @@
  *               stopped run whenever that run's last step starts where
  *               this one's does.
  *
- * Failures come back in words (solver_failed) with SUNDIALS' own message,
- * which the error handlers route here instead of to stderr.
+ * Failures come back in words (cvt_integ_solver_failed) with SUNDIALS' own
+ * message, which the error handlers route here instead of to stderr.
  */
 #include "cvtbench/core/integrator.h"
 
@@ -54,7 +54,8 @@
 
 /* ---------------------------------------------------------------- errors */
 
-void error_handler(int code, const char *module, const char *function, char *msg, void *user)
+void cvt_integ_error_handler(int code, const char *module, const char *function, char *msg,
+			     void *user)
 {
 	struct cvt_integrator *it = user;
 	(void)module;
@@ -64,7 +65,7 @@ void error_handler(int code, const char *module, const char *function, char *msg
 
 /* A SUNDIALS failure in words: what failed at which time, the likely cause
  * and SUNDIALS' own message; no flag names. */
-int solver_failed(struct cvt_integrator *it, int flag, double t, struct cvt_error *err)
+int cvt_integ_solver_failed(struct cvt_integrator *it, int flag, double t, struct cvt_error *err)
 {
 	const char *what;
 	/* CVODE's and ARKODE's flags share their values for these failures */
@@ -128,7 +129,7 @@ int solver_failed(struct cvt_integrator *it, int flag, double t, struct cvt_erro
 
 /* ------------------------------------------------------------ callbacks */
 
-int weights(N_Vector yv, N_Vector wv, void *user)
+int cvt_integ_weights(N_Vector yv, N_Vector wv, void *user)
 {
 	const struct cvt_integrator *it = user;
 	const double *y = N_VGetArrayPointer(yv);
@@ -227,7 +228,7 @@ int cvt_integrator_create(struct cvt_integrator **out, int n, int nquad, cvt_rhs
 	return 0;
 }
 
-void count_erk(struct cvt_integrator *it)
+void cvt_integ_count_erk(struct cvt_integrator *it)
 {
 	long nst = 0, nfe = 0;
 	if (!it->erk)
@@ -238,7 +239,7 @@ void count_erk(struct cvt_integrator *it)
 		it->rhs_before += nfe;
 }
 
-void count_cvode(struct cvt_integrator *it)
+void cvt_integ_count_cvode(struct cvt_integrator *it)
 {
 	long nst = 0, nfe = 0, nfels = 0;
 	if (!it->cvode)
@@ -313,10 +314,10 @@ int cvt_integrator_start(struct cvt_integrator *it, enum cvt_method method, doub
 	if (it->started && it->method != method) {
 		/* the other solver's work stays counted */
 		if (it->method == CVT_METHOD_ERK8) {
-			count_erk(it);
+			cvt_integ_count_erk(it);
 			ERKStepFree(&it->erk);
 		} else {
-			count_cvode(it);
+			cvt_integ_count_cvode(it);
 			CVodeFree(&it->cvode);
 			SUNLinSolFree(it->ls);
 			SUNMatDestroy(it->jac);
@@ -352,7 +353,7 @@ int cvt_integrator_start(struct cvt_integrator *it, enum cvt_method method, doub
 	it->solver_msg[0] = '\0';
 	it->started = 1;
 	if (method == CVT_METHOD_ERK8) {
-		if (start_erk(it, t0, err))
+		if (cvt_integ_start_erk(it, t0, err))
 			return -1;
 		if (nroots) {
 			/* an event sitting at t0 (g = 0) does not fire: its reference
@@ -364,13 +365,13 @@ int cvt_integrator_start(struct cvt_integrator *it, enum cvt_method method, doub
 		}
 		return 0;
 	}
-	return start_bdf(it, t0, err);
+	return cvt_integ_start_bdf(it, t0, err);
 }
 
 /* Gives the solver the stop time if it changed (none: out of reach, as
  * neither solver here can clear one). */
-int set_stop(struct cvt_integrator *it, void *mem, set_stop_fn set, double tstop,
-		    struct cvt_error *err)
+int cvt_integ_set_stop(struct cvt_integrator *it, void *mem, cvt_integ_set_stop_fn set,
+		       double tstop, struct cvt_error *err)
 {
 	if (isfinite(tstop) && tstop != it->tstop_set) {
 		if (!(tstop > it->t))
@@ -384,7 +385,7 @@ int set_stop(struct cvt_integrator *it, void *mem, set_stop_fn set, double tstop
 	return 0;
 }
 
-int not_finite(double tret, struct cvt_error *err)
+int cvt_integ_not_finite(double tret, struct cvt_error *err)
 {
 	return cvt_error_set(err, "the solver failed at t = %.9g s: the state is not finite "
 			     "(a mode too fast to follow; check the parameters)", tret);
@@ -392,7 +393,8 @@ int not_finite(double tret, struct cvt_error *err)
 
 /* The solver's step to tret (its output, the first n components, in out)
  * becomes the last step. */
-int accept_step(struct cvt_integrator *it, N_Vector out, int n, double tret, struct cvt_error *err)
+int cvt_integ_accept_step(struct cvt_integrator *it, N_Vector out, int n, double tret,
+			  struct cvt_error *err)
 {
 	const double *yv = N_VGetArrayPointer(out);
 	if (!(tret > it->t))
@@ -403,7 +405,7 @@ int accept_step(struct cvt_integrator *it, N_Vector out, int n, double tret, str
 				     "mode too fast to follow; check the parameters)", it->t);
 	for (int k = 0; k < n; k++)
 		if (!isfinite(yv[k]))
-			return not_finite(tret, err);
+			return cvt_integ_not_finite(tret, err);
 	double *swap = it->y_prev;
 	it->y_prev = it->y, it->y = swap;
 	swap = it->f_prev;
@@ -428,8 +430,8 @@ int cvt_integrator_step(struct cvt_integrator *it, double tstop, int *found, str
 	if (it->nroots)
 		memset(found, 0, (size_t)it->nroots * sizeof *found);
 	it->solver_msg[0] = '\0';
-	int r = it->method == CVT_METHOD_ERK8 ? erk_step(it, tstop, found, err) :
-		bdf_step(it, tstop, found, err);
+	int r = it->method == CVT_METHOD_ERK8 ? cvt_integ_erk_step(it, tstop, found, err) :
+		cvt_integ_bdf_step(it, tstop, found, err);
 	if (r >= 0 && it->deferred) {
 		/* an evaluation for the continuous extension, an event or a
 		 * derivative failed since the last step */
@@ -452,12 +454,12 @@ const double *cvt_integrator_start_state(const struct cvt_integrator *it) { retu
 
 const double *cvt_integrator_start_derivative(const struct cvt_integrator *it)
 {
-	return f_start((struct cvt_integrator *)it);
+	return cvt_integ_f_start((struct cvt_integrator *)it);
 }
 
 const double *cvt_integrator_derivative(const struct cvt_integrator *it)
 {
-	return f_end((struct cvt_integrator *)it);
+	return cvt_integ_f_end((struct cvt_integrator *)it);
 }
 
 enum reading { READ_ACCURATE, READ_FAST, READ_EXACT };
@@ -476,17 +478,17 @@ static void read_state(struct cvt_integrator *it, double t, double *y, int ncomp
 	}
 	if (it->method == CVT_METHOD_ERK8) {
 		if (how == READ_FAST) {
-			dense_eval(it, t, y, ncomp);
+			cvt_integ_dense_eval(it, t, y, ncomp);
 		} else if (how == READ_EXACT) {
-			restep(it, t, it->ywork2);
+			cvt_integ_restep(it, t, it->ywork2);
 			memcpy(y, it->ywork2, (size_t)ncomp * sizeof *y);
 		} else {
-			refined_eval(it, t, y, ncomp);
+			cvt_integ_refined_eval(it, t, y, ncomp);
 		}
 		return;
 	}
 	if (!it->taylor_ok)
-		build_taylor(it);
+		cvt_integ_build_taylor(it);
 	double s = t - it->taylor_tn;
 	int q = it->taylor_q, n = it->n;
 	for (int m = 0; m < ncomp; m++) {

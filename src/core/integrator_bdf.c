@@ -34,13 +34,13 @@ static int cvode_roots(sunrealtype t, N_Vector yv, sunrealtype *g, void *user)
 	return it->roots(t, N_VGetArrayPointer(yv), g, it->user);
 }
 
-int start_bdf(struct cvt_integrator *it, double t0, struct cvt_error *err)
+int cvt_integ_start_bdf(struct cvt_integrator *it, double t0, struct cvt_error *err)
 {
 	if (!it->cvode) {
 		it->cvode = CVodeCreate(CV_BDF, it->sunctx);
 		if (!it->cvode)
 			return cvt_error_set(err, "solver failed: out of memory");
-		CHECK(it, CVodeSetErrHandlerFn(it->cvode, error_handler, it), err);
+		CHECK(it, CVodeSetErrHandlerFn(it->cvode, cvt_integ_error_handler, it), err);
 		CHECK(it, CVodeInit(it->cvode, bdf_rhs, t0, it->yv), err);
 		CHECK(it, CVodeSetUserData(it->cvode, it), err);
 		it->jac = SUNDenseMatrix(it->n, it->n, it->sunctx);
@@ -52,10 +52,10 @@ int start_bdf(struct cvt_integrator *it, double t0, struct cvt_error *err)
 		CHECK(it, CVodeSetNoInactiveRootWarn(it->cvode), err);
 		CHECK(it, CVodeSetMaxOrd(it->cvode, BDF_MAX_ORDER), err);
 	} else {
-		count_cvode(it);
+		cvt_integ_count_cvode(it);
 		CHECK(it, CVodeReInit(it->cvode, t0, it->yv), err);
 	}
-	CHECK(it, CVodeWFtolerances(it->cvode, weights), err);
+	CHECK(it, CVodeWFtolerances(it->cvode, cvt_integ_weights), err);
 	/* CVODE would size the first step from the stop time when one is set:
 	 * a fixed first step keeps the step sequence independent of stops */
 	CHECK(it, CVodeSetInitStep(it->cvode, INITIAL_STEP), err);
@@ -65,7 +65,7 @@ int start_bdf(struct cvt_integrator *it, double t0, struct cvt_error *err)
 	return 0;
 }
 
-int bdf_step(struct cvt_integrator *it, double tstop, int *found, struct cvt_error *err)
+int cvt_integ_bdf_step(struct cvt_integrator *it, double tstop, int *found, struct cvt_error *err)
 {
 	if (it->resync) {
 		/* stepping on from a root: CVODE would look for the root again
@@ -73,7 +73,7 @@ int bdf_step(struct cvt_integrator *it, double tstop, int *found, struct cvt_err
 		 * a restart at the root with the last step size does not */
 		sunrealtype h = INITIAL_STEP;
 		CVodeGetLastStep(it->cvode, &h);
-		count_cvode(it);
+		cvt_integ_count_cvode(it);
 		memcpy(N_VGetArrayPointer(it->yv), it->y, (size_t)it->n * sizeof *it->y);
 		CHECK(it, CVodeReInit(it->cvode, it->t, it->yv), err);
 		CHECK(it, CVodeSetInitStep(it->cvode, h), err);
@@ -82,13 +82,13 @@ int bdf_step(struct cvt_integrator *it, double tstop, int *found, struct cvt_err
 		it->tstop_set = NAN;
 		it->resync = 0;
 	}
-	if (set_stop(it, it->cvode, CVodeSetStopTime, tstop, err))
+	if (cvt_integ_set_stop(it, it->cvode, CVodeSetStopTime, tstop, err))
 		return -1;
 	double tret;
 	int flag = CVode(it->cvode, it->t + 1.0, it->yv, &tret, CV_ONE_STEP);
 	if (flag < 0)
-		return solver_failed(it, flag, it->t, err);
-	if (accept_step(it, it->yv, it->n, tret, err))
+		return cvt_integ_solver_failed(it, flag, it->t, err);
+	if (cvt_integ_accept_step(it, it->yv, it->n, tret, err))
 		return -1;
 	if (flag == CV_TSTOP_RETURN) {
 		it->t = tstop;
@@ -105,7 +105,7 @@ int bdf_step(struct cvt_integrator *it, double tstop, int *found, struct cvt_err
 
 /* The Taylor form of CVODE's interpolant about tn: one CVodeGetDky per
  * derivative order a step instead of one per reading. */
-void build_taylor(struct cvt_integrator *it)
+void cvt_integ_build_taylor(struct cvt_integrator *it)
 {
 	int q = 1;
 	if (CVodeGetLastOrder(it->cvode, &q) < 0 || q > TAYLOR_MAX)

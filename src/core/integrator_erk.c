@@ -38,7 +38,7 @@
  * Quadratures (the energy ledger: integrals f never reads) stay out of
  * ERKStep's vectors: each accepted step adds h sum_s b_s k_s of its own
  * stages (step_quadratures), which is what ERKStep would have computed for
- * them, and their errors stay out of the error test (weights). On the
+ * them, and their errors stay out of the error test (cvt_integ_weights). On the
  * default case (4 states and 6 ledger terms) ERKStep's linear combinations
  * shrink from three blocks of four values to one, and the run takes 219
  * steps instead of 231 with the same accuracy against the reference table
@@ -104,7 +104,7 @@ static int make_table(struct cvt_integrator *it, struct cvt_error *err)
 	return 0;
 }
 
-int start_erk(struct cvt_integrator *it, double t0, struct cvt_error *err)
+int cvt_integ_start_erk(struct cvt_integrator *it, double t0, struct cvt_error *err)
 {
 	if (!it->erk) {
 		if (!it->table && make_table(it, err))
@@ -112,15 +112,15 @@ int start_erk(struct cvt_integrator *it, double t0, struct cvt_error *err)
 		it->erk = ERKStepCreate(erk_rhs, t0, it->ev, it->sunctx);
 		if (!it->erk)
 			return cvt_error_set(err, "solver failed: out of memory");
-		CHECK(it, ERKStepSetErrHandlerFn(it->erk, error_handler, it), err);
+		CHECK(it, ERKStepSetErrHandlerFn(it->erk, cvt_integ_error_handler, it), err);
 		CHECK(it, ERKStepSetUserData(it->erk, it), err);
 		CHECK(it, ERKStepSetTable(it->erk, it->table), err);
 		CHECK(it, ERKStepSetMaxNumSteps(it->erk, -1), err);
 	} else {
-		count_erk(it);
+		cvt_integ_count_erk(it);
 		CHECK(it, ERKStepReInit(it->erk, erk_rhs, t0, it->ev), err);
 	}
-	CHECK(it, ERKStepWFtolerances(it->erk, weights), err);
+	CHECK(it, ERKStepWFtolerances(it->erk, cvt_integ_weights), err);
 	CHECK(it, ERKStepSetInitStep(it->erk, INITIAL_STEP), err);
 	return 0;
 }
@@ -128,7 +128,7 @@ int start_erk(struct cvt_integrator *it, double t0, struct cvt_error *err)
 /* --------------------------------------------------------- ERK helpers */
 
 /* f at the start and at the end of the last step, computed on demand. */
-const double *f_start(struct cvt_integrator *it)
+const double *cvt_integ_f_start(struct cvt_integrator *it)
 {
 	if (!it->f_prev_ok) {
 		own_rhs(it, it->t_prev, it->y_prev, it->f_prev);
@@ -137,7 +137,7 @@ const double *f_start(struct cvt_integrator *it)
 	return it->f_prev;
 }
 
-const double *f_end(struct cvt_integrator *it)
+const double *cvt_integ_f_end(struct cvt_integrator *it)
 {
 	if (!it->f_ok) {
 		own_rhs(it, it->t, it->y, it->f);
@@ -268,18 +268,18 @@ static double **step_stages(struct cvt_integrator *it, double h)
 {
 	double **k = it->stage;
 	size_t bytes = (size_t)it->n * sizeof **k;
-	memcpy(k[0], f_start(it), bytes);
+	memcpy(k[0], cvt_integ_f_start(it), bytes);
 	if (!it->stages_ok) {
 		for (int s = 1; s <= NS; s++)
 			k[s] = it->stage_own[s];
 		stages_from(it, it->t_prev, it->y_prev, h, k, NULL);
-		memcpy(k[NS], f_end(it), bytes);
+		memcpy(k[NS], cvt_integ_f_end(it), bytes);
 	}
 	return k;
 }
 
 /* The last step's own continuous extension. */
-void dense_eval(struct cvt_integrator *it, double t, double *y, int ncomp)
+void cvt_integ_dense_eval(struct cvt_integrator *it, double t, double *y, int ncomp)
 {
 	double h = it->t - it->t_prev;
 	if (!it->dense_ok) {
@@ -291,9 +291,9 @@ void dense_eval(struct cvt_integrator *it, double t, double *y, int ncomp)
 }
 
 /* The state at t from a step from (t_prev, y_prev) ending exactly at t. */
-void restep(struct cvt_integrator *it, double t, double *ynew)
+void cvt_integ_restep(struct cvt_integrator *it, double t, double *ynew)
 {
-	memcpy(it->restage[0], f_start(it), (size_t)it->n * sizeof(double));
+	memcpy(it->restage[0], cvt_integ_f_start(it), (size_t)it->n * sizeof(double));
 	stages_from(it, it->t_prev, it->y_prev, t - it->t_prev, it->restage, ynew);
 }
 
@@ -313,8 +313,8 @@ static void refine(struct cvt_integrator *it)
 	int n = it->n;
 	double h = it->t - it->t_prev, tm = it->t_prev + 0.5 * h;
 	double *ymid = it->sub_y0[MAX_SUB], *yd = it->ywork2;
-	restep(it, tm, ymid);
-	dense_eval(it, tm, yd, n);
+	cvt_integ_restep(it, tm, ymid);
+	cvt_integ_dense_eval(it, tm, yd, n);
 	double worst = 0;
 	for (int m = 0; m < n; m++) {
 		double e = fabs(yd[m] - ymid[m]) / fmax(fabs(ymid[m]), it->abs_floor[m]);
@@ -337,7 +337,7 @@ static void refine(struct cvt_integrator *it)
 		if (2 * j == pieces)
 			memcpy(it->sub_y0[j], ymid, (size_t)n * sizeof *ymid);
 		else
-			restep(it, tj, it->sub_y0[j]);
+			cvt_integ_restep(it, tj, it->sub_y0[j]);
 	}
 	double **k = it->substage;
 	for (int j = 0; j < pieces; j++) {
@@ -345,7 +345,7 @@ static void refine(struct cvt_integrator *it)
 		double t1 = j + 1 < pieces ? it->t_prev + h * (j + 1) / pieces : it->t;
 		const double *y0 = it->sub_y0[j], *y1 = j + 1 < pieces ? it->sub_y0[j + 1] : it->y;
 		if (j == 0)
-			memcpy(k[0], f_start(it), (size_t)n * sizeof **k);
+			memcpy(k[0], cvt_integ_f_start(it), (size_t)n * sizeof **k);
 		else
 			own_rhs(it, t0, y0, k[0]);
 		stages_from(it, t0, y0, t1 - t0, k, it->ywork2);
@@ -354,12 +354,12 @@ static void refine(struct cvt_integrator *it)
 	}
 }
 
-void refined_eval(struct cvt_integrator *it, double t, double *y, int ncomp)
+void cvt_integ_refined_eval(struct cvt_integrator *it, double t, double *y, int ncomp)
 {
 	if (!it->refined_ok)
 		refine(it);
 	if (it->pieces == 1) {
-		dense_eval(it, t, y, ncomp);
+		cvt_integ_dense_eval(it, t, y, ncomp);
 		return;
 	}
 	double h = it->t - it->t_prev;
@@ -385,7 +385,7 @@ static int step_quadratures(struct cvt_integrator *it, double h, struct cvt_erro
 		/* after a restart: ERKStep's own evaluation at the step's start,
 		 * the ring's entry before stage 1. Only its quadratures' part is
 		 * that: at the step's end ERKStep copies the end's f over its own
-		 * part (first same as last), so f_start must not take it. */
+		 * part (first same as last), so cvt_integ_f_start must not take it. */
 		int idx = ((it->ring_pos - 1 - NS) % RING + RING) % RING;
 		if (it->ring_t[idx] == it->t_prev)
 			k0 = it->ring[idx];
@@ -405,12 +405,12 @@ static int step_quadratures(struct cvt_integrator *it, double h, struct cvt_erro
 		}
 		it->y[m] = it->y_prev[m] + h * sum + beyond * kend[m];
 		if (!isfinite(it->y[m]))
-			return not_finite(it->t, err);
+			return cvt_integ_not_finite(it->t, err);
 	}
 	return 0;
 }
 
-int erk_step(struct cvt_integrator *it, double tstop, int *found, struct cvt_error *err)
+int cvt_integ_erk_step(struct cvt_integrator *it, double tstop, int *found, struct cvt_error *err)
 {
 	if (it->resync) {
 		memcpy(N_VGetArrayPointer(it->ev), it->y, (size_t)it->nsolve * sizeof *it->y);
@@ -418,14 +418,14 @@ int erk_step(struct cvt_integrator *it, double tstop, int *found, struct cvt_err
 		it->tstop_set = NAN;
 		it->resync = 0;
 	}
-	if (set_stop(it, it->erk, ERKStepSetStopTime, tstop, err))
+	if (cvt_integ_set_stop(it, it->erk, ERKStepSetStopTime, tstop, err))
 		return -1;
 	double tret;
 	it->stages_ok = 0; /* stage[] may point into the ring, which the step overwrites */
 	int flag = ERKStepEvolve(it->erk, it->t + 1.0, it->ev, &tret, ARK_ONE_STEP);
 	if (flag < 0)
-		return solver_failed(it, flag, it->t, err);
-	if (accept_step(it, it->ev, it->nsolve, tret, err))
+		return cvt_integ_solver_failed(it, flag, it->t, err);
+	if (cvt_integ_accept_step(it, it->ev, it->nsolve, tret, err))
 		return -1;
 	double h_last = it->t - it->t_prev;
 	if (ERKStepGetLastStep(it->erk, &h_last) == 0)
@@ -446,12 +446,12 @@ int erk_step(struct cvt_integrator *it, double tstop, int *found, struct cvt_err
 	if (it->nroots) {
 		if (it->roots(it->t, it->y, it->g, it->user) < 0)
 			return cvt_error_set(err, "the event functions could not be evaluated at t = %.9g s", it->t);
-		int crossings = find_crossings(it, found, err);
+		int crossings = cvt_integ_find_crossings(it, found, err);
 		if (crossings < 0)
 			return -1;
 		if (crossings)
-			return end_at_root(it, found, err);
-		follow_signs(it, it->g);
+			return cvt_integ_end_at_root(it, found, err);
+		cvt_integ_follow_signs(it, it->g);
 	}
 	return result;
 }

@@ -26,7 +26,7 @@
 /* The events' values at t on the continuous extension (into g). */
 static int events_dense(struct cvt_integrator *it, double t, double *g)
 {
-	dense_eval(it, t, it->ywork2, it->n);
+	cvt_integ_dense_eval(it, t, it->ywork2, it->n);
 	return it->roots(t, it->ywork2, g, it->user);
 }
 
@@ -149,13 +149,14 @@ static int needs_screening(struct cvt_integrator *it)
 	double delta = 1e-6 * h;
 	int nr = it->nroots;
 	if (!(it->slope_ok && it->slope_t == it->t_prev)) {
-		if (event_slopes(it, it->t_prev, it->y_prev, f_start(it), it->g2, delta, it->slope_start))
+		if (event_slopes(it, it->t_prev, it->y_prev, cvt_integ_f_start(it), it->g2, delta,
+				 it->slope_start))
 			return 1;
 	} else {
 		memcpy(it->slope_start, it->slope_end, (size_t)nr * sizeof *it->slope_start);
 	}
 	it->slope_ok = 0;
-	if (event_slopes(it, it->t, it->y, f_end(it), it->g, delta, it->slope_end))
+	if (event_slopes(it, it->t, it->y, cvt_integ_f_end(it), it->g, delta, it->slope_end))
 		return 1;
 	it->slope_ok = 1;
 	it->slope_t = it->t;
@@ -203,7 +204,7 @@ static int needs_screening(struct cvt_integrator *it)
  * oscillating torque passing zero and back) is not missed; a crossing in
  * an unwatched direction only moves the reference sign on.
  */
-int find_crossings(struct cvt_integrator *it, int *found, struct cvt_error *err)
+int cvt_integ_find_crossings(struct cvt_integrator *it, int *found, struct cvt_error *err)
 {
 	int nr = it->nroots, count = 0;
 	double ta = it->t_prev;
@@ -257,7 +258,7 @@ int find_crossings(struct cvt_integrator *it, int *found, struct cvt_error *err)
 }
 
 /* After a step without a watched crossing: the reference signs follow g. */
-void follow_signs(struct cvt_integrator *it, const double *g)
+void cvt_integ_follow_signs(struct cvt_integrator *it, const double *g)
 {
 	for (int k = 0; k < it->nroots; k++)
 		if (g[k] != 0)
@@ -270,7 +271,7 @@ void follow_signs(struct cvt_integrator *it, const double *g)
  * events' values at the ends of steps from (t_prev, y_prev), so the state
  * at the root is a step's, not the interpolant's.
  */
-int end_at_root(struct cvt_integrator *it, int *found, struct cvt_error *err)
+int cvt_integ_end_at_root(struct cvt_integrator *it, int *found, struct cvt_error *err)
 {
 	int n = it->n, nr = it->nroots, first = -1;
 	double *g_end = it->g, t_root = it->t;
@@ -294,7 +295,7 @@ int end_at_root(struct cvt_integrator *it, int *found, struct cvt_error *err)
 		/* secant on G(t) = g_first(t, step to t) */
 		double ta = t_root, tb = t_root, Ga = NAN, Gb;
 		double *y = it->ywork2;
-		restep(it, tb, y);
+		cvt_integ_restep(it, tb, y);
 		if (it->roots(tb, y, it->g2, it->user) < 0)
 			return cvt_error_set(err, "the event functions could not be evaluated at t = %.9g s", tb);
 		Gb = it->g2[first];
@@ -318,7 +319,7 @@ int end_at_root(struct cvt_integrator *it, int *found, struct cvt_error *err)
 				tn = it->t;
 			double step = fabs(tn - tb);
 			ta = tb, Ga = Gb, tb = tn;
-			restep(it, tb, y);
+			cvt_integ_restep(it, tb, y);
 			if (it->roots(tb, y, it->g2, it->user) < 0)
 				return cvt_error_set(err, "the event functions could not be evaluated at t = %.9g s", tb);
 			Gb = it->g2[first];

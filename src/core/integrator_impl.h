@@ -38,7 +38,7 @@ struct cvt_integrator {
 	int n;
 	int nsolve;              /* the leading components ERKStep integrates; the rest are quadratures */
 	int weighted[NS], nweighted; /* the stages with a weight in b (DOP853's has four zeros) */
-	double quad_norm_scale;  /* sqrt(nsolve / n): see weights */
+	double quad_norm_scale;  /* sqrt(nsolve / n): see cvt_integ_weights */
 	cvt_rhs_fn rhs;
 	void *user;
 	SUNContext sunctx;
@@ -109,61 +109,63 @@ struct cvt_integrator {
 };
 
 /* integrator.c */
-void error_handler(int code, const char *module, const char *function, char *msg, void *user);
+void cvt_integ_error_handler(int code, const char *module, const char *function, char *msg,
+			     void *user);
 /* A SUNDIALS failure in words: what failed at which time, the likely cause
  * and SUNDIALS' own message; no flag names. */
-int solver_failed(struct cvt_integrator *it, int flag, double t, struct cvt_error *err);
+int cvt_integ_solver_failed(struct cvt_integrator *it, int flag, double t, struct cvt_error *err);
 /* Returns a SUNDIALS call's failure in words. */
 #define CHECK(it, call, err) \
 	do { \
 		int flag_ = (call); \
 		if (flag_ < 0) \
-			return solver_failed((it), flag_, (it)->t, (err)); \
+			return cvt_integ_solver_failed((it), flag_, (it)->t, (err)); \
 	} while (0)
 
 /* The error weights of both solvers (the tolerance with the floors). */
-int weights(N_Vector yv, N_Vector wv, void *user);
+int cvt_integ_weights(N_Vector yv, N_Vector wv, void *user);
 /* Adds a freed or reinitialised solver's work to the counts. */
-void count_erk(struct cvt_integrator *it);
-void count_cvode(struct cvt_integrator *it);
+void cvt_integ_count_erk(struct cvt_integrator *it);
+void cvt_integ_count_cvode(struct cvt_integrator *it);
 /* A state that is not finite at tret, in words. */
-int not_finite(double tret, struct cvt_error *err);
-typedef int (*set_stop_fn)(void *mem, sunrealtype tstop);
+int cvt_integ_not_finite(double tret, struct cvt_error *err);
+typedef int (*cvt_integ_set_stop_fn)(void *mem, sunrealtype tstop);
 /* Gives the solver the stop time if it changed (none: out of reach, as
  * neither solver here can clear one). */
-int set_stop(struct cvt_integrator *it, void *mem, set_stop_fn set, double tstop,
-	     struct cvt_error *err);
+int cvt_integ_set_stop(struct cvt_integrator *it, void *mem, cvt_integ_set_stop_fn set,
+		       double tstop, struct cvt_error *err);
 /* The solver's step to tret (its output, the first n components, in out)
  * becomes the last step. */
-int accept_step(struct cvt_integrator *it, N_Vector out, int n, double tret, struct cvt_error *err);
+int cvt_integ_accept_step(struct cvt_integrator *it, N_Vector out, int n, double tret,
+			  struct cvt_error *err);
 
 /* integrator_erk.c */
-int start_erk(struct cvt_integrator *it, double t0, struct cvt_error *err);
-int erk_step(struct cvt_integrator *it, double tstop, int *found, struct cvt_error *err);
+int cvt_integ_start_erk(struct cvt_integrator *it, double t0, struct cvt_error *err);
+int cvt_integ_erk_step(struct cvt_integrator *it, double tstop, int *found, struct cvt_error *err);
 /* f at the start and at the end of the last step, computed on demand. */
-const double *f_start(struct cvt_integrator *it);
-const double *f_end(struct cvt_integrator *it);
+const double *cvt_integ_f_start(struct cvt_integrator *it);
+const double *cvt_integ_f_end(struct cvt_integrator *it);
 /* The last step's own continuous extension. */
-void dense_eval(struct cvt_integrator *it, double t, double *y, int ncomp);
+void cvt_integ_dense_eval(struct cvt_integrator *it, double t, double *y, int ncomp);
 /* The state at t from a step from (t_prev, y_prev) ending exactly at t. */
-void restep(struct cvt_integrator *it, double t, double *ynew);
+void cvt_integ_restep(struct cvt_integrator *it, double t, double *ynew);
 /* The extension behind state_at: refined where DOP853's own is not
  * accurate enough (refine). */
-void refined_eval(struct cvt_integrator *it, double t, double *y, int ncomp);
+void cvt_integ_refined_eval(struct cvt_integrator *it, double t, double *y, int ncomp);
 
 /* integrator_events.c */
 /* The watched crossings of the last step: found[k] = +1/-1 and a bracket
  * of the first one; returns how many, or -1 with err filled. */
-int find_crossings(struct cvt_integrator *it, int *found, struct cvt_error *err);
+int cvt_integ_find_crossings(struct cvt_integrator *it, int *found, struct cvt_error *err);
 /* After a step without a watched crossing: the reference signs follow g. */
-void follow_signs(struct cvt_integrator *it, const double *g);
+void cvt_integ_follow_signs(struct cvt_integrator *it, const double *g);
 /* Ends the last step at its first crossing. */
-int end_at_root(struct cvt_integrator *it, int *found, struct cvt_error *err);
+int cvt_integ_end_at_root(struct cvt_integrator *it, int *found, struct cvt_error *err);
 
 /* integrator_bdf.c */
-int start_bdf(struct cvt_integrator *it, double t0, struct cvt_error *err);
-int bdf_step(struct cvt_integrator *it, double tstop, int *found, struct cvt_error *err);
+int cvt_integ_start_bdf(struct cvt_integrator *it, double t0, struct cvt_error *err);
+int cvt_integ_bdf_step(struct cvt_integrator *it, double tstop, int *found, struct cvt_error *err);
 /* The Taylor form of CVODE's interpolant about tn (the readings). */
-void build_taylor(struct cvt_integrator *it);
+void cvt_integ_build_taylor(struct cvt_integrator *it);
 
 #endif
