@@ -1,6 +1,7 @@
 #include "cvtbench/analysis/summary.h"
 #include "cvtbench/core/channels.h"
 #include "cvtbench/core/constants.h"
+#include "cvtbench/core/strbuf.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -322,16 +323,14 @@ int cvt_summary_format_value(const struct cvt_summary_key *key, double v, char *
 size_t cvt_summary_format_keys(const struct cvt_summary *s, const struct cvt_summary_key *const *ks,
 			       size_t n, char *buf, size_t size)
 {
-	size_t used = 0;
+	struct cvt_strbuf b;
+	cvt_strbuf_init_fixed(&b, buf, size);
 	for (size_t k = 0; k < n; k++) {
 		char value[64];
 		cvt_summary_format_value(ks[k], ks[k]->get(s), value, sizeof value);
-		int w = used < size ? snprintf(buf + used, size - used, "%s=%s\n", ks[k]->name, value)
-				    : snprintf(NULL, 0, "%s=%s\n", ks[k]->name, value);
-		if (w > 0)
-			used += (size_t)w;
+		cvt_strbuf_addf(&b, "%s=%s\n", ks[k]->name, value);
 	}
-	return used;
+	return b.len;
 }
 
 size_t cvt_summary_format(const struct cvt_summary *s, char *buf, size_t size)

@@ -22,6 +22,7 @@
 #include "cvtbench/cli/cli.h"
 #include "cvtbench/cli/options.h"
 #include "cvtbench/core/channels.h"
+#include "cvtbench/core/strbuf.h"
 #include "cvtbench/lang/names.h"
 #include "cvtbench/process/case.h"
 #include "cvtbench/process/csv_read.h"
@@ -108,7 +109,6 @@ static const char *unit_of(const char *name, double *scale)
 
 static void axis_label(char *buf, size_t size, const char *const *names, size_t n)
 {
-	size_t used = 0;
 	double scale;
 	const char *unit = unit_of(names[0], &scale);
 	int same = 1;
@@ -116,19 +116,17 @@ static void axis_label(char *buf, size_t size, const char *const *names, size_t 
 		const char *u = unit_of(names[k], &scale);
 		same &= (u == NULL && unit == NULL) || (u && unit && !strcmp(u, unit));
 	}
+	/* cut where the buffer ends */
+	struct cvt_strbuf b;
+	cvt_strbuf_init_fixed(&b, buf, size);
 	for (size_t k = 0; k < n; k++) {
 		const char *u = unit_of(names[k], &scale);
-		int w;
+		cvt_strbuf_addf(&b, "%s%s", k ? ", " : "", names[k]);
 		if (!same && u && strcmp(u, "-"))
-			w = snprintf(buf + used, size - used, "%s%s (%s)", k ? ", " : "", names[k], u);
-		else
-			w = snprintf(buf + used, size - used, "%s%s", k ? ", " : "", names[k]);
-		if (w < 0 || (size_t)w >= size - used)
-			return;
-		used += (size_t)w;
+			cvt_strbuf_addf(&b, " (%s)", u);
 	}
 	if (same && unit && strcmp(unit, "-"))
-		snprintf(buf + used, size - used, " (%s)", unit);
+		cvt_strbuf_addf(&b, " (%s)", unit);
 }
 
 struct plot {

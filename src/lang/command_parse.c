@@ -10,6 +10,7 @@
 #include "cvtbench/core/channels.h"
 #include "cvtbench/core/geometry.h"
 #include "cvtbench/core/numfmt.h"
+#include "cvtbench/core/strbuf.h"
 #include "command_impl.h"
 
 #include <math.h>
@@ -378,14 +379,11 @@ static int parse_number_arg(struct parse *ps)
 
 static void word_list(const char *const *words, char *buf, size_t size)
 {
-	size_t used = 0;
-	buf[0] = '\0';
-	for (size_t k = 0; words[k] && used < size; k++) {
-		const char *sep = k == 0 ? "" : words[k + 1] ? ", " : " or ";
-		int n = snprintf(buf + used, size - used, "%s%s", sep, words[k]);
-		if (n < 0)
-			break;
-		used += (size_t)n;
+	struct cvt_strbuf b;
+	cvt_strbuf_init_fixed(&b, buf, size);
+	for (size_t k = 0; words[k] && b.len < size; k++) {
+		cvt_strbuf_adds(&b, k == 0 ? "" : words[k + 1] ? ", " : " or ");
+		cvt_strbuf_adds(&b, words[k]);
 	}
 }
 

@@ -6,6 +6,7 @@
 #include "cvtbench/lang/searchpath.h"
 #include "cvtbench/core/sim.h"
 #include "cvtbench/core/grow.h"
+#include "cvtbench/core/strbuf.h"
 #include "cvtbench/core/model.h"
 #include "cvtbench/core/numfmt.h"
 
@@ -372,13 +373,10 @@ static int load_path_inner(struct loader *ld, const char *path, const char *from
 		for (int k = 0; k < ld->depth; k++) {
 			if (ld->stack[k].dev == st.st_dev && ld->stack[k].ino == st.st_ino) {
 				char chain[CVT_ERROR_MAX];
-				size_t used = 0;
-				chain[0] = '\0';
-				for (int j = k; j < ld->depth && used < sizeof chain; j++) {
-					int w = snprintf(chain + used, sizeof chain - used, "'%s' -> ", ld->stack[j].name);
-					if (w > 0)
-						used += (size_t)w;
-				}
+				struct cvt_strbuf b;
+				cvt_strbuf_init_fixed(&b, chain, sizeof chain);
+				for (int j = k; j < ld->depth; j++)
+					cvt_strbuf_addf(&b, "'%s' -> ", ld->stack[j].name);
 				lerr(ld, from_file, from_line, from_col, "include cycle: %s'%s'", chain, path);
 				return -1;
 			}
