@@ -161,7 +161,7 @@ static void put_word(struct sbuf *b, const char *s)
 {
 	int quote = !*s || *s == '#';
 	for (const char *p = s; *p; p++)
-		if (is_blank((unsigned char)*p) || *p == '"' || *p == '\\')
+		if (cvt_cmd_is_blank((unsigned char)*p) || *p == '"' || *p == '\\')
 			quote = 1;
 	if (!quote) {
 		put(b, "%s", s);

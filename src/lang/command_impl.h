@@ -12,6 +12,6 @@
 
 /* command_parse.c */
 /* A blank between words (not the line's end). */
-int is_blank(int ch);
+int cvt_cmd_is_blank(int ch);
 
 #endif

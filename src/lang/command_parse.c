@@ -36,7 +36,7 @@ struct lexed {
 	struct token t[MAX_TOKENS];
 };
 
-int is_blank(int ch)
+int cvt_cmd_is_blank(int ch)
 {
 	return ch == ' ' || ch == '\t' || ch == '\r' || ch == '\v' || ch == '\f';
 }
@@ -48,7 +48,7 @@ static int is_end(int ch)
 
 static int bad_char(int ch)
 {
-	return (ch < 0x20 && !is_blank(ch)) || ch == 0x7f;
+	return (ch < 0x20 && !cvt_cmd_is_blank(ch)) || ch == 0x7f;
 }
 
 static int lex(const char *line, struct lexed *lx, int *col, struct cvt_error *err)
@@ -63,7 +63,7 @@ static int lex(const char *line, struct lexed *lx, int *col, struct cvt_error *e
 	char *out = lx->buf;
 	const char *p = line;
 	for (;;) {
-		while (is_blank((unsigned char)*p))
+		while (cvt_cmd_is_blank((unsigned char)*p))
 			p++;
 		if (is_end(*p) || *p == '#')
 			break;
@@ -88,12 +88,12 @@ static int lex(const char *line, struct lexed *lx, int *col, struct cvt_error *e
 					p++;
 				*out++ = *p++;
 			}
-			if (!is_end(*p) && !is_blank((unsigned char)*p)) {
+			if (!is_end(*p) && !cvt_cmd_is_blank((unsigned char)*p)) {
 				*col = (int)(p - line) + 1;
 				return cvt_error_set(err, "expected a blank after the closing quote");
 			}
 		} else {
-			while (!is_end(*p) && !is_blank((unsigned char)*p)) {
+			while (!is_end(*p) && !cvt_cmd_is_blank((unsigned char)*p)) {
 				if (bad_char((unsigned char)*p)) {
 					*col = (int)(p - line) + 1;
 					return cvt_error_set(err, "invalid character 0x%02x", (unsigned char)*p);

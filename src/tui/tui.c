@@ -73,7 +73,7 @@ static const struct {
 	{ "q", "quit" },
 };
 
-int set_binding(struct cvt_tui *t, int key, const char *command)
+int tui_set_binding(struct cvt_tui *t, int key, const char *command)
 {
 	if (key < 0 || key >= CVT_KEY_LIMIT)
 		return -1;
@@ -146,7 +146,7 @@ void tui_run_line(struct cvt_tui *t, const char *line)
 			tui_message(t, 1, "%s", err.msg);
 		else if (info && !(info->scope & CVT_SCOPE_VIEW) && t->message[0] &&
 			 c.kind != CVT_CMD_RESTART && c.kind != CVT_CMD_REPLAY && !t->confirm_quit)
-			event_add(t, cvt_sim_time(t->sim), src, 0, t->message);
+			tui_event_add(t, cvt_sim_time(t->sim), src, 0, t->message);
 		t->applying = NULL;
 		cvt_command_clear(&c);
 		t->dirty = 1;
@@ -154,7 +154,7 @@ void tui_run_line(struct cvt_tui *t, const char *line)
 	}
 	/* model commands act at the next frame's time; one that changes nothing
 	 * is answered now, without stopping the run at a frame for it */
-	if (!t->nqueue && said_at_limit(t, &c, cvt_sim_params(t->sim))) {
+	if (!t->nqueue && tui_said_at_limit(t, &c, cvt_sim_params(t->sim))) {
 		cvt_command_clear(&c);
 		return;
 	}
@@ -179,7 +179,7 @@ void tui_run_line(struct cvt_tui *t, const char *line)
 		tui_apply_queue(t);
 }
 
-void run_queue(struct cvt_tui *t)
+void tui_run_queue(struct cvt_tui *t)
 {
 	struct cvt_error err;
 	for (size_t k = 0; k < t->nqueue; k++) {
@@ -204,7 +204,7 @@ void run_queue(struct cvt_tui *t)
 }
 
 /* Advances the sim to `target` through the player; a solver failure stops time. */
-void advance(struct cvt_tui *t, double target, int exact)
+void tui_advance(struct cvt_tui *t, double target, int exact)
 {
 	struct cvt_error err;
 	if (!cvt_player_advance(&t->player, target, exact, &err))
@@ -224,8 +224,8 @@ void tui_apply_queue(struct cvt_tui *t)
 	if (!t->nqueue)
 		return;
 	if (!t->failed)
-		advance(t, cvt_sim_time(t->sim), 1);
-	run_queue(t);
+		tui_advance(t, cvt_sim_time(t->sim), 1);
+	tui_run_queue(t);
 }
 
 void tui_frame(struct cvt_tui *t, double wall_dt)
@@ -237,8 +237,8 @@ void tui_frame(struct cvt_tui *t, double wall_dt)
 	double before = cvt_sim_time(t->sim);
 	if (dt > 0 || t->nqueue) {
 		if (!t->failed)
-			advance(t, before + dt, t->nqueue > 0);
-		run_queue(t);
+			tui_advance(t, before + dt, t->nqueue > 0);
+		tui_run_queue(t);
 		t->dirty = 1;
 	}
 	if (t->cursor) {
@@ -465,13 +465,13 @@ int tui_init(struct cvt_tui *t, const struct cvt_tui_options *o, int width, int 
 	const char *cs = nl_langinfo(CODESET);
 	t->utf8 = cs && (!strcmp(cs, "UTF-8") || !strcmp(cs, "utf8"));
 	t->braille = t->utf8 && !o->ascii;
-	setup_ops(t);
-	default_layouts(t);
-	reset_fixed(t);
+	tui_setup_ops(t);
+	tui_default_layouts(t);
+	tui_reset_fixed(t);
 	for (size_t k = 0; k < sizeof default_bindings / sizeof default_bindings[0]; k++) {
 		int key;
 		if (cvt_key_parse(default_bindings[k].key, &key, NULL) == 0)
-			set_binding(t, key, default_bindings[k].command);
+			tui_set_binding(t, key, default_bindings[k].command);
 	}
 	if (cvt_grid_init(&t->grid, width, height, err))
 		return CVT_EXIT_RUNTIME;
@@ -509,7 +509,7 @@ int tui_init(struct cvt_tui *t, const struct cvt_tui_options *o, int width, int 
 	}
 	t->sc = start.sc; /* the workbench owns the scenario from here */
 	struct cvt_params p = start.start;
-	if (make_sim(t, &p, &t->sim, err))
+	if (tui_make_sim(t, &p, &t->sim, err))
 		return CVT_EXIT_USAGE;
 	t->start = p;
 	t->initial = p;
@@ -518,14 +518,14 @@ int tui_init(struct cvt_tui *t, const struct cvt_tui_options *o, int width, int 
 	/* t->orig keeps the scenario as loaded (it owns the file names), for
 	 * replay; the player consumes a copy */
 	t->orig = t->sc;
-	if (copy_scenario(&t->sc, &t->orig)) {
+	if (tui_copy_scenario(&t->sc, &t->orig)) {
 		fprintf(stderr, "cvtbench: out of memory\n");
 		return 1;
 	}
 	t->ex = (struct cvt_exec){ .sim = t->sim, .ops = &t->ops, .ctx = t };
 	if (cvt_player_start(&t->player, &t->sc, t->sim, &t->ops, t, err))
 		tui_message(t, 1, "%s", err->msg);
-	throttle_keys(t);
+	tui_throttle_keys(t);
 	t->dirty = 1;
 	return 0;
 }
@@ -533,12 +533,12 @@ int tui_init(struct cvt_tui *t, const struct cvt_tui_options *o, int width, int 
 void tui_free(struct cvt_tui *t)
 {
 	tui_finish_recording(t);
-	clear_queue(t);
+	tui_clear_queue(t);
 	free(t->queue);
 	free(t->queue_src);
-	log_clear(t);
+	tui_log_clear(t);
 	free(t->log);
-	events_clear(t);
+	tui_events_clear(t);
 	free(t->events);
 	cvt_scenario_free(&t->orig);
 	for (int k = 0; k < CVT_KEY_LIMIT; k++)

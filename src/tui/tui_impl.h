@@ -213,31 +213,31 @@ void tui_startup_note(struct cvt_tui *t, const char *text);
 int tui_help_keys(const struct cvt_tui *t, int *keys, int max);
 /* Bound command of a key or NULL. */
 const char *tui_binding(const struct cvt_tui *t, int key);
-int set_binding(struct cvt_tui *t, int key, const char *command);
+int tui_set_binding(struct cvt_tui *t, int key, const char *command);
 /* Advances the sim to `target` through the player; a solver failure stops time. */
-void advance(struct cvt_tui *t, double target, int exact);
+void tui_advance(struct cvt_tui *t, double target, int exact);
 /* Runs the queued model commands, then a help or show waiting for them. */
-void run_queue(struct cvt_tui *t);
+void tui_run_queue(struct cvt_tui *t);
 
 /* tui_ops.c: the command callbacks */
 /* Fills t->ops with the workbench's callbacks. */
-void setup_ops(struct cvt_tui *t);
+void tui_setup_ops(struct cvt_tui *t);
 /* A command that changes nothing (a throttle key at its end stop): said on
  * the message line; returns 1 then, else 0. */
-int said_at_limit(struct cvt_tui *t, const struct cvt_command *c, const struct cvt_params *before);
+int tui_said_at_limit(struct cvt_tui *t, const struct cvt_command *c, const struct cvt_params *before);
 
 /* tui_run.c: the runs */
 /* The callbacks of step, restart, replay and `at`. */
-int op_step(void *ctx, struct cvt_error *err);
-int op_restart(void *ctx, struct cvt_error *err);
-int op_replay(void *ctx, struct cvt_error *err);
-int op_schedule(void *ctx, const struct cvt_command *c, struct cvt_error *err);
-void clear_queue(struct cvt_tui *t);
+int tui_op_step(void *ctx, struct cvt_error *err);
+int tui_op_restart(void *ctx, struct cvt_error *err);
+int tui_op_replay(void *ctx, struct cvt_error *err);
+int tui_op_schedule(void *ctx, const struct cvt_command *c, struct cvt_error *err);
+void tui_clear_queue(struct cvt_tui *t);
 /* A copy of the loaded scenario's commands (their file names stay owned by
  * the source), for the player to consume. */
-int copy_scenario(struct cvt_scenario *dst, const struct cvt_scenario *src);
+int tui_copy_scenario(struct cvt_scenario *dst, const struct cvt_scenario *src);
 /* The throttle keys, where the engine has one: bound once the run has it. */
-void throttle_keys(struct cvt_tui *t);
+void tui_throttle_keys(struct cvt_tui *t);
 
 /* tui_log.c: the message line and the two logs */
 /* Posts a message (replacing the last one), stamped with the sim time. */
@@ -247,33 +247,33 @@ void tui_message(struct cvt_tui *t, int error, const char *fmt, ...) CVT_PRINTF(
 /* Logs an event at the current sim time from `source` and posts it (INFO). */
 void tui_event(struct cvt_tui *t, const char *source, int mark, const char *fmt, ...)
 	CVT_PRINTF(4, 5);
-void events_clear(struct cvt_tui *t);
-void event_add(struct cvt_tui *t, double when, const char *source, int mark, const char *text);
-void log_clear(struct cvt_tui *t);
-void log_add(struct cvt_tui *t, double when, const char *text);
+void tui_events_clear(struct cvt_tui *t);
+void tui_event_add(struct cvt_tui *t, double when, const char *source, int mark, const char *text);
+void tui_log_clear(struct cvt_tui *t);
+void tui_log_add(struct cvt_tui *t, double when, const char *text);
 /* The command as it took effect: parameters with their absolute new value. */
-void format_applied(const struct cvt_tui *t, const struct cvt_command *c,
+void tui_format_applied(const struct cvt_tui *t, const struct cvt_command *c,
 		    char *buf, size_t size);
 
 /* tui_record.c: the history's sampler and recording */
 /* The header of the run's columns (the one CSV writer, csv.h). */
-int csv_header(FILE *fp, const struct cvt_tui *t);
+int tui_csv_header(FILE *fp, const struct cvt_tui *t);
 /* One history row, the run's columns only, as `cvtbench run --csv` writes it. */
-int csv_row(struct cvt_tui *t, FILE *fp, const double *row);
+int tui_csv_row(struct cvt_tui *t, FILE *fp, const double *row);
 /* A sim with p whose samples go to the history (and a running recording). */
-int make_sim(struct cvt_tui *t, const struct cvt_params *p, struct cvt_sim **out,
+int tui_make_sim(struct cvt_tui *t, const struct cvt_params *p, struct cvt_sim **out,
 	     struct cvt_error *err);
-int record_start(struct cvt_tui *t, struct cvt_error *err);
-int record_stop(struct cvt_tui *t, struct cvt_error *err);
+int tui_record_start(struct cvt_tui *t, struct cvt_error *err);
+int tui_record_stop(struct cvt_tui *t, struct cvt_error *err);
 /* Commits a running recording (at exit). */
 void tui_finish_recording(struct cvt_tui *t);
 
 /* tui_layout.c: the chart layouts */
-void add_layout(struct cvt_tui *t, const char *name, int n, const struct tui_chart_spec *c);
+void tui_add_layout(struct cvt_tui *t, const char *name, int n, const struct tui_chart_spec *c);
 /* The built-in layouts; the first is shown. */
-void default_layouts(struct cvt_tui *t);
+void tui_default_layouts(struct cvt_tui *t);
 /* Forgets the fixed scales (a new layout, run or `scale`). */
-void reset_fixed(struct cvt_tui *t);
+void tui_reset_fixed(struct cvt_tui *t);
 
 /* tui_headless.c: scripted keys, virtual clock, screen dumps */
 int tui_run_headless(const struct cvt_tui_options *o);

@@ -9,7 +9,7 @@
 
 /* ---- layouts ---- */
 
-void add_layout(struct cvt_tui *t, const char *name, int n, const struct tui_chart_spec *c)
+void tui_add_layout(struct cvt_tui *t, const char *name, int n, const struct tui_chart_spec *c)
 {
 	if (t->nlayouts >= TUI_MAX_LAYOUTS)
 		return;
@@ -20,7 +20,7 @@ void add_layout(struct cvt_tui *t, const char *name, int n, const struct tui_cha
 		l->charts[k] = c[k];
 }
 
-void default_layouts(struct cvt_tui *t)
+void tui_default_layouts(struct cvt_tui *t)
 {
 #define CH(name) cvt_channel_find(name)
 	struct tui_chart_spec drive[] = {
@@ -47,14 +47,14 @@ void default_layouts(struct cvt_tui *t)
 	};
 #undef CH
 	t->nlayouts = 0;
-	add_layout(t, "drive line", 3, drive);
-	add_layout(t, "spring and ratio", 4, spring);
-	add_layout(t, "power and load", 3, power);
-	add_layout(t, "shift curve", 2, shift);
+	tui_add_layout(t, "drive line", 3, drive);
+	tui_add_layout(t, "spring and ratio", 4, spring);
+	tui_add_layout(t, "power and load", 3, power);
+	tui_add_layout(t, "shift curve", 2, shift);
 	t->layout = 0;
 }
 
-void reset_fixed(struct cvt_tui *t)
+void tui_reset_fixed(struct cvt_tui *t)
 {
 	for (int k = 0; k < TUI_MAX_CHARTS; k++)
 		t->fixed_lo[k] = t->fixed_hi[k] = NAN;

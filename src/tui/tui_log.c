@@ -42,7 +42,7 @@ void tui_message(struct cvt_tui *t, int error, const char *fmt, ...)
 	va_end(ap);
 }
 
-void events_clear(struct cvt_tui *t)
+void tui_events_clear(struct cvt_tui *t)
 {
 	for (size_t k = 0; k < t->nevents; k++)
 		free(t->events[k].text);
@@ -51,7 +51,7 @@ void events_clear(struct cvt_tui *t)
 	t->log_scroll = 0;
 }
 
-void event_add(struct cvt_tui *t, double when, const char *source, int mark, const char *text)
+void tui_event_add(struct cvt_tui *t, double when, const char *source, int mark, const char *text)
 {
 	if (t->nevents == TUI_EVENTS_MAX) {
 		free(t->events[0].text);
@@ -88,19 +88,19 @@ void tui_event(struct cvt_tui *t, const char *source, int mark, const char *fmt,
 	va_start(ap, fmt);
 	post_v(t, TUI_INFO, fmt, ap);
 	va_end(ap);
-	event_add(t, t->message_t, source, mark, t->message);
+	tui_event_add(t, t->message_t, source, mark, t->message);
 }
 
 /* ---- the log `save` writes ---- */
 
-void log_clear(struct cvt_tui *t)
+void tui_log_clear(struct cvt_tui *t)
 {
 	for (size_t k = 0; k < t->nlog; k++)
 		free(t->log[k].text);
 	t->nlog = 0;
 }
 
-void log_add(struct cvt_tui *t, double when, const char *text)
+void tui_log_add(struct cvt_tui *t, double when, const char *text)
 {
 	if (t->nlog == t->caplog) {
 		size_t cap = t->caplog ? 2 * t->caplog : 64;
@@ -117,7 +117,7 @@ void log_add(struct cvt_tui *t, double when, const char *text)
 }
 
 /* The command as it took effect: parameters with their absolute new value. */
-void format_applied(const struct cvt_tui *t, const struct cvt_command *c,
+void tui_format_applied(const struct cvt_tui *t, const struct cvt_command *c,
 			   char *buf, size_t size)
 {
 	if ((c->kind == CVT_CMD_SET || c->kind == CVT_CMD_LOAD || c->kind == CVT_CMD_END) && c->param) {

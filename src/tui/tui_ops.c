@@ -24,7 +24,7 @@ static const char *source_now(struct cvt_tui *t)
 static int op_bind(void *ctx, int key, const char *command, struct cvt_error *err)
 {
 	struct cvt_tui *t = ctx;
-	if (set_binding(t, key, command))
+	if (tui_set_binding(t, key, command))
 		return cvt_error_set(err, "cannot bind that key");
 	char name[32];
 	cvt_key_name(key, name, sizeof name);
@@ -71,14 +71,14 @@ static int op_chart(void *ctx, int n, const char *const *names, struct cvt_error
 		if (t->nlayouts >= TUI_MAX_LAYOUTS)
 			return cvt_error_set(err, "too many layouts");
 		idx = t->nlayouts;
-		add_layout(t, "custom", n, c);
+		tui_add_layout(t, "custom", n, c);
 	} else {
 		t->layouts[idx].ncharts = n;
 		for (int k = 0; k < n; k++)
 			t->layouts[idx].charts[k] = c[k];
 	}
 	t->layout = idx;
-	reset_fixed(t);
+	tui_reset_fixed(t);
 	char list[512];
 	size_t used = 0;
 	list[0] = '\0';
@@ -115,7 +115,7 @@ static int op_layout(void *ctx, int next, int index, struct cvt_error *err)
 			return cvt_error_set(err, "there is no layout %d (layouts 1 to %d)", index, t->nlayouts);
 		t->layout = index - 1;
 	}
-	reset_fixed(t);
+	tui_reset_fixed(t);
 	tui_message(t, 0, "layout %d: %s", t->layout + 1, t->layouts[t->layout].name);
 	return 0;
 }
@@ -132,7 +132,7 @@ static int op_scale(void *ctx, enum cvt_switch sw, struct cvt_error *err)
 	/* ON is auto */
 	int fixed = !flip(sw, !t->fixed);
 	if (fixed && !t->fixed)
-		reset_fixed(t);
+		tui_reset_fixed(t);
 	t->fixed = fixed;
 	tui_message(t, 0, "%s", fixed ? "fixed scale (keeps zero)" : "autoscale");
 	return 0;
@@ -268,12 +268,12 @@ static int op_record(void *ctx, enum cvt_switch sw, struct cvt_error *err)
 	if (on == t->recording)
 		return 0;
 	if (on) {
-		if (record_start(t, err))
+		if (tui_record_start(t, err))
 			return -1;
 		tui_message(t, 0, "recording every sample to %s", t->rec_path);
 	} else {
 		long rows = t->rec_rows;
-		if (record_stop(t, err))
+		if (tui_record_stop(t, err))
 			return -1;
 		tui_message(t, 0, "recorded %ld samples to %s", rows, t->rec_path);
 	}
@@ -377,14 +377,14 @@ static int op_csv(void *ctx, const char *path, struct cvt_error *err)
 	struct cvt_outfile o = { 0 };
 	if (cvt_outfile_open(&o, path, err))
 		return -1;
-	csv_header(o.fp, t);
+	tui_csv_header(o.fp, t);
 	size_t n = cvt_series_count(&t->hist), rows = 0;
 	double first = NAN, last = NAN;
 	for (size_t k = cvt_series_lower_bound(&t->hist, lo); k < n; k++) {
 		const double *row = cvt_series_row(&t->hist, k);
 		if (row[0] > hi)
 			break;
-		csv_row(t, o.fp, row); /* a failed write shows in the commit */
+		tui_csv_row(t, o.fp, row); /* a failed write shows in the commit */
 		if (!rows)
 			first = row[0];
 		last = row[0];
@@ -444,7 +444,7 @@ static void describe_change(struct cvt_tui *t, const struct cvt_command *c, char
 /* A throttle key pressed at its end stop (against the parameters before
  * the command): said on the message line, and nothing is logged, marked or
  * saved (the executor changes nothing). */
-int said_at_limit(struct cvt_tui *t, const struct cvt_command *c, const struct cvt_params *before)
+int tui_said_at_limit(struct cvt_tui *t, const struct cvt_command *c, const struct cvt_params *before)
 {
 	if (!cvt_command_changes_nothing(c, before))
 		return 0;
@@ -459,23 +459,23 @@ static void op_changed(void *ctx, const struct cvt_command *c)
 {
 	struct cvt_tui *t = ctx;
 	char text[1024], said[1024];
-	if (said_at_limit(t, c, &t->shown))
+	if (tui_said_at_limit(t, c, &t->shown))
 		return;
-	format_applied(t, c, text, sizeof text);
-	log_add(t, cvt_sim_time(t->sim), text);
+	tui_format_applied(t, c, text, sizeof text);
+	tui_log_add(t, cvt_sim_time(t->sim), text);
 	describe_change(t, c, said, sizeof said);
 	t->shown = *cvt_sim_params(t->sim);
 	const char *src = source_now(t);
 	if (!strcmp(src, "scenario")) {
 		/* the log has its own time and source columns */
 		tui_post(t, TUI_INFO, "scenario at %.3f s: %s", cvt_sim_time(t->sim), said);
-		event_add(t, t->message_t, src, 1, said);
+		tui_event_add(t, t->message_t, src, 1, said);
 	} else {
 		tui_event(t, src, 1, "%s", said);
 	}
 }
 
-void setup_ops(struct cvt_tui *t)
+void tui_setup_ops(struct cvt_tui *t)
 {
 	struct cvt_command_ops *o = &t->ops;
 	memset(o, 0, sizeof *o);
@@ -487,19 +487,19 @@ void setup_ops(struct cvt_tui *t)
 	o->braille = op_braille;
 	o->speed = op_speed;
 	o->pause = op_pause;
-	o->step = op_step;
-	o->restart = op_restart;
+	o->step = tui_op_step;
+	o->restart = tui_op_restart;
 	o->record = op_record;
 	o->prompt = op_prompt;
 	o->help = op_help;
 	o->quit = op_quit;
 	o->save = op_save;
 	o->csv = op_csv;
-	o->replay = op_replay;
+	o->replay = tui_op_replay;
 	o->marks = op_marks;
 	o->cursor = op_cursor;
 	o->show = op_show;
 	o->log = op_log;
-	o->schedule = op_schedule;
+	o->schedule = tui_op_schedule;
 	o->changed = op_changed;
 }

@@ -22,7 +22,7 @@ static int csv_has(const struct cvt_channel_info *ch, const struct cvt_params *p
 }
 
 /* The header of the run's columns (the one CSV writer, csv.h). */
-int csv_header(FILE *fp, const struct cvt_tui *t)
+int tui_csv_header(FILE *fp, const struct cvt_tui *t)
 {
 	struct cvt_channel_info *cols = malloc(t->nch * sizeof *cols);
 	if (!cols)
@@ -37,7 +37,7 @@ int csv_header(FILE *fp, const struct cvt_tui *t)
 }
 
 /* One history row, the run's columns only, as `cvtbench run --csv` writes it. */
-int csv_row(struct cvt_tui *t, FILE *fp, const double *row)
+int tui_csv_row(struct cvt_tui *t, FILE *fp, const double *row)
 {
 	double *v = t->sample_row + t->nch;
 	size_t n = 0;
@@ -73,7 +73,7 @@ static void sample_cb(void *ctx, const struct cvt_point *pt)
 	t->samples++;
 	cvt_series_push(&t->hist, row);
 	if (t->recording) {
-		int e = csv_row(t, t->rec.fp, row);
+		int e = tui_csv_row(t, t->rec.fp, row);
 		if (e) {
 			record_failed(t, e);
 			return;
@@ -82,7 +82,7 @@ static void sample_cb(void *ctx, const struct cvt_point *pt)
 	}
 }
 
-int make_sim(struct cvt_tui *t, const struct cvt_params *p, struct cvt_sim **out,
+int tui_make_sim(struct cvt_tui *t, const struct cvt_params *p, struct cvt_sim **out,
 		    struct cvt_error *err)
 {
 	struct cvt_sim *sim;
@@ -96,7 +96,7 @@ int make_sim(struct cvt_tui *t, const struct cvt_params *p, struct cvt_sim **out
 	return 0;
 }
 
-int record_start(struct cvt_tui *t, struct cvt_error *err)
+int tui_record_start(struct cvt_tui *t, struct cvt_error *err)
 {
 	time_t now = time(NULL);
 	struct tm tm;
@@ -111,7 +111,7 @@ int record_start(struct cvt_tui *t, struct cvt_error *err)
 	memset(&t->rec, 0, sizeof t->rec);
 	if (cvt_outfile_open(&t->rec, t->rec_path, err))
 		return -1;
-	int e = csv_header(t->rec.fp, t);
+	int e = tui_csv_header(t->rec.fp, t);
 	if (e) {
 		cvt_outfile_abort(&t->rec);
 		return cvt_error_set(err, "cannot write '%s': %s", t->rec_path, strerror(e));
@@ -121,7 +121,7 @@ int record_start(struct cvt_tui *t, struct cvt_error *err)
 	return 0;
 }
 
-int record_stop(struct cvt_tui *t, struct cvt_error *err)
+int tui_record_stop(struct cvt_tui *t, struct cvt_error *err)
 {
 	if (!t->recording)
 		return 0;
@@ -132,6 +132,6 @@ int record_stop(struct cvt_tui *t, struct cvt_error *err)
 void tui_finish_recording(struct cvt_tui *t)
 {
 	struct cvt_error err;
-	if (t->recording && record_stop(t, &err))
+	if (t->recording && tui_record_stop(t, &err))
 		fprintf(stderr, "cvtbench: %s\n", err.msg);
 }

@@ -14,7 +14,7 @@
 static void drop_played(struct cvt_tui *t);
 
 /* One frame of simulated time, now; pauses first when running. */
-int op_step(void *ctx, struct cvt_error *err)
+int tui_op_step(void *ctx, struct cvt_error *err)
 {
 	struct cvt_tui *t = ctx;
 	if (t->failed)
@@ -23,8 +23,8 @@ int op_step(void *ctx, struct cvt_error *err)
 	double before = cvt_sim_time(t->sim);
 	const char *src = t->applying;
 	t->applying = NULL;   /* scenario events in this frame are the scenario's */
-	advance(t, before + tui_frame_step(t), t->nqueue > 0);
-	run_queue(t);
+	tui_advance(t, before + tui_frame_step(t), t->nqueue > 0);
+	tui_run_queue(t);
 	t->applying = src;
 	if (!t->message_error)
 		tui_message(t, 0, "one frame: %.4g s, t = %.3f s", cvt_sim_time(t->sim) - before,
@@ -32,7 +32,7 @@ int op_step(void *ctx, struct cvt_error *err)
 	return 0;
 }
 
-void clear_queue(struct cvt_tui *t)
+void tui_clear_queue(struct cvt_tui *t)
 {
 	for (size_t k = 0; k < t->nqueue; k++)
 		cvt_command_clear(&t->queue[k]);
@@ -41,7 +41,7 @@ void clear_queue(struct cvt_tui *t)
 
 /* A copy of the loaded scenario's commands (their file names stay owned by
  * t->orig), for the player to consume. */
-int copy_scenario(struct cvt_scenario *dst, const struct cvt_scenario *src)
+int tui_copy_scenario(struct cvt_scenario *dst, const struct cvt_scenario *src)
 {
 	memset(dst, 0, sizeof *dst);
 	if (!src->n)
@@ -67,7 +67,7 @@ int copy_scenario(struct cvt_scenario *dst, const struct cvt_scenario *src)
  */
 /* The throttle keys, where the engine has one (engine = curve, often set
  * by the scenario's first commands): bound once the run has it. */
-void throttle_keys(struct cvt_tui *t)
+void tui_throttle_keys(struct cvt_tui *t)
 {
 	static const struct {
 		const char *key, *command;
@@ -80,7 +80,7 @@ void throttle_keys(struct cvt_tui *t)
 	for (size_t k = 0; k < sizeof throttle_bindings / sizeof throttle_bindings[0]; k++) {
 		int key;
 		if (cvt_key_parse(throttle_bindings[k].key, &key, NULL) == 0 && !t->bind[key])
-			set_binding(t, key, throttle_bindings[k].command);
+			tui_set_binding(t, key, throttle_bindings[k].command);
 	}
 }
 
@@ -88,9 +88,9 @@ static long start_run(struct cvt_tui *t, const struct cvt_params *p, int replay,
 {
 	struct cvt_sim *sim;
 	struct cvt_scenario fresh = { 0 };
-	if (replay && copy_scenario(&fresh, &t->orig))
+	if (replay && tui_copy_scenario(&fresh, &t->orig))
 		return cvt_error_set(err, "out of memory");
-	if (make_sim(t, p, &sim, err)) {
+	if (tui_make_sim(t, p, &sim, err)) {
 		cvt_scenario_free(&fresh);
 		return -1;
 	}
@@ -99,16 +99,16 @@ static long start_run(struct cvt_tui *t, const struct cvt_params *p, int replay,
 	cvt_sim_free(t->sim);
 	t->sim = sim;
 	t->ex.sim = sim;
-	throttle_keys(t);
+	tui_throttle_keys(t);
 
 	t->failed = 0;
 	cvt_series_clear(&t->hist);
-	clear_queue(t);
-	log_clear(t);
+	tui_clear_queue(t);
+	tui_log_clear(t);
 	/* the event log keeps the earlier runs (each starts with its restart
 	 * entry); the marks belong to the run on the charts */
 	t->nmarks = t->mark_next = 0;
-	reset_fixed(t);
+	tui_reset_fixed(t);
 	t->rtf_sim = t->rtf_wall = 0;
 	t->start = *p;
 	t->shown = *p;
@@ -120,7 +120,7 @@ static long start_run(struct cvt_tui *t, const struct cvt_params *p, int replay,
 		struct cvt_error perr;
 		if (cvt_player_start(&t->player, &t->sc, t->sim, &t->ops, t, &perr))
 			tui_message(t, 1, "%s", perr.msg);
-		throttle_keys(t);
+		tui_throttle_keys(t);
 	} else {
 		t->player.ex.sim = sim;
 		t->player.next = t->sc.n;
@@ -129,13 +129,13 @@ static long start_run(struct cvt_tui *t, const struct cvt_params *p, int replay,
 	}
 	/* a recording is one run: the new run goes to a new file */
 	if (t->recording) {
-		if (record_stop(t, err) || record_start(t, err))
+		if (tui_record_stop(t, err) || tui_record_start(t, err))
 			return -1;
 	}
 	return dropped;
 }
 
-int op_restart(void *ctx, struct cvt_error *err)
+int tui_op_restart(void *ctx, struct cvt_error *err)
 {
 	struct cvt_tui *t = ctx;
 	struct cvt_params p = *cvt_sim_params(t->sim);
@@ -162,7 +162,7 @@ int op_restart(void *ctx, struct cvt_error *err)
 	return 0;
 }
 
-int op_replay(void *ctx, struct cvt_error *err)
+int tui_op_replay(void *ctx, struct cvt_error *err)
 {
 	struct cvt_tui *t = ctx;
 	if (!t->has_scenario)
@@ -198,7 +198,7 @@ static void drop_played(struct cvt_tui *t)
 	t->player.next = 0;
 }
 
-int op_schedule(void *ctx, const struct cvt_command *c, struct cvt_error *err)
+int tui_op_schedule(void *ctx, const struct cvt_command *c, struct cvt_error *err)
 {
 	struct cvt_tui *t = ctx;
 	drop_played(t);
