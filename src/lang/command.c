@@ -10,79 +10,28 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* the words of commands.def's rows */
 static const char *const switch_words[] = { "on", "off", "toggle", NULL };
 static const char *const scale_words[] = { "auto", "fixed", "toggle", NULL };
 static const char *const cursor_words[] = { "left", "right", "off", NULL };
+static const char *const layout_words[] = { "next", NULL };
 
-#define MODEL (CVT_SCOPE_FILE | CVT_SCOPE_PROMPT | CVT_SCOPE_TIMED)
-#define SETUP (CVT_SCOPE_FILE | CVT_SCOPE_PROMPT)
-#define VIEW (CVT_SCOPE_FILE | CVT_SCOPE_PROMPT | CVT_SCOPE_FRONT)
-#define LIVE (CVT_SCOPE_PROMPT | CVT_SCOPE_FRONT)
-#define LOOK (LIVE | CVT_SCOPE_VIEW)
+/* its scope column */
+#define SCOPE_MODEL (CVT_SCOPE_FILE | CVT_SCOPE_PROMPT | CVT_SCOPE_TIMED)
+#define SCOPE_SETUP (CVT_SCOPE_FILE | CVT_SCOPE_PROMPT)
+#define SCOPE_FILEONLY CVT_SCOPE_FILE
+#define SCOPE_DISPLAY (CVT_SCOPE_FILE | CVT_SCOPE_PROMPT | CVT_SCOPE_FRONT)
+#define SCOPE_LIVE (CVT_SCOPE_PROMPT | CVT_SCOPE_FRONT)
+#define SCOPE_LOOK (SCOPE_LIVE | CVT_SCOPE_VIEW)
 
 static const struct cvt_command_info table[] = {
-	{ "set", CVT_CMD_SET, CVT_ARGS_SET, NULL, MODEL, "set NAME VALUE",
-	  "set a parameter; VALUE may be relative: +X, -X, *X, /X (=X is absolute); a relative throttle stops at 0 and 1" },
-	{ "accelerate", CVT_CMD_ACCELERATE, CVT_ARGS_NONE, NULL, MODEL, "accelerate",
-	  "move the ratio toward ratio_max at the ratio rate" },
-	{ "decelerate", CVT_CMD_DECELERATE, CVT_ARGS_NONE, NULL, MODEL, "decelerate",
-	  "move the ratio toward ratio_min at the ratio rate" },
-	{ "hold", CVT_CMD_HOLD, CVT_ARGS_NONE, NULL, MODEL, "hold",
-	  "keep the ratio where it is" },
-	{ "ratio", CVT_CMD_RATIO, CVT_ARGS_NUMBER, NULL, MODEL, "ratio X",
-	  "move the ratio toward X at the ratio rate" },
-	{ "load", CVT_CMD_LOAD, CVT_ARGS_WORD, NULL, MODEL, "load smooth|rough|irregular",
-	  "road load case (same as set load)" },
-	{ "engine_curve", CVT_CMD_ENGINE_CURVE, CVT_ARGS_POINTS, NULL, MODEL, "engine_curve RPM:NM RPM:NM...",
-	  "full-load torque curve of engine = curve (monotone cubic through the points)" },
-	{ "end", CVT_CMD_END, CVT_ARGS_NUMBER, NULL, SETUP, "end T",
-	  "run length in seconds (same as set t_end)" },
-	{ "include", CVT_CMD_INCLUDE, CVT_ARGS_PATH, NULL, CVT_SCOPE_FILE, "include FILE",
-	  "read another scenario here (path relative to this file)" },
-	{ "bind", CVT_CMD_BIND, CVT_ARGS_BIND, NULL, VIEW, "bind KEY COMMAND...",
-	  "make KEY run COMMAND (KEY: a character, <Up>, <C-x>, <F1>, ...)" },
-	{ "chart", CVT_CMD_CHART, CVT_ARGS_CHANNELS, NULL, VIEW, "chart CHANNEL...",
-	  "show one chart per channel" },
-	{ "window", CVT_CMD_WINDOW, CVT_ARGS_NUMBER, NULL, VIEW, "window T",
-	  "chart time window in seconds" },
-	{ "layout", CVT_CMD_LAYOUT, CVT_ARGS_LAYOUT, NULL, VIEW, "layout next|N",
-	  "next chart layout, or layout N" },
-	{ "scale", CVT_CMD_SCALE, CVT_ARGS_WORD, scale_words, VIEW, "scale auto|fixed|toggle",
-	  "autoscale the charts, or a fixed scale that keeps zero visible" },
-	{ "braille", CVT_CMD_BRAILLE, CVT_ARGS_WORD, switch_words, VIEW, "braille on|off|toggle",
-	  "draw charts with braille dots (UTF-8) or ASCII" },
-	{ "speed", CVT_CMD_SPEED, CVT_ARGS_SPEED, NULL, VIEW, "speed X|*X|/X",
-	  "simulated seconds per wall-clock second (0.1 to 1000)" },
-	{ "pause", CVT_CMD_PAUSE, CVT_ARGS_OPT_WORD, switch_words, LIVE, "pause [on|off|toggle]",
-	  "stop simulation time (toggle: pause or resume)" },
-	{ "resume", CVT_CMD_RESUME, CVT_ARGS_NONE, NULL, LIVE, "resume",
-	  "let simulation time run again" },
-	{ "step", CVT_CMD_STEP, CVT_ARGS_NONE, NULL, LIVE, "step",
-	  "advance one frame while paused" },
-	{ "restart", CVT_CMD_RESTART, CVT_ARGS_NONE, NULL, LIVE, "restart",
-	  "start again from t = 0 with the current parameters" },
-	{ "record", CVT_CMD_RECORD, CVT_ARGS_WORD, switch_words, LIVE, "record on|off|toggle",
-	  "record every sample to a timestamped CSV file" },
-	{ "replay", CVT_CMD_REPLAY, CVT_ARGS_NONE, NULL, LIVE, "replay",
-	  "start the loaded scenario again from t = 0, with its events" },
-	{ "marks", CVT_CMD_MARKS, CVT_ARGS_WORD, switch_words, VIEW, "marks on|off|toggle",
-	  "mark on the charts the times at which commands took effect" },
-	{ "cursor", CVT_CMD_CURSOR, CVT_ARGS_WORD, cursor_words, LOOK, "cursor left|right|off",
-	  "move a time cursor over the charts; the panel reads the values there" },
-	{ "show", CVT_CMD_SHOW, CVT_ARGS_PARAMS, NULL, LOOK, "show [PARAMETER...]",
-	  "current value, default, unit and range (no name: the changed parameters)" },
-	{ "log", CVT_CMD_LOG, CVT_ARGS_NONE, NULL, LOOK, "log",
-	  "show the event log: scenario events and commands with their times" },
-	{ "prompt", CVT_CMD_PROMPT, CVT_ARGS_NONE, NULL, LOOK, "prompt",
-	  "open the command prompt" },
-	{ "help", CVT_CMD_HELP, CVT_ARGS_TOPIC, NULL, LOOK, "help [COMMAND|PARAMETER]",
-	  "show the keys and commands, or help on one command or parameter" },
-	{ "quit", CVT_CMD_QUIT, CVT_ARGS_NONE, NULL, LOOK, "quit",
-	  "leave the workbench" },
-	{ "save", CVT_CMD_SAVE, CVT_ARGS_PATH, NULL, LIVE, "save FILE",
-	  "write a scenario that reproduces this run" },
-	{ "csv", CVT_CMD_CSV, CVT_ARGS_PATH, NULL, LIVE, "csv FILE",
-	  "write the history in the chart window as CSV" },
+#define CVT_MODEL(KIND, name, args, words, param, complete, scope, hint, usage, help) \
+	{ #name, CVT_CMD_##KIND, CVT_ARGS_##args, words, param, CVT_COMPLETE_##complete, \
+	  SCOPE_##scope, hint, usage, help },
+#define CVT_FRONT CVT_MODEL
+#include "cvtbench/lang/commands.def"
+#undef CVT_MODEL
+#undef CVT_FRONT
 };
 
 #define NCOMMANDS (sizeof table / sizeof table[0])
@@ -104,10 +53,10 @@ const struct cvt_command_info *cvt_command_find(const char *name)
 
 const struct cvt_command_info *cvt_command_info_of(enum cvt_command_kind kind)
 {
-	for (size_t k = 0; k < NCOMMANDS; k++)
-		if (table[k].kind == kind)
-			return &table[k];
-	return NULL;
+	/* the enum is made from the same rows, in their order */
+	if ((unsigned)kind >= NCOMMANDS)
+		return NULL;
+	return &table[kind];
 }
 
 const char *const *cvt_command_names(void)
@@ -189,8 +138,8 @@ size_t cvt_command_format(const struct cvt_command *c, char *buf, size_t size)
 		put(&b, " ");
 	}
 	put(&b, "%s", info->name);
-	switch (c->kind) {
-	case CVT_CMD_SET:
+	switch (info->args) {
+	case CVT_ARGS_SET:
 		put(&b, " %s ", c->param->name);
 		if (c->param->kind == CVT_PARAM_WORD) {
 			put(&b, "%s", c->param->words[(int)c->value]);
@@ -200,58 +149,46 @@ size_t cvt_command_format(const struct cvt_command *c, char *buf, size_t size)
 			put(&b, "%c", op_chars[c->op]);
 		put_number(&b, c->value);
 		break;
-	case CVT_CMD_LOAD:
-		put(&b, " %s", c->param->words[(int)c->value]);
+	case CVT_ARGS_WORD:
+		if (info->param)
+			put(&b, " %s", c->param->words[(int)c->value]);
+		else
+			put(&b, " %s", info->words[c->sw]);
 		break;
-	case CVT_CMD_END:
-	case CVT_CMD_RATIO:
-	case CVT_CMD_WINDOW:
+	case CVT_ARGS_OPT_WORD:
+		if (c->sw != CVT_SWITCH_ON)
+			put(&b, " %s", info->words[c->sw]);
+		break;
+	case CVT_ARGS_NUMBER:
 		put(&b, " ");
 		put_number(&b, c->value);
 		break;
-	case CVT_CMD_LAYOUT:
+	case CVT_ARGS_LAYOUT:
 		if (c->sw == CVT_SWITCH_TOGGLE)
-			put(&b, " next");
+			put(&b, " %s", info->words[0]);
 		else
 			put(&b, " %d", (int)c->value);
 		break;
-	case CVT_CMD_SCALE:
-		put(&b, " %s", scale_words[c->sw]);
-		break;
-	case CVT_CMD_BRAILLE:
-	case CVT_CMD_RECORD:
-	case CVT_CMD_MARKS:
-		put(&b, " %s", switch_words[c->sw]);
-		break;
-	case CVT_CMD_CURSOR:
-		put(&b, " %s", cursor_words[c->sw]);
-		break;
-	case CVT_CMD_PAUSE:
-		if (c->sw != CVT_SWITCH_ON)
-			put(&b, " %s", switch_words[c->sw]);
-		break;
-	case CVT_CMD_SPEED:
+	case CVT_ARGS_SPEED:
 		put(&b, " ");
 		if (c->op != CVT_OP_ABS)
 			put(&b, "%c", op_chars[c->op]);
 		put_number(&b, c->value);
 		break;
-	case CVT_CMD_BIND:
+	case CVT_ARGS_BIND:
 		put(&b, " %s %s", c->argv[0], c->argv[1]);
 		break;
-	case CVT_CMD_INCLUDE:
-	case CVT_CMD_SAVE:
-	case CVT_CMD_CSV:
-	case CVT_CMD_ENGINE_CURVE:
-	case CVT_CMD_CHART:
-	case CVT_CMD_HELP:
-	case CVT_CMD_SHOW:
+	case CVT_ARGS_PATH:
+	case CVT_ARGS_CHANNELS:
+	case CVT_ARGS_TOPIC:
+	case CVT_ARGS_PARAMS:
+	case CVT_ARGS_POINTS:
 		for (int k = 0; k < c->argc; k++) {
 			put(&b, " ");
 			put_word(&b, c->argv[k]);
 		}
 		break;
-	default:
+	case CVT_ARGS_NONE:
 		break;
 	}
 	return b.len;

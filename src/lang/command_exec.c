@@ -163,37 +163,10 @@ static int exec_model(const struct cvt_exec *ex, const struct cvt_command *c, st
 
 static int exec_front(const struct cvt_exec *ex, const struct cvt_command *c, struct cvt_error *err)
 {
-	const struct cvt_command_ops *o = ex->ops;
-	void *x = ex->ctx;
-	if (!o)
+	cvt_command_fn *run = ex->ops ? ex->ops->run[c->kind] : NULL;
+	if (!run)
 		return not_here(c, err);
-#define CALL(fn, ...) (o->fn ? o->fn(__VA_ARGS__) : not_here(c, err))
-	switch (c->kind) {
-	case CVT_CMD_BIND: return CALL(bind, x, c->key, c->argv[1], err);
-	case CVT_CMD_CHART: return CALL(chart, x, c->argc, c->argv, err);
-	case CVT_CMD_WINDOW: return CALL(window, x, c->value, err);
-	case CVT_CMD_LAYOUT: return CALL(layout, x, c->sw == CVT_SWITCH_TOGGLE, (int)c->value, err);
-	case CVT_CMD_SCALE: return CALL(scale, x, c->sw, err);
-	case CVT_CMD_BRAILLE: return CALL(braille, x, c->sw, err);
-	case CVT_CMD_SPEED: return CALL(speed, x, c->op, c->value, err);
-	case CVT_CMD_PAUSE:
-	case CVT_CMD_RESUME: return CALL(pause, x, c->sw, err);
-	case CVT_CMD_STEP: return CALL(step, x, err);
-	case CVT_CMD_RESTART: return CALL(restart, x, err);
-	case CVT_CMD_RECORD: return CALL(record, x, c->sw, err);
-	case CVT_CMD_PROMPT: return CALL(prompt, x, err);
-	case CVT_CMD_HELP: return CALL(help, x, c->argc ? c->argv[0] : NULL, err);
-	case CVT_CMD_QUIT: return CALL(quit, x, err);
-	case CVT_CMD_SAVE: return CALL(save, x, c->argv[0], err);
-	case CVT_CMD_CSV: return CALL(csv, x, c->argv[0], err);
-	case CVT_CMD_REPLAY: return CALL(replay, x, err);
-	case CVT_CMD_MARKS: return CALL(marks, x, c->sw, err);
-	case CVT_CMD_CURSOR: return CALL(cursor, x, (int)c->sw, err);
-	case CVT_CMD_SHOW: return CALL(show, x, c->argc, c->argv, err);
-	case CVT_CMD_LOG: return CALL(log, x, err);
-	default: return cvt_error_set(err, "internal error: not a front-end command");
-	}
-#undef CALL
+	return run(ex->ctx, c, err);
 }
 
 int cvt_command_exec(const struct cvt_exec *ex, const struct cvt_command *c, struct cvt_error *err)

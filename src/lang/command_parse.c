@@ -353,13 +353,15 @@ static int parse_number_arg(struct parse *ps)
 	int tv = ps->i + 1;
 	const char *text = arg(ps, 0);
 	c->arg_col = ps->lx->t[tv].col;
-	switch (c->kind) {
-	case CVT_CMD_END:
-		c->param = cvt_param_find("t_end");
+	if (ps->info->param) {
+		/* end: the number is its parameter's */
+		c->param = cvt_param_find(ps->info->param);
 		if (cvt_param_parse(c->param, text, &c->value, ps->err) ||
 		    cvt_param_check(c->param, c->value, ps->err))
 			return fail_col(ps, tv);
 		return 0;
+	}
+	switch (c->kind) {
 	case CVT_CMD_RATIO:
 		if (cvt_parse_number(text, &c->value))
 			return number_error(ps->err, "ratio", text), fail_col(ps, tv);
@@ -394,8 +396,9 @@ static int parse_word(struct parse *ps, int optional)
 	struct cvt_command *c = ps->c;
 	if (want_args(ps, optional ? 0 : 1, 1))
 		return -1;
-	if (c->kind == CVT_CMD_LOAD) {
-		c->param = cvt_param_find("load");
+	if (ps->info->param) {
+		/* load: a word of its parameter */
+		c->param = cvt_param_find(ps->info->param);
 		c->arg_col = ps->lx->t[ps->i + 1].col;
 		if (cvt_param_parse(c->param, arg(ps, 0), &c->value, ps->err))
 			return fail_col(ps, ps->i + 1);
@@ -424,14 +427,15 @@ static int parse_layout(struct parse *ps)
 		return -1;
 	const char *text = arg(ps, 0);
 	double v;
-	if (!strcmp(text, "next")) {
+	if (!strcmp(text, ps->info->words[0])) {
 		ps->c->sw = CVT_SWITCH_TOGGLE;
 		ps->c->value = 0;
 		return 0;
 	}
 	/* which numbers exist is the front end's to say (one message for all) */
 	if (cvt_parse_number(text, &v) || fabs(v) > 1e6 || v != floor(v))
-		return fail_at(ps, ps->i + 1, "invalid layout '%s' (expected next or a layout number)", text);
+		return fail_at(ps, ps->i + 1, "invalid layout '%s' (expected %s or a layout number)", text,
+			       ps->info->words[0]);
 	ps->c->sw = CVT_SWITCH_ON;
 	ps->c->value = v;
 	return 0;

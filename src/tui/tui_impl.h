@@ -220,17 +220,23 @@ void tui_advance(struct cvt_tui *t, double target, int exact);
 void tui_run_queue(struct cvt_tui *t);
 
 /* tui_ops.c: the command callbacks */
-/* Fills t->ops with the workbench's callbacks. */
+/* Fills t->ops with the workbench's handlers. */
 void tui_setup_ops(struct cvt_tui *t);
 /* A command that changes nothing (a throttle key at its end stop): said on
  * the message line; returns 1 then, else 0. */
 int tui_said_at_limit(struct cvt_tui *t, const struct cvt_command *c, const struct cvt_params *before);
 
+/* The handler of each front-end command of commands.def, tui_cmd_NAME:
+ * tui_ops.c, and tui_run.c for step, restart and replay. */
+#define CVT_MODEL(...)
+#define CVT_FRONT(KIND, name, ...) \
+	int tui_cmd_##name(void *ctx, const struct cvt_command *c, struct cvt_error *err);
+#include "cvtbench/lang/commands.def"
+#undef CVT_MODEL
+#undef CVT_FRONT
+
 /* tui_run.c: the runs */
-/* The callbacks of step, restart, replay and `at`. */
-int tui_op_step(void *ctx, struct cvt_error *err);
-int tui_op_restart(void *ctx, struct cvt_error *err);
-int tui_op_replay(void *ctx, struct cvt_error *err);
+/* The callback of `at` from the prompt. */
 int tui_op_schedule(void *ctx, const struct cvt_command *c, struct cvt_error *err);
 void tui_clear_queue(struct cvt_tui *t);
 /* A copy of the loaded scenario's commands (their file names stay owned by

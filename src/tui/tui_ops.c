@@ -21,9 +21,11 @@ static const char *source_now(struct cvt_tui *t)
 
 /* ---- the command callbacks ---- */
 
-static int op_bind(void *ctx, int key, const char *command, struct cvt_error *err)
+int tui_cmd_bind(void *ctx, const struct cvt_command *c, struct cvt_error *err)
 {
 	struct cvt_tui *t = ctx;
+	int key = c->key;
+	const char *command = c->argv[1];
 	if (tui_set_binding(t, key, command))
 		return cvt_error_set(err, "cannot bind that key");
 	char name[32];
@@ -32,9 +34,11 @@ static int op_bind(void *ctx, int key, const char *command, struct cvt_error *er
 	return 0;
 }
 
-static int op_chart(void *ctx, int n, const char *const *names, struct cvt_error *err)
+int tui_cmd_chart(void *ctx, const struct cvt_command *cmd, struct cvt_error *err)
 {
 	struct cvt_tui *t = ctx;
+	int n = cmd->argc;
+	const char *const *names = cmd->argv;
 	if (n < 1 || n > TUI_MAX_CHARTS)
 		return cvt_error_set(err, "'chart' takes 1 to %d channels", TUI_MAX_CHARTS);
 	struct tui_chart_spec c[TUI_MAX_CHARTS];
@@ -90,9 +94,10 @@ static int op_chart(void *ctx, int n, const char *const *names, struct cvt_error
 	return 0;
 }
 
-static int op_window(void *ctx, double seconds, struct cvt_error *err)
+int tui_cmd_window(void *ctx, const struct cvt_command *c, struct cvt_error *err)
 {
 	struct cvt_tui *t = ctx;
+	double seconds = c->value;
 	if (!(seconds > 0 && seconds <= CVT_WINDOW_MAX))
 		return cvt_error_set(err, "window '%s' must be in (0, %g] seconds", cvt_num(seconds).s, CVT_WINDOW_MAX);
 	/* keep the window within the ring buffer: thin the history */
@@ -105,9 +110,10 @@ static int op_window(void *ctx, double seconds, struct cvt_error *err)
 	return 0;
 }
 
-static int op_layout(void *ctx, int next, int index, struct cvt_error *err)
+int tui_cmd_layout(void *ctx, const struct cvt_command *c, struct cvt_error *err)
 {
 	struct cvt_tui *t = ctx;
+	int next = c->sw == CVT_SWITCH_TOGGLE, index = (int)c->value;
 	if (next) {
 		t->layout = (t->layout + 1) % t->nlayouts;
 	} else {
@@ -125,10 +131,11 @@ static int flip(enum cvt_switch sw, int cur)
 	return sw == CVT_SWITCH_ON ? 1 : sw == CVT_SWITCH_OFF ? 0 : !cur;
 }
 
-static int op_scale(void *ctx, enum cvt_switch sw, struct cvt_error *err)
+int tui_cmd_scale(void *ctx, const struct cvt_command *c, struct cvt_error *err)
 {
 	(void)err;
 	struct cvt_tui *t = ctx;
+	enum cvt_switch sw = c->sw;
 	/* ON is auto */
 	int fixed = !flip(sw, !t->fixed);
 	if (fixed && !t->fixed)
@@ -138,10 +145,10 @@ static int op_scale(void *ctx, enum cvt_switch sw, struct cvt_error *err)
 	return 0;
 }
 
-static int op_braille(void *ctx, enum cvt_switch sw, struct cvt_error *err)
+int tui_cmd_braille(void *ctx, const struct cvt_command *c, struct cvt_error *err)
 {
 	struct cvt_tui *t = ctx;
-	int on = flip(sw, t->braille);
+	int on = flip(c->sw, t->braille);
 	if (on && !t->utf8)
 		return cvt_error_set(err, "braille needs a UTF-8 locale (LANG=C.UTF-8, for one)");
 	t->braille = on;
@@ -149,11 +156,11 @@ static int op_braille(void *ctx, enum cvt_switch sw, struct cvt_error *err)
 	return 0;
 }
 
-static int op_speed(void *ctx, enum cvt_set_op op, double value, struct cvt_error *err)
+int tui_cmd_speed(void *ctx, const struct cvt_command *c, struct cvt_error *err)
 {
 	struct cvt_tui *t = ctx;
 	double s;
-	if (cvt_set_op_result(op, t->speed, value, "speed", &s, err) || cvt_speed_check(s, err))
+	if (cvt_set_op_result(c->op, t->speed, c->value, "speed", &s, err) || cvt_speed_check(s, err))
 		return -1;
 	double old = t->speed;
 	t->speed = s;
@@ -161,11 +168,11 @@ static int op_speed(void *ctx, enum cvt_set_op op, double value, struct cvt_erro
 	return 0;
 }
 
-static int op_pause(void *ctx, enum cvt_switch sw, struct cvt_error *err)
+int tui_cmd_pause(void *ctx, const struct cvt_command *c, struct cvt_error *err)
 {
 	(void)err;
 	struct cvt_tui *t = ctx;
-	t->paused = flip(sw, t->paused);
+	t->paused = flip(c->sw, t->paused);
 	t->rtf_sim = t->rtf_wall = 0;
 	if (t->paused)
 		tui_message(t, 0, "paused at t = %.3f s (n steps one frame, %.4g s)",
@@ -175,19 +182,26 @@ static int op_pause(void *ctx, enum cvt_switch sw, struct cvt_error *err)
 	return 0;
 }
 
-static int op_marks(void *ctx, enum cvt_switch sw, struct cvt_error *err)
+/* the parser gives resume sw OFF */
+int tui_cmd_resume(void *ctx, const struct cvt_command *c, struct cvt_error *err)
+{
+	return tui_cmd_pause(ctx, c, err);
+}
+
+int tui_cmd_marks(void *ctx, const struct cvt_command *c, struct cvt_error *err)
 {
 	(void)err;
 	struct cvt_tui *t = ctx;
-	t->marks = flip(sw, t->marks);
+	t->marks = flip(c->sw, t->marks);
 	tui_message(t, 0, "event marks %s", t->marks ? "on (a dotted line where a command took effect)" : "off");
 	return 0;
 }
 
-static int op_cursor(void *ctx, int move, struct cvt_error *err)
+int tui_cmd_cursor(void *ctx, const struct cvt_command *cmd, struct cvt_error *err)
 {
 	(void)err;
 	struct cvt_tui *t = ctx;
+	int move = (int)cmd->sw;
 	if (move == 2) {
 		t->cursor = 0;
 		tui_message(t, 0, "cursor off");
@@ -229,10 +243,12 @@ static void show_lines(struct cvt_tui *t, int n, const char *const *names, char 
 	}
 }
 
-static int op_show(void *ctx, int n, const char *const *names, struct cvt_error *err)
+int tui_cmd_show(void *ctx, const struct cvt_command *c, struct cvt_error *err)
 {
 	(void)err;
 	struct cvt_tui *t = ctx;
+	int n = c->argc;
+	const char *const *names = c->argv;
 	char text[sizeof t->show_text];
 	show_lines(t, n, names, text, sizeof text);
 	if (n == 1) {
@@ -251,8 +267,9 @@ static int op_show(void *ctx, int n, const char *const *names, struct cvt_error 
 	return 0;
 }
 
-static int op_log(void *ctx, struct cvt_error *err)
+int tui_cmd_log(void *ctx, const struct cvt_command *c, struct cvt_error *err)
 {
+	(void)c;
 	(void)err;
 	struct cvt_tui *t = ctx;
 	t->log_open = 1;
@@ -261,10 +278,10 @@ static int op_log(void *ctx, struct cvt_error *err)
 	return 0;
 }
 
-static int op_record(void *ctx, enum cvt_switch sw, struct cvt_error *err)
+int tui_cmd_record(void *ctx, const struct cvt_command *c, struct cvt_error *err)
 {
 	struct cvt_tui *t = ctx;
-	int on = flip(sw, t->recording);
+	int on = flip(c->sw, t->recording);
 	if (on == t->recording)
 		return 0;
 	if (on) {
@@ -280,17 +297,19 @@ static int op_record(void *ctx, enum cvt_switch sw, struct cvt_error *err)
 	return 0;
 }
 
-static int op_prompt(void *ctx, struct cvt_error *err)
+int tui_cmd_prompt(void *ctx, const struct cvt_command *c, struct cvt_error *err)
 {
+	(void)c;
 	(void)err;
 	struct cvt_tui *t = ctx;
 	tui_prompt_open(t);
 	return 0;
 }
 
-static int op_help(void *ctx, const char *topic, struct cvt_error *err)
+int tui_cmd_help(void *ctx, const struct cvt_command *c, struct cvt_error *err)
 {
 	struct cvt_tui *t = ctx;
+	const char *topic = c->argc ? c->argv[0] : NULL;
 	t->help_text[0] = '\0';
 	t->show_text[0] = '\0';
 	if (topic && cvt_command_help_text(topic, cvt_sim_params(t->sim), t->help_text,
@@ -303,8 +322,9 @@ static int op_help(void *ctx, const char *topic, struct cvt_error *err)
 	return 0;
 }
 
-static int op_quit(void *ctx, struct cvt_error *err)
+int tui_cmd_quit(void *ctx, const struct cvt_command *c, struct cvt_error *err)
 {
+	(void)c;
 	(void)err;
 	struct cvt_tui *t = ctx;
 	if (t->recording && !t->confirm_quit) {
@@ -355,9 +375,10 @@ static int write_scenario(struct cvt_tui *t, FILE *fp)
 	return ferror(fp) ? -1 : 0;
 }
 
-static int op_save(void *ctx, const char *path, struct cvt_error *err)
+int tui_cmd_save(void *ctx, const struct cvt_command *c, struct cvt_error *err)
 {
 	struct cvt_tui *t = ctx;
+	const char *path = c->argv[0];
 	struct cvt_outfile o = { 0 };
 	if (cvt_outfile_open(&o, path, err))
 		return -1;
@@ -368,9 +389,10 @@ static int op_save(void *ctx, const char *path, struct cvt_error *err)
 	return 0;
 }
 
-static int op_csv(void *ctx, const char *path, struct cvt_error *err)
+int tui_cmd_csv(void *ctx, const struct cvt_command *cmd, struct cvt_error *err)
 {
 	struct cvt_tui *t = ctx;
+	const char *path = cmd->argv[0];
 	struct cvt_chart c = { .window = t->window, .t_end = cvt_sim_time(t->sim) };
 	double lo, hi;
 	cvt_chart_t_range(&c, &lo, &hi);
@@ -479,27 +501,12 @@ void tui_setup_ops(struct cvt_tui *t)
 {
 	struct cvt_command_ops *o = &t->ops;
 	memset(o, 0, sizeof *o);
-	o->bind = op_bind;
-	o->chart = op_chart;
-	o->window = op_window;
-	o->layout = op_layout;
-	o->scale = op_scale;
-	o->braille = op_braille;
-	o->speed = op_speed;
-	o->pause = op_pause;
-	o->step = tui_op_step;
-	o->restart = tui_op_restart;
-	o->record = op_record;
-	o->prompt = op_prompt;
-	o->help = op_help;
-	o->quit = op_quit;
-	o->save = op_save;
-	o->csv = op_csv;
-	o->replay = tui_op_replay;
-	o->marks = op_marks;
-	o->cursor = op_cursor;
-	o->show = op_show;
-	o->log = op_log;
+	/* every front-end row of commands.def has its tui_cmd_NAME */
+#define CVT_MODEL(...)
+#define CVT_FRONT(KIND, name, ...) o->run[CVT_CMD_##KIND] = tui_cmd_##name;
+#include "cvtbench/lang/commands.def"
+#undef CVT_MODEL
+#undef CVT_FRONT
 	o->schedule = tui_op_schedule;
 	o->changed = op_changed;
 }

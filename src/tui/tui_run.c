@@ -14,8 +14,9 @@
 static void drop_played(struct cvt_tui *t);
 
 /* One frame of simulated time, now; pauses first when running. */
-int tui_op_step(void *ctx, struct cvt_error *err)
+int tui_cmd_step(void *ctx, const struct cvt_command *c, struct cvt_error *err)
 {
+	(void)c;
 	struct cvt_tui *t = ctx;
 	if (t->failed)
 		return cvt_error_set(err, "the solver failed: change a parameter and press r to restart");
@@ -135,8 +136,9 @@ static long start_run(struct cvt_tui *t, const struct cvt_params *p, int replay,
 	return dropped;
 }
 
-int tui_op_restart(void *ctx, struct cvt_error *err)
+int tui_cmd_restart(void *ctx, const struct cvt_command *c, struct cvt_error *err)
 {
+	(void)c;
 	struct cvt_tui *t = ctx;
 	struct cvt_params p = *cvt_sim_params(t->sim);
 	char old[sizeof t->rec_path];
@@ -162,8 +164,9 @@ int tui_op_restart(void *ctx, struct cvt_error *err)
 	return 0;
 }
 
-int tui_op_replay(void *ctx, struct cvt_error *err)
+int tui_cmd_replay(void *ctx, const struct cvt_command *c, struct cvt_error *err)
 {
+	(void)c;
 	struct cvt_tui *t = ctx;
 	if (!t->has_scenario)
 		return cvt_error_set(err, "no scenario is loaded (start with 'cvtbench tui FILE'); r restarts");

@@ -406,19 +406,21 @@ struct front {
 	int changed;
 };
 
-static int f_bind(void *ctx, int key, const char *cmd, struct cvt_error *err)
+static int f_bind(void *ctx, const struct cvt_command *c, struct cvt_error *err)
 {
 	struct front *f = ctx;
 	(void)err;
 	f->calls++;
-	f->last_int = key;
-	snprintf(f->last_text, sizeof f->last_text, "%s", cmd);
+	f->last_int = c->key;
+	snprintf(f->last_text, sizeof f->last_text, "%s", c->argv[1]);
 	return 0;
 }
 
-static int f_speed(void *ctx, enum cvt_set_op op, double v, struct cvt_error *err)
+static int f_speed(void *ctx, const struct cvt_command *c, struct cvt_error *err)
 {
 	struct front *f = ctx;
+	enum cvt_set_op op = c->op;
+	double v = c->value;
 	f->calls++;
 	f->last_op = op;
 	f->last_value = v;
@@ -426,18 +428,19 @@ static int f_speed(void *ctx, enum cvt_set_op op, double v, struct cvt_error *er
 	return cvt_speed_check(speed, err);
 }
 
-static int f_pause(void *ctx, enum cvt_switch sw, struct cvt_error *err)
+static int f_pause(void *ctx, const struct cvt_command *c, struct cvt_error *err)
 {
 	struct front *f = ctx;
 	(void)err;
 	f->calls++;
-	f->last_int = (int)sw;
+	f->last_int = (int)c->sw;
 	return 0;
 }
 
-static int f_help(void *ctx, const char *topic, struct cvt_error *err)
+static int f_help(void *ctx, const struct cvt_command *c, struct cvt_error *err)
 {
 	struct front *f = ctx;
+	const char *topic = c->argc ? c->argv[0] : NULL;
 	(void)err;
 	f->calls++;
 	snprintf(f->last_text, sizeof f->last_text, "%s", topic ? topic : "(none)");
@@ -456,8 +459,10 @@ static void test_exec(void **state)
 	struct cvt_params p;
 	cvt_params_default(&p);
 	struct front f = { 0 };
-	struct cvt_command_ops ops = { .bind = f_bind, .speed = f_speed, .pause = f_pause,
-				       .help = f_help, .changed = f_changed };
+	struct cvt_command_ops ops = { .run = { [CVT_CMD_BIND] = f_bind, [CVT_CMD_SPEED] = f_speed,
+					       [CVT_CMD_PAUSE] = f_pause, [CVT_CMD_RESUME] = f_pause,
+					       [CVT_CMD_HELP] = f_help },
+				       .changed = f_changed };
 	struct cvt_exec ex = { .params = &p, .ops = &ops, .ctx = &f };
 	struct cvt_error err = { "" };
 

@@ -3,33 +3,23 @@
  * workbench prompt and key bindings all go through cvt_command_parse and
  * cvt_command_exec. There is no other parser and no other executor.
  *
- *   set NAME VALUE       VALUE absolute, or relative: +X -X *X /X; =X is
- *                        absolute too (write `=-3` for a negative value)
- *   accelerate | decelerate | hold | ratio X
- *   load smooth|rough|irregular     end T     include FILE
- *   at T COMMAND         run COMMAND at simulation time T
- *   bind KEY COMMAND...  chart CHANNEL...  window T  layout next|N
- *   scale auto|fixed|toggle  braille on|off|toggle  speed X|*X|/X
- *   pause [on|off|toggle]  resume  step  restart  record on|off|toggle
- *   prompt  help [TOPIC]  quit  save FILE  csv FILE  replay
- *   marks on|off|toggle  cursor left|right|off  show [NAME...]  log
+ * The commands, their arguments, where each may appear, its completion,
+ * usage and help are the rows of commands.def (the one list); `at T
+ * COMMAND` (a command at simulation time T) is syntax, not a row.
  *
  * Lexical rules: words are separated by blanks (space, tab, CR, VT, FF); a
  * `#` at the start of a word starts a comment; a word may be double-quoted
  * ("my file.scn", with \" and \\ escapes). Columns are 1-based byte offsets.
  *
- * Scope. Every row of the command table says where the command may appear:
- *   - model commands (set, accelerate, decelerate, hold, ratio, load, end,
- *     at) run everywhere; `include` only in files;
- *   - display commands (bind, chart, window, layout, scale, braille, speed,
- *     marks)
- *     are accepted in files too, so a scenario or the workbench's init file
- *     can set up its view; headless runs ignore them; they cannot be timed;
- *   - live commands (pause, resume, step, restart, record, prompt, help,
- *     quit, save, csv, replay, cursor, show, log) work only in the workbench (prompt and keys); in a
+ * Scope. Every row says where the command may appear (commands.def):
+ *   - model commands run everywhere; `include` only in files;
+ *   - display commands are accepted in files too, so a scenario or the
+ *     workbench's init file can set up its view; headless runs ignore
+ *     them; they cannot be timed;
+ *   - live commands work only in the workbench (prompt and keys); in a
  *     file they are the error "'pause' works only in the workbench".
- * Timing: only set, accelerate, decelerate, hold, ratio and load can follow
- * `at`, and `set t_end` cannot (the run length is fixed when a run starts).
+ * Timing: only rows of scope MODEL can follow `at`, and `set t_end` cannot
+ * (the run length is fixed when a run starts).
  *
  * Memory: a parsed struct cvt_command owns one heap block holding its string
  * arguments; release it with cvt_command_clear. Copying the struct by value
@@ -51,17 +41,11 @@ struct cvt_sim;
 #define CVT_WINDOW_MAX 3600.0     /* chart window, s */
 
 enum cvt_command_kind {
-	/* model commands */
-	CVT_CMD_SET, CVT_CMD_ACCELERATE, CVT_CMD_DECELERATE, CVT_CMD_HOLD,
-	CVT_CMD_RATIO, CVT_CMD_LOAD, CVT_CMD_END, CVT_CMD_INCLUDE, CVT_CMD_ENGINE_CURVE,
-	/* display commands */
-	CVT_CMD_BIND, CVT_CMD_CHART, CVT_CMD_WINDOW, CVT_CMD_LAYOUT,
-	CVT_CMD_SCALE, CVT_CMD_BRAILLE, CVT_CMD_SPEED,
-	/* live commands */
-	CVT_CMD_PAUSE, CVT_CMD_RESUME, CVT_CMD_STEP, CVT_CMD_RESTART,
-	CVT_CMD_RECORD, CVT_CMD_PROMPT, CVT_CMD_HELP, CVT_CMD_QUIT,
-	CVT_CMD_SAVE, CVT_CMD_CSV, CVT_CMD_REPLAY, CVT_CMD_MARKS, CVT_CMD_CURSOR,
-	CVT_CMD_SHOW, CVT_CMD_LOG,
+#define CVT_MODEL(KIND, ...) CVT_CMD_##KIND,
+#define CVT_FRONT(KIND, ...) CVT_CMD_##KIND,
+#include "cvtbench/lang/commands.def"
+#undef CVT_MODEL
+#undef CVT_FRONT
 	CVT_CMD_COUNT
 };
 
@@ -77,7 +61,7 @@ enum cvt_origin {
 	CVT_ORIGIN_PROMPT,  /* the workbench prompt and key bindings */
 };
 
-/* scope flags of a table row */
+/* scope flags of a table row (commands.def's scope column) */
 #define CVT_SCOPE_FILE   1u   /* allowed in files */
 #define CVT_SCOPE_PROMPT 2u   /* allowed at the prompt and in bindings */
 #define CVT_SCOPE_TIMED  4u   /* may follow `at` */
@@ -128,13 +112,12 @@ struct cvt_command {
 	int time_col;             /* column of the `at` time, 0 if untimed */
 };
 
-/* A row of the command table: adding a command is adding a row (and its
- * kind, and a case in the executor when it does something new). */
+/* How a row's arguments are read (commands.def's args column). */
 enum cvt_args_spec {
 	CVT_ARGS_NONE,        /* no arguments */
 	CVT_ARGS_SET,         /* NAME VALUE */
 	CVT_ARGS_NUMBER,      /* one number (ratio, end, window) */
-	CVT_ARGS_WORD,        /* one of `words` (load, scale, braille, record) */
+	CVT_ARGS_WORD,        /* one of `words` (or of its parameter's words) */
 	CVT_ARGS_OPT_WORD,    /* optional one of `words` (pause) */
 	CVT_ARGS_LAYOUT,      /* next | N */
 	CVT_ARGS_SPEED,       /* X | *X | /X */
@@ -146,17 +129,34 @@ enum cvt_args_spec {
 	CVT_ARGS_POINTS,      /* one or more RPM:NM points (engine_curve) */
 };
 
+/* What completes a row's arguments (commands.def's complete column). */
+enum cvt_complete {
+	CVT_COMPLETE_NONE,         /* nothing (numbers, points) */
+	CVT_COMPLETE_WORDS,        /* the first: `words`, or its parameter's words */
+	CVT_COMPLETE_PARAM_VALUE,  /* a parameter's name, then its words (set) */
+	CVT_COMPLETE_PARAMS,       /* parameter names, each of them (show) */
+	CVT_COMPLETE_CHANNELS,     /* channel names, each of them (chart) */
+	CVT_COMPLETE_TOPIC,        /* a command or parameter name (help) */
+	CVT_COMPLETE_LAYOUT,       /* `words`, then the front end's layout numbers */
+	CVT_COMPLETE_BIND,         /* after the key: a command line */
+	CVT_COMPLETE_FILE,         /* file names */
+};
+
+/* A row of the command table (a row of commands.def). */
 struct cvt_command_info {
 	const char *name;
 	enum cvt_command_kind kind;
 	enum cvt_args_spec args;
-	const char *const *words;   /* CVT_ARGS_WORD, CVT_ARGS_OPT_WORD */
+	const char *const *words;   /* CVT_ARGS_WORD, _OPT_WORD, _LAYOUT; NULL-terminated */
+	const char *param;          /* the parameter it sets (load, end), else NULL */
+	enum cvt_complete complete;
 	unsigned scope;             /* CVT_SCOPE_* */
+	int hint;                   /* place on the workbench's hint line, 0: none */
 	const char *usage;          /* "set NAME VALUE" */
 	const char *help;           /* one line */
 };
 
-/* The table, in the man page's order; *n receives its length. */
+/* The table, in the man page's order (row k has kind k); *n receives its length. */
 const struct cvt_command_info *cvt_command_table(size_t *n);
 /* Exact lookup; NULL when there is no such command. */
 const struct cvt_command_info *cvt_command_find(const char *name);
@@ -231,52 +231,39 @@ void cvt_key_name(int key, char *buf, size_t size);
 
 /*
  * What the front end (the workbench) does for display and live commands.
- * Every callback gets ctx, returns 0 or -1 with err filled (in the language's
- * style: lowercase, values quoted '...', no full stop), and must leave
- * everything unchanged when it fails. A NULL callback means "not available
- * here": the executor fails with "'NAME' is not available here".
+ * run[KIND] runs a CVT_FRONT row's command: it gets ctx and the parsed
+ * command, returns 0 or -1 with err filled (in the language's style:
+ * lowercase, values quoted '...', no full stop), and must leave everything
+ * unchanged when it fails. A NULL entry means "not available here": the
+ * executor fails with "'NAME' is not available here".
+ *
+ * What a handler reads in c, and must do, by command:
+ *   bind      key, argv[1] the command, parsed and valid (prompt origin):
+ *             store a copy, run it through cvt_command_parse + _exec when
+ *             the key is pressed
+ *   chart     argc channel names, valid (cvt_channel_find >= 0), maybe
+ *             "Y... vs X": a layout of one chart per channel in this order
+ *   window    value: 0 < T <= CVT_WINDOW_MAX seconds
+ *   layout    sw TOGGLE: the next layout (cycling); else layout value
+ *             (fail when there is none, naming the layouts there are)
+ *   scale     sw: ON autoscale, OFF fixed scale keeping zero visible
+ *   speed     new = cvt_set_op_apply(op, current, value), refused unless
+ *             cvt_speed_check(new) passes (use its message)
+ *   pause     sw: ON pauses, OFF resumes, TOGGLE toggles; resume: OFF
+ *   cursor    sw: the index of its word (0 left, 1 right, 2 off)
+ *   braille, record, marks   sw
+ *   help      argc 0: the overview; argv[0] a command or parameter name
+ *             (cvt_command_find / cvt_param_find; cvt_command_help_text)
+ *   show      argc valid parameter names; argc 0: the changed ones
+ *   save, csv argv[0] the path
+ *   step (one frame while paused), restart (t = 0, current parameters),
+ *   replay (the loaded scenario from t = 0 with its events), prompt,
+ *   log, quit: nothing to read
  */
+typedef int cvt_command_fn(void *ctx, const struct cvt_command *c, struct cvt_error *err);
+
 struct cvt_command_ops {
-	/* bind KEY COMMAND: `command` is already parsed and valid (prompt
-	 * origin); the front end stores a copy and runs it through
-	 * cvt_command_parse + cvt_command_exec when the key is pressed. */
-	int (*bind)(void *ctx, int key, const char *command, struct cvt_error *err);
-	/* chart CH...: names are valid channel names (cvt_channel_find >= 0);
-	 * shows a layout of one chart per channel in this order. */
-	int (*chart)(void *ctx, int n, const char *const *channels, struct cvt_error *err);
-	/* window T: chart time window, 0 < T <= CVT_WINDOW_MAX seconds. */
-	int (*window)(void *ctx, double seconds, struct cvt_error *err);
-	/* layout: next = 1 for the next layout (cycling), else layout N
-	 * (fail when there is none, naming the layouts there are). */
-	int (*layout)(void *ctx, int next, int index, struct cvt_error *err);
-	/* scale: ON = autoscale, OFF = fixed scale keeping zero visible. */
-	int (*scale)(void *ctx, enum cvt_switch sw, struct cvt_error *err);
-	int (*braille)(void *ctx, enum cvt_switch sw, struct cvt_error *err);
-	/* speed: new = cvt_set_op_apply(op, current, value), refused unless
-	 * cvt_speed_check(new) passes (use its message). */
-	int (*speed)(void *ctx, enum cvt_set_op op, double value, struct cvt_error *err);
-	/* pause: ON pauses, OFF resumes (`resume`), TOGGLE toggles. */
-	int (*pause)(void *ctx, enum cvt_switch sw, struct cvt_error *err);
-	int (*step)(void *ctx, struct cvt_error *err);      /* one frame while paused */
-	int (*restart)(void *ctx, struct cvt_error *err);   /* t = 0, current parameters */
-	int (*record)(void *ctx, enum cvt_switch sw, struct cvt_error *err);
-	int (*prompt)(void *ctx, struct cvt_error *err);    /* open the prompt */
-	/* help: topic NULL for the overview, else a command or parameter name
-	 * (cvt_command_find / cvt_param_find; cvt_command_help_text helps). */
-	int (*help)(void *ctx, const char *topic, struct cvt_error *err);
-	int (*quit)(void *ctx, struct cvt_error *err);
-	int (*save)(void *ctx, const char *path, struct cvt_error *err);
-	int (*csv)(void *ctx, const char *path, struct cvt_error *err);
-	/* replay: the loaded scenario again from t = 0 with its events. */
-	int (*replay)(void *ctx, struct cvt_error *err);
-	/* marks: event markers on the charts. */
-	int (*marks)(void *ctx, enum cvt_switch sw, struct cvt_error *err);
-	/* cursor: 0 left, 1 right, 2 off (the order of the words). */
-	int (*cursor)(void *ctx, int move, struct cvt_error *err);
-	/* show NAME...: names are valid parameter names; n = 0: the changed ones. */
-	int (*show)(void *ctx, int n, const char *const *names, struct cvt_error *err);
-	/* log: open the event log. */
-	int (*log)(void *ctx, struct cvt_error *err);
+	cvt_command_fn *run[CVT_CMD_COUNT];   /* CVT_FRONT rows only */
 	/* at T COMMAND typed at the prompt: queue c (copy it with
 	 * cvt_command_copy) to run when simulation time reaches c->at; NULL:
 	 * "'at' works only in scenario files". */
