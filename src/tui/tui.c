@@ -80,9 +80,28 @@ int tui_set_binding(struct cvt_tui *t, int key, const char *command)
 	char *copy = strdup(command);
 	if (!copy)
 		return -1;
+	/* what it runs, for the hint line (bound commands are valid) */
+	struct cvt_command c;
+	struct cvt_error err;
+	int kind = -1;
+	if (cvt_command_parse(command, CVT_ORIGIN_PROMPT, &c, NULL, &err) == 0) {
+		kind = (int)c.kind;
+		cvt_command_clear(&c);
+	}
 	free(t->bind[key]);
 	t->bind[key] = copy;
+	t->bind_kind[key] = kind;
 	return 0;
+}
+
+int tui_keys_of(const struct cvt_tui *t, enum cvt_command_kind kind, int *keys, int max)
+{
+	int all[CVT_KEY_LIMIT];
+	int n = tui_help_keys(t, all, CVT_KEY_LIMIT), found = 0;
+	for (int k = 0; k < n; k++)
+		if (t->bind_kind[all[k]] == (int)kind && found < max)
+			keys[found++] = all[k];
+	return found;
 }
 
 int tui_help_keys(const struct cvt_tui *t, int *keys, int max)

@@ -30,6 +30,52 @@ static void centered(struct cvt_grid *g, int y, const char *text, int color, uns
 	cvt_grid_text(g, x < 0 ? 0 : x, y, g->w, text, color, attr);
 }
 
+/*
+ * The keys bound now to commands of `kind`, as the hint line writes them:
+ * run together when each is one character ("<>"), else with a slash
+ * ("space/<F2>"); "" when no key runs one.
+ */
+static void hint_keys(const struct cvt_tui *t, enum cvt_command_kind kind, char *buf, size_t size)
+{
+	int keys[CVT_KEY_LIMIT];
+	int n = tui_keys_of(t, kind, keys, CVT_KEY_LIMIT), single = 1;
+	char names[CVT_KEY_LIMIT][16];
+	for (int k = 0; k < n; k++) {
+		if (keys[k] == ' ')
+			snprintf(names[k], sizeof names[k], "space");
+		else
+			cvt_key_name(keys[k], names[k], sizeof names[k]);
+		single &= strlen(names[k]) == 1;
+	}
+	size_t used = 0;
+	buf[0] = '\0';
+	for (int k = 0; k < n && used < size; k++)
+		used += (size_t)snprintf(buf + used, size - used, "%s%s", k && !single ? "/" : "", names[k]);
+}
+
+/* The bottom line's reminder: the commands with a place there (their
+ * rows' hint, commands.def) in that order, each after its keys. */
+static void hint_line(const struct cvt_tui *t, char *buf, size_t size)
+{
+	size_t n, used = 0;
+	const struct cvt_command_info *tab = cvt_command_table(&n);
+	int last = 0;
+	for (size_t k = 0; k < n; k++)
+		last = tab[k].hint > last ? tab[k].hint : last;
+	buf[0] = '\0';
+	for (int place = 1; place <= last; place++) {
+		for (size_t k = 0; k < n && used < size; k++) {
+			char keys[256];
+			if (tab[k].hint != place)
+				continue;
+			hint_keys(t, tab[k].kind, keys, sizeof keys);
+			if (keys[0])
+				used += (size_t)snprintf(buf + used, size - used, "%s%s %s", used ? "  " : "",
+							 keys, tab[k].name);
+		}
+	}
+}
+
 static void too_small(struct cvt_tui *t)
 {
 	struct cvt_grid *g = &t->grid;
@@ -39,7 +85,12 @@ static void too_small(struct cvt_tui *t)
 	centered(g, y < 0 ? 0 : y, line, CVT_COLOR_ERROR, CVT_ATTR_BOLD);
 	snprintf(line, sizeof line, "the workbench needs %dx%d", TUI_MIN_W, TUI_MIN_H);
 	centered(g, y + 1, line, CVT_COLOR_DEFAULT, 0);
-	centered(g, y + 2, "q quits", CVT_COLOR_DEFAULT, 0);
+	char keys[100];
+	hint_keys(t, CVT_CMD_QUIT, keys, sizeof keys);
+	if (keys[0]) {
+		snprintf(line, sizeof line, "%s quits", keys);
+		centered(g, y + 2, line, CVT_COLOR_DEFAULT, 0);
+	}
 }
 
 /* ---- header and status ---- */
@@ -60,9 +111,11 @@ static void header(struct cvt_tui *t)
 		 t->scenario_label, t->scenario_dropped ? " (rest dropped)" : "",
 		 cvt_sim_time(t->sim), t->speed, t->rtf, state, t->recording ? "  REC" : "");
 	int used = cvt_grid_text(g, 0, 0, g->w, buf, CVT_COLOR_DEFAULT, CVT_ATTR_REVERSE | CVT_ATTR_BOLD);
-	const char *hint = "? help ";
-	int hl = (int)strlen(hint);
-	if (used + 2 + hl <= g->w)
+	char keys[256], hint[300];
+	hint_keys(t, CVT_CMD_HELP, keys, sizeof keys);
+	snprintf(hint, sizeof hint, "%s help ", keys);
+	int hl = utf8_len(hint);
+	if (keys[0] && used + 2 + hl <= g->w)
 		cvt_grid_text(g, g->w - hl, 0, hl, hint, CVT_COLOR_DEFAULT, CVT_ATTR_REVERSE);
 }
 
@@ -362,10 +415,9 @@ static void bottom(struct cvt_tui *t)
 		cvt_grid_text(g, 1, g->h - 1, g->w - 1, s, CVT_COLOR_DEFAULT, 0);
 		return;
 	}
-	cvt_grid_text(g, 0, g->h - 1, g->w,
-		      "q quit  space pause  n step  r restart  <> speed  c layout  s scale  "
-		      "b braille  R record  : prompt  ? help",
-		      CVT_COLOR_LABEL, CVT_ATTR_DIM);
+	char hint[1024];
+	hint_line(t, hint, sizeof hint);
+	cvt_grid_text(g, 0, g->h - 1, g->w, hint, CVT_COLOR_LABEL, CVT_ATTR_DIM);
 }
 
 int tui_cursor_x(const struct cvt_tui *t)
@@ -400,15 +452,20 @@ static void box(struct cvt_grid *g, int x, int y, int w, int h, int unicode)
 	cvt_grid_put(g, x + w - 1, y + h - 1, br, CVT_COLOR_TITLE, 0);
 }
 
-static const char *const help_tail[] = {
-	"",
-	"The prompt runs any command of cvtbench-scenario(5): set NAME VALUE (VALUE",
-	"may be +X -X *X /X), show [NAME...], accelerate, decelerate, hold, ratio X,",
-	"load WORD, at T COMMAND, bind KEY COMMAND, chart CHANNEL..., window T,",
-	"layout next|N, speed X, marks, cursor, log, replay, help TOPIC, save FILE,",
-	"csv FILE, quit. Tab completes, Up/Down recall history, Esc closes it.",
-	NULL,
-};
+/* Below the keys: the commands the prompt runs, from the command table. */
+static void help_commands(char *buf, size_t size)
+{
+	size_t n, used;
+	const struct cvt_command_info *tab = cvt_command_table(&n);
+	used = (size_t)snprintf(buf, size, "The prompt runs the commands of cvtbench-scenario(5) (help NAME "
+				"tells more):");
+	for (size_t k = 0; k < n && used < size; k++)
+		if (tab[k].scope & CVT_SCOPE_PROMPT)
+			used += (size_t)snprintf(buf + used, size - used, " %s,", tab[k].name);
+	if (used < size)
+		snprintf(buf + used, size - used, " at T COMMAND. Tab completes, Up/Down recall history,"
+			 " Esc closes it.");
+}
 
 static void help_overlay(struct cvt_tui *t)
 {
@@ -434,17 +491,20 @@ static void help_overlay(struct cvt_tui *t)
 	}
 	box(g, x, y, bw, bh, unicode);
 	cvt_grid_text(g, x + 2, y, inner, " keys ", CVT_COLOR_TITLE, CVT_ATTR_BOLD);
-	int tail = 0;
-	while (help_tail[tail])
-		tail++;
+	static char tail_lines[16][256];
+	char commands[2048];
+	help_commands(commands, sizeof commands);
+	int tail = 1 + tui_wrap(commands, inner, tail_lines + 1, 15);
+	tail_lines[0][0] = '\0';
+	int keys[CVT_KEY_LIMIT];
+	int nkeys = tui_help_keys(t, keys, CVT_KEY_LIMIT);
 	int rows = bh - 3 - tail;
-	if (rows < 1) {
+	if (rows < 1 || 2 * rows < nkeys) {
+		/* the keys first: every binding, where the box holds them */
 		rows = bh - 3;
 		tail = 0;
 	}
 	int colw = inner / 2;
-	int keys[CVT_KEY_LIMIT];
-	int nkeys = tui_help_keys(t, keys, CVT_KEY_LIMIT);
 	for (int n = 0; n < nkeys && n < 2 * rows; n++) {
 		int key = keys[n];
 		const char *cmd = tui_binding(t, key);
@@ -455,7 +515,7 @@ static void help_overlay(struct cvt_tui *t)
 		cvt_grid_text(g, x + 2 + col * colw, y + 1 + row, colw - 1, line, CVT_COLOR_DEFAULT, 0);
 	}
 	for (int k = 0; k < tail; k++)
-		cvt_grid_text(g, x + 2, y + 1 + rows + k, inner, help_tail[k], CVT_COLOR_LABEL, 0);
+		cvt_grid_text(g, x + 2, y + 1 + rows + k, inner, tail_lines[k], CVT_COLOR_LABEL, 0);
 	cvt_grid_text(g, x + 2, y + bh - 1, inner, " any key closes ", CVT_COLOR_TITLE, 0);
 }
 

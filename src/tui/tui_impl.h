@@ -130,6 +130,7 @@ struct cvt_tui {
 
 	/* input */
 	char *bind[CVT_KEY_LIMIT];
+	int bind_kind[CVT_KEY_LIMIT];  /* the command kind each binding runs, -1: none */
 	int help;                 /* overlay shown */
 	char help_text[2048];     /* `help TOPIC`: the topic's text, else "" */
 	int prompt;               /* prompt open */
@@ -211,6 +212,8 @@ int tui_wrap(const char *text, int width, char (*lines)[256], int max);
 void tui_startup_note(struct cvt_tui *t, const char *text);
 /* Bound keys in help order (defaults first); returns how many. */
 int tui_help_keys(const struct cvt_tui *t, int *keys, int max);
+/* The keys bound to commands of `kind`, in help order; returns how many. */
+int tui_keys_of(const struct cvt_tui *t, enum cvt_command_kind kind, int *keys, int max);
 /* Bound command of a key or NULL. */
 const char *tui_binding(const struct cvt_tui *t, int key);
 int tui_set_binding(struct cvt_tui *t, int key, const char *command);
@@ -299,7 +302,9 @@ void tui_prompt_key(struct cvt_tui *t, int key);
 /* The line being edited and the cursor (characters before it). */
 const char *tui_prompt_text(void);
 int tui_prompt_cursor_chars(void);
-/* Completion candidates for the word at the end of `line` (tests, readline). */
-char **tui_complete(const char *line, int start, int end);
+/* Completion candidates for the word from `start` to `end` of `line`, as
+ * readline's attempted completion returns them (matches[0] their common
+ * start; NULL: none, or file names wanted). Tests call it too. */
+char **tui_complete(const struct cvt_tui *t, const char *line, int start, int end);
 
 #endif

@@ -288,13 +288,21 @@ static char *generator(const char *text, int state)
 	return NULL;
 }
 
-static const char *const switch_words[] = { "on", "off", "toggle", NULL };
-static const char *const scale_words[] = { "auto", "fixed", "toggle", NULL };
-static const char *const layout_words[] = { "next", "1", "2", "3", NULL };
-
-/* Fills cand for the word after `nw` complete words; -1: complete file names. */
-static int candidates(char words[][64], int nw)
+static void cand_params(void)
 {
+	size_t n;
+	const struct cvt_param_info *tab = cvt_param_table(&n);
+	for (size_t k = 0; k < n; k++)
+		cand_add(tab[k].name);
+}
+
+/*
+ * Fills cand for the word after `nw` complete words, from the command's
+ * row (commands.def's complete column); -1: complete file names.
+ */
+static int candidates(const struct cvt_tui *t, char words[][64], int nw)
+{
+	static char layout_numbers[TUI_MAX_LAYOUTS][8];
 	ncand = 0;
 	if (nw >= 2 && !strcmp(words[0], "at")) {
 		for (int k = 2; k < nw; k++)
@@ -305,43 +313,58 @@ static int candidates(char words[][64], int nw)
 		cand_list(cvt_command_names());
 		return 0;
 	}
-	const char *cmd = words[0];
-	if (!strcmp(cmd, "set")) {
-		if (nw == 1) {
-			size_t n;
-			const struct cvt_param_info *tab = cvt_param_table(&n);
-			for (size_t k = 0; k < n; k++)
-				cand_add(tab[k].name);
-		} else if (nw == 2) {
+	const struct cvt_command_info *info = cvt_command_find(words[0]);
+	if (!info)
+		return 0;
+	int arg = nw - 1;   /* the argument being completed, 0 the first */
+	switch (info->complete) {
+	case CVT_COMPLETE_NONE:
+		break;
+	case CVT_COMPLETE_WORDS:
+		if (arg == 0)
+			cand_list(info->param ? cvt_param_find(info->param)->words : info->words);
+		break;
+	case CVT_COMPLETE_PARAM_VALUE:
+		if (arg == 0) {
+			cand_params();
+		} else if (arg == 1) {
 			const struct cvt_param_info *pi = cvt_param_find(words[1]);
 			if (pi && pi->kind == CVT_PARAM_WORD)
 				cand_list(pi->words);
 		}
-	} else if (!strcmp(cmd, "load") && nw == 1) {
-		cand_list(cvt_param_find("load")->words);
-	} else if (!strcmp(cmd, "chart")) {
+		break;
+	case CVT_COMPLETE_PARAMS:
+		cand_params();
+		break;
+	case CVT_COMPLETE_CHANNELS:
 		cand_list(cvt_channel_names());
-	} else if (!strcmp(cmd, "help") && nw == 1) {
-		cand_list(cvt_command_names());
-		size_t n;
-		const struct cvt_param_info *tab = cvt_param_table(&n);
-		for (size_t k = 0; k < n; k++)
-			cand_add(tab[k].name);
-	} else if (!strcmp(cmd, "scale") && nw == 1) {
-		cand_list(scale_words);
-	} else if ((!strcmp(cmd, "braille") || !strcmp(cmd, "record") || !strcmp(cmd, "pause")) && nw == 1) {
-		cand_list(switch_words);
-	} else if (!strcmp(cmd, "layout") && nw == 1) {
-		cand_list(layout_words);
-	} else if (!strcmp(cmd, "bind") && nw >= 2) {
-		return candidates(words + 2, nw - 2);
-	} else if (!strcmp(cmd, "save") || !strcmp(cmd, "csv") || !strcmp(cmd, "include")) {
+		break;
+	case CVT_COMPLETE_TOPIC:
+		if (arg == 0) {
+			cand_list(cvt_command_names());
+			cand_params();
+		}
+		break;
+	case CVT_COMPLETE_LAYOUT:
+		if (arg != 0)
+			break;
+		cand_list(info->words);
+		for (int k = 0; k < t->nlayouts && k < TUI_MAX_LAYOUTS; k++) {
+			snprintf(layout_numbers[k], sizeof layout_numbers[k], "%d", k + 1);
+			cand_add(layout_numbers[k]);
+		}
+		break;
+	case CVT_COMPLETE_BIND:
+		if (arg >= 1)
+			return candidates(t, words + 2, nw - 2);
+		break;
+	case CVT_COMPLETE_FILE:
 		return -1;
 	}
 	return 0;
 }
 
-char **tui_complete(const char *line, int start, int end)
+char **tui_complete(const struct cvt_tui *t, const char *line, int start, int end)
 {
 	char words[16][64];
 	int nw = 0;
@@ -358,7 +381,7 @@ char **tui_complete(const char *line, int start, int end)
 	}
 	char text[256];
 	snprintf(text, sizeof text, "%.*s", end - start, line + start);
-	files_wanted = candidates(words, nw) < 0;
+	files_wanted = candidates(t, words, nw) < 0;
 	if (files_wanted)
 		return NULL;
 	return rl_completion_matches(text, generator);
@@ -367,7 +390,9 @@ char **tui_complete(const char *line, int start, int end)
 static char **attempt(const char *text, int start, int end)
 {
 	(void)text;
-	char **m = tui_complete(rl_line_buffer, start, end);
+	if (!g_tui)
+		return NULL;
+	char **m = tui_complete(g_tui, rl_line_buffer, start, end);
 	/* readline's file-name completion only where a path goes */
 	rl_attempted_completion_over = !files_wanted;
 	return m;

@@ -196,6 +196,214 @@ static void answers_say_old_and_new(void **state)
 	stop(&t);
 }
 
+/* ---- completion, help and hint from the tables ---- */
+
+/* The completions of `line` (the word after its last blank), as one
+ * string " a b c " (matches[0], the common start, left out). */
+static void completions(const struct cvt_tui *t, const char *line, char *buf, size_t size)
+{
+	const char *word = strrchr(line, ' ');
+	int start = word ? (int)(word - line) + 1 : 0;
+	char **m = tui_complete(t, line, start, (int)strlen(line));
+	size_t used = (size_t)snprintf(buf, size, " ");
+	for (int k = m && m[1] ? 1 : 0; m && m[k]; k++) {
+		used += (size_t)snprintf(buf + used, used < size ? size - used : 0, "%s ", m[k]);
+		free(m[k]);
+	}
+	free(m);
+}
+
+static void assert_offers(const struct cvt_tui *t, const char *line, const char *word)
+{
+	char got[16384], want[128];
+	completions(t, line, got, sizeof got);
+	snprintf(want, sizeof want, " %s ", word);
+	if (!strstr(got, want))
+		fail_msg("'%s' + Tab does not offer '%s' (offers:%s)", line, word, got);
+}
+
+static void assert_offers_list(const struct cvt_tui *t, const char *line, const char *const *words)
+{
+	for (; words && *words; words++)
+		assert_offers(t, line, *words);
+}
+
+/* Every argument word of every command completes, the command words too;
+ * a row with words but no completion fails here. */
+static void every_command_word_completes(void **state)
+{
+	(void)state;
+	struct cvt_tui t;
+	start(&t);
+	size_t n, np;
+	const struct cvt_command_info *tab = cvt_command_table(&n);
+	const struct cvt_param_info *params = cvt_param_table(&np);
+	for (size_t k = 0; k < n; k++) {
+		const struct cvt_command_info *info = &tab[k];
+		char line[128];
+		assert_offers(&t, "", info->name);
+		snprintf(line, sizeof line, "%.2s", info->name);
+		assert_offers(&t, line, info->name);
+		snprintf(line, sizeof line, "%s ", info->name);
+		const char *const *words = info->param ? cvt_param_find(info->param)->words : info->words;
+		if (words && info->complete != CVT_COMPLETE_WORDS && info->complete != CVT_COMPLETE_LAYOUT)
+			fail_msg("'%s' has words and no completion for them", info->name);
+		switch (info->complete) {
+		case CVT_COMPLETE_NONE:
+			if (info->args != CVT_ARGS_NONE && info->args != CVT_ARGS_NUMBER &&
+			    info->args != CVT_ARGS_SPEED && info->args != CVT_ARGS_POINTS)
+				fail_msg("'%s' takes words and completes none", info->name);
+			break;
+		case CVT_COMPLETE_WORDS:
+			assert_non_null(words);
+			assert_offers_list(&t, line, words);
+			/* at T COMMAND completes as COMMAND */
+			snprintf(line, sizeof line, "at 3 %s ", info->name);
+			assert_offers_list(&t, line, words);
+			break;
+		case CVT_COMPLETE_PARAM_VALUE:
+			for (size_t j = 0; j < np; j++) {
+				assert_offers(&t, line, params[j].name);
+				if (params[j].kind == CVT_PARAM_WORD) {
+					char value[128];
+					snprintf(value, sizeof value, "%s %s ", info->name, params[j].name);
+					assert_offers_list(&t, value, params[j].words);
+				}
+			}
+			break;
+		case CVT_COMPLETE_PARAMS:
+			for (size_t j = 0; j < np; j++) {
+				assert_offers(&t, line, params[j].name);
+				snprintf(line, sizeof line, "%s ct ", info->name);
+				assert_offers(&t, line, params[j].name);
+				snprintf(line, sizeof line, "%s ", info->name);
+			}
+			break;
+		case CVT_COMPLETE_CHANNELS:
+			assert_offers_list(&t, line, cvt_channel_names());
+			snprintf(line, sizeof line, "%s twist ", info->name);
+			assert_offers_list(&t, line, cvt_channel_names());
+			break;
+		case CVT_COMPLETE_TOPIC:
+			assert_offers_list(&t, line, cvt_command_names());
+			for (size_t j = 0; j < np; j++)
+				assert_offers(&t, line, params[j].name);
+			break;
+		case CVT_COMPLETE_LAYOUT:
+			assert_offers_list(&t, line, info->words);
+			for (int j = 1; j <= t.nlayouts; j++) {
+				char num[16];
+				snprintf(num, sizeof num, "%d", j);
+				assert_offers(&t, line, num);
+			}
+			break;
+		case CVT_COMPLETE_BIND:
+			/* after the key, a command line */
+			snprintf(line, sizeof line, "%s z ", info->name);
+			assert_offers_list(&t, line, cvt_command_names());
+			snprintf(line, sizeof line, "%s z marks ", info->name);
+			assert_offers(&t, line, "toggle");
+			break;
+		case CVT_COMPLETE_FILE:
+			/* readline's file names: nothing of ours */
+			assert_null(tui_complete(&t, line, (int)strlen(line), (int)strlen(line)));
+			break;
+		}
+	}
+	/* the ones the hand-made list missed */
+	assert_offers(&t, "marks ", "toggle");
+	assert_offers(&t, "cursor ", "right");
+	assert_offers(&t, "layout ", "4");
+	assert_int_equal(t.nlayouts, 4);
+	stop(&t);
+}
+
+/* The hint line and the help overlay as the screen shows them. */
+static void screen_row(struct cvt_tui *t, int y, char *buf)
+{
+	size_t n = cvt_grid_row_text(&t->grid, y, buf);
+	while (n > 0 && (buf[n - 1] == '\n' || buf[n - 1] == ' '))
+		n--;
+	buf[n] = '\0';
+}
+
+static int help_shows(struct cvt_tui *t, const char *text)
+{
+	tui_run_line(t, "help");
+	tui_draw(t);
+	char row[4096];
+	int found = 0;
+	for (int y = 0; y < t->grid.h && !found; y++) {
+		screen_row(t, y, row);
+		found = strstr(row, text) != NULL;
+	}
+	tui_key(t, 'x');   /* closes it */
+	return found;
+}
+
+static void hint_row(struct cvt_tui *t, char *buf)
+{
+	tui_draw(t);
+	screen_row(t, t->grid.h - 1, buf);
+}
+
+/* Every binding is in the help overlay; the hint line names the keys
+ * bound now to its commands, after `bind` too. */
+static void help_and_hint_follow_the_bindings(void **state)
+{
+	(void)state;
+	struct cvt_tui t;
+	start(&t);
+	assert_int_equal(tui_resize(&t, 200, 40), 0);
+	char row[4096];
+	hint_row(&t, row);
+	assert_string_equal(row, "q quit  space pause  n step  r restart  <> speed  c layout  s scale  "
+				 "b braille  R record  : prompt  ? help");
+	/* every command with a place on the hint line is there with its key */
+	size_t n;
+	const struct cvt_command_info *tab = cvt_command_table(&n);
+	for (size_t k = 0; k < n; k++) {
+		if (!tab[k].hint)
+			continue;
+		char want[64];
+		snprintf(want, sizeof want, " %s", tab[k].name);
+		if (!strstr(row, want))
+			fail_msg("the hint line has no '%s': %s", tab[k].name, row);
+	}
+	int keys[CVT_KEY_LIMIT];
+	int nkeys = tui_help_keys(&t, keys, CVT_KEY_LIMIT);
+	for (int round = 0; round < 2; round++) {
+		for (int k = 0; k < nkeys; k++) {
+			char name[32], want[256];
+			cvt_key_name(keys[k], name, sizeof name);
+			snprintf(want, sizeof want, "%-9s %s", name, tui_binding(&t, keys[k]));
+			if (!help_shows(&t, want))
+				fail_msg("help does not list '%s'", want);
+		}
+		/* new bindings: a key of its own and one taken from another command */
+		tui_run_line(&t, "bind z quit");
+		tui_run_line(&t, "bind c marks toggle");
+		tui_run_line(&t, "bind <F2> pause on");
+		nkeys = tui_help_keys(&t, keys, CVT_KEY_LIMIT);
+	}
+	hint_row(&t, row);
+	assert_string_equal(row, "qz quit  space/<F2> pause  n step  r restart  <> speed  s scale  "
+				 "b braille  R record  : prompt  ? help");
+	assert_true(help_shows(&t, "z         quit"));
+	assert_true(help_shows(&t, "c         marks toggle"));
+	/* a command no key runs leaves the hint line */
+	tui_run_line(&t, "bind q hold");
+	tui_run_line(&t, "bind z hold");
+	hint_row(&t, row);
+	assert_null(strstr(row, "quit"));
+	/* the header's reminder is help's key */
+	tui_run_line(&t, "bind <F1> help");
+	tui_draw(&t);
+	screen_row(&t, 0, row);
+	assert_non_null(strstr(row, "?/<F1> help"));
+	stop(&t);
+}
+
 static void wrap_at_words(void **state)
 {
 	(void)state;
@@ -220,6 +428,8 @@ int main(void)
 		cmocka_unit_test(every_binding_answers),
 		cmocka_unit_test(answers_say_old_and_new),
 		cmocka_unit_test(wrap_at_words),
+		cmocka_unit_test(every_command_word_completes),
+		cmocka_unit_test(help_and_hint_follow_the_bindings),
 	};
 	return cmocka_run_group_tests(tests, setup, teardown);
 }
