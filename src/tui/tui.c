@@ -164,7 +164,8 @@ void tui_run_line(struct cvt_tui *t, const char *line)
 		if (cvt_command_exec(&t->ex, &c, &err))
 			tui_message(t, 1, "%s", err.msg);
 		else if (info && !(info->scope & CVT_SCOPE_VIEW) && t->message[0] &&
-			 c.kind != CVT_CMD_RESTART && c.kind != CVT_CMD_REPLAY && !t->confirm_quit)
+			 c.kind != CVT_CMD_RESTART && c.kind != CVT_CMD_REPLAY &&
+			 !tui_mode_open(t, TUI_MODE_CONFIRM_QUIT))
 			tui_event_add(t, cvt_sim_time(t->sim), src, 0, t->message);
 		t->applying = NULL;
 		cvt_command_clear(&c);
@@ -292,46 +293,74 @@ void tui_frame(struct cvt_tui *t, double wall_dt)
 	}
 }
 
-/* ---- keys ---- */
+/* ---- modes and keys ---- */
+
+enum tui_mode tui_mode(const struct cvt_tui *t)
+{
+	enum tui_mode top = TUI_MODE_CHARTS;
+	for (int m = TUI_MODE_CHARTS; m <= TUI_MODE_CONFIRM_QUIT; m++)
+		if (t->modes & (1u << m))
+			top = (enum tui_mode)m;
+	return top;
+}
+
+int tui_mode_open(const struct cvt_tui *t, enum tui_mode m)
+{
+	return m == TUI_MODE_CHARTS || (t->modes & (1u << m)) != 0;
+}
+
+void tui_mode_set(struct cvt_tui *t, enum tui_mode m, int open)
+{
+	if (open)
+		t->modes |= 1u << m;
+	else
+		t->modes &= ~(1u << m);
+}
+
+/* A key in the event log: scrolls it, or closes it. */
+static void log_key(struct cvt_tui *t, int key)
+{
+	int page = t->grid.h - 6 > 1 ? t->grid.h - 6 : 1;
+	int most = (int)t->nevents - 1 > 0 ? (int)t->nevents - 1 : 0;
+	switch (key) {
+	case CVT_KEY_UP: t->log_scroll++; break;
+	case CVT_KEY_DOWN: t->log_scroll--; break;
+	case CVT_KEY_PAGEUP: t->log_scroll += page; break;
+	case CVT_KEY_PAGEDOWN: t->log_scroll -= page; break;
+	case CVT_KEY_HOME: t->log_scroll = most; break;
+	case CVT_KEY_END: t->log_scroll = 0; break;
+	default: tui_mode_set(t, TUI_MODE_LOG, 0); return;
+	}
+	if (t->log_scroll > most)
+		t->log_scroll = most;
+	if (t->log_scroll < 0)
+		t->log_scroll = 0;
+}
 
 void tui_key(struct cvt_tui *t, int key)
 {
 	t->dirty = 1;
-	if (t->confirm_quit) {
-		t->confirm_quit = 0;
+	switch (tui_mode(t)) {
+	case TUI_MODE_CONFIRM_QUIT:
+		tui_mode_set(t, TUI_MODE_CONFIRM_QUIT, 0);
 		if (key == 'y' || key == 'Y') {
 			t->quit = 1;
 		} else {
 			tui_message(t, 0, "still recording to %s", t->rec_path);
 		}
 		return;
-	}
-	if (t->prompt) {
+	case TUI_MODE_PROMPT:
 		tui_prompt_key(t, key);
 		return;
-	}
-	if (t->help) {
-		t->help = 0;
+	case TUI_MODE_HELP:
+		tui_mode_set(t, TUI_MODE_HELP, 0);
 		t->show_text[0] = '\0';
 		return;
-	}
-	if (t->log_open) {
-		int page = t->grid.h - 6 > 1 ? t->grid.h - 6 : 1;
-		int most = (int)t->nevents - 1 > 0 ? (int)t->nevents - 1 : 0;
-		switch (key) {
-		case CVT_KEY_UP: t->log_scroll++; break;
-		case CVT_KEY_DOWN: t->log_scroll--; break;
-		case CVT_KEY_PAGEUP: t->log_scroll += page; break;
-		case CVT_KEY_PAGEDOWN: t->log_scroll -= page; break;
-		case CVT_KEY_HOME: t->log_scroll = most; break;
-		case CVT_KEY_END: t->log_scroll = 0; break;
-		default: t->log_open = 0; return;
-		}
-		if (t->log_scroll > most)
-			t->log_scroll = most;
-		if (t->log_scroll < 0)
-			t->log_scroll = 0;
+	case TUI_MODE_LOG:
+		log_key(t, key);
 		return;
+	case TUI_MODE_CHARTS:
+		break;
 	}
 	const char *cmd = tui_binding(t, key);
 	if (cmd) {

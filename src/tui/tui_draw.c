@@ -399,7 +399,7 @@ static void bottom(struct cvt_tui *t)
 		cvt_grid_text(g, 0, g->h - 2, g->w, t->message, color[sev],
 			      sev == TUI_ERROR || sev == TUI_WARN ? CVT_ATTR_BOLD : 0);
 	}
-	if (t->prompt) {
+	if (tui_mode_open(t, TUI_MODE_PROMPT)) {
 		const char *text = tui_prompt_text();
 		int cursor = tui_prompt_cursor_chars();
 		int avail = g->w - 2;
@@ -422,7 +422,7 @@ static void bottom(struct cvt_tui *t)
 
 int tui_cursor_x(const struct cvt_tui *t)
 {
-	if (!t->prompt)
+	if (!tui_mode_open(t, TUI_MODE_PROMPT))
 		return -1;
 	int cursor = tui_prompt_cursor_chars();
 	int avail = t->grid.w - 2;
@@ -642,8 +642,8 @@ void tui_draw(struct cvt_tui *t)
 	int y = status(t);
 	charts(t, y, g->h - 2 - y);
 	bottom(t);
-	if (t->help)
+	if (tui_mode_open(t, TUI_MODE_HELP))
 		help_overlay(t);
-	else if (t->log_open)
+	else if (tui_mode_open(t, TUI_MODE_LOG))
 		log_overlay(t);
 }

@@ -70,6 +70,23 @@ struct tui_layout {
  */
 enum tui_severity { TUI_INFO, TUI_WARN, TUI_ERROR, TUI_HINT };
 
+/*
+ * Where the keys go (tui_key). Each mode is open or not; the keys go to
+ * the open one that comes last here: the charts (the bindings; open when
+ * nothing else is), the event log, the help overlay (help, show), the
+ * prompt, the question "quit anyway?". Two are open at once only when a
+ * help or show that waited for the queue (view_pending) opens with
+ * another open: it is drawn over the log, or beside the prompt, which
+ * keeps the keys.
+ */
+enum tui_mode {
+	TUI_MODE_CHARTS,
+	TUI_MODE_LOG,
+	TUI_MODE_HELP,
+	TUI_MODE_PROMPT,
+	TUI_MODE_CONFIRM_QUIT,
+};
+
 /* One entry of the event log: what took effect, when, and from where. */
 struct tui_event {
 	double t;          /* simulation time */
@@ -131,9 +148,8 @@ struct cvt_tui {
 	/* input */
 	char *bind[CVT_KEY_LIMIT];
 	int bind_kind[CVT_KEY_LIMIT];  /* the command kind each binding runs, -1: none */
-	int help;                 /* overlay shown */
+	unsigned modes;           /* bit 1 << m: mode m (enum tui_mode) is open */
 	char help_text[2048];     /* `help TOPIC`: the topic's text, else "" */
-	int prompt;               /* prompt open */
 	char message[TUI_MSG_MAX];
 	int message_error;        /* message_sev == TUI_ERROR */
 	enum tui_severity message_sev;
@@ -148,7 +164,6 @@ struct cvt_tui {
 	/* event log, marks, cursor */
 	struct tui_event *events;
 	size_t nevents, capevents;
-	int log_open;             /* the log overlay is shown */
 	int log_scroll;           /* entries scrolled back from the newest */
 	int marks;                /* event marks on the charts */
 	double mark_t[TUI_MARKS_MAX];
@@ -165,7 +180,6 @@ struct cvt_tui {
 	struct cvt_params initial;
 	int has_scenario;
 	int scenario_dropped;     /* a restart dropped the rest of it */
-	int confirm_quit;         /* asked "quit while recording?" */
 	int quit;
 
 	/* recording */
@@ -189,6 +203,10 @@ struct cvt_tui {
 };
 
 /* tui.c */
+/* The mode the keys go to. */
+enum tui_mode tui_mode(const struct cvt_tui *t);
+int tui_mode_open(const struct cvt_tui *t, enum tui_mode m);
+void tui_mode_set(struct cvt_tui *t, enum tui_mode m, int open);
 int tui_init(struct cvt_tui *t, const struct cvt_tui_options *o, int width, int height,
 	     struct cvt_error *err);
 void tui_free(struct cvt_tui *t);

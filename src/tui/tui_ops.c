@@ -262,7 +262,7 @@ int tui_cmd_show(void *ctx, const struct cvt_command *c, struct cvt_error *err)
 	snprintf(t->show_text, sizeof t->show_text, "%s", text);
 	t->help_text[0] = '\0';
 
-	t->help = 1;
+	tui_mode_set(t, TUI_MODE_HELP, 1);
 	t->dirty = 1;
 	return 0;
 }
@@ -272,7 +272,7 @@ int tui_cmd_log(void *ctx, const struct cvt_command *c, struct cvt_error *err)
 	(void)c;
 	(void)err;
 	struct cvt_tui *t = ctx;
-	t->log_open = 1;
+	tui_mode_set(t, TUI_MODE_LOG, 1);
 	t->log_scroll = 0;
 	t->dirty = 1;
 	return 0;
@@ -317,7 +317,7 @@ int tui_cmd_help(void *ctx, const struct cvt_command *c, struct cvt_error *err)
 		t->help_text[0] = '\0';
 		return cvt_error_set(err, "no help for '%s' (a command or parameter name)", topic);
 	}
-	t->help = 1;
+	tui_mode_set(t, TUI_MODE_HELP, 1);
 	t->dirty = 1;
 	return 0;
 }
@@ -327,8 +327,8 @@ int tui_cmd_quit(void *ctx, const struct cvt_command *c, struct cvt_error *err)
 	(void)c;
 	(void)err;
 	struct cvt_tui *t = ctx;
-	if (t->recording && !t->confirm_quit) {
-		t->confirm_quit = 1;
+	if (t->recording && !tui_mode_open(t, TUI_MODE_CONFIRM_QUIT)) {
+		tui_mode_set(t, TUI_MODE_CONFIRM_QUIT, 1);
 		tui_post(t, TUI_WARN, "a recording to %s is running: quit anyway? (y/n)", t->rec_path);
 		return 0;
 	}

@@ -428,7 +428,7 @@ static void on_line(char *line)
 	struct cvt_tui *t = g_tui;
 	rl_callback_handler_remove();
 	if (t)
-		t->prompt = 0;
+		tui_mode_set(t, TUI_MODE_PROMPT, 0);
 	if (!line)
 		return;
 	if (t && !closing) {
@@ -508,7 +508,7 @@ int tui_prompt_setup(struct cvt_tui *t, struct cvt_error *err)
 
 void tui_prompt_teardown(void)
 {
-	if (g_tui && g_tui->prompt)
+	if (g_tui && tui_mode_open(g_tui, TUI_MODE_PROMPT))
 		tui_prompt_close(g_tui);
 	g_tui = NULL;
 	if (null_out)
@@ -521,18 +521,18 @@ void tui_prompt_teardown(void)
 
 void tui_prompt_open(struct cvt_tui *t)
 {
-	if (t->prompt)
+	if (tui_mode_open(t, TUI_MODE_PROMPT))
 		return;
 	g_tui = t;
 	inq_len = 0;
-	t->prompt = 1;
+	tui_mode_set(t, TUI_MODE_PROMPT, 1);
 	t->dirty = 1;
 	rl_callback_handler_install("", on_line);
 }
 
 void tui_prompt_close(struct cvt_tui *t)
 {
-	if (!t->prompt)
+	if (!tui_mode_open(t, TUI_MODE_PROMPT))
 		return;
 	/*
 	 * End the line the way Enter does, so readline reverts edited history
@@ -541,19 +541,19 @@ void tui_prompt_close(struct cvt_tui *t)
 	 */
 	g_tui = t;
 	closing = 1;
-	for (int k = 0; k < 4 && t->prompt; k++) {
+	for (int k = 0; k < 4 && tui_mode_open(t, TUI_MODE_PROMPT); k++) {
 		inq_len = 0;
 		q_push("\r", 1);
-		while (inq_len && t->prompt)
+		while (inq_len && tui_mode_open(t, TUI_MODE_PROMPT))
 			rl_callback_read_char();
 	}
 	closing = 0;
-	if (t->prompt) {
+	if (tui_mode_open(t, TUI_MODE_PROMPT)) {
 		rl_replace_line("", 0);
 		rl_point = rl_end = 0;
 		rl_callback_sigcleanup();
 		rl_callback_handler_remove();
-		t->prompt = 0;
+		tui_mode_set(t, TUI_MODE_PROMPT, 0);
 	}
 	inq_len = 0;
 	t->dirty = 1;
@@ -598,7 +598,7 @@ void tui_prompt_key(struct cvt_tui *t, int key)
 		return;
 	g_tui = t;
 	q_push(buf, n);
-	while (inq_len && t->prompt)
+	while (inq_len && tui_mode_open(t, TUI_MODE_PROMPT))
 		rl_callback_read_char();
 	inq_len = 0;
 	t->dirty = 1;

@@ -56,7 +56,7 @@ static void record_failed(struct cvt_tui *t, int errnum)
 {
 	cvt_outfile_abort(&t->rec);
 	t->recording = 0;
-	t->confirm_quit = 0;
+	tui_mode_set(t, TUI_MODE_CONFIRM_QUIT, 0);
 	tui_message(t, 1, "recording stopped, nothing kept: cannot write '%s': %s",
 		    t->rec_path, strerror(errnum ? errnum : EIO));
 }

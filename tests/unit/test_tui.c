@@ -96,7 +96,7 @@ static void check_answer(struct cvt_tui *t, const char *what, unsigned scope, si
 	/* model commands take effect at the next frame */
 	tui_frame(t, 1.0 / 30);
 	if (scope & CVT_SCOPE_VIEW) {
-		if (!(t->help || t->log_open || t->prompt || t->quit || t->message[0]))
+		if (!(tui_mode(t) != TUI_MODE_CHARTS || t->quit || t->message[0]))
 			fail_msg("'%s' opened no view and said nothing", what);
 		return;
 	}
@@ -404,6 +404,43 @@ static void help_and_hint_follow_the_bindings(void **state)
 	stop(&t);
 }
 
+/* The keys go to the mode on top; a help that waited for the queue opens
+ * over the log, and closing it shows the log again. */
+static void keys_go_to_the_top_mode(void **state)
+{
+	(void)state;
+	struct cvt_tui t;
+	start(&t);
+	assert_int_equal(tui_mode(&t), TUI_MODE_CHARTS);
+	tui_run_line(&t, "set ct 12");   /* waits for the next frame */
+	tui_run_line(&t, "help");        /* waits for it too */
+	tui_key(&t, 'l');
+	assert_int_equal(tui_mode(&t), TUI_MODE_LOG);
+	tui_frame(&t, 1.0 / 30);
+	assert_int_equal(tui_mode(&t), TUI_MODE_HELP);
+	assert_true(tui_mode_open(&t, TUI_MODE_LOG));
+	tui_key(&t, 'x');
+	assert_int_equal(tui_mode(&t), TUI_MODE_LOG);
+	tui_key(&t, CVT_KEY_UP);          /* scrolls, stays */
+	assert_int_equal(tui_mode(&t), TUI_MODE_LOG);
+	tui_key(&t, 'x');
+	assert_int_equal(tui_mode(&t), TUI_MODE_CHARTS);
+	tui_key(&t, ':');
+	assert_int_equal(tui_mode(&t), TUI_MODE_PROMPT);
+	tui_key(&t, 'q');                 /* text of the prompt, not quit */
+	assert_false(t.quit);
+	tui_key(&t, CVT_KEY_ESC);
+	assert_int_equal(tui_mode(&t), TUI_MODE_CHARTS);
+	tui_run_line(&t, "record on");
+	tui_key(&t, 'q');
+	assert_int_equal(tui_mode(&t), TUI_MODE_CONFIRM_QUIT);
+	tui_key(&t, 'n');
+	assert_int_equal(tui_mode(&t), TUI_MODE_CHARTS);
+	assert_false(t.quit);
+	tui_run_line(&t, "record off");
+	stop(&t);
+}
+
 static void wrap_at_words(void **state)
 {
 	(void)state;
@@ -427,6 +464,7 @@ int main(void)
 		cmocka_unit_test(every_prompt_command_answers),
 		cmocka_unit_test(every_binding_answers),
 		cmocka_unit_test(answers_say_old_and_new),
+		cmocka_unit_test(keys_go_to_the_top_mode),
 		cmocka_unit_test(wrap_at_words),
 		cmocka_unit_test(every_command_word_completes),
 		cmocka_unit_test(help_and_hint_follow_the_bindings),
