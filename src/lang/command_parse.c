@@ -1,10 +1,10 @@
 /*
- * The command language's lexer and parser (command.h).
+ * The command language's parser (command.h).
  *
- * A line is lexed into words (blanks separate, `#` at a word's start begins
- * a comment, "..." quotes), then the first word (after an optional `at T`)
- * picks a row of the table and the row's argument spec decides how the rest
- * is read. Parse errors carry the column of the word at fault.
+ * A line is lexed into words (command_lex.c), then the first word (after
+ * an optional `at T`) picks a row of the table and the row's argument spec
+ * decides how the rest is read. Parse errors carry the column of the word
+ * at fault.
  */
 #include "cvtbench/lang/command.h"
 #include "cvtbench/core/channels.h"
@@ -19,100 +19,6 @@
 #include <string.h>
 
 #define CHART_MAX_CHANNELS 16
-
-/* ---- lexer ---- */
-
-#define MAX_TOKENS (CVT_COMMAND_MAX_ARGS + 4)
-
-struct token {
-	const char *text;   /* unquoted, NUL-terminated, in the lexer's buffer */
-	int col;            /* 1-based */
-	const char *raw, *raw_end; /* the word as written */
-};
-
-struct lexed {
-	char *buf;
-	int n;              /* tokens found (may exceed MAX_TOKENS: not stored) */
-	struct token t[MAX_TOKENS];
-};
-
-int cvt_cmd_is_blank(int ch)
-{
-	return ch == ' ' || ch == '\t' || ch == '\r' || ch == '\v' || ch == '\f';
-}
-
-static int is_end(int ch)
-{
-	return ch == '\0' || ch == '\n';
-}
-
-static int bad_char(int ch)
-{
-	return (ch < 0x20 && !cvt_cmd_is_blank(ch)) || ch == 0x7f;
-}
-
-static int lex(const char *line, struct lexed *lx, int *col, struct cvt_error *err)
-{
-	size_t len = 0;
-	while (!is_end(line[len]))
-		len++;
-	lx->n = 0;
-	lx->buf = malloc(len + 1);
-	if (!lx->buf)
-		return cvt_error_set(err, "out of memory");
-	char *out = lx->buf;
-	const char *p = line;
-	for (;;) {
-		while (cvt_cmd_is_blank((unsigned char)*p))
-			p++;
-		if (is_end(*p) || *p == '#')
-			break;
-		struct token tok = { out, (int)(p - line) + 1, p, NULL };
-		if (*p == '"') {
-			p++;
-			for (;;) {
-				unsigned char ch = (unsigned char)*p;
-				if (is_end(ch)) {
-					*col = tok.col;
-					return cvt_error_set(err, "unterminated quote");
-				}
-				if (bad_char(ch)) {
-					*col = (int)(p - line) + 1;
-					return cvt_error_set(err, "invalid character 0x%02x", ch);
-				}
-				if (ch == '"') {
-					p++;
-					break;
-				}
-				if (ch == '\\' && (p[1] == '"' || p[1] == '\\'))
-					p++;
-				*out++ = *p++;
-			}
-			if (!is_end(*p) && !cvt_cmd_is_blank((unsigned char)*p)) {
-				*col = (int)(p - line) + 1;
-				return cvt_error_set(err, "expected a blank after the closing quote");
-			}
-		} else {
-			while (!is_end(*p) && !cvt_cmd_is_blank((unsigned char)*p)) {
-				if (bad_char((unsigned char)*p)) {
-					*col = (int)(p - line) + 1;
-					return cvt_error_set(err, "invalid character 0x%02x", (unsigned char)*p);
-				}
-				if (*p == '"') {
-					*col = (int)(p - line) + 1;
-					return cvt_error_set(err, "unexpected quote inside a word");
-				}
-				*out++ = *p++;
-			}
-		}
-		*out++ = '\0';
-		tok.raw_end = p;
-		if (lx->n < MAX_TOKENS)
-			lx->t[lx->n] = tok;
-		lx->n++;
-	}
-	return 0;
-}
 
 /* ---- numbers and messages ---- */
 
@@ -584,7 +490,7 @@ static int parse_bind(struct parse *ps)
 	if (ps->lx->n > MAX_TOKENS) {
 		/* more words than stored: take the rest of the line */
 		raw_end = raw;
-		while (!is_end(*raw_end))
+		while (!cvt_cmd_is_end(*raw_end))
 			raw_end++;
 	}
 	size_t len = (size_t)(raw_end - raw);
@@ -626,7 +532,7 @@ int cvt_command_parse(const char *line, enum cvt_origin origin, struct cvt_comma
 	if (!col)
 		col = &dummy_col;
 	*col = 1;
-	if (lex(line, &lx, col, err)) {
+	if (cvt_cmd_lex(line, &lx, col, err)) {
 		free(lx.buf);
 		return -1;
 	}
