@@ -94,6 +94,44 @@ int tui_set_binding(struct cvt_tui *t, int key, const char *command)
 	return 0;
 }
 
+void tui_keys_text(const struct cvt_tui *t, enum cvt_command_kind kind, char *buf, size_t size)
+{
+	int keys[CVT_KEY_LIMIT];
+	int n = tui_keys_of(t, kind, keys, CVT_KEY_LIMIT), single = 1;
+	char names[CVT_KEY_LIMIT][16];
+	for (int k = 0; k < n; k++) {
+		if (keys[k] == ' ')
+			snprintf(names[k], sizeof names[k], "space");
+		else
+			cvt_key_name(keys[k], names[k], sizeof names[k]);
+		single &= strlen(names[k]) == 1;
+	}
+	size_t used = 0;
+	buf[0] = '\0';
+	for (int k = 0; k < n && used < size; k++)
+		used += (size_t)snprintf(buf + used, size - used, "%s%s", k && !single ? "/" : "", names[k]);
+}
+
+const char *tui_key_or_command(const struct cvt_tui *t, enum cvt_command_kind kind, const char *prefix,
+			       char *buf, size_t size)
+{
+	tui_keys_text(t, kind, buf, size);
+	if (!buf[0])
+		snprintf(buf, size, "%s%s", prefix, cvt_command_info_of(kind)->name);
+	return buf;
+}
+
+const char *tui_restart_hint(const struct cvt_tui *t, char *buf, size_t size)
+{
+	char keys[100];
+	tui_keys_text(t, CVT_CMD_RESTART, keys, sizeof keys);
+	if (keys[0])
+		snprintf(buf, size, "press %s", keys);
+	else
+		snprintf(buf, size, "type :restart");
+	return buf;
+}
+
 int tui_keys_of(const struct cvt_tui *t, enum cvt_command_kind kind, int *keys, int max)
 {
 	int all[CVT_KEY_LIMIT];
@@ -233,7 +271,9 @@ void tui_advance(struct cvt_tui *t, double target, int exact)
 	if (now < target) {
 		t->failed = 1;
 		t->paused = 1;
-		tui_message(t, 1, "%s (change a parameter and press r to restart)", err.msg);
+		char how[128];
+		tui_message(t, 1, "%s (change a parameter and %s to restart)", err.msg,
+			    tui_restart_hint(t, how, sizeof how));
 	} else {
 		tui_message(t, 1, "%s", err.msg);
 	}
@@ -374,7 +414,9 @@ void tui_key(struct cvt_tui *t, int key)
 		snprintf(name, sizeof name, "U+%04X", (unsigned)(key & 0xffffff));
 	else
 		cvt_key_name(key, name, sizeof name);
-	tui_message(t, 1, "key %s is not bound (? lists the keys)", name);
+	char keys[100];
+	tui_message(t, 1, "key %s is not bound (%s lists the keys)", name,
+		    tui_key_or_command(t, CVT_CMD_HELP, ":", keys, sizeof keys));
 }
 
 int tui_resize(struct cvt_tui *t, int w, int h)

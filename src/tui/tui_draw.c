@@ -30,29 +30,6 @@ static void centered(struct cvt_grid *g, int y, const char *text, int color, uns
 	cvt_grid_text(g, x < 0 ? 0 : x, y, g->w, text, color, attr);
 }
 
-/*
- * The keys bound now to commands of `kind`, as the hint line writes them:
- * run together when each is one character ("<>"), else with a slash
- * ("space/<F2>"); "" when no key runs one.
- */
-static void hint_keys(const struct cvt_tui *t, enum cvt_command_kind kind, char *buf, size_t size)
-{
-	int keys[CVT_KEY_LIMIT];
-	int n = tui_keys_of(t, kind, keys, CVT_KEY_LIMIT), single = 1;
-	char names[CVT_KEY_LIMIT][16];
-	for (int k = 0; k < n; k++) {
-		if (keys[k] == ' ')
-			snprintf(names[k], sizeof names[k], "space");
-		else
-			cvt_key_name(keys[k], names[k], sizeof names[k]);
-		single &= strlen(names[k]) == 1;
-	}
-	size_t used = 0;
-	buf[0] = '\0';
-	for (int k = 0; k < n && used < size; k++)
-		used += (size_t)snprintf(buf + used, size - used, "%s%s", k && !single ? "/" : "", names[k]);
-}
-
 /* The bottom line's reminder: the commands with a place there (their
  * rows' hint, commands.def) in that order, each after its keys. */
 static void hint_line(const struct cvt_tui *t, char *buf, size_t size)
@@ -68,7 +45,7 @@ static void hint_line(const struct cvt_tui *t, char *buf, size_t size)
 			char keys[256];
 			if (tab[k].hint != place)
 				continue;
-			hint_keys(t, tab[k].kind, keys, sizeof keys);
+			tui_keys_text(t, tab[k].kind, keys, sizeof keys);
 			if (keys[0])
 				used += (size_t)snprintf(buf + used, size - used, "%s%s %s", used ? "  " : "",
 							 keys, tab[k].name);
@@ -86,7 +63,7 @@ static void too_small(struct cvt_tui *t)
 	snprintf(line, sizeof line, "the workbench needs %dx%d", TUI_MIN_W, TUI_MIN_H);
 	centered(g, y + 1, line, CVT_COLOR_DEFAULT, 0);
 	char keys[100];
-	hint_keys(t, CVT_CMD_QUIT, keys, sizeof keys);
+	tui_keys_text(t, CVT_CMD_QUIT, keys, sizeof keys);
 	if (keys[0]) {
 		snprintf(line, sizeof line, "%s quits", keys);
 		centered(g, y + 2, line, CVT_COLOR_DEFAULT, 0);
@@ -100,19 +77,20 @@ static void header(struct cvt_tui *t)
 	struct cvt_grid *g = &t->grid;
 	cvt_grid_fill(g, 0, 0, g->w, 1, ' ', CVT_COLOR_DEFAULT, CVT_ATTR_REVERSE);
 	char buf[512];
-	char state[64];
+	char state[160], keys[100];
 	if (t->failed)
 		snprintf(state, sizeof state, "FAILED");
 	else if (t->paused)
-		snprintf(state, sizeof state, "PAUSED (n: %.4g s)", tui_frame_step(t));
+		snprintf(state, sizeof state, "PAUSED (%s: %.4g s)",
+			 tui_key_or_command(t, CVT_CMD_STEP, "", keys, sizeof keys), tui_frame_step(t));
 	else
 		snprintf(state, sizeof state, "RUNNING");
 	snprintf(buf, sizeof buf, " cvtbench  %s%s  t %.2f s  speed %gx  rtf %.2f  %s%s",
 		 t->scenario_label, t->scenario_dropped ? " (rest dropped)" : "",
 		 cvt_sim_time(t->sim), t->speed, t->rtf, state, t->recording ? "  REC" : "");
 	int used = cvt_grid_text(g, 0, 0, g->w, buf, CVT_COLOR_DEFAULT, CVT_ATTR_REVERSE | CVT_ATTR_BOLD);
-	char keys[256], hint[300];
-	hint_keys(t, CVT_CMD_HELP, keys, sizeof keys);
+	char hint[300];
+	tui_keys_text(t, CVT_CMD_HELP, keys, sizeof keys);
 	snprintf(hint, sizeof hint, "%s help ", keys);
 	int hl = utf8_len(hint);
 	if (keys[0] && used + 2 + hl <= g->w)

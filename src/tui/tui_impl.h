@@ -230,6 +230,15 @@ int tui_wrap(const char *text, int width, char (*lines)[256], int max);
 void tui_startup_note(struct cvt_tui *t, const char *text);
 /* Bound keys in help order (defaults first); returns how many. */
 int tui_help_keys(const struct cvt_tui *t, int *keys, int max);
+/* The keys bound now to commands of `kind`, as the hint line writes them:
+ * run together when each is one character ("<>"), else with a slash
+ * ("space/<F2>"); "" when no key runs one. */
+void tui_keys_text(const struct cvt_tui *t, enum cvt_command_kind kind, char *buf, size_t size);
+/* The same, or prefix and the command's name when no key runs it (":step"). */
+const char *tui_key_or_command(const struct cvt_tui *t, enum cvt_command_kind kind, const char *prefix,
+			       char *buf, size_t size);
+/* How to restart after a solver failure: "press r", or "type :restart". */
+const char *tui_restart_hint(const struct cvt_tui *t, char *buf, size_t size);
 /* The keys bound to commands of `kind`, in help order; returns how many. */
 int tui_keys_of(const struct cvt_tui *t, enum cvt_command_kind kind, int *keys, int max);
 /* Bound command of a key or NULL. */

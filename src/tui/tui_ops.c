@@ -172,11 +172,13 @@ int tui_cmd_pause(void *ctx, const struct cvt_command *c, struct cvt_error *err)
 {
 	(void)err;
 	struct cvt_tui *t = ctx;
+	char keys[100];
 	t->paused = flip(c->sw, t->paused);
 	t->rtf_sim = t->rtf_wall = 0;
 	if (t->paused)
-		tui_message(t, 0, "paused at t = %.3f s (n steps one frame, %.4g s)",
-			    cvt_sim_time(t->sim), tui_frame_step(t));
+		tui_message(t, 0, "paused at t = %.3f s (%s steps one frame, %.4g s)",
+			    cvt_sim_time(t->sim), tui_key_or_command(t, CVT_CMD_STEP, ":", keys, sizeof keys),
+			    tui_frame_step(t));
 	else
 		tui_message(t, 0, "running from t = %.3f s", cvt_sim_time(t->sim));
 	return 0;

@@ -18,8 +18,10 @@ int tui_cmd_step(void *ctx, const struct cvt_command *c, struct cvt_error *err)
 {
 	(void)c;
 	struct cvt_tui *t = ctx;
+	char how[128];
 	if (t->failed)
-		return cvt_error_set(err, "the solver failed: change a parameter and press r to restart");
+		return cvt_error_set(err, "the solver failed: change a parameter and %s to restart",
+				     tui_restart_hint(t, how, sizeof how));
 	t->paused = 1;
 	double before = cvt_sim_time(t->sim);
 	const char *src = t->applying;

@@ -441,6 +441,33 @@ static void keys_go_to_the_top_mode(void **state)
 	stop(&t);
 }
 
+/* The messages that name a key name the one bound now. */
+static void messages_name_the_bound_keys(void **state)
+{
+	(void)state;
+	struct cvt_tui t;
+	start(&t);
+	char row[4096];
+	tui_run_line(&t, "pause on");
+	assert_non_null(strstr(t.message, "(n steps one frame"));
+	tui_run_line(&t, "bind N step");
+	tui_run_line(&t, "bind n hold");
+	tui_run_line(&t, "pause on");
+	assert_non_null(strstr(t.message, "(N steps one frame"));
+	tui_draw(&t);
+	screen_row(&t, 0, row);
+	assert_non_null(strstr(row, "PAUSED (N: "));
+	tui_run_line(&t, "bind N hold");
+	tui_run_line(&t, "pause on");
+	assert_non_null(strstr(t.message, "(:step steps one frame"));
+	tui_key(&t, 'Z');
+	assert_string_equal(t.message, "key Z is not bound (? lists the keys)");
+	tui_run_line(&t, "bind ? hold");
+	tui_key(&t, 'Z');
+	assert_string_equal(t.message, "key Z is not bound (:help lists the keys)");
+	stop(&t);
+}
+
 static void wrap_at_words(void **state)
 {
 	(void)state;
@@ -465,6 +492,7 @@ int main(void)
 		cmocka_unit_test(every_binding_answers),
 		cmocka_unit_test(answers_say_old_and_new),
 		cmocka_unit_test(keys_go_to_the_top_mode),
+		cmocka_unit_test(messages_name_the_bound_keys),
 		cmocka_unit_test(wrap_at_words),
 		cmocka_unit_test(every_command_word_completes),
 		cmocka_unit_test(help_and_hint_follow_the_bindings),
