@@ -467,8 +467,7 @@ static int init_ignores(const struct cvt_command *c)
 {
 	if (c->timed && c->at > 0)
 		return 1;
-	return c->kind == CVT_CMD_ACCELERATE || c->kind == CVT_CMD_DECELERATE ||
-	       c->kind == CVT_CMD_HOLD || c->kind == CVT_CMD_RATIO;
+	return cvt_command_ratio_kind(c) >= 0;
 }
 
 /*

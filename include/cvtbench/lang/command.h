@@ -66,8 +66,8 @@ enum cvt_origin {
 #define CVT_SCOPE_PROMPT 2u   /* allowed at the prompt and in bindings */
 #define CVT_SCOPE_TIMED  4u   /* may follow `at` */
 #define CVT_SCOPE_FRONT  8u   /* executed by the front end (ops), not the sim */
-#define CVT_SCOPE_VIEW  16u   /* only looks or leaves (show, help, log, cursor, prompt,
-				 quit): answers with a view, changes no state */
+#define CVT_SCOPE_VIEW  16u   /* only looks or leaves (scope LOOK): answers with a
+				 view, changes no state */
 
 /* Key codes of `bind`: printable ASCII (including ' ') is itself, Ctrl-A..Z
  * is 1..26 (<C-a>), named keys are CVT_KEY_NAMED + k in this order. */
