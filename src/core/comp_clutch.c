@@ -1,6 +1,6 @@
 /*
- * The final drive and the centrifugal clutch (VARIATOR.md section 1,
- * clutch.h). The clutch's state is the bell's speed wb; its modes are
+ * The final drive and the centrifugal clutch (doc/MODEL.md "Final drive and
+ * clutch", clutch.h). The clutch's state is the bell's speed wb; its modes are
  * slipping forward, slipping back and locked (the slip direction is a
  * mode, frozen between events), and while locked the power's direction
  * through the CVT (the sign of J_f B + J_b i A, an event). Its events:
@@ -77,7 +77,7 @@ void cvt_model_secondary_torque(const struct cvt_model *m, struct cvt_quantities
 	struct cvt_clutch_locked r;
 	if (m->law->shift) {
 		struct shift_ctx ctx = { m, q };
-		/* converges in ~4 evaluations (doc/VARIATOR-calibration.md); a
+		/* converges in ~4 evaluations (doc/MODEL.md "Final drive and clutch"); a
 		 * failure leaves the last iterate, whose error the ledger shows */
 		(void)cvt_clutch_locked_solve(&m->clutch, &l, shift_at, &ctx,
 					      LOCK_TOL * (1 + fabs(l.T_load)), &r);
