@@ -1,10 +1,10 @@
 /*
- * The command language's lexer and parser (command.h).
+ * The command language's parser (command.h).
  *
- * A line is lexed into words (blanks separate, `#` at a word's start begins
- * a comment, "..." quotes), then the first word (after an optional `at T`)
- * picks a row of the table and the row's argument spec decides how the rest
- * is read. Parse errors carry the column of the word at fault.
+ * A line is lexed into words (command_lex.c), then the first word (after
+ * an optional `at T`) picks a row of the table and the row's argument spec
+ * decides how the rest is read. Parse errors carry the column of the word
+ * at fault.
  */
 #include "cvtbench/lang/command.h"
 #include "cvtbench/core/channels.h"
@@ -20,100 +20,6 @@
 #include <string.h>
 
 #define CHART_MAX_CHANNELS 16
-
-/* ---- lexer ---- */
-
-#define MAX_TOKENS (CVT_COMMAND_MAX_ARGS + 4)
-
-struct token {
-	const char *text;   /* unquoted, NUL-terminated, in the lexer's buffer */
-	int col;            /* 1-based */
-	const char *raw, *raw_end; /* the word as written */
-};
-
-struct lexed {
-	char *buf;
-	int n;              /* tokens found (may exceed MAX_TOKENS: not stored) */
-	struct token t[MAX_TOKENS];
-};
-
-int is_blank(int ch)
-{
-	return ch == ' ' || ch == '\t' || ch == '\r' || ch == '\v' || ch == '\f';
-}
-
-static int is_end(int ch)
-{
-	return ch == '\0' || ch == '\n';
-}
-
-static int bad_char(int ch)
-{
-	return (ch < 0x20 && !is_blank(ch)) || ch == 0x7f;
-}
-
-static int lex(const char *line, struct lexed *lx, int *col, struct cvt_error *err)
-{
-	size_t len = 0;
-	while (!is_end(line[len]))
-		len++;
-	lx->n = 0;
-	lx->buf = malloc(len + 1);
-	if (!lx->buf)
-		return cvt_error_set(err, "out of memory");
-	char *out = lx->buf;
-	const char *p = line;
-	for (;;) {
-		while (is_blank((unsigned char)*p))
-			p++;
-		if (is_end(*p) || *p == '#')
-			break;
-		struct token tok = { out, (int)(p - line) + 1, p, NULL };
-		if (*p == '"') {
-			p++;
-			for (;;) {
-				unsigned char ch = (unsigned char)*p;
-				if (is_end(ch)) {
-					*col = tok.col;
-					return cvt_error_set(err, "unterminated quote");
-				}
-				if (bad_char(ch)) {
-					*col = (int)(p - line) + 1;
-					return cvt_error_set(err, "invalid character 0x%02x", ch);
-				}
-				if (ch == '"') {
-					p++;
-					break;
-				}
-				if (ch == '\\' && (p[1] == '"' || p[1] == '\\'))
-					p++;
-				*out++ = *p++;
-			}
-			if (!is_end(*p) && !is_blank((unsigned char)*p)) {
-				*col = (int)(p - line) + 1;
-				return cvt_error_set(err, "expected a blank after the closing quote");
-			}
-		} else {
-			while (!is_end(*p) && !is_blank((unsigned char)*p)) {
-				if (bad_char((unsigned char)*p)) {
-					*col = (int)(p - line) + 1;
-					return cvt_error_set(err, "invalid character 0x%02x", (unsigned char)*p);
-				}
-				if (*p == '"') {
-					*col = (int)(p - line) + 1;
-					return cvt_error_set(err, "unexpected quote inside a word");
-				}
-				*out++ = *p++;
-			}
-		}
-		*out++ = '\0';
-		tok.raw_end = p;
-		if (lx->n < MAX_TOKENS)
-			lx->t[lx->n] = tok;
-		lx->n++;
-	}
-	return 0;
-}
 
 /* ---- numbers and messages ---- */
 
@@ -354,13 +260,15 @@ static int parse_number_arg(struct parse *ps)
 	int tv = ps->i + 1;
 	const char *text = arg(ps, 0);
 	c->arg_col = ps->lx->t[tv].col;
-	switch (c->kind) {
-	case CVT_CMD_END:
-		c->param = cvt_param_find("t_end");
+	if (ps->info->param) {
+		/* end: the number is its parameter's */
+		c->param = cvt_param_find(ps->info->param);
 		if (cvt_param_parse(c->param, text, &c->value, ps->err) ||
 		    cvt_param_check(c->param, c->value, ps->err))
 			return fail_col(ps, tv);
 		return 0;
+	}
+	switch (c->kind) {
 	case CVT_CMD_RATIO:
 		if (cvt_parse_number(text, &c->value))
 			return number_error(ps->err, "ratio", text), fail_col(ps, tv);
@@ -392,8 +300,9 @@ static int parse_word(struct parse *ps, int optional)
 	struct cvt_command *c = ps->c;
 	if (want_args(ps, optional ? 0 : 1, 1))
 		return -1;
-	if (c->kind == CVT_CMD_LOAD) {
-		c->param = cvt_param_find("load");
+	if (ps->info->param) {
+		/* load: a word of its parameter */
+		c->param = cvt_param_find(ps->info->param);
 		c->arg_col = ps->lx->t[ps->i + 1].col;
 		if (cvt_param_parse(c->param, arg(ps, 0), &c->value, ps->err))
 			return fail_col(ps, ps->i + 1);
@@ -422,14 +331,15 @@ static int parse_layout(struct parse *ps)
 		return -1;
 	const char *text = arg(ps, 0);
 	double v;
-	if (!strcmp(text, "next")) {
+	if (!strcmp(text, ps->info->words[0])) {
 		ps->c->sw = CVT_SWITCH_TOGGLE;
 		ps->c->value = 0;
 		return 0;
 	}
 	/* which numbers exist is the front end's to say (one message for all) */
 	if (cvt_parse_number(text, &v) || fabs(v) > 1e6 || v != floor(v))
-		return fail_at(ps, ps->i + 1, "invalid layout '%s' (expected next or a layout number)", text);
+		return fail_at(ps, ps->i + 1, "invalid layout '%s' (expected %s or a layout number)", text,
+			       ps->info->words[0]);
 	ps->c->sw = CVT_SWITCH_ON;
 	ps->c->value = v;
 	return 0;
@@ -578,7 +488,7 @@ static int parse_bind(struct parse *ps)
 	if (ps->lx->n > MAX_TOKENS) {
 		/* more words than stored: take the rest of the line */
 		raw_end = raw;
-		while (!is_end(*raw_end))
+		while (!cvt_cmd_is_end(*raw_end))
 			raw_end++;
 	}
 	size_t len = (size_t)(raw_end - raw);
@@ -620,7 +530,7 @@ int cvt_command_parse(const char *line, enum cvt_origin origin, struct cvt_comma
 	if (!col)
 		col = &dummy_col;
 	*col = 1;
-	if (lex(line, &lx, col, err)) {
+	if (cvt_cmd_lex(line, &lx, col, err)) {
 		free(lx.buf);
 		return -1;
 	}
