@@ -12,6 +12,7 @@
  * `cvtbench run` plays the same way.
  */
 #include "tui_impl.h"
+#include "cvtbench/core/grow.h"
 #include "cvtbench/cli/cli.h" /* exit statuses */
 #include "cvtbench/process/case.h"
 #include "cvtbench/process/diagnostics.h"
@@ -73,16 +74,73 @@ static const struct {
 	{ "q", "quit" },
 };
 
-int set_binding(struct cvt_tui *t, int key, const char *command)
+int tui_set_binding(struct cvt_tui *t, int key, const char *command)
 {
 	if (key < 0 || key >= CVT_KEY_LIMIT)
 		return -1;
 	char *copy = strdup(command);
 	if (!copy)
 		return -1;
+	/* what it runs, for the hint line (bound commands are valid) */
+	struct cvt_command c;
+	struct cvt_error err;
+	int kind = -1;
+	if (cvt_command_parse(command, CVT_ORIGIN_PROMPT, &c, NULL, &err) == 0) {
+		kind = (int)c.kind;
+		cvt_command_clear(&c);
+	}
 	free(t->bind[key]);
 	t->bind[key] = copy;
+	t->bind_kind[key] = kind;
 	return 0;
+}
+
+void tui_keys_text(const struct cvt_tui *t, enum cvt_command_kind kind, char *buf, size_t size)
+{
+	int keys[CVT_KEY_LIMIT];
+	int n = tui_keys_of(t, kind, keys, CVT_KEY_LIMIT), single = 1;
+	char names[CVT_KEY_LIMIT][16];
+	for (int k = 0; k < n; k++) {
+		if (keys[k] == ' ')
+			snprintf(names[k], sizeof names[k], "space");
+		else
+			cvt_key_name(keys[k], names[k], sizeof names[k]);
+		single &= strlen(names[k]) == 1;
+	}
+	size_t used = 0;
+	buf[0] = '\0';
+	for (int k = 0; k < n && used < size; k++)
+		used += (size_t)snprintf(buf + used, size - used, "%s%s", k && !single ? "/" : "", names[k]);
+}
+
+const char *tui_key_or_command(const struct cvt_tui *t, enum cvt_command_kind kind, const char *prefix,
+			       char *buf, size_t size)
+{
+	tui_keys_text(t, kind, buf, size);
+	if (!buf[0])
+		snprintf(buf, size, "%s%s", prefix, cvt_command_info_of(kind)->name);
+	return buf;
+}
+
+const char *tui_restart_hint(const struct cvt_tui *t, char *buf, size_t size)
+{
+	char keys[100];
+	tui_keys_text(t, CVT_CMD_RESTART, keys, sizeof keys);
+	if (keys[0])
+		snprintf(buf, size, "press %s", keys);
+	else
+		snprintf(buf, size, "type :restart");
+	return buf;
+}
+
+int tui_keys_of(const struct cvt_tui *t, enum cvt_command_kind kind, int *keys, int max)
+{
+	int all[CVT_KEY_LIMIT];
+	int n = tui_help_keys(t, all, CVT_KEY_LIMIT), found = 0;
+	for (int k = 0; k < n; k++)
+		if (t->bind_kind[all[k]] == (int)kind && found < max)
+			keys[found++] = all[k];
+	return found;
 }
 
 int tui_help_keys(const struct cvt_tui *t, int *keys, int max)
@@ -145,8 +203,9 @@ void tui_run_line(struct cvt_tui *t, const char *line)
 		if (cvt_command_exec(&t->ex, &c, &err))
 			tui_message(t, 1, "%s", err.msg);
 		else if (info && !(info->scope & CVT_SCOPE_VIEW) && t->message[0] &&
-			 c.kind != CVT_CMD_RESTART && c.kind != CVT_CMD_REPLAY && !t->confirm_quit)
-			event_add(t, cvt_sim_time(t->sim), src, 0, t->message);
+			 c.kind != CVT_CMD_RESTART && c.kind != CVT_CMD_REPLAY &&
+			 !tui_mode_open(t, TUI_MODE_CONFIRM_QUIT))
+			tui_event_add(t, cvt_sim_time(t->sim), src, 0, t->message);
 		t->applying = NULL;
 		cvt_command_clear(&c);
 		t->dirty = 1;
@@ -154,32 +213,26 @@ void tui_run_line(struct cvt_tui *t, const char *line)
 	}
 	/* model commands act at the next frame's time; one that changes nothing
 	 * is answered now, without stopping the run at a frame for it */
-	if (!t->nqueue && said_at_limit(t, &c, cvt_sim_params(t->sim))) {
+	if (!t->nqueue && tui_said_at_limit(t, &c, cvt_sim_params(t->sim))) {
 		cvt_command_clear(&c);
 		return;
 	}
-	if (t->nqueue == t->capqueue) {
-		size_t cap = t->capqueue ? 2 * t->capqueue : 16;
-		struct cvt_command *v = realloc(t->queue, cap * sizeof *v);
-		int *src = v ? realloc(t->queue_src, cap * sizeof *src) : NULL;
-		if (!v || !src) {
-			if (v)
-				t->queue = v;
-			cvt_command_clear(&c);
-			tui_message(t, 1, "out of memory");
-			return;
-		}
-		t->queue = v;
-		t->queue_src = src;
-		t->capqueue = cap;
+	/* two arrays, one capacity: it grows once both have */
+	size_t cap = t->capqueue, cap_src = t->capqueue;
+	if (CVT_GROW(&t->queue, &cap, t->nqueue + 1) ||
+	    CVT_GROW_EXACT(&t->queue_src, &cap_src, cap)) {
+		cvt_command_clear(&c);
+		tui_message(t, 1, "out of memory");
+		return;
 	}
+	t->capqueue = cap;
 	t->queue_src[t->nqueue] = t->source_key;
 	t->queue[t->nqueue++] = c;
 	if (t->paused || t->failed)
 		tui_apply_queue(t);
 }
 
-void run_queue(struct cvt_tui *t)
+void tui_run_queue(struct cvt_tui *t)
 {
 	struct cvt_error err;
 	for (size_t k = 0; k < t->nqueue; k++) {
@@ -204,7 +257,7 @@ void run_queue(struct cvt_tui *t)
 }
 
 /* Advances the sim to `target` through the player; a solver failure stops time. */
-void advance(struct cvt_tui *t, double target, int exact)
+void tui_advance(struct cvt_tui *t, double target, int exact)
 {
 	struct cvt_error err;
 	if (!cvt_player_advance(&t->player, target, exact, &err))
@@ -213,7 +266,9 @@ void advance(struct cvt_tui *t, double target, int exact)
 	if (now < target) {
 		t->failed = 1;
 		t->paused = 1;
-		tui_message(t, 1, "%s (change a parameter and press r to restart)", err.msg);
+		char how[128];
+		tui_message(t, 1, "%s (change a parameter and %s to restart)", err.msg,
+			    tui_restart_hint(t, how, sizeof how));
 	} else {
 		tui_message(t, 1, "%s", err.msg);
 	}
@@ -224,8 +279,8 @@ void tui_apply_queue(struct cvt_tui *t)
 	if (!t->nqueue)
 		return;
 	if (!t->failed)
-		advance(t, cvt_sim_time(t->sim), 1);
-	run_queue(t);
+		tui_advance(t, cvt_sim_time(t->sim), 1);
+	tui_run_queue(t);
 }
 
 void tui_frame(struct cvt_tui *t, double wall_dt)
@@ -237,8 +292,8 @@ void tui_frame(struct cvt_tui *t, double wall_dt)
 	double before = cvt_sim_time(t->sim);
 	if (dt > 0 || t->nqueue) {
 		if (!t->failed)
-			advance(t, before + dt, t->nqueue > 0);
-		run_queue(t);
+			tui_advance(t, before + dt, t->nqueue > 0);
+		tui_run_queue(t);
 		t->dirty = 1;
 	}
 	if (t->cursor) {
@@ -273,46 +328,74 @@ void tui_frame(struct cvt_tui *t, double wall_dt)
 	}
 }
 
-/* ---- keys ---- */
+/* ---- modes and keys ---- */
+
+enum tui_mode tui_mode(const struct cvt_tui *t)
+{
+	enum tui_mode top = TUI_MODE_CHARTS;
+	for (int m = TUI_MODE_CHARTS; m <= TUI_MODE_CONFIRM_QUIT; m++)
+		if (t->modes & (1u << m))
+			top = (enum tui_mode)m;
+	return top;
+}
+
+int tui_mode_open(const struct cvt_tui *t, enum tui_mode m)
+{
+	return m == TUI_MODE_CHARTS || (t->modes & (1u << m)) != 0;
+}
+
+void tui_mode_set(struct cvt_tui *t, enum tui_mode m, int open)
+{
+	if (open)
+		t->modes |= 1u << m;
+	else
+		t->modes &= ~(1u << m);
+}
+
+/* A key in the event log: scrolls it, or closes it. */
+static void log_key(struct cvt_tui *t, int key)
+{
+	int page = t->grid.h - 6 > 1 ? t->grid.h - 6 : 1;
+	int most = (int)t->nevents - 1 > 0 ? (int)t->nevents - 1 : 0;
+	switch (key) {
+	case CVT_KEY_UP: t->log_scroll++; break;
+	case CVT_KEY_DOWN: t->log_scroll--; break;
+	case CVT_KEY_PAGEUP: t->log_scroll += page; break;
+	case CVT_KEY_PAGEDOWN: t->log_scroll -= page; break;
+	case CVT_KEY_HOME: t->log_scroll = most; break;
+	case CVT_KEY_END: t->log_scroll = 0; break;
+	default: tui_mode_set(t, TUI_MODE_LOG, 0); return;
+	}
+	if (t->log_scroll > most)
+		t->log_scroll = most;
+	if (t->log_scroll < 0)
+		t->log_scroll = 0;
+}
 
 void tui_key(struct cvt_tui *t, int key)
 {
 	t->dirty = 1;
-	if (t->confirm_quit) {
-		t->confirm_quit = 0;
+	switch (tui_mode(t)) {
+	case TUI_MODE_CONFIRM_QUIT:
+		tui_mode_set(t, TUI_MODE_CONFIRM_QUIT, 0);
 		if (key == 'y' || key == 'Y') {
 			t->quit = 1;
 		} else {
 			tui_message(t, 0, "still recording to %s", t->rec_path);
 		}
 		return;
-	}
-	if (t->prompt) {
+	case TUI_MODE_PROMPT:
 		tui_prompt_key(t, key);
 		return;
-	}
-	if (t->help) {
-		t->help = 0;
+	case TUI_MODE_HELP:
+		tui_mode_set(t, TUI_MODE_HELP, 0);
 		t->show_text[0] = '\0';
 		return;
-	}
-	if (t->log_open) {
-		int page = t->grid.h - 6 > 1 ? t->grid.h - 6 : 1;
-		int most = (int)t->nevents - 1 > 0 ? (int)t->nevents - 1 : 0;
-		switch (key) {
-		case CVT_KEY_UP: t->log_scroll++; break;
-		case CVT_KEY_DOWN: t->log_scroll--; break;
-		case CVT_KEY_PAGEUP: t->log_scroll += page; break;
-		case CVT_KEY_PAGEDOWN: t->log_scroll -= page; break;
-		case CVT_KEY_HOME: t->log_scroll = most; break;
-		case CVT_KEY_END: t->log_scroll = 0; break;
-		default: t->log_open = 0; return;
-		}
-		if (t->log_scroll > most)
-			t->log_scroll = most;
-		if (t->log_scroll < 0)
-			t->log_scroll = 0;
+	case TUI_MODE_LOG:
+		log_key(t, key);
 		return;
+	case TUI_MODE_CHARTS:
+		break;
 	}
 	const char *cmd = tui_binding(t, key);
 	if (cmd) {
@@ -326,7 +409,9 @@ void tui_key(struct cvt_tui *t, int key)
 		snprintf(name, sizeof name, "U+%04X", (unsigned)(key & 0xffffff));
 	else
 		cvt_key_name(key, name, sizeof name);
-	tui_message(t, 1, "key %s is not bound (? lists the keys)", name);
+	char keys[100];
+	tui_message(t, 1, "key %s is not bound (%s lists the keys)", name,
+		    tui_key_or_command(t, CVT_CMD_HELP, ":", keys, sizeof keys));
 }
 
 int tui_resize(struct cvt_tui *t, int w, int h)
@@ -377,8 +462,7 @@ static int init_ignores(const struct cvt_command *c)
 {
 	if (c->timed && c->at > 0)
 		return 1;
-	return c->kind == CVT_CMD_ACCELERATE || c->kind == CVT_CMD_DECELERATE ||
-	       c->kind == CVT_CMD_HOLD || c->kind == CVT_CMD_RATIO;
+	return cvt_command_ratio_kind(c) >= 0;
 }
 
 /*
@@ -465,13 +549,13 @@ int tui_init(struct cvt_tui *t, const struct cvt_tui_options *o, int width, int 
 	const char *cs = nl_langinfo(CODESET);
 	t->utf8 = cs && (!strcmp(cs, "UTF-8") || !strcmp(cs, "utf8"));
 	t->braille = t->utf8 && !o->ascii;
-	setup_ops(t);
-	default_layouts(t);
-	reset_fixed(t);
+	tui_setup_ops(t);
+	tui_default_layouts(t);
+	tui_reset_fixed(t);
 	for (size_t k = 0; k < sizeof default_bindings / sizeof default_bindings[0]; k++) {
 		int key;
 		if (cvt_key_parse(default_bindings[k].key, &key, NULL) == 0)
-			set_binding(t, key, default_bindings[k].command);
+			tui_set_binding(t, key, default_bindings[k].command);
 	}
 	if (cvt_grid_init(&t->grid, width, height, err))
 		return CVT_EXIT_RUNTIME;
@@ -509,7 +593,7 @@ int tui_init(struct cvt_tui *t, const struct cvt_tui_options *o, int width, int 
 	}
 	t->sc = start.sc; /* the workbench owns the scenario from here */
 	struct cvt_params p = start.start;
-	if (make_sim(t, &p, &t->sim, err))
+	if (tui_make_sim(t, &p, &t->sim, err))
 		return CVT_EXIT_USAGE;
 	t->start = p;
 	t->initial = p;
@@ -518,14 +602,14 @@ int tui_init(struct cvt_tui *t, const struct cvt_tui_options *o, int width, int 
 	/* t->orig keeps the scenario as loaded (it owns the file names), for
 	 * replay; the player consumes a copy */
 	t->orig = t->sc;
-	if (copy_scenario(&t->sc, &t->orig)) {
+	if (tui_copy_scenario(&t->sc, &t->orig)) {
 		fprintf(stderr, "cvtbench: out of memory\n");
 		return 1;
 	}
 	t->ex = (struct cvt_exec){ .sim = t->sim, .ops = &t->ops, .ctx = t };
 	if (cvt_player_start(&t->player, &t->sc, t->sim, &t->ops, t, err))
 		tui_message(t, 1, "%s", err->msg);
-	throttle_keys(t);
+	tui_throttle_keys(t);
 	t->dirty = 1;
 	return 0;
 }
@@ -533,12 +617,12 @@ int tui_init(struct cvt_tui *t, const struct cvt_tui_options *o, int width, int 
 void tui_free(struct cvt_tui *t)
 {
 	tui_finish_recording(t);
-	clear_queue(t);
+	tui_clear_queue(t);
 	free(t->queue);
 	free(t->queue_src);
-	log_clear(t);
+	tui_log_clear(t);
 	free(t->log);
-	events_clear(t);
+	tui_events_clear(t);
 	free(t->events);
 	cvt_scenario_free(&t->orig);
 	for (int k = 0; k < CVT_KEY_LIMIT; k++)
