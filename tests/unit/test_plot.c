@@ -58,8 +58,8 @@ static void test_script(void **state)
 	double y2[] = { 3, NAN, 1e300 };
 	double x2[] = { 0, 1, 2 };
 	struct cvt_plot_curve c[2] = {
-		{ "run 'a'", xy, xy + 1, 3, 2 },
-		{ NULL, x2, y2, 3, 1 },
+		{ "run 'a'", xy, xy + 1, 3, 2, 0 },
+		{ NULL, x2, y2, 3, 1, 0 },
 	};
 	struct cvt_plot pl = { .format = CVT_PLOT_SVG, .width = 640, .height = 480, .title = "T",
 			       .xlabel = "t (s)", .curves = c, .ncurves = 2, .has_yrange = 1,
