@@ -9,6 +9,11 @@
  * the capacity, else the slip reverses), unlock (that torque leaves the
  * capacity). The ledger gains the slip loss T_c (w_2 - wb); the bell's
  * kinetic energy is stored.
+ *
+ * It is the model's coupling (model.h): it owns the final drive's input
+ * (w_out, its acceleration, T_2) and the power's direction through the
+ * CVT. Its modes and its spec are private, its capacity and the locked
+ * power's direction its own quantities; the others read what it publishes.
  */
 #include "cvtbench/core/components.h"
 
@@ -16,7 +21,7 @@
 
 enum { WB, NSTATES };
 static const struct cvt_state_decl states[] = {
-	[WB] = { "wb", "rad/s", 1, CVT_Q(wb) },
+	[WB] = { "wb", "rad/s", 1, 0 },
 };
 _Static_assert(CVT_COUNT(states) == NSTATES, "one declaration per state");
 
@@ -26,9 +31,43 @@ static const struct cvt_ledger_decl ledger[] = {
 };
 _Static_assert(CVT_COUNT(ledger) == NLEDGER, "one declaration per ledger term");
 
+/* its private block */
+struct clutch {
+	struct cvt_clutch_spec spec;
+	int mode;   /* enum cvt_clutch_mode */
+	int sides;  /* the engagement event's side (restart only) */
+};
+
+/* its own quantities */
+enum { T_CC, LOCK_DIRECTION, NOWN };
+
+static struct clutch *priv(struct cvt_model *m, const struct cvt_slots *s)
+{
+	return cvt_private(m, s);
+}
+
+static const struct clutch *cpriv(const struct cvt_model *m, const struct cvt_slots *s)
+{
+	return cvt_private_c(m, s);
+}
+
 static int present(const struct cvt_params *p)
 {
 	return p->clutch != 0;
+}
+
+static void setup(struct cvt_model *m, const struct cvt_slots *s)
+{
+	cvt_params_clutch_spec(&m->p, &priv(m, s)->spec);
+}
+
+static void params_changed(struct cvt_model *m, const struct cvt_slots *s, const struct cvt_params *prev,
+			   double t, int at_start)
+{
+	(void)prev;
+	(void)t;
+	(void)at_start;
+	setup(m, s);
 }
 
 /* ---- T_2 (called by the CVT's dynamics) ---- */
@@ -48,23 +87,20 @@ static double shift_at(double T_2, void *ctx)
 
 #define LOCK_TOL 1e-10 /* N*m, relative to 1 + |T_s / N|: the fixed point's tolerance */
 
-void cvt_model_secondary_torque(const struct cvt_model *m, struct cvt_quantities *q)
+/* T_2, the torque the secondary delivers: the slipping clutch's torque, or
+ * the locked clutch's T_req, which in the forces law solves the loop with
+ * the shift rate (q->di); the capacity in its own quantities */
+static void torque(const struct cvt_model *m, const struct cvt_slots *s, struct cvt_quantities *q)
 {
 	const struct cvt_params *p = &m->p;
-	q->T_cc = 0;
-	q->lock_direction = NAN;
-	if (!p->clutch) {
-		q->T_2 = q->T_s * m->inv_final_drive;
-		if (m->law->shift)
-			m->law->shift(m, q);
-		return;
-	}
-	double w_2 = q->i * q->wf;
-	enum cvt_clutch_mode mode = (enum cvt_clutch_mode)m->modes.clutch_mode;
+	const struct clutch *c = cpriv(m, s);
+	double *own = q->own + s->own;
+	own[LOCK_DIRECTION] = NAN;
+	enum cvt_clutch_mode mode = (enum cvt_clutch_mode)c->mode;
 	if (mode != CVT_CLUTCH_LOCKED) {
 		int dir = cvt_clutch_mode_dir(mode);
-		q->T_cc = cvt_clutch_capacity(&m->clutch, w_2, dir);
-		q->T_2 = dir * q->T_cc;
+		own[T_CC] = cvt_clutch_capacity(&c->spec, q->w_2, dir);
+		q->T_2 = dir * own[T_CC];
 		if (m->law->shift)
 			m->law->shift(m, q);
 		return;
@@ -79,52 +115,51 @@ void cvt_model_secondary_torque(const struct cvt_model *m, struct cvt_quantities
 		struct shift_ctx ctx = { m, q };
 		/* converges in ~4 evaluations (doc/VARIATOR-calibration.md); a
 		 * failure leaves the last iterate, whose error the ledger shows */
-		(void)cvt_clutch_locked_solve(&m->clutch, &l, shift_at, &ctx,
+		(void)cvt_clutch_locked_solve(&c->spec, &l, shift_at, &ctx,
 					      LOCK_TOL * (1 + fabs(l.T_load)), &r);
 	} else {
-		cvt_clutch_locked_eval(&m->clutch, &l, q->di, &r);
+		cvt_clutch_locked_eval(&c->spec, &l, q->di, &r);
 	}
 	q->T_2 = r.T_req;
-	q->lock_direction = r.direction;
-	q->T_cc = cvt_clutch_capacity(&m->clutch, w_2, r.T_req >= 0 ? 1 : -1);
+	own[LOCK_DIRECTION] = r.direction;
+	own[T_CC] = cvt_clutch_capacity(&c->spec, q->w_2, r.T_req >= 0 ? 1 : -1);
 }
 
 /* ---- modes and events ---- */
 
-static enum cvt_clutch_mode mode_of(const struct cvt_model *m)
+static enum cvt_clutch_mode mode_of(const struct cvt_model *m, const struct cvt_slots *s)
 {
-	return (enum cvt_clutch_mode)m->modes.clutch_mode;
+	return (enum cvt_clutch_mode)cpriv(m, s)->mode;
+}
+
+/* w_2 from a state alone (the events that need no quantities) */
+static double secondary_speed(const struct cvt_model *m, double t, const double *y)
+{
+	return cvt_secondary_speed(cvt_model_ratio(m, t, y), y[CVT_Z_WF]);
 }
 
 static double engage(const struct cvt_model *m, const struct cvt_slots *s, struct cvt_event_at *at)
 {
-	double t = at->t;
-	const double *y = at->y;
-	(void)s;
-	return cvt_model_ratio(m, t, y) * y[CVT_Z_WF] - cvt_clutch_engage_speed(&m->clutch);
+	return secondary_speed(m, at->t, at->y) - cvt_clutch_engage_speed(&cpriv(m, s)->spec);
 }
 
 static double lock_value(const struct cvt_model *m, const struct cvt_slots *s, struct cvt_event_at *at)
 {
-	double t = at->t;
-	const double *y = at->y;
-	double w_2 = cvt_model_ratio(m, t, y) * y[CVT_Z_WF];
-	return cvt_clutch_mode_dir(mode_of(m)) * (w_2 - y[s->y + WB]);
+	double w_2 = secondary_speed(m, at->t, at->y);
+	return cvt_clutch_mode_dir(mode_of(m, s)) * (w_2 - at->y[s->y + WB]);
 }
 
 static double unlock_value(const struct cvt_model *m, const struct cvt_slots *s, struct cvt_event_at *at)
 {
-	(void)s;
 	const struct cvt_quantities *q = cvt_event_quantities(m, at);
 	double g[CVT_CLUTCH_EV_N];
-	cvt_clutch_events(&m->clutch, mode_of(m), q->i * q->wf, q->i * q->wf, q->T_2, g);
+	cvt_clutch_events(&cpriv(m, s)->spec, mode_of(m, s), q->w_2, q->w_2, q->T_2, g);
 	return g[CVT_CLUTCH_EV_UNLOCK];
 }
 
 static double direction_value(const struct cvt_model *m, const struct cvt_slots *s, struct cvt_event_at *at)
 {
-	(void)s;
-	return cvt_event_quantities(m, at)->lock_direction;
+	return cvt_event_quantities(m, at)->own[s->own + LOCK_DIRECTION];
 }
 
 enum { ENGAGE, LOCK, UNLOCK, DIRECTION, NEVENTS };
@@ -136,62 +171,51 @@ static const struct cvt_event_decl events[] = {
 };
 _Static_assert(CVT_COUNT(events) == NEVENTS, "one declaration per event");
 
-int cvt_event_sides(const struct cvt_model *m, const struct cvt_slots *s,
-		    const struct cvt_event_decl *ev, int nevents, double t, const double *y)
-{
-	int sides = 0;
-	struct cvt_event_at at;
-	cvt_event_at_init(&at, t, y);
-	for (int k = 0; k < nevents; k++)
-		if (ev[k].value(m, s, &at) > 0)
-			sides |= 1 << k;
-	return sides;
-}
-
 /* The power's direction through the CVT in the clutch's mode at (t, y). */
-static void lock_power_direction(struct cvt_model *m, double t, const double *y)
+static void lock_power_direction(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y)
 {
-	int dir = cvt_clutch_mode_dir(mode_of(m));
+	int dir = cvt_clutch_mode_dir(mode_of(m, s));
 	if (dir) {
 		m->modes.power_back = dir < 0;
 		return;
 	}
 	struct cvt_quantities q;
 	cvt_model_quantities(m, t, y, &q);
-	if (q.lock_direction != 0)
-		m->modes.power_back = q.lock_direction < 0;
+	double direction = q.own[s->own + LOCK_DIRECTION];
+	if (direction != 0)
+		m->modes.power_back = direction < 0;
 }
 
 static void init(struct cvt_model *m, const struct cvt_slots *s, double *y)
 {
+	struct clutch *c = priv(m, s);
 	if (m->p.start == CVT_START_STANDSTILL) {
 		/* at rest, the engine at idle: the open clutch slips forward
 		 * with no capacity */
 		y[s->y + WB] = 0;
-		m->modes.clutch_mode = CVT_CLUTCH_SLIP_FWD;
+		c->mode = CVT_CLUTCH_SLIP_FWD;
 	} else {
-		y[s->y + WB] = cvt_model_ratio(m, 0, y) * y[CVT_Z_WF];
-		m->modes.clutch_mode = CVT_CLUTCH_LOCKED;
+		y[s->y + WB] = secondary_speed(m, 0, y);
+		c->mode = CVT_CLUTCH_LOCKED;
 	}
 }
 
 static void lock(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y)
 {
-	m->modes.clutch_sides = cvt_event_sides(m, s, events, 1, t, y);
-	lock_power_direction(m, t, y);
+	priv(m, s)->sides = cvt_event_sides(m, s, events, 1, t, y);
+	lock_power_direction(m, s, t, y);
 }
 
 static void begin_segment(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y,
 			  int *dir)
 {
-	(void)s;
 	(void)t;
 	(void)y;
-	if (mode_of(m) == CVT_CLUTCH_LOCKED) {
+	if (mode_of(m, s) == CVT_CLUTCH_LOCKED) {
 		dir[UNLOCK] = -1;
 		dir[DIRECTION] = m->modes.power_back ? 1 : -1;
 	} else {
-		dir[ENGAGE] = m->modes.clutch_sides ? -1 : 1;
+		dir[ENGAGE] = priv(m, s)->sides ? -1 : 1;
 		dir[LOCK] = -1;
 	}
 }
@@ -204,10 +228,11 @@ static double slip_tol(double w_2)
 
 static void act(struct cvt_model *m, const struct cvt_slots *s, int k, int found, double t, double *y)
 {
-	double w_2 = cvt_model_ratio(m, t, y) * y[CVT_Z_WF];
+	struct clutch *c = priv(m, s);
+	double w_2 = secondary_speed(m, t, y);
 	switch (k) {
 	case ENGAGE:
-		m->modes.clutch_sides = found > 0;
+		c->sides = found > 0;
 		return;
 	case DIRECTION:
 		m->modes.power_back = found < 0;
@@ -215,43 +240,77 @@ static void act(struct cvt_model *m, const struct cvt_slots *s, int k, int found
 	case LOCK:
 	case UNLOCK: {
 		/* the torque that would keep it locked here decides */
-		m->modes.clutch_mode = CVT_CLUTCH_LOCKED;
+		c->mode = CVT_CLUTCH_LOCKED;
 		struct cvt_quantities q;
 		cvt_model_quantities(m, t, y, &q);
 		double w_b = k == LOCK ? y[s->y + WB] : w_2;
-		enum cvt_clutch_mode next = cvt_clutch_mode_after(&m->clutch, w_2, w_b, q.T_2, slip_tol(w_2));
-		m->modes.clutch_mode = next;
+		c->mode = cvt_clutch_mode_after(&c->spec, w_2, w_b, q.T_2, slip_tol(w_2));
 		y[s->y + WB] = w_2; /* the speeds meet exactly */
 		struct cvt_event_at here;
 		cvt_event_at_init(&here, t, y);
-		m->modes.clutch_sides = engage(m, s, &here) > 0;
-		lock_power_direction(m, t, y);
+		c->sides = engage(m, s, &here) > 0;
+		lock_power_direction(m, s, t, y);
 		return;
 	}
 	}
 }
 
+/* the final drive's input: the bell while it slips, else the secondary */
+static void kinematics(const struct cvt_model *m, const struct cvt_slots *s, double t,
+		       const double *y, struct cvt_quantities *q)
+{
+	(void)t;
+	if (mode_of(m, s) != CVT_CLUTCH_LOCKED)
+		q->w_out = y[s->y + WB];
+}
+
 static void dynamics(const struct cvt_model *m, const struct cvt_slots *s, struct cvt_quantities *q)
 {
-	(void)s;
-	if (mode_of(m) == CVT_CLUTCH_LOCKED)
-		q->dwb = q->di * q->wf + q->i * q->dwf;
+	if (mode_of(m, s) == CVT_CLUTCH_LOCKED)
+		q->dw_out = q->di * q->wf + q->i * q->dwf;
 	else
-		q->dwb = (q->T_2 - q->T_s / m->p.final_drive) / m->p.J_bell;
+		q->dw_out = (q->T_2 - q->T_s / m->p.final_drive) / m->p.J_bell;
 }
 
 static void derivs(const struct cvt_model *m, const struct cvt_slots *s,
 		   const struct cvt_quantities *q, double *dy, double *dl)
 {
-	dy[s->y + WB] = q->dwb;
-	dl[s->ledger + SLIP] = mode_of(m) == CVT_CLUTCH_LOCKED ? 0 : q->T_2 * (q->i * q->wf - q->wb);
+	dy[s->y + WB] = q->dw_out;
+	/* slipping, w_out is the bell's speed */
+	dl[s->ledger + SLIP] = mode_of(m, s) == CVT_CLUTCH_LOCKED ? 0 : q->T_2 * (q->w_2 - q->w_out);
 }
 
-static double stored(const struct cvt_model *m, const struct cvt_quantities *q)
+static double stored(const struct cvt_model *m, const struct cvt_slots *s, const struct cvt_quantities *q)
 {
-	double w = cvt_output_speed(&m->p, &m->modes, q);
-	return 0.5 * m->p.J_bell * w * w;
+	(void)s;
+	return 0.5 * m->p.J_bell * q->w_out * q->w_out;
 }
+
+static void point(const struct cvt_model *m, const struct cvt_slots *s, const struct cvt_quantities *q,
+		  int with_dynamics, struct cvt_point *pt)
+{
+	const struct clutch *c = cpriv(m, s);
+	pt->wb = q->w_out;
+	pt->clutch_state = cvt_clutch_state(&c->spec, (enum cvt_clutch_mode)c->mode, q->w_2);
+	if (with_dynamics)
+		pt->T_cc = q->own[s->own + T_CC];
+}
+
+static int rigid(const struct cvt_model *m, const struct cvt_slots *s)
+{
+	return mode_of(m, s) == CVT_CLUTCH_LOCKED;
+}
+
+static double input_inertia(const struct cvt_model *m)
+{
+	return m->p.J_bell;
+}
+
+static const struct cvt_coupling coupling = {
+	.torque = torque,
+	.rigid = rigid,
+	.input_inertia = input_inertia,
+};
 
 const struct cvt_component cvt_comp_clutch = {
 	.name = "clutch",
@@ -261,12 +320,19 @@ const struct cvt_component cvt_comp_clutch = {
 	.nledger = NLEDGER,
 	.events = events,
 	.nevents = NEVENTS,
+	.private_size = sizeof(struct clutch),
+	.setup = setup,
+	.nown = NOWN,
+	.coupling = &coupling,
 	.present = present,
 	.init = init,
 	.lock = lock,
 	.begin_segment = begin_segment,
 	.act = act,
+	.kinematics = kinematics,
 	.dynamics = dynamics,
 	.derivs = derivs,
 	.stored = stored,
+	.params_changed = params_changed,
+	.point = point,
 };

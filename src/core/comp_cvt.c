@@ -2,7 +2,10 @@
  * The CVT's torque and loss (doc/MODEL.md section 1, [8], note A): T_p from
  * T_s through the efficiency in the direction the power flows. In
  * dissipative mode the direction is a mode; its switch, where T_s wf
- * crosses zero, is two events (T_s = 0, wf = 0).
+ * crosses zero, is two events (T_s = 0, wf = 0). It publishes the
+ * secondary's speed w_2 (once, in the kinematics) and the torque it
+ * delivers T_2; the final drive takes them unless a coupling (the clutch,
+ * model.h) sits between, which then also owns the power's direction.
  */
 #include "cvtbench/core/components.h"
 
@@ -67,7 +70,7 @@ static int sign(double v)
 static void lock(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y)
 {
 	(void)s;
-	if (m->p.clutch) /* the clutch owns the power's direction */
+	if (m->coupling) /* the coupling owns the power's direction */
 		return;
 	/* the power's direction, not T_s's sign: with the flywheel turning
 	 * backwards (a roll-back) positive T_s carries power to the flywheel */
@@ -78,7 +81,7 @@ static void lock(struct cvt_model *m, const struct cvt_slots *s, double t, const
 		/* at rest (n0 = 0) the power's sign is the one wf is about to
 		 * give it: a root at the start cannot fire to correct it */
 		double above, below;
-		cvt_model_stall_balance(m, t, y, &above, &below);
+		cvt_flywheel_stall_balance(m, t, y, &above, &below);
 		if (above > 0)
 			m->modes.power_back = T_s < 0;
 		else if (below < 0)
@@ -91,9 +94,9 @@ static void begin_segment(struct cvt_model *m, const struct cvt_slots *s, double
 {
 	(void)s;
 	(void)t;
-	/* a stalled flywheel watches its own balance instead; the clutch owns
+	/* a stalled flywheel watches its own balance instead; a coupling owns
 	 * the power's direction when there is one */
-	if (m->p.clutch || m->modes.stalled || m->p.eta_mode != CVT_ETA_DISSIPATIVE || !(m->p.eta < 1))
+	if (m->coupling || m->modes.stalled || m->p.eta_mode != CVT_ETA_DISSIPATIVE || !(m->p.eta < 1))
 		return;
 	/* a restart at one factor's crossing finds it within rounding of zero,
 	 * on either side: the factor farther from zero (each against its
@@ -128,10 +131,28 @@ static void act(struct cvt_model *m, const struct cvt_slots *s, int k, int found
 	cvt_flywheel_stall_if_held(m, t, y);
 }
 
+/* after the ratio law's (i) and the flywheel's state (wf); a coupling's
+ * kinematics, later in model order, may set w_out again */
+static void kinematics(const struct cvt_model *m, const struct cvt_slots *s, double t,
+		       const double *y, struct cvt_quantities *q)
+{
+	(void)m;
+	(void)s;
+	(void)t;
+	(void)y;
+	q->w_out = q->w_2 = cvt_secondary_speed(q->i, q->wf);
+}
+
 static void dynamics(const struct cvt_model *m, const struct cvt_slots *s, struct cvt_quantities *q)
 {
 	(void)s;
-	cvt_model_secondary_torque(m, q);
+	if (m->coupling) {
+		m->coupling->torque(m, cvt_coupling_slots(m), q);
+	} else {
+		q->T_2 = q->T_s * m->inv_final_drive;
+		if (m->law->shift)
+			m->law->shift(m, q);
+	}
 	q->T_p = cvt_primary_torque(m, q->i, q->T_2, m->modes.power_back);
 }
 
@@ -152,6 +173,7 @@ const struct cvt_component cvt_comp_cvt = {
 	.lock = lock,
 	.begin_segment = begin_segment,
 	.act = act,
+	.kinematics = kinematics,
 	.dynamics = dynamics,
 	.derivs = derivs,
 };

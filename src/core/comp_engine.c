@@ -11,6 +11,22 @@ static const struct cvt_ledger_decl ledger[] = {
 };
 _Static_assert(CVT_COUNT(ledger) == NLEDGER, "one declaration per ledger term");
 
+/* its private block: its mode, engine = power and wf < w_idle (the idle
+ * governor) */
+struct engine {
+	int below_idle;
+};
+
+static struct engine *priv(struct cvt_model *m, const struct cvt_slots *s)
+{
+	return cvt_private(m, s);
+}
+
+static int below_idle(const struct cvt_model *m, const struct cvt_slots *s)
+{
+	return ((const struct engine *)cvt_private_c(m, s))->below_idle;
+}
+
 static double idle(const struct cvt_model *m, const struct cvt_slots *s, struct cvt_event_at *at)
 {
 	double t = at->t;
@@ -28,29 +44,26 @@ _Static_assert(CVT_COUNT(events) == NEVENTS, "one declaration per event");
 
 static void lock(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y)
 {
-	(void)s;
 	(void)t;
 	if (m->p.engine == CVT_ENGINE_POWER && y[CVT_Z_WF] != m->p.w_idle)
-		m->modes.below_idle = y[CVT_Z_WF] < m->p.w_idle;
+		priv(m, s)->below_idle = y[CVT_Z_WF] < m->p.w_idle;
 }
 
 static void begin_segment(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y,
 			  int *dir)
 {
-	(void)s;
 	(void)t;
 	(void)y;
 	if (m->p.engine == CVT_ENGINE_POWER)
-		dir[IDLE] = m->modes.below_idle ? 1 : -1;
+		dir[IDLE] = below_idle(m, s) ? 1 : -1;
 }
 
 static void act(struct cvt_model *m, const struct cvt_slots *s, int k, int found, double t, double *y)
 {
-	(void)s;
 	(void)k;
 	(void)t;
 	(void)y;
-	m->modes.below_idle = found < 0;
+	priv(m, s)->below_idle = found < 0;
 }
 
 /* T_e is a function of wf alone: known before the dynamics (the locked
@@ -58,10 +71,9 @@ static void act(struct cvt_model *m, const struct cvt_slots *s, int k, int found
 static void kinematics(const struct cvt_model *m, const struct cvt_slots *s, double t,
 		       const double *y, struct cvt_quantities *q)
 {
-	(void)s;
 	(void)t;
 	(void)y;
-	q->T_e = cvt_engine_torque(&m->p, q->wf, m->modes.below_idle);
+	q->T_e = cvt_engine_torque(&m->p, q->wf, below_idle(m, s));
 }
 
 static void derivs(const struct cvt_model *m, const struct cvt_slots *s,
@@ -74,6 +86,7 @@ static void derivs(const struct cvt_model *m, const struct cvt_slots *s,
 
 const struct cvt_component cvt_comp_engine = {
 	.name = "engine",
+	.private_size = sizeof(struct engine),
 	.ledger = ledger,
 	.nledger = NLEDGER,
 	.events = events,
@@ -126,35 +139,46 @@ static const struct cvt_event_decl corners[] = {
 };
 _Static_assert(CVT_COUNT(corners) == CVT_ENGINE_EV_N, "one declaration per corner");
 
+/* its private block: the corners' sides (bit k: corner k's value > 0) */
+struct corners {
+	int sides;
+};
+
+static struct corners *corners_priv(struct cvt_model *m, const struct cvt_slots *s)
+{
+	return cvt_private(m, s);
+}
+
 static void curve_lock(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y)
 {
-	m->modes.engine_sides = cvt_event_sides(m, s, corners, CVT_ENGINE_EV_N, t, y);
+	corners_priv(m, s)->sides = cvt_event_sides(m, s, corners, CVT_ENGINE_EV_N, t, y);
 }
 
 static void curve_begin(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y,
 			int *dir)
 {
-	(void)s;
 	(void)t;
 	(void)y;
+	int sides = corners_priv(m, s)->sides;
 	for (int k = 0; k < CVT_ENGINE_EV_N; k++)
-		dir[k] = (m->modes.engine_sides >> k) & 1 ? -1 : 1;
+		dir[k] = (sides >> k) & 1 ? -1 : 1;
 }
 
 static void curve_act(struct cvt_model *m, const struct cvt_slots *s, int k, int found, double t,
 		      double *y)
 {
-	(void)s;
 	(void)t;
 	(void)y;
+	struct corners *c = corners_priv(m, s);
 	if (found > 0)
-		m->modes.engine_sides |= 1 << k;
+		c->sides |= 1 << k;
 	else
-		m->modes.engine_sides &= ~(1 << k);
+		c->sides &= ~(1 << k);
 }
 
 const struct cvt_component cvt_comp_engine_corners = {
 	.name = "engine corners",
+	.private_size = sizeof(struct corners),
 	.events = corners,
 	.nevents = CVT_ENGINE_EV_N,
 	.present = curve_present,

@@ -26,13 +26,13 @@ static const struct cvt_ledger_decl ledger[] = {
 };
 _Static_assert(CVT_COUNT(ledger) == NLEDGER, "one declaration per ledger term");
 
-void cvt_model_stall_balance(const struct cvt_model *m, double t, const double *y, double *above,
-			     double *below)
+void cvt_flywheel_stall_balance(const struct cvt_model *m, double t, const double *y, double *above,
+				double *below)
 {
 	const struct cvt_params *p = &m->p;
 	double i = cvt_model_ratio(m, t, y);
 	/* wf taken as 0 with the wheel speed kept: eps' = 0 - wv */
-	double wv = i * y[CVT_Z_WF] / p->final_drive - y[CVT_Z_TWIST_RATE];
+	double wv = cvt_secondary_speed(i, y[CVT_Z_WF]) / p->final_drive - y[CVT_Z_TWIST_RATE];
 	double T_s = cvt_shaft_torque(p, y[CVT_Z_TWIST], i * 0 - wv) / p->final_drive;
 	/* at rest the power engine is below its idle speed; T_bf(0) = 0 */
 	double T_e = cvt_engine_torque(p, 0, 1);
@@ -48,7 +48,7 @@ static double stall_above(const struct cvt_model *m, const struct cvt_slots *s, 
 	const double *y = at->y;
 	(void)s;
 	double above, below;
-	cvt_model_stall_balance(m, t, y, &above, &below);
+	cvt_flywheel_stall_balance(m, t, y, &above, &below);
 	return above;
 }
 
@@ -58,7 +58,7 @@ static double stall_below(const struct cvt_model *m, const struct cvt_slots *s, 
 	const double *y = at->y;
 	(void)s;
 	double above, below;
-	cvt_model_stall_balance(m, t, y, &above, &below);
+	cvt_flywheel_stall_balance(m, t, y, &above, &below);
 	return below;
 }
 
@@ -75,11 +75,11 @@ void cvt_flywheel_stall_if_held(struct cvt_model *m, double t, double *y)
 	if (!(fabs(y[CVT_Z_WF]) < STALL_SPEED) || T_s == 0)
 		return;
 	double above, below;
-	cvt_model_stall_balance(m, t, y, &above, &below);
+	cvt_flywheel_stall_balance(m, t, y, &above, &below);
 	if (above < 0 && below > 0) {
 		m->modes.stalled = 1;
 		/* wf becomes exactly 0, the wheel speed i wf - u stays */
-		y[CVT_Z_TWIST_RATE] -= cvt_model_ratio(m, t, y) * y[CVT_Z_WF] / m->p.final_drive;
+		y[CVT_Z_TWIST_RATE] -= cvt_secondary_speed(cvt_model_ratio(m, t, y), y[CVT_Z_WF]) / m->p.final_drive;
 		y[CVT_Z_WF] = 0;
 	}
 }
@@ -95,7 +95,7 @@ static void lock(struct cvt_model *m, const struct cvt_slots *s, double t, const
 	(void)s;
 	if (y[CVT_Z_WF] == 0) {
 		double above, below;
-		cvt_model_stall_balance(m, t, y, &above, &below);
+		cvt_flywheel_stall_balance(m, t, y, &above, &below);
 		m->modes.stalled = above < 0 && below > 0;
 	} else {
 		m->modes.stalled = 0;
@@ -124,7 +124,7 @@ static void act(struct cvt_model *m, const struct cvt_slots *s, int k, int found
 	 * be one of the balance (eta = 1e-6 scales it by 1e6): where the
 	 * balance still holds the flywheel, it stays held. */
 	double above, below;
-	cvt_model_stall_balance(m, t, y, &above, &below);
+	cvt_flywheel_stall_balance(m, t, y, &above, &below);
 	double slack = 1e-6 * (fabs(cvt_engine_torque(&m->p, 0, 1)) +
 			       fabs(cvt_model_ratio(m, t, y) * T_s / m->p.eta));
 	if (k == STALL_ABOVE ? above < -slack : below > slack)
@@ -165,8 +165,9 @@ static void derivs(const struct cvt_model *m, const struct cvt_slots *s,
 	dl[s->ledger + LOSS] = q->T_bf * q->wf;
 }
 
-static double stored(const struct cvt_model *m, const struct cvt_quantities *q)
+static double stored(const struct cvt_model *m, const struct cvt_slots *s, const struct cvt_quantities *q)
 {
+	(void)s;
 	return 0.5 * m->p.Jf * q->wf * q->wf;
 }
 

@@ -23,6 +23,24 @@ static const struct cvt_state_decl states[] = {
 };
 _Static_assert(CVT_COUNT(states) == NSTATES, "one declaration per state");
 
+/* its private block: its modes */
+struct forces {
+	int stop;     /* enum cvt_ratio_stop */
+	int cam_side; /* the torque cam's corner: T_2 > 0 (restart only) */
+};
+
+/* The law is the model's first component (model.c): the law's functions,
+ * which get no slots, find the block there. */
+static struct forces *priv(struct cvt_model *m)
+{
+	return cvt_private(m, &m->slots[0]);
+}
+
+static enum cvt_ratio_stop stop_of(const struct cvt_model *m)
+{
+	return (enum cvt_ratio_stop)((const struct forces *)cvt_private_c(m, &m->slots[0]))->stop;
+}
+
 static int present(const struct cvt_params *p)
 {
 	return p->ratio_law == CVT_LAW_FORCES;
@@ -48,7 +66,7 @@ static void shift(const struct cvt_model *m, struct cvt_quantities *q)
 		return;
 	}
 	cvt_variator_target(&m->var, &q->var, q->T_2);
-	q->di = cvt_shift_rate(&m->var, (enum cvt_ratio_stop)m->modes.ratio_stop, q->wf, q->var.F_p,
+	q->di = cvt_shift_rate(&m->var, stop_of(m), q->wf, q->var.F_p,
 			       q->var.F_p_target);
 }
 
@@ -68,7 +86,7 @@ static void derivs(const struct cvt_model *m, const struct cvt_slots *s,
 {
 	(void)dl;
 	dy[s->y + RATIO] = q->di;
-	int shifting = m->modes.ratio_stop == CVT_STOP_NONE;
+	int shifting = stop_of(m) == CVT_STOP_NONE;
 	dy[s->y + SHIFT_TIME] = shifting;
 	dy[s->y + SHIFT_ANGLE] = shifting ? q->wf : 0;
 }
@@ -77,13 +95,13 @@ static void derivs(const struct cvt_model *m, const struct cvt_slots *s,
 static void values(const struct cvt_model *m, struct cvt_event_at *at, double g[CVT_VARIATOR_EV_N])
 {
 	const struct cvt_quantities *q = cvt_event_quantities(m, at);
-	cvt_variator_events(&m->var, (enum cvt_ratio_stop)m->modes.ratio_stop, q->i, q->var.F_p,
+	cvt_variator_events(&m->var, stop_of(m), q->i, q->var.F_p,
 			    q->var.F_p_target, q->T_2, g);
 }
 
 static double stop_min(const struct cvt_model *m, const struct cvt_slots *s, struct cvt_event_at *at)
 {
-	if (m->modes.ratio_stop == CVT_STOP_NONE) /* cheap: the distance to the stop */
+	if (stop_of(m) == CVT_STOP_NONE) /* cheap: the distance to the stop */
 		return at->y[s->y + RATIO] - m->p.ratio_min;
 	double g[CVT_VARIATOR_EV_N];
 	values(m, at, g);
@@ -92,7 +110,7 @@ static double stop_min(const struct cvt_model *m, const struct cvt_slots *s, str
 
 static double stop_max(const struct cvt_model *m, const struct cvt_slots *s, struct cvt_event_at *at)
 {
-	if (m->modes.ratio_stop == CVT_STOP_NONE)
+	if (stop_of(m) == CVT_STOP_NONE)
 		return m->p.ratio_max - at->y[s->y + RATIO];
 	double g[CVT_VARIATOR_EV_N];
 	values(m, at, g);
@@ -124,11 +142,12 @@ static void init(struct cvt_model *m, const struct cvt_slots *s, double *y)
 /* Free imbalance (F_p - F_p*)/F_p* at (t, y), and T_2. */
 static double imbalance(struct cvt_model *m, double t, const double *y, double *T_2)
 {
-	int stop = m->modes.ratio_stop;
-	m->modes.ratio_stop = CVT_STOP_NONE;
+	struct forces *f = priv(m);
+	int stop = f->stop;
+	f->stop = CVT_STOP_NONE;
 	struct cvt_quantities q;
 	cvt_model_quantities(m, t, y, &q);
-	m->modes.ratio_stop = stop;
+	f->stop = stop;
 	*T_2 = q.T_2;
 	return q.has_var ? (q.var.F_p - q.var.F_p_target) / fmax(q.var.F_p_target, 1) : 0;
 }
@@ -137,9 +156,10 @@ static double imbalance(struct cvt_model *m, double t, const double *y, double *
 static void lock(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y)
 {
 	double T_2, d = imbalance(m, t, y, &T_2), i = y[s->y + RATIO];
-	m->modes.ratio_stop = i <= m->p.ratio_min && d <= 0 ? CVT_STOP_MIN :
-			      i >= m->p.ratio_max && d >= 0 ? CVT_STOP_MAX : CVT_STOP_NONE;
-	m->modes.cam_side = T_2 > 0;
+	struct forces *f = priv(m);
+	f->stop = i <= m->p.ratio_min && d <= 0 ? CVT_STOP_MIN :
+		  i >= m->p.ratio_max && d >= 0 ? CVT_STOP_MAX : CVT_STOP_NONE;
+	f->cam_side = T_2 > 0;
 }
 
 /* Within this of zero the imbalance at a restart counts as the event's own
@@ -147,22 +167,22 @@ static void lock(struct cvt_model *m, const struct cvt_slots *s, double t, const
  * locking moves F_p*) lets the ratio off its stop. */
 #define STOP_MARGIN 1e-9
 
-/* The cam's corner matters only where T_2 can change sign: without a clutch
- * or with it locked (slipping, T_2 has the slip's sign). */
+/* The cam's corner matters only where T_2 can change sign: without a
+ * coupling or with it rigid (a slipping clutch's T_2 has the slip's sign). */
 static int cam_watched(const struct cvt_model *m)
 {
-	return m->p.kappa > 0 && (!m->p.clutch || m->modes.clutch_mode == CVT_CLUTCH_LOCKED);
+	return m->p.kappa > 0 && (!m->coupling || m->coupling->rigid(m, cvt_coupling_slots(m)));
 }
 
 static void begin_segment(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y,
 			  int *dir)
 {
 	double T_2, d = imbalance(m, t, y, &T_2);
-	if ((m->modes.ratio_stop == CVT_STOP_MIN && d > STOP_MARGIN) ||
-	    (m->modes.ratio_stop == CVT_STOP_MAX && d < -STOP_MARGIN))
-		m->modes.ratio_stop = CVT_STOP_NONE;
+	struct forces *f = priv(m);
+	if ((f->stop == CVT_STOP_MIN && d > STOP_MARGIN) || (f->stop == CVT_STOP_MAX && d < -STOP_MARGIN))
+		f->stop = CVT_STOP_NONE;
 	(void)s;
-	switch (m->modes.ratio_stop) {
+	switch (f->stop) {
 	case CVT_STOP_MIN:
 		dir[STOP_MIN] = 1;
 		break;
@@ -175,30 +195,32 @@ static void begin_segment(struct cvt_model *m, const struct cvt_slots *s, double
 		break;
 	}
 	if (cam_watched(m))
-		dir[CAM] = m->modes.cam_side ? -1 : 1;
+		dir[CAM] = f->cam_side ? -1 : 1;
 }
 
 static void act(struct cvt_model *m, const struct cvt_slots *s, int k, int found, double t, double *y)
 {
 	(void)t;
 	(void)found;
+	struct forces *f = priv(m);
 	if (k == CAM) {
-		m->modes.cam_side = found > 0;
+		f->cam_side = found > 0;
 		return;
 	}
-	if (m->modes.ratio_stop != CVT_STOP_NONE) { /* the imbalance lets it go */
-		m->modes.ratio_stop = CVT_STOP_NONE;
+	if (f->stop != CVT_STOP_NONE) { /* the imbalance lets it go */
+		f->stop = CVT_STOP_NONE;
 		return;
 	}
 	/* a stop reached: the ratio sits exactly on it */
-	m->modes.ratio_stop = k == STOP_MIN ? CVT_STOP_MIN : CVT_STOP_MAX;
+	f->stop = k == STOP_MIN ? CVT_STOP_MIN : CVT_STOP_MAX;
 	y[s->y + RATIO] = k == STOP_MIN ? m->p.ratio_min : m->p.ratio_max;
 }
 
 /* Ide's law relaxes with the rate k_shift |wf| S, S = -d[(F_p - F_p*)/F_p*]/di
  * about 1 (doc/VARIATOR-calibration.md): twice that is a safe bound. */
-static double stiffness(const struct cvt_model *m, double t, const double *y)
+static double stiffness(const struct cvt_model *m, const struct cvt_slots *s, double t, const double *y)
 {
+	(void)s;
 	(void)t;
 	return 2 * m->p.k_shift * fabs(y[CVT_Z_WF]);
 }
@@ -232,6 +254,7 @@ static int check(const struct cvt_model *m, const struct cvt_params *next, doubl
 
 const struct cvt_component cvt_comp_forces = {
 	.name = "forces",
+	.private_size = sizeof(struct forces),
 	.states = states,
 	.nstates = NSTATES,
 	.events = events,

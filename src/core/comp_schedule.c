@@ -8,14 +8,39 @@
 
 #include <math.h>
 
+/* its private block: the line, and the slope locked for the segment */
+struct schedule {
+	struct cvt_schedule sched;
+	double slope; /* di/dt of the segment's line */
+};
+
+/* The law is the model's first component (model.c): the law's functions,
+ * which get no slots, find the block there. */
+static struct schedule *priv(struct cvt_model *m)
+{
+	return cvt_private(m, &m->slots[0]);
+}
+
+static const struct schedule *cpriv(const struct cvt_model *m)
+{
+	return cvt_private_c(m, &m->slots[0]);
+}
+
+static void setup(struct cvt_model *m, const struct cvt_slots *s)
+{
+	(void)s;
+	const struct cvt_params *p = &m->p;
+	cvt_schedule_init(&priv(m)->sched, 0, p->ratio0, p->rate, CVT_TARGET_MAX, p->ratio_max);
+}
+
 /* The segment's line: past the kink too, so that a step that runs past it
  * (stops never shorten steps, sim.c) sees an analytic right-hand side; the
  * kink's stop re-anchors the schedule at the target. */
 static double ratio(const struct cvt_model *m, double t, const double *y)
 {
 	(void)y;
-	const struct cvt_schedule *sc = &m->sched;
-	double slope = m->modes.ratio_slope;
+	const struct cvt_schedule *sc = &cpriv(m)->sched;
+	double slope = cpriv(m)->slope;
 	return slope == 0 ? cvt_schedule_ratio(sc, t) : sc->i0 + slope * (t - sc->t0);
 }
 
@@ -23,24 +48,31 @@ static double rate(const struct cvt_model *m, double t, const double *y)
 {
 	(void)t;
 	(void)y;
-	return m->modes.ratio_slope;
+	return cpriv(m)->slope;
 }
 
 static double next_kink(const struct cvt_model *m, double t)
 {
 	(void)t;
-	return cvt_schedule_kink(&m->sched);
+	return cvt_schedule_kink(&cpriv(m)->sched);
+}
+
+static double next_stop(const struct cvt_model *m, const struct cvt_slots *s, double t)
+{
+	(void)s;
+	return next_kink(m, t);
 }
 
 static double target(const struct cvt_model *m, double t)
 {
 	(void)t;
-	return m->sched.target;
+	return cpriv(m)->sched.target;
 }
 
 static void lock_slope(struct cvt_model *m, double t)
 {
-	m->modes.ratio_slope = cvt_schedule_ratio_rate(&m->sched, t);
+	struct schedule *sp = priv(m);
+	sp->slope = cvt_schedule_ratio_rate(&sp->sched, t);
 }
 
 static void lock(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y)
@@ -59,10 +91,11 @@ static void begin_segment(struct cvt_model *m, const struct cvt_slots *s, double
 	lock_slope(m, t);
 }
 
-static void at_stop(struct cvt_model *m, double t, double *y)
+static void at_stop(struct cvt_model *m, const struct cvt_slots *s, double t, double *y)
 {
+	(void)s;
 	(void)y;
-	struct cvt_schedule *sc = &m->sched;
+	struct cvt_schedule *sc = &priv(m)->sched;
 	/* the ratio has arrived: hold it exactly */
 	cvt_schedule_init(sc, t, sc->target, sc->rate, sc->kind, sc->target);
 	lock_slope(m, t);
@@ -73,14 +106,16 @@ static void kinematics(const struct cvt_model *m, const struct cvt_slots *s, dou
 {
 	(void)s;
 	q->i = ratio(m, t, y);
-	q->di = m->modes.ratio_slope;
+	q->di = cpriv(m)->slope;
 	q->has_var = 0;
 }
 
-static void params_changed(struct cvt_model *m, const struct cvt_params *prev, double t, int at_start)
+static void params_changed(struct cvt_model *m, const struct cvt_slots *s, const struct cvt_params *prev,
+			   double t, int at_start)
 {
+	(void)s;
 	const struct cvt_params *next = &m->p;
-	struct cvt_schedule *sc = &m->sched;
+	struct cvt_schedule *sc = &priv(m)->sched;
 	if (next->rate != prev->rate)
 		cvt_schedule_set_rate(sc, t, next->rate);
 	if ((sc->kind == CVT_TARGET_MAX && next->ratio_max != prev->ratio_max) ||
@@ -114,14 +149,14 @@ static int command(struct cvt_model *m, double t, const double *y, enum cvt_rati
 		tg = m->p.ratio_min;
 		break;
 	case CVT_HOLD:
-		tg = cvt_schedule_ratio(&m->sched, t);
+		tg = cvt_schedule_ratio(&priv(m)->sched, t);
 		break;
 	case CVT_RATIO:
 		if (cvt_params_check_ratio(&m->p, value, err))
 			return -1;
 		break;
 	}
-	cvt_schedule_retarget(&m->sched, t, kind, tg);
+	cvt_schedule_retarget(&priv(m)->sched, t, kind, tg);
 	lock_slope(m, t);
 	return 0;
 }
@@ -135,16 +170,19 @@ static int check(const struct cvt_model *m, const struct cvt_params *next, doubl
 		if (cvt_geometry_solve(next->a, next->L, ratio(m, t, y), &g, err))
 			return cvt_error_prefix(err, "%s", what);
 	}
-	if (m->sched.kind == CVT_TARGET_VALUE && cvt_params_check_ratio(next, m->sched.target, err))
+	const struct cvt_schedule *sc = &cpriv(m)->sched;
+	if (sc->kind == CVT_TARGET_VALUE && cvt_params_check_ratio(next, sc->target, err))
 		return cvt_error_prefix(err, "%s leaves the ratio target outside the range", what);
 	return 0;
 }
 
 const struct cvt_component cvt_comp_schedule = {
 	.name = "schedule",
+	.private_size = sizeof(struct schedule),
+	.setup = setup,
 	.lock = lock,
 	.begin_segment = begin_segment,
-	.next_stop = next_kink,
+	.next_stop = next_stop,
 	.at_stop = at_stop,
 	.kinematics = kinematics,
 	.params_changed = params_changed,

@@ -45,34 +45,43 @@ static void derivs(const struct cvt_model *m, const struct cvt_slots *s,
 {
 	(void)s;
 	dy[CVT_Z_TWIST] = q->eps_dot;
-	/* u' = (i' wf + i wf')/N - wv', with the segment's own slope i' (the
-	 * bell's acceleration while a clutch slips) */
-	double dw_out = m->p.clutch ? q->dwb : q->di * q->wf + q->i * q->dwf;
+	/* u' = (i' wf + i wf')/N - wv', with the segment's own slope i' (a
+	 * coupling's input: the bell's acceleration while a clutch slips) */
+	double dw_out = m->coupling ? q->dw_out : q->di * q->wf + q->i * q->dwf;
 	dy[CVT_Z_TWIST_RATE] = dw_out * m->inv_final_drive - q->dwv;
 	dl[CVT_L_DAMPER] = m->p.ct * q->eps_dot * q->eps_dot;
 }
 
-static double stored(const struct cvt_model *m, const struct cvt_quantities *q)
+static double stored(const struct cvt_model *m, const struct cvt_slots *s, const struct cvt_quantities *q)
 {
+	(void)s;
 	return 0.5 * m->p.kt * q->eps * q->eps;
 }
 
-static double stiffness(const struct cvt_model *m, double t, const double *y)
-{
-	return cvt_model_damping_rate(m, cvt_model_ratio(m, t, y));
-}
-
-double cvt_model_damping_rate(const struct cvt_model *m, double ratio_now)
+/*
+ * The damping rate ct / J_eff (1/s) of the shaft mode, J_eff the inertia
+ * the spring sees between the wheel and the flywheel reflected through the
+ * CVT (1/J_eff = 1/Jv + i^2 / (eta Jf)) at the largest ratio the run can
+ * reach: a large value means a stiff system.
+ */
+static double damping_rate(const struct cvt_model *m, double ratio_now)
 {
 	const struct cvt_params *p = &m->p;
 	double i = p->ratio_max > ratio_now ? p->ratio_max : ratio_now;
 	/* the spring's input side: the flywheel through the CVT and the final
-	 * drive, or the bell alone while a clutch slips (the lighter one) */
+	 * drive, or a coupling's input alone while it runs free (the bell of
+	 * a slipping clutch; the lighter one) */
 	double input = i * i / (p->eta * p->Jf);
-	if (p->clutch && 1 / p->J_bell > input)
-		input = 1 / p->J_bell;
+	if (m->coupling && 1 / m->coupling->input_inertia(m) > input)
+		input = 1 / m->coupling->input_inertia(m);
 	double inv_J = 1 / p->Jv + input / (p->final_drive * p->final_drive);
 	return p->ct * inv_J;
+}
+
+static double stiffness(const struct cvt_model *m, const struct cvt_slots *s, double t, const double *y)
+{
+	(void)s;
+	return damping_rate(m, cvt_model_ratio(m, t, y));
 }
 
 const struct cvt_component cvt_comp_spring = {

@@ -23,23 +23,48 @@ static const struct cvt_ledger_decl ledger[] = {
 };
 _Static_assert(CVT_COUNT(ledger) == NLEDGER, "one declaration per ledger term");
 
-double cvt_model_rough_multiplier(const struct cvt_model *m, double x)
+/* its private block: the road's modes */
+struct road {
+	int in_bump;      /* irregular road: x inside bump `bump.j` */
+	int road_floor;   /* rough road, rough_clip on: 1 + A n(x) < 0, m_road = 0 */
+	struct cvt_bump_cursor bump; /* the last bump starting at or before x */
+	double edge_below, edge_above; /* bump edges around x this segment */
+};
+
+static struct road *priv(struct cvt_model *m, const struct cvt_slots *s)
+{
+	return cvt_private(m, s);
+}
+
+static const struct road *cpriv(const struct cvt_model *m, const struct cvt_slots *s)
+{
+	return cvt_private_c(m, s);
+}
+
+static void setup(struct cvt_model *m, const struct cvt_slots *s)
+{
+	cvt_bump_cursor_init(&priv(m, s)->bump, m->p.seed);
+}
+
+/* 1 + rough_amp n(x): the rough road's multiplier before its floor (a root). */
+static double rough_multiplier(const struct cvt_model *m, double x)
 {
 	return 1 + m->p.rough_amp * cvt_road_rough_noise(x, m->p.seed);
 }
 
-static double road_multiplier(const struct cvt_model *m, double x)
+static double road_multiplier(const struct cvt_model *m, const struct cvt_slots *s, double x)
 {
+	const struct road *r = cpriv(m, s);
 	switch (m->p.load) {
 	case CVT_LOAD_ROUGH:
-		return m->modes.road_floor ? 0 : cvt_model_rough_multiplier(m, x);
+		return r->road_floor ? 0 : rough_multiplier(m, x);
 	case CVT_LOAD_IRREGULAR:
-		if (!m->modes.in_bump)
+		if (!r->in_bump)
 			return 1;
 		/* the raised cosine continued past the bump's edges: smooth within
 		 * the segment, the edge itself is an event the simulator stops at */
 		return 1 + m->p.bump_height * 0.5 *
-			(1 - cos(2 * PI * (x - m->modes.bump.xj) / CVT_BUMP_LENGTH));
+			(1 - cos(2 * PI * (x - r->bump.xj) / CVT_BUMP_LENGTH));
 	default:
 		return 1;
 	}
@@ -51,25 +76,23 @@ static double road_floor(const struct cvt_model *m, const struct cvt_slots *s, s
 	const double *y = at->y;
 	(void)s;
 	(void)t;
-	return cvt_model_rough_multiplier(m, y[CVT_Z_X]);
+	return rough_multiplier(m, y[CVT_Z_X]);
 }
 
 static double bump_below(const struct cvt_model *m, const struct cvt_slots *s, struct cvt_event_at *at)
 {
 	double t = at->t;
 	const double *y = at->y;
-	(void)s;
 	(void)t;
-	return y[CVT_Z_X] - m->modes.edge_below;
+	return y[CVT_Z_X] - cpriv(m, s)->edge_below;
 }
 
 static double bump_above(const struct cvt_model *m, const struct cvt_slots *s, struct cvt_event_at *at)
 {
 	double t = at->t;
 	const double *y = at->y;
-	(void)s;
 	(void)t;
-	return y[CVT_Z_X] - m->modes.edge_above;
+	return y[CVT_Z_X] - cpriv(m, s)->edge_above;
 }
 
 enum { ROAD_FLOOR, BUMP_BELOW, BUMP_ABOVE, NEVENTS };
@@ -82,11 +105,10 @@ _Static_assert(CVT_COUNT(events) == NEVENTS, "one declaration per event");
 
 static void lock(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y)
 {
-	(void)s;
 	(void)t;
-	struct cvt_modes *md = &m->modes;
+	struct road *md = priv(m, s);
 	if (m->p.load == CVT_LOAD_ROUGH && m->p.rough_clip) {
-		double mr = cvt_model_rough_multiplier(m, y[CVT_Z_X]);
+		double mr = rough_multiplier(m, y[CVT_Z_X]);
 		if (mr != 0)
 			md->road_floor = mr < 0;
 	} else {
@@ -106,10 +128,9 @@ static void lock(struct cvt_model *m, const struct cvt_slots *s, double t, const
 static void begin_segment(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y,
 			  int *dir)
 {
-	(void)s;
 	(void)t;
 	(void)y;
-	struct cvt_modes *md = &m->modes;
+	struct road *md = priv(m, s);
 	if (m->p.load == CVT_LOAD_ROUGH && m->p.rough_clip)
 		dir[ROAD_FLOOR] = md->road_floor ? 1 : -1;
 	if (m->p.load == CVT_LOAD_IRREGULAR) {
@@ -129,10 +150,9 @@ static void begin_segment(struct cvt_model *m, const struct cvt_slots *s, double
 
 static void act(struct cvt_model *m, const struct cvt_slots *s, int k, int found, double t, double *y)
 {
-	(void)s;
 	(void)t;
 	(void)y;
-	struct cvt_modes *md = &m->modes;
+	struct road *md = priv(m, s);
 	switch (k) {
 	case ROAD_FLOOR:
 		md->road_floor = found < 0;
@@ -171,8 +191,9 @@ static void act(struct cvt_model *m, const struct cvt_slots *s, int k, int found
 #define FLOOR_MISS 1e-8
 #define FLOOR_SAFETY 0.9 /* the speed changes a little within a step */
 
-static double max_step(const struct cvt_model *m, double t, const double *y)
+static double max_step(const struct cvt_model *m, const struct cvt_slots *s, double t, const double *y)
 {
+	(void)s;
 	if (m->p.load != CVT_LOAD_ROUGH || !m->p.rough_clip || m->p.rough_amp == 0)
 		return INFINITY;
 	struct cvt_quantities q;
@@ -182,7 +203,7 @@ static double max_step(const struct cvt_model *m, double t, const double *y)
 	if (!(v > 0))
 		return INFINITY;
 	double x = y[CVT_Z_X], A = m->p.rough_amp;
-	double g = cvt_model_rough_multiplier(m, x);
+	double g = rough_multiplier(m, x);
 	double slope = (wv >= 0 ? 1 : -1) * A * cvt_road_rough_noise_slope(x, m->p.seed);
 	double c = A * cvt_road_rough_curvature_bound();
 	double mag = fmax(fabs(g), FLOOR_MISS);
@@ -192,10 +213,9 @@ static double max_step(const struct cvt_model *m, double t, const double *y)
 
 static void dynamics(const struct cvt_model *m, const struct cvt_slots *s, struct cvt_quantities *q)
 {
-	(void)s;
 	q->v = cvt_vehicle_speed(&m->p, q->wv);
 	q->T_drag = cvt_drag_torque(m, q->wv);
-	q->m_road = road_multiplier(m, q->x);
+	q->m_road = road_multiplier(m, s, q->x);
 	q->T_ex = cvt_road_load(m, q->m_road, q->wv);
 	q->dwv = (q->T_s - q->T_drag - q->T_ex) * m->inv_Jv;
 }
@@ -209,13 +229,16 @@ static void derivs(const struct cvt_model *m, const struct cvt_slots *s,
 	dl[s->ledger + ROAD] = q->T_ex * q->wv;
 }
 
-static double stored(const struct cvt_model *m, const struct cvt_quantities *q)
+static double stored(const struct cvt_model *m, const struct cvt_slots *s, const struct cvt_quantities *q)
 {
+	(void)s;
 	return 0.5 * m->p.Jv * q->wv * q->wv;
 }
 
 const struct cvt_component cvt_comp_vehicle = {
 	.name = "vehicle",
+	.private_size = sizeof(struct road),
+	.setup = setup,
 	.states = states,
 	.nstates = NSTATES,
 	.ledger = ledger,

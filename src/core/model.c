@@ -41,7 +41,6 @@ void cvt_model_refresh(struct cvt_model *m)
 		/* validated parameters always give a variator */
 		(void)cvt_variator_init(&m->var, &vs, NULL);
 	}
-	cvt_params_clutch_spec(p, &m->clutch);
 }
 
 /* The study's components in model order after the ratio law (which comes
@@ -73,6 +72,27 @@ static int add_component(struct cvt_model *m, const struct cvt_component *c, str
 	if (m->nevents_declared + c->nevents > CVT_MAX_EVENTS)
 		return cvt_error_set(err, "model: component %s needs more than %d events in all", c->name,
 				     CVT_MAX_EVENTS);
+	/* blocks start on 16 bytes, as the model's storage does */
+	size_t priv = ((size_t)m->npriv + 15) & ~(size_t)15;
+	if (c->private_size > CVT_MAX_PRIVATE || priv + c->private_size > CVT_MAX_PRIVATE)
+		return cvt_error_set(err, "model: component %s needs more than %d bytes of private "
+				     "blocks in all", c->name, CVT_MAX_PRIVATE);
+	int own = 0;
+	for (int k = 0; k < m->ncomp; k++)
+		own += m->comp[k]->nown;
+	if (own + c->nown > CVT_MAX_OWN)
+		return cvt_error_set(err, "model: component %s needs more than %d own quantities in all",
+				     c->name, CVT_MAX_OWN);
+	if (c->coupling && m->coupling)
+		return cvt_error_set(err, "model: component %s is a second coupling before the final drive",
+				     c->name);
+	if (c->coupling) {
+		m->coupling = c->coupling;
+		m->coupling_comp = m->ncomp;
+	}
+	m->slots[m->ncomp].priv = (int)priv;
+	m->slots[m->ncomp].own = own;
+	m->npriv = (int)(priv + c->private_size);
 	m->comp[m->ncomp++] = c;
 	m->nmotion += c->nstates;
 	m->nledger += c->nledger;
@@ -87,8 +107,6 @@ int cvt_model_init_with(struct cvt_model *m, const struct cvt_params *p,
 	m->p = *p;
 	cvt_model_refresh(m);
 	m->law = p->ratio_law == CVT_LAW_FORCES ? &cvt_ratio_forces : &cvt_ratio_schedule;
-	cvt_schedule_init(&m->sched, 0, p->ratio0, p->rate, CVT_TARGET_MAX, p->ratio_max);
-	cvt_bump_cursor_init(&m->modes.bump, p->seed);
 	if (add_component(m, m->law->component, err))
 		return -1;
 	for (int k = 0; k < CVT_COUNT(study); k++)
@@ -128,6 +146,8 @@ int cvt_model_init_with(struct cvt_model *m, const struct cvt_params *p,
 			m->der_fn[m->nder] = c->derivs;
 			m->der[m->nder++] = (unsigned char)k;
 		}
+		if (c->point)
+			m->point[m->npoint++] = (unsigned char)k;
 		for (int j = 0; j < c->nstates; j++) {
 			m->abs_floor[m->slots[k].y + j] = c->states[j].abs_floor;
 			if (c->states[j].quantity) {
@@ -140,6 +160,9 @@ int cvt_model_init_with(struct cvt_model *m, const struct cvt_params *p,
 			m->ledger_term[m->slots[k].ledger + j] = &c->ledger[j];
 		}
 	}
+	for (int k = 0; k < m->ncomp; k++)
+		if (m->comp[k]->setup)
+			m->comp[k]->setup(m, &m->slots[k]);
 	return 0;
 }
 
@@ -233,6 +256,18 @@ int cvt_model_begin_segment(struct cvt_model *m, double t, const double *y)
 	return n;
 }
 
+int cvt_event_sides(const struct cvt_model *m, const struct cvt_slots *s,
+		    const struct cvt_event_decl *ev, int nevents, double t, const double *y)
+{
+	int sides = 0;
+	struct cvt_event_at at;
+	cvt_event_at_init(&at, t, y);
+	for (int k = 0; k < nevents; k++)
+		if (ev[k].value(m, s, &at) > 0)
+			sides |= 1 << k;
+	return sides;
+}
+
 const struct cvt_quantities *cvt_event_quantities(const struct cvt_model *m, struct cvt_event_at *at)
 {
 	if (!at->have_q) {
@@ -267,7 +302,7 @@ double cvt_model_next_stop(const struct cvt_model *m, double t)
 	for (int k = 0; k < m->ncomp; k++) {
 		if (!m->comp[k]->next_stop)
 			continue;
-		double s = m->comp[k]->next_stop(m, t);
+		double s = m->comp[k]->next_stop(m, &m->slots[k], t);
 		if (s > t && s < next)
 			next = s;
 	}
@@ -279,8 +314,8 @@ int cvt_model_take_stops(struct cvt_model *m, double t, double tol, double *y)
 	int taken = 0;
 	for (int k = 0; k < m->ncomp; k++) {
 		const struct cvt_component *c = m->comp[k];
-		if (c->next_stop && c->at_stop && c->next_stop(m, t - tol) <= t + tol) {
-			c->at_stop(m, t, y);
+		if (c->next_stop && c->at_stop && c->next_stop(m, &m->slots[k], t - tol) <= t + tol) {
+			c->at_stop(m, &m->slots[k], t, y);
 			taken++;
 		}
 	}
@@ -293,7 +328,7 @@ double cvt_model_max_step(const struct cvt_model *m, double t, const double *y)
 	for (int k = 0; k < m->ncomp; k++) {
 		if (!m->comp[k]->max_step)
 			continue;
-		double hk = m->comp[k]->max_step(m, t, y);
+		double hk = m->comp[k]->max_step(m, &m->slots[k], t, y);
 		if (hk < h)
 			h = hk;
 	}
@@ -306,7 +341,7 @@ double cvt_model_stiffness(const struct cvt_model *m, double t, const double *y)
 	for (int k = 0; k < m->ncomp; k++) {
 		if (!m->comp[k]->stiffness)
 			continue;
-		double r = m->comp[k]->stiffness(m, t, y);
+		double r = m->comp[k]->stiffness(m, &m->slots[k], t, y);
 		if (r > rate)
 			rate = r;
 	}
@@ -315,9 +350,10 @@ double cvt_model_stiffness(const struct cvt_model *m, double t, const double *y)
 
 /* ---- reading ---- */
 
-/* The fields of a point that need only the states and the speeds of q. */
+/* The fields of a point that need only the states and the speeds of q
+ * (with_dynamics: and q's torques, for the components' outputs). */
 static void point_motion(const struct cvt_model *m, double t, const double *y,
-			 const struct cvt_quantities *q, struct cvt_point *pt)
+			 const struct cvt_quantities *q, int with_dynamics, struct cvt_point *pt)
 {
 	memset(pt->y, 0, sizeof pt->y);
 	pt->t = t;
@@ -334,10 +370,12 @@ static void point_motion(const struct cvt_model *m, double t, const double *y,
 	pt->has_geometry = 0;
 	pt->geom.delta = pt->geom.rp = pt->geom.rs = pt->rp_dot = pt->rs_dot = pt->vax_p = pt->vax_s = NAN;
 	pt->throttle = m->p.engine == CVT_ENGINE_CURVE ? m->p.throttle : NAN;
-	pt->wb = m->p.clutch ? cvt_output_speed(&m->p, &m->modes, q) : NAN;
-	pt->clutch_state = m->p.clutch ?
-		cvt_clutch_state(&m->clutch, (enum cvt_clutch_mode)m->modes.clutch_mode, q->i * q->wf) : -1;
+	/* no clutch: none of its outputs */
+	pt->wb = pt->T_cc = NAN;
+	pt->clutch_state = -1;
 	pt->has_var = 0;
+	for (int k = 0; k < m->npoint; k++)
+		m->comp[m->point[k]]->point(m, &m->slots[m->point[k]], q, with_dynamics, pt);
 }
 
 void cvt_model_point(const struct cvt_model *m, double t, const double *y, int with_ledger,
@@ -345,7 +383,7 @@ void cvt_model_point(const struct cvt_model *m, double t, const double *y, int w
 {
 	struct cvt_quantities q;
 	cvt_model_quantities(m, t, y, &q);
-	point_motion(m, t, y, &q, pt);
+	point_motion(m, t, y, &q, 1, pt);
 	for (int k = 0; k < CVT_MAX_LEDGER; k++)
 		pt->ledger[k] = !with_ledger ? NAN : k < m->nledger ? y[m->nmotion + k] : 0;
 	pt->ratio_rate = q.di;
@@ -357,7 +395,6 @@ void cvt_model_point(const struct cvt_model *m, double t, const double *y, int w
 	pt->T_drag = q.T_drag;
 	pt->m_road = q.m_road;
 	pt->T_2 = q.T_2;
-	pt->T_cc = m->p.clutch ? q.T_cc : NAN;
 	if (q.has_var || m->p.belt_check) {
 		pt->var = q.var;
 		if (!q.has_var)
@@ -384,9 +421,12 @@ void cvt_model_motion_point(const struct cvt_model *m, double t, const double *y
 	struct cvt_quantities q;
 	publish(m, t, y, &q);
 	q.i = cvt_model_ratio(m, t, y);
+	q.w_2 = q.w_out = cvt_secondary_speed(q.i, q.wf);
+	if (m->coupling) /* its kinematics: w_out */
+		m->comp[m->coupling_comp]->kinematics(m, cvt_coupling_slots(m), t, y, &q);
 	q.wv = cvt_wheel_speed(m, &q);
 	q.v = cvt_vehicle_speed(&m->p, q.wv);
-	point_motion(m, t, y, &q, pt);
+	point_motion(m, t, y, &q, 0, pt);
 	for (int k = 0; k < CVT_MAX_LEDGER; k++)
 		pt->ledger[k] = NAN;
 	/* the spring's torque is a formula of the state alone */
@@ -426,7 +466,7 @@ double cvt_model_stored_energy(const struct cvt_model *m, double t, const double
 	double e = 0;
 	for (int k = 0; k < m->ncomp; k++)
 		if (m->comp[k]->stored)
-			e += m->comp[k]->stored(m, &q);
+			e += m->comp[k]->stored(m, &m->slots[k], &q);
 	return e;
 }
 
@@ -488,7 +528,7 @@ void cvt_model_set_params(struct cvt_model *m, const struct cvt_params *next, do
 	cvt_model_refresh(m);
 	for (int k = 0; k < m->ncomp; k++)
 		if (m->comp[k]->params_changed)
-			m->comp[k]->params_changed(m, &prev, t, at_start);
+			m->comp[k]->params_changed(m, &m->slots[k], &prev, t, at_start);
 	if (at_start)
 		cvt_model_initial_state(m, y);
 	else

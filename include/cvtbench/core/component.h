@@ -44,9 +44,13 @@
 
 #include "cvtbench/core/error.h"
 
+#include <stddef.h>
+
 struct cvt_model;
 struct cvt_params;
 struct cvt_quantities;
+struct cvt_point;
+struct cvt_coupling;
 
 #define CVT_COUNT(a) ((int)(sizeof(a) / sizeof((a)[0])))
 
@@ -75,6 +79,8 @@ struct cvt_slots {
 	int y;       /* first state in the state vector */
 	int ledger;  /* first ledger term (index into the ledger block) */
 	int event;   /* first event in the model's event list */
+	int priv;    /* its private block: byte offset in the model's (cvt_private) */
+	int own;     /* its own quantities: first in struct cvt_quantities.own */
 };
 
 /* Where an event is evaluated (model.h). */
@@ -105,6 +111,19 @@ struct cvt_component {
 	const struct cvt_event_decl *events;
 	int nevents;
 
+	/* its private block: private_size bytes in the model (its modes and
+	 * whatever it keeps between calls), zeroed when the model is built,
+	 * then setup() fills it from the parameters; only the component reads
+	 * or writes it (cvt_private) */
+	size_t private_size;
+	void (*setup)(struct cvt_model *m, const struct cvt_slots *s);
+	/* its own quantities of an instant: nown doubles of struct
+	 * cvt_quantities.own at s->own, for its passes and events alone */
+	int nown;
+	/* non-NULL: it sits between the secondary and the final drive (model.h;
+	 * at most one per model) */
+	const struct cvt_coupling *coupling;
+
 	int (*present)(const struct cvt_params *p);
 	/* its entries of the initial state (y is zero on entry), then, once the
 	 * modes are locked, a correction from the quantities there (the spring's
@@ -123,8 +142,8 @@ struct cvt_component {
 		    double *y);
 	/* first hard stop later than t (INFINITY: none); at_stop runs when the
 	 * integrator lands on it */
-	double (*next_stop)(const struct cvt_model *m, double t);
-	void (*at_stop)(struct cvt_model *m, double t, double *y);
+	double (*next_stop)(const struct cvt_model *m, const struct cvt_slots *s, double t);
+	void (*at_stop)(struct cvt_model *m, const struct cvt_slots *s, double t, double *y);
 
 	cvt_kinematics_fn kinematics;
 	cvt_dynamics_fn dynamics;
@@ -134,13 +153,20 @@ struct cvt_component {
 	/* the longest step after (t, y) over which the integrator may look at
 	 * its events only at the ends (INFINITY: any): an event function that
 	 * the right-hand side does not see can cross zero twice in one step */
-	double (*max_step)(const struct cvt_model *m, double t, const double *y);
-	double (*stored)(const struct cvt_model *m, const struct cvt_quantities *q);
-	double (*stiffness)(const struct cvt_model *m, double t, const double *y);
+	double (*max_step)(const struct cvt_model *m, const struct cvt_slots *s, double t,
+			   const double *y);
+	double (*stored)(const struct cvt_model *m, const struct cvt_slots *s,
+			 const struct cvt_quantities *q);
+	double (*stiffness)(const struct cvt_model *m, const struct cvt_slots *s, double t,
+			    const double *y);
 	/* m->p has just changed from prev at time t; at_start: nothing has run
 	 * yet, so the initial state will follow the new parameters */
-	void (*params_changed)(struct cvt_model *m, const struct cvt_params *prev, double t,
-			       int at_start);
+	void (*params_changed)(struct cvt_model *m, const struct cvt_slots *s,
+			       const struct cvt_params *prev, double t, int at_start);
+	/* its outputs in a point (struct cvt_point): with_dynamics 0 for a
+	 * motion point (q has the states and the kinematics' speeds only) */
+	void (*point)(const struct cvt_model *m, const struct cvt_slots *s,
+		      const struct cvt_quantities *q, int with_dynamics, struct cvt_point *pt);
 };
 
 #endif

@@ -21,17 +21,15 @@ extern const struct cvt_component cvt_comp_engine_corners; /* engine = curve */
 extern const struct cvt_component cvt_comp_clutch;   /* centrifugal clutch */
 
 /*
- * T_2, the torque the secondary delivers (T_s / final_drive without a
- * clutch; the slipping clutch's torque; the locked clutch's T_req, which in
- * the forces law solves the loop with the shift rate), q->T_cc, and q->di
- * where the ratio law's rate depends on it. The CVT's dynamics calls it.
+ * The flywheel's torque balance T_e - T_bf - T_p at wf = 0, just above zero
+ * speed (*above: the CVT in the mode that wf > 0 would put it in) and just
+ * below (*below), for the state (t, y) with its wf taken as 0. In
+ * dissipative mode T_p depends on the power's direction, so the two differ;
+ * when *above < 0 < *below both push wf back to zero and the flywheel stalls
+ * there (a sliding mode, like static friction). The CVT's lock reads it.
  */
-void cvt_model_secondary_torque(const struct cvt_model *m, struct cvt_quantities *q);
-
-/* Side of each event of a component (bit k: event k's value > 0), for
- * restart-only events: watched in the direction that leaves the side. */
-int cvt_event_sides(const struct cvt_model *m, const struct cvt_slots *s,
-		    const struct cvt_event_decl *events, int nevents, double t, const double *y);
+void cvt_flywheel_stall_balance(const struct cvt_model *m, double t, const double *y,
+				double *above, double *below);
 
 /*
  * The flywheel's check after the CVT's power reversed: if wf (solver state

@@ -47,6 +47,8 @@
 #define CVT_MAX_LEDGER 10
 #define CVT_MAX_STATES (CVT_MAX_MOTION + CVT_MAX_LEDGER)
 #define CVT_MAX_EVENTS 24  /* declared by one model's components */
+#define CVT_MAX_PRIVATE 640 /* bytes of one model's private blocks */
+#define CVT_MAX_OWN 8      /* own quantities of one model's components */
 
 /* The physical state in struct cvt_point (the study's components, always
  * present; extra components' states follow, in model order). */
@@ -69,23 +71,25 @@ enum cvt_ledger_index {
 	CVT_NL_STUDY
 };
 
-/* The locked modes of the current segment, by component. */
+/*
+ * The locked modes of the current segment that more than one component
+ * reads (every other mode is in its component's private block).
+ */
 struct cvt_modes {
-	double ratio_slope; /* ratio law: di/dt of the segment's line */
-	int power_back;   /* CVT: T_s wf < 0, power flows from wheel to flywheel */
-	int below_idle;   /* engine=power and wf < w_idle */
-	int stalled;      /* flywheel held at 0: the CVT's losses hold it
-			   * (dissipative mode; see cvt_model_stall_balance) */
-	int in_bump;      /* irregular road: x inside bump `bump.j` */
-	int road_floor;   /* rough road, rough_clip on: 1 + A n(x) < 0, m_road = 0 */
-	struct cvt_bump_cursor bump; /* the last bump starting at or before x */
-	double edge_below, edge_above; /* bump edges around x this segment */
-	int clutch_mode;  /* enum cvt_clutch_mode (clutch on) */
-	int ratio_stop;   /* enum cvt_ratio_stop (forces law) */
-	int engine_sides, clutch_sides, cam_side; /* restart-only events' sides */
+	/* the CVT's: T_s wf < 0, power flows from wheel to flywheel; set by
+	 * the CVT's events, the flywheel's stall and, where there is one, the
+	 * coupling (which then decides it alone) */
+	int power_back;
+	/* the flywheel's: held at 0, the CVT's losses hold it (dissipative
+	 * mode; cvt_flywheel_stall_balance); the CVT watches no events then */
+	int stalled;
 };
 
-/* The quantities of one instant: the three component passes fill them. */
+/*
+ * The quantities of one instant: the three component passes fill them.
+ * Each published field has one writer (named) and is computed once; what
+ * only its component reads is in own[] (struct cvt_component.nown).
+ */
 struct cvt_quantities {
 	double t;
 	double i, di;               /* ratio law */
@@ -94,13 +98,17 @@ struct cvt_quantities {
 	double x, v;                /* vehicle: distance, speed rw wv */
 	double T_s, T_p, T_e, T_bf, T_drag, T_ex, m_road;
 	double dwf, dwv;            /* accelerations */
-	/* the mechanical CVT (VARIATOR.md): the bell's state, the torque the
-	 * secondary delivers T_2 (T_s / final_drive without a clutch), the
-	 * clutch's capacity in its slip direction and, locked, the smooth
-	 * value whose sign is the power's direction; the bell's acceleration */
-	double wb, T_2, T_cc, lock_direction, dwb;
+	/* the CVT's kinematics: the secondary's speed w_2 = i wf, and the
+	 * final drive's input speed w_out (w_2, or the coupling's: the bell's
+	 * while a clutch slips) */
+	double w_2, w_out;
+	/* the torque the secondary delivers, T_2 (the CVT's dynamics: T_s /
+	 * final_drive, or the coupling's), and with a coupling the final
+	 * drive input's acceleration (its dynamics) */
+	double T_2, dw_out;
 	int has_var;                /* var is filled (forces law, belt_check) */
 	struct cvt_variator_state var;
+	double own[CVT_MAX_OWN];    /* the components' own (struct cvt_slots.own) */
 };
 
 /* The study's solver coordinates (its components come first). */
@@ -146,9 +154,29 @@ struct cvt_ratio_law {
 extern const struct cvt_ratio_law cvt_ratio_schedule;
 extern const struct cvt_ratio_law cvt_ratio_forces;
 
+/*
+ * What sits between the secondary (q->w_2) and the final drive, where a
+ * component does (the clutch; struct cvt_component.coupling). Without one
+ * the final drive takes the secondary: w_out = w_2, T_2 = T_s /
+ * final_drive, and the CVT's own events decide the power's direction.
+ * With one, its kinematics sets q->w_out, its dynamics q->dw_out, and it
+ * decides m->modes.power_back.
+ */
+struct cvt_coupling {
+	/* T_2, and q->di where the ratio law's rate depends on it (the law's
+	 * shift), from the torques the dynamics made so far (the CVT's
+	 * dynamics calls it) */
+	void (*torque)(const struct cvt_model *m, const struct cvt_slots *s, struct cvt_quantities *q);
+	/* whether T_2 follows the secondary in the current mode (locked): it
+	 * can change sign, so the torque cam's corner matters */
+	int (*rigid)(const struct cvt_model *m, const struct cvt_slots *s);
+	/* the inertia of the final drive's input while it runs free (the
+	 * bell), for the spring's stiffness */
+	double (*input_inertia)(const struct cvt_model *m);
+};
+
 struct cvt_model {
 	struct cvt_params p;        /* the model's own copy */
-	struct cvt_schedule sched;  /* the schedule law's line */
 	struct cvt_modes modes;
 	/* derived constants, refreshed by cvt_model_refresh */
 	double b_v;                 /* 1/2 rho cd A rw^3 */
@@ -160,12 +188,14 @@ struct cvt_model {
 	double inv_final_drive, inv_eta, inv_Jf, inv_Jv;
 	double road_gain;           /* rw / CVT_V_EPS: the road load's tanh argument per wv */
 
-	/* the mechanical CVT's parts (refreshed with the parameters) */
+	/* the variator (refreshed with the parameters): the forces law's and
+	 * belt_check's diagnostics */
 	struct cvt_variator var;
-	struct cvt_clutch_spec clutch;
 
 	/* the components present in this run and their slots */
 	const struct cvt_ratio_law *law;
+	const struct cvt_coupling *coupling; /* NULL: none */
+	int coupling_comp;                   /* its index in comp[] */
 	int ncomp;
 	const struct cvt_component *comp[CVT_MAX_COMPONENTS];
 	struct cvt_slots slots[CVT_MAX_COMPONENTS];
@@ -181,6 +211,9 @@ struct cvt_model {
 	cvt_kinematics_fn kin_fn[CVT_MAX_COMPONENTS];
 	cvt_dynamics_fn dyn_fn[CVT_MAX_COMPONENTS];
 	cvt_derivs_fn der_fn[CVT_MAX_COMPONENTS];
+	/* the components that fill outputs of a point (struct cvt_component.point) */
+	int npoint;
+	unsigned char point[CVT_MAX_COMPONENTS];
 	/* the ledger block's terms in order (the per-step checks read them) */
 	const struct cvt_ledger_decl *ledger_term[CVT_MAX_LEDGER];
 	/* events watched in the current segment (cvt_model_begin_segment) */
@@ -188,7 +221,28 @@ struct cvt_model {
 	int event_id[CVT_MAX_EVENTS];     /* declared index */
 	int event_dir[CVT_MAX_EVENTS];
 	unsigned char event_comp[CVT_MAX_EVENTS], event_local[CVT_MAX_EVENTS];
+	/* the components' private blocks (struct cvt_slots.priv): each is read
+	 * and written by its component alone, through its own type */
+	int npriv;
+	_Alignas(16) unsigned char priv[CVT_MAX_PRIVATE];
 };
+
+/* A component's private block (struct cvt_component.private_size). */
+static inline void *cvt_private(struct cvt_model *m, const struct cvt_slots *s)
+{
+	return m->priv + s->priv;
+}
+
+static inline const void *cvt_private_c(const struct cvt_model *m, const struct cvt_slots *s)
+{
+	return m->priv + s->priv;
+}
+
+/* The coupling's slots (m->coupling non-NULL). */
+static inline const struct cvt_slots *cvt_coupling_slots(const struct cvt_model *m)
+{
+	return &m->slots[m->coupling_comp];
+}
 
 /* Everything the channels, the summary and the tests read at one instant. */
 /*
@@ -281,18 +335,17 @@ static inline double cvt_flywheel_loss_torque(const struct cvt_params *p, double
 	return p->bf * wf * (p->bf_law == CVT_BF_QUADRATIC ? fabs(wf) : 1);
 }
 
-/* The speed at the final drive's input: the bell's while the clutch slips,
- * else the secondary's i wf. */
-static inline double cvt_output_speed(const struct cvt_params *p, const struct cvt_modes *md,
-				      const struct cvt_quantities *q)
+/* The secondary's speed w_2 = i wf (q->w_2 where the quantities are made;
+ * this from a state alone). */
+static inline double cvt_secondary_speed(double i, double wf)
 {
-	return p->clutch && md->clutch_mode != CVT_CLUTCH_LOCKED ? q->wb : q->i * q->wf;
+	return i * wf;
 }
 
 /* The wheel speed: the final drive's output less the spring's twist rate. */
 static inline double cvt_wheel_speed(const struct cvt_model *m, const struct cvt_quantities *q)
 {
-	return cvt_output_speed(&m->p, &m->modes, q) * m->inv_final_drive - q->eps_dot;
+	return q->w_out * m->inv_final_drive - q->eps_dot;
 }
 
 /* The vehicle speed rw wv, m/s. */
@@ -388,27 +441,10 @@ double cvt_model_ratio(const struct cvt_model *m, double t, const double *y);
 double cvt_model_ratio_rate(const struct cvt_model *m, double t, const double *y);
 double cvt_model_ratio_target(const struct cvt_model *m, double t);
 
-/* 1 + rough_amp n(x): the rough road's multiplier before its floor (a root). */
-double cvt_model_rough_multiplier(const struct cvt_model *m, double x);
-
-/*
- * The damping rate ct / J_eff (1/s) of the shaft mode, J_eff the inertia
- * the spring sees between the wheel and the flywheel reflected through the
- * CVT (1/J_eff = 1/Jv + i^2 / (eta Jf)) at the largest ratio the run can
- * reach: a large value means a stiff system.
- */
-double cvt_model_damping_rate(const struct cvt_model *m, double ratio_now);
-
-/*
- * The flywheel's torque balance T_e - T_bf - T_p at wf = 0, just above zero
- * speed (*above: the CVT in the mode that wf > 0 would put it in) and just
- * below (*below), for the state (t, y) with its wf taken as 0. In
- * dissipative mode T_p depends on the power's direction, so the two differ;
- * when *above < 0 < *below both push wf back to zero and the flywheel stalls
- * there (a sliding mode, like static friction).
- */
-void cvt_model_stall_balance(const struct cvt_model *m, double t, const double *y,
-			     double *above, double *below);
+/* Side of each event of a component (bit k: event k's value > 0) at (t, y),
+ * for restart-only events: watched in the direction that leaves the side. */
+int cvt_event_sides(const struct cvt_model *m, const struct cvt_slots *s,
+		    const struct cvt_event_decl *events, int nevents, double t, const double *y);
 
 /* Stored energy of every component (1/2 Jf wf^2 + 1/2 Jv wv^2 + 1/2 kt eps^2). */
 double cvt_model_stored_energy(const struct cvt_model *m, double t, const double *y);
