@@ -16,6 +16,7 @@
  * power's direction its own quantities; the others read what it publishes.
  */
 #include "cvtbench/core/components.h"
+#include "cvtbench/core/channels.h"
 
 #include <math.h>
 
@@ -55,6 +56,37 @@ static int present(const struct cvt_params *p)
 {
 	return p->clutch != 0;
 }
+
+/* ---- its rows of the parameter and channel tables ---- */
+
+static const char *const off_on_words[] = { "off", "on", NULL };
+
+static const struct cvt_param_info params[] = {
+	CVT_PARAM_WORD_ROW("clutch", clutch, off_on_words, 0, 2, CVT_PARAM_PARTS, 0, "centrifugal clutch between the secondary and the final drive"),
+	CVT_PARAM_REAL_ROW("n_shoes", n_shoes, "-", 1, 3, 1, 12, CVT_PARAM_INTEGER, "clutch shoes"),
+	CVT_PARAM_REAL_ROW("m_shoe", m_shoe, "g", 1e-3, 90, 0, 5000, CVT_PARAM_OPEN_MIN, "mass of each shoe"),
+	CVT_PARAM_REAL_ROW("r_shoe", r_shoe, "mm", 1e-3, 45, 0, 500, CVT_PARAM_OPEN_MIN, "radius of a shoe's centre of gravity (inside R_drum)"),
+	CVT_PARAM_REAL_ROW("F_shoe", F_shoe, "N", 1, 80.5, 0, 1e5, 0, "shoe spring force per shoe: first torque at sqrt(F_shoe/(m_shoe r_shoe))"),
+	CVT_PARAM_REAL_ROW("mu_clutch", mu_clutch, "-", 1, 0.4, 0, 2, CVT_PARAM_OPEN_MIN, "clutch lining friction"),
+	CVT_PARAM_REAL_ROW("R_drum", R_drum, "mm", 1e-3, 62.5, 0, 500, CVT_PARAM_OPEN_MIN, "clutch drum radius"),
+	CVT_PARAM_REAL_ROW("J_bell", J_bell, "kg*m^2", 1, 0.004, 1e-6, 10, 0, "clutch bell inertia"),
+	CVT_PARAM_REAL_ROW("self_energise", self_energise, "-", 1, 1.3, 1, 2, 0, "leading-shoe factor in drive; 1/(1 + (1 - 1/s)) on overrun (1: floating shoes)"),
+};
+
+#define TO_RPM (60.0 / (2 * 3.14159265358979323846))
+
+static double ch_T_clutch(const struct cvt_point *p) { return p->T_2; }
+static double ch_T_clutch_cap(const struct cvt_point *p) { return p->T_cc; }
+static double ch_n_bell(const struct cvt_point *p) { return p->wb * TO_RPM; }
+static double ch_clutch_state(const struct cvt_point *p) { return p->clutch_state; }
+static int with_clutch(const struct cvt_params *p) { return p->clutch; }
+
+static const struct cvt_channel_info channels[] = {
+	{ "T_clutch", "N*m", "N*m", 1, 0, "torque through the clutch T_2", ch_T_clutch, with_clutch, 0 },
+	{ "T_clutch_cap", "N*m", "N*m", 1, 0, "clutch capacity in its slip direction", ch_T_clutch_cap, with_clutch, 0 },
+	{ "n_bell_rpm", "rpm", "rpm", 1, 0, "clutch bell speed", ch_n_bell, with_clutch, 0 },
+	{ "clutch_state", "-", "-", 1, 0, "clutch: 0 open, 1 slipping, 2 locked", ch_clutch_state, with_clutch, 0 },
+};
 
 static void setup(struct cvt_model *m, const struct cvt_slots *s)
 {
@@ -324,6 +356,10 @@ const struct cvt_component cvt_comp_clutch = {
 	.setup = setup,
 	.nown = NOWN,
 	.coupling = &coupling,
+	.params = params,
+	.nparams = CVT_COUNT(params),
+	.channels = channels,
+	.nchannels = CVT_COUNT(channels),
 	.present = present,
 	.init = init,
 	.lock = lock,

@@ -4,6 +4,7 @@
  * switch at wf = w_idle is an event.
  */
 #include "cvtbench/core/components.h"
+#include "cvtbench/core/channels.h"
 
 enum { WORK, NLEDGER };
 static const struct cvt_ledger_decl ledger[] = {
@@ -106,6 +107,23 @@ static int curve_present(const struct cvt_params *p)
 	return p->engine == CVT_ENGINE_CURVE;
 }
 
+/* its rows of the parameter and channel tables */
+
+#define RPM (2 * 3.14159265358979323846 / 60.0)
+
+static const struct cvt_param_info curve_params[] = {
+	CVT_PARAM_REAL_ROW("throttle", throttle, "-", 1, 1, 0, 1, CVT_PARAM_SATURATES, "throttle (engine=curve): torque = max(throttle, governor) * full-load curve"),
+	CVT_PARAM_REAL_ROW("n_cut_band", w_cut_band, "rpm", RPM, 200, 0, 5000, CVT_PARAM_OPEN_MIN, "rev limiter: torque falls to 0 over this band above the curve's last point"),
+	CVT_PARAM_REAL_ROW("k_gov", k_gov, "-", 1, 5, 0, 100, 0, "idle governor gain: governor throttle k_gov (n_idle - n)/n_idle in [0, 1] (0: none)"),
+};
+
+static double ch_throttle(const struct cvt_point *p) { return p->throttle; }
+static int with_curve(const struct cvt_params *p) { return curve_present(p); }
+
+static const struct cvt_channel_info curve_channels[] = {
+	{ "throttle", "-", "-", 1, 0, "throttle command (engine = curve)", ch_throttle, with_curve, 0 },
+};
+
 static double corner(const struct cvt_model *m, const double *y, int k)
 {
 	const struct cvt_params *p = &m->p;
@@ -178,6 +196,10 @@ static void curve_act(struct cvt_model *m, const struct cvt_slots *s, int k, int
 
 const struct cvt_component cvt_comp_engine_corners = {
 	.name = "engine corners",
+	.params = curve_params,
+	.nparams = CVT_COUNT(curve_params),
+	.channels = curve_channels,
+	.nchannels = CVT_COUNT(curve_channels),
 	.private_size = sizeof(struct corners),
 	.events = corners,
 	.nevents = CVT_ENGINE_EV_N,

@@ -8,6 +8,7 @@
  * throttle drives the shift, so ratio commands and `rate` are refused.
  */
 #include "cvtbench/core/components.h"
+#include "cvtbench/core/channels.h"
 
 #include <math.h>
 
@@ -45,6 +46,47 @@ static int present(const struct cvt_params *p)
 {
 	return p->ratio_law == CVT_LAW_FORCES;
 }
+
+/* ---- its rows of the parameter and channel tables: the variator's,
+ * which belt_check's diagnostics in the schedule law read too ---- */
+
+#define DEG (3.14159265358979323846 / 180.0)
+
+static const struct cvt_param_info params[] = {
+	CVT_PARAM_REAL_ROW("n_rollers", n_rollers, "-", 1, 6, 1, 24, CVT_PARAM_INTEGER, "rollers in the primary"),
+	CVT_PARAM_REAL_ROW("m_roller", m_roller, "g", 1e-3, 13, 0, 1000, CVT_PARAM_OPEN_MIN, "mass of each roller"),
+	CVT_PARAM_REAL_ROW("r_roller0", r_roller0, "mm", 1e-3, 30, 0, 500, CVT_PARAM_OPEN_MIN, "roller radius with the primary sheaves wide apart (ratio_min)"),
+	CVT_PARAM_REAL_ROW("phi_0", phi_0, "deg", DEG, 35, 1, 89, 0, "ramp angle at the start of the ramp (to the radial plane)"),
+	CVT_PARAM_REAL_ROW("phi_1", phi_1, "deg", DEG, 55, 1, 89, 0, "ramp angle at the end of the ramp"),
+	CVT_PARAM_REAL_ROW("ramp_travel", ramp_travel, "mm", 1e-3, 0, 0, 500, 0, "length of the roller ramp in sheave travel; 0: the primary's full travel x_p(ratio_max)"),
+	CVT_PARAM_REAL_ROW("F_p0", F_p0, "N", 1, 0, 0, 1e5, 0, "primary spring preload (kart/Baja; 0 on a scooter)"),
+	CVT_PARAM_REAL_ROW("k_p", k_p, "N/mm", 1e3, 0, 0, 1e4, 0, "primary spring rate"),
+	CVT_PARAM_REAL_ROW("F_s0", F_s0, "N", 1, 600, 0, 1e5, 0, "contra spring preload at ratio_min"),
+	CVT_PARAM_REAL_ROW("k_s", k_s, "N/mm", 1e3, 15, 0, 1e4, 0, "contra spring rate"),
+	CVT_PARAM_REAL_ROW("r_cam", r_cam, "mm", 1e-3, 30, 0, 500, CVT_PARAM_OPEN_MIN, "torque cam radius"),
+	CVT_PARAM_REAL_ROW("theta_cam", theta_cam, "deg", DEG, 40, 1, 89, 0, "torque cam helix angle"),
+	CVT_PARAM_REAL_ROW("kappa", kappa, "-", 1, 0.5, 0, 1, 0, "share of the secondary torque on the cam's movable half (0: no cam)"),
+	CVT_PARAM_REAL_ROW("c_q", c_q, "-", 1, 0, 0, 10, 0, "torque term of the belt thrust ratio Q"),
+	CVT_PARAM_REAL_ROW("k_shift", k_shift, "1/rad", 1, 0.01, 0, 100, CVT_PARAM_OPEN_MIN, "shift-rate gain: di/dt = k_shift |w_f| (F_p - F_p*)/max(F_p*, 1 N)"),
+	CVT_PARAM_REAL_ROW("mu_belt", mu_belt, "-", 1, 0.4, 0, 2, CVT_PARAM_OPEN_MIN, "belt-sheave friction (belt torque capacity)"),
+};
+
+static double ch_F_p(const struct cvt_point *p) { return cvt_point_var(p, p->var.F_p); }
+static double ch_F_p_target(const struct cvt_point *p) { return cvt_point_var(p, p->var.F_p_target); }
+static double ch_F_s(const struct cvt_point *p) { return cvt_point_var(p, p->var.F_s); }
+static double ch_x_p(const struct cvt_point *p) { return cvt_point_var(p, p->var.x_p * 1e3); }
+static double ch_x_s(const struct cvt_point *p) { return cvt_point_var(p, p->var.x_s * 1e3); }
+static double ch_r_roller(const struct cvt_point *p) { return cvt_point_var(p, p->var.r_roller * 1e3); }
+static int with_variator(const struct cvt_params *p) { return cvt_params_variator(p); }
+
+static const struct cvt_channel_info channels[] = {
+	{ "F_p", "N", "N", 1, 0, "roller thrust on the primary minus its spring", ch_F_p, with_variator, 0 },
+	{ "F_p_target", "N", "N", 1, 0, "primary thrust F_p* = Q F_s that holds the ratio", ch_F_p_target, with_variator, 0 },
+	{ "F_s", "N", "N", 1, 0, "contra spring plus torque cam on the secondary", ch_F_s, with_variator, 0 },
+	{ "x_p", "mm", "mm", 1, 0, "primary sheave travel from ratio_min", ch_x_p, with_variator, 0 },
+	{ "x_s", "mm", "mm", 1, 0, "secondary sheave travel from ratio_min", ch_x_s, with_variator, 0 },
+	{ "r_roller", "mm", "mm", 1, 0, "roller radius on its ramp", ch_r_roller, with_variator, 0 },
+};
 
 static double ratio(const struct cvt_model *m, double t, const double *y)
 {
@@ -255,6 +297,10 @@ static int check(const struct cvt_model *m, const struct cvt_params *next, doubl
 const struct cvt_component cvt_comp_forces = {
 	.name = "forces",
 	.private_size = sizeof(struct forces),
+	.params = params,
+	.nparams = CVT_COUNT(params),
+	.channels = channels,
+	.nchannels = CVT_COUNT(channels),
 	.states = states,
 	.nstates = NSTATES,
 	.events = events,

@@ -35,7 +35,7 @@ void cvt_model_refresh(struct cvt_model *m)
 	m->inv_Jv = 1 / p->Jv;
 	m->road_gain = p->rw / CVT_V_EPS;
 	m->p.curve.w_band = p->w_cut_band;
-	if (p->ratio_law == CVT_LAW_FORCES || p->belt_check) {
+	if (cvt_params_variator(p)) {
 		struct cvt_variator_spec vs;
 		cvt_params_variator_spec(p, &vs);
 		/* validated parameters always give a variator */
@@ -43,19 +43,60 @@ void cvt_model_refresh(struct cvt_model *m)
 	}
 }
 
-/* The study's components in model order after the ratio law (which comes
- * first: the others read i): the spring before the CVT (T_p needs T_s), the
- * flywheel after the CVT and the engine (its balance needs both). */
-static const struct cvt_component *const study[] = {
+/*
+ * The component list: every shipped component, in model order after the
+ * ratio law (which comes first whichever it is: the others read i). The
+ * study's first: the spring before the CVT (T_p needs T_s), the flywheel
+ * after the CVT and the engine (its balance needs both); then the
+ * mechanical CVT's, each present where a configuration uses it. The
+ * parameter and channel tables list the components' rows in this order.
+ */
+static const struct cvt_component *const shipped[] = {
+	&cvt_comp_schedule,
 	&cvt_comp_spring, &cvt_comp_cvt, &cvt_comp_engine,
 	&cvt_comp_flywheel, &cvt_comp_vehicle,
+	&cvt_comp_engine_corners, &cvt_comp_forces, &cvt_comp_clutch,
 };
 
-/* The mechanical CVT's components that a configuration may add after the
- * study's (each decides with its present()). */
-static const struct cvt_component *const mechanical[] = {
-	&cvt_comp_engine_corners, &cvt_comp_clutch,
-};
+const struct cvt_component *const *cvt_components_shipped(int *n)
+{
+	*n = CVT_COUNT(shipped);
+	return shipped;
+}
+
+int cvt_component_own_params(const struct cvt_component *c)
+{
+	int n = 0;
+	for (int k = 0; k < c->nparams; k++)
+		n += (c->params[k].flags & CVT_PARAM_OWN) != 0;
+	return n;
+}
+
+/* The places of c's own parameters and outputs: fixed for a shipped
+ * component (the list's order, as the tables have them), after every
+ * shipped one's for the others (*extra_param, *extra_out: the next free). */
+static void own_places(const struct cvt_component *c, struct cvt_slots *s, int *extra_param, int *extra_out)
+{
+	int param = 0, out = 0;
+	for (int k = 0; k < CVT_COUNT(shipped); k++) {
+		if (shipped[k] == c) {
+			s->param = param;
+			s->out = out;
+			return;
+		}
+		param += cvt_component_own_params(shipped[k]);
+		out += shipped[k]->nout;
+	}
+	s->param = *extra_param;
+	s->out = *extra_out;
+	*extra_param += cvt_component_own_params(c);
+	*extra_out += c->nout;
+}
+
+static int is_law(const struct cvt_component *c)
+{
+	return c == cvt_ratio_schedule.component || c == cvt_ratio_forces.component;
+}
 
 static int add_component(struct cvt_model *m, const struct cvt_component *c, struct cvt_error *err)
 {
@@ -109,15 +150,25 @@ int cvt_model_init_with(struct cvt_model *m, const struct cvt_params *p,
 	m->law = p->ratio_law == CVT_LAW_FORCES ? &cvt_ratio_forces : &cvt_ratio_schedule;
 	if (add_component(m, m->law->component, err))
 		return -1;
-	for (int k = 0; k < CVT_COUNT(study); k++)
-		if (add_component(m, study[k], err))
-			return -1;
-	for (int k = 0; k < CVT_COUNT(mechanical); k++)
-		if (add_component(m, mechanical[k], err))
+	for (int k = 0; k < CVT_COUNT(shipped); k++)
+		if (!is_law(shipped[k]) && add_component(m, shipped[k], err))
 			return -1;
 	for (int k = 0; k < nextra; k++)
 		if (add_component(m, extra[k], err))
 			return -1;
+	/* own parameters and outputs: the shipped components' places first */
+	int extra_param = 0, extra_out = 0;
+	for (int k = 0; k < CVT_COUNT(shipped); k++) {
+		extra_param += cvt_component_own_params(shipped[k]);
+		extra_out += shipped[k]->nout;
+	}
+	for (int k = 0; k < m->ncomp; k++) {
+		own_places(m->comp[k], &m->slots[k], &extra_param, &extra_out);
+		if (extra_param > CVT_MAX_OWN_PARAMS || extra_out > CVT_MAX_OUT)
+			return cvt_error_set(err, "model: component %s needs more than %d own parameters or "
+					     "%d outputs in all", m->comp[k]->name, CVT_MAX_OWN_PARAMS, CVT_MAX_OUT);
+	}
+	m->nout = extra_out;
 	/* Slots: the study's components first, so their entries are model.h's
 	 * constants whatever else the run has; the ratio law (first in the
 	 * passes: the others read i) lays out its entries after them. */
@@ -374,6 +425,8 @@ static void point_motion(const struct cvt_model *m, double t, const double *y,
 	pt->wb = pt->T_cc = NAN;
 	pt->clutch_state = -1;
 	pt->has_var = 0;
+	for (int k = 0; k < CVT_MAX_OUT; k++)
+		pt->out[k] = NAN;
 	for (int k = 0; k < m->npoint; k++)
 		m->comp[m->point[k]]->point(m, &m->slots[m->point[k]], q, with_dynamics, pt);
 }

@@ -1,4 +1,5 @@
 #include "cvtbench/core/params.h"
+#include "cvtbench/core/components.h"
 #include "cvtbench/core/geometry.h"
 #include "cvtbench/core/numfmt.h"
 
@@ -20,23 +21,16 @@ static const char *const start_words[] = { "rolling", "standstill", NULL };
 static const char *const load_words[] = { "smooth", "rough", "irregular", NULL };
 static const char *const off_on_words[] = { "off", "on", NULL };
 
-#define REAL(n, field, unit, si, d, lo, hi, fl, h) \
-	{ n, CVT_PARAM_REAL, unit, si, d, lo, hi, fl, NULL, offsetof(struct cvt_params, field), h, CVT_PARAM_LIVE, 0 }
-#define WORD(n, field, words, d, nw, h) \
-	{ n, CVT_PARAM_WORD, "", 0, d, 0, (nw) - 1, CVT_PARAM_INTEGER, words, offsetof(struct cvt_params, field), h, \
-	  CVT_PARAM_LIVE, 0 }
-/* a word parameter that is fixed once the run has started (structural
- * words: the values that decide; 0: all) */
-#define FIXED_WORD(n, field, words, d, nw, structure, structural_words, h) \
-	{ n, CVT_PARAM_WORD, "", 0, d, 0, (nw) - 1, CVT_PARAM_INTEGER, words, offsetof(struct cvt_params, field), h, \
-	  structure, structural_words }
+#define REAL CVT_PARAM_REAL_ROW
+#define WORD(n, field, words, d, nw, h) CVT_PARAM_WORD_ROW(n, field, words, d, nw, CVT_PARAM_LIVE, 0, h)
+#define FIXED_WORD CVT_PARAM_WORD_ROW
 
 /*
  * Ranges are what the model and the solver can take, not what is typical:
  * the inertias span the analytic limit (Jf = 1e9), the run length a day and
  * more. The ratio range keeps both pulley radii well away from zero.
  */
-static const struct cvt_param_info table[] = {
+static const struct cvt_param_info head[] = {
 	REAL("Jf", Jf, "kg*m^2", 1, 0.7, 1e-4, 1e9, 0, "flywheel + primary pulley inertia"),
 	REAL("Jv", Jv, "kg*m^2", 1, 7.5, 1e-3, 1e6, 0, "vehicle inertia reflected to the wheel"),
 	REAL("kt", kt, "N*m/rad", 1, 320, 1, 1e6, 0, "torsional stiffness, secondary pulley to wheel"),
@@ -84,43 +78,59 @@ static const struct cvt_param_info table[] = {
 	REAL("final_drive", final_drive, "-", 1, 1, 0.1, 100, 0, "reduction from the secondary (clutch bell) to the wheel"),
 	FIXED_WORD("start", start, start_words, CVT_START_ROLLING, 2, CVT_PARAM_START_ONLY, 0,
 	     "rolling: locked drive line at n0; standstill: at rest, engine at idle, clutch open (needs clutch on)"),
-	REAL("throttle", throttle, "-", 1, 1, 0, 1, CVT_PARAM_SATURATES, "throttle (engine=curve): torque = max(throttle, governor) * full-load curve"),
-	REAL("n_cut_band", w_cut_band, "rpm", RPM, 200, 0, 5000, CVT_PARAM_OPEN_MIN, "rev limiter: torque falls to 0 over this band above the curve's last point"),
-	REAL("k_gov", k_gov, "-", 1, 5, 0, 100, 0, "idle governor gain: governor throttle k_gov (n_idle - n)/n_idle in [0, 1] (0: none)"),
-	REAL("n_rollers", n_rollers, "-", 1, 6, 1, 24, CVT_PARAM_INTEGER, "rollers in the primary"),
-	REAL("m_roller", m_roller, "g", 1e-3, 13, 0, 1000, CVT_PARAM_OPEN_MIN, "mass of each roller"),
-	REAL("r_roller0", r_roller0, "mm", 1e-3, 30, 0, 500, CVT_PARAM_OPEN_MIN, "roller radius with the primary sheaves wide apart (ratio_min)"),
-	REAL("phi_0", phi_0, "deg", DEG, 35, 1, 89, 0, "ramp angle at the start of the ramp (to the radial plane)"),
-	REAL("phi_1", phi_1, "deg", DEG, 55, 1, 89, 0, "ramp angle at the end of the ramp"),
-	REAL("ramp_travel", ramp_travel, "mm", 1e-3, 0, 0, 500, 0, "length of the roller ramp in sheave travel; 0: the primary's full travel x_p(ratio_max)"),
-	REAL("F_p0", F_p0, "N", 1, 0, 0, 1e5, 0, "primary spring preload (kart/Baja; 0 on a scooter)"),
-	REAL("k_p", k_p, "N/mm", 1e3, 0, 0, 1e4, 0, "primary spring rate"),
-	REAL("F_s0", F_s0, "N", 1, 600, 0, 1e5, 0, "contra spring preload at ratio_min"),
-	REAL("k_s", k_s, "N/mm", 1e3, 15, 0, 1e4, 0, "contra spring rate"),
-	REAL("r_cam", r_cam, "mm", 1e-3, 30, 0, 500, CVT_PARAM_OPEN_MIN, "torque cam radius"),
-	REAL("theta_cam", theta_cam, "deg", DEG, 40, 1, 89, 0, "torque cam helix angle"),
-	REAL("kappa", kappa, "-", 1, 0.5, 0, 1, 0, "share of the secondary torque on the cam's movable half (0: no cam)"),
-	REAL("c_q", c_q, "-", 1, 0, 0, 10, 0, "torque term of the belt thrust ratio Q"),
-	REAL("k_shift", k_shift, "1/rad", 1, 0.01, 0, 100, CVT_PARAM_OPEN_MIN, "shift-rate gain: di/dt = k_shift |w_f| (F_p - F_p*)/max(F_p*, 1 N)"),
-	REAL("mu_belt", mu_belt, "-", 1, 0.4, 0, 2, CVT_PARAM_OPEN_MIN, "belt-sheave friction (belt torque capacity)"),
-	FIXED_WORD("clutch", clutch, off_on_words, 0, 2, CVT_PARAM_PARTS, 0, "centrifugal clutch between the secondary and the final drive"),
-	REAL("n_shoes", n_shoes, "-", 1, 3, 1, 12, CVT_PARAM_INTEGER, "clutch shoes"),
-	REAL("m_shoe", m_shoe, "g", 1e-3, 90, 0, 5000, CVT_PARAM_OPEN_MIN, "mass of each shoe"),
-	REAL("r_shoe", r_shoe, "mm", 1e-3, 45, 0, 500, CVT_PARAM_OPEN_MIN, "radius of a shoe's centre of gravity (inside R_drum)"),
-	REAL("F_shoe", F_shoe, "N", 1, 80.5, 0, 1e5, 0, "shoe spring force per shoe: first torque at sqrt(F_shoe/(m_shoe r_shoe))"),
-	REAL("mu_clutch", mu_clutch, "-", 1, 0.4, 0, 2, CVT_PARAM_OPEN_MIN, "clutch lining friction"),
-	REAL("R_drum", R_drum, "mm", 1e-3, 62.5, 0, 500, CVT_PARAM_OPEN_MIN, "clutch drum radius"),
-	REAL("J_bell", J_bell, "kg*m^2", 1, 0.004, 1e-6, 10, 0, "clutch bell inertia"),
-	REAL("self_energise", self_energise, "-", 1, 1.3, 1, 2, 0, "leading-shoe factor in drive; 1/(1 + (1 - 1/s)) on overrun (1: floating shoes)"),
+};
+
+/* after the shipped components' rows */
+static const struct cvt_param_info tail[] = {
 	FIXED_WORD("belt_check", belt_check, off_on_words, 0, 2, CVT_PARAM_START_ONLY, 0, "belt capacity and roller-mass diagnostics in the schedule law"),
 };
 
-#define NPARAMS (sizeof table / sizeof table[0])
+#define MAX_PARAMS 128
+
+/* The one table, made once from its parts (cvt_param_table). */
+static struct cvt_param_info table[MAX_PARAMS];
+static size_t nparams;
+
+void cvt_param_relocate(struct cvt_param_info *pi, int first)
+{
+	if (!(pi->flags & CVT_PARAM_OWN))
+		return;
+	pi->offset = offsetof(struct cvt_params, own) + ((size_t)first + pi->offset) * sizeof(double);
+	pi->flags &= ~CVT_PARAM_OWN;
+}
+
+/* rows of one part; first: the place of its own parameters (model.c
+ * gives each shipped component the same) */
+static void add_rows(const struct cvt_param_info *rows, size_t n, int first)
+{
+	/* a unit test checks that every row made it (MAX_PARAMS is ample) */
+	for (size_t k = 0; k < n && nparams < MAX_PARAMS; k++) {
+		table[nparams] = rows[k];
+		cvt_param_relocate(&table[nparams++], first);
+	}
+}
+
+static void assemble(void)
+{
+	if (nparams)
+		return;
+	int ncomp, own = 0;
+	const struct cvt_component *const *comp = cvt_components_shipped(&ncomp);
+	add_rows(head, sizeof head / sizeof head[0], 0);
+	for (int k = 0; k < ncomp; k++) {
+		add_rows(comp[k]->params, (size_t)comp[k]->nparams, own);
+		own += cvt_component_own_params(comp[k]);
+	}
+	add_rows(tail, sizeof tail / sizeof tail[0], 0);
+}
+
+#define NPARAMS (assemble(), nparams)
 
 const struct cvt_param_info *cvt_param_table(size_t *n)
 {
+	assemble();
 	if (n)
-		*n = NPARAMS;
+		*n = nparams;
 	return table;
 }
 
@@ -181,7 +191,7 @@ const char *cvt_suggest(const char *word, const char *const *names)
 
 const char *cvt_param_suggest(const char *name)
 {
-	static const char *names[NPARAMS + 1];
+	static const char *names[MAX_PARAMS + 1];
 	if (!names[0])
 		for (size_t k = 0; k < NPARAMS; k++)
 			names[k] = table[k].name;
@@ -483,6 +493,11 @@ int cvt_params_mechanical(const struct cvt_params *p)
 	return p->clutch || p->ratio_law == CVT_LAW_FORCES || p->engine == CVT_ENGINE_CURVE || p->belt_check;
 }
 
+int cvt_params_variator(const struct cvt_params *p)
+{
+	return p->ratio_law == CVT_LAW_FORCES || p->belt_check;
+}
+
 /* The mechanical CVT's cross-constraints (VARIATOR.md). */
 static int validate_variator(const struct cvt_params *p, int at_start, struct cvt_error *err)
 {
@@ -503,7 +518,7 @@ static int validate_variator(const struct cvt_params *p, int at_start, struct cv
 		if (cvt_clutch_check(&c, err))
 			return cvt_error_prefix(err, "clutch");
 	}
-	if (p->ratio_law == CVT_LAW_FORCES || p->belt_check) {
+	if (cvt_params_variator(p)) {
 		struct cvt_variator_spec vs;
 		struct cvt_variator v;
 		cvt_params_variator_spec(p, &vs);

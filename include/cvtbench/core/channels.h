@@ -2,13 +2,16 @@
  * The one channel table (doc/MODEL.md section 8). Each row: name, SI unit (CSV),
  * display unit and scale (charts, TUI), help, and how to compute it from a
  * struct cvt_point. It drives CSV columns, chart names, --channel and
- * completion: adding a channel is adding one row.
+ * completion: adding a channel is adding one row, in channels.c (the
+ * study's) or in its component's file (struct cvt_component.channels).
  */
 #ifndef CVTBENCH_CHANNELS_H
 #define CVTBENCH_CHANNELS_H
 
 #include <stddef.h>
 #include "cvtbench/core/model.h"
+
+#include <math.h>
 
 struct cvt_channel_info {
 	const char *name;
@@ -21,8 +24,28 @@ struct cvt_channel_info {
 	/* whether a run with these parameters has it (NULL: every run): the
 	 * mechanical CVT's channels only where the run has that part */
 	int (*applies)(const struct cvt_params *p);
+	/* get NULL: the value is the component's output `out` (its k-th in
+	 * the component's rows, struct cvt_point.out[] once relocated) */
+	int out;
 };
 
+/* A variator quantity of a point: NAN where the point has none. */
+static inline double cvt_point_var(const struct cvt_point *p, double v)
+{
+	return p->has_var ? v : NAN;
+}
+
+/* A row's value at a point. */
+static inline double cvt_channel_value(const struct cvt_channel_info *c, const struct cvt_point *pt)
+{
+	return c->get ? c->get(pt) : pt->out[c->out];
+}
+
+/*
+ * The table: the study's rows, the shipped components' rows in the
+ * component list's order (components.h), then the table's last rows (the
+ * CSV's column order).
+ */
 const struct cvt_channel_info *cvt_channel_table(size_t *n);
 /* Index in the table or -1. */
 int cvt_channel_find(const char *name);

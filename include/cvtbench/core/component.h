@@ -51,6 +51,8 @@ struct cvt_params;
 struct cvt_quantities;
 struct cvt_point;
 struct cvt_coupling;
+struct cvt_param_info;
+struct cvt_channel_info;
 
 #define CVT_COUNT(a) ((int)(sizeof(a) / sizeof((a)[0])))
 
@@ -81,6 +83,8 @@ struct cvt_slots {
 	int event;   /* first event in the model's event list */
 	int priv;    /* its private block: byte offset in the model's (cvt_private) */
 	int own;     /* its own quantities: first in struct cvt_quantities.own */
+	int param;   /* its own parameters: first in struct cvt_params.own */
+	int out;     /* its outputs: first in struct cvt_point.out */
 };
 
 /* Where an event is evaluated (model.h). */
@@ -123,6 +127,15 @@ struct cvt_component {
 	/* non-NULL: it sits between the secondary and the final drive (model.h;
 	 * at most one per model) */
 	const struct cvt_coupling *coupling;
+	/* its rows of the parameter table (params.h; CVT_PARAM_OWN rows keep
+	 * their values in struct cvt_params.own) and of the channel table
+	 * (channels.h; a row without get reads its output k, pt->out[s->out +
+	 * k], which its point hook writes: nout outputs) */
+	const struct cvt_param_info *params;
+	int nparams;
+	const struct cvt_channel_info *channels;
+	int nchannels;
+	int nout;
 
 	int (*present)(const struct cvt_params *p);
 	/* its entries of the initial state (y is zero on entry), then, once the

@@ -1,8 +1,9 @@
 /*
- * The study's components (src/core/comp_*.c), in the order model.c lists
+ * The shipped components (src/core/comp_*.c), in the order model.c lists
  * them, and what they offer each other. A new component is a new file with
- * a `const struct cvt_component` and, if the study's model should carry it,
- * a line in model.c's list.
+ * a `const struct cvt_component` and a line in model.c's list (its rows of
+ * the parameter and channel tables come with it); one that only a caller
+ * adds goes in cvt_sim_create_with's extras instead (component.h).
  */
 #ifndef CVTBENCH_COMPONENTS_H
 #define CVTBENCH_COMPONENTS_H
@@ -19,6 +20,13 @@ extern const struct cvt_component cvt_comp_vehicle;  /* and the road */
 extern const struct cvt_component cvt_comp_forces;   /* ratio law: forces */
 extern const struct cvt_component cvt_comp_engine_corners; /* engine = curve */
 extern const struct cvt_component cvt_comp_clutch;   /* centrifugal clutch */
+
+/* Every shipped component in the list's order (the tables list their rows
+ * in it); *n receives how many. */
+const struct cvt_component *const *cvt_components_shipped(int *n);
+
+/* How many of a component's parameter rows are its own (CVT_PARAM_OWN). */
+int cvt_component_own_params(const struct cvt_component *c);
 
 /*
  * The flywheel's torque balance T_e - T_bf - T_p at wf = 0, just above zero

@@ -49,6 +49,7 @@
 #define CVT_MAX_EVENTS 24  /* declared by one model's components */
 #define CVT_MAX_PRIVATE 640 /* bytes of one model's private blocks */
 #define CVT_MAX_OWN 8      /* own quantities of one model's components */
+#define CVT_MAX_OUT 8      /* outputs of one model's components in a point */
 
 /* The physical state in struct cvt_point (the study's components, always
  * present; extra components' states follow, in model order). */
@@ -200,6 +201,7 @@ struct cvt_model {
 	const struct cvt_component *comp[CVT_MAX_COMPONENTS];
 	struct cvt_slots slots[CVT_MAX_COMPONENTS];
 	int ny, nmotion, nledger, nevents_declared;
+	int nout;                   /* outputs in a point (struct cvt_point.out) */
 	double abs_floor[CVT_MAX_STATES];
 	/* the right-hand side's passes: the components that take part, in
 	 * model order (indices into comp[]), and their functions (read in
@@ -236,6 +238,12 @@ static inline void *cvt_private(struct cvt_model *m, const struct cvt_slots *s)
 static inline const void *cvt_private_c(const struct cvt_model *m, const struct cvt_slots *s)
 {
 	return m->priv + s->priv;
+}
+
+/* A component's own parameter k (struct cvt_params.own, CVT_PARAM_OWN). */
+static inline double cvt_own_param(const struct cvt_model *m, const struct cvt_slots *s, int k)
+{
+	return m->p.own[s->param + k];
 }
 
 /* The coupling's slots (m->coupling non-NULL). */
@@ -287,6 +295,9 @@ struct cvt_point {
 	int clutch_state;           /* 0 open, 1 slipping, 2 locked; -1 no clutch */
 	int has_var;
 	struct cvt_variator_state var;
+	/* the components' outputs (struct cvt_component.nout; NAN where a
+	 * component is absent or the point has no dynamics) */
+	double out[CVT_MAX_OUT];
 };
 
 #define CVT_GRAVITY 9.80665

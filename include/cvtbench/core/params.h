@@ -24,6 +24,8 @@ enum cvt_ratio_law_kind { CVT_LAW_SCHEDULE, CVT_LAW_FORCES };
 enum cvt_start { CVT_START_ROLLING, CVT_START_STANDSTILL };
 enum cvt_load { CVT_LOAD_SMOOTH, CVT_LOAD_ROUGH, CVT_LOAD_IRREGULAR };
 
+#define CVT_MAX_OWN_PARAMS 8   /* own parameters of one model's components */
+
 /* All SI. Word-valued parameters are ints holding the enum above. */
 struct cvt_params {
 	double Jf, Jv, kt, ct, eta;
@@ -57,6 +59,8 @@ struct cvt_params {
 	 * band is n_cut_band) */
 	double curve_rpm[CVT_ENGINE_CURVE_MAX], curve_nm[CVT_ENGINE_CURVE_MAX];
 	struct cvt_engine_curve curve;
+	/* the components' own parameters (CVT_PARAM_OWN), at their slots */
+	double own[CVT_MAX_OWN_PARAMS];
 };
 
 enum cvt_param_kind { CVT_PARAM_REAL, CVT_PARAM_WORD };
@@ -67,6 +71,9 @@ enum cvt_param_kind { CVT_PARAM_REAL, CVT_PARAM_WORD };
 #define CVT_PARAM_CROSS    4u  /* in cvt_params_validate's constraints between parameters */
 #define CVT_PARAM_SATURATES 8u /* a control with end stops (the throttle): a relative change
 				  stops at the range's ends instead of being refused */
+#define CVT_PARAM_OWN     16u  /* a component's own (real) parameter: offset is its index
+				  among the component's own, the value lives in
+				  struct cvt_params.own (model.h: cvt_own_param) */
 
 /* What a change of a parameter does to a run (struct cvt_param_info). */
 enum cvt_param_structure {
@@ -93,8 +100,31 @@ struct cvt_param_info {
 	unsigned structural_words;
 };
 
-/* The table, in the order of doc/MODEL.md section 6; *n receives its length. */
+/*
+ * A row of the table, for the table's own lists and the components' (the
+ * clutch's rows live in comp_clutch.c): a real in user units (si: to SI),
+ * or a word among nwords words. Fixed words: struct cvt_param_info.
+ */
+#define CVT_PARAM_REAL_ROW(n, field, unit, si, d, lo, hi, fl, h) \
+	{ n, CVT_PARAM_REAL, unit, si, d, lo, hi, fl, NULL, offsetof(struct cvt_params, field), h, CVT_PARAM_LIVE, 0 }
+#define CVT_PARAM_WORD_ROW(n, field, words, d, nw, structure, structural_words, h) \
+	{ n, CVT_PARAM_WORD, "", 0, d, 0, (nw) - 1, CVT_PARAM_INTEGER, words, offsetof(struct cvt_params, field), h, \
+	  structure, structural_words }
+/* A component's own real parameter k (CVT_PARAM_OWN). */
+#define CVT_PARAM_OWN_ROW(n, k, unit, si, d, lo, hi, fl, h) \
+	{ n, CVT_PARAM_REAL, unit, si, d, lo, hi, (fl) | CVT_PARAM_OWN, NULL, k, h, CVT_PARAM_LIVE, 0 }
+
+/*
+ * The one table: the study's rows, then the rows of the shipped components
+ * (struct cvt_component.params) in the list's order (components.h), then
+ * the last ones of the table's own (the order of the man page and
+ * `params`); *n receives its length. The shipped components' own
+ * parameters have their places in struct cvt_params.own.
+ */
 const struct cvt_param_info *cvt_param_table(size_t *n);
+/* The same row with its own offset made absolute: first, the place of the
+ * component's own parameters in struct cvt_params.own. */
+void cvt_param_relocate(struct cvt_param_info *pi, int first);
 
 /* Exact, case-sensitive lookup; NULL when there is no such parameter. */
 const struct cvt_param_info *cvt_param_find(const char *name);
@@ -173,6 +203,10 @@ int cvt_params_check_started(const struct cvt_params *now, const struct cvt_para
  * lists the mechanical keys (the rule of cvt_summary_attach). Every part
  * is chosen by a word-valued parameter. */
 int cvt_params_mechanical(const struct cvt_params *p);
+
+/* Whether a run with p evaluates the variator (the forces law, or
+ * belt_check's diagnostics in the schedule law). */
+int cvt_params_variator(const struct cvt_params *p);
 
 /* Installs the full-load curve from n points (rpm, N*m) as `engine_curve`
  * gives them; p is unchanged on failure (the message names the point). */
