@@ -22,6 +22,7 @@
  * made at each restart.
  */
 #include "cvtbench/core/sim.h"
+#include "cvtbench/core/channels.h"
 #include "cvtbench/core/integrator.h"
 #include "cvtbench/core/numfmt.h"
 
@@ -70,6 +71,11 @@ struct cvt_sim {
 	/* the extra components it was created with (a rebuild keeps them) */
 	const struct cvt_component *extra[CVT_MAX_COMPONENTS];
 	int nextra;
+	/* their rows, made absolute (cvt_sim_extra_params, cvt_sim_channels) */
+	struct cvt_param_info extra_params[CVT_MAX_COMPONENTS * 4];
+	size_t nextra_params;
+	struct cvt_channel_info extra_channels[CVT_MAX_COMPONENTS * 4];
+	size_t nextra_channels;
 	int ny;               /* the model's state size */
 	double t;             /* complete up to here */
 	double t_seg;         /* start of the current segment */
@@ -143,6 +149,64 @@ static int restart(struct cvt_sim *sim, struct cvt_error *err)
 	return 0;
 }
 
+/* The extras' rows with their places in this model (the model gives an
+ * extra the same places whatever else it has, so a rebuild keeps them). */
+static int extra_rows(struct cvt_sim *sim, struct cvt_error *err)
+{
+	const struct cvt_model *m = &sim->model;
+	sim->nextra_params = sim->nextra_channels = 0;
+	for (int k = 0; k < m->ncomp; k++) {
+		const struct cvt_component *c = m->comp[k];
+		int extra = 0;
+		for (int j = 0; j < sim->nextra; j++)
+			extra |= sim->extra[j] == c;
+		if (!extra)
+			continue;
+		if (sim->nextra_params + (size_t)c->nparams > CVT_COUNT(sim->extra_params) ||
+		    sim->nextra_channels + (size_t)c->nchannels > CVT_COUNT(sim->extra_channels))
+			return cvt_error_set(err, "sim: component %s brings too many parameter or channel rows",
+					     c->name);
+		for (int j = 0; j < c->nparams; j++) {
+			struct cvt_param_info *pi = &sim->extra_params[sim->nextra_params++];
+			*pi = c->params[j];
+			cvt_param_relocate(pi, m->slots[k].param);
+		}
+		for (int j = 0; j < c->nchannels; j++) {
+			struct cvt_channel_info *ch = &sim->extra_channels[sim->nextra_channels++];
+			*ch = c->channels[j];
+			if (!ch->get)
+				ch->out += m->slots[k].out;
+		}
+	}
+	return 0;
+}
+
+const struct cvt_param_info *cvt_sim_extra_params(const struct cvt_sim *sim, size_t *n)
+{
+	*n = sim->nextra_params;
+	return sim->extra_params;
+}
+
+const struct cvt_param_info *cvt_sim_param_find(const struct cvt_sim *sim, const char *name)
+{
+	const struct cvt_param_info *pi = cvt_param_find(name);
+	for (size_t k = 0; !pi && k < sim->nextra_params; k++)
+		if (!strcmp(sim->extra_params[k].name, name))
+			pi = &sim->extra_params[k];
+	return pi;
+}
+
+size_t cvt_sim_channels(const struct cvt_sim *sim, const struct cvt_channel_info **out, size_t max)
+{
+	size_t n = cvt_channels_for(&sim->model.p, out, max);
+	for (size_t k = 0; k < sim->nextra_channels && n < max; k++) {
+		const struct cvt_channel_info *ch = &sim->extra_channels[k];
+		if (!ch->applies || ch->applies(&sim->model.p))
+			out[n++] = ch;
+	}
+	return n;
+}
+
 int cvt_sim_create(struct cvt_sim **out, const struct cvt_params *p, struct cvt_error *err)
 {
 	return cvt_sim_create_with(out, p, NULL, 0, err);
@@ -165,6 +229,24 @@ int cvt_sim_create_with(struct cvt_sim **out, const struct cvt_params *p,
 	for (int k = 0; k < nextra; k++)
 		sim->extra[k] = extra[k];
 	sim->nextra = nextra;
+	if (extra_rows(sim, err)) {
+		free(sim);
+		return -1;
+	}
+	if (sim->nextra_params) {
+		/* the extras' own parameters start at their defaults */
+		struct cvt_params start = *p;
+		for (size_t k = 0; k < sim->nextra_params; k++) {
+			const struct cvt_param_info *pi = &sim->extra_params[k];
+			if (pi->offset < offsetof(struct cvt_params, own))
+				continue; /* a field of the study's: the caller's value */
+			if (cvt_param_set(&start, pi, pi->def, err)) {
+				free(sim);
+				return -1;
+			}
+		}
+		(void)cvt_model_init_with(&sim->model, &start, extra, nextra, err);
+	}
 	sim->ny = sim->model.ny;
 	if (cvt_integrator_create(&sim->it, sim->ny, sim->model.nledger, rhs_cb, sim, err)) {
 		free(sim);

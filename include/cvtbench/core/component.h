@@ -5,6 +5,9 @@
  *   - its states: name, unit, absolute-tolerance floor (solver coordinates);
  *   - its terms of the energy ledger: name and kind (source, loss, work);
  *   - its events: name and value g(t, y), a function of solver coordinates;
+ *   - its private block (private_size, setup) and its own quantities (nown);
+ *   - its rows of the parameter table and of the channel table, and how
+ *     many outputs of a point its channels read (nout);
  * and gives functions for its share of the model:
  *   - present: whether this configuration uses it at all;
  *   - init / lock: its part of the initial state, and its modes chosen from
@@ -17,18 +20,47 @@
  *   - kinematics, dynamics, derivs: its share of the right-hand side, in
  *     three passes over all components in model order (see below);
  *   - stored: its stored energy; stiffness: a rate (1/s) that makes the
- *     segment stiff; params_changed: its response to `set`.
+ *     segment stiff; params_changed: its response to `set`; point: its
+ *     outputs in a point.
  * Any function may be NULL (nothing to do).
  *
  * The three passes fill one struct cvt_quantities (model.h): states that
  * name a quantity are copied into it first, then kinematics publishes
  * speeds and positions derived from the states (the ratio law first: the
- * others read i), dynamics computes torques and accelerations (in model
- * order, each reading what earlier components wrote), derivs writes the
- * component's entries of dy and its ledger rates. The right-hand side, the
- * samples, the summary and the events all read quantities through these
- * passes and the formula functions of model.h, so each quantity has one
- * formula.
+ * others read i; the CVT then w_2 = i wf, once), dynamics computes torques
+ * and accelerations (in model order, each reading what earlier components
+ * wrote), derivs writes the component's entries of dy and its ledger
+ * rates. The right-hand side, the samples, the summary and the events all
+ * read quantities through these passes and the formula functions of
+ * model.h, so each quantity has one formula.
+ *
+ * What a component may touch:
+ *   - its own entries: y[s->y ..], dy[s->y ..], dl[s->ledger ..], its
+ *     private block (cvt_private(m, s); its modes and whatever it keeps
+ *     between calls, copied with the model), q->own[s->own ..], its own
+ *     parameters (cvt_own_param(m, s, k), rows with CVT_PARAM_OWN) and its
+ *     outputs pt->out[s->out ..] in its point hook;
+ *   - to read: m->p (every parameter), the published quantities of struct
+ *     cvt_quantities that components earlier in the pass wrote, the
+ *     published modes (struct cvt_modes), the study's solver coordinates
+ *     (CVT_Z_*) and the model's interfaces: the ratio law (m->law,
+ *     cvt_model_ratio), the coupling (m->coupling), cvt_event_quantities;
+ *   - to write among the published: only the quantities it is named the
+ *     writer of in model.h (the CVT: w_2, T_2; a coupling: w_out, dw_out,
+ *     m->modes.power_back; ...), and y at an event or a stop (act, at_stop).
+ * What it may not touch: another component's private block, own
+ *   quantities, outputs or entries of y; the solver, the sim, any I/O.
+ *   Another component's knowledge comes through what that one publishes
+ *   or an interface of model.h (struct cvt_ratio_law, struct cvt_coupling)
+ *   or components.h (what the shipped ones offer each other), never its
+ *   parameters' meaning or its modes.
+ *
+ * Adding one: a shipped component is its own file (comp_NAME.c with a
+ * `const struct cvt_component`) and one line in model.c's component list;
+ * its rows join the one parameter and channel tables there, in the list's
+ * order. A component a caller adds goes in cvt_sim_create_with's extras
+ * (sim.h): its rows are the sim's (cvt_sim_param_find, cvt_sim_channels),
+ * a structural `set` at t = 0 keeps it; test_components shows one.
  *
  * Layout: the model lays out the states of its present components in model
  * order, then their ledger terms in the same order; a component finds its

@@ -115,10 +115,10 @@ struct cvt_param_info {
 	{ n, CVT_PARAM_REAL, unit, si, d, lo, hi, (fl) | CVT_PARAM_OWN, NULL, k, h, CVT_PARAM_LIVE, 0 }
 
 /*
- * The one table: the study's rows, then the rows of the shipped components
- * (struct cvt_component.params) in the list's order (components.h), then
- * the last ones of the table's own (the order of the man page and
- * `params`); *n receives its length. The shipped components' own
+ * The one table (doc/MODEL.md "Parameters"): the study's rows, then the
+ * rows of the shipped components (struct cvt_component.params) in the
+ * list's order (components.h), then the last ones of the table's own (the
+ * order of the man page and `params`); *n receives its length. The shipped components' own
  * parameters have their places in struct cvt_params.own.
  */
 const struct cvt_param_info *cvt_param_table(size_t *n);

@@ -103,6 +103,20 @@ const struct cvt_params *cvt_sim_params(const struct cvt_sim *sim);
 const struct cvt_model *cvt_sim_model(const struct cvt_sim *sim);
 
 /*
+ * The rows the extra components (cvt_sim_create_with) bring: their
+ * parameters (own ones made absolute; cvt_sim_create_with starts them at
+ * their defaults) and their channels (outputs made absolute; read them
+ * with cvt_channel_value). The global tables do not have them.
+ */
+const struct cvt_param_info *cvt_sim_extra_params(const struct cvt_sim *sim, size_t *n);
+/* A parameter by name: the table's, else an extra component's (NULL: none). */
+const struct cvt_param_info *cvt_sim_param_find(const struct cvt_sim *sim, const char *name);
+/* The channels of this run, in order: cvt_channels_for's, then the extra
+ * components' that apply; returns how many went into out (at most max). */
+struct cvt_channel_info;
+size_t cvt_sim_channels(const struct cvt_sim *sim, const struct cvt_channel_info **out, size_t max);
+
+/*
  * Integrates to time t (>= cvt_sim_time) delivering every sample before t.
  * No stop ever shortens a step: the integrator steps past t either way, so
  * the step sequence is the same as if t had not been asked for. With

@@ -1,12 +1,18 @@
 /*
- * The component interface: the study's layout, the limits, and a toy
- * component (one state, one event) added to the study's model without any
- * change to the simulator: its state is integrated, its event located and
- * acted on, and the study's physics carries on as before.
+ * The component interface: the study's layout, the limits, and toy
+ * components added to the study's model through the sim's extras, without
+ * any change to src/: the first (one state, one event) is integrated, its
+ * event located and acted on, and the study's physics carries on as
+ * before; the second has what a belt-slip component would (a state, an
+ * event, a ledger term, two channels and a parameter, and its private
+ * block), all of it reached through the interface (component.h).
  */
 #include "cmocka_all.h"
 #include "simtest.h"
 #include "cvtbench/core/components.h"
+#include "cvtbench/core/channels.h"
+
+#include <string.h>
 
 #include <math.h>
 
@@ -230,6 +236,209 @@ static void fixed_parameters_refused_after_start(void **state)
 	assert_ptr_equal(row, engine);
 }
 
+/* ---- the full toy: z' = +v until z reaches 1/2, then -v; v = toy_speed;
+ * its ledger term is a source of z' (J/s), its stored energy z (J) ---- */
+
+struct full_toy {
+	int falling;
+	int crossings;
+};
+
+enum { FT_Z, FT_DZ, FT_NOWN };       /* own quantities, and outputs */
+enum { FT_SPEED };                   /* own parameters */
+
+static const struct cvt_state_decl ft_states[] = { { .name = "toy_z", .unit = "-", .abs_floor = 1 } };
+static const struct cvt_ledger_decl ft_ledger[] = { { "toy work", CVT_LEDGER_SOURCE } };
+static const struct cvt_param_info ft_params[] = {
+	CVT_PARAM_OWN_ROW("toy_speed", FT_SPEED, "1/s", 1, 1, 0, 10, 0, "the toy's |dz/dt|"),
+};
+static const struct cvt_channel_info ft_channels[] = {
+	{ "toy_z", "-", "-", 1, 0, "the toy's state", NULL, NULL, FT_Z },
+	{ "toy_dz", "1/s", "1/s", 1, 0, "the toy's rate", NULL, NULL, FT_DZ },
+};
+
+static double ft_half(const struct cvt_model *m, const struct cvt_slots *s, struct cvt_event_at *at)
+{
+	(void)m;
+	return at->y[s->y] - 0.5;
+}
+
+static const struct cvt_event_decl ft_events[] = { { "toy_z = 1/2", ft_half } };
+
+static void ft_setup(struct cvt_model *m, const struct cvt_slots *s)
+{
+	struct full_toy *ft = cvt_private(m, s);
+	assert_int_equal(ft->falling, 0); /* the block comes zeroed */
+	assert_int_equal(ft->crossings, 0);
+}
+
+static void ft_begin(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y, int *dir)
+{
+	(void)t;
+	(void)y;
+	if (!((const struct full_toy *)cvt_private_c(m, s))->falling)
+		dir[0] = 1;
+}
+
+static void ft_act(struct cvt_model *m, const struct cvt_slots *s, int k, int found, double t, double *y)
+{
+	(void)k;
+	(void)found;
+	(void)t;
+	(void)y;
+	struct full_toy *ft = cvt_private(m, s);
+	ft->falling = 1;
+	ft->crossings++;
+}
+
+static void ft_kinematics(const struct cvt_model *m, const struct cvt_slots *s, double t, const double *y,
+			  struct cvt_quantities *q)
+{
+	(void)t;
+	double v = cvt_own_param(m, s, FT_SPEED);
+	q->own[s->own + FT_Z] = y[s->y];
+	q->own[s->own + FT_DZ] = ((const struct full_toy *)cvt_private_c(m, s))->falling ? -v : v;
+}
+
+static void ft_derivs(const struct cvt_model *m, const struct cvt_slots *s, const struct cvt_quantities *q,
+		      double *dy, double *dl)
+{
+	(void)m;
+	dy[s->y] = dl[s->ledger] = q->own[s->own + FT_DZ];
+}
+
+static double ft_stored(const struct cvt_model *m, const struct cvt_slots *s, const struct cvt_quantities *q)
+{
+	(void)m;
+	return q->own[s->own + FT_Z];
+}
+
+static void ft_point(const struct cvt_model *m, const struct cvt_slots *s, const struct cvt_quantities *q,
+		     int with_dynamics, struct cvt_point *pt)
+{
+	(void)m;
+	(void)with_dynamics;
+	pt->out[s->out + FT_Z] = q->own[s->own + FT_Z];
+	pt->out[s->out + FT_DZ] = q->own[s->own + FT_DZ];
+}
+
+static const struct cvt_component full_toy = {
+	.name = "full toy",
+	.states = ft_states,
+	.nstates = CVT_COUNT(ft_states),
+	.ledger = ft_ledger,
+	.nledger = CVT_COUNT(ft_ledger),
+	.events = ft_events,
+	.nevents = CVT_COUNT(ft_events),
+	.private_size = sizeof(struct full_toy),
+	.setup = ft_setup,
+	.nown = FT_NOWN,
+	.params = ft_params,
+	.nparams = CVT_COUNT(ft_params),
+	.channels = ft_channels,
+	.nchannels = CVT_COUNT(ft_channels),
+	.nout = FT_NOWN,
+	.begin_segment = ft_begin,
+	.act = ft_act,
+	.kinematics = ft_kinematics,
+	.derivs = ft_derivs,
+	.stored = ft_stored,
+	.point = ft_point,
+};
+
+static const struct cvt_channel_info *run_channel(const struct cvt_sim *sim, const char *name)
+{
+	const struct cvt_channel_info *ch[128];
+	size_t n = cvt_sim_channels(sim, ch, 128);
+	for (size_t k = 0; k < n; k++)
+		if (!strcmp(ch[k]->name, name))
+			return ch[k];
+	return NULL;
+}
+
+static void full_toy_through_the_extras(void **state)
+{
+	(void)state;
+	struct cvt_params p;
+	cvt_params_default(&p);
+	set_or_fail(&p, "t_end=1");
+	const struct cvt_component *extra[] = { &full_toy };
+	struct cvt_sim *sim = NULL;
+	struct cvt_error err;
+	if (cvt_sim_create_with(&sim, &p, extra, 1, &err))
+		fail_msg("cvt_sim_create_with: %s", err.msg);
+	/* its parameter: the sim's, not the global table's; at its default */
+	assert_null(cvt_param_find("toy_speed"));
+	const struct cvt_param_info *speed = cvt_sim_param_find(sim, "toy_speed");
+	assert_non_null(speed);
+	assert_true(cvt_param_get(cvt_sim_params(sim), speed) == 1);
+	if (cvt_sim_set(sim, speed, 2, &err))
+		fail_msg("toy_speed = 2: %s", err.msg);
+	assert_int_equal(cvt_sim_set(sim, speed, 11, &err), -1); /* its range */
+	/* a structural set at t = 0 rebuilds the model: the toy and its
+	 * parameter stay */
+	if (cvt_sim_set(sim, cvt_param_find("clutch"), 1, &err))
+		fail_msg("clutch = on: %s", err.msg);
+	assert_true(cvt_param_get(cvt_sim_params(sim), cvt_sim_param_find(sim, "toy_speed")) == 2);
+	/* its channels: the run's, after the table's */
+	const struct cvt_channel_info *z = run_channel(sim, "toy_z"), *dz = run_channel(sim, "toy_dz");
+	assert_non_null(z);
+	assert_non_null(dz);
+	assert_int_equal(cvt_channel_find("toy_z"), -1);
+	advance_or_fail(sim, p.t_end);
+	cvt_sim_flush(sim);
+	const struct cvt_model *m = cvt_sim_model(sim);
+	int k = 0;
+	while (k < m->ncomp && m->comp[k] != &full_toy)
+		k++;
+	assert_true(k < m->ncomp);
+	const struct full_toy *ft = cvt_private_c(m, &m->slots[k]);
+	assert_int_equal(ft->crossings, 1);
+	assert_int_equal(ft->falling, 1);
+	/* z = 2 t to the event at 0.25 s, then 1/2 - 2 (t - 0.25): -1 at 1 s */
+	struct cvt_point pt;
+	cvt_sim_point(sim, &pt);
+	assert_close(cvt_channel_value(z, &pt), -1, 1e-9);
+	assert_close(cvt_channel_value(dz, &pt), -2, 0);
+	/* its ledger term: the source that paid for z */
+	int term = m->slots[k].ledger;
+	assert_string_equal(m->ledger_term[term]->name, "toy work");
+	assert_close(pt.ledger[term], -1, 1e-9);
+	assert_true(cvt_sim_energy_residual(sim) < 1e-6);
+	cvt_sim_free(sim);
+}
+
+static void table_parts_are_all_there(void **state)
+{
+	(void)state;
+	/* every shipped component's rows are in the one tables, in order */
+	int ncomp;
+	const struct cvt_component *const *comp = cvt_components_shipped(&ncomp);
+	size_t nparams, nchannels;
+	const struct cvt_param_info *params = cvt_param_table(&nparams);
+	cvt_channel_table(&nchannels);
+	int last_param = -1, last_channel = -1, rows = 0;
+	for (int k = 0; k < ncomp; k++) {
+		for (int j = 0; j < comp[k]->nparams; j++, rows++) {
+			const struct cvt_param_info *pi = cvt_param_find(comp[k]->params[j].name);
+			assert_non_null(pi);
+			assert_true(pi - params > last_param);
+			last_param = (int)(pi - params);
+		}
+		for (int j = 0; j < comp[k]->nchannels; j++, rows++) {
+			int c = cvt_channel_find(comp[k]->channels[j].name);
+			assert_true(c > last_channel);
+			last_channel = c;
+		}
+	}
+	assert_true(rows > 0);
+	/* no name twice */
+	for (size_t a = 0; a < nparams; a++)
+		for (size_t b = a + 1; b < nparams; b++)
+			assert_string_not_equal(params[a].name, params[b].name);
+	assert_true(nchannels > 0);
+}
+
 static void limits_are_checked(void **state)
 {
 	(void)state;
@@ -254,6 +463,8 @@ int main(void)
 		cmocka_unit_test(toy_component_needs_no_driver_change),
 		cmocka_unit_test(rebuild_keeps_extras),
 		cmocka_unit_test(fixed_parameters_refused_after_start),
+		cmocka_unit_test(full_toy_through_the_extras),
+		cmocka_unit_test(table_parts_are_all_there),
 		cmocka_unit_test(limits_are_checked),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
