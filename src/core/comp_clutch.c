@@ -170,9 +170,11 @@ static double secondary_speed(const struct cvt_model *m, double t, const double 
 	return cvt_secondary_speed(cvt_model_ratio(m, t, y), y[CVT_Z_WF]);
 }
 
+static double engage_speed(const struct cvt_model *m, const struct cvt_slots *s);
+
 static double engage(const struct cvt_model *m, const struct cvt_slots *s, struct cvt_event_at *at)
 {
-	return secondary_speed(m, at->t, at->y) - cvt_clutch_engage_speed(&cpriv(m, s)->spec);
+	return secondary_speed(m, at->t, at->y) - engage_speed(m, s);
 }
 
 static double lock_value(const struct cvt_model *m, const struct cvt_slots *s, struct cvt_event_at *at)
@@ -338,10 +340,16 @@ static double input_inertia(const struct cvt_model *m)
 	return m->p.J_bell;
 }
 
+static double engage_speed(const struct cvt_model *m, const struct cvt_slots *s)
+{
+	return cvt_clutch_engage_speed(&cpriv(m, s)->spec);
+}
+
 static const struct cvt_coupling coupling = {
 	.torque = torque,
 	.rigid = rigid,
 	.input_inertia = input_inertia,
+	.engage_speed = engage_speed,
 };
 
 const struct cvt_component cvt_comp_clutch = {

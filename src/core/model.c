@@ -497,6 +497,13 @@ int cvt_model_find_state(const struct cvt_model *m, const char *name)
 	return -1;
 }
 
+double cvt_model_engage_speed(const struct cvt_model *m)
+{
+	if (!m->coupling || !m->coupling->engage_speed)
+		return NAN;
+	return m->coupling->engage_speed(m, cvt_coupling_slots(m));
+}
+
 double cvt_model_ratio(const struct cvt_model *m, double t, const double *y)
 {
 	return m->law->ratio(m, t, y);

@@ -207,7 +207,7 @@ static int status(struct cvt_tui *t)
 		snprintf(v, sizeof v, "%.0f %%", 100 * p->throttle);
 		item(&f, "throttle", v);
 	}
-	if (p->clutch) {
+	if (pt.clutch_state >= 0) { /* the run has a clutch */
 		static const char *const state[] = { "open", "slipping", "locked" };
 		snprintf(v, sizeof v, "%s %.1f/%.1f N*m", pt.clutch_state >= 0 && pt.clutch_state <= 2 ?
 			 state[pt.clutch_state] : "?", pt.T_2, pt.T_cc);
@@ -244,18 +244,17 @@ static int status(struct cvt_tui *t)
  * n = v / (3.6 rw) * final_drive / i * 60 / (2 pi), and with a clutch the
  * engine speed of its engagement at the low ratio.
  */
-static void shift_guides(const struct cvt_params *p, struct cvt_chart *c)
+static void shift_guides(const struct cvt_model *m, struct cvt_chart *c)
 {
+	const struct cvt_params *p = &m->p;
 	double per_kmh = p->final_drive / (3.6 * p->rw) * 60 / (2 * 3.14159265358979323846);
 	c->guides[0] = (struct cvt_chart_guide){ per_kmh / p->ratio_min, 0 };
 	c->guides[1] = (struct cvt_chart_guide){ per_kmh / p->ratio_max, 0 };
 	c->nguides = 2;
-	if (p->clutch) {
-		struct cvt_clutch_spec cl;
-		cvt_params_clutch_spec(p, &cl);
+	double engage = cvt_model_engage_speed(m);
+	if (!isnan(engage))
 		c->guides[c->nguides++] = (struct cvt_chart_guide){
-			0, cvt_clutch_engage_speed(&cl) / p->ratio_min * 60 / (2 * 3.14159265358979323846) };
-	}
+			0, engage / p->ratio_min * 60 / (2 * 3.14159265358979323846) };
 }
 
 static void charts(struct cvt_tui *t, int y0, int area_h)
@@ -306,7 +305,7 @@ static void charts(struct cvt_tui *t, int y0, int area_h)
 			chart.has_cursor = 0;
 			chart.nmarks = 0;
 			if (s->shift_guides)
-				shift_guides(cvt_sim_params(t->sim), &chart);
+				shift_guides(cvt_sim_model(t->sim), &chart);
 		}
 		if (t->fixed) {
 			/* sticky: the range grows to hold what was seen, never shrinks */

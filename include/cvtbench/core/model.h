@@ -174,6 +174,9 @@ struct cvt_coupling {
 	/* the inertia of the final drive's input while it runs free (the
 	 * bell), for the spring's stiffness */
 	double (*input_inertia)(const struct cvt_model *m);
+	/* the secondary's speed w_2 at which it starts to carry torque (the
+	 * shoes' engagement; NULL: at once) */
+	double (*engage_speed)(const struct cvt_model *m, const struct cvt_slots *s);
 };
 
 struct cvt_model {
@@ -446,6 +449,10 @@ void cvt_model_motion_point(const struct cvt_model *m, double t, const double *y
 /* The index in y of the state a component declared under name (-1: none
  * in this model). */
 int cvt_model_find_state(const struct cvt_model *m, const char *name);
+
+/* The secondary's speed w_2 at which the coupling starts to carry torque
+ * (the front ends' shift-curve guide; NAN: no coupling, or at once). */
+double cvt_model_engage_speed(const struct cvt_model *m);
 
 /* The ratio law's i, di/dt and target (NAN: none) at (t, y). */
 double cvt_model_ratio(const struct cvt_model *m, double t, const double *y);
