@@ -30,11 +30,7 @@ static double ch_torque_load(const struct cvt_point *p) { return p->T_ex; }
 static double ch_power_e(const struct cvt_point *p) { return p->T_e * p->y[CVT_Y_WF]; }
 static double ch_power_wheel(const struct cvt_point *p) { return p->T_s * p->y[CVT_Y_WV]; }
 
-static double ch_belt_use(const struct cvt_point *p) { return cvt_point_var(p, p->var.belt_use); }
-static double ch_m_roller_eq(const struct cvt_point *p) { return cvt_point_var(p, p->var.m_roller_eq * 1e3); }
 
-static int with_variator(const struct cvt_params *p) { return cvt_params_variator(p); }
-static int with_belt_check(const struct cvt_params *p) { return p->ratio_law == CVT_LAW_SCHEDULE && p->belt_check; }
 
 /* Order is doc/MODEL.md section 8's: it is the CSV column order. */
 static const struct cvt_channel_info head[] = {
@@ -60,12 +56,6 @@ static const struct cvt_channel_info head[] = {
 	{ "torque_load", "N*m", "N*m", 1, 0, "road load torque on the wheel T_ex", ch_torque_load, NULL, 0 },
 	{ "power_e", "W", "kW", 1e-3, 0, "engine power T_e wf", ch_power_e, NULL, 0 },
 	{ "power_wheel", "W", "kW", 1e-3, 0, "power into the wheel T_s wv", ch_power_wheel, NULL, 0 },
-};
-
-/* after the shipped components' rows: the variator's belt diagnostics (the forces law or belt_check) */
-static const struct cvt_channel_info tail[] = {
-	{ "belt_use", "-", "-", 1, 0, "belt torque over its capacity, the larger pulley's (> 1: slips)", ch_belt_use, with_variator, 0 },
-	{ "m_roller_eq", "g", "g", 1, 0, "roller mass that would hold the scheduled ratio", ch_m_roller_eq, with_belt_check, 0 },
 };
 
 #define MAX_CHANNELS 96
@@ -98,7 +88,6 @@ static void assemble(void)
 		add_rows(comp[k]->channels, (size_t)comp[k]->nchannels, out);
 		out += comp[k]->nout;
 	}
-	add_rows(tail, sizeof tail / sizeof tail[0], 0);
 }
 
 const struct cvt_channel_info *cvt_channel_table(size_t *n)

@@ -211,6 +211,19 @@ static void lock(struct cvt_model *m, const struct cvt_slots *s, double t, const
 
 /* The cam's corner matters only where T_2 can change sign: without a
  * coupling or with it rigid (a slipping clutch's T_2 has the slip's sign). */
+/* its point: the variator with the torques of the point's T_2 */
+static void point(const struct cvt_model *m, const struct cvt_slots *s, const struct cvt_quantities *q,
+		  int with_dynamics, struct cvt_point *pt)
+{
+	(void)s;
+	if (!with_dynamics || !q->has_var)
+		return; /* no geometry at this ratio: belt_check's eval, if any */
+	pt->var = q->var;
+	cvt_variator_retorque(&m->var, &pt->var, q->T_2, q->T_p, 1);
+	cvt_variator_rebalance(&m->var, &pt->var, q->wf);
+	pt->has_var = 1;
+}
+
 static int cam_watched(const struct cvt_model *m)
 {
 	return m->p.kappa > 0 && (!m->coupling || m->coupling->rigid(m, cvt_coupling_slots(m)));
@@ -313,6 +326,7 @@ const struct cvt_component cvt_comp_forces = {
 	.kinematics = kinematics,
 	.derivs = derivs,
 	.stiffness = stiffness,
+	.point = point,
 };
 
 const struct cvt_ratio_law cvt_ratio_forces = {

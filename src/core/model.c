@@ -56,6 +56,7 @@ static const struct cvt_component *const shipped[] = {
 	&cvt_comp_spring, &cvt_comp_cvt, &cvt_comp_engine,
 	&cvt_comp_flywheel, &cvt_comp_vehicle,
 	&cvt_comp_engine_corners, &cvt_comp_forces, &cvt_comp_clutch,
+	&cvt_comp_belt_check,
 };
 
 const struct cvt_component *const *cvt_components_shipped(int *n)
@@ -448,16 +449,6 @@ void cvt_model_point(const struct cvt_model *m, double t, const double *y, int w
 	pt->T_drag = q.T_drag;
 	pt->m_road = q.m_road;
 	pt->T_2 = q.T_2;
-	if (q.has_var || m->p.belt_check) {
-		pt->var = q.var;
-		if (!q.has_var)
-			pt->has_var = cvt_variator_eval(&m->var, q.i, q.wf, q.T_2, q.T_p, 0, &pt->var, NULL) == 0;
-		else {
-			cvt_variator_retorque(&m->var, &pt->var, q.T_2, q.T_p, 1);
-			cvt_variator_rebalance(&m->var, &pt->var, q.wf);
-			pt->has_var = 1;
-		}
-	}
 	if (with_geometry && cvt_geometry_solve(m->p.a, m->p.L, q.i, &pt->geom, NULL) == 0) {
 		pt->has_geometry = 1;
 		cvt_geometry_rates(&pt->geom, pt->ratio_rate, &pt->rp_dot, &pt->rs_dot);

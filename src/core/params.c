@@ -80,10 +80,6 @@ static const struct cvt_param_info head[] = {
 	     "rolling: locked drive line at n0; standstill: at rest, engine at idle, clutch open (needs clutch on)"),
 };
 
-/* after the shipped components' rows */
-static const struct cvt_param_info tail[] = {
-	FIXED_WORD("belt_check", belt_check, off_on_words, 0, 2, CVT_PARAM_START_ONLY, 0, "belt capacity and roller-mass diagnostics in the schedule law"),
-};
 
 #define MAX_PARAMS 128
 
@@ -121,10 +117,14 @@ static void assemble(void)
 		add_rows(comp[k]->params, (size_t)comp[k]->nparams, own);
 		own += cvt_component_own_params(comp[k]);
 	}
-	add_rows(tail, sizeof tail / sizeof tail[0], 0);
 }
 
-#define NPARAMS (assemble(), nparams)
+/* the table's length, made first */
+static size_t table_length(void)
+{
+	assemble();
+	return nparams;
+}
 
 const struct cvt_param_info *cvt_param_table(size_t *n)
 {
@@ -136,7 +136,7 @@ const struct cvt_param_info *cvt_param_table(size_t *n)
 
 const struct cvt_param_info *cvt_param_find(const char *name)
 {
-	for (size_t k = 0; k < NPARAMS; k++)
+	for (size_t k = 0, n = table_length(); k < n; k++)
 		if (!strcmp(table[k].name, name))
 			return &table[k];
 	return NULL;
@@ -193,7 +193,7 @@ const char *cvt_param_suggest(const char *name)
 {
 	static const char *names[MAX_PARAMS + 1];
 	if (!names[0])
-		for (size_t k = 0; k < NPARAMS; k++)
+		for (size_t k = 0, n = table_length(); k < n; k++)
 			names[k] = table[k].name;
 	return cvt_suggest(name, names);
 }
@@ -211,7 +211,7 @@ static int *word_field(struct cvt_params *p, const struct cvt_param_info *pi)
 void cvt_params_default(struct cvt_params *p)
 {
 	memset(p, 0, sizeof *p);
-	for (size_t k = 0; k < NPARAMS; k++) {
+	for (size_t k = 0, n = table_length(); k < n; k++) {
 		if (table[k].kind == CVT_PARAM_WORD)
 			*word_field(p, &table[k]) = (int)table[k].def;
 		else
@@ -457,7 +457,7 @@ enum cvt_param_structure cvt_params_structure_change(const struct cvt_params *no
 	enum cvt_param_structure worst = CVT_PARAM_LIVE;
 	if (row)
 		*row = NULL;
-	for (size_t k = 0; k < NPARAMS; k++) {
+	for (size_t k = 0, n = table_length(); k < n; k++) {
 		const struct cvt_param_info *pi = &table[k];
 		if (pi->structural > worst &&
 		    structural_differs(pi, cvt_param_get(now, pi), cvt_param_get(next, pi))) {
@@ -530,7 +530,7 @@ static int validate_variator(const struct cvt_params *p, int at_start, struct cv
 
 static int validate(const struct cvt_params *p, int at_start, struct cvt_error *err)
 {
-	for (size_t k = 0; k < NPARAMS; k++)
+	for (size_t k = 0, n = table_length(); k < n; k++)
 		if (cvt_param_check(&table[k], cvt_param_get(p, &table[k]), err))
 			return -1;
 	if (p->ratio_min > p->ratio_max)

@@ -42,9 +42,8 @@ static inline double cvt_channel_value(const struct cvt_channel_info *c, const s
 }
 
 /*
- * The table: the study's rows, the shipped components' rows in the
- * component list's order (components.h), then the table's last rows (the
- * CSV's column order).
+ * The table: the study's rows, then the shipped components' rows in the
+ * component list's order (components.h): the CSV's column order.
  */
 const struct cvt_channel_info *cvt_channel_table(size_t *n);
 /* Index in the table or -1. */

@@ -20,6 +20,7 @@ extern const struct cvt_component cvt_comp_vehicle;  /* and the road */
 extern const struct cvt_component cvt_comp_forces;   /* ratio law: forces */
 extern const struct cvt_component cvt_comp_engine_corners; /* engine = curve */
 extern const struct cvt_component cvt_comp_clutch;   /* centrifugal clutch */
+extern const struct cvt_component cvt_comp_belt_check; /* the belt's diagnostics */
 
 /* Every shipped component in the list's order (the tables list their rows
  * in it); *n receives how many. */

@@ -117,9 +117,9 @@ struct cvt_param_info {
 /*
  * The one table (doc/MODEL.md "Parameters"): the study's rows, then the
  * rows of the shipped components (struct cvt_component.params) in the
- * list's order (components.h), then the last ones of the table's own (the
- * order of the man page and `params`); *n receives its length. The shipped components' own
- * parameters have their places in struct cvt_params.own.
+ * list's order (components.h): the order of the man page and `params`; *n
+ * receives its length. The shipped components' own parameters have their
+ * places in struct cvt_params.own.
  */
 const struct cvt_param_info *cvt_param_table(size_t *n);
 /* The same row with its own offset made absolute: first, the place of the
