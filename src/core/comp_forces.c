@@ -30,16 +30,14 @@ struct forces {
 	int cam_side; /* the torque cam's corner: T_2 > 0 (restart only) */
 };
 
-/* The law is the model's first component (model.c): the law's functions,
- * which get no slots, find the block there. */
 static struct forces *priv(struct cvt_model *m)
 {
-	return cvt_private(m, &m->slots[0]);
+	return cvt_law_private(m);
 }
 
 static enum cvt_ratio_stop stop_of(const struct cvt_model *m)
 {
-	return (enum cvt_ratio_stop)((const struct forces *)cvt_private_c(m, &m->slots[0]))->stop;
+	return (enum cvt_ratio_stop)((const struct forces *)cvt_law_private_c(m))->stop;
 }
 
 static int present(const struct cvt_params *p)

@@ -14,16 +14,14 @@ struct schedule {
 	double slope; /* di/dt of the segment's line */
 };
 
-/* The law is the model's first component (model.c): the law's functions,
- * which get no slots, find the block there. */
 static struct schedule *priv(struct cvt_model *m)
 {
-	return cvt_private(m, &m->slots[0]);
+	return cvt_law_private(m);
 }
 
 static const struct schedule *cpriv(const struct cvt_model *m)
 {
-	return cvt_private_c(m, &m->slots[0]);
+	return cvt_law_private_c(m);
 }
 
 static void setup(struct cvt_model *m, const struct cvt_slots *s)

@@ -132,7 +132,7 @@ static int add_component(struct cvt_model *m, const struct cvt_component *c, str
 		m->coupling = c->coupling;
 		m->coupling_comp = m->ncomp;
 	}
-	m->slots[m->ncomp].priv = (int)priv;
+	m->slots[m->ncomp].priv = (int)priv; /* the law's, first, at 0 (cvt_law_private) */
 	m->slots[m->ncomp].own = own;
 	m->npriv = (int)(priv + c->private_size);
 	m->comp[m->ncomp++] = c;

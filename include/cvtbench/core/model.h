@@ -249,6 +249,19 @@ static inline double cvt_own_param(const struct cvt_model *m, const struct cvt_s
 	return m->p.own[s->param + k];
 }
 
+/* The ratio law's private block, for the law's functions (which get no
+ * slots): the law is the model's first component, its block the first (at
+ * offset 0, one load less in every evaluation of i). */
+static inline void *cvt_law_private(struct cvt_model *m)
+{
+	return m->priv;
+}
+
+static inline const void *cvt_law_private_c(const struct cvt_model *m)
+{
+	return m->priv;
+}
+
 /* The coupling's slots (m->coupling non-NULL). */
 static inline const struct cvt_slots *cvt_coupling_slots(const struct cvt_model *m)
 {
