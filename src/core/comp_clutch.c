@@ -61,17 +61,43 @@ static int present(const struct cvt_params *p)
 
 static const char *const off_on_words[] = { "off", "on", NULL };
 
+/* its own parameters (struct cvt_params.own), in the order of its rows */
+enum { N_SHOES, M_SHOE, R_SHOE, F_SHOE, MU_CLUTCH, R_DRUM, J_BELL, SELF_ENERGISE };
+
 static const struct cvt_param_info params[] = {
 	CVT_PARAM_WORD_ROW("clutch", clutch, off_on_words, 0, 2, CVT_PARAM_PARTS, 0, "centrifugal clutch between the secondary and the final drive"),
-	CVT_PARAM_REAL_ROW("n_shoes", n_shoes, "-", 1, 3, 1, 12, CVT_PARAM_INTEGER, "clutch shoes"),
-	CVT_PARAM_REAL_ROW("m_shoe", m_shoe, "g", 1e-3, 90, 0, 5000, CVT_PARAM_OPEN_MIN, "mass of each shoe"),
-	CVT_PARAM_REAL_ROW("r_shoe", r_shoe, "mm", 1e-3, 45, 0, 500, CVT_PARAM_OPEN_MIN, "radius of a shoe's centre of gravity (inside R_drum)"),
-	CVT_PARAM_REAL_ROW("F_shoe", F_shoe, "N", 1, 80.5, 0, 1e5, 0, "shoe spring force per shoe: first torque at sqrt(F_shoe/(m_shoe r_shoe))"),
-	CVT_PARAM_REAL_ROW("mu_clutch", mu_clutch, "-", 1, 0.4, 0, 2, CVT_PARAM_OPEN_MIN, "clutch lining friction"),
-	CVT_PARAM_REAL_ROW("R_drum", R_drum, "mm", 1e-3, 62.5, 0, 500, CVT_PARAM_OPEN_MIN, "clutch drum radius"),
-	CVT_PARAM_REAL_ROW("J_bell", J_bell, "kg*m^2", 1, 0.004, 1e-6, 10, 0, "clutch bell inertia"),
-	CVT_PARAM_REAL_ROW("self_energise", self_energise, "-", 1, 1.3, 1, 2, 0, "leading-shoe factor in drive; 1/(1 + (1 - 1/s)) on overrun (1: floating shoes)"),
+	CVT_PARAM_OWN_ROW("n_shoes", N_SHOES, "-", 1, 3, 1, 12, CVT_PARAM_INTEGER, "clutch shoes"),
+	CVT_PARAM_OWN_ROW("m_shoe", M_SHOE, "g", 1e-3, 90, 0, 5000, CVT_PARAM_OPEN_MIN, "mass of each shoe"),
+	CVT_PARAM_OWN_ROW("r_shoe", R_SHOE, "mm", 1e-3, 45, 0, 500, CVT_PARAM_OPEN_MIN, "radius of a shoe's centre of gravity (inside R_drum)"),
+	CVT_PARAM_OWN_ROW("F_shoe", F_SHOE, "N", 1, 80.5, 0, 1e5, 0, "shoe spring force per shoe: first torque at sqrt(F_shoe/(m_shoe r_shoe))"),
+	CVT_PARAM_OWN_ROW("mu_clutch", MU_CLUTCH, "-", 1, 0.4, 0, 2, CVT_PARAM_OPEN_MIN, "clutch lining friction"),
+	CVT_PARAM_OWN_ROW("R_drum", R_DRUM, "mm", 1e-3, 62.5, 0, 500, CVT_PARAM_OPEN_MIN, "clutch drum radius"),
+	CVT_PARAM_OWN_ROW("J_bell", J_BELL, "kg*m^2", 1, 0.004, 1e-6, 10, 0, "clutch bell inertia"),
+	CVT_PARAM_OWN_ROW("self_energise", SELF_ENERGISE, "-", 1, 1.3, 1, 2, 0, "leading-shoe factor in drive; 1/(1 + (1 - 1/s)) on overrun (1: floating shoes)"),
 };
+
+/* The clutch's spec (clutch.h) from its own parameters at first. */
+static void spec_of(const struct cvt_params *p, int first, struct cvt_clutch_spec *c)
+{
+	const double *v = p->own + first;
+	c->n_shoes = (int)v[N_SHOES];
+	c->m_shoe = v[M_SHOE];
+	c->r_shoe = v[R_SHOE];
+	c->F_shoe = v[F_SHOE];
+	c->mu = v[MU_CLUTCH];
+	c->R_drum = v[R_DRUM];
+	c->J_bell = v[J_BELL];
+	c->self_energise = v[SELF_ENERGISE];
+}
+
+static int check_params(const struct cvt_params *p, int first, struct cvt_error *err)
+{
+	struct cvt_clutch_spec c;
+	spec_of(p, first, &c);
+	if (cvt_clutch_check(&c, err))
+		return cvt_error_prefix(err, "clutch");
+	return 0;
+}
 
 #define TO_RPM (60.0 / (2 * 3.14159265358979323846))
 
@@ -90,7 +116,7 @@ static const struct cvt_channel_info channels[] = {
 
 static void setup(struct cvt_model *m, const struct cvt_slots *s)
 {
-	cvt_params_clutch_spec(&m->p, &priv(m, s)->spec);
+	spec_of(&m->p, s->param, &priv(m, s)->spec);
 }
 
 static void params_changed(struct cvt_model *m, const struct cvt_slots *s, const struct cvt_params *prev,
@@ -303,7 +329,7 @@ static void dynamics(const struct cvt_model *m, const struct cvt_slots *s, struc
 	if (mode_of(m, s) == CVT_CLUTCH_LOCKED)
 		q->dw_out = q->di * q->wf + q->i * q->dwf;
 	else
-		q->dw_out = (q->T_2 - q->T_s / m->p.final_drive) / m->p.J_bell;
+		q->dw_out = (q->T_2 - q->T_s / m->p.final_drive) / cvt_own_param(m, s, J_BELL);
 }
 
 static void derivs(const struct cvt_model *m, const struct cvt_slots *s,
@@ -316,8 +342,7 @@ static void derivs(const struct cvt_model *m, const struct cvt_slots *s,
 
 static double stored(const struct cvt_model *m, const struct cvt_slots *s, const struct cvt_quantities *q)
 {
-	(void)s;
-	return 0.5 * m->p.J_bell * q->w_out * q->w_out;
+	return 0.5 * cvt_own_param(m, s, J_BELL) * q->w_out * q->w_out;
 }
 
 static void point(const struct cvt_model *m, const struct cvt_slots *s, const struct cvt_quantities *q,
@@ -337,7 +362,7 @@ static int rigid(const struct cvt_model *m, const struct cvt_slots *s)
 
 static double input_inertia(const struct cvt_model *m)
 {
-	return m->p.J_bell;
+	return cvt_own_param(m, cvt_coupling_slots(m), J_BELL);
 }
 
 static double engage_speed(const struct cvt_model *m, const struct cvt_slots *s)
@@ -369,6 +394,7 @@ const struct cvt_component cvt_comp_clutch = {
 	.channels = channels,
 	.nchannels = CVT_COUNT(channels),
 	.present = present,
+	.check_params = check_params,
 	.init = init,
 	.lock = lock,
 	.begin_segment = begin_segment,

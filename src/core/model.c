@@ -73,6 +73,17 @@ int cvt_component_own_params(const struct cvt_component *c)
 	return n;
 }
 
+int cvt_component_param_base(const struct cvt_component *c)
+{
+	int param = 0;
+	for (int k = 0; k < CVT_COUNT(shipped); k++) {
+		if (shipped[k] == c)
+			return param;
+		param += cvt_component_own_params(shipped[k]);
+	}
+	return -1;
+}
+
 /* The places of c's own parameters and outputs: fixed for a shipped
  * component (the list's order, as the tables have them), after every
  * shipped one's for the others (*extra_param, *extra_out: the next free). */

@@ -405,18 +405,6 @@ void cvt_params_variator_spec(const struct cvt_params *p, struct cvt_variator_sp
 	s->mu_belt = p->mu_belt;
 }
 
-void cvt_params_clutch_spec(const struct cvt_params *p, struct cvt_clutch_spec *c)
-{
-	c->n_shoes = (int)p->n_shoes;
-	c->m_shoe = p->m_shoe;
-	c->r_shoe = p->r_shoe;
-	c->F_shoe = p->F_shoe;
-	c->mu = p->mu_clutch;
-	c->R_drum = p->R_drum;
-	c->J_bell = p->J_bell;
-	c->self_energise = p->self_energise;
-}
-
 void cvt_params_throttle_spec(const struct cvt_params *p, struct cvt_throttle_spec *t)
 {
 	t->throttle = p->throttle;
@@ -512,12 +500,13 @@ static int validate_variator(const struct cvt_params *p, int at_start, struct cv
 	if (at_start && p->engine != CVT_ENGINE_CURVE && p->curve.n > 0)
 		return cvt_error_set(err, "engine_curve is given but engine = %s: the curve needs "
 				     "`set engine curve`", cvt_param_word(p, cvt_param_find("engine")));
-	if (p->clutch) {
-		struct cvt_clutch_spec c;
-		cvt_params_clutch_spec(p, &c);
-		if (cvt_clutch_check(&c, err))
-			return cvt_error_prefix(err, "clutch");
-	}
+	/* the components' own constraints (the clutch's), where present */
+	int ncomp;
+	const struct cvt_component *const *comp = cvt_components_shipped(&ncomp);
+	for (int k = 0; k < ncomp; k++)
+		if (comp[k]->check_params && (!comp[k]->present || comp[k]->present(p)) &&
+		    comp[k]->check_params(p, cvt_component_param_base(comp[k]), err))
+			return -1;
 	if (cvt_params_variator(p)) {
 		struct cvt_variator_spec vs;
 		struct cvt_variator v;

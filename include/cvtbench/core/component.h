@@ -170,6 +170,9 @@ struct cvt_component {
 	int nout;
 
 	int (*present)(const struct cvt_params *p);
+	/* where present: its parameters' constraints (cvt_params_validate);
+	 * first: the place of its own parameters in struct cvt_params.own */
+	int (*check_params)(const struct cvt_params *p, int first, struct cvt_error *err);
 	/* its entries of the initial state (y is zero on entry), then, once the
 	 * modes are locked, a correction from the quantities there (the spring's
 	 * preload) */

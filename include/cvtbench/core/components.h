@@ -28,6 +28,9 @@ const struct cvt_component *const *cvt_components_shipped(int *n);
 
 /* How many of a component's parameter rows are its own (CVT_PARAM_OWN). */
 int cvt_component_own_params(const struct cvt_component *c);
+/* The place of a shipped component's own parameters in struct
+ * cvt_params.own (the list's order; -1: not shipped). */
+int cvt_component_param_base(const struct cvt_component *c);
 
 /*
  * The flywheel's torque balance T_e - T_bf - T_p at wf = 0, just above zero

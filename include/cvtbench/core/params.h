@@ -24,7 +24,7 @@ enum cvt_ratio_law_kind { CVT_LAW_SCHEDULE, CVT_LAW_FORCES };
 enum cvt_start { CVT_START_ROLLING, CVT_START_STANDSTILL };
 enum cvt_load { CVT_LOAD_SMOOTH, CVT_LOAD_ROUGH, CVT_LOAD_IRREGULAR };
 
-#define CVT_MAX_OWN_PARAMS 8   /* own parameters of one model's components */
+#define CVT_MAX_OWN_PARAMS 16  /* own parameters of one model's components */
 
 /* All SI. Word-valued parameters are ints holding the enum above. */
 struct cvt_params {
@@ -51,8 +51,7 @@ struct cvt_params {
 	double throttle, w_cut_band, k_gov;
 	double n_rollers, m_roller, r_roller0, phi_0, phi_1, ramp_travel;
 	double F_p0, k_p, F_s0, k_s, r_cam, theta_cam, kappa, c_q, k_shift, mu_belt;
-	int clutch;
-	double n_shoes, m_shoe, r_shoe, F_shoe, mu_clutch, R_drum, J_bell, self_energise;
+	int clutch;                /* its other parameters are its own (comp_clutch.c) */
 	int belt_check;
 	/* `engine_curve RPM:NM ...` (n = 0: none given): the points as given
 	 * (what `save` writes back), and the curve built from them in SI (its
@@ -178,7 +177,6 @@ int cvt_params_validate(const struct cvt_params *p, struct cvt_error *err);
 /* The mechanical CVT's parts as the pure modules take them (SI); the ramp's
  * travel 0 becomes the primary's full travel x_p(ratio_max). */
 void cvt_params_variator_spec(const struct cvt_params *p, struct cvt_variator_spec *s);
-void cvt_params_clutch_spec(const struct cvt_params *p, struct cvt_clutch_spec *c);
 void cvt_params_throttle_spec(const struct cvt_params *p, struct cvt_throttle_spec *t);
 
 /*

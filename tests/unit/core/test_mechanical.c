@@ -11,12 +11,23 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <string.h>
 
 #define PI 3.14159265358979323846
 #define RPM (2 * PI / 60)
 
 /* A 125 cc scooter as scenarios/vehicles/scooter-125.scn sets it (the
  * shell test checks the file itself against issue 11's targets). */
+/* A parameter in SI by name (the clutch's are its own, not fields). */
+static double si(const struct cvt_params *p, const char *name)
+{
+	const struct cvt_param_info *pi = cvt_param_find(name);
+	assert_non_null(pi);
+	double v;
+	memcpy(&v, (const char *)p + pi->offset, sizeof v); /* as stored: no unit round trip */
+	return v;
+}
+
 static void scooter(struct cvt_params *p)
 {
 	static const char *const sets[] = {
@@ -91,11 +102,11 @@ static void channels_match_formulas(void **state)
 		double T_cap1 = 2 * p.mu_belt * F_p * g.rp / cos(p.alpha);
 		double use = fmax(fabs(pt->T_p) / T_cap1, fabs(T_2) / T_cap2);
 		double w_2 = i * wf;
-		double F_n = fmax(0, p.m_shoe * p.r_shoe * w_2 * w_2 - p.F_shoe);
+		double F_n = fmax(0, si(&p, "m_shoe") * si(&p, "r_shoe") * w_2 * w_2 - si(&p, "F_shoe"));
 		int st = (int)channel(pt, "clutch_state");
 		double dir = st == 2 ? (T_2 >= 0 ? 1 : -1) : 1;
-		double s = dir > 0 ? p.self_energise : 1 / (2 - 1 / p.self_energise);
-		double T_cc = p.n_shoes * p.mu_clutch * p.R_drum * F_n * s;
+		double s = dir > 0 ? si(&p, "self_energise") : 1 / (2 - 1 / si(&p, "self_energise"));
+		double T_cc = si(&p, "n_shoes") * si(&p, "mu_clutch") * si(&p, "R_drum") * F_n * s;
 		double checks[][2] = {
 			{ channel(pt, "x_p"), x_p * 1e3 }, { channel(pt, "x_s"), x_s * 1e3 },
 			{ channel(pt, "r_roller"), r_r * 1e3 }, { channel(pt, "F_p"), F_p },
@@ -286,7 +297,7 @@ static void clutch_engages_locks_once(void **state)
 	assert_int_equal(cvt_sim_add_sampler(sim, 1e-3, 0, record_point, &r, NULL), 0);
 	advance_or_fail(sim, p.t_end);
 	cvt_sim_flush(sim);
-	double w_2e = sqrt(p.F_shoe / (p.m_shoe * p.r_shoe));
+	double w_2e = sqrt(si(&p, "F_shoe") / (si(&p, "m_shoe") * si(&p, "r_shoe")));
 	int locks = 0, unlocks = 0;
 	double engage_w2 = NAN, lock_t = NAN;
 	for (size_t n = 0; n < r.n; n++) {
