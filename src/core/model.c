@@ -35,28 +35,80 @@ void cvt_model_refresh(struct cvt_model *m)
 	m->inv_Jv = 1 / p->Jv;
 	m->road_gain = p->rw / CVT_V_EPS;
 	m->p.curve.w_band = p->w_cut_band;
-	if (p->ratio_law == CVT_LAW_FORCES || p->belt_check) {
+	if (cvt_params_variator(p)) {
 		struct cvt_variator_spec vs;
 		cvt_params_variator_spec(p, &vs);
 		/* validated parameters always give a variator */
 		(void)cvt_variator_init(&m->var, &vs, NULL);
 	}
-	cvt_params_clutch_spec(p, &m->clutch);
 }
 
-/* The study's components in model order after the ratio law (which comes
- * first: the others read i): the spring before the CVT (T_p needs T_s), the
- * flywheel after the CVT and the engine (its balance needs both). */
-static const struct cvt_component *const study[] = {
+/*
+ * The component list: every shipped component, in model order after the
+ * ratio law (which comes first whichever it is: the others read i). The
+ * study's first: the spring before the CVT (T_p needs T_s), the flywheel
+ * after the CVT and the engine (its balance needs both); then the
+ * mechanical CVT's, each present where a configuration uses it. The
+ * parameter and channel tables list the components' rows in this order.
+ */
+static const struct cvt_component *const shipped[] = {
+	&cvt_comp_schedule,
 	&cvt_comp_spring, &cvt_comp_cvt, &cvt_comp_engine,
 	&cvt_comp_flywheel, &cvt_comp_vehicle,
+	&cvt_comp_engine_corners, &cvt_comp_forces, &cvt_comp_clutch,
+	&cvt_comp_belt_check,
 };
 
-/* The mechanical CVT's components that a configuration may add after the
- * study's (each decides with its present()). */
-static const struct cvt_component *const mechanical[] = {
-	&cvt_comp_engine_corners, &cvt_comp_clutch,
-};
+const struct cvt_component *const *cvt_components_shipped(int *n)
+{
+	*n = CVT_COUNT(shipped);
+	return shipped;
+}
+
+int cvt_component_own_params(const struct cvt_component *c)
+{
+	int n = 0;
+	for (int k = 0; k < c->nparams; k++)
+		n += (c->params[k].flags & CVT_PARAM_OWN) != 0;
+	return n;
+}
+
+int cvt_component_param_base(const struct cvt_component *c)
+{
+	int param = 0;
+	for (int k = 0; k < CVT_COUNT(shipped); k++) {
+		if (shipped[k] == c)
+			return param;
+		param += cvt_component_own_params(shipped[k]);
+	}
+	return -1;
+}
+
+/* The places of c's own parameters and outputs: fixed for a shipped
+ * component (the list's order, as the tables have them), after every
+ * shipped one's for the others (*extra_param, *extra_out: the next free). */
+static void own_places(const struct cvt_component *c, struct cvt_slots *s, int *extra_param, int *extra_out)
+{
+	int param = 0, out = 0;
+	for (int k = 0; k < CVT_COUNT(shipped); k++) {
+		if (shipped[k] == c) {
+			s->param = param;
+			s->out = out;
+			return;
+		}
+		param += cvt_component_own_params(shipped[k]);
+		out += shipped[k]->nout;
+	}
+	s->param = *extra_param;
+	s->out = *extra_out;
+	*extra_param += cvt_component_own_params(c);
+	*extra_out += c->nout;
+}
+
+static int is_law(const struct cvt_component *c)
+{
+	return c == cvt_ratio_schedule.component || c == cvt_ratio_forces.component;
+}
 
 static int add_component(struct cvt_model *m, const struct cvt_component *c, struct cvt_error *err)
 {
@@ -73,6 +125,27 @@ static int add_component(struct cvt_model *m, const struct cvt_component *c, str
 	if (m->nevents_declared + c->nevents > CVT_MAX_EVENTS)
 		return cvt_error_set(err, "model: component %s needs more than %d events in all", c->name,
 				     CVT_MAX_EVENTS);
+	/* blocks start on 16 bytes, as the model's storage does */
+	size_t priv = ((size_t)m->npriv + 15) & ~(size_t)15;
+	if (c->private_size > CVT_MAX_PRIVATE || priv + c->private_size > CVT_MAX_PRIVATE)
+		return cvt_error_set(err, "model: component %s needs more than %d bytes of private "
+				     "blocks in all", c->name, CVT_MAX_PRIVATE);
+	int own = 0;
+	for (int k = 0; k < m->ncomp; k++)
+		own += m->comp[k]->nown;
+	if (own + c->nown > CVT_MAX_OWN)
+		return cvt_error_set(err, "model: component %s needs more than %d own quantities in all",
+				     c->name, CVT_MAX_OWN);
+	if (c->coupling && m->coupling)
+		return cvt_error_set(err, "model: component %s is a second coupling before the final drive",
+				     c->name);
+	if (c->coupling) {
+		m->coupling = c->coupling;
+		m->coupling_comp = m->ncomp;
+	}
+	m->slots[m->ncomp].priv = (int)priv; /* the law's, first, at 0 (cvt_law_private) */
+	m->slots[m->ncomp].own = own;
+	m->npriv = (int)(priv + c->private_size);
 	m->comp[m->ncomp++] = c;
 	m->nmotion += c->nstates;
 	m->nledger += c->nledger;
@@ -87,19 +160,27 @@ int cvt_model_init_with(struct cvt_model *m, const struct cvt_params *p,
 	m->p = *p;
 	cvt_model_refresh(m);
 	m->law = p->ratio_law == CVT_LAW_FORCES ? &cvt_ratio_forces : &cvt_ratio_schedule;
-	cvt_schedule_init(&m->sched, 0, p->ratio0, p->rate, CVT_TARGET_MAX, p->ratio_max);
-	cvt_bump_cursor_init(&m->modes.bump, p->seed);
 	if (add_component(m, m->law->component, err))
 		return -1;
-	for (int k = 0; k < CVT_COUNT(study); k++)
-		if (add_component(m, study[k], err))
-			return -1;
-	for (int k = 0; k < CVT_COUNT(mechanical); k++)
-		if (add_component(m, mechanical[k], err))
+	for (int k = 0; k < CVT_COUNT(shipped); k++)
+		if (!is_law(shipped[k]) && add_component(m, shipped[k], err))
 			return -1;
 	for (int k = 0; k < nextra; k++)
 		if (add_component(m, extra[k], err))
 			return -1;
+	/* own parameters and outputs: the shipped components' places first */
+	int extra_param = 0, extra_out = 0;
+	for (int k = 0; k < CVT_COUNT(shipped); k++) {
+		extra_param += cvt_component_own_params(shipped[k]);
+		extra_out += shipped[k]->nout;
+	}
+	for (int k = 0; k < m->ncomp; k++) {
+		own_places(m->comp[k], &m->slots[k], &extra_param, &extra_out);
+		if (extra_param > CVT_MAX_OWN_PARAMS || extra_out > CVT_MAX_OUT)
+			return cvt_error_set(err, "model: component %s needs more than %d own parameters or "
+					     "%d outputs in all", m->comp[k]->name, CVT_MAX_OWN_PARAMS, CVT_MAX_OUT);
+	}
+	m->nout = extra_out;
 	/* Slots: the study's components first, so their entries are model.h's
 	 * constants whatever else the run has; the ratio law (first in the
 	 * passes: the others read i) lays out its entries after them. */
@@ -128,6 +209,8 @@ int cvt_model_init_with(struct cvt_model *m, const struct cvt_params *p,
 			m->der_fn[m->nder] = c->derivs;
 			m->der[m->nder++] = (unsigned char)k;
 		}
+		if (c->point)
+			m->point[m->npoint++] = (unsigned char)k;
 		for (int j = 0; j < c->nstates; j++) {
 			m->abs_floor[m->slots[k].y + j] = c->states[j].abs_floor;
 			if (c->states[j].quantity) {
@@ -140,6 +223,9 @@ int cvt_model_init_with(struct cvt_model *m, const struct cvt_params *p,
 			m->ledger_term[m->slots[k].ledger + j] = &c->ledger[j];
 		}
 	}
+	for (int k = 0; k < m->ncomp; k++)
+		if (m->comp[k]->setup)
+			m->comp[k]->setup(m, &m->slots[k]);
 	return 0;
 }
 
@@ -233,6 +319,18 @@ int cvt_model_begin_segment(struct cvt_model *m, double t, const double *y)
 	return n;
 }
 
+int cvt_event_sides(const struct cvt_model *m, const struct cvt_slots *s,
+		    const struct cvt_event_decl *ev, int nevents, double t, const double *y)
+{
+	int sides = 0;
+	struct cvt_event_at at;
+	cvt_event_at_init(&at, t, y);
+	for (int k = 0; k < nevents; k++)
+		if (ev[k].value(m, s, &at) > 0)
+			sides |= 1 << k;
+	return sides;
+}
+
 const struct cvt_quantities *cvt_event_quantities(const struct cvt_model *m, struct cvt_event_at *at)
 {
 	if (!at->have_q) {
@@ -267,7 +365,7 @@ double cvt_model_next_stop(const struct cvt_model *m, double t)
 	for (int k = 0; k < m->ncomp; k++) {
 		if (!m->comp[k]->next_stop)
 			continue;
-		double s = m->comp[k]->next_stop(m, t);
+		double s = m->comp[k]->next_stop(m, &m->slots[k], t);
 		if (s > t && s < next)
 			next = s;
 	}
@@ -279,8 +377,8 @@ int cvt_model_take_stops(struct cvt_model *m, double t, double tol, double *y)
 	int taken = 0;
 	for (int k = 0; k < m->ncomp; k++) {
 		const struct cvt_component *c = m->comp[k];
-		if (c->next_stop && c->at_stop && c->next_stop(m, t - tol) <= t + tol) {
-			c->at_stop(m, t, y);
+		if (c->next_stop && c->at_stop && c->next_stop(m, &m->slots[k], t - tol) <= t + tol) {
+			c->at_stop(m, &m->slots[k], t, y);
 			taken++;
 		}
 	}
@@ -293,7 +391,7 @@ double cvt_model_max_step(const struct cvt_model *m, double t, const double *y)
 	for (int k = 0; k < m->ncomp; k++) {
 		if (!m->comp[k]->max_step)
 			continue;
-		double hk = m->comp[k]->max_step(m, t, y);
+		double hk = m->comp[k]->max_step(m, &m->slots[k], t, y);
 		if (hk < h)
 			h = hk;
 	}
@@ -306,7 +404,7 @@ double cvt_model_stiffness(const struct cvt_model *m, double t, const double *y)
 	for (int k = 0; k < m->ncomp; k++) {
 		if (!m->comp[k]->stiffness)
 			continue;
-		double r = m->comp[k]->stiffness(m, t, y);
+		double r = m->comp[k]->stiffness(m, &m->slots[k], t, y);
 		if (r > rate)
 			rate = r;
 	}
@@ -315,9 +413,10 @@ double cvt_model_stiffness(const struct cvt_model *m, double t, const double *y)
 
 /* ---- reading ---- */
 
-/* The fields of a point that need only the states and the speeds of q. */
+/* The fields of a point that need only the states and the speeds of q
+ * (with_dynamics: and q's torques, for the components' outputs). */
 static void point_motion(const struct cvt_model *m, double t, const double *y,
-			 const struct cvt_quantities *q, struct cvt_point *pt)
+			 const struct cvt_quantities *q, int with_dynamics, struct cvt_point *pt)
 {
 	memset(pt->y, 0, sizeof pt->y);
 	pt->t = t;
@@ -334,10 +433,14 @@ static void point_motion(const struct cvt_model *m, double t, const double *y,
 	pt->has_geometry = 0;
 	pt->geom.delta = pt->geom.rp = pt->geom.rs = pt->rp_dot = pt->rs_dot = pt->vax_p = pt->vax_s = NAN;
 	pt->throttle = m->p.engine == CVT_ENGINE_CURVE ? m->p.throttle : NAN;
-	pt->wb = m->p.clutch ? cvt_output_speed(&m->p, &m->modes, q) : NAN;
-	pt->clutch_state = m->p.clutch ?
-		cvt_clutch_state(&m->clutch, (enum cvt_clutch_mode)m->modes.clutch_mode, q->i * q->wf) : -1;
+	/* no clutch: none of its outputs */
+	pt->wb = pt->T_cc = NAN;
+	pt->clutch_state = -1;
 	pt->has_var = 0;
+	for (int k = 0; k < CVT_MAX_OUT; k++)
+		pt->out[k] = NAN;
+	for (int k = 0; k < m->npoint; k++)
+		m->comp[m->point[k]]->point(m, &m->slots[m->point[k]], q, with_dynamics, pt);
 }
 
 void cvt_model_point(const struct cvt_model *m, double t, const double *y, int with_ledger,
@@ -345,7 +448,7 @@ void cvt_model_point(const struct cvt_model *m, double t, const double *y, int w
 {
 	struct cvt_quantities q;
 	cvt_model_quantities(m, t, y, &q);
-	point_motion(m, t, y, &q, pt);
+	point_motion(m, t, y, &q, 1, pt);
 	for (int k = 0; k < CVT_MAX_LEDGER; k++)
 		pt->ledger[k] = !with_ledger ? NAN : k < m->nledger ? y[m->nmotion + k] : 0;
 	pt->ratio_rate = q.di;
@@ -357,17 +460,6 @@ void cvt_model_point(const struct cvt_model *m, double t, const double *y, int w
 	pt->T_drag = q.T_drag;
 	pt->m_road = q.m_road;
 	pt->T_2 = q.T_2;
-	pt->T_cc = m->p.clutch ? q.T_cc : NAN;
-	if (q.has_var || m->p.belt_check) {
-		pt->var = q.var;
-		if (!q.has_var)
-			pt->has_var = cvt_variator_eval(&m->var, q.i, q.wf, q.T_2, q.T_p, 0, &pt->var, NULL) == 0;
-		else {
-			cvt_variator_retorque(&m->var, &pt->var, q.T_2, q.T_p, 1);
-			cvt_variator_rebalance(&m->var, &pt->var, q.wf);
-			pt->has_var = 1;
-		}
-	}
 	if (with_geometry && cvt_geometry_solve(m->p.a, m->p.L, q.i, &pt->geom, NULL) == 0) {
 		pt->has_geometry = 1;
 		cvt_geometry_rates(&pt->geom, pt->ratio_rate, &pt->rp_dot, &pt->rs_dot);
@@ -384,9 +476,12 @@ void cvt_model_motion_point(const struct cvt_model *m, double t, const double *y
 	struct cvt_quantities q;
 	publish(m, t, y, &q);
 	q.i = cvt_model_ratio(m, t, y);
+	q.w_2 = q.w_out = cvt_secondary_speed(q.i, q.wf);
+	if (m->coupling) /* its kinematics: w_out */
+		m->comp[m->coupling_comp]->kinematics(m, cvt_coupling_slots(m), t, y, &q);
 	q.wv = cvt_wheel_speed(m, &q);
 	q.v = cvt_vehicle_speed(&m->p, q.wv);
-	point_motion(m, t, y, &q, pt);
+	point_motion(m, t, y, &q, 0, pt);
 	for (int k = 0; k < CVT_MAX_LEDGER; k++)
 		pt->ledger[k] = NAN;
 	/* the spring's torque is a formula of the state alone */
@@ -402,6 +497,13 @@ int cvt_model_find_state(const struct cvt_model *m, const char *name)
 			if (!strcmp(m->comp[k]->states[j].name, name))
 				return m->slots[k].y + j;
 	return -1;
+}
+
+double cvt_model_engage_speed(const struct cvt_model *m)
+{
+	if (!m->coupling || !m->coupling->engage_speed)
+		return NAN;
+	return m->coupling->engage_speed(m, cvt_coupling_slots(m));
 }
 
 double cvt_model_ratio(const struct cvt_model *m, double t, const double *y)
@@ -426,7 +528,7 @@ double cvt_model_stored_energy(const struct cvt_model *m, double t, const double
 	double e = 0;
 	for (int k = 0; k < m->ncomp; k++)
 		if (m->comp[k]->stored)
-			e += m->comp[k]->stored(m, &q);
+			e += m->comp[k]->stored(m, &m->slots[k], &q);
 	return e;
 }
 
@@ -488,7 +590,7 @@ void cvt_model_set_params(struct cvt_model *m, const struct cvt_params *next, do
 	cvt_model_refresh(m);
 	for (int k = 0; k < m->ncomp; k++)
 		if (m->comp[k]->params_changed)
-			m->comp[k]->params_changed(m, &prev, t, at_start);
+			m->comp[k]->params_changed(m, &m->slots[k], &prev, t, at_start);
 	if (at_start)
 		cvt_model_initial_state(m, y);
 	else

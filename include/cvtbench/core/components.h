@@ -1,8 +1,9 @@
 /*
- * The study's components (src/core/comp_*.c), in the order model.c lists
+ * The shipped components (src/core/comp_*.c), in the order model.c lists
  * them, and what they offer each other. A new component is a new file with
- * a `const struct cvt_component` and, if the study's model should carry it,
- * a line in model.c's list.
+ * a `const struct cvt_component` and a line in model.c's list (its rows of
+ * the parameter and channel tables come with it); one that only a caller
+ * adds goes in cvt_sim_create_with's extras instead (component.h).
  */
 #ifndef CVTBENCH_COMPONENTS_H
 #define CVTBENCH_COMPONENTS_H
@@ -20,19 +21,28 @@ extern const struct cvt_component cvt_comp_vehicle;  /* and the road */
 extern const struct cvt_component cvt_comp_forces;   /* ratio law: forces */
 extern const struct cvt_component cvt_comp_engine_corners; /* engine = curve */
 extern const struct cvt_component cvt_comp_clutch;   /* centrifugal clutch */
+extern const struct cvt_component cvt_comp_belt_check; /* the belt's diagnostics */
+
+/* Every shipped component in the list's order (the tables list their rows
+ * in it); *n receives how many. */
+const struct cvt_component *const *cvt_components_shipped(int *n);
+
+/* How many of a component's parameter rows are its own (CVT_PARAM_OWN). */
+int cvt_component_own_params(const struct cvt_component *c);
+/* The place of a shipped component's own parameters in struct
+ * cvt_params.own (the list's order; -1: not shipped). */
+int cvt_component_param_base(const struct cvt_component *c);
 
 /*
- * T_2, the torque the secondary delivers (T_s / final_drive without a
- * clutch; the slipping clutch's torque; the locked clutch's T_req, which in
- * the forces law solves the loop with the shift rate), q->T_cc, and q->di
- * where the ratio law's rate depends on it. The CVT's dynamics calls it.
+ * The flywheel's torque balance T_e - T_bf - T_p at wf = 0, just above zero
+ * speed (*above: the CVT in the mode that wf > 0 would put it in) and just
+ * below (*below), for the state (t, y) with its wf taken as 0. In
+ * dissipative mode T_p depends on the power's direction, so the two differ;
+ * when *above < 0 < *below both push wf back to zero and the flywheel stalls
+ * there (a sliding mode, like static friction). The CVT's lock reads it.
  */
-void cvt_model_secondary_torque(const struct cvt_model *m, struct cvt_quantities *q);
-
-/* Side of each event of a component (bit k: event k's value > 0), for
- * restart-only events: watched in the direction that leaves the side. */
-int cvt_event_sides(const struct cvt_model *m, const struct cvt_slots *s,
-		    const struct cvt_event_decl *events, int nevents, double t, const double *y);
+void cvt_flywheel_stall_balance(const struct cvt_model *m, double t, const double *y,
+				double *above, double *below);
 
 /*
  * The flywheel's check after the CVT's power reversed: if wf (solver state

@@ -25,6 +25,8 @@ enum cvt_ratio_law_kind { CVT_LAW_SCHEDULE, CVT_LAW_FORCES };
 enum cvt_start { CVT_START_ROLLING, CVT_START_STANDSTILL };
 enum cvt_load { CVT_LOAD_SMOOTH, CVT_LOAD_ROUGH, CVT_LOAD_IRREGULAR };
 
+#define CVT_MAX_OWN_PARAMS 16  /* own parameters of one model's components */
+
 /* All SI. Word-valued parameters are ints holding the enum above. */
 struct cvt_params {
 	double Jf, Jv, kt, ct, eta;
@@ -51,14 +53,15 @@ struct cvt_params {
 	double throttle, w_cut_band, k_gov;
 	double n_rollers, m_roller, r_roller0, phi_0, phi_1, ramp_travel;
 	double F_p0, k_p, F_s0, k_s, r_cam, theta_cam, kappa, c_q, k_shift, mu_belt;
-	int clutch;
-	double n_shoes, m_shoe, r_shoe, F_shoe, mu_clutch, R_drum, J_bell, self_energise;
+	int clutch;                /* its other parameters are its own (comp_clutch.c) */
 	int belt_check;
 	/* `engine_curve RPM:NM ...` (n = 0: none given): the points as given
 	 * (what `save` writes back), and the curve built from them in SI (its
 	 * band is n_cut_band) */
 	double curve_rpm[CVT_ENGINE_CURVE_MAX], curve_nm[CVT_ENGINE_CURVE_MAX];
 	struct cvt_engine_curve curve;
+	/* the components' own parameters (CVT_PARAM_OWN), at their slots */
+	double own[CVT_MAX_OWN_PARAMS];
 };
 
 enum cvt_param_kind { CVT_PARAM_REAL, CVT_PARAM_WORD };
@@ -69,6 +72,17 @@ enum cvt_param_kind { CVT_PARAM_REAL, CVT_PARAM_WORD };
 #define CVT_PARAM_CROSS    4u  /* in cvt_params_validate's constraints between parameters */
 #define CVT_PARAM_SATURATES 8u /* a control with end stops (the throttle): a relative change
 				  stops at the range's ends instead of being refused */
+#define CVT_PARAM_OWN     16u  /* a component's own (real) parameter: offset is its index
+				  among the component's own, the value lives in
+				  struct cvt_params.own (model.h: cvt_own_param) */
+
+/* What a change of a parameter does to a run (struct cvt_param_info). */
+enum cvt_param_structure {
+	CVT_PARAM_LIVE,       /* may change at any time */
+	CVT_PARAM_START_ONLY, /* fixed once the run has started (start, belt_check) */
+	CVT_PARAM_PARTS       /* decides the model's components: fixed once the run
+			       * has started; before, the model is rebuilt */
+};
 
 struct cvt_param_info {
 	const char *name;
@@ -80,10 +94,38 @@ struct cvt_param_info {
 	const char *const *words; /* NULL-terminated, words only */
 	size_t offset;        /* of the double or int in struct cvt_params */
 	const char *help;
+	enum cvt_param_structure structural;
+	/* words only: the values that decide it (bit k: word k); a change
+	 * between two values outside the set is live (engine: only curve
+	 * decides a component). 0: every value. */
+	unsigned structural_words;
 };
 
-/* The table, in the order of doc/MODEL.md "Parameters"; *n receives its length. */
+/*
+ * A row of the table, for the table's own lists and the components' (the
+ * clutch's rows live in comp_clutch.c): a real in user units (si: to SI),
+ * or a word among nwords words. Fixed words: struct cvt_param_info.
+ */
+#define CVT_PARAM_REAL_ROW(n, field, unit, si, d, lo, hi, fl, h) \
+	{ n, CVT_PARAM_REAL, unit, si, d, lo, hi, fl, NULL, offsetof(struct cvt_params, field), h, CVT_PARAM_LIVE, 0 }
+#define CVT_PARAM_WORD_ROW(n, field, words, d, nw, structure, structural_words, h) \
+	{ n, CVT_PARAM_WORD, "", 0, d, 0, (nw) - 1, CVT_PARAM_INTEGER, words, offsetof(struct cvt_params, field), h, \
+	  structure, structural_words }
+/* A component's own real parameter k (CVT_PARAM_OWN). */
+#define CVT_PARAM_OWN_ROW(n, k, unit, si, d, lo, hi, fl, h) \
+	{ n, CVT_PARAM_REAL, unit, si, d, lo, hi, (fl) | CVT_PARAM_OWN, NULL, k, h, CVT_PARAM_LIVE, 0 }
+
+/*
+ * The one table (doc/MODEL.md "Parameters"): the study's rows, then the
+ * rows of the shipped components (struct cvt_component.params) in the
+ * list's order (components.h): the order of the man page and `params`; *n
+ * receives its length. The shipped components' own parameters have their
+ * places in struct cvt_params.own.
+ */
 const struct cvt_param_info *cvt_param_table(size_t *n);
+/* The same row with its own offset made absolute: first, the place of the
+ * component's own parameters in struct cvt_params.own. */
+void cvt_param_relocate(struct cvt_param_info *pi, int first);
 
 /* Exact, case-sensitive lookup; NULL when there is no such parameter. */
 const struct cvt_param_info *cvt_param_find(const char *name);
@@ -137,21 +179,34 @@ int cvt_params_validate(const struct cvt_params *p, struct cvt_error *err);
 /* The mechanical CVT's parts as the pure modules take them (SI); the ramp's
  * travel 0 becomes the primary's full travel x_p(ratio_max). */
 void cvt_params_variator_spec(const struct cvt_params *p, struct cvt_variator_spec *s);
-void cvt_params_clutch_spec(const struct cvt_params *p, struct cvt_clutch_spec *c);
 void cvt_params_throttle_spec(const struct cvt_params *p, struct cvt_throttle_spec *t);
 
 /*
- * Parameters that decide which components a run has (ratio_law, clutch,
- * start, engine curve on or off, belt_check): a change after the run
- * started is refused (the state vector's layout is fixed at the start).
+ * The strongest structure (the rows' `structural`) among the parameters
+ * that differ between now and next (CVT_PARAM_LIVE: none); *row, when not
+ * NULL, receives that parameter's row.
  */
-int cvt_param_is_structural(const struct cvt_param_info *pi);
+enum cvt_param_structure cvt_params_structure_change(const struct cvt_params *now,
+						     const struct cvt_params *next,
+						     const struct cvt_param_info **row);
+
+/*
+ * A change from now to next after the run has started: refused, with the
+ * message, when a row that is not live differs. what names the change
+ * ("ratio_law = forces"); NULL: the row and its new value.
+ */
+int cvt_params_check_started(const struct cvt_params *now, const struct cvt_params *next,
+			     const char *what, struct cvt_error *err);
 
 /* Whether a run with p has a part of the mechanical CVT (a clutch, the
  * forces law, the engine curve, or belt_check): the runs whose summary
  * lists the mechanical keys (the rule of cvt_summary_attach). Every part
  * is chosen by a word-valued parameter. */
 int cvt_params_mechanical(const struct cvt_params *p);
+
+/* Whether a run with p evaluates the variator (the forces law, or
+ * belt_check's diagnostics in the schedule law). */
+int cvt_params_variator(const struct cvt_params *p);
 
 /* Installs the full-load curve from n points (rpm, N*m) as `engine_curve`
  * gives them; p is unchanged on failure (the message names the point). */

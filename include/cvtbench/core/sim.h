@@ -118,6 +118,20 @@ const struct cvt_params *cvt_sim_params(const struct cvt_sim *sim);
 const struct cvt_model *cvt_sim_model(const struct cvt_sim *sim);
 
 /*
+ * The rows the extra components (cvt_sim_create_with) bring: their
+ * parameters (own ones made absolute; cvt_sim_create_with starts them at
+ * their defaults) and their channels (outputs made absolute; read them
+ * with cvt_channel_value). The global tables do not have them.
+ */
+const struct cvt_param_info *cvt_sim_extra_params(const struct cvt_sim *sim, size_t *n);
+/* A parameter by name: the table's, else an extra component's (NULL: none). */
+const struct cvt_param_info *cvt_sim_param_find(const struct cvt_sim *sim, const char *name);
+/* The channels of this run, in order: cvt_channels_for's, then the extra
+ * components' that apply; returns how many went into out (at most max). */
+struct cvt_channel_info;
+size_t cvt_sim_channels(const struct cvt_sim *sim, const struct cvt_channel_info **out, size_t max);
+
+/*
  * Integrates to time t (>= cvt_sim_time) delivering every sample before t.
  * No stop ever shortens a step: the integrator steps past t either way, so
  * the step sequence is the same as if t had not been asked for. With
@@ -146,8 +160,9 @@ int cvt_sim_set(struct cvt_sim *sim, const struct cvt_param_info *pi,
 /*
  * Installs parameters next (the engine curve, several at once) at the
  * current time; validated, restarts. what names the change in messages.
- * Parameters that decide the model's components (cvt_param_is_structural,
- * the engine curve on or off) may change only before anything has run.
+ * Parameters whose row is not live (struct cvt_param_info.structural) may
+ * change only before anything has run; one that decides the model's parts
+ * then rebuilds the model, with the extra components it was created with.
  */
 int cvt_sim_set_params(struct cvt_sim *sim, const struct cvt_params *next, const char *what,
 		       struct cvt_error *err);
