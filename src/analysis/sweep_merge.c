@@ -1,6 +1,7 @@
 /* Joining a sweep's shards (sweep_merge.h). */
 #include "cvtbench/analysis/sweep_merge.h"
 #include "cvtbench/analysis/sweep.h"
+#include "cvtbench/process/regfile.h"
 
 #include <errno.h>
 #include <stdlib.h>
@@ -38,9 +39,12 @@ struct rows {
 
 static int read_whole(const char *path, char **text, size_t *len, struct cvt_error *err)
 {
-	FILE *fp = fopen(path, "rb");
+	/* regular files only, as every other input: a FIFO with no writer
+	 * would block the open (or the read) forever */
+	struct cvt_error why;
+	FILE *fp = cvt_regfile_fopen(path, &why);
 	if (!fp)
-		return cvt_error_set(err, "--merge: cannot read '%s': %s", path, strerror(errno));
+		return cvt_error_set(err, "--merge: %s", why.msg);
 	size_t cap = 1 << 16, n = 0;
 	char *buf = malloc(cap);
 	while (buf) {

@@ -85,6 +85,20 @@ expect_status "shards of sweeps of other sizes: exit 2" 2 $B sweep --merge "$TMP
 expect_text "... names both sizes" "$TMP/err" "'$TMP/fewer.csv' is a shard of 8 points, '$TMP/half1.csv' of 12"
 expect_status "a missing file: exit 2" 2 $B sweep --merge "$TMP/nowhere.csv"
 expect_text "... names it" "$TMP/err" "cannot read '$TMP/nowhere.csv'"
+# regular files only, as every other input: a FIFO with no writer (which
+# would block the open forever), a folder or a device is refused up front;
+# the guard's timeout only keeps a regression from hanging the suite
+mkfifo "$TMP/fifo"
+expect_status "a FIFO without a writer among the shards: exit 2, no hang" 2 \
+	timeout 20 $B sweep --merge "$TMP/half1.csv" "$TMP/half2.csv" "$TMP/fifo"
+expect_text "... names it and why" "$TMP/err" "--merge: cannot read '$TMP/fifo': not a regular file"
+check "... and writes no rows" test ! -s "$TMP/out"
+expect_status "a folder as a shard: exit 2" 2 $B sweep --merge "$TMP/half1.csv" "$TMP/parts"
+expect_text "... not a regular file" "$TMP/err" "cannot read '$TMP/parts': not a regular file"
+expect_status "a device as a shard: exit 2" 2 timeout 20 $B sweep --merge /dev/zero
+expect_text "... not a regular file" "$TMP/err" "cannot read '/dev/zero': not a regular file"
+ln -s "$TMP/half1.csv" "$TMP/link1.csv"
+expect_status "a link to a regular shard is read" 0 $B sweep --merge "$TMP/link1.csv" "$TMP/half2.csv"
 expect_status "sweep options do not go with --merge" 2 $B sweep --merge "$TMP/half1.csv" --jobs 2
 expect_status "no files: exit 2" 2 $B sweep --merge
 
