@@ -21,9 +21,15 @@ static const char *const load_words[] = { "smooth", "rough", "irregular", NULL }
 static const char *const off_on_words[] = { "off", "on", NULL };
 
 #define REAL(n, field, unit, si, d, lo, hi, fl, h) \
-	{ n, CVT_PARAM_REAL, unit, si, d, lo, hi, fl, NULL, offsetof(struct cvt_params, field), h }
+	{ n, CVT_PARAM_REAL, unit, si, d, lo, hi, fl, NULL, offsetof(struct cvt_params, field), h, CVT_PARAM_LIVE, 0 }
 #define WORD(n, field, words, d, nw, h) \
-	{ n, CVT_PARAM_WORD, "", 0, d, 0, (nw) - 1, CVT_PARAM_INTEGER, words, offsetof(struct cvt_params, field), h }
+	{ n, CVT_PARAM_WORD, "", 0, d, 0, (nw) - 1, CVT_PARAM_INTEGER, words, offsetof(struct cvt_params, field), h, \
+	  CVT_PARAM_LIVE, 0 }
+/* a word parameter that is fixed once the run has started (structural
+ * words: the values that decide; 0: all) */
+#define FIXED_WORD(n, field, words, d, nw, structure, structural_words, h) \
+	{ n, CVT_PARAM_WORD, "", 0, d, 0, (nw) - 1, CVT_PARAM_INTEGER, words, offsetof(struct cvt_params, field), h, \
+	  structure, structural_words }
 
 /*
  * Ranges are what the model and the solver can take, not what is typical:
@@ -41,7 +47,7 @@ static const struct cvt_param_info table[] = {
 	REAL("bf", bf, "N*m*s/rad", 1, 0.001, 0, 10, 0, "flywheel loss coefficient"),
 	WORD("bf_law", bf_law, bf_law_words, CVT_BF_LINEAR, 2,
 	     "flywheel loss law: linear bf*wf [1] or quadratic bf*wf*|wf| [9]"),
-	WORD("engine", engine, engine_words, CVT_ENGINE_POWER, 4,
+	FIXED_WORD("engine", engine, engine_words, CVT_ENGINE_POWER, 4, CVT_PARAM_PARTS, 1u << CVT_ENGINE_CURVE,
 	     "engine: constant power, constant torque, off, or the full-load curve of engine_curve with a throttle"),
 	REAL("Pmax", Pmax, "W", 1, 2200, 0, 1e6, 0, "engine power (engine=power)"),
 	REAL("Tmax", Tmax, "N*m", 1, 11, 0, 1e4, 0, "engine torque (engine=torque)"),
@@ -73,10 +79,10 @@ static const struct cvt_param_info table[] = {
 	REAL("t_end", t_end, "s", 1, 21, 1e-6, 1e7, 0, "run length (headless runs)"),
 	REAL("rtol", rtol, "-", 1, 1e-8, 1e-12, 1e-3, 0, "integrator relative tolerance"),
 	/* the mechanical CVT (VARIATOR.md, doc/VARIATOR-calibration.md) */
-	WORD("ratio_law", ratio_law, ratio_law_words, CVT_LAW_SCHEDULE, 2,
+	FIXED_WORD("ratio_law", ratio_law, ratio_law_words, CVT_LAW_SCHEDULE, 2, CVT_PARAM_PARTS, 0,
 	     "schedule: the ratio follows commands at the rate; forces: rollers, contra spring and torque cam move it"),
 	REAL("final_drive", final_drive, "-", 1, 1, 0.1, 100, 0, "reduction from the secondary (clutch bell) to the wheel"),
-	WORD("start", start, start_words, CVT_START_ROLLING, 2,
+	FIXED_WORD("start", start, start_words, CVT_START_ROLLING, 2, CVT_PARAM_START_ONLY, 0,
 	     "rolling: locked drive line at n0; standstill: at rest, engine at idle, clutch open (needs clutch on)"),
 	REAL("throttle", throttle, "-", 1, 1, 0, 1, CVT_PARAM_SATURATES, "throttle (engine=curve): torque = max(throttle, governor) * full-load curve"),
 	REAL("n_cut_band", w_cut_band, "rpm", RPM, 200, 0, 5000, CVT_PARAM_OPEN_MIN, "rev limiter: torque falls to 0 over this band above the curve's last point"),
@@ -97,7 +103,7 @@ static const struct cvt_param_info table[] = {
 	REAL("c_q", c_q, "-", 1, 0, 0, 10, 0, "torque term of the belt thrust ratio Q"),
 	REAL("k_shift", k_shift, "1/rad", 1, 0.01, 0, 100, CVT_PARAM_OPEN_MIN, "shift-rate gain: di/dt = k_shift |w_f| (F_p - F_p*)/max(F_p*, 1 N)"),
 	REAL("mu_belt", mu_belt, "-", 1, 0.4, 0, 2, CVT_PARAM_OPEN_MIN, "belt-sheave friction (belt torque capacity)"),
-	WORD("clutch", clutch, off_on_words, 0, 2, "centrifugal clutch between the secondary and the final drive"),
+	FIXED_WORD("clutch", clutch, off_on_words, 0, 2, CVT_PARAM_PARTS, 0, "centrifugal clutch between the secondary and the final drive"),
 	REAL("n_shoes", n_shoes, "-", 1, 3, 1, 12, CVT_PARAM_INTEGER, "clutch shoes"),
 	REAL("m_shoe", m_shoe, "g", 1e-3, 90, 0, 5000, CVT_PARAM_OPEN_MIN, "mass of each shoe"),
 	REAL("r_shoe", r_shoe, "mm", 1e-3, 45, 0, 500, CVT_PARAM_OPEN_MIN, "radius of a shoe's centre of gravity (inside R_drum)"),
@@ -106,7 +112,7 @@ static const struct cvt_param_info table[] = {
 	REAL("R_drum", R_drum, "mm", 1e-3, 62.5, 0, 500, CVT_PARAM_OPEN_MIN, "clutch drum radius"),
 	REAL("J_bell", J_bell, "kg*m^2", 1, 0.004, 1e-6, 10, 0, "clutch bell inertia"),
 	REAL("self_energise", self_energise, "-", 1, 1.3, 1, 2, 0, "leading-shoe factor in drive; 1/(1 + (1 - 1/s)) on overrun (1: floating shoes)"),
-	WORD("belt_check", belt_check, off_on_words, 0, 2, "belt capacity and roller-mass diagnostics in the schedule law"),
+	FIXED_WORD("belt_check", belt_check, off_on_words, 0, 2, CVT_PARAM_START_ONLY, 0, "belt capacity and roller-mass diagnostics in the schedule law"),
 };
 
 #define NPARAMS (sizeof table / sizeof table[0])
@@ -423,13 +429,53 @@ int cvt_params_set_curve(struct cvt_params *p, const double *rpm, const double *
 	return 0;
 }
 
-int cvt_param_is_structural(const struct cvt_param_info *pi)
+/* Whether the value a -> b of row pi is a change its structure sees. */
+static int structural_differs(const struct cvt_param_info *pi, double a, double b)
 {
-	static const char *const names[] = { "ratio_law", "clutch", "start" };
-	for (size_t k = 0; k < sizeof names / sizeof names[0]; k++)
-		if (!strcmp(pi->name, names[k]))
-			return 1;
-	return 0;
+	if (a == b)
+		return 0;
+	unsigned words = pi->structural_words;
+	if (!words)
+		return 1;
+	return ((words >> (int)a) & 1u) || ((words >> (int)b) & 1u);
+}
+
+enum cvt_param_structure cvt_params_structure_change(const struct cvt_params *now,
+						     const struct cvt_params *next,
+						     const struct cvt_param_info **row)
+{
+	enum cvt_param_structure worst = CVT_PARAM_LIVE;
+	if (row)
+		*row = NULL;
+	for (size_t k = 0; k < NPARAMS; k++) {
+		const struct cvt_param_info *pi = &table[k];
+		if (pi->structural > worst &&
+		    structural_differs(pi, cvt_param_get(now, pi), cvt_param_get(next, pi))) {
+			worst = pi->structural;
+			if (row)
+				*row = pi;
+		}
+	}
+	return worst;
+}
+
+int cvt_params_check_started(const struct cvt_params *now, const struct cvt_params *next,
+			     const char *what, struct cvt_error *err)
+{
+	const struct cvt_param_info *pi;
+	enum cvt_param_structure s = cvt_params_structure_change(now, next, &pi);
+	if (s == CVT_PARAM_LIVE)
+		return 0;
+	char named[96];
+	if (!what) {
+		char value[48];
+		cvt_param_format(pi, cvt_param_get(next, pi), value, sizeof value);
+		snprintf(named, sizeof named, "%s = %s", pi->name, value);
+		what = named;
+	}
+	return cvt_error_set(err, "%s: cannot change after the run has started (%s); set it before "
+			     "the run, or restart", what,
+			     s == CVT_PARAM_PARTS ? "it decides the model's parts" : "it is fixed at the start");
 }
 
 int cvt_params_mechanical(const struct cvt_params *p)

@@ -67,6 +67,9 @@ struct sampler {
 struct cvt_sim {
 	struct cvt_integrator *it;
 	struct cvt_model model;
+	/* the extra components it was created with (a rebuild keeps them) */
+	const struct cvt_component *extra[CVT_MAX_COMPONENTS];
+	int nextra;
 	int ny;               /* the model's state size */
 	double t;             /* complete up to here */
 	double t_seg;         /* start of the current segment */
@@ -158,6 +161,10 @@ int cvt_sim_create_with(struct cvt_sim **out, const struct cvt_params *p,
 		free(sim);
 		return -1;
 	}
+	/* the model took them all, so they fit */
+	for (int k = 0; k < nextra; k++)
+		sim->extra[k] = extra[k];
+	sim->nextra = nextra;
 	sim->ny = sim->model.ny;
 	if (cvt_integrator_create(&sim->it, sim->ny, sim->model.nledger, rhs_cb, sim, err)) {
 		free(sim);
@@ -722,18 +729,11 @@ static void begin_change(struct cvt_sim *sim)
 	}
 }
 
-/* Whether next needs other components than the model has. */
-static int structure_changes(const struct cvt_params *now, const struct cvt_params *next)
-{
-	return now->ratio_law != next->ratio_law || now->clutch != next->clutch ||
-	       (now->engine == CVT_ENGINE_CURVE) != (next->engine == CVT_ENGINE_CURVE);
-}
-
 /* Before anything has run: a model with the components next needs. */
 static int rebuild(struct cvt_sim *sim, const struct cvt_params *next, struct cvt_error *err)
 {
 	struct cvt_model m;
-	if (cvt_model_init_with(&m, next, NULL, 0, err))
+	if (cvt_model_init_with(&m, next, sim->extra, sim->nextra, err))
 		return -1;
 	struct cvt_integrator *it;
 	if (cvt_integrator_create(&it, m.ny, m.nledger, rhs_cb, sim, err))
@@ -756,13 +756,10 @@ int cvt_sim_set_params(struct cvt_sim *sim, const struct cvt_params *next, const
 	int at_start = !sim->started && sim->t == 0;
 	if (at_start ? cvt_params_validate(next, err) : cvt_params_validate_running(next, err))
 		return -1;
-	if (structure_changes(&sim->model.p, next) || next->start != sim->model.p.start) {
-		if (!at_start)
-			return cvt_error_set(err, "%s: cannot change after the run has started (it decides "
-					     "the model's parts); set it before the run, or restart", what);
-		if (structure_changes(&sim->model.p, next))
-			return rebuild(sim, next, err);
-	}
+	if (!at_start && cvt_params_check_started(&sim->model.p, next, what, err))
+		return -1;
+	if (at_start && cvt_params_structure_change(&sim->model.p, next, NULL) == CVT_PARAM_PARTS)
+		return rebuild(sim, next, err);
 	double y[CVT_MAX_STATES];
 	state_at(sim, sim->t, y);
 	if (cvt_model_check_params(&sim->model, next, sim->t, y, at_start, what, err))

@@ -735,7 +735,10 @@ int cvt_scenario_validate_flags(const struct cvt_scenario *sc, const struct cvt_
 		struct cvt_command now = *c;
 		now.timed = 0;
 		struct cvt_params prev = p;
+		/* the sim refuses these (cvt_sim_set_params): here they are bad
+		 * input, with the command's position, before anything runs */
 		if (cvt_command_exec(&ex, &now, &err) ||
+		    (c->at > 0 && cvt_params_check_started(&prev, &p, NULL, &err)) ||
 		    (is_param_command(c) ? shadow_set(&sh, c, &prev, &p, &err) : shadow_ratio(&sh, c, c->at, &err))) {
 			cmd_diag(d, c, c->arg_col, err.msg);
 			p = prev; /* refused: the run goes on without it */

@@ -36,3 +36,25 @@ done
 for f in scenarios/*.scn; do
 	expect_status "check $f" 0 $CVTBENCH check "$f"
 done
+
+# Issue 19: the parameters fixed at the start (belt_check, start) and those
+# that decide the model's parts (ratio_law, clutch, engine curve) are bad
+# input after t = 0, at their line and column, before anything runs (the
+# sim refused ratio_law during the run, exit 1; belt_check was taken and
+# did nothing); at 0 and unchanged values they are taken.
+printf 'at 1 set belt_check on\nend 3\n' >"$TMP/belt.scn"
+printf 'at 1 set ratio_law forces\nend 3\n' >"$TMP/law.scn"
+printf 'set clutch on\nat 1 set start standstill\nend 3\n' >"$TMP/start.scn"
+for s in belt:1:21:"it is fixed at the start" law:1:20:"it decides the model's parts" start:2:16:"it is fixed at the start"; do
+	name=${s%%:*} rest=${s#*:}
+	pos=${rest%:*} why=${rest##*:}
+	f=$TMP/$name.scn
+	expect_status "check $name.scn: exit 2" 2 $CVTBENCH check "$f"
+	expect_text "... at $pos, saying why" "$TMP/err" "$name.scn:$pos: error: "
+	expect_text "... $why" "$TMP/err" "cannot change after the run has started ($why)"
+	expect_status "run --csv $name.scn: exit 2" 2 $CVTBENCH run "$f" --csv "$TMP/$name.csv"
+	check "... and no CSV" test ! -e "$TMP/$name.csv"
+done
+printf 'at 0 set belt_check on\nat 1 set belt_check on\nat 2 set engine torque\nend 3\n' >"$TMP/fine.scn"
+expect_status "belt_check at 0, the same value later, engine power -> torque: runs" 0 \
+	$CVTBENCH run "$TMP/fine.scn" --summary

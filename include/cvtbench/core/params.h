@@ -68,6 +68,14 @@ enum cvt_param_kind { CVT_PARAM_REAL, CVT_PARAM_WORD };
 #define CVT_PARAM_SATURATES 8u /* a control with end stops (the throttle): a relative change
 				  stops at the range's ends instead of being refused */
 
+/* What a change of a parameter does to a run (struct cvt_param_info). */
+enum cvt_param_structure {
+	CVT_PARAM_LIVE,       /* may change at any time */
+	CVT_PARAM_START_ONLY, /* fixed once the run has started (start, belt_check) */
+	CVT_PARAM_PARTS       /* decides the model's components: fixed once the run
+			       * has started; before, the model is rebuilt */
+};
+
 struct cvt_param_info {
 	const char *name;
 	enum cvt_param_kind kind;
@@ -78,6 +86,11 @@ struct cvt_param_info {
 	const char *const *words; /* NULL-terminated, words only */
 	size_t offset;        /* of the double or int in struct cvt_params */
 	const char *help;
+	enum cvt_param_structure structural;
+	/* words only: the values that decide it (bit k: word k); a change
+	 * between two values outside the set is live (engine: only curve
+	 * decides a component). 0: every value. */
+	unsigned structural_words;
 };
 
 /* The table, in the order of doc/MODEL.md section 6; *n receives its length. */
@@ -139,11 +152,21 @@ void cvt_params_clutch_spec(const struct cvt_params *p, struct cvt_clutch_spec *
 void cvt_params_throttle_spec(const struct cvt_params *p, struct cvt_throttle_spec *t);
 
 /*
- * Parameters that decide which components a run has (ratio_law, clutch,
- * start, engine curve on or off, belt_check): a change after the run
- * started is refused (the state vector's layout is fixed at the start).
+ * The strongest structure (the rows' `structural`) among the parameters
+ * that differ between now and next (CVT_PARAM_LIVE: none); *row, when not
+ * NULL, receives that parameter's row.
  */
-int cvt_param_is_structural(const struct cvt_param_info *pi);
+enum cvt_param_structure cvt_params_structure_change(const struct cvt_params *now,
+						     const struct cvt_params *next,
+						     const struct cvt_param_info **row);
+
+/*
+ * A change from now to next after the run has started: refused, with the
+ * message, when a row that is not live differs. what names the change
+ * ("ratio_law = forces"); NULL: the row and its new value.
+ */
+int cvt_params_check_started(const struct cvt_params *now, const struct cvt_params *next,
+			     const char *what, struct cvt_error *err);
 
 /* Whether a run with p has a part of the mechanical CVT (a clutch, the
  * forces law, the engine curve, or belt_check): the runs whose summary

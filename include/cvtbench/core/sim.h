@@ -131,8 +131,9 @@ int cvt_sim_set(struct cvt_sim *sim, const struct cvt_param_info *pi,
 /*
  * Installs parameters next (the engine curve, several at once) at the
  * current time; validated, restarts. what names the change in messages.
- * Parameters that decide the model's components (cvt_param_is_structural,
- * the engine curve on or off) may change only before anything has run.
+ * Parameters whose row is not live (struct cvt_param_info.structural) may
+ * change only before anything has run; one that decides the model's parts
+ * then rebuilds the model, with the extra components it was created with.
  */
 int cvt_sim_set_params(struct cvt_sim *sim, const struct cvt_params *next, const char *what,
 		       struct cvt_error *err);

@@ -150,6 +150,86 @@ static void toy_component_needs_no_driver_change(void **state)
 	cvt_sim_free(sim);
 }
 
+/* A structural `set` at t = 0 rebuilds the model: the extra components the
+ * sim was created with stay in it (they were dropped before). */
+static void rebuild_keeps_extras(void **state)
+{
+	(void)state;
+	struct cvt_params p;
+	cvt_params_default(&p);
+	set_or_fail(&p, "t_end=1");
+	const struct cvt_component *extra[] = { &toy };
+	struct cvt_sim *sim = NULL;
+	struct cvt_error err;
+	if (cvt_sim_create_with(&sim, &p, extra, 1, &err))
+		fail_msg("cvt_sim_create_with: %s", err.msg);
+	if (cvt_sim_set(sim, cvt_param_find("clutch"), 1, &err))
+		fail_msg("set clutch on at t = 0: %s", err.msg);
+	const struct cvt_model *m = cvt_sim_model(sim);
+	assert_int_equal(m->p.clutch, 1);
+	assert_true(cvt_model_find_state(m, "wb") >= 0); /* rebuilt: the clutch is in */
+	int z = cvt_model_find_state(m, "z");
+	assert_true(z >= 0);
+	advance_or_fail(sim, p.t_end);
+	/* the toy still runs: its event fired at 0.5 s, z is back at 0 */
+	assert_int_equal(toy_crossings, 1);
+	struct cvt_point pt;
+	cvt_sim_point(sim, &pt);
+	assert_close(pt.y[z], 0, 1e-9);
+	cvt_sim_free(sim);
+}
+
+/* Parameters fixed at the start (belt_check, start) and those that decide
+ * the parts (ratio_law, clutch, the engine curve) are refused once the run
+ * has started, and the run is left as it was; before, they are taken. */
+static void fixed_parameters_refused_after_start(void **state)
+{
+	(void)state;
+	static const char *const rows[][2] = {
+		{ "belt_check", "it is fixed at the start" }, { "start", "it is fixed at the start" },
+		{ "ratio_law", "decides the model's parts" }, { "clutch", "decides the model's parts" },
+	};
+	for (size_t k = 0; k < sizeof rows / sizeof rows[0]; k++) {
+		const struct cvt_param_info *pi = cvt_param_find(rows[k][0]);
+		assert_non_null(pi);
+		assert_int_not_equal(pi->structural, CVT_PARAM_LIVE);
+		struct cvt_params p;
+		cvt_params_default(&p);
+		set_or_fail(&p, "t_end=1");
+		if (!strcmp(rows[k][0], "start"))
+			set_or_fail(&p, "clutch=on"); /* standstill needs it */
+		struct cvt_sim *sim = NULL;
+		struct cvt_error err;
+		if (cvt_sim_create(&sim, &p, &err))
+			fail_msg("cvt_sim_create: %s", err.msg);
+		advance_or_fail(sim, 0.5);
+		assert_int_equal(cvt_sim_set(sim, pi, 1, &err), -1);
+		assert_non_null(strstr(err.msg, "after the run has started"));
+		assert_non_null(strstr(err.msg, rows[k][1]));
+		assert_non_null(strstr(err.msg, rows[k][0]));
+		assert_int_equal((int)cvt_param_get(cvt_sim_params(sim), pi), 0);
+		cvt_sim_free(sim);
+		/* at t = 0 the same change is taken */
+		if (cvt_sim_create(&sim, &p, &err))
+			fail_msg("cvt_sim_create: %s", err.msg);
+		if (cvt_sim_set(sim, pi, 1, &err))
+			fail_msg("%s at t = 0: %s", rows[k][0], err.msg);
+		assert_int_equal((int)cvt_param_get(cvt_sim_params(sim), pi), 1);
+		cvt_sim_free(sim);
+	}
+	/* the engine: power <-> torque stays live, curve is a part */
+	const struct cvt_param_info *engine = cvt_param_find("engine");
+	struct cvt_params a, b;
+	cvt_params_default(&a);
+	b = a;
+	b.engine = CVT_ENGINE_TORQUE;
+	assert_int_equal(cvt_params_structure_change(&a, &b, NULL), CVT_PARAM_LIVE);
+	b.engine = CVT_ENGINE_CURVE;
+	const struct cvt_param_info *row;
+	assert_int_equal(cvt_params_structure_change(&a, &b, &row), CVT_PARAM_PARTS);
+	assert_ptr_equal(row, engine);
+}
+
 static void limits_are_checked(void **state)
 {
 	(void)state;
@@ -172,6 +252,8 @@ int main(void)
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(study_layout),
 		cmocka_unit_test(toy_component_needs_no_driver_change),
+		cmocka_unit_test(rebuild_keeps_extras),
+		cmocka_unit_test(fixed_parameters_refused_after_start),
 		cmocka_unit_test(limits_are_checked),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
