@@ -175,8 +175,94 @@ static void init(struct cvt_model *m, const struct cvt_slots *s, double *y)
 	}
 }
 
+/*
+ * The slipping mode a locked clutch leaves in when the torque it carries
+ * has left the capacity of one direction (doc/MODEL.md "Clutch unlock"):
+ * the direction whose margin, capacity minus carried torque, is the
+ * smaller. Returns CVT_CLUTCH_LOCKED while both margins are >= 0.
+ */
+/*
+ * The quantities of the clutch locked at (t, y), with the power's direction
+ * that locking gives there: the sign of J_f B + J_b i A. The direction of
+ * the mode left behind (a backward slip flows power back) would weigh the
+ * bell's inertia with the other efficiency and misjudge whether T_req fits
+ * (kt 1e6 on the moped: locked T_req 83.4 N*m > 77.5 with eta, a lock with
+ * 1/eta, so the clutch slipped forward while the bell ran ahead and the
+ * slip loss went negative: doc/MODEL.md "Clutch unlock").
+ */
+static void locked_quantities(struct cvt_model *m, double t, const double *y, struct cvt_quantities *q)
+{
+	m->modes.clutch_mode = CVT_CLUTCH_LOCKED;
+	cvt_model_quantities(m, t, y, q);
+	if (q->lock_direction != 0 && (q->lock_direction < 0) != m->modes.power_back) {
+		m->modes.power_back = q->lock_direction < 0;
+		cvt_model_quantities(m, t, y, q);
+	}
+}
+
+/* d(w_2 - w_b)/dt at (t, y) with the speeds equal, slipping in MODE */
+static double slip_accel(struct cvt_model *m, enum cvt_clutch_mode mode, double t, const double *y)
+{
+	m->modes.clutch_mode = mode;
+	m->modes.power_back = cvt_clutch_mode_dir(mode) < 0;
+	struct cvt_quantities q;
+	cvt_model_quantities(m, t, y, &q);
+	return q.di * q.wf + q.i * q.dwf - q.dwb;
+}
+
+/*
+ * The slipping mode to leave a lock in (the speeds equal at (t, y)): one
+ * whose friction torque lets the slip grow its own way, d(w_2 - w_b)/dt
+ * of the mode's sign. With a fixed ratio rate that is the direction T_req
+ * pushes past its capacity; under a stiff forces law (the cam's i' follows
+ * T_2) the slip can run against it, and the friction of a slip that runs
+ * the other way would feed energy in (k_shift 9.74: the slip loss went
+ * negative). Where neither direction grows and the lock does not hold, no
+ * mode fits: the fault says so (doc/MODEL.md "Clutch unlock").
+ */
+static enum cvt_clutch_mode slip_mode(struct cvt_model *m, enum cvt_clutch_mode preferred, double t,
+				      const double *y, double T_req)
+{
+	enum cvt_clutch_mode other = preferred == CVT_CLUTCH_SLIP_FWD ? CVT_CLUTCH_SLIP_BACK : CVT_CLUTCH_SLIP_FWD;
+	double a = slip_accel(m, preferred, t, y), b = slip_accel(m, other, t, y);
+	/* at an unlock's root T_req = the capacity, so the preferred mode's
+	 * slip starts with zero acceleration (to rounding; the slip grows as
+	 * the torque goes on past the capacity): zero against the scale of the
+	 * two modes' difference counts as growing */
+	double zero = 1e-6 * (fabs(a) + fabs(b));
+	if (cvt_clutch_mode_dir(preferred) * a >= -zero)
+		return preferred;
+	if (cvt_clutch_mode_dir(other) * b > zero)
+		return other;
+	cvt_model_fault(m, "clutch: no mode fits at t = %.9g s: locked it would carry %.6g N*m "
+			"against the capacities %.6g and -%.6g N*m, and slipping either way the slip "
+			"would turn back at once (%.6g and %.6g rad/s^2): the shift law is too stiff "
+			"for the clutch (doc/MODEL.md \"Clutch unlock\")", t, T_req,
+			cvt_clutch_capacity(&m->clutch, cvt_model_ratio(m, t, y) * y[CVT_Z_WF], 1),
+			cvt_clutch_capacity(&m->clutch, cvt_model_ratio(m, t, y) * y[CVT_Z_WF], -1), a, b);
+	return preferred;
+}
+
+static enum cvt_clutch_mode unlock_mode(struct cvt_model *m, double t, const double *y, int always)
+{
+	struct cvt_quantities q;
+	locked_quantities(m, t, y, &q);
+	double w_2 = q.i * q.wf;
+	double fwd = cvt_clutch_capacity(&m->clutch, w_2, 1) - q.T_2;
+	double back = cvt_clutch_capacity(&m->clutch, w_2, -1) + q.T_2;
+	if (!always && fwd >= 0 && back >= 0)
+		return CVT_CLUTCH_LOCKED;
+	return slip_mode(m, fwd <= back ? CVT_CLUTCH_SLIP_FWD : CVT_CLUTCH_SLIP_BACK, t, y, q.T_2);
+}
+
 static void lock(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y)
 {
+	/* a command (mu_clutch, F_shoe, kt, the throttle) or a rolling start
+	 * below engagement can put the carried torque past the capacity
+	 * before the segment starts: no crossing is left to find, so the
+	 * mode is decided here (doc/MODEL.md "Clutch unlock") */
+	if (mode_of(m) == CVT_CLUTCH_LOCKED)
+		m->modes.clutch_mode = unlock_mode(m, t, y, 0);
 	m->modes.clutch_sides = cvt_event_sides(m, s, events, 1, t, y);
 	lock_power_direction(m, t, y);
 }
@@ -214,12 +300,25 @@ static void act(struct cvt_model *m, const struct cvt_slots *s, int k, int found
 		return;
 	case LOCK:
 	case UNLOCK: {
-		/* the torque that would keep it locked here decides */
-		m->modes.clutch_mode = CVT_CLUTCH_LOCKED;
-		struct cvt_quantities q;
-		cvt_model_quantities(m, t, y, &q);
-		double w_b = k == LOCK ? y[s->y + WB] : w_2;
-		enum cvt_clutch_mode next = cvt_clutch_mode_after(&m->clutch, w_2, w_b, q.T_2, slip_tol(w_2));
+		enum cvt_clutch_mode next;
+		if (k == UNLOCK) {
+			/* the margin fell through zero: it slips, whatever side of
+			 * the root the located point lies on (re-deciding by the
+			 * torque there kept it locked at |T| = capacity to rounding,
+			 * and the next segment, starting past the root, never saw
+			 * the crossing again: doc/MODEL.md "Clutch unlock") */
+			next = unlock_mode(m, t, y, 1);
+		} else {
+			/* the torque that would keep it locked here decides */
+			struct cvt_quantities q;
+			locked_quantities(m, t, y, &q);
+			next = cvt_clutch_mode_after(&m->clutch, w_2, y[s->y + WB], q.T_2, slip_tol(w_2));
+			if (next != CVT_CLUTCH_LOCKED && fabs(w_2 - y[s->y + WB]) <= slip_tol(w_2)) {
+				/* the slip reverses: the way it can grow */
+				y[s->y + WB] = w_2;
+				next = slip_mode(m, next, t, y, q.T_2);
+			}
+		}
 		m->modes.clutch_mode = next;
 		y[s->y + WB] = w_2; /* the speeds meet exactly */
 		struct cvt_event_at here;

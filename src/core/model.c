@@ -7,6 +7,8 @@
 #include "cvtbench/core/components.h"
 
 #include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
 #include <string.h>
 
 /* ---- one formula per quantity ---- */
@@ -464,6 +466,16 @@ const char *cvt_model_negative_loss(const struct cvt_model *m, const double *y, 
 		}
 	}
 	return NULL;
+}
+
+void cvt_model_fault(struct cvt_model *m, const char *fmt, ...)
+{
+	if (m->fault[0])
+		return;
+	va_list ap;
+	va_start(ap, fmt);
+	vsnprintf(m->fault, sizeof m->fault, fmt, ap);
+	va_end(ap);
 }
 
 /* ---- commands and parameters ---- */

@@ -131,6 +131,8 @@ static int solver_error(struct cvt_sim *sim, struct cvt_error *err)
 static int restart(struct cvt_sim *sim, struct cvt_error *err)
 {
 	struct cvt_model *m = &sim->model;
+	if (m->fault[0])
+		return cvt_error_set(err, "solver failed at t = %.9g s: %s", sim->t, m->fault);
 	sim->nroots = cvt_model_begin_segment(m, sim->t, sim->ycur);
 	enum cvt_method method = cvt_model_stiffness(m, sim->t, sim->ycur) > STIFF_RATE ?
 				 CVT_METHOD_BDF : CVT_METHOD_ERK8;

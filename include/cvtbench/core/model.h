@@ -150,6 +150,9 @@ struct cvt_model {
 	struct cvt_params p;        /* the model's own copy */
 	struct cvt_schedule sched;  /* the schedule law's line */
 	struct cvt_modes modes;
+	/* a mode switch that found no mode to switch to says why here (empty:
+	 * none); the simulator stops with it at the next restart */
+	char fault[CVT_ERROR_MAX];
 	/* derived constants, refreshed by cvt_model_refresh */
 	double b_v;                 /* 1/2 rho cd A rw^3 */
 	double T_roll;              /* crr m g rw */
@@ -419,6 +422,9 @@ double cvt_model_ledger_balance(const struct cvt_model *m, const double *y, doub
 /* In dissipative mode every loss is >= 0: the name of the first loss term
  * of y's ledger that is clearly negative (its value in *value), or NULL. */
 const char *cvt_model_negative_loss(const struct cvt_model *m, const double *y, double *value);
+
+/* Records why no mode fits (the first reason is kept); see struct cvt_model. */
+void cvt_model_fault(struct cvt_model *m, const char *fmt, ...) CVT_PRINTF(2, 3);
 
 /* A ratio command at (t, y), by the ratio law. */
 int cvt_model_ratio_command(struct cvt_model *m, double t, const double *y,

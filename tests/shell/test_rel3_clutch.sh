@@ -1,0 +1,102 @@
+# Issue 24, items 1 and 7: a locked clutch carries at most the capacity of
+# the direction it carries in (doc/MODEL.md "Clutch unlock"). It unlocks
+# when the carried torque crosses that capacity inside a segment, when a
+# command (mu_clutch, F_shoe, kt, the throttle) or the initial state puts it
+# past it, and it does not chatter at the crossing (ct = 0 .. 1). Checked on
+# every 1 ms row of both presets under both ratio laws: no locked row with
+# |T_clutch| above T_clutch_cap (the capacity in T_clutch's direction).
+. tests/shell/lib.sh
+
+B=$CVTBENCH
+SC=scenarios/vehicles/scooter-125.scn
+MO=scenarios/vehicles/moped-50.scn
+
+# locked_over FILE: how many locked rows carry more than their capacity
+# (relative slack 1e-6: the event is located to the tolerance, not closer)
+locked_over() {
+	awk -F, 'NR == 1 { for (k = 1; k <= NF; k++) c[$k] = k; next }
+		$c["clutch_state"] == 2 {
+			T = $c["T_clutch"]; if (T < 0) T = -T
+			if (T > $c["T_clutch_cap"] * (1 + 1e-6) + 1e-9) n++
+		}
+		END { print n + 0 }' "$1"
+}
+# slip_against FILE: slipping rows whose friction torque drives the
+# faster side (the slip direction of the mode against the speeds: the slip
+# loss T_clutch (w_2 - w_b) < 0, energy from nowhere); 0.01 rpm of slack
+slip_against() {
+	awk -F, 'NR == 1 { for (k = 1; k <= NF; k++) c[$k] = k; next }
+		$c["clutch_state"] == 1 && $c["T_clutch"] * ($c["n_s_rpm"] - $c["n_bell_rpm"]) < 0 &&
+		($c["n_s_rpm"] - $c["n_bell_rpm"])^2 > 1e-4 { n++ }
+		END { print n + 0 }' "$1"
+}
+# state_at FILE T: clutch_state in the row at time T
+state_at() {
+	awk -F, -v t="$2" 'NR == 1 { for (k = 1; k <= NF; k++) c[$k] = k; next }
+		$1 + 0 == t + 0 { print $c["clutch_state"]; exit }' "$1"
+}
+
+cat >"$TMP/hill.scn" <<EOS
+include $CVT_TOP/$SC
+set grade 27.23
+at 12.45 set throttle -0.3
+at 23.73 set throttle -0.3
+EOS
+expect_status "hill climb at part throttle: runs" 0 $B run "$TMP/hill.scn" --csv "$TMP/hill.csv" --every 0.001
+check "hill climb: never locked above the capacity (the engine falls below engagement)" \
+	test "$(locked_over "$TMP/hill.csv")" = 0
+check "hill climb: the clutch has let go at the end (capacity 0 at 1394 rpm before)" \
+	test "$(state_at "$TMP/hill.csv" 30)" != 2
+
+for preset in $SC $MO; do
+	name=$(basename "$preset" .scn)
+	for law in forces schedule; do
+		for cmd in "mu_clutch 0.001" "F_shoe 100000" "kt 1e6" "throttle 0"; do
+			printf 'include %s\nset ratio_law %s\nat 10 set %s\nend 12\n' "$CVT_TOP/$preset" "$law" "$cmd" >"$TMP/c.scn"
+			what="$name, $law, at 10 set $cmd"
+			expect_status "$what: runs" 0 $B run "$TMP/c.scn" --csv "$TMP/c.csv" --every 0.001
+			check "$what: no locked row above the capacity" test "$(locked_over "$TMP/c.csv")" = 0
+			check "$what: no forward slip while the bell runs ahead, nor back" \
+				test "$(slip_against "$TMP/c.csv")" = 0
+		done
+		printf 'include %s\nset ratio_law %s\nat 10 set mu_clutch 0.001\nend 10.002\n' "$CVT_TOP/$preset" "$law" >"$TMP/c.scn"
+		$B run "$TMP/c.scn" --csv "$TMP/c.csv" --every 0.001 2>/dev/null
+		check "$name, $law: mu_clutch 0.001 at 10 s unlocks at once (capacity 0.66 against 7.7 N*m)" \
+			test "$(state_at "$TMP/c.csv" 10)" = 1
+		for n0 in 0 1000 3000; do
+			expect_status "$name, $law: rolling start at n0 $n0 (below engagement): runs" 0 \
+				$B run "$preset" --set start=rolling --set n0=$n0 --set ratio_law=$law --set t_end=3 \
+				--csv "$TMP/r.csv" --every 0.001
+			check "... does not start locked with capacity 0" test "$(state_at "$TMP/r.csv" 0)" != 2
+			check "... never locked above the capacity" test "$(locked_over "$TMP/r.csv")" = 0
+		done
+	done
+done
+
+# item 7: the crossing of the overrun capacity with an undamped drive line
+# (the chatter that spent 36 s on one instant and failed at 8.05 s)
+for ct in 0 0.01 0.3 1; do
+	expect_status "scooter, ct = $ct: runs to the end" 0 $B run $SC --set ct=$ct --csv "$TMP/ct.csv" --every 0.001
+	check "... never locked above the capacity" test "$(locked_over "$TMP/ct.csv")" = 0
+	$B run $SC --set ct=$ct --metric energy_residual >"$TMP/e.txt"
+	check "... the energy balances" awk -F= '$1 == "energy_residual" { ok = $2 < 1e-6 && $2 > -1e-6 } END { exit !ok }' "$TMP/e.txt"
+done
+expect_status "moped, ct = 0: runs to the end" 0 $B run $MO --set ct=0 --csv "$TMP/ct.csv" --every 0.001
+check "... never locked above the capacity" test "$(locked_over "$TMP/ct.csv")" = 0
+
+# item 5's clutch cases: energy from a slip direction against the speeds
+# (ramp_travel 0.01), a stiffness change past the capacity (kt 1 -> 3000)
+for extra in "set ramp_travel 0.01" "set kt 1
+at 10 set kt 3000"; do
+	printf 'include %s\n%s\n' "$CVT_TOP/$SC" "$extra" >"$TMP/e.scn"
+	what=$(echo "$extra" | tr '\n' ';')
+	expect_status "scooter, $what: runs (no energy created)" 0 $B run "$TMP/e.scn" --metric loss_cvt,energy_residual
+	check "... the CVT loss is >= 0 and the ledger closes" awk -F= '
+		$1 == "loss_cvt" { l = $2 } $1 == "energy_residual" { r = $2 }
+		END { exit !(l >= 0 && r < 1e-6) }' "$TMP/out"
+done
+# where no mode fits, the run says why in words (exit 1)
+printf 'include %s\nset k_shift 9.74\nset c_q 0.4213\nset mu_clutch 0.6465\n' "$CVT_TOP/$SC" >"$TMP/e.scn"
+expect_status "scooter, the stiff shift law: exit 1, no hang" 1 $B run "$TMP/e.scn"
+expect_text "... names the clutch's modes and the cause" "$TMP/err" "clutch: no mode fits at t = "
+expect_text "... and the shift law" "$TMP/err" "the shift law is too stiff for the clutch"
