@@ -22,4 +22,5 @@ done
 case_cpu "moped ct=0" $MO --set ct=0
 case_cpu "scooter ramp_travel=1e-6" $SC --set ramp_travel=1e-6
 case_cpu "moped ramp_travel=1e-6" $MO --set ramp_travel=1e-6
+case_cpu "scooter ramp_travel=2e-5" $SC --set ramp_travel=2e-5
 exit 0

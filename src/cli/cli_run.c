@@ -143,6 +143,11 @@ static int simulate(struct run *r)
 		failed = cvt_player_advance(&player, t, 0, &err) || csv_failed(r, &err);
 	if (!failed)
 		failed = cvt_player_run(&player, &err);
+	/* a segment that crawled says what limits its step (even when the
+	 * step budget then ended the run) */
+	const char *note = cvt_sim_note(r->sim);
+	if (note)
+		fprintf(stderr, "cvtbench: note: %s\n", note);
 	if (!failed && r->csv_path && r->last_t < t_end) {
 		/* t_end off the --every grid: the last row is the end state anyway */
 		struct cvt_point end;

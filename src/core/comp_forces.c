@@ -107,11 +107,28 @@ static double cam(const struct cvt_model *m, const struct cvt_slots *s, struct c
 	return g[CVT_VARIATOR_EV_CAM];
 }
 
-enum { STOP_MIN, STOP_MAX, CAM, NEVENTS };
+/* The roller ramp's end, x_p = ramp_travel: its angle stops changing there,
+ * a kink of the thrust (doc/MODEL.md "Stiff corners"). */
+static double ramp_end(const struct cvt_model *m, const struct cvt_slots *s, struct cvt_event_at *at)
+{
+	(void)s;
+	const struct cvt_quantities *q = cvt_event_quantities(m, at);
+	return q->has_var ? q->var.x_p - m->var.s.ramp_travel : 1;
+}
+
+/* The ramp ends inside the travel (before the high stop) with a kink: a
+ * short curved ramp. */
+static int ramp_end_inside(const struct cvt_model *m)
+{
+	return m->var.k_ramp != 0 && m->var.s.ramp_travel < m->var.xp_max;
+}
+
+enum { STOP_MIN, STOP_MAX, CAM, RAMP_END, NEVENTS };
 static const struct cvt_event_decl events[] = {
 	[STOP_MIN] = { "ratio: low stop", stop_min },
 	[STOP_MAX] = { "ratio: high stop", stop_max },
 	[CAM] = { "torque cam: T_2 = 0", cam },
+	[RAMP_END] = { "roller ramp: its end", ramp_end },
 };
 _Static_assert(CVT_COUNT(events) == NEVENTS, "one declaration per event");
 
@@ -176,6 +193,11 @@ static void begin_segment(struct cvt_model *m, const struct cvt_slots *s, double
 	}
 	if (cam_watched(m))
 		dir[CAM] = m->modes.cam_side ? -1 : 1;
+	/* a restart at the kink: no step straddles it (BDF's error control
+	 * creeps across a kink of a stiff ramp; the presets' ramps end at or
+	 * beyond the high stop, where it is never watched) */
+	if (m->modes.ratio_stop == CVT_STOP_NONE && ramp_end_inside(m))
+		dir[RAMP_END] = 0;
 }
 
 static void act(struct cvt_model *m, const struct cvt_slots *s, int k, int found, double t, double *y)
@@ -186,6 +208,8 @@ static void act(struct cvt_model *m, const struct cvt_slots *s, int k, int found
 		m->modes.cam_side = found > 0;
 		return;
 	}
+	if (k == RAMP_END)
+		return; /* a restart only */
 	if (m->modes.ratio_stop != CVT_STOP_NONE) { /* the imbalance lets it go */
 		m->modes.ratio_stop = CVT_STOP_NONE;
 		return;

@@ -468,6 +468,49 @@ const char *cvt_model_negative_loss(const struct cvt_model *m, const double *y, 
 	return NULL;
 }
 
+void cvt_model_step_limit_text(const struct cvt_model *m, double t, const double *y, char *buf,
+			       size_t size)
+{
+	double dy[CVT_MAX_STATES];
+	const char *fast = "?", *fast_comp = "?", *stiff_comp = NULL;
+	double fast_rate = 0, stiff_rate = 0;
+	if (cvt_model_rhs(m, t, y, dy) == 0) {
+		for (int k = 0; k < m->ncomp; k++) {
+			const struct cvt_component *c = m->comp[k];
+			for (int j = 0; j < c->nstates; j++) {
+				int n = m->slots[k].y + j;
+				double r = fabs(dy[n]) / (fabs(y[n]) + m->abs_floor[n]);
+				if (n < m->nmotion && r > fast_rate) {
+					fast_rate = r;
+					fast = c->states[j].name;
+					fast_comp = c->name;
+				}
+			}
+			double st = c->stiffness ? c->stiffness(m, t, y) : 0;
+			if (st > stiff_rate) {
+				stiff_rate = st;
+				stiff_comp = c->name;
+			}
+		}
+	}
+	static const char *const clutch[] = { "slipping forward", "slipping back", "locked" };
+	static const char *const stop[] = { "off the stops", "on the low stop", "on the high stop" };
+	int mode = m->modes.clutch_mode, rs = m->modes.ratio_stop;
+	size_t n = 0;
+#define APPEND(...) (n += (size_t)snprintf(buf + (n < size ? n : size), n < size ? size - n : 0, __VA_ARGS__))
+	APPEND("the fastest state is %s (%s, %.3g /s of its scale)", fast, fast_comp, fast_rate);
+	if (stiff_comp)
+		APPEND(", the stiffest part %s (%.3g /s)", stiff_comp, stiff_rate);
+	APPEND("; modes: power %s", m->modes.power_back ? "back" : "forward");
+	if (m->modes.stalled)
+		APPEND(", flywheel stalled");
+	if (m->p.clutch && mode >= 0 && mode <= 2)
+		APPEND(", clutch %s", clutch[mode]);
+	if (m->p.ratio_law == CVT_LAW_FORCES && rs >= 0 && rs <= 2)
+		APPEND(", ratio %s", stop[rs]);
+#undef APPEND
+}
+
 void cvt_model_fault(struct cvt_model *m, const char *fmt, ...)
 {
 	if (m->fault[0])

@@ -82,6 +82,9 @@ struct cvt_sim {
 	int started;          /* a step has been taken: initial state is fixed */
 	int nroots;
 	long segments;        /* segments started so far */
+	long seg_steps;       /* steps of the current segment */
+	char note[CVT_ERROR_MAX]; /* for the front ends (cvt_sim_note) */
+	int note_ready;
 	/* the points peak_value made during this emit_samples: the trackers of
 	 * one step ask for the same ones (both ends, and the points of their
 	 * slopes), as motion points first */
@@ -127,6 +130,32 @@ static int solver_error(struct cvt_sim *sim, struct cvt_error *err)
 	return -1;
 }
 
+/*
+ * A segment this many steps long without an event: the run is crawling
+ * (a stiff corner, a mode the step has to follow); the note names what
+ * limits the step so the user can see which part it is (doc/MODEL.md
+ * "Stiff corners").
+ */
+#define LONG_SEGMENT 10000L
+
+static void long_segment_note(struct cvt_sim *sim, const double *y)
+{
+	char what[CVT_ERROR_MAX - 160];
+	cvt_model_step_limit_text(&sim->model, sim->tn, y, what, sizeof what);
+	snprintf(sim->note, sizeof sim->note,
+		 "t = %.9g s: %ld steps since the last event or restart (t = %.9g s, mean step %.3g s): %s",
+		 sim->tn, LONG_SEGMENT, sim->t_seg, (sim->tn - sim->t_seg) / LONG_SEGMENT, what);
+	sim->note_ready = 1;
+}
+
+const char *cvt_sim_note(struct cvt_sim *sim)
+{
+	if (!sim->note_ready)
+		return NULL;
+	sim->note_ready = 0;
+	return sim->note;
+}
+
 /* Starts a new segment at sim->t from sim->ycur. */
 static int restart(struct cvt_sim *sim, struct cvt_error *err)
 {
@@ -142,6 +171,7 @@ static int restart(struct cvt_sim *sim, struct cvt_error *err)
 	sim->t_seg = sim->tn = sim->t;
 	sim->restart_pending = 0;
 	sim->segments++;
+	sim->seg_steps = 0;
 	return 0;
 }
 
@@ -689,6 +719,8 @@ int cvt_sim_advance(struct cvt_sim *sim, double target, int stop_exactly, struct
 		sim->started = 1;
 		sim->tn = cvt_integrator_time(sim->it);
 		const double *y = cvt_integrator_state(sim->it);
+		if (++sim->seg_steps == LONG_SEGMENT && r != CVT_STEP_ROOT)
+			long_segment_note(sim, y);
 		for (int k = 0; k < sim->ny; k++)
 			if (!isfinite(y[k]))
 				return cvt_error_set(err, "solver failed at t = %.9g s: the state is not finite", sim->tn);

@@ -38,11 +38,17 @@ int cvt_variator_init(struct cvt_variator *v, const struct cvt_variator_spec *s,
 	v->s = *s;
 	v->rp_min = lo.rp;
 	v->rs_max = lo.rs;
-	v->k_ramp = (s->phi_1 - s->phi_0) / s->ramp_travel;
+	v->xp_max = 2 * tan(s->alpha) * (hi.rp - lo.rp);
+	if (s->ramp_travel < CVT_RAMP_CORNER * v->xp_max) {
+		/* a corner, not a ramp (doc/MODEL.md "Stiff corners"): straight
+		 * at phi_1 from the stop on */
+		v->s.phi_0 = s->phi_1;
+	}
+	v->k_ramp = (v->s.phi_1 - v->s.phi_0) / s->ramp_travel;
 	v->tan_alpha = tan(s->alpha);
 	v->cos_alpha = cos(s->alpha);
 	v->tan_cam = tan(s->theta_cam);
-	v->tan_phi_0 = tan(s->phi_0);
+	v->tan_phi_0 = tan(v->s.phi_0);
 	v->tan_phi_1 = tan(s->phi_1);
 	/* the locked clutch's fixed point evaluates these a few times a
 	 * right-hand side: multiplications, not divisions */

@@ -423,6 +423,12 @@ double cvt_model_ledger_balance(const struct cvt_model *m, const double *y, doub
  * of y's ledger that is clearly negative (its value in *value), or NULL. */
 const char *cvt_model_negative_loss(const struct cvt_model *m, const double *y, double *value);
 
+/* What limits the step at (t, y), in words for a note: the state that
+ * changes fastest against its scale (|y'| / (|y| + floor)), the component
+ * with the largest stiffness rate, and the modes. */
+void cvt_model_step_limit_text(const struct cvt_model *m, double t, const double *y, char *buf,
+			       size_t size);
+
 /* Records why no mode fits (the first reason is kept); see struct cvt_model. */
 void cvt_model_fault(struct cvt_model *m, const char *fmt, ...) CVT_PRINTF(2, 3);
 

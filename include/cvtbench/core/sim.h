@@ -149,6 +149,9 @@ double cvt_sim_ratio_target(const struct cvt_sim *sim);
 void cvt_sim_point(struct cvt_sim *sim, struct cvt_point *pt);
 
 /* Solver work so far (over all restarts). */
+/* A note for the user once (NULL: none new): a segment of 10000 steps
+ * without an event, and what limits its step. */
+const char *cvt_sim_note(struct cvt_sim *sim);
 long cvt_sim_steps(const struct cvt_sim *sim);
 long cvt_sim_rhs_evals(const struct cvt_sim *sim);
 

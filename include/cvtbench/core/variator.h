@@ -50,10 +50,17 @@ struct cvt_variator_spec {
 	double mu_belt;              /* belt-sheave friction */
 };
 
+/* A ramp shorter than this share of the primary's travel x_p(ratio_max) is
+ * a corner: its thrust would change from phi_0's to phi_1's within less
+ * ratio than the solver resolves (doc/MODEL.md "Stiff corners"); the
+ * variator takes it as straight at phi_1. */
+#define CVT_RAMP_CORNER 1e-6
+
 /* A spec with its reference geometry solved once. */
 struct cvt_variator {
 	struct cvt_variator_spec s;
 	double rp_min, rs_max;       /* m, radii at ratio_min */
+	double xp_max;               /* m, x_p at ratio_max */
 	double k_ramp;               /* rad/m */
 	/* the constant angles' functions, once (the right-hand side's hot path) */
 	double tan_alpha, cos_alpha, tan_cam, tan_phi_0, tan_phi_1;

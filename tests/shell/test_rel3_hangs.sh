@@ -1,0 +1,38 @@
+# Issue 24, item 7 (the ramp's side; the clutch's chatter is in
+# test_rel3_clutch.sh): a roller ramp shorter than the solver resolves is a
+# corner (straight at phi_1), a short curved ramp is stiff (BDF) and its end
+# a restart (doc/MODEL.md "Stiff corners"); a segment of 10000 steps without
+# an event says on stderr what limits the step. CPU times: make bench
+# (tests/bench-hangs.sh), never a wall limit here.
+. tests/shell/lib.sh
+
+B=$CVTBENCH
+SC=scenarios/vehicles/scooter-125.scn
+MO=scenarios/vehicles/moped-50.scn
+
+top() { awk -F= '$1 == "top_speed_kmh" { print $2 }' "$1"; }
+for preset in $SC $MO; do
+	name=$(basename "$preset" .scn)
+	$B run "$preset" --set phi_0=55 --metric top_speed_kmh,energy_residual >"$TMP/straight.txt"
+	for rt in 1e-7 1e-6; do
+		expect_status "$name, ramp_travel $rt mm (a corner): runs to the end" 0 \
+			$B run "$preset" --set ramp_travel=$rt --metric top_speed_kmh,energy_residual
+		check "... as the straight ramp at phi_1 does (top speed within 1e-6)" awk -v a="$(top "$TMP/out")" \
+			-v b="$(top "$TMP/straight.txt")" 'BEGIN { d = a - b; exit !(a > 0 && d * d < 1e-12 * b * b) }'
+	done
+	for rt in 2e-5 1e-4 0.01; do
+		expect_status "$name, ramp_travel $rt mm (a short curved ramp): runs to the end" 0 \
+			$B run "$preset" --set ramp_travel=$rt --metric top_speed_kmh,energy_residual,loss_cvt
+		check "... the ledger closes, the CVT loss >= 0" awk -F= '
+			$1 == "energy_residual" { r = $2 } $1 == "loss_cvt" { l = $2 }
+			END { exit !(r < 1e-6 && l >= 0) }' "$TMP/out"
+	done
+done
+
+# a stiff drive line without a damper, no event for seconds: the note
+expect_status "study case, kt 1e6 and ct 0, Jv 0.001: runs" 0 $B run --set kt=1e6 --set ct=0 --set Jv=0.001 --metric steps
+expect_text "... a note names the crawling segment" "$TMP/err" "cvtbench: note: t = "
+expect_text "... its length" "$TMP/err" "10000 steps since the last event or restart"
+expect_text "... and what limits the step" "$TMP/err" "the fastest state is twist_rate (spring"
+expect_status "the default case: no note" 0 $B run
+check "... stderr empty" test ! -s "$TMP/err"
