@@ -455,7 +455,11 @@ void cvt_model_point(const struct cvt_model *m, double t, const double *y, int w
 		if (!q.has_var)
 			pt->has_var = cvt_variator_eval(&m->var, q.i, q.wf, q.T_2, q.T_p, 0, &pt->var, NULL) == 0;
 		else {
-			cvt_variator_retorque(&m->var, &pt->var, q.T_2, q.T_p, 1);
+			/* the sheave clamps with the rollers' thrust while it moves;
+			 * held (on a stop, or no shift at w_f = 0: i' = 0) the stop
+			 * takes the difference and the belt is clamped by its own
+			 * reaction F_p* (doc/MODEL.md "Belt use") */
+			cvt_variator_retorque(&m->var, &pt->var, q.T_2, q.T_p, q.di != 0);
 			cvt_variator_rebalance(&m->var, &pt->var, q.wf);
 			pt->has_var = 1;
 		}

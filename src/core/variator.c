@@ -176,7 +176,15 @@ void cvt_variator_retorque(const struct cvt_variator *v, struct cvt_variator_sta
 			   double T_2, double T_p, int forces_law)
 {
 	cvt_variator_target(v, st, T_2);
-	st->T_cap1 = cvt_belt_capacity(v, forces_law ? st->F_p : st->F_p_target, st->g.rp);
+	/* the rollers clamp the belt while they push a moving sheave; a held
+	 * sheave (the schedule law, a stop, w_f = 0), or one the rollers no
+	 * longer push (F_p <= 0: the belt pushes it open), is clamped by the
+	 * belt's own reaction F_p* (doc/MODEL.md "Belt use") */
+	double F_1 = forces_law && st->F_p > 0 ? st->F_p : st->F_p_target;
+	st->T_cap1 = cvt_belt_capacity(v, F_1, st->g.rp);
+	/* F_p* = Q F_s > 0 but for a secondary without spring or cam load
+	 * (F_s0 = 0 at x_s = 0, T_2 <= 0): then neither pulley clamps, and a
+	 * torque through an unclamped belt has no finite use */
 	double use1 = st->T_cap1 > 0 ? fabs(T_p) / st->T_cap1 : (T_p != 0 ? INFINITY : 0);
 	st->belt_use = fmax(use1, st->tau2);
 }

@@ -1,0 +1,49 @@
+# Issue 24, items 3 and 4: belt_use where the primary's thrust is <= 0 (the
+# sheave held on a stop or pushed open by the belt: clamped by the belt's
+# reaction F_p*, doc/MODEL.md "Belt use"), and belt_use > 1 said on stderr
+# (time, value) and made an error by --strict.
+. tests/shell/lib.sh
+
+B=$CVTBENCH
+SC=scenarios/vehicles/scooter-125.scn
+MO=scenarios/vehicles/moped-50.scn
+
+# bad_use FILE: rows whose belt_use is not a finite number >= 0
+bad_use() {
+	awk -F, 'NR == 1 { for (k = 1; k <= NF; k++) c[$k] = k; next }
+		{ u = $c["belt_use"]; if (u !~ /^[0-9.e+-]+$/ || u + 0 < 0) n++ }
+		END { print n + 0 }' "$1"
+}
+for preset in $SC $MO; do
+	name=$(basename "$preset" .scn)
+	for law in forces schedule; do
+		for c in "F_p0=400" "F_p0=500 k_p=20" "start=rolling n0=0" "F_p0=3000"; do
+			sets=""
+			for kv in $c; do sets="$sets --set $kv"; done
+			[ $law = schedule ] && sets="$sets --set belt_check=on"
+			# shellcheck disable=SC2086
+			expect_status "$name, $law, $c: runs" 0 $B run "$preset" --set ratio_law=$law $sets \
+				--set t_end=8 --csv "$TMP/b.csv" --every 0.001
+			check "... belt_use is a finite number >= 0 in every row (no inf, no nan)" test "$(bad_use "$TMP/b.csv")" = 0
+			# shellcheck disable=SC2086
+			$B run "$preset" --set ratio_law=$law $sets --set t_end=8 --metric belt_use_max >"$TMP/m.txt" 2>/dev/null
+			check "... belt_use_max is a number" grep -Eq '^belt_use_max=[0-9]' "$TMP/m.txt"
+		done
+	done
+done
+
+# held at the low stop (a standstill launch), the belt is clamped by F_p*:
+# belt_use = max(|T_p| / (2 mu F_p* r_p / cos alpha), |T_2| / (2 mu F_s r_s /
+# cos alpha)) on those rows (the rollers' F_p is below F_p* there)
+$B run $SC --set t_end=0.3 --csv "$TMP/l.csv" --every 0.001
+check "scooter launch on the low stop: belt_use from the belt's reaction F_p*" awk -F, '
+	NR == 1 { for (k = 1; k <= NF; k++) c[$k] = k; next }
+	$c["ratio_rate"] == 0 && $c["torque_p"] != 0 {
+		k = 2 * 0.4 / cos(14 * 3.14159265358979 / 180)
+		u1 = $c["torque_p"] / (k * $c["F_p_target"] * $c["rp"]); if (u1 < 0) u1 = -u1
+		u2 = $c["T_clutch"] / (k * $c["F_s"] * $c["rs"]); if (u2 < 0) u2 = -u2
+		want = u1 > u2 ? u1 : u2; d = $c["belt_use"] - want
+		if (u1 <= 0 || d * d > 1e-12 * want * want) bad++
+		n++
+	}
+	END { exit !(n > 20 && bad == 0) }' "$TMP/l.csv"
