@@ -4,7 +4,12 @@
  * code runs under curses and headless: the only difference is where keys
  * come from, what the clock is and where the composed grid goes.
  *
- *   tui.c          state, command callbacks, frames (simulation time), keys
+ *   tui.c          state, frames (simulation time), keys, start and end
+ *   tui_ops.c      the command callbacks
+ *   tui_run.c      the runs: restart, replay, step, commands queued by `at`
+ *   tui_log.c      the message line, the event log, the log `save` writes
+ *   tui_record.c   the history's sampler, recording, the run's CSV columns
+ *   tui_layout.c   the chart layouts and their fixed scales
  *   tui_draw.c     the screen: status, charts, message, prompt, help overlay
  *   tui_prompt.c   readline through its callback interface (both modes)
  *   tui_term.c     curses: start, copy the grid, read keys, signals, restore
@@ -64,6 +69,23 @@ struct tui_layout {
  * prompt clears it.
  */
 enum tui_severity { TUI_INFO, TUI_WARN, TUI_ERROR, TUI_HINT };
+
+/*
+ * Where the keys go (tui_key). Each mode is open or not; the keys go to
+ * the open one that comes last here: the charts (the bindings; open when
+ * nothing else is), the event log, the help overlay (help, show), the
+ * prompt, the question "quit anyway?". Two are open at once only when a
+ * help or show that waited for the queue (view_pending) opens with
+ * another open: it is drawn over the log, or beside the prompt, which
+ * keeps the keys.
+ */
+enum tui_mode {
+	TUI_MODE_CHARTS,
+	TUI_MODE_LOG,
+	TUI_MODE_HELP,
+	TUI_MODE_PROMPT,
+	TUI_MODE_CONFIRM_QUIT,
+};
 
 /* One entry of the event log: what took effect, when, and from where. */
 struct tui_event {
@@ -125,9 +147,9 @@ struct cvt_tui {
 
 	/* input */
 	char *bind[CVT_KEY_LIMIT];
-	int help;                 /* overlay shown */
+	int bind_kind[CVT_KEY_LIMIT];  /* the command kind each binding runs, -1: none */
+	unsigned modes;           /* bit 1 << m: mode m (enum tui_mode) is open */
 	char help_text[2048];     /* `help TOPIC`: the topic's text, else "" */
-	int prompt;               /* prompt open */
 	char message[TUI_MSG_MAX];
 	int message_error;        /* message_sev == TUI_ERROR */
 	enum tui_severity message_sev;
@@ -142,7 +164,6 @@ struct cvt_tui {
 	/* event log, marks, cursor */
 	struct tui_event *events;
 	size_t nevents, capevents;
-	int log_open;             /* the log overlay is shown */
 	int log_scroll;           /* entries scrolled back from the newest */
 	int marks;                /* event marks on the charts */
 	double mark_t[TUI_MARKS_MAX];
@@ -159,7 +180,6 @@ struct cvt_tui {
 	struct cvt_params initial;
 	int has_scenario;
 	int scenario_dropped;     /* a restart dropped the rest of it */
-	int confirm_quit;         /* asked "quit while recording?" */
 	int quit;
 
 	/* recording */
@@ -183,6 +203,10 @@ struct cvt_tui {
 };
 
 /* tui.c */
+/* The mode the keys go to. */
+enum tui_mode tui_mode(const struct cvt_tui *t);
+int tui_mode_open(const struct cvt_tui *t, enum tui_mode m);
+void tui_mode_set(struct cvt_tui *t, enum tui_mode m, int open);
 int tui_init(struct cvt_tui *t, const struct cvt_tui_options *o, int width, int height,
 	     struct cvt_error *err);
 void tui_free(struct cvt_tui *t);
@@ -196,13 +220,6 @@ void tui_key(struct cvt_tui *t, int key);
 /* Runs a command line from the prompt or a key binding. */
 void tui_run_line(struct cvt_tui *t, const char *line);
 int tui_resize(struct cvt_tui *t, int w, int h);
-/* Posts a message (replacing the last one), stamped with the sim time. */
-void tui_post(struct cvt_tui *t, enum tui_severity sev, const char *fmt, ...) CVT_PRINTF(3, 4);
-/* tui_post with TUI_ERROR (error != 0) or TUI_INFO. */
-void tui_message(struct cvt_tui *t, int error, const char *fmt, ...) CVT_PRINTF(3, 4);
-/* Logs an event at the current sim time from `source` and posts it (INFO). */
-void tui_event(struct cvt_tui *t, const char *source, int mark, const char *fmt, ...)
-	CVT_PRINTF(4, 5);
 /* Frame step: simulated seconds one frame (and `step`) advances. */
 double tui_frame_step(const struct cvt_tui *t);
 /* Word-wraps text (newlines kept) at width columns into at most max lines;
@@ -211,12 +228,79 @@ int tui_wrap(const char *text, int width, char (*lines)[256], int max);
 /* A warning at start (init file, history location): after "; " when the
  * message line already holds one, so each start-up problem is seen once. */
 void tui_startup_note(struct cvt_tui *t, const char *text);
-/* Commits a running recording (at exit). */
-void tui_finish_recording(struct cvt_tui *t);
 /* Bound keys in help order (defaults first); returns how many. */
 int tui_help_keys(const struct cvt_tui *t, int *keys, int max);
+/* The keys bound to commands of `kind`, in help order; returns how many. */
+int tui_keys_of(const struct cvt_tui *t, enum cvt_command_kind kind, int *keys, int max);
 /* Bound command of a key or NULL. */
 const char *tui_binding(const struct cvt_tui *t, int key);
+int tui_set_binding(struct cvt_tui *t, int key, const char *command);
+/* Advances the sim to `target` through the player; a solver failure stops time. */
+void tui_advance(struct cvt_tui *t, double target, int exact);
+/* Runs the queued model commands, then a help or show waiting for them. */
+void tui_run_queue(struct cvt_tui *t);
+
+/* tui_ops.c: the command callbacks */
+/* Fills t->ops with the workbench's handlers. */
+void tui_setup_ops(struct cvt_tui *t);
+/* A command that changes nothing (a throttle key at its end stop): said on
+ * the message line; returns 1 then, else 0. */
+int tui_said_at_limit(struct cvt_tui *t, const struct cvt_command *c, const struct cvt_params *before);
+
+/* The handler of each front-end command of commands.def, tui_cmd_NAME:
+ * tui_ops.c, and tui_run.c for step, restart and replay. */
+#define CVT_MODEL(...)
+#define CVT_FRONT(KIND, name, ...) \
+	int tui_cmd_##name(void *ctx, const struct cvt_command *c, struct cvt_error *err);
+#include "cvtbench/lang/commands.def"
+#undef CVT_MODEL
+#undef CVT_FRONT
+
+/* tui_run.c: the runs */
+/* The callback of `at` from the prompt. */
+int tui_op_schedule(void *ctx, const struct cvt_command *c, struct cvt_error *err);
+void tui_clear_queue(struct cvt_tui *t);
+/* A copy of the loaded scenario's commands (their file names stay owned by
+ * the source), for the player to consume. */
+int tui_copy_scenario(struct cvt_scenario *dst, const struct cvt_scenario *src);
+/* The throttle keys, where the engine has one: bound once the run has it. */
+void tui_throttle_keys(struct cvt_tui *t);
+
+/* tui_log.c: the message line and the two logs */
+/* Posts a message (replacing the last one), stamped with the sim time. */
+void tui_post(struct cvt_tui *t, enum tui_severity sev, const char *fmt, ...) CVT_PRINTF(3, 4);
+/* tui_post with TUI_ERROR (error != 0) or TUI_INFO. */
+void tui_message(struct cvt_tui *t, int error, const char *fmt, ...) CVT_PRINTF(3, 4);
+/* Logs an event at the current sim time from `source` and posts it (INFO). */
+void tui_event(struct cvt_tui *t, const char *source, int mark, const char *fmt, ...)
+	CVT_PRINTF(4, 5);
+void tui_events_clear(struct cvt_tui *t);
+void tui_event_add(struct cvt_tui *t, double when, const char *source, int mark, const char *text);
+void tui_log_clear(struct cvt_tui *t);
+void tui_log_add(struct cvt_tui *t, double when, const char *text);
+/* The command as it took effect: parameters with their absolute new value. */
+void tui_format_applied(const struct cvt_tui *t, const struct cvt_command *c,
+		    char *buf, size_t size);
+
+/* tui_record.c: the history's sampler and recording */
+/* The header of the run's columns (the one CSV writer, csv.h). */
+int tui_csv_header(FILE *fp, const struct cvt_tui *t);
+/* One history row, the run's columns only, as `cvtbench run --csv` writes it. */
+int tui_csv_row(struct cvt_tui *t, FILE *fp, const double *row);
+/* A sim with p whose samples go to the history (and a running recording). */
+int tui_make_sim(struct cvt_tui *t, const struct cvt_params *p, struct cvt_sim **out,
+	     struct cvt_error *err);
+int tui_record_start(struct cvt_tui *t, struct cvt_error *err);
+int tui_record_stop(struct cvt_tui *t, struct cvt_error *err);
+/* Commits a running recording (at exit). */
+void tui_finish_recording(struct cvt_tui *t);
+
+/* tui_layout.c: the chart layouts */
+void tui_add_layout(struct cvt_tui *t, const char *name, int n, const struct tui_chart_spec *c);
+/* The built-in layouts; the first is shown. */
+void tui_default_layouts(struct cvt_tui *t);
+/* Forgets the fixed scales (a new layout, run or `scale`). */
+void tui_reset_fixed(struct cvt_tui *t);
 
 /* tui_headless.c: scripted keys, virtual clock, screen dumps */
 int tui_run_headless(const struct cvt_tui_options *o);
@@ -236,7 +320,9 @@ void tui_prompt_key(struct cvt_tui *t, int key);
 /* The line being edited and the cursor (characters before it). */
 const char *tui_prompt_text(void);
 int tui_prompt_cursor_chars(void);
-/* Completion candidates for the word at the end of `line` (tests, readline). */
-char **tui_complete(const char *line, int start, int end);
+/* Completion candidates for the word from `start` to `end` of `line`, as
+ * readline's attempted completion returns them (matches[0] their common
+ * start; NULL: none, or file names wanted). Tests call it too. */
+char **tui_complete(const struct cvt_tui *t, const char *line, int start, int end);
 
 #endif
