@@ -166,6 +166,31 @@ static void on_sample(void *ctx, const struct cvt_point *pt)
 	s->samples++;
 }
 
+int cvt_belt_watch_attach(struct cvt_belt_watch *w, struct cvt_sim *sim, struct cvt_error *err)
+{
+	if (!ch_belt_use)
+		ch_belt_use = channel_get("belt_use");
+	const struct cvt_params *p = cvt_sim_params(sim);
+	w->on = p->ratio_law == CVT_LAW_FORCES || p->belt_check;
+	w->peak.value = -INFINITY;
+	w->peak.t = NAN;
+	return w->on ? cvt_sim_add_peak(sim, CVT_SUMMARY_GRID, ch_belt_use, &w->peak, err) : 0;
+}
+
+int cvt_belt_over_text(double value, double t, char *buf, size_t size)
+{
+	if (!(value > 1))
+		return 0;
+	snprintf(buf, size, "belt_use reaches %.6g at t = %.6g s (> 1: the belt would slip; belt slip "
+		 "is not modelled, the results assume it grips)", value, t);
+	return 1;
+}
+
+int cvt_belt_watch_text(const struct cvt_belt_watch *w, char *buf, size_t size)
+{
+	return w->on && cvt_belt_over_text(w->peak.value, w->peak.t, buf, size);
+}
+
 int cvt_summary_attach(struct cvt_summary *s, struct cvt_sim *sim, struct cvt_error *err)
 {
 	if (cvt_sim_add_peak(sim, CVT_SUMMARY_GRID, ch_torque, &s->torque_peak, err) ||

@@ -49,6 +49,8 @@ struct run {
 	size_t nchannels;
 	int csv_errno;              /* of the first failed CSV write */
 	double last_t;              /* time of the last CSV row */
+	int strict;                 /* --strict: belt_use > 1 is a failure */
+	struct cvt_belt_watch belt;
 };
 
 static void csv_row(void *ctx, const struct cvt_point *pt)
@@ -115,6 +117,8 @@ static int attach(struct run *r)
 	}
 	if (r->chart_list && cvt_text_chart_attach(&r->chart, r->sim, r->cs.start.t_end, &err))
 		return cvt_cli_fail(CVT_EXIT_RUNTIME, &err);
+	if (cvt_belt_watch_attach(&r->belt, r->sim, &err))
+		return cvt_cli_fail(CVT_EXIT_RUNTIME, &err);
 	if (!r->csv_path)
 		return CVT_EXIT_OK;
 	if (csv_columns(r))
@@ -148,6 +152,15 @@ static int simulate(struct run *r)
 	const char *note = cvt_sim_note(r->sim);
 	if (note)
 		fprintf(stderr, "cvtbench: note: %s\n", note);
+	/* the belt would slip: said once; --strict makes it the run's failure
+	 * (no CSV left behind, exit 1) */
+	char belt[CVT_ERROR_MAX - 32];
+	if (!failed && cvt_belt_watch_text(&r->belt, belt, sizeof belt)) {
+		if (r->strict)
+			failed = cvt_error_set(&err, "%s (--strict)", belt) != 0;
+		else
+			fprintf(stderr, "cvtbench: note: %s\n", belt);
+	}
 	if (!failed && r->csv_path && r->last_t < t_end) {
 		/* t_end off the --every grid: the last row is the end state anyway */
 		struct cvt_point end;
@@ -210,7 +223,7 @@ static int report(struct run *r)
 static const struct cvt_command_spec spec = {
 	.name = "run",
 	.synopsis = "[SCENARIO] [--set NAME=VALUE]... [--csv FILE|-] [--every DT]\n"
-		    "[--summary[=all]] [--metric KEY,...] [--chart CH[,CH]] [--size WxH]",
+		    "[--summary[=all]] [--metric KEY,...] [--chart CH[,CH]] [--size WxH] [--strict]",
 	.about = "Runs the study's default case (or SCENARIO, a cvtbench-scenario(5) file;\n"
 		 "'-' reads stdin) headless.",
 	.notes = "Without --csv, --summary, --metric or --chart, --summary is implied.",
@@ -234,6 +247,8 @@ int cvt_cli_run(int argc, char **argv)
 		{ "metric", 0, CVT_OPT_CALL, "KEY[,KEY...]", "print these summary keys (analysis metrics included)", &r.keys, cvt_key_list_add },
 		{ "chart", 0, CVT_OPT_STRING, "CH[,CH]", "print a text chart of each channel after the run", &r.chart_list, NULL },
 		{ "size", 0, CVT_OPT_STRING, "WxH", "size of each chart in cells (default 100x20)", &r.chart_size, NULL },
+		{ "strict", 0, CVT_OPT_FLAG, NULL, "a run whose belt_use exceeds 1 (the belt would slip) fails\n"
+		  "with exit status 1 instead of a note", &r.strict, NULL },
 		CVT_OPT_END,
 	};
 	struct cvt_operands args;

@@ -41,6 +41,7 @@ struct sweep {
 	int sharded;                /* --shard given: the CSV says which points it holds */
 	long rows;
 	int write_errno;            /* of a failed row, 0 if none */
+	int strict;                 /* --strict: a point whose belt_use exceeds 1 fails */
 };
 
 /* The signal that stops the sweep (SIGINT, SIGTERM, SIGHUP), 0 if none. */
@@ -139,6 +140,9 @@ static int point_fn(void *ctx, long p, double *metrics, struct cvt_error *err)
 	cvt_summary_select(&s, x->metrics.v, x->metrics.n);
 	if (cvt_case_run(&x->cs, x->point_sets, x->sets.n + x->naxes, NULL, 0, &s, err))
 		return -1;
+	char belt[CVT_ERROR_MAX - 32];
+	if (x->strict && s.has_variator && cvt_belt_over_text(s.belt_peak.value, s.belt_peak.t, belt, sizeof belt))
+		return cvt_error_set(err, "%s (--strict)", belt);
 	for (size_t m = 0; m < x->metrics.n; m++)
 		metrics[m] = x->metrics.v[m]->get(&s);
 	return 0;
@@ -286,7 +290,7 @@ static int prepare(struct sweep *x, const char *path)
 static const struct cvt_command_spec spec = {
 	.name = "sweep",
 	.synopsis = "[SCENARIO] --vary NAME=LIST|FROM:TO:STEP [--vary ...]\n"
-		    "[--metric KEY]... [--set NAME=VALUE]... [--jobs N] [--shard K/N]\n"
+		    "[--metric KEY]... [--set NAME=VALUE]... [--jobs N] [--shard K/N] [--strict]\n"
 		    "--merge FILE...",
 	.about = "Runs SCENARIO (default: the study's default case) once per point of the\n"
 		 "product of the --vary axes; prints CSV: the varied parameters, the metrics, error.",
@@ -317,6 +321,8 @@ int cvt_cli_sweep(int argc, char **argv)
 		{ "jobs", 'j', CVT_OPT_CALL, "N", "worker processes (default: the number of cores)", &x, set_jobs },
 		{ "shard", 0, CVT_OPT_CALL, "K/N", "only points p with p mod N = K-1 (1 <= K <= N);\n"
 		  "the CSV opens with '# cvtbench sweep shard K/N of T points'", &x, set_shard },
+		{ "strict", 0, CVT_OPT_FLAG, NULL, "a point whose belt_use exceeds 1 (the belt would slip)\n"
+		  "fails (its message in the error column)", &x.strict, NULL },
 		CVT_OPT_END,
 	};
 	struct cvt_operands args;

@@ -70,6 +70,7 @@ static const struct cvt_opt opts[] = {
 	{ "frame-step", 0, CVT_OPT_CALL, "DT", "virtual seconds per frame (default 1/30)", NULL, parse_frame_step },
 	{ "report", 0, CVT_OPT_STRING, "FILE", "after the run write time, energy residual, solver work,\n"
 	  "non-finite samples and memory (at <Mark> and the end)", &o.report, NULL },
+	{ "strict", 0, CVT_OPT_FLAG, NULL, "exit status 1 when belt_use exceeded 1 (the belt would slip)", &o.strict, NULL },
 	CVT_OPT_END,
 };
 
@@ -78,7 +79,7 @@ static const struct cvt_command_spec tui_spec = {
 	.synopsis = "[SCENARIO] [--set NAME=VALUE]... [--no-color] [--ascii] [--no-init]\n"
 		    "[--record-dir DIR]\n"
 		    "cvtbench tui --headless [SCENARIO] [--size WxH] [--keys KEYS] [--script FILE]\n"
-		    "[--dump FILE] [--dump-every N] [--frame-step DT] [--report FILE]",
+		    "[--dump FILE] [--dump-every N] [--frame-step DT] [--report FILE] [--strict]",
 	.about = "Opens the live workbench on the default case (or plays SCENARIO);\n"
 		 "'cvtbench [OPTIONS] [SCENARIO]' does the same.",
 	.notes = "Keys and commands: press ? in the workbench, or see man cvtbench.",
@@ -90,7 +91,8 @@ static const struct cvt_command_spec tui_spec = {
 static const char *headless_only(void)
 {
 	return o.width ? "--size" : o.keys ? "--keys" : o.script ? "--script" : o.dump ? "--dump"
-	       : o.dump_every ? "--dump-every" : o.frame_dt > 0 ? "--frame-step" : o.report ? "--report" : NULL;
+	       : o.dump_every ? "--dump-every" : o.frame_dt > 0 ? "--frame-step" : o.report ? "--report"
+	       : o.strict ? "--strict" : NULL;
 }
 
 int cvt_cli_tui(int argc, char **argv)

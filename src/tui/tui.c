@@ -510,6 +510,9 @@ int tui_init(struct cvt_tui *t, const struct cvt_tui_options *o, int width, int 
 	t->ch_torque = cvt_channel_find("torque");
 	t->ch_twist = cvt_channel_find("twist");
 	t->ch_ratio = cvt_channel_find("ratio");
+	t->ch_belt = cvt_channel_find("belt_use");
+	t->belt_max = -INFINITY;
+	t->belt_max_t = NAN;
 	const char *cs = nl_langinfo(CODESET);
 	t->utf8 = cs && (!strcmp(cs, "UTF-8") || !strcmp(cs, "utf8"));
 	t->braille = t->utf8 && !o->ascii;

@@ -12,6 +12,7 @@
 #include "tui_impl.h"
 #include "cvtbench/cli/cli.h"
 #include "cvtbench/process/regfile.h"
+#include "cvtbench/analysis/summary.h"
 
 #include <errno.h>
 #include <math.h>
@@ -357,6 +358,14 @@ int tui_run_headless(const struct cvt_tui_options *o)
 	tui_prompt_teardown();
 	if (o->report && write_report(&t, o->report, ts.n, pos, &mark, &err))
 		status = cvt_cli_fail(1, &err);
+	/* as run says it (the largest use of the workbench's samples) */
+	char belt[CVT_ERROR_MAX - 32];
+	if (cvt_belt_over_text(t.belt_max, t.belt_max_t, belt, sizeof belt)) {
+		if (o->strict)
+			status = cvt_cli_failf(1, "%s (--strict)", belt);
+		else
+			fprintf(stderr, "cvtbench: note: %s\n", belt);
+	}
 	tui_finish_recording(&t);
 	if (cvt_outfile_commit(&out, &err))
 		status = cvt_cli_fail(1, &err);

@@ -125,7 +125,10 @@ struct cvt_tui {
 	/* history */
 	const struct cvt_channel_info *chans;
 	size_t nch;
-	int ch_t, ch_v, ch_np, ch_torque, ch_twist, ch_ratio;
+	int ch_t, ch_v, ch_np, ch_torque, ch_twist, ch_ratio, ch_belt;
+	/* the largest belt_use sampled and its time (-inf: none), for the
+	 * headless note and --strict (doc/MODEL.md "Belt use") */
+	double belt_max, belt_max_t;
 	struct cvt_series hist;
 	double *sample_row;       /* one sample of every channel, then its CSV columns */
 	struct cvt_csv csv;       /* rows of `csv` and recordings */

@@ -71,6 +71,10 @@ static void sample_cb(void *ctx, const struct cvt_point *pt)
 			t->nonfinite++;
 	}
 	t->samples++;
+	if (t->ch_belt >= 0 && row[t->ch_belt] > t->belt_max && csv_has(&t->chans[t->ch_belt], cvt_sim_params(t->sim))) {
+		t->belt_max = row[t->ch_belt];
+		t->belt_max_t = pt->t;
+	}
 	cvt_series_push(&t->hist, row);
 	if (t->recording) {
 		int e = tui_csv_row(t, t->rec.fp, row);

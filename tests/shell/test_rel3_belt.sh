@@ -47,3 +47,39 @@ check "scooter launch on the low stop: belt_use from the belt's reaction F_p*" a
 		n++
 	}
 	END { exit !(n > 20 && bad == 0) }' "$TMP/l.csv"
+
+# item 4: belt_use > 1 is said once on stderr (value, time); --strict makes
+# it exit 1 in run (no CSV left), sweep (the point's error) and tui --headless
+for preset in $SC $MO; do
+	name=$(basename "$preset" .scn)
+	for law in "ratio_law=forces" "ratio_law=schedule --set belt_check=on"; do
+		# shellcheck disable=SC2086
+		expect_status "$name, $law, mu_belt 1e-6: runs (exit 0)" 0 $B run "$preset" --set $law --set mu_belt=1e-6 \
+			--metric belt_use_max
+		check "... one note on stderr" test "$(grep -c 'cvtbench: note: belt_use reaches' "$TMP/err")" = 1
+		v=$(sed -n 's/^belt_use_max=//p' "$TMP/out")
+		check "... the note's value is belt_use_max ($v)" grep -q "belt_use reaches $(printf '%.6g' "$v") at t = " "$TMP/err"
+		# shellcheck disable=SC2086
+		expect_status "... --strict: exit 1" 1 $B run "$preset" --set $law --set mu_belt=1e-6 --strict \
+			--csv "$TMP/strict.csv"
+		expect_text "... says why" "$TMP/err" "(> 1: the belt would slip"
+		check "... and leaves no CSV" test ! -e "$TMP/strict.csv"
+		# shellcheck disable=SC2086
+		expect_status "$name, $law: the preset gets no note" 0 $B run "$preset" --set $law --metric belt_use_max --strict
+		check "... stderr empty" test ! -s "$TMP/err"
+	done
+done
+printf 'include %s\nset c_q 2.55\nat 4.54 set throttle 0\n' "$CVT_TOP/$SC" >"$TMP/cq.scn"
+expect_status "scooter, c_q 2.55, throttle 0 at 4.54 s: exit 0" 0 $B run "$TMP/cq.scn"
+expect_text "... the note names the use past 1 and when" "$TMP/err" "belt_use reaches 2.15925 at t = 5.186 s"
+expect_status "sweep --strict: a point past 1 fails, exit 1" 1 $B sweep $SC --vary mu_belt=1e-6,0.4 \
+	--metric belt_use_max --strict --jobs 1
+check "... that point's error column says why" grep -q '^1e-06,,"belt_use reaches .*(--strict)"$' "$TMP/out"
+check "... the other point is whole" grep -q '^0.4,0.53[0-9]*,$' "$TMP/out"
+expect_status "sweep without --strict: exit 0" 0 $B sweep $SC --vary mu_belt=1e-6,0.4 --metric belt_use_max --jobs 1
+expect_status "tui --headless, mu_belt 1e-6: exit 0" 0 $B tui --headless $SC --set mu_belt=1e-6 --keys '<Wait:1>' --dump /dev/null
+expect_text "... with the note" "$TMP/err" "cvtbench: note: belt_use reaches"
+expect_status "tui --headless --strict: exit 1" 1 $B tui --headless $SC --set mu_belt=1e-6 --keys '<Wait:1>' \
+	--dump /dev/null --strict
+expect_status "tui --headless --strict on the preset: exit 0" 0 $B tui --headless $SC --keys '<Wait:1>' \
+	--dump /dev/null --strict

@@ -88,6 +88,24 @@ void cvt_summary_init(struct cvt_summary *s);
 /* Computes only what the n keys need (call between init and attach). */
 void cvt_summary_select(struct cvt_summary *s, const struct cvt_summary_key *const *keys,
 			size_t n);
+/*
+ * belt_use above 1 (the belt would slip; belt slip is not modelled, so the
+ * results assume it grips): the largest belt use of a run with a variator
+ * (the forces law or belt_check) and its first time, on the summary's 1 ms
+ * grid of the continuous solution, for the front ends' note and --strict
+ * (doc/MODEL.md "Belt use"). attach does nothing on a run without one.
+ */
+struct cvt_belt_watch {
+	struct cvt_peak peak;
+	int on;
+};
+int cvt_belt_watch_attach(struct cvt_belt_watch *w, struct cvt_sim *sim, struct cvt_error *err);
+/* 1 when the belt use exceeded 1, with the words in buf ("belt_use
+ * reaches V at t = T s ..."); 0 otherwise. */
+int cvt_belt_watch_text(const struct cvt_belt_watch *w, char *buf, size_t size);
+/* The same from a largest use and its time (a sweep point's summary). */
+int cvt_belt_over_text(double value, double t, char *buf, size_t size);
+
 /* Registers the 1 ms sampler on sim; s must outlive the run. */
 int cvt_summary_attach(struct cvt_summary *s, struct cvt_sim *sim,
 		       struct cvt_error *err);

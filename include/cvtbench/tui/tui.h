@@ -38,6 +38,7 @@ struct cvt_tui_options {
 	int dump_every;            /* also dump every N frames (0: only at the end) */
 	double frame_dt;           /* virtual seconds per frame (0: 1/30) */
 	const char *report;        /* key=value lines after the run (NULL: none) */
+	int strict;                /* belt_use > 1 makes the exit status 1 */
 };
 
 /* Runs the workbench; returns the exit status. Prints its own errors. */
