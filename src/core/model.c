@@ -639,11 +639,26 @@ void cvt_model_set_params(struct cvt_model *m, const struct cvt_params *next, do
 			  int at_start)
 {
 	struct cvt_params prev = m->p;
+	/* a gear change: the inertias keep their speeds, the spring's massless
+	 * input end takes the new w_out/N at once (doc/MODEL.md "Mid-run
+	 * changes") */
+	double wv_before = NAN;
+	if (!at_start && next->final_drive != prev.final_drive) {
+		struct cvt_quantities q;
+		cvt_model_quantities(m, t, y, &q);
+		wv_before = q.wv;
+	}
 	m->p = *next;
 	cvt_model_refresh(m);
 	for (int k = 0; k < m->ncomp; k++)
 		if (m->comp[k]->params_changed)
 			m->comp[k]->params_changed(m, &m->slots[k], &prev, t, at_start);
+	if (!isnan(wv_before)) {
+		/* wv = w_out/N - eps': eps' moves by what wv would have */
+		struct cvt_quantities q;
+		cvt_model_quantities(m, t, y, &q);
+		y[CVT_Z_TWIST_RATE] += q.wv - wv_before;
+	}
 	if (at_start)
 		cvt_model_initial_state(m, y);
 	else

@@ -48,7 +48,7 @@ static const struct cvt_param_info head[] = {
 	REAL("n_idle", w_idle, "rpm", RPM, 500, 10, 20000, 0, "speed below which the power engine's torque stops rising; the curve engine's governed idle"),
 	REAL("n0", w0, "rpm", RPM, 2000, 0, 20000, 0, "initial primary speed"),
 	REAL("mass", mass, "kg", 1, 225, 1, 1e5, 0, "scooter + rider mass"),
-	REAL("rw", rw, "m", 1, 0.175, 0.01, 2, 0, "wheel radius"),
+	CVT_PARAM_REAL_FIXED_ROW("rw", rw, "m", 1, 0.175, 0.01, 2, 0, "wheel radius"),
 	REAL("cd", cd, "-", 1, 0.26, 0, 5, 0, "drag coefficient"),
 	REAL("rho", rho, "kg/m^3", 1, 1.2, 0, 10, 0, "air density"),
 	REAL("area", area, "m^2", 1, 0.6, 0, 20, 0, "frontal area"),
@@ -63,9 +63,9 @@ static const struct cvt_param_info head[] = {
 	     "rough road: on floors the multiplier at 0 (rolling resistance never pushes); off follows MODEL.md literally"),
 	REAL("bump_height", bump_height, "-", 1, 8, 0, 100, 0, "irregular road: bump peak as a multiple of rolling resistance"),
 	REAL("seed", seed, "-", 1, 0, 0, 1e9, CVT_PARAM_INTEGER, "road seed: same seed, same road"),
-	REAL("a", a, "m", 1, 0.275, 0.01, 10, CVT_PARAM_CROSS, "pulley centre distance"),
-	REAL("L", L, "m", 1, 0.8954, 0.02, 50, CVT_PARAM_CROSS, "belt pitch length"),
-	REAL("alpha", alpha, "deg", DEG, 11, 1, 45, 0, "half angle of the pulley groove"),
+	CVT_PARAM_REAL_FIXED_ROW("a", a, "m", 1, 0.275, 0.01, 10, CVT_PARAM_CROSS, "pulley centre distance"),
+	CVT_PARAM_REAL_FIXED_ROW("L", L, "m", 1, 0.8954, 0.02, 50, CVT_PARAM_CROSS, "belt pitch length"),
+	CVT_PARAM_REAL_FIXED_ROW("alpha", alpha, "deg", DEG, 11, 1, 45, 0, "half angle of the pulley groove"),
 	REAL("rate", rate, "1/s", 1, 0.05625, 1e-6, 100, 0, "rate of speed ratio: |di/dt| while the ratio moves"),
 	REAL("ratio0", ratio0, "-", 1, 0.1, 0.05, 2, CVT_PARAM_CROSS, "initial speed ratio i = rp/rs"),
 	REAL("ratio_min", ratio_min, "-", 1, 0.1, 0.05, 2, CVT_PARAM_CROSS, "target of decelerate"),
@@ -485,7 +485,9 @@ int cvt_params_check_started(const struct cvt_params *now, const struct cvt_para
 	}
 	return cvt_error_set(err, "%s: cannot change after the run has started (%s); set it before "
 			     "the run, or restart", what,
-			     s == CVT_PARAM_PARTS ? "it decides the model's parts" : "it is fixed at the start");
+			     s == CVT_PARAM_PARTS ? "it decides the model's parts" :
+			     pi->kind == CVT_PARAM_REAL ? "it fixes a kinematic constraint: the wheel's speed or the "
+			     "belt's radii would jump, doc/MODEL.md \"Mid-run changes\"" : "it is fixed at the start");
 }
 
 int cvt_params_mechanical(const struct cvt_params *p)

@@ -110,6 +110,12 @@ struct cvt_param_info {
 #define CVT_PARAM_WORD_ROW(n, field, words, d, nw, structure, structural_words, h) \
 	{ n, CVT_PARAM_WORD, "", 0, d, 0, (nw) - 1, CVT_PARAM_INTEGER, words, offsetof(struct cvt_params, field), h, \
 	  structure, structural_words }
+/* A real fixed once the run has started: it enters a kinematic constraint
+ * that no state change can keep continuous (doc/MODEL.md "Mid-run
+ * changes"). */
+#define CVT_PARAM_REAL_FIXED_ROW(n, field, unit, si, d, lo, hi, fl, h) \
+	{ n, CVT_PARAM_REAL, unit, si, d, lo, hi, fl, NULL, offsetof(struct cvt_params, field), h, \
+	  CVT_PARAM_START_ONLY, 0 }
 /* A component's own real parameter k (CVT_PARAM_OWN). */
 #define CVT_PARAM_OWN_ROW(n, k, unit, si, d, lo, hi, fl, h) \
 	{ n, CVT_PARAM_REAL, unit, si, d, lo, hi, (fl) | CVT_PARAM_OWN, NULL, k, h, CVT_PARAM_LIVE, 0 }

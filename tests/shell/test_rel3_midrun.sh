@@ -1,0 +1,64 @@
+# Issue 24, item 2: a parameter of a kinematic constraint changed mid-run
+# (doc/MODEL.md "Mid-run changes"): final_drive keeps every inertia's speed
+# (the vehicle's speed continuous, the ledger closes); rw, a, L and alpha
+# are refused once the run has started (exit 2, file:line:col).
+. tests/shell/lib.sh
+
+B=$CVTBENCH
+SC=scenarios/vehicles/scooter-125.scn
+MO=scenarios/vehicles/moped-50.scn
+
+# jump FILE T COL: |COL(T) - (2 COL(T - 1 ms) - COL(T - 2 ms))|: the row at T
+# (after the command) against the line through the two rows before it
+jump() {
+	awk -F, -v t="$2" -v col="$3" 'NR == 1 { for (k = 1; k <= NF; k++) c[$k] = k; next }
+		$1 + 0 < t - 1e-9 { b2 = b1; b1 = $c[col] }
+		$1 + 0 >= t - 1e-9 && !done { d = $c[col] - (2 * b1 - b2); done = 1 }
+		END { print (d < 0 ? -d : d) }' "$1"
+}
+residual_ok() { awk -F= '$1 == "energy_residual" { ok = $2 < 1e-6 } END { exit !ok }' "$1"; }
+
+for base in "" "$SC" "$MO"; do
+	name=${base:+$(basename "$base" .scn)}
+	name=${name:-study}
+	for law in forces schedule; do
+		[ -z "$base" ] && [ $law = forces ] && continue
+		for change in "5 set final_drive 2" "12 set final_drive 20" "3 set final_drive 0.5"; do
+			{
+				[ -n "$base" ] && echo "include $CVT_TOP/$base"
+				echo "set ratio_law $law"
+				echo "at $change"
+				echo "end 15"
+			} >"$TMP/fd.scn"
+			t=${change%% *}
+			what="$name, $law, at $change"
+			expect_status "$what: runs" 0 $B run "$TMP/fd.scn" --csv "$TMP/fd.csv" --every 0.001
+			check "... the vehicle speed is continuous across the change (< 0.01 km/h off its line)" \
+				awk -v d="$(jump "$TMP/fd.csv" "$t" v_kmh)" 'BEGIN { exit !(d < 0.01) }'
+			check "... the engine speed too (< 1 rpm off its line)" \
+				awk -v d="$(jump "$TMP/fd.csv" "$t" n_p_rpm)" 'BEGIN { exit !(d < 1) }'
+			$B run "$TMP/fd.scn" --metric energy_residual >"$TMP/e.txt" 2>/dev/null
+			check "... the ledger closes (energy_residual < 1e-6)" residual_ok "$TMP/e.txt"
+		done
+	done
+done
+printf 'include %s\nat 5 set final_drive 100\nat 10 set final_drive 0.1\n' "$CVT_TOP/$SC" >"$TMP/fd.scn"
+$B run "$TMP/fd.scn" --metric top_speed_kmh,energy_residual >"$TMP/e.txt" 2>/dev/null
+check "scooter, final_drive 100 then 0.1: a top speed a scooter can have (< 200 km/h, not 10915.8)" \
+	awk -F= '$1 == "top_speed_kmh" { exit !($2 > 0 && $2 < 200) }' "$TMP/e.txt"
+check "... and the ledger closes" residual_ok "$TMP/e.txt"
+
+for kv in "rw 0.3" "a 0.3" "L 0.9" "alpha 12"; do
+	name=${kv%% *}
+	printf 'at 5 set %s\n' "$kv" >"$TMP/k.scn"
+	expect_status "at 5 set $kv: refused at validation (exit 2)" 2 $B run "$TMP/k.scn"
+	col=$((11 + ${#name})) # the value's column
+	expect_text "... names the line and the column" "$TMP/err" "k.scn:1:$col: error: $name = "
+	expect_text "... and why" "$TMP/err" "it fixes a kinematic constraint"
+	expect_status "... check says the same" 2 $B check "$TMP/k.scn"
+	printf 'set %s\n' "$kv" >"$TMP/k0.scn"
+	expect_status "set $kv before the run: taken" 0 $B run "$TMP/k0.scn" --set t_end=1
+done
+expect_status "the workbench refuses :set rw mid-run, the run goes on" 0 \
+	$B tui --headless --keys '<Wait:0.5>:set rw 0.3<Enter><Wait:0.2>' --dump "$TMP/screen.txt"
+expect_text "... and says why" "$TMP/screen.txt" "cannot change after the run has started"
