@@ -58,6 +58,7 @@ static const struct cvt_component *const shipped[] = {
 	&cvt_comp_spring, &cvt_comp_cvt, &cvt_comp_engine,
 	&cvt_comp_flywheel, &cvt_comp_vehicle,
 	&cvt_comp_engine_corners, &cvt_comp_forces, &cvt_comp_clutch,
+	&cvt_comp_belt_check,
 };
 
 const struct cvt_component *const *cvt_components_shipped(int *n)
@@ -133,7 +134,7 @@ static int add_component(struct cvt_model *m, const struct cvt_component *c, str
 		m->coupling = c->coupling;
 		m->coupling_comp = m->ncomp;
 	}
-	m->slots[m->ncomp].priv = (int)priv;
+	m->slots[m->ncomp].priv = (int)priv; /* the law's, first, at 0 (cvt_law_private) */
 	m->slots[m->ncomp].own = own;
 	m->npriv = (int)(priv + c->private_size);
 	m->comp[m->ncomp++] = c;
@@ -450,20 +451,6 @@ void cvt_model_point(const struct cvt_model *m, double t, const double *y, int w
 	pt->T_drag = q.T_drag;
 	pt->m_road = q.m_road;
 	pt->T_2 = q.T_2;
-	if (q.has_var || m->p.belt_check) {
-		pt->var = q.var;
-		if (!q.has_var)
-			pt->has_var = cvt_variator_eval(&m->var, q.i, q.wf, q.T_2, q.T_p, 0, &pt->var, NULL) == 0;
-		else {
-			/* the sheave clamps with the rollers' thrust while it moves;
-			 * held (on a stop, or no shift at w_f = 0: i' = 0) the stop
-			 * takes the difference and the belt is clamped by its own
-			 * reaction F_p* (doc/MODEL.md "Belt use") */
-			cvt_variator_retorque(&m->var, &pt->var, q.T_2, q.T_p, q.di != 0);
-			cvt_variator_rebalance(&m->var, &pt->var, q.wf);
-			pt->has_var = 1;
-		}
-	}
 	if (with_geometry && cvt_geometry_solve(m->p.a, m->p.L, q.i, &pt->geom, NULL) == 0) {
 		pt->has_geometry = 1;
 		cvt_geometry_rates(&pt->geom, pt->ratio_rate, &pt->rp_dot, &pt->rs_dot);
@@ -608,6 +595,49 @@ void cvt_model_step_limit_text(const struct cvt_model *m, double t, const double
 		if (w)
 			APPEND(", %s", w);
 	}
+#undef APPEND
+}
+
+void cvt_model_rhs_explain(const struct cvt_model *m, double t, const double *y, char *buf,
+			   size_t size)
+{
+	double dy[CVT_MAX_STATES];
+	struct cvt_quantities q;
+	cvt_model_quantities(m, t, y, &q);
+	cvt_model_rhs(m, t, y, dy);
+	const char *state = NULL, *comp = NULL;
+	for (int k = 0; k < m->ncomp && !state; k++)
+		for (int j = 0; j < m->comp[k]->nstates; j++) {
+			int n = m->slots[k].y + j;
+			if (!isfinite(y[n]) || !isfinite(dy[n])) {
+				state = m->comp[k]->states[j].name;
+				comp = m->comp[k]->name;
+				break;
+			}
+		}
+	size_t n = 0;
+#define APPEND(...) (n += (size_t)snprintf(buf + (n < size ? n : size), n < size ? size - n : 0, __VA_ARGS__))
+	if (state)
+		APPEND("d%s/dt (%s) is not finite", state, comp);
+	else
+		APPEND("a ledger rate is not finite");
+	/* the quantity behind it, in the order the passes compute them */
+	if (m->p.ratio_law == CVT_LAW_FORCES && !q.has_var)
+		APPEND(": the belt has no geometry at ratio i = %.6g (a = %g m, L = %g m; the variator "
+		       "covers %g .. %g and a margin): the shift law drove the ratio past its stops",
+		       q.i, m->p.a, m->p.L, m->p.ratio_min, m->p.ratio_max);
+	else if (!isfinite(q.T_e))
+		APPEND(": the engine torque T_e is %g at %.6g rpm", q.T_e, q.wf * 30 / 3.14159265358979);
+	else if (!isfinite(q.T_2))
+		APPEND(": the secondary's torque T_2 is not finite (the clutch's locked equations)");
+	else if (!isfinite(q.T_p))
+		APPEND(": the primary's torque T_p is not finite (the CVT's equations, T_2 = %g N*m)", q.T_2);
+	else if (!isfinite(q.di))
+		APPEND(": the ratio rate is not finite (the shift law, i = %.6g)", q.i);
+	else if (!isfinite(q.T_s))
+		APPEND(": the shaft torque T_s is not finite (the spring)");
+	else
+		APPEND(" (i = %.6g, wf = %.6g rad/s, T_2 = %.6g N*m)", q.i, q.wf, q.T_2);
 #undef APPEND
 }
 

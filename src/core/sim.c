@@ -89,6 +89,8 @@ struct cvt_sim {
 	int nroots;
 	long segments;        /* segments started so far */
 	long seg_steps;       /* steps of the current segment */
+	int bad_rhs;          /* a right-hand side failed at (bad_t, bad_y) */
+	double bad_t, bad_y[CVT_MAX_STATES];
 	char note[CVT_ERROR_MAX]; /* for the front ends (cvt_sim_note) */
 	int note_ready;
 	/* the points peak_value made during this emit_samples: the trackers of
@@ -116,8 +118,16 @@ static double time_tol(double t)
 
 static int rhs_cb(double t, const double *y, double *dy, void *user)
 {
-	const struct cvt_sim *sim = user;
-	return cvt_model_rhs(&sim->model, t, y, dy);
+	struct cvt_sim *sim = user;
+	int bad = cvt_model_rhs(&sim->model, t, y, dy);
+	if (bad && !sim->bad_rhs) {
+		/* kept for the message: which equation, and why (the solver only
+		 * knows that the evaluation failed) */
+		sim->bad_rhs = 1;
+		sim->bad_t = t;
+		memcpy(sim->bad_y, y, (size_t)sim->ny * sizeof *y);
+	}
+	return bad;
 }
 
 static int roots_cb(double t, const double *y, double *g, void *user)
@@ -131,6 +141,12 @@ static int roots_cb(double t, const double *y, double *g, void *user)
  * their tests know. */
 static int solver_error(struct cvt_sim *sim, struct cvt_error *err)
 {
+	if (err && sim->bad_rhs && strstr(err->msg, "equations could not be evaluated")) {
+		char why[CVT_ERROR_MAX / 2];
+		cvt_model_rhs_explain(&sim->model, sim->bad_t, sim->bad_y, why, sizeof why);
+		size_t n = strlen(err->msg);
+		snprintf(err->msg + n, sizeof err->msg - n, ": at t = %.9g s %s", sim->bad_t, why);
+	}
 	if (err && strncmp(err->msg, "solver failed at t = ", 21))
 		cvt_error_prefix(err, "solver failed at t = %.9g s", sim->tn);
 	return -1;
@@ -178,6 +194,7 @@ static int restart(struct cvt_sim *sim, struct cvt_error *err)
 	sim->restart_pending = 0;
 	sim->segments++;
 	sim->seg_steps = 0;
+	sim->bad_rhs = 0;
 	return 0;
 }
 

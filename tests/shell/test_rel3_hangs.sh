@@ -36,3 +36,15 @@ expect_text "... its length" "$TMP/err" "10000 steps since the last event or res
 expect_text "... and what limits the step" "$TMP/err" "the fastest state is twist_rate (spring"
 expect_status "the default case: no note" 0 $B run
 check "... stderr empty" test ! -s "$TMP/err"
+
+# issue 24 item 5's "equations could not be evaluated": an explicit step's
+# trial stage far past a stop (no belt geometry at i <= 0) failed the run;
+# the variator is read at its table's end there and the step is rejected
+printf 'include %s\nset ct 7.2\nset c_q 2.55\nat 4.54 set throttle 0\n' "$CVT_TOP/$SC" >"$TMP/q.scn"
+expect_status "scooter, ct 7.2, c_q 2.55, throttle 0 at 4.54 s: runs to the end" 0 $B run "$TMP/q.scn" \
+	--metric energy_residual,loss_cvt
+check "... the ledger closes" awk -F= '$1 == "energy_residual" { ok = $2 < 1e-6 } END { exit !ok }' "$TMP/out"
+printf 'include %s\nset k_p 1.921\nset m_roller 32.84\n' "$CVT_TOP/$MO" >"$TMP/q.scn"
+expect_status "moped, k_p 1.921, m_roller 32.84: runs past 0.074 s to the end" 0 $B run "$TMP/q.scn" \
+	--metric energy_residual
+check "... the ledger closes" awk -F= '$1 == "energy_residual" { ok = $2 < 1e-6 } END { exit !ok }' "$TMP/out"

@@ -252,6 +252,19 @@ static inline double cvt_own_param(const struct cvt_model *m, const struct cvt_s
 	return m->p.own[s->param + k];
 }
 
+/* The ratio law's private block, for the law's functions (which get no
+ * slots): the law is the model's first component, its block the first (at
+ * offset 0, one load less in every evaluation of i). */
+static inline void *cvt_law_private(struct cvt_model *m)
+{
+	return m->priv;
+}
+
+static inline const void *cvt_law_private_c(const struct cvt_model *m)
+{
+	return m->priv;
+}
+
 /* The coupling's slots (m->coupling non-NULL). */
 static inline const struct cvt_slots *cvt_coupling_slots(const struct cvt_model *m)
 {
@@ -482,6 +495,11 @@ const char *cvt_model_negative_loss(const struct cvt_model *m, const double *y, 
  * with the largest stiffness rate, and the modes. */
 void cvt_model_step_limit_text(const struct cvt_model *m, double t, const double *y, char *buf,
 			       size_t size);
+
+/* Why cvt_model_rhs fails at (t, y), in words: the first derivative that is
+ * not finite (its state and component) and the quantity behind it. */
+void cvt_model_rhs_explain(const struct cvt_model *m, double t, const double *y, char *buf,
+			   size_t size);
 
 /* Records why no mode fits (the first reason is kept); see struct cvt_model. */
 void cvt_model_fault(struct cvt_model *m, const char *fmt, ...) CVT_PRINTF(2, 3);
