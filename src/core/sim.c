@@ -924,14 +924,20 @@ int cvt_sim_set(struct cvt_sim *sim, const struct cvt_param_info *pi, double val
 	return cvt_sim_set_params(sim, &next, what, err);
 }
 
-int cvt_sim_ratio(struct cvt_sim *sim, enum cvt_ratio_command cmd, double value,
-		  struct cvt_error *err)
+int cvt_sim_ratio_check(struct cvt_sim *sim, enum cvt_ratio_command cmd, double value,
+			struct cvt_error *err)
 {
-	/* refused commands leave the run as it was: try on a copy first */
+	/* refused commands leave the run as it was: try on a copy */
 	double y[CVT_MAX_STATES];
 	state_at(sim, sim->t, y);
 	struct cvt_model trial = sim->model;
-	if (cvt_model_ratio_command(&trial, sim->t, y, cmd, value, err))
+	return cvt_model_ratio_command(&trial, sim->t, y, cmd, value, err);
+}
+
+int cvt_sim_ratio(struct cvt_sim *sim, enum cvt_ratio_command cmd, double value,
+		  struct cvt_error *err)
+{
+	if (cvt_sim_ratio_check(sim, cmd, value, err))
 		return -1;
 	begin_change(sim);
 	return cvt_model_ratio_command(&sim->model, sim->t, sim->ycur, cmd, value, err);

@@ -69,6 +69,15 @@ int cvt_command_changes_nothing(const struct cvt_command *c, const struct cvt_pa
 	       v == cvt_param_get(p, c->param);
 }
 
+int cvt_command_is_noop(const struct cvt_command *c, const struct cvt_params *p)
+{
+	if ((c->kind != CVT_CMD_SET && c->kind != CVT_CMD_LOAD && c->kind != CVT_CMD_END) || !c->param)
+		return 0;
+	double v;
+	struct cvt_error ignored;
+	return !cvt_command_resolve(c, p, &v, &ignored) && v == cvt_param_get(p, c->param);
+}
+
 static int not_here(const struct cvt_command *c, struct cvt_error *err)
 {
 	const struct cvt_command_info *info = cvt_command_info_of(c->kind);
@@ -116,8 +125,8 @@ static int exec_model(const struct cvt_exec *ex, const struct cvt_command *c, st
 		if (ex->sim) {
 			if (cvt_command_resolve(c, cvt_sim_params(ex->sim), &v, err))
 				return -1;
-			if (cvt_command_changes_nothing(c, cvt_sim_params(ex->sim)))
-				return 0;
+			if (cvt_command_is_noop(c, cvt_sim_params(ex->sim)))
+				return 0; /* no restart for it */
 			return cvt_sim_set(ex->sim, c->param, v, err);
 		}
 		if (cvt_command_resolve(c, ex->params, &v, err))

@@ -805,13 +805,44 @@ int cvt_player_apply_due(struct cvt_player *pl, struct cvt_error *err)
 	return rc;
 }
 
+/* Whether every command due at tc changes nothing (each a parameter
+ * command whose value is already in force, in turn): then the run need not
+ * stop at tc for them, and a run with them takes the steps of one without. */
+static int due_noop(const struct cvt_player *pl, double tc)
+{
+	struct cvt_params p = *cvt_sim_params(pl->ex.sim);
+	for (size_t k = pl->next; k < pl->sc->n && pl->sc->cmds[k].at <= tc; k++) {
+		const struct cvt_command *c = &pl->sc->cmds[k];
+		if (is_front(c) && !pl->ex.ops)
+			continue;
+		if (!cvt_command_is_noop(c, &p))
+			return 0;
+	}
+	return 1;
+}
+
+int cvt_player_params_at(const struct cvt_player *pl, double t, struct cvt_params *p)
+{
+	for (size_t k = pl->next; k < pl->sc->n && pl->sc->cmds[k].at <= t; k++) {
+		const struct cvt_command *c = &pl->sc->cmds[k];
+		if (is_front(c))
+			continue;
+		double v;
+		struct cvt_error ignored;
+		if (c->kind == CVT_CMD_ENGINE_CURVE || !is_param_command(c) || !c->param ||
+		    cvt_command_resolve(c, p, &v, &ignored) || cvt_param_set(p, c->param, v, &ignored))
+			return -1;
+	}
+	return 0;
+}
+
 int cvt_player_advance(struct cvt_player *pl, double t, int stop_exactly, struct cvt_error *err)
 {
 	struct cvt_sim *sim = pl->ex.sim;
 	int rc = 0;
 	while (cvt_player_next_time(pl) <= t) {
 		double tc = cvt_player_next_time(pl);
-		if (tc > cvt_sim_time(sim) && cvt_sim_advance(sim, tc, 1, err))
+		if (tc > cvt_sim_time(sim) && cvt_sim_advance(sim, tc, !due_noop(pl, tc), err))
 			return -1;
 		if (cvt_player_apply_due(pl, rc ? NULL : err))
 			rc = -1;

@@ -178,6 +178,26 @@ void tui_run_line(struct cvt_tui *t, const char *line)
 		cvt_command_clear(&c);
 		return;
 	}
+	/* nor is one that sets a value already in force, or one the run
+	 * refuses (a ratio command under the forces law): stopping at a frame
+	 * for it would restart the integrator there, and the run would differ
+	 * from one without it (and from the replay of :save, which has no
+	 * such command) */
+	if (!t->nqueue && !t->paused && !t->failed) {
+		int kind = cvt_command_ratio_kind(&c);
+		if (cvt_command_is_noop(&c, cvt_sim_params(t->sim))) {
+			char value[48];
+			cvt_param_format(c.param, cvt_param_get(cvt_sim_params(t->sim), c.param), value, sizeof value);
+			tui_message(t, 0, "%s is already %s: nothing to change", c.param->name, value);
+			cvt_command_clear(&c);
+			return;
+		}
+		if (kind >= 0 && cvt_sim_ratio_check(t->sim, (enum cvt_ratio_command)kind, c.value, &err)) {
+			tui_message(t, 1, "%s", err.msg);
+			cvt_command_clear(&c);
+			return;
+		}
+	}
 	if (t->nqueue == t->capqueue) {
 		size_t cap = t->capqueue ? 2 * t->capqueue : 16;
 		struct cvt_command *v = realloc(t->queue, cap * sizeof *v);
@@ -248,6 +268,20 @@ void tui_apply_queue(struct cvt_tui *t)
 	tui_run_queue(t);
 }
 
+int tui_queue_changes_something(struct cvt_tui *t, double target)
+{
+	if (!t->nqueue)
+		return 0;
+	/* the queue runs at target after the scenario's commands due there */
+	struct cvt_params p = *cvt_sim_params(t->sim);
+	if (cvt_player_params_at(&t->player, target, &p))
+		return 1;
+	for (size_t k = 0; k < t->nqueue; k++)
+		if (!cvt_command_is_noop(&t->queue[k], &p))
+			return 1;
+	return 0;
+}
+
 void tui_frame(struct cvt_tui *t, double wall_dt)
 {
 	t->frame++;
@@ -256,8 +290,10 @@ void tui_frame(struct cvt_tui *t, double wall_dt)
 		dt = wall_dt * t->speed;
 	double before = cvt_sim_time(t->sim);
 	if (dt > 0 || t->nqueue) {
+		/* a stop exactly at the frame only for a command that changes
+		 * something there: a stop restarts the integrator */
 		if (!t->failed)
-			tui_advance(t, before + dt, t->nqueue > 0);
+			tui_advance(t, before + dt, tui_queue_changes_something(t, before + dt));
 		tui_run_queue(t);
 		t->dirty = 1;
 	}

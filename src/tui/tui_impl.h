@@ -216,6 +216,9 @@ void tui_free(struct cvt_tui *t);
 /* One frame: advances simulation time by wall_dt * speed (unless paused)
  * and applies the commands waiting for it. */
 void tui_frame(struct cvt_tui *t, double wall_dt);
+/* Whether a command of the queue changes something at target (after the
+ * scenario's commands due there): only then does the frame stop exactly. */
+int tui_queue_changes_something(struct cvt_tui *t, double target);
 /* Applies waiting commands now (paused: the prompt and keys act at once). */
 void tui_apply_queue(struct cvt_tui *t);
 /* One input event. */

@@ -24,7 +24,7 @@ int tui_cmd_step(void *ctx, const struct cvt_command *c, struct cvt_error *err)
 	double before = cvt_sim_time(t->sim);
 	const char *src = t->applying;
 	t->applying = NULL;   /* scenario events in this frame are the scenario's */
-	tui_advance(t, before + tui_frame_step(t), t->nqueue > 0);
+	tui_advance(t, before + tui_frame_step(t), tui_queue_changes_something(t, before + tui_frame_step(t)));
 	tui_run_queue(t);
 	t->applying = src;
 	if (!t->message_error)

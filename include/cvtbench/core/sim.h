@@ -154,6 +154,10 @@ int cvt_sim_set_params(struct cvt_sim *sim, const struct cvt_params *next, const
 
 /* Ratio command (model.h) at the current time, by the ratio law; value only
  * for CVT_RATIO. A refused command leaves the run unchanged. */
+/* Whether cvt_sim_ratio would take the command (0) or refuse it (-1, err);
+ * the run is left as it was. */
+int cvt_sim_ratio_check(struct cvt_sim *sim, enum cvt_ratio_command cmd, double value,
+			struct cvt_error *err);
 int cvt_sim_ratio(struct cvt_sim *sim, enum cvt_ratio_command cmd, double value,
 		  struct cvt_error *err);
 /* The ratio the law is heading for at the current time (NAN: none). */

@@ -212,6 +212,10 @@ int cvt_command_at_limit(const struct cvt_command *c, const struct cvt_params *p
  * still called). A front end can answer such a command without stopping
  * the run for it, so the run stays the one its saved scenario replays. */
 int cvt_command_changes_nothing(const struct cvt_command *c, const struct cvt_params *p);
+/* A parameter command whose value is the one p already has (`set ct 30`
+ * at ct = 30, a relative change at its limit): it must not stop or
+ * restart the run (issue 24). */
+int cvt_command_is_noop(const struct cvt_command *c, const struct cvt_params *p);
 
 /* The ratio law's command (enum cvt_ratio_command, core/model.h) that c
  * gives: accelerate, decelerate, hold, ratio X; -1 for any other command. */

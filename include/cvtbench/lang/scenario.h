@@ -141,6 +141,10 @@ double cvt_player_next_time(const struct cvt_player *pl);
  * (its message prefixed "FILE:LINE:COL: ") the command is skipped, the
  * rest stay queued. */
 int cvt_player_apply_due(struct cvt_player *pl, struct cvt_error *err);
+/* *p (the parameters now) as the scenario's parameter commands due up to
+ * t leave them; -1 when some other model command is due (its effect is the
+ * sim's to know). */
+int cvt_player_params_at(const struct cvt_player *pl, double t, struct cvt_params *p);
 
 /*
  * Advances the sim to t, stopping exactly at each command time on the way
