@@ -32,7 +32,7 @@ static double ch_power_wheel(const struct cvt_point *p) { return p->T_s * p->y[C
 
 
 
-/* Order is doc/MODEL.md section 8's: it is the CSV column order. */
+/* Order is doc/MODEL.md "Outputs"'s: it is the CSV column order. */
 static const struct cvt_channel_info head[] = {
 	{ "t", "s", "s", 1, 0, "simulation time", ch_t, NULL, 0 },
 	{ "ratio", "-", "-", 1, 0, "speed ratio i = ws/wp = rp/rs", ch_ratio, NULL, 0 },

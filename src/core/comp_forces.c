@@ -1,5 +1,5 @@
 /*
- * Ratio law: the forces (VARIATOR.md section 3). The ratio is a state moved
+ * Ratio law: the forces (doc/MODEL.md "The variator's forces law"). The ratio is a state moved
  * by Ide's shift law from the rollers' thrust F_p and the thrust F_p* that
  * the contra spring and the torque cam ask (variator.h). Its modes: the
  * stop it sits on (reaching and leaving a stop are events; i is clamped
@@ -308,7 +308,7 @@ static void act(struct cvt_model *m, const struct cvt_slots *s, int k, int found
 }
 
 /* Ide's law relaxes with the rate k_shift |wf| S, S = -d[(F_p - F_p*)/F_p*]/di
- * about 1 (doc/VARIATOR-calibration.md): twice that is a safe bound. The
+ * about 1 (doc/MODEL.md "The variator's forces law"): twice that is a safe bound. The
  * ramp's curvature adds d ln(cot phi)/dx dx_p/di <= k_ramp / (sin phi cos
  * phi) 2 tan(alpha) r_s,max: ~2 on the presets' ramps, ~1e7 on a ramp of
  * a micrometre, whose corner is then a stiff equilibrium that ERK8 could

@@ -1,13 +1,14 @@
 /*
- * The drive-line model (doc/MODEL.md sections 1, 2, 5, 7) as a list of
- * components (component.h): right-hand side, initial state, events, stops,
- * derived quantities and the energy ledger. No I/O, no solver.
+ * The drive-line model (doc/MODEL.md "State and equations" and the sections
+ * after it) as a list of components (component.h): right-hand side,
+ * initial state, events, stops, derived quantities and the energy ledger. No I/O, no solver.
  *
  *   eps'  = i wf - wv                                   [11]
  *   T_s   = kt eps + ct eps'                            [5]
  *   T_p   = i T_s / eta   (T_s wf >= 0: power to the wheel)     [8]
- *         = i T_s * eta   (T_s wf <  0, eta_mode dissipative; note A;
- *                          doc/MODEL.md tests T_s alone, the same while wf > 0)
+ *         = i T_s * eta   (T_s wf <  0, eta_mode dissipative: doc/MODEL.md
+ *                          "The CVT's efficiency and its direction"; the
+ *                          study tests T_s alone, the same while wf > 0)
  *   Jf wf' = T_e(wf) - T_bf(wf) - T_p                   [1] [9]
  *   Jv wv' = T_s - b_v wv |wv| - T_ex                   [10]
  *   x'    = rw wv
@@ -333,7 +334,8 @@ static inline double cvt_shaft_torque(const struct cvt_params *p, double eps, do
 }
 
 /* Torque on the primary T_p for shaft torque T_s at ratio i; power_back:
- * power flows from the wheel (efficiency direction, note A). */
+ * power flows from the wheel (doc/MODEL.md "The CVT's efficiency and its
+ * direction"). */
 static inline double cvt_primary_torque(const struct cvt_model *m, double i, double T_s, int power_back)
 {
 	if (m->p.eta_mode == CVT_ETA_DISSIPATIVE && power_back)
@@ -407,7 +409,8 @@ int cvt_model_init_with(struct cvt_model *m, const struct cvt_params *p,
 /* Recomputes the derived constants after m->p changed. */
 void cvt_model_refresh(struct cvt_model *m);
 
-/* Initial state of section 5 (ledger zero), m->ny entries; locks the modes. */
+/* Initial state of doc/MODEL.md "Initial state, events and restarts" (ledger
+ * zero), m->ny entries; locks the modes. */
 void cvt_model_initial_state(struct cvt_model *m, double *y);
 
 /*
