@@ -50,7 +50,7 @@ expect_comp "every word after NAME=" "irregular rough smooth" cvtbench sweep --v
 expect_comp "a --vary word list completes its last word" "smooth,rough" cvtbench sweep --vary load=smooth,r
 expect_comp "a real parameter has no value words" "" cvtbench run --set rate=
 expect_comp "subcommands" "scenarios spectrum sweep" cvtbench s
-expect_comp "options of a subcommand" "--set --size --summary" cvtbench run --s
+expect_comp "options of a subcommand" "--set --size --strict --summary" cvtbench run --s
 expect_comp "literal words of an option" "hann none" cvtbench spectrum --window ""
 expect_comp "metrics" "peak_torque peak_twist" cvtbench sweep --metric peak_t
 expect_comp "a metric list" "steps,t_peak_torque steps,t_peak_twist" cvtbench sweep --metric steps,t_pe

@@ -99,7 +99,11 @@ static void channels_match_formulas(void **state)
 		double F_s = p.F_s0 + p.k_s * x_s + p.kappa * fmax(T_2, 0) / (p.r_cam * tan(p.theta_cam));
 		double T_cap2 = 2 * p.mu_belt * F_s * g.rs / cos(p.alpha);
 		double Q = (PI - 2 * g.delta) / (PI + 2 * g.delta) * (1 + p.c_q * fabs(T_2) / T_cap2);
-		double T_cap1 = 2 * p.mu_belt * F_p * g.rp / cos(p.alpha);
+		/* the rollers clamp a moving sheave; a held one (i' = 0) or one
+		 * they no longer push (F_p <= 0) is clamped by the belt's
+		 * reaction F_p* (doc/MODEL.md "Belt use") */
+		double F_1 = channel(pt, "ratio_rate") != 0 && F_p > 0 ? F_p : Q * F_s;
+		double T_cap1 = 2 * p.mu_belt * F_1 * g.rp / cos(p.alpha);
 		double use = fmax(fabs(pt->T_p) / T_cap1, fabs(T_2) / T_cap2);
 		double w_2 = i * wf;
 		double F_n = fmax(0, si(&p, "m_shoe") * si(&p, "r_shoe") * w_2 * w_2 - si(&p, "F_shoe"));
