@@ -310,9 +310,10 @@ static void act(struct cvt_model *m, const struct cvt_slots *s, int k, int found
 /* Ide's law relaxes with the rate k_shift |wf| S, S = -d[(F_p - F_p*)/F_p*]/di
  * about 1 (doc/MODEL.md "The variator's forces law"): twice that is a safe bound. The
  * ramp's curvature adds d ln(cot phi)/dx dx_p/di <= k_ramp / (sin phi cos
- * phi) 2 tan(alpha) r_s,max: ~2 on the presets' ramps, ~1e7 on a ramp of
- * a micrometre, whose corner is then a stiff equilibrium that ERK8 could
- * only creep along (doc/MODEL.md "Stiff corners"). */
+ * phi) 2 tan(alpha) r_s,max: ~2 on the presets' ramps (a bound, twice
+ * the share inside S ~ 1), ~1e7 on a ramp of a micrometre, whose corner is
+ * then a stiff equilibrium that ERK8 could only creep along (doc/MODEL.md
+ * "Stiff corners"). */
 static double stiffness(const struct cvt_model *m, const struct cvt_slots *s, double t, const double *y)
 {
 	(void)s;
@@ -322,7 +323,9 @@ static double stiffness(const struct cvt_model *m, const struct cvt_slots *s, do
 	/* sin phi cos phi = sin(2 phi)/2 is smallest at an end of [phi_lo, phi_hi] */
 	double sc = 0.5 * fmin(sin(2 * phi_lo), sin(2 * phi_hi));
 	double ramp = sc > 0 ? fabs(v->k_ramp) / sc * 2 * v->tan_alpha * v->rs_max : 0;
-	return 2 * m->p.k_shift * fabs(y[CVT_Z_WF]) * (1 + ramp);
+	/* the bound is ~2x the curvature's share measured on the presets,
+	 * where S ~ 1 already holds it: it counts where it exceeds that */
+	return 2 * m->p.k_shift * fabs(y[CVT_Z_WF]) * fmax(1, 0.5 * ramp);
 }
 
 static const char *mode_text(const struct cvt_model *m, const struct cvt_slots *s)
