@@ -61,6 +61,8 @@ struct run {
 		const struct cvt_log_channel *ch;
 		double near;
 	} chart_log[CVT_TEXT_CHART_MAX];
+	int strict;                 /* --strict: belt_use > 1 is a failure */
+	struct cvt_belt_watch belt;
 };
 
 static double chart_log_value(void *ctx, double t)
@@ -203,6 +205,8 @@ static int attach(struct run *r)
 	}
 	if (r->chart_list && cvt_text_chart_attach(&r->chart, r->sim, r->cs.start.t_end, &err))
 		return cvt_cli_fail(CVT_EXIT_RUNTIME, &err);
+	if (cvt_belt_watch_attach(&r->belt, r->sim, &err))
+		return cvt_cli_fail(CVT_EXIT_RUNTIME, &err);
 	if (!r->csv_path)
 		return CVT_EXIT_OK;
 	if (csv_columns(r))
@@ -232,6 +236,20 @@ static int simulate(struct run *r)
 		failed = cvt_player_advance(&player, t, 0, &err) || csv_failed(r, &err);
 	if (!failed)
 		failed = cvt_player_run(&player, &err);
+	/* a segment that crawled says what limits its step (even when the
+	 * step budget then ended the run) */
+	const char *note = cvt_sim_note(r->sim);
+	if (note)
+		fprintf(stderr, "cvtbench: note: %s\n", note);
+	/* the belt would slip: said once; --strict makes it the run's failure
+	 * (no CSV left behind, exit 1) */
+	char belt[CVT_ERROR_MAX - 32];
+	if (!failed && cvt_belt_watch_text(&r->belt, belt, sizeof belt)) {
+		if (r->strict)
+			failed = cvt_error_set(&err, "%s (--strict)", belt) != 0;
+		else
+			fprintf(stderr, "cvtbench: note: %s\n", belt);
+	}
 	if (!failed && r->csv_path && r->last_t < t_end) {
 		/* t_end off the --every grid: the last row is the end state anyway */
 		struct cvt_point end;
@@ -299,7 +317,7 @@ static int report(struct run *r)
 static const struct cvt_command_spec spec = {
 	.name = "run",
 	.synopsis = "[SCENARIO] [--set NAME=VALUE]... [--csv FILE|-] [--every DT]\n"
-		    "[--summary[=all]] [--metric KEY,...] [--chart CH[,CH]] [--size WxH]\n"
+		    "[--summary[=all]] [--metric KEY,...] [--chart CH[,CH]] [--size WxH] [--strict]\n"
 		    "[--log FILE [--map CH=COLUMN[:UNIT],...] [--log-offset T|--align launch]]",
 	.about = "Runs the study's default case (or SCENARIO, a cvtbench-scenario(5) file;\n"
 		 "'-' reads stdin) headless.",
@@ -328,6 +346,8 @@ int cvt_cli_run(int argc, char **argv)
 		  "(log.CH with --log: the log's, beside CH's line)", &r.chart_list, NULL },
 		{ "size", 0, CVT_OPT_STRING, "WxH", "size of each chart in cells (default 100x20)", &r.chart_size, NULL },
 		CVT_CLI_LOG_OPTIONS(r.log),
+		{ "strict", 0, CVT_OPT_FLAG, NULL, "a run whose belt_use exceeds 1 (the belt would slip) fails\n"
+		  "with exit status 1 instead of a note", &r.strict, NULL },
 		CVT_OPT_END,
 	};
 	struct cvt_operands args;

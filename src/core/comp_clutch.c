@@ -246,6 +246,92 @@ static void lock_power_direction(struct cvt_model *m, const struct cvt_slots *s,
 		m->modes.power_back = direction < 0;
 }
 
+/*
+ * The quantities of the clutch locked at (t, y), with the power's direction
+ * that locking gives there: the sign of J_f B + J_b i A. The direction of
+ * the mode left behind (a backward slip flows power back) would weigh the
+ * bell's inertia with the other efficiency and misjudge whether T_req fits
+ * (kt 1e6 on the moped: locked T_req 83.4 N*m > 77.5 with eta, a lock with
+ * 1/eta, so the clutch slipped forward while the bell ran ahead and the
+ * slip loss went negative: doc/MODEL.md "Clutch unlock").
+ */
+static void locked_quantities(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y,
+			      struct cvt_quantities *q)
+{
+	priv(m, s)->mode = CVT_CLUTCH_LOCKED;
+	cvt_model_quantities(m, t, y, q);
+	double direction = q->own[s->own + LOCK_DIRECTION];
+	if (direction != 0 && (direction < 0) != m->modes.power_back) {
+		m->modes.power_back = direction < 0;
+		cvt_model_quantities(m, t, y, q);
+	}
+}
+
+/* d(w_2 - w_b)/dt at (t, y) with the speeds equal, slipping in MODE */
+static double slip_accel(struct cvt_model *m, const struct cvt_slots *s, enum cvt_clutch_mode mode,
+			 double t, const double *y)
+{
+	priv(m, s)->mode = mode;
+	m->modes.power_back = cvt_clutch_mode_dir(mode) < 0;
+	struct cvt_quantities q;
+	cvt_model_quantities(m, t, y, &q);
+	return q.di * q.wf + q.i * q.dwf - q.dw_out;
+}
+
+/*
+ * The slipping mode to leave a lock in (the speeds equal at (t, y)): one
+ * whose friction torque lets the slip grow its own way, d(w_2 - w_b)/dt
+ * of the mode's sign. With a fixed ratio rate that is the direction T_req
+ * pushes past its capacity; under a stiff forces law (the cam's i' follows
+ * T_2) the slip can run against it, and the friction of a slip that runs
+ * the other way would feed energy in (k_shift 9.74: the slip loss went
+ * negative). Where neither direction grows and the lock does not hold, no
+ * mode fits: the fault says so (doc/MODEL.md "Clutch unlock").
+ */
+static enum cvt_clutch_mode slip_mode(struct cvt_model *m, const struct cvt_slots *s,
+				      enum cvt_clutch_mode preferred, double t, const double *y, double T_req)
+{
+	enum cvt_clutch_mode other = preferred == CVT_CLUTCH_SLIP_FWD ? CVT_CLUTCH_SLIP_BACK : CVT_CLUTCH_SLIP_FWD;
+	double a = slip_accel(m, s, preferred, t, y), b = slip_accel(m, s, other, t, y);
+	/* at an unlock's root T_req = the capacity, so the preferred mode's
+	 * slip starts with zero acceleration (to rounding; the slip grows as
+	 * the torque goes on past the capacity): zero against the scale of the
+	 * two modes' difference counts as growing */
+	double zero = 1e-6 * (fabs(a) + fabs(b));
+	if (cvt_clutch_mode_dir(preferred) * a >= -zero)
+		return preferred;
+	if (cvt_clutch_mode_dir(other) * b > zero)
+		return other;
+	const struct cvt_clutch_spec *spec = &cpriv(m, s)->spec;
+	double w_2 = secondary_speed(m, t, y);
+	cvt_model_fault(m, "clutch: no mode fits at t = %.9g s: locked it would carry %.6g N*m "
+			"against the capacities %.6g and -%.6g N*m, and slipping either way the slip "
+			"would turn back at once (%.6g and %.6g rad/s^2): the shift law is too stiff "
+			"for the clutch (doc/MODEL.md \"Clutch unlock\")", t, T_req,
+			cvt_clutch_capacity(spec, w_2, 1), cvt_clutch_capacity(spec, w_2, -1), a, b);
+	return preferred;
+}
+
+/*
+ * The mode a locked clutch is in at (t, y) (doc/MODEL.md "Clutch unlock"):
+ * locked while both margins, capacity minus carried torque in each
+ * direction, are >= 0 (always = 0: a located unlock, which slips whatever
+ * side of its root the point lies on); else slipping, preferably the way
+ * whose margin is the smaller.
+ */
+static enum cvt_clutch_mode unlock_mode(struct cvt_model *m, const struct cvt_slots *s, double t,
+					const double *y, int always)
+{
+	struct cvt_quantities q;
+	locked_quantities(m, s, t, y, &q);
+	const struct cvt_clutch_spec *spec = &cpriv(m, s)->spec;
+	double fwd = cvt_clutch_capacity(spec, q.w_2, 1) - q.T_2;
+	double back = cvt_clutch_capacity(spec, q.w_2, -1) + q.T_2;
+	if (!always && fwd >= 0 && back >= 0)
+		return CVT_CLUTCH_LOCKED;
+	return slip_mode(m, s, fwd <= back ? CVT_CLUTCH_SLIP_FWD : CVT_CLUTCH_SLIP_BACK, t, y, q.T_2);
+}
+
 static void init(struct cvt_model *m, const struct cvt_slots *s, double *y)
 {
 	struct clutch *c = priv(m, s);
@@ -262,6 +348,12 @@ static void init(struct cvt_model *m, const struct cvt_slots *s, double *y)
 
 static void lock(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y)
 {
+	/* a command (mu_clutch, F_shoe, kt, the throttle) or a rolling start
+	 * below engagement can put the carried torque past the capacity
+	 * before the segment starts: no crossing is left to find, so the
+	 * mode is decided here (doc/MODEL.md "Clutch unlock") */
+	if (mode_of(m, s) == CVT_CLUTCH_LOCKED)
+		priv(m, s)->mode = unlock_mode(m, s, t, y, 0);
 	priv(m, s)->sides = cvt_event_sides(m, s, events, 1, t, y);
 	lock_power_direction(m, s, t, y);
 }
@@ -299,12 +391,26 @@ static void act(struct cvt_model *m, const struct cvt_slots *s, int k, int found
 		return;
 	case LOCK:
 	case UNLOCK: {
-		/* the torque that would keep it locked here decides */
-		c->mode = CVT_CLUTCH_LOCKED;
-		struct cvt_quantities q;
-		cvt_model_quantities(m, t, y, &q);
-		double w_b = k == LOCK ? y[s->y + WB] : w_2;
-		c->mode = cvt_clutch_mode_after(&c->spec, w_2, w_b, q.T_2, slip_tol(w_2));
+		enum cvt_clutch_mode next;
+		if (k == UNLOCK) {
+			/* the margin fell through zero: it slips, whatever side of
+			 * the root the located point lies on (re-deciding by the
+			 * torque there kept it locked at |T| = capacity to rounding,
+			 * and the next segment, starting past the root, never saw
+			 * the crossing again: doc/MODEL.md "Clutch unlock") */
+			next = unlock_mode(m, s, t, y, 1);
+		} else {
+			/* the torque that would keep it locked here decides */
+			struct cvt_quantities q;
+			locked_quantities(m, s, t, y, &q);
+			next = cvt_clutch_mode_after(&c->spec, w_2, y[s->y + WB], q.T_2, slip_tol(w_2));
+			if (next != CVT_CLUTCH_LOCKED && fabs(w_2 - y[s->y + WB]) <= slip_tol(w_2)) {
+				/* the slip reverses: the way it can grow */
+				y[s->y + WB] = w_2;
+				next = slip_mode(m, s, next, t, y, q.T_2);
+			}
+		}
+		c->mode = next;
 		y[s->y + WB] = w_2; /* the speeds meet exactly */
 		struct cvt_event_at here;
 		cvt_event_at_init(&here, t, y);
@@ -353,6 +459,13 @@ static void point(const struct cvt_model *m, const struct cvt_slots *s, const st
 	pt->clutch_state = cvt_clutch_state(&c->spec, (enum cvt_clutch_mode)c->mode, q->w_2);
 	if (with_dynamics)
 		pt->T_cc = q->own[s->own + T_CC];
+}
+
+static const char *mode_text(const struct cvt_model *m, const struct cvt_slots *s)
+{
+	static const char *const words[] = { "clutch slipping forward", "clutch slipping back", "clutch locked" };
+	int mode = cpriv(m, s)->mode;
+	return mode >= 0 && mode <= 2 ? words[mode] : NULL;
 }
 
 static int rigid(const struct cvt_model *m, const struct cvt_slots *s)
@@ -405,4 +518,5 @@ const struct cvt_component cvt_comp_clutch = {
 	.stored = stored,
 	.params_changed = params_changed,
 	.point = point,
+	.mode_text = mode_text,
 };

@@ -172,6 +172,12 @@ static double stored(const struct cvt_model *m, const struct cvt_slots *s, const
 	return 0.5 * m->p.Jf * q->wf * q->wf;
 }
 
+static const char *mode_text(const struct cvt_model *m, const struct cvt_slots *s)
+{
+	(void)s;
+	return m->modes.stalled ? "flywheel stalled" : NULL;
+}
+
 const struct cvt_component cvt_comp_flywheel = {
 	.name = "flywheel",
 	.states = states,
@@ -188,4 +194,5 @@ const struct cvt_component cvt_comp_flywheel = {
 	.dynamics = dynamics,
 	.derivs = derivs,
 	.stored = stored,
+	.mode_text = mode_text,
 };

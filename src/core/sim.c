@@ -90,6 +90,11 @@ struct cvt_sim {
 	int started;          /* a step has been taken: initial state is fixed */
 	int nroots;
 	long segments;        /* segments started so far */
+	long seg_steps;       /* steps of the current segment */
+	int bad_rhs;          /* a right-hand side failed at (bad_t, bad_y) */
+	double bad_t, bad_y[CVT_MAX_STATES];
+	char note[CVT_ERROR_MAX]; /* for the front ends (cvt_sim_note) */
+	int note_ready;
 	/* the points peak_value made during this emit_samples: the trackers of
 	 * one step ask for the same ones (both ends, and the points of their
 	 * slopes), as motion points first */
@@ -115,8 +120,16 @@ static double time_tol(double t)
 
 static int rhs_cb(double t, const double *y, double *dy, void *user)
 {
-	const struct cvt_sim *sim = user;
-	return cvt_model_rhs(&sim->model, t, y, dy);
+	struct cvt_sim *sim = user;
+	int bad = cvt_model_rhs(&sim->model, t, y, dy);
+	if (bad && !sim->bad_rhs) {
+		/* kept for the message: which equation, and why (the solver only
+		 * knows that the evaluation failed) */
+		sim->bad_rhs = 1;
+		sim->bad_t = t;
+		memcpy(sim->bad_y, y, (size_t)sim->ny * sizeof *y);
+	}
+	return bad;
 }
 
 static int roots_cb(double t, const double *y, double *g, void *user)
@@ -130,15 +143,49 @@ static int roots_cb(double t, const double *y, double *g, void *user)
  * their tests know. */
 static int solver_error(struct cvt_sim *sim, struct cvt_error *err)
 {
+	if (err && sim->bad_rhs && strstr(err->msg, "equations could not be evaluated")) {
+		char why[CVT_ERROR_MAX / 2];
+		cvt_model_rhs_explain(&sim->model, sim->bad_t, sim->bad_y, why, sizeof why);
+		size_t n = strlen(err->msg);
+		snprintf(err->msg + n, sizeof err->msg - n, ": at t = %.9g s %s", sim->bad_t, why);
+	}
 	if (err && strncmp(err->msg, "solver failed at t = ", 21))
 		cvt_error_prefix(err, "solver failed at t = %.9g s", sim->tn);
 	return -1;
+}
+
+/*
+ * A segment this many steps long without an event: the run is crawling
+ * (a stiff corner, a mode the step has to follow); the note names what
+ * limits the step so the user can see which part it is (doc/MODEL.md
+ * "Stiff corners").
+ */
+#define LONG_SEGMENT 10000L
+
+static void long_segment_note(struct cvt_sim *sim, const double *y)
+{
+	char what[CVT_ERROR_MAX - 160];
+	cvt_model_step_limit_text(&sim->model, sim->tn, y, what, sizeof what);
+	snprintf(sim->note, sizeof sim->note,
+		 "t = %.9g s: %ld steps since the last event or restart (t = %.9g s, mean step %.3g s): %s",
+		 sim->tn, LONG_SEGMENT, sim->t_seg, (sim->tn - sim->t_seg) / LONG_SEGMENT, what);
+	sim->note_ready = 1;
+}
+
+const char *cvt_sim_note(struct cvt_sim *sim)
+{
+	if (!sim->note_ready)
+		return NULL;
+	sim->note_ready = 0;
+	return sim->note;
 }
 
 /* Starts a new segment at sim->t from sim->ycur. */
 static int restart(struct cvt_sim *sim, struct cvt_error *err)
 {
 	struct cvt_model *m = &sim->model;
+	if (m->fault[0])
+		return cvt_error_set(err, "solver failed at t = %.9g s: %s", sim->t, m->fault);
 	sim->nroots = cvt_model_begin_segment(m, sim->t, sim->ycur);
 	enum cvt_method method = cvt_model_stiffness(m, sim->t, sim->ycur) > STIFF_RATE ?
 				 CVT_METHOD_BDF : CVT_METHOD_ERK8;
@@ -148,6 +195,8 @@ static int restart(struct cvt_sim *sim, struct cvt_error *err)
 	sim->t_seg = sim->tn = sim->t;
 	sim->restart_pending = 0;
 	sim->segments++;
+	sim->seg_steps = 0;
+	sim->bad_rhs = 0;
 	return 0;
 }
 
@@ -813,6 +862,8 @@ int cvt_sim_advance(struct cvt_sim *sim, double target, int stop_exactly, struct
 		sim->started = 1;
 		sim->tn = cvt_integrator_time(sim->it);
 		const double *y = cvt_integrator_state(sim->it);
+		if (++sim->seg_steps == LONG_SEGMENT && r != CVT_STEP_ROOT)
+			long_segment_note(sim, y);
 		for (int k = 0; k < sim->ny; k++)
 			if (!isfinite(y[k]))
 				return cvt_error_set(err, "solver failed at t = %.9g s: the state is not finite", sim->tn);
@@ -917,14 +968,20 @@ int cvt_sim_set(struct cvt_sim *sim, const struct cvt_param_info *pi, double val
 	return cvt_sim_set_params(sim, &next, what, err);
 }
 
-int cvt_sim_ratio(struct cvt_sim *sim, enum cvt_ratio_command cmd, double value,
-		  struct cvt_error *err)
+int cvt_sim_ratio_check(struct cvt_sim *sim, enum cvt_ratio_command cmd, double value,
+			struct cvt_error *err)
 {
-	/* refused commands leave the run as it was: try on a copy first */
+	/* refused commands leave the run as it was: try on a copy */
 	double y[CVT_MAX_STATES];
 	state_at(sim, sim->t, y);
 	struct cvt_model trial = sim->model;
-	if (cvt_model_ratio_command(&trial, sim->t, y, cmd, value, err))
+	return cvt_model_ratio_command(&trial, sim->t, y, cmd, value, err);
+}
+
+int cvt_sim_ratio(struct cvt_sim *sim, enum cvt_ratio_command cmd, double value,
+		  struct cvt_error *err)
+{
+	if (cvt_sim_ratio_check(sim, cmd, value, err))
 		return -1;
 	begin_change(sim);
 	return cvt_model_ratio_command(&sim->model, sim->t, sim->ycur, cmd, value, err);

@@ -169,6 +169,10 @@ int cvt_sim_set_params(struct cvt_sim *sim, const struct cvt_params *next, const
 
 /* Ratio command (model.h) at the current time, by the ratio law; value only
  * for CVT_RATIO. A refused command leaves the run unchanged. */
+/* Whether cvt_sim_ratio would take the command (0) or refuse it (-1, err);
+ * the run is left as it was. */
+int cvt_sim_ratio_check(struct cvt_sim *sim, enum cvt_ratio_command cmd, double value,
+			struct cvt_error *err);
 int cvt_sim_ratio(struct cvt_sim *sim, enum cvt_ratio_command cmd, double value,
 		  struct cvt_error *err);
 /* The ratio the law is heading for at the current time (NAN: none). */
@@ -178,6 +182,9 @@ double cvt_sim_ratio_target(const struct cvt_sim *sim);
 void cvt_sim_point(struct cvt_sim *sim, struct cvt_point *pt);
 
 /* Solver work so far (over all restarts). */
+/* A note for the user once (NULL: none new): a segment of 10000 steps
+ * without an event, and what limits its step. */
+const char *cvt_sim_note(struct cvt_sim *sim);
 long cvt_sim_steps(const struct cvt_sim *sim);
 long cvt_sim_rhs_evals(const struct cvt_sim *sim);
 
