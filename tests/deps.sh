@@ -28,7 +28,7 @@ test)
 	probe_cmd mandoc mandoc
 	probe_cmd parallel parallel
 	probe_cmd valgrind valgrind
-	# test_rel_locale builds a decimal-comma locale from its source
+	# test_locale builds a decimal-comma locale from its source
 	[ -f /usr/share/i18n/locales/de_DE ] || missing="$missing locales"
 	;;
 *)

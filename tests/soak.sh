@@ -5,7 +5,7 @@
 #      bounded and flat over the second half of the run;
 #   2. the parameter corners at full scale (tests/shell/test_param_corners.sh
 #      with CVT_CORNERS=full: default t_end, the t_end row at 1e7 s), and
-#      every pair of corners (test_rel2_pair_corners.sh with CVT_PAIRS=all);
+#      every pair of corners (test_pair_corners.sh with CVT_PAIRS=all);
 #   3. a long fuzz run of the command language under ASan + UBSan
 #      (make fuzz FUZZ_RUNS=$SOAK_FUZZ_RUNS FUZZ_TIME=$SOAK_FUZZ_TIME);
 #   4. every tests/soak-*.sh (the workbench's key storm, its day run, ...).
@@ -111,7 +111,7 @@ want day && part day-run day
 # ---- 2. parameter corners at full scale
 want corners && part param-corners env CVT_CORNERS=full sh tests/shell/test_param_corners.sh
 # every pair of corners, not make test's sample of 300
-want pairs && part pair-corners env CVT_PAIRS=all sh tests/shell/test_rel2_pair_corners.sh
+want pairs && part pair-corners env CVT_PAIRS=all sh tests/shell/test_pair_corners.sh
 
 # ---- 3. a long fuzz run
 fuzz() (

@@ -1,5 +1,5 @@
 # The parameter corners, generated from `cvtbench params` (sourced by
-# test_param_corners.sh and test_rel2_pair_corners.sh): one line per
+# test_param_corners.sh and test_pair_corners.sh): one line per
 # parameter, "NAME V1 V2 ...": a number row's minimum and maximum (just
 # above an open minimum), a word row's words. Writes to standard output.
 # The summary keys documented as nan when their event never happens (the

@@ -1,4 +1,4 @@
-# One pair of parameter corners (test_rel2_pair_corners.sh runs it through
+# One pair of parameter corners (test_pair_corners.sh runs it through
 # xargs): sh tests/shell/pair_run.sh NAME=V NAME=V. Prints one "ok - ..." or
 # "not ok - ..." line and one "# pair ..." figure line. Needs CVTBENCH,
 # PAIR_DIR (a private folder), PAIR_CPU (CPU seconds) and PAIR_SETS (the

@@ -5,7 +5,7 @@
 # falls back to ".cvtbench.XXXXXX" when ".NAME.XXXXXX" would not fit); a FIFO
 # that no process reads is refused at once instead of blocking, and one that
 # is read gets the data. Covers run --csv, plot -o, the workbench's save,
-# csv and recordings (the history file is in test_rel_inputs.sh).
+# csv and recordings (the history file is in test_tui_inputs.sh).
 # `timeout` only turns a hang into a failure.
 . tests/shell/lib.sh
 
