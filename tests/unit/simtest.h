@@ -1,4 +1,5 @@
-/* Helpers for tests that run the simulator: record samples into arrays. */
+/* Helpers for tests that run the simulator: record samples into arrays.
+ * Inline, so a test that uses a few of them is not warned about the rest. */
 #ifndef CVT_TEST_SIMTEST_H
 #define CVT_TEST_SIMTEST_H
 #include <stdlib.h>
@@ -10,7 +11,7 @@ struct recording {
 	size_t n, cap;
 };
 
-static void record_point(void *ctx, const struct cvt_point *pt)
+static inline void record_point(void *ctx, const struct cvt_point *pt)
 {
 	struct recording *r = ctx;
 	if (r->n == r->cap) {
@@ -21,13 +22,13 @@ static void record_point(void *ctx, const struct cvt_point *pt)
 	r->pts[r->n++] = *pt;
 }
 
-static void recording_free(struct recording *r)
+static inline void recording_free(struct recording *r)
 {
 	free(r->pts);
 	memset(r, 0, sizeof *r);
 }
 
-static struct cvt_sim *sim_or_fail(const struct cvt_params *p)
+static inline struct cvt_sim *sim_or_fail(const struct cvt_params *p)
 {
 	struct cvt_sim *sim = NULL;
 	struct cvt_error err;
@@ -36,7 +37,7 @@ static struct cvt_sim *sim_or_fail(const struct cvt_params *p)
 	return sim;
 }
 
-static void advance_or_fail(struct cvt_sim *sim, double t)
+static inline void advance_or_fail(struct cvt_sim *sim, double t)
 {
 	struct cvt_error err;
 	if (cvt_sim_advance(sim, t, 1, &err))
@@ -44,7 +45,7 @@ static void advance_or_fail(struct cvt_sim *sim, double t)
 }
 
 /* Runs p to t_end recording every `every` s (with geometry if asked). */
-static void record_run(const struct cvt_params *p, double every, int geometry, struct recording *r)
+static inline void record_run(const struct cvt_params *p, double every, int geometry, struct recording *r)
 {
 	struct cvt_sim *sim = sim_or_fail(p);
 	assert_int_equal(cvt_sim_add_sampler(sim, every, geometry, record_point, r, NULL), 0);
@@ -53,7 +54,7 @@ static void record_run(const struct cvt_params *p, double every, int geometry, s
 	cvt_sim_free(sim);
 }
 
-static void set_or_fail(struct cvt_params *p, const char *assignment)
+static inline void set_or_fail(struct cvt_params *p, const char *assignment)
 {
 	struct cvt_error err;
 	if (cvt_param_assign(p, assignment, &err))

@@ -1,11 +1,10 @@
 /*
  * The simulator against physics: an analytic limit, the study's eq. [15]
- * along a solution, the energy ledger, convergence, sampling independence,
+ * along a solution, the energy ledger, sampling independence,
  * events (bumps, efficiency switch), determinism.
  */
 #include "cmocka_all.h"
 #include "simtest.h"
-#include "cvtbench/analysis/summary.h"
 
 #define PI 3.14159265358979323846
 
@@ -165,41 +164,6 @@ static void energy_ledger_closes(void **state)
 	};
 	for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++)
 		run_ledger_case(&cases[k]);
-}
-
-static void summary_of(const char *const *sets, struct cvt_summary *s)
-{
-	struct cvt_params p;
-	cvt_params_default(&p);
-	for (; *sets; sets++)
-		set_or_fail(&p, *sets);
-	struct cvt_sim *sim = sim_or_fail(&p);
-	cvt_summary_init(s);
-	assert_int_equal(cvt_summary_attach(s, sim, NULL), 0);
-	advance_or_fail(sim, p.t_end);
-	cvt_sim_flush(sim);
-	cvt_summary_finish(s, sim);
-	cvt_sim_free(sim);
-}
-
-static void converges_with_tolerance(void **state)
-{
-	(void)state;
-	const char *coarse[] = { "rtol=1e-8", NULL }, *fine[] = { "rtol=1e-10", NULL };
-	struct cvt_summary a, b;
-	summary_of(coarse, &a);
-	summary_of(fine, &b);
-	size_t n;
-	const struct cvt_summary_key *keys = cvt_summary_keys(&n);
-	for (size_t k = 0; k < n; k++) {
-		if (keys[k].is_count || !strcmp(keys[k].name, "energy_residual") ||
-		    ((keys[k].flags & CVT_KEY_MECHANICAL) && !a.mechanical))
-			continue;
-		double va = keys[k].get(&a), vb = keys[k].get(&b);
-		if (!(fabs(va - vb) <= 1e-6 * fabs(vb)))
-			fail_msg("%s: %.12g at rtol 1e-8, %.12g at 1e-10", keys[k].name, va, vb);
-	}
-	assert_true(b.steps > a.steps);
 }
 
 static void sample_interval_does_not_change_the_run(void **state)
@@ -497,7 +461,6 @@ int main(void)
 		cmocka_unit_test(analytic_spring_limit),
 		cmocka_unit_test(study_equation_15_holds),
 		cmocka_unit_test(energy_ledger_closes),
-		cmocka_unit_test(converges_with_tolerance),
 		cmocka_unit_test(sample_interval_does_not_change_the_run),
 		cmocka_unit_test(bumps_are_never_stepped_over),
 		cmocka_unit_test(rough_road_floor),

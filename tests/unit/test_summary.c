@@ -2,17 +2,19 @@
  * The summary (summary.h): the key table's facts (the study's eleven keys
  * first, flags, units equal to the channels they reduce), values of a run
  * against the channels and against closed forms (a constant-power engine
- * above idle does P t of work), what is computed only when asked, and the
- * format.
+ * above idle does P t of work), what is computed only when asked, the
+ * format, and that a run's values converge with the tolerance.
  */
 #include "cmocka_all.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 
 #include "cvtbench/analysis/summary.h"
 #include "cvtbench/core/channels.h"
 #include "cvtbench/core/sim.h"
+#include "simtest.h"
 
 static const char *const study[] = { "peak_torque", "t_peak_torque", "peak_twist", "t_peak_twist",
 				     "final_speed_kmh", "final_primary_rpm", "final_torque", "distance",
@@ -143,6 +145,43 @@ static void test_format(void **state)
 	assert_non_null(strstr(all, "rhs_evals=0\nmin_twist="));
 }
 
+/* Every value but the counts and the residual moves by less than 1e-6
+ * relative from rtol 1e-8 to 1e-10, and the finer run takes more steps. */
+static void summary_of(const char *const *sets, struct cvt_summary *s)
+{
+	struct cvt_params p;
+	cvt_params_default(&p);
+	for (; *sets; sets++)
+		set_or_fail(&p, *sets);
+	struct cvt_sim *sim = sim_or_fail(&p);
+	cvt_summary_init(s);
+	assert_int_equal(cvt_summary_attach(s, sim, NULL), 0);
+	advance_or_fail(sim, p.t_end);
+	cvt_sim_flush(sim);
+	cvt_summary_finish(s, sim);
+	cvt_sim_free(sim);
+}
+
+static void converges_with_tolerance(void **state)
+{
+	(void)state;
+	const char *coarse[] = { "rtol=1e-8", NULL }, *fine[] = { "rtol=1e-10", NULL };
+	struct cvt_summary a, b;
+	summary_of(coarse, &a);
+	summary_of(fine, &b);
+	size_t n;
+	const struct cvt_summary_key *keys = cvt_summary_keys(&n);
+	for (size_t k = 0; k < n; k++) {
+		if (keys[k].is_count || !strcmp(keys[k].name, "energy_residual") ||
+		    ((keys[k].flags & CVT_KEY_MECHANICAL) && !a.mechanical))
+			continue;
+		double va = keys[k].get(&a), vb = keys[k].get(&b);
+		if (!(fabs(va - vb) <= 1e-6 * fabs(vb)))
+			fail_msg("%s: %.12g at rtol 1e-8, %.12g at 1e-10", keys[k].name, va, vb);
+	}
+	assert_true(b.steps > a.steps);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -150,6 +189,7 @@ int main(void)
 		cmocka_unit_test(test_values),
 		cmocka_unit_test(test_only_when_asked),
 		cmocka_unit_test(test_format),
+		cmocka_unit_test(converges_with_tolerance),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }
