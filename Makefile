@@ -124,11 +124,12 @@ run: deps
 	$(BIN) tui scenarios/default.scn
 
 # `make test T=NAME` runs one test (a unit test binary or a shell test, by
-# its name: test_summary, test_cli_run).
+# its name: test_summary, test_cli_run); JOBS=N runs N at a time (default:
+# every core).
 T ?=
 test: deps test-deps
 	@$(MAKE) --no-print-directory build-tests
-	@BUILD=$(BUILD) T='$(T)' ./tests/run.sh
+	@BUILD=$(BUILD) T='$(T)' JOBS='$(JOBS)' ./tests/run.sh
 
 # The program, its completion, every unit test binary, and the program
 # linked shared for valgrind (tests/run.sh: $$CVTBENCH_SHARED).

@@ -1,11 +1,25 @@
 #!/bin/sh
-# Runs every unit test binary and every shell test; prints one closing line
-# "N passed, N failed". Unit tests count cmocka's cases; shell tests count
-# their "ok"/"not ok" lines (tests/shell/lib.sh). A binary or script that
-# dies without reporting counts as one failure. T=NAME runs only the test
-# of that name (test_summary, test_cli_run), unit or shell.
+# Runs every unit test binary and every shell test, JOBS at a time (default:
+# every core, `nproc`), and prints one closing line "N passed, N failed".
+# Unit tests count cmocka's cases; shell tests count their "ok"/"not ok"
+# lines (tests/shell/lib.sh). A binary or script that dies without
+# reporting counts as one failure. T=NAME runs only the test of that name
+# (test_summary, test_cli_run), unit or shell.
+#
+# Each test runs through tests/run-one.sh with a TMUX_TMPDIR of its own, so
+# no two share a tmux server (lib.sh gives each its temporary folder); the
+# tests that run `make` only read the build (make test builds it first).
+# The longest start first (the walls of the last run, kept in
+# $BUILD/test-logs/durations), so the last to finish is a short one.
+# Results print in a fixed order (unit tests, then shell tests, each by
+# name) as soon as every test before them is done: two runs' outputs compare
+# line by line whatever the machine's load, and a slow test early in the
+# order holds back only the printing, never the running. Then the suite's
+# wall and CPU time (user + system of every test process, the runner's own
+# included), then the closing line.
 BUILD=${BUILD:-build}
 T=${T:-}
+JOBS=${JOBS:-$(nproc 2>/dev/null || echo 2)}
 export CVTBENCH="$PWD/$BUILD/cvtbench" CVT_TOP="$PWD" CVT_BUILD="$PWD/$BUILD"
 # the program linked shared, for valgrind (the Makefile's SHARED_BIN)
 CVTBENCH_SHARED="$PWD/$BUILD/cvtbench-shared"
@@ -13,55 +27,108 @@ CVTBENCH_SHARED="$PWD/$BUILD/cvtbench-shared"
 export CVTBENCH_SHARED
 log_dir="$BUILD/test-logs"
 mkdir -p "$log_dir"
-passed=0
-failed=0
-ran=0
-failed_names=""
+durations="$log_dir/durations"
+# before any timing exists (a fresh clone): the slowest of the last measure
+slow_first="test_pair_corners test_install_deb test_valgrind test_param_corners test_tui_tmux
+test_tui_valgrind test_figures test_tui_storm test_cli_sweep test_reference"
+suite_start=$(date +%s.%N)
 
-count_unit() { # log -> sets p f
-	p=$(sed -n 's/^\[  PASSED  \] \([0-9]*\) test.*/\1/p' "$1" | tail -n 1)
-	f=$(sed -n 's/^\[  FAILED  \] \([0-9]*\) test.*/\1/p' "$1" | tail -n 1)
-	p=${p:-0}; f=${f:-0}
-}
-
-run_one() { # name kind command...
-	name=$1; kind=$2; shift 2
-	[ -n "$T" ] && [ "$name" != "$T" ] && return
-	ran=$((ran + 1))
-	log="$log_dir/$name.log"
-	"$@" >"$log" 2>&1
-	rc=$?
-	if [ "$kind" = unit ]; then
-		count_unit "$log"
-	else
-		p=$(grep -c '^ok ' "$log")
-		f=$(grep -c '^not ok ' "$log")
-	fi
-	if [ "$rc" -ne 0 ] && [ "$f" -eq 0 ]; then f=1; fi
-	if [ "$p" -eq 0 ] && [ "$f" -eq 0 ]; then f=1; fi
-	passed=$((passed + p)); failed=$((failed + f))
-	if [ "$f" -gt 0 ]; then
-		failed_names="$failed_names $name"
-		echo "FAIL $name ($p passed, $f failed) — see $log"
-		grep -E '^not ok |\[  FAILED  \]|ERROR|error:|Sanitizer|runtime error' "$log" | head -20 | sed 's/^/    /'
-	else
-		echo "ok   $name ($p)"
-	fi
-}
-
+# the tests, in the order their results print: "NAME KIND PATH"
+list="$log_dir/.list"
+: >"$list"
 for bin in "$BUILD"/tests/test_*; do
 	[ -x "$bin" ] || continue
 	case "$bin" in *.d) continue ;; esac
-	run_one "$(basename "$bin")" unit "$bin"
+	echo "$(basename "$bin") unit $bin" >>"$list"
 done
 for sh in tests/shell/test_*.sh; do
 	[ -f "$sh" ] || continue
-	run_one "$(basename "$sh" .sh)" shell sh "$sh"
+	echo "$(basename "$sh" .sh) shell $sh" >>"$list"
 done
-if [ -n "$T" ] && [ "$ran" -eq 0 ]; then
-	echo "no test named '$T' (unit tests: $BUILD/tests/test_*, shell tests: tests/shell/test_*.sh)"
-	failed=1
+if [ -n "$T" ]; then
+	awk -v t="$T" '$1 == t' "$list" >"$list.t" && mv "$list.t" "$list"
+	if [ ! -s "$list" ]; then
+		echo "no test named '$T' (unit tests: $BUILD/tests/test_*, shell tests: tests/shell/test_*.sh)"
+		echo "0 passed, 1 failed"
+		exit 1
+	fi
 fi
-[ -n "$failed_names" ] && echo "failed:$failed_names"
+while read -r name kind path; do rm -f "$log_dir/$name.res"; done <"$list"
+
+# the start order: longest first by the last walls; a test without one
+# (new, or no timing yet) before those with one, the seed list first
+[ -f "$durations" ] || : >"$durations"
+awk -v seed="$slow_first" '
+	BEGIN { n = split(seed, s, /[ \n]+/); for (i = 1; i <= n; i++) rank[s[i]] = n - i + 1 }
+	FILENAME == ARGV[1] { wall[$1] = $2; next }
+	{ w = ($1 in wall) ? wall[$1] : 1e6 + rank[$1] + ($2 == "shell"); print w, $0 }' \
+	"$durations" "$list" | sort -k1,1gr | cut -d' ' -f2- >"$list.start"
+
+# The printer: a line on the FIFO for every finished test; prints each
+# result once every result before it (in the list's order) has printed.
+fifo="$log_dir/.done"
+rm -f "$fifo"
+mkfifo "$fifo" || exit 1
+show() { # name kind path: prints its result, adds to the totals
+	set -- $(cat "$log_dir/$1.res" 2>/dev/null) "$1"
+	if [ $# -lt 6 ]; then # no result: run-one.sh itself was stopped
+		set -- 0 1 - 0 0 "$1"
+	fi
+	log="$log_dir/$6.log"
+	if [ "$2" -gt 0 ]; then
+		echo "FAIL $6 ($1 passed, $2 failed, exit $3) — see $log"
+		rel=$(grep -E '^not ok |\[  FAILED  \]|ERROR|error:|Sanitizer|runtime error|^#' "$log" 2>/dev/null | head -20)
+		[ -n "$rel" ] || rel=$(tail -n 10 "$log" 2>/dev/null)
+		printf '%s\n' "$rel" | sed 's/^/    /'
+		echo "$6" >>"$log_dir/.failed"
+	else
+		LC_ALL=C printf 'ok   %-26s %5d %6.1f s, %6.1f s CPU\n' "$6" "$1" "$4" "$5"
+	fi
+	echo "$1 $2" >>"$log_dir/.counts"
+}
+printer() {
+	: >"$log_dir/.counts"
+	: >"$log_dir/.failed"
+	exec 4<"$list"
+	read -r name kind path <&4 || return
+	while :; do
+		while [ -f "$log_dir/$name.res" ]; do
+			show "$name"
+			read -r name kind path <&4 || return
+		done
+		read -r done_name || break
+	done
+	# the FIFO closed with results missing: show them as failures
+	while :; do
+		show "$name"
+		read -r name kind path <&4 || return
+	done
+}
+printer <"$fifo" &
+printer_pid=$!
+trap 'kill "$printer_pid" 2>/dev/null; rm -f "$fifo"; exit 130' INT TERM
+exec 3>"$fifo"
+# the tests do not inherit the FIFO's write end (a daemon they leave would
+# keep the printer waiting); run-one.sh opens it by name
+CVT_RUN_FIFO=$fifo xargs -P "$JOBS" -L 1 sh tests/run-one.sh "$log_dir" <"$list.start" 3>&-
+exec 3>&-
+wait "$printer_pid"
+rm -f "$fifo" "$list.start"
+
+# the walls of this run for the next one's start order (new before old)
+while read -r name kind path; do
+	[ -f "$log_dir/$name.res" ] && echo "$name $(cut -d' ' -f4,5 "$log_dir/$name.res")"
+done <"$list" | cat - "$durations" | awk '!seen[$1]++' | sort >"$durations.new"
+mv "$durations.new" "$durations"
+
+passed=$(awk '{ s += $1 } END { print s + 0 }' "$log_dir/.counts")
+failed=$(awk '{ s += $2 } END { print s + 0 }' "$log_dir/.counts")
+[ -s "$log_dir/.failed" ] && echo "failed: $(tr '\n' ' ' <"$log_dir/.failed")"
+suite_end=$(date +%s.%N)
+times >"$log_dir/.times" # not in a pipe: a subshell's times are its own
+awk -v a="$suite_start" -v b="$suite_end" -v j="$JOBS" 'NR == 2 {
+	s = 0
+	for (i = 1; i <= 2; i++) { split($i, t, "m"); sub("s", "", t[2]); s += t[1] * 60 + t[2] }
+	printf "suite: %.1f s wall, %.1f s CPU (user + system of every test process), %d at a time\n", b - a, s, j }' "$log_dir/.times"
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]
