@@ -7,26 +7,23 @@
 # speed or distance never reached, a ratio never off its stops).
 NAN_KEYS='t_ramp_end|engage_rpm|t_lockup|shift_rpm_mean|t_0_50|t_100m|belt_use_max'
 
+# One awk over the table (a few processes, not a few per row: the corner
+# tests run in every make test).
 corner_list() {
-	$CVTBENCH params | tail -n +2 | while read -r name def unit range rest; do
-		case "$range" in
-		'['*|'('*)
-			lo=$(echo "$range" | sed 's/^[[(]\([^,]*\),.*/\1/')
-			hi=$(echo "$rest" | sed 's/^ *\([^]]*\)\].*/\1/')
-			case "$range" in
-			'('*) # just above an open minimum
-				lo=$(awk -v v="$lo" -v h="$hi" 'BEGIN {
-					if (v == 0) printf "%.10g", 1e-6 * (h < 1 ? h : 1)
-					else printf "%.10g", v + 1e-6 * (v < 0 ? -v : v) }') ;;
-			esac
-			echo "$name $lo $hi"
-			;;
-		*) # words: "a, b, c" -- the range column and the rest up to the help text
-			echo "$range $rest" | awk -v n="$name" '{ printf "%s", n
-				for (i = 1; i <= NF; i++) { w = $i; last = (w !~ /,$/); sub(/,$/, "", w)
-					printf " %s", w; if (last) break }
-				printf "\n" }'
-			;;
-		esac
-	done
+	$CVTBENCH params | awk 'NR > 1 {
+		if ($4 ~ /^[[(]/) { # a number row: "[lo, hi]" or "(lo, hi]"
+			lo = $4; sub(/^[[(]/, "", lo); sub(/,$/, "", lo)
+			hi = $5; sub(/\].*$/, "", hi)
+			if ($4 ~ /^\(/) { # just above an open minimum
+				if (lo + 0 == 0) lo = sprintf("%.10g", 1e-6 * (hi + 0 < 1 ? hi + 0 : 1))
+				else lo = sprintf("%.10g", lo + 1e-6 * (lo + 0 < 0 ? -lo : lo + 0))
+			}
+			print $1, lo, hi
+		} else { # words: "a, b, c" up to the help text
+			line = $1
+			for (i = 4; i <= NF; i++) { w = $i; last = (w !~ /,$/); sub(/,$/, "", w)
+				line = line " " w; if (last) break }
+			print line
+		}
+	}'
 }

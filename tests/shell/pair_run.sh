@@ -1,54 +1,92 @@
-# One pair of parameter corners (test_pair_corners.sh runs it through
-# xargs): sh tests/shell/pair_run.sh NAME=V NAME=V. Prints one "ok - ..." or
-# "not ok - ..." line and one "# pair ..." figure line. Needs CVTBENCH,
-# PAIR_DIR (a private folder), PAIR_CPU (CPU seconds) and PAIR_SETS (the
-# settings before the pair, e.g. "--set t_end=2").
+# Pairs of parameter corners, one after another (test_pair_corners.sh runs
+# two of these at once): sh tests/shell/pair_run.sh LIST, LIST a file of
+# "NAME=V NAME=V" lines. Prints one "ok - ..." or "not ok - ..." line and
+# one "# pair ..." figure line per pair. Needs CVTBENCH, PAIR_DIR (a private
+# folder), PAIR_CPU (CPU seconds) and PAIR_SETS (the settings before the
+# pair, e.g. "--set t_end=2").
+#
+# Per pair: the run and one awk that reads its CSV, summary and messages
+# (a dozen small processes a pair were nine tenths of the test's CPU).
 . tests/shell/corner_list.sh
-a=$1 b=$2
-an=${a%%=*} bn=${b%%=*}
 d=$PAIR_DIR/$$
 mkdir -p "$d"
-num='^-?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][-+]?[0-9]+)?$'
-start=$(date +%s)
-# shellcheck disable=SC2086
-( ulimit -t "$PAIR_CPU"; exec $CVTBENCH run $PAIR_SETS --set "$a" --set "$b" --csv "$d/c.csv" --every 0.01 \
-	--summary=all >"$d/sum" 2>"$d/err" )
-rc=$?
-secs=$(($(date +%s) - start))
-label="pair $a $b"
-why=""
-# no solver's internal names in any message
-if grep -Eq '(^|[^A-Za-z])(CV|ARK|SUN)[A-Z]*_[A-Z_]+' "$d/err"; then why="a solver flag name in the message"; fi
-case $rc in
-0)
-	bad=$(tail -n +2 "$d/c.csv" | tr ',' '\n' | grep -Evc "$num")
-	badsum=$(grep -Ev "^($NAN_KEYS)=nan\$" "$d/sum" | cut -d= -f2 | grep -Evc "$num")
-	rows=$(($(wc -l <"$d/c.csv") - 1))
-	[ "$bad" -eq 0 ] && [ "$badsum" -eq 0 ] && [ "$rows" -ge 1 ] ||
-		why="$bad non-finite CSV fields, $badsum non-finite summary values, $rows rows"
-	# every loss >= 0, but the paper mode's CVT loss (it creates energy by design)
-	neg=$(awk -F= -v paper="$(echo "$a $b" | grep -c 'eta_mode=paper')" '
-		$1 == "loss_damper" && $2 + 0 < 0 { print $0 }
-		$1 == "loss_cvt" && $2 + 0 < 0 && !paper { print $0 }' "$d/sum")
-	[ -z "$neg" ] || why="negative loss: $neg"
-	what="ran, steps=$(sed -n 's/^steps=//p' "$d/sum") energy_residual=$(sed -n 's/^energy_residual=//p' "$d/sum")"
-	;;
-1)
-	grep -q '^cvtbench: solver failed at t = ' "$d/err" || why="exit 1 without a solver message: $(head -1 "$d/err")"
-	[ ! -e "$d/c.csv" ] || why="exit 1 left a CSV"
-	what=$(head -1 "$d/err")
-	;;
-2)
-	grep -Eq "(^|[^A-Za-z_])($an|$bn)([^A-Za-z_]|\$)|no belt geometry" "$d/err" ||
-		why="exit 2 naming neither $an nor $bn: $(head -1 "$d/err")"
-	[ ! -e "$d/c.csv" ] || why="exit 2 left a CSV"
-	what=$(head -1 "$d/err")
-	;;
-152)
-	why="still running after $PAIR_CPU s of CPU (a hang?)" ;;
-*)
-	why="exit $rc (a crash?): $(head -1 "$d/err")" ;;
-esac
-if [ -z "$why" ]; then echo "ok - $label"; else echo "not ok - $label: $why"; fi
-echo "# $label: rc=$rc ${secs}s ${what:-}"
+n=0
+while read -r a b; do
+	n=$((n + 1))
+	# a name of its own for each pair's CSV: "exit 1 or 2 leaves no CSV"
+	# must not see an earlier pair's
+	csv=$d/c$n.csv
+	# shellcheck disable=SC2086
+	( ulimit -t "$PAIR_CPU"; exec $CVTBENCH run $PAIR_SETS --set "$a" --set "$b" --csv "$csv" --every 0.01 \
+		--summary=all >"$d/sum" 2>"$d/err" )
+	rc=$?
+	awk -v rc="$rc" -v a="$a" -v b="$b" -v csv="$csv" -v sum="$d/sum" -v err="$d/err" \
+		-v cpu="$PAIR_CPU" -v nan_keys="^($NAN_KEYS)=nan\$" '
+	function csv_exists(  line, r) { r = (getline line < csv); close(csv); return r >= 0 }
+	BEGIN {
+		num = "^-?([0-9]+\\.?[0-9]*|\\.[0-9]+)([eE][-+]?[0-9]+)?$"
+		an = a; sub(/=.*/, "", an); bn = b; sub(/=.*/, "", bn)
+		label = "pair " a " " b; why = ""; what = ""
+		first = ""; flag = 0; solver = 0; named = 0
+		while ((getline line < err) > 0) {
+			if (first == "") first = line
+			# no solver internal names in any message
+			if (line ~ /(^|[^A-Za-z])(CV|ARK|SUN)[A-Z]*_[A-Z_]+/) flag = 1
+			if (line ~ /^cvtbench: solver failed at t = /) solver = 1
+			if (line ~ ("(^|[^A-Za-z_])(" an "|" bn ")([^A-Za-z_]|$)") || line ~ /no belt geometry/) named = 1
+		}
+		if (flag) why = "a solver flag name in the message"
+		if (rc == 0) {
+			bad = 0; rows = 0
+			while ((getline line < csv) > 0) {
+				if (rows++ == 0) continue
+				nf = split(line, f, ",")
+				if (nf == 0) bad++
+				for (i = 1; i <= nf; i++) if (f[i] !~ num) bad++
+			}
+			rows--
+			badsum = 0; neg = ""; paper = (a b) ~ /eta_mode=paper/
+			while ((getline line < sum) > 0) {
+				k = line; sub(/=.*/, "", k); v = line; sub(/^[^=]*=/, "", v)
+				if (line !~ nan_keys && v !~ num) badsum++
+				if (k == "loss_damper" && v + 0 < 0) neg = neg line
+				if (k == "loss_cvt" && v + 0 < 0 && !paper) neg = neg line
+				if (k == "steps") steps = v
+				if (k == "energy_residual") resid = v
+			}
+			if (!(bad == 0 && badsum == 0 && rows >= 1))
+				why = bad " non-finite CSV fields, " badsum " non-finite summary values, " rows " rows"
+			# every loss >= 0, but the CVT loss in paper mode (it creates energy by design)
+			if (neg != "") why = "negative loss: " neg
+			what = "ran, steps=" steps " energy_residual=" resid
+		} else if (rc == 1) {
+			if (!solver) why = "exit 1 without a solver message: " first
+			if (csv_exists()) why = "exit 1 left a CSV"
+			what = first
+		} else if (rc == 2) {
+			if (!named) why = "exit 2 naming neither " an " nor " bn ": " first
+			if (csv_exists()) why = "exit 2 left a CSV"
+			what = first
+		} else if (rc == 152) {
+			why = "still running after " cpu " s of CPU (a hang?)"
+		} else {
+			why = "exit " rc " (a crash?): " first
+		}
+		if (why == "") print "ok - " label; else print "not ok - " label ": " why
+		print "# " label ": rc=" rc " " what
+	}'
+	# every 50 pairs: the CSVs go, and any temporary cvtbench left with them
+	# is a failure (its temporaries are dot files beside the target)
+	if [ $((n % 50)) -eq 0 ]; then
+		for f in "$d"/.*; do
+			case $f in "$d/." | "$d/..") continue ;; esac
+			[ -e "$f" ] && echo "not ok - a temporary file left: $f"
+		done
+		rm -f "$d"/c*.csv
+	fi
+done <"$1"
+for f in "$d"/.*; do
+	case $f in "$d/." | "$d/..") continue ;; esac
+	[ -e "$f" ] && echo "not ok - a temporary file left: $f"
+done
 rm -rf "$d"

@@ -38,8 +38,15 @@ fi
 echo "# $(wc -l <"$TMP/run") of $total pairs (seed $seed), t_end = 2 s, two at a time"
 mkdir "$TMP/runs"
 start=$(date +%s)
-PAIR_DIR=$TMP/runs PAIR_CPU=${CVT_PAIRS_CPU:-120} PAIR_SETS="--set t_end=2" \
-	xargs -P 2 -n 2 sh tests/shell/pair_run.sh <"$TMP/run" >"$TMP/results"
+# two workers, each a shell looping over half the pairs
+awk 'NR % 2 == 1' "$TMP/run" >"$TMP/run.1"
+awk 'NR % 2 == 0' "$TMP/run" >"$TMP/run.2"
+export PAIR_DIR="$TMP/runs" PAIR_CPU="${CVT_PAIRS_CPU:-120}" PAIR_SETS="--set t_end=2"
+sh tests/shell/pair_run.sh "$TMP/run.1" >"$TMP/results.1" &
+w1=$!
+sh tests/shell/pair_run.sh "$TMP/run.2" >"$TMP/results.2"
+wait "$w1"
+cat "$TMP/results.1" "$TMP/results.2" >"$TMP/results"
 grep -E '^(ok|not ok) ' "$TMP/results"
 # the figures: how the pairs ended
 ran=$(grep -c '^# pair .*: rc=0 ' "$TMP/results")
