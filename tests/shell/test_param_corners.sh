@@ -26,7 +26,6 @@ if [ "$full" = full ]; then cpu=3600; else cpu=120; fi
 corner_list >"$TMP/corners"
 check "the parameter table gives corners" test "$(wc -l <"$TMP/corners")" -ge 30
 
-num='^-?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][-+]?[0-9]+)?$'
 while read -r name values; do
 	for v in $values; do
 		label="$name=$v"
@@ -43,56 +42,84 @@ while read -r name values; do
 			set -- --set t_end=2
 		fi
 		rm -f "$TMP/c.csv"
-		start=$(date +%s)
+		secs=""
+		[ "$full" = full ] && start=$(date +%s)
 		( ulimit -t $cpu; exec $CVTBENCH run "$@" --set "$label" --csv "$TMP/c.csv" --every "$every" \
 			--summary >"$TMP/sum" 2>"$TMP/err" )
 		rc=$?
-		secs=$(($(date +%s) - start))
-		case $rc in
-		0)
-			bad=$(tail -n +2 "$TMP/c.csv" | tr ',' '\n' | grep -Evc "$num")
-			badsum=$(grep -Ev "^($NAN_KEYS)=nan\$" "$TMP/sum" | cut -d= -f2 | grep -Evc "$num")
-			rows=$(($(wc -l <"$TMP/c.csv") - 1))
-			if [ "$bad" -eq 0 ] && [ "$badsum" -eq 0 ] && [ "$rows" -ge 1 ]; then
-				ok "corner $label runs to the end, all finite"
-			else
-				not_ok "corner $label: $bad non-finite CSV fields, $badsum non-finite summary values, $rows rows"
-				grep -Ev "=$num" "$TMP/sum" | head -3 | sed 's/^/#   /'
-			fi
-			# the energy balance closes at every corner: to 1e-6, or to
-			# rtol itself where the corner is the loosest tolerance
-			resid=$(sed -n 's/^energy_residual=//p' "$TMP/sum")
-			limit=$(awk -v n="$name" -v v="$v" 'BEGIN { print (n == "rtol" && v > 1e-6 ? v : 1e-6) }')
-			check "corner $label: energy residual $resid < $limit" \
-				awk -v r="$resid" -v l="$limit" 'BEGIN { exit !(r != "" && r + 0 < l + 0) }'
-			echo "# corner $label: ran, steps=$(sed -n 's/^steps=//p' "$TMP/sum")" \
-				"energy_residual=$(sed -n 's/^energy_residual=//p' "$TMP/sum") ${secs}s"
-			;;
-		1)
-			if grep -q '^cvtbench: solver failed at t = ' "$TMP/err" && [ ! -e "$TMP/c.csv" ]; then
-				ok "corner $label fails with a solver message, no CSV"
-			else
-				not_ok "corner $label: exit 1 without a solver message"
-				sed 's/^/#   /' "$TMP/err" | head -3
-			fi
-			echo "# corner $label: $(head -1 "$TMP/err") ${secs}s"
-			;;
-		2)
-			if grep -q "$name = " "$TMP/err" && [ ! -e "$TMP/c.csv" ]; then
-				ok "corner $label refused, naming $name"
-			else
-				not_ok "corner $label: exit 2 with a message not naming $name"
-				sed 's/^/#   /' "$TMP/err" | head -3
-			fi
-			echo "# corner $label: $(head -1 "$TMP/err")"
-			;;
-		152)
-			not_ok "corner $label: still running after $cpu s of CPU (a hang?)" ;;
-		*)
-			not_ok "corner $label: exit $rc (a crash?)"
-			sed 's/^/#   /' "$TMP/err" | head -3
-			;;
-		esac
+		[ "$full" = full ] && secs=" $(($(date +%s) - start))s"
+		# one awk reads the CSV, the summary and the messages (a dozen
+		# small processes a corner were most of the test's CPU)
+		awk -v rc=$rc -v secs="$secs" -v name="$name" -v v="$v" -v label="$label" -v cpu="$cpu" -v dir="$TMP" \
+			-v nan_keys="^($NAN_KEYS)=nan\$" '
+		function exists(f,  line, r) { r = (getline line < f); close(f); return r >= 0 }
+		function err_lines(  line, n) { # the first three messages, as "#   " lines
+			while ((getline line < (dir "/err")) > 0) if (n++ < 3) print "#   " line
+			close(dir "/err")
+		}
+		BEGIN {
+			num = "^-?([0-9]+\\.?[0-9]*|\\.[0-9]+)([eE][-+]?[0-9]+)?$"
+			first = ""; solver = 0; named = 0
+			while ((getline line < (dir "/err")) > 0) {
+				if (first == "") first = line
+				if (line ~ /^cvtbench: solver failed at t = /) solver = 1
+				if (index(line, name " = ")) named = 1
+			}
+			close(dir "/err")
+			csv = exists(dir "/c.csv")
+			if (rc == 0) {
+				bad = 0; rows = 0
+				while ((getline line < (dir "/c.csv")) > 0) {
+					if (rows++ == 0) continue
+					nf = split(line, f, ",")
+					if (nf == 0) bad++
+					for (i = 1; i <= nf; i++) if (f[i] !~ num) bad++
+				}
+				rows--
+				badsum = 0; shown = 0; resid = ""; steps = ""
+				while ((getline line < (dir "/sum")) > 0) {
+					k = line; sub(/=.*/, "", k); x = line; sub(/^[^=]*=/, "", x)
+					if (line !~ nan_keys && x !~ num) badsum++
+					if (line !~ ("=" substr(num, 2)) && shown++ < 3) nonnum[shown] = line
+					if (k == "energy_residual") resid = x
+					if (k == "steps") steps = x
+				}
+				if (bad == 0 && badsum == 0 && rows >= 1) {
+					print "ok - corner " label " runs to the end, all finite"
+				} else {
+					print "not ok - corner " label ": " bad " non-finite CSV fields, " badsum \
+						" non-finite summary values, " rows " rows"
+					for (i = 1; i <= shown && i <= 3; i++) print "#   " nonnum[i]
+				}
+				# the energy balance closes at every corner: to 1e-6, or to
+				# rtol itself where the corner is the loosest tolerance
+				limit = (name == "rtol" && v + 0 > 1e-6) ? v : 1e-6
+				print ((resid != "" && resid + 0 < limit + 0) ? "ok" : "not ok") \
+					" - corner " label ": energy residual " resid " < " limit
+				print "# corner " label ": ran, steps=" steps " energy_residual=" resid secs
+			} else if (rc == 1) {
+				if (solver && !csv) {
+					print "ok - corner " label " fails with a solver message, no CSV"
+				} else {
+					print "not ok - corner " label ": exit 1 without a solver message"
+					err_lines()
+				}
+				print "# corner " label ": " first secs
+			} else if (rc == 2) {
+				if (named && !csv) {
+					print "ok - corner " label " refused, naming " name
+				} else {
+					print "not ok - corner " label ": exit 2 with a message not naming " name
+					err_lines()
+				}
+				print "# corner " label ": " first
+			} else if (rc == 152) {
+				print "not ok - corner " label ": still running after " cpu " s of CPU (a hang?)"
+			} else {
+				print "not ok - corner " label ": exit " rc " (a crash?)"
+				err_lines()
+			}
+		}'
 	done
 done <"$TMP/corners"
 check "no temporary files left" test -z "$(ls -A "$TMP" | grep '^\.')"
