@@ -8,8 +8,10 @@ if ! command -v dpkg-buildpackage >/dev/null 2>&1 || ! command -v dh >/dev/null 
 	ok "# skip: no dpkg-buildpackage/debhelper here (apt-get install debhelper devscripts fakeroot)"
 	exit 0
 fi
-# a make of its own: not the suite's flags (asan) or jobserver
-env -u MAKEFLAGS -u MFLAGS -u MAKELEVEL -u BUILD DEB_BUILD_OPTIONS=noautodbgsym \
+# a make of its own: not the suite's flags (asan) or jobserver; noopt
+# (-O0, Debian's other flags kept): the test checks the packaging, not the
+# package's speed, and the compile at -O2 was half the test's CPU
+env -u MAKEFLAGS -u MFLAGS -u MAKELEVEL -u BUILD DEB_BUILD_OPTIONS="noautodbgsym noopt" \
 	make -s deb DEB_DIR="$TMP/deb" LINTIAN= >"$TMP/deb.log" 2>&1
 rc=$?
 check "make deb builds the package" test "$rc" -eq 0
