@@ -7,6 +7,7 @@
  * power_e = T_e w_f).
  */
 #include "cmocka_all.h"
+#include "simtest.h"
 
 #include <math.h>
 #include <string.h>
@@ -40,13 +41,6 @@ static size_t count(const char *const *list)
 	return n;
 }
 
-static void assign(struct cvt_params *p, const char *a)
-{
-	struct cvt_error err;
-	if (cvt_param_assign(p, a, &err))
-		fail_msg("%s: %s", a, err.msg);
-}
-
 /* The channels of p: the study's first, in order, then exactly the extra
  * ones the parts give, in the table's order. */
 static void expect_channels(const struct cvt_params *p, int curve, int var, int clu, int belt_check)
@@ -78,21 +72,21 @@ static void each_part_adds_its_channels(void **state)
 	struct cvt_params p;
 	cvt_params_default(&p);
 	expect_channels(&p, 0, 0, 0, 0);
-	assign(&p, "clutch=on");
+	set_or_fail(&p, "clutch=on");
 	expect_channels(&p, 0, 0, 1, 0);
 	cvt_params_default(&p);
-	assign(&p, "ratio_law=forces");
+	set_or_fail(&p, "ratio_law=forces");
 	expect_channels(&p, 0, 1, 0, 0);
 	cvt_params_default(&p);
-	assign(&p, "belt_check=on");
+	set_or_fail(&p, "belt_check=on");
 	expect_channels(&p, 0, 1, 0, 1); /* the schedule's roller mass too */
-	assign(&p, "ratio_law=forces");
+	set_or_fail(&p, "ratio_law=forces");
 	expect_channels(&p, 0, 1, 0, 0); /* the forces law has no scheduled ratio */
 	cvt_params_default(&p);
 	p.engine = CVT_ENGINE_CURVE;
 	expect_channels(&p, 1, 0, 0, 0);
-	assign(&p, "clutch=on");
-	assign(&p, "ratio_law=forces");
+	set_or_fail(&p, "clutch=on");
+	set_or_fail(&p, "ratio_law=forces");
 	expect_channels(&p, 1, 1, 1, 0);
 	/* the table is every channel once, and find agrees with it */
 	size_t n;
@@ -112,7 +106,7 @@ static void a_short_buffer_gets_the_first(void **state)
 	(void)state;
 	struct cvt_params p;
 	cvt_params_default(&p);
-	assign(&p, "clutch=on");
+	set_or_fail(&p, "clutch=on");
 	const struct cvt_channel_info *all[64], *few[5];
 	size_t n = cvt_channels_for(&p, all, 64);
 	assert_int_equal(cvt_channels_for(&p, few, 5), 5);
@@ -128,7 +122,7 @@ static void values_at_the_start(void **state)
 	(void)state;
 	struct cvt_params p;
 	cvt_params_default(&p);
-	assign(&p, "clutch=on");
+	set_or_fail(&p, "clutch=on");
 	struct cvt_model m;
 	struct cvt_error err;
 	assert_int_equal(cvt_model_init_with(&m, &p, NULL, 0, &err), 0);

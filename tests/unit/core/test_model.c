@@ -21,6 +21,7 @@
  *  - cvt_model_ledger_balance: each term counts with its kind's sign.
  */
 #include "cmocka_all.h"
+#include "simtest.h"
 
 #include <math.h>
 #include <stdint.h>
@@ -42,13 +43,6 @@ static double uniform(double lo, double hi)
 	return lo + (hi - lo) * u;
 }
 
-static void assign(struct cvt_params *p, const char *a)
-{
-	struct cvt_error err;
-	if (cvt_param_assign(p, a, &err))
-		fail_msg("%s: %s", a, err.msg);
-}
-
 /* The scooter's mechanical CVT (scenarios/vehicles/scooter-125.scn). */
 static void scooter(struct cvt_params *p)
 {
@@ -60,13 +54,13 @@ static void scooter(struct cvt_params *p)
 		"k_s=15", "theta_cam=35", "m_shoe=90", "F_shoe=80.5", NULL
 	};
 	for (const char *const *s = sets; *s; s++)
-		assign(p, *s);
+		set_or_fail(p, *s);
 	static const double rpm[] = { 1500, 2500, 3500, 4500, 5500, 6500, 7500, 8500, 9500 };
 	static const double nm[] = { 6.0, 7.2, 8.2, 9.0, 9.6, 10.0, 9.8, 9.0, 7.6 };
 	struct cvt_error err;
 	if (cvt_params_set_curve(p, rpm, nm, 9, &err))
 		fail_msg("engine_curve: %s", err.msg);
-	assign(p, "engine=curve");
+	set_or_fail(p, "engine=curve");
 }
 
 struct config {
@@ -93,7 +87,7 @@ static void make_params(const struct config *c, struct cvt_params *p)
 	if (c->forces)
 		scooter(p);
 	for (int k = 0; c->sets[k]; k++)
-		assign(p, c->sets[k]);
+		set_or_fail(p, c->sets[k]);
 	struct cvt_error err;
 	if (cvt_params_validate(p, &err))
 		fail_msg("%s: %s", c->name, err.msg);
