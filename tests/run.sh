@@ -115,10 +115,13 @@ exec 3>&-
 wait "$printer_pid"
 rm -f "$fifo" "$list.start"
 
-# the walls of this run for the next one's start order (new before old)
+# the walls of this run for the next one's start order (new before old;
+# a whole run keeps only the tests that are still there)
+old_durations=$durations
+[ -n "$T" ] || old_durations=/dev/null
 while read -r name kind path; do
 	[ -f "$log_dir/$name.res" ] && echo "$name $(cut -d' ' -f4,5 "$log_dir/$name.res")"
-done <"$list" | cat - "$durations" | awk '!seen[$1]++' | sort >"$durations.new"
+done <"$list" | cat - "$old_durations" | awk '!seen[$1]++' | sort >"$durations.new"
 mv "$durations.new" "$durations"
 
 passed=$(awk '{ s += $1 } END { print s + 0 }' "$log_dir/.counts")

@@ -6,6 +6,9 @@
 # when valgrind is missing or the binary is a sanitizer build (the two do
 # not mix).
 . tests/shell/lib.sh
+# no inlined frames in the reports' stacks: a seventh of each run's CPU,
+# most of it start-up (the errors and leaks found are the same)
+VG_FAST=--read-inline-info=no
 # memcheck replaces malloc in a shared libc: the program linked shared
 CVTBENCH=${CVTBENCH_SHARED:-$CVTBENCH}
 
@@ -28,7 +31,7 @@ printf 'bind x set kt *1.1\nchart twist ratio\n' >"$TMP/config/cvtbench/init.scn
 vg() { # NAME ARGS...: runs cvtbench under memcheck, log in $TMP/vg.log
 	_name=$1
 	shift
-	(cd "$TMP/cwd" && valgrind -q --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite \
+	(cd "$TMP/cwd" && valgrind -q --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite $VG_FAST \
 		--log-file="$TMP/vg.log" "$CVTBENCH" "$@" >"$TMP/vg.out" 2>"$TMP/vg.err")
 	_rc=$?
 	_lost=$(sed -n 's/.* \([0-9,]*\) bytes in [0-9,]* blocks are definitely lost.*/\1/p' "$TMP/vg.log" |

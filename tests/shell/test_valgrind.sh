@@ -7,6 +7,9 @@
 # holds "asan", as build-asan, or it links a sanitizer runtime: ASan and
 # valgrind do not mix).
 . tests/shell/lib.sh
+# no inlined frames in the reports' stacks: a seventh of each run's CPU,
+# most of it start-up (the errors and leaks found are the same)
+VG_FAST=--read-inline-info=no
 # memcheck replaces malloc in a shared libc: the program linked shared
 CVTBENCH=${CVTBENCH_SHARED:-$CVTBENCH}
 
@@ -31,7 +34,7 @@ vg() {
 	echo "$1" >"$TMP/vg$nvg.name"
 	echo "$2" >"$TMP/vg$nvg.want"
 	shift 2
-	( valgrind -q --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite \
+	( valgrind -q --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite $VG_FAST \
 		--log-file="$TMP/vg$nvg.log" $CVTBENCH "$@" >"$TMP/vg$nvg.out" 2>"$TMP/vg$nvg.err"
 	  echo $? >"$TMP/vg$nvg.rc" ) &
 	if [ $((nvg % 2)) -eq 0 ]; then wait; fi
