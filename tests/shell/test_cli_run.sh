@@ -46,13 +46,20 @@ check "csv to stdout" test "$(wc -l <"$TMP/stdout.csv")" -eq 4
 $CVTBENCH params >"$TMP/params"
 nrows=$(grep -c '^	REAL(\|^	WORD(' src/core/params.c)
 check "params lists every row of the table ($nrows)" test "$(tail -n +2 "$TMP/params" | wc -l)" -eq "$nrows"
-tail -n +2 "$TMP/params" | while read -r name def unit range rest; do
-	case "$range" in
-	[\[\(]*)
-		lo=$(echo "$range" | sed 's/^[[(]\([^,]*\),.*/\1/')
-		hi=$(echo "$rest" | sed 's/^ *\([^]]*\)\].*/\1/')
-		below=$(awk -v v="$lo" 'BEGIN { printf "%.10g", v - (v == 0 ? 1 : (v < 0 ? -v : v)) }')
-		above=$(awk -v v="$hi" 'BEGIN { printf "%.10g", v * 2 + 1 }')
+# one awk gives each row its two bad numbers (below the minimum, above the
+# maximum) or "words": a few processes, not four a row
+awk 'NR > 1 {
+	if ($4 ~ /^[[(]/) {
+		lo = $4; sub(/^[[(]/, "", lo); sub(/,$/, "", lo); hi = $5; sub(/\].*$/, "", hi)
+		printf "%s %.10g %.10g\n", $1, lo - (lo + 0 == 0 ? 1 : (lo + 0 < 0 ? -lo : lo)), hi * 2 + 1
+	} else print $1, "words"
+}' "$TMP/params" | while read -r name below above; do
+	case "$below" in
+	words)
+		expect_status "$name=bogus refused" 2 $CVTBENCH run --set "$name=bogus" --csv "$TMP/never.csv"
+		expect_text "$name=bogus message lists words" "$TMP/err" "unknown $name 'bogus' (expected"
+		;;
+	*)
 		for bad in "$below" "$above"; do
 			expect_status "$name=$bad refused" 2 $CVTBENCH run --set "$name=$bad" --csv "$TMP/never.csv"
 			expect_text "$name=$bad message names range" "$TMP/err" "$name = $bad is out of range: allowed"
@@ -61,10 +68,6 @@ tail -n +2 "$TMP/params" | while read -r name def unit range rest; do
 		expect_text "$name=nan message" "$TMP/err" "invalid value 'nan' for $name: not a finite number"
 		expect_status "$name=abc refused" 2 $CVTBENCH run --set "$name=abc" --csv "$TMP/never.csv"
 		expect_text "$name=abc message" "$TMP/err" "invalid value 'abc' for $name: not a number"
-		;;
-	*)
-		expect_status "$name=bogus refused" 2 $CVTBENCH run --set "$name=bogus" --csv "$TMP/never.csv"
-		expect_text "$name=bogus message lists words" "$TMP/err" "unknown $name 'bogus' (expected"
 		;;
 	esac
 done
