@@ -69,40 +69,46 @@ awk -v seed="$slow_first" '
 fifo="$log_dir/.done"
 rm -f "$fifo"
 mkfifo "$fifo" || exit 1
-show() { # name kind path: prints its result, adds to the totals
-	set -- $(cat "$log_dir/$1.res" 2>/dev/null) "$1"
-	if [ $# -lt 6 ]; then # no result: run-one.sh itself was stopped
-		set -- 0 1 - 0 0 "$1"
+show() { # name: prints its result, adds to the totals (no process when it passed)
+	name_=$1
+	if ! read -r p_ f_ rc_ wall_ cpu_ <"$log_dir/$name_.res" 2>/dev/null; then
+		p_=0 f_=1 rc_=- # no result: run-one.sh itself was stopped
 	fi
-	log="$log_dir/$6.log"
-	if [ "$2" -gt 0 ]; then
-		echo "FAIL $6 ($1 passed, $2 failed, exit $3) — see $log"
+	log="$log_dir/$name_.log"
+	if [ "$f_" -gt 0 ]; then
+		echo "FAIL $name_ ($p_ passed, $f_ failed, exit $rc_) — see $log"
 		rel=$(grep -E '^not ok |\[  FAILED  \]|ERROR|error:|Sanitizer|runtime error|^#' "$log" 2>/dev/null | head -20)
 		[ -n "$rel" ] || rel=$(tail -n 10 "$log" 2>/dev/null)
+		[ -n "$rel" ] || rel="(the log is empty)"
 		printf '%s\n' "$rel" | sed 's/^/    /'
-		echo "$6" >>"$log_dir/.failed"
+		echo "$name_" >>"$log_dir/.failed"
 	else
-		LC_ALL=C printf 'ok   %-26s %5d %6.1f s, %6.1f s CPU\n' "$6" "$1" "$4" "$5"
+		LC_ALL=C printf 'ok   %-26s %5d %6.1f s, %6.1f s CPU\n' "$name_" "$p_" "$wall_" "$cpu_"
 	fi
-	echo "$1 $2" >>"$log_dir/.counts"
+	echo "$p_ $f_" >>"$log_dir/.counts"
 }
 printer() {
 	: >"$log_dir/.counts"
 	: >"$log_dir/.failed"
 	exec 4<"$list"
-	read -r name kind path <&4 || return
-	while :; do
-		while [ -f "$log_dir/$name.res" ]; do
-			show "$name"
-			read -r name kind path <&4 || return
+	all=0
+	if read -r name kind path <&4; then
+		while [ $all -eq 0 ]; do
+			while [ -f "$log_dir/$name.res" ]; do
+				show "$name"
+				read -r name kind path <&4 || { all=1; break; }
+			done
+			[ $all -eq 1 ] || read -r done_name || break
 		done
-		read -r done_name || break
-	done
-	# the FIFO closed with results missing: show them as failures
-	while :; do
-		show "$name"
-		read -r name kind path <&4 || return
-	done
+		# the FIFO closed with results missing: show them as failures
+		while [ $all -eq 0 ]; do
+			show "$name"
+			read -r name kind path <&4 || all=1
+		done
+	fi
+	# every result is out, but the last tests may still be saying so:
+	# keep the FIFO open until its end, or they would wait for a reader
+	while read -r done_name; do :; done
 }
 printer <"$fifo" &
 printer_pid=$!
