@@ -142,7 +142,8 @@ asan: deps test-deps
 	$(MAKE) test BUILD=build-asan STATIC_LIBS=no OPT='-O1 -g -fno-omit-frame-pointer' \
 		SAN='-fsanitize=address,undefined -fno-sanitize-recover=all'
 
-bench: $(BIN) $(BUILD)/bench_run $(BUILD)/bench_integrator
+# (build-tests: tests/bench-tests.sh times the test suite)
+bench: build-tests $(BUILD)/bench_run $(BUILD)/bench_integrator
 	@BUILD=$(BUILD) ./tests/bench.sh
 
 $(BUILD)/bench_run: tests/bench/bench_run.c $(FRONT_LIB) $(CORE_LIB)

@@ -4,7 +4,7 @@
 # process figures; callgrind (when valgrind is installed): instructions of
 # one default summary run (bench_once only, start-up excluded) and of the
 # ERKStep floor (bench_integrator --once: bench_floor_once); then every
-# tests/bench-*.sh (the sweep).
+# tests/bench-*.sh (the sweep, the scooter, the test suite's wall and CPU).
 BUILD=${BUILD:-build}
 "$BUILD/bench_run" "$BUILD/cvtbench" || exit 1
 if command -v valgrind >/dev/null 2>&1; then
