@@ -7,7 +7,11 @@ if ! command -v gnuplot >/dev/null 2>&1; then
 	exit 0
 fi
 build=${CVT_BUILD:-$CVT_TOP/build}
-make -s --no-print-directory figures BUILD="$build" FIG_DIR="$TMP/fig" >"$TMP/out" 2>"$TMP/err"
+# the build's own PREFIX and STATIC_LIBS (their stamps): nothing is
+# relinked while the other tests run the binary
+make -s --no-print-directory figures BUILD="$build" FIG_DIR="$TMP/fig" \
+	PREFIX="$(cat "$build/prefix.stamp" 2>/dev/null || echo /usr/local)" \
+	STATIC_LIBS="$(cat "$build/link.stamp" 2>/dev/null || echo yes)" >"$TMP/out" 2>"$TMP/err"
 st=$?
 check "make figures succeeds" test $st -eq 0
 [ $st -eq 0 ] || sed 's/^/#   /' "$TMP/err" | tail -5

@@ -4,8 +4,11 @@
 
 root=$TMP/root
 prefix=$(cat "$CVT_BUILD/prefix.stamp" 2>/dev/null || echo /usr/local)
-# the build's own PREFIX, so nothing is rebuilt; a make of its own
-mk() { env -u MAKEFLAGS -u MFLAGS -u MAKELEVEL make -s BUILD="$CVT_BUILD" PREFIX="$prefix" DESTDIR="$root" DEPS= "$@"; }
+# the build's own PREFIX and STATIC_LIBS, so nothing is rebuilt or
+# relinked (the other tests run the binary meanwhile); a make of its own
+static=$(cat "$CVT_BUILD/link.stamp" 2>/dev/null || echo yes)
+mk() { env -u MAKEFLAGS -u MFLAGS -u MAKELEVEL make -s BUILD="$CVT_BUILD" PREFIX="$prefix" STATIC_LIBS="$static" \
+	DESTDIR="$root" DEPS= "$@"; }
 mk install >"$TMP/log" 2>&1
 check "make install DESTDIR=... succeeds" test $? -eq 0
 sed 's/^/#   /' "$TMP/log" | head -5
