@@ -45,6 +45,14 @@ for sh in tests/shell/test_*.sh; do
 	[ -f "$sh" ] || continue
 	echo "$(basename "$sh" .sh) shell $sh" >>"$list"
 done
+# names are unique across the two kinds (T=NAME, one log and one result
+# file per name): a second test of a name is a failure, not a second run
+dups=$(awk '{ n[$1]++ } END { for (k in n) if (n[k] > 1) print k }' "$list")
+if [ -n "$dups" ]; then
+	echo "two tests share a name (unit and shell tests need different names): $dups"
+	echo "0 passed, 1 failed"
+	exit 1
+fi
 if [ -n "$T" ]; then
 	awk -v t="$T" '$1 == t' "$list" >"$list.t" && mv "$list.t" "$list"
 	if [ ! -s "$list" ]; then
