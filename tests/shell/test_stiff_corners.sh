@@ -1,5 +1,5 @@
 # Issue 24, item 7 (the ramp's side; the clutch's chatter is in
-# test_rel3_clutch.sh): a roller ramp shorter than the solver resolves is a
+# test_clutch_unlock.sh): a roller ramp shorter than the solver resolves is a
 # corner (straight at phi_1), a short curved ramp is stiff (BDF) and its end
 # a restart (doc/MODEL.md "Stiff corners"); a segment of 10000 steps without
 # an event says on stderr what limits the step. CPU times: make bench
