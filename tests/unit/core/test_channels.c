@@ -147,10 +147,11 @@ static void values_at_the_start(void **state)
 	assert_true(V("torque") == pt.T_s && V("torque_load") == pt.T_ex);
 	assert_true(fabs(V("delta_deg") - 17.64) < 0.005);
 	assert_true(fabs(V("rp") - 9.26e-3) < 5e-6 && fabs(V("rs") - 92.6e-3) < 5e-5);
-	/* a rolling start: the clutch locked, the bell turning with the
-	 * secondary (`cvtbench params`: start = rolling, a locked drive line
-	 * at n0) */
-	assert_true(V("clutch_state") == 2);
+	/* a rolling start with the secondary at 200 rpm, below the shoes'
+	 * first torque: the clutch cannot carry, so it starts open (doc/MODEL.md
+	 * "Clutch unlock"), the bell turning with the secondary */
+	assert_true(V("T_clutch_cap") == 0);
+	assert_true(V("clutch_state") == 0);
 	assert_true(fabs(V("n_bell_rpm") - V("n_s_rpm")) <= 1e-12 * V("n_s_rpm"));
 #undef V
 	/* display scales: mm for radii, kW for power */

@@ -169,8 +169,8 @@ static void set_stores_si(void **state)
 	assert_memory_equal(&p, &before, sizeof p);
 }
 
-/* The defaults are the table's and the study's (doc/MODEL.md sections 3
- * and 4): 2200 W above n_idle = 500 rpm, n0 = 2000 rpm, the ramp 0.1 -> 1
+/* The defaults are the table's and the study's (doc/MODEL.md "Engine,
+ * flywheel and road" and "Ratio schedule and belt geometry"): 2200 W above n_idle = 500 rpm, n0 = 2000 rpm, the ramp 0.1 -> 1
  * at 0.05625 /s, t_end = 21 s, a = 0.275 m, L = 0.8954 m, alpha = 11 deg. */
 static void defaults_are_the_study(void **state)
 {
