@@ -302,7 +302,7 @@ static void cand_params(void)
  */
 static int candidates(const struct cvt_tui *t, char words[][64], int nw)
 {
-	static char layout_numbers[TUI_MAX_LAYOUTS][8];
+	static char layout_numbers[TUI_MAX_LAYOUTS][12];
 	ncand = 0;
 	if (nw >= 2 && !strcmp(words[0], "at")) {
 		for (int k = 2; k < nw; k++)

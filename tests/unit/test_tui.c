@@ -210,6 +210,8 @@ static void completions(const struct cvt_tui *t, const char *line, char *buf, si
 		used += (size_t)snprintf(buf + used, used < size ? size - used : 0, "%s ", m[k]);
 		free(m[k]);
 	}
+	if (m && m[1])
+		free(m[0]); /* the common start, which the loop skips */
 	free(m);
 }
 
