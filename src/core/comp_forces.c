@@ -8,6 +8,7 @@
  * throttle drives the shift, so ratio commands and `rate` are refused.
  */
 #include "cvtbench/core/components.h"
+#include "cvtbench/core/channels.h"
 
 #include <math.h>
 
@@ -23,10 +24,69 @@ static const struct cvt_state_decl states[] = {
 };
 _Static_assert(CVT_COUNT(states) == NSTATES, "one declaration per state");
 
+/* its private block: its modes */
+struct forces {
+	int stop;     /* enum cvt_ratio_stop */
+	int cam_side; /* the torque cam's corner: T_2 > 0 (restart only) */
+};
+
+/* The law is the model's first component (model.c): the law's functions,
+ * which get no slots, find the block there. */
+static struct forces *priv(struct cvt_model *m)
+{
+	return cvt_private(m, &m->slots[0]);
+}
+
+static enum cvt_ratio_stop stop_of(const struct cvt_model *m)
+{
+	return (enum cvt_ratio_stop)((const struct forces *)cvt_private_c(m, &m->slots[0]))->stop;
+}
+
 static int present(const struct cvt_params *p)
 {
 	return p->ratio_law == CVT_LAW_FORCES;
 }
+
+/* ---- its rows of the parameter and channel tables: the variator's,
+ * which belt_check's diagnostics in the schedule law read too ---- */
+
+#define DEG (3.14159265358979323846 / 180.0)
+
+static const struct cvt_param_info params[] = {
+	CVT_PARAM_REAL_ROW("n_rollers", n_rollers, "-", 1, 6, 1, 24, CVT_PARAM_INTEGER, "rollers in the primary"),
+	CVT_PARAM_REAL_ROW("m_roller", m_roller, "g", 1e-3, 13, 0, 1000, CVT_PARAM_OPEN_MIN, "mass of each roller"),
+	CVT_PARAM_REAL_ROW("r_roller0", r_roller0, "mm", 1e-3, 30, 0, 500, CVT_PARAM_OPEN_MIN, "roller radius with the primary sheaves wide apart (ratio_min)"),
+	CVT_PARAM_REAL_ROW("phi_0", phi_0, "deg", DEG, 35, 1, 89, 0, "ramp angle at the start of the ramp (to the radial plane)"),
+	CVT_PARAM_REAL_ROW("phi_1", phi_1, "deg", DEG, 55, 1, 89, 0, "ramp angle at the end of the ramp"),
+	CVT_PARAM_REAL_ROW("ramp_travel", ramp_travel, "mm", 1e-3, 0, 0, 500, 0, "length of the roller ramp in sheave travel; 0: the primary's full travel x_p(ratio_max)"),
+	CVT_PARAM_REAL_ROW("F_p0", F_p0, "N", 1, 0, 0, 1e5, 0, "primary spring preload (kart/Baja; 0 on a scooter)"),
+	CVT_PARAM_REAL_ROW("k_p", k_p, "N/mm", 1e3, 0, 0, 1e4, 0, "primary spring rate"),
+	CVT_PARAM_REAL_ROW("F_s0", F_s0, "N", 1, 600, 0, 1e5, 0, "contra spring preload at ratio_min"),
+	CVT_PARAM_REAL_ROW("k_s", k_s, "N/mm", 1e3, 15, 0, 1e4, 0, "contra spring rate"),
+	CVT_PARAM_REAL_ROW("r_cam", r_cam, "mm", 1e-3, 30, 0, 500, CVT_PARAM_OPEN_MIN, "torque cam radius"),
+	CVT_PARAM_REAL_ROW("theta_cam", theta_cam, "deg", DEG, 40, 1, 89, 0, "torque cam helix angle"),
+	CVT_PARAM_REAL_ROW("kappa", kappa, "-", 1, 0.5, 0, 1, 0, "share of the secondary torque on the cam's movable half (0: no cam)"),
+	CVT_PARAM_REAL_ROW("c_q", c_q, "-", 1, 0, 0, 10, 0, "torque term of the belt thrust ratio Q"),
+	CVT_PARAM_REAL_ROW("k_shift", k_shift, "1/rad", 1, 0.01, 0, 100, CVT_PARAM_OPEN_MIN, "shift-rate gain: di/dt = k_shift |w_f| (F_p - F_p*)/max(F_p*, 1 N)"),
+	CVT_PARAM_REAL_ROW("mu_belt", mu_belt, "-", 1, 0.4, 0, 2, CVT_PARAM_OPEN_MIN, "belt-sheave friction (belt torque capacity)"),
+};
+
+static double ch_F_p(const struct cvt_point *p) { return cvt_point_var(p, p->var.F_p); }
+static double ch_F_p_target(const struct cvt_point *p) { return cvt_point_var(p, p->var.F_p_target); }
+static double ch_F_s(const struct cvt_point *p) { return cvt_point_var(p, p->var.F_s); }
+static double ch_x_p(const struct cvt_point *p) { return cvt_point_var(p, p->var.x_p * 1e3); }
+static double ch_x_s(const struct cvt_point *p) { return cvt_point_var(p, p->var.x_s * 1e3); }
+static double ch_r_roller(const struct cvt_point *p) { return cvt_point_var(p, p->var.r_roller * 1e3); }
+static int with_variator(const struct cvt_params *p) { return cvt_params_variator(p); }
+
+static const struct cvt_channel_info channels[] = {
+	{ "F_p", "N", "N", 1, 0, "roller thrust on the primary minus its spring", ch_F_p, with_variator, 0 },
+	{ "F_p_target", "N", "N", 1, 0, "primary thrust F_p* = Q F_s that holds the ratio", ch_F_p_target, with_variator, 0 },
+	{ "F_s", "N", "N", 1, 0, "contra spring plus torque cam on the secondary", ch_F_s, with_variator, 0 },
+	{ "x_p", "mm", "mm", 1, 0, "primary sheave travel from ratio_min", ch_x_p, with_variator, 0 },
+	{ "x_s", "mm", "mm", 1, 0, "secondary sheave travel from ratio_min", ch_x_s, with_variator, 0 },
+	{ "r_roller", "mm", "mm", 1, 0, "roller radius on its ramp", ch_r_roller, with_variator, 0 },
+};
 
 static double ratio(const struct cvt_model *m, double t, const double *y)
 {
@@ -48,7 +108,7 @@ static void shift(const struct cvt_model *m, struct cvt_quantities *q)
 		return;
 	}
 	cvt_variator_target(&m->var, &q->var, q->T_2);
-	q->di = cvt_shift_rate(&m->var, (enum cvt_ratio_stop)m->modes.ratio_stop, q->wf, q->var.F_p,
+	q->di = cvt_shift_rate(&m->var, stop_of(m), q->wf, q->var.F_p,
 			       q->var.F_p_target);
 }
 
@@ -68,7 +128,7 @@ static void derivs(const struct cvt_model *m, const struct cvt_slots *s,
 {
 	(void)dl;
 	dy[s->y + RATIO] = q->di;
-	int shifting = m->modes.ratio_stop == CVT_STOP_NONE;
+	int shifting = stop_of(m) == CVT_STOP_NONE;
 	dy[s->y + SHIFT_TIME] = shifting;
 	dy[s->y + SHIFT_ANGLE] = shifting ? q->wf : 0;
 }
@@ -77,13 +137,13 @@ static void derivs(const struct cvt_model *m, const struct cvt_slots *s,
 static void values(const struct cvt_model *m, struct cvt_event_at *at, double g[CVT_VARIATOR_EV_N])
 {
 	const struct cvt_quantities *q = cvt_event_quantities(m, at);
-	cvt_variator_events(&m->var, (enum cvt_ratio_stop)m->modes.ratio_stop, q->i, q->var.F_p,
+	cvt_variator_events(&m->var, stop_of(m), q->i, q->var.F_p,
 			    q->var.F_p_target, q->T_2, g);
 }
 
 static double stop_min(const struct cvt_model *m, const struct cvt_slots *s, struct cvt_event_at *at)
 {
-	if (m->modes.ratio_stop == CVT_STOP_NONE) /* cheap: the distance to the stop */
+	if (stop_of(m) == CVT_STOP_NONE) /* cheap: the distance to the stop */
 		return at->y[s->y + RATIO] - m->p.ratio_min;
 	double g[CVT_VARIATOR_EV_N];
 	values(m, at, g);
@@ -92,7 +152,7 @@ static double stop_min(const struct cvt_model *m, const struct cvt_slots *s, str
 
 static double stop_max(const struct cvt_model *m, const struct cvt_slots *s, struct cvt_event_at *at)
 {
-	if (m->modes.ratio_stop == CVT_STOP_NONE)
+	if (stop_of(m) == CVT_STOP_NONE)
 		return m->p.ratio_max - at->y[s->y + RATIO];
 	double g[CVT_VARIATOR_EV_N];
 	values(m, at, g);
@@ -124,11 +184,12 @@ static void init(struct cvt_model *m, const struct cvt_slots *s, double *y)
 /* Free imbalance (F_p - F_p*)/F_p* at (t, y), and T_2. */
 static double imbalance(struct cvt_model *m, double t, const double *y, double *T_2)
 {
-	int stop = m->modes.ratio_stop;
-	m->modes.ratio_stop = CVT_STOP_NONE;
+	struct forces *f = priv(m);
+	int stop = f->stop;
+	f->stop = CVT_STOP_NONE;
 	struct cvt_quantities q;
 	cvt_model_quantities(m, t, y, &q);
-	m->modes.ratio_stop = stop;
+	f->stop = stop;
 	*T_2 = q.T_2;
 	return q.has_var ? (q.var.F_p - q.var.F_p_target) / fmax(q.var.F_p_target, 1) : 0;
 }
@@ -137,9 +198,10 @@ static double imbalance(struct cvt_model *m, double t, const double *y, double *
 static void lock(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y)
 {
 	double T_2, d = imbalance(m, t, y, &T_2), i = y[s->y + RATIO];
-	m->modes.ratio_stop = i <= m->p.ratio_min && d <= 0 ? CVT_STOP_MIN :
-			      i >= m->p.ratio_max && d >= 0 ? CVT_STOP_MAX : CVT_STOP_NONE;
-	m->modes.cam_side = T_2 > 0;
+	struct forces *f = priv(m);
+	f->stop = i <= m->p.ratio_min && d <= 0 ? CVT_STOP_MIN :
+		  i >= m->p.ratio_max && d >= 0 ? CVT_STOP_MAX : CVT_STOP_NONE;
+	f->cam_side = T_2 > 0;
 }
 
 /* Within this of zero the imbalance at a restart counts as the event's own
@@ -147,22 +209,22 @@ static void lock(struct cvt_model *m, const struct cvt_slots *s, double t, const
  * locking moves F_p*) lets the ratio off its stop. */
 #define STOP_MARGIN 1e-9
 
-/* The cam's corner matters only where T_2 can change sign: without a clutch
- * or with it locked (slipping, T_2 has the slip's sign). */
+/* The cam's corner matters only where T_2 can change sign: without a
+ * coupling or with it rigid (a slipping clutch's T_2 has the slip's sign). */
 static int cam_watched(const struct cvt_model *m)
 {
-	return m->p.kappa > 0 && (!m->p.clutch || m->modes.clutch_mode == CVT_CLUTCH_LOCKED);
+	return m->p.kappa > 0 && (!m->coupling || m->coupling->rigid(m, cvt_coupling_slots(m)));
 }
 
 static void begin_segment(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y,
 			  int *dir)
 {
 	double T_2, d = imbalance(m, t, y, &T_2);
-	if ((m->modes.ratio_stop == CVT_STOP_MIN && d > STOP_MARGIN) ||
-	    (m->modes.ratio_stop == CVT_STOP_MAX && d < -STOP_MARGIN))
-		m->modes.ratio_stop = CVT_STOP_NONE;
+	struct forces *f = priv(m);
+	if ((f->stop == CVT_STOP_MIN && d > STOP_MARGIN) || (f->stop == CVT_STOP_MAX && d < -STOP_MARGIN))
+		f->stop = CVT_STOP_NONE;
 	(void)s;
-	switch (m->modes.ratio_stop) {
+	switch (f->stop) {
 	case CVT_STOP_MIN:
 		dir[STOP_MIN] = 1;
 		break;
@@ -175,30 +237,32 @@ static void begin_segment(struct cvt_model *m, const struct cvt_slots *s, double
 		break;
 	}
 	if (cam_watched(m))
-		dir[CAM] = m->modes.cam_side ? -1 : 1;
+		dir[CAM] = f->cam_side ? -1 : 1;
 }
 
 static void act(struct cvt_model *m, const struct cvt_slots *s, int k, int found, double t, double *y)
 {
 	(void)t;
 	(void)found;
+	struct forces *f = priv(m);
 	if (k == CAM) {
-		m->modes.cam_side = found > 0;
+		f->cam_side = found > 0;
 		return;
 	}
-	if (m->modes.ratio_stop != CVT_STOP_NONE) { /* the imbalance lets it go */
-		m->modes.ratio_stop = CVT_STOP_NONE;
+	if (f->stop != CVT_STOP_NONE) { /* the imbalance lets it go */
+		f->stop = CVT_STOP_NONE;
 		return;
 	}
 	/* a stop reached: the ratio sits exactly on it */
-	m->modes.ratio_stop = k == STOP_MIN ? CVT_STOP_MIN : CVT_STOP_MAX;
+	f->stop = k == STOP_MIN ? CVT_STOP_MIN : CVT_STOP_MAX;
 	y[s->y + RATIO] = k == STOP_MIN ? m->p.ratio_min : m->p.ratio_max;
 }
 
 /* Ide's law relaxes with the rate k_shift |wf| S, S = -d[(F_p - F_p*)/F_p*]/di
  * about 1 (doc/MODEL.md "The variator's forces law"): twice that is a safe bound. */
-static double stiffness(const struct cvt_model *m, double t, const double *y)
+static double stiffness(const struct cvt_model *m, const struct cvt_slots *s, double t, const double *y)
 {
+	(void)s;
 	(void)t;
 	return 2 * m->p.k_shift * fabs(y[CVT_Z_WF]);
 }
@@ -232,6 +296,11 @@ static int check(const struct cvt_model *m, const struct cvt_params *next, doubl
 
 const struct cvt_component cvt_comp_forces = {
 	.name = "forces",
+	.private_size = sizeof(struct forces),
+	.params = params,
+	.nparams = CVT_COUNT(params),
+	.channels = channels,
+	.nchannels = CVT_COUNT(channels),
 	.states = states,
 	.nstates = NSTATES,
 	.events = events,

@@ -5,6 +5,9 @@
  *   - its states: name, unit, absolute-tolerance floor (solver coordinates);
  *   - its terms of the energy ledger: name and kind (source, loss, work);
  *   - its events: name and value g(t, y), a function of solver coordinates;
+ *   - its private block (private_size, setup) and its own quantities (nown);
+ *   - its rows of the parameter table and of the channel table, and how
+ *     many outputs of a point its channels read (nout);
  * and gives functions for its share of the model:
  *   - present: whether this configuration uses it at all;
  *   - init / lock: its part of the initial state, and its modes chosen from
@@ -17,18 +20,47 @@
  *   - kinematics, dynamics, derivs: its share of the right-hand side, in
  *     three passes over all components in model order (see below);
  *   - stored: its stored energy; stiffness: a rate (1/s) that makes the
- *     segment stiff; params_changed: its response to `set`.
+ *     segment stiff; params_changed: its response to `set`; point: its
+ *     outputs in a point.
  * Any function may be NULL (nothing to do).
  *
  * The three passes fill one struct cvt_quantities (model.h): states that
  * name a quantity are copied into it first, then kinematics publishes
  * speeds and positions derived from the states (the ratio law first: the
- * others read i), dynamics computes torques and accelerations (in model
- * order, each reading what earlier components wrote), derivs writes the
- * component's entries of dy and its ledger rates. The right-hand side, the
- * samples, the summary and the events all read quantities through these
- * passes and the formula functions of model.h, so each quantity has one
- * formula.
+ * others read i; the CVT then w_2 = i wf, once), dynamics computes torques
+ * and accelerations (in model order, each reading what earlier components
+ * wrote), derivs writes the component's entries of dy and its ledger
+ * rates. The right-hand side, the samples, the summary and the events all
+ * read quantities through these passes and the formula functions of
+ * model.h, so each quantity has one formula.
+ *
+ * What a component may touch:
+ *   - its own entries: y[s->y ..], dy[s->y ..], dl[s->ledger ..], its
+ *     private block (cvt_private(m, s); its modes and whatever it keeps
+ *     between calls, copied with the model), q->own[s->own ..], its own
+ *     parameters (cvt_own_param(m, s, k), rows with CVT_PARAM_OWN) and its
+ *     outputs pt->out[s->out ..] in its point hook;
+ *   - to read: m->p (every parameter), the published quantities of struct
+ *     cvt_quantities that components earlier in the pass wrote, the
+ *     published modes (struct cvt_modes), the study's solver coordinates
+ *     (CVT_Z_*) and the model's interfaces: the ratio law (m->law,
+ *     cvt_model_ratio), the coupling (m->coupling), cvt_event_quantities;
+ *   - to write among the published: only the quantities it is named the
+ *     writer of in model.h (the CVT: w_2, T_2; a coupling: w_out, dw_out,
+ *     m->modes.power_back; ...), and y at an event or a stop (act, at_stop).
+ * What it may not touch: another component's private block, own
+ *   quantities, outputs or entries of y; the solver, the sim, any I/O.
+ *   Another component's knowledge comes through what that one publishes
+ *   or an interface of model.h (struct cvt_ratio_law, struct cvt_coupling)
+ *   or components.h (what the shipped ones offer each other), never its
+ *   parameters' meaning or its modes.
+ *
+ * Adding one: a shipped component is its own file (comp_NAME.c with a
+ * `const struct cvt_component`) and one line in model.c's component list;
+ * its rows join the one parameter and channel tables there, in the list's
+ * order. A component a caller adds goes in cvt_sim_create_with's extras
+ * (sim.h): its rows are the sim's (cvt_sim_param_find, cvt_sim_channels),
+ * a structural `set` at t = 0 keeps it; test_components shows one.
  *
  * Layout: the model lays out the states of its present components in model
  * order, then their ledger terms in the same order; a component finds its
@@ -44,9 +76,15 @@
 
 #include "cvtbench/core/error.h"
 
+#include <stddef.h>
+
 struct cvt_model;
 struct cvt_params;
 struct cvt_quantities;
+struct cvt_point;
+struct cvt_coupling;
+struct cvt_param_info;
+struct cvt_channel_info;
 
 #define CVT_COUNT(a) ((int)(sizeof(a) / sizeof((a)[0])))
 
@@ -75,6 +113,10 @@ struct cvt_slots {
 	int y;       /* first state in the state vector */
 	int ledger;  /* first ledger term (index into the ledger block) */
 	int event;   /* first event in the model's event list */
+	int priv;    /* its private block: byte offset in the model's (cvt_private) */
+	int own;     /* its own quantities: first in struct cvt_quantities.own */
+	int param;   /* its own parameters: first in struct cvt_params.own */
+	int out;     /* its outputs: first in struct cvt_point.out */
 };
 
 /* Where an event is evaluated (model.h). */
@@ -105,6 +147,28 @@ struct cvt_component {
 	const struct cvt_event_decl *events;
 	int nevents;
 
+	/* its private block: private_size bytes in the model (its modes and
+	 * whatever it keeps between calls), zeroed when the model is built,
+	 * then setup() fills it from the parameters; only the component reads
+	 * or writes it (cvt_private) */
+	size_t private_size;
+	void (*setup)(struct cvt_model *m, const struct cvt_slots *s);
+	/* its own quantities of an instant: nown doubles of struct
+	 * cvt_quantities.own at s->own, for its passes and events alone */
+	int nown;
+	/* non-NULL: it sits between the secondary and the final drive (model.h;
+	 * at most one per model) */
+	const struct cvt_coupling *coupling;
+	/* its rows of the parameter table (params.h; CVT_PARAM_OWN rows keep
+	 * their values in struct cvt_params.own) and of the channel table
+	 * (channels.h; a row without get reads its output k, pt->out[s->out +
+	 * k], which its point hook writes: nout outputs) */
+	const struct cvt_param_info *params;
+	int nparams;
+	const struct cvt_channel_info *channels;
+	int nchannels;
+	int nout;
+
 	int (*present)(const struct cvt_params *p);
 	/* its entries of the initial state (y is zero on entry), then, once the
 	 * modes are locked, a correction from the quantities there (the spring's
@@ -123,8 +187,8 @@ struct cvt_component {
 		    double *y);
 	/* first hard stop later than t (INFINITY: none); at_stop runs when the
 	 * integrator lands on it */
-	double (*next_stop)(const struct cvt_model *m, double t);
-	void (*at_stop)(struct cvt_model *m, double t, double *y);
+	double (*next_stop)(const struct cvt_model *m, const struct cvt_slots *s, double t);
+	void (*at_stop)(struct cvt_model *m, const struct cvt_slots *s, double t, double *y);
 
 	cvt_kinematics_fn kinematics;
 	cvt_dynamics_fn dynamics;
@@ -134,13 +198,20 @@ struct cvt_component {
 	/* the longest step after (t, y) over which the integrator may look at
 	 * its events only at the ends (INFINITY: any): an event function that
 	 * the right-hand side does not see can cross zero twice in one step */
-	double (*max_step)(const struct cvt_model *m, double t, const double *y);
-	double (*stored)(const struct cvt_model *m, const struct cvt_quantities *q);
-	double (*stiffness)(const struct cvt_model *m, double t, const double *y);
+	double (*max_step)(const struct cvt_model *m, const struct cvt_slots *s, double t,
+			   const double *y);
+	double (*stored)(const struct cvt_model *m, const struct cvt_slots *s,
+			 const struct cvt_quantities *q);
+	double (*stiffness)(const struct cvt_model *m, const struct cvt_slots *s, double t,
+			    const double *y);
 	/* m->p has just changed from prev at time t; at_start: nothing has run
 	 * yet, so the initial state will follow the new parameters */
-	void (*params_changed)(struct cvt_model *m, const struct cvt_params *prev, double t,
-			       int at_start);
+	void (*params_changed)(struct cvt_model *m, const struct cvt_slots *s,
+			       const struct cvt_params *prev, double t, int at_start);
+	/* its outputs in a point (struct cvt_point): with_dynamics 0 for a
+	 * motion point (q has the states and the kinematics' speeds only) */
+	void (*point)(const struct cvt_model *m, const struct cvt_slots *s,
+		      const struct cvt_quantities *q, int with_dynamics, struct cvt_point *pt);
 };
 
 #endif
