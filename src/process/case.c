@@ -169,7 +169,7 @@ static void collect_sample(void *ctx, const struct cvt_point *pt)
 	double *row = s->v + s->n * w;
 	row[0] = pt->t;
 	for (size_t k = 0; k < s->nch; k++)
-		row[k + 1] = tab[s->channels[k]].get(pt);
+		row[k + 1] = cvt_channel_value(&tab[s->channels[k]], pt);
 	s->n++;
 }
 

@@ -114,7 +114,7 @@ int cvt_csv_write_point(struct cvt_csv *c, FILE *fp, const struct cvt_point *pt,
 		c->nvalues = n;
 	}
 	for (size_t k = 0; k < n; k++)
-		c->values[k] = channels[k].get(pt);
+		c->values[k] = cvt_channel_value(&channels[k], pt);
 	return cvt_csv_write(c, fp, c->values, n);
 }
 

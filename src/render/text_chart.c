@@ -57,7 +57,7 @@ static void text_chart_sample(void *ctx, const struct cvt_point *pt)
 	struct cvt_text_chart *tc = ctx;
 	const struct cvt_channel_info *tab = cvt_channel_table(NULL);
 	for (size_t k = 0; k < tc->nch; k++)
-		tc->row[k] = tab[k].get(pt);
+		tc->row[k] = cvt_channel_value(&tab[k], pt);
 	cvt_series_push(&tc->hist, tc->row);
 }
 

@@ -194,13 +194,13 @@ static int status(struct cvt_tui *t)
 	f.y++;
 	f.x = 1;
 	const struct cvt_channel_info *ch = t->chans;
-	snprintf(v, sizeof v, "%.1f km/h", ch[t->ch_v].get(&pt));
+	snprintf(v, sizeof v, "%.1f km/h", cvt_channel_value(&ch[t->ch_v], &pt));
 	item(&f, "v", v);
-	snprintf(v, sizeof v, "%.0f rpm", ch[t->ch_np].get(&pt));
+	snprintf(v, sizeof v, "%.0f rpm", cvt_channel_value(&ch[t->ch_np], &pt));
 	item(&f, "n_p", v);
-	snprintf(v, sizeof v, "%.1f N*m", ch[t->ch_torque].get(&pt));
+	snprintf(v, sizeof v, "%.1f N*m", cvt_channel_value(&ch[t->ch_torque], &pt));
 	item(&f, "T_s", v);
-	snprintf(v, sizeof v, "%.4f rad", ch[t->ch_twist].get(&pt));
+	snprintf(v, sizeof v, "%.4f rad", cvt_channel_value(&ch[t->ch_twist], &pt));
 	item(&f, "twist", v);
 	/* the mechanical CVT's parts, where the run has them */
 	if (p->engine == CVT_ENGINE_CURVE) {

@@ -248,7 +248,7 @@ static int write_report(struct cvt_tui *t, const char *path, size_t nkeys, size_
 	long long bad_now = 0;
 	for (size_t k = 0; k < t->nch; k++)
 		if (!t->chans[k].applies || t->chans[k].applies(cvt_sim_params(t->sim)))
-			bad_now += !isfinite(t->chans[k].get(&pt));
+			bad_now += !isfinite(cvt_channel_value(&t->chans[k], &pt));
 	fprintf(fp, "t=%.10g\n", cvt_sim_time(t->sim));
 	fprintf(fp, "frames=%ld\n", t->frame);
 	fprintf(fp, "keys=%zu\n", nkeys);

@@ -66,7 +66,7 @@ static void sample_cb(void *ctx, const struct cvt_point *pt)
 	struct cvt_tui *t = ctx;
 	double *row = t->sample_row;
 	for (size_t k = 0; k < t->nch; k++) {
-		row[k] = t->chans[k].get(pt);
+		row[k] = cvt_channel_value(&t->chans[k], pt);
 		if (!isfinite(row[k]) && csv_has(&t->chans[k], cvt_sim_params(t->sim)))
 			t->nonfinite++;
 	}
