@@ -1,6 +1,7 @@
 /*
  * Engine (doc/MODEL.md "Engine, flywheel and road"; the curve's corners:
- * "Engine curve and throttle"): constant power above the idle speed,
+ * "Engine curve and throttle", "Motoring torque and engine braking"; its
+ * work is negative while it brakes): constant power above the idle speed,
  * constant torque, or off. The power engine's idle governor is a mode; its
  * switch at wf = w_idle is an event.
  */
@@ -68,14 +69,16 @@ static void act(struct cvt_model *m, const struct cvt_slots *s, int k, int found
 	priv(m, s)->below_idle = found < 0;
 }
 
-/* T_e is a function of wf alone: known before the dynamics (the locked
- * clutch's torque needs it) */
+/* T_e is a function of wf (and the speed governor's plate, a published
+ * state) alone: known before the dynamics (the locked clutch's torque
+ * needs it) */
 static void kinematics(const struct cvt_model *m, const struct cvt_slots *s, double t,
 		       const double *y, struct cvt_quantities *q)
 {
 	(void)t;
 	(void)y;
-	q->T_e = cvt_engine_torque(&m->p, q->wf, below_idle(m, s));
+	q->T_e = cvt_engine_torque(&m->p, q->wf, below_idle(m, s),
+				   cvt_speed_governed(&m->p) ? q->gov_plate : 1);
 }
 
 static void derivs(const struct cvt_model *m, const struct cvt_slots *s,
@@ -113,9 +116,13 @@ static int curve_present(const struct cvt_params *p)
 #define RPM (2 * 3.14159265358979323846 / 60.0)
 
 static const struct cvt_param_info curve_params[] = {
-	CVT_PARAM_REAL_ROW("throttle", throttle, "-", 1, 1, 0, 1, CVT_PARAM_SATURATES, "throttle (engine=curve): torque = max(throttle, governor) * full-load curve"),
+	CVT_PARAM_REAL_ROW("throttle", throttle, "-", 1, 1, 0, 1, CVT_PARAM_SATURATES, "throttle (engine=curve): plate = min(max(throttle, idle governor), speed governor); torque = plate * curve - (1 - plate) * engine_drag"),
 	CVT_PARAM_REAL_ROW("n_cut_band", w_cut_band, "rpm", RPM, 200, 0, 5000, CVT_PARAM_OPEN_MIN, "rev limiter: torque falls to 0 over this band above the curve's last point"),
 	CVT_PARAM_REAL_ROW("k_gov", k_gov, "-", 1, 5, 0, 100, 0, "idle governor gain: governor throttle k_gov (n_idle - n)/n_idle in [0, 1] (0: none)"),
+	/* the speed governor (doc/MODEL.md "Speed governor"; its state is comp_governor.c's) */
+	CVT_PARAM_REAL_PARTS_ROW("gov_rpm", w_gov, "rpm", RPM, 0, 0, 20000, 0, "speed governor's set speed: plate closed at gov_rpm, open at gov_rpm (1 - gov_droop) (0: none)"),
+	CVT_PARAM_REAL_ROW("gov_droop", gov_droop, "-", 1, 0.05, 0, 0.5, CVT_PARAM_OPEN_MIN, "speed governor's droop: its plate g* = (gov_rpm - n)/(gov_droop gov_rpm) in [0, 1]"),
+	CVT_PARAM_REAL_ROW("gov_tau", gov_tau, "s", 1, 0.1, 0, 10, CVT_PARAM_OPEN_MIN, "speed governor's lag: dg/dt = (g* - g)/gov_tau"),
 };
 
 static double ch_throttle(const struct cvt_point *p) { return p->throttle; }
@@ -147,6 +154,8 @@ CORNER(corner_gov_cross, CVT_ENGINE_EV_GOV_CROSS)
 CORNER(corner_curve_low, CVT_ENGINE_EV_CURVE_LOW)
 CORNER(corner_limit_on, CVT_ENGINE_EV_LIMIT_ON)
 CORNER(corner_limit_off, CVT_ENGINE_EV_LIMIT_OFF)
+CORNER(corner_drag_low, CVT_ENGINE_EV_DRAG_LOW)
+CORNER(corner_drag_high, CVT_ENGINE_EV_DRAG_HIGH)
 
 static const struct cvt_event_decl corners[] = {
 	[CVT_ENGINE_EV_IDLE] = { "governor: idle", corner_idle },
@@ -155,6 +164,8 @@ static const struct cvt_event_decl corners[] = {
 	[CVT_ENGINE_EV_CURVE_LOW] = { "curve: first point", corner_curve_low },
 	[CVT_ENGINE_EV_LIMIT_ON] = { "limiter: on", corner_limit_on },
 	[CVT_ENGINE_EV_LIMIT_OFF] = { "limiter: cut", corner_limit_off },
+	[CVT_ENGINE_EV_DRAG_LOW] = { "drag: first point", corner_drag_low },
+	[CVT_ENGINE_EV_DRAG_HIGH] = { "drag: last point", corner_drag_high },
 };
 _Static_assert(CVT_COUNT(corners) == CVT_ENGINE_EV_N, "one declaration per corner");
 
@@ -178,9 +189,11 @@ static void curve_begin(struct cvt_model *m, const struct cvt_slots *s, double t
 {
 	(void)t;
 	(void)y;
-	int sides = corners_priv(m, s)->sides;
-	for (int k = 0; k < CVT_ENGINE_EV_N; k++)
-		dir[k] = (sides >> k) & 1 ? -1 : 1;
+	cvt_event_sides_dirs(corners_priv(m, s)->sides, CVT_ENGINE_EV_N, dir);
+	/* without a drag curve its corners are not there: the run's events as
+	 * before motoring */
+	if (m->p.drag.n < 2)
+		dir[CVT_ENGINE_EV_DRAG_LOW] = dir[CVT_ENGINE_EV_DRAG_HIGH] = CVT_EVENT_OFF;
 }
 
 static void curve_act(struct cvt_model *m, const struct cvt_slots *s, int k, int found, double t,
@@ -189,10 +202,7 @@ static void curve_act(struct cvt_model *m, const struct cvt_slots *s, int k, int
 	(void)t;
 	(void)y;
 	struct corners *c = corners_priv(m, s);
-	if (found > 0)
-		c->sides |= 1 << k;
-	else
-		c->sides &= ~(1 << k);
+	c->sides = cvt_event_sides_cross(c->sides, k, found);
 }
 
 const struct cvt_component cvt_comp_engine_corners = {

@@ -35,8 +35,9 @@ void cvt_flywheel_stall_balance(const struct cvt_model *m, double t, const doubl
 	/* wf taken as 0 with the wheel speed kept: eps' = 0 - wv */
 	double wv = cvt_secondary_speed(i, y[CVT_Z_WF]) / p->final_drive - y[CVT_Z_TWIST_RATE];
 	double T_s = cvt_shaft_torque(p, y[CVT_Z_TWIST], i * 0 - wv) / p->final_drive;
-	/* at rest the power engine is below its idle speed; T_bf(0) = 0 */
-	double T_e = cvt_engine_torque(p, 0, 1);
+	/* at rest the power engine is below its idle speed, a speed
+	 * governor's target is fully open (its lag not seen here); T_bf(0) = 0 */
+	double T_e = cvt_engine_torque(p, 0, 1, 1);
 	double forward = cvt_primary_torque(m, i, T_s, 0), back = cvt_primary_torque(m, i, T_s, 1);
 	/* just above zero speed power flows to the wheel iff T_s >= 0 */
 	*above = T_e - (T_s >= 0 ? forward : back);
@@ -126,7 +127,7 @@ static void act(struct cvt_model *m, const struct cvt_slots *s, int k, int found
 	 * balance still holds the flywheel, it stays held. */
 	double above, below;
 	cvt_flywheel_stall_balance(m, t, y, &above, &below);
-	double slack = 1e-6 * (fabs(cvt_engine_torque(&m->p, 0, 1)) +
+	double slack = 1e-6 * (fabs(cvt_engine_torque(&m->p, 0, 1, 1)) +
 			       fabs(cvt_model_ratio(m, t, y) * T_s / m->p.eta));
 	if (k == STALL_ABOVE ? above < -slack : below > slack)
 		return;

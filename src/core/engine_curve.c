@@ -41,29 +41,30 @@ static void fritsch_carlson(struct cvt_engine_curve *c)
 	}
 }
 
-int cvt_engine_curve_init(struct cvt_engine_curve *c, const double *w, const double *T,
-			  int n, double w_band, struct cvt_error *err)
+/* one builder for both curves; what: the command's name in messages */
+static int curve_init(struct cvt_engine_curve *c, const char *what, const double *w, const double *T,
+		      int n, double w_band, struct cvt_error *err)
 {
 	if (n < 2)
-		return cvt_error_set(err, "engine_curve needs at least 2 points, got %d", n);
+		return cvt_error_set(err, "%s needs at least 2 points, got %d", what, n);
 	if (n > CVT_ENGINE_CURVE_MAX)
-		return cvt_error_set(err, "engine_curve takes at most %d points, got %d",
+		return cvt_error_set(err, "%s takes at most %d points, got %d", what,
 				     CVT_ENGINE_CURVE_MAX, n);
 	if (!(w_band > 0) || !isfinite(w_band))
 		return cvt_error_set(err, "rev-limiter band %g rpm must be positive", w_band / RPM);
 	for (int k = 0; k < n; k++) {
 		if (!isfinite(w[k]) || !isfinite(T[k]))
-			return cvt_error_set(err, "engine_curve point %d: values must be finite", k + 1);
+			return cvt_error_set(err, "%s point %d: values must be finite", what, k + 1);
 		if (w[k] < 0)
-			return cvt_error_set(err, "engine_curve point %d: speed %g rpm must not be negative",
-					     k + 1, w[k] / RPM);
+			return cvt_error_set(err, "%s point %d: speed %g rpm must not be negative",
+					     what, k + 1, w[k] / RPM);
 		if (T[k] < 0)
-			return cvt_error_set(err, "engine_curve point %d: torque %g N*m must not be negative",
-					     k + 1, T[k]);
+			return cvt_error_set(err, "%s point %d: torque %g N*m must not be negative",
+					     what, k + 1, T[k]);
 		if (k > 0 && !(w[k] > w[k - 1]))
 			return cvt_error_set(err,
-					     "engine_curve point %d: speed %g rpm must be above the previous point's %g rpm",
-					     k + 1, w[k] / RPM, w[k - 1] / RPM);
+					     "%s point %d: speed %g rpm must be above the previous point's %g rpm",
+					     what, k + 1, w[k] / RPM, w[k - 1] / RPM);
 	}
 	struct cvt_engine_curve out;
 	out.n = n;
@@ -73,6 +74,19 @@ int cvt_engine_curve_init(struct cvt_engine_curve *c, const double *w, const dou
 	fritsch_carlson(&out);
 	*c = out;
 	return 0;
+}
+
+int cvt_engine_curve_init(struct cvt_engine_curve *c, const double *w, const double *T,
+			  int n, double w_band, struct cvt_error *err)
+{
+	return curve_init(c, "engine_curve", w, T, n, w_band, err);
+}
+
+int cvt_engine_drag_init(struct cvt_engine_curve *c, const double *w, const double *T, int n,
+			 struct cvt_error *err)
+{
+	/* the band is never read: the drag is held beyond its last point */
+	return curve_init(c, "engine_drag", w, T, n, 1, err);
 }
 
 /* strtod with the whole token consumed; C syntax only (no nan, inf, hex). */
@@ -191,6 +205,19 @@ double cvt_engine_curve_dtorque(const struct cvt_engine_curve *c, double w)
 	       (3 * t2 - 4 * t + 1) * c->slope[k] + (3 * t2 - 2 * t) * c->slope[k + 1];
 }
 
+double cvt_engine_curve_limiter(const struct cvt_engine_curve *c, double w)
+{
+	double u = (w - c->w[c->n - 1]) / c->w_band;
+	return u <= 0 ? 1 : u >= 1 ? 0 : 1 - u;
+}
+
+double cvt_engine_drag_torque(const struct cvt_engine_curve *d, double w)
+{
+	/* held at the end values outside the points: at w_n, T_wot's formula
+	 * gives T_n exactly (its limiter has not started) */
+	return cvt_engine_curve_torque(d, fmin(w, d->w[d->n - 1]));
+}
+
 double cvt_governor_throttle(const struct cvt_throttle_spec *t, double w)
 {
 	double g = t->k_gov * (t->w_idle - w) / t->w_idle;
@@ -205,7 +232,17 @@ double cvt_throttle_effective(const struct cvt_throttle_spec *t, double w)
 double cvt_engine_curve_output(const struct cvt_engine_curve *c,
 			       const struct cvt_throttle_spec *t, double w)
 {
-	return cvt_throttle_effective(t, w) * cvt_engine_curve_torque(c, w);
+	return cvt_engine_plate_torque(c, t, cvt_throttle_effective(t, w), w);
+}
+
+double cvt_engine_plate_torque(const struct cvt_engine_curve *c, const struct cvt_throttle_spec *t,
+			       double plate, double w)
+{
+	double T = plate * cvt_engine_curve_torque(c, w);
+	/* without a drag curve the formula before motoring, bit for bit */
+	if (!t->drag || t->drag->n < 2)
+		return T;
+	return T - (1 - plate * cvt_engine_curve_limiter(c, w)) * cvt_engine_drag_torque(t->drag, w);
 }
 
 void cvt_engine_events(const struct cvt_engine_curve *c, const struct cvt_throttle_spec *t,
@@ -219,4 +256,7 @@ void cvt_engine_events(const struct cvt_engine_curve *c, const struct cvt_thrott
 	g[CVT_ENGINE_EV_CURVE_LOW] = w - c->w[0];
 	g[CVT_ENGINE_EV_LIMIT_ON] = w - c->w[c->n - 1];
 	g[CVT_ENGINE_EV_LIMIT_OFF] = w - (c->w[c->n - 1] + c->w_band);
+	int dragged = t->drag && t->drag->n >= 2;
+	g[CVT_ENGINE_EV_DRAG_LOW] = dragged ? w - t->drag->w[0] : 1;
+	g[CVT_ENGINE_EV_DRAG_HIGH] = dragged ? w - t->drag->w[t->drag->n - 1] : 1;
 }

@@ -55,7 +55,7 @@ static const struct cvt_component *const shipped[] = {
 	&cvt_comp_schedule,
 	&cvt_comp_spring, &cvt_comp_cvt, &cvt_comp_engine,
 	&cvt_comp_flywheel, &cvt_comp_vehicle,
-	&cvt_comp_engine_corners, &cvt_comp_forces, &cvt_comp_clutch,
+	&cvt_comp_engine_corners, &cvt_comp_governor, &cvt_comp_forces, &cvt_comp_clutch,
 };
 
 const struct cvt_component *const *cvt_components_shipped(int *n)

@@ -422,21 +422,35 @@ void cvt_params_throttle_spec(const struct cvt_params *p, struct cvt_throttle_sp
 	t->throttle = p->throttle;
 	t->w_idle = p->w_idle;
 	t->k_gov = p->k_gov;
+	t->drag = p->drag.n >= 2 ? &p->drag : NULL;
 }
 
-int cvt_params_set_curve(struct cvt_params *p, const double *rpm, const double *nm, int n,
-			 struct cvt_error *err)
+/* the points of one curve command, as given and built (drag: engine_drag) */
+static int set_points(struct cvt_params *p, int drag, const double *rpm, const double *nm, int n,
+		      struct cvt_error *err)
 {
 	double w[CVT_ENGINE_CURVE_MAX];
 	struct cvt_engine_curve c;
 	for (int k = 0; k < n && k < CVT_ENGINE_CURVE_MAX; k++)
 		w[k] = rpm[k] * RPM;
-	if (cvt_engine_curve_init(&c, w, nm, n, p->w_cut_band, err))
+	if (drag ? cvt_engine_drag_init(&c, w, nm, n, err) : cvt_engine_curve_init(&c, w, nm, n, p->w_cut_band, err))
 		return -1;
-	p->curve = c;
-	memcpy(p->curve_rpm, rpm, (size_t)n * sizeof *rpm);
-	memcpy(p->curve_nm, nm, (size_t)n * sizeof *nm);
+	*(drag ? &p->drag : &p->curve) = c;
+	memcpy(drag ? p->drag_rpm : p->curve_rpm, rpm, (size_t)n * sizeof *rpm);
+	memcpy(drag ? p->drag_nm : p->curve_nm, nm, (size_t)n * sizeof *nm);
 	return 0;
+}
+
+int cvt_params_set_curve(struct cvt_params *p, const double *rpm, const double *nm, int n,
+			 struct cvt_error *err)
+{
+	return set_points(p, 0, rpm, nm, n, err);
+}
+
+int cvt_params_set_drag(struct cvt_params *p, const double *rpm, const double *nm, int n,
+			struct cvt_error *err)
+{
+	return set_points(p, 1, rpm, nm, n, err);
 }
 
 /* Whether the value a -> b of row pi is a change its structure sees. */
@@ -447,6 +461,8 @@ static int structural_differs(const struct cvt_param_info *pi, double a, double 
 	unsigned words = pi->structural_words;
 	if (!words)
 		return 1;
+	if (pi->kind == CVT_PARAM_REAL)
+		return (a == 0) != (b == 0);
 	return ((words >> (int)a) & 1u) || ((words >> (int)b) & 1u);
 }
 
@@ -512,6 +528,19 @@ static int validate_variator(const struct cvt_params *p, int at_start, struct cv
 	if (at_start && p->engine != CVT_ENGINE_CURVE && p->curve.n > 0)
 		return cvt_error_set(err, "engine_curve is given but engine = %s: the curve needs "
 				     "`set engine curve`", cvt_param_word(p, cvt_param_find("engine")));
+	if (at_start && p->engine != CVT_ENGINE_CURVE && p->drag.n > 0)
+		return cvt_error_set(err, "engine_drag is given but engine = %s: the motoring torque "
+				     "needs `set engine curve`", cvt_param_word(p, cvt_param_find("engine")));
+	if (at_start && p->engine != CVT_ENGINE_CURVE && p->w_gov > 0)
+		return cvt_error_set(err, "gov_rpm = %s but engine = %s: the speed governor needs "
+				     "`set engine curve` (or gov_rpm = 0)", cvt_num(p->w_gov / RPM).s,
+				     cvt_param_word(p, cvt_param_find("engine")));
+	/* below n_idle the two governors would fight: the speed governor
+	 * closes what the idle one opens */
+	if (p->w_gov > 0 && !(p->w_gov * (1 - p->gov_droop) > p->w_idle))
+		return cvt_error_set(err, "gov_rpm = %s with gov_droop = %s: the speed governor's "
+				     "full-open speed gov_rpm (1 - gov_droop) must be above n_idle = %s rpm",
+				     cvt_num(p->w_gov / RPM).s, cvt_num(p->gov_droop).s, cvt_num(p->w_idle / RPM).s);
 	if (p->clutch) {
 		struct cvt_clutch_spec c;
 		cvt_params_clutch_spec(p, &c);

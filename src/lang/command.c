@@ -35,6 +35,8 @@ static const struct cvt_command_info table[] = {
 	  "road load case (same as set load)" },
 	{ "engine_curve", CVT_CMD_ENGINE_CURVE, CVT_ARGS_POINTS, NULL, MODEL, "engine_curve RPM:NM RPM:NM...",
 	  "full-load torque curve of engine = curve (monotone cubic through the points)" },
+	{ "engine_drag", CVT_CMD_ENGINE_DRAG, CVT_ARGS_POINTS, NULL, MODEL, "engine_drag RPM:NM RPM:NM...",
+	  "motoring torque of engine = curve at a closed throttle (engine braking; held beyond the points)" },
 	{ "end", CVT_CMD_END, CVT_ARGS_NUMBER, NULL, SETUP, "end T",
 	  "run length in seconds (same as set t_end)" },
 	{ "include", CVT_CMD_INCLUDE, CVT_ARGS_PATH, NULL, CVT_SCOPE_FILE, "include FILE",
@@ -243,6 +245,7 @@ size_t cvt_command_format(const struct cvt_command *c, char *buf, size_t size)
 	case CVT_CMD_SAVE:
 	case CVT_CMD_CSV:
 	case CVT_CMD_ENGINE_CURVE:
+	case CVT_CMD_ENGINE_DRAG:
 	case CVT_CMD_CHART:
 	case CVT_CMD_HELP:
 	case CVT_CMD_SHOW:

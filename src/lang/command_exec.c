@@ -106,6 +106,14 @@ int cvt_command_curve_points(const struct cvt_command *c, double *rpm, double *n
 	return 0;
 }
 
+int cvt_command_set_points(const struct cvt_command *c, struct cvt_params *p, const double *rpm,
+			   const double *nm, struct cvt_error *err)
+{
+	if (c->kind == CVT_CMD_ENGINE_DRAG)
+		return cvt_params_set_drag(p, rpm, nm, c->argc, err);
+	return cvt_params_set_curve(p, rpm, nm, c->argc, err);
+}
+
 static int exec_model(const struct cvt_exec *ex, const struct cvt_command *c, struct cvt_error *err)
 {
 	double v;
@@ -132,15 +140,16 @@ static int exec_model(const struct cvt_exec *ex, const struct cvt_command *c, st
 			return -1;
 		*ex->params = next;
 		return 0;
-	case CVT_CMD_ENGINE_CURVE: {
+	case CVT_CMD_ENGINE_CURVE:
+	case CVT_CMD_ENGINE_DRAG: {
 		double rpm[CVT_COMMAND_MAX_ARGS], nm[CVT_COMMAND_MAX_ARGS];
 		if (cvt_command_curve_points(c, rpm, nm, err))
 			return -1;
 		struct cvt_params curved = ex->sim ? *cvt_sim_params(ex->sim) : *ex->params;
-		if (cvt_params_set_curve(&curved, rpm, nm, c->argc, err))
+		if (cvt_command_set_points(c, &curved, rpm, nm, err))
 			return -1;
 		if (ex->sim)
-			return cvt_sim_set_params(ex->sim, &curved, "engine_curve", err);
+			return cvt_sim_set_params(ex->sim, &curved, cvt_command_info_of(c->kind)->name, err);
 		if (!ex->params_partial &&
 		    (ex->running ? cvt_params_validate_running(&curved, err) : cvt_params_validate(&curved, err)))
 			return -1;

@@ -504,10 +504,11 @@ static int parse_channels(struct parse *ps)
 static int parse_points(struct parse *ps)
 {
 	int n = nargs(ps);
+	const char *name = cvt_command_info_of(ps->c->kind)->name;
 	if (n < 2)
-		return fail_at(ps, ps->i, "'engine_curve' needs at least 2 points RPM:NM");
+		return fail_at(ps, ps->i, "'%s' needs at least 2 points RPM:NM", name);
 	if (n > CVT_COMMAND_MAX_ARGS)
-		return fail_at(ps, ps->i, "too many points for 'engine_curve' (at most %d)", CVT_COMMAND_MAX_ARGS);
+		return fail_at(ps, ps->i, "too many points for '%s' (at most %d)", name, CVT_COMMAND_MAX_ARGS);
 	const char *words[CVT_COMMAND_MAX_ARGS];
 	double rpm[CVT_COMMAND_MAX_ARGS], nm[CVT_COMMAND_MAX_ARGS];
 	for (int k = 0; k < n; k++) {
@@ -522,7 +523,8 @@ static int parse_points(struct parse *ps)
 	struct cvt_params scratch;
 	struct cvt_error why;
 	cvt_params_default(&scratch);
-	if (cvt_params_set_curve(&scratch, rpm, nm, n, &why))
+	struct cvt_command probe = { .kind = ps->c->kind, .argc = n };
+	if (cvt_command_set_points(&probe, &scratch, rpm, nm, &why))
 		return fail_at(ps, ps->i + 1, "%s", why.msg);
 	if (add_strings(ps->c, n, words))
 		return fail_at(ps, ps->i, "out of memory");

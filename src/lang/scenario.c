@@ -586,7 +586,7 @@ void cvt_scenario_free(struct cvt_scenario *sc)
 static int is_param_command(const struct cvt_command *c)
 {
 	return c->kind == CVT_CMD_SET || c->kind == CVT_CMD_LOAD || c->kind == CVT_CMD_END ||
-	       c->kind == CVT_CMD_ENGINE_CURVE;
+	       c->kind == CVT_CMD_ENGINE_CURVE || c->kind == CVT_CMD_ENGINE_DRAG;
 }
 
 static int is_front(const struct cvt_command *c)

@@ -332,6 +332,12 @@ static int write_scenario(struct cvt_tui *t, FILE *fp)
 			fprintf(fp, " %s:%s", cvt_num(t->start.curve_rpm[k]).s, cvt_num(t->start.curve_nm[k]).s);
 		fprintf(fp, "\n");
 	}
+	if (t->start.drag.n > 0 && t->start.engine == CVT_ENGINE_CURVE) {
+		fprintf(fp, "engine_drag");
+		for (int k = 0; k < t->start.drag.n; k++)
+			fprintf(fp, " %s:%s", cvt_num(t->start.drag_rpm[k]).s, cvt_num(t->start.drag_nm[k]).s);
+		fprintf(fp, "\n");
+	}
 	for (size_t k = 0; k < n; k++) {
 		const struct cvt_param_info *pi = &tab[k];
 		double v = cvt_param_get(&t->start, pi);

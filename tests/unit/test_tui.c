@@ -85,7 +85,7 @@ static void sample_line(const struct cvt_command_info *info, char *buf, size_t s
 	case CVT_ARGS_TOPIC: snprintf(buf, size, "help ct"); return;
 	case CVT_ARGS_BIND: snprintf(buf, size, "bind z hold"); return;
 	case CVT_ARGS_PARAMS: snprintf(buf, size, "show ct grade"); return;
-	case CVT_ARGS_POINTS: snprintf(buf, size, "engine_curve 1000:5 6000:9"); return;
+	case CVT_ARGS_POINTS: snprintf(buf, size, "%s 1000:5 6000:9", info->name); return;
 	}
 	fail_msg("no sample arguments for '%s': add its argument kind to sample_line", info->name);
 }

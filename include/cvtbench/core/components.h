@@ -20,6 +20,7 @@ extern const struct cvt_component cvt_comp_vehicle;  /* and the road */
  * where a configuration uses them */
 extern const struct cvt_component cvt_comp_forces;   /* ratio law: forces */
 extern const struct cvt_component cvt_comp_engine_corners; /* engine = curve */
+extern const struct cvt_component cvt_comp_governor; /* its speed governor (gov_rpm > 0) */
 extern const struct cvt_component cvt_comp_clutch;   /* centrifugal clutch */
 
 /* Every shipped component in the list's order (the tables list their rows

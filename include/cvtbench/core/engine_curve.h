@@ -9,8 +9,13 @@
  *             knot values it joins); T_wot = T_0 below the first point;
  *             above the last point w_n it falls linearly to 0 over the
  *             limiter band (w_n .. w_n + band), and is 0 beyond.
- *   T_e       = theta_eff T_wot(w),  theta_eff = max(theta, theta_gov)
+ *   T_e       = theta_eff T_wot(w) - (1 - theta_eff L(w)) T_mot(w),
+ *               theta_eff = max(theta, theta_gov) (the plate)
  *   theta_gov = clamp(k_gov (w_idle - w) / w_idle, 0, 1)
+ *   L(w)      the limiter's factor (1 up to w_n, falling to 0 over the band)
+ *   T_mot(w)  the motoring torque (`engine_drag RPM:NM ...`, doc/MODEL.md
+ *             "Motoring torque and engine braking"): the same cubic, held
+ *             at its end values outside the points; none: 0
  *
  * The right-hand side has corners where the integrator must stop and
  * restart (root finding): see cvt_engine_events. The knots themselves are
@@ -36,6 +41,7 @@ struct cvt_throttle_spec {
 	double throttle;  /* theta, 0 .. 1 */
 	double w_idle;    /* rad/s, > 0 */
 	double k_gov;     /* governor gain, >= 0 (0: no governor) */
+	const struct cvt_engine_curve *drag; /* T_mot; NULL or n = 0: none */
 };
 
 /*
@@ -47,6 +53,11 @@ struct cvt_throttle_spec {
  */
 int cvt_engine_curve_init(struct cvt_engine_curve *c, const double *w, const double *T,
 			  int n, double w_band, struct cvt_error *err);
+
+/* The motoring torque's curve (`engine_drag`): the same rules, its messages
+ * name engine_drag; it has no limiter band. */
+int cvt_engine_drag_init(struct cvt_engine_curve *c, const double *w, const double *T, int n,
+			 struct cvt_error *err);
 
 /*
  * Reads one `RPM:NM` token (C locale, no sign on the rpm, finite numbers)
@@ -69,13 +80,22 @@ int cvt_engine_curve_parse(const char *text, double w_band, struct cvt_engine_cu
 double cvt_engine_curve_torque(const struct cvt_engine_curve *c, double w);
 double cvt_engine_curve_dtorque(const struct cvt_engine_curve *c, double w);
 
+/* The limiter's factor L(w) (T_wot = L T_n above w_n) and the motoring
+ * torque T_mot(w) >= 0 of a drag curve. */
+double cvt_engine_curve_limiter(const struct cvt_engine_curve *c, double w);
+double cvt_engine_drag_torque(const struct cvt_engine_curve *d, double w);
+
 /* theta_gov and theta_eff = max(theta, theta_gov). */
 double cvt_governor_throttle(const struct cvt_throttle_spec *t, double w);
 double cvt_throttle_effective(const struct cvt_throttle_spec *t, double w);
 
-/* T_e = theta_eff(w) T_wot(w). */
+/* T_e at the plate theta_eff(w) (the output) or at a given plate:
+ * plate T_wot(w) - (1 - plate L(w)) T_mot(w), the second term only with a
+ * drag curve. */
 double cvt_engine_curve_output(const struct cvt_engine_curve *c,
 			       const struct cvt_throttle_spec *t, double w);
+double cvt_engine_plate_torque(const struct cvt_engine_curve *c, const struct cvt_throttle_spec *t,
+			       double plate, double w);
 
 /*
  * Event values: each is a smooth function of w whose zero is a corner of
@@ -87,7 +107,9 @@ double cvt_engine_curve_output(const struct cvt_engine_curve *c,
  *   CURVE_LOW  w - w_1                          constant part meets the cubic
  *   LIMIT_ON   w - w_n                          limiter starts
  *   LIMIT_OFF  w - (w_n + band)                 torque reaches 0
- * Corners that cannot occur (k_gov <= 1 for GOV_FULL, k_gov = 0) get the
+ *   DRAG_LOW   w - w_1 of the drag curve        T_mot leaves its first value
+ *   DRAG_HIGH  w - w_n of the drag curve        T_mot reaches its last value
+ * Corners that cannot occur (k_gov <= 1 for GOV_FULL, k_gov = 0, no drag) get the
  * constant 1, which never crosses.
  */
 enum cvt_engine_event {
@@ -97,6 +119,8 @@ enum cvt_engine_event {
 	CVT_ENGINE_EV_CURVE_LOW,
 	CVT_ENGINE_EV_LIMIT_ON,
 	CVT_ENGINE_EV_LIMIT_OFF,
+	CVT_ENGINE_EV_DRAG_LOW,
+	CVT_ENGINE_EV_DRAG_HIGH,
 	CVT_ENGINE_EV_N
 };
 

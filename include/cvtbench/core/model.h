@@ -44,10 +44,10 @@
 #include "cvtbench/core/geometry.h"
 
 #define CVT_MAX_COMPONENTS 12
-#define CVT_MAX_MOTION 8   /* states of one model, ledger terms excluded */
+#define CVT_MAX_MOTION 10  /* states of one model, ledger terms excluded */
 #define CVT_MAX_LEDGER 10
 #define CVT_MAX_STATES (CVT_MAX_MOTION + CVT_MAX_LEDGER)
-#define CVT_MAX_EVENTS 24  /* declared by one model's components */
+#define CVT_MAX_EVENTS 32  /* declared by one model's components */
 #define CVT_MAX_PRIVATE 640 /* bytes of one model's private blocks */
 #define CVT_MAX_OWN 8      /* own quantities of one model's components */
 #define CVT_MAX_OUT 8      /* outputs of one model's components in a point */
@@ -108,6 +108,10 @@ struct cvt_quantities {
 	 * final_drive, or the coupling's), and with a coupling the final
 	 * drive input's acceleration (its dynamics) */
 	double T_2, dw_out;
+	/* the speed governor's plate g, its state (doc/MODEL.md "Speed
+	 * governor"; only with gov_rpm > 0 and the curve engine: the engine
+	 * reads it only then) */
+	double gov_plate;
 	int has_var;                /* var is filled (forces law, belt_check) */
 	struct cvt_variator_state var;
 	double own[CVT_MAX_OWN];    /* the components' own (struct cvt_slots.own) */
@@ -324,8 +328,19 @@ static inline double cvt_primary_torque(const struct cvt_model *m, double i, dou
 	return i * T_s * m->inv_eta;
 }
 
-/* Engine torque T_e at wf; below_idle: the power engine's idle governor. */
-static inline double cvt_engine_torque(const struct cvt_params *p, double wf, int below_idle)
+/* Whether the curve engine has its speed governor (doc/MODEL.md "Speed
+ * governor"): then its state is q->gov_plate. */
+static inline int cvt_speed_governed(const struct cvt_params *p)
+{
+	return p->engine == CVT_ENGINE_CURVE && p->w_gov > 0;
+}
+
+/* Engine torque T_e at wf; below_idle: the power engine's idle governor;
+ * gov_plate: the speed governor's plate (1: none, or fully open).
+ * doc/MODEL.md "Speed governor": plate = min(max(driver, idle governor),
+ * speed governor), T_e = plate T_wot - (1 - plate L) T_mot. */
+static inline double cvt_engine_torque(const struct cvt_params *p, double wf, int below_idle,
+				       double gov_plate)
 {
 	switch (p->engine) {
 	case CVT_ENGINE_POWER:
@@ -335,7 +350,10 @@ static inline double cvt_engine_torque(const struct cvt_params *p, double wf, in
 	case CVT_ENGINE_CURVE: {
 		struct cvt_throttle_spec th;
 		cvt_params_throttle_spec(p, &th);
-		return cvt_engine_curve_output(&p->curve, &th, wf);
+		if (!cvt_speed_governed(p))
+			return cvt_engine_curve_output(&p->curve, &th, wf);
+		double plate = fmin(cvt_throttle_effective(&th, wf), gov_plate);
+		return cvt_engine_plate_torque(&p->curve, &th, plate, wf);
 	}
 	default:
 		return 0;
@@ -459,6 +477,19 @@ double cvt_model_ratio_target(const struct cvt_model *m, double t);
  * for restart-only events: watched in the direction that leaves the side. */
 int cvt_event_sides(const struct cvt_model *m, const struct cvt_slots *s,
 		    const struct cvt_event_decl *events, int nevents, double t, const double *y);
+
+/* Those events' directions in a segment (the way that leaves each side),
+ * and the sides after event k crossed (found: +1 rising, -1 falling). */
+static inline void cvt_event_sides_dirs(int sides, int nevents, int *dir)
+{
+	for (int k = 0; k < nevents; k++)
+		dir[k] = (sides >> k) & 1 ? -1 : 1;
+}
+
+static inline int cvt_event_sides_cross(int sides, int k, int found)
+{
+	return found > 0 ? sides | 1 << k : sides & ~(1 << k);
+}
 
 /* Stored energy of every component (1/2 Jf wf^2 + 1/2 Jv wv^2 + 1/2 kt eps^2). */
 double cvt_model_stored_energy(const struct cvt_model *m, double t, const double *y);

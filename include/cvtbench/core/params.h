@@ -51,6 +51,9 @@ struct cvt_params {
 	double final_drive;
 	int start;                 /* enum cvt_start */
 	double throttle, w_cut_band, k_gov;
+	/* the speed governor (doc/MODEL.md "Speed governor"): its set speed
+	 * (rad/s; 0: none), droop (fraction) and lag (s) */
+	double w_gov, gov_droop, gov_tau;
 	double n_rollers, m_roller, r_roller0, phi_0, phi_1, ramp_travel;
 	double F_p0, k_p, F_s0, k_s, r_cam, theta_cam, kappa, c_q, k_shift, mu_belt;
 	int clutch;
@@ -61,6 +64,11 @@ struct cvt_params {
 	 * band is n_cut_band) */
 	double curve_rpm[CVT_ENGINE_CURVE_MAX], curve_nm[CVT_ENGINE_CURVE_MAX];
 	struct cvt_engine_curve curve;
+	/* `engine_drag RPM:NM ...`, the motoring torque (doc/MODEL.md
+	 * "Motoring torque and engine braking"; n = 0: none, T_mot = 0), kept
+	 * the same way */
+	double drag_rpm[CVT_ENGINE_CURVE_MAX], drag_nm[CVT_ENGINE_CURVE_MAX];
+	struct cvt_engine_curve drag;
 	/* the components' own parameters (CVT_PARAM_OWN), at their slots */
 	double own[CVT_MAX_OWN_PARAMS];
 };
@@ -96,9 +104,10 @@ struct cvt_param_info {
 	size_t offset;        /* of the double or int in struct cvt_params */
 	const char *help;
 	enum cvt_param_structure structural;
-	/* words only: the values that decide it (bit k: word k); a change
+	/* words: the values that decide it (bit k: word k); a change
 	 * between two values outside the set is live (engine: only curve
-	 * decides a component). 0: every value. */
+	 * decides a component). 0: every value. Reals: 1 means only zero
+	 * against non-zero decides (CVT_PARAM_REAL_PARTS_ROW). */
 	unsigned structural_words;
 };
 
@@ -112,6 +121,10 @@ struct cvt_param_info {
 #define CVT_PARAM_WORD_ROW(n, field, words, d, nw, structure, structural_words, h) \
 	{ n, CVT_PARAM_WORD, "", 0, d, 0, (nw) - 1, CVT_PARAM_INTEGER, words, offsetof(struct cvt_params, field), h, \
 	  structure, structural_words }
+/* A real whose zero against non-zero decides the model's parts (gov_rpm:
+ * 0 is no speed governor); other changes are live. */
+#define CVT_PARAM_REAL_PARTS_ROW(n, field, unit, si, d, lo, hi, fl, h) \
+	{ n, CVT_PARAM_REAL, unit, si, d, lo, hi, fl, NULL, offsetof(struct cvt_params, field), h, CVT_PARAM_PARTS, 1u }
 /* A component's own real parameter k (CVT_PARAM_OWN). */
 #define CVT_PARAM_OWN_ROW(n, k, unit, si, d, lo, hi, fl, h) \
 	{ n, CVT_PARAM_REAL, unit, si, d, lo, hi, (fl) | CVT_PARAM_OWN, NULL, k, h, CVT_PARAM_LIVE, 0 }
@@ -214,6 +227,10 @@ int cvt_params_variator(const struct cvt_params *p);
  * gives them; p is unchanged on failure (the message names the point). */
 int cvt_params_set_curve(struct cvt_params *p, const double *rpm, const double *nm, int n,
 			 struct cvt_error *err);
+
+/* The same for the motoring torque's `engine_drag` points. */
+int cvt_params_set_drag(struct cvt_params *p, const double *rpm, const double *nm, int n,
+			struct cvt_error *err);
 
 /* The same for a change after t = 0, where ratio0 no longer matters. */
 int cvt_params_validate_running(const struct cvt_params *p, struct cvt_error *err);

@@ -54,6 +54,7 @@ enum cvt_command_kind {
 	/* model commands */
 	CVT_CMD_SET, CVT_CMD_ACCELERATE, CVT_CMD_DECELERATE, CVT_CMD_HOLD,
 	CVT_CMD_RATIO, CVT_CMD_LOAD, CVT_CMD_END, CVT_CMD_INCLUDE, CVT_CMD_ENGINE_CURVE,
+	CVT_CMD_ENGINE_DRAG,
 	/* display commands */
 	CVT_CMD_BIND, CVT_CMD_CHART, CVT_CMD_WINDOW, CVT_CMD_LAYOUT,
 	CVT_CMD_SCALE, CVT_CMD_BRAILLE, CVT_CMD_SPEED,
@@ -143,7 +144,7 @@ enum cvt_args_spec {
 	CVT_ARGS_TOPIC,       /* optional word */
 	CVT_ARGS_BIND,        /* KEY COMMAND... */
 	CVT_ARGS_PARAMS,      /* zero or more parameter names (show) */
-	CVT_ARGS_POINTS,      /* one or more RPM:NM points (engine_curve) */
+	CVT_ARGS_POINTS,      /* one or more RPM:NM points (engine_curve, engine_drag) */
 };
 
 struct cvt_command_info {
@@ -327,8 +328,14 @@ int cvt_command_describe_param(const struct cvt_param_info *pi, const struct cvt
  * exists. */
 int cvt_command_help_text(const char *topic, const struct cvt_params *p, char *buf, size_t size);
 
-/* The points of an `engine_curve` command: rpm as written, N*m. */
+/* The points of an `engine_curve` or `engine_drag` command: rpm as
+ * written, N*m. */
 int cvt_command_curve_points(const struct cvt_command *c, double *rpm, double *nm,
 			     struct cvt_error *err);
+
+/* Installs a points command's curve in p (cvt_params_set_curve, or
+ * cvt_params_set_drag for engine_drag): the one path for both. */
+int cvt_command_set_points(const struct cvt_command *c, struct cvt_params *p, const double *rpm,
+			   const double *nm, struct cvt_error *err);
 
 #endif
