@@ -30,16 +30,14 @@ struct forces {
 	int cam_side; /* the torque cam's corner: T_2 > 0 (restart only) */
 };
 
-/* The law is the model's first component (model.c): the law's functions,
- * which get no slots, find the block there. */
 static struct forces *priv(struct cvt_model *m)
 {
-	return cvt_private(m, &m->slots[0]);
+	return cvt_law_private(m);
 }
 
 static enum cvt_ratio_stop stop_of(const struct cvt_model *m)
 {
-	return (enum cvt_ratio_stop)((const struct forces *)cvt_private_c(m, &m->slots[0]))->stop;
+	return (enum cvt_ratio_stop)((const struct forces *)cvt_law_private_c(m))->stop;
 }
 
 static int present(const struct cvt_params *p)
@@ -211,6 +209,19 @@ static void lock(struct cvt_model *m, const struct cvt_slots *s, double t, const
 
 /* The cam's corner matters only where T_2 can change sign: without a
  * coupling or with it rigid (a slipping clutch's T_2 has the slip's sign). */
+/* its point: the variator with the torques of the point's T_2 */
+static void point(const struct cvt_model *m, const struct cvt_slots *s, const struct cvt_quantities *q,
+		  int with_dynamics, struct cvt_point *pt)
+{
+	(void)s;
+	if (!with_dynamics || !q->has_var)
+		return; /* no geometry at this ratio: belt_check's eval, if any */
+	pt->var = q->var;
+	cvt_variator_retorque(&m->var, &pt->var, q->T_2, q->T_p, 1);
+	cvt_variator_rebalance(&m->var, &pt->var, q->wf);
+	pt->has_var = 1;
+}
+
 static int cam_watched(const struct cvt_model *m)
 {
 	return m->p.kappa > 0 && (!m->coupling || m->coupling->rigid(m, cvt_coupling_slots(m)));
@@ -313,6 +324,7 @@ const struct cvt_component cvt_comp_forces = {
 	.kinematics = kinematics,
 	.derivs = derivs,
 	.stiffness = stiffness,
+	.point = point,
 };
 
 const struct cvt_ratio_law cvt_ratio_forces = {

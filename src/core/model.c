@@ -56,6 +56,7 @@ static const struct cvt_component *const shipped[] = {
 	&cvt_comp_spring, &cvt_comp_cvt, &cvt_comp_engine,
 	&cvt_comp_flywheel, &cvt_comp_vehicle,
 	&cvt_comp_engine_corners, &cvt_comp_governor, &cvt_comp_forces, &cvt_comp_clutch,
+	&cvt_comp_belt_check,
 };
 
 const struct cvt_component *const *cvt_components_shipped(int *n)
@@ -131,7 +132,7 @@ static int add_component(struct cvt_model *m, const struct cvt_component *c, str
 		m->coupling = c->coupling;
 		m->coupling_comp = m->ncomp;
 	}
-	m->slots[m->ncomp].priv = (int)priv;
+	m->slots[m->ncomp].priv = (int)priv; /* the law's, first, at 0 (cvt_law_private) */
 	m->slots[m->ncomp].own = own;
 	m->npriv = (int)(priv + c->private_size);
 	m->comp[m->ncomp++] = c;
@@ -448,16 +449,6 @@ void cvt_model_point(const struct cvt_model *m, double t, const double *y, int w
 	pt->T_drag = q.T_drag;
 	pt->m_road = q.m_road;
 	pt->T_2 = q.T_2;
-	if (q.has_var || m->p.belt_check) {
-		pt->var = q.var;
-		if (!q.has_var)
-			pt->has_var = cvt_variator_eval(&m->var, q.i, q.wf, q.T_2, q.T_p, 0, &pt->var, NULL) == 0;
-		else {
-			cvt_variator_retorque(&m->var, &pt->var, q.T_2, q.T_p, 1);
-			cvt_variator_rebalance(&m->var, &pt->var, q.wf);
-			pt->has_var = 1;
-		}
-	}
 	if (with_geometry && cvt_geometry_solve(m->p.a, m->p.L, q.i, &pt->geom, NULL) == 0) {
 		pt->has_geometry = 1;
 		cvt_geometry_rates(&pt->geom, pt->ratio_rate, &pt->rp_dot, &pt->rs_dot);
@@ -495,6 +486,13 @@ int cvt_model_find_state(const struct cvt_model *m, const char *name)
 			if (!strcmp(m->comp[k]->states[j].name, name))
 				return m->slots[k].y + j;
 	return -1;
+}
+
+double cvt_model_engage_speed(const struct cvt_model *m)
+{
+	if (!m->coupling || !m->coupling->engage_speed)
+		return NAN;
+	return m->coupling->engage_speed(m, cvt_coupling_slots(m));
 }
 
 double cvt_model_ratio(const struct cvt_model *m, double t, const double *y)

@@ -43,7 +43,7 @@
 #include "cvtbench/core/road.h"
 #include "cvtbench/core/geometry.h"
 
-#define CVT_MAX_COMPONENTS 12
+#define CVT_MAX_COMPONENTS 16
 #define CVT_MAX_MOTION 10  /* states of one model, ledger terms excluded */
 #define CVT_MAX_LEDGER 10
 #define CVT_MAX_STATES (CVT_MAX_MOTION + CVT_MAX_LEDGER)
@@ -179,6 +179,9 @@ struct cvt_coupling {
 	/* the inertia of the final drive's input while it runs free (the
 	 * bell), for the spring's stiffness */
 	double (*input_inertia)(const struct cvt_model *m);
+	/* the secondary's speed w_2 at which it starts to carry torque (the
+	 * shoes' engagement; NULL: at once) */
+	double (*engage_speed)(const struct cvt_model *m, const struct cvt_slots *s);
 };
 
 struct cvt_model {
@@ -249,6 +252,19 @@ static inline const void *cvt_private_c(const struct cvt_model *m, const struct 
 static inline double cvt_own_param(const struct cvt_model *m, const struct cvt_slots *s, int k)
 {
 	return m->p.own[s->param + k];
+}
+
+/* The ratio law's private block, for the law's functions (which get no
+ * slots): the law is the model's first component, its block the first (at
+ * offset 0, one load less in every evaluation of i). */
+static inline void *cvt_law_private(struct cvt_model *m)
+{
+	return m->priv;
+}
+
+static inline const void *cvt_law_private_c(const struct cvt_model *m)
+{
+	return m->priv;
 }
 
 /* The coupling's slots (m->coupling non-NULL). */
@@ -467,6 +483,10 @@ void cvt_model_motion_point(const struct cvt_model *m, double t, const double *y
 /* The index in y of the state a component declared under name (-1: none
  * in this model). */
 int cvt_model_find_state(const struct cvt_model *m, const char *name);
+
+/* The secondary's speed w_2 at which the coupling starts to carry torque
+ * (the front ends' shift-curve guide; NAN: no coupling, or at once). */
+double cvt_model_engage_speed(const struct cvt_model *m);
 
 /* The ratio law's i, di/dt and target (NAN: none) at (t, y). */
 double cvt_model_ratio(const struct cvt_model *m, double t, const double *y);
