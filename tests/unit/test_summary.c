@@ -50,7 +50,7 @@ static void test_table(void **state)
 
 static double channel_at(const struct cvt_point *pt, const char *name)
 {
-	return cvt_channel_table(NULL)[cvt_channel_find(name)].get(pt);
+	return cvt_channel_value(&cvt_channel_table(NULL)[cvt_channel_find(name)], pt);
 }
 
 /* A run of t_end seconds with the keys given (NULL: all). */

@@ -45,7 +45,7 @@ static double channel(const struct cvt_point *pt, const char *name)
 {
 	int k = cvt_channel_find(name);
 	assert_true(k >= 0);
-	return cvt_channel_table(NULL)[k].get(pt);
+	return cvt_channel_value(&cvt_channel_table(NULL)[k], pt);
 }
 
 static double rel(double a, double b)

@@ -42,7 +42,7 @@ static void samples_match_exact_stops(void **state)
 		assert_true(nch <= 64);
 		for (size_t k = 0; k < r.n; k++)
 			for (size_t j = 0; j < nch; j++)
-				own[j] = fmax(own[j], fabs(ch[j].get(&r.pts[k])));
+				own[j] = fmax(own[j], fabs(cvt_channel_value(&ch[j], &r.pts[k])));
 		for (size_t j = 0; j < nch; j++)
 			for (size_t i = 0; i < nch; i++)
 				if (!strcmp(ch[i].unit, ch[j].unit))
@@ -59,7 +59,7 @@ static void samples_match_exact_stops(void **state)
 			cvt_sim_point(sim, &b);
 			cvt_sim_free(sim);
 			for (size_t j = 0; j < nch; j++) {
-				double va = ch[j].get(a), vb = ch[j].get(&b);
+				double va = cvt_channel_value(&ch[j], a), vb = cvt_channel_value(&ch[j], &b);
 				double e = fabs(va - vb) / fmax(fabs(vb), fmax(scale[j], 1e-300));
 				if (scale[j] > 0 && e > worst) {
 					worst = e;
