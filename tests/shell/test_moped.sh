@@ -69,8 +69,12 @@ check "moped: one lock and no unlock in the launch ($locks)" test "$locks" = "1 
 # throttle closed at standstill: the engine idles at n_idle 1800, the moped stays
 $CVTBENCH run "$moped" --set throttle=0 --set t_end=10 --summary >"$TMP/idle"
 check "moped: throttle 0 keeps it still (distance $(val distance "$TMP/idle"))" test "$(val distance "$TMP/idle")" = 0
-check "moped: throttle 0 idles near 1800 rpm ($(val final_primary_rpm "$TMP/idle"))" \
-	within "$(val final_primary_rpm "$TMP/idle")" 1770 1800
+# the idle governor's offset against the drag (doc/MODEL.md "Motoring
+# torque and engine braking"): below the curves' first points T_wot = 2.0,
+# T_mot = 0.43, T_bf = 0.0003 * 181 = 0.054: theta_gov = 0.484/2.43 = 0.199,
+# n = 1800 (1 - 0.199/5) = 1728
+check "moped: throttle 0 idles at n_idle less the governor's offset, 1728 ($(val final_primary_rpm "$TMP/idle"))" \
+	within "$(val final_primary_rpm "$TMP/idle")" 1723 1733
 
 # the tuner's levers: lighter rollers and a stiffer contra spring shift
 # higher, part throttle lower (the torque cam); each one change of the preset

@@ -63,8 +63,11 @@ check "one lock and no unlock in the launch ($locks)" test "$locks" = "1 0"
 # throttle closed at standstill: the engine idles, the scooter stays
 $CVTBENCH run "$preset" --set throttle=0 --set t_end=10 >"$TMP/idle"
 check "throttle 0: the scooter stays (distance $(val distance "$TMP/idle"))" test "$(val distance "$TMP/idle")" = 0
-check "throttle 0: the engine near n_idle 1700 ($(val final_primary_rpm "$TMP/idle"))" \
-	within "$(val final_primary_rpm "$TMP/idle")" 1680 1700
+# the idle governor's offset against the drag (doc/MODEL.md "Motoring
+# torque and engine braking"): theta_gov = (T_mot + T_bf)/(T_wot + T_mot)
+# = (0.505 + 0.087)/(6.21 + 0.505) = 0.088, n = 1700 (1 - 0.088/5) = 1670
+check "throttle 0: the engine at n_idle less the governor's offset, 1670 ($(val final_primary_rpm "$TMP/idle"))" \
+	within "$(val final_primary_rpm "$TMP/idle")" 1665 1675
 
 # a sweep over roller mass answers "which rollers?" in one command
 $CVTBENCH sweep "$preset" --vary m_roller=8,10,13 --metric t_0_50,shift_rpm_mean --jobs 1 >"$TMP/sweep.csv"
