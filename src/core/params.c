@@ -405,18 +405,6 @@ void cvt_params_variator_spec(const struct cvt_params *p, struct cvt_variator_sp
 	s->mu_belt = p->mu_belt;
 }
 
-void cvt_params_clutch_spec(const struct cvt_params *p, struct cvt_clutch_spec *c)
-{
-	c->n_shoes = (int)p->n_shoes;
-	c->m_shoe = p->m_shoe;
-	c->r_shoe = p->r_shoe;
-	c->F_shoe = p->F_shoe;
-	c->mu = p->mu_clutch;
-	c->R_drum = p->R_drum;
-	c->J_bell = p->J_bell;
-	c->self_energise = p->self_energise;
-}
-
 void cvt_params_throttle_spec(const struct cvt_params *p, struct cvt_throttle_spec *t)
 {
 	t->throttle = p->throttle;
@@ -541,12 +529,13 @@ static int validate_variator(const struct cvt_params *p, int at_start, struct cv
 		return cvt_error_set(err, "gov_rpm = %s with gov_droop = %s: the speed governor's "
 				     "full-open speed gov_rpm (1 - gov_droop) must be above n_idle = %s rpm",
 				     cvt_num(p->w_gov / RPM).s, cvt_num(p->gov_droop).s, cvt_num(p->w_idle / RPM).s);
-	if (p->clutch) {
-		struct cvt_clutch_spec c;
-		cvt_params_clutch_spec(p, &c);
-		if (cvt_clutch_check(&c, err))
-			return cvt_error_prefix(err, "clutch");
-	}
+	/* the components' own constraints (the clutch's), where present */
+	int ncomp;
+	const struct cvt_component *const *comp = cvt_components_shipped(&ncomp);
+	for (int k = 0; k < ncomp; k++)
+		if (comp[k]->check_params && (!comp[k]->present || comp[k]->present(p)) &&
+		    comp[k]->check_params(p, cvt_component_param_base(comp[k]), err))
+			return -1;
 	if (cvt_params_variator(p)) {
 		struct cvt_variator_spec vs;
 		struct cvt_variator v;
