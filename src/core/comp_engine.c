@@ -137,9 +137,7 @@ static double corner(const struct cvt_model *m, const double *y, int k)
 	const struct cvt_params *p = &m->p;
 	struct cvt_throttle_spec th;
 	cvt_params_throttle_spec(p, &th);
-	double g[CVT_ENGINE_EV_N];
-	cvt_engine_events(&p->curve, &th, y[CVT_Z_WF], g);
-	return g[k];
+	return cvt_engine_event(&p->curve, &th, y[CVT_Z_WF], (enum cvt_engine_event)k);
 }
 
 #define CORNER(name, k) \

@@ -245,18 +245,27 @@ double cvt_engine_plate_torque(const struct cvt_engine_curve *c, const struct cv
 	return T - (1 - plate * cvt_engine_curve_limiter(c, w)) * cvt_engine_drag_torque(t->drag, w);
 }
 
+double cvt_engine_event(const struct cvt_engine_curve *c, const struct cvt_throttle_spec *t, double w,
+			enum cvt_engine_event k)
+{
+	int governed = t->k_gov > 0, dragged = t->drag && t->drag->n >= 2;
+	switch (k) {
+	case CVT_ENGINE_EV_IDLE: return governed ? w - t->w_idle : 1;
+	case CVT_ENGINE_EV_GOV_FULL: return t->k_gov > 1 ? w - t->w_idle * (1 - 1 / t->k_gov) : 1;
+	case CVT_ENGINE_EV_GOV_CROSS:
+		return governed ? t->throttle - t->k_gov * (t->w_idle - w) / t->w_idle : 1;
+	case CVT_ENGINE_EV_CURVE_LOW: return w - c->w[0];
+	case CVT_ENGINE_EV_LIMIT_ON: return w - c->w[c->n - 1];
+	case CVT_ENGINE_EV_LIMIT_OFF: return w - (c->w[c->n - 1] + c->w_band);
+	case CVT_ENGINE_EV_DRAG_LOW: return dragged ? w - t->drag->w[0] : 1;
+	case CVT_ENGINE_EV_DRAG_HIGH: return dragged ? w - t->drag->w[t->drag->n - 1] : 1;
+	default: return 1;
+	}
+}
+
 void cvt_engine_events(const struct cvt_engine_curve *c, const struct cvt_throttle_spec *t,
 		       double w, double g[CVT_ENGINE_EV_N])
 {
-	int governed = t->k_gov > 0;
-	g[CVT_ENGINE_EV_IDLE] = governed ? w - t->w_idle : 1;
-	g[CVT_ENGINE_EV_GOV_FULL] = t->k_gov > 1 ? w - t->w_idle * (1 - 1 / t->k_gov) : 1;
-	g[CVT_ENGINE_EV_GOV_CROSS] =
-		governed ? t->throttle - t->k_gov * (t->w_idle - w) / t->w_idle : 1;
-	g[CVT_ENGINE_EV_CURVE_LOW] = w - c->w[0];
-	g[CVT_ENGINE_EV_LIMIT_ON] = w - c->w[c->n - 1];
-	g[CVT_ENGINE_EV_LIMIT_OFF] = w - (c->w[c->n - 1] + c->w_band);
-	int dragged = t->drag && t->drag->n >= 2;
-	g[CVT_ENGINE_EV_DRAG_LOW] = dragged ? w - t->drag->w[0] : 1;
-	g[CVT_ENGINE_EV_DRAG_HIGH] = dragged ? w - t->drag->w[t->drag->n - 1] : 1;
+	for (int k = 0; k < CVT_ENGINE_EV_N; k++)
+		g[k] = cvt_engine_event(c, t, w, (enum cvt_engine_event)k);
 }

@@ -126,5 +126,8 @@ enum cvt_engine_event {
 
 void cvt_engine_events(const struct cvt_engine_curve *c, const struct cvt_throttle_spec *t,
 		       double w, double g[CVT_ENGINE_EV_N]);
+/* One of them (an event's value needs only its own). */
+double cvt_engine_event(const struct cvt_engine_curve *c, const struct cvt_throttle_spec *t, double w,
+			enum cvt_engine_event k);
 
 #endif
