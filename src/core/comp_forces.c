@@ -118,6 +118,16 @@ static void kinematics(const struct cvt_model *m, const struct cvt_slots *s, dou
 	(void)y;
 	/* the torque terms follow once T_2 is known (shift) */
 	q->has_var = cvt_variator_primary(&m->var, q->i, q->wf, &q->var, NULL) == 0;
+	if (!q->has_var) {
+		/* a trial stage far past a stop, where the belt has no geometry
+		 * (i <= 0): ERKStep cannot retry an evaluation that fails, so the
+		 * variator is read at the nearer end of its table instead; the
+		 * stage stays finite, and the step's error test rejects the step
+		 * or the stop's event ends it before (doc/MODEL.md "Stiff corners") */
+		const struct cvt_geometry_table *g = &m->var.geometry;
+		double i = q->i < g->lo || !(q->i == q->i) ? g->lo : g->hi;
+		q->has_var = cvt_variator_primary(&m->var, i, q->wf, &q->var, NULL) == 0;
+	}
 	q->di = 0;
 }
 
@@ -165,11 +175,28 @@ static double cam(const struct cvt_model *m, const struct cvt_slots *s, struct c
 	return g[CVT_VARIATOR_EV_CAM];
 }
 
-enum { STOP_MIN, STOP_MAX, CAM, NEVENTS };
+/* The roller ramp's end, x_p = ramp_travel: its angle stops changing there,
+ * a kink of the thrust (doc/MODEL.md "Stiff corners"). */
+static double ramp_end(const struct cvt_model *m, const struct cvt_slots *s, struct cvt_event_at *at)
+{
+	(void)s;
+	const struct cvt_quantities *q = cvt_event_quantities(m, at);
+	return q->has_var ? q->var.x_p - m->var.s.ramp_travel : 1;
+}
+
+/* The ramp ends inside the travel (before the high stop) with a kink: a
+ * short curved ramp. */
+static int ramp_end_inside(const struct cvt_model *m)
+{
+	return m->var.k_ramp != 0 && m->var.s.ramp_travel < m->var.xp_max;
+}
+
+enum { STOP_MIN, STOP_MAX, CAM, RAMP_END, NEVENTS };
 static const struct cvt_event_decl events[] = {
 	[STOP_MIN] = { "ratio: low stop", stop_min },
 	[STOP_MAX] = { "ratio: high stop", stop_max },
 	[CAM] = { "torque cam: T_2 = 0", cam },
+	[RAMP_END] = { "roller ramp: its end", ramp_end },
 };
 _Static_assert(CVT_COUNT(events) == NEVENTS, "one declaration per event");
 
@@ -217,7 +244,11 @@ static void point(const struct cvt_model *m, const struct cvt_slots *s, const st
 	if (!with_dynamics || !q->has_var)
 		return; /* no geometry at this ratio: belt_check's eval, if any */
 	pt->var = q->var;
-	cvt_variator_retorque(&m->var, &pt->var, q->T_2, q->T_p, 1);
+	/* the sheave clamps with the rollers' thrust while it moves; held (on
+	 * a stop, or no shift at w_f = 0: i' = 0) the stop takes the
+	 * difference and the belt is clamped by its own reaction F_p*
+	 * (doc/MODEL.md "Belt use") */
+	cvt_variator_retorque(&m->var, &pt->var, q->T_2, q->T_p, q->di != 0);
 	cvt_variator_rebalance(&m->var, &pt->var, q->wf);
 	pt->has_var = 1;
 }
@@ -249,6 +280,11 @@ static void begin_segment(struct cvt_model *m, const struct cvt_slots *s, double
 	}
 	if (cam_watched(m))
 		dir[CAM] = f->cam_side ? -1 : 1;
+	/* a restart at the kink: no step straddles it (BDF's error control
+	 * creeps across a kink of a stiff ramp; the presets' ramps end at or
+	 * beyond the high stop, where it is never watched) */
+	if (f->stop == CVT_STOP_NONE && ramp_end_inside(m))
+		dir[RAMP_END] = 0;
 }
 
 static void act(struct cvt_model *m, const struct cvt_slots *s, int k, int found, double t, double *y)
@@ -260,6 +296,8 @@ static void act(struct cvt_model *m, const struct cvt_slots *s, int k, int found
 		f->cam_side = found > 0;
 		return;
 	}
+	if (k == RAMP_END)
+		return; /* a restart only */
 	if (f->stop != CVT_STOP_NONE) { /* the imbalance lets it go */
 		f->stop = CVT_STOP_NONE;
 		return;
@@ -270,12 +308,32 @@ static void act(struct cvt_model *m, const struct cvt_slots *s, int k, int found
 }
 
 /* Ide's law relaxes with the rate k_shift |wf| S, S = -d[(F_p - F_p*)/F_p*]/di
- * about 1 (doc/MODEL.md "The variator's forces law"): twice that is a safe bound. */
+ * about 1 (doc/MODEL.md "The variator's forces law"): twice that is a safe bound. The
+ * ramp's curvature adds d ln(cot phi)/dx dx_p/di <= k_ramp / (sin phi cos
+ * phi) 2 tan(alpha) r_s,max: ~2 on the presets' ramps (a bound, twice
+ * the share inside S ~ 1), ~1e7 on a ramp of a micrometre, whose corner is
+ * then a stiff equilibrium that ERK8 could only creep along (doc/MODEL.md
+ * "Stiff corners"). */
 static double stiffness(const struct cvt_model *m, const struct cvt_slots *s, double t, const double *y)
 {
 	(void)s;
 	(void)t;
-	return 2 * m->p.k_shift * fabs(y[CVT_Z_WF]);
+	const struct cvt_variator *v = &m->var;
+	double phi_lo = fmin(v->s.phi_0, v->s.phi_1), phi_hi = fmax(v->s.phi_0, v->s.phi_1);
+	/* sin phi cos phi = sin(2 phi)/2 is smallest at an end of [phi_lo, phi_hi] */
+	double sc = 0.5 * fmin(sin(2 * phi_lo), sin(2 * phi_hi));
+	double ramp = sc > 0 ? fabs(v->k_ramp) / sc * 2 * v->tan_alpha * v->rs_max : 0;
+	/* the bound is ~2x the curvature's share measured on the presets,
+	 * where S ~ 1 already holds it: it counts where it exceeds that */
+	return 2 * m->p.k_shift * fabs(y[CVT_Z_WF]) * fmax(1, 0.5 * ramp);
+}
+
+static const char *mode_text(const struct cvt_model *m, const struct cvt_slots *s)
+{
+	(void)s;
+	static const char *const words[] = { "ratio off the stops", "ratio on the low stop", "ratio on the high stop" };
+	enum cvt_ratio_stop stop = stop_of(m);
+	return stop <= CVT_STOP_MAX ? words[stop] : NULL;
 }
 
 static int command(struct cvt_model *m, double t, const double *y, enum cvt_ratio_command cmd,
@@ -325,6 +383,7 @@ const struct cvt_component cvt_comp_forces = {
 	.derivs = derivs,
 	.stiffness = stiffness,
 	.point = point,
+	.mode_text = mode_text,
 };
 
 const struct cvt_ratio_law cvt_ratio_forces = {

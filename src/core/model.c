@@ -7,6 +7,8 @@
 #include "cvtbench/core/components.h"
 
 #include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
 #include <string.h>
 
 /* ---- one formula per quantity ---- */
@@ -568,6 +570,98 @@ const char *cvt_model_negative_loss(const struct cvt_model *m, const double *y, 
 	return NULL;
 }
 
+void cvt_model_step_limit_text(const struct cvt_model *m, double t, const double *y, char *buf,
+			       size_t size)
+{
+	double dy[CVT_MAX_STATES];
+	const char *fast = "?", *fast_comp = "?", *stiff_comp = NULL;
+	double fast_rate = 0, stiff_rate = 0;
+	if (cvt_model_rhs(m, t, y, dy) == 0) {
+		for (int k = 0; k < m->ncomp; k++) {
+			const struct cvt_component *c = m->comp[k];
+			for (int j = 0; j < c->nstates; j++) {
+				int n = m->slots[k].y + j;
+				double r = fabs(dy[n]) / (fabs(y[n]) + m->abs_floor[n]);
+				if (n < m->nmotion && r > fast_rate) {
+					fast_rate = r;
+					fast = c->states[j].name;
+					fast_comp = c->name;
+				}
+			}
+			double st = c->stiffness ? c->stiffness(m, &m->slots[k], t, y) : 0;
+			if (st > stiff_rate) {
+				stiff_rate = st;
+				stiff_comp = c->name;
+			}
+		}
+	}
+	size_t n = 0;
+#define APPEND(...) (n += (size_t)snprintf(buf + (n < size ? n : size), n < size ? size - n : 0, __VA_ARGS__))
+	APPEND("the fastest state is %s (%s, %.3g /s of its scale)", fast, fast_comp, fast_rate);
+	if (stiff_comp)
+		APPEND(", the stiffest part %s (%.3g /s)", stiff_comp, stiff_rate);
+	APPEND("; modes: power %s", m->modes.power_back ? "back" : "forward");
+	for (int k = 0; k < m->ncomp; k++) {
+		const char *w = m->comp[k]->mode_text ? m->comp[k]->mode_text(m, &m->slots[k]) : NULL;
+		if (w)
+			APPEND(", %s", w);
+	}
+#undef APPEND
+}
+
+void cvt_model_rhs_explain(const struct cvt_model *m, double t, const double *y, char *buf,
+			   size_t size)
+{
+	double dy[CVT_MAX_STATES];
+	struct cvt_quantities q;
+	cvt_model_quantities(m, t, y, &q);
+	cvt_model_rhs(m, t, y, dy);
+	const char *state = NULL, *comp = NULL;
+	for (int k = 0; k < m->ncomp && !state; k++)
+		for (int j = 0; j < m->comp[k]->nstates; j++) {
+			int n = m->slots[k].y + j;
+			if (!isfinite(y[n]) || !isfinite(dy[n])) {
+				state = m->comp[k]->states[j].name;
+				comp = m->comp[k]->name;
+				break;
+			}
+		}
+	size_t n = 0;
+#define APPEND(...) (n += (size_t)snprintf(buf + (n < size ? n : size), n < size ? size - n : 0, __VA_ARGS__))
+	if (state)
+		APPEND("d%s/dt (%s) is not finite", state, comp);
+	else
+		APPEND("a ledger rate is not finite");
+	/* the quantity behind it, in the order the passes compute them */
+	if (m->p.ratio_law == CVT_LAW_FORCES && !q.has_var)
+		APPEND(": the belt has no geometry at ratio i = %.6g (a = %g m, L = %g m; the variator "
+		       "covers %g .. %g and a margin): the shift law drove the ratio past its stops",
+		       q.i, m->p.a, m->p.L, m->p.ratio_min, m->p.ratio_max);
+	else if (!isfinite(q.T_e))
+		APPEND(": the engine torque T_e is %g at %.6g rpm", q.T_e, q.wf * 30 / 3.14159265358979);
+	else if (!isfinite(q.T_2))
+		APPEND(": the secondary's torque T_2 is not finite (the clutch's locked equations)");
+	else if (!isfinite(q.T_p))
+		APPEND(": the primary's torque T_p is not finite (the CVT's equations, T_2 = %g N*m)", q.T_2);
+	else if (!isfinite(q.di))
+		APPEND(": the ratio rate is not finite (the shift law, i = %.6g)", q.i);
+	else if (!isfinite(q.T_s))
+		APPEND(": the shaft torque T_s is not finite (the spring)");
+	else
+		APPEND(" (i = %.6g, wf = %.6g rad/s, T_2 = %.6g N*m)", q.i, q.wf, q.T_2);
+#undef APPEND
+}
+
+void cvt_model_fault(struct cvt_model *m, const char *fmt, ...)
+{
+	if (m->fault[0])
+		return;
+	va_list ap;
+	va_start(ap, fmt);
+	vsnprintf(m->fault, sizeof m->fault, fmt, ap);
+	va_end(ap);
+}
+
 /* ---- commands and parameters ---- */
 
 int cvt_model_ratio_command(struct cvt_model *m, double t, const double *y,
@@ -586,11 +680,26 @@ void cvt_model_set_params(struct cvt_model *m, const struct cvt_params *next, do
 			  int at_start)
 {
 	struct cvt_params prev = m->p;
+	/* a gear change: the inertias keep their speeds, the spring's massless
+	 * input end takes the new w_out/N at once (doc/MODEL.md "Mid-run
+	 * changes") */
+	double wv_before = NAN;
+	if (!at_start && next->final_drive != prev.final_drive) {
+		struct cvt_quantities q;
+		cvt_model_quantities(m, t, y, &q);
+		wv_before = q.wv;
+	}
 	m->p = *next;
 	cvt_model_refresh(m);
 	for (int k = 0; k < m->ncomp; k++)
 		if (m->comp[k]->params_changed)
 			m->comp[k]->params_changed(m, &m->slots[k], &prev, t, at_start);
+	if (!isnan(wv_before)) {
+		/* wv = w_out/N - eps': eps' moves by what wv would have */
+		struct cvt_quantities q;
+		cvt_model_quantities(m, t, y, &q);
+		y[CVT_Z_TWIST_RATE] += q.wv - wv_before;
+	}
 	if (at_start)
 		cvt_model_initial_state(m, y);
 	else

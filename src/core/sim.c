@@ -63,6 +63,8 @@ struct sampler {
 	cvt_gate_fn gate;    /* asked once a step whether its samples are wanted */
 	double gate_tn;      /* the step end it was last asked at */
 	int gate_open;       /* and its answer */
+	const double *times; /* cvt_sim_add_times: these instead of the grid */
+	long ntimes;
 };
 
 struct cvt_sim {
@@ -88,6 +90,11 @@ struct cvt_sim {
 	int started;          /* a step has been taken: initial state is fixed */
 	int nroots;
 	long segments;        /* segments started so far */
+	long seg_steps;       /* steps of the current segment */
+	int bad_rhs;          /* a right-hand side failed at (bad_t, bad_y) */
+	double bad_t, bad_y[CVT_MAX_STATES];
+	char note[CVT_ERROR_MAX]; /* for the front ends (cvt_sim_note) */
+	int note_ready;
 	/* the points peak_value made during this emit_samples: the trackers of
 	 * one step ask for the same ones (both ends, and the points of their
 	 * slopes), as motion points first */
@@ -113,8 +120,16 @@ static double time_tol(double t)
 
 static int rhs_cb(double t, const double *y, double *dy, void *user)
 {
-	const struct cvt_sim *sim = user;
-	return cvt_model_rhs(&sim->model, t, y, dy);
+	struct cvt_sim *sim = user;
+	int bad = cvt_model_rhs(&sim->model, t, y, dy);
+	if (bad && !sim->bad_rhs) {
+		/* kept for the message: which equation, and why (the solver only
+		 * knows that the evaluation failed) */
+		sim->bad_rhs = 1;
+		sim->bad_t = t;
+		memcpy(sim->bad_y, y, (size_t)sim->ny * sizeof *y);
+	}
+	return bad;
 }
 
 static int roots_cb(double t, const double *y, double *g, void *user)
@@ -128,15 +143,49 @@ static int roots_cb(double t, const double *y, double *g, void *user)
  * their tests know. */
 static int solver_error(struct cvt_sim *sim, struct cvt_error *err)
 {
+	if (err && sim->bad_rhs && strstr(err->msg, "equations could not be evaluated")) {
+		char why[CVT_ERROR_MAX / 2];
+		cvt_model_rhs_explain(&sim->model, sim->bad_t, sim->bad_y, why, sizeof why);
+		size_t n = strlen(err->msg);
+		snprintf(err->msg + n, sizeof err->msg - n, ": at t = %.9g s %s", sim->bad_t, why);
+	}
 	if (err && strncmp(err->msg, "solver failed at t = ", 21))
 		cvt_error_prefix(err, "solver failed at t = %.9g s", sim->tn);
 	return -1;
+}
+
+/*
+ * A segment this many steps long without an event: the run is crawling
+ * (a stiff corner, a mode the step has to follow); the note names what
+ * limits the step so the user can see which part it is (doc/MODEL.md
+ * "Stiff corners").
+ */
+#define LONG_SEGMENT 10000L
+
+static void long_segment_note(struct cvt_sim *sim, const double *y)
+{
+	char what[CVT_ERROR_MAX - 160];
+	cvt_model_step_limit_text(&sim->model, sim->tn, y, what, sizeof what);
+	snprintf(sim->note, sizeof sim->note,
+		 "t = %.9g s: %ld steps since the last event or restart (t = %.9g s, mean step %.3g s): %s",
+		 sim->tn, LONG_SEGMENT, sim->t_seg, (sim->tn - sim->t_seg) / LONG_SEGMENT, what);
+	sim->note_ready = 1;
+}
+
+const char *cvt_sim_note(struct cvt_sim *sim)
+{
+	if (!sim->note_ready)
+		return NULL;
+	sim->note_ready = 0;
+	return sim->note;
 }
 
 /* Starts a new segment at sim->t from sim->ycur. */
 static int restart(struct cvt_sim *sim, struct cvt_error *err)
 {
 	struct cvt_model *m = &sim->model;
+	if (m->fault[0])
+		return cvt_error_set(err, "solver failed at t = %.9g s: %s", sim->t, m->fault);
 	sim->nroots = cvt_model_begin_segment(m, sim->t, sim->ycur);
 	enum cvt_method method = cvt_model_stiffness(m, sim->t, sim->ycur) > STIFF_RATE ?
 				 CVT_METHOD_BDF : CVT_METHOD_ERK8;
@@ -146,6 +195,8 @@ static int restart(struct cvt_sim *sim, struct cvt_error *err)
 	sim->t_seg = sim->tn = sim->t;
 	sim->restart_pending = 0;
 	sim->segments++;
+	sim->seg_steps = 0;
+	sim->bad_rhs = 0;
 	return 0;
 }
 
@@ -284,6 +335,30 @@ int cvt_sim_add_sampler(struct cvt_sim *sim, double every, unsigned flags,
 	s->fn = fn;
 	s->ctx = ctx;
 	return 0;
+}
+
+int cvt_sim_add_times(struct cvt_sim *sim, const double *times, size_t n, unsigned flags,
+		      cvt_sample_fn fn, void *ctx, struct cvt_error *err)
+{
+	for (size_t k = 1; k < n; k++)
+		if (!(times[k] >= times[k - 1]))
+			return cvt_error_set(err, "sample times must not decrease");
+	if (cvt_sim_add_sampler(sim, 1, flags, fn, ctx, err))
+		return -1;
+	struct sampler *s = &sim->samplers[sim->nsamplers - 1];
+	s->times = times;
+	s->ntimes = (long)n;
+	for (s->k = 0; s->k < s->ntimes && times[s->k] < sim->t - time_tol(sim->t); s->k++)
+		;
+	return 0;
+}
+
+/* A plain sampler's k-th time (past the last of a list: never). */
+static double sample_time(const struct sampler *s, long k)
+{
+	if (s->times)
+		return k < s->ntimes ? s->times[k] : INFINITY;
+	return (double)k * s->every;
 }
 
 int cvt_sim_gate_sampler(struct cvt_sim *sim, cvt_gate_fn gate, struct cvt_error *err)
@@ -489,15 +564,33 @@ static double read_time(const struct cvt_sim *sim, double ts)
 	return ts < sim->t_seg ? sim->t_seg : ts > sim->tn ? sim->tn : ts;
 }
 
+/* The motion states at t inside the last step from the cubic through the
+ * step's end values and rates, no evaluation (CVT_SAMPLE_CUBIC; doc/MODEL.md
+ * "Scoring against a measured log"). */
+static void hermite_state(struct cvt_sim *sim, double t, double *y)
+{
+	double ta = cvt_integrator_step_start(sim->it), h = sim->tn - ta;
+	const double *ya = cvt_integrator_start_state(sim->it), *yb = cvt_integrator_state(sim->it);
+	const double *fa = cvt_integrator_start_derivative(sim->it), *fb = cvt_integrator_derivative(sim->it);
+	double u = h > 0 ? (t - ta) / h : 1, u2 = u * u, u3 = u2 * u;
+	double h00 = 2 * u3 - 3 * u2 + 1, h10 = u3 - 2 * u2 + u, h01 = -2 * u3 + 3 * u2, h11 = u3 - u2;
+	for (int j = 0; j < sim->model.nmotion; j++)
+		y[j] = h00 * ya[j] + h10 * h * fa[j] + h01 * yb[j] + h11 * h * fb[j];
+	for (int j = sim->model.nmotion; j < sim->ny; j++)
+		y[j] = NAN;
+}
+
 /* The point at grid time ts, as a sampler with flags gets it. */
 static void sample_point(struct cvt_sim *sim, double ts, unsigned flags, double tol, struct cvt_point *pt)
 {
 	double y[CVT_MAX_STATES], te = read_time(sim, ts);
-	int light = (flags & (CVT_SAMPLE_LIGHT | CVT_SAMPLE_MOTION)) != 0;
+	int light = (flags & (CVT_SAMPLE_LIGHT | CVT_SAMPLE_MOTION | CVT_SAMPLE_CUBIC)) != 0;
 	if (te != sim->tn && !sim->restart_pending && fabs(te - sim->model.p.t_end) <= tol)
 		/* where a headless run ends: as it does, from a step ending
 		 * there (the workbench runs on past it) */
 		exact_state(sim, te, y);
+	else if ((flags & CVT_SAMPLE_CUBIC) && !sim->restart_pending && te != sim->tn)
+		hermite_state(sim, te, y);
 	else if (light && !sim->restart_pending && te != sim->tn)
 		/* light samplers (the summary's 1 ms grid) read the method's own
 		 * 7th-order extension: 3 extra evaluations a step instead of the
@@ -656,13 +749,13 @@ static void emit_samples(struct cvt_sim *sim, double limit, int inclusive)
 		}
 		if (s->gate && !gate_open(sim, s, tol)) {
 			/* not wanted: the grid moves on unread */
-			while (inclusive ? (double)s->k * s->every <= limit + tol
-					 : (double)s->k * s->every < limit - tol)
+			while (inclusive ? sample_time(s, s->k) <= limit + tol
+					 : sample_time(s, s->k) < limit - tol)
 				s->k++;
 			continue;
 		}
 		for (;;) {
-			double ts = (double)s->k * s->every;
+			double ts = sample_time(s, s->k);
 			if (inclusive ? ts > limit + tol : ts >= limit - tol)
 				break;
 			if (s->peak) {
@@ -769,6 +862,8 @@ int cvt_sim_advance(struct cvt_sim *sim, double target, int stop_exactly, struct
 		sim->started = 1;
 		sim->tn = cvt_integrator_time(sim->it);
 		const double *y = cvt_integrator_state(sim->it);
+		if (++sim->seg_steps == LONG_SEGMENT && r != CVT_STEP_ROOT)
+			long_segment_note(sim, y);
 		for (int k = 0; k < sim->ny; k++)
 			if (!isfinite(y[k]))
 				return cvt_error_set(err, "solver failed at t = %.9g s: the state is not finite", sim->tn);
@@ -873,14 +968,20 @@ int cvt_sim_set(struct cvt_sim *sim, const struct cvt_param_info *pi, double val
 	return cvt_sim_set_params(sim, &next, what, err);
 }
 
-int cvt_sim_ratio(struct cvt_sim *sim, enum cvt_ratio_command cmd, double value,
-		  struct cvt_error *err)
+int cvt_sim_ratio_check(struct cvt_sim *sim, enum cvt_ratio_command cmd, double value,
+			struct cvt_error *err)
 {
-	/* refused commands leave the run as it was: try on a copy first */
+	/* refused commands leave the run as it was: try on a copy */
 	double y[CVT_MAX_STATES];
 	state_at(sim, sim->t, y);
 	struct cvt_model trial = sim->model;
-	if (cvt_model_ratio_command(&trial, sim->t, y, cmd, value, err))
+	return cvt_model_ratio_command(&trial, sim->t, y, cmd, value, err);
+}
+
+int cvt_sim_ratio(struct cvt_sim *sim, enum cvt_ratio_command cmd, double value,
+		  struct cvt_error *err)
+{
+	if (cvt_sim_ratio_check(sim, cmd, value, err))
 		return -1;
 	begin_change(sim);
 	return cvt_model_ratio_command(&sim->model, sim->t, sim->ycur, cmd, value, err);

@@ -38,11 +38,17 @@ int cvt_variator_init(struct cvt_variator *v, const struct cvt_variator_spec *s,
 	v->s = *s;
 	v->rp_min = lo.rp;
 	v->rs_max = lo.rs;
-	v->k_ramp = (s->phi_1 - s->phi_0) / s->ramp_travel;
+	v->xp_max = 2 * tan(s->alpha) * (hi.rp - lo.rp);
+	if (s->ramp_travel < CVT_RAMP_CORNER * v->xp_max) {
+		/* a corner, not a ramp (doc/MODEL.md "Stiff corners"): straight
+		 * at phi_1 from the stop on */
+		v->s.phi_0 = s->phi_1;
+	}
+	v->k_ramp = (v->s.phi_1 - v->s.phi_0) / s->ramp_travel;
 	v->tan_alpha = tan(s->alpha);
 	v->cos_alpha = cos(s->alpha);
 	v->tan_cam = tan(s->theta_cam);
-	v->tan_phi_0 = tan(s->phi_0);
+	v->tan_phi_0 = tan(v->s.phi_0);
 	v->tan_phi_1 = tan(s->phi_1);
 	/* the locked clutch's fixed point evaluates these a few times a
 	 * right-hand side: multiplications, not divisions */
@@ -170,7 +176,15 @@ void cvt_variator_retorque(const struct cvt_variator *v, struct cvt_variator_sta
 			   double T_2, double T_p, int forces_law)
 {
 	cvt_variator_target(v, st, T_2);
-	st->T_cap1 = cvt_belt_capacity(v, forces_law ? st->F_p : st->F_p_target, st->g.rp);
+	/* the rollers clamp the belt while they push a moving sheave; a held
+	 * sheave (the schedule law, a stop, w_f = 0), or one the rollers no
+	 * longer push (F_p <= 0: the belt pushes it open), is clamped by the
+	 * belt's own reaction F_p* (doc/MODEL.md "Belt use") */
+	double F_1 = forces_law && st->F_p > 0 ? st->F_p : st->F_p_target;
+	st->T_cap1 = cvt_belt_capacity(v, F_1, st->g.rp);
+	/* F_p* = Q F_s > 0 but for a secondary without spring or cam load
+	 * (F_s0 = 0 at x_s = 0, T_2 <= 0): then neither pulley clamps, and a
+	 * torque through an unclamped belt has no finite use */
 	double use1 = st->T_cap1 > 0 ? fabs(T_p) / st->T_cap1 : (T_p != 0 ? INFINITY : 0);
 	st->belt_use = fmax(use1, st->tau2);
 }

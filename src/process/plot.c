@@ -122,8 +122,13 @@ char *cvt_plot_script(const struct cvt_plot *pl, size_t *len, struct cvt_error *
 	}
 	cvt_strbuf_adds(&b, "plot ");
 	for (size_t k = 0; k < pl->ncurves; k++) {
-		cvt_strbuf_addf(&b, "%s'-' using 1:2 with lines lw %s", k ? ", \\\n     " : "",
-				pl->format == CVT_PLOT_DUMB ? "1" : "1.5");
+		if (pl->curves[k].points)
+			/* measured points: their own glyph beside the lines */
+			cvt_strbuf_addf(&b, "%s'-' using 1:2 with points pt %s ps %s", k ? ", \\\n     " : "",
+					pl->format == CVT_PLOT_DUMB ? "'o'" : "7", pl->format == CVT_PLOT_DUMB ? "1" : "0.4");
+		else
+			cvt_strbuf_addf(&b, "%s'-' using 1:2 with lines lw %s", k ? ", \\\n     " : "",
+					pl->format == CVT_PLOT_DUMB ? "1" : "1.5");
 		if (pl->curves[k].title) {
 			cvt_strbuf_adds(&b, " title ");
 			add_quoted(&b, pl->curves[k].title);

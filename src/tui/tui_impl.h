@@ -125,7 +125,10 @@ struct cvt_tui {
 	/* history */
 	const struct cvt_channel_info *chans;
 	size_t nch;
-	int ch_t, ch_v, ch_np, ch_torque, ch_twist, ch_ratio;
+	int ch_t, ch_v, ch_np, ch_torque, ch_twist, ch_ratio, ch_belt;
+	/* the largest belt_use sampled and its time (-inf: none), for the
+	 * headless note and --strict (doc/MODEL.md "Belt use") */
+	double belt_max, belt_max_t;
 	struct cvt_series hist;
 	double *sample_row;       /* one sample of every channel, then its CSV columns */
 	struct cvt_csv csv;       /* rows of `csv` and recordings */
@@ -213,6 +216,9 @@ void tui_free(struct cvt_tui *t);
 /* One frame: advances simulation time by wall_dt * speed (unless paused)
  * and applies the commands waiting for it. */
 void tui_frame(struct cvt_tui *t, double wall_dt);
+/* Whether a command of the queue changes something at target (after the
+ * scenario's commands due there): only then does the frame stop exactly. */
+int tui_queue_changes_something(struct cvt_tui *t, double target);
 /* Applies waiting commands now (paused: the prompt and keys act at once). */
 void tui_apply_queue(struct cvt_tui *t);
 /* One input event. */

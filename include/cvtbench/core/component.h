@@ -207,6 +207,9 @@ struct cvt_component {
 			 const struct cvt_quantities *q);
 	double (*stiffness)(const struct cvt_model *m, const struct cvt_slots *s, double t,
 			    const double *y);
+	/* its current mode in a few words for a note ("clutch locked"; NULL:
+	 * nothing to say) */
+	const char *(*mode_text)(const struct cvt_model *m, const struct cvt_slots *s);
 	/* m->p has just changed from prev at time t; at_start: nothing has run
 	 * yet, so the initial state will follow the new parameters */
 	void (*params_changed)(struct cvt_model *m, const struct cvt_slots *s,

@@ -50,6 +50,9 @@ void cvt_sim_free(struct cvt_sim *sim);
 				* states only, for 1 ms grids (summary, metrics) */
 #define CVT_SAMPLE_MOTION   4u /* as LIGHT, and only the fields of
 				* cvt_model_motion_point (speeds, modes) */
+#define CVT_SAMPLE_CUBIC    8u /* as LIGHT, the states from the cubic through
+				* the step's end values and rates: no
+				* evaluation at all (a measured log's times) */
 
 /*
  * Delivers a sample at every t = k * every (k = 0, 1, ...) from now on.
@@ -58,6 +61,15 @@ void cvt_sim_free(struct cvt_sim *sim);
  */
 int cvt_sim_add_sampler(struct cvt_sim *sim, double every, unsigned flags,
 			cvt_sample_fn fn, void *ctx, struct cvt_error *err);
+
+/*
+ * A sampler at the given times instead of a grid (n of them, not
+ * decreasing, owned by the caller and outliving the run; those before now
+ * are skipped): a measured log's own times, read from the dense output as
+ * a grid sampler's points are.
+ */
+int cvt_sim_add_times(struct cvt_sim *sim, const double *times, size_t n, unsigned flags,
+		      cvt_sample_fn fn, void *ctx, struct cvt_error *err);
 
 /*
  * Gates the sampler added last: at each step, before its grid points in
@@ -157,6 +169,10 @@ int cvt_sim_set_params(struct cvt_sim *sim, const struct cvt_params *next, const
 
 /* Ratio command (model.h) at the current time, by the ratio law; value only
  * for CVT_RATIO. A refused command leaves the run unchanged. */
+/* Whether cvt_sim_ratio would take the command (0) or refuse it (-1, err);
+ * the run is left as it was. */
+int cvt_sim_ratio_check(struct cvt_sim *sim, enum cvt_ratio_command cmd, double value,
+			struct cvt_error *err);
 int cvt_sim_ratio(struct cvt_sim *sim, enum cvt_ratio_command cmd, double value,
 		  struct cvt_error *err);
 /* The ratio the law is heading for at the current time (NAN: none). */
@@ -166,6 +182,9 @@ double cvt_sim_ratio_target(const struct cvt_sim *sim);
 void cvt_sim_point(struct cvt_sim *sim, struct cvt_point *pt);
 
 /* Solver work so far (over all restarts). */
+/* A note for the user once (NULL: none new): a segment of 10000 steps
+ * without an event, and what limits its step. */
+const char *cvt_sim_note(struct cvt_sim *sim);
 long cvt_sim_steps(const struct cvt_sim *sim);
 long cvt_sim_rhs_evals(const struct cvt_sim *sim);
 
