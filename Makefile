@@ -124,11 +124,12 @@ run: deps
 	$(BIN) tui scenarios/default.scn
 
 # `make test T=NAME` runs one test (a unit test binary or a shell test, by
-# its name: test_summary, test_cli_run).
+# its name: test_summary, test_cli_run); JOBS=N runs N at a time (default:
+# every core).
 T ?=
 test: deps test-deps
 	@$(MAKE) --no-print-directory build-tests
-	@BUILD=$(BUILD) T='$(T)' ./tests/run.sh
+	@BUILD=$(BUILD) T='$(T)' JOBS='$(JOBS)' ./tests/run.sh
 
 # The program, its completion, every unit test binary, and the program
 # linked shared for valgrind (tests/run.sh: $$CVTBENCH_SHARED).
@@ -141,7 +142,8 @@ asan: deps test-deps
 	$(MAKE) test BUILD=build-asan STATIC_LIBS=no OPT='-O1 -g -fno-omit-frame-pointer' \
 		SAN='-fsanitize=address,undefined -fno-sanitize-recover=all'
 
-bench: $(BIN) $(BUILD)/bench_run $(BUILD)/bench_integrator
+# (build-tests: tests/bench-tests.sh times the test suite)
+bench: build-tests $(BUILD)/bench_run $(BUILD)/bench_integrator
 	@BUILD=$(BUILD) ./tests/bench.sh
 
 $(BUILD)/bench_run: tests/bench/bench_run.c $(FRONT_LIB) $(CORE_LIB)
