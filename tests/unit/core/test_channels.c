@@ -136,7 +136,7 @@ static void values_at_the_start(void **state)
 		if (!isfinite(ch[k]->get(&pt)))
 			fail_msg("%s = %g at the start", ch[k]->name, ch[k]->get(&pt));
 	const struct cvt_channel_info *table = cvt_channel_table(NULL);
-#define V(name) table[cvt_channel_find(name)].get(&pt)
+#define V(name) cvt_channel_value(&table[cvt_channel_find(name)], &pt)
 	double to_rpm = 60 / (2 * PI);
 	assert_true(fabs(V("n_p_rpm") - 2000) <= 1e-12 * 2000);
 	assert_true(V("n_s_rpm") == pt.ratio * pt.y[CVT_Y_WF] * to_rpm);
