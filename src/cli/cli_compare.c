@@ -102,8 +102,8 @@ static void sample(void *ctx, const struct cvt_point *pt)
 	}
 	const struct cvt_channel_info *t = cvt_channel_table(NULL);
 	r->last_t = pt->t;
-	r->xy[2 * r->n] = t[r->xch].get(pt) * t[r->xch].display_scale;
-	r->xy[2 * r->n + 1] = t[r->ych].get(pt) * t[r->ych].display_scale;
+	r->xy[2 * r->n] = cvt_channel_value(&t[r->xch], pt) * t[r->xch].display_scale;
+	r->xy[2 * r->n + 1] = cvt_channel_value(&t[r->ych], pt) * t[r->ych].display_scale;
 	r->n++;
 }
 

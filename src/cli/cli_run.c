@@ -95,7 +95,7 @@ static int log_row(struct run *r, const struct cvt_point *pt)
 {
 	const struct cvt_log *log = &r->log.log;
 	for (size_t k = 0; k < r->nchannels; k++)
-		r->values[k] = r->channels[k].get(pt);
+		r->values[k] = cvt_channel_value(&r->channels[k], pt);
 	if (cvt_csv_format(&r->row, r->values, r->nchannels))
 		return ENOMEM;
 	r->row.len--; /* its newline */

@@ -126,7 +126,7 @@ enum cvt_args_spec {
 	CVT_ARGS_TOPIC,       /* optional word */
 	CVT_ARGS_BIND,        /* KEY COMMAND... */
 	CVT_ARGS_PARAMS,      /* zero or more parameter names (show) */
-	CVT_ARGS_POINTS,      /* one or more RPM:NM points (engine_curve) */
+	CVT_ARGS_POINTS,      /* one or more RPM:NM points (engine_curve, engine_drag) */
 };
 
 /* What completes a row's arguments (commands.def's complete column). */
@@ -318,8 +318,14 @@ int cvt_command_describe_param(const struct cvt_param_info *pi, const struct cvt
  * exists. */
 int cvt_command_help_text(const char *topic, const struct cvt_params *p, char *buf, size_t size);
 
-/* The points of an `engine_curve` command: rpm as written, N*m. */
+/* The points of an `engine_curve` or `engine_drag` command: rpm as
+ * written, N*m. */
 int cvt_command_curve_points(const struct cvt_command *c, double *rpm, double *nm,
 			     struct cvt_error *err);
+
+/* Installs a points command's curve in p (cvt_params_set_curve, or
+ * cvt_params_set_drag for engine_drag): the one path for both. */
+int cvt_command_set_points(const struct cvt_command *c, struct cvt_params *p, const double *rpm,
+			   const double *nm, struct cvt_error *err);
 
 #endif
