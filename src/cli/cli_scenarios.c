@@ -16,10 +16,12 @@ static void usage(FILE *out)
 	fprintf(out,
 		"usage: cvtbench scenarios [--names | --path]\n"
 		"Lists the scenarios on the search path: name, folder, first comment line.\n"
-		"A name not found as a file is looked up in $CVTBENCH_PATH, then\n"
+		"A name not found as a file is looked up in $CVTBENCH_PATH, then the\n"
+		"checkout's scenarios/ when the working folder is in a cvtbench checkout,\n"
 		"$XDG_DATA_HOME/cvtbench/scenarios, each $XDG_DATA_DIRS/cvtbench/scenarios,\n"
 		"then the install prefix's folder; the first folder holding it wins\n"
-		"(the others' copies are listed as hidden).\n"
+		"(the others' copies are listed as hidden). A folder that cannot be\n"
+		"searched (a loop, a file in its place) is skipped with a note.\n"
 		"  --names   each name once, sorted, nothing else\n"
 		"  --path    the folders searched, in order, with where each comes from\n");
 }

@@ -11,6 +11,7 @@
 
 #include "cvtbench/cli/cli.h"
 #include "cvtbench/lang/names.h"
+#include "cvtbench/lang/searchpath.h"
 
 static const struct cvt_subcommand subcommands[] = {
 	{ "run", cvt_cli_run, "run a scenario or the default case headless" },
@@ -46,8 +47,14 @@ static int is_workbench_word(const char *word)
 	return word[0] == '-' || access(word, F_OK) == 0 || (n > 4 && !strcmp(word + n - 4, ".scn"));
 }
 
+static void print_note(const char *msg)
+{
+	fprintf(stderr, "cvtbench: note: %s\n", msg);
+}
+
 int main(int argc, char **argv)
 {
+	cvt_search_set_note_hook(print_note);
 	if (argc < 2)
 		return cvt_cli_default(argc, argv);
 	const char *name = argv[1];

@@ -346,7 +346,7 @@ static int load_path_inner(struct loader *ld, const char *path, const char *from
 		      int from_line, int from_col)
 {
 	const char *verb = from_file ? "include" : "read";
-	char rbuf[256];
+	char rbuf[256], sbuf[CVT_ERROR_MAX / 2];
 	const char *name = intern(ld->sc, path);
 	if (ld->depth >= CVT_INCLUDE_DEPTH) {
 		lerr(ld, from_file, from_line, from_col, "includes nested more than %d deep",
@@ -363,12 +363,13 @@ static int load_path_inner(struct loader *ld, const char *path, const char *from
 			memset(&st, 0, sizeof st);
 	} else {
 		if (stat(path, &st)) {
-			lerr(ld, from_file, from_line, from_col, "cannot %s '%s': %s", verb, path,
-			     reason(errno, rbuf, sizeof rbuf));
+			lerr(ld, from_file, from_line, from_col, "cannot %s '%s': %s", verb,
+			     cvt_search_shown(path, sbuf, sizeof sbuf), reason(errno, rbuf, sizeof rbuf));
 			return -1;
 		}
 		if (!S_ISREG(st.st_mode)) {
-			lerr(ld, from_file, from_line, from_col, "cannot %s '%s': not a regular file", verb, path);
+			lerr(ld, from_file, from_line, from_col, "cannot %s '%s': not a regular file", verb,
+			     cvt_search_shown(path, sbuf, sizeof sbuf));
 			return -1;
 		}
 		for (int k = 0; k < ld->depth; k++) {
@@ -387,15 +388,16 @@ static int load_path_inner(struct loader *ld, const char *path, const char *from
 		 * the regular file that was checked */
 		int fd = open(path, O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
 		if (fd < 0) {
-			lerr(ld, from_file, from_line, from_col, "cannot %s '%s': %s", verb, path,
-			     reason(errno, rbuf, sizeof rbuf));
+			lerr(ld, from_file, from_line, from_col, "cannot %s '%s': %s", verb,
+			     cvt_search_shown(path, sbuf, sizeof sbuf), reason(errno, rbuf, sizeof rbuf));
 			return -1;
 		}
 		struct stat fst;
 		if (fstat(fd, &fst) || !S_ISREG(fst.st_mode) || fst.st_dev != st.st_dev ||
 		    fst.st_ino != st.st_ino) {
 			close(fd);
-			lerr(ld, from_file, from_line, from_col, "cannot %s '%s': not a regular file", verb, path);
+			lerr(ld, from_file, from_line, from_col, "cannot %s '%s': not a regular file", verb,
+			     cvt_search_shown(path, sbuf, sizeof sbuf));
 			return -1;
 		}
 		int fl = fcntl(fd, F_GETFL);
@@ -441,19 +443,26 @@ static void load_path(struct loader *ld, const char *path, const char *from_file
 
 /* `first` (name beside the including file, or as given) when it exists,
  * else name on the search path (searchpath.h); the error lists every folder
- * looked in. */
+ * looked in, then a "did you mean"; long names are shortened so that the
+ * reason is never cut. */
 static void load_named(struct loader *ld, const char *name, const char *first,
 		       const char *from_file, int from_line, int from_col)
 {
 	char path[4096 + 1024], searched[CVT_ERROR_MAX];
-	int rc = cvt_search_resolve(name, first, path, sizeof path, searched, sizeof searched);
+	int rc = cvt_search_resolve(name, first, path, sizeof path, NULL, 0);
 	if (rc == 1) {
-		char also[CVT_ERROR_MAX / 2] = "";
+		char head[CVT_ERROR_MAX / 2], shown[CVT_ERROR_MAX / 8], also[CVT_ERROR_MAX / 8 + 8] = "";
+		char hint[CVT_ERROR_MAX / 4], tail[CVT_ERROR_MAX / 4 + 24] = "";
 		if (strcmp(name, first))
-			snprintf(also, sizeof also, "'%s' ", name);
-		lerr(ld, from_file, from_line, from_col,
-		     "cannot %s '%s': no such file or directory, nor %son the search path (%s)",
-		     from_file ? "include" : "read", first, also, searched);
+			snprintf(also, sizeof also, "'%s' ", cvt_search_shown(name, shown, sizeof shown));
+		snprintf(head, sizeof head, "cannot %s '%s': no such file or directory, nor %son the search path",
+			 from_file ? "include" : "read", cvt_search_shown(first, path, CVT_ERROR_MAX / 8), also);
+		if (cvt_search_suggest(name, hint, sizeof hint))
+			snprintf(tail, sizeof tail, "; did you mean %s?", hint);
+		/* the folder list gets what is left, so it alone gives way */
+		size_t room = CVT_ERROR_MAX - strlen(head) - strlen(tail) - 4;
+		cvt_search_resolve(name, first, path, sizeof path, searched, room);
+		lerr(ld, from_file, from_line, from_col, "%s (%s)%s", head, searched, tail);
 		if (from_file)
 			ld->sc->end_broken = 1;
 		return;

@@ -89,13 +89,13 @@ if cc -std=c11 -D_POSIX_C_SOURCE=200809L -Iinclude $san -DCVT_DATADIR="\"$pfx/sh
 	check "found in the install prefix's folder" test "$got" = "$pfx/share/cvtbench/scenarios/only-prefix.scn"
 	got=$(cd "$TMP" && env HOME="$H" XDG_DATA_DIRS="$S1" "$BP" check everywhere.scn 2>&1 | sed -n 's/:2:8: error: .*//p')
 	check "XDG_DATA_DIRS comes before the install prefix" test "$got" = "$S1/cvtbench/scenarios/everywhere.scn"
-	env HOME="$H" XDG_DATA_DIRS="$S1" "$BP" scenarios --path >"$TMP/path-pfx"
+	(cd "$TMP" && env HOME="$H" XDG_DATA_DIRS="$S1" "$BP" scenarios --path) >"$TMP/path-pfx"
 	check "--path ends with the prefix's folder" test "$(tail -n 1 "$TMP/path-pfx")" = "$pfx/share/cvtbench/scenarios	prefix"
 else
 	not_ok "relink with a prefix in \$TMP"; sed 's/^/#   /' "$TMP/link-err" | head -5
 fi
 check "the build's prefix folder is PREFIX/share/cvtbench/scenarios" \
-	sh -c "env HOME='$H' XDG_DATA_DIRS='$S1' '$B' scenarios --path | tail -n 1 | grep -qx \"\$(cat '$CVT_BUILD/prefix.stamp')/share/cvtbench/scenarios.prefix\""
+	sh -c "cd '$TMP' && env HOME='$H' XDG_DATA_DIRS='$S1' '$B' scenarios --path | tail -n 1 | grep -qx \"\$(cat '$CVT_BUILD/prefix.stamp')/share/cvtbench/scenarios.prefix\""
 
 # --- errors list every place searched ---
 (cd "$TMP/work" && env_all "$B" run nowhere.scn) >"$TMP/out" 2>"$TMP/err"
@@ -141,7 +141,7 @@ env_all "$B" scenarios >"$TMP/list" 2>"$TMP/err"
 check "scenarios: exit 0" test $? -eq 0
 pf=$(cat "$CVT_BUILD/prefix.stamp" 2>/dev/null)/share/cvtbench/scenarios
 if [ -z "$(find "$pf" -name '*.scn' 2>/dev/null | head -n 1)" ]; then
-	env HOME="$TMP/none" XDG_DATA_DIRS="$TMP/none" "$B" scenarios >"$TMP/none.out" 2>"$TMP/none.err"
+	(cd "$TMP" && env HOME="$TMP/none" XDG_DATA_DIRS="$TMP/none" "$B" scenarios) >"$TMP/none.out" 2>"$TMP/none.err"
 	expect_text "scenarios: none found says so" "$TMP/none.err" "no scenarios on the search path"
 else
 	ok "# skip: scenarios: none found ($pf is installed)"
@@ -157,7 +157,81 @@ env_all "$B" scenarios --names >"$TMP/names"
 check "--names: each name once, sorted" test "$(grep -c '^only-p1.scn$' "$TMP/names")" = 1
 check "--names: sorted" sh -c "LC_ALL=C sort -c '$TMP/names'"
 check "--names: nothing but names" sh -c "! grep -q ' ' '$TMP/names'"
-env_all "$B" scenarios --path >"$TMP/path"
+(cd "$TMP" && env_all "$B" scenarios --path) >"$TMP/path"
 check "--path: CVTBENCH_PATH, XDG_DATA_HOME, XDG_DATA_DIRS in order" \
 	test "$(head -n 5 "$TMP/path" | cut -f 2 | tr '\n' ' ')" = "CVTBENCH_PATH CVTBENCH_PATH XDG_DATA_HOME XDG_DATA_DIRS XDG_DATA_DIRS "
 expect_status "scenarios: an unknown option is bad input" 2 "$B" scenarios --frob
+
+# --- a checkout: its scenarios/ is on the path, from anywhere inside it ---
+co=$TMP/checkout
+mkdir -p "$co/man" "$co/scenarios/vehicles" "$co/src/deep"
+: >"$co/man/cvtbench-scenario.5"
+bad "$co/scenarios/vehicles" scooter-125.scn
+(cd "$co/src/deep" && env HOME="$H" XDG_DATA_DIRS="$S1" "$B" scenarios --path) >"$TMP/co-path"
+check "in a checkout: --path names its scenarios/ after CVTBENCH_PATH" \
+	test "$(head -n 1 "$TMP/co-path")" = "$co/scenarios	checkout"
+(cd "$co/src/deep" && env HOME="$H" XDG_DATA_DIRS="$S1" "$B" scenarios) >"$TMP/co-list" 2>&1
+check "in a checkout: scenarios lists the checkout's" grep -q "^vehicles/scooter-125.scn  *$co/scenarios " "$TMP/co-list"
+(cd "$co/src" && env HOME="$H" XDG_DATA_DIRS="$S1" "$B" check vehicles/scooter-125.scn) >"$TMP/out" 2>"$TMP/err"
+expect_text "... found there from a sub-folder" "$TMP/err" "$co/scenarios/vehicles/scooter-125.scn:2:8: error:"
+rm "$co/man/cvtbench-scenario.5"
+(cd "$co" && env HOME="$H" XDG_DATA_DIRS="$S1" "$B" scenarios --path) >"$TMP/co-path"
+check "a folder with scenarios/ but no man page is no checkout" sh -c "! grep -q checkout '$TMP/co-path'"
+
+# --- did you mean ---
+(cd "$TMP/work" && env HOME="$H" CVTBENCH_PATH="$co/scenarios" "$B" run scooter-125.scn) >"$TMP/out" 2>"$TMP/err"
+check "a name in a sub-folder of the path: exit 2" test $? -eq 2
+expect_text "... did you mean names it with its folder" "$TMP/err" "on the search path ($co/scenarios, "
+expect_text "... after the folders" "$TMP/err" "); did you mean 'vehicles/scooter-125.scn'?"
+(cd "$TMP/work" && env HOME="$H" CVTBENCH_PATH="$co/scenarios" "$B" check vehicles/scoter-125.scn) >"$TMP/out" 2>"$TMP/err"
+expect_text "a key slip gets did you mean" "$TMP/err" "did you mean 'vehicles/scooter-125.scn'?"
+(cd "$TMP/work" && env HOME="$H" CVTBENCH_PATH="$co/scenarios" "$B" check vehicles/scooter-125) >"$TMP/out" 2>"$TMP/err"
+expect_text "a name without .scn gets did you mean" "$TMP/err" "did you mean 'vehicles/scooter-125.scn'?"
+(cd "$TMP/work" && env HOME="$H" CVTBENCH_PATH="$co/scenarios" "$B" check zzzzzz.scn) >"$TMP/out" 2>"$TMP/err"
+check "nothing near: no did you mean" sh -c "! grep -q 'did you mean' '$TMP/err'"
+
+# --- unusable folders are skipped with a note; the lookup goes on ---
+ok_dir=$TMP/okdir
+mkdir -p "$ok_dir"
+printf '# fine\nset t_end 0.1\n' >"$ok_dir/fine.scn"
+ln -s loop "$TMP/loop"
+: >"$TMP/afile"
+mkdir -p "$TMP/okdir/sub" && ln -s .. "$TMP/okdir/sub/up"
+(cd "$TMP/work" && env HOME="$H" CVTBENCH_PATH="$TMP/loop:$TMP/afile:$ok_dir" "$B" check fine.scn) >"$TMP/out" 2>"$TMP/err"
+check "a symlink loop and a file in place of a folder do not stop the lookup" test $? -eq 0
+expect_text "... the loop is skipped with a note" "$TMP/err" "cvtbench: note: search path: skipped '$TMP/loop': too many levels of symbolic links"
+expect_text "... the file with another" "$TMP/err" "cvtbench: note: search path: skipped '$TMP/afile': not a folder"
+(cd "$TMP/work" && env HOME="$H" CVTBENCH_PATH="$TMP/loop:$ok_dir" "$B" scenarios) >"$TMP/out" 2>"$TMP/err"
+check "scenarios: a loop on the path does not stop the listing" grep -q "^fine.scn  *$ok_dir " "$TMP/out"
+check "scenarios: a sub-folder leading back up is listed once, with a note" \
+	sh -c "test \$(grep -c 'fine.scn' '$TMP/out') = 1 && grep -q \"skipped '$ok_dir/sub/up': a folder loop\" '$TMP/err'"
+mkdir -p "$TMP/noread"
+cp "$ok_dir/fine.scn" "$TMP/noread/"
+chmod 000 "$TMP/noread"
+if [ -r "$TMP/noread" ]; then
+	ok "# skip: an unreadable folder (running as root, who reads it anyway; the loop and the file above are the root-proof cases)"
+else
+	(cd "$TMP/work" && env HOME="$H" CVTBENCH_PATH="$TMP/noread:$ok_dir" "$B" check fine.scn) >"$TMP/out" 2>"$TMP/err"
+	check "an unreadable folder is skipped" test $? -eq 0
+	expect_text "... with a note" "$TMP/err" "skipped '$TMP/noread': permission denied"
+fi
+chmod 755 "$TMP/noread"
+
+# --- one folder by several names is searched once ---
+mkdir -p "$TMP/work/d1"
+(cd "$TMP/work" && env HOME="$H" CVTBENCH_PATH="d1:./d1:d1/:d1//.:$TMP/work/d1" "$B" scenarios --path) >"$TMP/out"
+check "d1, ./d1, d1/, d1//. and its absolute name are one folder" test "$(grep -c CVTBENCH_PATH "$TMP/out")" = 1
+check "... shown as written first, normalised" test "$(head -n 1 "$TMP/out")" = "d1	CVTBENCH_PATH"
+(cd "$TMP/work" && env HOME="$H" CVTBENCH_PATH="d1:./d1:d1/" "$B" check none.scn) >"$TMP/out" 2>"$TMP/err"
+check "... and listed once in the error" test "$(grep -o 'd1' "$TMP/err" | wc -l)" = 1
+
+# --- long names keep their reason ---
+part=$(printf 'n%.0s' $(seq 1 200))
+long=$part/$part/$part/$part
+(cd "$TMP/work" && env HOME="$H" CVTBENCH_PATH="$ok_dir" "$B" check "sub/$long.scn") >"$TMP/out" 2>"$TMP/err"
+expect_text "an 800-byte name not found keeps its reason" "$TMP/err" "': no such file or directory, nor on the search path ("
+check "... the name is shortened in the middle, the message ends whole" sh -c "grep -q 'nnn\.\.\.nnn' '$TMP/err' && grep -q ')\$' '$TMP/err'"
+many=
+for k in $(seq 1 40); do many="$many:$TMP/$part/$part-$k"; done
+(cd "$TMP/work" && env HOME="$H" CVTBENCH_PATH="${many#:}:$co/scenarios" "$B" check scooter-125.scn) >"$TMP/out" 2>"$TMP/err"
+expect_text "forty long folders: the list says how many more" "$TMP/err" "more (cvtbench scenarios --path)); did you mean 'vehicles/scooter-125.scn'?"
