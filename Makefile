@@ -118,10 +118,12 @@ $(BUILD)/tests:
 	mkdir -p $@
 
 # run and test install what they need first, then build in a second make,
-# which reads the freshly installed pkg-config files.
+# which reads the freshly installed pkg-config files. SCENARIO=FILE opens
+# another scenario (a path, or a name on the search path).
+SCENARIO ?= scenarios/default.scn
 run: deps
 	@$(MAKE) --no-print-directory $(BIN)
-	$(BIN) tui scenarios/default.scn
+	$(BIN) tui '$(SCENARIO)'
 
 # `make test T=NAME` runs one test (a unit test binary or a shell test, by
 # its name: test_summary, test_cli_run); JOBS=N runs N at a time (default:
@@ -161,16 +163,31 @@ COMPLETION = $(BUILD)/completion/cvtbench
 # Installs the binary, the man pages, the shipped scenarios (on the search
 # path as PREFIX/share/cvtbench/scenarios) and the bash completion.
 # DEPS= skips the package check (the Debian build: debian/rules).
+# The installed binary is a copy linked for PREFIX in a folder of its own,
+# $(INST_DIR) (named by a checksum of PREFIX and STATIC_LIBS): the prefix's
+# scenario folder is compiled into searchpath.o, and installing must not
+# relink $(BIN) under a `make test` that is running it.
 DEPS ?= deps
-install: $(DEPS) $(BIN) $(COMPLETION)
+INST_KEY := $(shell printf '%s %s' '$(PREFIX)' '$(STATIC_LIBS)' | cksum | cut -d' ' -f1)
+INST_DIR = $(BUILD)/install-$(INST_KEY)
+INST_BIN = $(INST_DIR)/cvtbench
+$(INST_DIR)/searchpath.o: src/lang/searchpath.c
+	@mkdir -p $(@D)
+	$(CC) $(CPPFLAGS) -DCVT_DATADIR='"$(DATADIR)"' $(ALL_CFLAGS) $(SAN) -c -o $@ $<
+$(INST_BIN): $(MAIN_OBJ) $(INST_DIR)/searchpath.o $(FRONT_LIB) $(CORE_LIB)
+	$(CC) $(ALL_CFLAGS) $(SAN) $(LDFLAGS_BIN) -o $@ $^ $(LDFLAGS) $(LDLIBS)
+$(INST_DIR)/completion: $(INST_BIN) completion/gen-completion.sh completion/cvtbench.bash
+	sh completion/gen-completion.sh $(INST_BIN) > $@.tmp && mv $@.tmp $@
+install: $(DEPS)
+	@$(MAKE) --no-print-directory KEEP_PREFIX=1 $(INST_BIN) $(INST_DIR)/completion
 	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/man/man1 $(DESTDIR)$(PREFIX)/share/man/man5
-	install -m 755 $(BIN) $(DESTDIR)$(PREFIX)/bin/cvtbench
+	install -m 755 $(INST_BIN) $(DESTDIR)$(PREFIX)/bin/cvtbench
 	install -m 644 man/cvtbench.1 $(DESTDIR)$(PREFIX)/share/man/man1/
 	install -m 644 man/cvtbench-scenario.5 $(DESTDIR)$(PREFIX)/share/man/man5/
 	for f in $(SCENARIOS); do \
 		install -D -m 644 scenarios/$$f $(DESTDIR)$(DATADIR)/$$f || exit 1; \
 	done
-	install -D -m 644 $(COMPLETION) $(DESTDIR)$(BASH_COMPDIR)/cvtbench
+	install -D -m 644 $(INST_DIR)/completion $(DESTDIR)$(BASH_COMPDIR)/cvtbench
 
 uninstall:
 	rm -f $(DESTDIR)$(PREFIX)/bin/cvtbench $(DESTDIR)$(PREFIX)/share/man/man1/cvtbench.1 \
@@ -262,11 +279,18 @@ figures: $(BIN)
 # ---- install, shell completion, Debian package (issue 14) ----
 # The install prefix's scenario folder is compiled into the search path
 # (src/lang/searchpath.c); the stamp rebuilds it when PREFIX changes.
-$(BUILD)/obj/lang/searchpath.o: CPPFLAGS += -DCVT_DATADIR='"$(DATADIR)"'
+# KEEP_PREFIX=1 (make install's own make) leaves the build's prefix as it
+# is: the installed copy gets PREFIX from $$(INST_DIR)/searchpath.o instead.
+ifneq ($(KEEP_PREFIX),)
+BUILD_PREFIX := $(shell cat $(BUILD)/prefix.stamp 2>/dev/null || echo '$(PREFIX)')
+else
+BUILD_PREFIX = $(PREFIX)
+endif
+$(BUILD)/obj/lang/searchpath.o: CPPFLAGS += -DCVT_DATADIR='"$(BUILD_PREFIX)/share/cvtbench/scenarios"'
 $(BUILD)/obj/lang/searchpath.o: $(BUILD)/prefix.stamp
 $(BUILD)/prefix.stamp: FORCE
 	@mkdir -p $(@D)
-	@echo '$(PREFIX)' | cmp -s - $@ || echo '$(PREFIX)' > $@
+	@echo '$(BUILD_PREFIX)' | cmp -s - $@ || echo '$(BUILD_PREFIX)' > $@
 .PHONY: FORCE
 FORCE:
 

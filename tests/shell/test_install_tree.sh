@@ -37,3 +37,21 @@ expect_same "the installed binary runs an installed scenario by name" "$TMP/ref"
 mk uninstall >"$TMP/log" 2>&1
 check "make uninstall succeeds" test $? -eq 0
 check "make uninstall leaves no file" test -z "$(find "$root" -type f)"
+
+# make install for another prefix installs a copy linked for it and leaves
+# build/cvtbench (which the other tests run meanwhile) and the build's prefix
+# as they are; a fixed prefix, so that the copy's folder is reused
+before=$(ls -li "$CVT_BUILD/cvtbench"; cksum <"$CVT_BUILD/cvtbench"; cat "$CVT_BUILD/prefix.stamp")
+root2=$TMP/root2
+env -u MAKEFLAGS -u MFLAGS -u MAKELEVEL make -s BUILD="$CVT_BUILD" PREFIX=/opt/cvtbench-test-prefix \
+	STATIC_LIBS="$static" DESTDIR="$root2" DEPS= install >"$TMP/log2" 2>&1
+check "make install PREFIX=another succeeds" test $? -eq 0
+sed 's/^/#   /' "$TMP/log2" | head -5
+after=$(ls -li "$CVT_BUILD/cvtbench"; cksum <"$CVT_BUILD/cvtbench"; cat "$CVT_BUILD/prefix.stamp")
+check "... build/cvtbench is the same file, unchanged, and the build's prefix too" test "$before" = "$after"
+(cd "$TMP" && env HOME="$TMP/home" XDG_DATA_DIRS="$TMP/none" \
+	"$root2/opt/cvtbench-test-prefix/bin/cvtbench" scenarios --path) >"$TMP/path2"
+check "... the installed copy searches that prefix's folder" \
+	test "$(tail -n 1 "$TMP/path2")" = "/opt/cvtbench-test-prefix/share/cvtbench/scenarios	prefix"
+check "make run SCENARIO=FILE opens FILE" \
+	sh -c "env -u MAKEFLAGS -u MFLAGS -u MAKELEVEL make -n --no-print-directory BUILD='$CVT_BUILD' DEPS= run SCENARIO=vehicles/scooter-125.scn 2>/dev/null | grep -qx \"$CVT_BUILD/cvtbench tui 'vehicles/scooter-125.scn'\""
