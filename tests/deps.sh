@@ -1,7 +1,7 @@
 #!/bin/sh
 # Checks for Debian packages and installs only what is missing: `deps.sh
 # build` (the default) what the build needs, `deps.sh test` what the tests
-# need (cmocka, tmux, gnuplot, mandoc, GNU parallel, valgrind, locale sources). Probes headers, pkg-config and
+# need (cmocka, tmux, gnuplot, mandoc, man-db, GNU parallel, valgrind, locale sources). Probes headers, pkg-config and
 # commands rather than dpkg, so a machine with the libraries built by hand
 # is left alone.
 what=${1:-build}
@@ -27,6 +27,9 @@ test)
 	probe_cmd tmux tmux
 	probe_cmd gnuplot gnuplot-nox
 	probe_cmd mandoc mandoc
+	# test_docs reads the pages as man shows them at 80 columns
+	probe_cmd man man-db
+	probe_cmd groff groff-base
 	probe_cmd parallel parallel
 	probe_cmd valgrind valgrind
 	# test_locale builds a decimal-comma locale from its source

@@ -69,20 +69,26 @@ static const char *man_unit(const char *unit)
 	return strcmp(unit, "-") ? unit : "\\-";
 }
 
+/* The last column is a text block in a column that takes the rest of the
+ * line, so that groff wraps it at any width ("table wider than line width"
+ * otherwise: MANWIDTH=80 man -l, test_docs). */
+#define MAN_TABLE ".TS\nl l lx.\n"
+#define MAN_ROW "%s\t%s\tT{\n%s\nT}\n"
+
 static void print_channels(int man)
 {
 	size_t n;
 	const struct cvt_channel_info *t = cvt_channel_table(&n);
 	if (man)
-		printf(".TS\nl l l.\n");
+		printf(MAN_TABLE);
 	else
 		printf("%-12s %-6s %-8s %s\n", "name", "unit", "charts", "meaning");
 	for (size_t k = 0; k < n; k++) {
 		int scaled = strcmp(t[k].unit, t[k].display_unit) != 0;
 		if (man && scaled)
-			printf("%s\t%s\t%s (charts: %s)\n", t[k].name, man_unit(t[k].unit), t[k].help, t[k].display_unit);
+			printf("%s\t%s\tT{\n%s (charts: %s)\nT}\n", t[k].name, man_unit(t[k].unit), t[k].help, t[k].display_unit);
 		else if (man)
-			printf("%s\t%s\t%s\n", t[k].name, man_unit(t[k].unit), t[k].help);
+			printf(MAN_ROW, t[k].name, man_unit(t[k].unit), t[k].help);
 		else
 			printf("%-12s %-6s %-8s %s\n", t[k].name, t[k].unit, t[k].display_unit, t[k].help);
 	}
@@ -97,7 +103,7 @@ static void print_metrics(int man)
 	size_t n;
 	const struct cvt_summary_key *t = cvt_summary_keys(&n);
 	if (man)
-		printf(".TS\nl l l.\n");
+		printf(MAN_TABLE);
 	else
 		printf("%-18s %-5s %-10s %s\n", "name", "unit", "kind", "meaning");
 	for (size_t k = 0; k < n; k++) {
@@ -105,7 +111,7 @@ static void print_metrics(int man)
 				   : !(t[k].flags & CVT_KEY_ANALYSIS) ? "study"
 				   : t[k].flags & CVT_KEY_HISTORY ? "history" : "analysis";
 		if (man && (t[k].flags & CVT_KEY_ANALYSIS))
-			printf("%s\t%s\t%s\n", t[k].name, man_unit(t[k].unit), t[k].help);
+			printf(MAN_ROW, t[k].name, man_unit(t[k].unit), t[k].help);
 		else if (!man)
 			printf("%-18s %-5s %-10s %s\n", t[k].name, t[k].unit, kind, t[k].help);
 	}
@@ -113,7 +119,7 @@ static void print_metrics(int man)
 	const struct cvt_log_key_family *f = cvt_log_key_families(&n);
 	for (size_t k = 0; k < n; k++) {
 		if (man)
-			printf("%s\t%s\t%s\n", f[k].name, man_unit(f[k].unit), f[k].help);
+			printf(MAN_ROW, f[k].name, man_unit(f[k].unit), f[k].help);
 		else
 			printf("%-18s %-5s %-10s %s\n", f[k].name, f[k].unit, "log", f[k].help);
 	}

@@ -10,6 +10,11 @@ for page in man/*.[0-9]; do
 	fi
 	groff -man -t -ww -z "$page" >"$TMP/groff" 2>&1
 	check "groff -ww $page is clean" test ! -s "$TMP/groff"
+	# as a reader sees it at 80 columns: no "table wider than line width"
+	# or any other warning from man's groff run
+	env MANWIDTH=80 MANPAGER=cat PAGER=cat man -l "$page" >"$TMP/man.txt" 2>"$TMP/man.err"
+	check "MANWIDTH=80 man -l $page: no warnings" test ! -s "$TMP/man.err"
+	sed 's/^/#   /' "$TMP/man.err" | head -5
 done
 
 $CVTBENCH params --man >"$TMP/params.roff"
@@ -168,3 +173,26 @@ for w in $(awk '$1 != "P" { print $2 }' "$TMP/prog"); do
 done >>"$TMP/missing"
 check "doc/MODEL.md has a row for every parameter and names every channel and key" test ! -s "$TMP/missing"
 sed 's/^/#   /' "$TMP/missing" | head -10
+
+# --- doc slips of issue 23 ---
+check "README, man pages and scenarios point at no folder outside the repository (../shared)" \
+	sh -c "! grep -rn '\.\./shared' README.md man scenarios"
+figs=$(grep -o 'FIG_DIR)/[A-Za-z0-9_-]*\.png' Makefile | sed 's|.*)/||' | sort -u)
+check "make figures draws some figures" test -n "$figs"
+for f in $figs; do
+	check "figure $f is committed under figures/" test -s "figures/$f"
+done
+for f in shift-curve-rollers.png t-0-50-vs-roller.png shift-rpm-vs-roller.png; do
+	check "README shows the mechanical figure $f" grep -q "](figures/$f)" README.md
+done
+# the worked example's claim is the number printed beside it
+res=$($CVTBENCH run --summary | sed -n 's/^energy_residual=//p')
+said=$(sed -n 's/.*energy balance$//; s/^closes to \([0-9.e+-]*\) .*/\1/p' README.md | head -n 1)
+check "README's 'closes to $said' is the printed energy_residual $res to one digit" \
+	test "$(LC_ALL=C printf '%.0e' "$res")" = "$said"
+# the scooter preset's header states its shift_rpm_mean
+m=$($CVTBENCH run scenarios/vehicles/scooter-125.scn --metric shift_rpm_mean | sed -n 's/^shift_rpm_mean=//p')
+check "the scooter preset's header gives its shift_rpm_mean ($m)" \
+	sh -c "sed -n '1,/^\$/p' scenarios/vehicles/scooter-125.scn | sed 's/^# *//' | tr '\n' ' ' |
+		grep -q 'shift_rpm_mean[^.]* is $(LC_ALL=C printf '%.0f' "$m") rpm'"
+check "the man page's screen section names layout 4" grep -q "layout 4: engine speed" man/cvtbench.1
