@@ -15,15 +15,16 @@ mkdir -p "$TMP/scn/ratio-rates" "$TMP/home"
 : >"$TMP/scn/mine.scn"
 
 # complete WORD...: the replies for the line whose last word is the cursor's,
-# one a line, sorted
+# one a line, sorted; in $COMP_DIR when set (outside the checkout, whose
+# scenarios/ is on the search path inside it)
 complete_words() {
-	env HOME="$TMP/home" CVTBENCH_PATH="$TMP/scn" XDG_DATA_DIRS="$TMP/none" \
+	(cd "${COMP_DIR:-.}" && env HOME="$TMP/home" CVTBENCH_PATH="$TMP/scn" XDG_DATA_DIRS="$TMP/none" \
 		PATH="$(dirname "$CVTBENCH"):$PATH" bash -c '
 		. "$1"; shift
 		COMP_WORDS=("$@"); COMP_CWORD=$((${#COMP_WORDS[@]} - 1))
 		COMP_LINE="$*"; COMP_POINT=${#COMP_LINE}
 		_cvtbench
-		printf "%s\n" "${COMPREPLY[@]}" | LC_ALL=C sort' sh "$comp" "$@"
+		printf "%s\n" "${COMPREPLY[@]}" | LC_ALL=C sort' sh "$comp" "$@")
 }
 # expect_comp NAME "REPLY REPLY ..." WORD...: exactly these replies
 expect_comp() {
@@ -55,8 +56,10 @@ expect_comp "literal words of an option" "hann none" cvtbench spectrum --window 
 expect_comp "metrics" "peak_torque peak_twist" cvtbench sweep --metric peak_t
 expect_comp "a metric list" "steps,t_peak_torque steps,t_peak_twist" cvtbench sweep --metric steps,t_pe
 expect_comp "a value that has no words: nothing" "" cvtbench sweep --jobs ""
+COMP_DIR=$TMP
 expect_comp "a flag's next word is an argument again" "ratio-rates/rate-9.scn" cvtbench run --summary ratio
 expect_comp "scenario names come from the search path at completion time" "ratio-rates/rate-9.scn" cvtbench run ratio
+COMP_DIR=
 expect_has "... for check too" "mine.scn" cvtbench check m
 expect_comp "params takes no scenario" "" cvtbench params m
 expect_has "--csv FILE completes files" "tests" cvtbench run --csv test
@@ -77,7 +80,7 @@ export CVTBENCH_PATH="$TMP/scn" XDG_DATA_DIRS="$TMP/none"
 RC
 	sock=$TMP/tmux.sock
 	tmux -S "$sock" new-session -d -s c -x 150 -y 20 \
-		"env -i HOME='$TMP/home' TERM=xterm bash --rcfile '$TMP/rc' --noprofile -i"
+		"cd '$TMP' && env -i HOME='$TMP/home' TERM=xterm bash --rcfile '$TMP/rc' --noprofile -i"
 	# screen_has TEXT: waits (up to ~20 s) until the pane shows TEXT
 	screen_has() {
 		_k=0
