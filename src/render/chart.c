@@ -244,29 +244,49 @@ void cvt_chart_t_range(const struct cvt_chart *c, double *t_lo, double *t_hi)
 	}
 }
 
+/* The series line l reads (its own, else the chart's). */
+static const struct cvt_series *line_src(const struct cvt_chart *c, int l)
+{
+	return c->lines[l].src ? c->lines[l].src : c->src;
+}
+
+/* Range of column col (scaled) of s over its rows in [t_lo, t_hi], into *lo, *hi. */
+static void widen(const struct cvt_series *s, size_t col, double scale, double t_lo, double t_hi,
+		  double *lo, double *hi)
+{
+	if (!s || col >= s->ncol)
+		return;
+	size_t n = cvt_series_count(s);
+	for (size_t k = cvt_series_lower_bound(s, t_lo); k < n; k++) {
+		const double *row = cvt_series_row(s, k);
+		if (row[0] > t_hi)
+			break;
+		double v = row[col] * scale;
+		if (!isfinite(v))
+			continue;
+		if (v < *lo)
+			*lo = v;
+		if (v > *hi)
+			*hi = v;
+	}
+}
+
+/* Another series' rows (a measured log) are drawn up to the run's time only. */
+static double own_t_hi(const struct cvt_chart *c, int l, double t_hi)
+{
+	return c->lines[l].src ? fmin(t_hi, c->t_end) : t_hi;
+}
+
 static void data_range(const struct cvt_chart *c, double t_lo, double t_hi,
 		       double *lo, double *hi)
 {
 	*lo = INFINITY;
 	*hi = -INFINITY;
-	if (!c->src)
-		return;
-	size_t n = cvt_series_count(c->src);
-	for (size_t k = cvt_series_lower_bound(c->src, t_lo); k < n; k++) {
-		const double *row = cvt_series_row(c->src, k);
-		if (row[0] > t_hi)
-			break;
-		for (int l = 0; l < c->nlines; l++) {
-			if (c->lines[l].col >= c->src->ncol)
-				continue;
-			double v = row[c->lines[l].col] * c->lines[l].scale;
-			if (!isfinite(v))
-				continue;
-			if (v < *lo)
-				*lo = v;
-			if (v > *hi)
-				*hi = v;
-		}
+	for (int l = 0; l < c->nlines && l < CVT_CHART_MAX_LINES; l++) {
+		const struct cvt_chart_line *ln = &c->lines[l];
+		widen(line_src(c, l), ln->col, ln->scale, t_lo, own_t_hi(c, l, t_hi), lo, hi);
+		for (int g = 0; !ln->src && g < c->nghosts && g < CVT_CHART_MAX_GHOSTS; g++)
+			widen(c->ghosts[g], ln->col, ln->scale, t_lo, t_hi, lo, hi);
 	}
 }
 
@@ -367,6 +387,8 @@ struct plot {
 	int braille;
 	int styled;
 	long points;
+	int ghost;            /* drawing a ghost: dim, styled dotted */
+	int measured;         /* drawing measured points: a glyph per cell */
 };
 
 /* The plot area right of a label column lw wide, below the title row. */
@@ -415,6 +437,17 @@ static void set_dot(struct plot *p, long dx, long dy, int line)
 	if (!cell)
 		return;
 	int color = CVT_COLOR_LINE1 + line;
+	if (p->measured) {
+		uint32_t glyph = p->braille ? CVT_CHART_MEASURED_UTF8 : CVT_CHART_MEASURED_ASCII;
+		if (cell->ch != glyph)
+			p->points++;
+		cell->ch = glyph;
+		cell->color = (unsigned char)color;
+		cell->attr = CVT_ATTR_BOLD;
+		return;
+	}
+	if (p->ghost && p->styled && p->braille && (dx + dy) % 2)
+		return;   /* a ghost without colour: every other dot */
 	if (p->braille) {
 		uint32_t bits = (cell->ch >= 0x2800 && cell->ch <= 0x28ff) ? cell->ch - 0x2800 : 0;
 		uint32_t bit = braille_bits[dx % 2][dy % 4];
@@ -422,18 +455,19 @@ static void set_dot(struct plot *p, long dx, long dy, int line)
 			p->points++;
 		cell->ch = 0x2800 + (bits | bit);
 	} else {
-		if (cell->ch != (uint32_t)ascii_glyphs[line])
+		uint32_t glyph = p->ghost && p->styled ? '.' : (uint32_t)ascii_glyphs[line];
+		if (cell->ch != glyph)
 			p->points++;
-		cell->ch = (uint32_t)ascii_glyphs[line];
+		cell->ch = glyph;
 	}
 	cell->color = (unsigned char)color;
-	cell->attr = 0;
+	cell->attr = p->ghost ? CVT_ATTR_DIM : 0;
 }
 
 /* Vertical span of values [a, b] at dot column dx, clipped to the plot. */
 static void span(struct plot *p, long dx, double a, double b, int line)
 {
-	if (p->styled && p->braille && !(style_mask[line] & (1u << (dx % 4))))
+	if (p->styled && p->braille && !p->ghost && !(style_mask[line] & (1u << (dx % 4))))
 		return;
 	double r1 = dot_row(p, fmax(a, b)), r2 = dot_row(p, fmin(a, b));
 	long top = lround(r1), bot = lround(r2);
@@ -447,11 +481,10 @@ static void span(struct plot *p, long dx, double a, double b, int line)
 		set_dot(p, dx, dy, line);
 }
 
-static void plot_line(struct plot *p, const struct cvt_chart *c, int line,
-		      double t_lo, double t_hi, long *clipped)
+static void plot_line(struct plot *p, const struct cvt_chart *c, int line, const struct cvt_series *s,
+		      double t_lo, double t_hi, double t_stop, long *clipped)
 {
 	const struct cvt_chart_line *ln = &c->lines[line];
-	const struct cvt_series *s = c->src;
 	if (!s || ln->col >= s->ncol)
 		return;
 	double dt = (t_hi - t_lo) / (double)p->DX;
@@ -462,7 +495,7 @@ static void plot_line(struct plot *p, const struct cvt_chart *c, int line,
 	size_t n = cvt_series_count(s);
 	for (size_t k = cvt_series_lower_bound(s, t_lo); k <= n; k++) {
 		const double *row = k < n ? cvt_series_row(s, k) : NULL;
-		int end = !row || row[0] > t_hi;
+		int end = !row || row[0] > t_hi || row[0] > t_stop;
 		double v = end ? NAN : row[ln->col] * ln->scale;
 		long dx = -1;
 		if (!end) {
@@ -491,7 +524,7 @@ static void plot_line(struct plot *p, const struct cvt_chart *c, int line,
 		}
 		if (v < p->lo || v > p->hi)
 			(*clipped)++;
-		if (c->points & (1u << line)) {
+		if ((c->points | c->measured) & (1u << line)) {
 			/* measured: the sample's own dot, nothing joined */
 			long dy = lround(dot_row(p, v));
 			if (dy >= 0 && dy <= p->DY - 1)
@@ -543,27 +576,6 @@ static void vertical(struct plot *p, double tv, double t_lo, double t_hi, int cu
 
 /* ---- X-Y charts ---- */
 
-/* Range of column col (scaled) over the samples in [t_lo, t_hi]. */
-static void column_range(const struct cvt_series *s, size_t col, double scale, double t_lo,
-			 double t_hi, double *lo, double *hi)
-{
-	*lo = INFINITY;
-	*hi = -INFINITY;
-	if (!s || col >= s->ncol)
-		return;
-	size_t n = cvt_series_count(s);
-	for (size_t k = cvt_series_lower_bound(s, t_lo); k < n; k++) {
-		const double *row = cvt_series_row(s, k);
-		if (row[0] > t_hi)
-			break;
-		double v = row[col] * scale;
-		if (isfinite(v)) {
-			*lo = fmin(*lo, v);
-			*hi = fmax(*hi, v);
-		}
-	}
-}
-
 struct xaxis {
 	double lo, hi;
 	long DX;
@@ -611,6 +623,35 @@ static void xy_segment(struct plot *p, const struct xaxis *a, double x0, double 
 	}
 }
 
+/* Line l of an X-Y chart from s (x in column xcol), joined unless points. */
+static void xy_line(struct plot *p, const struct xaxis *a, const struct cvt_chart *c, int l,
+		    const struct cvt_series *s, size_t xcol, double t_lo, double t_hi, long *clipped)
+{
+	const struct cvt_chart_line *ln = &c->lines[l];
+	if (!s || ln->col >= s->ncol || xcol >= s->ncol)
+		return;
+	double px0 = NAN, py0 = NAN;
+	size_t n = cvt_series_count(s);
+	for (size_t k = cvt_series_lower_bound(s, t_lo); k < n; k++) {
+		const double *row = cvt_series_row(s, k);
+		if (row[0] > t_hi)
+			break;
+		double xv = row[xcol] * c->x.scale, yv = row[ln->col] * ln->scale;
+		if (!isfinite(xv) || !isfinite(yv)) {
+			px0 = py0 = NAN;
+			continue;
+		}
+		if (yv < p->lo || yv > p->hi)
+			(*clipped)++;
+		if (isfinite(px0) && !((c->points | c->measured) & (1u << l)))
+			xy_segment(p, a, px0, py0, xv, yv, l);
+		else
+			xy_dot(p, a, xv, yv, l);
+		px0 = xv;
+		py0 = yv;
+	}
+}
+
 static void render_xy(struct cvt_grid *g, int x, int y, int w, int h, const struct cvt_chart *c,
 		      int lw, struct ticks *tk, double lo, double hi, double step,
 		      struct cvt_chart_info *info)
@@ -619,7 +660,15 @@ static void render_xy(struct cvt_grid *g, int x, int y, int w, int h, const stru
 	struct plot p = plot_area(g, x, y, w, lw, ph, c, lo, hi);
 	double t_lo = -INFINITY, t_hi = INFINITY; /* every sample kept */
 	struct xaxis a;
-	column_range(c->src, c->x.col, c->x.scale, t_lo, t_hi, &a.lo, &a.hi);
+	a.lo = INFINITY;
+	a.hi = -INFINITY;
+	widen(c->src, c->x.col, c->x.scale, t_lo, t_hi, &a.lo, &a.hi);
+	for (int l = 0; l < c->nlines && l < CVT_CHART_MAX_LINES; l++)
+		if (c->lines[l].src)
+			widen(c->lines[l].src, c->lines[l].x_col, c->x.scale, t_lo, own_t_hi(c, l, t_hi), &a.lo,
+			      &a.hi);
+	for (int k = 0; k < c->nghosts && k < CVT_CHART_MAX_GHOSTS; k++)
+		widen(c->ghosts[k], c->x.col, c->x.scale, t_lo, t_hi, &a.lo, &a.hi);
 	if (!(a.lo <= a.hi)) {
 		a.lo = 0;
 		a.hi = 1;
@@ -677,34 +726,23 @@ static void render_xy(struct cvt_grid *g, int x, int y, int w, int h, const stru
 				cvt_grid_put(g, cx, cy, c->braille ? 0x00b7 : '.', CVT_COLOR_AXIS, CVT_ATTR_DIM);
 		}
 	}
-	long clipped = 0;
-	const struct cvt_series *s = c->src;
+	long clipped = 0, ghost_clipped = 0;
 	int nlines = c->nlines > CVT_CHART_MAX_LINES ? CVT_CHART_MAX_LINES : c->nlines;
-	for (int l = 0; s && l < nlines; l++) {
-		const struct cvt_chart_line *ln = &c->lines[l];
-		if (ln->col >= s->ncol || c->x.col >= s->ncol)
-			continue;
-		double px0 = NAN, py0 = NAN;
-		size_t n = cvt_series_count(s);
-		for (size_t k = cvt_series_lower_bound(s, t_lo); k < n; k++) {
-			const double *row = cvt_series_row(s, k);
-			if (row[0] > t_hi)
-				break;
-			double xv = row[c->x.col] * c->x.scale, yv = row[ln->col] * ln->scale;
-			if (!isfinite(xv) || !isfinite(yv)) {
-				px0 = py0 = NAN;
-				continue;
-			}
-			if (yv < lo || yv > hi)
-				clipped++;
-			if (isfinite(px0) && !(c->points & (1u << l)))
-				xy_segment(&p, &a, px0, py0, xv, yv, l);
-			else
-				xy_dot(&p, &a, xv, yv, l);
-			px0 = xv;
-			py0 = yv;
+	/* ghosts under the lines, measured points over them */
+	p.ghost = 1;
+	for (int k = 0; k < c->nghosts && k < CVT_CHART_MAX_GHOSTS; k++)
+		for (int l = 0; l < nlines; l++)
+			if (!c->lines[l].src && !(c->measured & (1u << l)))
+				xy_line(&p, &a, c, l, c->ghosts[k], c->x.col, t_lo, t_hi, &ghost_clipped);
+	p.ghost = 0;
+	for (int pass = 0; pass < 2; pass++)
+		for (int l = 0; l < nlines; l++) {
+			p.measured = (int)((c->measured >> l) & 1u);
+			if (p.measured == pass)
+				xy_line(&p, &a, c, l, line_src(c, l), c->lines[l].src ? c->lines[l].x_col : c->x.col,
+					t_lo, own_t_hi(c, l, t_hi), &clipped);
 		}
-	}
+	p.measured = 0;
 	report(info, &p, lo, hi, a.lo, a.hi, step, labelled, clipped);
 }
 
@@ -740,6 +778,12 @@ void cvt_chart_render(struct cvt_grid *g, int x, int y, int w, int h,
 					lx += 2;
 				for (int k = 0; k < sample; k++) {
 					uint32_t mark = c->braille ? 0x28ff : (uint32_t)ascii_glyphs[l];
+					if (c->measured & (1u << l)) {
+						/* the points' own glyph, then a blank */
+						cvt_grid_put(g, lx + k, y, k ? ' ' : c->braille ? CVT_CHART_MEASURED_UTF8 :
+							     CVT_CHART_MEASURED_ASCII, CVT_COLOR_LINE1 + l, CVT_ATTR_BOLD);
+						continue;
+					}
 					if (sample > 1) {
 						/* dots 3 and 6: a line through the middle of the cell */
 						unsigned m = style_mask[l] >> (2 * k);
@@ -823,9 +867,21 @@ void cvt_chart_render(struct cvt_grid *g, int x, int y, int w, int h,
 		x_label(g, cx, x + w, y + h - 1, lab, len, &free_from);
 	}
 
-	long clipped = 0;
-	for (int l = 0; l < nlines; l++)
-		plot_line(&p, c, l, t_lo, t_hi, &clipped);
+	long clipped = 0, ghost_clipped = 0;
+	/* ghosts under the lines, measured points over them */
+	p.ghost = 1;
+	for (int k = 0; k < c->nghosts && k < CVT_CHART_MAX_GHOSTS; k++)
+		for (int l = 0; l < nlines; l++)
+			if (!c->lines[l].src && !(c->measured & (1u << l)))
+				plot_line(&p, c, l, c->ghosts[k], t_lo, t_hi, t_hi, &ghost_clipped);
+	p.ghost = 0;
+	for (int pass = 0; pass < 2; pass++)
+		for (int l = 0; l < nlines; l++) {
+			p.measured = (int)((c->measured >> l) & 1u);
+			if (p.measured == pass)
+				plot_line(&p, c, l, line_src(c, l), t_lo, t_hi, own_t_hi(c, l, t_hi), &clipped);
+		}
+	p.measured = 0;
 	for (int k = 0; c->marks && k < c->nmarks; k++)
 		vertical(&p, c->marks[k], t_lo, t_hi, 0);
 	if (c->has_cursor && isfinite(c->cursor_t))

@@ -147,15 +147,13 @@ char *cvt_text_chart_render(const struct cvt_text_chart *tc, double t_end,
 			.scale = CVT_SCALE_AUTO,
 		};
 		if (alone >= 0)
-			c.lines[0] = (struct cvt_chart_line){ tc->extra[alone].name, tc->nch + (size_t)alone,
-							      ci->display_scale };
+			c.lines[0] = (struct cvt_chart_line){ .name = tc->extra[alone].name, .col = tc->nch + (size_t)alone, .scale = ci->display_scale };
 		else
-			c.lines[0] = (struct cvt_chart_line){ ci->name, (size_t)tc->ch[k], ci->display_scale };
+			c.lines[0] = (struct cvt_chart_line){ .name = ci->name, .col = (size_t)tc->ch[k], .scale = ci->display_scale };
 		/* the measured line beside the model's, with its legend entry */
 		for (int x = 0; x < tc->nextra && alone < 0; x++)
 			if (tc->extra[x].chart == k && c.nlines < CVT_CHART_MAX_LINES)
-				c.lines[c.nlines++] = (struct cvt_chart_line){ tc->extra[x].name, tc->nch + (size_t)x,
-									       ci->display_scale };
+				c.lines[c.nlines++] = (struct cvt_chart_line){ .name = tc->extra[x].name, .col = tc->nch + (size_t)x, .scale = ci->display_scale };
 		for (int l = alone >= 0 ? 0 : 1; l < c.nlines; l++)
 			c.points |= 1u << l;
 		cvt_chart_render(&g, 0, k * tc->height, tc->width, tc->height, &c, NULL);

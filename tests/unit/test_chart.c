@@ -10,6 +10,7 @@
 
 #include <math.h>
 #include <stdlib.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "cvtbench/render/chart.h"
@@ -218,7 +219,7 @@ static void test_legend(void **state)
 	assert_null(strstr(row_text(0), "* v"));      /* one line: no legend */
 	c.nlines = 2;
 	c.lines[0].name = "rp";
-	c.lines[1] = (struct cvt_chart_line){ "rs", 2, 1.0 };
+	c.lines[1] = (struct cvt_chart_line){ .name = "rs", .col = 2, .scale = 1.0 };
 	cvt_grid_clear(&G);
 	cvt_chart_render(&G, 0, 0, W, H, &c, NULL);
 	const char *t = row_text(0);
@@ -461,7 +462,7 @@ static void test_styled_lines(void **state)
 	(void)state;
 	fill(20, one, neg);
 	struct cvt_chart c = chart1();
-	c.lines[1] = (struct cvt_chart_line){ "w", 2, 1.0 };
+	c.lines[1] = (struct cvt_chart_line){ .name = "w", .col = 2, .scale = 1.0 };
 	c.nlines = 2;
 	c.braille = 1;
 	c.styled = 1;
@@ -481,6 +482,69 @@ static void test_styled_lines(void **state)
 	const char *legend = row_text(0);
 	assert_non_null(strstr(legend, "\xe2\xa0\xa4\xe2\xa0\xa4 v"));   /* solid */
 	assert_non_null(strstr(legend, "\xe2\xa0\xa4  w"));               /* dashed */
+}
+
+/* Measured points: their own glyph per sample up to t_end, in the legend
+ * too; a ghost: under the lines, dim, and dotted ('.') without colour. */
+static void test_measured_and_ghosts(void **state)
+{
+	(void)state;
+	fill(10, one, NULL);
+	struct cvt_series m, gh;
+	assert_int_equal(cvt_series_init(&m, 16, 2, NULL), 0);
+	assert_int_equal(cvt_series_init(&gh, 4096, 3, NULL), 0);
+	/* points at 1, 3, 5 s at 40, 30, 20; one at 15 s, after the run's time */
+	double pts[4][2] = { { 1, 40 }, { 3, 30 }, { 5, 20 }, { 15, 10 } };
+	for (int k = 0; k < 4; k++)
+		cvt_series_push(&m, pts[k]);
+	for (long k = 0; k <= 1000; k++) {
+		double row[3] = { k * 0.01, 50, 0 };
+		cvt_series_push(&gh, row);
+	}
+	struct cvt_chart c = chart1();
+	c.t_end = 10;
+	c.lines[1] = (struct cvt_chart_line){ .name = "log.v", .col = 1, .scale = 1.0, .src = &m };
+	c.nlines = 2;
+	c.measured = 2u;
+	c.ghosts[0] = &gh;
+	c.nghosts = 1;
+	for (int braille = 0; braille < 2; braille++) {
+		c.braille = braille;
+		c.styled = 1;
+		struct cvt_chart_info info;
+		cvt_grid_clear(&G);
+		cvt_chart_render(&G, 0, 0, W, H, &c, &info);
+		uint32_t glyph = braille ? CVT_CHART_MEASURED_UTF8 : CVT_CHART_MEASURED_ASCII;
+		long measured = 0, ghost = 0, ghost_bright = 0;
+		for (int x = info.plot_x; x < info.plot_x + info.plot_w; x++)
+			for (int y = info.plot_y; y < info.plot_y + info.plot_h; y++) {
+				const struct cvt_cell *cell = cvt_grid_cell_const(&G, x, y);
+				measured += cell->ch == glyph;
+				if (cell->attr & CVT_ATTR_DIM && cell->ch != ' ' && cell->color == CVT_COLOR_LINE1)
+					ghost++;
+				if (!braille && cell->ch == '.' && !(cell->attr & CVT_ATTR_DIM))
+					ghost_bright++;
+			}
+		assert_int_equal(measured, 3);          /* not the one after t_end */
+		assert_true(ghost >= info.plot_w / 3);  /* the ghost's line at 50 */
+		assert_int_equal(ghost_bright, 0);
+		/* the y range holds the ghost (50) and the points (20..40) */
+		assert_true(info.y_hi >= 50 && info.y_lo <= 1);
+		char want[16];
+		int len = cvt_utf8_encode(glyph, want);
+		snprintf(want + len, sizeof want - (size_t)len, "%s log.v", braille ? " " : "");
+		assert_non_null(strstr(row_text(0), want));
+		if (!braille) {
+			/* without colour the ASCII ghost is dotted */
+			int dots = 0;
+			for (int x = info.plot_x; x < info.plot_x + info.plot_w; x++)
+				for (int y = info.plot_y; y < info.plot_y + info.plot_h; y++)
+					dots += cvt_grid_cell_const(&G, x, y)->ch == '.';
+			assert_true(dots >= info.plot_w / 3);
+		}
+	}
+	cvt_series_free(&m);
+	cvt_series_free(&gh);
 }
 
 /* A mark never hides data; the cursor crosses the whole plot. */
@@ -531,6 +595,7 @@ int main(void)
 		cmocka_unit_test(test_label_width_aligns),
 		cmocka_unit_test(test_styled_lines),
 		cmocka_unit_test(test_marks_and_cursor),
+		cmocka_unit_test(test_measured_and_ghosts),
 	};
 	return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -110,6 +110,11 @@ struct cvt_chart_line {
 	const char *name;     /* legend text */
 	size_t col;           /* column in the series */
 	double scale;         /* plotted value = stored value * scale */
+	/* A line of another series (a measured log): its rows, its columns
+	 * (x_col: an X-Y chart's x in it); NULL: the chart's src. An X-Y
+	 * chart draws its rows up to t_end only (the log as far as the run). */
+	const struct cvt_series *src;
+	size_t x_col;
 };
 
 /* A straight guide line y = slope x + offset of an X-Y chart (drawn dimmed
@@ -119,6 +124,10 @@ struct cvt_chart_guide {
 };
 
 #define CVT_CHART_MAX_GUIDES 4
+#define CVT_CHART_MAX_GHOSTS 3
+/* A measured point's cell: braille charts U+2022, ASCII '@' */
+#define CVT_CHART_MEASURED_UTF8 0x2022
+#define CVT_CHART_MEASURED_ASCII '@'
 
 struct cvt_chart {
 	const char *title;
@@ -149,6 +158,12 @@ struct cvt_chart {
 	int xy;
 	unsigned points;      /* bit l: line l is a dot per sample, never joined
 				 (a measured log beside the model's lines) */
+	unsigned measured;    /* bit l: line l is measured points drawn with a glyph
+				 of their own (CVT_CHART_MEASURED_*), the legend too */
+	/* Ghosts: earlier runs' histories (same columns as src), each line of
+	 * src drawn from each under the lines, dim; styled: dotted (ASCII '.') */
+	const struct cvt_series *ghosts[CVT_CHART_MAX_GHOSTS];
+	int nghosts;
 	struct cvt_chart_line x;
 	const char *x_unit;
 	struct cvt_chart_guide guides[CVT_CHART_MAX_GUIDES];
