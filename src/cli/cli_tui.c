@@ -8,10 +8,13 @@
 
 #include "cvtbench/cli/cli.h"
 #include "cvtbench/cli/options.h"
+#include "cvtbench/cli/log_options.h"
+#include "cvtbench/process/case.h"
 #include "cvtbench/tui/tui.h"
 
 static struct cvt_sets sets;
 static struct cvt_tui_options o;
+static struct cvt_cli_log mlog;
 
 static int parse_size(void *ctx, const char *text, struct cvt_error *err)
 {
@@ -71,13 +74,15 @@ static const struct cvt_opt opts[] = {
 	{ "report", 0, CVT_OPT_STRING, "FILE", "after the run write time, energy residual, solver work,\n"
 	  "non-finite samples and memory (at <Mark> and the end)", &o.report, NULL },
 	{ "strict", 0, CVT_OPT_FLAG, NULL, "exit status 1 when belt_use exceeded 1 (the belt would slip)", &o.strict, NULL },
+	CVT_CLI_LOG_OPTIONS(mlog),
 	CVT_OPT_END,
 };
 
 static const struct cvt_command_spec tui_spec = {
 	.name = "tui",
 	.synopsis = "[SCENARIO] [--set NAME=VALUE]... [--no-color] [--ascii] [--no-init]\n"
-		    "[--record-dir DIR]\n"
+		    "[--record-dir DIR] [--log FILE [--map CH=COLUMN[:UNIT],...]\n"
+		    "[--log-offset T|--align launch]]\n"
 		    "cvtbench tui --headless [SCENARIO] [--size WxH] [--keys KEYS] [--script FILE]\n"
 		    "[--dump FILE] [--dump-every N] [--frame-step DT] [--report FILE] [--strict]",
 	.about = "Opens the live workbench on the default case (or plays SCENARIO);\n"
@@ -98,6 +103,7 @@ static const char *headless_only(void)
 int cvt_cli_tui(int argc, char **argv)
 {
 	memset(&o, 0, sizeof o);
+	memset(&mlog, 0, sizeof mlog);
 	sets.n = 0;
 	struct cvt_operands args;
 	int status = cvt_options_parse(&tui_spec, opts, argc, argv, &args);
@@ -109,6 +115,23 @@ int cvt_cli_tui(int argc, char **argv)
 	o.scenario = args.n ? args.v[0] : NULL;
 	o.sets = sets.v;
 	o.nsets = (int)sets.n;
+	if (mlog.path) {
+		/* read as run and plot read it: the case's wheel radius and launch */
+		struct cvt_case c;
+		status = cvt_cli_prepare(&c, o.scenario, NULL, &sets, 0);
+		if (!status)
+			status = cvt_cli_log_load(&mlog, &c, &sets);
+		cvt_case_free(&c);
+		if (status) {
+			cvt_cli_log_free(&mlog);
+			return status;
+		}
+		o.log = &mlog.log;   /* the workbench takes it over */
+		mlog.loaded = 0;
+	} else if ((status = cvt_cli_log_load(&mlog, NULL, &sets))) {
+		return status;       /* --map and the others without --log */
+	}
+	o.log_map = mlog.map;
 	return cvt_tui_main(&o);
 }
 

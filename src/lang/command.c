@@ -15,6 +15,8 @@ static const char *const switch_words[] = { "on", "off", "toggle", NULL };
 static const char *const scale_words[] = { "auto", "fixed", "toggle", NULL };
 static const char *const cursor_words[] = { "left", "right", "off", NULL };
 static const char *const layout_words[] = { "next", NULL };
+static const char *const logfile_words[] = { "off", NULL };
+static const char *const ghost_words[] = { "pin", "list", "clear", "compare", NULL };
 
 /* its scope column */
 #define SCOPE_MODEL (CVT_SCOPE_FILE | CVT_SCOPE_PROMPT | CVT_SCOPE_TIMED)

@@ -70,6 +70,7 @@ static const struct {
 	{ "<Left>", "cursor left" },    { "<Right>", "cursor right" },
 	{ "x", "cursor off" },          { "m", "marks toggle" },
 	{ "l", "log" },
+	{ "g", "ghost pin" },           { "G", "ghost clear" },
 	{ ":", "prompt" },              { "?", "help" },
 	{ "q", "quit" },
 };
@@ -632,8 +633,12 @@ int tui_init(struct cvt_tui *t, const struct cvt_tui_options *o, int width, int 
 	}
 	t->sc = start.sc; /* the workbench owns the scenario from here */
 	struct cvt_params p = start.start;
-	if (tui_make_sim(t, &p, &t->sim, err))
+	if (tui_make_sim(t, &p, &t->sim, &t->sum, err))
 		return CVT_EXIT_USAGE;
+	if (o->log_map)
+		snprintf(t->meas_map, sizeof t->meas_map, "%s", o->log_map);
+	if (o->log && tui_meas_set(t, o->log, err))
+		return CVT_EXIT_RUNTIME;
 	t->start = p;
 	t->initial = p;
 	t->shown = p;
@@ -668,6 +673,9 @@ void tui_free(struct cvt_tui *t)
 		free(t->bind[k]);
 	if (t->sim)
 		cvt_sim_free(t->sim);
+	free(t->sum);
+	tui_meas_drop(t);
+	tui_ghosts_clear(t);
 	cvt_scenario_free(&t->sc);
 	cvt_series_free(&t->hist);
 	cvt_grid_free(&t->grid);

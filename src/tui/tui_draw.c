@@ -10,6 +10,7 @@
  * The help overlay and the "terminal too small" notice draw over it.
  */
 #include "tui_impl.h"
+#include "cvtbench/process/logscore.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -172,6 +173,31 @@ static void readout(struct cvt_tui *t, struct flow *f)
 			else
 				snprintf(v, sizeof v, "-");
 			item(f, ci->name, v);
+			/* the measured value there and the model's difference to it */
+			int m = tui_meas_index(t, ch);
+			if (m >= 0) {
+				const struct cvt_log_channel *lc = &t->meas.ch[m];
+				double meas = cvt_log_value_at(&t->meas, lc, t->cursor_t, cvt_log_near(&t->meas, lc));
+				char name[48];
+				snprintf(name, sizeof name, "log.%s", ci->name);
+				if (isfinite(meas) && isfinite(at))
+					snprintf(v, sizeof v, "%.4g%s%s (model-log %+.4g)", meas * sc, *unit ? " " : "", unit,
+						 (at - meas) * sc);
+				else
+					snprintf(v, sizeof v, "-");
+				item(f, name, v);
+			}
+			/* each ghost's value there, oldest first */
+			for (int k2 = 0; k2 < t->nghosts; k2++) {
+				char name[48];
+				double gv = value_at(&t->ghosts[k2].hist, (size_t)ch, t->cursor_t);
+				snprintf(name, sizeof name, "ghost%d", t->ghosts[k2].id);
+				if (isfinite(gv) && t->cursor_t <= t->ghosts[k2].t + TUI_SAMPLE_DT)
+					snprintf(v, sizeof v, "%.4g%s%s", gv * sc, *unit ? " " : "", unit);
+				else
+					snprintf(v, sizeof v, "-");
+				item(f, name, v);
+			}
 		}
 	}
 }
@@ -262,6 +288,14 @@ static int status(struct cvt_tui *t)
 		f.x += cvt_grid_text(f.g, f.x, f.y, -1, v, pt.var.belt_use > 1 ? CVT_COLOR_ERROR : CVT_COLOR_VALUE,
 				     CVT_ATTR_BOLD | (pt.var.belt_use > 1 ? CVT_ATTR_REVERSE : 0));
 	}
+	if (t->nghosts) {
+		snprintf(v, sizeof v, "%d (dim%s)", t->nghosts, t->color ? "" : ", dotted");
+		item(&f, "ghosts", v);
+	}
+	if (t->has_meas) {
+		const char *slash = strrchr(t->meas.path, '/');
+		item(&f, "log", slash ? slash + 1 : t->meas.path);
+	}
 	if (t->cursor)
 		readout(t, &f);
 	return f.y + 1;
@@ -318,7 +352,7 @@ static void charts(struct cvt_tui *t, int y0, int area_h)
 			.label_w = label_w[c], .marks = marks, .nmarks = nmarks,
 			.has_cursor = t->cursor, .cursor_t = t->cursor_t,
 		};
-		char title[128];
+		char title[128], meas_names[CVT_CHART_MAX_LINES][48];
 		const struct cvt_channel_info *first = &t->chans[s->ch[0]];
 		snprintf(title, sizeof title, "%s", s->title);
 		chart.title = title;
@@ -326,12 +360,28 @@ static void charts(struct cvt_tui *t, int y0, int area_h)
 		chart.nlines = s->nlines;
 		for (int j = 0; j < s->nlines; j++) {
 			const struct cvt_channel_info *ci = &t->chans[s->ch[j]];
-			chart.lines[j] = (struct cvt_chart_line){ ci->name, (size_t)s->ch[j], ci->display_scale };
+			chart.lines[j] = (struct cvt_chart_line){ .name = ci->name, .col = (size_t)s->ch[j], .scale = ci->display_scale };
+		}
+		for (int k2 = 0; k2 < t->nghosts; k2++)
+			chart.ghosts[chart.nghosts++] = &t->ghosts[k2].hist;
+		/* the measured points of the channels the log has (against X:
+		 * where it has X too), beside the model's lines */
+		int mx = s->x_ch > 0 ? tui_meas_index(t, s->x_ch) : -1;
+		for (int j = 0; j < s->nlines && chart.nlines < CVT_CHART_MAX_LINES; j++) {
+			int m = tui_meas_index(t, s->ch[j]);
+			if (m < 0 || (s->x_ch > 0 && mx < 0))
+				continue;
+			const struct cvt_channel_info *ci = &t->chans[s->ch[j]];
+			snprintf(meas_names[j], sizeof meas_names[j], "log.%s", ci->name);
+			chart.measured |= 1u << chart.nlines;
+			chart.lines[chart.nlines++] = (struct cvt_chart_line){
+				.name = meas_names[j], .col = 1 + (size_t)m, .scale = ci->display_scale,
+				.src = &t->meas_series, .x_col = 1 + t->meas.nch + (size_t)(mx < 0 ? 0 : mx) };
 		}
 		if (s->x_ch > 0) {
 			const struct cvt_channel_info *xi = &t->chans[s->x_ch];
 			chart.xy = 1;
-			chart.x = (struct cvt_chart_line){ xi->name, (size_t)s->x_ch, xi->display_scale };
+			chart.x = (struct cvt_chart_line){ .name = xi->name, .col = (size_t)s->x_ch, .scale = xi->display_scale };
 			chart.x_unit = strcmp(xi->display_unit, "-") ? xi->display_unit : NULL;
 			chart.has_cursor = 0;
 			chart.nmarks = 0;

@@ -30,6 +30,8 @@
 #include "cvtbench/core/series.h"
 #include "cvtbench/core/sim.h"
 #include "cvtbench/tui/tui.h"
+#include "cvtbench/process/logfile.h"
+#include "cvtbench/analysis/summary.h"
 
 #define TUI_MIN_W 60
 #define TUI_MIN_H 20
@@ -39,6 +41,7 @@
 #define TUI_MAX_CHARTS 8
 #define TUI_MAX_LAYOUTS 6
 #define TUI_MSG_MAX 1024
+#define TUI_MAX_GHOSTS CVT_CHART_MAX_GHOSTS
 
 /*
  * Input events: the language's key codes (command.h: printable ASCII,
@@ -200,6 +203,26 @@ struct cvt_tui {
 	struct tui_logged *log;
 	size_t nlog, caplog;
 
+	/* the live run's summary so far (ghost compare), one per sim */
+	struct cvt_summary *sum;
+
+	/* the measured log (--log, logfile): its points as a series, row per
+	 * log row: the model's time, each channel's values (NAN: missing),
+	 * then each channel filled between its samples (an X-Y chart's x) */
+	int has_meas;
+	struct cvt_log meas;
+	struct cvt_series meas_series;
+	char meas_map[1024];      /* --map, for logfile FILE */
+
+	/* ghosts: pinned histories, oldest first, with their summaries */
+	int nghosts, ghost_seq;   /* pinned now; pins so far (their numbers) */
+	struct tui_ghost {
+		struct cvt_series hist;
+		struct cvt_summary sum;
+		double t;             /* pinned at */
+		int id;
+	} ghosts[TUI_MAX_GHOSTS];
+
 	/* screen */
 	struct cvt_grid grid;
 	int dirty;
@@ -304,11 +327,23 @@ int tui_csv_header(FILE *fp, const struct cvt_tui *t);
 int tui_csv_row(struct cvt_tui *t, FILE *fp, const double *row);
 /* A sim with p whose samples go to the history (and a running recording). */
 int tui_make_sim(struct cvt_tui *t, const struct cvt_params *p, struct cvt_sim **out,
-	     struct cvt_error *err);
+		 struct cvt_summary **sum, struct cvt_error *err);
+/* A key ghost compare prints (the summary's study and mechanical keys). */
+int tui_compared_key(const struct cvt_summary_key *k);
 int tui_record_start(struct cvt_tui *t, struct cvt_error *err);
 int tui_record_stop(struct cvt_tui *t, struct cvt_error *err);
 /* Commits a running recording (at exit). */
 void tui_finish_recording(struct cvt_tui *t);
+
+/* tui_ghost.c: the measured log and the ghosts */
+/* Takes over log (NULL: none) as the measured log; -1 with err on no memory. */
+int tui_meas_set(struct cvt_tui *t, struct cvt_log *log, struct cvt_error *err);
+void tui_meas_drop(struct cvt_tui *t);
+/* The measured channel of channel table row ch, its index in the log (-1: none). */
+int tui_meas_index(const struct cvt_tui *t, int ch);
+void tui_ghosts_clear(struct cvt_tui *t);
+/* The live summary so far into out (a copy finished at the sim's time). */
+void tui_summary_now(const struct cvt_tui *t, struct cvt_summary *out);
 
 /* tui_layout.c: the chart layouts */
 void tui_add_layout(struct cvt_tui *t, const char *name, int n, const struct tui_chart_spec *c);

@@ -360,8 +360,29 @@ static int candidates(const struct cvt_tui *t, char words[][64], int nw)
 		break;
 	case CVT_COMPLETE_FILE:
 		return -1;
+	case CVT_COMPLETE_FILE_WORDS:
+		if (arg != 0)
+			return 0;
+		cand_list(info->words);
+		return -2;
 	}
 	return 0;
+}
+
+/* The words that match, then readline's file names. */
+static char *generator_and_files(const char *text, int state)
+{
+	static int files;
+	if (!state)
+		files = 0;
+	if (!files) {
+		char *w = generator(text, state);
+		if (w)
+			return w;
+		files = 1;
+		return rl_filename_completion_function(text, 0);
+	}
+	return rl_filename_completion_function(text, 1);
 }
 
 char **tui_complete(const struct cvt_tui *t, const char *line, int start, int end)
@@ -381,9 +402,12 @@ char **tui_complete(const struct cvt_tui *t, const char *line, int start, int en
 	}
 	char text[256];
 	snprintf(text, sizeof text, "%.*s", end - start, line + start);
-	files_wanted = candidates(t, words, nw) < 0;
+	int got = candidates(t, words, nw);
+	files_wanted = got == -1;
 	if (files_wanted)
 		return NULL;
+	if (got == -2)
+		return rl_completion_matches(text, generator_and_files);
 	return rl_completion_matches(text, generator);
 }
 

@@ -86,8 +86,17 @@ static void sample_cb(void *ctx, const struct cvt_point *pt)
 	}
 }
 
+/* The keys ghost compare prints: the study's (the solver's work left
+ * out) and the mechanical CVT's, the summary's own table. */
+static int compared_key(const struct cvt_summary_key *k)
+{
+	if (k->flags & CVT_KEY_ANALYSIS)
+		return 0;
+	return !k->is_count && strcmp(k->name, "energy_residual");
+}
+
 int tui_make_sim(struct cvt_tui *t, const struct cvt_params *p, struct cvt_sim **out,
-		    struct cvt_error *err)
+		 struct cvt_summary **sum_out, struct cvt_error *err)
 {
 	struct cvt_sim *sim;
 	if (cvt_sim_create(&sim, p, err))
@@ -96,8 +105,34 @@ int tui_make_sim(struct cvt_tui *t, const struct cvt_params *p, struct cvt_sim *
 		cvt_sim_free(sim);
 		return -1;
 	}
+	/* the summary ghost compare reads, on the same 1 ms grid as `run`'s */
+	struct cvt_summary *sum = malloc(sizeof *sum);
+	size_t nk, nsel = 0;
+	const struct cvt_summary_key *keys = cvt_summary_keys(&nk);
+	const struct cvt_summary_key *sel[64];
+	for (size_t k = 0; k < nk && nsel < 64; k++)
+		if (compared_key(&keys[k]))
+			sel[nsel++] = &keys[k];
+	if (sum) {
+		cvt_summary_init(sum);
+		cvt_summary_select(sum, sel, nsel);
+		sum->no_history = 1;
+	}
+	if (!sum || cvt_summary_attach(sum, sim, err)) {
+		if (!sum)
+			cvt_error_set(err, "out of memory");
+		free(sum);
+		cvt_sim_free(sim);
+		return -1;
+	}
 	*out = sim;
+	*sum_out = sum;
 	return 0;
+}
+
+int tui_compared_key(const struct cvt_summary_key *k)
+{
+	return compared_key(k);
 }
 
 int tui_record_start(struct cvt_tui *t, struct cvt_error *err)

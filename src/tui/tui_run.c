@@ -90,10 +90,11 @@ void tui_throttle_keys(struct cvt_tui *t)
 static long start_run(struct cvt_tui *t, const struct cvt_params *p, int replay, struct cvt_error *err)
 {
 	struct cvt_sim *sim;
+	struct cvt_summary *sum;
 	struct cvt_scenario fresh = { 0 };
 	if (replay && tui_copy_scenario(&fresh, &t->orig))
 		return cvt_error_set(err, "out of memory");
-	if (tui_make_sim(t, p, &sim, err)) {
+	if (tui_make_sim(t, p, &sim, &sum, err)) {
 		cvt_scenario_free(&fresh);
 		return -1;
 	}
@@ -101,6 +102,8 @@ static long start_run(struct cvt_tui *t, const struct cvt_params *p, int replay,
 	long dropped = (long)(t->sc.n - (t->player.next < t->sc.n ? t->player.next : t->sc.n));
 	cvt_sim_free(t->sim);
 	t->sim = sim;
+	free(t->sum);
+	t->sum = sum;
 	t->ex.sim = sim;
 	tui_throttle_keys(t);
 

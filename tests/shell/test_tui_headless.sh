@@ -234,6 +234,100 @@ check "Esc clears the completion list" test "$(grep -c 'completions:' "$TMP/esc"
 tui --size 60x20 --keys ':help rate<Enter>' --dump "$TMP/wrap"
 check "help wraps at word boundaries" sh -c "! grep -q 'rat$' '$TMP/wrap' && grep -q 'rate = 0.05625' '$TMP/wrap'"
 
+# ---- measured logs and ghosts (issue 20) ----
+# a log of the default case with ct 12 (the model has 5), every 0.1 s,
+# renamed columns with units the reader converts
+$CVTBENCH run --set ct=12 --every 0.1 --csv - 2>/dev/null |
+	awk -F, 'NR == 1 { for (k = 1; k <= NF; k++) c[$k] = k; print "Time [ms],Engine RPM,Speed [mph]"; next }
+	{ printf "%.0f,%.6f,%.6f\n", 1000 * $c["t"], $c["n_p_rpm"], $c["v_kmh"] / 1.609344 }' >"$TMP/meas.csv"
+keys_meas='<Wait:3><Left><Left><Left>'
+tui --log "$TMP/meas.csv" --keys "$keys_meas" --dump "$TMP/meas" 2>"$TMP/meas.err"
+golden tui-measured-100x32.txt "$TMP/meas"
+tui --no-color --log "$TMP/meas.csv" --keys "$keys_meas" --dump "$TMP/meas-nc" 2>/dev/null
+golden tui-measured-nocolor-100x32.txt "$TMP/meas-nc"
+tui --no-color --ascii --log "$TMP/meas.csv" --keys '<Wait:3>' --dump "$TMP/meas-ascii" 2>/dev/null
+expect_text "--log: the points' legend entry (ASCII, no colour)" "$TMP/meas-ascii" "* v_kmh  @ log.v_kmh"
+expect_text "--log: the loader says what became what" "$TMP/meas.err" "column 'Speed [mph]' -> log.v_kmh"
+expect_text "--log: points and their legend in the speed chart" "$TMP/meas" "• log.v_kmh"
+check "--log: points drawn in the speed chart" test "$(sed -n '/velocity v_kmh/,/wheel torque/p' "$TMP/meas" | grep -o '•' | wc -l)" -ge 10
+# the readout: model, measured, their difference, against the files themselves
+m18=$(awk -F, '$1 == 1800 { printf "%.4g km/h", $3 * 1.609344 }' "$TMP/meas.csv")
+expect_text "readout: the log's v_kmh at 1.8 s ($m18)" "$TMP/meas" "log.v_kmh $m18 (model-log "
+v18=$(awk -F, '$1 == 1.8 { print $13 }' "$TMP/cursor-run.csv")
+d18=$(awk -F, -v v="$v18" '$1 == 1800 { printf "%+.4g", v - $3 * 1.609344 }' "$TMP/meas.csv")
+expect_text "readout: model minus log at 1.8 s ($d18)" "$TMP/meas" "(model-log $d18)"
+# the shift curve: measured n_p_rpm against measured v_kmh
+tui --size 100x32 --log "$TMP/meas.csv" --keys '<Wait:3>ccc' --dump "$TMP/meas-shift" 2>/dev/null
+golden tui-measured-shift-100x32.txt "$TMP/meas-shift"
+expect_text "shift curve: the log's points in the legend" "$TMP/meas-shift" "• log.n_p_rpm"
+# logfile off drops the points: the screen is the one without a log
+tui --log "$TMP/meas.csv" --keys '<Wait:3>:logfile off<Enter>' --dump "$TMP/off" 2>/dev/null
+tui --keys '<Wait:3>' --dump "$TMP/nolog"
+sed 31d "$TMP/off" >"$TMP/off.rest"; sed 31d "$TMP/nolog" >"$TMP/nolog.rest"
+expect_same "logfile off: the screen without a log" "$TMP/nolog.rest" "$TMP/off.rest"
+check "logfile off says so" test "$(row 31 "$TMP/off")" = "measured log $TMP/meas.csv dropped"
+# logfile FILE loads one while running, and a bad one is refused with its place
+tui --keys "<Wait:3>:logfile $TMP/meas.csv<Enter>" --dump "$TMP/on" 2>/dev/null
+sed -n '/velocity v_kmh/,/wheel torque/p' "$TMP/on" | sed 1d >"$TMP/on.charts"
+check "logfile FILE draws the points" test "$(grep -o '•' "$TMP/on.charts" | wc -l)" -ge 10
+expect_text "logfile FILE says what it read" "$TMP/on" "measured log $TMP/meas.csv: 211 rows, offset 0 s"
+printf 'time,rpm\n0,1000\n1,abc\n' >"$TMP/badlog.csv"
+tui --keys ":logfile $TMP/badlog.csv<Enter>" --dump "$TMP/bad" 2>/dev/null
+expect_text "logfile: a bad cell is named file:line:col" "$TMP/bad" "$TMP/badlog.csv:3:3"
+tui --map n_p_rpm=x --dump "$TMP/nomap" 2>"$TMP/nomap.err"; st=$?
+check "tui --map without --log: exit 2, said ($st)" sh -c "test $st -eq 2 && grep -q -- '--map goes with --log' '$TMP/nomap.err'"
+tui --log "$TMP/badlog.csv" --dump "$TMP/badstart" 2>"$TMP/badstart.err"; st=$?
+check "tui --log of a bad log: exit 2 with file:line:col, no screen ($st)" \
+	sh -c "test $st -eq 2 && grep -q '$TMP/badlog.csv:3:3' '$TMP/badstart.err' && ! test -s '$TMP/badstart'"
+tui --keys ':logfile o<Tab>' --dump "$TMP/lftab"
+check "logfile completes 'off'" test "$(row 32 "$TMP/lftab")" = ":logfile off"
+
+# ghosts: g pins the run, drawn under the live one after a change and a restart
+keys_ghost='<Wait:3>g:set ct 12<Enter>r<Wait:3><Left><Left><Left>'
+tui --keys "$keys_ghost" --dump "$TMP/ghost"
+golden tui-ghost-100x32.txt "$TMP/ghost"
+tui --no-color --keys "$keys_ghost" --dump "$TMP/ghost-nc"
+golden tui-ghost-nocolor-100x32.txt "$TMP/ghost-nc"
+status_has "the status counts the ghosts" "$TMP/ghost" "ghosts 1 (dim)"
+tui --no-color --ascii --keys "$keys_ghost" --dump "$TMP/ghost-ascii"
+tui --no-color --ascii --keys '<Wait:3>:set ct 12<Enter>r<Wait:3><Left><Left><Left>' --dump "$TMP/noghost-ascii"
+dots() { sed -n '/wheel torque/,/pulley/p' "$1" | sed 1d | grep -o '\.' | wc -l; }
+check "without colour an ASCII ghost is dotted ($(dots "$TMP/ghost-ascii") dots, none without it)" \
+	test "$(dots "$TMP/ghost-ascii")" -ge 3 -a "$(dots "$TMP/noghost-ascii")" -eq 0
+g18=$(awk -F, '$1 == 1.8 { printf "%.4g km/h", $13 }' "$TMP/cursor-run.csv")
+expect_text "readout: the ghost's v_kmh at 1.8 s is the first run's ($g18)" "$TMP/ghost" "ghost1 $g18"
+tui --keys '<Wait:1>g<Wait:1>g<Wait:1>g<Wait:1>g' --dump "$TMP/g4"
+check "a fourth ghost replaces the oldest and says so" test "$(row 31 "$TMP/g4")" = \
+	"ghost 4 pinned at t = 4.00 s (3 of 3); ghost 1 (pinned at t = 1.00 s), the oldest, replaced"
+tui --keys '<Wait:1>g<Wait:1>gG' --dump "$TMP/gclear"
+check "G clears the ghosts" test "$(row 31 "$TMP/gclear")" = "2 ghosts cleared"
+tui --keys '<Wait:1>g<Wait:1>g:ghost list<Enter>' --dump "$TMP/glist"
+check "ghost list" test "$(row 31 "$TMP/glist")" = "2 ghosts: ghost 1 (t = 1.00 s), ghost 2 (t = 2.00 s)"
+# ghost compare: each number is the summary's, as `run` prints it
+tui --size 120x40 --keys '<Wait:3>g:set ct 12<Enter>r<Wait:3>:ghost compare<Enter>' --dump "$TMP/gcmp"
+golden tui-ghost-compare-120x40.txt "$TMP/gcmp"
+$CVTBENCH run --set t_end=3 --summary >"$TMP/sum5" 2>/dev/null
+$CVTBENCH run --set t_end=3 --set ct=12 --summary >"$TMP/sum12" 2>/dev/null
+# peaks and their times are exact; a final value is the workbench's at its
+# frame (the interpolant's), `run`'s exactly at t_end: the same to 1e-8
+for key in peak_torque t_peak_torque peak_twist t_peak_twist distance final_speed_kmh final_primary_rpm final_torque; do
+	line=$(grep "│ $key (" "$TMP/gcmp" | sed 's/^.*│ \('"$key"' (\)/\1/; s/ *│.*$//')
+	live=$(printf '%s\n' "$line" | awk '{ print $(NF-1) }'); ghost=$(printf '%s\n' "$line" | awk '{ print $NF }')
+	want5=$(sed -n "s/^$key=//p" "$TMP/sum5"); want12=$(sed -n "s/^$key=//p" "$TMP/sum12")
+	case $key in
+	peak_*|t_peak_*)
+		check "ghost compare: $key of the ghost is run's ($ghost = $want5)" test "$ghost" = "$want5"
+		check "ghost compare: $key of the live run is run's ($live = $want12)" test "$live" = "$want12" ;;
+	*)
+		check "ghost compare: $key of the ghost is run's ($ghost ~ $want5)" \
+			awk -v a="$ghost" -v b="$want5" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(d <= 1e-8 * (b < 0 ? -b : b) + 1e-12) }'
+		check "ghost compare: $key of the live run is run's ($live ~ $want12)" \
+			awk -v a="$live" -v b="$want12" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(d <= 1e-8 * (b < 0 ? -b : b) + 1e-12) }' ;;
+	esac
+done
+tui --keys ':ghost c<Tab>' --dump "$TMP/gtab"
+expect_text "ghost completes its words" "$TMP/gtab" "completions: clear compare"
+
 # ---- time ----
 tui --keys '>><Wait:1>' --dump "$TMP/fast"
 status_has "> > doubles the speed twice" "$TMP/fast" "speed 4x"

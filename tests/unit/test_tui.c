@@ -80,7 +80,12 @@ static void sample_line(const struct cvt_command_info *info, char *buf, size_t s
 		return;
 	case CVT_ARGS_LAYOUT: snprintf(buf, size, "layout 2"); return;
 	case CVT_ARGS_SPEED: snprintf(buf, size, "speed *2"); return;
-	case CVT_ARGS_PATH: snprintf(buf, size, "%s %s/out.%s", info->name, dir, info->name); return;
+	case CVT_ARGS_PATH:
+		if (info->kind == CVT_CMD_LOGFILE)   /* it reads a file: its word instead */
+			snprintf(buf, size, "logfile off");
+		else
+			snprintf(buf, size, "%s %s/out.%s", info->name, dir, info->name);
+		return;
 	case CVT_ARGS_CHANNELS: snprintf(buf, size, "chart twist"); return;
 	case CVT_ARGS_TOPIC: snprintf(buf, size, "help ct"); return;
 	case CVT_ARGS_BIND: snprintf(buf, size, "bind z hold"); return;
@@ -246,7 +251,8 @@ static void every_command_word_completes(void **state)
 		assert_offers(&t, line, info->name);
 		snprintf(line, sizeof line, "%s ", info->name);
 		const char *const *words = info->param ? cvt_param_find(info->param)->words : info->words;
-		if (words && info->complete != CVT_COMPLETE_WORDS && info->complete != CVT_COMPLETE_LAYOUT)
+		if (words && info->complete != CVT_COMPLETE_WORDS && info->complete != CVT_COMPLETE_LAYOUT &&
+		    info->complete != CVT_COMPLETE_FILE_WORDS)
 			fail_msg("'%s' has words and no completion for them", info->name);
 		switch (info->complete) {
 		case CVT_COMPLETE_NONE:
@@ -304,6 +310,11 @@ static void every_command_word_completes(void **state)
 			snprintf(line, sizeof line, "%s z marks ", info->name);
 			assert_offers(&t, line, "toggle");
 			break;
+		case CVT_COMPLETE_FILE_WORDS:
+			/* its words, beside readline's file names */
+			assert_non_null(info->words);
+			assert_offers_list(&t, line, info->words);
+			break;
 		case CVT_COMPLETE_FILE:
 			/* readline's file names: nothing of ours */
 			assert_null(tui_complete(&t, line, (int)strlen(line), (int)strlen(line)));
@@ -358,7 +369,7 @@ static void help_and_hint_follow_the_bindings(void **state)
 	char row[4096];
 	hint_row(&t, row);
 	assert_string_equal(row, "q quit  space pause  n step  r restart  <> speed  c layout  s scale  "
-				 "b braille  R record  : prompt  ? help");
+				 "b braille  R record  : prompt  ? help  gG ghost");
 	/* every command with a place on the hint line is there with its key */
 	size_t n;
 	const struct cvt_command_info *tab = cvt_command_table(&n);
@@ -388,7 +399,7 @@ static void help_and_hint_follow_the_bindings(void **state)
 	}
 	hint_row(&t, row);
 	assert_string_equal(row, "qz quit  space/<F2> pause  n step  r restart  <> speed  s scale  "
-				 "b braille  R record  : prompt  ? help");
+				 "b braille  R record  : prompt  ? help  gG ghost");
 	assert_true(help_shows(&t, "z         quit"));
 	assert_true(help_shows(&t, "c         marks toggle"));
 	/* a command no key runs leaves the hint line */

@@ -140,6 +140,7 @@ enum cvt_complete {
 	CVT_COMPLETE_LAYOUT,       /* `words`, then the front end's layout numbers */
 	CVT_COMPLETE_BIND,         /* after the key: a command line */
 	CVT_COMPLETE_FILE,         /* file names */
+	CVT_COMPLETE_FILE_WORDS,   /* `words`, and file names (logfile FILE|off) */
 };
 
 /* A row of the command table (a row of commands.def). */

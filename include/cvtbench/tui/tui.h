@@ -20,6 +20,7 @@
 #define CVTBENCH_TUI_H
 
 struct cvt_tui;
+struct cvt_log;
 
 struct cvt_tui_options {
 	const char *scenario;      /* NULL: the default case */
@@ -39,6 +40,10 @@ struct cvt_tui_options {
 	double frame_dt;           /* virtual seconds per frame (0: 1/30) */
 	const char *report;        /* key=value lines after the run (NULL: none) */
 	int strict;                /* belt_use > 1 makes the exit status 1 */
+	/* --log: a measured log read by the CLI's loader (log_options.h), its
+	 * offset decided; the workbench takes it over (frees it). NULL: none */
+	struct cvt_log *log;
+	const char *log_map;       /* --map, for `logfile FILE` too */
 };
 
 /* Runs the workbench; returns the exit status. Prints its own errors. */
