@@ -509,7 +509,7 @@ static void help_overlay(struct cvt_tui *t)
 		int n = tui_wrap(topic, inner, lines, 64);
 		bh = n + 4 < bh ? n + 4 : bh;
 		box(g, x, y, bw, bh, unicode);
-		cvt_grid_text(g, x + 2, y, inner, t->help_text[0] ? " help " : " show ",
+		cvt_grid_text(g, x + 2, y, inner, t->help_text[0] ? " help " : t->show_title ? t->show_title : " show ",
 			      CVT_COLOR_TITLE, CVT_ATTR_BOLD);
 		for (int k = 0; k < n && y + 2 + k < y + bh - 1; k++)
 			cvt_grid_text(g, x + 2, y + 2 + k, inner, lines[k], CVT_COLOR_DEFAULT, 0);

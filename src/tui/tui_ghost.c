@@ -240,6 +240,7 @@ int tui_cmd_ghost(void *ctx, const struct cvt_command *c, struct cvt_error *err)
 			return 0;
 		}
 		compare_text(t, t->show_text, sizeof t->show_text);
+		t->show_title = " ghost compare ";
 		t->help_text[0] = '\0';
 		tui_mode_set(t, TUI_MODE_HELP, 1);
 		tui_message(t, 0, "the live run against %d ghost%s", t->nghosts, t->nghosts > 1 ? "s" : "");

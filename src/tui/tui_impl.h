@@ -178,6 +178,7 @@ struct cvt_tui {
 	double cursor_t;
 	int t_end_logged;         /* passing t_end has been logged */
 	char show_text[2048];     /* `show NAME...` overlay text, "" when none */
+	const char *show_title;   /* its box's title (NULL: " show ") */
 	char view_line[CVT_LINE_MAX + 1]; /* help or show waiting for the queue */
 	int view_pending;
 

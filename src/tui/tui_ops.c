@@ -262,6 +262,7 @@ int tui_cmd_show(void *ctx, const struct cvt_command *c, struct cvt_error *err)
 		return 0;
 	}
 	snprintf(t->show_text, sizeof t->show_text, "%s", text);
+	t->show_title = NULL;
 	t->help_text[0] = '\0';
 
 	tui_mode_set(t, TUI_MODE_HELP, 1);
