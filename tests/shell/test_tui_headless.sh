@@ -289,6 +289,11 @@ golden tui-ghost-100x32.txt "$TMP/ghost"
 tui --no-color --keys "$keys_ghost" --dump "$TMP/ghost-nc"
 golden tui-ghost-nocolor-100x32.txt "$TMP/ghost-nc"
 status_has "the status counts the ghosts" "$TMP/ghost" "ghosts 1 (dim)"
+# in the shift curve: the 10 g run pinned, the 8 g run shifts higher over it
+for nc in "" --no-color; do
+	tui $nc "$scooter" --keys '<Wait:6>g:set m_roller 8<Enter>r<Wait:6>ccc' --dump "$TMP/gshift$nc"
+	golden "tui-ghost-shift${nc:+-nocolor}-100x32.txt" "$TMP/gshift$nc"
+done
 tui --no-color --ascii --keys "$keys_ghost" --dump "$TMP/ghost-ascii"
 tui --no-color --ascii --keys '<Wait:3>:set ct 12<Enter>r<Wait:3><Left><Left><Left>' --dump "$TMP/noghost-ascii"
 dots() { sed -n '/wheel torque/,/pulley/p' "$1" | sed 1d | grep -o '\.' | wc -l; }
