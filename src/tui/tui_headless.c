@@ -247,6 +247,13 @@ static int write_report(struct cvt_tui *t, const char *path, size_t nkeys, size_
 	fprintf(fp, "nonfinite=%lld\n", t->nonfinite + bad_now);
 	fprintf(fp, "history_rows=%zu\n", cvt_series_count(&t->hist));
 	fprintf(fp, "history_bytes=%zu\n", cvt_series_bytes(&t->hist));
+	/* ghosts are copies of the history, at most TUI_MAX_GHOSTS by design:
+	 * what they hold is memory a storm may pin, not a leak */
+	size_t ghost_bytes = 0;
+	for (int k = 0; k < t->nghosts; k++)
+		ghost_bytes += cvt_series_bytes(&t->ghosts[k].hist);
+	fprintf(fp, "ghosts=%d\n", t->nghosts);
+	fprintf(fp, "ghost_bytes=%zu\n", ghost_bytes);
 	fprintf(fp, "recording=%d\n", t->recording);
 	fprintf(fp, "mark_t=%.10g\n", m->rss_kb >= 0 ? m->t : -1.0);
 	fprintf(fp, "mark_frame=%ld\n", m->rss_kb >= 0 ? m->frame : -1L);

@@ -74,14 +74,18 @@ run_storm() { # SEED KEYS LOCALE
 	fi
 	# private memory (RssAnon): resident memory also counts library code
 	# pages, which grow as the storm reaches more of the code
+	# less what the ghosts hold at the end (at most three copies of the
+	# history by design: a bound, not a leak)
 	m=$(get anon_kb_mark); e=$(get anon_kb_end)
+	g=$(( $(get ghost_bytes) / 1024 ))
+	[ -n "$e" ] && [ "$e" -ge 0 ] && e=$((e - g))
 	rss="resident $(get rss_kb_mark) kB at a tenth, $(get rss_kb_end) kB at the end"
 	if [ -z "$m" ] || [ "$m" -lt 0 ] || [ -z "$e" ] || [ "$e" -lt 0 ]; then
 		ok "$name: memory flat # skip: no /proc/self/status"
 	elif [ $((e - m)) -le "$grow" ]; then
-		ok "$name: memory flat (private $m kB at a tenth, $e kB at the end; $rss)"
+		ok "$name: memory flat (private $m kB at a tenth, $e kB at the end besides $g kB of $(get ghosts) ghosts; $rss)"
 	else
-		not_ok "$name: memory flat (private $m kB at a tenth, $e kB at the end: more than $grow kB)"; bad=1
+		not_ok "$name: memory flat (private $m kB at a tenth, $e kB at the end besides $g kB of $(get ghosts) ghosts: more than $grow kB)"; bad=1
 	fi
 	if [ "$(get nonfinite)" = 0 ]; then
 		ok "$name: no NaN or inf in $(get samples) samples"
