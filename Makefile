@@ -30,7 +30,7 @@ CPPFLAGS += -I$(SUNDIALS_PREFIX)/include
 LDLIBS_CORE = -L$(SUNDIALS_PREFIX)/lib -lsundials_arkode -lsundials_cvode -lsundials_sunlinsoldense \
 	-lsundials_sunmatrixdense -lsundials_nvecserial -lsundials_generic -lm
 endif
-LDLIBS_FRONT = -lcsv -lreadline $(shell pkg-config --libs ncursesw 2>/dev/null || echo -lncursesw -ltinfo) -lfftw3
+LDLIBS_FRONT = -lcsv -lreadline $(shell pkg-config --libs ncursesw 2>/dev/null || echo -lncursesw -ltinfo) -lfftw3 -lgsl -lgslcblas
 LDLIBS = $(LDLIBS_FRONT) $(LDLIBS_CORE)
 # The program is linked statically, libc and libm too: a process that maps
 # no shared library starts without the dynamic loader, and `cvtbench run

@@ -22,6 +22,7 @@ static const struct cvt_subcommand subcommands[] = {
 	{ "tui", cvt_cli_tui, "open the live workbench (the default with no command)" },
 	{ "plot", cvt_cli_plot, "draw channels of runs or CSV columns with gnuplot" },
 	{ "scenarios", cvt_cli_scenarios, "list the scenarios on the search path" },
+	{ "fit", cvt_cli_fit, "fit parameters to a measured log or to summary targets" },
 	{ "compare", cvt_cli_compare, "run setups side by side: a table of their summaries" },
 	/* SUBCOMMANDS: helpers add one row each above this line */
 };

@@ -167,7 +167,7 @@ static void shift_curve(struct cvt_log_score *s)
 {
 	const struct cvt_log *log = s->log;
 	const struct cvt_log_channel *n = cvt_log_find(log, "n_p_rpm"), *v = cvt_log_find(log, "v_kmh");
-	if (!n || !v || !s->got)
+	if (!n || !v || !s->got || !s->shift_d)
 		return;
 	double *cv = malloc(s->got * sizeof *cv), *cn = malloc(s->got * sizeof *cn);
 	if (!cv || !cn) {
@@ -194,6 +194,7 @@ static void shift_curve(struct cvt_log_score *s)
 		if (isnan(model))
 			continue;
 		double d = model - n->v[j];
+		s->shift_d[k] = d;
 		sum += d;
 		sum2 += d * d;
 		lo = vm < lo ? vm : lo;
@@ -214,6 +215,10 @@ static void shift_curve(struct cvt_log_score *s)
 void cvt_log_score_finish(struct cvt_log_score *s)
 {
 	const struct cvt_log *log = s->log;
+	free(s->shift_d);
+	s->shift_d = malloc((s->got ? s->got : 1) * sizeof *s->shift_d);
+	for (size_t k = 0; s->shift_d && k < s->got; k++)
+		s->shift_d[k] = NAN;
 	for (size_t c = 0; c < log->nch; c++) {
 		if (!s->has[c])
 			continue;
@@ -284,6 +289,77 @@ void cvt_log_score_free(struct cvt_log_score *s)
 	free(s->model_n);
 	free(s->model_v);
 	free(s->locked);
+	free(s->shift_d);
+	s->shift_d = NULL;
 	s->times = s->model = s->model_n = s->model_v = NULL;
 	s->locked = NULL;
+}
+
+/* The measured spread (standard deviation) of channel c over the run's rows;
+ * 0 when it has fewer than two values. */
+static double spread(const struct cvt_log_score *s, size_t c)
+{
+	const struct cvt_log_channel *ch = &s->log->ch[c];
+	double sum = 0, sum2 = 0;
+	size_t cnt = 0;
+	for (size_t k = 0; k < s->n; k++) {
+		double v = ch->v[s->first + k];
+		if (!isnan(v))
+			sum += v, cnt++;
+	}
+	if (cnt < 2)
+		return 0;
+	double mean = sum / (double)cnt;
+	for (size_t k = 0; k < s->n; k++) {
+		double v = ch->v[s->first + k];
+		if (!isnan(v))
+			sum2 += (v - mean) * (v - mean);
+	}
+	return sqrt(sum2 / (double)(cnt - 1));
+}
+
+/* The channels of the time objective: the run has them and they vary. */
+static int time_channel(const struct cvt_log_score *s, size_t c)
+{
+	return s->has[c] && spread(s, c) > 0;
+}
+
+size_t cvt_log_score_residual_len(const struct cvt_log_score *s, unsigned objective)
+{
+	size_t len = 0;
+	if (objective & CVT_LOG_OBJ_SHIFT)
+		len += s->n;
+	if (objective & CVT_LOG_OBJ_TIME)
+		for (size_t c = 0; c < s->log->nch; c++)
+			len += time_channel(s, c) ? s->n : 0;
+	return len;
+}
+
+size_t cvt_log_score_residuals(const struct cvt_log_score *s, unsigned objective, double *r)
+{
+	size_t used = 0, at = 0;
+	double scale = 1;
+	if ((objective & CVT_LOG_OBJ_TIME) && s->col_n >= 0 && spread(s, (size_t)s->col_n) > 0)
+		scale = 1 / spread(s, (size_t)s->col_n); /* both: the shift curve in the same units */
+	if (!(objective & CVT_LOG_OBJ_TIME))
+		scale = 1;
+	if (objective & CVT_LOG_OBJ_SHIFT)
+		for (size_t k = 0; k < s->n; k++, at++) {
+			double d = s->shift_d && k < s->got ? s->shift_d[k] : NAN;
+			r[at] = isnan(d) ? 0 : d * scale;
+			used += !isnan(d);
+		}
+	if (objective & CVT_LOG_OBJ_TIME)
+		for (size_t c = 0; c < s->log->nch; c++) {
+			if (!time_channel(s, c))
+				continue;
+			double w = 1 / spread(s, c);
+			for (size_t k = 0; k < s->n; k++, at++) {
+				double meas = s->log->ch[c].v[s->first + k];
+				double d = k < s->got ? s->model[k * s->log->nch + c] - meas : NAN;
+				r[at] = isnan(d) ? 0 : d * w;
+				used += !isnan(d);
+			}
+		}
+	return used;
 }

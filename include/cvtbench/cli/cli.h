@@ -39,6 +39,7 @@ int cvt_cli_tui(int argc, char **argv);
 int cvt_cli_plot(int argc, char **argv);
 int cvt_cli_scenarios(int argc, char **argv);
 int cvt_cli_compare(int argc, char **argv);
+int cvt_cli_fit(int argc, char **argv);
 /* CLI-ENTRY-POINTS: helpers declare theirs above this line */
 
 /* Flushes stdout; on failure prints "cannot write standard output: REASON"

@@ -37,6 +37,7 @@ struct cvt_log_score {
 	double rms[CVT_LOG_MAX_CHANNELS], max[CVT_LOG_MAX_CHANNELS];
 	double shift_rms, shift_bias, shift_from, shift_to;
 	size_t shift_rows;
+	double *shift_d;      /* per row got: the shift-curve residual (NAN: not counted) */
 };
 
 struct cvt_log_key_family {
@@ -55,6 +56,21 @@ size_t cvt_log_score_format(const struct cvt_log_score *s, char *buf, size_t siz
 /* The value of key NAME (nan: none such, or not computed); 0 if it exists. */
 int cvt_log_score_get(const struct cvt_log_score *s, const char *name, double *v);
 void cvt_log_score_free(struct cvt_log_score *s);
+
+/*
+ * The residual vectors the keys reduce, for a fit (doc/MODEL.md "Fitting"),
+ * after finish. shift: per row in the run, model minus measured engine rpm
+ * at the measured speed (the rows of log_shift_rms_rpm; 0 elsewhere); time:
+ * per channel the run has and the log varies, per row, model minus
+ * measured over the channel's measured spread (standard deviation; 0 where
+ * missing); both: the two, the shift rows over the engine rpm's spread.
+ * The length depends on the log, t_end and the channels only, never on the
+ * run's result. cvt_log_score_residuals writes it into r and returns how
+ * many entries are counted (not a 0 for a missing value).
+ */
+enum { CVT_LOG_OBJ_SHIFT = 1, CVT_LOG_OBJ_TIME = 2, CVT_LOG_OBJ_BOTH = 3 };
+size_t cvt_log_score_residual_len(const struct cvt_log_score *s, unsigned objective);
+size_t cvt_log_score_residuals(const struct cvt_log_score *s, unsigned objective, double *r);
 
 /* The channel-independent nearness for resampling ch (logfile.h's
  * cvt_log_value_at): 1.5 of its mean spacing. */

@@ -1,0 +1,886 @@
+/*
+ * cvtbench fit: least squares of the model against a measured log (the
+ * scoring's residual vectors, logscore.h) or against summary targets, with
+ * GSL's trust-region Levenberg-Marquardt (gsl_multifit_nlinear) on the
+ * bounded parameters through a logistic transform; doc/MODEL.md "Fitting".
+ *
+ * The Jacobian is central differences at a fixed step in the solver's
+ * variables, its 2p runs on the sweep's worker pool: each worker writes its
+ * run's residual vector into a shared mapping at the run's own slot, so the
+ * numbers, and every byte printed on stdout, do not depend on --jobs.
+ *
+ * Exit status: 0 converged; 1 not converged (the best point printed) or the
+ * start's run failed; 2 bad input.
+ */
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/mman.h>
+#include <sys/resource.h>
+#include <time.h>
+
+#include <gsl/gsl_blas.h>
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_multifit_nlinear.h>
+
+#include "cvtbench/analysis/fit.h"
+#include "cvtbench/analysis/summary.h"
+#include "cvtbench/cli/cli.h"
+#include "cvtbench/cli/log_options.h"
+#include "cvtbench/cli/options.h"
+#include "cvtbench/core/components.h"
+#include "cvtbench/core/numfmt.h"
+#include "cvtbench/core/params.h"
+#include "cvtbench/core/sim.h"
+#include "cvtbench/process/case.h"
+#include "cvtbench/process/logscore.h"
+#include "cvtbench/process/outfile.h"
+#include "cvtbench/process/pool.h"
+
+#define MAX_FREE 16
+#define MAX_TARGETS 16
+#define FD_STEP 1e-3      /* the Jacobian's step in the solver's variables */
+#define MAX_ITER 60
+
+struct free_param {
+	const struct cvt_param_info *pi;
+	char text[96];           /* as given: NAME[:LO:HI] */
+	double lo, hi, start, fit, sigma;
+};
+
+struct target {
+	const struct cvt_summary_key *key;
+	double value, tol, got;
+};
+
+struct fit {
+	struct cvt_sets sets;
+	const char *out_path, *objective_text;
+	const char *free_text[MAX_FREE];
+	size_t nfree_text;
+	const char *target_text[MAX_TARGETS];
+	size_t ntargets;
+	int jobs;
+	struct cvt_cli_log log;
+	struct cvt_case cs;
+	const char *scenario;
+	struct free_param fr[MAX_FREE];
+	size_t p;
+	struct target tg[MAX_TARGETS];
+	unsigned objective;
+	size_t nres;             /* residual vector's length */
+	double *shared;          /* 2p residual vectors, shared with the workers */
+	size_t shared_len;
+	double fail_value;       /* every residual of a run that failed */
+	double last_u[MAX_FREE]; /* where f ran last, and its residuals */
+	double *last_r;
+	int have_last;
+	long runs, failed_runs;
+	struct cvt_error last_fail;
+	int iter;
+};
+
+/* ---- one run ---- */
+
+struct outcome {
+	double rms;              /* the reported residual (log_shift_rms_rpm, ...) */
+	size_t used;             /* residual entries counted */
+	struct cvt_log_score score;
+	struct cvt_summary summary;
+	int have_score;
+};
+
+/* Writes the free parameters' values x (user units) into p. An integer
+ * parameter (n_rollers) is moved as a real: the model takes it as one. */
+static int put_values(const struct fit *f, const double *x, struct cvt_params *p, struct cvt_error *err)
+{
+	for (size_t j = 0; j < f->p; j++) {
+		const struct cvt_param_info *pi = f->fr[j].pi;
+		if (pi->flags & CVT_PARAM_INTEGER) {
+			*(double *)((char *)p + pi->offset) = x[j] * pi->to_si;
+		} else if (cvt_param_set(p, pi, x[j], err)) {
+			return -1;
+		}
+	}
+	return cvt_params_validate(p, err);
+}
+
+/* Runs the case at x, residuals into r (f->nres). 0, or -1 with err. */
+static int run_at(struct fit *f, const double *x, double *r, struct outcome *o, struct cvt_error *err)
+{
+	struct cvt_params p = f->cs.start;
+	struct cvt_sim *sim = NULL;
+	memset(o, 0, sizeof *o);
+	o->rms = NAN;
+	cvt_summary_init(&o->summary);
+	int rc = put_values(f, x, &p, err) || cvt_sim_create(&sim, &p, err) ? -1 : 0;
+	if (!rc && f->log.loaded) {
+		rc = cvt_log_score_attach(&o->score, &f->log.log, sim, p.t_end, err);
+		o->have_score = !rc;
+	}
+	if (!rc && f->ntargets) {
+		const struct cvt_summary_key *keys[MAX_TARGETS];
+		for (size_t k = 0; k < f->ntargets; k++)
+			keys[k] = f->tg[k].key;
+		cvt_summary_select(&o->summary, keys, f->ntargets);
+		rc = cvt_summary_attach(&o->summary, sim, err);
+	}
+	struct cvt_player player;
+	if (!rc)
+		rc = cvt_player_start(&player, &f->cs.sc, sim, NULL, NULL, err) || cvt_player_run(&player, err) ? -1 : 0;
+	if (!rc && f->log.loaded) {
+		cvt_log_score_finish(&o->score);
+		o->used = cvt_log_score_residuals(&o->score, f->objective, r);
+		if (f->objective == CVT_LOG_OBJ_SHIFT) {
+			o->rms = o->score.shift_rms;
+		} else {
+			double s2 = 0;
+			for (size_t k = 0; k < f->nres; k++)
+				s2 += r[k] * r[k];
+			o->rms = o->used ? sqrt(s2 / (double)o->used) : NAN;
+		}
+	}
+	if (!rc && f->ntargets) {
+		cvt_summary_finish(&o->summary, sim);
+		double s2 = 0;
+		for (size_t k = 0; k < f->ntargets; k++) {
+			double v = f->tg[k].key->get(&o->summary);
+			f->tg[k].got = v;
+			r[k] = isnan(v) ? f->fail_value : (v - f->tg[k].value) / f->tg[k].tol;
+			s2 += r[k] * r[k];
+		}
+		o->used = f->ntargets;
+		o->rms = sqrt(s2 / (double)f->ntargets);
+	}
+	cvt_summary_release(&o->summary);
+	if (sim)
+		cvt_sim_free(sim);
+	if (!rc && isnan(o->rms))
+		rc = cvt_error_set(err, f->ntargets ? "the run has no value for a target's key"
+				   : "the run's model has no rows to set against the log's");
+	return rc;
+}
+
+static void free_outcome(struct outcome *o)
+{
+	if (o->have_score)
+		cvt_log_score_free(&o->score);
+	o->have_score = 0;
+}
+
+static void to_x(const struct fit *f, const double *u, double *x)
+{
+	for (size_t j = 0; j < f->p; j++)
+		x[j] = cvt_fit_to_x(u[j], f->fr[j].lo, f->fr[j].hi);
+}
+
+static void say_values(const struct fit *f, const double *x, char *buf, size_t size)
+{
+	size_t used = 0;
+	buf[0] = 0;
+	for (size_t j = 0; j < f->p && used < size; j++) {
+		int w = snprintf(buf + used, size - used, "%s%s = %s %s", j ? ", " : "", f->fr[j].pi->name,
+				 cvt_num(x[j]).s, f->fr[j].pi->unit);
+		used += w > 0 ? (size_t)w : 0;
+	}
+}
+
+/* A run inside the fit that failed: a large residual, so the solver's
+ * step is refused and its trust region shrinks: it steps around. */
+static void failed_run(struct fit *f, const double *x, const struct cvt_error *err, double *r)
+{
+	char where[512];
+	say_values(f, x, where, sizeof where);
+	fprintf(stderr, "cvtbench: fit: a run failed at %s: %s (the fit steps around it)\n", where, err->msg);
+	f->failed_runs++;
+	for (size_t k = 0; k < f->nres; k++)
+		r[k] = f->fail_value;
+}
+
+/* ---- the solver's callbacks ---- */
+
+static int fn_f(const gsl_vector *u, void *ctx, gsl_vector *res)
+{
+	struct fit *f = ctx;
+	double x[MAX_FREE];
+	to_x(f, u->data, x);
+	struct outcome o;
+	struct cvt_error err;
+	f->runs++;
+	if (run_at(f, x, res->data, &o, &err))
+		failed_run(f, x, &err, res->data);
+	free_outcome(&o);
+	memcpy(f->last_u, u->data, f->p * sizeof *f->last_u);
+	memcpy(f->last_r, res->data, f->nres * sizeof *f->last_r);
+	f->have_last = 1;
+	return GSL_SUCCESS;
+}
+
+struct column_ctx {
+	struct fit *f;
+	const double *u;
+	unsigned char ok[2 * MAX_FREE];
+	char msg[2 * MAX_FREE][CVT_ERROR_MAX];
+};
+
+/* Point k: parameter k / 2, stepped up (k even) or down. */
+static int column_point(void *ctx, long k, double *metrics, struct cvt_error *err)
+{
+	struct column_ctx *c = ctx;
+	struct fit *f = c->f;
+	double u[MAX_FREE], x[MAX_FREE];
+	memcpy(u, c->u, f->p * sizeof *u);
+	u[k / 2] += k % 2 ? -FD_STEP : FD_STEP;
+	to_x(f, u, x);
+	struct outcome o;
+	int rc = run_at(f, x, f->shared + (size_t)k * f->nres, &o, err);
+	free_outcome(&o);
+	metrics[0] = 0;
+	return rc;
+}
+
+static int column_row(void *ctx, const struct cvt_pool_result *r)
+{
+	struct column_ctx *c = ctx;
+	c->ok[r->point] = (unsigned char)r->ok;
+	if (!r->ok)
+		snprintf(c->msg[r->point], sizeof c->msg[r->point], "%s", r->error);
+	return 0;
+}
+
+static int fn_df(const gsl_vector *u, void *ctx, gsl_matrix *J)
+{
+	struct fit *f = ctx;
+	struct column_ctx c = { .f = f, .u = u->data };
+	struct cvt_pool run = {
+		.count = (long)(2 * f->p), .shard_k = 1, .shard_n = 1, .nmetrics = 1,
+		.jobs = f->jobs, .point = column_point, .point_ctx = &c, .row = column_row, .row_ctx = &c,
+	};
+	struct cvt_error err;
+	int rc = cvt_pool_run(&run, &err);
+	if (rc == CVT_POOL_ERROR || rc == CVT_POOL_STOPPED)
+		return GSL_EFAILED;
+	f->runs += (long)(2 * f->p);
+	int center = f->have_last && !memcmp(f->last_u, u->data, f->p * sizeof *f->last_u);
+	for (size_t j = 0; j < f->p; j++) {
+		const double *up = f->shared + 2 * j * f->nres, *dn = up + f->nres;
+		int okp = c.ok[2 * j], okd = c.ok[2 * j + 1];
+		for (int s = 0; s < 2; s++)
+			if (!c.ok[2 * j + s]) {
+				double uu[MAX_FREE], x[MAX_FREE];
+				memcpy(uu, u->data, f->p * sizeof *uu);
+				uu[j] += s ? -FD_STEP : FD_STEP;
+				to_x(f, uu, x);
+				char where[512];
+				say_values(f, x, where, sizeof where);
+				fprintf(stderr, "cvtbench: fit: a run failed at %s: %s (the fit steps around it)\n",
+					where, c.msg[2 * j + s]);
+				f->failed_runs++;
+			}
+		for (size_t k = 0; k < f->nres; k++) {
+			double d;
+			if (okp && okd)
+				d = (up[k] - dn[k]) / (2 * FD_STEP);
+			else if (okp && center)
+				d = (up[k] - f->last_r[k]) / FD_STEP;
+			else if (okd && center)
+				d = (f->last_r[k] - dn[k]) / FD_STEP;
+			else
+				d = 0;
+			gsl_matrix_set(J, k, j, d);
+		}
+	}
+	return GSL_SUCCESS;
+}
+
+static void progress(const size_t iter, void *ctx, const gsl_multifit_nlinear_workspace *w)
+{
+	struct fit *f = ctx;
+	f->iter = (int)iter;
+	double chi = gsl_blas_dnrm2(gsl_multifit_nlinear_residual(w)), x[MAX_FREE];
+	to_x(f, gsl_multifit_nlinear_position(w)->data, x);
+	char where[512];
+	say_values(f, x, where, sizeof where);
+	fprintf(stderr, "fit: iteration %zu: |r| %.6g at %s\n", iter, chi, where);
+}
+
+/* ---- options ---- */
+
+static int add_free(void *ctx, const char *text, struct cvt_error *err)
+{
+	struct fit *f = ctx;
+	const char *s = text;
+	while (*s) {
+		const char *e = strchr(s, ',');
+		size_t len = e ? (size_t)(e - s) : strlen(s);
+		if (f->nfree_text >= MAX_FREE)
+			return cvt_error_set(err, "--free: at most %d free parameters", MAX_FREE);
+		if (!len || len >= sizeof f->fr[0].text)
+			return cvt_error_set(err, "--free '%s': expected NAME[:LO:HI][,NAME...]", text);
+		memcpy(f->fr[f->nfree_text].text, s, len);
+		f->fr[f->nfree_text].text[len] = 0;
+		f->free_text[f->nfree_text] = f->fr[f->nfree_text].text;
+		f->nfree_text++;
+		s += len + (e ? 1 : 0);
+	}
+	return 0;
+}
+
+static int add_target(void *ctx, const char *text, struct cvt_error *err)
+{
+	struct fit *f = ctx;
+	if (f->ntargets >= MAX_TARGETS)
+		return cvt_error_set(err, "--target: at most %d targets", MAX_TARGETS);
+	f->target_text[f->ntargets++] = text;
+	return 0;
+}
+
+static int set_jobs(void *ctx, const char *text, struct cvt_error *err)
+{
+	double v;
+	if (cvt_parse_number(text, &v) || v < 1 || v > 1024 || v != (double)(int)v)
+		return cvt_error_set(err, "--jobs '%s' must be a whole number in [1, 1024]", text);
+	((struct fit *)ctx)->jobs = (int)v;
+	return 0;
+}
+
+/* A bound: a number, or *F (F times the start value). */
+static int parse_bound(const char *text, double start, double *v)
+{
+	if (text[0] == '*') {
+		double fac;
+		if (cvt_parse_number(text + 1, &fac))
+			return -1;
+		*v = start * fac;
+		return 0;
+	}
+	return cvt_parse_number(text, v);
+}
+
+/* The component whose rows have pi, when the scenario's model leaves it out. */
+static const struct cvt_component *absent_component(const struct cvt_param_info *pi, const struct cvt_params *p)
+{
+	int n;
+	const struct cvt_component *const *list = cvt_components_shipped(&n);
+	for (int c = 0; c < n; c++)
+		for (int k = 0; k < list[c]->nparams; k++)
+			if (!strcmp(list[c]->params[k].name, pi->name))
+				return list[c]->present && !list[c]->present(p) ? list[c] : NULL;
+	return NULL;
+}
+
+static int resolve_free(struct fit *f, struct cvt_error *err)
+{
+	for (size_t j = 0; j < f->nfree_text; j++) {
+		struct free_param *fp = &f->fr[j];
+		char name[96], lo[48] = "", hi[48] = "";
+		snprintf(name, sizeof name, "%s", fp->text);
+		char *c1 = strchr(name, ':');
+		if (c1) {
+			*c1++ = 0;
+			char *c2 = strchr(c1, ':');
+			if (!c2 || strchr(c2 + 1, ':'))
+				return cvt_error_set(err, "--free '%s': expected NAME:LO:HI", fp->text);
+			*c2++ = 0;
+			snprintf(lo, sizeof lo, "%s", c1);
+			snprintf(hi, sizeof hi, "%s", c2);
+		}
+		const struct cvt_param_info *pi = cvt_param_find(name);
+		if (!pi) {
+			const char *s = cvt_param_suggest(name);
+			return s ? cvt_error_set(err, "--free: unknown parameter '%s' (did you mean %s?)", name, s)
+				 : cvt_error_set(err, "--free: unknown parameter '%s' (see 'cvtbench params')", name);
+		}
+		if (pi->kind == CVT_PARAM_WORD)
+			return cvt_error_set(err, "--free %s: a word-valued parameter; a fit moves numbers (set each "
+					     "word with --set and compare the fits)", name);
+		if (pi->structural == CVT_PARAM_PARTS)
+			return cvt_error_set(err, "--free %s: it decides the model's parts, which a fit cannot move", name);
+		if (!strcmp(name, "t_end") || !strcmp(name, "rtol") || !strcmp(name, "seed"))
+			return cvt_error_set(err, "--free %s: it sets up the run, not the model", name);
+		const struct cvt_component *absent = absent_component(pi, &f->cs.start);
+		if (absent)
+			return cvt_error_set(err, "--free %s: does not apply to this scenario (its model has no %s)",
+					     name, absent->name);
+		for (size_t k = 0; k < j; k++)
+			if (f->fr[k].pi == pi)
+				return cvt_error_set(err, "--free %s: given twice", name);
+		fp->pi = pi;
+		fp->start = cvt_param_get(&f->cs.start, pi);
+		fp->lo = pi->min;
+		fp->hi = pi->max;
+		double v;
+		if (*lo) {
+			if (parse_bound(lo, fp->start, &v))
+				return cvt_error_set(err, "--free '%s': bound '%s' is not a number or *FACTOR", fp->text, lo);
+			fp->lo = v > fp->lo ? v : fp->lo;
+		}
+		if (*hi) {
+			if (parse_bound(hi, fp->start, &v))
+				return cvt_error_set(err, "--free '%s': bound '%s' is not a number or *FACTOR", fp->text, hi);
+			fp->hi = v < fp->hi ? v : fp->hi;
+		}
+		char range[96];
+		cvt_param_format_range(pi, range, sizeof range);
+		if (!(fp->lo < fp->hi))
+			return cvt_error_set(err, "--free '%s': empty bounds [%s, %s] (the parameter's range is %s)",
+					     fp->text, cvt_num(fp->lo).s, cvt_num(fp->hi).s, range);
+		if (!(fp->start >= fp->lo && fp->start <= fp->hi))
+			return cvt_error_set(err, "--free '%s': the start value %s %s is outside the bounds [%s, %s]",
+					     fp->text, cvt_num(fp->start).s, pi->unit, cvt_num(fp->lo).s,
+					     cvt_num(fp->hi).s);
+	}
+	f->p = f->nfree_text;
+	return 0;
+}
+
+static int resolve_targets(struct fit *f, struct cvt_error *err)
+{
+	for (size_t k = 0; k < f->ntargets; k++) {
+		const char *t = f->target_text[k], *eq = strchr(t, '=');
+		char key[64], val[64] = "", tol[64] = "";
+		if (!eq || (size_t)(eq - t) >= sizeof key)
+			return cvt_error_set(err, "--target '%s': expected KEY=VALUE[:TOL]", t);
+		memcpy(key, t, (size_t)(eq - t));
+		key[eq - t] = 0;
+		snprintf(val, sizeof val, "%s", eq + 1);
+		char *colon = strchr(val, ':');
+		if (colon) {
+			*colon = 0;
+			snprintf(tol, sizeof tol, "%s", colon + 1);
+		}
+		const struct cvt_summary_key *sk = cvt_summary_find(key);
+		if (!sk) {
+			size_t n;
+			const struct cvt_summary_key *all = cvt_summary_keys(&n);
+			const char *names[128];
+			size_t m = 0;
+			for (size_t i = 0; i < n && m + 1 < 128; i++)
+				names[m++] = all[i].name;
+			names[m] = NULL;
+			const char *s = cvt_suggest(key, names);
+			return s ? cvt_error_set(err, "--target: unknown summary key '%s' (did you mean %s?)", key, s)
+				 : cvt_error_set(err, "--target: unknown summary key '%s' (see 'cvtbench params --metrics')", key);
+		}
+		f->tg[k].key = sk;
+		if (cvt_parse_number(val, &f->tg[k].value))
+			return cvt_error_set(err, "--target '%s': '%s' is not a number", t, val);
+		f->tg[k].tol = fabs(f->tg[k].value) * 1e-3;
+		if (*tol && (cvt_parse_number(tol, &f->tg[k].tol) || !(f->tg[k].tol > 0)))
+			return cvt_error_set(err, "--target '%s': the tolerance '%s' must be a number > 0", t, tol);
+		if (!(f->tg[k].tol > 0))
+			f->tg[k].tol = 1e-3;
+	}
+	return 0;
+}
+
+static int parse_objective(struct fit *f, struct cvt_error *err)
+{
+	const char *o = f->objective_text ? f->objective_text : "shift";
+	if (!strcmp(o, "shift"))
+		f->objective = CVT_LOG_OBJ_SHIFT;
+	else if (!strcmp(o, "time"))
+		f->objective = CVT_LOG_OBJ_TIME;
+	else if (!strcmp(o, "both"))
+		f->objective = CVT_LOG_OBJ_BOTH;
+	else
+		return cvt_error_set(err, "--objective '%s': expected shift, time or both", o);
+	return 0;
+}
+
+/* ---- the fitted scenario ---- */
+
+/* path relative to folder `from` (both absolute, canonical). */
+static void relative_path(const char *from, const char *path, char *out, size_t size)
+{
+	size_t common = 0, k = 0;
+	while (from[k] && path[k] && from[k] == path[k]) {
+		k++;
+		if (from[k] == '/' || (!from[k] && path[k] == '/'))
+			common = k;
+	}
+	if (!from[k] && path[k] == '/')
+		common = k;
+	size_t used = 0;
+	out[0] = 0;
+	for (const char *s = from + common; *s; s++)
+		if (*s == '/' && used + 4 < size) {
+			memcpy(out + used, "../", 3);
+			used += 3;
+		}
+	snprintf(out + used, size - used, "%s", path + common + (path[common] == '/'));
+}
+
+static int write_fitted(const struct fit *f, const char *residual_line, struct cvt_error *err)
+{
+	char *scn = realpath(f->scenario, NULL);
+	char *outdir_text = strdup(f->out_path), *slash = outdir_text ? strrchr(outdir_text, '/') : NULL;
+	if (outdir_text && slash)
+		slash[slash == outdir_text ? 1 : 0] = 0;
+	char *outdir = outdir_text ? realpath(slash ? outdir_text : ".", NULL) : NULL;
+	if (!scn || !outdir) {
+		free(scn);
+		free(outdir);
+		free(outdir_text);
+		return cvt_error_set(err, "-o %s: cannot resolve the folders (%s)", f->out_path, strerror(errno));
+	}
+	char rel[4096];
+	relative_path(outdir, scn, rel, sizeof rel);
+	free(scn);
+	free(outdir);
+	free(outdir_text);
+	struct cvt_outfile out;
+	if (cvt_outfile_open(&out, f->out_path, err))
+		return -1;
+	FILE *fp = out.fp;
+	fprintf(fp, "# fitted by cvtbench fit against %s: %s\n", f->log.loaded ? f->log.path : "targets",
+		residual_line);
+	fprintf(fp, strchr(rel, ' ') ? "include \"%s\"\n" : "include %s\n", rel);
+	for (size_t k = 0; k < f->sets.n; k++) {
+		const char *eq = strchr(f->sets.v[k], '=');
+		fprintf(fp, "set %.*s %s  # --set\n", (int)(eq - f->sets.v[k]), f->sets.v[k], eq + 1);
+	}
+	for (size_t j = 0; j < f->p; j++) {
+		const struct free_param *fp_ = &f->fr[j];
+		double v = fp_->fit;
+		const char *note = "";
+		if (fp_->pi->flags & CVT_PARAM_INTEGER) {
+			v = round(v);
+			note = ", rounded to a whole number";
+		}
+		fprintf(fp, "set %s %s  # %s, 1 sigma %s%s\n", fp_->pi->name, cvt_num(v).s, fp_->pi->unit,
+			isfinite(fp_->sigma) ? cvt_num(fp_->sigma).s : "not identifiable", note);
+	}
+	return cvt_outfile_commit(&out, err);
+}
+
+/* ---- the fit ---- */
+
+static double cpu_seconds(void)
+{
+	struct rusage a, b;
+	getrusage(RUSAGE_SELF, &a);
+	getrusage(RUSAGE_CHILDREN, &b);
+	return (double)(a.ru_utime.tv_sec + b.ru_utime.tv_sec + a.ru_stime.tv_sec + b.ru_stime.tv_sec) +
+	       1e-6 * (double)(a.ru_utime.tv_usec + b.ru_utime.tv_usec + a.ru_stime.tv_usec + b.ru_stime.tv_usec);
+}
+
+static const char *residual_name(const struct fit *f)
+{
+	if (f->ntargets)
+		return "target rms (in tolerances)";
+	return f->objective == CVT_LOG_OBJ_SHIFT ? "log_shift_rms_rpm" : "rms (in measured spreads)";
+}
+
+static void print_table(const struct fit *f)
+{
+	printf("%-12s %-8s %-14s %-14s %-12s %s\n", "parameter", "unit", "start", "fitted", "1 sigma", "bounds");
+	for (size_t j = 0; j < f->p; j++) {
+		const struct free_param *fp = &f->fr[j];
+		char lo[CVT_NUM_MAX], hi[CVT_NUM_MAX];
+		snprintf(lo, sizeof lo, "%s", cvt_num(fp->lo).s);
+		snprintf(hi, sizeof hi, "%s", cvt_num(fp->hi).s);
+		double width = fp->hi - fp->lo;
+		const char *active = fp->fit - fp->lo < 1e-3 * width ? "  (at the lower bound)"
+				     : fp->hi - fp->fit < 1e-3 * width ? "  (at the upper bound)" : "";
+		printf("%-12s %-8s %-14.8g %-14.8g %-12.3g [%s, %s]%s\n", fp->pi->name, fp->pi->unit, fp->start,
+		       fp->fit, fp->sigma, lo, hi, active);
+	}
+}
+
+/* The uncertainty at the optimum, correlations and the identifiability
+ * words (doc/MODEL.md "Fitting"). */
+static void uncertainty(struct fit *f, gsl_multifit_nlinear_workspace *w, size_t used)
+{
+	size_t p = f->p;
+	gsl_matrix *J = gsl_multifit_nlinear_jac(w);
+	const double *u = gsl_multifit_nlinear_position(w)->data;
+	double chi = gsl_blas_dnrm2(gsl_multifit_nlinear_residual(w));
+	double s2 = used > p ? chi * chi / (double)(used - p) : NAN;
+	int dead[MAX_FREE] = { 0 };
+	double maxnorm = 0, norm[MAX_FREE];
+	for (size_t j = 0; j < p; j++) {
+		gsl_vector_view col = gsl_matrix_column(J, j);
+		norm[j] = gsl_blas_dnrm2(&col.vector);
+		maxnorm = norm[j] > maxnorm ? norm[j] : maxnorm;
+	}
+	size_t live[MAX_FREE], nl = 0;
+	for (size_t j = 0; j < p; j++) {
+		dead[j] = !(norm[j] > 1e-12 * maxnorm) || !(norm[j] > 0);
+		if (!dead[j])
+			live[nl++] = j;
+		f->fr[j].sigma = INFINITY;
+	}
+	double corr[MAX_FREE * MAX_FREE];
+	for (size_t k = 0; k < p * p; k++)
+		corr[k] = NAN;
+	double rcond = 0;
+	if (nl) {
+		gsl_matrix *Jl = gsl_matrix_alloc(J->size1, nl), *cu = gsl_matrix_alloc(nl, nl);
+		for (size_t a = 0; a < nl; a++) {
+			gsl_vector_view src = gsl_matrix_column(J, live[a]);
+			gsl_matrix_set_col(Jl, a, &src.vector);
+		}
+		gsl_multifit_nlinear_covar(Jl, 0.0, cu);
+		double dxdu[MAX_FREE], cx[MAX_FREE * MAX_FREE], sg[MAX_FREE], cr[MAX_FREE * MAX_FREE];
+		for (size_t a = 0; a < nl; a++)
+			dxdu[a] = cvt_fit_dxdu(u[live[a]], f->fr[live[a]].lo, f->fr[live[a]].hi);
+		cvt_fit_covariance(cu->data, dxdu, nl, s2, cx, sg, cr);
+		for (size_t a = 0; a < nl; a++) {
+			f->fr[live[a]].sigma = sg[a];
+			for (size_t b = 0; b < nl; b++)
+				corr[live[a] * p + live[b]] = cr[a * nl + b];
+		}
+		gsl_multifit_nlinear_rcond(&rcond, w);
+		gsl_matrix_free(Jl);
+		gsl_matrix_free(cu);
+	}
+	print_table(f);
+	if (p > 1) {
+		printf("correlation:\n%-12s", "");
+		for (size_t j = 0; j < p; j++)
+			printf(" %10s", f->fr[j].pi->name);
+		printf("\n");
+		for (size_t i = 0; i < p; i++) {
+			printf("%-12s", f->fr[i].pi->name);
+			for (size_t j = 0; j < p; j++)
+				printf(" %10.3f", corr[i * p + j]);
+			printf("\n");
+		}
+	}
+	for (size_t j = 0; j < p; j++)
+		if (dead[j])
+			printf("warning: %s is not identifiable from this log: changing it does not change the "
+			       "residual\n", f->fr[j].pi->name);
+	int pair = 0;
+	for (size_t i = 0; i < p; i++)
+		for (size_t j = i + 1; j < p; j++)
+			if (fabs(corr[i * p + j]) > 0.95) {
+				printf("warning: %s and %s are not separately identifiable from this log "
+				       "(correlation %.3f): the data pins a combination of them, not each\n",
+				       f->fr[i].pi->name, f->fr[j].pi->name, corr[i * p + j]);
+				pair = 1;
+			}
+	if (nl > 1 && !pair && rcond < 1e-10)
+		printf("warning: the free parameters are not separately identifiable from this log "
+		       "(the Jacobian is near-singular, reciprocal condition %.2g)\n", rcond);
+}
+
+static int fit_main(struct fit *f)
+{
+	struct cvt_error err;
+	size_t p = f->p;
+	double x0[MAX_FREE], u0[MAX_FREE];
+	for (size_t j = 0; j < p; j++) {
+		u0[j] = cvt_fit_to_u(f->fr[j].start, f->fr[j].lo, f->fr[j].hi);
+		x0[j] = f->fr[j].start;
+	}
+	/* the residual vector's length, from the start's run */
+	struct outcome o;
+	if (f->ntargets) {
+		f->nres = f->ntargets;
+	} else {
+		struct cvt_sim *sim = NULL;
+		struct cvt_log_score s;
+		if (cvt_sim_create(&sim, &f->cs.start, &err) ||
+		    cvt_log_score_attach(&s, &f->log.log, sim, f->cs.start.t_end, &err)) {
+			if (sim)
+				cvt_sim_free(sim);
+			return cvt_cli_fail(CVT_EXIT_RUNTIME, &err);
+		}
+		f->nres = cvt_log_score_residual_len(&s, f->objective);
+		cvt_log_score_free(&s);
+		cvt_sim_free(sim);
+	}
+	if (f->nres < p + 1)
+		return cvt_cli_failf(CVT_EXIT_USAGE, "fit: the log %s has nothing the objective '%s' needs "
+				     "(%zu residuals for %zu free parameters)", f->log.path,
+				     f->objective_text ? f->objective_text : "shift", f->nres, p);
+	f->last_r = malloc(f->nres * sizeof *f->last_r);
+	double *r0 = malloc(f->nres * sizeof *r0);
+	f->shared_len = 2 * p * f->nres * sizeof *f->shared;
+	void *m = mmap(NULL, f->shared_len, PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
+	f->shared = m == MAP_FAILED ? NULL : m;
+	if (!f->last_r || !r0 || !f->shared) {
+		free(r0);
+		return cvt_cli_failf(CVT_EXIT_RUNTIME, "fit: out of memory");
+	}
+	f->fail_value = 0;
+	f->runs++;
+	if (run_at(f, x0, r0, &o, &err)) {
+		char where[512];
+		say_values(f, x0, where, sizeof where);
+		free(r0);
+		free_outcome(&o);
+		return cvt_cli_failf(CVT_EXIT_RUNTIME, "fit: the start's run failed at %s: %s", where, err.msg);
+	}
+	double rms0 = o.rms;
+	size_t used0 = o.used;
+	free_outcome(&o);
+	if (!used0 || (!f->ntargets && f->objective == CVT_LOG_OBJ_SHIFT && isnan(rms0))) {
+		free(r0);
+		return cvt_cli_failf(CVT_EXIT_USAGE, "fit: the log %s has nothing the objective needs", f->log.path);
+	}
+	double big = 0;
+	for (size_t k = 0; k < f->nres; k++)
+		big = fabs(r0[k]) > big ? fabs(r0[k]) : big;
+	f->fail_value = 10 * big + 1e3;
+	free(r0);
+
+	fprintf(stderr, "fit: %zu free parameter%s, %zu residuals, %d job%s\n", p, p == 1 ? "" : "s", f->nres,
+		f->jobs, f->jobs == 1 ? "" : "s");
+	double t0 = cpu_seconds();
+	struct timespec w0, w1;
+	clock_gettime(CLOCK_MONOTONIC, &w0);
+
+	gsl_set_error_handler_off();
+	gsl_multifit_nlinear_parameters fp = gsl_multifit_nlinear_default_parameters();
+	fp.trs = gsl_multifit_nlinear_trs_lm;
+	gsl_multifit_nlinear_workspace *w = gsl_multifit_nlinear_alloc(gsl_multifit_nlinear_trust, &fp, f->nres, p);
+	gsl_multifit_nlinear_fdf fdf = { .f = fn_f, .df = fn_df, .fvv = NULL, .n = f->nres, .p = p, .params = f };
+	gsl_vector_view uv = gsl_vector_view_array(u0, p);
+	int status = gsl_multifit_nlinear_init(&uv.vector, &fdf, w);
+	int info = 0;
+	if (!status)
+		status = gsl_multifit_nlinear_driver(MAX_ITER, 1e-8, 1e-10, 1e-10, progress, f, &info, w);
+	int converged = status == GSL_SUCCESS || status == GSL_ENOPROG;
+	double ubest[MAX_FREE], xbest[MAX_FREE];
+	memcpy(ubest, gsl_multifit_nlinear_position(w)->data, p * sizeof *ubest);
+	to_x(f, ubest, xbest);
+	for (size_t j = 0; j < p; j++)
+		f->fr[j].fit = xbest[j];
+	/* the reported residual: the fitted point's own run, as `run --log` computes it */
+	double *rb = malloc(f->nres * sizeof *rb);
+	f->runs++;
+	int bad = !rb || run_at(f, xbest, rb, &o, &err);
+	double rms1 = bad ? NAN : o.rms;
+	size_t used1 = bad ? 0 : o.used;
+	free_outcome(&o);
+	free(rb);
+	clock_gettime(CLOCK_MONOTONIC, &w1);
+	double cpu = cpu_seconds() - t0;
+
+	printf("fit: %s against %s, %zu free parameter%s\n", f->cs.label,
+	       f->ntargets ? "targets" : f->log.path, p, p == 1 ? "" : "s");
+	uncertainty(f, w, used1 ? used1 : used0);
+	char line[256];
+	snprintf(line, sizeof line, "%s %.10g -> %.10g", residual_name(f), rms0, rms1);
+	printf("residual: %s\n", line);
+	for (size_t k = 0; k < f->ntargets; k++) {
+		double miss = f->tg[k].got - f->tg[k].value;
+		printf("target %s = %.10g: got %.10g (%s by %.4g, tolerance %.4g)\n", f->tg[k].key->name,
+		       f->tg[k].value, f->tg[k].got, fabs(miss) <= f->tg[k].tol ? "met" : "missed", miss,
+		       f->tg[k].tol);
+	}
+	int unmet = 0;
+	for (size_t k = 0; k < f->ntargets; k++)
+		unmet |= !(fabs(f->tg[k].got - f->tg[k].value) <= f->tg[k].tol);
+	if (unmet) {
+		printf("the targets cannot all be met within the bounds: this is the nearest point");
+		for (size_t j = 0; j < p; j++) {
+			double width = f->fr[j].hi - f->fr[j].lo;
+			if (f->fr[j].fit - f->fr[j].lo < 1e-3 * width)
+				printf("; %s is at its lower bound %s", f->fr[j].pi->name, cvt_num(f->fr[j].lo).s);
+			else if (f->fr[j].hi - f->fr[j].fit < 1e-3 * width)
+				printf("; %s is at its upper bound %s", f->fr[j].pi->name, cvt_num(f->fr[j].hi).s);
+		}
+		printf("\n");
+	}
+	printf("runs %ld (%ld failed), iterations %zu, %s\n", f->runs, f->failed_runs,
+	       gsl_multifit_nlinear_niter(w),
+	       status == GSL_SUCCESS ? "converged"
+	       : status == GSL_ENOPROG ? "converged (no step lowers the residual further)"
+				       : "not converged");
+	fprintf(stderr, "fit: %ld runs, %zu iterations, %.3f s CPU, %.3f s wall\n", f->runs,
+		gsl_multifit_nlinear_niter(w), cpu,
+		(double)(w1.tv_sec - w0.tv_sec) + 1e-9 * (double)(w1.tv_nsec - w0.tv_nsec));
+	gsl_multifit_nlinear_free(w);
+	int rc = cvt_cli_flush_stdout();
+	if (bad)
+		return cvt_cli_failf(CVT_EXIT_RUNTIME, "fit: the fitted point's run failed: %s", err.msg);
+	if (!converged) {
+		fprintf(stderr, "cvtbench: fit: did not converge (%s); the best point is printed above\n",
+			gsl_strerror(status));
+		return CVT_EXIT_RUNTIME;
+	}
+	if (!rc && f->out_path) {
+		if (write_fitted(f, line, &err))
+			return cvt_cli_fail(CVT_EXIT_RUNTIME, &err);
+	}
+	return rc;
+}
+
+static const struct cvt_command_spec spec = {
+	.name = "fit",
+	.synopsis = "SCENARIO --free NAME[:LO:HI][,NAME...] (--log FILE [--map CH=COLUMN[:UNIT],...]\n"
+		    "[--objective shift|time|both] | --target KEY=VALUE[:TOL]...) [--set NAME=VALUE]...\n"
+		    "[-o FITTED.scn] [--jobs N]",
+	.about = "Fits the free parameters of SCENARIO by least squares: to a measured log\n"
+		 "(calibration) or to summary targets (design). GSL's trust-region\n"
+		 "Levenberg-Marquardt; doc/MODEL.md \"Fitting\".",
+	.notes = "Bounds: the parameter's range, narrowed by LO:HI; *F is F times the start value\n"
+		 "(m_roller:*0.7:*1.3). Prints start and fitted values, the 1-sigma uncertainty\n"
+		 "from the Jacobian at the optimum scaled by the residual variance, the\n"
+		 "correlations and identifiability warnings; progress and time on stderr.\n"
+		 "Exit status 1 when the fit does not converge (the best point is printed).",
+	.operand = "scenario",
+	.max_operands = 1,
+};
+
+int cvt_cli_fit(int argc, char **argv)
+{
+	static struct fit f;
+	memset(&f, 0, sizeof f);
+	f.jobs = 1;
+	const struct cvt_opt opts[] = {
+		{ "free", 0, CVT_OPT_CALL, "NAME[:LO:HI][,...]", "the parameters to fit, with bounds (LO, HI: a number\n"
+		  "or *F, F times the start value); repeatable", &f, add_free },
+		CVT_CLI_LOG_OPTIONS(f.log),
+		{ "objective", 0, CVT_OPT_STRING, "shift|time|both", "with --log: the shift curve (model minus measured\n"
+		  "rpm at the measured speed; default), the mapped channels in\n"
+		  "time (each over its measured spread), or both", &f.objective_text, NULL },
+		{ "target", 0, CVT_OPT_CALL, "KEY=VALUE[:TOL]", "a summary key to reach, within TOL (default 0.1 %\n"
+		  "of VALUE); repeatable; instead of --log", &f, add_target },
+		{ "set", 0, CVT_OPT_SET, "NAME=VALUE", "set a parameter first; repeatable", &f.sets, NULL },
+		{ "output", 'o', CVT_OPT_STRING, "FITTED.scn", "write a scenario that includes SCENARIO and sets the\n"
+		  "fitted values", &f.out_path, NULL },
+		{ "jobs", 0, CVT_OPT_CALL, "N", "worker processes for the Jacobian's runs (default 1;\n"
+		  "the results do not depend on it)", &f, set_jobs },
+		CVT_OPT_END,
+	};
+	struct cvt_operands args;
+	int status = cvt_options_parse(&spec, opts, argc, argv, &args);
+	if (status != CVT_OPTIONS_GO)
+		return status;
+	struct cvt_error err;
+	if (!args.n)
+		return cvt_cli_failf(CVT_EXIT_USAGE, "fit: needs a SCENARIO (see 'cvtbench fit --help')");
+	if (!f.nfree_text)
+		return cvt_cli_failf(CVT_EXIT_USAGE, "fit: needs --free NAME[,NAME...]");
+	if (!f.log.path && !f.ntargets)
+		return cvt_cli_failf(CVT_EXIT_USAGE, "fit: needs --log FILE or --target KEY=VALUE");
+	if (f.log.path && f.ntargets)
+		return cvt_cli_failf(CVT_EXIT_USAGE, "fit: --log and --target are two objectives: give one");
+	if (f.objective_text && !f.log.path)
+		return cvt_cli_failf(CVT_EXIT_USAGE, "fit: --objective needs --log");
+	if (parse_objective(&f, &err) || resolve_targets(&f, &err))
+		return cvt_cli_fail(CVT_EXIT_USAGE, &err);
+	f.scenario = args.v[0];
+	if (!strcmp(f.scenario, "-") && f.out_path)
+		return cvt_cli_failf(CVT_EXIT_USAGE, "fit: -o needs a SCENARIO file to include, not standard input");
+	status = cvt_cli_prepare(&f.cs, f.scenario, NULL, &f.sets, 0);
+	if (!status)
+		status = cvt_cli_log_load(&f.log, &f.cs, &f.sets);
+	if (!status && resolve_free(&f, &err))
+		status = cvt_cli_fail(CVT_EXIT_USAGE, &err);
+	if (!status)
+		status = fit_main(&f);
+	if (f.shared)
+		munmap(f.shared, f.shared_len);
+	free(f.last_r);
+	cvt_cli_log_free(&f.log);
+	cvt_case_free(&f.cs);
+	return status;
+}
