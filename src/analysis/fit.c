@@ -18,10 +18,10 @@ double cvt_fit_to_x(double u, double lo, double hi)
 double cvt_fit_to_u(double x, double lo, double hi)
 {
 	double w = hi - lo, f = (x - lo) / w;
-	if (f < 1e-9)
-		f = 1e-9;
-	if (f > 1 - 1e-9)
-		f = 1 - 1e-9;
+	if (f < 1e-4)
+		f = 1e-4;
+	if (f > 1 - 1e-4)
+		f = 1 - 1e-4;
 	return log(f / (1 - f));
 }
 

@@ -96,14 +96,9 @@ struct outcome {
  * parameter (n_rollers) is moved as a real: the model takes it as one. */
 static int put_values(const struct fit *f, const double *x, struct cvt_params *p, struct cvt_error *err)
 {
-	for (size_t j = 0; j < f->p; j++) {
-		const struct cvt_param_info *pi = f->fr[j].pi;
-		if (pi->flags & CVT_PARAM_INTEGER) {
-			*(double *)((char *)p + pi->offset) = x[j] * pi->to_si;
-		} else if (cvt_param_set(p, pi, x[j], err)) {
+	for (size_t j = 0; j < f->p; j++)
+		if (cvt_param_set(p, f->fr[j].pi, x[j], err))
 			return -1;
-		}
-	}
 	return cvt_params_validate(p, err);
 }
 
@@ -396,10 +391,17 @@ static int resolve_free(struct fit *f, struct cvt_error *err)
 		if (pi->kind == CVT_PARAM_WORD)
 			return cvt_error_set(err, "--free %s: a word-valued parameter; a fit moves numbers (set each "
 					     "word with --set and compare the fits)", name);
+		if (pi->flags & CVT_PARAM_INTEGER)
+			return cvt_error_set(err, "--free %s: a whole number, which a least-squares fit cannot move "
+					     "(fit the parameters it acts with: n_rollers acts only through "
+					     "n_rollers x m_roller, so fit m_roller)", name);
 		if (pi->structural == CVT_PARAM_PARTS)
 			return cvt_error_set(err, "--free %s: it decides the model's parts, which a fit cannot move", name);
 		if (!strcmp(name, "t_end") || !strcmp(name, "rtol") || !strcmp(name, "seed"))
 			return cvt_error_set(err, "--free %s: it sets up the run, not the model", name);
+		if (!strcmp(name, "rate") && f->cs.start.ratio_law == CVT_LAW_FORCES)
+			return cvt_error_set(err, "--free rate: does not apply with ratio_law = forces (the rollers, "
+					     "the contra spring and the torque cam set the ratio)");
 		const struct cvt_component *absent = absent_component(pi, &f->cs.start);
 		if (absent)
 			return cvt_error_set(err, "--free %s: does not apply to this scenario (its model has no %s)",
@@ -427,10 +429,12 @@ static int resolve_free(struct fit *f, struct cvt_error *err)
 		if (!(fp->lo < fp->hi))
 			return cvt_error_set(err, "--free '%s': empty bounds [%s, %s] (the parameter's range is %s)",
 					     fp->text, cvt_num(fp->lo).s, cvt_num(fp->hi).s, range);
-		if (!(fp->start >= fp->lo && fp->start <= fp->hi))
-			return cvt_error_set(err, "--free '%s': the start value %s %s is outside the bounds [%s, %s]",
-					     fp->text, cvt_num(fp->start).s, pi->unit, cvt_num(fp->lo).s,
-					     cvt_num(fp->hi).s);
+		if (!(fp->start >= fp->lo && fp->start <= fp->hi)) {
+			double at = fp->start < fp->lo ? fp->lo : fp->hi;
+			fprintf(stderr, "cvtbench: fit: %s starts at %s %s, its bound, not at the scenario's %s\n",
+				name, cvt_num(at).s, pi->unit, cvt_num(fp->start).s);
+			fp->start = at;
+		}
 	}
 	f->p = f->nfree_text;
 	return 0;
@@ -544,14 +548,9 @@ static int write_fitted(const struct fit *f, const char *residual_line, struct c
 	}
 	for (size_t j = 0; j < f->p; j++) {
 		const struct free_param *fp_ = &f->fr[j];
-		double v = fp_->fit;
-		const char *note = "";
-		if (fp_->pi->flags & CVT_PARAM_INTEGER) {
-			v = round(v);
-			note = ", rounded to a whole number";
-		}
-		fprintf(fp, "set %s %s  # %s, 1 sigma %s%s\n", fp_->pi->name, cvt_num(v).s, fp_->pi->unit,
-			isfinite(fp_->sigma) ? cvt_num(fp_->sigma).s : "not identifiable", note);
+		fprintf(fp, "set %s %s  # %s, 1 sigma %s\n", fp_->pi->name, cvt_num(fp_->fit).s, fp_->pi->unit,
+			isfinite(fp_->sigma) ? cvt_num(fp_->sigma).s : isnan(fp_->sigma) ? "- (at a bound)"
+								      : "not identifiable");
 	}
 	return cvt_outfile_commit(&out, err);
 }
@@ -574,6 +573,14 @@ static const char *residual_name(const struct fit *f)
 	return f->objective == CVT_LOG_OBJ_SHIFT ? "log_shift_rms_rpm" : "rms (in measured spreads)";
 }
 
+/* -1, 1: the fitted value is at its lower, upper bound (within 1e-4 of the
+ * width: the logistic's u beyond about 9); 0: inside. */
+static int at_bound(const struct free_param *fp)
+{
+	double width = fp->hi - fp->lo;
+	return fp->fit - fp->lo < 1e-4 * width ? -1 : fp->hi - fp->fit < 1e-4 * width ? 1 : 0;
+}
+
 static void print_table(const struct fit *f)
 {
 	printf("%-12s %-8s %-14s %-14s %-12s %s\n", "parameter", "unit", "start", "fitted", "1 sigma", "bounds");
@@ -582,9 +589,8 @@ static void print_table(const struct fit *f)
 		char lo[CVT_NUM_MAX], hi[CVT_NUM_MAX];
 		snprintf(lo, sizeof lo, "%s", cvt_num(fp->lo).s);
 		snprintf(hi, sizeof hi, "%s", cvt_num(fp->hi).s);
-		double width = fp->hi - fp->lo;
-		const char *active = fp->fit - fp->lo < 1e-3 * width ? "  (at the lower bound)"
-				     : fp->hi - fp->fit < 1e-3 * width ? "  (at the upper bound)" : "";
+		const char *active = at_bound(fp) < 0 ? "  (at the lower bound)"
+				     : at_bound(fp) > 0 ? "  (at the upper bound)" : "";
 		printf("%-12s %-8s %-14.8g %-14.8g %-12.3g [%s, %s]%s\n", fp->pi->name, fp->pi->unit, fp->start,
 		       fp->fit, fp->sigma, lo, hi, active);
 	}
@@ -608,10 +614,17 @@ static void uncertainty(struct fit *f, gsl_multifit_nlinear_workspace *w, size_t
 	}
 	size_t live[MAX_FREE], nl = 0;
 	for (size_t j = 0; j < p; j++) {
-		dead[j] = !(norm[j] > 1e-12 * maxnorm) || !(norm[j] > 0);
+		/* at a bound the transform is flat: the parameter is pinned there, and
+		 * its column says nothing about the data */
+		int pinned = at_bound(&f->fr[j]) != 0;
+		dead[j] = !pinned && (!(norm[j] > 1e-12 * maxnorm) || !(norm[j] > 0));
+		if (pinned) {
+			f->fr[j].sigma = NAN;
+			continue;
+		}
 		if (!dead[j])
 			live[nl++] = j;
-		f->fr[j].sigma = INFINITY;
+		f->fr[j].sigma = dead[j] ? INFINITY : NAN;
 	}
 	double corr[MAX_FREE * MAX_FREE];
 	for (size_t k = 0; k < p * p; k++)
@@ -694,7 +707,7 @@ static int fit_main(struct fit *f)
 		cvt_log_score_free(&s);
 		cvt_sim_free(sim);
 	}
-	if (f->nres < p + 1)
+	if (f->nres < (f->ntargets ? 1 : p + 1))
 		return cvt_cli_failf(CVT_EXIT_USAGE, "fit: the log %s has nothing the objective '%s' needs "
 				     "(%zu residuals for %zu free parameters)", f->log.path,
 				     f->objective_text ? f->objective_text : "shift", f->nres, p);
@@ -780,10 +793,9 @@ static int fit_main(struct fit *f)
 	if (unmet) {
 		printf("the targets cannot all be met within the bounds: this is the nearest point");
 		for (size_t j = 0; j < p; j++) {
-			double width = f->fr[j].hi - f->fr[j].lo;
-			if (f->fr[j].fit - f->fr[j].lo < 1e-3 * width)
+			if (at_bound(&f->fr[j]) < 0)
 				printf("; %s is at its lower bound %s", f->fr[j].pi->name, cvt_num(f->fr[j].lo).s);
-			else if (f->fr[j].hi - f->fr[j].fit < 1e-3 * width)
+			else if (at_bound(&f->fr[j]) > 0)
 				printf("; %s is at its upper bound %s", f->fr[j].pi->name, cvt_num(f->fr[j].hi).s);
 		}
 		printf("\n");
@@ -798,6 +810,8 @@ static int fit_main(struct fit *f)
 		(double)(w1.tv_sec - w0.tv_sec) + 1e-9 * (double)(w1.tv_nsec - w0.tv_nsec));
 	gsl_multifit_nlinear_free(w);
 	int rc = cvt_cli_flush_stdout();
+	if (!rc && unmet)
+		rc = CVT_EXIT_RUNTIME;
 	if (bad)
 		return cvt_cli_failf(CVT_EXIT_RUNTIME, "fit: the fitted point's run failed: %s", err.msg);
 	if (!converged) {

@@ -12,7 +12,9 @@
 /* x = lo + (hi - lo) / (1 + exp(-u)): strictly inside (lo, hi) for every
  * finite u, one-to-one. */
 double cvt_fit_to_x(double u, double lo, double hi);
-/* Its inverse; x at or beyond a bound is taken 1e-9 of the width inside. */
+/* Its inverse; x within 1e-4 of the width of a bound, or beyond,
+ * is taken 1e-4 of the width inside (where the transform is still steep
+ * enough for a finite difference to see the parameter). */
 double cvt_fit_to_u(double x, double lo, double hi);
 /* dx/du at u: (x - lo)(hi - x)/(hi - lo). */
 double cvt_fit_dxdu(double u, double lo, double hi);
