@@ -90,6 +90,7 @@ struct outcome {
 	struct cvt_log_score score;
 	struct cvt_summary summary;
 	int have_score;
+	int empty;               /* the run worked, but nothing to hold it against */
 };
 
 /* Writes the free parameters' values x (user units) into p. An integer
@@ -152,7 +153,8 @@ static int run_at(struct fit *f, const double *x, double *r, struct outcome *o, 
 	cvt_summary_release(&o->summary);
 	if (sim)
 		cvt_sim_free(sim);
-	if (!rc && isnan(o->rms))
+	o->empty = !rc && isnan(o->rms);
+	if (o->empty)
 		rc = cvt_error_set(err, f->ntargets ? "the run has no value for a target's key"
 				   : "the run's model has no rows to set against the log's");
 	return rc;
@@ -707,6 +709,11 @@ static int fit_main(struct fit *f)
 		cvt_log_score_free(&s);
 		cvt_sim_free(sim);
 	}
+	if (!f->ntargets && (f->objective & CVT_LOG_OBJ_SHIFT) &&
+	    (!cvt_log_find(&f->log.log, "n_p_rpm") || !cvt_log_find(&f->log.log, "v_kmh")))
+		return cvt_cli_failf(CVT_EXIT_USAGE, "fit: the log %s has nothing the objective '%s' needs (the "
+				     "shift curve needs its engine rpm and speed)", f->log.path,
+				     f->objective_text ? f->objective_text : "shift");
 	if (f->nres < (f->ntargets ? 1 : p + 1))
 		return cvt_cli_failf(CVT_EXIT_USAGE, "fit: the log %s has nothing the objective '%s' needs "
 				     "(%zu residuals for %zu free parameters)", f->log.path,
@@ -723,6 +730,12 @@ static int fit_main(struct fit *f)
 	f->fail_value = 0;
 	f->runs++;
 	if (run_at(f, x0, r0, &o, &err)) {
+		if (o.empty) {
+			free(r0);
+			free_outcome(&o);
+			return cvt_cli_failf(CVT_EXIT_USAGE, "fit: the log %s has nothing the objective needs: %s",
+					     f->ntargets ? "(targets)" : f->log.path, err.msg);
+		}
 		char where[512];
 		say_values(f, x0, where, sizeof where);
 		free(r0);

@@ -163,6 +163,8 @@ static double speed_peak_time(const struct cvt_log *log, const struct cvt_log_ch
 	return t_best;
 }
 
+#define SHIFT_TAPER_KMH 2.0
+
 static void shift_curve(struct cvt_log_score *s)
 {
 	const struct cvt_log *log = s->log;
@@ -194,7 +196,12 @@ static void shift_curve(struct cvt_log_score *s)
 		if (isnan(model))
 			continue;
 		double d = model - n->v[j];
-		s->shift_d[k] = d;
+		/* the fit's residual tapers in over the curve's first and last
+		 * SHIFT_TAPER_KMH: a row that enters the curve as a parameter
+		 * moves its ends comes in from 0, not with a jump (doc/MODEL.md
+		 * "Fitting") */
+		double in = fmin(vm - cv[0], cv[m - 1] - vm) / SHIFT_TAPER_KMH;
+		s->shift_d[k] = d * (in < 1 ? in : 1);
 		sum += d;
 		sum2 += d * d;
 		lo = vm < lo ? vm : lo;

@@ -37,7 +37,8 @@ struct cvt_log_score {
 	double rms[CVT_LOG_MAX_CHANNELS], max[CVT_LOG_MAX_CHANNELS];
 	double shift_rms, shift_bias, shift_from, shift_to;
 	size_t shift_rows;
-	double *shift_d;      /* per row got: the shift-curve residual (NAN: not counted) */
+	double *shift_d;      /* per row got: the shift-curve residual, tapered in over the
+			       * curve's first and last 2 km/h (NAN: not counted) */
 };
 
 struct cvt_log_key_family {
@@ -60,7 +61,8 @@ void cvt_log_score_free(struct cvt_log_score *s);
 /*
  * The residual vectors the keys reduce, for a fit (doc/MODEL.md "Fitting"),
  * after finish. shift: per row in the run, model minus measured engine rpm
- * at the measured speed (the rows of log_shift_rms_rpm; 0 elsewhere); time:
+ * at the measured speed (the rows of log_shift_rms_rpm, tapered in over the
+ * model curve's first and last 2 km/h; 0 elsewhere); time:
  * per channel the run has and the log varies, per row, model minus
  * measured over the channel's measured spread (standard deviation; 0 where
  * missing); both: the two, the shift rows over the engine rpm's spread.
