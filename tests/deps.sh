@@ -20,6 +20,7 @@ build)
 	probe_header readline/readline.h libreadline-dev
 	probe_header fftw3.h libfftw3-dev
 	probe_header csv.h libcsv-dev
+	probe_header gsl/gsl_multifit_nlinear.h libgsl-dev
 	;;
 test)
 	printf '#include <stdarg.h>\n#include <stddef.h>\n#include <setjmp.h>\n#include <stdint.h>\n#include <cmocka.h>\n' |
