@@ -336,11 +336,7 @@ static int add_target(void *ctx, const char *text, struct cvt_error *err)
 
 static int set_jobs(void *ctx, const char *text, struct cvt_error *err)
 {
-	double v;
-	if (cvt_parse_number(text, &v) || v < 1 || v > 1024 || v != (double)(int)v)
-		return cvt_error_set(err, "--jobs '%s' must be a whole number in [1, 1024]", text);
-	((struct fit *)ctx)->jobs = (int)v;
-	return 0;
+	return cvt_parse_jobs(text, &((struct fit *)ctx)->jobs, err);
 }
 
 /* A bound: a number, or *F (F times the start value). */

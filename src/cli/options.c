@@ -223,3 +223,12 @@ void cvt_options_help(const struct cvt_command_spec *spec, const struct cvt_opt 
 	if (spec->notes)
 		fprintf(out, "%s\n", spec->notes);
 }
+
+int cvt_parse_jobs(const char *text, int *jobs, struct cvt_error *err)
+{
+	double v;
+	if (cvt_parse_number(text, &v) || v < 1 || v > 1024 || v != (double)(int)v)
+		return cvt_error_set(err, "--jobs '%s' must be a whole number in [1, 1024]", text);
+	*jobs = (int)v;
+	return 0;
+}

@@ -91,4 +91,8 @@ void cvt_options_help(const struct cvt_command_spec *spec, const struct cvt_opt 
  * message of every --every. */
 int cvt_parse_every(const char *text, double *every, struct cvt_error *err);
 
+/* A number of worker processes (--jobs): a whole number in [1, 1024], else
+ * the one message of every --jobs. */
+int cvt_parse_jobs(const char *text, int *jobs, struct cvt_error *err);
+
 #endif
