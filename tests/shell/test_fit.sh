@@ -101,3 +101,16 @@ expect_status "a log without engine rpm: exit 2" 2 $CVTBENCH fit "$sc" --log "$T
 expect_text "... the objective has nothing" "$TMP/err" "has nothing the objective"
 expect_status "an unknown target key: exit 2" 2 $CVTBENCH fit "$sc" --target shift_rpm_men=1 --free m_roller
 expect_text "... did you mean" "$TMP/err" "did you mean shift_rpm_mean"
+
+# discrete parts after a fit of m_roller with the spring known: the best
+# roller set's mean is the catalogue's nearest to 11.3 g (11.33 with six
+# rollers), ties to the closest sizes; the truth's spring ranks first
+$CVTBENCH fit "$sc" --set F_s0=680 --log "$TMP/log1.csv" --free "m_roller:*0.7:*1.3" \
+	--rollers 8,9,10,11,12,13,14 --springs 600:15,680:15,760:15,680:18 --jobs 2 >"$TMP/parts.out" 2>/dev/null
+check "--rollers: 112 sets of six with at most two sizes" grep -q "^rollers: 112 sets" "$TMP/parts.out"
+check "--rollers: the best is 4 x 11 g + 2 x 12 g (mean 11.33 g)" \
+	sh -c "grep -A1 '^rollers:' '$TMP/parts.out' | grep -q '4 x 11 g + 2 x 12 g  *mean 11.33 g'"
+check "--springs: 680 N, 15 N/mm ranks first" sh -c "grep -A1 '^springs:' '$TMP/parts.out' | grep -q '680 N, 15 N/mm'"
+expect_status "--rollers with a bad list: exit 2" 2 $CVTBENCH fit "$sc" --log "$TMP/log1.csv" --free m_roller --rollers 8,x
+expect_status "--springs without rates: exit 2" 2 $CVTBENCH fit "$sc" --log "$TMP/log1.csv" --free m_roller --springs 600
+expect_text "... the message" "$TMP/err" "expected PRELOAD:RATE"
