@@ -114,3 +114,20 @@ check "--springs: 680 N, 15 N/mm ranks first" sh -c "grep -A1 '^springs:' '$TMP/
 expect_status "--rollers with a bad list: exit 2" 2 $CVTBENCH fit "$sc" --log "$TMP/log1.csv" --free m_roller --rollers 8,x
 expect_status "--springs without rates: exit 2" 2 $CVTBENCH fit "$sc" --log "$TMP/log1.csv" --free m_roller --springs 600
 expect_text "... the message" "$TMP/err" "expected PRELOAD:RATE"
+
+# a log of the launch's first 1.5 s, before the clutch locks: no shift
+# curve (the shift objective has nothing), and in time the spring's
+# preload and rate act together (the secondary travels well under 1 mm)
+mklog --set t_end=1.5 --noise-rpm 50 --every 0.05 "$sc" >"$TMP/early.csv"
+expect_status "a log that never shifts: the shift objective is exit 2" 2 \
+	$CVTBENCH fit "$sc" --set t_end=1.5 --log "$TMP/early.csv" --free F_s0
+expect_text "... has nothing the objective needs" "$TMP/err" "has nothing the objective needs"
+$CVTBENCH fit "$sc" --set t_end=1.5 --log "$TMP/early.csv" --objective time --free F_s0,k_s >"$TMP/early.out" 2>/dev/null
+check "F_s0 and k_s under 1 mm of travel: not separately identifiable" \
+	grep -q "warning: F_s0 and k_s are not separately identifiable from this log" "$TMP/early.out"
+
+# --objective time recovers the roller mass too (the spring known)
+$CVTBENCH fit "$sc" --set F_s0=680 --log "$TMP/log2.csv" --objective time --free "m_roller:*0.7:*1.3" >"$TMP/time.out" 2>/dev/null
+m=$(fitted m_roller "$TMP/time.out") sm=$(sigma m_roller "$TMP/time.out")
+check "--objective time: m_roller $m +- $sm g within 2 sigma of 11.3" within2 "$m" "$sm" 11.3
+check "--objective time: the residual in measured spreads" grep -q "^residual: rms (in measured spreads)" "$TMP/time.out"
