@@ -435,10 +435,13 @@ static int resolve_free(struct fit *f, struct cvt_error *err)
 		if (!(fp->lo < fp->hi))
 			return cvt_error_set(err, "--free '%s': empty bounds [%s, %s] (the parameter's range is %s)",
 					     fp->text, cvt_num(fp->lo).s, cvt_num(fp->hi).s, range);
-		if (!(fp->start >= fp->lo && fp->start <= fp->hi)) {
-			double at = fp->start < fp->lo ? fp->lo : fp->hi;
-			fprintf(stderr, "cvtbench: fit: %s starts at %s %s, its bound, not at the scenario's %s\n",
-				name, cvt_num(at).s, pi->unit, cvt_num(fp->start).s);
+		/* on a bound the logistic is flat: a start there could not move, so
+		 * it starts 1 % of the width inside (doc/MODEL.md "Fitting") */
+		double width = fp->hi - fp->lo, inside = 0.01 * width;
+		if (!(fp->start > fp->lo + 1e-4 * width && fp->start < fp->hi - 1e-4 * width)) {
+			double at = fp->start <= fp->lo + 1e-4 * width ? fp->lo + inside : fp->hi - inside;
+			fprintf(stderr, "cvtbench: fit: %s starts at %s %s, 1 %% of its bounds' width inside them, "
+				"not at the scenario's %s\n", name, cvt_num(at).s, pi->unit, cvt_num(fp->start).s);
 			fp->start = at;
 		}
 	}
