@@ -131,3 +131,12 @@ $CVTBENCH fit "$sc" --set F_s0=680 --log "$TMP/log2.csv" --objective time --free
 m=$(fitted m_roller "$TMP/time.out") sm=$(sigma m_roller "$TMP/time.out")
 check "--objective time: m_roller $m +- $sm g within 2 sigma of 11.3" within2 "$m" "$sm" 11.3
 check "--objective time: the residual in measured spreads" grep -q "^residual: rms (in measured spreads)" "$TMP/time.out"
+
+# runs that fail inside the fit: ratio_min above the preset's ratio0 is
+# invalid, and a later launch needs a taller low ratio; each failure names
+# its values, the fit steps around them and ends at the best valid point
+expect_status "failing runs inside the fit: exit 1 (target missed)" 1 \
+	$CVTBENCH fit "$sc" --target t_0_50=6 --free ratio_min:0.38:0.39
+expect_text "... each failure names the values" "$TMP/err" "cvtbench: fit: a run failed at ratio_min = "
+expect_text "... and the fit steps around it" "$TMP/err" "(the fit steps around it)"
+check "... the best point is the valid start" grep -q "^ratio_min    -        0.3846154      0.3846154 " "$TMP/out"
