@@ -55,9 +55,10 @@ expect_text "man page sweep example row is current" man/cvtbench.1 "$sweep_row"
 # the docs (VARIATOR.md, MODEL.md), ../shared and "section N" citations are
 # refused: numbers move when a section is added, names do not.
 doc_files() { # ROOT: the files whose references must resolve
+	# text files only (grep -I), one grep for them all rather than one a file
 	(cd "$1" && find src include scenarios man completion debian tests doc README.md \
-		-type f ! -path 'tests/golden/*' ! -name test_docs.sh 2>/dev/null | sort) |
-	while read -r f; do grep -Iq . "$1/$f" 2>/dev/null && echo "$f"; done
+		-type f ! -path 'tests/golden/*' ! -name test_docs.sh -print0 2>/dev/null |
+		xargs -0 grep -Il . 2>/dev/null | LC_ALL=C sort)
 }
 doc_refs() { # ROOT: prints one line per bad reference; fails if any
 	(cd "$1" && for d in doc/*.md; do
