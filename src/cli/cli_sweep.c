@@ -44,6 +44,7 @@ struct sweep {
 	long rows;
 	int write_errno;            /* of a failed row, 0 if none */
 	int strict;                 /* --strict: a point whose belt_use exceeds 1 fails */
+	char case_id[17];           /* of a shard: which case it is of (case_id) */
 };
 
 /* The signal that stops the sweep (SIGINT, SIGTERM, SIGHUP), 0 if none. */
@@ -206,6 +207,8 @@ static int row_fn(void *ctx, const struct cvt_pool_result *r)
 	size_t idx[CVT_SWEEP_MAX_AXES];
 	char buf[64];
 	cvt_sweep_point(x->axes, x->naxes, r->point, idx);
+	if (x->sharded) /* the point's index, which --merge checks */
+		fprintf(stdout, "%ld,", r->point);
 	for (size_t a = 0; a < x->naxes; a++) {
 		cvt_sweep_format_value(x->axes[a].param, x->axes[a].values[idx[a]], buf, sizeof buf);
 		fprintf(stdout, "%s%s", a ? "," : "", buf);
@@ -238,11 +241,8 @@ static void header(struct sweep *x, long count)
 {
 	if (x->header_done)
 		return;
-	if (x->sharded) { /* says which points this part holds, for --merge */
-		char line[128];
-		cvt_sweep_shard_comment(line, sizeof line, x->shard_k, x->shard_n, count);
-		fputs(line, stdout);
-	}
+	if (x->sharded) /* which points this part holds, of which sweep, for --merge */
+		cvt_sweep_shard_head(stdout, x->shard_k, x->shard_n, count, x->case_id, x->axes, x->naxes);
 	for (size_t a = 0; a < x->naxes; a++)
 		printf("%s,", x->axes[a].param->name);
 	for (size_t m = 0; m < x->metrics.n; m++)
@@ -357,6 +357,52 @@ static int resolve_relative(struct sweep *x)
 	return CVT_EXIT_OK;
 }
 
+static void hash_bytes(unsigned long long *h, const void *p, size_t n)
+{
+	const unsigned char *c = p;
+	for (size_t k = 0; k < n; k++) /* FNV-1a */
+		*h = (*h ^ c[k]) * 1099511628211ULL;
+}
+
+static void hash_text(unsigned long long *h, const char *text)
+{
+	hash_bytes(h, text, strlen(text) + 1);
+}
+
+static void hash_number(unsigned long long *h, double v)
+{
+	char buf[40];
+	snprintf(buf, sizeof buf, "%.17g", v);
+	hash_text(h, buf);
+}
+
+/* What makes two shards' points the same runs besides the axes: every
+ * parameter at t = 0 (the scenario's and --set's), the timed commands and
+ * --strict, hashed (the shard carries it for --merge to compare). */
+static void case_id(struct sweep *x)
+{
+	unsigned long long h = 14695981039346656037ULL;
+	size_t n;
+	const struct cvt_param_info *table = cvt_param_table(&n);
+	for (size_t k = 0; k < n; k++) {
+		hash_text(&h, table[k].name);
+		hash_number(&h, cvt_param_get(&x->cs.start, &table[k]));
+	}
+	const struct cvt_scenario *sc = &x->cs.sc;
+	for (size_t k = sc->n_start; k < sc->n; k++) {
+		const struct cvt_command *c = &sc->cmds[k];
+		int kind[4] = { (int)c->kind, (int)c->op, (int)c->sw, c->key };
+		hash_bytes(&h, kind, sizeof kind);
+		hash_text(&h, c->param ? c->param->name : "");
+		hash_number(&h, c->value);
+		hash_number(&h, c->at);
+		for (int a = 0; a < c->argc; a++)
+			hash_text(&h, c->argv[a]);
+	}
+	hash_bytes(&h, &x->strict, sizeof x->strict);
+	snprintf(x->case_id, sizeof x->case_id, "%016llx", h);
+}
+
 static int prepare(struct sweep *x, const char *path)
 {
 	unsigned flags = 0;
@@ -365,7 +411,11 @@ static int prepare(struct sweep *x, const char *path)
 			flags |= CVT_CASE_VARIED_CROSS;
 	int status = cvt_cli_prepare(&x->cs, path, NULL, &x->sets, flags);
 	memcpy(x->point_sets, x->sets.v, x->sets.n * sizeof *x->sets.v);
-	return status ? status : resolve_relative(x);
+	if (!status)
+		status = resolve_relative(x);
+	if (!status)
+		case_id(x);
+	return status;
 }
 
 static const struct cvt_command_spec spec = {
@@ -402,7 +452,9 @@ int cvt_cli_sweep(int argc, char **argv)
 		{ "set", 0, CVT_OPT_SET, "NAME=VALUE", "a parameter for every point; repeatable", &x.sets, NULL },
 		{ "jobs", 'j', CVT_OPT_CALL, "N", "worker processes (default: the number of cores)", &x, set_jobs },
 		{ "shard", 0, CVT_OPT_CALL, "K/N", "only points p with p mod N = K-1 (1 <= K <= N);\n"
-		  "the CSV opens with '# cvtbench sweep shard K/N of T points'", &x, set_shard },
+		  "the CSV opens with '# cvtbench sweep shard K/N of T points',\n"
+		  "'# case ID' and '# vary NAME=LIST' lines, and a\n"
+		  "first column 'point' (what --merge checks)", &x, set_shard },
 		{ "strict", 0, CVT_OPT_FLAG, NULL, "a point whose belt_use exceeds 1 (the belt would slip)\n"
 		  "fails (its message in the error column)", &x.strict, NULL },
 		CVT_OPT_END,

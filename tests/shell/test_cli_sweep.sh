@@ -44,13 +44,14 @@ for k in 1 2 3; do
 		--set t_end=1 --shard $k/3 >"$TMP/shard$k.csv"
 done
 $CVTBENCH sweep --vary ct=5,10,15,20 --vary rate=0.1:0.5:0.1 --metric peak_twist --set t_end=1 >"$TMP/whole.csv"
-tail -q -n +3 "$TMP/shard1.csv" "$TMP/shard2.csv" "$TMP/shard3.csv" | sort >"$TMP/shards.sorted"
+tail -q -n +6 "$TMP/shard1.csv" "$TMP/shard2.csv" "$TMP/shard3.csv" | cut -d, -f2- | sort >"$TMP/shards.sorted"
 tail -n +2 "$TMP/whole.csv" | sort >"$TMP/whole.sorted"
 expect_same "shards 1/3 2/3 3/3 together are the whole sweep" "$TMP/whole.sorted" "$TMP/shards.sorted"
 check "shard 2/3 holds points 1, 4, 7, ... in order" \
-	test "$(tail -n +3 "$TMP/shard2.csv" | cut -d, -f1,2 | head -n 3 | tr '\n' ' ')" = "5,0.2 5,0.5 10,0.3 "
-# (each shard: its '# cvtbench sweep shard K/N' line, the header, the rows)
-check "shard sizes 7 7 6" test "$(wc -l < "$TMP/shard1.csv")$(wc -l < "$TMP/shard2.csv")$(wc -l < "$TMP/shard3.csv")" = "998"
+	test "$(tail -n +6 "$TMP/shard2.csv" | cut -d, -f1-3 | head -n 3 | tr '\n' ' ')" = "1,5,0.2 4,5,0.5 7,10,0.3 "
+# (each shard: its '# cvtbench sweep shard K/N', '# case' and two '# vary'
+# lines, the header, the rows)
+check "shard sizes 7 7 6" test "$(wc -l < "$TMP/shard1.csv")$(wc -l < "$TMP/shard2.csv")$(wc -l < "$TMP/shard3.csv")" = "121211"
 
 # A failing point gets an error row; the others run; exit 1.
 expect_status "a failing point makes exit 1" 1 $CVTBENCH sweep --set ratio0=0.8 --set t_end=1 \

@@ -69,7 +69,7 @@ check "belt_check=off: peak_torque is the study's" \
 $CVTBENCH sweep --vary belt_check=off,on --set t_end=2 --jobs 1 --shard 1/2 >"$TMP/s1.csv"
 $CVTBENCH sweep --vary belt_check=off,on --set t_end=2 --jobs 1 --shard 2/2 >"$TMP/s2.csv"
 check "shard 1/2 (belt_check off only) has the mechanical columns" \
-	test "$(header "$TMP/s1.csv")" = "$(header "$TMP/mixed.csv")"
+	test "$(header "$TMP/s1.csv")" = "point,$(header "$TMP/mixed.csv")"
 $CVTBENCH sweep --merge "$TMP/s1.csv" "$TMP/s2.csv" >"$TMP/merged.csv"
 expect_same "the shards merge into the whole sweep" "$TMP/mixed.csv" "$TMP/merged.csv"
 

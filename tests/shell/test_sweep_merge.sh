@@ -58,28 +58,28 @@ expect_text "... names the file and the point" "$TMP/err" \
 check "... and writes nothing" test ! -s "$TMP/out"
 printf '5,0.1,0.5' >>"$TMP/cut.csv"
 expect_status "a row without its line end: exit 2" 2 $B sweep --merge "$TMP/cut.csv"
-expect_text "... names file and line" "$TMP/err" "'$TMP/cut.csv':4: the last row is cut short (no line end)"
+expect_text "... names file and line" "$TMP/err" "'$TMP/cut.csv':7: the last row is cut short (no line end)"
 
 # --- a doubled point ---
 cp "$TMP/parts/part3.csv" "$TMP/again.csv"
 expect_status "a shard given twice under two names: exit 2" 2 $B sweep --merge "$TMP/parts/"part*.csv "$TMP/again.csv"
 expect_text "... names the point and both files" "$TMP/err" \
-	"point 2 is doubled: '$TMP/parts/part3.csv':3 and '$TMP/again.csv':3"
+	"point 2 is doubled: '$TMP/parts/part3.csv':6 and '$TMP/again.csv':6"
 check "... and writes nothing" test ! -s "$TMP/out"
 expect_status "overlapping shards of different N: exit 2" 2 $B sweep --merge "$TMP/half1.csv" "$TMP/half2.csv" "$TMP/quarter1.csv"
-expect_text "... point 0 is in both" "$TMP/err" "point 0 is doubled: '$TMP/half1.csv':3 and '$TMP/quarter1.csv':3"
+expect_text "... point 0 is in both" "$TMP/err" "point 0 is doubled: '$TMP/half1.csv':6 and '$TMP/quarter1.csv':6"
 expect_status "the same file twice: exit 2" 2 $B sweep --merge "$TMP/half1.csv" "$TMP/half2.csv" "$TMP/half1.csv"
 expect_text "... says so" "$TMP/err" "'$TMP/half1.csv' is given twice"
 { cat "$TMP/parts/part1.csv"; tail -n 1 "$TMP/parts/part1.csv"; } >"$TMP/long.csv"
 expect_status "more rows than the shard holds: exit 2" 2 $B sweep --merge "$TMP/long.csv"
-expect_text "... names file and line" "$TMP/err" "'$TMP/long.csv':6: more rows than shard 1/5 of 12 points holds (3)"
+expect_text "... names file and line" "$TMP/err" "'$TMP/long.csv':9: more rows than shard 1/5 of 12 points holds (3)"
 
 # --- not one sweep ---
 expect_status "a plain sweep is not a shard: exit 2" 2 $B sweep --merge "$TMP/whole.csv"
 expect_text "... says how to make one" "$TMP/err" "is not a shard of a sweep"
 $B sweep --vary ct=5,10,20 --vary rate=0.1:0.4:0.1 --metric peak_twist --set t_end=1 --jobs 1 --shard 2/2 >"$TMP/other.csv"
 expect_status "shards with other columns: exit 2" 2 $B sweep --merge "$TMP/half1.csv" "$TMP/other.csv"
-expect_text "... not the same sweep" "$TMP/err" "'$TMP/other.csv':2: the columns differ from those of '$TMP/half1.csv'"
+expect_text "... not the same sweep" "$TMP/err" "'$TMP/other.csv':5: the columns differ from those of '$TMP/half1.csv'"
 $B sweep --vary ct=5,10 --vary rate=0.1:0.4:0.1 --metric peak_twist,steps --set t_end=1 --jobs 1 --shard 2/2 >"$TMP/fewer.csv"
 expect_status "shards of sweeps of other sizes: exit 2" 2 $B sweep --merge "$TMP/half1.csv" "$TMP/fewer.csv"
 expect_text "... names both sizes" "$TMP/err" "'$TMP/fewer.csv' is a shard of 8 points, '$TMP/half1.csv' of 12"
@@ -101,6 +101,56 @@ ln -s "$TMP/half1.csv" "$TMP/link1.csv"
 expect_status "a link to a regular shard is read" 0 $B sweep --merge "$TMP/link1.csv" "$TMP/half2.csv"
 expect_status "sweep options do not go with --merge" 2 $B sweep --merge "$TMP/half1.csv" --jobs 2
 expect_status "no files: exit 2" 2 $B sweep --merge
+
+# --- a shard says of which sweep it is and which point each row is; the
+# merge checks both and every number (file:line:col), before writing ---
+check "a shard names its case and axes" sh -c "sed -n 2,4p '$TMP/parts/part2.csv' | tr '\\n' '|' |
+	grep -Eqx '# case [0-9a-f]{16}\\|# vary ct=5,10,20\\|# vary rate=0.1,0.2,0.3,0.4\\|'"
+check "... and opens its header with the point column" test "$(sed -n 5p "$TMP/parts/part2.csv")" = \
+	"point,ct,rate,peak_twist,steps,error"
+check "... its first row is point 1" test "$(sed -n 6p "$TMP/parts/part2.csv" | cut -d, -f1-3)" = "1,5,0.2"
+{ head -n 5 "$TMP/half1.csv"; sed -n 7p "$TMP/half1.csv"; sed -n 6p "$TMP/half1.csv"; tail -n +8 "$TMP/half1.csv"; } >"$TMP/swapped.csv"
+expect_status "rows reordered inside a shard: exit 2" 2 $B sweep --merge "$TMP/swapped.csv" "$TMP/half2.csv"
+expect_text "... names file, line and column" "$TMP/err" \
+	"'$TMP/swapped.csv':6:1: point '2' where point 0 is due (shard 1/2 holds the points 0, 2, ... in order)"
+check "... and writes nothing" test ! -s "$TMP/out"
+# another sweep with the same header and total: one value of an axis differs
+# shellcheck disable=SC2086
+$B sweep --vary ct=5,10,30 --vary rate=0.1:0.4:0.1 --metric peak_twist,steps --set t_end=1 --jobs 1 --shard 2/2 >"$TMP/ct30.csv"
+expect_status "a shard of a sweep with other values mixed in: exit 2" 2 $B sweep --merge "$TMP/half1.csv" "$TMP/ct30.csv"
+expect_text "... names both axes" "$TMP/err" \
+	"'$TMP/ct30.csv':3: '# vary ct=5,10,30', '$TMP/half1.csv' has '# vary ct=5,10,20': not the same sweep"
+# the same axes over another case (a --set; a scenario is the same)
+# shellcheck disable=SC2086
+$B sweep $SWEEP --set kappa=0.2 --shard 2/2 >"$TMP/kappa.csv"
+expect_status "a shard of the same axes over another case: exit 2" 2 $B sweep --merge "$TMP/half1.csv" "$TMP/kappa.csv"
+expect_text "... says the case differs" "$TMP/err" "'$TMP/kappa.csv':2: case "
+expect_text "... and why it may" "$TMP/err" "not the same sweep (another scenario, --set or --strict)"
+sed '7s/^2,5,0.3,/2,5,0.35,/' "$TMP/half1.csv" >"$TMP/altered.csv"
+expect_status "an altered parameter value: exit 2" 2 $B sweep --merge "$TMP/altered.csv" "$TMP/half2.csv"
+expect_text "... names the cell and the value due" "$TMP/err" \
+	"'$TMP/altered.csv':7:5: rate is '0.35' where point 2 of '# vary rate=0.1,0.2,0.3,0.4' has 0.3"
+awk -F, 'NR == 7 { sub(/\./, "X", $4) } { print }' OFS=, "$TMP/half1.csv" >"$TMP/corrupt.csv"
+expect_status "a corrupted number: exit 2" 2 $B sweep --merge "$TMP/corrupt.csv" "$TMP/half2.csv"
+expect_text "... names the cell" "$TMP/err" "'$TMP/corrupt.csv':7:9: peak_twist is '"
+expect_text "... and says why" "$TMP/err" "', not a number"
+sed '6s/,\([0-9]*\),$/,\1.5e,/' "$TMP/half1.csv" >"$TMP/corrupt2.csv"
+expect_status "a cut exponent in a count: exit 2" 2 $B sweep --merge "$TMP/corrupt2.csv" "$TMP/half2.csv"
+expect_text "... names the column" "$TMP/err" "steps is '"
+sed '6s/,$/,some error/' "$TMP/half1.csv" >"$TMP/failedmetrics.csv"
+expect_status "a failed row with metrics: exit 2" 2 $B sweep --merge "$TMP/failedmetrics.csv" "$TMP/half2.csv"
+expect_text "... says a failed point has none" "$TMP/err" "in a failed row (its error column is not empty)"
+sed 2d "$TMP/half1.csv" >"$TMP/nocase.csv"
+expect_status "a shard without its case line (an older cvtbench): exit 2" 2 $B sweep --merge "$TMP/nocase.csv" "$TMP/half2.csv"
+expect_text "... says so" "$TMP/err" "'$TMP/nocase.csv':2: no '# case ID' line"
+sed 4d "$TMP/half1.csv" >"$TMP/novary.csv"
+expect_status "a '# vary' line dropped: exit 2" 2 $B sweep --merge "$TMP/novary.csv" "$TMP/half2.csv"
+expect_text "... the axes do not make its total" "$TMP/err" "'$TMP/novary.csv':1: 12 points, but its '# vary' lines make 3"
+# line ends and a byte-order mark from another system are not a reason
+sed 's/$/\r/' "$TMP/half1.csv" >"$TMP/crlf.csv"
+printf '\357\273\277' | cat - "$TMP/half2.csv" >"$TMP/bom.csv"
+expect_status "CRLF and BOM shards: exit 0" 0 $B sweep --merge "$TMP/crlf.csv" "$TMP/bom.csv"
+expect_same "... the whole sweep, byte for byte" "$TMP/whole.csv" "$TMP/out"
 
 # --- failed points survive the merge as the sweep has them ---
 for k in 1 2; do
