@@ -22,6 +22,7 @@
 #include "cvtbench/cli/cli.h"
 #include "cvtbench/cli/options.h"
 #include "cvtbench/cli/summary_keys.h"
+#include "cvtbench/core/components.h"
 #include "cvtbench/lang/command.h"
 #include "cvtbench/process/case.h"
 #include "cvtbench/process/csv.h"
@@ -413,6 +414,16 @@ static int prepare(struct sweep *x, const char *path)
 	memcpy(x->point_sets, x->sets.v, x->sets.n * sizeof *x->sets.v);
 	if (!status)
 		status = resolve_relative(x);
+	/* an axis the ratio law refuses at every point is bad input, as
+	 * --set is (the rule of validation: cvt_forces_refuses) */
+	int law_varied = 0;
+	for (size_t a = 0; a < x->naxes; a++)
+		law_varied |= !strcmp(x->axes[a].param->name, "ratio_law");
+	for (size_t a = 0; a < x->naxes && !status && !law_varied; a++) {
+		struct cvt_error err;
+		if (cvt_forces_refuses(&x->cs.start, -1, x->axes[a].param, &err))
+			status = cvt_cli_failf(CVT_EXIT_USAGE, "--vary %s: %s", x->axes[a].param->name, err.msg);
+	}
 	if (!status)
 		case_id(x);
 	return status;

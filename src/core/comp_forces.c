@@ -11,6 +11,7 @@
 #include "cvtbench/core/channels.h"
 
 #include <math.h>
+#include <string.h>
 
 enum { RATIO, SHIFT_TIME, SHIFT_ANGLE, NSTATES };
 /* Besides the ratio, the time spent off both stops and the flywheel's
@@ -336,18 +337,29 @@ static const char *mode_text(const struct cvt_model *m, const struct cvt_slots *
 	return stop <= CVT_STOP_MAX ? words[stop] : NULL;
 }
 
+int cvt_forces_refuses(const struct cvt_params *p, int ratio_cmd, const struct cvt_param_info *pi,
+		       struct cvt_error *err)
+{
+	static const char *const names[] = { [CVT_ACCELERATE] = "accelerate", [CVT_DECELERATE] = "decelerate",
+					     [CVT_HOLD] = "hold", [CVT_RATIO] = "ratio" };
+	static const char why[] = "does not apply with ratio_law = forces: the rollers, the contra "
+				  "spring and the torque cam set the ratio (change the throttle instead)";
+	if (p->ratio_law != CVT_LAW_FORCES)
+		return 0;
+	if (ratio_cmd >= 0 && ratio_cmd < (int)CVT_COUNT(names) && names[ratio_cmd])
+		return cvt_error_set(err, "'%s' %s", names[ratio_cmd], why);
+	if (pi && !strcmp(pi->name, "rate"))
+		return cvt_error_set(err, "rate %s", why);
+	return 0;
+}
+
 static int command(struct cvt_model *m, double t, const double *y, enum cvt_ratio_command cmd,
 		   double value, struct cvt_error *err)
 {
-	(void)m;
 	(void)t;
 	(void)y;
 	(void)value;
-	static const char *const names[] = { [CVT_ACCELERATE] = "accelerate", [CVT_DECELERATE] = "decelerate",
-					     [CVT_HOLD] = "hold", [CVT_RATIO] = "ratio" };
-	return cvt_error_set(err, "'%s' does not apply with ratio_law = forces: the rollers, the contra "
-			     "spring and the torque cam set the ratio (change the throttle instead)",
-			     names[cmd]);
+	return cvt_forces_refuses(&m->p, (int)cmd, NULL, err);
 }
 
 static int check(const struct cvt_model *m, const struct cvt_params *next, double t, const double *y,
@@ -356,10 +368,11 @@ static int check(const struct cvt_model *m, const struct cvt_params *next, doubl
 	(void)t;
 	(void)y;
 	(void)at_start;
-	if (next->rate != m->p.rate)
-		return cvt_error_set(err, "%s: rate does not apply with ratio_law = forces: the rollers, the "
-				     "contra spring and the torque cam set the ratio (change the throttle instead)",
-				     what);
+	if (next->rate != m->p.rate && cvt_forces_refuses(&m->p, -1, cvt_param_find("rate"), err))
+	{
+		cvt_error_prefix(err, "%s", what);
+		return -1;
+	}
 	return 0;
 }
 

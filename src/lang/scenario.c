@@ -9,6 +9,7 @@
 #include "cvtbench/core/grow.h"
 #include "cvtbench/core/strbuf.h"
 #include "cvtbench/core/model.h"
+#include "cvtbench/core/components.h"
 #include "cvtbench/core/numfmt.h"
 
 #include <errno.h>
@@ -692,8 +693,22 @@ int cvt_scenario_validate_flags(const struct cvt_scenario *sc, const struct cvt_
 		*initial = p;
 	struct shadow sh;
 	shadow_start(&sh, start_ok ? &p : NULL);
+	/* what the start's ratio law refuses, wherever it is asked for: here,
+	 * as bad input before anything runs (a rate nothing would use is a
+	 * mistake, not a no-op) */
+	for (size_t j = 0; j < noverrides; j++) {
+		const char *eq = strchr(overrides[j], '=');
+		char name[64];
+		snprintf(name, sizeof name, "%.*s", eq ? (int)(eq - overrides[j]) : 0, overrides[j]);
+		if (cvt_forces_refuses(&p, -1, cvt_param_find(name), &err))
+			diag_add(d, NULL, 0, 0, "--set %s: %s", overrides[j], err.msg);
+	}
 	for (k = 0; k < sc->n_start; k++) {
 		const struct cvt_command *c = &sc->cmds[k];
+		if (cvt_forces_refuses(&p, cvt_command_ratio_kind(c), is_param_command(c) ? c->param : NULL, &err)) {
+			cmd_diag(d, c, cvt_command_ratio_kind(c) >= 0 ? c->col : c->arg_col, err.msg);
+			continue;
+		}
 		if (c->kind == CVT_CMD_RATIO && start_ok &&
 		    cvt_command_check_ratio(c->value, &p, &err))
 			cmd_diag(d, c, c->arg_col, err.msg);
@@ -719,7 +734,8 @@ int cvt_scenario_validate_flags(const struct cvt_scenario *sc, const struct cvt_
 		struct cvt_params prev = p;
 		/* the sim refuses these (cvt_sim_set_params): here they are bad
 		 * input, with the command's position, before anything runs */
-		if (cvt_command_exec(&ex, &now, &err) ||
+		if (cvt_forces_refuses(&p, cvt_command_ratio_kind(c), is_param_command(c) ? c->param : NULL, &err) ||
+		    cvt_command_exec(&ex, &now, &err) ||
 		    (c->at > 0 && cvt_params_check_started(&prev, &p, NULL, &err)) ||
 		    (is_param_command(c) ? shadow_set(&sh, c, &prev, &p, &err) : shadow_ratio(&sh, c, c->at, &err))) {
 			cmd_diag(d, c, c->arg_col, err.msg);

@@ -68,18 +68,6 @@ int cvt_case_make_sim(const struct cvt_case *c, struct cvt_sim **sim, struct cvt
 	return cvt_sim_create(sim, &c->start, err);
 }
 
-/* A point's rate (--vary, --set) in the forces law: nothing would use it,
- * so the point is refused with the reason rather than run unchanged. */
-static int rate_refused(const struct cvt_params *p, const char *const *overrides, size_t n,
-			struct cvt_error *err)
-{
-	for (size_t k = 0; p->ratio_law == CVT_LAW_FORCES && k < n; k++)
-		if (!strncmp(overrides[k], "rate=", 5))
-			return cvt_error_set(err, "rate does not apply with ratio_law = forces: the rollers, the "
-					     "contra spring and the torque cam set the ratio (vary the throttle instead)");
-	return 0;
-}
-
 int cvt_case_run(const struct cvt_case *c, const char *const *overrides, size_t n,
 		 const struct cvt_case_sampler *samplers, size_t nsamplers,
 		 struct cvt_summary *s, struct cvt_error *err)
@@ -101,11 +89,6 @@ int cvt_case_run(const struct cvt_case *c, const char *const *overrides, size_t 
 		return CVT_CASE_INVALID;
 	}
 	cvt_diags_free(&d);
-	if (rate_refused(&p, overrides, n, err)) {
-		if (s)
-			cvt_summary_release(s);
-		return CVT_CASE_INVALID;
-	}
 	struct cvt_sim *sim;
 	if (cvt_sim_create(&sim, &p, err)) {
 		if (s)

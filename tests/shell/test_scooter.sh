@@ -89,5 +89,7 @@ check "the saved scenario holds the engine curve" grep -q '^engine_curve 1500:6 
 $CVTBENCH run "$TMP/saved.scn" --csv "$TMP/replay.csv" --every 0.01 >/dev/null
 head -n "$(wc -l <"$TMP/live.csv")" "$TMP/replay.csv" >"$TMP/replay-head.csv"
 expect_same "the saved launch (throttle changed live) replays bit for bit" "$TMP/live.csv" "$TMP/replay-head.csv"
-$CVTBENCH sweep "$preset" --vary rate=0.1 --metric t_0_50 --jobs 1 >"$TMP/rate.csv" 2>/dev/null
-check "--vary rate is refused in the forces law, with the reason" grep -q "rate does not apply with ratio_law = forces" "$TMP/rate.csv"
+expect_status "--vary rate is bad input in the forces law (every point would refuse it)" 2 \
+	$CVTBENCH sweep "$preset" --vary rate=0.1 --metric t_0_50 --jobs 1
+check "... with the reason" grep -q "^cvtbench: --vary rate: rate does not apply with ratio_law = forces" "$TMP/err"
+check "... before any point ran" test ! -s "$TMP/out"

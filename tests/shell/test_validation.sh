@@ -58,3 +58,39 @@ done
 printf 'at 0 set belt_check on\nat 1 set belt_check on\nat 2 set engine torque\nend 3\n' >"$TMP/fine.scn"
 expect_status "belt_check at 0, the same value later, engine power -> torque: runs" 0 \
 	$CVTBENCH run "$TMP/fine.scn" --summary
+
+# Issue 24, item 11: under the forces law the ratio commands and rate do
+# not apply; `check` passed them and `run` refused them (exit 1), or took
+# them silently (`set rate` at t = 0, --set rate). One rule
+# (cvt_forces_refuses), applied at validation: exit 2 with file:line:col
+# in check, run, sweep and the workbench, before anything runs.
+preset=scenarios/vehicles/scooter-125.scn
+n=0
+for cmd in "accelerate:2:1" "at 3 ratio 0.5:2:12" "at 3 set rate *2:2:15" "at 0 hold:2:1" \
+	"set rate 0.1:2:10" "at 4 decelerate:2:1"; do
+	n=$((n + 1))
+	text=${cmd%:*:*} pos=${cmd#"$text"}
+	printf 'include %s\n%s\nend 6\n' "$CVT_TOP/$preset" "$text" >"$TMP/forces$n.scn"
+	for front in check run "tui --headless --dump /dev/null" "sweep --vary throttle=1 --metric t_0_50 --jobs 1"; do
+		# shellcheck disable=SC2086
+		expect_status "forces law, '$text': $front exits 2" 2 $CVTBENCH $front "$TMP/forces$n.scn"
+		expect_text "... at its line and column, with the reason" "$TMP/err" \
+			"forces$n.scn$pos: error: "
+		expect_text "... the reason" "$TMP/err" "does not apply with ratio_law = forces"
+	done
+done
+expect_status "forces law, --set rate=0.1: exit 2" 2 $CVTBENCH run "$preset" --set rate=0.1
+expect_text "... names the option" "$TMP/err" "--set rate=0.1: rate does not apply with ratio_law = forces"
+expect_status "forces law, check --set rate=0.1: exit 2 as well" 2 $CVTBENCH check "$preset" --set rate=0.1
+expect_status "forces law, sweep --vary rate=0.1,0.2: exit 2, no point runs" 2 \
+	$CVTBENCH sweep "$preset" --vary rate=0.1,0.2 --jobs 1
+check "... and no CSV" test ! -s "$TMP/out"
+expect_status "--set ratio_law=forces with --set rate: exit 2" 2 $CVTBENCH run --set ratio_law=forces --set rate=0.2
+# the neighbours: the schedule law takes them; a sweep that varies the law
+# refuses rate only at its forces points (their error column)
+printf 'set rate 0.2\nat 1 accelerate\nat 2 set rate *2\nend 3\n' >"$TMP/schedule-rate.scn"
+expect_status "the schedule law takes set rate and accelerate" 0 $CVTBENCH check "$TMP/schedule-rate.scn"
+expect_status "a sweep over both laws with rate runs (exit 1: the forces points fail)" 1 \
+	$CVTBENCH sweep "$preset" --vary ratio_law=schedule,forces --vary rate=0.1 --set t_end=0.5 --metric top_speed_kmh --jobs 1
+check "... the schedule point has its value" grep -q "^schedule,0.1,[0-9.]*,$" "$TMP/out"
+check "... the forces point its reason" grep -q "^forces,0.1,,.*rate does not apply" "$TMP/out"

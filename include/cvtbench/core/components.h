@@ -19,6 +19,13 @@ extern const struct cvt_component cvt_comp_vehicle;  /* and the road */
 /* the mechanical CVT (doc/MODEL.md "The mechanical CVT"), present only
  * where a configuration uses them */
 extern const struct cvt_component cvt_comp_forces;   /* ratio law: forces */
+/* The forces law's one rule on what does not apply to it: a ratio command
+ * (ratio_cmd: an enum cvt_ratio_command, -1 for none) or setting `rate`
+ * (pi, NULL for none), with ratio_law = forces in p. Fails with the reason;
+ * the run (comp_forces's hooks) and validation (before anything runs, at
+ * every time, for --set and --vary too) apply it alike. */
+int cvt_forces_refuses(const struct cvt_params *p, int ratio_cmd, const struct cvt_param_info *pi,
+		       struct cvt_error *err);
 extern const struct cvt_component cvt_comp_engine_corners; /* engine = curve */
 extern const struct cvt_component cvt_comp_clutch;   /* centrifugal clutch */
 extern const struct cvt_component cvt_comp_belt_check; /* the belt's diagnostics */
