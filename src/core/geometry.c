@@ -1,4 +1,5 @@
 #include "cvtbench/core/geometry.h"
+#include "cvtbench/core/numfmt.h"
 
 #include <math.h>
 
@@ -38,9 +39,10 @@ static int solve_from(double a, double L, double i, double rs0, struct cvt_geome
 		      struct cvt_error *err)
 {
 	if (!(a > 0) || !(L > 2 * a))
-		return cvt_error_set(err, "belt length %g m must exceed twice the centre distance %g m", L, a);
+		return cvt_error_set(err, "belt length %s m must exceed twice the centre distance %s m",
+				     cvt_num(L).s, cvt_num(a).s);
 	if (!(i > 0) || !isfinite(i))
-		return cvt_error_set(err, "ratio %g must be positive", i);
+		return cvt_error_set(err, "ratio %s must be positive", cvt_num(i).s);
 	double rs, delta = NAN;
 	if (i == 1) {
 		rs = (L - 2 * a) / (2 * PI);
@@ -53,7 +55,8 @@ static int solve_from(double a, double L, double i, double rs0, struct cvt_geome
 		 * check is half the trigonometry of a solve from a table's guess) */
 		double length_hi = i < 1 ? 2 * PI * hi : 2 * PI * i * hi;
 		if (length_hi - L <= 0)
-			return cvt_error_set(err, "no belt geometry at ratio %g: the belt cannot reach both pulleys", i);
+			return cvt_error_set(err, "no belt geometry at ratio %s: the belt cannot reach both pulleys",
+					     cvt_num(i).s);
 		int tabled = !isnan(rs0);
 		double settled = tabled ? 1e-9 : 1e-16;
 		rs = tabled ? rs0 : 0.5 * (L - 2 * a) / (PI * (1 + i) / 2 + PI / 2);
@@ -111,7 +114,8 @@ int cvt_geometry_table_init(struct cvt_geometry_table *t, double a, double L, do
 			    double hi, struct cvt_error *err)
 {
 	if (!(lo > 0 && hi > lo))
-		return cvt_error_set(err, "ratio range %g .. %g must be positive and increasing", lo, hi);
+		return cvt_error_set(err, "ratio range %s .. %s must be positive and increasing", cvt_num(lo).s,
+				     cvt_num(hi).s);
 	struct cvt_geometry g;
 	for (int k = 0; k <= CVT_GEOMETRY_TABLE_N; k++) {
 		double i = k == CVT_GEOMETRY_TABLE_N ? hi : lo + (hi - lo) * k / CVT_GEOMETRY_TABLE_N;

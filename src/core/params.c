@@ -498,6 +498,16 @@ static int validate_variator(const struct cvt_params *p, int at_start, struct cv
 	if (p->engine == CVT_ENGINE_CURVE && p->curve.n < 2)
 		return cvt_error_set(err, "engine = curve needs a full-load curve: give it with "
 				     "`engine_curve RPM:NM RPM:NM ...`");
+	/* the curve gives no torque from its cut-off up (doc/MODEL.md "Engine
+	 * curve and throttle"): an idle there could never be held */
+	if (p->engine == CVT_ENGINE_CURVE && p->curve.n >= 2 &&
+	    !(p->w_idle < p->curve.w[p->curve.n - 1] + p->w_cut_band)) {
+		double last = p->curve.w[p->curve.n - 1] / RPM, band = p->w_cut_band / RPM;
+		/* %g: the rpm values went through rad/s and back */
+		return cvt_error_set(err, "n_idle = %g rpm is at or above the engine curve's cut-off, %g rpm "
+				     "(its last point, %g rpm, + n_cut_band, %g rpm), where the engine gives no "
+				     "torque: the idle could never be held", p->w_idle / RPM, last + band, last, band);
+	}
 	/* at the start, a curve nothing uses is a mistake worth naming; later
 	 * (a curve typed at the prompt of a running workbench) it waits */
 	if (at_start && p->engine != CVT_ENGINE_CURVE && p->curve.n > 0)

@@ -1,4 +1,5 @@
 #include "cvtbench/core/variator.h"
+#include "cvtbench/core/numfmt.h"
 
 #include <math.h>
 
@@ -10,8 +11,8 @@ int cvt_variator_init(struct cvt_variator *v, const struct cvt_variator_spec *s,
 	if (!(s->alpha > 0 && s->alpha < PI / 2))
 		return cvt_error_set(err, "groove half angle %g deg must lie in (0, 90)", s->alpha * 180 / PI);
 	if (!(s->ratio_min > 0 && s->ratio_min < s->ratio_max))
-		return cvt_error_set(err, "ratio range %g .. %g must be positive and increasing",
-				     s->ratio_min, s->ratio_max);
+		return cvt_error_set(err, "ratio range %s .. %s must be positive and increasing",
+				     cvt_num(s->ratio_min).s, cvt_num(s->ratio_max).s);
 	if (s->n_rollers < 1 || !(s->m_roller > 0))
 		return cvt_error_set(err, "rollers: %d of %g g, need at least one of positive mass",
 				     s->n_rollers, s->m_roller * 1e3);

@@ -650,6 +650,144 @@ int cvt_scenario_validate(const struct cvt_scenario *sc, const struct cvt_params
 	return cvt_scenario_validate_flags(sc, base, overrides, noverrides, 0, initial, d);
 }
 
+/*
+ * Who made the start's constraints fail. The start is the parameters
+ * before the scenario (and --set) with each parameter's last setting
+ * applied in the order of those settings; the blame goes to the setting
+ * from which on the error is the one of the whole start (the last command,
+ * or --set, that made it fail). The message names the other parameters
+ * set on the way that it depends on: a number whose slight change either
+ * way changes what validation says, a word whose undoing makes it pass. The engine curve
+ * counts as one setting.
+ */
+struct setter {
+	const struct cvt_param_info *pi;   /* NULL: the engine curve */
+	const struct cvt_command *c;       /* or */
+	const char *override;
+};
+
+struct setters {
+	struct setter v[256];
+	size_t n;
+	int overflow;
+};
+
+static void setter_add(struct setters *ss, const struct cvt_param_info *pi, const struct cvt_command *c,
+		       const char *override)
+{
+	for (size_t k = 0; k < ss->n; k++)
+		if (ss->v[k].pi == pi) { /* the last setter of each, in setting order */
+			memmove(&ss->v[k], &ss->v[k + 1], (ss->n - k - 1) * sizeof ss->v[0]);
+			ss->n--;
+			break;
+		}
+	if (ss->n == sizeof ss->v / sizeof ss->v[0]) {
+		ss->overflow = 1;
+		return;
+	}
+	ss->v[ss->n++] = (struct setter){ pi, c, override };
+}
+
+/* q's value of pi (NULL: the curve) from src */
+static void copy_param(struct cvt_params *q, const struct cvt_params *src, const struct cvt_param_info *pi)
+{
+	if (!pi) {
+		memcpy(q->curve_rpm, src->curve_rpm, sizeof q->curve_rpm);
+		memcpy(q->curve_nm, src->curve_nm, sizeof q->curve_nm);
+		q->curve = src->curve;
+		return;
+	}
+	struct cvt_error ignored;
+	(void)cvt_param_set(q, pi, cvt_param_get(src, pi), &ignored);
+}
+
+/* Whether validation of q says msg. */
+static int says(const struct cvt_params *q, const char *msg)
+{
+	struct cvt_error why;
+	return cvt_params_validate(q, &why) && !strcmp(why.msg, msg);
+}
+
+static int depends(const struct cvt_params *p, const struct cvt_params *prior, const struct setter *s,
+		   const char *msg)
+{
+	struct cvt_params q = *p;
+	struct cvt_error why, ignored;
+	if (!s->pi)
+		return 0;
+	if (s->pi->kind == CVT_PARAM_WORD) {
+		copy_param(&q, prior, s->pi);
+		return !cvt_params_validate(&q, &why);
+	}
+	/* a change either way: a parameter that only crosses into another
+	 * constraint on one side (ratio_min at ratio0) is not this one's */
+	double v = cvt_param_get(p, s->pi);
+	for (int side = -1; side <= 1; side += 2) {
+		q = *p;
+		if (cvt_param_set(&q, s->pi, v == 0 ? side * 1e-9 : v * (1 + side * 1e-5), &ignored) ||
+		    says(&q, msg))
+			return 0;
+	}
+	return 1;
+}
+
+static void where(const struct setter *s, char *buf, size_t size)
+{
+	const char *name = s->pi ? s->pi->name : "engine_curve";
+	if (s->override)
+		snprintf(buf, size, "%s (--set %s)", name, s->override);
+	else
+		snprintf(buf, size, "%s (%s:%d)", name, s->c->file ? s->c->file : "?", s->c->line);
+}
+
+/* Adds the start's constraint error msg to d at its culprit; 0 when no
+ * setting made it (the caller falls back). */
+static int blame(struct cvt_diags *d, const struct setters *ss, const struct cvt_params *p,
+		 const struct cvt_params *prior, const char *msg)
+{
+	if (ss->overflow || !ss->n)
+		return 0;
+	/* from the end back: the earliest setting after which it always fails so */
+	size_t culprit = ss->n;
+	for (size_t k = ss->n; k-- > 0;) {
+		struct cvt_params q = *prior;
+		for (size_t j = 0; j <= k; j++)
+			copy_param(&q, p, ss->v[j].pi);
+		if (!says(&q, msg))
+			break;
+		culprit = k;
+	}
+	if (culprit == ss->n)
+		return 0;
+	/* the prefix before the culprit did not say msg: the culprit did it */
+	{
+		struct cvt_params q = *prior;
+		for (size_t j = 0; j < culprit; j++)
+			copy_param(&q, p, ss->v[j].pi);
+		if (says(&q, msg))
+			return 0; /* it held before any setting */
+	}
+	char text[CVT_ERROR_MAX];
+	size_t used = (size_t)snprintf(text, sizeof text, "%s", msg);
+	int first = 1;
+	for (size_t k = 0; k < ss->n && used < sizeof text; k++) {
+		if (k == culprit || !depends(p, prior, &ss->v[k], msg))
+			continue;
+		char w[256];
+		where(&ss->v[k], w, sizeof w);
+		used += (size_t)snprintf(text + used, sizeof text - used, "%s%s", first ? " (with " : ", ", w);
+		first = 0;
+	}
+	if (!first && used < sizeof text)
+		snprintf(text + used, sizeof text - used, ")");
+	const struct setter *b = &ss->v[culprit];
+	if (b->override)
+		diag_add(d, NULL, 0, 0, "--set %s: %s", b->override, text);
+	else
+		cmd_diag(d, b->c, b->c->arg_col, text);
+	return 1;
+}
+
 int cvt_scenario_validate_flags(const struct cvt_scenario *sc, const struct cvt_params *base,
 				const char *const *overrides, size_t noverrides, unsigned flags,
 				struct cvt_params *initial, struct cvt_diags *d)
@@ -663,6 +801,10 @@ int cvt_scenario_validate_flags(const struct cvt_scenario *sc, const struct cvt_
 		cvt_params_default(&p);
 	struct cvt_exec ex = { .params = &p, .params_partial = 1 };
 	const struct cvt_command *last_cross = NULL;
+	const struct cvt_params prior = p;
+	struct setters ss;
+	ss.n = 0;
+	ss.overflow = 0;
 	size_t k;
 	/* the time-0 block: ranges as each applies, constraints at its end */
 	for (k = 0; k < sc->n_start; k++) {
@@ -673,17 +815,32 @@ int cvt_scenario_validate_flags(const struct cvt_scenario *sc, const struct cvt_
 		now.timed = 0;
 		if (cvt_command_exec(&ex, &now, &err))
 			cmd_diag(d, c, c->arg_col, err.msg);
-		else if (c->param && (c->param->flags & CVT_PARAM_CROSS))
-			last_cross = c;
+		else {
+			if (c->param && (c->param->flags & CVT_PARAM_CROSS))
+				last_cross = c;
+			if (c->param || c->kind == CVT_CMD_ENGINE_CURVE)
+				setter_add(&ss, c->param, c, NULL);
+		}
 	}
-	for (size_t j = 0; j < noverrides; j++)
-		if (cvt_override_apply(&p, overrides[j], &err))
+	for (size_t j = 0; j < noverrides; j++) {
+		if (cvt_override_apply(&p, overrides[j], &err)) {
 			diag_add(d, NULL, 0, 0, "--set %s: %s", overrides[j], err.msg);
+			continue;
+		}
+		const char *eq = strchr(overrides[j], '=');
+		char name[64];
+		snprintf(name, sizeof name, "%.*s", eq ? (int)(eq - overrides[j]) : 0, overrides[j]);
+		const struct cvt_param_info *pi = cvt_param_find(name);
+		if (pi)
+			setter_add(&ss, pi, NULL, overrides[j]);
+	}
 	int start_ok = 1;
 	if (cvt_params_validate(&p, &err)) {
 		start_ok = 0;
 		if (flags & CVT_VALIDATE_NO_START_CROSS)
 			/* the sweep's points check them */;
+		else if (blame(d, &ss, &p, &prior, err.msg))
+			/* at the line that made it fail */;
 		else if (last_cross)
 			cmd_diag(d, last_cross, last_cross->arg_col, err.msg);
 		else

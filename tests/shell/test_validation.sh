@@ -94,3 +94,29 @@ expect_status "a sweep over both laws with rate runs (exit 1: the forces points 
 	$CVTBENCH sweep "$preset" --vary ratio_law=schedule,forces --vary rate=0.1 --set t_end=0.5 --metric top_speed_kmh --jobs 1
 check "... the schedule point has its value" grep -q "^schedule,0.1,[0-9.]*,$" "$TMP/out"
 check "... the forces point its reason" grep -q "^forces,0.1,,.*rate does not apply" "$TMP/out"
+
+# Issue 24, item 12: a constraint's error at the line that made it fail
+# (the last command, or --set, that set one of its parameters), naming the
+# others involved; the shortest round-trip numbers; an idle above the
+# engine curve's cut-off refused.
+printf 'include %s\nset r_shoe 100\nend 6\n' "$CVT_TOP/$preset" >"$TMP/shoe.scn"
+expect_status "r_shoe outside the drum after an include: exit 2" 2 $CVTBENCH check "$TMP/shoe.scn"
+expect_text "... at the set r_shoe line (not the include's)" "$TMP/err" \
+	"shoe.scn:2:12: error: clutch: shoe radius 100 mm must lie inside the drum (62.5 mm) (with R_drum ("
+printf 'set clutch on\nset r_shoe 100\nend 6\n' >"$TMP/shoe2.scn"
+expect_status "... and without an include" 2 $CVTBENCH run "$TMP/shoe2.scn"
+expect_text "... has its line too, and the clutch that brings the constraint" "$TMP/err" \
+	"shoe2.scn:2:12: error: clutch: shoe radius 100 mm must lie inside the drum (62.5 mm) (with clutch (${TMP}/shoe2.scn:1))"
+expect_status "the sweep's points: the error column names the setting" 1 \
+	$CVTBENCH sweep --set clutch=on --set start=rolling --vary r_shoe=50,70 --set t_end=0.2 --metric peak_twist --jobs 1
+check "... the point's r_shoe, with the clutch from --set" grep -qxF -- '70,,--set r_shoe=70: clutch: shoe radius 70 mm must lie inside the drum (62.5 mm) (with clutch (--set clutch=on))' "$TMP/out"
+printf 'include %s\nset ratio_max 0.3846154\nend 2\n' "$CVT_TOP/$preset" >"$TMP/range.scn"
+expect_status "an empty ratio range: exit 2" 2 $CVTBENCH check "$TMP/range.scn"
+expect_text "... its numbers in the shortest round-trip form (not 0.384615 .. 0.384615)" "$TMP/err" \
+	"range.scn:2:15: error: variator: ratio range 0.3846154 .. 0.3846154 must be positive and increasing"
+printf 'engine_curve 100:6 200:7\nset engine curve\nset clutch on\nset n_idle 20000\nend 2\n' >"$TMP/idle.scn"
+expect_status "an idle above the curve's cut-off: exit 2" 2 $CVTBENCH check "$TMP/idle.scn"
+expect_text "... at the n_idle line, with the cut-off" "$TMP/err" \
+	"idle.scn:4:12: error: n_idle = 20000 rpm is at or above the engine curve's cut-off, 400 rpm (its last point, 200 rpm, + n_cut_band, 200 rpm)"
+printf 'engine_curve 1000:6 2000:7\nset engine curve\nset clutch on\nset n_idle 2100\nend 1\n' >"$TMP/idle-ok.scn"
+expect_status "an idle inside the limiter's band is taken" 0 $CVTBENCH check "$TMP/idle-ok.scn"

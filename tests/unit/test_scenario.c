@@ -172,8 +172,18 @@ static void test_validation(void **state)
 	assert_string_equal(check("hold\n", bad, 1),
 			    "--set ct=-1: ct = -1 is out of range: allowed [0, 10000] N*m*s/rad\n");
 	static const char *const cross[] = { "ratio_max=0.08" };
+	/* a constraint's error is at the setting that made it fail, here the
+	 * option, and names the others set on the way that it depends on */
 	assert_string_equal(check("hold\n", cross, 1),
-			    "t.scn: error: ratio_min = 0.1 exceeds ratio_max = 0.08\n");
+			    "--set ratio_max=0.08: ratio_min = 0.1 exceeds ratio_max = 0.08\n");
+	assert_string_equal(check("set ratio_max 0.3\nset ratio0 0.2\nset ct 5\nset ratio_min 0.25\nset kt 900\n", NULL, 0),
+			    "t.scn:4:15: error: ratio0 = 0.2 is outside [ratio_min, ratio_max] = [0.25, 0.3] "
+			    "(with ratio_max (t.scn:1), ratio0 (t.scn:2))\n");
+	/* a parameter set twice: its last setting; an unrelated --set: not named */
+	static const char *const none[] = { "ct=5" };
+	assert_string_equal(check("set ratio0 0.5\nset ratio_min 0.6\nset ratio_min 0.1\nset ratio_max 0.4\n", none, 1),
+			    "t.scn:4:15: error: ratio0 = 0.5 is outside [ratio_min, ratio_max] = [0.1, 0.4] "
+			    "(with ratio0 (t.scn:1), ratio_min (t.scn:3))\n");
 	/* display commands are fine in files, live ones are not */
 	assert_string_equal(check("chart torque\nbind x pause toggle\nwindow 5\nspeed 10\nstep\n", NULL, 0),
 			    "t.scn:5:1: error: 'step' works only in the workbench\n");
