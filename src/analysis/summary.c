@@ -35,7 +35,7 @@ void cvt_summary_init(struct cvt_summary *s)
 	cvt_history_init(&s->torque_hist, 0, CVT_SUMMARY_GRID, 0);
 	cvt_history_init(&s->twist_hist, 0, CVT_SUMMARY_GRID, 0);
 	s->analysis = 1;
-	s->engage_rpm = s->t_lockup = s->t_0_50 = s->t_100m = NAN;
+	s->engage_rpm = s->t_lockup = s->launch_rpm = s->t_0_50 = s->t_100m = NAN;
 	s->top_speed_kmh = s->belt_use_max = NAN;
 }
 
@@ -61,10 +61,13 @@ static void mechanical_sample(struct cvt_summary *s, const struct cvt_point *pt)
 		s->t_0_50 = crossing(s->prev_t, s->prev_v, pt->t, kmh, 50);
 	if (follows && isnan(s->t_100m) && x >= 100)
 		s->t_100m = crossing(s->prev_t, s->prev_x, pt->t, x, 100);
-	if (pt->clutch_state >= 1 && isnan(s->engage_rpm))
-		s->engage_rpm = rpm_of(pt);
-	if (pt->clutch_state == 2 && isnan(s->t_lockup))
-		s->t_lockup = pt->t;
+	/* inside the launch (its ends are the gate's, exact) */
+	if (s->launch && pt->t > s->launch_prev_t && (s->launch == 1 || pt->t < s->t_lockup)) {
+		double rpm = rpm_of(pt);
+		s->launch_sum += 0.5 * (rpm + s->launch_prev_rpm) * (pt->t - s->launch_prev_t);
+		s->launch_prev_t = pt->t;
+		s->launch_prev_rpm = rpm;
+	}
 	s->prev_t = pt->t;
 	s->prev_v = kmh;
 	s->prev_x = x;
@@ -76,13 +79,46 @@ static void mechanical_sample(struct cvt_summary *s, const struct cvt_point *pt)
  * step's change of its level asks for the step before the crossing too, so
  * that its crossing interpolates between neighbouring grid points.
  */
+/* The launch's end: the last samples before the lock are in, the lock's
+ * own point closes the sum. */
+static void launch_close(struct cvt_summary *s)
+{
+	if (s->launch != 2)
+		return;
+	s->launch_sum += 0.5 * (s->lock_rpm + s->launch_prev_rpm) * (s->t_lockup - s->launch_prev_t);
+	double span = s->t_lockup - s->launch_t0;
+	s->launch_rpm = span > 0 ? s->launch_sum / span : s->lock_rpm;
+	s->launch = 0;
+}
+
+/* The clutch's engagement and lock are located events where a step ends:
+ * the first step end with the clutch carrying torque (locked) is the
+ * engagement (the lock) itself, not the next grid sample. */
+static void clutch_events(struct cvt_summary *s, const struct cvt_point *end)
+{
+	launch_close(s); /* the previous step's samples are in */
+	if (end->clutch_state >= 1 && isnan(s->engage_rpm)) {
+		s->engage_rpm = rpm_of(end);
+		s->launch = 1;
+		s->launch_t0 = s->launch_prev_t = end->t;
+		s->launch_prev_rpm = s->engage_rpm;
+		s->launch_sum = 0;
+	}
+	if (end->clutch_state == 2 && isnan(s->t_lockup)) {
+		s->t_lockup = end->t;
+		s->lock_rpm = rpm_of(end);
+		if (s->launch == 1)
+			s->launch = 2;
+	}
+}
+
 static int mechanical_gate(void *ctx, const struct cvt_point *end)
 {
 	struct cvt_summary *s = ctx;
+	clutch_events(s, end);
 	double kmh = end->v * 3.6, x = end->y[CVT_Y_X];
 	double near_v = fmax(1, 2 * fabs(kmh - s->gate_kmh)), near_x = fmax(1, 2 * fabs(x - s->gate_x));
-	int want = s->analysis || (isnan(s->engage_rpm) && end->clutch_state >= 1) ||
-		   (isnan(s->t_lockup) && end->clutch_state == 2) ||
+	int want = s->analysis || s->launch ||
 		   (isnan(s->t_0_50) && kmh >= 50 - near_v) || (isnan(s->t_100m) && x >= 100 - near_x);
 	s->gate_kmh = kmh;
 	s->gate_x = x;
@@ -120,8 +156,9 @@ void cvt_summary_release(struct cvt_summary *s)
  * or never got there). */
 static void mechanical_finish(struct cvt_summary *s)
 {
+	launch_close(s);
 	if (!s->mechanical) {
-		s->engage_rpm = s->t_lockup = s->t_0_50 = s->t_100m = NAN;
+		s->engage_rpm = s->t_lockup = s->launch_rpm = s->t_0_50 = s->t_100m = NAN;
 		s->top_speed_kmh = s->shift_rpm_mean = s->belt_use_max = NAN;
 		return;
 	}
@@ -280,6 +317,7 @@ GETTER(loss_cvt)
 GETTER(loss_damper)
 GETTER(engage_rpm)
 GETTER(t_lockup)
+GETTER(launch_rpm)
 GETTER(shift_rpm_mean)
 GETTER(top_speed_kmh)
 GETTER(t_0_50)
@@ -313,6 +351,7 @@ static const struct cvt_summary_key keys[] = {
 	 * keys"; nan: never reached) */
 	KEY(engage_rpm, "rpm", "engine rpm when the clutch first carries torque", NULL, MECHANICAL),
 	KEY(t_lockup, "s", "first time the clutch locks", NULL, MECHANICAL),
+	KEY(launch_rpm, "rpm", "time average of the engine rpm from the first clutch torque to the first lock-up", NULL, MECHANICAL),
 	KEY(shift_rpm_mean, "rpm", "time average of the engine rpm while the ratio is off both stops (forces law)", NULL, MECHANICAL),
 	KEY(top_speed_kmh, "km/h", "largest vehicle speed reached (within a step: the cubic through its ends)", "v_kmh", MECHANICAL),
 	KEY(t_0_50, "s", "time from the start to 50 km/h", NULL, MECHANICAL),

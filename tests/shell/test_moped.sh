@@ -25,9 +25,10 @@ $CVTBENCH run "$moped" --csv "$TMP/run.csv" --every 0.01 --summary >"$TMP/sum"
 check "moped: clutch engagement at 3500-4200 engine rpm ($(val engage_rpm "$TMP/sum"))" \
 	within "$(val engage_rpm "$TMP/sum")" 3500 4200
 # the shoes' spring sets it: sqrt(F_shoe / (m_shoe r_shoe)) / ratio_min
-check "moped: engagement where the shoe spring says (3798 rpm, within the 1 ms sample)" \
+# (at the located engagement event, not the next 1 ms sample: within 0.05 rpm)
+check "moped: engagement where the shoe spring says (3798.2 rpm, at the located event)" \
 	awk -v e="$(val engage_rpm "$TMP/sum")" 'BEGIN { w = sqrt(40.8 / (0.050 * 0.038)) / 0.3684211 * 30 / 3.14159265358979
-		exit !(e >= w && e <= w + 10) }'
+		exit !(e >= w - 0.05 && e <= w + 0.05) }'
 lock_kmh=$(awk -F, 'NR == 1 { for (k = 1; k <= NF; k++) col[$k] = k; next } $col["clutch_state"] == 2 { print $col["v_kmh"]; exit }' "$TMP/run.csv")
 check "moped: the clutch locks at 12-25 km/h ($lock_kmh)" within "$lock_kmh" 12 25
 t30=$(reach v_kmh 30 "$TMP/run.csv")

@@ -61,6 +61,11 @@ for scn in $scenarios; do
 				if (k == "energy_residual") { if (!(b + 0 <= 1e-8)) bad = bad " " k "=" b; continue }
 				if (a == "nan" || b == "nan" || a == "" || b == "") { if (a != b) bad = bad " " k "=" b "(ref " a ")"; continue }
 				if (k == "t_0_50" || k == "t_100m") { if (abs(a - b) > 1e-5) bad = bad " " k "=" b "(ref " a ")"; continue }
+				# the clutch's events are located to the root finder's
+				# tolerance: their times to 1e-6 s, the engine rpm there
+				# (rising ~2e4 rpm/s at the engagement) to 1e-5
+				if (k == "t_lockup") { if (abs(a - b) > 1e-6) bad = bad " " k "=" b "(ref " a ")"; continue }
+				if (k == "engage_rpm") { if (abs(a - b) > 1e-5 * abs(a)) bad = bad " " k "=" b "(ref " a ")"; continue }
 				if (loose && k == "t_ramp_end") { if (abs(a - b) > 1e-6) bad = bad " " k "=" b "(ref " a ")"; continue }
 				if (k ~ /^t_/) { if (a + 0 != b + 0) bad = bad " " k "=" b "(ref " a ")"; continue }
 				d = abs(a - b)

@@ -17,6 +17,29 @@ check "the clutch locks during the launch ($(val t_lockup "$TMP/sum") s)" within
 check "the belt never slips (belt_use_max $(val belt_use_max "$TMP/sum"))" within "$(val belt_use_max "$TMP/sum")" 0 1
 check "energy residual <= 1e-8 ($(val energy_residual "$TMP/sum"))" within "$(val energy_residual "$TMP/sum")" 0 1e-8
 
+# Issue 24, item 15: the clutch's keys at its located events, not the 1 ms
+# grid; launch_rpm (issue 23) the time average of the engine rpm between
+# them. Checked against a 0.1 ms CSV: the first locked row follows t_lockup
+# within 0.1 ms; the engine rpm there and the trapezoid average agree.
+tl=$(val t_lockup "$TMP/sum") er=$(val engage_rpm "$TMP/sum") lr=$(val launch_rpm "$TMP/sum")
+check "t_lockup is the located lock, off the 1 ms grid ($tl)" \
+	awk -v t="$tl" 'BEGIN { ms = t * 1000; exit !(ms - int(ms) > 1e-3 && ms - int(ms) < 1 - 1e-3) }'
+$CVTBENCH run "$preset" --set t_end=2 --csv "$TMP/fine.csv" --every 0.0001 >/dev/null
+awk -F, -v tl="$tl" -v er="$er" -v lr="$lr" '
+	NR == 1 { for (k = 1; k <= NF; k++) c[$k] = k; next }
+	{ t = $c["t"]; r = $c["n_p_rpm"]; st = $c["clutch_state"] }
+	st >= 1 && !e { e = t; er_csv = r; pt = t; pr = r }
+	e && !l && t > pt { if (st == 2) { l = t; next } sum += 0.5 * (r + pr) * (t - pt); pt = t; pr = r }
+	END { printf "%.9g %.9g %.9g %.9g\n", e, er_csv, l, sum / (pt - e) }' "$TMP/fine.csv" >"$TMP/fine"
+read -r e_csv er_csv l_csv lr_csv <"$TMP/fine"
+check "... the first locked 0.1 ms row ($l_csv) follows it within 0.1 ms" \
+	awk -v a="$tl" -v b="$l_csv" 'BEGIN { exit !(b >= a && b - a <= 1.0001e-4) }'
+check "engage_rpm ($er) is the rpm at the engagement: below the first engaged 0.1 ms row's ($er_csv), within 2 rpm" \
+	awk -v a="$er" -v b="$er_csv" 'BEGIN { exit !(a <= b && b - a < 2) }'
+check "launch_rpm ($lr) is the engine's time average over the launch ($lr_csv from the 0.1 ms rows), within 0.5 rpm" \
+	awk -v a="$lr" -v b="$lr_csv" 'BEGIN { d = a - b; exit !(d < 0.5 && d > -0.5) }'
+check "... between engage_rpm and the shift rpm" awk -v a="$lr" -v e="$er" 'BEGIN { exit !(a > e && a < 7000) }'
+
 # the study's summary lists no mechanical key; one named with --metric shows (nan: no clutch)
 $CVTBENCH run --summary=all >"$TMP/study"
 check "the study's summary lists no mechanical key" test -z "$(val engage_rpm "$TMP/study")"

@@ -13,7 +13,7 @@ col() { # NAME FILE [ROW]: the named column of a data row (default: the first)
 		++n == row { print $c[name] }' "$2"
 }
 within() { awk -v v="$1" -v lo="$2" -v hi="$3" 'BEGIN { exit !(v + 0 == v && v >= lo && v <= hi) }'; }
-mech="engage_rpm t_lockup shift_rpm_mean top_speed_kmh t_0_50 t_100m belt_use_max"
+mech="engage_rpm t_lockup launch_rpm shift_rpm_mean top_speed_kmh t_0_50 t_100m belt_use_max"
 
 # the study: no part of the mechanical CVT, no mechanical column
 $CVTBENCH run --summary=all --set t_end=2 >"$TMP/study.sum"
@@ -53,7 +53,7 @@ check "belt_check=off,on: the mechanical columns are there" \
 	test "$(header "$TMP/mixed.csv")" = "belt_check,$(keys_of_run "$TMP/on.sum"),error"
 nans=0
 for k in $mech; do [ "$(col "$k" "$TMP/mixed.csv" 1)" = nan ] && nans=$((nans + 1)); done
-check "belt_check=off: every mechanical column is nan ($nans of 7)" test "$nans" -eq 7
+check "belt_check=off: every mechanical column is nan ($nans of 8)" test "$nans" -eq 8
 for k in $mech; do
 	check "belt_check=on: $k is the run's ($(col "$k" "$TMP/mixed.csv" 2))" \
 		test "$(col "$k" "$TMP/mixed.csv" 2)" = "$(sed -n "s/^$k=//p" "$TMP/on.sum")"

@@ -55,8 +55,13 @@ struct cvt_summary {
 	 * engine curve or belt_check) runs the sampler for them whatever
 	 * `analysis` says, and decides whether the formatted summary lists them.
 	 */
-	double engage_rpm, t_lockup, shift_rpm_mean, top_speed_kmh, t_0_50, t_100m, belt_use_max;
+	double engage_rpm, t_lockup, launch_rpm, shift_rpm_mean, top_speed_kmh, t_0_50, t_100m, belt_use_max;
 	int mechanical;
+	/* the launch, first clutch torque to lock-up: both are located events,
+	 * so steps end there (the gate reads them exactly); between them the
+	 * engine rpm's trapezoid sum over the 1 ms samples (launch_rpm) */
+	int launch;                         /* 1: in it; 2: its end found (closed at the next step) */
+	double launch_t0, launch_prev_t, launch_prev_rpm, launch_sum, lock_rpm;
 	int shift_time_at, shift_angle_at;  /* the forces law's states (-1: none) */
 	double shift_time, shift_angle;     /* off both stops: s, and wf's rad */
 	double prev_t, prev_v, prev_x;      /* the last 1 ms sample */
