@@ -30,7 +30,6 @@ void cvt_summary_init(struct cvt_summary *s)
 	s->peak_torque = s->peak_twist = -INFINITY;
 	s->min_twist = INFINITY;
 	s->peak_power_wheel = -INFINITY;
-	cvt_pos_integral_init(&s->recovered);
 	cvt_ramp_tracker_init(&s->ramp);
 	cvt_history_init(&s->torque_hist, 0, CVT_SUMMARY_GRID, 0);
 	cvt_history_init(&s->twist_hist, 0, CVT_SUMMARY_GRID, 0);
@@ -134,7 +133,6 @@ static void analysis_sample(struct cvt_summary *s, const struct cvt_point *pt)
 	double pw = ch_power_wheel(pt);
 	if (pw > s->peak_power_wheel)
 		s->peak_power_wheel = pw;
-	cvt_pos_integral_add(&s->recovered, pt->t, -pt->T_p * pt->y[CVT_Y_WF]);
 	cvt_ramp_tracker_add(&s->ramp, pt->t, pt->ratio, pt->ratio_rate);
 	if (!s->no_history) {
 		if (s->samples == 0) {
@@ -178,7 +176,7 @@ static void analysis_finish(struct cvt_summary *s)
 		return;
 	}
 	s->t_ramp_end = cvt_ramp_end(&s->ramp);
-	s->energy_recovered = s->recovered.sum;
+	s->energy_recovered = s->recovered_ledger;
 	s->settle_time = s->osc_freq_hz = NAN;
 	const struct cvt_history *th = &s->torque_hist, *eh = &s->twist_hist;
 	if (!s->no_history && !th->failed && !eh->failed && th->n > 0) {
@@ -271,6 +269,8 @@ void cvt_summary_finish(struct cvt_summary *s, struct cvt_sim *sim)
 	s->steps = cvt_sim_steps(sim);
 	s->rhs_evals = cvt_sim_rhs_evals(sim);
 	s->energy_engine = pt.ledger[CVT_L_ENGINE];
+	/* integrated with the motion, as the losses (doc/MODEL.md "Energy ledger") */
+	s->recovered_ledger = pt.ledger[CVT_L_RECOVERED];
 	/* in dissipative mode every step checked that no loss is below its
 	 * rounding (sim.c): what is left below zero is rounding, and reads 0 */
 	int dissipative = cvt_sim_params(sim)->eta_mode == CVT_ETA_DISSIPATIVE;

@@ -12,9 +12,10 @@
 
 #include <math.h>
 
-enum { LOSS, NLEDGER };
+enum { LOSS, RECOVERED, NLEDGER };
 static const struct cvt_ledger_decl ledger[] = {
 	[LOSS] = { "CVT loss", CVT_LEDGER_LOSS },
+	[RECOVERED] = { "energy recovered", CVT_LEDGER_TALLY },
 };
 _Static_assert(CVT_COUNT(ledger) == NLEDGER, "one declaration per ledger term");
 
@@ -163,6 +164,13 @@ static void derivs(const struct cvt_model *m, const struct cvt_slots *s,
 	(void)m;
 	(void)dy;
 	dl[s->ledger + LOSS] = q->wf * (q->T_p - q->i * q->T_2);
+	/* the power into the flywheel while the wheel drives it
+	 * (doc/MODEL.md "Energy ledger"): T_p carries T_2's sign, so with a
+	 * clutch it flows back when T_2 < 0; its sign changes at the power
+	 * direction's events, so the quadrature's integrand is smooth in each
+	 * segment (a jump at a command is a segment's end) */
+	double back = -q->T_p * q->wf;
+	dl[s->ledger + RECOVERED] = back > 0 ? back : 0;
 }
 
 const struct cvt_component cvt_comp_cvt = {

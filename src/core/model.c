@@ -539,6 +539,8 @@ double cvt_model_ledger_balance(const struct cvt_model *m, const double *y, doub
 	double balance = 0, in = 0;
 	const double *ledger = y + m->nmotion;
 	for (int j = 0; j < m->nledger; j++) {
+		if (m->ledger_term[j]->kind == CVT_LEDGER_TALLY)
+			continue;
 		if (m->ledger_term[j]->kind == CVT_LEDGER_SOURCE) {
 			balance += ledger[j];
 			in += ledger[j];

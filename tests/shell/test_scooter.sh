@@ -40,6 +40,27 @@ check "launch_rpm ($lr) is the engine's time average over the launch ($lr_csv fr
 	awk -v a="$lr" -v b="$lr_csv" 'BEGIN { d = a - b; exit !(d < 0.5 && d > -0.5) }'
 check "... between engage_rpm and the shift rpm" awk -v a="$lr" -v e="$er" 'BEGIN { exit !(a > e && a < 7000) }'
 
+# Issue 24, item 16: energy_recovered integrated in the ledger, not by the
+# 1 ms trapezoid across the throttle's jumps (commands off the grid): it
+# agrees with the rtol 1e-11 run, and with the 0.1 ms rows' trapezoid of
+# max(0, -T_p wf) to 0.02 J, where the 1 ms rows' misses by 0.04 J.
+printf 'include %s\nat 10.0004 set throttle 0\nat 14.0007 set throttle 1\nat 16.0003 set throttle 0\nend 20\n' "$preset" >"$TMP/rec.scn"
+rec=$($CVTBENCH run "$TMP/rec.scn" --metric energy_recovered | sed -n 's/^energy_recovered=//p')
+rec11=$($CVTBENCH run "$TMP/rec.scn" --set rtol=1e-11 --metric energy_recovered | sed -n 's/^energy_recovered=//p')
+check "energy_recovered over throttle jumps ($rec J) = the rtol 1e-11 run's ($rec11) within 1e-4 J" \
+	awk -v a="$rec" -v b="$rec11" 'BEGIN { d = a - b; exit !(a > 1000 && d < 1e-4 && d > -1e-4) }'
+$CVTBENCH run "$TMP/rec.scn" --csv "$TMP/rec.csv" --every 0.0001 >/dev/null
+trap_sum() { # EVERY-NTH-ROW: the trapezoid of max(0, -T_p wf) over those rows
+	awk -F, -v n="$1" 'NR == 1 { for (k = 1; k <= NF; k++) c[$k] = k; next }
+		(NR - 2) % n == 0 { t = $c["t"]; p = -$c["torque_p"] * $c["n_p_rpm"] * 3.14159265358979 / 30
+			if (p < 0) p = 0; if (m++) s += 0.5 * (p + pp) * (t - pt); pt = t; pp = p }
+		END { printf "%.9g\n", s }' "$TMP/rec.csv"
+}
+fine=$(trap_sum 1) coarse=$(trap_sum 10)
+check "... the 0.1 ms trapezoid ($fine) within 0.02 J, closer than the 1 ms one ($coarse)" \
+	awk -v a="$rec" -v f="$fine" -v c="$coarse" 'BEGIN { df = a - f; dc = a - c; if (df < 0) df = -df; if (dc < 0) dc = -dc
+		exit !(df < 0.02 && df < dc) }'
+
 # the study's summary lists no mechanical key; one named with --metric shows (nan: no clutch)
 $CVTBENCH run --summary=all >"$TMP/study"
 check "the study's summary lists no mechanical key" test -z "$(val engage_rpm "$TMP/study")"

@@ -100,7 +100,9 @@ struct cvt_state_decl {
 enum cvt_ledger_kind {
 	CVT_LEDGER_SOURCE, /* work put in (engine) */
 	CVT_LEDGER_LOSS,   /* dissipated; >= 0 in dissipative mode */
-	CVT_LEDGER_WORK    /* work done on the surroundings (road) */
+	CVT_LEDGER_WORK,   /* work done on the surroundings (road) */
+	CVT_LEDGER_TALLY   /* a share of the others counted apart (energy
+			    * recovered): integrated with them, not in the balance */
 };
 
 struct cvt_ledger_decl {

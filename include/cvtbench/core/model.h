@@ -66,6 +66,7 @@ enum cvt_state_index {
 enum cvt_ledger_index {
 	CVT_L_DAMPER,     /* int ct eps'^2, J */
 	CVT_L_CVT,        /* int wf (T_p - i T_s), J */
+	CVT_L_RECOVERED,  /* int max(0, -T_p wf), J: a tally, not in the balance */
 	CVT_L_ENGINE,     /* int T_e wf, J */
 	CVT_L_FLYWHEEL,   /* int T_bf wf, J */
 	CVT_L_DRAG,       /* int b_v |wv|^3, J */

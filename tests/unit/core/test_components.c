@@ -30,6 +30,7 @@ static void study_layout(void **state)
 	static const char *const names[] = { [CVT_Z_TWIST] = "twist", [CVT_Z_TWIST_RATE] = "twist_rate",
 					     [CVT_Z_WF] = "wf", [CVT_Z_X] = "x" };
 	static const char *const terms[] = { [CVT_L_DAMPER] = "damper loss", [CVT_L_CVT] = "CVT loss",
+					     [CVT_L_RECOVERED] = "energy recovered",
 					     [CVT_L_ENGINE] = "engine work", [CVT_L_FLYWHEEL] = "flywheel loss",
 					     [CVT_L_DRAG] = "drag loss", [CVT_L_ROAD] = "road work" };
 	int seen = 0, seen_ledger = 0;

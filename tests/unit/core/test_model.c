@@ -328,18 +328,21 @@ static void ledger_balance_by_kind(void **state)
 		struct cvt_model m;
 		struct cvt_error err;
 		assert_int_equal(cvt_model_init_with(&m, &p, NULL, 0, &err), 0);
-		/* the study's six terms, then the clutch's slip loss */
+		/* the study's seven terms, then the clutch's slip loss */
 		assert_int_equal(m.nledger, CVT_NL_STUDY + configs[c].clutch);
 		assert_int_equal(m.ledger_term[CVT_L_ENGINE]->kind, CVT_LEDGER_SOURCE);
 		assert_int_equal(m.ledger_term[CVT_L_ROAD]->kind, CVT_LEDGER_WORK);
 		assert_int_equal(m.ledger_term[CVT_L_DAMPER]->kind, CVT_LEDGER_LOSS);
+		/* the energy recovered is counted apart: not in the balance */
+		assert_int_equal(m.ledger_term[CVT_L_RECOVERED]->kind, CVT_LEDGER_TALLY);
 		double y[CVT_MAX_STATES];
 		for (int j = 0; j < m.nledger; j++) {
 			memset(y, 0, sizeof y);
 			y[m.nmotion + j] = 3;
 			double in = -1, b = cvt_model_ledger_balance(&m, y, &in);
 			int source = m.ledger_term[j]->kind == CVT_LEDGER_SOURCE;
-			assert_true(b == (source ? 3 : -3));
+			int tally = m.ledger_term[j]->kind == CVT_LEDGER_TALLY;
+			assert_true(b == (source ? 3 : tally ? 0 : -3));
 			assert_true(in == (source ? 3 : 0));
 			assert_int_equal(source, j == CVT_L_ENGINE);
 		}
