@@ -288,7 +288,7 @@ void cvt_summary_finish(struct cvt_summary *s, struct cvt_sim *sim)
 	analysis_finish(s);
 }
 
-#define KEY(n, u, h, ch, fl) { #n, u, h, 0, get_##n, fl, ch }
+#define KEY(n, u, h, ch, fl, ap) { #n, u, h, 0, get_##n, fl, ch, ap }
 #define STUDY 0u
 #define ANALYSIS CVT_KEY_ANALYSIS
 #define HISTORY (CVT_KEY_ANALYSIS | CVT_KEY_HISTORY)
@@ -326,37 +326,37 @@ GETTER(belt_use_max)
 
 /* doc/MODEL.md "Outputs"'s keys in its order, then the analysis keys. */
 static const struct cvt_summary_key keys[] = {
-	KEY(peak_torque, "N*m", "largest wheel-shaft torque T_s on the 1 ms grid", "torque", STUDY),
-	KEY(t_peak_torque, "s", "time of peak_torque (first, if repeated)", NULL, STUDY),
-	KEY(peak_twist, "rad", "largest twist on the 1 ms grid", "twist", STUDY),
-	KEY(t_peak_twist, "s", "time of peak_twist", NULL, STUDY),
-	KEY(final_speed_kmh, "km/h", "vehicle velocity at the end", "v_kmh", STUDY),
-	KEY(final_primary_rpm, "rpm", "primary speed at the end", "n_p_rpm", STUDY),
-	KEY(final_torque, "N*m", "T_s at the end", "torque", STUDY),
-	KEY(distance, "m", "distance travelled", "dist", STUDY),
-	KEY(energy_residual, "-", "relative error of the energy balance", NULL, STUDY),
-	{ "steps", "-", "integrator steps over all restarts", 1, get_steps, STUDY, NULL },
-	{ "rhs_evals", "-", "right-hand-side evaluations", 1, get_rhs_evals, STUDY, NULL },
+	KEY(peak_torque, "N*m", "largest wheel-shaft torque T_s on the 1 ms grid", "torque", STUDY, "every run"),
+	KEY(t_peak_torque, "s", "time of peak_torque (first, if repeated)", NULL, STUDY, "every run"),
+	KEY(peak_twist, "rad", "largest twist on the 1 ms grid", "twist", STUDY, "every run"),
+	KEY(t_peak_twist, "s", "time of peak_twist", NULL, STUDY, "every run"),
+	KEY(final_speed_kmh, "km/h", "vehicle velocity at the end", "v_kmh", STUDY, "every run"),
+	KEY(final_primary_rpm, "rpm", "primary speed at the end", "n_p_rpm", STUDY, "every run"),
+	KEY(final_torque, "N*m", "T_s at the end", "torque", STUDY, "every run"),
+	KEY(distance, "m", "distance travelled", "dist", STUDY, "every run"),
+	KEY(energy_residual, "-", "relative error of the energy balance", NULL, STUDY, "every run"),
+	{ "steps", "-", "integrator steps over all restarts", 1, get_steps, STUDY, NULL, "every run" },
+	{ "rhs_evals", "-", "right-hand-side evaluations", 1, get_rhs_evals, STUDY, NULL, "every run" },
 	/* analysis keys (man/cvtbench.1 METRICS): computed when asked */
-	KEY(min_twist, "rad", "smallest twist on the 1 ms grid", "twist", ANALYSIS),
-	KEY(peak_power_wheel, "W", "largest wheel power T_s wv on the 1 ms grid", "power_wheel", ANALYSIS),
-	KEY(t_ramp_end, "s", "end of the last ratio ramp (nan: still moving at the end)", NULL, ANALYSIS),
-	KEY(settle_time, "s", "last time |T_s - final_torque| exceeds 5 % of |peak_torque - final_torque|", NULL, HISTORY),
-	KEY(osc_freq_hz, "Hz", "dominant frequency of twist after its first peak (spectrum of its rate)", NULL, HISTORY),
-	KEY(energy_engine, "J", "engine work", NULL, ANALYSIS),
-	KEY(energy_recovered, "J", "energy into the flywheel while the wheel drives it", NULL, ANALYSIS),
-	KEY(loss_cvt, "J", "energy lost in the CVT", NULL, ANALYSIS),
-	KEY(loss_damper, "J", "energy lost in the torsional damper", NULL, ANALYSIS),
+	KEY(min_twist, "rad", "smallest twist on the 1 ms grid", "twist", ANALYSIS, "every run"),
+	KEY(peak_power_wheel, "W", "largest wheel power T_s wv on the 1 ms grid", "power_wheel", ANALYSIS, "every run"),
+	KEY(t_ramp_end, "s", "end of the last ratio ramp (nan: still moving at the end)", NULL, ANALYSIS, "ratio_law schedule (a ratio ramp)"),
+	KEY(settle_time, "s", "last time |T_s - final_torque| exceeds 5 % of |peak_torque - final_torque|", NULL, HISTORY, "a torque step (the study), not a launch"),
+	KEY(osc_freq_hz, "Hz", "dominant frequency of twist after its first peak (spectrum of its rate)", NULL, HISTORY, "a torque step (the study), not a launch"),
+	KEY(energy_engine, "J", "engine work", NULL, ANALYSIS, "every run"),
+	KEY(energy_recovered, "J", "energy into the flywheel while the wheel drives it", NULL, ANALYSIS, "every run"),
+	KEY(loss_cvt, "J", "energy lost in the CVT", NULL, ANALYSIS, "every run"),
+	KEY(loss_damper, "J", "energy lost in the torsional damper", NULL, ANALYSIS, "every run"),
 	/* the mechanical CVT (doc/MODEL.md "Mechanical CVT channels and summary
 	 * keys"; nan: never reached) */
-	KEY(engage_rpm, "rpm", "engine rpm when the clutch first carries torque", NULL, MECHANICAL),
-	KEY(t_lockup, "s", "first time the clutch locks", NULL, MECHANICAL),
-	KEY(launch_rpm, "rpm", "time average of the engine rpm from the first clutch torque to the first lock-up", NULL, MECHANICAL),
-	KEY(shift_rpm_mean, "rpm", "time average of the engine rpm while the ratio is off both stops (forces law)", NULL, MECHANICAL),
-	KEY(top_speed_kmh, "km/h", "largest vehicle speed reached (within a step: the cubic through its ends)", "v_kmh", MECHANICAL),
-	KEY(t_0_50, "s", "time from the start to 50 km/h", NULL, MECHANICAL),
-	KEY(t_100m, "s", "time from the start to 100 m", NULL, MECHANICAL),
-	KEY(belt_use_max, "-", "largest belt use (> 1: the belt slips)", NULL, MECHANICAL),
+	KEY(engage_rpm, "rpm", "engine rpm when the clutch first carries torque", NULL, MECHANICAL, "clutch on"),
+	KEY(t_lockup, "s", "first time the clutch locks", NULL, MECHANICAL, "clutch on"),
+	KEY(launch_rpm, "rpm", "time average of the engine rpm from the first clutch torque to the first lock-up", NULL, MECHANICAL, "clutch on"),
+	KEY(shift_rpm_mean, "rpm", "time average of the engine rpm while the ratio is off both stops (forces law)", NULL, MECHANICAL, "ratio_law forces"),
+	KEY(top_speed_kmh, "km/h", "largest vehicle speed reached (within a step: the cubic through its ends)", "v_kmh", MECHANICAL, "the mechanical CVT"),
+	KEY(t_0_50, "s", "time from the start to 50 km/h", NULL, MECHANICAL, "the mechanical CVT"),
+	KEY(t_100m, "s", "time from the start to 100 m", NULL, MECHANICAL, "the mechanical CVT"),
+	KEY(belt_use_max, "-", "largest belt use (> 1: the belt slips)", NULL, MECHANICAL, "ratio_law forces or belt_check on"),
 };
 
 _Static_assert(CVT_SUMMARY_STUDY_KEYS == 11, "doc/MODEL.md lists the study's eleven keys");
@@ -386,14 +386,15 @@ int cvt_summary_format_value(const struct cvt_summary_key *key, double v, char *
 }
 
 size_t cvt_summary_format_keys(const struct cvt_summary *s, const struct cvt_summary_key *const *ks,
-			       size_t n, char *buf, size_t size)
+			       size_t n, int units, char *buf, size_t size)
 {
 	struct cvt_strbuf b;
 	cvt_strbuf_init_fixed(&b, buf, size);
 	for (size_t k = 0; k < n; k++) {
 		char value[64];
 		cvt_summary_format_value(ks[k], ks[k]->get(s), value, sizeof value);
-		cvt_strbuf_addf(&b, "%s=%s\n", ks[k]->name, value);
+		int unit = units && strcmp(ks[k]->unit, "-");
+		cvt_strbuf_addf(&b, "%s=%s%s%s\n", ks[k]->name, value, unit ? " " : "", unit ? ks[k]->unit : "");
 	}
 	return b.len;
 }
@@ -405,7 +406,7 @@ size_t cvt_summary_format(const struct cvt_summary *s, char *buf, size_t size)
 	for (size_t k = 0; k < NKEYS; k++)
 		if (!(keys[k].flags & CVT_KEY_MECHANICAL) || s->mechanical)
 			all[n++] = &keys[k];
-	return cvt_summary_format_keys(s, all, n, buf, size);
+	return cvt_summary_format_keys(s, all, n, 0, buf, size);
 }
 
 void cvt_summary_select(struct cvt_summary *s, const struct cvt_summary_key *const *ks, size_t n)

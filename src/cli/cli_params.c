@@ -99,7 +99,7 @@ static void print_metrics(int man)
 	if (man)
 		printf(".TS\nl l l.\n");
 	else
-		printf("%-18s %-5s %-10s %s\n", "name", "unit", "kind", "meaning");
+		printf("%-18s %-5s %-10s %-36s %s\n", "name", "unit", "kind", "applies to", "meaning");
 	for (size_t k = 0; k < n; k++) {
 		const char *kind = t[k].flags & CVT_KEY_MECHANICAL ? "mechanical"
 				   : !(t[k].flags & CVT_KEY_ANALYSIS) ? "study"
@@ -107,7 +107,7 @@ static void print_metrics(int man)
 		if (man && (t[k].flags & CVT_KEY_ANALYSIS))
 			printf("%s\t%s\t%s\n", t[k].name, man_unit(t[k].unit), t[k].help);
 		else if (!man)
-			printf("%-18s %-5s %-10s %s\n", t[k].name, t[k].unit, kind, t[k].help);
+			printf("%-18s %-5s %-10s %-36s %s\n", t[k].name, t[k].unit, kind, t[k].applies, t[k].help);
 	}
 	/* run --log's keys: a family a row (CH: each measured channel) */
 	const struct cvt_log_key_family *f = cvt_log_key_families(&n);
@@ -115,7 +115,7 @@ static void print_metrics(int man)
 		if (man)
 			printf("%s\t%s\t%s\n", f[k].name, man_unit(f[k].unit), f[k].help);
 		else
-			printf("%-18s %-5s %-10s %s\n", f[k].name, f[k].unit, "log", f[k].help);
+			printf("%-18s %-5s %-10s %-36s %s\n", f[k].name, f[k].unit, "log", "run --log", f[k].help);
 	}
 	if (man)
 		printf(".TE\n");

@@ -46,6 +46,7 @@ struct run {
 	struct cvt_case cs;
 	struct cvt_sim *sim;
 	struct cvt_summary summary;
+	int units;                  /* --units: the unit after each key's value */
 	struct cvt_outfile out;
 	struct cvt_csv row;
 	struct cvt_channel_info *channels; /* the run's (cvt_channels_for), in table order */
@@ -274,7 +275,7 @@ static int report(struct run *r)
 		cvt_summary_finish(&r->summary, r->sim);
 		const struct cvt_summary_key *shown[CVT_POOL_MAX_METRICS];
 		size_t n = cvt_key_list_shown(&r->keys, &r->summary, shown);
-		cvt_summary_format_keys(&r->summary, shown, n, text, sizeof text);
+		cvt_summary_format_keys(&r->summary, shown, n, r->units, text, sizeof text);
 		/* with the CSV on stdout the summary goes to stderr, so the CSV
 		 * stays parseable */
 		FILE *to = r->csv_path && !strcmp(r->csv_path, "-") ? stderr : stdout;
@@ -342,6 +343,8 @@ int cvt_cli_run(int argc, char **argv)
 		  "for runs with it), one key=value a line (=all: the analysis\n"
 		  "metrics too; to stderr when the CSV goes to stdout)", &r.keys, cvt_key_list_summary },
 		{ "metric", 0, CVT_OPT_CALL, "KEY[,KEY...]", "print these summary keys (analysis metrics included)", &r.keys, cvt_key_list_add },
+		{ "units", 0, CVT_OPT_FLAG, NULL, "add each key's unit to its key=value line (t_0_50=4.85 s;\n"
+		  "none for dimensionless keys)", &r.units, NULL },
 		{ "chart", 0, CVT_OPT_STRING, "CH[,CH]", "print a text chart of each channel after the run\n"
 		  "(log.CH with --log: the log's, beside CH's line)", &r.chart_list, NULL },
 		{ "size", 0, CVT_OPT_STRING, "WxH", "size of each chart in cells (default 100x20)", &r.chart_size, NULL },

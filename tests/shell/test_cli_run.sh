@@ -131,3 +131,20 @@ check "off-grid last row is the summary's end state" test "$(tail -1 "$TMP/off.c
 $CVTBENCH run --csv - --every 10 --summary >"$TMP/mixed.csv" 2>"$TMP/mixed.err"
 check "--csv - --summary: stdout is only CSV" test "$(awk -F, -v n="$nfields" 'NF != n' "$TMP/mixed.csv" | wc -l)" -eq 0
 check "--csv - --summary: summary on stderr" grep -q '^peak_torque=' "$TMP/mixed.err"
+
+# Issue 23, item 6: --units adds each key's unit to its key=value line (none
+# for a dimensionless key or a count); params --metrics says where each key
+# applies.
+$CVTBENCH run scenarios/vehicles/scooter-125.scn --set t_end=6 >"$TMP/plain" 2>/dev/null
+$CVTBENCH run scenarios/vehicles/scooter-125.scn --set t_end=6 --units >"$TMP/units" 2>/dev/null
+check "--units: t_0_50 in s" grep -Eq '^t_0_50=[0-9.]+ s$' "$TMP/units"
+check "--units: engage_rpm in rpm, peak_torque in N*m" sh -c "grep -Eq '^engage_rpm=[0-9.]+ rpm$' '$TMP/units' && grep -Eq '^peak_torque=[0-9.]+ N\*m$' '$TMP/units'"
+check "--units: no unit for a count or a dimensionless key" sh -c "grep -Eq '^steps=[0-9]+$' '$TMP/units' && grep -Eq '^belt_use_max=[0-9.]+$' '$TMP/units'"
+check "--units: the values are the plain summary's" test "$(sed 's/ .*//' "$TMP/units")" = "$(cat "$TMP/plain")"
+$CVTBENCH run --metric t_ramp_end --units >"$TMP/units2"
+check "--units with --metric" grep -Eq '^t_ramp_end=[0-9.]+ s$' "$TMP/units2"
+$CVTBENCH params --metrics >"$TMP/metrics"
+check "params --metrics has an 'applies to' column" grep -q '^name  *unit  *kind  *applies to  *meaning$' "$TMP/metrics"
+check "... launch_rpm applies with the clutch" grep -Eq '^launch_rpm +rpm +mechanical +clutch on +time average' "$TMP/metrics"
+check "... settle_time to a torque step, not a launch" grep -Eq '^settle_time +s +history +a torque step \(the study\), not a launch' "$TMP/metrics"
+check "... every key has one" sh -c "awk 'NR > 1 && NF < 5 { bad = 1 } END { exit bad }' '$TMP/metrics'"

@@ -133,12 +133,16 @@ static void test_format(void **state)
 	const struct cvt_summary_key *k[3] = { cvt_summary_find("peak_torque"), cvt_summary_find("steps"),
 					       cvt_summary_find("final_torque") };
 	char buf[256];
-	size_t n = cvt_summary_format_keys(&s, k, 3, buf, sizeof buf);
+	size_t n = cvt_summary_format_keys(&s, k, 3, 0, buf, sizeof buf);
 	assert_string_equal(buf, "peak_torque=161.0205998\nsteps=1418\nfinal_torque=-0\n");
 	assert_int_equal(n, strlen(buf));
+	/* --units: the unit after the value, none for a count ("-") */
+	char with[256];
+	cvt_summary_format_keys(&s, k, 3, 1, with, sizeof with);
+	assert_string_equal(with, "peak_torque=161.0205998 N*m\nsteps=1418\nfinal_torque=-0 N*m\n");
 	/* a short buffer: the length it needs, like snprintf */
 	char small[8];
-	assert_int_equal(cvt_summary_format_keys(&s, k, 3, small, sizeof small), n);
+	assert_int_equal(cvt_summary_format_keys(&s, k, 3, 0, small, sizeof small), n);
 	char all[4096];
 	size_t nall = cvt_summary_format(&s, all, sizeof all);
 	assert_int_equal(nall, strlen(all));

@@ -88,6 +88,7 @@ struct cvt_summary_key {
 	double (*get)(const struct cvt_summary *s);
 	unsigned flags;
 	const char *channel; /* the channel it reduces (its unit is the key's), or NULL */
+	const char *applies; /* the configurations it means something for (params --metrics) */
 };
 
 void cvt_summary_init(struct cvt_summary *s);
@@ -129,9 +130,10 @@ const struct cvt_summary_key *cvt_summary_find(const char *name);
 /* "key=value\n" for every key into buf (%.10g; counts as integers); the
  * CVT_KEY_MECHANICAL keys only for runs with the mechanical CVT. */
 size_t cvt_summary_format(const struct cvt_summary *s, char *buf, size_t size);
-/* The same for the n keys given, each of them. */
+/* The same for the n keys given, each of them; with units, "key=value
+ * unit\n" (none for a dimensionless key, "-"). */
 size_t cvt_summary_format_keys(const struct cvt_summary *s, const struct cvt_summary_key *const *keys,
-			       size_t n, char *buf, size_t size);
+			       size_t n, int units, char *buf, size_t size);
 /* One key's value as the summary prints it ("%ld" or "%.10g", C locale). */
 int cvt_summary_format_value(const struct cvt_summary_key *key, double v, char *buf, size_t size);
 
