@@ -221,7 +221,9 @@ int cvt_model_init_with(struct cvt_model *m, const struct cvt_params *p,
 			}
 		}
 		for (int j = 0; j < c->nledger; j++) {
-			m->abs_floor[m->nmotion + m->slots[k].ledger + j] = 1; /* J */
+			/* 1 J; a tally stays out of the error norm (integrator.c) */
+			m->abs_floor[m->nmotion + m->slots[k].ledger + j] =
+				c->ledger[j].kind == CVT_LEDGER_TALLY ? INFINITY : 1;
 			m->ledger_term[m->slots[k].ledger + j] = &c->ledger[j];
 		}
 	}

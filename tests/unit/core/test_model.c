@@ -335,6 +335,10 @@ static void ledger_balance_by_kind(void **state)
 		assert_int_equal(m.ledger_term[CVT_L_DAMPER]->kind, CVT_LEDGER_LOSS);
 		/* the energy recovered is counted apart: not in the balance */
 		assert_int_equal(m.ledger_term[CVT_L_RECOVERED]->kind, CVT_LEDGER_TALLY);
+		/* ... and out of the error norm: the steps are those without it
+		 * (test_docs: the README's study run, its steps, bit for bit) */
+		assert_true(isinf(m.abs_floor[m.nmotion + CVT_L_RECOVERED]));
+		assert_true(m.abs_floor[m.nmotion + CVT_L_CVT] == 1);
 		double y[CVT_MAX_STATES];
 		for (int j = 0; j < m.nledger; j++) {
 			memset(y, 0, sizeof y);
