@@ -49,7 +49,7 @@ static const struct cvt_channel_info head[] = {
 	{ "v_kmh", "km/h", "km/h", 1, 0, "vehicle velocity rw*wv", ch_v, NULL, 0 },
 	{ "dist", "m", "m", 1, 0, "distance travelled", ch_dist, NULL, 0 },
 	{ "twist", "rad", "rad", 1, 0, "torsion spring twist eps", ch_twist, NULL, 0 },
-	{ "twist_rate", "rad/s", "rad/s", 1, 0, "twist rate eps' = i wf - wv", ch_twist_rate, NULL, 0 },
+	{ "twist_rate", "rad/s", "rad/s", 1, 0, "twist rate eps' = w_b / N_fd - wv (w_b = i wf but slipping)", ch_twist_rate, NULL, 0 },
 	{ "torque", "N*m", "N*m", 1, 0, "wheel-shaft torque T_s = kt eps + ct eps'", ch_torque, NULL, 0 },
 	{ "torque_p", "N*m", "N*m", 1, 0, "torque on the primary pulley T_p", ch_torque_p, NULL, 0 },
 	{ "torque_e", "N*m", "N*m", 1, 0, "engine torque T_e", ch_torque_e, NULL, 0 },

@@ -109,7 +109,7 @@ static int with_clutch(const struct cvt_params *p) { return p->clutch; }
 
 static const struct cvt_channel_info channels[] = {
 	{ "T_clutch", "N*m", "N*m", 1, 0, "torque through the clutch T_2", ch_T_clutch, with_clutch, 0 },
-	{ "T_clutch_cap", "N*m", "N*m", 1, 0, "clutch capacity in its slip direction", ch_T_clutch_cap, with_clutch, 0 },
+	{ "T_clutch_cap", "N*m", "N*m", 1, 0, "capacity in its slip direction (locked: the carried torque's)", ch_T_clutch_cap, with_clutch, 0 },
 	{ "n_bell_rpm", "rpm", "rpm", 1, 0, "clutch bell speed", ch_n_bell, with_clutch, 0 },
 	{ "clutch_state", "-", "-", 1, 0, "clutch: 0 open, 1 slipping, 2 locked", ch_clutch_state, with_clutch, 0 },
 };
