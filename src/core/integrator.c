@@ -139,12 +139,14 @@ int cvt_integ_weights(N_Vector yv, N_Vector wv, void *user)
 	 * whole state with the quadratures' errors left out: the norm the
 	 * tolerance map (cvt_integrator_erk_tolerance) was measured with.
 	 * A tally (abs_floor infinite: counted beside the ledger, no term of
-	 * the motion's or the balance's) has weight 0 and leaves the count:
-	 * the norm, the steps and the trajectory are the run's without it */
+	 * the motion's or the balance's) leaves ERKStep's count, so the
+	 * explicit steps are those of the run without it; CVODE's vectors
+	 * are whole, and there it is weighed as a ledger term of 1 J (a zero
+	 * weight broke the Newton iteration's difference quotients) */
 	int n = (int)N_VGetLength(yv);
-	double scale = n < it->n ? it->quad_norm_scale : it->tally_norm_scale;
+	double scale = n < it->n ? it->quad_norm_scale : 1;
 	for (int k = 0; k < n; k++)
-		w[k] = scale / (it->tol * (fabs(y[k]) + it->abs_floor[k]));
+		w[k] = scale / (it->tol * (fabs(y[k]) + (isinf(it->abs_floor[k]) ? 1 : it->abs_floor[k])));
 	return 0;
 }
 
@@ -175,7 +177,6 @@ int cvt_integrator_create(struct cvt_integrator **out, int n, int nquad, cvt_rhs
 	it->n = n;
 	it->nsolve = n - nquad;
 	it->quad_norm_scale = sqrt((double)it->nsolve / n);
-	it->tally_norm_scale = 1;
 	for (int s = 0; s < NS; s++)
 		if (cvt_dop853_a[NS][s] != 0)
 			it->weighted[it->nweighted++] = s;
@@ -337,7 +338,6 @@ int cvt_integrator_start(struct cvt_integrator *it, enum cvt_method method, doub
 	for (int k = it->nsolve; k < n; k++)
 		tallies += isinf(abs_floor[k]) != 0;
 	it->quad_norm_scale = sqrt((double)it->nsolve / (n - tallies));
-	it->tally_norm_scale = tallies ? sqrt((double)n / (n - tallies)) : 1;
 	it->nroots = nroots;
 	it->roots = roots;
 	if (nroots)

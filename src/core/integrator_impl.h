@@ -39,7 +39,6 @@ struct cvt_integrator {
 	int nsolve;              /* the leading components ERKStep integrates; the rest are quadratures */
 	int weighted[NS], nweighted; /* the stages with a weight in b (DOP853's has four zeros) */
 	double quad_norm_scale;  /* sqrt(nsolve / (n - tallies)): see cvt_integ_weights */
-	double tally_norm_scale; /* sqrt(n / (n - tallies)), for the full vectors */
 	cvt_rhs_fn rhs;
 	void *user;
 	SUNContext sunctx;

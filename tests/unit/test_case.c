@@ -89,7 +89,9 @@ static void test_default_case(void **state)
 	assert_int_equal(cvt_case_prepare(&c, NULL, NULL, sets, 2, 0, &d), -1);
 	assert_int_equal(d.n, 1);
 	assert_null(d.v[0].file); /* no file the user has */
-	assert_string_equal(d.v[0].msg, "ratio_min = 0.5 exceeds ratio_max = 0.4");
+	/* at the --set that made the constraint fail, with the other one */
+	assert_string_equal(d.v[0].msg, "--set ratio_max=0.4: ratio_min = 0.5 exceeds ratio_max = 0.4 "
+			    "(with ratio_min (--set ratio_min=0.5))");
 	assert_string_equal(c.label, "default");
 	cvt_diags_free(&d);
 	cvt_case_free(&c);
