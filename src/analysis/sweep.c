@@ -80,8 +80,18 @@ int cvt_sweep_axis_parse(struct cvt_sweep_axis *ax, const char *text,
 		ax->values = malloc((size_t)count * sizeof *ax->values);
 		if (!ax->values)
 			return cvt_error_set(err, "--vary %s: out of memory for %ld values", name, count);
-		for (long k = 0; k < count; k++)
+		for (long k = 0; k < count; k++) {
 			ax->values[k] = grid_value(from, step, k);
+			/* the grid keeps 12 significant digits (grid_value): a step
+			 * below them would run one point several times under one name */
+			if (k && ax->values[k] == ax->values[k - 1]) {
+				double v = ax->values[k];
+				cvt_sweep_axis_free(ax);
+				return cvt_error_set(err, "--vary %s: step %.6g is below the 12 significant digits a "
+						     "grid keeps at %.12g: its points would repeat (use a larger step, "
+						     "or list the values)", name, step, v);
+			}
+		}
 		ax->n = (size_t)count;
 	} else {
 		size_t items = 1;

@@ -89,3 +89,12 @@ $CVTBENCH sweep --vary rat=1 2>"$TMP/err"
 expect_text "unknown parameter suggests" "$TMP/err" "(did you mean 'rate'?)"
 $CVTBENCH sweep --metric peak_twst 2>"$TMP/err"
 expect_text "unknown metric suggests" "$TMP/err" "(did you mean 'peak_twist'?)"
+
+# Issue 24, item 14: a grid step below the 12 significant digits a grid
+# keeps is refused (it printed five "8" and five "8.00000000001" rows)
+expect_status "a grid step below the grid's digits: exit 2" 2 \
+	$CVTBENCH sweep --vary m_roller=8:8.00000000001:1e-12 --set t_end=0.1 --metric steps
+expect_text "... says why" "$TMP/err" "--vary m_roller: step 1e-12 is below the 12 significant digits a grid keeps at 8"
+check "... and runs nothing" test ! -s "$TMP/out"
+expect_status "a step at the digits' edge runs" 0 $CVTBENCH sweep --vary ct=8:8.00000001:1e-9 --set t_end=0.1 --metric steps --jobs 1
+check "... with distinct values" test "$(tail -n +2 "$TMP/out" | cut -d, -f1 | sort -u | wc -l)" = 11
