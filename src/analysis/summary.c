@@ -30,12 +30,11 @@ void cvt_summary_init(struct cvt_summary *s)
 	s->peak_torque = s->peak_twist = -INFINITY;
 	s->min_twist = INFINITY;
 	s->peak_power_wheel = -INFINITY;
-	cvt_pos_integral_init(&s->recovered);
 	cvt_ramp_tracker_init(&s->ramp);
 	cvt_history_init(&s->torque_hist, 0, CVT_SUMMARY_GRID, 0);
 	cvt_history_init(&s->twist_hist, 0, CVT_SUMMARY_GRID, 0);
 	s->analysis = 1;
-	s->engage_rpm = s->t_lockup = s->t_0_50 = s->t_100m = NAN;
+	s->engage_rpm = s->t_lockup = s->launch_rpm = s->t_0_50 = s->t_100m = NAN;
 	s->top_speed_kmh = s->belt_use_max = NAN;
 }
 
@@ -61,10 +60,13 @@ static void mechanical_sample(struct cvt_summary *s, const struct cvt_point *pt)
 		s->t_0_50 = crossing(s->prev_t, s->prev_v, pt->t, kmh, 50);
 	if (follows && isnan(s->t_100m) && x >= 100)
 		s->t_100m = crossing(s->prev_t, s->prev_x, pt->t, x, 100);
-	if (pt->clutch_state >= 1 && isnan(s->engage_rpm))
-		s->engage_rpm = rpm_of(pt);
-	if (pt->clutch_state == 2 && isnan(s->t_lockup))
-		s->t_lockup = pt->t;
+	/* inside the launch (its ends are the gate's, exact) */
+	if (s->launch && pt->t > s->launch_prev_t && (s->launch == 1 || pt->t < s->t_lockup)) {
+		double rpm = rpm_of(pt);
+		s->launch_sum += 0.5 * (rpm + s->launch_prev_rpm) * (pt->t - s->launch_prev_t);
+		s->launch_prev_t = pt->t;
+		s->launch_prev_rpm = rpm;
+	}
 	s->prev_t = pt->t;
 	s->prev_v = kmh;
 	s->prev_x = x;
@@ -76,13 +78,46 @@ static void mechanical_sample(struct cvt_summary *s, const struct cvt_point *pt)
  * step's change of its level asks for the step before the crossing too, so
  * that its crossing interpolates between neighbouring grid points.
  */
+/* The launch's end: the last samples before the lock are in, the lock's
+ * own point closes the sum. */
+static void launch_close(struct cvt_summary *s)
+{
+	if (s->launch != 2)
+		return;
+	s->launch_sum += 0.5 * (s->lock_rpm + s->launch_prev_rpm) * (s->t_lockup - s->launch_prev_t);
+	double span = s->t_lockup - s->launch_t0;
+	s->launch_rpm = span > 0 ? s->launch_sum / span : s->lock_rpm;
+	s->launch = 0;
+}
+
+/* The clutch's engagement and lock are located events where a step ends:
+ * the first step end with the clutch carrying torque (locked) is the
+ * engagement (the lock) itself, not the next grid sample. */
+static void clutch_events(struct cvt_summary *s, const struct cvt_point *end)
+{
+	launch_close(s); /* the previous step's samples are in */
+	if (end->clutch_state >= 1 && isnan(s->engage_rpm)) {
+		s->engage_rpm = rpm_of(end);
+		s->launch = 1;
+		s->launch_t0 = s->launch_prev_t = end->t;
+		s->launch_prev_rpm = s->engage_rpm;
+		s->launch_sum = 0;
+	}
+	if (end->clutch_state == 2 && isnan(s->t_lockup)) {
+		s->t_lockup = end->t;
+		s->lock_rpm = rpm_of(end);
+		if (s->launch == 1)
+			s->launch = 2;
+	}
+}
+
 static int mechanical_gate(void *ctx, const struct cvt_point *end)
 {
 	struct cvt_summary *s = ctx;
+	clutch_events(s, end);
 	double kmh = end->v * 3.6, x = end->y[CVT_Y_X];
 	double near_v = fmax(1, 2 * fabs(kmh - s->gate_kmh)), near_x = fmax(1, 2 * fabs(x - s->gate_x));
-	int want = s->analysis || (isnan(s->engage_rpm) && end->clutch_state >= 1) ||
-		   (isnan(s->t_lockup) && end->clutch_state == 2) ||
+	int want = s->analysis || s->launch ||
 		   (isnan(s->t_0_50) && kmh >= 50 - near_v) || (isnan(s->t_100m) && x >= 100 - near_x);
 	s->gate_kmh = kmh;
 	s->gate_x = x;
@@ -98,7 +133,6 @@ static void analysis_sample(struct cvt_summary *s, const struct cvt_point *pt)
 	double pw = ch_power_wheel(pt);
 	if (pw > s->peak_power_wheel)
 		s->peak_power_wheel = pw;
-	cvt_pos_integral_add(&s->recovered, pt->t, -pt->T_p * pt->y[CVT_Y_WF]);
 	cvt_ramp_tracker_add(&s->ramp, pt->t, pt->ratio, pt->ratio_rate);
 	if (!s->no_history) {
 		if (s->samples == 0) {
@@ -120,8 +154,9 @@ void cvt_summary_release(struct cvt_summary *s)
  * or never got there). */
 static void mechanical_finish(struct cvt_summary *s)
 {
+	launch_close(s);
 	if (!s->mechanical) {
-		s->engage_rpm = s->t_lockup = s->t_0_50 = s->t_100m = NAN;
+		s->engage_rpm = s->t_lockup = s->launch_rpm = s->t_0_50 = s->t_100m = NAN;
 		s->top_speed_kmh = s->shift_rpm_mean = s->belt_use_max = NAN;
 		return;
 	}
@@ -141,7 +176,7 @@ static void analysis_finish(struct cvt_summary *s)
 		return;
 	}
 	s->t_ramp_end = cvt_ramp_end(&s->ramp);
-	s->energy_recovered = s->recovered.sum;
+	s->energy_recovered = s->recovered_ledger;
 	s->settle_time = s->osc_freq_hz = NAN;
 	const struct cvt_history *th = &s->torque_hist, *eh = &s->twist_hist;
 	if (!s->no_history && !th->failed && !eh->failed && th->n > 0) {
@@ -234,6 +269,8 @@ void cvt_summary_finish(struct cvt_summary *s, struct cvt_sim *sim)
 	s->steps = cvt_sim_steps(sim);
 	s->rhs_evals = cvt_sim_rhs_evals(sim);
 	s->energy_engine = pt.ledger[CVT_L_ENGINE];
+	/* integrated with the motion, as the losses (doc/MODEL.md "Energy ledger") */
+	s->recovered_ledger = pt.ledger[CVT_L_RECOVERED];
 	/* in dissipative mode every step checked that no loss is below its
 	 * rounding (sim.c): what is left below zero is rounding, and reads 0 */
 	int dissipative = cvt_sim_params(sim)->eta_mode == CVT_ETA_DISSIPATIVE;
@@ -251,7 +288,7 @@ void cvt_summary_finish(struct cvt_summary *s, struct cvt_sim *sim)
 	analysis_finish(s);
 }
 
-#define KEY(n, u, h, ch, fl) { #n, u, h, 0, get_##n, fl, ch }
+#define KEY(n, u, h, ch, fl, ap) { #n, u, h, 0, get_##n, fl, ch, ap }
 #define STUDY 0u
 #define ANALYSIS CVT_KEY_ANALYSIS
 #define HISTORY (CVT_KEY_ANALYSIS | CVT_KEY_HISTORY)
@@ -280,6 +317,7 @@ GETTER(loss_cvt)
 GETTER(loss_damper)
 GETTER(engage_rpm)
 GETTER(t_lockup)
+GETTER(launch_rpm)
 GETTER(shift_rpm_mean)
 GETTER(top_speed_kmh)
 GETTER(t_0_50)
@@ -288,36 +326,37 @@ GETTER(belt_use_max)
 
 /* doc/MODEL.md "Outputs"'s keys in its order, then the analysis keys. */
 static const struct cvt_summary_key keys[] = {
-	KEY(peak_torque, "N*m", "largest wheel-shaft torque T_s on the 1 ms grid", "torque", STUDY),
-	KEY(t_peak_torque, "s", "time of peak_torque (first, if repeated)", NULL, STUDY),
-	KEY(peak_twist, "rad", "largest twist on the 1 ms grid", "twist", STUDY),
-	KEY(t_peak_twist, "s", "time of peak_twist", NULL, STUDY),
-	KEY(final_speed_kmh, "km/h", "vehicle velocity at the end", "v_kmh", STUDY),
-	KEY(final_primary_rpm, "rpm", "primary speed at the end", "n_p_rpm", STUDY),
-	KEY(final_torque, "N*m", "T_s at the end", "torque", STUDY),
-	KEY(distance, "m", "distance travelled", "dist", STUDY),
-	KEY(energy_residual, "-", "relative error of the energy balance", NULL, STUDY),
-	{ "steps", "-", "integrator steps over all restarts", 1, get_steps, STUDY, NULL },
-	{ "rhs_evals", "-", "right-hand-side evaluations", 1, get_rhs_evals, STUDY, NULL },
+	KEY(peak_torque, "N*m", "largest wheel-shaft torque T_s on the 1 ms grid", "torque", STUDY, "every run"),
+	KEY(t_peak_torque, "s", "time of peak_torque (first, if repeated)", NULL, STUDY, "every run"),
+	KEY(peak_twist, "rad", "largest twist on the 1 ms grid", "twist", STUDY, "every run"),
+	KEY(t_peak_twist, "s", "time of peak_twist", NULL, STUDY, "every run"),
+	KEY(final_speed_kmh, "km/h", "vehicle velocity at the end", "v_kmh", STUDY, "every run"),
+	KEY(final_primary_rpm, "rpm", "primary speed at the end", "n_p_rpm", STUDY, "every run"),
+	KEY(final_torque, "N*m", "T_s at the end", "torque", STUDY, "every run"),
+	KEY(distance, "m", "distance travelled", "dist", STUDY, "every run"),
+	KEY(energy_residual, "-", "relative error of the energy balance", NULL, STUDY, "every run"),
+	{ "steps", "-", "integrator steps over all restarts", 1, get_steps, STUDY, NULL, "every run" },
+	{ "rhs_evals", "-", "right-hand-side evaluations", 1, get_rhs_evals, STUDY, NULL, "every run" },
 	/* analysis keys (man/cvtbench.1 METRICS): computed when asked */
-	KEY(min_twist, "rad", "smallest twist on the 1 ms grid", "twist", ANALYSIS),
-	KEY(peak_power_wheel, "W", "largest wheel power T_s wv on the 1 ms grid", "power_wheel", ANALYSIS),
-	KEY(t_ramp_end, "s", "end of the last ratio ramp (nan: still moving at the end)", NULL, ANALYSIS),
-	KEY(settle_time, "s", "last time |T_s - final_torque| exceeds 5 % of |peak_torque - final_torque|", NULL, HISTORY),
-	KEY(osc_freq_hz, "Hz", "dominant frequency of twist after its first peak (spectrum of its rate)", NULL, HISTORY),
-	KEY(energy_engine, "J", "engine work", NULL, ANALYSIS),
-	KEY(energy_recovered, "J", "energy into the flywheel while the wheel drives it", NULL, ANALYSIS),
-	KEY(loss_cvt, "J", "energy lost in the CVT", NULL, ANALYSIS),
-	KEY(loss_damper, "J", "energy lost in the torsional damper", NULL, ANALYSIS),
+	KEY(min_twist, "rad", "smallest twist on the 1 ms grid", "twist", ANALYSIS, "every run"),
+	KEY(peak_power_wheel, "W", "largest wheel power T_s wv on the 1 ms grid", "power_wheel", ANALYSIS, "every run"),
+	KEY(t_ramp_end, "s", "end of the last ratio ramp (nan: still moving at the end)", NULL, ANALYSIS, "ratio_law schedule (a ratio ramp)"),
+	KEY(settle_time, "s", "last time |T_s - final_torque| exceeds 5 % of |peak_torque - final_torque|", NULL, HISTORY, "a torque step (the study), not a launch"),
+	KEY(osc_freq_hz, "Hz", "dominant frequency of twist after its first peak (spectrum of its rate)", NULL, HISTORY, "a torque step (the study), not a launch"),
+	KEY(energy_engine, "J", "engine work", NULL, ANALYSIS, "every run"),
+	KEY(energy_recovered, "J", "energy into the flywheel while the wheel drives it", NULL, ANALYSIS, "every run"),
+	KEY(loss_cvt, "J", "energy lost in the CVT", NULL, ANALYSIS, "every run"),
+	KEY(loss_damper, "J", "energy lost in the torsional damper", NULL, ANALYSIS, "every run"),
 	/* the mechanical CVT (doc/MODEL.md "Mechanical CVT channels and summary
 	 * keys"; nan: never reached) */
-	KEY(engage_rpm, "rpm", "engine rpm when the clutch first carries torque", NULL, MECHANICAL),
-	KEY(t_lockup, "s", "first time the clutch locks", NULL, MECHANICAL),
-	KEY(shift_rpm_mean, "rpm", "time average of the engine rpm while the ratio is off both stops (forces law)", NULL, MECHANICAL),
-	KEY(top_speed_kmh, "km/h", "largest vehicle speed reached (within a step: the cubic through its ends)", "v_kmh", MECHANICAL),
-	KEY(t_0_50, "s", "time from the start to 50 km/h", NULL, MECHANICAL),
-	KEY(t_100m, "s", "time from the start to 100 m", NULL, MECHANICAL),
-	KEY(belt_use_max, "-", "largest belt use (> 1: the belt slips)", NULL, MECHANICAL),
+	KEY(engage_rpm, "rpm", "engine rpm when the clutch first carries torque", NULL, MECHANICAL, "clutch on"),
+	KEY(t_lockup, "s", "first time the clutch locks", NULL, MECHANICAL, "clutch on"),
+	KEY(launch_rpm, "rpm", "time average of the engine rpm from the first clutch torque to the first lock-up", NULL, MECHANICAL, "clutch on"),
+	KEY(shift_rpm_mean, "rpm", "time average of the engine rpm while the ratio is off both stops (forces law)", NULL, MECHANICAL, "ratio_law forces"),
+	KEY(top_speed_kmh, "km/h", "largest vehicle speed reached (within a step: the cubic through its ends)", "v_kmh", MECHANICAL, "the mechanical CVT"),
+	KEY(t_0_50, "s", "time from the start to 50 km/h", NULL, MECHANICAL, "the mechanical CVT"),
+	KEY(t_100m, "s", "time from the start to 100 m", NULL, MECHANICAL, "the mechanical CVT"),
+	KEY(belt_use_max, "-", "largest belt use (> 1: the belt slips)", NULL, MECHANICAL, "ratio_law forces or belt_check on"),
 };
 
 _Static_assert(CVT_SUMMARY_STUDY_KEYS == 11, "doc/MODEL.md lists the study's eleven keys");
@@ -347,14 +386,15 @@ int cvt_summary_format_value(const struct cvt_summary_key *key, double v, char *
 }
 
 size_t cvt_summary_format_keys(const struct cvt_summary *s, const struct cvt_summary_key *const *ks,
-			       size_t n, char *buf, size_t size)
+			       size_t n, int units, char *buf, size_t size)
 {
 	struct cvt_strbuf b;
 	cvt_strbuf_init_fixed(&b, buf, size);
 	for (size_t k = 0; k < n; k++) {
 		char value[64];
 		cvt_summary_format_value(ks[k], ks[k]->get(s), value, sizeof value);
-		cvt_strbuf_addf(&b, "%s=%s\n", ks[k]->name, value);
+		int unit = units && strcmp(ks[k]->unit, "-");
+		cvt_strbuf_addf(&b, "%s=%s%s%s\n", ks[k]->name, value, unit ? " " : "", unit ? ks[k]->unit : "");
 	}
 	return b.len;
 }
@@ -366,7 +406,7 @@ size_t cvt_summary_format(const struct cvt_summary *s, char *buf, size_t size)
 	for (size_t k = 0; k < NKEYS; k++)
 		if (!(keys[k].flags & CVT_KEY_MECHANICAL) || s->mechanical)
 			all[n++] = &keys[k];
-	return cvt_summary_format_keys(s, all, n, buf, size);
+	return cvt_summary_format_keys(s, all, n, 0, buf, size);
 }
 
 void cvt_summary_select(struct cvt_summary *s, const struct cvt_summary_key *const *ks, size_t n)

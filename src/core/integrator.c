@@ -137,11 +137,16 @@ int cvt_integ_weights(N_Vector yv, N_Vector wv, void *user)
 	/* ERKStep's vectors hold only the first nsolve components; its RMS
 	 * norm over them, scaled by sqrt(nsolve / n), is the RMS over the
 	 * whole state with the quadratures' errors left out: the norm the
-	 * tolerance map (cvt_integrator_erk_tolerance) was measured with */
+	 * tolerance map (cvt_integrator_erk_tolerance) was measured with.
+	 * A tally (abs_floor infinite: counted beside the ledger, no term of
+	 * the motion's or the balance's) leaves ERKStep's count, so the
+	 * explicit steps are those of the run without it; CVODE's vectors
+	 * are whole, and there it is weighed as a ledger term of 1 J (a zero
+	 * weight broke the Newton iteration's difference quotients) */
 	int n = (int)N_VGetLength(yv);
 	double scale = n < it->n ? it->quad_norm_scale : 1;
 	for (int k = 0; k < n; k++)
-		w[k] = scale / (it->tol * (fabs(y[k]) + it->abs_floor[k]));
+		w[k] = scale / (it->tol * (fabs(y[k]) + (isinf(it->abs_floor[k]) ? 1 : it->abs_floor[k])));
 	return 0;
 }
 
@@ -329,6 +334,10 @@ int cvt_integrator_start(struct cvt_integrator *it, enum cvt_method method, doub
 	it->rtol = rtol;
 	it->tol = method == CVT_METHOD_ERK8 ? cvt_integrator_erk_tolerance(rtol) : BDF_TOL_FACTOR * rtol;
 	memcpy(it->abs_floor, abs_floor, (size_t)n * sizeof *abs_floor);
+	int tallies = 0;
+	for (int k = it->nsolve; k < n; k++)
+		tallies += isinf(abs_floor[k]) != 0;
+	it->quad_norm_scale = sqrt((double)it->nsolve / (n - tallies));
 	it->nroots = nroots;
 	it->roots = roots;
 	if (nroots)

@@ -221,7 +221,9 @@ int cvt_model_init_with(struct cvt_model *m, const struct cvt_params *p,
 			}
 		}
 		for (int j = 0; j < c->nledger; j++) {
-			m->abs_floor[m->nmotion + m->slots[k].ledger + j] = 1; /* J */
+			/* 1 J; a tally stays out of the error norm (integrator.c) */
+			m->abs_floor[m->nmotion + m->slots[k].ledger + j] =
+				c->ledger[j].kind == CVT_LEDGER_TALLY ? INFINITY : 1;
 			m->ledger_term[m->slots[k].ledger + j] = &c->ledger[j];
 		}
 	}
@@ -539,6 +541,8 @@ double cvt_model_ledger_balance(const struct cvt_model *m, const double *y, doub
 	double balance = 0, in = 0;
 	const double *ledger = y + m->nmotion;
 	for (int j = 0; j < m->nledger; j++) {
+		if (m->ledger_term[j]->kind == CVT_LEDGER_TALLY)
+			continue;
 		if (m->ledger_term[j]->kind == CVT_LEDGER_SOURCE) {
 			balance += ledger[j];
 			in += ledger[j];

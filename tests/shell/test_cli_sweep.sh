@@ -44,13 +44,14 @@ for k in 1 2 3; do
 		--set t_end=1 --shard $k/3 >"$TMP/shard$k.csv"
 done
 $CVTBENCH sweep --vary ct=5,10,15,20 --vary rate=0.1:0.5:0.1 --metric peak_twist --set t_end=1 >"$TMP/whole.csv"
-tail -q -n +3 "$TMP/shard1.csv" "$TMP/shard2.csv" "$TMP/shard3.csv" | sort >"$TMP/shards.sorted"
+tail -q -n +6 "$TMP/shard1.csv" "$TMP/shard2.csv" "$TMP/shard3.csv" | cut -d, -f2- | sort >"$TMP/shards.sorted"
 tail -n +2 "$TMP/whole.csv" | sort >"$TMP/whole.sorted"
 expect_same "shards 1/3 2/3 3/3 together are the whole sweep" "$TMP/whole.sorted" "$TMP/shards.sorted"
 check "shard 2/3 holds points 1, 4, 7, ... in order" \
-	test "$(tail -n +3 "$TMP/shard2.csv" | cut -d, -f1,2 | head -n 3 | tr '\n' ' ')" = "5,0.2 5,0.5 10,0.3 "
-# (each shard: its '# cvtbench sweep shard K/N' line, the header, the rows)
-check "shard sizes 7 7 6" test "$(wc -l < "$TMP/shard1.csv")$(wc -l < "$TMP/shard2.csv")$(wc -l < "$TMP/shard3.csv")" = "998"
+	test "$(tail -n +6 "$TMP/shard2.csv" | cut -d, -f1-3 | head -n 3 | tr '\n' ' ')" = "1,5,0.2 4,5,0.5 7,10,0.3 "
+# (each shard: its '# cvtbench sweep shard K/N', '# case' and two '# vary'
+# lines, the header, the rows)
+check "shard sizes 7 7 6" test "$(wc -l < "$TMP/shard1.csv")$(wc -l < "$TMP/shard2.csv")$(wc -l < "$TMP/shard3.csv")" = "121211"
 
 # A failing point gets an error row; the others run; exit 1.
 expect_status "a failing point makes exit 1" 1 $CVTBENCH sweep --set ratio0=0.8 --set t_end=1 \
@@ -88,3 +89,12 @@ $CVTBENCH sweep --vary rat=1 2>"$TMP/err"
 expect_text "unknown parameter suggests" "$TMP/err" "(did you mean 'rate'?)"
 $CVTBENCH sweep --metric peak_twst 2>"$TMP/err"
 expect_text "unknown metric suggests" "$TMP/err" "(did you mean 'peak_twist'?)"
+
+# Issue 24, item 14: a grid step below the 12 significant digits a grid
+# keeps is refused (it printed five "8" and five "8.00000000001" rows)
+expect_status "a grid step below the grid's digits: exit 2" 2 \
+	$CVTBENCH sweep --vary m_roller=8:8.00000000001:1e-12 --set t_end=0.1 --metric steps
+expect_text "... says why" "$TMP/err" "--vary m_roller: step 1e-12 is below the 12 significant digits a grid keeps at 8"
+check "... and runs nothing" test ! -s "$TMP/out"
+expect_status "a step at the digits' edge runs" 0 $CVTBENCH sweep --vary ct=8:8.00000001:1e-9 --set t_end=0.1 --metric steps --jobs 1
+check "... with distinct values" test "$(tail -n +2 "$TMP/out" | cut -d, -f1 | sort -u | wc -l)" = 11

@@ -17,6 +17,50 @@ check "the clutch locks during the launch ($(val t_lockup "$TMP/sum") s)" within
 check "the belt never slips (belt_use_max $(val belt_use_max "$TMP/sum"))" within "$(val belt_use_max "$TMP/sum")" 0 1
 check "energy residual <= 1e-8 ($(val energy_residual "$TMP/sum"))" within "$(val energy_residual "$TMP/sum")" 0 1e-8
 
+# Issue 24, item 15: the clutch's keys at its located events, not the 1 ms
+# grid; launch_rpm (issue 23) the time average of the engine rpm between
+# them. Checked against a 0.1 ms CSV: the first locked row follows t_lockup
+# within 0.1 ms; the engine rpm there and the trapezoid average agree.
+tl=$(val t_lockup "$TMP/sum") er=$(val engage_rpm "$TMP/sum") lr=$(val launch_rpm "$TMP/sum")
+check "t_lockup is the located lock, off the 1 ms grid ($tl)" \
+	awk -v t="$tl" 'BEGIN { ms = t * 1000; exit !(ms - int(ms) > 1e-3 && ms - int(ms) < 1 - 1e-3) }'
+$CVTBENCH run "$preset" --set t_end=2 --csv "$TMP/fine.csv" --every 0.0001 >/dev/null
+awk -F, -v tl="$tl" -v er="$er" -v lr="$lr" '
+	NR == 1 { for (k = 1; k <= NF; k++) c[$k] = k; next }
+	{ t = $c["t"]; r = $c["n_p_rpm"]; st = $c["clutch_state"] }
+	st >= 1 && !e { e = t; er_csv = r; pt = t; pr = r }
+	e && !l && t > pt { if (st == 2) { l = t; next } sum += 0.5 * (r + pr) * (t - pt); pt = t; pr = r }
+	END { printf "%.9g %.9g %.9g %.9g\n", e, er_csv, l, sum / (pt - e) }' "$TMP/fine.csv" >"$TMP/fine"
+read -r e_csv er_csv l_csv lr_csv <"$TMP/fine"
+check "... the first locked 0.1 ms row ($l_csv) follows it within 0.1 ms" \
+	awk -v a="$tl" -v b="$l_csv" 'BEGIN { exit !(b >= a && b - a <= 1.0001e-4) }'
+check "engage_rpm ($er) is the rpm at the engagement: below the first engaged 0.1 ms row's ($er_csv), within 2 rpm" \
+	awk -v a="$er" -v b="$er_csv" 'BEGIN { exit !(a <= b && b - a < 2) }'
+check "launch_rpm ($lr) is the engine's time average over the launch ($lr_csv from the 0.1 ms rows), within 0.5 rpm" \
+	awk -v a="$lr" -v b="$lr_csv" 'BEGIN { d = a - b; exit !(d < 0.5 && d > -0.5) }'
+check "... between engage_rpm and the shift rpm" awk -v a="$lr" -v e="$er" 'BEGIN { exit !(a > e && a < 7000) }'
+
+# Issue 24, item 16: energy_recovered integrated in the ledger, not by the
+# 1 ms trapezoid across the throttle's jumps (commands off the grid): it
+# agrees with the rtol 1e-11 run, and with the 0.1 ms rows' trapezoid of
+# max(0, -T_p wf) to 0.02 J, where the 1 ms rows' misses by 0.04 J.
+printf 'include %s\nat 10.0004 set throttle 0\nat 14.0007 set throttle 1\nat 16.0003 set throttle 0\nend 20\n' "$preset" >"$TMP/rec.scn"
+rec=$($CVTBENCH run "$TMP/rec.scn" --metric energy_recovered | sed -n 's/^energy_recovered=//p')
+rec11=$($CVTBENCH run "$TMP/rec.scn" --set rtol=1e-11 --metric energy_recovered | sed -n 's/^energy_recovered=//p')
+check "energy_recovered over throttle jumps ($rec J) = the rtol 1e-11 run's ($rec11) within 1e-4 J" \
+	awk -v a="$rec" -v b="$rec11" 'BEGIN { d = a - b; exit !(a > 1000 && d < 1e-4 && d > -1e-4) }'
+$CVTBENCH run "$TMP/rec.scn" --csv "$TMP/rec.csv" --every 0.0001 >/dev/null
+trap_sum() { # EVERY-NTH-ROW: the trapezoid of max(0, -T_p wf) over those rows
+	awk -F, -v n="$1" 'NR == 1 { for (k = 1; k <= NF; k++) c[$k] = k; next }
+		(NR - 2) % n == 0 { t = $c["t"]; p = -$c["torque_p"] * $c["n_p_rpm"] * 3.14159265358979 / 30
+			if (p < 0) p = 0; if (m++) s += 0.5 * (p + pp) * (t - pt); pt = t; pp = p }
+		END { printf "%.9g\n", s }' "$TMP/rec.csv"
+}
+fine=$(trap_sum 1) coarse=$(trap_sum 10)
+check "... the 0.1 ms trapezoid ($fine) within 0.02 J, closer than the 1 ms one ($coarse)" \
+	awk -v a="$rec" -v f="$fine" -v c="$coarse" 'BEGIN { df = a - f; dc = a - c; if (df < 0) df = -df; if (dc < 0) dc = -dc
+		exit !(df < 0.02 && df < dc) }'
+
 # the study's summary lists no mechanical key; one named with --metric shows (nan: no clutch)
 $CVTBENCH run --summary=all >"$TMP/study"
 check "the study's summary lists no mechanical key" test -z "$(val engage_rpm "$TMP/study")"
@@ -92,5 +136,7 @@ check "the saved scenario holds the engine curve" grep -q '^engine_curve 1500:6 
 $CVTBENCH run "$TMP/saved.scn" --csv "$TMP/replay.csv" --every 0.01 >/dev/null
 head -n "$(wc -l <"$TMP/live.csv")" "$TMP/replay.csv" >"$TMP/replay-head.csv"
 expect_same "the saved launch (throttle changed live) replays bit for bit" "$TMP/live.csv" "$TMP/replay-head.csv"
-$CVTBENCH sweep "$preset" --vary rate=0.1 --metric t_0_50 --jobs 1 >"$TMP/rate.csv" 2>/dev/null
-check "--vary rate is refused in the forces law, with the reason" grep -q "rate does not apply with ratio_law = forces" "$TMP/rate.csv"
+expect_status "--vary rate is bad input in the forces law (every point would refuse it)" 2 \
+	$CVTBENCH sweep "$preset" --vary rate=0.1 --metric t_0_50 --jobs 1
+check "... with the reason" grep -q "^cvtbench: --vary rate: rate does not apply with ratio_law = forces" "$TMP/err"
+check "... before any point ran" test ! -s "$TMP/out"

@@ -58,3 +58,65 @@ done
 printf 'at 0 set belt_check on\nat 1 set belt_check on\nat 2 set engine torque\nend 3\n' >"$TMP/fine.scn"
 expect_status "belt_check at 0, the same value later, engine power -> torque: runs" 0 \
 	$CVTBENCH run "$TMP/fine.scn" --summary
+
+# Issue 24, item 11: under the forces law the ratio commands and rate do
+# not apply; `check` passed them and `run` refused them (exit 1), or took
+# them silently (`set rate` at t = 0, --set rate). One rule
+# (cvt_forces_refuses), applied at validation: exit 2 with file:line:col
+# in check, run, sweep and the workbench, before anything runs.
+preset=scenarios/vehicles/scooter-125.scn
+n=0
+for cmd in "accelerate:2:1" "at 3 ratio 0.5:2:12" "at 3 set rate *2:2:15" "at 0 hold:2:1" \
+	"set rate 0.1:2:10" "at 4 decelerate:2:1"; do
+	n=$((n + 1))
+	text=${cmd%:*:*} pos=${cmd#"$text"}
+	printf 'include %s\n%s\nend 6\n' "$CVT_TOP/$preset" "$text" >"$TMP/forces$n.scn"
+	for front in check run "tui --headless --dump /dev/null" "sweep --vary throttle=1 --metric t_0_50 --jobs 1"; do
+		# shellcheck disable=SC2086
+		expect_status "forces law, '$text': $front exits 2" 2 $CVTBENCH $front "$TMP/forces$n.scn"
+		expect_text "... at its line and column, with the reason" "$TMP/err" \
+			"forces$n.scn$pos: error: "
+		expect_text "... the reason" "$TMP/err" "does not apply with ratio_law = forces"
+	done
+done
+expect_status "forces law, --set rate=0.1: exit 2" 2 $CVTBENCH run "$preset" --set rate=0.1
+expect_text "... names the option" "$TMP/err" "--set rate=0.1: rate does not apply with ratio_law = forces"
+expect_status "forces law, check --set rate=0.1: exit 2 as well" 2 $CVTBENCH check "$preset" --set rate=0.1
+expect_status "forces law, sweep --vary rate=0.1,0.2: exit 2, no point runs" 2 \
+	$CVTBENCH sweep "$preset" --vary rate=0.1,0.2 --jobs 1
+check "... and no CSV" test ! -s "$TMP/out"
+expect_status "--set ratio_law=forces with --set rate: exit 2" 2 $CVTBENCH run --set ratio_law=forces --set rate=0.2
+# the neighbours: the schedule law takes them; a sweep that varies the law
+# refuses rate only at its forces points (their error column)
+printf 'set rate 0.2\nat 1 accelerate\nat 2 set rate *2\nend 3\n' >"$TMP/schedule-rate.scn"
+expect_status "the schedule law takes set rate and accelerate" 0 $CVTBENCH check "$TMP/schedule-rate.scn"
+expect_status "a sweep over both laws with rate runs (exit 1: the forces points fail)" 1 \
+	$CVTBENCH sweep "$preset" --vary ratio_law=schedule,forces --vary rate=0.1 --set t_end=0.5 --metric top_speed_kmh --jobs 1
+check "... the schedule point has its value" grep -q "^schedule,0.1,[0-9.]*,$" "$TMP/out"
+check "... the forces point its reason" grep -q "^forces,0.1,,.*rate does not apply" "$TMP/out"
+
+# Issue 24, item 12: a constraint's error at the line that made it fail
+# (the last command, or --set, that set one of its parameters), naming the
+# others involved; the shortest round-trip numbers; an idle above the
+# engine curve's cut-off refused.
+printf 'include %s\nset r_shoe 100\nend 6\n' "$CVT_TOP/$preset" >"$TMP/shoe.scn"
+expect_status "r_shoe outside the drum after an include: exit 2" 2 $CVTBENCH check "$TMP/shoe.scn"
+expect_text "... at the set r_shoe line (not the include's)" "$TMP/err" \
+	"shoe.scn:2:12: error: clutch: shoe radius 100 mm must lie inside the drum (62.5 mm) (with R_drum ("
+printf 'set clutch on\nset r_shoe 100\nend 6\n' >"$TMP/shoe2.scn"
+expect_status "... and without an include" 2 $CVTBENCH run "$TMP/shoe2.scn"
+expect_text "... has its line too, and the clutch that brings the constraint" "$TMP/err" \
+	"shoe2.scn:2:12: error: clutch: shoe radius 100 mm must lie inside the drum (62.5 mm) (with clutch (${TMP}/shoe2.scn:1))"
+expect_status "the sweep's points: the error column names the setting" 1 \
+	$CVTBENCH sweep --set clutch=on --set start=rolling --vary r_shoe=50,70 --set t_end=0.2 --metric peak_twist --jobs 1
+check "... the point's r_shoe, with the clutch from --set" grep -qxF -- '70,,--set r_shoe=70: clutch: shoe radius 70 mm must lie inside the drum (62.5 mm) (with clutch (--set clutch=on))' "$TMP/out"
+printf 'include %s\nset ratio_max 0.3846154\nend 2\n' "$CVT_TOP/$preset" >"$TMP/range.scn"
+expect_status "an empty ratio range: exit 2" 2 $CVTBENCH check "$TMP/range.scn"
+expect_text "... its numbers in the shortest round-trip form (not 0.384615 .. 0.384615)" "$TMP/err" \
+	"range.scn:2:15: error: variator: ratio range 0.3846154 .. 0.3846154 must be positive and increasing"
+printf 'engine_curve 100:6 200:7\nset engine curve\nset clutch on\nset n_idle 20000\nend 2\n' >"$TMP/idle.scn"
+expect_status "an idle above the curve's cut-off: exit 2" 2 $CVTBENCH check "$TMP/idle.scn"
+expect_text "... at the n_idle line, with the cut-off" "$TMP/err" \
+	"idle.scn:4:12: error: n_idle = 20000 rpm is at or above the engine curve's cut-off, 400 rpm (its last point, 200 rpm, + n_cut_band, 200 rpm)"
+printf 'engine_curve 1000:6 2000:7\nset engine curve\nset clutch on\nset n_idle 2100\nend 1\n' >"$TMP/idle-ok.scn"
+expect_status "an idle inside the limiter's band is taken" 0 $CVTBENCH check "$TMP/idle-ok.scn"

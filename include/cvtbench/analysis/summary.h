@@ -55,15 +55,20 @@ struct cvt_summary {
 	 * engine curve or belt_check) runs the sampler for them whatever
 	 * `analysis` says, and decides whether the formatted summary lists them.
 	 */
-	double engage_rpm, t_lockup, shift_rpm_mean, top_speed_kmh, t_0_50, t_100m, belt_use_max;
+	double engage_rpm, t_lockup, launch_rpm, shift_rpm_mean, top_speed_kmh, t_0_50, t_100m, belt_use_max;
 	int mechanical;
+	/* the launch, first clutch torque to lock-up: both are located events,
+	 * so steps end there (the gate reads them exactly); between them the
+	 * engine rpm's trapezoid sum over the 1 ms samples (launch_rpm) */
+	int launch;                         /* 1: in it; 2: its end found (closed at the next step) */
+	double launch_t0, launch_prev_t, launch_prev_rpm, launch_sum, lock_rpm;
 	int shift_time_at, shift_angle_at;  /* the forces law's states (-1: none) */
 	double shift_time, shift_angle;     /* off both stops: s, and wf's rad */
 	double prev_t, prev_v, prev_x;      /* the last 1 ms sample */
 	double gate_kmh, gate_x;            /* at the last step's end */
 	int has_variator;    /* the forces law or belt_check: belt_use exists */
 	struct cvt_peak torque_peak, twist_peak, belt_peak, speed_peak;
-	struct cvt_pos_integral recovered;   /* of max(0, -T_p wf) */
+	double recovered_ledger;             /* the ledger's tally of max(0, -T_p wf) */
 	struct cvt_ramp_tracker ramp;
 	struct cvt_history torque_hist, twist_hist;
 };
@@ -83,6 +88,7 @@ struct cvt_summary_key {
 	double (*get)(const struct cvt_summary *s);
 	unsigned flags;
 	const char *channel; /* the channel it reduces (its unit is the key's), or NULL */
+	const char *applies; /* the configurations it means something for (params --metrics) */
 };
 
 void cvt_summary_init(struct cvt_summary *s);
@@ -124,9 +130,10 @@ const struct cvt_summary_key *cvt_summary_find(const char *name);
 /* "key=value\n" for every key into buf (%.10g; counts as integers); the
  * CVT_KEY_MECHANICAL keys only for runs with the mechanical CVT. */
 size_t cvt_summary_format(const struct cvt_summary *s, char *buf, size_t size);
-/* The same for the n keys given, each of them. */
+/* The same for the n keys given, each of them; with units, "key=value
+ * unit\n" (none for a dimensionless key, "-"). */
 size_t cvt_summary_format_keys(const struct cvt_summary *s, const struct cvt_summary_key *const *keys,
-			       size_t n, char *buf, size_t size);
+			       size_t n, int units, char *buf, size_t size);
 /* One key's value as the summary prints it ("%ld" or "%.10g", C locale). */
 int cvt_summary_format_value(const struct cvt_summary_key *key, double v, char *buf, size_t size);
 
