@@ -43,7 +43,7 @@ check "... between engage_rpm and the shift rpm" awk -v a="$lr" -v e="$er" 'BEGI
 # Issue 24, item 16: energy_recovered integrated in the ledger, not by the
 # 1 ms trapezoid across the throttle's jumps (commands off the grid): it
 # agrees with the rtol 1e-11 run, and with the 0.1 ms rows' trapezoid of
-# max(0, -T_p wf) to 0.02 J, where the 1 ms rows' misses by 0.04 J.
+# max(0, -T_p wf) closer than the 1 ms rows' (see below).
 printf 'include %s\nat 10.0004 set throttle 0\nat 14.0007 set throttle 1\nat 16.0003 set throttle 0\nend 20\n' "$preset" >"$TMP/rec.scn"
 rec=$($CVTBENCH run "$TMP/rec.scn" --metric energy_recovered | sed -n 's/^energy_recovered=//p')
 rec11=$($CVTBENCH run "$TMP/rec.scn" --set rtol=1e-11 --metric energy_recovered | sed -n 's/^energy_recovered=//p')
@@ -57,9 +57,12 @@ trap_sum() { # EVERY-NTH-ROW: the trapezoid of max(0, -T_p wf) over those rows
 		END { printf "%.9g\n", s }' "$TMP/rec.csv"
 }
 fine=$(trap_sum 1) coarse=$(trap_sum 10)
-check "... the 0.1 ms trapezoid ($fine) within 0.02 J, closer than the 1 ms one ($coarse)" \
+# (the preset's engine drag makes the recovered power jump by about 1 kW
+# where the throttle closes, and a grid's trapezoid straddles each jump:
+# its error shrinks with the spacing, 0.23 J at 1 ms, 0.06 J at 0.1 ms)
+check "... the 0.1 ms trapezoid ($fine) within 0.1 J, under half the 1 ms one's miss ($coarse)" \
 	awk -v a="$rec" -v f="$fine" -v c="$coarse" 'BEGIN { df = a - f; dc = a - c; if (df < 0) df = -df; if (dc < 0) dc = -dc
-		exit !(df < 0.02 && df < dc) }'
+		exit !(df < 0.1 && df < 0.5 * dc) }'
 
 # the study's summary lists no mechanical key; one named with --metric shows (nan: no clutch)
 $CVTBENCH run --summary=all >"$TMP/study"
