@@ -78,7 +78,7 @@ static const struct cvt_param_info head[] = {
 	     "schedule: the ratio follows commands at the rate; forces: rollers, contra spring and torque cam move it"),
 	REAL("final_drive", final_drive, "-", 1, 1, 0.1, 100, 0, "reduction from the secondary (clutch bell) to the wheel"),
 	FIXED_WORD("start", start, start_words, CVT_START_ROLLING, 2, CVT_PARAM_START_ONLY, 0,
-	     "rolling: locked drive line at n0; standstill: at rest, engine at idle, clutch open (needs clutch on)"),
+	     "rolling: drive line moving at n0, the clutch locked where it can carry the torque; standstill: at rest, engine at idle, clutch open (needs clutch on)"),
 };
 
 
