@@ -396,6 +396,10 @@ static int parse_channels(struct parse *ps)
 		/* chart Y... vs X: an X-Y chart */
 		if (k == n - 2 && k > 0 && !strcmp(names[k], "vs"))
 			continue;
+		/* a "vs" anywhere else is a misplaced keyword, not a channel */
+		if (!strcmp(names[k], "vs") && cvt_channel_find("vs") < 0)
+			return fail_at(ps, ps->i + 1 + k, k == n - 1 ? "'vs' needs a channel after it (chart Y... vs X)"
+							       : "'vs' comes once, before the last channel (chart Y... vs X)");
 		if (cvt_channel_find(names[k]) < 0) {
 			const char *s = cvt_suggest(names[k], cvt_channel_names());
 			if (s)

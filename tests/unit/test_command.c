@@ -291,6 +291,8 @@ static const struct bad bad_lines[] = {
 	{ "chart", CVT_ORIGIN_FILE, 1, "missing argument to 'chart' (usage: chart CHANNEL...)" },
 	{ "chart torque torqe", CVT_ORIGIN_FILE, 14, "unknown channel 'torqe' (did you mean 'torque'?)" },
 	{ "chart qqqqqqqq", CVT_ORIGIN_FILE, 7, "unknown channel 'qqqqqqqq' (see 'man cvtbench')" },
+	{ "chart n_p_rpm vs", CVT_ORIGIN_FILE, 15, "'vs' needs a channel after it (chart Y... vs X)" },
+	{ "chart vs v_kmh", CVT_ORIGIN_FILE, 7, "'vs' comes once, before the last channel (chart Y... vs X)" },
 	{ "chart t t t t t t t t t t t t t t t t t", CVT_ORIGIN_FILE, 1, "too many channels for 'chart' (at most 16)" },
 	{ "window 0", CVT_ORIGIN_FILE, 8, "window 0 is out of range: allowed (0, 3600] s" },
 	{ "window 1e5", CVT_ORIGIN_FILE, 8, "window 100000 is out of range: allowed (0, 3600] s" },
