@@ -24,6 +24,7 @@
 #include "cvtbench/cli/options.h"
 #include "cvtbench/cli/summary_keys.h"
 #include "cvtbench/core/channels.h"
+#include "cvtbench/core/grow.h"
 #include "cvtbench/lang/names.h"
 #include "cvtbench/process/case.h"
 #include "cvtbench/process/logscore.h"
@@ -90,16 +91,13 @@ static void sample(void *ctx, const struct cvt_point *pt)
 	struct one_run *r = ctx;
 	if (r->oom)
 		return;
-	if (r->n == r->cap) {
-		size_t cap = r->cap ? 2 * r->cap : 4096;
-		double *v = realloc(r->xy, 2 * cap * sizeof *v);
-		if (!v) {
-			r->oom = 1;
-			return;
-		}
-		r->xy = v;
-		r->cap = cap;
+	/* cap counts (x, y) pairs, the block twice as many doubles */
+	size_t doubles = 2 * r->cap;
+	if (CVT_GROW(&r->xy, &doubles, 2 * (r->n + 1))) {
+		r->oom = 1;
+		return;
 	}
+	r->cap = doubles / 2;
 	const struct cvt_channel_info *t = cvt_channel_table(NULL);
 	r->last_t = pt->t;
 	r->xy[2 * r->n] = cvt_channel_value(&t[r->xch], pt) * t[r->xch].display_scale;

@@ -26,6 +26,7 @@
 #include "cvtbench/cli/summary_keys.h"
 #include "cvtbench/core/channels.h"
 #include "cvtbench/core/sim.h"
+#include "cvtbench/core/grow.h"
 #include "cvtbench/process/case.h"
 #include "cvtbench/process/csv.h"
 #include "cvtbench/process/logscore.h"
@@ -104,13 +105,8 @@ static int log_row(struct run *r, const struct cvt_point *pt)
 		char cell[CVT_CSV_NUMBER_MAX + 1] = ",";
 		double v = cvt_log_value_at(log, &log->ch[k], pt->t, r->near[k]);
 		size_t n = 1 + (isnan(v) ? 0 : cvt_csv_number(v, cell + 1));
-		if (r->row.len + n + 1 > r->row.cap) {
-			char *b = realloc(r->row.buf, 2 * (r->row.len + n + 1));
-			if (!b)
-				return ENOMEM;
-			r->row.buf = b;
-			r->row.cap = 2 * (r->row.len + n + 1);
-		}
+		if (CVT_GROW(&r->row.buf, &r->row.cap, r->row.len + n + 1))
+			return ENOMEM;
 		memcpy(r->row.buf + r->row.len, cell, n);
 		r->row.len += n;
 	}

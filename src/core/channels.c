@@ -30,8 +30,6 @@ static double ch_torque_load(const struct cvt_point *p) { return p->T_ex; }
 static double ch_power_e(const struct cvt_point *p) { return p->T_e * p->y[CVT_Y_WF]; }
 static double ch_power_wheel(const struct cvt_point *p) { return p->T_s * p->y[CVT_Y_WV]; }
 
-
-
 /* Order is doc/MODEL.md "Outputs"'s: it is the CSV column order. */
 static const struct cvt_channel_info head[] = {
 	{ "t", "s", "s", 1, 0, "simulation time", ch_t, NULL, 0 },

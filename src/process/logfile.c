@@ -8,6 +8,7 @@
 #include "cvtbench/process/logfile.h"
 #include "cvtbench/core/channels.h"
 #include "cvtbench/core/params.h"
+#include "cvtbench/core/grow.h"
 #include "cvtbench/lang/names.h"
 
 #include <csv.h>
@@ -544,22 +545,19 @@ static int number(const struct reader *r, char *cell, double *v)
 static int grow_rows(struct reader *r)
 {
 	struct cvt_log *log = r->log;
-	if (log->n == r->cap_rows) {
-		size_t cap = r->cap_rows ? 2 * r->cap_rows : 1024;
-		double *t = realloc(log->t, cap * sizeof *t);
-		if (t)
-			log->t = t;
-		for (size_t k = 0; t && k < log->nch; k++) {
-			double *v = realloc(log->ch[k].v, cap * sizeof *v);
-			if (!v)
-				t = NULL;
-			else
-				log->ch[k].v = v;
-		}
-		if (!t)
-			return r->failed = 1, cvt_error_set(r->err, "out of memory");
-		r->cap_rows = cap;
+	if (log->n < r->cap_rows)
+		return 0;
+	/* the times and every channel's values share one capacity: it grows
+	 * once all have */
+	size_t cap = r->cap_rows;
+	int failed = CVT_GROW(&log->t, &cap, log->n + 1);
+	for (size_t k = 0; !failed && k < log->nch; k++) {
+		size_t had = r->cap_rows;
+		failed = CVT_GROW_EXACT(&log->ch[k].v, &had, cap);
 	}
+	if (failed)
+		return r->failed = 1, cvt_error_set(r->err, "out of memory");
+	r->cap_rows = cap;
 	return 0;
 }
 
@@ -693,27 +691,10 @@ static void on_cell(void *s, size_t n, void *data)
 		r->row_text = r->line_text;
 		r->row_len = r->line_len;
 	}
-	if (r->ncell == r->capcell) {
-		size_t cap = r->capcell ? 2 * r->capcell : 32;
-		size_t *c = realloc(r->cell, cap * sizeof *c);
-		if (!c) {
-			r->failed = 1;
-			cvt_error_set(r->err, "out of memory");
-			return;
-		}
-		r->cell = c;
-		r->capcell = cap;
-	}
-	if (r->len + n + 1 > r->cap) {
-		size_t cap = 2 * (r->len + n + 1) + 256;
-		char *b = realloc(r->buf, cap);
-		if (!b) {
-			r->failed = 1;
-			cvt_error_set(r->err, "out of memory");
-			return;
-		}
-		r->buf = b;
-		r->cap = cap;
+	if (CVT_GROW(&r->cell, &r->capcell, r->ncell + 1) || CVT_GROW(&r->buf, &r->cap, r->len + n + 1)) {
+		r->failed = 1;
+		cvt_error_set(r->err, "out of memory");
+		return;
 	}
 	r->cell[r->ncell++] = r->len;
 	if (n)
@@ -932,16 +913,11 @@ int cvt_log_read(struct cvt_log *log, const char *path, const struct cvt_log_opt
 	char *text = NULL;
 	size_t len = 0, cap = 0;
 	for (;;) {
-		if (len + 65536 > cap) {
-			size_t ncap = 2 * cap + 65536;
-			char *t = realloc(text, ncap);
-			if (!t) {
-				free(text);
-				fclose(fp);
-				return cvt_error_set(err, "'%s': out of memory", path);
-			}
-			text = t;
-			cap = ncap;
+		/* 64 KiB more each read at least */
+		if (CVT_GROW(&text, &cap, len + 65536)) {
+			free(text);
+			fclose(fp);
+			return cvt_error_set(err, "'%s': out of memory", path);
 		}
 		size_t got = fread(text + len, 1, cap - len, fp);
 		len += got;
