@@ -1,5 +1,7 @@
 #!/bin/sh
-# The .deb round trip (make deb-test; tests/shell/test_install_deb.sh):
+# The .deb round trip (make deb-test, which CI runs; not part of make test,
+# whose minute a second compile of the whole tree would double): checks the
+# package's name and that the build wrote nothing beside the source folder,
 # extracts the package with dpkg -x into a temporary root and runs the
 # extracted binary, with the search path pointed at the extracted share
 # folder, on an installed scenario. Prints "ok - ..." / "not ok - ...";
@@ -15,6 +17,11 @@ ok() { echo "ok - $*"; }
 not_ok() { echo "not ok - $*"; failed=1; }
 check() { _n=$1; shift; if "$@"; then ok "$_n"; else not_ok "$_n"; fi; }
 
+arch=$(dpkg --print-architecture)
+version=$(cat VERSION)
+check "the .deb is named cvtbench_VERSION_ARCH.deb" \
+	test "$(basename "$deb")" = "cvtbench_${version}_$arch.deb"
+check "make deb wrote nothing beside the source folder" test ! -e "../cvtbench_${version}_$arch.changes"
 check "dpkg -x extracts the package" dpkg -x "$deb" "$root/x"
 x=$root/x
 bin=$x/usr/bin/cvtbench
