@@ -12,13 +12,59 @@
 #include "cvtbench/cli/options.h"
 #include "cvtbench/analysis/summary.h"
 #include "cvtbench/core/channels.h"
+#include "cvtbench/core/components.h"
 
-static void print_text(void)
+/* A part's name as a command line gives it: blanks or hyphens between the
+ * words ("engine-corners" is "engine corners"). */
+static int part_named(const char *name, const char *given)
+{
+	for (; *name && *given; name++, given++)
+		if (*name != *given && !(*name == ' ' && *given == '-'))
+			return 0;
+	return !*name && !*given;
+}
+
+/* The component that brings the row, or NULL: the table's own rows. */
+static const struct cvt_component *row_owner(const struct cvt_param_info *row)
+{
+	int ncomp;
+	const struct cvt_component *const *comp = cvt_components_shipped(&ncomp);
+	for (int k = 0; k < ncomp; k++)
+		for (int j = 0; j < comp[k]->nparams; j++)
+			if (!strcmp(comp[k]->params[j].name, row->name))
+				return comp[k];
+	return NULL;
+}
+
+/* --of PART: the component of that name that brings parameter rows; the
+ * message lists those that do. */
+static const struct cvt_component *find_part(const char *given)
+{
+	int ncomp;
+	const struct cvt_component *const *comp = cvt_components_shipped(&ncomp);
+	for (int k = 0; k < ncomp; k++)
+		if (comp[k]->nparams > 0 && part_named(comp[k]->name, given))
+			return comp[k];
+	char list[256] = "";
+	size_t used = 0;
+	for (int k = 0; k < ncomp; k++)
+		if (comp[k]->nparams > 0 && used < sizeof list) {
+			int w = snprintf(list + used, sizeof list - used, "%s%s", used ? ", " : "", comp[k]->name);
+			used += w > 0 ? (size_t)w : 0;
+		}
+	cvt_cli_failf(CVT_EXIT_USAGE, "params: --of '%s': no part of that name brings parameters "
+		      "(the parts that do: %s; write blanks as '-')", given, list);
+	return NULL;
+}
+
+static void print_text(const struct cvt_component *part)
 {
 	size_t n;
 	const struct cvt_param_info *t = cvt_param_table(&n);
 	printf("%-12s %-12s %-10s %-26s %s\n", "name", "default", "unit", "range", "meaning");
 	for (size_t k = 0; k < n; k++) {
+		if (part && row_owner(&t[k]) != part)
+			continue;
 		char def[64], range[128];
 		cvt_param_format(&t[k], t[k].def, def, sizeof def);
 		cvt_param_format_range(&t[k], range, sizeof range);
@@ -130,16 +176,19 @@ static void print_metrics(int man)
 int cvt_cli_params(int argc, char **argv)
 {
 	static int man, channels, metrics;
+	static const char *of;
 	man = channels = metrics = 0;
+	of = NULL;
 	static const struct cvt_opt opts[] = {
 		{ "man", 0, CVT_OPT_FLAG, NULL, "the roff rows of the man page's section", &man, NULL },
 		{ "channels", 0, CVT_OPT_FLAG, NULL, "the channels (CSV columns) instead", &channels, NULL },
 		{ "metrics", 0, CVT_OPT_FLAG, NULL, "the summary keys instead (--man: the analysis metrics)", &metrics, NULL },
+		{ "of", 0, CVT_OPT_STRING, "PART", "only the rows that PART brings (clutch, forces, ...)", &of, NULL },
 		CVT_OPT_END,
 	};
 	static const struct cvt_command_spec spec = {
 		.name = "params",
-		.synopsis = "[--channels|--metrics] [--man]",
+		.synopsis = "[--channels|--metrics] [--man] [--of PART]",
 		.about = "Lists every parameter: name, default, unit, allowed range, meaning.\n"
 			 "Values are in the units shown; set them with --set NAME=VALUE.",
 		.max_operands = 0,
@@ -150,6 +199,12 @@ int cvt_cli_params(int argc, char **argv)
 		return status;
 	if (channels && metrics)
 		return cvt_cli_failf(CVT_EXIT_USAGE, "params: --channels or --metrics, not both");
+	const struct cvt_component *part = NULL;
+	if (of && (channels || metrics || man))
+		return cvt_cli_failf(CVT_EXIT_USAGE, "params: --of lists parameter rows as text; "
+				     "not with --channels, --metrics or --man");
+	if (of && !(part = find_part(of)))
+		return CVT_EXIT_USAGE;
 	if (channels)
 		print_channels(man);
 	else if (metrics)
@@ -157,6 +212,6 @@ int cvt_cli_params(int argc, char **argv)
 	else if (man)
 		print_man();
 	else
-		print_text();
+		print_text(part);
 	return cvt_cli_flush_stdout();
 }

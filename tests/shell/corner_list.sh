@@ -8,9 +8,14 @@
 NAN_KEYS='t_ramp_end|engage_rpm|t_lockup|launch_rpm|shift_rpm_mean|t_0_50|t_100m|belt_use_max'
 
 # One awk over the table (a few processes, not a few per row: the corner
-# tests run in every make test).
+# tests run in every make test). corner_list PART ...: only the rows those
+# parts bring (`cvtbench params --of PART`).
 corner_list() {
-	$CVTBENCH params | awk 'NR > 1 {
+	if [ $# -eq 0 ]; then
+		$CVTBENCH params
+	else
+		for part in "$@"; do $CVTBENCH params --of "$part"; done
+	fi | awk '$1 == "name" && $2 == "default" { next } {
 		if ($4 ~ /^[[(]/) { # a number row: "[lo, hi]" or "(lo, hi]"
 			lo = $4; sub(/^[[(]/, "", lo); sub(/,$/, "", lo)
 			hi = $5; sub(/\].*$/, "", hi)

@@ -148,3 +148,22 @@ check "params --metrics has an 'applies to' column" grep -q '^name  *unit  *kind
 check "... launch_rpm applies with the clutch" grep -Eq '^launch_rpm +rpm +mechanical +clutch on +time average' "$TMP/metrics"
 check "... settle_time to a torque step, not a launch" grep -Eq '^settle_time +s +history +a torque step \(the study\), not a launch' "$TMP/metrics"
 check "... every key has one" sh -c "awk 'NR > 1 && NF < 5 { bad = 1 } END { exit bad }' '$TMP/metrics'"
+
+# params --of PART: the rows one part of the model brings, and no others
+$CVTBENCH params --of clutch >"$TMP/of-clutch"
+check "params --of clutch: the clutch's rows" sh -c "grep -q '^n_shoes ' '$TMP/of-clutch' && grep -q '^self_energise ' '$TMP/of-clutch'"
+check "... and none of the table's own (Jf) or another part's (m_roller)" \
+	sh -c "! grep -Eq '^(Jf|m_roller) ' '$TMP/of-clutch'"
+check "... with the table's header" test "$(head -n 1 "$TMP/of-clutch" | awk '{ print $1, $2 }')" = "name default"
+$CVTBENCH params --of engine-corners >"$TMP/of-engine"
+check "params --of engine-corners: a blank written as a hyphen" grep -q '^throttle ' "$TMP/of-engine"
+total=$($CVTBENCH params | awk 'NR > 1' | wc -l)
+parts=$(for p in clutch forces engine-corners belt-check; do $CVTBENCH params --of $p | awk 'NR > 1'; done | wc -l)
+check "the parts' rows are fewer than the whole table's ($parts of $total)" test "$parts" -lt "$total"
+$CVTBENCH params --of rollers >"$TMP/of-bad" 2>"$TMP/of-err"
+check "params --of an unknown part: exit 2" test $? -eq 2
+check "... naming it and the parts that bring parameters" \
+	grep -q "params: --of 'rollers': no part of that name brings parameters (the parts that do: .*clutch.*)" "$TMP/of-err"
+check "... and nothing on standard output" test ! -s "$TMP/of-bad"
+$CVTBENCH params --of clutch --man >/dev/null 2>"$TMP/of-err"
+check "params --of with --man: exit 2" test $? -eq 2
