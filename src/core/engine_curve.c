@@ -1,45 +1,10 @@
 #include "cvtbench/core/engine_curve.h"
 
-#include <ctype.h>
-#include <errno.h>
 #include <math.h>
-#include <stdlib.h>
 #include <string.h>
 
 #define PI 3.14159265358979323846
 #define RPM (PI / 30)
-
-/* Fritsch & Carlson (1980): start from the mean of the neighbouring secants
- * (0 at a local extremum), then scale each interval's pair of tangents into
- * the circle alpha^2 + beta^2 <= 9, which makes the cubic monotone there. The
- * end tangents are the end secants (so two points, or collinear points, give
- * the straight line exactly). */
-static void fritsch_carlson(struct cvt_engine_curve *c)
-{
-	int n = c->n;
-	double d[CVT_ENGINE_CURVE_MAX] = { 0 };
-	if (n < 2)
-		return;
-	for (int k = 0; k + 1 < n; k++)
-		d[k] = (c->T[k + 1] - c->T[k]) / (c->w[k + 1] - c->w[k]);
-	c->slope[0] = d[0];
-	c->slope[n - 1] = d[n - 2];
-	for (int k = 1; k + 1 < n; k++)
-		c->slope[k] = d[k - 1] * d[k] > 0 ? 0.5 * (d[k - 1] + d[k]) : 0;
-	for (int k = 0; k + 1 < n; k++) {
-		if (d[k] == 0) {
-			c->slope[k] = c->slope[k + 1] = 0;
-			continue;
-		}
-		double alpha = c->slope[k] / d[k], beta = c->slope[k + 1] / d[k];
-		double r2 = alpha * alpha + beta * beta;
-		if (r2 > 9) {
-			double tau = 3 / sqrt(r2);
-			c->slope[k] = tau * alpha * d[k];
-			c->slope[k + 1] = tau * beta * d[k];
-		}
-	}
-}
 
 /* one builder for both curves; what: the command's name in messages */
 static int curve_init(struct cvt_engine_curve *c, const char *what, const double *w, const double *T,
@@ -71,7 +36,7 @@ static int curve_init(struct cvt_engine_curve *c, const char *what, const double
 	out.w_band = w_band;
 	memcpy(out.w, w, (size_t)n * sizeof *w);
 	memcpy(out.T, T, (size_t)n * sizeof *T);
-	fritsch_carlson(&out);
+	cvt_pchip_tangents(out.w, out.T, out.slope, n);
 	*c = out;
 	return 0;
 }
@@ -89,35 +54,12 @@ int cvt_engine_drag_init(struct cvt_engine_curve *c, const double *w, const doub
 	return curve_init(c, "engine_drag", w, T, n, 1, err);
 }
 
-/* strtod with the whole token consumed; C syntax only (no nan, inf, hex). */
-static int read_number(const char *s, size_t len, double *v)
-{
-	char buf[64];
-	if (len == 0 || len >= sizeof buf)
-		return -1;
-	memcpy(buf, s, len);
-	buf[len] = '\0';
-	for (size_t k = 0; k < len; k++)
-		if (!(isdigit((unsigned char)buf[k]) || strchr("+-.eE", buf[k])))
-			return -1;
-	char *end;
-	errno = 0;
-	*v = strtod(buf, &end);
-	return *end == '\0' && errno == 0 && isfinite(*v) ? 0 : -1;
-}
-
 int cvt_engine_curve_parse_point(const char *token, double *w, double *T,
 				 struct cvt_error *err)
 {
-	const char *colon = strchr(token, ':');
-	if (!colon || strchr(colon + 1, ':'))
-		return cvt_error_set(err, "'%s' is not RPM:NM (one colon between speed and torque)", token);
 	double rpm, nm;
-	size_t lrpm = (size_t)(colon - token);
-	if (read_number(token, lrpm, &rpm) != 0)
-		return cvt_error_set(err, "speed '%.*s' is not a number", (int)lrpm, token);
-	if (read_number(colon + 1, strlen(colon + 1), &nm) != 0)
-		return cvt_error_set(err, "torque '%s' is not a number", colon + 1);
+	if (cvt_pchip_parse_pair(token, "RPM:NM", "speed", "torque", &rpm, &nm, err))
+		return -1;
 	if (rpm < 0)
 		return cvt_error_set(err, "speed %g rpm must not be negative", rpm);
 	if (nm < 0)
@@ -161,20 +103,6 @@ int cvt_engine_curve_parse(const char *text, double w_band, struct cvt_engine_cu
 	return cvt_engine_curve_init(c, w, T, n, w_band, err);
 }
 
-/* Interval k with w[k] <= w < w[k+1] (w inside the knots). */
-static int interval(const struct cvt_engine_curve *c, double w)
-{
-	int lo = 0, hi = c->n - 1;
-	while (hi - lo > 1) {
-		int mid = (lo + hi) / 2;
-		if (w >= c->w[mid])
-			lo = mid;
-		else
-			hi = mid;
-	}
-	return lo;
-}
-
 double cvt_engine_curve_torque(const struct cvt_engine_curve *c, double w)
 {
 	int n = c->n;
@@ -184,11 +112,7 @@ double cvt_engine_curve_torque(const struct cvt_engine_curve *c, double w)
 		double u = (w - c->w[n - 1]) / c->w_band;
 		return u >= 1 ? 0 : c->T[n - 1] * (1 - u);
 	}
-	int k = interval(c, w);
-	double h = c->w[k + 1] - c->w[k], t = (w - c->w[k]) / h;
-	double t2 = t * t, t3 = t2 * t;
-	return (2 * t3 - 3 * t2 + 1) * c->T[k] + (t3 - 2 * t2 + t) * h * c->slope[k] +
-	       (-2 * t3 + 3 * t2) * c->T[k + 1] + (t3 - t2) * h * c->slope[k + 1];
+	return cvt_pchip_inside(&c->table, w);
 }
 
 double cvt_engine_curve_dtorque(const struct cvt_engine_curve *c, double w)
@@ -198,11 +122,7 @@ double cvt_engine_curve_dtorque(const struct cvt_engine_curve *c, double w)
 		return 0;
 	if (w >= c->w[n - 1])
 		return w - c->w[n - 1] >= c->w_band ? 0 : -c->T[n - 1] / c->w_band;
-	int k = interval(c, w);
-	double h = c->w[k + 1] - c->w[k], t = (w - c->w[k]) / h;
-	double t2 = t * t;
-	return ((6 * t2 - 6 * t) * (c->T[k] - c->T[k + 1])) / h +
-	       (3 * t2 - 4 * t + 1) * c->slope[k] + (3 * t2 - 2 * t) * c->slope[k + 1];
+	return cvt_pchip_inside_slope(&c->table, w);
 }
 
 double cvt_engine_curve_limiter(const struct cvt_engine_curve *c, double w)

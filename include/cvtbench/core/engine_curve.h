@@ -4,9 +4,9 @@
  * SI inside (rad/s, N*m); rpm only in the parser, which reads the scenario's
  * `engine_curve RPM:NM ...` points.
  *
- *   T_wot(w)  monotone piecewise cubic through the points (Fritsch-Carlson
- *             1980: C1, each interval monotone, so never outside the two
- *             knot values it joins); T_wot = T_0 below the first point;
+ *   T_wot(w)  monotone piecewise cubic through the points (pchip.h:
+ *             Fritsch-Carlson 1980, C1, each interval monotone, so never
+ *             outside the two knot values it joins); T_wot = T_0 below the first point;
  *             above the last point w_n it falls linearly to 0 over the
  *             limiter band (w_n .. w_n + band), and is 0 beyond.
  *   T_e       = theta_eff T_wot(w) - (1 - theta_eff L(w)) T_mot(w),
@@ -25,14 +25,22 @@
 #define CVTBENCH_ENGINE_CURVE_H
 
 #include "cvtbench/core/error.h"
+#include "cvtbench/core/pchip.h"
 
-#define CVT_ENGINE_CURVE_MAX 32
+#define CVT_ENGINE_CURVE_MAX CVT_PCHIP_MAX
 
+/* The curve is a table of pchip.h under the engine's names: the two
+ * structs share their layout (a common initial sequence). */
 struct cvt_engine_curve {
-	int n;                               /* points, 2 .. CVT_ENGINE_CURVE_MAX */
-	double w[CVT_ENGINE_CURVE_MAX];      /* rad/s, strictly increasing, >= 0 */
-	double T[CVT_ENGINE_CURVE_MAX];      /* N*m, >= 0 */
-	double slope[CVT_ENGINE_CURVE_MAX];  /* dT/dw at the knots, N*m*s/rad */
+	union {
+		struct cvt_pchip table;
+		struct {
+			int n;                               /* points, 2 .. CVT_ENGINE_CURVE_MAX */
+			double w[CVT_ENGINE_CURVE_MAX];      /* rad/s, strictly increasing, >= 0 */
+			double T[CVT_ENGINE_CURVE_MAX];      /* N*m, >= 0 */
+			double slope[CVT_ENGINE_CURVE_MAX];  /* dT/dw at the knots, N*m*s/rad */
+		};
+	};
 	double w_band;                       /* rev-limiter band, rad/s, > 0 */
 };
 
