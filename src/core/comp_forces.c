@@ -51,6 +51,8 @@ static int present(const struct cvt_params *p)
 
 #define DEG (3.14159265358979323846 / 180.0)
 
+static const char *const primary_words[] = { "rollers", "flyweight", NULL };
+
 static const struct cvt_param_info params[] = {
 	CVT_PARAM_REAL_ROW("n_rollers", n_rollers, "-", 1, 6, 1, 24, CVT_PARAM_INTEGER, "rollers in the primary"),
 	CVT_PARAM_REAL_ROW("m_roller", m_roller, "g", 1e-3, 13, 0, 1000, CVT_PARAM_OPEN_MIN, "mass of each roller"),
@@ -68,6 +70,17 @@ static const struct cvt_param_info params[] = {
 	CVT_PARAM_REAL_ROW("c_q", c_q, "-", 1, 0, 0, 10, 0, "torque term of the belt thrust ratio Q"),
 	CVT_PARAM_REAL_ROW("k_shift", k_shift, "1/rad", 1, 0.01, 0, 100, CVT_PARAM_OPEN_MIN, "shift-rate gain: di/dt = k_shift |w_f| (F_p - F_p*)/max(F_p*, 1 N)"),
 	CVT_PARAM_REAL_ROW("mu_belt", mu_belt, "-", 1, 0.4, 0, 2, CVT_PARAM_OPEN_MIN, "belt-sheave friction (belt torque capacity)"),
+	/* the profiles (doc/MODEL.md "Ramp, flyweight and helix profiles") */
+	CVT_PARAM_WORD_ROW("primary", primary, primary_words, CVT_PRIMARY_ROLLERS, 2, CVT_PARAM_START_ONLY, 0,
+			   "the primary's weights: rollers on a ramp (phi_0, phi_1 or ramp_profile), or pivoted flyweight arms rolling on fly_ramp (the Baja kind)"),
+	CVT_PARAM_REAL_ROW("n_fly", n_fly, "-", 1, 3, 1, 24, CVT_PARAM_INTEGER, "flyweight arms in the primary (primary = flyweight)"),
+	CVT_PARAM_REAL_ROW("m_fly", m_fly, "g", 1e-3, 60, 0, 5000, CVT_PARAM_OPEN_MIN, "mass of each flyweight, its centre at the arm's roller"),
+	CVT_PARAM_REAL_ROW("fly_pivot_r", fly_pivot_r, "mm", 1e-3, 60, 0, 500, CVT_PARAM_OPEN_MIN, "radius of the flyweight arm's pivot on the movable sheave"),
+	CVT_PARAM_REAL_ROW("fly_arm", fly_arm, "mm", 1e-3, 30, 0, 500, CVT_PARAM_OPEN_MIN, "flyweight arm: pivot to the roller's centre"),
+	CVT_PARAM_REAL_ROW("fly_roller_r", fly_roller_r, "mm", 1e-3, 5, 0, 100, 0, "radius of the arm's roller on fly_ramp"),
+	CVT_PARAM_REAL_ROW("fly_pivot_z", fly_pivot_z, "mm", 1e-3, 30, -500, 500, 0, "axial distance of the pivot from fly_ramp's datum (height 0) with the sheaves wide apart"),
+	CVT_PARAM_REAL_ROW("k_torsion", k_torsion, "N*m/deg", 1 / DEG, 0, 0, 100, 0, "secondary torsion spring's rate; its torque clamps through the helix (0: none)"),
+	CVT_PARAM_REAL_ROW("torsion_preload", torsion_preload, "deg", DEG, 0, 0, 1080, 0, "torsion spring's pretension angle at ratio_min (the hole it sits in)"),
 };
 
 static double ch_F_p(const struct cvt_point *p) { return cvt_point_var(p, p->var.F_p); }
@@ -192,12 +205,61 @@ static int ramp_end_inside(const struct cvt_model *m)
 	return m->var.k_ramp != 0 && m->var.s.ramp_travel < m->var.xp_max;
 }
 
-enum { STOP_MIN, STOP_MAX, CAM, RAMP_END, NEVENTS };
+/* The profiles' table ends inside the travel (doc/MODEL.md "Ramp,
+ * flyweight and helix profiles"): the primary's lever and the helix angle
+ * go on straight (held) there, a kink of the thrust like the two-angle
+ * ramp's end, and a restart in the same way. */
+static double table_end(const struct cvt_model *m, struct cvt_event_at *at, int helix, int hi)
+{
+	const struct cvt_quantities *q = cvt_event_quantities(m, at);
+	const struct cvt_variator *v = &m->var;
+	if (!q->has_var)
+		return 1;
+	if (helix)
+		return q->var.x_s - v->s.helix.x[hi ? v->s.helix.n - 1 : 0];
+	return q->var.x_p - (hi ? v->profile_hi : v->profile_lo);
+}
+
+static double profile_lo(const struct cvt_model *m, const struct cvt_slots *s, struct cvt_event_at *at)
+{
+	(void)s;
+	return table_end(m, at, 0, 0);
+}
+
+static double profile_hi(const struct cvt_model *m, const struct cvt_slots *s, struct cvt_event_at *at)
+{
+	(void)s;
+	return table_end(m, at, 0, 1);
+}
+
+static double helix_lo(const struct cvt_model *m, const struct cvt_slots *s, struct cvt_event_at *at)
+{
+	(void)s;
+	return table_end(m, at, 1, 0);
+}
+
+static double helix_hi(const struct cvt_model *m, const struct cvt_slots *s, struct cvt_event_at *at)
+{
+	(void)s;
+	return table_end(m, at, 1, 1);
+}
+
+/* A table's end strictly inside the travel 0 .. x_max. */
+static int end_inside(double x, double x_max)
+{
+	return x > 0 && x < x_max;
+}
+
+enum { STOP_MIN, STOP_MAX, CAM, RAMP_END, PROFILE_LO, PROFILE_HI, HELIX_LO, HELIX_HI, NEVENTS };
 static const struct cvt_event_decl events[] = {
 	[STOP_MIN] = { "ratio: low stop", stop_min },
 	[STOP_MAX] = { "ratio: high stop", stop_max },
 	[CAM] = { "torque cam: T_2 = 0", cam },
 	[RAMP_END] = { "roller ramp: its end", ramp_end },
+	[PROFILE_LO] = { "primary profile: its first point", profile_lo },
+	[PROFILE_HI] = { "primary profile: its last point", profile_hi },
+	[HELIX_LO] = { "helix_profile: its first point", helix_lo },
+	[HELIX_HI] = { "helix_profile: its last point", helix_hi },
 };
 _Static_assert(CVT_COUNT(events) == NEVENTS, "one declaration per event");
 
@@ -286,6 +348,17 @@ static void begin_segment(struct cvt_model *m, const struct cvt_slots *s, double
 	 * beyond the high stop, where it is never watched) */
 	if (f->stop == CVT_STOP_NONE && ramp_end_inside(m))
 		dir[RAMP_END] = 0;
+	if (f->stop == CVT_STOP_NONE) {
+		const struct cvt_variator *v = &m->var;
+		if (end_inside(v->profile_lo, v->xp_max))
+			dir[PROFILE_LO] = 0;
+		if (end_inside(v->profile_hi, v->xp_max))
+			dir[PROFILE_HI] = 0;
+		if (v->s.helix.n >= 2 && end_inside(v->s.helix.x[0], v->xs_max))
+			dir[HELIX_LO] = 0;
+		if (v->s.helix.n >= 2 && end_inside(v->s.helix.x[v->s.helix.n - 1], v->xs_max))
+			dir[HELIX_HI] = 0;
+	}
 }
 
 static void act(struct cvt_model *m, const struct cvt_slots *s, int k, int found, double t, double *y)
@@ -297,7 +370,7 @@ static void act(struct cvt_model *m, const struct cvt_slots *s, int k, int found
 		f->cam_side = found > 0;
 		return;
 	}
-	if (k == RAMP_END)
+	if (k == RAMP_END || k >= PROFILE_LO)
 		return; /* a restart only */
 	if (f->stop != CVT_STOP_NONE) { /* the imbalance lets it go */
 		f->stop = CVT_STOP_NONE;
@@ -324,6 +397,12 @@ static double stiffness(const struct cvt_model *m, const struct cvt_slots *s, do
 	/* sin phi cos phi = sin(2 phi)/2 is smallest at an end of [phi_lo, phi_hi] */
 	double sc = 0.5 * fmin(sin(2 * phi_lo), sin(2 * phi_hi));
 	double ramp = sc > 0 ? fabs(v->k_ramp) / sc * 2 * v->tan_alpha * v->rs_max : 0;
+	/* a table's or the flyweight's lever, and a progressive helix: the
+	 * same bound from their curvature (doc/MODEL.md "Ramp, flyweight and
+	 * helix profiles") */
+	if (v->profiled_primary)
+		ramp = v->primary_curvature * 2 * v->tan_alpha * v->rs_max;
+	ramp += v->helix_curvature * 2 * v->tan_alpha * v->rs_max;
 	/* the bound is ~2x the curvature's share measured on the presets,
 	 * where S ~ 1 already holds it: it counts where it exceeds that */
 	return 2 * m->p.k_shift * fabs(y[CVT_Z_WF]) * fmax(1, 0.5 * ramp);

@@ -404,6 +404,18 @@ void cvt_params_variator_spec(const struct cvt_params *p, struct cvt_variator_sp
 	s->c_q = p->c_q;
 	s->k_shift = p->k_shift;
 	s->mu_belt = p->mu_belt;
+	s->ramp_profile = p->ramp_profile;
+	s->primary = p->primary;
+	s->n_fly = (int)p->n_fly;
+	s->m_fly = p->m_fly;
+	s->fly_pivot_r = p->fly_pivot_r;
+	s->fly_arm = p->fly_arm;
+	s->fly_roller_r = p->fly_roller_r;
+	s->fly_pivot_z = p->fly_pivot_z;
+	s->fly_ramp = p->fly_ramp;
+	s->helix = p->helix;
+	s->k_torsion = p->k_torsion;
+	s->torsion_preload = p->torsion_preload;
 }
 
 void cvt_params_throttle_spec(const struct cvt_params *p, struct cvt_throttle_spec *t)
@@ -440,6 +452,110 @@ int cvt_params_set_drag(struct cvt_params *p, const double *rpm, const double *n
 			struct cvt_error *err)
 {
 	return set_points(p, 1, rpm, nm, n, err);
+}
+
+static const struct cvt_points_info points_info[CVT_POINTS_N] = {
+	[CVT_POINTS_CURVE] = { "engine_curve", "RPM:NM", "speed", "torque" },
+	[CVT_POINTS_DRAG] = { "engine_drag", "RPM:NM", "speed", "torque" },
+	[CVT_POINTS_RAMP] = { "ramp_profile", "XP_MM:RR_MM", "travel", "roller radius" },
+	[CVT_POINTS_FLY_RAMP] = { "fly_ramp", "R_MM:H_MM", "radius", "height" },
+	[CVT_POINTS_HELIX] = { "helix_profile", "XS_MM:DEG", "travel", "helix angle" },
+};
+
+const struct cvt_points_info *cvt_points_info(enum cvt_points_kind k)
+{
+	return k >= 0 && k < CVT_POINTS_N ? &points_info[k] : NULL;
+}
+
+int cvt_points_kind_of(const char *name)
+{
+	for (int k = 0; k < CVT_POINTS_N; k++)
+		if (!strcmp(points_info[k].command, name))
+			return k;
+	return -1;
+}
+
+int cvt_points_parse(enum cvt_points_kind k, const char *token, double *x, double *y,
+		     struct cvt_error *err)
+{
+	const struct cvt_points_info *pi = &points_info[k];
+	if (cvt_pchip_parse_pair(token, pi->form, pi->xname, pi->yname, x, y, err))
+		return -1;
+	if (k == CVT_POINTS_CURVE || k == CVT_POINTS_DRAG) {
+		/* cvt_engine_curve_parse_point's rules */
+		if (*x < 0)
+			return cvt_error_set(err, "speed %g rpm must not be negative", *x);
+		if (*y < 0)
+			return cvt_error_set(err, "torque %g N*m must not be negative", *y);
+	}
+	return 0;
+}
+
+/* a profile's table in SI (doc/MODEL.md "Ramp, flyweight and helix profiles") */
+static int set_profile(struct cvt_params *p, enum cvt_points_kind k, const double *x, const double *y, int n,
+		       struct cvt_error *err)
+{
+	const char *what = points_info[k].command;
+	double xs[CVT_PCHIP_MAX], ys[CVT_PCHIP_MAX];
+	double ysi = k == CVT_POINTS_HELIX ? DEG : 1e-3;
+	for (int j = 0; j < n && j < CVT_PCHIP_MAX; j++) {
+		xs[j] = x[j] * 1e-3;
+		ys[j] = y[j] * ysi;
+		if (j > 0 && !(x[j] > x[j - 1]))
+			return cvt_error_set(err, "%s point %d: %s %g mm must be above the previous point's %g mm", what,
+					     j + 1, points_info[k].xname, x[j], x[j - 1]);
+		if (k == CVT_POINTS_RAMP && !(y[j] > 0))
+			return cvt_error_set(err, "%s point %d: roller radius %g mm must be positive", what, j + 1, y[j]);
+		if (k == CVT_POINTS_RAMP && j > 0 && !(y[j] > y[j - 1]))
+			return cvt_error_set(err, "%s point %d: roller radius %g mm must be above the previous "
+					     "point's %g mm (a roller moves out as the sheave closes)", what, j + 1,
+					     y[j], y[j - 1]);
+		if (k == CVT_POINTS_FLY_RAMP && !(x[j] >= 0))
+			return cvt_error_set(err, "%s point %d: radius %g mm must not be negative", what, j + 1, x[j]);
+		if (k == CVT_POINTS_HELIX && !(y[j] > 0 && y[j] < 90))
+			return cvt_error_set(err, "%s point %d: helix angle %g deg must lie in (0, 90)", what, j + 1,
+					     y[j]);
+	}
+	struct cvt_pchip t;
+	if (cvt_pchip_init(&t, xs, ys, n, what, err))
+		return -1;
+	struct cvt_points *given = k == CVT_POINTS_RAMP ? &p->ramp_given :
+				   k == CVT_POINTS_FLY_RAMP ? &p->fly_ramp_given : &p->helix_given;
+	*(k == CVT_POINTS_RAMP ? &p->ramp_profile : k == CVT_POINTS_FLY_RAMP ? &p->fly_ramp : &p->helix) = t;
+	given->n = n;
+	memcpy(given->x, x, (size_t)n * sizeof *x);
+	memcpy(given->y, y, (size_t)n * sizeof *y);
+	return 0;
+}
+
+int cvt_params_set_points(struct cvt_params *p, enum cvt_points_kind k, const double *x,
+			  const double *y, int n, struct cvt_error *err)
+{
+	switch (k) {
+	case CVT_POINTS_CURVE: return set_points(p, 0, x, y, n, err);
+	case CVT_POINTS_DRAG: return set_points(p, 1, x, y, n, err);
+	case CVT_POINTS_RAMP:
+	case CVT_POINTS_FLY_RAMP:
+	case CVT_POINTS_HELIX: return set_profile(p, k, x, y, n, err);
+	default: return cvt_error_set(err, "internal error: no such table");
+	}
+}
+
+int cvt_params_points(const struct cvt_params *p, enum cvt_points_kind k, const double **x,
+		      const double **y)
+{
+	const struct cvt_points *g;
+	switch (k) {
+	case CVT_POINTS_CURVE: *x = p->curve_rpm; *y = p->curve_nm; return p->curve.n;
+	case CVT_POINTS_DRAG: *x = p->drag_rpm; *y = p->drag_nm; return p->drag.n;
+	case CVT_POINTS_RAMP: g = &p->ramp_given; break;
+	case CVT_POINTS_FLY_RAMP: g = &p->fly_ramp_given; break;
+	case CVT_POINTS_HELIX: g = &p->helix_given; break;
+	default: return 0;
+	}
+	*x = g->x;
+	*y = g->y;
+	return g->n;
 }
 
 /* Whether the value a -> b of row pi is a change its structure sees. */
@@ -542,6 +658,14 @@ static int validate_variator(const struct cvt_params *p, int at_start, struct cv
 		return cvt_error_set(err, "gov_rpm = %s with gov_droop = %s: the speed governor's "
 				     "full-open speed gov_rpm (1 - gov_droop) must be above n_idle = %s rpm",
 				     cvt_num(p->w_gov / RPM).s, cvt_num(p->gov_droop).s, cvt_num(p->w_idle / RPM).s);
+	/* a profile for the other primary is a mistake worth naming
+	 * (doc/MODEL.md "Ramp, flyweight and helix profiles") */
+	if (at_start && p->primary == CVT_PRIMARY_FLYWEIGHT && p->ramp_profile.n > 0)
+		return cvt_error_set(err, "ramp_profile is given but primary = flyweight: the rollers' ramp "
+				     "needs `set primary rollers` (the flyweights roll on fly_ramp)");
+	if (at_start && p->primary != CVT_PRIMARY_FLYWEIGHT && p->fly_ramp.n > 0)
+		return cvt_error_set(err, "fly_ramp is given but primary = rollers: the flyweights' ramp "
+				     "needs `set primary flyweight`");
 	/* the components' own constraints (the clutch's), where present */
 	int ncomp;
 	const struct cvt_component *const *comp = cvt_components_shipped(&ncomp);

@@ -55,7 +55,8 @@ int cvt_variator_init(struct cvt_variator *v, const struct cvt_variator_spec *s,
 	 * right-hand side: multiplications, not divisions */
 	v->cam_per_torque = s->kappa == 0 ? 0 : s->kappa / (s->r_cam * v->tan_cam);
 	v->capacity_per_force = 2 * s->mu_belt / v->cos_alpha;
-	return 0;
+	v->xs_max = 2 * v->tan_alpha * (lo.rs - hi.rs);
+	return cvt_variator_profiles_init(v, err);
 }
 
 double cvt_variator_xp(const struct cvt_variator *v, double rp)
@@ -100,6 +101,11 @@ double cvt_ramp_radius(const struct cvt_variator *v, double x)
 /* Centrifugal thrust per unit roller mass and w^2: r_r cot phi. */
 static double roller_lever(const struct cvt_variator *v, double x_p)
 {
+	if (v->profiled_primary) {
+		double r, d;
+		cvt_primary_lever(v, x_p, &r, &d);
+		return r * d;
+	}
 	return cvt_ramp_radius(v, x_p) / tan(cvt_ramp_angle(v, x_p));
 }
 
@@ -110,12 +116,13 @@ static double primary_spring(const struct cvt_variator *v, double x_p)
 
 double cvt_primary_force(const struct cvt_variator *v, double w_f, double x_p)
 {
-	return v->s.n_rollers * v->s.m_roller * w_f * w_f * roller_lever(v, x_p) -
-	       primary_spring(v, x_p);
+	return v->n_m * w_f * w_f * roller_lever(v, x_p) - primary_spring(v, x_p);
 }
 
 double cvt_secondary_force(const struct cvt_variator *v, double x_s, double T_2)
 {
+	if (v->profiled_secondary)
+		return cvt_secondary_profiled_force(v, x_s, T_2);
 	return v->s.F_s0 + v->s.k_s * x_s + v->cam_per_torque * (T_2 > 0 ? T_2 : 0);
 }
 
@@ -139,6 +146,16 @@ int cvt_variator_primary(const struct cvt_variator *v, double i, double w_f,
 	st->wrap_ratio = st->g.wrap_p / st->g.wrap_s;
 	st->x_p = cvt_variator_xp(v, st->g.rp);
 	st->x_s = cvt_variator_xs(v, st->g.rs);
+	if (v->profiled_primary) {
+		/* the lever n m w^2 r dr/dx as r/tan phi, phi the path's angle
+		 * (doc/MODEL.md "Ramp, flyweight and helix profiles") */
+		double d;
+		cvt_primary_lever(v, st->x_p, &st->r_roller, &d);
+		st->phi = atan2(1, d);
+		st->tan_phi = 1 / d;
+		st->F_p = v->n_m * w_f * w_f * (st->r_roller * d) - (v->s.F_p0 + v->s.k_p * st->x_p);
+		return 0;
+	}
 	st->phi = cvt_ramp_angle(v, st->x_p);
 	st->r_roller = cvt_ramp_radius(v, st->x_p);
 	st->tan_phi = tan(st->phi);
@@ -161,7 +178,8 @@ int cvt_variator_eval(const struct cvt_variator *v, double i, double w_f, double
 
 void cvt_variator_rebalance(const struct cvt_variator *v, struct cvt_variator_state *st, double w_f)
 {
-	st->m_roller_eq = balancing_mass(v, st, v->s.n_rollers * w_f * w_f * st->r_roller / st->tan_phi);
+	int n = v->s.primary == CVT_PRIMARY_FLYWEIGHT ? v->s.n_fly : v->s.n_rollers;
+	st->m_roller_eq = balancing_mass(v, st, n * w_f * w_f * st->r_roller / st->tan_phi);
 }
 
 void cvt_variator_target(const struct cvt_variator *v, struct cvt_variator_state *st, double T_2)

@@ -95,32 +95,28 @@ int cvt_command_ratio_kind(const struct cvt_command *c)
 	}
 }
 
+/* the table a points command gives */
+static enum cvt_points_kind points_kind(const struct cvt_command *c)
+{
+	const struct cvt_command_info *info = cvt_command_info_of(c->kind);
+	int k = info ? cvt_points_kind_of(info->name) : -1;
+	return k < 0 ? CVT_POINTS_CURVE : (enum cvt_points_kind)k;
+}
+
 int cvt_command_curve_points(const struct cvt_command *c, double *rpm, double *nm,
 			     struct cvt_error *err)
 {
-	for (int k = 0; k < c->argc; k++) {
-		double w;
-		if (cvt_engine_curve_parse_point(c->argv[k], &w, &nm[k], err))
+	/* the values as written (what `save` writes back) */
+	for (int k = 0; k < c->argc; k++)
+		if (cvt_points_parse(points_kind(c), c->argv[k], &rpm[k], &nm[k], err))
 			return -1;
-		/* the rpm as written (what `save` writes back), not w converted back */
-		char head[64];
-		size_t len = strcspn(c->argv[k], ":");
-		rpm[k] = w * 60 / (2 * 3.14159265358979323846);
-		if (len < sizeof head) {
-			memcpy(head, c->argv[k], len);
-			head[len] = '\0';
-			(void)cvt_parse_number(head, &rpm[k]);
-		}
-	}
 	return 0;
 }
 
 int cvt_command_set_points(const struct cvt_command *c, struct cvt_params *p, const double *rpm,
 			   const double *nm, struct cvt_error *err)
 {
-	if (c->kind == CVT_CMD_ENGINE_DRAG)
-		return cvt_params_set_drag(p, rpm, nm, c->argc, err);
-	return cvt_params_set_curve(p, rpm, nm, c->argc, err);
+	return cvt_params_set_points(p, points_kind(c), rpm, nm, c->argc, err);
 }
 
 static int exec_model(const struct cvt_exec *ex, const struct cvt_command *c, struct cvt_error *err)
@@ -150,7 +146,10 @@ static int exec_model(const struct cvt_exec *ex, const struct cvt_command *c, st
 		*ex->params = next;
 		return 0;
 	case CVT_CMD_ENGINE_CURVE:
-	case CVT_CMD_ENGINE_DRAG: {
+	case CVT_CMD_ENGINE_DRAG:
+	case CVT_CMD_RAMP_PROFILE:
+	case CVT_CMD_FLY_RAMP:
+	case CVT_CMD_HELIX_PROFILE: {
 		double rpm[CVT_COMMAND_MAX_ARGS], nm[CVT_COMMAND_MAX_ARGS];
 		if (cvt_command_curve_points(c, rpm, nm, err))
 			return -1;

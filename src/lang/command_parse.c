@@ -417,27 +417,32 @@ static int parse_points(struct parse *ps)
 {
 	int n = nargs(ps);
 	const char *name = cvt_command_info_of(ps->c->kind)->name;
+	int kind = cvt_points_kind_of(name);
+	if (kind < 0)
+		kind = CVT_POINTS_CURVE;
 	if (n < 2)
-		return fail_at(ps, ps->i, "'%s' needs at least 2 points RPM:NM", name);
+		return fail_at(ps, ps->i, "'%s' needs at least 2 points %s", name, cvt_points_info(kind)->form);
 	if (n > CVT_COMMAND_MAX_ARGS)
 		return fail_at(ps, ps->i, "too many points for '%s' (at most %d)", name, CVT_COMMAND_MAX_ARGS);
 	const char *words[CVT_COMMAND_MAX_ARGS];
 	double rpm[CVT_COMMAND_MAX_ARGS], nm[CVT_COMMAND_MAX_ARGS];
 	for (int k = 0; k < n; k++) {
 		struct cvt_error why;
-		double w;
 		words[k] = arg(ps, k);
-		if (cvt_engine_curve_parse_point(words[k], &w, &nm[k], &why))
+		if (cvt_points_parse(kind, words[k], &rpm[k], &nm[k], &why))
 			return fail_at(ps, ps->i + 1 + k, "point %d '%s': %s", k + 1, words[k], why.msg);
-		rpm[k] = w * 60 / (2 * 3.14159265358979323846);
 	}
 	/* the order and the signs, checked where the points are */
 	struct cvt_params scratch;
 	struct cvt_error why;
 	cvt_params_default(&scratch);
-	struct cvt_command probe = { .kind = ps->c->kind, .argc = n };
-	if (cvt_command_set_points(&probe, &scratch, rpm, nm, &why))
-		return fail_at(ps, ps->i + 1, "%s", why.msg);
+	/* the first m points, m = 2 .. n: the first prefix that fails ends at
+	 * the point its message names, whose column the message gets */
+	for (int m = 2; m <= n; m++) {
+		struct cvt_command probe = { .kind = ps->c->kind, .argc = m };
+		if (cvt_command_set_points(&probe, &scratch, rpm, nm, &why))
+			return fail_at(ps, ps->i + m, "%s", why.msg);
+	}
 	if (add_strings(ps->c, n, words))
 		return fail_at(ps, ps->i, "out of memory");
 	return 0;

@@ -578,7 +578,8 @@ void cvt_scenario_free(struct cvt_scenario *sc)
 static int is_param_command(const struct cvt_command *c)
 {
 	return c->kind == CVT_CMD_SET || c->kind == CVT_CMD_LOAD || c->kind == CVT_CMD_END ||
-	       c->kind == CVT_CMD_ENGINE_CURVE || c->kind == CVT_CMD_ENGINE_DRAG;
+	       c->kind == CVT_CMD_ENGINE_CURVE || c->kind == CVT_CMD_ENGINE_DRAG ||
+	       c->kind == CVT_CMD_RAMP_PROFILE || c->kind == CVT_CMD_FLY_RAMP || c->kind == CVT_CMD_HELIX_PROFILE;
 }
 
 static int is_front(const struct cvt_command *c)

@@ -349,16 +349,16 @@ static int write_scenario(struct cvt_tui *t, FILE *fp)
 	const struct cvt_param_info *tab = cvt_param_table(&n);
 	struct cvt_params def;
 	cvt_params_default(&def);
-	if (t->start.curve.n > 0 && t->start.engine == CVT_ENGINE_CURVE) { /* the points as given, so the curve is the same bit for bit */
-		fprintf(fp, "engine_curve");
-		for (int k = 0; k < t->start.curve.n; k++)
-			fprintf(fp, " %s:%s", cvt_num(t->start.curve_rpm[k]).s, cvt_num(t->start.curve_nm[k]).s);
-		fprintf(fp, "\n");
-	}
-	if (t->start.drag.n > 0 && t->start.engine == CVT_ENGINE_CURVE) {
-		fprintf(fp, "engine_drag");
-		for (int k = 0; k < t->start.drag.n; k++)
-			fprintf(fp, " %s:%s", cvt_num(t->start.drag_rpm[k]).s, cvt_num(t->start.drag_nm[k]).s);
+	/* the tables' points as given, so each table is the same bit for bit
+	 * (the engine's only with the curve engine, which they need) */
+	for (int k = 0; k < CVT_POINTS_N; k++) {
+		const double *x, *y;
+		int np = cvt_params_points(&t->start, (enum cvt_points_kind)k, &x, &y);
+		if (np == 0 || ((k == CVT_POINTS_CURVE || k == CVT_POINTS_DRAG) && t->start.engine != CVT_ENGINE_CURVE))
+			continue;
+		fprintf(fp, "%s", cvt_points_info((enum cvt_points_kind)k)->command);
+		for (int j = 0; j < np; j++)
+			fprintf(fp, " %s:%s", cvt_num(x[j]).s, cvt_num(y[j]).s);
 		fprintf(fp, "\n");
 	}
 	for (size_t k = 0; k < n; k++) {

@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "cvtbench/core/sim.h"
+#include "cvtbench/core/params.h"
 
 struct recording {
 	struct cvt_point *pts;
@@ -59,5 +60,31 @@ static inline void set_or_fail(struct cvt_params *p, const char *assignment)
 	struct cvt_error err;
 	if (cvt_param_assign(p, assignment, &err))
 		fail_msg("%s: %s", assignment, err.msg);
+}
+
+/* A 125 cc scooter as scenarios/vehicles/scooter-125.scn sets it (the
+ * shell test checks the file itself against issue 11's targets), validated. */
+static inline void scooter_125(struct cvt_params *p)
+{
+	static const char *const sets[] = {
+		"Jf=0.005", "Jv=10", "kt=3000", "ct=30", "eta=0.88", "bf=0.0005",
+		"n_idle=1700", "k_gov=5", "throttle=1", "mass=185", "rw=0.23", "cd=0.8",
+		"area=0.65", "final_drive=9.5", "a=0.2", "L=0.6313257", "alpha=14",
+		"ratio_law=forces", "ratio_min=0.3846154", "ratio_max=1.3", "ratio0=0.3846154",
+		"m_roller=10", "ramp_travel=10.74", "F_s0=750", "k_s=15", "theta_cam=35",
+		"k_shift=0.01", "clutch=on", "m_shoe=90", "F_shoe=80.5", "mu_clutch=0.4",
+		"R_drum=62.5", "J_bell=0.004", "self_energise=1.3", "start=standstill", "t_end=30",
+	};
+	static const double rpm[] = { 1500, 2500, 3500, 4500, 5500, 6500, 7500, 8500, 9500 };
+	static const double nm[] = { 6.0, 7.2, 8.2, 9.0, 9.6, 10.0, 9.8, 9.0, 7.6 };
+	cvt_params_default(p);
+	for (size_t k = 0; k < sizeof sets / sizeof sets[0]; k++)
+		set_or_fail(p, sets[k]);
+	struct cvt_error err;
+	if (cvt_params_set_curve(p, rpm, nm, 9, &err))
+		fail_msg("curve: %s", err.msg);
+	set_or_fail(p, "engine=curve");
+	if (cvt_params_validate(p, &err))
+		fail_msg("scooter: %s", err.msg);
 }
 #endif

@@ -25,7 +25,13 @@ enum cvt_ratio_law_kind { CVT_LAW_SCHEDULE, CVT_LAW_FORCES };
 enum cvt_start { CVT_START_ROLLING, CVT_START_STANDSTILL };
 enum cvt_load { CVT_LOAD_SMOOTH, CVT_LOAD_ROUGH, CVT_LOAD_IRREGULAR };
 
-#define CVT_MAX_OWN_PARAMS 16  /* own parameters of one model's components */
+#define CVT_MAX_OWN_PARAMS 16
+
+/* A table's points as a command gave them, in its user units. */
+struct cvt_points {
+	int n;
+	double x[CVT_PCHIP_MAX], y[CVT_PCHIP_MAX];
+};  /* own parameters of one model's components */
 
 /* All SI. Word-valued parameters are ints holding the enum above. */
 struct cvt_params {
@@ -68,6 +74,16 @@ struct cvt_params {
 	 * the same way */
 	double drag_rpm[CVT_ENGINE_CURVE_MAX], drag_nm[CVT_ENGINE_CURVE_MAX];
 	struct cvt_engine_curve drag;
+	/* the variator's profiles (doc/MODEL.md "Ramp, flyweight and helix
+	 * profiles"): the primary's kind and the flyweight arm, the secondary's
+	 * torsion spring; the tables `ramp_profile`, `fly_ramp` and
+	 * `helix_profile` as given (user units, what `save` writes back) and
+	 * built in SI (n = 0: none) */
+	int primary;               /* enum cvt_primary_kind */
+	double n_fly, m_fly, fly_pivot_r, fly_arm, fly_roller_r, fly_pivot_z;
+	double k_torsion, torsion_preload;
+	struct cvt_points ramp_given, fly_ramp_given, helix_given;
+	struct cvt_pchip ramp_profile, fly_ramp, helix;
 	/* the components' own parameters (CVT_PARAM_OWN), at their slots */
 	double own[CVT_MAX_OWN_PARAMS];
 };
@@ -235,6 +251,33 @@ int cvt_params_set_curve(struct cvt_params *p, const double *rpm, const double *
 /* The same for the motoring torque's `engine_drag` points. */
 int cvt_params_set_drag(struct cvt_params *p, const double *rpm, const double *nm, int n,
 			struct cvt_error *err);
+
+/*
+ * The tables a command gives as X:Y points, one row each: the engine's two
+ * curves and the variator's profiles. form is the points' form in the
+ * messages ("RPM:NM"), xname, yname their halves.
+ */
+enum cvt_points_kind {
+	CVT_POINTS_CURVE, CVT_POINTS_DRAG, CVT_POINTS_RAMP, CVT_POINTS_FLY_RAMP, CVT_POINTS_HELIX,
+	CVT_POINTS_N
+};
+struct cvt_points_info {
+	const char *command, *form, *xname, *yname;
+};
+const struct cvt_points_info *cvt_points_info(enum cvt_points_kind k);
+/* The kind whose command is name; -1: none. */
+int cvt_points_kind_of(const char *name);
+/* One X:Y token in the table's user units (the engine's: no negative
+ * speed or torque). */
+int cvt_points_parse(enum cvt_points_kind k, const char *token, double *x, double *y,
+		     struct cvt_error *err);
+/* Installs the table from n points in user units; p unchanged on failure
+ * (the message names the command and the point). */
+int cvt_params_set_points(struct cvt_params *p, enum cvt_points_kind k, const double *x,
+			  const double *y, int n, struct cvt_error *err);
+/* The points as given (*x, *y) and their number (0: none). */
+int cvt_params_points(const struct cvt_params *p, enum cvt_points_kind k, const double **x,
+		      const double **y);
 
 /* The same for a change after t = 0, where ratio0 no longer matters. */
 int cvt_params_validate_running(const struct cvt_params *p, struct cvt_error *err);

@@ -33,6 +33,10 @@
 
 #include "cvtbench/core/error.h"
 #include "cvtbench/core/geometry.h"
+#include "cvtbench/core/pchip.h"
+
+/* The primary's kind (doc/MODEL.md "Ramp, flyweight and helix profiles"). */
+enum cvt_primary_kind { CVT_PRIMARY_ROLLERS, CVT_PRIMARY_FLYWEIGHT };
 
 struct cvt_variator_spec {
 	double a, L, alpha;          /* centre distance m, belt length m, groove half angle rad */
@@ -49,7 +53,30 @@ struct cvt_variator_spec {
 	double c_q;                  /* torque term of the thrust ratio */
 	double k_shift;              /* shift-rate gain, 1/rad */
 	double mu_belt;              /* belt-sheave friction */
+	/* the profiles (doc/MODEL.md "Ramp, flyweight and helix profiles"),
+	 * tables in SI; n = 0: none (the two-angle ramp, the constant
+	 * theta_cam) */
+	struct cvt_pchip ramp_profile; /* roller radius r_r(x_p), m over m */
+	int primary;                 /* enum cvt_primary_kind */
+	int n_fly;                   /* flyweights */
+	double m_fly;                /* kg, each (its centre of mass at the roller's centre) */
+	double fly_pivot_r;          /* m, the arm's pivot radius r_v */
+	double fly_arm;              /* m, pivot to roller centre l */
+	double fly_roller_r;         /* m, the arm's roller radius rho */
+	double fly_pivot_z;          /* m, the pivot's axial distance from the ramp's datum at x_p = 0 */
+	struct cvt_pchip fly_ramp;   /* ramp height h(q) toward the sheave, m over radius m */
+	struct cvt_pchip helix;      /* helix angle theta(x_s), rad over m */
+	double k_torsion;            /* secondary torsion spring, N*m/rad */
+	double torsion_preload;      /* its twist at x_s = 0, rad */
 };
+
+/* The flyweight's cache: the contact radius q over the primary's travel at
+ * CVT_FLY_NODES equal steps, with its exact slopes (built once by
+ * cvt_variator_init); an evaluation interpolates it and corrects once. */
+#define CVT_FLY_NODES 129
+/* The secondary's twist phi(x_s) = int dx/(r_h tan theta(x)) over the
+ * helix table, at CVT_HELIX_NODES equal steps. */
+#define CVT_HELIX_NODES 129
 
 /* A ramp shorter than this share of the primary's travel x_p(ratio_max) is
  * a corner: its thrust would change from phi_0's to phi_1's within less
@@ -68,7 +95,24 @@ struct cvt_variator {
 	double cam_per_torque;       /* kappa / (r_cam tan theta_cam), 1/m */
 	double capacity_per_force;   /* 2 mu / cos alpha */
 	struct cvt_geometry_table geometry; /* over the ratio range and a margin */
+	/* the profiles (doc/MODEL.md "Ramp, flyweight and helix profiles") */
+	int profiled_primary;        /* a ramp table or the flyweight */
+	int profiled_secondary;      /* a helix table or a torsion spring */
+	double xs_max;               /* m, x_s at ratio_max */
+	double primary_curvature;    /* 1/m, max |d ln(dr/dx)/dx| of the table's lever */
+	double helix_curvature;      /* 1/m, max |theta'|/(sin theta cos theta) */
+	double fly_x0, fly_dx;       /* the flyweight's cache: first node, step (m) */
+	double fly_q[CVT_FLY_NODES], fly_dq[CVT_FLY_NODES]; /* q (m) and dq/dx there */
+	double helix_x0, helix_dx;   /* the twist's cache */
+	double helix_phi[CVT_HELIX_NODES], helix_f[CVT_HELIX_NODES]; /* rad, rad/m */
+	double profile_lo, profile_hi; /* x_p of the primary table's ends (NAN: none) */
+	double n_m;                  /* kg, the rollers' or flyweights' mass, all of them */
 };
+
+/* The profiles' part of cvt_variator_init (variator_profiles.c). */
+int cvt_variator_profiles_init(struct cvt_variator *v, struct cvt_error *err);
+/* F_s with a helix table or a torsion spring (cvt_secondary_force's). */
+double cvt_secondary_profiled_force(const struct cvt_variator *v, double x_s, double T_2);
 
 /*
  * Checks the spec (positive masses, lengths and angles, 0 < phi < 90 deg,
@@ -85,6 +129,28 @@ double cvt_variator_xs(const struct cvt_variator *v, double rs);
 /* Ramp angle phi(x), roller radius r_r(x) and their use in F_p. */
 double cvt_ramp_angle(const struct cvt_variator *v, double x);
 double cvt_ramp_radius(const struct cvt_variator *v, double x);
+
+/*
+ * The primary's lever at travel x_p (doc/MODEL.md "Ramp, flyweight and
+ * helix profiles"): the radius r of the rollers' or flyweights' centres and
+ * its slope dr/dx = cot phi, so that the thrust is n m w^2 r dr/dx. The
+ * two-angle ramp, the ramp table or the flyweight, as the spec says.
+ */
+void cvt_primary_lever(const struct cvt_variator *v, double x_p, double *r, double *dr_dx);
+
+/* The flyweight's geometry solved from scratch at x_p (Newton to
+ * convergence, what the cache is built from; the tests' reference): the
+ * centre's radius and dr/dx, and the arm's angle psi from the radial
+ * direction. Fails outside the geometry. */
+int cvt_flyweight_solve(const struct cvt_variator *v, double x_p, double *r, double *dr_dx, double *psi);
+
+/* The helix angle theta(x_s): the table (held at its end values beyond its
+ * ends), or theta_cam. */
+double cvt_helix_angle(const struct cvt_variator *v, double x_s);
+
+/* The torsion spring's twist k_theta (theta_0 + phi(x_s)) as an axial
+ * force through the helix: its torque over r_h tan theta(x_s). */
+double cvt_torsion_force(const struct cvt_variator *v, double x_s);
 
 /* Centrifugal roller thrust minus the primary spring at speed w_f, travel x_p. */
 double cvt_primary_force(const struct cvt_variator *v, double w_f, double x_p);
