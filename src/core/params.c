@@ -558,6 +558,36 @@ int cvt_params_points(const struct cvt_params *p, enum cvt_points_kind k, const 
 	return g->n;
 }
 
+void cvt_params_copy_points(struct cvt_params *q, const struct cvt_params *src, enum cvt_points_kind k)
+{
+	switch (k) {
+	case CVT_POINTS_CURVE:
+		memcpy(q->curve_rpm, src->curve_rpm, sizeof q->curve_rpm);
+		memcpy(q->curve_nm, src->curve_nm, sizeof q->curve_nm);
+		q->curve = src->curve;
+		break;
+	case CVT_POINTS_DRAG:
+		memcpy(q->drag_rpm, src->drag_rpm, sizeof q->drag_rpm);
+		memcpy(q->drag_nm, src->drag_nm, sizeof q->drag_nm);
+		q->drag = src->drag;
+		break;
+	case CVT_POINTS_RAMP:
+		q->ramp_given = src->ramp_given;
+		q->ramp_profile = src->ramp_profile;
+		break;
+	case CVT_POINTS_FLY_RAMP:
+		q->fly_ramp_given = src->fly_ramp_given;
+		q->fly_ramp = src->fly_ramp;
+		break;
+	case CVT_POINTS_HELIX:
+		q->helix_given = src->helix_given;
+		q->helix = src->helix;
+		break;
+	default:
+		break;
+	}
+}
+
 /* Whether the value a -> b of row pi is a change its structure sees. */
 static int structural_differs(const struct cvt_param_info *pi, double a, double b)
 {

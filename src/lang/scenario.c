@@ -671,7 +671,8 @@ int cvt_scenario_validate(const struct cvt_scenario *sc, const struct cvt_params
  * counts as one setting.
  */
 struct setter {
-	const struct cvt_param_info *pi;   /* NULL: the engine curve */
+	const struct cvt_param_info *pi;   /* NULL: a table */
+	int table;                         /* enum cvt_points_kind, -1: a parameter */
 	const struct cvt_command *c;       /* or */
 	const char *override;
 };
@@ -682,11 +683,11 @@ struct setters {
 	int overflow;
 };
 
-static void setter_add(struct setters *ss, const struct cvt_param_info *pi, const struct cvt_command *c,
-		       const char *override)
+static void setter_add(struct setters *ss, const struct cvt_param_info *pi, int table,
+		       const struct cvt_command *c, const char *override)
 {
 	for (size_t k = 0; k < ss->n; k++)
-		if (ss->v[k].pi == pi) { /* the last setter of each, in setting order */
+		if (ss->v[k].pi == pi && ss->v[k].table == table) { /* the last setter of each, in setting order */
 			memmove(&ss->v[k], &ss->v[k + 1], (ss->n - k - 1) * sizeof ss->v[0]);
 			ss->n--;
 			break;
@@ -695,20 +696,18 @@ static void setter_add(struct setters *ss, const struct cvt_param_info *pi, cons
 		ss->overflow = 1;
 		return;
 	}
-	ss->v[ss->n++] = (struct setter){ pi, c, override };
+	ss->v[ss->n++] = (struct setter){ pi, table, c, override };
 }
 
-/* q's value of pi (NULL: the curve) from src */
-static void copy_param(struct cvt_params *q, const struct cvt_params *src, const struct cvt_param_info *pi)
+/* q's value of a setter's parameter or table from src */
+static void copy_param(struct cvt_params *q, const struct cvt_params *src, const struct setter *s)
 {
-	if (!pi) {
-		memcpy(q->curve_rpm, src->curve_rpm, sizeof q->curve_rpm);
-		memcpy(q->curve_nm, src->curve_nm, sizeof q->curve_nm);
-		q->curve = src->curve;
+	if (!s->pi) {
+		cvt_params_copy_points(q, src, (enum cvt_points_kind)s->table);
 		return;
 	}
 	struct cvt_error ignored;
-	(void)cvt_param_set(q, pi, cvt_param_get(src, pi), &ignored);
+	(void)cvt_param_set(q, s->pi, cvt_param_get(src, s->pi), &ignored);
 }
 
 /* Whether validation of q says msg. */
@@ -726,7 +725,7 @@ static int depends(const struct cvt_params *p, const struct cvt_params *prior, c
 	if (!s->pi)
 		return 0;
 	if (s->pi->kind == CVT_PARAM_WORD) {
-		copy_param(&q, prior, s->pi);
+		copy_param(&q, prior, s);
 		return !cvt_params_validate(&q, &why);
 	}
 	/* a change either way: a parameter that only crosses into another
@@ -743,7 +742,7 @@ static int depends(const struct cvt_params *p, const struct cvt_params *prior, c
 
 static void where(const struct setter *s, char *buf, size_t size)
 {
-	const char *name = s->pi ? s->pi->name : "engine_curve";
+	const char *name = s->pi ? s->pi->name : cvt_points_info((enum cvt_points_kind)s->table)->command;
 	if (s->override)
 		snprintf(buf, size, "%s (--set %s)", name, s->override);
 	else
@@ -762,7 +761,7 @@ static int blame(struct cvt_diags *d, const struct setters *ss, const struct cvt
 	for (size_t k = ss->n; k-- > 0;) {
 		struct cvt_params q = *prior;
 		for (size_t j = 0; j <= k; j++)
-			copy_param(&q, p, ss->v[j].pi);
+			copy_param(&q, p, &ss->v[j]);
 		if (!says(&q, msg))
 			break;
 		culprit = k;
@@ -773,7 +772,7 @@ static int blame(struct cvt_diags *d, const struct setters *ss, const struct cvt
 	{
 		struct cvt_params q = *prior;
 		for (size_t j = 0; j < culprit; j++)
-			copy_param(&q, p, ss->v[j].pi);
+			copy_param(&q, p, &ss->v[j]);
 		if (says(&q, msg))
 			return 0; /* it held before any setting */
 	}
@@ -828,8 +827,9 @@ int cvt_scenario_validate_flags(const struct cvt_scenario *sc, const struct cvt_
 		else {
 			if (c->param && (c->param->flags & CVT_PARAM_CROSS))
 				last_cross = c;
-			if (c->param || c->kind == CVT_CMD_ENGINE_CURVE)
-				setter_add(&ss, c->param, c, NULL);
+			int table = c->param ? -1 : cvt_points_kind_of(cvt_command_info_of(c->kind)->name);
+			if (c->param || table >= 0)
+				setter_add(&ss, c->param, table, c, NULL);
 		}
 	}
 	for (size_t j = 0; j < noverrides; j++) {
@@ -842,7 +842,7 @@ int cvt_scenario_validate_flags(const struct cvt_scenario *sc, const struct cvt_
 		snprintf(name, sizeof name, "%.*s", eq ? (int)(eq - overrides[j]) : 0, overrides[j]);
 		const struct cvt_param_info *pi = cvt_param_find(name);
 		if (pi)
-			setter_add(&ss, pi, NULL, overrides[j]);
+			setter_add(&ss, pi, -1, NULL, overrides[j]);
 	}
 	int start_ok = 1;
 	if (cvt_params_validate(&p, &err)) {

@@ -31,6 +31,11 @@ printf 'set ratio_law forces\nset primary flyweight\nfly_ramp 30:0 75:6\nramp_pr
 expect_status "a roller ramp with a flyweight primary is bad input" 2 "$CVTBENCH" run "$TMP/both.scn"
 expect_text "it says which needs which" "$TMP/err" "ramp_profile is given but primary = flyweight"
 
+printf 'set ratio_law forces\nset primary flyweight\nfly_ramp 30:40 75:46\nend 1\n' >"$TMP/reach.scn"
+expect_status "a flyweight that cannot reach its ramp over the travel is bad input" 2 "$CVTBENCH" run "$TMP/reach.scn"
+expect_text "the message names the ramp's line and the travel it reaches" "$TMP/err" \
+	"reach.scn:3:1: error: variator: flyweight: with the arm on its ramp the sheave travels only 16.0193 .. 49.3097 mm"
+
 # a flyweight primary and a progressive helix with a torsion spring
 baja="set primary flyweight
 set m_fly 20

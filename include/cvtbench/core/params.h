@@ -275,6 +275,8 @@ int cvt_points_parse(enum cvt_points_kind k, const char *token, double *x, doubl
  * (the message names the command and the point). */
 int cvt_params_set_points(struct cvt_params *p, enum cvt_points_kind k, const double *x,
 			  const double *y, int n, struct cvt_error *err);
+/* q's table k (its points as given and as built) from src. */
+void cvt_params_copy_points(struct cvt_params *q, const struct cvt_params *src, enum cvt_points_kind k);
 /* The points as given (*x, *y) and their number (0: none). */
 int cvt_params_points(const struct cvt_params *p, enum cvt_points_kind k, const double **x,
 		      const double **y);
