@@ -90,6 +90,16 @@ static double ch_x_p(const struct cvt_point *p) { return cvt_point_var(p, p->var
 static double ch_x_s(const struct cvt_point *p) { return cvt_point_var(p, p->var.x_s * 1e3); }
 static double ch_r_roller(const struct cvt_point *p) { return cvt_point_var(p, p->var.r_roller * 1e3); }
 static int with_variator(const struct cvt_params *p) { return cvt_params_variator(p); }
+static double ch_psi_fly(const struct cvt_point *p) { return cvt_point_var(p, p->var.psi_fly / DEG); }
+static double ch_theta_helix(const struct cvt_point *p) { return cvt_point_var(p, p->var.theta_helix / DEG); }
+static double ch_F_torsion(const struct cvt_point *p) { return cvt_point_var(p, p->var.F_torsion); }
+/* the profiles' channels: the forces law's points fill them */
+static int with_flyweight(const struct cvt_params *p)
+{
+	return p->ratio_law == CVT_LAW_FORCES && p->primary == CVT_PRIMARY_FLYWEIGHT;
+}
+static int with_helix(const struct cvt_params *p) { return p->ratio_law == CVT_LAW_FORCES && p->helix.n > 0; }
+static int with_torsion(const struct cvt_params *p) { return p->ratio_law == CVT_LAW_FORCES && p->k_torsion > 0; }
 
 static const struct cvt_channel_info channels[] = {
 	{ "F_p", "N", "N", 1, 0, "roller thrust on the primary minus its spring", ch_F_p, with_variator, 0 },
@@ -98,6 +108,11 @@ static const struct cvt_channel_info channels[] = {
 	{ "x_p", "mm", "mm", 1, 0, "primary sheave travel from ratio_min", ch_x_p, with_variator, 0 },
 	{ "x_s", "mm", "mm", 1, 0, "secondary sheave travel from ratio_min", ch_x_s, with_variator, 0 },
 	{ "r_roller", "mm", "mm", 1, 0, "roller radius on its ramp", ch_r_roller, with_variator, 0 },
+	/* the profiles (doc/MODEL.md "Ramp, flyweight and helix profiles"),
+	 * where the run has them */
+	{ "psi_fly", "deg", "deg", 1, 0, "flyweight arm's angle from the radial direction", ch_psi_fly, with_flyweight, 0 },
+	{ "theta_helix", "deg", "deg", 1, 0, "helix angle at the secondary's travel", ch_theta_helix, with_helix, 0 },
+	{ "F_torsion", "N", "N", 1, 0, "torsion spring's axial force through the helix (a part of F_s)", ch_F_torsion, with_torsion, 0 },
 };
 
 static double ratio(const struct cvt_model *m, double t, const double *y)
@@ -313,6 +328,7 @@ static void point(const struct cvt_model *m, const struct cvt_slots *s, const st
 	 * (doc/MODEL.md "Belt use") */
 	cvt_variator_retorque(&m->var, &pt->var, q->T_2, q->T_p, q->di != 0);
 	cvt_variator_rebalance(&m->var, &pt->var, q->wf);
+	cvt_variator_profile_state(&m->var, &pt->var);
 	pt->has_var = 1;
 }
 

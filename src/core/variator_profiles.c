@@ -364,3 +364,12 @@ int cvt_variator_profiles_init(struct cvt_variator *v, struct cvt_error *err)
 		return -1;
 	return 0;
 }
+
+void cvt_variator_profile_state(const struct cvt_variator *v, struct cvt_variator_state *st)
+{
+	/* cos psi = (r_v - r)/l at the centre's radius the state holds */
+	st->psi_fly = v->s.primary == CVT_PRIMARY_FLYWEIGHT ?
+		acos(fmax(-1, fmin(1, (v->s.fly_pivot_r - st->r_roller) / v->s.fly_arm))) : NAN;
+	st->theta_helix = cvt_helix_angle(v, st->x_s);
+	st->F_torsion = cvt_torsion_force(v, st->x_s);
+}

@@ -174,7 +174,15 @@ struct cvt_variator_state {
 	double T_cap1;               /* from F_1 (F_p in the forces law, F_p* otherwise) */
 	double belt_use;
 	double m_roller_eq;          /* kg; 0 when w_f = 0 */
+	/* the profiles' (cvt_variator_profile_state; NAN before it) */
+	double psi_fly;              /* rad, the flyweight arm's angle from the radial direction */
+	double theta_helix;          /* rad, the helix angle at x_s */
+	double F_torsion;            /* N, the torsion spring's share of F_s */
 };
+
+/* Fills the profiles' fields of a state cvt_variator_eval (or _primary)
+ * filled: for the samples, not the right-hand side. */
+void cvt_variator_profile_state(const struct cvt_variator *v, struct cvt_variator_state *st);
 
 /*
  * Evaluates the variator at ratio i, primary speed w_f, secondary torque T_2

@@ -264,6 +264,46 @@ static void torsion_run_is_the_linear_springs_run(void **state)
 	recording_free(&b);
 }
 
+/* The channels of a launch with the flyweight and a torsion spring against
+ * the geometry and the formula. */
+static void profile_channels_match_the_geometry(void **state)
+{
+	(void)state;
+	struct cvt_params p;
+	scooter(&p);
+	static const char *const sets[] = { "primary=flyweight", "m_fly=20", "fly_pivot_z=26", "k_torsion=0.3",
+					    "torsion_preload=60", "F_s0=400", "t_end=6" };
+	for (size_t k = 0; k < sizeof sets / sizeof sets[0]; k++)
+		set_or_fail(&p, sets[k]);
+	double q[] = { 30, 45, 60, 75 }, h[] = { 0, 3, 5, 6 };
+	struct cvt_error err;
+	if (cvt_params_set_points(&p, CVT_POINTS_FLY_RAMP, q, h, 4, &err) || cvt_params_validate(&p, &err))
+		fail_msg("%s", err.msg);
+	struct cvt_variator_spec vs;
+	cvt_params_variator_spec(&p, &vs);
+	struct cvt_variator v = made(&vs);
+	struct recording r = { 0 };
+	record_run(&p, 0.1, 0, &r);
+	double rt = p.r_cam * tan(p.theta_cam), worst = 0, top = 0;
+	int seen = 0;
+	for (size_t k = 0; k < r.n; k++) {
+		const struct cvt_variator_state *st = &r.pts[k].var;
+		if (!r.pts[k].has_var)
+			continue;
+		double rs, d, psi;
+		assert_int_equal(cvt_flyweight_solve(&v, st->x_p, &rs, &d, &psi), 0);
+		worst = fmax(worst, fabs(st->psi_fly - psi));
+		worst = fmax(worst, rel(st->F_torsion, p.k_torsion * (p.torsion_preload + st->x_s / rt) / rt));
+		top = fmax(top, st->x_p);
+		seen++;
+	}
+	print_message("profile channels: worst %.3g over %d samples, x_p up to %.3g mm\n", worst, seen, top * 1e3);
+	assert_true(seen > 50);
+	assert_true(top > 0.5 * v.xp_max);
+	assert_true(worst < 1e-9);
+	recording_free(&r);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -274,6 +314,7 @@ int main(void)
 		cmocka_unit_test(torsion_spring_through_a_straight_helix_is_preload_and_rate),
 		cmocka_unit_test(progressive_helix_clamps_harder_where_it_is_steeper),
 		cmocka_unit_test(torsion_run_is_the_linear_springs_run),
+		cmocka_unit_test(profile_channels_match_the_geometry),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }
