@@ -89,7 +89,7 @@ int cvt_player_params_at(const struct cvt_player *pl, double t, struct cvt_param
 			continue;
 		double v;
 		struct cvt_error ignored;
-		if (c->kind == CVT_CMD_ENGINE_CURVE || !cvt_scenario_is_param_command(c) || !c->param ||
+		if (!cvt_scenario_is_param_command(c) || !c->param ||
 		    cvt_command_resolve(c, p, &v, &ignored) || cvt_param_set(p, c->param, v, &ignored))
 			return -1;
 	}
