@@ -35,7 +35,8 @@ void cvt_summary_init(struct cvt_summary *s)
 	cvt_history_init(&s->twist_hist, 0, CVT_SUMMARY_GRID, 0);
 	s->analysis = 1;
 	s->engage_rpm = s->t_lockup = s->launch_rpm = s->t_0_50 = s->t_100m = NAN;
-	s->top_speed_kmh = s->belt_use_max = NAN;
+	s->top_speed_kmh = s->belt_use_max = s->loss_belt_slip = NAN;
+	s->belt_slip_at = -1;
 }
 
 /* The first time a rising quantity reaches level between two samples. */
@@ -171,6 +172,7 @@ static void analysis_finish(struct cvt_summary *s)
 	if (!s->analysis) {
 		s->min_twist = s->peak_power_wheel = s->t_ramp_end = NAN;
 		s->energy_recovered = s->energy_engine = s->loss_cvt = s->loss_damper = NAN;
+		s->loss_belt_slip = NAN;
 		s->settle_time = s->osc_freq_hz = NAN;
 		cvt_summary_release(s);
 		return;
@@ -240,6 +242,7 @@ int cvt_summary_attach(struct cvt_summary *s, struct cvt_sim *sim, struct cvt_er
 	s->has_variator = p->ratio_law == CVT_LAW_FORCES || p->belt_check;
 	s->shift_time_at = cvt_model_find_state(cvt_sim_model(sim), "shift_time");
 	s->shift_angle_at = cvt_model_find_state(cvt_sim_model(sim), "shift_angle");
+	s->belt_slip_at = cvt_model_find_ledger(cvt_sim_model(sim), "belt slip loss");
 	if (s->mechanical && s->has_variator &&
 	    cvt_sim_add_peak(sim, CVT_SUMMARY_GRID, ch_belt_use, &s->belt_peak, err))
 		return -1;
@@ -276,6 +279,8 @@ void cvt_summary_finish(struct cvt_summary *s, struct cvt_sim *sim)
 	int dissipative = cvt_sim_params(sim)->eta_mode == CVT_ETA_DISSIPATIVE;
 	s->loss_cvt = dissipative && pt.ledger[CVT_L_CVT] < 0 ? 0 : pt.ledger[CVT_L_CVT];
 	s->loss_damper = pt.ledger[CVT_L_DAMPER] < 0 ? 0 : pt.ledger[CVT_L_DAMPER];
+	/* no belt that can slip loses nothing in slip */
+	s->loss_belt_slip = s->belt_slip_at >= 0 ? pt.ledger[s->belt_slip_at] : 0;
 	s->peak_torque = s->torque_peak.value;
 	s->t_peak_torque = s->torque_peak.t;
 	s->peak_twist = s->twist_peak.value;
@@ -323,6 +328,7 @@ GETTER(top_speed_kmh)
 GETTER(t_0_50)
 GETTER(t_100m)
 GETTER(belt_use_max)
+GETTER(loss_belt_slip)
 
 /* doc/MODEL.md "Outputs"'s keys in its order, then the analysis keys. */
 static const struct cvt_summary_key keys[] = {
@@ -347,6 +353,7 @@ static const struct cvt_summary_key keys[] = {
 	KEY(energy_recovered, "J", "energy into the flywheel while the wheel drives it", NULL, ANALYSIS, "every run"),
 	KEY(loss_cvt, "J", "energy lost in the CVT", NULL, ANALYSIS, "every run"),
 	KEY(loss_damper, "J", "energy lost in the torsional damper", NULL, ANALYSIS, "every run"),
+	KEY(loss_belt_slip, "J", "energy lost in the belt's slip on the primary (0 without clutch primary)", NULL, ANALYSIS, "every run (clutch primary)"),
 	/* the mechanical CVT (doc/MODEL.md "Mechanical CVT channels and summary
 	 * keys"; nan: never reached) */
 	KEY(engage_rpm, "rpm", "engine rpm when the clutch first carries torque", NULL, MECHANICAL, "clutch on"),

@@ -169,29 +169,49 @@ int cvt_clutch_locked_solve(const struct cvt_clutch_spec *c, const struct cvt_cl
 	return -1;
 }
 
+double cvt_coupling_unlock_margin(double cap_fwd, double cap_back, double T_req)
+{
+	return fmin(cap_fwd - T_req, cap_back + T_req);
+}
+
 void cvt_clutch_events(const struct cvt_clutch_spec *c, enum cvt_clutch_mode mode,
 		       double w_2, double w_b, double T_req, double g[CVT_CLUTCH_EV_N])
 {
 	g[CVT_CLUTCH_EV_ENGAGE] = w_2 - cvt_clutch_engage_speed(c);
 	if (mode == CVT_CLUTCH_LOCKED) {
 		g[CVT_CLUTCH_EV_LOCK] = 1;
-		g[CVT_CLUTCH_EV_UNLOCK] = fmin(cvt_clutch_capacity(c, w_2, 1) - T_req,
-					       cvt_clutch_capacity(c, w_2, -1) + T_req);
+		g[CVT_CLUTCH_EV_UNLOCK] = cvt_coupling_unlock_margin(cvt_clutch_capacity(c, w_2, 1),
+								     cvt_clutch_capacity(c, w_2, -1), T_req);
 	} else {
 		g[CVT_CLUTCH_EV_LOCK] = cvt_clutch_mode_dir(mode) * (w_2 - w_b);
 		g[CVT_CLUTCH_EV_UNLOCK] = 1;
 	}
 }
 
-enum cvt_clutch_mode cvt_clutch_mode_after(const struct cvt_clutch_spec *c, double w_2,
-					   double w_b, double T_req, double tol)
+enum cvt_clutch_mode cvt_coupling_mode_after(double cap_fwd, double cap_back, double w_2,
+					     double w_b, double T_req, double tol)
 {
 	if (fabs(w_2 - w_b) > tol)
 		return w_2 > w_b ? CVT_CLUTCH_SLIP_FWD : CVT_CLUTCH_SLIP_BACK;
 	int dir = T_req >= 0 ? 1 : -1;
-	if (fabs(T_req) <= cvt_clutch_capacity(c, w_2, dir))
+	if (fabs(T_req) <= (dir > 0 ? cap_fwd : cap_back))
 		return CVT_CLUTCH_LOCKED;
 	return dir > 0 ? CVT_CLUTCH_SLIP_FWD : CVT_CLUTCH_SLIP_BACK;
+}
+
+enum cvt_clutch_mode cvt_clutch_mode_after(const struct cvt_clutch_spec *c, double w_2,
+					   double w_b, double T_req, double tol)
+{
+	return cvt_coupling_mode_after(cvt_clutch_capacity(c, w_2, 1), cvt_clutch_capacity(c, w_2, -1),
+				       w_2, w_b, T_req, tol);
+}
+
+double cvt_belt_slip_capacity(double T_cap1, double i, double eta, int eta_paper, int dir)
+{
+	/* T_cap,1 / (e i): e = 1/eta while the primary drives (and always in
+	 * the paper's mode), eta while the wheel drives */
+	double per_e = dir >= 0 || eta_paper ? eta : 1 / eta;
+	return T_cap1 * per_e / i;
 }
 
 int cvt_clutch_state(const struct cvt_clutch_spec *c, enum cvt_clutch_mode mode, double w_2)

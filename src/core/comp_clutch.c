@@ -14,11 +14,19 @@
  * (w_out, its acceleration, T_2) and the power's direction through the
  * CVT. Its modes and its spec are private, its capacity and the locked
  * power's direction its own quantities; the others read what it publishes.
+ *
+ * The same machinery is the belt slipping on the primary (`clutch
+ * primary`, cvt_comp_belt_slip below; doc/MODEL.md "Belt slip and primary
+ * engagement"): the same locked and slipping equations with the belt's
+ * capacity from the primary's clamp force in place of the shoes', and the
+ * secondary side's inertia J_secondary in place of the bell's. Its state
+ * is then the secondary's speed, its ledger term the belt's slip loss.
  */
 #include "cvtbench/core/components.h"
 #include "cvtbench/core/channels.h"
 
 #include <math.h>
+#include <string.h>
 
 enum { WB, NSTATES };
 static const struct cvt_state_decl states[] = {
@@ -26,21 +34,34 @@ static const struct cvt_state_decl states[] = {
 };
 _Static_assert(CVT_COUNT(states) == NSTATES, "one declaration per state");
 
+/* the belt's: the secondary side's speed */
+static const struct cvt_state_decl belt_states[] = {
+	[WB] = { "w_secondary", "rad/s", 1, 0 },
+};
+_Static_assert(CVT_COUNT(belt_states) == NSTATES, "one declaration per state");
+
 enum { SLIP, NLEDGER };
 static const struct cvt_ledger_decl ledger[] = {
 	[SLIP] = { "clutch slip loss", CVT_LEDGER_LOSS },
 };
 _Static_assert(CVT_COUNT(ledger) == NLEDGER, "one declaration per ledger term");
+static const struct cvt_ledger_decl belt_ledger[] = {
+	[SLIP] = { "belt slip loss", CVT_LEDGER_LOSS },
+};
+_Static_assert(CVT_COUNT(belt_ledger) == NLEDGER, "one declaration per ledger term");
 
 /* its private block */
 struct clutch {
+	/* the belt's: J_bell is the secondary side's inertia, the shoes unused */
 	struct cvt_clutch_spec spec;
 	int mode;   /* enum cvt_clutch_mode */
 	int sides;  /* the engagement event's side (restart only) */
+	int belt;   /* the belt on the primary (clutch = primary), not shoes */
 };
 
-/* its own quantities */
-enum { T_CC, LOCK_DIRECTION, NOWN };
+/* its own quantities: the capacity in the current direction, the locked
+ * power's direction, the capacities of both directions (on T_2) */
+enum { T_CC, LOCK_DIRECTION, CAP_FWD, CAP_BACK, NOWN };
 
 static struct clutch *priv(struct cvt_model *m, const struct cvt_slots *s)
 {
@@ -54,18 +75,25 @@ static const struct clutch *cpriv(const struct cvt_model *m, const struct cvt_sl
 
 static int present(const struct cvt_params *p)
 {
-	return p->clutch != 0;
+	return p->clutch == CVT_CLUTCH_SHOE;
+}
+
+static int belt_present(const struct cvt_params *p)
+{
+	return p->clutch == CVT_CLUTCH_PRIMARY;
 }
 
 /* ---- its rows of the parameter and channel tables ---- */
 
-static const char *const off_on_words[] = { "off", "on", NULL };
+static const char *const clutch_words[] = { "off", "shoe", "primary", NULL };
+/* the word before the belt's engagement existed */
+static const char *const clutch_aliases[] = { "on", "shoe", NULL };
 
 /* its own parameters (struct cvt_params.own), in the order of its rows */
 enum { N_SHOES, M_SHOE, R_SHOE, F_SHOE, MU_CLUTCH, R_DRUM, J_BELL, SELF_ENERGISE };
 
 static const struct cvt_param_info params[] = {
-	CVT_PARAM_WORD_ROW("clutch", clutch, off_on_words, 0, 2, CVT_PARAM_PARTS, 0, "centrifugal clutch between the secondary and the final drive"),
+	CVT_PARAM_WORD_ALIAS_ROW("clutch", clutch, clutch_words, clutch_aliases, 0, 3, CVT_PARAM_PARTS, 0, "how the drive engages: off (no clutch), shoe (centrifugal clutch between the secondary and the final drive), primary (the belt carries nothing until the primary's sheaves clamp it, and slips past its capacity)"),
 	CVT_PARAM_OWN_ROW("n_shoes", N_SHOES, "-", 1, 3, 1, 12, CVT_PARAM_INTEGER, "clutch shoes"),
 	CVT_PARAM_OWN_ROW("m_shoe", M_SHOE, "g", 1e-3, 90, 0, 5000, CVT_PARAM_OPEN_MIN, "mass of each shoe"),
 	CVT_PARAM_OWN_ROW("r_shoe", R_SHOE, "mm", 1e-3, 45, 0, 500, CVT_PARAM_OPEN_MIN, "radius of a shoe's centre of gravity (inside R_drum)"),
@@ -99,13 +127,42 @@ static int check_params(const struct cvt_params *p, int first, struct cvt_error 
 	return 0;
 }
 
+/* the belt's own parameters (its rows follow the clutch's) */
+enum { BELT_GAP, J_SECONDARY };
+
+static const struct cvt_param_info belt_params[] = {
+	CVT_PARAM_OWN_ROW("belt_gap", BELT_GAP, "mm", 1e-3, 0, 0, 100, 0, "clutch = primary: sheave travel from its rest to the belt; the rollers first clamp the belt past F_p0 + k_p belt_gap"),
+	CVT_PARAM_OWN_ROW("J_secondary", J_SECONDARY, "kg*m^2", 1, 0.01, 1e-6, 10, 0, "clutch = primary: inertia of the secondary pulley and the final drive's input while the belt slips"),
+};
+
+double cvt_belt_gap(const struct cvt_params *p)
+{
+	return p->own[cvt_component_param_base(&cvt_comp_belt_slip) + BELT_GAP];
+}
+
+/* the belt's spec: no shoes, the secondary side in the bell's place */
+static void belt_spec_of(const struct cvt_params *p, int first, struct cvt_clutch_spec *c)
+{
+	memset(c, 0, sizeof *c);
+	c->J_bell = p->own[first + J_SECONDARY];
+}
+
+static int belt_check_params(const struct cvt_params *p, int first, struct cvt_error *err)
+{
+	(void)first;
+	if (p->ratio_law != CVT_LAW_FORCES)
+		return cvt_error_set(err, "clutch = primary needs ratio_law = forces: the belt is clamped "
+				     "by the primary's rollers, whose thrust only the forces law has");
+	return 0;
+}
+
 #define TO_RPM (60.0 / (2 * 3.14159265358979323846))
 
 static double ch_T_clutch(const struct cvt_point *p) { return p->T_2; }
 static double ch_T_clutch_cap(const struct cvt_point *p) { return p->T_cc; }
 static double ch_n_bell(const struct cvt_point *p) { return p->wb * TO_RPM; }
 static double ch_clutch_state(const struct cvt_point *p) { return p->clutch_state; }
-static int with_clutch(const struct cvt_params *p) { return p->clutch; }
+static int with_clutch(const struct cvt_params *p) { return p->clutch == CVT_CLUTCH_SHOE; }
 
 static const struct cvt_channel_info channels[] = {
 	{ "T_clutch", "N*m", "N*m", 1, 0, "torque through the clutch T_2", ch_T_clutch, with_clutch, 0 },
@@ -114,9 +171,26 @@ static const struct cvt_channel_info channels[] = {
 	{ "clutch_state", "-", "-", 1, 0, "clutch: 0 open, 1 slipping, 2 locked", ch_clutch_state, with_clutch, 0 },
 };
 
+/* the belt's: the slip speed on the secondary's side, i w_f - w_s */
+static double ch_belt_slip_speed(const struct cvt_point *p) { return p->ratio * p->y[CVT_Y_WF] - p->wb; }
+static int with_belt(const struct cvt_params *p) { return p->clutch == CVT_CLUTCH_PRIMARY; }
+
+static const struct cvt_channel_info belt_channels[] = {
+	{ "belt_slip", "-", "-", 1, 0, "belt on the primary: 0 free (not clamped), 1 slipping, 2 gripping", ch_clutch_state, with_belt, 0 },
+	{ "belt_slip_speed", "rad/s", "rad/s", 1, 0, "belt slip referred to the secondary, i w_f - w_secondary", ch_belt_slip_speed, with_belt, 0 },
+	{ "T_belt", "N*m", "N*m", 1, 0, "torque the belt delivers to the secondary T_2", ch_T_clutch, with_belt, 0 },
+	{ "T_belt_cap", "N*m", "N*m", 1, 0, "belt capacity on the secondary, T_cap,1/(e i), in its slip direction (gripping: the carried torque's)", ch_T_clutch_cap, with_belt, 0 },
+	{ "n_secondary_rpm", "rpm", "rpm", 1, 0, "secondary pulley speed", ch_n_bell, with_belt, 0 },
+};
+
 static void setup(struct cvt_model *m, const struct cvt_slots *s)
 {
-	spec_of(&m->p, s->param, &priv(m, s)->spec);
+	struct clutch *c = priv(m, s);
+	c->belt = m->p.clutch == CVT_CLUTCH_PRIMARY;
+	if (c->belt)
+		belt_spec_of(&m->p, s->param, &c->spec);
+	else
+		spec_of(&m->p, s->param, &c->spec);
 }
 
 static void params_changed(struct cvt_model *m, const struct cvt_slots *s, const struct cvt_params *prev,
@@ -145,6 +219,26 @@ static double shift_at(double T_2, void *ctx)
 
 #define LOCK_TOL 1e-10 /* N*m, relative to 1 + |T_s / N|: the fixed point's tolerance */
 
+/*
+ * The capacities of both directions on T_2 (own[CAP_FWD], own[CAP_BACK]):
+ * the shoes' at w_2, or the belt's from the primary's clamp force, the
+ * rollers' thrust less the primary spring at belt contact, F_1 = max(0,
+ * F_p) (doc/MODEL.md "Belt slip and primary engagement"), referred to the
+ * secondary through i and the efficiency.
+ */
+static void capacities(const struct cvt_model *m, const struct clutch *c, struct cvt_quantities *q, double *own)
+{
+	if (!c->belt) {
+		own[CAP_FWD] = cvt_clutch_capacity(&c->spec, q->w_2, 1);
+		own[CAP_BACK] = cvt_clutch_capacity(&c->spec, q->w_2, -1);
+		return;
+	}
+	double T_cap1 = q->has_var ? cvt_belt_capacity(&m->var, fmax(0, q->var.F_p), q->var.g.rp) : 0;
+	int paper = m->p.eta_mode == CVT_ETA_PAPER;
+	own[CAP_FWD] = cvt_belt_slip_capacity(T_cap1, q->i, m->p.eta, paper, 1);
+	own[CAP_BACK] = cvt_belt_slip_capacity(T_cap1, q->i, m->p.eta, paper, -1);
+}
+
 /* T_2, the torque the secondary delivers: the slipping clutch's torque, or
  * the locked clutch's T_req, which in the forces law solves the loop with
  * the shift rate (q->di); the capacity in its own quantities */
@@ -154,10 +248,11 @@ static void torque(const struct cvt_model *m, const struct cvt_slots *s, struct 
 	const struct clutch *c = cpriv(m, s);
 	double *own = q->own + s->own;
 	own[LOCK_DIRECTION] = NAN;
+	capacities(m, c, q, own);
 	enum cvt_clutch_mode mode = (enum cvt_clutch_mode)c->mode;
 	if (mode != CVT_CLUTCH_LOCKED) {
 		int dir = cvt_clutch_mode_dir(mode);
-		own[T_CC] = cvt_clutch_capacity(&c->spec, q->w_2, dir);
+		own[T_CC] = own[dir > 0 ? CAP_FWD : CAP_BACK];
 		q->T_2 = dir * own[T_CC];
 		if (m->law->shift)
 			m->law->shift(m, q);
@@ -180,7 +275,7 @@ static void torque(const struct cvt_model *m, const struct cvt_slots *s, struct 
 	}
 	q->T_2 = r.T_req;
 	own[LOCK_DIRECTION] = r.direction;
-	own[T_CC] = cvt_clutch_capacity(&c->spec, q->w_2, r.T_req >= 0 ? 1 : -1);
+	own[T_CC] = own[r.T_req >= 0 ? CAP_FWD : CAP_BACK];
 }
 
 /* ---- modes and events ---- */
@@ -198,8 +293,14 @@ static double secondary_speed(const struct cvt_model *m, double t, const double 
 
 static double engage_speed(const struct cvt_model *m, const struct cvt_slots *s);
 
+/* the shoes' engagement speed; the belt's: its clamp force F_p, whose
+ * zero is the corner of max(0, F_p) (the belt first carries torque) */
 static double engage(const struct cvt_model *m, const struct cvt_slots *s, struct cvt_event_at *at)
 {
+	if (cpriv(m, s)->belt) {
+		const struct cvt_quantities *q = cvt_event_quantities(m, at);
+		return q->has_var ? q->var.F_p : -1;
+	}
 	return secondary_speed(m, at->t, at->y) - engage_speed(m, s);
 }
 
@@ -211,10 +312,11 @@ static double lock_value(const struct cvt_model *m, const struct cvt_slots *s, s
 
 static double unlock_value(const struct cvt_model *m, const struct cvt_slots *s, struct cvt_event_at *at)
 {
+	if (mode_of(m, s) != CVT_CLUTCH_LOCKED)
+		return 1;
 	const struct cvt_quantities *q = cvt_event_quantities(m, at);
-	double g[CVT_CLUTCH_EV_N];
-	cvt_clutch_events(&cpriv(m, s)->spec, mode_of(m, s), q->w_2, q->w_2, q->T_2, g);
-	return g[CVT_CLUTCH_EV_UNLOCK];
+	const double *own = q->own + s->own;
+	return cvt_coupling_unlock_margin(own[CAP_FWD], own[CAP_BACK], q->T_2);
 }
 
 static double direction_value(const struct cvt_model *m, const struct cvt_slots *s, struct cvt_event_at *at)
@@ -230,6 +332,18 @@ static const struct cvt_event_decl events[] = {
 	[DIRECTION] = { "clutch locked: power direction", direction_value },
 };
 _Static_assert(CVT_COUNT(events) == NEVENTS, "one declaration per event");
+static const struct cvt_event_decl belt_events[] = {
+	[ENGAGE] = { "belt: clamped", engage },
+	[LOCK] = { "belt: grips", lock_value },
+	[UNLOCK] = { "belt: slips", unlock_value },
+	[DIRECTION] = { "belt gripping: power direction", direction_value },
+};
+_Static_assert(CVT_COUNT(belt_events) == NEVENTS, "one declaration per event");
+
+static const struct cvt_event_decl *events_of(const struct cvt_model *m, const struct cvt_slots *s)
+{
+	return cpriv(m, s)->belt ? belt_events : events;
+}
 
 /* The power's direction through the CVT in the clutch's mode at (t, y). */
 static void lock_power_direction(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y)
@@ -289,7 +403,8 @@ static double slip_accel(struct cvt_model *m, const struct cvt_slots *s, enum cv
  * mode fits: the fault says so (doc/MODEL.md "Clutch unlock").
  */
 static enum cvt_clutch_mode slip_mode(struct cvt_model *m, const struct cvt_slots *s,
-				      enum cvt_clutch_mode preferred, double t, const double *y, double T_req)
+				      enum cvt_clutch_mode preferred, double t, const double *y, double T_req,
+				      const double *own)
 {
 	enum cvt_clutch_mode other = preferred == CVT_CLUTCH_SLIP_FWD ? CVT_CLUTCH_SLIP_BACK : CVT_CLUTCH_SLIP_FWD;
 	double a = slip_accel(m, s, preferred, t, y), b = slip_accel(m, s, other, t, y);
@@ -302,13 +417,12 @@ static enum cvt_clutch_mode slip_mode(struct cvt_model *m, const struct cvt_slot
 		return preferred;
 	if (cvt_clutch_mode_dir(other) * b > zero)
 		return other;
-	const struct cvt_clutch_spec *spec = &cpriv(m, s)->spec;
-	double w_2 = secondary_speed(m, t, y);
-	cvt_model_fault(m, "clutch: no mode fits at t = %.9g s: locked it would carry %.6g N*m "
+	const char *what = cpriv(m, s)->belt ? "belt" : "clutch";
+	cvt_model_fault(m, "%s: no mode fits at t = %.9g s: locked it would carry %.6g N*m "
 			"against the capacities %.6g and -%.6g N*m, and slipping either way the slip "
 			"would turn back at once (%.6g and %.6g rad/s^2): the shift law is too stiff "
-			"for the clutch (doc/MODEL.md \"Clutch unlock\")", t, T_req,
-			cvt_clutch_capacity(spec, w_2, 1), cvt_clutch_capacity(spec, w_2, -1), a, b);
+			"for the %s (doc/MODEL.md \"Clutch unlock\")", what, t, T_req,
+			own[CAP_FWD], own[CAP_BACK], a, b, what);
 	return preferred;
 }
 
@@ -324,12 +438,14 @@ static enum cvt_clutch_mode unlock_mode(struct cvt_model *m, const struct cvt_sl
 {
 	struct cvt_quantities q;
 	locked_quantities(m, s, t, y, &q);
-	const struct cvt_clutch_spec *spec = &cpriv(m, s)->spec;
-	double fwd = cvt_clutch_capacity(spec, q.w_2, 1) - q.T_2;
-	double back = cvt_clutch_capacity(spec, q.w_2, -1) + q.T_2;
+	const double *own = q.own + s->own;
+	double fwd = own[CAP_FWD] - q.T_2;
+	double back = own[CAP_BACK] + q.T_2;
 	if (!always && fwd >= 0 && back >= 0)
 		return CVT_CLUTCH_LOCKED;
-	return slip_mode(m, s, fwd <= back ? CVT_CLUTCH_SLIP_FWD : CVT_CLUTCH_SLIP_BACK, t, y, q.T_2);
+	double caps[NOWN];
+	memcpy(caps, own, sizeof caps);
+	return slip_mode(m, s, fwd <= back ? CVT_CLUTCH_SLIP_FWD : CVT_CLUTCH_SLIP_BACK, t, y, q.T_2, caps);
 }
 
 static void init(struct cvt_model *m, const struct cvt_slots *s, double *y)
@@ -354,7 +470,7 @@ static void lock(struct cvt_model *m, const struct cvt_slots *s, double t, const
 	 * mode is decided here (doc/MODEL.md "Clutch unlock") */
 	if (mode_of(m, s) == CVT_CLUTCH_LOCKED)
 		priv(m, s)->mode = unlock_mode(m, s, t, y, 0);
-	priv(m, s)->sides = cvt_event_sides(m, s, events, 1, t, y);
+	priv(m, s)->sides = cvt_event_sides(m, s, events_of(m, s), 1, t, y);
 	lock_power_direction(m, s, t, y);
 }
 
@@ -403,11 +519,14 @@ static void act(struct cvt_model *m, const struct cvt_slots *s, int k, int found
 			/* the torque that would keep it locked here decides */
 			struct cvt_quantities q;
 			locked_quantities(m, s, t, y, &q);
-			next = cvt_clutch_mode_after(&c->spec, w_2, y[s->y + WB], q.T_2, slip_tol(w_2));
+			double caps[NOWN];
+			memcpy(caps, q.own + s->own, sizeof caps);
+			next = cvt_coupling_mode_after(caps[CAP_FWD], caps[CAP_BACK], w_2, y[s->y + WB], q.T_2,
+						       slip_tol(w_2));
 			if (next != CVT_CLUTCH_LOCKED && fabs(w_2 - y[s->y + WB]) <= slip_tol(w_2)) {
 				/* the slip reverses: the way it can grow */
 				y[s->y + WB] = w_2;
-				next = slip_mode(m, s, next, t, y, q.T_2);
+				next = slip_mode(m, s, next, t, y, q.T_2, caps);
 			}
 		}
 		c->mode = next;
@@ -435,7 +554,7 @@ static void dynamics(const struct cvt_model *m, const struct cvt_slots *s, struc
 	if (mode_of(m, s) == CVT_CLUTCH_LOCKED)
 		q->dw_out = q->di * q->wf + q->i * q->dwf;
 	else
-		q->dw_out = (q->T_2 - q->T_s / m->p.final_drive) / cvt_own_param(m, s, J_BELL);
+		q->dw_out = (q->T_2 - q->T_s / m->p.final_drive) / cpriv(m, s)->spec.J_bell;
 }
 
 static void derivs(const struct cvt_model *m, const struct cvt_slots *s,
@@ -448,7 +567,7 @@ static void derivs(const struct cvt_model *m, const struct cvt_slots *s,
 
 static double stored(const struct cvt_model *m, const struct cvt_slots *s, const struct cvt_quantities *q)
 {
-	return 0.5 * cvt_own_param(m, s, J_BELL) * q->w_out * q->w_out;
+	return 0.5 * cpriv(m, s)->spec.J_bell * q->w_out * q->w_out;
 }
 
 static void point(const struct cvt_model *m, const struct cvt_slots *s, const struct cvt_quantities *q,
@@ -456,7 +575,12 @@ static void point(const struct cvt_model *m, const struct cvt_slots *s, const st
 {
 	const struct clutch *c = cpriv(m, s);
 	pt->wb = q->w_out;
-	pt->clutch_state = cvt_clutch_state(&c->spec, (enum cvt_clutch_mode)c->mode, q->w_2);
+	if (c->belt) /* free while the rollers do not clamp it: the clamp's
+		      * corner is an event, so its side is known (a motion
+		      * point has no forces) */
+		pt->clutch_state = c->mode == CVT_CLUTCH_LOCKED ? 2 : c->sides & 1;
+	else
+		pt->clutch_state = cvt_clutch_state(&c->spec, (enum cvt_clutch_mode)c->mode, q->w_2);
 	if (with_dynamics)
 		pt->T_cc = q->own[s->own + T_CC];
 }
@@ -464,8 +588,12 @@ static void point(const struct cvt_model *m, const struct cvt_slots *s, const st
 static const char *mode_text(const struct cvt_model *m, const struct cvt_slots *s)
 {
 	static const char *const words[] = { "clutch slipping forward", "clutch slipping back", "clutch locked" };
-	int mode = cpriv(m, s)->mode;
-	return mode >= 0 && mode <= 2 ? words[mode] : NULL;
+	static const char *const belt_words[] = { "belt slipping", "belt slipping back", "belt gripping" };
+	const struct clutch *c = cpriv(m, s);
+	int mode = c->mode;
+	if (c->belt && mode != CVT_CLUTCH_LOCKED && !(c->sides & 1))
+		return "belt free"; /* not clamped at the last restart */
+	return mode >= 0 && mode <= 2 ? (c->belt ? belt_words : words)[mode] : NULL;
 }
 
 static int rigid(const struct cvt_model *m, const struct cvt_slots *s)
@@ -475,11 +603,22 @@ static int rigid(const struct cvt_model *m, const struct cvt_slots *s)
 
 static double input_inertia(const struct cvt_model *m)
 {
-	return cvt_own_param(m, cvt_coupling_slots(m), J_BELL);
+	return cpriv(m, cvt_coupling_slots(m))->spec.J_bell;
+}
+
+/* the belt: the secondary's speed at ratio_min where the rollers' thrust at
+ * belt contact (x_p = 0) equals the primary spring's force there, F_p0 +
+ * k_p belt_gap (the variator's F_p0 holds both): F_p = a w_f^2 - F_p0 */
+static double belt_engage_speed(const struct cvt_model *m)
+{
+	double F0 = m->var.s.F_p0, a = cvt_primary_force(&m->var, 1, 0) + F0;
+	return a > 0 ? m->p.ratio_min * sqrt(F0 / a) : NAN;
 }
 
 static double engage_speed(const struct cvt_model *m, const struct cvt_slots *s)
 {
+	if (cpriv(m, s)->belt)
+		return belt_engage_speed(m);
 	return cvt_clutch_engage_speed(&cpriv(m, s)->spec);
 }
 
@@ -490,6 +629,13 @@ static const struct cvt_coupling coupling = {
 	.engage_speed = engage_speed,
 };
 
+/* the functions both share: the shoe clutch and the belt are one code */
+#define SHARED_FUNCTIONS \
+	.private_size = sizeof(struct clutch), .setup = setup, .nown = NOWN, .coupling = &coupling, \
+	.init = init, .lock = lock, .begin_segment = begin_segment, .act = act, \
+	.kinematics = kinematics, .dynamics = dynamics, .derivs = derivs, .stored = stored, \
+	.params_changed = params_changed, .point = point, .mode_text = mode_text
+
 const struct cvt_component cvt_comp_clutch = {
 	.name = "clutch",
 	.states = states,
@@ -498,25 +644,32 @@ const struct cvt_component cvt_comp_clutch = {
 	.nledger = NLEDGER,
 	.events = events,
 	.nevents = NEVENTS,
-	.private_size = sizeof(struct clutch),
-	.setup = setup,
-	.nown = NOWN,
-	.coupling = &coupling,
+	SHARED_FUNCTIONS,
 	.params = params,
 	.nparams = CVT_COUNT(params),
 	.channels = channels,
 	.nchannels = CVT_COUNT(channels),
 	.present = present,
 	.check_params = check_params,
-	.init = init,
-	.lock = lock,
-	.begin_segment = begin_segment,
-	.act = act,
-	.kinematics = kinematics,
-	.dynamics = dynamics,
-	.derivs = derivs,
-	.stored = stored,
-	.params_changed = params_changed,
-	.point = point,
-	.mode_text = mode_text,
+};
+
+/* The belt slipping on the primary, the primary's sheaves the clutch
+ * (clutch = primary): the clutch's functions with the belt's capacity and
+ * the secondary side's inertia (doc/MODEL.md "Belt slip and primary
+ * engagement"). */
+const struct cvt_component cvt_comp_belt_slip = {
+	.name = "belt_slip",
+	.states = belt_states,
+	.nstates = NSTATES,
+	.ledger = belt_ledger,
+	.nledger = NLEDGER,
+	.events = belt_events,
+	.nevents = NEVENTS,
+	SHARED_FUNCTIONS,
+	.params = belt_params,
+	.nparams = CVT_COUNT(belt_params),
+	.channels = belt_channels,
+	.nchannels = CVT_COUNT(belt_channels),
+	.present = belt_present,
+	.check_params = belt_check_params,
 };

@@ -58,7 +58,7 @@ static const struct cvt_component *const shipped[] = {
 	&cvt_comp_spring, &cvt_comp_cvt, &cvt_comp_engine,
 	&cvt_comp_flywheel, &cvt_comp_vehicle,
 	&cvt_comp_engine_corners, &cvt_comp_governor, &cvt_comp_forces, &cvt_comp_clutch,
-	&cvt_comp_belt_check,
+	&cvt_comp_belt_check, &cvt_comp_belt_slip,
 };
 
 const struct cvt_component *const *cvt_components_shipped(int *n)
@@ -500,6 +500,14 @@ int cvt_model_find_state(const struct cvt_model *m, const char *name)
 		for (int j = 0; j < m->comp[k]->nstates; j++)
 			if (!strcmp(m->comp[k]->states[j].name, name))
 				return m->slots[k].y + j;
+	return -1;
+}
+
+int cvt_model_find_ledger(const struct cvt_model *m, const char *name)
+{
+	for (int k = 0; k < m->nledger; k++)
+		if (!strcmp(m->ledger_term[k]->name, name))
+			return k;
 	return -1;
 }
 

@@ -264,6 +264,12 @@ static void word_list(const struct cvt_param_info *pi, const char *sep_last,
 			break;
 		used += (size_t)n;
 	}
+	for (size_t k = 0; pi->aliases && pi->aliases[k] && pi->aliases[k + 1] && used < size; k += 2) {
+		int n = snprintf(buf + used, size - used, " (%s = %s)", pi->aliases[k], pi->aliases[k + 1]);
+		if (n < 0)
+			break;
+		used += (size_t)n;
+	}
 }
 
 int cvt_param_parse(const struct cvt_param_info *pi, const char *text,
@@ -276,6 +282,9 @@ int cvt_param_parse(const struct cvt_param_info *pi, const char *text,
 				return 0;
 			}
 		}
+		for (size_t k = 0; pi->aliases && pi->aliases[k] && pi->aliases[k + 1]; k += 2)
+			if (!strcmp(pi->aliases[k], text))
+				return cvt_param_parse(pi, pi->aliases[k + 1], value, err);
 		char list[256];
 		word_list(pi, " or ", list, sizeof list);
 		return cvt_error_set(err, "unknown %s '%s' (expected %s)", pi->name, text, list);
@@ -394,7 +403,11 @@ void cvt_params_variator_spec(const struct cvt_params *p, struct cvt_variator_sp
 		    cvt_geometry_solve(p->a, p->L, p->ratio_max, &hi, NULL) == 0)
 			s->ramp_travel = 2 * tan(p->alpha) * (hi.rp - lo.rp);
 	}
-	s->F_p0 = p->F_p0;
+	/* a primary that is the clutch travels belt_gap before it touches the
+	 * belt: there its spring already holds F_p0 + k_p belt_gap, and x_p
+	 * counts from belt contact (doc/MODEL.md "Belt slip and primary
+	 * engagement") */
+	s->F_p0 = p->clutch == CVT_CLUTCH_PRIMARY ? p->F_p0 + p->k_p * cvt_belt_gap(p) : p->F_p0;
 	s->k_p = p->k_p;
 	s->F_s0 = p->F_s0;
 	s->k_s = p->k_s;
@@ -509,8 +522,11 @@ int cvt_params_variator(const struct cvt_params *p)
 static int validate_variator(const struct cvt_params *p, int at_start, struct cvt_error *err)
 {
 	if (p->start == CVT_START_STANDSTILL && !p->clutch)
-		return cvt_error_set(err, "start = standstill needs clutch = on (without a clutch the "
-				     "drive line would take the engine's speed at once)");
+		return cvt_error_set(err, "start = standstill needs clutch = on (shoe) or primary (without a "
+				     "clutch the drive line would take the engine's speed at once)");
+	if (p->clutch != CVT_CLUTCH_PRIMARY && cvt_belt_gap(p) > 0)
+		return cvt_error_set(err, "belt_gap = %s mm needs clutch = primary (without it the belt is "
+				     "clamped from the start)", cvt_num(cvt_belt_gap(p) * 1e3).s);
 	if (p->engine == CVT_ENGINE_CURVE && p->curve.n < 2)
 		return cvt_error_set(err, "engine = curve needs a full-load curve: give it with "
 				     "`engine_curve RPM:NM RPM:NM ...`");

@@ -45,7 +45,7 @@ expect_text "an unknown option names the help" "$TMP/err" "plot: unknown option 
 $CVTBENCH run --set t_end=1 --summary >"$TMP/s11"
 check "--summary prints the study's 11 keys" test "$(wc -l <"$TMP/s11")" -eq 11
 $CVTBENCH run --set t_end=1 --summary=all >"$TMP/sall"
-check "--summary=all prints 20 keys" test "$(wc -l <"$TMP/sall")" -eq 20
+check "--summary=all prints 21 keys" test "$(wc -l <"$TMP/sall")" -eq 21
 # the same trajectory (steps) and values; rhs_evals counts the extra
 # evaluations of the dense output the 1 ms analysis sampler reads
 head -11 "$TMP/sall" | grep -v '^rhs_evals=' >"$TMP/s11b"

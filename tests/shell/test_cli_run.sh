@@ -46,7 +46,7 @@ check "csv to stdout" test "$(wc -l <"$TMP/stdout.csv")" -eq 4
 $CVTBENCH params >"$TMP/params"
 # the rows: the table's own (params.c) and the shipped components' (comp_*.c)
 nrows=$(cat src/core/params.c src/core/comp_*.c |
-	grep -c '^	\(REAL\|WORD\|FIXED_WORD\|CVT_PARAM_REAL_ROW\|CVT_PARAM_REAL_PARTS_ROW\|CVT_PARAM_REAL_FIXED_ROW\|CVT_PARAM_WORD_ROW\|CVT_PARAM_OWN_ROW\)(')
+	grep -c '^	\(REAL\|WORD\|FIXED_WORD\|CVT_PARAM_REAL_ROW\|CVT_PARAM_REAL_PARTS_ROW\|CVT_PARAM_REAL_FIXED_ROW\|CVT_PARAM_WORD_ROW\|CVT_PARAM_WORD_ALIAS_ROW\|CVT_PARAM_OWN_ROW\)(')
 check "params lists every row of the table ($nrows)" test "$(tail -n +2 "$TMP/params" | wc -l)" -eq "$nrows"
 # one awk gives each row its two bad numbers (below the minimum, above the
 # maximum) or "words": a few processes, not four a row

@@ -9,7 +9,7 @@ near() { awk -v a="$1" -v b="$2" -v tol="$3" 'BEGIN { d = a - b; if (d < 0) d = 
 
 $CVTBENCH run --summary=all >"$TMP/def"
 check "analysis keys follow doc/MODEL.md's, in order" test "$(cut -d= -f1 "$TMP/def" | paste -sd' ')" = \
-	"peak_torque t_peak_torque peak_twist t_peak_twist final_speed_kmh final_primary_rpm final_torque distance energy_residual steps rhs_evals min_twist peak_power_wheel t_ramp_end settle_time osc_freq_hz energy_engine energy_recovered loss_cvt loss_damper"
+	"peak_torque t_peak_torque peak_twist t_peak_twist final_speed_kmh final_primary_rpm final_torque distance energy_residual steps rhs_evals min_twist peak_power_wheel t_ramp_end settle_time osc_freq_hz energy_engine energy_recovered loss_cvt loss_damper loss_belt_slip"
 # constant power above idle: E_e = Pmax t_end = 2200 W * 21 s
 check "energy_engine = Pmax t_end ($(val energy_engine "$TMP/def"))" near "$(val energy_engine "$TMP/def")" 46200 1e-6
 # the ramp 0.1 -> 1 at 0.05625 /s ends at 16 s

@@ -68,6 +68,10 @@ struct cvt_summary {
 	double gate_kmh, gate_x;            /* at the last step's end */
 	int has_variator;    /* the forces law or belt_check: belt_use exists */
 	struct cvt_peak torque_peak, twist_peak, belt_peak, speed_peak;
+	/* the belt's slip loss (clutch = primary; an analysis key, nan
+	 * without it) and its ledger term's index (-1: none) */
+	double loss_belt_slip;
+	int belt_slip_at;
 	double recovered_ledger;             /* the ledger's tally of max(0, -T_p wf) */
 	struct cvt_ramp_tracker ramp;
 	struct cvt_history torque_hist, twist_hist;

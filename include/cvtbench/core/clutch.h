@@ -47,6 +47,10 @@
 
 #include "cvtbench/core/error.h"
 
+/* The `clutch` parameter's values: how the drive engages (doc/MODEL.md
+ * "Belt slip and primary engagement"). */
+enum cvt_clutch_kind { CVT_CLUTCH_OFF, CVT_CLUTCH_SHOE, CVT_CLUTCH_PRIMARY };
+
 struct cvt_clutch_spec {
 	int n_shoes;
 	double m_shoe;        /* kg, each */
@@ -143,6 +147,28 @@ void cvt_clutch_events(const struct cvt_clutch_spec *c, enum cvt_clutch_mode mod
  * (T_req > T_cc: the secondary runs ahead). */
 enum cvt_clutch_mode cvt_clutch_mode_after(const struct cvt_clutch_spec *c, double w_2,
 					   double w_b, double T_req, double tol);
+
+/*
+ * The same stick/slip logic for any capacity (the shoe clutch's above, the
+ * belt's on the primary below): the capacities of the two directions,
+ * cap_fwd (the secondary drives, w_2 > w_b) and cap_back (>= 0 each).
+ *   margin: min(cap_fwd - T_req, cap_back + T_req), the unlock event
+ *   mode:   as cvt_clutch_mode_after
+ */
+double cvt_coupling_unlock_margin(double cap_fwd, double cap_back, double T_req);
+enum cvt_clutch_mode cvt_coupling_mode_after(double cap_fwd, double cap_back, double w_2,
+					     double w_b, double T_req, double tol);
+
+/*
+ * The belt slipping on the primary (doc/MODEL.md "Belt slip and primary
+ * engagement"): the capacity on the primary T_cap,1 = 2 mu_b F_1 r_p /
+ * cos(alpha) from the clamp force F_1 >= 0, referred to the secondary
+ * through the ratio and the efficiency of the power's direction:
+ *   T_p = e i T_2,  |T_p| <= T_cap,1  <=>  |T_2| <= T_cap,1 / (e i)
+ * dir >= 0: the primary drives (e = 1/eta), dir < 0: the wheel drives
+ * (e = eta; paper: 1/eta always).
+ */
+double cvt_belt_slip_capacity(double T_cap1, double i, double eta, int eta_paper, int dir);
 
 /* Clutch state channel: 0 open (no capacity), 1 slipping, 2 locked. */
 int cvt_clutch_state(const struct cvt_clutch_spec *c, enum cvt_clutch_mode mode, double w_2);

@@ -30,6 +30,9 @@ extern const struct cvt_component cvt_comp_engine_corners; /* engine = curve */
 extern const struct cvt_component cvt_comp_governor; /* its speed governor (gov_rpm > 0) */
 extern const struct cvt_component cvt_comp_clutch;   /* centrifugal clutch */
 extern const struct cvt_component cvt_comp_belt_check; /* the belt's diagnostics */
+extern const struct cvt_component cvt_comp_belt_slip; /* clutch = primary: the belt slips on the primary */
+/* belt_gap in m (the sheave's travel to the belt, clutch = primary) */
+double cvt_belt_gap(const struct cvt_params *p);
 
 /* Every shipped component in the list's order (the tables list their rows
  * in it); *n receives how many. */

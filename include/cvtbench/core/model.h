@@ -487,6 +487,8 @@ void cvt_model_motion_point(const struct cvt_model *m, double t, const double *y
 /* The index in y of the state a component declared under name (-1: none
  * in this model). */
 int cvt_model_find_state(const struct cvt_model *m, const char *name);
+/* The index of the ledger term named name in a point's ledger (-1: none). */
+int cvt_model_find_ledger(const struct cvt_model *m, const char *name);
 
 /* The secondary's speed w_2 at which the coupling starts to carry torque
  * (the front ends' shift-curve guide; NAN: no coupling, or at once). */

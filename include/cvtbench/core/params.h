@@ -108,6 +108,9 @@ struct cvt_param_info {
 	 * decides a component). 0: every value. Reals: 1 means only zero
 	 * against non-zero decides (CVT_PARAM_REAL_PARTS_ROW). */
 	unsigned structural_words;
+	/* words: other spellings, NULL-terminated pairs (alias, the word it
+	 * means), accepted on input and never printed (NULL: none) */
+	const char *const *aliases;
 };
 
 /*
@@ -116,23 +119,27 @@ struct cvt_param_info {
  * or a word among nwords words. Fixed words: struct cvt_param_info.
  */
 #define CVT_PARAM_REAL_ROW(n, field, unit, si, d, lo, hi, fl, h) \
-	{ n, CVT_PARAM_REAL, unit, si, d, lo, hi, fl, NULL, offsetof(struct cvt_params, field), h, CVT_PARAM_LIVE, 0 }
+	{ n, CVT_PARAM_REAL, unit, si, d, lo, hi, fl, NULL, offsetof(struct cvt_params, field), h, CVT_PARAM_LIVE, 0, NULL }
 #define CVT_PARAM_WORD_ROW(n, field, words, d, nw, structure, structural_words, h) \
 	{ n, CVT_PARAM_WORD, "", 0, d, 0, (nw) - 1, CVT_PARAM_INTEGER, words, offsetof(struct cvt_params, field), h, \
-	  structure, structural_words }
+	  structure, structural_words, NULL }
+/* A word with aliases (pairs: alias, word; NULL-terminated). */
+#define CVT_PARAM_WORD_ALIAS_ROW(n, field, words, aliases, d, nw, structure, structural_words, h) \
+	{ n, CVT_PARAM_WORD, "", 0, d, 0, (nw) - 1, CVT_PARAM_INTEGER, words, offsetof(struct cvt_params, field), h, \
+	  structure, structural_words, aliases }
 /* A real whose zero against non-zero decides the model's parts (gov_rpm:
  * 0 is no speed governor); other changes are live. */
 #define CVT_PARAM_REAL_PARTS_ROW(n, field, unit, si, d, lo, hi, fl, h) \
-	{ n, CVT_PARAM_REAL, unit, si, d, lo, hi, fl, NULL, offsetof(struct cvt_params, field), h, CVT_PARAM_PARTS, 1u }
+	{ n, CVT_PARAM_REAL, unit, si, d, lo, hi, fl, NULL, offsetof(struct cvt_params, field), h, CVT_PARAM_PARTS, 1u, NULL }
 /* A real fixed once the run has started: it enters a kinematic constraint
  * that no state change can keep continuous (doc/MODEL.md "Mid-run
  * changes"). */
 #define CVT_PARAM_REAL_FIXED_ROW(n, field, unit, si, d, lo, hi, fl, h) \
 	{ n, CVT_PARAM_REAL, unit, si, d, lo, hi, fl, NULL, offsetof(struct cvt_params, field), h, \
-	  CVT_PARAM_START_ONLY, 0 }
+	  CVT_PARAM_START_ONLY, 0, NULL }
 /* A component's own real parameter k (CVT_PARAM_OWN). */
 #define CVT_PARAM_OWN_ROW(n, k, unit, si, d, lo, hi, fl, h) \
-	{ n, CVT_PARAM_REAL, unit, si, d, lo, hi, (fl) | CVT_PARAM_OWN, NULL, k, h, CVT_PARAM_LIVE, 0 }
+	{ n, CVT_PARAM_REAL, unit, si, d, lo, hi, (fl) | CVT_PARAM_OWN, NULL, k, h, CVT_PARAM_LIVE, 0, NULL }
 
 /*
  * The one table (doc/MODEL.md "Parameters"): the study's rows, then the
