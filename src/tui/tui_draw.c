@@ -264,11 +264,13 @@ static int status(struct cvt_tui *t)
 		snprintf(v, sizeof v, "%.0f %%", 100 * p->throttle);
 		item(&f, "throttle", v);
 	}
-	if (pt.clutch_state >= 0) { /* the run has a clutch */
+	if (pt.clutch_state >= 0) { /* the run has a clutch: the shoes, or the belt on the primary */
 		static const char *const state[] = { "open", "slipping", "locked" };
+		static const char *const belt[] = { "free", "slipping", "gripping" };
+		int on_belt = p->clutch == CVT_CLUTCH_PRIMARY;
 		snprintf(v, sizeof v, "%s %.1f/%.1f N*m", pt.clutch_state >= 0 && pt.clutch_state <= 2 ?
-			 state[pt.clutch_state] : "?", pt.T_2, pt.T_cc);
-		item(&f, "clutch", v);
+			 (on_belt ? belt : state)[pt.clutch_state] : "?", pt.T_2, pt.T_cc);
+		item(&f, on_belt ? "belt" : "clutch", v);
 	}
 	if (pt.has_var) {
 		snprintf(v, sizeof v, "%.0f/%.0f N", pt.var.F_p, pt.var.F_p_target);
