@@ -36,6 +36,8 @@ void cvt_summary_init(struct cvt_summary *s)
 	s->analysis = 1;
 	s->engage_rpm = s->t_lockup = s->launch_rpm = s->t_0_50 = s->t_100m = NAN;
 	s->top_speed_kmh = s->belt_use_max = NAN;
+	s->loss_shift_friction = NAN;
+	s->shift_friction_at = -1;
 }
 
 /* The first time a rising quantity reaches level between two samples. */
@@ -158,6 +160,7 @@ static void mechanical_finish(struct cvt_summary *s)
 	if (!s->mechanical) {
 		s->engage_rpm = s->t_lockup = s->launch_rpm = s->t_0_50 = s->t_100m = NAN;
 		s->top_speed_kmh = s->shift_rpm_mean = s->belt_use_max = NAN;
+		s->loss_shift_friction = NAN;
 		return;
 	}
 	s->shift_rpm_mean = s->shift_time > 0 ? s->shift_angle / s->shift_time * 60 / (2 * CVT_PI) : NAN;
@@ -227,6 +230,15 @@ int cvt_belt_watch_text(const struct cvt_belt_watch *w, char *buf, size_t size)
 	return w->on && cvt_belt_over_text(w->peak.value, w->peak.t, buf, size);
 }
 
+/* The index of a component's ledger term in struct cvt_point.ledger (-1: none). */
+static int ledger_term(const struct cvt_model *m, const char *name)
+{
+	for (int k = 0; k < m->nledger; k++)
+		if (!strcmp(m->ledger_term[k]->name, name))
+			return k;
+	return -1;
+}
+
 int cvt_summary_attach(struct cvt_summary *s, struct cvt_sim *sim, struct cvt_error *err)
 {
 	if (cvt_sim_add_peak(sim, CVT_SUMMARY_GRID, ch_torque, &s->torque_peak, err) ||
@@ -240,6 +252,7 @@ int cvt_summary_attach(struct cvt_summary *s, struct cvt_sim *sim, struct cvt_er
 	s->has_variator = p->ratio_law == CVT_LAW_FORCES || p->belt_check;
 	s->shift_time_at = cvt_model_find_state(cvt_sim_model(sim), "shift_time");
 	s->shift_angle_at = cvt_model_find_state(cvt_sim_model(sim), "shift_angle");
+	s->shift_friction_at = ledger_term(cvt_sim_model(sim), "shift friction loss");
 	if (s->mechanical && s->has_variator &&
 	    cvt_sim_add_peak(sim, CVT_SUMMARY_GRID, ch_belt_use, &s->belt_peak, err))
 		return -1;
@@ -284,6 +297,9 @@ void cvt_summary_finish(struct cvt_summary *s, struct cvt_sim *sim)
 		s->shift_time = pt.y[s->shift_time_at];
 		s->shift_angle = pt.y[s->shift_angle_at];
 	}
+	/* >= 0 term by term: what is below is rounding, as for the losses */
+	if (s->shift_friction_at >= 0)
+		s->loss_shift_friction = fmax(0, pt.ledger[s->shift_friction_at]);
 	mechanical_finish(s);
 	analysis_finish(s);
 }
@@ -323,6 +339,7 @@ GETTER(top_speed_kmh)
 GETTER(t_0_50)
 GETTER(t_100m)
 GETTER(belt_use_max)
+GETTER(loss_shift_friction)
 
 /* doc/MODEL.md "Outputs"'s keys in its order, then the analysis keys. */
 static const struct cvt_summary_key keys[] = {
@@ -357,6 +374,7 @@ static const struct cvt_summary_key keys[] = {
 	KEY(t_0_50, "s", "time from the start to 50 km/h", NULL, MECHANICAL, "the mechanical CVT"),
 	KEY(t_100m, "s", "time from the start to 100 m", NULL, MECHANICAL, "the mechanical CVT"),
 	KEY(belt_use_max, "-", "largest belt use (> 1: the belt slips)", NULL, MECHANICAL, "ratio_law forces or belt_check on"),
+	KEY(loss_shift_friction, "J", "energy lost to the shift friction (sheaves and cam; a part of loss_cvt)", NULL, MECHANICAL, "ratio_law forces"),
 };
 
 _Static_assert(CVT_SUMMARY_STUDY_KEYS == 11, "doc/MODEL.md lists the study's eleven keys");

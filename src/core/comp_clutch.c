@@ -133,6 +133,8 @@ static void params_changed(struct cvt_model *m, const struct cvt_slots *s, const
 struct shift_ctx {
 	const struct cvt_model *m;
 	struct cvt_quantities *q;
+	struct cvt_clutch_line *line; /* its A less the shift friction's torque */
+	double A;
 };
 
 static double shift_at(double T_2, void *ctx)
@@ -140,6 +142,10 @@ static double shift_at(double T_2, void *ctx)
 	struct shift_ctx *c = ctx;
 	c->q->T_2 = T_2;
 	c->m->law->shift(c->m, c->q);
+	/* the shift friction's torque on the primary (doc/MODEL.md "Shift
+	 * friction and hysteresis") loads the flywheel beside e i T_2: the
+	 * locked line's A = T_e - T_bf - T_fric, at this iterate's i' */
+	c->line->A = c->q->T_fric != 0 ? c->A - c->q->T_fric : c->A;
 	return c->q->di;
 }
 
@@ -170,7 +176,7 @@ static void torque(const struct cvt_model *m, const struct cvt_slots *s, struct 
 	};
 	struct cvt_clutch_locked r;
 	if (m->law->shift) {
-		struct shift_ctx ctx = { m, q };
+		struct shift_ctx ctx = { m, q, &l, l.A };
 		/* converges in ~4 evaluations (doc/MODEL.md "Final drive and clutch"); a
 		 * failure leaves the last iterate, whose error the ledger shows */
 		(void)cvt_clutch_locked_solve(&c->spec, &l, shift_at, &ctx,

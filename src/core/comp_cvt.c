@@ -148,6 +148,7 @@ static void kinematics(const struct cvt_model *m, const struct cvt_slots *s, dou
 static void dynamics(const struct cvt_model *m, const struct cvt_slots *s, struct cvt_quantities *q)
 {
 	(void)s;
+	q->T_fric = 0;
 	if (m->coupling) {
 		m->coupling->torque(m, cvt_coupling_slots(m), q);
 	} else {
@@ -156,6 +157,11 @@ static void dynamics(const struct cvt_model *m, const struct cvt_slots *s, struc
 			m->law->shift(m, q);
 	}
 	q->T_p = cvt_primary_torque(m, q->i, q->T_2, m->modes.power_back);
+	/* the shift friction's power F_band |x_p'| is drawn from the primary
+	 * (doc/MODEL.md "Shift friction and hysteresis"); a frictionless law
+	 * leaves T_p's bits as they were */
+	if (q->T_fric != 0)
+		q->T_p += q->T_fric;
 }
 
 static void derivs(const struct cvt_model *m, const struct cvt_slots *s,

@@ -25,10 +25,24 @@ static const struct cvt_state_decl states[] = {
 };
 _Static_assert(CVT_COUNT(states) == NSTATES, "one declaration per state");
 
+/* The shift friction's loss F_band |x_p'|: a share of the CVT loss (its
+ * power is drawn from the primary's torque, T_p carries it), counted apart
+ * (doc/MODEL.md "Shift friction and hysteresis") */
+enum { FRICTION, NLEDGER };
+static const struct cvt_ledger_decl ledger[] = {
+	[FRICTION] = { "shift friction loss", CVT_LEDGER_TALLY },
+};
+_Static_assert(CVT_COUNT(ledger) == NLEDGER, "one declaration per ledger term");
+
 /* its private block: its modes */
 struct forces {
 	int stop;     /* enum cvt_ratio_stop */
 	int cam_side; /* the torque cam's corner: T_2 > 0 (restart only) */
+	/* with shift friction (doc/MODEL.md "Shift friction and hysteresis"):
+	 * off the stops, +1 sliding up, -1 down, 0 stuck in the band; 0 on a
+	 * stop. Unused without friction (the frictionless law slides by the
+	 * imbalance's sign, as before) */
+	int slide;
 };
 
 static struct forces *priv(struct cvt_model *m)
@@ -44,6 +58,18 @@ static enum cvt_ratio_stop stop_of(const struct cvt_model *m)
 static int present(const struct cvt_params *p)
 {
 	return p->ratio_law == CVT_LAW_FORCES;
+}
+
+/* The law has the friction's modes (read live: `set F_fric_p` mid-run
+ * switches them at the restart) */
+static int friction(const struct cvt_model *m)
+{
+	return cvt_variator_has_friction(&m->var);
+}
+
+static int slide_of(const struct cvt_model *m)
+{
+	return ((const struct forces *)cvt_law_private_c(m))->slide;
 }
 
 /* ---- its rows of the parameter and channel tables: the variator's,
@@ -68,6 +94,10 @@ static const struct cvt_param_info params[] = {
 	CVT_PARAM_REAL_ROW("c_q", c_q, "-", 1, 0, 0, 10, 0, "torque term of the belt thrust ratio Q"),
 	CVT_PARAM_REAL_ROW("k_shift", k_shift, "1/rad", 1, 0.01, 0, 100, CVT_PARAM_OPEN_MIN, "shift-rate gain: di/dt = k_shift |w_f| (F_p - F_p*)/max(F_p*, 1 N)"),
 	CVT_PARAM_REAL_ROW("mu_belt", mu_belt, "-", 1, 0.4, 0, 2, CVT_PARAM_OPEN_MIN, "belt-sheave friction (belt torque capacity)"),
+	/* shift friction (doc/MODEL.md "Shift friction and hysteresis") */
+	CVT_PARAM_REAL_ROW("F_fric_p", F_fric_p, "N", 1, 0, 0, 1e4, 0, "sliding friction of the primary's movable sheave on its shaft (shift hysteresis)"),
+	CVT_PARAM_REAL_ROW("F_fric_s", F_fric_s, "N", 1, 0, 0, 1e4, 0, "sliding friction of the secondary's movable sheave on its shaft"),
+	CVT_PARAM_REAL_ROW("mu_cam", mu_cam, "-", 1, 0, 0, 1, 0, "friction of the torque cam's button on its helix; below tan(theta_cam)"),
 };
 
 static double ch_F_p(const struct cvt_point *p) { return cvt_point_var(p, p->var.F_p); }
@@ -77,6 +107,14 @@ static double ch_x_p(const struct cvt_point *p) { return cvt_point_var(p, p->var
 static double ch_x_s(const struct cvt_point *p) { return cvt_point_var(p, p->var.x_s * 1e3); }
 static double ch_r_roller(const struct cvt_point *p) { return cvt_point_var(p, p->var.r_roller * 1e3); }
 static int with_variator(const struct cvt_params *p) { return cvt_params_variator(p); }
+static double ch_F_fric(const struct cvt_point *p) { return cvt_point_var(p, p->var.F_fric); }
+static double ch_shift_mode(const struct cvt_point *p) { return cvt_point_var(p, p->var.shift_mode); }
+/* the friction's columns only in runs that start with it (as a part) */
+static int with_friction(const struct cvt_params *p)
+{
+	return p->ratio_law == CVT_LAW_FORCES &&
+	       (p->F_fric_p > 0 || p->F_fric_s > 0 || (p->mu_cam > 0 && p->kappa > 0));
+}
 
 static const struct cvt_channel_info channels[] = {
 	{ "F_p", "N", "N", 1, 0, "roller thrust on the primary minus its spring", ch_F_p, with_variator, 0 },
@@ -85,6 +123,8 @@ static const struct cvt_channel_info channels[] = {
 	{ "x_p", "mm", "mm", 1, 0, "primary sheave travel from ratio_min", ch_x_p, with_variator, 0 },
 	{ "x_s", "mm", "mm", 1, 0, "secondary sheave travel from ratio_min", ch_x_s, with_variator, 0 },
 	{ "r_roller", "mm", "mm", 1, 0, "roller radius on its ramp", ch_r_roller, with_variator, 0 },
+	{ "F_fric", "N", "N", 1, 0, "shift friction against the rollers, on the primary's axis (+ up, - down, stuck: what it holds)", ch_F_fric, with_friction, 0 },
+	{ "shift_mode", "-", "-", 1, 0, "shift friction's mode: 1 sliding up, -1 sliding down, 0 held (in the band or on a stop)", ch_shift_mode, with_friction, 0 },
 };
 
 static double ratio(const struct cvt_model *m, double t, const double *y)
@@ -107,8 +147,24 @@ static void shift(const struct cvt_model *m, struct cvt_quantities *q)
 		return;
 	}
 	cvt_variator_target(&m->var, &q->var, q->T_2);
-	q->di = cvt_shift_rate(&m->var, stop_of(m), q->wf, q->var.F_p,
-			       q->var.F_p_target);
+	if (!friction(m)) {
+		q->var.F_fric = q->var.shift_mode = 0;
+		q->di = cvt_shift_rate(&m->var, stop_of(m), q->wf, q->var.F_p,
+				       q->var.F_p_target);
+		return;
+	}
+	/* the dead band (doc/MODEL.md "Shift friction and hysteresis"): the
+	 * mode, frozen between the band's events, says which edge applies */
+	struct cvt_variator_state *st = &q->var;
+	int slide = slide_of(m);
+	enum cvt_ratio_stop stop = stop_of(m);
+	cvt_variator_band(&m->var, st, q->T_2);
+	q->di = cvt_shift_rate_band(&m->var, stop, slide, q->wf, st);
+	q->T_fric = cvt_shift_friction_torque(&m->var, st, slide, q->di, q->wf);
+	int moving = stop == CVT_STOP_NONE && slide != 0;
+	st->shift_mode = moving ? slide : 0;
+	st->F_fric = !moving ? (stop == CVT_STOP_NONE ? st->F_p - st->F_p_target : 0) :
+		     slide > 0 ? st->F_band_up : -st->F_band_down;
 }
 
 static void kinematics(const struct cvt_model *m, const struct cvt_slots *s, double t,
@@ -135,11 +191,12 @@ static void kinematics(const struct cvt_model *m, const struct cvt_slots *s, dou
 static void derivs(const struct cvt_model *m, const struct cvt_slots *s,
 		   const struct cvt_quantities *q, double *dy, double *dl)
 {
-	(void)dl;
 	dy[s->y + RATIO] = q->di;
 	int shifting = stop_of(m) == CVT_STOP_NONE;
 	dy[s->y + SHIFT_TIME] = shifting;
 	dy[s->y + SHIFT_ANGLE] = shifting ? q->wf : 0;
+	/* a share of the CVT loss, T_fric wf = F_band |x_p'| >= 0 */
+	dl[s->ledger + FRICTION] = q->T_fric * q->wf;
 }
 
 /* The variator's event values at the event point under the current modes. */
@@ -150,10 +207,28 @@ static void values(const struct cvt_model *m, struct cvt_event_at *at, double g[
 			    q->var.F_p_target, q->T_2, g);
 }
 
+/* With shift friction: the stops' values (on a stop the imbalance must
+ * beat the band to leave) and the band's edges (variator.h). */
+static void friction_values(const struct cvt_model *m, struct cvt_event_at *at, double g_stop[2],
+			    double g[CVT_FRICTION_EV_N])
+{
+	const struct cvt_quantities *q = cvt_event_quantities(m, at);
+	if (!q->has_var) {
+		g_stop[0] = g_stop[1] = g[0] = g[1] = 1;
+		return;
+	}
+	cvt_friction_events(&m->var, stop_of(m), q->i, &q->var, g_stop, g);
+}
+
 static double stop_min(const struct cvt_model *m, const struct cvt_slots *s, struct cvt_event_at *at)
 {
 	if (stop_of(m) == CVT_STOP_NONE) /* cheap: the distance to the stop */
 		return at->y[s->y + RATIO] - m->p.ratio_min;
+	if (friction(m)) {
+		double g_stop[2], g[CVT_FRICTION_EV_N];
+		friction_values(m, at, g_stop, g);
+		return g_stop[0];
+	}
 	double g[CVT_VARIATOR_EV_N];
 	values(m, at, g);
 	return g[CVT_VARIATOR_EV_STOP_MIN];
@@ -163,9 +238,30 @@ static double stop_max(const struct cvt_model *m, const struct cvt_slots *s, str
 {
 	if (stop_of(m) == CVT_STOP_NONE)
 		return m->p.ratio_max - at->y[s->y + RATIO];
+	if (friction(m)) {
+		double g_stop[2], g[CVT_FRICTION_EV_N];
+		friction_values(m, at, g_stop, g);
+		return g_stop[1];
+	}
 	double g[CVT_VARIATOR_EV_N];
 	values(m, at, g);
 	return g[CVT_VARIATOR_EV_STOP_MAX];
+}
+
+static double slide_up(const struct cvt_model *m, const struct cvt_slots *s, struct cvt_event_at *at)
+{
+	(void)s;
+	double g_stop[2], g[CVT_FRICTION_EV_N];
+	friction_values(m, at, g_stop, g);
+	return g[CVT_FRICTION_EV_SLIDE_UP];
+}
+
+static double slide_down(const struct cvt_model *m, const struct cvt_slots *s, struct cvt_event_at *at)
+{
+	(void)s;
+	double g_stop[2], g[CVT_FRICTION_EV_N];
+	friction_values(m, at, g_stop, g);
+	return g[CVT_FRICTION_EV_SLIDE_DOWN];
 }
 
 static double cam(const struct cvt_model *m, const struct cvt_slots *s, struct cvt_event_at *at)
@@ -192,12 +288,14 @@ static int ramp_end_inside(const struct cvt_model *m)
 	return m->var.k_ramp != 0 && m->var.s.ramp_travel < m->var.xp_max;
 }
 
-enum { STOP_MIN, STOP_MAX, CAM, RAMP_END, NEVENTS };
+enum { STOP_MIN, STOP_MAX, CAM, RAMP_END, SLIDE_UP, SLIDE_DOWN, NEVENTS };
 static const struct cvt_event_decl events[] = {
 	[STOP_MIN] = { "ratio: low stop", stop_min },
 	[STOP_MAX] = { "ratio: high stop", stop_max },
 	[CAM] = { "torque cam: T_2 = 0", cam },
 	[RAMP_END] = { "roller ramp: its end", ramp_end },
+	[SLIDE_UP] = { "shift friction: upper band edge", slide_up },
+	[SLIDE_DOWN] = { "shift friction: lower band edge", slide_down },
 };
 _Static_assert(CVT_COUNT(events) == NEVENTS, "one declaration per event");
 
@@ -207,8 +305,15 @@ static void init(struct cvt_model *m, const struct cvt_slots *s, double *y)
 	y[s->y + SHIFT_TIME] = y[s->y + SHIFT_ANGLE] = 0;
 }
 
-/* Free imbalance (F_p - F_p*)/F_p* at (t, y), and T_2. */
-static double imbalance(struct cvt_model *m, double t, const double *y, double *T_2)
+/* The balance off the stops at (t, y): the imbalance (F_p - F_p*)/F_p*,
+ * with friction the band's edges on the same scale, T_2, and the state. */
+struct balance {
+	double d, up, down, T_2;
+	int has_var;
+	struct cvt_variator_state var;
+};
+
+static struct balance imbalance(struct cvt_model *m, double t, const double *y)
 {
 	struct forces *f = priv(m);
 	int stop = f->stop;
@@ -216,18 +321,34 @@ static double imbalance(struct cvt_model *m, double t, const double *y, double *
 	struct cvt_quantities q;
 	cvt_model_quantities(m, t, y, &q);
 	f->stop = stop;
-	*T_2 = q.T_2;
-	return q.has_var ? (q.var.F_p - q.var.F_p_target) / fmax(q.var.F_p_target, 1) : 0;
+	struct balance b = { 0, 0, 0, q.T_2, q.has_var, q.var };
+	if (q.has_var) {
+		double scale = fmax(q.var.F_p_target, 1);
+		b.d = (q.var.F_p - q.var.F_p_target) / scale;
+		if (friction(m)) {
+			b.up = q.var.F_band_up / scale;
+			b.down = q.var.F_band_down / scale;
+		}
+	}
+	return b;
 }
 
 /* The stop of a state from scratch (a start, a parameter change). */
 static void lock(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y)
 {
-	double T_2, d = imbalance(m, t, y, &T_2), i = y[s->y + RATIO];
+	struct balance b = imbalance(m, t, y);
+	double d = b.d, i = y[s->y + RATIO];
 	struct forces *f = priv(m);
-	f->stop = i <= m->p.ratio_min && d <= 0 ? CVT_STOP_MIN :
-		  i >= m->p.ratio_max && d >= 0 ? CVT_STOP_MAX : CVT_STOP_NONE;
-	f->cam_side = T_2 > 0;
+	f->slide = 0;
+	if (friction(m) && b.has_var) {
+		enum cvt_ratio_stop stop;
+		cvt_friction_mode_of(&m->var, i, &b.var, &stop, &f->slide);
+		f->stop = stop;
+	} else {
+		f->stop = i <= m->p.ratio_min && d <= 0 ? CVT_STOP_MIN :
+			  i >= m->p.ratio_max && d >= 0 ? CVT_STOP_MAX : CVT_STOP_NONE;
+	}
+	f->cam_side = b.T_2 > 0;
 }
 
 /* Within this of zero the imbalance at a restart counts as the event's own
@@ -259,14 +380,47 @@ static int cam_watched(const struct cvt_model *m)
 	return m->p.kappa > 0 && (!m->coupling || m->coupling->rigid(m, cvt_coupling_slots(m)));
 }
 
+/*
+ * The friction's modes at a restart (doc/MODEL.md "Shift friction and
+ * hysteresis"): as at the stops, the mode an event gave stands while the
+ * values lie within STOP_MARGIN of its root; beyond it (a command, the
+ * clutch locking) the values decide.
+ */
+static void friction_modes(struct cvt_model *m, const struct balance *b)
+{
+	struct forces *f = priv(m);
+	double up = b->d - b->up, down = -b->d - b->down;
+	if (f->stop == CVT_STOP_MIN && up > STOP_MARGIN) {
+		f->stop = CVT_STOP_NONE;
+		f->slide = 1;
+	} else if (f->stop == CVT_STOP_MAX && down > STOP_MARGIN) {
+		f->stop = CVT_STOP_NONE;
+		f->slide = -1;
+	} else if (f->stop != CVT_STOP_NONE) {
+		f->slide = 0;
+	}
+	if (f->stop == CVT_STOP_NONE) {
+		if ((f->slide > 0 && up < -STOP_MARGIN) || (f->slide < 0 && down < -STOP_MARGIN))
+			f->slide = 0;
+		if (f->slide == 0)
+			f->slide = up > STOP_MARGIN ? 1 : down > STOP_MARGIN ? -1 : 0;
+	}
+}
+
 static void begin_segment(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y,
 			  int *dir)
 {
-	double T_2, d = imbalance(m, t, y, &T_2);
+	struct balance b = imbalance(m, t, y);
+	double d = b.d;
 	struct forces *f = priv(m);
-	if ((f->stop == CVT_STOP_MIN && d > STOP_MARGIN) || (f->stop == CVT_STOP_MAX && d < -STOP_MARGIN))
-		f->stop = CVT_STOP_NONE;
 	(void)s;
+	if (friction(m)) {
+		friction_modes(m, &b);
+	} else {
+		if ((f->stop == CVT_STOP_MIN && d > STOP_MARGIN) || (f->stop == CVT_STOP_MAX && d < -STOP_MARGIN))
+			f->stop = CVT_STOP_NONE;
+		f->slide = 0;
+	}
 	switch (f->stop) {
 	case CVT_STOP_MIN:
 		dir[STOP_MIN] = 1;
@@ -275,8 +429,19 @@ static void begin_segment(struct cvt_model *m, const struct cvt_slots *s, double
 		dir[STOP_MAX] = 1;
 		break;
 	default:
-		dir[STOP_MIN] = -1;
-		dir[STOP_MAX] = -1;
+		if (!friction(m)) {
+			dir[STOP_MIN] = -1;
+			dir[STOP_MAX] = -1;
+		} else if (f->slide > 0) {
+			dir[STOP_MAX] = -1;
+			dir[SLIDE_UP] = -1;
+		} else if (f->slide < 0) {
+			dir[STOP_MIN] = -1;
+			dir[SLIDE_DOWN] = -1;
+		} else { /* stuck: the ratio does not move, the stops are not near */
+			dir[SLIDE_UP] = 1;
+			dir[SLIDE_DOWN] = 1;
+		}
 		break;
 	}
 	if (cam_watched(m))
@@ -290,7 +455,6 @@ static void begin_segment(struct cvt_model *m, const struct cvt_slots *s, double
 
 static void act(struct cvt_model *m, const struct cvt_slots *s, int k, int found, double t, double *y)
 {
-	(void)t;
 	(void)found;
 	struct forces *f = priv(m);
 	if (k == CAM) {
@@ -299,12 +463,27 @@ static void act(struct cvt_model *m, const struct cvt_slots *s, int k, int found
 	}
 	if (k == RAMP_END)
 		return; /* a restart only */
+	if (k == SLIDE_UP || k == SLIDE_DOWN) {
+		int way = k == SLIDE_UP ? 1 : -1;
+		if (f->slide == 0) { /* the imbalance beats the band: it slides */
+			f->slide = way;
+			return;
+		}
+		/* it sticks; where the band has no width (only the cam's friction,
+		 * and no drive torque on it) the imbalance goes straight on to the
+		 * other edge, whose rising root lies here and would not be seen */
+		struct balance b = imbalance(m, t, y);
+		f->slide = b.up + b.down <= STOP_MARGIN ? -way : 0;
+		return;
+	}
 	if (f->stop != CVT_STOP_NONE) { /* the imbalance lets it go */
+		f->slide = f->stop == CVT_STOP_MIN ? 1 : -1;
 		f->stop = CVT_STOP_NONE;
 		return;
 	}
 	/* a stop reached: the ratio sits exactly on it */
 	f->stop = k == STOP_MIN ? CVT_STOP_MIN : CVT_STOP_MAX;
+	f->slide = 0;
 	y[s->y + RATIO] = k == STOP_MIN ? m->p.ratio_min : m->p.ratio_max;
 }
 
@@ -334,6 +513,10 @@ static const char *mode_text(const struct cvt_model *m, const struct cvt_slots *
 	(void)s;
 	static const char *const words[] = { "ratio off the stops", "ratio on the low stop", "ratio on the high stop" };
 	enum cvt_ratio_stop stop = stop_of(m);
+	if (stop == CVT_STOP_NONE && friction(m)) {
+		int slide = slide_of(m);
+		return slide > 0 ? "shifting up" : slide < 0 ? "shifting down" : "ratio stuck in the friction band";
+	}
 	return stop <= CVT_STOP_MAX ? words[stop] : NULL;
 }
 
@@ -385,6 +568,8 @@ const struct cvt_component cvt_comp_forces = {
 	.nchannels = CVT_COUNT(channels),
 	.states = states,
 	.nstates = NSTATES,
+	.ledger = ledger,
+	.nledger = NLEDGER,
 	.events = events,
 	.nevents = NEVENTS,
 	.present = present,

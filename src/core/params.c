@@ -404,6 +404,9 @@ void cvt_params_variator_spec(const struct cvt_params *p, struct cvt_variator_sp
 	s->c_q = p->c_q;
 	s->k_shift = p->k_shift;
 	s->mu_belt = p->mu_belt;
+	s->F_fric_p = p->F_fric_p;
+	s->F_fric_s = p->F_fric_s;
+	s->mu_cam = p->mu_cam;
 }
 
 void cvt_params_throttle_spec(const struct cvt_params *p, struct cvt_throttle_spec *t)

@@ -24,6 +24,16 @@ int cvt_variator_init(struct cvt_variator *v, const struct cvt_variator_spec *s,
 				     s->phi_0 * 180 / PI, s->phi_1 * 180 / PI);
 	if (s->kappa != 0 && !(s->r_cam > 0 && s->theta_cam > 0 && s->theta_cam < PI / 2))
 		return cvt_error_set(err, "torque cam needs a positive radius and a helix angle in (0, 90) deg");
+	if (!(s->F_fric_p >= 0) || !(s->F_fric_s >= 0))
+		return cvt_error_set(err, "sheave friction F_fric_p = %s N, F_fric_s = %s N must not be negative",
+				     cvt_num(s->F_fric_p).s, cvt_num(s->F_fric_s).s);
+	/* the wedge with friction pushes 1/tan(theta - rho): at mu >= tan
+	 * theta the cam cannot be driven open (doc/MODEL.md "Shift friction
+	 * and hysteresis") */
+	if (!(s->mu_cam >= 0) || (s->mu_cam > 0 && !(s->mu_cam < tan(s->theta_cam))))
+		return cvt_error_set(err, "mu_cam = %s is out of range: allowed [0, tan(theta_cam)) = [0, %s) "
+				     "(at mu_cam >= tan(theta_cam) the torque cam self-locks)",
+				     cvt_num(s->mu_cam).s, cvt_num(tan(s->theta_cam)).s);
 	struct cvt_geometry lo, hi;
 	if (cvt_geometry_solve(s->a, s->L, s->ratio_min, &lo, err) != 0 ||
 	    cvt_geometry_solve(s->a, s->L, s->ratio_max, &hi, err) != 0)
@@ -114,9 +124,38 @@ double cvt_primary_force(const struct cvt_variator *v, double w_f, double x_p)
 	       primary_spring(v, x_p);
 }
 
+/* The helix angle at secondary travel x_s: the one place the cam's angle
+ * is looked up (a constant, theta_cam, so far; while it is, cvt_variator_init
+ * caches kappa / (r_cam tan theta_cam) as cam_per_torque). */
+static double cam_angle(const struct cvt_variator *v, double x_s)
+{
+	(void)x_s;
+	return v->s.theta_cam;
+}
+
+/* Axial force per unit drive torque, kappa / (r_cam tan(theta -/+ rho)),
+ * rho = atan mu_cam (doc/MODEL.md "Shift friction and hysteresis"): with
+ * t = tan theta, opening kappa (1 + mu t)/(r (t - mu)), closing kappa
+ * (1 - mu t)/(r (t + mu)); written as the frictionless wedge plus its
+ * friction share kappa mu (1 + t^2)/(r t (t -/+ mu)), which has no
+ * cancellation at small mu. */
+static double cam_per_torque(const struct cvt_variator *v, double x_s, int slide)
+{
+	if (slide == 0 || v->s.mu_cam == 0)
+		return v->cam_per_torque;
+	double t = tan(cam_angle(v, x_s)), mu = v->s.mu_cam;
+	double share = v->s.kappa * mu * (1 + t * t) / (v->s.r_cam * t * (slide > 0 ? t - mu : t + mu));
+	return v->s.kappa / (v->s.r_cam * t) + (slide > 0 ? share : -share);
+}
+
+double cvt_cam_force(const struct cvt_variator *v, double x_s, double T_2, int slide)
+{
+	return cam_per_torque(v, x_s, slide) * (T_2 > 0 ? T_2 : 0);
+}
+
 double cvt_secondary_force(const struct cvt_variator *v, double x_s, double T_2)
 {
-	return v->s.F_s0 + v->s.k_s * x_s + v->cam_per_torque * (T_2 > 0 ? T_2 : 0);
+	return v->s.F_s0 + v->s.k_s * x_s + cvt_cam_force(v, x_s, T_2, 0);
 }
 
 double cvt_belt_capacity(const struct cvt_variator *v, double F, double r)
@@ -227,4 +266,75 @@ void cvt_variator_events(const struct cvt_variator *v, enum cvt_ratio_stop stop,
 		break;
 	}
 	g[CVT_VARIATOR_EV_CAM] = v->s.kappa == 0 ? 1 : T_2;
+}
+
+int cvt_variator_has_friction(const struct cvt_variator *v)
+{
+	return v->s.F_fric_p > 0 || v->s.F_fric_s > 0 || (v->s.mu_cam > 0 && v->s.kappa > 0);
+}
+
+/* The cam's friction share of its axial force, |F_cam(slide) - F_cam(0)|,
+ * from the closed form (no difference of two near values). */
+static double cam_friction(const struct cvt_variator *v, double x_s, double T_2, int slide)
+{
+	if (v->s.mu_cam == 0 || v->s.kappa == 0 || !(T_2 > 0))
+		return 0;
+	double t = tan(cam_angle(v, x_s)), mu = v->s.mu_cam;
+	return v->s.kappa * mu * (1 + t * t) / (v->s.r_cam * t * (slide > 0 ? t - mu : t + mu)) * T_2;
+}
+
+void cvt_variator_band(const struct cvt_variator *v, struct cvt_variator_state *st, double T_2)
+{
+	/* the secondary's friction reaches the primary through the belt's
+	 * thrust ratio Q, as F_s does (doc/MODEL.md "Shift friction and
+	 * hysteresis") */
+	st->F_band_up = v->s.F_fric_p + st->Q * (v->s.F_fric_s + cam_friction(v, st->x_s, T_2, 1));
+	st->F_band_down = v->s.F_fric_p + st->Q * (v->s.F_fric_s + cam_friction(v, st->x_s, T_2, -1));
+}
+
+double cvt_shift_rate_band(const struct cvt_variator *v, enum cvt_ratio_stop stop, int slide,
+			   double w_f, const struct cvt_variator_state *st)
+{
+	if (stop != CVT_STOP_NONE || slide == 0)
+		return 0;
+	double band = slide > 0 ? st->F_band_up : -st->F_band_down;
+	return v->s.k_shift * fabs(w_f) * (st->F_p - st->F_p_target - band) / fmax(st->F_p_target, 1.0);
+}
+
+double cvt_shift_friction_torque(const struct cvt_variator *v, const struct cvt_variator_state *st,
+				 int slide, double di, double w_f)
+{
+	if (di == 0 || w_f == 0 || slide == 0)
+		return 0;
+	/* P_f = F_band |x_p'|, x_p' = 2 tan(alpha) (d r_p/d i) i' */
+	double band = slide > 0 ? st->F_band_up : st->F_band_down;
+	double power = band * fabs(2 * v->tan_alpha * st->g.drp_dratio * di);
+	return power / w_f;
+}
+
+void cvt_friction_mode_of(const struct cvt_variator *v, double i, const struct cvt_variator_state *st,
+			  enum cvt_ratio_stop *stop, int *slide)
+{
+	double d = st->F_p - st->F_p_target;
+	*slide = 0;
+	if (i <= v->s.ratio_min && d <= st->F_band_up) {
+		*stop = CVT_STOP_MIN;
+	} else if (i >= v->s.ratio_max && -d <= st->F_band_down) {
+		*stop = CVT_STOP_MAX;
+	} else {
+		*stop = CVT_STOP_NONE;
+		*slide = d > st->F_band_up ? 1 : -d > st->F_band_down ? -1 : 0;
+	}
+}
+
+void cvt_friction_events(const struct cvt_variator *v, enum cvt_ratio_stop stop, double i,
+			 const struct cvt_variator_state *st, double g_stop[2],
+			 double g[CVT_FRICTION_EV_N])
+{
+	double up = st->F_p - st->F_p_target - st->F_band_up;
+	double down = st->F_p_target - st->F_p - st->F_band_down;
+	g_stop[0] = stop == CVT_STOP_MIN ? up : stop == CVT_STOP_MAX ? 1 : i - v->s.ratio_min;
+	g_stop[1] = stop == CVT_STOP_MAX ? down : stop == CVT_STOP_MIN ? 1 : v->s.ratio_max - i;
+	g[CVT_FRICTION_EV_SLIDE_UP] = up;
+	g[CVT_FRICTION_EV_SLIDE_DOWN] = down;
 }

@@ -5,7 +5,7 @@
 # The summary keys documented as nan when their event never happens (the
 # ratio still moving at the end; a clutch that never engages or locks, a
 # speed or distance never reached, a ratio never off its stops).
-NAN_KEYS='t_ramp_end|engage_rpm|t_lockup|launch_rpm|shift_rpm_mean|t_0_50|t_100m|belt_use_max'
+NAN_KEYS='t_ramp_end|engage_rpm|t_lockup|launch_rpm|shift_rpm_mean|t_0_50|t_100m|belt_use_max|loss_shift_friction'
 
 # One awk over the table (a few processes, not a few per row: the corner
 # tests run in every make test).

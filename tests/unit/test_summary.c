@@ -25,14 +25,14 @@ static void test_table(void **state)
 	(void)state;
 	size_t n;
 	const struct cvt_summary_key *k = cvt_summary_keys(&n);
-	assert_int_equal(n, 28);
+	assert_int_equal(n, 29);
 	for (size_t j = 0; j < CVT_SUMMARY_STUDY_KEYS; j++) {
 		assert_string_equal(k[j].name, study[j]);
 		assert_int_equal(k[j].flags & (CVT_KEY_ANALYSIS | CVT_KEY_MECHANICAL), 0);
 	}
 	for (size_t j = CVT_SUMMARY_STUDY_KEYS; j < n; j++) {
-		/* the analysis keys, then the mechanical CVT's eight */
-		int mechanical = j >= n - 8;
+		/* the analysis keys, then the mechanical CVT's nine */
+		int mechanical = j >= n - 9;
 		assert_int_equal(!!(k[j].flags & CVT_KEY_MECHANICAL), mechanical);
 		assert_int_equal(!!(k[j].flags & CVT_KEY_ANALYSIS), !mechanical);
 		int history = !strcmp(k[j].name, "settle_time") || !strcmp(k[j].name, "osc_freq_hz");

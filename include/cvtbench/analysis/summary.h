@@ -63,6 +63,10 @@ struct cvt_summary {
 	int launch;                         /* 1: in it; 2: its end found (closed at the next step) */
 	double launch_t0, launch_prev_t, launch_prev_rpm, launch_sum, lock_rpm;
 	int shift_time_at, shift_angle_at;  /* the forces law's states (-1: none) */
+	/* the forces law's shift friction loss (doc/MODEL.md "Shift friction and
+	 * hysteresis"): its ledger term (-1: none), J at the end */
+	int shift_friction_at;
+	double loss_shift_friction;
 	double shift_time, shift_angle;     /* off both stops: s, and wf's rad */
 	double prev_t, prev_v, prev_x;      /* the last 1 ms sample */
 	double gate_kmh, gate_x;            /* at the last step's end */

@@ -109,6 +109,10 @@ struct cvt_quantities {
 	 * final_drive, or the coupling's), and with a coupling the final
 	 * drive input's acceleration (its dynamics) */
 	double T_2, dw_out;
+	/* the shift friction's torque on the primary, P_f / wf (doc/MODEL.md
+	 * "Shift friction and hysteresis"): the CVT's dynamics zeroes it, the
+	 * forces law's shift writes it, T_p carries it */
+	double T_fric;
 	/* the speed governor's plate g, its state (doc/MODEL.md "Speed
 	 * governor"; only with gov_rpm > 0 and the curve engine: the engine
 	 * reads it only then) */

@@ -49,6 +49,10 @@ struct cvt_variator_spec {
 	double c_q;                  /* torque term of the thrust ratio */
 	double k_shift;              /* shift-rate gain, 1/rad */
 	double mu_belt;              /* belt-sheave friction */
+	/* shift friction (doc/MODEL.md "Shift friction and hysteresis"):
+	 * Coulomb friction of the sliding sheaves (N) and of the torque cam's
+	 * contact on its helix; all 0: today's frictionless law */
+	double F_fric_p, F_fric_s, mu_cam;
 };
 
 /* A ramp shorter than this share of the primary's travel x_p(ratio_max) is
@@ -108,6 +112,11 @@ struct cvt_variator_state {
 	double T_cap1;               /* from F_1 (F_p in the forces law, F_p* otherwise) */
 	double belt_use;
 	double m_roller_eq;          /* kg; 0 when w_f = 0 */
+	/* shift friction, on the primary's axial coordinate (the forces law
+	 * fills them only where friction is on: cvt_variator_friction) */
+	double F_band_up, F_band_down; /* N: the dead band's edges above and below F_p* */
+	double F_fric;               /* N: the friction's force against the rollers */
+	double shift_mode;           /* 1 sliding up, -1 down, 0 held (band or stop) */
 };
 
 /*
@@ -175,5 +184,64 @@ enum cvt_variator_event {
 void cvt_variator_events(const struct cvt_variator *v, enum cvt_ratio_stop stop, double i,
 			 double F_p, double F_p_target, double T_2,
 			 double g[CVT_VARIATOR_EV_N]);
+
+/*
+ * Shift friction (doc/MODEL.md "Shift friction and hysteresis"). The
+ * sheaves' Coulomb friction F_fric_p, F_fric_s and the cam's mu_cam make a
+ * dead band on the primary's thrust around F_p*:
+ *   F_band,up   = F_fric_p + Q (F_fric_s + dF_cam,up)
+ *   F_band,down = F_fric_p + Q (F_fric_s + dF_cam,down)
+ * dF_cam the cam's friction share of its axial force for the sliding
+ * direction (cvt_cam_force). The ratio slides up while F_p - F_p* exceeds
+ * F_band,up, down while F_p* - F_p exceeds F_band,down, and is stuck
+ * between; the direction is a mode (slide: +1, -1, 0), frozen between the
+ * events at the band's edges.
+ */
+
+/* Whether any of the friction parameters is on (else the law is today's). */
+int cvt_variator_has_friction(const struct cvt_variator *v);
+
+/*
+ * The cam's axial force at secondary travel x_s carrying T_2, sliding
+ * slide = +1 (secondary opening: the ratio up), -1 (closing) or 0 (no
+ * slide: the frictionless wedge, today's kappa max(T_2, 0)/(r_cam tan theta)).
+ * Only the drive face presses (T_2 > 0); the overrun face carries nothing,
+ * as in the frictionless law.
+ */
+double cvt_cam_force(const struct cvt_variator *v, double x_s, double T_2, int slide);
+
+/* F_band,up and F_band,down into st (after cvt_variator_target at T_2). */
+void cvt_variator_band(const struct cvt_variator *v, struct cvt_variator_state *st, double T_2);
+
+/* Ide's law with the dead band: 0 on a stop or stuck (slide 0), else
+ * k_shift |w_f| (F_p - F_p* - slide F_band,slide)/max(F_p*, 1 N). */
+double cvt_shift_rate_band(const struct cvt_variator *v, enum cvt_ratio_stop stop, int slide,
+			   double w_f, const struct cvt_variator_state *st);
+
+/* The friction's torque on the primary, P_f / w_f with P_f = F_band |x_p'|,
+ * for the ratio rate di (0 where the ratio does not move). */
+double cvt_shift_friction_torque(const struct cvt_variator *v, const struct cvt_variator_state *st,
+				 int slide, double di, double w_f);
+
+/* The mode a state takes from scratch: on the low stop while i <= ratio_min
+ * and F_p - F_p* <= F_band,up, on the high stop while i >= ratio_max and
+ * F_p* - F_p <= F_band,down; off them, sliding the way the imbalance beats
+ * the band, stuck inside it. */
+void cvt_friction_mode_of(const struct cvt_variator *v, double i, const struct cvt_variator_state *st,
+			  enum cvt_ratio_stop *stop, int *slide);
+
+/*
+ * Event values with friction (to follow cvt_variator_events' STOP_MIN,
+ * STOP_MAX; their free values are the distances to the stops):
+ *   STOP_MIN    on it: F_p - F_p* - F_band,up (rises: the ratio leaves, up)
+ *   STOP_MAX    on it: F_p* - F_p - F_band,down (rises: it leaves, down)
+ *   SLIDE_UP    F_p - F_p* - F_band,up: stuck, rises (starts up); sliding
+ *               up, falls (sticks)
+ *   SLIDE_DOWN  F_p* - F_p - F_band,down: the same downwards
+ */
+enum cvt_friction_event { CVT_FRICTION_EV_SLIDE_UP, CVT_FRICTION_EV_SLIDE_DOWN, CVT_FRICTION_EV_N };
+void cvt_friction_events(const struct cvt_variator *v, enum cvt_ratio_stop stop, double i,
+			 const struct cvt_variator_state *st, double g_stop[2],
+			 double g[CVT_FRICTION_EV_N]);
 
 #endif
