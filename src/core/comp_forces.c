@@ -43,6 +43,12 @@ struct forces {
 	 * stop. Unused without friction (the frictionless law slides by the
 	 * imbalance's sign, as before) */
 	int slide;
+	/* the band's events' thresholds for this segment (N): 0, or twice
+	 * the value a restart found on the wrong side of the root within
+	 * STOP_MARGIN, so that a crossing from there is still seen (a stick
+	 * at a tangency, the launch's slipping clutch holding the imbalance at
+	 * the edge: its rising root lay at the restart, never seen again) */
+	double edge_up, edge_down;
 };
 
 static struct forces *priv(struct cvt_model *m)
@@ -253,7 +259,7 @@ static double slide_up(const struct cvt_model *m, const struct cvt_slots *s, str
 	(void)s;
 	double g_stop[2], g[CVT_FRICTION_EV_N];
 	friction_values(m, at, g_stop, g);
-	return g[CVT_FRICTION_EV_SLIDE_UP];
+	return g[CVT_FRICTION_EV_SLIDE_UP] - ((const struct forces *)cvt_law_private_c(m))->edge_up;
 }
 
 static double slide_down(const struct cvt_model *m, const struct cvt_slots *s, struct cvt_event_at *at)
@@ -261,7 +267,7 @@ static double slide_down(const struct cvt_model *m, const struct cvt_slots *s, s
 	(void)s;
 	double g_stop[2], g[CVT_FRICTION_EV_N];
 	friction_values(m, at, g_stop, g);
-	return g[CVT_FRICTION_EV_SLIDE_DOWN];
+	return g[CVT_FRICTION_EV_SLIDE_DOWN] - ((const struct forces *)cvt_law_private_c(m))->edge_down;
 }
 
 static double cam(const struct cvt_model *m, const struct cvt_slots *s, struct cvt_event_at *at)
@@ -404,6 +410,18 @@ static void friction_modes(struct cvt_model *m, const struct balance *b)
 			f->slide = 0;
 		if (f->slide == 0)
 			f->slide = up > STOP_MARGIN ? 1 : down > STOP_MARGIN ? -1 : 0;
+	}
+	/* stuck watches both edges rising, a slide its own edge falling:
+	 * a start within the margin on the far side moves the threshold past
+	 * it (struct forces) */
+	double scale = b->has_var ? fmax(b->var.F_p_target, 1) : 1;
+	f->edge_up = f->edge_down = 0;
+	if (f->stop == CVT_STOP_NONE && f->slide == 0) {
+		f->edge_up = up > 0 ? 2 * up * scale : 0;
+		f->edge_down = down > 0 ? 2 * down * scale : 0;
+	} else if (f->stop == CVT_STOP_NONE) {
+		double own = f->slide > 0 ? up : down;
+		*(f->slide > 0 ? &f->edge_up : &f->edge_down) = own < 0 ? 2 * own * scale : 0;
 	}
 }
 

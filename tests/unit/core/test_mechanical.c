@@ -10,6 +10,7 @@
 #include "cvtbench/core/channels.h"
 
 #include <math.h>
+#include <stdlib.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -356,7 +357,7 @@ static void standstill_idles(void **state)
 static void energy_closes_everywhere(void **state)
 {
 	(void)state;
-	static const char *const cases[][3] = {
+	static const char *const cases[][4] = {
 		{ "load=smooth", "start=standstill", "ratio_law=forces" },
 		{ "load=rough", "start=standstill", "ratio_law=forces" },
 		{ "load=irregular", "start=standstill", "ratio_law=forces" },
@@ -368,11 +369,20 @@ static void energy_closes_everywhere(void **state)
 		/* a stiff shift law: the segments run on BDF */
 		{ "k_shift=3", "start=standstill", "ratio_law=forces" },
 		{ "k_shift=10", "load=rough", "ratio_law=forces" },
+		/* shift friction (doc/MODEL.md "Shift friction and hysteresis"):
+		 * the launch, the lock, engine braking (T_2 < 0: the cam's band
+		 * closes; with the cam's friction alone it has no width), BDF */
+		{ "F_fric_p=40", "F_fric_s=30", "mu_cam=0.1", "load=smooth" },
+		{ "F_fric_p=40", "F_fric_s=0", "mu_cam=0", "load=rough" },
+		{ "F_fric_p=0", "F_fric_s=0", "mu_cam=0.1", "load=smooth" },
+		{ "F_fric_p=40", "F_fric_s=30", "mu_cam=0.1", "eta_mode=paper" },
+		{ "F_fric_p=40", "F_fric_s=30", "mu_cam=0.1", "k_shift=3" },
+		{ "F_fric_p=100", "F_fric_s=100", "mu_cam=0.3", "c_q=0.3" },
 	};
 	for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
 		struct cvt_params p;
 		scooter(&p);
-		for (int j = 0; j < 3; j++)
+		for (int j = 0; j < 4 && cases[k][j]; j++)
 			set_or_fail(&p, cases[k][j]);
 		if (p.ratio_law == CVT_LAW_SCHEDULE) {
 			set_or_fail(&p, "rate=0.1");
@@ -385,10 +395,221 @@ static void energy_closes_everywhere(void **state)
 			fail_msg("%s", err.msg);
 		advance_or_fail(sim, 20);
 		double res = cvt_sim_energy_residual(sim);
-		print_message("%s %s %s: energy residual %.3g\n", cases[k][0], cases[k][1], cases[k][2], res);
+		print_message("%s %s %s %s: energy residual %.3g\n", cases[k][0], cases[k][1], cases[k][2],
+			      cases[k][3] ? cases[k][3] : "", res);
 		assert_true(res < 1e-8);
 		cvt_sim_free(sim);
 	}
+}
+
+/* ---- shift friction (doc/MODEL.md "Shift friction and hysteresis") ---- */
+
+/* What the friction tests read of a sample. */
+struct fric_sample {
+	double t, i, wf, mode, F_fric, F_p, F_p_target, x_p, T_2, power;
+};
+struct fric_run {
+	struct fric_sample *s;
+	size_t n, cap;
+	/* the trapezoid of F_fric |x_p'| while sliding (x_p' = 2 tan(alpha)
+	 * r_p' from the samples' geometry), sample to sample */
+	double tan_alpha, trapezoid;
+};
+
+static void fric_point(void *ctx, const struct cvt_point *pt)
+{
+	struct fric_run *r = ctx;
+	if (r->n == r->cap) {
+		r->cap = r->cap ? 2 * r->cap : 4096;
+		r->s = realloc(r->s, r->cap * sizeof *r->s);
+		assert_non_null(r->s);
+	}
+	struct fric_sample x = { pt->t, pt->ratio, pt->y[CVT_Y_WF], pt->var.shift_mode, pt->var.F_fric,
+				 pt->var.F_p, pt->var.F_p_target, pt->var.x_p, pt->T_2, 0 };
+	assert_true(pt->has_var);
+	if (r->tan_alpha > 0) {
+		/* sliding, F_fric is the band's edge; held, nothing moves */
+		x.power = x.mode != 0 ? fabs(x.F_fric) * fabs(2 * r->tan_alpha * pt->rp_dot) : 0;
+		if (r->n > 0)
+			r->trapezoid += 0.5 * (r->s[r->n - 1].power + x.power) * (x.t - r->s[r->n - 1].t);
+	}
+	r->s[r->n++] = x;
+}
+
+/* Full throttle from standstill for 20 s, then a 12 % grade slows the
+ * scooter: the ratio shifts up, sticks, and shifts down at lower speed. */
+static void fric_climb(struct cvt_params *p, struct fric_run *r, double every)
+{
+	struct cvt_sim *sim = sim_or_fail(p);
+	assert_int_equal(cvt_sim_add_sampler(sim, every, 0, fric_point, r, NULL), 0);
+	advance_or_fail(sim, 20);
+	struct cvt_error err;
+	if (cvt_sim_set(sim, cvt_param_find("grade"), 12, &err))
+		fail_msg("%s", err.msg);
+	advance_or_fail(sim, p->t_end);
+	cvt_sim_flush(sim);
+	assert_true(cvt_sim_energy_residual(sim) < 1e-8);
+	cvt_sim_free(sim);
+}
+
+/* The engine speed and T_2 where a branch (mode) first passes ratio i0. */
+static int branch_at(const struct fric_run *r, int mode, double i0, double *wf, double *T_2)
+{
+	for (size_t k = 1; k < r->n; k++) {
+		const struct fric_sample *a = &r->s[k - 1], *b = &r->s[k];
+		if (a->mode != mode || b->mode != mode || (a->i - i0) * (b->i - i0) > 0 || a->i == b->i)
+			continue;
+		double u = (i0 - a->i) / (b->i - a->i);
+		*wf = a->wf + u * (b->wf - a->wf);
+		*T_2 = a->T_2 + u * (b->T_2 - a->T_2);
+		return 1;
+	}
+	return 0;
+}
+
+/* The variator of p at ratio i0 and torque T_2: dF_p/d(w^2), F_p* and the
+ * band (quasi-statically the branches sit on the band's edges). */
+static void fric_expect(const struct cvt_params *p, double i0, double T_2, double *lever, double *target,
+			double *up, double *down)
+{
+	struct cvt_variator_spec spec;
+	struct cvt_variator v;
+	struct cvt_variator_state s1, s0;
+	cvt_params_variator_spec(p, &spec);
+	assert_int_equal(cvt_variator_init(&v, &spec, NULL), 0);
+	assert_int_equal(cvt_variator_eval(&v, i0, 1, T_2, 0, 1, &s1, NULL), 0);
+	assert_int_equal(cvt_variator_eval(&v, i0, 0, T_2, 0, 1, &s0, NULL), 0);
+	cvt_variator_band(&v, &s1, T_2);
+	*lever = s1.F_p - s0.F_p;
+	*target = s1.F_p_target;
+	*up = s1.F_band_up;
+	*down = s1.F_band_down;
+}
+
+/* The climb with friction: inside the band the ratio does not move; at
+ * each ratio the branches' w^2 differ by what the band's edges give
+ * quasi-statically (k_shift = 1), each at its own torque T_2 (F_p* and the
+ * cam's friction follow it); springs_only (kappa = 0, c_q = 0): both
+ * branches see one F_p* and one band, w_up^2 - w_down^2 = 2 F_band /
+ * (dF_p/dw^2). */
+static void friction_hysteresis(const char *const *sets, int n, int springs_only)
+{
+	struct cvt_params p;
+	scooter(&p);
+	set_or_fail(&p, "k_shift=1");
+	set_or_fail(&p, "t_end=60");
+	for (int k = 0; k < n; k++)
+		set_or_fail(&p, sets[k]);
+	struct fric_run r = { 0 };
+	fric_climb(&p, &r, 1e-3);
+	int stuck_pairs = 0;
+	for (size_t k = 1; k < r.n; k++) {
+		const struct fric_sample *a = &r.s[k - 1], *b = &r.s[k];
+		if (a->mode != 0 || b->mode != 0 || a->i <= p.ratio_min || a->i >= p.ratio_max)
+			continue;
+		/* the friction holds what the band allows */
+		stuck_pairs++;
+		assert_true(a->i == b->i);
+		double lever, target, up, down;
+		fric_expect(&p, a->i, a->T_2, &lever, &target, &up, &down);
+		if (!(a->F_fric <= up + 1e-9 * a->F_p_target && a->F_fric >= -down - 1e-9 * a->F_p_target))
+			fail_msg("t %.6f i %.9g F_fric %.9g band %.9g %.9g", a->t, a->i, a->F_fric, up, down);
+	}
+	assert_true(stuck_pairs > 1000); /* the turn at 20 s sticks for seconds */
+	for (double i0 = 1.1; i0 <= 1.25; i0 += 0.05) {
+		double w_up, w_down, T_up, T_down;
+		assert_true(branch_at(&r, 1, i0, &w_up, &T_up));
+		assert_true(branch_at(&r, -1, i0, &w_down, &T_down));
+		double lever, t_up, t_down, up, down, dummy;
+		fric_expect(&p, i0, T_up, &lever, &t_up, &up, &dummy);
+		fric_expect(&p, i0, T_down, &lever, &t_down, &dummy, &down);
+		double want = (t_up + up - (t_down - down)) / lever;
+		if (springs_only) {
+			assert_true(t_up == t_down && up == down);
+			want = 2 * up / lever;
+		}
+		double got = w_up * w_up - w_down * w_down;
+		print_message("friction %s %s %s, i = %.2f: T_2 %.2f / %.2f N*m, up %.1f rpm, down %.1f rpm; "
+			      "w_up^2 - w_down^2 = %.6g, analytic %.6g (%.2g)\n", sets[0], sets[1], sets[n - 1],
+			      i0, T_up, T_down, w_up / RPM, w_down / RPM, got, want, rel(got, want));
+		assert_true(rel(got, want) < 0.01);
+	}
+	free(r.s);
+}
+
+static void friction_hysteresis_springs_only(void **state)
+{
+	(void)state;
+	static const char *const sets[] = { "kappa=0", "F_fric_p=50", "F_fric_s=50" };
+	friction_hysteresis(sets, 3, 1);
+}
+
+static void friction_hysteresis_with_cam(void **state)
+{
+	(void)state;
+	static const char *const sets[] = { "F_fric_p=20", "F_fric_s=20", "mu_cam=0.1" };
+	friction_hysteresis(sets, 3, 0);
+}
+
+/* loss_shift_friction is the integral of F_band |x_p'|: against the
+ * trapezoid over 0.1 ms samples of F_fric |x_p'|; and it is a part of the
+ * CVT loss. With the cam on, the clutch's lock makes T_2 and with it the
+ * cam's band jump, a first-order error of the trapezoid (2.5e-6 at 0.1 ms):
+ * 1e-6 is asked of the sheaves' friction alone (kappa 0: a continuous
+ * integrand), 1e-5 with the cam. */
+static double friction_loss_against_trapezoid(const char *const *sets, int n)
+{
+	struct cvt_params p;
+	scooter(&p);
+	for (int k = 0; k < n; k++)
+		set_or_fail(&p, sets[k]);
+	struct cvt_sim *sim = sim_or_fail(&p);
+	struct fric_run r = { .tan_alpha = tan(p.alpha) };
+	assert_int_equal(cvt_sim_add_sampler(sim, 1e-4, CVT_SAMPLE_GEOMETRY, fric_point, &r, NULL), 0);
+	advance_or_fail(sim, 8);
+	cvt_sim_flush(sim);
+	const struct cvt_model *m = cvt_sim_model(sim);
+	int at = -1;
+	for (int k = 0; k < m->nledger; k++)
+		if (!strcmp(m->ledger_term[k]->name, "shift friction loss"))
+			at = k;
+	assert_true(at >= 0);
+	struct cvt_point pt;
+	cvt_sim_point(sim, &pt);
+	double loss = pt.ledger[at];
+	print_message("%s %s: shift friction loss %.10g J, trapezoid of |F_fric x_p'| over 0.1 ms %.10g J "
+		      "(%.2g); CVT loss %.6g J\n", sets[0], sets[n - 1], loss, r.trapezoid,
+		      rel(r.trapezoid, loss), pt.ledger[CVT_L_CVT]);
+	assert_true(loss > 0.5);
+	assert_true(loss < pt.ledger[CVT_L_CVT]);
+	free(r.s);
+	cvt_sim_free(sim);
+	return rel(r.trapezoid, loss);
+}
+
+static void friction_loss_is_its_integral(void **state)
+{
+	(void)state;
+	static const char *const sheaves[] = { "kappa=0", "F_fric_p=40", "F_fric_s=30" };
+	static const char *const cam[] = { "F_fric_p=40", "F_fric_s=30", "mu_cam=0.1" };
+	assert_true(friction_loss_against_trapezoid(sheaves, 3) < 1e-6);
+	assert_true(friction_loss_against_trapezoid(cam, 3) < 1e-5);
+}
+
+/* mu_cam at or past tan(theta_cam) is refused where parameters are checked. */
+static void self_locking_cam_refused(void **state)
+{
+	(void)state;
+	struct cvt_params p;
+	scooter(&p); /* theta_cam 35 deg: tan 0.7002 */
+	set_or_fail(&p, "mu_cam=0.71");
+	struct cvt_error err;
+	struct cvt_sim *sim = NULL;
+	assert_int_equal(cvt_sim_create(&sim, &p, &err), -1);
+	assert_non_null(strstr(err.msg, "mu_cam = 0.71 is out of range: allowed [0, tan(theta_cam)) = [0, 0.7002"));
+	set_or_fail(&p, "mu_cam=0.69");
+	sim = sim_or_fail(&p);
+	cvt_sim_free(sim);
 }
 
 /* ---- refusals ---- */
@@ -427,6 +648,10 @@ int main(void)
 		cmocka_unit_test(standstill_idles),
 		cmocka_unit_test(energy_closes_everywhere),
 		cmocka_unit_test(forces_law_refuses_ratio_commands),
+		cmocka_unit_test(friction_hysteresis_springs_only),
+		cmocka_unit_test(friction_hysteresis_with_cam),
+		cmocka_unit_test(friction_loss_is_its_integral),
+		cmocka_unit_test(self_locking_cam_refused),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }
