@@ -328,8 +328,9 @@ static void ledger_balance_by_kind(void **state)
 		struct cvt_model m;
 		struct cvt_error err;
 		assert_int_equal(cvt_model_init_with(&m, &p, NULL, 0, &err), 0);
-		/* the study's seven terms, then the clutch's slip loss */
-		assert_int_equal(m.nledger, CVT_NL_STUDY + configs[c].clutch);
+		/* the study's seven terms, then the forces law's shift friction
+		 * loss (a tally) and the clutch's slip loss */
+		assert_int_equal(m.nledger, CVT_NL_STUDY + configs[c].clutch + (p.ratio_law == CVT_LAW_FORCES));
 		assert_int_equal(m.ledger_term[CVT_L_ENGINE]->kind, CVT_LEDGER_SOURCE);
 		assert_int_equal(m.ledger_term[CVT_L_ROAD]->kind, CVT_LEDGER_WORK);
 		assert_int_equal(m.ledger_term[CVT_L_DAMPER]->kind, CVT_LEDGER_LOSS);
