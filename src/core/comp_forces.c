@@ -104,6 +104,7 @@ static const struct cvt_param_info params[] = {
 	CVT_PARAM_REAL_ROW("F_fric_p", F_fric_p, "N", 1, 0, 0, 1e4, 0, "sliding friction of the primary's movable sheave on its shaft (shift hysteresis)"),
 	CVT_PARAM_REAL_ROW("F_fric_s", F_fric_s, "N", 1, 0, 0, 1e4, 0, "sliding friction of the secondary's movable sheave on its shaft"),
 	CVT_PARAM_REAL_ROW("mu_cam", mu_cam, "-", 1, 0, 0, 1, 0, "friction of the torque cam's button on its helix; below tan(theta_cam)"),
+	CVT_PARAM_REAL_ROW("fric_static", fric_static, "-", 1, 1, 1, 10, 0, "static over kinetic shift friction: a ratio at rest leaves at this times the band"),
 };
 
 static double ch_F_p(const struct cvt_point *p) { return cvt_point_var(p, p->var.F_p); }
@@ -223,7 +224,7 @@ static void friction_values(const struct cvt_model *m, struct cvt_event_at *at, 
 		g_stop[0] = g_stop[1] = g[0] = g[1] = 1;
 		return;
 	}
-	cvt_friction_events(&m->var, stop_of(m), q->i, &q->var, g_stop, g);
+	cvt_friction_events(&m->var, stop_of(m), slide_of(m), q->i, &q->var, g_stop, g);
 }
 
 static double stop_min(const struct cvt_model *m, const struct cvt_slots *s, struct cvt_event_at *at)
@@ -314,7 +315,7 @@ static void init(struct cvt_model *m, const struct cvt_slots *s, double *y)
 /* The balance off the stops at (t, y): the imbalance (F_p - F_p*)/F_p*,
  * with friction the band's edges on the same scale, T_2, and the state. */
 struct balance {
-	double d, up, down, T_2;
+	double d, up, down, hold_up, hold_down, T_2;
 	int has_var;
 	struct cvt_variator_state var;
 };
@@ -327,13 +328,15 @@ static struct balance imbalance(struct cvt_model *m, double t, const double *y)
 	struct cvt_quantities q;
 	cvt_model_quantities(m, t, y, &q);
 	f->stop = stop;
-	struct balance b = { 0, 0, 0, q.T_2, q.has_var, q.var };
+	struct balance b = { 0, 0, 0, 0, 0, q.T_2, q.has_var, q.var };
 	if (q.has_var) {
 		double scale = fmax(q.var.F_p_target, 1);
 		b.d = (q.var.F_p - q.var.F_p_target) / scale;
 		if (friction(m)) {
 			b.up = q.var.F_band_up / scale;
 			b.down = q.var.F_band_down / scale;
+			b.hold_up = q.var.F_hold_up / scale;
+			b.hold_down = q.var.F_hold_down / scale;
 		}
 	}
 	return b;
@@ -395,11 +398,14 @@ static int cam_watched(const struct cvt_model *m)
 static void friction_modes(struct cvt_model *m, const struct balance *b)
 {
 	struct forces *f = priv(m);
+	/* beyond the kinetic edges (a slide goes on) and the static ones (one
+	 * at rest leaves) */
 	double up = b->d - b->up, down = -b->d - b->down;
-	if (f->stop == CVT_STOP_MIN && up > STOP_MARGIN) {
+	double leave_up = b->d - b->hold_up, leave_down = -b->d - b->hold_down;
+	if (f->stop == CVT_STOP_MIN && leave_up > STOP_MARGIN) {
 		f->stop = CVT_STOP_NONE;
 		f->slide = 1;
-	} else if (f->stop == CVT_STOP_MAX && down > STOP_MARGIN) {
+	} else if (f->stop == CVT_STOP_MAX && leave_down > STOP_MARGIN) {
 		f->stop = CVT_STOP_NONE;
 		f->slide = -1;
 	} else if (f->stop != CVT_STOP_NONE) {
@@ -409,7 +415,7 @@ static void friction_modes(struct cvt_model *m, const struct balance *b)
 		if ((f->slide > 0 && up < -STOP_MARGIN) || (f->slide < 0 && down < -STOP_MARGIN))
 			f->slide = 0;
 		if (f->slide == 0)
-			f->slide = up > STOP_MARGIN ? 1 : down > STOP_MARGIN ? -1 : 0;
+			f->slide = leave_up > STOP_MARGIN ? 1 : leave_down > STOP_MARGIN ? -1 : 0;
 	}
 	/* stuck watches both edges rising, a slide its own edge falling:
 	 * a start within the margin on the far side moves the threshold past
@@ -417,8 +423,8 @@ static void friction_modes(struct cvt_model *m, const struct balance *b)
 	double scale = b->has_var ? fmax(b->var.F_p_target, 1) : 1;
 	f->edge_up = f->edge_down = 0;
 	if (f->stop == CVT_STOP_NONE && f->slide == 0) {
-		f->edge_up = up > 0 ? 2 * up * scale : 0;
-		f->edge_down = down > 0 ? 2 * down * scale : 0;
+		f->edge_up = leave_up > 0 ? 2 * leave_up * scale : 0;
+		f->edge_down = leave_down > 0 ? 2 * leave_down * scale : 0;
 	} else if (f->stop == CVT_STOP_NONE) {
 		double own = f->slide > 0 ? up : down;
 		*(f->slide > 0 ? &f->edge_up : &f->edge_down) = own < 0 ? 2 * own * scale : 0;
@@ -491,7 +497,7 @@ static void act(struct cvt_model *m, const struct cvt_slots *s, int k, int found
 		 * and no drive torque on it) the imbalance goes straight on to the
 		 * other edge, whose rising root lies here and would not be seen */
 		struct balance b = imbalance(m, t, y);
-		f->slide = b.up + b.down <= STOP_MARGIN ? -way : 0;
+		f->slide = b.hold_up + b.hold_down <= STOP_MARGIN ? -way : 0;
 		return;
 	}
 	if (f->stop != CVT_STOP_NONE) { /* the imbalance lets it go */

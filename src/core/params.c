@@ -407,6 +407,7 @@ void cvt_params_variator_spec(const struct cvt_params *p, struct cvt_variator_sp
 	s->F_fric_p = p->F_fric_p;
 	s->F_fric_s = p->F_fric_s;
 	s->mu_cam = p->mu_cam;
+	s->fric_static = p->fric_static;
 }
 
 void cvt_params_throttle_spec(const struct cvt_params *p, struct cvt_throttle_spec *t)

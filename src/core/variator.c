@@ -34,6 +34,13 @@ int cvt_variator_init(struct cvt_variator *v, const struct cvt_variator_spec *s,
 		return cvt_error_set(err, "mu_cam = %s is out of range: allowed [0, tan(theta_cam)) = [0, %s) "
 				     "(at mu_cam >= tan(theta_cam) the torque cam self-locks)",
 				     cvt_num(s->mu_cam).s, cvt_num(tan(s->theta_cam)).s);
+	if (!(s->fric_static == 0 || s->fric_static >= 1))
+		return cvt_error_set(err, "fric_static = %s is out of range: allowed [1, ...) (static friction "
+				     "is at least the kinetic)", cvt_num(s->fric_static).s);
+	if (s->mu_cam > 0 && s->fric_static > 1 && !(s->fric_static * s->mu_cam < tan(s->theta_cam)))
+		return cvt_error_set(err, "fric_static mu_cam = %s is out of range: allowed [0, tan(theta_cam)) = "
+				     "[0, %s) (the torque cam would self-lock at rest)",
+				     cvt_num(s->fric_static * s->mu_cam).s, cvt_num(tan(s->theta_cam)).s);
 	struct cvt_geometry lo, hi;
 	if (cvt_geometry_solve(s->a, s->L, s->ratio_min, &lo, err) != 0 ||
 	    cvt_geometry_solve(s->a, s->L, s->ratio_max, &hi, err) != 0)
@@ -273,13 +280,13 @@ int cvt_variator_has_friction(const struct cvt_variator *v)
 	return v->s.F_fric_p > 0 || v->s.F_fric_s > 0 || (v->s.mu_cam > 0 && v->s.kappa > 0);
 }
 
-/* The cam's friction share of its axial force, |F_cam(slide) - F_cam(0)|,
- * from the closed form (no difference of two near values). */
-static double cam_friction(const struct cvt_variator *v, double x_s, double T_2, int slide)
+/* The cam's friction share of its axial force at friction mu, |F_cam(slide)
+ * - F_cam(0)|, from the closed form (no difference of two near values). */
+static double cam_friction(const struct cvt_variator *v, double x_s, double T_2, int slide, double mu)
 {
-	if (v->s.mu_cam == 0 || v->s.kappa == 0 || !(T_2 > 0))
+	if (mu == 0 || v->s.kappa == 0 || !(T_2 > 0))
 		return 0;
-	double t = tan(cam_angle(v, x_s)), mu = v->s.mu_cam;
+	double t = tan(cam_angle(v, x_s));
 	return v->s.kappa * mu * (1 + t * t) / (v->s.r_cam * t * (slide > 0 ? t - mu : t + mu)) * T_2;
 }
 
@@ -288,8 +295,17 @@ void cvt_variator_band(const struct cvt_variator *v, struct cvt_variator_state *
 	/* the secondary's friction reaches the primary through the belt's
 	 * thrust ratio Q, as F_s does (doc/MODEL.md "Shift friction and
 	 * hysteresis") */
-	st->F_band_up = v->s.F_fric_p + st->Q * (v->s.F_fric_s + cam_friction(v, st->x_s, T_2, 1));
-	st->F_band_down = v->s.F_fric_p + st->Q * (v->s.F_fric_s + cam_friction(v, st->x_s, T_2, -1));
+	double mu = v->s.mu_cam;
+	st->F_band_up = v->s.F_fric_p + st->Q * (v->s.F_fric_s + cam_friction(v, st->x_s, T_2, 1, mu));
+	st->F_band_down = v->s.F_fric_p + st->Q * (v->s.F_fric_s + cam_friction(v, st->x_s, T_2, -1, mu));
+	double s = v->s.fric_static;
+	if (!(s > 1)) {
+		st->F_hold_up = st->F_band_up;
+		st->F_hold_down = st->F_band_down;
+		return;
+	}
+	st->F_hold_up = s * v->s.F_fric_p + st->Q * (s * v->s.F_fric_s + cam_friction(v, st->x_s, T_2, 1, s * mu));
+	st->F_hold_down = s * v->s.F_fric_p + st->Q * (s * v->s.F_fric_s + cam_friction(v, st->x_s, T_2, -1, s * mu));
 }
 
 double cvt_shift_rate_band(const struct cvt_variator *v, enum cvt_ratio_stop stop, int slide,
@@ -317,22 +333,25 @@ void cvt_friction_mode_of(const struct cvt_variator *v, double i, const struct c
 {
 	double d = st->F_p - st->F_p_target;
 	*slide = 0;
-	if (i <= v->s.ratio_min && d <= st->F_band_up) {
+	if (i <= v->s.ratio_min && d <= st->F_hold_up) {
 		*stop = CVT_STOP_MIN;
-	} else if (i >= v->s.ratio_max && -d <= st->F_band_down) {
+	} else if (i >= v->s.ratio_max && -d <= st->F_hold_down) {
 		*stop = CVT_STOP_MAX;
 	} else {
 		*stop = CVT_STOP_NONE;
-		*slide = d > st->F_band_up ? 1 : -d > st->F_band_down ? -1 : 0;
+		*slide = d > st->F_hold_up ? 1 : -d > st->F_hold_down ? -1 : 0;
 	}
 }
 
-void cvt_friction_events(const struct cvt_variator *v, enum cvt_ratio_stop stop, double i,
+void cvt_friction_events(const struct cvt_variator *v, enum cvt_ratio_stop stop, int slide, double i,
 			 const struct cvt_variator_state *st, double g_stop[2],
 			 double g[CVT_FRICTION_EV_N])
 {
-	double up = st->F_p - st->F_p_target - st->F_band_up;
-	double down = st->F_p_target - st->F_p - st->F_band_down;
+	/* at rest the static edges, sliding the kinetic ones */
+	int rest = stop != CVT_STOP_NONE || slide == 0;
+	double d = st->F_p - st->F_p_target;
+	double up = d - (rest ? st->F_hold_up : st->F_band_up);
+	double down = -d - (rest ? st->F_hold_down : st->F_band_down);
 	g_stop[0] = stop == CVT_STOP_MIN ? up : stop == CVT_STOP_MAX ? 1 : i - v->s.ratio_min;
 	g_stop[1] = stop == CVT_STOP_MAX ? down : stop == CVT_STOP_MIN ? 1 : v->s.ratio_max - i;
 	g[CVT_FRICTION_EV_SLIDE_UP] = up;

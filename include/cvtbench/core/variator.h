@@ -53,6 +53,7 @@ struct cvt_variator_spec {
 	 * Coulomb friction of the sliding sheaves (N) and of the torque cam's
 	 * contact on its helix; all 0: today's frictionless law */
 	double F_fric_p, F_fric_s, mu_cam;
+	double fric_static;          /* static over kinetic friction, >= 1 (0 reads as 1) */
 };
 
 /* A ramp shorter than this share of the primary's travel x_p(ratio_max) is
@@ -115,6 +116,7 @@ struct cvt_variator_state {
 	/* shift friction, on the primary's axial coordinate (the forces law
 	 * fills them only where friction is on: cvt_variator_friction) */
 	double F_band_up, F_band_down; /* N: the dead band's edges above and below F_p* */
+	double F_hold_up, F_hold_down; /* N: the same with static friction (a ratio at rest) */
 	double F_fric;               /* N: the friction's force against the rollers */
 	double shift_mode;           /* 1 sliding up, -1 down, 0 held (band or stop) */
 };
@@ -195,7 +197,9 @@ void cvt_variator_events(const struct cvt_variator *v, enum cvt_ratio_stop stop,
  * direction (cvt_cam_force). The ratio slides up while F_p - F_p* exceeds
  * F_band,up, down while F_p* - F_p exceeds F_band,down, and is stuck
  * between; the direction is a mode (slide: +1, -1, 0), frozen between the
- * events at the band's edges.
+ * events at the band's edges. At rest (stuck, or on a stop) the frictions
+ * are static, fric_static times the kinetic ones: the ratio leaves at the
+ * wider edges F_hold,up, F_hold,down (equal to the band at fric_static 1).
  */
 
 /* Whether any of the friction parameters is on (else the law is today's). */
@@ -210,7 +214,8 @@ int cvt_variator_has_friction(const struct cvt_variator *v);
  */
 double cvt_cam_force(const struct cvt_variator *v, double x_s, double T_2, int slide);
 
-/* F_band,up and F_band,down into st (after cvt_variator_target at T_2). */
+/* F_band,up, F_band,down and the static F_hold,up, F_hold,down into st
+ * (after cvt_variator_target at T_2). */
 void cvt_variator_band(const struct cvt_variator *v, struct cvt_variator_state *st, double T_2);
 
 /* Ide's law with the dead band: 0 on a stop or stuck (slide 0), else
@@ -223,24 +228,25 @@ double cvt_shift_rate_band(const struct cvt_variator *v, enum cvt_ratio_stop sto
 double cvt_shift_friction_torque(const struct cvt_variator *v, const struct cvt_variator_state *st,
 				 int slide, double di, double w_f);
 
-/* The mode a state takes from scratch: on the low stop while i <= ratio_min
- * and F_p - F_p* <= F_band,up, on the high stop while i >= ratio_max and
- * F_p* - F_p <= F_band,down; off them, sliding the way the imbalance beats
- * the band, stuck inside it. */
+/* The mode a state takes from scratch (at rest: the static edges): on the
+ * low stop while i <= ratio_min and F_p - F_p* <= F_hold,up, on the high
+ * stop while i >= ratio_max and F_p* - F_p <= F_hold,down; off them,
+ * sliding the way the imbalance beats the static band, stuck inside it. */
 void cvt_friction_mode_of(const struct cvt_variator *v, double i, const struct cvt_variator_state *st,
 			  enum cvt_ratio_stop *stop, int *slide);
 
 /*
- * Event values with friction (to follow cvt_variator_events' STOP_MIN,
- * STOP_MAX; their free values are the distances to the stops):
- *   STOP_MIN    on it: F_p - F_p* - F_band,up (rises: the ratio leaves, up)
- *   STOP_MAX    on it: F_p* - F_p - F_band,down (rises: it leaves, down)
- *   SLIDE_UP    F_p - F_p* - F_band,up: stuck, rises (starts up); sliding
- *               up, falls (sticks)
- *   SLIDE_DOWN  F_p* - F_p - F_band,down: the same downwards
+ * Event values with friction in the mode (stop, slide) (to follow
+ * cvt_variator_events' STOP_MIN, STOP_MAX; their free values are the
+ * distances to the stops):
+ *   STOP_MIN    on it: F_p - F_p* - F_hold,up (rises: the ratio leaves, up)
+ *   STOP_MAX    on it: F_p* - F_p - F_hold,down (rises: it leaves, down)
+ *   SLIDE_UP    stuck: F_p - F_p* - F_hold,up, rises (starts up); sliding
+ *               up: F_p - F_p* - F_band,up, falls (sticks)
+ *   SLIDE_DOWN  the same downwards
  */
 enum cvt_friction_event { CVT_FRICTION_EV_SLIDE_UP, CVT_FRICTION_EV_SLIDE_DOWN, CVT_FRICTION_EV_N };
-void cvt_friction_events(const struct cvt_variator *v, enum cvt_ratio_stop stop, double i,
+void cvt_friction_events(const struct cvt_variator *v, enum cvt_ratio_stop stop, int slide, double i,
 			 const struct cvt_variator_state *st, double g_stop[2],
 			 double g[CVT_FRICTION_EV_N]);
 

@@ -127,6 +127,7 @@ static void mode_from_the_band(void **state)
 	struct cvt_variator_state st = { 0 };
 	st.F_p_target = 1000;
 	st.F_band_up = st.F_band_down = 50;
+	st.F_hold_up = st.F_hold_down = 50; /* static = kinetic */
 	enum cvt_ratio_stop stop;
 	int slide;
 	double cases[][4] = {
@@ -145,11 +146,57 @@ static void mode_from_the_band(void **state)
 	/* the events' values: the edges, and on a stop the band to beat */
 	double g_stop[2], g[CVT_FRICTION_EV_N];
 	st.F_p = 1070;
-	cvt_friction_events(&v, CVT_STOP_MIN, v.s.ratio_min, &st, g_stop, g);
+	cvt_friction_events(&v, CVT_STOP_MIN, 0, v.s.ratio_min, &st, g_stop, g);
 	assert_true(g_stop[0] == 20 && g_stop[1] == 1);
 	assert_true(g[CVT_FRICTION_EV_SLIDE_UP] == 20 && g[CVT_FRICTION_EV_SLIDE_DOWN] == -120);
-	cvt_friction_events(&v, CVT_STOP_NONE, 0.8, &st, g_stop, g);
+	cvt_friction_events(&v, CVT_STOP_NONE, 0, 0.8, &st, g_stop, g);
 	assert_true(rel(g_stop[0], 0.8 - v.s.ratio_min) < 1e-15 && rel(g_stop[1], 1.3 - 0.8) < 1e-15);
+	/* static friction 1.4 times the kinetic: at rest the ratio leaves at
+	 * the wider edges, sliding it sticks at the kinetic ones */
+	st.F_hold_up = st.F_hold_down = 70;
+	st.F_p = 1060;
+	cvt_friction_mode_of(&v, 0.8, &st, &stop, &slide);
+	assert_int_equal(slide, 0);
+	cvt_friction_mode_of(&v, v.s.ratio_min, &st, &stop, &slide);
+	assert_int_equal(stop, CVT_STOP_MIN);
+	cvt_friction_events(&v, CVT_STOP_NONE, 0, 0.8, &st, g_stop, g);
+	assert_true(g[CVT_FRICTION_EV_SLIDE_UP] == -10);
+	cvt_friction_events(&v, CVT_STOP_NONE, 1, 0.8, &st, g_stop, g);
+	assert_true(g[CVT_FRICTION_EV_SLIDE_UP] == 10);
+	st.F_p = 1071;
+	cvt_friction_mode_of(&v, 0.8, &st, &stop, &slide);
+	assert_int_equal(slide, 1);
+}
+
+/* The static band from fric_static: every friction scaled, the cam's at
+ * its static mu; a static mu_cam past tan(theta_cam) refused. */
+static void static_band(void **state)
+{
+	(void)state;
+	struct cvt_variator v = variator(30, 20, 0.1), vs = variator(45, 30, 0.15);
+	v.s.fric_static = 1.5;
+	struct cvt_variator_state st, ss;
+	assert_int_equal(cvt_variator_eval(&v, 0.8, 600, 25, 10, 1, &st, NULL), 0);
+	ss = st;
+	cvt_variator_band(&v, &st, 25);
+	cvt_variator_band(&vs, &ss, 25);
+	assert_true(rel(st.F_hold_up, ss.F_band_up) < 1e-14 && rel(st.F_hold_down, ss.F_band_down) < 1e-14);
+	assert_true(st.F_hold_up > st.F_band_up);
+	/* fric_static 1 (or 0, unset): the static edges are the kinetic ones */
+	v.s.fric_static = 1;
+	cvt_variator_band(&v, &st, 25);
+	assert_true(st.F_hold_up == st.F_band_up && st.F_hold_down == st.F_band_down);
+	struct cvt_error err;
+	double a = 0.2, L = cvt_geometry_belt_length(a, 0.020, 0.052);
+	struct cvt_variator_spec s = v.s;
+	s.a = a;
+	s.L = L;
+	s.mu_cam = 0.5;
+	s.fric_static = 1.7; /* 0.85 > tan 40 deg = 0.839 */
+	assert_int_equal(cvt_variator_init(&v, &s, &err), -1);
+	assert_non_null(strstr(err.msg, "fric_static mu_cam = 0.85 is out of range"));
+	s.fric_static = 1.6;
+	assert_int_equal(cvt_variator_init(&v, &s, &err), 0);
 }
 
 int main(void)
@@ -159,6 +206,7 @@ int main(void)
 		cmocka_unit_test(self_locking_cam_is_refused),
 		cmocka_unit_test(band_and_shift_law),
 		cmocka_unit_test(mode_from_the_band),
+		cmocka_unit_test(static_band),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -378,6 +378,9 @@ static void energy_closes_everywhere(void **state)
 		{ "F_fric_p=40", "F_fric_s=30", "mu_cam=0.1", "eta_mode=paper" },
 		{ "F_fric_p=40", "F_fric_s=30", "mu_cam=0.1", "k_shift=3" },
 		{ "F_fric_p=100", "F_fric_s=100", "mu_cam=0.3", "c_q=0.3" },
+		/* static friction; with k_shift 1 the shift sticks and slips */
+		{ "F_fric_p=40", "F_fric_s=30", "mu_cam=0.1", "fric_static=1.4" },
+		{ "F_fric_p=40", "fric_static=1.5", "mu_cam=0.1", "k_shift=1" },
 	};
 	for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
 		struct cvt_params p;
@@ -551,6 +554,42 @@ static void friction_hysteresis_with_cam(void **state)
 	friction_hysteresis(sets, 3, 0);
 }
 
+/* Static friction 1.5 times the kinetic (fric_static): at rest the ratio
+ * holds past the kinetic band and leaves at the static edge; sliding, the
+ * friction is the kinetic band. */
+static void friction_static_holds_more(void **state)
+{
+	(void)state;
+	struct cvt_params p;
+	scooter(&p);
+	set_or_fail(&p, "kappa=0");
+	set_or_fail(&p, "F_fric_p=50");
+	set_or_fail(&p, "F_fric_s=50");
+	set_or_fail(&p, "fric_static=1.5");
+	set_or_fail(&p, "t_end=30");
+	struct fric_run r = { 0 };
+	fric_climb(&p, &r, 1e-3);
+	int beyond = 0, sliding = 0, restarts = 0;
+	for (size_t k = 1; k < r.n; k++) {
+		const struct fric_sample *a = &r.s[k - 1], *b = &r.s[k];
+		double lever, target, up, down;
+		fric_expect(&p, b->i, b->T_2, &lever, &target, &up, &down);
+		if (b->mode != 0) {
+			sliding++;
+			assert_true(rel(fabs(b->F_fric), b->mode > 0 ? up : down) < 1e-12);
+			restarts += a->mode == 0;
+		} else if (b->i > p.ratio_min && b->i < p.ratio_max) {
+			double hold = 1.5 * up; /* kappa 0: the band scales with the friction */
+			assert_true(b->F_fric <= hold + 1e-9 * b->F_p_target && b->F_fric >= -hold - 1e-9 * b->F_p_target);
+			beyond += fabs(b->F_fric) > 1.01 * up;
+		}
+	}
+	print_message("fric_static 1.5: %d samples held past the kinetic band, %d sliding, %d starts from rest\n",
+		      beyond, sliding, restarts);
+	assert_true(beyond > 100 && sliding > 1000 && restarts >= 2);
+	free(r.s);
+}
+
 /* loss_shift_friction is the integral of F_band |x_p'|: against the
  * trapezoid over 0.1 ms samples of F_fric |x_p'|; and it is a part of the
  * CVT loss. With the cam on, the clutch's lock makes T_2 and with it the
@@ -650,6 +689,7 @@ int main(void)
 		cmocka_unit_test(forces_law_refuses_ratio_commands),
 		cmocka_unit_test(friction_hysteresis_springs_only),
 		cmocka_unit_test(friction_hysteresis_with_cam),
+		cmocka_unit_test(friction_static_holds_more),
 		cmocka_unit_test(friction_loss_is_its_integral),
 		cmocka_unit_test(self_locking_cam_refused),
 	};
