@@ -330,6 +330,11 @@ double cvt_torsion_force(const struct cvt_variator *v, double x_s)
 
 /* F_s with the profiles: the springs, the torsion spring and the cam's
  * torque, both through the helix at x_s */
+double cvt_torsion_torque(const struct cvt_variator *v, double x_s)
+{
+	return v->s.k_torsion == 0 ? 0 : v->s.k_torsion * (v->s.torsion_preload + twist(v, x_s));
+}
+
 double cvt_secondary_profiled_force(const struct cvt_variator *v, double x_s, double T_2)
 {
 	double f = twist_rate(v, x_s);
