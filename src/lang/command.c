@@ -17,6 +17,8 @@ static const char *const cursor_words[] = { "left", "right", "off", NULL };
 static const char *const layout_words[] = { "next", NULL };
 static const char *const logfile_words[] = { "off", NULL };
 static const char *const ghost_words[] = { "pin", "list", "clear", "compare", NULL };
+static const char *const panel_words[] = { "short", "full", "toggle", NULL };
+static const char *const curve_words[] = { "clear", NULL };
 
 /* its scope column */
 #define SCOPE_MODEL (CVT_SCOPE_FILE | CVT_SCOPE_PROMPT | CVT_SCOPE_TIMED)

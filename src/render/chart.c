@@ -652,6 +652,42 @@ static void xy_line(struct plot *p, const struct xaxis *a, const struct cvt_char
 	}
 }
 
+/* Guide k's glyph (its own, so the legend tells them apart without colour)
+ * and colour: the lines' colours after the first's, the data's. */
+static uint32_t guide_glyph(const struct cvt_chart *c, int k)
+{
+	static const char glyphs[] = CVT_CHART_GUIDE_GLYPHS;
+	if (k == 0 && c->braille)
+		return 0x00b7;
+	return (uint32_t)glyphs[k % (int)(sizeof glyphs - 1)];
+}
+
+static int guide_color(int k)
+{
+	return CVT_COLOR_LINE2 + k % 3;
+}
+
+/* The guides' legend on the title row, left of the lines' (from x to end). */
+static void guide_legend(struct cvt_grid *g, int x, int end, int y, const struct cvt_chart *c)
+{
+	int need = 0;
+	for (int k = 0; k < c->nguides && k < CVT_CHART_MAX_GUIDES; k++)
+		if (c->guides[k].name)
+			need += 2 + (int)strlen(c->guides[k].name) + (need ? 2 : 0);
+	if (!need || x + need > end)
+		return;
+	int lx = end - need;
+	for (int k = 0, first = 1; k < c->nguides && k < CVT_CHART_MAX_GUIDES; k++) {
+		if (!c->guides[k].name)
+			continue;
+		lx += first ? 0 : 2;
+		first = 0;
+		cvt_grid_put(g, lx, y, guide_glyph(c, k), guide_color(k), 0);
+		lx += 2;
+		lx += cvt_grid_text(g, lx, y, -1, c->guides[k].name, guide_color(k), 0);
+	}
+}
+
 static void render_xy(struct cvt_grid *g, int x, int y, int w, int h, const struct cvt_chart *c,
 		      int lw, struct ticks *tk, double lo, double hi, double step,
 		      struct cvt_chart_info *info)
@@ -723,7 +759,7 @@ static void render_xy(struct cvt_grid *g, int x, int y, int w, int h, const stru
 			int cx = p.px + (int)(dx / p.sx), cy = p.py + (int)(dy / p.sy);
 			struct cvt_cell *cell = cvt_grid_cell(g, cx, cy);
 			if (cell && cell->ch == ' ')
-				cvt_grid_put(g, cx, cy, c->braille ? 0x00b7 : '.', CVT_COLOR_AXIS, CVT_ATTR_DIM);
+				cvt_grid_put(g, cx, cy, guide_glyph(c, k), guide_color(k), CVT_ATTR_DIM);
 		}
 	}
 	long clipped = 0, ghost_clipped = 0;
@@ -765,6 +801,7 @@ void cvt_chart_render(struct cvt_grid *g, int x, int y, int w, int h,
 	else
 		snprintf(title, sizeof title, "%s", c->title ? c->title : "");
 	int tw = cvt_grid_text(g, x, y, w, title, CVT_COLOR_TITLE, CVT_ATTR_BOLD);
+	int legend_x = x + w; /* where the lines' legend starts */
 	if (nlines > 1) {
 		/* a styled braille legend draws two cells of each line's dash pattern */
 		int sample = c->styled && c->braille ? 2 : 1;
@@ -773,6 +810,7 @@ void cvt_chart_render(struct cvt_grid *g, int x, int y, int w, int h,
 			lw += sample + 1 + (int)strlen(c->lines[l].name ? c->lines[l].name : "") + (l ? 2 : 0);
 		if (tw + 2 + lw <= w) {
 			int lx = x + w - lw;
+			legend_x = lx - 2;
 			for (int l = 0; l < nlines; l++) {
 				if (l)
 					lx += 2;
@@ -799,6 +837,8 @@ void cvt_chart_render(struct cvt_grid *g, int x, int y, int w, int h,
 			}
 		}
 	}
+	if (c->xy)
+		guide_legend(g, x + tw + 2, legend_x, y, c);
 	if (w < CVT_CHART_MIN_W || h < CVT_CHART_MIN_H)
 		return;
 

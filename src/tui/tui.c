@@ -71,6 +71,7 @@ static const struct {
 	{ "x", "cursor off" },          { "m", "marks toggle" },
 	{ "l", "log" },
 	{ "g", "ghost pin" },           { "G", "ghost clear" },
+	{ "P", "panel toggle" },        { "C", "curve clear" },
 	{ ":", "prompt" },              { "?", "help" },
 	{ "q", "quit" },
 };
@@ -599,10 +600,14 @@ int tui_init(struct cvt_tui *t, const struct cvt_tui_options *o, int width, int 
 	}
 	if (cvt_grid_init(&t->grid, width, height, err))
 		return CVT_EXIT_RUNTIME;
-	if (cvt_series_init(&t->hist, TUI_HISTORY_ROWS, t->nch, err))
+	if (cvt_series_init(&t->hist, TUI_HISTORY_ROWS, t->nch, err) ||
+	    cvt_series_init(&t->curve, TUI_CURVE_ROWS, t->nch, err))
 		return CVT_EXIT_RUNTIME;
 	t->sample_row = malloc(2 * t->nch * sizeof *t->sample_row);
-	if (!t->sample_row) {
+	t->curve_lo = malloc(2 * t->nch * sizeof *t->curve_lo);
+	t->curve_hi = t->curve_lo ? t->curve_lo + t->nch : NULL;
+	tui_curve_clear(t);
+	if (!t->sample_row || !t->curve_lo) {
 		cvt_error_set(err, "out of memory");
 		return CVT_EXIT_RUNTIME;
 	}
@@ -635,6 +640,7 @@ int tui_init(struct cvt_tui *t, const struct cvt_tui_options *o, int width, int 
 	struct cvt_params p = start.start;
 	if (tui_make_sim(t, &p, &t->sim, &t->sum, err))
 		return CVT_EXIT_USAGE;
+	tui_watch_reset(t);
 	if (o->log_map)
 		snprintf(t->meas_map, sizeof t->meas_map, "%s", o->log_map);
 	if (o->log && tui_meas_set(t, o->log, err))
@@ -678,6 +684,8 @@ void tui_free(struct cvt_tui *t)
 	tui_ghosts_clear(t);
 	cvt_scenario_free(&t->sc);
 	cvt_series_free(&t->hist);
+	cvt_series_free(&t->curve);
+	free(t->curve_lo);
 	cvt_grid_free(&t->grid);
 	cvt_csv_free(&t->csv);
 	free(t->sample_row);

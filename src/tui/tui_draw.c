@@ -101,20 +101,29 @@ static void header(struct cvt_tui *t)
 struct flow {
 	struct cvt_grid *g;
 	int x, y;
+	int gap;    /* blanks between items (0: three) */
 };
 
-/* "label value" items flowed over rows, three blanks apart. */
-static void item(struct flow *f, const char *label, const char *value)
+/* Where the next item of need columns goes: after the last, or a new row. */
+static void flow_place(struct flow *f, int need)
 {
-	int need = (int)strlen(label) + 1 + utf8_len(value);
-	if (f->x > 1 && f->x + 3 + need > f->g->w) {
+	int gap = f->gap ? f->gap : 3;
+	if (f->x > 1 && f->x + gap + need > f->g->w) {
 		f->y++;
 		f->x = 1;
 	} else if (f->x > 1) {
-		f->x += 3;
+		f->x += gap;
 	}
+}
+
+/* "label value" items flowed over rows, three blanks apart (a value
+ * alone without a label). */
+static void item(struct flow *f, const char *label, const char *value)
+{
+	int need = (int)strlen(label) + (*label ? 1 : 0) + utf8_len(value);
+	flow_place(f, need);
 	f->x += cvt_grid_text(f->g, f->x, f->y, -1, label, CVT_COLOR_LABEL, 0);
-	f->x++;
+	f->x += *label ? 1 : 0;
 	f->x += cvt_grid_text(f->g, f->x, f->y, -1, value, CVT_COLOR_VALUE, CVT_ATTR_BOLD);
 }
 
@@ -147,8 +156,9 @@ static void readout(struct cvt_tui *t, struct flow *f)
 	item(f, "cursor", v);
 	int seen[64] = { 0 };
 	for (int k = 0; k < l->ncharts; k++) {
-		for (int j = 0; j < l->charts[k].nlines; j++) {
-			int ch = l->charts[k].ch[j];
+		/* an X-Y chart's x first (the shift curve's v_kmh), then its lines */
+		for (int j = l->charts[k].x_ch > 0 ? -1 : 0; j < l->charts[k].nlines; j++) {
+			int ch = j < 0 ? l->charts[k].x_ch : l->charts[k].ch[j];
 			if (ch < 0 || ch >= 64 || seen[ch])
 				continue;
 			seen[ch] = 1;
@@ -202,91 +212,148 @@ static void readout(struct cvt_tui *t, struct flow *f)
 	}
 }
 
-static int status(struct cvt_tui *t)
+/* The belt's use, in the warning's colours while it would slip. */
+static void belt_item(struct flow *f, const char *label, double use)
+{
+	char v[48];
+	snprintf(v, sizeof v, "%.2f%s", use, use > 1 ? " BELT SLIPS" : "");
+	flow_place(f, (int)strlen(label) + 1 + (int)strlen(v));
+	f->x += cvt_grid_text(f->g, f->x, f->y, -1, label, CVT_COLOR_LABEL, 0) + 1;
+	/* a visible warning while the belt would slip */
+	f->x += cvt_grid_text(f->g, f->x, f->y, -1, v, use > 1 ? CVT_COLOR_ERROR : CVT_COLOR_VALUE,
+			      CVT_ATTR_BOLD | (use > 1 ? CVT_ATTR_REVERSE : 0));
+}
+
+static const char *clutch_word(int state)
+{
+	static const char *const word[] = { "open", "slipping", "locked" };
+	return state >= 0 && state <= 2 ? word[state] : "?";
+}
+
+/* The ratio and where the law takes it (the forces law: none, they move it). */
+static void ratio_item(struct cvt_tui *t, struct flow *f, const struct cvt_point *pt, int with_rate)
 {
 	const struct cvt_params *p = cvt_sim_params(t->sim);
-	struct cvt_point pt;
-	cvt_sim_point(t->sim, &pt);
-	const char *arrow = t->braille ? "\xe2\x86\x92" : "->";
-	struct flow f = { &t->grid, 1, 1 };
 	char v[96];
 	if (p->ratio_law == CVT_LAW_FORCES) {
-		/* no rate, no target: the forces move the ratio */
-		snprintf(v, sizeof v, "%.3f (forces)", pt.ratio);
-		item(&f, "ratio", v);
-	} else {
-		snprintf(v, sizeof v, "%.4g 1/s", p->rate);
-		item(&f, "rate", v);
-		snprintf(v, sizeof v, "%.3f %s %.3f", pt.ratio, arrow, cvt_sim_ratio_target(t->sim));
-		item(&f, "ratio", v);
+		snprintf(v, sizeof v, "%.3f (forces)", pt->ratio);
+		item(f, "ratio", v);
+		return;
 	}
-	item(&f, "load", cvt_param_word(p, cvt_param_find("load")));
-	snprintf(v, sizeof v, "%g", p->ct);
-	item(&f, "ct", v);
-	snprintf(v, sizeof v, "%g", p->kt);
-	item(&f, "kt", v);
-	snprintf(v, sizeof v, "%g", p->eta);
-	item(&f, "eta", v);
-	item(&f, "engine", cvt_param_word(p, cvt_param_find("engine")));
-	/* any other parameter set away from its default is shown too */
+	if (with_rate) {
+		snprintf(v, sizeof v, "%.4g 1/s", p->rate);
+		item(f, "rate", v);
+	}
+	snprintf(v, sizeof v, "%.3f %s %.3f", pt->ratio, t->braille ? "\xe2\x86\x92" : "->",
+		 cvt_sim_ratio_target(t->sim));
+	item(f, "ratio", v);
+}
+
+/* The parameters set away from their defaults (but those in `skip`). */
+static void changed_params(struct flow *f, const struct cvt_params *p, const char *const *skip)
+{
 	size_t np;
+	char v[96];
 	const struct cvt_param_info *tab = cvt_param_table(&np);
 	for (size_t k = 0; k < np; k++) {
-		static const char *const shown[] = { "rate", "load", "ct", "kt", "eta", "engine",
-						     "throttle", NULL };
 		const struct cvt_param_info *pi = &tab[k];
-		int always = 0;
-		for (int j = 0; shown[j]; j++)
-			always |= !strcmp(pi->name, shown[j]);
+		int skipped = 0;
+		for (int j = 0; skip[j]; j++)
+			skipped |= !strcmp(pi->name, skip[j]);
 		double val = cvt_param_get(p, pi);
-		if (always || val == pi->def)
+		if (skipped || val == pi->def)
 			continue;
 		if (pi->kind == CVT_PARAM_WORD)
 			snprintf(v, sizeof v, "%s", cvt_param_word(p, pi));
 		else
 			snprintf(v, sizeof v, "%g%s%s", val, strcmp(pi->unit, "-") ? " " : "",
 				 strcmp(pi->unit, "-") ? pi->unit : "");
-		item(&f, pi->name, v);
+		item(f, pi->name, v);
 	}
-	f.y++;
-	f.x = 1;
+}
+
+/*
+ * The mechanical CVT's short panel: one line of what a tuner watches,
+ * throttle, engine rpm, speed, ratio, clutch and belt; `panel full` (P)
+ * adds the parameters away from default and the forces.
+ */
+static void mechanical_line(struct cvt_tui *t, struct flow *f, const struct cvt_point *pt)
+{
+	const struct cvt_params *p = cvt_sim_params(t->sim);
 	const struct cvt_channel_info *ch = t->chans;
-	snprintf(v, sizeof v, "%.1f km/h", cvt_channel_value(&ch[t->ch_v], &pt));
-	item(&f, "v", v);
-	snprintf(v, sizeof v, "%.0f rpm", cvt_channel_value(&ch[t->ch_np], &pt));
-	item(&f, "n_p", v);
-	snprintf(v, sizeof v, "%.1f N*m", cvt_channel_value(&ch[t->ch_torque], &pt));
-	item(&f, "T_s", v);
-	snprintf(v, sizeof v, "%.4f rad", cvt_channel_value(&ch[t->ch_twist], &pt));
-	item(&f, "twist", v);
-	/* the mechanical CVT's parts, where the run has them */
+	char v[96];
+	/* two blanks apart and the speeds by their units alone: one line at 80
+	 * columns ("throttle 100%  7405 rpm  77.7 km/h  ratio 1.149  clutch
+	 * slipping  belt 0.27") */
+	f->gap = 2;
 	if (p->engine == CVT_ENGINE_CURVE) {
-		snprintf(v, sizeof v, "%.0f %%", 100 * p->throttle);
-		item(&f, "throttle", v);
+		snprintf(v, sizeof v, "%.0f%%", 100 * p->throttle);
+		item(f, "throttle", v);
 	}
-	if (pt.clutch_state >= 0) { /* the run has a clutch */
-		static const char *const state[] = { "open", "slipping", "locked" };
-		snprintf(v, sizeof v, "%s %.1f/%.1f N*m", pt.clutch_state >= 0 && pt.clutch_state <= 2 ?
-			 state[pt.clutch_state] : "?", pt.T_2, pt.T_cc);
-		item(&f, "clutch", v);
-	}
-	if (pt.has_var) {
-		snprintf(v, sizeof v, "%.0f/%.0f N", pt.var.F_p, pt.var.F_p_target);
-		item(&f, "F_p/F_p*", v);
-		snprintf(v, sizeof v, "%.0f N", pt.var.F_s);
-		item(&f, "F_s", v);
-		snprintf(v, sizeof v, "%.2f%s", pt.var.belt_use, pt.var.belt_use > 1 ? " BELT SLIPS" : "");
-		int need = 9 + (int)strlen(v);
-		if (f.x > 1 && f.x + 3 + need > f.g->w) {
-			f.y++;
-			f.x = 1;
-		} else if (f.x > 1) {
-			f.x += 3;
+	snprintf(v, sizeof v, "%.0f rpm", cvt_channel_value(&ch[t->ch_np], pt));
+	item(f, "", v);
+	snprintf(v, sizeof v, "%.1f km/h", cvt_channel_value(&ch[t->ch_v], pt));
+	item(f, "", v);
+	snprintf(v, sizeof v, "%.3f", pt->ratio);
+	item(f, "ratio", v);
+	if (pt->clutch_state >= 0)
+		item(f, "clutch", clutch_word(pt->clutch_state));
+	if (pt->has_var)
+		belt_item(f, "belt", pt->var.belt_use);
+}
+
+static int status(struct cvt_tui *t)
+{
+	const struct cvt_params *p = cvt_sim_params(t->sim);
+	struct cvt_point pt;
+	cvt_sim_point(t->sim, &pt);
+	struct flow f = { &t->grid, 1, 1, 0 };
+	char v[96];
+	const struct cvt_channel_info *ch = t->chans;
+	int mechanical = pt.clutch_state >= 0 || pt.has_var || p->engine == CVT_ENGINE_CURVE;
+	if (mechanical && !t->panel_full) {
+		mechanical_line(t, &f, &pt);
+	} else {
+		static const char *const always[] = { "rate", "load", "ct", "kt", "eta", "engine",
+						      "throttle", NULL };
+		ratio_item(t, &f, &pt, 1);
+		item(&f, "load", cvt_param_word(p, cvt_param_find("load")));
+		snprintf(v, sizeof v, "%g", p->ct);
+		item(&f, "ct", v);
+		snprintf(v, sizeof v, "%g", p->kt);
+		item(&f, "kt", v);
+		snprintf(v, sizeof v, "%g", p->eta);
+		item(&f, "eta", v);
+		if (t->panel_full) {
+			item(&f, "engine", cvt_param_word(p, cvt_param_find("engine")));
+			changed_params(&f, p, always);
 		}
-		f.x += cvt_grid_text(f.g, f.x, f.y, -1, "belt_use", CVT_COLOR_LABEL, 0) + 1;
-		/* a visible warning while the belt would slip */
-		f.x += cvt_grid_text(f.g, f.x, f.y, -1, v, pt.var.belt_use > 1 ? CVT_COLOR_ERROR : CVT_COLOR_VALUE,
-				     CVT_ATTR_BOLD | (pt.var.belt_use > 1 ? CVT_ATTR_REVERSE : 0));
+		f.y++;
+		f.x = 1;
+		snprintf(v, sizeof v, "%.1f km/h", cvt_channel_value(&ch[t->ch_v], &pt));
+		item(&f, "v", v);
+		snprintf(v, sizeof v, "%.0f rpm", cvt_channel_value(&ch[t->ch_np], &pt));
+		item(&f, "n_p", v);
+		snprintf(v, sizeof v, "%.1f N*m", cvt_channel_value(&ch[t->ch_torque], &pt));
+		item(&f, "T_s", v);
+		snprintf(v, sizeof v, "%.4f rad", cvt_channel_value(&ch[t->ch_twist], &pt));
+		item(&f, "twist", v);
+		/* the mechanical CVT's parts, where the run has them */
+		if (p->engine == CVT_ENGINE_CURVE) {
+			snprintf(v, sizeof v, "%.0f %%", 100 * p->throttle);
+			item(&f, "throttle", v);
+		}
+		if (pt.clutch_state >= 0) { /* the run has a clutch */
+			snprintf(v, sizeof v, "%s %.1f/%.1f N*m", clutch_word(pt.clutch_state), pt.T_2, pt.T_cc);
+			item(&f, "clutch", v);
+		}
+		if (pt.has_var) {
+			snprintf(v, sizeof v, "%.0f/%.0f N", pt.var.F_p, pt.var.F_p_target);
+			item(&f, "F_p/F_p*", v);
+			snprintf(v, sizeof v, "%.0f N", pt.var.F_s);
+			item(&f, "F_s", v);
+			belt_item(&f, "belt_use", pt.var.belt_use);
+		}
 	}
 	if (t->nghosts) {
 		snprintf(v, sizeof v, "%d (dim%s)", t->nghosts, t->color ? "" : ", dotted");
@@ -313,13 +380,13 @@ static void shift_guides(const struct cvt_model *m, struct cvt_chart *c)
 {
 	const struct cvt_params *p = &m->p;
 	double per_kmh = p->final_drive / (3.6 * p->rw) * 60 / (2 * 3.14159265358979323846);
-	c->guides[0] = (struct cvt_chart_guide){ per_kmh / p->ratio_min, 0 };
-	c->guides[1] = (struct cvt_chart_guide){ per_kmh / p->ratio_max, 0 };
+	c->guides[0] = (struct cvt_chart_guide){ per_kmh / p->ratio_min, 0, "low stop" };
+	c->guides[1] = (struct cvt_chart_guide){ per_kmh / p->ratio_max, 0, "high stop" };
 	c->nguides = 2;
 	double engage = cvt_model_engage_speed(m);
 	if (!isnan(engage))
 		c->guides[c->nguides++] = (struct cvt_chart_guide){
-			0, engage / p->ratio_min * 60 / (2 * 3.14159265358979323846) };
+			0, engage / p->ratio_min * 60 / (2 * 3.14159265358979323846), "engagement" };
 }
 
 static void charts(struct cvt_tui *t, int y0, int area_h)
@@ -381,6 +448,7 @@ static void charts(struct cvt_tui *t, int y0, int area_h)
 		if (s->x_ch > 0) {
 			const struct cvt_channel_info *xi = &t->chans[s->x_ch];
 			chart.xy = 1;
+			chart.src = &t->curve; /* the whole run, not the window */
 			chart.x = (struct cvt_chart_line){ .name = xi->name, .col = (size_t)s->x_ch, .scale = xi->display_scale };
 			chart.x_unit = strcmp(xi->display_unit, "-") ? xi->display_unit : NULL;
 			chart.has_cursor = 0;

@@ -9,6 +9,7 @@
  *   tui_run.c      the runs: restart, replay, step, commands queued by `at`
  *   tui_log.c      the message line, the event log, the log `save` writes
  *   tui_record.c   the history's sampler, recording, the run's CSV columns
+ *   tui_events.c   the model's events (mode switches, milestones) in the log
  *   tui_layout.c   the chart layouts and their fixed scales
  *   tui_draw.c     the screen: status, charts, message, prompt, help overlay
  *   tui_prompt.c   readline through its callback interface (both modes)
@@ -38,6 +39,7 @@
 #define TUI_FPS 30
 #define TUI_SAMPLE_DT 0.01          /* history and recording sample interval, s */
 #define TUI_HISTORY_ROWS 4096       /* ring buffer rows (all channels each) */
+#define TUI_CURVE_ROWS 4096         /* the shift curve's history of the whole run */
 #define TUI_MAX_CHARTS 8
 #define TUI_MAX_LAYOUTS 6
 #define TUI_MSG_MAX 1024
@@ -224,6 +226,28 @@ struct cvt_tui {
 		int id;
 	} ghosts[TUI_MAX_GHOSTS];
 
+	/* the model's events (tui_events.c): what was seen at the last step
+	 * end and the last sample */
+	struct tui_watch {
+		struct cvt_sim *sim;  /* the sim it watches (events of no other) */
+		int seen;             /* a step end has been seen */
+		char mode[CVT_MAX_COMPONENTS][64]; /* each component's mode_text there */
+		double t, rpm, kmh;   /* that step end */
+		int clutch;           /* its clutch_state (-2: none seen) */
+		int sampled;
+		double st, skmh, sx, srpm; /* the last sample */
+		int v50, x100;        /* reached (logged once a run) */
+	} watch;
+
+	/* the panel: the parameters away from default too (panel full) */
+	int panel_full;
+
+	/* the shift curve's history of the whole run (X-Y charts draw it):
+	 * the history's rows, kept where a point of an X-Y chart has moved
+	 * on it (so a branch back, hysteresis, stays a branch of its own) */
+	struct cvt_series curve;
+	double *curve_lo, *curve_hi;     /* each channel's range seen (nch each) */
+
 	/* screen */
 	struct cvt_grid grid;
 	int dirty;
@@ -329,6 +353,9 @@ int tui_csv_row(struct cvt_tui *t, FILE *fp, const double *row);
 /* A sim with p whose samples go to the history (and a running recording). */
 int tui_make_sim(struct cvt_tui *t, const struct cvt_params *p, struct cvt_sim **out,
 		 struct cvt_summary **sum, struct cvt_error *err);
+/* Offers a history row to the shift curve's history (t->curve). */
+void tui_curve_push(struct cvt_tui *t, const double *row);
+void tui_curve_clear(struct cvt_tui *t);
 /* A key ghost compare prints (the summary's study and mechanical keys). */
 int tui_compared_key(const struct cvt_summary_key *k);
 int tui_record_start(struct cvt_tui *t, struct cvt_error *err);
@@ -352,6 +379,13 @@ void tui_add_layout(struct cvt_tui *t, const char *name, int n, const struct tui
 void tui_default_layouts(struct cvt_tui *t);
 /* Forgets the fixed scales (a new layout, run or `scale`). */
 void tui_reset_fixed(struct cvt_tui *t);
+
+/* tui_events.c: the model's events in the event log */
+void tui_watch_reset(struct cvt_tui *t);
+/* Watches sim's step ends for mode switches (a gate, no samples). */
+int tui_watch_attach(struct cvt_tui *t, struct cvt_sim *sim, struct cvt_error *err);
+/* A history sample: the speed and distance milestones between samples. */
+void tui_watch_sample(struct cvt_tui *t, const struct cvt_point *pt);
 
 /* tui_headless.c: scripted keys, virtual clock, screen dumps */
 int tui_run_headless(const struct cvt_tui_options *o);

@@ -199,6 +199,26 @@ int tui_cmd_marks(void *ctx, const struct cvt_command *c, struct cvt_error *err)
 	return 0;
 }
 
+int tui_cmd_panel(void *ctx, const struct cvt_command *c, struct cvt_error *err)
+{
+	(void)err;
+	struct cvt_tui *t = ctx;
+	t->panel_full = (int)c->sw == 2 ? !t->panel_full : (int)c->sw == 1;
+	tui_message(t, 0, "panel %s", t->panel_full ? "full: the parameters away from default too"
+						    : "short: the values that matter");
+	return 0;
+}
+
+int tui_cmd_curve(void *ctx, const struct cvt_command *c, struct cvt_error *err)
+{
+	(void)c;
+	(void)err;
+	struct cvt_tui *t = ctx;
+	tui_curve_clear(t);
+	tui_message(t, 0, "shift curve cleared: it draws the run from t = %.3f s on", cvt_sim_time(t->sim));
+	return 0;
+}
+
 int tui_cmd_cursor(void *ctx, const struct cvt_command *cmd, struct cvt_error *err)
 {
 	(void)err;

@@ -71,6 +71,8 @@ static void sample_cb(void *ctx, const struct cvt_point *pt)
 			t->nonfinite++;
 	}
 	t->samples++;
+	tui_watch_sample(t, pt);
+	tui_curve_push(t, row);
 	if (t->ch_belt >= 0 && row[t->ch_belt] > t->belt_max && csv_has(&t->chans[t->ch_belt], cvt_sim_params(t->sim))) {
 		t->belt_max = row[t->ch_belt];
 		t->belt_max_t = pt->t;
@@ -101,7 +103,7 @@ int tui_make_sim(struct cvt_tui *t, const struct cvt_params *p, struct cvt_sim *
 	struct cvt_sim *sim;
 	if (cvt_sim_create(&sim, p, err))
 		return -1;
-	if (cvt_sim_add_sampler(sim, TUI_SAMPLE_DT, 1, sample_cb, t, err)) {
+	if (cvt_sim_add_sampler(sim, TUI_SAMPLE_DT, 1, sample_cb, t, err) || tui_watch_attach(t, sim, err)) {
 		cvt_sim_free(sim);
 		return -1;
 	}
@@ -173,4 +175,59 @@ void tui_finish_recording(struct cvt_tui *t)
 	struct cvt_error err;
 	if (t->recording && tui_record_stop(t, &err))
 		fprintf(stderr, "cvtbench: %s\n", err.msg);
+}
+
+/* ---- the shift curve's history ---- */
+
+void tui_curve_clear(struct cvt_tui *t)
+{
+	cvt_series_clear(&t->curve);
+	cvt_series_set_decimation(&t->curve, 1);
+	for (size_t k = 0; t->curve_lo && k < t->nch; k++) {
+		t->curve_lo[k] = INFINITY;
+		t->curve_hi[k] = -INFINITY;
+	}
+}
+
+/* Whether the point of channels (x, y) moved a visible step from the last
+ * kept row: 1/400 of either range seen (a braille chart 200 dots wide
+ * draws two dots a step), or to or from a gap. */
+static int moved(const struct cvt_tui *t, const double *last, const double *row, int x, int y)
+{
+	int ch[2] = { x, y };
+	for (int k = 0; k < 2; k++) {
+		double a = last[ch[k]], b = row[ch[k]];
+		if (isfinite(a) != isfinite(b))
+			return 1;
+		double span = t->curve_hi[ch[k]] - t->curve_lo[ch[k]];
+		if (isfinite(a) && fabs(b - a) > span / 400)
+			return 1;
+	}
+	return 0;
+}
+
+void tui_curve_push(struct cvt_tui *t, const double *row)
+{
+	if (!t->curve_lo)
+		return;
+	for (size_t k = 0; k < t->nch; k++)
+		if (isfinite(row[k])) {
+			t->curve_lo[k] = fmin(t->curve_lo[k], row[k]);
+			t->curve_hi[k] = fmax(t->curve_hi[k], row[k]);
+		}
+	size_t n = cvt_series_count(&t->curve);
+	int keep = n == 0;
+	const double *last = n ? cvt_series_row(&t->curve, n - 1) : NULL;
+	/* every X-Y chart of every layout: the switch between them keeps its curve */
+	for (int l = 0; l < t->nlayouts && !keep; l++)
+		for (int c = 0; c < t->layouts[l].ncharts && !keep; c++) {
+			const struct tui_chart_spec *s = &t->layouts[l].charts[c];
+			for (int j = 0; s->x_ch > 0 && j < s->nlines && !keep; j++)
+				keep = moved(t, last, row, s->x_ch, s->ch[j]);
+		}
+	if (!keep)
+		return;
+	if (n == t->curve.cap) /* full: every other row goes, and so on from now */
+		cvt_series_set_decimation(&t->curve, t->curve.decim * 2);
+	cvt_series_push(&t->curve, row);
 }

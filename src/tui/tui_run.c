@@ -109,6 +109,8 @@ static long start_run(struct cvt_tui *t, const struct cvt_params *p, int replay,
 
 	t->failed = 0;
 	cvt_series_clear(&t->hist);
+	tui_curve_clear(t);
+	tui_watch_reset(t);
 	tui_clear_queue(t);
 	tui_log_clear(t);
 	/* the event log keeps the earlier runs (each starts with its restart

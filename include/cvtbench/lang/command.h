@@ -257,6 +257,8 @@ void cvt_key_name(int key, char *buf, size_t size);
  *   pause     sw: ON pauses, OFF resumes, TOGGLE toggles; resume: OFF
  *   cursor    sw: the index of its word (0 left, 1 right, 2 off)
  *   braille, record, marks   sw
+ *   panel     sw: the index of its word (0 short, 1 full, 2 toggle)
+ *   curve     nothing more to read (its one word, clear)
  *   help      argc 0: the overview; argv[0] a command or parameter name
  *             (cvt_command_find / cvt_param_find; cvt_command_help_text)
  *   show      argc valid parameter names; argc 0: the changed ones

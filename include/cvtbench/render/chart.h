@@ -118,10 +118,15 @@ struct cvt_chart_line {
 };
 
 /* A straight guide line y = slope x + offset of an X-Y chart (drawn dimmed
- * where the plot is empty): the shift curve's ratio lines and engagement. */
+ * where the plot is empty): the shift curve's ratio lines and engagement.
+ * Guide k has a glyph of its own (CVT_CHART_GUIDE_GLYPHS, the same with
+ * and without colour) and a colour of its own; with a name, the title row
+ * lists it as a legend ("... low stop"). */
 struct cvt_chart_guide {
 	double slope, offset;
+	const char *name;
 };
+#define CVT_CHART_GUIDE_GLYPHS ".:-'"
 
 #define CVT_CHART_MAX_GUIDES 4
 #define CVT_CHART_MAX_GHOSTS 3
