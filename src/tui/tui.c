@@ -384,10 +384,33 @@ int tui_mode_open(const struct cvt_tui *t, enum tui_mode m)
 
 void tui_mode_set(struct cvt_tui *t, enum tui_mode m, int open)
 {
+	if (open && m == TUI_MODE_HELP && !tui_mode_open(t, m))
+		t->help_scroll = 0;
 	if (open)
 		t->modes |= 1u << m;
 	else
 		t->modes &= ~(1u << m);
+}
+
+/* A key in the help overlay: scrolls it (what the box cannot hold), or
+ * closes it; the overlay clamps the scroll. */
+static void help_key(struct cvt_tui *t, int key)
+{
+	int page = t->grid.h - 6 > 1 ? t->grid.h - 6 : 1;
+	switch (key) {
+	case CVT_KEY_UP: t->help_scroll--; break;
+	case CVT_KEY_DOWN: t->help_scroll++; break;
+	case CVT_KEY_PAGEUP: t->help_scroll -= page; break;
+	case CVT_KEY_PAGEDOWN: t->help_scroll += page; break;
+	case CVT_KEY_HOME: t->help_scroll = 0; break;
+	case CVT_KEY_END: t->help_scroll = 1 << 20; break;
+	default:
+		tui_mode_set(t, TUI_MODE_HELP, 0);
+		t->show_text[0] = '\0';
+		return;
+	}
+	if (t->help_scroll < 0)
+		t->help_scroll = 0;
 }
 
 /* A key in the event log: scrolls it, or closes it. */
@@ -426,8 +449,7 @@ void tui_key(struct cvt_tui *t, int key)
 		tui_prompt_key(t, key);
 		return;
 	case TUI_MODE_HELP:
-		tui_mode_set(t, TUI_MODE_HELP, 0);
-		t->show_text[0] = '\0';
+		help_key(t, key);
 		return;
 	case TUI_MODE_LOG:
 		log_key(t, key);

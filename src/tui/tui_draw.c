@@ -11,8 +11,10 @@
  */
 #include "tui_impl.h"
 #include "cvtbench/process/logscore.h"
+#include "cvtbench/core/components.h"
 
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -283,11 +285,11 @@ static void mechanical_line(struct cvt_tui *t, struct flow *f, const struct cvt_
 	const struct cvt_channel_info *ch = t->chans;
 	char v[96];
 	/* two blanks apart and the speeds by their units alone: one line at 80
-	 * columns ("throttle 100%  7405 rpm  77.7 km/h  ratio 1.149  clutch
+	 * columns ("throttle 100 %  7405 rpm  77.7 km/h  ratio 1.149  clutch
 	 * slipping  belt 0.27") */
 	f->gap = 2;
 	if (p->engine == CVT_ENGINE_CURVE) {
-		snprintf(v, sizeof v, "%.0f%%", 100 * p->throttle);
+		snprintf(v, sizeof v, "%.0f %%", 100 * p->throttle);
 		item(f, "throttle", v);
 	}
 	snprintf(v, sizeof v, "%.0f rpm", cvt_channel_value(&ch[t->ch_np], pt));
@@ -482,17 +484,51 @@ static void charts(struct cvt_tui *t, int y0, int area_h)
 
 /* ---- bottom rows ---- */
 
+/*
+ * The message line's text as drawn: one row, or two when it is wider than
+ * the screen, the second ending with a pointer to the log when even two
+ * are short (the log has every refusal whole). Returns the rows (0: none).
+ */
+#define MSG_ROW (TUI_MSG_MAX + 64)
+static int message_rows(const struct cvt_tui *t, char (*rows)[MSG_ROW])
+{
+	if (!t->message[0])
+		return 0;
+	int w = t->grid.w;
+	if (utf8_len(t->message) <= w) {
+		snprintf(rows[0], MSG_ROW, "%s", t->message);
+		return 1;
+	}
+	static char lines[16][256];
+	int n = tui_wrap(t->message, w, lines, 16);
+	snprintf(rows[0], MSG_ROW, "%s", lines[0]);
+	if (n <= 2) {
+		snprintf(rows[1], MSG_ROW, "%s", n > 1 ? lines[1] : "");
+		return 2;
+	}
+	static const char more[] = " ... (l: the log has it whole)";
+	int keep = w - (int)strlen(more);
+	/* the second row's whole words that fit before the pointer */
+	static char cut[1][256];
+	tui_wrap(lines[1], keep > 1 ? keep : 1, cut, 1);
+	snprintf(rows[1], MSG_ROW, "%s%s", cut[0], more);
+	return 2;
+}
+
 static void bottom(struct cvt_tui *t)
 {
 	struct cvt_grid *g = &t->grid;
-	if (t->message[0]) {
+	static char rows[2][MSG_ROW];
+	int n = message_rows(t, rows);
+	if (n) {
 		static const int color[] = {
 			[TUI_INFO] = CVT_COLOR_OK, [TUI_WARN] = CVT_COLOR_HIGHLIGHT,
 			[TUI_ERROR] = CVT_COLOR_ERROR, [TUI_HINT] = CVT_COLOR_LABEL,
 		};
 		enum tui_severity sev = t->message_sev;
-		cvt_grid_text(g, 0, g->h - 2, g->w, t->message, color[sev],
-			      sev == TUI_ERROR || sev == TUI_WARN ? CVT_ATTR_BOLD : 0);
+		for (int k = 0; k < n; k++)
+			cvt_grid_text(g, 0, g->h - 1 - n + k, g->w, rows[k], color[sev],
+				      sev == TUI_ERROR || sev == TUI_WARN ? CVT_ATTR_BOLD : 0);
 	}
 	if (tui_mode_open(t, TUI_MODE_PROMPT)) {
 		const char *text = tui_prompt_text();
@@ -562,56 +598,140 @@ static void help_commands(char *buf, size_t size)
 			 " Esc closes it.");
 }
 
+/* Whether the run refuses what a binding runs: the forces law's one rule
+ * (cvt_forces_refuses: ratio commands and `set rate`), asked of the
+ * binding's command as the run would ask it. */
+static int binding_refused(const struct cvt_tui *t, const char *cmd)
+{
+	struct cvt_command c;
+	struct cvt_error err;
+	if (!cmd || cvt_command_parse(cmd, CVT_ORIGIN_PROMPT, &c, NULL, &err))
+		return 0;
+	int refused = cvt_forces_refuses(cvt_sim_params(t->sim), cvt_command_ratio_kind(&c),
+					 c.kind == CVT_CMD_SET ? c.param : NULL, &err) != 0;
+	cvt_command_clear(&c);
+	return refused;
+}
+
+#define HELP_LINES 512
+
+/* One line of the overlay (at most the box's width: it always fits). */
+static void help_line(char *line, const char *fmt, ...) CVT_PRINTF(2, 3);
+static void help_line(char *line, const char *fmt, ...)
+{
+	va_list ap;
+	va_start(ap, fmt);
+	vsnprintf(line, 256, fmt, ap);
+	va_end(ap);
+}
+
+/* One column of key entries, each wrapped in width under its text. */
+static int key_column(const struct cvt_tui *t, const int *keys, int n, int width,
+		      char (*out)[256], int max)
+{
+	int used = 0;
+	for (int k = 0; k < n && used < max; k++) {
+		char name[32], line[512];
+		static char wrapped[8][256];
+		cvt_key_name(keys[k], name, sizeof name);
+		snprintf(line, sizeof line, "%s", tui_binding(t, keys[k]));
+		int m = tui_wrap(line, width - 10 > 8 ? width - 10 : 8, wrapped, 8);
+		for (int j = 0; j < m && used < max; j++)
+			help_line(out[used++], "%-9s %s", j ? "" : name, wrapped[j]);
+	}
+	return used;
+}
+
+/*
+ * The keys in one or two columns (every binding, each wrapped, never cut),
+ * those the ratio law refuses named on a line of their own, then the
+ * prompt's commands; what the box cannot hold scrolls (Up, Down, PageUp,
+ * PageDown, Home, End).
+ */
+static int help_lines(struct cvt_tui *t, int inner, char (*lines)[256], int max)
+{
+	int keys[CVT_KEY_LIMIT], ok[CVT_KEY_LIMIT], no[CVT_KEY_LIMIT];
+	int nkeys = tui_help_keys(t, keys, CVT_KEY_LIMIT), nok = 0, nno = 0;
+	for (int k = 0; k < nkeys; k++) {
+		if (binding_refused(t, tui_binding(t, keys[k])))
+			no[nno++] = keys[k];
+		else
+			ok[nok++] = keys[k];
+	}
+	int cols = inner >= 64 ? 2 : 1, colw = inner / cols;
+	int half = (nok + cols - 1) / cols;
+	static char col[2][HELP_LINES][256];
+	int n0 = key_column(t, ok, half, colw, col[0], HELP_LINES);
+	int n1 = cols > 1 ? key_column(t, ok + half, nok - half, colw, col[1], HELP_LINES) : 0;
+	int n = 0;
+	for (int r = 0; r < (n0 > n1 ? n0 : n1) && n < max; r++) {
+		const char *left = r < n0 ? col[0][r] : "";
+		if (cols > 1 && r < n1)
+			help_line(lines[n++], "%-*.*s%s", colw, colw - 1, left, col[1][r]);
+		else
+			help_line(lines[n++], "%s", left);
+	}
+	char buf[2048];
+	size_t used = 0;
+	if (nno) {
+		used = (size_t)snprintf(buf, sizeof buf, "Not with ratio_law = %s (refused):",
+					cvt_param_word(cvt_sim_params(t->sim), cvt_param_find("ratio_law")));
+		for (int k = 0; k < nno && used < sizeof buf; k++) {
+			char name[32];
+			cvt_key_name(no[k], name, sizeof name);
+			used += (size_t)snprintf(buf + used, sizeof buf - used, " %s %s%s", name,
+						 tui_binding(t, no[k]), k + 1 < nno ? "," : "");
+		}
+		if (n < max)
+			lines[n++][0] = '\0';
+		n += tui_wrap(buf, inner, lines + n, max - n);
+	}
+	help_commands(buf, sizeof buf);
+	if (n < max)
+		lines[n++][0] = '\0';
+	n += tui_wrap(buf, inner, lines + n, max - n);
+	return n;
+}
+
 static void help_overlay(struct cvt_tui *t)
 {
 	struct cvt_grid *g = &t->grid;
-	int bw = g->w - 4 < 76 ? g->w - 4 : 76;
+	int bw = g->w - 4 < 100 ? g->w - 4 : 100;
 	int bh = g->h - 2;
 	int x = (g->w - bw) / 2, y = 1;
 	int unicode = t->braille;
 	int inner = bw - 4;
 	const char *topic = t->help_text[0] ? t->help_text : t->show_text[0] ? t->show_text : NULL;
+	static char lines[HELP_LINES][256];
+	int n;
+	const char *title;
 	if (topic) {
 		/* one topic (or `show`): its text, wrapped at word boundaries */
-		static char lines[64][256];
-		int n = tui_wrap(topic, inner, lines, 64);
+		n = tui_wrap(topic, inner, lines, HELP_LINES);
 		bh = n + 4 < bh ? n + 4 : bh;
-		box(g, x, y, bw, bh, unicode);
-		cvt_grid_text(g, x + 2, y, inner, t->help_text[0] ? " help " : t->show_title ? t->show_title : " show ",
-			      CVT_COLOR_TITLE, CVT_ATTR_BOLD);
-		for (int k = 0; k < n && y + 2 + k < y + bh - 1; k++)
-			cvt_grid_text(g, x + 2, y + 2 + k, inner, lines[k], CVT_COLOR_DEFAULT, 0);
-		cvt_grid_text(g, x + 2, y + bh - 1, inner, " any key closes ", CVT_COLOR_TITLE, 0);
-		return;
+		title = t->help_text[0] ? " help " : t->show_title ? t->show_title : " show ";
+	} else {
+		n = help_lines(t, inner, lines, HELP_LINES);
+		bh = n + 2 < bh ? n + 2 : bh;
+		title = " keys ";
 	}
 	box(g, x, y, bw, bh, unicode);
-	cvt_grid_text(g, x + 2, y, inner, " keys ", CVT_COLOR_TITLE, CVT_ATTR_BOLD);
-	static char tail_lines[16][256];
-	char commands[2048];
-	help_commands(commands, sizeof commands);
-	int tail = 1 + tui_wrap(commands, inner, tail_lines + 1, 15);
-	tail_lines[0][0] = '\0';
-	int keys[CVT_KEY_LIMIT];
-	int nkeys = tui_help_keys(t, keys, CVT_KEY_LIMIT);
-	int rows = bh - 3 - tail;
-	if (rows < 1 || 2 * rows < nkeys) {
-		/* the keys first: every binding, where the box holds them */
-		rows = bh - 3;
-		tail = 0;
-	}
-	int colw = inner / 2;
-	for (int n = 0; n < nkeys && n < 2 * rows; n++) {
-		int key = keys[n];
-		const char *cmd = tui_binding(t, key);
-		int col = n / rows, row = n % rows;
-		char name[32], line[256];
-		cvt_key_name(key, name, sizeof name);
-		snprintf(line, sizeof line, "%-9s %s", name, cmd);
-		cvt_grid_text(g, x + 2 + col * colw, y + 1 + row, colw - 1, line, CVT_COLOR_DEFAULT, 0);
-	}
-	for (int k = 0; k < tail; k++)
-		cvt_grid_text(g, x + 2, y + 1 + rows + k, inner, tail_lines[k], CVT_COLOR_LABEL, 0);
-	cvt_grid_text(g, x + 2, y + bh - 1, inner, " any key closes ", CVT_COLOR_TITLE, 0);
+	cvt_grid_text(g, x + 2, y, inner, title, CVT_COLOR_TITLE, CVT_ATTR_BOLD);
+	int rows = bh - 2 - (topic ? 1 : 0);
+	int most = n - rows > 0 ? n - rows : 0;
+	if (t->help_scroll > most)
+		t->help_scroll = most;
+	int first = t->help_scroll;
+	for (int k = 0; k < rows && first + k < n; k++)
+		cvt_grid_text(g, x + 2, y + 1 + (topic ? 1 : 0) + k, inner, lines[first + k],
+			      CVT_COLOR_DEFAULT, 0);
+	char foot[96];
+	if (most)
+		snprintf(foot, sizeof foot, " %d-%d of %d: Up/Down PgUp/PgDn, other keys close ",
+			 first + 1, first + rows < n ? first + rows : n, n);
+	else
+		snprintf(foot, sizeof foot, " any key closes ");
+	cvt_grid_text(g, x + 2, y + bh - 1, inner, foot, CVT_COLOR_TITLE, 0);
 }
 
 /* ---- event log overlay ---- */
@@ -735,7 +855,9 @@ void tui_draw(struct cvt_tui *t)
 	}
 	header(t);
 	int y = status(t);
-	charts(t, y, g->h - 2 - y);
+	static char rows[2][MSG_ROW];
+	int extra = message_rows(t, rows) > 1; /* a long message takes a chart row */
+	charts(t, y, g->h - 2 - extra - y);
 	bottom(t);
 	if (tui_mode_open(t, TUI_MODE_HELP))
 		help_overlay(t);

@@ -173,6 +173,7 @@ struct cvt_tui {
 	struct tui_event *events;
 	size_t nevents, capevents;
 	int log_scroll;           /* entries scrolled back from the newest */
+	int help_scroll;          /* lines of the help overlay scrolled past */
 	int marks;                /* event marks on the charts */
 	double mark_t[TUI_MARKS_MAX];
 	int nmarks, mark_next;    /* ring of the latest marked events */

@@ -25,6 +25,13 @@ static void post_v(struct cvt_tui *t, enum tui_severity sev, const char *fmt, va
 	t->message_error = sev == TUI_ERROR;
 	t->message_t = t->sim ? cvt_sim_time(t->sim) : 0;
 	t->dirty = 1;
+	/* a refusal or error goes into the log whole (the message line may be
+	 * too short for it); the same one posted again is logged once */
+	if (sev == TUI_ERROR) {
+		const struct tui_event *last = t->nevents ? &t->events[t->nevents - 1] : NULL;
+		if (!last || strcmp(last->text, t->message) || strcmp(last->source, "refused"))
+			tui_event_add(t, t->message_t, "refused", 0, t->message);
+	}
 }
 
 void tui_post(struct cvt_tui *t, enum tui_severity sev, const char *fmt, ...)
@@ -64,7 +71,14 @@ void tui_event_add(struct cvt_tui *t, double when, const char *source, int mark,
 	char *copy = strdup(text);
 	if (!copy)
 		return;
-	struct tui_event *e = &t->events[t->nevents++];
+	/* in time order: a model event located between samples may come after
+	 * one logged at a later step end */
+	size_t at = t->nevents++;
+	while (at > 0 && t->events[at - 1].t > when) {
+		t->events[at] = t->events[at - 1];
+		at--;
+	}
+	struct tui_event *e = &t->events[at];
 	e->t = when;
 	snprintf(e->source, sizeof e->source, "%s", source);
 	e->text = copy;

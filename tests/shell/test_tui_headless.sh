@@ -38,9 +38,13 @@ expect_text "pulley chart has a legend" "$TMP/default" "rp  "
 expect_text "time axis labelled" "$TMP/default" "20s"
 check "braille dots in a UTF-8 locale" grep -q "$(printf '\342\240')" "$TMP/default"
 for item in "speed 1x" "rtf 1.00" RUNNING "default case" "rate 0.05625 1/s" "load smooth" \
-	"ct 5" "kt 320" "eta 0.75" "engine power" "km/h" "rpm" "N*m" "twist"; do
+	"ct 5" "kt 320" "eta 0.75" "km/h" "rpm" "N*m" "twist"; do
 	status_has "status shows '$item'" "$TMP/default" "$item"
 done
+# the short panel leaves the engine mode and the parameters to P (panel full)
+check "the short panel leaves the engine mode out" sh -c "! sed -n 1,4p '$TMP/default' | grep -qF 'engine power'"
+tui --keys 'P<Wait:2>' --dump "$TMP/full"
+status_has "P (panel full) shows the engine mode" "$TMP/full" "engine power"
 
 tui --ascii --keys '<Wait:2>' --dump "$TMP/ascii"
 golden tui-ascii-100x32.txt "$TMP/ascii"
@@ -119,7 +123,13 @@ expect_text "the shift curve's x axis is the speed" "$TMP/shift-100x32" "km/h"
 tui "$scooter" --keys '<Wait:3>' --dump "$TMP/sc"
 expect_text "status: throttle readout" "$TMP/sc" "throttle 100 %"
 expect_text "status: the clutch's state and torques" "$TMP/sc" "clutch locked"
-expect_text "status: the forces" "$TMP/sc" "F_p/F_p*"
+check "status: the mechanical CVT's panel is one line" test "$(sed -n 3p "$TMP/sc")" = "velocity v_kmh (km/h)"
+for item in "rpm" "km/h" "ratio 0." "belt 0."; do
+	expect_text "status: the short panel has '$item'" "$TMP/sc" "$item"
+done
+tui "$scooter" --keys 'P<Wait:3>' --dump "$TMP/scfull"
+expect_text "status: P shows the forces" "$TMP/scfull" "F_p/F_p*"
+expect_text "status: P shows the parameters away from default" "$TMP/scfull" "m_roller 10 g"
 tui "$scooter" --keys '<Wait:1>--<Wait:1>' --dump "$TMP/thr"
 expect_text "- lowers the throttle" "$TMP/thr" "throttle 80 %"
 tui "$scooter" --keys '<Wait:1><Up>' --dump "$TMP/up"
@@ -174,8 +184,10 @@ tui --keys "$keys_show" --dump "$TMP/show"
 expect_text "show lists changed parameters with their defaults" "$TMP/show" "grade = 3 % (default 0), allowed [-50, 50]"
 tui --keys '<Wait:1>:set ct 12<Enter>:help ct<Enter>' --dump "$TMP/helpct"
 expect_text "help NAME shows the current value" "$TMP/helpct" "ct = 12 N*m*s/rad (default 5)"
-tui --keys ':set grade =3<Enter><Wait:0.1>' --dump "$TMP/grade"
-status_has "a parameter set away from its default is in the panel" "$TMP/grade" "grade 3 %"
+tui --keys ':set grade =3<Enter><Wait:0.1>P' --dump "$TMP/grade"
+status_has "a parameter set away from its default is in the full panel" "$TMP/grade" "grade 3 %"
+tui --keys ':set grade =3<Enter><Wait:0.1>' --dump "$TMP/grade-short"
+check "the short panel leaves it out" sh -c "! sed -n 1,4p '$TMP/grade-short' | grep -qF 'grade 3 %'"
 tui --keys ':set grade<Enter>' --dump "$TMP/setalone"
 check "set NAME alone shows the value" test "$(row 31 "$TMP/setalone")" = "grade = 0 % (the default), allowed [-50, 50]"
 tui --keys ':set ct 12<Enter><Wait:0.1>' --dump "$TMP/said"
