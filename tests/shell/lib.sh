@@ -36,3 +36,13 @@ expect_text() {
 expect_same() {
 	if cmp -s "$2" "$3"; then ok "$1"; else not_ok "$1 ($2 and $3 differ)"; diff "$2" "$3" | head -10 | sed 's/^/#   /'; fi
 }
+
+# golden NAME FILE: FILE is tests/golden/NAME (CVT_UPDATE_GOLDEN=1 rewrites it).
+golden() { # NAME FILE
+	if [ "${CVT_UPDATE_GOLDEN:-}" = 1 ]; then
+		cp "$2" "tests/golden/$1"
+		ok "golden $1 (updated)"
+	else
+		expect_same "golden $1" "tests/golden/$1" "$2"
+	fi
+}

@@ -8,15 +8,6 @@ export LC_ALL=C.UTF-8 XDG_STATE_HOME="$TMP/state" XDG_CONFIG_HOME="$TMP/config"
 unset NO_COLOR
 tui() { "$CVTBENCH" tui --headless "$@"; }
 
-golden() { # NAME FILE
-	if [ "${CVT_UPDATE_GOLDEN:-}" = 1 ]; then
-		cp "$2" "tests/golden/$1"
-		ok "golden $1 (updated)"
-	else
-		expect_same "golden $1" "tests/golden/$1" "$2"
-	fi
-}
-
 # row N (1-based) of a dump
 row() { sed -n "$1p" "$2"; }
 # the status line that holds NAME
