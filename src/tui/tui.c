@@ -629,6 +629,9 @@ int tui_init(struct cvt_tui *t, const struct cvt_tui_options *o, int width, int 
 	t->curve_lo = malloc(2 * t->nch * sizeof *t->curve_lo);
 	t->curve_hi = t->curve_lo ? t->curve_lo + t->nch : NULL;
 	tui_curve_clear(t);
+	/* the curve fills slowly (only where the point moves): its memory is
+	 * taken now, so the run's footprint stays flat as it fills */
+	memset(t->curve.data, 0, t->curve.cap * t->curve.ncol * sizeof *t->curve.data);
 	if (!t->sample_row || !t->curve_lo) {
 		cvt_error_set(err, "out of memory");
 		return CVT_EXIT_RUNTIME;

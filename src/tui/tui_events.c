@@ -40,14 +40,9 @@ static void model_event(struct cvt_tui *t, double when, const char *fmt, const c
 	char vals[64], text[256];
 	values_text(vals, sizeof vals, rpm, kmh);
 	snprintf(text, sizeof text, fmt, what, vals);
+	/* the log and the marks only: the message line keeps the answer to
+	 * what the user did (a key's answer would be gone a frame later) */
 	tui_event_add(t, when, "model", 1, text);
-	/* on the message line too, unless a refusal or warning stands there */
-	if (t->message_sev == TUI_INFO || t->message_sev == TUI_HINT || !t->message[0]) {
-		snprintf(t->message, sizeof t->message, "%.3f s  %s", when, text);
-		t->message_sev = TUI_INFO;
-		t->message_error = 0;
-		t->message_t = when;
-	}
 	t->dirty = 1;
 }
 

@@ -23,7 +23,9 @@ check "the throttle stays at 0 % ($(status_throttle "$TMP/down"))" test "$(statu
 
 # three presses at the limit: one message (the line holds it once), no event
 tui --keys '<Wait:1>+++<Wait:0.2>l' --size 100x40 --dump "$TMP/log"
-expect_text "the event log has nothing for presses at the limit" "$TMP/log" "event log: 0 entries"
+check "the event log has nothing for presses at the limit (the model's events only)" \
+	sh -c "! grep -qF ' key +' '$TMP/log'"
+expect_text "the model's events are there" "$TMP/log" "clutch engaged"
 tui --keys '<Wait:1>+++<Wait:0.2>' --dump "$TMP/thrice"
 check "three presses at the limit: one message" \
 	test "$(grep -c 'at its limit' "$TMP/thrice")" -eq 1
@@ -50,7 +52,7 @@ expect_same "the saved run replays bit for bit" "$TMP/pressed.csv" "$TMP/replay-
 # a press that reaches the end is an ordinary change, logged with its value
 tui --keys "<Wait:1>-<Wait:0.2>+<Wait:0.2>l" --size 100x40 --dump "$TMP/reach"
 expect_text "- then + logs 'throttle 0.9 -> 1 (at its limit)'" "$TMP/reach" "throttle 0.9 -> 1 (at its limit)"
-expect_text "the event log has the two changes" "$TMP/reach" "event log: 2 entries"
+check "the event log has the two changes" test "$(grep -cE ' key [-+] ' "$TMP/reach")" -eq 2
 
 # the prompt: the same command, the same answer; absolute out of range refused
 tui --keys '<Wait:1>:set throttle +0.5<Enter><Wait:0.2>' --dump "$TMP/prompt"
