@@ -34,8 +34,9 @@ static void centered(struct cvt_grid *g, int y, const char *text, int color, uns
 }
 
 /* The bottom line's reminder: the commands with a place there (their
- * rows' hint, commands.def) in that order, each after its keys. */
-static void hint_line(const struct cvt_tui *t, char *buf, size_t size)
+ * rows' hint, commands.def) in that order, each after its keys; only
+ * whole items, as many as width columns hold (? lists them all). */
+static void hint_line(const struct cvt_tui *t, int width, char *buf, size_t size)
 {
 	size_t n, used = 0;
 	const struct cvt_command_info *tab = cvt_command_table(&n);
@@ -49,7 +50,8 @@ static void hint_line(const struct cvt_tui *t, char *buf, size_t size)
 			if (tab[k].hint != place)
 				continue;
 			tui_keys_text(t, tab[k].kind, keys, sizeof keys);
-			if (keys[0])
+			int need = (used ? 2 : 0) + utf8_len(keys) + 1 + (int)strlen(tab[k].name);
+			if (keys[0] && utf8_len(buf) + need <= width)
 				used += (size_t)snprintf(buf + used, size - used, "%s%s %s", used ? "  " : "",
 							 keys, tab[k].name);
 		}
@@ -547,7 +549,7 @@ static void bottom(struct cvt_tui *t)
 		return;
 	}
 	char hint[1024];
-	hint_line(t, hint, sizeof hint);
+	hint_line(t, g->w, hint, sizeof hint);
 	cvt_grid_text(g, 0, g->h - 1, g->w, hint, CVT_COLOR_LABEL, CVT_ATTR_DIM);
 }
 

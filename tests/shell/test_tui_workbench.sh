@@ -137,6 +137,14 @@ check "the study's help has no refused keys" sh -c "! grep -qF 'refused' '$TMP/h
 tui --size 80x24 --keys '?<PageDown>' --dump "$TMP/help-scroll"
 expect_text "help scrolls what the box cannot hold" "$TMP/help-scroll" "Esc closes it."
 
+# the bottom line's reminder: whole items only, at any width
+for w in 60 67 73 90; do
+	tui --size "${w}x24" --dump "$TMP/hint-$w"
+	last=$(tail -1 "$TMP/hint-$w")
+	check "the reminder at $w columns ends with a whole item ('${last##*  }')" \
+		sh -c "printf '%s\n' '$last' | grep -qE '(quit|pause|step|restart|speed|layout|scale|braille|record|prompt|help|ghost)\$'"
+done
+
 # ---- the same under tmux at x32: the launch still drawn after 120 s ----
 if ! command -v tmux >/dev/null 2>&1; then
 	ok "shift curve under tmux # skip: tmux not installed"
