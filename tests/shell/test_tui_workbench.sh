@@ -96,12 +96,7 @@ check "C clears the curve: no launch after it ($(launch_rows "$TMP/cleared") row
 	test "$(launch_rows "$TMP/cleared")" -eq 0
 tui "$scooter" --size 140x45 --keys 'ccc<Wait:5><Left>' --dump "$TMP/cursor"
 expect_text "the cursor readout gives the shift curve's x, v_kmh" "$TMP/cursor" "v_kmh "
-# a hysteresis: up and down the curve again (throttle closed, then open):
-# both branches stay, in time order, never merged
-tui --ascii "$scooter" --size 100x30 --frame-step 0.25 --keys 'ccc<Wait:20>0<Wait:15>9<Wait:15>' --dump "$TMP/hyst"
-check "the curve keeps the branch back (more rows drawn than one branch)" \
-	test "$(sed -n '/^shift curve/,/km\/h$/p' "$TMP/hyst" | grep -o '\*' | wc -l)" -gt \
-	"$(sed -n '/^shift curve/,/km\/h$/p' "$TMP/curve" | grep -o '\*' | wc -l)"
+# (both branches of a hysteresis kept: test_tui curve_keeps_both_branches)
 
 # ---- help: every binding at 80x24, never cut ----
 # the bindings from their one list (default_bindings, the throttle keys)

@@ -8,6 +8,7 @@
  */
 #include "cmocka_all.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -498,6 +499,60 @@ static void wrap_at_words(void **state)
 	assert_string_equal(lines[2], "gh");
 }
 
+/*
+ * The shift curve's history keeps the path, not a time window: a run up
+ * the curve and back down a lower branch (hysteresis) keeps both branches,
+ * in time order, through the thinning that keeps it within its rows; a
+ * point that stays put adds nothing.
+ */
+static void curve_keeps_both_branches(void **state)
+{
+	(void)state;
+	struct cvt_tui t;
+	start(&t);
+	int x = cvt_channel_find("v_kmh"), y = cvt_channel_find("n_p_rpm");
+	assert_true(x > 0 && y > 0);
+	double *row = calloc(t.nch, sizeof *row);
+	assert_non_null(row);
+	tui_curve_clear(&t);
+	double time = 0;
+	/* many cycles: up on y = 1000 + 50 x, down on y = 500 + 50 x */
+	for (int cycle = 0; cycle < 12; cycle++)
+		for (int k = 0; k <= 2000; k++) {
+			int up = k <= 1000;
+			double v = up ? k / 10.0 : (2000 - k) / 10.0;
+			row[0] = time += 0.01;
+			row[x] = v;
+			row[y] = (up ? 1000 : 500) + 50 * v;
+			tui_curve_push(&t, row);
+		}
+	size_t n = cvt_series_count(&t.curve);
+	assert_true(n > 100 && n <= TUI_CURVE_ROWS);
+	int upper = 0, lower = 0, back = 0;
+	for (size_t k = 0; k < n; k++) {
+		const double *r = cvt_series_row(&t.curve, k);
+		if (k)
+			assert_true(r[0] > cvt_series_row(&t.curve, k - 1)[0]);
+		if (r[x] > 40 && r[x] < 60) {
+			double dy = r[y] - 50 * r[x];
+			upper += fabs(dy - 1000) < 1e-9;
+			lower += fabs(dy - 500) < 1e-9;
+		}
+		back += k && r[x] < cvt_series_row(&t.curve, k - 1)[x];
+	}
+	assert_true(upper > 5);
+	assert_true(lower > 5);
+	assert_true(back > 5);
+	/* a point that stays put: nothing more */
+	for (int k = 0; k < 1000; k++) {
+		row[0] = time += 0.01;
+		tui_curve_push(&t, row);
+	}
+	assert_int_equal(cvt_series_count(&t.curve), n);
+	free(row);
+	stop(&t);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -509,6 +564,7 @@ int main(void)
 		cmocka_unit_test(wrap_at_words),
 		cmocka_unit_test(every_command_word_completes),
 		cmocka_unit_test(help_and_hint_follow_the_bindings),
+		cmocka_unit_test(curve_keeps_both_branches),
 	};
 	return cmocka_run_group_tests(tests, setup, teardown);
 }
