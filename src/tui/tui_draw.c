@@ -453,6 +453,8 @@ static void charts(struct cvt_tui *t, int y0, int area_h)
 			const struct cvt_channel_info *xi = &t->chans[s->x_ch];
 			chart.xy = 1;
 			chart.src = &t->curve; /* the whole run, not the window */
+			for (int k2 = 0; k2 < chart.nghosts; k2++)
+				chart.ghosts[k2] = &t->ghosts[k2].curve;
 			chart.x = (struct cvt_chart_line){ .name = xi->name, .col = (size_t)s->x_ch, .scale = xi->display_scale };
 			chart.x_unit = strcmp(xi->display_unit, "-") ? xi->display_unit : NULL;
 			chart.has_cursor = 0;

@@ -126,8 +126,10 @@ int tui_cmd_logfile(void *ctx, const struct cvt_command *c, struct cvt_error *er
 
 void tui_ghosts_clear(struct cvt_tui *t)
 {
-	for (int k = 0; k < t->nghosts; k++)
+	for (int k = 0; k < t->nghosts; k++) {
 		cvt_series_free(&t->ghosts[k].hist);
+		cvt_series_free(&t->ghosts[k].curve);
+	}
 	t->nghosts = 0;
 	t->dirty = 1;
 }
@@ -148,10 +150,18 @@ static int ghost_pin(struct cvt_tui *t, struct cvt_error *err)
 		return 0;
 	}
 	struct tui_ghost g = { .t = cvt_sim_time(t->sim) };
+	size_t nc = cvt_series_count(&t->curve);
 	if (cvt_series_init(&g.hist, n, t->hist.ncol, err))
 		return -1;
+	/* and the shift curve's whole run, which its X-Y charts draw */
+	if (cvt_series_init(&g.curve, nc ? nc : 1, t->curve.ncol, err)) {
+		cvt_series_free(&g.hist);
+		return -1;
+	}
 	for (size_t k = 0; k < n; k++)
 		cvt_series_push(&g.hist, cvt_series_row(&t->hist, k));
+	for (size_t k = 0; k < nc; k++)
+		cvt_series_push(&g.curve, cvt_series_row(&t->curve, k));
 	tui_summary_now(t, &g.sum);
 	g.id = ++t->ghost_seq;
 	char replaced[96] = "";
@@ -159,6 +169,7 @@ static int ghost_pin(struct cvt_tui *t, struct cvt_error *err)
 		snprintf(replaced, sizeof replaced, "; ghost %d (pinned at t = %.2f s), the oldest, replaced",
 			 t->ghosts[0].id, t->ghosts[0].t);
 		cvt_series_free(&t->ghosts[0].hist);
+		cvt_series_free(&t->ghosts[0].curve);
 		memmove(&t->ghosts[0], &t->ghosts[1], (TUI_MAX_GHOSTS - 1) * sizeof t->ghosts[0]);
 		t->nghosts--;
 	}

@@ -251,7 +251,7 @@ static int write_report(struct cvt_tui *t, const char *path, size_t nkeys, size_
 	 * what they hold is memory a storm may pin, not a leak */
 	size_t ghost_bytes = 0;
 	for (int k = 0; k < t->nghosts; k++)
-		ghost_bytes += cvt_series_bytes(&t->ghosts[k].hist);
+		ghost_bytes += cvt_series_bytes(&t->ghosts[k].hist) + cvt_series_bytes(&t->ghosts[k].curve);
 	fprintf(fp, "ghosts=%d\n", t->nghosts);
 	fprintf(fp, "ghost_bytes=%zu\n", ghost_bytes);
 	fprintf(fp, "recording=%d\n", t->recording);

@@ -222,6 +222,7 @@ struct cvt_tui {
 	int nghosts, ghost_seq;   /* pinned now; pins so far (their numbers) */
 	struct tui_ghost {
 		struct cvt_series hist;
+		struct cvt_series curve;  /* the shift curve's history as pinned */
 		struct cvt_summary sum;
 		double t;             /* pinned at */
 		int id;
