@@ -8,7 +8,8 @@
  *   tui_ops.c      the command callbacks
  *   tui_run.c      the runs: restart, replay, step, commands queued by `at`
  *   tui_log.c      the message line, the event log, the log `save` writes
- *   tui_record.c   the history's sampler, recording, the run's CSV columns
+ *   tui_record.c   the history's sampler, the shift curve's history, recording,
+ *                  the run's CSV columns
  *   tui_events.c   the model's events (mode switches, milestones) in the log
  *   tui_layout.c   the chart layouts and their fixed scales
  *   tui_draw.c     the screen: status, charts, message, prompt, help overlay
