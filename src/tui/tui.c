@@ -71,6 +71,7 @@ static const struct {
 	{ "x", "cursor off" },          { "m", "marks toggle" },
 	{ "l", "log" },
 	{ "g", "ghost pin" },           { "G", "ghost clear" },
+	{ "P", "panel toggle" },        { "C", "curve clear" },
 	{ ":", "prompt" },              { "?", "help" },
 	{ "q", "quit" },
 };
@@ -383,10 +384,33 @@ int tui_mode_open(const struct cvt_tui *t, enum tui_mode m)
 
 void tui_mode_set(struct cvt_tui *t, enum tui_mode m, int open)
 {
+	if (open && m == TUI_MODE_HELP && !tui_mode_open(t, m))
+		t->help_scroll = 0;
 	if (open)
 		t->modes |= 1u << m;
 	else
 		t->modes &= ~(1u << m);
+}
+
+/* A key in the help overlay: scrolls it (what the box cannot hold), or
+ * closes it; the overlay clamps the scroll. */
+static void help_key(struct cvt_tui *t, int key)
+{
+	int page = t->grid.h - 6 > 1 ? t->grid.h - 6 : 1;
+	switch (key) {
+	case CVT_KEY_UP: t->help_scroll--; break;
+	case CVT_KEY_DOWN: t->help_scroll++; break;
+	case CVT_KEY_PAGEUP: t->help_scroll -= page; break;
+	case CVT_KEY_PAGEDOWN: t->help_scroll += page; break;
+	case CVT_KEY_HOME: t->help_scroll = 0; break;
+	case CVT_KEY_END: t->help_scroll = 1 << 20; break;
+	default:
+		tui_mode_set(t, TUI_MODE_HELP, 0);
+		t->show_text[0] = '\0';
+		return;
+	}
+	if (t->help_scroll < 0)
+		t->help_scroll = 0;
 }
 
 /* A key in the event log: scrolls it, or closes it. */
@@ -425,8 +449,7 @@ void tui_key(struct cvt_tui *t, int key)
 		tui_prompt_key(t, key);
 		return;
 	case TUI_MODE_HELP:
-		tui_mode_set(t, TUI_MODE_HELP, 0);
-		t->show_text[0] = '\0';
+		help_key(t, key);
 		return;
 	case TUI_MODE_LOG:
 		log_key(t, key);
@@ -599,10 +622,17 @@ int tui_init(struct cvt_tui *t, const struct cvt_tui_options *o, int width, int 
 	}
 	if (cvt_grid_init(&t->grid, width, height, err))
 		return CVT_EXIT_RUNTIME;
-	if (cvt_series_init(&t->hist, TUI_HISTORY_ROWS, t->nch, err))
+	if (cvt_series_init(&t->hist, TUI_HISTORY_ROWS, t->nch, err) ||
+	    cvt_series_init(&t->curve, TUI_CURVE_ROWS, t->nch, err))
 		return CVT_EXIT_RUNTIME;
 	t->sample_row = malloc(2 * t->nch * sizeof *t->sample_row);
-	if (!t->sample_row) {
+	t->curve_lo = malloc(2 * t->nch * sizeof *t->curve_lo);
+	t->curve_hi = t->curve_lo ? t->curve_lo + t->nch : NULL;
+	tui_curve_clear(t);
+	/* the curve fills slowly (only where the point moves): its memory is
+	 * taken now, so the run's footprint stays flat as it fills */
+	memset(t->curve.data, 0, t->curve.cap * t->curve.ncol * sizeof *t->curve.data);
+	if (!t->sample_row || !t->curve_lo) {
 		cvt_error_set(err, "out of memory");
 		return CVT_EXIT_RUNTIME;
 	}
@@ -635,6 +665,7 @@ int tui_init(struct cvt_tui *t, const struct cvt_tui_options *o, int width, int 
 	struct cvt_params p = start.start;
 	if (tui_make_sim(t, &p, &t->sim, &t->sum, err))
 		return CVT_EXIT_USAGE;
+	tui_watch_reset(t);
 	if (o->log_map)
 		snprintf(t->meas_map, sizeof t->meas_map, "%s", o->log_map);
 	if (o->log && tui_meas_set(t, o->log, err))
@@ -678,6 +709,8 @@ void tui_free(struct cvt_tui *t)
 	tui_ghosts_clear(t);
 	cvt_scenario_free(&t->sc);
 	cvt_series_free(&t->hist);
+	cvt_series_free(&t->curve);
+	free(t->curve_lo);
 	cvt_grid_free(&t->grid);
 	cvt_csv_free(&t->csv);
 	free(t->sample_row);

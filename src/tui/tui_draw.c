@@ -11,8 +11,10 @@
  */
 #include "tui_impl.h"
 #include "cvtbench/process/logscore.h"
+#include "cvtbench/core/components.h"
 
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -32,8 +34,9 @@ static void centered(struct cvt_grid *g, int y, const char *text, int color, uns
 }
 
 /* The bottom line's reminder: the commands with a place there (their
- * rows' hint, commands.def) in that order, each after its keys. */
-static void hint_line(const struct cvt_tui *t, char *buf, size_t size)
+ * rows' hint, commands.def) in that order, each after its keys; only
+ * whole items, as many as width columns hold (? lists them all). */
+static void hint_line(const struct cvt_tui *t, int width, char *buf, size_t size)
 {
 	size_t n, used = 0;
 	const struct cvt_command_info *tab = cvt_command_table(&n);
@@ -47,7 +50,8 @@ static void hint_line(const struct cvt_tui *t, char *buf, size_t size)
 			if (tab[k].hint != place)
 				continue;
 			tui_keys_text(t, tab[k].kind, keys, sizeof keys);
-			if (keys[0])
+			int need = (used ? 2 : 0) + utf8_len(keys) + 1 + (int)strlen(tab[k].name);
+			if (keys[0] && utf8_len(buf) + need <= width)
 				used += (size_t)snprintf(buf + used, size - used, "%s%s %s", used ? "  " : "",
 							 keys, tab[k].name);
 		}
@@ -101,20 +105,29 @@ static void header(struct cvt_tui *t)
 struct flow {
 	struct cvt_grid *g;
 	int x, y;
+	int gap;    /* blanks between items (0: three) */
 };
 
-/* "label value" items flowed over rows, three blanks apart. */
-static void item(struct flow *f, const char *label, const char *value)
+/* Where the next item of need columns goes: after the last, or a new row. */
+static void flow_place(struct flow *f, int need)
 {
-	int need = (int)strlen(label) + 1 + utf8_len(value);
-	if (f->x > 1 && f->x + 3 + need > f->g->w) {
+	int gap = f->gap ? f->gap : 3;
+	if (f->x > 1 && f->x + gap + need > f->g->w) {
 		f->y++;
 		f->x = 1;
 	} else if (f->x > 1) {
-		f->x += 3;
+		f->x += gap;
 	}
+}
+
+/* "label value" items flowed over rows, three blanks apart (a value
+ * alone without a label). */
+static void item(struct flow *f, const char *label, const char *value)
+{
+	int need = (int)strlen(label) + (*label ? 1 : 0) + utf8_len(value);
+	flow_place(f, need);
 	f->x += cvt_grid_text(f->g, f->x, f->y, -1, label, CVT_COLOR_LABEL, 0);
-	f->x++;
+	f->x += *label ? 1 : 0;
 	f->x += cvt_grid_text(f->g, f->x, f->y, -1, value, CVT_COLOR_VALUE, CVT_ATTR_BOLD);
 }
 
@@ -147,8 +160,9 @@ static void readout(struct cvt_tui *t, struct flow *f)
 	item(f, "cursor", v);
 	int seen[64] = { 0 };
 	for (int k = 0; k < l->ncharts; k++) {
-		for (int j = 0; j < l->charts[k].nlines; j++) {
-			int ch = l->charts[k].ch[j];
+		/* an X-Y chart's x first (the shift curve's v_kmh), then its lines */
+		for (int j = l->charts[k].x_ch > 0 ? -1 : 0; j < l->charts[k].nlines; j++) {
+			int ch = j < 0 ? l->charts[k].x_ch : l->charts[k].ch[j];
 			if (ch < 0 || ch >= 64 || seen[ch])
 				continue;
 			seen[ch] = 1;
@@ -202,93 +216,159 @@ static void readout(struct cvt_tui *t, struct flow *f)
 	}
 }
 
-static int status(struct cvt_tui *t)
+/* The belt's use, in the warning's colours while it would slip. */
+static void belt_item(struct flow *f, const char *label, double use)
+{
+	char v[48];
+	snprintf(v, sizeof v, "%.2f%s", use, use > 1 ? " BELT SLIPS" : "");
+	flow_place(f, (int)strlen(label) + 1 + (int)strlen(v));
+	f->x += cvt_grid_text(f->g, f->x, f->y, -1, label, CVT_COLOR_LABEL, 0) + 1;
+	/* a visible warning while the belt would slip */
+	f->x += cvt_grid_text(f->g, f->x, f->y, -1, v, use > 1 ? CVT_COLOR_ERROR : CVT_COLOR_VALUE,
+			      CVT_ATTR_BOLD | (use > 1 ? CVT_ATTR_REVERSE : 0));
+}
+
+/* The clutch's state in words; with clutch primary the belt on the
+ * primary is the clutch (doc/MODEL.md "Belt slip and primary engagement"). */
+static const char *clutch_word(const struct cvt_params *p, int state)
+{
+	static const char *const word[] = { "open", "slipping", "locked" };
+	static const char *const belt[] = { "free", "slipping", "gripping" };
+	if (!(state >= 0 && state <= 2))
+		return "?";
+	return p->clutch == CVT_CLUTCH_PRIMARY ? belt[state] : word[state];
+}
+
+/* Its label: the belt's, with clutch primary. */
+static const char *clutch_label(const struct cvt_params *p)
+{
+	return p->clutch == CVT_CLUTCH_PRIMARY ? "belt" : "clutch";
+}
+
+/* The ratio and where the law takes it (the forces law: none, they move it). */
+static void ratio_item(struct cvt_tui *t, struct flow *f, const struct cvt_point *pt, int with_rate)
 {
 	const struct cvt_params *p = cvt_sim_params(t->sim);
-	struct cvt_point pt;
-	cvt_sim_point(t->sim, &pt);
-	const char *arrow = t->braille ? "\xe2\x86\x92" : "->";
-	struct flow f = { &t->grid, 1, 1 };
 	char v[96];
 	if (p->ratio_law == CVT_LAW_FORCES) {
-		/* no rate, no target: the forces move the ratio */
-		snprintf(v, sizeof v, "%.3f (forces)", pt.ratio);
-		item(&f, "ratio", v);
-	} else {
-		snprintf(v, sizeof v, "%.4g 1/s", p->rate);
-		item(&f, "rate", v);
-		snprintf(v, sizeof v, "%.3f %s %.3f", pt.ratio, arrow, cvt_sim_ratio_target(t->sim));
-		item(&f, "ratio", v);
+		snprintf(v, sizeof v, "%.3f (forces)", pt->ratio);
+		item(f, "ratio", v);
+		return;
 	}
-	item(&f, "load", cvt_param_word(p, cvt_param_find("load")));
-	snprintf(v, sizeof v, "%g", p->ct);
-	item(&f, "ct", v);
-	snprintf(v, sizeof v, "%g", p->kt);
-	item(&f, "kt", v);
-	snprintf(v, sizeof v, "%g", p->eta);
-	item(&f, "eta", v);
-	item(&f, "engine", cvt_param_word(p, cvt_param_find("engine")));
-	/* any other parameter set away from its default is shown too */
+	if (with_rate) {
+		snprintf(v, sizeof v, "%.4g 1/s", p->rate);
+		item(f, "rate", v);
+	}
+	snprintf(v, sizeof v, "%.3f %s %.3f", pt->ratio, t->braille ? "\xe2\x86\x92" : "->",
+		 cvt_sim_ratio_target(t->sim));
+	item(f, "ratio", v);
+}
+
+/* The parameters set away from their defaults (but those in `skip`). */
+static void changed_params(struct flow *f, const struct cvt_params *p, const char *const *skip)
+{
 	size_t np;
+	char v[96];
 	const struct cvt_param_info *tab = cvt_param_table(&np);
 	for (size_t k = 0; k < np; k++) {
-		static const char *const shown[] = { "rate", "load", "ct", "kt", "eta", "engine",
-						     "throttle", NULL };
 		const struct cvt_param_info *pi = &tab[k];
-		int always = 0;
-		for (int j = 0; shown[j]; j++)
-			always |= !strcmp(pi->name, shown[j]);
+		int skipped = 0;
+		for (int j = 0; skip[j]; j++)
+			skipped |= !strcmp(pi->name, skip[j]);
 		double val = cvt_param_get(p, pi);
-		if (always || val == pi->def)
+		if (skipped || val == pi->def)
 			continue;
 		if (pi->kind == CVT_PARAM_WORD)
 			snprintf(v, sizeof v, "%s", cvt_param_word(p, pi));
 		else
 			snprintf(v, sizeof v, "%g%s%s", val, strcmp(pi->unit, "-") ? " " : "",
 				 strcmp(pi->unit, "-") ? pi->unit : "");
-		item(&f, pi->name, v);
+		item(f, pi->name, v);
 	}
-	f.y++;
-	f.x = 1;
+}
+
+/*
+ * The mechanical CVT's short panel: one line of what a tuner watches,
+ * throttle, engine rpm, speed, ratio, clutch and belt; `panel full` (P)
+ * adds the parameters away from default and the forces.
+ */
+static void mechanical_line(struct cvt_tui *t, struct flow *f, const struct cvt_point *pt)
+{
+	const struct cvt_params *p = cvt_sim_params(t->sim);
 	const struct cvt_channel_info *ch = t->chans;
-	snprintf(v, sizeof v, "%.1f km/h", cvt_channel_value(&ch[t->ch_v], &pt));
-	item(&f, "v", v);
-	snprintf(v, sizeof v, "%.0f rpm", cvt_channel_value(&ch[t->ch_np], &pt));
-	item(&f, "n_p", v);
-	snprintf(v, sizeof v, "%.1f N*m", cvt_channel_value(&ch[t->ch_torque], &pt));
-	item(&f, "T_s", v);
-	snprintf(v, sizeof v, "%.4f rad", cvt_channel_value(&ch[t->ch_twist], &pt));
-	item(&f, "twist", v);
-	/* the mechanical CVT's parts, where the run has them */
+	char v[96];
+	/* two blanks apart and the speeds by their units alone: one line at 80
+	 * columns ("throttle 100 %  7405 rpm  77.7 km/h  ratio 1.149  clutch
+	 * slipping  belt 0.27") */
+	f->gap = 2;
 	if (p->engine == CVT_ENGINE_CURVE) {
 		snprintf(v, sizeof v, "%.0f %%", 100 * p->throttle);
-		item(&f, "throttle", v);
+		item(f, "throttle", v);
 	}
-	if (pt.clutch_state >= 0) { /* the run has a clutch: the shoes, or the belt on the primary */
-		static const char *const state[] = { "open", "slipping", "locked" };
-		static const char *const belt[] = { "free", "slipping", "gripping" };
-		int on_belt = p->clutch == CVT_CLUTCH_PRIMARY;
-		snprintf(v, sizeof v, "%s %.1f/%.1f N*m", pt.clutch_state >= 0 && pt.clutch_state <= 2 ?
-			 (on_belt ? belt : state)[pt.clutch_state] : "?", pt.T_2, pt.T_cc);
-		item(&f, on_belt ? "belt" : "clutch", v);
-	}
-	if (pt.has_var) {
-		snprintf(v, sizeof v, "%.0f/%.0f N", pt.var.F_p, pt.var.F_p_target);
-		item(&f, "F_p/F_p*", v);
-		snprintf(v, sizeof v, "%.0f N", pt.var.F_s);
-		item(&f, "F_s", v);
-		snprintf(v, sizeof v, "%.2f%s", pt.var.belt_use, pt.var.belt_use > 1 ? " BELT SLIPS" : "");
-		int need = 9 + (int)strlen(v);
-		if (f.x > 1 && f.x + 3 + need > f.g->w) {
-			f.y++;
-			f.x = 1;
-		} else if (f.x > 1) {
-			f.x += 3;
+	snprintf(v, sizeof v, "%.0f rpm", cvt_channel_value(&ch[t->ch_np], pt));
+	item(f, "", v);
+	snprintf(v, sizeof v, "%.1f km/h", cvt_channel_value(&ch[t->ch_v], pt));
+	item(f, "", v);
+	snprintf(v, sizeof v, "%.3f", pt->ratio);
+	item(f, "ratio", v);
+	if (pt->clutch_state >= 0)
+		item(f, clutch_label(p), clutch_word(p, pt->clutch_state));
+	if (pt->has_var)
+		belt_item(f, p->clutch == CVT_CLUTCH_PRIMARY ? "use" : "belt", pt->var.belt_use);
+}
+
+static int status(struct cvt_tui *t)
+{
+	const struct cvt_params *p = cvt_sim_params(t->sim);
+	struct cvt_point pt;
+	cvt_sim_point(t->sim, &pt);
+	struct flow f = { &t->grid, 1, 1, 0 };
+	char v[96];
+	const struct cvt_channel_info *ch = t->chans;
+	int mechanical = pt.clutch_state >= 0 || pt.has_var || p->engine == CVT_ENGINE_CURVE;
+	if (mechanical && !t->panel_full) {
+		mechanical_line(t, &f, &pt);
+	} else {
+		static const char *const always[] = { "rate", "load", "ct", "kt", "eta", "engine",
+						      "throttle", NULL };
+		ratio_item(t, &f, &pt, 1);
+		item(&f, "load", cvt_param_word(p, cvt_param_find("load")));
+		snprintf(v, sizeof v, "%g", p->ct);
+		item(&f, "ct", v);
+		snprintf(v, sizeof v, "%g", p->kt);
+		item(&f, "kt", v);
+		snprintf(v, sizeof v, "%g", p->eta);
+		item(&f, "eta", v);
+		if (t->panel_full) {
+			item(&f, "engine", cvt_param_word(p, cvt_param_find("engine")));
+			changed_params(&f, p, always);
 		}
-		f.x += cvt_grid_text(f.g, f.x, f.y, -1, "belt_use", CVT_COLOR_LABEL, 0) + 1;
-		/* a visible warning while the belt would slip */
-		f.x += cvt_grid_text(f.g, f.x, f.y, -1, v, pt.var.belt_use > 1 ? CVT_COLOR_ERROR : CVT_COLOR_VALUE,
-				     CVT_ATTR_BOLD | (pt.var.belt_use > 1 ? CVT_ATTR_REVERSE : 0));
+		f.y++;
+		f.x = 1;
+		snprintf(v, sizeof v, "%.1f km/h", cvt_channel_value(&ch[t->ch_v], &pt));
+		item(&f, "v", v);
+		snprintf(v, sizeof v, "%.0f rpm", cvt_channel_value(&ch[t->ch_np], &pt));
+		item(&f, "n_p", v);
+		snprintf(v, sizeof v, "%.1f N*m", cvt_channel_value(&ch[t->ch_torque], &pt));
+		item(&f, "T_s", v);
+		snprintf(v, sizeof v, "%.4f rad", cvt_channel_value(&ch[t->ch_twist], &pt));
+		item(&f, "twist", v);
+		/* the mechanical CVT's parts, where the run has them */
+		if (p->engine == CVT_ENGINE_CURVE) {
+			snprintf(v, sizeof v, "%.0f %%", 100 * p->throttle);
+			item(&f, "throttle", v);
+		}
+		if (pt.clutch_state >= 0) { /* the run has a clutch */
+			snprintf(v, sizeof v, "%s %.1f/%.1f N*m", clutch_word(p, pt.clutch_state), pt.T_2, pt.T_cc);
+			item(&f, clutch_label(p), v);
+		}
+		if (pt.has_var) {
+			snprintf(v, sizeof v, "%.0f/%.0f N", pt.var.F_p, pt.var.F_p_target);
+			item(&f, "F_p/F_p*", v);
+			snprintf(v, sizeof v, "%.0f N", pt.var.F_s);
+			item(&f, "F_s", v);
+			belt_item(&f, "belt_use", pt.var.belt_use);
+		}
 	}
 	if (t->nghosts) {
 		snprintf(v, sizeof v, "%d (dim%s)", t->nghosts, t->color ? "" : ", dotted");
@@ -315,13 +395,13 @@ static void shift_guides(const struct cvt_model *m, struct cvt_chart *c)
 {
 	const struct cvt_params *p = &m->p;
 	double per_kmh = p->final_drive / (3.6 * p->rw) * 60 / (2 * 3.14159265358979323846);
-	c->guides[0] = (struct cvt_chart_guide){ per_kmh / p->ratio_min, 0 };
-	c->guides[1] = (struct cvt_chart_guide){ per_kmh / p->ratio_max, 0 };
+	c->guides[0] = (struct cvt_chart_guide){ per_kmh / p->ratio_min, 0, "low stop" };
+	c->guides[1] = (struct cvt_chart_guide){ per_kmh / p->ratio_max, 0, "high stop" };
 	c->nguides = 2;
 	double engage = cvt_model_engage_speed(m);
 	if (!isnan(engage))
 		c->guides[c->nguides++] = (struct cvt_chart_guide){
-			0, engage / p->ratio_min * 60 / (2 * 3.14159265358979323846) };
+			0, engage / p->ratio_min * 60 / (2 * 3.14159265358979323846), "engagement" };
 }
 
 static void charts(struct cvt_tui *t, int y0, int area_h)
@@ -383,6 +463,9 @@ static void charts(struct cvt_tui *t, int y0, int area_h)
 		if (s->x_ch > 0) {
 			const struct cvt_channel_info *xi = &t->chans[s->x_ch];
 			chart.xy = 1;
+			chart.src = &t->curve; /* the whole run, not the window */
+			for (int k2 = 0; k2 < chart.nghosts; k2++)
+				chart.ghosts[k2] = &t->ghosts[k2].curve;
 			chart.x = (struct cvt_chart_line){ .name = xi->name, .col = (size_t)s->x_ch, .scale = xi->display_scale };
 			chart.x_unit = strcmp(xi->display_unit, "-") ? xi->display_unit : NULL;
 			chart.has_cursor = 0;
@@ -416,17 +499,51 @@ static void charts(struct cvt_tui *t, int y0, int area_h)
 
 /* ---- bottom rows ---- */
 
+/*
+ * The message line's text as drawn: one row, or two when it is wider than
+ * the screen, the second ending with a pointer to the log when even two
+ * are short (the log has every refusal whole). Returns the rows (0: none).
+ */
+#define MSG_ROW (TUI_MSG_MAX + 64)
+static int message_rows(const struct cvt_tui *t, char (*rows)[MSG_ROW])
+{
+	if (!t->message[0])
+		return 0;
+	int w = t->grid.w;
+	if (utf8_len(t->message) <= w) {
+		snprintf(rows[0], MSG_ROW, "%s", t->message);
+		return 1;
+	}
+	static char lines[16][256];
+	int n = tui_wrap(t->message, w, lines, 16);
+	snprintf(rows[0], MSG_ROW, "%s", lines[0]);
+	if (n <= 2) {
+		snprintf(rows[1], MSG_ROW, "%s", n > 1 ? lines[1] : "");
+		return 2;
+	}
+	static const char more[] = " ... (l: the log has it whole)";
+	int keep = w - (int)strlen(more);
+	/* the second row's whole words that fit before the pointer */
+	static char cut[1][256];
+	tui_wrap(lines[1], keep > 1 ? keep : 1, cut, 1);
+	snprintf(rows[1], MSG_ROW, "%s%s", cut[0], more);
+	return 2;
+}
+
 static void bottom(struct cvt_tui *t)
 {
 	struct cvt_grid *g = &t->grid;
-	if (t->message[0]) {
+	static char rows[2][MSG_ROW];
+	int n = message_rows(t, rows);
+	if (n) {
 		static const int color[] = {
 			[TUI_INFO] = CVT_COLOR_OK, [TUI_WARN] = CVT_COLOR_HIGHLIGHT,
 			[TUI_ERROR] = CVT_COLOR_ERROR, [TUI_HINT] = CVT_COLOR_LABEL,
 		};
 		enum tui_severity sev = t->message_sev;
-		cvt_grid_text(g, 0, g->h - 2, g->w, t->message, color[sev],
-			      sev == TUI_ERROR || sev == TUI_WARN ? CVT_ATTR_BOLD : 0);
+		for (int k = 0; k < n; k++)
+			cvt_grid_text(g, 0, g->h - 1 - n + k, g->w, rows[k], color[sev],
+				      sev == TUI_ERROR || sev == TUI_WARN ? CVT_ATTR_BOLD : 0);
 	}
 	if (tui_mode_open(t, TUI_MODE_PROMPT)) {
 		const char *text = tui_prompt_text();
@@ -445,7 +562,7 @@ static void bottom(struct cvt_tui *t)
 		return;
 	}
 	char hint[1024];
-	hint_line(t, hint, sizeof hint);
+	hint_line(t, g->w, hint, sizeof hint);
 	cvt_grid_text(g, 0, g->h - 1, g->w, hint, CVT_COLOR_LABEL, CVT_ATTR_DIM);
 }
 
@@ -496,56 +613,140 @@ static void help_commands(char *buf, size_t size)
 			 " Esc closes it.");
 }
 
+/* Whether the run refuses what a binding runs: the forces law's one rule
+ * (cvt_forces_refuses: ratio commands and `set rate`), asked of the
+ * binding's command as the run would ask it. */
+static int binding_refused(const struct cvt_tui *t, const char *cmd)
+{
+	struct cvt_command c;
+	struct cvt_error err;
+	if (!cmd || cvt_command_parse(cmd, CVT_ORIGIN_PROMPT, &c, NULL, &err))
+		return 0;
+	int refused = cvt_forces_refuses(cvt_sim_params(t->sim), cvt_command_ratio_kind(&c),
+					 c.kind == CVT_CMD_SET ? c.param : NULL, &err) != 0;
+	cvt_command_clear(&c);
+	return refused;
+}
+
+#define HELP_LINES 512
+
+/* One line of the overlay (at most the box's width: it always fits). */
+static void help_line(char *line, const char *fmt, ...) CVT_PRINTF(2, 3);
+static void help_line(char *line, const char *fmt, ...)
+{
+	va_list ap;
+	va_start(ap, fmt);
+	vsnprintf(line, 256, fmt, ap);
+	va_end(ap);
+}
+
+/* One column of key entries, each wrapped in width under its text. */
+static int key_column(const struct cvt_tui *t, const int *keys, int n, int width,
+		      char (*out)[256], int max)
+{
+	int used = 0;
+	for (int k = 0; k < n && used < max; k++) {
+		char name[32], line[512];
+		static char wrapped[8][256];
+		cvt_key_name(keys[k], name, sizeof name);
+		snprintf(line, sizeof line, "%s", tui_binding(t, keys[k]));
+		int m = tui_wrap(line, width - 10 > 8 ? width - 10 : 8, wrapped, 8);
+		for (int j = 0; j < m && used < max; j++)
+			help_line(out[used++], "%-9s %s", j ? "" : name, wrapped[j]);
+	}
+	return used;
+}
+
+/*
+ * The keys in one or two columns (every binding, each wrapped, never cut),
+ * those the ratio law refuses named on a line of their own, then the
+ * prompt's commands; what the box cannot hold scrolls (Up, Down, PageUp,
+ * PageDown, Home, End).
+ */
+static int help_lines(struct cvt_tui *t, int inner, char (*lines)[256], int max)
+{
+	int keys[CVT_KEY_LIMIT], ok[CVT_KEY_LIMIT], no[CVT_KEY_LIMIT];
+	int nkeys = tui_help_keys(t, keys, CVT_KEY_LIMIT), nok = 0, nno = 0;
+	for (int k = 0; k < nkeys; k++) {
+		if (binding_refused(t, tui_binding(t, keys[k])))
+			no[nno++] = keys[k];
+		else
+			ok[nok++] = keys[k];
+	}
+	int cols = inner >= 64 ? 2 : 1, colw = inner / cols;
+	int half = (nok + cols - 1) / cols;
+	static char col[2][HELP_LINES][256];
+	int n0 = key_column(t, ok, half, colw, col[0], HELP_LINES);
+	int n1 = cols > 1 ? key_column(t, ok + half, nok - half, colw, col[1], HELP_LINES) : 0;
+	int n = 0;
+	for (int r = 0; r < (n0 > n1 ? n0 : n1) && n < max; r++) {
+		const char *left = r < n0 ? col[0][r] : "";
+		if (cols > 1 && r < n1)
+			help_line(lines[n++], "%-*.*s%s", colw, colw - 1, left, col[1][r]);
+		else
+			help_line(lines[n++], "%s", left);
+	}
+	char buf[2048];
+	size_t used = 0;
+	if (nno) {
+		used = (size_t)snprintf(buf, sizeof buf, "Not with ratio_law = %s (refused):",
+					cvt_param_word(cvt_sim_params(t->sim), cvt_param_find("ratio_law")));
+		for (int k = 0; k < nno && used < sizeof buf; k++) {
+			char name[32];
+			cvt_key_name(no[k], name, sizeof name);
+			used += (size_t)snprintf(buf + used, sizeof buf - used, " %s %s%s", name,
+						 tui_binding(t, no[k]), k + 1 < nno ? "," : "");
+		}
+		if (n < max)
+			lines[n++][0] = '\0';
+		n += tui_wrap(buf, inner, lines + n, max - n);
+	}
+	help_commands(buf, sizeof buf);
+	if (n < max)
+		lines[n++][0] = '\0';
+	n += tui_wrap(buf, inner, lines + n, max - n);
+	return n;
+}
+
 static void help_overlay(struct cvt_tui *t)
 {
 	struct cvt_grid *g = &t->grid;
-	int bw = g->w - 4 < 76 ? g->w - 4 : 76;
+	int bw = g->w - 4 < 100 ? g->w - 4 : 100;
 	int bh = g->h - 2;
 	int x = (g->w - bw) / 2, y = 1;
 	int unicode = t->braille;
 	int inner = bw - 4;
 	const char *topic = t->help_text[0] ? t->help_text : t->show_text[0] ? t->show_text : NULL;
+	static char lines[HELP_LINES][256];
+	int n;
+	const char *title;
 	if (topic) {
 		/* one topic (or `show`): its text, wrapped at word boundaries */
-		static char lines[64][256];
-		int n = tui_wrap(topic, inner, lines, 64);
+		n = tui_wrap(topic, inner, lines, HELP_LINES);
 		bh = n + 4 < bh ? n + 4 : bh;
-		box(g, x, y, bw, bh, unicode);
-		cvt_grid_text(g, x + 2, y, inner, t->help_text[0] ? " help " : t->show_title ? t->show_title : " show ",
-			      CVT_COLOR_TITLE, CVT_ATTR_BOLD);
-		for (int k = 0; k < n && y + 2 + k < y + bh - 1; k++)
-			cvt_grid_text(g, x + 2, y + 2 + k, inner, lines[k], CVT_COLOR_DEFAULT, 0);
-		cvt_grid_text(g, x + 2, y + bh - 1, inner, " any key closes ", CVT_COLOR_TITLE, 0);
-		return;
+		title = t->help_text[0] ? " help " : t->show_title ? t->show_title : " show ";
+	} else {
+		n = help_lines(t, inner, lines, HELP_LINES);
+		bh = n + 2 < bh ? n + 2 : bh;
+		title = " keys ";
 	}
 	box(g, x, y, bw, bh, unicode);
-	cvt_grid_text(g, x + 2, y, inner, " keys ", CVT_COLOR_TITLE, CVT_ATTR_BOLD);
-	static char tail_lines[16][256];
-	char commands[2048];
-	help_commands(commands, sizeof commands);
-	int tail = 1 + tui_wrap(commands, inner, tail_lines + 1, 15);
-	tail_lines[0][0] = '\0';
-	int keys[CVT_KEY_LIMIT];
-	int nkeys = tui_help_keys(t, keys, CVT_KEY_LIMIT);
-	int rows = bh - 3 - tail;
-	if (rows < 1 || 2 * rows < nkeys) {
-		/* the keys first: every binding, where the box holds them */
-		rows = bh - 3;
-		tail = 0;
-	}
-	int colw = inner / 2;
-	for (int n = 0; n < nkeys && n < 2 * rows; n++) {
-		int key = keys[n];
-		const char *cmd = tui_binding(t, key);
-		int col = n / rows, row = n % rows;
-		char name[32], line[256];
-		cvt_key_name(key, name, sizeof name);
-		snprintf(line, sizeof line, "%-9s %s", name, cmd);
-		cvt_grid_text(g, x + 2 + col * colw, y + 1 + row, colw - 1, line, CVT_COLOR_DEFAULT, 0);
-	}
-	for (int k = 0; k < tail; k++)
-		cvt_grid_text(g, x + 2, y + 1 + rows + k, inner, tail_lines[k], CVT_COLOR_LABEL, 0);
-	cvt_grid_text(g, x + 2, y + bh - 1, inner, " any key closes ", CVT_COLOR_TITLE, 0);
+	cvt_grid_text(g, x + 2, y, inner, title, CVT_COLOR_TITLE, CVT_ATTR_BOLD);
+	int rows = bh - 2 - (topic ? 1 : 0);
+	int most = n - rows > 0 ? n - rows : 0;
+	if (t->help_scroll > most)
+		t->help_scroll = most;
+	int first = t->help_scroll;
+	for (int k = 0; k < rows && first + k < n; k++)
+		cvt_grid_text(g, x + 2, y + 1 + (topic ? 1 : 0) + k, inner, lines[first + k],
+			      CVT_COLOR_DEFAULT, 0);
+	char foot[96];
+	if (most)
+		snprintf(foot, sizeof foot, " %d-%d of %d: Up/Down PgUp/PgDn, other keys close ",
+			 first + 1, first + rows < n ? first + rows : n, n);
+	else
+		snprintf(foot, sizeof foot, " any key closes ");
+	cvt_grid_text(g, x + 2, y + bh - 1, inner, foot, CVT_COLOR_TITLE, 0);
 }
 
 /* ---- event log overlay ---- */
@@ -669,7 +870,9 @@ void tui_draw(struct cvt_tui *t)
 	}
 	header(t);
 	int y = status(t);
-	charts(t, y, g->h - 2 - y);
+	static char rows[2][MSG_ROW];
+	int extra = message_rows(t, rows) > 1; /* a long message takes a chart row */
+	charts(t, y, g->h - 2 - extra - y);
 	bottom(t);
 	if (tui_mode_open(t, TUI_MODE_HELP))
 		help_overlay(t);
