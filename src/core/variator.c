@@ -310,18 +310,29 @@ int cvt_variator_has_friction(const struct cvt_variator *v)
 	return v->s.F_fric_p > 0 || v->s.F_fric_s > 0 || (v->s.mu_cam > 0 && (v->s.kappa > 0 || v->s.k_torsion > 0));
 }
 
-/* The cam's friction share of its axial force at friction mu, |F_cam(slide)
- * - F_cam(0)|, from the closed form (no difference of two near values). */
-static double cam_friction(const struct cvt_variator *v, double x_s, double T_2, int slide, double mu)
+/* The cam's friction share of its axial force, |F_cam(slide) - F_cam(0)|
+ * = mu (1 + t^2) P / (t (t -/+ mu)), P = torque / r_cam, from the closed
+ * form (no difference of two near values); the button carries the drive
+ * torque's share on its drive face and the torsion spring's torque, which
+ * presses the same face (doc/MODEL.md "Shift friction and hysteresis"). */
+struct cam_wedge {
+	double t, per_mu; /* tan theta at x_s; (1 + t^2) P / t, 0: no press */
+};
+
+static struct cam_wedge cam_wedge_at(const struct cvt_variator *v, double x_s, double T_2)
 {
-	/* the button carries the drive torque's share on its drive face and
-	 * the torsion spring's torque, which presses the same face (doc/MODEL.md
-	 * "Shift friction and hysteresis") */
+	struct cam_wedge w = { 1, 0 };
 	double torque = v->s.kappa * (T_2 > 0 ? T_2 : 0) + cvt_torsion_torque(v, x_s);
-	if (mu == 0 || !(torque > 0))
-		return 0;
-	double t = tan(cam_angle(v, x_s));
-	return mu * (1 + t * t) / (v->s.r_cam * t * (slide > 0 ? t - mu : t + mu)) * torque;
+	if (v->s.mu_cam == 0 || !(torque > 0))
+		return w;
+	w.t = tan(cam_angle(v, x_s));
+	w.per_mu = (1 + w.t * w.t) * torque / (v->s.r_cam * w.t);
+	return w;
+}
+
+static double cam_friction(struct cam_wedge w, int slide, double mu)
+{
+	return w.per_mu == 0 ? 0 : mu * w.per_mu / (slide > 0 ? w.t - mu : w.t + mu);
 }
 
 void cvt_variator_band(const struct cvt_variator *v, struct cvt_variator_state *st, double T_2)
@@ -330,16 +341,17 @@ void cvt_variator_band(const struct cvt_variator *v, struct cvt_variator_state *
 	 * thrust ratio Q, as F_s does (doc/MODEL.md "Shift friction and
 	 * hysteresis") */
 	double mu = v->s.mu_cam;
-	st->F_band_up = v->s.F_fric_p + st->Q * (v->s.F_fric_s + cam_friction(v, st->x_s, T_2, 1, mu));
-	st->F_band_down = v->s.F_fric_p + st->Q * (v->s.F_fric_s + cam_friction(v, st->x_s, T_2, -1, mu));
+	struct cam_wedge w = cam_wedge_at(v, st->x_s, T_2);
+	st->F_band_up = v->s.F_fric_p + st->Q * (v->s.F_fric_s + cam_friction(w, 1, mu));
+	st->F_band_down = v->s.F_fric_p + st->Q * (v->s.F_fric_s + cam_friction(w, -1, mu));
 	double s = v->s.fric_static;
 	if (!(s > 1)) {
 		st->F_hold_up = st->F_band_up;
 		st->F_hold_down = st->F_band_down;
 		return;
 	}
-	st->F_hold_up = s * v->s.F_fric_p + st->Q * (s * v->s.F_fric_s + cam_friction(v, st->x_s, T_2, 1, s * mu));
-	st->F_hold_down = s * v->s.F_fric_p + st->Q * (s * v->s.F_fric_s + cam_friction(v, st->x_s, T_2, -1, s * mu));
+	st->F_hold_up = s * v->s.F_fric_p + st->Q * (s * v->s.F_fric_s + cam_friction(w, 1, s * mu));
+	st->F_hold_down = s * v->s.F_fric_p + st->Q * (s * v->s.F_fric_s + cam_friction(w, -1, s * mu));
 }
 
 double cvt_shift_rate_band(const struct cvt_variator *v, enum cvt_ratio_stop stop, int slide,

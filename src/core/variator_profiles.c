@@ -44,19 +44,34 @@ static int fly_at_q(const struct cvt_variator_spec *s, double q, struct fly_at *
 
 #define FLY_SCAN 2048
 
-/* q with x(q) = x between two scanned q whose x bracket it: bisection to
- * the last bit, then Newton's polish (init only). */
+/* q with x(q) = x between two scanned q whose x bracket it: bracketed
+ * Newton to the last bit, then Newton's polish (init only). */
 static double fly_root(const struct cvt_variator_spec *s, double qa, double qb, double x)
 {
+	/* Newton inside the bracket, bisecting where a step would leave it or
+	 * the geometry fails there: the scan's brackets are narrow and x(q)
+	 * smooth, so it converges in a few steps where bisection to the last
+	 * bit took ~50 (the flyweight's init was a sixth of a Baja launch) */
 	struct fly_at f;
-	for (int it = 0; it < 200 && qb - qa > 1e-15 * fmax(fabs(qa), 1e-3); it++) {
-		double qm = 0.5 * (qa + qb);
-		if (fly_at_q(s, qm, &f) == 0 && f.x < x)
-			qa = qm;
-		else
-			qb = qm;
-	}
 	double q = 0.5 * (qa + qb);
+	for (int it = 0; it < 200; it++) {
+		if (fly_at_q(s, q, &f) != 0) {
+			qb = q; /* past the geometry's end: the root lies below */
+			q = 0.5 * (qa + qb);
+			continue;
+		}
+		if (f.x < x)
+			qa = q;
+		else
+			qb = q;
+		double next = q + (x - f.x) / f.dxdq;
+		if (!(next > qa && next < qb))
+			next = 0.5 * (qa + qb);
+		double step = fabs(next - q);
+		q = next;
+		if (step <= 1e-15 * fmax(fabs(q), 1e-3) || qb - qa <= 1e-15 * fmax(fabs(qa), 1e-3))
+			break;
+	}
 	for (int it = 0; it < 2 && fly_at_q(s, q, &f) == 0; it++)
 		q += (x - f.x) / f.dxdq;
 	return q;

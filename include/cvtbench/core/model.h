@@ -45,9 +45,9 @@
 
 #define CVT_MAX_COMPONENTS 16
 #define CVT_MAX_MOTION 10  /* states of one model, ledger terms excluded */
-#define CVT_MAX_LEDGER 10
+#define CVT_MAX_LEDGER 12
 #define CVT_MAX_STATES (CVT_MAX_MOTION + CVT_MAX_LEDGER)
-#define CVT_MAX_EVENTS 32  /* declared by one model's components */
+#define CVT_MAX_EVENTS 48  /* declared by one model's components */
 #define CVT_MAX_PRIVATE 640 /* bytes of one model's private blocks */
 #define CVT_MAX_OWN 8      /* own quantities of one model's components */
 #define CVT_MAX_OUT 8      /* outputs of one model's components in a point */

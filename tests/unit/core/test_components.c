@@ -457,6 +457,31 @@ static void limits_are_checked(void **state)
 	assert_null(sim);
 }
 
+/* Every shipped component at once fits the model's fixed maxima (more than
+ * any one configuration takes: the shoe clutch and the belt's slip exclude
+ * each other), so a component that outgrows them fails here, not in a
+ * user's run ("needs more than 32 events in all" met the Baja class). */
+static void shipped_components_fit_the_maxima(void **state)
+{
+	(void)state;
+	int n, events = 0, states = 0, ledger = 0, own = 0;
+	size_t priv = 0;
+	const struct cvt_component *const *c = cvt_components_shipped(&n);
+	assert_true(n <= CVT_MAX_COMPONENTS);
+	for (int k = 0; k < n; k++) {
+		events += c[k]->nevents;
+		states += c[k]->nstates;
+		ledger += c[k]->nledger;
+		own += c[k]->nown;
+		priv = ((priv + 15) & ~(size_t)15) + c[k]->private_size;
+	}
+	assert_true(events <= CVT_MAX_EVENTS);
+	assert_true(states <= CVT_MAX_MOTION);
+	assert_true(ledger <= CVT_MAX_LEDGER);
+	assert_true(own <= CVT_MAX_OWN);
+	assert_true(priv <= CVT_MAX_PRIVATE);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -467,6 +492,7 @@ int main(void)
 		cmocka_unit_test(full_toy_through_the_extras),
 		cmocka_unit_test(table_parts_are_all_there),
 		cmocka_unit_test(limits_are_checked),
+		cmocka_unit_test(shipped_components_fit_the_maxima),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }
