@@ -105,8 +105,12 @@ static void sample(void *ctx, const struct cvt_point *pt)
 	r->n++;
 }
 
+/* A model channel; log.CH names the log's CH, drawn as points beside the
+ * runs' CH (the log is checked for it once read: log_channels). */
 static int channel_arg(const char *name, int *out)
 {
+	if (!strncmp(name, "log.", 4) && name[4])
+		name += 4;
 	*out = cvt_channel_find(name);
 	if (*out >= 0)
 		return 0;
@@ -192,6 +196,17 @@ static int run_one(struct compare *x, struct one_run *r, struct cvt_error *err)
 out:
 	cvt_sim_free(sim);
 	return status;
+}
+
+/* --channel/--vs log.CH: the log must have CH. */
+static int log_channels(struct compare *x)
+{
+	const char *given[2][2] = { { "--channel", x->channel }, { "--vs", x->vs } };
+	for (int k = 0; k < 2; k++)
+		if (given[k][1] && !strncmp(given[k][1], "log.", 4) &&
+		    !cvt_cli_log_channel(&x->log, "compare", given[k][0], given[k][1]))
+			return CVT_EXIT_USAGE;
+	return CVT_EXIT_OK;
 }
 
 static int run_all(struct compare *x)
@@ -480,8 +495,10 @@ int cvt_cli_compare(int argc, char **argv)
 		{ "metric", 0, CVT_OPT_CALL, "KEY[,KEY...]", "these keys instead of the summary's", &x.keys, cvt_key_list_add },
 		{ "csv", 0, CVT_OPT_STRING, "FILE|-", "write the table as CSV ('-': stdout, instead of the table)", &x.csv_path, NULL },
 		{ "output", 'o', CVT_OPT_STRING, "FILE", "overlay the runs' curves into FILE.png or FILE.svg", &x.output, NULL },
-		{ "channel", 0, CVT_OPT_STRING, "CH", "the overlay's channel (default n_p_rpm)", &x.channel, NULL },
-		{ "vs", 0, CVT_OPT_STRING, "CH", "against this channel (default v_kmh: the shift curve)", &x.vs, NULL },
+		{ "channel", 0, CVT_OPT_STRING, "CH", "the overlay's channel (default n_p_rpm; log.CH: CH, and the\n"
+		  "log's CH as points, which it must have)", &x.channel, NULL },
+		{ "vs", 0, CVT_OPT_STRING, "CH", "against this channel (default v_kmh: the shift curve; log.CH\n"
+		  "as for --channel)", &x.vs, NULL },
 		CVT_CLI_LOG_OPTIONS(x.log),
 		CVT_OPT_END,
 	};
@@ -508,6 +525,8 @@ int cvt_cli_compare(int argc, char **argv)
 	status = plan(&x, &args);
 	if (!status)
 		status = cvt_cli_log_load(&x.log, &x.runs[0].cs, &x.sets);
+	if (!status)
+		status = log_channels(&x);
 	if (!status)
 		status = run_all(&x);
 	if (!status)

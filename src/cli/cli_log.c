@@ -4,6 +4,7 @@
 #include "cvtbench/cli/log_options.h"
 #include "cvtbench/cli/cli.h"
 #include "cvtbench/core/channels.h"
+#include "cvtbench/lang/names.h"
 #include "cvtbench/process/case.h"
 
 #include <math.h>
@@ -101,4 +102,30 @@ void cvt_cli_log_free(struct cvt_cli_log *l)
 	if (l->loaded)
 		cvt_log_free(&l->log);
 	l->loaded = 0;
+}
+
+const struct cvt_log_channel *cvt_cli_log_channel(const struct cvt_cli_log *l, const char *cmd,
+						  const char *opt, const char *name)
+{
+	if (!l->loaded) {
+		cvt_cli_failf(CVT_EXIT_USAGE, "%s: %s %s: a measured channel needs --log FILE", cmd, opt, name);
+		return NULL;
+	}
+	const struct cvt_log *log = &l->log;
+	const struct cvt_log_channel *ch = cvt_log_find(log, name);
+	if (ch)
+		return ch;
+	const char *names[CVT_LOG_MAX_CHANNELS + 1];
+	char shown[CVT_LOG_MAX_CHANNELS][40];
+	for (size_t j = 0; j < log->nch; j++) {
+		snprintf(shown[j], sizeof shown[j], "log.%s", log->ch[j].name);
+		names[j] = shown[j];
+	}
+	names[log->nch] = NULL;
+	struct cvt_error err;
+	char lead[CVT_ERROR_MAX / 2];
+	snprintf(lead, sizeof lead, "%s: %s: '%.200s' has no channel", cmd, opt, log->path);
+	cvt_error_unknown_as(&err, lead, name, names, NULL);
+	cvt_cli_fail(CVT_EXIT_USAGE, &err);
+	return NULL;
 }

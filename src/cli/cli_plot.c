@@ -454,20 +454,8 @@ static int load_log(struct plot *x)
 	if (status)
 		return status;
 	for (size_t k = 0; k < x->nlog_only; k++)
-		if (!cvt_log_find(&x->log.log, x->log_only[k])) {
-			const char *names[CVT_LOG_MAX_CHANNELS + 1];
-			char shown[CVT_LOG_MAX_CHANNELS][40];
-			for (size_t j = 0; j < x->log.log.nch; j++) {
-				snprintf(shown[j], sizeof shown[j], "log.%s", x->log.log.ch[j].name);
-				names[j] = shown[j];
-			}
-			names[x->log.log.nch] = NULL;
-			struct cvt_error err;
-			char lead[CVT_ERROR_MAX / 2];
-			snprintf(lead, sizeof lead, "'%.200s' has no channel", x->log.log.path);
-			cvt_error_unknown_as(&err, lead, x->log_only[k], names, NULL);
-			return cvt_cli_fail(CVT_EXIT_USAGE, &err);
-		}
+		if (!cvt_cli_log_channel(&x->log, "plot", "--channel", x->log_only[k]))
+			return CVT_EXIT_USAGE;
 	return CVT_EXIT_OK;
 }
 

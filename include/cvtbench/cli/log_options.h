@@ -34,4 +34,10 @@ struct cvt_cli_log {
 int cvt_cli_log_load(struct cvt_cli_log *l, const struct cvt_case *c, const struct cvt_sets *sets);
 void cvt_cli_log_free(struct cvt_cli_log *l);
 
+/* The loaded log's channel name (log.CH or CH) for command cmd's option
+ * opt, or NULL after the message (no --log; the log has no such channel:
+ * the ones it has, did you mean). */
+const struct cvt_log_channel *cvt_cli_log_channel(const struct cvt_cli_log *l, const char *cmd,
+						  const char *opt, const char *name);
+
 #endif
