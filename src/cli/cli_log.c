@@ -6,62 +6,24 @@
 #include "cvtbench/core/channels.h"
 #include "cvtbench/lang/names.h"
 #include "cvtbench/process/case.h"
+#include "cvtbench/process/logscore.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
 
-/* The model's time where channel name first goes above level (a light run
- * on a 1 ms grid, linear between its points); NAN: never. */
-static double model_crossing(const struct cvt_case *c, const struct cvt_sets *sets, const char *name,
-			     double level, struct cvt_error *err, int *failed)
-{
-	int ch = cvt_channel_find(name);
-	struct cvt_samples smp;
-	*failed = 0;
-	if (cvt_case_collect(c, sets->v, sets->n, 1e-3, CVT_COLLECT_END, &ch, 1, &smp, err)) {
-		cvt_samples_free(&smp);
-		*failed = 1;
-		return NAN;
-	}
-	double t = NAN;
-	for (size_t k = 0; k < smp.n; k++) {
-		const double *row = smp.v + k * (1 + smp.nch), *prev = row - (1 + smp.nch);
-		if (row[1] > level) {
-			t = k == 0 ? row[0] : prev[0] + (level - prev[1]) / (row[1] - prev[1]) * (row[0] - prev[0]);
-			break;
-		}
-	}
-	cvt_samples_free(&smp);
-	return t;
-}
-
 static int align_launch(struct cvt_cli_log *l, const struct cvt_case *c, const struct cvt_sets *sets)
 {
-	struct cvt_log *log = &l->log;
-	const char *what;
-	double t_log = cvt_log_launch(log, &what);
-	/* the model's same event: its throttle only where it has one */
-	const struct cvt_channel_info *th = cvt_channel_table(NULL) + cvt_channel_find("throttle");
-	if (!strcmp(what, "throttle") && th->applies && !th->applies(&c->start)) {
-		what = "v_kmh";
-		t_log = cvt_log_crossing(log, what, CVT_LOG_LAUNCH_LEVEL(what));
-	}
-	if (isnan(t_log))
-		return cvt_cli_failf(CVT_EXIT_USAGE, "--align launch: '%s' has no launch (no throttle opening, "
-				     "no speed above 0.5 km/h)", log->path);
 	struct cvt_error err;
+	char note[256];
 	int failed;
-	double t_model = model_crossing(c, sets, what, CVT_LOG_LAUNCH_LEVEL(what), &err, &failed);
-	if (failed)
-		return cvt_cli_fail(CVT_EXIT_RUNTIME, &err);
-	if (isnan(t_model))
-		return cvt_cli_failf(CVT_EXIT_USAGE, "--align launch: the model never launches (%s never above %g)",
-				     what, CVT_LOG_LAUNCH_LEVEL(what));
-	log->offset = t_log - t_model;
-	fprintf(stderr, "cvtbench: log: offset %.6g s (--align launch: %s above %g at %.6g s in the log, "
-		"%.6g s in the model)\n", log->offset, !strcmp(what, "throttle") ? "throttle" : "speed",
-		CVT_LOG_LAUNCH_LEVEL(what), t_log, t_model);
+	if (cvt_log_align_launch(&l->log, c, sets->v, sets->n, note, sizeof note, &failed, &err)) {
+		/* the CLI's option is --align */
+		if (!failed && !strncmp(err.msg, "align launch", 12))
+			return cvt_cli_failf(CVT_EXIT_USAGE, "--%s", err.msg);
+		return cvt_cli_fail(failed ? CVT_EXIT_RUNTIME : CVT_EXIT_USAGE, &err);
+	}
+	fprintf(stderr, "cvtbench: log: %s\n", note);
 	return CVT_EXIT_OK;
 }
 

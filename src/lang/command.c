@@ -165,6 +165,7 @@ size_t cvt_command_format(const struct cvt_command *c, char *buf, size_t size)
 		cvt_strbuf_addf(&b, " %s %s", c->argv[0], c->argv[1]);
 		break;
 	case CVT_ARGS_PATH:
+	case CVT_ARGS_LOGFILE:
 	case CVT_ARGS_CHANNELS:
 	case CVT_ARGS_TOPIC:
 	case CVT_ARGS_PARAMS:

@@ -383,6 +383,35 @@ static int parse_path(struct parse *ps)
 	return 0;
 }
 
+/* logfile PATH [offset T | align launch]: the --log-offset and --align of
+ * the command line; argv keeps the words, value the offset. */
+static int parse_logfile(struct parse *ps)
+{
+	if (want_args(ps, 1, 3))
+		return -1;
+	int n = nargs(ps);
+	const char *words[3] = { arg(ps, 0), n > 1 ? arg(ps, 1) : NULL, n > 2 ? arg(ps, 2) : NULL };
+	ps->c->arg_col = ps->lx->t[ps->i + 1].col;
+	if (!*words[0])
+		return fail_at(ps, ps->i + 1, "empty file name");
+	if (n > 1) {
+		int is_offset = !strcmp(words[1], "offset"), is_align = !strcmp(words[1], "align");
+		if (!is_offset && !is_align)
+			return fail_at(ps, ps->i + 2, "'%s': after the file comes 'offset T' or 'align launch' "
+				       "(usage: %s)", words[1], ps->info->usage);
+		if (n < 3)
+			return fail_at(ps, ps->i + 2, "'%s' needs %s after it", words[1],
+				       is_offset ? "a time in s (the log's time that is the model's t = 0)" : "'launch'");
+		if (is_offset && cvt_parse_number(words[2], &ps->c->value))
+			return fail_at(ps, ps->i + 3, "offset '%s' is not a number of seconds", words[2]);
+		if (is_align && strcmp(words[2], "launch"))
+			return fail_at(ps, ps->i + 3, "align '%s': the only value is 'launch'", words[2]);
+	}
+	if (add_strings(ps->c, n, words))
+		return fail_at(ps, ps->i, "out of memory");
+	return 0;
+}
+
 static int parse_channels(struct parse *ps)
 {
 	int n = nargs(ps);
@@ -617,6 +646,7 @@ int cvt_command_parse(const char *line, enum cvt_origin origin, struct cvt_comma
 	case CVT_ARGS_LAYOUT: rc = parse_layout(&ps); break;
 	case CVT_ARGS_SPEED: rc = parse_speed(&ps); break;
 	case CVT_ARGS_PATH: rc = parse_path(&ps); break;
+	case CVT_ARGS_LOGFILE: rc = parse_logfile(&ps); break;
 	case CVT_ARGS_CHANNELS: rc = parse_channels(&ps); break;
 	case CVT_ARGS_TOPIC: rc = parse_topic(&ps); break;
 	case CVT_ARGS_BIND: rc = parse_bind(&ps); break;

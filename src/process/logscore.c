@@ -4,6 +4,7 @@
  */
 #include "cvtbench/process/logscore.h"
 #include "cvtbench/core/channels.h"
+#include "cvtbench/process/case.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -369,4 +370,57 @@ size_t cvt_log_score_residuals(const struct cvt_log_score *s, unsigned objective
 			}
 		}
 	return used;
+}
+
+/* The model's time where channel name first goes above level (a light run
+ * on a 1 ms grid, linear between its points); NAN: never. */
+static double model_crossing(const struct cvt_case *c, const char *const *overrides, size_t n,
+			     const char *name, double level, struct cvt_error *err, int *failed)
+{
+	int ch = cvt_channel_find(name);
+	struct cvt_samples smp;
+	*failed = 0;
+	if (cvt_case_collect(c, overrides, n, 1e-3, CVT_COLLECT_END, &ch, 1, &smp, err)) {
+		cvt_samples_free(&smp);
+		*failed = 1;
+		return NAN;
+	}
+	double t = NAN;
+	for (size_t k = 0; k < smp.n; k++) {
+		const double *row = smp.v + k * (1 + smp.nch), *prev = row - (1 + smp.nch);
+		if (row[1] > level) {
+			t = k == 0 ? row[0] : prev[0] + (level - prev[1]) / (row[1] - prev[1]) * (row[0] - prev[0]);
+			break;
+		}
+	}
+	cvt_samples_free(&smp);
+	return t;
+}
+
+int cvt_log_align_launch(struct cvt_log *log, const struct cvt_case *c, const char *const *overrides,
+			 size_t n, char *note, size_t size, int *failed, struct cvt_error *err)
+{
+	const char *what;
+	double t_log = cvt_log_launch(log, &what);
+	*failed = 0;
+	/* the model's same event: its throttle only where it has one */
+	const struct cvt_channel_info *th = cvt_channel_table(NULL) + cvt_channel_find("throttle");
+	if (!strcmp(what, "throttle") && th->applies && !th->applies(&c->start)) {
+		what = "v_kmh";
+		t_log = cvt_log_crossing(log, what, CVT_LOG_LAUNCH_LEVEL(what));
+	}
+	if (isnan(t_log))
+		return cvt_error_set(err, "align launch: '%s' has no launch (no throttle opening, no speed above "
+				     "0.5 km/h)", log->path);
+	double t_model = model_crossing(c, overrides, n, what, CVT_LOG_LAUNCH_LEVEL(what), err, failed);
+	if (*failed)
+		return -1;
+	if (isnan(t_model))
+		return cvt_error_set(err, "align launch: the model never launches (%s never above %g)", what,
+				     CVT_LOG_LAUNCH_LEVEL(what));
+	log->offset = t_log - t_model;
+	snprintf(note, size, "offset %.6g s (--align launch: %s above %g at %.6g s in the log, %.6g s in the model)",
+		 log->offset, !strcmp(what, "throttle") ? "throttle" : "speed", CVT_LOG_LAUNCH_LEVEL(what), t_log,
+		 t_model);
+	return 0;
 }

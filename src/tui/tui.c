@@ -637,6 +637,8 @@ int tui_init(struct cvt_tui *t, const struct cvt_tui_options *o, int width, int 
 		return CVT_EXIT_USAGE;
 	if (o->log_map)
 		snprintf(t->meas_map, sizeof t->meas_map, "%s", o->log_map);
+	t->meas_sets = o->sets;
+	t->meas_nsets = (size_t)(o->nsets > 0 ? o->nsets : 0);
 	if (o->log && tui_meas_set(t, o->log, err))
 		return CVT_EXIT_RUNTIME;
 	t->start = p;

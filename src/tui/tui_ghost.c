@@ -6,6 +6,7 @@
  * live lines, with the summary it had then (`ghost compare`).
  */
 #include "tui_impl.h"
+#include "cvtbench/process/case.h"
 #include "cvtbench/process/logscore.h"
 
 #include <math.h>
@@ -111,14 +112,29 @@ int tui_cmd_logfile(void *ctx, const struct cvt_command *c, struct cvt_error *er
 		cvt_log_free(&log);
 		return -1;
 	}
+	/* offset T, align launch: the command line's --log-offset, --align */
+	char how[256] = "its first time";
+	if (c->argc == 3 && !strcmp(c->argv[1], "offset")) {
+		log.offset = c->value;
+		snprintf(how, sizeof how, "offset %.6g s (as given)", c->value);
+	} else if (c->argc == 3) {
+		/* the model's launch from a light run of the scenario as the
+		 * workbench started it, as `tui --align launch` finds it */
+		struct cvt_case cs = { .sc = t->orig, .is_default = !t->has_scenario, .start = t->initial };
+		int failed;
+		if (cvt_log_align_launch(&log, &cs, t->meas_sets, t->meas_nsets, how, sizeof how, &failed, err)) {
+			cvt_log_free(&log);
+			return -1;
+		}
+	} else {
+		snprintf(how, sizeof how, "offset %.6g s (its first time)", log.offset);
+	}
 	char notes[sizeof log.notes];
 	one_line(log.notes, notes, sizeof notes);
-	double offset = log.offset;
 	size_t n = log.n;
 	if (tui_meas_set(t, &log, err))
 		return -1;
-	tui_message(t, 0, "measured log %s: %zu rows, offset %.6g s (its first time); %s", path, n, offset,
-		    notes);
+	tui_message(t, 0, "measured log %s: %zu rows, %s; %s", path, n, how, notes);
 	return 0;
 }
 

@@ -214,6 +214,8 @@ struct cvt_tui {
 	struct cvt_log meas;
 	struct cvt_series meas_series;
 	char meas_map[1024];      /* --map, for logfile FILE */
+	const char *const *meas_sets; /* --set, for logfile FILE align launch's light run */
+	size_t meas_nsets;
 
 	/* ghosts: pinned histories, oldest first, with their summaries */
 	int nghosts, ghost_seq;   /* pinned now; pins so far (their numbers) */

@@ -80,12 +80,8 @@ static void sample_line(const struct cvt_command_info *info, char *buf, size_t s
 		return;
 	case CVT_ARGS_LAYOUT: snprintf(buf, size, "layout 2"); return;
 	case CVT_ARGS_SPEED: snprintf(buf, size, "speed *2"); return;
-	case CVT_ARGS_PATH:
-		if (info->kind == CVT_CMD_LOGFILE)   /* it reads a file: its word instead */
-			snprintf(buf, size, "logfile off");
-		else
-			snprintf(buf, size, "%s %s/out.%s", info->name, dir, info->name);
-		return;
+	case CVT_ARGS_PATH: snprintf(buf, size, "%s %s/out.%s", info->name, dir, info->name); return;
+	case CVT_ARGS_LOGFILE: snprintf(buf, size, "logfile off"); return; /* it reads a file: its word instead */
 	case CVT_ARGS_CHANNELS: snprintf(buf, size, "chart twist"); return;
 	case CVT_ARGS_TOPIC: snprintf(buf, size, "help ct"); return;
 	case CVT_ARGS_BIND: snprintf(buf, size, "bind z hold"); return;

@@ -127,6 +127,7 @@ enum cvt_args_spec {
 	CVT_ARGS_BIND,        /* KEY COMMAND... */
 	CVT_ARGS_PARAMS,      /* zero or more parameter names (show) */
 	CVT_ARGS_POINTS,      /* one or more RPM:NM points (engine_curve, engine_drag) */
+	CVT_ARGS_LOGFILE,     /* PATH [offset T | align launch] (logfile) */
 };
 
 /* What completes a row's arguments (commands.def's complete column). */

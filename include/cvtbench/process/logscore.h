@@ -78,4 +78,17 @@ size_t cvt_log_score_residuals(const struct cvt_log_score *s, unsigned objective
  * cvt_log_value_at): 1.5 of its mean spacing. */
 double cvt_log_near(const struct cvt_log *log, const struct cvt_log_channel *ch);
 
+/*
+ * --align launch (and the workbench's `logfile FILE align launch`): sets
+ * log->offset so that the log's launch (cvt_log_launch) falls on the
+ * model's same event, found by a light run of case c (with overrides) on
+ * a 1 ms grid; the model's throttle only where it has one, else both use
+ * the speed. note gets "offset ... (--align launch: ...)" without a line
+ * end. Returns 0; -1 with err (no launch in the log or in the model, the
+ * run failed: *failed set).
+ */
+struct cvt_case;
+int cvt_log_align_launch(struct cvt_log *log, const struct cvt_case *c, const char *const *overrides,
+			 size_t n, char *note, size_t size, int *failed, struct cvt_error *err);
+
 #endif
