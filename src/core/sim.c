@@ -104,6 +104,13 @@ struct cvt_sim {
 		struct cvt_point pt;
 	} memo[8];
 	int nmemo;
+	/* the last step's cubic (hermite_state), its coefficients made once
+	 * for all the times read in the step */
+	struct {
+		double ta, tb, h;
+		long segment;
+		double c[4][CVT_MAX_MOTION];
+	} cubic;
 	double ycur[CVT_MAX_STATES];
 
 	double stored0;       /* stored energy at t = 0 */
@@ -569,15 +576,32 @@ static double read_time(const struct cvt_sim *sim, double ts)
  * "Scoring against a measured log"). */
 static void hermite_state(struct cvt_sim *sim, double t, double *y)
 {
-	double ta = cvt_integrator_step_start(sim->it), h = sim->tn - ta;
-	const double *ya = cvt_integrator_start_state(sim->it), *yb = cvt_integrator_state(sim->it);
-	const double *fa = cvt_integrator_start_derivative(sim->it), *fb = cvt_integrator_derivative(sim->it);
-	double u = h > 0 ? (t - ta) / h : 1, u2 = u * u, u3 = u2 * u;
-	double h00 = 2 * u3 - 3 * u2 + 1, h10 = u3 - 2 * u2 + u, h01 = -2 * u3 + 3 * u2, h11 = u3 - u2;
-	for (int j = 0; j < sim->model.nmotion; j++)
-		y[j] = h00 * ya[j] + h10 * h * fa[j] + h01 * yb[j] + h11 * h * fb[j];
-	for (int j = sim->model.nmotion; j < sim->ny; j++)
-		y[j] = NAN;
+	/* a log row every few ms reads ~5 times a step: the cubic's power
+	 * form once a step, then 3 multiply-adds a state (the Hermite basis
+	 * each time was ~4 % of what --log adds to a run, tests/bench-logs.sh) */
+	double ta = cvt_integrator_step_start(sim->it);
+	int n = sim->model.nmotion;
+	if (sim->cubic.tb != sim->tn || sim->cubic.ta != ta || sim->cubic.segment != sim->segments) {
+		double h = sim->tn - ta;
+		const double *ya = cvt_integrator_start_state(sim->it), *yb = cvt_integrator_state(sim->it);
+		const double *fa = cvt_integrator_start_derivative(sim->it), *fb = cvt_integrator_derivative(sim->it);
+		for (int j = 0; j < n; j++) {
+			double d = yb[j] - ya[j], ha = h * fa[j], hb = h * fb[j];
+			sim->cubic.c[0][j] = ya[j];
+			sim->cubic.c[1][j] = ha;
+			sim->cubic.c[2][j] = 3 * d - 2 * ha - hb;
+			sim->cubic.c[3][j] = ha + hb - 2 * d;
+		}
+		sim->cubic.ta = ta;
+		sim->cubic.tb = sim->tn;
+		sim->cubic.h = h;
+		sim->cubic.segment = sim->segments;
+	}
+	double u = sim->cubic.h > 0 ? (t - ta) / sim->cubic.h : 1;
+	/* the motion states only: a light point reads no others (as
+	 * cvt_integrator_state_fast leaves them) */
+	for (int j = 0; j < n; j++)
+		y[j] = ((sim->cubic.c[3][j] * u + sim->cubic.c[2][j]) * u + sim->cubic.c[1][j]) * u + sim->cubic.c[0][j];
 }
 
 /* The point at grid time ts, as a sampler with flags gets it. */

@@ -114,6 +114,7 @@ struct reader {
 	size_t ncols;
 	int time_col;
 	size_t cap_rows;
+	const char *text_end;    /* the text's end: the first capacity's guess */
 	long prev_line;          /* of the last row's time */
 	int throttle_auto;       /* throttle without a unit: % if above 1.5 */
 };
@@ -549,8 +550,14 @@ static int grow_rows(struct reader *r)
 		return 0;
 	/* the times and every channel's values share one capacity: it grows
 	 * once all have */
-	size_t cap = r->cap_rows;
-	int failed = CVT_GROW(&log->t, &cap, log->n + 1);
+	/* first sized for the rest of the text in lines as long as the first
+	 * row's, and a quarter more (a logger's rows are alike): growing from
+	 * nothing copied each column ~2x over, ~4 % of what --log adds to a
+	 * run (tests/bench-logs.sh) */
+	size_t cap = r->cap_rows, need = log->n + 1;
+	if (!cap && r->text_end > r->line_text)
+		need += (size_t)(r->text_end - r->line_text) / (r->line_len + 1) / 4 * 5 + 16;
+	int failed = CVT_GROW(&log->t, &cap, need);
 	for (size_t k = 0; !failed && k < log->nch; k++) {
 		size_t had = r->cap_rows;
 		failed = CVT_GROW_EXACT(&log->ch[k].v, &had, cap);
@@ -569,7 +576,7 @@ static int grow_rows(struct reader *r)
 static int plain_data(struct reader *r, const char *line, size_t n)
 {
 	struct cvt_log *log = r->log;
-	if (grow_rows(r))
+	if (log->n >= r->cap_rows && grow_rows(r))
 		return -1;
 	size_t row = log->n;
 	for (size_t k = 0; k < log->nch; k++)
@@ -645,7 +652,7 @@ static int data_row(struct reader *r)
 		snprintf(n, sizeof n, "%zu", r->ncols);
 		return fail_at(r, r->ncols, "a cell beyond the header's %s columns%s%s", n, "", "");
 	}
-	if (grow_rows(r))
+	if (log->n >= r->cap_rows && grow_rows(r))
 		return -1;
 	size_t row = log->n;
 	for (size_t k = 0; k < log->nch; k++)
@@ -772,7 +779,9 @@ static int feed(struct reader *r, struct csv_parser *p, const char *text, size_t
 		size_t n = nl ? (size_t)(nl - (text + at)) + 1 : len - at;
 		r->line_text = text + at;
 		r->line_len = n;
-		while (r->line_len && (r->line_text[r->line_len - 1] == '\n' || r->line_text[r->line_len - 1] == '\r'))
+		/* one LF ends it (memchr's); CRs before it */
+		r->line_len -= nl != NULL;
+		while (r->line_len && r->line_text[r->line_len - 1] == '\r')
 			r->line_len--;
 		if (p->pstate == 0 && !memchr(text + at, '"', n)) {
 			/* no quote and no field open from a line before: libcsv
@@ -836,6 +845,7 @@ int cvt_log_parse(struct cvt_log *log, const char *path, const char *text, size_
 			lf[k] = text[k] == '\r' ? '\n' : text[k];
 		text = lf;
 	}
+	r.text_end = text + len;
 	/* the header line: its separator, and whether it is RaceCapture's */
 	const char *nl = memchr(text, '\n', len);
 	size_t hl = nl ? (size_t)(nl - text) : len;
