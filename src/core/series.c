@@ -100,17 +100,21 @@ unsigned cvt_series_set_decimation(struct cvt_series *s, unsigned k)
 		s->decim = k;
 		return k;
 	}
-	/* keep rows at distance 0, m, 2m, ... from the newest, in order */
+	/* keep rows at distance 0, m, 2m, ... from the oldest, in order: the
+	 * history still starts where it did (thinning from the newest dropped
+	 * up to m - 1 rows at the start, which a `csv` of the window then
+	 * lacked); the newest rows after the last kept one count as pushes
+	 * since it, so the next kept row is k pushes after it */
 	size_t m = k / s->decim;
-	size_t first = (s->count - 1) % m;
-	size_t kept = 0;
-	for (size_t j = first; j < s->count; j += m) {
+	size_t kept = 0, last = 0;
+	for (size_t j = 0; j < s->count; j += m) {
 		if (kept != j)
 			memmove(slot(s, kept), slot(s, j), s->ncol * sizeof(double));
 		kept++;
+		last = j;
 	}
+	s->phase = (unsigned)((s->count - 1 - last) * s->decim) + s->phase;
 	s->count = kept;
-	/* rows since the newest stored one, in new units: unchanged */
 	s->decim = k;
 	return k;
 }

@@ -37,6 +37,8 @@
 #define TUI_MIN_H 20
 #define TUI_FPS 30
 #define TUI_SAMPLE_DT 0.01          /* history and recording sample interval, s */
+/* the longest window kept at every sample (a longer one is thinned) */
+#define TUI_WINDOW_UNTHINNED (TUI_SAMPLE_DT * (double)(TUI_HISTORY_ROWS - 64))
 #define TUI_HISTORY_ROWS 4096       /* ring buffer rows (all channels each) */
 #define TUI_MAX_CHARTS 8
 #define TUI_MAX_LAYOUTS 6

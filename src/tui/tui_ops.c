@@ -101,7 +101,7 @@ int tui_cmd_window(void *ctx, const struct cvt_command *c, struct cvt_error *err
 	if (!(seconds > 0 && seconds <= CVT_WINDOW_MAX))
 		return cvt_error_set(err, "window '%s' must be in (0, %g] seconds", cvt_num(seconds).s, CVT_WINDOW_MAX);
 	/* keep the window within the ring buffer: thin the history */
-	double span = TUI_SAMPLE_DT * (double)(TUI_HISTORY_ROWS - 64);
+	double span = TUI_WINDOW_UNTHINNED;
 	unsigned k = (unsigned)ceil(seconds / span);
 	cvt_series_set_decimation(&t->hist, k < 1 ? 1 : k);
 	double old = t->window;
@@ -423,7 +423,14 @@ int tui_cmd_csv(void *ctx, const struct cvt_command *cmd, struct cvt_error *err)
 	}
 	if (cvt_outfile_commit(&o, err))
 		return -1;
-	if (rows)
+	unsigned thin = t->hist.decim;
+	if (rows && thin > 1)
+		/* the ring holds a fixed number of rows: a long window is kept
+		 * at every thin-th sample, and the file is what the charts draw */
+		tui_message(t, 0, "wrote %s (%zu samples every %.10g s, t = %.10g to %.10g s; thinned for the %g s "
+			    "window, full to %g s)", path, rows, TUI_SAMPLE_DT * thin, first, last, t->window,
+			    TUI_WINDOW_UNTHINNED);
+	else if (rows)
 		tui_message(t, 0, "wrote %s (%zu samples, t = %.10g to %.10g s)", path, rows, first, last);
 	else
 		tui_message(t, 0, "wrote %s (no samples yet: the header only)", path);

@@ -87,7 +87,8 @@ static void test_decimation(void **state)
 	assert_int_equal(cvt_series_count(&s), 4);
 	assert_true(cvt_series_row(&s, 1)[0] == 3 && cvt_series_row(&s, 3)[0] == 9);
 
-	/* raising to a multiple thins from the newest row, spacing stays even */
+	/* raising to a multiple thins from the oldest row (the history keeps
+	 * its start), spacing stays even */
 	cvt_series_set_decimation(&s, 1);
 	cvt_series_clear(&s);
 	for (int k = 0; k < 11; k++)
@@ -100,6 +101,31 @@ static void test_decimation(void **state)
 	push_t(&s, 12); /* kept */
 	assert_int_equal(cvt_series_count(&s), 7);
 	assert_true(cvt_series_row(&s, 6)[0] == 12);
+
+	/* where the newest row is not on the new grid: the start is kept, and
+	 * the next kept row is k pushes after the last kept one */
+	cvt_series_set_decimation(&s, 1);
+	cvt_series_clear(&s);
+	for (int k = 0; k < 11; k++)
+		push_t(&s, k);
+	assert_int_equal(cvt_series_set_decimation(&s, 3), 3);
+	assert_int_equal(cvt_series_count(&s), 4);  /* 0 3 6 9 */
+	for (size_t k = 0; k < 4; k++)
+		assert_true(cvt_series_row(&s, k)[0] == 3.0 * (double)k);
+	push_t(&s, 11); /* skipped (10 was) */
+	assert_int_equal(cvt_series_count(&s), 4);
+	push_t(&s, 12); /* kept: 3 after 9 */
+	assert_int_equal(cvt_series_count(&s), 5);
+	assert_true(cvt_series_row(&s, 4)[0] == 12);
+	/* twice: from 3 to 6, the phase carried in pushes */
+	push_t(&s, 13);
+	assert_int_equal(cvt_series_set_decimation(&s, 6), 6); /* 0 6 12 kept; 13 one push since */
+	assert_int_equal(cvt_series_count(&s), 3);
+	assert_true(cvt_series_row(&s, 2)[0] == 12);
+	for (int k = 14; k <= 18; k++)
+		push_t(&s, k);
+	assert_int_equal(cvt_series_count(&s), 4);
+	assert_true(cvt_series_row(&s, 3)[0] == 18);
 
 	/* a factor that is not a multiple starts over */
 	cvt_series_set_decimation(&s, 3);
