@@ -219,6 +219,12 @@ static int run_all(struct compare *x)
 	for (size_t k = 0; k < x->nruns; k++) {
 		struct one_run *r = &x->runs[k];
 		struct cvt_error err;
+		if (x->output && (cvt_channel_check(xch, &r->cs.start, &err) || cvt_channel_check(ych, &r->cs.start, &err)))
+			return cvt_cli_failf(CVT_EXIT_USAGE, "compare: %s: %s", r->label, err.msg);
+	}
+	for (size_t k = 0; k < x->nruns; k++) {
+		struct one_run *r = &x->runs[k];
+		struct cvt_error err;
 		r->xch = xch;
 		r->ych = ych;
 		int status = run_one(x, r, &err);

@@ -73,6 +73,16 @@ static double chart_log_value(void *ctx, double t)
 	return cvt_log_sample_near(c->log, c->ch, t, c->near);
 }
 
+/* The chart's channels: those the run has (cvt_channel_check). */
+static int check_chart_channels(struct run *r)
+{
+	struct cvt_error err;
+	for (int k = 0; r->chart_list && k < r->chart.n; k++)
+		if (r->chart.ch[k] >= 0 && cvt_channel_check(r->chart.ch[k], &r->cs.start, &err))
+			return cvt_cli_failf(CVT_EXIT_USAGE, "--chart: %s", err.msg);
+	return CVT_EXIT_OK;
+}
+
 /* The chart's measured channels, log.CH, bound to the log's. */
 static int bind_chart_log(struct run *r)
 {
@@ -358,6 +368,8 @@ int cvt_cli_run(int argc, char **argv)
 		status = cvt_cli_prepare(&r.cs, args.n ? args.v[0] : NULL, NULL, &r.sets, 0);
 	if (!status)
 		status = cvt_cli_log_load(&r.log, &r.cs, &r.sets);
+	if (!status)
+		status = check_chart_channels(&r);
 	if (!status)
 		status = bind_chart_log(&r);
 	if (!status)

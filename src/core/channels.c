@@ -115,6 +115,29 @@ size_t cvt_channels_for(const struct cvt_params *p, const struct cvt_channel_inf
 	return n;
 }
 
+int cvt_channel_check(int ch, const struct cvt_params *p, struct cvt_error *err)
+{
+	assemble();
+	if (ch < 0 || (size_t)ch >= nchannels)
+		return cvt_error_set(err, "no channel %d", ch);
+	const struct cvt_channel_info *c = &table[ch];
+	if (!c->applies || c->applies(p))
+		return 0;
+	/* the part whose row it is: the words of why */
+	int ncomp;
+	const struct cvt_component *const *comp = cvt_components_shipped(&ncomp);
+	size_t first = sizeof head / sizeof head[0];
+	for (int k = 0; k < ncomp; k++) {
+		size_t n = (size_t)comp[k]->nchannels;
+		if ((size_t)ch >= first && (size_t)ch < first + n)
+			return cvt_error_set(err, "channel '%s' (%s) belongs to the %s, and this run has no %s: "
+					     "nothing to draw", c->name, c->help, comp[k]->name, comp[k]->name);
+		first += n;
+	}
+	return cvt_error_set(err, "channel '%s' (%s) does not apply to this run's parameters: nothing to "
+			     "draw", c->name, c->help);
+}
+
 const char *const *cvt_channel_names(void)
 {
 	static const char *names[MAX_CHANNELS + 1];

@@ -159,6 +159,11 @@ int cvt_case_collect(const struct cvt_case *c, const char *const *overrides, siz
 	memset(out, 0, sizeof *out);
 	out->channels = channels;
 	out->nch = nch;
+	/* a channel the case does not have would be sampled as a curve of
+	 * nothing (the clutch's torque without a clutch) */
+	for (size_t k = 0; k < nch; k++)
+		if (cvt_channel_check(channels[k], &c->start, err))
+			return CVT_CASE_INVALID;
 	const struct cvt_channel_info *tab = cvt_channel_table(NULL);
 	int geom = 0;
 	for (size_t k = 0; k < nch; k++)

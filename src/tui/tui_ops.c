@@ -67,6 +67,11 @@ int tui_cmd_chart(void *ctx, const struct cvt_command *cmd, struct cvt_error *er
 			return cvt_error_set(err, "unknown channel '%s'", names[k]);
 		c[k] = (struct tui_chart_spec){ t->chans[ch].name, 1, { ch }, 0, 0 };
 	}
+	/* a channel this run does not have would draw a curve of nothing */
+	for (int k = 0; k < n; k++)
+		for (int j = -1; j < c[k].nlines; j++)
+			if ((j >= 0 || vs) && cvt_channel_check(j < 0 ? c[k].x_ch : c[k].ch[j], cvt_sim_params(t->sim), err))
+				return -1;
 	int idx = -1;
 	for (int k = 0; k < t->nlayouts; k++)
 		if (!strcmp(t->layouts[k].name, "custom"))

@@ -10,6 +10,7 @@
 #define CVTBENCH_CHANNELS_H
 
 #include <stddef.h>
+#include "cvtbench/core/error.h"
 #include "cvtbench/core/model.h"
 
 #include <math.h>
@@ -52,6 +53,10 @@ int cvt_channel_find(const char *name);
 /* The channels a run with parameters p has, in table order, into out (at
  * most max); returns how many. */
 size_t cvt_channels_for(const struct cvt_params *p, const struct cvt_channel_info **out, size_t max);
+/* Whether a run with parameters p has channel ch (a row of the table):
+ * 0, or -1 with err saying why not ("channel 'T_clutch' (...) belongs to
+ * the clutch, and this run has no clutch"), for every front end that names one. */
+int cvt_channel_check(int ch, const struct cvt_params *p, struct cvt_error *err);
 /* NULL-terminated list of channel names (for suggestions, completion). */
 const char *const *cvt_channel_names(void);
 

@@ -10,6 +10,7 @@
 #include "simtest.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "cvtbench/core/channels.h"
@@ -161,12 +162,50 @@ static void values_at_the_start(void **state)
 	assert_true(rp->display_scale == 1e3 && rp->needs_geometry);
 }
 
+/* cvt_channel_check: refused exactly where the row does not apply, with
+ * the channel, its meaning and the part it belongs to (issue 24 item 14). */
+static void a_channel_the_run_lacks_is_refused(void **state)
+{
+	(void)state;
+	struct cvt_params p_study, p_clutch;
+	cvt_params_default(&p_study);
+	cvt_params_default(&p_clutch);
+	set_or_fail(&p_clutch, "clutch=on");
+	size_t n;
+	const struct cvt_channel_info *table = cvt_channel_table(&n);
+	int refused = 0;
+	for (size_t k = 0; k < n; k++) {
+		const struct cvt_params *ps[2] = { &p_study, &p_clutch };
+		for (int j = 0; j < 2; j++) {
+			struct cvt_error err = { .msg = "" };
+			int applies = !table[k].applies || table[k].applies(ps[j]);
+			int rc = cvt_channel_check((int)k, ps[j], &err);
+			if (rc != (applies ? 0 : -1))
+				fail_msg("%s: check %d where it %s", table[k].name, rc, applies ? "applies" : "does not");
+			if (!applies) {
+				refused++;
+				char want[96];
+				snprintf(want, sizeof want, "channel '%s' (%s)", table[k].name, table[k].help);
+				if (!strstr(err.msg, want))
+					fail_msg("%s: '%s' does not name it", table[k].name, err.msg);
+			}
+		}
+	}
+	assert_true(refused >= 4); /* the clutch's four, at least, on the p_study case */
+	struct cvt_error err;
+	assert_int_equal(cvt_channel_check(cvt_channel_find("T_clutch"), &p_study, &err), -1);
+	assert_non_null(strstr(err.msg, "belongs to the clutch, and this run has no clutch"));
+	assert_int_equal(cvt_channel_check(cvt_channel_find("T_clutch"), &p_clutch, &err), 0);
+	assert_int_equal(cvt_channel_check(-1, &p_study, &err), -1);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(each_part_adds_its_channels),
 		cmocka_unit_test(a_short_buffer_gets_the_first),
 		cmocka_unit_test(values_at_the_start),
+		cmocka_unit_test(a_channel_the_run_lacks_is_refused),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }
