@@ -89,8 +89,45 @@ static void derivs(const struct cvt_model *m, const struct cvt_slots *s,
 	dl[s->ledger + WORK] = q->T_e * q->wf;
 }
 
+/*
+ * engine = curve: the step that resolves the engine's own torque slope
+ * where the idle governor holds the plate (doc/MODEL.md "Steps at a
+ * governed idle"). There the primary's local rate |dT_e/dwf| / Jf (~35-150
+ * 1/s at the presets' idles) is far above what the states' error test sees
+ * near the equilibrium: its steps grew to ~0.35 s, the stages inside them
+ * were off the solution, and the energy ledger's quadratures of those
+ * stages (kept out of the error test) no longer matched the stored energy.
+ * A step of ENGINE_STEP_RATE / rate (about DOP853's stability interval on
+ * the negative real axis) keeps the stages on it: rtol is the accuracy
+ * knob again.
+ */
+#define ENGINE_STEP_RATE 6.0
+
+static double max_step(const struct cvt_model *m, const struct cvt_slots *s, double t, const double *y)
+{
+	(void)s;
+	(void)t;
+	const struct cvt_params *p = &m->p;
+	if (p->engine != CVT_ENGINE_CURVE)
+		return INFINITY;
+	double w = y[CVT_Z_WF], d = 1e-6 * (fabs(w) + 1);
+	/* only where the idle governor holds the plate: elsewhere the states
+	 * move, and their error test limits the step (counting the limiter's
+	 * slope too made the moped's 484 steps 881 and moved its keys by
+	 * ~1e-9, the tolerance: no ledger fault there to mend) */
+	struct cvt_throttle_spec th;
+	cvt_params_throttle_spec(p, &th);
+	if (!(th.k_gov > 0 && cvt_governor_throttle(&th, w) > th.throttle))
+		return INFINITY;
+	/* with the speed governor's plate at 1: its own loop is its stiffness */
+	double slope = (cvt_engine_torque(p, w + d, 0, 1) - cvt_engine_torque(p, w - d, 0, 1)) / (2 * d);
+	double rate = fabs(slope) / p->Jf;
+	return rate > 0 ? ENGINE_STEP_RATE / rate : INFINITY;
+}
+
 const struct cvt_component cvt_comp_engine = {
 	.name = "engine",
+	.max_step = max_step,
 	.private_size = sizeof(struct engine),
 	.ledger = ledger,
 	.nledger = NLEDGER,
