@@ -83,9 +83,26 @@ struct fit {
 	double *last_r;
 	int have_last;
 	long runs, failed_runs;
+	/* each run's step limit: --run-steps, else RUN_STEPS_FACTOR times the
+	 * start's steps (at least RUN_STEPS_MIN), set once the start has run */
+	long step_limit, steps_given;
 	struct cvt_error last_fail;
 	int iter;
 };
+
+/* A run of the fit that takes 20 times the start's steps is a point where
+ * the model has found a mode too fast to follow (a chattering clutch, a
+ * stiff corner), not one worth the wait: a failed evaluation, which the
+ * trust region steps around. */
+/* |correlation| above which two free parameters are "not separately
+ * identifiable": a variance inflation 1/(1 - rho^2) of 10 (each sigma
+ * 3.2 times its value with the other known); below it the printed sigmas,
+ * which carry the correlation, say what the data pins (doc/MODEL.md
+ * "Fitting") */
+#define IDENTIFIABLE_CORR 0.95
+
+#define RUN_STEPS_FACTOR 20
+#define RUN_STEPS_MIN 10000L
 
 /* ---- one run ---- */
 
@@ -96,6 +113,7 @@ struct outcome {
 	struct cvt_summary summary;
 	int have_score;
 	int empty;               /* the run worked, but nothing to hold it against */
+	long steps;              /* the run's steps */
 };
 
 /* Writes the free parameters' values x (user units) into p. An integer
@@ -120,6 +138,8 @@ static int run_at(struct fit *f, const double *x, double *r, struct outcome *o, 
 	o->rms = NAN;
 	cvt_summary_init(&o->summary);
 	int rc = put_values(f, x, &p, err) || cvt_sim_create(&sim, &p, err) ? -1 : 0;
+	if (!rc)
+		cvt_sim_set_step_limit(sim, f->step_limit);
 	if (!rc && f->log.loaded) {
 		rc = cvt_log_score_attach(&o->score, &f->log.log, sim, p.t_end, err);
 		o->have_score = !rc;
@@ -159,6 +179,7 @@ static int run_at(struct fit *f, const double *x, double *r, struct outcome *o, 
 		o->rms = sqrt(s2 / (double)f->ntargets);
 	}
 	cvt_summary_release(&o->summary);
+	o->steps = sim ? cvt_sim_steps(sim) : 0;
 	if (sim)
 		cvt_sim_free(sim);
 	o->empty = !rc && isnan(o->rms);
@@ -339,6 +360,16 @@ static int add_target(void *ctx, const char *text, struct cvt_error *err)
 	if (f->ntargets >= MAX_TARGETS)
 		return cvt_error_set(err, "--target: at most %d targets", MAX_TARGETS);
 	f->target_text[f->ntargets++] = text;
+	return 0;
+}
+
+static int set_run_steps(void *ctx, const char *text, struct cvt_error *err)
+{
+	struct fit *f = ctx;
+	double v;
+	if (cvt_parse_number(text, &v) || !(v >= 1) || v > 1e12 || v != floor(v))
+		return cvt_error_set(err, "--run-steps '%s' must be a whole number of steps, 1 or more", text);
+	f->step_limit = f->steps_given = (long)v;
 	return 0;
 }
 
@@ -829,10 +860,14 @@ static void uncertainty(struct fit *f, gsl_multifit_nlinear_workspace *w, size_t
 	int pair = 0;
 	for (size_t i = 0; i < p; i++)
 		for (size_t j = i + 1; j < p; j++)
-			if (fabs(corr[i * p + j]) > 0.95) {
+			if (fabs(corr[i * p + j]) > IDENTIFIABLE_CORR) {
+				/* each sigma is 1/sqrt(1 - rho^2) times what it would be
+				 * with the other known (doc/MODEL.md "Fitting") */
+				double rho = corr[i * p + j], inflate = 1 / sqrt(fmax(1 - rho * rho, 1e-300));
 				printf("warning: %s and %s are not separately identifiable from this log "
-				       "(correlation %.3f): the data pins a combination of them, not each\n",
-				       f->fr[i].pi->name, f->fr[j].pi->name, corr[i * p + j]);
+				       "(correlation %.3f, each sigma %.3g times what it would be with the other known): "
+				       "the data pins a combination of them, not each\n",
+				       f->fr[i].pi->name, f->fr[j].pi->name, rho, inflate);
 				pair = 1;
 			}
 	if (nl > 1 && !pair && rcond < 1e-10)
@@ -901,6 +936,12 @@ static int fit_main(struct fit *f)
 	}
 	double rms0 = o.rms;
 	size_t used0 = o.used;
+	if (!f->step_limit) {
+		long limit = RUN_STEPS_FACTOR * o.steps;
+		f->step_limit = limit > RUN_STEPS_MIN ? limit : RUN_STEPS_MIN;
+	}
+	fprintf(stderr, "cvtbench: fit: the start's run took %ld steps; each run is limited to %ld (%s)\n", o.steps,
+		f->step_limit, f->steps_given ? "--run-steps" : "20 times the start's, 10000 at least");
 	free_outcome(&o);
 	if (!used0 || (!f->ntargets && f->objective == CVT_LOG_OBJ_SHIFT && isnan(rms0))) {
 		free(r0);
@@ -1008,7 +1049,7 @@ static const struct cvt_command_spec spec = {
 	.name = "fit",
 	.synopsis = "SCENARIO --free NAME[:LO:HI][,NAME...] (--log FILE [--map CH=COLUMN[:UNIT],...]\n"
 		    "[--objective shift|time|both] | --target KEY=VALUE[:TOL]...) [--set NAME=VALUE]...\n"
-		    "[--rollers G,...] [--springs F0:K,...] [-o FITTED.scn] [--jobs N]",
+		    "[--rollers G,...] [--springs F0:K,...] [-o FITTED.scn] [--jobs N] [--run-steps N]",
 	.about = "Fits the free parameters of SCENARIO by least squares: to a measured log\n"
 		 "(calibration) or to summary targets (design). GSL's trust-region\n"
 		 "Levenberg-Marquardt; doc/MODEL.md \"Fitting\".",
@@ -1044,6 +1085,8 @@ int cvt_cli_fit(int argc, char **argv)
 		  "rate N/mm), each a real run", &f.springs_text, NULL },
 		{ "jobs", 0, CVT_OPT_CALL, "N", "worker processes for the Jacobian's runs (default 1;\n"
 		  "the results do not depend on it)", &f, set_jobs },
+		{ "run-steps", 0, CVT_OPT_CALL, "N", "each run's step limit: a run past it is a failed\n"
+		  "evaluation (default 20 times the start's steps, 10000 at least)", &f, set_run_steps },
 		CVT_OPT_END,
 	};
 	struct cvt_operands args;

@@ -90,6 +90,7 @@ struct cvt_sim {
 	int started;          /* a step has been taken: initial state is fixed */
 	int nroots;
 	long segments;        /* segments started so far */
+	long step_limit;      /* cvt_sim_set_step_limit (0: none) */
 	long seg_steps;       /* steps of the current segment */
 	int bad_rhs;          /* a right-hand side failed at (bad_t, bad_y) */
 	double bad_t, bad_y[CVT_MAX_STATES];
@@ -829,6 +830,11 @@ static int take_switch(struct cvt_sim *sim, struct cvt_error *err)
  * a run advanced frame by frame, a replay of commands typed live and a
  * headless run take the same steps and reach the same states bit for bit.
  */
+void cvt_sim_set_step_limit(struct cvt_sim *sim, long max_steps)
+{
+	sim->step_limit = max_steps > 0 ? max_steps : 0;
+}
+
 int cvt_sim_advance(struct cvt_sim *sim, double target, int stop_exactly, struct cvt_error *err)
 {
 	if (!(target >= sim->t - time_tol(sim->t)) || !isfinite(target))
@@ -879,6 +885,9 @@ int cvt_sim_advance(struct cvt_sim *sim, double target, int stop_exactly, struct
 			return cvt_error_set(err, "solver failed at t = %.9g s: more than %ld steps "
 					     "to reach t = %g s (a mode too fast to follow with these parameters)",
 					     sim->tn, budget, target);
+		if (sim->step_limit && cvt_integrator_steps(sim->it) >= sim->step_limit)
+			return cvt_error_set(err, "stopped at t = %.9g s: more than %ld steps in the run (its step "
+					     "limit)", sim->tn, sim->step_limit);
 		int found[CVT_MAX_EVENTS];
 		int r = cvt_integrator_step(sim->it, tstop, found, err);
 		if (r < 0)

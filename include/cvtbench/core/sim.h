@@ -186,6 +186,11 @@ void cvt_sim_point(struct cvt_sim *sim, struct cvt_point *pt);
  * without an event, and what limits its step. */
 const char *cvt_sim_note(struct cvt_sim *sim);
 long cvt_sim_steps(const struct cvt_sim *sim);
+/* A budget on the run's steps in all (0: none but cvt_sim_advance's own
+ * per advance): a step beyond it fails the advance with "more than N
+ * steps in the run" (the fit's runs: a point whose run would take far
+ * longer than the start's is a failed evaluation, not a hang). */
+void cvt_sim_set_step_limit(struct cvt_sim *sim, long max_steps);
 long cvt_sim_rhs_evals(const struct cvt_sim *sim);
 
 /*
