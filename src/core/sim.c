@@ -1045,7 +1045,14 @@ long cvt_sim_rhs_evals(const struct cvt_sim *sim)
 double cvt_sim_energy_residual(struct cvt_sim *sim)
 {
 	double y[CVT_MAX_STATES], sources;
-	state_at(sim, sim->t, y);
+	/* inside the last step (the workbench's frame): the state a step
+	 * ending there gives, as a headless run ending there has it, not the
+	 * interpolant's, whose ledger differs from the run's in the 4th digit
+	 * of the residual on the same trajectory */
+	if (sim->restart_pending || !(sim->t < sim->tn))
+		state_at(sim, sim->t, y);
+	else
+		exact_state(sim, sim->t, y);
 	double balance = cvt_model_ledger_balance(&sim->model, y, &sources);
 	double stored = cvt_model_stored_energy(&sim->model, sim->t, y);
 	double d_stored = stored - sim->stored0 - sim->param_work;
