@@ -269,6 +269,11 @@ static int take_switch(struct cvt_sim *sim, struct cvt_error *err)
  * a run advanced frame by frame, a replay of commands typed live and a
  * headless run take the same steps and reach the same states bit for bit.
  */
+void cvt_sim_set_step_limit(struct cvt_sim *sim, long max_steps)
+{
+	sim->step_limit = max_steps > 0 ? max_steps : 0;
+}
+
 int cvt_sim_advance(struct cvt_sim *sim, double target, int stop_exactly, struct cvt_error *err)
 {
 	if (!(target >= sim->t - time_tol(sim->t)) || !isfinite(target))
@@ -319,6 +324,9 @@ int cvt_sim_advance(struct cvt_sim *sim, double target, int stop_exactly, struct
 			return cvt_error_set(err, "solver failed at t = %.9g s: more than %ld steps "
 					     "to reach t = %g s (a mode too fast to follow with these parameters)",
 					     sim->tn, budget, target);
+		if (sim->step_limit && cvt_integrator_steps(sim->it) >= sim->step_limit)
+			return cvt_error_set(err, "stopped at t = %.9g s: more than %ld steps in the run (its step "
+					     "limit)", sim->tn, sim->step_limit);
 		int found[CVT_MAX_EVENTS];
 		int r = cvt_integrator_step(sim->it, tstop, found, err);
 		if (r < 0)
@@ -476,7 +484,14 @@ long cvt_sim_rhs_evals(const struct cvt_sim *sim)
 double cvt_sim_energy_residual(struct cvt_sim *sim)
 {
 	double y[CVT_MAX_STATES], sources;
-	cvt_sim_state_at(sim, sim->t, y);
+	/* inside the last step (the workbench's frame): the state a step
+	 * ending there gives, as a headless run ending there has it, not the
+	 * interpolant's, whose ledger differs from the run's in the 4th digit
+	 * of the residual on the same trajectory */
+	if (sim->restart_pending || !(sim->t < sim->tn))
+		cvt_sim_state_at(sim, sim->t, y);
+	else
+		cvt_sim_exact_state(sim, sim->t, y);
 	double balance = cvt_model_ledger_balance(&sim->model, y, &sources);
 	double stored = cvt_model_stored_energy(&sim->model, sim->t, y);
 	double d_stored = stored - sim->stored0 - sim->param_work;

@@ -65,6 +65,7 @@ struct cvt_sim {
 	int started;          /* a step has been taken: initial state is fixed */
 	int nroots;
 	long segments;        /* segments started so far */
+	long step_limit;      /* cvt_sim_set_step_limit (0: none) */
 	long seg_steps;       /* steps of the current segment */
 	int bad_rhs;          /* a right-hand side failed at (bad_t, bad_y) */
 	double bad_t, bad_y[CVT_MAX_STATES];
@@ -79,6 +80,13 @@ struct cvt_sim {
 		struct cvt_point pt;
 	} memo[8];
 	int nmemo;
+	/* the last step's cubic (hermite_state), its coefficients made once
+	 * for all the times read in the step */
+	struct {
+		double ta, tb, h;
+		long segment;
+		double c[4][CVT_MAX_MOTION];
+	} cubic;
 	double ycur[CVT_MAX_STATES];
 
 	double stored0;       /* stored energy at t = 0 */

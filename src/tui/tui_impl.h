@@ -39,6 +39,8 @@
 #define TUI_MIN_H 20
 #define TUI_FPS 30
 #define TUI_SAMPLE_DT 0.01          /* history and recording sample interval, s */
+/* the longest window kept at every sample (a longer one is thinned) */
+#define TUI_WINDOW_UNTHINNED (TUI_SAMPLE_DT * (double)(TUI_HISTORY_ROWS - 64))
 #define TUI_HISTORY_ROWS 4096       /* ring buffer rows (all channels each) */
 #define TUI_CURVE_ROWS 4096         /* the shift curve's history of the whole run */
 #define TUI_MAX_CHARTS 8
@@ -218,6 +220,8 @@ struct cvt_tui {
 	struct cvt_log meas;
 	struct cvt_series meas_series;
 	char meas_map[1024];      /* --map, for logfile FILE */
+	const char *const *meas_sets; /* --set, for logfile FILE align launch's light run */
+	size_t meas_nsets;
 
 	/* ghosts: pinned histories, oldest first, with their summaries */
 	int nghosts, ghost_seq;   /* pinned now; pins so far (their numbers) */

@@ -67,6 +67,11 @@ int tui_cmd_chart(void *ctx, const struct cvt_command *cmd, struct cvt_error *er
 			return cvt_error_set(err, "unknown channel '%s'", names[k]);
 		c[k] = (struct tui_chart_spec){ t->chans[ch].name, 1, { ch }, 0, 0 };
 	}
+	/* a channel this run does not have would draw a curve of nothing */
+	for (int k = 0; k < n; k++)
+		for (int j = -1; j < c[k].nlines; j++)
+			if ((j >= 0 || vs) && cvt_channel_check(j < 0 ? c[k].x_ch : c[k].ch[j], cvt_sim_params(t->sim), err))
+				return -1;
 	int idx = -1;
 	for (int k = 0; k < t->nlayouts; k++)
 		if (!strcmp(t->layouts[k].name, "custom"))
@@ -101,7 +106,7 @@ int tui_cmd_window(void *ctx, const struct cvt_command *c, struct cvt_error *err
 	if (!(seconds > 0 && seconds <= CVT_WINDOW_MAX))
 		return cvt_error_set(err, "window '%s' must be in (0, %g] seconds", cvt_num(seconds).s, CVT_WINDOW_MAX);
 	/* keep the window within the ring buffer: thin the history */
-	double span = TUI_SAMPLE_DT * (double)(TUI_HISTORY_ROWS - 64);
+	double span = TUI_WINDOW_UNTHINNED;
 	unsigned k = (unsigned)ceil(seconds / span);
 	cvt_series_set_decimation(&t->hist, k < 1 ? 1 : k);
 	double old = t->window;
@@ -443,7 +448,14 @@ int tui_cmd_csv(void *ctx, const struct cvt_command *cmd, struct cvt_error *err)
 	}
 	if (cvt_outfile_commit(&o, err))
 		return -1;
-	if (rows)
+	unsigned thin = t->hist.decim;
+	if (rows && thin > 1)
+		/* the ring holds a fixed number of rows: a long window is kept
+		 * at every thin-th sample, and the file is what the charts draw */
+		tui_message(t, 0, "wrote %s (%zu samples every %.10g s, t = %.10g to %.10g s; thinned for the %g s "
+			    "window, full to %g s)", path, rows, TUI_SAMPLE_DT * thin, first, last, t->window,
+			    TUI_WINDOW_UNTHINNED);
+	else if (rows)
 		tui_message(t, 0, "wrote %s (%zu samples, t = %.10g to %.10g s)", path, rows, first, last);
 	else
 		tui_message(t, 0, "wrote %s (no samples yet: the header only)", path);
