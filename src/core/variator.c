@@ -196,6 +196,18 @@ static double balancing_mass(const struct cvt_variator *v, const struct cvt_vari
 	return lever > 0 ? (st->F_p_target + primary_spring(v, st->x_p)) / lever : 0;
 }
 
+/* What the secondary's travel alone decides (the helix's angle, the torsion
+ * spring's torque, their springs' force), once per state: the locked
+ * clutch's fixed point evaluates the torque terms several times at one
+ * travel, and each would look up the helix table and the twist again. */
+static void secondary_at(const struct cvt_variator *v, struct cvt_variator_state *st)
+{
+	st->sec_tan = tan(cam_angle(v, st->x_s));
+	st->sec_f = 1 / (v->s.r_cam * st->sec_tan);
+	st->sec_torsion = cvt_torsion_torque(v, st->x_s);
+	st->sec_springs = v->profiled_secondary ? cvt_secondary_profiled_force(v, st->x_s, 0) : NAN;
+}
+
 int cvt_variator_primary(const struct cvt_variator *v, double i, double w_f,
 			 struct cvt_variator_state *st, struct cvt_error *err)
 {
@@ -204,6 +216,8 @@ int cvt_variator_primary(const struct cvt_variator *v, double i, double w_f,
 	st->wrap_ratio = st->g.wrap_p / st->g.wrap_s;
 	st->x_p = cvt_variator_xp(v, st->g.rp);
 	st->x_s = cvt_variator_xs(v, st->g.rs);
+	if (v->profiled_secondary || v->s.mu_cam > 0)
+		secondary_at(v, st);
 	if (v->profiled_primary) {
 		/* the lever n m w^2 r dr/dx as r/tan phi, phi the path's angle
 		 * (doc/MODEL.md "Ramp, flyweight and helix profiles") */
@@ -242,7 +256,11 @@ void cvt_variator_rebalance(const struct cvt_variator *v, struct cvt_variator_st
 
 void cvt_variator_target(const struct cvt_variator *v, struct cvt_variator_state *st, double T_2)
 {
-	st->F_s = cvt_secondary_force(v, st->x_s, T_2);
+	/* the profiled secondary: its springs at this travel (secondary_at)
+	 * and the drive torque's share through the helix, as
+	 * cvt_secondary_profiled_force */
+	st->F_s = v->profiled_secondary ? st->sec_springs + v->s.kappa * (T_2 > 0 ? T_2 : 0) * st->sec_f
+					: cvt_secondary_force(v, st->x_s, T_2);
 	st->T_cap2 = cvt_belt_capacity(v, st->F_s, st->g.rs);
 	st->tau2 = st->T_cap2 > 0 ? fabs(T_2) / st->T_cap2 : 0;
 	st->Q = st->wrap_ratio * (1 + v->s.c_q * st->tau2);
@@ -319,13 +337,16 @@ struct cam_wedge {
 	double t, per_mu; /* tan theta at x_s; (1 + t^2) P / t, 0: no press */
 };
 
-static struct cam_wedge cam_wedge_at(const struct cvt_variator *v, double x_s, double T_2)
+static struct cam_wedge cam_wedge_at(const struct cvt_variator *v, const struct cvt_variator_state *st,
+				     double T_2)
 {
 	struct cam_wedge w = { 1, 0 };
-	double torque = v->s.kappa * (T_2 > 0 ? T_2 : 0) + cvt_torsion_torque(v, x_s);
-	if (v->s.mu_cam == 0 || !(torque > 0))
+	if (v->s.mu_cam == 0)
 		return w;
-	w.t = tan(cam_angle(v, x_s));
+	double torque = v->s.kappa * (T_2 > 0 ? T_2 : 0) + st->sec_torsion;
+	if (!(torque > 0))
+		return w;
+	w.t = st->sec_tan;
 	w.per_mu = (1 + w.t * w.t) * torque / (v->s.r_cam * w.t);
 	return w;
 }
@@ -341,7 +362,7 @@ void cvt_variator_band(const struct cvt_variator *v, struct cvt_variator_state *
 	 * thrust ratio Q, as F_s does (doc/MODEL.md "Shift friction and
 	 * hysteresis") */
 	double mu = v->s.mu_cam;
-	struct cam_wedge w = cam_wedge_at(v, st->x_s, T_2);
+	struct cam_wedge w = cam_wedge_at(v, st, T_2);
 	st->F_band_up = v->s.F_fric_p + st->Q * (v->s.F_fric_s + cam_friction(w, 1, mu));
 	st->F_band_down = v->s.F_fric_p + st->Q * (v->s.F_fric_s + cam_friction(w, -1, mu));
 	double s = v->s.fric_static;

@@ -42,7 +42,11 @@ static int fly_at_q(const struct cvt_variator_spec *s, double q, struct fly_at *
 	return g > 0 && lever > 0 ? 0 : -1;
 }
 
+/* The scan that brackets x(q): a coarse one first (it is the init's cost,
+ * and a model is built several times a run), the fine one only to say
+ * where a geometry that does not cover the travel ends. */
 #define FLY_SCAN 2048
+#define FLY_SCAN_COARSE 512
 
 /* q with x(q) = x between two scanned q whose x bracket it: bracketed
  * Newton to the last bit, then Newton's polish (init only). */
@@ -77,6 +81,43 @@ static double fly_root(const struct cvt_variator_spec *s, double qa, double qb, 
 	return q;
 }
 
+/* Scans q over [qa, qb] at n points into qs, xs (NAN where the arm has no
+ * geometry or x stops rising): the first monotone run that covers the
+ * travel xa .. xb, and the longest one (for the message when none does). */
+struct fly_runs {
+	int run0, run1, best0, best1;
+};
+
+static struct fly_runs fly_scan(const struct cvt_variator_spec *s, double qa, double qb, double xa, double xb,
+				int n, double *qs, double *xs)
+{
+	struct fly_runs r = { -1, -1, -1, -1 };
+	int start = -1;
+	for (int k = 0; k < n; k++) {
+		struct fly_at f;
+		qs[k] = qa + (qb - qa) * k / (n - 1);
+		int ok = fly_at_q(s, qs[k], &f) == 0 && (start < 0 || f.x > xs[k - 1]);
+		xs[k] = ok ? f.x : NAN;
+		if (ok && start < 0)
+			start = k;
+		if (!ok || k == n - 1) {
+			int end = ok ? k : k - 1;
+			if (start >= 0 && end > start) {
+				if (r.best0 < 0 || xs[end] - xs[start] > xs[r.best1] - xs[r.best0]) {
+					r.best0 = start;
+					r.best1 = end;
+				}
+				if (r.run0 < 0 && xs[start] <= xa && xs[end] >= xb) {
+					r.run0 = start;
+					r.run1 = end;
+				}
+			}
+			start = ok && k < n - 1 ? k : -1;
+		}
+	}
+	return r;
+}
+
 static int fly_init(struct cvt_variator *v, struct cvt_error *err)
 {
 	const struct cvt_variator_spec *s = &v->s;
@@ -94,29 +135,10 @@ static int fly_init(struct cvt_variator *v, struct cvt_error *err)
 	double xa = -0.05 * v->xp_max, xb = 1.05 * v->xp_max;
 	double qa = s->fly_pivot_r - s->fly_arm - s->fly_roller_r, qb = s->fly_pivot_r + s->fly_arm + s->fly_roller_r;
 	double qs[FLY_SCAN], xs[FLY_SCAN];
-	int run0 = -1, run1 = -1, best0 = -1, best1 = -1, start = -1;
-	for (int k = 0; k < FLY_SCAN; k++) {
-		struct fly_at f;
-		qs[k] = qa + (qb - qa) * k / (FLY_SCAN - 1);
-		int ok = fly_at_q(s, qs[k], &f) == 0 && (start < 0 || f.x > xs[k - 1]);
-		xs[k] = ok ? f.x : NAN;
-		if (ok && start < 0)
-			start = k;
-		if (!ok || k == FLY_SCAN - 1) {
-			int end = ok ? k : k - 1;
-			if (start >= 0 && end > start) {
-				if (best0 < 0 || xs[end] - xs[start] > xs[best1] - xs[best0]) {
-					best0 = start;
-					best1 = end;
-				}
-				if (run0 < 0 && xs[start] <= xa && xs[end] >= xb) {
-					run0 = start;
-					run1 = end;
-				}
-			}
-			start = ok && k < FLY_SCAN - 1 ? k : -1;
-		}
-	}
+	struct fly_runs r = fly_scan(s, qa, qb, xa, xb, FLY_SCAN_COARSE, qs, xs);
+	if (r.run0 < 0)
+		r = fly_scan(s, qa, qb, xa, xb, FLY_SCAN, qs, xs);
+	int run0 = r.run0, run1 = r.run1, best0 = r.best0, best1 = r.best1;
 	if (run0 < 0) {
 		if (best0 < 0)
 			return cvt_error_set(err, "flyweight: the arm never rests on its ramp (pivot radius, arm, "

@@ -46,3 +46,17 @@ golden() { # NAME FILE
 		expect_same "golden $1" "tests/golden/$1" "$2"
 	fi
 }
+
+# val KEY FILE: a key's value in a `--summary` output.
+val() { sed -n "s/^$1=//p" "$2"; }
+
+# within V LO HI: V is a number in [LO, HI] (nan and empty are not).
+within() { awk -v v="$1" -v lo="$2" -v hi="$3" 'BEGIN { exit !(v + 0 == v && v >= lo && v <= hi) }'; }
+
+# reach NAME X FILE: the first time column NAME of a CSV reaches X,
+# interpolated between rows (nan: never).
+reach() {
+	awk -F, -v name="$1" -v x="$2" 'NR == 1 { for (k = 1; k <= NF; k++) if ($k == name) c = k; next }
+		$c >= x && NR > 2 { printf "%.6f\n", pt + (x - pv) / ($c - pv) * ($1 - pt); found = 1; exit }
+		{ pt = $1; pv = $c } END { if (!found) print "nan" }' "$3"
+}

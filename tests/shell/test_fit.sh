@@ -7,7 +7,6 @@
 # runs the twenty (make soak).
 . tests/shell/lib.sh
 
-val() { sed -n "s/^$1=//p" "$2"; }
 mklog() { "$CVT_TOP/scripts/make-log.sh" --cvtbench "$CVTBENCH" "$@"; }
 # the fitted value and sigma of a parameter from fit's table
 fitted() { awk -v p="$1" '$1 == p { print $4; exit }' "$2"; }

@@ -5,8 +5,6 @@
 # a measured log").
 . tests/shell/lib.sh
 
-val() { sed -n "s/^$1=//p" "$2"; }
-within() { awk -v v="$1" -v lo="$2" -v hi="$3" 'BEGIN { exit !(v + 0 == v && v >= lo && v <= hi) }'; }
 near() { awk -v v="$1" -v w="$2" -v rel="$3" 'BEGIN { d = v - w; if (d < 0) d = -d; a = w < 0 ? -w : w; exit !(v + 0 == v && d <= rel * a) }'; }
 mklog() { "$CVT_TOP/scripts/make-log.sh" --cvtbench "$CVTBENCH" "$@"; }
 

@@ -4,14 +4,6 @@
 # calibration's exact numbers.
 . tests/shell/lib.sh
 
-val() { sed -n "s/^$1=//p" "$2"; }
-within() { awk -v v="$1" -v lo="$2" -v hi="$3" 'BEGIN { exit !(v + 0 == v && v >= lo && v <= hi) }'; }
-# the first time NAME reaches X in a CSV, interpolated between rows
-reach() { # NAME X FILE
-	awk -F, -v name="$1" -v x="$2" 'NR == 1 { for (k = 1; k <= NF; k++) if ($k == name) c = k; next }
-		$c >= x && NR > 2 { printf "%.4f\n", pt + (x - pv) / ($c - pv) * ($1 - pt); found = 1; exit }
-		{ pt = $1; pv = $c } END { if (!found) print "nan" }' "$3"
-}
 # min and max of engine rpm while v_kmh is in [LO, HI]
 band() { # LO HI FILE
 	awk -F, -v lo="$1" -v hi="$2" 'NR == 1 { for (k = 1; k <= NF; k++) col[$k] = k; next }
@@ -42,6 +34,21 @@ hi=${b#* }
 check "moped: shift band 20-35 km/h $lo-$hi rpm lies in 6500-7800 (peak torque to past peak power)" \
 	test "$lo" -ge 6500 -a "$hi" -le 7800
 check "moped: shift band 20-35 km/h no wider than 800 rpm ($((hi - lo)))" test $((hi - lo)) -le 800
+
+# with shift friction of a 50's size (doc/VARIATOR-calibration.md "Shift
+# friction on the presets": 10 N and 8 N on the sheaves, the cam's pins mu
+# 0.08) the targets still hold, and the shift moves up
+# shellcheck disable=SC2086
+$CVTBENCH run "$moped" --set F_fric_p=10 --set F_fric_s=8 --set mu_cam=0.08 --csv "$TMP/fric.csv" --every 0.01 \
+	--summary >"$TMP/fric" 2>/dev/null
+fb=$(band 20 35 "$TMP/fric.csv")
+check "moped with friction: shift band 20-35 km/h (${fb% *}-${fb#* } rpm) in 6500-7800, no wider than 800" \
+	test "${fb% *}" -ge 6500 -a "${fb#* }" -le 7800 -a $((${fb#* } - ${fb% *})) -le 800
+ft30=$(reach v_kmh 30 "$TMP/fric.csv")
+check "moped with friction: 0-30 km/h in 3-5.5 s ($ft30)" within "$ft30" 3 5.5
+check "moped with friction: top speed 42-50 km/h ($(val top_speed_kmh "$TMP/fric"))" within "$(val top_speed_kmh "$TMP/fric")" 42 50
+check "moped with friction: the shift moves up ($(val shift_rpm_mean "$TMP/fric") > $(val shift_rpm_mean "$TMP/sum") rpm)" \
+	awk -v a="$(val shift_rpm_mean "$TMP/fric")" -v b="$(val shift_rpm_mean "$TMP/sum")" 'BEGIN { exit !(a > b + 100) }'
 check "moped: the belt never slips (belt_use_max $(val belt_use_max "$TMP/sum"))" within "$(val belt_use_max "$TMP/sum")" 0 1
 check "moped: energy residual <= 1e-8 ($(val energy_residual "$TMP/sum"))" within "$(val energy_residual "$TMP/sum")" 0 1e-8
 

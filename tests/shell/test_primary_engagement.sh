@@ -13,9 +13,8 @@ B=$CVTBENCH
 SC=$CVT_TOP/scenarios/vehicles/scooter-125.scn
 printf 'include %s\nset clutch primary\nset F_p0 150\nset k_p 20\nset belt_gap 3\nend 2\n' "$SC" >"$TMP/p.scn"
 
-val() { sed -n "s/^$1=//p" "$2"; }
-# within A B REL: |A - B| <= REL |B|
-within() { awk -v a="$1" -v b="$2" -v r="$3" 'BEGIN { d = a - b; if (d < 0) d = -d; if (b < 0) b = -b; exit !(d <= r * b) }'; }
+# close_to A B REL: |A - B| <= REL |B|
+close_to() { awk -v a="$1" -v b="$2" -v r="$3" 'BEGIN { d = a - b; if (d < 0) d = -d; if (b < 0) b = -b; exit !(d <= r * b) }'; }
 
 expect_status "clutch primary: a standstill launch runs" 0 \
 	$B run "$TMP/p.scn" --csv "$TMP/p.csv" --every 0.0001 \
@@ -29,7 +28,7 @@ n_e=$(awk 'BEGIN { pi = atan2(0, -1); a = 6 * 0.010 * 0.030 / (sin(35 * pi / 180
 # engage_rpm is read at the first step's end after the located clamp
 # event (a restart's first step, microseconds): 1e-5 of it
 check "the belt first carries torque at F_p0 + k_p belt_gap: $(val engage_rpm "$TMP/keys") rpm, analytic $n_e" \
-	within "$(val engage_rpm "$TMP/keys")" "$n_e" 1e-5
+	close_to "$(val engage_rpm "$TMP/keys")" "$n_e" 1e-5
 # every row before it: the belt free, no torque, the scooter at rest
 awk -F, -v ne="$n_e" 'NR == 1 { for (k = 1; k <= NF; k++) c[$k] = k; next }
 	$c["belt_slip"] == 0 { free++; if ($c["T_belt"] != 0 || $c["v_kmh"] != 0 || $c["dist"] != 0) bad++
@@ -55,7 +54,7 @@ trap=$(awk -F, 'NR == 1 { for (k = 1; k <= NF; k++) c[$k] = k; next }
 	  if (NR > 2) s += 0.5 * (f + fp) * (t - tp); tp = t; fp = f }
 	END { if (neg) print "negative"; else printf "%.12g", s }' "$TMP/p.csv")
 check "loss_belt_slip $(val loss_belt_slip "$TMP/keys") J = trapezoid of T_belt belt_slip_speed, $trap J, within 1e-6" \
-	within "$(val loss_belt_slip "$TMP/keys")" "$trap" 1e-6
+	close_to "$(val loss_belt_slip "$TMP/keys")" "$trap" 1e-6
 check "... and it is a real loss (> 100 J)" awk -v l="$(val loss_belt_slip "$TMP/keys")" 'BEGIN { exit !(l > 100) }'
 $B run "$SC" --metric loss_belt_slip >"$TMP/shoe-loss"
 check "... 0 without clutch primary" test "$(cat "$TMP/shoe-loss")" = "loss_belt_slip=0"

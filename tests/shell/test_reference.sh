@@ -61,7 +61,7 @@ for scn in $scenarios; do
 				if (k == "energy_residual") { if (!(b + 0 <= 1e-8)) bad = bad " " k "=" b; continue }
 				if (a == "nan" || b == "nan" || a == "" || b == "") { if (a != b) bad = bad " " k "=" b "(ref " a ")"; continue }
 				if (k == "t_0_50" || k == "t_100m") { if (abs(a - b) > 1e-5) bad = bad " " k "=" b "(ref " a ")"; continue }
-				# the clutch's events are located to the root finder's
+				# the clutch events are located to the root finder
 				# tolerance: their times to 1e-6 s, the engine rpm there
 				# (rising ~2e4 rpm/s at the engagement) to 1e-5
 				if (k == "t_lockup") { if (abs(a - b) > 1e-6) bad = bad " " k "=" b "(ref " a ")"; continue }

@@ -4,7 +4,6 @@
 # sweep), and a run ends with one row at t_end.
 . tests/shell/lib.sh
 
-val() { sed -n "s/^$1=//p" "$2"; }
 num='^-?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][-+]?[0-9]+)?$'
 
 # 1. every loss >= 0 down to the smallest efficiency, with a stiff shaft too

@@ -3,8 +3,6 @@
 # not the calibration's exact numbers (doc/VARIATOR-calibration.md).
 . tests/shell/lib.sh
 
-val() { sed -n "s/^$1=//p" "$2"; }
-within() { awk -v v="$1" -v lo="$2" -v hi="$3" 'BEGIN { exit !(v + 0 == v && v >= lo && v <= hi) }'; }
 
 preset="$CVT_TOP/scenarios/vehicles/scooter-125.scn"
 $CVTBENCH run "$preset" >"$TMP/sum"
@@ -79,6 +77,26 @@ lo=${band% *}
 hi=${band#* }
 check "shift band 20-60 km/h $lo-$hi rpm lies in 5500-7500" test "$lo" -ge 5500 -a "$hi" -le 7500
 check "shift band 20-60 km/h no wider than 1500 rpm ($((hi - lo)))" test $((hi - lo)) -le 1500
+
+# with shift friction of a scooter's size (doc/VARIATOR-calibration.md
+# "Shift friction on the presets": the primary's sheave on its bushing 20 N,
+# the secondary's 15 N, the torque cam's greased pins mu 0.08) the targets
+# still hold, and the shift moves up
+fric="--set F_fric_p=20 --set F_fric_s=15 --set mu_cam=0.08"
+# shellcheck disable=SC2086
+$CVTBENCH run "$preset" $fric --csv "$TMP/fric.csv" --every 0.01 --summary >"$TMP/fric" 2>/dev/null
+check "with friction: engagement at 3000-4000 rpm ($(val engage_rpm "$TMP/fric"))" within "$(val engage_rpm "$TMP/fric")" 3000 4000
+check "with friction: top speed 90-110 km/h ($(val top_speed_kmh "$TMP/fric"))" within "$(val top_speed_kmh "$TMP/fric")" 90 110
+check "with friction: 0-50 km/h in 3-6 s ($(val t_0_50 "$TMP/fric"))" within "$(val t_0_50 "$TMP/fric")" 3 6
+fband=$(awk -F, 'NR == 1 { for (k = 1; k <= NF; k++) col[$k] = k; next }
+	$col["v_kmh"] >= 20 && $col["v_kmh"] <= 60 {
+		n = $col["n_p_rpm"]; if (!seen || n < lo) lo = n; if (!seen || n > hi) hi = n; seen = 1 }
+	END { printf "%.0f %.0f\n", lo, hi }' "$TMP/fric.csv")
+check "with friction: the shift band 20-60 km/h (${fband% *}-${fband#* } rpm) lies in 5500-7500, no wider than 1500" \
+	test "${fband% *}" -ge 5500 -a "${fband#* }" -le 7500 -a $((${fband#* } - ${fband% *})) -le 1500
+check "with friction: the shift moves up ($(val shift_rpm_mean "$TMP/fric") > $(val shift_rpm_mean "$TMP/sum") rpm)" \
+	awk -v a="$(val shift_rpm_mean "$TMP/fric")" -v b="$(val shift_rpm_mean "$TMP/sum")" 'BEGIN { exit !(a > b + 100) }'
+check "with friction: energy residual <= 1e-8 ($(val energy_residual "$TMP/fric"))" within "$(val energy_residual "$TMP/fric")" 0 1e-8
 
 # shift_rpm_mean is the time average of the engine rpm while the ratio is off
 # both stops: against the trapezoids of a 1 ms CSV, which place the stops'

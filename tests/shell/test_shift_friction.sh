@@ -4,8 +4,6 @@
 # moves the shift up, keeps the ledger closed; a self-locking cam is refused.
 . tests/shell/lib.sh
 
-val() { sed -n "s/^$1=//p" "$2"; }
-within() { awk -v v="$1" -v lo="$2" -v hi="$3" 'BEGIN { exit !(v + 0 == v && v >= lo && v <= hi) }'; }
 
 preset="$CVT_TOP/scenarios/vehicles/scooter-125.scn"
 $CVTBENCH run "$preset" --set t_end=12 --csv "$TMP/plain.csv" --every 0.001 >/dev/null 2>"$TMP/plain.sum"

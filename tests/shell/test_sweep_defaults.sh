@@ -12,7 +12,6 @@ col() { # NAME FILE [ROW]: the named column of a data row (default: the first)
 		!h { for (k = 1; k <= NF; k++) c[$k] = k; h = 1; next }
 		++n == row { print $c[name] }' "$2"
 }
-within() { awk -v v="$1" -v lo="$2" -v hi="$3" 'BEGIN { exit !(v + 0 == v && v >= lo && v <= hi) }'; }
 mech="engage_rpm t_lockup launch_rpm shift_rpm_mean top_speed_kmh t_0_50 t_100m belt_use_max"
 
 # the study: no part of the mechanical CVT, no mechanical column

@@ -4,7 +4,6 @@
 # loss at eta = 1; the analytic spring's loss budget.
 . tests/shell/lib.sh
 
-val() { sed -n "s/^$1=//p" "$2"; }
 near() { awk -v a="$1" -v b="$2" -v tol="$3" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(d <= tol) }'; }
 
 $CVTBENCH run --summary=all >"$TMP/def"

@@ -12,13 +12,15 @@ tui() { "$CVTBENCH" tui --headless --no-init "$@"; }
 widest() { LC_ALL=C sed 's/[\x80-\xbf]//g' "$1" | LC_ALL=C awk '{ if (length($0) > m) m = length($0) } END { print m + 0 }'; }
 scooter=scenarios/vehicles/scooter-125.scn
 moped=scenarios/vehicles/moped-50.scn
+baja=scenarios/vehicles/baja-ch440.scn
 
-# ---- golden screens: every layout of the study and both presets ----
-for case in study scooter moped; do
+# ---- golden screens: every layout of the study and the presets ----
+for case in study scooter moped baja; do
 	case $case in
 	study) scn= ;;
 	scooter) scn=$scooter ;;
 	moped) scn=$moped ;;
+	baja) scn=$baja ;;
 	esac
 	for size in 80x24 100x30 140x45; do
 		for layout in 1 2 3 4; do
@@ -35,6 +37,10 @@ done
 # the panel: one line for the mechanical CVT, the charts right below it
 check "scooter at 80x24: the panel is one line" test "$(sed -n 3p "$TMP/scooter-1-80x24")" = "velocity v_kmh (km/h)"
 check "moped at 80x24: the panel is one line" test "$(sed -n 3p "$TMP/moped-1-80x24")" = "velocity v_kmh (km/h)"
+check "baja at 80x24: the panel is one line" test "$(sed -n 3p "$TMP/baja-1-80x24")" = "velocity v_kmh (km/h)"
+for item in "belt gripping" "use 0."; do
+	check "the Baja's short panel names the belt's state: '$item'" sh -c "sed -n 2p '$TMP/baja-1-80x24' | grep -qF -- '$item'"
+done
 for item in "throttle 100 %" " rpm" " km/h" "ratio " "clutch locked" "belt 0."; do
 	check "the short panel shows '$item'" sh -c "sed -n 2p '$TMP/scooter-1-80x24' | grep -qF -- '$item'"
 done

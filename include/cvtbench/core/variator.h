@@ -188,6 +188,12 @@ struct cvt_variator_state {
 	double psi_fly;              /* rad, the flyweight arm's angle from the radial direction */
 	double theta_helix;          /* rad, the helix angle at x_s */
 	double F_torsion;            /* N, the torsion spring's share of F_s */
+	/* what the secondary's travel alone decides, filled by
+	 * cvt_variator_primary where a helix table, a torsion spring or cam
+	 * friction reads them: tan of the helix angle and 1/(r_cam tan), the
+	 * torsion spring's torque (N*m), the profiled secondary's springs at
+	 * T_2 = 0 (N) */
+	double sec_tan, sec_f, sec_torsion, sec_springs;
 	/* shift friction, on the primary's axial coordinate (the forces law
 	 * fills them only where friction is on: cvt_variator_friction) */
 	double F_band_up, F_band_down; /* N: the dead band's edges above and below F_p* */
