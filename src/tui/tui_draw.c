@@ -309,7 +309,16 @@ static void mechanical_line(struct cvt_tui *t, struct flow *f, const struct cvt_
 	item(f, "", v);
 	snprintf(v, sizeof v, "%.1f km/h", cvt_channel_value(&ch[t->ch_v], pt));
 	item(f, "", v);
-	snprintf(v, sizeof v, "%.3f", pt->ratio);
+	/* with shift friction the ratio's mode beside it: "ratio 0.893 up",
+	 * "down" or "held" (in the band or on a stop; doc/MODEL.md "Shift
+	 * friction and hysteresis"), read through its channel */
+	int mode = cvt_channel_find("shift_mode");
+	const char *way = "";
+	if (mode >= 0 && ch[mode].applies && ch[mode].applies(p)) {
+		double m = cvt_channel_value(&ch[mode], pt);
+		way = m > 0 ? " up" : m < 0 ? " down" : m == 0 ? " held" : "";
+	}
+	snprintf(v, sizeof v, "%.3f%s", pt->ratio, way);
 	item(f, "ratio", v);
 	if (pt->clutch_state >= 0)
 		item(f, clutch_label(p), clutch_word(p, pt->clutch_state));

@@ -38,8 +38,16 @@ done
 check "scooter at 80x24: the panel is one line" test "$(sed -n 3p "$TMP/scooter-1-80x24")" = "velocity v_kmh (km/h)"
 check "moped at 80x24: the panel is one line" test "$(sed -n 3p "$TMP/moped-1-80x24")" = "velocity v_kmh (km/h)"
 check "baja at 80x24: the panel is one line" test "$(sed -n 3p "$TMP/baja-1-80x24")" = "velocity v_kmh (km/h)"
-for item in "belt gripping" "use 0."; do
-	check "the Baja's short panel names the belt's state: '$item'" sh -c "sed -n 2p '$TMP/baja-1-80x24' | grep -qF -- '$item'"
+for item in "belt gripping" "use 0." "ratio 1.111 held"; do
+	check "the Baja's short panel names the belt's state and the shift's mode: '$item'" sh -c "sed -n 2p '$TMP/baja-1-80x24' | grep -qF -- '$item'"
+done
+# mid-shift the ratio slides up; the event log names the belt's engagement
+# as the belt's, the friction's modes and the high stop
+tui $baja --size 100x30 --frame-step 0.1 --keys "<Wait:3>" --dump "$TMP/baja-mid"
+check "the Baja mid-shift: 'ratio 0.89. up' on the panel" sh -c "sed -n 2p '$TMP/baja-mid' | grep -q 'ratio 0.89[0-9] up'"
+tui $baja --size 100x30 --frame-step 0.1 --keys "<Wait:6>l" --dump "$TMP/baja-log"
+for entry in "belt clamped (first torque) at 2384 rpm" "belt gripping at" "shifting up at" "ratio on the high stop at"; do
+	check "the Baja's event log: '$entry'" grep -qF -- "$entry" "$TMP/baja-log"
 done
 for item in "throttle 100 %" " rpm" " km/h" "ratio " "clutch locked" "belt 0."; do
 	check "the short panel shows '$item'" sh -c "sed -n 2p '$TMP/scooter-1-80x24' | grep -qF -- '$item'"
