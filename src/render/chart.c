@@ -667,6 +667,25 @@ static int guide_color(int k)
 	return CVT_COLOR_LINE2 + k % 3;
 }
 
+/* The ghosts' legend on the title row, left of the lines' (from x to end):
+ * their own mark, dim as they are drawn ('.' and a dotted braille cell
+ * without colour), and how many; returns where it starts (end: not
+ * drawn, no room). */
+static int ghost_legend(struct cvt_grid *g, int x, int end, int y, const struct cvt_chart *c)
+{
+	char text[32];
+	int n = c->nghosts < CVT_CHART_MAX_GHOSTS ? c->nghosts : CVT_CHART_MAX_GHOSTS;
+	snprintf(text, sizeof text, n == 1 ? "ghost" : "%d ghosts", n);
+	int need = 2 + (int)strlen(text) + 2;
+	if (x + need > end)
+		return end;
+	int lx = end - need;
+	uint32_t mark = c->braille ? (c->styled ? 0x2824 : 0x28ff) : '.';
+	cvt_grid_put(g, lx, y, mark, CVT_COLOR_LINE1, CVT_ATTR_DIM);
+	cvt_grid_text(g, lx + 2, y, -1, text, CVT_COLOR_LINE1, CVT_ATTR_DIM);
+	return lx - 2 < x ? x : lx - 2;
+}
+
 /* The guides' legend on the title row, left of the lines' (from x to end). */
 static void guide_legend(struct cvt_grid *g, int x, int end, int y, const struct cvt_chart *c)
 {
@@ -837,6 +856,8 @@ void cvt_chart_render(struct cvt_grid *g, int x, int y, int w, int h,
 			}
 		}
 	}
+	if (c->nghosts > 0)
+		legend_x = ghost_legend(g, x + tw + 2, legend_x, y, c);
 	if (c->xy)
 		guide_legend(g, x + tw + 2, legend_x, y, c);
 	if (w < CVT_CHART_MIN_W || h < CVT_CHART_MIN_H)

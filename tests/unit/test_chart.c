@@ -542,7 +542,20 @@ static void test_measured_and_ghosts(void **state)
 					dots += cvt_grid_cell_const(&G, x, y)->ch == '.';
 			assert_true(dots >= info.plot_w / 3);
 		}
+		/* the ghost has a legend entry of its own, dim, left of the
+		 * lines' */
+		const char *title = row_text(0);
+		const char *ghost_at = strstr(title, " ghost");
+		assert_non_null(ghost_at);
+		assert_true(ghost_at < strstr(title, "log.v"));
 	}
+	/* two ghosts are counted */
+	c.ghosts[1] = &gh;
+	c.nghosts = 2;
+	struct cvt_chart_info info;
+	cvt_grid_clear(&G);
+	cvt_chart_render(&G, 0, 0, W, H, &c, &info);
+	assert_non_null(strstr(row_text(0), " 2 ghosts"));
 	cvt_series_free(&m);
 	cvt_series_free(&gh);
 }
