@@ -202,30 +202,74 @@ static void ghost_name(const struct tui_ghost *g, char *buf, size_t size)
 	snprintf(buf, size, "ghost %d (t = %.2f s)", g->id, g->t);
 }
 
-/* The key metrics of the live run so far against each ghost's, as a table. */
-static void compare_text(const struct cvt_tui *t, char *buf, size_t size)
+/* A value of the compare table: the summary's form (what run prints), or,
+ * with short set, 7 significant digits where that is longer (three ghosts
+ * and the live run then fit 80 columns; the differences between setups
+ * show long before the 7th digit). */
+static void compare_cell(const struct cvt_summary_key *key, double value, int shorten, char *v, size_t size)
+{
+	cvt_summary_format_value(key, value, v, size);
+	if (shorten && strlen(v) > 11)
+		snprintf(v, size, "%.7g", value);
+}
+
+#define COMPARE_COLS (1 + TUI_MAX_GHOSTS)
+
+/* The key metrics of the live run so far against each ghost's, as a table
+ * whose columns are as wide as their widest cell: in the summary's digits
+ * where that fits the screen (the box's inside, width), else shortened. */
+static void compare_text(const struct cvt_tui *t, char *buf, size_t size, int width)
 {
 	struct cvt_summary live;
 	tui_summary_now(t, &live);
 	size_t nk, used = 0;
 	const struct cvt_summary_key *keys = cvt_summary_keys(&nk);
-	char head[64];
-	used += (size_t)snprintf(buf + used, size - used, "%-24s %13s", "key (unit)", "live");
-	for (int k = 0; k < t->nghosts && used < size; k++) {
-		snprintf(head, sizeof head, "ghost %d", t->ghosts[k].id);
-		used += (size_t)snprintf(buf + used, size - used, " %13s", head);
+	const struct cvt_summary *sums[COMPARE_COLS] = { &live };
+	int ncols = 1 + t->nghosts;
+	for (int k = 0; k < t->nghosts; k++)
+		sums[1 + k] = &t->ghosts[k].sum;
+	char head[COMPARE_COLS][32];
+	snprintf(head[0], sizeof head[0], "live");
+	for (int k = 0; k < t->nghosts; k++)
+		snprintf(head[1 + k], sizeof head[1 + k], "ghost %d", t->ghosts[k].id);
+	/* the widths: a pass over the cells first, in full and shortened */
+	int wkey = (int)strlen("key (unit)"), wcol[COMPARE_COLS], shorten = 0;
+	for (int pass = 0; pass < 2; pass++) {
+		shorten = pass;
+		for (int c = 0; c < ncols; c++)
+			wcol[c] = (int)strlen(head[c]);
+		for (size_t j = 0; j < nk; j++) {
+			const struct cvt_summary_key *key = &keys[j];
+			if (!tui_compared_key(key) || ((key->flags & CVT_KEY_MECHANICAL) && !live.mechanical))
+				continue;
+			char name[64], v[48];
+			int n = snprintf(name, sizeof name, "%s (%s)", key->name, key->unit);
+			wkey = n > wkey ? n : wkey;
+			for (int c = 0; c < ncols; c++) {
+				compare_cell(key, key->get(sums[c]), shorten, v, sizeof v);
+				int w = (int)strlen(v);
+				wcol[c] = w > wcol[c] ? w : wcol[c];
+			}
+		}
+		int total = wkey;
+		for (int c = 0; c < ncols; c++)
+			total += 1 + wcol[c];
+		if (total <= width)
+			break;
 	}
+	used += (size_t)snprintf(buf + used, size - used, "%-*s", wkey, "key (unit)");
+	for (int c = 0; c < ncols && used < size; c++)
+		used += (size_t)snprintf(buf + used, size - used, " %*s", wcol[c], head[c]);
 	for (size_t j = 0; j < nk && used < size; j++) {
 		const struct cvt_summary_key *key = &keys[j];
 		if (!tui_compared_key(key) || ((key->flags & CVT_KEY_MECHANICAL) && !live.mechanical))
 			continue;
 		char name[64], v[48];
 		snprintf(name, sizeof name, "%s (%s)", key->name, key->unit);
-		cvt_summary_format_value(key, key->get(&live), v, sizeof v);
-		used += (size_t)snprintf(buf + used, size - used, "\n%-24s %13s", name, v);
-		for (int k = 0; k < t->nghosts && used < size; k++) {
-			cvt_summary_format_value(key, key->get(&t->ghosts[k].sum), v, sizeof v);
-			used += (size_t)snprintf(buf + used, size - used, " %13s", v);
+		used += (size_t)snprintf(buf + used, size - used, "\n%-*s", wkey, name);
+		for (int c = 0; c < ncols && used < size; c++) {
+			compare_cell(key, key->get(sums[c]), shorten, v, sizeof v);
+			used += (size_t)snprintf(buf + used, size - used, " %*s", wcol[c], v);
 		}
 	}
 	if (used < size)
@@ -266,7 +310,8 @@ int tui_cmd_ghost(void *ctx, const struct cvt_command *c, struct cvt_error *err)
 			tui_message(t, 0, "no ghosts to compare with (g pins the run as one)");
 			return 0;
 		}
-		compare_text(t, t->show_text, sizeof t->show_text);
+		/* the show box: a border and a blank each side */
+		compare_text(t, t->show_text, sizeof t->show_text, t->grid.w - 6);
 		t->show_title = " ghost compare ";
 		t->help_text[0] = '\0';
 		tui_mode_set(t, TUI_MODE_HELP, 1);

@@ -183,3 +183,11 @@ expect_text "tmux: speed 32x" "$TMP/tmux-curve" "speed 32x"
 check "tmux: the shift curve after 120 s still shows the launch ($(launch_rows "$TMP/tmux-curve") rows)" \
 	test "$(launch_rows "$TMP/tmux-curve")" -ge 2
 tm send-keys q
+
+# ghost compare with three ghosts at 80x24: one row a key, no value wrapped
+# onto a line of its own (the table's columns as wide as their cells)
+tui "$scooter" --size 80x24 --frame-step 0.1 --keys '<Wait:2>g<Wait:1>g<Wait:1>g<Wait:1>:ghost compare<Enter>' --dump "$TMP/gc80"
+check "ghost compare at 80x24: the header names the live run and three ghosts" \
+	grep -q 'key (unit) .* live .* ghost 1 .* ghost 2 .* ghost 3' "$TMP/gc80"
+check "ghost compare at 80x24: no row wraps (no line of values alone)" \
+	sh -c "! grep -Eq '│ +[-0-9.]+( +[-0-9.e+]+)* *│' '$TMP/gc80'"
