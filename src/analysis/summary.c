@@ -11,6 +11,10 @@
  * table's, read once. */
 typedef double (*channel_fn)(const struct cvt_point *pt);
 static channel_fn ch_torque, ch_twist, ch_power_wheel, ch_belt_use, ch_v_kmh;
+/* the clutch's state (0 open, 1 slipping, 2 locked; -1: no clutch), the
+ * belt's on a clutch primary (belt_slip is the same quantity): a row, so
+ * the clutch's point fields are not the summary's to know */
+static const struct cvt_channel_info *ch_clutch_state;
 
 static channel_fn channel_get(const char *name)
 {
@@ -25,6 +29,7 @@ void cvt_summary_init(struct cvt_summary *s)
 		ch_torque = channel_get("torque");
 		ch_belt_use = channel_get("belt_use");
 		ch_v_kmh = channel_get("v_kmh");
+		ch_clutch_state = cvt_channel_table(NULL) + cvt_channel_find("clutch_state");
 	}
 	memset(s, 0, sizeof *s);
 	s->peak_torque = s->peak_twist = -INFINITY;
@@ -98,14 +103,15 @@ static void launch_close(struct cvt_summary *s)
 static void clutch_events(struct cvt_summary *s, const struct cvt_point *end)
 {
 	launch_close(s); /* the previous step's samples are in */
-	if (end->clutch_state >= 1 && isnan(s->engage_rpm)) {
+	double state = cvt_channel_value(ch_clutch_state, end);
+	if (state >= 1 && isnan(s->engage_rpm)) {
 		s->engage_rpm = rpm_of(end);
 		s->launch = 1;
 		s->launch_t0 = s->launch_prev_t = end->t;
 		s->launch_prev_rpm = s->engage_rpm;
 		s->launch_sum = 0;
 	}
-	if (end->clutch_state == 2 && isnan(s->t_lockup)) {
+	if (state == 2 && isnan(s->t_lockup)) {
 		s->t_lockup = end->t;
 		s->lock_rpm = rpm_of(end);
 		if (s->launch == 1)
