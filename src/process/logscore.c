@@ -52,7 +52,7 @@ static void sample(void *ctx, const struct cvt_point *pt)
 	/* the shift curve's: the log's own columns where it has them */
 	s->model_n[s->got] = s->col_n >= 0 ? row[s->col_n] : s->get_n(pt);
 	s->model_v[s->got] = s->col_v >= 0 ? row[s->col_v] : s->get_v(pt);
-	s->locked[s->got] = !s->has_clutch || pt->clutch_state == 2;
+	s->locked[s->got] = !s->clutch || cvt_channel_value(s->clutch, pt) == 2;
 	s->got++;
 }
 
@@ -80,7 +80,7 @@ int cvt_log_score_attach(struct cvt_log_score *s, const struct cvt_log *log, str
 	s->get_n = table[cvt_channel_find("n_p_rpm")].get;
 	s->get_v = table[cvt_channel_find("v_kmh")].get;
 	const struct cvt_channel_info *cs = &table[cvt_channel_find("clutch_state")];
-	s->has_clutch = !cs->applies || cs->applies(p);
+	s->clutch = !cs->applies || cs->applies(p) ? cs : NULL;
 	size_t a = 0;
 	while (a < log->n && log->t[a] - log->offset < 0)
 		a++;

@@ -19,6 +19,7 @@
 #define CVTBENCH_LOGSCORE_H
 
 #include <stddef.h>
+#include "cvtbench/core/channels.h"
 #include "cvtbench/core/sim.h"
 #include "cvtbench/process/logfile.h"
 
@@ -29,7 +30,9 @@ struct cvt_log_score {
 	double *model;        /* got x nch model values, row-major */
 	double *model_n, *model_v;
 	unsigned char *locked;
-	int has_clutch;
+	/* the clutch's state row (clutch_state) where the run has a clutch,
+	 * else NULL: every sample counts as locked */
+	const struct cvt_channel_info *clutch;
 	int has[CVT_LOG_MAX_CHANNELS]; /* the run has the channel */
 	double (*get[CVT_LOG_MAX_CHANNELS])(const struct cvt_point *pt);
 	double (*get_n)(const struct cvt_point *pt), (*get_v)(const struct cvt_point *pt);
