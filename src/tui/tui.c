@@ -607,6 +607,7 @@ int tui_init(struct cvt_tui *t, const struct cvt_tui_options *o, int width, int 
 	t->ch_twist = cvt_channel_find("twist");
 	t->ch_ratio = cvt_channel_find("ratio");
 	t->ch_belt = cvt_channel_find("belt_use");
+	t->ch_clutch = cvt_channel_find("clutch_state");
 	t->belt_max = -INFINITY;
 	t->belt_max_t = NAN;
 	const char *cs = nl_langinfo(CODESET);

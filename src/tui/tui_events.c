@@ -68,17 +68,18 @@ static int event_gate(void *ctx, const struct cvt_point *end)
 		}
 		memcpy(w->mode[k], cur, sizeof cur);
 	}
-	if (end->clutch_state >= 0) {
+	int clutch = (int)cvt_channel_value(&t->chans[t->ch_clutch], end);
+	if (clutch >= 0) {
 		/* with clutch primary the belt on the primary is the clutch
 		 * (doc/MODEL.md "Belt slip and primary engagement") */
 		int belt = cvt_sim_params(t->sim)->clutch == CVT_CLUTCH_PRIMARY;
-		if (end->clutch_state >= 1 && w->clutch == 0)
+		if (clutch >= 1 && w->clutch == 0)
 			model_event(t, end->t, "%s %s", belt ? "belt clamped (first torque)" : "clutch engaged (first torque)",
 				    rpm, kmh);
-		else if (end->clutch_state == 0 && w->clutch >= 1)
+		else if (clutch == 0 && w->clutch >= 1)
 			model_event(t, end->t, "%s %s", belt ? "belt free (no clamp)" : "clutch released (no torque)", rpm,
 				    kmh);
-		w->clutch = end->clutch_state;
+		w->clutch = clutch;
 	}
 	w->seen = 1;
 	w->t = end->t;

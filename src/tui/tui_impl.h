@@ -134,6 +134,9 @@ struct cvt_tui {
 	const struct cvt_channel_info *chans;
 	size_t nch;
 	int ch_t, ch_v, ch_np, ch_torque, ch_twist, ch_ratio, ch_belt;
+	/* the clutch's rows (its state: -1 no clutch), the workbench's reads
+	 * of a component's quantities (not struct cvt_point's fields) */
+	int ch_clutch;
 	/* the largest belt_use sampled and its time (-inf: none), for the
 	 * headless note and --strict (doc/MODEL.md "Belt use") */
 	double belt_max, belt_max_t;
