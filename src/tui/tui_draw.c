@@ -320,10 +320,12 @@ static void mechanical_line(struct cvt_tui *t, struct flow *f, const struct cvt_
 	}
 	snprintf(v, sizeof v, "%.3f%s", pt->ratio, way);
 	item(f, "ratio", v);
-	if (pt->clutch_state >= 0)
-		item(f, clutch_label(p), clutch_word(p, pt->clutch_state));
-	if (pt->has_var)
-		belt_item(f, p->clutch == CVT_CLUTCH_PRIMARY ? "use" : "belt", pt->var.belt_use);
+	int clutch = (int)cvt_channel_value(&ch[t->ch_clutch], pt);
+	double use = cvt_channel_value(&ch[t->ch_belt], pt);
+	if (clutch >= 0)
+		item(f, clutch_label(p), clutch_word(p, clutch));
+	if (!isnan(use)) /* the point has the variator's forces */
+		belt_item(f, p->clutch == CVT_CLUTCH_PRIMARY ? "use" : "belt", use);
 }
 
 static int status(struct cvt_tui *t)
@@ -334,7 +336,11 @@ static int status(struct cvt_tui *t)
 	struct flow f = { &t->grid, 1, 1, 0 };
 	char v[96];
 	const struct cvt_channel_info *ch = t->chans;
-	int mechanical = pt.clutch_state >= 0 || pt.has_var || p->engine == CVT_ENGINE_CURVE;
+	/* the clutch's and the variator's quantities through their rows: -1
+	 * no clutch, NAN no variator's forces at this point */
+	int clutch = (int)cvt_channel_value(&ch[t->ch_clutch], &pt);
+	double use = cvt_channel_value(&ch[t->ch_belt], &pt);
+	int mechanical = clutch >= 0 || !isnan(use) || p->engine == CVT_ENGINE_CURVE;
 	if (mechanical && !t->panel_full) {
 		mechanical_line(t, &f, &pt);
 	} else {
@@ -367,16 +373,19 @@ static int status(struct cvt_tui *t)
 			snprintf(v, sizeof v, "%.0f %%", 100 * p->throttle);
 			item(&f, "throttle", v);
 		}
-		if (pt.clutch_state >= 0) { /* the run has a clutch */
-			snprintf(v, sizeof v, "%s %.1f/%.1f N*m", clutch_word(p, pt.clutch_state), pt.T_2, pt.T_cc);
+		if (clutch >= 0) { /* the run has a clutch */
+			snprintf(v, sizeof v, "%s %.1f/%.1f N*m", clutch_word(p, clutch),
+				 cvt_channel_value(&ch[t->ch_T_clutch], &pt),
+				 cvt_channel_value(&ch[t->ch_T_clutch_cap], &pt));
 			item(&f, clutch_label(p), v);
 		}
-		if (pt.has_var) {
-			snprintf(v, sizeof v, "%.0f/%.0f N", pt.var.F_p, pt.var.F_p_target);
+		if (!isnan(use)) {
+			snprintf(v, sizeof v, "%.0f/%.0f N", cvt_channel_value(&ch[t->ch_F_p], &pt),
+				 cvt_channel_value(&ch[t->ch_F_p_target], &pt));
 			item(&f, "F_p/F_p*", v);
-			snprintf(v, sizeof v, "%.0f N", pt.var.F_s);
+			snprintf(v, sizeof v, "%.0f N", cvt_channel_value(&ch[t->ch_F_s], &pt));
 			item(&f, "F_s", v);
-			belt_item(&f, "belt_use", pt.var.belt_use);
+			belt_item(&f, "belt_use", use);
 		}
 	}
 	if (t->nghosts) {
