@@ -320,10 +320,9 @@ static void mechanical_line(struct cvt_tui *t, struct flow *f, const struct cvt_
 	}
 	snprintf(v, sizeof v, "%.3f%s", pt->ratio, way);
 	item(f, "ratio", v);
-	int clutch = (int)cvt_channel_value(&ch[t->ch_clutch], pt);
-	double use = cvt_channel_value(&ch[t->ch_belt], pt);
+	double clutch = cvt_channel_value(&ch[t->ch_clutch], pt), use = cvt_channel_value(&ch[t->ch_belt], pt);
 	if (clutch >= 0)
-		item(f, clutch_label(p), clutch_word(p, clutch));
+		item(f, clutch_label(p), clutch_word(p, (int)clutch));
 	if (!isnan(use)) /* the point has the variator's forces */
 		belt_item(f, p->clutch == CVT_CLUTCH_PRIMARY ? "use" : "belt", use);
 }
@@ -336,10 +335,10 @@ static int status(struct cvt_tui *t)
 	struct flow f = { &t->grid, 1, 1, 0 };
 	char v[96];
 	const struct cvt_channel_info *ch = t->chans;
-	/* the clutch's and the variator's quantities through their rows: -1
-	 * no clutch, NAN no variator's forces at this point */
-	int clutch = (int)cvt_channel_value(&ch[t->ch_clutch], &pt);
-	double use = cvt_channel_value(&ch[t->ch_belt], &pt);
+	/* the clutch's and the variator's quantities through their rows: a
+	 * state below 0 (or NAN) no clutch, a NAN use no variator's forces at
+	 * this point */
+	double clutch = cvt_channel_value(&ch[t->ch_clutch], &pt), use = cvt_channel_value(&ch[t->ch_belt], &pt);
 	int mechanical = clutch >= 0 || !isnan(use) || p->engine == CVT_ENGINE_CURVE;
 	if (mechanical && !t->panel_full) {
 		mechanical_line(t, &f, &pt);
@@ -374,7 +373,7 @@ static int status(struct cvt_tui *t)
 			item(&f, "throttle", v);
 		}
 		if (clutch >= 0) { /* the run has a clutch */
-			snprintf(v, sizeof v, "%s %.1f/%.1f N*m", clutch_word(p, clutch),
+			snprintf(v, sizeof v, "%s %.1f/%.1f N*m", clutch_word(p, (int)clutch),
 				 cvt_channel_value(&ch[t->ch_T_clutch], &pt),
 				 cvt_channel_value(&ch[t->ch_T_clutch_cap], &pt));
 			item(&f, clutch_label(p), v);

@@ -68,8 +68,8 @@ static int event_gate(void *ctx, const struct cvt_point *end)
 		}
 		memcpy(w->mode[k], cur, sizeof cur);
 	}
-	int clutch = (int)cvt_channel_value(&t->chans[t->ch_clutch], end);
-	if (clutch >= 0) {
+	double clutch = cvt_channel_value(&t->chans[t->ch_clutch], end);
+	if (clutch >= 0) { /* -1 (or NAN): no clutch */
 		/* with clutch primary the belt on the primary is the clutch
 		 * (doc/MODEL.md "Belt slip and primary engagement") */
 		int belt = cvt_sim_params(t->sim)->clutch == CVT_CLUTCH_PRIMARY;
@@ -79,7 +79,7 @@ static int event_gate(void *ctx, const struct cvt_point *end)
 		else if (clutch == 0 && w->clutch >= 1)
 			model_event(t, end->t, "%s %s", belt ? "belt free (no clamp)" : "clutch released (no torque)", rpm,
 				    kmh);
-		w->clutch = clutch;
+		w->clutch = (int)clutch;
 	}
 	w->seen = 1;
 	w->t = end->t;
