@@ -240,6 +240,17 @@ static void curve_act(struct cvt_model *m, const struct cvt_slots *s, int k, int
 	c->sides = cvt_event_sides_cross(c->sides, k, found);
 }
 
+/* the limiter in words, from its corners' sides (the event log shows it
+ * cutting in and out at the located crossings): on its band, the torque
+ * falls; past it, the curve gives none */
+static const char *curve_mode_text(const struct cvt_model *m, const struct cvt_slots *s)
+{
+	int sides = ((const struct corners *)cvt_private_c(m, s))->sides;
+	if (sides & 1 << CVT_ENGINE_EV_LIMIT_OFF)
+		return "engine cut off by the rev limiter";
+	return sides & 1 << CVT_ENGINE_EV_LIMIT_ON ? "engine on the rev limiter" : NULL;
+}
+
 const struct cvt_component cvt_comp_engine_corners = {
 	.name = "engine corners",
 	.params = curve_params,
@@ -253,4 +264,5 @@ const struct cvt_component cvt_comp_engine_corners = {
 	.lock = curve_lock,
 	.begin_segment = curve_begin,
 	.act = curve_act,
+	.mode_text = curve_mode_text,
 };

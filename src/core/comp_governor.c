@@ -98,6 +98,19 @@ static void act(struct cvt_model *m, const struct cvt_slots *s, int k, int found
 	g->sides = cvt_event_sides_cross(g->sides, k, found);
 }
 
+/*
+ * Cutting in, from its events' sides: its ramp's target is below fully
+ * open (past OPEN) and g is the smaller side of the plate's min (not above
+ * SWITCH). At full throttle g starts equal to the driver's side, so SWITCH
+ * is not above and the OPEN crossing is where g leaves 1: there it cuts in.
+ * Below OPEN again its target is open and it only lags back: not closing.
+ */
+static const char *mode_text(const struct cvt_model *m, const struct cvt_slots *s)
+{
+	int sides = ((const struct governor *)cvt_private_c(m, s))->sides;
+	return (sides & 1 << OPEN) && !(sides & 1 << SWITCH) ? "speed governor closing the plate" : NULL;
+}
+
 static void derivs(const struct cvt_model *m, const struct cvt_slots *s,
 		   const struct cvt_quantities *q, double *dy, double *dl)
 {
@@ -157,4 +170,5 @@ const struct cvt_component cvt_comp_governor = {
 	.derivs = derivs,
 	.stiffness = stiffness,
 	.point = point,
+	.mode_text = mode_text,
 };
