@@ -3,6 +3,7 @@
 #include "cvtbench/core/constants.h"
 #include "cvtbench/core/strbuf.h"
 
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -212,23 +213,38 @@ int cvt_belt_watch_attach(struct cvt_belt_watch *w, struct cvt_sim *sim, struct 
 		ch_belt_use = channel_get("belt_use");
 	const struct cvt_params *p = cvt_sim_params(sim);
 	w->on = p->ratio_law == CVT_LAW_FORCES || p->belt_check;
+	w->clutch = (int)p->clutch;
 	w->peak.value = -INFINITY;
 	w->peak.t = NAN;
 	return w->on ? cvt_sim_add_peak(sim, CVT_SUMMARY_GRID, ch_belt_use, &w->peak, err) : 0;
 }
 
-int cvt_belt_over_text(double value, double t, char *buf, size_t size)
+/* With clutch primary the primary's slip is modelled (doc/MODEL.md "Belt
+ * slip and primary engagement"): its term of belt_use stays at or below 1,
+ * so a use above 1 is the secondary's, whose grip is assumed. */
+int cvt_belt_use_over(double use)
 {
-	if (!(value > 1))
+	return use > 1 + 8 * DBL_EPSILON;
+}
+
+int cvt_belt_over_text(double value, double t, int clutch, char *buf, size_t size)
+{
+	if (!cvt_belt_use_over(value))
 		return 0;
-	snprintf(buf, size, "belt_use reaches %.6g at t = %.6g s (> 1: the belt would slip; belt slip "
-		 "is not modelled, the results assume it grips)", value, t);
+	if (clutch == CVT_CLUTCH_PRIMARY)
+		snprintf(buf, size, "belt_use reaches %.6g at t = %.6g s (> 1: the belt would slip on the "
+			 "secondary; clutch primary models the primary's slip, not the secondary's: the "
+			 "results assume the secondary grips)", value, t);
+	else
+		snprintf(buf, size, "belt_use reaches %.6g at t = %.6g s (> 1: the belt would slip; with "
+			 "clutch %s belt slip is not modelled, the results assume it grips; clutch "
+			 "primary models it on the primary)", value, t, clutch == CVT_CLUTCH_SHOE ? "shoe" : "off");
 	return 1;
 }
 
 int cvt_belt_watch_text(const struct cvt_belt_watch *w, char *buf, size_t size)
 {
-	return w->on && cvt_belt_over_text(w->peak.value, w->peak.t, buf, size);
+	return w->on && cvt_belt_over_text(w->peak.value, w->peak.t, w->clutch, buf, size);
 }
 
 /* The index of a component's ledger term in struct cvt_point.ledger (-1: none). */
@@ -243,6 +259,7 @@ int cvt_summary_attach(struct cvt_summary *s, struct cvt_sim *sim, struct cvt_er
 	 * tracker evaluates few of them (the 1 ms grid of all of them was 69 %
 	 * of the scooter's launch) */
 	s->has_variator = p->ratio_law == CVT_LAW_FORCES || p->belt_check;
+	s->clutch = (int)p->clutch;
 	s->shift_time_at = cvt_model_find_state(cvt_sim_model(sim), "shift_time");
 	s->shift_angle_at = cvt_model_find_state(cvt_sim_model(sim), "shift_angle");
 	s->belt_slip_at = cvt_model_find_ledger(cvt_sim_model(sim), "belt slip loss");
@@ -364,9 +381,9 @@ static const struct cvt_summary_key keys[] = {
 	KEY(loss_belt_slip, "J", "energy lost in the belt's slip on the primary (0 without clutch primary)", NULL, ANALYSIS, "every run (clutch primary)"),
 	/* the mechanical CVT (doc/MODEL.md "Mechanical CVT channels and summary
 	 * keys"; nan: never reached) */
-	KEY(engage_rpm, "rpm", "engine rpm when the clutch first carries torque", NULL, MECHANICAL, "clutch on"),
-	KEY(t_lockup, "s", "first time the clutch locks", NULL, MECHANICAL, "clutch on"),
-	KEY(launch_rpm, "rpm", "time average of the engine rpm from the first clutch torque to the first lock-up", NULL, MECHANICAL, "clutch on"),
+	KEY(engage_rpm, "rpm", "engine rpm when the clutch first carries torque", NULL, MECHANICAL, "clutch shoe or primary"),
+	KEY(t_lockup, "s", "first time the clutch locks", NULL, MECHANICAL, "clutch shoe or primary"),
+	KEY(launch_rpm, "rpm", "time average of the engine rpm from the first clutch torque to the first lock-up", NULL, MECHANICAL, "clutch shoe or primary"),
 	KEY(shift_rpm_mean, "rpm", "time average of the engine rpm while the ratio is off both stops (forces law)", NULL, MECHANICAL, "ratio_law forces"),
 	KEY(top_speed_kmh, "km/h", "largest vehicle speed reached (within a step: the cubic through its ends)", "v_kmh", MECHANICAL, "the mechanical CVT"),
 	KEY(t_0_50, "s", "time from the start to 50 km/h", NULL, MECHANICAL, "the mechanical CVT"),

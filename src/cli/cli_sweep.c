@@ -175,7 +175,7 @@ static int point_fn(void *ctx, long p, double *metrics, struct cvt_error *err)
 	if (cvt_case_run(&x->cs, x->point_sets, x->sets.n + x->naxes, NULL, 0, &s, err))
 		return -1;
 	char belt[CVT_ERROR_MAX - 32];
-	if (x->strict && s.has_variator && cvt_belt_over_text(s.belt_peak.value, s.belt_peak.t, belt, sizeof belt))
+	if (x->strict && s.has_variator && cvt_belt_over_text(s.belt_peak.value, s.belt_peak.t, s.clutch, belt, sizeof belt))
 		return cvt_error_set(err, "%s (--strict)", belt);
 	for (size_t m = 0; m < x->metrics.n; m++)
 		metrics[m] = x->metrics.v[m]->get(&s);

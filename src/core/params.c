@@ -78,7 +78,7 @@ static const struct cvt_param_info head[] = {
 	     "schedule: the ratio follows commands at the rate; forces: rollers, contra spring and torque cam move it"),
 	REAL("final_drive", final_drive, "-", 1, 1, 0.1, 100, 0, "reduction from the secondary (clutch bell) to the wheel"),
 	FIXED_WORD("start", start, start_words, CVT_START_ROLLING, 2, CVT_PARAM_START_ONLY, 0,
-	     "rolling: drive line moving at n0, the clutch locked where it can carry the torque; standstill: at rest, engine at idle, clutch open (needs clutch on)"),
+	     "rolling: drive line moving at n0, the clutch locked where it can carry the torque; standstill: at rest, engine at idle, clutch open (needs a clutch: shoe or primary)"),
 };
 
 
@@ -672,7 +672,7 @@ int cvt_params_variator(const struct cvt_params *p)
 static int validate_variator(const struct cvt_params *p, int at_start, struct cvt_error *err)
 {
 	if (p->start == CVT_START_STANDSTILL && !p->clutch)
-		return cvt_error_set(err, "start = standstill needs clutch = on (shoe) or primary (without a "
+		return cvt_error_set(err, "start = standstill needs clutch = shoe (or on) or primary (without a "
 				     "clutch the drive line would take the engine's speed at once)");
 	if (p->clutch != CVT_CLUTCH_PRIMARY && cvt_belt_gap(p) > 0)
 		return cvt_error_set(err, "belt_gap = %s mm needs clutch = primary (without it the belt is "

@@ -220,12 +220,13 @@ static void readout(struct cvt_tui *t, struct flow *f)
 static void belt_item(struct flow *f, const char *label, double use)
 {
 	char v[48];
-	snprintf(v, sizeof v, "%.2f%s", use, use > 1 ? " BELT SLIPS" : "");
+	int over = cvt_belt_use_over(use);
+	snprintf(v, sizeof v, "%.2f%s", use, over ? " BELT SLIPS" : "");
 	flow_place(f, (int)strlen(label) + 1 + (int)strlen(v));
 	f->x += cvt_grid_text(f->g, f->x, f->y, -1, label, CVT_COLOR_LABEL, 0) + 1;
 	/* a visible warning while the belt would slip */
-	f->x += cvt_grid_text(f->g, f->x, f->y, -1, v, use > 1 ? CVT_COLOR_ERROR : CVT_COLOR_VALUE,
-			      CVT_ATTR_BOLD | (use > 1 ? CVT_ATTR_REVERSE : 0));
+	f->x += cvt_grid_text(f->g, f->x, f->y, -1, v, over ? CVT_COLOR_ERROR : CVT_COLOR_VALUE,
+			      CVT_ATTR_BOLD | (over ? CVT_ATTR_REVERSE : 0));
 }
 
 /* The clutch's state in words; with clutch primary the belt on the

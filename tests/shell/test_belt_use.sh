@@ -86,3 +86,24 @@ expect_status "tui --headless --strict: exit 1" 1 $B tui --headless $SC --set mu
 	--dump /dev/null --strict
 expect_status "tui --headless --strict on the preset: exit 0" 0 $B tui --headless $SC --keys '<Wait:1>' \
 	--dump /dev/null --strict
+
+# the note says where the slip is not modelled, per clutch (doc/MODEL.md
+# "Belt slip and primary engagement"): off and shoe, the belt anywhere;
+# primary, the secondary's use (the primary's own slip is modelled)
+expect_status "clutch shoe, mu_belt 1e-6: exit 0" 0 $B run $SC --set mu_belt=1e-6 --metric belt_use_max
+expect_text "... the note: not modelled with clutch shoe" "$TMP/err" "with clutch shoe belt slip is not modelled, the results assume it grips"
+expect_status "clutch off (rolling), mu_belt 1e-6: exit 0" 0 $B run $SC --set clutch=off --set start=rolling --set n0=3000 --set mu_belt=1e-6 --metric belt_use_max
+expect_text "... the note: not modelled with clutch off" "$TMP/err" "with clutch off belt slip is not modelled"
+printf 'include %s\nset clutch primary\nset F_p0 150\nset k_p 20\nset belt_gap 3\nend 4\n' "$CVT_TOP/$SC" >"$TMP/prim.scn"
+# mu_belt 0.2: the primary slips at its capacity for 0.5 s, its term of
+# belt_use 1 within a few ulp: modelled, so no note and --strict passes
+expect_status "clutch primary slipping at its capacity (mu_belt 0.2): --strict passes" 0 \
+	$B run "$TMP/prim.scn" --set mu_belt=0.2 --metric belt_use_max,loss_belt_slip --strict
+check "... it did slip (loss_belt_slip > 0) at a use of 1" sh -c "grep -q '^belt_use_max=1\$' '$TMP/out' && ! grep -q '^loss_belt_slip=0\$' '$TMP/out'"
+check "... and stderr is empty" test ! -s "$TMP/err"
+# a weak secondary (little contra spring, a steep cam) slips there
+expect_status "clutch primary, a weak secondary: exit 0" 0 \
+	$B run "$TMP/prim.scn" --set theta_cam=80 --set F_s0=50 --set k_s=1 --metric belt_use_max
+expect_text "... the note names the secondary" "$TMP/err" "(> 1: the belt would slip on the secondary; clutch primary models the primary's slip, not the secondary's"
+expect_status "... --strict: exit 1" 1 \
+	$B run "$TMP/prim.scn" --set theta_cam=80 --set F_s0=50 --set k_s=1 --metric belt_use_max --strict

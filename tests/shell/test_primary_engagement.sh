@@ -78,4 +78,4 @@ expect_text "... it needs clutch primary" "$TMP/err" "belt_gap = 2 mm needs clut
 expect_status "clutch primary in the schedule law is refused" 2 $B run "$TMP/p.scn" --set ratio_law=schedule
 expect_text "... it needs the forces law" "$TMP/err" "clutch = primary needs ratio_law = forces"
 expect_status "a standstill start without a clutch is still refused" 2 $B run "$SC" --set clutch=off
-expect_text "... naming both clutches" "$TMP/err" "start = standstill needs clutch = on (shoe) or primary"
+expect_text "... naming both clutches" "$TMP/err" "start = standstill needs clutch = shoe (or on) or primary"

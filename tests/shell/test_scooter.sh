@@ -124,7 +124,7 @@ check "sweep over m_roller gives t_0_50 and shift_rpm_mean" \
 
 # refusals with a reason
 $CVTBENCH run "$preset" --set t_end=1 --set clutch=off >/dev/null 2>"$TMP/err"
-check "standstill without a clutch is refused" grep -q "needs clutch = on" "$TMP/err"
+check "standstill without a clutch is refused" grep -q "needs clutch = shoe (or on) or primary" "$TMP/err"
 printf 'engine_curve 1000:5 2000:6\nend 1\n' >"$TMP/nocurve.scn"
 $CVTBENCH run "$TMP/nocurve.scn" >/dev/null 2>"$TMP/err2"
 check "engine_curve without engine curve says so" grep -q "set engine curve" "$TMP/err2"

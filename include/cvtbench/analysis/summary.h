@@ -71,6 +71,7 @@ struct cvt_summary {
 	double prev_t, prev_v, prev_x;      /* the last 1 ms sample */
 	double gate_kmh, gate_x;            /* at the last step's end */
 	int has_variator;    /* the forces law or belt_check: belt_use exists */
+	int clutch;          /* enum cvt_clutch_kind: what the belt note says */
 	struct cvt_peak torque_peak, twist_peak, belt_peak, speed_peak;
 	/* the belt's slip loss (clutch = primary; an analysis key, nan
 	 * without it) and its ledger term's index (-1: none) */
@@ -104,8 +105,10 @@ void cvt_summary_init(struct cvt_summary *s);
 void cvt_summary_select(struct cvt_summary *s, const struct cvt_summary_key *const *keys,
 			size_t n);
 /*
- * belt_use above 1 (the belt would slip; belt slip is not modelled, so the
- * results assume it grips): the largest belt use of a run with a variator
+ * belt_use above 1 (the belt would slip where its slip is not modelled: on
+ * either pulley with clutch off or shoe, on the secondary with clutch
+ * primary, which models the primary's; the results assume it grips
+ * there): the largest belt use of a run with a variator
  * (the forces law or belt_check) and its first time, on the summary's 1 ms
  * grid of the continuous solution, for the front ends' note and --strict
  * (doc/MODEL.md "Belt use"). attach does nothing on a run without one.
@@ -113,13 +116,19 @@ void cvt_summary_select(struct cvt_summary *s, const struct cvt_summary_key *con
 struct cvt_belt_watch {
 	struct cvt_peak peak;
 	int on;
+	int clutch; /* enum cvt_clutch_kind */
 };
 int cvt_belt_watch_attach(struct cvt_belt_watch *w, struct cvt_sim *sim, struct cvt_error *err);
 /* 1 when the belt use exceeded 1, with the words in buf ("belt_use
  * reaches V at t = T s ..."); 0 otherwise. */
 int cvt_belt_watch_text(const struct cvt_belt_watch *w, char *buf, size_t size);
-/* The same from a largest use and its time (a sweep point's summary). */
-int cvt_belt_over_text(double value, double t, char *buf, size_t size);
+/* 1 when a belt use is over 1 beyond rounding: a belt carrying exactly its
+ * capacity (the slipping primary, whose torque goes through e i T_2 and
+ * back) reads 1 within a few ulp */
+int cvt_belt_use_over(double use);
+/* The same from a largest use and its time (a sweep point's summary) in a
+ * run with that clutch (enum cvt_clutch_kind). */
+int cvt_belt_over_text(double value, double t, int clutch, char *buf, size_t size);
 
 /* Registers the 1 ms sampler on sim; s must outlive the run. */
 int cvt_summary_attach(struct cvt_summary *s, struct cvt_sim *sim,

@@ -653,7 +653,7 @@ static void forces_law_refuses_ratio_commands(void **state)
 	scooter(&p);
 	set_or_fail(&p, "clutch=off");
 	assert_int_equal(cvt_params_validate(&p, &err), -1);
-	assert_non_null(strstr(err.msg, "needs clutch = on"));
+	assert_non_null(strstr(err.msg, "needs clutch = shoe"));
 }
 
 int main(void)
