@@ -16,6 +16,13 @@ static const char *const scale_words[] = { "auto", "fixed", "toggle", NULL };
 static const char *const cursor_words[] = { "left", "right", "off", NULL };
 static const char *const layout_words[] = { "next", NULL };
 static const char *const logfile_words[] = { "off", NULL };
+/* logfile FILE [offset T|align launch] (--log-offset, --align) */
+static const char *const align_values[] = { "launch", NULL };
+static const struct cvt_command_option logfile_options[] = {
+	{ "offset", NULL, "T", "a time in s (the log's time that is the model's t = 0)" },
+	{ "align", align_values, NULL, NULL },
+	{ NULL, NULL, NULL, NULL },
+};
 static const char *const ghost_words[] = { "pin", "list", "clear", "compare", NULL };
 static const char *const panel_words[] = { "short", "full", "toggle", NULL };
 static const char *const curve_words[] = { "clear", NULL };
@@ -29,8 +36,8 @@ static const char *const curve_words[] = { "clear", NULL };
 #define SCOPE_LOOK (SCOPE_LIVE | CVT_SCOPE_VIEW)
 
 static const struct cvt_command_info table[] = {
-#define CVT_MODEL(KIND, name, args, words, param, complete, scope, hint, usage, help) \
-	{ #name, CVT_CMD_##KIND, CVT_ARGS_##args, words, param, CVT_COMPLETE_##complete, \
+#define CVT_MODEL(KIND, name, args, words, options, param, complete, scope, hint, usage, help) \
+	{ #name, CVT_CMD_##KIND, CVT_ARGS_##args, words, options, param, CVT_COMPLETE_##complete, \
 	  SCOPE_##scope, hint, usage, help },
 #define CVT_FRONT CVT_MODEL
 #include "cvtbench/lang/commands.def"
@@ -52,6 +59,15 @@ const struct cvt_command_info *cvt_command_find(const char *name)
 	for (size_t k = 0; k < NCOMMANDS; k++)
 		if (!strcmp(table[k].name, name))
 			return &table[k];
+	return NULL;
+}
+
+const struct cvt_command_option *cvt_command_option_find(const struct cvt_command_info *info,
+							  const char *name)
+{
+	for (const struct cvt_command_option *o = info ? info->options : NULL; o && o->name; o++)
+		if (!strcmp(o->name, name))
+			return o;
 	return NULL;
 }
 

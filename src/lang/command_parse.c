@@ -383,8 +383,38 @@ static int parse_path(struct parse *ps)
 	return 0;
 }
 
+/* "'offset T' or 'align launch'": a row's options as its usage has them */
+static void options_text(const struct cvt_command_info *info, char *buf, size_t size)
+{
+	struct cvt_strbuf sb;
+	cvt_strbuf_init_fixed(&sb, buf, size);
+	for (const struct cvt_command_option *o = info->options; o && o->name; o++) {
+		cvt_strbuf_addf(&sb, "%s'%s", o == info->options ? "" : o[1].name ? ", " : " or ", o->name);
+		if (o->values)
+			for (const char *const *v = o->values; *v; v++)
+				cvt_strbuf_addf(&sb, "%s%s", v == o->values ? " " : "|", *v);
+		else
+			cvt_strbuf_addf(&sb, " %s", o->arg);
+		cvt_strbuf_addf(&sb, "'");
+	}
+}
+
+/* what an option's value must be: "'launch'", or its number's words */
+static void values_text(const struct cvt_command_option *o, char *buf, size_t size)
+{
+	struct cvt_strbuf sb;
+	cvt_strbuf_init_fixed(&sb, buf, size);
+	if (!o->values) {
+		cvt_strbuf_addf(&sb, "%s", o->what);
+		return;
+	}
+	for (const char *const *v = o->values; *v; v++)
+		cvt_strbuf_addf(&sb, "%s'%s'", v == o->values ? "" : " or ", *v);
+}
+
 /* logfile PATH [offset T | align launch]: the --log-offset and --align of
- * the command line; argv keeps the words, value the offset. */
+ * the command line (its row's options); argv keeps the words, value the
+ * offset. */
 static int parse_logfile(struct parse *ps)
 {
 	if (want_args(ps, 1, 3))
@@ -395,17 +425,25 @@ static int parse_logfile(struct parse *ps)
 	if (!*words[0])
 		return fail_at(ps, ps->i + 1, "empty file name");
 	if (n > 1) {
-		int is_offset = !strcmp(words[1], "offset"), is_align = !strcmp(words[1], "align");
-		if (!is_offset && !is_align)
-			return fail_at(ps, ps->i + 2, "'%s': after the file comes 'offset T' or 'align launch' "
-				       "(usage: %s)", words[1], ps->info->usage);
+		const struct cvt_command_option *o = cvt_command_option_find(ps->info, words[1]);
+		char text[256];
+		if (!o) {
+			options_text(ps->info, text, sizeof text);
+			return fail_at(ps, ps->i + 2, "'%s': after the file comes %s (usage: %s)", words[1],
+				       text, ps->info->usage);
+		}
+		values_text(o, text, sizeof text);
 		if (n < 3)
-			return fail_at(ps, ps->i + 2, "'%s' needs %s after it", words[1],
-				       is_offset ? "a time in s (the log's time that is the model's t = 0)" : "'launch'");
-		if (is_offset && cvt_parse_number(words[2], &ps->c->value))
-			return fail_at(ps, ps->i + 3, "offset '%s' is not a number of seconds", words[2]);
-		if (is_align && strcmp(words[2], "launch"))
-			return fail_at(ps, ps->i + 3, "align '%s': the only value is 'launch'", words[2]);
+			return fail_at(ps, ps->i + 2, "'%s' needs %s after it", words[1], text);
+		/* its one number is the offset, a time */
+		if (!o->values && cvt_parse_number(words[2], &ps->c->value))
+			return fail_at(ps, ps->i + 3, "%s '%s' is not a number of seconds", words[1], words[2]);
+		int known = !o->values;
+		for (const char *const *v = o->values; v && *v && !known; v++)
+			known = !strcmp(*v, words[2]);
+		if (!known)
+			return fail_at(ps, ps->i + 3, "%s '%s': the only value%s %s", words[1], words[2],
+				       o->values[0] && o->values[1] ? "s are" : " is", text);
 	}
 	if (add_strings(ps->c, n, words))
 		return fail_at(ps, ps->i, "out of memory");

@@ -361,10 +361,24 @@ static int candidates(const struct cvt_tui *t, char words[][64], int nw)
 	case CVT_COMPLETE_FILE:
 		return -1;
 	case CVT_COMPLETE_FILE_WORDS:
-		if (arg != 0)
-			return 0;
-		cand_list(info->words);
-		return -2;
+		if (arg == 0) {
+			cand_list(info->words);
+			return -2;
+		}
+		/* a word in place of the file (off) takes nothing after it */
+		for (const char *const *v = info->words; v && *v; v++)
+			if (!strcmp(*v, words[1]))
+				return 0;
+		/* after the file its row's options, then the option's words */
+		if (arg == 1) {
+			for (const struct cvt_command_option *o = info->options; o && o->name; o++)
+				cand_add(o->name);
+		} else if (arg == 2) {
+			const struct cvt_command_option *o = cvt_command_option_find(info, words[2]);
+			if (o)
+				cand_list(o->values);
+		}
+		break;
 	}
 	return 0;
 }

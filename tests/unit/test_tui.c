@@ -313,6 +313,21 @@ static void every_command_word_completes(void **state)
 			/* its words, beside readline's file names */
 			assert_non_null(info->words);
 			assert_offers_list(&t, line, info->words);
+			/* after a file its options, after an option its words; after a
+			 * word in place of the file (off), nothing */
+			for (const struct cvt_command_option *o = info->options; o && o->name; o++) {
+				snprintf(line, sizeof line, "%s run.csv ", info->name);
+				assert_offers(&t, line, o->name);
+				snprintf(line, sizeof line, "at 3 %s run.csv ", info->name);
+				assert_offers(&t, line, o->name);
+				snprintf(line, sizeof line, "%s run.csv %s ", info->name, o->name);
+				assert_offers_list(&t, line, o->values);
+				snprintf(line, sizeof line, "%s %s ", info->name, info->words[0]);
+				char none[64];
+				completions(&t, line, none, sizeof none);
+				if (strcmp(none, " "))
+					fail_msg("'%s' + Tab offers%s", line, none);
+			}
 			break;
 		case CVT_COMPLETE_FILE:
 			/* readline's file names: nothing of ours */
@@ -325,6 +340,11 @@ static void every_command_word_completes(void **state)
 	assert_offers(&t, "cursor ", "right");
 	assert_offers(&t, "layout ", "4");
 	assert_int_equal(t.nlayouts, 4);
+	/* logfile's options, by name (issue 23's prompt) */
+	assert_offers(&t, "logfile run.csv ", "offset");
+	assert_offers(&t, "logfile run.csv ", "align");
+	assert_offers(&t, "logfile run.csv al", "align");
+	assert_offers(&t, "logfile run.csv align ", "launch");
 	stop(&t);
 }
 

@@ -144,12 +144,24 @@ enum cvt_complete {
 	CVT_COMPLETE_FILE_WORDS,   /* `words`, and file names (logfile FILE|off) */
 };
 
+/* An option word after a command's first argument (logfile FILE offset T):
+ * the words its value takes, NULL-terminated (NULL: a number, named arg in
+ * the usage and described by what). */
+struct cvt_command_option {
+	const char *name;
+	const char *const *values;
+	const char *arg;
+	const char *what;
+};
+
 /* A row of the command table (a row of commands.def). */
 struct cvt_command_info {
 	const char *name;
 	enum cvt_command_kind kind;
 	enum cvt_args_spec args;
 	const char *const *words;   /* CVT_ARGS_WORD, _OPT_WORD, _LAYOUT; NULL-terminated */
+	/* options after the first argument; ends with a NULL name (NULL: none) */
+	const struct cvt_command_option *options;
 	const char *param;          /* the parameter it sets (load, end), else NULL */
 	enum cvt_complete complete;
 	unsigned scope;             /* CVT_SCOPE_* */
@@ -162,6 +174,9 @@ struct cvt_command_info {
 const struct cvt_command_info *cvt_command_table(size_t *n);
 /* Exact lookup; NULL when there is no such command. */
 const struct cvt_command_info *cvt_command_find(const char *name);
+/* A row's option called name (NULL: none). */
+const struct cvt_command_option *cvt_command_option_find(const struct cvt_command_info *info,
+							  const char *name);
 const struct cvt_command_info *cvt_command_info_of(enum cvt_command_kind kind);
 /* NULL-terminated list of command names (completion, suggestions), incl. "at". */
 const char *const *cvt_command_names(void);
