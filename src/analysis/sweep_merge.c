@@ -379,6 +379,15 @@ static int missing(const struct shard *sh, size_t nsh, long point, struct cvt_er
 			     point, point % sh[0].n + 1, sh[0].n);
 }
 
+/* Whether a header has a unit in a column (sweep --units: "t_0_50 [s]"). */
+static int has_units(struct line h)
+{
+	for (size_t k = 0; k + 1 < h.len; k++)
+		if (h.s[k] == ' ' && h.s[k + 1] == '[')
+			return 1;
+	return 0;
+}
+
 /* Whether shard b is of a's sweep: the same case, axes, values, columns. */
 static int same_sweep(const struct shard *a, const struct shard *b, struct cvt_error *err)
 {
@@ -401,6 +410,13 @@ static int same_sweep(const struct shard *a, const struct shard *b, struct cvt_e
 					     b->axes[x].whole.s, a->path,
 					     (int)(a->axes[x].whole.len > 200 ? 200 : a->axes[x].whole.len),
 					     a->axes[x].whole.s);
+	/* --units changes only the header, not the points: said apart, as the
+	 * one thing to run again with or without */
+	if (!same(a->header, b->header) && has_units(a->header) != has_units(b->header))
+		return cvt_error_set(err, "--merge: '%s':%ld: its columns %s units and those of '%s' %s "
+				     "(sweep --units): run every part with --units or every part without",
+				     b->path, b->header_line, has_units(b->header) ? "have" : "have no",
+				     a->path, has_units(a->header) ? "do" : "do not");
 	if (!same(a->header, b->header))
 		return cvt_error_set(err, "--merge: '%s':%ld: the columns differ from those of '%s': "
 				     "not the same sweep", b->path, b->header_line, a->path);

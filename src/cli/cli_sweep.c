@@ -45,6 +45,7 @@ struct sweep {
 	long rows;
 	int write_errno;            /* of a failed row, 0 if none */
 	int strict;                 /* --strict: a point whose belt_use exceeds 1 fails */
+	int units;                  /* --units: each metric column's header names its unit */
 	char case_id[17];           /* of a shard: which case it is of (case_id) */
 };
 
@@ -242,8 +243,16 @@ static void header(struct sweep *x, long count)
 		cvt_sweep_shard_head(stdout, x->shard_k, x->shard_n, count, x->case_id, x->axes, x->naxes);
 	for (size_t a = 0; a < x->naxes; a++)
 		printf("%s,", x->axes[a].param->name);
-	for (size_t m = 0; m < x->metrics.n; m++)
-		printf("%s,", x->metrics.v[m]->name);
+	/* "t_0_50 [s]" with --units (as run --units: none for a dimensionless
+	 * key); the axes' columns stay the parameters' names, which --merge
+	 * checks against the '# vary' lines */
+	for (size_t m = 0; m < x->metrics.n; m++) {
+		const struct cvt_summary_key *k = x->metrics.v[m];
+		if (x->units && strcmp(k->unit, "-"))
+			printf("%s [%s],", k->name, k->unit);
+		else
+			printf("%s,", k->name);
+	}
 	printf("error\n");
 	x->header_done = 1;
 }
@@ -428,7 +437,7 @@ static int prepare(struct sweep *x, const char *path)
 static const struct cvt_command_spec spec = {
 	.name = "sweep",
 	.synopsis = "[SCENARIO] --vary NAME=LIST|FROM:TO:STEP [--vary ...]\n"
-		    "[--metric KEY]... [--set NAME=VALUE]... [--jobs N] [--shard K/N] [--strict]\n"
+		    "[--metric KEY]... [--set NAME=VALUE]... [--jobs N] [--shard K/N] [--strict] [--units]\n"
 		    "--merge FILE...",
 	.about = "Runs SCENARIO (default: the study's default case) once per point of the\n"
 		 "product of the --vary axes; prints CSV: the varied parameters, the metrics, error.",
@@ -464,6 +473,8 @@ int cvt_cli_sweep(int argc, char **argv)
 		  "first column 'point' (what --merge checks)", &x, set_shard },
 		{ "strict", 0, CVT_OPT_FLAG, NULL, "a point whose belt_use exceeds 1 (the belt would slip)\n"
 		  "fails (its message in the error column)", &x.strict, NULL },
+		{ "units", 0, CVT_OPT_FLAG, NULL, "each metric column's header with its unit ('t_0_50 [s]';\n"
+		  "none for dimensionless keys)", &x.units, NULL },
 		CVT_OPT_END,
 	};
 	struct cvt_operands args;
