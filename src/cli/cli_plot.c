@@ -58,10 +58,15 @@ static void table_free(struct table *t)
 	memset(t, 0, sizeof *t);
 }
 
+/* By its name, or a sweep --units column "NAME [UNIT]" by NAME. */
 static long table_col(const struct table *t, const char *name)
 {
 	for (size_t k = 0; k < t->ncol; k++)
 		if (!strcmp(t->names[k], name))
+			return (long)k;
+	size_t len = strlen(name);
+	for (size_t k = 0; k < t->ncol; k++)
+		if (!strncmp(t->names[k], name, len) && !strncmp(t->names[k] + len, " [", 2))
 			return (long)k;
 	return -1;
 }

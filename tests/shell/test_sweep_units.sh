@@ -40,3 +40,13 @@ expect_text "... and what to do" "$TMP/err" "run every part with --units or ever
 check "... nothing printed" test ! -s "$TMP/out"
 expect_status "the other way round: exit 2" 2 $B sweep --merge "$TMP/p1.csv" "$TMP/u2.csv"
 expect_text "... saying so" "$TMP/err" "u2.csv':4: its columns have units and those of"
+
+# plot finds a --units column by its key's name: the same figure
+mkdir -p "$TMP/a" "$TMP/b"
+cp "$TMP/plain.csv" "$TMP/a/s.csv"
+cp "$TMP/units.csv" "$TMP/b/s.csv"
+(cd "$TMP/a" && CVTBENCH_PLOT_SCRIPT=1 $B plot s.csv --channel t_peak_twist --vs ct >../a.gp 2>&1)
+(cd "$TMP/b" && CVTBENCH_PLOT_SCRIPT=1 $B plot s.csv --channel t_peak_twist --vs ct >../b.gp 2>&1)
+check "plot draws a --units sweep's t_peak_twist by its name (3 points)" \
+	test "$(sed -n '/^plot /,$p' "$TMP/b.gp" | grep -c '^[0-9]')" -eq 3
+expect_same "... the same figure as from the sweep without --units" "$TMP/a.gp" "$TMP/b.gp"
