@@ -145,7 +145,7 @@ $CVTBENCH run --metric t_ramp_end --units >"$TMP/units2"
 check "--units with --metric" grep -Eq '^t_ramp_end=[0-9.]+ s$' "$TMP/units2"
 $CVTBENCH params --metrics >"$TMP/metrics"
 check "params --metrics has an 'applies to' column" grep -q '^name  *unit  *kind  *applies to  *meaning$' "$TMP/metrics"
-check "... launch_rpm applies with the clutch" grep -Eq '^launch_rpm +rpm +mechanical +clutch on +time average' "$TMP/metrics"
+check "... launch_rpm applies with the clutch" grep -Eq '^launch_rpm +rpm +mechanical +clutch shoe or primary +time average' "$TMP/metrics"
 check "... settle_time to a torque step, not a launch" grep -Eq '^settle_time +s +history +a torque step \(the study\), not a launch' "$TMP/metrics"
 check "... every key has one" sh -c "awk 'NR > 1 && NF < 5 { bad = 1 } END { exit bad }' '$TMP/metrics'"
 
