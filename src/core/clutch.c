@@ -84,36 +84,12 @@ static double fixed_point_gap(const struct cvt_clutch_spec *c, const struct cvt_
 	return r->T_req - T;
 }
 
-/*
- * The fallback where the secant does not settle: a stiff shift law (large
- * k_shift) makes the loop gain dT_req/dT exceed 1 on the torque cam's side
- * (T > 0), and at the cam's corner T = 0 the secant can cycle. T_req is
- * bounded (the shift rate saturates as the thrusts part), so h(T) ~ -T far
- * out: a bracket found by doubling from T_load and Illinois' rule give a
- * root.
- */
-static int bracketed_solve(const struct cvt_clutch_spec *c, const struct cvt_clutch_line *l,
-			   double (*i_dot)(double T_2, void *ctx), void *ctx, double tol,
-			   struct cvt_clutch_locked *out)
+/* Illinois' rule on [a, b], h(a) and h(b) of opposite signs. */
+static int illinois(const struct cvt_clutch_spec *c, const struct cvt_clutch_line *l,
+		    double (*i_dot)(double T_2, void *ctx), void *ctx, double tol, double a, double ha,
+		    double b, double hb, struct cvt_clutch_locked *out)
 {
-	struct cvt_clutch_locked ra, rb, rm;
-	double a = l->T_load, ha = fixed_point_gap(c, l, i_dot, ctx, a, &ra);
-	if (!isfinite(ha))
-		return -1;
-	if (fabs(ha) <= tol) {
-		*out = ra;
-		return 0;
-	}
-	double step = fmax(1, fabs(a)), b = a, hb = ha;
-	for (int k = 0; k < 80 && (hb > 0) == (ha > 0); k++) {
-		b = ha > 0 ? a + step : a - step;
-		hb = fixed_point_gap(c, l, i_dot, ctx, b, &rb);
-		if (!isfinite(hb))
-			return -1;
-		step *= 2;
-	}
-	if ((hb > 0) == (ha > 0))
-		return -1;
+	struct cvt_clutch_locked rm;
 	int side = 0;
 	for (int k = 0; k < 200; k++) {
 		double m = b - hb * (b - a) / (hb - ha);
@@ -138,6 +114,53 @@ static int bracketed_solve(const struct cvt_clutch_spec *c, const struct cvt_clu
 	}
 	*out = rm;
 	return -1;
+}
+
+/*
+ * The fallback where the secant does not settle: a stiff shift law (large
+ * k_shift) makes the loop gain dT_req/dT exceed 1 on the torque cam's side
+ * (T > 0), and at the cam's corner T = 0 the secant can cycle. T_req is
+ * bounded (the shift rate saturates as the thrusts part), so h(T) ~ -T far
+ * out: a bracket found by doubling from T_load and Illinois' rule give a
+ * root.
+ */
+static int bracketed_solve(const struct cvt_clutch_spec *c, const struct cvt_clutch_line *l,
+			   double (*i_dot)(double T_2, void *ctx), void *ctx, double tol,
+			   struct cvt_clutch_locked *out)
+{
+	struct cvt_clutch_locked ra, rb;
+	double a = l->T_load, ha = fixed_point_gap(c, l, i_dot, ctx, a, &ra);
+	if (!isfinite(ha))
+		return -1;
+	if (fabs(ha) <= tol) {
+		*out = ra;
+		return 0;
+	}
+	double step = fmax(1, fabs(a)), b = a, hb = ha;
+	for (int k = 0; k < 80 && (hb > 0) == (ha > 0); k++) {
+		b = ha > 0 ? a + step : a - step;
+		hb = fixed_point_gap(c, l, i_dot, ctx, b, &rb);
+		if (!isfinite(hb))
+			return -1;
+		step *= 2;
+	}
+	if ((hb > 0) == (ha > 0))
+		return -1;
+	return illinois(c, l, i_dot, ctx, tol, a, ha, b, hb, out);
+}
+
+int cvt_clutch_locked_solve_within(const struct cvt_clutch_spec *c, const struct cvt_clutch_line *l,
+				   double (*i_dot)(double T_2, void *ctx), void *ctx, double lo,
+				   double hi, double tol, struct cvt_clutch_locked *out)
+{
+	struct cvt_clutch_locked r;
+	double h_lo = fixed_point_gap(c, l, i_dot, ctx, lo, &r);
+	if (!(h_lo > 0))
+		return -1;
+	double h_hi = fixed_point_gap(c, l, i_dot, ctx, hi, &r);
+	if (!(h_hi < 0))
+		return -1;
+	return illinois(c, l, i_dot, ctx, tol, lo, h_lo, hi, h_hi, out);
 }
 
 int cvt_clutch_locked_solve(const struct cvt_clutch_spec *c, const struct cvt_clutch_line *l,

@@ -274,8 +274,17 @@ static void torque(const struct cvt_model *m, const struct cvt_slots *s, struct 
 		struct shift_ctx ctx = { m, q, &l, l.A };
 		/* converges in ~4 evaluations (doc/MODEL.md "Final drive and clutch"); a
 		 * failure leaves the last iterate, whose error the ledger shows */
-		(void)cvt_clutch_locked_solve(&c->spec, &l, shift_at, &ctx,
-					      LOCK_TOL * (1 + fabs(l.T_load)), &r);
+		double tol = LOCK_TOL * (1 + fabs(l.T_load));
+		(void)cvt_clutch_locked_solve(&c->spec, &l, shift_at, &ctx, tol, &r);
+		/* a root past the capacities while one lies inside them (a stiff
+		 * shift law: the slip would turn back either way): the lock holds
+		 * on the inside one, the stable one (doc/MODEL.md "Clutch unlock") */
+		if (r.T_req > own[CAP_FWD] || r.T_req < -own[CAP_BACK]) {
+			struct cvt_clutch_locked in;
+			if (cvt_clutch_locked_solve_within(&c->spec, &l, shift_at, &ctx, -own[CAP_BACK],
+							   own[CAP_FWD], tol, &in) == 0)
+				r = in;
+		}
 	} else {
 		cvt_clutch_locked_eval(&c->spec, &l, q->di, &r);
 	}

@@ -95,8 +95,24 @@ at 10 set kt 3000"; do
 		$1 == "loss_cvt" { l = $2 } $1 == "energy_residual" { r = $2 }
 		END { exit !(l >= 0 && r < 1e-6) }' "$TMP/out"
 done
-# where no mode fits, the run says why in words (exit 1)
+# item 5's stiff shift law (doc/MODEL.md "Clutch unlock"): |dT_req/dT| >> 1,
+# so T = T_req(i'(T)) has roots far past the capacities beside the one
+# inside them; the secant reached one at 1.638 s (-12327 N*m) and the run
+# stopped with "no mode fits" (slipping either way would turn back). The
+# lock holds on the inside root: the run ends, never locked past the
+# capacity, the ledger closed, no slip against the speeds
 printf 'include %s\nset k_shift 9.74\nset c_q 0.4213\nset mu_clutch 0.6465\n' "$CVT_TOP/$SC" >"$TMP/e.scn"
-expect_status "scooter, the stiff shift law: exit 1, no hang" 1 $B run "$TMP/e.scn"
-expect_text "... names the clutch's modes and the cause" "$TMP/err" "clutch: no mode fits at t = "
-expect_text "... and the shift law" "$TMP/err" "the shift law is too stiff for the clutch"
+expect_status "scooter, the stiff shift law: runs to the end" 0 $B run "$TMP/e.scn" --csv "$TMP/stiff.csv" --every 0.001
+check "... never locked above the capacity" test "$(locked_over "$TMP/stiff.csv")" = 0
+check "... no slip against the speeds" test "$(slip_against "$TMP/stiff.csv")" = 0
+check "... still locked at 1.64 s, where the remote root stopped it" test "$(state_at "$TMP/stiff.csv" 1.64)" = 2
+$B run "$TMP/e.scn" --metric energy_residual,loss_cvt >"$TMP/e.txt"
+check "... the ledger closes (<= 1e-8) and the CVT loss is >= 0" awk -F= '
+	$1 == "loss_cvt" { l = $2 } $1 == "energy_residual" { r = $2 }
+	END { exit !(l >= 0 && r < 1e-8 && r > -1e-8) }' "$TMP/e.txt"
+# its neighbours along k_shift
+for ks in 8 12; do
+	expect_status "scooter, k_shift $ks, c_q 0.4213, mu_clutch 0.6465: runs to the end" 0 \
+		$B run "$TMP/e.scn" --set k_shift=$ks --metric energy_residual
+	check "... the ledger closes" awk -F= '$1 == "energy_residual" { ok = $2 < 1e-8 && $2 > -1e-8 } END { exit !ok }' "$TMP/out"
+done

@@ -125,6 +125,42 @@ static void locked_solve_finds_the_forces_law_fixed_point(void **state)
 	assert_close(again.T_req, r.T_req, 1e-11);
 }
 
+/* A stiff cam (doc/MODEL.md "Clutch unlock"): i' = k (5 - T) around the
+ * inside root, turning back below -50 N*m, so T = T_req(i'(T)) has a second
+ * root far past the capacities (near -69 N*m), which the secant from a
+ * load past them (T_load = -100 N*m, the bell's load reversed) reaches
+ * first. */
+static double stiff_cam_rate(double T_2, void *ctx)
+{
+	(void)ctx;
+	double k = 10;
+	return T_2 >= -50 ? k * (5 - T_2) : k * 55 + 3 * k * (T_2 + 50);
+}
+
+static void locked_solve_within_the_capacities_finds_the_stable_root(void **state)
+{
+	(void)state;
+	struct cvt_clutch_spec c = typical();
+	struct cvt_clutch_line l = line(9.5, -100);
+	struct cvt_clutch_locked r, in;
+	double tol = 1e-10;
+	assert_int_equal(cvt_clutch_locked_solve(&c, &l, stiff_cam_rate, NULL, tol, &r), 0);
+	assert_true(r.T_req < -60); /* the root past the capacities [-8, 15] */
+	assert_int_equal(cvt_clutch_locked_solve_within(&c, &l, stiff_cam_rate, NULL, -8, 15, tol, &in), 0);
+	assert_true(in.T_req > -8 && in.T_req < 15);
+	check_locked(&c, &l, stiff_cam_rate(in.T_req, NULL), &in);
+	/* the stable one: h falls through it (a lag on i' would return to it) */
+	struct cvt_clutch_locked a, b;
+	cvt_clutch_locked_eval(&c, &l, stiff_cam_rate(in.T_req - 0.01, NULL), &a);
+	cvt_clutch_locked_eval(&c, &l, stiff_cam_rate(in.T_req + 0.01, NULL), &b);
+	assert_true(a.T_req - (in.T_req - 0.01) > 0 && b.T_req - (in.T_req + 0.01) < 0);
+	/* no bracket (h > 0 at both ends: the slip forward would grow): -1,
+	 * out untouched */
+	struct cvt_clutch_locked none = { .T_req = 42 };
+	assert_int_equal(cvt_clutch_locked_solve_within(&c, &l, stiff_cam_rate, NULL, -8, 3, tol, &none), -1);
+	assert_true(none.T_req == 42);
+}
+
 static void modes_and_events(void **state)
 {
 	(void)state;
@@ -183,6 +219,7 @@ int main(void)
 		cmocka_unit_test(self_energising_leads_forward_and_trails_backward),
 		cmocka_unit_test(locked_equations_follow_from_the_slipping_ones),
 		cmocka_unit_test(locked_solve_finds_the_forces_law_fixed_point),
+		cmocka_unit_test(locked_solve_within_the_capacities_finds_the_stable_root),
 		cmocka_unit_test(modes_and_events),
 		cmocka_unit_test(refuses_bad_specs),
 	};
