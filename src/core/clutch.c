@@ -149,16 +149,42 @@ static int bracketed_solve(const struct cvt_clutch_spec *c, const struct cvt_clu
 	return illinois(c, l, i_dot, ctx, tol, a, ha, b, hb, out);
 }
 
+/*
+ * The root that the torque reaches from the load when it follows h, as a
+ * lag on the shift would move it (dT/dt of h's sign): from T_load (kept
+ * inside [lo, hi]) steps of doubling length the way h points, up to the
+ * interval's end; the first sign change brackets a root where h falls.
+ * Without one that way, the interval's ends: h(lo) > 0 > h(hi) holds one.
+ */
 int cvt_clutch_locked_solve_within(const struct cvt_clutch_spec *c, const struct cvt_clutch_line *l,
 				   double (*i_dot)(double T_2, void *ctx), void *ctx, double lo,
 				   double hi, double tol, struct cvt_clutch_locked *out)
 {
-	struct cvt_clutch_locked r;
-	double h_lo = fixed_point_gap(c, l, i_dot, ctx, lo, &r);
-	if (!(h_lo > 0))
+	if (!(lo < hi))
 		return -1;
+	struct cvt_clutch_locked r;
+	double a = fmin(fmax(l->T_load, lo), hi), ha = fixed_point_gap(c, l, i_dot, ctx, a, &r);
+	if (!isfinite(ha))
+		return -1;
+	if (fabs(ha) <= tol) {
+		*out = r;
+		return 0;
+	}
+	double step = 1e-3 * (hi - lo), b = a, hb = ha;
+	while ((hb > 0) == (ha > 0) && (ha > 0 ? b < hi : b > lo)) {
+		a = b, ha = hb;
+		b = ha > 0 ? fmin(a + step, hi) : fmax(a - step, lo);
+		hb = fixed_point_gap(c, l, i_dot, ctx, b, &r);
+		if (!isfinite(hb))
+			return -1;
+		step *= 2;
+	}
+	if ((hb > 0) != (ha > 0))
+		return illinois(c, l, i_dot, ctx, tol, fmin(a, b), a < b ? ha : hb, fmax(a, b),
+				a < b ? hb : ha, out);
+	double h_lo = fixed_point_gap(c, l, i_dot, ctx, lo, &r);
 	double h_hi = fixed_point_gap(c, l, i_dot, ctx, hi, &r);
-	if (!(h_hi < 0))
+	if (!(h_lo > 0 && h_hi < 0))
 		return -1;
 	return illinois(c, l, i_dot, ctx, tol, lo, h_lo, hi, h_hi, out);
 }

@@ -276,9 +276,9 @@ static void torque(const struct cvt_model *m, const struct cvt_slots *s, struct 
 		 * failure leaves the last iterate, whose error the ledger shows */
 		double tol = LOCK_TOL * (1 + fabs(l.T_load));
 		(void)cvt_clutch_locked_solve(&c->spec, &l, shift_at, &ctx, tol, &r);
-		/* a root past the capacities while one lies inside them (a stiff
-		 * shift law: the slip would turn back either way): the lock holds
-		 * on the inside one, the stable one (doc/MODEL.md "Clutch unlock") */
+		/* a root past the capacities while a stable one lies inside them
+		 * (a stiff shift law): the lock holds on the inside one that the
+		 * torque reaches from the load (doc/MODEL.md "Clutch unlock") */
 		if (r.T_req > own[CAP_FWD] || r.T_req < -own[CAP_BACK]) {
 			struct cvt_clutch_locked in;
 			if (cvt_clutch_locked_solve_within(&c->spec, &l, shift_at, &ctx, -own[CAP_BACK],

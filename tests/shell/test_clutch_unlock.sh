@@ -110,9 +110,16 @@ $B run "$TMP/e.scn" --metric energy_residual,loss_cvt >"$TMP/e.txt"
 check "... the ledger closes (<= 1e-8) and the CVT loss is >= 0" awk -F= '
 	$1 == "loss_cvt" { l = $2 } $1 == "energy_residual" { r = $2 }
 	END { exit !(l >= 0 && r < 1e-8 && r > -1e-8) }' "$TMP/e.txt"
-# its neighbours along k_shift
-for ks in 8 12; do
-	expect_status "scooter, k_shift $ks, c_q 0.4213, mu_clutch 0.6465: runs to the end" 0 \
-		$B run "$TMP/e.scn" --set k_shift=$ks --metric energy_residual
+# its neighbours along k_shift, and the moped's (a stable root inside with
+# h < 0 at both capacities near its high stop at 8.0 s: the torque reaches
+# it from the load; before, its slip created energy at 8.209 s)
+for case in "$SC 8" "$SC 15" "$MO 5" "$MO 9.74" "$MO 20"; do
+	# shellcheck disable=SC2086
+	set -- $case
+	expect_status "$(basename "$1" .scn), k_shift $2, c_q 0.4213, mu_clutch 0.6465: runs to the end" 0 \
+		$B run "$1" --set k_shift=$2 --set c_q=0.4213 --set mu_clutch=0.6465 --metric energy_residual
 	check "... the ledger closes" awk -F= '$1 == "energy_residual" { ok = $2 < 1e-8 && $2 > -1e-8 } END { exit !ok }' "$TMP/out"
 done
+$B run $MO --set k_shift=5 --set c_q=0.4213 --set mu_clutch=0.6465 --csv "$TMP/mstiff.csv" --every 0.005
+check "moped, k_shift 5: never locked above the capacity" test "$(locked_over "$TMP/mstiff.csv")" = 0
+check "... no slip against the speeds" test "$(slip_against "$TMP/mstiff.csv")" = 0

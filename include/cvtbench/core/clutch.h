@@ -118,13 +118,15 @@ int cvt_clutch_locked_solve(const struct cvt_clutch_spec *c, const struct cvt_cl
 			    double (*i_dot)(double T_2, void *ctx), void *ctx, double tol,
 			    struct cvt_clutch_locked *out);
 /*
- * The root of the same equation inside the capacities [lo, hi] = [-T_cc',
- * T_cc], where h(T) = T_req(i'(T)) - T changes sign from + at lo to - at
- * hi (slipping either way the slip would turn back): Illinois' rule on
- * that bracket. Returns 0 with out filled; -1 without such a bracket (out
- * untouched) or when it does not settle. doc/MODEL.md "Clutch unlock":
- * under a stiff shift law (|dT_req/dT| >> 1) the equation has roots far
- * past the capacities beside this one, which the secant can reach first.
+ * A stable root of the same equation inside the capacities [lo, hi] =
+ * [-T_cc', T_cc] (h(T) = T_req(i'(T)) - T falls through it): the one the
+ * torque reaches from T_load following h's sign, else one between the
+ * ends where h(lo) > 0 > h(hi) (slipping either way the slip would turn
+ * back); Illinois' rule on the bracket. Returns 0 with out filled; -1
+ * without one (out untouched) or when it does not settle. doc/MODEL.md
+ * "Clutch unlock": under a stiff shift law (|dT_req/dT| >> 1) the equation
+ * has roots far past the capacities beside this one, which the secant can
+ * reach first.
  */
 int cvt_clutch_locked_solve_within(const struct cvt_clutch_spec *c, const struct cvt_clutch_line *l,
 				   double (*i_dot)(double T_2, void *ctx), void *ctx, double lo,

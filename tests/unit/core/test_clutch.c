@@ -161,6 +161,39 @@ static void locked_solve_within_the_capacities_finds_the_stable_root(void **stat
 	assert_true(none.T_req == 42);
 }
 
+/* The i' that makes T_req(i'(T)) = T + g(T) on the test's line: from the
+ * locked equations (clutch.h), with e of the wanted T_req's sign. g: an
+ * unstable root at -15 N*m, a stable one at 5, negative past both, as the
+ * moped's near its high stop (doc/MODEL.md "Clutch unlock"). */
+static double two_roots_rate(double T_2, void *ctx)
+{
+	const struct cvt_clutch_line *l = ctx;
+	double J_b = typical().J_bell;
+	double want = T_2 - 0.5 * (T_2 + 15) * (T_2 - 5);
+	double e = want >= 0 ? 1 / l->eta : l->eta;
+	double B = (want * (l->J_f + e * l->i * l->i * J_b) - J_b * l->i * l->A) / l->J_f;
+	return (B - l->T_load) / (J_b * l->w_f);
+}
+
+static void locked_solve_within_follows_h_from_the_load(void **state)
+{
+	(void)state;
+	struct cvt_clutch_spec c = typical();
+	struct cvt_clutch_line l = line(9.5, 0);
+	struct cvt_clutch_locked r;
+	double tol = 1e-10;
+	/* h(0) > 0: the torque rises to the stable root, though h < 0 at both
+	 * capacities (no bracket from the ends) */
+	assert_int_equal(cvt_clutch_locked_solve_within(&c, &l, two_roots_rate, &l, -78, 124, tol, &r), 0);
+	assert_close(r.T_req, 5, 1e-8);
+	check_locked(&c, &l, two_roots_rate(r.T_req, &l), &r);
+	/* from below the unstable root h < 0 all the way down to -78: no
+	 * stable root that way, and none between the ends' signs: the slip
+	 * backward grows (-1: not locked) */
+	l.T_load = -20;
+	assert_int_equal(cvt_clutch_locked_solve_within(&c, &l, two_roots_rate, &l, -78, 124, tol, &r), -1);
+}
+
 static void modes_and_events(void **state)
 {
 	(void)state;
@@ -220,6 +253,7 @@ int main(void)
 		cmocka_unit_test(locked_equations_follow_from_the_slipping_ones),
 		cmocka_unit_test(locked_solve_finds_the_forces_law_fixed_point),
 		cmocka_unit_test(locked_solve_within_the_capacities_finds_the_stable_root),
+		cmocka_unit_test(locked_solve_within_follows_h_from_the_load),
 		cmocka_unit_test(modes_and_events),
 		cmocka_unit_test(refuses_bad_specs),
 	};
