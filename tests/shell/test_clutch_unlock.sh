@@ -95,8 +95,31 @@ at 10 set kt 3000"; do
 		$1 == "loss_cvt" { l = $2 } $1 == "energy_residual" { r = $2 }
 		END { exit !(l >= 0 && r < 1e-6) }' "$TMP/out"
 done
-# where no mode fits, the run says why in words (exit 1)
+# item 5's stiff shift law (doc/MODEL.md "Clutch unlock"): |dT_req/dT| >> 1,
+# so T = T_req(i'(T)) has roots far past the capacities beside the one
+# inside them; the secant reached one at 1.638 s (-12327 N*m) and the run
+# stopped with "no mode fits" (slipping either way would turn back). The
+# lock holds on the inside root: the run ends, never locked past the
+# capacity, the ledger closed, no slip against the speeds
 printf 'include %s\nset k_shift 9.74\nset c_q 0.4213\nset mu_clutch 0.6465\n' "$CVT_TOP/$SC" >"$TMP/e.scn"
-expect_status "scooter, the stiff shift law: exit 1, no hang" 1 $B run "$TMP/e.scn"
-expect_text "... names the clutch's modes and the cause" "$TMP/err" "clutch: no mode fits at t = "
-expect_text "... and the shift law" "$TMP/err" "the shift law is too stiff for the clutch"
+expect_status "scooter, the stiff shift law: runs to the end" 0 $B run "$TMP/e.scn" --csv "$TMP/stiff.csv" --every 0.001
+check "... never locked above the capacity" test "$(locked_over "$TMP/stiff.csv")" = 0
+check "... no slip against the speeds" test "$(slip_against "$TMP/stiff.csv")" = 0
+check "... still locked at 1.64 s, where the remote root stopped it" test "$(state_at "$TMP/stiff.csv" 1.64)" = 2
+$B run "$TMP/e.scn" --metric energy_residual,loss_cvt >"$TMP/e.txt"
+check "... the ledger closes (<= 1e-8) and the CVT loss is >= 0" awk -F= '
+	$1 == "loss_cvt" { l = $2 } $1 == "energy_residual" { r = $2 }
+	END { exit !(l >= 0 && r < 1e-8 && r > -1e-8) }' "$TMP/e.txt"
+# its neighbours along k_shift, and the moped's (a stable root inside with
+# h < 0 at both capacities near its high stop at 8.0 s: the torque reaches
+# it from the load; before, its slip created energy at 8.209 s)
+for case in "$SC 8" "$SC 15" "$MO 5" "$MO 9.74" "$MO 20"; do
+	# shellcheck disable=SC2086
+	set -- $case
+	expect_status "$(basename "$1" .scn), k_shift $2, c_q 0.4213, mu_clutch 0.6465: runs to the end" 0 \
+		$B run "$1" --set k_shift=$2 --set c_q=0.4213 --set mu_clutch=0.6465 --metric energy_residual
+	check "... the ledger closes" awk -F= '$1 == "energy_residual" { ok = $2 < 1e-8 && $2 > -1e-8 } END { exit !ok }' "$TMP/out"
+done
+$B run $MO --set k_shift=5 --set c_q=0.4213 --set mu_clutch=0.6465 --csv "$TMP/mstiff.csv" --every 0.005
+check "moped, k_shift 5: never locked above the capacity" test "$(locked_over "$TMP/mstiff.csv")" = 0
+check "... no slip against the speeds" test "$(slip_against "$TMP/mstiff.csv")" = 0
