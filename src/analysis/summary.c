@@ -323,6 +323,24 @@ void cvt_summary_finish(struct cvt_summary *s, struct cvt_sim *sim)
 	analysis_finish(s);
 }
 
+/* Where a key means something: its text (params --metrics' column) and the
+ * same as a predicate on the parameters (the workbench's summary shows
+ * only the keys that apply), one pair a configuration so the two agree. */
+static int with_clutch(const struct cvt_params *p) { return p->clutch != CVT_CLUTCH_OFF; }
+static int with_forces(const struct cvt_params *p) { return p->ratio_law == CVT_LAW_FORCES; }
+static int with_schedule(const struct cvt_params *p) { return p->ratio_law == CVT_LAW_SCHEDULE; }
+static int with_mechanical(const struct cvt_params *p) { return cvt_params_mechanical(p); }
+static int with_variator(const struct cvt_params *p) { return cvt_params_variator(p); }
+static int with_belt_slip(const struct cvt_params *p) { return p->clutch == CVT_CLUTCH_PRIMARY; }
+static int torque_step(const struct cvt_params *p) { return !cvt_params_mechanical(p); }
+#define EVERY_RUN "every run", NULL
+#define CLUTCH "clutch shoe or primary", with_clutch
+#define FORCES "ratio_law forces", with_forces
+#define SCHEDULE_RAMP "ratio_law schedule (a ratio ramp)", with_schedule
+#define MECHANICAL_CVT "the mechanical CVT", with_mechanical
+#define VARIATOR "ratio_law forces or belt_check on", with_variator
+#define BELT_SLIP "every run (clutch primary)", with_belt_slip
+#define TORQUE_STEP "a torque step (the study), not a launch", torque_step
 #define KEY(n, u, h, ch, fl, ap) { #n, u, h, 0, get_##n, fl, ch, ap }
 #define STUDY 0u
 #define ANALYSIS CVT_KEY_ANALYSIS
@@ -363,39 +381,39 @@ GETTER(loss_shift_friction)
 
 /* doc/MODEL.md "Outputs"'s keys in its order, then the analysis keys. */
 static const struct cvt_summary_key keys[] = {
-	KEY(peak_torque, "N*m", "largest wheel-shaft torque T_s on the 1 ms grid", "torque", STUDY, "every run"),
-	KEY(t_peak_torque, "s", "time of peak_torque (first, if repeated)", NULL, STUDY, "every run"),
-	KEY(peak_twist, "rad", "largest twist on the 1 ms grid", "twist", STUDY, "every run"),
-	KEY(t_peak_twist, "s", "time of peak_twist", NULL, STUDY, "every run"),
-	KEY(final_speed_kmh, "km/h", "vehicle velocity at the end", "v_kmh", STUDY, "every run"),
-	KEY(final_primary_rpm, "rpm", "primary speed at the end", "n_p_rpm", STUDY, "every run"),
-	KEY(final_torque, "N*m", "T_s at the end", "torque", STUDY, "every run"),
-	KEY(distance, "m", "distance travelled", "dist", STUDY, "every run"),
-	KEY(energy_residual, "-", "relative error of the energy balance", NULL, STUDY, "every run"),
-	{ "steps", "-", "integrator steps over all restarts", 1, get_steps, STUDY, NULL, "every run" },
-	{ "rhs_evals", "-", "right-hand-side evaluations", 1, get_rhs_evals, STUDY, NULL, "every run" },
+	KEY(peak_torque, "N*m", "largest wheel-shaft torque T_s on the 1 ms grid", "torque", STUDY, EVERY_RUN),
+	KEY(t_peak_torque, "s", "time of peak_torque (first, if repeated)", NULL, STUDY, EVERY_RUN),
+	KEY(peak_twist, "rad", "largest twist on the 1 ms grid", "twist", STUDY, EVERY_RUN),
+	KEY(t_peak_twist, "s", "time of peak_twist", NULL, STUDY, EVERY_RUN),
+	KEY(final_speed_kmh, "km/h", "vehicle velocity at the end", "v_kmh", STUDY, EVERY_RUN),
+	KEY(final_primary_rpm, "rpm", "primary speed at the end", "n_p_rpm", STUDY, EVERY_RUN),
+	KEY(final_torque, "N*m", "T_s at the end", "torque", STUDY, EVERY_RUN),
+	KEY(distance, "m", "distance travelled", "dist", STUDY, EVERY_RUN),
+	KEY(energy_residual, "-", "relative error of the energy balance", NULL, STUDY, EVERY_RUN),
+	{ "steps", "-", "integrator steps over all restarts", 1, get_steps, STUDY, NULL, EVERY_RUN },
+	{ "rhs_evals", "-", "right-hand-side evaluations", 1, get_rhs_evals, STUDY, NULL, EVERY_RUN },
 	/* analysis keys (man/cvtbench.1 METRICS): computed when asked */
-	KEY(min_twist, "rad", "smallest twist on the 1 ms grid", "twist", ANALYSIS, "every run"),
-	KEY(peak_power_wheel, "W", "largest wheel power T_s wv on the 1 ms grid", "power_wheel", ANALYSIS, "every run"),
-	KEY(t_ramp_end, "s", "end of the last ratio ramp (nan: still moving at the end)", NULL, ANALYSIS, "ratio_law schedule (a ratio ramp)"),
-	KEY(settle_time, "s", "last time |T_s - final_torque| exceeds 5 % of |peak_torque - final_torque|", NULL, HISTORY, "a torque step (the study), not a launch"),
-	KEY(osc_freq_hz, "Hz", "dominant frequency of twist after its first peak (spectrum of its rate)", NULL, HISTORY, "a torque step (the study), not a launch"),
-	KEY(energy_engine, "J", "engine work", NULL, ANALYSIS, "every run"),
-	KEY(energy_recovered, "J", "energy into the flywheel while the wheel drives it", NULL, ANALYSIS, "every run"),
-	KEY(loss_cvt, "J", "energy lost in the CVT", NULL, ANALYSIS, "every run"),
-	KEY(loss_damper, "J", "energy lost in the torsional damper", NULL, ANALYSIS, "every run"),
-	KEY(loss_belt_slip, "J", "energy lost in the belt's slip on the primary (0 without clutch primary)", NULL, ANALYSIS, "every run (clutch primary)"),
+	KEY(min_twist, "rad", "smallest twist on the 1 ms grid", "twist", ANALYSIS, EVERY_RUN),
+	KEY(peak_power_wheel, "W", "largest wheel power T_s wv on the 1 ms grid", "power_wheel", ANALYSIS, EVERY_RUN),
+	KEY(t_ramp_end, "s", "end of the last ratio ramp (nan: still moving at the end)", NULL, ANALYSIS, SCHEDULE_RAMP),
+	KEY(settle_time, "s", "last time |T_s - final_torque| exceeds 5 % of |peak_torque - final_torque|", NULL, HISTORY, TORQUE_STEP),
+	KEY(osc_freq_hz, "Hz", "dominant frequency of twist after its first peak (spectrum of its rate)", NULL, HISTORY, TORQUE_STEP),
+	KEY(energy_engine, "J", "engine work", NULL, ANALYSIS, EVERY_RUN),
+	KEY(energy_recovered, "J", "energy into the flywheel while the wheel drives it", NULL, ANALYSIS, EVERY_RUN),
+	KEY(loss_cvt, "J", "energy lost in the CVT", NULL, ANALYSIS, EVERY_RUN),
+	KEY(loss_damper, "J", "energy lost in the torsional damper", NULL, ANALYSIS, EVERY_RUN),
+	KEY(loss_belt_slip, "J", "energy lost in the belt's slip on the primary (0 without clutch primary)", NULL, ANALYSIS, BELT_SLIP),
 	/* the mechanical CVT (doc/MODEL.md "Mechanical CVT channels and summary
 	 * keys"; nan: never reached) */
-	KEY(engage_rpm, "rpm", "engine rpm when the clutch first carries torque", NULL, MECHANICAL, "clutch shoe or primary"),
-	KEY(t_lockup, "s", "first time the clutch locks", NULL, MECHANICAL, "clutch shoe or primary"),
-	KEY(launch_rpm, "rpm", "time average of the engine rpm from the first clutch torque to the first lock-up", NULL, MECHANICAL, "clutch shoe or primary"),
-	KEY(shift_rpm_mean, "rpm", "time average of the engine rpm while the ratio is off both stops (forces law)", NULL, MECHANICAL, "ratio_law forces"),
-	KEY(top_speed_kmh, "km/h", "largest vehicle speed reached (within a step: the cubic through its ends)", "v_kmh", MECHANICAL, "the mechanical CVT"),
-	KEY(t_0_50, "s", "time from the start to 50 km/h", NULL, MECHANICAL, "the mechanical CVT"),
-	KEY(t_100m, "s", "time from the start to 100 m", NULL, MECHANICAL, "the mechanical CVT"),
-	KEY(belt_use_max, "-", "largest belt use (> 1: the belt slips)", NULL, MECHANICAL, "ratio_law forces or belt_check on"),
-	KEY(loss_shift_friction, "J", "energy lost to the shift friction (sheaves and cam; a part of loss_cvt)", NULL, MECHANICAL, "ratio_law forces"),
+	KEY(engage_rpm, "rpm", "engine rpm when the clutch first carries torque", NULL, MECHANICAL, CLUTCH),
+	KEY(t_lockup, "s", "first time the clutch locks", NULL, MECHANICAL, CLUTCH),
+	KEY(launch_rpm, "rpm", "time average of the engine rpm from the first clutch torque to the first lock-up", NULL, MECHANICAL, CLUTCH),
+	KEY(shift_rpm_mean, "rpm", "time average of the engine rpm while the ratio is off both stops (forces law)", NULL, MECHANICAL, FORCES),
+	KEY(top_speed_kmh, "km/h", "largest vehicle speed reached (within a step: the cubic through its ends)", "v_kmh", MECHANICAL, MECHANICAL_CVT),
+	KEY(t_0_50, "s", "time from the start to 50 km/h", NULL, MECHANICAL, MECHANICAL_CVT),
+	KEY(t_100m, "s", "time from the start to 100 m", NULL, MECHANICAL, MECHANICAL_CVT),
+	KEY(belt_use_max, "-", "largest belt use (> 1: the belt slips)", NULL, MECHANICAL, VARIATOR),
+	KEY(loss_shift_friction, "J", "energy lost to the shift friction (sheaves and cam; a part of loss_cvt)", NULL, MECHANICAL, FORCES),
 };
 
 _Static_assert(CVT_SUMMARY_STUDY_KEYS == 11, "doc/MODEL.md lists the study's eleven keys");

@@ -222,6 +222,8 @@ static void compare_text(const struct cvt_tui *t, char *buf, size_t size, int wi
 {
 	struct cvt_summary live;
 	tui_summary_now(t, &live);
+	/* only the keys that apply to this run's configuration */
+	const struct cvt_params *p = cvt_sim_params(t->sim);
 	size_t nk, used = 0;
 	const struct cvt_summary_key *keys = cvt_summary_keys(&nk);
 	const struct cvt_summary *sums[COMPARE_COLS] = { &live };
@@ -240,7 +242,7 @@ static void compare_text(const struct cvt_tui *t, char *buf, size_t size, int wi
 			wcol[c] = (int)strlen(head[c]);
 		for (size_t j = 0; j < nk; j++) {
 			const struct cvt_summary_key *key = &keys[j];
-			if (!tui_compared_key(key) || ((key->flags & CVT_KEY_MECHANICAL) && !live.mechanical))
+			if (!tui_compared_key(key) || (key->applies_to && !key->applies_to(p)))
 				continue;
 			char name[64], v[48];
 			int n = snprintf(name, sizeof name, "%s (%s)", key->name, key->unit);
@@ -262,7 +264,7 @@ static void compare_text(const struct cvt_tui *t, char *buf, size_t size, int wi
 		used += (size_t)snprintf(buf + used, size - used, " %*s", wcol[c], head[c]);
 	for (size_t j = 0; j < nk && used < size; j++) {
 		const struct cvt_summary_key *key = &keys[j];
-		if (!tui_compared_key(key) || ((key->flags & CVT_KEY_MECHANICAL) && !live.mechanical))
+		if (!tui_compared_key(key) || (key->applies_to && !key->applies_to(p)))
 			continue;
 		char name[64], v[48];
 		snprintf(name, sizeof name, "%s (%s)", key->name, key->unit);

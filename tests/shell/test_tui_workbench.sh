@@ -191,3 +191,21 @@ check "ghost compare at 80x24: the header names the live run and three ghosts" \
 	grep -q 'key (unit) .* live .* ghost 1 .* ghost 2 .* ghost 3' "$TMP/gc80"
 check "ghost compare at 80x24: no row wraps (no line of values alone)" \
 	sh -c "! grep -Eq '│ +[-0-9.]+( +[-0-9.e+]+)* *│' '$TMP/gc80'"
+
+# the workbench's summary shows only the keys that apply: the forces law's
+# and the clutch's on the scooter, none of them on the study's case
+tui --size 120x40 --frame-step 0.1 --keys '<Wait:2>g<Wait:1>:ghost compare<Enter>' --dump "$TMP/gc-study"
+tui "$scooter" --size 120x40 --frame-step 0.1 --keys '<Wait:2>g<Wait:1>:ghost compare<Enter>' --dump "$TMP/gc-scooter"
+for key in engage_rpm shift_rpm_mean belt_use_max loss_shift_friction; do
+	check "ghost compare: the study's case has no $key" sh -c "! grep -q '│ $key ' '$TMP/gc-study'"
+	check "ghost compare: the scooter has $key" grep -q "│ $key " "$TMP/gc-scooter"
+done
+check "ghost compare: both have the study's keys (peak_torque)" \
+	sh -c "grep -q '│ peak_torque ' '$TMP/gc-study' && grep -q '│ peak_torque ' '$TMP/gc-scooter'"
+# without the clutch the clutch's keys go, the forces law's stay
+tui "$scooter" --set clutch=off --set start=rolling --size 120x40 --frame-step 0.1 \
+	--keys '<Wait:2>g<Wait:1>:ghost compare<Enter>' --dump "$TMP/gc-noclutch"
+for key in engage_rpm t_lockup launch_rpm; do
+	check "ghost compare without a clutch: no $key" sh -c "! grep -q '│ $key ' '$TMP/gc-noclutch'"
+done
+check "ghost compare without a clutch: shift_rpm_mean stays" grep -q "│ shift_rpm_mean " "$TMP/gc-noclutch"

@@ -98,6 +98,8 @@ struct cvt_summary_key {
 	unsigned flags;
 	const char *channel; /* the channel it reduces (its unit is the key's), or NULL */
 	const char *applies; /* the configurations it means something for (params --metrics) */
+	/* the same as a predicate (NULL: every run) */
+	int (*applies_to)(const struct cvt_params *p);
 };
 
 void cvt_summary_init(struct cvt_summary *s);
