@@ -38,6 +38,10 @@ void cvt_summary_init(struct cvt_summary *s)
 	s->top_speed_kmh = s->belt_use_max = s->loss_belt_slip = NAN;
 	s->loss_shift_friction = NAN;
 	s->belt_slip_at = s->shift_friction_at = -1;
+	s->peaks = CVT_SUMMARY_PEAK_ALL;
+	s->torque_peak.value = s->twist_peak.value = -INFINITY;
+	s->belt_peak.value = s->speed_peak.value = -INFINITY;
+	s->torque_peak.t = s->twist_peak.t = s->belt_peak.t = s->speed_peak.t = NAN;
 }
 
 /* The first time a rising quantity reaches level between two samples. */
@@ -234,8 +238,10 @@ int cvt_belt_watch_text(const struct cvt_belt_watch *w, char *buf, size_t size)
 /* The index of a component's ledger term in struct cvt_point.ledger (-1: none). */
 int cvt_summary_attach(struct cvt_summary *s, struct cvt_sim *sim, struct cvt_error *err)
 {
-	if (cvt_sim_add_peak(sim, CVT_SUMMARY_GRID, ch_torque, &s->torque_peak, err) ||
-	    cvt_sim_add_peak(sim, CVT_SUMMARY_GRID, ch_twist, &s->twist_peak, err))
+	if (((s->peaks & CVT_SUMMARY_PEAK_TORQUE) &&
+	     cvt_sim_add_peak(sim, CVT_SUMMARY_GRID, ch_torque, &s->torque_peak, err)) ||
+	    ((s->peaks & CVT_SUMMARY_PEAK_TWIST) &&
+	     cvt_sim_add_peak(sim, CVT_SUMMARY_GRID, ch_twist, &s->twist_peak, err)))
 		return -1;
 	const struct cvt_params *p = cvt_sim_params(sim);
 	s->mechanical = cvt_params_mechanical(p);
@@ -247,10 +253,10 @@ int cvt_summary_attach(struct cvt_summary *s, struct cvt_sim *sim, struct cvt_er
 	s->shift_angle_at = cvt_model_find_state(cvt_sim_model(sim), "shift_angle");
 	s->belt_slip_at = cvt_model_find_ledger(cvt_sim_model(sim), "belt slip loss");
 	s->shift_friction_at = cvt_model_find_ledger(cvt_sim_model(sim), "shift friction loss");
-	if (s->mechanical && s->has_variator &&
+	if (s->mechanical && s->has_variator && (s->peaks & CVT_SUMMARY_PEAK_BELT) &&
 	    cvt_sim_add_peak(sim, CVT_SUMMARY_GRID, ch_belt_use, &s->belt_peak, err))
 		return -1;
-	if (s->mechanical && cvt_sim_add_reach(sim, ch_v_kmh, &s->speed_peak, err))
+	if (s->mechanical && (s->peaks & CVT_SUMMARY_PEAK_SPEED) && cvt_sim_add_reach(sim, ch_v_kmh, &s->speed_peak, err))
 		return -1;
 	if (!s->analysis && !s->mechanical)
 		return 0;
@@ -425,12 +431,33 @@ size_t cvt_summary_format(const struct cvt_summary *s, char *buf, size_t size)
 	return cvt_summary_format_keys(s, all, n, 0, buf, size);
 }
 
+/* The trackers a key reads (rhs_evals: all of them, so that it counts
+ * what a summary's run evaluates: a tracker's points read the method's
+ * extension, which costs evaluations). */
+static unsigned key_peaks(const struct cvt_summary_key *key)
+{
+	double (*get)(const struct cvt_summary *) = key->get;
+	if (get == get_rhs_evals)
+		return CVT_SUMMARY_PEAK_ALL;
+	if (get == get_peak_torque || get == get_t_peak_torque || get == get_settle_time)
+		return CVT_SUMMARY_PEAK_TORQUE;
+	if (get == get_peak_twist || get == get_t_peak_twist)
+		return CVT_SUMMARY_PEAK_TWIST;
+	if (get == get_belt_use_max)
+		return CVT_SUMMARY_PEAK_BELT;
+	if (get == get_top_speed_kmh)
+		return CVT_SUMMARY_PEAK_SPEED;
+	return 0;
+}
+
 void cvt_summary_select(struct cvt_summary *s, const struct cvt_summary_key *const *ks, size_t n)
 {
 	s->analysis = 0;
 	s->no_history = 1;
+	s->peaks = 0;
 	for (size_t k = 0; k < n; k++) {
 		s->analysis |= (ks[k]->flags & CVT_KEY_ANALYSIS) != 0;
 		s->no_history &= !(ks[k]->flags & CVT_KEY_HISTORY);
+		s->peaks |= key_peaks(ks[k]);
 	}
 }

@@ -104,15 +104,19 @@ static void test_values(void **state)
 static void test_only_when_asked(void **state)
 {
 	(void)state;
-	struct cvt_summary all, study_only, no_hist;
+	struct cvt_summary all, study_only, torque_only, no_hist;
 	struct cvt_point end;
 	run(&all, 2, NULL, &end);
 	run(&study_only, 2, "peak_twist", &end);
+	run(&torque_only, 2, "t_peak_torque", &end);
 	run(&no_hist, 2, "loss_cvt", &end);
 	/* the study's keys do not depend on what else is computed */
 	assert_true(study_only.peak_twist == all.peak_twist);
-	assert_true(study_only.t_peak_torque == all.t_peak_torque);
+	assert_true(torque_only.t_peak_torque == all.t_peak_torque);
 	assert_true(study_only.energy_residual == all.energy_residual);
+	/* a peak tracker runs only for the keys that read it */
+	assert_true(isnan(study_only.t_peak_torque) && study_only.peak_torque == -INFINITY);
+	assert_true(isnan(torque_only.t_peak_twist));
 	assert_true(isnan(study_only.min_twist) && isnan(study_only.loss_cvt));
 	assert_true(isnan(study_only.settle_time) && isnan(study_only.osc_freq_hz));
 	/* analysis keys without the histories */
