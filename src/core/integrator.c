@@ -304,11 +304,11 @@ int cvt_integrator_start(struct cvt_integrator *it, enum cvt_method method, doub
 		int *nr = realloc(it->ref, (size_t)nroots * sizeof *nr);
 		if (nr)
 			it->ref = nr;
-		double *ng = realloc(it->g, 12 * (size_t)nroots * sizeof *ng);
+		double *ng = realloc(it->g, 13 * (size_t)nroots * sizeof *ng);
 		if (ng) {
 			double **slots[] = { &it->g, &it->g2, &it->t_found, &it->g_ahead, &it->g_behind,
 					     &it->br_a, &it->br_ga, &it->br_b, &it->br_gb, &it->slope_end,
-					     &it->slope_start, &it->g3_prev };
+					     &it->slope_start, &it->g3_prev, &it->g_end };
 			for (size_t k = 0; k < sizeof slots / sizeof slots[0]; k++)
 				*slots[k] = ng + k * (size_t)nroots;
 		}
@@ -358,6 +358,7 @@ int cvt_integrator_start(struct cvt_integrator *it, enum cvt_method method, doub
 	it->tstop_set = NAN;
 	it->resync = 0;
 	it->slope_ok = it->hist_ok = 0;
+	it->g_end_ok = 0;
 	it->deferred = 0;
 	it->solver_msg[0] = '\0';
 	it->started = 1;
@@ -371,6 +372,7 @@ int cvt_integrator_start(struct cvt_integrator *it, enum cvt_method method, doub
 				return cvt_error_set(err, "the event functions could not be evaluated at t = %.9g s", t0);
 			for (int k = 0; k < nroots; k++)
 				it->ref[k] = sign_of(it->g[k]);
+			cvt_integ_keep_g_end(it);
 		}
 		return 0;
 	}

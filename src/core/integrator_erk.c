@@ -452,6 +452,7 @@ int cvt_integ_erk_step(struct cvt_integrator *it, double tstop, int *found, stru
 		if (crossings)
 			return cvt_integ_end_at_root(it, found, err);
 		cvt_integ_follow_signs(it, it->g);
+		cvt_integ_keep_g_end(it);
 	}
 	return result;
 }

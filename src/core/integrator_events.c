@@ -208,7 +208,9 @@ int cvt_integ_find_crossings(struct cvt_integrator *it, int *found, struct cvt_e
 {
 	int nr = it->nroots, count = 0;
 	double ta = it->t_prev;
-	if (it->roots(it->t_prev, it->y_prev, it->g2, it->user) < 0)
+	if (it->g_end_ok && it->g_end_t == it->t_prev)
+		memcpy(it->g2, it->g_end, (size_t)nr * sizeof *it->g2);
+	else if (it->roots(it->t_prev, it->y_prev, it->g2, it->user) < 0)
 		return cvt_error_set(err, "the event functions could not be evaluated at t = %.9g s", it->t_prev);
 	for (int k = 0; k < nr; k++) {
 		found[k] = 0;
@@ -255,6 +257,16 @@ int cvt_integ_find_crossings(struct cvt_integrator *it, int *found, struct cvt_e
 		ta = tb;
 	}
 	return count;
+}
+
+/* The events' values at the end of a step without a crossing (or at a
+ * start), it->g: the next step starts from that state (a restart or a
+ * root moves the state and forgets them). */
+void cvt_integ_keep_g_end(struct cvt_integrator *it)
+{
+	memcpy(it->g_end, it->g, (size_t)it->nroots * sizeof *it->g_end);
+	it->g_end_t = it->t;
+	it->g_end_ok = 1;
 }
 
 /* After a step without a watched crossing: the reference signs follow g. */
@@ -329,6 +341,7 @@ int cvt_integ_end_at_root(struct cvt_integrator *it, int *found, struct cvt_erro
 		t_root = tb;
 		memcpy(it->y, y, (size_t)n * sizeof *y);
 		memcpy(g_end, it->g2, (size_t)nr * sizeof *g_end);
+		it->g_end_ok = 0;
 		it->t = t_root;
 		it->f_ok = 0;
 		it->dense_ok = 0;

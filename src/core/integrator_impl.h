@@ -72,6 +72,11 @@ struct cvt_integrator {
 	double *g3_prev;         /* and the previous step's Hermite g_k''' (prescreen) */
 	double slope_t, h_hist;  /* where slope_end is valid; the previous step's length */
 	int slope_ok, hist_ok;
+	/* ERK: g at the last step's end (g_end_t) once it is the next step's
+	 * start, so find_crossings need not evaluate it again (the forces
+	 * law's events read the torques: 1/8 of the scooter's launch did) */
+	double *g_end, g_end_t;
+	int g_end_ok;
 
 	double t_prev, t;        /* the last step [t_prev, t] */
 	double *y_prev, *y;      /* states there */
@@ -159,6 +164,8 @@ void cvt_integ_refined_eval(struct cvt_integrator *it, double t, double *y, int 
 int cvt_integ_find_crossings(struct cvt_integrator *it, int *found, struct cvt_error *err);
 /* After a step without a watched crossing: the reference signs follow g. */
 void cvt_integ_follow_signs(struct cvt_integrator *it, const double *g);
+/* it->g becomes the next step's start values (find_crossings reads them). */
+void cvt_integ_keep_g_end(struct cvt_integrator *it);
 /* Ends the last step at its first crossing. */
 int cvt_integ_end_at_root(struct cvt_integrator *it, int *found, struct cvt_error *err);
 
