@@ -38,7 +38,7 @@ void cvt_summary_init(struct cvt_summary *s)
 	s->top_speed_kmh = s->belt_use_max = s->loss_belt_slip = NAN;
 	s->loss_shift_friction = NAN;
 	s->belt_slip_at = s->shift_friction_at = -1;
-	s->peaks = CVT_SUMMARY_PEAK_ALL;
+	s->reads = CVT_SUMMARY_READS_ALL;
 	s->torque_peak.value = s->twist_peak.value = -INFINITY;
 	s->belt_peak.value = s->speed_peak.value = -INFINITY;
 	s->torque_peak.t = s->twist_peak.t = s->belt_peak.t = s->speed_peak.t = NAN;
@@ -93,6 +93,8 @@ static void launch_close(struct cvt_summary *s)
 	s->launch_sum += 0.5 * (s->lock_rpm + s->launch_prev_rpm) * (s->t_lockup - s->launch_prev_t);
 	double span = s->t_lockup - s->launch_t0;
 	s->launch_rpm = span > 0 ? s->launch_sum / span : s->lock_rpm;
+	if (!(s->reads & CVT_SUMMARY_LAUNCH)) /* its samples were not read */
+		s->launch_rpm = NAN;
 	s->launch = 0;
 }
 
@@ -123,7 +125,7 @@ static int mechanical_gate(void *ctx, const struct cvt_point *end)
 	clutch_events(s, end);
 	double kmh = end->v * 3.6, x = end->y[CVT_Y_X];
 	double near_v = fmax(1, 2 * fabs(kmh - s->gate_kmh)), near_x = fmax(1, 2 * fabs(x - s->gate_x));
-	int want = s->analysis || s->launch ||
+	int want = s->analysis || (s->launch && (s->reads & CVT_SUMMARY_LAUNCH)) ||
 		   (isnan(s->t_0_50) && kmh >= 50 - near_v) || (isnan(s->t_100m) && x >= 100 - near_x);
 	s->gate_kmh = kmh;
 	s->gate_x = x;
@@ -238,9 +240,9 @@ int cvt_belt_watch_text(const struct cvt_belt_watch *w, char *buf, size_t size)
 /* The index of a component's ledger term in struct cvt_point.ledger (-1: none). */
 int cvt_summary_attach(struct cvt_summary *s, struct cvt_sim *sim, struct cvt_error *err)
 {
-	if (((s->peaks & CVT_SUMMARY_PEAK_TORQUE) &&
+	if (((s->reads & CVT_SUMMARY_PEAK_TORQUE) &&
 	     cvt_sim_add_peak(sim, CVT_SUMMARY_GRID, ch_torque, &s->torque_peak, err)) ||
-	    ((s->peaks & CVT_SUMMARY_PEAK_TWIST) &&
+	    ((s->reads & CVT_SUMMARY_PEAK_TWIST) &&
 	     cvt_sim_add_peak(sim, CVT_SUMMARY_GRID, ch_twist, &s->twist_peak, err)))
 		return -1;
 	const struct cvt_params *p = cvt_sim_params(sim);
@@ -253,10 +255,10 @@ int cvt_summary_attach(struct cvt_summary *s, struct cvt_sim *sim, struct cvt_er
 	s->shift_angle_at = cvt_model_find_state(cvt_sim_model(sim), "shift_angle");
 	s->belt_slip_at = cvt_model_find_ledger(cvt_sim_model(sim), "belt slip loss");
 	s->shift_friction_at = cvt_model_find_ledger(cvt_sim_model(sim), "shift friction loss");
-	if (s->mechanical && s->has_variator && (s->peaks & CVT_SUMMARY_PEAK_BELT) &&
+	if (s->mechanical && s->has_variator && (s->reads & CVT_SUMMARY_PEAK_BELT) &&
 	    cvt_sim_add_peak(sim, CVT_SUMMARY_GRID, ch_belt_use, &s->belt_peak, err))
 		return -1;
-	if (s->mechanical && (s->peaks & CVT_SUMMARY_PEAK_SPEED) && cvt_sim_add_reach(sim, ch_v_kmh, &s->speed_peak, err))
+	if (s->mechanical && (s->reads & CVT_SUMMARY_PEAK_SPEED) && cvt_sim_add_reach(sim, ch_v_kmh, &s->speed_peak, err))
 		return -1;
 	if (!s->analysis && !s->mechanical)
 		return 0;
@@ -431,14 +433,14 @@ size_t cvt_summary_format(const struct cvt_summary *s, char *buf, size_t size)
 	return cvt_summary_format_keys(s, all, n, 0, buf, size);
 }
 
-/* The trackers a key reads (rhs_evals: all of them, so that it counts
- * what a summary's run evaluates: a tracker's points read the method's
- * extension, which costs evaluations). */
-static unsigned key_peaks(const struct cvt_summary_key *key)
+/* What a key reads (rhs_evals: all of it, so that it counts what a
+ * summary's run evaluates: a tracker's points and the samples read the
+ * method's extension, which costs evaluations). */
+static unsigned key_reads(const struct cvt_summary_key *key)
 {
 	double (*get)(const struct cvt_summary *) = key->get;
 	if (get == get_rhs_evals)
-		return CVT_SUMMARY_PEAK_ALL;
+		return CVT_SUMMARY_READS_ALL;
 	if (get == get_peak_torque || get == get_t_peak_torque || get == get_settle_time)
 		return CVT_SUMMARY_PEAK_TORQUE;
 	if (get == get_peak_twist || get == get_t_peak_twist)
@@ -447,6 +449,8 @@ static unsigned key_peaks(const struct cvt_summary_key *key)
 		return CVT_SUMMARY_PEAK_BELT;
 	if (get == get_top_speed_kmh)
 		return CVT_SUMMARY_PEAK_SPEED;
+	if (get == get_launch_rpm)
+		return CVT_SUMMARY_LAUNCH;
 	return 0;
 }
 
@@ -454,10 +458,10 @@ void cvt_summary_select(struct cvt_summary *s, const struct cvt_summary_key *con
 {
 	s->analysis = 0;
 	s->no_history = 1;
-	s->peaks = 0;
+	s->reads = 0;
 	for (size_t k = 0; k < n; k++) {
 		s->analysis |= (ks[k]->flags & CVT_KEY_ANALYSIS) != 0;
 		s->no_history &= !(ks[k]->flags & CVT_KEY_HISTORY);
-		s->peaks |= key_peaks(ks[k]);
+		s->reads |= key_reads(ks[k]);
 	}
 }

@@ -173,7 +173,7 @@ static int point_fn(void *ctx, long p, double *metrics, struct cvt_error *err)
 	cvt_summary_init(&s);
 	cvt_summary_select(&s, x->metrics.v, x->metrics.n);
 	if (x->strict)
-		s.peaks |= CVT_SUMMARY_PEAK_BELT;
+		s.reads |= CVT_SUMMARY_PEAK_BELT;
 	if (cvt_case_run(&x->cs, x->point_sets, x->sets.n + x->naxes, NULL, 0, &s, err))
 		return -1;
 	char belt[CVT_ERROR_MAX - 32];

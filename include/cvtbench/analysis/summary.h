@@ -72,12 +72,13 @@ struct cvt_summary {
 	double gate_kmh, gate_x;            /* at the last step's end */
 	int has_variator;    /* the forces law or belt_check: belt_use exists */
 	struct cvt_peak torque_peak, twist_peak, belt_peak, speed_peak;
-	/* the screened trackers attach adds (CVT_SUMMARY_PEAK_*): init all,
-	 * select those its keys read (a tracker is a point or more a step: the
-	 * three a sweep's engage_rpm, shift_rpm_mean, t_0_50, top_speed_kmh
-	 * did not read were 17 % of its scooter point); or them in before
-	 * attach for a field read beside the keys (sweep --strict's belt) */
-	unsigned peaks;
+	/* what attach watches (CVT_SUMMARY_PEAK_*, CVT_SUMMARY_LAUNCH): init
+	 * all, select what its keys read (a tracker is a point or more a step:
+	 * the three a sweep's engage_rpm, shift_rpm_mean, t_0_50,
+	 * top_speed_kmh did not read were 13 % of its scooter point, the
+	 * launch's samples 7 %); or them in before attach for a field read
+	 * beside the keys (sweep --strict's belt) */
+	unsigned reads;
 	/* the belt's slip loss (clutch = primary; an analysis key, nan
 	 * without it) and its ledger term's index (-1: none) */
 	double loss_belt_slip;
@@ -94,12 +95,13 @@ struct cvt_summary {
 
 #define CVT_SUMMARY_STUDY_KEYS 11
 
-/* struct cvt_summary.peaks */
+/* struct cvt_summary.reads */
 #define CVT_SUMMARY_PEAK_TORQUE 1u /* torque_peak: peak_torque, t_peak_torque, settle_time */
 #define CVT_SUMMARY_PEAK_TWIST  2u /* twist_peak: peak_twist, t_peak_twist */
 #define CVT_SUMMARY_PEAK_BELT   4u /* belt_peak: belt_use_max */
 #define CVT_SUMMARY_PEAK_SPEED  8u /* speed_peak: top_speed_kmh */
-#define CVT_SUMMARY_PEAK_ALL   15u
+#define CVT_SUMMARY_LAUNCH     16u /* the 1 ms samples of the launch: launch_rpm */
+#define CVT_SUMMARY_READS_ALL  31u
 
 struct cvt_summary_key {
 	const char *name;
