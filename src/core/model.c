@@ -285,9 +285,14 @@ int cvt_model_rhs(const struct cvt_model *m, double t, const double *y, double *
 {
 	struct cvt_quantities q;
 	cvt_model_quantities(m, t, y, &q);
+	return cvt_model_rhs_from(m, &q, dy);
+}
+
+int cvt_model_rhs_from(const struct cvt_model *m, const struct cvt_quantities *q, double *dy)
+{
 	double *dl = dy + m->nmotion;
 	for (int k = 0; k < m->nder; k++)
-		m->der_fn[k](m, &m->slots[m->der[k]], &q, dy, dl);
+		m->der_fn[k](m, &m->slots[m->der[k]], q, dy, dl);
 	/* one scalar test a value: a packed probe would read the derivatives
 	 * just stored one at a time in pairs, and wait on each pair's stores */
 	for (int k = 0; k < m->ny; k++)
@@ -348,9 +353,14 @@ void cvt_model_event_values(const struct cvt_model *m, double t, const double *y
 {
 	struct cvt_event_at at;
 	cvt_event_at_init(&at, t, y);
+	cvt_model_event_values_at(m, &at, g);
+}
+
+void cvt_model_event_values_at(const struct cvt_model *m, struct cvt_event_at *at, double *g)
+{
 	for (int k = 0; k < m->nevents; k++) {
 		int c = m->event_comp[k];
-		g[k] = m->comp[c]->events[m->event_local[k]].value(m, &m->slots[c], &at);
+		g[k] = m->comp[c]->events[m->event_local[k]].value(m, &m->slots[c], at);
 	}
 }
 

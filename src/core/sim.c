@@ -41,7 +41,13 @@
 static int rhs_cb(double t, const double *y, double *dy, void *user)
 {
 	struct cvt_sim *sim = user;
-	int bad = cvt_model_rhs(&sim->model, t, y, dy);
+	/* the quantities made where the events will ask for them too: the
+	 * solver evaluates the step's end before the events are screened */
+	sim->event_point.ok = 1;
+	sim->event_point.t = t;
+	memcpy(sim->event_point.y, y, (size_t)sim->model.nmotion * sizeof *y);
+	cvt_model_quantities(&sim->model, t, y, &sim->event_point.q);
+	int bad = cvt_model_rhs_from(&sim->model, &sim->event_point.q, dy);
 	if (bad && !sim->bad_rhs) {
 		/* kept for the message: which equation, and why (the solver only
 		 * knows that the evaluation failed) */
@@ -54,9 +60,25 @@ static int rhs_cb(double t, const double *y, double *dy, void *user)
 
 static int roots_cb(double t, const double *y, double *g, void *user)
 {
-	const struct cvt_sim *sim = user;
-	cvt_model_event_values(&sim->model, t, y, g);
+	struct cvt_sim *sim = user;
+	struct cvt_event_at at;
+	cvt_event_at_init(&at, t, y);
+	/* the quantities read the motion states only (the ledger's are the
+	 * solver's quadratures, which its own vector does not carry) */
+	if (sim->event_point.ok && sim->event_point.t == t &&
+	    !memcmp(sim->event_point.y, y, (size_t)sim->model.nmotion * sizeof *y)) {
+		at.q = sim->event_point.q;
+		at.have_q = 1;
+	}
+	cvt_model_event_values_at(&sim->model, &at, g);
 	return 0;
+}
+
+/* The modes may change: the last right-hand side's quantities are no
+ * longer the model's there. */
+static void forget_event_point(struct cvt_sim *sim)
+{
+	sim->event_point.ok = 0;
 }
 
 /* The integrator's message, starting with the words the front ends and
@@ -104,6 +126,7 @@ const char *cvt_sim_note(struct cvt_sim *sim)
 static int restart(struct cvt_sim *sim, struct cvt_error *err)
 {
 	struct cvt_model *m = &sim->model;
+	forget_event_point(sim);
 	if (m->fault[0])
 		return cvt_error_set(err, "solver failed at t = %.9g s: %s", sim->t, m->fault);
 	sim->nroots = cvt_model_begin_segment(m, sim->t, sim->ycur);
@@ -247,6 +270,7 @@ void cvt_sim_set_next_stop(struct cvt_sim *sim, double t) { sim->next_stop = t; 
 /* The segment ended at an event: the model switches its modes. */
 static void apply_events(struct cvt_sim *sim)
 {
+	forget_event_point(sim);
 	if (sim->nroots)
 		cvt_model_apply_events(&sim->model, sim->t, sim->ycur, sim->switch_events);
 }
@@ -295,6 +319,7 @@ int cvt_sim_advance(struct cvt_sim *sim, double target, int stop_exactly, struct
 			sim->switch_pending = 0;
 			if (at_event)
 				apply_events(sim);
+			forget_event_point(sim);
 			cvt_model_take_stops(&sim->model, sim->t, time_tol(sim->t), sim->ycur);
 			if (restart(sim, err))
 				return -1;
@@ -364,6 +389,7 @@ void cvt_sim_flush(struct cvt_sim *sim)
 /* The state at the current time becomes the start of a new segment. */
 static void begin_change(struct cvt_sim *sim)
 {
+	forget_event_point(sim);
 	if (sim->switch_pending && sim->t == sim->tn && !sim->restart_pending) {
 		/* a command exactly at a switch: take the switch's modes first */
 		sim->switch_pending = 0;
@@ -389,6 +415,7 @@ static int rebuild(struct cvt_sim *sim, const struct cvt_params *next, struct cv
 		return -1;
 	cvt_integrator_free(sim->it);
 	sim->it = it;
+	forget_event_point(sim);
 	sim->model = m;
 	sim->ny = m.ny;
 	cvt_model_initial_state(&sim->model, sim->ycur);

@@ -87,6 +87,15 @@ struct cvt_sim {
 		long segment;
 		double c[4][CVT_MAX_MOTION];
 	} cubic;
+	/* the quantities of the last right-hand side (rhs_cb): the events at
+	 * a step's end ask at the point the solver evaluated last, and take
+	 * them (the forces law's events read the torques); forgotten whenever
+	 * the modes may change (forget_event_point) */
+	struct {
+		int ok;
+		double t, y[CVT_MAX_MOTION]; /* the motion states: all q reads */
+		struct cvt_quantities q;
+	} event_point;
 	double ycur[CVT_MAX_STATES];
 
 	double stored0;       /* stored energy at t = 0 */

@@ -446,6 +446,9 @@ void cvt_model_lock_modes(struct cvt_model *m, double t, const double *y);
 
 /* dy/dt under the locked modes. Returns 0, or 1 if a value is not finite. */
 int cvt_model_rhs(const struct cvt_model *m, double t, const double *y, double *dy);
+/* The same from the quantities cvt_model_quantities made at that (t, y)
+ * under the same modes (an event point's: cvt_model_event_values_at). */
+int cvt_model_rhs_from(const struct cvt_model *m, const struct cvt_quantities *q, double *dy);
 
 /* A solver segment starts at (t, y): every component locks what the segment
  * keeps fixed and plans its events; returns how many are watched (their
@@ -453,6 +456,9 @@ int cvt_model_rhs(const struct cvt_model *m, double t, const double *y, double *
 int cvt_model_begin_segment(struct cvt_model *m, double t, const double *y);
 /* Values of the watched events. */
 void cvt_model_event_values(const struct cvt_model *m, double t, const double *y, double *g);
+/* The same at an event point: its quantities, where an event made them
+ * (at->have_q), are what the right-hand side there would make. */
+void cvt_model_event_values_at(const struct cvt_model *m, struct cvt_event_at *at, double *g);
 /* The crossings found[k] (+1/-1/0 per watched event) happened at (t, y):
  * each owner acts (may change modes and y). */
 void cvt_model_apply_events(struct cvt_model *m, double t, double *y, const int *found);
