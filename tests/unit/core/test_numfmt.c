@@ -75,13 +75,18 @@ static void test_truncates_like_snprintf(void **state)
 }
 
 /* Every double read back exactly, and one digit fewer would not: a seeded
- * sample of raw bit patterns (normals, subnormals, both signs). */
+ * sample of raw bit patterns (normals, subnormals, both signs). 20000 of
+ * them in make test (200000 were 3.6 s CPU, the most per check of any unit
+ * test); make soak runs 2000000 (tests/soak-numfmt.sh): CVT_NUMFMT_SAMPLES
+ * sets the count, the same sequence longer. */
 static void test_round_trip_and_minimal(void **state)
 {
 	(void)state;
 	uint64_t x = 0x9e3779b97f4a7c15u;
-	int checked = 0;
-	for (int k = 0; k < 200000; k++) {
+	const char *env = getenv("CVT_NUMFMT_SAMPLES");
+	long samples = env && atol(env) > 0 ? atol(env) : 20000;
+	long checked = 0;
+	for (long k = 0; k < samples; k++) {
 		x ^= x << 13;
 		x ^= x >> 7;
 		x ^= x << 17;
@@ -113,7 +118,8 @@ static void test_round_trip_and_minimal(void **state)
 		}
 		checked++;
 	}
-	assert_true(checked > 190000);
+	/* finite: all but the NaN and infinity patterns (1 in 2048) */
+	assert_true(checked > samples - samples / 20);
 }
 
 int main(void)
