@@ -281,14 +281,9 @@ void cvt_model_quantities(const struct cvt_model *m, double t, const double *y,
 		m->dyn_fn[k](m, &m->slots[m->dyn[k]], q);
 }
 
-int cvt_model_rhs(const struct cvt_model *m, double t, const double *y, double *dy)
-{
-	struct cvt_quantities q;
-	cvt_model_quantities(m, t, y, &q);
-	return cvt_model_rhs_from(m, &q, dy);
-}
-
-int cvt_model_rhs_from(const struct cvt_model *m, const struct cvt_quantities *q, double *dy)
+/* The derivatives from the quantities (inlined in both callers: the
+ * study's right-hand side is ~170 instructions, a call is a share of it). */
+static inline int rhs_of(const struct cvt_model *m, const struct cvt_quantities *q, double *dy)
 {
 	double *dl = dy + m->nmotion;
 	for (int k = 0; k < m->nder; k++)
@@ -299,6 +294,18 @@ int cvt_model_rhs_from(const struct cvt_model *m, const struct cvt_quantities *q
 		if (!isfinite(dy[k]))
 			return 1;
 	return 0;
+}
+
+int cvt_model_rhs(const struct cvt_model *m, double t, const double *y, double *dy)
+{
+	struct cvt_quantities q;
+	cvt_model_quantities(m, t, y, &q);
+	return rhs_of(m, &q, dy);
+}
+
+int cvt_model_rhs_from(const struct cvt_model *m, const struct cvt_quantities *q, double *dy)
+{
+	return rhs_of(m, q, dy);
 }
 
 /* ---- events and stops ---- */

@@ -41,13 +41,18 @@
 static int rhs_cb(double t, const double *y, double *dy, void *user)
 {
 	struct cvt_sim *sim = user;
-	/* the quantities made where the events will ask for them too: the
-	 * solver evaluates the step's end before the events are screened */
-	sim->event_point.ok = 1;
-	sim->event_point.t = t;
-	memcpy(sim->event_point.y, y, (size_t)sim->model.nmotion * sizeof *y);
-	cvt_model_quantities(&sim->model, t, y, &sim->event_point.q);
-	int bad = cvt_model_rhs_from(&sim->model, &sim->event_point.q, dy);
+	int bad;
+	if (sim->events_read_q) {
+		/* the quantities made where the events will ask for them too:
+		 * the solver evaluates the step's end before the events */
+		sim->event_point.ok = 1;
+		sim->event_point.t = t;
+		memcpy(sim->event_point.y, y, (size_t)sim->model.nmotion * sizeof *y);
+		cvt_model_quantities(&sim->model, t, y, &sim->event_point.q);
+		bad = cvt_model_rhs_from(&sim->model, &sim->event_point.q, dy);
+	} else {
+		bad = cvt_model_rhs(&sim->model, t, y, dy);
+	}
 	if (bad && !sim->bad_rhs) {
 		/* kept for the message: which equation, and why (the solver only
 		 * knows that the evaluation failed) */
@@ -71,6 +76,9 @@ static int roots_cb(double t, const double *y, double *g, void *user)
 		at.have_q = 1;
 	}
 	cvt_model_event_values_at(&sim->model, &at, g);
+	/* events that read the quantities (the forces law's): worth keeping
+	 * the right-hand side's (the study's read none: no copies there) */
+	sim->events_read_q |= at.have_q;
 	return 0;
 }
 

@@ -96,6 +96,7 @@ struct cvt_sim {
 		double t, y[CVT_MAX_MOTION]; /* the motion states: all q reads */
 		struct cvt_quantities q;
 	} event_point;
+	int events_read_q;    /* some event has read the quantities (roots_cb) */
 	double ycur[CVT_MAX_STATES];
 
 	double stored0;       /* stored energy at t = 0 */
