@@ -60,12 +60,14 @@ doc_files() { # ROOT: the files whose references must resolve
 		-type f ! -path 'tests/golden/*' ! -name test_docs.sh -print0 2>/dev/null |
 		xargs -0 grep -Il . 2>/dev/null | LC_ALL=C sort)
 }
-doc_refs() { # ROOT: prints one line per bad reference; fails if any
+doc_refs() { # ROOT [FILE]: prints one line per bad reference; fails if any
+	# (FILE: that file only, if it is one of doc_files': a planted
+	# reference needs the scan of its file, not of the whole tree)
 	(cd "$1" && for d in doc/*.md; do
 		sed -n 's/^#\{1,6\}[ 	]\{1,\}//p' "$d" | sed 's/^[0-9]\{1,\}\.[ 	]\{1,\}//; s/[ 	]*$//' |
 			sed "s|^|H	$d	|"
 	done
-	doc_files . | while read -r f; do echo "F	$f"; done) >"$TMP/doc-index"
+	doc_files . | while read -r f; do [ -z "$2" ] || [ "$f" = "$2" ] && echo "F	$f"; done) >"$TMP/doc-index"
 	(cd "$1" && awk -F'	' '
 		FNR == NR { if ($1 == "H") head[$2 "\t" $3] = 1; else if ($1 == "F") files[++nf] = $2
 			    if ($1 == "H") doc[$2] = 1; next }
@@ -127,7 +129,7 @@ plant() { # NAME FILE TEXT EXPECT: TEXT appended to FILE is reported as EXPECT
 	cp "$TMP/tree/$2" "$TMP/plant-saved"
 	n=$(($(wc -l <"$TMP/tree/$2") + 1))
 	printf '%s\n' "$3" >>"$TMP/tree/$2"
-	if doc_refs "$TMP/tree" >"$TMP/plant-out"; then
+	if doc_refs "$TMP/tree" "$2" >"$TMP/plant-out"; then
 		not_ok "doc reference check catches $1 (it passed)"
 	else
 		expect_text "doc reference check catches $1 on its line" "$TMP/plant-out" "$2:$n: $4"
