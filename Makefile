@@ -127,7 +127,7 @@ run: deps
 
 # `make test T=NAME` runs one test (a unit test binary or a shell test, by
 # its name: test_summary, test_cli_run); JOBS=N runs N at a time (default:
-# every core).
+# one more than the cores, tests/run.sh).
 T ?=
 test: deps test-deps
 	@$(MAKE) --no-print-directory build-tests

@@ -1,6 +1,9 @@
 #!/bin/sh
 # Runs every unit test binary and every shell test, JOBS at a time (default:
-# every core, `nproc`), and prints one closing line "N passed, N failed".
+# one more than the cores, `nproc` + 1: the workbench's tmux tests mostly
+# wait for their terminal, and a third test uses that time; 60.7 s against
+# 64.6 s wall for the same 113 s of CPU on 2 cores), and prints one closing
+# line "N passed, N failed".
 # Unit tests count cmocka's cases; shell tests count their "ok"/"not ok"
 # lines (tests/shell/lib.sh). A binary or script that dies without
 # reporting counts as one failure. T=NAME runs only the test of that name
@@ -19,7 +22,7 @@
 # included), then the closing line.
 BUILD=${BUILD:-build}
 T=${T:-}
-JOBS=${JOBS:-$(nproc 2>/dev/null || echo 2)}
+JOBS=${JOBS:-$(($(nproc 2>/dev/null || echo 2) + 1))}
 export CVTBENCH="$PWD/$BUILD/cvtbench" CVT_TOP="$PWD" CVT_BUILD="$PWD/$BUILD"
 # the program linked shared, for valgrind (the Makefile's SHARED_BIN)
 CVTBENCH_SHARED="$PWD/$BUILD/cvtbench-shared"
