@@ -544,8 +544,16 @@ static void act(struct cvt_model *m, const struct cvt_slots *s, int k, int found
 				next = slip_mode(m, s, next, t, y, q.T_2, caps);
 			}
 		}
+		/* the speeds meet exactly where they meet: a lock's root located
+		 * short of the meeting (a loose tolerance's step: 1.15 rad/s
+		 * apart at rtol 1e-5) leaves the slip as it is, so the crossing
+		 * is found again; snapping the bell onto the secondary there
+		 * started a slip the wrong way that no event could end
+		 * (doc/MODEL.md "Clutch unlock") */
+		int met = k == UNLOCK || fabs(w_2 - y[s->y + WB]) <= slip_tol(w_2);
 		c->mode = next;
-		y[s->y + WB] = w_2; /* the speeds meet exactly */
+		if (met)
+			y[s->y + WB] = w_2;
 		struct cvt_event_at here;
 		cvt_event_at_init(&here, t, y);
 		c->sides = engage(m, s, &here) > 0;

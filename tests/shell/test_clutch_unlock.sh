@@ -123,3 +123,16 @@ done
 $B run $MO --set k_shift=5 --set c_q=0.4213 --set mu_clutch=0.6465 --csv "$TMP/mstiff.csv" --every 0.005
 check "moped, k_shift 5: never locked above the capacity" test "$(locked_over "$TMP/mstiff.csv")" = 0
 check "... no slip against the speeds" test "$(slip_against "$TMP/mstiff.csv")" = 0
+
+# a lock located short of the meeting at a loose tolerance (issue 24: the
+# model created energy on in-range input): the slip goes on and locks a
+# little later, the ledger closed
+loose="--set rtol=1e-5 --set m_roller=14 --set F_s0=850 --set k_s=17"
+# shellcheck disable=SC2086
+$CVTBENCH run "$CVT_TOP/scenarios/vehicles/scooter-125.scn" $loose --summary >"$TMP/loose" 2>"$TMP/loose.err"
+check "rtol 1e-5, m_roller 14, F_s0 850, k_s 17: runs to the end ($(head -c 120 "$TMP/loose.err"))" test ! -s "$TMP/loose.err"
+$CVTBENCH run "$CVT_TOP/scenarios/vehicles/scooter-125.scn" --set m_roller=14 --set F_s0=850 --set k_s=17 --summary >"$TMP/tight"
+check "... locks within 1 ms of the default tolerance's lock ($(sed -n 's/^t_lockup=//p' "$TMP/loose") against $(sed -n 's/^t_lockup=//p' "$TMP/tight"))" \
+	awk -v a="$(sed -n 's/^t_lockup=//p' "$TMP/loose")" -v b="$(sed -n 's/^t_lockup=//p' "$TMP/tight")" 'BEGIN { d = a - b; exit !(d < 1e-3 && d > -1e-3) }'
+check "... its ledger closes to 1e-6 ($(sed -n 's/^energy_residual=//p' "$TMP/loose"))" \
+	awk -v r="$(sed -n 's/^energy_residual=//p' "$TMP/loose")" 'BEGIN { exit !(r < 1e-6 && r > -1e-6) }'
