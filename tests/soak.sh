@@ -115,7 +115,7 @@ want pairs && part pair-corners env CVT_PAIRS=all sh tests/shell/test_pair_corne
 # every pair of the mechanical CVT's own parameters, on the 125 cc scooter
 # through its launch (lock-up and the shift start within 6 s)
 want pairs && part mech-pair-corners env CVT_PAIRS=all CVT_PAIRS_BASE=scenarios/vehicles/scooter-125.scn \
-	CVT_PAIRS_OF="forces clutch engine-corners" CVT_PAIRS_T_END=6 sh tests/shell/test_pair_corners.sh
+	CVT_PAIRS_OF="forces clutch belt_slip engine-corners" CVT_PAIRS_T_END=6 sh tests/shell/test_pair_corners.sh
 
 # ---- 3. a long fuzz run
 fuzz() (
