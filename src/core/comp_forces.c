@@ -456,8 +456,12 @@ static void point(const struct cvt_model *m, const struct cvt_slots *s, const st
 	/* the sheave clamps with the rollers' thrust while it moves; held (on
 	 * a stop, or no shift at w_f = 0: i' = 0) the stop takes the
 	 * difference and the belt is clamped by its own reaction F_p*
-	 * (doc/MODEL.md "Belt use") */
-	cvt_variator_retorque(&m->var, &pt->var, q->T_2, q->T_p, q->di != 0);
+	 * (doc/MODEL.md "Belt use"); with clutch primary nothing holds the
+	 * sheave apart at ratio_min (the belt rides its bearing), so there
+	 * the rollers' thrust is the clamp, as the slip's capacity has it
+	 * (doc/MODEL.md "Belt slip and primary engagement") */
+	int thrust_clamps = q->di != 0 || (m->p.clutch == CVT_CLUTCH_PRIMARY && stop_of(m) == CVT_STOP_MIN);
+	cvt_variator_retorque(&m->var, &pt->var, q->T_2, q->T_p, thrust_clamps);
 	cvt_variator_rebalance(&m->var, &pt->var, q->wf);
 	cvt_variator_profile_state(&m->var, &pt->var);
 	pt->has_var = 1;

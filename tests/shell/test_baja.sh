@@ -65,3 +65,14 @@ $CVTBENCH run "$baja" --set F_fric_p=0 --set F_fric_s=0 --set mu_cam=0 --set t_e
 check "baja: without the shift friction the shift is lower ($(val shift_rpm_mean "$TMP/nofric") < $(val shift_rpm_mean "$TMP/sum") rpm)" \
 	awk -v a="$(val shift_rpm_mean "$TMP/nofric")" -v b="$(val shift_rpm_mean "$TMP/sum")" 'BEGIN { exit !(a + 50 < b) }'
 check "baja: and no friction loss then ($(val loss_shift_friction "$TMP/nofric"))" test "$(val loss_shift_friction "$TMP/nofric")" = 0
+
+# belt_use takes the slip's clamp on the low stop: 1 while the belt slips
+# at its capacity, below 1 once it grips
+awk -F, 'NR == 1 { for (k = 1; k <= NF; k++) c[$k] = k; next }
+	$c["belt_slip"] == 1 && $c["T_belt_cap"] > 1 { n++; d = $c["belt_use"] - 1; if (d < 0) d = -d; if (d > m) m = d }
+	$c["belt_slip"] == 2 && $c["belt_use"] >= 1 { over++ }
+	END { printf "%d %.3g %d\n", n, m, over + 0 }' "$TMP/run.csv" >"$TMP/use"
+read -r n_slip dev over <"$TMP/use"
+check "baja: belt_use is 1 while the belt slips ($n_slip rows, largest |belt_use - 1| $dev)" \
+	awk -v n="$n_slip" -v d="$dev" 'BEGIN { exit !(n > 100 && d < 1e-9) }'
+check "baja: and below 1 once it grips ($over rows at or above 1)" test "$over" -eq 0
