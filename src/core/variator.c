@@ -205,7 +205,8 @@ static void secondary_at(const struct cvt_variator *v, struct cvt_variator_state
 	st->sec_tan = tan(cam_angle(v, st->x_s));
 	st->sec_f = 1 / (v->s.r_cam * st->sec_tan);
 	st->sec_torsion = cvt_torsion_torque(v, st->x_s);
-	st->sec_springs = v->profiled_secondary ? cvt_secondary_profiled_force(v, st->x_s, 0) : NAN;
+	/* cvt_secondary_profiled_force at T_2 = 0, from the terms just made */
+	st->sec_springs = v->profiled_secondary ? v->s.F_s0 + v->s.k_s * st->x_s + st->sec_torsion * st->sec_f : NAN;
 }
 
 int cvt_variator_primary(const struct cvt_variator *v, double i, double w_f,

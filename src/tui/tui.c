@@ -613,6 +613,7 @@ int tui_init(struct cvt_tui *t, const struct cvt_tui_options *o, int width, int 
 	t->ch_F_p = cvt_channel_find("F_p");
 	t->ch_F_p_target = cvt_channel_find("F_p_target");
 	t->ch_F_s = cvt_channel_find("F_s");
+	t->ch_shift_mode = cvt_channel_find("shift_mode");
 	t->belt_max = -INFINITY;
 	t->belt_max_t = NAN;
 	const char *cs = nl_langinfo(CODESET);

@@ -313,7 +313,7 @@ static void mechanical_line(struct cvt_tui *t, struct flow *f, const struct cvt_
 	/* with shift friction the ratio's mode beside it: "ratio 0.893 up",
 	 * "down" or "held" (in the band or on a stop; doc/MODEL.md "Shift
 	 * friction and hysteresis"), read through its channel */
-	int mode = cvt_channel_find("shift_mode");
+	int mode = t->ch_shift_mode;
 	const char *way = "";
 	if (mode >= 0 && ch[mode].applies && ch[mode].applies(p)) {
 		double m = cvt_channel_value(&ch[mode], pt);

@@ -16,30 +16,20 @@
 #define PI 3.14159265358979323846
 #define RPM (2 * PI / 60)
 
-/* The values of scenarios/vehicles/scooter-125.scn (the engine's curve
- * without its drag), its primary made the clutch: a spring of 150 N and
- * 20 N/mm that the rollers meet 3 mm before the belt. */
+/* The 125 cc scooter (simtest.h's scooter_125: scenarios/vehicles/
+ * scooter-125.scn's values), its primary made the clutch: a spring of 150 N
+ * and 20 N/mm that the rollers meet 3 mm before the belt; the shoes' values
+ * stay and are not read. */
 static void primary_scooter(struct cvt_params *p, const char *start)
 {
 	static const char *const sets[] = {
-		"Jf=0.005", "Jv=10", "kt=3000", "ct=30", "eta=0.88", "bf=0.0005",
-		"n_idle=1700", "k_gov=5", "throttle=1", "mass=185", "rw=0.23", "cd=0.8",
-		"area=0.65", "final_drive=9.5", "a=0.2", "L=0.6313257", "alpha=14",
-		"ratio_law=forces", "ratio_min=0.3846154", "ratio_max=1.3", "ratio0=0.3846154",
-		"m_roller=10", "ramp_travel=10.74", "F_s0=750", "k_s=15", "theta_cam=35",
-		"k_shift=0.01", "clutch=primary", "F_p0=150", "k_p=20", "belt_gap=3",
-		"J_secondary=0.01", "t_end=3",
+		"clutch=primary", "F_p0=150", "k_p=20", "belt_gap=3", "J_secondary=0.01", "t_end=3",
 	};
-	static const double rpm[] = { 1500, 2500, 3500, 4500, 5500, 6500, 7500, 8500, 9500 };
-	static const double nm[] = { 6.0, 7.2, 8.2, 9.0, 9.6, 10.0, 9.8, 9.0, 7.6 };
-	cvt_params_default(p);
+	scooter_125(p);
 	for (size_t k = 0; k < sizeof sets / sizeof sets[0]; k++)
 		set_or_fail(p, sets[k]);
 	set_or_fail(p, start);
 	struct cvt_error err;
-	if (cvt_params_set_curve(p, rpm, nm, 9, &err))
-		fail_msg("curve: %s", err.msg);
-	set_or_fail(p, "engine=curve");
 	if (cvt_params_validate(p, &err))
 		fail_msg("primary scooter: %s", err.msg);
 }
