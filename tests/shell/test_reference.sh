@@ -32,14 +32,19 @@ check "reference table covers every shipped scenario" \
 	test "$scenarios" = "$(find scenarios -name '*.scn' | LC_ALL=C sort)"
 
 for scn in $scenarios; do
-	if ! "$CVTBENCH" run "$scn" --summary >"$TMP/now" 2>"$TMP/err"; then
+	if ! "$CVTBENCH" run "$scn" --summary=all >"$TMP/now" 2>"$TMP/err"; then
 		not_ok "$scn runs"
 		sed 's/^/#   /' "$TMP/err" | head -3
 		continue
 	fi
 	grep "^$scn " "$REF" | cut -d' ' -f2 >"$TMP/ref"
-	# key ref now -> one line a key
-	awk -F= 'NR == FNR { ref[$1] = $2; next } { print $1, ref[$1], $2 }' "$TMP/ref" "$TMP/now" >"$TMP/pairs"
+	# key ref now -> one line a key, over the keys of both: a key the run
+	# no longer prints (or prints new) is "missing" on its other side, so
+	# an empty or cut summary fails instead of comparing nothing
+	awk -F= 'NR == FNR { now[$1] = $2; order[++n] = $1; next }
+		{ print $1, $2, ($1 in now) ? now[$1] : "missing"; seen[$1] = 1 }
+		END { for (j = 1; j <= n; j++) if (!(order[j] in seen)) print order[j], "missing", now[order[j]] }' \
+		"$TMP/now" "$TMP/ref" >"$TMP/pairs"
 	# the forces law (its stops and clutch events located to the root
 	# finder's tolerance) agrees to 1e-6, event times to 1e-6 s
 	loose=0
@@ -57,6 +62,10 @@ for scn in $scenarios; do
 			bad = ""; worst = 0; wkey = ""
 			for (i = 1; i <= NR; i++) {
 				k = key[i]; a = v[k]; b = w[k]
+				# a key newer than the old core of the reference: the study has
+				# no belt slip, so it must read 0 there
+				if (a == "missing" && k == "loss_belt_slip" && !loose) { if (b + 0 != 0) bad = bad " " k "=" b; continue }
+				if (a == "missing" || b == "missing") { bad = bad " " k "=" b "(ref " a ")"; continue }
 				if (k == "steps" || k == "rhs_evals") continue
 				if (k == "energy_residual") { if (!(b + 0 <= 1e-8)) bad = bad " " k "=" b; continue }
 				if (a == "nan" || b == "nan" || a == "" || b == "") { if (a != b) bad = bad " " k "=" b "(ref " a ")"; continue }
@@ -73,6 +82,11 @@ for scn in $scenarios; do
 				s = abs(a); if (scale(k) > s) s = scale(k)
 				tol = k == "osc_freq_hz" ? 1e-6 : 1e-7
 				if (loose) tol *= 10
+				# the moped: its twist-rate spectrum peaks at 0.19 Hz, a few
+				# cycles of the whole 20 s run, between the first bins, where
+				# the interpolation magnifies the samples error ~1e4 times:
+				# 1.5e-5 at the default rtol, 1.7e-8 at rtol 1e-9 (measured)
+				if (loose && k == "osc_freq_hz") tol = 5e-5
 				e = s > 0 ? d / s : d
 				if (e > worst) { worst = e; wkey = k }
 				if (e > tol) bad = bad " " k "=" b "(ref " a ", " e ")"
@@ -86,7 +100,9 @@ for scn in $scenarios; do
 	work=${rest%%|*}
 	resid=${rest#*|}
 	echo "# $scn: worst relative difference $worst; steps, rhs_evals $work; energy_residual $resid"
-	if [ -z "$bad" ]; then
+	if [ ! -s "$TMP/ref" ]; then
+		not_ok "$scn has a reference line"
+	elif [ -z "$bad" ]; then
 		ok "$scn agrees with the rtol 1e-11 reference"
 	else
 		not_ok "$scn agrees with the rtol 1e-11 reference:$bad"
