@@ -32,9 +32,11 @@ expect_text() {
 	fi
 }
 
-# expect_same NAME FILE1 FILE2: byte-identical.
+# expect_same NAME FILE1 FILE2: byte-identical, and not both empty (two
+# runs that printed nothing agree, and prove nothing).
 expect_same() {
-	if cmp -s "$2" "$3"; then ok "$1"; else not_ok "$1 ($2 and $3 differ)"; diff "$2" "$3" | head -10 | sed 's/^/#   /'; fi
+	if [ ! -s "$2" ] && [ ! -s "$3" ]; then not_ok "$1 ($2 and $3 are both empty)"
+	elif cmp -s "$2" "$3"; then ok "$1"; else not_ok "$1 ($2 and $3 differ)"; diff "$2" "$3" | head -10 | sed 's/^/#   /'; fi
 }
 
 # golden NAME FILE: FILE is tests/golden/NAME (CVT_UPDATE_GOLDEN=1 rewrites it).
@@ -47,8 +49,22 @@ golden() { # NAME FILE
 	fi
 }
 
-# val KEY FILE: a key's value in a `--summary` output.
-val() { sed -n "s/^$1=//p" "$2"; }
+# The test's own output, for a failure found inside $(...) (val's).
+exec 9>&1
+
+# has_key KEY FILE: a `--summary` output has KEY.
+has_key() { grep -q "^$1=" "$2" 2>/dev/null; }
+
+# val KEY FILE: a key's value in a `--summary` output. A key that is not
+# there is a failure of its own: an empty value would otherwise pass
+# every comparison written as awk's (`"" <= 1e-8` is true).
+val() {
+	if has_key "$1" "$2"; then
+		sed -n "s/^$1=//p" "$2"
+	else
+		echo "not ok - summary key $1 missing from $2" >&9
+	fi
+}
 
 # within V LO HI: V is a number in [LO, HI] (nan and empty are not).
 within() { awk -v v="$1" -v lo="$2" -v hi="$3" 'BEGIN { exit !(v + 0 == v && v >= lo && v <= hi) }'; }

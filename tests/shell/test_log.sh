@@ -92,7 +92,7 @@ awk -F, '{ print $1 "," $2 }' "$TMP/plain.csv" >"$TMP/rpm-only.csv"
 $CVTBENCH run "$sc" --log "$TMP/rpm-only.csv" --metric steps >"$TMP/rpm-only.out" 2>/dev/null
 check "a log without speed: log_shift_bias_rpm nan" test "$(val log_shift_bias_rpm "$TMP/rpm-only.out")" = nan
 check "a log without speed: log_rms_n_p_rpm still scored" within "$(val log_rms_n_p_rpm "$TMP/rpm-only.out")" 0 0.002
-check "a log without speed: no log_rms_v_kmh key" test -z "$(val log_rms_v_kmh "$TMP/rpm-only.out")"
+check "a log without speed: no log_rms_v_kmh key" eval '! has_key log_rms_v_kmh "$TMP/rpm-only.out"'
 # a log entirely after the run: every key nan
 $CVTBENCH run "$sc" --log "$TMP/plain.csv" --log-offset -100 --metric steps >"$TMP/late.out" 2>/dev/null
 check "a log outside the run's time: log_rms_n_p_rpm nan" test "$(val log_rms_n_p_rpm "$TMP/late.out")" = nan

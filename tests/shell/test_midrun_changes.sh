@@ -9,12 +9,14 @@ SC=scenarios/vehicles/scooter-125.scn
 MO=scenarios/vehicles/moped-50.scn
 
 # jump FILE T COL: |COL(T) - (2 COL(T - 1 ms) - COL(T - 2 ms))|: the row at T
-# (after the command) against the line through the two rows before it
+# (after the command) against the line through the two rows before it;
+# "none" where the CSV lacks the column or those rows (within refuses it)
 jump() {
 	awk -F, -v t="$2" -v col="$3" 'NR == 1 { for (k = 1; k <= NF; k++) c[$k] = k; next }
-		$1 + 0 < t - 1e-9 { b2 = b1; b1 = $c[col] }
+		!(col in c) { exit }
+		$1 + 0 < t - 1e-9 { b2 = b1; b1 = $c[col]; before++ }
 		$1 + 0 >= t - 1e-9 && !done { d = $c[col] - (2 * b1 - b2); done = 1 }
-		END { print (d < 0 ? -d : d) }' "$1"
+		END { if (done && before >= 2) print (d < 0 ? -d : d); else print "none" }' "$1"
 }
 residual_ok() { awk -F= '$1 == "energy_residual" { ok = $2 < 1e-6 } END { exit !ok }' "$1"; }
 
@@ -34,9 +36,9 @@ for base in "" "$SC" "$MO"; do
 			what="$name, $law, at $change"
 			expect_status "$what: runs" 0 $B run "$TMP/fd.scn" --csv "$TMP/fd.csv" --every 0.001
 			check "... the vehicle speed is continuous across the change (< 0.01 km/h off its line)" \
-				awk -v d="$(jump "$TMP/fd.csv" "$t" v_kmh)" 'BEGIN { exit !(d < 0.01) }'
+				within "$(jump "$TMP/fd.csv" "$t" v_kmh)" 0 0.01
 			check "... the engine speed too (< 1 rpm off its line)" \
-				awk -v d="$(jump "$TMP/fd.csv" "$t" n_p_rpm)" 'BEGIN { exit !(d < 1) }'
+				within "$(jump "$TMP/fd.csv" "$t" n_p_rpm)" 0 1
 			$B run "$TMP/fd.scn" --metric energy_residual >"$TMP/e.txt" 2>/dev/null
 			check "... the ledger closes (energy_residual < 1e-6)" residual_ok "$TMP/e.txt"
 		done
@@ -45,7 +47,7 @@ done
 printf 'include %s\nat 5 set final_drive 100\nat 10 set final_drive 0.1\n' "$CVT_TOP/$SC" >"$TMP/fd.scn"
 $B run "$TMP/fd.scn" --metric top_speed_kmh,energy_residual >"$TMP/e.txt" 2>/dev/null
 check "scooter, final_drive 100 then 0.1: a top speed a scooter can have (< 200 km/h, not 10915.8)" \
-	awk -F= '$1 == "top_speed_kmh" { exit !($2 > 0 && $2 < 200) }' "$TMP/e.txt"
+	within "$(val top_speed_kmh "$TMP/e.txt")" 0 200
 check "... and the ledger closes" residual_ok "$TMP/e.txt"
 
 for kv in "rw 0.3" "a 0.3" "L 0.9" "alpha 12"; do

@@ -64,7 +64,7 @@ check "... the 0.1 ms trapezoid ($fine) within 0.1 J, under half the 1 ms one's 
 
 # the study's summary lists no mechanical key; one named with --metric shows (nan: no clutch)
 $CVTBENCH run --summary=all >"$TMP/study"
-check "the study's summary lists no mechanical key" test -z "$(val engage_rpm "$TMP/study")"
+check "the study's summary lists no mechanical key" eval '! has_key engage_rpm "$TMP/study"'
 check "--metric engage_rpm on the study prints nan" test "$($CVTBENCH run --metric engage_rpm)" = "engage_rpm=nan"
 
 # the shift: engine rpm between 20 and 60 km/h in a band <= 1500 rpm inside 5500-7500
