@@ -458,11 +458,6 @@ void cvt_integrator_set_screening(struct cvt_integrator *it, int points)
 	it->screen_points = points < 0 ? 0 : points > SCREEN_MAX ? SCREEN_MAX : points;
 }
 
-void cvt_integrator_set_erk_control(struct cvt_integrator *it, enum cvt_erk_control control)
-{
-	it->erk_control = control == CVT_ERK_CONTROL_FREE ? CVT_ERK_CONTROL_FREE : CVT_ERK_CONTROL_ARKODE;
-}
-
 double cvt_integrator_time(const struct cvt_integrator *it) { return it->t; }
 const double *cvt_integrator_state(const struct cvt_integrator *it) { return it->y; }
 double cvt_integrator_step_start(const struct cvt_integrator *it) { return it->t_prev; }

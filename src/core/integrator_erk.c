@@ -104,31 +104,9 @@ static int make_table(struct cvt_integrator *it, struct cvt_error *err)
 	return 0;
 }
 
-/*
- * ERKStep's controller (cvt_integrator_set_erk_control). ERKStep keeps its
- * options across ERKStepReInit; back to its own defaults it is made anew,
- * so that a segment with CVT_ERK_CONTROL_ARKODE steps exactly as one of a
- * run that never asked for the other.
- */
-static int set_control(struct cvt_integrator *it, struct cvt_error *err)
-{
-	if (it->erk_control == it->erk_control_set)
-		return 0;
-	if (it->erk_control == CVT_ERK_CONTROL_FREE)
-		/* the window [1, 1]: every factor the controller asks for */
-		CHECK(it, ERKStepSetFixedStepBounds(it->erk, 1.0, 1.0), err);
-	it->erk_control_set = it->erk_control;
-	return 0;
-}
-
 int cvt_integ_start_erk(struct cvt_integrator *it, double t0, struct cvt_error *err)
 {
-	if (it->erk && it->erk_control_set != it->erk_control && it->erk_control == CVT_ERK_CONTROL_ARKODE) {
-		cvt_integ_count_erk(it);
-		ERKStepFree(&it->erk);
-	}
 	if (!it->erk) {
-		it->erk_control_set = CVT_ERK_CONTROL_ARKODE;
 		if (!it->table && make_table(it, err))
 			return -1;
 		it->erk = ERKStepCreate(erk_rhs, t0, it->ev, it->sunctx);
@@ -144,7 +122,7 @@ int cvt_integ_start_erk(struct cvt_integrator *it, double t0, struct cvt_error *
 	}
 	CHECK(it, ERKStepWFtolerances(it->erk, cvt_integ_weights), err);
 	CHECK(it, ERKStepSetInitStep(it->erk, INITIAL_STEP), err);
-	return set_control(it, err);
+	return 0;
 }
 
 /* --------------------------------------------------------- ERK helpers */

@@ -47,8 +47,6 @@ struct cvt_integrator {
 	N_Vector dky;            /* CVODE's interpolant's derivatives */
 
 	void *erk;               /* ARKODE ERKStep memory (created on first use) */
-	enum cvt_erk_control erk_control; /* asked for the next ERK8 segments, */
-	enum cvt_erk_control erk_control_set; /* and what erk was given */
 	ARKodeButcherTable table;
 	void *cvode;             /* CVODE memory (created on first use) */
 	SUNMatrix jac;

@@ -19,9 +19,7 @@
  * ~ 0.05). Where the model's stiffness rate (the shaft's damping rate
  * ct/J_eff) exceeds STIFF_RATE (a tiny flywheel or vehicle, a huge damper)
  * the segment runs with BDF and Newton iteration instead; the choice is
- * made at each restart. Above FAST_SHAFT_RATE the ERK8 segment's steps
- * follow ERKStep's controller without its window (doc/MODEL.md "Step
- * control on fast shaft modes").
+ * made at each restart.
  */
 #include "sim_impl.h"
 #include "cvtbench/core/channels.h"
@@ -39,9 +37,6 @@
 #define STEP_BUDGET_BASE 200000L
 #define STEP_BUDGET_PER_SECOND 50000.0
 #define STIFF_RATE 2000.0  /* 1/s: above it, BDF (the default case: ~10) */
-/* 1/s: above it, ERK8's free step control (doc/MODEL.md "Step control on
- * fast shaft modes"): the presets' 54-131, the study's scenarios <= 41 */
-#define FAST_SHAFT_RATE 50.0
 
 static int rhs_cb(double t, const double *y, double *dy, void *user)
 {
@@ -143,10 +138,8 @@ static int restart(struct cvt_sim *sim, struct cvt_error *err)
 	if (m->fault[0])
 		return cvt_error_set(err, "solver failed at t = %.9g s: %s", sim->t, m->fault);
 	sim->nroots = cvt_model_begin_segment(m, sim->t, sim->ycur);
-	double rate = cvt_model_stiffness(m, sim->t, sim->ycur);
-	enum cvt_method method = rate > STIFF_RATE ? CVT_METHOD_BDF : CVT_METHOD_ERK8;
-	cvt_integrator_set_erk_control(sim->it, rate > FAST_SHAFT_RATE ? CVT_ERK_CONTROL_FREE :
-				       CVT_ERK_CONTROL_ARKODE);
+	enum cvt_method method = cvt_model_stiffness(m, sim->t, sim->ycur) > STIFF_RATE ?
+				 CVT_METHOD_BDF : CVT_METHOD_ERK8;
 	if (cvt_integrator_start(sim->it, method, sim->t, sim->ycur, m->p.rtol, m->abs_floor,
 				 sim->nroots, roots_cb, m->event_dir, err))
 		return solver_error(sim, err);

@@ -9,22 +9,19 @@ sc="$CVT_TOP/scenarios/vehicles/scooter-125.scn"
 steps=$($CVTBENCH run "$sc" --metric steps | sed 's/steps=//')
 
 expect_status "fit: the default limit, converges" 0 $CVTBENCH fit "$sc" --log "$TMP/log.csv" --free "m_roller:*0.7:*1.3"
-limit=$((20 * steps > 10000 ? 20 * steps : 10000))
-expect_text "fit: says the start's steps and the limit (20 x $steps, 10000 at least)" "$TMP/err" \
-	"the start's run took $steps steps; each run is limited to $limit (20 times the start's, 10000 at least)"
+expect_text "fit: says the start's steps and the limit (20 x $steps)" "$TMP/err" \
+	"the start's run took $steps steps; each run is limited to $((20 * steps)) (20 times the start's, 10000 at least)"
 check "fit: no run failed under the default limit" grep -q "(0 failed)" "$TMP/out"
 
-# a limit a step above the start's, from a start whose neighbours need
-# more (12 g: 477 steps; the preset's 10 g takes more than those around it)
-steps=$($CVTBENCH run "$sc" --set m_roller=12 --metric steps | sed 's/steps=//')
-expect_status "fit --run-steps $((steps + 1)): exit 1 (cannot converge)" 1 \
-	$CVTBENCH fit "$sc" --set m_roller=12 --log "$TMP/log.csv" --free "m_roller:*0.7:*1.3" --run-steps $((steps + 1))
+# a limit a few steps above the start's: the runs around it need more
+expect_status "fit --run-steps $((steps + 5)): exit 1 (cannot converge)" 1 \
+	$CVTBENCH fit "$sc" --log "$TMP/log.csv" --free "m_roller:*0.7:*1.3" --run-steps $((steps + 5))
 expect_text "... a failed run names its point and the limit" "$TMP/err" \
 	"steps in the run (its step limit) (the fit steps around it)"
 expect_text "... at the values that failed" "$TMP/err" "a run failed at m_roller = "
 check "... counted as failed evaluations" grep -q "^runs [0-9]* ([1-9][0-9]* failed)" "$TMP/out"
-check "... the best point still printed" grep -q "^m_roller  *g  *12 " "$TMP/out"
-expect_text "... the limit said as given" "$TMP/err" "limited to $((steps + 1)) (--run-steps)"
+check "... the best point still printed" grep -q "^m_roller  *g  *10 " "$TMP/out"
+expect_text "... the limit said as given" "$TMP/err" "limited to $((steps + 5)) (--run-steps)"
 # a limit the start's run itself passes: the fit cannot start
 expect_status "fit --run-steps 200: the start fails, exit 1" 1 \
 	$CVTBENCH fit "$sc" --log "$TMP/log.csv" --free m_roller --run-steps 200

@@ -87,22 +87,6 @@ int cvt_integrator_start(struct cvt_integrator *it, enum cvt_method method, doub
  */
 void cvt_integrator_set_screening(struct cvt_integrator *it, int points);
 
-/*
- * ERK8's step-size controller for the segments started after the call
- * (doc/MODEL.md "Step control on fast shaft modes"):
- *   CVT_ERK_CONTROL_ARKODE  ERKStep's defaults (the default): its
- *                           controller, and a window that keeps the step
- *                           unchanged while the controller asks for
- *                           1 to 1.5 times it;
- *   CVT_ERK_CONTROL_FREE    the same controller without the window: the
- *                           step follows it whatever the factor. Fewer
- *                           steps where the allowed step grows slowly (a
- *                           fast shaft mode bounds it), the same tolerance.
- * BDF segments ignore it.
- */
-enum cvt_erk_control { CVT_ERK_CONTROL_ARKODE, CVT_ERK_CONTROL_FREE };
-void cvt_integrator_set_erk_control(struct cvt_integrator *it, enum cvt_erk_control control);
-
 /* The cubic Hermite p(x) = c0 + c1 x + c2 x^2 + c3 x^3 on [0, 1] through
  * p(0) = g0, p'(0) = d0, p(1) = g1, p'(1) = d1, and its range there
  * [lo, hi]. The integrator's event prescreen and the peak trackers'

@@ -582,88 +582,6 @@ static void restart_repeats_the_step_sequence(void **state)
 	}
 }
 
-/* A shaft-like mode dragged by a slow swing: y0'' = -W^2 (y0 - sin(V t))
- * - 2 Z W y0', started on its steady response y0 = |H| sin(V t - phi),
- * H = W^2 / (W^2 - V^2 + 2i Z W V), which is then the exact solution. The
- * steps are bounded by the mode (W h up to DOP853's ~6.7 at this damping)
- * where the swing is slow and by its accuracy where it is fast: the
- * allowed step changes slowly, as on the presets' launches. */
-#define SHAFT_W 70.0
-#define SHAFT_Z 0.37
-#define SHAFT_V 0.5
-static int shaft(double t, const double *y, double *dy, void *user)
-{
-	(void)user;
-	dy[0] = y[1];
-	dy[1] = -SHAFT_W * SHAFT_W * (y[0] - sin(SHAFT_V * t)) - 2 * SHAFT_Z * SHAFT_W * y[1];
-	return 0;
-}
-
-static void shaft_exact(double t, double *y)
-{
-	double re = SHAFT_W * SHAFT_W - SHAFT_V * SHAFT_V, im = 2 * SHAFT_Z * SHAFT_W * SHAFT_V;
-	double gain = SHAFT_W * SHAFT_W / sqrt(re * re + im * im), phi = atan2(im, re);
-	y[0] = gain * sin(SHAFT_V * t - phi);
-	y[1] = gain * SHAFT_V * cos(SHAFT_V * t - phi);
-}
-
-/* The shaft over 20 s with a controller: its worst error at the steps'
- * ends (relative to max(|y|, floor)) and the steps it took. */
-static void shaft_run(struct cvt_integrator *it, enum cvt_erk_control control, double rtol,
-		      double *worst, long *steps)
-{
-	static const double floors[2] = { 1e-2, 1e-1 };
-	double y0[2];
-	struct cvt_error err;
-	shaft_exact(0, y0);
-	long before = cvt_integrator_steps(it);
-	cvt_integrator_set_erk_control(it, control);
-	if (cvt_integrator_start(it, CVT_METHOD_ERK8, 0, y0, rtol, floors, 0, NULL, NULL, &err))
-		fail_msg("%s", err.msg);
-	*worst = 0;
-	while (cvt_integrator_time(it) < 20) {
-		step(it, 20, NULL);
-		double ye[2];
-		const double *y = cvt_integrator_state(it);
-		shaft_exact(cvt_integrator_time(it), ye);
-		for (int k = 0; k < 2; k++)
-			*worst = fmax(*worst, fabs(y[k] - ye[k]) / fmax(fabs(ye[k]), floors[k]));
-	}
-	*steps = cvt_integrator_steps(it) - before;
-}
-
-/* Without ERKStep's step window (doc/MODEL.md "Step control on fast shaft
- * modes") the steps follow the controller: fewer of them on the
- * mode-bounded shaft, no less accurate at the same rtol and converging as
- * it tightens; a segment asking for ERKStep's own controller again steps
- * exactly as a fresh integrator's. */
-static void free_step_control_keeps_accuracy(void **state)
-{
-	(void)state;
-	struct cvt_integrator *it = make(2, shaft, NULL), *fresh = make(2, shaft, NULL);
-	double e_own, e_free[3];
-	long n_own, n_free[3];
-	const double rtol[3] = { 1e-6, 1e-8, 1e-10 };
-	shaft_run(it, CVT_ERK_CONTROL_ARKODE, 1e-8, &e_own, &n_own);
-	for (int k = 0; k < 3; k++)
-		shaft_run(it, CVT_ERK_CONTROL_FREE, rtol[k], &e_free[k], &n_free[k]);
-	/* measured: 794 steps, error 7.4e-7 with ERKStep's window; without
-	 * it 691, 4.7e-7; 2.9e-5, 4.7e-7, 1.1e-8 at rtol 1e-6, 1e-8, 1e-10 */
-	assert_true(n_free[1] < 0.9 * n_own);
-	assert_true(e_free[1] < 1.5 * e_own);
-	assert_true(e_free[1] < 0.1 * e_free[0] && e_free[2] < 0.1 * e_free[1]);
-	/* back to ERKStep's own controller: the fresh integrator's steps */
-	double e_back, e_fresh;
-	long n_back, n_fresh;
-	shaft_run(it, CVT_ERK_CONTROL_ARKODE, 1e-8, &e_back, &n_back);
-	shaft_run(fresh, CVT_ERK_CONTROL_ARKODE, 1e-8, &e_fresh, &n_fresh);
-	assert_int_equal(n_back, n_fresh);
-	assert_int_equal(n_back, n_own);
-	assert_true(e_back == e_fresh);
-	cvt_integrator_free(it);
-	cvt_integrator_free(fresh);
-}
-
 /* cvt_cubic_max against a dense scan: interior maxima, maxima at either
  * end, and a prefix [0, u1] that cuts a maximum off. */
 static void cubic_max_on_prefixes(void **state)
@@ -711,7 +629,6 @@ int main(void)
 		cmocka_unit_test(failure_is_reported_in_words),
 		cmocka_unit_test(repeated_recoverable_failure_stops),
 		cmocka_unit_test(restart_repeats_the_step_sequence),
-		cmocka_unit_test(free_step_control_keeps_accuracy),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -491,17 +491,12 @@ static void friction_hysteresis(const char *const *sets, int n, int springs_only
 		const struct fric_sample *a = &r.s[k - 1], *b = &r.s[k];
 		if (a->mode != 0 || b->mode != 0 || a->i <= p.ratio_min || a->i >= p.ratio_max)
 			continue;
-		/* the friction holds what the band allows: the ratio stays, but
-		 * for the creep where the force sits on the band's edge (the
-		 * clutch's take-up, 1.70-1.77 s, on some step sequences): slips
-		 * shorter than the samples' 1 ms (three switches between two
-		 * samples moved it by 1e-12), and the edge passed by what the
-		 * switch's location allows (1e-8 of F_p*) */
+		/* the friction holds what the band allows */
 		stuck_pairs++;
-		assert_true(fabs(a->i - b->i) <= 1e-10 * a->i);
+		assert_true(a->i == b->i);
 		double lever, target, up, down;
 		fric_expect(&p, a->i, a->T_2, &lever, &target, &up, &down);
-		if (!(a->F_fric <= up + 1e-8 * a->F_p_target && a->F_fric >= -down - 1e-8 * a->F_p_target))
+		if (!(a->F_fric <= up + 1e-9 * a->F_p_target && a->F_fric >= -down - 1e-9 * a->F_p_target))
 			fail_msg("t %.6f i %.9g F_fric %.9g band %.9g %.9g", a->t, a->i, a->F_fric, up, down);
 	}
 	assert_true(stuck_pairs > 1000); /* the turn at 20 s sticks for seconds */
