@@ -88,6 +88,10 @@ static void begin_segment(struct cvt_model *m, const struct cvt_slots *s, double
 	(void)t;
 	(void)y;
 	cvt_event_sides_dirs(((const struct governor *)cvt_private_c(m, s))->sides, NEVENTS, dir);
+	/* at full throttle the plate is g throughout (doc/MODEL.md "Speed
+	 * governor"): its switch would only be roundoff meeting 1 */
+	if (m->p.throttle >= 1)
+		dir[SWITCH] = CVT_EVENT_OFF;
 }
 
 static void act(struct cvt_model *m, const struct cvt_slots *s, int k, int found, double t, double *y)

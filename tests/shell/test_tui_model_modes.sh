@@ -52,3 +52,13 @@ got=$(logged "$TMP/gov.log" "speed governor closing the plate ended at")
 check "the governor letting go after the throttle closes is logged after 10 s ($got s)" \
 	awk -v t="$got" 'BEGIN { exit !(t != "" && t > 10 && t < 12) }'
 check "the ungoverned preset logs no governor" sh -c "! grep -qF 'speed governor' '$TMP/plain.log'"
+
+# ---- the Baja's governor at full throttle: the plate's switch is not
+# watched there (doc/MODEL.md "Speed governor"), so its cutting in at
+# 3610 rpm (gov_rpm 3800, droop 0.05) is logged; before, that switch's
+# degenerate root (g - 1 at g = 1) fired first and hid it ----
+printf 'include %s\nend 3\n' "$CVT_TOP/scenarios/vehicles/baja-ch440.scn" >"$TMP/baja.scn"
+events "$TMP/baja.scn" "$TMP/baja.log"
+want=$(crossing "$TMP/baja.scn" n_p_rpm 3610)
+got=$(logged "$TMP/baja.log" "speed governor closing the plate at 3610 rpm")
+check "baja: the governor cutting in is logged at the 3610 rpm crossing (log $got s, CSV $want s)" near "$got" "$want"
