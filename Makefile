@@ -308,6 +308,16 @@ $(COMPLETION): $(BIN) completion/gen-completion.sh completion/cvtbench.bash
 # there; then lintian (LINTIAN= skips it) must report no errors.
 # `make deb-test` extracts the .deb into a temporary root and runs the
 # extracted binary on an installed scenario (tests/deb-test.sh).
+# DEB_SEED=DIR (make test's tests/shell/test_install_deb.sh, DIR its build):
+# the copy starts with DIR's objects and archives and dpkg-buildpackage
+# skips its clean (-nc), so debian/rules' own make compiles only what the
+# package builds differently, searchpath.o for PREFIX=/usr (no prefix stamp
+# is copied), and links the program shared with Debian's LDFLAGS (nor a
+# link stamp); the other objects keep DIR's flags. 8 s of CPU against 20 s
+# for the whole compile with Debian's flags, which `make deb` without it
+# (CI's make deb-test) still does. DIR's objects must be built without a
+# sanitizer: the package links without one.
+DEB_SEED ?=
 DEB_DIR ?= $(BUILD)/deb
 DEB_ARCH := $(shell dpkg --print-architecture 2>/dev/null || echo amd64)
 DEB = $(DEB_DIR)/cvtbench_$(VERSION)_$(DEB_ARCH).deb
@@ -321,7 +331,10 @@ deb:
 	mkdir -p $(DEB_DIR)/cvtbench-$(VERSION)
 	tar -cf - --exclude='./build*' --exclude=./.git --exclude=./debian/cvtbench \
 		--exclude=./debian/.debhelper . | tar -xf - -C $(DEB_DIR)/cvtbench-$(VERSION)
-	cd $(DEB_DIR)/cvtbench-$(VERSION) && dpkg-buildpackage -us -uc -b -J$(DEB_JOBS)
+	if [ -n "$(DEB_SEED)" ]; then mkdir -p $(DEB_DIR)/cvtbench-$(VERSION)/build && \
+		cp -pR $(DEB_SEED)/obj $(DEB_SEED)/libcvtcore.a $(DEB_SEED)/libcvtbench.a \
+			$(DEB_DIR)/cvtbench-$(VERSION)/build/; fi
+	cd $(DEB_DIR)/cvtbench-$(VERSION) && dpkg-buildpackage -us -uc -b -J$(DEB_JOBS) $(if $(DEB_SEED),-nc)
 	if [ -n "$(LINTIAN)" ]; then \
 		$(LINTIAN) --fail-on error $(DEB_DIR)/cvtbench_$(VERSION)_$(DEB_ARCH).changes; fi
 	@echo "deb: $(DEB)"

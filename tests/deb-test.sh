@@ -1,10 +1,10 @@
 #!/bin/sh
-# The .deb round trip (make deb-test, which CI runs; not part of make test,
-# whose minute a second compile of the whole tree would double): checks the
-# package's name and that the build wrote nothing beside the source folder,
-# extracts the package with dpkg -x into a temporary root and runs the
-# extracted binary, with the search path pointed at the extracted share
-# folder, on an installed scenario. Prints "ok - ..." / "not ok - ...";
+# The .deb round trip (make deb-test, which CI runs, and make test's
+# tests/shell/test_install_deb.sh, on a package built from the suite's
+# objects): checks the package's name and that the build wrote nothing
+# beside the source folder, extracts the package with dpkg -x into a
+# temporary root and runs the extracted binary, with the search path
+# pointed at the extracted share folder, on an installed scenario. Prints "ok - ..." / "not ok - ...";
 # exits 1 when any check fails.
 #   tests/deb-test.sh PACKAGE.deb [SOURCE-TREE-BINARY]
 set -u
@@ -68,15 +68,24 @@ dpkg-deb -f "$deb" Depends >"$root/depends"
 deps_cover_needed() {
 	objdump -p "$x/usr/bin/cvtbench" | awk '$1 == "NEEDED" { print $2 }' >"$root/needed"
 	test -s "$root/needed" || return 1
+	# merged /usr: dpkg knows a library under one of its names ("LIB PATH"
+	# lines), all asked in one dpkg -S (each call reads dpkg's whole file
+	# list, 0.2 s of CPU: one a name was 3.7 s)
 	while read -r lib; do
 		path=$(ldconfig -p | awk -v l="$lib" '$1 == l { print $NF; exit }')
-		pkg=""
-		# merged /usr: dpkg knows a library under one of its two names
-		for f in "$path" "$(readlink -f "$path")" "/usr$path" "${path#/usr}"; do
-			[ -n "$pkg" ] || pkg=$(dpkg -S "$f" 2>/dev/null | head -n 1 | cut -d: -f1)
-		done
+		[ -n "$path" ] || { echo "#   $lib not in ldconfig's cache"; return 1; }
+		for f in "$path" "$(readlink -f "$path")" "/usr$path" "${path#/usr}"; do echo "$lib $f"; done
+	done <"$root/needed" >"$root/names"
+	# shellcheck disable=SC2046 # one argument a path (no blanks in them)
+	dpkg -S $(cut -d' ' -f2 "$root/names" | sort -u) >"$root/owners" 2>/dev/null
+	# "PKG[:ARCH]: PATH" lines; a library's package is the first of its names'
+	awk 'FILENAME == ARGV[1] { i = index($0, ": "); if (i) { p = substr($0, 1, i - 1); sub(/:.*/, "", p); own[substr($0, i + 2)] = p }; next }
+		!($1 in pkg) { pkg[$1] = ""; order[++n] = $1 }
+		pkg[$1] == "" && ($2 in own) { pkg[$1] = own[$2] }
+		END { for (k = 1; k <= n; k++) print order[k], pkg[order[k]] }' "$root/owners" "$root/names" >"$root/pkgs"
+	while read -r lib pkg; do
 		[ -n "$pkg" ] && grep -q "$pkg" "$root/depends" || { echo "#   $lib ($pkg) not in Depends"; return 1; }
-	done <"$root/needed"
+	done <"$root/pkgs"
 }
 check "the package depends on every shared library the binary needs" deps_cover_needed
 exit $failed

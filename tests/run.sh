@@ -32,7 +32,7 @@ log_dir="$BUILD/test-logs"
 mkdir -p "$log_dir"
 durations="$log_dir/durations"
 # before any timing exists (a fresh clone): the slowest of the last measure
-slow_first="test_pair_corners test_valgrind test_param_corners test_tui_tmux
+slow_first="test_install_deb test_pair_corners test_valgrind test_param_corners test_tui_tmux
 test_tui_valgrind test_figures test_tui_storm test_cli_sweep test_reference"
 suite_start=$(date +%s.%N)
 
