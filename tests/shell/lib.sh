@@ -25,9 +25,24 @@ expect_status() {
 	fi
 }
 
+# has_text FILE TEXT: a line of FILE holds TEXT literally (grep -qF's
+# answer). The first 20 lines by the shell's own read, a longer file by
+# grep: a process costs ~5 ms of CPU here, and test_cli_run alone asks
+# ~340 times, of one-line messages (3.7 -> 2.8 s CPU); dash reads a byte a
+# call, so a long file is grep's.
+has_text() {
+	_lib_n=0
+	while IFS= read -r _lib_line || [ -n "$_lib_line" ]; do
+		case $_lib_line in *"$2"*) return 0 ;; esac
+		_lib_n=$((_lib_n + 1))
+		[ "$_lib_n" -lt 20 ] || { grep -qF -- "$2" "$1"; return; }
+	done <"$1"
+	return 1
+}
+
 # expect_text NAME FILE TEXT: FILE contains TEXT literally.
 expect_text() {
-	if grep -qF -- "$3" "$2"; then ok "$1"; else
+	if has_text "$2" "$3"; then ok "$1"; else
 		not_ok "$1 (no '$3' in $2)"; sed 's/^/#   /' "$2" | head -5
 	fi
 }

@@ -30,8 +30,10 @@ done
 
 check "README opens with make run" sh -c "head -20 README.md | grep -q 'make run'"
 check "README opens with make test" sh -c "head -20 README.md | grep -q 'make test'"
+# the names the man page documents, read once (a grep a name was ~0.7 s)
+documented=" $(sed -n 's/^\.BR \([^ ]*\) .*/\1/p' man/cvtbench.1 | tr '\n' ' ') "
 for name in $($CVTBENCH params | tail -n +2 | cut -d' ' -f1); do
-	check "man page documents $name" grep -q "^\.BR $name " man/cvtbench.1
+	case $documented in *" $name "*) ok "man page documents $name" ;; *) not_ok "man page documents $name" ;; esac
 done
 
 # README's worked examples print what the program prints

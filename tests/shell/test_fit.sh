@@ -17,12 +17,16 @@ sc="$CVT_TOP/scenarios/vehicles/scooter-125.scn"
 truth="--set m_roller=11.3 --set F_s0=680"
 free="m_roller:*0.7:*1.3,F_s0:*0.7:*1.3"
 
-# truth within 2 sigma, seed by seed
+# truth within 2 sigma, seed by seed; seeds 1 and 2 write their fitted
+# files (-o prints the same), read below
 inside_m=0 inside_f=0 seeds="1 2 3 4 5"
+mkdir -p "$TMP/out dir"
 for seed in $seeds; do
 	# shellcheck disable=SC2086 # the --set words split on purpose
 	mklog $truth --noise-rpm 50 --seed "$seed" --every 0.05 "$sc" >"$TMP/log$seed.csv"
-	$CVTBENCH fit "$sc" --log "$TMP/log$seed.csv" --free "$free" >"$TMP/fit$seed.out" 2>"$TMP/fit$seed.err"
+	set --
+	[ "$seed" -gt 2 ] || set -- -o "$TMP/out dir/fitted$seed.scn"
+	$CVTBENCH fit "$sc" --log "$TMP/log$seed.csv" --free "$free" "$@" >"$TMP/fit$seed.out" 2>"$TMP/fit$seed.err"
 	m=$(fitted m_roller "$TMP/fit$seed.out") sm=$(sigma m_roller "$TMP/fit$seed.out")
 	f=$(fitted F_s0 "$TMP/fit$seed.out") sf=$(sigma F_s0 "$TMP/fit$seed.out")
 	echo "# seed $seed: m_roller $m +- $sm g, F_s0 $f +- $sf N"
@@ -38,19 +42,16 @@ check "runs, iterations and time on stderr" grep -q "^fit: [0-9]* runs, [0-9]* i
 check "progress on stderr" grep -q "^fit: iteration 1: " "$TMP/fit1.err"
 
 # -o: the fitted file reproduces the reported residual exactly
-mkdir -p "$TMP/out dir"
-$CVTBENCH fit "$sc" --log "$TMP/log1.csv" --free "$free" -o "$TMP/out dir/fitted.scn" >"$TMP/o.out" 2>/dev/null
-after=$(sed -n 's/^residual: log_shift_rms_rpm [^ ]* -> //p' "$TMP/o.out")
-(cd / && $CVTBENCH run "$TMP/out dir/fitted.scn" --log "$TMP/log1.csv" --metric steps) >"$TMP/re.out" 2>/dev/null
+after=$(sed -n 's/^residual: log_shift_rms_rpm [^ ]* -> //p' "$TMP/fit1.out")
+(cd / && $CVTBENCH run "$TMP/out dir/fitted1.scn" --log "$TMP/log1.csv" --metric steps) >"$TMP/re.out" 2>/dev/null
 check "run FITTED.scn --log reproduces the residual ($after)" test "$(val log_shift_rms_rpm "$TMP/re.out")" = "$after"
-check "the fitted file includes the original relatively" grep -q '^include "\{0,1\}\.\./' "$TMP/out dir/fitted.scn"
-check "the fitted file gives the uncertainty" grep -q "^set m_roller [0-9.]*  # g, 1 sigma [0-9.]" "$TMP/out dir/fitted.scn"
+check "the fitted file includes the original relatively" grep -q '^include "\{0,1\}\.\./' "$TMP/out dir/fitted1.scn"
+check "the fitted file gives the uncertainty" grep -q "^set m_roller [0-9.]*  # g, 1 sigma [0-9.]" "$TMP/out dir/fitted1.scn"
 
 # a half-throttle log of the same truth, predicted by a fitted file: seed
 # 2's, a fit inside 1 sigma of the truth in both parameters (seed 1's, at
 # 2.6 sigma, is the tail the 2-sigma count above allows for; since the
 # presets' engine drag it predicts the half-throttle log to 1.21 sigma)
-$CVTBENCH fit "$sc" --log "$TMP/log2.csv" --free "$free" -o "$TMP/out dir/fitted2.scn" >/dev/null 2>&1
 # shellcheck disable=SC2086
 mklog $truth --set throttle=0.5 --noise-rpm 50 --seed 99 --every 0.05 "$sc" >"$TMP/half.csv"
 $CVTBENCH run "$TMP/out dir/fitted2.scn" --set throttle=0.5 --log "$TMP/half.csv" --metric steps >"$TMP/half.out" 2>/dev/null

@@ -11,8 +11,14 @@ tui() { "$CVTBENCH" tui --headless "$@"; }
 # row N (1-based) of a dump
 row() { sed -n "$1p" "$2"; }
 # the status line that holds NAME
+# (the shell's own read: a sed and a grep for each of 45 calls were ~0.5 s)
 status_has() { # NAME FILE TEXT
-	if sed -n '1,4p' "$2" | grep -qF -- "$3"; then ok "$1"; else
+	_n=0 _in=1
+	while [ "$_n" -lt 4 ] && IFS= read -r _l; do
+		_n=$((_n + 1))
+		case $_l in *"$3"*) _in=0 && break ;; esac
+	done <"$2"
+	if [ "$_in" -eq 0 ]; then ok "$1"; else
 		not_ok "$1 (no '$3' in the status)"; sed -n '1,4p' "$2" | sed 's/^/#   /'
 	fi
 }
