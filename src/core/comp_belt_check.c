@@ -3,7 +3,8 @@
  * evaluates the variator (the forces law, or belt_check in the schedule
  * law), the belt's torque over its capacity; in the schedule law the
  * roller mass that would hold the scheduled ratio. No state, no event: its
- * point hook fills the point's variator where the forces law's did not.
+ * point hook evaluates the variator where the forces law's did not, and
+ * fills the variator's outputs (cvt_forces_outputs, its own).
  */
 #include "cvtbench/core/components.h"
 #include "cvtbench/core/channels.h"
@@ -15,14 +16,35 @@ static const struct cvt_param_info params[] = {
 			   "belt capacity and roller-mass diagnostics in the schedule law"),
 };
 
-static double ch_belt_use(const struct cvt_point *p) { return cvt_point_var(p, p->var.belt_use); }
-static double ch_m_roller_eq(const struct cvt_point *p) { return cvt_point_var(p, p->var.m_roller_eq * 1e3); }
+/* its outputs, one a channel row */
+enum { OUT_BELT_USE, OUT_M_ROLLER_EQ, NOUT };
+
+/* their place in a point (found once: belt_use's get reads it at every
+ * point the summary's tracker screens) */
+static int out_base(void)
+{
+	static int base = -1;
+	if (base < 0)
+		base = cvt_component_out_base(&cvt_comp_belt_check);
+	return base;
+}
+
+void cvt_belt_check_outputs(const struct cvt_variator_state *st, struct cvt_point *pt)
+{
+	double *o = pt->out + out_base();
+	o[OUT_BELT_USE] = st->belt_use;
+	o[OUT_M_ROLLER_EQ] = st->m_roller_eq * 1e3;
+}
+
+/* a get of its own, not the row's output: the summary's belt_use tracker
+ * (cvt_sim_add_peak) takes a function of the point */
+static double ch_belt_use(const struct cvt_point *p) { return p->out[out_base() + OUT_BELT_USE]; }
 static int with_variator(const struct cvt_params *p) { return cvt_params_variator(p); }
 static int with_belt_check(const struct cvt_params *p) { return p->ratio_law == CVT_LAW_SCHEDULE && p->belt_check; }
 
 static const struct cvt_channel_info channels[] = {
 	{ "belt_use", "-", "-", 1, 0, "belt torque over its capacity, the larger pulley's (> 1: slips)", ch_belt_use, with_variator, 0 },
-	{ "m_roller_eq", "g", "g", 1, 0, "roller mass that would hold the scheduled ratio", ch_m_roller_eq, with_belt_check, 0 },
+	{ "m_roller_eq", "g", "g", 1, 0, "roller mass that would hold the scheduled ratio", NULL, with_belt_check, OUT_M_ROLLER_EQ },
 };
 
 static int present(const struct cvt_params *p)
@@ -36,8 +58,11 @@ static void point(const struct cvt_model *m, const struct cvt_slots *s, const st
 	(void)s;
 	if (!with_dynamics || q->has_var)
 		return; /* the forces law's point has it */
-	pt->var = q->var;
-	pt->has_var = cvt_variator_eval(&m->var, q->i, q->wf, q->T_2, q->T_p, 0, &pt->var, NULL) == 0;
+	struct cvt_variator_state st = q->var;
+	if (cvt_variator_eval(&m->var, q->i, q->wf, q->T_2, q->T_p, 0, &st, NULL) == 0) {
+		cvt_forces_outputs(&st, pt);
+		cvt_belt_check_outputs(&st, pt);
+	}
 }
 
 const struct cvt_component cvt_comp_belt_check = {
@@ -46,6 +71,7 @@ const struct cvt_component cvt_comp_belt_check = {
 	.nparams = CVT_COUNT(params),
 	.channels = channels,
 	.nchannels = CVT_COUNT(channels),
+	.nout = NOUT,
 	.present = present,
 	.point = point,
 };

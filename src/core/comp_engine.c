@@ -162,12 +162,20 @@ static const struct cvt_param_info curve_params[] = {
 	CVT_PARAM_REAL_ROW("gov_tau", gov_tau, "s", 1, 0.1, 0, 10, CVT_PARAM_OPEN_MIN, "speed governor's lag: dg/dt = (g* - g)/gov_tau"),
 };
 
-static double ch_throttle(const struct cvt_point *p) { return p->throttle; }
 static int with_curve(const struct cvt_params *p) { return curve_present(p); }
 
 static const struct cvt_channel_info curve_channels[] = {
-	{ "throttle", "-", "-", 1, 0, "throttle command (engine = curve)", ch_throttle, with_curve, 0 },
+	{ "throttle", "-", "-", 1, 0, "throttle command (engine = curve)", NULL, with_curve, 0 },
 };
+
+/* its output: the throttle command, in every point (motion points too) */
+static void curve_point(const struct cvt_model *m, const struct cvt_slots *s,
+			const struct cvt_quantities *q, int with_dynamics, struct cvt_point *pt)
+{
+	(void)q;
+	(void)with_dynamics;
+	pt->out[s->out] = m->p.throttle;
+}
 
 static double corner(const struct cvt_model *m, const double *y, int k)
 {
@@ -257,6 +265,7 @@ const struct cvt_component cvt_comp_engine_corners = {
 	.nparams = CVT_COUNT(curve_params),
 	.channels = curve_channels,
 	.nchannels = CVT_COUNT(curve_channels),
+	.nout = 1,
 	.private_size = sizeof(struct corners),
 	.events = corners,
 	.nevents = CVT_ENGINE_EV_N,
@@ -264,5 +273,6 @@ const struct cvt_component cvt_comp_engine_corners = {
 	.lock = curve_lock,
 	.begin_segment = curve_begin,
 	.act = curve_act,
+	.point = curve_point,
 	.mode_text = curve_mode_text,
 };

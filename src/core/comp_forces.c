@@ -120,16 +120,29 @@ static const struct cvt_param_info params[] = {
 	CVT_PARAM_REAL_ROW("fric_static", fric_static, "-", 1, 1, 1, 10, 0, "static over kinetic shift friction: a ratio at rest leaves at this times the band"),
 };
 
-static double ch_F_p(const struct cvt_point *p) { return cvt_point_var(p, p->var.F_p); }
-static double ch_F_p_target(const struct cvt_point *p) { return cvt_point_var(p, p->var.F_p_target); }
-static double ch_F_s(const struct cvt_point *p) { return cvt_point_var(p, p->var.F_s); }
-static double ch_x_p(const struct cvt_point *p) { return cvt_point_var(p, p->var.x_p * 1e3); }
-static double ch_x_s(const struct cvt_point *p) { return cvt_point_var(p, p->var.x_s * 1e3); }
-static double ch_r_roller(const struct cvt_point *p) { return cvt_point_var(p, p->var.r_roller * 1e3); }
+/* its outputs, one a channel row (cvt_forces_outputs fills them) */
+enum {
+	OUT_F_P, OUT_F_P_TARGET, OUT_F_S, OUT_X_P, OUT_X_S, OUT_R_ROLLER,
+	OUT_PSI_FLY, OUT_THETA_HELIX, OUT_F_TORSION, OUT_F_FRIC, OUT_SHIFT_MODE, NOUT
+};
+
+void cvt_forces_outputs(const struct cvt_variator_state *st, struct cvt_point *pt)
+{
+	double *o = pt->out + cvt_component_out_base(&cvt_comp_forces);
+	o[OUT_F_P] = st->F_p;
+	o[OUT_F_P_TARGET] = st->F_p_target;
+	o[OUT_F_S] = st->F_s;
+	o[OUT_X_P] = st->x_p * 1e3;
+	o[OUT_X_S] = st->x_s * 1e3;
+	o[OUT_R_ROLLER] = st->r_roller * 1e3;
+	o[OUT_PSI_FLY] = st->psi_fly / DEG;
+	o[OUT_THETA_HELIX] = st->theta_helix / DEG;
+	o[OUT_F_TORSION] = st->F_torsion;
+	o[OUT_F_FRIC] = st->F_fric;
+	o[OUT_SHIFT_MODE] = st->shift_mode;
+}
+
 static int with_variator(const struct cvt_params *p) { return cvt_params_variator(p); }
-static double ch_psi_fly(const struct cvt_point *p) { return cvt_point_var(p, p->var.psi_fly / DEG); }
-static double ch_theta_helix(const struct cvt_point *p) { return cvt_point_var(p, p->var.theta_helix / DEG); }
-static double ch_F_torsion(const struct cvt_point *p) { return cvt_point_var(p, p->var.F_torsion); }
 /* the profiles' channels: the forces law's points fill them */
 static int with_flyweight(const struct cvt_params *p)
 {
@@ -137,8 +150,6 @@ static int with_flyweight(const struct cvt_params *p)
 }
 static int with_helix(const struct cvt_params *p) { return p->ratio_law == CVT_LAW_FORCES && p->helix.n > 0; }
 static int with_torsion(const struct cvt_params *p) { return p->ratio_law == CVT_LAW_FORCES && p->k_torsion > 0; }
-static double ch_F_fric(const struct cvt_point *p) { return cvt_point_var(p, p->var.F_fric); }
-static double ch_shift_mode(const struct cvt_point *p) { return cvt_point_var(p, p->var.shift_mode); }
 /* the friction's columns only in runs that start with it (as a part) */
 static int with_friction(const struct cvt_params *p)
 {
@@ -147,19 +158,19 @@ static int with_friction(const struct cvt_params *p)
 }
 
 static const struct cvt_channel_info channels[] = {
-	{ "F_p", "N", "N", 1, 0, "roller thrust on the primary minus its spring", ch_F_p, with_variator, 0 },
-	{ "F_p_target", "N", "N", 1, 0, "primary thrust F_p* = Q F_s that holds the ratio", ch_F_p_target, with_variator, 0 },
-	{ "F_s", "N", "N", 1, 0, "contra spring plus torque cam on the secondary", ch_F_s, with_variator, 0 },
-	{ "x_p", "mm", "mm", 1, 0, "primary sheave travel from ratio_min", ch_x_p, with_variator, 0 },
-	{ "x_s", "mm", "mm", 1, 0, "secondary sheave travel from ratio_min", ch_x_s, with_variator, 0 },
-	{ "r_roller", "mm", "mm", 1, 0, "roller radius on its ramp", ch_r_roller, with_variator, 0 },
+	{ "F_p", "N", "N", 1, 0, "roller thrust on the primary minus its spring", NULL, with_variator, OUT_F_P },
+	{ "F_p_target", "N", "N", 1, 0, "primary thrust F_p* = Q F_s that holds the ratio", NULL, with_variator, OUT_F_P_TARGET },
+	{ "F_s", "N", "N", 1, 0, "contra spring plus torque cam on the secondary", NULL, with_variator, OUT_F_S },
+	{ "x_p", "mm", "mm", 1, 0, "primary sheave travel from ratio_min", NULL, with_variator, OUT_X_P },
+	{ "x_s", "mm", "mm", 1, 0, "secondary sheave travel from ratio_min", NULL, with_variator, OUT_X_S },
+	{ "r_roller", "mm", "mm", 1, 0, "roller radius on its ramp", NULL, with_variator, OUT_R_ROLLER },
 	/* the profiles (doc/MODEL.md "Ramp, flyweight and helix profiles"),
 	 * where the run has them */
-	{ "psi_fly", "deg", "deg", 1, 0, "flyweight arm's angle from the radial direction", ch_psi_fly, with_flyweight, 0 },
-	{ "theta_helix", "deg", "deg", 1, 0, "helix angle at the secondary's travel", ch_theta_helix, with_helix, 0 },
-	{ "F_torsion", "N", "N", 1, 0, "torsion spring's axial force through the helix (a part of F_s)", ch_F_torsion, with_torsion, 0 },
-	{ "F_fric", "N", "N", 1, 0, "shift friction against the rollers, on the primary's axis (+ up, - down, stuck: what it holds)", ch_F_fric, with_friction, 0 },
-	{ "shift_mode", "-", "-", 1, 0, "shift friction's mode: 1 sliding up, -1 sliding down, 0 held (in the band or on a stop)", ch_shift_mode, with_friction, 0 },
+	{ "psi_fly", "deg", "deg", 1, 0, "flyweight arm's angle from the radial direction", NULL, with_flyweight, OUT_PSI_FLY },
+	{ "theta_helix", "deg", "deg", 1, 0, "helix angle at the secondary's travel", NULL, with_helix, OUT_THETA_HELIX },
+	{ "F_torsion", "N", "N", 1, 0, "torsion spring's axial force through the helix (a part of F_s)", NULL, with_torsion, OUT_F_TORSION },
+	{ "F_fric", "N", "N", 1, 0, "shift friction against the rollers, on the primary's axis (+ up, - down, stuck: what it holds)", NULL, with_friction, OUT_F_FRIC },
+	{ "shift_mode", "-", "-", 1, 0, "shift friction's mode: 1 sliding up, -1 sliding down, 0 held (in the band or on a stop)", NULL, with_friction, OUT_SHIFT_MODE },
 };
 
 static double ratio(const struct cvt_model *m, double t, const double *y)
@@ -452,7 +463,7 @@ static void point(const struct cvt_model *m, const struct cvt_slots *s, const st
 	(void)s;
 	if (!with_dynamics || !q->has_var)
 		return; /* no geometry at this ratio: belt_check's eval, if any */
-	pt->var = q->var;
+	struct cvt_variator_state st = q->var;
 	/* the sheave clamps with the rollers' thrust while it moves; held (on
 	 * a stop, or no shift at w_f = 0: i' = 0) the stop takes the
 	 * difference and the belt is clamped by its own reaction F_p*
@@ -461,10 +472,11 @@ static void point(const struct cvt_model *m, const struct cvt_slots *s, const st
 	 * the rollers' thrust is the clamp, as the slip's capacity has it
 	 * (doc/MODEL.md "Belt slip and primary engagement") */
 	int thrust_clamps = q->di != 0 || (m->p.clutch == CVT_CLUTCH_PRIMARY && stop_of(m) == CVT_STOP_MIN);
-	cvt_variator_retorque(&m->var, &pt->var, q->T_2, q->T_p, thrust_clamps);
-	cvt_variator_rebalance(&m->var, &pt->var, q->wf);
-	cvt_variator_profile_state(&m->var, &pt->var);
-	pt->has_var = 1;
+	cvt_variator_retorque(&m->var, &st, q->T_2, q->T_p, thrust_clamps);
+	cvt_variator_rebalance(&m->var, &st, q->wf);
+	cvt_variator_profile_state(&m->var, &st);
+	cvt_forces_outputs(&st, pt);
+	cvt_belt_check_outputs(&st, pt);
 }
 
 static int cam_watched(const struct cvt_model *m)
@@ -690,6 +702,7 @@ const struct cvt_component cvt_comp_forces = {
 	.nparams = CVT_COUNT(params),
 	.channels = channels,
 	.nchannels = CVT_COUNT(channels),
+	.nout = NOUT,
 	.states = states,
 	.nstates = NSTATES,
 	.ledger = ledger,

@@ -75,6 +75,17 @@ int cvt_component_own_params(const struct cvt_component *c)
 	return n;
 }
 
+int cvt_component_out_base(const struct cvt_component *c)
+{
+	int out = 0;
+	for (int k = 0; k < CVT_COUNT(shipped); k++) {
+		if (shipped[k] == c)
+			return out;
+		out += shipped[k]->nout;
+	}
+	return -1;
+}
+
 int cvt_component_param_base(const struct cvt_component *c)
 {
 	int param = 0;
@@ -453,11 +464,9 @@ static void point_motion(const struct cvt_model *m, double t, const double *y,
 	pt->v = q->v;
 	pt->has_geometry = 0;
 	pt->geom.delta = pt->geom.rp = pt->geom.rs = pt->rp_dot = pt->rs_dot = pt->vax_p = pt->vax_s = NAN;
-	pt->throttle = m->p.engine == CVT_ENGINE_CURVE ? m->p.throttle : NAN;
 	/* no clutch: none of its outputs */
 	pt->wb = pt->T_cc = NAN;
 	pt->clutch_state = -1;
-	pt->has_var = 0;
 	for (int k = 0; k < CVT_MAX_OUT; k++)
 		pt->out[k] = NAN;
 	for (int k = 0; k < m->npoint; k++)

@@ -6,6 +6,16 @@
 #include <string.h>
 #include "cvtbench/core/sim.h"
 #include "cvtbench/core/params.h"
+#include "cvtbench/core/channels.h"
+
+/* A shipped channel's value at a point (its row by name: a component's
+ * outputs are read as the front ends read them) */
+static inline double point_channel(const struct cvt_point *pt, const char *name)
+{
+	int k = cvt_channel_find(name);
+	assert_true(k >= 0);
+	return cvt_channel_value(&cvt_channel_table(NULL)[k], pt);
+}
 
 struct recording {
 	struct cvt_point *pts;

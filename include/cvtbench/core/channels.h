@@ -31,12 +31,6 @@ struct cvt_channel_info {
 	int out;
 };
 
-/* A variator quantity of a point: NAN where the point has none. */
-static inline double cvt_point_var(const struct cvt_point *p, double v)
-{
-	return p->has_var ? v : NAN;
-}
-
 /* A row's value at a point. */
 static inline double cvt_channel_value(const struct cvt_channel_info *c, const struct cvt_point *pt)
 {

@@ -39,7 +39,10 @@
  *     private block (cvt_private(m, s); its modes and whatever it keeps
  *     between calls, copied with the model), q->own[s->own ..], its own
  *     parameters (cvt_own_param(m, s, k), rows with CVT_PARAM_OWN) and its
- *     outputs pt->out[s->out ..] in its point hook;
+ *     outputs pt->out[s->out ..] in its point hook, or in a function of
+ *     its own that components.h offers another's point hook (the
+ *     variator's outputs: whichever of forces and belt_check evaluates the
+ *     variator at a point calls both components' fillers);
  *   - to read: m->p (every parameter), the published quantities of struct
  *     cvt_quantities that components earlier in the pass wrote, the
  *     published modes (struct cvt_modes), the study's solver coordinates

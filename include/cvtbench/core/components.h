@@ -43,6 +43,17 @@ int cvt_component_own_params(const struct cvt_component *c);
 /* The place of a shipped component's own parameters in struct
  * cvt_params.own (the list's order; -1: not shipped). */
 int cvt_component_param_base(const struct cvt_component *c);
+/* The place of a shipped component's outputs in struct cvt_point.out (the
+ * list's order, whether the run has it or not; -1: not shipped). */
+int cvt_component_out_base(const struct cvt_component *c);
+
+/* The variator's outputs of a point from its state st: the forces
+ * component's rows (F_p, ..., shift_mode) and belt_check's (belt_use,
+ * m_roller_eq). Whichever component evaluates the variator at a point
+ * fills both: the forces law's point (with its torques) or, in the
+ * schedule law, belt_check's. */
+void cvt_forces_outputs(const struct cvt_variator_state *st, struct cvt_point *pt);
+void cvt_belt_check_outputs(const struct cvt_variator_state *st, struct cvt_point *pt);
 
 /*
  * The flywheel's torque balance T_e - T_bf - T_p at wf = 0, just above zero

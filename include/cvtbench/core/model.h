@@ -50,7 +50,7 @@
 #define CVT_MAX_EVENTS 48  /* declared by one model's components */
 #define CVT_MAX_PRIVATE 640 /* bytes of one model's private blocks */
 #define CVT_MAX_OWN 8      /* own quantities of one model's components */
-#define CVT_MAX_OUT 8      /* outputs of one model's components in a point */
+#define CVT_MAX_OUT 32     /* outputs of one model's components in a point */
 
 /* The physical state in struct cvt_point (the study's components, always
  * present; extra components' states follow, in model order). */
@@ -319,13 +319,12 @@ struct cvt_point {
 	struct cvt_geometry geom;
 	double rp_dot, rs_dot, vax_p, vax_s;
 	/* the mechanical CVT (NAN where the run has no such part) */
-	double throttle;            /* the throttle command */
 	double T_2, T_cc, wb;       /* clutch torque, capacity, bell speed */
 	int clutch_state;           /* 0 open, 1 slipping, 2 locked; -1 no clutch */
-	int has_var;
-	struct cvt_variator_state var;
 	/* the components' outputs (struct cvt_component.nout; NAN where a
-	 * component is absent or the point has no dynamics) */
+	 * component is absent or the point has no dynamics): the throttle
+	 * (the engine corners'), the variator's (the forces law's and
+	 * belt_check's), ...; read through their channel rows */
 	double out[CVT_MAX_OUT];
 };
 
@@ -486,9 +485,9 @@ void cvt_model_point(const struct cvt_model *m, double t, const double *y,
 		     int with_ledger, int with_geometry, struct cvt_point *pt);
 /*
  * The part of a point that the states give without the dynamics: t, y,
- * ratio, v, wb, clutch_state, throttle, twist_rate and T_s (as
+ * ratio, v, wb, clutch_state, the throttle, twist_rate and T_s (as
  * cvt_model_point has them, bit for bit); every other torque, the ledger,
- * the geometry and the variator are NAN (has_var 0). For 1 ms grids of
+ * the geometry and the variator's outputs are NAN. For 1 ms grids of
  * speeds and modes, and the peak trackers' screens.
  */
 void cvt_model_motion_point(const struct cvt_model *m, double t, const double *y,

@@ -179,7 +179,7 @@ static void first_torque_at_the_spring_force_at_contact(void **state)
 	assert_int_equal(r.n, 1);
 	double wf = r.pts[0].y[CVT_Y_WF];
 	printf("# first torque at %.9g rpm, analytic %.9g rpm (F_p %.3g N); energy residual %.3g\n",
-	       wf / RPM, sqrt(F / a) / RPM, r.pts[0].var.F_p, residual);
+	       wf / RPM, sqrt(F / a) / RPM, point_channel(&r.pts[0], "F_p"), residual);
 	assert_true(fabs(wf - sqrt(F / a)) <= 1e-6 * sqrt(F / a));
 	assert_true(residual <= 1e-8);
 	recording_free(&r);

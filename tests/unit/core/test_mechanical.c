@@ -34,13 +34,6 @@ static void scooter(struct cvt_params *p)
 	scooter_125(p);
 }
 
-static double channel(const struct cvt_point *pt, const char *name)
-{
-	int k = cvt_channel_find(name);
-	assert_true(k >= 0);
-	return cvt_channel_value(&cvt_channel_table(NULL)[k], pt);
-}
-
 static double rel(double a, double b)
 {
 	return fabs(a - b) / fmax(fabs(b), 1e-300);
@@ -77,27 +70,27 @@ static void channels_match_formulas(void **state)
 		double phi = p.phi_0 + k * fmin(x_p, p.ramp_travel);
 		double r_r = ramp_radius(&p, fmin(x_p, p.ramp_travel));
 		double F_p = p.n_rollers * p.m_roller * wf * wf * r_r / tan(phi) - (p.F_p0 + p.k_p * x_p);
-		double T_2 = channel(pt, "T_clutch");
+		double T_2 = point_channel(pt, "T_clutch");
 		double F_s = p.F_s0 + p.k_s * x_s + p.kappa * fmax(T_2, 0) / (p.r_cam * tan(p.theta_cam));
 		double T_cap2 = 2 * p.mu_belt * F_s * g.rs / cos(p.alpha);
 		double Q = (PI - 2 * g.delta) / (PI + 2 * g.delta) * (1 + p.c_q * fabs(T_2) / T_cap2);
 		/* the rollers clamp a moving sheave; a held one (i' = 0) or one
 		 * they no longer push (F_p <= 0) is clamped by the belt's
 		 * reaction F_p* (doc/MODEL.md "Belt use") */
-		double F_1 = channel(pt, "ratio_rate") != 0 && F_p > 0 ? F_p : Q * F_s;
+		double F_1 = point_channel(pt, "ratio_rate") != 0 && F_p > 0 ? F_p : Q * F_s;
 		double T_cap1 = 2 * p.mu_belt * F_1 * g.rp / cos(p.alpha);
 		double use = fmax(fabs(pt->T_p) / T_cap1, fabs(T_2) / T_cap2);
 		double w_2 = i * wf;
 		double F_n = fmax(0, si(&p, "m_shoe") * si(&p, "r_shoe") * w_2 * w_2 - si(&p, "F_shoe"));
-		int st = (int)channel(pt, "clutch_state");
+		int st = (int)point_channel(pt, "clutch_state");
 		double dir = st == 2 ? (T_2 >= 0 ? 1 : -1) : 1;
 		double s = dir > 0 ? si(&p, "self_energise") : 1 / (2 - 1 / si(&p, "self_energise"));
 		double T_cc = si(&p, "n_shoes") * si(&p, "mu_clutch") * si(&p, "R_drum") * F_n * s;
 		double checks[][2] = {
-			{ channel(pt, "x_p"), x_p * 1e3 }, { channel(pt, "x_s"), x_s * 1e3 },
-			{ channel(pt, "r_roller"), r_r * 1e3 }, { channel(pt, "F_p"), F_p },
-			{ channel(pt, "F_s"), F_s }, { channel(pt, "F_p_target"), Q * F_s },
-			{ channel(pt, "belt_use"), use }, { channel(pt, "T_clutch_cap"), T_cc },
+			{ point_channel(pt, "x_p"), x_p * 1e3 }, { point_channel(pt, "x_s"), x_s * 1e3 },
+			{ point_channel(pt, "r_roller"), r_r * 1e3 }, { point_channel(pt, "F_p"), F_p },
+			{ point_channel(pt, "F_s"), F_s }, { point_channel(pt, "F_p_target"), Q * F_s },
+			{ point_channel(pt, "belt_use"), use }, { point_channel(pt, "T_clutch_cap"), T_cc },
 		};
 		for (size_t c = 0; c < sizeof checks / sizeof checks[0]; c++)
 			if (fabs(checks[c][1]) > 1e-9)
@@ -109,10 +102,10 @@ static void channels_match_formulas(void **state)
 		}
 		if (st == 2) {
 			locked++;
-			assert_true(rel(channel(pt, "n_bell_rpm"), w_2 / RPM) < 1e-12);
+			assert_true(rel(point_channel(pt, "n_bell_rpm"), w_2 / RPM) < 1e-12);
 			assert_true(fabs(T_2) <= T_cc);
 		}
-		assert_true(rel(channel(pt, "throttle"), p.throttle) == 0);
+		assert_true(rel(point_channel(pt, "throttle"), p.throttle) == 0);
 	}
 	print_message("channels: worst relative difference %.3g (%d slipping, %d locked samples)\n",
 		      worst, slipping, locked);
@@ -130,7 +123,7 @@ static void check_roller_mass_equivalent(struct cvt_params p)
 	record_run(&p, 0.5, 0, &r);
 	for (size_t n = 1; n < r.n; n++) {
 		const struct cvt_point *pt = &r.pts[n];
-		double m_eq = channel(pt, "m_roller_eq") * 1e-3;
+		double m_eq = point_channel(pt, "m_roller_eq") * 1e-3;
 		struct cvt_params q = p;
 		q.m_roller = m_eq;
 		struct cvt_variator_spec vs;
@@ -139,8 +132,8 @@ static void check_roller_mass_equivalent(struct cvt_params p)
 		assert_int_equal(cvt_variator_init(&v, &vs, NULL), 0);
 		struct cvt_variator_state st;
 		assert_int_equal(cvt_variator_eval(&v, pt->ratio, pt->y[CVT_Y_WF], pt->T_s, pt->T_p, 0, &st, NULL), 0);
-		assert_true(rel(st.F_p, channel(pt, "F_p_target")) < 1e-9);
-		assert_true(isfinite(channel(pt, "belt_use")));
+		assert_true(rel(st.F_p, point_channel(pt, "F_p_target")) < 1e-9);
+		assert_true(isfinite(point_channel(pt, "belt_use")));
 	}
 	recording_free(&r);
 }
@@ -197,7 +190,7 @@ static double quasi_static(struct cvt_params *p, double i_at, double *worst_bala
 				rpm = (a->y[CVT_Y_WF] + u * (pt->y[CVT_Y_WF] - a->y[CVT_Y_WF])) / RPM;
 			}
 			if (i > p->ratio_min + 1e-3 && i < p->ratio_max - 1e-3 && pt->t - t > 0.25)
-				*worst_balance = fmax(*worst_balance, rel(channel(pt, "F_p"), channel(pt, "F_p_target")));
+				*worst_balance = fmax(*worst_balance, rel(point_channel(pt, "F_p"), point_channel(pt, "F_p_target")));
 		}
 	}
 	double res = cvt_sim_energy_residual(sim);
@@ -390,7 +383,7 @@ static void energy_closes_everywhere(void **state)
 
 /* What the friction tests read of a sample. */
 struct fric_sample {
-	double t, i, wf, mode, F_fric, F_p, F_p_target, x_p, T_2, power;
+	double t, i, wf, mode, F_fric, F_p, F_p_target, T_2, power;
 };
 struct fric_run {
 	struct fric_sample *s;
@@ -408,9 +401,19 @@ static void fric_point(void *ctx, const struct cvt_point *pt)
 		r->s = realloc(r->s, r->cap * sizeof *r->s);
 		assert_non_null(r->s);
 	}
-	struct fric_sample x = { pt->t, pt->ratio, pt->y[CVT_Y_WF], pt->var.shift_mode, pt->var.F_fric,
-				 pt->var.F_p, pt->var.F_p_target, pt->var.x_p, pt->T_2, 0 };
-	assert_true(pt->has_var);
+	/* the friction's channels, found once (a sample every 0.1 ms) */
+	static const struct cvt_channel_info *mode, *F_fric, *F_p, *F_p_target;
+	if (!mode) {
+		const struct cvt_channel_info *table = cvt_channel_table(NULL);
+		mode = &table[cvt_channel_find("shift_mode")];
+		F_fric = &table[cvt_channel_find("F_fric")];
+		F_p = &table[cvt_channel_find("F_p")];
+		F_p_target = &table[cvt_channel_find("F_p_target")];
+	}
+	struct fric_sample x = { pt->t, pt->ratio, pt->y[CVT_Y_WF], cvt_channel_value(mode, pt),
+				 cvt_channel_value(F_fric, pt), cvt_channel_value(F_p, pt),
+				 cvt_channel_value(F_p_target, pt), pt->T_2, 0 };
+	assert_false(isnan(x.F_p)); /* every point has the variator's outputs */
 	if (r->tan_alpha > 0) {
 		/* sliding, F_fric is the band's edge; held, nothing moves */
 		x.power = x.mode != 0 ? fabs(x.F_fric) * fabs(2 * r->tan_alpha * pt->rp_dot) : 0;

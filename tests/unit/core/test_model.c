@@ -268,7 +268,9 @@ static void initial_point(void **state)
 	assert_true(fabs(pt.geom.rp - 0.1 * pt.geom.rs) <= 1e-15);
 	/* no mechanical part: its fields say so */
 	assert_int_equal(pt.clutch_state, -1);
-	assert_false(pt.has_var);
+	for (int k = 0; k < CVT_MAX_OUT; k++)
+		assert_true(isnan(pt.out[k]));
+	assert_true(isnan(point_channel(&pt, "F_p")) && isnan(point_channel(&pt, "throttle")));
 	/* without the ledger: NAN there, the rest the same */
 	struct cvt_point bare;
 	cvt_model_point(&m, 0, y, 0, 0, &bare);

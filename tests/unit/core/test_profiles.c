@@ -287,14 +287,16 @@ static void profile_channels_match_the_geometry(void **state)
 	double rt = p.r_cam * tan(p.theta_cam), worst = 0, top = 0;
 	int seen = 0;
 	for (size_t k = 0; k < r.n; k++) {
-		const struct cvt_variator_state *st = &r.pts[k].var;
-		if (!r.pts[k].has_var)
+		/* the channels, in mm, deg and N */
+		const struct cvt_point *pt = &r.pts[k];
+		double x_p = point_channel(pt, "x_p") * 1e-3, x_s = point_channel(pt, "x_s") * 1e-3;
+		if (isnan(x_p))
 			continue;
 		double rs, d, psi;
-		assert_int_equal(cvt_flyweight_solve(&v, st->x_p, &rs, &d, &psi), 0);
-		worst = fmax(worst, fabs(st->psi_fly - psi));
-		worst = fmax(worst, rel(st->F_torsion, p.k_torsion * (p.torsion_preload + st->x_s / rt) / rt));
-		top = fmax(top, st->x_p);
+		assert_int_equal(cvt_flyweight_solve(&v, x_p, &rs, &d, &psi), 0);
+		worst = fmax(worst, fabs(point_channel(pt, "psi_fly") * DEG - psi));
+		worst = fmax(worst, rel(point_channel(pt, "F_torsion"), p.k_torsion * (p.torsion_preload + x_s / rt) / rt));
+		top = fmax(top, x_p);
 		seen++;
 	}
 	print_message("profile channels: worst %.3g over %d samples, x_p up to %.3g mm\n", worst, seen, top * 1e3);
