@@ -131,7 +131,7 @@ int cvt_cli_fit_parts(struct fit *f, const double *x, const char *opt, struct cv
 	} else {
 		f->extra_pi[0] = cvt_param_find("m_roller");
 		f->nextra = 1;
-		n = roller_sets(a, na, (int)f->cs.start.n_rollers, c);
+		n = roller_sets(a, na, (int)cvt_param_get(&f->cs.start, cvt_param_find("n_rollers")), c);
 	}
 	for (size_t k = 0; k < n; k++)
 		c[k].index = (long)k;

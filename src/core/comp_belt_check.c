@@ -19,14 +19,11 @@ static const struct cvt_param_info params[] = {
 /* its outputs, one a channel row */
 enum { OUT_BELT_USE, OUT_M_ROLLER_EQ, NOUT };
 
-/* their place in a point (found once: belt_use's get reads it at every
- * point the summary's tracker screens) */
+/* their place in a point (a dozen comparisons: nothing beside the
+ * point's variator) */
 static int out_base(void)
 {
-	static int base = -1;
-	if (base < 0)
-		base = cvt_component_out_base(&cvt_comp_belt_check);
-	return base;
+	return cvt_component_out_base(&cvt_comp_belt_check);
 }
 
 void cvt_belt_check_outputs(const struct cvt_variator_state *st, struct cvt_point *pt)

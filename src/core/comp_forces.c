@@ -85,40 +85,120 @@ static int slide_of(const struct cvt_model *m)
 
 static const char *const primary_words[] = { "rollers", "flyweight", NULL };
 
+/* its own parameters (CVT_PARAM_OWN: struct cvt_params.own), the rows'
+ * order */
+enum {
+	P_N_ROLLERS, P_M_ROLLER, P_R_ROLLER0, P_PHI_0, P_PHI_1, P_RAMP_TRAVEL, P_F_P0, P_K_P,
+	P_F_S0, P_K_S, P_R_CAM, P_THETA_CAM, P_KAPPA, P_C_Q, P_K_SHIFT, P_MU_BELT, P_N_FLY,
+	P_M_FLY, P_FLY_PIVOT_R, P_FLY_ARM, P_FLY_ROLLER_R, P_FLY_PIVOT_Z, P_K_TORSION,
+	P_TORSION_PRELOAD, P_F_FRIC_P, P_F_FRIC_S, P_MU_CAM, P_FRIC_STATIC, NPARAMS
+};
+
 static const struct cvt_param_info params[] = {
-	CVT_PARAM_REAL_ROW("n_rollers", n_rollers, "-", 1, 6, 1, 24, CVT_PARAM_INTEGER, "rollers in the primary"),
-	CVT_PARAM_REAL_ROW("m_roller", m_roller, "g", 1e-3, 13, 0, 1000, CVT_PARAM_OPEN_MIN, "mass of each roller"),
-	CVT_PARAM_REAL_ROW("r_roller0", r_roller0, "mm", 1e-3, 30, 0, 500, CVT_PARAM_OPEN_MIN, "roller radius with the primary sheaves wide apart (ratio_min)"),
-	CVT_PARAM_REAL_ROW("phi_0", phi_0, "deg", DEG, 35, 1, 89, 0, "ramp angle at the start of the ramp (to the radial plane)"),
-	CVT_PARAM_REAL_ROW("phi_1", phi_1, "deg", DEG, 55, 1, 89, 0, "ramp angle at the end of the ramp"),
-	CVT_PARAM_REAL_ROW("ramp_travel", ramp_travel, "mm", 1e-3, 0, 0, 500, 0, "length of the roller ramp in sheave travel; 0: the primary's full travel x_p(ratio_max)"),
-	CVT_PARAM_REAL_ROW("F_p0", F_p0, "N", 1, 0, 0, 1e5, 0, "primary spring preload (kart/Baja; 0 on a scooter)"),
-	CVT_PARAM_REAL_ROW("k_p", k_p, "N/mm", 1e3, 0, 0, 1e4, 0, "primary spring rate"),
-	CVT_PARAM_REAL_ROW("F_s0", F_s0, "N", 1, 600, 0, 1e5, 0, "contra spring preload at ratio_min"),
-	CVT_PARAM_REAL_ROW("k_s", k_s, "N/mm", 1e3, 15, 0, 1e4, 0, "contra spring rate"),
-	CVT_PARAM_REAL_ROW("r_cam", r_cam, "mm", 1e-3, 30, 0, 500, CVT_PARAM_OPEN_MIN, "torque cam radius"),
-	CVT_PARAM_REAL_ROW("theta_cam", theta_cam, "deg", DEG, 40, 1, 89, 0, "torque cam helix angle"),
-	CVT_PARAM_REAL_ROW("kappa", kappa, "-", 1, 0.5, 0, 1, 0, "share of the secondary torque on the cam's movable half (0: no cam)"),
-	CVT_PARAM_REAL_ROW("c_q", c_q, "-", 1, 0, 0, 10, 0, "torque term of the belt thrust ratio Q"),
-	CVT_PARAM_REAL_ROW("k_shift", k_shift, "1/rad", 1, 0.01, 0, 100, CVT_PARAM_OPEN_MIN, "shift-rate gain: di/dt = k_shift |w_f| (F_p - F_p*)/max(F_p*, 1 N)"),
-	CVT_PARAM_REAL_ROW("mu_belt", mu_belt, "-", 1, 0.4, 0, 2, CVT_PARAM_OPEN_MIN, "belt-sheave friction (belt torque capacity)"),
+	CVT_PARAM_OWN_ROW("n_rollers", P_N_ROLLERS, "-", 1, 6, 1, 24, CVT_PARAM_INTEGER, "rollers in the primary"),
+	CVT_PARAM_OWN_ROW("m_roller", P_M_ROLLER, "g", 1e-3, 13, 0, 1000, CVT_PARAM_OPEN_MIN, "mass of each roller"),
+	CVT_PARAM_OWN_ROW("r_roller0", P_R_ROLLER0, "mm", 1e-3, 30, 0, 500, CVT_PARAM_OPEN_MIN, "roller radius with the primary sheaves wide apart (ratio_min)"),
+	CVT_PARAM_OWN_ROW("phi_0", P_PHI_0, "deg", DEG, 35, 1, 89, 0, "ramp angle at the start of the ramp (to the radial plane)"),
+	CVT_PARAM_OWN_ROW("phi_1", P_PHI_1, "deg", DEG, 55, 1, 89, 0, "ramp angle at the end of the ramp"),
+	CVT_PARAM_OWN_ROW("ramp_travel", P_RAMP_TRAVEL, "mm", 1e-3, 0, 0, 500, 0, "length of the roller ramp in sheave travel; 0: the primary's full travel x_p(ratio_max)"),
+	CVT_PARAM_OWN_ROW("F_p0", P_F_P0, "N", 1, 0, 0, 1e5, 0, "primary spring preload (kart/Baja; 0 on a scooter)"),
+	CVT_PARAM_OWN_ROW("k_p", P_K_P, "N/mm", 1e3, 0, 0, 1e4, 0, "primary spring rate"),
+	CVT_PARAM_OWN_ROW("F_s0", P_F_S0, "N", 1, 600, 0, 1e5, 0, "contra spring preload at ratio_min"),
+	CVT_PARAM_OWN_ROW("k_s", P_K_S, "N/mm", 1e3, 15, 0, 1e4, 0, "contra spring rate"),
+	CVT_PARAM_OWN_ROW("r_cam", P_R_CAM, "mm", 1e-3, 30, 0, 500, CVT_PARAM_OPEN_MIN, "torque cam radius"),
+	CVT_PARAM_OWN_ROW("theta_cam", P_THETA_CAM, "deg", DEG, 40, 1, 89, 0, "torque cam helix angle"),
+	CVT_PARAM_OWN_ROW("kappa", P_KAPPA, "-", 1, 0.5, 0, 1, 0, "share of the secondary torque on the cam's movable half (0: no cam)"),
+	CVT_PARAM_OWN_ROW("c_q", P_C_Q, "-", 1, 0, 0, 10, 0, "torque term of the belt thrust ratio Q"),
+	CVT_PARAM_OWN_ROW("k_shift", P_K_SHIFT, "1/rad", 1, 0.01, 0, 100, CVT_PARAM_OPEN_MIN, "shift-rate gain: di/dt = k_shift |w_f| (F_p - F_p*)/max(F_p*, 1 N)"),
+	CVT_PARAM_OWN_ROW("mu_belt", P_MU_BELT, "-", 1, 0.4, 0, 2, CVT_PARAM_OPEN_MIN, "belt-sheave friction (belt torque capacity)"),
 	/* the profiles (doc/MODEL.md "Ramp, flyweight and helix profiles") */
 	CVT_PARAM_WORD_ROW("primary", primary, primary_words, CVT_PRIMARY_ROLLERS, 2, CVT_PARAM_START_ONLY, 0,
 			   "the primary's weights: rollers on a ramp (phi_0, phi_1 or ramp_profile), or pivoted flyweight arms rolling on fly_ramp (the Baja kind)"),
-	CVT_PARAM_REAL_ROW("n_fly", n_fly, "-", 1, 3, 1, 24, CVT_PARAM_INTEGER, "flyweight arms in the primary (primary = flyweight)"),
-	CVT_PARAM_REAL_ROW("m_fly", m_fly, "g", 1e-3, 60, 0, 5000, CVT_PARAM_OPEN_MIN, "mass of each flyweight, its centre at the arm's roller"),
-	CVT_PARAM_REAL_ROW("fly_pivot_r", fly_pivot_r, "mm", 1e-3, 60, 0, 500, CVT_PARAM_OPEN_MIN, "radius of the flyweight arm's pivot on the movable sheave"),
-	CVT_PARAM_REAL_ROW("fly_arm", fly_arm, "mm", 1e-3, 30, 0, 500, CVT_PARAM_OPEN_MIN, "flyweight arm: pivot to the roller's centre"),
-	CVT_PARAM_REAL_ROW("fly_roller_r", fly_roller_r, "mm", 1e-3, 5, 0, 100, 0, "radius of the arm's roller on fly_ramp"),
-	CVT_PARAM_REAL_ROW("fly_pivot_z", fly_pivot_z, "mm", 1e-3, 30, -500, 500, 0, "axial distance of the pivot from fly_ramp's datum (height 0) with the sheaves wide apart"),
-	CVT_PARAM_REAL_ROW("k_torsion", k_torsion, "N*m/deg", 1 / DEG, 0, 0, 100, 0, "secondary torsion spring's rate; its torque clamps through the helix (0: none)"),
-	CVT_PARAM_REAL_ROW("torsion_preload", torsion_preload, "deg", DEG, 0, 0, 1080, 0, "torsion spring's pretension angle at ratio_min (the hole it sits in)"),
+	CVT_PARAM_OWN_ROW("n_fly", P_N_FLY, "-", 1, 3, 1, 24, CVT_PARAM_INTEGER, "flyweight arms in the primary (primary = flyweight)"),
+	CVT_PARAM_OWN_ROW("m_fly", P_M_FLY, "g", 1e-3, 60, 0, 5000, CVT_PARAM_OPEN_MIN, "mass of each flyweight, its centre at the arm's roller"),
+	CVT_PARAM_OWN_ROW("fly_pivot_r", P_FLY_PIVOT_R, "mm", 1e-3, 60, 0, 500, CVT_PARAM_OPEN_MIN, "radius of the flyweight arm's pivot on the movable sheave"),
+	CVT_PARAM_OWN_ROW("fly_arm", P_FLY_ARM, "mm", 1e-3, 30, 0, 500, CVT_PARAM_OPEN_MIN, "flyweight arm: pivot to the roller's centre"),
+	CVT_PARAM_OWN_ROW("fly_roller_r", P_FLY_ROLLER_R, "mm", 1e-3, 5, 0, 100, 0, "radius of the arm's roller on fly_ramp"),
+	CVT_PARAM_OWN_ROW("fly_pivot_z", P_FLY_PIVOT_Z, "mm", 1e-3, 30, -500, 500, 0, "axial distance of the pivot from fly_ramp's datum (height 0) with the sheaves wide apart"),
+	CVT_PARAM_OWN_ROW("k_torsion", P_K_TORSION, "N*m/deg", 1 / DEG, 0, 0, 100, 0, "secondary torsion spring's rate; its torque clamps through the helix (0: none)"),
+	CVT_PARAM_OWN_ROW("torsion_preload", P_TORSION_PRELOAD, "deg", DEG, 0, 0, 1080, 0, "torsion spring's pretension angle at ratio_min (the hole it sits in)"),
 	/* shift friction (doc/MODEL.md "Shift friction and hysteresis") */
-	CVT_PARAM_REAL_ROW("F_fric_p", F_fric_p, "N", 1, 0, 0, 1e4, 0, "sliding friction of the primary's movable sheave on its shaft (shift hysteresis)"),
-	CVT_PARAM_REAL_ROW("F_fric_s", F_fric_s, "N", 1, 0, 0, 1e4, 0, "sliding friction of the secondary's movable sheave on its shaft"),
-	CVT_PARAM_REAL_ROW("mu_cam", mu_cam, "-", 1, 0, 0, 1, 0, "friction of the torque cam's button on its helix; below tan(theta_cam)"),
-	CVT_PARAM_REAL_ROW("fric_static", fric_static, "-", 1, 1, 1, 10, 0, "static over kinetic shift friction: a ratio at rest leaves at this times the band"),
+	CVT_PARAM_OWN_ROW("F_fric_p", P_F_FRIC_P, "N", 1, 0, 0, 1e4, 0, "sliding friction of the primary's movable sheave on its shaft (shift hysteresis)"),
+	CVT_PARAM_OWN_ROW("F_fric_s", P_F_FRIC_S, "N", 1, 0, 0, 1e4, 0, "sliding friction of the secondary's movable sheave on its shaft"),
+	CVT_PARAM_OWN_ROW("mu_cam", P_MU_CAM, "-", 1, 0, 0, 1, 0, "friction of the torque cam's button on its helix; below tan(theta_cam)"),
+	CVT_PARAM_OWN_ROW("fric_static", P_FRIC_STATIC, "-", 1, 1, 1, 10, 0, "static over kinetic shift friction: a ratio at rest leaves at this times the band"),
 };
+
+/* its own parameter k, from the parameters alone (the schedule law's
+ * belt_check reads them without the component in the model); the model's
+ * functions read them at the law's slots (own_m) */
+static const double *own_params(const struct cvt_params *p)
+{
+	return p->own + cvt_component_param_base(&cvt_comp_forces);
+}
+
+static double own(const struct cvt_params *p, int k)
+{
+	return own_params(p)[k];
+}
+
+static double own_m(const struct cvt_model *m, int k)
+{
+	return cvt_own_param(m, &m->slots[0], k);
+}
+
+void cvt_params_variator_spec(const struct cvt_params *p, struct cvt_variator_spec *s)
+{
+	const double *o = own_params(p);
+	memset(s, 0, sizeof *s);
+	s->a = p->a;
+	s->L = p->L;
+	s->alpha = p->alpha;
+	s->ratio_min = p->ratio_min;
+	s->ratio_max = p->ratio_max;
+	s->n_rollers = (int)o[P_N_ROLLERS];
+	s->m_roller = o[P_M_ROLLER];
+	s->r_roller0 = o[P_R_ROLLER0];
+	s->phi_0 = o[P_PHI_0];
+	s->phi_1 = o[P_PHI_1];
+	s->ramp_travel = o[P_RAMP_TRAVEL];
+	if (!(s->ramp_travel > 0)) {
+		struct cvt_geometry lo, hi;
+		if (cvt_geometry_solve(p->a, p->L, p->ratio_min, &lo, NULL) == 0 &&
+		    cvt_geometry_solve(p->a, p->L, p->ratio_max, &hi, NULL) == 0)
+			s->ramp_travel = 2 * tan(p->alpha) * (hi.rp - lo.rp);
+	}
+	/* a primary that is the clutch travels belt_gap before it touches the
+	 * belt: there its spring already holds F_p0 + k_p belt_gap, and x_p
+	 * counts from belt contact (doc/MODEL.md "Belt slip and primary
+	 * engagement") */
+	s->F_p0 = p->clutch == CVT_CLUTCH_PRIMARY ? o[P_F_P0] + o[P_K_P] * cvt_belt_gap(p) : o[P_F_P0];
+	s->k_p = o[P_K_P];
+	s->F_s0 = o[P_F_S0];
+	s->k_s = o[P_K_S];
+	s->r_cam = o[P_R_CAM];
+	s->theta_cam = o[P_THETA_CAM];
+	s->kappa = o[P_KAPPA];
+	s->c_q = o[P_C_Q];
+	s->k_shift = o[P_K_SHIFT];
+	s->mu_belt = o[P_MU_BELT];
+	s->ramp_profile = p->ramp_profile;
+	s->primary = p->primary;
+	s->n_fly = (int)o[P_N_FLY];
+	s->m_fly = o[P_M_FLY];
+	s->fly_pivot_r = o[P_FLY_PIVOT_R];
+	s->fly_arm = o[P_FLY_ARM];
+	s->fly_roller_r = o[P_FLY_ROLLER_R];
+	s->fly_pivot_z = o[P_FLY_PIVOT_Z];
+	s->fly_ramp = p->fly_ramp;
+	s->helix = p->helix;
+	s->k_torsion = o[P_K_TORSION];
+	s->torsion_preload = o[P_TORSION_PRELOAD];
+	s->F_fric_p = o[P_F_FRIC_P];
+	s->F_fric_s = o[P_F_FRIC_S];
+	s->mu_cam = o[P_MU_CAM];
+	s->fric_static = o[P_FRIC_STATIC];
+}
 
 /* its outputs, one a channel row (cvt_forces_outputs fills them) */
 enum {
@@ -149,12 +229,12 @@ static int with_flyweight(const struct cvt_params *p)
 	return p->ratio_law == CVT_LAW_FORCES && p->primary == CVT_PRIMARY_FLYWEIGHT;
 }
 static int with_helix(const struct cvt_params *p) { return p->ratio_law == CVT_LAW_FORCES && p->helix.n > 0; }
-static int with_torsion(const struct cvt_params *p) { return p->ratio_law == CVT_LAW_FORCES && p->k_torsion > 0; }
+static int with_torsion(const struct cvt_params *p) { return p->ratio_law == CVT_LAW_FORCES && own(p, P_K_TORSION) > 0; }
 /* the friction's columns only in runs that start with it (as a part) */
 static int with_friction(const struct cvt_params *p)
 {
 	return p->ratio_law == CVT_LAW_FORCES &&
-	       (p->F_fric_p > 0 || p->F_fric_s > 0 || (p->mu_cam > 0 && (p->kappa > 0 || p->k_torsion > 0)));
+	       (own(p, P_F_FRIC_P) > 0 || own(p, P_F_FRIC_S) > 0 || (own(p, P_MU_CAM) > 0 && (own(p, P_KAPPA) > 0 || own(p, P_K_TORSION) > 0)));
 }
 
 static const struct cvt_channel_info channels[] = {
@@ -481,7 +561,7 @@ static void point(const struct cvt_model *m, const struct cvt_slots *s, const st
 
 static int cam_watched(const struct cvt_model *m)
 {
-	return m->p.kappa > 0 && (!m->coupling || m->coupling->rigid(m, cvt_coupling_slots(m)));
+	return own_m(m, P_KAPPA) > 0 && (!m->coupling || m->coupling->rigid(m, cvt_coupling_slots(m)));
 }
 
 /*
@@ -626,7 +706,6 @@ static void act(struct cvt_model *m, const struct cvt_slots *s, int k, int found
  * "Stiff corners"). */
 static double stiffness(const struct cvt_model *m, const struct cvt_slots *s, double t, const double *y)
 {
-	(void)s;
 	(void)t;
 	const struct cvt_variator *v = &m->var;
 	double phi_lo = fmin(v->s.phi_0, v->s.phi_1), phi_hi = fmax(v->s.phi_0, v->s.phi_1);
@@ -641,7 +720,7 @@ static double stiffness(const struct cvt_model *m, const struct cvt_slots *s, do
 	ramp += v->helix_curvature * 2 * v->tan_alpha * v->rs_max;
 	/* the bound is ~2x the curvature's share measured on the presets,
 	 * where S ~ 1 already holds it: it counts where it exceeds that */
-	return 2 * m->p.k_shift * fabs(y[CVT_Z_WF]) * fmax(1, 0.5 * ramp);
+	return 2 * cvt_own_param(m, s, P_K_SHIFT) * fabs(y[CVT_Z_WF]) * fmax(1, 0.5 * ramp);
 }
 
 static const char *mode_text(const struct cvt_model *m, const struct cvt_slots *s)

@@ -383,58 +383,6 @@ int cvt_param_assign(struct cvt_params *p, const char *assignment, struct cvt_er
 	return 0;
 }
 
-void cvt_params_variator_spec(const struct cvt_params *p, struct cvt_variator_spec *s)
-{
-	memset(s, 0, sizeof *s);
-	s->a = p->a;
-	s->L = p->L;
-	s->alpha = p->alpha;
-	s->ratio_min = p->ratio_min;
-	s->ratio_max = p->ratio_max;
-	s->n_rollers = (int)p->n_rollers;
-	s->m_roller = p->m_roller;
-	s->r_roller0 = p->r_roller0;
-	s->phi_0 = p->phi_0;
-	s->phi_1 = p->phi_1;
-	s->ramp_travel = p->ramp_travel;
-	if (!(s->ramp_travel > 0)) {
-		struct cvt_geometry lo, hi;
-		if (cvt_geometry_solve(p->a, p->L, p->ratio_min, &lo, NULL) == 0 &&
-		    cvt_geometry_solve(p->a, p->L, p->ratio_max, &hi, NULL) == 0)
-			s->ramp_travel = 2 * tan(p->alpha) * (hi.rp - lo.rp);
-	}
-	/* a primary that is the clutch travels belt_gap before it touches the
-	 * belt: there its spring already holds F_p0 + k_p belt_gap, and x_p
-	 * counts from belt contact (doc/MODEL.md "Belt slip and primary
-	 * engagement") */
-	s->F_p0 = p->clutch == CVT_CLUTCH_PRIMARY ? p->F_p0 + p->k_p * cvt_belt_gap(p) : p->F_p0;
-	s->k_p = p->k_p;
-	s->F_s0 = p->F_s0;
-	s->k_s = p->k_s;
-	s->r_cam = p->r_cam;
-	s->theta_cam = p->theta_cam;
-	s->kappa = p->kappa;
-	s->c_q = p->c_q;
-	s->k_shift = p->k_shift;
-	s->mu_belt = p->mu_belt;
-	s->ramp_profile = p->ramp_profile;
-	s->primary = p->primary;
-	s->n_fly = (int)p->n_fly;
-	s->m_fly = p->m_fly;
-	s->fly_pivot_r = p->fly_pivot_r;
-	s->fly_arm = p->fly_arm;
-	s->fly_roller_r = p->fly_roller_r;
-	s->fly_pivot_z = p->fly_pivot_z;
-	s->fly_ramp = p->fly_ramp;
-	s->helix = p->helix;
-	s->k_torsion = p->k_torsion;
-	s->torsion_preload = p->torsion_preload;
-	s->F_fric_p = p->F_fric_p;
-	s->F_fric_s = p->F_fric_s;
-	s->mu_cam = p->mu_cam;
-	s->fric_static = p->fric_static;
-}
-
 void cvt_params_throttle_spec(const struct cvt_params *p, struct cvt_throttle_spec *t)
 {
 	t->throttle = p->throttle;

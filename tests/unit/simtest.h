@@ -17,6 +17,24 @@ static inline double point_channel(const struct cvt_point *pt, const char *name)
 	return cvt_channel_value(&cvt_channel_table(NULL)[k], pt);
 }
 
+/* A parameter's SI value as stored (no unit round trip), and storing one:
+ * the components' own parameters have no field of struct cvt_params */
+static inline double param_si(const struct cvt_params *p, const char *name)
+{
+	const struct cvt_param_info *pi = cvt_param_find(name);
+	assert_non_null(pi);
+	double v;
+	memcpy(&v, (const char *)p + pi->offset, sizeof v);
+	return v;
+}
+
+static inline void param_si_set(struct cvt_params *p, const char *name, double v)
+{
+	const struct cvt_param_info *pi = cvt_param_find(name);
+	assert_non_null(pi);
+	memcpy((char *)p + pi->offset, &v, sizeof v);
+}
+
 struct recording {
 	struct cvt_point *pts;
 	size_t n, cap;

@@ -47,6 +47,11 @@ int cvt_component_param_base(const struct cvt_component *c);
  * list's order, whether the run has it or not; -1: not shipped). */
 int cvt_component_out_base(const struct cvt_component *c);
 
+/* The mechanical CVT's parts as the pure modules take them (SI): the
+ * forces component's own parameters and the study's the variator reads;
+ * the ramp's travel 0 becomes the primary's full travel x_p(ratio_max). */
+void cvt_params_variator_spec(const struct cvt_params *p, struct cvt_variator_spec *s);
+
 /* The variator's outputs of a point from its state st: the forces
  * component's rows (F_p, ..., shift_mode) and belt_check's (belt_use,
  * m_roller_eq). Whichever component evaluates the variator at a point

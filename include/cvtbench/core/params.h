@@ -25,7 +25,7 @@ enum cvt_ratio_law_kind { CVT_LAW_SCHEDULE, CVT_LAW_FORCES };
 enum cvt_start { CVT_START_ROLLING, CVT_START_STANDSTILL };
 enum cvt_load { CVT_LOAD_SMOOTH, CVT_LOAD_ROUGH, CVT_LOAD_IRREGULAR };
 
-#define CVT_MAX_OWN_PARAMS 16
+#define CVT_MAX_OWN_PARAMS 48
 
 /* A table's points as a command gave them, in its user units. */
 struct cvt_points {
@@ -60,9 +60,8 @@ struct cvt_params {
 	/* the speed governor (doc/MODEL.md "Speed governor"): its set speed
 	 * (rad/s; 0: none), droop (fraction) and lag (s) */
 	double w_gov, gov_droop, gov_tau;
-	double n_rollers, m_roller, r_roller0, phi_0, phi_1, ramp_travel;
-	double F_p0, k_p, F_s0, k_s, r_cam, theta_cam, kappa, c_q, k_shift, mu_belt;
-	double F_fric_p, F_fric_s, mu_cam, fric_static; /* shift friction (doc/MODEL.md "Shift friction and hysteresis") */
+	/* the variator's other parameters are the forces component's own
+	 * (comp_forces.c: cvt_params_variator_spec gathers them) */
 	int clutch;                /* its other parameters are its own (comp_clutch.c) */
 	int belt_check;
 	/* `engine_curve RPM:NM ...` (n = 0: none given): the points as given
@@ -81,8 +80,6 @@ struct cvt_params {
 	 * `helix_profile` as given (user units, what `save` writes back) and
 	 * built in SI (n = 0: none) */
 	int primary;               /* enum cvt_primary_kind */
-	double n_fly, m_fly, fly_pivot_r, fly_arm, fly_roller_r, fly_pivot_z;
-	double k_torsion, torsion_preload;
 	struct cvt_points ramp_given, fly_ramp_given, helix_given;
 	struct cvt_pchip ramp_profile, fly_ramp, helix;
 	/* the components' own parameters (CVT_PARAM_OWN), at their slots */
@@ -219,9 +216,6 @@ int cvt_param_assign(struct cvt_params *p, const char *assignment,
  */
 int cvt_params_validate(const struct cvt_params *p, struct cvt_error *err);
 
-/* The mechanical CVT's parts as the pure modules take them (SI); the ramp's
- * travel 0 becomes the primary's full travel x_p(ratio_max). */
-void cvt_params_variator_spec(const struct cvt_params *p, struct cvt_variator_spec *s);
 void cvt_params_throttle_spec(const struct cvt_params *p, struct cvt_throttle_spec *t);
 
 /*

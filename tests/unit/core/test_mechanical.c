@@ -8,6 +8,7 @@
 #include "cmocka_all.h"
 #include "simtest.h"
 #include "cvtbench/core/channels.h"
+#include "cvtbench/core/components.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -20,15 +21,6 @@
 /* A 125 cc scooter as scenarios/vehicles/scooter-125.scn sets it (the
  * shell test checks the file itself against issue 11's targets). */
 /* A parameter in SI by name (the clutch's are its own, not fields). */
-static double si(const struct cvt_params *p, const char *name)
-{
-	const struct cvt_param_info *pi = cvt_param_find(name);
-	assert_non_null(pi);
-	double v;
-	memcpy(&v, (const char *)p + pi->offset, sizeof v); /* as stored: no unit round trip */
-	return v;
-}
-
 static void scooter(struct cvt_params *p)
 {
 	scooter_125(p);
@@ -42,10 +34,10 @@ static double rel(double a, double b)
 /* ---- the channels against doc/MODEL.md's formulas, evaluated here ---- */
 
 /* r_r(x) of doc/MODEL.md "The variator's forces law" on the ramp (0 <= x <= x_max). */
-static double ramp_radius(const struct cvt_params *p, double x)
+static double ramp_radius(const struct cvt_variator_spec *v, double x)
 {
-	double k = (p->phi_1 - p->phi_0) / p->ramp_travel;
-	return p->r_roller0 + log(sin(p->phi_0 + k * x) / sin(p->phi_0)) / k;
+	double k = (v->phi_1 - v->phi_0) / v->ramp_travel;
+	return v->r_roller0 + log(sin(v->phi_0 + k * x) / sin(v->phi_0)) / k;
 }
 
 static void channels_match_formulas(void **state)
@@ -56,6 +48,9 @@ static void channels_match_formulas(void **state)
 	set_or_fail(&p, "t_end=12");
 	struct recording r = { 0 };
 	record_run(&p, 0.25, 1, &r);
+	/* the variator's parameters (the forces component's own) in SI */
+	struct cvt_variator_spec vs;
+	cvt_params_variator_spec(&p, &vs);
 	struct cvt_geometry lo;
 	assert_int_equal(cvt_geometry_solve(p.a, p.L, p.ratio_min, &lo, NULL), 0);
 	double worst = 0;
@@ -66,26 +61,26 @@ static void channels_match_formulas(void **state)
 		struct cvt_geometry g;
 		assert_int_equal(cvt_geometry_solve(p.a, p.L, i, &g, NULL), 0);
 		double x_p = 2 * ta * (g.rp - lo.rp), x_s = 2 * ta * (lo.rs - g.rs);
-		double k = (p.phi_1 - p.phi_0) / p.ramp_travel;
-		double phi = p.phi_0 + k * fmin(x_p, p.ramp_travel);
-		double r_r = ramp_radius(&p, fmin(x_p, p.ramp_travel));
-		double F_p = p.n_rollers * p.m_roller * wf * wf * r_r / tan(phi) - (p.F_p0 + p.k_p * x_p);
+		double k = (vs.phi_1 - vs.phi_0) / vs.ramp_travel;
+		double phi = vs.phi_0 + k * fmin(x_p, vs.ramp_travel);
+		double r_r = ramp_radius(&vs, fmin(x_p, vs.ramp_travel));
+		double F_p = vs.n_rollers * vs.m_roller * wf * wf * r_r / tan(phi) - (vs.F_p0 + vs.k_p * x_p);
 		double T_2 = point_channel(pt, "T_clutch");
-		double F_s = p.F_s0 + p.k_s * x_s + p.kappa * fmax(T_2, 0) / (p.r_cam * tan(p.theta_cam));
-		double T_cap2 = 2 * p.mu_belt * F_s * g.rs / cos(p.alpha);
-		double Q = (PI - 2 * g.delta) / (PI + 2 * g.delta) * (1 + p.c_q * fabs(T_2) / T_cap2);
+		double F_s = vs.F_s0 + vs.k_s * x_s + vs.kappa * fmax(T_2, 0) / (vs.r_cam * tan(vs.theta_cam));
+		double T_cap2 = 2 * vs.mu_belt * F_s * g.rs / cos(p.alpha);
+		double Q = (PI - 2 * g.delta) / (PI + 2 * g.delta) * (1 + vs.c_q * fabs(T_2) / T_cap2);
 		/* the rollers clamp a moving sheave; a held one (i' = 0) or one
 		 * they no longer push (F_p <= 0) is clamped by the belt's
 		 * reaction F_p* (doc/MODEL.md "Belt use") */
 		double F_1 = point_channel(pt, "ratio_rate") != 0 && F_p > 0 ? F_p : Q * F_s;
-		double T_cap1 = 2 * p.mu_belt * F_1 * g.rp / cos(p.alpha);
+		double T_cap1 = 2 * vs.mu_belt * F_1 * g.rp / cos(p.alpha);
 		double use = fmax(fabs(pt->T_p) / T_cap1, fabs(T_2) / T_cap2);
 		double w_2 = i * wf;
-		double F_n = fmax(0, si(&p, "m_shoe") * si(&p, "r_shoe") * w_2 * w_2 - si(&p, "F_shoe"));
+		double F_n = fmax(0, param_si(&p, "m_shoe") * param_si(&p, "r_shoe") * w_2 * w_2 - param_si(&p, "F_shoe"));
 		int st = (int)point_channel(pt, "clutch_state");
 		double dir = st == 2 ? (T_2 >= 0 ? 1 : -1) : 1;
-		double s = dir > 0 ? si(&p, "self_energise") : 1 / (2 - 1 / si(&p, "self_energise"));
-		double T_cc = si(&p, "n_shoes") * si(&p, "mu_clutch") * si(&p, "R_drum") * F_n * s;
+		double s = dir > 0 ? param_si(&p, "self_energise") : 1 / (2 - 1 / param_si(&p, "self_energise"));
+		double T_cc = param_si(&p, "n_shoes") * param_si(&p, "mu_clutch") * param_si(&p, "R_drum") * F_n * s;
 		double checks[][2] = {
 			{ point_channel(pt, "x_p"), x_p * 1e3 }, { point_channel(pt, "x_s"), x_s * 1e3 },
 			{ point_channel(pt, "r_roller"), r_r * 1e3 }, { point_channel(pt, "F_p"), F_p },
@@ -124,11 +119,10 @@ static void check_roller_mass_equivalent(struct cvt_params p)
 	for (size_t n = 1; n < r.n; n++) {
 		const struct cvt_point *pt = &r.pts[n];
 		double m_eq = point_channel(pt, "m_roller_eq") * 1e-3;
-		struct cvt_params q = p;
-		q.m_roller = m_eq;
 		struct cvt_variator_spec vs;
 		struct cvt_variator v;
-		cvt_params_variator_spec(&q, &vs);
+		cvt_params_variator_spec(&p, &vs);
+		vs.m_roller = m_eq;
 		assert_int_equal(cvt_variator_init(&v, &vs, NULL), 0);
 		struct cvt_variator_state st;
 		assert_int_equal(cvt_variator_eval(&v, pt->ratio, pt->y[CVT_Y_WF], pt->T_s, pt->T_p, 0, &st, NULL), 0);
@@ -276,7 +270,7 @@ static void clutch_engages_locks_once(void **state)
 	assert_int_equal(cvt_sim_add_sampler(sim, 1e-3, 0, record_point, &r, NULL), 0);
 	advance_or_fail(sim, p.t_end);
 	cvt_sim_flush(sim);
-	double w_2e = sqrt(si(&p, "F_shoe") / (si(&p, "m_shoe") * si(&p, "r_shoe")));
+	double w_2e = sqrt(param_si(&p, "F_shoe") / (param_si(&p, "m_shoe") * param_si(&p, "r_shoe")));
 	int locks = 0, unlocks = 0;
 	double engage_w2 = NAN, lock_t = NAN;
 	for (size_t n = 0; n < r.n; n++) {

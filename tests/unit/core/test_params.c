@@ -158,7 +158,9 @@ static void set_stores_si(void **state)
 	assert_int_equal(cvt_param_set(&p, row("alpha"), 11, &e), 0);
 	assert_true(p.alpha == 11 * (PI / 180));
 	assert_int_equal(cvt_param_set(&p, row("m_roller"), 13, &e), 0);
-	assert_true(p.m_roller == 13 * 1e-3);
+	double m_roller; /* the forces component's own: in struct cvt_params.own */
+	memcpy(&m_roller, (const char *)&p + row("m_roller")->offset, sizeof m_roller);
+	assert_true(m_roller == 13 * 1e-3);
 	assert_int_equal(cvt_param_set(&p, row("bf_law"), CVT_BF_QUADRATIC, &e), 0);
 	assert_int_equal(p.bf_law, CVT_BF_QUADRATIC);
 	assert_string_equal(cvt_param_word(&p, row("bf_law")), "quadratic");

@@ -10,6 +10,7 @@
 #include "simtest.h"
 #include "cvtbench/core/variator.h"
 #include "cvtbench/core/params.h"
+#include "cvtbench/core/components.h"
 
 #include <math.h>
 #include <string.h>
@@ -236,12 +237,13 @@ static void torsion_run_is_the_linear_springs_run(void **state)
 	struct cvt_params lin, tor;
 	scooter(&lin);
 	tor = lin;
-	double rt = lin.r_cam * tan(lin.theta_cam);
-	double k_theta = 0.5 * lin.k_s * rt * rt, theta0 = 0.5 * lin.F_s0 * rt / k_theta;
-	tor.F_s0 = 0.5 * lin.F_s0;
-	tor.k_s = 0.5 * lin.k_s;
-	tor.k_torsion = k_theta;
-	tor.torsion_preload = theta0;
+	double rt = param_si(&lin, "r_cam") * tan(param_si(&lin, "theta_cam"));
+	double k_s = param_si(&lin, "k_s"), F_s0 = param_si(&lin, "F_s0");
+	double k_theta = 0.5 * k_s * rt * rt, theta0 = 0.5 * F_s0 * rt / k_theta;
+	param_si_set(&tor, "F_s0", 0.5 * F_s0);
+	param_si_set(&tor, "k_s", 0.5 * k_s);
+	param_si_set(&tor, "k_torsion", k_theta);
+	param_si_set(&tor, "torsion_preload", theta0);
 	struct cvt_error err;
 	if (cvt_params_validate(&lin, &err) || cvt_params_validate(&tor, &err))
 		fail_msg("%s", err.msg);
@@ -284,7 +286,7 @@ static void profile_channels_match_the_geometry(void **state)
 	struct cvt_variator v = made(&vs);
 	struct recording r = { 0 };
 	record_run(&p, 0.1, 0, &r);
-	double rt = p.r_cam * tan(p.theta_cam), worst = 0, top = 0;
+	double rt = vs.r_cam * tan(vs.theta_cam), worst = 0, top = 0;
 	int seen = 0;
 	for (size_t k = 0; k < r.n; k++) {
 		/* the channels, in mm, deg and N */
@@ -295,7 +297,7 @@ static void profile_channels_match_the_geometry(void **state)
 		double rs, d, psi;
 		assert_int_equal(cvt_flyweight_solve(&v, x_p, &rs, &d, &psi), 0);
 		worst = fmax(worst, fabs(point_channel(pt, "psi_fly") * DEG - psi));
-		worst = fmax(worst, rel(point_channel(pt, "F_torsion"), p.k_torsion * (p.torsion_preload + x_s / rt) / rt));
+		worst = fmax(worst, rel(point_channel(pt, "F_torsion"), vs.k_torsion * (vs.torsion_preload + x_s / rt) / rt));
 		top = fmax(top, x_p);
 		seen++;
 	}
