@@ -9,7 +9,7 @@ export LC_ALL=C.UTF-8 XDG_STATE_HOME="$TMP/state" XDG_CONFIG_HOME="$TMP/config"
 unset NO_COLOR
 tui() { "$CVTBENCH" tui --headless --no-init "$@"; }
 # characters (not bytes) of the widest line: UTF-8 continuation bytes dropped
-widest() { LC_ALL=C sed 's/[\x80-\xbf]//g' "$1" | LC_ALL=C awk '{ if (length($0) > m) m = length($0) } END { print m + 0 }'; }
+widest() { LC_ALL=C awk '{ gsub(/[\200-\277]/, ""); if (length($0) > m) m = length($0) } END { print m + 0 }' "$1"; }
 scooter=scenarios/vehicles/scooter-125.scn
 moped=scenarios/vehicles/moped-50.scn
 baja=scenarios/vehicles/baja-ch440.scn
@@ -24,7 +24,8 @@ for case in study scooter moped baja; do
 	esac
 	for size in 80x24 100x30 140x45; do
 		for layout in 1 2 3 4; do
-			keys=$(printf '%*s' $((layout - 1)) '' | tr ' ' c)
+			keys= n=1 # layout - 1 c's (no process: 48 screens)
+			while [ "$n" -lt "$layout" ]; do keys=${keys}c n=$((n + 1)); done
 			# shellcheck disable=SC2086
 			tui $scn --size "$size" --frame-step 0.1 --keys "$keys<Wait:8>" --dump "$TMP/$case-$layout-$size"
 			golden "tui-wb-$case-l$layout-$size.txt" "$TMP/$case-$layout-$size"
