@@ -48,7 +48,7 @@ static void sample(void *ctx, const struct cvt_point *pt)
 	const struct cvt_log *log = s->log;
 	double *row = s->model + s->got * (log->nch ? log->nch : 1);
 	for (size_t k = 0; k < log->nch; k++)
-		row[k] = s->has[k] ? s->get[k](pt) : NAN;
+		row[k] = s->has[k] ? cvt_channel_value(s->row[k], pt) : NAN;
 	/* the shift curve's: the log's own columns where it has them */
 	s->model_n[s->got] = s->col_n >= 0 ? row[s->col_n] : s->get_n(pt);
 	s->model_v[s->got] = s->col_v >= 0 ? row[s->col_v] : s->get_v(pt);
@@ -67,7 +67,7 @@ int cvt_log_score_attach(struct cvt_log_score *s, const struct cvt_log *log, str
 	for (size_t k = 0; k < log->nch; k++) {
 		const struct cvt_channel_info *ci = &table[log->ch[k].channel];
 		s->has[k] = !ci->applies || ci->applies(p);
-		s->get[k] = ci->get;
+		s->row[k] = ci;
 		s->rms[k] = s->max[k] = NAN;
 	}
 	s->col_n = s->col_v = -1;

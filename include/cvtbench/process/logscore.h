@@ -34,7 +34,9 @@ struct cvt_log_score {
 	 * else NULL: every sample counts as locked */
 	const struct cvt_channel_info *clutch;
 	int has[CVT_LOG_MAX_CHANNELS]; /* the run has the channel */
-	double (*get[CVT_LOG_MAX_CHANNELS])(const struct cvt_point *pt);
+	/* the model's rows of the log's channels (cvt_channel_value: a row
+	 * may be a component's output, without get) */
+	const struct cvt_channel_info *row[CVT_LOG_MAX_CHANNELS];
 	double (*get_n)(const struct cvt_point *pt), (*get_v)(const struct cvt_point *pt);
 	int col_n, col_v;     /* the log's n_p_rpm and v_kmh columns (-1: none) */
 	double rms[CVT_LOG_MAX_CHANNELS], max[CVT_LOG_MAX_CHANNELS];
