@@ -225,7 +225,7 @@ int cvt_belt_watch_attach(struct cvt_belt_watch *w, struct cvt_sim *sim, struct 
 		ch_belt_use = channel_get("belt_use");
 	const struct cvt_params *p = cvt_sim_params(sim);
 	w->on = p->ratio_law == CVT_LAW_FORCES || p->belt_check;
-	w->clutch = (int)p->clutch;
+	w->clutch = cvt_belt_note_kind(p);
 	w->peak.value = -INFINITY;
 	w->peak.t = NAN;
 	return w->on ? cvt_sim_add_peak(sim, CVT_SUMMARY_GRID, ch_belt_use, &w->peak, err) : 0;
@@ -239,14 +239,20 @@ int cvt_belt_use_over(double use)
 	return use > 1 + 8 * DBL_EPSILON;
 }
 
+int cvt_belt_note_kind(const struct cvt_params *p)
+{
+	return p->belt_slip ? CVT_BELT_NOTE_SHOE_SLIP : p->clutch;
+}
+
 int cvt_belt_over_text(double value, double t, int clutch, char *buf, size_t size)
 {
 	if (!cvt_belt_use_over(value))
 		return 0;
-	if (clutch == CVT_CLUTCH_PRIMARY)
+	if (clutch == CVT_CLUTCH_PRIMARY || clutch == CVT_BELT_NOTE_SHOE_SLIP)
 		snprintf(buf, size, "belt_use reaches %.6g at t = %.6g s (> 1: the belt would slip on the "
-			 "secondary; clutch primary models the primary's slip, not the secondary's: the "
-			 "results assume the secondary grips)", value, t);
+			 "secondary; %s models the primary's slip, not the secondary's: the "
+			 "results assume the secondary grips)", value, t,
+			 clutch == CVT_CLUTCH_PRIMARY ? "clutch primary" : "belt_slip on");
 	else
 		snprintf(buf, size, "belt_use reaches %.6g at t = %.6g s (> 1: the belt would slip; with "
 			 "clutch %s belt slip is not modelled, the results assume it grips; clutch "
@@ -273,7 +279,7 @@ int cvt_summary_attach(struct cvt_summary *s, struct cvt_sim *sim, struct cvt_er
 	 * tracker evaluates few of them (the 1 ms grid of all of them was 69 %
 	 * of the scooter's launch) */
 	s->has_variator = p->ratio_law == CVT_LAW_FORCES || p->belt_check;
-	s->clutch = (int)p->clutch;
+	s->clutch = cvt_belt_note_kind(p);
 	s->shift_time_at = cvt_model_find_state(cvt_sim_model(sim), "shift_time");
 	s->shift_angle_at = cvt_model_find_state(cvt_sim_model(sim), "shift_angle");
 	s->belt_slip_at = cvt_model_find_ledger(cvt_sim_model(sim), "belt slip loss");
@@ -339,7 +345,7 @@ static int with_forces(const struct cvt_params *p) { return p->ratio_law == CVT_
 static int with_schedule(const struct cvt_params *p) { return p->ratio_law == CVT_LAW_SCHEDULE; }
 static int with_mechanical(const struct cvt_params *p) { return cvt_params_mechanical(p); }
 static int with_variator(const struct cvt_params *p) { return cvt_params_variator(p); }
-static int with_belt_slip(const struct cvt_params *p) { return p->clutch == CVT_CLUTCH_PRIMARY; }
+static int with_belt_slip(const struct cvt_params *p) { return p->clutch == CVT_CLUTCH_PRIMARY || p->belt_slip; }
 static int torque_step(const struct cvt_params *p) { return !cvt_params_mechanical(p); }
 #define EVERY_RUN "every run", NULL
 #define CLUTCH "clutch shoe or primary", with_clutch
@@ -347,7 +353,7 @@ static int torque_step(const struct cvt_params *p) { return !cvt_params_mechanic
 #define SCHEDULE_RAMP "ratio_law schedule (a ratio ramp)", with_schedule
 #define MECHANICAL_CVT "the mechanical CVT", with_mechanical
 #define VARIATOR "ratio_law forces or belt_check on", with_variator
-#define BELT_SLIP "every run (clutch primary)", with_belt_slip
+#define BELT_SLIP "every run (clutch primary or belt_slip on)", with_belt_slip
 #define TORQUE_STEP "a torque step (the study), not a launch", torque_step
 #define KEY(n, u, h, ch, fl, ap) { #n, u, h, 0, get_##n, fl, ch, ap }
 #define STUDY 0u
@@ -410,7 +416,7 @@ static const struct cvt_summary_key keys[] = {
 	KEY(energy_recovered, "J", "energy into the flywheel while the wheel drives it", NULL, ANALYSIS, EVERY_RUN),
 	KEY(loss_cvt, "J", "energy lost in the CVT", NULL, ANALYSIS, EVERY_RUN),
 	KEY(loss_damper, "J", "energy lost in the torsional damper", NULL, ANALYSIS, EVERY_RUN),
-	KEY(loss_belt_slip, "J", "energy lost in the belt's slip on the primary (0 without clutch primary)", NULL, ANALYSIS, BELT_SLIP),
+	KEY(loss_belt_slip, "J", "energy lost in the belt's slip on the primary (0 without clutch primary or belt_slip on)", NULL, ANALYSIS, BELT_SLIP),
 	/* the mechanical CVT (doc/MODEL.md "Mechanical CVT channels and summary
 	 * keys"; nan: never reached) */
 	KEY(engage_rpm, "rpm", "engine rpm when the clutch first carries torque", NULL, MECHANICAL, CLUTCH),

@@ -40,6 +40,16 @@ double cvt_clutch_capacity(const struct cvt_clutch_spec *c, double w_2, int dir)
 	return c->n_shoes * c->mu * c->R_drum * cvt_clutch_shoe_force(c, w_2) * energising(c, dir);
 }
 
+void cvt_clutch_capacities(const struct cvt_clutch_spec *c, double w_2, double *fwd, double *back)
+{
+	/* cvt_clutch_capacity's product, the shoes' force made once (max(0,
+	 * F) as a comparison: fmax is a call, the same value for every F) */
+	double F = c->m_shoe * c->r_shoe * w_2 * w_2 - c->F_shoe;
+	double per = c->n_shoes * c->mu * c->R_drum * (F > 0 ? F : 0);
+	*fwd = per * energising(c, 1);
+	*back = per * energising(c, -1);
+}
+
 double cvt_clutch_engage_speed(const struct cvt_clutch_spec *c)
 {
 	return sqrt(c->F_shoe / (c->m_shoe * c->r_shoe));

@@ -21,6 +21,15 @@
  * capacity from the primary's clamp force in place of the shoes', and the
  * secondary side's inertia J_secondary in place of the bell's. Its state
  * is then the secondary's speed, its ledger term the belt's slip loss.
+ *
+ * With `belt_slip on` and a shoe clutch both are present, two couplings in
+ * series (model.h struct cvt_coupling): the belt first, between the
+ * primary and the secondary (J_secondary with the shoes' carrier), the
+ * shoes next, between the secondary and the bell. The belt's torque then
+ * asks the shoes' load (their friction torque while they slip, the bell's
+ * inertia and the spring's load while they are locked), and each keeps its
+ * input and output speeds, accelerations and torque in its own quantities
+ * (doc/MODEL.md "Belt slip and primary engagement").
  */
 #include "cvtbench/core/components.h"
 #include "cvtbench/core/channels.h"
@@ -56,12 +65,19 @@ struct clutch {
 	struct cvt_clutch_spec spec;
 	int mode;   /* enum cvt_clutch_mode */
 	int sides;  /* the engagement event's side (restart only) */
-	int belt;   /* the belt on the primary (clutch = primary), not shoes */
+	int belt;   /* the belt on the primary (clutch = primary, belt_slip = on), not shoes */
+	/* the belt with a shoe clutch behind it (belt_slip = on): its clamp is
+	 * the one "Belt use" gives, F_p* on a stop, which the torque moves */
+	int held;
+	int place;  /* its place in the chain of couplings (0: the first) */
 };
 
 /* its own quantities: the capacity in the current direction, the locked
- * power's direction, the capacities of both directions (on T_2) */
-enum { T_CC, LOCK_DIRECTION, CAP_FWD, CAP_BACK, NOWN };
+ * power's direction, the capacities of both directions (on its torque);
+ * its input's and output's speeds and accelerations, its torque, and the
+ * load the next coupling (or the final drive) puts on its output */
+enum { T_CC, LOCK_DIRECTION, CAP_FWD, CAP_BACK, W_IN, W_OUT, DW_IN, DW_OUT, T_OWN, LOAD_J, LOAD_T,
+       NOWN };
 
 static struct clutch *priv(struct cvt_model *m, const struct cvt_slots *s)
 {
@@ -80,7 +96,7 @@ static int present(const struct cvt_params *p)
 
 static int belt_present(const struct cvt_params *p)
 {
-	return p->clutch == CVT_CLUTCH_PRIMARY;
+	return p->clutch == CVT_CLUTCH_PRIMARY || p->belt_slip;
 }
 
 /* ---- its rows of the parameter and channel tables ---- */
@@ -130,9 +146,12 @@ static int check_params(const struct cvt_params *p, int first, struct cvt_error 
 /* the belt's own parameters (its rows follow the clutch's) */
 enum { BELT_GAP, J_SECONDARY };
 
+static const char *const off_on_words[] = { "off", "on", NULL };
+
 static const struct cvt_param_info belt_params[] = {
 	CVT_PARAM_OWN_ROW("belt_gap", BELT_GAP, "mm", 1e-3, 0, 0, 100, 0, "clutch = primary: sheave travel from its rest to the belt; the rollers first clamp the belt past F_p0 + k_p belt_gap"),
-	CVT_PARAM_OWN_ROW("J_secondary", J_SECONDARY, "kg*m^2", 1, 0.01, 1e-6, 10, 0, "clutch = primary: inertia of the secondary pulley and the final drive's input while the belt slips"),
+	CVT_PARAM_OWN_ROW("J_secondary", J_SECONDARY, "kg*m^2", 1, 0.01, 1e-12, 10, 0, "clutch = primary or belt_slip = on: inertia of the secondary pulley and what turns with it (the shoes' carrier), on its own side of the belt"),
+	CVT_PARAM_WORD_ROW("belt_slip", belt_slip, off_on_words, 0, 2, CVT_PARAM_PARTS, 0, "with clutch = shoe (ratio_law = forces): the belt slips on the primary too, past the capacity of its clamp; Jf is then the primary side alone"),
 };
 
 double cvt_belt_gap(const struct cvt_params *p)
@@ -150,6 +169,15 @@ static void belt_spec_of(const struct cvt_params *p, int first, struct cvt_clutc
 static int belt_check_params(const struct cvt_params *p, int first, struct cvt_error *err)
 {
 	(void)first;
+	if (p->belt_slip && p->clutch == CVT_CLUTCH_PRIMARY)
+		return cvt_error_set(err, "belt_slip = on needs clutch = shoe: with clutch = primary the belt "
+				     "already slips on the primary");
+	if (p->belt_slip && p->clutch != CVT_CLUTCH_SHOE)
+		return cvt_error_set(err, "belt_slip = on needs clutch = shoe: it is the belt's slip with a shoe "
+				     "clutch behind it (clutch = primary: the belt slips without one)");
+	if (p->belt_slip && p->ratio_law != CVT_LAW_FORCES)
+		return cvt_error_set(err, "belt_slip = on needs ratio_law = forces: the belt's clamp is the "
+				     "variator's force balance, which only the forces law has");
 	if (p->ratio_law != CVT_LAW_FORCES)
 		return cvt_error_set(err, "clutch = primary needs ratio_law = forces: the belt is clamped "
 				     "by the primary's rollers, whose thrust only the forces law has");
@@ -158,39 +186,56 @@ static int belt_check_params(const struct cvt_params *p, int first, struct cvt_e
 
 #define TO_RPM (60.0 / (2 * 3.14159265358979323846))
 
-static double ch_T_clutch(const struct cvt_point *p) { return p->T_2; }
+/* its outputs in a point (struct cvt_point.out): the shoes' torque; the
+ * belt's state, slip speed, torque, capacity and secondary speed */
+enum { OUT_T_CLUTCH, NOUT_CLUTCH };
+enum { OUT_STATE, OUT_SLIP_SPEED, OUT_T_BELT, OUT_T_BELT_CAP, OUT_N_SECONDARY, NOUT_BELT };
+
 static double ch_T_clutch_cap(const struct cvt_point *p) { return p->T_cc; }
 static double ch_n_bell(const struct cvt_point *p) { return p->wb * TO_RPM; }
 static double ch_clutch_state(const struct cvt_point *p) { return p->clutch_state; }
 static int with_clutch(const struct cvt_params *p) { return p->clutch == CVT_CLUTCH_SHOE; }
 
 static const struct cvt_channel_info channels[] = {
-	{ "T_clutch", "N*m", "N*m", 1, 0, "torque through the clutch T_2", ch_T_clutch, with_clutch, 0 },
+	/* its output 0: T_2 alone, the shoes' own torque behind a slipping belt */
+	{ "T_clutch", "N*m", "N*m", 1, 0, "torque through the clutch T_2", NULL, with_clutch, OUT_T_CLUTCH },
 	{ "T_clutch_cap", "N*m", "N*m", 1, 0, "capacity in its slip direction (locked: the carried torque's)", ch_T_clutch_cap, with_clutch, 0 },
 	{ "n_bell_rpm", "rpm", "rpm", 1, 0, "clutch bell speed", ch_n_bell, with_clutch, 0 },
 	{ "clutch_state", "-", "-", 1, 0, "clutch: 0 open, 1 slipping, 2 locked", ch_clutch_state, with_clutch, 0 },
 };
 
-/* the belt's: the slip speed on the secondary's side, i w_f - w_s */
-static double ch_belt_slip_speed(const struct cvt_point *p) { return p->ratio * p->y[CVT_Y_WF] - p->wb; }
-static int with_belt(const struct cvt_params *p) { return p->clutch == CVT_CLUTCH_PRIMARY; }
+/* the belt's: its outputs (with a shoe clutch behind it the point's clutch
+ * fields are the shoes') */
+static int with_belt(const struct cvt_params *p) { return p->clutch == CVT_CLUTCH_PRIMARY || p->belt_slip; }
 
 static const struct cvt_channel_info belt_channels[] = {
-	{ "belt_slip", "-", "-", 1, 0, "belt on the primary: 0 free (not clamped), 1 slipping, 2 gripping", ch_clutch_state, with_belt, 0 },
-	{ "belt_slip_speed", "rad/s", "rad/s", 1, 0, "belt slip referred to the secondary, i w_f - w_secondary", ch_belt_slip_speed, with_belt, 0 },
-	{ "T_belt", "N*m", "N*m", 1, 0, "torque the belt delivers to the secondary T_2", ch_T_clutch, with_belt, 0 },
-	{ "T_belt_cap", "N*m", "N*m", 1, 0, "belt capacity on the secondary, T_cap,1/(e i), in its slip direction (gripping: the carried torque's)", ch_T_clutch_cap, with_belt, 0 },
-	{ "n_secondary_rpm", "rpm", "rpm", 1, 0, "secondary pulley speed", ch_n_bell, with_belt, 0 },
+	{ "belt_slip", "-", "-", 1, 0, "belt on the primary: 0 free (not clamped), 1 slipping, 2 gripping", NULL, with_belt, OUT_STATE },
+	{ "belt_slip_speed", "rad/s", "rad/s", 1, 0, "belt slip referred to the secondary, i w_f - w_secondary", NULL, with_belt, OUT_SLIP_SPEED },
+	{ "T_belt", "N*m", "N*m", 1, 0, "torque the belt delivers to the secondary T_2", NULL, with_belt, OUT_T_BELT },
+	{ "T_belt_cap", "N*m", "N*m", 1, 0, "belt capacity on the secondary, T_cap,1/(e i), in its slip direction (gripping: the carried torque's)", NULL, with_belt, OUT_T_BELT_CAP },
+	{ "n_secondary_rpm", "rpm", "rpm", 1, 0, "secondary pulley speed", NULL, with_belt, OUT_N_SECONDARY },
 };
 
-static void setup(struct cvt_model *m, const struct cvt_slots *s)
+static void setup_as(struct cvt_model *m, const struct cvt_slots *s, int belt)
 {
 	struct clutch *c = priv(m, s);
-	c->belt = m->p.clutch == CVT_CLUTCH_PRIMARY;
+	c->belt = belt;
+	c->held = belt && m->p.clutch == CVT_CLUTCH_SHOE;
+	c->place = cvt_coupling_place(m, s);
 	if (c->belt)
 		belt_spec_of(&m->p, s->param, &c->spec);
 	else
 		spec_of(&m->p, s->param, &c->spec);
+}
+
+static void setup(struct cvt_model *m, const struct cvt_slots *s)
+{
+	setup_as(m, s, 0);
+}
+
+static void belt_setup(struct cvt_model *m, const struct cvt_slots *s)
+{
+	setup_as(m, s, 1);
 }
 
 static void params_changed(struct cvt_model *m, const struct cvt_slots *s, const struct cvt_params *prev,
@@ -199,7 +244,7 @@ static void params_changed(struct cvt_model *m, const struct cvt_slots *s, const
 	(void)prev;
 	(void)t;
 	(void)at_start;
-	setup(m, s);
+	setup_as(m, s, cpriv(m, s)->belt);
 }
 
 /* ---- T_2 (called by the CVT's dynamics) ---- */
@@ -227,70 +272,166 @@ static double shift_at(double T_2, void *ctx)
 
 /*
  * The capacities of both directions on T_2 (own[CAP_FWD], own[CAP_BACK]):
- * the shoes' at w_2, or the belt's from the primary's clamp force, the
- * rollers' thrust less the primary spring at belt contact, F_1 = max(0,
- * F_p) (doc/MODEL.md "Belt slip and primary engagement"), referred to the
- * secondary through i and the efficiency.
+ * the shoes' at their input's speed, or the belt's from the primary's
+ * clamp force, the rollers' thrust less the primary spring at belt
+ * contact, F_1 = max(0, F_p) (doc/MODEL.md "Belt slip and primary
+ * engagement"), referred to the secondary through i and the efficiency.
  */
-static void capacities(const struct cvt_model *m, const struct clutch *c, struct cvt_quantities *q, double *own)
+static void shoe_capacities(const struct clutch *c, double *own)
 {
-	if (!c->belt) {
-		own[CAP_FWD] = cvt_clutch_capacity(&c->spec, q->w_2, 1);
-		own[CAP_BACK] = cvt_clutch_capacity(&c->spec, q->w_2, -1);
-		return;
-	}
+	cvt_clutch_capacities(&c->spec, own[W_IN], &own[CAP_FWD], &own[CAP_BACK]);
+}
+
+static void belt_capacities(const struct cvt_model *m, struct cvt_quantities *q, double *own)
+{
 	double T_cap1 = q->has_var ? cvt_belt_capacity(&m->var, fmax(0, q->var.F_p), q->var.g.rp) : 0;
 	int paper = m->p.eta_mode == CVT_ETA_PAPER;
 	own[CAP_FWD] = cvt_belt_slip_capacity(T_cap1, q->i, m->p.eta, paper, 1);
 	own[CAP_BACK] = cvt_belt_slip_capacity(T_cap1, q->i, m->p.eta, paper, -1);
 }
 
+/*
+ * The held belt's capacities (belt_slip on) with T_2 = T: the clamp "Belt
+ * use" gives, the rollers' thrust F_p while they move the sheave (i' != 0),
+ * else the belt's own reaction F_p* = Q F_s, which the torque moves
+ * through the cam and Q (doc/MODEL.md "Belt slip and primary
+ * engagement"). Leaves q's variator and shift rate at T.
+ */
+static void held_capacities(const struct cvt_model *m, struct cvt_quantities *q, double T, double *own)
+{
+	q->T_2 = T;
+	m->law->shift(m, q);
+	double T_cap1 = 0;
+	if (q->has_var) {
+		double F_1 = q->di != 0 && q->var.F_p > 0 ? q->var.F_p : q->var.F_p_target;
+		T_cap1 = cvt_belt_capacity(&m->var, F_1, q->var.g.rp);
+	}
+	int paper = m->p.eta_mode == CVT_ETA_PAPER;
+	own[CAP_FWD] = cvt_belt_slip_capacity(T_cap1, q->i, m->p.eta, paper, 1);
+	own[CAP_BACK] = cvt_belt_slip_capacity(T_cap1, q->i, m->p.eta, paper, -1);
+}
+
+/*
+ * The held belt slipping in direction dir: T_2 = dir C(T_2), C its
+ * capacity in that direction, which is affine in |T_2| on that side of the
+ * cam's corner (F_s and Q F_s are), C = C_0 + C_1 |T_2|: two evaluations
+ * give the line, and |T_2| = C_0 / (1 - C_1). C_1 >= 1 (the clamp grows
+ * faster than the torque) has no slip that way, and no unlock reaches it;
+ * a slip started there takes C_0 (doc/MODEL.md "Belt slip and primary
+ * engagement").
+ */
+static double held_slip_torque(const struct cvt_model *m, struct cvt_quantities *q, int dir, double *own)
+{
+	int k = dir > 0 ? CAP_FWD : CAP_BACK;
+	held_capacities(m, q, 0, own);
+	double C_0 = own[k], T_1 = fmax(C_0, 1);
+	held_capacities(m, q, dir * T_1, own);
+	double C_1 = (own[k] - C_0) / T_1;
+	double T = dir * (C_1 < 1 ? C_0 / (1 - C_1) : C_0);
+	held_capacities(m, q, T, own);
+	return T;
+}
+
 /* T_2, the torque the secondary delivers: the slipping clutch's torque, or
  * the locked clutch's T_req, which in the forces law solves the loop with
- * the shift rate (q->di); the capacity in its own quantities */
+ * the shift rate (q->di); the capacity in its own quantities. The first
+ * coupling's (struct cvt_coupling): the load on its output is the next
+ * one's, or the final drive's. */
 static void torque(const struct cvt_model *m, const struct cvt_slots *s, struct cvt_quantities *q)
 {
 	const struct cvt_params *p = &m->p;
 	const struct clutch *c = cpriv(m, s);
 	double *own = q->own + s->own;
 	own[LOCK_DIRECTION] = NAN;
-	capacities(m, c, q, own);
+	cvt_coupling_next_load(m, c->place, q, &own[LOAD_J], &own[LOAD_T]);
 	enum cvt_clutch_mode mode = (enum cvt_clutch_mode)c->mode;
 	if (mode != CVT_CLUTCH_LOCKED) {
 		int dir = cvt_clutch_mode_dir(mode);
-		own[T_CC] = own[dir > 0 ? CAP_FWD : CAP_BACK];
-		q->T_2 = dir * own[T_CC];
-		if (m->law->shift)
-			m->law->shift(m, q);
+		if (c->held) {
+			q->T_2 = held_slip_torque(m, q, dir, own);
+			own[T_CC] = own[dir > 0 ? CAP_FWD : CAP_BACK];
+		} else {
+			if (c->belt)
+				belt_capacities(m, q, own);
+			else
+				shoe_capacities(c, own);
+			own[T_CC] = own[dir > 0 ? CAP_FWD : CAP_BACK];
+			q->T_2 = dir * own[T_CC];
+			if (m->law->shift)
+				m->law->shift(m, q);
+		}
+		own[T_OWN] = q->T_2;
 		return;
 	}
 	struct cvt_clutch_line l = {
-		.J_f = p->Jf, .A = q->T_e - q->T_bf, .T_load = q->T_s / p->final_drive,
+		.J_f = p->Jf, .A = q->T_e - q->T_bf, .T_load = own[LOAD_T],
 		.i = q->i, .w_f = q->wf, .eta = p->eta, .eta_paper = p->eta_mode == CVT_ETA_PAPER,
 		.e_mode = m->modes.power_back ? -1 : 1,
 	};
+	/* what the next coupling holds locked to the output turns with it */
+	struct cvt_clutch_spec joined;
+	const struct cvt_clutch_spec *spec = &c->spec;
+	if (own[LOAD_J] != 0) {
+		joined = c->spec;
+		joined.J_bell += own[LOAD_J];
+		spec = &joined;
+	}
+	if (!c->belt)
+		shoe_capacities(c, own);
+	else if (!c->held)
+		belt_capacities(m, q, own);
 	struct cvt_clutch_locked r;
 	if (m->law->shift) {
 		struct shift_ctx ctx = { m, q, &l, l.A };
 		/* converges in ~4 evaluations (doc/MODEL.md "Final drive and clutch"); a
 		 * failure leaves the last iterate, whose error the ledger shows */
 		double tol = LOCK_TOL * (1 + fabs(l.T_load));
-		(void)cvt_clutch_locked_solve(&c->spec, &l, shift_at, &ctx, tol, &r);
+		(void)cvt_clutch_locked_solve(spec, &l, shift_at, &ctx, tol, &r);
+		if (c->held)
+			held_capacities(m, q, r.T_req, own);
 		/* a root past the capacities while a stable one lies inside them
 		 * (a stiff shift law): the lock holds on the inside one that the
 		 * torque reaches from the load (doc/MODEL.md "Clutch unlock") */
 		if (r.T_req > own[CAP_FWD] || r.T_req < -own[CAP_BACK]) {
 			struct cvt_clutch_locked in;
-			if (cvt_clutch_locked_solve_within(&c->spec, &l, shift_at, &ctx, -own[CAP_BACK],
-							   own[CAP_FWD], tol, &in) == 0)
+			if (cvt_clutch_locked_solve_within(spec, &l, shift_at, &ctx, -own[CAP_BACK],
+							   own[CAP_FWD], tol, &in) == 0) {
 				r = in;
+				if (c->held)
+					held_capacities(m, q, r.T_req, own);
+			}
 		}
 	} else {
-		cvt_clutch_locked_eval(&c->spec, &l, q->di, &r);
+		cvt_clutch_locked_eval(spec, &l, q->di, &r);
 	}
 	q->T_2 = r.T_req;
+	own[T_OWN] = r.T_req;
 	own[LOCK_DIRECTION] = r.direction;
 	own[T_CC] = own[r.T_req >= 0 ? CAP_FWD : CAP_BACK];
+}
+
+/* A next coupling's load on its input body (struct cvt_coupling.load):
+ * slipping, its friction torque; locked, its output's inertia and the load
+ * on that (doc/MODEL.md "Belt slip and primary engagement"). */
+static void load(const struct cvt_model *m, const struct cvt_slots *s, struct cvt_quantities *q, double *J,
+		 double *T)
+{
+	const struct clutch *c = cpriv(m, s);
+	double *own = q->own + s->own;
+	own[LOCK_DIRECTION] = NAN;
+	shoe_capacities(c, own); /* the belt is always the first */
+	cvt_coupling_next_load(m, c->place, q, &own[LOAD_J], &own[LOAD_T]);
+	enum cvt_clutch_mode mode = (enum cvt_clutch_mode)c->mode;
+	if (mode != CVT_CLUTCH_LOCKED) {
+		int dir = cvt_clutch_mode_dir(mode);
+		own[T_CC] = own[dir > 0 ? CAP_FWD : CAP_BACK];
+		own[T_OWN] = dir * own[T_CC];
+		*J = 0;
+		*T = own[T_OWN];
+		return;
+	}
+	*J = c->spec.J_bell + own[LOAD_J];
+	*T = own[LOAD_T];
 }
 
 /* ---- modes and events ---- */
@@ -300,28 +441,39 @@ static enum cvt_clutch_mode mode_of(const struct cvt_model *m, const struct cvt_
 	return (enum cvt_clutch_mode)cpriv(m, s)->mode;
 }
 
-/* w_2 from a state alone (the events that need no quantities) */
-static double secondary_speed(const struct cvt_model *m, double t, const double *y)
+/* its input's speed from a state alone (the events that need no
+ * quantities): the secondary's w_2 = i w_f for the first, the one before's
+ * output for the next */
+static double input_speed(const struct cvt_model *m, const struct cvt_slots *s, double t, const double *y)
 {
-	return cvt_secondary_speed(cvt_model_ratio(m, t, y), y[CVT_Z_WF]);
+	return cvt_coupling_input_speed(m, cpriv(m, s)->place, t, y);
+}
+
+static double output_speed(const struct cvt_model *m, const struct cvt_slots *s, double t, const double *y)
+{
+	return mode_of(m, s) == CVT_CLUTCH_LOCKED ? input_speed(m, s, t, y) : y[s->y + WB];
 }
 
 static double engage_speed(const struct cvt_model *m, const struct cvt_slots *s);
 
 /* the shoes' engagement speed; the belt's: its clamp force F_p, whose
- * zero is the corner of max(0, F_p) (the belt first carries torque) */
+ * zero is the corner of max(0, F_p) (the belt first carries torque); the
+ * held belt's clamp has no such corner (F_p* > 0 clamps it at rest) */
 static double engage(const struct cvt_model *m, const struct cvt_slots *s, struct cvt_event_at *at)
 {
-	if (cpriv(m, s)->belt) {
+	const struct clutch *c = cpriv(m, s);
+	if (c->held)
+		return 1;
+	if (c->belt) {
 		const struct cvt_quantities *q = cvt_event_quantities(m, at);
 		return q->has_var ? q->var.F_p : -1;
 	}
-	return secondary_speed(m, at->t, at->y) - engage_speed(m, s);
+	return input_speed(m, s, at->t, at->y) - engage_speed(m, s);
 }
 
 static double lock_value(const struct cvt_model *m, const struct cvt_slots *s, struct cvt_event_at *at)
 {
-	double w_2 = secondary_speed(m, at->t, at->y);
+	double w_2 = input_speed(m, s, at->t, at->y);
 	return cvt_clutch_mode_dir(mode_of(m, s)) * (w_2 - at->y[s->y + WB]);
 }
 
@@ -331,7 +483,7 @@ static double unlock_value(const struct cvt_model *m, const struct cvt_slots *s,
 		return 1;
 	const struct cvt_quantities *q = cvt_event_quantities(m, at);
 	const double *own = q->own + s->own;
-	return cvt_coupling_unlock_margin(own[CAP_FWD], own[CAP_BACK], q->T_2);
+	return cvt_coupling_unlock_margin(own[CAP_FWD], own[CAP_BACK], own[T_OWN]);
 }
 
 static double direction_value(const struct cvt_model *m, const struct cvt_slots *s, struct cvt_event_at *at)
@@ -360,9 +512,12 @@ static const struct cvt_event_decl *events_of(const struct cvt_model *m, const s
 	return cpriv(m, s)->belt ? belt_events : events;
 }
 
-/* The power's direction through the CVT in the clutch's mode at (t, y). */
+/* The power's direction through the CVT in the clutch's mode at (t, y):
+ * the first coupling's to decide (the one the CVT delivers T_2 to). */
 static void lock_power_direction(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y)
 {
+	if (cpriv(m, s)->place != 0)
+		return;
 	int dir = cvt_clutch_mode_dir(mode_of(m, s));
 	if (dir) {
 		m->modes.power_back = dir < 0;
@@ -382,13 +537,16 @@ static void lock_power_direction(struct cvt_model *m, const struct cvt_slots *s,
  * bell's inertia with the other efficiency and misjudge whether T_req fits
  * (kt 1e6 on the moped: locked T_req 83.4 N*m > 77.5 with eta, a lock with
  * 1/eta, so the clutch slipped forward while the bell ran ahead and the
- * slip loss went negative: doc/MODEL.md "Clutch unlock").
+ * slip loss went negative: doc/MODEL.md "Clutch unlock"). A next coupling
+ * leaves the direction to the first.
  */
 static void locked_quantities(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y,
 			      struct cvt_quantities *q)
 {
 	priv(m, s)->mode = CVT_CLUTCH_LOCKED;
 	cvt_model_quantities(m, t, y, q);
+	if (cpriv(m, s)->place != 0)
+		return;
 	double direction = q->own[s->own + LOCK_DIRECTION];
 	if (direction != 0 && (direction < 0) != m->modes.power_back) {
 		m->modes.power_back = direction < 0;
@@ -396,17 +554,19 @@ static void locked_quantities(struct cvt_model *m, const struct cvt_slots *s, do
 	}
 }
 
-/* d(w_2 - w_b)/dt at (t, y) with the speeds equal, slipping in MODE */
+/* d(w_in - w_out)/dt at (t, y) with the speeds equal, slipping in MODE */
 static double slip_accel(struct cvt_model *m, const struct cvt_slots *s, enum cvt_clutch_mode mode,
 			 double t, const double *y)
 {
 	priv(m, s)->mode = mode;
-	m->modes.power_back = cvt_clutch_mode_dir(mode) < 0;
+	int first = cpriv(m, s)->place == 0;
+	if (first)
+		m->modes.power_back = cvt_clutch_mode_dir(mode) < 0;
 	struct cvt_quantities q;
 	cvt_model_quantities(m, t, y, &q);
-	return q.di * q.wf + q.i * q.dwf - q.dw_out;
+	const double *own = q.own + s->own;
+	return (first ? q.di * q.wf + q.i * q.dwf : own[DW_IN]) - own[DW_OUT];
 }
-
 /*
  * The slipping mode to leave a lock in (the speeds equal at (t, y)): one
  * whose friction torque lets the slip grow its own way, d(w_2 - w_b)/dt
@@ -454,25 +614,28 @@ static enum cvt_clutch_mode unlock_mode(struct cvt_model *m, const struct cvt_sl
 	struct cvt_quantities q;
 	locked_quantities(m, s, t, y, &q);
 	const double *own = q.own + s->own;
-	double fwd = own[CAP_FWD] - q.T_2;
-	double back = own[CAP_BACK] + q.T_2;
+	double T = own[T_OWN];
+	double fwd = own[CAP_FWD] - T;
+	double back = own[CAP_BACK] + T;
 	if (!always && fwd >= 0 && back >= 0)
 		return CVT_CLUTCH_LOCKED;
 	double caps[NOWN];
 	memcpy(caps, own, sizeof caps);
-	return slip_mode(m, s, fwd <= back ? CVT_CLUTCH_SLIP_FWD : CVT_CLUTCH_SLIP_BACK, t, y, q.T_2, caps);
+	return slip_mode(m, s, fwd <= back ? CVT_CLUTCH_SLIP_FWD : CVT_CLUTCH_SLIP_BACK, t, y, T, caps);
 }
 
 static void init(struct cvt_model *m, const struct cvt_slots *s, double *y)
 {
 	struct clutch *c = priv(m, s);
-	if (m->p.start == CVT_START_STANDSTILL) {
+	if (m->p.start == CVT_START_STANDSTILL && !c->held) {
 		/* at rest, the engine at idle: the open clutch slips forward
-		 * with no capacity */
+		 * with no capacity (the held belt grips, lock decides: the
+		 * shoes behind it are open) */
 		y[s->y + WB] = 0;
 		c->mode = CVT_CLUTCH_SLIP_FWD;
 	} else {
-		y[s->y + WB] = secondary_speed(m, 0, y);
+		/* every coupling before it is locked too: its input is w_2 */
+		y[s->y + WB] = cvt_coupling_input_speed(m, 0, 0, y);
 		c->mode = CVT_CLUTCH_LOCKED;
 	}
 }
@@ -494,11 +657,14 @@ static void begin_segment(struct cvt_model *m, const struct cvt_slots *s, double
 {
 	(void)t;
 	(void)y;
+	const struct clutch *c = cpriv(m, s);
 	if (mode_of(m, s) == CVT_CLUTCH_LOCKED) {
 		dir[UNLOCK] = -1;
-		dir[DIRECTION] = m->modes.power_back ? 1 : -1;
+		if (c->place == 0) /* the first decides the power's direction */
+			dir[DIRECTION] = m->modes.power_back ? 1 : -1;
 	} else {
-		dir[ENGAGE] = priv(m, s)->sides ? -1 : 1;
+		if (!c->held) /* the held belt's clamp has no corner */
+			dir[ENGAGE] = c->sides ? -1 : 1;
 		dir[LOCK] = -1;
 	}
 }
@@ -512,7 +678,7 @@ static double slip_tol(double w_2)
 static void act(struct cvt_model *m, const struct cvt_slots *s, int k, int found, double t, double *y)
 {
 	struct clutch *c = priv(m, s);
-	double w_2 = secondary_speed(m, t, y);
+	double w_2 = input_speed(m, s, t, y);
 	switch (k) {
 	case ENGAGE:
 		c->sides = found > 0;
@@ -536,12 +702,12 @@ static void act(struct cvt_model *m, const struct cvt_slots *s, int k, int found
 			locked_quantities(m, s, t, y, &q);
 			double caps[NOWN];
 			memcpy(caps, q.own + s->own, sizeof caps);
-			next = cvt_coupling_mode_after(caps[CAP_FWD], caps[CAP_BACK], w_2, y[s->y + WB], q.T_2,
-						       slip_tol(w_2));
+			next = cvt_coupling_mode_after(caps[CAP_FWD], caps[CAP_BACK], w_2, y[s->y + WB],
+						       caps[T_OWN], slip_tol(w_2));
 			if (next != CVT_CLUTCH_LOCKED && fabs(w_2 - y[s->y + WB]) <= slip_tol(w_2)) {
 				/* the slip reverses: the way it can grow */
 				y[s->y + WB] = w_2;
-				next = slip_mode(m, s, next, t, y, q.T_2, caps);
+				next = slip_mode(m, s, next, t, y, caps[T_OWN], caps);
 			}
 		}
 		/* the speeds meet exactly where they meet: a lock's root located
@@ -563,49 +729,91 @@ static void act(struct cvt_model *m, const struct cvt_slots *s, int k, int found
 	}
 }
 
-/* the final drive's input: the bell while it slips, else the secondary */
+/* its output: the bell (the secondary behind the belt) while it slips,
+ * else its input; q->w_out is the running output along the chain, its
+ * input on entry (model.h struct cvt_coupling) */
 static void kinematics(const struct cvt_model *m, const struct cvt_slots *s, double t,
 		       const double *y, struct cvt_quantities *q)
 {
 	(void)t;
+	double *own = q->own + s->own;
+	own[W_IN] = q->w_out;
 	if (mode_of(m, s) != CVT_CLUTCH_LOCKED)
 		q->w_out = y[s->y + WB];
+	own[W_OUT] = q->w_out;
 }
 
+/* its output's acceleration; a next coupling's input is the one before's
+ * output (q->dw_out on entry), and locked it carries what keeps its output
+ * on its input: T = T_load + (J_b + J_next) w_in' */
 static void dynamics(const struct cvt_model *m, const struct cvt_slots *s, struct cvt_quantities *q)
 {
-	if (mode_of(m, s) == CVT_CLUTCH_LOCKED)
-		q->dw_out = q->di * q->wf + q->i * q->dwf;
-	else
-		q->dw_out = (q->T_2 - q->T_s / m->p.final_drive) / cpriv(m, s)->spec.J_bell;
+	const struct clutch *c = cpriv(m, s);
+	double *own = q->own + s->own;
+	int locked = c->mode == CVT_CLUTCH_LOCKED;
+	double dw;
+	if (c->place == 0) {
+		dw = locked ? q->di * q->wf + q->i * q->dwf
+			    : (q->T_2 - own[LOAD_T]) / (c->spec.J_bell + own[LOAD_J]);
+	} else {
+		double dw_in = own[DW_IN] = q->dw_out;
+		if (locked) {
+			dw = dw_in;
+			own[T_OWN] = own[LOAD_T] + (c->spec.J_bell + own[LOAD_J]) * dw_in;
+			own[T_CC] = own[own[T_OWN] >= 0 ? CAP_FWD : CAP_BACK];
+		} else {
+			dw = (own[T_OWN] - own[LOAD_T]) / (c->spec.J_bell + own[LOAD_J]);
+		}
+	}
+	q->dw_out = own[DW_OUT] = dw;
 }
 
 static void derivs(const struct cvt_model *m, const struct cvt_slots *s,
 		   const struct cvt_quantities *q, double *dy, double *dl)
 {
-	dy[s->y + WB] = q->dw_out;
-	/* slipping, w_out is the bell's speed */
-	dl[s->ledger + SLIP] = mode_of(m, s) == CVT_CLUTCH_LOCKED ? 0 : q->T_2 * (q->w_2 - q->w_out);
+	const double *own = q->own + s->own;
+	dy[s->y + WB] = own[DW_OUT];
+	/* slipping, its output runs at its own speed */
+	dl[s->ledger + SLIP] = mode_of(m, s) == CVT_CLUTCH_LOCKED ? 0 : own[T_OWN] * (own[W_IN] - own[W_OUT]);
 }
 
 static double stored(const struct cvt_model *m, const struct cvt_slots *s, const struct cvt_quantities *q)
 {
-	return 0.5 * cpriv(m, s)->spec.J_bell * q->w_out * q->w_out;
+	double w = q->own[s->own + W_OUT];
+	return 0.5 * cpriv(m, s)->spec.J_bell * w * w;
 }
 
 static void point(const struct cvt_model *m, const struct cvt_slots *s, const struct cvt_quantities *q,
 		  int with_dynamics, struct cvt_point *pt)
 {
 	const struct clutch *c = cpriv(m, s);
-	pt->wb = q->w_out;
+	const double *own = q->own + s->own;
+	double *out = pt->out + s->out;
+	int state;
 	if (c->belt) /* free while the rollers do not clamp it: the clamp's
 		      * corner is an event, so its side is known (a motion
 		      * point has no forces) */
-		pt->clutch_state = c->mode == CVT_CLUTCH_LOCKED ? 2 : c->sides & 1;
+		state = c->mode == CVT_CLUTCH_LOCKED ? 2 : c->sides & 1;
 	else
-		pt->clutch_state = cvt_clutch_state(&c->spec, (enum cvt_clutch_mode)c->mode, q->w_2);
+		state = cvt_clutch_state(&c->spec, (enum cvt_clutch_mode)c->mode, own[W_IN]);
+	if (c->belt) {
+		out[OUT_STATE] = state;
+		out[OUT_SLIP_SPEED] = q->i * q->wf - own[W_OUT];
+		out[OUT_N_SECONDARY] = own[W_OUT] * TO_RPM;
+		if (with_dynamics) {
+			out[OUT_T_BELT] = own[T_OWN];
+			out[OUT_T_BELT_CAP] = own[T_CC];
+		}
+	} else if (with_dynamics) {
+		out[OUT_T_CLUTCH] = own[T_OWN];
+	}
+	/* the point's clutch fields are the coupling's at the final drive */
+	if (c->place != m->ncouplings - 1)
+		return;
+	pt->wb = own[W_OUT];
+	pt->clutch_state = state;
 	if (with_dynamics)
-		pt->T_cc = q->own[s->own + T_CC];
+		pt->T_cc = own[T_CC];
 }
 
 static const char *mode_text(const struct cvt_model *m, const struct cvt_slots *s)
@@ -624,9 +832,10 @@ static int rigid(const struct cvt_model *m, const struct cvt_slots *s)
 	return mode_of(m, s) == CVT_CLUTCH_LOCKED;
 }
 
+/* the last coupling's output body: the bell */
 static double input_inertia(const struct cvt_model *m)
 {
-	return cpriv(m, cvt_coupling_slots(m))->spec.J_bell;
+	return cpriv(m, &m->slots[m->chain[m->ncouplings - 1]])->spec.J_bell;
 }
 
 /* the belt: the secondary's speed at ratio_min where the rollers' thrust at
@@ -645,16 +854,16 @@ static double engage_speed(const struct cvt_model *m, const struct cvt_slots *s)
 	return cvt_clutch_engage_speed(&cpriv(m, s)->spec);
 }
 
-static const struct cvt_coupling coupling = {
-	.torque = torque,
-	.rigid = rigid,
-	.input_inertia = input_inertia,
-	.engage_speed = engage_speed,
-};
+/* the belt at the primary first, the shoes after it: one code */
+#define COUPLING_FUNCTIONS \
+	.torque = torque, .load = load, .output_speed = output_speed, .rigid = rigid, \
+	.input_inertia = input_inertia, .engage_speed = engage_speed
+static const struct cvt_coupling coupling = { .stage = 1, COUPLING_FUNCTIONS };
+static const struct cvt_coupling belt_coupling = { .stage = 0, COUPLING_FUNCTIONS };
 
 /* the functions both share: the shoe clutch and the belt are one code */
 #define SHARED_FUNCTIONS \
-	.private_size = sizeof(struct clutch), .setup = setup, .nown = NOWN, .coupling = &coupling, \
+	.private_size = sizeof(struct clutch), .nown = NOWN, \
 	.init = init, .lock = lock, .begin_segment = begin_segment, .act = act, \
 	.kinematics = kinematics, .dynamics = dynamics, .derivs = derivs, .stored = stored, \
 	.params_changed = params_changed, .point = point, .mode_text = mode_text
@@ -668,6 +877,9 @@ const struct cvt_component cvt_comp_clutch = {
 	.events = events,
 	.nevents = NEVENTS,
 	SHARED_FUNCTIONS,
+	.setup = setup,
+	.coupling = &coupling,
+	.nout = NOUT_CLUTCH,
 	.params = params,
 	.nparams = CVT_COUNT(params),
 	.channels = channels,
@@ -689,6 +901,9 @@ const struct cvt_component cvt_comp_belt_slip = {
 	.events = belt_events,
 	.nevents = NEVENTS,
 	SHARED_FUNCTIONS,
+	.setup = belt_setup,
+	.coupling = &belt_coupling,
+	.nout = NOUT_BELT,
 	.params = belt_params,
 	.nparams = CVT_COUNT(belt_params),
 	.channels = belt_channels,

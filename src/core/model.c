@@ -138,17 +138,33 @@ static int add_component(struct cvt_model *m, const struct cvt_component *c, str
 	if (own + c->nown > CVT_MAX_OWN)
 		return cvt_error_set(err, "model: component %s needs more than %d own quantities in all",
 				     c->name, CVT_MAX_OWN);
-	if (c->coupling && m->coupling)
-		return cvt_error_set(err, "model: component %s is a second coupling before the final drive",
-				     c->name);
 	if (c->coupling) {
-		m->coupling = c->coupling;
-		m->coupling_comp = m->ncomp;
+		/* the chain in stage order (model.h struct cvt_coupling) */
+		int at = m->ncouplings;
+		if (at == CVT_MAX_COUPLINGS)
+			return cvt_error_set(err, "model: component %s is a coupling past the %d the chain "
+					     "before the final drive holds", c->name, CVT_MAX_COUPLINGS);
+		for (int k = 0; k < m->ncouplings; k++) {
+			const struct cvt_coupling *o = m->comp[m->chain[k]]->coupling;
+			if (o->stage == c->coupling->stage)
+				return cvt_error_set(err, "model: components %s and %s are couplings at the "
+						     "same place before the final drive", m->comp[m->chain[k]]->name,
+						     c->name);
+			if (o->stage > c->coupling->stage && at == m->ncouplings)
+				at = k;
+		}
+		memmove(m->chain + at + 1, m->chain + at, (size_t)(m->ncouplings - at));
+		m->chain[at] = (unsigned char)m->ncomp;
+		m->ncouplings++;
 	}
 	m->slots[m->ncomp].priv = (int)priv; /* the law's, first, at 0 (cvt_law_private) */
 	m->slots[m->ncomp].own = own;
 	m->npriv = (int)(priv + c->private_size);
 	m->comp[m->ncomp++] = c;
+	if (c->coupling) {
+		m->coupling_comp = m->chain[0];
+		m->coupling = m->comp[m->chain[0]]->coupling;
+	}
 	m->nmotion += c->nstates;
 	m->nledger += c->nledger;
 	m->nevents_declared += c->nevents;
@@ -197,15 +213,31 @@ int cvt_model_init_with(struct cvt_model *m, const struct cvt_params *p,
 		ne += m->comp[k]->nevents;
 	}
 	m->ny = m->nmotion + m->nledger;
+	int chain_start = m->ncomp;
+	for (int k = 0; k < m->ncouplings; k++)
+		if (m->chain[k] < chain_start)
+			chain_start = m->chain[k];
 	for (int k = 0; k < m->ncomp; k++) {
 		const struct cvt_component *c = m->comp[k];
-		if (c->kinematics) {
-			m->kin_fn[m->nkin] = c->kinematics;
-			m->kin[m->nkin++] = (unsigned char)k;
+		/* the couplings' passes in chain order, at the place of the
+		 * earliest of them in model order: each reads its input from
+		 * the one before (model.h struct cvt_coupling) */
+		int from = k, to = k + 1;
+		if (c->coupling) {
+			from = 0;
+			to = k == chain_start ? m->ncouplings : 0;
 		}
-		if (c->dynamics) {
-			m->dyn_fn[m->ndyn] = c->dynamics;
-			m->dyn[m->ndyn++] = (unsigned char)k;
+		for (int j = from; j < to; j++) {
+			int n = c->coupling ? m->chain[j] : j;
+			const struct cvt_component *d = m->comp[n];
+			if (d->kinematics) {
+				m->kin_fn[m->nkin] = d->kinematics;
+				m->kin[m->nkin++] = (unsigned char)n;
+			}
+			if (d->dynamics) {
+				m->dyn_fn[m->ndyn] = d->dynamics;
+				m->dyn[m->ndyn++] = (unsigned char)n;
+			}
 		}
 		if (c->derivs) {
 			m->der_fn[m->nder] = c->derivs;
@@ -434,6 +466,11 @@ double cvt_model_stiffness(const struct cvt_model *m, double t, const double *y)
 
 /* ---- reading ---- */
 
+/* every output NAN: a copy, not a loop (a point is made at every sample) */
+#define NAN4 NAN, NAN, NAN, NAN
+static const double no_outputs[CVT_MAX_OUT] = { NAN4, NAN4, NAN4, NAN4 };
+_Static_assert(CVT_MAX_OUT == 16, "no_outputs lists every output");
+
 /* The fields of a point that need only the states and the speeds of q
  * (with_dynamics: and q's torques, for the components' outputs). */
 static void point_motion(const struct cvt_model *m, double t, const double *y,
@@ -458,8 +495,7 @@ static void point_motion(const struct cvt_model *m, double t, const double *y,
 	pt->wb = pt->T_cc = NAN;
 	pt->clutch_state = -1;
 	pt->has_var = 0;
-	for (int k = 0; k < CVT_MAX_OUT; k++)
-		pt->out[k] = NAN;
+	memcpy(pt->out, no_outputs, sizeof pt->out);
 	for (int k = 0; k < m->npoint; k++)
 		m->comp[m->point[k]]->point(m, &m->slots[m->point[k]], q, with_dynamics, pt);
 }
@@ -498,8 +534,8 @@ void cvt_model_motion_point(const struct cvt_model *m, double t, const double *y
 	publish(m, t, y, &q);
 	q.i = cvt_model_ratio(m, t, y);
 	q.w_2 = q.w_out = cvt_secondary_speed(q.i, q.wf);
-	if (m->coupling) /* its kinematics: w_out */
-		m->comp[m->coupling_comp]->kinematics(m, cvt_coupling_slots(m), t, y, &q);
+	for (int k = 0; k < m->ncouplings; k++) /* their kinematics, in chain order: w_out */
+		m->comp[m->chain[k]]->kinematics(m, &m->slots[m->chain[k]], t, y, &q);
 	q.wv = cvt_wheel_speed(m, &q);
 	q.v = cvt_vehicle_speed(&m->p, q.wv);
 	point_motion(m, t, y, &q, 0, pt);
@@ -530,9 +566,29 @@ int cvt_model_find_ledger(const struct cvt_model *m, const char *name)
 
 double cvt_model_engage_speed(const struct cvt_model *m)
 {
-	if (!m->coupling || !m->coupling->engage_speed)
+	/* the one at the final drive: with a shoe clutch behind the belt, the
+	 * shoes' (the belt is clamped from the start) */
+	if (!m->ncouplings)
 		return NAN;
-	return m->coupling->engage_speed(m, cvt_coupling_slots(m));
+	int last = m->chain[m->ncouplings - 1];
+	const struct cvt_coupling *c = m->comp[last]->coupling;
+	return c->engage_speed ? c->engage_speed(m, &m->slots[last]) : NAN;
+}
+
+int cvt_coupling_place(const struct cvt_model *m, const struct cvt_slots *s)
+{
+	for (int k = 0; k < m->ncouplings; k++)
+		if (&m->slots[m->chain[k]] == s)
+			return k;
+	return -1;
+}
+
+double cvt_coupling_input_speed(const struct cvt_model *m, int k, double t, const double *y)
+{
+	if (k <= 0)
+		return cvt_secondary_speed(cvt_model_ratio(m, t, y), y[CVT_Z_WF]);
+	int n = m->chain[k - 1];
+	return m->comp[n]->coupling->output_speed(m, &m->slots[n], t, y);
 }
 
 double cvt_model_ratio(const struct cvt_model *m, double t, const double *y)

@@ -608,6 +608,9 @@ int tui_init(struct cvt_tui *t, const struct cvt_tui_options *o, int width, int 
 	t->ch_ratio = cvt_channel_find("ratio");
 	t->ch_belt = cvt_channel_find("belt_use");
 	t->ch_clutch = cvt_channel_find("clutch_state");
+	t->ch_belt_slip = cvt_channel_find("belt_slip");
+	t->ch_T_belt = cvt_channel_find("T_belt");
+	t->ch_T_belt_cap = cvt_channel_find("T_belt_cap");
 	t->ch_T_clutch = cvt_channel_find("T_clutch");
 	t->ch_T_clutch_cap = cvt_channel_find("T_clutch_cap");
 	t->ch_F_p = cvt_channel_find("F_p");

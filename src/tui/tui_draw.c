@@ -246,6 +246,23 @@ static const char *clutch_label(const struct cvt_params *p)
 	return p->clutch == CVT_CLUTCH_PRIMARY ? "belt" : "clutch";
 }
 
+/* The belt's state with a shoe clutch behind it (belt_slip on: the clutch's
+ * item is the shoes'), read through its row; -1 where the run has none. */
+static int belt_state(const struct cvt_tui *t, const struct cvt_params *p, const struct cvt_point *pt)
+{
+	const struct cvt_channel_info *ch = &t->chans[t->ch_belt_slip];
+	if (!p->belt_slip || !(ch->applies && ch->applies(p)))
+		return -1;
+	double v = cvt_channel_value(ch, pt);
+	return v >= 0 && v <= 2 ? (int)v : -1;
+}
+
+static const char *belt_word(int state)
+{
+	static const char *const word[] = { "free", "slipping", "gripping" };
+	return word[state];
+}
+
 /* The ratio and where the law takes it (the forces law: none, they move it). */
 static void ratio_item(struct cvt_tui *t, struct flow *f, const struct cvt_point *pt, int with_rate)
 {
@@ -324,8 +341,11 @@ static void mechanical_line(struct cvt_tui *t, struct flow *f, const struct cvt_
 	double clutch = cvt_channel_value(&ch[t->ch_clutch], pt), use = cvt_channel_value(&ch[t->ch_belt], pt);
 	if (clutch >= 0)
 		item(f, clutch_label(p), clutch_word(p, (int)clutch));
+	int belt = belt_state(t, p, pt);
+	if (belt >= 0)
+		item(f, "belt", belt_word(belt));
 	if (!isnan(use)) /* the point has the variator's forces */
-		belt_item(f, p->clutch == CVT_CLUTCH_PRIMARY ? "use" : "belt", use);
+		belt_item(f, p->clutch == CVT_CLUTCH_PRIMARY || belt >= 0 ? "use" : "belt", use);
 }
 
 static int status(struct cvt_tui *t)
@@ -378,6 +398,13 @@ static int status(struct cvt_tui *t)
 				 cvt_channel_value(&ch[t->ch_T_clutch], &pt),
 				 cvt_channel_value(&ch[t->ch_T_clutch_cap], &pt));
 			item(&f, clutch_label(p), v);
+		}
+		int belt = belt_state(t, p, &pt);
+		if (belt >= 0) {
+			snprintf(v, sizeof v, "%s %.1f/%.1f N*m", belt_word(belt),
+				 cvt_channel_value(&ch[t->ch_T_belt], &pt),
+				 cvt_channel_value(&ch[t->ch_T_belt_cap], &pt));
+			item(&f, "belt", v);
 		}
 		if (!isnan(use)) {
 			snprintf(v, sizeof v, "%.0f/%.0f N", cvt_channel_value(&ch[t->ch_F_p], &pt),

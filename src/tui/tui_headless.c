@@ -351,7 +351,7 @@ int tui_run_headless(const struct cvt_tui_options *o)
 		status = cvt_cli_fail(1, &err);
 	/* as run says it (the largest use of the workbench's samples) */
 	char belt[CVT_ERROR_MAX - 32];
-	if (cvt_belt_over_text(t.belt_max, t.belt_max_t, (int)cvt_sim_params(t.sim)->clutch, belt, sizeof belt)) {
+	if (cvt_belt_over_text(t.belt_max, t.belt_max_t, cvt_belt_note_kind(cvt_sim_params(t.sim)), belt, sizeof belt)) {
 		if (o->strict)
 			status = cvt_cli_failf(1, "%s (--strict)", belt);
 		else

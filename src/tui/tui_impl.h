@@ -137,6 +137,8 @@ struct cvt_tui {
 	/* the clutch's rows (its state: -1 no clutch), the workbench's reads
 	 * of a component's quantities (not struct cvt_point's fields) */
 	int ch_clutch, ch_T_clutch, ch_T_clutch_cap, ch_F_p, ch_F_p_target, ch_F_s, ch_shift_mode;
+	/* the belt's slip with a shoe clutch behind it (belt_slip on) */
+	int ch_belt_slip, ch_T_belt, ch_T_belt_cap;
 	/* the largest belt_use sampled and its time (-inf: none), for the
 	 * headless note and --strict (doc/MODEL.md "Belt use") */
 	double belt_max, belt_max_t;

@@ -71,7 +71,7 @@ expect_text "... with the words allowed" "$TMP/err" "unknown clutch 'bogus' (exp
 expect_status "belt_gap -1 is refused" 2 $B run "$TMP/p.scn" --set belt_gap=-1
 expect_text "... with its range" "$TMP/err" "belt_gap = -1 is out of range: allowed [0, 100] mm"
 expect_status "J_secondary 0 is refused" 2 $B run "$TMP/p.scn" --set J_secondary=0
-expect_text "... with its range" "$TMP/err" "J_secondary = 0 is out of range: allowed [1e-06, 10] kg*m^2"
+expect_text "... with its range" "$TMP/err" "J_secondary = 0 is out of range: allowed [1e-12, 10] kg*m^2"
 expect_status "belt_gap with the shoe clutch is refused" 2 $B run "$SC" --set belt_gap=2
 expect_text "... it needs clutch primary" "$TMP/err" "belt_gap = 2 mm needs clutch = primary"
 expect_status "clutch primary in the schedule law is refused" 2 $B run "$TMP/p.scn" --set ratio_law=schedule

@@ -55,6 +55,49 @@ static inline void record_run(const struct cvt_params *p, double every, int geom
 	cvt_sim_free(sim);
 }
 
+/* The points at 4, 3, 2, 1 us before t_event of a run of p (its times in
+ * times[]): an event's margin read just before it. */
+static inline void record_before(const struct cvt_params *p, double t_event, double times[4],
+				 struct recording *r)
+{
+	for (int k = 0; k < 4; k++)
+		times[k] = t_event - (4 - k) * 1e-6;
+	struct cvt_sim *sim = sim_or_fail(p);
+	assert_int_equal(cvt_sim_add_times(sim, times, 4, 0, record_point, r, NULL), 0);
+	advance_or_fail(sim, t_event + 1e-3);
+	cvt_sim_flush(sim);
+	cvt_sim_free(sim);
+	assert_int_equal(r->n, 4);
+}
+
+/* The zero of the cubic through (t[k], g[k]), k = 0..3, near t[3]:
+ * Newton on the Lagrange form from the last point (an event's margin read
+ * just before it, extrapolated to its root). */
+static inline double cubic_zero(const double times[4], const double g[4])
+{
+	double t = times[3];
+	for (int it = 0; it < 20; it++) {
+		double v = 0, d = 0;
+		for (int a = 0; a < 4; a++) {
+			double la = 1, dla = 0;
+			for (int b = 0; b < 4; b++) {
+				if (b == a)
+					continue;
+				double prod = 1;
+				for (int c = 0; c < 4; c++)
+					if (c != a && c != b)
+						prod *= (t - times[c]) / (times[a] - times[c]);
+				dla += prod / (times[a] - times[b]);
+				la *= (t - times[b]) / (times[a] - times[b]);
+			}
+			v += g[a] * la;
+			d += g[a] * dla;
+		}
+		t -= v / d;
+	}
+	return t;
+}
+
 static inline void set_or_fail(struct cvt_params *p, const char *assignment)
 {
 	struct cvt_error err;

@@ -71,7 +71,7 @@ struct cvt_summary {
 	double prev_t, prev_v, prev_x;      /* the last 1 ms sample */
 	double gate_kmh, gate_x;            /* at the last step's end */
 	int has_variator;    /* the forces law or belt_check: belt_use exists */
-	int clutch;          /* enum cvt_clutch_kind: what the belt note says */
+	int clutch;          /* what the belt note says: cvt_belt_note_kind */
 	struct cvt_peak torque_peak, twist_peak, belt_peak, speed_peak;
 	/* what attach watches (CVT_SUMMARY_PEAK_*, CVT_SUMMARY_LAUNCH): init
 	 * all, select what its keys read (a tracker is a point or more a step:
@@ -133,7 +133,7 @@ void cvt_summary_select(struct cvt_summary *s, const struct cvt_summary_key *con
 struct cvt_belt_watch {
 	struct cvt_peak peak;
 	int on;
-	int clutch; /* enum cvt_clutch_kind */
+	int clutch; /* what the belt note says: cvt_belt_note_kind */
 };
 int cvt_belt_watch_attach(struct cvt_belt_watch *w, struct cvt_sim *sim, struct cvt_error *err);
 /* 1 when the belt use exceeded 1, with the words in buf ("belt_use
@@ -144,8 +144,14 @@ int cvt_belt_watch_text(const struct cvt_belt_watch *w, char *buf, size_t size);
  * back) reads 1 within a few ulp */
 int cvt_belt_use_over(double use);
 /* The same from a largest use and its time (a sweep point's summary) in a
- * run with that clutch (enum cvt_clutch_kind). */
+ * run with that clutch (enum cvt_clutch_kind, or CVT_BELT_NOTE_SHOE_SLIP:
+ * cvt_belt_note_kind). */
 int cvt_belt_over_text(double value, double t, int clutch, char *buf, size_t size);
+/* What the belt note says of a run with p: its clutch (enum
+ * cvt_clutch_kind), or clutch shoe with belt_slip on, where the primary's
+ * slip is modelled as with clutch primary */
+#define CVT_BELT_NOTE_SHOE_SLIP 3
+int cvt_belt_note_kind(const struct cvt_params *p);
 
 /* Registers the 1 ms sampler on sim; s must outlive the run. */
 int cvt_summary_attach(struct cvt_summary *s, struct cvt_sim *sim,

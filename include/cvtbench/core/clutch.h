@@ -69,6 +69,9 @@ int cvt_clutch_check(const struct cvt_clutch_spec *c, struct cvt_error *err);
  * overrun (dir < 0) direction, at secondary speed w_2. */
 double cvt_clutch_shoe_force(const struct cvt_clutch_spec *c, double w_2);
 double cvt_clutch_capacity(const struct cvt_clutch_spec *c, double w_2, int dir);
+/* Both at once (the same values bit for bit): the coupling's every
+ * evaluation needs both. */
+void cvt_clutch_capacities(const struct cvt_clutch_spec *c, double w_2, double *fwd, double *back);
 
 /* w_2,e, and the spring force that puts it at a given speed. */
 double cvt_clutch_engage_speed(const struct cvt_clutch_spec *c);

@@ -47,7 +47,8 @@
  *     cvt_model_ratio), the coupling (m->coupling), cvt_event_quantities;
  *   - to write among the published: only the quantities it is named the
  *     writer of in model.h (the CVT: w_2, T_2; a coupling: w_out, dw_out,
- *     m->modes.power_back; ...), and y at an event or a stop (act, at_stop).
+ *     the chain's first T_2 and m->modes.power_back; ...), and y at an
+ *     event or a stop (act, at_stop).
  * What it may not touch: another component's private block, own
  *   quantities, outputs or entries of y; the solver, the sim, any I/O.
  *   Another component's knowledge comes through what that one publishes
@@ -158,8 +159,15 @@ struct cvt_component {
 	/* its own quantities of an instant: nown doubles of struct
 	 * cvt_quantities.own at s->own, for its passes and events alone */
 	int nown;
-	/* non-NULL: it sits between the secondary and the final drive (model.h;
-	 * at most one per model) */
+	/* non-NULL: it is a coupling between the primary's sheaves and the
+	 * final drive (model.h struct cvt_coupling): up to CVT_MAX_COUPLINGS
+	 * in series, at different stages, the chain in stage order (the belt
+	 * slipping on the primary at 0, a shoe clutch at 1). Their kinematics
+	 * and dynamics run in chain order at the first's place in model
+	 * order; each reads its input from the one before (q->w_out,
+	 * q->dw_out), and the first asks the next one's load. (Until the belt's
+	 * slip with a shoe clutch, a model held one coupling, which took the
+	 * secondary w_2 as its input: a second was refused.) */
 	const struct cvt_coupling *coupling;
 	/* its rows of the parameter table (params.h; CVT_PARAM_OWN rows keep
 	 * their values in struct cvt_params.own) and of the channel table

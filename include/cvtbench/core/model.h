@@ -49,8 +49,9 @@
 #define CVT_MAX_STATES (CVT_MAX_MOTION + CVT_MAX_LEDGER)
 #define CVT_MAX_EVENTS 48  /* declared by one model's components */
 #define CVT_MAX_PRIVATE 640 /* bytes of one model's private blocks */
-#define CVT_MAX_OWN 8      /* own quantities of one model's components */
-#define CVT_MAX_OUT 8      /* outputs of one model's components in a point */
+#define CVT_MAX_OWN 24     /* own quantities of one model's components */
+#define CVT_MAX_COUPLINGS 2 /* couplings in series between the CVT and the final drive */
+#define CVT_MAX_OUT 16     /* outputs of one model's components in a point */
 
 /* The physical state in struct cvt_point (the study's components, always
  * present; extra components' states follow, in model order). */
@@ -101,13 +102,14 @@ struct cvt_quantities {
 	double x, v;                /* vehicle: distance, speed rw wv */
 	double T_s, T_p, T_e, T_bf, T_drag, T_ex, m_road;
 	double dwf, dwv;            /* accelerations */
-	/* the CVT's kinematics: the secondary's speed w_2 = i wf, and the
-	 * final drive's input speed w_out (w_2, or the coupling's: the bell's
-	 * while a clutch slips) */
+	/* the CVT's kinematics: the secondary's speed w_2 = i wf (as the
+	 * belt drives it where it grips), and the final drive's input speed
+	 * w_out (w_2, or the couplings': the bell's while a clutch slips; the
+	 * running output along the chain, struct cvt_coupling) */
 	double w_2, w_out;
-	/* the torque the secondary delivers, T_2 (the CVT's dynamics: T_s /
-	 * final_drive, or the coupling's), and with a coupling the final
-	 * drive input's acceleration (its dynamics) */
+	/* the torque delivered to the secondary, T_2 (the CVT's dynamics:
+	 * T_s / final_drive, or the first coupling's), and with a coupling the
+	 * final drive input's acceleration (the couplings' dynamics) */
 	double T_2, dw_out;
 	/* the shift friction's torque on the primary, P_f / wf (doc/MODEL.md
 	 * "Shift friction and hysteresis"): the CVT's dynamics zeroes it, the
@@ -166,23 +168,50 @@ extern const struct cvt_ratio_law cvt_ratio_schedule;
 extern const struct cvt_ratio_law cvt_ratio_forces;
 
 /*
- * What sits between the secondary (q->w_2) and the final drive, where a
- * component does (the clutch; struct cvt_component.coupling). Without one
- * the final drive takes the secondary: w_out = w_2, T_2 = T_s /
- * final_drive, and the CVT's own events decide the power's direction.
- * With one, its kinematics sets q->w_out, its dynamics q->dw_out, and it
- * decides m->modes.power_back.
+ * What sits between the primary's sheaves and the final drive, where a
+ * component does (the belt slipping on the primary, the shoe clutch;
+ * struct cvt_component.coupling): a chain of up to CVT_MAX_COUPLINGS in
+ * series, ordered by stage (doc/MODEL.md "Belt slip and primary
+ * engagement": the belt's slip and a shoe clutch, two couplings with the
+ * secondary between them). Without one the final drive takes the
+ * secondary: w_out = w_2, T_2 = T_s / final_drive, and the CVT's own events
+ * decide the power's direction.
+ *
+ * Each coupling joins an input body to an output body. The first's input
+ * is the secondary as the belt would drive it, w_2 = i w_f; each next
+ * one's input is the output of the one before; the last's output is the
+ * final drive's input. In the kinematics and dynamics passes the
+ * couplings run in chain order, at the place of the first of them in
+ * model order, and q->w_out, q->dw_out are the running output: each
+ * coupling reads its input there and writes its output (the last's stays:
+ * the final drive's input, which the spring reads). The first gives T_2,
+ * the torque delivered to the secondary (the CVT's dynamics calls its
+ * torque), and decides m->modes.power_back; a next one is asked by the
+ * one before what it loads its input body with (load). Its own speeds,
+ * accelerations and torque stay in its own quantities.
  */
 struct cvt_coupling {
-	/* T_2, and q->di where the ratio law's rate depends on it (the law's
-	 * shift), from the torques the dynamics made so far (the CVT's
-	 * dynamics calls it) */
+	/* its place in the chain: 0 at the primary (the belt), 1 between the
+	 * secondary and the final drive (the shoes) */
+	int stage;
+	/* the first: T_2, and q->di where the ratio law's rate depends on it
+	 * (the law's shift), from the torques the dynamics made so far (the
+	 * CVT's dynamics calls it; it asks the next coupling's load) */
 	void (*torque)(const struct cvt_model *m, const struct cvt_slots *s, struct cvt_quantities *q);
+	/* a next one, asked by the one before in its torque: the torque T it
+	 * takes from its input body and the inertia J it adds to that body
+	 * (slipping: its friction torque, 0; locked: its output's inertia and
+	 * load, with what the next adds). Its kinematics has run. */
+	void (*load)(const struct cvt_model *m, const struct cvt_slots *s, struct cvt_quantities *q,
+		     double *J, double *T);
+	/* its output's speed from a state alone (the next one's events) */
+	double (*output_speed)(const struct cvt_model *m, const struct cvt_slots *s, double t,
+			       const double *y);
 	/* whether T_2 follows the secondary in the current mode (locked): it
 	 * can change sign, so the torque cam's corner matters */
 	int (*rigid)(const struct cvt_model *m, const struct cvt_slots *s);
 	/* the inertia of the final drive's input while it runs free (the
-	 * bell), for the spring's stiffness */
+	 * bell: the last coupling's), for the spring's stiffness */
 	double (*input_inertia)(const struct cvt_model *m);
 	/* the secondary's speed w_2 at which it starts to carry torque (the
 	 * shoes' engagement; NULL: at once) */
@@ -211,8 +240,11 @@ struct cvt_model {
 
 	/* the components present in this run and their slots */
 	const struct cvt_ratio_law *law;
-	const struct cvt_coupling *coupling; /* NULL: none */
+	const struct cvt_coupling *coupling; /* the chain's first (NULL: none) */
 	int coupling_comp;                   /* its index in comp[] */
+	/* the chain, in stage order: its length and indices in comp[] */
+	int ncouplings;
+	unsigned char chain[CVT_MAX_COUPLINGS];
 	int ncomp;
 	const struct cvt_component *comp[CVT_MAX_COMPONENTS];
 	struct cvt_slots slots[CVT_MAX_COMPONENTS];
@@ -275,11 +307,31 @@ static inline const void *cvt_law_private_c(const struct cvt_model *m)
 	return m->priv;
 }
 
-/* The coupling's slots (m->coupling non-NULL). */
+/* The coupling's slots (m->coupling non-NULL): the chain's first. */
 static inline const struct cvt_slots *cvt_coupling_slots(const struct cvt_model *m)
 {
 	return &m->slots[m->coupling_comp];
 }
+
+/* The chain's place of the coupling at slots s (0: the first; -1: not in it). */
+int cvt_coupling_place(const struct cvt_model *m, const struct cvt_slots *s);
+/* The next coupling's load on the output body of the one at place k
+ * (struct cvt_coupling.load), or the final drive's: J 0, T = T_s / N_fd
+ * (inline: the shoe clutch's every evaluation asks it). */
+static inline void cvt_coupling_next_load(const struct cvt_model *m, int k, struct cvt_quantities *q,
+					  double *J, double *T)
+{
+	if (k + 1 < m->ncouplings) {
+		int n = m->chain[k + 1];
+		m->comp[n]->coupling->load(m, &m->slots[n], q, J, T);
+		return;
+	}
+	*J = 0;
+	*T = q->T_s / m->p.final_drive;
+}
+/* The input speed of the coupling at place k from a state alone: w_2 =
+ * i w_f for the first, else the output of the one before. */
+double cvt_coupling_input_speed(const struct cvt_model *m, int k, double t, const double *y);
 
 /* Everything the channels, the summary and the tests read at one instant. */
 /*
@@ -320,6 +372,10 @@ struct cvt_point {
 	double rp_dot, rs_dot, vax_p, vax_s;
 	/* the mechanical CVT (NAN where the run has no such part) */
 	double throttle;            /* the throttle command */
+	/* T_2: the torque delivered to the secondary (the shoe clutch's alone,
+	 * the belt's with one); T_cc, wb, clutch_state: the coupling at the
+	 * final drive's (the shoe clutch's where there is one, else the
+	 * belt's); the belt's own with a shoe clutch too are its outputs */
 	double T_2, T_cc, wb;       /* clutch torque, capacity, bell speed */
 	int clutch_state;           /* 0 open, 1 slipping, 2 locked; -1 no clutch */
 	int has_var;

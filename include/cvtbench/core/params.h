@@ -64,6 +64,7 @@ struct cvt_params {
 	double F_p0, k_p, F_s0, k_s, r_cam, theta_cam, kappa, c_q, k_shift, mu_belt;
 	double F_fric_p, F_fric_s, mu_cam, fric_static; /* shift friction (doc/MODEL.md "Shift friction and hysteresis") */
 	int clutch;                /* its other parameters are its own (comp_clutch.c) */
+	int belt_slip;             /* clutch shoe: the belt slips on the primary too (comp_clutch.c) */
 	int belt_check;
 	/* `engine_curve RPM:NM ...` (n = 0: none given): the points as given
 	 * (what `save` writes back), and the curve built from them in SI (its

@@ -110,42 +110,16 @@ static void slip_starts_where_the_torque_reaches_the_capacity(void **state)
 	/* the margin (capacity in the carried torque's direction minus the
 	 * torque) at 1, 2, 3, 4 us before the event, gripping throughout */
 	double times[4];
-	for (int k = 0; k < 4; k++)
-		times[k] = e.t_slip - (4 - k) * 1e-6;
 	struct recording r = { 0 };
-	struct cvt_sim *sim = sim_or_fail(&p);
-	assert_int_equal(cvt_sim_add_times(sim, times, 4, 0, record_point, &r, NULL), 0);
-	advance_or_fail(sim, e.t_slip + 1e-3);
-	cvt_sim_flush(sim);
-	cvt_sim_free(sim);
-	assert_int_equal(r.n, 4);
+	record_before(&p, e.t_slip, times, &r);
 	double g[4];
 	for (int k = 0; k < 4; k++) {
 		assert_int_equal(r.pts[k].clutch_state, 2);
 		g[k] = r.pts[k].T_cc - r.pts[k].T_2;
 		assert_true(g[k] > 0);
 	}
-	/* the cubic through the four margins, at zero: Newton from the last */
-	double t = times[3];
-	for (int it = 0; it < 20; it++) {
-		double v = 0, d = 0;
-		for (int a = 0; a < 4; a++) { /* Lagrange */
-			double la = 1, dla = 0;
-			for (int b = 0; b < 4; b++) {
-				if (b == a)
-					continue;
-				double prod = 1;
-				for (int c = 0; c < 4; c++)
-					if (c != a && c != b)
-						prod *= (t - times[c]) / (times[a] - times[c]);
-				dla += prod / (times[a] - times[b]);
-				la *= (t - times[b]) / (times[a] - times[b]);
-			}
-			v += g[a] * la;
-			d += g[a] * dla;
-		}
-		t -= v / d;
-	}
+	/* the cubic through the four margins, at zero */
+	double t = cubic_zero(times, g);
 	printf("# slip event at %.12f s, the margin's zero at %.12f s (%.2e s apart)\n", e.t_slip, t,
 	       fabs(t - e.t_slip));
 	assert_true(fabs(t - e.t_slip) <= 1e-9);

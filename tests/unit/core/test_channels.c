@@ -134,8 +134,8 @@ static void values_at_the_start(void **state)
 	const struct cvt_channel_info *ch[64];
 	size_t n = cvt_channels_for(&p, ch, 64);
 	for (size_t k = 0; k < n; k++)
-		if (!isfinite(ch[k]->get(&pt)))
-			fail_msg("%s = %g at the start", ch[k]->name, ch[k]->get(&pt));
+		if (!isfinite(cvt_channel_value(ch[k], &pt)))
+			fail_msg("%s = %g at the start", ch[k]->name, cvt_channel_value(ch[k], &pt));
 	const struct cvt_channel_info *table = cvt_channel_table(NULL);
 #define V(name) cvt_channel_value(&table[cvt_channel_find(name)], &pt)
 	double to_rpm = 60 / (2 * PI);
