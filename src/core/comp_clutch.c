@@ -344,6 +344,12 @@ static void torque(const struct cvt_model *m, const struct cvt_slots *s, struct 
 	double *own = q->own + s->own;
 	own[LOCK_DIRECTION] = NAN;
 	cvt_coupling_next_load(m, c->place, q, &own[LOAD_J], &own[LOAD_T]);
+	/* the held belt's move with the torque (held_capacities); one call
+	 * site each, inlined */
+	if (!c->belt)
+		shoe_capacities(c, own);
+	else if (!c->held)
+		belt_capacities(m, q, own);
 	enum cvt_clutch_mode mode = (enum cvt_clutch_mode)c->mode;
 	if (mode != CVT_CLUTCH_LOCKED) {
 		int dir = cvt_clutch_mode_dir(mode);
@@ -351,10 +357,6 @@ static void torque(const struct cvt_model *m, const struct cvt_slots *s, struct 
 			q->T_2 = held_slip_torque(m, q, dir, own);
 			own[T_CC] = own[dir > 0 ? CAP_FWD : CAP_BACK];
 		} else {
-			if (c->belt)
-				belt_capacities(m, q, own);
-			else
-				shoe_capacities(c, own);
 			own[T_CC] = own[dir > 0 ? CAP_FWD : CAP_BACK];
 			q->T_2 = dir * own[T_CC];
 			if (m->law->shift)
@@ -376,10 +378,6 @@ static void torque(const struct cvt_model *m, const struct cvt_slots *s, struct 
 		joined.J_bell += own[LOAD_J];
 		spec = &joined;
 	}
-	if (!c->belt)
-		shoe_capacities(c, own);
-	else if (!c->held)
-		belt_capacities(m, q, own);
 	struct cvt_clutch_locked r;
 	if (m->law->shift) {
 		struct shift_ctx ctx = { m, q, &l, l.A };
