@@ -291,16 +291,15 @@ static void belt_capacities(const struct cvt_model *m, struct cvt_quantities *q,
 }
 
 /*
- * The held belt's capacities (belt_slip on) with T_2 = T: the clamp "Belt
- * use" gives, the rollers' thrust F_p while they move the sheave (i' != 0),
- * else the belt's own reaction F_p* = Q F_s, which the torque moves
- * through the cam and Q (doc/MODEL.md "Belt slip and primary
- * engagement"). Leaves q's variator and shift rate at T.
+ * The held belt's capacities (belt_slip on) at the torque q's variator and
+ * shift rate were made for: the clamp "Belt use" gives, the rollers'
+ * thrust F_p while they move the sheave (i' != 0), else the belt's own
+ * reaction F_p* = Q F_s, which the torque moves through the cam and Q
+ * (doc/MODEL.md "Belt slip and primary engagement"); held_capacities makes
+ * them for T_2 = T first.
  */
-static void held_capacities(const struct cvt_model *m, struct cvt_quantities *q, double T, double *own)
+static void held_capacities_here(const struct cvt_model *m, struct cvt_quantities *q, double *own)
 {
-	q->T_2 = T;
-	m->law->shift(m, q);
 	double T_cap1 = 0;
 	if (q->has_var) {
 		double F_1 = q->di != 0 && q->var.F_p > 0 ? q->var.F_p : q->var.F_p_target;
@@ -309,6 +308,13 @@ static void held_capacities(const struct cvt_model *m, struct cvt_quantities *q,
 	int paper = m->p.eta_mode == CVT_ETA_PAPER;
 	own[CAP_FWD] = cvt_belt_slip_capacity(T_cap1, q->i, m->p.eta, paper, 1);
 	own[CAP_BACK] = cvt_belt_slip_capacity(T_cap1, q->i, m->p.eta, paper, -1);
+}
+
+static void held_capacities(const struct cvt_model *m, struct cvt_quantities *q, double T, double *own)
+{
+	q->T_2 = T;
+	m->law->shift(m, q);
+	held_capacities_here(m, q, own);
 }
 
 /*
@@ -385,8 +391,11 @@ static void torque(const struct cvt_model *m, const struct cvt_slots *s, struct 
 		 * failure leaves the last iterate, whose error the ledger shows */
 		double tol = LOCK_TOL * (1 + fabs(l.T_load));
 		(void)cvt_clutch_locked_solve(spec, &l, shift_at, &ctx, tol, &r);
+		/* at the last iterate, whose i' the locked equations took: a
+		 * shift made again at T_req would move i' off the T_req they
+		 * give, and the secondary off its balance */
 		if (c->held)
-			held_capacities(m, q, r.T_req, own);
+			held_capacities_here(m, q, own);
 		/* a root past the capacities while a stable one lies inside them
 		 * (a stiff shift law): the lock holds on the inside one that the
 		 * torque reaches from the load (doc/MODEL.md "Clutch unlock") */
@@ -396,7 +405,7 @@ static void torque(const struct cvt_model *m, const struct cvt_slots *s, struct 
 							   own[CAP_FWD], tol, &in) == 0) {
 				r = in;
 				if (c->held)
-					held_capacities(m, q, r.T_req, own);
+					held_capacities_here(m, q, own);
 			}
 		}
 	} else {

@@ -83,6 +83,10 @@ got=$(grep -F -- "belt slipping" "$TMP/tui.log" | grep -F ' model ' | head -1 | 
 check "the event log shows the belt slipping at $got s (CSV $slip s)" \
 	awk -v a="$got" -v b="$slip" 'BEGIN { d = a - b; exit !(a != "" && d <= 0.0006 && d >= -0.0006) }'
 
+# ... and its panel shows both couplings' states, the belt's use at 1
+"$B" tui --headless --no-init "$TMP/weak.scn" --size 140x45 --frame-step 0.25 --keys '<Wait:2>' --dump "$TMP/panel.txt" >/dev/null 2>&1
+expect_text "the panel at 2 s: the shoes and the belt slipping, the belt at its capacity" "$TMP/panel.txt" "clutch slipping  belt slipping  use 1.00"
+
 # refused: belt_slip on needs the shoe clutch and the forces law
 expect_status "belt_slip on with clutch primary is refused" 2 $B run "$SC" --set clutch=primary --set belt_slip=on
 expect_text "... the belt already slips there" "$TMP/err" "belt_slip = on needs clutch = shoe: with clutch = primary the belt already slips on the primary"

@@ -66,19 +66,26 @@ static void scooter(struct cvt_params *p)
 struct config {
 	const char *name;
 	int forces, clutch;
-	const char *sets[4];
+	const char *sets[5];
+	int belt; /* belt_slip on: the belt's coupling before the shoes' */
 };
 
 static const struct config configs[] = {
-	{ "study", 0, 0, { NULL } },
-	{ "study, paper", 0, 0, { "eta_mode=paper", NULL } },
-	{ "study, torque engine, quadratic loss, rough", 0, 0, { "engine=torque", "bf_law=quadratic", "load=rough", NULL } },
-	{ "study, irregular, grade", 0, 0, { "load=irregular", "grade=8", "final_drive=3", NULL } },
-	{ "schedule with clutch", 0, 1, { "clutch=on", NULL } },
-	{ "schedule with clutch, paper", 0, 1, { "clutch=on", "eta_mode=paper", NULL } },
-	{ "forces", 1, 0, { NULL } },
-	{ "forces with clutch", 1, 1, { "clutch=on", NULL } },
-	{ "forces with clutch, paper, rough", 1, 1, { "clutch=on", "eta_mode=paper", "load=rough", NULL } },
+	{ "study", 0, 0, { NULL }, 0 },
+	{ "study, paper", 0, 0, { "eta_mode=paper", NULL }, 0 },
+	{ "study, torque engine, quadratic loss, rough", 0, 0, { "engine=torque", "bf_law=quadratic", "load=rough", NULL }, 0 },
+	{ "study, irregular, grade", 0, 0, { "load=irregular", "grade=8", "final_drive=3", NULL }, 0 },
+	{ "schedule with clutch", 0, 1, { "clutch=on", NULL }, 0 },
+	{ "schedule with clutch, paper", 0, 1, { "clutch=on", "eta_mode=paper", NULL }, 0 },
+	{ "forces", 1, 0, { NULL }, 0 },
+	{ "forces with clutch", 1, 1, { "clutch=on", NULL }, 0 },
+	{ "forces with clutch, paper, rough", 1, 1, { "clutch=on", "eta_mode=paper", "load=rough", NULL }, 0 },
+	/* the belt before the shoes: a weak clamp slips it at every random
+	 * state, the default one grips (the shoes open, slipping or locked) */
+	{ "forces, belt slipping and clutch", 1, 1, { "clutch=on", "belt_slip=on", "mu_belt=0.05", NULL }, 1 },
+	{ "forces, belt slipping and clutch, paper", 1, 1,
+	  { "clutch=on", "belt_slip=on", "mu_belt=0.05", "eta_mode=paper", NULL }, 1 },
+	{ "forces, belt gripping and clutch", 1, 1, { "clutch=on", "belt_slip=on", NULL }, 1 },
 };
 
 static void make_params(const struct config *c, struct cvt_params *p)
@@ -122,6 +129,10 @@ static void random_state(struct cvt_model *m, const struct config *c, double *t,
 		i = uniform(lo + 0.1 * (hi - lo), hi - 0.1 * (hi - lo));
 		y[state_of(m, "ratio")] = i;
 		*t = 0;
+	}
+	if (c->belt) {
+		int how = (int)uniform(0, 3);
+		y[state_of(m, "w_secondary")] = how == 0 ? i * wf : i * wf * uniform(how == 1 ? 0.2 : 1.05, how == 1 ? 0.95 : 1.5);
 	}
 	if (c->clutch) {
 		int how = (int)uniform(0, 3);
@@ -299,7 +310,9 @@ static void point_identities(void **state)
 			double wf = y[state_of(&m, "wf")], u = y[state_of(&m, "twist_rate")];
 			double eps = y[state_of(&m, "twist")];
 			assert_true(pt.y[CVT_Y_WF] == wf && pt.y[CVT_Y_TWIST] == eps && pt.twist_rate == u);
-			double w_out = pt.clutch_state >= 0 && pt.clutch_state != 2 ? pt.wb : pt.ratio * wf;
+			/* behind the belt a locked clutch's bell turns with the
+			 * secondary, which may slip: wb is the final drive's input */
+			double w_out = pt.clutch_state >= 0 && (pt.clutch_state != 2 || configs[c].belt) ? pt.wb : pt.ratio * wf;
 			double wv = w_out / p.final_drive - u;
 			assert_true(fabs(pt.y[CVT_Y_WV] - wv) <= 1e-14 * fmax(fabs(wv), fabs(w_out)));
 			assert_true(fabs(pt.T_s - (p.kt * eps + p.ct * u)) <= 1e-14 * (fabs(p.kt * eps) + fabs(p.ct * u)));
@@ -330,7 +343,8 @@ static void ledger_balance_by_kind(void **state)
 		assert_int_equal(cvt_model_init_with(&m, &p, NULL, 0, &err), 0);
 		/* the study's seven terms, then the forces law's shift friction
 		 * loss (a tally) and the clutch's slip loss */
-		assert_int_equal(m.nledger, CVT_NL_STUDY + configs[c].clutch + (p.ratio_law == CVT_LAW_FORCES));
+		assert_int_equal(m.nledger, CVT_NL_STUDY + configs[c].clutch + configs[c].belt +
+						    (p.ratio_law == CVT_LAW_FORCES));
 		assert_int_equal(m.ledger_term[CVT_L_ENGINE]->kind, CVT_LEDGER_SOURCE);
 		assert_int_equal(m.ledger_term[CVT_L_ROAD]->kind, CVT_LEDGER_WORK);
 		assert_int_equal(m.ledger_term[CVT_L_DAMPER]->kind, CVT_LEDGER_LOSS);
