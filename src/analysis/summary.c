@@ -255,8 +255,9 @@ int cvt_belt_over_text(double value, double t, int clutch, char *buf, size_t siz
 			 clutch == CVT_CLUTCH_PRIMARY ? "clutch primary" : "belt_slip on");
 	else
 		snprintf(buf, size, "belt_use reaches %.6g at t = %.6g s (> 1: the belt would slip; with "
-			 "clutch %s belt slip is not modelled, the results assume it grips; clutch "
-			 "primary models it on the primary)", value, t, clutch == CVT_CLUTCH_SHOE ? "shoe" : "off");
+			 "clutch %s belt slip is not modelled, the results assume it grips; %s models it "
+			 "on the primary)", value, t, clutch == CVT_CLUTCH_SHOE ? "shoe" : "off",
+			 clutch == CVT_CLUTCH_SHOE ? "belt_slip on" : "clutch primary");
 	return 1;
 }
 
