@@ -273,6 +273,13 @@ double cvt_belt_slip_capacity(double T_cap1, double i, double eta, int eta_paper
 	return T_cap1 * per_e / i;
 }
 
+void cvt_belt_slip_capacities(double T_cap1, double i, double eta, int eta_paper, double *fwd, double *back)
+{
+	/* cvt_belt_slip_capacity's two directions, the same values bit for bit */
+	*fwd = T_cap1 * eta / i;
+	*back = T_cap1 * (eta_paper ? eta : 1 / eta) / i;
+}
+
 int cvt_clutch_state(const struct cvt_clutch_spec *c, enum cvt_clutch_mode mode, double w_2)
 {
 	if (mode == CVT_CLUTCH_LOCKED)

@@ -285,9 +285,8 @@ static void shoe_capacities(const struct clutch *c, double *own)
 static void belt_capacities(const struct cvt_model *m, struct cvt_quantities *q, double *own)
 {
 	double T_cap1 = q->has_var ? cvt_belt_capacity(&m->var, fmax(0, q->var.F_p), q->var.g.rp) : 0;
-	int paper = m->p.eta_mode == CVT_ETA_PAPER;
-	own[CAP_FWD] = cvt_belt_slip_capacity(T_cap1, q->i, m->p.eta, paper, 1);
-	own[CAP_BACK] = cvt_belt_slip_capacity(T_cap1, q->i, m->p.eta, paper, -1);
+	cvt_belt_slip_capacities(T_cap1, q->i, m->p.eta, m->p.eta_mode == CVT_ETA_PAPER, &own[CAP_FWD],
+				 &own[CAP_BACK]);
 }
 
 /*
@@ -305,9 +304,8 @@ static void held_capacities_here(const struct cvt_model *m, struct cvt_quantitie
 		double F_1 = q->di != 0 && q->var.F_p > 0 ? q->var.F_p : q->var.F_p_target;
 		T_cap1 = cvt_belt_capacity(&m->var, F_1, q->var.g.rp);
 	}
-	int paper = m->p.eta_mode == CVT_ETA_PAPER;
-	own[CAP_FWD] = cvt_belt_slip_capacity(T_cap1, q->i, m->p.eta, paper, 1);
-	own[CAP_BACK] = cvt_belt_slip_capacity(T_cap1, q->i, m->p.eta, paper, -1);
+	cvt_belt_slip_capacities(T_cap1, q->i, m->p.eta, m->p.eta_mode == CVT_ETA_PAPER, &own[CAP_FWD],
+				 &own[CAP_BACK]);
 }
 
 static void held_capacities(const struct cvt_model *m, struct cvt_quantities *q, double T, double *own)

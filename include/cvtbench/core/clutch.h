@@ -186,6 +186,8 @@ enum cvt_clutch_mode cvt_coupling_mode_after(double cap_fwd, double cap_back, do
  * (e = eta; paper: 1/eta always).
  */
 double cvt_belt_slip_capacity(double T_cap1, double i, double eta, int eta_paper, int dir);
+/* Both directions at once (the coupling's every evaluation needs both). */
+void cvt_belt_slip_capacities(double T_cap1, double i, double eta, int eta_paper, double *fwd, double *back);
 
 /* Clutch state channel: 0 open (no capacity), 1 slipping, 2 locked. */
 int cvt_clutch_state(const struct cvt_clutch_spec *c, enum cvt_clutch_mode mode, double w_2);
