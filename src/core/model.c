@@ -186,6 +186,14 @@ int cvt_model_init_with(struct cvt_model *m, const struct cvt_params *p,
 	for (int k = 0; k < nextra; k++)
 		if (add_component(m, extra[k], err))
 			return -1;
+	/* a chain needs each next coupling's load and each one before's
+	 * output speed (model.h struct cvt_coupling) */
+	for (int k = 0; k < m->ncouplings; k++) {
+		const struct cvt_component *c = m->comp[m->chain[k]];
+		if ((k > 0 && !c->coupling->load) || (k + 1 < m->ncouplings && !c->coupling->output_speed))
+			return cvt_error_set(err, "model: coupling %s cannot sit in a chain of %d: it lacks %s",
+					     c->name, m->ncouplings, k > 0 && !c->coupling->load ? "load" : "output_speed");
+	}
 	/* own parameters and outputs: the shipped components' places first */
 	int extra_param = 0, extra_out = 0;
 	for (int k = 0; k < CVT_COUNT(shipped); k++) {

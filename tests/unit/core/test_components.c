@@ -457,10 +457,11 @@ static void limits_are_checked(void **state)
 	assert_null(sim);
 }
 
-/* Every shipped component at once fits the model's fixed maxima (more than
- * any one configuration takes: the shoe clutch and the belt's slip exclude
- * each other), so a component that outgrows them fails here, not in a
- * user's run ("needs more than 32 events in all" met the Baja class). */
+/* Every shipped component at once fits the model's fixed maxima (as many
+ * as the largest configuration takes: the belt's slip with the shoe clutch
+ * behind it, belt_slip on, has both couplings), so a component that
+ * outgrows them fails here, not in a user's run ("needs more than 32
+ * events in all" met the Baja class). */
 static void shipped_components_fit_the_maxima(void **state)
 {
 	(void)state;
@@ -482,6 +483,48 @@ static void shipped_components_fit_the_maxima(void **state)
 	assert_true(priv <= CVT_MAX_PRIVATE);
 }
 
+/* A coupling with its torque alone: at the primary (stage 0) before the
+ * shoe clutch it would have to give the shoes their input speed. */
+static void toy_torque(const struct cvt_model *m, const struct cvt_slots *s, struct cvt_quantities *q)
+{
+	(void)s;
+	q->T_2 = q->T_s / m->p.final_drive;
+}
+
+static const struct cvt_coupling toy_link = { .stage = 0, .torque = toy_torque };
+static const struct cvt_component toy_coupling = { .name = "toy coupling", .coupling = &toy_link };
+static const struct cvt_coupling toy_link_1 = { .stage = 1, .torque = toy_torque };
+static const struct cvt_component toy_coupling_1 = { .name = "toy coupling 1", .coupling = &toy_link_1 };
+
+/* Couplings in series (model.h struct cvt_coupling): one alone needs only
+ * its torque; a chain needs each one before to give its output's speed,
+ * each next one its load, and one coupling a place. */
+static void a_chain_needs_its_links(void **state)
+{
+	(void)state;
+	struct cvt_params p;
+	cvt_params_default(&p);
+	struct cvt_model m;
+	struct cvt_error err;
+	const struct cvt_component *one[] = { &toy_coupling };
+	assert_int_equal(cvt_model_init_with(&m, &p, one, 1, &err), 0);
+	assert_int_equal(m.ncouplings, 1);
+	assert_true(m.coupling == &toy_link);
+	set_or_fail(&p, "clutch=shoe");
+	assert_int_equal(cvt_model_init_with(&m, &p, one, 1, &err), -1);
+	assert_non_null(strstr(err.msg, "coupling toy coupling cannot sit in a chain of 2: it lacks output_speed"));
+	const struct cvt_component *same[] = { &toy_coupling_1 };
+	assert_int_equal(cvt_model_init_with(&m, &p, same, 1, &err), -1);
+	assert_non_null(strstr(err.msg, "couplings at the same place"));
+	/* the shipped pair: the belt first, the shoes next */
+	set_or_fail(&p, "ratio_law=forces");
+	set_or_fail(&p, "belt_slip=on");
+	assert_int_equal(cvt_model_init_with(&m, &p, NULL, 0, &err), 0);
+	assert_int_equal(m.ncouplings, 2);
+	assert_true(m.comp[m.chain[0]] == &cvt_comp_belt_slip && m.comp[m.chain[1]] == &cvt_comp_clutch);
+	assert_true(m.coupling == cvt_comp_belt_slip.coupling);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -493,6 +536,7 @@ int main(void)
 		cmocka_unit_test(table_parts_are_all_there),
 		cmocka_unit_test(limits_are_checked),
 		cmocka_unit_test(shipped_components_fit_the_maxima),
+		cmocka_unit_test(a_chain_needs_its_links),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }
