@@ -69,6 +69,9 @@ int cvt_clutch_check(const struct cvt_clutch_spec *c, struct cvt_error *err);
  * overrun (dir < 0) direction, at secondary speed w_2. */
 double cvt_clutch_shoe_force(const struct cvt_clutch_spec *c, double w_2);
 double cvt_clutch_capacity(const struct cvt_clutch_spec *c, double w_2, int dir);
+/* Both at once (the same values bit for bit): the coupling's every
+ * evaluation needs both. */
+void cvt_clutch_capacities(const struct cvt_clutch_spec *c, double w_2, double *fwd, double *back);
 
 /* w_2,e, and the spring force that puts it at a given speed. */
 double cvt_clutch_engage_speed(const struct cvt_clutch_spec *c);
@@ -183,6 +186,8 @@ enum cvt_clutch_mode cvt_coupling_mode_after(double cap_fwd, double cap_back, do
  * (e = eta; paper: 1/eta always).
  */
 double cvt_belt_slip_capacity(double T_cap1, double i, double eta, int eta_paper, int dir);
+/* Both directions at once (the coupling's every evaluation needs both). */
+void cvt_belt_slip_capacities(double T_cap1, double i, double eta, int eta_paper, double *fwd, double *back);
 
 /* Clutch state channel: 0 open (no capacity), 1 slipping, 2 locked. */
 int cvt_clutch_state(const struct cvt_clutch_spec *c, enum cvt_clutch_mode mode, double w_2);

@@ -63,6 +63,7 @@ struct cvt_params {
 	/* the variator's other parameters are the forces component's own
 	 * (comp_forces.c: cvt_params_variator_spec gathers them) */
 	int clutch;                /* its other parameters are its own (comp_clutch.c) */
+	int belt_slip;             /* clutch shoe: the belt slips on the primary too (comp_clutch.c) */
 	int belt_check;
 	/* `engine_curve RPM:NM ...` (n = 0: none given): the points as given
 	 * (what `save` writes back), and the curve built from them in SI (its
