@@ -66,6 +66,28 @@ val() {
 	fi
 }
 
+# equal A B: A is B, and not empty (two values that are both missing agree,
+# and prove nothing).
+equal() { [ -n "$1" ] && [ "$1" = "$2" ]; }
+
+# num V...: every V is a finite number written in decimal; an empty value,
+# nan or inf is not (awk compares those as text, and "" <= 1e-8 is true).
+num() {
+	for _lib_v in "$@"; do
+		awk -v v="$_lib_v" 'BEGIN { exit !(v ~ /^[ ]*[-+]?([0-9]+[.]?[0-9]*|[.][0-9]+)([eE][-+]?[0-9]+)?[ ]*$/) }' || return 1
+	done
+}
+
+# nums V... -- COMMAND...: COMMAND's status where every V is a number (num),
+# a failure where one is not: for a comparison written as awk's.
+nums() {
+	while [ $# -gt 0 ] && [ "$1" != -- ]; do num "$1" || return 1; shift; done
+	shift; "$@"
+}
+
+# rows N FILE: FILE has at least N lines (a check that reads rows reads some).
+rows() { [ -f "$2" ] && [ "$(wc -l <"$2")" -ge "$1" ]; }
+
 # within V LO HI: V is a number in [LO, HI] (nan and empty are not).
 within() { awk -v v="$1" -v lo="$2" -v hi="$3" 'BEGIN { exit !(v + 0 == v && v >= lo && v <= hi) }'; }
 

@@ -66,7 +66,7 @@ golden tui-prompt-error-100x32.txt "$TMP/perr"
 printf 'set ct =-1\n' >"$TMP/bad.scn"
 $CVTBENCH run "$TMP/bad.scn" 2>"$TMP/bad.err" >/dev/null
 want=$(sed 's/^.*: error: //' "$TMP/bad.err")
-check "prompt error in the words of headless errors ($want)" test "$(row 31 "$TMP/perr")" = "$want"
+check "prompt error in the words of headless errors ($want)" equal "$(row 31 "$TMP/perr")" "$want"
 status_has "nothing changes on an error" "$TMP/perr" "ct 5 "
 tui --keys ':set ct -10<Enter><Wait:0.1>' --dump "$TMP/rel"
 expect_text "relative value out of range is refused" "$TMP/rel" "ct = -5 is out of range"
@@ -189,7 +189,7 @@ tui --keys ':window 60<Enter>' --dump "$TMP/said"
 check ":window answers" test "$(row 31 "$TMP/said")" = "window 20 -> 60 s"
 tui --keys ':layout -1<Enter>' --dump "$TMP/lm"
 tui --keys ':layout 99<Enter>' --dump "$TMP/l99"
-check "layout -1 and 99 name the same range" test "$(row 31 "$TMP/lm" | sed 's/.*(//')" = "$(row 31 "$TMP/l99" | sed 's/.*(//')"
+check "layout -1 and 99 name the same range" equal "$(row 31 "$TMP/lm" | sed 's/.*(//')" "$(row 31 "$TMP/l99" | sed 's/.*(//')"
 tui --keys '<Wait:1><Space>n' --dump "$TMP/frame"
 check "n says the frame's length" test "$(row 31 "$TMP/frame")" = "one frame: 0.03333 s, t = 1.033 s"
 status_has "paused: the frame step is in the status line" "$TMP/frame" "PAUSED (n: 0.03333 s)"
@@ -321,16 +321,16 @@ $CVTBENCH run --set t_end=3 --set ct=12 --summary >"$TMP/sum12" 2>/dev/null
 for key in peak_torque t_peak_torque peak_twist t_peak_twist distance final_speed_kmh final_primary_rpm final_torque; do
 	line=$(grep "│ $key (" "$TMP/gcmp" | sed 's/^.*│ \('"$key"' (\)/\1/; s/ *│.*$//')
 	live=$(printf '%s\n' "$line" | awk '{ print $(NF-1) }'); ghost=$(printf '%s\n' "$line" | awk '{ print $NF }')
-	want5=$(sed -n "s/^$key=//p" "$TMP/sum5"); want12=$(sed -n "s/^$key=//p" "$TMP/sum12")
+	want5=$(val "$key" "$TMP/sum5"); want12=$(val "$key" "$TMP/sum12")
 	case $key in
 	peak_*|t_peak_*)
-		check "ghost compare: $key of the ghost is run's ($ghost = $want5)" test "$ghost" = "$want5"
-		check "ghost compare: $key of the live run is run's ($live = $want12)" test "$live" = "$want12" ;;
+		check "ghost compare: $key of the ghost is run's ($ghost = $want5)" equal "$ghost" "$want5"
+		check "ghost compare: $key of the live run is run's ($live = $want12)" equal "$live" "$want12" ;;
 	*)
 		check "ghost compare: $key of the ghost is run's ($ghost ~ $want5)" \
-			awk -v a="$ghost" -v b="$want5" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(d <= 1e-8 * (b < 0 ? -b : b) + 1e-12) }'
+			nums "$ghost" "$want5" -- awk -v a="$ghost" -v b="$want5" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(d <= 1e-8 * (b < 0 ? -b : b) + 1e-12) }'
 		check "ghost compare: $key of the live run is run's ($live ~ $want12)" \
-			awk -v a="$live" -v b="$want12" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(d <= 1e-8 * (b < 0 ? -b : b) + 1e-12) }' ;;
+			nums "$live" "$want12" -- awk -v a="$live" -v b="$want12" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(d <= 1e-8 * (b < 0 ? -b : b) + 1e-12) }' ;;
 	esac
 done
 tui --keys ':ghost c<Tab>' --dump "$TMP/gtab"
@@ -436,7 +436,7 @@ status_has "C-r finds the last command, C-x ends the search, Enter runs it" "$TM
 LC_ALL=C tui --keys "$(printf ':abc\304\212x')" --dump "$TMP/meta"
 check "C locale: U+010A is typed as text at the prompt" test "$(row 32 "$TMP/meta")" = "$(printf ':abc\304\212x')"
 tui --keys ':set ct 1<Left><Left><BackSpace>k<End>3<Esc>' --dump "$TMP/edit"
-check "Esc closes the prompt" test "$(row 32 "$TMP/edit" | cut -c1)" != ":"
+check "Esc closes the prompt" eval 'rows 32 "$TMP/edit" && test "$(row 32 "$TMP/edit" | cut -c1)" != ":"'
 tui --keys ':set ct 1<Left><Left><BackSpace>k<End>3' --dump "$TMP/edit2"
 check "readline editing: Left, Backspace, End" test "$(row 32 "$TMP/edit2")" = ":set ck 13"
 
@@ -444,7 +444,7 @@ check "readline editing: Left, Backspace, End" test "$(row 32 "$TMP/edit2")" = "
 tui --keys '<Wait:3>:csv '"$TMP"'/tui.csv<Enter>' --dump /dev/null
 $CVTBENCH run --csv "$TMP/run.csv"
 check "csv FILE writes the window (300 samples)" test "$(wc -l <"$TMP/tui.csv")" -eq 301
-check "csv header is run's" test "$(head -1 "$TMP/tui.csv")" = "$(head -1 "$TMP/run.csv")"
+check "csv header is run's" equal "$(head -1 "$TMP/tui.csv")" "$(head -1 "$TMP/run.csv")"
 same_rows() { # A B: every row of A is a row of B (same t, same values)
 	awk -F, 'NR == FNR { row[$1] = $0; next } FNR > 1 { n++; if (row[$1] != $0) bad++ }
 		END { exit !(n > 0 && bad == 0) }' "$2" "$1"
@@ -477,7 +477,7 @@ check "live-changes.scn at 4x with 20 frames/s equals cvtbench run" same_rows "$
 # save FILE: commands given while running replay exactly
 tui --keys '<Wait:0.5><Up>2<Wait:0.5>]]<Wait:0.4>3:set kt *1.5<Enter><Wait:0.6>:save '"$TMP"'/saved.scn<Enter>:csv '"$TMP"'/saved-tui.csv<Enter>' --dump /dev/null
 $CVTBENCH check "$TMP/saved.scn" >/dev/null 2>&1
-check "save FILE writes a valid scenario" test $? -eq 0
+check "save FILE writes a valid scenario" test $? -eq 0 -a -s "$TMP/saved.scn"
 check "saved scenario uses %.17g times" grep -q '^at 0\.5[0-9]* set rate =0.0703125$' "$TMP/saved.scn"
 $CVTBENCH run "$TMP/saved.scn" --csv "$TMP/saved-run.csv"
 close_rows() { # A B TOL: rows of A match B's at the same t within TOL relative
@@ -504,7 +504,7 @@ mkdir "$TMP/rec"
 (cd "$TMP/rec" && tui --keys '<Wait:0.5>R<Wait:1>R<Wait:0.2>' --dump ../rec.dump)
 rec=$(ls "$TMP/rec"/cvtbench-*.csv 2>/dev/null | head -1)
 check "R records to a timestamped CSV" test -n "$rec"
-check "recording has run's header" test "$(head -1 "$rec")" = "$(head -1 "$TMP/run.csv")"
+check "recording has run's header" equal "$(head -1 "$rec")" "$(head -1 "$TMP/run.csv")"
 check "recording has every sample of 1 s" test "$(($(wc -l <"$rec") - 1))" -eq 100
 check "recorded samples equal cvtbench run" same_rows "$rec" "$TMP/run.csv"
 expect_text "stopping the recording reports it" "$TMP/rec.dump" "recorded 100 samples to cvtbench-"
