@@ -14,7 +14,7 @@ for extra in "" "--set kt=1e6 --set ct=10000"; do
 		rc=$?
 		l=$(val loss_cvt "$TMP/s")
 		d=$(val loss_damper "$TMP/s")
-		if [ $rc -eq 0 ] && awk -v l="$l" -v d="$d" 'BEGIN { exit !(l + 0 >= 0 && d + 0 >= 0) }'; then
+		if [ $rc -eq 0 ] && num "$l" "$d" && awk -v l="$l" -v d="$d" 'BEGIN { exit !(l + 0 >= 0 && d + 0 >= 0) }'; then
 			ok "eta=$eta $extra: losses >= 0 (loss_cvt $l)"
 		else
 			not_ok "eta=$eta $extra: exit $rc, loss_cvt '$l', loss_damper '$d'"
@@ -79,8 +79,8 @@ expect_text "... with the range" "$TMP/err" "t_end = 1e-310 is out of range"
 # the smallest allowed values run, every field finite
 $CVTBENCH run --set t_end=1e-6 --set eta=1e-6 --csv "$TMP/c.csv" --every 1e-6 --summary=all >"$TMP/s" 2>"$TMP/err"
 check "t_end=1e-6 eta=1e-6 runs" test $? -eq 0
-check "... every CSV field finite" test "$(tail -n +2 "$TMP/c.csv" | tr ',' '\n' | grep -Evc "$num")" -eq 0
-check "... every summary value finite" test "$(grep -v '^t_ramp_end=nan$' "$TMP/s" | cut -d= -f2 | grep -Evc "$num")" -eq 0
+check "... every CSV field finite" eval 'rows 2 "$TMP/c.csv" && test "$(tail -n +2 "$TMP/c.csv" | tr , "\n" | grep -Evc "$num")" -eq 0'
+check "... every summary value finite" eval 'test -s "$TMP/s" && test "$(grep -v "^t_ramp_end=nan\$" "$TMP/s" | cut -d= -f2 | grep -Evc "$num")" -eq 0'
 
 # 4. one final row at t_end
 $CVTBENCH run --every 0.3 --set t_end=0.9 --csv - | cut -d, -f1 >"$TMP/t"
@@ -88,6 +88,6 @@ check "--every 0.3, t_end 0.9: rows 0 0.3 0.6 0.9" test "$(tr '\n' ' ' <"$TMP/t"
 $CVTBENCH run --every 0.0003 --csv - | cut -d, -f1 >"$TMP/t"
 check "--every 0.0003: 70001 rows" test "$(($(wc -l <"$TMP/t") - 1))" -eq 70001
 check "... t = 21 once" test "$(grep -c '^21$' "$TMP/t")" -eq 1
-check "... times strictly increasing" awk 'NR > 2 && !($1 > p) { exit 1 } { p = $1 }' "$TMP/t"
+check "... times strictly increasing" awk 'NR > 2 && !($1 > p) { bad = 1 } { p = $1 } END { exit !(NR >= 3 && !bad) }' "$TMP/t"
 $CVTBENCH run --every 0.7 --set t_end=2.2 --csv - | cut -d, -f1 >"$TMP/t"
 check "t_end off the grid: the end state is the last row" test "$(tr '\n' ' ' <"$TMP/t")" = "t 0 0.7 1.4 2.1 2.2 "
