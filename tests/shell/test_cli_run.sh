@@ -10,16 +10,16 @@ nfields=$(wc -l <"$TMP/study-channels")
 check "the study's channels are the ones doc/MODEL.md lists" test "$want_header" = \
 	"t,ratio,ratio_rate,delta_deg,rp,rs,rp_dot,rs_dot,vax_p,vax_s,n_p_rpm,n_s_rpm,v_kmh,dist,twist,twist_rate,torque,torque_p,torque_e,torque_load,power_e,power_wheel"
 $CVTBENCH run --csv "$TMP/run.csv" >/dev/null
-check "csv header is exactly the channel table" test "$(head -1 "$TMP/run.csv")" = "$want_header"
+check "csv header is exactly the channel table" equal "$(head -1 "$TMP/run.csv")" "$want_header"
 check "csv has one row per 0.01 s from 0 to 21 inclusive" test "$(wc -l <"$TMP/run.csv")" -eq 2102
 check "csv last row is t=21" test "$(tail -1 "$TMP/run.csv" | cut -d, -f1)" = 21
-check "csv rows have one field per channel ($nfields)" test "$(awk -F, -v n="$nfields" 'NF != n' "$TMP/run.csv" | wc -l)" -eq 0
+check "csv rows have one field per channel ($nfields)" awk -F, -v n="$nfields" 'NF != n { bad = 1 } END { exit bad || NR < 2 }' "$TMP/run.csv"
 
 $CVTBENCH run --summary >"$TMP/sum"
 keys=$(cut -d= -f1 "$TMP/sum" | head -11 | tr '\n' ' ')
 check "summary keys in doc/MODEL.md order" test "$keys" = "peak_torque t_peak_torque peak_twist t_peak_twist final_speed_kmh final_primary_rpm final_torque distance energy_residual steps rhs_evals "
-resid=$(sed -n 's/^energy_residual=//p' "$TMP/sum")
-check "default energy residual below 1e-6 ($resid)" awk -v r="$resid" 'BEGIN { exit !(r < 1e-6) }'
+resid=$(val energy_residual "$TMP/sum")
+check "default energy residual below 1e-6 ($resid)" nums "$resid" -- awk -v r="$resid" 'BEGIN { exit !(r < 1e-6) }'
 
 # the summary never depends on --every
 $CVTBENCH run --summary --csv /dev/null --every 0.05 | head -9 >"$TMP/sum05"
@@ -116,8 +116,8 @@ expect_text "solver failure names the reason" "$TMP/err" "steps to reach t = 8 s
 # stiff corners run: BDF takes over where the shaft's damping is fast
 $CVTBENCH run --set ct=10000 >"$TMP/stiff-sum"
 check "a huge damper runs (BDF)" grep -q '^steps=[0-9]\{1,4\}$' "$TMP/stiff-sum"
-resid=$(sed -n 's/^energy_residual=//p' "$TMP/stiff-sum")
-check "a huge damper closes the energy balance ($resid)" awk -v r="$resid" 'BEGIN { exit !(r < 1e-6) }'
+resid=$(val energy_residual "$TMP/stiff-sum")
+check "a huge damper closes the energy balance ($resid)" nums "$resid" -- awk -v r="$resid" 'BEGIN { exit !(r < 1e-6) }'
 check "solver failure leaves no csv" test ! -e "$TMP/stiff.csv"
 check "solver failure leaves no temporary" test -z "$(ls -A "$TMP" | grep '^\.stiff')"
 
@@ -126,10 +126,10 @@ $CVTBENCH run --csv "$TMP/off.csv" --set t_end=1 --every 0.3
 check "off-grid t_end: rows 0, 0.3, 0.6, 0.9, 1" test "$(tail -n +2 "$TMP/off.csv" | cut -d, -f1 | tr '\n' ' ')" = "0 0.3 0.6 0.9 1 "
 $CVTBENCH run --set t_end=1 --summary >"$TMP/off.sum"
 v_col=$(echo "$want_header" | tr , '\n' | grep -nx v_kmh | cut -d: -f1)
-check "off-grid last row is the summary's end state" test "$(tail -1 "$TMP/off.csv" | cut -d, -f"$v_col")" = "$(sed -n 's/^final_speed_kmh=//p' "$TMP/off.sum")"
+check "off-grid last row is the summary's end state" equal "$(tail -1 "$TMP/off.csv" | cut -d, -f"$v_col")" "$(val final_speed_kmh "$TMP/off.sum")"
 # --csv - with --summary: the CSV stays parseable, the summary goes to stderr
 $CVTBENCH run --csv - --every 10 --summary >"$TMP/mixed.csv" 2>"$TMP/mixed.err"
-check "--csv - --summary: stdout is only CSV" test "$(awk -F, -v n="$nfields" 'NF != n' "$TMP/mixed.csv" | wc -l)" -eq 0
+check "--csv - --summary: stdout is only CSV" awk -F, -v n="$nfields" 'NF != n { bad = 1 } END { exit bad || NR < 2 }' "$TMP/mixed.csv"
 check "--csv - --summary: summary on stderr" grep -q '^peak_torque=' "$TMP/mixed.err"
 
 # Issue 23, item 6: --units adds each key's unit to its key=value line (none
@@ -140,14 +140,14 @@ $CVTBENCH run scenarios/vehicles/scooter-125.scn --set t_end=6 --units >"$TMP/un
 check "--units: t_0_50 in s" grep -Eq '^t_0_50=[0-9.]+ s$' "$TMP/units"
 check "--units: engage_rpm in rpm, peak_torque in N*m" sh -c "grep -Eq '^engage_rpm=[0-9.]+ rpm$' '$TMP/units' && grep -Eq '^peak_torque=[0-9.]+ N\*m$' '$TMP/units'"
 check "--units: no unit for a count or a dimensionless key" sh -c "grep -Eq '^steps=[0-9]+$' '$TMP/units' && grep -Eq '^belt_use_max=[0-9.]+$' '$TMP/units'"
-check "--units: the values are the plain summary's" test "$(sed 's/ .*//' "$TMP/units")" = "$(cat "$TMP/plain")"
+check "--units: the values are the plain summary's" equal "$(sed 's/ .*//' "$TMP/units")" "$(cat "$TMP/plain")"
 $CVTBENCH run --metric t_ramp_end --units >"$TMP/units2"
 check "--units with --metric" grep -Eq '^t_ramp_end=[0-9.]+ s$' "$TMP/units2"
 $CVTBENCH params --metrics >"$TMP/metrics"
 check "params --metrics has an 'applies to' column" grep -q '^name  *unit  *kind  *applies to  *meaning$' "$TMP/metrics"
 check "... launch_rpm applies with the clutch" grep -Eq '^launch_rpm +rpm +mechanical +clutch shoe or primary +time average' "$TMP/metrics"
 check "... settle_time to a torque step, not a launch" grep -Eq '^settle_time +s +history +a torque step \(the study\), not a launch' "$TMP/metrics"
-check "... every key has one" sh -c "awk 'NR > 1 && NF < 5 { bad = 1 } END { exit bad }' '$TMP/metrics'"
+check "... every key has one" sh -c "awk 'NR > 1 && NF < 5 { bad = 1 } END { exit bad || NR < 2 }' '$TMP/metrics'"
 
 # params --of PART: the rows one part of the model brings, and no others
 $CVTBENCH params --of clutch >"$TMP/of-clutch"
