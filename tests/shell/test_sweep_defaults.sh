@@ -29,7 +29,7 @@ check "scooter-125: the default columns are run --summary=all's keys" \
 	test "$(header "$TMP/scooter.csv")" = "m_roller,$(keys_of_run "$TMP/scooter.sum"),error"
 for k in $mech; do
 	check "scooter-125: $k is a default column, with the run's value ($(col "$k" "$TMP/scooter.csv"))" \
-		test "$(col "$k" "$TMP/scooter.csv")" = "$(sed -n "s/^$k=//p" "$TMP/scooter.sum")"
+		equal "$(col "$k" "$TMP/scooter.csv")" "$(val "$k" "$TMP/scooter.sum")"
 done
 check "scooter-125: engage_rpm in 3000-4000 ($(col engage_rpm "$TMP/scooter.csv"))" \
 	within "$(col engage_rpm "$TMP/scooter.csv")" 3000 4000
@@ -55,14 +55,14 @@ for k in $mech; do [ "$(col "$k" "$TMP/mixed.csv" 1)" = nan ] && nans=$((nans + 
 check "belt_check=off: every mechanical column is nan ($nans of 8)" test "$nans" -eq 8
 for k in $mech; do
 	check "belt_check=on: $k is the run's ($(col "$k" "$TMP/mixed.csv" 2))" \
-		test "$(col "$k" "$TMP/mixed.csv" 2)" = "$(sed -n "s/^$k=//p" "$TMP/on.sum")"
+		equal "$(col "$k" "$TMP/mixed.csv" 2)" "$(val "$k" "$TMP/on.sum")"
 done
 check "belt_check=on: the study's belt would slip somewhere in the run (belt_use_max > 1)" \
 	within "$(col belt_use_max "$TMP/mixed.csv" 2)" 1 100
 # the off point's study keys are the same as without the axis
 $CVTBENCH run --set t_end=2 --summary >"$TMP/off.sum"
 check "belt_check=off: peak_torque is the study's" \
-	test "$(col peak_torque "$TMP/mixed.csv" 1)" = "$(sed -n 's/^peak_torque=//p' "$TMP/off.sum")"
+	equal "$(col peak_torque "$TMP/mixed.csv" 1)" "$(val peak_torque "$TMP/off.sum")"
 
 # each shard of that sweep has the whole sweep's header, so --merge joins them
 $CVTBENCH sweep --vary belt_check=off,on --set t_end=2 --jobs 1 --shard 1/2 >"$TMP/s1.csv"
