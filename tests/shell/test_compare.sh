@@ -13,15 +13,15 @@ $CVTBENCH run "$sc" >"$TMP/run-sc"
 $CVTBENCH run "$moped" >"$TMP/run-moped"
 col 3 "$TMP/two.csv" >"$TMP/c1"
 col 4 "$TMP/two.csv" >"$TMP/c2"
-check "compare: the first column is run's summary exactly" cmp -s "$TMP/c1" "$TMP/run-sc"
-check "compare: the second column is run's summary exactly" cmp -s "$TMP/c2" "$TMP/run-moped"
+expect_same "compare: the first column is run's summary exactly" "$TMP/c1" "$TMP/run-sc"
+expect_same "compare: the second column is run's summary exactly" "$TMP/c2" "$TMP/run-moped"
 check "compare --csv: header key,unit,scooter-125,moped-50,moped-50 diff,moped-50 %" \
 	sh -c "head -1 '$TMP/two.csv' | grep -qx 'key,unit,scooter-125,moped-50,moped-50 diff,moped-50 %'"
 check "compare: the table has a row per key with its unit" grep -q '^t_0_50  *s  ' "$TMP/two.txt"
 check "compare: the difference is second minus first" \
-	awk -F, '$1 == "distance" { d = $4 - $3; e = $5 - d; if (e < 0) e = -e; exit !(d != 0 && e <= 1e-5 * (d < 0 ? -d : d)) }' "$TMP/two.csv"
+	awk -F, '$1 == "distance" { f = 1; d = $4 - $3; e = $5 - d; if (e < 0) e = -e; exit !(d != 0 && e <= 1e-5 * (d < 0 ? -d : d)) } END { if (!f) exit 1 }' "$TMP/two.csv"
 pct=$(awk -F, '$1 == "distance" { printf "%.3g", 100 * ($4 - $3) / ($3 < 0 ? -$3 : $3) }' "$TMP/two.csv")
-check "compare: the % is of the first ($pct)" sh -c "awk -F, '\$1 == \"distance\" { exit !(\$6 == \"$pct\") }' '$TMP/two.csv'"
+check "compare: the % is of the first ($pct)" sh -c "awk -F, '\$1 == \"distance\" { f = 1; exit !(\$6 == \"$pct\") } END { if (!f) exit 1 }' '$TMP/two.csv'"
 
 # variants of one base: --with k_s=*1.1 is --set k_s=16.5 bit for bit
 $CVTBENCH compare "$sc" --with 'k_s=*1.1' --with 'm_roller=11,k_s=*1.1' --csv - >"$TMP/with.csv"
@@ -29,18 +29,18 @@ $CVTBENCH run "$sc" --set k_s=16.5 >"$TMP/run-ks"
 $CVTBENCH run "$sc" --set m_roller=11 --set k_s=16.5 >"$TMP/run-both"
 col 4 "$TMP/with.csv" >"$TMP/w1"
 col 7 "$TMP/with.csv" >"$TMP/w2"
-check "compare --with k_s=*1.1 equals run --set k_s=16.5 bit for bit" cmp -s "$TMP/w1" "$TMP/run-ks"
-check "compare --with m_roller=11,k_s=*1.1 equals run --set m_roller=11 --set k_s=16.5" cmp -s "$TMP/w2" "$TMP/run-both"
+expect_same "compare --with k_s=*1.1 equals run --set k_s=16.5 bit for bit" "$TMP/w1" "$TMP/run-ks"
+expect_same "compare --with m_roller=11,k_s=*1.1 equals run --set m_roller=11 --set k_s=16.5" "$TMP/w2" "$TMP/run-both"
 $CVTBENCH compare "$sc" "$sc" --set k_s=16.5 --csv - >"$TMP/set.csv"
 col 4 "$TMP/set.csv" >"$TMP/s1"
-check "compare --set k_s=16.5 equals --with k_s=*1.1" cmp -s "$TMP/s1" "$TMP/w1"
+expect_same "compare --set k_s=16.5 equals --with k_s=*1.1" "$TMP/s1" "$TMP/w1"
 check "compare --csv -: the table is not printed" sh -c "! grep -q '^key  ' '$TMP/with.csv'"
 
 # --metric: those keys, in order
 $CVTBENCH compare "$sc" --with m_roller=8 --metric t_0_50,shift_rpm_mean --csv - >"$TMP/m.csv"
 check "compare --metric: two rows" test "$(awk 'END { print NR }' "$TMP/m.csv")" = 3
 check "compare --metric: lighter rollers shift higher" \
-	sh -c "awk -F, '\$1 == \"shift_rpm_mean\" { exit !(\$5 > 0) }' '$TMP/m.csv'"
+	sh -c "awk -F, '\$1 == \"shift_rpm_mean\" { f = 1; exit !(\$5 ~ /^[-+]?[0-9.]/ && \$5 > 0) } END { if (!f) exit 1 }' '$TMP/m.csv'"
 
 # the overlay: shift curves (or --channel --vs) through the plot module
 if command -v gnuplot >/dev/null 2>&1; then
@@ -58,9 +58,9 @@ check "compare --channel ratio --vs t: the axes" sh -c "grep -q \"ratio \\[-\\]\
 $CVTBENCH compare "$sc" --with m_roller=8 --log "$TMP/log8.csv" --metric t_0_50 --csv - >"$TMP/log.csv" 2>/dev/null
 $CVTBENCH run "$sc" --set m_roller=8 --log "$TMP/log8.csv" --metric t_0_50 >"$TMP/run8" 2>/dev/null
 col 4 "$TMP/log.csv" >"$TMP/l8"
-check "compare --log: the --with column is run --log's, log keys included" cmp -s "$TMP/l8" "$TMP/run8"
+expect_same "compare --log: the --with column is run --log's, log keys included" "$TMP/l8" "$TMP/run8"
 check "compare --log: the setup that made the log scores at its noise" \
-	awk -F, '$1 == "log_rms_n_p_rpm" { exit !($4 > 36 && $4 < 44 && $3 > 400) }' "$TMP/log.csv"
+	awk -F, '$1 == "log_rms_n_p_rpm" { f = 1; exit !($4 > 36 && $4 < 44 && $3 > 400) } END { if (!f) exit 1 }' "$TMP/log.csv"
 
 CVTBENCH_PLOT_SCRIPT=1 $CVTBENCH compare "$sc" --with m_roller=8 --log "$TMP/log8.csv" -o "$TMP/x.svg" \
 	>/dev/null 2>"$TMP/script-log"
