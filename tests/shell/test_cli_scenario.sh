@@ -38,7 +38,7 @@ if [ "$(wc -l <"$TMP/a")" -eq 500 ]; then ok "at 5: 500 samples before t = 5"; e
 if paste -d, "$TMP/a" "$(awk -F, 'NR > 1 && $1 < 5' "$TMP/plain.csv" >"$TMP/c"; echo "$TMP/c")" | awk -F, '
 	{ n = NF / 2; for (i = 1; i <= n; i++) { x = $i; y = $(i + n); d = x - y; if (d < 0) d = -d
 	  s = (x < 0 ? -x : x) + 1e-6; if (d / s > 1e-6) { print "row " NR " col " i ": " x " vs " y; bad = 1; exit } } }
-	END { exit bad }'; then ok "at 5: equal to the default run before t = 5 (rel 1e-6)"; else not_ok "at 5: differs from the default before 5"; fi
+	END { exit bad || NR == 0 }'; then ok "at 5: equal to the default run before t = 5 (rel 1e-6)"; else not_ok "at 5: differs from the default before 5"; fi
 tw=$(col_at "$TMP/at5.csv" 5 twist)
 tw0=$(col_at "$TMP/at5same.csv" 5 twist)
 twr=$(col_at "$TMP/at5.csv" 5 twist_rate)
@@ -49,7 +49,7 @@ for name in twist n_p_rpm v_kmh dist ratio; do
 	x=$(col_at "$TMP/at5.csv" 5 $name); y=$(col_at "$TMP/at5same.csv" 5 $name)
 	if [ -n "$x" ] && [ "$x" = "$y" ]; then ok "at 5: state continuous across the command ($name)"; else not_ok "at 5: $name jumps: $x vs $y"; fi
 done
-if awk -v tw="$tw" -v twr="$twr" -v tq="$tq" 'BEGIN { e = tq - (320 * tw + 20 * twr); exit !(e < 1e-6 && e > -1e-6) }'; then
+if num "$tw" "$twr" "$tq" && awk -v tw="$tw" -v twr="$twr" -v tq="$tq" 'BEGIN { e = tq - (320 * tw + 20 * twr); exit !(e < 1e-6 && e > -1e-6) }'; then
 	ok "at 5: the sample at 5 shows the torque with ct = 20 (kt eps + 20 eps')"
 else not_ok "at 5: torque $tq at t = 5 is not 320*$tw + 20*$twr"; fi
 if awk -v a="$tq" -v b="$tq0" 'BEGIN { exit !(a - b > 0.5) }'; then ok "at 5: torque differs from t = 5 on ($tq vs $tq0)"; else not_ok "at 5: torque $tq vs $tq0"; fi
