@@ -155,7 +155,7 @@ check "scenarios: the first copy is listed plainly" grep -q "^only-p1.scn  *$P1 
 check "scenarios: sub-folders give NAME with its folder part" grep -q "^sub/only-s2.scn " "$TMP/list"
 env_all "$B" scenarios --names >"$TMP/names"
 check "--names: each name once, sorted" test "$(grep -c '^only-p1.scn$' "$TMP/names")" = 1
-check "--names: sorted" sh -c "LC_ALL=C sort -c '$TMP/names'"
+check "--names: sorted" sh -c "test -s '$TMP/names' && LC_ALL=C sort -c '$TMP/names'"
 check "--names: nothing but names" sh -c "! grep -q ' ' '$TMP/names'"
 (cd "$TMP" && env_all "$B" scenarios --path) >"$TMP/path"
 check "--path: CVTBENCH_PATH, XDG_DATA_HOME, XDG_DATA_DIRS in order" \
