@@ -47,9 +47,9 @@ E="HOME=$H CVTBENCH_PATH=$P1:$P2 XDG_DATA_HOME=$XH XDG_DATA_DIRS=$S1:$S2"
 	check "a relative XDG_DATA_HOME is ignored (~/.local/share instead)" \
 		test "$(which_file only-home.scn HOME="$H" XDG_DATA_HOME=xdghome XDG_DATA_DIRS="$S1")" = "$H/.local/share/cvtbench/scenarios/only-home.scn"
 	(cd "$TMP" && env HOME="$H" XDG_DATA_HOME=xdghome "$B" scenarios --path) >"$TMP/path-rel"
-	check "a relative XDG_DATA_HOME is not on the path" sh -c "! grep -q '^xdghome' '$TMP/path-rel'"
-	check "a relative XDG_DATA_DIRS entry is ignored" \
-		test -z "$(cd "$TMP" && env HOME="$H" XDG_DATA_DIRS=sys1:"$S2" "$B" scenarios --path | grep -v "^/")"
+	check "a relative XDG_DATA_HOME is not on the path" sh -c "test -s '$TMP/path-rel' && ! grep -q '^xdghome' '$TMP/path-rel'"
+	(cd "$TMP" && env HOME="$H" XDG_DATA_DIRS=sys1:"$S2" "$B" scenarios --path) >"$TMP/path-rel2"
+	check "a relative XDG_DATA_DIRS entry is ignored" sh -c "test -s '$TMP/path-rel2' && ! grep -qv '^/' '$TMP/path-rel2'"
 }
 
 # a name present in every place: the first place wins, in the documented order
