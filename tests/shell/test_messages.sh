@@ -57,7 +57,7 @@ check "... and once at t_end on the grid" test "$(grep -Ec '^2 ' "$TMP/script")"
 # run --csv - --chart: the CSV alone on stdout, the chart on stderr
 $CVTBENCH run --csv - --chart v_kmh --set t_end=2 >"$TMP/out" 2>"$TMP/err"
 check "run --csv - --chart: exit 0" test $? -eq 0
-check "... every stdout line a 22-field CSV row" awk -F, 'NF != 22 { exit 1 }' "$TMP/out"
+check "... every stdout line a 22-field CSV row" awk -F, 'NF != 22 { bad = 1 } END { exit bad || NR == 0 }' "$TMP/out"
 check "... 202 lines" test "$(wc -l <"$TMP/out")" -eq 202
 expect_text "... the chart on stderr" "$TMP/err" "v_kmh"
 
@@ -74,4 +74,4 @@ expect_text "... escaped" "$TMP/err" "unknown parameter '\\xFF\\xFE'"
 expect_text "... a lone lead byte escaped" "$TMP/err" "unknown command 'acc\\xC3lerate'"
 expect_text "... a surrogate escaped" "$TMP/err" "'\\xED\\xA0\\x80'"
 expect_text "... valid UTF-8 kept" "$TMP/err" "unknown parameter '€'"
-check "... every message line is valid UTF-8" sh -c "! LC_ALL=C.UTF-8 grep -naxv '.*' '$TMP/err'"
+check "... every message line is valid UTF-8" sh -c "test -s '$TMP/err' && ! LC_ALL=C.UTF-8 grep -naxv '.*' '$TMP/err'"
