@@ -205,10 +205,10 @@ expect_text "59x20 is too small and says so" "$TMP/59x20" "terminal too small: 5
 # ---- the report (--report) ----
 tui --keys ':speed 100<Enter><Wait:1><Mark><Wait:1>' --report "$TMP/report" --dump /dev/null
 check "--report: t after 2 s at 100x" grep -qx 't=200' "$TMP/report"
-check "--report: energy residual < 1e-6" awk -F= '$1 == "energy_residual" { exit !($2 < 1e-6) }' "$TMP/report"
+check "--report: energy residual < 1e-6" awk -F= '$1 == "energy_residual" { f = 1; exit !($2 < 1e-6) } END { if (!f) exit 1 }' "$TMP/report"
 check "--report: no NaN" grep -qx 'nonfinite=0' "$TMP/report"
 check "--report: the mark's time" grep -qx 'mark_t=100' "$TMP/report"
-check "--report: every key handled" sh -c "[ \"\$(sed -n 's/^keys=//p' '$TMP/report')\" = \"\$(sed -n 's/^keys_done=//p' '$TMP/report')\" ]"
+check "--report: every key handled" equal "$(val keys "$TMP/report")" "$(val keys_done "$TMP/report")"
 expect_status "--report to a missing folder fails with exit 1" 1 \
 	"$CVTBENCH" tui --headless --no-init --report "$TMP/missing/r" --dump /dev/null
 expect_text "--report failure names the path" "$TMP/err" "cannot write '$TMP/missing/r': No such file or directory"
