@@ -16,18 +16,18 @@ for sc in scooter-125 moped-50; do
 			awk -v e="$res" -v r="$r" 'BEGIN { exit !(e != "" && e <= 100 * r) }'
 	done
 	check "$sc idle, rtol 1e-8: energy_residual below the suite's 1e-8 by 100" \
-		awk -v e="$(sed -n 's/^energy_residual=//p' "$TMP/1e-8")" 'BEGIN { exit !(e <= 1e-10) }'
+		nums "$(val energy_residual "$TMP/1e-8")" -- awk -v e="$(val energy_residual "$TMP/1e-8")" 'BEGIN { exit !(e <= 1e-10) }'
 	# the idle speed at the end: the same equilibrium whatever rtol
 	spread=$(sed -n 's/^final_primary_rpm=//p' "$TMP/1e-6" "$TMP/1e-8" "$TMP/1e-10" |
-		awk 'NR == 1 { lo = hi = $1 } { lo = $1 < lo ? $1 : lo; hi = $1 > hi ? $1 : hi } END { printf "%.3g", hi - lo }')
+		awk 'NR == 1 { lo = hi = $1 } { lo = $1 < lo ? $1 : lo; hi = $1 > hi ? $1 : hi } END { if (NR == 3) printf "%.3g", hi - lo; else print "none" }')
 	check "$sc idle: final rpm over rtol 1e-6..1e-10 within 1e-4 rpm ($spread)" \
-		awk -v s="$spread" 'BEGIN { exit !(s < 1e-4) }'
+		nums "$spread" -- awk -v s="$spread" 'BEGIN { exit !(s < 1e-4) }'
 	# between the steps: the speed read every 0.05 s once settled holds still
 	wander=$($CVTBENCH run "$f" --set throttle=0 --set t_end=15 --every 0.05 --csv - 2>/dev/null |
 		awk -F, 'NR == 1 { for (k = 1; k <= NF; k++) c[$k] = k; next } $1 >= 5 { v = $c["n_p_rpm"];
-			if (!n++) lo = hi = v; lo = v < lo ? v : lo; hi = v > hi ? v : hi } END { printf "%.3g", hi - lo }')
+			if (!n++) lo = hi = v; lo = v < lo ? v : lo; hi = v > hi ? v : hi } END { if (n) printf "%.3g", hi - lo; else print "none" }')
 	check "$sc idle: n_p_rpm from 5 s to 15 s within 1e-3 rpm ($wander)" \
-		awk -v w="$wander" 'BEGIN { exit !(w != "" && w < 1e-3) }'
+		nums "$wander" -- awk -v w="$wander" 'BEGIN { exit !(w < 1e-3) }'
 done
 # full throttle: the cap is not in force (the scooter's steps as they were)
 check "scooter full throttle: 560 steps, as without the cap" \
