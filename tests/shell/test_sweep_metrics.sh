@@ -4,7 +4,7 @@
 # loss at eta = 1; the analytic spring's loss budget.
 . tests/shell/lib.sh
 
-near() { awk -v a="$1" -v b="$2" -v tol="$3" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(d <= tol) }'; }
+near() { num "$1" && awk -v a="$1" -v b="$2" -v tol="$3" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(d <= tol) }'; }
 
 $CVTBENCH run --summary=all >"$TMP/def"
 check "analysis keys follow doc/MODEL.md's, in order" test "$(cut -d= -f1 "$TMP/def" | paste -sd' ')" = \
@@ -14,7 +14,8 @@ check "energy_engine = Pmax t_end ($(val energy_engine "$TMP/def"))" near "$(val
 # the ramp 0.1 -> 1 at 0.05625 /s ends at 16 s
 check "t_ramp_end = 0.9 / 0.05625 = 16" near "$(val t_ramp_end "$TMP/def")" 16 1e-9
 check "pure acceleration recovers nothing" test "$(val energy_recovered "$TMP/def")" = 0
-check "min_twist <= peak_twist" awk -v a="$(val min_twist "$TMP/def")" -v b="$(val peak_twist "$TMP/def")" 'BEGIN { exit !(a <= b) }'
+check "min_twist <= peak_twist" nums "$(val min_twist "$TMP/def")" "$(val peak_twist "$TMP/def")" -- \
+	awk -v a="$(val min_twist "$TMP/def")" -v b="$(val peak_twist "$TMP/def")" 'BEGIN { exit !(a <= b) }'
 check "settle_time within the run" awk -v s="$(val settle_time "$TMP/def")" 'BEGIN { exit !(s > 0 && s < 21) }'
 check "peak_power_wheel at most the engine's power plus the flywheel's" \
 	awk -v p="$(val peak_power_wheel "$TMP/def")" 'BEGIN { exit !(p > 0 && p < 1e5) }'
@@ -29,10 +30,10 @@ check "t_ramp_end is 0 when the ratio never moves" test "$(val t_ramp_end "$TMP/
 $CVTBENCH run scenarios/accel-decel.scn --summary=all >"$TMP/ad"
 check "accel-decel: t_ramp_end = 8 + 0.9 / 0.25 = 11.6" near "$(val t_ramp_end "$TMP/ad")" 11.6 1e-9
 check "accel-decel: energy recovered (> 1 kJ)" awk -v e="$(val energy_recovered "$TMP/ad")" 'BEGIN { exit !(e > 1000) }'
-check "accel-decel: torque goes negative" awk -v t="$(val min_twist "$TMP/ad")" 'BEGIN { exit !(t < 0) }'
+check "accel-decel: torque goes negative" nums "$(val min_twist "$TMP/ad")" -- awk -v t="$(val min_twist "$TMP/ad")" 'BEGIN { exit !(t < 0) }'
 # recovered energy cannot exceed what the wheel gave up: 1/2 Jv wv^2 at the top speed
 check "accel-decel: recovered below the vehicle's kinetic energy at 70 km/h" \
-	awk -v e="$(val energy_recovered "$TMP/ad")" 'BEGIN { wv = 70 / 3.6 / 0.175; exit !(e < 0.5 * 7.5 * wv * wv) }'
+	nums "$(val energy_recovered "$TMP/ad")" -- awk -v e="$(val energy_recovered "$TMP/ad")" 'BEGIN { wv = 70 / 3.6 / 0.175; exit !(e < 0.5 * 7.5 * wv * wv) }'
 
 # the analytic spring case: eta = 1 loses nothing in the CVT; with the
 # engine off and no other loss, the damper takes what the motion lost
