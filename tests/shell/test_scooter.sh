@@ -31,11 +31,11 @@ awk -F, -v tl="$tl" -v er="$er" -v lr="$lr" '
 	END { printf "%.9g %.9g %.9g %.9g\n", e, er_csv, l, sum / (pt - e) }' "$TMP/fine.csv" >"$TMP/fine"
 read -r e_csv er_csv l_csv lr_csv <"$TMP/fine"
 check "... the first locked 0.1 ms row ($l_csv) follows it within 0.1 ms" \
-	awk -v a="$tl" -v b="$l_csv" 'BEGIN { exit !(b >= a && b - a <= 1.0001e-4) }'
+	nums "$tl" "$l_csv" -- awk -v a="$tl" -v b="$l_csv" 'BEGIN { exit !(b >= a && b - a <= 1.0001e-4) }'
 check "engage_rpm ($er) is the rpm at the engagement: below the first engaged 0.1 ms row's ($er_csv), within 2 rpm" \
-	awk -v a="$er" -v b="$er_csv" 'BEGIN { exit !(a <= b && b - a < 2) }'
+	nums "$er" "$er_csv" -- awk -v a="$er" -v b="$er_csv" 'BEGIN { exit !(a <= b && b - a < 2) }'
 check "launch_rpm ($lr) is the engine's time average over the launch ($lr_csv from the 0.1 ms rows), within 0.5 rpm" \
-	awk -v a="$lr" -v b="$lr_csv" 'BEGIN { d = a - b; exit !(d < 0.5 && d > -0.5) }'
+	nums "$lr" "$lr_csv" -- awk -v a="$lr" -v b="$lr_csv" 'BEGIN { d = a - b; exit !(d < 0.5 && d > -0.5) }'
 check "... between engage_rpm and the shift rpm" awk -v a="$lr" -v e="$er" 'BEGIN { exit !(a > e && a < 7000) }'
 
 # Issue 24, item 16: energy_recovered integrated in the ledger, not by the
@@ -72,11 +72,11 @@ $CVTBENCH run "$preset" --csv "$TMP/run.csv" --every 0.01 >/dev/null
 band=$(awk -F, 'NR == 1 { for (k = 1; k <= NF; k++) col[$k] = k; next }
 	$col["v_kmh"] >= 20 && $col["v_kmh"] <= 60 {
 		n = $col["n_p_rpm"]; if (!seen || n < lo) lo = n; if (!seen || n > hi) hi = n; seen = 1 }
-	END { printf "%.0f %.0f\n", lo, hi }' "$TMP/run.csv")
+	END { if (seen) printf "%.0f %.0f\n", lo, hi }' "$TMP/run.csv")
 lo=${band% *}
 hi=${band#* }
 check "shift band 20-60 km/h $lo-$hi rpm lies in 5500-7500" test "$lo" -ge 5500 -a "$hi" -le 7500
-check "shift band 20-60 km/h no wider than 1500 rpm ($((hi - lo)))" test $((hi - lo)) -le 1500
+check "shift band 20-60 km/h no wider than 1500 rpm ($((hi - lo)))" eval 'num "$lo" "$hi" && test $((hi - lo)) -le 1500'
 
 # with shift friction of a scooter's size (doc/VARIATOR-calibration.md
 # "Shift friction on the presets": the primary's sheave on its bushing 20 N,
@@ -93,7 +93,7 @@ fband=$(awk -F, 'NR == 1 { for (k = 1; k <= NF; k++) col[$k] = k; next }
 		n = $col["n_p_rpm"]; if (!seen || n < lo) lo = n; if (!seen || n > hi) hi = n; seen = 1 }
 	END { printf "%.0f %.0f\n", lo, hi }' "$TMP/fric.csv")
 check "with friction: the shift band 20-60 km/h (${fband% *}-${fband#* } rpm) lies in 5500-7500, no wider than 1500" \
-	test "${fband% *}" -ge 5500 -a "${fband#* }" -le 7500 -a $((${fband#* } - ${fband% *})) -le 1500
+	eval 'num "${fband% *}" "${fband#* }" && test "${fband% *}" -ge 5500 -a "${fband#* }" -le 7500 -a $((${fband#* } - ${fband% *})) -le 1500'
 check "with friction: the shift moves up ($(val shift_rpm_mean "$TMP/fric") > $(val shift_rpm_mean "$TMP/sum") rpm)" \
 	awk -v a="$(val shift_rpm_mean "$TMP/fric")" -v b="$(val shift_rpm_mean "$TMP/sum")" 'BEGIN { exit !(a > b + 100) }'
 check "with friction: energy residual <= 1e-8 ($(val energy_residual "$TMP/fric"))" within "$(val energy_residual "$TMP/fric")" 0 1e-8
@@ -110,14 +110,14 @@ mean=$(awk -F, -v lo="$ratio_lo" -v hi="$ratio_hi" 'NR == 1 { for (k = 1; k <= N
 	  pt = t; pn = n; prev_off = off }
 	END { printf "%.6f", s / d }' "$TMP/fine.csv")
 check "shift_rpm_mean $(val shift_rpm_mean "$TMP/sum") is the time average off the stops ($mean)" \
-	awk -v a="$(val shift_rpm_mean "$TMP/sum")" -v b="$mean" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(d <= 2e-5 * b) }'
+	nums "$(val shift_rpm_mean "$TMP/sum")" "$mean" -- awk -v a="$(val shift_rpm_mean "$TMP/sum")" -v b="$mean" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(d <= 2e-5 * b) }'
 
 # top_speed_kmh is the largest speed reached: the 1 ms CSV's largest lies
 # within the speed's change over a grid step of it, never above it
 vmax=$(awk -F, 'NR == 1 { for (k = 1; k <= NF; k++) col[$k] = k; next }
 	{ if (NR == 2 || $col["v_kmh"] > m) m = $col["v_kmh"] } END { printf "%.9f", m }' "$TMP/fine.csv")
 check "top_speed_kmh $(val top_speed_kmh "$TMP/sum") is the largest speed reached (1 ms CSV: $vmax)" \
-	awk -v a="$(val top_speed_kmh "$TMP/sum")" -v b="$vmax" 'BEGIN { exit !(a >= b - 1e-7 * b && a - b <= 1e-6 * b) }'
+	nums "$(val top_speed_kmh "$TMP/sum")" "$vmax" -- awk -v a="$(val top_speed_kmh "$TMP/sum")" -v b="$vmax" 'BEGIN { exit !(a >= b - 1e-7 * b && a - b <= 1e-6 * b) }'
 
 # stick/slip: one lock, no unlock in the launch (no chattering)
 locks=$(awk -F, 'NR == 1 { for (k = 1; k <= NF; k++) if ($k == "clutch_state") c = k; next }
