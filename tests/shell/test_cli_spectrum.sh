@@ -30,8 +30,8 @@ check "osc_freq_hz $got matches fd $want to 0.01 %" \
 expect_status "spectrum over [0, 2]" 0 $CVTBENCH spectrum --set t_end=2 --window none
 check "header freq_hz,amplitude" test "$(head -n 1 "$TMP/out")" = "freq_hz,amplitude"
 check "1001 bins for 2001 samples" test "$(($(wc -l < "$TMP/out") - 1))" -eq 1001
-check "bin spacing 1/2.001 Hz" awk -F, 'NR == 3 { d = $1 - 1 / 2.001; exit !(d < 1e-9 && d > -1e-9) }' "$TMP/out"
-check "0 Hz is zero (mean removed)" awk -F, 'NR == 2 { exit !($1 == 0 && $2 < 1e-12) }' "$TMP/out"
+check "bin spacing 1/2.001 Hz" awk -F, 'NR == 3 { f = 1; d = $1 - 1 / 2.001; exit !(d < 1e-9 && d > -1e-9) } END { if (!f) exit 1 }' "$TMP/out"
+check "0 Hz is zero (mean removed)" awk -F, 'NR == 2 { f = 1; exit !($1 == 0 && $2 < 1e-12) } END { if (!f) exit 1 }' "$TMP/out"
 $CVTBENCH spectrum --set t_end=2 --window hann >"$TMP/hann.csv"
 check "the window changes the spectrum" test "$(md5sum < "$TMP/out")" != "$(md5sum < "$TMP/hann.csv")"
 expect_status "--from/--to and another channel" 0 $CVTBENCH spectrum --channel torque --from 1 --to 3 --every 0.002
