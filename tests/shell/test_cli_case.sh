@@ -54,7 +54,7 @@ expect_same "--summary=all starts with --summary's keys (rhs_evals aside)" "$TMP
 $CVTBENCH run --set t_end=1 --metric loss_cvt,peak_twist >"$TMP/sm"
 check "--metric prints the keys named, in order" test "$(cut -d= -f1 "$TMP/sm" | paste -sd,)" = "loss_cvt,peak_twist"
 check "--metric values are those of --summary=all" \
-	test "$(grep '^loss_cvt=' "$TMP/sm")" = "$(grep '^loss_cvt=' "$TMP/sall")"
+	equal "$(grep '^loss_cvt=' "$TMP/sm")" "$(grep '^loss_cvt=' "$TMP/sall")"
 expect_status "--summary=bogus" 2 $CVTBENCH run --summary=bogus
 expect_status "--metric bogus" 2 $CVTBENCH run --metric peak_twst
 expect_text "--metric suggests" "$TMP/err" "(did you mean 'peak_twist'?)"
@@ -75,7 +75,7 @@ expect_text "cvtbench --frobnicate: the workbench's options" "$TMP/err" "unknown
 
 # no CSV holds -0 (the ratio's rates are -0 at the end of a ramp)
 $CVTBENCH run --csv "$TMP/z.csv" --every 0.5 >/dev/null
-check "run --csv writes no -0" sh -c "! grep -qE '(^|,)-0(,|\$)' '$TMP/z.csv'"
+check "run --csv writes no -0" sh -c "test -s '$TMP/z.csv' && ! grep -qE '(^|,)-0(,|\$)' '$TMP/z.csv'"
 check "run --csv writes 0 where the rate stops" grep -q '^21,1,0,0,' "$TMP/z.csv"
 $CVTBENCH sweep --vary ct=5 --set t_end=1 --jobs 1 >"$TMP/z-sweep.csv"
-check "sweep writes no -0" sh -c "! grep -qE '(^|,)-0(,|\$)' '$TMP/z-sweep.csv'"
+check "sweep writes no -0" sh -c "test -s '$TMP/z-sweep.csv' && ! grep -qE '(^|,)-0(,|\$)' '$TMP/z-sweep.csv'"
