@@ -80,7 +80,7 @@ has_event "the low stop left" "[0-9.]+" "ratio off the stops"
 expect_text "passing t_end is logged" "$TMP/log" "passed t_end = 30 s"
 # in time order, the events also marked on the charts
 sed -n 's/^[^│]*│ *\([0-9][0-9.]*\) s  .*/\1/p' "$TMP/log" >"$TMP/times"
-check "the log is in time order" sh -c "sort -n -c '$TMP/times'"
+check "the log is in time order" eval 'rows 2 "$TMP/times" && sort -n -c "$TMP/times"'
 tui "$scooter" --size 100x30 --keys '<Wait:3>' --dump "$TMP/marks"
 check "model events are marked on the charts" grep -qF "┊" "$TMP/marks"
 tui "$scooter" --size 100x30 --keys '<Wait:3>m' --dump "$TMP/nomarks"
