@@ -32,7 +32,7 @@ t0=$(key final_torque "$TMP/coast.sum"); t1=$(key final_torque "$TMP/drag.sum")
 check "the drag brakes at the wheel ($t1 N*m against $t0 without)" \
 	awk -v a="$t0" -v b="$t1" 'BEGIN { exit !(a > -5 && b < -15 && b > -25) }'
 r=$(key energy_residual "$TMP/drag.sum")
-check "the ledger closes with engine braking ($r)" awk -v r="$r" 'BEGIN { exit !(r <= 1e-8) }'
+check "the ledger closes with engine braking ($r)" nums "$r" -- awk -v r="$r" 'BEGIN { exit !(r <= 1e-8) }'
 
 # save in the workbench writes engine_drag back: the replay is the same run
 { grep -v '^end\|^engine_drag' "$preset"; echo "engine_drag 1500:0.8 5000:1.5 9500:3"; echo "end 30"; } >"$TMP/dragged.scn"

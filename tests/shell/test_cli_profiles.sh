@@ -49,7 +49,7 @@ set torsion_preload 60"
 "$CVTBENCH" run "$TMP/fly.scn" --summary >"$TMP/fly.sum" 2>"$TMP/fly.err"
 check "the flyweight launch runs" test -s "$TMP/fly.sum"
 r=$(key energy_residual "$TMP/fly.sum"); top=$(key top_speed_kmh "$TMP/fly.sum")
-check "its ledger closes ($r)" awk -v r="$r" 'BEGIN { exit !(r <= 1e-8) }'
+check "its ledger closes ($r)" nums "$r" -- awk -v r="$r" 'BEGIN { exit !(r <= 1e-8) }'
 check "it shifts and reaches speed ($top km/h in 12 s)" awk -v v="$top" 'BEGIN { exit !(v > 70) }'
 
 # save writes the tables back as given: the replay is the same run

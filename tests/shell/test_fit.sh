@@ -42,7 +42,7 @@ mkdir -p "$TMP/out dir"
 $CVTBENCH fit "$sc" --log "$TMP/log1.csv" --free "$free" -o "$TMP/out dir/fitted.scn" >"$TMP/o.out" 2>/dev/null
 after=$(sed -n 's/^residual: log_shift_rms_rpm [^ ]* -> //p' "$TMP/o.out")
 (cd / && $CVTBENCH run "$TMP/out dir/fitted.scn" --log "$TMP/log1.csv" --metric steps) >"$TMP/re.out" 2>/dev/null
-check "run FITTED.scn --log reproduces the residual ($after)" test "$(val log_shift_rms_rpm "$TMP/re.out")" = "$after"
+check "run FITTED.scn --log reproduces the residual ($after)" equal "$(val log_shift_rms_rpm "$TMP/re.out")" "$after"
 check "the fitted file includes the original relatively" grep -q '^include "\{0,1\}\.\./' "$TMP/out dir/fitted.scn"
 check "the fitted file gives the uncertainty" grep -q "^set m_roller [0-9.]*  # g, 1 sigma [0-9.]" "$TMP/out dir/fitted.scn"
 

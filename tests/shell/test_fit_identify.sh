@@ -20,7 +20,7 @@ check "the short log: the locked secondary travels under 1 mm ($(cat "$TMP/trave
 	awk -v d="$(cat "$TMP/travel")" 'BEGIN { exit !(d > 0 && d < 1) }'
 $CVTBENCH fit "$sc" --set t_end=2.1 --log "$TMP/short.csv" --free F_s0,k_s >"$TMP/short.out" 2>/dev/null
 rho=$(corr "$TMP/short.out")
-check "under 1 mm: F_s0 and k_s correlate beyond 0.95 ($rho)" awk -v r="$rho" 'BEGIN { exit !(r < -0.95) }'
+check "under 1 mm: F_s0 and k_s correlate beyond 0.95 ($rho)" nums "$rho" -- awk -v r="$rho" 'BEGIN { exit !(r < -0.95) }'
 expect_text "under 1 mm: warned" "$TMP/short.out" \
 	"warning: F_s0 and k_s are not separately identifiable from this log (correlation $rho, each sigma "
 # the inflation as printed: 1/sqrt(1 - rho^2) of the printed (rounded) rho, within 5 %

@@ -9,7 +9,7 @@ band() { # LO HI FILE
 	awk -F, -v lo="$1" -v hi="$2" 'NR == 1 { for (k = 1; k <= NF; k++) col[$k] = k; next }
 		$col["v_kmh"] >= lo && $col["v_kmh"] <= hi {
 			n = $col["n_p_rpm"]; if (!seen || n < a) a = n; if (!seen || n > b) b = n; seen = 1 }
-		END { printf "%.0f %.0f\n", a, b }' "$3"
+		END { if (seen) printf "%.0f %.0f\n", a, b }' "$3"
 }
 
 moped="$CVT_TOP/scenarios/vehicles/moped-50.scn"
@@ -33,7 +33,7 @@ lo=${b% *}
 hi=${b#* }
 check "moped: shift band 20-35 km/h $lo-$hi rpm lies in 6500-7800 (peak torque to past peak power)" \
 	test "$lo" -ge 6500 -a "$hi" -le 7800
-check "moped: shift band 20-35 km/h no wider than 800 rpm ($((hi - lo)))" test $((hi - lo)) -le 800
+check "moped: shift band 20-35 km/h no wider than 800 rpm ($((hi - lo)))" eval 'num "$lo" "$hi" && test $((hi - lo)) -le 800'
 
 # with shift friction of a 50's size (doc/VARIATOR-calibration.md "Shift
 # friction on the presets": 10 N and 8 N on the sheaves, the cam's pins mu
@@ -43,7 +43,7 @@ $CVTBENCH run "$moped" --set F_fric_p=10 --set F_fric_s=8 --set mu_cam=0.08 --cs
 	--summary >"$TMP/fric" 2>/dev/null
 fb=$(band 20 35 "$TMP/fric.csv")
 check "moped with friction: shift band 20-35 km/h (${fb% *}-${fb#* } rpm) in 6500-7800, no wider than 800" \
-	test "${fb% *}" -ge 6500 -a "${fb#* }" -le 7800 -a $((${fb#* } - ${fb% *})) -le 800
+	eval 'num "${fb% *}" "${fb#* }" && test "${fb% *}" -ge 6500 -a "${fb#* }" -le 7800 -a $((${fb#* } - ${fb% *})) -le 800'
 ft30=$(reach v_kmh 30 "$TMP/fric.csv")
 check "moped with friction: 0-30 km/h in 3-5.5 s ($ft30)" within "$ft30" 3 5.5
 check "moped with friction: top speed 42-50 km/h ($(val top_speed_kmh "$TMP/fric"))" within "$(val top_speed_kmh "$TMP/fric")" 42 50
