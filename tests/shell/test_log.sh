@@ -34,7 +34,7 @@ check "units: the mph column converted" grep -q "'GPS Speed \[mph\]' -> log.v_km
 
 # --log-offset and --align launch find the same alignment
 $CVTBENCH run "$sc" --log "$TMP/plain.csv" --log-offset 12.25 --metric steps >"$TMP/off.out" 2>"$TMP/off.err"
-check "--log-offset 12.25 gives the default's scores" cmp -s "$TMP/off.out" "$TMP/plain.out"
+expect_same "--log-offset 12.25 gives the default's scores" "$TMP/off.out" "$TMP/plain.out"
 $CVTBENCH run "$sc" --log "$TMP/plain.csv" --align launch --metric steps >"$TMP/al.out" 2>"$TMP/al.err"
 off=$(sed -n 's/.*offset \([^ ]*\) s (--align launch.*/\1/p' "$TMP/al.err")
 check "--align launch finds the offset within 1 ms ($off)" within "$off" 12.249 12.251

@@ -47,7 +47,7 @@ check "compare --channel log.n_p_rpm: two lines and the log's points" \
 expect_text "compare --channel log.n_p_rpm: the y axis is the model's n_p_rpm" "$TMP/err" "n_p_rpm [rpm]"
 $CVTBENCH compare "$sc" --with m_roller=11 --log "$TMP/sine.csv" -o "$TMP/c.png" --channel n_p_rpm --vs t >/dev/null 2>"$TMP/plain.gp"
 check "compare --channel log.n_p_rpm draws what --channel n_p_rpm does" \
-	sh -c "grep -v 'offset\\|log:' '$TMP/err' >'$TMP/a'; grep -v 'offset\\|log:' '$TMP/plain.gp' >'$TMP/b'; cmp -s '$TMP/a' '$TMP/b'"
+	sh -c "grep -v 'offset\\|log:' '$TMP/err' >'$TMP/a'; grep -v 'offset\\|log:' '$TMP/plain.gp' >'$TMP/b'; test -s '$TMP/a' && cmp -s '$TMP/a' '$TMP/b'"
 unset CVTBENCH_PLOT_SCRIPT
 expect_status "compare --vs log.n_s_rpm the log lacks: exit 2" 2 \
 	$CVTBENCH compare "$sc" --with m_roller=11 --log "$TMP/sine.csv" -o "$TMP/d.png" --vs log.n_s_rpm

@@ -13,7 +13,7 @@ check "plot --log --vs v_kmh: a line and the points" \
 rows=$(awk '/^e$/ { block++ } block == 1 && NF == 2 { n++ } END { print n }' "$TMP/shift.gp")
 check "plot --log: one point per log row ($rows)" test "$rows" = "$(($(wc -l <"$TMP/log.csv") - 1))"
 check "plot --log: the log's speed between its samples, not empty" \
-	sh -c "awk '/^e\$/ { block++ } block == 1 && NF == 2 && \$1 == \"NaN\" { bad++ } END { exit bad > 1 }' '$TMP/shift.gp'"
+	sh -c "awk '/^e\$/ { block++ } block == 1 && NF == 2 { n++ } block == 1 && NF == 2 && \$1 == \"NaN\" { bad++ } END { exit bad > 1 || n == 0 }' '$TMP/shift.gp'"
 
 $CVTBENCH plot "$sc" --log "$TMP/log.csv" --channel v_kmh >"$TMP/time.gp" 2>/dev/null
 # at the model's t = 10 s (the log's 13 s) the point's speed is the model's

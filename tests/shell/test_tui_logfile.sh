@@ -21,7 +21,7 @@ expect_same "logfile F offset 2: the points --log-offset 2 draws" "$TMP/a.rest" 
 expect_text "logfile F offset 2: says the offset" "$TMP/a" "rows, offset 2 s (as given)"
 check "logfile F offset 2: points drawn" test "$(grep -o '•' "$TMP/a" | wc -l)" -ge 10
 tui "$sc" --keys "<Wait:3>:logfile $TMP/m.csv<Enter>" --dump "$TMP/z" 2>/dev/null
-check "logfile F (the first time) differs from offset 2" sh -c "! cmp -s '$TMP/z' '$TMP/a'"
+check "logfile F (the first time) differs from offset 2" sh -c "test -s '$TMP/z' && test -s '$TMP/a' && ! cmp -s '$TMP/z' '$TMP/a'"
 
 # align launch: the speed leaves 0.5 km/h 2 s later in the log than in the model
 tui "$sc" --keys "<Wait:3>:logfile $TMP/m.csv align launch<Enter>" --dump "$TMP/c" 2>/dev/null
