@@ -13,7 +13,8 @@ check "example rows in point order (ct outer, rate inner)" \
 # more damping, smaller peak twist at every rate (the figure's message)
 check "peak twist falls with damping at each rate" awk -F, '
 	NR > 1 { v[$1, $2] = $3; rates[$2] = 1 }
-	END { for (r in rates) if (!(v[5, r] > v[10, r] && v[10, r] > v[15, r] && v[15, r] > v[20, r])) exit 1 }
+	END { for (r in rates) { n++; if (!(v[5, r] > v[10, r] && v[10, r] > v[15, r] && v[15, r] > v[20, r])) exit 1 }
+		exit !n }
 	' "$TMP/example.csv"
 
 # Same rows for 1, 2 and 4 jobs, with every metric (the spectral ones too).
