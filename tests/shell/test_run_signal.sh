@@ -76,4 +76,4 @@ expect_text "sweep, SIGTERM: names the signal" "$TMP/sw.err" "(SIGTERM)"
 left=0
 for w in $workers; do kill -0 "$w" 2>/dev/null && left=$((left + 1)); done
 check "sweep, SIGTERM: two workers were running, none is left" test "$(echo "$workers" | grep -c .)" -eq 2 -a "$left" -eq 0
-check "sweep, SIGTERM: every row is whole" awk -F, 'NR > 1 && (NF != 3 || $3 != "") { exit 1 }' "$TMP/sw.csv"
+check "sweep, SIGTERM: every row is whole" awk -F, 'NR > 1 && (NF != 3 || $3 != "") { bad = 1 } END { exit bad || NR < 2 }' "$TMP/sw.csv"

@@ -23,7 +23,7 @@ if ( ulimit -n 1024 ) 2>/dev/null; then
 	check "ulimit -n 1024, --jobs 1024: exit 0" test $? -eq 0
 	expect_text "... capped, saying so" "$TMP/err" "not 1024: the limit of 1024 open files"
 	check "... 600 rows" test "$(($(wc -l <"$TMP/out") - 1))" -eq 600
-	check "... no row without its metric" test "$(awk -F, 'NR > 1 && $2 == ""' "$TMP/out" | wc -l)" -eq 0
+	check "... no row without its metric" awk -F, 'NR > 1 && $2 == "" { bad = 1 } END { exit bad || NR < 2 }' "$TMP/out"
 else
 	echo "# skipped: the hard limit does not allow ulimit -n 1024"
 fi

@@ -27,6 +27,6 @@ done
 check "SIGINT: no worker left running" test "$left" -eq 0
 rows=$(($(wc -l < "$TMP/out") - 1))
 check "SIGINT: some rows, not all" test "$rows" -ge 2 -a "$rows" -lt 20000
-check "SIGINT: every row is whole" awk -F, 'NR > 1 && (NF != 3 || $3 != "") { exit 1 }' "$TMP/out"
+check "SIGINT: every row is whole" awk -F, 'NR > 1 && (NF != 3 || $3 != "") { bad = 1 } END { exit bad || NR < 2 }' "$TMP/out"
 check "SIGINT: rows in order from the first point" \
-	awk -F, 'NR > 1 && $1 != NR - 2 { exit 1 }' "$TMP/out"
+	awk -F, 'NR > 1 && $1 != NR - 2 { bad = 1 } END { exit bad || NR < 2 }' "$TMP/out"
