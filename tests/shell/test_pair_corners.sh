@@ -64,5 +64,5 @@ failed=$(grep -c '^# pair .*: rc=1 ' "$TMP/results")
 refused=$(grep -c '^# pair .*: rc=2 ' "$TMP/results")
 echo "# $ran ran, $failed failed cleanly (exit 1), $refused refused (exit 2), $(($(date +%s) - start)) s"
 grep '^# pair .*: rc=1 ' "$TMP/results" | head -20
-check "every pair reported" test "$(grep -Ec '^(ok|not ok) - pair ' "$TMP/results")" -eq "$(wc -l <"$TMP/run")"
+check "every pair reported" eval 'rows 1 "$TMP/run" && test "$(grep -Ec "^(ok|not ok) - pair " "$TMP/results")" -eq "$(wc -l <"$TMP/run")"'
 check "no temporary files left" test -z "$(find "$TMP/runs" -mindepth 1 | head -1)"
