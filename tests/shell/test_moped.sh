@@ -57,11 +57,12 @@ check "moped: energy residual <= 1e-8 ($(val energy_residual "$TMP/sum"))" withi
 # and the speed is what they give: n i / N * rw
 end=$(tail -1 "$TMP/run.csv" | awk -F, -v h="$(head -1 "$TMP/run.csv")" 'BEGIN { n = split(h, names, ","); for (k = 1; k <= n; k++) c[names[k]] = k }
 	{ print $c["ratio"], $c["n_p_rpm"], $c["v_kmh"] }')
-set -- $end
+# (three empty words where the CSV gave none: set -u would stop the script)
+set -- $end "" "" ""
 check "moped: at 30 s the ratio is on its restricted top stop ($1)" within "$1" 0.8499999 0.85
 check "moped: at 30 s the engine is in the limiter band ($2 rpm)" within "$2" 8000 8300
 check "moped: speed = n ratio / final_drive * rw ($3 km/h)" \
-	awk -v n="$2" -v i="$1" -v v="$3" 'BEGIN { s = n * 3.14159265358979 / 30 * i / 12 * 0.205 * 3.6; d = s - v
+	nums "$1" "$2" "$3" -- awk -v n="$2" -v i="$1" -v v="$3" 'BEGIN { s = n * 3.14159265358979 / 30 * i / 12 * 0.205 * 3.6; d = s - v
 		exit !(d < 0.01 && d > -0.01) }'
 # without the restrictor (the ramp's full length, ratio 1.15) it is no moped
 $CVTBENCH run "$moped" --set ratio_max=1.15 --set t_end=60 --summary >"$TMP/free"
