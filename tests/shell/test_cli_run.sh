@@ -30,9 +30,9 @@ expect_same "summary independent of --every" "$TMP/sum05" "$TMP/sum001"
 $CVTBENCH run --csv "$TMP/a.csv" --every 0.001
 $CVTBENCH run --csv "$TMP/b.csv" --every 0.05
 awk -F, 'NR == FNR { if (FNR > 1 && (FNR - 2) % 50 == 0) row[(FNR - 2) / 50] = $0; next }
-	FNR > 1 { n = split(row[FNR - 2], a, ","); for (k = 1; k <= NF; k++) {
+	FNR > 1 { m++; n = split(row[FNR - 2], a, ","); for (k = 1; k <= NF; k++) {
 		d = a[k] - $k; if (d < 0) d = -d; s = ($k < 0 ? -$k : $k); if (d > 1e-9 * (1 + s)) bad++ } }
-	END { exit bad > 0 }' "$TMP/a.csv" "$TMP/b.csv"
+	END { exit bad > 0 || m == 0 }' "$TMP/a.csv" "$TMP/b.csv"
 check "--every 0.001 and 0.05 agree at common times" test $? -eq 0
 
 $CVTBENCH run --set load=rough --csv "$TMP/r1.csv"

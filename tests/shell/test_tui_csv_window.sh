@@ -33,5 +33,5 @@ check "window 30: no word of thinning" sh -c "! grep -q thinned '$TMP/d30'"
 # raised twice (60 -> 3600: factor 2 -> 90), still from the start, evenly
 tui --keys "<Wait:2>:window 60<Enter><Wait:3>:window 3600<Enter><Wait:5>:csv w2.csv<Enter>" --dump "$TMP/d2" 2>/dev/null
 check "window 60 then 3600: from t = 0, every 0.9 s" \
-	awk -F, 'NR == 2 && $1 != 0 { bad++ } NR > 2 { d = $1 - p - 0.9; if (d > 1e-9 || d < -1e-9) bad++ } NR > 1 { p = $1 }
-		END { exit bad > 0 }' "$TMP/w2.csv"
+	awk -F, 'NR == 2 && $1 != 0 { bad++ } NR > 2 { d = $1 - p - 0.9; if (d > 1e-9 || d < -1e-9) bad++ } NR > 1 { p = $1; n++ }
+		END { exit bad > 0 || n < 2 }' "$TMP/w2.csv"
