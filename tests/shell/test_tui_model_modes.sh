@@ -23,7 +23,7 @@ logged() { # DUMP TEXT
 }
 # the event's printed time is the crossing rounded to 1 ms (0.1 ms of
 # sampling around it)
-near() { awk -v a="$1" -v b="$2" 'BEGIN { d = a - b; exit !(a != "" && d <= 0.0006 && d >= -0.0006) }'; }
+near() { num "$1" "$2" && awk -v a="$1" -v b="$2" 'BEGIN { d = a - b; exit !(d <= 0.0006 && d >= -0.0006) }'; }
 events() { # SCN DUMP
 	"$CVTBENCH" tui --headless --no-init "$1" --size 140x45 --frame-step 0.25 --keys '<Wait:13>l' --dump "$2"
 }
