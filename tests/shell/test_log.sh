@@ -84,8 +84,8 @@ head -1001 "$TMP/plain.csv" >"$TMP/cut.csv"
 $CVTBENCH run "$sc" --log "$TMP/cut.csv" --csv "$TMP/out.csv" --every 0.5 >/dev/null 2>&1
 check "--csv --log: header ends with log.n_p_rpm,log.v_kmh" sh -c "head -1 '$TMP/out.csv' | grep -q ',log.n_p_rpm,log.v_kmh\$'"
 check "--csv --log: the log's rpm at t = 5 s equals the model's" \
-	sh -c "awk -F, 'NR > 1 && \$1 == 5 { d = \$11 - \$(NF - 1); exit !(d < 0.01 && d > -0.01) }' '$TMP/out.csv'"
-check "--csv --log: empty cells past the log's end" sh -c "awk -F, 'NR > 1 && \$1 == 20 { exit !(\$NF == \"\" && \$(NF - 1) == \"\") }' '$TMP/out.csv'"
+	sh -c "awk -F, 'NR > 1 && \$1 == 5 { f = 1; d = \$11 - \$(NF - 1); exit !(d < 0.01 && d > -0.01) } END { if (!f) exit 1 }' '$TMP/out.csv'"
+check "--csv --log: empty cells past the log's end" sh -c "awk -F, 'NR > 1 && \$1 == 20 { f = 1; exit !(\$NF == \"\" && \$(NF - 1) == \"\") } END { if (!f) exit 1 }' '$TMP/out.csv'"
 
 # nan where the log lacks what a key needs: no speed, no shift curve
 awk -F, '{ print $1 "," $2 }' "$TMP/plain.csv" >"$TMP/rpm-only.csv"
