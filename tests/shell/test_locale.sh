@@ -64,7 +64,7 @@ in_comma tui --record-dir "$TMP/comma" --keys "$(files_keys "$TMP/comma")" --dum
 in_c tui --record-dir "$TMP/c" --keys "$(files_keys "$TMP/c")" --dump /dev/null
 expect_same ":csv writes C numbers" "$TMP/comma/w.csv" "$TMP/c/w.csv"
 check ":csv rows have as many fields as the header" \
-	awk -F, 'NR == 1 { n = NF } NF != n { exit 1 } END { exit NR < 2 }' "$TMP/comma/w.csv"
+	awk -F, 'NR == 1 { n = NF } NF != n { bad = 1 } END { exit bad || NR < 2 }' "$TMP/comma/w.csv"
 check ":csv has decimal points" grep -q '^0\.01,' "$TMP/comma/w.csv"
 rec_comma=$(ls "$TMP/comma"/cvtbench-*.csv 2>/dev/null | head -1)
 rec_c=$(ls "$TMP/c"/cvtbench-*.csv 2>/dev/null | head -1)
