@@ -44,7 +44,7 @@ check "progress on stderr" grep -q "^fit: iteration 1: " "$TMP/fit1.err"
 # -o: the fitted file reproduces the reported residual exactly
 after=$(sed -n 's/^residual: log_shift_rms_rpm [^ ]* -> //p' "$TMP/fit1.out")
 (cd / && $CVTBENCH run "$TMP/out dir/fitted1.scn" --log "$TMP/log1.csv" --metric steps) >"$TMP/re.out" 2>/dev/null
-check "run FITTED.scn --log reproduces the residual ($after)" test "$(val log_shift_rms_rpm "$TMP/re.out")" = "$after"
+check "run FITTED.scn --log reproduces the residual ($after)" equal "$(val log_shift_rms_rpm "$TMP/re.out")" "$after"
 check "the fitted file includes the original relatively" grep -q '^include "\{0,1\}\.\./' "$TMP/out dir/fitted1.scn"
 check "the fitted file gives the uncertainty" grep -q "^set m_roller [0-9.]*  # g, 1 sigma [0-9.]" "$TMP/out dir/fitted1.scn"
 
