@@ -103,6 +103,11 @@ nums() {
 # rows N FILE: FILE has at least N lines (a check that reads rows reads some).
 rows() { [ -f "$2" ] && [ "$(wc -l <"$2")" -ge "$1" ]; }
 
+# rel_close A B REL: A and B are numbers and |A - B| <= REL |B|.
+rel_close() {
+	num "$1" "$2" && awk -v a="$1" -v b="$2" -v r="$3" 'BEGIN { d = a - b; if (d < 0) d = -d; if (b < 0) b = -b; exit !(d <= r * b) }'
+}
+
 # within V LO HI: V is a number in [LO, HI] (nan and empty are not).
 within() { awk -v v="$1" -v lo="$2" -v hi="$3" 'BEGIN { exit !(v + 0 == v && v >= lo && v <= hi) }'; }
 

@@ -30,7 +30,7 @@ t_clamp=$(awk -F, 'NR == 1 { for (k = 1; k <= NF; k++) c[$k] = k; next }
 	{ pt = $1; pv = $c["F_p"]; pn = $c["n_p_rpm"] }' "$TMP/run.csv")
 n_clamp=${t_clamp#* }
 check "baja: the engagement is where the thrust meets the spring at contact ($n_clamp rpm at F_p = 0; engage_rpm $(val engage_rpm "$TMP/sum"))" \
-	awk -v a="$n_clamp" -v b="$(val engage_rpm "$TMP/sum")" 'BEGIN { d = a - b; exit !(d < 2 && d > -2) }'
+	nums "$n_clamp" "$(val engage_rpm "$TMP/sum")" -- awk -v a="$n_clamp" -v b="$(val engage_rpm "$TMP/sum")" 'BEGIN { d = a - b; exit !(d < 2 && d > -2) }'
 lock=$(val t_lockup "$TMP/sum")
 check "baja: the belt grips within 0.3-1.5 s of full throttle ($lock s)" within "$lock" 0.3 1.5
 # class: the shift near peak power, under the 3800 rpm governor
@@ -44,7 +44,7 @@ lo=${band% *}
 hi=${band#* }
 check "baja: the engine stays in 3200-3750 rpm while the ratio shifts ($lo-$hi rpm)" \
 	sh -c "within() { awk -v v=\"\$1\" -v lo=\"\$2\" -v hi=\"\$3\" 'BEGIN { exit !(v >= lo && v <= hi) }'; }; within $lo 3200 3750 && within $hi 3200 3750"
-check "baja: a shift band of less than 400 rpm ($lo-$hi)" test $((hi - lo)) -lt 400
+check "baja: a shift band of less than 400 rpm ($lo-$hi)" nums "$lo" "$hi" -- test $((hi - lo)) -lt 400
 t30=$(reach v_kmh 30 "$TMP/run.csv")
 check "baja: 0-30 km/h in 1.2-3.5 s ($t30)" within "$t30" 1.2 3.5
 check "baja: the ledger closes with slip and friction on ($(val energy_residual "$TMP/sum"))" \

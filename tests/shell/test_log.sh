@@ -5,7 +5,6 @@
 # a measured log").
 . tests/shell/lib.sh
 
-near() { awk -v v="$1" -v w="$2" -v rel="$3" 'BEGIN { d = v - w; if (d < 0) d = -d; a = w < 0 ? -w : w; exit !(v + 0 == v && d <= rel * a) }'; }
 mklog() { "$CVT_TOP/scripts/make-log.sh" --cvtbench "$CVTBENCH" "$@"; }
 
 sc="$CVT_TOP/scenarios/vehicles/scooter-125.scn"
@@ -43,9 +42,9 @@ check "--align launch finds the offset within 1 ms ($off)" within "$off" 12.249 
 mklog --noise-rpm 50 --seed 7 "$sc" >"$TMP/noisy.csv"
 $CVTBENCH run "$sc" --log "$TMP/noisy.csv" --metric steps >"$TMP/noisy.out" 2>/dev/null
 check "rpm noise 50: log_rms_n_p_rpm within 10 % ($(val log_rms_n_p_rpm "$TMP/noisy.out"))" \
-	near "$(val log_rms_n_p_rpm "$TMP/noisy.out")" 50 0.1
+	rel_close "$(val log_rms_n_p_rpm "$TMP/noisy.out")" 50 0.1
 check "rpm noise 50: log_shift_rms_rpm within 10 % ($(val log_shift_rms_rpm "$TMP/noisy.out"))" \
-	near "$(val log_shift_rms_rpm "$TMP/noisy.out")" 50 0.1
+	rel_close "$(val log_shift_rms_rpm "$TMP/noisy.out")" 50 0.1
 check "rpm noise 50: log_rms_v_kmh still at the rounding level" within "$(val log_rms_v_kmh "$TMP/noisy.out")" 0 1e-5
 
 # speed noise sigma_v too: the shift curve's rms against
@@ -59,7 +58,7 @@ want=$(awk -F, -v s=30 -v sv=0.5 'NR == 1 { for (k = 1; k <= NF; k++) c[$k] = k;
 		d = (n[k + 1] - n[k - 1]) / (v[k + 1] - v[k - 1]); sum += d * d; m++ }
 	      printf "%.6g\n", sqrt(s * s + sum / m * sv * sv) }' "$TMP/model.csv")
 check "speed noise 0.5 km/h: log_shift_rms_rpm $(val log_shift_rms_rpm "$TMP/noisy2.out") within 10 % of $want" \
-	near "$(val log_shift_rms_rpm "$TMP/noisy2.out")" "$want" 0.1
+	rel_close "$(val log_shift_rms_rpm "$TMP/noisy2.out")" "$want" 0.1
 
 # lighter rollers shift higher: a negative bias, the size of a direct
 # difference of the two runs' shift curves (the scenario's on a 1 ms grid)
@@ -76,7 +75,7 @@ direct=$(awk -F, 'FNR == 1 { file++; for (k = 1; k <= NF; k++) c[$k] = k; next }
 	      printf "%.6g\n", sum / k }' "$TMP/fine.csv" "$TMP/light-model.csv")
 bias=$(val log_shift_bias_rpm "$TMP/light.out")
 check "lighter rollers: log_shift_bias_rpm negative ($bias)" within "$bias" -100000 -1
-check "lighter rollers: log_shift_bias_rpm $bias within 2 % of the direct difference $direct" near "$bias" "$direct" 0.02
+check "lighter rollers: log_shift_bias_rpm $bias within 2 % of the direct difference $direct" rel_close "$bias" "$direct" 0.02
 
 # run --csv --log: the log's channels on the output grid, empty where the
 # log has no sample near (the scenario's run is longer than a cut log)

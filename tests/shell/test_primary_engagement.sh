@@ -13,8 +13,7 @@ B=$CVTBENCH
 SC=$CVT_TOP/scenarios/vehicles/scooter-125.scn
 printf 'include %s\nset clutch primary\nset F_p0 150\nset k_p 20\nset belt_gap 3\nend 2\n' "$SC" >"$TMP/p.scn"
 
-# close_to A B REL: |A - B| <= REL |B|
-close_to() { awk -v a="$1" -v b="$2" -v r="$3" 'BEGIN { d = a - b; if (d < 0) d = -d; if (b < 0) b = -b; exit !(d <= r * b) }'; }
+# rel_close A B REL: |A - B| <= REL |B|
 
 expect_status "clutch primary: a standstill launch runs" 0 \
 	$B run "$TMP/p.scn" --csv "$TMP/p.csv" --every 0.0001 \
@@ -28,7 +27,7 @@ n_e=$(awk 'BEGIN { pi = atan2(0, -1); a = 6 * 0.010 * 0.030 / (sin(35 * pi / 180
 # engage_rpm is read at the first step's end after the located clamp
 # event (a restart's first step, microseconds): 1e-5 of it
 check "the belt first carries torque at F_p0 + k_p belt_gap: $(val engage_rpm "$TMP/keys") rpm, analytic $n_e" \
-	close_to "$(val engage_rpm "$TMP/keys")" "$n_e" 1e-5
+	rel_close "$(val engage_rpm "$TMP/keys")" "$n_e" 1e-5
 # every row before it: the belt free, no torque, the scooter at rest
 awk -F, -v ne="$n_e" 'NR == 1 { for (k = 1; k <= NF; k++) c[$k] = k; next }
 	$c["belt_slip"] == 0 { free++; if ($c["T_belt"] != 0 || $c["v_kmh"] != 0 || $c["dist"] != 0) bad++
@@ -45,7 +44,7 @@ check "... and the scooter moves off: $(val final_speed_kmh "$TMP/keys") km/h, $
 check "... the belt grips at $(val t_lockup "$TMP/keys") s" \
 	awk -v t="$(val t_lockup "$TMP/keys")" 'BEGIN { exit !(t > 0.5 && t < 2) }'
 check "the ledger closes with the slip: energy_residual $(val energy_residual "$TMP/keys") <= 1e-8" \
-	awk -v r="$(val energy_residual "$TMP/keys")" 'BEGIN { exit !(r <= 1e-8) }'
+	nums "$(val energy_residual "$TMP/keys")" -- awk -v r="$(val energy_residual "$TMP/keys")" 'BEGIN { exit !(r <= 1e-8) }'
 
 # loss_belt_slip against the trapezoid rule over the 0.1 ms rows of
 # T_belt x belt_slip_speed (h^2 f''/12: ~1e-7 of it here)
@@ -54,7 +53,7 @@ trap=$(awk -F, 'NR == 1 { for (k = 1; k <= NF; k++) c[$k] = k; next }
 	  if (NR > 2) s += 0.5 * (f + fp) * (t - tp); tp = t; fp = f }
 	END { if (neg) print "negative"; else printf "%.12g", s }' "$TMP/p.csv")
 check "loss_belt_slip $(val loss_belt_slip "$TMP/keys") J = trapezoid of T_belt belt_slip_speed, $trap J, within 1e-6" \
-	close_to "$(val loss_belt_slip "$TMP/keys")" "$trap" 1e-6
+	rel_close "$(val loss_belt_slip "$TMP/keys")" "$trap" 1e-6
 check "... and it is a real loss (> 100 J)" awk -v l="$(val loss_belt_slip "$TMP/keys")" 'BEGIN { exit !(l > 100) }'
 $B run "$SC" --metric loss_belt_slip >"$TMP/shoe-loss"
 check "... 0 without clutch primary" test "$(cat "$TMP/shoe-loss")" = "loss_belt_slip=0"

@@ -15,8 +15,7 @@ SC=$CVT_TOP/scenarios/vehicles/scooter-125.scn
 printf 'include %s\nset belt_slip on\nset Jf 0.004\nset J_secondary 0.002\nset mu_belt 0.1\nend 3\n' "$SC" >"$TMP/weak.scn"
 printf 'include %s\nset belt_slip on\nset Jf 0.004\nset J_secondary 0.002\nend 3\n' "$SC" >"$TMP/grip.scn"
 
-# close_to A B REL: |A - B| <= REL |B|
-close_to() { awk -v a="$1" -v b="$2" -v r="$3" 'BEGIN { d = a - b; if (d < 0) d = -d; if (b < 0) b = -b; exit !(d <= r * b) }'; }
+# rel_close A B REL: |A - B| <= REL |B|
 
 expect_status "belt_slip on with clutch shoe: the weak clamp's launch runs" 0 \
 	$B run "$TMP/weak.scn" --csv "$TMP/w.csv" --every 0.0001 \
@@ -28,7 +27,7 @@ for ch in belt_slip belt_slip_speed T_belt T_belt_cap n_secondary_rpm T_clutch T
 done
 
 check "the ledger closes with both slipping: energy_residual $(val energy_residual "$TMP/keys") <= 1e-8" \
-	awk -v r="$(val energy_residual "$TMP/keys")" 'BEGIN { exit !(r <= 1e-8) }'
+	nums "$(val energy_residual "$TMP/keys")" -- awk -v r="$(val energy_residual "$TMP/keys")" 'BEGIN { exit !(r <= 1e-8) }'
 
 # the rows: the first grip -> slip, the margin T_belt_cap - T_belt of the
 # last two gripping rows before it extrapolated to zero (the slip's event
@@ -59,7 +58,7 @@ trap=$(awk -F, 'NR == 1 { for (k = 1; k <= NF; k++) c[$k] = k; next }
 	  if (NR > 2) s += 0.5 * (f + fp) * (t - tp); tp = t; fp = f }
 	END { if (neg) print "negative"; else printf "%.12g", s }' "$TMP/w.csv")
 check "loss_belt_slip $(val loss_belt_slip "$TMP/keys") J = trapezoid of T_belt belt_slip_speed, $trap J, within 1e-6" \
-	close_to "$(val loss_belt_slip "$TMP/keys")" "$trap" 1e-6
+	rel_close "$(val loss_belt_slip "$TMP/keys")" "$trap" 1e-6
 check "... and it is a real loss (> 1000 J)" awk -v l="$(val loss_belt_slip "$TMP/keys")" 'BEGIN { exit !(l > 1000) }'
 
 # the engine against the gripping belt's (mu_belt 0.4: never slips)
