@@ -1,5 +1,6 @@
 #include "cvtbench/analysis/summary.h"
 #include "cvtbench/core/channels.h"
+#include "cvtbench/core/components.h"
 #include "cvtbench/core/constants.h"
 #include "cvtbench/core/strbuf.h"
 
@@ -12,10 +13,6 @@
  * table's, read once. */
 typedef double (*channel_fn)(const struct cvt_point *pt);
 static channel_fn ch_torque, ch_twist, ch_power_wheel, ch_belt_use, ch_v_kmh;
-/* the clutch's state (0 open, 1 slipping, 2 locked; -1: no clutch), the
- * belt's on a clutch primary (belt_slip is the same quantity): a row, so
- * the clutch's point fields are not the summary's to know */
-static const struct cvt_channel_info *ch_clutch_state;
 
 static channel_fn channel_get(const char *name)
 {
@@ -30,7 +27,6 @@ void cvt_summary_init(struct cvt_summary *s)
 		ch_torque = channel_get("torque");
 		ch_belt_use = channel_get("belt_use");
 		ch_v_kmh = channel_get("v_kmh");
-		ch_clutch_state = cvt_channel_table(NULL) + cvt_channel_find("clutch_state");
 	}
 	memset(s, 0, sizeof *s);
 	s->peak_torque = s->peak_twist = -INFINITY;
@@ -110,7 +106,9 @@ static void launch_close(struct cvt_summary *s)
 static void clutch_events(struct cvt_summary *s, const struct cvt_point *end)
 {
 	launch_close(s); /* the previous step's samples are in */
-	double state = cvt_channel_value(ch_clutch_state, end);
+	if (!s->engagement)
+		return;
+	double state = cvt_channel_value(s->engagement, end);
 	if (state >= 1 && isnan(s->engage_rpm)) {
 		s->engage_rpm = rpm_of(end);
 		s->launch = 1;
@@ -281,6 +279,11 @@ int cvt_summary_attach(struct cvt_summary *s, struct cvt_sim *sim, struct cvt_er
 	 * of the scooter's launch) */
 	s->has_variator = p->ratio_law == CVT_LAW_FORCES || p->belt_check;
 	s->clutch = cvt_belt_note_kind(p);
+	/* the clutch's state (0 open, 1 slipping, 2 locked), the belt's with
+	 * clutch primary: its row, the coupling's own output */
+	struct cvt_engagement_rows rows;
+	cvt_engagement_rows(p, &rows);
+	s->engagement = rows.state >= 0 ? cvt_channel_table(NULL) + rows.state : NULL;
 	s->shift_time_at = cvt_model_find_state(cvt_sim_model(sim), "shift_time");
 	s->shift_angle_at = cvt_model_find_state(cvt_sim_model(sim), "shift_angle");
 	s->belt_slip_at = cvt_model_find_ledger(cvt_sim_model(sim), "belt slip loss");

@@ -96,6 +96,18 @@ const struct cvt_channel_info *cvt_channel_table(size_t *n)
 	return table;
 }
 
+int cvt_channel_first_row(const struct cvt_component *c)
+{
+	int ncomp, first = (int)(sizeof head / sizeof head[0]);
+	const struct cvt_component *const *comp = cvt_components_shipped(&ncomp);
+	for (int k = 0; k < ncomp; k++) {
+		if (comp[k] == c)
+			return first;
+		first += comp[k]->nchannels;
+	}
+	return -1;
+}
+
 int cvt_channel_find(const char *name)
 {
 	assemble();

@@ -186,35 +186,48 @@ static int belt_check_params(const struct cvt_params *p, int first, struct cvt_e
 
 #define TO_RPM (60.0 / (2 * 3.14159265358979323846))
 
-/* its outputs in a point (struct cvt_point.out): the shoes' torque; the
- * belt's state, slip speed, torque, capacity and secondary speed */
-enum { OUT_T_CLUTCH, NOUT_CLUTCH };
+/* its outputs in a point (struct cvt_point.out), each a channel row: the
+ * shoes' torque, capacity, bell speed and state; the belt's state, slip
+ * speed, torque, capacity and secondary speed */
+enum { OUT_T_CLUTCH, OUT_T_CLUTCH_CAP, OUT_N_BELL, OUT_CLUTCH_STATE, NOUT_CLUTCH };
 enum { OUT_STATE, OUT_SLIP_SPEED, OUT_T_BELT, OUT_T_BELT_CAP, OUT_N_SECONDARY, NOUT_BELT };
 
-static double ch_T_clutch_cap(const struct cvt_point *p) { return p->T_cc; }
-static double ch_n_bell(const struct cvt_point *p) { return p->wb * TO_RPM; }
-static double ch_clutch_state(const struct cvt_point *p) { return p->clutch_state; }
 static int with_clutch(const struct cvt_params *p) { return p->clutch == CVT_CLUTCH_SHOE; }
 
+/* its rows, in the order of the table (cvt_engagement_rows names three) */
+enum { ROW_T_CLUTCH, ROW_T_CLUTCH_CAP, ROW_N_BELL, ROW_CLUTCH_STATE };
 static const struct cvt_channel_info channels[] = {
-	/* its output 0: T_2 alone, the shoes' own torque behind a slipping belt */
-	{ "T_clutch", "N*m", "N*m", 1, 0, "torque through the clutch T_2", NULL, with_clutch, OUT_T_CLUTCH },
-	{ "T_clutch_cap", "N*m", "N*m", 1, 0, "capacity in its slip direction (locked: the carried torque's)", ch_T_clutch_cap, with_clutch, 0 },
-	{ "n_bell_rpm", "rpm", "rpm", 1, 0, "clutch bell speed", ch_n_bell, with_clutch, 0 },
-	{ "clutch_state", "-", "-", 1, 0, "clutch: 0 open, 1 slipping, 2 locked", ch_clutch_state, with_clutch, 0 },
+	/* T_2 alone, the shoes' own torque behind a slipping belt */
+	[ROW_T_CLUTCH] = { "T_clutch", "N*m", "N*m", 1, 0, "torque through the clutch T_2", NULL, with_clutch, OUT_T_CLUTCH },
+	[ROW_T_CLUTCH_CAP] = { "T_clutch_cap", "N*m", "N*m", 1, 0, "capacity in its slip direction (locked: the carried torque's)", NULL, with_clutch, OUT_T_CLUTCH_CAP },
+	[ROW_N_BELL] = { "n_bell_rpm", "rpm", "rpm", 1, 0, "clutch bell speed", NULL, with_clutch, OUT_N_BELL },
+	[ROW_CLUTCH_STATE] = { "clutch_state", "-", "-", 1, 0, "clutch: 0 open, 1 slipping, 2 locked", NULL, with_clutch, OUT_CLUTCH_STATE },
 };
 
-/* the belt's: its outputs (with a shoe clutch behind it the point's clutch
- * fields are the shoes') */
 static int with_belt(const struct cvt_params *p) { return p->clutch == CVT_CLUTCH_PRIMARY || p->belt_slip; }
 
+enum { ROW_BELT_SLIP, ROW_BELT_SLIP_SPEED, ROW_T_BELT, ROW_T_BELT_CAP, ROW_N_SECONDARY };
 static const struct cvt_channel_info belt_channels[] = {
-	{ "belt_slip", "-", "-", 1, 0, "belt on the primary: 0 free (not clamped), 1 slipping, 2 gripping", NULL, with_belt, OUT_STATE },
-	{ "belt_slip_speed", "rad/s", "rad/s", 1, 0, "belt slip referred to the secondary, i w_f - w_secondary", NULL, with_belt, OUT_SLIP_SPEED },
-	{ "T_belt", "N*m", "N*m", 1, 0, "torque the belt delivers to the secondary T_2", NULL, with_belt, OUT_T_BELT },
-	{ "T_belt_cap", "N*m", "N*m", 1, 0, "belt capacity on the secondary, T_cap,1/(e i), in its slip direction (gripping: the carried torque's)", NULL, with_belt, OUT_T_BELT_CAP },
-	{ "n_secondary_rpm", "rpm", "rpm", 1, 0, "secondary pulley speed", NULL, with_belt, OUT_N_SECONDARY },
+	[ROW_BELT_SLIP] = { "belt_slip", "-", "-", 1, 0, "belt on the primary: 0 free (not clamped), 1 slipping, 2 gripping", NULL, with_belt, OUT_STATE },
+	[ROW_BELT_SLIP_SPEED] = { "belt_slip_speed", "rad/s", "rad/s", 1, 0, "belt slip referred to the secondary, i w_f - w_secondary", NULL, with_belt, OUT_SLIP_SPEED },
+	[ROW_T_BELT] = { "T_belt", "N*m", "N*m", 1, 0, "torque the belt delivers to the secondary T_2", NULL, with_belt, OUT_T_BELT },
+	[ROW_T_BELT_CAP] = { "T_belt_cap", "N*m", "N*m", 1, 0, "belt capacity on the secondary, T_cap,1/(e i), in its slip direction (gripping: the carried torque's)", NULL, with_belt, OUT_T_BELT_CAP },
+	[ROW_N_SECONDARY] = { "n_secondary_rpm", "rpm", "rpm", 1, 0, "secondary pulley speed", NULL, with_belt, OUT_N_SECONDARY },
 };
+
+void cvt_engagement_rows(const struct cvt_params *p, struct cvt_engagement_rows *r)
+{
+	int shoe = p->clutch == CVT_CLUTCH_SHOE;
+	if (!shoe && p->clutch != CVT_CLUTCH_PRIMARY) {
+		r->state = r->torque = r->capacity = -1;
+		return;
+	}
+	/* the shoes are the last coupling wherever they are (stage 1) */
+	int first = cvt_channel_first_row(shoe ? &cvt_comp_clutch : &cvt_comp_belt_slip);
+	r->state = first + (shoe ? ROW_CLUTCH_STATE : ROW_BELT_SLIP);
+	r->torque = first + (shoe ? ROW_T_CLUTCH : ROW_T_BELT);
+	r->capacity = first + (shoe ? ROW_T_CLUTCH_CAP : ROW_T_BELT_CAP);
+}
 
 static void setup_as(struct cvt_model *m, const struct cvt_slots *s, int belt)
 {
@@ -788,37 +801,32 @@ static double stored(const struct cvt_model *m, const struct cvt_slots *s, const
 	return 0.5 * cpriv(m, s)->spec.J_bell * w * w;
 }
 
+/* its outputs (the front ends read them through its rows; the one at the
+ * final drive's through cvt_engagement_rows) */
 static void point(const struct cvt_model *m, const struct cvt_slots *s, const struct cvt_quantities *q,
 		  int with_dynamics, struct cvt_point *pt)
 {
 	const struct clutch *c = cpriv(m, s);
 	const double *own = q->own + s->own;
 	double *out = pt->out + s->out;
-	int state;
-	if (c->belt) /* free while the rollers do not clamp it: the clamp's
-		      * corner is an event, so its side is known (a motion
-		      * point has no forces) */
-		state = c->mode == CVT_CLUTCH_LOCKED ? 2 : c->sides & 1;
-	else
-		state = cvt_clutch_state(&c->spec, (enum cvt_clutch_mode)c->mode, own[W_IN]);
 	if (c->belt) {
-		out[OUT_STATE] = state;
+		/* free while the rollers do not clamp it: the clamp's corner is
+		 * an event, so its side is known (a motion point has no forces) */
+		out[OUT_STATE] = c->mode == CVT_CLUTCH_LOCKED ? 2 : c->sides & 1;
 		out[OUT_SLIP_SPEED] = q->i * q->wf - own[W_OUT];
 		out[OUT_N_SECONDARY] = own[W_OUT] * TO_RPM;
 		if (with_dynamics) {
 			out[OUT_T_BELT] = own[T_OWN];
 			out[OUT_T_BELT_CAP] = own[T_CC];
 		}
-	} else if (with_dynamics) {
-		out[OUT_T_CLUTCH] = own[T_OWN];
-	}
-	/* the point's clutch fields are the coupling's at the final drive */
-	if (c->place != m->ncouplings - 1)
 		return;
-	pt->wb = own[W_OUT];
-	pt->clutch_state = state;
-	if (with_dynamics)
-		pt->T_cc = own[T_CC];
+	}
+	out[OUT_CLUTCH_STATE] = cvt_clutch_state(&c->spec, (enum cvt_clutch_mode)c->mode, own[W_IN]);
+	out[OUT_N_BELL] = own[W_OUT] * TO_RPM;
+	if (with_dynamics) {
+		out[OUT_T_CLUTCH] = own[T_OWN];
+		out[OUT_T_CLUTCH_CAP] = own[T_CC];
+	}
 }
 
 static const char *mode_text(const struct cvt_model *m, const struct cvt_slots *s)

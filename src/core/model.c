@@ -510,9 +510,6 @@ static void point_motion(const struct cvt_model *m, double t, const double *y,
 	pt->v = q->v;
 	pt->has_geometry = 0;
 	pt->geom.delta = pt->geom.rp = pt->geom.rs = pt->rp_dot = pt->rs_dot = pt->vax_p = pt->vax_s = NAN;
-	/* no clutch: none of its outputs */
-	pt->wb = pt->T_cc = NAN;
-	pt->clutch_state = -1;
 	memcpy(pt->out, no_outputs, sizeof pt->out);
 	for (int k = 0; k < m->npoint; k++)
 		m->comp[m->point[k]]->point(m, &m->slots[m->point[k]], q, with_dynamics, pt);
@@ -534,7 +531,6 @@ void cvt_model_point(const struct cvt_model *m, double t, const double *y, int w
 	pt->T_ex = q.T_ex;
 	pt->T_drag = q.T_drag;
 	pt->m_road = q.m_road;
-	pt->T_2 = q.T_2;
 	if (with_geometry && cvt_geometry_solve(m->p.a, m->p.L, q.i, &pt->geom, NULL) == 0) {
 		pt->has_geometry = 1;
 		cvt_geometry_rates(&pt->geom, pt->ratio_rate, &pt->rp_dot, &pt->rs_dot);
@@ -562,7 +558,7 @@ void cvt_model_motion_point(const struct cvt_model *m, double t, const double *y
 	/* the spring's torque is a formula of the state alone */
 	pt->T_s = cvt_shaft_torque(&m->p, q.eps, q.eps_dot);
 	pt->ratio_rate = pt->T_p = pt->T_e = pt->T_bf = pt->T_ex = pt->T_drag = NAN;
-	pt->m_road = pt->T_2 = pt->T_cc = NAN;
+	pt->m_road = NAN;
 }
 
 int cvt_model_find_state(const struct cvt_model *m, const char *name)

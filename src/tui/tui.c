@@ -607,12 +607,9 @@ int tui_init(struct cvt_tui *t, const struct cvt_tui_options *o, int width, int 
 	t->ch_twist = cvt_channel_find("twist");
 	t->ch_ratio = cvt_channel_find("ratio");
 	t->ch_belt = cvt_channel_find("belt_use");
-	t->ch_clutch = cvt_channel_find("clutch_state");
 	t->ch_belt_slip = cvt_channel_find("belt_slip");
 	t->ch_T_belt = cvt_channel_find("T_belt");
 	t->ch_T_belt_cap = cvt_channel_find("T_belt_cap");
-	t->ch_T_clutch = cvt_channel_find("T_clutch");
-	t->ch_T_clutch_cap = cvt_channel_find("T_clutch_cap");
 	t->ch_F_p = cvt_channel_find("F_p");
 	t->ch_F_p_target = cvt_channel_find("F_p_target");
 	t->ch_F_s = cvt_channel_find("F_s");

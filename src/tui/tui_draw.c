@@ -229,6 +229,23 @@ static void belt_item(struct flow *f, const char *label, double use)
 			      CVT_ATTR_BOLD | (over ? CVT_ATTR_REVERSE : 0));
 }
 
+static double row_value(const struct cvt_tui *t, int row, const struct cvt_point *pt)
+{
+	return row >= 0 ? cvt_channel_value(&t->chans[row], pt) : NAN;
+}
+
+void tui_engagement(const struct cvt_tui *t, const struct cvt_point *pt, double *state, double *torque,
+		    double *capacity)
+{
+	struct cvt_engagement_rows r;
+	cvt_engagement_rows(cvt_sim_params(t->sim), &r);
+	*state = row_value(t, r.state, pt);
+	if (torque)
+		*torque = row_value(t, r.torque, pt);
+	if (capacity)
+		*capacity = row_value(t, r.capacity, pt);
+}
+
 /* The clutch's state in words; with clutch primary the belt on the
  * primary is the clutch (doc/MODEL.md "Belt slip and primary engagement"). */
 static const char *clutch_word(const struct cvt_params *p, int state)
@@ -338,7 +355,8 @@ static void mechanical_line(struct cvt_tui *t, struct flow *f, const struct cvt_
 	}
 	snprintf(v, sizeof v, "%.3f%s", pt->ratio, way);
 	item(f, "ratio", v);
-	double clutch = cvt_channel_value(&ch[t->ch_clutch], pt), use = cvt_channel_value(&ch[t->ch_belt], pt);
+	double clutch, use = cvt_channel_value(&ch[t->ch_belt], pt);
+	tui_engagement(t, pt, &clutch, NULL, NULL);
 	if (clutch >= 0)
 		item(f, clutch_label(p), clutch_word(p, (int)clutch));
 	int belt = belt_state(t, p, pt);
@@ -359,7 +377,8 @@ static int status(struct cvt_tui *t)
 	/* the clutch's and the variator's quantities through their rows: a
 	 * state below 0 (or NAN) no clutch, a NAN use no variator's forces at
 	 * this point */
-	double clutch = cvt_channel_value(&ch[t->ch_clutch], &pt), use = cvt_channel_value(&ch[t->ch_belt], &pt);
+	double clutch, T_clutch, T_clutch_cap, use = cvt_channel_value(&ch[t->ch_belt], &pt);
+	tui_engagement(t, &pt, &clutch, &T_clutch, &T_clutch_cap);
 	int mechanical = clutch >= 0 || !isnan(use) || p->engine == CVT_ENGINE_CURVE;
 	if (mechanical && !t->panel_full) {
 		mechanical_line(t, &f, &pt);
@@ -394,9 +413,8 @@ static int status(struct cvt_tui *t)
 			item(&f, "throttle", v);
 		}
 		if (clutch >= 0) { /* the run has a clutch */
-			snprintf(v, sizeof v, "%s %.1f/%.1f N*m", clutch_word(p, (int)clutch),
-				 cvt_channel_value(&ch[t->ch_T_clutch], &pt),
-				 cvt_channel_value(&ch[t->ch_T_clutch_cap], &pt));
+			snprintf(v, sizeof v, "%s %.1f/%.1f N*m", clutch_word(p, (int)clutch), T_clutch,
+				 T_clutch_cap);
 			item(&f, clutch_label(p), v);
 		}
 		int belt = belt_state(t, p, &pt);

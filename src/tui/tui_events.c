@@ -8,7 +8,7 @@
  *     shows the new modes from the step after it, so the switch is at the
  *     step end seen before (the values there are those of the switch);
  *   - the run's located milestones the summary also reports: the clutch's
- *     first torque and its release (the point's clutch_state at a step end,
+ *     first torque and its release (the engaging coupling's state row at a step end,
  *     as the summary's engage_rpm and t_lockup take them), 50 km/h and
  *     100 m reached (crossings between samples, as t_0_50 and t_100m).
  * So a component a helper adds with a mode_text shows here with no change.
@@ -68,8 +68,9 @@ static int event_gate(void *ctx, const struct cvt_point *end)
 		}
 		memcpy(w->mode[k], cur, sizeof cur);
 	}
-	double clutch = cvt_channel_value(&t->chans[t->ch_clutch], end);
-	if (clutch >= 0) { /* -1 (or NAN): no clutch */
+	double clutch;
+	tui_engagement(t, end, &clutch, NULL, NULL);
+	if (clutch >= 0) { /* NAN: no clutch */
 		/* with clutch primary the belt on the primary is the clutch
 		 * (doc/MODEL.md "Belt slip and primary engagement") */
 		int belt = cvt_sim_params(t->sim)->clutch == CVT_CLUTCH_PRIMARY;

@@ -134,9 +134,10 @@ struct cvt_tui {
 	const struct cvt_channel_info *chans;
 	size_t nch;
 	int ch_t, ch_v, ch_np, ch_torque, ch_twist, ch_ratio, ch_belt;
-	/* the clutch's rows (its state: -1 no clutch), the workbench's reads
-	 * of a component's quantities (not struct cvt_point's fields) */
-	int ch_clutch, ch_T_clutch, ch_T_clutch_cap, ch_F_p, ch_F_p_target, ch_F_s, ch_shift_mode;
+	/* the workbench's reads of a component's quantities (its outputs, not
+	 * struct cvt_point's fields); the clutch's rows are the engaging
+	 * coupling's, by the run (tui_engagement) */
+	int ch_F_p, ch_F_p_target, ch_F_s, ch_shift_mode;
 	/* the belt's slip with a shoe clutch behind it (belt_slip on) */
 	int ch_belt_slip, ch_T_belt, ch_T_belt_cap;
 	/* the largest belt_use sampled and its time (-inf: none), for the
@@ -288,6 +289,11 @@ void tui_run_line(struct cvt_tui *t, const char *line);
 int tui_resize(struct cvt_tui *t, int w, int h);
 /* Frame step: simulated seconds one frame (and `step`) advances. */
 double tui_frame_step(const struct cvt_tui *t);
+/* The engaging coupling's state, torque and capacity at pt through its
+ * rows (cvt_engagement_rows: the clutch's, the belt's with clutch primary;
+ * NAN each where the run has none); torque and capacity may be NULL. */
+void tui_engagement(const struct cvt_tui *t, const struct cvt_point *pt, double *state, double *torque,
+		    double *capacity);
 /* Word-wraps text (newlines kept) at width columns into at most max lines;
  * each line is copied into lines[k] (size bytes). Returns the line count. */
 int tui_wrap(const char *text, int width, char (*lines)[256], int max);

@@ -182,7 +182,7 @@ static void keep_row(void *ctx, const struct cvt_point *pt)
 			exit(1);
 	}
 	for (size_t k = 0; k < n; k++)
-		tb->v[tb->rows * n + k] = tb->ch[k]->get(pt);
+		tb->v[tb->rows * n + k] = cvt_channel_value(tb->ch[k], pt); /* a row may be an output, without get */
 	tb->cols = n;
 	tb->rows++;
 }

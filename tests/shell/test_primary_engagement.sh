@@ -58,6 +58,17 @@ check "... and it is a real loss (> 100 J)" awk -v l="$(val loss_belt_slip "$TMP
 $B run "$SC" --metric loss_belt_slip >"$TMP/shoe-loss"
 check "... 0 without clutch primary" test "$(cat "$TMP/shoe-loss")" = "loss_belt_slip=0"
 
+# the workbench's full panel (P) names the belt as the clutch with its own
+# torque and capacity (the belt's outputs, T_belt/T_belt_cap: at 1.5 s it
+# slips at its capacity); the shoes' torque, which this run has not, was
+# shown as nan
+$B tui --headless --no-init "$TMP/p.scn" --size 140x45 --frame-step 0.25 --keys '<Wait:1.5>P' \
+	--dump "$TMP/panel.txt" >/dev/null 2>&1
+$B run "$TMP/p.scn" --csv - --every 0.25 | awk -F, 'NR == 1 { for (k = 1; k <= NF; k++) c[$k] = k; next }
+	$c["t"] == 1.5 { printf "belt slipping %.1f/%.1f N*m\n", $c["T_belt"], $c["T_belt_cap"] }' >"$TMP/belt-item"
+check "the full panel at 1.5 s: the belt's torque and capacity, $(cat "$TMP/belt-item")" \
+	sh -c "test -s '$TMP/belt-item' && grep -qF \"\$(cat '$TMP/belt-item')\" '$TMP/panel.txt' && ! grep -q nan '$TMP/panel.txt'"
+
 # clutch on is clutch shoe, bit for bit
 $B run "$SC" --set t_end=4 --csv "$TMP/on.csv" --every 0.01 --summary=all >"$TMP/on.sum"
 $B run "$SC" --set t_end=4 --set clutch=shoe --csv "$TMP/shoe.csv" --every 0.01 --summary=all >"$TMP/shoe.sum"

@@ -61,6 +61,9 @@ struct cvt_summary {
 	 * so steps end there (the gate reads them exactly); between them the
 	 * engine rpm's trapezoid sum over the 1 ms samples (launch_rpm) */
 	int launch;                         /* 1: in it; 2: its end found (closed at the next step) */
+	/* the engaging coupling's state row (cvt_engagement_rows: the shoe
+	 * clutch's, the belt's with clutch primary; NULL: none), set by attach */
+	const struct cvt_channel_info *engagement;
 	double launch_t0, launch_prev_t, launch_prev_rpm, launch_sum, lock_rpm;
 	int shift_time_at, shift_angle_at;  /* the forces law's states (-1: none) */
 	/* the forces law's shift friction loss (doc/MODEL.md "Shift friction and

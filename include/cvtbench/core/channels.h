@@ -44,6 +44,10 @@ static inline double cvt_channel_value(const struct cvt_channel_info *c, const s
 const struct cvt_channel_info *cvt_channel_table(size_t *n);
 /* Index in the table or -1. */
 int cvt_channel_find(const char *name);
+/* The index of a shipped component's first row (its rows follow in its
+ * order; -1: not shipped): a few additions, for the rows a component
+ * names to the front ends (cvt_engagement_rows). */
+int cvt_channel_first_row(const struct cvt_component *c);
 /* The channels a run with parameters p has, in table order, into out (at
  * most max); returns how many. */
 size_t cvt_channels_for(const struct cvt_params *p, const struct cvt_channel_info **out, size_t max);

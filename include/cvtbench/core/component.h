@@ -21,7 +21,7 @@
  *     three passes over all components in model order (see below);
  *   - stored: its stored energy; stiffness: a rate (1/s) that makes the
  *     segment stiff; params_changed: its response to `set`; point: its
- *     outputs in a point.
+ *     outputs in a point (all it writes there).
  * Any function may be NULL (nothing to do).
  *
  * The three passes fill one struct cvt_quantities (model.h): states that
@@ -53,7 +53,10 @@
  *     the chain's first T_2 and m->modes.power_back; ...), and y at an
  *     event or a stop (act, at_stop).
  * What it may not touch: another component's private block, own
- *   quantities, outputs or entries of y; the solver, the sim, any I/O.
+ *   quantities, outputs or entries of y; the named fields of struct
+ *   cvt_point, which are the study's (model.c fills them: every value a
+ *   component shows is its output, read through its channel rows;
+ *   doc/ARCHITECTURE.md "What a point holds"); the solver, the sim, any I/O.
  *   Another component's knowledge comes through what that one publishes
  *   or an interface of model.h (struct cvt_ratio_law, struct cvt_coupling)
  *   or components.h (what the shipped ones offer each other), never its

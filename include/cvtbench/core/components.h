@@ -33,6 +33,20 @@ extern const struct cvt_component cvt_comp_belt_check; /* the belt's diagnostics
 extern const struct cvt_component cvt_comp_belt_slip; /* clutch = primary: the belt slips on the primary */
 /* belt_gap in m (the sheave's travel to the belt, clutch = primary) */
 double cvt_belt_gap(const struct cvt_params *p);
+/*
+ * The channel rows (indices in cvt_channel_table) of the coupling at the
+ * final drive, the one that engages the drive (cvt_model_engage_speed's):
+ * its state (0 open or free, 1 slipping, 2 locked or gripping), the torque
+ * it carries and its capacity. The shoe clutch's (behind a slipping belt
+ * too: clutch_state, T_clutch, T_clutch_cap), with clutch primary the
+ * belt's (belt_slip, T_belt, T_belt_cap); -1 each where the run has no
+ * coupling. Each coupling's values are its own outputs, so a front end
+ * that shows "the clutch" asks here which rows are it.
+ */
+struct cvt_engagement_rows {
+	int state, torque, capacity;
+};
+void cvt_engagement_rows(const struct cvt_params *p, struct cvt_engagement_rows *r);
 
 /* Every shipped component in the list's order (the tables list their rows
  * in it); *n receives how many. */

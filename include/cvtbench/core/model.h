@@ -370,17 +370,13 @@ struct cvt_point {
 	int has_geometry;           /* the fields below are valid */
 	struct cvt_geometry geom;
 	double rp_dot, rs_dot, vax_p, vax_s;
-	/* the mechanical CVT (NAN where the run has no such part) */
-	/* T_2: the torque delivered to the secondary (the shoe clutch's alone,
-	 * the belt's with one); T_cc, wb, clutch_state: the coupling at the
-	 * final drive's (the shoe clutch's where there is one, else the
-	 * belt's); the belt's own with a shoe clutch too are its outputs */
-	double T_2, T_cc, wb;       /* clutch torque, capacity, bell speed */
-	int clutch_state;           /* 0 open, 1 slipping, 2 locked; -1 no clutch */
 	/* the components' outputs (struct cvt_component.nout; NAN where a
 	 * component is absent or the point has no dynamics): the throttle
 	 * (the engine corners'), the variator's (the forces law's and
-	 * belt_check's), ...; read through their channel rows */
+	 * belt_check's), the couplings' (the shoe clutch's torque, capacity,
+	 * bell speed and state; the belt's), ...; read through their channel
+	 * rows. What stays above is the study's (doc/ARCHITECTURE.md "What a
+	 * point holds"). */
 	double out[CVT_MAX_OUT];
 };
 
@@ -541,9 +537,10 @@ void cvt_model_point(const struct cvt_model *m, double t, const double *y,
 		     int with_ledger, int with_geometry, struct cvt_point *pt);
 /*
  * The part of a point that the states give without the dynamics: t, y,
- * ratio, v, wb, clutch_state, the throttle, twist_rate and T_s (as
- * cvt_model_point has them, bit for bit); every other torque, the ledger,
- * the geometry and the variator's outputs are NAN. For 1 ms grids of
+ * ratio, v, twist_rate, T_s and the outputs that need no torque (the
+ * throttle, the couplings' speeds and states; as cvt_model_point has them,
+ * bit for bit); every other torque, the ledger, the geometry and the other
+ * outputs (the variator's, the couplings' torques) are NAN. For 1 ms grids of
  * speeds and modes, and the peak trackers' screens.
  */
 void cvt_model_motion_point(const struct cvt_model *m, double t, const double *y,

@@ -62,11 +62,17 @@ struct ends {
 static int watch_end(void *ctx, const struct cvt_point *end)
 {
 	struct ends *e = ctx;
-	if (e->last == 2 && end->clutch_state == 1 && isnan(e->t_slip))
+	/* the belt's state, its output (its row found once: every step) */
+	static const struct cvt_channel_info *belt;
+	if (!belt)
+		belt = &cvt_channel_table(NULL)[cvt_channel_find("belt_slip")];
+	double state = cvt_channel_value(belt, end);
+	assert_false(isnan(state));
+	if (e->last == 2 && state == 1 && isnan(e->t_slip))
 		e->t_slip = e->t_prev;
-	if (e->last == 0 && end->clutch_state >= 1 && isnan(e->t_first))
+	if (e->last == 0 && state >= 1 && isnan(e->t_first))
 		e->t_first = e->t_prev;
-	e->last = end->clutch_state;
+	e->last = (int)state;
 	e->t_prev = end->t;
 	return 0;
 }
@@ -94,7 +100,8 @@ static struct ends run_watching(const struct cvt_params *p, double t_end, double
 /*
  * A rolling start at 5000 rpm grips; the spring winds up and the torque the
  * belt must carry reaches its capacity at about 0.065 s. The located event
- * against the crossing of the gripping trajectory's margin T_cc - T_2,
+ * against the crossing of the gripping trajectory's margin T_belt_cap -
+ * T_belt (the belt's capacity on T_2 less T_2),
  * read from the dense output just before it and extrapolated to zero.
  */
 static void slip_starts_where_the_torque_reaches_the_capacity(void **state)
@@ -114,8 +121,8 @@ static void slip_starts_where_the_torque_reaches_the_capacity(void **state)
 	record_before(&p, e.t_slip, times, &r);
 	double g[4];
 	for (int k = 0; k < 4; k++) {
-		assert_int_equal(r.pts[k].clutch_state, 2);
-		g[k] = r.pts[k].T_cc - r.pts[k].T_2;
+		assert_true(point_channel(&r.pts[k], "belt_slip") == 2);
+		g[k] = point_channel(&r.pts[k], "T_belt_cap") - point_channel(&r.pts[k], "T_belt");
 		assert_true(g[k] > 0);
 	}
 	/* the cubic through the four margins, at zero */

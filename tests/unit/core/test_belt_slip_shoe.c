@@ -115,8 +115,10 @@ static double worst_difference(const struct recording *a, const struct recording
 	assert_int_equal(a->n, b->n);
 	for (size_t k = 0; k < a->n; k++) {
 		const struct cvt_point *x = &a->pts[k], *y = &b->pts[k];
-		double u[NQ] = { x->y[CVT_Y_WF], x->y[CVT_Y_WV], x->ratio, x->T_s, x->wb };
-		double w[NQ] = { y->y[CVT_Y_WF], y->y[CVT_Y_WV], y->ratio, y->T_s, y->wb };
+		/* the bell's speed: the shoe clutch's output, its row */
+		double u[NQ] = { x->y[CVT_Y_WF], x->y[CVT_Y_WV], x->ratio, x->T_s, channel("n_bell_rpm", x) };
+		double w[NQ] = { y->y[CVT_Y_WF], y->y[CVT_Y_WV], y->ratio, y->T_s, channel("n_bell_rpm", y) };
+		assert_false(isnan(u[Q_WB]) || isnan(w[Q_WB])); /* fmax would pass over a NAN */
 		for (int j = 0; j < NQ; j++) {
 			top[j] = fmax(top[j], fabs(u[j]));
 			diff[j] = fmax(diff[j], fabs(u[j] - w[j]));
@@ -124,7 +126,7 @@ static double worst_difference(const struct recording *a, const struct recording
 	}
 	for (int j = 0; j < NQ; j++)
 		worst = fmax(worst, diff[j] / top[j]);
-	printf("# %s: w_f %.3g, w_v %.3g, ratio %.3g, T_s %.3g, w_bell %.3g of their largest\n", what,
+	printf("# %s: w_f %.3g, w_v %.3g, ratio %.3g, T_s %.3g, n_bell %.3g of their largest\n", what,
 	       diff[Q_WF] / top[Q_WF], diff[Q_WV] / top[Q_WV], diff[Q_RATIO] / top[Q_RATIO], diff[Q_TS] / top[Q_TS],
 	       diff[Q_WB] / top[Q_WB]);
 	return worst;

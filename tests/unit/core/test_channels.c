@@ -14,6 +14,7 @@
 #include <string.h>
 
 #include "cvtbench/core/channels.h"
+#include "cvtbench/core/components.h"
 #include "cvtbench/core/model.h"
 
 #define PI 3.14159265358979323846
@@ -116,6 +117,17 @@ static void a_short_buffer_gets_the_first(void **state)
 	assert_true(n > 5);
 }
 
+/* The point at a model's initial state (geometry: with the belt's). */
+static void initial_point(const struct cvt_params *p, int geometry, struct cvt_point *pt)
+{
+	struct cvt_model m;
+	struct cvt_error err;
+	assert_int_equal(cvt_model_init_with(&m, p, NULL, 0, &err), 0);
+	double y[CVT_MAX_STATES];
+	cvt_model_initial_state(&m, y);
+	cvt_model_point(&m, 0, y, 1, geometry, pt);
+}
+
 /* At the study's initial point every channel is finite and is its formula;
  * the units are the table's (CSV in SI or the unit named). */
 static void values_at_the_start(void **state)
@@ -124,13 +136,8 @@ static void values_at_the_start(void **state)
 	struct cvt_params p;
 	cvt_params_default(&p);
 	set_or_fail(&p, "clutch=on");
-	struct cvt_model m;
-	struct cvt_error err;
-	assert_int_equal(cvt_model_init_with(&m, &p, NULL, 0, &err), 0);
-	double y[CVT_MAX_STATES];
-	cvt_model_initial_state(&m, y);
 	struct cvt_point pt;
-	cvt_model_point(&m, 0, y, 1, 1, &pt);
+	initial_point(&p, 1, &pt);
 	const struct cvt_channel_info *ch[64];
 	size_t n = cvt_channels_for(&p, ch, 64);
 	for (size_t k = 0; k < n; k++)
@@ -199,6 +206,71 @@ static void a_channel_the_run_lacks_is_refused(void **state)
 	assert_int_equal(cvt_channel_check(-1, &p_study, &err), -1);
 }
 
+/* A shipped component's rows start where cvt_channel_first_row says, in
+ * its own order; a component not shipped has none. */
+static void each_component_rows_start_at_its_first(void **state)
+{
+	(void)state;
+	int ncomp;
+	const struct cvt_component *const *comp = cvt_components_shipped(&ncomp);
+	const struct cvt_channel_info *table = cvt_channel_table(NULL);
+	int with_rows = 0;
+	for (int k = 0; k < ncomp; k++) {
+		int first = cvt_channel_first_row(comp[k]);
+		assert_true(first >= 0);
+		for (int j = 0; j < comp[k]->nchannels; j++)
+			assert_string_equal(table[first + j].name, comp[k]->channels[j].name);
+		with_rows += comp[k]->nchannels > 0;
+	}
+	assert_true(with_rows >= 5);
+	static const struct cvt_component stranger = { .name = "stranger" };
+	assert_int_equal(cvt_channel_first_row(&stranger), -1);
+}
+
+static void expect_engagement(const struct cvt_params *p, const char *state, const char *torque, const char *cap)
+{
+	struct cvt_engagement_rows r;
+	cvt_engagement_rows(p, &r);
+	const struct cvt_channel_info *table = cvt_channel_table(NULL);
+	if (!state) {
+		assert_true(r.state == -1 && r.torque == -1 && r.capacity == -1);
+		return;
+	}
+	assert_string_equal(table[r.state].name, state);
+	assert_string_equal(table[r.torque].name, torque);
+	assert_string_equal(table[r.capacity].name, cap);
+}
+
+/* The coupling at the final drive engages the drive: the shoes (behind a
+ * slipping belt too), with clutch primary the belt; and at a point its
+ * state is that coupling's own output, the other's row NAN. */
+static void the_engaging_coupling_is_the_last(void **state)
+{
+	(void)state;
+	struct cvt_params p;
+	cvt_params_default(&p);
+	expect_engagement(&p, NULL, NULL, NULL);
+	scooter_125(&p);
+	expect_engagement(&p, "clutch_state", "T_clutch", "T_clutch_cap");
+	set_or_fail(&p, "belt_slip=on");
+	expect_engagement(&p, "clutch_state", "T_clutch", "T_clutch_cap");
+	set_or_fail(&p, "belt_slip=off");
+	set_or_fail(&p, "clutch=primary");
+	expect_engagement(&p, "belt_slip", "T_belt", "T_belt_cap");
+	/* a rolling start at 2000 rpm: the belt slips at its capacity (its
+	 * own outputs: state 1, the torque the capacity) */
+	set_or_fail(&p, "start=rolling");
+	struct cvt_point pt;
+	initial_point(&p, 0, &pt);
+	struct cvt_engagement_rows r;
+	cvt_engagement_rows(&p, &r);
+	const struct cvt_channel_info *table = cvt_channel_table(NULL);
+	double T = cvt_channel_value(&table[r.torque], &pt);
+	assert_true(cvt_channel_value(&table[r.state], &pt) == 1);
+	assert_true(T > 0 && T == cvt_channel_value(&table[r.capacity], &pt));
+	assert_true(isnan(cvt_channel_value(&table[cvt_channel_find("clutch_state")], &pt)));
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -206,6 +278,8 @@ int main(void)
 		cmocka_unit_test(a_short_buffer_gets_the_first),
 		cmocka_unit_test(values_at_the_start),
 		cmocka_unit_test(a_channel_the_run_lacks_is_refused),
+		cmocka_unit_test(each_component_rows_start_at_its_first),
+		cmocka_unit_test(the_engaging_coupling_is_the_last),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -276,13 +276,16 @@ static void clutch_engages_locks_once(void **state)
 	for (size_t n = 0; n < r.n; n++) {
 		const struct cvt_point *pt = &r.pts[n];
 		double w_2 = pt->ratio * pt->y[CVT_Y_WF];
-		int st = pt->clutch_state;
+		/* the clutch's outputs, through its rows */
+		double cs = point_channel(pt, "clutch_state"), T_cc = point_channel(pt, "T_clutch_cap");
+		assert_false(isnan(cs) || isnan(T_cc));
+		int st = (int)cs;
 		if (w_2 < w_2e)
-			assert_true(pt->T_2 == 0 && pt->T_cc == 0); /* no torque below w_2,e */
-		if (isnan(engage_w2) && pt->T_cc > 0)
+			assert_true(point_channel(pt, "T_clutch") == 0 && T_cc == 0); /* no torque below w_2,e */
+		if (isnan(engage_w2) && T_cc > 0)
 			engage_w2 = w_2;
 		if (n > 0) {
-			int was = r.pts[n - 1].clutch_state;
+			int was = (int)point_channel(&r.pts[n - 1], "clutch_state");
 			locks += st == 2 && was != 2;
 			unlocks += st != 2 && was == 2;
 			if (st == 2 && was != 2 && isnan(lock_t))
@@ -396,18 +399,19 @@ static void fric_point(void *ctx, const struct cvt_point *pt)
 		assert_non_null(r->s);
 	}
 	/* the friction's channels, found once (a sample every 0.1 ms) */
-	static const struct cvt_channel_info *mode, *F_fric, *F_p, *F_p_target;
+	static const struct cvt_channel_info *mode, *F_fric, *F_p, *F_p_target, *T_2;
 	if (!mode) {
 		const struct cvt_channel_info *table = cvt_channel_table(NULL);
 		mode = &table[cvt_channel_find("shift_mode")];
+		T_2 = &table[cvt_channel_find("T_clutch")]; /* the shoes': T_2 */
 		F_fric = &table[cvt_channel_find("F_fric")];
 		F_p = &table[cvt_channel_find("F_p")];
 		F_p_target = &table[cvt_channel_find("F_p_target")];
 	}
 	struct fric_sample x = { pt->t, pt->ratio, pt->y[CVT_Y_WF], cvt_channel_value(mode, pt),
 				 cvt_channel_value(F_fric, pt), cvt_channel_value(F_p, pt),
-				 cvt_channel_value(F_p_target, pt), pt->T_2, 0 };
-	assert_false(isnan(x.F_p)); /* every point has the variator's outputs */
+				 cvt_channel_value(F_p_target, pt), cvt_channel_value(T_2, pt), 0 };
+	assert_false(isnan(x.F_p) || isnan(x.T_2)); /* every point has the variator's and clutch's outputs */
 	if (r->tan_alpha > 0) {
 		/* sliding, F_fric is the band's edge; held, nothing moves */
 		x.power = x.mode != 0 ? fabs(x.F_fric) * fabs(2 * r->tan_alpha * pt->rp_dot) : 0;

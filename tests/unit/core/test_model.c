@@ -278,7 +278,7 @@ static void initial_point(void **state)
 	assert_true(fabs(pt.geom.rs * 1e3 - 92.6) < 0.05);
 	assert_true(fabs(pt.geom.rp - 0.1 * pt.geom.rs) <= 1e-15);
 	/* no mechanical part: its fields say so */
-	assert_int_equal(pt.clutch_state, -1);
+	assert_true(isnan(point_channel(&pt, "clutch_state")));
 	for (int k = 0; k < CVT_MAX_OUT; k++)
 		assert_true(isnan(pt.out[k]));
 	assert_true(isnan(point_channel(&pt, "F_p")) && isnan(point_channel(&pt, "throttle")));
@@ -314,18 +314,23 @@ static void point_identities(void **state)
 			assert_true(pt.y[CVT_Y_WF] == wf && pt.y[CVT_Y_TWIST] == eps && pt.twist_rate == u);
 			/* behind the belt a locked clutch's bell turns with the
 			 * secondary, which may slip: wb is the final drive's input */
-			double w_out = pt.clutch_state >= 0 && (pt.clutch_state != 2 || configs[c].belt) ? pt.wb : pt.ratio * wf;
+			double cs = point_channel(&pt, "clutch_state"), wb = point_channel(&pt, "n_bell_rpm") * (PI / 30);
+			double w_out = cs >= 0 && (cs != 2 || configs[c].belt) ? wb : pt.ratio * wf;
 			double wv = w_out / p.final_drive - u;
 			assert_true(fabs(pt.y[CVT_Y_WV] - wv) <= 1e-14 * fmax(fabs(wv), fabs(w_out)));
 			assert_true(fabs(pt.T_s - (p.kt * eps + p.ct * u)) <= 1e-14 * (fabs(p.kt * eps) + fabs(p.ct * u)));
 			assert_true(pt.v == p.rw * pt.y[CVT_Y_WV]);
 			double Tbf = p.bf * wf * (p.bf_law == CVT_BF_QUADRATIC ? fabs(wf) : 1);
 			assert_true(fabs(pt.T_bf - Tbf) <= 1e-15 * fabs(Tbf));
-			assert_int_equal(pt.clutch_state >= 0, configs[c].clutch);
+			assert_int_equal(cs >= 0, configs[c].clutch);
 			for (int j = 0; j < m.nledger; j++)
 				assert_true(pt.ledger[j] == y[m.nmotion + j]);
 			assert_true(mo.t == pt.t && mo.ratio == pt.ratio && mo.v == pt.v && mo.T_s == pt.T_s);
-			assert_true(mo.twist_rate == pt.twist_rate && mo.clutch_state == pt.clutch_state);
+			assert_true(mo.twist_rate == pt.twist_rate);
+			/* the outputs it has (the clutch's speeds and state among them) */
+			assert_int_equal(point_channel(&mo, "clutch_state") >= 0, configs[c].clutch);
+			for (int j = 0; j < CVT_MAX_OUT; j++)
+				assert_true(isnan(mo.out[j]) || mo.out[j] == pt.out[j]);
 			for (int j = 0; j < CVT_NY_STUDY; j++)
 				assert_true(mo.y[j] == pt.y[j]);
 			assert_true(isnan(mo.T_e) && isnan(mo.ledger[0]));
