@@ -8,9 +8,10 @@
  *     shows the new modes from the step after it, so the switch is at the
  *     step end seen before (the values there are those of the switch);
  *   - the run's located milestones the summary also reports: the clutch's
- *     first torque and its release (the engaging coupling's state row at a step end,
- *     as the summary's engage_rpm and t_lockup take them), 50 km/h and
- *     100 m reached (crossings between samples, as t_0_50 and t_100m).
+ *     first torque and its release (the engaging coupling's state row at
+ *     a step end, as the summary's engage_rpm and t_lockup take them),
+ *     50 km/h and 100 m reached (crossings between samples, as t_0_50 and
+ *     t_100m).
  * So a component a helper adds with a mode_text shows here with no change.
  */
 #include "tui_impl.h"
