@@ -21,9 +21,20 @@ int cvt_clutch_check(const struct cvt_clutch_spec *c, struct cvt_error *err)
 	return 0;
 }
 
+/*
+ * No shoe clutch turns at 1e4 rad/s (95 000 rpm); an explicit method's
+ * trial stage past the engagement corner can (a 0.13 s step over it, m_shoe
+ * 300 g with F_shoe 1e4 N), and there the force's w_2^2 compounded with the
+ * ratio's and the flywheel's growth until it overflowed, an evaluation
+ * ERKStep cannot retry. Held at that speed the stage stays finite and the
+ * step's error test rejects it (doc/MODEL.md "Stiff corners").
+ */
+#define SHOE_SPEED_MAX 1e4 /* rad/s */
+
 double cvt_clutch_shoe_force(const struct cvt_clutch_spec *c, double w_2)
 {
-	return fmax(0, c->m_shoe * c->r_shoe * w_2 * w_2 - c->F_shoe);
+	double w = fmin(fabs(w_2), SHOE_SPEED_MAX);
+	return fmax(0, c->m_shoe * c->r_shoe * w * w - c->F_shoe);
 }
 
 /* Leading shoe: s = 1/(1 - q); the same shoe trailing: 1/(1 + q). */
@@ -189,6 +200,29 @@ int cvt_clutch_locked_solve_within(const struct cvt_clutch_spec *c, const struct
 	return illinois(c, l, i_dot, ctx, tol, lo, h_lo, hi, h_hi, out);
 }
 
+/*
+ * Whether the secant's root T_r is the one the torque flows to from the load
+ * (doc/MODEL.md "Clutch unlock"): h(T_load) points towards it (a root on the
+ * other side is an unstable one, or one past a stable one), and h halfway
+ * still has the load's sign (h monotone between: no crossing nearer the
+ * load). *trial: the halfway trial was made (off the load only).
+ */
+static int reached_from_load(const struct cvt_clutch_spec *c, const struct cvt_clutch_line *l,
+			     double (*i_dot)(double T_2, void *ctx), void *ctx, double tol, double h_L,
+			     double T_r, int *trial)
+{
+	double T_L = l->T_load;
+	*trial = 0;
+	if (!(fabs(h_L) > tol) || !(fabs(T_r - T_L) > tol))
+		return 1;
+	if (h_L * (T_r - T_L) < 0)
+		return 0;
+	*trial = 1;
+	struct cvt_clutch_locked rm;
+	double hm = fixed_point_gap(c, l, i_dot, ctx, 0.5 * (T_L + T_r), &rm);
+	return (hm > 0) == (h_L > 0);
+}
+
 int cvt_clutch_locked_solve(const struct cvt_clutch_spec *c, const struct cvt_clutch_line *l,
 			    double (*i_dot)(double T_2, void *ctx), void *ctx, double tol,
 			    struct cvt_clutch_locked *out)
@@ -198,10 +232,19 @@ int cvt_clutch_locked_solve(const struct cvt_clutch_spec *c, const struct cvt_cl
 	 * the secant converges in ~4 evaluations */
 	struct cvt_clutch_locked r0, r1;
 	double T0 = l->T_load, h0 = fixed_point_gap(c, l, i_dot, ctx, T0, &r0);
-	double T1 = r0.T_req;
+	double h_L = h0;
+	double T1 = r0.T_req, T_r1 = T1;
 	for (int it = 0; it < SECANT_STEPS; it++) {
+		T_r1 = T1;
 		double h1 = fixed_point_gap(c, l, i_dot, ctx, T1, &r1);
 		if (fabs(h1) <= tol) {
+			int trial;
+			if (!reached_from_load(c, l, i_dot, ctx, tol, h_L, T1, &trial))
+				goto against;
+			/* the caller's shift quantities are the last trial's:
+			 * the root's again (the same numbers) */
+			if (trial)
+				(void)fixed_point_gap(c, l, i_dot, ctx, T1, &r1);
 			*out = r1;
 			return 0;
 		}
@@ -214,6 +257,15 @@ int cvt_clutch_locked_solve(const struct cvt_clutch_spec *c, const struct cvt_cl
 	}
 	if (bracketed_solve(c, l, i_dot, ctx, tol, out) == 0)
 		return 0;
+	*out = r1;
+	return -1;
+against:
+	/* the root the torque flows to from the load, by coarse doubling
+	 * steps (the caller looks for it inside the capacities); else the
+	 * secant's, its trial the last */
+	if (bracketed_solve(c, l, i_dot, ctx, tol, out) == 0)
+		return 1;
+	(void)fixed_point_gap(c, l, i_dot, ctx, T_r1, &r1);
 	*out = r1;
 	return -1;
 }

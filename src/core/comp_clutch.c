@@ -275,15 +275,25 @@ static void torque(const struct cvt_model *m, const struct cvt_slots *s, struct 
 		/* converges in ~4 evaluations (doc/MODEL.md "Final drive and clutch"); a
 		 * failure leaves the last iterate, whose error the ledger shows */
 		double tol = LOCK_TOL * (1 + fabs(l.T_load));
-		(void)cvt_clutch_locked_solve(&c->spec, &l, shift_at, &ctx, tol, &r);
-		/* a root past the capacities while a stable one lies inside them
-		 * (a stiff shift law): the lock holds on the inside one that the
-		 * torque reaches from the load (doc/MODEL.md "Clutch unlock") */
-		if (r.T_req > own[CAP_FWD] || r.T_req < -own[CAP_BACK]) {
+		int against = cvt_clutch_locked_solve(&c->spec, &l, shift_at, &ctx, tol, &r) == 1;
+		/* the shift's quantities (q->di, q->var, T_fric) are those of
+		 * the last trial, the root's (clutch.h) */
+		double T_trial = q->T_2;
+		/* a root past the capacities, or one the torque does not flow
+		 * to from the load, while a stable one lies inside them (a stiff
+		 * shift law): the lock holds on the inside one that the torque
+		 * reaches from the load (doc/MODEL.md "Clutch unlock") */
+		if (against || r.T_req > own[CAP_FWD] || r.T_req < -own[CAP_BACK]) {
 			struct cvt_clutch_locked in;
 			if (cvt_clutch_locked_solve_within(&c->spec, &l, shift_at, &ctx, -own[CAP_BACK],
-							   own[CAP_FWD], tol, &in) == 0)
+							   own[CAP_FWD], tol, &in) == 0) {
 				r = in;
+				T_trial = q->T_2;
+			}
+			/* without one, the root kept is the first solve's: its
+			 * shift quantities again, not the search's last trial */
+			if (q->T_2 != T_trial)
+				(void)shift_at(T_trial, &ctx);
 		}
 	} else {
 		cvt_clutch_locked_eval(&c->spec, &l, q->di, &r);
@@ -624,6 +634,31 @@ static int rigid(const struct cvt_model *m, const struct cvt_slots *s)
 	return mode_of(m, s) == CVT_CLUTCH_LOCKED;
 }
 
+/*
+ * While the shoes slip their torque grows with the secondary's speed, and
+ * through the CVT it holds the flywheel back: J_f w_f' = A - e i T_cc(i w_f),
+ * a rate e i^2 (dT_cc/dw_2) / J_f at the largest ratio the run can reach
+ * (doc/MODEL.md "Stiff corners"). Heavy shoes make it thousands per second
+ * (m_shoe 5 kg with F_shoe 1e5 N: about 3400 /s at engagement), where
+ * ERK8's stages diverged; the presets' shoes stay below 10 /s.
+ */
+static double stiffness(const struct cvt_model *m, const struct cvt_slots *s, double t, const double *y)
+{
+	const struct clutch *c = cpriv(m, s);
+	if (c->belt || c->mode == CVT_CLUTCH_LOCKED)
+		return 0;
+	const struct cvt_params *p = &m->p;
+	double w_2 = fabs(secondary_speed(m, t, y));
+	if (!(cvt_clutch_shoe_force(&c->spec, w_2) > 0))
+		w_2 = cvt_clutch_engage_speed(&c->spec); /* the slope it meets at engagement */
+	double i = fmax(p->ratio_max, cvt_model_ratio(m, t, y));
+	double e = p->eta_mode == CVT_ETA_PAPER || cvt_clutch_mode_dir((enum cvt_clutch_mode)c->mode) > 0 ?
+		   1 / p->eta : p->eta;
+	double slope = c->spec.n_shoes * c->spec.mu * c->spec.R_drum * 2 * c->spec.m_shoe * c->spec.r_shoe *
+		       w_2 * c->spec.self_energise;
+	return e * i * i * slope / p->Jf;
+}
+
 static double input_inertia(const struct cvt_model *m)
 {
 	return cpriv(m, cvt_coupling_slots(m))->spec.J_bell;
@@ -670,6 +705,7 @@ const struct cvt_component cvt_comp_clutch = {
 	SHARED_FUNCTIONS,
 	.params = params,
 	.nparams = CVT_COUNT(params),
+	.stiffness = stiffness,
 	.channels = channels,
 	.nchannels = CVT_COUNT(channels),
 	.present = present,

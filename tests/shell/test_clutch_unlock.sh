@@ -124,6 +124,47 @@ $B run $MO --set k_shift=5 --set c_q=0.4213 --set mu_clutch=0.6465 --csv "$TMP/m
 check "moped, k_shift 5: never locked above the capacity" test "$(locked_over "$TMP/mstiff.csv")" = 0
 check "... no slip against the speeds" test "$(slip_against "$TMP/mstiff.csv")" = 0
 
+# the lock's root is the one the torque reaches from the load (doc/MODEL.md
+# "Clutch unlock"): under a stiff shift law the secant's first trial lands
+# far from the load, and the root it settled on was an unstable one or one
+# past the stable root next to the load. The scooter at k_shift 20 .. 50
+# then jumped from 18.9 to -60.2 N*m (the overrun capacity) at 2.79 s and
+# the step fell below the machine's resolution (2.8 .. 9.4 s); the Baja's
+# belt jumped from 30.1 to -73.9 N*m and the power's direction ran the
+# wrong way (CVT loss < 0). Locked, T_clutch moves by less than 2 N*m
+# between 1 ms rows (0.11 at the low stop's corner; the jump was 79).
+locked_jump() {
+	awk -F, 'NR == 1 { for (k = 1; k <= NF; k++) c[$k] = k; next }
+		{ s = $c["clutch_state"]; T = $c["T_clutch"]
+		  if (s == 2 && ps == 2) { d = T - pT; if (d < 0) d = -d; if (d > m) m = d }
+		  ps = s; pT = T }
+		END { print m + 0 }' "$1"
+}
+for k in 20 30 40 50; do
+	expect_status "scooter, k_shift $k, c_q 0.4213, mu_clutch 0.6465: runs to the end" 0 \
+		$B run $SC --set k_shift=$k --set c_q=0.4213 --set mu_clutch=0.6465 --csv "$TMP/k.csv" --every 0.001
+	check "... no jump of the locked torque ($(locked_jump "$TMP/k.csv") N*m)" \
+		awk -v d="$(locked_jump "$TMP/k.csv")" 'BEGIN { exit !(d < 2) }'
+	check "... never locked above the capacity" test "$(locked_over "$TMP/k.csv")" = 0
+	check "... no slip against the speeds" test "$(slip_against "$TMP/k.csv")" = 0
+	$B run $SC --set k_shift=$k --set c_q=0.4213 --set mu_clutch=0.6465 --metric energy_residual,loss_cvt >"$TMP/e.txt"
+	check "... the ledger closes (<= 1e-7) and the CVT loss is >= 0" awk -F= '
+		$1 == "loss_cvt" { l = $2 } $1 == "energy_residual" { r = $2 }
+		END { exit !(l >= 0 && r < 1e-7 && r > -1e-7) }' "$TMP/e.txt"
+done
+# neighbours that failed the same way: the moped, the Baja's belt (clutch
+# primary: the same locked equations), a larger torque term
+for case in "$MO 35 0.4213" "$MO 5 3" "$MO 20 1" "scenarios/vehicles/baja-ch440.scn 5 1" \
+	"scenarios/vehicles/baja-ch440.scn 20 3" "$SC 100 3"; do
+	# shellcheck disable=SC2086
+	set -- $case
+	expect_status "$(basename "$1" .scn), k_shift $2, c_q $3: runs to the end" 0 \
+		$B run "$1" --set k_shift=$2 --set c_q=$3 --metric energy_residual,loss_cvt
+	check "... the ledger closes (<= 1e-7) and the CVT loss is >= 0" awk -F= '
+		$1 == "loss_cvt" { l = $2 } $1 == "energy_residual" { r = $2 }
+		END { exit !(l >= 0 && r < 1e-7 && r > -1e-7) }' "$TMP/out"
+done
+
 # a lock located short of the meeting at a loose tolerance (issue 24: the
 # model created energy on in-range input): the slip goes on and locks a
 # little later, the ledger closed

@@ -48,3 +48,29 @@ printf 'include %s\nset k_p 1.921\nset m_roller 32.84\n' "$CVT_TOP/$MO" >"$TMP/q
 expect_status "moped, k_p 1.921, m_roller 32.84: runs past 0.074 s to the end" 0 $B run "$TMP/q.scn" \
 	--metric energy_residual
 check "... the ledger closes" awk -F= '$1 == "energy_residual" { ok = $2 < 1e-6 } END { exit !ok }' "$TMP/out"
+
+# issue 24: heavy shoes (m_shoe 5 kg, F_shoe 1e5 N, in range) stopped at
+# 0.49 s with "T_2 is not finite (the clutch's locked equations)" though the
+# clutch was still open: an explicit step of 0.13 s over the engagement
+# corner, whose trial stages past it met a capacity growing with w_2^2 that
+# overflowed (ERKStep cannot retry an evaluation). The shoe force is held
+# at 1e4 rad/s, past any clutch, so the stage stays finite and the step is
+# rejected; a slipping clutch whose capacity slope makes the flywheel stiff
+# (e i^2 dT_cc/dw_2 / J_f) selects BDF (doc/MODEL.md "Stiff corners")
+for case in "$SC 5000 100000 45" "$SC 300 10000 45" "$SC 5000 10000 45" "$MO 5000 100000 38" "$MO 1000 10000 38"; do
+	# shellcheck disable=SC2086
+	set -- $case
+	expect_status "$(basename "$1" .scn), m_shoe $2 g, F_shoe $3 N: runs to the end" 0 \
+		$B run "$1" --set m_shoe=$2 --set F_shoe=$3 --csv "$TMP/shoe.csv" --every 0.001
+	# the first torque where the shoes' pull beats the springs: w_2,e =
+	# sqrt(F_shoe / (m_shoe r_shoe)), r_shoe the preset's
+	check "... first torque at w_2,e (n_s within 1 % of sqrt(F_shoe/(m_shoe r_shoe)))" awk -F, -v m="$2" -v f="$3" -v r="$4" '
+		NR == 1 { for (k = 1; k <= NF; k++) c[$k] = k; next }
+		$c["clutch_state"] >= 1 { n = $c["n_s_rpm"]; found = 1; exit }
+		END { if (!found) exit 1; w = sqrt(f / (m * 1e-3 * r * 1e-3)) * 30 / 3.14159265358979
+		      d = n - w; exit !(d * d < 1e-4 * w * w) }' "$TMP/shoe.csv"
+	$B run "$1" --set m_shoe=$2 --set F_shoe=$3 --metric energy_residual,loss_cvt >"$TMP/e.txt"
+	check "... the ledger closes, the CVT loss >= 0" awk -F= '
+		$1 == "energy_residual" { r = $2 } $1 == "loss_cvt" { l = $2 }
+		END { exit !(r < 1e-8 && r > -1e-8 && l >= 0) }' "$TMP/e.txt"
+done

@@ -112,7 +112,11 @@ void cvt_clutch_locked_eval(const struct cvt_clutch_spec *c, const struct cvt_cl
  * secondary torque; returns 0 with out filled when |T - T_req(i'(T))| <=
  * tol (N*m): secant steps, and where they do not settle (a stiff shift law,
  * the cam's corner) a bracket and Illinois' rule; else -1 with the last
- * iterate in out.
+ * iterate in out. A secant root the torque does not flow to from the load
+ * (h(T_load) points away from it, or h changes sign halfway) is refused:
+ * 1 with the root that steps from the load the way h points reach, else -1
+ * with the refused one (doc/MODEL.md "Clutch unlock"). i_dot's last call is
+ * always at out's own trial torque.
  */
 int cvt_clutch_locked_solve(const struct cvt_clutch_spec *c, const struct cvt_clutch_line *l,
 			    double (*i_dot)(double T_2, void *ctx), void *ctx, double tol,

@@ -144,8 +144,12 @@ static void locked_solve_within_the_capacities_finds_the_stable_root(void **stat
 	struct cvt_clutch_line l = line(9.5, -100);
 	struct cvt_clutch_locked r, in;
 	double tol = 1e-10;
-	assert_int_equal(cvt_clutch_locked_solve(&c, &l, stiff_cam_rate, NULL, tol, &r), 0);
-	assert_true(r.T_req < -60); /* the root past the capacities [-8, 15] */
+	/* the secant's root past the capacities [-8, 15] is an unstable one
+	 * (h rises through it): h(T_load) < 0 points away from it, so it is
+	 * not the lock's; nothing turns h back below the load: -1, the
+	 * secant's root in out */
+	assert_int_equal(cvt_clutch_locked_solve(&c, &l, stiff_cam_rate, NULL, tol, &r), -1);
+	assert_true(r.T_req < -60);
 	assert_int_equal(cvt_clutch_locked_solve_within(&c, &l, stiff_cam_rate, NULL, -8, 15, tol, &in), 0);
 	assert_true(in.T_req > -8 && in.T_req < 15);
 	check_locked(&c, &l, stiff_cam_rate(in.T_req, NULL), &in);
@@ -192,6 +196,42 @@ static void locked_solve_within_follows_h_from_the_load(void **state)
 	 * backward grows (-1: not locked) */
 	l.T_load = -20;
 	assert_int_equal(cvt_clutch_locked_solve_within(&c, &l, two_roots_rate, &l, -78, 124, tol, &r), -1);
+}
+
+/* The i' that makes T_req(i'(T)) = T + g(T) on the test's line, g = -a (T -
+ * 30)(T + 20)(T + 74): stable roots at 30 and -74, an unstable one at -20
+ * between (the Baja with k_shift 5 and c_q 1 at 0.894 s: its load 30.5 N*m
+ * beside the stable root at 30.1, and one at -73.9 that the secant reached
+ * from the load's steep h). */
+static double three_roots_rate(double T_2, void *ctx)
+{
+	const struct cvt_clutch_line *l = ctx;
+	double J_b = typical().J_bell;
+	double want = T_2 - 0.05 * (T_2 - 30) * (T_2 + 20) * (T_2 + 74);
+	double e = want >= 0 ? 1 / l->eta : l->eta;
+	double B = (want * (l->J_f + e * l->i * l->i * J_b) - J_b * l->i * l->A) / l->J_f;
+	return (B - l->T_load) / (J_b * l->w_f);
+}
+
+/* The lock's root is the one the torque reaches from the load (doc/MODEL.md
+ * "Clutch unlock"): the secant's first trial T_req(T_load) = T_load + h
+ * lands far past the stable root next to the load when h is steep; the root
+ * it settles on there is refused (1: the root reached from the load
+ * instead), whichever side of the load it lies on. */
+static void locked_solve_takes_the_root_reached_from_the_load(void **state)
+{
+	(void)state;
+	struct cvt_clutch_spec c = typical();
+	double tol = 1e-10;
+	double loads[] = { 30.5, 31, 35, 29.5, 25, -73, -80, -19 };
+	double roots[] = { 30, 30, 30, 30, 30, -74, -74, 30 };
+	for (size_t k = 0; k < sizeof loads / sizeof loads[0]; k++) {
+		struct cvt_clutch_line l = line(9.5, loads[k]);
+		struct cvt_clutch_locked r;
+		int rc = cvt_clutch_locked_solve(&c, &l, three_roots_rate, &l, tol, &r);
+		assert_true(rc == 0 || rc == 1);
+		assert_close(r.T_req, roots[k], 1e-8);
+	}
 }
 
 static void modes_and_events(void **state)
@@ -254,6 +294,7 @@ int main(void)
 		cmocka_unit_test(locked_solve_finds_the_forces_law_fixed_point),
 		cmocka_unit_test(locked_solve_within_the_capacities_finds_the_stable_root),
 		cmocka_unit_test(locked_solve_within_follows_h_from_the_load),
+		cmocka_unit_test(locked_solve_takes_the_root_reached_from_the_load),
 		cmocka_unit_test(modes_and_events),
 		cmocka_unit_test(refuses_bad_specs),
 	};
