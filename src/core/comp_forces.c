@@ -96,7 +96,10 @@ static const struct cvt_param_info params[] = {
 	CVT_PARAM_REAL_ROW("k_p", k_p, "N/mm", 1e3, 0, 0, 1e4, 0, "primary spring rate"),
 	CVT_PARAM_REAL_ROW("F_s0", F_s0, "N", 1, 600, 0, 1e5, 0, "contra spring preload at ratio_min"),
 	CVT_PARAM_REAL_ROW("k_s", k_s, "N/mm", 1e3, 15, 0, 1e4, 0, "contra spring rate"),
-	CVT_PARAM_REAL_ROW("r_cam", r_cam, "mm", 1e-3, 30, 0, 500, CVT_PARAM_OPEN_MIN, "torque cam radius"),
+	/* at least 1 mm: the cam's and the torsion spring's thrust go as 1/r_cam,
+	 * and below a micrometre they are giganewtons, which stopped the Baja at
+	 * t = 0 (doc/MODEL.md "Stiff corners"); no cam is a millimetre */
+	CVT_PARAM_REAL_ROW("r_cam", r_cam, "mm", 1e-3, 30, 1, 500, 0, "torque cam radius"),
 	CVT_PARAM_REAL_ROW("theta_cam", theta_cam, "deg", DEG, 40, 1, 89, 0, "torque cam helix angle"),
 	CVT_PARAM_REAL_ROW("kappa", kappa, "-", 1, 0.5, 0, 1, 0, "share of the secondary torque on the cam's movable half (0: no cam)"),
 	CVT_PARAM_REAL_ROW("c_q", c_q, "-", 1, 0, 0, 10, 0, "torque term of the belt thrust ratio Q"),

@@ -74,3 +74,22 @@ for case in "$SC 5000 100000 45" "$SC 300 10000 45" "$SC 5000 10000 45" "$MO 500
 		$1 == "energy_residual" { r = $2 } $1 == "loss_cvt" { l = $2 }
 		END { exit !(r < 1e-8 && r > -1e-8 && l >= 0) }' "$TMP/e.txt"
 done
+
+# issue 24: a torque cam of 1e-6 mm (the open minimum's corner) pushed the
+# Baja's secondary with 2e9 N through its torsion spring and failed at
+# t = 0; r_cam is refused below 1 mm with its range, every front end alike
+for preset in scenarios/vehicles/baja-ch440.scn $SC $MO; do
+	expect_status "$(basename "$preset" .scn), r_cam 1e-6 mm: refused" 2 $B run "$preset" --set r_cam=1e-6
+	expect_text "... naming the parameter, the value and the range" "$TMP/err" \
+		"r_cam = 1e-06 is out of range: allowed [1, 500] mm"
+	check "... nothing on stdout" test ! -s "$TMP/out"
+done
+printf 'include %s\nset r_cam 0.5\n' "$CVT_TOP/scenarios/vehicles/baja-ch440.scn" >"$TMP/cam.scn"
+expect_status "a scenario's set r_cam 0.5: check refuses it" 2 $B check "$TMP/cam.scn"
+expect_text "... with its line" "$TMP/err" "cam.scn:2"
+expect_status "sweep --vary r_cam=0.5,30: refused" 2 $B sweep scenarios/vehicles/baja-ch440.scn --vary r_cam=0.5,30
+expect_status "the Baja at r_cam 1 mm: runs to the end" 0 $B run scenarios/vehicles/baja-ch440.scn --set r_cam=1 \
+	--metric energy_residual,loss_cvt
+check "... the ledger closes, the CVT loss >= 0" awk -F= '
+	$1 == "energy_residual" { r = $2 } $1 == "loss_cvt" { l = $2 }
+	END { exit !(r < 1e-6 && r > -1e-6 && l >= 0) }' "$TMP/out"
