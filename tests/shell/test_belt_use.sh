@@ -71,10 +71,13 @@ for preset in $SC $MO; do
 done
 printf 'include %s\nset c_q 2.55\nat 4.54 set throttle 0\n' "$CVT_TOP/$SC" >"$TMP/cq.scn"
 expect_status "scooter, c_q 2.55, throttle 0 at 4.54 s: exit 0" 0 $B run "$TMP/cq.scn"
-# (the preset's engine drag loads the belt harder after the throttle closes:
-# 2.15925 at 5.186 s without it; doc/VARIATOR-calibration.md "Engine braking
-# (issue 22)")
-expect_text "... the note names the use past 1 and when" "$TMP/err" "belt_use reaches 2.20791 at t = 4.867 s"
+# (the preset's engine drag loads the belt harder after the throttle closes;
+# doc/VARIATOR-calibration.md "Engine braking (issue 22)". The locked
+# clutch's torque crosses the cam's corner at 4.79 s, where its root is now
+# the one reached from the load: the clutch stays locked instead of slipping
+# back at its overrun capacity, and the note moved from 2.20791 at 4.867 s;
+# doc/MODEL.md "Clutch unlock")
+expect_text "... the note names the use past 1 and when" "$TMP/err" "belt_use reaches 2.08878 at t = 5.26 s"
 expect_status "sweep --strict: a point past 1 fails, exit 1" 1 $B sweep $SC --vary mu_belt=1e-6,0.4 \
 	--metric belt_use_max --strict --jobs 1
 check "... that point's error column says why" grep -q '^1e-06,,"belt_use reaches .*(--strict)"$' "$TMP/out"
