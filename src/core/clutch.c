@@ -51,6 +51,19 @@ double cvt_clutch_capacity(const struct cvt_clutch_spec *c, double w_2, int dir)
 	return c->n_shoes * c->mu * c->R_drum * cvt_clutch_shoe_force(c, w_2) * energising(c, dir);
 }
 
+void cvt_clutch_capacities(const struct cvt_clutch_spec *c, double w_2, double *fwd, double *back)
+{
+	/* cvt_clutch_capacity's product, the shoes' force made once (max(0,
+	 * F) as a comparison: fmax is a call, the same value for every F) */
+	double w = w_2 < 0 ? -w_2 : w_2;
+	if (w > SHOE_SPEED_MAX)
+		w = SHOE_SPEED_MAX; /* as cvt_clutch_shoe_force */
+	double F = c->m_shoe * c->r_shoe * w * w - c->F_shoe;
+	double per = c->n_shoes * c->mu * c->R_drum * (F > 0 ? F : 0);
+	*fwd = per * energising(c, 1);
+	*back = per * energising(c, -1);
+}
+
 double cvt_clutch_engage_speed(const struct cvt_clutch_spec *c)
 {
 	return sqrt(c->F_shoe / (c->m_shoe * c->r_shoe));
@@ -313,6 +326,13 @@ double cvt_belt_slip_capacity(double T_cap1, double i, double eta, int eta_paper
 	 * the paper's mode), eta while the wheel drives */
 	double per_e = dir >= 0 || eta_paper ? eta : 1 / eta;
 	return T_cap1 * per_e / i;
+}
+
+void cvt_belt_slip_capacities(double T_cap1, double i, double eta, int eta_paper, double *fwd, double *back)
+{
+	/* cvt_belt_slip_capacity's two directions, the same values bit for bit */
+	*fwd = T_cap1 * eta / i;
+	*back = T_cap1 * (eta_paper ? eta : 1 / eta) / i;
 }
 
 int cvt_clutch_state(const struct cvt_clutch_spec *c, enum cvt_clutch_mode mode, double w_2)

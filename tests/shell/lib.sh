@@ -25,16 +25,33 @@ expect_status() {
 	fi
 }
 
+# has_text FILE TEXT: a line of FILE holds TEXT literally (grep -qF's
+# answer). The first 20 lines by the shell's own read, a longer file by
+# grep: a process costs ~5 ms of CPU here, and test_cli_run alone asks
+# ~340 times, of one-line messages (3.7 -> 2.8 s CPU); dash reads a byte a
+# call, so a long file is grep's.
+has_text() {
+	_lib_n=0
+	while IFS= read -r _lib_line || [ -n "$_lib_line" ]; do
+		case $_lib_line in *"$2"*) return 0 ;; esac
+		_lib_n=$((_lib_n + 1))
+		[ "$_lib_n" -lt 20 ] || { grep -qF -- "$2" "$1"; return; }
+	done <"$1"
+	return 1
+}
+
 # expect_text NAME FILE TEXT: FILE contains TEXT literally.
 expect_text() {
-	if grep -qF -- "$3" "$2"; then ok "$1"; else
+	if has_text "$2" "$3"; then ok "$1"; else
 		not_ok "$1 (no '$3' in $2)"; sed 's/^/#   /' "$2" | head -5
 	fi
 }
 
-# expect_same NAME FILE1 FILE2: byte-identical.
+# expect_same NAME FILE1 FILE2: byte-identical, and not both empty (two
+# runs that printed nothing agree, and prove nothing).
 expect_same() {
-	if cmp -s "$2" "$3"; then ok "$1"; else not_ok "$1 ($2 and $3 differ)"; diff "$2" "$3" | head -10 | sed 's/^/#   /'; fi
+	if [ ! -s "$2" ] && [ ! -s "$3" ]; then not_ok "$1 ($2 and $3 are both empty)"
+	elif cmp -s "$2" "$3"; then ok "$1"; else not_ok "$1 ($2 and $3 differ)"; diff "$2" "$3" | head -10 | sed 's/^/#   /'; fi
 }
 
 # golden NAME FILE: FILE is tests/golden/NAME (CVT_UPDATE_GOLDEN=1 rewrites it).
@@ -47,8 +64,49 @@ golden() { # NAME FILE
 	fi
 }
 
-# val KEY FILE: a key's value in a `--summary` output.
-val() { sed -n "s/^$1=//p" "$2"; }
+# The test's own output, for a failure found inside $(...) (val's).
+exec 9>&1
+
+# has_key KEY FILE: a `--summary` output has KEY.
+has_key() { grep -q "^$1=" "$2" 2>/dev/null; }
+
+# val KEY FILE: a key's value in a `--summary` output. A key that is not
+# there is a failure of its own: an empty value would otherwise pass
+# every comparison written as awk's (`"" <= 1e-8` is true).
+val() {
+	if has_key "$1" "$2"; then
+		sed -n "s/^$1=//p" "$2"
+	else
+		echo "not ok - summary key $1 missing from $2" >&9
+	fi
+}
+
+# equal A B: A is B, and not empty (two values that are both missing agree,
+# and prove nothing).
+equal() { [ -n "$1" ] && [ "$1" = "$2" ]; }
+
+# num V...: every V is a finite number written in decimal; an empty value,
+# nan or inf is not (awk compares those as text, and "" <= 1e-8 is true).
+num() {
+	for _lib_v in "$@"; do
+		awk -v v="$_lib_v" 'BEGIN { exit !(v ~ /^[ ]*[-+]?([0-9]+[.]?[0-9]*|[.][0-9]+)([eE][-+]?[0-9]+)?[ ]*$/) }' || return 1
+	done
+}
+
+# nums V... -- COMMAND...: COMMAND's status where every V is a number (num),
+# a failure where one is not: for a comparison written as awk's.
+nums() {
+	while [ $# -gt 0 ] && [ "$1" != -- ]; do num "$1" || return 1; shift; done
+	shift; "$@"
+}
+
+# rows N FILE: FILE has at least N lines (a check that reads rows reads some).
+rows() { [ -f "$2" ] && [ "$(wc -l <"$2")" -ge "$1" ]; }
+
+# rel_close A B REL: A and B are numbers and |A - B| <= REL |B|.
+rel_close() {
+	num "$1" "$2" && awk -v a="$1" -v b="$2" -v r="$3" 'BEGIN { d = a - b; if (d < 0) d = -d; if (b < 0) b = -b; exit !(d <= r * b) }'
+}
 
 # within V LO HI: V is a number in [LO, HI] (nan and empty are not).
 within() { awk -v v="$1" -v lo="$2" -v hi="$3" 'BEGIN { exit !(v + 0 == v && v >= lo && v <= hi) }'; }

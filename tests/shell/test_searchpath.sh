@@ -47,9 +47,9 @@ E="HOME=$H CVTBENCH_PATH=$P1:$P2 XDG_DATA_HOME=$XH XDG_DATA_DIRS=$S1:$S2"
 	check "a relative XDG_DATA_HOME is ignored (~/.local/share instead)" \
 		test "$(which_file only-home.scn HOME="$H" XDG_DATA_HOME=xdghome XDG_DATA_DIRS="$S1")" = "$H/.local/share/cvtbench/scenarios/only-home.scn"
 	(cd "$TMP" && env HOME="$H" XDG_DATA_HOME=xdghome "$B" scenarios --path) >"$TMP/path-rel"
-	check "a relative XDG_DATA_HOME is not on the path" sh -c "! grep -q '^xdghome' '$TMP/path-rel'"
-	check "a relative XDG_DATA_DIRS entry is ignored" \
-		test -z "$(cd "$TMP" && env HOME="$H" XDG_DATA_DIRS=sys1:"$S2" "$B" scenarios --path | grep -v "^/")"
+	check "a relative XDG_DATA_HOME is not on the path" sh -c "test -s '$TMP/path-rel' && ! grep -q '^xdghome' '$TMP/path-rel'"
+	(cd "$TMP" && env HOME="$H" XDG_DATA_DIRS=sys1:"$S2" "$B" scenarios --path) >"$TMP/path-rel2"
+	check "a relative XDG_DATA_DIRS entry is ignored" sh -c "test -s '$TMP/path-rel2' && ! grep -qv '^/' '$TMP/path-rel2'"
 }
 
 # a name present in every place: the first place wins, in the documented order
@@ -155,7 +155,7 @@ check "scenarios: the first copy is listed plainly" grep -q "^only-p1.scn  *$P1 
 check "scenarios: sub-folders give NAME with its folder part" grep -q "^sub/only-s2.scn " "$TMP/list"
 env_all "$B" scenarios --names >"$TMP/names"
 check "--names: each name once, sorted" test "$(grep -c '^only-p1.scn$' "$TMP/names")" = 1
-check "--names: sorted" sh -c "LC_ALL=C sort -c '$TMP/names'"
+check "--names: sorted" sh -c "test -s '$TMP/names' && LC_ALL=C sort -c '$TMP/names'"
 check "--names: nothing but names" sh -c "! grep -q ' ' '$TMP/names'"
 (cd "$TMP" && env_all "$B" scenarios --path) >"$TMP/path"
 check "--path: CVTBENCH_PATH, XDG_DATA_HOME, XDG_DATA_DIRS in order" \

@@ -6,6 +6,34 @@
 #include <string.h>
 #include "cvtbench/core/sim.h"
 #include "cvtbench/core/params.h"
+#include "cvtbench/core/channels.h"
+
+/* A shipped channel's value at a point (its row by name: a component's
+ * outputs are read as the front ends read them) */
+static inline double point_channel(const struct cvt_point *pt, const char *name)
+{
+	int k = cvt_channel_find(name);
+	assert_true(k >= 0);
+	return cvt_channel_value(&cvt_channel_table(NULL)[k], pt);
+}
+
+/* A parameter's SI value as stored (no unit round trip), and storing one:
+ * the components' own parameters have no field of struct cvt_params */
+static inline double param_si(const struct cvt_params *p, const char *name)
+{
+	const struct cvt_param_info *pi = cvt_param_find(name);
+	assert_non_null(pi);
+	double v;
+	memcpy(&v, (const char *)p + pi->offset, sizeof v);
+	return v;
+}
+
+static inline void param_si_set(struct cvt_params *p, const char *name, double v)
+{
+	const struct cvt_param_info *pi = cvt_param_find(name);
+	assert_non_null(pi);
+	memcpy((char *)p + pi->offset, &v, sizeof v);
+}
 
 struct recording {
 	struct cvt_point *pts;
@@ -53,6 +81,49 @@ static inline void record_run(const struct cvt_params *p, double every, int geom
 	advance_or_fail(sim, p->t_end);
 	cvt_sim_flush(sim);
 	cvt_sim_free(sim);
+}
+
+/* The points at 4, 3, 2, 1 us before t_event of a run of p (its times in
+ * times[]): an event's margin read just before it. */
+static inline void record_before(const struct cvt_params *p, double t_event, double times[4],
+				 struct recording *r)
+{
+	for (int k = 0; k < 4; k++)
+		times[k] = t_event - (4 - k) * 1e-6;
+	struct cvt_sim *sim = sim_or_fail(p);
+	assert_int_equal(cvt_sim_add_times(sim, times, 4, 0, record_point, r, NULL), 0);
+	advance_or_fail(sim, t_event + 1e-3);
+	cvt_sim_flush(sim);
+	cvt_sim_free(sim);
+	assert_int_equal(r->n, 4);
+}
+
+/* The zero of the cubic through (t[k], g[k]), k = 0..3, near t[3]:
+ * Newton on the Lagrange form from the last point (an event's margin read
+ * just before it, extrapolated to its root). */
+static inline double cubic_zero(const double times[4], const double g[4])
+{
+	double t = times[3];
+	for (int it = 0; it < 20; it++) {
+		double v = 0, d = 0;
+		for (int a = 0; a < 4; a++) {
+			double la = 1, dla = 0;
+			for (int b = 0; b < 4; b++) {
+				if (b == a)
+					continue;
+				double prod = 1;
+				for (int c = 0; c < 4; c++)
+					if (c != a && c != b)
+						prod *= (t - times[c]) / (times[a] - times[c]);
+				dla += prod / (times[a] - times[b]);
+				la *= (t - times[b]) / (times[a] - times[b]);
+			}
+			v += g[a] * la;
+			d += g[a] * dla;
+		}
+		t -= v / d;
+	}
+	return t;
 }
 
 static inline void set_or_fail(struct cvt_params *p, const char *assignment)
