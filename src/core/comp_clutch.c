@@ -853,7 +853,8 @@ static int rigid(const struct cvt_model *m, const struct cvt_slots *s)
  * (m_shoe 5 kg with F_shoe 1e5 N: about 3400 /s at engagement), where
  * ERK8's stages diverged; the presets' shoes stay far below 2000 /s. Behind a
  * slipping belt the slope holds the belt's secondary side back instead
- * (rate dT_cc/dw_2 / J_secondary): the larger of the two.
+ * (rate dT_cc/dw_2 / J_secondary): the larger of the two; behind a gripping
+ * one the flywheel's.
  */
 static double stiffness(const struct cvt_model *m, const struct cvt_slots *s, double t, const double *y)
 {
@@ -870,8 +871,9 @@ static double stiffness(const struct cvt_model *m, const struct cvt_slots *s, do
 	double slope = c->spec.n_shoes * c->spec.mu * c->spec.R_drum * 2 * c->spec.m_shoe * c->spec.r_shoe *
 		       w_2 * c->spec.self_energise;
 	double rate = e * i * i * slope / p->Jf;
-	if (c->place > 0)
-		rate = fmax(rate, slope / cpriv(m, &m->slots[m->chain[c->place - 1]])->spec.J_bell);
+	const struct clutch *up = c->place > 0 ? cpriv(m, &m->slots[m->chain[c->place - 1]]) : NULL;
+	if (up && up->mode != CVT_CLUTCH_LOCKED) /* gripping, the flywheel takes it */
+		rate = fmax(rate, slope / up->spec.J_bell);
 	return rate;
 }
 
