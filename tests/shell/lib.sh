@@ -108,6 +108,14 @@ rel_close() {
 	num "$1" "$2" && awk -v a="$1" -v b="$2" -v r="$3" 'BEGIN { d = a - b; if (d < 0) d = -d; if (b < 0) b = -b; exit !(d <= r * b) }'
 }
 
+# ledger_closes FILE TOL: a --metric/--summary output whose energy_residual
+# lies within +-TOL and whose loss_cvt is >= 0 (both there, both numbers).
+ledger_closes() {
+	_lib_r=$(val energy_residual "$1"); _lib_l=$(val loss_cvt "$1")
+	nums "$_lib_r" "$_lib_l" -- awk -v r="$_lib_r" -v l="$_lib_l" -v tol="$2" \
+		'BEGIN { exit !(r < tol && r > -tol && l >= 0) }'
+}
+
 # within V LO HI: V is a number in [LO, HI] (nan and empty are not).
 within() { awk -v v="$1" -v lo="$2" -v hi="$3" 'BEGIN { exit !(v + 0 == v && v >= lo && v <= hi) }'; }
 

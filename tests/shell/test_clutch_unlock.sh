@@ -19,7 +19,7 @@ locked_over() {
 			T = $c["T_clutch"]; if (T < 0) T = -T
 			if (T > $c["T_clutch_cap"] * (1 + 1e-6) + 1e-9) n++
 		}
-		END { print n + 0 }' "$1"
+		END { print ((NR > 1 && ("clutch_state" in c)) ? n + 0 : "none") }' "$1"
 }
 # slip_against FILE: slipping rows whose friction torque drives the
 # faster side (the slip direction of the mode against the speeds: the slip
@@ -28,9 +28,10 @@ slip_against() {
 	awk -F, 'NR == 1 { for (k = 1; k <= NF; k++) c[$k] = k; next }
 		$c["clutch_state"] == 1 && $c["T_clutch"] * ($c["n_s_rpm"] - $c["n_bell_rpm"]) < 0 &&
 		($c["n_s_rpm"] - $c["n_bell_rpm"])^2 > 1e-4 { n++ }
-		END { print n + 0 }' "$1"
+		END { print ((NR > 1 && ("clutch_state" in c)) ? n + 0 : "none") }' "$1"
 }
-# state_at FILE T: clutch_state in the row at time T
+# state_at FILE T: clutch_state in the row at time T (nothing: no such
+# row; the checks ask nums of it)
 state_at() {
 	awk -F, -v t="$2" 'NR == 1 { for (k = 1; k <= NF; k++) c[$k] = k; next }
 		$1 + 0 == t + 0 { print $c["clutch_state"]; exit }' "$1"
@@ -46,7 +47,7 @@ expect_status "hill climb at part throttle: runs" 0 $B run "$TMP/hill.scn" --csv
 check "hill climb: never locked above the capacity (the engine falls below engagement)" \
 	test "$(locked_over "$TMP/hill.csv")" = 0
 check "hill climb: the clutch has let go at the end (capacity 0 at 1394 rpm before)" \
-	test "$(state_at "$TMP/hill.csv" 30)" != 2
+	nums "$(state_at "$TMP/hill.csv" 30)" -- test "$(state_at "$TMP/hill.csv" 30)" != 2
 
 for preset in $SC $MO; do
 	name=$(basename "$preset" .scn)
@@ -67,7 +68,7 @@ for preset in $SC $MO; do
 			expect_status "$name, $law: rolling start at n0 $n0 (below engagement): runs" 0 \
 				$B run "$preset" --set start=rolling --set n0=$n0 --set ratio_law=$law --set t_end=3 \
 				--csv "$TMP/r.csv" --every 0.001
-			check "... does not start locked with capacity 0" test "$(state_at "$TMP/r.csv" 0)" != 2
+			check "... does not start locked with capacity 0" nums "$(state_at "$TMP/r.csv" 0)" -- test "$(state_at "$TMP/r.csv" 0)" != 2
 			check "... never locked above the capacity" test "$(locked_over "$TMP/r.csv")" = 0
 		done
 	done
@@ -91,9 +92,7 @@ at 10 set kt 3000"; do
 	printf 'include %s\n%s\n' "$CVT_TOP/$SC" "$extra" >"$TMP/e.scn"
 	what=$(echo "$extra" | tr '\n' ';')
 	expect_status "scooter, $what: runs (no energy created)" 0 $B run "$TMP/e.scn" --metric loss_cvt,energy_residual
-	check "... the CVT loss is >= 0 and the ledger closes" awk -F= '
-		$1 == "loss_cvt" { l = $2 } $1 == "energy_residual" { r = $2 }
-		END { exit !(l >= 0 && r < 1e-6) }' "$TMP/out"
+	check "... the CVT loss is >= 0 and the ledger closes" ledger_closes "$TMP/out" 1e-6
 done
 # item 5's stiff shift law (doc/MODEL.md "Clutch unlock"): |dT_req/dT| >> 1,
 # so T = T_req(i'(T)) has roots far past the capacities beside the one
@@ -107,9 +106,7 @@ check "... never locked above the capacity" test "$(locked_over "$TMP/stiff.csv"
 check "... no slip against the speeds" test "$(slip_against "$TMP/stiff.csv")" = 0
 check "... still locked at 1.64 s, where the remote root stopped it" test "$(state_at "$TMP/stiff.csv" 1.64)" = 2
 $B run "$TMP/e.scn" --metric energy_residual,loss_cvt >"$TMP/e.txt"
-check "... the ledger closes (<= 1e-8) and the CVT loss is >= 0" awk -F= '
-	$1 == "loss_cvt" { l = $2 } $1 == "energy_residual" { r = $2 }
-	END { exit !(l >= 0 && r < 1e-8 && r > -1e-8) }' "$TMP/e.txt"
+check "... the ledger closes (<= 1e-8) and the CVT loss is >= 0" ledger_closes "$TMP/e.txt" 1e-8
 # its neighbours along k_shift, and the moped's (a stable root inside with
 # h < 0 at both capacities near its high stop at 8.0 s: the torque reaches
 # it from the load; before, its slip created energy at 8.209 s)
@@ -138,19 +135,17 @@ locked_jump() {
 		{ s = $c["clutch_state"]; T = $c["T_clutch"]
 		  if (s == 2 && ps == 2) { d = T - pT; if (d < 0) d = -d; if (d > m) m = d }
 		  ps = s; pT = T }
-		END { print m + 0 }' "$1"
+		END { print ((NR > 1 && ("clutch_state" in c)) ? m + 0 : "none") }' "$1"
 }
 for k in 20 30 40 50; do
 	expect_status "scooter, k_shift $k, c_q 0.4213, mu_clutch 0.6465: runs to the end" 0 \
 		$B run $SC --set k_shift=$k --set c_q=0.4213 --set mu_clutch=0.6465 --csv "$TMP/k.csv" --every 0.001
 	check "... no jump of the locked torque ($(locked_jump "$TMP/k.csv") N*m)" \
-		awk -v d="$(locked_jump "$TMP/k.csv")" 'BEGIN { exit !(d < 2) }'
+		within "$(locked_jump "$TMP/k.csv")" 0 2
 	check "... never locked above the capacity" test "$(locked_over "$TMP/k.csv")" = 0
 	check "... no slip against the speeds" test "$(slip_against "$TMP/k.csv")" = 0
 	$B run $SC --set k_shift=$k --set c_q=0.4213 --set mu_clutch=0.6465 --metric energy_residual,loss_cvt >"$TMP/e.txt"
-	check "... the ledger closes (<= 1e-7) and the CVT loss is >= 0" awk -F= '
-		$1 == "loss_cvt" { l = $2 } $1 == "energy_residual" { r = $2 }
-		END { exit !(l >= 0 && r < 1e-7 && r > -1e-7) }' "$TMP/e.txt"
+	check "... the ledger closes (<= 1e-7) and the CVT loss is >= 0" ledger_closes "$TMP/e.txt" 1e-7
 done
 # neighbours that failed the same way: the moped, the Baja's belt (clutch
 # primary: the same locked equations), a larger torque term
@@ -160,9 +155,7 @@ for case in "$MO 35 0.4213" "$MO 5 3" "$MO 20 1" "scenarios/vehicles/baja-ch440.
 	set -- $case
 	expect_status "$(basename "$1" .scn), k_shift $2, c_q $3: runs to the end" 0 \
 		$B run "$1" --set k_shift=$2 --set c_q=$3 --metric energy_residual,loss_cvt
-	check "... the ledger closes (<= 1e-7) and the CVT loss is >= 0" awk -F= '
-		$1 == "loss_cvt" { l = $2 } $1 == "energy_residual" { r = $2 }
-		END { exit !(l >= 0 && r < 1e-7 && r > -1e-7) }' "$TMP/out"
+	check "... the ledger closes (<= 1e-7) and the CVT loss is >= 0" ledger_closes "$TMP/out" 1e-7
 done
 
 # a lock located short of the meeting at a loose tolerance (issue 24: the
@@ -173,7 +166,8 @@ loose="--set rtol=1e-5 --set m_roller=14 --set F_s0=850 --set k_s=17"
 $CVTBENCH run "$CVT_TOP/scenarios/vehicles/scooter-125.scn" $loose --summary >"$TMP/loose" 2>"$TMP/loose.err"
 check "rtol 1e-5, m_roller 14, F_s0 850, k_s 17: runs to the end ($(head -c 120 "$TMP/loose.err"))" test ! -s "$TMP/loose.err"
 $CVTBENCH run "$CVT_TOP/scenarios/vehicles/scooter-125.scn" --set m_roller=14 --set F_s0=850 --set k_s=17 --summary >"$TMP/tight"
-check "... locks within 1 ms of the default tolerance's lock ($(sed -n 's/^t_lockup=//p' "$TMP/loose") against $(sed -n 's/^t_lockup=//p' "$TMP/tight"))" \
-	awk -v a="$(sed -n 's/^t_lockup=//p' "$TMP/loose")" -v b="$(sed -n 's/^t_lockup=//p' "$TMP/tight")" 'BEGIN { d = a - b; exit !(d < 1e-3 && d > -1e-3) }'
-check "... its ledger closes to 1e-6 ($(sed -n 's/^energy_residual=//p' "$TMP/loose"))" \
-	awk -v r="$(sed -n 's/^energy_residual=//p' "$TMP/loose")" 'BEGIN { exit !(r < 1e-6 && r > -1e-6) }'
+a=$(val t_lockup "$TMP/loose") b=$(val t_lockup "$TMP/tight")
+check "... locks within 1 ms of the default tolerance's lock ($a against $b)" \
+	nums "$a" "$b" -- awk -v a="$a" -v b="$b" 'BEGIN { d = a - b; exit !(d < 1e-3 && d > -1e-3) }'
+check "... its ledger closes to 1e-6 ($(val energy_residual "$TMP/loose"))" \
+	within "$(val energy_residual "$TMP/loose")" -1e-6 1e-6

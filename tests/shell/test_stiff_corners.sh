@@ -23,9 +23,7 @@ for preset in $SC $MO; do
 	for rt in 2e-5 1e-4 0.01; do
 		expect_status "$name, ramp_travel $rt mm (a short curved ramp): runs to the end" 0 \
 			$B run "$preset" --set ramp_travel=$rt --metric top_speed_kmh,energy_residual,loss_cvt
-		check "... the ledger closes, the CVT loss >= 0" awk -F= '
-			$1 == "energy_residual" { r = $2 } $1 == "loss_cvt" { l = $2 }
-			END { exit !(r < 1e-6 && l >= 0) }' "$TMP/out"
+		check "... the ledger closes, the CVT loss >= 0" ledger_closes "$TMP/out" 1e-6
 	done
 done
 
@@ -70,9 +68,7 @@ for case in "$SC 5000 100000 45" "$SC 300 10000 45" "$SC 5000 10000 45" "$MO 500
 		END { if (!found) exit 1; w = sqrt(f / (m * 1e-3 * r * 1e-3)) * 30 / 3.14159265358979
 		      d = n - w; exit !(d * d < 1e-4 * w * w) }' "$TMP/shoe.csv"
 	$B run "$1" --set m_shoe=$2 --set F_shoe=$3 --metric energy_residual,loss_cvt >"$TMP/e.txt"
-	check "... the ledger closes, the CVT loss >= 0" awk -F= '
-		$1 == "energy_residual" { r = $2 } $1 == "loss_cvt" { l = $2 }
-		END { exit !(r < 1e-8 && r > -1e-8 && l >= 0) }' "$TMP/e.txt"
+	check "... the ledger closes, the CVT loss >= 0" ledger_closes "$TMP/e.txt" 1e-8
 done
 
 # issue 24: a torque cam of 1e-6 mm (the open minimum's corner) pushed the
@@ -90,6 +86,4 @@ expect_text "... with its line" "$TMP/err" "cam.scn:2"
 expect_status "sweep --vary r_cam=0.5,30: refused" 2 $B sweep scenarios/vehicles/baja-ch440.scn --vary r_cam=0.5,30
 expect_status "the Baja at r_cam 1 mm: runs to the end" 0 $B run scenarios/vehicles/baja-ch440.scn --set r_cam=1 \
 	--metric energy_residual,loss_cvt
-check "... the ledger closes, the CVT loss >= 0" awk -F= '
-	$1 == "energy_residual" { r = $2 } $1 == "loss_cvt" { l = $2 }
-	END { exit !(r < 1e-6 && r > -1e-6 && l >= 0) }' "$TMP/out"
+check "... the ledger closes, the CVT loss >= 0" ledger_closes "$TMP/out" 1e-6
