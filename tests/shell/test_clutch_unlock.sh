@@ -77,10 +77,11 @@ done
 # item 7: the crossing of the overrun capacity with an undamped drive line
 # (the chatter that spent 36 s on one instant and failed at 8.05 s)
 for ct in 0 0.01 0.3 1; do
-	expect_status "scooter, ct = $ct: runs to the end" 0 $B run $SC --set ct=$ct --csv "$TMP/ct.csv" --every 0.001
+	# one run for the CSV and the keys (the summary does not depend on --every)
+	expect_status "scooter, ct = $ct: runs to the end" 0 $B run $SC --set ct=$ct --csv "$TMP/ct.csv" --every 0.001 \
+		--metric energy_residual
 	check "... never locked above the capacity" test "$(locked_over "$TMP/ct.csv")" = 0
-	$B run $SC --set ct=$ct --metric energy_residual >"$TMP/e.txt"
-	check "... the energy balances" awk -F= '$1 == "energy_residual" { ok = $2 < 1e-6 && $2 > -1e-6 } END { exit !ok }' "$TMP/e.txt"
+	check "... the energy balances" within "$(val energy_residual "$TMP/out")" -1e-6 1e-6
 done
 expect_status "moped, ct = 0: runs to the end" 0 $B run $MO --set ct=0 --csv "$TMP/ct.csv" --every 0.001
 check "... never locked above the capacity" test "$(locked_over "$TMP/ct.csv")" = 0
@@ -101,11 +102,12 @@ done
 # lock holds on the inside root: the run ends, never locked past the
 # capacity, the ledger closed, no slip against the speeds
 printf 'include %s\nset k_shift 9.74\nset c_q 0.4213\nset mu_clutch 0.6465\n' "$CVT_TOP/$SC" >"$TMP/e.scn"
-expect_status "scooter, the stiff shift law: runs to the end" 0 $B run "$TMP/e.scn" --csv "$TMP/stiff.csv" --every 0.001
+expect_status "scooter, the stiff shift law: runs to the end" 0 $B run "$TMP/e.scn" --csv "$TMP/stiff.csv" --every 0.001 \
+	--metric energy_residual,loss_cvt
+cp "$TMP/out" "$TMP/e.txt"
 check "... never locked above the capacity" test "$(locked_over "$TMP/stiff.csv")" = 0
 check "... no slip against the speeds" test "$(slip_against "$TMP/stiff.csv")" = 0
 check "... still locked at 1.64 s, where the remote root stopped it" test "$(state_at "$TMP/stiff.csv" 1.64)" = 2
-$B run "$TMP/e.scn" --metric energy_residual,loss_cvt >"$TMP/e.txt"
 check "... the ledger closes (<= 1e-8) and the CVT loss is >= 0" ledger_closes "$TMP/e.txt" 1e-8
 # its neighbours along k_shift, and the moped's (a stable root inside with
 # h < 0 at both capacities near its high stop at 8.0 s: the torque reaches
@@ -139,12 +141,13 @@ locked_jump() {
 }
 for k in 20 30 40 50; do
 	expect_status "scooter, k_shift $k, c_q 0.4213, mu_clutch 0.6465: runs to the end" 0 \
-		$B run $SC --set k_shift=$k --set c_q=0.4213 --set mu_clutch=0.6465 --csv "$TMP/k.csv" --every 0.001
+		$B run $SC --set k_shift=$k --set c_q=0.4213 --set mu_clutch=0.6465 --csv "$TMP/k.csv" --every 0.001 \
+		--metric energy_residual,loss_cvt
+	cp "$TMP/out" "$TMP/e.txt"
 	check "... no jump of the locked torque ($(locked_jump "$TMP/k.csv") N*m)" \
 		within "$(locked_jump "$TMP/k.csv")" 0 2
 	check "... never locked above the capacity" test "$(locked_over "$TMP/k.csv")" = 0
 	check "... no slip against the speeds" test "$(slip_against "$TMP/k.csv")" = 0
-	$B run $SC --set k_shift=$k --set c_q=0.4213 --set mu_clutch=0.6465 --metric energy_residual,loss_cvt >"$TMP/e.txt"
 	check "... the ledger closes (<= 1e-7) and the CVT loss is >= 0" ledger_closes "$TMP/e.txt" 1e-7
 done
 # neighbours that failed the same way: the moped, the Baja's belt (clutch
