@@ -738,14 +738,24 @@ void cvt_model_rhs_explain(const struct cvt_model *m, double t, const double *y,
 		       q.i, m->p.a, m->p.L, m->p.ratio_min, m->p.ratio_max);
 	else if (!isfinite(q.T_e))
 		APPEND(": the engine torque T_e is %g at %.6g rpm", q.T_e, q.wf * 30 / 3.14159265358979);
-	else if (!isfinite(q.T_2))
-		APPEND(": the secondary's torque T_2 is not finite (the clutch's locked equations)");
+	else if (!isfinite(q.T_s))
+		APPEND(": the shaft torque T_s is not finite (the spring)");
+	else if (!isfinite(q.T_2)) {
+		/* the coupling whose equations made it, in the mode they were in */
+		APPEND(": the secondary's torque T_2 is not finite (");
+		for (int k = 0; k < m->ncouplings; k++) {
+			const struct cvt_component *c = m->comp[m->chain[k]];
+			const char *w = c->mode_text ? c->mode_text(m, &m->slots[m->chain[k]]) : NULL;
+			APPEND("%sthe %s's equations%s%s", k ? ", " : "", c->name, w ? ", " : "", w ? w : "");
+		}
+		if (!m->ncouplings)
+			APPEND("the CVT's dynamics, T_s = %g N*m", q.T_s);
+		APPEND(")");
+	}
 	else if (!isfinite(q.T_p))
 		APPEND(": the primary's torque T_p is not finite (the CVT's equations, T_2 = %g N*m)", q.T_2);
 	else if (!isfinite(q.di))
 		APPEND(": the ratio rate is not finite (the shift law, i = %.6g)", q.i);
-	else if (!isfinite(q.T_s))
-		APPEND(": the shaft torque T_s is not finite (the spring)");
 	else
 		APPEND(" (i = %.6g, wf = %.6g rad/s, T_2 = %.6g N*m)", q.i, q.wf, q.T_2);
 #undef APPEND

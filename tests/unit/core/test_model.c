@@ -385,6 +385,35 @@ static void ledger_balance_by_kind(void **state)
 	}
 }
 
+/* A non-finite right-hand side is explained by the first quantity behind
+ * it in the order the passes make them: the spring's T_s before the
+ * coupling's T_2, and T_2 with the coupling and its mode. The final drive
+ * zeroed in the model's copy makes T_s / N_fd, the locked clutch's load,
+ * infinite while T_s stays finite. */
+static void rhs_explain_names_the_coupling(void **state)
+{
+	(void)state;
+	struct cvt_params p;
+	make_params(&configs[7], &p);
+	set_or_fail(&p, "start=rolling");
+	set_or_fail(&p, "n0=5000");
+	struct cvt_model m;
+	struct cvt_error err;
+	assert_int_equal(cvt_model_init_with(&m, &p, NULL, 0, &err), 0);
+	double y[CVT_MAX_STATES];
+	cvt_model_initial_state(&m, y);
+	char why[512];
+	m.p.final_drive = 0;
+	m.inv_final_drive = INFINITY;
+	cvt_model_rhs_explain(&m, 0, y, why, sizeof why);
+	print_message("%s\n", why);
+	assert_non_null(strstr(why, "the secondary's torque T_2 is not finite (the clutch's equations, clutch locked"));
+	y[state_of(&m, "twist")] = NAN;
+	cvt_model_rhs_explain(&m, 0, y, why, sizeof why);
+	print_message("%s\n", why);
+	assert_non_null(strstr(why, "the shaft torque T_s is not finite (the spring)"));
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -393,6 +422,7 @@ int main(void)
 		cmocka_unit_test(initial_point),
 		cmocka_unit_test(point_identities),
 		cmocka_unit_test(ledger_balance_by_kind),
+		cmocka_unit_test(rhs_explain_names_the_coupling),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }
