@@ -70,7 +70,7 @@ static int present(const struct cvt_params *p)
  * switches them at the restart) */
 static int friction(const struct cvt_model *m)
 {
-	return cvt_variator_has_friction(&m->var);
+	return m->var.friction; /* cvt_variator_has_friction at the variator's init */
 }
 
 static int slide_of(const struct cvt_model *m)

@@ -83,7 +83,10 @@ int cvt_variator_init(struct cvt_variator *v, const struct cvt_variator_spec *s,
 	v->cam_per_torque = s->kappa == 0 ? 0 : s->kappa / (s->r_cam * v->tan_cam);
 	v->capacity_per_force = 2 * s->mu_belt / v->cos_alpha;
 	v->xs_max = 2 * v->tan_alpha * (lo.rs - hi.rs);
-	return cvt_variator_profiles_init(v, err);
+	if (cvt_variator_profiles_init(v, err) != 0)
+		return -1;
+	v->friction = cvt_variator_has_friction(v);
+	return 0;
 }
 
 double cvt_variator_xp(const struct cvt_variator *v, double rp)
@@ -219,6 +222,7 @@ int cvt_variator_primary(const struct cvt_variator *v, double i, double w_f,
 	st->x_s = cvt_variator_xs(v, st->g.rs);
 	if (v->profiled_secondary || v->s.mu_cam > 0)
 		secondary_at(v, st);
+	st->sec_plain = v->profiled_secondary ? NAN : v->s.F_s0 + v->s.k_s * st->x_s;
 	if (v->profiled_primary) {
 		/* the lever n m w^2 r dr/dx as r/tan phi, phi the path's angle
 		 * (doc/MODEL.md "Ramp, flyweight and helix profiles") */
@@ -260,8 +264,12 @@ void cvt_variator_target(const struct cvt_variator *v, struct cvt_variator_state
 	/* the profiled secondary: its springs at this travel (secondary_at)
 	 * and the drive torque's share through the helix, as
 	 * cvt_secondary_profiled_force */
-	st->F_s = v->profiled_secondary ? st->sec_springs + v->s.kappa * (T_2 > 0 ? T_2 : 0) * st->sec_f
-					: cvt_secondary_force(v, st->x_s, T_2);
+	double drive = T_2 > 0 ? T_2 : 0;
+	if (v->profiled_secondary)
+		st->F_s = st->sec_springs + v->s.kappa * drive * st->sec_f;
+	else /* cvt_secondary_force's sum, its springs made once (sec_plain);
+	      * without a helix table the frictionless wedge is the constant */
+		st->F_s = st->sec_plain + v->cam_per_torque * drive;
 	st->T_cap2 = cvt_belt_capacity(v, st->F_s, st->g.rs);
 	st->tau2 = st->T_cap2 > 0 ? fabs(T_2) / st->T_cap2 : 0;
 	st->Q = st->wrap_ratio * (1 + v->s.c_q * st->tau2);
@@ -290,7 +298,9 @@ double cvt_shift_rate(const struct cvt_variator *v, enum cvt_ratio_stop stop, do
 {
 	if (stop != CVT_STOP_NONE)
 		return 0;
-	return v->s.k_shift * fabs(w_f) * (F_p - F_p_target) / fmax(F_p_target, 1.0);
+	/* fmax(F_p_target, 1) as a comparison (fmax is a call): the same
+	 * value for every F_p_target, NAN included */
+	return v->s.k_shift * fabs(w_f) * (F_p - F_p_target) / (F_p_target > 1.0 ? F_p_target : 1.0);
 }
 
 enum cvt_ratio_stop cvt_ratio_stop_of(const struct cvt_variator *v, double i, double F_p,

@@ -112,6 +112,9 @@ struct cvt_variator {
 	double helix_phi[CVT_HELIX_NODES], helix_f[CVT_HELIX_NODES]; /* rad, rad/m */
 	double profile_lo, profile_hi; /* x_p of the primary table's ends (NAN: none) */
 	double n_m;                  /* kg, the rollers' or flyweights' mass, all of them */
+	/* cvt_variator_has_friction, once: the forces law asks it a few
+	 * times a right-hand side (the locked clutch's fixed point) */
+	int friction;
 };
 
 /* The profiles' part of cvt_variator_init (variator_profiles.c). */
@@ -194,6 +197,11 @@ struct cvt_variator_state {
 	 * torsion spring's torque (N*m), the profiled secondary's springs at
 	 * T_2 = 0 (N) */
 	double sec_tan, sec_f, sec_torsion, sec_springs;
+	/* the plain secondary's springs F_s0 + k_s x_s (N; NAN with a helix
+	 * table or a torsion spring): F_s less the cam's share, the same
+	 * bits as cvt_secondary_force's sum, made once a state for the
+	 * fixed point's thrust targets */
+	double sec_plain;
 	/* shift friction, on the primary's axial coordinate (the forces law
 	 * fills them only where friction is on: cvt_variator_friction) */
 	double F_band_up, F_band_down; /* N: the dead band's edges above and below F_p* */
