@@ -135,7 +135,10 @@ double cvt_engine_drag_torque(const struct cvt_engine_curve *d, double w)
 {
 	/* held at the end values outside the points: at w_n, T_wot's formula
 	 * gives T_n exactly (its limiter has not started) */
-	return cvt_engine_curve_torque(d, fmin(w, d->w[d->n - 1]));
+	/* fmin as a comparison (fmin is a call): the same for every w, NAN
+	 * included, the last knot being positive */
+	double last = d->w[d->n - 1];
+	return cvt_engine_curve_torque(d, w < last ? w : last);
 }
 
 double cvt_governor_throttle(const struct cvt_throttle_spec *t, double w)

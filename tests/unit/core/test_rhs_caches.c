@@ -3,11 +3,13 @@
  * the formula it stands for does, bit for bit, on the presets and after a
  * parameter changes mid-run. The variator's: the friction flag
  * (cvt_variator_has_friction at init) and the plain secondary's springs
- * made once a state (sec_plain, cvt_secondary_force's sum).
+ * made once a state (sec_plain, cvt_secondary_force's sum). The tables'
+ * interval from a guess at the mean spacing: a bisection's.
  */
 #include "cmocka_all.h"
 #include "simtest.h"
 #include "cvtbench/core/components.h"
+#include "cvtbench/core/pchip.h"
 #include "cvtbench/core/variator.h"
 
 #include <math.h>
@@ -132,12 +134,60 @@ static void caches_follow_midrun_changes(void **state)
 	cvt_sim_free(sim);
 }
 
+/* The bisection cvt_pchip_interval stands for. */
+static int bisection(const struct cvt_pchip *t, double x)
+{
+	int lo = 0, hi = t->n - 1;
+	while (hi - lo > 1) {
+		int mid = (lo + hi) / 2;
+		if (x >= t->x[mid])
+			lo = mid;
+		else
+			hi = mid;
+	}
+	return lo;
+}
+
+static void interval_is_bisections(void **state)
+{
+	(void)state;
+	static const double even[] = { 1500, 2500, 3500, 4500, 5500, 6500, 7500, 8500, 9500 };
+	static const double uneven[] = { 0, 1e-3, 2, 2.5, 40, 41, 41.0000001, 300 };
+	static const double high[] = { 0, 100, 290, 299, 299.5, 300 }; /* guesses past the interval */
+	static const double two[] = { 3, 7 };
+	static const struct { const double *x; int n; } tables[] = {
+		{ even, 9 }, { uneven, 8 }, { high, 6 }, { two, 2 }, { even + 3, 3 },
+	};
+	for (size_t j = 0; j < sizeof tables / sizeof tables[0]; j++) {
+		double y[CVT_PCHIP_MAX] = { 0 };
+		struct cvt_pchip t;
+		assert_int_equal(cvt_pchip_init(&t, tables[j].x, y, tables[j].n, "table", NULL), 0);
+		double lo = t.x[0], hi = t.x[t.n - 1], span = hi - lo;
+		for (int k = -50; k <= 1050; k++) {
+			double x = lo + span * k / 1000.0;
+			assert_int_equal(cvt_pchip_interval(&t, x), bisection(&t, x));
+		}
+		for (int k = 0; k < t.n; k++) { /* on the knots and a rounding either side */
+			double x = t.x[k];
+			assert_int_equal(cvt_pchip_interval(&t, x), bisection(&t, x));
+			assert_int_equal(cvt_pchip_interval(&t, nextafter(x, -INFINITY)),
+					 bisection(&t, nextafter(x, -INFINITY)));
+			assert_int_equal(cvt_pchip_interval(&t, nextafter(x, INFINITY)),
+					 bisection(&t, nextafter(x, INFINITY)));
+		}
+		assert_int_equal(cvt_pchip_interval(&t, NAN), bisection(&t, NAN));
+		assert_int_equal(cvt_pchip_interval(&t, INFINITY), bisection(&t, INFINITY));
+		assert_int_equal(cvt_pchip_interval(&t, -INFINITY), bisection(&t, -INFINITY));
+	}
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(secondary_springs_cached),
 		cmocka_unit_test(friction_flag_is_the_formula),
 		cmocka_unit_test(caches_follow_midrun_changes),
+		cmocka_unit_test(interval_is_bisections),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }
