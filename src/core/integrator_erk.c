@@ -397,12 +397,20 @@ static int step_quadratures(struct cvt_integrator *it, double h, struct cvt_erro
 	}
 	const double *kend = k[NS];
 	double beyond = it->t - (it->t_prev + h);
+	/* the weighted stages and their weights once a step, not once a
+	 * quadrature (the same terms in the same order) */
+	const double *ks[NS + 1];
+	double bs[NS + 1];
+	int nw = it->nweighted;
+	for (int j = 0; j < nw; j++) {
+		int s = it->weighted[j];
+		ks[j] = s == 0 ? k0 : k[s];
+		bs[j] = cvt_dop853_a[NS][s];
+	}
 	for (int m = it->nsolve; m < n; m++) {
 		double sum = 0;
-		for (int j = 0; j < it->nweighted; j++) {
-			int s = it->weighted[j];
-			sum += cvt_dop853_a[NS][s] * (s == 0 ? k0 : k[s])[m];
-		}
+		for (int j = 0; j < nw; j++)
+			sum += bs[j] * ks[j][m];
 		it->y[m] = it->y_prev[m] + h * sum + beyond * kend[m];
 		if (!isfinite(it->y[m]))
 			return cvt_integ_not_finite(it->t, err);
