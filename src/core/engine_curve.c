@@ -149,7 +149,10 @@ double cvt_governor_throttle(const struct cvt_throttle_spec *t, double w)
 
 double cvt_throttle_effective(const struct cvt_throttle_spec *t, double w)
 {
-	return fmax(t->throttle, cvt_governor_throttle(t, w));
+	/* fmax as a comparison (a call each right-hand side): the same value
+	 * for every pair, NAN included (the other one) */
+	double a = t->throttle, b = cvt_governor_throttle(t, w);
+	return a > b ? a : b == b ? b : a;
 }
 
 double cvt_engine_curve_output(const struct cvt_engine_curve *c,

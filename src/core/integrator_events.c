@@ -141,6 +141,18 @@ void cvt_hermite_cubic(double g0, double d0, double g1, double d1, double c[4], 
  */
 #define PRESCREEN_MARGIN 0.25
 #define PRESCREEN_SAFETY 8.0
+/* fmax and fmin as comparisons (they are calls, a few an event a step):
+ * the same value for every pair, NAN included (the other one) */
+static inline double max_of(double a, double b)
+{
+	return a > b ? a : b == b ? b : a;
+}
+
+static inline double min_of(double a, double b)
+{
+	return a < b ? a : b == b ? b : a;
+}
+
 static int needs_screening(struct cvt_integrator *it)
 {
 	double h = it->t - it->t_prev;
@@ -178,13 +190,13 @@ static int needs_screening(struct cvt_integrator *it)
 			continue;
 		}
 		double variation = fabs(g1 - g0) + 0.5 * (fabs(d0) + fabs(d1));
-		double margin = fmax(PRESCREEN_MARGIN * variation, error_factor * g4);
+		double margin = max_of(PRESCREEN_MARGIN * variation, error_factor * g4);
 		/* The cubic is the chord plus x (1 - x) ((1 - x)(d0 - dg) - x (d1 -
 		 * dg)), dg = g1 - g0, so it stays within a quarter of max(|d0 - dg|,
 		 * |d1 - dg|) of the chord's ends: where that alone keeps it clear of
 		 * the margin (most steps), its extremes are not needed. */
-		double dg = g1 - g0, bulge = 0.25 * fmax(fabs(d0 - dg), fabs(d1 - dg));
-		if ((r > 0 ? fmin(g0, g1) - bulge : -(fmax(g0, g1) + bulge)) > margin)
+		double dg = g1 - g0, bulge = 0.25 * max_of(fabs(d0 - dg), fabs(d1 - dg));
+		if ((r > 0 ? min_of(g0, g1) - bulge : -(max_of(g0, g1) + bulge)) > margin)
 			continue;
 		double c[4], lo, hi;
 		cvt_hermite_cubic(g0, d0, g1, d1, c, &lo, &hi);

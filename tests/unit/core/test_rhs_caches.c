@@ -4,11 +4,14 @@
  * parameter changes mid-run. The variator's: the friction flag
  * (cvt_variator_has_friction at init) and the plain secondary's springs
  * made once a state (sec_plain, cvt_secondary_force's sum). The tables'
- * interval from a guess at the mean spacing: a bisection's.
+ * interval from a guess at the mean spacing: a bisection's. The engine's
+ * fmax and fmin written as comparisons: fmax's and fmin's values, NAN
+ * included.
  */
 #include "cmocka_all.h"
 #include "simtest.h"
 #include "cvtbench/core/components.h"
+#include "cvtbench/core/engine_curve.h"
 #include "cvtbench/core/pchip.h"
 #include "cvtbench/core/variator.h"
 
@@ -181,6 +184,26 @@ static void interval_is_bisections(void **state)
 	}
 }
 
+static void engine_comparisons_are_fmax(void **state)
+{
+	(void)state;
+	static const double w[] = { 150, 350, 550, 750, 950 }, T[] = { 0.5, 0.8, 1.2, 1.8, 2.5 };
+	struct cvt_engine_curve drag;
+	assert_int_equal(cvt_engine_curve_init(&drag, w, T, 5, 1, NULL), 0);
+	static const double speeds[] = { NAN, -INFINITY, -5, 0, 60, 149.9, 150, 400, 950, 950.1, 1e4, INFINITY };
+	static const double throttles[] = { 0, 0.2, 1, NAN };
+	for (size_t j = 0; j < sizeof throttles / sizeof throttles[0]; j++) {
+		struct cvt_throttle_spec t = { .throttle = throttles[j], .w_idle = 180, .k_gov = 4, .drag = &drag };
+		for (size_t k = 0; k < sizeof speeds / sizeof speeds[0]; k++) {
+			double v = speeds[k];
+			double want = fmax(t.throttle, cvt_governor_throttle(&t, v)), got = cvt_throttle_effective(&t, v);
+			assert_memory_equal(&got, &want, sizeof got);
+			double d_want = cvt_engine_curve_torque(&drag, fmin(v, w[4])), d_got = cvt_engine_drag_torque(&drag, v);
+			assert_memory_equal(&d_got, &d_want, sizeof d_got);
+		}
+	}
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -188,6 +211,7 @@ int main(void)
 		cmocka_unit_test(friction_flag_is_the_formula),
 		cmocka_unit_test(caches_follow_midrun_changes),
 		cmocka_unit_test(interval_is_bisections),
+		cmocka_unit_test(engine_comparisons_are_fmax),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }
