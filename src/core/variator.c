@@ -187,11 +187,6 @@ double cvt_secondary_force(const struct cvt_variator *v, double x_s, double T_2)
 	return v->s.F_s0 + v->s.k_s * x_s + cvt_cam_force(v, x_s, T_2, 0);
 }
 
-double cvt_belt_capacity(const struct cvt_variator *v, double F, double r)
-{
-	return v->capacity_per_force * F * r;
-}
-
 /* The roller mass whose thrust is F_p* (lever: n w_f^2 r_r cot phi). */
 static double balancing_mass(const struct cvt_variator *v, const struct cvt_variator_state *st,
 			     double lever)
@@ -259,23 +254,6 @@ void cvt_variator_rebalance(const struct cvt_variator *v, struct cvt_variator_st
 	st->m_roller_eq = balancing_mass(v, st, n * w_f * w_f * st->r_roller / st->tan_phi);
 }
 
-void cvt_variator_target(const struct cvt_variator *v, struct cvt_variator_state *st, double T_2)
-{
-	/* the profiled secondary: its springs at this travel (secondary_at)
-	 * and the drive torque's share through the helix, as
-	 * cvt_secondary_profiled_force */
-	double drive = T_2 > 0 ? T_2 : 0;
-	if (v->profiled_secondary)
-		st->F_s = st->sec_springs + v->s.kappa * drive * st->sec_f;
-	else /* cvt_secondary_force's sum, its springs made once (sec_plain);
-	      * without a helix table the frictionless wedge is the constant */
-		st->F_s = st->sec_plain + v->cam_per_torque * drive;
-	st->T_cap2 = cvt_belt_capacity(v, st->F_s, st->g.rs);
-	st->tau2 = st->T_cap2 > 0 ? fabs(T_2) / st->T_cap2 : 0;
-	st->Q = st->wrap_ratio * (1 + v->s.c_q * st->tau2);
-	st->F_p_target = st->Q * st->F_s;
-}
-
 void cvt_variator_retorque(const struct cvt_variator *v, struct cvt_variator_state *st,
 			   double T_2, double T_p, int forces_law)
 {
@@ -291,16 +269,6 @@ void cvt_variator_retorque(const struct cvt_variator *v, struct cvt_variator_sta
 	 * torque through an unclamped belt has no finite use */
 	double use1 = st->T_cap1 > 0 ? fabs(T_p) / st->T_cap1 : (T_p != 0 ? INFINITY : 0);
 	st->belt_use = fmax(use1, st->tau2);
-}
-
-double cvt_shift_rate(const struct cvt_variator *v, enum cvt_ratio_stop stop, double w_f,
-		      double F_p, double F_p_target)
-{
-	if (stop != CVT_STOP_NONE)
-		return 0;
-	/* fmax(F_p_target, 1) as a comparison (fmax is a call): the same
-	 * value for every F_p_target, NAN included */
-	return v->s.k_shift * fabs(w_f) * (F_p - F_p_target) / (F_p_target > 1.0 ? F_p_target : 1.0);
 }
 
 enum cvt_ratio_stop cvt_ratio_stop_of(const struct cvt_variator *v, double i, double F_p,

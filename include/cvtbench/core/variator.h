@@ -31,6 +31,8 @@
 #ifndef CVTBENCH_VARIATOR_H
 #define CVTBENCH_VARIATOR_H
 
+#include <math.h>
+
 #include "cvtbench/core/error.h"
 #include "cvtbench/core/geometry.h"
 #include "cvtbench/core/pchip.h"
@@ -172,7 +174,10 @@ double cvt_primary_force(const struct cvt_variator *v, double w_f, double x_p);
 double cvt_secondary_force(const struct cvt_variator *v, double x_s, double T_2);
 
 /* Belt capacities for axial force F on the pulley of radius r. */
-double cvt_belt_capacity(const struct cvt_variator *v, double F, double r);
+static inline double cvt_belt_capacity(const struct cvt_variator *v, double F, double r)
+{
+	return v->capacity_per_force * F * r;
+}
 
 /* Everything at one instant (the samples, the right-hand side, the events). */
 struct cvt_variator_state {
@@ -241,15 +246,38 @@ void cvt_variator_retorque(const struct cvt_variator *v, struct cvt_variator_sta
 void cvt_variator_rebalance(const struct cvt_variator *v, struct cvt_variator_state *st, double w_f);
 
 /* The part of cvt_variator_retorque that F_p* needs (F_s, T_cap,2, tau_2,
- * Q, F_p*): what Ide's law reads, without the belt's use. */
-void cvt_variator_target(const struct cvt_variator *v, struct cvt_variator_state *st, double T_2);
+ * Q, F_p*): what Ide's law reads, without the belt's use. Inline: the
+ * locked clutch's fixed point makes it ~3.5 times a right-hand side. */
+static inline void cvt_variator_target(const struct cvt_variator *v, struct cvt_variator_state *st, double T_2)
+{
+	/* the profiled secondary: its springs at this travel (secondary_at)
+	 * and the drive torque's share through the helix, as
+	 * cvt_secondary_profiled_force */
+	double drive = T_2 > 0 ? T_2 : 0;
+	if (v->profiled_secondary)
+		st->F_s = st->sec_springs + v->s.kappa * drive * st->sec_f;
+	else /* cvt_secondary_force's sum, its springs made once (sec_plain);
+	      * without a helix table the frictionless wedge is the constant */
+		st->F_s = st->sec_plain + v->cam_per_torque * drive;
+	st->T_cap2 = cvt_belt_capacity(v, st->F_s, st->g.rs);
+	st->tau2 = st->T_cap2 > 0 ? fabs(T_2) / st->T_cap2 : 0;
+	st->Q = st->wrap_ratio * (1 + v->s.c_q * st->tau2);
+	st->F_p_target = st->Q * st->F_s;
+}
 
 /* Where the ratio sits: free, or held on a stop. */
 enum cvt_ratio_stop { CVT_STOP_NONE, CVT_STOP_MIN, CVT_STOP_MAX };
 
-/* Ide's law, 0 on a stop. */
-double cvt_shift_rate(const struct cvt_variator *v, enum cvt_ratio_stop stop, double w_f,
-		      double F_p, double F_p_target);
+/* Ide's law, 0 on a stop (inline, as cvt_variator_target). */
+static inline double cvt_shift_rate(const struct cvt_variator *v, enum cvt_ratio_stop stop, double w_f,
+				    double F_p, double F_p_target)
+{
+	if (stop != CVT_STOP_NONE)
+		return 0;
+	/* fmax(F_p_target, 1) as a comparison (fmax is a call): the same
+	 * value for every F_p_target, NAN included */
+	return v->s.k_shift * fabs(w_f) * (F_p - F_p_target) / (F_p_target > 1.0 ? F_p_target : 1.0);
+}
 
 /*
  * The stop a state belongs to (at the start and after every event):
