@@ -103,7 +103,10 @@ int cvt_engine_curve_parse(const char *text, double w_band, struct cvt_engine_cu
 	return cvt_engine_curve_init(c, w, T, n, w_band, err);
 }
 
-double cvt_engine_curve_torque(const struct cvt_engine_curve *c, double w)
+/* The right-hand side's chain (cvt_engine_curve_output: the curve, its
+ * limiter, the drag table, the governor) in one function, not six calls:
+ * static inline here, the public functions below are these. */
+static inline double curve_torque(const struct cvt_engine_curve *c, double w)
 {
 	int n = c->n;
 	if (!(w > c->w[0]))
@@ -113,6 +116,51 @@ double cvt_engine_curve_torque(const struct cvt_engine_curve *c, double w)
 		return u >= 1 ? 0 : c->T[n - 1] * (1 - u);
 	}
 	return cvt_pchip_inside(&c->table, w);
+}
+
+static inline double curve_limiter(const struct cvt_engine_curve *c, double w)
+{
+	double u = (w - c->w[c->n - 1]) / c->w_band;
+	return u <= 0 ? 1 : u >= 1 ? 0 : 1 - u;
+}
+
+static inline double drag_torque(const struct cvt_engine_curve *d, double w)
+{
+	/* held at the end values outside the points: at w_n, T_wot's formula
+	 * gives T_n exactly (its limiter has not started) */
+	/* fmin as a comparison (fmin is a call): the same for every w, NAN
+	 * included, the last knot being positive */
+	double last = d->w[d->n - 1];
+	return curve_torque(d, w < last ? w : last);
+}
+
+static inline double governor_throttle(const struct cvt_throttle_spec *t, double w)
+{
+	double g = t->k_gov * (t->w_idle - w) / t->w_idle;
+	return g < 0 ? 0 : g > 1 ? 1 : g;
+}
+
+static inline double throttle_effective(const struct cvt_throttle_spec *t, double w)
+{
+	/* fmax as a comparison (a call each right-hand side): the same value
+	 * for every pair, NAN included (the other one) */
+	double a = t->throttle, b = governor_throttle(t, w);
+	return a > b ? a : b == b ? b : a;
+}
+
+static inline double plate_torque(const struct cvt_engine_curve *c, const struct cvt_throttle_spec *t,
+				  double plate, double w)
+{
+	double T = plate * curve_torque(c, w);
+	/* without a drag curve the formula before motoring, bit for bit */
+	if (!t->drag || t->drag->n < 2)
+		return T;
+	return T - (1 - plate * curve_limiter(c, w)) * drag_torque(t->drag, w);
+}
+
+double cvt_engine_curve_torque(const struct cvt_engine_curve *c, double w)
+{
+	return curve_torque(c, w);
 }
 
 double cvt_engine_curve_dtorque(const struct cvt_engine_curve *c, double w)
@@ -127,48 +175,34 @@ double cvt_engine_curve_dtorque(const struct cvt_engine_curve *c, double w)
 
 double cvt_engine_curve_limiter(const struct cvt_engine_curve *c, double w)
 {
-	double u = (w - c->w[c->n - 1]) / c->w_band;
-	return u <= 0 ? 1 : u >= 1 ? 0 : 1 - u;
+	return curve_limiter(c, w);
 }
 
 double cvt_engine_drag_torque(const struct cvt_engine_curve *d, double w)
 {
-	/* held at the end values outside the points: at w_n, T_wot's formula
-	 * gives T_n exactly (its limiter has not started) */
-	/* fmin as a comparison (fmin is a call): the same for every w, NAN
-	 * included, the last knot being positive */
-	double last = d->w[d->n - 1];
-	return cvt_engine_curve_torque(d, w < last ? w : last);
+	return drag_torque(d, w);
 }
 
 double cvt_governor_throttle(const struct cvt_throttle_spec *t, double w)
 {
-	double g = t->k_gov * (t->w_idle - w) / t->w_idle;
-	return g < 0 ? 0 : g > 1 ? 1 : g;
+	return governor_throttle(t, w);
 }
 
 double cvt_throttle_effective(const struct cvt_throttle_spec *t, double w)
 {
-	/* fmax as a comparison (a call each right-hand side): the same value
-	 * for every pair, NAN included (the other one) */
-	double a = t->throttle, b = cvt_governor_throttle(t, w);
-	return a > b ? a : b == b ? b : a;
+	return throttle_effective(t, w);
 }
 
 double cvt_engine_curve_output(const struct cvt_engine_curve *c,
 			       const struct cvt_throttle_spec *t, double w)
 {
-	return cvt_engine_plate_torque(c, t, cvt_throttle_effective(t, w), w);
+	return plate_torque(c, t, throttle_effective(t, w), w);
 }
 
 double cvt_engine_plate_torque(const struct cvt_engine_curve *c, const struct cvt_throttle_spec *t,
 			       double plate, double w)
 {
-	double T = plate * cvt_engine_curve_torque(c, w);
-	/* without a drag curve the formula before motoring, bit for bit */
-	if (!t->drag || t->drag->n < 2)
-		return T;
-	return T - (1 - plate * cvt_engine_curve_limiter(c, w)) * cvt_engine_drag_torque(t->drag, w);
+	return plate_torque(c, t, plate, w);
 }
 
 double cvt_engine_event(const struct cvt_engine_curve *c, const struct cvt_throttle_spec *t, double w,

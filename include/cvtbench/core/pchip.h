@@ -38,12 +38,42 @@ void cvt_pchip_tangents(const double *x, const double *y, double *d, int n);
 int cvt_pchip_init(struct cvt_pchip *t, const double *x, const double *y, int n, const char *what,
 		   struct cvt_error *err);
 
-/* The interval k with x[k] <= x < x[k+1], for x inside the knots. */
-int cvt_pchip_interval(const struct cvt_pchip *t, double x);
+/*
+ * The interval k with x[k] <= x < x[k+1], for x inside the knots: a
+ * bisection's (the largest k <= n - 2 with x >= x[k]; 0 below the knots
+ * and for NAN), from a guess at the knots' mean spacing walked to it,
+ * exact on evenly spaced knots (the shipped engine curves'), a step or two
+ * on others. Inline, with cvt_pchip_inside: the right-hand side reads the
+ * engine's curve and drag table each evaluation.
+ */
+static inline int cvt_pchip_interval(const struct cvt_pchip *t, double x)
+{
+	int last = t->n - 2;
+	if (last <= 0 || !(x > t->x[0]))
+		return 0;
+	if (x >= t->x[last + 1])
+		return last;
+	int k = (int)((x - t->x[0]) / (t->x[last + 1] - t->x[0]) * (last + 1));
+	if (k > last)
+		k = last;
+	while (x < t->x[k])
+		k--;
+	while (x >= t->x[k + 1])
+		k++;
+	return k;
+}
+
+static inline double cvt_pchip_inside(const struct cvt_pchip *c, double x)
+{
+	int k = cvt_pchip_interval(c, x);
+	double h = c->x[k + 1] - c->x[k], t = (x - c->x[k]) / h;
+	double t2 = t * t, t3 = t2 * t;
+	return (2 * t3 - 3 * t2 + 1) * c->y[k] + (t3 - 2 * t2 + t) * h * c->d[k] +
+	       (-2 * t3 + 3 * t2) * c->y[k + 1] + (t3 - t2) * h * c->d[k + 1];
+}
 
 /* Value, slope and second derivative inside [x_0, x_n-1] (the cubic of the
- * point's interval). */
-double cvt_pchip_inside(const struct cvt_pchip *t, double x);
+ * point's interval); the value is cvt_pchip_inside above. */
 double cvt_pchip_inside_slope(const struct cvt_pchip *t, double x);
 double cvt_pchip_inside_curvature(const struct cvt_pchip *t, double x);
 
