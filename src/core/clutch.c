@@ -228,6 +228,53 @@ int cvt_clutch_locked_solve(const struct cvt_clutch_spec *c, const struct cvt_cl
 	return -1;
 }
 
+/* secant steps of a warm start before the cold solve takes over: from
+ * the last root the secant settles in ~2 (doc/MODEL.md "Locked solve's
+ * warm start") */
+#define WARM_STEPS 4
+
+int cvt_clutch_locked_solve_warm(const struct cvt_clutch_spec *c, const struct cvt_clutch_line *l,
+				 double (*i_dot)(double T_2, void *ctx), void *ctx, double tol,
+				 struct cvt_clutch_warm *w, struct cvt_clutch_locked *out)
+{
+	if (w && w->ok) {
+		struct cvt_clutch_locked r0, r1;
+		double T0 = w->T, h0 = fixed_point_gap(c, l, i_dot, ctx, T0, &r0);
+		if (fabs(h0) <= tol) {
+			*out = r0;
+			w->T = r0.T_req;
+			return 0;
+		}
+		/* Newton's step with the last slope (h' ~ -1 + the loop gain,
+		 * which the state moves little from one evaluation to the next);
+		 * without one the fixed-point step, as the cold solve's first */
+		double T1 = isfinite(w->slope) && w->slope != 0 ? T0 - h0 / w->slope : r0.T_req;
+		for (int it = 0; it < WARM_STEPS && isfinite(h0); it++) {
+			double h1 = fixed_point_gap(c, l, i_dot, ctx, T1, &r1);
+			if (fabs(h1) <= tol) {
+				*out = r1;
+				if (T1 != T0 && h1 != h0)
+					w->slope = (h1 - h0) / (T1 - T0);
+				w->T = r1.T_req;
+				return 0;
+			}
+			if (!isfinite(h1) || h1 == h0)
+				break;
+			double T2 = T1 - h1 * (T1 - T0) / (h1 - h0);
+			T0 = T1;
+			h0 = h1;
+			T1 = T2;
+		}
+	}
+	int rc = cvt_clutch_locked_solve(c, l, i_dot, ctx, tol, out);
+	if (w) {
+		w->ok = rc == 0;
+		w->T = out->T_req;
+		w->slope = NAN;
+	}
+	return rc;
+}
+
 double cvt_coupling_unlock_margin(double cap_fwd, double cap_back, double T_req)
 {
 	return fmin(cap_fwd - T_req, cap_back + T_req);

@@ -388,7 +388,13 @@ static void torque(const struct cvt_model *m, const struct cvt_slots *s, struct 
 		/* converges in ~4 evaluations (doc/MODEL.md "Final drive and clutch"); a
 		 * failure leaves the last iterate, whose error the ledger shows */
 		double tol = LOCK_TOL * (1 + fabs(l.T_load));
-		(void)cvt_clutch_locked_solve(spec, &l, shift_at, &ctx, tol, &r);
+		/* in the solver's steps from the last root where the fixed point
+		 * has one root (i' falls with T_2 and T_req rises with i' at w_f
+		 * >= 0: h' <= -1), elsewhere from the load (doc/MODEL.md "Locked
+		 * solve's warm start") */
+		struct cvt_clutch_warm *warm =
+			q->warm && q->shift_falls && q->wf >= 0 && !c->held ? &q->warm[c->place] : NULL;
+		(void)cvt_clutch_locked_solve_warm(spec, &l, shift_at, &ctx, tol, warm, &r);
 		/* at the last iterate, whose i' the locked equations took: a
 		 * shift made again at T_req would move i' off the T_req they
 		 * give, and the secondary off its balance */
@@ -402,6 +408,8 @@ static void torque(const struct cvt_model *m, const struct cvt_slots *s, struct 
 			if (cvt_clutch_locked_solve_within(spec, &l, shift_at, &ctx, -own[CAP_BACK],
 							   own[CAP_FWD], tol, &in) == 0) {
 				r = in;
+				if (warm) /* the next solve from the load again */
+					warm->ok = 0;
 				if (c->held)
 					held_capacities_here(m, q, own);
 			}

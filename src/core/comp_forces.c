@@ -312,6 +312,14 @@ static void kinematics(const struct cvt_model *m, const struct cvt_slots *s, dou
 		q->has_var = cvt_variator_primary(&m->var, i, q->wf, &q->var, NULL) == 0;
 	}
 	q->di = 0;
+	/* i' = k |w_f| (F_p - F_p*)/max(F_p*, 1) falls as F_p* rises, F_p* =
+	 * Q F_s rises with T_2 (the cam's share), and without friction, a
+	 * helix table or a torsion spring, with Q free of T_2 (c_q = 0), F_p >= 0
+	 * and F_p* >= 1 N at every T_2, nothing else moves with T_2
+	 * (doc/MODEL.md "Locked solve's warm start") */
+	const struct cvt_variator *v = &m->var;
+	q->shift_falls = q->has_var && !friction(m) && !v->profiled_secondary && v->s.c_q == 0 &&
+			 q->var.F_p >= 0 && q->var.wrap_ratio * q->var.sec_plain >= 1;
 }
 
 static void derivs(const struct cvt_model *m, const struct cvt_slots *s,

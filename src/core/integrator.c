@@ -535,6 +535,11 @@ long cvt_integrator_steps(const struct cvt_integrator *it)
 	return it->steps_before + nst;
 }
 
+int cvt_integrator_own_eval(const struct cvt_integrator *it)
+{
+	return it->in_own;
+}
+
 long cvt_integrator_rhs_evals(const struct cvt_integrator *it)
 {
 	long nfe = 0, nfels = 0;

@@ -75,7 +75,9 @@ static int erk_rhs(sunrealtype t, N_Vector yv, N_Vector dyv, void *user)
 static int own_rhs(struct cvt_integrator *it, double t, const double *y, double *dy)
 {
 	it->own_evals++;
+	it->in_own = 1;
 	int bad = it->rhs(t, y, dy, it->user);
+	it->in_own = 0;
 	if (bad)
 		it->rhs_fail_t = t;
 	if (bad && !it->deferred) {

@@ -107,6 +107,7 @@ struct cvt_integrator {
 
 	long steps_before, rhs_before; /* work of solvers since freed or reinitialised */
 	long own_evals;          /* evaluations made here (dense output, roots, derivatives) */
+	int in_own;              /* inside one of them (cvt_integrator_own_eval) */
 	double rhs_fail_t;       /* where the right-hand side last failed */
 	int deferred;            /* an evaluation where no error can be returned failed */
 	double deferred_t;

@@ -325,7 +325,15 @@ static void publish(const struct cvt_model *m, double t, const double *y, struct
 void cvt_model_quantities(const struct cvt_model *m, double t, const double *y,
 			  struct cvt_quantities *q)
 {
+	cvt_model_quantities_warm(m, t, y, q, NULL);
+}
+
+void cvt_model_quantities_warm(const struct cvt_model *m, double t, const double *y,
+			       struct cvt_quantities *q, struct cvt_clutch_warm *warm)
+{
 	publish(m, t, y, q);
+	q->warm = warm;
+	q->shift_falls = 0;
 	for (int k = 0; k < m->nkin; k++)
 		m->kin_fn[k](m, &m->slots[m->kin[k]], t, y, q);
 	for (int k = 0; k < m->ndyn; k++)

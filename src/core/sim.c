@@ -42,16 +42,23 @@ static int rhs_cb(double t, const double *y, double *dy, void *user)
 {
 	struct cvt_sim *sim = user;
 	int bad;
+	/* the solver's steps start the locked solve from its last root; the
+	 * integrator's own evaluations, which depend on what is read (and so
+	 * on a run's samplers), from the load, and leave the warm start be */
+	struct cvt_clutch_warm *warm = cvt_integrator_own_eval(sim->it) ? NULL : sim->warm;
 	if (sim->events_read_q) {
 		/* the quantities made where the events will ask for them too:
 		 * the solver evaluates the step's end before the events */
 		sim->event_point.ok = 1;
 		sim->event_point.t = t;
 		memcpy(sim->event_point.y, y, (size_t)sim->model.nmotion * sizeof *y);
-		cvt_model_quantities(&sim->model, t, y, &sim->event_point.q);
+		cvt_model_quantities_warm(&sim->model, t, y, &sim->event_point.q, warm);
+		sim->event_point.q.warm = NULL;
 		bad = cvt_model_rhs_from(&sim->model, &sim->event_point.q, dy);
 	} else {
-		bad = cvt_model_rhs(&sim->model, t, y, dy);
+		struct cvt_quantities q;
+		cvt_model_quantities_warm(&sim->model, t, y, &q, warm);
+		bad = cvt_model_rhs_from(&sim->model, &q, dy);
 	}
 	if (bad && !sim->bad_rhs) {
 		/* kept for the message: which equation, and why (the solver only
@@ -87,6 +94,8 @@ static int roots_cb(double t, const double *y, double *g, void *user)
 static void forget_event_point(struct cvt_sim *sim)
 {
 	sim->event_point.ok = 0;
+	for (int k = 0; k < CVT_MAX_COUPLINGS; k++)
+		sim->warm[k].ok = 0;
 }
 
 /* The integrator's message, starting with the words the front ends and

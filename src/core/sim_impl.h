@@ -9,6 +9,7 @@
 
 #include "cvtbench/core/sim.h"
 #include "cvtbench/core/integrator.h"
+#include "cvtbench/core/clutch.h"
 #include "cvtbench/core/channels.h"
 
 #include <math.h>
@@ -97,6 +98,10 @@ struct cvt_sim {
 		struct cvt_quantities q;
 	} event_point;
 	int events_read_q;    /* some event has read the quantities (roots_cb) */
+	/* the locked couplings' warm starts in the solver's own steps
+	 * (rhs_cb; doc/MODEL.md "Locked solve's warm start"): forgotten with
+	 * the event point, at every restart and mode change */
+	struct cvt_clutch_warm warm[CVT_MAX_COUPLINGS];
 	double ycur[CVT_MAX_STATES];
 
 	double stored0;       /* stored energy at t = 0 */

@@ -13,15 +13,15 @@ expect_text "fit: says the start's steps and the limit (20 x $steps)" "$TMP/err"
 	"the start's run took $steps steps; each run is limited to $((20 * steps)) (20 times the start's, 10000 at least)"
 check "fit: no run failed under the default limit" grep -q "(0 failed)" "$TMP/out"
 
-# a limit a few steps above the start's: the runs around it need more
-expect_status "fit --run-steps $((steps + 5)): exit 1 (cannot converge)" 1 \
-	$CVTBENCH fit "$sc" --log "$TMP/log.csv" --free "m_roller:*0.7:*1.3" --run-steps $((steps + 5))
+# a limit at the start's steps: the runs around it need more
+expect_status "fit --run-steps $steps: exit 1 (cannot converge)" 1 \
+	$CVTBENCH fit "$sc" --log "$TMP/log.csv" --free "m_roller:*0.7:*1.3" --run-steps $steps
 expect_text "... a failed run names its point and the limit" "$TMP/err" \
 	"steps in the run (its step limit) (the fit steps around it)"
 expect_text "... at the values that failed" "$TMP/err" "a run failed at m_roller = "
 check "... counted as failed evaluations" grep -q "^runs [0-9]* ([1-9][0-9]* failed)" "$TMP/out"
 check "... the best point still printed" grep -q "^m_roller  *g  *10 " "$TMP/out"
-expect_text "... the limit said as given" "$TMP/err" "limited to $((steps + 5)) (--run-steps)"
+expect_text "... the limit said as given" "$TMP/err" "limited to $steps (--run-steps)"
 # a limit the start's run itself passes: the fit cannot start
 expect_status "fit --run-steps 200: the start fails, exit 1" 1 \
 	$CVTBENCH fit "$sc" --log "$TMP/log.csv" --free m_roller --run-steps 200

@@ -121,6 +121,26 @@ int cvt_clutch_locked_solve(const struct cvt_clutch_spec *c, const struct cvt_cl
 			    double (*i_dot)(double T_2, void *ctx), void *ctx, double tol,
 			    struct cvt_clutch_locked *out);
 /*
+ * A warm start of cvt_clutch_locked_solve (doc/MODEL.md "Locked solve's
+ * warm start"): the root of the last solve and the secant's slope h'
+ * there (NAN: not known); ok = 0: none (a segment's first solve).
+ */
+struct cvt_clutch_warm {
+	double T, slope;
+	int ok;
+};
+/*
+ * cvt_clutch_locked_solve from w's root, its first step with w's slope,
+ * where w has one (else, and where the secant does not settle in a few
+ * steps, cvt_clutch_locked_solve itself); w becomes the root found and the
+ * slope of the secant's last step (ok = 0 after a failure). The root is the
+ * same one to the tolerance where h has one root near; w = NULL is
+ * cvt_clutch_locked_solve.
+ */
+int cvt_clutch_locked_solve_warm(const struct cvt_clutch_spec *c, const struct cvt_clutch_line *l,
+				 double (*i_dot)(double T_2, void *ctx), void *ctx, double tol,
+				 struct cvt_clutch_warm *w, struct cvt_clutch_locked *out);
+/*
  * A stable root of the same equation inside the capacities [lo, hi] =
  * [-T_cc', T_cc] (h(T) = T_req(i'(T)) - T falls through it): the one the
  * torque reaches from T_load following h's sign, else one between the

@@ -158,5 +158,9 @@ double cvt_integrator_erk_tolerance(double rtol);
  * derivatives). */
 long cvt_integrator_steps(const struct cvt_integrator *it);
 long cvt_integrator_rhs_evals(const struct cvt_integrator *it);
+/* Whether the evaluation of f in progress is one the integrator makes for
+ * itself (the continuous extension, event roots, the prescreen's slopes),
+ * which depend on what is read, rather than one of the solver's steps. */
+int cvt_integrator_own_eval(const struct cvt_integrator *it);
 
 #endif

@@ -94,6 +94,8 @@ struct cvt_modes {
  * Each published field has one writer (named) and is computed once; what
  * only its component reads is in own[] (struct cvt_component.nown).
  */
+struct cvt_clutch_warm; /* clutch.h */
+
 struct cvt_quantities {
 	double t;
 	double i, di;               /* ratio law */
@@ -122,6 +124,16 @@ struct cvt_quantities {
 	int has_var;                /* var is filled (forces law, belt_check) */
 	struct cvt_variator_state var;
 	double own[CVT_MAX_OWN];    /* the components' own (struct cvt_slots.own) */
+	/* the locked couplings' warm starts, one a place in the chain, in the
+	 * integrator's evaluations only (cvt_model_quantities_warm); NULL in
+	 * every other reading, which then solves from the load as before, so
+	 * a point does not depend on what was read before it (doc/MODEL.md
+	 * "Locked solve's warm start") */
+	struct cvt_clutch_warm *warm;
+	/* the ratio law's i'(T_2) does not rise with T_2 at this state (the
+	 * forces law's kinematics, doc/MODEL.md "Locked solve's warm start"):
+	 * the locked fixed point then has one root; 0 for the others */
+	int shift_falls;
 };
 
 /* The study's solver coordinates (its components come first). */
@@ -532,6 +544,11 @@ double cvt_model_stiffness(const struct cvt_model *m, double t, const double *y)
 /* Fills the quantities at (t, y) (the three passes, no derivatives). */
 void cvt_model_quantities(const struct cvt_model *m, double t, const double *y,
 			  struct cvt_quantities *q);
+/* The same for the integrator's right-hand side: the locked couplings'
+ * solves start from warm[place] and leave their roots there
+ * (CVT_MAX_COUPLINGS of them, the simulator's, forgotten at each restart). */
+void cvt_model_quantities_warm(const struct cvt_model *m, double t, const double *y,
+			       struct cvt_quantities *q, struct cvt_clutch_warm *warm);
 /*
  * Derived quantities; geometry (a root solve) only when with_geometry. y
  * may hold only the motion states (ledger NULL-like: with_ledger 0 fills

@@ -11,6 +11,7 @@
 #include "cmocka_all.h"
 #include "simtest.h"
 #include "cvtbench/core/components.h"
+#include "cvtbench/core/clutch.h"
 #include "cvtbench/core/engine_curve.h"
 #include "cvtbench/core/pchip.h"
 #include "cvtbench/core/variator.h"
@@ -92,6 +93,16 @@ static void keep_last(void *ctx, const struct cvt_point *pt)
 	*(struct cvt_point *)ctx = *pt;
 }
 
+/* A sim of p whose last 0.5 s sample lands in *last. */
+static struct cvt_sim *sampled_sim(const struct cvt_params *p, struct cvt_point *last)
+{
+	struct cvt_sim *sim;
+	struct cvt_error err;
+	if (cvt_sim_create(&sim, p, &err) || cvt_sim_add_sampler(sim, 0.5, 0, keep_last, last, &err))
+		fail_msg("%s", err.msg);
+	return sim;
+}
+
 /* A run of the scooter with friction switched on and off mid-run: the
  * model's variator after each change carries the flag and the springs of
  * the parameters it runs with. */
@@ -100,13 +111,9 @@ static void caches_follow_midrun_changes(void **state)
 	(void)state;
 	struct cvt_params p;
 	scooter_125(&p);
-	struct cvt_sim *sim;
-	struct cvt_error err;
-	if (cvt_sim_create(&sim, &p, &err))
-		fail_msg("%s", err.msg);
 	struct cvt_point last;
-	if (cvt_sim_add_sampler(sim, 0.5, 0, keep_last, &last, &err))
-		fail_msg("%s", err.msg);
+	struct cvt_sim *sim = sampled_sim(&p, &last);
+	struct cvt_error err;
 	static const struct { const char *name; double value; int friction; } steps[] = {
 		{ "F_fric_p", 40, 1 }, { "F_s0", 450, 1 }, { "F_fric_p", 0, 0 }, { "k_s", 9, 0 },
 	};
@@ -204,6 +211,109 @@ static void engine_comparisons_are_fmax(void **state)
 	}
 }
 
+/* i'(T) of a forces law without friction: k w (F_p - Q F_s(T))/(Q F_s(T)),
+ * F_s = F_0 + c max(T, 0); counts its calls */
+struct law {
+	double k, w, F_p, Q, F_0, c;
+	int calls;
+};
+
+static double law_rate(double T, void *ctx)
+{
+	struct law *l = ctx;
+	l->calls++;
+	double F = l->Q * (l->F_0 + l->c * (T > 0 ? T : 0));
+	return l->k * l->w * (l->F_p - F) / F;
+}
+
+static void warm_start_is_the_cold_root(void **state)
+{
+	(void)state;
+	struct cvt_clutch_spec spec = { .n_shoes = 3, .m_shoe = 0.1, .r_shoe = 0.04, .R_drum = 0.06,
+					.F_shoe = 300, .mu = 0.3, .J_bell = 0.02, .self_energise = 1.2 };
+	struct law law = { .k = 0.01, .w = 600, .F_p = 2400, .Q = 0.9, .F_0 = 700, .c = 30 };
+	struct cvt_clutch_line l = { .J_f = 0.02, .A = 9, .T_load = 20, .i = 0.8, .w_f = 600, .eta = 0.9,
+				     .e_mode = 1 };
+	double tol = 1e-10 * (1 + fabs(l.T_load));
+	struct cvt_clutch_locked cold, warm;
+	assert_int_equal(cvt_clutch_locked_solve(&spec, &l, law_rate, &law, tol, &cold), 0);
+	/* no warm start: the cold solve's numbers, bit for bit, and w filled */
+	struct cvt_clutch_warm w = { 0 };
+	assert_int_equal(cvt_clutch_locked_solve_warm(&spec, &l, law_rate, &law, tol, &w, &warm), 0);
+	assert_memory_equal(&warm, &cold, sizeof warm);
+	assert_true(w.ok);
+	assert_int_equal(cvt_clutch_locked_solve_warm(&spec, &l, law_rate, &law, tol, NULL, &warm), 0);
+	assert_memory_equal(&warm, &cold, sizeof warm);
+	/* along a launch: the load, the speed and the thrusts move, the warm
+	 * start's root is the cold one's to the tolerance, in fewer
+	 * evaluations; a jump (a parameter changed mid-run: F_0) leaves the
+	 * start stale, not the root */
+	int cold_calls = 0, warm_calls = 0;
+	for (int k = 0; k < 200; k++) {
+		l.T_load = 20 + 0.05 * k;
+		l.w_f = law.w = 600 + 0.5 * k;
+		law.F_p = 2400 + 2.0 * k;
+		if (k == 120)
+			law.F_0 = 450;
+		tol = 1e-10 * (1 + fabs(l.T_load));
+		law.calls = 0;
+		assert_int_equal(cvt_clutch_locked_solve(&spec, &l, law_rate, &law, tol, &cold), 0);
+		cold_calls += law.calls;
+		law.calls = 0;
+		assert_int_equal(cvt_clutch_locked_solve_warm(&spec, &l, law_rate, &law, tol, &w, &warm), 0);
+		warm_calls += law.calls;
+		/* both within tol of the fixed point: within 2 tol of each other */
+		assert_true(fabs(warm.T_req - cold.T_req) <= 2 * tol);
+		assert_true(w.ok);
+	}
+	assert_true(warm_calls < cold_calls);
+}
+
+/* The model's side: the forces law says where its fixed point has one
+ * root (shift_falls), and there a warm quantities evaluation gives the
+ * cold one's torque to the lock's tolerance, also with a start made
+ * before a parameter changed mid-run. */
+static void model_warm_start(void **state)
+{
+	(void)state;
+	struct cvt_params p;
+	scooter_125(&p);
+	struct cvt_point last;
+	struct cvt_sim *sim = sampled_sim(&p, &last);
+	struct cvt_error err;
+	struct cvt_clutch_warm warm[CVT_MAX_COUPLINGS] = { { 0 } };
+	int solves = 0;
+	for (double t = 6; t <= 14; t += 2) {
+		if (cvt_sim_advance(sim, t, 1, &err))
+			fail_msg("%s", err.msg);
+		if (t == 10 && cvt_sim_set(sim, cvt_param_find("F_s0"), 450, &err))
+			fail_msg("%s", err.msg);
+		const struct cvt_model *m = cvt_sim_model(sim);
+		struct cvt_quantities cold, hot;
+		cvt_model_quantities(m, last.t, last.y, &cold);
+		assert_true(cold.shift_falls);
+		cvt_model_quantities_warm(m, last.t, last.y, &hot, warm);
+		double tol = 2e-10 * (1 + fabs(cold.T_s / m->p.final_drive));
+		assert_true(fabs(hot.T_2 - cold.T_2) <= tol);
+		solves += warm[0].ok;
+	}
+	assert_true(solves > 0); /* the clutch was locked: the warm start ran */
+	cvt_sim_free(sim);
+	/* c_q != 0 (Q moves with T_2) and shift friction: no claim */
+	static const char *const others[] = { "c_q=0.3", "F_fric_p=30" };
+	for (size_t k = 0; k < sizeof others / sizeof others[0]; k++) {
+		scooter_125(&p);
+		set_or_fail(&p, others[k]);
+		sim = sampled_sim(&p, &last);
+		if (cvt_sim_advance(sim, 8, 1, &err))
+			fail_msg("%s", err.msg);
+		struct cvt_quantities q;
+		cvt_model_quantities(cvt_sim_model(sim), last.t, last.y, &q);
+		assert_false(q.shift_falls);
+		cvt_sim_free(sim);
+	}
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -212,6 +322,8 @@ int main(void)
 		cmocka_unit_test(caches_follow_midrun_changes),
 		cmocka_unit_test(interval_is_bisections),
 		cmocka_unit_test(engine_comparisons_are_fmax),
+		cmocka_unit_test(warm_start_is_the_cold_root),
+		cmocka_unit_test(model_warm_start),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }
