@@ -401,7 +401,13 @@ static void torque(const struct cvt_model *m, const struct cvt_slots *s, struct 
 		/* converges in ~4 evaluations (doc/MODEL.md "Final drive and clutch"); a
 		 * failure leaves the last iterate, whose error the ledger shows */
 		double tol = LOCK_TOL * (1 + fabs(l.T_load));
-		int against = cvt_clutch_locked_solve(spec, &l, shift_at, &ctx, tol, &r) == 1;
+		/* in the solver's steps from the last root where the fixed point
+		 * has one root (i' falls with T_2 and T_req rises with i' at w_f
+		 * >= 0: h' <= -1), elsewhere from the load (doc/MODEL.md "Locked
+		 * solve's warm start") */
+		struct cvt_clutch_warm *warm =
+			q->warm && q->shift_falls && q->wf >= 0 && !c->held ? &q->warm[c->place] : NULL;
+		int against = cvt_clutch_locked_solve_warm(spec, &l, shift_at, &ctx, tol, warm, &r) == 1;
 		/* the shift's quantities (q->di, q->var, T_fric) are those of
 		 * the last trial, the root's (clutch.h): a shift made again at
 		 * T_req would move i' off the T_req the locked equations give,
@@ -419,6 +425,8 @@ static void torque(const struct cvt_model *m, const struct cvt_slots *s, struct 
 							   own[CAP_FWD], tol, &in) == 0) {
 				r = in;
 				T_trial = q->T_2;
+				if (warm) /* the next solve from the load again */
+					warm->ok = 0;
 			}
 			/* without one, the root kept is the first solve's: its
 			 * shift quantities again, not the search's last trial */

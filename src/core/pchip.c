@@ -61,28 +61,6 @@ int cvt_pchip_init(struct cvt_pchip *t, const double *x, const double *y, int n,
 	return 0;
 }
 
-int cvt_pchip_interval(const struct cvt_pchip *t, double x)
-{
-	int lo = 0, hi = t->n - 1;
-	while (hi - lo > 1) {
-		int mid = (lo + hi) / 2;
-		if (x >= t->x[mid])
-			lo = mid;
-		else
-			hi = mid;
-	}
-	return lo;
-}
-
-double cvt_pchip_inside(const struct cvt_pchip *c, double x)
-{
-	int k = cvt_pchip_interval(c, x);
-	double h = c->x[k + 1] - c->x[k], t = (x - c->x[k]) / h;
-	double t2 = t * t, t3 = t2 * t;
-	return (2 * t3 - 3 * t2 + 1) * c->y[k] + (t3 - 2 * t2 + t) * h * c->d[k] +
-	       (-2 * t3 + 3 * t2) * c->y[k + 1] + (t3 - t2) * h * c->d[k + 1];
-}
-
 double cvt_pchip_inside_slope(const struct cvt_pchip *c, double x)
 {
 	int k = cvt_pchip_interval(c, x);

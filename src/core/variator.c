@@ -83,7 +83,10 @@ int cvt_variator_init(struct cvt_variator *v, const struct cvt_variator_spec *s,
 	v->cam_per_torque = s->kappa == 0 ? 0 : s->kappa / (s->r_cam * v->tan_cam);
 	v->capacity_per_force = 2 * s->mu_belt / v->cos_alpha;
 	v->xs_max = 2 * v->tan_alpha * (lo.rs - hi.rs);
-	return cvt_variator_profiles_init(v, err);
+	if (cvt_variator_profiles_init(v, err) != 0)
+		return -1;
+	v->friction = cvt_variator_has_friction(v);
+	return 0;
 }
 
 double cvt_variator_xp(const struct cvt_variator *v, double rp)
@@ -184,11 +187,6 @@ double cvt_secondary_force(const struct cvt_variator *v, double x_s, double T_2)
 	return v->s.F_s0 + v->s.k_s * x_s + cvt_cam_force(v, x_s, T_2, 0);
 }
 
-double cvt_belt_capacity(const struct cvt_variator *v, double F, double r)
-{
-	return v->capacity_per_force * F * r;
-}
-
 /* The roller mass whose thrust is F_p* (lever: n w_f^2 r_r cot phi). */
 static double balancing_mass(const struct cvt_variator *v, const struct cvt_variator_state *st,
 			     double lever)
@@ -219,6 +217,7 @@ int cvt_variator_primary(const struct cvt_variator *v, double i, double w_f,
 	st->x_s = cvt_variator_xs(v, st->g.rs);
 	if (v->profiled_secondary || v->s.mu_cam > 0)
 		secondary_at(v, st);
+	st->sec_plain = v->profiled_secondary ? NAN : v->s.F_s0 + v->s.k_s * st->x_s;
 	if (v->profiled_primary) {
 		/* the lever n m w^2 r dr/dx as r/tan phi, phi the path's angle
 		 * (doc/MODEL.md "Ramp, flyweight and helix profiles") */
@@ -255,19 +254,6 @@ void cvt_variator_rebalance(const struct cvt_variator *v, struct cvt_variator_st
 	st->m_roller_eq = balancing_mass(v, st, n * w_f * w_f * st->r_roller / st->tan_phi);
 }
 
-void cvt_variator_target(const struct cvt_variator *v, struct cvt_variator_state *st, double T_2)
-{
-	/* the profiled secondary: its springs at this travel (secondary_at)
-	 * and the drive torque's share through the helix, as
-	 * cvt_secondary_profiled_force */
-	st->F_s = v->profiled_secondary ? st->sec_springs + v->s.kappa * (T_2 > 0 ? T_2 : 0) * st->sec_f
-					: cvt_secondary_force(v, st->x_s, T_2);
-	st->T_cap2 = cvt_belt_capacity(v, st->F_s, st->g.rs);
-	st->tau2 = st->T_cap2 > 0 ? fabs(T_2) / st->T_cap2 : 0;
-	st->Q = st->wrap_ratio * (1 + v->s.c_q * st->tau2);
-	st->F_p_target = st->Q * st->F_s;
-}
-
 void cvt_variator_retorque(const struct cvt_variator *v, struct cvt_variator_state *st,
 			   double T_2, double T_p, int forces_law)
 {
@@ -283,14 +269,6 @@ void cvt_variator_retorque(const struct cvt_variator *v, struct cvt_variator_sta
 	 * torque through an unclamped belt has no finite use */
 	double use1 = st->T_cap1 > 0 ? fabs(T_p) / st->T_cap1 : (T_p != 0 ? INFINITY : 0);
 	st->belt_use = fmax(use1, st->tau2);
-}
-
-double cvt_shift_rate(const struct cvt_variator *v, enum cvt_ratio_stop stop, double w_f,
-		      double F_p, double F_p_target)
-{
-	if (stop != CVT_STOP_NONE)
-		return 0;
-	return v->s.k_shift * fabs(w_f) * (F_p - F_p_target) / fmax(F_p_target, 1.0);
 }
 
 enum cvt_ratio_stop cvt_ratio_stop_of(const struct cvt_variator *v, double i, double F_p,
