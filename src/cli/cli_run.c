@@ -27,6 +27,7 @@
 #include "cvtbench/core/channels.h"
 #include "cvtbench/core/sim.h"
 #include "cvtbench/core/grow.h"
+#include "cvtbench/lang/names.h"
 #include "cvtbench/process/case.h"
 #include "cvtbench/process/csv.h"
 #include "cvtbench/process/logscore.h"
@@ -41,6 +42,7 @@
 struct run {
 	struct cvt_sets sets;
 	const char *csv_path, *chart_list, *chart_size;
+	const char *columns;        /* --columns: the CSV's channels (NULL: the run's every one) */
 	double every;
 	struct cvt_key_list keys;   /* --summary[=all], --metric */
 	struct cvt_text_chart chart;
@@ -157,13 +159,58 @@ static int check_options(struct run *r)
 		return cvt_cli_failf(CVT_EXIT_USAGE, "run: --size goes with --chart");
 	if (r->chart_list && cvt_text_chart_init(&r->chart, r->chart_list, r->chart_size, &err))
 		return cvt_cli_fail(CVT_EXIT_USAGE, &err);
+	if (r->columns && !r->csv_path)
+		return cvt_cli_failf(CVT_EXIT_USAGE, "run: --columns goes with --csv");
 	return CVT_EXIT_OK;
 }
 
+/* --columns CH,...: t, then these channels in the order given, each one
+ * this run has (made before the run, so that a bad name writes nothing). */
+static int select_columns(struct run *r)
+{
+	if (!r->columns)
+		return CVT_EXIT_OK;
+	size_t ntable;
+	const struct cvt_channel_info *table = cvt_channel_table(&ntable);
+	r->channels = malloc(ntable * sizeof *r->channels);
+	if (!r->channels)
+		return cvt_cli_failf(CVT_EXIT_RUNTIME, "run: out of memory");
+	r->channels[0] = table[0]; /* t */
+	r->nchannels = 1;
+	struct cvt_error err;
+	const char *item = r->columns;
+	for (;;) {
+		size_t len = strcspn(item, ",");
+		char name[64];
+		if (len == 0 || len >= sizeof name)
+			return cvt_cli_failf(CVT_EXIT_USAGE, "run: --columns '%s' must be CHANNEL[,CHANNEL...]",
+					     r->columns);
+		memcpy(name, item, len);
+		name[len] = 0;
+		int ch = cvt_channel_find(name);
+		if (ch < 0) {
+			cvt_error_unknown(&err, "--columns", "channel", name, cvt_channel_names(), NULL);
+			return cvt_cli_fail(CVT_EXIT_USAGE, &err);
+		}
+		if (cvt_channel_check(ch, &r->cs.start, &err))
+			return cvt_cli_failf(CVT_EXIT_USAGE, "--columns: %s", err.msg);
+		for (size_t k = 0; k < r->nchannels; k++)
+			if (!strcmp(r->channels[k].name, name))
+				return cvt_cli_failf(CVT_EXIT_USAGE, "run: --columns names '%s' twice%s", name,
+						     ch == 0 ? " (t is always the first column)" : "");
+		r->channels[r->nchannels++] = table[ch];
+		if (!item[len])
+			return CVT_EXIT_OK;
+		item += len + 1;
+	}
+}
+
 /* The CSV's columns: the channels this run has (the mechanical CVT's only
- * where it has that part). */
+ * where it has that part), or --columns'. */
 static int csv_columns(struct run *r)
 {
+	if (r->columns)
+		return 0;
 	size_t ntable;
 	cvt_channel_table(&ntable);
 	const struct cvt_channel_info **has = malloc(ntable * sizeof *has);
@@ -323,7 +370,7 @@ static int report(struct run *r)
 
 static const struct cvt_command_spec spec = {
 	.name = "run",
-	.synopsis = "[SCENARIO] [--set NAME=VALUE]... [--csv FILE|-] [--every DT]\n"
+	.synopsis = "[SCENARIO] [--set NAME=VALUE]... [--csv FILE|-] [--every DT] [--columns CH,...]\n"
 		    "[--summary[=all]] [--metric KEY,...] [--chart CH[,CH]] [--size WxH] [--strict]\n"
 		    "[--log FILE [--map CH=COLUMN[:UNIT],...] [--log-offset T|--align launch]]",
 	.about = "Runs the study's default case (or SCENARIO, a cvtbench-scenario(5) file;\n"
@@ -345,6 +392,8 @@ int cvt_cli_run(int argc, char **argv)
 		{ "set", 0, CVT_OPT_SET, "NAME=VALUE", "set a parameter (see 'cvtbench params'); repeatable", &r.sets, NULL },
 		{ "csv", 0, CVT_OPT_STRING, "FILE|-", "write every channel as CSV, one row per sample", &r.csv_path, NULL },
 		{ "every", 0, CVT_OPT_EVERY, "DT", "sample interval in s for --csv (default 0.01)", &r.every, NULL },
+		{ "columns", 0, CVT_OPT_STRING, "CH[,CH...]", "write only these channels to --csv, after t (default:\n"
+		  "every channel the run has)", &r.columns, NULL },
 		{ "summary", 0, CVT_OPT_MAYBE, "all", "print the study's summary keys (the mechanical CVT's too\n"
 		  "for runs with it), one key=value a line (=all: the analysis\n"
 		  "metrics too; to stderr when the CSV goes to stdout)", &r.keys, cvt_key_list_summary },
@@ -370,6 +419,8 @@ int cvt_cli_run(int argc, char **argv)
 		status = cvt_cli_log_load(&r.log, &r.cs, &r.sets);
 	if (!status)
 		status = check_chart_channels(&r);
+	if (!status)
+		status = select_columns(&r);
 	if (!status)
 		status = bind_chart_log(&r);
 	if (!status)

@@ -142,12 +142,12 @@ int cvt_channel_check(int ch, const struct cvt_params *p, struct cvt_error *err)
 	for (int k = 0; k < ncomp; k++) {
 		size_t n = (size_t)comp[k]->nchannels;
 		if ((size_t)ch >= first && (size_t)ch < first + n)
-			return cvt_error_set(err, "channel '%s' (%s) belongs to the %s, and this run has no %s: "
-					     "nothing to draw", c->name, c->help, comp[k]->name, comp[k]->name);
+			return cvt_error_set(err, "channel '%s' (%s) belongs to the %s, and this run has no %s",
+					     c->name, c->help, comp[k]->name, comp[k]->name);
 		first += n;
 	}
-	return cvt_error_set(err, "channel '%s' (%s) does not apply to this run's parameters: nothing to "
-			     "draw", c->name, c->help);
+	return cvt_error_set(err, "channel '%s' (%s) does not apply to this run's parameters", c->name,
+			     c->help);
 }
 
 const char *const *cvt_channel_names(void)

@@ -167,3 +167,21 @@ check "... naming it and the parts that bring parameters" \
 check "... and nothing on standard output" test ! -s "$TMP/of-bad"
 $CVTBENCH params --of clutch --man >/dev/null 2>"$TMP/of-err"
 check "params --of with --man: exit 2" test $? -eq 2
+
+# --columns: t and the channels named, the same cells as the full CSV's
+# (doc: man cvtbench, run); every bad list refused before the run
+"$CVTBENCH" run --csv "$TMP/all.csv" --every 0.5 2>/dev/null
+"$CVTBENCH" run --csv "$TMP/cols.csv" --every 0.5 --columns v_kmh,ratio,torque 2>/dev/null
+awk -F, 'NR == 1 { for (k = 1; k <= NF; k++) c[$k] = k }
+	{ print $c["t"] "," $c["v_kmh"] "," $c["ratio"] "," $c["torque"] }' "$TMP/all.csv" >"$TMP/cut.csv"
+check "--columns v_kmh,ratio,torque: those cells of the full CSV, in that order, after t" rows 40 "$TMP/cols.csv"
+expect_same "... byte for byte" "$TMP/cut.csv" "$TMP/cols.csv"
+for bad in "n_p_rpmm|unknown channel 'n_p_rpmm' (did you mean 'n_p_rpm'?)" \
+	"T_clutch|channel 'T_clutch'" "v_kmh,v_kmh|names 'v_kmh' twice" "t,v_kmh|t is always the first column" \
+	"v_kmh,|must be CHANNEL[,CHANNEL...]"; do
+	expect_status "--columns ${bad%%|*}: refused" 2 "$CVTBENCH" run --csv "$TMP/bad.csv" --columns "${bad%%|*}"
+	expect_text "... saying why" "$TMP/err" "${bad#*|}"
+	check "... and no CSV" test ! -e "$TMP/bad.csv"
+done
+expect_status "--columns without --csv: refused" 2 "$CVTBENCH" run --columns v_kmh
+expect_text "... saying it goes with --csv" "$TMP/err" "--columns goes with --csv"
