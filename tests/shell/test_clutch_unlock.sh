@@ -10,6 +10,9 @@
 B=$CVTBENCH
 SC=scenarios/vehicles/scooter-125.scn
 MO=scenarios/vehicles/moped-50.scn
+# the columns the checks below read (a 30 s run's every channel at 1 ms is
+# most of this test's CPU)
+COLS=--columns=clutch_state,T_clutch,T_clutch_cap,n_s_rpm,n_bell_rpm
 
 # locked_over FILE: how many locked rows carry more than their capacity
 # (relative slack 1e-6: the event is located to the tolerance, not closer)
@@ -43,7 +46,7 @@ set grade 27.23
 at 12.45 set throttle -0.3
 at 23.73 set throttle -0.3
 EOS
-expect_status "hill climb at part throttle: runs" 0 $B run "$TMP/hill.scn" --csv "$TMP/hill.csv" --every 0.001
+expect_status "hill climb at part throttle: runs" 0 $B run "$TMP/hill.scn" --csv "$TMP/hill.csv" --every 0.001 $COLS
 check "hill climb: never locked above the capacity (the engine falls below engagement)" \
 	test "$(locked_over "$TMP/hill.csv")" = 0
 check "hill climb: the clutch has let go at the end (capacity 0 at 1394 rpm before)" \
@@ -55,19 +58,19 @@ for preset in $SC $MO; do
 		for cmd in "mu_clutch 0.001" "F_shoe 100000" "kt 1e6" "throttle 0"; do
 			printf 'include %s\nset ratio_law %s\nat 10 set %s\nend 12\n' "$CVT_TOP/$preset" "$law" "$cmd" >"$TMP/c.scn"
 			what="$name, $law, at 10 set $cmd"
-			expect_status "$what: runs" 0 $B run "$TMP/c.scn" --csv "$TMP/c.csv" --every 0.001
+			expect_status "$what: runs" 0 $B run "$TMP/c.scn" --csv "$TMP/c.csv" --every 0.001 $COLS
 			check "$what: no locked row above the capacity" test "$(locked_over "$TMP/c.csv")" = 0
 			check "$what: no forward slip while the bell runs ahead, nor back" \
 				test "$(slip_against "$TMP/c.csv")" = 0
 		done
 		printf 'include %s\nset ratio_law %s\nat 10 set mu_clutch 0.001\nend 10.002\n' "$CVT_TOP/$preset" "$law" >"$TMP/c.scn"
-		$B run "$TMP/c.scn" --csv "$TMP/c.csv" --every 0.001 2>/dev/null
+		$B run "$TMP/c.scn" --csv "$TMP/c.csv" --every 0.001 $COLS 2>/dev/null
 		check "$name, $law: mu_clutch 0.001 at 10 s unlocks at once (capacity 0.66 against 7.7 N*m)" \
 			test "$(state_at "$TMP/c.csv" 10)" = 1
 		for n0 in 0 1000 3000; do
 			expect_status "$name, $law: rolling start at n0 $n0 (below engagement): runs" 0 \
 				$B run "$preset" --set start=rolling --set n0=$n0 --set ratio_law=$law --set t_end=3 \
-				--csv "$TMP/r.csv" --every 0.001
+				--csv "$TMP/r.csv" --every 0.001 $COLS
 			check "... does not start locked with capacity 0" nums "$(state_at "$TMP/r.csv" 0)" -- test "$(state_at "$TMP/r.csv" 0)" != 2
 			check "... never locked above the capacity" test "$(locked_over "$TMP/r.csv")" = 0
 		done
@@ -78,12 +81,12 @@ done
 # (the chatter that spent 36 s on one instant and failed at 8.05 s)
 for ct in 0 0.01 0.3 1; do
 	# one run for the CSV and the keys (the summary does not depend on --every)
-	expect_status "scooter, ct = $ct: runs to the end" 0 $B run $SC --set ct=$ct --csv "$TMP/ct.csv" --every 0.001 \
+	expect_status "scooter, ct = $ct: runs to the end" 0 $B run $SC --set ct=$ct --csv "$TMP/ct.csv" --every 0.001 $COLS \
 		--metric energy_residual
 	check "... never locked above the capacity" test "$(locked_over "$TMP/ct.csv")" = 0
 	check "... the energy balances" within "$(val energy_residual "$TMP/out")" -1e-6 1e-6
 done
-expect_status "moped, ct = 0: runs to the end" 0 $B run $MO --set ct=0 --csv "$TMP/ct.csv" --every 0.001
+expect_status "moped, ct = 0: runs to the end" 0 $B run $MO --set ct=0 --csv "$TMP/ct.csv" --every 0.001 $COLS
 check "... never locked above the capacity" test "$(locked_over "$TMP/ct.csv")" = 0
 
 # item 5's clutch cases: energy from a slip direction against the speeds
@@ -102,7 +105,7 @@ done
 # lock holds on the inside root: the run ends, never locked past the
 # capacity, the ledger closed, no slip against the speeds
 printf 'include %s\nset k_shift 9.74\nset c_q 0.4213\nset mu_clutch 0.6465\n' "$CVT_TOP/$SC" >"$TMP/e.scn"
-expect_status "scooter, the stiff shift law: runs to the end" 0 $B run "$TMP/e.scn" --csv "$TMP/stiff.csv" --every 0.001 \
+expect_status "scooter, the stiff shift law: runs to the end" 0 $B run "$TMP/e.scn" --csv "$TMP/stiff.csv" --every 0.001 $COLS \
 	--metric energy_residual,loss_cvt
 cp "$TMP/out" "$TMP/e.txt"
 check "... never locked above the capacity" test "$(locked_over "$TMP/stiff.csv")" = 0
@@ -119,7 +122,7 @@ for case in "$SC 8" "$SC 15" "$MO 5" "$MO 9.74" "$MO 20"; do
 		$B run "$1" --set k_shift=$2 --set c_q=0.4213 --set mu_clutch=0.6465 --metric energy_residual
 	check "... the ledger closes" awk -F= '$1 == "energy_residual" { ok = $2 < 1e-8 && $2 > -1e-8 } END { exit !ok }' "$TMP/out"
 done
-$B run $MO --set k_shift=5 --set c_q=0.4213 --set mu_clutch=0.6465 --csv "$TMP/mstiff.csv" --every 0.005
+$B run $MO --set k_shift=5 --set c_q=0.4213 --set mu_clutch=0.6465 --csv "$TMP/mstiff.csv" --every 0.005 $COLS
 check "moped, k_shift 5: never locked above the capacity" test "$(locked_over "$TMP/mstiff.csv")" = 0
 check "... no slip against the speeds" test "$(slip_against "$TMP/mstiff.csv")" = 0
 
@@ -141,7 +144,7 @@ locked_jump() {
 }
 for k in 20 30 40 50; do
 	expect_status "scooter, k_shift $k, c_q 0.4213, mu_clutch 0.6465: runs to the end" 0 \
-		$B run $SC --set k_shift=$k --set c_q=0.4213 --set mu_clutch=0.6465 --csv "$TMP/k.csv" --every 0.001 \
+		$B run $SC --set k_shift=$k --set c_q=0.4213 --set mu_clutch=0.6465 --csv "$TMP/k.csv" --every 0.001 $COLS \
 		--metric energy_residual,loss_cvt
 	cp "$TMP/out" "$TMP/e.txt"
 	check "... no jump of the locked torque ($(locked_jump "$TMP/k.csv") N*m)" \
