@@ -85,7 +85,7 @@ check "... every summary value finite" eval 'test -s "$TMP/s" && test "$(grep -v
 # 4. one final row at t_end
 $CVTBENCH run --every 0.3 --set t_end=0.9 --csv - | cut -d, -f1 >"$TMP/t"
 check "--every 0.3, t_end 0.9: rows 0 0.3 0.6 0.9" test "$(tr '\n' ' ' <"$TMP/t")" = "t 0 0.3 0.6 0.9 "
-$CVTBENCH run --every 0.0003 --csv - | cut -d, -f1 >"$TMP/t"
+$CVTBENCH run --every 0.0003 --csv - --columns ratio | cut -d, -f1 >"$TMP/t"
 check "--every 0.0003: 70001 rows" test "$(($(wc -l <"$TMP/t") - 1))" -eq 70001
 check "... t = 21 once" test "$(grep -c '^21$' "$TMP/t")" -eq 1
 check "... times strictly increasing" awk 'NR > 2 && !($1 > p) { bad = 1 } { p = $1 } END { exit !(NR >= 3 && !bad) }' "$TMP/t"

@@ -22,7 +22,7 @@ check "energy residual <= 1e-8 ($(val energy_residual "$TMP/sum"))" within "$(va
 tl=$(val t_lockup "$TMP/sum") er=$(val engage_rpm "$TMP/sum") lr=$(val launch_rpm "$TMP/sum")
 check "t_lockup is the located lock, off the 1 ms grid ($tl)" \
 	awk -v t="$tl" 'BEGIN { ms = t * 1000; exit !(ms - int(ms) > 1e-3 && ms - int(ms) < 1 - 1e-3) }'
-$CVTBENCH run "$preset" --set t_end=2 --csv "$TMP/fine.csv" --every 0.0001 >/dev/null
+$CVTBENCH run "$preset" --set t_end=2 --csv "$TMP/fine.csv" --every 0.0001 --columns n_p_rpm,clutch_state >/dev/null
 awk -F, -v tl="$tl" -v er="$er" -v lr="$lr" '
 	NR == 1 { for (k = 1; k <= NF; k++) c[$k] = k; next }
 	{ t = $c["t"]; r = $c["n_p_rpm"]; st = $c["clutch_state"] }
@@ -47,7 +47,7 @@ rec=$($CVTBENCH run "$TMP/rec.scn" --metric energy_recovered | sed -n 's/^energy
 rec11=$($CVTBENCH run "$TMP/rec.scn" --set rtol=1e-11 --metric energy_recovered | sed -n 's/^energy_recovered=//p')
 check "energy_recovered over throttle jumps ($rec J) = the rtol 1e-11 run's ($rec11) within 1e-4 J" \
 	awk -v a="$rec" -v b="$rec11" 'BEGIN { d = a - b; exit !(a > 1000 && d < 1e-4 && d > -1e-4) }'
-$CVTBENCH run "$TMP/rec.scn" --csv "$TMP/rec.csv" --every 0.0001 >/dev/null
+$CVTBENCH run "$TMP/rec.scn" --csv "$TMP/rec.csv" --every 0.0001 --columns torque_p,n_p_rpm >/dev/null
 trap_sum() { # EVERY-NTH-ROW: the trapezoid of max(0, -T_p wf) over those rows
 	awk -F, -v n="$1" 'NR == 1 { for (k = 1; k <= NF; k++) c[$k] = k; next }
 		(NR - 2) % n == 0 { t = $c["t"]; p = -$c["torque_p"] * $c["n_p_rpm"] * 3.14159265358979 / 30
@@ -103,7 +103,7 @@ check "with friction: energy residual <= 1e-8 ($(val energy_residual "$TMP/fric"
 # edges only to within 1 ms (measured: 7.6e-6 of it)
 ratio_lo=$(sed -n 's/^set ratio_min \([0-9.]*\).*/\1/p' "$preset")
 ratio_hi=$(sed -n 's/^set ratio_max \([0-9.]*\).*/\1/p' "$preset")
-$CVTBENCH run "$preset" --csv "$TMP/fine.csv" --every 0.001 >/dev/null
+$CVTBENCH run "$preset" --csv "$TMP/fine.csv" --every 0.001 --columns n_p_rpm,ratio,v_kmh >/dev/null
 mean=$(awk -F, -v lo="$ratio_lo" -v hi="$ratio_hi" 'NR == 1 { for (k = 1; k <= NF; k++) col[$k] = k; next }
 	{ t = $col["t"]; n = $col["n_p_rpm"]; off = $col["ratio"] > lo && $col["ratio"] < hi
 	  if (NR > 2 && (off || prev_off)) { s += (t - pt) * (n + pn) / 2; d += t - pt }
