@@ -8,7 +8,7 @@
 
 
 baja="$CVT_TOP/scenarios/vehicles/baja-ch440.scn"
-$CVTBENCH run "$baja" --csv "$TMP/run.csv" --every 0.001 --set t_end=8 --summary=all >"$TMP/sum" 2>"$TMP/err"
+$CVTBENCH run "$baja" --csv "$TMP/run.csv" --every 0.001 --columns F_p,T_belt,T_belt_cap,belt_slip,belt_use,n_p_rpm,ratio,v_kmh --set t_end=8 --summary=all >"$TMP/sum" 2>"$TMP/err"
 check "baja: runs without a warning" test ! -s "$TMP/err"
 sed 's/^/#   /' "$TMP/err" | head -3
 # class: engagement (the belt clamped) at 2000-2700 engine rpm, above the

@@ -34,7 +34,7 @@ for base in "" "$SC" "$MO"; do
 			} >"$TMP/fd.scn"
 			t=${change%% *}
 			what="$name, $law, at $change"
-			expect_status "$what: runs" 0 $B run "$TMP/fd.scn" --csv "$TMP/fd.csv" --every 0.001
+			expect_status "$what: runs" 0 $B run "$TMP/fd.scn" --csv "$TMP/fd.csv" --every 0.001 --columns v_kmh,n_p_rpm
 			check "... the vehicle speed is continuous across the change (< 0.01 km/h off its line)" \
 				within "$(jump "$TMP/fd.csv" "$t" v_kmh)" 0 0.01
 			check "... the engine speed too (< 1 rpm off its line)" \

@@ -16,7 +16,7 @@ printf 'include %s\nset clutch primary\nset F_p0 150\nset k_p 20\nset belt_gap 3
 # rel_close A B REL: |A - B| <= REL |B|
 
 expect_status "clutch primary: a standstill launch runs" 0 \
-	$B run "$TMP/p.scn" --csv "$TMP/p.csv" --every 0.0001 \
+	$B run "$TMP/p.scn" --csv "$TMP/p.csv" --every 0.0001 --columns T_belt,belt_slip,belt_slip_speed,dist,n_p_rpm,v_kmh \
 	--metric engage_rpm,t_lockup,loss_belt_slip,energy_residual,final_speed_kmh,distance
 cp "$TMP/out" "$TMP/keys"
 

@@ -59,7 +59,7 @@ for case in "$SC 5000 100000 45" "$SC 300 10000 45" "$SC 5000 10000 45" "$MO 500
 	# shellcheck disable=SC2086
 	set -- $case
 	expect_status "$(basename "$1" .scn), m_shoe $2 g, F_shoe $3 N: runs to the end" 0 \
-		$B run "$1" --set m_shoe=$2 --set F_shoe=$3 --csv "$TMP/shoe.csv" --every 0.001
+		$B run "$1" --set m_shoe=$2 --set F_shoe=$3 --csv "$TMP/shoe.csv" --every 0.001 --columns clutch_state,n_s_rpm
 	# the first torque where the shoes' pull beats the springs: w_2,e =
 	# sqrt(F_shoe / (m_shoe r_shoe)), r_shoe the preset's
 	check "... first torque at w_2,e (n_s within 1 % of sqrt(F_shoe/(m_shoe r_shoe)))" awk -F, -v m="$2" -v f="$3" -v r="$4" '

@@ -12,7 +12,7 @@ scooter=$CVT_TOP/scenarios/vehicles/scooter-125.scn
 # the first time CH crosses LEVEL rising in a run's 0.1 ms CSV (linear
 # between samples)
 crossing() { # SCN CH LEVEL
-	"$CVTBENCH" run "$1" --csv - --every 0.0001 2>/dev/null | awk -F, -v ch="$2" -v lv="$3" '
+	"$CVTBENCH" run "$1" --csv - --every 0.0001 --columns "$2" 2>/dev/null | awk -F, -v ch="$2" -v lv="$3" '
 		NR == 1 { for (i = 1; i <= NF; i++) if ($i == ch) c = i; next }
 		NR > 2 && p < lv && $c >= lv { printf "%.6f\n", pt + (lv - p) / ($c - p) * ($1 - pt); exit }
 		{ p = $c; pt = $1 }'
