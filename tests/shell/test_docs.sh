@@ -40,7 +40,7 @@ done
 readme_block() { # the indented lines after "    $ COMMAND", up to a blank line
 	awk -v cmd="    \$ $1" '$0 == cmd { on = 1; next } on && /^$/ { exit } on { sub(/^    /, ""); print }' README.md
 }
-for cmd in "cvtbench run --summary" "cvtbench run --csv - --every 5 | cut -d, -f1,2,5,6,11,13,15,17"; do
+for cmd in "cvtbench run --summary" "cvtbench run --csv - --every 5 --columns ratio,rp,rs,n_p_rpm,v_kmh,twist,torque"; do
 	readme_block "$cmd" >"$TMP/readme-out"
 	(cd "$TMP" && PATH="$(dirname "$CVTBENCH"):$PATH" sh -c "$cmd") >"$TMP/real-out"
 	check "README example is current: $cmd" test -s "$TMP/readme-out"
