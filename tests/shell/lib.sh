@@ -116,6 +116,16 @@ ledger_closes() {
 		'BEGIN { exit !(r < tol && r > -tol && l >= 0) }'
 }
 
+# trapezoid_product FILE A B: the trapezoid rule's integral over time of
+# column A times column B of a CSV; "negative" where a row's product is
+# below -1e-9 (a loss that would be a gain), "none" without two rows.
+trapezoid_product() {
+	awk -F, -v a="$2" -v b="$3" 'NR == 1 { for (k = 1; k <= NF; k++) c[$k] = k; next }
+		{ t = $c["t"]; f = $c[a] * $c[b]; if (f < -1e-9) neg++
+		  if (NR > 2) s += 0.5 * (f + fp) * (t - tp); tp = t; fp = f }
+		END { if (NR < 3 || !(a in c) || !(b in c)) print "none"; else if (neg) print "negative"; else printf "%.12g", s }' "$1"
+}
+
 # within V LO HI: V is a number in [LO, HI] (nan and empty are not).
 within() { awk -v v="$1" -v lo="$2" -v hi="$3" 'BEGIN { exit !(v + 0 == v && v >= lo && v <= hi) }'; }
 

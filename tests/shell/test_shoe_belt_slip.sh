@@ -53,10 +53,7 @@ check "... each carrying its capacity (T_belt = T_belt_cap, T_clutch = T_clutch_
 
 # loss_belt_slip against the trapezoid rule over the 0.1 ms rows of
 # T_belt x belt_slip_speed
-trap=$(awk -F, 'NR == 1 { for (k = 1; k <= NF; k++) c[$k] = k; next }
-	{ t = $c["t"]; f = $c["T_belt"] * $c["belt_slip_speed"]; if (f < -1e-9) neg++
-	  if (NR > 2) s += 0.5 * (f + fp) * (t - tp); tp = t; fp = f }
-	END { if (neg) print "negative"; else printf "%.12g", s }' "$TMP/w.csv")
+trap=$(trapezoid_product "$TMP/w.csv" T_belt belt_slip_speed)
 check "loss_belt_slip $(val loss_belt_slip "$TMP/keys") J = trapezoid of T_belt belt_slip_speed, $trap J, within 1e-6" \
 	rel_close "$(val loss_belt_slip "$TMP/keys")" "$trap" 1e-6
 check "... and it is a real loss (> 1000 J)" awk -v l="$(val loss_belt_slip "$TMP/keys")" 'BEGIN { exit !(l > 1000) }'
