@@ -42,7 +42,14 @@ list="$log_dir/.list"
 for bin in "$BUILD"/tests/test_*; do
 	[ -x "$bin" ] || continue
 	case "$bin" in *.d) continue ;; esac
-	echo "$(basename "$bin") unit $bin" >>"$list"
+	# a binary whose source is gone (a test renamed or removed since that
+	# build) is not a test of this tree
+	name=$(basename "$bin")
+	if [ ! -f "tests/unit/$name.c" ] && [ ! -f "tests/unit/core/$name.c" ]; then
+		echo "skipped $bin: no tests/unit/$name.c or tests/unit/core/$name.c (a stale build; make clean removes it)" >&2
+		continue
+	fi
+	echo "$name unit $bin" >>"$list"
 done
 for sh in tests/shell/test_*.sh; do
 	[ -f "$sh" ] || continue
