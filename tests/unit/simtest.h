@@ -2,6 +2,7 @@
  * Inline, so a test that uses a few of them is not warned about the rest. */
 #ifndef CVT_TEST_SIMTEST_H
 #define CVT_TEST_SIMTEST_H
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include "cvtbench/core/sim.h"
@@ -124,6 +125,28 @@ static inline double cubic_zero(const double times[4], const double g[4])
 		t -= v / d;
 	}
 	return t;
+}
+
+/* The belt's slip event at t_slip against its margin: the capacity in the
+ * carried torque's direction less the torque (T_belt_cap - T_belt), read
+ * at 1, 2, 3, 4 us before the event while the belt grips, extrapolated by
+ * the cubic through them to its zero, which lies within 1e-9 s of it. */
+static inline void assert_slip_at_margin_zero(const struct cvt_params *p, double t_slip)
+{
+	double times[4];
+	struct recording r = { 0 };
+	record_before(p, t_slip, times, &r);
+	double g[4];
+	for (int k = 0; k < 4; k++) {
+		assert_true(point_channel(&r.pts[k], "belt_slip") == 2);
+		g[k] = point_channel(&r.pts[k], "T_belt_cap") - point_channel(&r.pts[k], "T_belt");
+		assert_true(g[k] > 0);
+	}
+	double t = cubic_zero(times, g);
+	printf("# slip event at %.12f s, the margin's zero at %.12f s (%.2e s apart)\n", t_slip, t,
+	       fabs(t - t_slip));
+	assert_true(fabs(t - t_slip) <= 1e-9);
+	recording_free(&r);
 }
 
 static inline void set_or_fail(struct cvt_params *p, const char *assignment)

@@ -114,23 +114,7 @@ static void slip_starts_where_the_torque_reaches_the_capacity(void **state)
 	struct ends e = run_watching(&p, 0.2, NULL);
 	assert_false(isnan(e.t_slip));
 	assert_true(e.t_slip > 0.03 && e.t_slip < 0.1);
-	/* the margin (capacity in the carried torque's direction minus the
-	 * torque) at 1, 2, 3, 4 us before the event, gripping throughout */
-	double times[4];
-	struct recording r = { 0 };
-	record_before(&p, e.t_slip, times, &r);
-	double g[4];
-	for (int k = 0; k < 4; k++) {
-		assert_true(point_channel(&r.pts[k], "belt_slip") == 2);
-		g[k] = point_channel(&r.pts[k], "T_belt_cap") - point_channel(&r.pts[k], "T_belt");
-		assert_true(g[k] > 0);
-	}
-	/* the cubic through the four margins, at zero */
-	double t = cubic_zero(times, g);
-	printf("# slip event at %.12f s, the margin's zero at %.12f s (%.2e s apart)\n", e.t_slip, t,
-	       fabs(t - e.t_slip));
-	assert_true(fabs(t - e.t_slip) <= 1e-9);
-	recording_free(&r);
+	assert_slip_at_margin_zero(&p, e.t_slip);
 }
 
 /* The standstill launch: the belt first carries torque at the analytic

@@ -35,14 +35,6 @@ static void slipping_scooter(struct cvt_params *p, const char *mu_belt, const ch
 		fail_msg("slipping scooter: %s", err.msg);
 }
 
-static double channel(const char *name, const struct cvt_point *pt)
-{
-	const struct cvt_channel_info *table = cvt_channel_table(NULL);
-	int k = cvt_channel_find(name);
-	assert_true(k >= 0);
-	return cvt_channel_value(&table[k], pt);
-}
-
 /* every step's end: the belt's first grip -> slip (the step's end before
  * the first slipping one is the event's), and whether the belt and the
  * shoes ever slipped at once */
@@ -54,12 +46,12 @@ struct ends {
 static int watch_end(void *ctx, const struct cvt_point *end)
 {
 	struct ends *e = ctx;
-	int belt = (int)channel("belt_slip", end);
+	int belt = (int)point_channel(end, "belt_slip");
 	if (e->last == 2 && belt == 1 && isnan(e->t_slip))
 		e->t_slip = e->t_prev;
 	if (belt == 1) {
 		e->belt_slips = 1;
-		if (channel("clutch_state", end) == 1)
+		if (point_channel(end, "clutch_state") == 1)
 			e->both = 1;
 	}
 	e->last = belt;
@@ -116,8 +108,8 @@ static double worst_difference(const struct recording *a, const struct recording
 	for (size_t k = 0; k < a->n; k++) {
 		const struct cvt_point *x = &a->pts[k], *y = &b->pts[k];
 		/* the bell's speed: the shoe clutch's output, its row */
-		double u[NQ] = { x->y[CVT_Y_WF], x->y[CVT_Y_WV], x->ratio, x->T_s, channel("n_bell_rpm", x) };
-		double w[NQ] = { y->y[CVT_Y_WF], y->y[CVT_Y_WV], y->ratio, y->T_s, channel("n_bell_rpm", y) };
+		double u[NQ] = { x->y[CVT_Y_WF], x->y[CVT_Y_WV], x->ratio, x->T_s, point_channel(x, "n_bell_rpm") };
+		double w[NQ] = { y->y[CVT_Y_WF], y->y[CVT_Y_WV], y->ratio, y->T_s, point_channel(y, "n_bell_rpm") };
 		assert_false(isnan(u[Q_WB]) || isnan(w[Q_WB])); /* fmax would pass over a NAN */
 		for (int j = 0; j < NQ; j++) {
 			top[j] = fmax(top[j], fabs(u[j]));
@@ -149,7 +141,7 @@ static void a_clamp_that_holds_reproduces_belt_slip_off(void **state)
 	record_run(&on, 0.01, 0, &b);
 	record_run(&ref, 0.01, 0, &c);
 	for (size_t k = 0; k < b.n; k++)
-		assert_true(channel("belt_slip", &b.pts[k]) == 2); /* gripping throughout */
+		assert_true(point_channel(&b.pts[k], "belt_slip") == 2); /* gripping throughout */
 	double between = worst_difference(&a, &b, "belt_slip on against off");
 	double own = worst_difference(&a, &c, "off against itself at rtol 1e-12");
 	assert_true(between <= own);
@@ -180,21 +172,7 @@ static void slip_starts_at_the_capacity_and_the_ledger_closes(void **state)
 	assert_true(e.both);
 	assert_true(residual <= 1e-8);
 	assert_true(belt_loss > 100 && clutch_loss > 100);
-	double times[4];
-	struct recording r = { 0 };
-	record_before(&p, e.t_slip, times, &r);
-	double g[4];
-	for (int k = 0; k < 4; k++) {
-		assert_true(channel("belt_slip", &r.pts[k]) == 2);
-		g[k] = channel("T_belt_cap", &r.pts[k]) - channel("T_belt", &r.pts[k]);
-		assert_true(g[k] > 0);
-	}
-	/* the cubic through the four margins, at zero */
-	double t = cubic_zero(times, g);
-	printf("# slip event at %.12f s, the margin's zero at %.12f s (%.2e s apart)\n", e.t_slip, t,
-	       fabs(t - e.t_slip));
-	assert_true(fabs(t - e.t_slip) <= 1e-9);
-	recording_free(&r);
+	assert_slip_at_margin_zero(&p, e.t_slip);
 }
 
 /* The largest engine speed of a launch's first seconds, and the time to
