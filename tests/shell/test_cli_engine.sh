@@ -8,7 +8,6 @@
 . tests/shell/lib.sh
 
 preset="$CVT_TOP/scenarios/vehicles/scooter-125.scn"
-key() { sed -n "s/^$1=//p" "$2"; }
 
 printf 'set engine curve\nengine_curve 1000:5 6000:9\nengine_drag 1000:1 800:2\n' >"$TMP/bad.scn"
 expect_status "a drag curve out of order is bad input" 2 "$CVTBENCH" run "$TMP/bad.scn"
@@ -28,10 +27,10 @@ expect_status "gov_rpm without the curve engine is bad input" 2 "$CVTBENCH" run 
 { grep -v '^end' "$preset"; echo "at 3.7 set throttle 0"; echo "end 4.5"; } >"$TMP/drag.scn"
 "$CVTBENCH" run "$TMP/coast.scn" --summary >"$TMP/coast.sum"
 "$CVTBENCH" run "$TMP/drag.scn" --summary >"$TMP/drag.sum"
-t0=$(key final_torque "$TMP/coast.sum"); t1=$(key final_torque "$TMP/drag.sum")
+t0=$(val final_torque "$TMP/coast.sum"); t1=$(val final_torque "$TMP/drag.sum")
 check "the drag brakes at the wheel ($t1 N*m against $t0 without)" \
 	awk -v a="$t0" -v b="$t1" 'BEGIN { exit !(a > -5 && b < -15 && b > -25) }'
-r=$(key energy_residual "$TMP/drag.sum")
+r=$(val energy_residual "$TMP/drag.sum")
 check "the ledger closes with engine braking ($r)" nums "$r" -- awk -v r="$r" 'BEGIN { exit !(r <= 1e-8) }'
 
 # save in the workbench writes engine_drag back: the replay is the same run

@@ -8,7 +8,6 @@
 . tests/shell/lib.sh
 
 preset="$CVT_TOP/scenarios/vehicles/scooter-125.scn"
-key() { sed -n "s/^$1=//p" "$2"; }
 
 printf 'set ratio_law forces\nramp_profile 0:30 5:33 4:35\nend 1\n' >"$TMP/order.scn"
 expect_status "a ramp table out of order is bad input" 2 "$CVTBENCH" run "$TMP/order.scn"
@@ -48,7 +47,7 @@ set torsion_preload 60"
 { grep -v '^end' "$preset"; echo "$baja"; echo "end 12"; } >"$TMP/fly.scn"
 "$CVTBENCH" run "$TMP/fly.scn" --summary >"$TMP/fly.sum" 2>"$TMP/fly.err"
 check "the flyweight launch runs" test -s "$TMP/fly.sum"
-r=$(key energy_residual "$TMP/fly.sum"); top=$(key top_speed_kmh "$TMP/fly.sum")
+r=$(val energy_residual "$TMP/fly.sum"); top=$(val top_speed_kmh "$TMP/fly.sum")
 check "its ledger closes ($r)" nums "$r" -- awk -v r="$r" 'BEGIN { exit !(r <= 1e-8) }'
 check "it shifts and reaches speed ($top km/h in 12 s)" awk -v v="$top" 'BEGIN { exit !(v > 70) }'
 

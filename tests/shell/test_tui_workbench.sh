@@ -62,7 +62,7 @@ expect_text ":show lists them on demand" "$TMP/show" "Jf = 0.005 kg*m^2 (default
 
 # ---- the model's events in the log, at the summary's times ----
 "$CVTBENCH" run "$scooter" --summary=all >"$TMP/sum" 2>/dev/null
-key() { sed -n "s/^$1=//p" "$TMP/sum"; }
+key() { val "$1" "$TMP/sum"; }
 ms() { awk -v v="$1" 'BEGIN { printf "%.3f", v }'; }
 tui "$scooter" --size 140x45 --frame-step 0.25 --keys '<Wait:31>l' --dump "$TMP/log"
 has_event() { # NAME TIME TEXT
