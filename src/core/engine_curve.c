@@ -173,11 +173,6 @@ double cvt_engine_curve_dtorque(const struct cvt_engine_curve *c, double w)
 	return cvt_pchip_inside_slope(&c->table, w);
 }
 
-double cvt_engine_curve_limiter(const struct cvt_engine_curve *c, double w)
-{
-	return curve_limiter(c, w);
-}
-
 double cvt_engine_drag_torque(const struct cvt_engine_curve *d, double w)
 {
 	return drag_torque(d, w);

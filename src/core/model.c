@@ -415,13 +415,6 @@ const struct cvt_quantities *cvt_event_quantities(const struct cvt_model *m, str
 	return &at->q;
 }
 
-void cvt_model_event_values(const struct cvt_model *m, double t, const double *y, double *g)
-{
-	struct cvt_event_at at;
-	cvt_event_at_init(&at, t, y);
-	cvt_model_event_values_at(m, &at, g);
-}
-
 void cvt_model_event_values_at(const struct cvt_model *m, struct cvt_event_at *at, double *g)
 {
 	for (int k = 0; k < m->nevents; k++) {

@@ -88,9 +88,7 @@ int cvt_engine_curve_parse(const char *text, double w_band, struct cvt_engine_cu
 double cvt_engine_curve_torque(const struct cvt_engine_curve *c, double w);
 double cvt_engine_curve_dtorque(const struct cvt_engine_curve *c, double w);
 
-/* The limiter's factor L(w) (T_wot = L T_n above w_n) and the motoring
- * torque T_mot(w) >= 0 of a drag curve. */
-double cvt_engine_curve_limiter(const struct cvt_engine_curve *c, double w);
+/* The motoring torque T_mot(w) >= 0 of a drag curve. */
 double cvt_engine_drag_torque(const struct cvt_engine_curve *d, double w);
 
 /* theta_gov and theta_eff = max(theta, theta_gov). */

@@ -517,10 +517,9 @@ int cvt_model_rhs_from(const struct cvt_model *m, const struct cvt_quantities *q
  * keeps fixed and plans its events; returns how many are watched (their
  * directions in m->event_dir). */
 int cvt_model_begin_segment(struct cvt_model *m, double t, const double *y);
-/* Values of the watched events. */
-void cvt_model_event_values(const struct cvt_model *m, double t, const double *y, double *g);
-/* The same at an event point: its quantities, where an event made them
- * (at->have_q), are what the right-hand side there would make. */
+/* Values of the watched events at an event point: its quantities, where
+ * an event made them (at->have_q), are what the right-hand side there
+ * would make. */
 void cvt_model_event_values_at(const struct cvt_model *m, struct cvt_event_at *at, double *g);
 /* The crossings found[k] (+1/-1/0 per watched event) happened at (t, y):
  * each owner acts (may change modes and y). */
