@@ -15,6 +15,9 @@
 #ifndef CVTBENCH_ERK_DOP853_H
 #define CVTBENCH_ERK_DOP853_H
 
+#include <stdio.h> /* SUNDIALS 6.4's arkode_butcher.h uses FILE without it */
+#include <arkode/arkode_butcher.h>
+
 #define CVT_DOP853_STAGES 12       /* the 8th-order step */
 #define CVT_DOP853_STAGES_FSAL 13  /* and the stage at the new solution */
 #define CVT_DOP853_STAGES_DENSE 16 /* and the three of the dense output */
@@ -24,5 +27,10 @@ extern const double cvt_dop853_c[CVT_DOP853_STAGES_DENSE];
 extern const double cvt_dop853_a[CVT_DOP853_STAGES_DENSE][CVT_DOP853_STAGES_DENSE];
 extern const double cvt_dop853_e5[CVT_DOP853_STAGES];
 extern const double cvt_dop853_d[CVT_DOP853_DENSE_ROWS][CVT_DOP853_STAGES_DENSE];
+
+/* ERKStep's table: the 13 stages (the 12 of the step and the one at the new
+ * solution: integrator_erk.c says why), b the new solution's row, the
+ * embedding's weights b - e5. NULL when out of memory. */
+ARKodeButcherTable cvt_dop853_table(void);
 
 #endif

@@ -89,18 +89,7 @@ static int own_rhs(struct cvt_integrator *it, double t, const double *y, double 
 
 static int make_table(struct cvt_integrator *it, struct cvt_error *err)
 {
-	double A[NS_FSAL * NS_FSAL], b[NS_FSAL], d[NS_FSAL], c[NS_FSAL];
-	memset(A, 0, sizeof A);
-	for (int i = 0; i < NS_FSAL; i++) {
-		c[i] = cvt_dop853_c[i];
-		for (int j = 0; j < i; j++)
-			A[i * NS_FSAL + j] = cvt_dop853_a[i][j];
-	}
-	for (int j = 0; j < NS_FSAL; j++) {
-		b[j] = cvt_dop853_a[NS][j];
-		d[j] = j < NS ? b[j] - cvt_dop853_e5[j] : 0;
-	}
-	it->table = ARKodeButcherTable_Create(NS_FSAL, 8, 5, c, A, b, d);
+	it->table = cvt_dop853_table();
 	if (!it->table)
 		return cvt_error_set(err, "solver failed: out of memory");
 	return 0;
