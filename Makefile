@@ -151,8 +151,8 @@ bench: build-tests $(BUILD)/bench_run $(BUILD)/bench_integrator
 $(BUILD)/bench_run: tests/bench/bench_run.c $(FRONT_LIB) $(CORE_LIB)
 	$(CC) $(CPPFLAGS) $(ALL_CFLAGS) -o $@ $< $(FRONT_LIB) $(CORE_LIB) $(LDFLAGS) $(LDLIBS)
 
-# The implicit-shaft prototype, run by hand (tests/bench/bench_imex_cruise.c).
-$(BUILD)/bench_imex_cruise: tests/bench/bench_imex_cruise.c $(FRONT_LIB) $(CORE_LIB)
+# The shaft-method prototype, run by hand (tests/bench/bench_cruise_methods.c).
+$(BUILD)/bench_cruise_methods: tests/bench/bench_cruise_methods.c $(FRONT_LIB) $(CORE_LIB)
 	$(CC) $(CPPFLAGS) $(ALL_CFLAGS) -o $@ $< $(FRONT_LIB) $(CORE_LIB) $(LDFLAGS) $(LDLIBS)
 
 # The integrator alone, run by hand (tests/bench/bench_integrator.c).
