@@ -49,6 +49,14 @@ struct forces {
 	 * at a tangency, the launch's slipping clutch holding the imbalance at
 	 * the edge: its rising root lay at the restart, never seen again) */
 	double edge_up, edge_down;
+	/* the kinks' events (the ramp's and the tables' ends, restart only):
+	 * the side the last crossing entered and where it was, so that the
+	 * segment starting at that crossing watches only the crossing back
+	 * (the root lies within the locator's tolerance on either side; both
+	 * directions watched there found the same crossing again at the
+	 * restart, without end) */
+	signed char kink_side[5];
+	double kink_t[5];
 };
 
 static struct forces *priv(struct cvt_model *m)
@@ -409,13 +417,35 @@ static double cam(const struct cvt_model *m, const struct cvt_slots *s, struct c
 	return g[CVT_VARIATOR_EV_CAM];
 }
 
+/* the events, in the order of events[] */
+enum { STOP_MIN, STOP_MAX, CAM, RAMP_END, PROFILE_LO, PROFILE_HI, HELIX_LO, HELIX_HI, SLIDE_UP, SLIDE_DOWN,
+       NEVENTS };
+
+/* A kink's event value (k: RAMP_END .. HELIX_HI) from the variator's state */
+static double kink_value(const struct cvt_model *m, const struct cvt_variator_state *var, int k)
+{
+	const struct cvt_variator *v = &m->var;
+	switch (k) {
+	case RAMP_END:
+		return var->x_p - v->s.ramp_travel;
+	case PROFILE_LO:
+		return var->x_p - v->profile_lo;
+	case PROFILE_HI:
+		return var->x_p - v->profile_hi;
+	case HELIX_LO:
+		return var->x_s - v->s.helix.x[0];
+	default:
+		return var->x_s - v->s.helix.x[v->s.helix.n - 1];
+	}
+}
+
 /* The roller ramp's end, x_p = ramp_travel: its angle stops changing there,
  * a kink of the thrust (doc/MODEL.md "Stiff corners"). */
 static double ramp_end(const struct cvt_model *m, const struct cvt_slots *s, struct cvt_event_at *at)
 {
 	(void)s;
 	const struct cvt_quantities *q = cvt_event_quantities(m, at);
-	return q->has_var ? q->var.x_p - m->var.s.ramp_travel : 1;
+	return q->has_var ? kink_value(m, &q->var, RAMP_END) : 1;
 }
 
 /* The ramp ends inside the travel (before the high stop) with a kink: a
@@ -429,39 +459,34 @@ static int ramp_end_inside(const struct cvt_model *m)
  * flyweight and helix profiles"): the primary's lever and the helix angle
  * go on straight (held) there, a kink of the thrust like the two-angle
  * ramp's end, and a restart in the same way. */
-static double table_end(const struct cvt_model *m, struct cvt_event_at *at, int helix, int hi)
+static double table_end(const struct cvt_model *m, struct cvt_event_at *at, int k)
 {
 	const struct cvt_quantities *q = cvt_event_quantities(m, at);
-	const struct cvt_variator *v = &m->var;
-	if (!q->has_var)
-		return 1;
-	if (helix)
-		return q->var.x_s - v->s.helix.x[hi ? v->s.helix.n - 1 : 0];
-	return q->var.x_p - (hi ? v->profile_hi : v->profile_lo);
+	return q->has_var ? kink_value(m, &q->var, k) : 1;
 }
 
 static double profile_lo(const struct cvt_model *m, const struct cvt_slots *s, struct cvt_event_at *at)
 {
 	(void)s;
-	return table_end(m, at, 0, 0);
+	return table_end(m, at, PROFILE_LO);
 }
 
 static double profile_hi(const struct cvt_model *m, const struct cvt_slots *s, struct cvt_event_at *at)
 {
 	(void)s;
-	return table_end(m, at, 0, 1);
+	return table_end(m, at, PROFILE_HI);
 }
 
 static double helix_lo(const struct cvt_model *m, const struct cvt_slots *s, struct cvt_event_at *at)
 {
 	(void)s;
-	return table_end(m, at, 1, 0);
+	return table_end(m, at, HELIX_LO);
 }
 
 static double helix_hi(const struct cvt_model *m, const struct cvt_slots *s, struct cvt_event_at *at)
 {
 	(void)s;
-	return table_end(m, at, 1, 1);
+	return table_end(m, at, HELIX_HI);
 }
 
 /* A table's end strictly inside the travel 0 .. x_max. */
@@ -470,8 +495,6 @@ static int end_inside(double x, double x_max)
 	return x > 0 && x < x_max;
 }
 
-enum { STOP_MIN, STOP_MAX, CAM, RAMP_END, PROFILE_LO, PROFILE_HI, HELIX_LO, HELIX_HI, SLIDE_UP, SLIDE_DOWN,
-       NEVENTS };
 static const struct cvt_event_decl events[] = {
 	[STOP_MIN] = { "ratio: low stop", stop_min },
 	[STOP_MAX] = { "ratio: high stop", stop_max },
@@ -617,6 +640,19 @@ static void friction_modes(struct cvt_model *m, const struct balance *b)
 	}
 }
 
+/* A kink's direction for a segment starting at t: the crossing out of the
+ * side the state is on, or, where the segment starts at the kink's own
+ * crossing, out of the side that crossing entered. */
+static int kink_dir(const struct cvt_model *m, const struct forces *f, const struct balance *b, double t, int k)
+{
+	int side = f->kink_side[k - RAMP_END];
+	if (!(side && t == f->kink_t[k - RAMP_END])) {
+		double g = b->has_var ? kink_value(m, &b->var, k) : 1;
+		side = g > 0 ? 1 : g < 0 ? -1 : 0;
+	}
+	return side > 0 ? -1 : side < 0 ? 1 : 0;
+}
+
 static void begin_segment(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y,
 			  int *dir)
 {
@@ -660,17 +696,17 @@ static void begin_segment(struct cvt_model *m, const struct cvt_slots *s, double
 	 * creeps across a kink of a stiff ramp; the presets' ramps end at or
 	 * beyond the high stop, where it is never watched) */
 	if (f->stop == CVT_STOP_NONE && ramp_end_inside(m))
-		dir[RAMP_END] = 0;
+		dir[RAMP_END] = kink_dir(m, f, &b, t, RAMP_END);
 	if (f->stop == CVT_STOP_NONE) {
 		const struct cvt_variator *v = &m->var;
 		if (end_inside(v->profile_lo, v->xp_max))
-			dir[PROFILE_LO] = 0;
+			dir[PROFILE_LO] = kink_dir(m, f, &b, t, PROFILE_LO);
 		if (end_inside(v->profile_hi, v->xp_max))
-			dir[PROFILE_HI] = 0;
+			dir[PROFILE_HI] = kink_dir(m, f, &b, t, PROFILE_HI);
 		if (v->s.helix.n >= 2 && end_inside(v->s.helix.x[0], v->xs_max))
-			dir[HELIX_LO] = 0;
+			dir[HELIX_LO] = kink_dir(m, f, &b, t, HELIX_LO);
 		if (v->s.helix.n >= 2 && end_inside(v->s.helix.x[v->s.helix.n - 1], v->xs_max))
-			dir[HELIX_HI] = 0;
+			dir[HELIX_HI] = kink_dir(m, f, &b, t, HELIX_HI);
 	}
 }
 
@@ -682,8 +718,11 @@ static void act(struct cvt_model *m, const struct cvt_slots *s, int k, int found
 		f->cam_side = found > 0;
 		return;
 	}
-	if (k == RAMP_END || (k >= PROFILE_LO && k <= HELIX_HI))
-		return; /* a restart only */
+	if (k >= RAMP_END && k <= HELIX_HI) { /* a restart only */
+		f->kink_side[k - RAMP_END] = found > 0 ? 1 : -1;
+		f->kink_t[k - RAMP_END] = t;
+		return;
+	}
 	if (k == SLIDE_UP || k == SLIDE_DOWN) {
 		int way = k == SLIDE_UP ? 1 : -1;
 		if (f->slide == 0) { /* the imbalance beats the band: it slides */

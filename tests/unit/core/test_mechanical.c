@@ -376,6 +376,40 @@ static void energy_closes_everywhere(void **state)
 	}
 }
 
+/* A roller ramp that ends inside the primary's travel: its end is a kink of
+ * the thrust and a restart (doc/MODEL.md "Stiff corners"); the segment that
+ * starts at that crossing must not find the same crossing again (it did,
+ * without end: 'set ramp_travel 6' never finished). The kink is crossed
+ * (else this checks nothing), the run takes about as many steps as the
+ * preset's (571), the ledger closes. */
+static void short_ramp_end_crossed_once(void **state)
+{
+	(void)state;
+	static const char *const travel[] = { "ramp_travel=6", "ramp_travel=8", "ramp_travel=4" };
+	for (size_t k = 0; k < sizeof travel / sizeof travel[0]; k++) {
+		struct cvt_params p;
+		scooter(&p);
+		set_or_fail(&p, travel[k]);
+		struct cvt_sim *sim = sim_or_fail(&p);
+		struct recording r = { 0 };
+		assert_int_equal(cvt_sim_add_sampler(sim, 1e-3, 0, record_point, &r, NULL), 0);
+		advance_or_fail(sim, p.t_end);
+		cvt_sim_flush(sim);
+		double x_max = 0, end_mm = param_si(&p, "ramp_travel") * 1e3;
+		for (size_t n = 0; n < r.n; n++)
+			x_max = fmax(x_max, point_channel(&r.pts[n], "x_p"));
+		long steps = cvt_sim_steps(sim);
+		double res = cvt_sim_energy_residual(sim);
+		print_message("%s: x_p up to %.3f mm (ramp end %.3f mm), %ld steps, energy residual %.3g\n",
+			      travel[k], x_max, end_mm, steps, res);
+		assert_true(x_max > end_mm);
+		assert_true(steps < 5000);
+		assert_true(res < 1e-8);
+		cvt_sim_free(sim);
+		recording_free(&r);
+	}
+}
+
 /* ---- shift friction (doc/MODEL.md "Shift friction and hysteresis") ---- */
 
 /* What the friction tests read of a sample. */
@@ -674,6 +708,7 @@ int main(void)
 		cmocka_unit_test(friction_static_holds_more),
 		cmocka_unit_test(friction_loss_is_its_integral),
 		cmocka_unit_test(self_locking_cam_refused),
+		cmocka_unit_test(short_ramp_end_crossed_once),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }
