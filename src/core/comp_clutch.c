@@ -70,6 +70,10 @@ struct clutch {
 	 * the one "Belt use" gives, F_p* on a stop, which the torque moves */
 	int held;
 	int place;  /* its place in the chain of couplings (0: the first) */
+	/* where the power direction's event last fired: a segment starting
+	 * there takes the direction it gave, one starting elsewhere the one
+	 * the locked torque has (begin_segment) */
+	double direction_t;
 };
 
 /* its own quantities: the capacity in the current direction, the locked
@@ -235,6 +239,7 @@ static void setup_as(struct cvt_model *m, const struct cvt_slots *s, int belt)
 	c->belt = belt;
 	c->held = belt && m->p.clutch == CVT_CLUTCH_SHOE;
 	c->place = cvt_coupling_place(m, s);
+	c->direction_t = NAN;
 	if (c->belt)
 		belt_spec_of(&m->p, s->param, &c->spec);
 	else
@@ -588,18 +593,30 @@ static void locked_quantities(struct cvt_model *m, const struct cvt_slots *s, do
 	}
 }
 
-/* d(w_in - w_out)/dt at (t, y) with the speeds equal, slipping in MODE */
+/* d(w_in - w_out)/dt at (t, y) with the speeds equal, slipping in MODE, in
+ * the modes the other parts would start the segment in with it: the ratio
+ * leaves its stop when the slip takes the cam's torque away, and a slip
+ * judged with the stop still held ran the other way (doc/MODEL.md "Clutch
+ * unlock"). The other parts' modes are left as they were. */
 static double slip_accel(struct cvt_model *m, const struct cvt_slots *s, enum cvt_clutch_mode mode,
 			 double t, const double *y)
 {
+	struct cvt_model_mode_state saved;
+	cvt_model_save_modes(m, &saved);
 	priv(m, s)->mode = mode;
 	int first = cpriv(m, s)->place == 0;
 	if (first)
 		m->modes.power_back = cvt_clutch_mode_dir(mode) < 0;
+	cvt_model_segment_modes(m, t, y);
 	struct cvt_quantities q;
 	cvt_model_quantities(m, t, y, &q);
 	const double *own = q.own + s->own;
-	return (first ? q.di * q.wf + q.i * q.dwf : own[DW_IN]) - own[DW_OUT];
+	double accel = (first ? q.di * q.wf + q.i * q.dwf : own[DW_IN]) - own[DW_OUT];
+	cvt_model_restore_modes(m, &saved);
+	priv(m, s)->mode = mode;
+	if (first)
+		m->modes.power_back = cvt_clutch_mode_dir(mode) < 0;
+	return accel;
 }
 /*
  * The slipping mode to leave a lock in (the speeds equal at (t, y)): one
@@ -646,11 +663,16 @@ static enum cvt_clutch_mode unlock_mode(struct cvt_model *m, const struct cvt_sl
 					const double *y, int always)
 {
 	struct cvt_quantities q;
+	int power_back = m->modes.power_back;
 	locked_quantities(m, s, t, y, &q);
 	const double *own = q.own + s->own;
 	double T = own[T_OWN];
 	double fwd = own[CAP_FWD] - T;
 	double back = own[CAP_BACK] + T;
+	/* a located unlock measured with a power direction the lock no longer
+	 * has (its margin's zero is not this torque's): the torque decides */
+	if (always && m->modes.power_back != power_back)
+		always = 0;
 	if (!always && fwd >= 0 && back >= 0)
 		return CVT_CLUTCH_LOCKED;
 	double caps[NOWN];
@@ -686,12 +708,41 @@ static void lock(struct cvt_model *m, const struct cvt_slots *s, double t, const
 	lock_power_direction(m, s, t, y);
 }
 
+/* The locked power's direction just after (t, y), along the motion: at a
+ * restart on its zero (another event at the same instant: the torque cam's
+ * corner, where T_2 = 0) the value at t is rounding and says nothing, and
+ * its side is the one the motion goes into. A step of 1e-9 s moves it by
+ * far more than rounding and less than any mode's time scale. */
+static double direction_ahead(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y)
+{
+	struct cvt_quantities q;
+	double dy[CVT_MAX_STATES], ahead[CVT_MAX_STATES], dt = 1e-9 * (1 + fabs(t));
+	cvt_model_quantities(m, t, y, &q);
+	if (cvt_model_rhs_from(m, &q, dy))
+		return q.own[s->own + LOCK_DIRECTION];
+	for (int k = 0; k < m->ny; k++)
+		ahead[k] = y[k] + dt * dy[k];
+	cvt_model_quantities(m, t + dt, ahead, &q);
+	return q.own[s->own + LOCK_DIRECTION];
+}
+
 static void begin_segment(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y,
 			  int *dir)
 {
-	(void)t;
-	(void)y;
-	const struct clutch *c = cpriv(m, s);
+	struct clutch *c = priv(m, s);
+	if (mode_of(m, s) == CVT_CLUTCH_LOCKED && c->place == 0 && t != c->direction_t) {
+		/* another part's mode change at this restart (the ratio reaching
+		 * or leaving a stop, the governor taking over) can move the locked
+		 * power's direction across zero, where no crossing is left to
+		 * find: the direction is the lock's own, and with it the torque
+		 * may no longer fit (doc/MODEL.md "Clutch unlock") */
+		double direction = direction_ahead(m, s, t, y);
+		if (direction != 0 && (direction < 0) != m->modes.power_back) {
+			m->modes.power_back = direction < 0;
+			c->mode = unlock_mode(m, s, t, y, 0);
+			lock_power_direction(m, s, t, y);
+		}
+	}
 	if (mode_of(m, s) == CVT_CLUTCH_LOCKED) {
 		dir[UNLOCK] = -1;
 		if (c->place == 0) /* the first decides the power's direction */
@@ -719,6 +770,7 @@ static void act(struct cvt_model *m, const struct cvt_slots *s, int k, int found
 		return;
 	case DIRECTION:
 		m->modes.power_back = found < 0;
+		c->direction_t = t;
 		return;
 	case LOCK:
 	case UNLOCK: {
@@ -731,9 +783,16 @@ static void act(struct cvt_model *m, const struct cvt_slots *s, int k, int found
 			 * the crossing again: doc/MODEL.md "Clutch unlock") */
 			next = unlock_mode(m, s, t, y, 1);
 		} else {
-			/* the torque that would keep it locked here decides */
+			/* the torque that would keep it locked here decides, in the
+			 * modes the other parts would start the locked segment in
+			 * (slip_accel says why) */
 			struct cvt_quantities q;
+			struct cvt_model_mode_state saved;
+			cvt_model_save_modes(m, &saved);
 			locked_quantities(m, s, t, y, &q);
+			cvt_model_segment_modes(m, t, y);
+			locked_quantities(m, s, t, y, &q);
+			cvt_model_restore_modes(m, &saved);
 			double caps[NOWN];
 			memcpy(caps, q.own + s->own, sizeof caps);
 			next = cvt_coupling_mode_after(caps[CAP_FWD], caps[CAP_BACK], w_2, y[s->y + WB],

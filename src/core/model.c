@@ -369,6 +369,27 @@ int cvt_model_rhs_from(const struct cvt_model *m, const struct cvt_quantities *q
 
 /* ---- events and stops ---- */
 
+void cvt_model_save_modes(const struct cvt_model *m, struct cvt_model_mode_state *to)
+{
+	to->modes = m->modes;
+	memcpy(to->priv, m->priv, sizeof to->priv);
+}
+
+void cvt_model_restore_modes(struct cvt_model *m, const struct cvt_model_mode_state *from)
+{
+	m->modes = from->modes;
+	memcpy(m->priv, from->priv, sizeof m->priv);
+}
+
+void cvt_model_segment_modes(struct cvt_model *m, double t, const double *y)
+{
+	for (int k = 0; k < m->ncomp; k++) {
+		int dir[CVT_MAX_EVENTS];
+		if (m->comp[k]->begin_segment)
+			m->comp[k]->begin_segment(m, &m->slots[k], t, y, dir);
+	}
+}
+
 int cvt_model_begin_segment(struct cvt_model *m, double t, const double *y)
 {
 	int n = 0;

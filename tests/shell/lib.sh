@@ -136,3 +136,21 @@ reach() {
 		$c >= x && NR > 2 { printf "%.6f\n", pt + (x - pv) / ($c - pv) * ($1 - pt); found = 1; exit }
 		{ pt = $1; pv = $c } END { if (!found) print "nan" }' "$3"
 }
+
+# preset_case FILE PRESET LINES: a scenario FILE that includes a shipped
+# preset (scenarios/vehicles/PRESET.scn) and adds LINES (printf's %b: \n
+# between them).
+preset_case() {
+	printf 'include %s/scenarios/vehicles/%s.scn\n%b' "$CVT_TOP" "$2" "$3" >"$1"
+}
+
+# summary_or_fail NAME SCN OUT: `run SCN --summary=all` into OUT; a run
+# that fails is a failure named NAME, with its stderr.
+summary_or_fail() {
+	if $CVTBENCH run "$2" --summary=all >"$3" 2>"$3.err"; then
+		return 0
+	fi
+	not_ok "$1 runs"
+	sed 's/^/#   /' "$3.err" | head -3
+	return 1
+}

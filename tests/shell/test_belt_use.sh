@@ -77,7 +77,7 @@ expect_status "scooter, c_q 2.55, throttle 0 at 4.54 s: exit 0" 0 $B run "$TMP/c
 # the one reached from the load: the clutch stays locked instead of slipping
 # back at its overrun capacity, and the note moved from 2.20791 at 4.867 s;
 # doc/MODEL.md "Clutch unlock")
-expect_text "... the note names the use past 1 and when" "$TMP/err" "belt_use reaches 2.08878 at t = 5.26 s"
+expect_text "... the note names the use past 1 and when" "$TMP/err" "belt_use reaches 2.08881 at t = 5.26 s"
 expect_status "sweep --strict: a point past 1 fails, exit 1" 1 $B sweep $SC --vary mu_belt=1e-6,0.4 \
 	--metric belt_use_max --strict --jobs 1
 check "... that point's error column says why" grep -q '^1e-06,,"belt_use reaches .*(--strict)"$' "$TMP/out"

@@ -9,15 +9,10 @@
 # scooter's 571, the moped's 471, the Baja's 296) and closes its ledger.
 . tests/shell/lib.sh
 
-V="$CVT_TOP/scenarios/vehicles"
 # name | preset | lines | the kink's x_p in mm (- : not read)
 while IFS='|' read -r name preset lines kink; do
-	printf 'include %s/%s.scn\n%b' "$V" "$preset" "$lines" >"$TMP/$name.scn"
-	if ! $CVTBENCH run "$TMP/$name.scn" --summary=all >"$TMP/$name.out" 2>"$TMP/$name.err"; then
-		not_ok "$name runs"
-		sed 's/^/#   /' "$TMP/$name.err" | head -3
-		continue
-	fi
+	preset_case "$TMP/$name.scn" "$preset" "$lines"
+	summary_or_fail "$name" "$TMP/$name.scn" "$TMP/$name.out" || continue
 	steps=$(val steps "$TMP/$name.out")
 	check "$name: $steps steps (fewer than 5000)" nums "$steps" -- test "$steps" -lt 5000
 	check "$name: the ledger closes" ledger_closes "$TMP/$name.out" 1e-8

@@ -513,6 +513,20 @@ int cvt_model_rhs(const struct cvt_model *m, double t, const double *y, double *
  * under the same modes (an event point's: cvt_model_event_values_at). */
 int cvt_model_rhs_from(const struct cvt_model *m, const struct cvt_quantities *q, double *dy);
 
+/* Every part's modes (the components' private blocks and struct cvt_modes),
+ * saved and put back around a trial of a mode (the clutch's slip at a
+ * restart: which way its slip grows in the modes the segment starts in). */
+struct cvt_model_mode_state {
+	struct cvt_modes modes;
+	_Alignas(16) unsigned char priv[CVT_MAX_PRIVATE];
+};
+void cvt_model_save_modes(const struct cvt_model *m, struct cvt_model_mode_state *to);
+void cvt_model_restore_modes(struct cvt_model *m, const struct cvt_model_mode_state *from);
+/* The modes a segment starting at (t, y) would start in: every part's
+ * begin_segment decisions (a stop left, a band's edge), its events' directions
+ * discarded and the model's event table untouched. */
+void cvt_model_segment_modes(struct cvt_model *m, double t, const double *y);
+
 /* A solver segment starts at (t, y): every component locks what the segment
  * keeps fixed and plans its events; returns how many are watched (their
  * directions in m->event_dir). */
