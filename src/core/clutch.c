@@ -330,6 +330,41 @@ int cvt_clutch_locked_solve_warm(const struct cvt_clutch_spec *c, const struct c
 	return rc;
 }
 
+int cvt_clutch_fold_at(const struct cvt_clutch_spec *c, const struct cvt_clutch_line *l,
+		       double (*i_dot)(double T_2, void *ctx), void *ctx, double delta,
+		       double reach, struct cvt_clutch_fold *f)
+{
+	struct cvt_clutch_locked r;
+	double hm = fixed_point_gap(c, l, i_dot, ctx, -delta, &r);
+	double hp = fixed_point_gap(c, l, i_dot, ctx, delta, &r);
+	double h0 = fixed_point_gap(c, l, i_dot, ctx, 0, &r);
+	f->sigma = h0;
+	f->d_minus = (h0 - hm) / delta;
+	f->d_plus = (hp - h0) / delta;
+	/* the near root lies at about sigma / |h'(0+)| above the corner */
+	return isfinite(h0) && f->d_minus > 0 && f->d_plus < 0 && h0 <= -reach * f->d_plus;
+}
+
+int cvt_clutch_fold_layer(const struct cvt_clutch_spec *c, const struct cvt_clutch_line *l,
+			  double (*i_dot)(double T_2, void *ctx), void *ctx, double gain,
+			  struct cvt_clutch_locked *out, double *rate, double *leave)
+{
+	if (!(l->w_f > 0))
+		return -1;
+	struct cvt_clutch_locked r0, rg;
+	double u0 = i_dot(0, ctx);
+	cvt_clutch_locked_eval(c, l, u0, &r0);
+	/* T_req is affine in i' with this slope (e is the segment's) */
+	double slope = l->J_f * c->J_bell * l->w_f / (l->J_f + r0.e * l->i * l->i * c->J_bell);
+	double u = u0 + gain * r0.T_req / slope;
+	cvt_clutch_locked_eval(c, l, u, out);
+	double T = out->T_req;
+	double gap = fixed_point_gap(c, l, i_dot, ctx, T, &rg);
+	*rate = u;
+	*leave = fmin(-T, -gap);
+	return 0;
+}
+
 double cvt_coupling_unlock_margin(double cap_fwd, double cap_back, double T_req)
 {
 	return fmin(cap_fwd - T_req, cap_back + T_req);

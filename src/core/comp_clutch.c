@@ -70,6 +70,15 @@ struct clutch {
 	 * the one "Belt use" gives, F_p* on a stop, which the torque moves */
 	int held;
 	int place;  /* its place in the chain of couplings (0: the first) */
+	/* locked on the fold at the cam's corner, in its sliding mode
+	 * (doc/MODEL.md "The fold's sliding mode"); 0 in every other mode */
+	int fold;
+	/* locked on the near root, the stable one above the cam's corner,
+	 * which it keeps while it exists (c_q > 0: doc/MODEL.md "The fold's
+	 * sliding mode") */
+	int near;
+	/* a restart's question to torque(): measure the corner (FOLD_*) */
+	int probe;
 };
 
 /* its own quantities: the capacity in the current direction, the locked
@@ -77,7 +86,12 @@ struct clutch {
  * its input's and output's speeds and accelerations, its torque, and the
  * load the next coupling (or the final drive) puts on its output */
 enum { T_CC, LOCK_DIRECTION, CAP_FWD, CAP_BACK, W_IN, W_OUT, DW_IN, DW_OUT, T_OWN, LOAD_J, LOAD_T,
-       NOWN };
+       /* the fold (doc/MODEL.md "The fold's sliding mode"): at a probe,
+        * where the corner is a kink maximum of h, sigma / |h'(0+)| (the
+        * near root's height above the corner), else NAN; in the mode, its
+        * exit event's value. One slot: two couplings' own quantities fill
+        * CVT_MAX_OWN */
+       FOLD_Q, NOWN };
 
 static struct clutch *priv(struct cvt_model *m, const struct cvt_slots *s)
 {
@@ -282,6 +296,14 @@ static double shift_at(double T_2, void *ctx)
 }
 
 #define LOCK_TOL 1e-10 /* N*m, relative to 1 + |T_s / N|: the fixed point's tolerance */
+/* The fold (doc/MODEL.md "The fold's sliding mode"): the corner's one-sided
+ * slopes over FOLD_DELTA, the near root within FOLD_REACH of the corner (both
+ * N*m relative to 1 + |T_s / N|), and the boundary layer's gain: the torque
+ * settles within 1/FOLD_GAIN of the sliding torque at FOLD_GAIN times the
+ * shift's own rate */
+#define FOLD_DELTA 1e-6
+#define FOLD_REACH 1e-6
+#define FOLD_GAIN 1e3
 
 /*
  * The capacities of both directions on T_2 (own[CAP_FWD], own[CAP_BACK]):
@@ -396,7 +418,44 @@ static void torque(const struct cvt_model *m, const struct cvt_slots *s, struct 
 		spec = &joined;
 	}
 	struct cvt_clutch_locked r;
-	if (m->law->shift) {
+	if (m->law->shift && c->probe) {
+		/* the corner's kink and depth, for a restart's decision */
+		struct shift_ctx ctx = { m, q, &l, l.A };
+		struct cvt_clutch_fold f;
+		(void)cvt_clutch_fold_at(spec, &l, shift_at, &ctx, FOLD_DELTA * (1 + fabs(l.T_load)), 0, &f);
+		own[FOLD_Q] = f.d_minus > 0 && f.d_plus < 0 ? f.sigma / -f.d_plus : NAN;
+	}
+	if (m->law->shift && c->fold) {
+		struct shift_ctx ctx = { m, q, &l, l.A };
+		double u, leave;
+		if (cvt_clutch_fold_layer(spec, &l, shift_at, &ctx, FOLD_GAIN, &r, &u, &leave) == 0) {
+			/* the ratio moves at the sliding rate; the thrusts are
+			 * those of the torque carried (the last trial) */
+			q->di = u;
+			if (!c->probe)
+				own[FOLD_Q] = leave;
+		} else { /* w_f <= 0: no layer; the mode ends at once */
+			(void)shift_at(0, &ctx);
+			cvt_clutch_locked_eval(spec, &l, q->di, &r);
+			if (!c->probe)
+				own[FOLD_Q] = -1;
+		}
+	} else if (m->law->shift && c->near) {
+		/* the near root: h falls through it from h(0) = sigma > 0
+		 * (h' = G - 1 < -1 above the corner); past the fold (sigma <= 0,
+		 * inside a step) sigma itself, which meets the near root at the
+		 * corner, so the fold's event finds T = 0 there */
+		struct shift_ctx ctx = { m, q, &l, l.A };
+		double tol = LOCK_TOL * (1 + fabs(l.T_load));
+		if (cvt_clutch_locked_solve_within(spec, &l, shift_at, &ctx, 0, own[CAP_FWD], tol, &r) != 0) {
+			struct cvt_clutch_locked r0;
+			cvt_clutch_locked_eval(spec, &l, shift_at(0, &ctx), &r0);
+			if (r0.T_req <= 0)
+				r = r0;
+			else /* the root lies past the capacity: the unlock's */
+				(void)cvt_clutch_locked_solve(spec, &l, shift_at, &ctx, tol, &r);
+		}
+	} else if (m->law->shift) {
 		struct shift_ctx ctx = { m, q, &l, l.A };
 		/* converges in ~4 evaluations (doc/MODEL.md "Final drive and clutch"); a
 		 * failure leaves the last iterate, whose error the ledger shows */
@@ -525,12 +584,37 @@ static double direction_value(const struct cvt_model *m, const struct cvt_slots 
 	return cvt_event_quantities(m, at)->own[s->own + LOCK_DIRECTION];
 }
 
-enum { ENGAGE, LOCK, UNLOCK, DIRECTION, NEVENTS };
+/*
+ * Whether the lock can meet the fold at the cam's corner: the forces law
+ * with a torque term c_q > 0 in the thrust ratio (the c_q |T_2| that makes
+ * h rise below the corner), not the held belt (its clamp moves with the
+ * torque), and the first coupling only (the one that solves the loop).
+ * Without it the corner is no maximum of h and nothing changes.
+ */
+static int fold_possible(const struct cvt_model *m, const struct cvt_slots *s)
+{
+	const struct clutch *c = cpriv(m, s);
+	return m->law->shift && m->var.s.c_q > 0 && !c->held && c->place == 0;
+}
+
+/* locked, the carried torque falling through the cam's corner (where the
+ * fold can be); on the fold, its exit (cvt_clutch_fold_layer) */
+static double fold_value(const struct cvt_model *m, const struct cvt_slots *s, struct cvt_event_at *at)
+{
+	const struct clutch *c = cpriv(m, s);
+	if (c->mode != CVT_CLUTCH_LOCKED)
+		return 1;
+	const double *own = cvt_event_quantities(m, at)->own + s->own;
+	return c->fold ? own[FOLD_Q] : own[T_OWN];
+}
+
+enum { ENGAGE, LOCK, UNLOCK, DIRECTION, FOLD, NEVENTS };
 static const struct cvt_event_decl events[] = {
 	[ENGAGE] = { "clutch: engagement", engage },
 	[LOCK] = { "clutch: lock", lock_value },
 	[UNLOCK] = { "clutch: unlock", unlock_value },
 	[DIRECTION] = { "clutch locked: power direction", direction_value },
+	[FOLD] = { "clutch locked: the cam's corner (fold)", fold_value },
 };
 _Static_assert(CVT_COUNT(events) == NEVENTS, "one declaration per event");
 static const struct cvt_event_decl belt_events[] = {
@@ -538,6 +622,7 @@ static const struct cvt_event_decl belt_events[] = {
 	[LOCK] = { "belt: grips", lock_value },
 	[UNLOCK] = { "belt: slips", unlock_value },
 	[DIRECTION] = { "belt gripping: power direction", direction_value },
+	[FOLD] = { "belt gripping: the cam's corner (fold)", fold_value },
 };
 _Static_assert(CVT_COUNT(belt_events) == NEVENTS, "one declaration per event");
 
@@ -658,6 +743,83 @@ static enum cvt_clutch_mode unlock_mode(struct cvt_model *m, const struct cvt_sl
 	return slip_mode(m, s, fwd <= back ? CVT_CLUTCH_SLIP_FWD : CVT_CLUTCH_SLIP_BACK, t, y, T, caps);
 }
 
+/* The clutch's own quantities locked at (t, y) (on the fold when it is in
+ * that mode), own[FOLD_Q] the corner's measure where probe, else the fold's
+ * exit value. A question only: the power's direction is left as it is. */
+static void probe_fold(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y, int probe,
+		       double *own)
+{
+	struct clutch *c = priv(m, s);
+	int power_back = m->modes.power_back;
+	c->probe = probe;
+	struct cvt_quantities q;
+	locked_quantities(m, s, t, y, &q);
+	c->probe = 0;
+	m->modes.power_back = power_back;
+	memcpy(own, q.own + s->own, NOWN * sizeof *own);
+}
+
+/* A probe's answer: the corner is a kink maximum and the near root lies
+ * within FOLD_REACH of it, or is gone (cvt_clutch_fold_at's test) */
+static int on_fold(const double *own)
+{
+	return own[FOLD_Q] <= FOLD_REACH * (1 + fabs(own[LOAD_T]));
+}
+
+/*
+ * Locked at (t, y): whether it is on the fold (doc/MODEL.md "The fold's
+ * sliding mode"), and then in its sliding mode; the power flows back in
+ * it (the sliding torque lies between the far root and 0). Whether the
+ * torque fits the capacity is unlock_mode's, after.
+ */
+static void enter_fold(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y)
+{
+	double own[NOWN];
+	probe_fold(m, s, t, y, 1, own);
+	struct clutch *c = priv(m, s);
+	c->fold = on_fold(own);
+	if (c->fold) {
+		c->near = 0;
+		m->modes.power_back = 1;
+	}
+}
+
+/* On the fold at a restart: the mode holds while the corner is still a
+ * kink maximum (a stop, a command can end it) and its exit value is > 0,
+ * or the state is still where it entered (the layer has not settled: its
+ * value starts at 0 to the entry's tolerance); else the plain lock, or the
+ * slip that the capacity asks for. */
+static void recheck_fold(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y)
+{
+	double corner[NOWN], own[NOWN];
+	probe_fold(m, s, t, y, 1, corner);
+	probe_fold(m, s, t, y, 0, own);
+	struct clutch *c = priv(m, s);
+	if (!isnan(corner[FOLD_Q]) && (own[FOLD_Q] > 0 || on_fold(corner)))
+		return;
+	c->fold = c->near = 0;
+	c->mode = unlock_mode(m, s, t, y, 0);
+	lock_power_direction(m, s, t, y);
+}
+
+/* Locked off the fold at a restart: on the near root while h has its kink
+ * maximum at the corner above zero (sigma > 0) and the lock carries a torque
+ * >= 0 there (or already was on it): a torque with any lag stays on the
+ * stable root it sits on until that root vanishes at the fold, where the
+ * searches from the load jumped early to the far one (doc/MODEL.md "The
+ * fold's sliding mode"). */
+static void near_branch(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y)
+{
+	struct clutch *c = priv(m, s);
+	if (c->mode != CVT_CLUTCH_LOCKED || c->fold || !fold_possible(m, s)) {
+		c->near = 0;
+		return;
+	}
+	double own[NOWN];
+	probe_fold(m, s, t, y, 1, own);
+	c->near = own[FOLD_Q] > 0 && (c->near || own[T_OWN] >= 0); /* NAN: no kink */
+}
+
 static void init(struct cvt_model *m, const struct cvt_slots *s, double *y)
 {
 	struct clutch *c = priv(m, s);
@@ -667,10 +829,12 @@ static void init(struct cvt_model *m, const struct cvt_slots *s, double *y)
 		 * shoes behind it are open) */
 		y[s->y + WB] = 0;
 		c->mode = CVT_CLUTCH_SLIP_FWD;
+		c->fold = c->near = 0;
 	} else {
 		/* every coupling before it is locked too: its input is w_2 */
 		y[s->y + WB] = cvt_coupling_input_speed(m, 0, 0, y);
 		c->mode = CVT_CLUTCH_LOCKED;
+		c->fold = c->near = 0;
 	}
 }
 
@@ -682,6 +846,8 @@ static void lock(struct cvt_model *m, const struct cvt_slots *s, double t, const
 	 * mode is decided here (doc/MODEL.md "Clutch unlock") */
 	if (mode_of(m, s) == CVT_CLUTCH_LOCKED)
 		priv(m, s)->mode = unlock_mode(m, s, t, y, 0);
+	if (mode_of(m, s) != CVT_CLUTCH_LOCKED)
+		priv(m, s)->fold = priv(m, s)->near = 0;
 	priv(m, s)->sides = cvt_event_sides(m, s, events_of(m, s), 1, t, y);
 	lock_power_direction(m, s, t, y);
 }
@@ -689,13 +855,16 @@ static void lock(struct cvt_model *m, const struct cvt_slots *s, double t, const
 static void begin_segment(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y,
 			  int *dir)
 {
-	(void)t;
-	(void)y;
+	if (cpriv(m, s)->fold)
+		recheck_fold(m, s, t, y);
+	near_branch(m, s, t, y);
 	const struct clutch *c = cpriv(m, s);
 	if (mode_of(m, s) == CVT_CLUTCH_LOCKED) {
 		dir[UNLOCK] = -1;
 		if (c->place == 0) /* the first decides the power's direction */
 			dir[DIRECTION] = m->modes.power_back ? 1 : -1;
+		if (c->fold || fold_possible(m, s))
+			dir[FOLD] = -1;
 	} else {
 		if (!c->held) /* the held belt's clamp has no corner */
 			dir[ENGAGE] = c->sides ? -1 : 1;
@@ -720,6 +889,24 @@ static void act(struct cvt_model *m, const struct cvt_slots *s, int k, int found
 	case DIRECTION:
 		m->modes.power_back = found < 0;
 		return;
+	case FOLD:
+		if (!c->fold) {
+			/* the carried torque reached the cam's corner: on the fold
+			 * the lock slides along it; elsewhere (h falls through the
+			 * corner on both sides) the root goes on below it */
+			enter_fold(m, s, t, y);
+			if (!c->fold)
+				return;
+		} else {
+			/* the sliding torque left the hull: back to the near root
+			 * (T rose through 0) or on to the far one */
+			c->fold = c->near = 0;
+		}
+		c->mode = unlock_mode(m, s, t, y, 0);
+		if (c->mode != CVT_CLUTCH_LOCKED)
+			c->fold = c->near = 0;
+		lock_power_direction(m, s, t, y);
+		return;
 	case LOCK:
 	case UNLOCK: {
 		enum cvt_clutch_mode next;
@@ -730,7 +917,9 @@ static void act(struct cvt_model *m, const struct cvt_slots *s, int k, int found
 			 * and the next segment, starting past the root, never saw
 			 * the crossing again: doc/MODEL.md "Clutch unlock") */
 			next = unlock_mode(m, s, t, y, 1);
+			c->fold = c->near = 0;
 		} else {
+			c->fold = c->near = 0;
 			/* the torque that would keep it locked here decides */
 			struct cvt_quantities q;
 			locked_quantities(m, s, t, y, &q);
@@ -853,6 +1042,8 @@ static const char *mode_text(const struct cvt_model *m, const struct cvt_slots *
 	int mode = c->mode;
 	if (c->belt && mode != CVT_CLUTCH_LOCKED && !(c->sides & 1))
 		return "belt free"; /* not clamped at the last restart */
+	if (c->fold)
+		return c->belt ? "belt gripping on the fold (the cam's corner)" : "clutch locked on the fold (the cam's corner)";
 	return mode >= 0 && mode <= 2 ? (c->belt ? belt_words : words)[mode] : NULL;
 }
 
@@ -875,6 +1066,11 @@ static int rigid(const struct cvt_model *m, const struct cvt_slots *s)
 static double stiffness(const struct cvt_model *m, const struct cvt_slots *s, double t, const double *y)
 {
 	const struct clutch *c = cpriv(m, s);
+	/* on the fold its layer relaxes FOLD_GAIN times faster than the shift
+	 * (doc/MODEL.md "The fold's sliding mode"), whose rate the forces law
+	 * counts as 2 k_shift |w_f| */
+	if (c->fold)
+		return FOLD_GAIN * 2 * m->var.s.k_shift * fabs(y[CVT_Z_WF]);
 	if (c->belt || c->mode == CVT_CLUTCH_LOCKED)
 		return 0;
 	const struct cvt_params *p = &m->p;

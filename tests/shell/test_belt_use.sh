@@ -73,11 +73,12 @@ printf 'include %s\nset c_q 2.55\nat 4.54 set throttle 0\n' "$CVT_TOP/$SC" >"$TM
 expect_status "scooter, c_q 2.55, throttle 0 at 4.54 s: exit 0" 0 $B run "$TMP/cq.scn"
 # (the preset's engine drag loads the belt harder after the throttle closes;
 # doc/VARIATOR-calibration.md "Engine braking (issue 22)". The locked
-# clutch's torque crosses the cam's corner at 4.79 s, where its root is now
-# the one reached from the load: the clutch stays locked instead of slipping
-# back at its overrun capacity, and the note moved from 2.20791 at 4.867 s;
-# doc/MODEL.md "Clutch unlock")
-expect_text "... the note names the use past 1 and when" "$TMP/err" "belt_use reaches 2.08878 at t = 5.26 s"
+# clutch's torque reaches the cam's corner at 4.788 s, a fold: the lock
+# slides along it until its torque meets the far root, then carries that
+# root down to the overrun capacity and slips back at 4.867 s (the root
+# from the load had jumped from -21.7 to +5.6 N*m at 4.898 s, the note then
+# 2.08878 at 5.26 s); doc/MODEL.md "The fold's sliding mode")
+expect_text "... the note names the use past 1 and when" "$TMP/err" "belt_use reaches 2.20842 at t = 4.867 s"
 expect_status "sweep --strict: a point past 1 fails, exit 1" 1 $B sweep $SC --vary mu_belt=1e-6,0.4 \
 	--metric belt_use_max --strict --jobs 1
 check "... that point's error column says why" grep -q '^1e-06,,"belt_use reaches .*(--strict)"$' "$TMP/out"

@@ -177,3 +177,50 @@ check "... locks within 1 ms of the default tolerance's lock ($a against $b)" \
 	nums "$a" "$b" -- awk -v a="$a" -v b="$b" 'BEGIN { d = a - b; exit !(d < 1e-3 && d > -1e-3) }'
 check "... its ledger closes to 1e-6 ($(val energy_residual "$TMP/loose"))" \
 	within "$(val energy_residual "$TMP/loose")" -1e-6 1e-6
+
+# the fold at the torque cam's corner (doc/MODEL.md "The fold's sliding
+# mode"): in engine braking with c_q > 0 the lock's stable root and its
+# unstable partner meet at T_2 = 0 and vanish; the root from the load then
+# jumped to the far root (-1848 N*m at k_shift 1) and the runs crawled:
+# k_shift 1 stopped at 11.86 s (step below resolution) or took 498,401
+# steps, k_shift 5 stopped at 10.09 and 15.22 s, k_shift 50 .. 100 at 10.07
+# to 11.88 s. The lock slides along the fold: each run ends in a few
+# thousand steps (bounded here by 20000, not by time), the ledger closed, no
+# locked row past the capacity, no jump of the locked torque between 1 ms
+# rows but the fold's entry (1.5 N*m)
+printf 'include %s\nat 10 set throttle 0\n' "$CVT_TOP/$SC" >"$TMP/fold.scn"
+for case in "1 0.4213" "1 1" "5 0.4213" "5 1" "50 0.4213" "100 1" "100 3"; do
+	# shellcheck disable=SC2086
+	set -- $case
+	expect_status "scooter, k_shift $1, c_q $2, throttle closed at 10 s: runs to the end" 0 \
+		$B run "$TMP/fold.scn" --set k_shift=$1 --set c_q=$2 --csv "$TMP/fold.csv" --every 0.001 $COLS \
+		--metric steps,energy_residual,loss_cvt
+	cp "$TMP/out" "$TMP/fold.txt"
+	check "... no note of a long segment ($(head -c 100 "$TMP/err"))" test ! -s "$TMP/err"
+	check "... in under 20000 steps ($(val steps "$TMP/fold.txt"))" \
+		within "$(val steps "$TMP/fold.txt")" 1 19999
+	check "... the ledger closes (<= 1e-7) and the CVT loss is >= 0" ledger_closes "$TMP/fold.txt" 1e-7
+	check "... never locked above the capacity" test "$(locked_over "$TMP/fold.csv")" = 0
+	check "... no slip against the speeds" test "$(slip_against "$TMP/fold.csv")" = 0
+	check "... no jump of the locked torque ($(locked_jump "$TMP/fold.csv") N*m)" \
+		within "$(locked_jump "$TMP/fold.csv")" 0 2
+done
+# k_shift 1, c_q 0.4213: on the fold from 10.07 s, the clutch carrying the
+# sliding torque, small and negative (-1.5 .. -3.5 N*m), locked, until the
+# ratio reaches its low stop at 27.89 s
+$B run "$TMP/fold.scn" --set k_shift=1 --set c_q=0.4213 --set t_end=27.8 --csv "$TMP/fold.csv" --every 0.01 $COLS
+slide=$(awk -F, 'NR == 1 { for (k = 1; k <= NF; k++) c[$k] = k; next }
+	$1 >= 10.1 { n++; if ($c["clutch_state"] != 2 || $c["T_clutch"] > 0 || $c["T_clutch"] < -5) bad++ }
+	END { print (n > 1000 ? bad + 0 : "none") }' "$TMP/fold.csv")
+check "k_shift 1, c_q 0.4213: locked on the fold from 10.1 to 27.8 s with T_clutch in [-5, 0] ($slide rows off)" \
+	test "$slide" = 0
+# the preset's k_shift with c_q 2.55 (tests/shell/test_belt_use.sh): its
+# locked torque jumped from -21.7 to +5.6 N*m at 4.898 s across the corner
+printf 'include %s\nset c_q 2.55\nat 4.54 set throttle 0\n' "$CVT_TOP/$SC" >"$TMP/cq.scn"
+expect_status "scooter, c_q 2.55, throttle 0 at 4.54 s: runs" 0 $B run "$TMP/cq.scn" --csv "$TMP/cq.csv" --every 0.001 $COLS \
+	--metric energy_residual,loss_cvt
+check "... the ledger closes (<= 1e-8)" ledger_closes "$TMP/out" 1e-8
+awk -F, 'NR == 1 || ($1 >= 4.7 && $1 <= 5)' "$TMP/cq.csv" >"$TMP/cq-corner.csv"
+check "... no jump of the locked torque across the corner, 4.7 .. 5 s ($(locked_jump "$TMP/cq-corner.csv") N*m)" \
+	within "$(locked_jump "$TMP/cq-corner.csv")" 0 2
+check "... never locked above the capacity" test "$(locked_over "$TMP/cq.csv")" = 0

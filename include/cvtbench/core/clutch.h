@@ -159,6 +159,43 @@ int cvt_clutch_locked_solve_within(const struct cvt_clutch_spec *c, const struct
 				   double (*i_dot)(double T_2, void *ctx), void *ctx, double lo,
 				   double hi, double tol, struct cvt_clutch_locked *out);
 
+/*
+ * The fold at the torque cam's corner (doc/MODEL.md "The fold's sliding
+ * mode"): with c_q > 0, h(T) = T_req(i'(T)) - T has a kink maximum at
+ * T = 0, and where sigma = h(0) falls through 0 the lock's stable root
+ * (just above 0) and its unstable partner (just below) meet and vanish.
+ * cvt_clutch_fold_at measures the corner: sigma, the one-sided slopes h'(0-)
+ * and h'(0+) (difference quotients over delta), and whether the state is
+ * on the fold (returns 1): a kink maximum (h'(0-) > 0 > h'(0+)) with
+ * sigma <= reach |h'(0+)|, the near root (or what is left of it) within
+ * reach (N*m) of the corner.
+ */
+struct cvt_clutch_fold {
+	double sigma;   /* h(0), N*m */
+	double d_minus; /* h'(0-): > 0, no root continues below the corner */
+	double d_plus;  /* h'(0+): < 0 */
+};
+int cvt_clutch_fold_at(const struct cvt_clutch_spec *c, const struct cvt_clutch_line *l,
+		       double (*i_dot)(double T_2, void *ctx), void *ctx, double delta,
+		       double reach, struct cvt_clutch_fold *f);
+/*
+ * The fold's sliding mode in its boundary layer: the ratio rate
+ *   u = i'(0) + gain sigma / (dT_req/di')
+ * (dT_req/di' = J_f J_b w_f / (J_f + e i^2 J_b) > 0, w_f > 0), which holds
+ * the state within sigma ~ sigma_eq = O(1/gain) of the fold surface; the
+ * torque T = T_req(u) = (1 + gain) sigma lies between the two branches
+ * while the mode holds. out: the locked line at u (T_req is the sliding
+ * torque); *rate: u; *leave: the exit event's value, min(-T, -h(T)) > 0
+ * inside the mode: it falls through 0 where T rises through 0 (the near
+ * root is back) or reaches the far root (h(T) = 0: the hull's other end).
+ * i_dot's last call is at T (the thrusts of the torque carried: a ratio
+ * stop decides by them). Returns -1 where the layer is not defined
+ * (w_f <= 0).
+ */
+int cvt_clutch_fold_layer(const struct cvt_clutch_spec *c, const struct cvt_clutch_line *l,
+			  double (*i_dot)(double T_2, void *ctx), void *ctx, double gain,
+			  struct cvt_clutch_locked *out, double *rate, double *leave);
+
 /* Slipping forward (w_2 > w_b: drive, and the open clutch at standstill),
  * slipping backward (the bell overruns), locked. */
 enum cvt_clutch_mode { CVT_CLUTCH_SLIP_FWD, CVT_CLUTCH_SLIP_BACK, CVT_CLUTCH_LOCKED };
