@@ -77,7 +77,10 @@ struct clutch {
 	 * which it keeps while it exists (c_q > 0: doc/MODEL.md "The fold's
 	 * sliding mode") */
 	int near;
-	/* a restart's question to torque(): measure the corner (FOLD_*) */
+	/* locked off the fold, the side of the cam's corner its torque is on,
+	 * which the fold's event watches it leave (-1: not known yet) */
+	int below;
+	/* a restart's question to torque(): measure the corner (FOLD_Q) */
 	int probe;
 };
 
@@ -797,7 +800,7 @@ static void recheck_fold(struct cvt_model *m, const struct cvt_slots *s, double 
 	struct clutch *c = priv(m, s);
 	if (!isnan(corner[FOLD_Q]) && (own[FOLD_Q] > 0 || on_fold(corner)))
 		return;
-	c->fold = c->near = 0;
+	c->fold = c->near = 0, c->below = -1;
 	c->mode = unlock_mode(m, s, t, y, 0);
 	lock_power_direction(m, s, t, y);
 }
@@ -820,6 +823,23 @@ static void near_branch(struct cvt_model *m, const struct cvt_slots *s, double t
 	c->near = own[FOLD_Q] > 0 && (c->near || own[T_OWN] >= 0); /* NAN: no kink */
 }
 
+/* Locked off the fold: the corner's side, kept from the fold's event (its
+ * located root may lie on either side of T = 0, and the crossing must not
+ * be found again there), else taken from the torque */
+static void corner_side(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y)
+{
+	struct clutch *c = priv(m, s);
+	if (c->mode != CVT_CLUTCH_LOCKED || c->fold || !fold_possible(m, s)) {
+		c->below = -1;
+		return;
+	}
+	if (c->below >= 0)
+		return;
+	double own[NOWN];
+	probe_fold(m, s, t, y, 0, own);
+	c->below = own[T_OWN] < 0;
+}
+
 static void init(struct cvt_model *m, const struct cvt_slots *s, double *y)
 {
 	struct clutch *c = priv(m, s);
@@ -829,12 +849,12 @@ static void init(struct cvt_model *m, const struct cvt_slots *s, double *y)
 		 * shoes behind it are open) */
 		y[s->y + WB] = 0;
 		c->mode = CVT_CLUTCH_SLIP_FWD;
-		c->fold = c->near = 0;
+		c->fold = c->near = 0, c->below = -1;
 	} else {
 		/* every coupling before it is locked too: its input is w_2 */
 		y[s->y + WB] = cvt_coupling_input_speed(m, 0, 0, y);
 		c->mode = CVT_CLUTCH_LOCKED;
-		c->fold = c->near = 0;
+		c->fold = c->near = 0, c->below = -1;
 	}
 }
 
@@ -848,6 +868,7 @@ static void lock(struct cvt_model *m, const struct cvt_slots *s, double t, const
 		priv(m, s)->mode = unlock_mode(m, s, t, y, 0);
 	if (mode_of(m, s) != CVT_CLUTCH_LOCKED)
 		priv(m, s)->fold = priv(m, s)->near = 0;
+	priv(m, s)->below = -1; /* a command can move the torque across the corner */
 	priv(m, s)->sides = cvt_event_sides(m, s, events_of(m, s), 1, t, y);
 	lock_power_direction(m, s, t, y);
 }
@@ -858,13 +879,16 @@ static void begin_segment(struct cvt_model *m, const struct cvt_slots *s, double
 	if (cpriv(m, s)->fold)
 		recheck_fold(m, s, t, y);
 	near_branch(m, s, t, y);
+	corner_side(m, s, t, y);
 	const struct clutch *c = cpriv(m, s);
 	if (mode_of(m, s) == CVT_CLUTCH_LOCKED) {
 		dir[UNLOCK] = -1;
 		if (c->place == 0) /* the first decides the power's direction */
 			dir[DIRECTION] = m->modes.power_back ? 1 : -1;
-		if (c->fold || fold_possible(m, s))
+		if (c->fold)
 			dir[FOLD] = -1;
+		else if (fold_possible(m, s))
+			dir[FOLD] = c->below ? 1 : -1;
 	} else {
 		if (!c->held) /* the held belt's clamp has no corner */
 			dir[ENGAGE] = c->sides ? -1 : 1;
@@ -891,20 +915,25 @@ static void act(struct cvt_model *m, const struct cvt_slots *s, int k, int found
 		return;
 	case FOLD:
 		if (!c->fold) {
-			/* the carried torque reached the cam's corner: on the fold
-			 * the lock slides along it; elsewhere (h falls through the
-			 * corner on both sides) the root goes on below it */
+			/* the carried torque reached the cam's corner: from above,
+			 * on the fold the lock slides along it; elsewhere (h falls
+			 * through the corner on both sides) the root goes on below
+			 * it, and from below on above it */
+			c->below = found < 0;
+			if (found > 0)
+				return;
 			enter_fold(m, s, t, y);
 			if (!c->fold)
 				return;
 		} else {
 			/* the sliding torque left the hull: back to the near root
-			 * (T rose through 0) or on to the far one */
-			c->fold = c->near = 0;
+			 * (T rose through 0) or on to the far one; the side from
+			 * the torque at the restart */
+			c->fold = c->near = 0, c->below = -1;
 		}
 		c->mode = unlock_mode(m, s, t, y, 0);
 		if (c->mode != CVT_CLUTCH_LOCKED)
-			c->fold = c->near = 0;
+			c->fold = c->near = 0, c->below = -1;
 		lock_power_direction(m, s, t, y);
 		return;
 	case LOCK:
@@ -917,9 +946,9 @@ static void act(struct cvt_model *m, const struct cvt_slots *s, int k, int found
 			 * and the next segment, starting past the root, never saw
 			 * the crossing again: doc/MODEL.md "Clutch unlock") */
 			next = unlock_mode(m, s, t, y, 1);
-			c->fold = c->near = 0;
+			c->fold = c->near = 0, c->below = -1;
 		} else {
-			c->fold = c->near = 0;
+			c->fold = c->near = 0, c->below = -1;
 			/* the torque that would keep it locked here decides */
 			struct cvt_quantities q;
 			locked_quantities(m, s, t, y, &q);

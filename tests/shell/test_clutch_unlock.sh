@@ -187,13 +187,21 @@ check "... its ledger closes to 1e-6 ($(val energy_residual "$TMP/loose"))" \
 # to 11.88 s. The lock slides along the fold: each run ends in a few
 # thousand steps (bounded here by 20000, not by time), the ledger closed, no
 # locked row past the capacity, no jump of the locked torque between 1 ms
-# rows but the fold's entry (1.5 N*m)
+# rows but the fold's entry (1.5 N*m). The moped's k_shift 1 took 35 s CPU
+# to fail; at the presets' own k_shift (0.01) the torque crosses the corner
+# with no fold (h falls on both sides) and the crossing is found once (its
+# event had fired 1.2 million times at one instant)
 printf 'include %s\nat 10 set throttle 0\n' "$CVT_TOP/$SC" >"$TMP/fold.scn"
-for case in "1 0.4213" "1 1" "5 0.4213" "5 1" "50 0.4213" "100 1" "100 3"; do
+printf 'include %s\nat 10 set throttle 0\n' "$CVT_TOP/$MO" >"$TMP/mfold.scn"
+# (the jump checked on the scooter's folds: at k_shift 0.01 the torque
+# jumps at the throttle's command, on the moped where the ratio leaves its
+# high stop, both restarts)
+for case in "fold 1 0.4213 jump" "fold 1 1 jump" "fold 5 0.4213 jump" "fold 5 1 jump" "fold 50 0.4213 jump" \
+	"fold 100 1 jump" "fold 100 3 jump" "fold 0.01 1" "mfold 1 0.4213" "mfold 0.01 0.42"; do
 	# shellcheck disable=SC2086
 	set -- $case
-	expect_status "scooter, k_shift $1, c_q $2, throttle closed at 10 s: runs to the end" 0 \
-		$B run "$TMP/fold.scn" --set k_shift=$1 --set c_q=$2 --csv "$TMP/fold.csv" --every 0.001 $COLS \
+	expect_status "$([ $1 = fold ] && echo scooter || echo moped), k_shift $2, c_q $3, throttle closed at 10 s: runs to the end" 0 \
+		$B run "$TMP/$1.scn" --set k_shift=$2 --set c_q=$3 --csv "$TMP/fold.csv" --every 0.001 $COLS \
 		--metric steps,energy_residual,loss_cvt
 	cp "$TMP/out" "$TMP/fold.txt"
 	check "... no note of a long segment ($(head -c 100 "$TMP/err"))" test ! -s "$TMP/err"
@@ -202,7 +210,7 @@ for case in "1 0.4213" "1 1" "5 0.4213" "5 1" "50 0.4213" "100 1" "100 3"; do
 	check "... the ledger closes (<= 1e-7) and the CVT loss is >= 0" ledger_closes "$TMP/fold.txt" 1e-7
 	check "... never locked above the capacity" test "$(locked_over "$TMP/fold.csv")" = 0
 	check "... no slip against the speeds" test "$(slip_against "$TMP/fold.csv")" = 0
-	check "... no jump of the locked torque ($(locked_jump "$TMP/fold.csv") N*m)" \
+	[ "${4-}" = jump ] && check "... no jump of the locked torque ($(locked_jump "$TMP/fold.csv") N*m)" \
 		within "$(locked_jump "$TMP/fold.csv")" 0 2
 done
 # k_shift 1, c_q 0.4213: on the fold from 10.07 s, the clutch carrying the
