@@ -1082,6 +1082,25 @@ static int rigid(const struct cvt_model *m, const struct cvt_slots *s)
 }
 
 /*
+ * While the belt slips on the primary its torque, T_cap,1 = K F_1 r_p
+ * referred through the CVT, grows with the rollers' thrust F_1 = F_p, which
+ * grows as w_f^2, and holds the flywheel back: J_f w_f' = A - T_cap,1(w_f),
+ * a rate (dT_cap,1/dw_f) / J_f (doc/MODEL.md "Stiff corners"), dF_p/dw_f a
+ * difference quotient at the state's ratio (rollers, flyweights or a
+ * table alike). With the shoes behind it, theirs is counted by them.
+ */
+static double belt_stiffness(const struct cvt_model *m, double t, const double *y)
+{
+	double w_f = fabs(y[CVT_Z_WF]), dw = 1e-6 * (1 + w_f), i = cvt_model_ratio(m, t, y);
+	struct cvt_variator_state a, b;
+	if (cvt_variator_primary(&m->var, i, w_f, &a, NULL) != 0 ||
+	    cvt_variator_primary(&m->var, i, w_f + dw, &b, NULL) != 0 || !(b.F_p > 0))
+		return 0; /* no clamp from the rollers: the belt's torque does not move with w_f */
+	double slope = cvt_belt_capacity(&m->var, (b.F_p - fmax(a.F_p, 0)) / dw, a.g.rp);
+	return fmax(0, slope) / m->p.Jf;
+}
+
+/*
  * While the shoes slip their torque grows with the secondary's speed, and
  * through the CVT it holds the flywheel back: J_f w_f' = A - e i T_cc(i w_f),
  * a rate e i^2 (dT_cc/dw_2) / J_f at the largest ratio the run can reach
@@ -1100,8 +1119,10 @@ static double stiffness(const struct cvt_model *m, const struct cvt_slots *s, do
 	 * counts as 2 k_shift |w_f| */
 	if (c->fold)
 		return FOLD_GAIN * 2 * m->var.s.k_shift * fabs(y[CVT_Z_WF]);
-	if (c->belt || c->mode == CVT_CLUTCH_LOCKED)
+	if (c->mode == CVT_CLUTCH_LOCKED)
 		return 0;
+	if (c->belt)
+		return belt_stiffness(m, t, y);
 	const struct cvt_params *p = &m->p;
 	double w_2 = fabs(input_speed(m, s, t, y));
 	if (!(cvt_clutch_shoe_force(&c->spec, w_2) > 0))
@@ -1193,6 +1214,7 @@ const struct cvt_component cvt_comp_belt_slip = {
 	.nout = NOUT_BELT,
 	.params = belt_params,
 	.nparams = CVT_COUNT(belt_params),
+	.stiffness = stiffness,
 	.channels = belt_channels,
 	.nchannels = CVT_COUNT(belt_channels),
 	.present = belt_present,
