@@ -805,12 +805,13 @@ static void recheck_fold(struct cvt_model *m, const struct cvt_slots *s, double 
 	lock_power_direction(m, s, t, y);
 }
 
-/* Locked off the fold at a restart: on the near root while h has its kink
- * maximum at the corner above zero (sigma > 0) and the lock carries a torque
- * >= 0 there (or already was on it): a torque with any lag stays on the
- * stable root it sits on until that root vanishes at the fold, where the
+/* Locked off the fold at a restart (c_q > 0): on the near root while h has
+ * its kink maximum at the corner above zero (sigma > 0) and the lock carries
+ * a torque >= 0 there (or already was on it): a torque with any lag stays on
+ * the stable root it sits on until that root vanishes at the fold, where the
  * searches from the load jumped early to the far one (doc/MODEL.md "The
- * fold's sliding mode"). */
+ * fold's sliding mode"). Then the power's direction and the capacity of the
+ * torque carried, which a restart of another's can move. */
 static void near_branch(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y)
 {
 	struct clutch *c = priv(m, s);
@@ -821,6 +822,26 @@ static void near_branch(struct cvt_model *m, const struct cvt_slots *s, double t
 	double own[NOWN];
 	probe_fold(m, s, t, y, 1, own);
 	c->near = own[FOLD_Q] > 0 && (c->near || own[T_OWN] >= 0); /* NAN: no kink */
+	/* the power's direction that of the torque carried, where that is
+	 * clearly off 0 (at the power direction's own root its act decides):
+	 * a lock whose act took it with the power flowing back carried +6.7
+	 * N*m, and its margin, made with e = eta, fell through 0 short of the
+	 * capacity ("no mode fits" at 12.337 s on the moped, c_q 3, the
+	 * throttle opened at 12 s) */
+	double T = own[T_OWN], off = 1e-6 * (1 + fabs(own[LOAD_T]));
+	if (T > off || T < -off)
+		m->modes.power_back = T < 0;
+	/* another's event can put the torque past the capacity at once (the
+	 * ratio leaving a stop brings the loop back, and the root then lies
+	 * far below the corner: -146 N*m against 10 at 24.521 s on the
+	 * scooter, k_shift 0.1, c_q 3): no crossing is left to find, so the
+	 * restart decides, as at a command (doc/MODEL.md "Clutch unlock") */
+	if (cvt_coupling_unlock_margin(own[CAP_FWD], own[CAP_BACK], T) < 0) {
+		c->mode = unlock_mode(m, s, t, y, 0);
+		if (c->mode != CVT_CLUTCH_LOCKED)
+			c->near = 0, c->below = -1;
+		lock_power_direction(m, s, t, y);
+	}
 }
 
 /* Locked off the fold: the corner's side, kept from the fold's event (its

@@ -232,3 +232,22 @@ awk -F, 'NR == 1 || ($1 >= 4.7 && $1 <= 5)' "$TMP/cq.csv" >"$TMP/cq-corner.csv"
 check "... no jump of the locked torque across the corner, 4.7 .. 5 s ($(locked_jump "$TMP/cq-corner.csv") N*m)" \
 	within "$(locked_jump "$TMP/cq-corner.csv")" 0 2
 check "... never locked above the capacity" test "$(locked_over "$TMP/cq.csv")" = 0
+# with c_q > 0 a restart of another's re-decides the lock: the power's
+# direction of the torque carried (the moped at its own k_shift with c_q 3,
+# the throttle opened again at 12 s: locked with the power flowing back and
+# +6.7 N*m carried, "no mode fits" at 12.337 s) and the capacity (the
+# scooter at k_shift 0.1 with c_q 3: the ratio leaving its low stop at
+# 24.521 s put the root at -146 N*m against 10, locked past it)
+printf 'include %s\nat 4.54 set throttle 0\nat 12 set throttle 1\nat 16 set throttle 0\n' "$CVT_TOP/$MO" >"$TMP/mo3.scn"
+for case in "mo3 0.01 3" "mo3 0.1 3" "mo3 1 1" "fold 0.1 3"; do
+	# shellcheck disable=SC2086
+	set -- $case
+	expect_status "$1, k_shift $2, c_q $3: runs to the end" 0 \
+		$B run "$TMP/$1.scn" --set k_shift=$2 --set c_q=$3 --csv "$TMP/r3.csv" --every 0.001 $COLS \
+		--metric steps,energy_residual,loss_cvt
+	cp "$TMP/out" "$TMP/r3.txt"
+	check "... in under 20000 steps ($(val steps "$TMP/r3.txt"))" within "$(val steps "$TMP/r3.txt")" 1 19999
+	check "... the ledger closes (<= 1e-7) and the CVT loss is >= 0" ledger_closes "$TMP/r3.txt" 1e-7
+	check "... never locked above the capacity" test "$(locked_over "$TMP/r3.csv")" = 0
+	check "... no slip against the speeds" test "$(slip_against "$TMP/r3.csv")" = 0
+done
