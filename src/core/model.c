@@ -381,13 +381,17 @@ void cvt_model_restore_modes(struct cvt_model *m, const struct cvt_model_mode_st
 	memcpy(m->priv, from->priv, sizeof m->priv);
 }
 
-void cvt_model_segment_modes(struct cvt_model *m, double t, const double *y)
+void cvt_model_segment_modes(struct cvt_model *m, const struct cvt_slots *self, double t, const double *y)
 {
+	if (m->in_trial)
+		return;
+	m->in_trial = 1;
 	for (int k = 0; k < m->ncomp; k++) {
 		int dir[CVT_MAX_EVENTS];
-		if (m->comp[k]->begin_segment)
+		if (m->comp[k]->begin_segment && &m->slots[k] != self)
 			m->comp[k]->begin_segment(m, &m->slots[k], t, y, dir);
 	}
+	m->in_trial = 0;
 }
 
 int cvt_model_begin_segment(struct cvt_model *m, double t, const double *y)

@@ -236,6 +236,9 @@ struct cvt_model {
 	/* a mode switch that found no mode to switch to says why here (empty:
 	 * none); the simulator stops with it at the next restart */
 	char fault[CVT_ERROR_MAX];
+	/* inside cvt_model_segment_modes: a part's restart decisions that try
+	 * modes themselves do not start another trial */
+	int in_trial;
 	/* derived constants, refreshed by cvt_model_refresh */
 	double b_v;                 /* 1/2 rho cd A rw^3 */
 	double T_roll;              /* crr m g rw */
@@ -522,10 +525,12 @@ struct cvt_model_mode_state {
 };
 void cvt_model_save_modes(const struct cvt_model *m, struct cvt_model_mode_state *to);
 void cvt_model_restore_modes(struct cvt_model *m, const struct cvt_model_mode_state *from);
-/* The modes a segment starting at (t, y) would start in: every part's
- * begin_segment decisions (a stop left, a band's edge), its events' directions
- * discarded and the model's event table untouched. */
-void cvt_model_segment_modes(struct cvt_model *m, double t, const double *y);
+/* The modes a segment starting at (t, y) would start in: every other part's
+ * begin_segment decisions (a stop left, a band's edge) than the one at
+ * `self` (the part trying its own modes), their events' directions
+ * discarded and the model's event table untouched. Not nested: inside a
+ * trial it does nothing. */
+void cvt_model_segment_modes(struct cvt_model *m, const struct cvt_slots *self, double t, const double *y);
 
 /* A solver segment starts at (t, y): every component locks what the segment
  * keeps fixed and plans its events; returns how many are watched (their
