@@ -355,7 +355,7 @@ int cvt_integrator_start(struct cvt_integrator *it, enum cvt_method method, doub
 	it->refined_ok = 0;
 	it->stages_ok = 0;
 	it->taylor_ok = 0;
-	it->tstop_set = NAN;
+	it->tstop_set = TSTOP_UNKNOWN;
 	it->resync = 0;
 	it->slope_ok = it->hist_ok = 0;
 	it->g_end_ok = 0;

@@ -79,7 +79,7 @@ int cvt_integ_bdf_step(struct cvt_integrator *it, double tstop, int *found, stru
 		CHECK(it, CVodeSetInitStep(it->cvode, h), err);
 		CHECK(it, CVodeRootInit(it->cvode, it->nroots, cvode_roots), err);
 		CHECK(it, CVodeSetRootDirection(it->cvode, it->dir), err);
-		it->tstop_set = NAN;
+		it->tstop_set = TSTOP_UNKNOWN;
 		it->resync = 0;
 	}
 	if (cvt_integ_set_stop(it, it->cvode, CVodeSetStopTime, tstop, err))
@@ -91,8 +91,11 @@ int cvt_integ_bdf_step(struct cvt_integrator *it, double tstop, int *found, stru
 	if (cvt_integ_accept_step(it, it->yv, it->n, tret, err))
 		return -1;
 	if (flag == CV_TSTOP_RETURN) {
-		it->t = tstop;
-		it->tstop_set = NAN; /* CVODE clears it once reached */
+		/* only a stop this step asked for (a stale one, kept across a
+		 * ReInit, had put the run at t = inf: the moped at 12.15 s,
+		 * k_shift 8, the throttle opened at 12 s) */
+		it->t = isfinite(tstop) ? tstop : tret;
+		it->tstop_set = TSTOP_UNKNOWN;
 		return CVT_STEP_TSTOP;
 	}
 	if (flag == CV_ROOT_RETURN) {

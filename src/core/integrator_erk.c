@@ -414,7 +414,7 @@ int cvt_integ_erk_step(struct cvt_integrator *it, double tstop, int *found, stru
 	if (it->resync) {
 		memcpy(N_VGetArrayPointer(it->ev), it->y, (size_t)it->nsolve * sizeof *it->y);
 		CHECK(it, ERKStepReset(it->erk, it->t, it->ev), err);
-		it->tstop_set = NAN;
+		it->tstop_set = TSTOP_UNKNOWN;
 		it->resync = 0;
 	}
 	if (cvt_integ_set_stop(it, it->erk, ERKStepSetStopTime, tstop, err))
@@ -435,8 +435,8 @@ int cvt_integ_erk_step(struct cvt_integrator *it, double tstop, int *found, stru
 	if (flag == ARK_TSTOP_RETURN) {
 		/* ARKODE ends the step a few roundoffs short of tstop and returns
 		 * its interpolant there; continue from exactly (tstop, y) */
-		it->t = tstop;
-		it->tstop_set = NAN;
+		it->t = isfinite(tstop) ? tstop : tret;
+		it->tstop_set = TSTOP_UNKNOWN;
 		it->resync = 1;
 		result = CVT_STEP_TSTOP;
 	}

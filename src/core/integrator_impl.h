@@ -34,6 +34,8 @@ static inline int sign_of(double v)
 	return v > 0 ? 1 : v < 0 ? -1 : 0;
 }
 
+#define TSTOP_UNKNOWN (-INFINITY)
+
 struct cvt_integrator {
 	int n;
 	int nsolve;              /* the leading components ERKStep integrates; the rest are quadratures */
@@ -82,7 +84,10 @@ struct cvt_integrator {
 	double *y_prev, *y;      /* states there */
 	double *f_prev, *f;      /* derivatives there, when *_ok */
 	int f_prev_ok, f_ok;
-	double tstop_set;        /* the stop time the solver holds (NAN: none) */
+	/* the stop time the solver holds (NAN: none; TSTOP_UNKNOWN: any,
+	 * after a ReInit or Reset, which keep the stop the solver held:
+	 * SUNDIALS 6.4 has no ClearStopTime; the next step sets it anew) */
+	double tstop_set;
 	int resync;              /* ERK: ERKStep's own state is not (t, y) */
 
 	double *stage[NS_DENSE]; /* ERK: the last step's stages, when dense_ok: stage_own's or */

@@ -374,7 +374,11 @@ int cvt_sim_advance(struct cvt_sim *sim, double target, int stop_exactly, struct
 		if (r < 0)
 			return solver_error(sim, err);
 		sim->started = 1;
+		double t_before = sim->tn;
 		sim->tn = cvt_integrator_time(sim->it);
+		if (!(isfinite(sim->tn) && sim->tn >= t_before))
+			return cvt_error_set(err, "solver failed at t = %.9g s: its step ended at t = %g s (an "
+					     "internal error: please report it with the scenario)", t_before, sim->tn);
 		const double *y = cvt_integrator_state(sim->it);
 		if (++sim->seg_steps == LONG_SEGMENT && r != CVT_STEP_ROOT)
 			long_segment_note(sim, y);

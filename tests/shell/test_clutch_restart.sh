@@ -26,5 +26,6 @@ scooter, part throttle up a 16.5 % grade|scooter-125|set grade 16.5\nat 8.838 se
 moped, part throttle up a rising grade|moped-50|set grade 3.03\nat 7.533 set grade *1.685\nat 12.581 set throttle 0.212\n|1e-8
 Baja, engine braking up a 14.9 % grade|baja-ch440|set F_s0 *1.778\nset grade 14.9\nat 2.706 set throttle 0\n|1e-8
 scooter, a lock as the final drive changes|scooter-125|set eta *0.4837\nset grade 2.25\nat 1.672 set final_drive *3.631\n|1e-8
+moped, k_shift 8, the throttle opened again at 12 s (a stop kept across a restart put the run at t = inf at 12.15 s)|moped-50|set k_shift 8\nat 4.54 set throttle 0\nat 12 set throttle 1\n|1e-8
 scooter, belt slip behind light shoes, engine braking|scooter-125|set phi_1 *0.1861\nset m_shoe *0.1714\nset r_shoe *0.2656\nset belt_slip on\nat 0.554 set throttle 0\n|1e-6
 CASES

@@ -261,6 +261,31 @@ static void tstop_is_landed_exactly(void **state)
 	}
 }
 
+/* A stop a segment asked for and did not reach is gone after a restart:
+ * CVODE's ReInit and ERKStep's Reset keep the stop the solver held, and a
+ * later step without a stop came back at that old stop as if asked for it,
+ * at t = inf (the moped with k_shift 8 and the throttle opened at 12 s
+ * ran on as one step's extension to 9.8 million rpm). */
+static void an_old_stop_does_not_outlive_a_restart(void **state)
+{
+	(void)state;
+	for (size_t k = 0; k < 2; k++) {
+		struct cvt_integrator *it = make(2, oscillator, NULL);
+		start_oscillator(it, both[k], 1e-8, 0, NULL, NULL);
+		step(it, 2.0, NULL); /* a stop far ahead, not reached */
+		assert_true(cvt_integrator_time(it) < 2.0);
+		start_oscillator(it, both[k], 1e-8, 0, NULL, NULL);
+		int steps = 0;
+		while (cvt_integrator_time(it) < 3.0 && steps++ < 100000) {
+			int r = step(it, INFINITY, NULL);
+			assert_true(isfinite(cvt_integrator_time(it)));
+			assert_int_not_equal(r, CVT_STEP_TSTOP);
+		}
+		assert_close(cvt_integrator_state(it)[0], cos(OMEGA * cvt_integrator_time(it)), 1e-5);
+		cvt_integrator_free(it);
+	}
+}
+
 /* The oscillator and two integrals of it that f never reads: q0 = int y0^2
  * = t/2 + sin(2 OMEGA t) / (4 OMEGA), q1 = int y0 y1 = (cos^2(OMEGA t) - 1) / 2. */
 static int oscillator_quadratures(double t, const double *y, double *dy, void *user)
@@ -620,6 +645,7 @@ int main(void)
 		cmocka_unit_test(exact_and_fast_readings),
 		cmocka_unit_test(reading_never_changes_the_trajectory),
 		cmocka_unit_test(tstop_is_landed_exactly),
+		cmocka_unit_test(an_old_stop_does_not_outlive_a_restart),
 		cmocka_unit_test(quadratures_match_their_integrals),
 		cmocka_unit_test(quadratures_leave_a_state_to_solve),
 		cmocka_unit_test(events_at_exact_times_with_directions),
