@@ -687,7 +687,7 @@ static void locked_quantities(struct cvt_model *m, const struct cvt_slots *s, do
  * judged with the stop still held ran the other way (doc/MODEL.md "Clutch
  * unlock"). The other parts' modes are left as they were. */
 static double slip_accel(struct cvt_model *m, const struct cvt_slots *s, enum cvt_clutch_mode mode,
-			 double t, const double *y)
+			 double t, const double *y, int in_segment_modes)
 {
 	struct cvt_model_mode_state saved;
 	cvt_model_save_modes(m, &saved);
@@ -695,7 +695,8 @@ static double slip_accel(struct cvt_model *m, const struct cvt_slots *s, enum cv
 	int first = cpriv(m, s)->place == 0;
 	if (first)
 		m->modes.power_back = cvt_clutch_mode_dir(mode) < 0;
-	cvt_model_segment_modes(m, s, t, y);
+	if (in_segment_modes)
+		cvt_model_segment_modes(m, s, t, y);
 	struct cvt_quantities q;
 	cvt_model_quantities(m, t, y, &q);
 	const double *own = q.own + s->own;
@@ -721,16 +722,25 @@ static enum cvt_clutch_mode slip_mode(struct cvt_model *m, const struct cvt_slot
 				      const double *own)
 {
 	enum cvt_clutch_mode other = preferred == CVT_CLUTCH_SLIP_FWD ? CVT_CLUTCH_SLIP_BACK : CVT_CLUTCH_SLIP_FWD;
-	double a = slip_accel(m, s, preferred, t, y), b = slip_accel(m, s, other, t, y);
-	/* at an unlock's root T_req = the capacity, so the preferred mode's
-	 * slip starts with zero acceleration (to rounding; the slip grows as
-	 * the torque goes on past the capacity): zero against the scale of the
-	 * two modes' difference counts as growing */
-	double zero = 1e-6 * (fabs(a) + fabs(b));
-	if (cvt_clutch_mode_dir(preferred) * a >= -zero)
-		return preferred;
-	if (cvt_clutch_mode_dir(other) * b > zero)
-		return other;
+	double a = 0, b = 0;
+	/* first in the modes the other parts start the segment in; where
+	 * neither slip grows there (the sheaves' friction band, which the
+	 * slip's torque moves, sticking for one direction and sliding for the
+	 * other), in the modes they are in now, whose events then follow the
+	 * slip (how every such run went before the trial: ledgers closed) */
+	for (int in_segment_modes = 1; in_segment_modes >= 0; in_segment_modes--) {
+		a = slip_accel(m, s, preferred, t, y, in_segment_modes);
+		b = slip_accel(m, s, other, t, y, in_segment_modes);
+		/* at an unlock's root T_req = the capacity, so the preferred
+		 * mode's slip starts with zero acceleration (to rounding; the slip
+		 * grows as the torque goes on past the capacity): zero against the
+		 * scale of the two modes' difference counts as growing */
+		double zero = 1e-6 * (fabs(a) + fabs(b));
+		if (cvt_clutch_mode_dir(preferred) * a >= -zero)
+			return preferred;
+		if (cvt_clutch_mode_dir(other) * b > zero)
+			return other;
+	}
 	const char *what = cpriv(m, s)->belt ? "belt" : "clutch";
 	cvt_model_fault(m, "%s: no mode fits at t = %.9g s: locked it would carry %.6g N*m "
 			"against the capacities %.6g and -%.6g N*m, and slipping either way the slip "
@@ -851,7 +861,7 @@ static void near_branch(struct cvt_model *m, const struct cvt_slots *s, double t
 	 * capacity ("no mode fits" at 12.337 s on the moped, c_q 3, the
 	 * throttle opened at 12 s) */
 	double T = own[T_OWN], off = 1e-6 * (1 + fabs(own[LOAD_T]));
-	if (T > off || T < -off)
+	if ((T > off || T < -off) && t != c->direction_t)
 		m->modes.power_back = T < 0;
 	/* another's event can put the torque past the capacity at once (the
 	 * ratio leaving a stop brings the loop back, and the root then lies
@@ -1026,20 +1036,28 @@ static void act(struct cvt_model *m, const struct cvt_slots *s, int k, int found
 			c->fold = c->near = 0, c->below = -1;
 		} else {
 			c->fold = c->near = 0, c->below = -1;
-			/* the torque that would keep it locked here decides, in the
-			 * modes the other parts would start the locked segment in
-			 * (slip_accel says why) */
+			/* the torque that would keep it locked here decides: in the
+			 * other parts' modes as they are, and where it does not fit
+			 * there, in those they would start the locked segment in
+			 * (slip_accel says why: the ratio leaving its stop) */
 			struct cvt_quantities q;
-			struct cvt_model_mode_state saved;
-			cvt_model_save_modes(m, &saved);
 			locked_quantities(m, s, t, y, &q);
-			cvt_model_segment_modes(m, s, t, y);
-			locked_quantities(m, s, t, y, &q);
-			cvt_model_restore_modes(m, &saved);
 			double caps[NOWN];
 			memcpy(caps, q.own + s->own, sizeof caps);
 			next = cvt_coupling_mode_after(caps[CAP_FWD], caps[CAP_BACK], w_2, y[s->y + WB],
 						       caps[T_OWN], slip_tol(w_2));
+			if (next != CVT_CLUTCH_LOCKED && fabs(w_2 - y[s->y + WB]) <= slip_tol(w_2)) {
+				struct cvt_model_mode_state saved;
+				cvt_model_save_modes(m, &saved);
+				cvt_model_segment_modes(m, s, t, y);
+				locked_quantities(m, s, t, y, &q);
+				cvt_model_restore_modes(m, &saved);
+				if (cvt_coupling_mode_after(q.own[s->own + CAP_FWD], q.own[s->own + CAP_BACK], w_2,
+							    w_2, q.own[s->own + T_OWN], slip_tol(w_2)) == CVT_CLUTCH_LOCKED) {
+					next = CVT_CLUTCH_LOCKED;
+					memcpy(caps, q.own + s->own, sizeof caps);
+				}
+			}
 			if (next != CVT_CLUTCH_LOCKED && fabs(w_2 - y[s->y + WB]) <= slip_tol(w_2)) {
 				/* the slip reverses: the way it can grow */
 				y[s->y + WB] = w_2;
