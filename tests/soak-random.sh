@@ -1,0 +1,76 @@
+#!/bin/sh
+# make soak, part of "scripts": random scenarios near the shipped presets
+# (issue 24's adversarial pass, repeatable). Each case includes a preset
+# and changes 1-3 of its numeric parameters by a factor e^U(-1.5, 1.5),
+# adds up to 4 timed changes (a parameter by such a factor, or the
+# throttle), sometimes a grade, one of the structural words (belt slip, a
+# primary clutch, flyweights, the paper's eta, a rough road, ...), the
+# torque cam's c_q, k_shift and the sheaves' friction. A case passes when
+# the run ends with exit 0 (it ran) or 2 (the input is refused, with its
+# message); exit 1 (a runtime failure) and a run still going after 60 s
+# (a hang: the step budget ends a crawl long before) fail, each with its
+# scenario in "# " lines to reproduce it. SOAK_RANDOM_SEEDS (default
+# "1 2 3 4") picks the seeds, 500 cases each (SOAK_RANDOM_CASES).
+# Measured on 2026-12-22: the default seeds 4 failures in 2000 cases
+# (1032 ran, 964 refused), 12 in 4000 with seeds 34-41 (45 with the
+# program of that morning), every one with c_q > 0 or the sheaves'
+# friction and exit 1 with its reason (issue 24 keeps them open).
+CVTBENCH=${CVTBENCH:-build/cvtbench}
+CVT_TOP=${CVT_TOP:-$PWD}
+SEEDS=${SOAK_RANDOM_SEEDS:-1 2 3 4}
+CASES=${SOAK_RANDOM_CASES:-500}
+tmp=$(mktemp -d "${TMPDIR:-/tmp}/cvtbench-soak-random.XXXXXX")
+trap 'rm -rf "$tmp"' EXIT
+"$CVTBENCH" params | awk 'NR > 1 && $4 ~ /^[[(]/ { print $1 }' >"$tmp/names"
+[ -s "$tmp/names" ] || { echo "not ok - soak-random: no parameter names from '$CVTBENCH params'"; exit 1; }
+ran=0 refused=0 failed=0
+for seed in $SEEDS; do
+	dir="$tmp/$seed"
+	mkdir -p "$dir"
+	LC_ALL=C awk -v n="$CASES" -v seed="$seed" -v dir="$dir" -v top="$CVT_TOP" '
+		function factor() { return exp((rand() * 2 - 1) * 1.5) }
+		function pick() { return name[1 + int(rand() * np)] }
+		BEGIN { srand(seed) }
+		{ name[++np] = $1 }
+		END {
+			split("scooter-125 moped-50 baja-ch440", pre, " ")
+			split("set belt_slip on|set clutch primary|set primary flyweight|set eta_mode paper|set load rough|set load irregular|set start standstill|set bf_law quadratic|set belt_check on|set engine torque|set fric_static 1.5|set mu_shift 0.05", word, "|")
+			for (i = 1; i <= n; i++) {
+				f = sprintf("%s/case%04d.scn", dir, i)
+				printf "include %s/scenarios/vehicles/%s.scn\n", top, pre[1 + int(rand() * 3)] > f
+				k = 1 + int(rand() * 3)
+				for (j = 0; j < k; j++) printf "set %s *%.4g\n", pick(), factor() > f
+				m = int(rand() * 5)
+				for (j = 0; j < m; j++) {
+					t = 0.5 + rand() * 15
+					if (rand() < 0.4) printf "at %.3f set throttle %.3g\n", t, rand() < 0.3 ? 0 : rand() > f
+					else printf "at %.3f set %s *%.4g\n", t, pick(), factor() > f
+				}
+				if (rand() < 0.3) printf "set grade %.3g\n", rand() * 20 > f
+				if (rand() < 0.5) print word[1 + int(rand() * 12)] > f
+				if (rand() < 0.4) printf "set c_q %.3g\n", rand() * 3 > f
+				if (rand() < 0.3) printf "set k_shift %.3g\n", exp(log(0.003) + rand() * log(100 / 0.003)) > f
+				if (rand() < 0.2) printf "set F_fric_s %.3g\n", rand() * 80 > f
+				if (rand() < 0.2) printf "set F_fric_p %.3g\n", rand() * 80 > f
+				close(f)
+			}
+		}' "$tmp/names"
+	for f in "$dir"/case*.scn; do
+		timeout 60 "$CVTBENCH" run "$f" --summary >/dev/null 2>"$tmp/err"
+		rc=$?
+		case $rc in
+		0) ran=$((ran + 1)) ;;
+		2) refused=$((refused + 1)) ;;
+		*)
+			failed=$((failed + 1))
+			why=$(grep -v '^cvtbench: note: \(belt_use\|eta_mode\)' "$tmp/err" | head -n 1)
+			[ $rc = 124 ] && why="still running after 60 s"
+			echo "not ok - seed $seed $(basename "$f"): exit $rc: $why"
+			sed 's/^/#   /' "$f" ;;
+		esac
+	done
+done
+echo "# soak-random: seeds $SEEDS, $CASES cases each: $ran ran, $refused refused (exit 2), $failed failed"
+[ "$ran" -gt 0 ] && echo "ok - soak-random: $ran runs ended with exit 0"
+[ "$failed" -eq 0 ] && echo "ok - soak-random: no runtime failure and no hang"
+[ "$failed" -eq 0 ]
