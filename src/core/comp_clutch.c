@@ -650,6 +650,10 @@ static void lock_power_direction(struct cvt_model *m, const struct cvt_slots *s,
 		m->modes.power_back = dir < 0;
 		return;
 	}
+	/* at the direction's own crossing its event decided (the value there
+	 * is rounding) */
+	if (t == cpriv(m, s)->direction_t)
+		return;
 	struct cvt_quantities q;
 	cvt_model_quantities(m, t, y, &q);
 	double direction = q.own[s->own + LOCK_DIRECTION];
@@ -675,7 +679,7 @@ static void locked_quantities(struct cvt_model *m, const struct cvt_slots *s, do
 	if (cpriv(m, s)->place != 0)
 		return;
 	double direction = q->own[s->own + LOCK_DIRECTION];
-	if (direction != 0 && (direction < 0) != m->modes.power_back) {
+	if (direction != 0 && (direction < 0) != m->modes.power_back && t != cpriv(m, s)->direction_t) {
 		m->modes.power_back = direction < 0;
 		cvt_model_quantities(m, t, y, q);
 	}

@@ -41,4 +41,5 @@ Baja, c_q 1.96, engine braking (41,032 direction events at 3.646 s)|baja-ch440|s
 moped, c_q 1.94 and the secondary's friction, a lock in engine braking ('no mode fits' judged in the trial's friction band)|moped-50|set area *0.33\nset crr *0.3071\nat 8.350 set throttle 0\nat 13.587 set throttle 0.41\nset belt_check on\nset c_q 1.94\nset k_shift 0.209\nset F_fric_s 52\n|1e-8
 scooter, c_q 2.49 and the secondary's friction, engine braking|scooter-125|set m_shoe *0.6989\nat 7.358 set throttle 0\nset fric_static 1.5\nset c_q 2.49\nset F_fric_s 75.6\n|1e-8
 moped, c_q 1.56 and the secondary's friction, throttle steps|moped-50|set Pmax *1.247\nat 8.243 set throttle 0.452\nat 9.173 set throttle 0.45\nat 11.398 set throttle 0\nat 12.378 set throttle 0\nset fric_static 1.5\nset c_q 1.56\nset k_shift 0.0288\nset F_fric_s 58.9\n|1e-8
+scooter, clutch primary with c_q 0.56, the belt's fold and power direction at one instant (150,054 events each at 9.496 s)|scooter-125|set R_drum *0.8619\nset clutch primary\nset c_q 0.56\nset k_shift 0.0253\nat 7.783 set throttle 0\nat 9.552 set r_shoe *0.5031\nat 10.404 set Jv *1.694\nat 11.577 set throttle 0.657\n|1e-8
 CASES
