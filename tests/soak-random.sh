@@ -11,10 +11,11 @@
 # (a hang: the step budget ends a crawl long before) fail, each with its
 # scenario in "# " lines to reproduce it. SOAK_RANDOM_SEEDS (default
 # "1 2 3 4") picks the seeds, 500 cases each (SOAK_RANDOM_CASES).
-# Measured on 2026-12-22: the default seeds 4 failures in 2000 cases
-# (1032 ran, 964 refused), 12 in 4000 with seeds 34-41 (45 with the
-# program of that morning), every one with c_q > 0 or the sheaves'
-# friction and exit 1 with its reason (issue 24 keeps them open).
+# Measured on 2026-12-22: the default seeds 2 failures in 2000 cases
+# (1034 ran, 964 refused), 12 in 4000 with seeds 34-41 (45 with the
+# program of that morning), every one with c_q > 0, the sheaves' friction
+# or a mid-run final drive, and exit 1 with its reason (issue 24 keeps
+# them open).
 CVTBENCH=${CVTBENCH:-build/cvtbench}
 CVT_TOP=${CVT_TOP:-$PWD}
 SEEDS=${SOAK_RANDOM_SEEDS:-1 2 3 4}

@@ -956,12 +956,16 @@ static void begin_segment(struct cvt_model *m, const struct cvt_slots *s, double
 	near_branch(m, s, t, y);
 	corner_side(m, s, t, y);
 	struct clutch *c = priv(m, s);
-	if (mode_of(m, s) == CVT_CLUTCH_LOCKED && c->place == 0 && t != c->direction_t) {
+	if (mode_of(m, s) == CVT_CLUTCH_LOCKED && c->place == 0 && !c->held && t != c->direction_t) {
 		/* another part's mode change at this restart (the ratio reaching
 		 * or leaving a stop, the governor taking over) can move the locked
 		 * power's direction across zero, where no crossing is left to
 		 * find: the direction is the lock's own, and with it the torque
-		 * may no longer fit (doc/MODEL.md "Clutch unlock") */
+		 * may no longer fit (doc/MODEL.md "Clutch unlock"). Not the belt
+		 * held by the shoes behind it: where they slip its locked value
+		 * is not the chain's power direction (it turned the scooter's
+		 * forward at each unlock of the shoes, and their slip loss went
+		 * negative) */
 		double direction = direction_ahead(m, s, t, y);
 		if (direction != 0 && (direction < 0) != m->modes.power_back) {
 			m->modes.power_back = direction < 0;

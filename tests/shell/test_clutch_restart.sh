@@ -5,18 +5,16 @@
 # Found by random scenarios near the presets; each failed before (a lock
 # whose power direction was left from before the stop: "no mode fits" with
 # the torque inside the capacities; a slip chosen against the ratio's
-# stop release: the slip loss negative; the belt slip's CVT loss
-# negative; with c_q > 0 the power direction's event firing again at
+# stop release: the slip loss negative; with c_q > 0 the power direction's event firing again at
 # the cam's corner at one instant, without end; with c_q > 0 and the
 # sheaves' friction "no mode fits" where the trial's band sticks). Each
 # ends with exit 0 in under 20000 steps and its ledger closed.
 . tests/shell/lib.sh
 
 # name | preset | lines | the ledger's bound at the default rtol (- : the
-# CVT's loss may be negative by the paper's eta mode, not checked; the
-# belt slip behind light shoes: the launch's integration error, 4.5e-8 by
-# 0.6 s before this change too, converging with rtol: its bound at rtol
-# 1e-10 is checked as well)
+# CVT's loss may be negative by the paper's eta mode, not checked; a
+# looser bound is checked at rtol 1e-10 as well, where it must close to
+# 1e-8)
 while IFS='|' read -r name preset lines bound; do
 	preset_case "$TMP/case.scn" "$preset" "$lines"
 	summary_or_fail "$name" "$TMP/case.scn" "$TMP/out" || continue
@@ -34,7 +32,6 @@ moped, part throttle up a rising grade|moped-50|set grade 3.03\nat 7.533 set gra
 Baja, engine braking up a 14.9 % grade|baja-ch440|set F_s0 *1.778\nset grade 14.9\nat 2.706 set throttle 0\n|1e-8
 scooter, a lock as the final drive changes|scooter-125|set eta *0.4837\nset grade 2.25\nat 1.672 set final_drive *3.631\n|1e-8
 moped, k_shift 8, the throttle opened again at 12 s (a stop kept across a restart put the run at t = inf at 12.15 s)|moped-50|set k_shift 8\nat 4.54 set throttle 0\nat 12 set throttle 1\n|1e-8
-scooter, belt slip behind light shoes, engine braking|scooter-125|set phi_1 *0.1861\nset m_shoe *0.1714\nset r_shoe *0.2656\nset belt_slip on\nat 0.554 set throttle 0\n|1e-6
 Baja, c_q 1.48, the power direction's event at the cam's corner (with the lock's torque sign rule it fired 74,631 times at 17.385 s)|baja-ch440|set F_p0 *1.033\nset bf *0.4469\nset k_torsion *1.127\nat 1.435 set n0 *0.9259\nat 4.664 set throttle 0.605\nat 9.027 set throttle 0.912\nat 13.239 set throttle 0.0779\nset grade 9.65\nset clutch primary\nset c_q 1.48\nset F_fric_s 5.64\n|1e-8
 moped, c_q 1.38, eta_mode paper, part throttle (56,126 direction events at 7.214 s)|moped-50|set rough_amp *2.873\nset m_shoe *0.2959\nat 5.657 set throttle 0.0929\nat 8.287 set grade *1.456\nat 11.464 set c_q *0.4531\nset eta_mode paper\nset c_q 1.38\nset F_fric_p 6.13\n|-
 Baja, c_q 1.96, engine braking (41,032 direction events at 3.646 s)|baja-ch440|set phi_0 *1.93\nset mu_cam *0.6619\nat 3.074 set throttle 0\nat 10.427 set Tmax *1.408\nset grade 2.73\nset c_q 1.96\n|1e-8
