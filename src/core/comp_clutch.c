@@ -639,6 +639,14 @@ static const struct cvt_event_decl *events_of(const struct cvt_model *m, const s
 	return cpriv(m, s)->belt ? belt_events : events;
 }
 
+/* The locked power's direction was decided at t (its event's crossing, or
+ * a restart's look-ahead: begin_segment): a reading of its value there is
+ * rounding and does not decide again. */
+static int direction_decided(const struct clutch *c, double t)
+{
+	return t == c->direction_t;
+}
+
 /* The power's direction through the CVT in the clutch's mode at (t, y):
  * the first coupling's to decide (the one the CVT delivers T_2 to). */
 static void lock_power_direction(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y)
@@ -650,9 +658,7 @@ static void lock_power_direction(struct cvt_model *m, const struct cvt_slots *s,
 		m->modes.power_back = dir < 0;
 		return;
 	}
-	/* at the direction's own crossing its event decided (the value there
-	 * is rounding) */
-	if (t == cpriv(m, s)->direction_t)
+	if (direction_decided(cpriv(m, s), t))
 		return;
 	struct cvt_quantities q;
 	cvt_model_quantities(m, t, y, &q);
@@ -679,7 +685,7 @@ static void locked_quantities(struct cvt_model *m, const struct cvt_slots *s, do
 	if (cpriv(m, s)->place != 0)
 		return;
 	double direction = q->own[s->own + LOCK_DIRECTION];
-	if (direction != 0 && (direction < 0) != m->modes.power_back && t != cpriv(m, s)->direction_t) {
+	if (direction != 0 && (direction < 0) != m->modes.power_back && !direction_decided(cpriv(m, s), t)) {
 		m->modes.power_back = direction < 0;
 		cvt_model_quantities(m, t, y, q);
 	}
@@ -690,25 +696,27 @@ static void locked_quantities(struct cvt_model *m, const struct cvt_slots *s, do
  * leaves its stop when the slip takes the cam's torque away, and a slip
  * judged with the stop still held ran the other way (doc/MODEL.md "Clutch
  * unlock"). The other parts' modes are left as they were. */
+static void set_slip_mode(struct cvt_model *m, const struct cvt_slots *s, enum cvt_clutch_mode mode)
+{
+	priv(m, s)->mode = mode;
+	if (cpriv(m, s)->place == 0) /* the first decides the power's direction */
+		m->modes.power_back = cvt_clutch_mode_dir(mode) < 0;
+}
+
 static double slip_accel(struct cvt_model *m, const struct cvt_slots *s, enum cvt_clutch_mode mode,
 			 double t, const double *y, int in_segment_modes)
 {
 	struct cvt_model_mode_state saved;
 	cvt_model_save_modes(m, &saved);
-	priv(m, s)->mode = mode;
-	int first = cpriv(m, s)->place == 0;
-	if (first)
-		m->modes.power_back = cvt_clutch_mode_dir(mode) < 0;
+	set_slip_mode(m, s, mode);
 	if (in_segment_modes)
 		cvt_model_segment_modes(m, s, t, y);
 	struct cvt_quantities q;
 	cvt_model_quantities(m, t, y, &q);
 	const double *own = q.own + s->own;
-	double accel = (first ? q.di * q.wf + q.i * q.dwf : own[DW_IN]) - own[DW_OUT];
+	double accel = (cpriv(m, s)->place == 0 ? q.di * q.wf + q.i * q.dwf : own[DW_IN]) - own[DW_OUT];
 	cvt_model_restore_modes(m, &saved);
-	priv(m, s)->mode = mode;
-	if (first)
-		m->modes.power_back = cvt_clutch_mode_dir(mode) < 0;
+	set_slip_mode(m, s, mode); /* as before the trial: the callers read it */
 	return accel;
 }
 /*
@@ -865,7 +873,7 @@ static void near_branch(struct cvt_model *m, const struct cvt_slots *s, double t
 	 * capacity ("no mode fits" at 12.337 s on the moped, c_q 3, the
 	 * throttle opened at 12 s) */
 	double T = own[T_OWN], off = 1e-6 * (1 + fabs(own[LOAD_T]));
-	if ((T > off || T < -off) && t != c->direction_t)
+	if ((T > off || T < -off) && !direction_decided(c, t))
 		m->modes.power_back = T < 0;
 	/* another's event can put the torque past the capacity at once (the
 	 * ratio leaving a stop brings the loop back, and the root then lies
@@ -956,7 +964,7 @@ static void begin_segment(struct cvt_model *m, const struct cvt_slots *s, double
 	near_branch(m, s, t, y);
 	corner_side(m, s, t, y);
 	struct clutch *c = priv(m, s);
-	if (mode_of(m, s) == CVT_CLUTCH_LOCKED && c->place == 0 && !c->held && t != c->direction_t) {
+	if (mode_of(m, s) == CVT_CLUTCH_LOCKED && c->place == 0 && !c->held && !direction_decided(c, t)) {
 		/* another part's mode change at this restart (the ratio reaching
 		 * or leaving a stop, the governor taking over) can move the locked
 		 * power's direction across zero, where no crossing is left to
@@ -968,7 +976,10 @@ static void begin_segment(struct cvt_model *m, const struct cvt_slots *s, double
 		 * negative) */
 		double direction = direction_ahead(m, s, t, y);
 		if (direction != 0 && (direction < 0) != m->modes.power_back) {
+			/* decided here: the lock's readings at t (rounding where
+			 * the restart sits on the direction's zero) keep it */
 			m->modes.power_back = direction < 0;
+			c->direction_t = t;
 			c->mode = unlock_mode(m, s, t, y, 0);
 			if (c->mode != CVT_CLUTCH_LOCKED)
 				c->fold = c->near = 0, c->below = -1;
@@ -1060,8 +1071,8 @@ static void act(struct cvt_model *m, const struct cvt_slots *s, int k, int found
 				cvt_model_segment_modes(m, s, t, y);
 				locked_quantities(m, s, t, y, &q);
 				cvt_model_restore_modes(m, &saved);
-				if (cvt_coupling_mode_after(q.own[s->own + CAP_FWD], q.own[s->own + CAP_BACK], w_2,
-							    w_2, q.own[s->own + T_OWN], slip_tol(w_2)) == CVT_CLUTCH_LOCKED) {
+				const double *trial = q.own + s->own;
+				if (cvt_coupling_unlock_margin(trial[CAP_FWD], trial[CAP_BACK], trial[T_OWN]) >= 0) {
 					next = CVT_CLUTCH_LOCKED;
 					memcpy(caps, q.own + s->own, sizeof caps);
 				}

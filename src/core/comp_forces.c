@@ -35,6 +35,12 @@ static const struct cvt_ledger_decl ledger[] = {
 _Static_assert(CVT_COUNT(ledger) == NLEDGER, "one declaration per ledger term");
 
 /* its private block: its modes */
+/* the events, in the order of events[]; RAMP_END .. HELIX_HI are the kinks
+ * (restart only) */
+enum { STOP_MIN, STOP_MAX, CAM, RAMP_END, PROFILE_LO, PROFILE_HI, HELIX_LO, HELIX_HI, SLIDE_UP, SLIDE_DOWN,
+       NEVENTS };
+enum { NKINKS = HELIX_HI - RAMP_END + 1 };
+
 struct forces {
 	int stop;     /* enum cvt_ratio_stop */
 	int cam_side; /* the torque cam's corner: T_2 > 0 (restart only) */
@@ -55,8 +61,8 @@ struct forces {
 	 * (the root lies within the locator's tolerance on either side; both
 	 * directions watched there found the same crossing again at the
 	 * restart, without end) */
-	signed char kink_side[5];
-	double kink_t[5];
+	signed char kink_side[NKINKS];
+	double kink_t[NKINKS];
 };
 
 static struct forces *priv(struct cvt_model *m)
@@ -416,10 +422,6 @@ static double cam(const struct cvt_model *m, const struct cvt_slots *s, struct c
 	values(m, at, g);
 	return g[CVT_VARIATOR_EV_CAM];
 }
-
-/* the events, in the order of events[] */
-enum { STOP_MIN, STOP_MAX, CAM, RAMP_END, PROFILE_LO, PROFILE_HI, HELIX_LO, HELIX_HI, SLIDE_UP, SLIDE_DOWN,
-       NEVENTS };
 
 /* A kink's event value (k: RAMP_END .. HELIX_HI) from the variator's state */
 static double kink_value(const struct cvt_model *m, const struct cvt_variator_state *var, int k)
