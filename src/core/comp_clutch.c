@@ -30,14 +30,16 @@
  * inertia and the spring's load while they are locked), and each keeps its
  * input and output speeds, accelerations and torque in its own quantities
  * (doc/MODEL.md "Belt slip and primary engagement").
+ *
+ * Its modes' decisions (at its events and restarts, the fold's sliding
+ * mode) are comp_clutch_modes.c; what both rooms share, comp_clutch_impl.h.
  */
-#include "cvtbench/core/components.h"
+#include "comp_clutch_impl.h"
 #include "cvtbench/core/channels.h"
 
 #include <math.h>
 #include <string.h>
 
-enum { WB, NSTATES };
 static const struct cvt_state_decl states[] = {
 	[WB] = { "wb", "rad/s", 1, 0 },
 };
@@ -59,56 +61,8 @@ static const struct cvt_ledger_decl belt_ledger[] = {
 };
 _Static_assert(CVT_COUNT(belt_ledger) == NLEDGER, "one declaration per ledger term");
 
-/* its private block */
-struct clutch {
-	/* the belt's: J_bell is the secondary side's inertia, the shoes unused */
-	struct cvt_clutch_spec spec;
-	int mode;   /* enum cvt_clutch_mode */
-	int sides;  /* the engagement event's side (restart only) */
-	int belt;   /* the belt on the primary (clutch = primary, belt_slip = on), not shoes */
-	/* the belt with a shoe clutch behind it (belt_slip = on): its clamp is
-	 * the one "Belt use" gives, F_p* on a stop, which the torque moves */
-	int held;
-	int place;  /* its place in the chain of couplings (0: the first) */
-	/* locked on the fold at the cam's corner, in its sliding mode
-	 * (doc/MODEL.md "The fold's sliding mode"); 0 in every other mode */
-	int fold;
-	/* locked on the near root, the stable one above the cam's corner,
-	 * which it keeps while it exists (c_q > 0: doc/MODEL.md "The fold's
-	 * sliding mode") */
-	int near;
-	/* locked off the fold, the side of the cam's corner its torque is on,
-	 * which the fold's event watches it leave (-1: not known yet) */
-	int below;
-	/* a restart's question to torque(): measure the corner (FOLD_Q) */
-	int probe;
-	/* where the power direction's event last fired: a segment starting
-	 * there takes the direction it gave, one starting elsewhere the one
-	 * the locked torque has (begin_segment) */
-	double direction_t;
-};
 
-/* its own quantities: the capacity in the current direction, the locked
- * power's direction, the capacities of both directions (on its torque);
- * its input's and output's speeds and accelerations, its torque, and the
- * load the next coupling (or the final drive) puts on its output */
-enum { T_CC, LOCK_DIRECTION, CAP_FWD, CAP_BACK, W_IN, W_OUT, DW_IN, DW_OUT, T_OWN, LOAD_J, LOAD_T,
-       /* the fold (doc/MODEL.md "The fold's sliding mode"): at a probe,
-        * where the corner is a kink maximum of h, sigma / |h'(0+)| (the
-        * near root's height above the corner), else NAN; in the mode, its
-        * exit event's value. One slot: two couplings' own quantities fill
-        * CVT_MAX_OWN */
-       FOLD_Q, NOWN };
 
-static struct clutch *priv(struct cvt_model *m, const struct cvt_slots *s)
-{
-	return cvt_private(m, s);
-}
-
-static const struct clutch *cpriv(const struct cvt_model *m, const struct cvt_slots *s)
-{
-	return cvt_private_c(m, s);
-}
 
 static int present(const struct cvt_params *p)
 {
@@ -304,14 +258,6 @@ static double shift_at(double T_2, void *ctx)
 }
 
 #define LOCK_TOL 1e-10 /* N*m, relative to 1 + |T_s / N|: the fixed point's tolerance */
-/* The fold (doc/MODEL.md "The fold's sliding mode"): the corner's one-sided
- * slopes over FOLD_DELTA, the near root within FOLD_REACH of the corner (both
- * N*m relative to 1 + |T_s / N|), and the boundary layer's gain: the torque
- * settles within 1/FOLD_GAIN of the sliding torque at FOLD_GAIN times the
- * shift's own rate */
-#define FOLD_DELTA 1e-6
-#define FOLD_REACH 1e-6
-#define FOLD_GAIN 1e3
 
 /*
  * The capacities of both directions on T_2 (own[CAP_FWD], own[CAP_BACK]):
@@ -537,7 +483,7 @@ static void load(const struct cvt_model *m, const struct cvt_slots *s, struct cv
 
 /* ---- modes and events ---- */
 
-static enum cvt_clutch_mode mode_of(const struct cvt_model *m, const struct cvt_slots *s)
+enum cvt_clutch_mode cvt_clutch_mode_of(const struct cvt_model *m, const struct cvt_slots *s)
 {
 	return (enum cvt_clutch_mode)cpriv(m, s)->mode;
 }
@@ -545,14 +491,14 @@ static enum cvt_clutch_mode mode_of(const struct cvt_model *m, const struct cvt_
 /* its input's speed from a state alone (the events that need no
  * quantities): the secondary's w_2 = i w_f for the first, the one before's
  * output for the next */
-static double input_speed(const struct cvt_model *m, const struct cvt_slots *s, double t, const double *y)
+double cvt_clutch_input_speed(const struct cvt_model *m, const struct cvt_slots *s, double t, const double *y)
 {
 	return cvt_coupling_input_speed(m, cpriv(m, s)->place, t, y);
 }
 
 static double output_speed(const struct cvt_model *m, const struct cvt_slots *s, double t, const double *y)
 {
-	return mode_of(m, s) == CVT_CLUTCH_LOCKED ? input_speed(m, s, t, y) : y[s->y + WB];
+	return cvt_clutch_mode_of(m, s) == CVT_CLUTCH_LOCKED ? cvt_clutch_input_speed(m, s, t, y) : y[s->y + WB];
 }
 
 static double engage_speed(const struct cvt_model *m, const struct cvt_slots *s);
@@ -560,7 +506,7 @@ static double engage_speed(const struct cvt_model *m, const struct cvt_slots *s)
 /* the shoes' engagement speed; the belt's: its clamp force F_p, whose
  * zero is the corner of max(0, F_p) (the belt first carries torque); the
  * held belt's clamp has no such corner (F_p* > 0 clamps it at rest) */
-static double engage(const struct cvt_model *m, const struct cvt_slots *s, struct cvt_event_at *at)
+double cvt_clutch_engage_value(const struct cvt_model *m, const struct cvt_slots *s, struct cvt_event_at *at)
 {
 	const struct clutch *c = cpriv(m, s);
 	if (c->held)
@@ -569,18 +515,18 @@ static double engage(const struct cvt_model *m, const struct cvt_slots *s, struc
 		const struct cvt_quantities *q = cvt_event_quantities(m, at);
 		return q->has_var ? q->var.F_p : -1;
 	}
-	return input_speed(m, s, at->t, at->y) - engage_speed(m, s);
+	return cvt_clutch_input_speed(m, s, at->t, at->y) - engage_speed(m, s);
 }
 
 static double lock_value(const struct cvt_model *m, const struct cvt_slots *s, struct cvt_event_at *at)
 {
-	double w_2 = input_speed(m, s, at->t, at->y);
-	return cvt_clutch_mode_dir(mode_of(m, s)) * (w_2 - at->y[s->y + WB]);
+	double w_2 = cvt_clutch_input_speed(m, s, at->t, at->y);
+	return cvt_clutch_mode_dir(cvt_clutch_mode_of(m, s)) * (w_2 - at->y[s->y + WB]);
 }
 
 static double unlock_value(const struct cvt_model *m, const struct cvt_slots *s, struct cvt_event_at *at)
 {
-	if (mode_of(m, s) != CVT_CLUTCH_LOCKED)
+	if (cvt_clutch_mode_of(m, s) != CVT_CLUTCH_LOCKED)
 		return 1;
 	const struct cvt_quantities *q = cvt_event_quantities(m, at);
 	const double *own = q->own + s->own;
@@ -599,7 +545,7 @@ static double direction_value(const struct cvt_model *m, const struct cvt_slots 
  * torque), and the first coupling only (the one that solves the loop).
  * Without it the corner is no maximum of h and nothing changes.
  */
-static int fold_possible(const struct cvt_model *m, const struct cvt_slots *s)
+int cvt_clutch_fold_possible(const struct cvt_model *m, const struct cvt_slots *s)
 {
 	const struct clutch *c = cpriv(m, s);
 	return m->law->shift && m->var.s.c_q > 0 && !c->held && c->place == 0;
@@ -616,9 +562,8 @@ static double fold_value(const struct cvt_model *m, const struct cvt_slots *s, s
 	return c->fold ? own[FOLD_Q] : own[T_OWN];
 }
 
-enum { ENGAGE, LOCK, UNLOCK, DIRECTION, FOLD, NEVENTS };
 static const struct cvt_event_decl events[] = {
-	[ENGAGE] = { "clutch: engagement", engage },
+	[ENGAGE] = { "clutch: engagement", cvt_clutch_engage_value },
 	[LOCK] = { "clutch: lock", lock_value },
 	[UNLOCK] = { "clutch: unlock", unlock_value },
 	[DIRECTION] = { "clutch locked: power direction", direction_value },
@@ -626,7 +571,7 @@ static const struct cvt_event_decl events[] = {
 };
 _Static_assert(CVT_COUNT(events) == NEVENTS, "one declaration per event");
 static const struct cvt_event_decl belt_events[] = {
-	[ENGAGE] = { "belt: clamped", engage },
+	[ENGAGE] = { "belt: clamped", cvt_clutch_engage_value },
 	[LOCK] = { "belt: grips", lock_value },
 	[UNLOCK] = { "belt: slips", unlock_value },
 	[DIRECTION] = { "belt gripping: power direction", direction_value },
@@ -634,472 +579,9 @@ static const struct cvt_event_decl belt_events[] = {
 };
 _Static_assert(CVT_COUNT(belt_events) == NEVENTS, "one declaration per event");
 
-static const struct cvt_event_decl *events_of(const struct cvt_model *m, const struct cvt_slots *s)
+const struct cvt_event_decl *cvt_clutch_events_of(const struct cvt_model *m, const struct cvt_slots *s)
 {
 	return cpriv(m, s)->belt ? belt_events : events;
-}
-
-/* The locked power's direction was decided at t (its event's crossing, or
- * a restart's look-ahead: begin_segment): a reading of its value there is
- * rounding and does not decide again. */
-static int direction_decided(const struct clutch *c, double t)
-{
-	return t == c->direction_t;
-}
-
-/* The power's direction through the CVT in the clutch's mode at (t, y):
- * the first coupling's to decide (the one the CVT delivers T_2 to). */
-static void lock_power_direction(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y)
-{
-	if (cpriv(m, s)->place != 0)
-		return;
-	int dir = cvt_clutch_mode_dir(mode_of(m, s));
-	if (dir) {
-		m->modes.power_back = dir < 0;
-		return;
-	}
-	if (direction_decided(cpriv(m, s), t))
-		return;
-	struct cvt_quantities q;
-	cvt_model_quantities(m, t, y, &q);
-	double direction = q.own[s->own + LOCK_DIRECTION];
-	if (direction != 0)
-		m->modes.power_back = direction < 0;
-}
-
-/*
- * The quantities of the clutch locked at (t, y), with the power's direction
- * that locking gives there: the sign of J_f B + J_b i A. The direction of
- * the mode left behind (a backward slip flows power back) would weigh the
- * bell's inertia with the other efficiency and misjudge whether T_req fits
- * (kt 1e6 on the moped: locked T_req 83.4 N*m > 77.5 with eta, a lock with
- * 1/eta, so the clutch slipped forward while the bell ran ahead and the
- * slip loss went negative: doc/MODEL.md "Clutch unlock"). A next coupling
- * leaves the direction to the first.
- */
-static void locked_quantities(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y,
-			      struct cvt_quantities *q)
-{
-	priv(m, s)->mode = CVT_CLUTCH_LOCKED;
-	cvt_model_quantities(m, t, y, q);
-	if (cpriv(m, s)->place != 0)
-		return;
-	double direction = q->own[s->own + LOCK_DIRECTION];
-	if (direction != 0 && (direction < 0) != m->modes.power_back && !direction_decided(cpriv(m, s), t)) {
-		m->modes.power_back = direction < 0;
-		cvt_model_quantities(m, t, y, q);
-	}
-}
-
-/* d(w_in - w_out)/dt at (t, y) with the speeds equal, slipping in MODE, in
- * the modes the other parts would start the segment in with it: the ratio
- * leaves its stop when the slip takes the cam's torque away, and a slip
- * judged with the stop still held ran the other way (doc/MODEL.md "Clutch
- * unlock"). The other parts' modes are left as they were. */
-static void set_slip_mode(struct cvt_model *m, const struct cvt_slots *s, enum cvt_clutch_mode mode)
-{
-	priv(m, s)->mode = mode;
-	if (cpriv(m, s)->place == 0) /* the first decides the power's direction */
-		m->modes.power_back = cvt_clutch_mode_dir(mode) < 0;
-}
-
-static double slip_accel(struct cvt_model *m, const struct cvt_slots *s, enum cvt_clutch_mode mode,
-			 double t, const double *y, int in_segment_modes)
-{
-	struct cvt_model_mode_state saved;
-	cvt_model_save_modes(m, &saved);
-	set_slip_mode(m, s, mode);
-	if (in_segment_modes)
-		cvt_model_segment_modes(m, s, t, y);
-	struct cvt_quantities q;
-	cvt_model_quantities(m, t, y, &q);
-	const double *own = q.own + s->own;
-	double accel = (cpriv(m, s)->place == 0 ? q.di * q.wf + q.i * q.dwf : own[DW_IN]) - own[DW_OUT];
-	cvt_model_restore_modes(m, &saved);
-	set_slip_mode(m, s, mode); /* as before the trial: the callers read it */
-	return accel;
-}
-/*
- * The slipping mode to leave a lock in (the speeds equal at (t, y)): one
- * whose friction torque lets the slip grow its own way, d(w_2 - w_b)/dt
- * of the mode's sign. With a fixed ratio rate that is the direction T_req
- * pushes past its capacity; under a stiff forces law (the cam's i' follows
- * T_2) the slip can run against it, and the friction of a slip that runs
- * the other way would feed energy in (k_shift 9.74: the slip loss went
- * negative). Where neither direction grows and the lock does not hold, no
- * mode fits: the fault says so (doc/MODEL.md "Clutch unlock").
- */
-static enum cvt_clutch_mode slip_mode(struct cvt_model *m, const struct cvt_slots *s,
-				      enum cvt_clutch_mode preferred, double t, const double *y, double T_req,
-				      const double *own)
-{
-	enum cvt_clutch_mode other = preferred == CVT_CLUTCH_SLIP_FWD ? CVT_CLUTCH_SLIP_BACK : CVT_CLUTCH_SLIP_FWD;
-	double a = 0, b = 0;
-	/* first in the modes the other parts start the segment in; where
-	 * neither slip grows there (the sheaves' friction band, which the
-	 * slip's torque moves, sticking for one direction and sliding for the
-	 * other), in the modes they are in now, whose events then follow the
-	 * slip (how every such run went before the trial: ledgers closed) */
-	for (int in_segment_modes = 1; in_segment_modes >= 0; in_segment_modes--) {
-		a = slip_accel(m, s, preferred, t, y, in_segment_modes);
-		b = slip_accel(m, s, other, t, y, in_segment_modes);
-		/* at an unlock's root T_req = the capacity, so the preferred
-		 * mode's slip starts with zero acceleration (to rounding; the slip
-		 * grows as the torque goes on past the capacity): zero against the
-		 * scale of the two modes' difference counts as growing */
-		double zero = 1e-6 * (fabs(a) + fabs(b));
-		if (cvt_clutch_mode_dir(preferred) * a >= -zero)
-			return preferred;
-		if (cvt_clutch_mode_dir(other) * b > zero)
-			return other;
-	}
-	const char *what = cpriv(m, s)->belt ? "belt" : "clutch";
-	cvt_model_fault(m, "%s: no mode fits at t = %.9g s: locked it would carry %.6g N*m "
-			"against the capacities %.6g and -%.6g N*m, and slipping either way the slip "
-			"would turn back at once (%.6g and %.6g rad/s^2): the shift law is too stiff "
-			"for the %s (doc/MODEL.md \"Clutch unlock\")", what, t, T_req,
-			own[CAP_FWD], own[CAP_BACK], a, b, what);
-	return preferred;
-}
-
-/*
- * The mode a locked clutch is in at (t, y) (doc/MODEL.md "Clutch unlock"):
- * locked while both margins, capacity minus carried torque in each
- * direction, are >= 0 (always = 0: a located unlock, which slips whatever
- * side of its root the point lies on); else slipping, preferably the way
- * whose margin is the smaller.
- */
-static enum cvt_clutch_mode unlock_mode(struct cvt_model *m, const struct cvt_slots *s, double t,
-					const double *y, int always)
-{
-	struct cvt_quantities q;
-	int power_back = m->modes.power_back;
-	locked_quantities(m, s, t, y, &q);
-	const double *own = q.own + s->own;
-	double T = own[T_OWN];
-	double fwd = own[CAP_FWD] - T;
-	double back = own[CAP_BACK] + T;
-	/* a located unlock measured with a power direction the lock no longer
-	 * has (its margin's zero is not this torque's): the torque decides */
-	if (always && m->modes.power_back != power_back)
-		always = 0;
-	if (!always && fwd >= 0 && back >= 0)
-		return CVT_CLUTCH_LOCKED;
-	double caps[NOWN];
-	memcpy(caps, own, sizeof caps);
-	return slip_mode(m, s, fwd <= back ? CVT_CLUTCH_SLIP_FWD : CVT_CLUTCH_SLIP_BACK, t, y, T, caps);
-}
-
-/* The clutch's own quantities locked at (t, y) (on the fold when it is in
- * that mode), own[FOLD_Q] the corner's measure where probe, else the fold's
- * exit value. A question only: the power's direction is left as it is. */
-static void probe_fold(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y, int probe,
-		       double *own)
-{
-	struct clutch *c = priv(m, s);
-	int power_back = m->modes.power_back;
-	c->probe = probe;
-	struct cvt_quantities q;
-	locked_quantities(m, s, t, y, &q);
-	c->probe = 0;
-	m->modes.power_back = power_back;
-	memcpy(own, q.own + s->own, NOWN * sizeof *own);
-}
-
-/* A probe's answer: the corner is a kink maximum and the near root lies
- * within FOLD_REACH of it, or is gone (cvt_clutch_fold_at's test) */
-static int on_fold(const double *own)
-{
-	return own[FOLD_Q] <= FOLD_REACH * (1 + fabs(own[LOAD_T]));
-}
-
-/*
- * Locked at (t, y): whether it is on the fold (doc/MODEL.md "The fold's
- * sliding mode"), and then in its sliding mode; the power flows back in
- * it (the sliding torque lies between the far root and 0). Whether the
- * torque fits the capacity is unlock_mode's, after.
- */
-static void enter_fold(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y)
-{
-	double own[NOWN];
-	probe_fold(m, s, t, y, 1, own);
-	struct clutch *c = priv(m, s);
-	c->fold = on_fold(own);
-	if (c->fold) {
-		c->near = 0;
-		m->modes.power_back = 1;
-	}
-}
-
-/* On the fold at a restart: the mode holds while the corner is still a
- * kink maximum (a stop, a command can end it) and its exit value is > 0,
- * or the state is still where it entered (the layer has not settled: its
- * value starts at 0 to the entry's tolerance); else the plain lock, or the
- * slip that the capacity asks for. */
-static void recheck_fold(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y)
-{
-	double corner[NOWN], own[NOWN];
-	probe_fold(m, s, t, y, 1, corner);
-	probe_fold(m, s, t, y, 0, own);
-	struct clutch *c = priv(m, s);
-	if (!isnan(corner[FOLD_Q]) && (own[FOLD_Q] > 0 || on_fold(corner)))
-		return;
-	c->fold = c->near = 0, c->below = -1;
-	c->mode = unlock_mode(m, s, t, y, 0);
-	lock_power_direction(m, s, t, y);
-}
-
-/* Locked off the fold at a restart (c_q > 0): on the near root while h has
- * its kink maximum at the corner above zero (sigma > 0) and the lock carries
- * a torque >= 0 there (or already was on it): a torque with any lag stays on
- * the stable root it sits on until that root vanishes at the fold, where the
- * searches from the load jumped early to the far one (doc/MODEL.md "The
- * fold's sliding mode"). Then the power's direction and the capacity of the
- * torque carried, which a restart of another's can move. */
-static void near_branch(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y)
-{
-	struct clutch *c = priv(m, s);
-	if (c->mode != CVT_CLUTCH_LOCKED || c->fold || !fold_possible(m, s)) {
-		c->near = 0;
-		return;
-	}
-	double own[NOWN];
-	probe_fold(m, s, t, y, 1, own);
-	c->near = own[FOLD_Q] > 0 && (c->near || own[T_OWN] >= 0); /* NAN: no kink */
-	/* the power's direction that of the torque carried, where that is
-	 * clearly off 0 (at the power direction's own root its act decides):
-	 * a lock whose act took it with the power flowing back carried +6.7
-	 * N*m, and its margin, made with e = eta, fell through 0 short of the
-	 * capacity ("no mode fits" at 12.337 s on the moped, c_q 3, the
-	 * throttle opened at 12 s) */
-	double T = own[T_OWN], off = 1e-6 * (1 + fabs(own[LOAD_T]));
-	if ((T > off || T < -off) && !direction_decided(c, t))
-		m->modes.power_back = T < 0;
-	/* another's event can put the torque past the capacity at once (the
-	 * ratio leaving a stop brings the loop back, and the root then lies
-	 * far below the corner: -146 N*m against 10 at 24.521 s on the
-	 * scooter, k_shift 0.1, c_q 3): no crossing is left to find, so the
-	 * restart decides, as at a command (doc/MODEL.md "Clutch unlock") */
-	if (cvt_coupling_unlock_margin(own[CAP_FWD], own[CAP_BACK], T) < 0) {
-		c->mode = unlock_mode(m, s, t, y, 0);
-		if (c->mode != CVT_CLUTCH_LOCKED)
-			c->near = 0, c->below = -1;
-		lock_power_direction(m, s, t, y);
-	}
-}
-
-/* Locked off the fold: the corner's side, kept from the fold's event (its
- * located root may lie on either side of T = 0, and the crossing must not
- * be found again there), else taken from the torque */
-static void corner_side(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y)
-{
-	struct clutch *c = priv(m, s);
-	if (c->mode != CVT_CLUTCH_LOCKED || c->fold || !fold_possible(m, s)) {
-		c->below = -1;
-		return;
-	}
-	if (c->below >= 0)
-		return;
-	double own[NOWN];
-	probe_fold(m, s, t, y, 0, own);
-	c->below = own[T_OWN] < 0;
-}
-
-static void init(struct cvt_model *m, const struct cvt_slots *s, double *y)
-{
-	struct clutch *c = priv(m, s);
-	if (m->p.start == CVT_START_STANDSTILL && !c->held) {
-		/* at rest, the engine at idle: the open clutch slips forward
-		 * with no capacity (the held belt grips, lock decides: the
-		 * shoes behind it are open) */
-		y[s->y + WB] = 0;
-		c->mode = CVT_CLUTCH_SLIP_FWD;
-		c->fold = c->near = 0, c->below = -1;
-	} else {
-		/* every coupling before it is locked too: its input is w_2 */
-		y[s->y + WB] = cvt_coupling_input_speed(m, 0, 0, y);
-		c->mode = CVT_CLUTCH_LOCKED;
-		c->fold = c->near = 0, c->below = -1;
-	}
-}
-
-static void lock(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y)
-{
-	/* a command (mu_clutch, F_shoe, kt, the throttle) or a rolling start
-	 * below engagement can put the carried torque past the capacity
-	 * before the segment starts: no crossing is left to find, so the
-	 * mode is decided here (doc/MODEL.md "Clutch unlock") */
-	if (mode_of(m, s) == CVT_CLUTCH_LOCKED)
-		priv(m, s)->mode = unlock_mode(m, s, t, y, 0);
-	if (mode_of(m, s) != CVT_CLUTCH_LOCKED)
-		priv(m, s)->fold = priv(m, s)->near = 0;
-	priv(m, s)->below = -1; /* a command can move the torque across the corner */
-	priv(m, s)->sides = cvt_event_sides(m, s, events_of(m, s), 1, t, y);
-	lock_power_direction(m, s, t, y);
-}
-
-/* The locked power's direction just after (t, y), along the motion: at a
- * restart on its zero (another event at the same instant: the torque cam's
- * corner, where T_2 = 0) the value at t is rounding and says nothing, and
- * its side is the one the motion goes into. A step of 1e-9 s moves it by
- * far more than rounding and less than any mode's time scale. */
-static double direction_ahead(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y)
-{
-	struct cvt_quantities q;
-	double dy[CVT_MAX_STATES], ahead[CVT_MAX_STATES], dt = 1e-9 * (1 + fabs(t));
-	cvt_model_quantities(m, t, y, &q);
-	if (cvt_model_rhs_from(m, &q, dy))
-		return q.own[s->own + LOCK_DIRECTION];
-	for (int k = 0; k < m->ny; k++)
-		ahead[k] = y[k] + dt * dy[k];
-	cvt_model_quantities(m, t + dt, ahead, &q);
-	return q.own[s->own + LOCK_DIRECTION];
-}
-
-static void begin_segment(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y,
-			  int *dir)
-{
-	if (cpriv(m, s)->fold)
-		recheck_fold(m, s, t, y);
-	near_branch(m, s, t, y);
-	corner_side(m, s, t, y);
-	struct clutch *c = priv(m, s);
-	if (mode_of(m, s) == CVT_CLUTCH_LOCKED && c->place == 0 && !c->held && !direction_decided(c, t)) {
-		/* another part's mode change at this restart (the ratio reaching
-		 * or leaving a stop, the governor taking over) can move the locked
-		 * power's direction across zero, where no crossing is left to
-		 * find: the direction is the lock's own, and with it the torque
-		 * may no longer fit (doc/MODEL.md "Clutch unlock"). Not the belt
-		 * held by the shoes behind it: where they slip its locked value
-		 * is not the chain's power direction (it turned the scooter's
-		 * forward at each unlock of the shoes, and their slip loss went
-		 * negative) */
-		double direction = direction_ahead(m, s, t, y);
-		if (direction != 0 && (direction < 0) != m->modes.power_back) {
-			/* decided here: the lock's readings at t (rounding where
-			 * the restart sits on the direction's zero) keep it */
-			m->modes.power_back = direction < 0;
-			c->direction_t = t;
-			c->mode = unlock_mode(m, s, t, y, 0);
-			if (c->mode != CVT_CLUTCH_LOCKED)
-				c->fold = c->near = 0, c->below = -1;
-			lock_power_direction(m, s, t, y);
-		}
-	}
-	if (mode_of(m, s) == CVT_CLUTCH_LOCKED) {
-		dir[UNLOCK] = -1;
-		if (c->place == 0) /* the first decides the power's direction */
-			dir[DIRECTION] = m->modes.power_back ? 1 : -1;
-		if (c->fold)
-			dir[FOLD] = -1;
-		else if (fold_possible(m, s))
-			dir[FOLD] = c->below ? 1 : -1;
-	} else {
-		if (!c->held) /* the held belt's clamp has no corner */
-			dir[ENGAGE] = c->sides ? -1 : 1;
-		dir[LOCK] = -1;
-	}
-}
-
-/* Slip speeds closer than this at a lock or unlock count as equal. */
-static double slip_tol(double w_2)
-{
-	return 1e-6 * (1 + fabs(w_2));
-}
-
-static void act(struct cvt_model *m, const struct cvt_slots *s, int k, int found, double t, double *y)
-{
-	struct clutch *c = priv(m, s);
-	double w_2 = input_speed(m, s, t, y);
-	switch (k) {
-	case ENGAGE:
-		c->sides = found > 0;
-		return;
-	case DIRECTION:
-		m->modes.power_back = found < 0;
-		c->direction_t = t;
-		return;
-	case FOLD:
-		if (!c->fold) {
-			/* the carried torque reached the cam's corner: from above,
-			 * on the fold the lock slides along it; elsewhere (h falls
-			 * through the corner on both sides) the root goes on below
-			 * it, and from below on above it */
-			c->below = found < 0;
-			if (found > 0)
-				return;
-			enter_fold(m, s, t, y);
-			if (!c->fold)
-				return;
-		} else {
-			/* the sliding torque left the hull: back to the near root
-			 * (T rose through 0) or on to the far one; the side from
-			 * the torque at the restart */
-			c->fold = c->near = 0, c->below = -1;
-		}
-		c->mode = unlock_mode(m, s, t, y, 0);
-		if (c->mode != CVT_CLUTCH_LOCKED)
-			c->fold = c->near = 0, c->below = -1;
-		lock_power_direction(m, s, t, y);
-		return;
-	case LOCK:
-	case UNLOCK: {
-		enum cvt_clutch_mode next;
-		if (k == UNLOCK) {
-			/* the margin fell through zero: it slips, whatever side of
-			 * the root the located point lies on (re-deciding by the
-			 * torque there kept it locked at |T| = capacity to rounding,
-			 * and the next segment, starting past the root, never saw
-			 * the crossing again: doc/MODEL.md "Clutch unlock") */
-			next = unlock_mode(m, s, t, y, 1);
-			c->fold = c->near = 0, c->below = -1;
-		} else {
-			c->fold = c->near = 0, c->below = -1;
-			/* the torque that would keep it locked here decides: in the
-			 * other parts' modes as they are, and where it does not fit
-			 * there, in those they would start the locked segment in
-			 * (slip_accel says why: the ratio leaving its stop) */
-			struct cvt_quantities q;
-			locked_quantities(m, s, t, y, &q);
-			double caps[NOWN];
-			memcpy(caps, q.own + s->own, sizeof caps);
-			next = cvt_coupling_mode_after(caps[CAP_FWD], caps[CAP_BACK], w_2, y[s->y + WB],
-						       caps[T_OWN], slip_tol(w_2));
-			if (next != CVT_CLUTCH_LOCKED && fabs(w_2 - y[s->y + WB]) <= slip_tol(w_2)) {
-				struct cvt_model_mode_state saved;
-				cvt_model_save_modes(m, &saved);
-				cvt_model_segment_modes(m, s, t, y);
-				locked_quantities(m, s, t, y, &q);
-				cvt_model_restore_modes(m, &saved);
-				const double *trial = q.own + s->own;
-				if (cvt_coupling_unlock_margin(trial[CAP_FWD], trial[CAP_BACK], trial[T_OWN]) >= 0) {
-					next = CVT_CLUTCH_LOCKED;
-					memcpy(caps, q.own + s->own, sizeof caps);
-				}
-			}
-			if (next != CVT_CLUTCH_LOCKED && fabs(w_2 - y[s->y + WB]) <= slip_tol(w_2)) {
-				/* the slip reverses: the way it can grow */
-				y[s->y + WB] = w_2;
-				next = slip_mode(m, s, next, t, y, caps[T_OWN], caps);
-			}
-		}
-		/* the speeds meet exactly where they meet: a lock's root located
-		 * short of the meeting (a loose tolerance's step: 1.15 rad/s
-		 * apart at rtol 1e-5) leaves the slip as it is, so the crossing
-		 * is found again; snapping the bell onto the secondary there
-		 * started a slip the wrong way that no event could end
-		 * (doc/MODEL.md "Clutch unlock") */
-		int met = k == UNLOCK || fabs(w_2 - y[s->y + WB]) <= slip_tol(w_2);
-		c->mode = next;
-		if (met)
-			y[s->y + WB] = w_2;
-		struct cvt_event_at here;
-		cvt_event_at_init(&here, t, y);
-		c->sides = engage(m, s, &here) > 0;
-		lock_power_direction(m, s, t, y);
-		return;
-	}
-	}
 }
 
 /* its output: the bell (the secondary behind the belt) while it slips,
@@ -1111,7 +593,7 @@ static void kinematics(const struct cvt_model *m, const struct cvt_slots *s, dou
 	(void)t;
 	double *own = q->own + s->own;
 	own[W_IN] = q->w_out;
-	if (mode_of(m, s) != CVT_CLUTCH_LOCKED)
+	if (cvt_clutch_mode_of(m, s) != CVT_CLUTCH_LOCKED)
 		q->w_out = y[s->y + WB];
 	own[W_OUT] = q->w_out;
 }
@@ -1147,7 +629,7 @@ static void derivs(const struct cvt_model *m, const struct cvt_slots *s,
 	const double *own = q->own + s->own;
 	dy[s->y + WB] = own[DW_OUT];
 	/* slipping, its output runs at its own speed */
-	dl[s->ledger + SLIP] = mode_of(m, s) == CVT_CLUTCH_LOCKED ? 0 : own[T_OWN] * (own[W_IN] - own[W_OUT]);
+	dl[s->ledger + SLIP] = cvt_clutch_mode_of(m, s) == CVT_CLUTCH_LOCKED ? 0 : own[T_OWN] * (own[W_IN] - own[W_OUT]);
 }
 
 static double stored(const struct cvt_model *m, const struct cvt_slots *s, const struct cvt_quantities *q)
@@ -1199,7 +681,7 @@ static const char *mode_text(const struct cvt_model *m, const struct cvt_slots *
 
 static int rigid(const struct cvt_model *m, const struct cvt_slots *s)
 {
-	return mode_of(m, s) == CVT_CLUTCH_LOCKED;
+	return cvt_clutch_mode_of(m, s) == CVT_CLUTCH_LOCKED;
 }
 
 /*
@@ -1245,7 +727,7 @@ static double stiffness(const struct cvt_model *m, const struct cvt_slots *s, do
 	if (c->belt)
 		return belt_stiffness(m, t, y);
 	const struct cvt_params *p = &m->p;
-	double w_2 = fabs(input_speed(m, s, t, y));
+	double w_2 = fabs(cvt_clutch_input_speed(m, s, t, y));
 	if (!(cvt_clutch_shoe_force(&c->spec, w_2) > 0))
 		w_2 = cvt_clutch_engage_speed(&c->spec); /* the slope it meets at engagement */
 	double i = fmax(p->ratio_max, cvt_model_ratio(m, t, y));
@@ -1292,7 +774,7 @@ static const struct cvt_coupling belt_coupling = { .stage = 0, COUPLING_FUNCTION
 /* the functions both share: the shoe clutch and the belt are one code */
 #define SHARED_FUNCTIONS \
 	.private_size = sizeof(struct clutch), .nown = NOWN, \
-	.init = init, .lock = lock, .begin_segment = begin_segment, .act = act, \
+	.init = cvt_clutch_init, .lock = cvt_clutch_lock, .begin_segment = cvt_clutch_begin_segment, .act = cvt_clutch_act, \
 	.kinematics = kinematics, .dynamics = dynamics, .derivs = derivs, .stored = stored, \
 	.params_changed = params_changed, .point = point, .mode_text = mode_text
 
