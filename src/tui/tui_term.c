@@ -7,7 +7,9 @@
  *   - exit() from anywhere: an atexit handler;
  *   - SIGINT, SIGTERM, SIGHUP, SIGQUIT: the handler only sets a flag; the
  *     main loop, which never blocks longer than 200 ms, sees it and leaves
- *     through the normal path (recording committed, history written).
+ *     through the normal path (recording committed, history written);
+ *   - a terminal that hung up with no SIGHUP for the program (its reads
+ *     fail, poll says POLLHUP): the same way as SIGHUP.
  * ncurses keeps its own SIGWINCH handler and reports resizes as KEY_RESIZE.
  *
  * CPU: the loop blocks in wget_wch's timeout between frames (<= 30 frames/s
@@ -21,6 +23,7 @@
 #include <errno.h>
 #include <langinfo.h>
 #include <locale.h>
+#include <poll.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -35,6 +38,17 @@ static SCREEN *screen;
 static void on_signal(int sig)
 {
 	got_signal = sig;
+}
+
+/* The terminal hung up without a SIGHUP reaching the program: the kernel
+ * signals the session's controlling process, and where that is not the
+ * program and does not pass it on (`make run` in a tmux session that is
+ * killed) every read then fails at once, and the loop spun at full CPU
+ * on a terminal that was gone. */
+static int terminal_gone(void)
+{
+	struct pollfd p = { .fd = STDIN_FILENO, .events = POLLIN };
+	return poll(&p, 1, 0) > 0 && (p.revents & (POLLHUP | POLLERR | POLLNVAL));
 }
 
 static void restore_terminal(void)
@@ -211,6 +225,10 @@ static int run_loop(struct cvt_tui *t)
 		wtimeout(stdscr, ms);
 		wint_t wc;
 		int r = wget_wch(stdscr, &wc);
+		if (r == ERR && terminal_gone()) {
+			got_signal = SIGHUP; /* leaves the way a hangup does */
+			break;
+		}
 		if (r != ERR) {
 			handle(t, map_key(r, wc), &s);
 			wtimeout(stdscr, 0);

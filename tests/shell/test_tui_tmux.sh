@@ -304,3 +304,29 @@ tm send-keys q
 check "after 1x1 and 300x100: q quits" wait_file "$TMP/exit"
 check "after 1x1 and 300x100: exit status 0" test "$(cat "$TMP/exit" 2>/dev/null)" = 0
 check "after 1x1 and 300x100: terminal settings restored" test "$(cat "$TMP/stty" 2>/dev/null)" = same
+
+# The terminal goes away and no SIGHUP reaches the workbench: the pane's
+# shell (the session's controlling process, which the kernel signals)
+# ignores it and passes nothing on, as make does under `make run` in a
+# tmux session that is killed. The workbench sees its terminal hang up and
+# leaves as on SIGHUP (it spun at full CPU on the dead terminal before).
+cat >"$TMP/pane-nohup.sh" <<EOF2
+trap '' HUP
+"$CVTBENCH" "\$@"
+echo "\$?" >"$TMP/exit.tmp"
+mv "$TMP/exit.tmp" "$TMP/exit"
+sleep 600
+EOF2
+rm -f "$TMP/exit"
+tm kill-server >/dev/null 2>&1
+nsess=$((nsess + 1))
+SOCK="cvtbench-test-$$-$nsess"
+tm new-session -d -x 120 -y 40 -c "$TMP/cwd" sh "$TMP/pane-nohup.sh" tui
+check "hangup without SIGHUP: the workbench is running" wait_screen "pulley radii (mm)"
+hung=$(tui_pid)
+tm kill-server >/dev/null 2>&1
+check "hangup without SIGHUP: the workbench leaves on its own" wait_file "$TMP/exit"
+check "hangup without SIGHUP: exit status 129, as on SIGHUP ($(cat "$TMP/exit" 2>/dev/null))" \
+	test "$(cat "$TMP/exit" 2>/dev/null)" = 129
+# one left running would spin: not in a test's wake
+if [ -n "$hung" ]; then kill "$hung" 2>/dev/null || :; fi
