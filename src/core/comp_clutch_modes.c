@@ -327,6 +327,55 @@ static double direction_ahead(struct cvt_model *m, const struct cvt_slots *s, do
 	return q.own[s->own + LOCK_DIRECTION];
 }
 
+/* Slip speeds closer than this at a lock or unlock count as equal. */
+static double slip_tol(double w_2)
+{
+	return 1e-6 * (1 + fabs(w_2));
+}
+
+/*
+ * In a pass again (cvt_model_begin_segment): a slip begun at this restart
+ * (the speeds still equal), judged in the modes the others had then. On
+ * the scooter with c_q 2.49 and F_fric_s 75.6 the lock's act at 13.918 s
+ * took the lock, the restart's turn of the power's direction let it slip
+ * backward, and the shift friction judged again in that slip turned to
+ * sliding down, in which the backward slip ran forward at once with its
+ * torque still backward (the slip loss went negative). It stays where it
+ * grows its own way in the modes as they now are, else the other slip
+ * where that grows, else the lock where its torque fits (doc/MODEL.md
+ * "Initial state, events and restarts").
+ */
+static void recheck_slip(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y)
+{
+	struct clutch *c = priv(m, s);
+	enum cvt_clutch_mode mode = c->mode;
+	if (mode == CVT_CLUTCH_LOCKED)
+		return;
+	double w_2 = cvt_clutch_input_speed(m, s, t, y);
+	if (fabs(w_2 - y[s->y + WB]) > slip_tol(w_2))
+		return;
+	enum cvt_clutch_mode other = mode == CVT_CLUTCH_SLIP_FWD ? CVT_CLUTCH_SLIP_BACK : CVT_CLUTCH_SLIP_FWD;
+	double a = slip_accel(m, s, mode, t, y, 0);
+	double b = slip_accel(m, s, other, t, y, 0);
+	double zero = 1e-6 * (fabs(a) + fabs(b));
+	if (cvt_clutch_mode_dir(mode) * a >= -zero)
+		return;
+	if (cvt_clutch_mode_dir(other) * b > zero) {
+		set_slip_mode(m, s, other);
+		return;
+	}
+	/* neither grows: locked, where its torque fits there */
+	struct cvt_quantities q;
+	locked_quantities(m, s, t, y, &q);
+	const double *own = q.own + s->own;
+	if (cvt_coupling_unlock_margin(own[CAP_FWD], own[CAP_BACK], own[T_OWN]) >= 0) {
+		c->mode = CVT_CLUTCH_LOCKED;
+		lock_power_direction(m, s, t, y);
+	} else {
+		set_slip_mode(m, s, mode);
+	}
+}
+
 void cvt_clutch_begin_segment(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y,
 			      int *dir)
 {
@@ -334,6 +383,8 @@ void cvt_clutch_begin_segment(struct cvt_model *m, const struct cvt_slots *s, do
 		recheck_fold(m, s, t, y);
 	near_branch(m, s, t, y);
 	corner_side(m, s, t, y);
+	if (m->segment_again)
+		recheck_slip(m, s, t, y);
 	struct clutch *c = priv(m, s);
 	if (cvt_clutch_mode_of(m, s) == CVT_CLUTCH_LOCKED && c->place == 0 && !c->held && !direction_decided(c, t)) {
 		/* another part's mode change at this restart (the ratio reaching
@@ -370,12 +421,6 @@ void cvt_clutch_begin_segment(struct cvt_model *m, const struct cvt_slots *s, do
 			dir[ENGAGE] = c->sides ? -1 : 1;
 		dir[LOCK] = -1;
 	}
-}
-
-/* Slip speeds closer than this at a lock or unlock count as equal. */
-static double slip_tol(double w_2)
-{
-	return 1e-6 * (1 + fabs(w_2));
 }
 
 void cvt_clutch_act(struct cvt_model *m, const struct cvt_slots *s, int k, int found, double t, double *y)

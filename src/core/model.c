@@ -394,16 +394,34 @@ void cvt_model_segment_modes(struct cvt_model *m, const struct cvt_slots *self, 
 	m->in_trial = 0;
 }
 
-int cvt_model_begin_segment(struct cvt_model *m, double t, const double *y)
+/* The part's modes: its private block, and struct cvt_modes, which the
+ * CVT, the flywheel and the first coupling write. */
+static int part_modes_differ(const struct cvt_model *m, int k, const struct cvt_model_mode_state *was)
 {
-	int n = 0;
+	return m->modes.power_back != was->modes.power_back || m->modes.stalled != was->modes.stalled ||
+	       memcmp(m->priv + m->slots[k].priv, was->priv + m->slots[k].priv, m->comp[k]->private_size) != 0;
+}
+
+/* One pass of every part's restart decisions in model order, planning their
+ * events; *reaches_back: a part changed its modes after an earlier part
+ * had decided in the old ones. */
+static int begin_segment_pass(struct cvt_model *m, double t, const double *y, int *reaches_back)
+{
+	int n = 0, decided = 0;
+	*reaches_back = 0;
 	for (int k = 0; k < m->ncomp; k++) {
 		const struct cvt_component *c = m->comp[k];
 		int dir[CVT_MAX_EVENTS];
 		for (int j = 0; j < c->nevents; j++)
 			dir[j] = CVT_EVENT_OFF;
-		if (c->begin_segment)
+		if (c->begin_segment) {
+			struct cvt_model_mode_state was;
+			cvt_model_save_modes(m, &was);
 			c->begin_segment(m, &m->slots[k], t, y, dir);
+			if (decided && part_modes_differ(m, k, &was))
+				*reaches_back = 1;
+			decided = 1;
+		}
 		/* n never exceeds nevents_declared <= CVT_MAX_EVENTS (add_component) */
 		for (int j = 0; j < c->nevents; j++) {
 			if (dir[j] == CVT_EVENT_OFF)
@@ -414,6 +432,37 @@ int cvt_model_begin_segment(struct cvt_model *m, double t, const double *y)
 			m->event_local[n] = (unsigned char)j;
 			n++;
 		}
+	}
+	return n;
+}
+
+/* Passes of the decisions a restart may make before they must agree. */
+#define SEGMENT_PASSES 4
+
+/*
+ * A part deciding later in the order can change what an earlier one decided
+ * on: the locked clutch turning its power's direction at the restart moves
+ * the shift friction's imbalance, and a decision made before the turn ran
+ * on in the wrong one (doc/MODEL.md "Initial state, events and restarts").
+ * The decisions are made again, each in the others' latest, while a later
+ * part's change reaches back; where that never ends (two parts each turning
+ * the other's mode) the first pass stands, and the events that follow
+ * settle them.
+ */
+int cvt_model_begin_segment(struct cvt_model *m, double t, const double *y)
+{
+	struct cvt_model_mode_state start;
+	cvt_model_save_modes(m, &start);
+	int reaches_back, n = begin_segment_pass(m, t, y, &reaches_back);
+	for (int pass = 1; reaches_back; pass++) {
+		if (pass == SEGMENT_PASSES) {
+			cvt_model_restore_modes(m, &start);
+			n = begin_segment_pass(m, t, y, &reaches_back);
+			break;
+		}
+		m->segment_again = 1;
+		n = begin_segment_pass(m, t, y, &reaches_back);
+		m->segment_again = 0;
 	}
 	m->nevents = n;
 	return n;

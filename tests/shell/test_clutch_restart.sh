@@ -7,7 +7,9 @@
 # the torque inside the capacities; a slip chosen against the ratio's
 # stop release: the slip loss negative; with c_q > 0 the power direction's event firing again at
 # the cam's corner at one instant, without end; with c_q > 0 and the
-# sheaves' friction "no mode fits" where the trial's band sticks). Each
+# sheaves' friction "no mode fits" where the trial's band sticks; the
+# clutch's turn at a restart that the friction, decided before it, did
+# not see: the slip loss negative). Each
 # ends with exit 0 in under 20000 steps and its ledger closed.
 . tests/shell/lib.sh
 
@@ -39,4 +41,5 @@ moped, c_q 1.94 and the secondary's friction, a lock in engine braking ('no mode
 scooter, c_q 2.49 and the secondary's friction, engine braking|scooter-125|set m_shoe *0.6989\nat 7.358 set throttle 0\nset fric_static 1.5\nset c_q 2.49\nset F_fric_s 75.6\n|1e-8
 moped, c_q 1.56 and the secondary's friction, throttle steps|moped-50|set Pmax *1.247\nat 8.243 set throttle 0.452\nat 9.173 set throttle 0.45\nat 11.398 set throttle 0\nat 12.378 set throttle 0\nset fric_static 1.5\nset c_q 1.56\nset k_shift 0.0288\nset F_fric_s 58.9\n|1e-8
 scooter, clutch primary with c_q 0.56, the belt's fold and power direction at one instant (150,054 events each at 9.496 s)|scooter-125|set R_drum *0.8619\nset clutch primary\nset c_q 0.56\nset k_shift 0.0253\nat 7.783 set throttle 0\nat 9.552 set r_shoe *0.5031\nat 10.404 set Jv *1.694\nat 11.577 set throttle 0.657\n|1e-8
+scooter, c_q 2.96 and the secondary's friction, the throttle closed at 12.134 s (a friction edge decided before the clutch's turn: the slip loss -1183 J at 26.85 s)|scooter-125|set torsion_preload *2.972\nset rtol *0.244\nset n0 *0.833\nat 10.827 set F_s0 *0.2687\nat 12.134 set throttle 0\nset belt_check on\nset c_q 2.96\nset F_fric_s 63.7\n|1e-8
 CASES

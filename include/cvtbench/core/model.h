@@ -239,6 +239,10 @@ struct cvt_model {
 	/* inside cvt_model_segment_modes: a part's restart decisions that try
 	 * modes themselves do not start another trial */
 	int in_trial;
+	/* in cvt_model_begin_segment's passes after the first: a later part
+	 * changed its modes after this one decided, and it decides again in
+	 * them */
+	int segment_again;
 	/* derived constants, refreshed by cvt_model_refresh */
 	double b_v;                 /* 1/2 rho cd A rw^3 */
 	double T_roll;              /* crr m g rw */

@@ -347,6 +347,97 @@ static const struct cvt_component full_toy = {
 	.point = ft_point,
 };
 
+/* ---- a restart's decisions that reach back (model.c cvt_model_begin_segment) ----
+ * The reader decides on the writer's mode, the writer after it in the
+ * order; passes_as_told says how the writer changes at each of its calls. */
+struct decider {
+	int mode;
+};
+
+static enum { WRITER_TURNS_ONCE, WRITER_ANSWERS_READER } writer_rule;
+static int reader_calls, writer_calls, writer_again_calls;
+
+static void reader_begin(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y, int *dir)
+{
+	(void)t, (void)y, (void)dir;
+	struct decider *r = cvt_private(m, s);
+	const struct decider *w = cvt_private_c(m, s + 1); /* the writer is next */
+	r->mode = w->mode;
+	reader_calls++;
+}
+
+static void writer_begin(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y, int *dir)
+{
+	(void)t, (void)y, (void)dir;
+	struct decider *w = cvt_private(m, s);
+	const struct decider *r = cvt_private_c(m, s - 1);
+	w->mode = writer_rule == WRITER_TURNS_ONCE ? 1 : 1 - r->mode;
+	writer_calls++;
+	writer_again_calls += m->segment_again;
+}
+
+static const struct cvt_component reader = {
+	.name = "reader", .private_size = sizeof(struct decider), .begin_segment = reader_begin,
+};
+static const struct cvt_component writer = {
+	.name = "writer", .private_size = sizeof(struct decider), .begin_segment = writer_begin,
+};
+
+static void restart_with(struct cvt_model *m, int rule, const struct decider **r, const struct decider **w)
+{
+	struct cvt_params p;
+	cvt_params_default(&p);
+	const struct cvt_component *extra[] = { &reader, &writer };
+	struct cvt_error err;
+	if (cvt_model_init_with(m, &p, extra, 2, &err))
+		fail_msg("cvt_model_init_with: %s", err.msg);
+	double y[CVT_MAX_STATES];
+	writer_rule = WRITER_TURNS_ONCE;
+	cvt_model_initial_state(m, y);
+	struct decider *rd = cvt_private(m, &m->slots[m->ncomp - 2]);
+	struct decider *wd = cvt_private(m, &m->slots[m->ncomp - 1]);
+	rd->mode = wd->mode = 0; /* as a segment before left them */
+	writer_rule = rule;
+	reader_calls = writer_calls = writer_again_calls = 0;
+	cvt_model_begin_segment(m, 0, y);
+	*r = rd;
+	*w = wd;
+}
+
+/* A later part's change reaches back: the earlier decides again in it, and
+ * knows it is a pass again; a pass that changes nothing ends it. */
+static void a_later_change_is_decided_on_again(void **state)
+{
+	(void)state;
+	struct cvt_model m;
+	const struct decider *r, *w;
+	restart_with(&m, WRITER_TURNS_ONCE, &r, &w);
+	assert_int_equal(w->mode, 1);
+	assert_int_equal(r->mode, 1); /* one pass alone left it at 0 */
+	/* the reader's own change in the second pass comes after the study's
+	 * parts decided, so a third pass finds nothing to change */
+	assert_int_equal(reader_calls, 3);
+	assert_int_equal(writer_calls, 3);
+	assert_int_equal(writer_again_calls, 2);
+	assert_int_equal(m.segment_again, 0);
+}
+
+/* Two parts that each turn the other's mode never agree: the first pass
+ * stands, as it did before the passes (and the events that follow settle
+ * them), after the passes' bound. */
+static void decisions_that_never_agree_keep_the_first_pass(void **state)
+{
+	(void)state;
+	struct cvt_model m;
+	const struct decider *r, *w;
+	restart_with(&m, WRITER_ANSWERS_READER, &r, &w);
+	assert_int_equal(r->mode, 0);
+	assert_int_equal(w->mode, 1);
+	assert_in_range(reader_calls, 3, 8); /* bounded */
+	assert_int_equal(reader_calls, writer_calls);
+	assert_int_equal(m.segment_again, 0);
+}
+
 static const struct cvt_channel_info *run_channel(const struct cvt_sim *sim, const char *name)
 {
 	const struct cvt_channel_info *ch[128];
@@ -537,6 +628,8 @@ int main(void)
 		cmocka_unit_test(limits_are_checked),
 		cmocka_unit_test(shipped_components_fit_the_maxima),
 		cmocka_unit_test(a_chain_needs_its_links),
+		cmocka_unit_test(a_later_change_is_decided_on_again),
+		cmocka_unit_test(decisions_that_never_agree_keep_the_first_pass),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }
