@@ -289,6 +289,14 @@ void cvt_integ_follow_signs(struct cvt_integrator *it, const double *g)
 			it->ref[k] = sign_of(g[k]);
 }
 
+/* The direction of event k's crossing in the step that no screening point
+ * saw (its value g past its reference sign, in a watched direction), or 0. */
+static int unseen_crossing(const struct cvt_integrator *it, const int *found, int k, double g)
+{
+	int r = it->ref[k], s = sign_of(g), d = s > 0 ? 1 : -1;
+	return !found[k] && s != 0 && r != 0 && s != r && (it->dir[k] == 0 || it->dir[k] == d) ? d : 0;
+}
+
 /*
  * The last step crossed events: end it at the first crossing. Located on
  * the continuous extension, then refined by secant iteration on the
@@ -350,6 +358,21 @@ int cvt_integ_end_at_root(struct cvt_integrator *it, int *found, struct cvt_erro
 			if (step <= tol)
 				break;
 		}
+		int overshot = 0;
+		for (int k = 0; k < nr; k++)
+			overshot |= unseen_crossing(it, found, k, it->g2[k]) != 0;
+		if (overshot) {
+			/* the secant walked past another watched crossing: an event
+			 * hovering at zero in rounding (a friction edge held to 1e-10
+			 * N) took it to the step's end, past the clutch's lock,
+			 * which no segment then saw (those found in the root's
+			 * bracket fire with it); the root on the extension comes
+			 * first */
+			tb = t_found[first];
+			cvt_integ_restep(it, tb, y);
+			if (it->roots(tb, y, it->g2, it->user) < 0)
+				return cvt_error_set(err, "the event functions could not be evaluated at t = %.9g s", tb);
+		}
 		t_root = tb;
 		memcpy(it->y, y, (size_t)n * sizeof *y);
 		memcpy(g_end, it->g2, (size_t)nr * sizeof *g_end);
@@ -371,6 +394,12 @@ int cvt_integ_end_at_root(struct cvt_integrator *it, int *found, struct cvt_erro
 		if (!crossed)
 			found[k] = 0;
 	}
+	/* a watched one whose sign at the root is past its reference crossed
+	 * by the root too, though no screening point saw it: it fires here
+	 * (moving its reference on would lose it) */
+	for (int k = 0; k < nr; k++)
+		if (!found[k])
+			found[k] = unseen_crossing(it, found, k, g_end[k]);
 	for (int k = 0; k < nr; k++) {
 		if (found[k])
 			it->ref[k] = found[k];
