@@ -156,6 +156,24 @@ static enum cvt_clutch_mode unlock_mode(struct cvt_model *m, const struct cvt_sl
 		always = 0;
 	if (!always && fwd >= 0 && back >= 0)
 		return CVT_CLUTCH_LOCKED;
+	/* where it does not fit in the other parts' modes as they are, in
+	 * those they start the locked segment in, as at a lock's event: a
+	 * final drive cut on the Baja with k_shift 3.55 put the locked torque
+	 * past the belt's capacity with the ratio still sliding up, but the
+	 * ratio then slides down, and the lock carries 48.6 of its 61.8 N*m;
+	 * slipping either way ran back at once there, and the slip chosen in
+	 * the old modes fed energy in (doc/MODEL.md "Clutch unlock") */
+	if (!always) {
+		struct cvt_model_mode_state saved;
+		cvt_model_save_modes(m, &saved);
+		cvt_model_segment_modes(m, s, t, y);
+		struct cvt_quantities trial;
+		locked_quantities(m, s, t, y, &trial);
+		cvt_model_restore_modes(m, &saved);
+		const double *o = trial.own + s->own;
+		if (cvt_coupling_unlock_margin(o[CAP_FWD], o[CAP_BACK], o[T_OWN]) >= 0)
+			return CVT_CLUTCH_LOCKED;
+	}
 	double caps[NOWN];
 	memcpy(caps, own, sizeof caps);
 	return slip_mode(m, s, fwd <= back ? CVT_CLUTCH_SLIP_FWD : CVT_CLUTCH_SLIP_BACK, t, y, T, caps);
