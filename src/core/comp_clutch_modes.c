@@ -140,6 +140,10 @@ static enum cvt_clutch_mode slip_mode(struct cvt_model *m, const struct cvt_slot
  * side of its root the point lies on); else slipping, preferably the way
  * whose margin is the smaller.
  */
+/* A margin beyond this share of the capacities is no unlock's root moved
+ * by rounding. */
+#define UNLOCK_CLEAR 1e-6
+
 static enum cvt_clutch_mode unlock_mode(struct cvt_model *m, const struct cvt_slots *s, double t,
 					const double *y, int always)
 {
@@ -153,6 +157,13 @@ static enum cvt_clutch_mode unlock_mode(struct cvt_model *m, const struct cvt_sl
 	/* a located unlock measured with a power direction the lock no longer
 	 * has (its margin's zero is not this torque's): the torque decides */
 	if (always && m->modes.power_back != power_back)
+		always = 0;
+	/* nor one whose margin another coupling's act at the same instant
+	 * moved clear of zero: the belt slipping as the shoes' unlock fired
+	 * took the secondary's inertia off the engine, and the lock then
+	 * carried -1.33 N*m inside 32.7 and -20.5 (slipping, either way ran
+	 * back at once) */
+	if (always && fmin(fwd, back) > UNLOCK_CLEAR * (own[CAP_FWD] + own[CAP_BACK]))
 		always = 0;
 	if (!always && fwd >= 0 && back >= 0)
 		return CVT_CLUTCH_LOCKED;

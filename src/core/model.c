@@ -497,13 +497,24 @@ void cvt_model_event_values_at(const struct cvt_model *m, struct cvt_event_at *a
 	}
 }
 
+static int is_coupling(const struct cvt_model *m, int c)
+{
+	return m->comp[c]->coupling != NULL;
+}
+
 void cvt_model_apply_events(struct cvt_model *m, double t, double *y, const int *found)
 {
 	for (int k = 0; k < m->nevents; k++) {
 		int c = m->event_comp[k];
-		if (found[k] && m->comp[c]->act)
+		if (found[k] && m->comp[c]->act && !is_coupling(m, c))
 			m->comp[c]->act(m, &m->slots[c], m->event_local[k], found[k], t, y);
 	}
+	for (int j = 0; j < m->ncouplings; j++)
+		for (int k = 0; k < m->nevents; k++) {
+			int c = m->event_comp[k];
+			if (found[k] && c == m->chain[j] && m->comp[c]->act)
+				m->comp[c]->act(m, &m->slots[c], m->event_local[k], found[k], t, y);
+		}
 }
 
 double cvt_model_next_stop(const struct cvt_model *m, double t)
