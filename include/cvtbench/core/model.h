@@ -545,7 +545,8 @@ int cvt_model_begin_segment(struct cvt_model *m, double t, const double *y);
  * would make. */
 void cvt_model_event_values_at(const struct cvt_model *m, struct cvt_event_at *at, double *g);
 /* The crossings found[k] (+1/-1/0 per watched event) happened at (t, y):
- * each owner acts (may change modes and y). */
+ * each owner acts (may change modes and y), the couplings last, in chain
+ * order (each decides in the modes of those before it). */
 void cvt_model_apply_events(struct cvt_model *m, double t, double *y, const int *found);
 /* The first hard stop later than t over all components (INFINITY: none). */
 double cvt_model_next_stop(const struct cvt_model *m, double t);
