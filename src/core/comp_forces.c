@@ -606,7 +606,7 @@ static int cam_watched(const struct cvt_model *m)
  * values lie within STOP_MARGIN of its root; beyond it (a command, the
  * clutch locking) the values decide.
  */
-static void friction_modes(struct cvt_model *m, const struct balance *b)
+static void friction_modes(struct cvt_model *m, const struct balance *b, double i)
 {
 	struct forces *f = priv(m);
 	/* beyond the kinetic edges (a slide goes on) and the static ones (one
@@ -627,6 +627,11 @@ static void friction_modes(struct cvt_model *m, const struct balance *b)
 			f->slide = 0;
 		if (f->slide == 0)
 			f->slide = leave_up > STOP_MARGIN ? 1 : leave_down > STOP_MARGIN ? -1 : 0;
+		/* a slide from a stop into it: the stop holds (begin_segment) */
+		if ((f->slide < 0 && i <= m->p.ratio_min) || (f->slide > 0 && i >= m->p.ratio_max)) {
+			f->stop = f->slide < 0 ? CVT_STOP_MIN : CVT_STOP_MAX;
+			f->slide = 0;
+		}
 	}
 	/* stuck watches both edges rising, a slide its own edge falling:
 	 * a start within the margin on the far side moves the threshold past
@@ -663,10 +668,20 @@ static void begin_segment(struct cvt_model *m, const struct cvt_slots *s, double
 	struct forces *f = priv(m);
 	(void)s;
 	if (friction(m)) {
-		friction_modes(m, &b);
+		friction_modes(m, &b, y[s->y + RATIO]);
 	} else {
+		double i = y[s->y + RATIO];
 		if ((f->stop == CVT_STOP_MIN && d > STOP_MARGIN) || (f->stop == CVT_STOP_MAX && d < -STOP_MARGIN))
 			f->stop = CVT_STOP_NONE;
+		/* let go on a stop whose free motion runs into it: the stop's
+		 * event fires on the held balance, and with c_q > 0 the
+		 * released ratio's rate moves the locked torque and with it F_p*
+		 * (the scooter with belt slip and c_q 1.8: held it pulled away,
+		 * free it ran down past ratio_min, unwatched, to i = 0.001); the
+		 * stop holds, as it must not be passed */
+		else if (f->stop == CVT_STOP_NONE && ((i <= m->p.ratio_min && d < -STOP_MARGIN) ||
+						      (i >= m->p.ratio_max && d > STOP_MARGIN)))
+			f->stop = i <= m->p.ratio_min ? CVT_STOP_MIN : CVT_STOP_MAX;
 		f->slide = 0;
 	}
 	switch (f->stop) {
