@@ -384,7 +384,16 @@ static void torque(const struct cvt_model *m, const struct cvt_slots *s, struct 
 		double u, leave;
 		if (cvt_clutch_fold_layer(spec, &l, shift_at, &ctx, FOLD_GAIN, &r, &u, &leave) == 0) {
 			/* the ratio moves at the sliding rate; the thrusts are
-			 * those of the torque carried (the last trial) */
+			 * those of the torque carried (the last trial), and so is
+			 * the shift friction's band, whose power F_band |x_p'| at
+			 * the sliding rate loads the flywheel: its torque taken at
+			 * the last trial's rate instead fed the locked line another
+			 * one than the flywheel's, and the ledger leaked (the Baja
+			 * with c_q 0.597, k_shift 10.3: energy_residual 0.016) */
+			double T_fric = q->di != 0 ? q->T_fric * fabs(u / q->di) : 0;
+			q->T_fric = T_fric;
+			l.A = ctx.A - T_fric;
+			cvt_clutch_locked_eval(spec, &l, u, &r);
 			q->di = u;
 			if (!c->probe)
 				own[FOLD_Q] = leave;
