@@ -408,12 +408,17 @@ static void recheck_slip(struct cvt_model *m, const struct cvt_slots *s, double 
 void cvt_clutch_begin_segment(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y,
 			      int *dir)
 {
-	if (cpriv(m, s)->fold)
-		recheck_fold(m, s, t, y);
-	near_branch(m, s, t, y);
-	corner_side(m, s, t, y);
-	if (m->segment_again)
+	/* the fold's and the near root's choices carry history (a torque stays
+	 * on the root it sits on): made once a restart, in its first pass
+	 * (doc/MODEL.md "Initial state, events and restarts") */
+	if (m->segment_again) {
 		recheck_slip(m, s, t, y);
+	} else {
+		if (cpriv(m, s)->fold)
+			recheck_fold(m, s, t, y);
+		near_branch(m, s, t, y);
+		corner_side(m, s, t, y);
+	}
 	struct clutch *c = priv(m, s);
 	if (cvt_clutch_mode_of(m, s) == CVT_CLUTCH_LOCKED && c->place == 0 && !c->held && !direction_decided(c, t)) {
 		/* another part's mode change at this restart (the ratio reaching
