@@ -7,19 +7,24 @@
 # primary clutch, flyweights, the paper's eta, a rough road, ...), the
 # torque cam's c_q, k_shift and the sheaves' friction. A case passes when
 # the run ends with exit 0 (it ran) or 2 (the input is refused, with its
-# message); exit 1 (a runtime failure) and a run still going after 60 s
+# message) and its ledger closes (energy_residual below SOAK_RANDOM_LEDGER,
+# default 1e-6: a run that ends with its ledger open is a wrong number);
+# exit 1 (a runtime failure) and a run still going after 60 s
 # (a hang: the step budget ends a crawl long before) fail, each with its
 # scenario in "# " lines to reproduce it. SOAK_RANDOM_SEEDS (default
 # "1 2 3 4") picks the seeds, 500 cases each (SOAK_RANDOM_CASES).
-# Measured on 2026-12-22: the default seeds 2 failures in 2000 cases
-# (1034 ran, 964 refused), 12 in 4000 with seeds 34-41 (45 with the
-# program of that morning), every one with c_q > 0, the sheaves' friction
-# or a mid-run final drive, and exit 1 with its reason (issue 24 keeps
-# them open).
+# Measured on 2026-12-22 (commit 568a81e): the default seeds 0 failures in
+# 2000 cases (1036 ran, 964 refused); seeds 34-41 2 in 4000, both ledgers
+# just past the bound (1.5e-6 and 2.0e-6, belt slip with c_q 2.83 and
+# 0.902). The program of that morning (243428d): 3 with the default seeds
+# (two negative slip losses, one ledger at 0.016 with exit 0) and 12 exit-1
+# failures with seeds 34-41, every one with c_q > 0, the sheaves' friction
+# or a mid-run final drive (issue 24).
 CVTBENCH=${CVTBENCH:-build/cvtbench}
 CVT_TOP=${CVT_TOP:-$PWD}
 SEEDS=${SOAK_RANDOM_SEEDS:-1 2 3 4}
 CASES=${SOAK_RANDOM_CASES:-500}
+BOUND=${SOAK_RANDOM_LEDGER:-1e-6}
 tmp=$(mktemp -d "${TMPDIR:-/tmp}/cvtbench-soak-random.XXXXXX")
 trap 'rm -rf "$tmp"' EXIT
 "$CVTBENCH" params | awk 'NR > 1 && $4 ~ /^[[(]/ { print $1 }' >"$tmp/names"
@@ -57,10 +62,19 @@ for seed in $SEEDS; do
 			}
 		}' "$tmp/names"
 	for f in "$dir"/case*.scn; do
-		timeout 60 "$CVTBENCH" run "$f" --summary >/dev/null 2>"$tmp/err"
+		timeout 60 "$CVTBENCH" run "$f" --summary >"$tmp/out" 2>"$tmp/err"
 		rc=$?
+		residual=$(sed -n 's/^energy_residual=//p' "$tmp/out")
+		# a run that ends but whose ledger misses is a wrong number
+		if [ $rc = 0 ] && ! awk -v r="$residual" -v b="$BOUND" 'BEGIN { exit !(r != "" && r + 0 < b + 0) }'; then
+			rc=3
+		fi
 		case $rc in
 		0) ran=$((ran + 1)) ;;
+		3)
+			failed=$((failed + 1))
+			echo "not ok - seed $seed $(basename "$f"): exit 0, but the ledger misses: energy_residual $residual (bound $BOUND)"
+			sed 's/^/#   /' "$f" ;;
 		2) refused=$((refused + 1)) ;;
 		*)
 			failed=$((failed + 1))
