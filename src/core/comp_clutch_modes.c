@@ -405,6 +405,28 @@ static void recheck_slip(struct cvt_model *m, const struct cvt_slots *s, double 
 	}
 }
 
+/*
+ * The held belt gripping with the shoes behind it open (no torque, no
+ * inertia on its output): the power's direction through the CVT is that of
+ * the torque it carries to the secondary, where that is clearly off 0. A
+ * restart can move that torque across zero with no crossing left to find:
+ * the ratio reaching its high stop at 0.568 s on the scooter with light
+ * shoes (m_shoe x0.1714, r_shoe x0.2656) and belt slip took i' and its
+ * inertia term away, +7.94 N*m became -0.60, and the forward efficiency ran
+ * on with the power flowing back until the CVT loss went negative at
+ * 9.257 s (doc/MODEL.md "Belt slip and primary engagement").
+ */
+static void held_open_direction(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y)
+{
+	struct cvt_quantities q;
+	cvt_model_quantities(m, t, y, &q);
+	const double *own = q.own + s->own;
+	double T = own[T_OWN], off = 1e-6 * (1 + fabs(T));
+	if (own[LOAD_T] != 0 || own[LOAD_J] != 0 || !(T > off || T < -off))
+		return;
+	m->modes.power_back = T < 0;
+}
+
 void cvt_clutch_begin_segment(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y,
 			      int *dir)
 {
@@ -442,6 +464,8 @@ void cvt_clutch_begin_segment(struct cvt_model *m, const struct cvt_slots *s, do
 			lock_power_direction(m, s, t, y);
 		}
 	}
+	if (cvt_clutch_mode_of(m, s) == CVT_CLUTCH_LOCKED && c->held && !direction_decided(c, t))
+		held_open_direction(m, s, t, y);
 	if (cvt_clutch_mode_of(m, s) == CVT_CLUTCH_LOCKED) {
 		dir[UNLOCK] = -1;
 		if (c->place == 0) /* the first decides the power's direction */
