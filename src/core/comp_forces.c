@@ -49,6 +49,11 @@ struct forces {
 	 * stop. Unused without friction (the frictionless law slides by the
 	 * imbalance's sign, as before) */
 	int slide;
+	/* held on its stop at a restart against the stop's own event (its
+	 * held balance rose through zero, the free one runs into the stop):
+	 * the event is not watched until the next restart decides again
+	 * (begin_segment) */
+	int against;
 	/* the band's events' thresholds for this segment (N): 0, or twice
 	 * the value a restart found on the wrong side of the root within
 	 * STOP_MARGIN, so that a crossing from there is still seen (a stick
@@ -631,6 +636,7 @@ static void friction_modes(struct cvt_model *m, const struct balance *b, double 
 		if ((f->slide < 0 && i <= m->p.ratio_min) || (f->slide > 0 && i >= m->p.ratio_max)) {
 			f->stop = f->slide < 0 ? CVT_STOP_MIN : CVT_STOP_MAX;
 			f->slide = 0;
+			f->against = 1;
 		}
 	}
 	/* stuck watches both edges rising, a slide its own edge falling:
@@ -667,6 +673,7 @@ static void begin_segment(struct cvt_model *m, const struct cvt_slots *s, double
 	double d = b.d;
 	struct forces *f = priv(m);
 	(void)s;
+	f->against = 0;
 	if (friction(m)) {
 		friction_modes(m, &b, y[s->y + RATIO]);
 	} else {
@@ -681,15 +688,15 @@ static void begin_segment(struct cvt_model *m, const struct cvt_slots *s, double
 		 * stop holds, as it must not be passed */
 		else if (f->stop == CVT_STOP_NONE && ((i <= m->p.ratio_min && d < -STOP_MARGIN) ||
 						      (i >= m->p.ratio_max && d > STOP_MARGIN)))
-			f->stop = i <= m->p.ratio_min ? CVT_STOP_MIN : CVT_STOP_MAX;
+			f->stop = i <= m->p.ratio_min ? CVT_STOP_MIN : CVT_STOP_MAX, f->against = 1;
 		f->slide = 0;
 	}
 	switch (f->stop) {
 	case CVT_STOP_MIN:
-		dir[STOP_MIN] = 1;
+		dir[STOP_MIN] = f->against ? CVT_EVENT_OFF : 1;
 		break;
 	case CVT_STOP_MAX:
-		dir[STOP_MAX] = 1;
+		dir[STOP_MAX] = f->against ? CVT_EVENT_OFF : 1;
 		break;
 	default:
 		if (!friction(m)) {
