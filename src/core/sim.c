@@ -284,12 +284,45 @@ const struct cvt_params *cvt_sim_params(const struct cvt_sim *sim) { return &sim
 const struct cvt_model *cvt_sim_model(const struct cvt_sim *sim) { return &sim->model; }
 void cvt_sim_set_next_stop(struct cvt_sim *sim, double t) { sim->next_stop = t; }
 
+/*
+ * Events this many in a row, each ending a segment no longer than
+ * CHATTER_SPAN (relative to 1 + |t|): the modes switch back and forth at
+ * one instant, two modes each of which ends at once in the motion of the
+ * other, and the run would crawl on into its step budget (82,417 times
+ * the shift friction's band edge within 3 ns on the moped with belt slip,
+ * c_q 2.54 and F_fric_p 16, over 60 s of CPU): it stops with the event
+ * that chatters (doc/MODEL.md "Initial state, events and restarts").
+ */
+#define CHATTER_EVENTS 1000
+#define CHATTER_SPAN 1e-9
+
+static void count_chatter(struct cvt_sim *sim)
+{
+	struct cvt_model *m = &sim->model;
+	int tiny = sim->t - sim->t_seg <= CHATTER_SPAN * (1 + fabs(sim->t));
+	sim->chatter = tiny ? sim->chatter + 1 : 0;
+	if (sim->chatter < CHATTER_EVENTS || m->fault[0])
+		return;
+	for (int k = 0; k < sim->nroots; k++)
+		if (sim->switch_events[k]) {
+			const struct cvt_component *c = m->comp[m->event_comp[k]];
+			cvt_model_fault(m, "the modes chatter at t = %.9g s: %d events in a row, each within %.3g s "
+					"of the one before, the last \"%s\" (%s); no mode fits the switch there "
+					"(doc/MODEL.md \"Initial state, events and restarts\")",
+					sim->t, sim->chatter, CHATTER_SPAN * (1 + fabs(sim->t)),
+					c->events[m->event_local[k]].name, c->name);
+			return;
+		}
+}
+
 /* The segment ended at an event: the model switches its modes. */
 static void apply_events(struct cvt_sim *sim)
 {
 	forget_event_point(sim);
-	if (sim->nroots)
+	if (sim->nroots) {
+		count_chatter(sim);
 		cvt_model_apply_events(&sim->model, sim->t, sim->ycur, sim->switch_events);
+	}
 }
 
 /* Switches the modes at the pending event and starts a new segment there. */

@@ -68,6 +68,7 @@ struct cvt_sim {
 	long segments;        /* segments started so far */
 	long step_limit;      /* cvt_sim_set_step_limit (0: none) */
 	long seg_steps;       /* steps of the current segment */
+	int chatter;          /* events in a row that ended segments of no length */
 	int bad_rhs;          /* a right-hand side failed at (bad_t, bad_y) */
 	double bad_t, bad_y[CVT_MAX_STATES];
 	char note[CVT_ERROR_MAX]; /* for the front ends (cvt_sim_note) */
