@@ -16,11 +16,13 @@
 # Measured on 2026-12-22 (commit c1386d5): the default seeds 0 failures in
 # 2000 cases (1036 ran, 964 refused); seeds 34-41 2 in 4000, both ledgers
 # just past the bound (1.5e-6 and 2.0e-6, belt slip with c_q 2.83 and
-# 0.902); seeds 60-67, new to the fixes, 1 in 4000 (a run still going at
-# 60 s, the moped with belt slip, c_q 2.54 and F_fric_p 16). The program of
-# that morning (243428d): 3, 12 and 7 (negative slip losses, step budgets,
-# ledgers open to 2.3e-5 and 0.016 with exit 0, the same 60 s run), every
-# one with c_q > 0, the sheaves' friction or a mid-run final drive (issue 24).
+# 0.902); seeds 60-67, new to the fixes, 1 in 4000 (the moped with belt
+# slip, c_q 2.54 and F_fric_p 16: exit 1 "the modes chatter" in 0.13 s,
+# where it ran on past 60 s before; commit ed0b893). The program of that
+# morning (243428d): 3, 12 and 7 (negative slip losses, step budgets,
+# ledgers open to 2.3e-5 and 0.016 with exit 0, that case still going at
+# 60 s), every one with c_q > 0, the sheaves' friction or a mid-run final
+# drive (issue 24).
 CVTBENCH=${CVTBENCH:-build/cvtbench}
 CVT_TOP=${CVT_TOP:-$PWD}
 SEEDS=${SOAK_RANDOM_SEEDS:-1 2 3 4}
