@@ -9,6 +9,7 @@
  */
 #include "cvtbench/core/components.h"
 #include "cvtbench/core/channels.h"
+#include "cvtbench/core/numfmt.h"
 
 #include <math.h>
 #include <string.h>
@@ -838,13 +839,22 @@ static int check(const struct cvt_model *m, const struct cvt_params *next, doubl
 		 int at_start, const char *what, struct cvt_error *err)
 {
 	(void)t;
-	(void)y;
-	(void)at_start;
 	if (next->rate != m->p.rate && cvt_forces_refuses(&m->p, -1, cvt_param_find("rate"), err))
 	{
 		cvt_error_prefix(err, "%s", what);
 		return -1;
 	}
+	/* the ratio is a state: a stop moved past it mid-run would leave the
+	 * sheaves outside their travel, where no event watches them (ratio_min
+	 * x2.188 at 4.591 s on the moped with c_q 2.44: the clutch's slip loss
+	 * went to -382 J; doc/MODEL.md "Mid-run changes") */
+	double i = y[m->slots[0].y + RATIO];
+	if (!at_start && (i < next->ratio_min || i > next->ratio_max))
+		return cvt_error_set(err, "%s: the ratio is %s at t = %s s, %s the new range %s .. %s; a stop "
+				     "cannot move past the sheaves mid-run (set it before the run, or "
+				     "when the ratio is inside)", what, cvt_num(i).s, cvt_num(t).s,
+				     i < next->ratio_min ? "below" : "above", cvt_num(next->ratio_min).s,
+				     cvt_num(next->ratio_max).s);
 	return 0;
 }
 

@@ -64,3 +64,21 @@ done
 expect_status "the workbench refuses :set rw mid-run, the run goes on" 0 \
 	$B tui --headless --keys '<Wait:0.5>:set rw 0.3<Enter><Wait:0.2>' --dump "$TMP/screen.txt"
 expect_text "... and says why" "$TMP/screen.txt" "cannot change after the run has started"
+
+# ratio_min and ratio_max are live, but under the forces law the ratio is a
+# state: a stop moved past it mid-run left the sheaves outside their travel
+# unwatched (the moped with c_q 2.44, ratio_min x2.188 at 4.591 s: the
+# clutch's slip loss -382 J at 11.07 s). Refused there, with the ratio and
+# the new range; a stop moved while the ratio is inside is taken.
+for kv in "ratio_min *2.188|below" "ratio_max *0.6|above"; do
+	set_what=${kv%%|*} side=${kv##*|}
+	preset_case "$TMP/stop.scn" moped-50 "at 4.591 set $set_what\n"
+	expect_status "moped, at 4.591 set $set_what past the ratio: refused (exit 1)" 1 $B run "$TMP/stop.scn" --csv "$TMP/stop.csv"
+	expect_text "... at the command's line, with the ratio $side the new range" "$TMP/err" \
+		"stop.scn:2:1: error: ${set_what%% *} = "
+	expect_text "... and why" "$TMP/err" "$side the new range"
+	check "... and no partial CSV" test ! -e "$TMP/stop.csv"
+done
+preset_case "$TMP/stop.scn" moped-50 'at 4.591 set ratio_max *1.01\nat 4.6 set ratio_min *0.99\n'
+expect_status "moped, stops moved with the ratio inside: runs" 0 $B run "$TMP/stop.scn" --metric energy_residual
+check "... the ledger closes" residual_ok "$TMP/out"
