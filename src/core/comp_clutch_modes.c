@@ -387,22 +387,24 @@ static void recheck_slip(struct cvt_model *m, const struct cvt_slots *s, double 
 	double a = slip_accel(m, s, mode, t, y, 0);
 	double b = slip_accel(m, s, other, t, y, 0);
 	double zero = 1e-6 * (fabs(a) + fabs(b));
-	if (cvt_clutch_mode_dir(mode) * a >= -zero)
-		return;
-	if (cvt_clutch_mode_dir(other) * b > zero) {
-		set_slip_mode(m, s, other);
-		return;
+	/* each trial leaves its own mode set: the one kept is set after them */
+	enum cvt_clutch_mode keep = mode;
+	if (cvt_clutch_mode_dir(mode) * a < -zero) {
+		if (cvt_clutch_mode_dir(other) * b > zero) {
+			keep = other;
+		} else {
+			/* neither grows: locked, where its torque fits there */
+			struct cvt_quantities q;
+			locked_quantities(m, s, t, y, &q);
+			const double *own = q.own + s->own;
+			if (cvt_coupling_unlock_margin(own[CAP_FWD], own[CAP_BACK], own[T_OWN]) >= 0) {
+				c->mode = CVT_CLUTCH_LOCKED;
+				lock_power_direction(m, s, t, y);
+				return;
+			}
+		}
 	}
-	/* neither grows: locked, where its torque fits there */
-	struct cvt_quantities q;
-	locked_quantities(m, s, t, y, &q);
-	const double *own = q.own + s->own;
-	if (cvt_coupling_unlock_margin(own[CAP_FWD], own[CAP_BACK], own[T_OWN]) >= 0) {
-		c->mode = CVT_CLUTCH_LOCKED;
-		lock_power_direction(m, s, t, y);
-	} else {
-		set_slip_mode(m, s, mode);
-	}
+	set_slip_mode(m, s, keep);
 }
 
 /*
