@@ -62,6 +62,22 @@ static void locked_quantities(struct cvt_model *m, const struct cvt_slots *s, do
 	}
 }
 
+/* Whether the lock at (t, y) carries its torque inside both capacities in
+ * the modes the other parts would start the segment in (the ratio leaving
+ * its stop as the lock takes the cam's torque: slip_accel says why); q:
+ * its quantities there. Every part's modes are left as they were. */
+static int lock_fits_in_segment(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y,
+				struct cvt_quantities *q)
+{
+	struct cvt_model_mode_state saved;
+	cvt_model_save_modes(m, &saved);
+	cvt_model_segment_modes(m, s, t, y);
+	locked_quantities(m, s, t, y, q);
+	cvt_model_restore_modes(m, &saved);
+	const double *own = q->own + s->own;
+	return cvt_coupling_unlock_margin(own[CAP_FWD], own[CAP_BACK], own[T_OWN]) >= 0;
+}
+
 /* d(w_in - w_out)/dt at (t, y) with the speeds equal, slipping in MODE, in
  * the modes the other parts would start the segment in with it: the ratio
  * leaves its stop when the slip takes the cam's torque away, and a slip
@@ -133,6 +149,10 @@ static enum cvt_clutch_mode slip_mode(struct cvt_model *m, const struct cvt_slot
 	return preferred;
 }
 
+/* A margin beyond this share of the capacities is no unlock's root moved
+ * by rounding. */
+#define UNLOCK_CLEAR 1e-6
+
 /*
  * The mode a locked clutch is in at (t, y) (doc/MODEL.md "Clutch unlock"):
  * locked while both margins, capacity minus carried torque in each
@@ -140,10 +160,6 @@ static enum cvt_clutch_mode slip_mode(struct cvt_model *m, const struct cvt_slot
  * side of its root the point lies on); else slipping, preferably the way
  * whose margin is the smaller.
  */
-/* A margin beyond this share of the capacities is no unlock's root moved
- * by rounding. */
-#define UNLOCK_CLEAR 1e-6
-
 static enum cvt_clutch_mode unlock_mode(struct cvt_model *m, const struct cvt_slots *s, double t,
 					const double *y, int always)
 {
@@ -174,17 +190,9 @@ static enum cvt_clutch_mode unlock_mode(struct cvt_model *m, const struct cvt_sl
 	 * ratio then slides down, and the lock carries 48.6 of its 61.8 N*m;
 	 * slipping either way ran back at once there, and the slip chosen in
 	 * the old modes fed energy in (doc/MODEL.md "Clutch unlock") */
-	if (!always) {
-		struct cvt_model_mode_state saved;
-		cvt_model_save_modes(m, &saved);
-		cvt_model_segment_modes(m, s, t, y);
-		struct cvt_quantities trial;
-		locked_quantities(m, s, t, y, &trial);
-		cvt_model_restore_modes(m, &saved);
-		const double *o = trial.own + s->own;
-		if (cvt_coupling_unlock_margin(o[CAP_FWD], o[CAP_BACK], o[T_OWN]) >= 0)
-			return CVT_CLUTCH_LOCKED;
-	}
+	struct cvt_quantities trial;
+	if (!always && lock_fits_in_segment(m, s, t, y, &trial))
+		return CVT_CLUTCH_LOCKED;
 	double caps[NOWN];
 	memcpy(caps, own, sizeof caps);
 	return slip_mode(m, s, fwd <= back ? CVT_CLUTCH_SLIP_FWD : CVT_CLUTCH_SLIP_BACK, t, y, T, caps);
@@ -541,17 +549,10 @@ void cvt_clutch_act(struct cvt_model *m, const struct cvt_slots *s, int k, int f
 			memcpy(caps, q.own + s->own, sizeof caps);
 			next = cvt_coupling_mode_after(caps[CAP_FWD], caps[CAP_BACK], w_2, y[s->y + WB],
 						       caps[T_OWN], slip_tol(w_2));
-			if (next != CVT_CLUTCH_LOCKED && fabs(w_2 - y[s->y + WB]) <= slip_tol(w_2)) {
-				struct cvt_model_mode_state saved;
-				cvt_model_save_modes(m, &saved);
-				cvt_model_segment_modes(m, s, t, y);
-				locked_quantities(m, s, t, y, &q);
-				cvt_model_restore_modes(m, &saved);
-				const double *trial = q.own + s->own;
-				if (cvt_coupling_unlock_margin(trial[CAP_FWD], trial[CAP_BACK], trial[T_OWN]) >= 0) {
-					next = CVT_CLUTCH_LOCKED;
-					memcpy(caps, q.own + s->own, sizeof caps);
-				}
+			if (next != CVT_CLUTCH_LOCKED && fabs(w_2 - y[s->y + WB]) <= slip_tol(w_2) &&
+			    lock_fits_in_segment(m, s, t, y, &q)) {
+				next = CVT_CLUTCH_LOCKED;
+				memcpy(caps, q.own + s->own, sizeof caps);
 			}
 			if (next != CVT_CLUTCH_LOCKED && fabs(w_2 - y[s->y + WB]) <= slip_tol(w_2)) {
 				/* the slip reverses: the way it can grow */

@@ -688,8 +688,10 @@ static void begin_segment(struct cvt_model *m, const struct cvt_slots *s, double
 		 * free it ran down past ratio_min, unwatched, to i = 0.001); the
 		 * stop holds, as it must not be passed */
 		else if (f->stop == CVT_STOP_NONE && ((i <= m->p.ratio_min && d < -STOP_MARGIN) ||
-						      (i >= m->p.ratio_max && d > STOP_MARGIN)))
-			f->stop = i <= m->p.ratio_min ? CVT_STOP_MIN : CVT_STOP_MAX, f->against = 1;
+						      (i >= m->p.ratio_max && d > STOP_MARGIN))) {
+			f->stop = i <= m->p.ratio_min ? CVT_STOP_MIN : CVT_STOP_MAX;
+			f->against = 1;
+		}
 		f->slide = 0;
 	}
 	switch (f->stop) {
@@ -838,7 +840,6 @@ static int command(struct cvt_model *m, double t, const double *y, enum cvt_rati
 static int check(const struct cvt_model *m, const struct cvt_params *next, double t, const double *y,
 		 int at_start, const char *what, struct cvt_error *err)
 {
-	(void)t;
 	if (next->rate != m->p.rate && cvt_forces_refuses(&m->p, -1, cvt_param_find("rate"), err))
 	{
 		cvt_error_prefix(err, "%s", what);
@@ -848,7 +849,7 @@ static int check(const struct cvt_model *m, const struct cvt_params *next, doubl
 	 * sheaves outside their travel, where no event watches them (ratio_min
 	 * x2.188 at 4.591 s on the moped with c_q 2.44: the clutch's slip loss
 	 * went to -382 J; doc/MODEL.md "Mid-run changes") */
-	double i = y[m->slots[0].y + RATIO];
+	double i = ratio(m, t, y);
 	if (!at_start && (i < next->ratio_min || i > next->ratio_max))
 		return cvt_error_set(err, "%s: the ratio is %s at t = %s s, %s the new range %s .. %s; a stop "
 				     "cannot move past the sheaves mid-run (set it before the run, or "

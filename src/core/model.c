@@ -394,12 +394,14 @@ void cvt_model_segment_modes(struct cvt_model *m, const struct cvt_slots *self, 
 	m->in_trial = 0;
 }
 
-/* The part's modes: its private block, and struct cvt_modes, which the
- * CVT, the flywheel and the first coupling write. */
-static int part_modes_differ(const struct cvt_model *m, int k, const struct cvt_model_mode_state *was)
+/* Whether part k's modes differ from those saved: its private block, and
+ * struct cvt_modes, which the CVT, the flywheel and the first coupling
+ * write. */
+static int part_modes_differ(const struct cvt_model *m, int k, const struct cvt_modes *modes,
+			     const unsigned char *block)
 {
-	return m->modes.power_back != was->modes.power_back || m->modes.stalled != was->modes.stalled ||
-	       memcmp(m->priv + m->slots[k].priv, was->priv + m->slots[k].priv, m->comp[k]->private_size) != 0;
+	return m->modes.power_back != modes->power_back || m->modes.stalled != modes->stalled ||
+	       memcmp(m->priv + m->slots[k].priv, block, m->comp[k]->private_size) != 0;
 }
 
 /* One pass of every part's restart decisions in model order, planning their
@@ -415,10 +417,12 @@ static int begin_segment_pass(struct cvt_model *m, double t, const double *y, in
 		for (int j = 0; j < c->nevents; j++)
 			dir[j] = CVT_EVENT_OFF;
 		if (c->begin_segment) {
-			struct cvt_model_mode_state was;
-			cvt_model_save_modes(m, &was);
+			/* the part's own modes only: a pass reads each once */
+			struct cvt_modes modes = m->modes;
+			_Alignas(16) unsigned char block[CVT_MAX_PRIVATE];
+			memcpy(block, m->priv + m->slots[k].priv, c->private_size);
 			c->begin_segment(m, &m->slots[k], t, y, dir);
-			if (decided && part_modes_differ(m, k, &was))
+			if (decided && part_modes_differ(m, k, &modes, block))
 				*reaches_back = 1;
 			decided = 1;
 		}
