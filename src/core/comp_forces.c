@@ -705,12 +705,15 @@ static void begin_segment(struct cvt_model *m, const struct cvt_slots *s, double
 		if (!friction(m)) {
 			dir[STOP_MIN] = -1;
 			dir[STOP_MAX] = -1;
-		} else if (f->slide > 0) {
-			dir[STOP_MAX] = -1;
-			dir[SLIDE_UP] = -1;
-		} else if (f->slide < 0) {
+		} else if (f->slide != 0) {
+			/* both stops: with c_q > 0 the rate can turn against the
+			 * slide's sign before its edge's event (the locked torque
+			 * moves F_p*), and a slide up watching only the high stop
+			 * ran down through the low one to i = -9.6 with exit 0 (the
+			 * scooter with c_q 1.13, F_fric_s 0.28, k_shift 0.0666) */
 			dir[STOP_MIN] = -1;
-			dir[SLIDE_DOWN] = -1;
+			dir[STOP_MAX] = -1;
+			dir[f->slide > 0 ? SLIDE_UP : SLIDE_DOWN] = -1;
 		} else { /* stuck: the ratio does not move, the stops are not near */
 			dir[SLIDE_UP] = 1;
 			dir[SLIDE_DOWN] = 1;
@@ -850,7 +853,8 @@ static int check(const struct cvt_model *m, const struct cvt_params *next, doubl
 	 * x2.188 at 4.591 s on the moped with c_q 2.44: the clutch's slip loss
 	 * went to -382 J; doc/MODEL.md "Mid-run changes") */
 	double i = ratio(m, t, y);
-	if (!at_start && (i < next->ratio_min || i > next->ratio_max))
+	int stops_move = next->ratio_min != m->p.ratio_min || next->ratio_max != m->p.ratio_max;
+	if (!at_start && stops_move && (i < next->ratio_min || i > next->ratio_max))
 		return cvt_error_set(err, "%s: the ratio is %s at t = %s s, %s the new range %s .. %s; a stop "
 				     "cannot move past the sheaves mid-run (set it before the run, or "
 				     "when the ratio is inside)", what, cvt_num(i).s, cvt_num(t).s,

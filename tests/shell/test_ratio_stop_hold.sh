@@ -27,4 +27,5 @@ belt slip, c_q 1.8, Jv *0.5672|scooter-125|set mu_cam *0.8944\nat 8.599 set thro
 belt slip, c_q 1.5|scooter-125|set mu_cam *0.8944\nat 8.599 set throttle 0\nset belt_slip on\nset c_q 1.5\n
 c_q 2.98 up a 9.31 % grade, held against the stop's event|scooter-125|set m_roller *0.7773\nat 4.362 set J_secondary *2.981\nat 6.448 set ct *0.5682\nat 12.702 set throttle 0\nset grade 9.31\nset c_q 2.98\n
 Baja, c_q 2.7 on an irregular road, held against the stop's event|baja-ch440|set bf *2.436\nat 1.196 set throttle 0.0915\nat 9.027 set throttle 0.948\nat 14.254 set ramp_travel *0.6901\nset load irregular\nset c_q 2.7\nset k_shift 0.282\n
+sliding up with the sheaves' friction while c_q turns the rate down (only the high stop watched: i = -9.6 with exit 0)|scooter-125|set rho *0.4257\nset fly_roller_r *0.6296\nat 0.624 set k_shift *1.232\nat 4.7 set throttle 0\nat 12.442 set rough_amp *0.6672\nat 15.203 set throttle 0.628\nset c_q 1.13\nset k_shift 0.0666\nset F_fric_s 0.28\n
 CASES
