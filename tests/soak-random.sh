@@ -7,8 +7,10 @@
 # primary clutch, flyweights, the paper's eta, a rough road, ...), the
 # torque cam's c_q, k_shift and the sheaves' friction. A case passes when
 # the run ends with exit 0 (it ran) or 2 (the input is refused, with its
-# message) and its ledger closes (energy_residual below SOAK_RANDOM_LEDGER,
-# default 1e-6: a run that ends with its ledger open is a wrong number);
+# message; or exit 1 with the scenario's file:line:col: a command refused
+# when it comes, for the state the run is in) and its ledger closes
+# (energy_residual below SOAK_RANDOM_LEDGER, default 1e-6: a run that ends
+# with its ledger open is a wrong number);
 # exit 1 (a runtime failure) and a run still going after 60 s
 # (a hang: the step budget ends a crawl long before) fail, each with its
 # scenario in "# " lines to reproduce it. SOAK_RANDOM_SEEDS (default
@@ -71,6 +73,11 @@ for seed in $SEEDS; do
 		# a run that ends but whose ledger misses is a wrong number
 		if [ $rc = 0 ] && ! awk -v r="$residual" -v b="$BOUND" 'BEGIN { exit !(r != "" && r + 0 < b + 0) }'; then
 			rc=3
+		fi
+		# a command refused when it comes, for the state the run is in
+		# (a stop moved past the ratio), is a refusal with its line
+		if [ $rc = 1 ] && head -n 1 "$tmp/err" | grep -q "^cvtbench: $f:[0-9]*:[0-9]*: error: "; then
+			rc=2
 		fi
 		case $rc in
 		0) ran=$((ran + 1)) ;;
