@@ -15,16 +15,16 @@
 # (a hang: the step budget ends a crawl long before) fail, each with its
 # scenario in "# " lines to reproduce it. SOAK_RANDOM_SEEDS (default
 # "1 2 3 4") picks the seeds, 500 cases each (SOAK_RANDOM_CASES).
-# Measured on 2026-12-22 (commit c1386d5): the default seeds 0 failures in
-# 2000 cases (1036 ran, 964 refused); seeds 34-41 2 in 4000, both ledgers
-# just past the bound (1.5e-6 and 2.0e-6, belt slip with c_q 2.83 and
-# 0.902); seeds 60-67, new to the fixes, 1 in 4000 (the moped with belt
+# Measured on 2026-12-22 (commit 3e2f297): the default seeds 0 failures in
+# 2000 cases (1029 ran, 971 refused, 7 of them a stop moved past the ratio
+# mid-run); seeds 60-67, new to the fixes, 1 in 4000 (the moped with belt
 # slip, c_q 2.54 and F_fric_p 16: exit 1 "the modes chatter" in 0.13 s,
-# where it ran on past 60 s before; commit ed0b893). The program of that
-# morning (243428d): 3, 12 and 7 (negative slip losses, step budgets,
-# ledgers open to 2.3e-5 and 0.016 with exit 0, that case still going at
-# 60 s), every one with c_q > 0, the sheaves' friction or a mid-run final
-# drive (issue 24).
+# where it ran on past 60 s before). At c1386d5 seeds 34-41 failed 2 in
+# 4000, both ledgers just past the bound (1.5e-6 and 2.0e-6, belt slip with
+# c_q 2.83 and 0.902). The program of that morning (243428d): 3, 12 and 7
+# (negative slip losses, step budgets, ledgers open to 2.3e-5 and 0.016
+# with exit 0, that case still going at 60 s), every one with c_q > 0, the
+# sheaves' friction or a mid-run final drive (issue 24).
 CVTBENCH=${CVTBENCH:-build/cvtbench}
 CVT_TOP=${CVT_TOP:-$PWD}
 SEEDS=${SOAK_RANDOM_SEEDS:-1 2 3 4}
