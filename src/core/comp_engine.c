@@ -91,33 +91,49 @@ static void derivs(const struct cvt_model *m, const struct cvt_slots *s,
 
 /*
  * engine = curve: the step that resolves the engine's own torque slope
- * where the idle governor holds the plate (doc/MODEL.md "Steps at a
- * governed idle"). There the primary's local rate |dT_e/dwf| / Jf (~35-150
- * 1/s at the presets' idles) is far above what the states' error test sees
- * near the equilibrium: its steps grew to ~0.35 s, the stages inside them
- * were off the solution, and the energy ledger's quadratures of those
- * stages (kept out of the error test) no longer matched the stored energy.
- * A step of ENGINE_STEP_RATE / rate (about DOP853's stability interval on
- * the negative real axis) keeps the stages on it: rtol is the accuracy
- * knob again.
+ * where the engine sits on an equilibrium of its own (doc/MODEL.md "Steps
+ * at a governed idle"): the idle governor holding the plate, or the rev
+ * limiter's band with nothing taking torque from the flywheel. There the
+ * primary's local rate |dT_e/dwf| / Jf (~35-150 1/s at the presets' idles,
+ * ~200 1/s on the scooter's limiter) is far above what the states' error
+ * test sees near the equilibrium: its steps grew to ~0.35 s, the stages
+ * inside them were off the solution, and the energy ledger's quadratures
+ * of those stages (kept out of the error test) no longer matched the
+ * stored energy. A step of ENGINE_STEP_RATE / rate (about DOP853's
+ * stability interval on the negative real axis) keeps the stages on it:
+ * rtol is the accuracy knob again.
  */
 #define ENGINE_STEP_RATE 6.0
+
+/* In the limiter's band with the flywheel driving nothing (open shoes, an
+ * unclamped belt): the engine's equation is then its own, at an
+ * equilibrium. Where the drive line takes its torque the limiter's speed
+ * moves with it and the states' error test limits the step: counting the
+ * slope there too made the moped's 471 steps 868 and the scooter's at
+ * final_drive x1.5 657 steps 1883, with their ledgers at 1e-13 either way;
+ * free, the scooter's ledger was 2.5e-7 at rtol 1e-8 with 530 steps, and
+ * 2.9e-12 with 1032. */
+static int free_on_limiter(const struct cvt_model *m, double t, const double *y)
+{
+	const struct cvt_engine_curve *c = &m->p.curve;
+	double w = y[CVT_Z_WF];
+	if (!(w > c->w[c->n - 1] && w < c->w[c->n - 1] + c->w_band))
+		return 0;
+	struct cvt_quantities q;
+	cvt_model_quantities(m, t, y, &q);
+	return q.T_p == 0;
+}
 
 static double max_step(const struct cvt_model *m, const struct cvt_slots *s, double t, const double *y)
 {
 	(void)s;
-	(void)t;
 	const struct cvt_params *p = &m->p;
 	if (p->engine != CVT_ENGINE_CURVE)
 		return INFINITY;
 	double w = y[CVT_Z_WF], d = 1e-6 * (fabs(w) + 1);
-	/* only where the idle governor holds the plate: elsewhere the states
-	 * move, and their error test limits the step (counting the limiter's
-	 * slope too made the moped's 484 steps 881 and moved its keys by
-	 * ~1e-9, the tolerance: no ledger fault there to mend) */
 	struct cvt_throttle_spec th;
 	cvt_params_throttle_spec(p, &th);
-	if (!(th.k_gov > 0 && cvt_governor_throttle(&th, w) > th.throttle))
+	if (!(th.k_gov > 0 && cvt_governor_throttle(&th, w) > th.throttle) && !free_on_limiter(m, t, y))
 		return INFINITY;
 	/* with the speed governor's plate at 1: its own loop is its stiffness */
 	double slope = (cvt_engine_torque(p, w + d, 0, 1) - cvt_engine_torque(p, w - d, 0, 1)) / (2 * d);

@@ -29,6 +29,32 @@ for sc in scooter-125 moped-50; do
 	check "$sc idle: n_p_rpm from 5 s to 15 s within 1e-3 rpm ($wander)" \
 		nums "$wander" -- awk -v w="$wander" 'BEGIN { exit !(w < 1e-3) }'
 done
+# free on the limiter (shoes that never engage: the engine revs to the
+# band and stays there, driving nothing): the same step limit, the same
+# checks (the ledger was 2.0e-5, 4.5e-8, 3.3e-10 at rtol 1e-6, 1e-8, 1e-10)
+for sc in scooter-125 moped-50; do
+	f="$CVT_TOP/scenarios/vehicles/$sc.scn"
+	for r in 1e-6 1e-8 1e-10; do
+		$CVTBENCH run "$f" --set F_shoe=10000 --set rtol=$r --metric energy_residual,final_primary_rpm >"$TMP/lim-$sc-$r" 2>/dev/null
+		res=$(val energy_residual "$TMP/lim-$sc-$r")
+		check "$sc free on the limiter, rtol $r: energy_residual $res <= 100 rtol" \
+			nums "$res" -- awk -v e="$res" -v r="$r" 'BEGIN { exit !(e <= 100 * r) }'
+	done
+	spread=$(sed -n 's/^final_primary_rpm=//p' "$TMP/lim-$sc-1e-6" "$TMP/lim-$sc-1e-8" "$TMP/lim-$sc-1e-10" |
+		awk 'NR == 1 { lo = hi = $1 } { lo = $1 < lo ? $1 : lo; hi = $1 > hi ? $1 : hi } END { if (NR == 3) printf "%.3g", hi - lo; else print "none" }')
+	check "$sc free on the limiter: final rpm over rtol 1e-6..1e-10 within 1e-4 rpm ($spread)" \
+		nums "$spread" -- awk -v s="$spread" 'BEGIN { exit !(s < 1e-4) }'
+done
+# the scooter's below the suite's 1e-8 by 100 (4.5e-8 without the limit);
+# the moped's run-up crosses its curve's knots in long steps, which leave
+# 3e-8 of their own
+check "scooter-125 free on the limiter, rtol 1e-8: energy_residual below the suite's 1e-8 by 100" \
+	nums "$(val energy_residual "$TMP/lim-scooter-125-1e-8")" -- awk -v e="$(val energy_residual "$TMP/lim-scooter-125-1e-8")" 'BEGIN { exit !(e <= 1e-10) }'
+# on the limiter with the drive line taking the torque (the scooter at a
+# long final drive, at top speed on the band): the states' error test
+# limits the step, the cap is not in force (657 steps, as without it)
+check "scooter on the limiter at final_drive x1.5: 657 steps, as without the cap" \
+	test "$($CVTBENCH run "$CVT_TOP/scenarios/vehicles/scooter-125.scn" --set final_drive=*1.5 --set t_end=60 --metric steps)" = "steps=657"
 # full throttle: the cap is not in force (the scooter's steps as they were)
 check "scooter full throttle: 571 steps, as without the cap" \
 	test "$($CVTBENCH run "$CVT_TOP/scenarios/vehicles/scooter-125.scn" --metric steps)" = "steps=571"
