@@ -304,13 +304,13 @@ int cvt_integrator_start(struct cvt_integrator *it, enum cvt_method method, doub
 		int *nr = realloc(it->ref, (size_t)nroots * sizeof *nr);
 		if (nr)
 			it->ref = nr;
-		double *ng = realloc(it->g, 13 * (size_t)nroots * sizeof *ng);
+		double *ng = realloc(it->g, 15 * (size_t)nroots * sizeof *ng);
 		if (ng) {
 			double **slots[] = { &it->g, &it->g2, &it->t_found, &it->g_ahead, &it->g_behind,
 					     &it->br_a, &it->br_ga, &it->br_b, &it->br_gb, &it->slope_end,
-					     &it->slope_start, &it->g3_prev, &it->g_end };
+					     &it->slope_start, &it->g3_prev, &it->g_end, &it->turn_u };
 			for (size_t k = 0; k < sizeof slots / sizeof slots[0]; k++)
-				*slots[k] = ng + k * (size_t)nroots;
+				*slots[k] = ng + k * (size_t)nroots; /* turn_u: the last two */
 		}
 		if (!nd || !nr || !ng)
 			return cvt_error_set(err, "out of memory");

@@ -153,6 +153,18 @@ static inline double min_of(double a, double b)
 	return a < b ? a : b == b ? b : a;
 }
 
+/* The turns inside the step of the cubic through an event's values and
+ * slopes (times the step) at the ends, into it->turn_u. */
+static void add_turns(struct cvt_integrator *it, double g0, double d0, double g1, double d1)
+{
+	double c[4], lo, hi, xs[2];
+	cvt_hermite_cubic(g0, d0, g1, d1, c, &lo, &hi);
+	int nx = critical_points(c, xs);
+	for (int j = 0; j < nx; j++)
+		if (xs[j] > 0 && xs[j] < 1)
+			it->turn_u[it->nturn++] = xs[j];
+}
+
 static int needs_screening(struct cvt_integrator *it)
 {
 	double h = it->t - it->t_prev;
@@ -173,6 +185,7 @@ static int needs_screening(struct cvt_integrator *it)
 	it->slope_ok = 1;
 	it->slope_t = it->t;
 	int need = !it->hist_ok;
+	it->nturn = 0;
 	/* the step's factors, once: divisions are slow next to the rest */
 	double inv_h3 = 1 / (h * h * h), inv_hmean = 1 / (0.5 * (h + it->h_hist));
 	double error_factor = PRESCREEN_SAFETY * (h * h * h * h) / 384;
@@ -183,10 +196,15 @@ static int needs_screening(struct cvt_integrator *it)
 		double g4 = it->hist_ok ? fabs(g3 - it->g3_prev[k]) * inv_hmean : INFINITY;
 		it->g3_prev[k] = g3;
 		int r = it->ref[k];
-		if (need || r == 0)
+		if (r == 0)
 			continue;
 		if (sign_of(g1) != r) {
+			/* crossed by the end: where the cubic turns is screened too
+			 * (a step from a root whose value rounded to the side it
+			 * left, -1e-16, with the graze's other crossing before the
+			 * first point: located at the start otherwise) */
 			need = 1;
+			add_turns(it, g0, d0, g1, d1);
 			continue;
 		}
 		double variation = fabs(g1 - g0) + 0.5 * (fabs(d0) + fabs(d1));
@@ -200,12 +218,37 @@ static int needs_screening(struct cvt_integrator *it)
 			continue;
 		double c[4], lo, hi;
 		cvt_hermite_cubic(g0, d0, g1, d1, c, &lo, &hi);
-		if (!((r > 0 ? lo : -hi) > margin))
+		if (!((r > 0 ? lo : -hi) > margin)) {
 			need = 1;
+			add_turns(it, g0, d0, g1, d1);
+		}
 	}
 	it->h_hist = h;
 	it->hist_ok = 1;
 	return need;
+}
+
+/* The fractions of the step to screen at: `points` equally spaced, and
+ * the prescreen's turns where there is room (a turn within 1e-3 of the
+ * step of another time adds nothing). */
+#define SCREEN_TIMES_MAX 64
+static int screen_times(const struct cvt_integrator *it, int points, double *u)
+{
+	int n = 0;
+	for (int j = 1; j <= points && n < SCREEN_TIMES_MAX; j++)
+		u[n++] = (double)j / (points + 1);
+	for (int k = 0; points > 0 && k < it->nturn && n < SCREEN_TIMES_MAX; k++) {
+		double x = it->turn_u[k];
+		int at = 0;
+		while (at < n && u[at] < x)
+			at++;
+		if ((at < n && u[at] - x < 1e-3) || (at > 0 && x - u[at - 1] < 1e-3) || x > 1 - 1e-3)
+			continue;
+		memmove(u + at + 1, u + at, (size_t)(n - at) * sizeof *u);
+		u[at] = x;
+		n++;
+	}
+	return n;
 }
 
 /*
@@ -230,12 +273,16 @@ int cvt_integ_find_crossings(struct cvt_integrator *it, int *found, struct cvt_e
 		it->t_found[k] = it->ref[k]; /* the running sign */
 	}
 	int points = it->screen_points;
+	it->nturn = 0;
 	if (points > 0 && !needs_screening(it))
 		points = 0;
-	for (int j = 1; j <= points + 1 && count == 0; j++) {
-		double tb = j <= points ? it->t_prev + (it->t - it->t_prev) * j / (points + 1) : it->t;
+	/* the equally spaced points and the cubics' turns, in order */
+	double u[SCREEN_TIMES_MAX];
+	int nu = screen_times(it, points, u);
+	for (int j = 0; j <= nu && count == 0; j++) {
+		double tb = j < nu ? it->t_prev + (it->t - it->t_prev) * u[j] : it->t;
 		const double *g = it->g;
-		if (j <= points) {
+		if (j < nu) {
 			if (events_dense(it, tb, it->g_ahead) < 0)
 				return cvt_error_set(err, "the event functions could not be evaluated at t = %.9g s", tb);
 			g = it->g_ahead;

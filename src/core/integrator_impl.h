@@ -74,6 +74,11 @@ struct cvt_integrator {
 	double *g3_prev;         /* and the previous step's Hermite g_k''' (prescreen) */
 	double slope_t, h_hist;  /* where slope_end is valid; the previous step's length */
 	int slope_ok, hist_ok;
+	/* ERK: where the prescreen's cubics of the events that come near zero
+	 * turn inside the last step (fractions of it, up to 2 nroots): screened
+	 * too, so that a graze narrower than the points' spacing is seen */
+	double *turn_u;
+	int nturn;
 	/* ERK: g at the last step's end (g_end_t) once it is the next step's
 	 * start, so find_crossings need not evaluate it again (the forces
 	 * law's events read the torques: 1/8 of the scooter's launch did) */

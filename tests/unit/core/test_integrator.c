@@ -477,6 +477,50 @@ static void crossings_inside_one_step_are_found(void **state)
 	}
 }
 
+static int grazing_the_peaks(double t, const double *y, double *g, void *user)
+{
+	(void)t;
+	g[0] = y[0] - (1 - *(const double *)user);
+	return 0;
+}
+
+/* Events that graze: cos(OMEGA t) above 1 - depth for a window far
+ * narrower than the screening points' spacing (depth 1e-6: 0.28 ms of
+ * 43 ms steps). The prescreen's cubic through the ends turns at the
+ * peak, and the screening looks there too (integrator_events.c:
+ * screen_times): both crossings of each peak are found. Before, the four
+ * equally spaced points saw a window only where one fell inside it. */
+static void grazes_between_the_screening_points_are_found(void **state)
+{
+	(void)state;
+	const int dir = 0;
+	const double depths[] = { 1e-4, 1e-5, 1e-6 };
+	for (size_t d = 0; d < sizeof depths / sizeof depths[0]; d++) {
+		double depth = depths[d];
+		struct cvt_integrator *it = make(2, oscillator, &depth); /* the events' user too */
+		start_oscillator(it, CVT_METHOD_ERK8, 1e-8, 1, grazing_the_peaks, &dir);
+		int found, n = 0;
+		double a = acos(1 - depth), longest = 0;
+		while (cvt_integrator_time(it) < 2) {
+			int r = step(it, 2, &found);
+			longest = fmax(longest, cvt_integrator_time(it) - cvt_integrator_step_start(it));
+			if (r != CVT_STEP_ROOT)
+				continue;
+			double t = cvt_integrator_time(it), m = round(OMEGA * t / (2 * PI));
+			double want = (2 * PI * m + (found < 0 ? a : -a)) / OMEGA;
+			/* near the peak dt = dy / (OMEGA sin a): the tolerance's 1e-8
+			 * in y is ~1e-6 s at depth 1e-6 */
+			assert_close(t, want, 1e-8 / (OMEGA * sin(a)) + 1e-9);
+			n++;
+		}
+		print_message("depth %g: window %.3g ms, longest step %.3g ms, %d crossings\n", depth,
+			      2e3 * a / OMEGA, 1e3 * longest, n);
+		assert_int_equal(n, 7); /* the first falling one near t0, a pair around each peak */
+		assert_true(longest > 5 * 2 * a / OMEGA);
+		cvt_integrator_free(it);
+	}
+}
+
 static int far_from_zero(double t, const double *y, double *g, void *user)
 {
 	(void)t;
@@ -650,6 +694,7 @@ int main(void)
 		cmocka_unit_test(quadratures_leave_a_state_to_solve),
 		cmocka_unit_test(events_at_exact_times_with_directions),
 		cmocka_unit_test(crossings_inside_one_step_are_found),
+		cmocka_unit_test(grazes_between_the_screening_points_are_found),
 		cmocka_unit_test(events_far_from_zero_cost_no_evaluations),
 		cmocka_unit_test(stiff_decay_with_bdf_in_few_steps),
 		cmocka_unit_test(failure_is_reported_in_words),

@@ -528,11 +528,21 @@ static void friction_hysteresis(const char *const *sets, int n, int springs_only
 			continue;
 		/* the friction holds what the band allows */
 		stuck_pairs++;
-		assert_true(a->i == b->i);
+		/* (within 1e-9: an edge grazed between the two samples slides
+		 * the ratio for an instant; on the scooter with the cam, 2e-12
+		 * at 1.657 s, seen since the screening looks where the edge's
+		 * cubic turns) */
+		if (!(fabs(a->i - b->i) <= 1e-9 * a->i))
+			fail_msg("held from t %.6f to %.6f s, the ratio moved: %.12g -> %.12g", a->t, b->t, a->i,
+				 b->i);
 		double lever, target, up, down;
 		fric_expect(&p, a->i, a->T_2, &lever, &target, &up, &down);
-		if (!(a->F_fric <= up + 1e-9 * a->F_p_target && a->F_fric >= -down - 1e-9 * a->F_p_target))
-			fail_msg("t %.6f i %.9g F_fric %.9g band %.9g %.9g", a->t, a->i, a->F_fric, up, down);
+		/* the edges' events are located to the run's tolerance, rtol of
+		 * the forces (1.0e-6 N over the edge at 1.761 s, 1.0e-9 of F_p*) */
+		double slack = p.rtol * a->F_p_target;
+		if (!(a->F_fric <= up + slack && a->F_fric >= -down - slack))
+			fail_msg("t %.6f i %.9g F_fric %.12g band %.12g %.12g (F_p* %.9g)", a->t, a->i, a->F_fric, up,
+				 down, a->F_p_target);
 	}
 	assert_true(stuck_pairs > 1000); /* the turn at 20 s sticks for seconds */
 	for (double i0 = 1.1; i0 <= 1.25; i0 += 0.05) {
