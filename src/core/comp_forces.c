@@ -50,10 +50,10 @@ struct forces {
 	 * stop. Unused without friction (the frictionless law slides by the
 	 * imbalance's sign, as before) */
 	int slide;
-	/* held on its stop at a restart against the stop's own event (its
-	 * held balance rose through zero, the free one runs into the stop):
-	 * the event is not watched until the next restart decides again
-	 * (begin_segment) */
+	/* held on its stop against its held balance (which pulls away, the
+	 * free one running into the stop): the stop's event watches the free
+	 * balance leaving (with shift friction it is not watched until the
+	 * next restart decides again; begin_segment) */
 	int against;
 	/* the band's events' thresholds for this segment (N): 0, or twice
 	 * the value a restart found on the wrong side of the root within
@@ -364,6 +364,55 @@ static void values(const struct cvt_model *m, struct cvt_event_at *at, double g[
 			    q->var.F_p_target, q->T_2, g);
 }
 
+/* The balance off the stops at (t, y): the imbalance (F_p - F_p*)/F_p*,
+ * with friction the band's edges on the same scale, T_2, and the state. */
+struct balance {
+	double d, up, down, hold_up, hold_down, T_2;
+	int has_var;
+	struct cvt_variator_state var;
+};
+
+/* held on its stop against its held balance, watching the free one */
+static int held_against(const struct cvt_model *m)
+{
+	return !friction(m) && ((const struct forces *)cvt_law_private_c(m))->against;
+}
+
+/* (F_p - F_p*)/max(F_p*, 1 N) with the ratio held where it is (the stop
+ * kept: the stop's event function, with its locked torque); 0 without a
+ * variator state. */
+
+static double held_imbalance(const struct cvt_model *m, double t, const double *y)
+{
+	struct cvt_quantities q;
+	cvt_model_quantities(m, t, y, &q);
+	return q.has_var ? (q.var.F_p - q.var.F_p_target) / fmax(q.var.F_p_target, 1) : 0;
+}
+
+static struct balance imbalance(const struct cvt_model *m, double t, const double *y)
+{
+	/* the stop set aside for this one evaluation and put back: the model
+	 * is as it was (an event's value reads it too, on a const model) */
+	struct forces *f = cvt_law_private((struct cvt_model *)m);
+	int stop = f->stop;
+	f->stop = CVT_STOP_NONE;
+	struct cvt_quantities q;
+	cvt_model_quantities(m, t, y, &q);
+	f->stop = stop;
+	struct balance b = { 0, 0, 0, 0, 0, q.T_2, q.has_var, q.var };
+	if (q.has_var) {
+		double scale = fmax(q.var.F_p_target, 1);
+		b.d = (q.var.F_p - q.var.F_p_target) / scale;
+		if (friction(m)) {
+			b.up = q.var.F_band_up / scale;
+			b.down = q.var.F_band_down / scale;
+			b.hold_up = q.var.F_hold_up / scale;
+			b.hold_down = q.var.F_hold_down / scale;
+		}
+	}
+	return b;
+}
+
 /* With shift friction: the stops' values (on a stop the imbalance must
  * beat the band to leave) and the band's edges (variator.h). */
 static void friction_values(const struct cvt_model *m, struct cvt_event_at *at, double g_stop[2],
@@ -381,6 +430,8 @@ static double stop_min(const struct cvt_model *m, const struct cvt_slots *s, str
 {
 	if (stop_of(m) == CVT_STOP_NONE) /* cheap: the distance to the stop */
 		return at->y[s->y + RATIO] - m->p.ratio_min;
+	if (held_against(m)) /* its free motion's balance: up leaves */
+		return imbalance(m, at->t, at->y).d;
 	if (friction(m)) {
 		double g_stop[2], g[CVT_FRICTION_EV_N];
 		friction_values(m, at, g_stop, g);
@@ -395,6 +446,8 @@ static double stop_max(const struct cvt_model *m, const struct cvt_slots *s, str
 {
 	if (stop_of(m) == CVT_STOP_NONE)
 		return m->p.ratio_max - at->y[s->y + RATIO];
+	if (held_against(m))
+		return -imbalance(m, at->t, at->y).d;
 	if (friction(m)) {
 		double g_stop[2], g[CVT_FRICTION_EV_N];
 		friction_values(m, at, g_stop, g);
@@ -523,36 +576,6 @@ static void init(struct cvt_model *m, const struct cvt_slots *s, double *y)
 	y[s->y + SHIFT_TIME] = y[s->y + SHIFT_ANGLE] = 0;
 }
 
-/* The balance off the stops at (t, y): the imbalance (F_p - F_p*)/F_p*,
- * with friction the band's edges on the same scale, T_2, and the state. */
-struct balance {
-	double d, up, down, hold_up, hold_down, T_2;
-	int has_var;
-	struct cvt_variator_state var;
-};
-
-static struct balance imbalance(struct cvt_model *m, double t, const double *y)
-{
-	struct forces *f = priv(m);
-	int stop = f->stop;
-	f->stop = CVT_STOP_NONE;
-	struct cvt_quantities q;
-	cvt_model_quantities(m, t, y, &q);
-	f->stop = stop;
-	struct balance b = { 0, 0, 0, 0, 0, q.T_2, q.has_var, q.var };
-	if (q.has_var) {
-		double scale = fmax(q.var.F_p_target, 1);
-		b.d = (q.var.F_p - q.var.F_p_target) / scale;
-		if (friction(m)) {
-			b.up = q.var.F_band_up / scale;
-			b.down = q.var.F_band_down / scale;
-			b.hold_up = q.var.F_hold_up / scale;
-			b.hold_down = q.var.F_hold_down / scale;
-		}
-	}
-	return b;
-}
-
 /* The stop of a state from scratch (a start, a parameter change). */
 static void lock(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y)
 {
@@ -679,27 +702,52 @@ static void begin_segment(struct cvt_model *m, const struct cvt_slots *s, double
 		friction_modes(m, &b, y[s->y + RATIO]);
 	} else {
 		double i = y[s->y + RATIO];
-		if ((f->stop == CVT_STOP_MIN && d > STOP_MARGIN) || (f->stop == CVT_STOP_MAX && d < -STOP_MARGIN))
-			f->stop = CVT_STOP_NONE;
-		/* let go on a stop whose free motion runs into it: the stop's
-		 * event fires on the held balance, and with c_q > 0 the
-		 * released ratio's rate moves the locked torque and with it F_p*
-		 * (the scooter with belt slip and c_q 1.8: held it pulled away,
-		 * free it ran down past ratio_min, unwatched, to i = 0.001); the
-		 * stop holds, as it must not be passed */
-		else if (f->stop == CVT_STOP_NONE && ((i <= m->p.ratio_min && d < -STOP_MARGIN) ||
-						      (i >= m->p.ratio_max && d > STOP_MARGIN))) {
-			f->stop = i <= m->p.ratio_min ? CVT_STOP_MIN : CVT_STOP_MAX;
-			f->against = 1;
+		/* With c_q > 0 (or a cam) the ratio's rate moves the locked
+		 * torque and with it F_p*, so a stop has two balances: held
+		 * (the stop's event) and free (the law's rate). The hold is
+		 * consistent where the held balance pushes into the stop, the
+		 * release where the free one leaves it; both can be, or
+		 * neither (doc/MODEL.md "Stops with two balances"). */
+		int at_stop = f->stop != CVT_STOP_NONE ||
+			      (i <= m->p.ratio_min && d < -STOP_MARGIN) || (i >= m->p.ratio_max && d > STOP_MARGIN);
+		if (at_stop) {
+			int low = f->stop != CVT_STOP_NONE ? f->stop == CVT_STOP_MIN : i <= m->p.ratio_min;
+			int kept = f->stop;
+			f->stop = low ? CVT_STOP_MIN : CVT_STOP_MAX;
+			double held = held_imbalance(m, t, y);
+			int free_leaves = low ? d > STOP_MARGIN : d < -STOP_MARGIN;
+			/* (a held balance within the margin of zero does not hold:
+			 * the ratio that reached the high stop on the moped above
+			 * had it at 1e-16, pulling away from then on) */
+			int held_leaves = low ? held > -STOP_MARGIN : held < STOP_MARGIN;
+			if (kept != CVT_STOP_NONE && free_leaves && held_leaves)
+				f->stop = CVT_STOP_NONE; /* both leave: it goes */
+			else
+				/* held; where the held balance pulls away and the
+				 * free ratio runs back in, it stays (it must not be
+				 * passed) and the free balance's leaving is watched
+				 * (the scooter with belt slip and c_q 1.8: held it
+				 * pulled away, free it ran down past ratio_min,
+				 * unwatched, to i = 0.001). A hold that pushes in
+				 * stands whatever the free balance says, so that a
+				 * restart (a command, an engine curve's point) does not
+				 * choose: on the moped with k_shift 1 and c_q 0.4213 in
+				 * engine braking at the high stop, any restart let the
+				 * ratio fall to 0.60 within 1 ms and the clutch slip, at
+				 * whatever instant it came */
+				f->against = held_leaves;
 		}
 		f->slide = 0;
 	}
+	/* (held against with friction: not watched until the next restart
+	 * decides again) */
+	int stop_dir = f->against && friction(m) ? CVT_EVENT_OFF : 1;
 	switch (f->stop) {
 	case CVT_STOP_MIN:
-		dir[STOP_MIN] = f->against ? CVT_EVENT_OFF : 1;
+		dir[STOP_MIN] = stop_dir;
 		break;
 	case CVT_STOP_MAX:
-		dir[STOP_MAX] = f->against ? CVT_EVENT_OFF : 1;
+		dir[STOP_MAX] = stop_dir;
 		break;
 	default:
 		if (!friction(m)) {

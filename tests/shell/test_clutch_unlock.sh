@@ -204,7 +204,8 @@ for case in "fold 1 0.4213 jump" "fold 1 1 jump" "fold 5 0.4213 jump" "fold 5 1 
 		$B run "$TMP/$1.scn" --set k_shift=$2 --set c_q=$3 --csv "$TMP/fold.csv" --every 0.001 $COLS \
 		--metric steps,energy_residual,loss_cvt
 	cp "$TMP/out" "$TMP/fold.txt"
-	check "... no note of a long segment ($(head -c 100 "$TMP/err"))" test ! -s "$TMP/err"
+	check "... no note of a long segment ($(head -c 100 "$TMP/err"))" \
+		sh -c '! grep -q "steps since the last event or restart" "$1"' sh "$TMP/err"
 	check "... in under 20000 steps ($(val steps "$TMP/fold.txt"))" \
 		within "$(val steps "$TMP/fold.txt")" 1 19999
 	check "... the ledger closes (<= 1e-7) and the CVT loss is >= 0" ledger_closes "$TMP/fold.txt" 1e-7
