@@ -215,6 +215,8 @@ CORNER(corner_limit_on, CVT_ENGINE_EV_LIMIT_ON)
 CORNER(corner_limit_off, CVT_ENGINE_EV_LIMIT_OFF)
 CORNER(corner_drag_low, CVT_ENGINE_EV_DRAG_LOW)
 CORNER(corner_drag_high, CVT_ENGINE_EV_DRAG_HIGH)
+CORNER(corner_curve_knots, CVT_ENGINE_EV_CURVE_KNOTS)
+CORNER(corner_drag_knots, CVT_ENGINE_EV_DRAG_KNOTS)
 
 static const struct cvt_event_decl corners[] = {
 	[CVT_ENGINE_EV_IDLE] = { "governor: idle", corner_idle },
@@ -225,6 +227,8 @@ static const struct cvt_event_decl corners[] = {
 	[CVT_ENGINE_EV_LIMIT_OFF] = { "limiter: cut", corner_limit_off },
 	[CVT_ENGINE_EV_DRAG_LOW] = { "drag: first point", corner_drag_low },
 	[CVT_ENGINE_EV_DRAG_HIGH] = { "drag: last point", corner_drag_high },
+	[CVT_ENGINE_EV_CURVE_KNOTS] = { "curve: a point", corner_curve_knots },
+	[CVT_ENGINE_EV_DRAG_KNOTS] = { "drag: a point", corner_drag_knots },
 };
 _Static_assert(CVT_COUNT(corners) == CVT_ENGINE_EV_N, "one declaration per corner");
 
@@ -252,7 +256,13 @@ static void curve_begin(struct cvt_model *m, const struct cvt_slots *s, double t
 	/* without a drag curve its corners are not there: the run's events as
 	 * before motoring */
 	if (m->p.drag.n < 2)
-		dir[CVT_ENGINE_EV_DRAG_LOW] = dir[CVT_ENGINE_EV_DRAG_HIGH] = CVT_EVENT_OFF;
+		dir[CVT_ENGINE_EV_DRAG_LOW] = dir[CVT_ENGINE_EV_DRAG_HIGH] = dir[CVT_ENGINE_EV_DRAG_KNOTS] =
+			CVT_EVENT_OFF;
+	/* the drag curve's points matter where the plate can close: a
+	 * throttle below 1 or a speed governor (the idle governor only opens
+	 * it); at full throttle they would only restart the run */
+	if (m->p.throttle >= 1 && !(m->p.w_gov > 0))
+		dir[CVT_ENGINE_EV_DRAG_KNOTS] = CVT_EVENT_OFF;
 }
 
 static void curve_act(struct cvt_model *m, const struct cvt_slots *s, int k, int found, double t,

@@ -214,6 +214,8 @@ double cvt_engine_event(const struct cvt_engine_curve *c, const struct cvt_throt
 	case CVT_ENGINE_EV_LIMIT_OFF: return w - (c->w[c->n - 1] + c->w_band);
 	case CVT_ENGINE_EV_DRAG_LOW: return dragged ? w - t->drag->w[0] : 1;
 	case CVT_ENGINE_EV_DRAG_HIGH: return dragged ? w - t->drag->w[t->drag->n - 1] : 1;
+	case CVT_ENGINE_EV_CURVE_KNOTS: return cvt_pchip_knot_event(&c->table, w);
+	case CVT_ENGINE_EV_DRAG_KNOTS: return dragged ? cvt_pchip_knot_event(&t->drag->table, w) : 1;
 	default: return 1;
 	}
 }

@@ -78,6 +78,20 @@ double cvt_pchip_inside_curvature(const struct cvt_pchip *c, double x)
 	       ((6 * t - 4) * c->d[k] + (6 * t - 2) * c->d[k + 1]) / h;
 }
 
+double cvt_pchip_knot_event(const struct cvt_pchip *t, double x)
+{
+	int first = 1, last = t->n - 2; /* the interior knots */
+	if (last < first)
+		return 1;
+	if (!(x > t->x[first]))
+		return t->x[first] - x;
+	if (x >= t->x[last])
+		return (last % 2 ? -1 : 1) * (x - t->x[last]);
+	int k = cvt_pchip_interval(t, x); /* first <= k < last */
+	double g = (x - t->x[k]) * (t->x[k + 1] - x) / (t->x[k + 1] - t->x[k]);
+	return k % 2 ? -g : g;
+}
+
 double cvt_pchip_value(const struct cvt_pchip *t, double x)
 {
 	int n = t->n;

@@ -115,7 +115,10 @@ double cvt_engine_plate_torque(const struct cvt_engine_curve *c, const struct cv
  *   LIMIT_OFF  w - (w_n + band)                 torque reaches 0
  *   DRAG_LOW   w - w_1 of the drag curve        T_mot leaves its first value
  *   DRAG_HIGH  w - w_n of the drag curve        T_mot reaches its last value
- * Corners that cannot occur (k_gov <= 1 for GOV_FULL, k_gov = 0, no drag) get the
+ *   CURVE_KNOTS, DRAG_KNOTS  zero at each interior knot (cvt_pchip_knot_event):
+ *              the cubics' second derivatives jump there
+ * Corners that cannot occur (k_gov <= 1 for GOV_FULL, k_gov = 0, no drag, no
+ * interior knots) get the
  * constant 1, which never crosses.
  */
 enum cvt_engine_event {
@@ -127,6 +130,8 @@ enum cvt_engine_event {
 	CVT_ENGINE_EV_LIMIT_OFF,
 	CVT_ENGINE_EV_DRAG_LOW,
 	CVT_ENGINE_EV_DRAG_HIGH,
+	CVT_ENGINE_EV_CURVE_KNOTS,
+	CVT_ENGINE_EV_DRAG_KNOTS,
 	CVT_ENGINE_EV_N
 };
 

@@ -72,6 +72,17 @@ static inline double cvt_pchip_inside(const struct cvt_pchip *c, double x)
 	       (-2 * t3 + 3 * t2) * c->y[k + 1] + (t3 - t2) * h * c->d[k + 1];
 }
 
+/*
+ * An event value whose zeros are the interior knots x[1] .. x[n-2], one
+ * sign change at each (doc/MODEL.md "Knots of a table"): the cubic's
+ * second derivative jumps there, and a step of an 8th-order method across
+ * one has an error its estimate does not see. In interval k, between two
+ * interior knots, (-1)^k (x - x[k])(x[k+1] - x)/(x[k+1] - x[k]), slope +-1 at
+ * each knot; below x[1] and above x[n-2] straight on with that slope.
+ * Without interior knots (n <= 2) the constant 1.
+ */
+double cvt_pchip_knot_event(const struct cvt_pchip *t, double x);
+
 /* Value, slope and second derivative inside [x_0, x_n-1] (the cubic of the
  * point's interval); the value is cvt_pchip_inside above. */
 double cvt_pchip_inside_slope(const struct cvt_pchip *t, double x);

@@ -131,6 +131,45 @@ static void throttle_and_idle_governor(void **state)
 	assert_close(g[CVT_ENGINE_EV_GOV_CROSS], 1, 0);
 }
 
+/* The interior points are one event (doc/MODEL.md "Knots of a table"):
+ * zero at each, one sign change at each and none between, slope +-1 there;
+ * a curve of two points has none (the constant 1). */
+static void interior_points_are_one_event(void **state)
+{
+	(void)state;
+	struct cvt_engine_curve c = curve_of(scooter, 200);
+	struct cvt_throttle_spec t = { .throttle = 1, .w_idle = 1700 * RPM, .k_gov = 5 };
+	const double h = 1e-6;
+	int changes = 0;
+	double prev = cvt_engine_event(&c, &t, 0, CVT_ENGINE_EV_CURVE_KNOTS);
+	for (double n = 0; n <= 12000; n += 0.5) {
+		double g = cvt_engine_event(&c, &t, n * RPM, CVT_ENGINE_EV_CURVE_KNOTS);
+		if ((g > 0) != (prev > 0) && g != 0)
+			changes++;
+		if (g != 0)
+			prev = g;
+	}
+	assert_int_equal(changes, c.n - 2);
+	for (int j = 1; j + 1 < c.n; j++) {
+		double w = c.w[j];
+		assert_true(cvt_engine_event(&c, &t, w, CVT_ENGINE_EV_CURVE_KNOTS) == 0);
+		double slope = (cvt_engine_event(&c, &t, w + h, CVT_ENGINE_EV_CURVE_KNOTS) -
+				cvt_engine_event(&c, &t, w - h, CVT_ENGINE_EV_CURVE_KNOTS)) / (2 * h);
+		assert_close(fabs(slope), 1, 1e-6);
+		/* of opposite signs in the intervals on either side */
+		double mid_lo = 0.5 * (c.w[j - 1] + w), mid_hi = 0.5 * (w + c.w[j + 1]);
+		assert_true(cvt_engine_event(&c, &t, mid_lo, CVT_ENGINE_EV_CURVE_KNOTS) *
+				    cvt_engine_event(&c, &t, mid_hi, CVT_ENGINE_EV_CURVE_KNOTS) < 0);
+	}
+	/* the first and last points are their own corners, not these */
+	assert_true(cvt_engine_event(&c, &t, c.w[0], CVT_ENGINE_EV_CURVE_KNOTS) != 0);
+	assert_true(cvt_engine_event(&c, &t, c.w[c.n - 1], CVT_ENGINE_EV_CURVE_KNOTS) != 0);
+	struct cvt_engine_curve two = curve_of("2000:5 4000:9", 200);
+	assert_close(cvt_engine_event(&two, &t, 3000 * RPM, CVT_ENGINE_EV_CURVE_KNOTS), 1, 0);
+	/* without a drag curve its points never cross */
+	assert_close(cvt_engine_event(&c, &t, 3000 * RPM, CVT_ENGINE_EV_DRAG_KNOTS), 1, 0);
+}
+
 static void expect_error(const char *text, const char *part1, const char *part2)
 {
 	struct cvt_engine_curve c;
@@ -177,6 +216,7 @@ int main(void)
 		cmocka_unit_test(is_c1_at_the_knots),
 		cmocka_unit_test(constant_below_and_limiter_above),
 		cmocka_unit_test(throttle_and_idle_governor),
+		cmocka_unit_test(interior_points_are_one_event),
 		cmocka_unit_test(parser_names_the_token_and_the_rule),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);

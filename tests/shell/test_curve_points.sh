@@ -1,0 +1,36 @@
+# An engine curve's interior points are restarts (doc/MODEL.md "Knots of a
+# table"): the cubic's second derivative jumps there, and a step across one
+# had an error its estimate did not see. The runs converge as rtol
+# tightens, to within the tolerance.
+. tests/shell/lib.sh
+
+# rel A B: |A - B| / |B|
+rel() { awk -v a="$1" -v b="$2" 'BEGIN { d = a - b; if (d < 0) d = -d; if (b < 0) b = -b; printf "%.3g", d / b }'; }
+
+# the moped's run-up with its shoes held open: the engine speed at 0.25 s
+# (was off by 1.4e-5 of itself at rtol 1e-8, 1.2e-6 at 5e-10)
+mo="$CVT_TOP/scenarios/vehicles/moped-50.scn"
+$CVTBENCH run "$mo" --set F_shoe=10000 --set t_end=0.25 --set rtol=1e-12 --metric final_primary_rpm >"$TMP/ref" 2>/dev/null
+ref=$(val final_primary_rpm "$TMP/ref")
+for r in 3e-7 1e-8 3e-9 5e-10; do
+	$CVTBENCH run "$mo" --set F_shoe=10000 --set t_end=0.25 --set rtol=$r --metric final_primary_rpm >"$TMP/out" 2>/dev/null
+	n=$(val final_primary_rpm "$TMP/out")
+	e=$(nums "$n" "$ref" -- rel "$n" "$ref")
+	check "moped run-up, rtol $r: engine rpm at 0.25 s $n, within 1e-8 of rtol 1e-12's ($e)" \
+		nums "$e" -- awk -v e="$e" 'BEGIN { exit !(e <= 1e-8) }'
+done
+
+# the presets' keys at their default rtol against rtol 1e-11 (the
+# scooter's engage_rpm was 3500.379576 against 3500.394888: 4.4e-6)
+for case in "scooter-125 engage_rpm" "scooter-125 launch_rpm" "scooter-125 t_0_50" "moped-50 launch_rpm" \
+	"baja-ch440 t_0_50" "baja-ch440 launch_rpm"; do
+	# shellcheck disable=SC2086
+	set -- $case
+	f="$CVT_TOP/scenarios/vehicles/$1.scn"
+	$CVTBENCH run "$f" --metric "$2" >"$TMP/a" 2>/dev/null
+	$CVTBENCH run "$f" --set rtol=1e-11 --metric "$2" >"$TMP/b" 2>/dev/null
+	a=$(val "$2" "$TMP/a") b=$(val "$2" "$TMP/b")
+	e=$(nums "$a" "$b" -- rel "$a" "$b")
+	check "$1: $2 $a at rtol 1e-8, within 1e-8 of rtol 1e-11's $b ($e)" \
+		nums "$e" -- awk -v e="$e" 'BEGIN { exit !(e <= 1e-8) }'
+done
