@@ -157,6 +157,7 @@ static int restart(struct cvt_sim *sim, struct cvt_error *err)
 	sim->segments++;
 	sim->seg_steps = 0;
 	sim->bad_rhs = 0;
+	cvt_sim_gates_at_restart(sim);
 	return 0;
 }
 

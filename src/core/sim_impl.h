@@ -127,5 +127,6 @@ void cvt_sim_exact_state(struct cvt_sim *sim, double t, double *y);
  * the step's end). */
 void cvt_sim_state_at(struct cvt_sim *sim, double t, double *y);
 void cvt_sim_emit_samples(struct cvt_sim *sim, double limit, int inclusive);
+void cvt_sim_gates_at_restart(struct cvt_sim *sim);
 
 #endif

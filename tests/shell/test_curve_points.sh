@@ -21,7 +21,9 @@ for r in 3e-7 1e-8 3e-9 5e-10; do
 done
 
 # the presets' keys at their default rtol against rtol 1e-11 (the
-# scooter's engage_rpm was 3500.379576 against 3500.394888: 4.4e-6)
+# scooter's launch_rpm was off by 2.4e-7 and the Baja's t_0_50 by 4.5e-8;
+# its engage_rpm by 4.4e-6, from the summary reading the engagement 1e-6 s
+# after its root at most rtols: test_summary's clutch_keys_at_their_events)
 for case in "scooter-125 engage_rpm" "scooter-125 launch_rpm" "scooter-125 t_0_50" "moped-50 launch_rpm" \
 	"baja-ch440 t_0_50" "baja-ch440 launch_rpm"; do
 	# shellcheck disable=SC2086

@@ -190,6 +190,70 @@ static void converges_with_tolerance(void **state)
 	assert_true(b.steps > a.steps);
 }
 
+/* every step end the gates see, with the clutch's state there */
+struct clutch_ends {
+	int n, last;
+	double t_first[3]; /* the first end in each state */
+	double t_before[3]; /* and the end before it */
+};
+
+static int record_clutch(void *ctx, const struct cvt_point *end)
+{
+	struct clutch_ends *e = ctx;
+	static const struct cvt_channel_info *state_row;
+	if (!state_row)
+		state_row = &cvt_channel_table(NULL)[cvt_channel_find("clutch_state")];
+	int st = (int)cvt_channel_value(state_row, end);
+	if (st >= 0 && st <= 2 && isnan(e->t_first[st])) {
+		e->t_first[st] = end->t;
+		e->t_before[st] = e->n ? e->t_before[0] : NAN;
+	}
+	e->t_before[0] = end->t; /* (the last end so far, reused as scratch before the first) */
+	e->n++;
+	return 0;
+}
+
+static void ignore_sample(void *ctx, const struct cvt_point *pt)
+{
+	(void)ctx;
+	(void)pt;
+}
+
+/* The clutch's engagement and lock are read at the restart of their
+ * events' segments (doc/MODEL.md, the summary keys): the gates see a
+ * restart's state in its new modes as an end at the root, so the first
+ * locked end lies at the same instant as the end before it (the root in
+ * the modes before), and t_lockup is that instant. Before, the first locked
+ * end was the segment's first step's, 1e-6 s after the lock. */
+static void clutch_keys_at_their_events(void **state)
+{
+	(void)state;
+	struct cvt_params p;
+	scooter_125(&p);
+	set_or_fail(&p, "t_end=3");
+	struct cvt_sim *sim = sim_or_fail(&p);
+	struct cvt_summary s;
+	cvt_summary_init(&s);
+	struct cvt_error err;
+	assert_int_equal(cvt_summary_attach(&s, sim, &err), 0);
+	struct clutch_ends e = { 0, 0, { NAN, NAN, NAN }, { NAN, NAN, NAN } };
+	assert_int_equal(cvt_sim_add_sampler(sim, 1, CVT_SAMPLE_MOTION, ignore_sample, &e, &err), 0);
+	assert_int_equal(cvt_sim_gate_sampler(sim, record_clutch, &err), 0);
+	advance_or_fail(sim, p.t_end);
+	cvt_sim_flush(sim);
+	cvt_summary_finish(&s, sim);
+	print_message("lock: first locked end %.12g s, the end before %.12g s; t_lockup %.12g s\n", e.t_first[2],
+		      e.t_before[2], s.t_lockup);
+	assert_false(isnan(e.t_first[2]));
+	assert_true(e.t_first[2] == e.t_before[2]);
+	assert_true(s.t_lockup == e.t_first[2]);
+	/* the engagement too: its first end at the root of its event */
+	print_message("engagement: first end %.12g s, before %.12g s\n", e.t_first[1], e.t_before[1]);
+	assert_false(isnan(e.t_first[1]));
+	assert_true(e.t_first[1] == e.t_before[1]);
+	cvt_sim_free(sim);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -198,6 +262,7 @@ int main(void)
 		cmocka_unit_test(test_only_when_asked),
 		cmocka_unit_test(test_format),
 		cmocka_unit_test(converges_with_tolerance),
+		cmocka_unit_test(clutch_keys_at_their_events),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }
