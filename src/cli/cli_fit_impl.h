@@ -63,6 +63,10 @@ struct fit {
 	double *last_r;
 	int have_last;
 	long runs, failed_runs;
+	int jacobian_failed; /* a slope could not be estimated (fn_df): never converged, */
+	size_t failed_iter;  /* in this iteration */
+	int have_jacobian;   /* fn_df made one, at jacobian_u (the report's uncertainty) */
+	double jacobian_u[MAX_FREE];
 	/* each run's step limit: --run-steps, else RUN_STEPS_FACTOR times the
 	 * start's steps (at least RUN_STEPS_MIN), set once the start has run */
 	long step_limit, steps_given;

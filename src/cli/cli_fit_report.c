@@ -120,6 +120,15 @@ void cvt_cli_fit_uncertainty(struct fit *f, gsl_multifit_nlinear_workspace *w, s
 	size_t p = f->p;
 	gsl_matrix *J = gsl_multifit_nlinear_jac(w);
 	const double *u = gsl_multifit_nlinear_position(w)->data;
+	if (!(f->have_jacobian && !memcmp(f->jacobian_u, u, p * sizeof *u))) {
+		/* no Jacobian was made at this point (its slope failed there):
+		 * nothing to say about the uncertainty */
+		for (size_t j = 0; j < p; j++)
+			f->fr[j].sigma = NAN;
+		print_table(f);
+		printf("(no 1 sigma: the residual's slopes could not be estimated at this point)\n");
+		return;
+	}
 	double chi = gsl_blas_dnrm2(gsl_multifit_nlinear_residual(w));
 	double s2 = used > p ? chi * chi / (double)(used - p) : NAN;
 	int dead[MAX_FREE] = { 0 };

@@ -56,6 +56,10 @@ static void failed_run(struct fit *f, const double *x, const struct cvt_error *e
 static int fn_f(const gsl_vector *u, void *ctx, gsl_vector *res)
 {
 	struct fit *f = ctx;
+	/* a slope that could not be estimated ends the fit (the trust region
+	 * would try the same step again with the same Jacobian) */
+	if (f->jacobian_failed)
+		return GSL_EFAILED;
 	double x[MAX_FREE];
 	to_x(f, u->data, x);
 	struct outcome o;
@@ -131,19 +135,35 @@ static int fn_df(const gsl_vector *u, void *ctx, gsl_matrix *J)
 					where, c.msg[2 * j + s]);
 				f->failed_runs++;
 			}
+		if (!(okp && okd) && !((okp || okd) && center)) {
+			/* no difference to take: the column is not known, and a
+			 * column of zeros would tell the solver (and the report)
+			 * that the residual does not depend on the parameter, a
+			 * converged fit with the parameter "not identifiable" */
+			double x[MAX_FREE];
+			to_x(f, u->data, x);
+			char where[512];
+			cvt_cli_fit_say_values(f, x, where, sizeof where);
+			fprintf(stderr, "cvtbench: fit: the residual's slope in %s cannot be estimated at %s: the runs "
+					"on both sides of it failed\n",
+				f->fr[j].pi->name, where);
+			f->jacobian_failed = 1;
+			f->failed_iter = (size_t)f->iter + 1;
+			return GSL_EFAILED;
+		}
 		for (size_t k = 0; k < f->nres; k++) {
 			double d;
 			if (okp && okd)
 				d = (up[k] - dn[k]) / (2 * FD_STEP);
-			else if (okp && center)
+			else if (okp)
 				d = (up[k] - f->last_r[k]) / FD_STEP;
-			else if (okd && center)
-				d = (f->last_r[k] - dn[k]) / FD_STEP;
 			else
-				d = 0;
+				d = (f->last_r[k] - dn[k]) / FD_STEP;
 			gsl_matrix_set(J, k, j, d);
 		}
 	}
+	memcpy(f->jacobian_u, u->data, f->p * sizeof *f->jacobian_u);
+	f->have_jacobian = 1;
 	return GSL_SUCCESS;
 }
 
@@ -151,6 +171,8 @@ static void progress(const size_t iter, void *ctx, const gsl_multifit_nlinear_wo
 {
 	struct fit *f = ctx;
 	f->iter = (int)iter;
+	if (f->jacobian_failed) /* said once, where it happened; GSL's loop runs out its count */
+		return;
 	double chi = gsl_blas_dnrm2(gsl_multifit_nlinear_residual(w)), x[MAX_FREE];
 	to_x(f, gsl_multifit_nlinear_position(w)->data, x);
 	char where[512];
@@ -263,7 +285,7 @@ int cvt_cli_fit_main(struct fit *f)
 	int info = 0;
 	if (!status)
 		status = gsl_multifit_nlinear_driver(MAX_ITER, 1e-8, 1e-10, 1e-10, progress, f, &info, w);
-	int converged = status == GSL_SUCCESS || status == GSL_ENOPROG;
+	int converged = (status == GSL_SUCCESS || status == GSL_ENOPROG) && !f->jacobian_failed;
 	double ubest[MAX_FREE], xbest[MAX_FREE];
 	memcpy(ubest, gsl_multifit_nlinear_position(w)->data, p * sizeof *ubest);
 	to_x(f, ubest, xbest);
@@ -305,13 +327,14 @@ int cvt_cli_fit_main(struct fit *f)
 		}
 		printf("\n");
 	}
-	printf("runs %ld (%ld failed), iterations %zu, %s\n", f->runs, f->failed_runs,
-	       gsl_multifit_nlinear_niter(w),
-	       status == GSL_SUCCESS ? "converged"
+	/* (where a slope failed, the iterations the fit made: GSL's loop ran
+	 * out its count on nothing) */
+	size_t niter = f->jacobian_failed ? f->failed_iter : gsl_multifit_nlinear_niter(w);
+	printf("runs %ld (%ld failed), iterations %zu, %s\n", f->runs, f->failed_runs, niter,
+	       !converged		 ? "not converged"
 	       : status == GSL_ENOPROG ? "converged (no step lowers the residual further)"
-				       : "not converged");
-	fprintf(stderr, "fit: %ld runs, %zu iterations, %.3f s CPU, %.3f s wall\n", f->runs,
-		gsl_multifit_nlinear_niter(w), cpu,
+				       : "converged");
+	fprintf(stderr, "fit: %ld runs, %zu iterations, %.3f s CPU, %.3f s wall\n", f->runs, niter, cpu,
 		(double)(w1.tv_sec - w0.tv_sec) + 1e-9 * (double)(w1.tv_nsec - w0.tv_nsec));
 	gsl_multifit_nlinear_free(w);
 	int rc = cvt_cli_flush_stdout();
@@ -321,7 +344,8 @@ int cvt_cli_fit_main(struct fit *f)
 		return cvt_cli_failf(CVT_EXIT_RUNTIME, "fit: the fitted point's run failed: %s", err.msg);
 	if (!converged) {
 		fprintf(stderr, "cvtbench: fit: did not converge (%s); the best point is printed above\n",
-			gsl_strerror(status));
+			f->jacobian_failed ? "a slope could not be estimated, the runs on both sides of a point failed"
+					   : gsl_strerror(status));
 		return CVT_EXIT_RUNTIME;
 	}
 	for (int k = 0; !rc && k < 2; k++) {

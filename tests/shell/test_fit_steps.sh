@@ -22,6 +22,13 @@ expect_text "... at the values that failed" "$TMP/err" "a run failed at m_roller
 check "... counted as failed evaluations" grep -q "^runs [0-9]* ([1-9][0-9]* failed)" "$TMP/out"
 check "... the best point still printed" grep -q "^m_roller  *g  *10 " "$TMP/out"
 expect_text "... the limit said as given" "$TMP/err" "limited to $steps (--run-steps)"
+# where the runs on both sides of a point fail, its slope is not known: the
+# fit says so and stops, neither converged nor "not identifiable" (a column
+# of zeros in the Jacobian claimed both, exit 0)
+expect_text "... a slope it could not estimate, in words" "$TMP/err" \
+	"the residual's slope in m_roller cannot be estimated at m_roller = "
+check "... not called identifiable or not" sh -c '! grep -q "identifiable" "$1"' sh "$TMP/out"
+check "... not called converged" grep -q "not converged" "$TMP/out"
 # a limit the start's run itself passes: the fit cannot start
 expect_status "fit --run-steps 200: the start fails, exit 1" 1 \
 	$CVTBENCH fit "$sc" --log "$TMP/log.csv" --free m_roller --run-steps 200
