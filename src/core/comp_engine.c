@@ -227,8 +227,8 @@ static const struct cvt_event_decl corners[] = {
 	[CVT_ENGINE_EV_LIMIT_OFF] = { "limiter: cut", corner_limit_off },
 	[CVT_ENGINE_EV_DRAG_LOW] = { "drag: first point", corner_drag_low },
 	[CVT_ENGINE_EV_DRAG_HIGH] = { "drag: last point", corner_drag_high },
-	[CVT_ENGINE_EV_CURVE_KNOTS] = { "curve: a point", corner_curve_knots },
-	[CVT_ENGINE_EV_DRAG_KNOTS] = { "drag: a point", corner_drag_knots },
+	[CVT_ENGINE_EV_CURVE_KNOTS] = { "curve: a point", corner_curve_knots, .smooth = 1 },
+	[CVT_ENGINE_EV_DRAG_KNOTS] = { "drag: a point", corner_drag_knots, .smooth = 1 },
 };
 _Static_assert(CVT_COUNT(corners) == CVT_ENGINE_EV_N, "one declaration per corner");
 

@@ -453,6 +453,16 @@ int cvt_integrator_step(struct cvt_integrator *it, double tstop, int *found, str
 	return r;
 }
 
+int cvt_integrator_step_past(struct cvt_integrator *it, const int *found)
+{
+	if (it->method != CVT_METHOD_ERK8)
+		return -1;
+	for (int k = 0; k < it->nroots; k++)
+		if (found[k])
+			it->dir[k] = -found[k];
+	return 0;
+}
+
 void cvt_integrator_set_screening(struct cvt_integrator *it, int points)
 {
 	it->screen_points = points < 0 ? 0 : points > SCREEN_MAX ? SCREEN_MAX : points;

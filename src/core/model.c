@@ -521,6 +521,24 @@ void cvt_model_apply_events(struct cvt_model *m, double t, double *y, const int 
 		}
 }
 
+int cvt_model_event_smooth(const struct cvt_model *m, int k)
+{
+	return m->comp[m->event_comp[k]]->events[m->event_local[k]].smooth;
+}
+
+int cvt_model_events_smooth(const struct cvt_model *m, const int *found)
+{
+	int any = 0;
+	for (int k = 0; k < m->nevents; k++) {
+		if (!found[k])
+			continue;
+		if (!cvt_model_event_smooth(m, k))
+			return 0;
+		any = 1;
+	}
+	return any;
+}
+
 double cvt_model_next_stop(const struct cvt_model *m, double t)
 {
 	double next = INFINITY;

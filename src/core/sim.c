@@ -86,6 +86,13 @@ static int roots_cb(double t, const double *y, double *g, void *user)
 	/* events that read the quantities (the forces law's): worth keeping
 	 * the right-hand side's (the study's read none: no copies there) */
 	sim->events_read_q |= at.have_q;
+	/* BDF steps on across the smooth points (its error test sees the jump
+	 * of a second derivative in the solution's own differences; a restart
+	 * there renews the whole history: doc/MODEL.md "Knots of a table") */
+	if (sim->smooth_off)
+		for (int k = 0; k < sim->nroots; k++)
+			if (cvt_model_event_smooth(&sim->model, k))
+				g[k] = 1;
 	return 0;
 }
 
@@ -149,6 +156,7 @@ static int restart(struct cvt_sim *sim, struct cvt_error *err)
 	sim->nroots = cvt_model_begin_segment(m, sim->t, sim->ycur);
 	enum cvt_method method = cvt_model_stiffness(m, sim->t, sim->ycur) > STIFF_RATE ?
 				 CVT_METHOD_BDF : CVT_METHOD_ERK8;
+	sim->smooth_off = method == CVT_METHOD_BDF;
 	if (cvt_integrator_start(sim->it, method, sim->t, sim->ycur, m->p.rtol, m->abs_floor,
 				 sim->nroots, roots_cb, m->event_dir, err))
 		return solver_error(sim, err);
@@ -425,6 +433,21 @@ int cvt_sim_advance(struct cvt_sim *sim, double target, int stop_exactly, struct
 			return cvt_error_set(err, "energy check failed at t = %.9g s: the %s is negative (%s J): "
 					     "the model created energy", sim->tn, negative, cvt_num(loss).s);
 		memset(sim->switch_events, 0, sizeof sim->switch_events);
+		if (r == CVT_STEP_ROOT && cvt_model_events_smooth(&sim->model, found) &&
+		    cvt_integrator_step_past(sim->it, found) == 0) {
+			/* points the step must not straddle, where nothing switches:
+			 * their owners note the side, and the steps go on (a restart
+			 * would decide every mode again, at an instant that no mode
+			 * change marks) */
+			double yk[CVT_MAX_STATES];
+			memcpy(yk, y, (size_t)sim->ny * sizeof yk[0]);
+			cvt_model_apply_events(&sim->model, sim->tn, yk, found);
+			for (int k = 0; k < sim->nroots; k++)
+				if (found[k])
+					sim->model.event_dir[k] = -found[k];
+			sim->seg_steps = 0;
+			r = CVT_STEP_OK;
+		}
 		if (r == CVT_STEP_ROOT)
 			memcpy(sim->switch_events, found, (size_t)sim->nroots * sizeof found[0]);
 		/* a switch of the right-hand side: a new segment starts there, once

@@ -45,6 +45,7 @@ struct sampler {
 
 struct cvt_sim {
 	struct cvt_integrator *it;
+	int smooth_off;      /* the segment's smooth events are not watched (BDF) */
 	struct cvt_model model;
 	/* the extra components it was created with (a rebuild keeps them) */
 	const struct cvt_component *extra[CVT_MAX_COMPONENTS];

@@ -1,7 +1,8 @@
-# An engine curve's interior points are restarts (doc/MODEL.md "Knots of a
+# An engine curve's interior points end a step (doc/MODEL.md "Knots of a
 # table"): the cubic's second derivative jumps there, and a step across one
 # had an error its estimate did not see. The runs converge as rtol
-# tightens, to within the tolerance.
+# tightens, to within the tolerance, and a point ends a step without a
+# restart.
 . tests/shell/lib.sh
 
 # rel A B: |A - B| / |B|
@@ -36,3 +37,17 @@ for case in "scooter-125 engage_rpm" "scooter-125 launch_rpm" "scooter-125 t_0_5
 	check "$1: $2 $a at rtol 1e-8, within 1e-8 of rtol 1e-11's $b ($e)" \
 		nums "$e" -- awk -v e="$e" 'BEGIN { exit !(e <= 1e-8) }'
 done
+
+# A point ends a step and starts no segment: nothing switches there, and
+# deciding every mode again at such an instant failed these (soak-random,
+# default seeds, with the points as restarts): the Baja chattering at a
+# shift friction edge, and the Baja in a stiff (BDF) segment whose ratio
+# ran through its low stop to -0.88 (a negative belt slip loss, exit 1).
+while IFS='|' read -r name lines; do
+	preset_case "$TMP/case.scn" baja-ch440 "$lines"
+	summary_or_fail "$name" "$TMP/case.scn" "$TMP/case.out" || continue
+	check "$name: runs to the end, its ledger closed" ledger_closes "$TMP/case.out" 1e-8
+done <<CASES
+Baja at a shift friction edge (c_q 1.05, eta paper, 11.3 % up)|set ramp_travel *0.2482\nset rw *0.2597\nat 4.704 set throttle 0.331\nat 7.659 set throttle 0\nat 15.329 set throttle 0.773\nat 8.292 set k_shift *1.327\nset grade 11.3\nset eta_mode paper\nset c_q 1.05\nset k_shift 0.356\n
+Baja in a stiff segment (c_q 1.98, k_shift 5.46)|set k_p *0.6753\nat 9.839 set throttle 0.98\nat 2.157 set throttle 0\nat 11.126 set cd *0.8747\nset c_q 1.98\nset k_shift 5.46\n
+CASES

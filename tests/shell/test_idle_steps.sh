@@ -52,9 +52,9 @@ check "scooter-125 free on the limiter, rtol 1e-8: energy_residual below the sui
 	nums "$(val energy_residual "$TMP/lim-scooter-125-1e-8")" -- awk -v e="$(val energy_residual "$TMP/lim-scooter-125-1e-8")" 'BEGIN { exit !(e <= 1e-10) }'
 # on the limiter with the drive line taking the torque (the scooter at a
 # long final drive, at top speed on the band): the states' error test
-# limits the step, the cap is not in force (680 steps, as without it)
-check "scooter on the limiter at final_drive x1.5: 680 steps, as without the cap" \
-	test "$($CVTBENCH run "$CVT_TOP/scenarios/vehicles/scooter-125.scn" --set final_drive=*1.5 --set t_end=60 --metric steps)" = "steps=680"
+# limits the step, the cap is not in force (651 steps, as without it)
+check "scooter on the limiter at final_drive x1.5: 651 steps, as without the cap" \
+	test "$($CVTBENCH run "$CVT_TOP/scenarios/vehicles/scooter-125.scn" --set final_drive=*1.5 --set t_end=60 --metric steps)" = "steps=651"
 # full throttle: the cap is not in force (the scooter's steps as they were)
-check "scooter full throttle: 596 steps, as without the cap" \
-	test "$($CVTBENCH run "$CVT_TOP/scenarios/vehicles/scooter-125.scn" --metric steps)" = "steps=596"
+check "scooter full throttle: 569 steps, as without the cap" \
+	test "$($CVTBENCH run "$CVT_TOP/scenarios/vehicles/scooter-125.scn" --metric steps)" = "steps=569"

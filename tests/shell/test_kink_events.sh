@@ -6,7 +6,7 @@
 # crossing again at the restart, without end: `set ramp_travel 6` on the
 # scooter ran into the step budget at 5.46 s after 36 s of CPU). Each case
 # crosses its kink, ends with exit 0 in about the preset's steps (the
-# scooter's 596, the moped's 516, the Baja's 333) and closes its ledger.
+# scooter's 569, the moped's 487, the Baja's 298) and closes its ledger.
 . tests/shell/lib.sh
 
 # name | preset | lines | the kink's x_p in mm (- : not read)

@@ -134,6 +134,11 @@ struct cvt_event_at;
 struct cvt_event_decl {
 	const char *name;
 	double (*value)(const struct cvt_model *m, const struct cvt_slots *s, struct cvt_event_at *at);
+	/* a point the right-hand side is smooth enough to step on but not
+	 * across (C1, its second derivative jumps: an engine curve's point):
+	 * a step ends there and the integrator goes on, with no restart and
+	 * no mode decided (the owner's act still runs) */
+	int smooth;
 };
 
 /* The right-hand side's three passes (struct cvt_component). */

@@ -87,6 +87,15 @@ int cvt_integrator_start(struct cvt_integrator *it, enum cvt_method method, doub
  */
 void cvt_integrator_set_screening(struct cvt_integrator *it, int points);
 
+/*
+ * After a step that ended at a root (CVT_STEP_ROOT): goes on past the
+ * crossings found[k] without a new segment, each event now watched in the
+ * direction that leaves the side it crossed to (-found[k]); the next step
+ * starts at the root with the step size the method had. 0, or -1 where it
+ * cannot (BDF: the caller starts a segment).
+ */
+int cvt_integrator_step_past(struct cvt_integrator *it, const int *found);
+
 /* The cubic Hermite p(x) = c0 + c1 x + c2 x^2 + c3 x^3 on [0, 1] through
  * p(0) = g0, p'(0) = d0, p(1) = g1, p'(1) = d1, and its range there
  * [lo, hi]. The integrator's event prescreen and the peak trackers'

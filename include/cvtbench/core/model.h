@@ -548,6 +548,11 @@ void cvt_model_event_values_at(const struct cvt_model *m, struct cvt_event_at *a
  * each owner acts (may change modes and y), the couplings last, in chain
  * order (each decides in the modes of those before it). */
 void cvt_model_apply_events(struct cvt_model *m, double t, double *y, const int *found);
+/* Whether watched event k is a smooth one (struct cvt_event_decl), and
+ * whether every crossing found (at least one) is: the run steps past them
+ * without a restart. */
+int cvt_model_event_smooth(const struct cvt_model *m, int k);
+int cvt_model_events_smooth(const struct cvt_model *m, const int *found);
 /* The first hard stop later than t over all components (INFINITY: none). */
 double cvt_model_next_stop(const struct cvt_model *m, double t);
 /* Landed on time t: runs at_stop of every component whose stop is at t

@@ -66,7 +66,7 @@ static double toy_half(const struct cvt_model *m, const struct cvt_slots *s, str
 }
 
 static const struct cvt_state_decl toy_states[] = { { .name = "z", .unit = "-", .abs_floor = 1 } };
-static const struct cvt_event_decl toy_events[] = { { "z = 1/2", toy_half } };
+static const struct cvt_event_decl toy_events[] = { { "z = 1/2", toy_half, 0 } };
 
 static void toy_init(struct cvt_model *m, const struct cvt_slots *s, double *y)
 {
@@ -264,7 +264,7 @@ static double ft_half(const struct cvt_model *m, const struct cvt_slots *s, stru
 	return at->y[s->y] - 0.5;
 }
 
-static const struct cvt_event_decl ft_events[] = { { "toy_z = 1/2", ft_half } };
+static const struct cvt_event_decl ft_events[] = { { "toy_z = 1/2", ft_half, 0 } };
 
 static void ft_setup(struct cvt_model *m, const struct cvt_slots *s)
 {

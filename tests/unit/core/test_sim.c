@@ -455,6 +455,62 @@ static void refuses_bad_commands(void **state)
 	cvt_sim_free(sim);
 }
 
+/* the step ends the gates see: time and engine rpm, and how many came
+ * twice at one instant (a restart's new segment is seen at its root) */
+struct curve_ends {
+	int n, twice_at_point, at_point[9];
+	double t_prev;
+};
+
+static const double scooter_points[] = { 1500, 2500, 3500, 4500, 5500, 6500, 7500, 8500, 9500 };
+
+static int see_end(void *ctx, const struct cvt_point *end)
+{
+	struct curve_ends *e = ctx;
+	double rpm = end->y[CVT_Y_WF] * 30 / PI;
+	for (int k = 1; k < 8; k++) /* the interior points */
+		if (fabs(rpm - scooter_points[k]) <= 1e-6 * scooter_points[k]) {
+			e->at_point[k]++;
+			if (e->n && end->t == e->t_prev)
+				e->twice_at_point++;
+		}
+	e->t_prev = end->t;
+	e->n++;
+	return 0;
+}
+
+static void ignore(void *ctx, const struct cvt_point *pt)
+{
+	(void)ctx;
+	(void)pt;
+}
+
+/* An engine curve's interior points end a step (doc/MODEL.md "Knots of a
+ * table": the cubic's second derivative jumps there) but start no segment:
+ * the scooter revving free (its shoes held open by F_shoe 10000) through
+ * 2500 .. 8500 rpm has a step end on each point, and none seen twice (a
+ * restart's new segment is, at its root). */
+static void curve_points_end_steps_without_restarts(void **state)
+{
+	(void)state;
+	struct cvt_params p;
+	scooter_125(&p);
+	set_or_fail(&p, "F_shoe=10000");
+	set_or_fail(&p, "t_end=1.5");
+	struct cvt_sim *sim = sim_or_fail(&p);
+	struct cvt_error err;
+	struct curve_ends e = { 0 };
+	assert_int_equal(cvt_sim_add_sampler(sim, 1, CVT_SAMPLE_MOTION, ignore, &e, &err), 0);
+	assert_int_equal(cvt_sim_gate_sampler(sim, see_end, &err), 0);
+	advance_or_fail(sim, p.t_end);
+	for (int k = 1; k < 8; k++) {
+		print_message("%g rpm: %d step ends\n", scooter_points[k], e.at_point[k]);
+		assert_int_equal(e.at_point[k], 1);
+	}
+	assert_int_equal(e.twice_at_point, 0);
+	cvt_sim_free(sim);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -471,6 +527,7 @@ int main(void)
 		cmocka_unit_test(frame_stepping_equals_one_call),
 		cmocka_unit_test(stiff_segment_switches_method),
 		cmocka_unit_test(refuses_bad_commands),
+		cmocka_unit_test(curve_points_end_steps_without_restarts),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }
