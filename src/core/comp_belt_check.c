@@ -19,11 +19,16 @@ static const struct cvt_param_info params[] = {
 /* its outputs, one a channel row */
 enum { OUT_BELT_USE, OUT_M_ROLLER_EQ, NOUT };
 
-/* their place in a point (a dozen comparisons: nothing beside the
- * point's variator) */
+/* their place in a point: fixed by the shipped list, so found once (the
+ * belt_use channel reads it at every sample, where the search was 1.4 %
+ * of a run with a log; the program has no threads, the sweep's pool
+ * forks) */
 static int out_base(void)
 {
-	return cvt_component_out_base(&cvt_comp_belt_check);
+	static int base = -1;
+	if (base < 0)
+		base = cvt_component_out_base(&cvt_comp_belt_check);
+	return base;
 }
 
 void cvt_belt_check_outputs(const struct cvt_variator_state *st, struct cvt_point *pt)

@@ -231,7 +231,11 @@ enum {
 
 void cvt_forces_outputs(const struct cvt_variator_state *st, struct cvt_point *pt)
 {
-	double *o = pt->out + cvt_component_out_base(&cvt_comp_forces);
+	/* its place, fixed by the shipped list: found once (comp_belt_check.c) */
+	static int base = -1;
+	if (base < 0)
+		base = cvt_component_out_base(&cvt_comp_forces);
+	double *o = pt->out + base;
 	o[OUT_F_P] = st->F_p;
 	o[OUT_F_P_TARGET] = st->F_p_target;
 	o[OUT_F_S] = st->F_s;

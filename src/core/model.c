@@ -598,6 +598,8 @@ double cvt_model_stiffness(const struct cvt_model *m, double t, const double *y)
 #define NAN16 NAN4, NAN4, NAN4, NAN4
 static const double no_outputs[CVT_MAX_OUT] = { NAN16, NAN16, NAN16 };
 _Static_assert(CVT_MAX_OUT == 48, "no_outputs lists every output");
+static const double no_ledger[CVT_MAX_LEDGER] = { NAN4, NAN4, NAN4 };
+_Static_assert(CVT_MAX_LEDGER == 12, "no_ledger lists every ledger term");
 
 /* The fields of a point that need only the states and the speeds of q
  * (with_dynamics: and q's torques, for the components' outputs). */
@@ -611,8 +613,8 @@ static void point_motion(const struct cvt_model *m, double t, const double *y,
 	pt->y[CVT_Y_WV] = q->wv;
 	pt->y[CVT_Y_X] = q->x;
 	/* extra components' states follow the study's unchanged */
-	for (int k = CVT_NZ_STUDY; k < m->nmotion; k++)
-		pt->y[k] = y[k];
+	if (m->nmotion > CVT_NZ_STUDY)
+		memcpy(pt->y + CVT_NZ_STUDY, y + CVT_NZ_STUDY, (size_t)(m->nmotion - CVT_NZ_STUDY) * sizeof *y);
 	pt->ratio = q->i;
 	pt->twist_rate = q->eps_dot;
 	pt->v = q->v;
@@ -661,8 +663,7 @@ void cvt_model_motion_point(const struct cvt_model *m, double t, const double *y
 	q.wv = cvt_wheel_speed(m, &q);
 	q.v = cvt_vehicle_speed(&m->p, q.wv);
 	point_motion(m, t, y, &q, 0, pt);
-	for (int k = 0; k < CVT_MAX_LEDGER; k++)
-		pt->ledger[k] = NAN;
+	memcpy(pt->ledger, no_ledger, sizeof pt->ledger);
 	/* the spring's torque is a formula of the state alone */
 	pt->T_s = cvt_shaft_torque(&m->p, q.eps, q.eps_dot);
 	pt->ratio_rate = pt->T_p = pt->T_e = pt->T_bf = pt->T_ex = pt->T_drag = NAN;

@@ -114,6 +114,16 @@ static char detect_delim(const char *line, size_t n)
 	return ',';
 }
 
+/* A short row: the columns after k it lacks have no value (every one
+ * up to k has been written, an empty cell as NAN; filling the whole row
+ * with NAN first was 1.4 % of a run with a 3000-row log). */
+static void no_values_after(struct reader *r, size_t k, size_t row)
+{
+	for (size_t j = k + 1; j < r->ncols; j++)
+		if (r->cols[j].target >= 0)
+			r->log->ch[r->cols[j].target].v[row] = NAN;
+}
+
 /*
  * A data line without quotes read in place: its cells plain numbers or
  * empty, no more of them than columns. 1: not such a line (the caller
@@ -125,8 +135,6 @@ static int plain_data(struct reader *r, const char *line, size_t n)
 	if (log->n >= r->cap_rows && cvt_log_grow_rows(r))
 		return -1;
 	size_t row = log->n;
-	for (size_t k = 0; k < log->nch; k++)
-		log->ch[k].v[row] = NAN;
 	static const double p10[] = { 1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11,
 				      1e12, 1e13, 1e14, 1e15 };
 	const char *end = line + n, *c = line;
@@ -141,8 +149,10 @@ static int plain_data(struct reader *r, const char *line, size_t n)
 		const struct column *col = &r->cols[k];
 		if (col->target == -1) {
 			const char *d = memchr(c, delim, (size_t)(end - c));
-			if (!d)
+			if (!d) {
+				no_values_after(r, k, row);
 				break;
+			}
 			c = d + 1;
 			continue;
 		}
@@ -178,8 +188,10 @@ static int plain_data(struct reader *r, const char *line, size_t n)
 			t = v * col->scale;
 		else
 			log->ch[col->target].v[row] = v * col->scale;
-		if (c >= end)
+		if (c >= end) {
+			no_values_after(r, k, row);
 			break;
+		}
 		c++;
 	}
 	if (isnan(t) || (row && t < log->t[row - 1]))
@@ -214,6 +226,8 @@ static void split_plain(struct reader *r, const char *line, size_t n)
 static int feed(struct reader *r, struct csv_parser *p, const char *text, size_t len, long first_line)
 {
 	r->line = first_line;
+	/* a text without a quote (most loggers'): no line needs the look */
+	int quotes = memchr(text, '"', len) != NULL;
 	for (size_t at = 0; at < len && !r->failed;) {
 		const char *nl = memchr(text + at, '\n', len - at);
 		size_t n = nl ? (size_t)(nl - (text + at)) + 1 : len - at;
@@ -223,7 +237,7 @@ static int feed(struct reader *r, struct csv_parser *p, const char *text, size_t
 		r->line_len -= nl != NULL;
 		while (r->line_len && r->line_text[r->line_len - 1] == '\r')
 			r->line_len--;
-		if (p->pstate == 0 && !memchr(text + at, '"', n)) {
+		if (p->pstate == 0 && (!quotes || !memchr(text + at, '"', n))) {
 			/* no quote and no field open from a line before: libcsv
 			 * would split at each separator and trim the spaces; so
 			 * does this at a sixth of its cost (callgrind, 3000 rows:
