@@ -15,7 +15,12 @@
 # (a hang: the step budget ends a crawl long before) fail, each with its
 # scenario in "# " lines to reproduce it. SOAK_RANDOM_SEEDS (default
 # "1 2 3 4") picks the seeds, 500 cases each (SOAK_RANDOM_CASES).
-# Measured on 2026-12-22 (commit 3e2f297): the default seeds 0 failures in
+# Measured on 2026-12-22 at bdbe335: the default seeds 1 failure in 2000
+# (1028 ran, 971 refused; the moped chattering at its low stop with c_q
+# 2.43), seeds 60-67 4 in 4000 (three chatters and a negative belt slip
+# loss, all with c_q 2.1-2.7, the sheaves' friction and a closed throttle;
+# each passed before the engine curve's points ended steps, and fails on
+# both ways of ending them). At 3e2f297: the default seeds 0 failures in
 # 2000 cases (1029 ran, 971 refused, 7 of them a stop moved past the ratio
 # mid-run); seeds 60-67, new to the fixes, 1 in 4000 (the moped with belt
 # slip, c_q 2.54 and F_fric_p 16: exit 1 "the modes chatter" in 0.13 s,
