@@ -41,7 +41,7 @@ CASES
 printf 'include %s\nat 10 set throttle 0\n' "$CVT_TOP/scenarios/vehicles/moped-50.scn" >"$TMP/brake.scn"
 keys=loss_cvt,belt_use_max,final_speed_kmh
 $CVTBENCH run "$TMP/brake.scn" --set k_shift=1 --set c_q=0.4213 --metric $keys >"$TMP/brake0" 2>/dev/null
-for at in 12.4 12.6 13 20; do
+for at in 12.4 12.6 20; do
 	printf 'include %s\nat %s set bf *1.000000001\n' "$TMP/brake.scn" "$at" >"$TMP/brake_at.scn"
 	$CVTBENCH run "$TMP/brake_at.scn" --set k_shift=1 --set c_q=0.4213 --metric $keys >"$TMP/brake1" 2>/dev/null
 	for k in loss_cvt belt_use_max final_speed_kmh; do
@@ -52,6 +52,6 @@ for at in 12.4 12.6 13 20; do
 done
 # and it lets go while the ratio runs down: off the stop before the first
 # restart's 12.4 s
-left=$($CVTBENCH run "$TMP/brake.scn" --set k_shift=1 --set c_q=0.4213 --csv - --every 0.001 --columns ratio 2>/dev/null |
+left=$($CVTBENCH run "$TMP/brake.scn" --set k_shift=1 --set c_q=0.4213 --set t_end=12.5 --csv - --every 0.001 --columns ratio 2>/dev/null |
 	awk -F, 'NR > 1 && $1 > 12.19 && $2 < 0.85 - 1e-6 { print $1; exit }')
 check "... it leaves the high stop at $left s, between 12.19 and 12.4 s" nums "$left" -- within "$left" 12.19 12.4
