@@ -417,9 +417,7 @@ void cvt_belt_slip_capacities(double T_cap1, double i, double eta, int eta_paper
 	*back = T_cap1 * (eta_paper ? eta : 1 / eta) / i;
 }
 
-int cvt_clutch_state(const struct cvt_clutch_spec *c, enum cvt_clutch_mode mode, double w_2)
+int cvt_clutch_state(enum cvt_clutch_mode mode, int engaged)
 {
-	if (mode == CVT_CLUTCH_LOCKED)
-		return 2;
-	return cvt_clutch_shoe_force(c, w_2) > 0 ? 1 : 0;
+	return mode == CVT_CLUTCH_LOCKED ? 2 : engaged ? 1 : 0;
 }

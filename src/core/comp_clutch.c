@@ -658,7 +658,7 @@ static void point(const struct cvt_model *m, const struct cvt_slots *s, const st
 	if (c->belt) {
 		/* free while the rollers do not clamp it: the clamp's corner is
 		 * an event, so its side is known (a motion point has no forces) */
-		out[OUT_STATE] = c->mode == CVT_CLUTCH_LOCKED ? 2 : c->sides & 1;
+		out[OUT_STATE] = cvt_clutch_state((enum cvt_clutch_mode)c->mode, c->sides & 1);
 		out[OUT_SLIP_SPEED] = q->i * q->wf - own[W_OUT];
 		out[OUT_N_SECONDARY] = own[W_OUT] * TO_RPM;
 		if (with_dynamics) {
@@ -668,11 +668,8 @@ static void point(const struct cvt_model *m, const struct cvt_slots *s, const st
 		return;
 	}
 	/* engaged from the engagement event's root on, as the belt's clamp
-	 * above: its side is the shoe force's sign (the event's value) except
-	 * at the root itself, where the force is 0 and the segment after it
-	 * is already the engaged one (the summary's engage_rpm reads it there,
-	 * not 1e-6 s on) */
-	out[OUT_CLUTCH_STATE] = c->mode == CVT_CLUTCH_LOCKED ? 2 : c->sides & 1;
+	 * above (the summary's engage_rpm reads it there, not 1e-6 s on) */
+	out[OUT_CLUTCH_STATE] = cvt_clutch_state((enum cvt_clutch_mode)c->mode, c->sides & 1);
 	out[OUT_N_BELL] = own[W_OUT] * TO_RPM;
 	if (with_dynamics) {
 		out[OUT_T_CLUTCH] = own[T_OWN];

@@ -382,15 +382,19 @@ static int held_against(const struct cvt_model *m)
 	return !friction(m) && ((const struct forces *)cvt_law_private_c(m))->against;
 }
 
-/* (F_p - F_p*)/max(F_p*, 1 N) with the ratio held where it is (the stop
- * kept: the stop's event function, with its locked torque); 0 without a
- * variator state. */
+/* (F_p - F_p*)/max(F_p*, 1 N) of q's variator state, 0 without one */
+static double relative_imbalance(const struct cvt_quantities *q)
+{
+	return q->has_var ? (q->var.F_p - q->var.F_p_target) / fmax(q->var.F_p_target, 1) : 0;
+}
 
+/* The imbalance with the ratio held where it is (the stop kept: the
+ * stop's event function, with its locked torque). */
 static double held_imbalance(const struct cvt_model *m, double t, const double *y)
 {
 	struct cvt_quantities q;
 	cvt_model_quantities(m, t, y, &q);
-	return q.has_var ? (q.var.F_p - q.var.F_p_target) / fmax(q.var.F_p_target, 1) : 0;
+	return relative_imbalance(&q);
 }
 
 static struct balance imbalance(const struct cvt_model *m, double t, const double *y)
@@ -403,10 +407,9 @@ static struct balance imbalance(const struct cvt_model *m, double t, const doubl
 	struct cvt_quantities q;
 	cvt_model_quantities(m, t, y, &q);
 	f->stop = stop;
-	struct balance b = { 0, 0, 0, 0, 0, q.T_2, q.has_var, q.var };
+	struct balance b = { relative_imbalance(&q), 0, 0, 0, 0, q.T_2, q.has_var, q.var };
 	if (q.has_var) {
 		double scale = fmax(q.var.F_p_target, 1);
-		b.d = (q.var.F_p - q.var.F_p_target) / scale;
 		if (friction(m)) {
 			b.up = q.var.F_band_up / scale;
 			b.down = q.var.F_band_down / scale;

@@ -442,9 +442,6 @@ int cvt_sim_advance(struct cvt_sim *sim, double target, int stop_exactly, struct
 			double yk[CVT_MAX_STATES];
 			memcpy(yk, y, (size_t)sim->ny * sizeof yk[0]);
 			cvt_model_apply_events(&sim->model, sim->tn, yk, found);
-			for (int k = 0; k < sim->nroots; k++)
-				if (found[k])
-					sim->model.event_dir[k] = -found[k];
 			sim->seg_steps = 0;
 			r = CVT_STEP_OK;
 		}

@@ -406,25 +406,27 @@ static void track_reach(struct cvt_sim *sim, struct sampler *s, double limit)
 	}
 }
 
-/* A gated sampler's answer for the current step, asked once a step with
- * the motion point at the step's end (a copy of the state: no reading). */
 /* A new segment's start, in its modes: the gates see that end again (a
  * located event's root, where the step before it ended in the modes
  * before: the clutch's engagement and lock are read there, not at the end
  * of the segment's first step, 1e-6 s on) */
 void cvt_sim_gates_at_restart(struct cvt_sim *sim)
 {
+	struct cvt_point pt;
+	int made = 0;
 	for (int k = 0; k < sim->nsamplers; k++) {
 		struct sampler *s = &sim->samplers[k];
 		if (!s->gate)
 			continue;
-		struct cvt_point pt;
-		cvt_model_motion_point(&sim->model, sim->t, sim->ycur, &pt);
+		if (!made++)
+			cvt_model_motion_point(&sim->model, sim->t, sim->ycur, &pt);
 		s->gate_tn = sim->t;
 		s->gate_open = s->gate(s->ctx, &pt);
 	}
 }
 
+/* A gated sampler's answer for the current step, asked once a step with
+ * the motion point at the step's end (a copy of the state: no reading). */
 static int gate_open(struct cvt_sim *sim, struct sampler *s, double tol)
 {
 	double end = sim->restart_pending ? sim->t : sim->tn;

@@ -250,7 +250,10 @@ double cvt_belt_slip_capacity(double T_cap1, double i, double eta, int eta_paper
 /* Both directions at once (the coupling's every evaluation needs both). */
 void cvt_belt_slip_capacities(double T_cap1, double i, double eta, int eta_paper, double *fwd, double *back);
 
-/* Clutch state channel: 0 open (no capacity), 1 slipping, 2 locked. */
-int cvt_clutch_state(const struct cvt_clutch_spec *c, enum cvt_clutch_mode mode, double w_2);
+/* Clutch state channel: 0 open (no capacity), 1 slipping, 2 locked;
+ * engaged: past the engagement event's root (its side: the shoe force's
+ * sign, or the belt's clamp, except at the root itself, where the force is
+ * 0 and the segment after it is already the engaged one). */
+int cvt_clutch_state(enum cvt_clutch_mode mode, int engaged);
 
 #endif

@@ -264,9 +264,10 @@ static void modes_and_events(void **state)
 	assert_close(g[CVT_CLUTCH_EV_UNLOCK], 0.5, 1e-12);
 	assert_close(g[CVT_CLUTCH_EV_LOCK], 1, 0);
 
-	assert_int_equal(cvt_clutch_state(&c, CVT_CLUTCH_SLIP_FWD, 0.5 * we), 0);
-	assert_int_equal(cvt_clutch_state(&c, CVT_CLUTCH_SLIP_FWD, w), 1);
-	assert_int_equal(cvt_clutch_state(&c, CVT_CLUTCH_LOCKED, w), 2);
+	/* engaged where the shoe force is past zero (the engagement event's side) */
+	assert_int_equal(cvt_clutch_state(CVT_CLUTCH_SLIP_FWD, cvt_clutch_shoe_force(&c, 0.5 * we) > 0), 0);
+	assert_int_equal(cvt_clutch_state(CVT_CLUTCH_SLIP_FWD, cvt_clutch_shoe_force(&c, w) > 0), 1);
+	assert_int_equal(cvt_clutch_state(CVT_CLUTCH_LOCKED, 1), 2);
 	assert_int_equal(cvt_clutch_mode_dir(CVT_CLUTCH_LOCKED), 0);
 }
 
