@@ -620,7 +620,8 @@ static void point_motion(const struct cvt_model *m, double t, const double *y,
 	pt->v = q->v;
 	pt->has_geometry = 0;
 	pt->geom.delta = pt->geom.rp = pt->geom.rs = pt->rp_dot = pt->rs_dot = pt->vax_p = pt->vax_s = NAN;
-	memcpy(pt->out, no_outputs, sizeof pt->out);
+	/* the places past nout belong to no component: no channel reads them */
+	memcpy(pt->out, no_outputs, (size_t)m->nout * sizeof *pt->out);
 	for (int k = 0; k < m->npoint; k++)
 		m->comp[m->point[k]]->point(m, &m->slots[m->point[k]], q, with_dynamics, pt);
 }

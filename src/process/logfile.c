@@ -127,7 +127,10 @@ static void no_values_after(struct reader *r, size_t k, size_t row)
 /*
  * A data line without quotes read in place: its cells plain numbers or
  * empty, no more of them than columns. 1: not such a line (the caller
- * reads it the general way, which finds what is wrong with it).
+ * reads it the general way, which finds what is wrong with it). The line
+ * is one that a CR or LF ends, so line[n] is readable and stops every scan
+ * of digits, points and spaces without a test of the length (the loops'
+ * bound was a third of their instructions).
  */
 static int plain_data(struct reader *r, const char *line, size_t n)
 {
@@ -156,7 +159,7 @@ static int plain_data(struct reader *r, const char *line, size_t n)
 			c = d + 1;
 			continue;
 		}
-		while (c < end && *c != delim && (*c == ' ' || *c == '\t'))
+		while (*c != delim && (*c == ' ' || *c == '\t'))
 			c++;
 		double v = NAN;
 		if (c < end && *c != delim) {
@@ -164,19 +167,19 @@ static int plain_data(struct reader *r, const char *line, size_t n)
 			c += *c == '-' || *c == '+';
 			unsigned long long m = 0;
 			const char *d0 = c;
-			for (; c < end && (unsigned)(*c - '0') < 10; c++)
+			for (; (unsigned)(*c - '0') < 10; c++)
 				m = m * 10 + (unsigned)(*c - '0');
 			long digits = c - d0, frac = 0;
-			if (c < end && *c == '.') {
+			if (*c == '.') {
 				const char *f0 = ++c;
-				for (; c < end && (unsigned)(*c - '0') < 10; c++)
+				for (; (unsigned)(*c - '0') < 10; c++)
 					m = m * 10 + (unsigned)(*c - '0');
 				frac = c - f0;
 				digits += frac;
 			}
 			if (!digits || digits > 15)
 				return 1;
-			while (c < end && *c != delim && (*c == ' ' || *c == '\t'))
+			while (*c != delim && (*c == ' ' || *c == '\t'))
 				c++;
 			if (c < end && *c != delim)
 				return 1;
@@ -242,7 +245,7 @@ static int feed(struct reader *r, struct csv_parser *p, const char *text, size_t
 			 * would split at each separator and trim the spaces; so
 			 * does this at a sixth of its cost (callgrind, 3000 rows:
 			 * 5.3M instructions in csv_parse, the run 36.7M) */
-			if (r->line_len && !(r->header_done && r->line_text[0] != '#' &&
+			if (r->line_len && !(nl && r->header_done && r->line_text[0] != '#' &&
 					     !plain_data(r, r->line_text, r->line_len)))
 				split_plain(r, r->line_text, r->line_len);
 		} else if (csv_parse(p, text + at, n, on_cell, on_row, r) != n && !r->failed) {

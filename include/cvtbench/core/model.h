@@ -395,7 +395,8 @@ struct cvt_point {
 	 * belt_check's), the couplings' (the shoe clutch's torque, capacity,
 	 * bell speed and state; the belt's), ...; read through their channel
 	 * rows. What stays above is the study's (doc/ARCHITECTURE.md "What a
-	 * point holds"). */
+	 * point holds"). Only the model's first nout are written: the places
+	 * after them belong to no component. */
 	double out[CVT_MAX_OUT];
 };
 

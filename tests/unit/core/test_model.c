@@ -279,7 +279,8 @@ static void initial_point(void **state)
 	assert_true(fabs(pt.geom.rp - 0.1 * pt.geom.rs) <= 1e-15);
 	/* no mechanical part: its fields say so */
 	assert_true(isnan(point_channel(&pt, "clutch_state")));
-	for (int k = 0; k < CVT_MAX_OUT; k++)
+	assert_true(m.nout > 0 && m.nout <= CVT_MAX_OUT);
+	for (int k = 0; k < m.nout; k++)
 		assert_true(isnan(pt.out[k]));
 	assert_true(isnan(point_channel(&pt, "F_p")) && isnan(point_channel(&pt, "throttle")));
 	/* without the ledger: NAN there, the rest the same */
@@ -329,7 +330,7 @@ static void point_identities(void **state)
 			assert_true(mo.twist_rate == pt.twist_rate);
 			/* the outputs it has (the clutch's speeds and state among them) */
 			assert_int_equal(point_channel(&mo, "clutch_state") >= 0, configs[c].clutch);
-			for (int j = 0; j < CVT_MAX_OUT; j++)
+			for (int j = 0; j < m.nout; j++)
 				assert_true(isnan(mo.out[j]) || mo.out[j] == pt.out[j]);
 			for (int j = 0; j < CVT_NY_STUDY; j++)
 				assert_true(mo.y[j] == pt.y[j]);
