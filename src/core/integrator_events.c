@@ -22,6 +22,7 @@
 
 #define ROOT_ITERATIONS 60     /* on the continuous extension (Illinois) */
 #define RESTEP_ITERATIONS 4    /* secant steps on re-stepped solutions */
+#define JUMP_ITERATIONS 60     /* halvings of a jump's bracket */
 
 /* The events' values at t on the continuous extension (into g). */
 static int events_dense(struct cvt_integrator *it, double t, double *g)
@@ -345,6 +346,44 @@ static int unseen_crossing(const struct cvt_integrator *it, const int *found, in
 }
 
 /*
+ * An event function that jumps through zero: a solve inside it switching
+ * branch, as the locked loop's root from the load does where its basin
+ * ends. The secant has no root to reach there and ends on whichever side
+ * its last trial fell; ended on the side before the jump, the restart
+ * decides the modes as they were and the same crossing is found again at
+ * once (the moped with c_q 2.43 held on its low stop: 1000 restarts at
+ * 15.0176710126 s, "the modes chatter"). A jump: the secant ended before
+ * the crossing on a value that is not rounding, 1e-6 of the values that
+ * bracket the crossing in the step, with a trial past it (doc/MODEL.md
+ * "Events that jump").
+ */
+static int jumped(const struct cvt_integrator *it, int k, int way, double Gb, double t_in)
+{
+	double scale = fabs(it->br_ga[k]) + fabs(it->br_gb[k]);
+	return sign_of(Gb) == -way && isfinite(t_in) && fabs(Gb) > 1e-6 * scale;
+}
+
+/* A trial (t, G) of a crossing entering G's side way: the bracket's end
+ * on its side. */
+static void bracket(int way, double t, double G, double *t_in, double *G_in, double *t_out, double *G_out)
+{
+	if (sign_of(G) == way)
+		*t_in = t, *G_in = G;
+	else
+		*t_out = t, *G_out = G;
+}
+
+/* The state of a step from the last one's start to t, and the events
+ * there (into it->g2). */
+static int restep_events(struct cvt_integrator *it, double t, double *y, struct cvt_error *err)
+{
+	cvt_integ_restep(it, t, y);
+	if (it->roots(t, y, it->g2, it->user) < 0)
+		return cvt_error_set(err, "the event functions could not be evaluated at t = %.9g s", t);
+	return 0;
+}
+
+/*
  * The last step crossed events: end it at the first crossing. Located on
  * the continuous extension, then refined by secant iteration on the
  * events' values at the ends of steps from (t_prev, y_prev), so the state
@@ -371,13 +410,16 @@ int cvt_integ_end_at_root(struct cvt_integrator *it, int *found, struct cvt_erro
 	}
 	double tol = 1e-14 * (fabs(t_root) > 1 ? fabs(t_root) : 1);
 	if (t_root < it->t) {
-		/* secant on G(t) = g_first(t, step to t) */
+		/* secant on G(t) = g_first(t, step to t), kept inside the
+		 * bracket its trials have found: t_out on the side the crossing
+		 * leaves, t_in on the side it enters */
 		double ta = t_root, tb = t_root, Ga = NAN, Gb;
+		double t_out = NAN, t_in = NAN, G_out = NAN, G_in = NAN;
 		double *y = it->ywork2;
-		cvt_integ_restep(it, tb, y);
-		if (it->roots(tb, y, it->g2, it->user) < 0)
-			return cvt_error_set(err, "the event functions could not be evaluated at t = %.9g s", tb);
+		if (restep_events(it, tb, y, err))
+			return -1;
 		Gb = it->g2[first];
+		bracket(found[first], tb, Gb, &t_in, &G_in, &t_out, &G_out);
 		for (int i = 0; i < RESTEP_ITERATIONS && Gb != 0; i++) {
 			double slope;
 			if (isnan(Ga)) {
@@ -396,14 +438,30 @@ int cvt_integ_end_at_root(struct cvt_integrator *it, int *found, struct cvt_erro
 				tn = 0.5 * (it->t_prev + tb);
 			if (tn > it->t)
 				tn = it->t;
+			/* a secant that leaves the bracket: false position in it */
+			if (isfinite(t_in) && isfinite(t_out) && !(tn > fmin(t_in, t_out) && tn < fmax(t_in, t_out)))
+				tn = t_out - G_out * (t_in - t_out) / (G_in - G_out);
 			double step = fabs(tn - tb);
 			ta = tb, Ga = Gb, tb = tn;
-			cvt_integ_restep(it, tb, y);
-			if (it->roots(tb, y, it->g2, it->user) < 0)
-				return cvt_error_set(err, "the event functions could not be evaluated at t = %.9g s", tb);
+			if (restep_events(it, tb, y, err))
+				return -1;
 			Gb = it->g2[first];
+			bracket(found[first], tb, Gb, &t_in, &G_in, &t_out, &G_out);
 			if (step <= tol)
 				break;
+		}
+		if (jumped(it, first, found[first], Gb, t_in)) {
+			/* the root is the jump's far side, where the owner sees the
+			 * crossing it acts on: the bracket halved to tol */
+			for (int i = 0; i < JUMP_ITERATIONS && fabs(t_in - tb) > tol; i++) {
+				double tm = 0.5 * (tb + t_in);
+				if (restep_events(it, tm, y, err))
+					return -1;
+				*(sign_of(it->g2[first]) == found[first] ? &t_in : &tb) = tm;
+			}
+			tb = t_in;
+			if (restep_events(it, tb, y, err))
+				return -1;
 		}
 		int overshot = 0;
 		for (int k = 0; k < nr; k++)
@@ -416,9 +474,8 @@ int cvt_integ_end_at_root(struct cvt_integrator *it, int *found, struct cvt_erro
 			 * bracket fire with it); the root on the extension comes
 			 * first */
 			tb = t_found[first];
-			cvt_integ_restep(it, tb, y);
-			if (it->roots(tb, y, it->g2, it->user) < 0)
-				return cvt_error_set(err, "the event functions could not be evaluated at t = %.9g s", tb);
+			if (restep_events(it, tb, y, err))
+				return -1;
 		}
 		t_root = tb;
 		memcpy(it->y, y, (size_t)n * sizeof *y);

@@ -89,18 +89,19 @@ expect_status "the Baja at r_cam 1 mm: runs to the end" 0 $B run scenarios/vehic
 check "... the ledger closes, the CVT loss >= 0" ledger_closes "$TMP/out" 1e-6
 
 # Two modes each of which ends at once in the other's motion: the shift
-# friction's slide up and its stick on the moped with belt slip, c_q 2.54
-# and F_fric_p 16, 82,417 times within 3 ns at 8.7325 s (over 60 s of CPU
-# before the step budget ended it); since the screening looks where the
-# events' cubics turn that run gets past it, and F_fric_p 17 chatters at
-# 8.7504 s (the region is chaotic: neighbouring cases chatter, run on, or
-# stop on a negative slip loss as the steps fall). 1000 events in a row that each end a segment of no length stop
-# the run with the event that chatters (doc/MODEL.md "Initial state,
-# events and restarts").
-preset_case "$TMP/chatter.scn" moped-50 'set n_idle *0.3456\nat 1.171 set ct *0.2431\nat 2.146 set m_roller *1.946\nat 8.227 set throttle 0\nat 8.625 set ct *0.3086\nset grade 17.5\nset belt_slip on\nset c_q 2.54\nset F_fric_p 17\n'
-expect_status "moped, belt slip, c_q 2.54, F_fric_p 17: the band edge chatters, exit 1" 1 \
+# friction's slide up and its stick, where the slide's torque moves the
+# cam's share of F_p* (c_q > 2) back inside the band and the stick's
+# pushes it out again: the scooter with c_q 2.62, F_fric_s 31.1 and a rough
+# road at 8.5235 s (the soak's seed 67). No mode fits there: the motion
+# would slide along the band's edge, a mode the model does not have. 1000
+# events in a row that each end a segment of no length stop the run with
+# the event that chatters (doc/MODEL.md "Initial state, events and
+# restarts"). (The moped case this test had, belt slip with c_q 2.54 and
+# F_fric_p 17, was an event that jumps: test_event_jumps.)
+preset_case "$TMP/chatter.scn" scooter-125 'set Pmax *4.06\nat 8.939 set gov_droop *1.597\nat 7.578 set throttle 0.103\nset load rough\nset c_q 2.62\nset F_fric_s 31.1\n'
+expect_status "scooter, rough road, c_q 2.62, F_fric_s 31.1: the band edge chatters, exit 1" 1 \
 	$B run "$TMP/chatter.scn" --csv "$TMP/chatter.csv"
 expect_text "... the message names the instant and the event" "$TMP/err" \
-	'the modes chatter at t = 8.75038534'
+	'the modes chatter at t = 8.5234529'
 expect_text "... and the event that chatters" "$TMP/err" '"shift friction: upper band edge" (forces)'
 check "... and leaves no partial CSV" test ! -e "$TMP/chatter.csv"

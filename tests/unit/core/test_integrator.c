@@ -521,6 +521,52 @@ static void grazes_between_the_screening_points_are_found(void **state)
 	}
 }
 
+/* An event that jumps through zero as y falls through 1/2 (a solve inside
+ * it switching branch): -0.1 before, +0.1 after, no root between. */
+static int jump_at_half(double t, const double *y, double *g, void *user)
+{
+	(void)t;
+	(void)user;
+	g[0] = y[0] > 0.5 ? -0.1 - (y[0] - 0.5) : 0.1 + (0.5 - y[0]);
+	return 0;
+}
+
+/* The root of an event that jumps is its far side (integrator_events.c:
+ * jumped): the step ends where the event has crossed, so its owner acts on
+ * the value the crossing gave, and a restart there does not find the same
+ * crossing again at once. On the side before, each restart met it again
+ * (the moped held on its low stop with c_q 2.43: 1000 restarts at one
+ * instant). */
+static void an_event_that_jumps_ends_past_its_jump(void **state)
+{
+	(void)state;
+	const int dir = 1;
+	const double rtols[] = { 1e-6, 1e-8, 1e-10 };
+	for (size_t k = 0; k < sizeof rtols / sizeof rtols[0]; k++) {
+		struct cvt_integrator *it = make(1, decay, NULL);
+		const double y0[1] = { 1 }, floors[1] = { 1e-3 };
+		struct cvt_error err;
+		if (cvt_integrator_start(it, CVT_METHOD_ERK8, 0, y0, rtols[k], floors, 1, jump_at_half, &dir, &err))
+			fail_msg("%s", err.msg);
+		int found, roots = 0;
+		while (cvt_integrator_time(it) < 1) {
+			if (step(it, 1, &found) != CVT_STEP_ROOT)
+				continue;
+			double t = cvt_integrator_time(it), y[1] = { cvt_integrator_state(it)[0] }, g;
+			assert_int_equal(found, 1);
+			assert_close(t, log(2), 1e2 * rtols[k]);
+			jump_at_half(t, y, &g, NULL);
+			assert_true(g > 0); /* the side the crossing entered */
+			roots++;
+			/* a restart there, as the model's at an event */
+			if (cvt_integrator_start(it, CVT_METHOD_ERK8, t, y, rtols[k], floors, 1, jump_at_half, &dir, &err))
+				fail_msg("%s", err.msg);
+		}
+		assert_int_equal(roots, 1);
+		cvt_integrator_free(it);
+	}
+}
+
 static int far_from_zero(double t, const double *y, double *g, void *user)
 {
 	(void)t;
@@ -695,6 +741,7 @@ int main(void)
 		cmocka_unit_test(events_at_exact_times_with_directions),
 		cmocka_unit_test(crossings_inside_one_step_are_found),
 		cmocka_unit_test(grazes_between_the_screening_points_are_found),
+		cmocka_unit_test(an_event_that_jumps_ends_past_its_jump),
 		cmocka_unit_test(events_far_from_zero_cost_no_evaluations),
 		cmocka_unit_test(stiff_decay_with_bdf_in_few_steps),
 		cmocka_unit_test(failure_is_reported_in_words),
