@@ -15,6 +15,10 @@
 # (a hang: the step budget ends a crawl long before) fail, each with its
 # scenario in "# " lines to reproduce it. SOAK_RANDOM_SEEDS (default
 # "1 2 3 4") picks the seeds, 500 cases each (SOAK_RANDOM_CASES).
+# Measured on 2026-12-22 at 80212b7 (events that jump end their steps on
+# the far side): the default seeds 0 failures in 2000 (1029 ran, 971
+# refused), seeds 60-67 2 in 4000 (2035 ran), both "the modes chatter" at
+# the shift friction's band edge with c_q 2.62-2.73 and a closed throttle.
 # Measured on 2026-12-22 at bdbe335: the default seeds 1 failure in 2000
 # (1028 ran, 971 refused; the moped chattering at its low stop with c_q
 # 2.43), seeds 60-67 4 in 4000 (three chatters and a negative belt slip
