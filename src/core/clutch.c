@@ -184,10 +184,17 @@ int cvt_clutch_locked_solve_within(const struct cvt_clutch_spec *c, const struct
 				   double (*i_dot)(double T_2, void *ctx), void *ctx, double lo,
 				   double hi, double tol, struct cvt_clutch_locked *out)
 {
+	return cvt_clutch_locked_solve_from(c, l, i_dot, ctx, l->T_load, lo, hi, tol, out);
+}
+
+int cvt_clutch_locked_solve_from(const struct cvt_clutch_spec *c, const struct cvt_clutch_line *l,
+				 double (*i_dot)(double T_2, void *ctx), void *ctx, double start, double lo,
+				 double hi, double tol, struct cvt_clutch_locked *out)
+{
 	if (!(lo < hi))
 		return -1;
 	struct cvt_clutch_locked r;
-	double a = fmin(fmax(l->T_load, lo), hi), ha = fixed_point_gap(c, l, i_dot, ctx, a, &r);
+	double a = fmin(fmax(start, lo), hi), ha = fixed_point_gap(c, l, i_dot, ctx, a, &r);
 	if (!isfinite(ha))
 		return -1;
 	if (fabs(ha) <= tol) {

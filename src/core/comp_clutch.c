@@ -457,6 +457,19 @@ static void torque(const struct cvt_model *m, const struct cvt_slots *s, struct 
 			if (c->held)
 				held_capacities_here(m, q, own);
 		}
+		if (c->below == 1 && r.T_req > 0) {
+			/* below the cam's corner the lock keeps its far root while
+			 * that exists: the root from the load flips above the corner
+			 * where the load crosses the unstable root between (doc/MODEL.md
+			 * "The far root kept") */
+			struct cvt_clutch_locked far;
+			if (cvt_clutch_locked_solve_from(spec, &l, shift_at, &ctx, -own[CAP_BACK], -own[CAP_BACK], 0, tol,
+							 &far) == 0) {
+				r = far;
+			} else if (q->T_2 != T_trial) {
+				(void)shift_at(T_trial, &ctx);
+			}
+		}
 	} else {
 		cvt_clutch_locked_eval(spec, &l, q->di, &r);
 	}

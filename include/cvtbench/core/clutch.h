@@ -158,6 +158,16 @@ int cvt_clutch_locked_solve_warm(const struct cvt_clutch_spec *c, const struct c
 int cvt_clutch_locked_solve_within(const struct cvt_clutch_spec *c, const struct cvt_clutch_line *l,
 				   double (*i_dot)(double T_2, void *ctx), void *ctx, double lo,
 				   double hi, double tol, struct cvt_clutch_locked *out);
+/*
+ * The same from another start: the stable root the torque reaches from
+ * start (kept inside [lo, hi]) following h's sign. From lo, the lowest
+ * stable root of the interval: the lock's far root below the cam's corner,
+ * which the root from the load leaves where the load crosses the unstable
+ * root between (doc/MODEL.md "The far root kept").
+ */
+int cvt_clutch_locked_solve_from(const struct cvt_clutch_spec *c, const struct cvt_clutch_line *l,
+				 double (*i_dot)(double T_2, void *ctx), void *ctx, double start, double lo,
+				 double hi, double tol, struct cvt_clutch_locked *out);
 
 /*
  * The fold at the torque cam's corner (doc/MODEL.md "The fold's sliding

@@ -234,6 +234,39 @@ static void locked_solve_takes_the_root_reached_from_the_load(void **state)
 	}
 }
 
+/* The far root kept (doc/MODEL.md "The far root kept"): from a load just
+ * above the unstable root (-20) the torque reaches the stable root above it
+ * (30); a lock below the cam's corner searches from the overrun capacity
+ * upward and keeps the far one (-74), the lowest stable root of the
+ * interval, whatever the load. Where the interval holds no stable root
+ * (its lowest point above -74, h < 0 there and falling away): -1, out
+ * untouched. */
+static void locked_solve_from_below_keeps_the_far_root(void **state)
+{
+	(void)state;
+	struct cvt_clutch_spec c = typical();
+	double tol = 1e-10;
+	const double loads[] = { -19, -10, 0, -73, -80 };
+	for (size_t k = 0; k < sizeof loads / sizeof loads[0]; k++) {
+		struct cvt_clutch_line l = line(9.5, loads[k]);
+		struct cvt_clutch_locked r;
+		assert_int_equal(cvt_clutch_locked_solve_from(&c, &l, three_roots_rate, &l, -100, -100, 0, tol, &r), 0);
+		assert_close(r.T_req, -74, 1e-8);
+		/* a root of the fixed point: T_req at its own rate is itself */
+		struct cvt_clutch_locked at;
+		cvt_clutch_locked_eval(&c, &l, three_roots_rate(r.T_req, &l), &at);
+		assert_close(at.T_req, r.T_req, 1e-8);
+		/* from the load, inside the same capacities: the root it reaches */
+		struct cvt_clutch_locked in;
+		assert_int_equal(cvt_clutch_locked_solve_within(&c, &l, three_roots_rate, &l, -100, 100, tol, &in), 0);
+		assert_close(in.T_req, loads[k] > -20 ? 30 : -74, 1e-8);
+	}
+	struct cvt_clutch_line l = line(9.5, -10);
+	struct cvt_clutch_locked none = { .T_req = 42 };
+	assert_int_equal(cvt_clutch_locked_solve_from(&c, &l, three_roots_rate, &l, -50, -50, 0, tol, &none), -1);
+	assert_true(none.T_req == 42);
+}
+
 static void modes_and_events(void **state)
 {
 	(void)state;
@@ -295,6 +328,7 @@ int main(void)
 		cmocka_unit_test(locked_solve_finds_the_forces_law_fixed_point),
 		cmocka_unit_test(locked_solve_within_the_capacities_finds_the_stable_root),
 		cmocka_unit_test(locked_solve_within_follows_h_from_the_load),
+		cmocka_unit_test(locked_solve_from_below_keeps_the_far_root),
 		cmocka_unit_test(locked_solve_takes_the_root_reached_from_the_load),
 		cmocka_unit_test(modes_and_events),
 		cmocka_unit_test(refuses_bad_specs),
