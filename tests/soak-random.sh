@@ -19,11 +19,10 @@
 # the far side): the default seeds 0 failures in 2000 (1029 ran, 971
 # refused), seeds 60-67 2 in 4000 (2035 ran), both "the modes chatter" at
 # the shift friction's band edge with c_q 2.62-2.73 and a closed throttle.
-# Seeds 100-107, new to every fix: 8 in 4000 there, 7 once the far root is
-# kept below the cam's corner (two ledgers at 1.3e-6 and 2.0e-6 with exit
-# 0, two "no mode fits" of the clutch, the belt's slip chattering, a step
-# at the machine's resolution, a negative clutch slip loss where the belt
-# and the shoes unlock at one command).
+# Seeds 100-107, new to every fix: 8 in 4000 there, 6 once the far root is
+# kept below the cam's corner and a command's slip is judged again (two
+# ledgers at 1.3e-6 and 2.0e-6 with exit 0, two "no mode fits" of the
+# clutch, the belt's slip chattering, a step at the machine's resolution).
 # Measured on 2026-12-22 at bdbe335: the default seeds 1 failure in 2000
 # (1028 ran, 971 refused; the moped chattering at its low stop with c_q
 # 2.43), seeds 60-67 4 in 4000 (three chatters and a negative belt slip

@@ -211,6 +211,7 @@ static void setup_as(struct cvt_model *m, const struct cvt_slots *s, int belt)
 	c->held = belt && m->p.clutch == CVT_CLUTCH_SHOE;
 	c->place = cvt_coupling_place(m, s);
 	c->direction_t = NAN;
+	c->command_slip_t = NAN;
 	if (c->belt)
 		belt_spec_of(&m->p, s->param, &c->spec);
 	else

@@ -39,6 +39,10 @@ struct clutch {
 	 * it, one starting elsewhere takes the one the locked torque has
 	 * (cvt_clutch_begin_segment) */
 	double direction_t;
+	/* where a command's restart unlocked it (cvt_clutch_lock): the slip
+	 * is judged again as that segment begins, in the other couplings'
+	 * modes of the same command */
+	double command_slip_t;
 };
 
 /* its own quantities: the capacity in the current direction, the locked

@@ -337,8 +337,15 @@ void cvt_clutch_lock(struct cvt_model *m, const struct cvt_slots *s, double t, c
 	 * below engagement can put the carried torque past the capacity
 	 * before the segment starts: no crossing is left to find, so the
 	 * mode is decided here (doc/MODEL.md "Clutch unlock") */
-	if (cvt_clutch_mode_of(m, s) == CVT_CLUTCH_LOCKED)
+	if (cvt_clutch_mode_of(m, s) == CVT_CLUTCH_LOCKED) {
 		priv(m, s)->mode = unlock_mode(m, s, t, y, 0);
+		/* decided before the couplings after it decide theirs (a belt
+		 * that slips at the same command): judged again in their modes
+		 * as the segment begins (doc/MODEL.md "Initial state, events and
+		 * restarts") */
+		if (cvt_clutch_mode_of(m, s) != CVT_CLUTCH_LOCKED)
+			priv(m, s)->command_slip_t = t;
+	}
 	if (cvt_clutch_mode_of(m, s) != CVT_CLUTCH_LOCKED)
 		priv(m, s)->fold = priv(m, s)->near = 0;
 	priv(m, s)->below = -1; /* a command can move the torque across the corner */
@@ -440,12 +447,17 @@ static void held_open_direction(struct cvt_model *m, const struct cvt_slots *s, 
 void cvt_clutch_begin_segment(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y,
 			      int *dir)
 {
+	/* a slip a command's restart began is judged again in the modes the
+	 * couplings after it took at the same command (the belt slipping too:
+	 * the shoes' slip backward then ran forward at once with its torque
+	 * still backward, on the scooter with belt slip, c_q 1.1 and m_roller
+	 * x0.81 at 12.983 s: the slip loss reached -1233 J) */
+	if (m->segment_again || priv(m, s)->command_slip_t == t)
+		recheck_slip(m, s, t, y);
 	/* the fold's and the near root's choices carry history (a torque stays
 	 * on the root it sits on): made once a restart, in its first pass
 	 * (doc/MODEL.md "Initial state, events and restarts") */
-	if (m->segment_again) {
-		recheck_slip(m, s, t, y);
-	} else {
+	if (!m->segment_again) {
 		if (cpriv(m, s)->fold)
 			recheck_fold(m, s, t, y);
 		near_branch(m, s, t, y);
