@@ -223,7 +223,10 @@ mkdir -p "$TMP/work/d1"
 check "d1, ./d1, d1/, d1//. and its absolute name are one folder" test "$(grep -c CVTBENCH_PATH "$TMP/out")" = 1
 check "... shown as written first, normalised" test "$(head -n 1 "$TMP/out")" = "d1	CVTBENCH_PATH"
 (cd "$TMP/work" && env HOME="$H" CVTBENCH_PATH="d1:./d1:d1/" "$B" check none.scn) >"$TMP/out" 2>"$TMP/err"
-check "... and listed once in the error" test "$(grep -o 'd1' "$TMP/err" | wc -l)" = 1
+# the list's entries, one a line (the folders' names, not the temporary
+# folder's: its random name may hold "d1" itself)
+check "... and listed once in the error" test "$(sed -n 's/.*search path (\(.*\))$/\1/p' "$TMP/err" |
+	awk -F', ' '{ for (k = 1; k <= NF; k++) n += $k == "d1" || $k == "./d1" || $k == "d1/" } END { print n + 0 }')" = 1
 
 # --- long names keep their reason ---
 part=$(printf 'n%.0s' $(seq 1 200))
