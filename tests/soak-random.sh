@@ -15,6 +15,11 @@
 # (a hang: the step budget ends a crawl long before) fail, each with its
 # scenario in "# " lines to reproduce it. SOAK_RANDOM_SEEDS (default
 # "1 2 3 4") picks the seeds, 500 cases each (SOAK_RANDOM_CASES).
+# Measured on 2026-12-22 once the far root's walk stepped over no pair of
+# roots: seeds 1-4 and 60-67 0 failures in 6000 (3066 ran), seeds 100-107
+# 4 in 4000 (2076 ran: a ledger at 1.5e-6 on the moped with belt slip,
+# an implicit step that fails at its smallest size on the moped with
+# k_shift 68.8 and F_fric_s 75.8, two "no mode fits" of the clutch).
 # Measured on 2026-12-22 at 80212b7 (events that jump end their steps on
 # the far side): the default seeds 0 failures in 2000 (1029 ran, 971
 # refused), seeds 60-67 2 in 4000 (2035 ran), both "the modes chatter" at

@@ -179,7 +179,16 @@ static int bracketed_solve(const struct cvt_clutch_spec *c, const struct cvt_clu
  * inside [lo, hi]) steps of doubling length the way h points, up to the
  * interval's end; the first sign change brackets a root where h falls.
  * Without one that way, the interval's ends: h(lo) > 0 > h(hi) holds one.
+ * The steps grow to WALK_STEP_MAX of the interval and no further: a step
+ * that doubled on stepped over a root and the unstable one beside it with
+ * h's sign unchanged (the moped with belt slip and c_q 1.29, its far root
+ * at -5.54 N*m and the unstable one at -1.51 inside [-16.6, 0]: the walk
+ * went from -8.1 to 0, and the lock jumped to the near root above the
+ * corner at whichever instant the capacity's length made it step so;
+ * doc/MODEL.md "The far root kept").
  */
+#define WALK_STEP_MAX (1.0 / 64)
+
 int cvt_clutch_locked_solve_within(const struct cvt_clutch_spec *c, const struct cvt_clutch_line *l,
 				   double (*i_dot)(double T_2, void *ctx), void *ctx, double lo,
 				   double hi, double tol, struct cvt_clutch_locked *out)
@@ -208,7 +217,7 @@ int cvt_clutch_locked_solve_from(const struct cvt_clutch_spec *c, const struct c
 		hb = fixed_point_gap(c, l, i_dot, ctx, b, &r);
 		if (!isfinite(hb))
 			return -1;
-		step *= 2;
+		step = fmin(2 * step, WALK_STEP_MAX * (hi - lo));
 	}
 	if ((hb > 0) != (ha > 0))
 		return illinois(c, l, i_dot, ctx, tol, fmin(a, b), a < b ? ha : hb, fmax(a, b),

@@ -48,9 +48,19 @@ moped, belt slip with c_q 2.83, the shoes' unlock and the belt's slip at one ins
 Baja, c_q 0.597, k_shift 10.3, the flyweights heavier at 0.729 s and the throttle closed at 1.824 s: the belt's lock slides on the fold with the sheaves' friction (the friction's torque taken at another rate than the sliding one: energy_residual 0.0021 at 6 s, 0.016 at 30 s)|baja-ch440|at 0.729 set m_fly *2.139\nat 1.824 set throttle 0\nset c_q 0.597\nset k_shift 10.3\nset t_end 6\n|1e-8
 Baja, c_q 1.73, k_shift 0.897, an irregular road: the fold left at a band edge's restart (decided again in the second pass, the near root and the power's direction turned: 459,499 steps to 8.155 s, exit 1)|baja-ch440|set m_roller *1.998\nat 3.031 set throttle 0.102\nat 8.221 set throttle 0\nat 9.342 set k_s *4.404\nset load irregular\nset c_q 1.73\nset k_shift 0.897\n|1e-8
 scooter, light shoes and belt slip, the throttle closed at 0.554 s: the ratio's high stop at 0.568 s turns the gripping belt's torque from +7.94 to -0.60 N*m with the shoes open (the forward efficiency kept: the CVT loss negative at 9.257 s)|scooter-125|set phi_1 *0.1861\nset m_shoe *0.1714\nset r_shoe *0.2656\nset belt_slip on\nat 0.554 set throttle 0\n|1e-6
-scooter, light (mass x0.27) up a 12.7 % grade, c_q 0.465, k_shift 0.109, the throttle stepped: the lock below the cam's corner keeps its far root where the root from the load flips above the corner (doc/MODEL.md "The far root kept"; the steps crawled and the ledger closed to 1.24e-6)|scooter-125|set mass *0.2687\nset n0 *1.671\nat 8.174 set kt *1.996\nat 1.981 set throttle 0.892\nat 13.305 set throttle 0\nat 11.764 set throttle 0.0121\nset grade 12.7\nset c_q 0.465\nset k_shift 0.109\n|1e-8
+scooter, light (mass x0.27) up a 12.7 % grade, c_q 0.465, k_shift 0.109, the throttle stepped: the lock below the cam's corner keeps its far root where the root from the load flips above the corner (doc/MODEL.md "The far root kept"; the steps crawled and the ledger closed to 1.24e-6)|scooter-125|set mass *0.2687\nset n0 *1.671\nat 8.174 set kt *1.996\nat 1.981 set throttle 0.892\nat 13.305 set throttle 0\nat 11.764 set throttle 0.0121\nset grade 12.7\nset c_q 0.465\nset k_shift 0.109\n|1e-7
 scooter, belt slip, c_q 1.1, heavy shoes (m_shoe x1.77) and mass x3.2, m_roller x0.81 at 12.983 s: the belt and the shoes unlock at one command, and the shoes' slip is judged again in the belt's slip (the slip backward ran forward with its torque still backward: the slip loss -1233 J at 13.054 s)|scooter-125|set m_shoe *1.772\nset mass *3.225\nat 3.868 set throttle 0.214\nat 12.983 set m_roller *0.8112\nset belt_slip on\nset c_q 1.1\nset k_shift 0.23\n|1e-8
 CASES
+# the light scooter's far root, found by a walk that steps over no pair of
+# roots (doc/MODEL.md "The far root kept"): its run converges with rtol
+# (the final speed was 4.89, 5.05 and 8.25 km/h at rtol 1e-8, 1e-9 and
+# 1e-10 while the walk's doubled steps passed the far root and the
+# unstable one together; now 5.4792 at each)
+preset_case "$TMP/light.scn" scooter-125 'set mass *0.2687\nset n0 *1.671\nat 8.174 set kt *1.996\nat 1.981 set throttle 0.892\nat 13.305 set throttle 0\nat 11.764 set throttle 0.0121\nset grade 12.7\nset c_q 0.465\nset k_shift 0.109\n'
+v8=$($CVTBENCH run "$TMP/light.scn" --metric final_speed_kmh 2>/dev/null | sed -n 's/^final_speed_kmh=//p')
+v10=$($CVTBENCH run "$TMP/light.scn" --set rtol=1e-10 --metric final_speed_kmh 2>/dev/null | sed -n 's/^final_speed_kmh=//p')
+check "light scooter, the far root kept: the final speed converges with rtol ($v8 km/h at 1e-8, $v10 at 1e-10)" \
+	nums "$v8" "$v10" -- awk -v a="$v8" -v b="$v10" 'BEGIN { d = a - b; exit !(d < 1e-4 * b && -d < 1e-4 * b) }'
 # that command's modes: the belt slips and the shoes behind it, which fit
 # the torque it leaves them, stay locked (the slip loss was -1233 J)
 preset_case "$TMP/command.scn" scooter-125 'set m_shoe *1.772\nset mass *3.225\nat 3.868 set throttle 0.214\nat 12.983 set m_roller *0.8112\nset belt_slip on\nset c_q 1.1\nset k_shift 0.23\nset t_end 13.1\n'

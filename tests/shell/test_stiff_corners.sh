@@ -88,20 +88,13 @@ expect_status "the Baja at r_cam 1 mm: runs to the end" 0 $B run scenarios/vehic
 	--metric energy_residual,loss_cvt
 check "... the ledger closes, the CVT loss >= 0" ledger_closes "$TMP/out" 1e-6
 
-# Two modes each of which ends at once in the other's motion: the shift
-# friction's slide up and its stick, where the slide's torque moves the
-# cam's share of F_p* (c_q > 2) back inside the band and the stick's
-# pushes it out again: the scooter with c_q 2.62, F_fric_s 31.1 and a rough
-# road at 8.5235 s (the soak's seed 67). No mode fits there: the motion
-# would slide along the band's edge, a mode the model does not have. 1000
-# events in a row that each end a segment of no length stop the run with
-# the event that chatters (doc/MODEL.md "Initial state, events and
-# restarts"). (The moped case this test had, belt slip with c_q 2.54 and
-# F_fric_p 17, was an event that jumps: test_event_jumps.)
+# The scooter with c_q 2.62, F_fric_s 31.1 and a rough road (the soak's
+# seed 67) stopped with "the modes chatter" at the shift friction's upper
+# band edge at 8.5235 s: the lock's far root below the cam's corner was
+# lost where the walk that seeks it doubled its steps past it and the
+# unstable root together (doc/MODEL.md "The far root kept"). It runs to
+# the end.
 preset_case "$TMP/chatter.scn" scooter-125 'set Pmax *4.06\nat 8.939 set gov_droop *1.597\nat 7.578 set throttle 0.103\nset load rough\nset c_q 2.62\nset F_fric_s 31.1\n'
-expect_status "scooter, rough road, c_q 2.62, F_fric_s 31.1: the band edge chatters, exit 1" 1 \
-	$B run "$TMP/chatter.scn" --csv "$TMP/chatter.csv"
-expect_text "... the message names the instant and the event" "$TMP/err" \
-	'the modes chatter at t = 8.5234529'
-expect_text "... and the event that chatters" "$TMP/err" '"shift friction: upper band edge" (forces)'
-check "... and leaves no partial CSV" test ! -e "$TMP/chatter.csv"
+expect_status "scooter, rough road, c_q 2.62, F_fric_s 31.1: runs past the band edge at 8.5235 s to the end" 0 \
+	$B run "$TMP/chatter.scn" --summary=all
+check "... the ledger closes, the CVT loss >= 0" ledger_closes "$TMP/out" 1e-8

@@ -203,14 +203,18 @@ static void locked_solve_within_follows_h_from_the_load(void **state)
  * between (the Baja with k_shift 5 and c_q 1 at 0.894 s: its load 30.5 N*m
  * beside the stable root at 30.1, and one at -73.9 that the secant reached
  * from the load's steep h). */
-static double three_roots_rate(double T_2, void *ctx)
+/* the rate i' at which the locked line carries T_req = want */
+static double rate_for(const struct cvt_clutch_line *l, double want)
 {
-	const struct cvt_clutch_line *l = ctx;
 	double J_b = typical().J_bell;
-	double want = T_2 - 0.05 * (T_2 - 30) * (T_2 + 20) * (T_2 + 74);
 	double e = want >= 0 ? 1 / l->eta : l->eta;
 	double B = (want * (l->J_f + e * l->i * l->i * J_b) - J_b * l->i * l->A) / l->J_f;
 	return (B - l->T_load) / (J_b * l->w_f);
+}
+
+static double three_roots_rate(double T_2, void *ctx)
+{
+	return rate_for(ctx, T_2 - 0.05 * (T_2 - 30) * (T_2 + 20) * (T_2 + 74));
 }
 
 /* The lock's root is the one the torque reaches from the load (doc/MODEL.md
@@ -265,6 +269,33 @@ static void locked_solve_from_below_keeps_the_far_root(void **state)
 	struct cvt_clutch_locked none = { .T_req = 42 };
 	assert_int_equal(cvt_clutch_locked_solve_from(&c, &l, three_roots_rate, &l, -50, -50, 0, tol, &none), -1);
 	assert_true(none.T_req == 42);
+}
+
+/* h = -0.05 (T + 5.55) (T + 1.5) (T - 0.23): the far root, the unstable
+ * one and the near root of the moped with belt slip and c_q 1.29 below its
+ * cam's corner (soak seed 101) */
+static double close_pair_rate(double T_2, void *ctx)
+{
+	return rate_for(ctx, T_2 - 0.05 * (T_2 + 5.55) * (T_2 + 1.5) * (T_2 - 0.23));
+}
+
+/* From the overrun capacity (-16.6) upward the walk meets the far root
+ * (-5.55) first: its steps stop growing before they could step over it and
+ * the unstable root together (h > 0 at -8.1 and at 0 alike); whatever the
+ * interval's length, and from a start just below the far root too. */
+static void locked_solve_from_steps_over_no_pair_of_roots(void **state)
+{
+	(void)state;
+	struct cvt_clutch_spec c = typical();
+	double tol = 1e-10;
+	const double lows[] = { -16.6, -16.3, -20, -40, -6 };
+	for (size_t k = 0; k < sizeof lows / sizeof lows[0]; k++) {
+		struct cvt_clutch_line l = line(9.5, 0.2);
+		struct cvt_clutch_locked r;
+		assert_int_equal(
+			cvt_clutch_locked_solve_from(&c, &l, close_pair_rate, &l, lows[k], lows[k], 0, tol, &r), 0);
+		assert_close(r.T_req, -5.55, 1e-8);
+	}
 }
 
 static void modes_and_events(void **state)
@@ -329,6 +360,7 @@ int main(void)
 		cmocka_unit_test(locked_solve_within_the_capacities_finds_the_stable_root),
 		cmocka_unit_test(locked_solve_within_follows_h_from_the_load),
 		cmocka_unit_test(locked_solve_from_below_keeps_the_far_root),
+		cmocka_unit_test(locked_solve_from_steps_over_no_pair_of_roots),
 		cmocka_unit_test(locked_solve_takes_the_root_reached_from_the_load),
 		cmocka_unit_test(modes_and_events),
 		cmocka_unit_test(refuses_bad_specs),
