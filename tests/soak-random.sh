@@ -15,6 +15,11 @@
 # (a hang: the step budget ends a crawl long before) fail, each with its
 # scenario in "# " lines to reproduce it. SOAK_RANDOM_SEEDS (default
 # "1 2 3 4") picks the seeds, 500 cases each (SOAK_RANDOM_CASES).
+# Measured on 2026-12-22 once the held belt in front of the shoes took
+# the fold's modes: seeds 1-4 and 60-67 0 failures in 6000 (3066 ran),
+# seeds 100-107 3 in 4000 (2077 ran: the implicit step and one "no mode
+# fits" below, and a band edge chattering on the moped with belt slip,
+# c_q 2.37 and F_fric_p 9.91).
 # Measured on 2026-12-22 once the far root's walk stepped over no pair of
 # roots: seeds 1-4 and 60-67 0 failures in 6000 (3066 ran), seeds 100-107
 # 4 in 4000 (2076 ran: a ledger at 1.5e-6 on the moped with belt slip,

@@ -211,6 +211,7 @@ static void setup_as(struct cvt_model *m, const struct cvt_slots *s, int belt)
 	c->held = belt && m->p.clutch == CVT_CLUTCH_SHOE;
 	c->place = cvt_coupling_place(m, s);
 	c->direction_t = NAN;
+	c->below_t = NAN;
 	c->command_slip_t = NAN;
 	if (c->belt)
 		belt_spec_of(&m->p, s->param, &c->spec);
@@ -396,6 +397,8 @@ static void torque(const struct cvt_model *m, const struct cvt_slots *s, struct 
 			l.A = ctx.A - T_fric;
 			cvt_clutch_locked_eval(spec, &l, u, &r);
 			q->di = u;
+			if (c->held) /* its clamp at the sliding rate */
+				held_capacities_here(m, q, own);
 			if (!c->probe)
 				own[FOLD_Q] = leave;
 		} else { /* w_f <= 0: no layer; the mode ends at once */
@@ -411,7 +414,10 @@ static void torque(const struct cvt_model *m, const struct cvt_slots *s, struct 
 		 * corner, so the fold's event finds T = 0 there */
 		struct shift_ctx ctx = { m, q, &l, l.A };
 		double tol = LOCK_TOL * (1 + fabs(l.T_load));
-		if (cvt_clutch_locked_solve_within(spec, &l, shift_at, &ctx, 0, own[CAP_FWD], tol, &r) != 0) {
+		/* the held belt's capacity moves with its torque: the interval
+		 * ends where the torque meets it (held_slip_torque) */
+		double T_hi = c->held ? held_slip_torque(m, q, 1, own) : own[CAP_FWD];
+		if (cvt_clutch_locked_solve_within(spec, &l, shift_at, &ctx, 0, T_hi, tol, &r) != 0) {
 			struct cvt_clutch_locked r0;
 			cvt_clutch_locked_eval(spec, &l, shift_at(0, &ctx), &r0);
 			if (r0.T_req <= 0)
@@ -419,6 +425,8 @@ static void torque(const struct cvt_model *m, const struct cvt_slots *s, struct 
 			else /* the root lies past the capacity: the unlock's */
 				(void)cvt_clutch_locked_solve(spec, &l, shift_at, &ctx, tol, &r);
 		}
+		if (c->held)
+			held_capacities_here(m, q, own);
 	} else if (m->law->shift) {
 		struct shift_ctx ctx = { m, q, &l, l.A };
 		/* converges in ~4 evaluations (doc/MODEL.md "Final drive and clutch"); a
@@ -564,14 +572,18 @@ static double direction_value(const struct cvt_model *m, const struct cvt_slots 
 /*
  * Whether the lock can meet the fold at the cam's corner: the forces law
  * with a torque term c_q > 0 in the thrust ratio (the c_q |T_2| that makes
- * h rise below the corner), not the held belt (its clamp moves with the
- * torque), and the first coupling only (the one that solves the loop).
- * Without it the corner is no maximum of h and nothing changes.
+ * h rise below the corner), and the first coupling only (the one that
+ * solves the loop): the shoes, or the held belt in front of them, whose
+ * clamp moves with the torque but whose loop has the same corner (without
+ * the fold's modes its torque crossed the corner back and forth every
+ * microsecond, the "T_2 = 0" of the torque cam, until the belt's slip
+ * chattered: doc/MODEL.md "The fold's sliding mode"). Without it the
+ * corner is no maximum of h and nothing changes.
  */
 int cvt_clutch_fold_possible(const struct cvt_model *m, const struct cvt_slots *s)
 {
 	const struct clutch *c = cpriv(m, s);
-	return m->law->shift && m->var.s.c_q > 0 && !c->held && c->place == 0;
+	return m->law->shift && m->var.s.c_q > 0 && c->place == 0;
 }
 
 /* locked, the carried torque falling through the cam's corner (where the

@@ -30,8 +30,10 @@ struct clutch {
 	 * sliding mode") */
 	int near;
 	/* locked off the fold, the side of the cam's corner its torque is on,
-	 * which the fold's event watches it leave (-1: not known yet) */
+	 * which the fold's event watches it leave (-1: not known yet), and
+	 * where that event set it (a restart there keeps it) */
 	int below;
+	double below_t;
 	/* a restart's question to torque(): measure the corner (FOLD_Q) */
 	int probe;
 	/* where the locked power's direction was last decided (its event's

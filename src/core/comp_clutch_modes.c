@@ -221,6 +221,18 @@ static int on_fold(const double *own)
 	return own[FOLD_Q] <= FOLD_REACH * (1 + fabs(own[LOAD_T]));
 }
 
+/* In the mode: its exit value still near its entry's 0, where the layer
+ * has not settled (its torque (1 + g) sigma, sigma within the entry's
+ * reach: -1.3e-6 and -1.2e-5 N*m seen at entries), not far past it, where
+ * another's restart moved the loop (the shoes behind the held belt
+ * unlocking took their inertia off it, and its layer carried -207 N*m
+ * against a far root near -3 N*m, past the belt's capacity) */
+#define FOLD_EXIT_SLACK 1e-2
+static int on_fold_exit(const double *own)
+{
+	return own[FOLD_Q] >= -FOLD_EXIT_SLACK * (1 + fabs(own[LOAD_T]));
+}
+
 /*
  * Locked at (t, y): whether it is on the fold (doc/MODEL.md "The fold's
  * sliding mode"), and then in its sliding mode; the power flows back in
@@ -250,7 +262,7 @@ static void recheck_fold(struct cvt_model *m, const struct cvt_slots *s, double 
 	probe_fold(m, s, t, y, 1, corner);
 	probe_fold(m, s, t, y, 0, own);
 	struct clutch *c = priv(m, s);
-	if (!isnan(corner[FOLD_Q]) && (own[FOLD_Q] > 0 || on_fold(corner)))
+	if (!isnan(corner[FOLD_Q]) && (own[FOLD_Q] > 0 || (on_fold(corner) && on_fold_exit(own))))
 		return;
 	c->fold = c->near = 0, c->below = -1;
 	c->mode = unlock_mode(m, s, t, y, 0);
@@ -296,9 +308,14 @@ static void near_branch(struct cvt_model *m, const struct cvt_slots *s, double t
 	}
 }
 
-/* Locked off the fold: the corner's side, kept from the fold's event (its
+/* Locked off the fold: the corner's side, kept at the fold's event (its
  * located root may lie on either side of T = 0, and the crossing must not
- * be found again there), else taken from the torque */
+ * be found again there) and wherever the torque is within rounding of the
+ * corner, else taken from the torque: another's restart can move it across
+ * (the ratio reaching its high stop took the held belt's torque from +0.21
+ * to -2.05 N*m; the side kept from the event before made the stop's free
+ * balance take the root above the corner, the ratio left the stop and came
+ * back every few nanoseconds) */
 static void corner_side(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y)
 {
 	struct clutch *c = priv(m, s);
@@ -306,11 +323,13 @@ static void corner_side(struct cvt_model *m, const struct cvt_slots *s, double t
 		c->below = -1;
 		return;
 	}
-	if (c->below >= 0)
+	if (c->below >= 0 && c->below_t == t)
 		return;
 	double own[NOWN];
 	probe_fold(m, s, t, y, 0, own);
-	c->below = own[T_OWN] < 0;
+	double T = own[T_OWN], off = 1e-6 * (1 + fabs(own[LOAD_T]));
+	if (c->below < 0 || T > off || T < -off)
+		c->below = T < 0;
 }
 
 void cvt_clutch_init(struct cvt_model *m, const struct cvt_slots *s, double *y)
@@ -522,6 +541,7 @@ void cvt_clutch_act(struct cvt_model *m, const struct cvt_slots *s, int k, int f
 			 * through the corner on both sides) the root goes on below
 			 * it, and from below on above it */
 			c->below = found < 0;
+			c->below_t = t;
 			if (found > 0)
 				return;
 			enter_fold(m, s, t, y);

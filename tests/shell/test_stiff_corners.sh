@@ -98,3 +98,20 @@ preset_case "$TMP/chatter.scn" scooter-125 'set Pmax *4.06\nat 8.939 set gov_dro
 expect_status "scooter, rough road, c_q 2.62, F_fric_s 31.1: runs past the band edge at 8.5235 s to the end" 0 \
 	$B run "$TMP/chatter.scn" --summary=all
 check "... the ledger closes, the CVT loss >= 0" ledger_closes "$TMP/out" 1e-8
+
+# Two modes each of which ends at once in the other's motion: the shift
+# friction's slide up and its stick, where the slide's torque moves the
+# cam's share of F_p* (c_q > 2) back inside the band and the stick's
+# pushes it out again: the moped with belt slip, c_q 2.37, F_fric_p 9.91
+# and a soft drive line (kt x0.2233), coasting down a 17.3 % grade, at
+# 7.8187 s (the soak's seed 105). No mode fits there: the motion would
+# slide along the band's edge, a mode the model does not have. 1000 events
+# in a row that each end a segment of no length stop the run with the
+# event that chatters (doc/MODEL.md "Initial state, events and restarts").
+preset_case "$TMP/band.scn" moped-50 'set kt *0.2233\nat 7.105 set throttle 0\nset grade 17.3\nset belt_slip on\nset c_q 2.37\nset F_fric_p 9.91\n'
+expect_status "moped, belt slip, c_q 2.37, F_fric_p 9.91: the band edge chatters, exit 1" 1 \
+	$B run "$TMP/band.scn" --csv "$TMP/band.csv"
+expect_text "... the message names the instant and the event" "$TMP/err" \
+	'the modes chatter at t = 7.8186826'
+expect_text "... and the event that chatters" "$TMP/err" '"shift friction: upper band edge" (forces)'
+check "... and leaves no partial CSV" test ! -e "$TMP/band.csv"
