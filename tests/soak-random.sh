@@ -15,6 +15,11 @@
 # (a hang: the step budget ends a crawl long before) fail, each with its
 # scenario in "# " lines to reproduce it. SOAK_RANDOM_SEEDS (default
 # "1 2 3 4") picks the seeds, 500 cases each (SOAK_RANDOM_CASES).
+# Measured on 2026-12-22 once a command asks the fold's mode before the
+# capacity: seeds 1-4 and 60-67 0 failures in 6000 (3066 ran), seeds
+# 100-107 2 in 4000 (2078 ran), both at the shift friction's band edge
+# with c_q 2.37-2.77 (a chatter, and an implicit step that fails at its
+# smallest size with k_shift 68.8).
 # Measured on 2026-12-22 once the held belt in front of the shoes took
 # the fold's modes: seeds 1-4 and 60-67 0 failures in 6000 (3066 ran),
 # seeds 100-107 3 in 4000 (2077 ran: the implicit step and one "no mode

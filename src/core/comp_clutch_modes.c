@@ -356,6 +356,12 @@ void cvt_clutch_lock(struct cvt_model *m, const struct cvt_slots *s, double t, c
 	 * below engagement can put the carried torque past the capacity
 	 * before the segment starts: no crossing is left to find, so the
 	 * mode is decided here (doc/MODEL.md "Clutch unlock") */
+	/* on the fold, first whether the mode still holds: a command moves
+	 * sigma off 0, and the layer's torque (1 + g) sigma with it (the
+	 * scooter with c_q 2.12, m_roller x1.271 at 14.612 s: 22319 N*m against
+	 * a capacity of 123, "no mode fits" where the near root lay inside) */
+	if (cvt_clutch_mode_of(m, s) == CVT_CLUTCH_LOCKED && priv(m, s)->fold)
+		recheck_fold(m, s, t, y);
 	if (cvt_clutch_mode_of(m, s) == CVT_CLUTCH_LOCKED) {
 		priv(m, s)->mode = unlock_mode(m, s, t, y, 0);
 		/* decided before the couplings after it decide theirs (a belt
