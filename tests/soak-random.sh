@@ -15,6 +15,10 @@
 # (a hang: the step budget ends a crawl long before) fail, each with its
 # scenario in "# " lines to reproduce it. SOAK_RANDOM_SEEDS (default
 # "1 2 3 4") picks the seeds, 500 cases each (SOAK_RANDOM_CASES).
+# Measured on 2026-12-22 once a lock takes the slide's root: seeds 1-4
+# and 60-67 0 failures in 6000, seeds 100-107 1 in 4000 (the moped's band
+# edge, below), seeds 200-207, new to it, 3 in 4000 (4 before it: two band
+# edges chattering, a step at the machine's resolution).
 # Measured on 2026-12-22 once a command asks the fold's mode before the
 # capacity: seeds 1-4 and 60-67 0 failures in 6000 (3066 ran), seeds
 # 100-107 2 in 4000 (2078 ran), both at the shift friction's band edge

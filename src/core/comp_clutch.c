@@ -327,6 +327,33 @@ static double held_slip_torque(const struct cvt_model *m, struct cvt_quantities 
 	return T;
 }
 
+/*
+ * The slide's root (doc/MODEL.md "The slide's root"): with the sheaves
+ * sliding, the root the torque reaches from the stuck torque T_req(0),
+ * where it sat as the slide began; where there is none the root from the
+ * load stands.
+ */
+static void slide_root(const struct cvt_model *m, const struct clutch *c, const struct cvt_clutch_spec *spec,
+		       struct shift_ctx *ctx, double tol, struct cvt_clutch_locked *r, double *own)
+{
+	struct cvt_quantities *q = ctx->q;
+	struct cvt_clutch_line *l = ctx->line;
+	double T_kept = q->T_2;
+	struct cvt_clutch_locked kept = *r, stuck, slid;
+	l->A = ctx->A; /* at rest the band takes no power */
+	cvt_clutch_locked_eval(spec, l, 0, &stuck);
+	double lo = c->held ? held_slip_torque(m, q, -1, own) : -own[CAP_BACK];
+	double hi = c->held ? held_slip_torque(m, q, 1, own) : own[CAP_FWD];
+	if (cvt_clutch_locked_solve_from(spec, l, shift_at, ctx, stuck.T_req, lo, hi, tol, &slid) == 0) {
+		*r = slid;
+	} else {
+		*r = kept;
+		(void)shift_at(T_kept, ctx);
+	}
+	if (c->held)
+		held_capacities_here(m, q, own);
+}
+
 /* T_2, the torque the secondary delivers: the slipping clutch's torque, or
  * the locked clutch's T_req, which in the forces law solves the loop with
  * the shift rate (q->di); the capacity in its own quantities. The first
@@ -472,13 +499,19 @@ static void torque(const struct cvt_model *m, const struct cvt_slots *s, struct 
 			 * where the load crosses the unstable root between (doc/MODEL.md
 			 * "The far root kept") */
 			struct cvt_clutch_locked far;
-			if (cvt_clutch_locked_solve_from(spec, &l, shift_at, &ctx, -own[CAP_BACK], -own[CAP_BACK], 0, tol,
-							 &far) == 0) {
+			/* the held belt's capacity moves with its torque: from
+			 * where the torque meets it (held_slip_torque) */
+			double lo = c->held ? held_slip_torque(m, q, -1, own) : -own[CAP_BACK];
+			if (cvt_clutch_locked_solve_from(spec, &l, shift_at, &ctx, lo, lo, 0, tol, &far) == 0) {
 				r = far;
 			} else if (q->T_2 != T_trial) {
 				(void)shift_at(T_trial, &ctx);
 			}
+			if (c->held)
+				held_capacities_here(m, q, own);
 		}
+		if (c->slid && q->var.shift_mode != 0)
+			slide_root(m, c, spec, &ctx, tol, &r, own);
 	} else {
 		cvt_clutch_locked_eval(spec, &l, q->di, &r);
 	}

@@ -34,6 +34,11 @@ struct clutch {
 	 * where that event set it (a restart there keeps it) */
 	int below;
 	double below_t;
+	/* locked with the sheaves sliding, on the slide's root: the one the
+	 * torque reaches from the stuck torque T_req(0), taken where the root
+	 * from the load moves the ratio against the slide and kept while it
+	 * moves it the slide's way (doc/MODEL.md "The slide's root") */
+	int slid;
 	/* a restart's question to torque(): measure the corner (FOLD_Q) */
 	int probe;
 	/* where the locked power's direction was last decided (its event's

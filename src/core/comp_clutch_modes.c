@@ -332,6 +332,31 @@ static void corner_side(struct cvt_model *m, const struct cvt_slots *s, double t
 		c->below = T < 0;
 }
 
+/* Locked, the first coupling, with the sheaves sliding (doc/MODEL.md "The
+ * slide's root"): on the slide's root where the root from the load moves
+ * the ratio against the slide (its edge's event would end the slide at
+ * once, and stuck, the imbalance would push out of the band again), kept
+ * while it moves the ratio the slide's way */
+static void slide_side(struct cvt_model *m, const struct cvt_slots *s, double t, const double *y)
+{
+	struct clutch *c = priv(m, s);
+	if (c->mode != CVT_CLUTCH_LOCKED || c->fold || c->place != 0 || !m->law->shift || !m->var.friction) {
+		c->slid = 0;
+		return;
+	}
+	int was = c->slid;
+	struct cvt_quantities q;
+	c->slid = 0;
+	cvt_model_quantities(m, t, y, &q);
+	int slide = q.var.shift_mode;
+	if (slide == 0 || (!was && !(q.di * slide < 0)))
+		return;
+	c->slid = 1;
+	cvt_model_quantities(m, t, y, &q);
+	if (!(q.di * slide > 0))
+		c->slid = 0;
+}
+
 void cvt_clutch_init(struct cvt_model *m, const struct cvt_slots *s, double *y)
 {
 	struct clutch *c = priv(m, s);
@@ -488,6 +513,7 @@ void cvt_clutch_begin_segment(struct cvt_model *m, const struct cvt_slots *s, do
 		near_branch(m, s, t, y);
 		corner_side(m, s, t, y);
 	}
+	slide_side(m, s, t, y);
 	struct clutch *c = priv(m, s);
 	if (cvt_clutch_mode_of(m, s) == CVT_CLUTCH_LOCKED && c->place == 0 && !c->held && !direction_decided(c, t)) {
 		/* another part's mode change at this restart (the ratio reaching

@@ -29,3 +29,17 @@ check "friction shifts higher (shift_rpm_mean $(val shift_rpm_mean "$TMP/fric.su
 # theta_cam 35 deg in the preset: tan = 0.7002
 expect_status "mu_cam >= tan(theta_cam) is refused (exit 2)" 2 $CVTBENCH run "$preset" --set mu_cam=0.75
 expect_text "the refusal names the value and the allowed range" "$TMP/err" "mu_cam = 0.75 is out of range: allowed [0, tan(theta_cam)) = [0, 0.7002"
+
+# The slide's root (doc/MODEL.md "The slide's root"): the moped with c_q
+# 2.77, k_shift 68.8 and F_fric_s 75.8 locked, where the root from the load
+# moves the ratio against the sheaves' slide and the slide's own root moves
+# it the slide's way (the soak's seed 101). Before, its edges chattered and
+# the implicit step failed at its smallest size at 19.6225 s (exit 1).
+preset_case "$TMP/slid.scn" moped-50 'set belt_gap *0.2685\nat 9.602 set throttle 0.217\nat 8.340 set k_gov *0.9216\nat 7.799 set mu_belt *4.269\nset c_q 2.77\nset k_shift 68.8\nset F_fric_s 75.8\n'
+expect_status "moped, c_q 2.77, k_shift 68.8, F_fric_s 75.8: runs to the end" 0 \
+	$CVTBENCH run "$TMP/slid.scn" --summary=all
+check "... the ledger closes, the CVT loss >= 0" ledger_closes "$TMP/out" 1e-8
+v8=$(val final_speed_kmh "$TMP/out")
+v9=$($CVTBENCH run "$TMP/slid.scn" --set rtol=1e-9 --metric final_speed_kmh 2>/dev/null | sed -n 's/^final_speed_kmh=//p')
+check "... its final speed converges with rtol ($v8 km/h at 1e-8, $v9 at 1e-9)" \
+	nums "$v8" "$v9" -- awk -v a="$v8" -v b="$v9" 'BEGIN { d = a - b; exit !(d < 1e-3 * b && -d < 1e-3 * b) }'
