@@ -327,6 +327,18 @@ static double held_slip_torque(const struct cvt_model *m, struct cvt_quantities 
 	return T;
 }
 
+/* The end in direction dir of the interval a locked root is sought in:
+ * the capacity that way, or for the held belt, whose capacity moves with
+ * its torque, the torque that meets it (held_slip_torque; q's shift
+ * quantities and own's capacities are then that torque's) */
+static double lock_bound(const struct cvt_model *m, const struct clutch *c, struct cvt_quantities *q, int dir,
+			 double *own)
+{
+	if (c->held)
+		return held_slip_torque(m, q, dir, own);
+	return dir > 0 ? own[CAP_FWD] : -own[CAP_BACK];
+}
+
 /*
  * The slide's root (doc/MODEL.md "The slide's root"): with the sheaves
  * sliding, the root the torque reaches from the stuck torque T_req(0),
@@ -342,8 +354,7 @@ static void slide_root(const struct cvt_model *m, const struct clutch *c, const 
 	struct cvt_clutch_locked kept = *r, stuck, slid;
 	l->A = ctx->A; /* at rest the band takes no power */
 	cvt_clutch_locked_eval(spec, l, 0, &stuck);
-	double lo = c->held ? held_slip_torque(m, q, -1, own) : -own[CAP_BACK];
-	double hi = c->held ? held_slip_torque(m, q, 1, own) : own[CAP_FWD];
+	double lo = lock_bound(m, c, q, -1, own), hi = lock_bound(m, c, q, 1, own);
 	if (cvt_clutch_locked_solve_from(spec, l, shift_at, ctx, stuck.T_req, lo, hi, tol, &slid) == 0) {
 		*r = slid;
 	} else {
@@ -441,10 +452,8 @@ static void torque(const struct cvt_model *m, const struct cvt_slots *s, struct 
 		 * corner, so the fold's event finds T = 0 there */
 		struct shift_ctx ctx = { m, q, &l, l.A };
 		double tol = LOCK_TOL * (1 + fabs(l.T_load));
-		/* the held belt's capacity moves with its torque: the interval
-		 * ends where the torque meets it (held_slip_torque) */
-		double T_hi = c->held ? held_slip_torque(m, q, 1, own) : own[CAP_FWD];
-		if (cvt_clutch_locked_solve_within(spec, &l, shift_at, &ctx, 0, T_hi, tol, &r) != 0) {
+		if (cvt_clutch_locked_solve_within(spec, &l, shift_at, &ctx, 0, lock_bound(m, c, q, 1, own), tol, &r) !=
+		    0) {
 			struct cvt_clutch_locked r0;
 			cvt_clutch_locked_eval(spec, &l, shift_at(0, &ctx), &r0);
 			if (r0.T_req <= 0)
@@ -499,9 +508,7 @@ static void torque(const struct cvt_model *m, const struct cvt_slots *s, struct 
 			 * where the load crosses the unstable root between (doc/MODEL.md
 			 * "The far root kept") */
 			struct cvt_clutch_locked far;
-			/* the held belt's capacity moves with its torque: from
-			 * where the torque meets it (held_slip_torque) */
-			double lo = c->held ? held_slip_torque(m, q, -1, own) : -own[CAP_BACK];
+			double lo = lock_bound(m, c, q, -1, own);
 			if (cvt_clutch_locked_solve_from(spec, &l, shift_at, &ctx, lo, lo, 0, tol, &far) == 0) {
 				r = far;
 			} else if (q->T_2 != T_trial) {
