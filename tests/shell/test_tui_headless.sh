@@ -558,9 +558,16 @@ if command -v ldd >/dev/null 2>&1 && ldd "$CVTBENCH" 2>/dev/null | grep -q 'liba
 if [ "$sanitized" = yes ]; then
 	ok "memory bound # skip: sanitizer build"
 elif [ -x /usr/bin/time ]; then
-	/usr/bin/time -f %M -o "$TMP/m1" "$CVTBENCH" tui --headless --frame-step 1 --keys '>>>>>>>>>><Wait:2>' --dump /dev/null
-	/usr/bin/time -f %M -o "$TMP/m2" "$CVTBENCH" tui --headless --frame-step 1 --keys '>>>>>>>>>><Wait:40>' --dump /dev/null
-	m1=$(tail -1 "$TMP/m1"); m2=$(tail -1 "$TMP/m2")
+	# each the smaller of two runs: a run's peak RSS varies by up to
+	# ~150 kB from one run to the next (5580 and 5844 kB in one fresh
+	# clone's suite, 5716 both in the runs after), and the bound is on
+	# the growth
+	for k in 1 2; do
+		/usr/bin/time -f %M -o "$TMP/m1.$k" "$CVTBENCH" tui --headless --frame-step 1 --keys '>>>>>>>>>><Wait:2>' --dump /dev/null
+		/usr/bin/time -f %M -o "$TMP/m2.$k" "$CVTBENCH" tui --headless --frame-step 1 --keys '>>>>>>>>>><Wait:40>' --dump /dev/null
+	done
+	m1=$(tail -qn 1 "$TMP/m1.1" "$TMP/m1.2" | sort -n | head -1)
+	m2=$(tail -qn 1 "$TMP/m2.1" "$TMP/m2.2" | sort -n | head -1)
 	check "peak RSS after 20480 s of simulated time <= 8 MB ($m2 kB)" test "$m2" -le 8192
 	check "RSS does not grow with run time ($m1 kB at 1024 s, $m2 kB at 20480 s)" test $((m2 - m1)) -le 256
 else
